@@ -1,0 +1,10 @@
+cave_module(core
+  SOURCES
+    src/clock.cpp
+    src/rng.cpp
+    src/job_system.cpp
+    src/log.cpp
+    src/config.cpp
+  PUBLIC_DEPS glm::glm nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(cave_core PUBLIC
+  GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL)

@@ -1,0 +1,114 @@
+#include "cave/core/job_system.hpp"
+
+#include <algorithm>
+#include <atomic>
+
+namespace cave {
+
+namespace {
+// Depth of parallel_for chunks running on this thread: > 0 means a nested call.
+thread_local int t_chunk_depth = 0;
+}  // namespace
+
+struct JobSystem::Batch {
+    Batch(std::size_t b, std::size_t g, std::size_t chunks, FunctionRef<void(std::size_t, std::size_t)> f, std::size_t e)
+        : begin(b), end(e), grain(g), chunk_count(chunks), fn(f) {}
+    std::size_t begin;
+    std::size_t end;
+    std::size_t grain;
+    std::size_t chunk_count;
+    FunctionRef<void(std::size_t, std::size_t)> fn;
+    std::atomic<std::size_t> next_chunk{0};
+    int workers_inside = 0;  // guarded by JobSystem::mutex_
+    std::exception_ptr error;  // guarded by JobSystem::mutex_
+};
+
+JobSystem::JobSystem(unsigned threads) {
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    workers_.reserve(threads - 1);
+    for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_main(); });
+}
+
+JobSystem::~JobSystem() {
+    {
+        std::lock_guard lock(mutex_);
+        stopping_ = true;
+    }
+    work_ready_.notify_all();
+    for (auto& worker : workers_) worker.join();
+}
+
+void JobSystem::run_chunks(Batch& batch) {
+    ++t_chunk_depth;
+    try {
+        for (;;) {
+            const std::size_t chunk = batch.next_chunk.fetch_add(1, std::memory_order_relaxed);
+            if (chunk >= batch.chunk_count) break;
+            const std::size_t first = batch.begin + chunk * batch.grain;
+            const std::size_t last = std::min(batch.end, first + batch.grain);
+            batch.fn(first, last);
+        }
+    } catch (...) {
+        // Stop handing out chunks and remember the first error for the caller.
+        batch.next_chunk.store(batch.chunk_count, std::memory_order_relaxed);
+        std::lock_guard lock(mutex_);
+        if (!batch.error) batch.error = std::current_exception();
+    }
+    --t_chunk_depth;
+}
+
+void JobSystem::worker_main() {
+    unsigned long long seen = 0;
+    std::unique_lock lock(mutex_);
+    for (;;) {
+        work_ready_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+        if (stopping_) return;
+        seen = generation_;
+        Batch* batch = current_;
+        if (batch == nullptr) continue;
+        ++batch->workers_inside;
+        lock.unlock();
+        run_chunks(*batch);
+        lock.lock();
+        if (--batch->workers_inside == 0) work_done_.notify_all();
+    }
+}
+
+void JobSystem::parallel_for(std::size_t begin, std::size_t end, std::size_t grain,
+                             FunctionRef<void(std::size_t, std::size_t)> fn) {
+    if (end <= begin) return;
+    grain = std::max<std::size_t>(grain, 1);
+    const std::size_t chunks = (end - begin + grain - 1) / grain;
+    if (chunks == 1 || workers_.empty() || t_chunk_depth > 0) {
+        ++t_chunk_depth;
+        try {
+            fn(begin, end);
+        } catch (...) {
+            --t_chunk_depth;
+            throw;
+        }
+        --t_chunk_depth;
+        return;
+    }
+
+    std::lock_guard submit(submit_mutex_);
+    Batch batch(begin, grain, chunks, fn, end);
+    {
+        std::lock_guard lock(mutex_);
+        current_ = &batch;
+        ++generation_;
+    }
+    work_ready_.notify_all();
+    run_chunks(batch);
+    std::exception_ptr error;
+    {
+        std::unique_lock lock(mutex_);
+        // Every chunk is claimed now; the ones workers hold finish before they leave.
+        work_done_.wait(lock, [&] { return batch.workers_inside == 0; });
+        current_ = nullptr;
+        error = batch.error;
+    }
+    if (error) std::rethrow_exception(error);
+}
+
+}  // namespace cave

@@ -1,0 +1,74 @@
+#pragma once
+// Unity-like components. Transform lives in transform.hpp; Behaviour in behaviour.hpp.
+#include <string>
+#include <vector>
+
+#include "cave/core/math.hpp"
+#include "cave/ecs/entity.hpp"
+#include "cave/scene/assets.hpp"
+
+namespace cave {
+
+struct Name {
+    std::string value;
+};
+
+struct Camera {
+    enum class Projection { perspective, orthographic };
+    Projection projection = Projection::perspective;
+    float yfov = glm::radians(60.0f);  // perspective: vertical field of view, radians
+    float aspect = 0.0f;               // 0: use the viewport's aspect ratio
+    float xmag = 1.0f;                 // orthographic half-width
+    float ymag = 1.0f;                 // orthographic half-height
+    float znear = 0.1f;
+    float zfar = 1000.0f;              // perspective: 0 means infinite
+    bool primary = false;              // the camera `cave render` uses when none is named
+
+    // Right-handed view space looking down -z, Vulkan clip space (depth 0..1, y down is
+    // the renderer's business: this is the glTF/OpenGL-convention projection).
+    mat4 projection_matrix(float viewport_aspect) const;
+};
+
+struct MeshRenderer {
+    MeshHandle mesh;
+    MaterialHandle material_override;  // invalid: each primitive's own material
+    bool visible = true;
+};
+
+struct Light {
+    enum class Type { directional, point, spot };
+    Type type = Type::directional;
+    vec3 color{1.0f};
+    float intensity = 1.0f;
+    float range = 0.0f;  // point/spot: 0 means unlimited
+    float inner_cone = 0.0f;
+    float outer_cone = glm::radians(45.0f);
+};
+
+// Placeholder until engine/audio lands: what a scene says about a sound source.
+struct AudioSource {
+    std::string clip;
+    float gain = 1.0f;
+    float pitch = 1.0f;
+    bool loop = false;
+    bool spatial = true;
+    bool play_on_start = true;
+};
+
+// Plays an animation clip on the entities created for the model's nodes.
+struct Animator {
+    AnimationClipHandle clip;
+    std::vector<Entity> node_entities;  // model node index -> entity
+    float time = 0.0f;
+    float speed = 1.0f;
+    bool loop = true;
+    bool playing = true;
+};
+
+// A skinned mesh's joints as entities of this instance.
+struct SkinnedMesh {
+    SkinHandle skin;
+    std::vector<Entity> joints;
+};
+
+}  // namespace cave

@@ -1,0 +1,47 @@
+#pragma once
+// Scenes as JSON files (content/scenes/*.json); the format is in docs/scene-format.md.
+// A scene lists entities with Unity-like components, may nest children, instantiate
+// prefabs with overrides, and pull in glTF models by path (relative to the scene file).
+// Loading is all or nothing: on any error the entities created so far are destroyed
+// and a ConfigError names the file and the JSON path of the bad field.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cave/core/config.hpp"
+#include "cave/ecs/world.hpp"
+#include "cave/scene/assets.hpp"
+#include "cave/scene/behaviour.hpp"
+
+namespace cave {
+
+struct LoadedScene {
+    std::string name;
+    std::string file;
+    std::vector<Entity> roots;     // top-level entities, in file order
+    std::vector<Entity> entities;  // every entity created, parents first
+};
+
+class SceneLoader {
+public:
+    SceneLoader(World& world, AssetStore& assets, const BehaviourRegistry& behaviours)
+        : world_(world), assets_(assets), behaviours_(behaviours) {}
+
+    LoadedScene load_file(const std::filesystem::path& path);
+    // `base_dir` resolves relative paths (models, prefab files) in the document.
+    LoadedScene load(const JsonDocument& doc, const std::filesystem::path& base_dir);
+
+    // Instantiates one entity description (the same JSON an entry of "entities" holds).
+    Entity instantiate(const ConfigNode& entity, const std::filesystem::path& base_dir, Entity parent = null_entity);
+
+private:
+    struct Context;
+    Entity build_entity(Context& ctx, const ConfigNode& node, Entity parent, int prefab_depth);
+    MeshHandle primitive_mesh(const ConfigNode& node, const std::string& name);
+
+    World& world_;
+    AssetStore& assets_;
+    const BehaviourRegistry& behaviours_;
+};
+
+}  // namespace cave

@@ -1,0 +1,60 @@
+#pragma once
+// A headless session over a scene: load it, run the schedule frame by frame on a
+// manual clock, report the state hash. `cave run` uses it until the game exists;
+// tests use it to check determinism across frame rates and thread counts.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "cave/core/clock.hpp"
+#include "cave/core/job_system.hpp"
+#include "cave/core/rng.hpp"
+#include "cave/ecs/schedule.hpp"
+#include "cave/scene/assets.hpp"
+#include "cave/scene/behaviour.hpp"
+#include "cave/scene/scene_loader.hpp"
+
+namespace cave {
+
+struct SessionConfig {
+    std::filesystem::path scene;
+    double seconds = 5.0;      // simulated duration
+    double fps = 60.0;         // presentation rate of the frames
+    unsigned threads = 0;      // 0: hardware concurrency
+    std::uint64_t seed = 1;
+    FixedStepConfig clock{};
+};
+
+struct SessionResult {
+    std::string scene_name;
+    std::size_t entities = 0;
+    std::uint64_t frames = 0;
+    std::uint64_t fixed_steps = 0;
+    double simulated_seconds = 0;
+    double dropped_seconds = 0;
+    unsigned threads = 0;
+    std::uint64_t state_hash = 0;
+};
+
+class DemoSession {
+public:
+    explicit DemoSession(SessionConfig config);  // throws ConfigError for a bad scene
+    SessionResult run();
+
+    World& world() { return world_; }
+    const LoadedScene& scene() const { return scene_; }
+
+private:
+    SessionConfig config_;
+    JobSystem jobs_;
+    AssetStore assets_;
+    BehaviourRegistry behaviours_;
+    World world_;
+    Schedule schedule_;
+    LoadedScene scene_;
+};
+
+std::string hex64(std::uint64_t v);
+
+}  // namespace cave

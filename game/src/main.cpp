@@ -1,0 +1,63 @@
+// cave: the CAVE fire-training engine's one program, with git-style subcommands.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cave/core/config.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+
+namespace {
+
+constexpr const char* usage = R"(usage: cave <command> [options]
+
+commands:
+  run          run a session headless (the demo scene until the game exists)
+  scene-info   load a scene or glTF model and print its entity tree
+
+Run `cave <command> --help` for a command's options. `cave --version` prints the version.
+Set CAVE_LOG=debug|info|warn|error|off for more or less logging.
+)";
+
+struct Command {
+    const char* name;
+    int (*run)(const std::vector<std::string>&);
+};
+
+constexpr Command commands[] = {
+    {"run", cave::cmd_run},
+    {"scene-info", cave::cmd_scene_info},
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::vector<std::string> all(argv + 1, argv + argc);
+    if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
+        std::cout << usage;
+        return all.empty() ? 2 : 0;
+    }
+    if (all[0] == "--version") {
+        std::cout << "cave " << CAVE_VERSION << "\n";
+        return 0;
+    }
+    const std::vector<std::string> rest(all.begin() + 1, all.end());
+    for (const auto& c : commands) {
+        if (all[0] != c.name) continue;
+        try {
+            return c.run(rest);
+        } catch (const cave::cli::UsageError& e) {
+            std::cerr << "cave " << c.name << ": " << e.what() << "\n(see cave " << c.name << " --help)\n";
+            return 2;
+        } catch (const cave::ConfigError& e) {
+            std::cerr << "cave " << c.name << ": error: " << e.what() << "\n";
+            return 1;
+        } catch (const std::exception& e) {
+            std::cerr << "cave " << c.name << ": error: " << e.what() << "\n";
+            return 1;
+        }
+    }
+    std::cerr << "cave: unknown command '" << all[0] << "'\n\n" << usage;
+    return 2;
+}
