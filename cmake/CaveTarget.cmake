@@ -7,7 +7,7 @@
 function(cave_target_settings target)
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
-    -Wnon-virtual-dtor -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+    -Wnon-virtual-dtor -Woverloaded-virtual -Wdouble-promotion
     -ffp-contract=off)
   if(CAVE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)

@@ -1,1 +1,46 @@
+# One test executable per module; sources mirror the module tree.
+include(GoogleTest)
 
+# Real third-party data the tests check against (shared/ beside the clone, as in CI).
+get_filename_component(CAVE_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+function(cave_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE
+    CAVE_SHARED_DATA_DIR="${CAVE_SHARED_DATA_DIR}"
+    CAVE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"
+    CAVE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+  cave_target_settings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+cave_test(test_core
+  SOURCES engine/core/clock_test.cpp engine/core/rng_test.cpp engine/core/job_system_test.cpp
+          engine/core/log_test.cpp engine/core/hash_test.cpp engine/core/config_test.cpp
+  DEPS cave::core LABELS unit)
+
+cave_test(test_ecs
+  SOURCES engine/ecs/entity_test.cpp engine/ecs/world_test.cpp engine/ecs/randomized_test.cpp
+          engine/ecs/schedule_test.cpp
+  DEPS cave::ecs LABELS unit)
+
+cave_test(test_scene
+  SOURCES engine/scene/transform_test.cpp engine/scene/gltf_samples_test.cpp engine/scene/gltf_bad_input_test.cpp
+          engine/scene/animation_test.cpp engine/scene/scene_loader_test.cpp
+  DEPS cave::scene LABELS unit)
+
+cave_test(test_game
+  SOURCES game/demo_session_test.cpp game/cli_test.cpp
+  DEPS cave_game LABELS "unit;game")
+target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>")
+add_dependencies(test_game cave)
+
+# Benchmarks are programs, never timed assertions; the smoke test only checks they run.
+add_executable(bench_ecs bench/ecs_bench.cpp)
+target_link_libraries(bench_ecs PRIVATE cave::ecs benchmark::benchmark)
+cave_target_settings(bench_ecs)
+add_test(NAME bench_ecs_smoke COMMAND bench_ecs --benchmark_filter=/1000$ --benchmark_min_time=0.001)
+set_tests_properties(bench_ecs_smoke PROPERTIES LABELS bench)

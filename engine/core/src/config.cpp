@@ -36,7 +36,8 @@ ConfigError::ConfigError(std::string file, std::string json_path, std::string pr
 
 JsonDocument parse_json(std::string_view text, std::string file_name) {
     try {
-        return JsonDocument{std::move(file_name), Json::parse(text)};
+        Json root = Json::parse(text);
+        return JsonDocument{std::move(file_name), std::move(root)};
     } catch (const Json::parse_error& e) {
         // e.byte is 1-based and points just past where parsing stopped.
         const auto [line, column] = line_column(text, e.byte > 0 ? e.byte - 1 : 0);

@@ -80,9 +80,13 @@ void JobSystem::parallel_for(std::size_t begin, std::size_t end, std::size_t gra
     grain = std::max<std::size_t>(grain, 1);
     const std::size_t chunks = (end - begin + grain - 1) / grain;
     if (chunks == 1 || workers_.empty() || t_chunk_depth > 0) {
+        // Serial, but with the same chunk boundaries as the parallel path, so anything a
+        // system derives per chunk is the same whatever the thread count.
         ++t_chunk_depth;
         try {
-            fn(begin, end);
+            for (std::size_t first = begin; first < end; first += std::min(grain, end - first)) {
+                fn(first, std::min(end, first + grain));
+            }
         } catch (...) {
             --t_chunk_depth;
             throw;

@@ -5,6 +5,7 @@
 // calling thread take chunks until none are left, and the call returns when all are done.
 // A call allocates nothing. Calls made from inside a chunk (nested) run inline on the
 // calling thread, so systems can use parallel_for without knowing who called them.
+// Chunk boundaries depend only on (begin, end, grain), never on the thread count.
 // Results must not depend on which thread ran a chunk: that is what keeps simulations
 // deterministic whatever the thread count.
 #include <condition_variable>

@@ -233,8 +233,15 @@ private:
     template <std::size_t Lead, class T>
     T* fetch(std::size_t i, Entity e) {
         auto* pool = std::get<ComponentPool<T>*>(pools_);
-        if constexpr (std::is_same_v<std::tuple_element_t<Lead, std::tuple<Ts...>>, T>) return &pool->value_at(i);
-        else return pool->try_get(e);
+        if constexpr (std::is_same_v<std::tuple_element_t<Lead, std::tuple<Ts...>>, T>) {
+            return &pool->value_at(i);
+        } else {
+            // Components added together sit at the same dense index in both pools: check
+            // that first and skip the sparse lookup (the common case for systems).
+            const auto others = pool->entities();
+            if (i < others.size() && others[i] == e) return &pool->value_at(i);
+            return pool->try_get(e);
+        }
     }
 
     Pools pools_;

@@ -1,0 +1,90 @@
+// The `cave` program as a user runs it: exit codes, messages, output files.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_paths.hpp"
+
+namespace {
+
+struct Result {
+    int status;
+    std::string output;  // stdout and stderr
+};
+
+Result run_cave(const std::string& args) {
+    const std::string command = std::string(CAVE_BINARY) + " " + args + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return {-1, "popen failed"};
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe)) out += buf.data();
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+}  // namespace
+
+TEST(Cli, HelpAndVersion) {
+    const Result help = run_cave("--help");
+    EXPECT_EQ(help.status, 0);
+    EXPECT_NE(help.output.find("run "), std::string::npos);
+    EXPECT_NE(help.output.find("scene-info"), std::string::npos);
+    EXPECT_EQ(run_cave("").status, 2);
+    EXPECT_EQ(run_cave("--version").status, 0);
+    EXPECT_EQ(run_cave("run --help").status, 0);
+}
+
+TEST(Cli, RunWritesASummaryWithTheStateHash) {
+    const auto out = cave::test::output_dir("cli_run");
+    const Result r = run_cave("run --seconds 1 --threads 1 --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("state hash 0x"), std::string::npos) << r.output;
+    std::ifstream in(out / "summary.json");
+    ASSERT_TRUE(in.good());
+    const auto summary = nlohmann::json::parse(in);
+    EXPECT_EQ(summary["fixed_steps"], 100);
+    EXPECT_EQ(summary["scene"], "Demo");
+    EXPECT_EQ(summary["state_hash"].get<std::string>().size(), 18u);
+    // The same run again, as JSON on stdout, gives the same hash.
+    const Result again = run_cave("run --seconds 1 --threads 2 --fps 120 --json");
+    ASSERT_EQ(again.status, 0) << again.output;
+    EXPECT_EQ(nlohmann::json::parse(again.output)["state_hash"], summary["state_hash"]);
+}
+
+TEST(Cli, UsageErrorsExitTwoAndNameTheOption) {
+    Result r = run_cave("run --frames-per-second 3");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("unknown option --frames-per-second"), std::string::npos) << r.output;
+    r = run_cave("run --fps fast");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("--fps expects a number"), std::string::npos) << r.output;
+    r = run_cave("teleport");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("unknown command 'teleport'"), std::string::npos);
+}
+
+TEST(Cli, BadInputExitsOneAndNamesTheFile) {
+    const auto dir = cave::test::output_dir("cli_bad");
+    std::ofstream(dir / "bad.json") << R"({"entities": [{"light": {"type": "laser"}}]})";
+    Result r = run_cave("run --scene " + (dir / "bad.json").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("bad.json: /entities/0/light/type: expected \"directional\", \"point\" or \"spot\", got \"laser\""),
+              std::string::npos)
+        << r.output;
+    r = run_cave("scene-info " + (dir / "missing.gltf").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("missing.gltf: (root): file not found"), std::string::npos) << r.output;
+}
+
+TEST(Cli, SceneInfoOnAKhronosSample) {
+    const Result r = run_cave("scene-info --json " + cave::test::shared_data("gltf/Box.gltf").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["entities"], 2);
+    EXPECT_EQ(j["roots"][0]["children"][0]["components"][0]["triangles"], 12);
+}
