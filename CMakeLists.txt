@@ -19,6 +19,8 @@ set(CAVE_SOURCE_DIR ${CMAKE_SOURCE_DIR})
 add_subdirectory(engine/core)
 add_subdirectory(engine/ecs)
 add_subdirectory(engine/scene)
+add_subdirectory(shaders)
+add_subdirectory(engine/render)
 add_subdirectory(game)
 
 if(CAVE_BUILD_TESTS)

@@ -8,6 +8,9 @@ function(cave_target_settings target)
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
     -Wnon-virtual-dtor -Woverloaded-virtual -Wdouble-promotion
+    # `VkFooInfo info{VK_STRUCTURE_TYPE_FOO_INFO};` zero-fills the rest by design; that is
+    # the idiom for every Vulkan struct, so this -Wextra member is off.
+    -Wno-missing-field-initializers
     -ffp-contract=off)
   if(CAVE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)

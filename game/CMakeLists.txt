@@ -4,9 +4,11 @@ add_library(cave_game STATIC
   src/content_paths.cpp
   src/demo_session.cpp
   src/cmd_run.cpp
-  src/cmd_scene_info.cpp)
+  src/cmd_scene_info.cpp
+  src/cmd_render.cpp
+  src/render_options.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cave_game PUBLIC cave::scene)
+target_link_libraries(cave_game PUBLIC cave::scene cave::render)
 target_compile_definitions(cave_game PRIVATE CAVE_SOURCE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"
                                              CAVE_VERSION="${PROJECT_VERSION}")
 cave_target_settings(cave_game)

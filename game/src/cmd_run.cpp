@@ -2,30 +2,39 @@
 #include <limits>
 #include <fstream>
 #include <iostream>
+#include <tuple>
 
 #include "cave/core/config.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "content_paths.hpp"
 #include "demo_session.hpp"
+#include "render_options.hpp"
 
 namespace cave {
 
 namespace {
 constexpr const char* run_usage = R"(usage: cave run [options]
 
-Runs a session headless on a manual clock and prints its summary and state hash.
-Until the game exists the session is the demo scene; rendering its frames to PNG
-arrives with the renderer.
+Runs a session headless: the scene simulates at a fixed step on a manual clock and each
+presentation frame is rendered (Vulkan; Mesa lavapipe on a machine without a GPU) to
+DIR/frame_NNNNN.png. Prints the session summary and its state hash, and writes it to
+DIR/summary.json. Until the game exists the session is the demo scene.
 
 options:
   --scene FILE       scene to run (default: <content>/scenes/demo.json)
-  --seconds S        simulated duration in seconds (default 5)
-  --fps F            presentation frames per second (default 60)
+  --frames N         presentation frames to run (default 150)
+  --fps F            presentation frames per second (default 30)
+  --seconds S        simulated duration instead of --frames (frames = S * fps)
   --step-ms MS       fixed simulation step in milliseconds (default 10)
   --seed N           random seed (default 1)
   --threads N        worker threads, 0 = all cores (default 0)
-  --out DIR          also write DIR/summary.json
+  --out DIR          output folder (default out/run)
+  --size WxH         frame size in pixels (default 960x540)
+  --camera NAME      camera entity to look through (default: the primary camera)
+  --no-render        simulate only: no frames, no Vulkan
+  --gpu NAME         Vulkan device whose name contains NAME (default: $CAVE_GPU or automatic)
+  --validation       enable the Vulkan validation layers (also CAVE_VALIDATION=1)
   --content DIR      content folder (default: found next to the program)
   --json             print the summary as JSON instead of text
   -h, --help         this text
@@ -33,7 +42,9 @@ options:
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "seconds", "fps", "step-ms", "seed", "threads", "out", "content"}, {"help", "json"}, 0});
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu"},
+                                {"help", "json", "no-render", "validation"},
+                                0});
     if (args.flag("help")) {
         std::cout << run_usage;
         return 0;
@@ -41,11 +52,23 @@ int cmd_run(const std::vector<std::string>& argv) {
     SessionConfig config;
     const auto content = find_content_dir(args.value("content"));
     config.scene = args.value_or("scene", (content / "scenes" / "demo.json").string());
-    config.seconds = args.number_or("seconds", 5.0, 0.0, 86400.0);
-    config.fps = args.number_or("fps", 60.0, 1.0, 1000.0);
+    config.fps = args.number_or("fps", 30.0, 1.0, 1000.0);
+    if (args.value("seconds") && args.value("frames")) throw cli::UsageError("give --frames or --seconds, not both");
+    config.seconds = args.value("seconds") ? args.number_or("seconds", 5.0, 0.0, 86400.0)
+                                           : static_cast<double>(args.integer_or("frames", 150, 0, 10'000'000)) / config.fps;
     config.clock.step = seconds_to_ns(args.number_or("step-ms", 10.0, 0.1, 1000.0) * 1e-3);
     config.seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
     config.threads = static_cast<unsigned>(args.integer_or("threads", 0, 0, 256));
+
+    const std::filesystem::path out_dir = args.value_or("out", "out/run");
+    if (!args.flag("no-render")) {
+        RenderSettings render;
+        std::tie(render.width, render.height) = parse_size(args.value_or("size", "960x540"));
+        render.out_dir = out_dir;
+        render.gpu = gpu_options(args);
+        render.camera = args.value_or("camera", "");
+        config.render = render;
+    }
 
     DemoSession session(config);
     const SessionResult r = session.run();
@@ -63,11 +86,18 @@ int cmd_run(const std::vector<std::string>& argv) {
         {"seed", config.seed},
         {"threads", r.threads},
         {"state_hash", hex64(r.state_hash)},
+        {"images", r.images_written},
+        {"out", out_dir.string()},
     };
-    if (auto out = args.value("out")) {
+    if (config.render) {
+        summary["gpu"] = r.gpu_name;
+        summary["size"] = {config.render->width, config.render->height};
+        summary["validation_errors"] = r.validation_errors;
+    }
+    {
         std::error_code ec;
-        std::filesystem::create_directories(*out, ec);
-        const auto path = std::filesystem::path(*out) / "summary.json";
+        std::filesystem::create_directories(out_dir, ec);
+        const auto path = out_dir / "summary.json";
         std::ofstream file(path);
         if (!file || !(file << summary.dump(2) << "\n")) {
             std::cerr << "cave run: cannot write " << path.string() << "\n";
@@ -82,7 +112,15 @@ int cmd_run(const std::vector<std::string>& argv) {
                   << static_cast<double>(config.clock.step) * 1e-6 << " ms (" << r.simulated_seconds << " s simulated), "
                   << r.threads << " threads, seed " << config.seed << "\n"
                   << "  state hash " << hex64(r.state_hash) << "\n";
-        if (auto out = args.value("out")) std::cout << "  wrote " << (std::filesystem::path(*out) / "summary.json").string() << "\n";
+        if (config.render) {
+            std::cout << "  rendered " << r.images_written << " frames of " << config.render->width << "x" << config.render->height
+                      << " on " << r.gpu_name << " to " << (out_dir / "frame_*.png").string() << "\n";
+        }
+        std::cout << "  wrote " << (out_dir / "summary.json").string() << "\n";
+    }
+    if (r.validation_errors > 0) {
+        std::cerr << "cave run: " << r.validation_errors << " Vulkan validation errors\n";
+        return 1;
     }
     return 0;
 }

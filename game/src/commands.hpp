@@ -8,5 +8,6 @@ namespace cave {
 // 0 success, 1 failure (bad input, named in the message), 2 usage error.
 int cmd_run(const std::vector<std::string>& args);
 int cmd_scene_info(const std::vector<std::string>& args);
+int cmd_render(const std::vector<std::string>& args);
 
 }  // namespace cave

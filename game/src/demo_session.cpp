@@ -3,10 +3,23 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cave/render/scene_camera.hpp"
 #include "cave/scene/scene_systems.hpp"
 #include "cave/scene/transform.hpp"
 
 namespace cave {
+
+struct DemoSession::Presentation {
+    Presentation(const RenderSettings& settings, const AssetStore& assets)
+        : gpu(settings.gpu), renderer(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2), target(gpu, renderer, settings.width, settings.height) {}
+    GpuContext gpu;
+    Renderer renderer;
+    OffscreenTarget target;
+    DrawList draws;
+    std::uint64_t written = 0;
+};
+
+DemoSession::~DemoSession() = default;
 
 DemoSession::DemoSession(SessionConfig config)
     : config_(std::move(config)), jobs_(config_.threads), behaviours_(BehaviourRegistry::with_builtins()) {
@@ -15,6 +28,24 @@ DemoSession::DemoSession(SessionConfig config)
     add_scene_systems(schedule_, assets_);
     scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
     update_world_transforms(world_);
+    if (config_.render) {
+        presentation_ = std::make_unique<Presentation>(*config_.render, assets_);
+        std::filesystem::create_directories(config_.render->out_dir);
+        presentation_->target.set_sink([this](std::uint64_t frame, const ImageRgba8& image) {
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%05llu.png", static_cast<unsigned long long>(frame));
+            write_png(config_.render->out_dir / name, image);
+            ++presentation_->written;
+        });
+        schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
+    }
+}
+
+void DemoSession::present() {
+    Presentation& p = *presentation_;
+    build_draw_list(world_, assets_, p.draws);
+    const RenderView view = choose_view(world_, p.draws, {0, 0, p.target.width(), p.target.height()}, config_.render->camera);
+    p.target.submit(p.draws, std::span<const RenderView>(&view, 1));
 }
 
 SessionResult DemoSession::run() {
@@ -37,6 +68,12 @@ SessionResult DemoSession::run() {
     r.dropped_seconds = ns_to_seconds(clock.dropped_time());
     r.threads = jobs_.thread_count();
     r.state_hash = hash_scene_state(world_);
+    if (presentation_) {
+        presentation_->target.finish();
+        r.images_written = presentation_->written;
+        r.gpu_name = presentation_->gpu.device_name();
+        r.validation_errors = presentation_->gpu.validation_errors();
+    }
     return r;
 }
 

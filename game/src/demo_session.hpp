@@ -5,17 +5,29 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cave/core/clock.hpp"
 #include "cave/core/job_system.hpp"
 #include "cave/core/rng.hpp"
 #include "cave/ecs/schedule.hpp"
+#include "cave/render/context.hpp"
+#include "cave/render/draw_list.hpp"
+#include "cave/render/offscreen.hpp"
 #include "cave/scene/assets.hpp"
 #include "cave/scene/behaviour.hpp"
 #include "cave/scene/scene_loader.hpp"
 
 namespace cave {
+
+struct RenderSettings {
+    std::uint32_t width = 1024;
+    std::uint32_t height = 768;
+    std::filesystem::path out_dir;  // frame_00000.png, frame_00001.png, ...
+    GpuOptions gpu;
+    std::string camera;             // empty: the scene's primary camera
+};
 
 struct SessionConfig {
     std::filesystem::path scene;
@@ -24,6 +36,7 @@ struct SessionConfig {
     unsigned threads = 0;      // 0: hardware concurrency
     std::uint64_t seed = 1;
     FixedStepConfig clock{};
+    std::optional<RenderSettings> render;  // none: simulate only
 };
 
 struct SessionResult {
@@ -35,17 +48,24 @@ struct SessionResult {
     double dropped_seconds = 0;
     unsigned threads = 0;
     std::uint64_t state_hash = 0;
+    std::uint64_t images_written = 0;
+    std::string gpu_name;
+    std::uint32_t validation_errors = 0;
 };
 
 class DemoSession {
 public:
-    explicit DemoSession(SessionConfig config);  // throws ConfigError for a bad scene
+    explicit DemoSession(SessionConfig config);  // throws ConfigError for a bad scene, RenderError without Vulkan
+    ~DemoSession();
     SessionResult run();
 
     World& world() { return world_; }
     const LoadedScene& scene() const { return scene_; }
 
 private:
+    struct Presentation;  // the renderer and its target, when rendering
+    void present();
+
     SessionConfig config_;
     JobSystem jobs_;
     AssetStore assets_;
@@ -53,6 +73,7 @@ private:
     World world_;
     Schedule schedule_;
     LoadedScene scene_;
+    std::unique_ptr<Presentation> presentation_;
 };
 
 std::string hex64(std::uint64_t v);

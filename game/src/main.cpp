@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cave/core/config.hpp"
+#include "cave/render/vk.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -14,6 +15,7 @@ constexpr const char* usage = R"(usage: cave <command> [options]
 
 commands:
   run          run a session headless (the demo scene until the game exists)
+  render       render one frame of a scene or glTF model to a PNG, headless
   scene-info   load a scene or glTF model and print its entity tree
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
@@ -27,6 +29,7 @@ struct Command {
 
 constexpr Command commands[] = {
     {"run", cave::cmd_run},
+    {"render", cave::cmd_render},
     {"scene-info", cave::cmd_scene_info},
 };
 
@@ -50,6 +53,9 @@ int main(int argc, char** argv) {
         } catch (const cave::cli::UsageError& e) {
             std::cerr << "cave " << c.name << ": " << e.what() << "\n(see cave " << c.name << " --help)\n";
             return 2;
+        } catch (const cave::RenderError& e) {
+            std::cerr << "cave " << c.name << ": error: " << e.what() << "\n";
+            return 1;
         } catch (const cave::ConfigError& e) {
             std::cerr << "cave " << c.name << ": error: " << e.what() << "\n";
             return 1;

@@ -35,6 +35,18 @@ struct MeshRenderer {
     bool visible = true;
 };
 
+// Many copies of one mesh drawn by one entity (crowds, debris, test grids): each
+// instance has a transform relative to the entity and a colour that tints the material.
+struct MeshInstance {
+    mat4 local{1.0f};
+    vec4 color{1.0f};
+};
+struct MeshInstances {
+    MeshHandle mesh;
+    MaterialHandle material;  // invalid: each primitive's own material
+    std::vector<MeshInstance> instances;
+};
+
 struct Light {
     enum class Type { directional, point, spot };
     Type type = Type::directional;

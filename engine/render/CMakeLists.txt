@@ -1,0 +1,16 @@
+find_package(Vulkan REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+cave_module(render
+  SOURCES
+    src/context.cpp
+    src/gpu_resources.cpp
+    src/render_view.cpp
+    src/draw_list.cpp
+    src/image.cpp
+    src/renderer.cpp
+    src/offscreen.cpp
+    src/scene_camera.cpp
+  PUBLIC_DEPS cave::scene Vulkan::Vulkan
+  PRIVATE_DEPS cave_shaders PkgConfig::STB)

@@ -1,0 +1,50 @@
+#pragma once
+// The CPU side of a frame: every visible mesh primitive as an instance, grouped into
+// batches of identical (primitive, material) so each batch is one instanced draw.
+// Pure data, no Vulkan: built and tested without a GPU. Storage is reused frame to frame.
+#include <cstdint>
+#include <vector>
+
+#include "cave/core/math.hpp"
+#include "cave/ecs/world.hpp"
+#include "cave/scene/assets.hpp"
+
+namespace cave {
+
+struct InstanceData {  // matches forward.vert's per-instance attributes
+    mat4 model;
+    vec4 color;
+};
+static_assert(sizeof(InstanceData) == 80);
+
+struct DrawBatch {
+    MeshHandle mesh;
+    std::uint32_t primitive = 0;
+    MaterialHandle material;  // resolved: override, else the primitive's, else invalid (default)
+    std::uint32_t first_instance = 0;
+    std::uint32_t instance_count = 0;
+    bool blended = false;      // drawn after opaque batches, without depth writes
+};
+
+struct LightData {
+    std::vector<vec4> directional_direction;  // towards the light, xyz
+    std::vector<vec3> directional_color;      // colour * intensity
+    std::vector<vec4> point_position;         // xyz, w: range
+    std::vector<vec3> point_color;
+};
+
+struct DrawList {
+    std::vector<InstanceData> instances;
+    std::vector<DrawBatch> batches;
+    LightData lights;
+    std::uint64_t triangles = 0;  // per view, instances included
+    Aabb bounds;                  // world bounds of everything drawn
+
+    void clear();
+};
+
+// Gathers MeshRenderer and MeshInstances entities (with their world transforms: call
+// update_world_transforms first) and Light entities.
+void build_draw_list(World& world, const AssetStore& assets, DrawList& out);
+
+}  // namespace cave

@@ -1,0 +1,30 @@
+#pragma once
+// 8-bit RGBA images in memory, PNG files (stb), and image comparison for golden tests.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace cave {
+
+struct ImageRgba8 {
+    std::uint32_t width = 0;
+    std::uint32_t height = 0;
+    std::vector<std::uint8_t> pixels;  // rows top to bottom
+
+    const std::uint8_t* at(std::uint32_t x, std::uint32_t y) const { return &pixels[(std::size_t{y} * width + x) * 4]; }
+};
+
+// Throw RenderError naming the file on failure.
+void write_png(const std::filesystem::path& path, const ImageRgba8& image);
+ImageRgba8 read_png(const std::filesystem::path& path);
+
+struct ImageDifference {
+    bool same_size = false;
+    double fraction_within = 0;  // of pixels whose every channel differs by <= tolerance
+    int max_channel_difference = 0;
+    ImageRgba8 visual;           // |a - b| amplified, for a person to look at
+};
+
+ImageDifference compare_images(const ImageRgba8& a, const ImageRgba8& b, int tolerance);
+
+}  // namespace cave

@@ -1,0 +1,91 @@
+#pragma once
+// The forward renderer: uploads assets on first use, and records one frame's draws for a
+// list of views into colour + depth attachments (dynamic rendering). Targets (offscreen
+// images, a window's swapchain) own the attachments and the frame pacing; the renderer
+// owns what is per frame slot (instance and light buffers) and retires it when a target
+// says the slot's frame has finished on the GPU.
+#include <functional>
+#include <memory>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "cave/render/context.hpp"
+#include "cave/render/draw_list.hpp"
+#include "cave/render/gpu_resources.hpp"
+#include "cave/render/render_view.hpp"
+#include "cave/scene/assets.hpp"
+
+namespace cave {
+
+struct FrameStats {
+    std::uint64_t draw_calls = 0;
+    std::uint64_t triangles = 0;  // all views
+    std::uint32_t views = 0;
+};
+
+class Renderer {
+public:
+    static constexpr VkFormat depth_format = VK_FORMAT_D32_SFLOAT;
+
+    Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_format, std::uint32_t frame_slots);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    // Records the frame into `cmd`. The attachments must be in COLOR_ATTACHMENT_OPTIMAL /
+    // DEPTH_ATTACHMENT_OPTIMAL; both are cleared (black, far) first, so pixels outside
+    // every viewport stay black.
+    FrameStats record(VkCommandBuffer cmd, std::uint32_t slot, const DrawList& draws, std::span<const RenderView> views,
+                      VkImageView color, VkImageView depth, VkExtent2D extent);
+
+    // The GPU has finished the frame last recorded in `slot`: free what it used.
+    void retire(std::uint32_t slot);
+
+    std::uint32_t frame_slots() const { return static_cast<std::uint32_t>(slots_.size()); }
+    VkFormat color_format() const { return color_format_; }
+
+private:
+    struct Vertex {
+        vec3 position;
+        vec3 normal;
+        vec2 uv;
+        vec4 color;
+    };
+    struct GpuPrimitive {
+        GpuBuffer vertices;
+        GpuBuffer indices;
+        std::uint32_t count = 0;  // indices, or vertices when not indexed
+        bool indexed = false;
+    };
+    struct Slot {
+        GpuBuffer instances;
+        GpuBuffer lights;
+        VkDescriptorSet lights_set = VK_NULL_HANDLE;
+        std::vector<std::function<void()>> deletions;  // run at retire()
+    };
+
+    const std::vector<GpuPrimitive>& gpu_mesh(MeshHandle mesh);
+    VkDescriptorSet texture_set(TextureHandle texture);
+    VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
+    void create_pipelines();
+    void write_lights(Slot& slot, const DrawList& draws);
+
+    GpuContext& gpu_;
+    const AssetStore& assets_;
+    VkFormat color_format_;
+    std::vector<Slot> slots_;
+    std::unordered_map<std::uint32_t, std::vector<GpuPrimitive>> meshes_;
+    std::unordered_map<std::uint32_t, GpuImage> textures_;
+    std::unordered_map<std::uint32_t, VkDescriptorSet> texture_sets_;
+    GpuImage white_texture_;
+    UniqueSampler sampler_;
+    UniqueDescriptorSetLayout lights_layout_;
+    UniqueDescriptorSetLayout texture_layout_;
+    std::vector<UniqueDescriptorPool> pools_;
+    UniquePipelineLayout pipeline_layout_;
+    UniquePipeline opaque_pipeline_;
+    UniquePipeline blended_pipeline_;
+};
+
+}  // namespace cave

@@ -1,0 +1,100 @@
+#include "cave/render/draw_list.hpp"
+
+#include <algorithm>
+#include <tuple>
+
+#include "cave/scene/components.hpp"
+#include "cave/scene/transform.hpp"
+
+namespace cave {
+
+namespace {
+
+struct Item {
+    // Sorted by (blended, mesh, primitive, material) so batches are contiguous, then by
+    // order of appearance so instances within a batch keep entity order.
+    bool blended;
+    std::uint32_t mesh;
+    std::uint32_t primitive;
+    std::uint32_t material;
+    std::uint32_t order;
+    InstanceData instance;
+
+    auto batch_key() const { return std::tie(blended, mesh, primitive, material); }
+};
+
+thread_local std::vector<Item> t_items;  // reused: no allocation per frame in steady state
+
+}  // namespace
+
+void DrawList::clear() {
+    instances.clear();
+    batches.clear();
+    lights.directional_direction.clear();
+    lights.directional_color.clear();
+    lights.point_position.clear();
+    lights.point_color.clear();
+    triangles = 0;
+    bounds = Aabb{};
+}
+
+void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
+    out.clear();
+    auto& items = t_items;
+    items.clear();
+    auto add_mesh = [&](MeshHandle mesh_handle, MaterialHandle override_material, const mat4& model, vec4 color) {
+        const Mesh& mesh = assets.get(mesh_handle);
+        out.bounds.add(mesh.bounds.transformed(model));
+        for (std::uint32_t p = 0; p < mesh.primitives.size(); ++p) {
+            const MeshPrimitive& prim = mesh.primitives[p];
+            if (prim.topology != Topology::triangles) continue;
+            const MaterialHandle material = override_material.valid() ? override_material : prim.material;
+            const bool blended = material.valid() && assets.get(material).alpha_mode == AlphaMode::blend;
+            items.push_back({blended, mesh_handle.index, p, material.index, static_cast<std::uint32_t>(items.size()), {model, color}});
+            out.triangles += prim.triangle_count();
+        }
+    };
+    world.view<MeshRenderer, Transform>().each([&](MeshRenderer& r, Transform& t) {
+        if (r.visible && r.mesh.valid()) add_mesh(r.mesh, r.material_override, t.world_matrix(), vec4(1.0f));
+    });
+    world.view<MeshInstances, Transform>().each([&](MeshInstances& m, Transform& t) {
+        if (!m.mesh.valid()) return;
+        for (const MeshInstance& inst : m.instances) add_mesh(m.mesh, m.material, t.world_matrix() * inst.local, inst.color);
+    });
+    // Stable: within a batch, instances keep entity order (deterministic images).
+    std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+        if (a.batch_key() != b.batch_key()) return a.batch_key() < b.batch_key();
+        return a.order < b.order;
+    });
+
+    out.instances.reserve(items.size());
+    for (std::size_t i = 0; i < items.size(); ++i) {
+        const Item& item = items[i];
+        if (i == 0 || items[i - 1].batch_key() != item.batch_key()) {
+            DrawBatch b;
+            b.blended = item.blended;
+            b.mesh = MeshHandle{item.mesh};
+            b.primitive = item.primitive;
+            b.material = MaterialHandle{item.material};
+            b.first_instance = static_cast<std::uint32_t>(out.instances.size());
+            out.batches.push_back(b);
+        }
+        out.instances.push_back(item.instance);
+        ++out.batches.back().instance_count;
+    }
+
+    world.view<Light, Transform>().each([&](Light& l, Transform& t) {
+        const vec3 radiance = l.color * l.intensity;
+        if (l.type == Light::Type::directional) {
+            // glTF lights shine down their local -z; the shader wants the direction to the light.
+            const vec3 towards = glm::normalize(-vec3(t.world_matrix() * vec4(0, 0, -1, 0)));
+            out.lights.directional_direction.emplace_back(towards, 0.0f);
+            out.lights.directional_color.push_back(radiance);
+        } else {
+            out.lights.point_position.emplace_back(t.world_position(), l.range);
+            out.lights.point_color.push_back(radiance);
+        }
+    });
+}
+
+}  // namespace cave

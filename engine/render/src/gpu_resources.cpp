@@ -1,0 +1,113 @@
+#include "cave/render/gpu_resources.hpp"
+
+#include <cstring>
+
+namespace cave {
+
+GpuBuffer::GpuBuffer(const GpuContext& gpu, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible) : size_(size) {
+    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    info.size = size > 0 ? size : 4;
+    info.usage = usage;
+    info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    VkBuffer buffer = VK_NULL_HANDLE;
+    vk_check(vkCreateBuffer(gpu.device(), &info, nullptr, &buffer), "vkCreateBuffer");
+    buffer_ = UniqueBuffer(gpu.device(), buffer);
+
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(gpu.device(), buffer, &req);
+    VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    alloc.allocationSize = req.size;
+    alloc.memoryTypeIndex = gpu.find_memory_type(
+        req.memoryTypeBits, host_visible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                         : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    vk_check(vkAllocateMemory(gpu.device(), &alloc, nullptr, &memory), "vkAllocateMemory (buffer)");
+    memory_ = UniqueMemory(gpu.device(), memory);
+    vk_check(vkBindBufferMemory(gpu.device(), buffer, memory, 0), "vkBindBufferMemory");
+    if (host_visible) vk_check(vkMapMemory(gpu.device(), memory, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+}
+
+void GpuBuffer::write(const void* data, VkDeviceSize bytes, VkDeviceSize offset) {
+    if (!mapped_) throw RenderError("GpuBuffer::write on a buffer that is not host-visible");
+    if (offset + bytes > size_) throw RenderError("GpuBuffer::write past the end of the buffer");
+    std::memcpy(static_cast<char*>(mapped_) + offset, data, static_cast<std::size_t>(bytes));
+}
+
+GpuImage::GpuImage(const GpuContext& gpu, std::uint32_t width, std::uint32_t height, VkFormat format, VkImageUsageFlags usage,
+                   VkImageAspectFlags aspect)
+    : format_(format), width_(width), height_(height) {
+    VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    info.imageType = VK_IMAGE_TYPE_2D;
+    info.format = format;
+    info.extent = {width, height, 1};
+    info.mipLevels = 1;
+    info.arrayLayers = 1;
+    info.samples = VK_SAMPLE_COUNT_1_BIT;
+    info.tiling = VK_IMAGE_TILING_OPTIMAL;
+    info.usage = usage;
+    info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VkImage image = VK_NULL_HANDLE;
+    vk_check(vkCreateImage(gpu.device(), &info, nullptr, &image), "vkCreateImage");
+    image_ = UniqueImage(gpu.device(), image);
+
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(gpu.device(), image, &req);
+    VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    alloc.allocationSize = req.size;
+    alloc.memoryTypeIndex = gpu.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    vk_check(vkAllocateMemory(gpu.device(), &alloc, nullptr, &memory), "vkAllocateMemory (image)");
+    memory_ = UniqueMemory(gpu.device(), memory);
+    vk_check(vkBindImageMemory(gpu.device(), image, memory, 0), "vkBindImageMemory");
+
+    VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    view.image = image;
+    view.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    view.format = format;
+    view.subresourceRange = {aspect, 0, 1, 0, 1};
+    VkImageView image_view = VK_NULL_HANDLE;
+    vk_check(vkCreateImageView(gpu.device(), &view, nullptr, &image_view), "vkCreateImageView");
+    view_ = UniqueImageView(gpu.device(), image_view);
+}
+
+void transition_image(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
+                      VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
+                      VkAccessFlags2 dst_access) {
+    VkImageMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    barrier.srcStageMask = src_stage;
+    barrier.srcAccessMask = src_access;
+    barrier.dstStageMask = dst_stage;
+    barrier.dstAccessMask = dst_access;
+    barrier.oldLayout = from;
+    barrier.newLayout = to;
+    barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.image = image;
+    barrier.subresourceRange = {aspect, 0, 1, 0, 1};
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = 1;
+    dep.pImageMemoryBarriers = &barrier;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+GpuImage upload_texture(GpuContext& gpu, std::uint32_t width, std::uint32_t height, std::span<const std::uint8_t> rgba, bool srgb) {
+    if (rgba.size() < std::size_t{width} * height * 4) throw RenderError("upload_texture: pixel data shorter than the image");
+    GpuImage image(gpu, width, height, srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM,
+                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+    GpuBuffer staging(gpu, rgba.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+    staging.write(rgba.data(), rgba.size());
+    gpu.submit_and_wait([&](VkCommandBuffer cmd) {
+        transition_image(cmd, image.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                         VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.imageExtent = {width, height, 1};
+        vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+        transition_image(cmd, image.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    });
+    return image;
+}
+
+}  // namespace cave

@@ -1,0 +1,62 @@
+#include "cave/render/image.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include "cave/render/vk.hpp"
+
+namespace cave {
+
+void write_png(const std::filesystem::path& path, const ImageRgba8& image) {
+    if (image.width == 0 || image.height == 0 || image.pixels.size() < std::size_t{image.width} * image.height * 4) {
+        throw RenderError(path.string() + ": cannot write an empty image");
+    }
+    if (path.has_parent_path()) {
+        std::error_code ec;
+        std::filesystem::create_directories(path.parent_path(), ec);
+    }
+    if (!stbi_write_png(path.string().c_str(), static_cast<int>(image.width), static_cast<int>(image.height), 4, image.pixels.data(),
+                        static_cast<int>(image.width * 4))) {
+        throw RenderError(path.string() + ": cannot write PNG (is the folder writable?)");
+    }
+}
+
+ImageRgba8 read_png(const std::filesystem::path& path) {
+    int w = 0, h = 0, channels = 0;
+    stbi_uc* data = stbi_load(path.string().c_str(), &w, &h, &channels, 4);
+    if (!data) throw RenderError(path.string() + ": cannot read image: " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown"));
+    ImageRgba8 image;
+    image.width = static_cast<std::uint32_t>(w);
+    image.height = static_cast<std::uint32_t>(h);
+    image.pixels.assign(data, data + std::size_t{image.width} * image.height * 4);
+    stbi_image_free(data);
+    return image;
+}
+
+ImageDifference compare_images(const ImageRgba8& a, const ImageRgba8& b, int tolerance) {
+    ImageDifference d;
+    d.same_size = a.width == b.width && a.height == b.height;
+    if (!d.same_size) return d;
+    d.visual.width = a.width;
+    d.visual.height = a.height;
+    d.visual.pixels.assign(a.pixels.size(), 255);
+    std::size_t within = 0;
+    const std::size_t count = std::size_t{a.width} * a.height;
+    for (std::size_t p = 0; p < count; ++p) {
+        int worst = 0;
+        for (int c = 0; c < 4; ++c) {
+            const int diff = std::abs(int{a.pixels[p * 4 + static_cast<std::size_t>(c)]} - int{b.pixels[p * 4 + static_cast<std::size_t>(c)]});
+            worst = std::max(worst, diff);
+            if (c < 3) d.visual.pixels[p * 4 + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::min(255, diff * 8));
+        }
+        d.max_channel_difference = std::max(d.max_channel_difference, worst);
+        within += worst <= tolerance;
+    }
+    d.fraction_within = count ? static_cast<double>(within) / static_cast<double>(count) : 1.0;
+    return d;
+}
+
+}  // namespace cave

@@ -1,0 +1,430 @@
+#include "cave/render/renderer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include "cave/core/log.hpp"
+#include "cave/shaders/forward.frag.h"
+#include "cave/shaders/forward.vert.h"
+
+namespace cave {
+
+namespace {
+
+constexpr int max_directional = 4;
+constexpr int max_point = 8;
+
+struct LightsBlock {  // std140, matches forward.frag
+    vec4 sky_ambient;
+    vec4 ground_ambient;
+    glm::ivec4 counts;
+    vec4 directional_direction[max_directional];
+    vec4 directional_color[max_directional];
+    vec4 point_position[max_point];
+    vec4 point_color[max_point];
+};
+
+struct PushConstants {  // 128 bytes, matches forward.vert/frag
+    mat4 view_projection;
+    vec4 camera_position;
+    vec4 base_color;
+    vec4 emissive;
+    vec4 material;  // metallic, roughness, unlit, alpha cutoff
+};
+static_assert(sizeof(PushConstants) == 128);
+
+UniqueShaderModule make_shader(VkDevice device, const std::uint32_t* code, std::size_t bytes) {
+    VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    info.codeSize = bytes;
+    info.pCode = code;
+    VkShaderModule module = VK_NULL_HANDLE;
+    vk_check(vkCreateShaderModule(device, &info, nullptr, &module), "vkCreateShaderModule");
+    return UniqueShaderModule(device, module);
+}
+
+// Normals for meshes that come without: area-weighted face normals summed per vertex.
+std::vector<vec3> generate_normals(const MeshPrimitive& p) {
+    std::vector<vec3> normals(p.positions.size(), vec3(0.0f));
+    const std::size_t count = p.indices.empty() ? p.positions.size() : p.indices.size();
+    auto index = [&](std::size_t i) { return p.indices.empty() ? i : std::size_t{p.indices[i]}; };
+    for (std::size_t t = 0; t + 2 < count; t += 3) {
+        const std::size_t a = index(t), b = index(t + 1), c = index(t + 2);
+        const vec3 n = glm::cross(p.positions[b] - p.positions[a], p.positions[c] - p.positions[a]);
+        normals[a] += n;
+        normals[b] += n;
+        normals[c] += n;
+    }
+    for (vec3& n : normals) n = glm::length(n) > 0.0f ? glm::normalize(n) : vec3(0, 0, 1);
+    return normals;
+}
+
+}  // namespace
+
+Renderer::Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_format, std::uint32_t frame_slots)
+    : gpu_(gpu), assets_(assets), color_format_(color_format), slots_(std::max(frame_slots, 1u)) {
+    const VkDevice device = gpu_.device();
+
+    VkSamplerCreateInfo sampler{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    sampler.magFilter = VK_FILTER_LINEAR;
+    sampler.minFilter = VK_FILTER_LINEAR;
+    sampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    sampler.addressModeU = sampler.addressModeV = sampler.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    sampler.maxLod = 0.0f;
+    VkSampler s = VK_NULL_HANDLE;
+    vk_check(vkCreateSampler(device, &sampler, nullptr, &s), "vkCreateSampler");
+    sampler_ = UniqueSampler(device, s);
+
+    auto make_layout = [&](VkDescriptorType type, VkShaderStageFlags stages) {
+        VkDescriptorSetLayoutBinding binding{0, type, 1, stages, nullptr};
+        VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+        info.bindingCount = 1;
+        info.pBindings = &binding;
+        VkDescriptorSetLayout layout = VK_NULL_HANDLE;
+        vk_check(vkCreateDescriptorSetLayout(device, &info, nullptr, &layout), "vkCreateDescriptorSetLayout");
+        return UniqueDescriptorSetLayout(device, layout);
+    };
+    lights_layout_ = make_layout(VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT);
+    texture_layout_ = make_layout(VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT);
+
+    const std::uint8_t white[4] = {255, 255, 255, 255};
+    white_texture_ = upload_texture(gpu_, 1, 1, white, true);
+
+    for (auto& slot : slots_) {
+        slot.lights = GpuBuffer(gpu_, sizeof(LightsBlock), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+        slot.instances = GpuBuffer(gpu_, sizeof(InstanceData) * 256, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+        slot.lights_set = allocate_set(lights_layout_.get());
+        VkDescriptorBufferInfo buffer{slot.lights.get(), 0, sizeof(LightsBlock)};
+        VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        write.dstSet = slot.lights_set;
+        write.descriptorCount = 1;
+        write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        write.pBufferInfo = &buffer;
+        vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
+    }
+    create_pipelines();
+}
+
+Renderer::~Renderer() {
+    gpu_.wait_idle();
+    for (std::uint32_t i = 0; i < slots_.size(); ++i) retire(i);
+}
+
+VkDescriptorSet Renderer::allocate_set(VkDescriptorSetLayout layout) {
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        if (!pools_.empty()) {
+            VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+            alloc.descriptorPool = pools_.back().get();
+            alloc.descriptorSetCount = 1;
+            alloc.pSetLayouts = &layout;
+            VkDescriptorSet set = VK_NULL_HANDLE;
+            const VkResult r = vkAllocateDescriptorSets(gpu_.device(), &alloc, &set);
+            if (r == VK_SUCCESS) return set;
+            if (r != VK_ERROR_OUT_OF_POOL_MEMORY && r != VK_ERROR_FRAGMENTED_POOL) vk_check(r, "vkAllocateDescriptorSets");
+        }
+        // A new pool when the last one is full.
+        const std::array<VkDescriptorPoolSize, 2> sizes{{{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 64},
+                                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 256}}};
+        VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+        info.maxSets = 320;
+        info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
+        info.pPoolSizes = sizes.data();
+        VkDescriptorPool pool = VK_NULL_HANDLE;
+        vk_check(vkCreateDescriptorPool(gpu_.device(), &info, nullptr, &pool), "vkCreateDescriptorPool");
+        pools_.emplace_back(gpu_.device(), pool);
+    }
+    throw RenderError("cannot allocate a descriptor set");
+}
+
+void Renderer::create_pipelines() {
+    const VkDevice device = gpu_.device();
+    const std::array<VkDescriptorSetLayout, 2> set_layouts{lights_layout_.get(), texture_layout_.get()};
+    VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(PushConstants)};
+    VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    layout_info.setLayoutCount = static_cast<std::uint32_t>(set_layouts.size());
+    layout_info.pSetLayouts = set_layouts.data();
+    layout_info.pushConstantRangeCount = 1;
+    layout_info.pPushConstantRanges = &push;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    vk_check(vkCreatePipelineLayout(device, &layout_info, nullptr, &layout), "vkCreatePipelineLayout");
+    pipeline_layout_ = UniquePipelineLayout(device, layout);
+
+    const UniqueShaderModule vert = make_shader(device, spirv_forward_vert, sizeof(spirv_forward_vert));
+    const UniqueShaderModule frag = make_shader(device, spirv_forward_frag, sizeof(spirv_forward_frag));
+    std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
+    stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vert.get(), "main", nullptr};
+    stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, frag.get(), "main", nullptr};
+
+    const std::array<VkVertexInputBindingDescription, 2> bindings{{
+        {0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX},
+        {1, sizeof(InstanceData), VK_VERTEX_INPUT_RATE_INSTANCE},
+    }};
+    const std::array<VkVertexInputAttributeDescription, 9> attributes{{
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+        {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
+        {3, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, color)},
+        {4, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 0},
+        {5, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+        {6, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 32},
+        {7, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 48},
+        {8, 1, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(InstanceData, color)},
+    }};
+    VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vertex_input.vertexBindingDescriptionCount = static_cast<std::uint32_t>(bindings.size());
+    vertex_input.pVertexBindingDescriptions = bindings.data();
+    vertex_input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(attributes.size());
+    vertex_input.pVertexAttributeDescriptions = attributes.data();
+
+    VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    viewport.viewportCount = 1;
+    viewport.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    raster.polygonMode = VK_POLYGON_MODE_FILL;
+    raster.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    depth.depthTestEnable = VK_TRUE;
+    depth.depthWriteEnable = VK_TRUE;
+    depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+    VkPipelineColorBlendAttachmentState blend_attachment{};
+    blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+    VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    blend.attachmentCount = 1;
+    blend.pAttachments = &blend_attachment;
+    // Cull mode and front face are dynamic: double-sided materials and mirrored views
+    // change them per draw/view without more pipelines.
+    const std::array<VkDynamicState, 4> dynamic_states{VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR, VK_DYNAMIC_STATE_CULL_MODE,
+                                                       VK_DYNAMIC_STATE_FRONT_FACE};
+    VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dynamic.dynamicStateCount = static_cast<std::uint32_t>(dynamic_states.size());
+    dynamic.pDynamicStates = dynamic_states.data();
+    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    rendering.colorAttachmentCount = 1;
+    rendering.pColorAttachmentFormats = &color_format_;
+    rendering.depthAttachmentFormat = depth_format;
+
+    VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    info.pNext = &rendering;
+    info.stageCount = static_cast<std::uint32_t>(stages.size());
+    info.pStages = stages.data();
+    info.pVertexInputState = &vertex_input;
+    info.pInputAssemblyState = &assembly;
+    info.pViewportState = &viewport;
+    info.pRasterizationState = &raster;
+    info.pMultisampleState = &multisample;
+    info.pDepthStencilState = &depth;
+    info.pColorBlendState = &blend;
+    info.pDynamicState = &dynamic;
+    info.layout = pipeline_layout_.get();
+
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    vk_check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateGraphicsPipelines (opaque)");
+    opaque_pipeline_ = UniquePipeline(device, pipeline);
+
+    // Alpha-blended: premultiplied-free "over", depth tested but not written.
+    blend_attachment.blendEnable = VK_TRUE;
+    blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+    blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
+    blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
+    depth.depthWriteEnable = VK_FALSE;
+    vk_check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateGraphicsPipelines (blended)");
+    blended_pipeline_ = UniquePipeline(device, pipeline);
+}
+
+const std::vector<Renderer::GpuPrimitive>& Renderer::gpu_mesh(MeshHandle handle) {
+    auto it = meshes_.find(handle.index);
+    if (it != meshes_.end()) return it->second;
+    const Mesh& mesh = assets_.get(handle);
+    std::vector<GpuPrimitive> out;
+    for (const MeshPrimitive& p : mesh.primitives) {
+        GpuPrimitive g;
+        if (p.topology != Topology::triangles || p.positions.empty()) {
+            out.push_back(std::move(g));
+            continue;
+        }
+        const std::vector<vec3> generated = p.normals.empty() ? generate_normals(p) : std::vector<vec3>{};
+        const std::vector<vec3>& normals = p.normals.empty() ? generated : p.normals;
+        std::vector<Vertex> vertices(p.positions.size());
+        for (std::size_t i = 0; i < vertices.size(); ++i) {
+            vertices[i] = {p.positions[i], normals[i], p.uvs.empty() ? vec2(0.0f) : p.uvs[i], p.colors.empty() ? vec4(1.0f) : p.colors[i]};
+        }
+        g.vertices = GpuBuffer(gpu_, vertices.size() * sizeof(Vertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+        g.vertices.write(vertices.data(), vertices.size() * sizeof(Vertex));
+        if (!p.indices.empty()) {
+            g.indices = GpuBuffer(gpu_, p.indices.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, true);
+            g.indices.write(p.indices.data(), p.indices.size() * sizeof(std::uint32_t));
+            g.indexed = true;
+            g.count = static_cast<std::uint32_t>(p.indices.size());
+        } else {
+            g.count = static_cast<std::uint32_t>(p.positions.size());
+        }
+        out.push_back(std::move(g));
+    }
+    return meshes_.emplace(handle.index, std::move(out)).first->second;
+}
+
+VkDescriptorSet Renderer::texture_set(TextureHandle texture) {
+    auto it = texture_sets_.find(texture.index);
+    if (it != texture_sets_.end()) return it->second;
+    VkImageView view = white_texture_.view();
+    if (texture.valid()) {
+        const Texture& t = assets_.get(texture);
+        auto [image, inserted] = textures_.emplace(
+            texture.index, upload_texture(gpu_, static_cast<std::uint32_t>(t.width), static_cast<std::uint32_t>(t.height), t.rgba, true));
+        view = image->second.view();
+    }
+    const VkDescriptorSet set = allocate_set(texture_layout_.get());
+    VkDescriptorImageInfo image_info{sampler_.get(), view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = set;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    write.pImageInfo = &image_info;
+    vkUpdateDescriptorSets(gpu_.device(), 1, &write, 0, nullptr);
+    texture_sets_.emplace(texture.index, set);
+    return set;
+}
+
+void Renderer::write_lights(Slot& slot, const DrawList& draws) {
+    LightsBlock block{};
+    const LightData& l = draws.lights;
+    block.sky_ambient = vec4(0.22f, 0.24f, 0.28f, 0.0f);
+    block.ground_ambient = vec4(0.10f, 0.09f, 0.08f, 0.0f);
+    int directional = std::min(static_cast<int>(l.directional_direction.size()), max_directional);
+    const int point = std::min(static_cast<int>(l.point_position.size()), max_point);
+    for (int i = 0; i < directional; ++i) {
+        block.directional_direction[i] = l.directional_direction[static_cast<std::size_t>(i)];
+        block.directional_color[i] = vec4(l.directional_color[static_cast<std::size_t>(i)], 0.0f);
+    }
+    for (int i = 0; i < point; ++i) {
+        block.point_position[i] = l.point_position[static_cast<std::size_t>(i)];
+        block.point_color[i] = vec4(l.point_color[static_cast<std::size_t>(i)], 0.0f);
+    }
+    if (directional == 0 && point == 0) {
+        // A scene without lights (most glTF samples) gets a key light from the upper left front.
+        block.directional_direction[0] = vec4(glm::normalize(vec3(-0.4f, 0.8f, 0.6f)), 0.0f);
+        block.directional_color[0] = vec4(1.0f, 0.97f, 0.92f, 0.0f);
+        directional = 1;
+    }
+    block.counts = glm::ivec4(directional, point, 0, 0);
+    slot.lights.write(&block, sizeof block);
+}
+
+FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const DrawList& draws, std::span<const RenderView> views,
+                            VkImageView color, VkImageView depth, VkExtent2D extent) {
+    Slot& slot = slots_.at(slot_index);
+    FrameStats stats;
+    stats.views = static_cast<std::uint32_t>(views.size());
+
+    // Per-frame instance data; grow the slot's buffer when needed (the old one may still be
+    // read by nothing: this slot's previous frame has retired, so free it now).
+    const VkDeviceSize bytes = std::max<VkDeviceSize>(draws.instances.size() * sizeof(InstanceData), sizeof(InstanceData));
+    if (bytes > slot.instances.size()) {
+        slot.instances = GpuBuffer(gpu_, std::max(bytes, slot.instances.size() * 2), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+    }
+    if (!draws.instances.empty()) slot.instances.write(draws.instances.data(), draws.instances.size() * sizeof(InstanceData));
+    write_lights(slot, draws);
+
+    // Resolve GPU resources before recording (uploads wait on the queue).
+    for (const DrawBatch& b : draws.batches) {
+        gpu_mesh(b.mesh);
+        texture_set(b.material.valid() ? assets_.get(b.material).base_color_texture : TextureHandle{});
+    }
+
+    VkRenderingAttachmentInfo color_attachment{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color_attachment.imageView = color;
+    color_attachment.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color_attachment.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color_attachment.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    color_attachment.clearValue.color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+    VkRenderingAttachmentInfo depth_attachment{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth_attachment.imageView = depth;
+    depth_attachment.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth_attachment.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth_attachment.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth_attachment.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = {{0, 0}, extent};
+    rendering.layerCount = 1;
+    rendering.colorAttachmentCount = 1;
+    rendering.pColorAttachments = &color_attachment;
+    rendering.pDepthAttachment = &depth_attachment;
+    vkCmdBeginRendering(cmd, &rendering);
+
+    const VkDeviceSize zero = 0;
+    const VkBuffer instance_buffer = slot.instances.get();
+    vkCmdBindVertexBuffers(cmd, 1, 1, &instance_buffer, &zero);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 0, 1, &slot.lights_set, 0, nullptr);
+
+    for (const RenderView& view : views) {
+        // Clip the viewport to the image: a rig may describe rectangles partly outside.
+        const std::int32_t x0 = std::max(view.viewport.x, 0), y0 = std::max(view.viewport.y, 0);
+        const std::int32_t x1 = std::min(view.viewport.x + static_cast<std::int32_t>(view.viewport.width), static_cast<std::int32_t>(extent.width));
+        const std::int32_t y1 = std::min(view.viewport.y + static_cast<std::int32_t>(view.viewport.height), static_cast<std::int32_t>(extent.height));
+        if (x1 <= x0 || y1 <= y0) continue;
+        const VkViewport vp{static_cast<float>(view.viewport.x), static_cast<float>(view.viewport.y), static_cast<float>(view.viewport.width),
+                            static_cast<float>(view.viewport.height), 0.0f, 1.0f};
+        const VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
+        vkCmdSetViewport(cmd, 0, 1, &vp);
+        vkCmdSetScissor(cmd, 0, 1, &scissor);
+        // Views may overlap (packed stereo, insets): each starts from a clear depth.
+        VkClearAttachment clear_depth{VK_IMAGE_ASPECT_DEPTH_BIT, 0, {}};
+        clear_depth.clearValue.depthStencil = {1.0f, 0};
+        const VkClearRect rect{scissor, 0, 1};
+        vkCmdClearAttachments(cmd, 1, &clear_depth, 1, &rect);
+        // Mirrored views reverse winding, so what faces the viewer is clockwise there.
+        vkCmdSetFrontFace(cmd, view.flip_x ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+
+        PushConstants push{};
+        push.view_projection = vulkan_clip_from_view(view) * view.view;
+        push.camera_position = vec4(view.eye_position, 1.0f);
+        bool blended_bound = false;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, opaque_pipeline_.get());
+        for (const DrawBatch& b : draws.batches) {
+            const GpuPrimitive& prim = gpu_mesh(b.mesh)[b.primitive];
+            if (prim.count == 0) continue;
+            if (b.blended && !blended_bound) {
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, blended_pipeline_.get());
+                blended_bound = true;
+            }
+            Material fallback;
+            fallback.metallic = 0.0f;
+            fallback.roughness = 0.6f;
+            const Material& m = b.material.valid() ? assets_.get(b.material) : fallback;
+            push.base_color = m.base_color_factor;
+            push.emissive = vec4(m.emissive, 0.0f);
+            push.material = vec4(m.metallic, m.roughness, 0.0f, m.alpha_mode == AlphaMode::mask ? m.alpha_cutoff : 0.0f);
+            vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
+            vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+            const VkDescriptorSet texture = texture_set(m.base_color_texture);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 1, 1, &texture, 0, nullptr);
+            const VkBuffer vertex_buffer = prim.vertices.get();
+            vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
+            if (prim.indexed) {
+                vkCmdBindIndexBuffer(cmd, prim.indices.get(), 0, VK_INDEX_TYPE_UINT32);
+                vkCmdDrawIndexed(cmd, prim.count, b.instance_count, 0, 0, b.first_instance);
+            } else {
+                vkCmdDraw(cmd, prim.count, b.instance_count, 0, b.first_instance);
+            }
+            ++stats.draw_calls;
+            stats.triangles += std::uint64_t{prim.count / 3} * b.instance_count;
+        }
+    }
+    vkCmdEndRendering(cmd);
+    return stats;
+}
+
+void Renderer::retire(std::uint32_t slot_index) {
+    Slot& slot = slots_.at(slot_index);
+    for (auto& deletion : slot.deletions) deletion();
+    slot.deletions.clear();
+}
+
+}  // namespace cave

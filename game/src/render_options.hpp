@@ -1,0 +1,18 @@
+#pragma once
+// Options the rendering subcommands share.
+#include <cstdint>
+#include <string>
+#include <utility>
+
+#include "cave/render/context.hpp"
+#include "cli.hpp"
+
+namespace cave {
+
+// "WxH" -> (W, H); UsageError names --size on bad input.
+std::pair<std::uint32_t, std::uint32_t> parse_size(const std::string& text);
+
+// --gpu and --validation.
+GpuOptions gpu_options(const cli::Args& args);
+
+}  // namespace cave

@@ -1,0 +1,22 @@
+# GLSL -> SPIR-V at build time; a shader error fails the build. Each shader becomes a
+# header with a uint32_t array (glslangValidator --vn) that engine/render embeds, so the
+# program finds its shaders wherever it runs.
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+set(CAVE_SHADERS forward.vert forward.frag)
+set(outputs)
+foreach(shader ${CAVE_SHADERS})
+  string(REPLACE "." "_" symbol "spirv_${shader}")
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/include/cave/shaders/${shader}.h)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 --quiet --vn ${symbol} -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
+    COMMENT "glslangValidator ${shader}"
+    VERBATIM)
+  list(APPEND outputs ${out})
+endforeach()
+add_custom_target(cave_shaders_spirv DEPENDS ${outputs})
+add_library(cave_shaders INTERFACE)
+target_include_directories(cave_shaders INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/include)
+add_dependencies(cave_shaders cave_shaders_spirv)
