@@ -4,8 +4,11 @@ include(GoogleTest)
 # Real third-party data the tests check against (shared/ beside the clone, as in CI).
 get_filename_component(CAVE_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
+# Under ASan, LeakSanitizer reports allocations of the Vulkan driver and layers (Mesa,
+# dlopen-ed and unloaded at exit, so they cannot be suppressed by name). Tests that load
+# a Vulkan driver keep ASan and UBSan but run without leak detection (LOADS_VULKAN).
 function(cave_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "LOADS_VULKAN" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -14,7 +17,11 @@ function(cave_test name)
     CAVE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"
     CAVE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
   cave_target_settings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  set(env "")
+  if(CAVE_SANITIZE AND ARG_LOADS_VULKAN)
+    set(env "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "${env}")
 endfunction()
 
 cave_test(test_core
@@ -32,9 +39,19 @@ cave_test(test_scene
           engine/scene/animation_test.cpp engine/scene/scene_loader_test.cpp
   DEPS cave::scene LABELS unit)
 
+cave_test(test_render
+  SOURCES engine/render/draw_list_test.cpp engine/render/render_view_test.cpp
+  DEPS cave::render LABELS unit)
+
+# Tests that draw on the Vulkan device (lavapipe without a GPU), validation layers on.
+cave_test(test_render_gpu
+  SOURCES engine/render/golden_test.cpp
+  DEPS cave::render LABELS unit LOADS_VULKAN)
+target_compile_definitions(test_render_gpu PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 cave_test(test_game
   SOURCES game/demo_session_test.cpp game/cli_test.cpp
-  DEPS cave_game LABELS "unit;game")
+  DEPS cave_game LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>")
 add_dependencies(test_game cave)
 

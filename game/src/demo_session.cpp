@@ -1,5 +1,6 @@
 #include "demo_session.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -49,7 +50,12 @@ void DemoSession::present() {
 }
 
 SessionResult DemoSession::run() {
-    FixedStepClock clock(config_.clock);
+    // A manual clock is not real time: there is no spiral of death to guard against, so
+    // every frame may run all the steps its duration holds (a 10 Hz run loses nothing).
+    FixedStepConfig clock_config = config_.clock;
+    const double steps_per_frame = 1e9 / config_.fps / static_cast<double>(clock_config.step);
+    clock_config.max_catch_up_steps = std::max(clock_config.max_catch_up_steps, static_cast<int>(std::ceil(steps_per_frame)) + 1);
+    FixedStepClock clock(clock_config);
     // Frame k ends at round(k / fps) seconds, so the total is exact whatever the rate and
     // 30, 60 and 120 Hz runs of the same duration take the same fixed steps.
     const auto frames = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));

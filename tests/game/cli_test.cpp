@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -16,8 +17,9 @@ struct Result {
     std::string output;  // stdout and stderr
 };
 
-Result run_cave(const std::string& args) {
-    const std::string command = std::string(CAVE_BINARY) + " " + args + " 2>&1";
+// stdout and stderr together, or stdout alone (for JSON output).
+Result run_cave(const std::string& args, bool with_stderr = true, const std::string& env = "") {
+    const std::string command = env + std::string(CAVE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe) return {-1, "popen failed"};
     std::string out;
@@ -41,17 +43,23 @@ TEST(Cli, HelpAndVersion) {
 
 TEST(Cli, RunWritesASummaryWithTheStateHash) {
     const auto out = cave::test::output_dir("cli_run");
-    const Result r = run_cave("run --seconds 1 --threads 1 --out " + out.string());
+    const Result r = run_cave("run --seconds 1 --fps 10 --size 64x48 --threads 1 --validation --out " + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("state hash 0x"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("rendered 10 frames of 64x48"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(out / "frame_00000.png"));
+    EXPECT_TRUE(std::filesystem::exists(out / "frame_00009.png"));
+    EXPECT_FALSE(std::filesystem::exists(out / "frame_00010.png"));
     std::ifstream in(out / "summary.json");
     ASSERT_TRUE(in.good());
     const auto summary = nlohmann::json::parse(in);
     EXPECT_EQ(summary["fixed_steps"], 100);
     EXPECT_EQ(summary["scene"], "Demo");
+    EXPECT_EQ(summary["images"], 10);
+    EXPECT_EQ(summary["validation_errors"], 0);
     EXPECT_EQ(summary["state_hash"].get<std::string>().size(), 18u);
     // The same run again, as JSON on stdout, gives the same hash.
-    const Result again = run_cave("run --seconds 1 --threads 2 --fps 120 --json");
+    const Result again = run_cave("run --seconds 1 --threads 2 --fps 120 --no-render --json --out " + (out / "again").string(), false);
     ASSERT_EQ(again.status, 0) << again.output;
     EXPECT_EQ(nlohmann::json::parse(again.output)["state_hash"], summary["state_hash"]);
 }
@@ -71,7 +79,7 @@ TEST(Cli, UsageErrorsExitTwoAndNameTheOption) {
 TEST(Cli, BadInputExitsOneAndNamesTheFile) {
     const auto dir = cave::test::output_dir("cli_bad");
     std::ofstream(dir / "bad.json") << R"({"entities": [{"light": {"type": "laser"}}]})";
-    Result r = run_cave("run --scene " + (dir / "bad.json").string());
+    Result r = run_cave("run --no-render --scene " + (dir / "bad.json").string());
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("bad.json: /entities/0/light/type: expected \"directional\", \"point\" or \"spot\", got \"laser\""),
               std::string::npos)
@@ -87,4 +95,34 @@ TEST(Cli, SceneInfoOnAKhronosSample) {
     const auto j = nlohmann::json::parse(r.output);
     EXPECT_EQ(j["entities"], 2);
     EXPECT_EQ(j["roots"][0]["children"][0]["components"][0]["triangles"], 12);
+}
+
+TEST(Cli, RenderWritesAPngOfAKhronosSample) {
+    const auto out = cave::test::output_dir("cli_render") / "box.png";
+    const Result r = run_cave("render --validation --size 96x64 --scene " + cave::test::shared_data("gltf/Box.gltf").string() +
+                              " --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("12 triangles"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+TEST(Cli, RenderWithoutAVulkanDriverNamesThePackage) {
+    // The loader finds no driver manifest: what a machine without mesa-vulkan-drivers sees.
+    const Result r = run_cave("render --scene " + cave::test::shared_data("gltf/Box.gltf").string() + " --out /tmp/unused.png",
+                              true, "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json ");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("no Vulkan device found"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("mesa-vulkan-drivers"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RenderErrorsForMissingAssetsAndCameras) {
+    Result r = run_cave("render --scene /nonexistent/truck.gltf --out /tmp/unused.png");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("/nonexistent/truck.gltf: (root): file not found"), std::string::npos) << r.output;
+    r = run_cave("render --scene " + cave::test::content("scenes/demo.json").string() + " --size 32x32 --camera Nobody --out /tmp/unused.png");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("no camera named \"Nobody\" (cameras: Main Camera)"), std::string::npos) << r.output;
+    r = run_cave("render --scene x.gltf --out y.png --size 0x10");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("--size expects WIDTHxHEIGHT"), std::string::npos) << r.output;
 }

@@ -1,0 +1,259 @@
+// Golden images: fixed scenes rendered small on the Vulkan device (Mesa lavapipe in CI),
+// with validation layers on, compared with PNGs reviewed into tests/engine/render/golden/.
+//
+// Tolerance: every channel within 2/255 on at least 99.5% of pixels (rasteriser and
+// driver versions differ in the last bit of edges and shading). On failure the actual
+// image and an amplified difference are written to build/test-output/golden/.
+// Regenerate (after looking at the images): tools/update-goldens. CI never does.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "cave/render/context.hpp"
+#include "cave/render/offscreen.hpp"
+#include "cave/render/scene_camera.hpp"
+#include "cave/scene/animation.hpp"
+#include "cave/scene/components.hpp"
+#include "cave/scene/gltf_import.hpp"
+#include "cave/scene/primitives.hpp"
+#include "cave/scene/transform.hpp"
+#include "test_paths.hpp"
+
+namespace cave {
+
+namespace {
+
+constexpr std::uint32_t width = 256, height = 192;
+
+std::filesystem::path golden_path(const std::string& name) {
+    return std::filesystem::path(CAVE_SOURCE_DIR) / "tests/engine/render/golden" / (name + ".png");
+}
+
+void expect_golden(const ImageRgba8& image, const std::string& name) {
+    const auto golden = golden_path(name);
+    if (const char* update = std::getenv("CAVE_UPDATE_GOLDENS"); update && std::string(update) == "1") {
+        write_png(golden, image);
+        std::cout << "updated " << golden << "\n";
+        return;
+    }
+    const auto out = std::filesystem::path(CAVE_TEST_OUTPUT_DIR) / "golden";
+    if (!std::filesystem::exists(golden)) {
+        write_png(out / (name + ".actual.png"), image);
+        FAIL() << "no golden image " << golden << "; look at " << (out / (name + ".actual.png")) << " and run tools/update-goldens";
+    }
+    const ImageRgba8 expected = read_png(golden);
+    const ImageDifference d = compare_images(image, expected, 2);
+    if (!d.same_size || d.fraction_within < 0.995) {
+        write_png(out / (name + ".actual.png"), image);
+        if (d.same_size) write_png(out / (name + ".diff.png"), d.visual);
+        ADD_FAILURE() << name << ": " << (d.same_size ? "" : "size differs; ") << d.fraction_within * 100
+                      << "% of pixels within 2/255 (need 99.5%), max difference " << d.max_channel_difference << "; see " << out;
+    }
+}
+
+class Golden : public ::testing::Test {
+protected:
+    GpuContext gpu_{GpuOptions{"", true, {}, false}};
+    World world_;
+    AssetStore assets_;
+    DrawList draws_;
+
+    void TearDown() override {
+        EXPECT_EQ(gpu_.validation_errors(), 0u) << "Vulkan validation: " << gpu_.last_validation_error();
+    }
+
+    ImageRgba8 render(std::span<const RenderView> views, std::uint32_t w = width, std::uint32_t h = height) {
+        update_world_transforms(world_);
+        build_draw_list(world_, assets_, draws_);
+        Renderer renderer(gpu_, assets_, VK_FORMAT_R8G8B8A8_SRGB, 2);
+        OffscreenTarget target(gpu_, renderer, w, h);
+        return target.render(draws_, views);
+    }
+    ImageRgba8 render_through_camera(const std::string& camera = "") {
+        update_world_transforms(world_);
+        build_draw_list(world_, assets_, draws_);
+        const RenderView view = choose_view(world_, draws_, {0, 0, width, height}, camera);
+        return render(std::span<const RenderView>(&view, 1));
+    }
+    Entity load_model(const std::string& name) {
+        const auto model = load_gltf_cached(test::shared_data("gltf/" + name), assets_);
+        const GltfInstance inst = instantiate_gltf(world_, *model);
+        if (!model->animations.empty()) add_animator(world_, inst.roots[0], *model, inst, 0);
+        return inst.roots.empty() ? null_entity : inst.roots[0];
+    }
+    MeshHandle mesh(MeshPrimitive primitive) {
+        Mesh m;
+        m.primitives.push_back(std::move(primitive));
+        compute_bounds(m);
+        return assets_.add(std::move(m));
+    }
+    MaterialHandle material(vec4 color, float roughness = 0.5f, AlphaMode alpha = AlphaMode::opaque, TextureHandle texture = {}) {
+        Material m;
+        m.base_color_factor = color;
+        m.metallic = 0.0f;
+        m.roughness = roughness;
+        m.alpha_mode = alpha;
+        m.base_color_texture = texture;
+        return assets_.add(m);
+    }
+    Entity object(MeshHandle mesh, MaterialHandle material, vec3 position, quat rotation = quat(1, 0, 0, 0), vec3 scale = vec3(1)) {
+        const Entity e = world_.create();
+        world_.add<Transform>(e, position, rotation, scale);
+        world_.add<MeshRenderer>(e, MeshRenderer{mesh, material, true});
+        return e;
+    }
+    void sun(vec3 euler_deg, float intensity = 1.0f) {
+        const Entity e = world_.create();
+        world_.add<Transform>(e, vec3(0), quat(glm::radians(euler_deg)));
+        world_.add<Light>(e, Light{Light::Type::directional, vec3(1.0f), intensity});
+    }
+    // A test room with a grid texture on floor and walls, so seams and perspective show.
+    void grid_room() {
+        Texture grid;
+        grid.width = grid.height = 64;
+        grid.rgba.resize(64 * 64 * 4);
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x) {
+                const bool line = x % 16 == 0 || y % 16 == 0;
+                const auto v = static_cast<std::uint8_t>(line ? 40 : 220);
+                std::uint8_t* p = &grid.rgba[static_cast<std::size_t>(y * 64 + x) * 4];
+                p[0] = v;
+                p[1] = v;
+                p[2] = static_cast<std::uint8_t>(line ? 40 : 235);
+                p[3] = 255;
+            }
+        const TextureHandle tex = assets_.add(std::move(grid));
+        const MeshHandle floor = mesh(make_plane(5, 5));
+        const MaterialHandle mat = material(vec4(1), 0.9f, AlphaMode::opaque, tex);
+        object(floor, mat, {0, 0, 0});
+        object(floor, mat, {0, 2.5f, -2.5f}, glm::angleAxis(glm::radians(90.0f), vec3(1, 0, 0)));   // front wall
+        object(floor, mat, {-2.5f, 2.5f, 0}, glm::angleAxis(glm::radians(-90.0f), vec3(0, 0, 1)));  // left wall
+        object(floor, mat, {2.5f, 2.5f, 0}, glm::angleAxis(glm::radians(90.0f), vec3(0, 0, 1)));    // right wall
+        object(mesh(make_cube(0.6f)), material(vec4(0.9f, 0.2f, 0.1f, 1)), {0.5f, 0.3f, -1.0f}, glm::angleAxis(0.5f, vec3(0, 1, 0)));
+        object(mesh(make_sphere(0.4f)), material(vec4(0.2f, 0.5f, 0.9f, 1), 0.2f), {-0.8f, 0.4f, -0.5f});
+        sun({-50, 30, 0});
+    }
+    RenderView eye_view(vec3 eye, float yaw_deg, PixelRect viewport, float fov_deg = 90.0f) {
+        RenderView v;
+        v.eye_position = eye;
+        const mat4 camera = glm::translate(mat4(1.0f), eye) * glm::mat4_cast(glm::angleAxis(glm::radians(yaw_deg), vec3(0, 1, 0)));
+        v.view = glm::inverse(camera);
+        v.projection = glm::perspectiveRH_ZO(glm::radians(fov_deg), static_cast<float>(viewport.width) / static_cast<float>(viewport.height), 0.05f, 50.0f);
+        v.viewport = viewport;
+        return v;
+    }
+};
+
+}  // namespace
+
+TEST_F(Golden, LitGltfBox) {
+    load_model("Box.gltf");
+    expect_golden(render_through_camera(), "gltf_box");
+}
+
+TEST_F(Golden, VertexColouredGltf) {
+    load_model("BoxVertexColors.gltf");
+    expect_golden(render_through_camera(), "gltf_box_vertex_colors");
+}
+
+TEST_F(Golden, GltfThroughItsOwnPerspectiveCamera) {
+    load_model("Cameras.gltf");
+    expect_golden(render_through_camera("node 1"), "gltf_cameras_perspective");
+}
+
+TEST_F(Golden, TexturedGridRoom) {
+    grid_room();
+    const RenderView v = eye_view({0, 1.2f, 1.8f}, 0.0f, {0, 0, width, height}, 70.0f);
+    expect_golden(render(std::span<const RenderView>(&v, 1)), "grid_room");
+}
+
+TEST_F(Golden, TenThousandInstancedCubes) {
+    const Entity field = world_.create();
+    world_.add<Transform>(field);
+    MeshInstances m;
+    m.mesh = mesh(make_cube(0.8f));
+    m.material = material(vec4(1));
+    for (int z = 0; z < 100; ++z)
+        for (int x = 0; x < 100; ++x) {
+            const vec3 p(static_cast<float>(x - 50), 0.0f, static_cast<float>(-z));
+            const vec4 c(static_cast<float>(x) / 99.0f, 0.4f, static_cast<float>(z) / 99.0f, 1.0f);
+            m.instances.push_back({glm::translate(mat4(1.0f), p), c});
+        }
+    world_.add<MeshInstances>(field, std::move(m));
+    sun({-60, 20, 0});
+    const RenderView v = eye_view({0, 12, 10}, 0.0f, {0, 0, width, height}, 60.0f);
+    RenderView tilted = v;
+    tilted.view = glm::lookAtRH(vec3(0, 14, 12), vec3(0, 0, -40), vec3(0, 1, 0));
+    const ImageRgba8 image = render(std::span<const RenderView>(&tilted, 1));
+    EXPECT_EQ(draws_.batches.size(), 1u);
+    EXPECT_EQ(draws_.instances.size(), 10000u);
+    expect_golden(image, "instanced_cubes_10k");
+}
+
+TEST_F(Golden, AlphaBlendedQuads) {
+    object(mesh(make_cube(1.0f)), material(vec4(0.9f, 0.9f, 0.9f, 1)), {0, 0, -2});
+    const MeshHandle quad = mesh(make_plane(1.2f, 1.2f));
+    const quat facing = glm::angleAxis(glm::radians(90.0f), vec3(1, 0, 0));
+    object(quad, material(vec4(1, 0.3f, 0, 0.5f), 0.5f, AlphaMode::blend), {-0.3f, 0, -1.0f}, facing);
+    object(quad, material(vec4(0, 0.4f, 1, 0.5f), 0.5f, AlphaMode::blend), {0.3f, 0.2f, -0.8f}, facing);
+    sun({-30, 20, 0});
+    const RenderView v = eye_view({0, 0, 1.5f}, 0.0f, {0, 0, width, height}, 60.0f);
+    expect_golden(render(std::span<const RenderView>(&v, 1)), "alpha_blend");
+}
+
+// The paper's CAVE layout scaled by 1/8: 384x96 output, three 96x96 views looking left,
+// ahead and right with 90-degree fields of view, 16-pixel black stripes on both sides.
+TEST_F(Golden, ThreeViewStripWithBlackStripes) {
+    grid_room();
+    const vec3 head(0, 1.2f, 0);
+    const RenderView views[] = {eye_view(head, 90.0f, {16, 0, 96, 96}), eye_view(head, 0.0f, {144, 0, 96, 96}),
+                                eye_view(head, -90.0f, {272, 0, 96, 96})};
+    const ImageRgba8 image = render(views, 384, 96);
+    // Pixels outside every viewport stay black.
+    for (std::uint32_t y = 0; y < 96; ++y)
+        for (std::uint32_t x : {0u, 15u, 112u, 143u, 240u, 271u, 368u, 383u}) {
+            const std::uint8_t* p = image.at(x, y);
+            ASSERT_EQ(p[0] + p[1] + p[2], 0) << "x " << x << " y " << y;
+        }
+    expect_golden(image, "three_view_strip");
+}
+
+// A flipped view is the mirror image of the unflipped one (front faces swapped, so the
+// same surfaces are culled).
+TEST_F(Golden, FlippedViewIsTheMirrorImage) {
+    grid_room();
+    RenderView v = eye_view({0.3f, 1.1f, 1.6f}, 10.0f, {0, 0, width, height}, 70.0f);
+    const ImageRgba8 plain = render(std::span<const RenderView>(&v, 1));
+    v.flip_x = true;
+    const ImageRgba8 flipped = render(std::span<const RenderView>(&v, 1));
+    ImageRgba8 mirrored = plain;
+    for (std::uint32_t y = 0; y < height; ++y)
+        for (std::uint32_t x = 0; x < width; ++x)
+            std::copy_n(plain.at(width - 1 - x, y), 4, &mirrored.pixels[(std::size_t{y} * width + x) * 4]);
+    const ImageDifference d = compare_images(flipped, mirrored, 2);
+    EXPECT_GE(d.fraction_within, 0.99) << "max difference " << d.max_channel_difference;
+    expect_golden(flipped, "flipped_view");
+}
+
+TEST_F(Golden, FramesInFlightDeliverInOrder) {
+    grid_room();
+    update_world_transforms(world_);
+    build_draw_list(world_, assets_, draws_);
+    Renderer renderer(gpu_, assets_, VK_FORMAT_R8G8B8A8_SRGB, 2);
+    OffscreenTarget target(gpu_, renderer, 64, 48);
+    std::vector<std::uint64_t> delivered;
+    std::vector<ImageRgba8> images;
+    target.set_sink([&](std::uint64_t frame, const ImageRgba8& image) {
+        delivered.push_back(frame);
+        images.push_back(image);
+    });
+    for (int i = 0; i < 5; ++i) {
+        const RenderView v = eye_view({0, 1.2f, 1.5f}, static_cast<float>(i * 20), {0, 0, 64, 48});
+        target.submit(draws_, std::span<const RenderView>(&v, 1));
+    }
+    target.finish();
+    EXPECT_EQ(delivered, (std::vector<std::uint64_t>{0, 1, 2, 3, 4}));
+    EXPECT_NE(images[0].pixels, images[4].pixels);  // each slot kept its own frame
+}
+
+}  // namespace cave
