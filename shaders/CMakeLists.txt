@@ -3,7 +3,8 @@
 # program finds its shaders wherever it runs.
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
-set(CAVE_SHADERS forward.vert forward.frag)
+set(CAVE_SHADERS forward.vert forward_skinned.vert forward.frag)
+set(CAVE_SHADER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/forward_interface.glsl)
 set(outputs)
 foreach(shader ${CAVE_SHADERS})
   string(REPLACE "." "_" symbol "spirv_${shader}")
@@ -11,7 +12,7 @@ foreach(shader ${CAVE_SHADERS})
   add_custom_command(
     OUTPUT ${out}
     COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 --quiet --vn ${symbol} -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${shader} ${CAVE_SHADER_INCLUDES}
     COMMENT "glslangValidator ${shader}"
     VERBATIM)
   list(APPEND outputs ${out})

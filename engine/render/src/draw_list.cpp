@@ -1,9 +1,11 @@
 #include "cave/render/draw_list.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <tuple>
 
 #include "cave/scene/components.hpp"
+#include "cave/scene/skinning.hpp"
 #include "cave/scene/transform.hpp"
 
 namespace cave {
@@ -11,19 +13,21 @@ namespace cave {
 namespace {
 
 struct Item {
-    // Sorted by (blended, mesh, primitive, material) so batches are contiguous, then by
-    // order of appearance so instances within a batch keep entity order.
+    // Sorted by (blended, skinned, mesh, primitive, material) so batches are contiguous,
+    // then by order of appearance so instances within a batch keep entity order.
     bool blended;
+    bool skinned;
     std::uint32_t mesh;
     std::uint32_t primitive;
     std::uint32_t material;
     std::uint32_t order;
     InstanceData instance;
 
-    auto batch_key() const { return std::tie(blended, mesh, primitive, material); }
+    auto batch_key() const { return std::tie(blended, skinned, mesh, primitive, material); }
 };
 
 thread_local std::vector<Item> t_items;  // reused: no allocation per frame in steady state
+thread_local std::vector<mat4> t_palette;
 
 }  // namespace
 
@@ -34,6 +38,7 @@ void DrawList::clear() {
     lights.directional_color.clear();
     lights.point_position.clear();
     lights.point_color.clear();
+    joint_matrices.clear();
     triangles = 0;
     bounds = Aabb{};
 }
@@ -42,7 +47,8 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
     out.clear();
     auto& items = t_items;
     items.clear();
-    auto add_mesh = [&](MeshHandle mesh_handle, MaterialHandle override_material, const mat4& model, vec4 color) {
+    auto add_mesh = [&](MeshHandle mesh_handle, MaterialHandle override_material, const mat4& model, vec4 color,
+                        std::optional<std::uint32_t> joint_offset) {
         const Mesh& mesh = assets.get(mesh_handle);
         out.bounds.add(mesh.bounds.transformed(model));
         for (std::uint32_t p = 0; p < mesh.primitives.size(); ++p) {
@@ -50,16 +56,25 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
             if (prim.topology != Topology::triangles) continue;
             const MaterialHandle material = override_material.valid() ? override_material : prim.material;
             const bool blended = material.valid() && assets.get(material).alpha_mode == AlphaMode::blend;
-            items.push_back({blended, mesh_handle.index, p, material.index, static_cast<std::uint32_t>(items.size()), {model, color}});
+            const bool skinned = joint_offset.has_value() && !prim.joints.empty() && !prim.weights.empty();
+            InstanceData instance{model, color, glm::uvec4(skinned ? *joint_offset : 0u, 0u, 0u, 0u)};
+            items.push_back({blended, skinned, mesh_handle.index, p, material.index, static_cast<std::uint32_t>(items.size()), instance});
             out.triangles += prim.triangle_count();
         }
     };
-    world.view<MeshRenderer, Transform>().each([&](MeshRenderer& r, Transform& t) {
-        if (r.visible && r.mesh.valid()) add_mesh(r.mesh, r.material_override, t.world_matrix(), vec4(1.0f));
+    world.view<MeshRenderer, Transform>().each([&](Entity e, MeshRenderer& r, Transform& t) {
+        if (!r.visible || !r.mesh.valid()) return;
+        std::optional<std::uint32_t> joint_offset;
+        if (world.has<SkinnedMesh>(e)) {
+            compute_joint_matrices(world, assets, e, t_palette);
+            joint_offset = static_cast<std::uint32_t>(out.joint_matrices.size());
+            out.joint_matrices.insert(out.joint_matrices.end(), t_palette.begin(), t_palette.end());
+        }
+        add_mesh(r.mesh, r.material_override, t.world_matrix(), vec4(1.0f), joint_offset);
     });
     world.view<MeshInstances, Transform>().each([&](MeshInstances& m, Transform& t) {
         if (!m.mesh.valid()) return;
-        for (const MeshInstance& inst : m.instances) add_mesh(m.mesh, m.material, t.world_matrix() * inst.local, inst.color);
+        for (const MeshInstance& inst : m.instances) add_mesh(m.mesh, m.material, t.world_matrix() * inst.local, inst.color, std::nullopt);
     });
     // Stable: within a batch, instances keep entity order (deterministic images).
     std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
@@ -73,6 +88,7 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
         if (i == 0 || items[i - 1].batch_key() != item.batch_key()) {
             DrawBatch b;
             b.blended = item.blended;
+            b.skinned = item.skinned;
             b.mesh = MeshHandle{item.mesh};
             b.primitive = item.primitive;
             b.material = MaterialHandle{item.material};

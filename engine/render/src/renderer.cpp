@@ -7,6 +7,7 @@
 #include "cave/core/log.hpp"
 #include "cave/shaders/forward.frag.h"
 #include "cave/shaders/forward.vert.h"
+#include "cave/shaders/forward_skinned.vert.h"
 
 namespace cave {
 
@@ -86,6 +87,7 @@ Renderer::Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_for
     };
     lights_layout_ = make_layout(VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT);
     texture_layout_ = make_layout(VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT);
+    joints_layout_ = make_layout(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT);
 
     const std::uint8_t white[4] = {255, 255, 255, 255};
     white_texture_ = upload_texture(gpu_, 1, 1, white, true);
@@ -100,6 +102,15 @@ Renderer::Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_for
         write.descriptorCount = 1;
         write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
         write.pBufferInfo = &buffer;
+        vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
+        slot.joints_set = allocate_set(joints_layout_.get());
+        const mat4 identity(1.0f);
+        slot.joints = GpuBuffer(gpu_, sizeof(mat4) * 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+        slot.joints.write(&identity, sizeof identity);
+        VkDescriptorBufferInfo joints{slot.joints.get(), 0, VK_WHOLE_SIZE};
+        write.dstSet = slot.joints_set;
+        write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        write.pBufferInfo = &joints;
         vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
     }
     create_pipelines();
@@ -123,7 +134,8 @@ VkDescriptorSet Renderer::allocate_set(VkDescriptorSetLayout layout) {
             if (r != VK_ERROR_OUT_OF_POOL_MEMORY && r != VK_ERROR_FRAGMENTED_POOL) vk_check(r, "vkAllocateDescriptorSets");
         }
         // A new pool when the last one is full.
-        const std::array<VkDescriptorPoolSize, 2> sizes{{{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 64},
+        const std::array<VkDescriptorPoolSize, 3> sizes{{{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 64},
+                                                         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64},
                                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 256}}};
         VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         info.maxSets = 320;
@@ -138,7 +150,7 @@ VkDescriptorSet Renderer::allocate_set(VkDescriptorSetLayout layout) {
 
 void Renderer::create_pipelines() {
     const VkDevice device = gpu_.device();
-    const std::array<VkDescriptorSetLayout, 2> set_layouts{lights_layout_.get(), texture_layout_.get()};
+    const std::array<VkDescriptorSetLayout, 3> set_layouts{lights_layout_.get(), texture_layout_.get(), joints_layout_.get()};
     VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(PushConstants)};
     VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     layout_info.setLayoutCount = static_cast<std::uint32_t>(set_layouts.size());
@@ -149,17 +161,25 @@ void Renderer::create_pipelines() {
     vk_check(vkCreatePipelineLayout(device, &layout_info, nullptr, &layout), "vkCreatePipelineLayout");
     pipeline_layout_ = UniquePipelineLayout(device, layout);
 
-    const UniqueShaderModule vert = make_shader(device, spirv_forward_vert, sizeof(spirv_forward_vert));
+    for (int skinned = 0; skinned < 2; ++skinned)
+        for (int blended = 0; blended < 2; ++blended) pipelines_[skinned][blended] = create_pipeline(skinned != 0, blended != 0);
+}
+
+UniquePipeline Renderer::create_pipeline(bool skinned, bool blended) {
+    const VkDevice device = gpu_.device();
+    const UniqueShaderModule vert = skinned ? make_shader(device, spirv_forward_skinned_vert, sizeof(spirv_forward_skinned_vert))
+                                            : make_shader(device, spirv_forward_vert, sizeof(spirv_forward_vert));
     const UniqueShaderModule frag = make_shader(device, spirv_forward_frag, sizeof(spirv_forward_frag));
     std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vert.get(), "main", nullptr};
     stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, frag.get(), "main", nullptr};
 
-    const std::array<VkVertexInputBindingDescription, 2> bindings{{
+    const std::array<VkVertexInputBindingDescription, 3> bindings{{
         {0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX},
         {1, sizeof(InstanceData), VK_VERTEX_INPUT_RATE_INSTANCE},
+        {2, sizeof(SkinVertex), VK_VERTEX_INPUT_RATE_VERTEX},
     }};
-    const std::array<VkVertexInputAttributeDescription, 9> attributes{{
+    const std::array<VkVertexInputAttributeDescription, 12> attributes{{
         {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
         {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
         {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
@@ -169,11 +189,15 @@ void Renderer::create_pipelines() {
         {6, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 32},
         {7, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 48},
         {8, 1, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(InstanceData, color)},
+        {9, 1, VK_FORMAT_R32G32B32A32_UINT, offsetof(InstanceData, extra)},
+        {10, 2, VK_FORMAT_R16G16B16A16_UINT, offsetof(SkinVertex, joints)},
+        {11, 2, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(SkinVertex, weights)},
     }};
     VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vertex_input.vertexBindingDescriptionCount = static_cast<std::uint32_t>(bindings.size());
+    // The plain pipeline has no skin stream (binding 2, locations 10 and 11).
+    vertex_input.vertexBindingDescriptionCount = skinned ? 3u : 2u;
     vertex_input.pVertexBindingDescriptions = bindings.data();
-    vertex_input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(attributes.size());
+    vertex_input.vertexAttributeDescriptionCount = skinned ? 12u : 10u;
     vertex_input.pVertexAttributeDescriptions = attributes.data();
 
     VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
@@ -221,21 +245,20 @@ void Renderer::create_pipelines() {
     info.pDynamicState = &dynamic;
     info.layout = pipeline_layout_.get();
 
+    if (blended) {
+        // Alpha "over", depth tested but not written.
+        blend_attachment.blendEnable = VK_TRUE;
+        blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+        blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
+        blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
+        depth.depthWriteEnable = VK_FALSE;
+    }
     VkPipeline pipeline = VK_NULL_HANDLE;
-    vk_check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateGraphicsPipelines (opaque)");
-    opaque_pipeline_ = UniquePipeline(device, pipeline);
-
-    // Alpha-blended: premultiplied-free "over", depth tested but not written.
-    blend_attachment.blendEnable = VK_TRUE;
-    blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-    blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-    blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
-    blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-    blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-    blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
-    depth.depthWriteEnable = VK_FALSE;
-    vk_check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateGraphicsPipelines (blended)");
-    blended_pipeline_ = UniquePipeline(device, pipeline);
+    vk_check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateGraphicsPipelines");
+    return UniquePipeline(device, pipeline);
 }
 
 const std::vector<Renderer::GpuPrimitive>& Renderer::gpu_mesh(MeshHandle handle) {
@@ -257,6 +280,12 @@ const std::vector<Renderer::GpuPrimitive>& Renderer::gpu_mesh(MeshHandle handle)
         }
         g.vertices = GpuBuffer(gpu_, vertices.size() * sizeof(Vertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
         g.vertices.write(vertices.data(), vertices.size() * sizeof(Vertex));
+        if (p.joints.size() == p.positions.size() && p.weights.size() == p.positions.size()) {
+            std::vector<SkinVertex> skin(p.positions.size());
+            for (std::size_t i = 0; i < skin.size(); ++i) skin[i] = {p.joints[i], p.weights[i]};
+            g.skin = GpuBuffer(gpu_, skin.size() * sizeof(SkinVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+            g.skin.write(skin.data(), skin.size() * sizeof(SkinVertex));
+        }
         if (!p.indices.empty()) {
             g.indices = GpuBuffer(gpu_, p.indices.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, true);
             g.indices.write(p.indices.data(), p.indices.size() * sizeof(std::uint32_t));
@@ -317,6 +346,23 @@ void Renderer::write_lights(Slot& slot, const DrawList& draws) {
     slot.lights.write(&block, sizeof block);
 }
 
+void Renderer::write_joints(Slot& slot, const DrawList& draws) {
+    if (draws.joint_matrices.empty()) return;
+    const VkDeviceSize bytes = draws.joint_matrices.size() * sizeof(mat4);
+    if (bytes > slot.joints.size()) {
+        // This slot's previous frame has retired, so its buffer and set are free to change.
+        slot.joints = GpuBuffer(gpu_, std::max(bytes, slot.joints.size() * 2), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+        VkDescriptorBufferInfo info{slot.joints.get(), 0, VK_WHOLE_SIZE};
+        VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        write.dstSet = slot.joints_set;
+        write.descriptorCount = 1;
+        write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        write.pBufferInfo = &info;
+        vkUpdateDescriptorSets(gpu_.device(), 1, &write, 0, nullptr);
+    }
+    slot.joints.write(draws.joint_matrices.data(), bytes);
+}
+
 FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const DrawList& draws, std::span<const RenderView> views,
                             VkImageView color, VkImageView depth, VkExtent2D extent) {
     Slot& slot = slots_.at(slot_index);
@@ -331,6 +377,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
     }
     if (!draws.instances.empty()) slot.instances.write(draws.instances.data(), draws.instances.size() * sizeof(InstanceData));
     write_lights(slot, draws);
+    write_joints(slot, draws);
 
     // Resolve GPU resources before recording (uploads wait on the queue).
     for (const DrawBatch& b : draws.batches) {
@@ -362,6 +409,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
     const VkBuffer instance_buffer = slot.instances.get();
     vkCmdBindVertexBuffers(cmd, 1, 1, &instance_buffer, &zero);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 0, 1, &slot.lights_set, 0, nullptr);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 2, 1, &slot.joints_set, 0, nullptr);
 
     for (const RenderView& view : views) {
         // Clip the viewport to the image: a rig may describe rectangles partly outside.
@@ -385,14 +433,15 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
         PushConstants push{};
         push.view_projection = vulkan_clip_from_view(view) * view.view;
         push.camera_position = vec4(view.eye_position, 1.0f);
-        bool blended_bound = false;
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, opaque_pipeline_.get());
+        VkPipeline bound = VK_NULL_HANDLE;
         for (const DrawBatch& b : draws.batches) {
             const GpuPrimitive& prim = gpu_mesh(b.mesh)[b.primitive];
             if (prim.count == 0) continue;
-            if (b.blended && !blended_bound) {
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, blended_pipeline_.get());
-                blended_bound = true;
+            const bool skinned = b.skinned && static_cast<bool>(prim.skin);
+            const VkPipeline pipeline = pipelines_[skinned ? 1 : 0][b.blended ? 1 : 0].get();
+            if (pipeline != bound) {
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+                bound = pipeline;
             }
             Material fallback;
             fallback.metallic = 0.0f;
@@ -407,6 +456,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 1, 1, &texture, 0, nullptr);
             const VkBuffer vertex_buffer = prim.vertices.get();
             vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
+            if (skinned) {
+                const VkBuffer skin_buffer = prim.skin.get();
+                vkCmdBindVertexBuffers(cmd, 2, 1, &skin_buffer, &zero);
+            }
             if (prim.indexed) {
                 vkCmdBindIndexBuffer(cmd, prim.indices.get(), 0, VK_INDEX_TYPE_UINT32);
                 vkCmdDrawIndexed(cmd, prim.count, b.instance_count, 0, 0, b.first_instance);

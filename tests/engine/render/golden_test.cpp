@@ -161,6 +161,30 @@ TEST_F(Golden, GltfThroughItsOwnPerspectiveCamera) {
     expect_golden(render_through_camera("node 1"), "gltf_cameras_perspective");
 }
 
+// Skinned on the GPU with the joint palette: at t = 1 s the upper half is turned 90 degrees.
+TEST_F(Golden, SimpleSkinPosedAtOneSecond) {
+    const Entity root = load_model("SimpleSkin.gltf");
+    (void)root;
+    RenderView v;
+    v.eye_position = vec3(-0.25f, 1.0f, 4.0f);
+    v.view = glm::lookAtRH(v.eye_position, vec3(-0.25f, 1.0f, 0.0f), vec3(0, 1, 0));
+    v.projection = glm::perspectiveRH_ZO(glm::radians(45.0f), 4.0f / 3.0f, 0.1f, 10.0f);
+    v.viewport = {0, 0, width, height};
+    const ImageRgba8 bind_pose = render(std::span<const RenderView>(&v, 1));
+    update_animators(world_, assets_, 1.0f);
+    const ImageRgba8 posed = render(std::span<const RenderView>(&v, 1));
+    EXPECT_TRUE(draws_.batches.at(0).skinned);
+    EXPECT_EQ(draws_.joint_matrices.size(), 2u);
+    EXPECT_LT(compare_images(bind_pose, posed, 2).fraction_within, 0.95);  // the pose changed the picture
+    // The tip moved from straight up to the left: x = -1, y = 1.5 is now covered.
+    const vec4 clip = vulkan_clip_from_view(v) * v.view * vec4(-0.9f, 1.5f, 0.0f, 1.0f);
+    const auto px = static_cast<std::uint32_t>((clip.x / clip.w * 0.5f + 0.5f) * width);
+    const auto py = static_cast<std::uint32_t>((clip.y / clip.w * 0.5f + 0.5f) * height);
+    EXPECT_GT(posed.at(px, py)[0], 100);
+    EXPECT_EQ(bind_pose.at(px, py)[0], 0);
+    expect_golden(posed, "gltf_simple_skin_t1");
+}
+
 TEST_F(Golden, TexturedGridRoom) {
     grid_room();
     const RenderView v = eye_view({0, 1.2f, 1.8f}, 0.0f, {0, 0, width, height}, 70.0f);

@@ -11,11 +11,12 @@
 
 namespace cave {
 
-struct InstanceData {  // matches forward.vert's per-instance attributes
+struct InstanceData {  // matches forward_interface.glsl's per-instance attributes
     mat4 model;
     vec4 color;
+    glm::uvec4 extra{0u};  // x: first joint matrix of a skinned instance
 };
-static_assert(sizeof(InstanceData) == 80);
+static_assert(sizeof(InstanceData) == 96);
 
 struct DrawBatch {
     MeshHandle mesh;
@@ -24,6 +25,7 @@ struct DrawBatch {
     std::uint32_t first_instance = 0;
     std::uint32_t instance_count = 0;
     bool blended = false;      // drawn after opaque batches, without depth writes
+    bool skinned = false;      // vertices skinned with the joint palette
 };
 
 struct LightData {
@@ -36,6 +38,7 @@ struct LightData {
 struct DrawList {
     std::vector<InstanceData> instances;
     std::vector<DrawBatch> batches;
+    std::vector<mat4> joint_matrices;  // palettes of all skinned instances, back to back
     LightData lights;
     std::uint64_t triangles = 0;  // per view, instances included
     Aabb bounds;                  // world bounds of everything drawn
@@ -43,7 +46,7 @@ struct DrawList {
     void clear();
 };
 
-// Gathers MeshRenderer and MeshInstances entities (with their world transforms: call
+// Gathers MeshRenderer (skinned with SkinnedMesh) and MeshInstances entities (with their world transforms: call
 // update_world_transforms first) and Light entities.
 void build_draw_list(World& world, const AssetStore& assets, DrawList& out);
 

@@ -52,8 +52,13 @@ private:
         vec2 uv;
         vec4 color;
     };
+    struct SkinVertex {
+        glm::u16vec4 joints;
+        vec4 weights;
+    };
     struct GpuPrimitive {
         GpuBuffer vertices;
+        GpuBuffer skin;  // joints + weights, for skinned primitives
         GpuBuffer indices;
         std::uint32_t count = 0;  // indices, or vertices when not indexed
         bool indexed = false;
@@ -62,6 +67,8 @@ private:
         GpuBuffer instances;
         GpuBuffer lights;
         VkDescriptorSet lights_set = VK_NULL_HANDLE;
+        GpuBuffer joints;  // storage buffer: the frame's joint palettes
+        VkDescriptorSet joints_set = VK_NULL_HANDLE;
         std::vector<std::function<void()>> deletions;  // run at retire()
     };
 
@@ -69,6 +76,8 @@ private:
     VkDescriptorSet texture_set(TextureHandle texture);
     VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
     void create_pipelines();
+    UniquePipeline create_pipeline(bool skinned, bool blended);
+    void write_joints(Slot& slot, const DrawList& draws);
     void write_lights(Slot& slot, const DrawList& draws);
 
     GpuContext& gpu_;
@@ -82,10 +91,10 @@ private:
     UniqueSampler sampler_;
     UniqueDescriptorSetLayout lights_layout_;
     UniqueDescriptorSetLayout texture_layout_;
+    UniqueDescriptorSetLayout joints_layout_;
     std::vector<UniqueDescriptorPool> pools_;
     UniquePipelineLayout pipeline_layout_;
-    UniquePipeline opaque_pipeline_;
-    UniquePipeline blended_pipeline_;
+    UniquePipeline pipelines_[2][2];  // [skinned][blended]
 };
 
 }  // namespace cave
