@@ -39,6 +39,10 @@ void DrawList::clear() {
     lights.point_position.clear();
     lights.point_color.clear();
     joint_matrices.clear();
+    lines.clear();
+    overlay_lines.clear();
+    particles[0].clear();
+    particles[1].clear();
     triangles = 0;
     bounds = Aabb{};
 }
@@ -98,6 +102,19 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
         out.instances.push_back(item.instance);
         ++out.batches.back().instance_count;
     }
+
+    world.view<DebugLines, Transform>().each([&](DebugLines& d, Transform& t) {
+        auto& target = d.depth_test ? out.lines : out.overlay_lines;
+        const mat4& m = t.world_matrix();
+        for (const LineSegment& s : d.segments) {
+            target.push_back({vec3(m * vec4(s.a, 1.0f)), s.color});
+            target.push_back({vec3(m * vec4(s.b, 1.0f)), s.color});
+        }
+    });
+    world.view<ParticleSystem>().each([&](ParticleSystem& p) {
+        auto& target = out.particles[p.blend == ParticleBlend::alpha ? 0 : 1];
+        for (const Particle& q : p.particles) target.push_back({vec4(q.position, q.size), q.color});
+    });
 
     world.view<Light, Transform>().each([&](Light& l, Transform& t) {
         const vec3 radiance = l.color * l.intensity;

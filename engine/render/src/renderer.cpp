@@ -8,6 +8,10 @@
 #include "cave/shaders/forward.frag.h"
 #include "cave/shaders/forward.vert.h"
 #include "cave/shaders/forward_skinned.vert.h"
+#include "cave/shaders/lines.frag.h"
+#include "cave/shaders/lines.vert.h"
+#include "cave/shaders/particles.frag.h"
+#include "cave/shaders/particles.vert.h"
 
 namespace cave {
 
@@ -34,6 +38,12 @@ struct PushConstants {  // 128 bytes, matches forward.vert/frag
     vec4 material;  // metallic, roughness, unlit, alpha cutoff
 };
 static_assert(sizeof(PushConstants) == 128);
+
+struct ParticlePush {  // matches particles.vert
+    mat4 view_projection;
+    vec4 right;
+    vec4 up;
+};
 
 UniqueShaderModule make_shader(VkDevice device, const std::uint32_t* code, std::size_t bytes) {
     VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
@@ -161,25 +171,14 @@ void Renderer::create_pipelines() {
     vk_check(vkCreatePipelineLayout(device, &layout_info, nullptr, &layout), "vkCreatePipelineLayout");
     pipeline_layout_ = UniquePipelineLayout(device, layout);
 
-    for (int skinned = 0; skinned < 2; ++skinned)
-        for (int blended = 0; blended < 2; ++blended) pipelines_[skinned][blended] = create_pipeline(skinned != 0, blended != 0);
-}
-
-UniquePipeline Renderer::create_pipeline(bool skinned, bool blended) {
-    const VkDevice device = gpu_.device();
-    const UniqueShaderModule vert = skinned ? make_shader(device, spirv_forward_skinned_vert, sizeof(spirv_forward_skinned_vert))
-                                            : make_shader(device, spirv_forward_vert, sizeof(spirv_forward_vert));
-    const UniqueShaderModule frag = make_shader(device, spirv_forward_frag, sizeof(spirv_forward_frag));
-    std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
-    stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vert.get(), "main", nullptr};
-    stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, frag.get(), "main", nullptr};
-
-    const std::array<VkVertexInputBindingDescription, 3> bindings{{
+    // Forward: mesh vertices (binding 0), instances (1), and for skinned meshes joints and
+    // weights (2, locations 10 and 11).
+    const std::vector<VkVertexInputBindingDescription> bindings{
         {0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX},
         {1, sizeof(InstanceData), VK_VERTEX_INPUT_RATE_INSTANCE},
         {2, sizeof(SkinVertex), VK_VERTEX_INPUT_RATE_VERTEX},
-    }};
-    const std::array<VkVertexInputAttributeDescription, 12> attributes{{
+    };
+    const std::vector<VkVertexInputAttributeDescription> attributes{
         {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
         {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
         {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
@@ -192,16 +191,61 @@ UniquePipeline Renderer::create_pipeline(bool skinned, bool blended) {
         {9, 1, VK_FORMAT_R32G32B32A32_UINT, offsetof(InstanceData, extra)},
         {10, 2, VK_FORMAT_R16G16B16A16_UINT, offsetof(SkinVertex, joints)},
         {11, 2, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(SkinVertex, weights)},
-    }};
-    VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    // The plain pipeline has no skin stream (binding 2, locations 10 and 11).
-    vertex_input.vertexBindingDescriptionCount = skinned ? 3u : 2u;
-    vertex_input.pVertexBindingDescriptions = bindings.data();
-    vertex_input.vertexAttributeDescriptionCount = skinned ? 12u : 10u;
-    vertex_input.pVertexAttributeDescriptions = attributes.data();
+    };
+    for (int skinned = 0; skinned < 2; ++skinned) {
+        for (int blended = 0; blended < 2; ++blended) {
+            PipelineDesc d;
+            d.vert = skinned ? std::span<const std::uint32_t>(spirv_forward_skinned_vert) : std::span<const std::uint32_t>(spirv_forward_vert);
+            d.frag = spirv_forward_frag;
+            d.bindings.assign(bindings.begin(), bindings.begin() + (skinned ? 3 : 2));
+            d.attributes.assign(attributes.begin(), attributes.begin() + (skinned ? 12 : 10));
+            d.depth_write = blended == 0;
+            d.blend = blended ? PipelineDesc::Blend::alpha : PipelineDesc::Blend::none;
+            pipelines_[skinned][blended] = build_pipeline(d);
+        }
+    }
 
+    PipelineDesc lines;
+    lines.vert = spirv_lines_vert;
+    lines.frag = spirv_lines_frag;
+    lines.bindings = {{0, sizeof(LineVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+    lines.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(LineVertex, position)},
+                        {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(LineVertex, color)}};
+    lines.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+    lines.blend = PipelineDesc::Blend::alpha;
+    lines_pipeline_ = build_pipeline(lines);
+    lines.depth_test = false;
+    lines.depth_write = false;
+    overlay_lines_pipeline_ = build_pipeline(lines);
+
+    PipelineDesc particles;
+    particles.vert = spirv_particles_vert;
+    particles.frag = spirv_particles_frag;
+    particles.bindings = {{0, sizeof(ParticleInstance), VK_VERTEX_INPUT_RATE_INSTANCE}};
+    particles.attributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(ParticleInstance, position_size)},
+                            {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(ParticleInstance, color)}};
+    particles.depth_write = false;
+    particles.blend = PipelineDesc::Blend::alpha;
+    particle_pipelines_[0] = build_pipeline(particles);
+    particles.blend = PipelineDesc::Blend::additive;
+    particle_pipelines_[1] = build_pipeline(particles);
+}
+
+UniquePipeline Renderer::build_pipeline(const PipelineDesc& d) {
+    const VkDevice device = gpu_.device();
+    const UniqueShaderModule vert = make_shader(device, d.vert.data(), d.vert.size_bytes());
+    const UniqueShaderModule frag = make_shader(device, d.frag.data(), d.frag.size_bytes());
+    std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
+    stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vert.get(), "main", nullptr};
+    stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, frag.get(), "main", nullptr};
+
+    VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vertex_input.vertexBindingDescriptionCount = static_cast<std::uint32_t>(d.bindings.size());
+    vertex_input.pVertexBindingDescriptions = d.bindings.data();
+    vertex_input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(d.attributes.size());
+    vertex_input.pVertexAttributeDescriptions = d.attributes.data();
     VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    assembly.topology = d.topology;
     VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
     viewport.viewportCount = 1;
     viewport.scissorCount = 1;
@@ -211,11 +255,22 @@ UniquePipeline Renderer::create_pipeline(bool skinned, bool blended) {
     VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
     VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    depth.depthTestEnable = VK_TRUE;
-    depth.depthWriteEnable = VK_TRUE;
+    depth.depthTestEnable = d.depth_test ? VK_TRUE : VK_FALSE;
+    depth.depthWriteEnable = d.depth_write ? VK_TRUE : VK_FALSE;
     depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
     VkPipelineColorBlendAttachmentState blend_attachment{};
     blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+    if (d.blend != PipelineDesc::Blend::none) {
+        // "over" for alpha; additive (glowing fire) adds colour scaled by alpha.
+        blend_attachment.blendEnable = VK_TRUE;
+        blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+        blend_attachment.dstColorBlendFactor =
+            d.blend == PipelineDesc::Blend::alpha ? VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA : VK_BLEND_FACTOR_ONE;
+        blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
+        blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
+    }
     VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     blend.attachmentCount = 1;
     blend.pAttachments = &blend_attachment;
@@ -244,18 +299,6 @@ UniquePipeline Renderer::create_pipeline(bool skinned, bool blended) {
     info.pColorBlendState = &blend;
     info.pDynamicState = &dynamic;
     info.layout = pipeline_layout_.get();
-
-    if (blended) {
-        // Alpha "over", depth tested but not written.
-        blend_attachment.blendEnable = VK_TRUE;
-        blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-        blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
-        blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-        blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
-        depth.depthWriteEnable = VK_FALSE;
-    }
     VkPipeline pipeline = VK_NULL_HANDLE;
     vk_check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateGraphicsPipelines");
     return UniquePipeline(device, pipeline);
@@ -346,6 +389,13 @@ void Renderer::write_lights(Slot& slot, const DrawList& draws) {
     slot.lights.write(&block, sizeof block);
 }
 
+void Renderer::upload_per_frame(GpuBuffer& buffer, const void* data, VkDeviceSize bytes, VkBufferUsageFlags usage) {
+    if (bytes > buffer.size() || !buffer) {
+        buffer = GpuBuffer(gpu_, std::max<VkDeviceSize>({bytes, buffer.size() * 2, 256}), usage, true);
+    }
+    if (data && bytes > 0) buffer.write(data, bytes);
+}
+
 void Renderer::write_joints(Slot& slot, const DrawList& draws) {
     if (draws.joint_matrices.empty()) return;
     const VkDeviceSize bytes = draws.joint_matrices.size() * sizeof(mat4);
@@ -369,13 +419,18 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
     FrameStats stats;
     stats.views = static_cast<std::uint32_t>(views.size());
 
-    // Per-frame instance data; grow the slot's buffer when needed (the old one may still be
-    // read by nothing: this slot's previous frame has retired, so free it now).
-    const VkDeviceSize bytes = std::max<VkDeviceSize>(draws.instances.size() * sizeof(InstanceData), sizeof(InstanceData));
-    if (bytes > slot.instances.size()) {
-        slot.instances = GpuBuffer(gpu_, std::max(bytes, slot.instances.size() * 2), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+    upload_per_frame(slot.instances, draws.instances.data(), draws.instances.size() * sizeof(InstanceData), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    upload_per_frame(slot.lines, nullptr, (draws.lines.size() + draws.overlay_lines.size()) * sizeof(LineVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    if (!draws.lines.empty()) slot.lines.write(draws.lines.data(), draws.lines.size() * sizeof(LineVertex));
+    if (!draws.overlay_lines.empty()) {
+        slot.lines.write(draws.overlay_lines.data(), draws.overlay_lines.size() * sizeof(LineVertex), draws.lines.size() * sizeof(LineVertex));
     }
-    if (!draws.instances.empty()) slot.instances.write(draws.instances.data(), draws.instances.size() * sizeof(InstanceData));
+    const std::size_t alpha_particles = draws.particles[0].size(), additive_particles = draws.particles[1].size();
+    upload_per_frame(slot.particles, nullptr, (alpha_particles + additive_particles) * sizeof(ParticleInstance), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    if (alpha_particles) slot.particles.write(draws.particles[0].data(), alpha_particles * sizeof(ParticleInstance));
+    if (additive_particles) {
+        slot.particles.write(draws.particles[1].data(), additive_particles * sizeof(ParticleInstance), alpha_particles * sizeof(ParticleInstance));
+    }
     write_lights(slot, draws);
     write_joints(slot, draws);
 
@@ -468,6 +523,49 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
             }
             ++stats.draw_calls;
             stats.triangles += std::uint64_t{prim.count / 3} * b.instance_count;
+        }
+
+        // Debug lines (depth tested, then on top), then particles (alpha, then additive).
+        const VkBuffer lines = slot.lines.get();
+        const auto line_count = static_cast<std::uint32_t>(draws.lines.size());
+        const auto overlay_count = static_cast<std::uint32_t>(draws.overlay_lines.size());
+        if (line_count + overlay_count > 0) {
+            vkCmdBindVertexBuffers(cmd, 0, 1, &lines, &zero);
+            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+            vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(mat4),
+                               &push.view_projection);
+            if (line_count) {
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lines_pipeline_.get());
+                vkCmdDraw(cmd, line_count, 1, 0, 0);
+            }
+            if (overlay_count) {
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, overlay_lines_pipeline_.get());
+                vkCmdDraw(cmd, overlay_count, 1, line_count, 0);
+            }
+            stats.draw_calls += (line_count ? 1u : 0u) + (overlay_count ? 1u : 0u);
+        }
+        const auto alpha_count = static_cast<std::uint32_t>(draws.particles[0].size());
+        const auto additive_count = static_cast<std::uint32_t>(draws.particles[1].size());
+        if (alpha_count + additive_count > 0) {
+            // The view's right and up axes in world space: rows of the view rotation.
+            ParticlePush p{};
+            p.view_projection = push.view_projection;
+            p.right = vec4(view.view[0][0], view.view[1][0], view.view[2][0], 0.0f);
+            p.up = vec4(view.view[0][1], view.view[1][1], view.view[2][1], 0.0f);
+            const VkBuffer particles = slot.particles.get();
+            vkCmdBindVertexBuffers(cmd, 0, 1, &particles, &zero);
+            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+            vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof p, &p);
+            if (alpha_count) {
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, particle_pipelines_[0].get());
+                vkCmdDraw(cmd, 6, alpha_count, 0, 0);
+            }
+            if (additive_count) {
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, particle_pipelines_[1].get());
+                vkCmdDraw(cmd, 6, additive_count, 0, alpha_count);
+            }
+            stats.draw_calls += (alpha_count ? 1u : 0u) + (additive_count ? 1u : 0u);
+            stats.triangles += 2ull * (alpha_count + additive_count);
         }
     }
     vkCmdEndRendering(cmd);

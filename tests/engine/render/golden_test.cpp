@@ -225,6 +225,49 @@ TEST_F(Golden, AlphaBlendedQuads) {
     expect_golden(render(std::span<const RenderView>(&v, 1)), "alpha_blend");
 }
 
+// Debug lines (an aim ray, depth tested; axes on top) and billboard particles: additive
+// fire over alpha-blended smoke, facing the camera.
+TEST_F(Golden, LinesAndParticles) {
+    object(mesh(make_plane(6, 6)), material(vec4(0.5f, 0.5f, 0.5f, 1)), {0, 0, 0});
+    object(mesh(make_cube(0.5f)), material(vec4(0.3f, 0.3f, 0.8f, 1)), {0.8f, 0.25f, -0.5f});
+    sun({-60, 30, 0});
+    const Entity overlay = world_.create();
+    world_.add<Transform>(overlay);
+    DebugLines ray;
+    ray.segments.push_back({vec3(-1.5f, 1.0f, 1.0f), vec3(1.2f, 0.2f, -1.5f), vec4(1, 1, 0, 1)});  // passes behind the cube
+    world_.add<DebugLines>(overlay, ray);
+    const Entity axes = world_.create();
+    world_.add<Transform>(axes, vec3(-1.5f, 0.0f, 0.5f));
+    DebugLines gizmo;
+    gizmo.depth_test = false;
+    gizmo.segments = {{vec3(0), vec3(0.5f, 0, 0), vec4(1, 0, 0, 1)}, {vec3(0), vec3(0, 0.5f, 0), vec4(0, 1, 0, 1)},
+                      {vec3(0), vec3(0, 0, 0.5f), vec4(0, 0, 1, 1)}};
+    world_.add<DebugLines>(axes, gizmo);
+    const Entity smoke = world_.create();
+    ParticleSystem smoke_particles;
+    for (int i = 0; i < 12; ++i) {
+        const float t = static_cast<float>(i) / 11.0f;
+        smoke_particles.particles.push_back({vec3(-0.3f + 0.2f * std::sin(t * 6.0f), 0.6f + 1.4f * t, -0.8f), 0.5f + 0.6f * t, vec4(0.2f, 0.2f, 0.22f, 0.5f)});
+    }
+    world_.add<ParticleSystem>(smoke, smoke_particles);
+    const Entity fire = world_.create();
+    ParticleSystem fire_particles;
+    fire_particles.blend = ParticleBlend::additive;
+    for (int i = 0; i < 20; ++i) {
+        const float a = static_cast<float>(i) * 2.4f;
+        fire_particles.particles.push_back({vec3(-0.3f + 0.15f * std::cos(a), 0.15f + 0.03f * static_cast<float>(i), -0.8f + 0.15f * std::sin(a)),
+                                            0.35f, vec4(1.0f, 0.45f, 0.1f, 0.6f)});
+    }
+    world_.add<ParticleSystem>(fire, fire_particles);
+    const RenderView v = eye_view({0, 1.0f, 2.5f}, 0.0f, {0, 0, width, height}, 60.0f);
+    const ImageRgba8 image = render(std::span<const RenderView>(&v, 1));
+    EXPECT_EQ(draws_.lines.size(), 2u);
+    EXPECT_EQ(draws_.overlay_lines.size(), 6u);
+    EXPECT_EQ(draws_.particles[0].size(), 12u);
+    EXPECT_EQ(draws_.particles[1].size(), 20u);
+    expect_golden(image, "lines_and_particles");
+}
+
 // The paper's CAVE layout scaled by 1/8: 384x96 output, three 96x96 views looking left,
 // ahead and right with 90-degree fields of view, 16-pixel black stripes on both sides.
 TEST_F(Golden, ThreeViewStripWithBlackStripes) {

@@ -18,6 +18,15 @@ struct InstanceData {  // matches forward_interface.glsl's per-instance attribut
 };
 static_assert(sizeof(InstanceData) == 96);
 
+struct LineVertex {  // matches lines.vert
+    vec3 position;
+    vec4 color;
+};
+struct ParticleInstance {  // matches particles.vert
+    vec4 position_size;  // xyz, w: size
+    vec4 color;
+};
+
 struct DrawBatch {
     MeshHandle mesh;
     std::uint32_t primitive = 0;
@@ -39,6 +48,9 @@ struct DrawList {
     std::vector<InstanceData> instances;
     std::vector<DrawBatch> batches;
     std::vector<mat4> joint_matrices;  // palettes of all skinned instances, back to back
+    std::vector<LineVertex> lines;          // pairs, depth tested
+    std::vector<LineVertex> overlay_lines;  // pairs, drawn on top
+    std::vector<ParticleInstance> particles[2];  // [ParticleBlend], in emission order
     LightData lights;
     std::uint64_t triangles = 0;  // per view, instances included
     Aabb bounds;                  // world bounds of everything drawn
@@ -46,7 +58,8 @@ struct DrawList {
     void clear();
 };
 
-// Gathers MeshRenderer (skinned with SkinnedMesh) and MeshInstances entities (with their world transforms: call
+// Gathers MeshRenderer (skinned with SkinnedMesh), MeshInstances, DebugLines and
+// ParticleSystem entities (with their world transforms: call
 // update_world_transforms first) and Light entities.
 void build_draw_list(World& world, const AssetStore& assets, DrawList& out);
 

@@ -68,6 +68,8 @@ private:
         GpuBuffer lights;
         VkDescriptorSet lights_set = VK_NULL_HANDLE;
         GpuBuffer joints;  // storage buffer: the frame's joint palettes
+        GpuBuffer lines;
+        GpuBuffer particles;
         VkDescriptorSet joints_set = VK_NULL_HANDLE;
         std::vector<std::function<void()>> deletions;  // run at retire()
     };
@@ -75,8 +77,21 @@ private:
     const std::vector<GpuPrimitive>& gpu_mesh(MeshHandle mesh);
     VkDescriptorSet texture_set(TextureHandle texture);
     VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
+    struct PipelineDesc {
+        enum class Blend { none, alpha, additive };
+        std::span<const std::uint32_t> vert;
+        std::span<const std::uint32_t> frag;
+        std::vector<VkVertexInputBindingDescription> bindings;
+        std::vector<VkVertexInputAttributeDescription> attributes;
+        VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+        bool depth_test = true;
+        bool depth_write = true;
+        Blend blend = Blend::none;
+    };
     void create_pipelines();
-    UniquePipeline create_pipeline(bool skinned, bool blended);
+    UniquePipeline build_pipeline(const PipelineDesc& desc);
+    // Makes `buffer` hold at least `bytes` (this slot's last frame has retired) and fills it.
+    void upload_per_frame(GpuBuffer& buffer, const void* data, VkDeviceSize bytes, VkBufferUsageFlags usage);
     void write_joints(Slot& slot, const DrawList& draws);
     void write_lights(Slot& slot, const DrawList& draws);
 
@@ -95,6 +110,9 @@ private:
     std::vector<UniqueDescriptorPool> pools_;
     UniquePipelineLayout pipeline_layout_;
     UniquePipeline pipelines_[2][2];  // [skinned][blended]
+    UniquePipeline lines_pipeline_;
+    UniquePipeline overlay_lines_pipeline_;
+    UniquePipeline particle_pipelines_[2];  // [ParticleBlend]
 };
 
 }  // namespace cave

@@ -47,6 +47,31 @@ struct MeshInstances {
     std::vector<MeshInstance> instances;
 };
 
+// Line segments drawn unlit, for debugging and instructor overlays (aim rays, the
+// navigation graph). Points are in the entity's space.
+struct LineSegment {
+    vec3 a{0.0f};
+    vec3 b{0.0f};
+    vec4 color{1.0f};
+};
+struct DebugLines {
+    std::vector<LineSegment> segments;
+    bool depth_test = true;  // false: always on top
+};
+
+// Camera-facing sprites (fire, smoke, extinguisher spray). The simulation that moves
+// them lives elsewhere; this is what the renderer draws. Positions are in world space.
+struct Particle {
+    vec3 position{0.0f};
+    float size = 0.1f;  // world-space edge length of the sprite
+    vec4 color{1.0f};   // alpha fades the sprite
+};
+enum class ParticleBlend { alpha, additive };
+struct ParticleSystem {
+    std::vector<Particle> particles;
+    ParticleBlend blend = ParticleBlend::alpha;
+};
+
 struct Light {
     enum class Type { directional, point, spot };
     Type type = Type::directional;
