@@ -49,6 +49,11 @@ cave_test(test_render_gpu
   DEPS cave::render LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_render_gpu PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# The window target under a private Xvfb.
+cave_test(test_render_window
+  SOURCES engine/render/window_test.cpp
+  DEPS cave::render glfw LABELS unit LOADS_VULKAN)
+
 cave_test(test_game
   SOURCES game/demo_session_test.cpp game/cli_test.cpp
   DEPS cave_game LABELS unit LOADS_VULKAN)

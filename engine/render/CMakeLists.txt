@@ -1,4 +1,5 @@
 find_package(Vulkan REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
@@ -12,5 +13,6 @@ cave_module(render
     src/renderer.cpp
     src/offscreen.cpp
     src/scene_camera.cpp
+    src/window.cpp
   PUBLIC_DEPS cave::scene Vulkan::Vulkan
-  PRIVATE_DEPS cave_shaders PkgConfig::STB)
+  PRIVATE_DEPS cave_shaders PkgConfig::STB glfw)

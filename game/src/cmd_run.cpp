@@ -33,6 +33,9 @@ options:
   --size WxH         frame size in pixels (default 960x540)
   --camera NAME      camera entity to look through (default: the primary camera)
   --no-render        simulate only: no frames, no Vulkan
+  --window           show the session in a window, in real time, until it is closed
+                     (or for --frames/--seconds when given); needs a display
+  --no-vsync         in a window: present as fast as possible
   --gpu NAME         Vulkan device whose name contains NAME (default: $CAVE_GPU or automatic)
   --validation       enable the Vulkan validation layers (also CAVE_VALIDATION=1)
   --content DIR      content folder (default: found next to the program)
@@ -43,7 +46,7 @@ options:
 
 int cmd_run(const std::vector<std::string>& argv) {
     const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu"},
-                                {"help", "json", "no-render", "validation"},
+                                {"help", "json", "no-render", "validation", "window", "no-vsync"},
                                 0});
     if (args.flag("help")) {
         std::cout << run_usage;
@@ -54,8 +57,11 @@ int cmd_run(const std::vector<std::string>& argv) {
     config.scene = args.value_or("scene", (content / "scenes" / "demo.json").string());
     config.fps = args.number_or("fps", 30.0, 1.0, 1000.0);
     if (args.value("seconds") && args.value("frames")) throw cli::UsageError("give --frames or --seconds, not both");
+    const bool window = args.flag("window");
+    if (window && args.flag("no-render")) throw cli::UsageError("--window and --no-render exclude each other");
+    // Headless runs default to 150 frames; a window runs until closed unless told otherwise.
     config.seconds = args.value("seconds") ? args.number_or("seconds", 5.0, 0.0, 86400.0)
-                                           : static_cast<double>(args.integer_or("frames", 150, 0, 10'000'000)) / config.fps;
+                                           : static_cast<double>(args.integer_or("frames", window ? 0 : 150, 0, 10'000'000)) / config.fps;
     config.clock.step = seconds_to_ns(args.number_or("step-ms", 10.0, 0.1, 1000.0) * 1e-3);
     config.seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
     config.threads = static_cast<unsigned>(args.integer_or("threads", 0, 0, 256));
@@ -67,6 +73,9 @@ int cmd_run(const std::vector<std::string>& argv) {
         render.out_dir = out_dir;
         render.gpu = gpu_options(args);
         render.camera = args.value_or("camera", "");
+        render.window = window;
+        render.vsync = !args.flag("no-vsync");
+        if (window && !args.value("size")) std::tie(render.width, render.height) = std::pair<std::uint32_t, std::uint32_t>{1280, 720};
         config.render = render;
     }
 
@@ -113,8 +122,12 @@ int cmd_run(const std::vector<std::string>& argv) {
                   << r.threads << " threads, seed " << config.seed << "\n"
                   << "  state hash " << hex64(r.state_hash) << "\n";
         if (config.render) {
-            std::cout << "  rendered " << r.images_written << " frames of " << config.render->width << "x" << config.render->height
-                      << " on " << r.gpu_name << " to " << (out_dir / "frame_*.png").string() << "\n";
+            if (config.render->window) {
+                std::cout << "  presented " << r.images_written << " frames in a window on " << r.gpu_name << "\n";
+            } else {
+                std::cout << "  rendered " << r.images_written << " frames of " << config.render->width << "x" << config.render->height
+                          << " on " << r.gpu_name << " to " << (out_dir / "frame_*.png").string() << "\n";
+            }
         }
         std::cout << "  wrote " << (out_dir / "summary.json").string() << "\n";
     }

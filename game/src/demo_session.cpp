@@ -5,17 +5,44 @@
 #include <cstdio>
 
 #include "cave/render/scene_camera.hpp"
+#include "cave/render/window.hpp"
 #include "cave/scene/scene_systems.hpp"
 #include "cave/scene/transform.hpp"
 
 namespace cave {
 
 struct DemoSession::Presentation {
+    // Headless: offscreen images read back to PNG.
     Presentation(const RenderSettings& settings, const AssetStore& assets)
-        : gpu(settings.gpu), renderer(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2), target(gpu, renderer, settings.width, settings.height) {}
+        : gpu(settings.gpu), renderer(std::make_unique<Renderer>(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2)),
+          target(std::make_unique<OffscreenTarget>(gpu, *renderer, settings.width, settings.height)) {}
+    // Windowed: GLFW first (the instance needs its extensions), then the swapchain's format.
+    Presentation(const RenderSettings& settings, const AssetStore& assets, std::unique_ptr<GlfwLibrary> library)
+        : glfw(std::move(library)), gpu(window_gpu_options(settings.gpu)) {
+        WindowOptions options;
+        options.width = settings.width;
+        options.height = settings.height;
+        options.vsync = settings.vsync;
+        options.title = "cave";
+        window = std::make_unique<Window>(gpu, options);
+        renderer = std::make_unique<Renderer>(gpu, assets, window->color_format(), 2);
+    }
+    ~Presentation() {
+        gpu.wait_idle();
+        target.reset();
+        renderer.reset();
+        window.reset();
+    }
+    static GpuOptions window_gpu_options(GpuOptions o) {
+        o.instance_extensions = GlfwLibrary::required_instance_extensions();
+        o.want_swapchain = true;
+        return o;
+    }
+    std::unique_ptr<GlfwLibrary> glfw;
     GpuContext gpu;
-    Renderer renderer;
-    OffscreenTarget target;
+    std::unique_ptr<Window> window;
+    std::unique_ptr<Renderer> renderer;
+    std::unique_ptr<OffscreenTarget> target;
     DrawList draws;
     std::uint64_t written = 0;
 };
@@ -29,10 +56,13 @@ DemoSession::DemoSession(SessionConfig config)
     add_scene_systems(schedule_, assets_);
     scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
     update_world_transforms(world_);
-    if (config_.render) {
+    if (config_.render && config_.render->window) {
+        presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
+        schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
+    } else if (config_.render) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_);
         std::filesystem::create_directories(config_.render->out_dir);
-        presentation_->target.set_sink([this](std::uint64_t frame, const ImageRgba8& image) {
+        presentation_->target->set_sink([this](std::uint64_t frame, const ImageRgba8& image) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%05llu.png", static_cast<unsigned long long>(frame));
             write_png(config_.render->out_dir / name, image);
@@ -45,11 +75,48 @@ DemoSession::DemoSession(SessionConfig config)
 void DemoSession::present() {
     Presentation& p = *presentation_;
     build_draw_list(world_, assets_, p.draws);
-    const RenderView view = choose_view(world_, p.draws, {0, 0, p.target.width(), p.target.height()}, config_.render->camera);
-    p.target.submit(p.draws, std::span<const RenderView>(&view, 1));
+    if (p.window) {
+        p.window->draw(*p.renderer, p.draws, [&](VkExtent2D size) {
+            return std::vector<RenderView>{choose_view(world_, p.draws, {0, 0, size.width, size.height}, config_.render->camera)};
+        });
+        return;
+    }
+    const RenderView view = choose_view(world_, p.draws, {0, 0, p.target->width(), p.target->height()}, config_.render->camera);
+    p.target->submit(p.draws, std::span<const RenderView>(&view, 1));
+}
+
+SessionResult DemoSession::run_windowed() {
+    Window& window = *presentation_->window;
+    // Real time: the catch-up limit matters here (a stalled window must not spiral).
+    FixedStepClock clock(config_.clock);
+    const SteadyTimeSource time;
+    const auto frame_limit = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));
+    std::uint64_t frames = 0;
+    Nanoseconds last = time.now();
+    while (!window.should_close() && (frame_limit == 0 || frames < frame_limit)) {
+        window.poll_events();
+        const Nanoseconds now = time.now();
+        schedule_.run_frame(world_, clock, now - last, &jobs_);
+        last = now;
+        ++frames;
+    }
+    SessionResult r;
+    r.scene_name = scene_.name;
+    r.entities = world_.entity_count();
+    r.frames = frames;
+    r.fixed_steps = clock.steps_taken();
+    r.simulated_seconds = ns_to_seconds(clock.simulation_time());
+    r.dropped_seconds = ns_to_seconds(clock.dropped_time());
+    r.threads = jobs_.thread_count();
+    r.state_hash = hash_scene_state(world_);
+    r.images_written = window.frames_presented();
+    r.gpu_name = presentation_->gpu.device_name();
+    r.validation_errors = presentation_->gpu.validation_errors();
+    return r;
 }
 
 SessionResult DemoSession::run() {
+    if (presentation_ && presentation_->window) return run_windowed();
     // A manual clock is not real time: there is no spiral of death to guard against, so
     // every frame may run all the steps its duration holds (a 10 Hz run loses nothing).
     FixedStepConfig clock_config = config_.clock;
@@ -75,7 +142,7 @@ SessionResult DemoSession::run() {
     r.threads = jobs_.thread_count();
     r.state_hash = hash_scene_state(world_);
     if (presentation_) {
-        presentation_->target.finish();
+        presentation_->target->finish();
         r.images_written = presentation_->written;
         r.gpu_name = presentation_->gpu.device_name();
         r.validation_errors = presentation_->gpu.validation_errors();

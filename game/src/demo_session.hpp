@@ -27,11 +27,13 @@ struct RenderSettings {
     std::filesystem::path out_dir;  // frame_00000.png, frame_00001.png, ...
     GpuOptions gpu;
     std::string camera;             // empty: the scene's primary camera
+    bool window = false;            // a GLFW window in real time instead of PNG frames
+    bool vsync = true;
 };
 
 struct SessionConfig {
     std::filesystem::path scene;
-    double seconds = 5.0;      // simulated duration
+    double seconds = 5.0;      // simulated duration (in a window: 0 runs until it is closed)
     double fps = 60.0;         // presentation rate of the frames
     unsigned threads = 0;      // 0: hardware concurrency
     std::uint64_t seed = 1;
@@ -65,6 +67,7 @@ public:
 private:
     struct Presentation;  // the renderer and its target, when rendering
     void present();
+    SessionResult run_windowed();
 
     SessionConfig config_;
     JobSystem jobs_;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "test_paths.hpp"
+#include "xvfb.hpp"
 
 namespace {
 
@@ -125,4 +126,18 @@ TEST(Cli, RenderErrorsForMissingAssetsAndCameras) {
     r = run_cave("render --scene x.gltf --out y.png --size 0x10");
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("--size expects WIDTHxHEIGHT"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RunInAWindowUnderXvfb) {
+    cave::test::Xvfb display;
+    const auto out = cave::test::output_dir("cli_window");
+    const Result r = run_cave("run --window --frames 4 --size 160x120 --validation --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("presented 4 frames in a window"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RunInAWindowWithoutADisplayIsAClearError) {
+    const Result r = run_cave("run --window --frames 1", true, "DISPLAY= ");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("DISPLAY is not set"), std::string::npos) << r.output;
 }

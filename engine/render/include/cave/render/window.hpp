@@ -1,0 +1,97 @@
+#pragma once
+// Rendering into a GLFW window through a Vulkan swapchain.
+//
+// The same Renderer::record draws here as in OffscreenTarget. The swapchain is rebuilt
+// when the window is resized or the surface goes out of date; a minimised window (zero
+// framebuffer size) renders nothing and costs no GPU time. Frames in flight: 2, each with
+// its own fence, command buffer and acquire semaphore; a render-finished semaphore per
+// swapchain image, so presentation never waits on a semaphore still in use.
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cave/render/renderer.hpp"
+
+struct GLFWwindow;
+
+namespace cave {
+
+// GLFW, initialised once for the process (it is process-global by design).
+class GlfwLibrary {
+public:
+    GlfwLibrary();  // throws RenderError without a display ("is DISPLAY set? run under Xvfb")
+    ~GlfwLibrary();
+    GlfwLibrary(const GlfwLibrary&) = delete;
+    GlfwLibrary& operator=(const GlfwLibrary&) = delete;
+    // The instance extensions a window surface needs.
+    static std::vector<std::string> required_instance_extensions();
+};
+
+struct WindowOptions {
+    std::uint32_t width = 1280;
+    std::uint32_t height = 720;
+    std::string title = "cave";
+    bool vsync = true;  // FIFO; off: MAILBOX if offered, else IMMEDIATE
+    bool resizable = true;
+};
+
+class Window {
+public:
+    // `gpu` must have been created with GlfwLibrary::required_instance_extensions() and
+    // want_swapchain.
+    Window(GpuContext& gpu, const WindowOptions& options);
+    ~Window();
+    Window(const Window&) = delete;
+    Window& operator=(const Window&) = delete;
+
+    GLFWwindow* handle() const { return window_; }
+    VkFormat color_format() const { return format_.format; }
+    bool should_close() const;
+    void request_close();
+    void poll_events();
+    // Current framebuffer size in pixels (0 x 0 while minimised).
+    VkExtent2D framebuffer_size() const;
+
+    // Draws and presents a frame with `renderer` (created with color_format()); `views`
+    // gets the swapchain's size and returns the views to draw. Returns false when nothing
+    // was drawn (minimised, or the swapchain was rebuilt and the frame skipped).
+    using ViewsForSize = std::function<std::vector<RenderView>(VkExtent2D)>;
+    bool draw(Renderer& renderer, const DrawList& draws, const ViewsForSize& views);
+
+    std::uint64_t frames_presented() const { return presented_; }
+    std::uint32_t swapchain_rebuilds() const { return rebuilds_; }
+    VkExtent2D swapchain_extent() const { return extent_; }
+    VkPresentModeKHR present_mode() const { return present_mode_; }
+
+private:
+    struct Frame {
+        VkCommandBuffer cmd = VK_NULL_HANDLE;
+        UniqueFence in_flight;
+        UniqueSemaphore image_available;
+    };
+    void create_swapchain();
+    void destroy_swapchain();
+
+    GpuContext& gpu_;
+    WindowOptions options_;
+    GLFWwindow* window_ = nullptr;
+    VkSurfaceKHR surface_ = VK_NULL_HANDLE;
+    VkSurfaceFormatKHR format_{};
+    VkPresentModeKHR present_mode_ = VK_PRESENT_MODE_FIFO_KHR;
+    VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
+    VkExtent2D extent_{0, 0};
+    std::vector<VkImage> images_;
+    std::vector<UniqueImageView> views_;
+    std::vector<UniqueSemaphore> render_finished_;  // one per swapchain image
+    GpuImage depth_;
+    UniqueCommandPool pool_;
+    std::vector<Frame> frames_;
+    std::uint32_t frame_index_ = 0;
+    std::uint64_t presented_ = 0;
+    std::uint32_t rebuilds_ = 0;
+    bool resized_ = false;
+};
+
+}  // namespace cave

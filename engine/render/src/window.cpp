@@ -1,0 +1,266 @@
+#include "cave/render/window.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+
+#include "cave/core/log.hpp"
+
+namespace cave {
+
+namespace {
+constexpr std::uint32_t frames_in_flight = 2;
+std::string g_glfw_error;
+
+void on_glfw_error(int code, const char* text) {
+    g_glfw_error = std::string(text ? text : "unknown") + " (GLFW error " + std::to_string(code) + ")";
+}
+}  // namespace
+
+GlfwLibrary::GlfwLibrary() {
+    glfwSetErrorCallback(on_glfw_error);
+    if (!glfwInit()) {
+        const char* display = std::getenv("DISPLAY");
+        throw RenderError("cannot open a window: " + g_glfw_error +
+                          (display && *display ? "" : "; DISPLAY is not set (run under Xvfb, or use headless rendering)"));
+    }
+    if (!glfwVulkanSupported()) {
+        glfwTerminate();
+        throw RenderError("GLFW finds no Vulkan loader/driver for windows (install mesa-vulkan-drivers)");
+    }
+}
+
+GlfwLibrary::~GlfwLibrary() { glfwTerminate(); }
+
+std::vector<std::string> GlfwLibrary::required_instance_extensions() {
+    std::uint32_t count = 0;
+    const char** names = glfwGetRequiredInstanceExtensions(&count);
+    std::vector<std::string> out;
+    for (std::uint32_t i = 0; i < count; ++i) out.emplace_back(names[i]);
+    return out;
+}
+
+Window::Window(GpuContext& gpu, const WindowOptions& options) : gpu_(gpu), options_(options) {
+    glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+    glfwWindowHint(GLFW_RESIZABLE, options.resizable ? GLFW_TRUE : GLFW_FALSE);
+    window_ = glfwCreateWindow(static_cast<int>(options.width), static_cast<int>(options.height), options.title.c_str(), nullptr, nullptr);
+    if (!window_) throw RenderError("cannot create a window: " + g_glfw_error);
+    glfwSetWindowUserPointer(window_, this);
+    glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int, int) { static_cast<Window*>(glfwGetWindowUserPointer(w))->resized_ = true; });
+    if (glfwCreateWindowSurface(gpu.instance(), window_, nullptr, &surface_) != VK_SUCCESS) {
+        glfwDestroyWindow(window_);
+        throw RenderError("cannot create a Vulkan surface for the window: " + g_glfw_error);
+    }
+    VkBool32 supported = VK_FALSE;
+    vkGetPhysicalDeviceSurfaceSupportKHR(gpu.physical_device(), gpu.queue_family(), surface_, &supported);
+    if (!supported) {
+        vkDestroySurfaceKHR(gpu.instance(), surface_, nullptr);
+        glfwDestroyWindow(window_);
+        throw RenderError(gpu.device_name() + " cannot present to this window");
+    }
+
+    // sRGB BGRA or RGBA, the renderer writes linear colour into an sRGB target.
+    std::uint32_t count = 0;
+    vkGetPhysicalDeviceSurfaceFormatsKHR(gpu.physical_device(), surface_, &count, nullptr);
+    std::vector<VkSurfaceFormatKHR> formats(count);
+    vkGetPhysicalDeviceSurfaceFormatsKHR(gpu.physical_device(), surface_, &count, formats.data());
+    format_ = formats.empty() ? VkSurfaceFormatKHR{VK_FORMAT_B8G8R8A8_SRGB, VK_COLOR_SPACE_SRGB_NONLINEAR_KHR} : formats[0];
+    for (const auto& f : formats) {
+        if ((f.format == VK_FORMAT_B8G8R8A8_SRGB || f.format == VK_FORMAT_R8G8B8A8_SRGB) && f.colorSpace == VK_COLOR_SPACE_SRGB_NONLINEAR_KHR) {
+            format_ = f;
+            break;
+        }
+    }
+    vkGetPhysicalDeviceSurfacePresentModesKHR(gpu.physical_device(), surface_, &count, nullptr);
+    std::vector<VkPresentModeKHR> modes(count);
+    vkGetPhysicalDeviceSurfacePresentModesKHR(gpu.physical_device(), surface_, &count, modes.data());
+    present_mode_ = VK_PRESENT_MODE_FIFO_KHR;  // always available: vsync
+    if (!options.vsync) {
+        auto has = [&](VkPresentModeKHR m) { return std::find(modes.begin(), modes.end(), m) != modes.end(); };
+        if (has(VK_PRESENT_MODE_MAILBOX_KHR)) present_mode_ = VK_PRESENT_MODE_MAILBOX_KHR;
+        else if (has(VK_PRESENT_MODE_IMMEDIATE_KHR)) present_mode_ = VK_PRESENT_MODE_IMMEDIATE_KHR;
+    }
+
+    VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pool_info.queueFamilyIndex = gpu.queue_family();
+    VkCommandPool pool = VK_NULL_HANDLE;
+    vk_check(vkCreateCommandPool(gpu.device(), &pool_info, nullptr, &pool), "vkCreateCommandPool");
+    pool_ = UniqueCommandPool(gpu.device(), pool);
+    frames_.resize(frames_in_flight);
+    for (auto& f : frames_) {
+        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        alloc.commandPool = pool;
+        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        alloc.commandBufferCount = 1;
+        vk_check(vkAllocateCommandBuffers(gpu.device(), &alloc, &f.cmd), "vkAllocateCommandBuffers");
+        VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        fence.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+        VkFence fh = VK_NULL_HANDLE;
+        vk_check(vkCreateFence(gpu.device(), &fence, nullptr, &fh), "vkCreateFence");
+        f.in_flight = UniqueFence(gpu.device(), fh);
+        VkSemaphoreCreateInfo sem{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+        VkSemaphore sh = VK_NULL_HANDLE;
+        vk_check(vkCreateSemaphore(gpu.device(), &sem, nullptr, &sh), "vkCreateSemaphore");
+        f.image_available = UniqueSemaphore(gpu.device(), sh);
+    }
+    create_swapchain();
+}
+
+Window::~Window() {
+    gpu_.wait_idle();
+    frames_.clear();
+    destroy_swapchain();
+    if (surface_) vkDestroySurfaceKHR(gpu_.instance(), surface_, nullptr);
+    if (window_) glfwDestroyWindow(window_);
+}
+
+bool Window::should_close() const { return glfwWindowShouldClose(window_) != 0; }
+void Window::request_close() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
+void Window::poll_events() { glfwPollEvents(); }
+
+VkExtent2D Window::framebuffer_size() const {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    return {static_cast<std::uint32_t>(std::max(w, 0)), static_cast<std::uint32_t>(std::max(h, 0))};
+}
+
+void Window::destroy_swapchain() {
+    render_finished_.clear();
+    views_.clear();
+    depth_ = GpuImage{};
+    if (swapchain_) vkDestroySwapchainKHR(gpu_.device(), swapchain_, nullptr);
+    swapchain_ = VK_NULL_HANDLE;
+    images_.clear();
+}
+
+void Window::create_swapchain() {
+    gpu_.wait_idle();
+    destroy_swapchain();
+    VkSurfaceCapabilitiesKHR caps;
+    vk_check(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(gpu_.physical_device(), surface_, &caps), "vkGetPhysicalDeviceSurfaceCapabilitiesKHR");
+    const VkExtent2D fb = framebuffer_size();
+    extent_ = caps.currentExtent.width != 0xFFFFFFFFu ? caps.currentExtent : fb;
+    extent_.width = std::clamp(extent_.width, caps.minImageExtent.width, caps.maxImageExtent.width);
+    extent_.height = std::clamp(extent_.height, caps.minImageExtent.height, caps.maxImageExtent.height);
+    if (extent_.width == 0 || extent_.height == 0) return;  // minimised: try again later
+
+    std::uint32_t image_count = std::max(caps.minImageCount + 1, 2u);
+    if (caps.maxImageCount > 0) image_count = std::min(image_count, caps.maxImageCount);
+    VkSwapchainCreateInfoKHR info{VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR};
+    info.surface = surface_;
+    info.minImageCount = image_count;
+    info.imageFormat = format_.format;
+    info.imageColorSpace = format_.colorSpace;
+    info.imageExtent = extent_;
+    info.imageArrayLayers = 1;
+    info.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    info.preTransform = caps.currentTransform;
+    info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
+    info.presentMode = present_mode_;
+    info.clipped = VK_TRUE;
+    vk_check(vkCreateSwapchainKHR(gpu_.device(), &info, nullptr, &swapchain_), "vkCreateSwapchainKHR");
+    vkGetSwapchainImagesKHR(gpu_.device(), swapchain_, &image_count, nullptr);
+    images_.resize(image_count);
+    vkGetSwapchainImagesKHR(gpu_.device(), swapchain_, &image_count, images_.data());
+    for (VkImage image : images_) {
+        VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+        view.image = image;
+        view.viewType = VK_IMAGE_VIEW_TYPE_2D;
+        view.format = format_.format;
+        view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        VkImageView handle = VK_NULL_HANDLE;
+        vk_check(vkCreateImageView(gpu_.device(), &view, nullptr, &handle), "vkCreateImageView");
+        views_.emplace_back(gpu_.device(), handle);
+        VkSemaphoreCreateInfo sem{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+        VkSemaphore sh = VK_NULL_HANDLE;
+        vk_check(vkCreateSemaphore(gpu_.device(), &sem, nullptr, &sh), "vkCreateSemaphore");
+        render_finished_.emplace_back(gpu_.device(), sh);
+    }
+    depth_ = GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                      VK_IMAGE_ASPECT_DEPTH_BIT);
+    resized_ = false;
+    ++rebuilds_;
+}
+
+bool Window::draw(Renderer& renderer, const DrawList& draws, const ViewsForSize& views_for_size) {
+    if (renderer.frame_slots() < frames_in_flight || renderer.color_format() != format_.format) {
+        throw RenderError("Window::draw: the renderer needs " + std::to_string(frames_in_flight) +
+                          " frame slots and the window's colour format");
+    }
+    if (resized_ || !swapchain_) {
+        const VkExtent2D fb = framebuffer_size();
+        if (fb.width == 0 || fb.height == 0) return false;  // minimised
+        create_swapchain();
+        if (!swapchain_) return false;
+    }
+    Frame& frame = frames_[frame_index_];
+    const VkFence fence = frame.in_flight.get();
+    const VkResult waited = vkWaitForFences(gpu_.device(), 1, &fence, VK_TRUE, 60'000'000'000ull);
+    if (waited == VK_ERROR_DEVICE_LOST) throw RenderError("the Vulkan device was lost (" + gpu_.device_name() + ")");
+    if (waited == VK_TIMEOUT) throw RenderError("the GPU did not finish a frame within 60 s");
+    renderer.retire(frame_index_);
+
+    std::uint32_t image_index = 0;
+    VkResult acquired = vkAcquireNextImageKHR(gpu_.device(), swapchain_, 1'000'000'000ull, frame.image_available.get(), VK_NULL_HANDLE, &image_index);
+    if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
+        resized_ = true;
+        return false;
+    }
+    if (acquired == VK_TIMEOUT || acquired == VK_NOT_READY) return false;
+    if (acquired != VK_SUBOPTIMAL_KHR) vk_check(acquired, "vkAcquireNextImageKHR");
+
+    vk_check(vkResetFences(gpu_.device(), 1, &fence), "vkResetFences");
+    vk_check(vkResetCommandBuffer(frame.cmd, 0), "vkResetCommandBuffer");
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    vk_check(vkBeginCommandBuffer(frame.cmd, &begin), "vkBeginCommandBuffer");
+    const VkImage image = images_[image_index];
+    transition_image(frame.cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    transition_image(frame.cmd, depth_.get(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    const std::vector<RenderView> views = views_for_size(extent_);
+    renderer.record(frame.cmd, frame_index_, draws, views, views_[image_index].get(), depth_.view(), extent_);
+    transition_image(frame.cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_NONE, 0);
+    vk_check(vkEndCommandBuffer(frame.cmd), "vkEndCommandBuffer");
+
+    const VkSemaphore wait = frame.image_available.get();
+    const VkSemaphore signal = render_finished_[image_index].get();
+    const VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.waitSemaphoreCount = 1;
+    submit.pWaitSemaphores = &wait;
+    submit.pWaitDstStageMask = &wait_stage;
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &frame.cmd;
+    submit.signalSemaphoreCount = 1;
+    submit.pSignalSemaphores = &signal;
+    const VkResult submitted = vkQueueSubmit(gpu_.queue(), 1, &submit, fence);
+    if (submitted == VK_ERROR_DEVICE_LOST) throw RenderError("the Vulkan device was lost (" + gpu_.device_name() + ")");
+    vk_check(submitted, "vkQueueSubmit");
+
+    VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+    present.waitSemaphoreCount = 1;
+    present.pWaitSemaphores = &signal;
+    present.swapchainCount = 1;
+    present.pSwapchains = &swapchain_;
+    present.pImageIndices = &image_index;
+    const VkResult presented = vkQueuePresentKHR(gpu_.queue(), &present);
+    if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) resized_ = true;
+    else vk_check(presented, "vkQueuePresentKHR");
+    frame_index_ = (frame_index_ + 1) % frames_in_flight;
+    ++presented_;
+    return true;
+}
+
+}  // namespace cave
