@@ -3,7 +3,7 @@
 # program finds its shaders wherever it runs.
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
-set(CAVE_SHADERS forward.vert forward_skinned.vert forward.frag lines.vert lines.frag particles.vert particles.frag)
+set(CAVE_SHADERS forward.vert forward_skinned.vert forward.frag lines.vert lines.frag particles.vert particles.frag wave_grid.comp)
 set(CAVE_SHADER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/forward_interface.glsl)
 set(outputs)
 foreach(shader ${CAVE_SHADERS})

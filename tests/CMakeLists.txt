@@ -45,8 +45,8 @@ cave_test(test_render
 
 # Tests that draw on the Vulkan device (lavapipe without a GPU), validation layers on.
 cave_test(test_render_gpu
-  SOURCES engine/render/golden_test.cpp
-  DEPS cave::render LABELS unit LOADS_VULKAN)
+  SOURCES engine/render/golden_test.cpp engine/render/gpu_geometry_test.cpp
+  DEPS cave::render cave_shaders LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_render_gpu PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The window target under a private Xvfb.

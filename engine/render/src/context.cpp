@@ -215,9 +215,20 @@ GpuContext::GpuContext(const GpuOptions& options) {
     queue_info.queueFamilyIndex = queue_family_;
     queue_info.queueCount = 1;
     queue_info.pQueuePriorities = &priority;
+    // Vulkan 1.3 features the renderer relies on: dynamic rendering and synchronization2
+    // (required), maintenance4 (glslang's vulkan1.3 compute shaders use LocalSizeId).
+    VkPhysicalDeviceVulkan13Features supported13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    VkPhysicalDeviceFeatures2 supported{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    supported.pNext = &supported13;
+    vkGetPhysicalDeviceFeatures2(physical_, &supported);
+    if (!supported13.dynamicRendering || !supported13.synchronization2) {
+        release();
+        throw RenderError(device_name_ + " lacks Vulkan 1.3 dynamic rendering or synchronization2");
+    }
     VkPhysicalDeviceVulkan13Features v13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
     v13.dynamicRendering = VK_TRUE;
     v13.synchronization2 = VK_TRUE;
+    v13.maintenance4 = supported13.maintenance4;
     std::vector<const char*> device_extensions;
     if (options.want_swapchain) device_extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
     VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};

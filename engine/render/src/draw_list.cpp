@@ -13,17 +13,18 @@ namespace cave {
 namespace {
 
 struct Item {
-    // Sorted by (blended, skinned, mesh, primitive, material) so batches are contiguous,
-    // then by order of appearance so instances within a batch keep entity order.
+    // Sorted by (blended, skinned, external, mesh, primitive, material) so batches are
+    // contiguous, then by order of appearance so instances within a batch keep entity order.
     bool blended;
     bool skinned;
+    bool external;
     std::uint32_t mesh;
     std::uint32_t primitive;
     std::uint32_t material;
     std::uint32_t order;
     InstanceData instance;
 
-    auto batch_key() const { return std::tie(blended, skinned, mesh, primitive, material); }
+    auto batch_key() const { return std::tie(blended, skinned, external, mesh, primitive, material); }
 };
 
 thread_local std::vector<Item> t_items;  // reused: no allocation per frame in steady state
@@ -62,7 +63,7 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
             const bool blended = material.valid() && assets.get(material).alpha_mode == AlphaMode::blend;
             const bool skinned = joint_offset.has_value() && !prim.joints.empty() && !prim.weights.empty();
             InstanceData instance{model, color, glm::uvec4(skinned ? *joint_offset : 0u, 0u, 0u, 0u)};
-            items.push_back({blended, skinned, mesh_handle.index, p, material.index, static_cast<std::uint32_t>(items.size()), instance});
+            items.push_back({blended, skinned, false, mesh_handle.index, p, material.index, static_cast<std::uint32_t>(items.size()), instance});
             out.triangles += prim.triangle_count();
         }
     };
@@ -80,12 +81,17 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
         if (!m.mesh.valid()) return;
         for (const MeshInstance& inst : m.instances) add_mesh(m.mesh, m.material, t.world_matrix() * inst.local, inst.color, std::nullopt);
     });
+    world.view<ExternalMeshRenderer, Transform>().each([&](ExternalMeshRenderer& r, Transform& t) {
+        const bool blended = r.material.valid() && assets.get(r.material).alpha_mode == AlphaMode::blend;
+        out.bounds.add(r.bounds.transformed(t.world_matrix()));
+        items.push_back({blended, false, true, r.mesh_id, 0, r.material.index, static_cast<std::uint32_t>(items.size()),
+                         {t.world_matrix(), vec4(1.0f)}});
+    });
     // Stable: within a batch, instances keep entity order (deterministic images).
     std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
         if (a.batch_key() != b.batch_key()) return a.batch_key() < b.batch_key();
         return a.order < b.order;
     });
-
     out.instances.reserve(items.size());
     for (std::size_t i = 0; i < items.size(); ++i) {
         const Item& item = items[i];
@@ -93,6 +99,7 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
             DrawBatch b;
             b.blended = item.blended;
             b.skinned = item.skinned;
+            b.external = item.external;
             b.mesh = MeshHandle{item.mesh};
             b.primitive = item.primitive;
             b.material = MaterialHandle{item.material};

@@ -205,6 +205,26 @@ void Renderer::create_pipelines() {
         }
     }
 
+    // External meshes: positions and normals as vec4 streams from someone else's buffers
+    // (bindings 0 and 3), uv + colour constants (binding 4), instances as usual.
+    for (int blended = 0; blended < 2; ++blended) {
+        PipelineDesc d;
+        d.vert = spirv_forward_vert;
+        d.frag = spirv_forward_frag;
+        d.bindings = {{0, sizeof(vec4), VK_VERTEX_INPUT_RATE_VERTEX},
+                      {1, sizeof(InstanceData), VK_VERTEX_INPUT_RATE_INSTANCE},
+                      {3, sizeof(vec4), VK_VERTEX_INPUT_RATE_VERTEX},
+                      {4, sizeof(vec2) + sizeof(vec4), VK_VERTEX_INPUT_RATE_VERTEX}};
+        d.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                        {1, 3, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                        {2, 4, VK_FORMAT_R32G32_SFLOAT, 0},
+                        {3, 4, VK_FORMAT_R32G32B32A32_SFLOAT, sizeof(vec2)}};
+        d.attributes.insert(d.attributes.end(), attributes.begin() + 4, attributes.begin() + 10);
+        d.depth_write = blended == 0;
+        d.blend = blended ? PipelineDesc::Blend::alpha : PipelineDesc::Blend::none;
+        external_pipelines_[blended] = build_pipeline(d);
+    }
+
     PipelineDesc lines;
     lines.vert = spirv_lines_vert;
     lines.frag = spirv_lines_frag;
@@ -304,10 +324,48 @@ UniquePipeline Renderer::build_pipeline(const PipelineDesc& d) {
     return UniquePipeline(device, pipeline);
 }
 
-const std::vector<Renderer::GpuPrimitive>& Renderer::gpu_mesh(MeshHandle handle) {
+const std::vector<Renderer::GpuPrimitive>& Renderer::gpu_mesh(MeshHandle handle, std::uint32_t slot) {
+    const Mesh& mesh = assets_.get(handle);
+    if (mesh.dynamic) {
+        auto& copies = dynamic_meshes_[handle.index];
+        if (copies.empty()) copies.resize(slots_.size());
+        DynamicCopy& copy = copies.at(slot);
+        if (copy.primitives.empty()) {
+            copy.primitives = upload_mesh(mesh);
+            copy.version = mesh.version;
+        } else if (copy.version != mesh.version) {
+            // This slot's last frame has retired: its copy may be rewritten in place.
+            refresh_vertices(copy.primitives, mesh);
+            copy.version = mesh.version;
+        }
+        return copy.primitives;
+    }
     auto it = meshes_.find(handle.index);
     if (it != meshes_.end()) return it->second;
-    const Mesh& mesh = assets_.get(handle);
+    return meshes_.emplace(handle.index, upload_mesh(mesh)).first->second;
+}
+
+void Renderer::build_vertices(const MeshPrimitive& p, std::vector<Vertex>& vertices) {
+    const std::vector<vec3> generated = p.normals.empty() ? generate_normals(p) : std::vector<vec3>{};
+    const std::vector<vec3>& normals = p.normals.empty() ? generated : p.normals;
+    vertices.resize(p.positions.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+        vertices[i] = {p.positions[i], normals[i], p.uvs.empty() ? vec2(0.0f) : p.uvs[i], p.colors.empty() ? vec4(1.0f) : p.colors[i]};
+    }
+}
+
+void Renderer::refresh_vertices(std::vector<GpuPrimitive>& gpu, const Mesh& mesh) {
+    std::vector<Vertex>& vertices = vertex_scratch_;  // reused: no allocation per frame
+    for (std::size_t i = 0; i < gpu.size() && i < mesh.primitives.size(); ++i) {
+        if (!gpu[i].vertices) continue;
+        build_vertices(mesh.primitives[i], vertices);
+        const VkDeviceSize bytes = vertices.size() * sizeof(Vertex);
+        if (bytes != gpu[i].vertices.size()) throw RenderError("dynamic mesh \"" + mesh.name + "\" changed its vertex count");
+        gpu[i].vertices.write(vertices.data(), bytes);
+    }
+}
+
+std::vector<Renderer::GpuPrimitive> Renderer::upload_mesh(const Mesh& mesh) {
     std::vector<GpuPrimitive> out;
     for (const MeshPrimitive& p : mesh.primitives) {
         GpuPrimitive g;
@@ -315,12 +373,8 @@ const std::vector<Renderer::GpuPrimitive>& Renderer::gpu_mesh(MeshHandle handle)
             out.push_back(std::move(g));
             continue;
         }
-        const std::vector<vec3> generated = p.normals.empty() ? generate_normals(p) : std::vector<vec3>{};
-        const std::vector<vec3>& normals = p.normals.empty() ? generated : p.normals;
-        std::vector<Vertex> vertices(p.positions.size());
-        for (std::size_t i = 0; i < vertices.size(); ++i) {
-            vertices[i] = {p.positions[i], normals[i], p.uvs.empty() ? vec2(0.0f) : p.uvs[i], p.colors.empty() ? vec4(1.0f) : p.colors[i]};
-        }
+        std::vector<Vertex> vertices;
+        build_vertices(p, vertices);
         g.vertices = GpuBuffer(gpu_, vertices.size() * sizeof(Vertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
         g.vertices.write(vertices.data(), vertices.size() * sizeof(Vertex));
         if (p.joints.size() == p.positions.size() && p.weights.size() == p.positions.size()) {
@@ -339,7 +393,7 @@ const std::vector<Renderer::GpuPrimitive>& Renderer::gpu_mesh(MeshHandle handle)
         }
         out.push_back(std::move(g));
     }
-    return meshes_.emplace(handle.index, std::move(out)).first->second;
+    return out;
 }
 
 VkDescriptorSet Renderer::texture_set(TextureHandle texture) {
@@ -389,6 +443,16 @@ void Renderer::write_lights(Slot& slot, const DrawList& draws) {
     slot.lights.write(&block, sizeof block);
 }
 
+const Material& Renderer::material_or_default(MaterialHandle handle) const {
+    static const Material plain = [] {
+        Material m;  // what a primitive without a material looks like: matte white
+        m.metallic = 0.0f;
+        m.roughness = 0.6f;
+        return m;
+    }();
+    return handle.valid() ? assets_.get(handle) : plain;
+}
+
 void Renderer::upload_per_frame(GpuBuffer& buffer, const void* data, VkDeviceSize bytes, VkBufferUsageFlags usage) {
     if (bytes > buffer.size() || !buffer) {
         buffer = GpuBuffer(gpu_, std::max<VkDeviceSize>({bytes, buffer.size() * 2, 256}), usage, true);
@@ -436,8 +500,21 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
 
     // Resolve GPU resources before recording (uploads wait on the queue).
     for (const DrawBatch& b : draws.batches) {
-        gpu_mesh(b.mesh);
+        if (!b.external) gpu_mesh(b.mesh, slot_index);
         texture_set(b.material.valid() ? assets_.get(b.material).base_color_texture : TextureHandle{});
+    }
+
+    if (!externals_.empty()) {
+        // Compute work submitted before this frame wrote vertex data we read directly.
+        VkMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+        barrier.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+        barrier.srcAccessMask = VK_ACCESS_2_SHADER_WRITE_BIT;
+        barrier.dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT | VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT;
+        barrier.dstAccessMask = VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_2_INDEX_READ_BIT;
+        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.memoryBarrierCount = 1;
+        dep.pMemoryBarriers = &barrier;
+        vkCmdPipelineBarrier2(cmd, &dep);
     }
 
     VkRenderingAttachmentInfo color_attachment{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
@@ -490,7 +567,34 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
         push.camera_position = vec4(view.eye_position, 1.0f);
         VkPipeline bound = VK_NULL_HANDLE;
         for (const DrawBatch& b : draws.batches) {
-            const GpuPrimitive& prim = gpu_mesh(b.mesh)[b.primitive];
+            if (b.external) {
+                auto it = externals_.find(b.mesh.index);
+                if (it == externals_.end()) continue;  // removed: nothing to draw
+                const External& ext = *it->second;
+                const VkPipeline pipeline = external_pipelines_[b.blended ? 1 : 0].get();
+                if (pipeline != bound) {
+                    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+                    bound = pipeline;
+                }
+                const Material& m = material_or_default(b.material);
+                push.base_color = m.base_color_factor;
+                push.emissive = vec4(m.emissive, 0.0f);
+                push.material = vec4(m.metallic, m.roughness, 0.0f, 0.0f);
+                vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
+                vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+                const VkDescriptorSet texture = texture_set(m.base_color_texture);
+                vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 1, 1, &texture, 0, nullptr);
+                const VkBuffer streams[3] = {ext.desc.positions, ext.desc.normals, ext.constants.get()};
+                vkCmdBindVertexBuffers(cmd, 0, 1, &streams[0], &zero);
+                vkCmdBindVertexBuffers(cmd, 3, 1, &streams[1], &zero);
+                vkCmdBindVertexBuffers(cmd, 4, 1, &streams[2], &zero);
+                vkCmdBindIndexBuffer(cmd, ext.desc.indices, 0, VK_INDEX_TYPE_UINT32);
+                vkCmdDrawIndexed(cmd, ext.desc.index_count, b.instance_count, 0, 0, b.first_instance);
+                ++stats.draw_calls;
+                stats.triangles += std::uint64_t{ext.desc.index_count / 3} * b.instance_count;
+                continue;
+            }
+            const GpuPrimitive& prim = gpu_mesh(b.mesh, slot_index)[b.primitive];
             if (prim.count == 0) continue;
             const bool skinned = b.skinned && static_cast<bool>(prim.skin);
             const VkPipeline pipeline = pipelines_[skinned ? 1 : 0][b.blended ? 1 : 0].get();
@@ -498,10 +602,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
                 bound = pipeline;
             }
-            Material fallback;
-            fallback.metallic = 0.0f;
-            fallback.roughness = 0.6f;
-            const Material& m = b.material.valid() ? assets_.get(b.material) : fallback;
+            const Material& m = material_or_default(b.material);
             push.base_color = m.base_color_factor;
             push.emissive = vec4(m.emissive, 0.0f);
             push.material = vec4(m.metallic, m.roughness, 0.0f, m.alpha_mode == AlphaMode::mask ? m.alpha_cutoff : 0.0f);
@@ -570,6 +671,38 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
     }
     vkCmdEndRendering(cmd);
     return stats;
+}
+
+std::uint32_t Renderer::add_external_mesh(const ExternalMeshDesc& desc) {
+    if (!desc.positions || !desc.normals || !desc.indices || desc.vertex_count == 0 || desc.index_count % 3 != 0) {
+        throw RenderError("add_external_mesh: needs position, normal and index buffers, vertices, and whole triangles");
+    }
+    auto external = std::make_unique<External>();
+    external->desc = desc;
+    struct Constant {
+        vec2 uv;
+        vec4 color;
+    };
+    const std::vector<Constant> constants(desc.vertex_count, Constant{vec2(0.0f), vec4(1.0f)});
+    external->constants = GpuBuffer(gpu_, constants.size() * sizeof(Constant), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+    external->constants.write(constants.data(), constants.size() * sizeof(Constant));
+    const std::uint32_t id = next_external_++;
+    externals_.emplace(id, std::move(external));
+    return id;
+}
+
+void Renderer::remove_external_mesh(std::uint32_t id) {
+    auto it = externals_.find(id);
+    if (it == externals_.end()) return;
+    // Frames in flight may still read its constants: free them when every slot retires.
+    auto shared = std::shared_ptr<External>(std::move(it->second));
+    externals_.erase(it);
+    for (auto& slot : slots_) slot.deletions.push_back([shared] {});
+}
+
+const ExternalMeshDesc* Renderer::find_external_mesh(std::uint32_t id) const {
+    auto it = externals_.find(id);
+    return it == externals_.end() ? nullptr : &it->second->desc;
 }
 
 void Renderer::retire(std::uint32_t slot_index) {

@@ -27,6 +27,13 @@ SkinHandle AssetStore::add(Skin skin) { return push<Skin, SkinHandle>(skins_, st
 AnimationClipHandle AssetStore::add(AnimationClip clip) { return push<AnimationClip, AnimationClipHandle>(clips_, std::move(clip)); }
 
 const Mesh& AssetStore::get(MeshHandle h) const { return at(meshes_, h, "mesh"); }
+Mesh& AssetStore::edit(MeshHandle h) {
+    Mesh& mesh = const_cast<Mesh&>(at(meshes_, h, "mesh"));
+    if (!mesh.dynamic) throw std::logic_error("AssetStore::edit: mesh \"" + mesh.name + "\" is not dynamic");
+    ++mesh.version;
+    return mesh;
+}
+
 const Material& AssetStore::get(MaterialHandle h) const { return at(materials_, h, "material"); }
 const Texture& AssetStore::get(TextureHandle h) const { return at(textures_, h, "texture"); }
 const Skin& AssetStore::get(SkinHandle h) const { return at(skins_, h, "skin"); }

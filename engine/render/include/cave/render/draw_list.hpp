@@ -35,6 +35,14 @@ struct DrawBatch {
     std::uint32_t instance_count = 0;
     bool blended = false;      // drawn after opaque batches, without depth writes
     bool skinned = false;      // vertices skinned with the joint palette
+    bool external = false;     // mesh.index is an ExternalMeshRenderer id, not an asset
+};
+
+// Draws geometry registered with Renderer::add_external_mesh (GPU-written buffers).
+struct ExternalMeshRenderer {
+    std::uint32_t mesh_id = 0;
+    MaterialHandle material;
+    Aabb bounds;  // local bounds, for framing (the renderer does not read the buffers back)
 };
 
 struct LightData {

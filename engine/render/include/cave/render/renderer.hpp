@@ -18,6 +18,21 @@
 
 namespace cave {
 
+// Geometry that lives in GPU buffers someone else writes (the PBD solver's compute
+// shaders): drawn straight from those buffers, no CPU copy. Positions and normals are
+// vec4 per vertex (std430-friendly; w is ignored); indices are uint32 triangles.
+// The buffers need VK_BUFFER_USAGE_VERTEX_BUFFER_BIT (indices: INDEX_BUFFER_BIT). Writes
+// made by compute work submitted earlier on the renderer's queue are visible to the frame
+// (the renderer puts a compute-to-vertex-input barrier at the start of every frame).
+struct ExternalMeshDesc {
+    VkBuffer positions = VK_NULL_HANDLE;
+    VkBuffer normals = VK_NULL_HANDLE;
+    VkBuffer indices = VK_NULL_HANDLE;
+    std::uint32_t vertex_count = 0;
+    std::uint32_t index_count = 0;
+    Aabb bounds;  // for automatic framing; keep it conservative
+};
+
 struct FrameStats {
     std::uint64_t draw_calls = 0;
     std::uint64_t triangles = 0;  // all views
@@ -42,6 +57,12 @@ public:
     // The GPU has finished the frame last recorded in `slot`: free what it used.
     void retire(std::uint32_t slot);
 
+    // Registers external geometry for ExternalMeshRenderer components; returns its id.
+    std::uint32_t add_external_mesh(const ExternalMeshDesc& desc);
+    // Forgets it; what the renderer made for it is freed once no frame in flight uses it.
+    void remove_external_mesh(std::uint32_t id);
+    const ExternalMeshDesc* find_external_mesh(std::uint32_t id) const;
+
     std::uint32_t frame_slots() const { return static_cast<std::uint32_t>(slots_.size()); }
     VkFormat color_format() const { return color_format_; }
 
@@ -63,6 +84,10 @@ private:
         std::uint32_t count = 0;  // indices, or vertices when not indexed
         bool indexed = false;
     };
+    struct External {
+        ExternalMeshDesc desc;
+        GpuBuffer constants;  // uv + colour per vertex (zeros and white)
+    };
     struct Slot {
         GpuBuffer instances;
         GpuBuffer lights;
@@ -74,7 +99,11 @@ private:
         std::vector<std::function<void()>> deletions;  // run at retire()
     };
 
-    const std::vector<GpuPrimitive>& gpu_mesh(MeshHandle mesh);
+    // The GPU copy of a mesh for drawing in `slot` (dynamic meshes have one per slot).
+    const std::vector<GpuPrimitive>& gpu_mesh(MeshHandle mesh, std::uint32_t slot);
+    std::vector<GpuPrimitive> upload_mesh(const Mesh& mesh);
+    static void build_vertices(const MeshPrimitive& primitive, std::vector<Vertex>& vertices);
+    void refresh_vertices(std::vector<GpuPrimitive>& gpu, const Mesh& mesh);
     VkDescriptorSet texture_set(TextureHandle texture);
     VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
     struct PipelineDesc {
@@ -88,6 +117,7 @@ private:
         bool depth_write = true;
         Blend blend = Blend::none;
     };
+    const Material& material_or_default(MaterialHandle handle) const;
     void create_pipelines();
     UniquePipeline build_pipeline(const PipelineDesc& desc);
     // Makes `buffer` hold at least `bytes` (this slot's last frame has retired) and fills it.
@@ -100,6 +130,12 @@ private:
     VkFormat color_format_;
     std::vector<Slot> slots_;
     std::unordered_map<std::uint32_t, std::vector<GpuPrimitive>> meshes_;
+    struct DynamicCopy {
+        std::vector<GpuPrimitive> primitives;
+        std::uint64_t version = ~0ull;
+    };
+    std::unordered_map<std::uint32_t, std::vector<DynamicCopy>> dynamic_meshes_;  // per slot
+    std::vector<Vertex> vertex_scratch_;
     std::unordered_map<std::uint32_t, GpuImage> textures_;
     std::unordered_map<std::uint32_t, VkDescriptorSet> texture_sets_;
     GpuImage white_texture_;
@@ -110,6 +146,9 @@ private:
     std::vector<UniqueDescriptorPool> pools_;
     UniquePipelineLayout pipeline_layout_;
     UniquePipeline pipelines_[2][2];  // [skinned][blended]
+    UniquePipeline external_pipelines_[2];  // [blended]
+    std::unordered_map<std::uint32_t, std::unique_ptr<External>> externals_;
+    std::uint32_t next_external_ = 0;
     UniquePipeline lines_pipeline_;
     UniquePipeline overlay_lines_pipeline_;
     UniquePipeline particle_pipelines_[2];  // [ParticleBlend]

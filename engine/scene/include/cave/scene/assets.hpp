@@ -53,6 +53,11 @@ struct Mesh {
     std::string name;
     std::vector<MeshPrimitive> primitives;
     Aabb bounds;
+    // Dynamic meshes change their vertices while drawn (CPU-deformed cloth, procedural
+    // geometry); the renderer keeps a copy per frame in flight and re-uploads a copy when
+    // `version` has moved on. Edit them through AssetStore::edit, which bumps the version.
+    bool dynamic = false;
+    std::uint64_t version = 0;
 };
 
 enum class AlphaMode { opaque, mask, blend };
@@ -116,6 +121,9 @@ public:
 
     // Throw std::out_of_range for an invalid handle.
     const Mesh& get(MeshHandle h) const;
+    // Write access to a dynamic mesh's data; bumps its version. Vertex and index counts
+    // may not change (throws std::logic_error on a mesh that is not dynamic).
+    Mesh& edit(MeshHandle h);
     const Material& get(MaterialHandle h) const;
     const Texture& get(TextureHandle h) const;
     const Skin& get(SkinHandle h) const;
