@@ -6,6 +6,7 @@ add_library(cave_game STATIC
   src/cmd_run.cpp
   src/cmd_scene_info.cpp
   src/cmd_render.cpp
+  src/cmd_bench.cpp
   src/render_options.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cave_game PUBLIC cave::scene cave::render)

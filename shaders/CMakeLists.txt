@@ -3,8 +3,8 @@
 # program finds its shaders wherever it runs.
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
-set(CAVE_SHADERS forward.vert forward_skinned.vert forward.frag lines.vert lines.frag particles.vert particles.frag wave_grid.comp)
-set(CAVE_SHADER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/forward_interface.glsl)
+set(CAVE_SHADERS forward.vert forward_skinned.vert forward.frag lines.vert lines.frag particles.vert particles.frag wave_grid.comp baseline.vert baseline.frag)
+set(CAVE_SHADER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/forward_interface.glsl ${CMAKE_CURRENT_SOURCE_DIR}/lighting.glsl)
 set(outputs)
 foreach(shader ${CAVE_SHADERS})
   string(REPLACE "." "_" symbol "spirv_${shader}")

@@ -21,6 +21,11 @@ layout(location = 0) out vec3 out_world_position;
 layout(location = 1) out vec3 out_normal;
 layout(location = 2) out vec2 out_uv;
 layout(location = 3) out vec4 out_color;
+// VERTEX_LIGHTING only: ambient + (1 - metallic) * diffuse, and specular, per vertex.
+layout(location = 4) out vec3 out_diffuse_light;
+layout(location = 5) out vec3 out_specular_light;
+
+#include "lighting.glsl"
 
 // The cofactor matrix transforms normals correctly under non-uniform scale and needs
 // no inverse (normalised in the fragment shader).
@@ -36,4 +41,13 @@ void emit(mat4 model, vec3 position, vec3 normal) {
     out_uv = in_uv;
     out_color = in_color * in_instance_color;
     gl_Position = pc.view_projection * world;
+    if (VERTEX_LIGHTING) {
+        vec3 n = normalize(out_normal);
+        LightSum sum = gather_lights(world.xyz, n, normalize(pc.camera_position.xyz - world.xyz), clamp(pc.material.y, 0.0, 1.0));
+        out_diffuse_light = sum.ambient + (1.0 - clamp(pc.material.x, 0.0, 1.0)) * sum.diffuse;
+        out_specular_light = sum.specular;
+    } else {
+        out_diffuse_light = vec3(0.0);
+        out_specular_light = vec3(0.0);
+    }
 }

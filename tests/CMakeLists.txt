@@ -66,3 +66,6 @@ target_link_libraries(bench_ecs PRIVATE cave::ecs benchmark::benchmark)
 cave_target_settings(bench_ecs)
 add_test(NAME bench_ecs_smoke COMMAND bench_ecs --benchmark_filter=/1000$ --benchmark_min_time=0.001)
 set_tests_properties(bench_ecs_smoke PROPERTIES LABELS bench)
+
+add_test(NAME bench_render_smoke COMMAND cave bench render --frames 1 --runs 1 --case single_view_100k)
+set_tests_properties(bench_render_smoke PROPERTIES LABELS bench)

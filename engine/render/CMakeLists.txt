@@ -10,7 +10,9 @@ cave_module(render
     src/render_view.cpp
     src/draw_list.cpp
     src/image.cpp
+    src/pipeline.cpp
     src/renderer.cpp
+    src/baseline.cpp
     src/offscreen.cpp
     src/scene_camera.cpp
     src/window.cpp

@@ -29,13 +29,14 @@ options:
   --time S         advance animations to S seconds first (default 0)
   --gpu NAME       Vulkan device whose name contains NAME (default: $CAVE_GPU, else a
                    discrete GPU, else integrated, else Mesa lavapipe on the CPU)
+  --lighting L     per_pixel (default) or per_vertex (faster on CPU rasterisers)
   --validation     enable the Vulkan validation layers (also CAVE_VALIDATION=1)
   -h, --help       this text
 )";
 }  // namespace
 
 int cmd_render(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "out", "size", "camera", "time", "gpu"}, {"help", "validation"}, 0});
+    const cli::Args args(argv, {{"scene", "out", "size", "camera", "time", "gpu", "lighting"}, {"help", "validation"}, 0});
     if (args.flag("help")) {
         std::cout << render_usage;
         return 0;
@@ -63,7 +64,7 @@ int cmd_render(const std::vector<std::string>& argv) {
     update_world_transforms(world);
 
     GpuContext gpu(gpu_options(args));
-    Renderer renderer(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 1);
+    Renderer renderer(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 1, renderer_options(args));
     OffscreenTarget target(gpu, renderer, width, height);
     DrawList draws;
     build_draw_list(world, assets, draws);

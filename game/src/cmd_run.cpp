@@ -37,6 +37,7 @@ options:
                      (or for --frames/--seconds when given); needs a display
   --no-vsync         in a window: present as fast as possible
   --gpu NAME         Vulkan device whose name contains NAME (default: $CAVE_GPU or automatic)
+  --lighting L       per_pixel (default) or per_vertex (faster on CPU rasterisers)
   --validation       enable the Vulkan validation layers (also CAVE_VALIDATION=1)
   --content DIR      content folder (default: found next to the program)
   --json             print the summary as JSON instead of text
@@ -45,7 +46,7 @@ options:
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting"},
                                 {"help", "json", "no-render", "validation", "window", "no-vsync"},
                                 0});
     if (args.flag("help")) {
@@ -72,6 +73,7 @@ int cmd_run(const std::vector<std::string>& argv) {
         std::tie(render.width, render.height) = parse_size(args.value_or("size", "960x540"));
         render.out_dir = out_dir;
         render.gpu = gpu_options(args);
+        render.renderer = renderer_options(args);
         render.camera = args.value_or("camera", "");
         render.window = window;
         render.vsync = !args.flag("no-vsync");

@@ -14,7 +14,7 @@ namespace cave {
 struct DemoSession::Presentation {
     // Headless: offscreen images read back to PNG.
     Presentation(const RenderSettings& settings, const AssetStore& assets)
-        : gpu(settings.gpu), renderer(std::make_unique<Renderer>(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2)),
+        : gpu(settings.gpu), renderer(std::make_unique<Renderer>(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2, settings.renderer)),
           target(std::make_unique<OffscreenTarget>(gpu, *renderer, settings.width, settings.height)) {}
     // Windowed: GLFW first (the instance needs its extensions), then the swapchain's format.
     Presentation(const RenderSettings& settings, const AssetStore& assets, std::unique_ptr<GlfwLibrary> library)
@@ -25,7 +25,7 @@ struct DemoSession::Presentation {
         options.vsync = settings.vsync;
         options.title = "cave";
         window = std::make_unique<Window>(gpu, options);
-        renderer = std::make_unique<Renderer>(gpu, assets, window->color_format(), 2);
+        renderer = std::make_unique<Renderer>(gpu, assets, window->color_format(), 2, settings.renderer);
     }
     ~Presentation() {
         gpu.wait_idle();

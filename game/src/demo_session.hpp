@@ -15,6 +15,7 @@
 #include "cave/render/context.hpp"
 #include "cave/render/draw_list.hpp"
 #include "cave/render/offscreen.hpp"
+#include "cave/render/renderer.hpp"
 #include "cave/scene/assets.hpp"
 #include "cave/scene/behaviour.hpp"
 #include "cave/scene/scene_loader.hpp"
@@ -26,6 +27,7 @@ struct RenderSettings {
     std::uint32_t height = 768;
     std::filesystem::path out_dir;  // frame_00000.png, frame_00001.png, ...
     GpuOptions gpu;
+    RendererOptions renderer;
     std::string camera;             // empty: the scene's primary camera
     bool window = false;            // a GLFW window in real time instead of PNG frames
     bool vsync = true;

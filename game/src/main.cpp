@@ -17,6 +17,7 @@ commands:
   run          run a session headless (the demo scene until the game exists)
   render       render one frame of a scene or glTF model to a PNG, headless
   scene-info   load a scene or glTF model and print its entity tree
+  bench        benchmarks: `cave bench render`
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
 Set CAVE_LOG=debug|info|warn|error|off for more or less logging.
@@ -31,6 +32,7 @@ constexpr Command commands[] = {
     {"run", cave::cmd_run},
     {"render", cave::cmd_render},
     {"scene-info", cave::cmd_scene_info},
+    {"bench", cave::cmd_bench},
 };
 
 }  // namespace

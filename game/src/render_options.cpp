@@ -20,4 +20,13 @@ GpuOptions gpu_options(const cli::Args& args) {
     return o;
 }
 
+RendererOptions renderer_options(const cli::Args& args) {
+    RendererOptions o;
+    const std::string name = args.value_or("lighting", "per_pixel");
+    const auto lighting = parse_lighting(name);
+    if (!lighting) throw cli::UsageError("--lighting expects per_pixel or per_vertex, got '" + name + "'");
+    o.lighting = *lighting;
+    return o;
+}
+
 }  // namespace cave

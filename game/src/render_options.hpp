@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "cave/render/context.hpp"
+#include "cave/render/renderer.hpp"
 #include "cli.hpp"
 
 namespace cave {
@@ -14,5 +15,8 @@ std::pair<std::uint32_t, std::uint32_t> parse_size(const std::string& text);
 
 // --gpu and --validation.
 GpuOptions gpu_options(const cli::Args& args);
+
+// --lighting per_pixel|per_vertex.
+RendererOptions renderer_options(const cli::Args& args);
 
 }  // namespace cave

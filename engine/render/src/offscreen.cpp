@@ -64,6 +64,12 @@ void OffscreenTarget::complete(std::uint32_t slot_index) {
 }
 
 std::uint64_t OffscreenTarget::submit(const DrawList& draws, std::span<const RenderView> views) {
+    return submit_recorded([&](VkCommandBuffer cmd, std::uint32_t slot, VkImageView color, VkImageView depth, VkExtent2D extent) {
+        return renderer_.record(cmd, slot, draws, views, color, depth, extent);
+    });
+}
+
+std::uint64_t OffscreenTarget::submit_recorded(RecordFn record) {
     const std::uint64_t frame = next_frame_++;
     const auto slot_index = static_cast<std::uint32_t>(frame % slots_.size());
     complete(slot_index);
@@ -80,7 +86,7 @@ std::uint64_t OffscreenTarget::submit(const DrawList& draws, std::span<const Ren
                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, 0,
                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-    last_stats_ = renderer_.record(slot.cmd, slot_index, draws, views, slot.color.view(), slot.depth.view(), {width_, height_});
+    last_stats_ = record(slot.cmd, slot_index, slot.color.view(), slot.depth.view(), {width_, height_});
     transition_image(slot.cmd, slot.color.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);

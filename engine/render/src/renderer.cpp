@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "cave/core/log.hpp"
+#include "cave/render/pipeline.hpp"
 #include "cave/shaders/forward.frag.h"
 #include "cave/shaders/forward.vert.h"
 #include "cave/shaders/forward_skinned.vert.h"
@@ -45,14 +46,6 @@ struct ParticlePush {  // matches particles.vert
     vec4 up;
 };
 
-UniqueShaderModule make_shader(VkDevice device, const std::uint32_t* code, std::size_t bytes) {
-    VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    info.codeSize = bytes;
-    info.pCode = code;
-    VkShaderModule module = VK_NULL_HANDLE;
-    vk_check(vkCreateShaderModule(device, &info, nullptr, &module), "vkCreateShaderModule");
-    return UniqueShaderModule(device, module);
-}
 
 // Normals for meshes that come without: area-weighted face normals summed per vertex.
 std::vector<vec3> generate_normals(const MeshPrimitive& p) {
@@ -72,8 +65,15 @@ std::vector<vec3> generate_normals(const MeshPrimitive& p) {
 
 }  // namespace
 
-Renderer::Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_format, std::uint32_t frame_slots)
+std::optional<RendererOptions::Lighting> parse_lighting(std::string_view name) {
+    if (name == "per_pixel") return RendererOptions::Lighting::per_pixel;
+    if (name == "per_vertex") return RendererOptions::Lighting::per_vertex;
+    return std::nullopt;
+}
+
+Renderer::Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_format, std::uint32_t frame_slots, RendererOptions options)
     : gpu_(gpu), assets_(assets), color_format_(color_format), slots_(std::max(frame_slots, 1u)) {
+    per_vertex_lighting_ = options.lighting == RendererOptions::Lighting::per_vertex;
     const VkDevice device = gpu_.device();
 
     VkSamplerCreateInfo sampler{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
@@ -95,7 +95,7 @@ Renderer::Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_for
         vk_check(vkCreateDescriptorSetLayout(device, &info, nullptr, &layout), "vkCreateDescriptorSetLayout");
         return UniqueDescriptorSetLayout(device, layout);
     };
-    lights_layout_ = make_layout(VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT);
+    lights_layout_ = make_layout(VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
     texture_layout_ = make_layout(VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT);
     joints_layout_ = make_layout(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT);
 
@@ -201,6 +201,7 @@ void Renderer::create_pipelines() {
             d.attributes.assign(attributes.begin(), attributes.begin() + (skinned ? 12 : 10));
             d.depth_write = blended == 0;
             d.blend = blended ? PipelineDesc::Blend::alpha : PipelineDesc::Blend::none;
+            d.vertex_lighting = per_vertex_lighting_;
             pipelines_[skinned][blended] = build_pipeline(d);
         }
     }
@@ -222,6 +223,7 @@ void Renderer::create_pipelines() {
         d.attributes.insert(d.attributes.end(), attributes.begin() + 4, attributes.begin() + 10);
         d.depth_write = blended == 0;
         d.blend = blended ? PipelineDesc::Blend::alpha : PipelineDesc::Blend::none;
+        d.vertex_lighting = per_vertex_lighting_;
         external_pipelines_[blended] = build_pipeline(d);
     }
 
@@ -252,76 +254,7 @@ void Renderer::create_pipelines() {
 }
 
 UniquePipeline Renderer::build_pipeline(const PipelineDesc& d) {
-    const VkDevice device = gpu_.device();
-    const UniqueShaderModule vert = make_shader(device, d.vert.data(), d.vert.size_bytes());
-    const UniqueShaderModule frag = make_shader(device, d.frag.data(), d.frag.size_bytes());
-    std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
-    stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vert.get(), "main", nullptr};
-    stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, frag.get(), "main", nullptr};
-
-    VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vertex_input.vertexBindingDescriptionCount = static_cast<std::uint32_t>(d.bindings.size());
-    vertex_input.pVertexBindingDescriptions = d.bindings.data();
-    vertex_input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(d.attributes.size());
-    vertex_input.pVertexAttributeDescriptions = d.attributes.data();
-    VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    assembly.topology = d.topology;
-    VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-    viewport.viewportCount = 1;
-    viewport.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    raster.polygonMode = VK_POLYGON_MODE_FILL;
-    raster.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    depth.depthTestEnable = d.depth_test ? VK_TRUE : VK_FALSE;
-    depth.depthWriteEnable = d.depth_write ? VK_TRUE : VK_FALSE;
-    depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
-    VkPipelineColorBlendAttachmentState blend_attachment{};
-    blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-    if (d.blend != PipelineDesc::Blend::none) {
-        // "over" for alpha; additive (glowing fire) adds colour scaled by alpha.
-        blend_attachment.blendEnable = VK_TRUE;
-        blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-        blend_attachment.dstColorBlendFactor =
-            d.blend == PipelineDesc::Blend::alpha ? VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA : VK_BLEND_FACTOR_ONE;
-        blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
-        blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-        blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
-    }
-    VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    blend.attachmentCount = 1;
-    blend.pAttachments = &blend_attachment;
-    // Cull mode and front face are dynamic: double-sided materials and mirrored views
-    // change them per draw/view without more pipelines.
-    const std::array<VkDynamicState, 4> dynamic_states{VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR, VK_DYNAMIC_STATE_CULL_MODE,
-                                                       VK_DYNAMIC_STATE_FRONT_FACE};
-    VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dynamic.dynamicStateCount = static_cast<std::uint32_t>(dynamic_states.size());
-    dynamic.pDynamicStates = dynamic_states.data();
-    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    rendering.colorAttachmentCount = 1;
-    rendering.pColorAttachmentFormats = &color_format_;
-    rendering.depthAttachmentFormat = depth_format;
-
-    VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-    info.pNext = &rendering;
-    info.stageCount = static_cast<std::uint32_t>(stages.size());
-    info.pStages = stages.data();
-    info.pVertexInputState = &vertex_input;
-    info.pInputAssemblyState = &assembly;
-    info.pViewportState = &viewport;
-    info.pRasterizationState = &raster;
-    info.pMultisampleState = &multisample;
-    info.pDepthStencilState = &depth;
-    info.pColorBlendState = &blend;
-    info.pDynamicState = &dynamic;
-    info.layout = pipeline_layout_.get();
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    vk_check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateGraphicsPipelines");
-    return UniquePipeline(device, pipeline);
+    return build_graphics_pipeline(gpu_, d, pipeline_layout_.get(), color_format_, depth_format);
 }
 
 const std::vector<Renderer::GpuPrimitive>& Renderer::gpu_mesh(MeshHandle handle, std::uint32_t slot) {

@@ -62,10 +62,13 @@ protected:
         EXPECT_EQ(gpu_.validation_errors(), 0u) << "Vulkan validation: " << gpu_.last_validation_error();
     }
 
+    // Goldens use the reference lighting (per pixel) unless a test says otherwise.
+    RendererOptions options_{RendererOptions::Lighting::per_pixel};
+
     ImageRgba8 render(std::span<const RenderView> views, std::uint32_t w = width, std::uint32_t h = height) {
         update_world_transforms(world_);
         build_draw_list(world_, assets_, draws_);
-        Renderer renderer(gpu_, assets_, VK_FORMAT_R8G8B8A8_SRGB, 2);
+        Renderer renderer(gpu_, assets_, VK_FORMAT_R8G8B8A8_SRGB, 2, options_);
         OffscreenTarget target(gpu_, renderer, w, h);
         return target.render(draws_, views);
     }
@@ -189,6 +192,18 @@ TEST_F(Golden, TexturedGridRoom) {
     grid_room();
     const RenderView v = eye_view({0, 1.2f, 1.8f}, 0.0f, {0, 0, width, height}, 70.0f);
     expect_golden(render(std::span<const RenderView>(&v, 1)), "grid_room");
+}
+
+// The cheap tier for CPU rasterisers: lighting per vertex. Close to the reference on
+// the room's flat, directionally lit walls; its own golden keeps it from drifting.
+TEST_F(Golden, PerVertexLightingTier) {
+    grid_room();
+    const RenderView v = eye_view({0, 1.2f, 1.8f}, 0.0f, {0, 0, width, height}, 70.0f);
+    const ImageRgba8 reference = render(std::span<const RenderView>(&v, 1));
+    options_.lighting = RendererOptions::Lighting::per_vertex;
+    const ImageRgba8 cheap = render(std::span<const RenderView>(&v, 1));
+    EXPECT_GE(compare_images(reference, cheap, 8).fraction_within, 0.9);
+    expect_golden(cheap, "grid_room_per_vertex_lighting");
 }
 
 TEST_F(Golden, TenThousandInstancedCubes) {

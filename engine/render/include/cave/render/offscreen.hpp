@@ -8,6 +8,7 @@
 #include <functional>
 #include <vector>
 
+#include "cave/core/function_ref.hpp"
 #include "cave/render/image.hpp"
 #include "cave/render/renderer.hpp"
 
@@ -27,6 +28,11 @@ public:
     // Records and submits one frame; returns its frame number. May first deliver the image
     // of the frame that last used this slot.
     std::uint64_t submit(const DrawList& draws, std::span<const RenderView> views);
+    // The same, with the drawing recorded by `record(cmd, slot, color, depth, extent)` in
+    // place of the renderer (benchmark baselines).
+    using RecordFn = FunctionRef<FrameStats(VkCommandBuffer, std::uint32_t, VkImageView, VkImageView, VkExtent2D)>;
+    std::uint64_t submit_recorded(RecordFn record);
+
     // Waits for every frame in flight and delivers their images.
     void finish();
 

@@ -6,6 +6,8 @@
 // says the slot's frame has finished on the GPU.
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string_view>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "cave/render/context.hpp"
 #include "cave/render/draw_list.hpp"
 #include "cave/render/gpu_resources.hpp"
+#include "cave/render/pipeline.hpp"
 #include "cave/render/render_view.hpp"
 #include "cave/scene/assets.hpp"
 
@@ -33,6 +36,17 @@ struct ExternalMeshDesc {
     Aabb bounds;  // for automatic framing; keep it conservative
 };
 
+struct RendererOptions {
+    // Per-pixel lighting is the reference and the default. Per-vertex lighting is the
+    // cheap tier for CPU rasterisers (on lavapipe it roughly halves the frame time) at a
+    // visible cost: point lights on large polygons (a fire's glow on a floor) vanish.
+    enum class Lighting { per_pixel, per_vertex };
+    Lighting lighting = Lighting::per_pixel;
+};
+
+// "per_pixel" / "per_vertex"; nullopt otherwise.
+std::optional<RendererOptions::Lighting> parse_lighting(std::string_view name);
+
 struct FrameStats {
     std::uint64_t draw_calls = 0;
     std::uint64_t triangles = 0;  // all views
@@ -43,7 +57,7 @@ class Renderer {
 public:
     static constexpr VkFormat depth_format = VK_FORMAT_D32_SFLOAT;
 
-    Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_format, std::uint32_t frame_slots);
+    Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_format, std::uint32_t frame_slots, RendererOptions options = {});
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
@@ -65,6 +79,7 @@ public:
 
     std::uint32_t frame_slots() const { return static_cast<std::uint32_t>(slots_.size()); }
     VkFormat color_format() const { return color_format_; }
+    bool per_vertex_lighting() const { return per_vertex_lighting_; }
 
 private:
     struct Vertex {
@@ -106,17 +121,6 @@ private:
     void refresh_vertices(std::vector<GpuPrimitive>& gpu, const Mesh& mesh);
     VkDescriptorSet texture_set(TextureHandle texture);
     VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
-    struct PipelineDesc {
-        enum class Blend { none, alpha, additive };
-        std::span<const std::uint32_t> vert;
-        std::span<const std::uint32_t> frag;
-        std::vector<VkVertexInputBindingDescription> bindings;
-        std::vector<VkVertexInputAttributeDescription> attributes;
-        VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-        bool depth_test = true;
-        bool depth_write = true;
-        Blend blend = Blend::none;
-    };
     const Material& material_or_default(MaterialHandle handle) const;
     void create_pipelines();
     UniquePipeline build_pipeline(const PipelineDesc& desc);
@@ -128,6 +132,7 @@ private:
     GpuContext& gpu_;
     const AssetStore& assets_;
     VkFormat color_format_;
+    bool per_vertex_lighting_ = false;
     std::vector<Slot> slots_;
     std::unordered_map<std::uint32_t, std::vector<GpuPrimitive>> meshes_;
     struct DynamicCopy {

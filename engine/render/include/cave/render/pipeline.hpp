@@ -1,0 +1,32 @@
+#pragma once
+// Graphics pipelines from a short description: the engine's one place that fills in
+// Vulkan's pipeline state. Viewport, scissor, cull mode and front face are dynamic.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "cave/render/context.hpp"
+
+namespace cave {
+
+struct PipelineDesc {
+    enum class Blend { none, alpha, additive };
+    std::span<const std::uint32_t> vert;  // SPIR-V
+    std::span<const std::uint32_t> frag;
+    std::vector<VkVertexInputBindingDescription> bindings;
+    std::vector<VkVertexInputAttributeDescription> attributes;
+    VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    bool depth_test = true;
+    bool depth_write = true;
+    Blend blend = Blend::none;
+    // Specialisation constant 0 of both stages (the forward shaders' VERTEX_LIGHTING).
+    bool vertex_lighting = false;
+};
+
+UniqueShaderModule make_shader(VkDevice device, const std::uint32_t* code, std::size_t bytes);
+
+// For dynamic rendering into one colour attachment of `color_format` and `depth_format`.
+UniquePipeline build_graphics_pipeline(const GpuContext& gpu, const PipelineDesc& desc, VkPipelineLayout layout, VkFormat color_format,
+                                       VkFormat depth_format);
+
+}  // namespace cave

@@ -1,0 +1,56 @@
+// Lighting shared by the forward shaders: Blinn-Phong with PBR-style material inputs
+// (base colour, metallic, roughness), a few directional and point lights and a hemisphere
+// ambient. Evaluated per pixel, or per vertex when VERTEX_LIGHTING is set (the cheap tier
+// for CPU rasterisers such as lavapipe, where per-pixel lighting costs 4-5x the frame).
+
+const int MAX_DIRECTIONAL = 4;
+const int MAX_POINT = 8;
+
+layout(set = 0, binding = 0) uniform Lights {
+    vec4 sky_ambient;        // rgb
+    vec4 ground_ambient;
+    ivec4 counts;            // x: directional, y: point
+    vec4 directional_direction[MAX_DIRECTIONAL];  // towards the light
+    vec4 directional_color[MAX_DIRECTIONAL];      // rgb * intensity
+    vec4 point_position[MAX_POINT];               // xyz, w: range (0 = unlimited)
+    vec4 point_color[MAX_POINT];
+} lights;
+
+layout(constant_id = 0) const bool VERTEX_LIGHTING = false;
+
+struct LightSum {
+    vec3 ambient;   // multiplies albedo
+    vec3 diffuse;   // multiplies albedo * (1 - metallic)
+    vec3 specular;  // multiplies the specular colour
+};
+
+void add_light(inout LightSum sum, vec3 n, vec3 v, vec3 l, vec3 radiance, float roughness) {
+    float diffuse = max(dot(n, l), 0.0);
+    vec3 h = normalize(l + v);
+    float shininess = mix(256.0, 4.0, roughness);
+    float specular = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), shininess) * (1.0 - 0.7 * roughness) : 0.0;
+    sum.diffuse += radiance * diffuse;
+    sum.specular += radiance * specular;
+}
+
+LightSum gather_lights(vec3 position, vec3 n, vec3 v, float roughness) {
+    LightSum sum;
+    sum.ambient = mix(lights.ground_ambient.rgb, lights.sky_ambient.rgb, n.y * 0.5 + 0.5);
+    sum.diffuse = vec3(0.0);
+    sum.specular = vec3(0.0);
+    for (int i = 0; i < lights.counts.x && i < MAX_DIRECTIONAL; ++i) {
+        add_light(sum, n, v, normalize(lights.directional_direction[i].xyz), lights.directional_color[i].rgb, roughness);
+    }
+    for (int i = 0; i < lights.counts.y && i < MAX_POINT; ++i) {
+        vec3 to_light = lights.point_position[i].xyz - position;
+        float d = length(to_light);
+        float range = lights.point_position[i].w;
+        float falloff = 1.0 / max(d * d, 1e-4);
+        if (range > 0.0) {
+            float x = clamp(1.0 - pow(d / range, 4.0), 0.0, 1.0);
+            falloff *= x * x;
+        }
+        add_light(sum, n, v, to_light / max(d, 1e-4), lights.point_color[i].rgb * falloff, roughness);
+    }
+    return sum;
+}
