@@ -14,7 +14,7 @@ layout(push_constant) uniform Push {  // 128 bytes: the minimum every device gua
     vec4 camera_position;   // xyz
     vec4 base_color;
     vec4 emissive;          // rgb
-    vec4 material;          // x metallic, y roughness, z unlit (> 0.5), w alpha cutoff (0: none)
+    vec4 material;          // x metallic, y roughness, z flags (1: unlit, 2: textured), w alpha cutoff (0: none)
 } pc;
 
 #include "lighting.glsl"
@@ -24,9 +24,13 @@ layout(set = 1, binding = 0) uniform sampler2D base_texture;
 layout(location = 0) out vec4 out_color;
 
 void main() {
-    vec4 albedo = pc.base_color * texture(base_texture, in_uv) * in_color;
+    // Untextured materials skip the sample (a uniform branch; sampling is costly on CPU
+    // rasterisers).
+    const uint flags = uint(pc.material.z + 0.5);
+    vec4 albedo = pc.base_color * in_color;
+    if ((flags & 2u) != 0u) albedo *= texture(base_texture, in_uv);
     if (pc.material.w > 0.0 && albedo.a < pc.material.w) discard;
-    if (pc.material.z > 0.5) {
+    if ((flags & 1u) != 0u) {
         out_color = albedo;
         return;
     }

@@ -40,6 +40,9 @@ struct PushConstants {  // 128 bytes, matches forward.vert/frag
 };
 static_assert(sizeof(PushConstants) == 128);
 
+// forward.frag's material flags: 2 when the material samples a base colour texture.
+float material_flags(const Material& m) { return m.base_color_texture.valid() ? 2.0f : 0.0f; }
+
 struct ParticlePush {  // matches particles.vert
     mat4 view_projection;
     vec4 right;
@@ -512,7 +515,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
                 const Material& m = material_or_default(b.material);
                 push.base_color = m.base_color_factor;
                 push.emissive = vec4(m.emissive, 0.0f);
-                push.material = vec4(m.metallic, m.roughness, 0.0f, 0.0f);
+                push.material = vec4(m.metallic, m.roughness, material_flags(m), 0.0f);
                 vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
                 vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
                 const VkDescriptorSet texture = texture_set(m.base_color_texture);
@@ -538,7 +541,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
             const Material& m = material_or_default(b.material);
             push.base_color = m.base_color_factor;
             push.emissive = vec4(m.emissive, 0.0f);
-            push.material = vec4(m.metallic, m.roughness, 0.0f, m.alpha_mode == AlphaMode::mask ? m.alpha_cutoff : 0.0f);
+            push.material = vec4(m.metallic, m.roughness, material_flags(m), m.alpha_mode == AlphaMode::mask ? m.alpha_cutoff : 0.0f);
             vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
             vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
             const VkDescriptorSet texture = texture_set(m.base_color_texture);
