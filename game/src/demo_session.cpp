@@ -100,6 +100,12 @@ SessionResult DemoSession::run_windowed() {
         last = now;
         ++frames;
     }
+    SessionResult r = result(clock, frames);
+    r.images_written = window.frames_presented();
+    return r;
+}
+
+SessionResult DemoSession::result(const FixedStepClock& clock, std::uint64_t frames) {
     SessionResult r;
     r.scene_name = scene_.name;
     r.entities = world_.entity_count();
@@ -109,9 +115,10 @@ SessionResult DemoSession::run_windowed() {
     r.dropped_seconds = ns_to_seconds(clock.dropped_time());
     r.threads = jobs_.thread_count();
     r.state_hash = hash_scene_state(world_);
-    r.images_written = window.frames_presented();
-    r.gpu_name = presentation_->gpu.device_name();
-    r.validation_errors = presentation_->gpu.validation_errors();
+    if (presentation_) {
+        r.gpu_name = presentation_->gpu.device_name();
+        r.validation_errors = presentation_->gpu.validation_errors();
+    }
     return r;
 }
 
@@ -132,21 +139,9 @@ SessionResult DemoSession::run() {
         schedule_.run_frame(world_, clock, end - previous, &jobs_);
         previous = end;
     }
-    SessionResult r;
-    r.scene_name = scene_.name;
-    r.entities = world_.entity_count();
-    r.frames = frames;
-    r.fixed_steps = clock.steps_taken();
-    r.simulated_seconds = ns_to_seconds(clock.simulation_time());
-    r.dropped_seconds = ns_to_seconds(clock.dropped_time());
-    r.threads = jobs_.thread_count();
-    r.state_hash = hash_scene_state(world_);
-    if (presentation_) {
-        presentation_->target->finish();
-        r.images_written = presentation_->written;
-        r.gpu_name = presentation_->gpu.device_name();
-        r.validation_errors = presentation_->gpu.validation_errors();
-    }
+    if (presentation_) presentation_->target->finish();  // the last frames' images
+    SessionResult r = result(clock, frames);
+    if (presentation_) r.images_written = presentation_->written;
     return r;
 }
 

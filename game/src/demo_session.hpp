@@ -70,6 +70,7 @@ private:
     struct Presentation;  // the renderer and its target, when rendering
     void present();
     SessionResult run_windowed();
+    SessionResult result(const FixedStepClock& clock, std::uint64_t frames);
 
     SessionConfig config_;
     JobSystem jobs_;

@@ -70,6 +70,40 @@ GpuImage::GpuImage(const GpuContext& gpu, std::uint32_t width, std::uint32_t hei
     view_ = UniqueImageView(gpu.device(), image_view);
 }
 
+UniqueCommandPool make_command_pool(const GpuContext& gpu, VkCommandPoolCreateFlags flags) {
+    VkCommandPoolCreateInfo info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    info.flags = flags;
+    info.queueFamilyIndex = gpu.queue_family();
+    VkCommandPool pool = VK_NULL_HANDLE;
+    vk_check(vkCreateCommandPool(gpu.device(), &info, nullptr, &pool), "vkCreateCommandPool");
+    return UniqueCommandPool(gpu.device(), pool);
+}
+
+VkCommandBuffer allocate_command_buffer(const GpuContext& gpu, VkCommandPool pool) {
+    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = pool;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    vk_check(vkAllocateCommandBuffers(gpu.device(), &alloc, &cmd), "vkAllocateCommandBuffers");
+    return cmd;
+}
+
+UniqueFence make_fence(const GpuContext& gpu, bool signaled) {
+    VkFenceCreateInfo info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    info.flags = signaled ? VkFenceCreateFlags{VK_FENCE_CREATE_SIGNALED_BIT} : VkFenceCreateFlags{0};
+    VkFence fence = VK_NULL_HANDLE;
+    vk_check(vkCreateFence(gpu.device(), &info, nullptr, &fence), "vkCreateFence");
+    return UniqueFence(gpu.device(), fence);
+}
+
+UniqueSemaphore make_semaphore(const GpuContext& gpu) {
+    VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+    VkSemaphore semaphore = VK_NULL_HANDLE;
+    vk_check(vkCreateSemaphore(gpu.device(), &info, nullptr, &semaphore), "vkCreateSemaphore");
+    return UniqueSemaphore(gpu.device(), semaphore);
+}
+
 void transition_image(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
                       VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
                       VkAccessFlags2 dst_access) {

@@ -10,28 +10,14 @@ OffscreenTarget::OffscreenTarget(GpuContext& gpu, Renderer& renderer, std::uint3
     if (width == 0 || height == 0 || width > gpu.limits().maxImageDimension2D || height > gpu.limits().maxImageDimension2D) {
         throw RenderError("image size " + std::to_string(width) + "x" + std::to_string(height) + " is not supported by " + gpu.device_name());
     }
-    VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pool_info.queueFamilyIndex = gpu.queue_family();
-    VkCommandPool pool = VK_NULL_HANDLE;
-    vk_check(vkCreateCommandPool(gpu.device(), &pool_info, nullptr, &pool), "vkCreateCommandPool");
-    pool_ = UniqueCommandPool(gpu.device(), pool);
-
+    pool_ = make_command_pool(gpu, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
     for (auto& slot : slots_) {
         slot.color = GpuImage(gpu, width, height, renderer.color_format(),
                               VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
         slot.depth = GpuImage(gpu, width, height, Renderer::depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
         slot.readback = GpuBuffer(gpu, VkDeviceSize{width} * height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        alloc.commandPool = pool;
-        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-        alloc.commandBufferCount = 1;
-        vk_check(vkAllocateCommandBuffers(gpu.device(), &alloc, &slot.cmd), "vkAllocateCommandBuffers");
-        VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-        fence_info.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-        VkFence fence = VK_NULL_HANDLE;
-        vk_check(vkCreateFence(gpu.device(), &fence_info, nullptr, &fence), "vkCreateFence");
-        slot.fence = UniqueFence(gpu.device(), fence);
+        slot.cmd = allocate_command_buffer(gpu, pool_.get());
+        slot.fence = make_fence(gpu, true);
     }
     scratch_.width = width;
     scratch_.height = height;

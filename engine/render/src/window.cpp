@@ -83,28 +83,12 @@ Window::Window(GpuContext& gpu, const WindowOptions& options) : gpu_(gpu), optio
         else if (has(VK_PRESENT_MODE_IMMEDIATE_KHR)) present_mode_ = VK_PRESENT_MODE_IMMEDIATE_KHR;
     }
 
-    VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pool_info.queueFamilyIndex = gpu.queue_family();
-    VkCommandPool pool = VK_NULL_HANDLE;
-    vk_check(vkCreateCommandPool(gpu.device(), &pool_info, nullptr, &pool), "vkCreateCommandPool");
-    pool_ = UniqueCommandPool(gpu.device(), pool);
+    pool_ = make_command_pool(gpu, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
     frames_.resize(frames_in_flight);
     for (auto& f : frames_) {
-        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        alloc.commandPool = pool;
-        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-        alloc.commandBufferCount = 1;
-        vk_check(vkAllocateCommandBuffers(gpu.device(), &alloc, &f.cmd), "vkAllocateCommandBuffers");
-        VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-        fence.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-        VkFence fh = VK_NULL_HANDLE;
-        vk_check(vkCreateFence(gpu.device(), &fence, nullptr, &fh), "vkCreateFence");
-        f.in_flight = UniqueFence(gpu.device(), fh);
-        VkSemaphoreCreateInfo sem{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-        VkSemaphore sh = VK_NULL_HANDLE;
-        vk_check(vkCreateSemaphore(gpu.device(), &sem, nullptr, &sh), "vkCreateSemaphore");
-        f.image_available = UniqueSemaphore(gpu.device(), sh);
+        f.cmd = allocate_command_buffer(gpu, pool_.get());
+        f.in_flight = make_fence(gpu, true);
+        f.image_available = make_semaphore(gpu);
     }
     create_swapchain();
 }
@@ -175,10 +159,7 @@ void Window::create_swapchain() {
         VkImageView handle = VK_NULL_HANDLE;
         vk_check(vkCreateImageView(gpu_.device(), &view, nullptr, &handle), "vkCreateImageView");
         views_.emplace_back(gpu_.device(), handle);
-        VkSemaphoreCreateInfo sem{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-        VkSemaphore sh = VK_NULL_HANDLE;
-        vk_check(vkCreateSemaphore(gpu_.device(), &sem, nullptr, &sh), "vkCreateSemaphore");
-        render_finished_.emplace_back(gpu_.device(), sh);
+        render_finished_.push_back(make_semaphore(gpu_));
     }
     depth_ = GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                       VK_IMAGE_ASPECT_DEPTH_BIT);

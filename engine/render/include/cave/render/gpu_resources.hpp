@@ -54,6 +54,12 @@ private:
     std::uint32_t height_ = 0;
 };
 
+// Small synchronisation and command objects for frame slots.
+UniqueCommandPool make_command_pool(const GpuContext& gpu, VkCommandPoolCreateFlags flags);
+VkCommandBuffer allocate_command_buffer(const GpuContext& gpu, VkCommandPool pool);  // freed with the pool
+UniqueFence make_fence(const GpuContext& gpu, bool signaled);
+UniqueSemaphore make_semaphore(const GpuContext& gpu);
+
 // Records a layout transition with a full pipeline barrier on the given stages.
 void transition_image(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
                       VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,

@@ -29,4 +29,8 @@ UniqueShaderModule make_shader(VkDevice device, const std::uint32_t* code, std::
 UniquePipeline build_graphics_pipeline(const GpuContext& gpu, const PipelineDesc& desc, VkPipelineLayout layout, VkFormat color_format,
                                        VkFormat depth_format);
 
+// Begins dynamic rendering into `color` (cleared to black) and `depth` (cleared to far),
+// both in their attachment layouts; end it with vkCmdEndRendering.
+void begin_rendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent);
+
 }  // namespace cave
