@@ -39,6 +39,10 @@ cave_test(test_scene
           engine/scene/animation_test.cpp engine/scene/scene_loader_test.cpp
   DEPS cave::scene LABELS unit)
 
+cave_test(test_display
+  SOURCES engine/display/rig_test.cpp
+  DEPS cave::display LABELS unit)
+
 cave_test(test_render
   SOURCES engine/render/draw_list_test.cpp engine/render/render_view_test.cpp
   DEPS cave::render LABELS unit)
@@ -46,7 +50,7 @@ cave_test(test_render
 # Tests that draw on the Vulkan device (lavapipe without a GPU), validation layers on.
 cave_test(test_render_gpu
   SOURCES engine/render/golden_test.cpp engine/render/gpu_geometry_test.cpp
-  DEPS cave::render cave_shaders LABELS unit LOADS_VULKAN)
+  DEPS cave::render cave::display cave_shaders LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_render_gpu PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The window target under a private Xvfb.

@@ -1,4 +1,6 @@
 #include <iostream>
+#include <optional>
+#include <utility>
 
 #include "cave/render/context.hpp"
 #include "cave/render/draw_list.hpp"
@@ -10,6 +12,7 @@
 #include "cave/scene/scene_loader.hpp"
 #include "cave/scene/transform.hpp"
 #include "cli.hpp"
+#include "display_views.hpp"
 #include "commands.hpp"
 #include "render_options.hpp"
 
@@ -24,7 +27,13 @@ A model without a camera gets an automatic camera framing its bounds.
 options:
   --scene FILE     what to render (required)
   --out FILE.png   where to write the image (required)
-  --size WxH       image size in pixels (default 1024x768)
+  --size WxH       image size in pixels (default 1024x768; with --display: the display's
+                   output, or that scaled to this width)
+  --display FILE   render the views of a display rig (content/displays/*.json) instead of a
+                   camera; stereo pairs write FILE-left.png and FILE-right.png
+  --head X,Y,Z     with --display: head position in the rig frame (default: the display's)
+  --yaw DEG        with --display: head yaw
+  --mode M         with --display: tracked (default) or paper
   --camera NAME    the camera entity to look through (default: the primary or first camera)
   --time S         advance animations to S seconds first (default 0)
   --gpu NAME       Vulkan device whose name contains NAME (default: $CAVE_GPU, else a
@@ -36,7 +45,7 @@ options:
 }  // namespace
 
 int cmd_render(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "out", "size", "camera", "time", "gpu", "lighting"}, {"help", "validation"}, 0});
+    const cli::Args args(argv, {{"scene", "out", "size", "camera", "time", "gpu", "lighting", "display", "head", "yaw", "mode"}, {"help", "validation"}, 0});
     if (args.flag("help")) {
         std::cout << render_usage;
         return 0;
@@ -45,7 +54,12 @@ int cmd_render(const std::vector<std::string>& argv) {
     const auto out = args.value("out");
     if (!scene_file) throw cli::UsageError("--scene FILE is required");
     if (!out) throw cli::UsageError("--out FILE.png is required");
-    const auto [width, height] = parse_size(args.value_or("size", "1024x768"));
+    std::optional<DisplayConfig> display;
+    if (auto file = args.value("display")) {
+        display = load_display_config(*file);
+        if (auto size = args.value("size")) display = display->scaled(static_cast<double>(parse_size(*size).first) / display->width);
+    }
+    const auto [width, height] = display ? std::pair{display->width, display->height} : parse_size(args.value_or("size", "1024x768"));
     const double time = args.number_or("time", 0.0, 0.0, 1e6);
 
     World world;
@@ -68,10 +82,22 @@ int cmd_render(const std::vector<std::string>& argv) {
     OffscreenTarget target(gpu, renderer, width, height);
     DrawList draws;
     build_draw_list(world, assets, draws);
-    const RenderView view = choose_view(world, draws, {0, 0, width, height}, args.value_or("camera", ""));
-    const ImageRgba8 image = target.render(draws, std::span<const RenderView>(&view, 1));
-    write_png(*out, image);
-    std::cout << "cave render: " << path.string() << " -> " << *out << " (" << width << "x" << height << ", "
+    std::vector<std::pair<std::string, std::vector<RenderView>>> images;  // file, views
+    if (display) {
+        const auto views = rig_views(*display, head_pose(args, *display), rig_mode(args));
+        if (display->stereo == StereoMode::pairs) {
+            const std::filesystem::path o = *out;
+            const std::string stem = (o.parent_path() / o.stem()).string();
+            images.emplace_back(stem + "-left" + o.extension().string(), to_render_views(views, 0));
+            images.emplace_back(stem + "-right" + o.extension().string(), to_render_views(views, 1));
+        } else {
+            images.emplace_back(*out, to_render_views(views, 0));
+        }
+    } else {
+        images.emplace_back(*out, std::vector<RenderView>{choose_view(world, draws, {0, 0, width, height}, args.value_or("camera", ""))});
+    }
+    for (const auto& [file, views] : images) write_png(file, target.render(draws, views));
+    std::cout << "cave render: " << path.string() << " -> " << images.front().first << (images.size() > 1 ? " (+ right eye)" : "") << " (" << width << "x" << height << ", "
               << target.last_stats().triangles << " triangles, " << target.last_stats().draw_calls << " draws, " << gpu.device_name()
               << ")\n";
     if (gpu.validation_errors() > 0) {

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "content_paths.hpp"
 #include "demo_session.hpp"
+#include "display_views.hpp"
 #include "render_options.hpp"
 
 namespace cave {
@@ -32,6 +33,11 @@ options:
   --out DIR          output folder (default out/run)
   --size WxH         frame size in pixels (default 960x540)
   --camera NAME      camera entity to look through (default: the primary camera)
+  --display FILE     draw a display rig's views (content/displays/*.json); the frame size is
+                     the display's output, or that scaled to --size's width
+  --head X,Y,Z       with --display: head position in the rig frame, metres
+  --yaw DEG          with --display: head yaw
+  --mode M           with --display: tracked (default) or paper
   --no-render        simulate only: no frames, no Vulkan
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
@@ -46,7 +52,7 @@ options:
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode"},
                                 {"help", "json", "no-render", "validation", "window", "no-vsync"},
                                 0});
     if (args.flag("help")) {
@@ -78,6 +84,18 @@ int cmd_run(const std::vector<std::string>& argv) {
         render.window = window;
         render.vsync = !args.flag("no-vsync");
         if (window && !args.value("size")) std::tie(render.width, render.height) = std::pair<std::uint32_t, std::uint32_t>{1280, 720};
+        if (auto file = args.value("display")) {
+            DisplayConfig display = load_display_config(*file);
+            if (display.stereo != StereoMode::mono) {
+                throw cli::UsageError("cave run draws mono displays for now; render stereo pairs with cave render --display");
+            }
+            if (args.value("size")) display = display.scaled(static_cast<double>(render.width) / display.width);
+            render.width = display.width;
+            render.height = display.height;
+            render.head = head_pose(args, display);
+            render.rig_mode = rig_mode(args);
+            render.display = std::move(display);
+        }
         config.render = render;
     }
 

@@ -10,5 +10,6 @@ int cmd_run(const std::vector<std::string>& args);
 int cmd_scene_info(const std::vector<std::string>& args);
 int cmd_render(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
+int cmd_views(const std::vector<std::string>& args);
 
 }  // namespace cave

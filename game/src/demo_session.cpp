@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cave/render/scene_camera.hpp"
+#include "display_views.hpp"
 #include "cave/render/window.hpp"
 #include "cave/scene/scene_systems.hpp"
 #include "cave/scene/transform.hpp"
@@ -75,6 +76,15 @@ DemoSession::DemoSession(SessionConfig config)
 void DemoSession::present() {
     Presentation& p = *presentation_;
     build_draw_list(world_, assets_, p.draws);
+    if (config_.render->display) {
+        const auto views = to_render_views(rig_views(*config_.render->display, config_.render->head, config_.render->rig_mode), 0);
+        if (p.window) {
+            p.window->draw(*p.renderer, p.draws, [&](VkExtent2D) { return views; });
+        } else {
+            p.target->submit(p.draws, views);
+        }
+        return;
+    }
     if (p.window) {
         p.window->draw(*p.renderer, p.draws, [&](VkExtent2D size) {
             return std::vector<RenderView>{choose_view(world_, p.draws, {0, 0, size.width, size.height}, config_.render->camera)};

@@ -12,6 +12,7 @@
 #include "cave/core/job_system.hpp"
 #include "cave/core/rng.hpp"
 #include "cave/ecs/schedule.hpp"
+#include "cave/display/rig.hpp"
 #include "cave/render/context.hpp"
 #include "cave/render/draw_list.hpp"
 #include "cave/render/offscreen.hpp"
@@ -29,6 +30,9 @@ struct RenderSettings {
     GpuOptions gpu;
     RendererOptions renderer;
     std::string camera;             // empty: the scene's primary camera
+    std::optional<DisplayConfig> display;  // draw a display rig's views instead of the camera
+    HeadPose head;
+    RigMode rig_mode = RigMode::tracked;
     bool window = false;            // a GLFW window in real time instead of PNG frames
     bool vsync = true;
 };

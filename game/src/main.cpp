@@ -16,6 +16,7 @@ constexpr const char* usage = R"(usage: cave <command> [options]
 commands:
   run          run a session headless (the demo scene until the game exists)
   render       render one frame of a scene or glTF model to a PNG, headless
+  views        print the views a display rig makes for a head pose
   scene-info   load a scene or glTF model and print its entity tree
   bench        benchmarks: `cave bench render`
 
@@ -31,6 +32,7 @@ struct Command {
 constexpr Command commands[] = {
     {"run", cave::cmd_run},
     {"render", cave::cmd_render},
+    {"views", cave::cmd_views},
     {"scene-info", cave::cmd_scene_info},
     {"bench", cave::cmd_bench},
 };

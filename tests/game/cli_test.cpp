@@ -141,3 +141,39 @@ TEST(Cli, RunInAWindowWithoutADisplayIsAClearError) {
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("DISPLAY is not set"), std::string::npos) << r.output;
 }
+
+TEST(Cli, ViewsPrintsTheRigAsJson) {
+    const Result r = run_cave("views --json --display " + cave::test::content("displays/kassel-cave.json").string() + " --head 0.2,1.5,-0.3", false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    EXPECT_TRUE(j["convention"].get<std::string>().find("depth 0..1") != std::string::npos);
+    ASSERT_EQ(j["views"].size(), 3u);
+    const auto& left = j["views"][0];
+    EXPECT_EQ(left["name"], "left");
+    EXPECT_EQ(left["eye"], "mono");
+    EXPECT_EQ(left["view"].size(), 16u);
+    EXPECT_EQ(left["projection"].size(), 16u);
+    EXPECT_EQ(left["viewport"], nlohmann::json({128, 0, 768, 768}));
+    EXPECT_EQ(left["flip_x"], false);
+    EXPECT_NEAR(left["eye_position"][0].get<double>(), 0.2, 1e-6);
+    EXPECT_EQ(run_cave("views --display " + cave::test::content("displays/kassel-cave.json").string() + " --mode sideways").status, 2);
+    const Result missing = run_cave("views --display /nonexistent/rig.json");
+    EXPECT_EQ(missing.status, 1);
+    EXPECT_NE(missing.output.find("/nonexistent/rig.json: (root): cannot open file"), std::string::npos) << missing.output;
+}
+
+TEST(Cli, RunAndRenderThroughTheCaveRig) {
+    const auto out = cave::test::output_dir("cli_cave");
+    Result r = run_cave("run --frames 2 --display " + cave::test::content("displays/kassel-cave.json").string() +
+                        " --size 384x96 --head 0.3,1.6,0 --validation --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("rendered 2 frames of 384x96"), std::string::npos) << r.output;
+    // A stereo-pairs rig writes one image per eye.
+    std::ofstream(out / "pairs.json") << R"({"output": {"width": 64, "height": 32}, "stereo": {"mode": "pairs"},
+        "screens": [{"name": "s", "lower_left": [-0.3, 1.0, -0.6], "lower_right": [0.3, 1.0, -0.6], "upper_left": [-0.3, 1.3, -0.6], "viewport": [0, 0, 64, 32]}]})";
+    r = run_cave("render --validation --display " + (out / "pairs.json").string() + " --scene " + cave::test::content("scenes/demo.json").string() +
+                 " --out " + (out / "eye.png").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(out / "eye-left.png"));
+    EXPECT_TRUE(std::filesystem::exists(out / "eye-right.png"));
+}

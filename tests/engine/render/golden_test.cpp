@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 
+#include "cave/display/rig.hpp"
 #include "cave/render/context.hpp"
 #include "cave/render/offscreen.hpp"
 #include "cave/render/scene_camera.hpp"
@@ -298,6 +299,40 @@ TEST_F(Golden, ThreeViewStripWithBlackStripes) {
             ASSERT_EQ(p[0] + p[1] + p[2], 0) << "x " << x << " y " << y;
         }
     expect_golden(image, "three_view_strip");
+}
+
+// The Kassel CAVE (at a quarter of its 3072x768 output) rendered by the tracked rig:
+// from the cube's centre the walls' images meet like the paper's cameras; from an
+// off-centre head the off-axis frusta still make the grid continuous across the corners.
+std::vector<RenderView> cave_views(const DisplayConfig& display, vec3 head) {
+    std::vector<RenderView> out;
+    for (const DisplayView& d : rig_views(display, HeadPose{head, quat(1, 0, 0, 0)}, RigMode::tracked)) {
+        RenderView v;
+        v.name = d.screen;
+        v.eye_position = d.eye_position;
+        v.view = d.view;
+        v.projection = d.projection;
+        v.viewport = {d.viewport.x, d.viewport.y, d.viewport.width, d.viewport.height};
+        out.push_back(v);
+    }
+    return out;
+}
+
+TEST_F(Golden, KasselCaveFromTheCentre) {
+    grid_room();
+    const DisplayConfig cave = load_display_config(test::content("displays/kassel-cave.json")).scaled(0.25);
+    const auto views = cave_views(cave, cave.default_head);
+    const ImageRgba8 image = render(views, cave.width, cave.height);
+    for (std::uint32_t y = 0; y < cave.height; ++y)
+        for (std::uint32_t x : {0u, 31u, 224u, 287u, 480u, 543u, 736u, 767u}) ASSERT_EQ(image.at(x, y)[0] + image.at(x, y)[1] + image.at(x, y)[2], 0);
+    expect_golden(image, "kassel_cave_centre");
+}
+
+TEST_F(Golden, KasselCaveFromAnOffCentreHead) {
+    grid_room();
+    const DisplayConfig cave = load_display_config(test::content("displays/kassel-cave.json")).scaled(0.25);
+    const auto views = cave_views(cave, vec3(-0.5f, 1.7f, 0.6f));
+    expect_golden(render(views, cave.width, cave.height), "kassel_cave_off_centre");
 }
 
 // A flipped view is the mirror image of the unflipped one (front faces swapped, so the

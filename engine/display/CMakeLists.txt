@@ -1,0 +1,6 @@
+cave_module(display
+  SOURCES
+    src/display_config.cpp
+    src/off_axis.cpp
+    src/rig.cpp
+  PUBLIC_DEPS cave::core)

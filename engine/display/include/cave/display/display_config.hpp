@@ -1,0 +1,67 @@
+#pragma once
+// Display configurations (content/displays/*.json): the output image, the stereo mode and
+// the physical screens, in metres in the rig's frame (right-handed, y up).
+//
+//   {"output": {"width": 3072, "height": 768, "refresh_hz": 120},
+//    "stereo": {"mode": "mono", "ipd": 0.065},
+//    "head": {"default_position": [0, 1.25, 0]},
+//    "clip": {"near": 0.05, "far": 500},
+//    "screens": [{"name": "centre", "lower_left": [x, y, z], "lower_right": [...],
+//                 "upper_left": [...], "viewport": [x, y, w, h], "paper_yaw_deg": 0}]}
+//
+// Viewports are output pixels from the top-left. Any number of screens at any angle.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cave/core/config.hpp"
+#include "cave/core/math.hpp"
+
+namespace cave {
+
+enum class StereoMode { mono, pairs };  // pairs: one output image per eye (active shutter)
+const char* to_string(StereoMode mode);
+
+struct ScreenRect {
+    std::int32_t x = 0, y = 0;
+    std::uint32_t width = 0, height = 0;
+};
+
+struct Screen {
+    std::string name;
+    vec3 lower_left{0.0f};
+    vec3 lower_right{0.0f};
+    vec3 upper_left{0.0f};
+    ScreenRect viewport;
+    // The paper's untracked layout: this screen's camera turned by this yaw about y
+    // (degrees, counter-clockwise seen from above: +90 looks left) with a 90 degree field
+    // of view. Only meaningful for square walls around the default head.
+    std::optional<float> paper_yaw_deg;
+
+    vec3 upper_right() const { return lower_right + (upper_left - lower_left); }
+    vec3 centre() const { return (lower_right + upper_left) * 0.5f; }
+};
+
+struct DisplayConfig {
+    std::string name;
+    std::uint32_t width = 0, height = 0;
+    double refresh_hz = 60.0;
+    StereoMode stereo = StereoMode::mono;
+    float ipd = 0.065f;
+    vec3 default_head{0.0f, 1.7f, 0.0f};
+    float near_clip = 0.05f;
+    float far_clip = 500.0f;
+    std::vector<Screen> screens;
+
+    // The same rig drawn into an output `factor` times the size (viewports scaled and
+    // rounded): small images for tests and previews.
+    DisplayConfig scaled(double factor) const;
+};
+
+// Throws ConfigError naming the file and field.
+DisplayConfig load_display_config(const std::filesystem::path& path);
+DisplayConfig parse_display_config(const JsonDocument& doc);
+
+}  // namespace cave

@@ -1,0 +1,87 @@
+#include "cave/display/rig.hpp"
+
+#include <cmath>
+
+#include "cave/display/off_axis.hpp"
+
+namespace cave {
+
+const char* const view_convention =
+    "view: rig frame (right-handed, y up, metres) to eye space looking down -z; projection: clip depth 0..1, "
+    "NDC y up (the renderer flips y for Vulkan, whose NDC y points down the image); matrices column-major as GLM "
+    "stores them; viewport: [x, y, width, height] in output pixels from the top-left; flip_x: mirror the image "
+    "horizontally (done in the projection with front faces swapped)";
+
+const char* to_string(ViewEye eye) {
+    switch (eye) {
+        case ViewEye::mono: return "mono";
+        case ViewEye::left: return "left";
+        case ViewEye::right: return "right";
+    }
+    return "?";
+}
+
+vec3 eye_position(const HeadPose& head, ViewEye eye, float ipd) {
+    if (eye == ViewEye::mono) return head.position;
+    const vec3 right = glm::normalize(head.orientation * vec3(1, 0, 0));
+    return head.position + right * (eye == ViewEye::left ? -0.5f * ipd : 0.5f * ipd);
+}
+
+std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode) {
+    std::vector<DisplayView> out;
+    std::vector<ViewEye> eyes{ViewEye::mono};
+    if (display.stereo == StereoMode::pairs) eyes = {ViewEye::left, ViewEye::right};
+    for (std::size_t e = 0; e < eyes.size(); ++e) {
+        const vec3 eye = eye_position(head, eyes[e], display.ipd);
+        for (const Screen& screen : display.screens) {
+            DisplayView v;
+            v.screen = screen.name;
+            v.eye = eyes[e];
+            v.eye_position = eye;
+            v.viewport = screen.viewport;
+            v.image = static_cast<std::uint32_t>(e);
+            if (mode == RigMode::paper && screen.paper_yaw_deg) {
+                // Unity's set-up: a camera at the eye turned by the screen's yaw, 90 degrees,
+                // symmetric, aspect of the viewport.
+                const float aspect = static_cast<float>(screen.viewport.width) / static_cast<float>(screen.viewport.height);
+                const mat4 camera = glm::translate(mat4(1.0f), eye) * glm::mat4_cast(glm::angleAxis(glm::radians(*screen.paper_yaw_deg), vec3(0, 1, 0)));
+                v.view = glm::inverse(camera);
+                v.projection = glm::perspectiveRH_ZO(glm::radians(90.0f), aspect, display.near_clip, display.far_clip);
+            } else {
+                const OffAxisView o = off_axis_projection(screen.lower_left, screen.lower_right, screen.upper_left, eye, display.near_clip,
+                                                          display.far_clip);
+                v.view = o.view;
+                v.projection = o.projection;
+            }
+            out.push_back(v);
+        }
+    }
+    return out;
+}
+
+std::optional<vec2> ray_hit_pixel(const Screen& s, vec3 eye, vec3 point) {
+    const vec3 right = s.lower_right - s.lower_left, up = s.upper_left - s.lower_left;
+    const vec3 normal = glm::normalize(glm::cross(right, up));
+    const vec3 dir = point - eye;
+    const float denom = glm::dot(dir, normal);
+    if (std::abs(denom) < 1e-9f) return std::nullopt;
+    const float t = glm::dot(s.lower_left - eye, normal) / denom;
+    if (t <= 0.0f) return std::nullopt;
+    const vec3 hit = eye + dir * t;
+    const float u = glm::dot(hit - s.lower_left, right) / glm::dot(right, right);  // 0 left .. 1 right
+    const float w = glm::dot(hit - s.lower_left, up) / glm::dot(up, up);           // 0 bottom .. 1 top
+    return vec2(static_cast<float>(s.viewport.x) + u * static_cast<float>(s.viewport.width),
+                static_cast<float>(s.viewport.y) + (1.0f - w) * static_cast<float>(s.viewport.height));
+}
+
+std::optional<vec2> project_to_pixel(const DisplayView& v, vec3 point) {
+    const vec4 clip = v.projection * v.view * vec4(point, 1.0f);
+    if (clip.w <= 0.0f) return std::nullopt;
+    float x = clip.x / clip.w;
+    if (v.flip_x) x = -x;
+    const float y = clip.y / clip.w;
+    return vec2(static_cast<float>(v.viewport.x) + (x * 0.5f + 0.5f) * static_cast<float>(v.viewport.width),
+                static_cast<float>(v.viewport.y) + (0.5f - y * 0.5f) * static_cast<float>(v.viewport.height));
+}
+
+}  // namespace cave
