@@ -48,7 +48,7 @@ int cmd_views(const std::vector<std::string>& argv) {
     out["output"] = {{"width", display.width}, {"height", display.height}, {"refresh_hz", display.refresh_hz}};
     out["views"] = Json::array();
     for (const DisplayView& v : views) {
-        out["views"].push_back({{"name", v.screen},
+        out["views"].push_back({{"name", v.name},
                                 {"eye", to_string(v.eye)},
                                 {"eye_position", {v.eye_position.x, v.eye_position.y, v.eye_position.z}},
                                 {"view", matrix(v.view)},
@@ -64,7 +64,7 @@ int cmd_views(const std::vector<std::string>& argv) {
     std::cout << display.name << ": " << display.width << "x" << display.height << " at " << display.refresh_hz << " Hz, head ("
               << head.position.x << ", " << head.position.y << ", " << head.position.z << ")\n";
     for (const DisplayView& v : views) {
-        std::cout << "  " << v.screen << " [" << to_string(v.eye) << "] viewport " << v.viewport.x << "," << v.viewport.y << " "
+        std::cout << "  " << v.name << " [" << to_string(v.eye) << "] viewport " << v.viewport.x << "," << v.viewport.y << " "
                   << v.viewport.width << "x" << v.viewport.height << (v.flip_x ? " mirrored" : "") << "\n";
     }
     return 0;

@@ -4,22 +4,10 @@
 
 namespace cave {
 
-RenderView to_render_view(const DisplayView& v) {
-    RenderView r;
-    r.name = v.screen;
-    r.eye = v.eye == ViewEye::left ? Eye::left : v.eye == ViewEye::right ? Eye::right : Eye::mono;
-    r.eye_position = v.eye_position;
-    r.view = v.view;
-    r.projection = v.projection;
-    r.viewport = {v.viewport.x, v.viewport.y, v.viewport.width, v.viewport.height};
-    r.flip_x = v.flip_x;
-    return r;
-}
-
 std::vector<RenderView> to_render_views(const std::vector<DisplayView>& views, std::uint32_t image) {
     std::vector<RenderView> out;
     for (const DisplayView& v : views) {
-        if (v.image == image) out.push_back(to_render_view(v));
+        if (v.image == image) out.push_back(v);
     }
     return out;
 }

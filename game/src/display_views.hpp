@@ -10,7 +10,7 @@
 
 namespace cave {
 
-RenderView to_render_view(const DisplayView& v);
+// The views of one output image (stereo pairs make two).
 std::vector<RenderView> to_render_views(const std::vector<DisplayView>& views, std::uint32_t image);
 
 // --head X,Y,Z (default: the display's default head) and --yaw DEG.

@@ -14,12 +14,12 @@ const char* to_string(StereoMode mode) {
 
 namespace {
 
-ScreenRect read_viewport(const ConfigNode& n, std::uint32_t width, std::uint32_t height) {
+PixelRect read_viewport(const ConfigNode& n, std::uint32_t width, std::uint32_t height) {
     const Json& j = n.json();
     bool ok = j.is_array() && j.size() == 4;
     for (std::size_t i = 0; ok && i < 4; ++i) ok = j[i].is_number_integer() || (j[i].is_number() && std::floor(j[i].get<double>()) == j[i].get<double>());
     if (!ok) n.fail_expected("[x, y, width, height] in whole output pixels");
-    ScreenRect r;
+    PixelRect r;
     r.x = static_cast<std::int32_t>(j[0].get<double>());
     r.y = static_cast<std::int32_t>(j[1].get<double>());
     const double w = j[2].get<double>(), h = j[3].get<double>();

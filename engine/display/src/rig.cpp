@@ -12,30 +12,21 @@ const char* const view_convention =
     "stores them; viewport: [x, y, width, height] in output pixels from the top-left; flip_x: mirror the image "
     "horizontally (done in the projection with front faces swapped)";
 
-const char* to_string(ViewEye eye) {
-    switch (eye) {
-        case ViewEye::mono: return "mono";
-        case ViewEye::left: return "left";
-        case ViewEye::right: return "right";
-    }
-    return "?";
-}
-
-vec3 eye_position(const HeadPose& head, ViewEye eye, float ipd) {
-    if (eye == ViewEye::mono) return head.position;
+vec3 eye_position(const HeadPose& head, Eye eye, float ipd) {
+    if (eye == Eye::mono) return head.position;
     const vec3 right = glm::normalize(head.orientation * vec3(1, 0, 0));
-    return head.position + right * (eye == ViewEye::left ? -0.5f * ipd : 0.5f * ipd);
+    return head.position + right * (eye == Eye::left ? -0.5f * ipd : 0.5f * ipd);
 }
 
 std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode) {
     std::vector<DisplayView> out;
-    std::vector<ViewEye> eyes{ViewEye::mono};
-    if (display.stereo == StereoMode::pairs) eyes = {ViewEye::left, ViewEye::right};
+    std::vector<Eye> eyes{Eye::mono};
+    if (display.stereo == StereoMode::pairs) eyes = {Eye::left, Eye::right};
     for (std::size_t e = 0; e < eyes.size(); ++e) {
         const vec3 eye = eye_position(head, eyes[e], display.ipd);
         for (const Screen& screen : display.screens) {
             DisplayView v;
-            v.screen = screen.name;
+            v.name = screen.name;
             v.eye = eyes[e];
             v.eye_position = eye;
             v.viewport = screen.viewport;

@@ -5,15 +5,6 @@
 
 namespace cave {
 
-const char* to_string(Eye eye) {
-    switch (eye) {
-        case Eye::mono: return "mono";
-        case Eye::left: return "left";
-        case Eye::right: return "right";
-    }
-    return "?";
-}
-
 mat4 vulkan_clip_from_view(const RenderView& v) {
     mat4 flip(1.0f);
     flip[1][1] = -1.0f;  // NDC y up -> Vulkan's y down

@@ -85,8 +85,8 @@ TEST(CaveRig, PaperModeEqualsTrackedModeAtTheCentre) {
     for (std::size_t v = 0; v < paper.size(); ++v) {
         for (int i = 0; i < 4; ++i)
             for (int j = 0; j < 4; ++j) {
-                EXPECT_NEAR(paper[v].view[i][j], tracked[v].view[i][j], 1e-5f) << paper[v].screen;
-                EXPECT_NEAR(paper[v].projection[i][j], tracked[v].projection[i][j], 1e-5f) << paper[v].screen;
+                EXPECT_NEAR(paper[v].view[i][j], tracked[v].view[i][j], 1e-5f) << paper[v].name;
+                EXPECT_NEAR(paper[v].projection[i][j], tracked[v].projection[i][j], 1e-5f) << paper[v].name;
             }
     }
 }
@@ -108,8 +108,8 @@ TEST(CaveRig, SharedEdgesMeetForRandomEyes) {
             const auto pa = project_to_pixel(views[static_cast<std::size_t>(e.a)], e.point);
             const auto pb = project_to_pixel(views[static_cast<std::size_t>(e.b)], e.point);
             ASSERT_TRUE(pa && pb);
-            const ScreenRect& ra = views[static_cast<std::size_t>(e.a)].viewport;
-            const ScreenRect& rb = views[static_cast<std::size_t>(e.b)].viewport;
+            const PixelRect& ra = views[static_cast<std::size_t>(e.a)].viewport;
+            const PixelRect& rb = views[static_cast<std::size_t>(e.b)].viewport;
             // On wall a's right border and wall b's left border, at the same height.
             ASSERT_NEAR(pa->x, static_cast<float>(ra.x + static_cast<std::int32_t>(ra.width)), 0.5f) << "eye " << i;
             ASSERT_NEAR(pb->x, static_cast<float>(rb.x), 0.5f) << "eye " << i;
@@ -132,7 +132,7 @@ TEST(CaveRig, PointsAreDrawnWhereTheirEyeRayHitsTheWall) {
         for (std::size_t s = 0; s < d.screens.size(); ++s) {
             const auto hit = ray_hit_pixel(d.screens[s], head.position, point);
             if (!hit) continue;
-            const ScreenRect& r = d.screens[s].viewport;
+            const PixelRect& r = d.screens[s].viewport;
             if (hit->x < static_cast<float>(r.x) || hit->x > static_cast<float>(r.x + static_cast<std::int32_t>(r.width)) || hit->y < 0.0f ||
                 hit->y > static_cast<float>(r.height)) {
                 continue;  // the ray passes beside this wall
@@ -153,8 +153,8 @@ TEST(CaveRig, StereoPairsSeparateTheEyesAlongTheHeadsRightAxis) {
     const HeadPose head{vec3(0.2f, 1.6f, 0.1f), glm::angleAxis(glm::radians(30.0f), vec3(0, 1, 0))};
     const auto views = rig_views(d, head, RigMode::tracked);
     ASSERT_EQ(views.size(), 6u);
-    EXPECT_EQ(views[0].eye, ViewEye::left);
-    EXPECT_EQ(views[3].eye, ViewEye::right);
+    EXPECT_EQ(views[0].eye, Eye::left);
+    EXPECT_EQ(views[3].eye, Eye::right);
     EXPECT_EQ(views[0].image, 0u);
     EXPECT_EQ(views[5].image, 1u);
     const vec3 separation = views[3].eye_position - views[0].eye_position;
@@ -176,7 +176,7 @@ TEST(CaveRig, AnyScreenAtAnyAngleWorks) {
         const vec3 point(static_cast<float>(rng.uniform(-3, 3)), static_cast<float>(rng.uniform(-2, 1)), static_cast<float>(rng.uniform(-4, 2)));
         for (std::size_t s = 0; s < 2; ++s) {
             const auto hit = ray_hit_pixel(d.screens[s], eye, point);
-            const ScreenRect& r = d.screens[s].viewport;
+            const PixelRect& r = d.screens[s].viewport;
             if (!hit || hit->x < static_cast<float>(r.x) || hit->x > static_cast<float>(r.x) + 200.0f || hit->y < 0.0f || hit->y > 200.0f) continue;
             const auto drawn = project_to_pixel(views[s], point);
             ASSERT_TRUE(drawn);

@@ -305,17 +305,7 @@ TEST_F(Golden, ThreeViewStripWithBlackStripes) {
 // from the cube's centre the walls' images meet like the paper's cameras; from an
 // off-centre head the off-axis frusta still make the grid continuous across the corners.
 std::vector<RenderView> cave_views(const DisplayConfig& display, vec3 head) {
-    std::vector<RenderView> out;
-    for (const DisplayView& d : rig_views(display, HeadPose{head, quat(1, 0, 0, 0)}, RigMode::tracked)) {
-        RenderView v;
-        v.name = d.screen;
-        v.eye_position = d.eye_position;
-        v.view = d.view;
-        v.projection = d.projection;
-        v.viewport = {d.viewport.x, d.viewport.y, d.viewport.width, d.viewport.height};
-        out.push_back(v);
-    }
-    return out;
+    return rig_views(display, HeadPose{head, quat(1, 0, 0, 0)}, RigMode::tracked);
 }
 
 TEST_F(Golden, KasselCaveFromTheCentre) {

@@ -18,23 +18,19 @@
 
 #include "cave/core/config.hpp"
 #include "cave/core/math.hpp"
+#include "cave/core/view.hpp"
 
 namespace cave {
 
 enum class StereoMode { mono, pairs };  // pairs: one output image per eye (active shutter)
 const char* to_string(StereoMode mode);
 
-struct ScreenRect {
-    std::int32_t x = 0, y = 0;
-    std::uint32_t width = 0, height = 0;
-};
-
 struct Screen {
     std::string name;
     vec3 lower_left{0.0f};
     vec3 lower_right{0.0f};
     vec3 upper_left{0.0f};
-    ScreenRect viewport;
+    PixelRect viewport;
     // The paper's untracked layout: this screen's camera turned by this yaw about y
     // (degrees, counter-clockwise seen from above: +90 looks left) with a 90 degree field
     // of view. Only meaningful for square walls around the default head.

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cave/core/view.hpp"
 #include "cave/display/display_config.hpp"
 
 namespace cave {
@@ -23,25 +24,14 @@ struct HeadPose {
     quat orientation{1.0f, 0.0f, 0.0f, 0.0f};  // the head's right axis is orientation * +x
 };
 
-enum class ViewEye { mono, left, right };
-const char* to_string(ViewEye eye);
-
-struct DisplayView {
-    std::string screen;
-    ViewEye eye = ViewEye::mono;
-    vec3 eye_position{0.0f};
-    mat4 view{1.0f};
-    mat4 projection{1.0f};
-    ScreenRect viewport;
-    bool flip_x = false;
-    std::uint32_t image = 0;  // which output image (stereo pairs: 0 left, 1 right)
-};
+// Rigs make the views the renderer draws (cave/core/view.hpp).
+using DisplayView = RenderView;
 
 // The one sentence `cave views --json` prints as "convention".
 extern const char* const view_convention;
 
 // Eye positions for a head: mono -> the head centre; stereo -> +-ipd/2 along its right axis.
-vec3 eye_position(const HeadPose& head, ViewEye eye, float ipd);
+vec3 eye_position(const HeadPose& head, Eye eye, float ipd);
 
 std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode);
 
