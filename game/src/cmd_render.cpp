@@ -30,7 +30,8 @@ options:
   --size WxH       image size in pixels (default 1024x768; with --display: the display's
                    output, or that scaled to this width)
   --display FILE   render the views of a display rig (content/displays/*.json) instead of a
-                   camera; stereo pairs write FILE-left.png and FILE-right.png
+                   camera; stereo pairs write FILE-left.png and FILE-right.png, anaglyph and
+                   column-interleaved modes combine both eyes into FILE
   --head X,Y,Z     with --display: head position in the rig frame (default: the display's)
   --yaw DEG        with --display: head yaw
   --mode M         with --display: tracked (default) or paper
@@ -82,22 +83,33 @@ int cmd_render(const std::vector<std::string>& argv) {
     OffscreenTarget target(gpu, renderer, width, height);
     DrawList draws;
     build_draw_list(world, assets, draws);
-    std::vector<std::pair<std::string, std::vector<RenderView>>> images;  // file, views
+    std::vector<std::string> written;
     if (display) {
         const auto views = rig_views(*display, head_pose(args, *display), rig_mode(args));
-        if (display->stereo == StereoMode::pairs) {
-            const std::filesystem::path o = *out;
-            const std::string stem = (o.parent_path() / o.stem()).string();
-            images.emplace_back(stem + "-left" + o.extension().string(), to_render_views(views, 0));
-            images.emplace_back(stem + "-right" + o.extension().string(), to_render_views(views, 1));
+        const StereoOutput output = stereo_output(display->stereo);
+        if (output == StereoOutput::single) {
+            write_png(*out, target.render(draws, to_render_views(views, 0)));
+            written.push_back(*out);
         } else {
-            images.emplace_back(*out, to_render_views(views, 0));
+            const ImageRgba8 left = target.render(draws, to_render_views(views, 0));
+            const ImageRgba8 right = target.render(draws, to_render_views(views, 1));
+            if (output == StereoOutput::two_images) {
+                const std::filesystem::path o = *out;
+                const std::string stem = (o.parent_path() / o.stem()).string();
+                written = {stem + "-left" + o.extension().string(), stem + "-right" + o.extension().string()};
+                write_png(written[0], left);
+                write_png(written[1], right);
+            } else {
+                write_png(*out, output == StereoOutput::anaglyph ? compose_anaglyph(left, right) : compose_column_interleaved(left, right));
+                written.push_back(*out);
+            }
         }
     } else {
-        images.emplace_back(*out, std::vector<RenderView>{choose_view(world, draws, {0, 0, width, height}, args.value_or("camera", ""))});
+        const RenderView view = choose_view(world, draws, {0, 0, width, height}, args.value_or("camera", ""));
+        write_png(*out, target.render(draws, std::span<const RenderView>(&view, 1)));
+        written.push_back(*out);
     }
-    for (const auto& [file, views] : images) write_png(file, target.render(draws, views));
-    std::cout << "cave render: " << path.string() << " -> " << images.front().first << (images.size() > 1 ? " (+ right eye)" : "") << " (" << width << "x" << height << ", "
+    std::cout << "cave render: " << path.string() << " -> " << written.front() << (written.size() > 1 ? " (+ right eye)" : "") << " (" << width << "x" << height << ", "
               << target.last_stats().triangles << " triangles, " << target.last_stats().draw_calls << " draws, " << gpu.device_name()
               << ")\n";
     if (gpu.validation_errors() > 0) {

@@ -86,8 +86,9 @@ int cmd_run(const std::vector<std::string>& argv) {
         if (window && !args.value("size")) std::tie(render.width, render.height) = std::pair<std::uint32_t, std::uint32_t>{1280, 720};
         if (auto file = args.value("display")) {
             DisplayConfig display = load_display_config(*file);
-            if (display.stereo != StereoMode::mono) {
-                throw cli::UsageError("cave run draws mono displays for now; render stereo pairs with cave render --display");
+            if (stereo_output(display.stereo) != StereoOutput::single) {
+                throw cli::UsageError(std::string("cave run draws one image per frame (mono, side_by_side, top_bottom) for now; render ") +
+                                      to_string(display.stereo) + " with cave render --display");
             }
             if (args.value("size")) display = display.scaled(static_cast<double>(render.width) / display.width);
             render.width = display.width;

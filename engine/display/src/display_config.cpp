@@ -8,8 +8,29 @@ const char* to_string(StereoMode mode) {
     switch (mode) {
         case StereoMode::mono: return "mono";
         case StereoMode::pairs: return "pairs";
+        case StereoMode::side_by_side: return "side_by_side";
+        case StereoMode::top_bottom: return "top_bottom";
+        case StereoMode::anaglyph: return "anaglyph";
+        case StereoMode::column_interleaved: return "column_interleaved";
     }
     return "?";
+}
+
+std::optional<StereoMode> parse_stereo_mode(std::string_view name) {
+    for (auto m : {StereoMode::mono, StereoMode::pairs, StereoMode::side_by_side, StereoMode::top_bottom, StereoMode::anaglyph,
+                   StereoMode::column_interleaved}) {
+        if (name == to_string(m)) return m;
+    }
+    return std::nullopt;
+}
+
+StereoOutput stereo_output(StereoMode mode) {
+    switch (mode) {
+        case StereoMode::pairs: return StereoOutput::two_images;
+        case StereoMode::anaglyph: return StereoOutput::anaglyph;
+        case StereoMode::column_interleaved: return StereoOutput::column_interleaved;
+        default: return StereoOutput::single;
+    }
 }
 
 namespace {
@@ -53,9 +74,12 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
     if (auto stereo = root.find("stereo")) {
         stereo->expect_only({"mode", "ipd"});
         const std::string mode = stereo->get_or<std::string>("mode", "mono");
-        if (mode == "mono") d.stereo = StereoMode::mono;
-        else if (mode == "pairs") d.stereo = StereoMode::pairs;
-        else (*stereo)["mode"].fail("expected \"mono\" or \"pairs\", got \"" + mode + "\" (packed modes are not implemented yet)");
+        const auto parsed = parse_stereo_mode(mode);
+        if (!parsed) {
+            (*stereo)["mode"].fail("expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\" or \"column_interleaved\", got \"" +
+                                   mode + "\" (quad-buffered stereo is not portable in Vulkan)");
+        }
+        d.stereo = *parsed;
         d.ipd = stereo->get_or<float>("ipd", 0.065f);
         if (!(d.ipd >= 0.0f && d.ipd < 0.2f)) (*stereo)["ipd"].fail("expected an eye separation from 0 to 0.2 m");
     }

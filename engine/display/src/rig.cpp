@@ -21,7 +21,8 @@ vec3 eye_position(const HeadPose& head, Eye eye, float ipd) {
 std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode) {
     std::vector<DisplayView> out;
     std::vector<Eye> eyes{Eye::mono};
-    if (display.stereo == StereoMode::pairs) eyes = {Eye::left, Eye::right};
+    if (display.stereo != StereoMode::mono) eyes = {Eye::left, Eye::right};
+    const bool packed = display.stereo == StereoMode::side_by_side || display.stereo == StereoMode::top_bottom;
     for (std::size_t e = 0; e < eyes.size(); ++e) {
         const vec3 eye = eye_position(head, eyes[e], display.ipd);
         for (const Screen& screen : display.screens) {
@@ -30,7 +31,20 @@ std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose&
             v.eye = eyes[e];
             v.eye_position = eye;
             v.viewport = screen.viewport;
-            v.image = static_cast<std::uint32_t>(e);
+            v.image = packed ? 0u : static_cast<std::uint32_t>(e);
+            if (packed) {
+                // Each eye gets half of the screen's viewport; the projector stretches it back.
+                PixelRect& r = v.viewport;
+                if (display.stereo == StereoMode::side_by_side) {
+                    const std::uint32_t half = r.width / 2;
+                    if (e == 1) r.x += static_cast<std::int32_t>(half);
+                    r.width = e == 1 ? r.width - half : half;
+                } else {
+                    const std::uint32_t half = r.height / 2;
+                    if (e == 1) r.y += static_cast<std::int32_t>(half);
+                    r.height = e == 1 ? r.height - half : half;
+                }
+            }
             if (mode == RigMode::paper && screen.paper_yaw_deg) {
                 // Unity's set-up: a camera at the eye turned by the screen's yaw, 90 degrees,
                 // symmetric, aspect of the viewport.

@@ -36,6 +36,29 @@ ImageRgba8 read_png(const std::filesystem::path& path) {
     return image;
 }
 
+namespace {
+void require_same_size(const ImageRgba8& a, const ImageRgba8& b) {
+    if (a.width != b.width || a.height != b.height || a.pixels.size() != b.pixels.size()) {
+        throw RenderError("stereo composition needs two images of the same size");
+    }
+}
+}  // namespace
+
+ImageRgba8 compose_anaglyph(const ImageRgba8& left, const ImageRgba8& right) {
+    require_same_size(left, right);
+    ImageRgba8 out = right;
+    for (std::size_t p = 0; p < out.pixels.size(); p += 4) out.pixels[p] = left.pixels[p];
+    return out;
+}
+
+ImageRgba8 compose_column_interleaved(const ImageRgba8& left, const ImageRgba8& right) {
+    require_same_size(left, right);
+    ImageRgba8 out = right;
+    for (std::uint32_t y = 0; y < out.height; ++y)
+        for (std::uint32_t x = 0; x < out.width; x += 2) std::copy_n(left.at(x, y), 4, &out.pixels[(std::size_t{y} * out.width + x) * 4]);
+    return out;
+}
+
 ImageDifference compare_images(const ImageRgba8& a, const ImageRgba8& b, int tolerance) {
     ImageDifference d;
     d.same_size = a.width == b.width && a.height == b.height;

@@ -56,7 +56,10 @@ TEST(DisplayConfig, ErrorsNameTheField) {
     EXPECT_EQ(error_of(R"({"output": {"width": 50, "height": 100}, )" + screens + "}"),
               "d.json: /screens/0/viewport: viewport [0, 0, 100, 100] leaves the 50x100 output");
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "anaglyph"}, )" + screens + "}"),
-              "d.json: /stereo/mode: expected \"mono\" or \"pairs\", got \"anaglyph\" (packed modes are not implemented yet)");
+              "(loaded)");
+    EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "quad_buffer"}, )" + screens + "}"),
+              "d.json: /stereo/mode: expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\" or "
+              "\"column_interleaved\", got \"quad_buffer\" (quad-buffered stereo is not portable in Vulkan)");
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "screens": [{"name": "a", "lower_left": [0,0,-1], "lower_right": [1,0,-1], "upper_left": [0.5,1,-1], "viewport": [0,0,100,100]}]})"),
               "d.json: /screens/0/upper_left: the screen's edges are not at right angles (lower_left->lower_right and lower_left->upper_left)");
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "screens": []})"), "d.json: /screens: a display needs at least one screen");
@@ -160,6 +163,25 @@ TEST(CaveRig, StereoPairsSeparateTheEyesAlongTheHeadsRightAxis) {
     const vec3 separation = views[3].eye_position - views[0].eye_position;
     EXPECT_NEAR(glm::length(separation), 0.065f, 1e-6f);
     EXPECT_NEAR(glm::dot(glm::normalize(separation), head.orientation * vec3(1, 0, 0)), 1.0f, 1e-6f);
+}
+
+TEST(CaveRig, PackedStereoSplitsEachScreensViewport) {
+    DisplayConfig d = kassel();
+    d.stereo = StereoMode::side_by_side;
+    auto views = rig_views(d, {d.default_head, quat(1, 0, 0, 0)}, RigMode::tracked);
+    ASSERT_EQ(views.size(), 6u);
+    EXPECT_EQ(views[0].viewport.x, 128);
+    EXPECT_EQ(views[0].viewport.width, 384u);
+    EXPECT_EQ(views[3].viewport.x, 128 + 384);  // right eye, same screen
+    EXPECT_EQ(views[3].image, 0u);
+    d.stereo = StereoMode::top_bottom;
+    views = rig_views(d, {d.default_head, quat(1, 0, 0, 0)}, RigMode::tracked);
+    EXPECT_EQ(views[4].viewport.y, 384);
+    EXPECT_EQ(views[4].viewport.height, 384u);
+    d.stereo = StereoMode::anaglyph;
+    views = rig_views(d, {d.default_head, quat(1, 0, 0, 0)}, RigMode::tracked);
+    EXPECT_EQ(views[4].image, 1u);
+    EXPECT_EQ(stereo_output(StereoMode::anaglyph), StereoOutput::anaglyph);
 }
 
 TEST(CaveRig, AnyScreenAtAnyAngleWorks) {

@@ -325,6 +325,39 @@ TEST_F(Golden, KasselCaveFromAnOffCentreHead) {
     expect_golden(render(views, cave.width, cave.height), "kassel_cave_off_centre");
 }
 
+// Every stereo output mode on one screen in front of the viewer (a 0.6 m x 0.45 m window
+// 0.8 m away), eyes 6.5 cm apart: pairs, packed side-by-side and top-bottom, anaglyph,
+// column-interleaved.
+TEST_F(Golden, StereoOutputModes) {
+    grid_room();
+    DisplayConfig display = parse_display_config(parse_json(R"({"output": {"width": 256, "height": 192},
+        "screens": [{"name": "window", "lower_left": [-0.3, 0.975, 0.2], "lower_right": [0.3, 0.975, 0.2],
+                     "upper_left": [-0.3, 1.425, 0.2], "viewport": [0, 0, 256, 192]}]})", "stereo-test.json"));
+    const HeadPose head{vec3(0, 1.2f, 1.0f), quat(1, 0, 0, 0)};
+    for (StereoMode mode : {StereoMode::pairs, StereoMode::side_by_side, StereoMode::top_bottom, StereoMode::anaglyph, StereoMode::column_interleaved}) {
+        display.stereo = mode;
+        const auto views = rig_views(display, head, RigMode::tracked);
+        std::vector<RenderView> first, second;
+        for (const auto& v : views) (v.image == 0 ? first : second).push_back(v);
+        const ImageRgba8 a = render(first, display.width, display.height);
+        const std::string name = std::string("stereo_") + to_string(mode);
+        switch (stereo_output(mode)) {
+            case StereoOutput::single: expect_golden(a, name); break;
+            case StereoOutput::two_images: {
+                const ImageRgba8 b = render(second, display.width, display.height);
+                EXPECT_LT(compare_images(a, b, 2).fraction_within, 0.99) << "the eyes see different images";
+                expect_golden(a, name + "_left");
+                expect_golden(b, name + "_right");
+                break;
+            }
+            case StereoOutput::anaglyph: expect_golden(compose_anaglyph(a, render(second, display.width, display.height)), name); break;
+            case StereoOutput::column_interleaved:
+                expect_golden(compose_column_interleaved(a, render(second, display.width, display.height)), name);
+                break;
+        }
+    }
+}
+
 // A flipped view is the mirror image of the unflipped one (front faces swapped, so the
 // same surfaces are culled).
 TEST_F(Golden, FlippedViewIsTheMirrorImage) {

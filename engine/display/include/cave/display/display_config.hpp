@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cave/core/config.hpp"
@@ -22,8 +23,18 @@
 
 namespace cave {
 
-enum class StereoMode { mono, pairs };  // pairs: one output image per eye (active shutter)
+// mono: one eye at the head centre. pairs: one output image per eye (active shutter
+// systems). side_by_side / top_bottom: both eyes packed into each screen's viewport, left
+// eye in the left / top half (3D projectors). anaglyph: red from the left eye, green and
+// blue from the right. column_interleaved: even output columns left eye, odd right
+// (line-interleaved 3D monitors). Quad-buffered stereo is not portable in Vulkan.
+enum class StereoMode { mono, pairs, side_by_side, top_bottom, anaglyph, column_interleaved };
 const char* to_string(StereoMode mode);
+std::optional<StereoMode> parse_stereo_mode(std::string_view name);
+
+// How the rig's views become output: one image, two images, or two images combined.
+enum class StereoOutput { single, two_images, anaglyph, column_interleaved };
+StereoOutput stereo_output(StereoMode mode);
 
 struct Screen {
     std::string name;

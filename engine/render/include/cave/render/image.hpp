@@ -18,6 +18,12 @@ struct ImageRgba8 {
 void write_png(const std::filesystem::path& path, const ImageRgba8& image);
 ImageRgba8 read_png(const std::filesystem::path& path);
 
+// Stereo compositions of a left and a right image of the same size.
+// Anaglyph (red-cyan): red from the left eye, green and blue from the right.
+ImageRgba8 compose_anaglyph(const ImageRgba8& left, const ImageRgba8& right);
+// Even columns from the left eye, odd columns from the right.
+ImageRgba8 compose_column_interleaved(const ImageRgba8& left, const ImageRgba8& right);
+
 struct ImageDifference {
     bool same_size = false;
     double fraction_within = 0;  // of pixels whose every channel differs by <= tolerance
