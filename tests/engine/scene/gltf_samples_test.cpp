@@ -2,6 +2,9 @@
 // from the files themselves (accessor min/max, node TRS, camera parameters, keys).
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "cave/scene/animation.hpp"
 #include "cave/scene/components.hpp"
 #include "cave/scene/gltf_import.hpp"
@@ -28,6 +31,67 @@ void expect_quat(vec4 q, vec4 expected, float eps = 1e-4f) {
     EXPECT_NEAR(q.w, expected.w, eps);
 }
 }  // namespace
+
+namespace {
+// Decodes a base64 data: URI (the samples' embedded buffers) so the tests can write the
+// same asset as .gltf + external .bin and as .glb.
+std::string decode_base64(const std::string& text) {
+    static const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    int value = 0, bits = -8;
+    for (char c : text) {
+        const auto pos = alphabet.find(c);
+        if (pos == std::string::npos) continue;  // padding
+        value = (value << 6) + static_cast<int>(pos);
+        bits += 6;
+        if (bits >= 0) {
+            out.push_back(static_cast<char>((value >> bits) & 0xFF));
+            bits -= 8;
+        }
+    }
+    return out;
+}
+
+void expect_box(const GltfModel& m, const AssetStore& assets) {
+    ASSERT_EQ(m.meshes.size(), 1u);
+    const MeshPrimitive& p = assets.get(m.meshes[0]).primitives[0];
+    EXPECT_EQ(p.vertex_count(), 24u);
+    EXPECT_EQ(p.indices.size(), 36u);
+    EXPECT_FLOAT_EQ(p.bounds.max.x, 0.5f);
+}
+}  // namespace
+
+// The same Box as .gltf with an external .bin buffer, and as a binary .glb.
+TEST(GltfSamples, BoxWithAnExternalBufferAndAsGlb) {
+    std::ifstream in(test::shared_data("gltf/Box.gltf"));
+    nlohmann::json j = nlohmann::json::parse(in);
+    const std::string uri = j["buffers"][0]["uri"];
+    const std::string bin = decode_base64(uri.substr(uri.find(',') + 1));
+    ASSERT_EQ(bin.size(), j["buffers"][0]["byteLength"].get<std::size_t>());
+    const auto dir = test::output_dir("gltf_external_and_glb");
+
+    nlohmann::json external = j;
+    external["buffers"][0]["uri"] = "box.bin";
+    std::ofstream(dir / "box.bin", std::ios::binary) << bin;
+    std::ofstream(dir / "box.gltf") << external.dump();
+    AssetStore a;
+    expect_box(import_gltf(dir / "box.gltf", a), a);
+
+    // GLB: 12-byte header, a JSON chunk and a BIN chunk, each padded to 4 bytes.
+    nlohmann::json binary = j;
+    binary["buffers"][0].erase("uri");
+    std::string json_text = binary.dump();
+    while (json_text.size() % 4) json_text.push_back(' ');
+    std::string bin_chunk = bin;
+    while (bin_chunk.size() % 4) bin_chunk.push_back('\0');
+    auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+    const auto total = static_cast<std::uint32_t>(12 + 8 + json_text.size() + 8 + bin_chunk.size());
+    std::ofstream(dir / "box.glb", std::ios::binary) << "glTF" << u32(2) << u32(total) << u32(static_cast<std::uint32_t>(json_text.size()))
+                                                     << "JSON" << json_text << u32(static_cast<std::uint32_t>(bin_chunk.size())) << std::string("BIN\0", 4)
+                                                     << bin_chunk;
+    AssetStore b;
+    expect_box(import_gltf(dir / "box.glb", b), b);
+}
 
 TEST(GltfSamples, Box) {
     AssetStore assets;
