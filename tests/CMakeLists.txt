@@ -40,7 +40,7 @@ cave_test(test_scene
   DEPS cave::scene LABELS unit)
 
 cave_test(test_display
-  SOURCES engine/display/rig_test.cpp
+  SOURCES engine/display/rig_test.cpp engine/display/mirror_test.cpp
   DEPS cave::display LABELS unit)
 
 cave_test(test_render

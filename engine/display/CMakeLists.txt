@@ -3,4 +3,5 @@ cave_module(display
     src/display_config.cpp
     src/off_axis.cpp
     src/rig.cpp
+    src/mirror.cpp
   PUBLIC_DEPS cave::core)

@@ -12,13 +12,14 @@ const char* to_string(StereoMode mode) {
         case StereoMode::top_bottom: return "top_bottom";
         case StereoMode::anaglyph: return "anaglyph";
         case StereoMode::column_interleaved: return "column_interleaved";
+        case StereoMode::mirror: return "mirror";
     }
     return "?";
 }
 
 std::optional<StereoMode> parse_stereo_mode(std::string_view name) {
     for (auto m : {StereoMode::mono, StereoMode::pairs, StereoMode::side_by_side, StereoMode::top_bottom, StereoMode::anaglyph,
-                   StereoMode::column_interleaved}) {
+                   StereoMode::column_interleaved, StereoMode::mirror}) {
         if (name == to_string(m)) return m;
     }
     return std::nullopt;
@@ -59,7 +60,7 @@ PixelRect read_viewport(const ConfigNode& n, std::uint32_t width, std::uint32_t 
 DisplayConfig parse_display_config(const JsonDocument& doc) {
     const ConfigNode root(doc);
     root.expect_object();
-    root.expect_only({"name", "description", "output", "stereo", "head", "clip", "screens"});
+    root.expect_only({"name", "description", "output", "stereo", "head", "clip", "screens", "mirror"});
     DisplayConfig d;
     d.name = root.get_or<std::string>("name", std::filesystem::path(doc.file).stem().string());
 
@@ -76,8 +77,8 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
         const std::string mode = stereo->get_or<std::string>("mode", "mono");
         const auto parsed = parse_stereo_mode(mode);
         if (!parsed) {
-            (*stereo)["mode"].fail("expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\" or \"column_interleaved\", got \"" +
-                                   mode + "\" (quad-buffered stereo is not portable in Vulkan)");
+            (*stereo)["mode"].fail("expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\", \"column_interleaved\" or "
+                                   "\"mirror\", got \"" + mode + "\" (quad-buffered stereo is not portable in Vulkan)");
         }
         d.stereo = *parsed;
         d.ipd = stereo->get_or<float>("ipd", 0.065f);
@@ -92,6 +93,29 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
         d.near_clip = clip->get_or<float>("near", d.near_clip);
         d.far_clip = clip->get_or<float>("far", d.far_clip);
         if (!(d.near_clip > 0.0f) || !(d.far_clip > d.near_clip)) clip->fail("expected 0 < near < far");
+    }
+
+    if (auto mirror = root.find("mirror")) {
+        mirror->expect_only({"display_width", "display_height", "mirror_width", "nose_distance", "left_window"});
+        MirrorSetup m;
+        auto positive = [&](const char* key, float fallback) {
+            const float v = mirror->get_or<float>(key, fallback);
+            if (!(v > 0.0f)) (*mirror)[key].fail_expected("a positive length in metres");
+            return v;
+        };
+        m.display_width = positive("display_width", m.display_width);
+        m.display_height = positive("display_height", m.display_height);
+        m.mirror_width = positive("mirror_width", m.mirror_width);
+        m.nose_distance = positive("nose_distance", m.nose_distance);
+        if (mirror->has("left_window")) m.left_window = positive("left_window", 0.1f);
+        m.ipd = d.ipd;
+        const MirrorGeometry g = mirror_geometry(m);
+        if (!g.valid) mirror->fail(std::string("this mirror set-up cannot work: ") + g.why);
+        if (d.stereo != StereoMode::mirror) root["stereo"].fail("a display with \"mirror\" needs \"stereo\": {\"mode\": \"mirror\"}");
+        d.mirror = m;
+        if (!root.has("screens")) return d;
+    } else if (d.stereo == StereoMode::mirror) {
+        root.fail("stereo mode \"mirror\" needs a \"mirror\" section");
     }
 
     const ConfigNode screens = root["screens"];

@@ -18,10 +18,56 @@ vec3 eye_position(const HeadPose& head, Eye eye, float ipd) {
     return head.position + right * (eye == Eye::left ? -0.5f * ipd : 0.5f * ipd);
 }
 
+namespace {
+
+// The monitor fills the output: metres on the monitor plane -> output pixels.
+PixelRect window_pixels(const DisplayConfig& d, const vec3 corners[3]) {
+    const MirrorSetup& m = *d.mirror;
+    auto px = [&](float x) { return (x + m.display_width * 0.5f) / m.display_width * static_cast<float>(d.width); };
+    auto py = [&](float y) { return (m.display_height * 0.5f - y) / m.display_height * static_cast<float>(d.height); };
+    const auto x0 = static_cast<std::int32_t>(std::lround(px(corners[0].x)));
+    const auto x1 = static_cast<std::int32_t>(std::lround(px(corners[1].x)));
+    const auto y0 = static_cast<std::int32_t>(std::lround(py(corners[2].y)));
+    const auto y1 = static_cast<std::int32_t>(std::lround(py(corners[0].y)));
+    return {x0, y0, static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)};
+}
+
+std::vector<DisplayView> mirror_views(const DisplayConfig& d) {
+    const MirrorGeometry g = mirror_geometry(*d.mirror);
+    std::vector<DisplayView> out;
+    DisplayView left;
+    left.name = "left window";
+    left.eye = Eye::left;
+    left.eye_position = g.left_eye;
+    const OffAxisView l = off_axis_projection(g.left_window_corners[0], g.left_window_corners[1], g.left_window_corners[2], g.left_eye,
+                                              d.near_clip, d.far_clip);
+    left.view = l.view;
+    left.projection = l.projection;
+    left.viewport = window_pixels(d, g.left_window_corners);
+    out.push_back(left);
+    // The right eye looks through the reflected right window; its image lands on the right
+    // window mirrored, so the view is flipped horizontally.
+    DisplayView right;
+    right.name = "right window";
+    right.eye = Eye::right;
+    right.eye_position = g.right_eye;
+    const OffAxisView r = off_axis_projection(g.reflected_right_corners[0], g.reflected_right_corners[1], g.reflected_right_corners[2],
+                                              g.right_eye, d.near_clip, d.far_clip);
+    right.view = r.view;
+    right.projection = r.projection;
+    right.viewport = window_pixels(d, g.right_window_corners);
+    right.flip_x = true;
+    out.push_back(right);
+    return out;
+}
+
+}  // namespace
+
 std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode) {
+    if (display.mirror) return mirror_views(display);  // the head is fixed by the set-up
     std::vector<DisplayView> out;
     std::vector<Eye> eyes{Eye::mono};
-    if (display.stereo != StereoMode::mono) eyes = {Eye::left, Eye::right};
+    if (display.stereo != StereoMode::mono && display.stereo != StereoMode::mirror) eyes = {Eye::left, Eye::right};
     const bool packed = display.stereo == StereoMode::side_by_side || display.stereo == StereoMode::top_bottom;
     for (std::size_t e = 0; e < eyes.size(); ++e) {
         const vec3 eye = eye_position(head, eyes[e], display.ipd);

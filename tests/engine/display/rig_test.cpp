@@ -58,8 +58,8 @@ TEST(DisplayConfig, ErrorsNameTheField) {
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "anaglyph"}, )" + screens + "}"),
               "(loaded)");
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "quad_buffer"}, )" + screens + "}"),
-              "d.json: /stereo/mode: expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\" or "
-              "\"column_interleaved\", got \"quad_buffer\" (quad-buffered stereo is not portable in Vulkan)");
+              "d.json: /stereo/mode: expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\", "
+              "\"column_interleaved\" or \"mirror\", got \"quad_buffer\" (quad-buffered stereo is not portable in Vulkan)");
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "screens": [{"name": "a", "lower_left": [0,0,-1], "lower_right": [1,0,-1], "upper_left": [0.5,1,-1], "viewport": [0,0,100,100]}]})"),
               "d.json: /screens/0/upper_left: the screen's edges are not at right angles (lower_left->lower_right and lower_left->upper_left)");
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "screens": []})"), "d.json: /screens: a display needs at least one screen");

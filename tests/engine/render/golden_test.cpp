@@ -358,6 +358,20 @@ TEST_F(Golden, StereoOutputModes) {
     }
 }
 
+// The mirror stereo rig (24-inch monitor, 0.30 m mirror) at a quarter size: the left
+// window for the left eye, the right window flipped for the mirror.
+TEST_F(Golden, MirrorStereoRig) {
+    const DisplayConfig display = load_display_config(test::content("displays/mirror-24in.json")).scaled(0.25);
+    object(mesh(make_cube(0.08f)), material(vec4(0.9f, 0.3f, 0.1f, 1)), {-0.12f, 0.0f, -0.15f}, glm::angleAxis(0.6f, vec3(0, 1, 0)));
+    object(mesh(make_sphere(0.04f)), material(vec4(0.2f, 0.5f, 0.9f, 1)), {-0.06f, 0.05f, -0.05f});
+    object(mesh(make_plane(2.0f, 2.0f)), material(vec4(0.5f, 0.5f, 0.5f, 1)), {0, -0.15f, 0});
+    sun({-40, 30, 0});
+    const auto views = rig_views(display, HeadPose{}, RigMode::tracked);
+    ASSERT_EQ(views.size(), 2u);
+    EXPECT_TRUE(views[1].flip_x);
+    expect_golden(render(views, display.width, display.height), "mirror_stereo");
+}
+
 // A flipped view is the mirror image of the unflipped one (front faces swapped, so the
 // same surfaces are culled).
 TEST_F(Golden, FlippedViewIsTheMirrorImage) {

@@ -20,6 +20,7 @@
 #include "cave/core/config.hpp"
 #include "cave/core/math.hpp"
 #include "cave/core/view.hpp"
+#include "cave/display/mirror.hpp"
 
 namespace cave {
 
@@ -28,7 +29,8 @@ namespace cave {
 // eye in the left / top half (3D projectors). anaglyph: red from the left eye, green and
 // blue from the right. column_interleaved: even output columns left eye, odd right
 // (line-interleaved 3D monitors). Quad-buffered stereo is not portable in Vulkan.
-enum class StereoMode { mono, pairs, side_by_side, top_bottom, anaglyph, column_interleaved };
+// mirror: the single-monitor mirror stereo display (see mirror.hpp); both eyes in one image.
+enum class StereoMode { mono, pairs, side_by_side, top_bottom, anaglyph, column_interleaved, mirror };
 const char* to_string(StereoMode mode);
 std::optional<StereoMode> parse_stereo_mode(std::string_view name);
 
@@ -60,7 +62,8 @@ struct DisplayConfig {
     vec3 default_head{0.0f, 1.7f, 0.0f};
     float near_clip = 0.05f;
     float far_clip = 500.0f;
-    std::vector<Screen> screens;
+    std::vector<Screen> screens;    // for a mirror rig: none (the windows are computed)
+    std::optional<MirrorSetup> mirror;
 
     // The same rig drawn into an output `factor` times the size (viewports scaled and
     // rounded): small images for tests and previews.
