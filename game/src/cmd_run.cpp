@@ -83,7 +83,10 @@ int cmd_run(const std::vector<std::string>& argv) {
         render.camera = args.value_or("camera", "");
         render.window = window;
         render.vsync = !args.flag("no-vsync");
-        if (window && !args.value("size")) std::tie(render.width, render.height) = std::pair<std::uint32_t, std::uint32_t>{1280, 720};
+        if (window && !args.value("size")) {
+            render.width = 1280;
+            render.height = 720;
+        }
         if (auto file = args.value("display")) {
             DisplayConfig display = load_display_config(*file);
             if (stereo_output(display.stereo) != StereoOutput::single) {

@@ -57,6 +57,9 @@ DemoSession::DemoSession(SessionConfig config)
     add_scene_systems(schedule_, assets_);
     scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
     update_world_transforms(world_);
+    if (config_.render && config_.render->display) {
+        rig_views_ = to_render_views(rig_views(*config_.render->display, config_.render->head, config_.render->rig_mode), 0);
+    }
     if (config_.render && config_.render->window) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
@@ -77,17 +80,18 @@ void DemoSession::present() {
     Presentation& p = *presentation_;
     build_draw_list(world_, assets_, p.draws);
     if (config_.render->display) {
-        const auto views = to_render_views(rig_views(*config_.render->display, config_.render->head, config_.render->rig_mode), 0);
         if (p.window) {
-            p.window->draw(*p.renderer, p.draws, [&](VkExtent2D) { return views; });
+            p.window->draw(*p.renderer, p.draws, [&](VkExtent2D, std::vector<RenderView>& out) {
+                out.insert(out.end(), rig_views_.begin(), rig_views_.end());
+            });
         } else {
-            p.target->submit(p.draws, views);
+            p.target->submit(p.draws, rig_views_);
         }
         return;
     }
     if (p.window) {
-        p.window->draw(*p.renderer, p.draws, [&](VkExtent2D size) {
-            return std::vector<RenderView>{choose_view(world_, p.draws, {0, 0, size.width, size.height}, config_.render->camera)};
+        p.window->draw(*p.renderer, p.draws, [&](VkExtent2D size, std::vector<RenderView>& out) {
+            out.push_back(choose_view(world_, p.draws, {0, 0, size.width, size.height}, config_.render->camera));
         });
         return;
     }

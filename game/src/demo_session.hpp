@@ -84,6 +84,7 @@ private:
     Schedule schedule_;
     LoadedScene scene_;
     std::unique_ptr<Presentation> presentation_;
+    std::vector<RenderView> rig_views_;  // a display rig's views: the head is fixed until tracking lands
 };
 
 std::string hex64(std::uint64_t v);

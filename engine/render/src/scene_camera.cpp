@@ -8,18 +8,23 @@
 namespace cave {
 
 std::optional<Entity> find_camera(World& world, const std::string& name) {
+    // Called every presented frame: no allocation unless the named camera is missing.
     std::optional<Entity> named, primary, first;
-    std::string names;
     world.view<Camera, Transform>().each([&](Entity e, Camera& c, Transform&) {
         const Name* n = world.try_get<Name>(e);
-        const std::string entity_name = n ? n->value : "";
-        names += (names.empty() ? "" : ", ") + entity_name;
-        if (!name.empty() && entity_name == name && !named) named = e;
+        if (!name.empty() && !named && n && n->value == name) named = e;
         if (c.primary && !primary) primary = e;
         if (!first) first = e;
     });
     if (!name.empty()) {
-        if (!named) throw std::invalid_argument("no camera named \"" + name + "\" (cameras: " + (names.empty() ? "none" : names) + ")");
+        if (!named) {
+            std::string names;
+            world.view<Camera, Transform>().each([&](Entity e, Camera&, Transform&) {
+                const Name* n = world.try_get<Name>(e);
+                names += (names.empty() ? "" : ", ") + (n ? n->value : std::string());
+            });
+            throw std::invalid_argument("no camera named \"" + name + "\" (cameras: " + (names.empty() ? "none" : names) + ")");
+        }
         return named;
     }
     return primary ? primary : first;

@@ -167,7 +167,7 @@ void Window::create_swapchain() {
     ++rebuilds_;
 }
 
-bool Window::draw(Renderer& renderer, const DrawList& draws, const ViewsForSize& views_for_size) {
+bool Window::draw(Renderer& renderer, const DrawList& draws, ViewsForSize views_for_size) {
     if (renderer.frame_slots() < frames_in_flight || renderer.color_format() != format_.format) {
         throw RenderError("Window::draw: the renderer needs " + std::to_string(frames_in_flight) +
                           " frame slots and the window's colour format");
@@ -208,8 +208,9 @@ bool Window::draw(Renderer& renderer, const DrawList& draws, const ViewsForSize&
                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-    const std::vector<RenderView> views = views_for_size(extent_);
-    renderer.record(frame.cmd, frame_index_, draws, views, views_[image_index].get(), depth_.view(), extent_);
+    views_scratch_.clear();
+    views_for_size(extent_, views_scratch_);
+    renderer.record(frame.cmd, frame_index_, draws, views_scratch_, views_[image_index].get(), depth_.view(), extent_);
     transition_image(frame.cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                      VK_PIPELINE_STAGE_2_NONE, 0);

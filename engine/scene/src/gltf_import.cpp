@@ -32,12 +32,9 @@ public:
         }
     }
 
+    // Buffers themselves were checked by tinygltf (decoded data against byteLength); here
+    // every view must lie inside its buffer.
     void validate_buffers() const {
-        for (std::size_t i = 0; i < m_.buffers.size(); ++i) {
-            const auto& b = m_.buffers[i];
-            // tinygltf keeps byteLength only implicitly: data is what was decoded.
-            (void)b;
-        }
         for (std::size_t i = 0; i < m_.bufferViews.size(); ++i) {
             const auto& v = m_.bufferViews[i];
             check_index(v.buffer, m_.buffers, field("bufferViews", i) + "/buffer", "buffer");
@@ -215,7 +212,8 @@ MeshPrimitive convert_primitive(const GltfReader& r, const tinygltf::Primitive& 
     if (int a = attribute("NORMAL"); a >= 0) { out.normals = to_vectors<3>(r.floats(a, 3, attr_path + "NORMAL")); same_count(out.normals.size(), "NORMAL"); }
     if (int a = attribute("TEXCOORD_0"); a >= 0) { out.uvs = to_vectors<2>(r.floats(a, 2, attr_path + "TEXCOORD_0")); same_count(out.uvs.size(), "TEXCOORD_0"); }
     if (int a = attribute("COLOR_0"); a >= 0) {
-        const auto& acc = r.model().accessors.at(static_cast<std::size_t>(std::clamp(a, 0, static_cast<int>(r.model().accessors.size()) - 1)));
+        r.check_index(a, r.model().accessors, attr_path + "COLOR_0", "accessor");
+        const auto& acc = r.model().accessors[static_cast<std::size_t>(a)];
         const int comps = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type));
         if (comps == 3) {
             for (vec3 c : to_vectors<3>(r.floats(a, 3, attr_path + "COLOR_0"))) out.colors.emplace_back(c, 1.0f);

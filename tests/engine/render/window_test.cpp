@@ -19,14 +19,14 @@ GpuOptions window_gpu() {
     o.want_swapchain = true;
     return o;
 }
-std::vector<RenderView> one_view(VkExtent2D size) {
+const auto one_view = [](VkExtent2D size, std::vector<RenderView>& out) {
     RenderView v;
     v.eye_position = vec3(0, 1, 3);
     v.view = glm::lookAtRH(v.eye_position, vec3(0), vec3(0, 1, 0));
     v.projection = glm::perspectiveRH_ZO(glm::radians(60.0f), static_cast<float>(size.width) / static_cast<float>(size.height), 0.1f, 20.0f);
     v.viewport = {0, 0, size.width, size.height};
-    return {v};
-}
+    out.push_back(v);
+};
 }  // namespace
 
 TEST(Window, PresentsResizesAndCloses) {

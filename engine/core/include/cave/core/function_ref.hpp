@@ -1,7 +1,8 @@
 #pragma once
 // A non-owning reference to a callable: what std::function would be without the
 // allocation. Used where a callback is only called during the call that receives it
-// (parallel_for), so per-frame code allocates nothing.
+// (parallel_for, Window::draw), so per-frame code allocates nothing. Pass callable
+// objects (lambdas); a plain function name does not bind (wrap it in a lambda).
 #include <memory>
 #include <type_traits>
 #include <utility>

@@ -7,11 +7,11 @@
 // its own fence, command buffer and acquire semaphore; a render-finished semaphore per
 // swapchain image, so presentation never waits on a semaphore still in use.
 #include <cstdint>
-#include <functional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "cave/core/function_ref.hpp"
 #include "cave/render/renderer.hpp"
 
 struct GLFWwindow;
@@ -55,10 +55,11 @@ public:
     VkExtent2D framebuffer_size() const;
 
     // Draws and presents a frame with `renderer` (created with color_format()); `views`
-    // gets the swapchain's size and returns the views to draw. Returns false when nothing
-    // was drawn (minimised, or the swapchain was rebuilt and the frame skipped).
-    using ViewsForSize = std::function<std::vector<RenderView>(VkExtent2D)>;
-    bool draw(Renderer& renderer, const DrawList& draws, const ViewsForSize& views);
+    // gets the swapchain's size and fills the views to draw (into a vector the window
+    // reuses frame to frame). Returns false when nothing was drawn (minimised, or the
+    // swapchain was rebuilt and the frame skipped).
+    using ViewsForSize = FunctionRef<void(VkExtent2D, std::vector<RenderView>&)>;
+    bool draw(Renderer& renderer, const DrawList& draws, ViewsForSize views);
 
     std::uint64_t frames_presented() const { return presented_; }
     std::uint32_t swapchain_rebuilds() const { return rebuilds_; }
@@ -92,6 +93,7 @@ private:
     std::uint64_t presented_ = 0;
     std::uint32_t rebuilds_ = 0;
     bool resized_ = false;
+    std::vector<RenderView> views_scratch_;
 };
 
 }  // namespace cave
