@@ -8,6 +8,9 @@ add_library(cave_game STATIC
   src/cmd_render.cpp
   src/cmd_bench.cpp
   src/cmd_views.cpp
+  src/cmd_mirror_plan.cpp
+  src/mirror_plan.cpp
+  src/svg_chart.cpp
   src/display_views.cpp
   src/render_options.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

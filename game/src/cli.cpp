@@ -70,4 +70,24 @@ double Args::number_or(const std::string& name, double fallback, double min, dou
     return v;
 }
 
+std::optional<std::vector<double>> Args::number_list(const std::string& name, double min, double max) const {
+    auto text = value(name);
+    if (!text) return std::nullopt;
+    std::vector<double> out;
+    const char* p = text->c_str();
+    while (true) {
+        errno = 0;
+        char* end = nullptr;
+        const double v = std::strtod(p, &end);
+        if (end == p || errno != 0 || !(v >= min && v <= max) || (*end != ',' && *end != '\0')) {
+            throw UsageError("--" + name + " expects comma-separated numbers from " + std::to_string(min) + " to " +
+                             std::to_string(max) + ", got '" + *text + "'");
+        }
+        out.push_back(v);
+        if (*end == '\0') break;
+        p = end + 1;
+    }
+    return out;
+}
+
 }  // namespace cave::cli

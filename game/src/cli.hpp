@@ -31,6 +31,8 @@ public:
     // Numeric options, range-checked; UsageError names the option on bad input.
     long long integer_or(const std::string& name, long long fallback, long long min, long long max) const;
     double number_or(const std::string& name, double fallback, double min, double max) const;
+    // A comma-separated list of numbers, each in [min, max]; none when the option is absent.
+    std::optional<std::vector<double>> number_list(const std::string& name, double min, double max) const;
     const std::vector<std::string>& positional() const { return positional_; }
 
 private:

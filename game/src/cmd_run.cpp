@@ -34,7 +34,9 @@ options:
   --size WxH         frame size in pixels (default 960x540)
   --camera NAME      camera entity to look through (default: the primary camera)
   --display FILE     draw a display rig's views (content/displays/*.json); the frame size is
-                     the display's output, or that scaled to --size's width
+                     the display's output, or that scaled to --size's width; stereo
+                     pairs write frame_N-left.png and frame_N-right.png, anaglyph and
+                     column-interleaved modes combine both eyes into frame_N.png
   --head X,Y,Z       with --display: head position in the rig frame, metres
   --yaw DEG          with --display: head yaw
   --mode M           with --display: tracked (default) or paper
@@ -89,9 +91,9 @@ int cmd_run(const std::vector<std::string>& argv) {
         }
         if (auto file = args.value("display")) {
             DisplayConfig display = load_display_config(*file);
-            if (stereo_output(display.stereo) != StereoOutput::single) {
-                throw cli::UsageError(std::string("cave run draws one image per frame (mono, side_by_side, top_bottom) for now; render ") +
-                                      to_string(display.stereo) + " with cave render --display");
+            if (window && stereo_output(display.stereo) != StereoOutput::single) {
+                throw cli::UsageError(std::string("--window shows one image per frame; stereo mode ") + to_string(display.stereo) + " of " + *file +
+                                      " makes two (run it headless, or use side_by_side or top_bottom)");
             }
             if (args.value("size")) display = display.scaled(static_cast<double>(render.width) / display.width);
             render.width = display.width;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "cave/render/scene_camera.hpp"
 #include "display_views.hpp"
@@ -46,6 +47,7 @@ struct DemoSession::Presentation {
     std::unique_ptr<OffscreenTarget> target;
     DrawList draws;
     std::uint64_t written = 0;
+    ImageRgba8 pending_left;  // anaglyph / interleaved: the left eye until its right arrives
 };
 
 DemoSession::~DemoSession() = default;
@@ -58,7 +60,14 @@ DemoSession::DemoSession(SessionConfig config)
     scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
     update_world_transforms(world_);
     if (config_.render && config_.render->display) {
-        rig_views_ = to_render_views(rig_views(*config_.render->display, config_.render->head, config_.render->rig_mode), 0);
+        const DisplayConfig& display = *config_.render->display;
+        const auto views = rig_views(display, config_.render->head, config_.render->rig_mode);
+        stereo_output_ = stereo_output(display.stereo);
+        if (stereo_output_ != StereoOutput::single && config_.render->window) {
+            throw std::invalid_argument("DemoSession: a window shows one image per frame, not stereo mode " + std::string(to_string(display.stereo)));
+        }
+        rig_views_[0] = to_render_views(views, 0);
+        rig_views_[1] = to_render_views(views, 1);
     }
     if (config_.render && config_.render->window) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
@@ -66,14 +75,36 @@ DemoSession::DemoSession(SessionConfig config)
     } else if (config_.render) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_);
         std::filesystem::create_directories(config_.render->out_dir);
-        presentation_->target->set_sink([this](std::uint64_t frame, const ImageRgba8& image) {
-            char name[32];
-            std::snprintf(name, sizeof name, "frame_%05llu.png", static_cast<unsigned long long>(frame));
-            write_png(config_.render->out_dir / name, image);
-            ++presentation_->written;
-        });
+        presentation_->target->set_sink([this](std::uint64_t submitted, const ImageRgba8& image) { deliver(submitted, image); });
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
     }
+}
+
+// The target numbers its submissions; with two images per frame, even ones are the left
+// eye and odd ones the right. Anaglyph and interleaved output keep the left image until
+// the right one arrives (the sink sees submissions in order).
+void DemoSession::deliver(std::uint64_t submitted, const ImageRgba8& image) {
+    Presentation& p = *presentation_;
+    const bool two = stereo_output_ != StereoOutput::single;
+    const auto frame = static_cast<unsigned long long>(two ? submitted / 2 : submitted);
+    const bool right = two && submitted % 2 == 1;
+    char name[48];
+    if (stereo_output_ == StereoOutput::two_images) {
+        std::snprintf(name, sizeof name, "frame_%05llu-%s.png", frame, right ? "right" : "left");
+    } else {
+        std::snprintf(name, sizeof name, "frame_%05llu.png", frame);
+    }
+    if (stereo_output_ == StereoOutput::anaglyph || stereo_output_ == StereoOutput::column_interleaved) {
+        if (!right) {
+            p.pending_left = image;
+            return;
+        }
+        write_png(config_.render->out_dir / name, stereo_output_ == StereoOutput::anaglyph ? compose_anaglyph(p.pending_left, image)
+                                                                                               : compose_column_interleaved(p.pending_left, image));
+    } else {
+        write_png(config_.render->out_dir / name, image);
+    }
+    ++p.written;
 }
 
 void DemoSession::present() {
@@ -82,10 +113,11 @@ void DemoSession::present() {
     if (config_.render->display) {
         if (p.window) {
             p.window->draw(*p.renderer, p.draws, [&](VkExtent2D, std::vector<RenderView>& out) {
-                out.insert(out.end(), rig_views_.begin(), rig_views_.end());
+                out.insert(out.end(), rig_views_[0].begin(), rig_views_[0].end());
             });
         } else {
-            p.target->submit(p.draws, rig_views_);
+            p.target->submit(p.draws, rig_views_[0]);
+            if (stereo_output_ != StereoOutput::single) p.target->submit(p.draws, rig_views_[1]);
         }
         return;
     }

@@ -26,7 +26,7 @@ namespace cave {
 struct RenderSettings {
     std::uint32_t width = 1024;
     std::uint32_t height = 768;
-    std::filesystem::path out_dir;  // frame_00000.png, frame_00001.png, ...
+    std::filesystem::path out_dir;  // frame_00000.png, ... (stereo pairs: frame_00000-left.png, -right.png)
     GpuOptions gpu;
     RendererOptions renderer;
     std::string camera;             // empty: the scene's primary camera
@@ -84,7 +84,11 @@ private:
     Schedule schedule_;
     LoadedScene scene_;
     std::unique_ptr<Presentation> presentation_;
-    std::vector<RenderView> rig_views_;  // a display rig's views: the head is fixed until tracking lands
+    // A display rig's views per output image (the right eye's second image for pairs,
+    // anaglyph and interleaved output); the head is fixed until tracking lands.
+    std::vector<RenderView> rig_views_[2];
+    StereoOutput stereo_output_ = StereoOutput::single;
+    void deliver(std::uint64_t submitted, const ImageRgba8& image);
 };
 
 std::string hex64(std::uint64_t v);

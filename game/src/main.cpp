@@ -17,6 +17,7 @@ commands:
   run          run a session headless (the demo scene until the game exists)
   render       render one frame of a scene or glTF model to a PNG, headless
   views        print the views a display rig makes for a head pose
+  mirror-plan  the mirror stereo display study (paper Figs. 4-8) as CSV and SVG plots
   scene-info   load a scene or glTF model and print its entity tree
   bench        benchmarks: `cave bench render`
 
@@ -33,6 +34,7 @@ constexpr Command commands[] = {
     {"run", cave::cmd_run},
     {"render", cave::cmd_render},
     {"views", cave::cmd_views},
+    {"mirror-plan", cave::cmd_mirror_plan},
     {"scene-info", cave::cmd_scene_info},
     {"bench", cave::cmd_bench},
 };

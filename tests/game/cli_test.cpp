@@ -176,4 +176,37 @@ TEST(Cli, RunAndRenderThroughTheCaveRig) {
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_TRUE(std::filesystem::exists(out / "eye-left.png"));
     EXPECT_TRUE(std::filesystem::exists(out / "eye-right.png"));
+    // A session draws both eyes each frame: pairs as two files, anaglyph combined into one.
+    r = run_cave("run --frames 3 --validation --display " + (out / "pairs.json").string() + " --out " + (out / "pairs").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* name : {"frame_00000-left.png", "frame_00000-right.png", "frame_00002-left.png", "frame_00002-right.png"})
+        EXPECT_TRUE(std::filesystem::exists(out / "pairs" / name)) << name;
+    EXPECT_FALSE(std::filesystem::exists(out / "pairs" / "frame_00003-left.png"));
+    std::ofstream(out / "anaglyph.json") << R"({"output": {"width": 64, "height": 32}, "stereo": {"mode": "anaglyph"},
+        "screens": [{"name": "s", "lower_left": [-0.3, 1.0, -0.6], "lower_right": [0.3, 1.0, -0.6], "upper_left": [-0.3, 1.3, -0.6], "viewport": [0, 0, 64, 32]}]})";
+    r = run_cave("run --frames 2 --json --display " + (out / "anaglyph.json").string() + " --out " + (out / "anaglyph").string(), false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(nlohmann::json::parse(r.output)["images"], 2);
+    EXPECT_TRUE(std::filesystem::exists(out / "anaglyph" / "frame_00001.png"));
+    EXPECT_FALSE(std::filesystem::exists(out / "anaglyph" / "frame_00002.png"));
+}
+
+TEST(Cli, MirrorPlanWritesTheStudyAsCsvAndPlots) {
+    const auto out = cave::test::output_dir("cli_mirror_plan");
+    const Result r = run_cave("mirror-plan --out " + out.string() + " --displays 0.3,0.531 --mirrors 0.1,0.6,0.05");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* name : {"mirror_plan.csv", "fig4_left_window.svg", "fig5_left_window_ratio.svg", "fig6_fov_front.svg",
+                             "fig7_fov_behind.svg", "fig8_window_angle.svg"}) {
+        EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
+    }
+    std::ifstream csv(out / "mirror_plan.csv");
+    std::string line;
+    int lines = 0;
+    while (std::getline(csv, line)) ++lines;
+    EXPECT_EQ(lines, 1 + 2 * 11);  // header, two displays x eleven mirrors
+    EXPECT_EQ(run_cave("mirror-plan").status, 2);
+    const Result bad = run_cave("mirror-plan --out " + out.string() + " --mirrors 0.5,0.1,0.01");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.output.find("--mirrors"), std::string::npos) << bad.output;
+    EXPECT_EQ(run_cave("mirror-plan --out " + out.string() + " --displays 0.3,abc").status, 2);
 }

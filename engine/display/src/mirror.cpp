@@ -55,12 +55,19 @@ MirrorGeometry build(const MirrorSetup& s, float left_window) {
     g.plane = vec4(n, -glm::dot(n, g.mirror_front));
     g.reflection = reflection_matrix(g.plane);
 
-    // The right window is the rest of the monitor, right of the mirror's front edge. Valid
-    // (the paper's rule) when the right eye's left-most ray -- to the reflection of the
-    // window's far edge -- meets the mirror, so the right eye sees the whole window in it.
-    // (The paper's second rule, the left eye's right-most ray, passes the mirror's front
-    // edge by construction here; keeping the left eye off the right window is the job of the
-    // viewing apertures the paper puts in front of the eyes.)
+    // The paper's two validity rules. Second rule first, as we read it: the left eye's rays
+    // into the left window must not meet the mirror. The left window lies on the mirror's
+    // back side, so that holds exactly when the left eye is on the back side too (the mirror
+    // plane passes between the eyes); an eye on the reflecting side would look at the
+    // mirror's face, its right-most ray (to the front edge) the first one blocked. Small
+    // mirrors fail it: the eyes come close to the monitor and the plane tilts past the left eye.
+    if (glm::dot(n, g.left_eye) + g.plane.w >= 0) {
+        g.why = "the mirror blocks the left eye's view of the left window (the mirror plane does not pass between the eyes)";
+        return g;
+    }
+    // The first rule: the right window is the rest of the monitor, right of the mirror's front
+    // edge, and the right eye's left-most ray -- to the reflection of the window's far edge --
+    // must meet the mirror, so the right eye sees the whole window in it.
     const float x_far = s.display_width * 0.5f;
     if (x_far <= x_r) {
         g.why = "the left window leaves no room for the right window";
@@ -90,6 +97,16 @@ MirrorGeometry build(const MirrorSetup& s, float left_window) {
     g.symmetry_error = glm::length((p - a) - dir * glm::dot(p - a, dir));
     const vec3 reflected_right_axis = glm::normalize(g.reflected_right_corners[1] - g.reflected_right_corners[0]);
     g.window_angle_deg = glm::degrees(std::acos(std::clamp(glm::dot(reflected_right_axis, vec3(1, 0, 0)), -1.0f, 1.0f)));
+
+    // The frusta's bounding rays in the top view (see fov_front_deg).
+    const auto top = [](vec3 v) { return glm::normalize(vec2(v.x, v.z)); };
+    const auto angle_deg = [](vec2 u, vec2 v) { return glm::degrees(std::acos(std::clamp(glm::dot(u, v), -1.0f, 1.0f))); };
+    const vec3 left_edge(x_l, 0, 0), right_edge(x_r, 0, 0);
+    const vec2 left_eye_leftmost = top(left_edge - g.left_eye), left_eye_rightmost = top(right_edge - g.left_eye);
+    const vec2 right_eye_leftmost = top(g.reflected_right_corners[0] - g.right_eye);
+    const vec2 right_eye_rightmost = top(g.reflected_right_corners[1] - g.right_eye);
+    g.fov_front_deg = angle_deg(left_eye_rightmost, right_eye_leftmost);
+    g.fov_behind_deg = angle_deg(left_eye_leftmost, right_eye_rightmost);
     g.valid = true;
     return g;
 }
@@ -103,6 +120,11 @@ MirrorGeometry mirror_geometry(const MirrorSetup& s) {
     const float hi = s.display_width * 0.5f;
     float best = -1, best_error = 1e30f;
     const int samples = 400;
+    // When no size works, the reason most sizes fail is the one to report. The reasons are
+    // string literals, so their addresses identify them.
+    const char* reasons[4] = {};
+    int reason_counts[4] = {};
+    float reason_window[4] = {};
     for (int i = 1; i < samples; ++i) {
         const float l = hi * static_cast<float>(i) / samples;
         const MirrorGeometry g = build(s, l);
@@ -110,9 +132,19 @@ MirrorGeometry mirror_geometry(const MirrorSetup& s) {
             best = l;
             best_error = g.symmetry_error;
         }
+        if (!g.valid) {
+            for (int r = 0; r < 4; ++r) {
+                if (reasons[r] == nullptr) reasons[r] = g.why, reason_window[r] = l;
+                if (reasons[r] == g.why) {
+                    ++reason_counts[r];
+                    break;
+                }
+            }
+        }
     }
     if (best < 0) {
-        MirrorGeometry g = build(s, hi * 0.5f);
+        const int common = static_cast<int>(std::max_element(reason_counts, reason_counts + 4) - reason_counts);
+        MirrorGeometry g = build(s, reason_window[common]);
         g.valid = false;
         if (!*g.why) g.why = "no left window size gives a working set-up";
         return g;

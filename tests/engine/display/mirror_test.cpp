@@ -124,4 +124,33 @@ TEST(Mirror, RightEyeRaysThroughTheMirrorLandWhereThePointIsDrawn) {
     EXPECT_GT(checked, 200);
 }
 
+
+// At the symmetric optimum the stereo region is symmetric about the left window's centre,
+// and its fields of view follow from the eye distance alone: FoV F = 2 atan((L + ipd) / 2z),
+// FoV B = 2 atan((L - ipd) / 2z), with z the eyes' distance from the monitor.
+TEST(Mirror, FieldsOfViewOfTheSymmetricStereoRegion) {
+    const MirrorSetup s;
+    const MirrorGeometry g = mirror_geometry(s);
+    ASSERT_TRUE(g.valid) << g.why;
+    const float z = g.left_eye.z, l = g.left_window;
+    EXPECT_NEAR(g.fov_front_deg, glm::degrees(2 * std::atan((l + s.ipd) / (2 * z))), 0.02f);
+    EXPECT_NEAR(g.fov_behind_deg, glm::degrees(2 * std::atan((l - s.ipd) / (2 * z))), 0.02f);
+    EXPECT_GT(g.fov_front_deg, g.fov_behind_deg);
+}
+
+// The paper's second rule: with a small mirror the eyes come so close to the monitor that
+// the mirror plane no longer passes between them and the left eye would look at the mirror.
+TEST(Mirror, TheMirrorMustNotBlockTheLeftEye) {
+    MirrorSetup s;
+    s.mirror_width = 0.12f;
+    s.left_window = 0.2f;
+    const MirrorGeometry g = mirror_geometry(s);
+    EXPECT_FALSE(g.valid);
+    EXPECT_NE(std::string(g.why).find("blocks the left eye"), std::string::npos) << g.why;
+    s.left_window.reset();
+    const MirrorGeometry best = mirror_geometry(s);
+    EXPECT_FALSE(best.valid);  // no left window works with a 0.12 m mirror on a 0.531 m display
+    EXPECT_GT(std::string(best.why).size(), 10u);
+}
+
 }  // namespace cave

@@ -42,6 +42,16 @@ struct MirrorGeometry {
     vec3 reflected_right_corners[3];
     float symmetry_error = 0;       // metres between the reflected window's left edge and the right eye's left-most ray
     float window_angle_deg = 0;     // between the left and the reflected right windows
+    // The stereo region's horizontal fields of view (top view; the paper's Figs. 3, 6, 7).
+    // The region is the intersection of the left eye's frustum through the left window and
+    // the right eye's through the reflected right window. In front of the window it is a
+    // triangle whose apex is where the left eye's right-most ray crosses the right eye's
+    // left-most ray: FoV F is the angle at that apex. Behind the window it opens between
+    // the left eye's left-most ray and the right eye's right-most ray: FoV B is the angle
+    // between those two rays. Both are computed from the rays themselves, so they mean the
+    // same for a non-symmetric set-up.
+    float fov_front_deg = 0;
+    float fov_behind_deg = 0;
 };
 
 // The reflection matrix of a plane a x + b y + c z + d = 0 with (a, b, c) of unit length.
