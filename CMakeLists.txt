@@ -22,6 +22,7 @@ add_subdirectory(engine/scene)
 add_subdirectory(engine/display)
 add_subdirectory(shaders)
 add_subdirectory(engine/render)
+add_subdirectory(devices/hal)
 add_subdirectory(devices/record)
 add_subdirectory(game)
 

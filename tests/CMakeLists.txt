@@ -74,7 +74,11 @@ set_tests_properties(bench_ecs_smoke PROPERTIES LABELS bench)
 add_test(NAME bench_render_smoke COMMAND cave bench render --frames 1 --runs 1 --case single_view_100k)
 set_tests_properties(bench_render_smoke PROPERTIES LABELS bench)
 
+cave_test(test_hal
+  SOURCES devices/hal/hal_test.cpp
+  DEPS cave::hal LABELS unit)
+
 cave_test(test_record
-  SOURCES devices/record/mcap_test.cpp devices/record/mcap_official_reader_test.cpp
+  SOURCES devices/record/mcap_test.cpp devices/record/mcap_official_reader_test.cpp devices/record/record_replay_test.cpp
   DEPS cave::record LABELS unit)
 target_compile_definitions(test_record PRIVATE CAVE_MCAP_CHECK_DIR="${CMAKE_SOURCE_DIR}/tools/mcap-check")

@@ -459,4 +459,42 @@ void McapReader::for_each_message(FunctionRef<void(const McapMessage&)> visit, s
     loose_before(~0ull);
 }
 
+bool McapCursor::open(std::size_t chunk) {
+    chunk_ = chunk;
+    records_ = {};
+    pos_ = 0;
+    for (; chunk_ < reader_.chunks_.size(); ++chunk_) {
+        const McapChunk& c = reader_.chunks_[chunk_];
+        if (!c.ok || c.end_time < from_) continue;
+        McapChunk info;
+        const auto content = std::span<const std::uint8_t>(reader_.data_ + c.offset + mcap::record_prefix,
+                                                           static_cast<std::size_t>(c.length - mcap::record_prefix));
+        if (reader_.open_chunk(content, scratch_, records_, info)) return true;
+    }
+    return false;
+}
+
+void McapCursor::seek(std::uint64_t log_time) {
+    from_ = log_time;
+    open(0);
+}
+
+bool McapCursor::next(McapMessage& out) {
+    while (chunk_ < reader_.chunks_.size()) {
+        ByteReader r(records_.subspan(pos_));
+        while (r.remaining() > 0) {
+            const std::uint8_t op = r.u8();
+            const auto content = r.bytes(r.u64());
+            if (!r.ok()) break;
+            pos_ += mcap::record_prefix + content.size();
+            MessageHead m;
+            if (op != static_cast<std::uint8_t>(mcap::Op::message) || !parse_message(content, m) || m.log_time < from_) continue;
+            out = McapMessage{m.channel, m.sequence, m.log_time, m.publish_time, m.data};
+            return true;
+        }
+        if (!open(chunk_ + 1)) return false;
+    }
+    return false;
+}
+
 }  // namespace cave

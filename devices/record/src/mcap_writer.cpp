@@ -110,7 +110,7 @@ void McapWriter::add_metadata(const std::string& name, const std::map<std::strin
 void McapWriter::write(std::uint16_t channel, std::uint32_t sequence, Nanoseconds log_time, Nanoseconds publish_time,
                        std::span<const std::uint8_t> data) {
     const auto t = static_cast<std::uint64_t>(log_time);
-    if (chunk_open_ && (t >= chunk_start_ + static_cast<std::uint64_t>(options_.chunk_span) || t < chunk_start_)) close_chunk();
+    if (chunk_open_ && t >= chunk_start_ + static_cast<std::uint64_t>(options_.chunk_span)) close_chunk();
     if (!chunk_open_) {
         chunk_open_ = true;
         chunk_start_ = chunk_end_ = t;

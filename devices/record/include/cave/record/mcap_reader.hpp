@@ -81,6 +81,7 @@ public:
     void for_each_message(FunctionRef<void(const McapMessage&)> visit, std::uint64_t from = 0) const;
 
 private:
+    friend class McapCursor;
     void scan();
     void read_summary();
     void drop_loose_messages(std::uint64_t offset);
@@ -102,6 +103,25 @@ private:
     std::uint64_t data_end_offset_ = 0;
     bool has_summary_ = false;
     std::uint64_t message_count_ = 0;
+};
+
+// Walks the recovered messages one at a time, chunk by chunk (one decompressed chunk in
+// memory): what a replay needs. Messages outside chunks (which our writer never makes)
+// are not visited; for_each_message does visit them.
+class McapCursor {
+public:
+    explicit McapCursor(const McapReader& reader, std::uint64_t from = 0) : reader_(reader) { seek(from); }
+    bool next(McapMessage& out);  // false at the end
+    void seek(std::uint64_t log_time);  // the next message is the first at or after log_time
+
+private:
+    bool open(std::size_t chunk);
+    const McapReader& reader_;
+    std::size_t chunk_ = 0;
+    std::vector<std::uint8_t> scratch_;
+    std::span<const std::uint8_t> records_;
+    std::size_t pos_ = 0;
+    std::uint64_t from_ = 0;
 };
 
 }  // namespace cave

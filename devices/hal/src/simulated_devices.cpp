@@ -1,0 +1,204 @@
+#include "cave/hal/simulated_devices.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "cave/core/hash.hpp"
+#include "cave/core/rng.hpp"
+
+namespace cave {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// Emits samples at a fixed rate up to `now`, the first at the connect time.
+class PeriodicDevice : public Device {
+public:
+    PeriodicDevice(std::string id, double rate_hz) : id_(std::move(id)), period_(static_cast<Nanoseconds>(1e9 / rate_hz)) {}
+    std::string id() const override { return id_; }
+    bool connect(std::string&) override {
+        next_ = -1;
+        return true;
+    }
+    void disconnect() override {}
+    bool threaded() const override { return false; }
+    ReadResult read(SampleSink& sink, Nanoseconds now, Nanoseconds) override {
+        if (next_ < 0) next_ = now, start_ = now;
+        while (next_ <= now) {
+            produce(sink, next_, next_ - start_);
+            next_ += period_;
+        }
+        return {};
+    }
+
+protected:
+    // `t` is the host time the sample is due, `since` the time since the device came up.
+    virtual void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) = 0;
+    static void stamp(Sample& s, Nanoseconds t) { s.host_time = t; }
+    std::string id_;
+    Nanoseconds period_;
+    Nanoseconds next_ = -1, start_ = 0;
+    std::uint32_t sequence_[4] = {};
+    void emit_at(SampleSink& sink, std::uint16_t stream, Sample& s, Nanoseconds t) {
+        s.host_time = t;
+        s.sequence = sequence_[stream]++;
+        sink.emit_recorded(stream, s);
+    }
+};
+
+// A Wii remote on the extinguisher: the trainee sweeps the hose left and right, presses B
+// (the lever button) for a few seconds at a time. Report 0x31 is
+// [0x31, buttons hi, buttons lo, accel x, accel y, accel z] with the accelerometer's low
+// bits folded into the button bytes (ignored here: zero), as the Wii remote sends it.
+class SimulatedWiimote final : public PeriodicDevice {
+public:
+    SimulatedWiimote(std::string id, std::uint64_t seed) : PeriodicDevice(std::move(id), 100.0), rng_(Pcg32::from_seed(seed)) {}
+    std::vector<StreamInfo> streams() const override {
+        return {{"hid", SampleKind::raw_bytes, 100.0, ""}, {"buttons", SampleKind::buttons, 100.0, ""}, {"accel", SampleKind::vec3, 100.0, "g"}};
+    }
+
+private:
+    void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) override {
+        const double s = ns_to_seconds(since);
+        const bool b_down = std::fmod(s, 6.0) > 2.0 && std::fmod(s, 6.0) < 4.5;
+        const std::uint16_t buttons = b_down ? 0x0004 : 0;  // B is bit 2 of the second button byte
+        const double sweep = std::sin(2 * pi * 0.4 * s);
+        const double gx = 0.3 * sweep + 0.01 * (rng_.uniform_double() - 0.5), gy = 0.05 * std::cos(2 * pi * 0.4 * s), gz = 1.0;
+        const auto raw = [](double g) { return static_cast<std::uint8_t>(std::clamp(std::lround(0x80 + g * 0x19), 0L, 255L)); };
+        const std::uint8_t report[6] = {0x31, static_cast<std::uint8_t>(buttons >> 8), static_cast<std::uint8_t>(buttons & 0xFF),
+                                        raw(gx), raw(gy), raw(gz)};
+        Sample hid;
+        hid.device_time = -1;  // the Wii remote has no clock of its own
+        hid.set_raw_bytes(report);
+        emit_at(sink, 0, hid, t);
+        Sample b;
+        b.data.buttons = buttons;
+        emit_at(sink, 1, b, t);
+        Sample a;
+        a.data.vec3 = {static_cast<float>(gx), static_cast<float>(gy), static_cast<float>(gz)};
+        emit_at(sink, 2, a, t);
+    }
+    Pcg32 rng_;
+};
+
+// A Kinect behind the trainee (the paper's 2.80 m): 640x480 depth in mm, background
+// removed (0), one person -- an ellipse of body and a head -- walking slowly sideways.
+// The device clock is the frame's own timestamp, starting at its power-up.
+class SimulatedDepthCamera final : public PeriodicDevice {
+public:
+    SimulatedDepthCamera(std::string id, std::uint64_t seed) : PeriodicDevice(std::move(id), 30.0), rng_(Pcg32::from_seed(seed)) {}
+    std::vector<StreamInfo> streams() const override { return {{"depth", SampleKind::depth_frame, 30.0, "mm"}}; }
+
+private:
+    void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) override {
+        DepthFramePool& pool = sink.depth_pool();
+        const DepthFrameHandle h = pool.acquire();
+        if (!h.valid()) {
+            sink.count_dropped(1);
+            ++sequence_[0];  // the gap shows in the sequence numbers
+            return;
+        }
+        DepthFrame& f = pool.frame(h);
+        f.intrinsics = {525.0f, 525.0f, 319.5f, 239.5f};  // the Kinect v1's nominal depth intrinsics
+        const double s = ns_to_seconds(since);
+        const double cx = 320 + 120 * std::sin(2 * pi * 0.1 * s), cy = 270;
+        const std::uint16_t body = static_cast<std::uint16_t>(2800 + 20 * std::sin(2 * pi * 0.3 * s));
+        for (std::uint32_t y = 0; y < f.height; ++y) {
+            std::uint16_t* row = f.depth_mm.data() + static_cast<std::size_t>(y) * f.width;
+            const double dy = (y - cy) / 170.0, hy = (y - (cy - 195)) / 32.0;
+            for (std::uint32_t x = 0; x < f.width; ++x) {
+                const double dx = (x - cx) / 70.0, hx = (x - cx) / 26.0;
+                std::uint16_t d = 0;
+                if (dx * dx + dy * dy <= 1.0) d = body;
+                else if (hx * hx + hy * hy <= 1.0) d = static_cast<std::uint16_t>(body - 60);
+                row[x] = d;
+            }
+        }
+        // Sensor noise on a few pixels, as real frames have.
+        for (int k = 0; k < 200; ++k) {
+            const std::uint32_t i = rng_.bounded(f.width * f.height);
+            if (f.depth_mm[i]) f.depth_mm[i] = static_cast<std::uint16_t>(f.depth_mm[i] + rng_.bounded(9) - 4);
+        }
+        Sample sample;
+        sample.device_time = since + 1'000'000'000;  // the camera's clock started a second before we connected
+        sample.data.depth = h;
+        emit_at(sink, 0, sample, t);
+    }
+    Pcg32 rng_;
+};
+
+// The head tracker's output: a trainee near the CAVE centre looking around.
+class SimulatedHeadTracker final : public PeriodicDevice {
+public:
+    SimulatedHeadTracker(std::string id, std::uint64_t seed) : PeriodicDevice(std::move(id), 30.0), rng_(Pcg32::from_seed(seed)) {}
+    std::vector<StreamInfo> streams() const override { return {{"pose", SampleKind::pose, 30.0, "m"}}; }
+
+private:
+    void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) override {
+        const double s = ns_to_seconds(since);
+        Sample p;
+        p.data.pose.position[0] = static_cast<float>(0.4 * std::sin(2 * pi * 0.05 * s));
+        p.data.pose.position[1] = static_cast<float>(1.65 + 0.03 * std::sin(2 * pi * 0.5 * s));
+        p.data.pose.position[2] = static_cast<float>(0.2 * std::cos(2 * pi * 0.05 * s));
+        const double yaw = 0.5 * std::sin(2 * pi * 0.08 * s);
+        p.data.pose.orientation[0] = 0;
+        p.data.pose.orientation[1] = static_cast<float>(std::sin(yaw / 2));
+        p.data.pose.orientation[2] = 0;
+        p.data.pose.orientation[3] = static_cast<float>(std::cos(yaw / 2));
+        p.data.pose.confidence = rng_.uniform_float() < 0.02f ? 0.3f : 1.0f;  // the odd poorly lit frame
+        emit_at(sink, 0, p, t);
+    }
+    Pcg32 rng_;
+};
+
+// GPIO sensors in a real extinguisher: the safety pin pulled once, then the lever
+// squeezed and released every few seconds. Event driven: edges only.
+class SimulatedGpioExtinguisher final : public PeriodicDevice {
+public:
+    SimulatedGpioExtinguisher(std::string id, std::uint64_t) : PeriodicDevice(std::move(id), 100.0) {}
+    std::vector<StreamInfo> streams() const override {
+        return {{"lever", SampleKind::gpio_event, 0.0, ""}, {"pin", SampleKind::gpio_event, 0.0, ""}};
+    }
+
+private:
+    void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) override {
+        const double s = ns_to_seconds(since);
+        const bool pin_out = s >= 1.0;
+        const bool lever = pin_out && std::fmod(s, 5.0) > 2.0 && std::fmod(s, 5.0) < 4.0;
+        if (pin_out != pin_out_) {
+            Sample e;
+            e.device_time = since;  // the kernel's event timestamp
+            e.data.gpio = {1, static_cast<std::uint8_t>(pin_out ? 1 : 0)};
+            emit_at(sink, 1, e, t);
+            pin_out_ = pin_out;
+        }
+        if (lever != lever_) {
+            Sample e;
+            e.device_time = since;
+            e.data.gpio = {0, static_cast<std::uint8_t>(lever ? 1 : 0)};
+            emit_at(sink, 0, e, t);
+            lever_ = lever;
+        }
+    }
+    bool pin_out_ = false, lever_ = false;
+};
+
+}  // namespace
+
+std::vector<std::string> simulated_device_names() { return {"wiimote.0", "kinect.0", "head.0", "gpio.extinguisher"}; }
+
+std::unique_ptr<Device> make_simulated_device(const std::string& name, std::uint64_t seed) {
+    std::uint64_t state = seed ^ fnv1a64(name);  // each device its own stream, stable across platforms
+    const std::uint64_t s = splitmix64(state);
+    if (name == "wiimote.0") return std::make_unique<SimulatedWiimote>(name, s);
+    if (name == "kinect.0") return std::make_unique<SimulatedDepthCamera>(name, s);
+    if (name == "head.0") return std::make_unique<SimulatedHeadTracker>(name, s);
+    if (name == "gpio.extinguisher") return std::make_unique<SimulatedGpioExtinguisher>(name, s);
+    std::string known;
+    for (const auto& n : simulated_device_names()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown simulated device '" + name + "' (there are: " + known + ")");
+}
+
+}  // namespace cave

@@ -1,0 +1,66 @@
+#pragma once
+// Replay: a recording presented as the devices it came from. Each recorded device becomes
+// a ReplayDevice with the same id and streams, polled on the simulation thread; at each
+// poll it emits the samples whose recorded time (relative to the recording's first
+// sample) has come, relative to when the replay connected. Driven by the simulation clock
+// that is lock-step and deterministic (tests), by a steady clock real time. Raw-byte
+// streams (HID reports) come out as raw bytes, so the same driver parser decodes them.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cave/hal/device.hpp"
+#include "cave/record/mcap_reader.hpp"
+#include "cave/record/session_recorder.hpp"
+
+namespace cave {
+
+struct RecordedStream {
+    std::uint16_t channel = 0;
+    std::string device;
+    StreamInfo info;
+};
+
+// The streams a cave recording holds (channels with our metadata), in channel order.
+std::vector<RecordedStream> recorded_streams(const McapReader& reader);
+std::vector<std::string> recorded_devices(const McapReader& reader);  // in first-channel order
+SessionMetadata recorded_session(const McapReader& reader);           // the "session" metadata record
+std::uint64_t recording_start(const McapReader& reader);              // first log time
+std::uint64_t recording_end(const McapReader& reader);                // last log time
+
+struct ReplayOptions {
+    bool loop = false;             // start again at the end (after one sample period)
+    std::uint64_t skip = 0;        // ns of the recording to skip at the start (seek)
+};
+
+class ReplayDevice final : public Device {
+public:
+    ReplayDevice(std::shared_ptr<const McapReader> reader, std::string device, ReplayOptions options = {});
+
+    std::string id() const override { return device_; }
+    std::vector<StreamInfo> streams() const override;
+    bool connect(std::string& error) override;
+    ReadResult read(SampleSink& sink, Nanoseconds now, Nanoseconds timeout) override;
+    void disconnect() override {}
+    bool threaded() const override { return false; }
+
+    std::uint64_t undecodable() const { return undecodable_; }
+
+private:
+    std::shared_ptr<const McapReader> reader_;
+    std::string device_;
+    ReplayOptions options_;
+    std::vector<RecordedStream> streams_;
+    std::vector<int> local_of_channel_;  // channel id -> local stream, -1 other devices
+    McapCursor cursor_;
+    McapMessage pending_{};
+    bool has_pending_ = false;
+    Nanoseconds origin_ = -1;       // session time of the recording's start (+ skip)
+    std::uint64_t start_ = 0, end_ = 0;
+    std::uint64_t undecodable_ = 0;
+};
+
+// Every device of a recording as a ReplayDevice, for a hub.
+std::vector<std::unique_ptr<Device>> replay_devices(std::shared_ptr<const McapReader> reader, ReplayOptions options = {});
+
+}  // namespace cave

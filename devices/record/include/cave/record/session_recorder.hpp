@@ -1,0 +1,49 @@
+#pragma once
+// Records a session: one MCAP channel per device stream ("<device>/<stream>", with the
+// device, stream, kind, rate and unit in the channel metadata and a schema per kind), the
+// session's metadata as a "session" metadata record, every sample as a message (log_time
+// the host receipt time, publish_time the device time or, without one, the host time).
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cave/hal/device_hub.hpp"
+#include "cave/record/mcap_writer.hpp"
+
+namespace cave {
+
+struct SessionMetadata {
+    std::string scenario = "none";
+    std::uint64_t seed = 0;
+    std::string trainee;         // a pseudonym ("trainee-17"), never a real name: see validate_pseudonym
+    std::string engine_version;
+    std::map<std::string, std::string> config_hashes;  // e.g. "display" -> "0x1234..."
+    std::map<std::string, std::string> extra;
+
+    std::map<std::string, std::string> to_map() const;
+    static SessionMetadata from_map(const std::map<std::string, std::string>& m);
+};
+
+// Pseudonyms are lower-case letters, digits, '-' and '_', 1 to 32 of them: a real name
+// ("Anna Schmidt") has capitals or spaces and is refused. Throws RecordError.
+void validate_pseudonym(const std::string& pseudonym);
+
+class SessionRecorder {
+public:
+    SessionRecorder(const std::filesystem::path& path, const std::vector<HubStream>& streams, const SessionMetadata& session,
+                    McapWriterOptions options = {});
+
+    void record(const Sample& s, const DepthFramePool& pool);
+    void flush_due(Nanoseconds wall_now) { writer_.flush_due(wall_now); }
+    void close() { writer_.close(); }
+    const McapWriterStats& stats() const { return writer_.stats(); }
+    const std::filesystem::path& path() const { return writer_.path(); }
+
+private:
+    McapWriter writer_;
+    std::vector<std::uint16_t> channel_of_stream_;
+    std::vector<std::uint8_t> scratch_;
+};
+
+}  // namespace cave

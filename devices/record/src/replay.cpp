@@ -1,0 +1,127 @@
+#include "cave/record/replay.hpp"
+
+#include <algorithm>
+
+#include "cave/core/log.hpp"
+#include "cave/record/sample_codec.hpp"
+
+namespace cave {
+
+std::vector<RecordedStream> recorded_streams(const McapReader& reader) {
+    std::vector<RecordedStream> out;
+    for (const auto& [id, c] : reader.channels()) {
+        const auto device = c.metadata.find("device"), stream = c.metadata.find("stream"), kind = c.metadata.find("kind");
+        if (device == c.metadata.end() || stream == c.metadata.end() || kind == c.metadata.end()) continue;
+        RecordedStream r;
+        r.channel = id;
+        r.device = device->second;
+        r.info.name = stream->second;
+        if (!parse_sample_kind(kind->second.c_str(), r.info.kind)) continue;
+        if (auto rate = c.metadata.find("rate_hz"); rate != c.metadata.end()) r.info.rate_hz = std::strtod(rate->second.c_str(), nullptr);
+        if (auto unit = c.metadata.find("unit"); unit != c.metadata.end()) r.info.unit = unit->second;
+        out.push_back(std::move(r));
+    }
+    return out;
+}
+
+std::vector<std::string> recorded_devices(const McapReader& reader) {
+    std::vector<std::string> out;
+    for (const RecordedStream& s : recorded_streams(reader))
+        if (std::find(out.begin(), out.end(), s.device) == out.end()) out.push_back(s.device);
+    return out;
+}
+
+SessionMetadata recorded_session(const McapReader& reader) {
+    for (const auto& [name, values] : reader.metadata())
+        if (name == "session") return SessionMetadata::from_map(values);
+    return {};
+}
+
+std::uint64_t recording_start(const McapReader& reader) {
+    std::uint64_t t = ~0ull;
+    for (const auto& [id, c] : reader.channels())
+        if (c.message_count > 0) t = std::min(t, c.first_time);
+    return t == ~0ull ? 0 : t;
+}
+
+std::uint64_t recording_end(const McapReader& reader) {
+    std::uint64_t t = 0;
+    for (const auto& [id, c] : reader.channels())
+        if (c.message_count > 0) t = std::max(t, c.last_time);
+    return t;
+}
+
+ReplayDevice::ReplayDevice(std::shared_ptr<const McapReader> reader, std::string device, ReplayOptions options)
+    : reader_(std::move(reader)), device_(std::move(device)), options_(options), cursor_(*reader_) {
+    for (const RecordedStream& s : recorded_streams(*reader_)) {
+        if (s.device != device_) continue;
+        if (local_of_channel_.size() <= s.channel) local_of_channel_.resize(s.channel + 1u, -1);
+        local_of_channel_[s.channel] = static_cast<int>(streams_.size());
+        streams_.push_back(s);
+    }
+    start_ = recording_start(*reader_);
+    end_ = recording_end(*reader_);
+}
+
+std::vector<StreamInfo> ReplayDevice::streams() const {
+    std::vector<StreamInfo> out;
+    for (const RecordedStream& s : streams_) out.push_back(s.info);
+    return out;
+}
+
+bool ReplayDevice::connect(std::string& error) {
+    if (streams_.empty()) {
+        error = reader_->path().string() + " holds no streams of " + device_;
+        return false;
+    }
+    cursor_.seek(start_ + options_.skip);
+    has_pending_ = false;
+    origin_ = -1;
+    return true;
+}
+
+ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
+    if (origin_ < 0) origin_ = now;
+    for (;;) {
+        if (!has_pending_) {
+            if (!cursor_.next(pending_)) {
+                if (!options_.loop) return {ReadStatus::finished, {}};
+                // Next lap: the recording's length (plus a tenth of a second) later.
+                origin_ += static_cast<Nanoseconds>(end_ - start_ - options_.skip) + 100'000'000;
+                cursor_.seek(start_ + options_.skip);
+                continue;
+            }
+            has_pending_ = true;
+        }
+        const std::uint16_t channel = pending_.channel_id;
+        if (channel >= local_of_channel_.size() || local_of_channel_[channel] < 0) {
+            has_pending_ = false;  // another device's
+            continue;
+        }
+        const Nanoseconds due = origin_ + static_cast<Nanoseconds>(pending_.log_time - (start_ + options_.skip));
+        if (due > now) return {};
+        const auto local = static_cast<std::uint16_t>(local_of_channel_[channel]);
+        Sample s;
+        std::string error;
+        if (decode_sample(streams_[local].info.kind, pending_.data, s, sink.depth_pool(), error)) {
+            if (s.device_time >= 0) s.device_time = static_cast<Nanoseconds>(pending_.publish_time);
+            s.host_time = due;
+            s.sequence = pending_.sequence;
+            sink.emit_recorded(local, s);
+        } else {
+            if (undecodable_++ == 0)
+                log_warn("replay", "%s: %s/%s: %s (further such samples are counted, not logged)", reader_->path().c_str(), device_.c_str(),
+                         streams_[local].info.name.c_str(), error.c_str());
+            sink.count_dropped(1);
+        }
+        has_pending_ = false;
+    }
+}
+
+std::vector<std::unique_ptr<Device>> replay_devices(std::shared_ptr<const McapReader> reader, ReplayOptions options) {
+    std::vector<std::unique_ptr<Device>> out;
+    for (const std::string& d : recorded_devices(*reader)) out.push_back(std::make_unique<ReplayDevice>(reader, d, options));
+    return out;
+}
+
+}  // namespace cave
