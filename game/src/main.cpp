@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cave/core/config.hpp"
+#include "cave/record/mcap.hpp"
 #include "cave/render/vk.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -18,6 +19,8 @@ commands:
   render       render one frame of a scene or glTF model to a PNG, headless
   views        print the views a display rig makes for a head pose
   mirror-plan  the mirror stereo display study (paper Figs. 4-8) as CSV and SVG plots
+  record       record devices (or the simulated ones) into an MCAP file
+  replay-info  streams, rates, gaps, metadata and damage of a recording
   scene-info   load a scene or glTF model and print its entity tree
   bench        benchmarks: `cave bench render`
 
@@ -35,6 +38,8 @@ constexpr Command commands[] = {
     {"render", cave::cmd_render},
     {"views", cave::cmd_views},
     {"mirror-plan", cave::cmd_mirror_plan},
+    {"record", cave::cmd_record},
+    {"replay-info", cave::cmd_replay_info},
     {"scene-info", cave::cmd_scene_info},
     {"bench", cave::cmd_bench},
 };
@@ -60,6 +65,9 @@ int main(int argc, char** argv) {
             std::cerr << "cave " << c.name << ": " << e.what() << "\n(see cave " << c.name << " --help)\n";
             return 2;
         } catch (const cave::RenderError& e) {
+            std::cerr << "cave " << c.name << ": error: " << e.what() << "\n";
+            return 1;
+        } catch (const cave::RecordError& e) {
             std::cerr << "cave " << c.name << ": error: " << e.what() << "\n";
             return 1;
         } catch (const cave::ConfigError& e) {

@@ -14,7 +14,7 @@ namespace cave {
 std::vector<float> mirror_sizes(const MirrorPlanOptions& o) {
     std::vector<float> sizes;
     // Integer steps, so the sweep has the same points whatever the float rounding.
-    const long count = std::lround(std::floor((o.mirror_max - o.mirror_min) / o.mirror_step + 1e-4)) + 1;
+    const long count = std::lround(std::floor((o.mirror_max - o.mirror_min) / o.mirror_step + 1e-4f)) + 1;
     for (long i = 0; i < count; ++i) sizes.push_back(o.mirror_min + o.mirror_step * static_cast<float>(i));
     return sizes;
 }

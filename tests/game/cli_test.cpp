@@ -210,3 +210,43 @@ TEST(Cli, MirrorPlanWritesTheStudyAsCsvAndPlots) {
     EXPECT_NE(bad.output.find("--mirrors"), std::string::npos) << bad.output;
     EXPECT_EQ(run_cave("mirror-plan --out " + out.string() + " --displays 0.3,abc").status, 2);
 }
+
+TEST(Cli, RecordSimulatedDevicesAndInspectTheRecording) {
+    const auto out = cave::test::output_dir("cli_record");
+    const auto file = (out / "session.mcap").string();
+    Result r = run_cave("record --simulate --duration 2 --devices wiimote.0,head.0 --trainee trainee-3 --scenario kitchen --out " + file);
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run_cave("replay-info --json " + file, false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto info = nlohmann::json::parse(r.output);
+    EXPECT_EQ(info["intact"], true);
+    ASSERT_EQ(info["streams"].size(), 4u);
+    EXPECT_EQ(info["streams"][0]["channel"], "wiimote.0/hid");
+    EXPECT_EQ(info["streams"][0]["messages"], 201);
+    EXPECT_NEAR(info["streams"][0]["rate_hz"].get<double>(), 100.0, 0.01);
+    EXPECT_EQ(info["streams"][3]["channel"], "head.0/pose");
+    EXPECT_EQ(info["streams"][3]["gaps"]["sequence_gaps"], 0);
+    EXPECT_EQ(info["metadata"]["session"]["trainee"], "trainee-3");
+    EXPECT_EQ(info["metadata"]["session"]["scenario"], "kitchen");
+    // Cut it as a crash would: exit 2, the complete chunks recovered and the damage named.
+    {
+        std::ifstream in(file, std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::ofstream(out / "cut.mcap", std::ios::binary) << bytes.substr(0, bytes.size() * 2 / 3);
+    }
+    r = run_cave("replay-info " + (out / "cut.mcap").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("DAMAGED"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
+    // Not a recording at all, or no file: exit 1 naming it.
+    r = run_cave("replay-info " + cave::test::content("scenes/demo.json").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("demo.json"), std::string::npos) << r.output;
+    EXPECT_EQ(run_cave("replay-info " + (out / "missing.mcap").string()).status, 1);
+    // Usage: live devices are not built yet; real names are refused.
+    EXPECT_EQ(run_cave("record --out " + (out / "live.mcap").string()).status, 1);
+    r = run_cave("record --simulate --trainee 'Anna Smith' --out " + (out / "named.mcap").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_FALSE(std::filesystem::exists(out / "named.mcap"));
+    EXPECT_EQ(run_cave("record --simulate --devices toaster.0 --out " + (out / "x.mcap").string()).status, 2);
+}

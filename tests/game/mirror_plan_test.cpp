@@ -101,9 +101,13 @@ TEST(MirrorPlan, SmallMirrorsAreInvalidAndSayWhy) {
     // Valid set-ups form one run at the large-mirror end ("lines start at higher values").
     bool seen_valid = false;
     for (const MirrorPlanRow& r : rows) {
-        if (seen_valid) EXPECT_TRUE(r.geometry.valid) << r.mirror_width;
+        if (seen_valid) {
+            EXPECT_TRUE(r.geometry.valid) << r.mirror_width;
+        }
         seen_valid = seen_valid || r.geometry.valid;
-        if (!r.geometry.valid) EXPECT_GT(std::string(r.geometry.why).size(), 10u);
+        if (!r.geometry.valid) {
+            EXPECT_GT(std::string(r.geometry.why).size(), 10u);
+        }
     }
     const std::string csv = mirror_plan_csv(rows);
     EXPECT_EQ(csv.rfind("display_width_m,mirror_width_m,valid,left_window_m,", 0), 0u);

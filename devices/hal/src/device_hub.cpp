@@ -76,8 +76,8 @@ std::uint16_t DeviceHub::add(std::unique_ptr<Device> device) {
 void DeviceHub::set_state(Slot& slot, DeviceState s, const std::string& error) {
     std::lock_guard lock(slot.status_mutex);
     if (slot.state != s) {
-        if (s == DeviceState::lost) log_warn("hal", "%s lost: %s", slot.device->id().c_str(), error.c_str());
-        if (s == DeviceState::streaming && slot.ever_connected) log_info("hal", "%s reconnected", slot.device->id().c_str());
+        if (s == DeviceState::lost) log_warn("hal", "{} lost: {}", slot.device->id(), error);
+        if (s == DeviceState::streaming && slot.ever_connected) log_info("hal", "{} reconnected", slot.device->id());
     }
     slot.state = s;
     if (!error.empty()) slot.last_error = error;
@@ -157,8 +157,8 @@ void DeviceHub::step_polled(Slot& slot, Nanoseconds now) {
             return;
         }
         if (slot.ever_connected) slot.reconnects.fetch_add(1, std::memory_order_relaxed);
-        slot.ever_connected = true;
         set_state(slot, DeviceState::streaming);
+        slot.ever_connected = true;
     }
     ReadResult r;
     try {

@@ -56,7 +56,7 @@ class SimulatedWiimote final : public PeriodicDevice {
 public:
     SimulatedWiimote(std::string id, std::uint64_t seed) : PeriodicDevice(std::move(id), 100.0), rng_(Pcg32::from_seed(seed)) {}
     std::vector<StreamInfo> streams() const override {
-        return {{"hid", SampleKind::raw_bytes, 100.0, ""}, {"buttons", SampleKind::buttons, 100.0, ""}, {"accel", SampleKind::vec3, 100.0, "g"}};
+        return {{"hid", SampleKind::raw_bytes, 100.0, ""}, {"buttons", SampleKind::buttons, 100.0, ""}, {"accel", SampleKind::vector, 100.0, "g"}};
     }
 
 private:
@@ -77,7 +77,7 @@ private:
         b.data.buttons = buttons;
         emit_at(sink, 1, b, t);
         Sample a;
-        a.data.vec3 = {static_cast<float>(gx), static_cast<float>(gy), static_cast<float>(gz)};
+        a.data.vector = {static_cast<float>(gx), static_cast<float>(gy), static_cast<float>(gz)};
         emit_at(sink, 2, a, t);
     }
     Pcg32 rng_;

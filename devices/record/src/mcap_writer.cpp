@@ -45,7 +45,7 @@ McapWriter::~McapWriter() {
     try {
         close();
     } catch (const std::exception& e) {
-        log_error("record", "%s", e.what());
+        log_error("record", "{}", e.what());
     }
     if (file_) std::fclose(file_);
 }

@@ -110,8 +110,8 @@ ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
             sink.emit_recorded(local, s);
         } else {
             if (undecodable_++ == 0)
-                log_warn("replay", "%s: %s/%s: %s (further such samples are counted, not logged)", reader_->path().c_str(), device_.c_str(),
-                         streams_[local].info.name.c_str(), error.c_str());
+                log_warn("replay", "{}: {}/{}: {} (further such samples are counted, not logged)", reader_->path().string(), device_,
+                         streams_[local].info.name, error);
             sink.count_dropped(1);
         }
         has_pending_ = false;

@@ -14,10 +14,10 @@ void encode_sample(const Sample& s, const DepthFramePool& pool, std::vector<std:
             w.u8(s.data.axes.count);
             for (int i = 0; i < s.data.axes.count && i < static_cast<int>(Sample::max_axes); ++i) w.f32(s.data.axes.value[i]);
             break;
-        case SampleKind::vec3:
-            w.f32(s.data.vec3.x);
-            w.f32(s.data.vec3.y);
-            w.f32(s.data.vec3.z);
+        case SampleKind::vector:
+            w.f32(s.data.vector.x);
+            w.f32(s.data.vector.y);
+            w.f32(s.data.vector.z);
             break;
         case SampleKind::ir_dots:
             w.u8(s.data.ir.count);
@@ -71,10 +71,10 @@ bool decode_sample(SampleKind kind, std::span<const std::uint8_t> payload, Sampl
             for (int i = 0; i < n; ++i) s.data.axes.value[i] = r.f32();
             break;
         }
-        case SampleKind::vec3:
-            s.data.vec3.x = r.f32();
-            s.data.vec3.y = r.f32();
-            s.data.vec3.z = r.f32();
+        case SampleKind::vector:
+            s.data.vector.x = r.f32();
+            s.data.vector.y = r.f32();
+            s.data.vector.z = r.f32();
             break;
         case SampleKind::ir_dots: {
             const std::uint8_t n = r.u8();
@@ -143,7 +143,7 @@ std::string sample_schema_text(SampleKind kind) {
     switch (kind) {
         case SampleKind::buttons: return head + "u32 mask (bit i: button i down)";
         case SampleKind::axes: return head + "u8 n (<= 8), f32 value[n]";
-        case SampleKind::vec3: return head + "f32 x, f32 y, f32 z";
+        case SampleKind::vector: return head + "f32 x, f32 y, f32 z";
         case SampleKind::ir_dots: return head + "u8 n (<= 4), n x (f32 x px, f32 y px, f32 size)";
         case SampleKind::pose: return head + "f32 position[3] (m), f32 orientation[4] (quaternion x y z w), f32 confidence";
         case SampleKind::depth_frame:

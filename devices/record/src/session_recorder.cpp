@@ -39,8 +39,8 @@ void validate_pseudonym(const std::string& p) {
 
 SessionRecorder::SessionRecorder(const std::filesystem::path& path, const std::vector<HubStream>& streams,
                                  const SessionMetadata& session, McapWriterOptions options)
-    : writer_(path, std::move(options)) {
-    if (!session.trainee.empty()) validate_pseudonym(session.trainee);
+    // The pseudonym is checked before the file exists, so a refused name leaves nothing behind.
+    : writer_((session.trainee.empty() ? void() : validate_pseudonym(session.trainee), path), std::move(options)) {
     std::map<SampleKind, std::uint16_t> schema_of_kind;
     for (const HubStream& s : streams) {
         auto it = schema_of_kind.find(s.info.kind);

@@ -37,7 +37,7 @@ public:
                     s.data.axes.count = 3;
                     s.data.axes.value[0] = -1.0f, s.data.axes.value[1] = 0.5f * f, s.data.axes.value[2] = 1e-7f;
                     break;
-                case SampleKind::vec3: s.data.vec3 = {f, -f, 9.81f}; break;
+                case SampleKind::vector: s.data.vector = {f, -f, 9.81f}; break;
                 case SampleKind::ir_dots:
                     s.data.ir.count = 2;
                     s.data.ir.dot[0] = {100, 200, 3};

@@ -14,7 +14,7 @@ namespace cave {
 enum class SampleKind : std::uint8_t {
     buttons,      // a bit mask of pressed buttons
     axes,         // up to 8 values in [-1, 1] (sticks, triggers) or raw units, per stream
-    vec3,         // a 3-vector: acceleration (m/s^2 or g, per stream), angular rate, ...
+    vector,       // "vec3": a 3-vector: acceleration (m/s^2 or g, per stream), angular rate, ...
     ir_dots,      // up to 4 tracked IR points in camera pixels (the Wii remote's camera)
     pose,         // a position (m) and orientation, with a confidence in [0, 1]
     depth_frame,  // a depth image (mm) with its intrinsics, in a pool
@@ -51,7 +51,7 @@ struct Sample {
         } axes;
         struct {
             float x, y, z;
-        } vec3;
+        } vector;
         struct {
             std::uint8_t count;
             IrDot dot[max_ir_dots];

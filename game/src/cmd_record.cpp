@@ -1,0 +1,143 @@
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "cave/core/config.hpp"
+#include "cave/hal/device_hub.hpp"
+#include "cave/hal/simulated_devices.hpp"
+#include "cave/record/session_recorder.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+
+namespace cave {
+
+namespace {
+constexpr const char* record_usage = R"(usage: cave record --out FILE.mcap [options]
+
+Records devices into an MCAP file: one channel per device stream, chunks flushed at least
+every 250 ms (a crash loses at most the last 250 ms), the session's metadata with it.
+Inspect the result with `cave replay-info FILE`, replay it with `cave run --replay FILE`.
+
+options:
+  --out FILE           the recording to write
+  --simulate           record the simulated devices instead of live ones
+  --devices LIST       comma-separated device ids (default: all; simulated ones are
+                       wiimote.0, kinect.0, head.0, gpio.extinguisher)
+  --duration S         seconds to record (default 10)
+  --real-time          with --simulate: pace the simulated devices in real time (default:
+                       as fast as the machine allows, in simulated time)
+  --compression C      none (default) or zstd
+  --seed N             seed of the simulated devices, stored with the session (default 1)
+  --trainee NAME       the trainee's pseudonym (lower-case, digits, - and _; never a real name)
+  --scenario NAME      scenario name stored with the session (default none)
+  --json               print the summary as JSON
+  -h, --help           this text
+)";
+
+std::vector<std::string> split_list(const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream in(text);
+    for (std::string item; std::getline(in, item, ',');)
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+}  // namespace
+
+int cmd_record(const std::vector<std::string>& argv) {
+    const cli::Args args(argv, {{"out", "devices", "duration", "compression", "seed", "trainee", "scenario"}, {"help", "simulate", "real-time", "json"}, 0});
+    if (args.flag("help")) {
+        std::cout << record_usage;
+        return 0;
+    }
+    const auto out = args.value("out");
+    if (!out) throw cli::UsageError("--out FILE.mcap is required");
+    const double duration = args.number_or("duration", 10.0, 0.0, 86400.0);
+    const auto seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
+    const std::string compression = args.value_or("compression", "none");
+    if (compression != "none" && compression != "zstd") throw cli::UsageError("--compression expects none or zstd, got '" + compression + "'");
+    if (!args.flag("simulate")) {
+        std::cerr << "cave record: this build has no live device drivers yet (the Wii remote, GPIO and depth camera drivers land "
+                     "with their own issues); record the simulated devices with --simulate\n";
+        return 1;
+    }
+    std::vector<std::string> names = args.value("devices") ? split_list(*args.value("devices")) : simulated_device_names();
+    if (names.empty()) throw cli::UsageError("--devices names no device");
+
+    SteadyTimeSource wall;
+    ManualTimeSource simulated;
+    const bool real_time = args.flag("real-time");
+    const TimeSource& clock = real_time ? static_cast<const TimeSource&>(wall) : simulated;
+    DeviceHub hub(clock);
+    for (const std::string& name : names) {
+        try {
+            hub.add(make_simulated_device(name, seed));
+        } catch (const std::invalid_argument& e) {
+            throw cli::UsageError(std::string("--devices: ") + e.what());
+        }
+    }
+    SessionMetadata meta;
+    meta.scenario = args.value_or("scenario", "none");
+    meta.seed = seed;
+    meta.trainee = args.value_or("trainee", "");
+    meta.engine_version = CAVE_VERSION;
+    meta.extra["devices"] = "simulated";
+    McapWriterOptions options;
+    options.compression = compression == "zstd" ? Compression::zstd : Compression::none;
+    options.library = std::string("cave-engine ") + CAVE_VERSION;
+    SessionRecorder recorder(*out, hub.streams(), meta, options);
+
+    const auto cpu_start = std::clock();
+    const Nanoseconds wall_start = wall.now();
+    const Nanoseconds start = clock.now();
+    const Nanoseconds end = start + seconds_to_ns(duration);
+    const Nanoseconds step = 10'000'000;  // devices polled every 10 ms
+    hub.start();
+    std::uint64_t samples = 0;
+    for (Nanoseconds t = start; t <= end; t += step) {
+        if (real_time) {
+            const Nanoseconds wait = t - wall.now();
+            if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+        } else {
+            simulated.set(t);
+        }
+        hub.poll(t);
+        hub.drain([&](const Sample& s) {
+            recorder.record(s, hub.depth_pool());
+            ++samples;
+        });
+        recorder.flush_due(wall.now());
+    }
+    hub.stop();
+    recorder.close();
+    const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    const double wall_s = ns_to_seconds(wall.now() - wall_start);
+    const McapWriterStats& st = recorder.stats();
+    Json summary = {{"file", *out},
+                    {"devices", names},
+                    {"duration_s", duration},
+                    {"messages", st.messages},
+                    {"chunks", st.chunks},
+                    {"bytes", st.bytes_written},
+                    {"compression", compression},
+                    {"wall_s", wall_s},
+                    {"cpu_s", cpu_s}};
+    Json status = Json::array();
+    for (std::uint16_t d = 0; d < hub.device_count(); ++d) {
+        const DeviceStatus s = hub.status(d);
+        status.push_back({{"id", s.id}, {"samples", s.samples}, {"dropped", s.dropped}});
+    }
+    summary["device_status"] = status;
+    if (args.flag("json")) {
+        std::cout << summary.dump(2) << "\n";
+        return 0;
+    }
+    std::printf("cave record: %s: %llu messages from %zu devices over %.1f s (%s), %llu chunks, %.1f MB; %.2f s wall, %.2f s CPU\n",
+                out->c_str(), static_cast<unsigned long long>(st.messages), names.size(), duration, real_time ? "real time" : "simulated time",
+                static_cast<unsigned long long>(st.chunks), static_cast<double>(st.bytes_written) / 1e6, wall_s, cpu_s);
+    return 0;
+}
+
+}  // namespace cave
