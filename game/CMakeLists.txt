@@ -12,6 +12,7 @@ add_library(cave_game STATIC
   src/cmd_record.cpp
   src/cmd_replay_info.cpp
   src/recording_info.cpp
+  src/session_input.cpp
   src/mirror_plan.cpp
   src/svg_chart.cpp
   src/display_views.cpp

@@ -10,6 +10,7 @@
 #include "content_paths.hpp"
 #include "demo_session.hpp"
 #include "display_views.hpp"
+#include "cave/record/replay.hpp"
 #include "render_options.hpp"
 
 namespace cave {
@@ -40,6 +41,9 @@ options:
   --head X,Y,Z       with --display: head position in the rig frame, metres
   --yaw DEG          with --display: head yaw
   --mode M           with --display: tracked (default) or paper
+  --replay FILE      drive the session from a recording (cave record), in lock-step with the
+                     simulation: its devices replayed, its seed and length unless --seed,
+                     --frames or --seconds say otherwise; a tracked head moves the --display rig
   --no-render        simulate only: no frames, no Vulkan
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
@@ -54,7 +58,7 @@ options:
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay"},
                                 {"help", "json", "no-render", "validation", "window", "no-vsync"},
                                 0});
     if (args.flag("help")) {
@@ -73,6 +77,22 @@ int cmd_run(const std::vector<std::string>& argv) {
                                            : static_cast<double>(args.integer_or("frames", window ? 0 : 150, 0, 10'000'000)) / config.fps;
     config.clock.step = seconds_to_ns(args.number_or("step-ms", 10.0, 0.1, 1000.0) * 1e-3);
     config.seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
+    SessionMetadata recorded;
+    if (auto file = args.value("replay")) {
+        if (window) throw cli::UsageError("--replay runs in lock-step with the simulation, headless; leave out --window");
+        config.replay = std::make_shared<const McapReader>(*file);  // RecordError (exit 1) when it is not a recording
+        if (!config.replay->intact()) {
+            std::cerr << "cave run: warning: " << *file << " is damaged (" << config.replay->damage().front().what
+                      << "); replaying the " << config.replay->message_count() << " messages recovered\n";
+        }
+        recorded = recorded_session(*config.replay);
+        // The session's recorded seed and length, unless told otherwise.
+        if (!args.value("seed")) config.seed = recorded.seed;
+        if (!args.value("seconds") && !args.value("frames")) {
+            const std::uint64_t start = recording_start(*config.replay), end = recording_end(*config.replay);
+            config.seconds = ns_to_seconds(static_cast<Nanoseconds>(end - start)) + 1.0 / config.fps;
+        }
+    }
     config.threads = static_cast<unsigned>(args.integer_or("threads", 0, 0, 256));
 
     const std::filesystem::path out_dir = args.value_or("out", "out/run");
@@ -124,6 +144,20 @@ int cmd_run(const std::vector<std::string>& argv) {
         {"images", r.images_written},
         {"out", out_dir.string()},
     };
+    if (config.replay) {
+        Json devices = Json::array();
+        const DeviceHub& hub = session.input()->hub();
+        for (std::uint16_t d = 0; d < hub.device_count(); ++d) {
+            const DeviceStatus st = hub.status(d);
+            devices.push_back({{"id", st.id}, {"state", to_string(st.state)}, {"samples", st.samples}, {"dropped", st.dropped}});
+        }
+        summary["replay"] = {{"file", config.replay->path().string()},
+                             {"intact", config.replay->intact()},
+                             {"scenario", recorded.scenario},
+                             {"samples", r.input_samples},
+                             {"input_digest", hex64(r.input_digest)},
+                             {"devices", devices}};
+    }
     if (config.render) {
         summary["gpu"] = r.gpu_name;
         summary["size"] = {config.render->width, config.render->height};
@@ -147,6 +181,8 @@ int cmd_run(const std::vector<std::string>& argv) {
                   << static_cast<double>(config.clock.step) * 1e-6 << " ms (" << r.simulated_seconds << " s simulated), "
                   << r.threads << " threads, seed " << config.seed << "\n"
                   << "  state hash " << hex64(r.state_hash) << "\n";
+        if (config.replay)
+            std::cout << "  replayed " << r.input_samples << " samples from " << config.replay->path().string() << "\n";
         if (config.render) {
             if (config.render->window) {
                 std::cout << "  presented " << r.images_written << " frames in a window on " << r.gpu_name << "\n";

@@ -10,6 +10,8 @@
 #include "cave/render/window.hpp"
 #include "cave/scene/scene_systems.hpp"
 #include "cave/scene/transform.hpp"
+#include "cave/core/hash.hpp"
+#include "cave/scene/components.hpp"
 
 namespace cave {
 
@@ -58,6 +60,14 @@ DemoSession::DemoSession(SessionConfig config)
     world_.set_resource_ref(jobs_);
     add_scene_systems(schedule_, assets_);
     scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
+    if (config_.replay) {
+        // Replayed input first in the fixed step, so every system of that step sees it.
+        input_ = std::make_unique<SessionInput>(config_.replay);
+        head_entity_ = world_.create();
+        world_.add<Name>(head_entity_, Name{"Head"});
+        world_.add<Transform>(head_entity_, Transform(HeadPose{}.position));
+        schedule_.add(Phase::fixed_update, "input.replay", [this](World&, const FrameContext& c) { apply_input(c); }, -1000);
+    }
     update_world_transforms(world_);
     if (config_.render && config_.render->display) {
         const DisplayConfig& display = *config_.render->display;
@@ -107,9 +117,27 @@ void DemoSession::deliver(std::uint64_t submitted, const ImageRgba8& image) {
     ++p.written;
 }
 
+void DemoSession::apply_input(const FrameContext& context) {
+    input_->step(seconds_to_ns(context.time + context.dt));
+    if (const auto& head = input_->head()) {
+        Transform& t = world_.get<Transform>(head_entity_);
+        t.set_position(head->position);
+        t.set_rotation(head->orientation);
+    }
+}
+
 void DemoSession::present() {
     Presentation& p = *presentation_;
     build_draw_list(world_, assets_, p.draws);
+    if (config_.render->display && input_ && input_->head()) {
+        // Head tracked from the recording: the rig's views follow it every frame.
+        const auto views = rig_views(*config_.render->display, *input_->head(), config_.render->rig_mode);
+        for (std::uint32_t image = 0; image < 2; ++image) {
+            rig_views_[image].clear();
+            for (const DisplayView& v : views)
+                if (v.image == image) rig_views_[image].push_back(v);
+        }
+    }
     if (config_.render->display) {
         if (p.window) {
             p.window->draw(*p.renderer, p.draws, [&](VkExtent2D, std::vector<RenderView>& out) {
@@ -161,6 +189,11 @@ SessionResult DemoSession::result(const FixedStepClock& clock, std::uint64_t fra
     r.dropped_seconds = ns_to_seconds(clock.dropped_time());
     r.threads = jobs_.thread_count();
     r.state_hash = hash_scene_state(world_);
+    if (input_) {
+        r.input_samples = input_->samples();
+        r.input_digest = input_->digest();
+        r.state_hash = StateHasher{}.value(r.state_hash).value(r.input_digest).digest();
+    }
     if (presentation_) {
         r.gpu_name = presentation_->gpu.device_name();
         r.validation_errors = presentation_->gpu.validation_errors();

@@ -20,6 +20,7 @@
 #include "cave/scene/assets.hpp"
 #include "cave/scene/behaviour.hpp"
 #include "cave/scene/scene_loader.hpp"
+#include "session_input.hpp"
 
 namespace cave {
 
@@ -45,6 +46,7 @@ struct SessionConfig {
     std::uint64_t seed = 1;
     FixedStepConfig clock{};
     std::optional<RenderSettings> render;  // none: simulate only
+    std::shared_ptr<const McapReader> replay;  // drive the session from a recording
 };
 
 struct SessionResult {
@@ -59,6 +61,8 @@ struct SessionResult {
     std::uint64_t images_written = 0;
     std::string gpu_name;
     std::uint32_t validation_errors = 0;
+    std::uint64_t input_samples = 0;  // replayed samples delivered
+    std::uint64_t input_digest = 0;   // of every replayed sample (part of state_hash)
 };
 
 class DemoSession {
@@ -69,6 +73,7 @@ public:
 
     World& world() { return world_; }
     const LoadedScene& scene() const { return scene_; }
+    const SessionInput* input() const { return input_.get(); }
 
 private:
     struct Presentation;  // the renderer and its target, when rendering
@@ -84,11 +89,14 @@ private:
     Schedule schedule_;
     LoadedScene scene_;
     std::unique_ptr<Presentation> presentation_;
+    std::unique_ptr<SessionInput> input_;
+    Entity head_entity_;
     // A display rig's views per output image (the right eye's second image for pairs,
     // anaglyph and interleaved output); the head is fixed until tracking lands.
     std::vector<RenderView> rig_views_[2];
     StereoOutput stereo_output_ = StereoOutput::single;
     void deliver(std::uint64_t submitted, const ImageRgba8& image);
+    void apply_input(const FrameContext& context);
 };
 
 std::string hex64(std::uint64_t v);

@@ -250,3 +250,33 @@ TEST(Cli, RecordSimulatedDevicesAndInspectTheRecording) {
     EXPECT_FALSE(std::filesystem::exists(out / "named.mcap"));
     EXPECT_EQ(run_cave("record --simulate --devices toaster.0 --out " + (out / "x.mcap").string()).status, 2);
 }
+
+TEST(Cli, RunFromARecordingIsDeterministicWhateverTheThreadCount) {
+    const auto out = cave::test::output_dir("cli_replay");
+    const auto file = (out / "session.mcap").string();
+    ASSERT_EQ(run_cave("record --simulate --duration 2 --seed 9 --devices head.0,wiimote.0,gpio.extinguisher --out " + file).status, 0);
+    const auto run_json = [&](const std::string& extra) {
+        const Result r = run_cave("run --no-render --json --replay " + file + " --out " + (out / "run").string() + " " + extra, false);
+        EXPECT_EQ(r.status, 0) << r.output;
+        return nlohmann::json::parse(r.output);
+    };
+    const auto one = run_json("--threads 1"), two = run_json("--threads 2"), again = run_json("--threads 2");
+    EXPECT_EQ(one["state_hash"], two["state_hash"]);
+    EXPECT_EQ(two["state_hash"], again["state_hash"]);
+    EXPECT_EQ(one["seed"], 9);  // restored from the recording
+    const Result info = run_cave("replay-info --json " + file, false);
+    EXPECT_EQ(one["replay"]["samples"], nlohmann::json::parse(info.output)["messages"]);  // every one delivered
+    EXPECT_EQ(one["replay"]["devices"].size(), 3u);
+    EXPECT_EQ(one["fixed_steps"], 203);  // the recording's 2 s and one 30 Hz frame
+    // The input is part of the state: without it, or with another seed, the hash differs.
+    const Result plain = run_cave("run --no-render --json --seed 9 --seconds 2 --out " + (out / "plain").string(), false);
+    ASSERT_EQ(plain.status, 0);
+    EXPECT_NE(nlohmann::json::parse(plain.output)["state_hash"], one["state_hash"]);
+    EXPECT_EQ(run_json("--seed 10")["seed"], 10);
+    // Rendering through the CAVE rig with the recorded head.
+    const Result rendered = run_cave("run --frames 3 --validation --replay " + file + " --display " +
+                                     cave::test::content("displays/kassel-cave.json").string() + " --size 192x48 --out " + (out / "cave").string());
+    ASSERT_EQ(rendered.status, 0) << rendered.output;
+    EXPECT_TRUE(std::filesystem::exists(out / "cave" / "frame_00002.png"));
+    EXPECT_EQ(run_cave("run --replay " + cave::test::content("scenes/demo.json").string()).status, 1);
+}
