@@ -73,6 +73,9 @@ set_tests_properties(bench_ecs_smoke PROPERTIES LABELS bench)
 
 add_test(NAME bench_render_smoke COMMAND cave bench render --frames 1 --runs 1 --case single_view_100k)
 set_tests_properties(bench_render_smoke PROPERTIES LABELS bench)
+add_test(NAME bench_record_smoke COMMAND cave bench record --seconds 1 --runs 1 --no-sync
+         --depth-frames ${CAVE_SHARED_DATA_DIR}/depth/skeltrack --out ${CMAKE_BINARY_DIR}/test-output/bench_record)
+set_tests_properties(bench_record_smoke PROPERTIES LABELS bench)
 
 cave_test(test_hal
   SOURCES devices/hal/hal_test.cpp
