@@ -44,6 +44,7 @@ options:
   --replay FILE      drive the session from a recording (cave record), in lock-step with the
                      simulation: its devices replayed, its seed and length unless --seed,
                      --frames or --seconds say otherwise; a tracked head moves the --display rig
+  --input FILE       the action map for --replay (default content/input/default.json)
   --no-render        simulate only: no frames, no Vulkan
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
@@ -58,7 +59,7 @@ options:
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input"},
                                 {"help", "json", "no-render", "validation", "window", "no-vsync"},
                                 0});
     if (args.flag("help")) {
@@ -78,6 +79,7 @@ int cmd_run(const std::vector<std::string>& argv) {
     config.clock.step = seconds_to_ns(args.number_or("step-ms", 10.0, 0.1, 1000.0) * 1e-3);
     config.seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
     SessionMetadata recorded;
+    config.input_map = args.value_or("input", (content / "input" / "default.json").string());
     if (auto file = args.value("replay")) {
         if (window) throw cli::UsageError("--replay runs in lock-step with the simulation, headless; leave out --window");
         config.replay = std::make_shared<const McapReader>(*file);  // RecordError (exit 1) when it is not a recording
@@ -151,6 +153,11 @@ int cmd_run(const std::vector<std::string>& argv) {
             const DeviceStatus st = hub.status(d);
             devices.push_back({{"id", st.id}, {"state", to_string(st.state)}, {"samples", st.samples}, {"dropped", st.dropped}});
         }
+        Json held = Json::object();
+        const auto& buttons = session.input()->actions().config().buttons;
+        for (std::size_t b = 0; b < buttons.size(); ++b) held[buttons[b].name] = session.input()->held_seconds()[b];
+        summary["actions"] = {{"held_seconds", held}, {"unbound", session.input()->actions().unbound()},
+                              {"head_tracked", session.input()->actions().head().tracked}};
         summary["replay"] = {{"file", config.replay->path().string()},
                              {"intact", config.replay->intact()},
                              {"scenario", recorded.scenario},

@@ -62,7 +62,7 @@ DemoSession::DemoSession(SessionConfig config)
     scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
     if (config_.replay) {
         // Replayed input first in the fixed step, so every system of that step sees it.
-        input_ = std::make_unique<SessionInput>(config_.replay);
+        input_ = std::make_unique<SessionInput>(config_.replay, load_action_map(config_.input_map));
         head_entity_ = world_.create();
         world_.add<Name>(head_entity_, Name{"Head"});
         world_.add<Transform>(head_entity_, Transform(HeadPose{}.position));
@@ -118,7 +118,7 @@ void DemoSession::deliver(std::uint64_t submitted, const ImageRgba8& image) {
 }
 
 void DemoSession::apply_input(const FrameContext& context) {
-    input_->step(seconds_to_ns(context.time + context.dt));
+    input_->step(seconds_to_ns(context.time + context.dt), context.dt);
     if (const auto& head = input_->head()) {
         Transform& t = world_.get<Transform>(head_entity_);
         t.set_position(head->position);

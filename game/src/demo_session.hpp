@@ -47,6 +47,7 @@ struct SessionConfig {
     FixedStepConfig clock{};
     std::optional<RenderSettings> render;  // none: simulate only
     std::shared_ptr<const McapReader> replay;  // drive the session from a recording
+    std::filesystem::path input_map;           // the action map (content/input/default.json)
 };
 
 struct SessionResult {

@@ -6,17 +6,20 @@
 
 namespace cave {
 
-namespace {
-constexpr float min_head_confidence = 0.5f;  // below: keep the last good pose (the paper's dark-scene dropouts)
-}
-
-SessionInput::SessionInput(std::shared_ptr<const McapReader> recording)
-    : recording_(std::move(recording)), hub_(clock_), digest_(StateHasher::offset_basis) {
+SessionInput::SessionInput(std::shared_ptr<const McapReader> recording, ActionMapConfig actions)
+    : recording_(std::move(recording)), hub_(clock_), actions_(std::move(actions)), digest_(StateHasher::offset_basis) {
     for (auto& device : replay_devices(recording_)) hub_.add(std::move(device));
+    actions_.bind(hub_.streams());
+    held_seconds_.assign(actions_.config().buttons.size(), 0.0);
     hub_.start();
 }
 
-void SessionInput::step(Nanoseconds step_end) {
+std::optional<HeadPose> SessionInput::head() const {
+    if (!actions_.head().tracked) return std::nullopt;
+    return HeadPose{actions_.head().position, actions_.head().orientation};
+}
+
+void SessionInput::step(Nanoseconds step_end, double dt) {
     clock_.set(step_end);
     hub_.poll(step_end);
     hub_.drain([&](const Sample& s) {
@@ -26,14 +29,12 @@ void SessionInput::step(Nanoseconds step_end) {
         h.value(digest_).value(s.stream).value(s.sequence).value(s.host_time).value(s.device_time);
         h.bytes(scratch_.data(), scratch_.size());
         digest_ = h.digest();
-        if (s.kind == SampleKind::pose && s.data.pose.confidence >= min_head_confidence) {
-            HeadPose pose;
-            pose.position = vec3(s.data.pose.position[0], s.data.pose.position[1], s.data.pose.position[2]);
-            pose.orientation = glm::normalize(quat(s.data.pose.orientation[3], s.data.pose.orientation[0], s.data.pose.orientation[1],
-                                                   s.data.pose.orientation[2]));
-            head_ = pose;
-        }
+        actions_.feed(s);
     });
+    actions_.update(dt);
+    for (std::size_t b = 0; b < held_seconds_.size(); ++b)
+        if (actions_.button(static_cast<int>(b))) held_seconds_[b] += dt;
+    digest_ = StateHasher{}.value(digest_).value(actions_.state_hash()).digest();
 }
 
 }  // namespace cave

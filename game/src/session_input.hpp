@@ -10,18 +10,24 @@
 
 #include "cave/display/rig.hpp"
 #include "cave/hal/device_hub.hpp"
+#include "cave/input/action_map.hpp"
 #include "cave/record/mcap_reader.hpp"
 
 namespace cave {
 
 class SessionInput {
 public:
-    explicit SessionInput(std::shared_ptr<const McapReader> recording);
+    SessionInput(std::shared_ptr<const McapReader> recording, ActionMapConfig actions);
 
-    // Delivers the samples due up to `step_end` (session time from the start).
-    void step(Nanoseconds step_end);
+    // Delivers the samples due up to `step_end` (session time from the start) to the
+    // action map and updates it for a step of `dt` seconds.
+    void step(Nanoseconds step_end, double dt);
 
-    const std::optional<HeadPose>& head() const { return head_; }  // latest confident head pose
+    // The tracked head pose; none until the tracker has streamed a confident one.
+    std::optional<HeadPose> head() const;
+    const ActionMap& actions() const { return actions_; }
+    // Seconds each button action was held, in configuration order.
+    const std::vector<double>& held_seconds() const { return held_seconds_; }
     std::uint64_t digest() const { return digest_; }
     std::uint64_t samples() const { return samples_; }
     bool finished() const { return hub_.all_finished(); }
@@ -32,7 +38,8 @@ private:
     ManualTimeSource clock_;
     DeviceHub hub_;
     std::vector<std::uint8_t> scratch_;
-    std::optional<HeadPose> head_;
+    ActionMap actions_;
+    std::vector<double> held_seconds_;
     std::uint64_t digest_;
     std::uint64_t samples_ = 0;
 };

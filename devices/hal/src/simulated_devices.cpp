@@ -56,7 +56,10 @@ class SimulatedWiimote final : public PeriodicDevice {
 public:
     SimulatedWiimote(std::string id, std::uint64_t seed) : PeriodicDevice(std::move(id), 100.0), rng_(Pcg32::from_seed(seed)) {}
     std::vector<StreamInfo> streams() const override {
-        return {{"hid", SampleKind::raw_bytes, 100.0, ""}, {"buttons", SampleKind::buttons, 100.0, ""}, {"accel", SampleKind::vector, 100.0, "g"}};
+        // Core button bits as report 0x31 carries them (byte 1 << 8 | byte 2).
+        return {{"hid", SampleKind::raw_bytes, 100.0, ""},
+                {"buttons", SampleKind::buttons, 100.0, "", {"2", "1", "B", "A", "Minus", "", "", "Home", "Left", "Right", "Down", "Up", "Plus"}, "button"},
+                {"accel", SampleKind::vector, 100.0, "g", {"x", "y", "z"}}};
     }
 
 private:

@@ -19,6 +19,17 @@ std::vector<RecordedStream> recorded_streams(const McapReader& reader) {
         if (!parse_sample_kind(kind->second.c_str(), r.info.kind)) continue;
         if (auto rate = c.metadata.find("rate_hz"); rate != c.metadata.end()) r.info.rate_hz = std::strtod(rate->second.c_str(), nullptr);
         if (auto unit = c.metadata.find("unit"); unit != c.metadata.end()) r.info.unit = unit->second;
+        if (auto alias = c.metadata.find("alias"); alias != c.metadata.end()) r.info.alias = alias->second;
+        if (auto rel = c.metadata.find("relative"); rel != c.metadata.end()) r.info.relative = rel->second == "1";
+        if (auto el = c.metadata.find("elements"); el != c.metadata.end() && !el->second.empty()) {
+            std::size_t start = 0;
+            for (;;) {
+                const std::size_t comma = el->second.find(',', start);
+                r.info.elements.push_back(el->second.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+                if (comma == std::string::npos) break;
+                start = comma + 1;
+            }
+        }
         out.push_back(std::move(r));
     }
     return out;

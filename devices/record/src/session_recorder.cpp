@@ -6,6 +6,14 @@
 
 namespace cave {
 
+namespace {
+std::string join(const std::vector<std::string>& items) {
+    std::string out;
+    for (std::size_t i = 0; i < items.size(); ++i) out += (i ? "," : "") + items[i];
+    return out;
+}
+}  // namespace
+
 std::map<std::string, std::string> SessionMetadata::to_map() const {
     std::map<std::string, std::string> m = extra;
     m["scenario"] = scenario;
@@ -57,7 +65,10 @@ SessionRecorder::SessionRecorder(const std::filesystem::path& path, const std::v
                                                           {"stream", s.info.name},
                                                           {"kind", to_string(s.info.kind)},
                                                           {"rate_hz", rate},
-                                                          {"unit", s.info.unit}}));
+                                                          {"unit", s.info.unit},
+                                                          {"elements", join(s.info.elements)},
+                                                          {"alias", s.info.alias},
+                                                          {"relative", s.info.relative ? "1" : "0"}}));
     }
     writer_.add_metadata("session", session.to_map());
 }

@@ -20,6 +20,13 @@ struct StreamInfo {
     SampleKind kind = SampleKind::buttons;
     double rate_hz = 0;   // nominal; 0 for event streams
     std::string unit;     // e.g. "m/s^2", "mm", "px"; empty when unitless
+    // Names of the stream's elements, so input bindings can say "wiimote.0.button.B":
+    // bits of a buttons stream, values of an axes stream, x/y/z of a vector stream.
+    std::vector<std::string> elements;
+    // What bindings call the stream ("button" for "buttons"); "-" means bindings name the
+    // elements right after the device ("keyboard.W", "mouse.dx"). Empty: the stream's name.
+    std::string alias;
+    bool relative = false;  // values are deltas (mouse motion), summed per step
 };
 
 enum class DeviceState : std::uint8_t { absent, connecting, streaming, lost, reconnecting, stopped };

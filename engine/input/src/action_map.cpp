@@ -1,0 +1,208 @@
+#include "cave/input/action_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cave/core/hash.hpp"
+
+namespace cave {
+
+ActionMap::ActionMap(ActionMapConfig config) : config_(std::move(config)) {
+    axes_.resize(config_.axes.size());
+    axis_values_.assign(config_.axes.size(), 0.0f);
+    button_state_.resize(config_.buttons.size());
+    head_.position = config_.head.position;
+}
+
+// "wiimote.0.button.B" against the streams: the longest "<device>.<stream or alias>"
+// prefix wins, the rest names an element; an alias of "-" means "<device>.<element>".
+int ActionMap::resolve(const std::string& channel, const std::vector<HubStream>& streams) {
+    int best_stream = -1, best_element = -1;
+    std::size_t best_length = 0;
+    for (std::size_t i = 0; i < streams.size(); ++i) {
+        const HubStream& s = streams[i];
+        const std::string name = s.info.alias.empty() ? s.info.name : s.info.alias;
+        const std::string prefix = name == "-" ? s.device : s.device + "." + name;
+        int element = -1;
+        if (channel == prefix) {
+            if (!s.info.elements.empty() && s.info.kind != SampleKind::gpio_event) continue;  // needs an element
+        } else if (channel.size() > prefix.size() + 1 && channel.compare(0, prefix.size(), prefix) == 0 && channel[prefix.size()] == '.') {
+            const std::string rest = channel.substr(prefix.size() + 1);
+            const auto it = std::find(s.info.elements.begin(), s.info.elements.end(), rest);
+            if (it == s.info.elements.end()) continue;
+            element = static_cast<int>(it - s.info.elements.begin());
+        } else {
+            continue;
+        }
+        if (prefix.size() >= best_length) {
+            best_length = prefix.size();
+            best_stream = static_cast<int>(i);
+            best_element = element;
+        }
+    }
+    if (best_stream < 0) {
+        if (std::find(unbound_.begin(), unbound_.end(), channel) == unbound_.end()) unbound_.push_back(channel);
+        return -1;
+    }
+    for (std::size_t k = 0; k < sources_.size(); ++k)
+        if (sources_[k].stream == best_stream && sources_[k].element == best_element) return static_cast<int>(k);
+    Source src{static_cast<std::uint16_t>(best_stream), best_element};
+    src.relative = streams[static_cast<std::size_t>(best_stream)].info.relative;
+    sources_.push_back(src);
+    sources_of_stream_.at(static_cast<std::size_t>(best_stream)).push_back(static_cast<int>(sources_.size() - 1));
+    return static_cast<int>(sources_.size() - 1);
+}
+
+void ActionMap::bind(const std::vector<HubStream>& streams) {
+    sources_.clear();
+    unbound_.clear();
+    sources_of_stream_.assign(streams.size(), {});
+    for (std::size_t a = 0; a < config_.axes.size(); ++a) {
+        axes_[a].bindings.clear();
+        for (const AxisBinding& b : config_.axes[a].bindings) {
+            ResolvedAxis::Binding r;
+            r.scale = b.scale;
+            if (!b.axis.empty()) r.analog = resolve(b.axis, streams);
+            if (!b.positive.empty()) r.positive = resolve(b.positive, streams);
+            if (!b.negative.empty()) r.negative = resolve(b.negative, streams);
+            if (r.analog >= 0 || r.positive >= 0 || r.negative >= 0) axes_[a].bindings.push_back(r);
+        }
+    }
+    for (std::size_t b = 0; b < config_.buttons.size(); ++b) {
+        button_state_[b].sources.clear();
+        for (const std::string& channel : config_.buttons[b].bindings) {
+            const int src = resolve(channel, streams);
+            if (src >= 0) button_state_[b].sources.push_back(src);
+        }
+    }
+    head_stream_ = -1;
+    if (!config_.head.channel.empty()) {
+        for (std::size_t i = 0; i < streams.size(); ++i)
+            if (streams[i].info.kind == SampleKind::pose && streams[i].device + "." + streams[i].info.name == config_.head.channel)
+                head_stream_ = static_cast<int>(i);
+        if (head_stream_ < 0) unbound_.push_back(config_.head.channel);
+    }
+}
+
+void ActionMap::feed(const Sample& s) {
+    if (head_stream_ == s.stream && s.kind == SampleKind::pose && s.data.pose.confidence >= config_.head.min_confidence) {
+        head_.position = vec3(s.data.pose.position[0], s.data.pose.position[1], s.data.pose.position[2]);
+        head_.orientation = glm::normalize(quat(s.data.pose.orientation[3], s.data.pose.orientation[0], s.data.pose.orientation[1],
+                                                s.data.pose.orientation[2]));
+        head_.tracked = true;
+    }
+    if (s.stream >= sources_of_stream_.size()) return;
+    for (int k : sources_of_stream_[s.stream]) {
+        Source& src = sources_[static_cast<std::size_t>(k)];
+        float v = src.value;
+        switch (s.kind) {
+            case SampleKind::buttons:
+                v = src.element < 0 ? (s.data.buttons != 0 ? 1.0f : 0.0f) : ((s.data.buttons >> src.element) & 1u ? 1.0f : 0.0f);
+                break;
+            case SampleKind::axes:
+                if (src.element >= 0 && src.element < s.data.axes.count) v = s.data.axes.value[src.element];
+                break;
+            case SampleKind::vector: v = src.element == 0 ? s.data.vector.x : src.element == 1 ? s.data.vector.y : s.data.vector.z; break;
+            case SampleKind::gpio_event: v = s.data.gpio.rising ? 1.0f : 0.0f; break;
+            default: continue;
+        }
+        if (src.relative) src.delta += v;
+        else src.value = v;
+    }
+}
+
+namespace {
+
+float towards(float value, float target, float rate, double dt) {
+    const float step = static_cast<float>(static_cast<double>(rate) * dt);
+    if (value < target) return std::min(target, value + step);
+    return std::max(target, value - step);
+}
+
+}  // namespace
+
+void ActionMap::update(double dt) {
+    for (std::size_t a = 0; a < axes_.size(); ++a) {
+        const AxisConfig& cfg = config_.axes[a];
+        ResolvedAxis& axis = axes_[a];
+        float best = 0;
+        // Digital bindings share one integrator: the direction of any pressed binding.
+        float direction = 0;
+        for (const auto& b : axis.bindings) {
+            if (b.analog >= 0) {
+                const Source& src = sources_[static_cast<std::size_t>(b.analog)];
+                float v;
+                if (src.relative) {
+                    v = src.delta * b.scale * cfg.sensitivity;
+                } else {
+                    const float raw = src.value * b.scale;
+                    const float magnitude = std::abs(raw);
+                    v = magnitude <= cfg.dead_zone ? 0.0f : std::copysign((magnitude - cfg.dead_zone) / (1.0f - cfg.dead_zone), raw);
+                    v = std::clamp(v * cfg.sensitivity, -1.0f, 1.0f);
+                }
+                if (std::abs(v) > std::abs(best)) best = v;
+            } else {
+                const bool pos = b.positive >= 0 && sources_[static_cast<std::size_t>(b.positive)].value > 0.5f;
+                const bool neg = b.negative >= 0 && sources_[static_cast<std::size_t>(b.negative)].value > 0.5f;
+                if (pos != neg && direction == 0) direction = pos ? b.scale : -b.scale;
+            }
+        }
+        float& d = axis.digital_value;
+        if (direction != 0) {
+            if (cfg.snap && d * direction < 0) d = 0;
+            d = towards(d, direction, cfg.sensitivity, dt);
+        } else {
+            d = cfg.gravity > 0 ? towards(d, 0.0f, cfg.gravity, dt) : 0.0f;
+        }
+        if (std::abs(d) > std::abs(best)) best = d;
+        axis_values_[a] = cfg.invert ? -best : best;
+    }
+    for (Source& src : sources_) src.delta = 0;
+    for (ButtonState& b : button_state_) {
+        b.was_down = b.down;
+        b.down = false;
+        for (int k : b.sources) b.down = b.down || sources_[static_cast<std::size_t>(k)].value > 0.5f;
+    }
+}
+
+int ActionMap::axis_index(std::string_view name) const {
+    for (std::size_t i = 0; i < config_.axes.size(); ++i)
+        if (config_.axes[i].name == name) return static_cast<int>(i);
+    return -1;
+}
+
+int ActionMap::button_index(std::string_view name) const {
+    for (std::size_t i = 0; i < config_.buttons.size(); ++i)
+        if (config_.buttons[i].name == name) return static_cast<int>(i);
+    return -1;
+}
+
+float ActionMap::axis(std::string_view name) const {
+    const int i = axis_index(name);
+    return i < 0 ? 0.0f : axis(i);
+}
+
+bool ActionMap::button(std::string_view name) const {
+    const int i = button_index(name);
+    return i >= 0 && button(i);
+}
+
+bool ActionMap::pressed(std::string_view name) const {
+    const int i = button_index(name);
+    return i >= 0 && button_state_[static_cast<std::size_t>(i)].down && !button_state_[static_cast<std::size_t>(i)].was_down;
+}
+
+bool ActionMap::released(std::string_view name) const {
+    const int i = button_index(name);
+    return i >= 0 && !button_state_[static_cast<std::size_t>(i)].down && button_state_[static_cast<std::size_t>(i)].was_down;
+}
+
+std::uint64_t ActionMap::state_hash() const {
+    StateHasher h;
+    h.span(std::span<const float>(axis_values_));
+    for (const ButtonState& b : button_state_) h.value(static_cast<std::uint8_t>(b.down));
+    h.value(head_.position).value(head_.orientation).value(static_cast<std::uint8_t>(head_.tracked));
+    return h.digest();
+}
+
+}  // namespace cave

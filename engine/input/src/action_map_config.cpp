@@ -1,0 +1,66 @@
+#include "cave/input/action_map.hpp"
+
+namespace cave {
+
+ActionMapConfig parse_action_map(const JsonDocument& doc) {
+    const ConfigNode root(doc);
+    root.expect_object();
+    root.expect_only({"description", "axes", "buttons", "head"});
+    ActionMapConfig c;
+    if (auto axes = root.find("axes")) {
+        for (const ConfigNode& a : axes->elements()) {
+            a.expect_object();
+            a.expect_only({"name", "bindings", "dead_zone", "sensitivity", "gravity", "snap", "invert"});
+            AxisConfig axis;
+            axis.name = a.get<std::string>("name");
+            axis.dead_zone = a.get_or<float>("dead_zone", 0.0f);
+            if (axis.dead_zone < 0 || axis.dead_zone >= 1) a["dead_zone"].fail("must be in [0, 1)");
+            axis.sensitivity = a.get_or<float>("sensitivity", 1.0f);
+            if (!(axis.sensitivity > 0)) a["sensitivity"].fail("must be positive");
+            axis.gravity = a.get_or<float>("gravity", 0.0f);
+            if (axis.gravity < 0) a["gravity"].fail("must not be negative");
+            axis.snap = a.get_or<bool>("snap", false);
+            axis.invert = a.get_or<bool>("invert", false);
+            for (const ConfigNode& b : a["bindings"].elements()) {
+                b.expect_object();
+                b.expect_only({"positive", "negative", "axis", "scale"});
+                AxisBinding binding;
+                binding.positive = b.get_or<std::string>("positive", "");
+                binding.negative = b.get_or<std::string>("negative", "");
+                binding.axis = b.get_or<std::string>("axis", "");
+                binding.scale = b.get_or<float>("scale", 1.0f);
+                if (binding.axis.empty() == binding.positive.empty())
+                    b.fail("give either \"axis\" (an analog channel) or \"positive\" (and optionally \"negative\") buttons");
+                if (!binding.negative.empty() && binding.positive.empty()) b.fail("\"negative\" needs a \"positive\"");
+                axis.bindings.push_back(std::move(binding));
+            }
+            for (const AxisConfig& other : c.axes)
+                if (other.name == axis.name) a["name"].fail("axis \"" + axis.name + "\" is defined twice");
+            c.axes.push_back(std::move(axis));
+        }
+    }
+    if (auto buttons = root.find("buttons")) {
+        for (const ConfigNode& b : buttons->elements()) {
+            b.expect_object();
+            b.expect_only({"name", "bindings"});
+            ButtonConfig button;
+            button.name = b.get<std::string>("name");
+            for (const ConfigNode& channel : b["bindings"].elements()) button.bindings.push_back(channel.as_string());
+            for (const ButtonConfig& other : c.buttons)
+                if (other.name == button.name) b["name"].fail("button \"" + button.name + "\" is defined twice");
+            c.buttons.push_back(std::move(button));
+        }
+    }
+    if (auto head = root.find("head")) {
+        head->expect_object();
+        head->expect_only({"channel", "position", "min_confidence"});
+        c.head.channel = head->get_or<std::string>("channel", "");
+        c.head.position = head->get_or<vec3>("position", c.head.position);
+        c.head.min_confidence = head->get_or<float>("min_confidence", c.head.min_confidence);
+    }
+    return c;
+}
+
+ActionMapConfig load_action_map(const std::filesystem::path& file) { return parse_action_map(load_json_file(file)); }
+
+}  // namespace cave
