@@ -24,6 +24,7 @@ add_subdirectory(shaders)
 add_subdirectory(engine/render)
 add_subdirectory(devices/hal)
 add_subdirectory(devices/record)
+add_subdirectory(devices/glfw)
 add_subdirectory(engine/input)
 add_subdirectory(game)
 

@@ -81,6 +81,10 @@ cave_test(test_input
   SOURCES engine/input/action_map_test.cpp
   DEPS cave::input LABELS unit)
 
+cave_test(test_glfw_input
+  SOURCES devices/glfw/glfw_devices_test.cpp
+  DEPS cave::glfw_input cave::input glfw LABELS unit)
+
 cave_test(test_hal
   SOURCES devices/hal/hal_test.cpp
   DEPS cave::hal LABELS unit)

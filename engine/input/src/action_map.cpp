@@ -103,7 +103,10 @@ void ActionMap::feed(const Sample& s) {
                 if (src.element >= 0 && src.element < s.data.axes.count) v = s.data.axes.value[src.element];
                 break;
             case SampleKind::vector: v = src.element == 0 ? s.data.vector.x : src.element == 1 ? s.data.vector.y : s.data.vector.z; break;
-            case SampleKind::gpio_event: v = s.data.gpio.rising ? 1.0f : 0.0f; break;
+            case SampleKind::gpio_event:  // a stream of line events: the element is the line (a key)
+                if (src.element >= 0 && s.data.gpio.line != static_cast<std::uint32_t>(src.element)) continue;
+                v = s.data.gpio.rising ? 1.0f : 0.0f;
+                break;
             default: continue;
         }
         if (src.relative) src.delta += v;

@@ -1,0 +1,38 @@
+#pragma once
+// Keyboard, mouse and gamepads through GLFW, as HAL devices like any other (recordable,
+// replayable). GLFW delivers keyboard and mouse input to a window's callbacks during
+// glfwPollEvents on the main thread, so these devices are polled there: the callbacks
+// queue events, read() hands them to the hub. Gamepads are read with glfwGetGamepadState,
+// which maps any known controller to the standard layout through GLFW's built-in
+// mapping database (SDL_GameControllerDB).
+//
+// Streams (bindings in content/input/*.json use these names):
+//   keyboard   "keys": one line event per key press/release, lines named as below
+//              ("keyboard.W", "keyboard.Space", "keyboard.LeftShift", ...)
+//   mouse      "buttons" (left, right, middle) and "motion" (dx, dy in screen pixels,
+//              relative): "mouse.left", "mouse.dx"
+//   gamepad.N  "axis" (left_x, left_y, right_x, right_y, left_trigger, right_trigger in
+//              [-1, 1]) and "button" (a, b, x, y, ..., dpad_left, and left_trigger /
+//              right_trigger pressed past half way): "gamepad.0.axis.left_x"
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cave/hal/device.hpp"
+
+struct GLFWwindow;
+
+namespace cave {
+
+// The GLFW key names the keyboard stream reports, in line order ("A".."Z", "0".."9",
+// "Space", "Enter", "Escape", "Tab", "Backspace", "Left", "Right", "Up", "Down",
+// "LeftShift", "RightShift", "LeftControl", "RightControl", "LeftAlt", "RightAlt", "F1".."F12").
+const std::vector<std::string>& keyboard_key_names();
+
+// Keyboard and mouse need the window whose callbacks they install (one of each per window;
+// they restore no previous callbacks). Gamepad N reads GLFW joystick N.
+std::unique_ptr<Device> make_glfw_keyboard(GLFWwindow* window);
+std::unique_ptr<Device> make_glfw_mouse(GLFWwindow* window);
+std::unique_ptr<Device> make_glfw_gamepad(int index);
+
+}  // namespace cave
