@@ -19,7 +19,9 @@ add_library(cave_game STATIC
   src/display_views.cpp
   src/render_options.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input)
+target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input)
+find_package(glfw3 3.3 REQUIRED)
+target_link_libraries(cave_game PRIVATE glfw)
 target_compile_definitions(cave_game PRIVATE CAVE_SOURCE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"
                                              CAVE_VERSION="${PROJECT_VERSION}")
 cave_target_settings(cave_game)

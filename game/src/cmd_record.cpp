@@ -1,4 +1,7 @@
+#include <GLFW/glfw3.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -7,6 +10,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave/hal/device_hub.hpp"
+#include "cave/glfw_input/glfw_devices.hpp"
 #include "cave/hal/simulated_devices.hpp"
 #include "cave/record/session_recorder.hpp"
 #include "cli.hpp"
@@ -24,8 +28,10 @@ Inspect the result with `cave replay-info FILE`, replay it with `cave run --repl
 options:
   --out FILE           the recording to write
   --simulate           record the simulated devices instead of live ones
-  --devices LIST       comma-separated device ids (default: all; simulated ones are
-                       wiimote.0, kinect.0, head.0, gpio.extinguisher)
+  --devices LIST       comma-separated device ids. Live (default keyboard,mouse,gamepad.0):
+                       keyboard, mouse (typed and moved in the small window it opens),
+                       gamepad.N; the Wii remote, GPIO and depth drivers are not built yet.
+                       Simulated (default all): wiimote.0, kinect.0, head.0, gpio.extinguisher
   --duration S         seconds to record (default 10)
   --real-time          with --simulate: pace the simulated devices in real time (default:
                        as fast as the machine allows, in simulated time)
@@ -44,6 +50,84 @@ std::vector<std::string> split_list(const std::string& text) {
         if (!item.empty()) out.push_back(item);
     return out;
 }
+SessionMetadata session_metadata(const cli::Args& args, std::uint64_t seed, const std::string& devices) {
+    SessionMetadata meta;
+    meta.scenario = args.value_or("scenario", "none");
+    meta.seed = seed;
+    meta.trainee = args.value_or("trainee", "");
+    meta.engine_version = CAVE_VERSION;
+    meta.extra["devices"] = devices;
+    return meta;
+}
+
+McapWriterOptions writer_options(const std::string& compression) {
+    McapWriterOptions options;
+    options.compression = compression == "zstd" ? Compression::zstd : Compression::none;
+    options.library = std::string("cave-engine ") + CAVE_VERSION;
+    return options;
+}
+
+// Live devices: keyboard, mouse and gamepads through GLFW (a small window takes the
+// keyboard and mouse), in real time. The Wii remote, GPIO and depth camera drivers land
+// with their own issues; until then they are only simulated.
+int record_live(const cli::Args& args, const std::string& out, double duration, std::uint64_t seed, const std::string& compression) {
+    const std::vector<std::string> names = args.value("devices") ? split_list(*args.value("devices"))
+                                                                 : std::vector<std::string>{"keyboard", "mouse", "gamepad.0"};
+    bool needs_window = false;
+    for (const std::string& n : names) {
+        if (n == "keyboard" || n == "mouse") needs_window = true;
+        else if (n.rfind("gamepad.", 0) != 0)
+            throw cli::UsageError("--devices: no live driver for '" + n +
+                                  "' in this build (live: keyboard, mouse, gamepad.N; the others with --simulate)");
+    }
+    if (!glfwInit()) {
+        std::cerr << "cave record: GLFW cannot start: live keyboard, mouse and gamepad need a display (set DISPLAY, or run under Xvfb)\n";
+        return 1;
+    }
+    GLFWwindow* window = nullptr;
+    if (needs_window) {
+        glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+        window = glfwCreateWindow(480, 120, "cave record: keyboard and mouse input here", nullptr, nullptr);
+        if (!window) {
+            glfwTerminate();
+            std::cerr << "cave record: cannot open the input window\n";
+            return 1;
+        }
+    }
+    SteadyTimeSource wall;
+    int result = 0;
+    {
+        DeviceHub hub(wall);
+        for (const std::string& n : names) {
+            if (n == "keyboard") hub.add(make_glfw_keyboard(window));
+            else if (n == "mouse") hub.add(make_glfw_mouse(window));
+            else hub.add(make_glfw_gamepad(std::atoi(n.c_str() + 8)));
+        }
+        SessionRecorder recorder(out, hub.streams(), session_metadata(args, seed, "live"), writer_options(compression));
+        hub.start();
+        const Nanoseconds end = wall.now() + seconds_to_ns(duration);
+        while (wall.now() < end && !(window && glfwWindowShouldClose(window))) {
+            glfwPollEvents();
+            hub.poll(wall.now());
+            hub.drain([&](const Sample& s) { recorder.record(s, hub.depth_pool()); });
+            recorder.flush_due(wall.now());
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        hub.stop();
+        recorder.close();
+        std::printf("cave record: %s: %llu messages from %zu live devices, %llu chunks\n", out.c_str(),
+                    static_cast<unsigned long long>(recorder.stats().messages), names.size(),
+                    static_cast<unsigned long long>(recorder.stats().chunks));
+        for (std::uint16_t d = 0; d < hub.device_count(); ++d) {
+            const DeviceStatus st = hub.status(d);
+            if (st.samples == 0 && !st.last_error.empty()) std::printf("  %s: %s\n", st.id.c_str(), st.last_error.c_str());
+        }
+    }
+    if (window) glfwDestroyWindow(window);
+    glfwTerminate();
+    return result;
+}
+
 }  // namespace
 
 int cmd_record(const std::vector<std::string>& argv) {
@@ -58,11 +142,7 @@ int cmd_record(const std::vector<std::string>& argv) {
     const auto seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
     const std::string compression = args.value_or("compression", "none");
     if (compression != "none" && compression != "zstd") throw cli::UsageError("--compression expects none or zstd, got '" + compression + "'");
-    if (!args.flag("simulate")) {
-        std::cerr << "cave record: this build has no live device drivers yet (the Wii remote, GPIO and depth camera drivers land "
-                     "with their own issues); record the simulated devices with --simulate\n";
-        return 1;
-    }
+    if (!args.flag("simulate")) return record_live(args, *out, duration, seed, compression);
     std::vector<std::string> names = args.value("devices") ? split_list(*args.value("devices")) : simulated_device_names();
     if (names.empty()) throw cli::UsageError("--devices names no device");
 
@@ -78,16 +158,7 @@ int cmd_record(const std::vector<std::string>& argv) {
             throw cli::UsageError(std::string("--devices: ") + e.what());
         }
     }
-    SessionMetadata meta;
-    meta.scenario = args.value_or("scenario", "none");
-    meta.seed = seed;
-    meta.trainee = args.value_or("trainee", "");
-    meta.engine_version = CAVE_VERSION;
-    meta.extra["devices"] = "simulated";
-    McapWriterOptions options;
-    options.compression = compression == "zstd" ? Compression::zstd : Compression::none;
-    options.library = std::string("cave-engine ") + CAVE_VERSION;
-    SessionRecorder recorder(*out, hub.streams(), meta, options);
+    SessionRecorder recorder(*out, hub.streams(), session_metadata(args, seed, "simulated"), writer_options(compression));
 
     const auto cpu_start = std::clock();
     const Nanoseconds wall_start = wall.now();

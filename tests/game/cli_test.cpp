@@ -6,7 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <chrono>
+#include <cstring>
+#include <map>
 #include <string>
+#include <thread>
 
 #include "test_paths.hpp"
 #include "xvfb.hpp"
@@ -243,8 +247,11 @@ TEST(Cli, RecordSimulatedDevicesAndInspectTheRecording) {
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("demo.json"), std::string::npos) << r.output;
     EXPECT_EQ(run_cave("replay-info " + (out / "missing.mcap").string()).status, 1);
-    // Usage: live devices are not built yet; real names are refused.
-    EXPECT_EQ(run_cave("record --out " + (out / "live.mcap").string()).status, 1);
+    // Live keyboard and mouse need a display; drivers not built yet are usage errors; real names are refused.
+    r = run_cave("record --out " + (out / "live.mcap").string(), true, "env -u DISPLAY ");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("display"), std::string::npos) << r.output;
+    EXPECT_EQ(run_cave("record --devices wiimote.0 --out " + (out / "live.mcap").string()).status, 2);
     r = run_cave("record --simulate --trainee 'Anna Smith' --out " + (out / "named.mcap").string());
     EXPECT_EQ(r.status, 1);
     EXPECT_FALSE(std::filesystem::exists(out / "named.mcap"));
@@ -279,4 +286,36 @@ TEST(Cli, RunFromARecordingIsDeterministicWhateverTheThreadCount) {
     ASSERT_EQ(rendered.status, 0) << rendered.output;
     EXPECT_TRUE(std::filesystem::exists(out / "cave" / "frame_00002.png"));
     EXPECT_EQ(run_cave("run --replay " + cave::test::content("scenes/demo.json").string()).status, 1);
+}
+
+TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {
+    cave::test::Xvfb xvfb;
+    const auto out = cave::test::output_dir("cli_record_live");
+    const auto file = (out / "live.mcap").string();
+    // The recorder runs for 2 s; meanwhile keys are typed into its window.
+    FILE* recorder = popen((std::string(CAVE_BINARY) + " record --devices keyboard,mouse --duration 2 --out " + file + " 2>&1").c_str(), "r");
+    ASSERT_NE(recorder, nullptr);
+    std::string win;
+    for (int i = 0; i < 40 && win.empty(); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        FILE* p = popen("xdotool search --name 'cave record' 2>/dev/null | head -1", "r");
+        char buf[64] = {};
+        if (p && std::fgets(buf, sizeof buf, p)) win = std::string(buf, std::strcspn(buf, "\n"));
+        if (p) pclose(p);
+    }
+    ASSERT_FALSE(win.empty()) << "the recorder's window did not appear";
+    EXPECT_EQ(std::system(("xdotool key --window " + win + " --delay 50 w a s d").c_str()), 0);
+    EXPECT_EQ(std::system(("xdotool mousemove --window " + win + " 10 10 mousemove --window " + win + " 60 40").c_str()), 0);
+    std::string output;
+    std::array<char, 512> buf{};
+    while (std::fgets(buf.data(), static_cast<int>(buf.size()), recorder)) output += buf.data();
+    EXPECT_EQ(pclose(recorder), 0) << output;
+    const Result info = run_cave("replay-info --json " + file, false);
+    ASSERT_EQ(info.status, 0) << info.output;
+    const auto j = nlohmann::json::parse(info.output);
+    std::map<std::string, int> counts;
+    for (const auto& s : j["streams"]) counts[s["channel"]] = s["messages"];
+    EXPECT_EQ(counts["keyboard/keys"], 8);  // four keys, down and up
+    EXPECT_GE(counts["mouse/motion"], 1);
+    EXPECT_EQ(j["metadata"]["session"]["devices"], "live");
 }
