@@ -130,6 +130,7 @@ McapReader::McapReader(const std::filesystem::path& path) : path_(path) {
     ::close(fd);
     if (p == MAP_FAILED) throw RecordError(path.string() + ": cannot map: " + std::strerror(errno));
     data_ = static_cast<const std::uint8_t*>(p);
+    mapped_ = true;
     if (std::memcmp(data_, mcap::magic, sizeof mcap::magic) != 0) {
         ::munmap(const_cast<std::uint8_t*>(data_), size_);
         data_ = nullptr;
@@ -138,8 +139,16 @@ McapReader::McapReader(const std::filesystem::path& path) : path_(path) {
     scan();
 }
 
+McapReader::McapReader(std::span<const std::uint8_t> bytes, const std::string& name) : path_(name) {
+    data_ = bytes.data();
+    size_ = bytes.size();
+    if (size_ < sizeof mcap::magic || std::memcmp(data_, mcap::magic, sizeof mcap::magic) != 0)
+        throw RecordError(name + ": not an MCAP file (bad magic at offset 0)");
+    scan();
+}
+
 McapReader::~McapReader() {
-    if (data_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
+    if (data_ && mapped_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
 }
 
 bool McapReader::open_chunk(std::span<const std::uint8_t> content, std::vector<std::uint8_t>& scratch,
@@ -154,7 +163,9 @@ bool McapReader::open_chunk(std::span<const std::uint8_t> content, std::vector<s
         if (h.body.size() != h.uncompressed_size) return false;
         records = h.body;
     } else if (h.compression == "zstd") {
-        if (h.uncompressed_size > max_chunk_uncompressed) return false;
+        // zstd's best case (RLE blocks) is about 1:43000, so a size claim beyond 64 Ki times
+        // the compressed bytes is a lie: refuse it before allocating.
+        if (h.uncompressed_size > max_chunk_uncompressed || h.uncompressed_size > h.body.size() * 65536 + 4096) return false;
         scratch.resize(static_cast<std::size_t>(h.uncompressed_size));
         const std::size_t n = ZSTD_decompress(scratch.data(), scratch.size(), h.body.data(), h.body.size());
         if (ZSTD_isError(n) || n != h.uncompressed_size) return false;

@@ -58,6 +58,9 @@ struct McapMessage {
 class McapReader {
 public:
     explicit McapReader(const std::filesystem::path& path);  // throws RecordError
+    // Reads bytes already in memory (kept by the caller for the reader's lifetime);
+    // `name` is what messages call it.
+    McapReader(std::span<const std::uint8_t> bytes, const std::string& name);
     ~McapReader();
     McapReader(const McapReader&) = delete;
     McapReader& operator=(const McapReader&) = delete;
@@ -93,6 +96,7 @@ private:
     std::filesystem::path path_;
     const std::uint8_t* data_ = nullptr;
     std::uint64_t size_ = 0;
+    bool mapped_ = false;  // data_ is our mmap (else the caller's bytes)
     std::string profile_, library_;
     std::map<std::uint16_t, McapSchema> schemas_;
     std::map<std::uint16_t, McapChannel> channels_;

@@ -1,0 +1,39 @@
+// libFuzzer target for the recording reader: any bytes, from a truncated session to a
+// hostile file, must give a report or a RecordError -- never a crash, a hang or a read
+// outside the buffer. Everything a replay does with a file is exercised: the scan, both
+// message walks, and decoding every message as the sample its channel says it is.
+// Build and run: tools/fuzz [seconds]   (clang with libFuzzer; see the script)
+#include <cstdint>
+#include <span>
+
+#include "cave/hal/depth_frame_pool.hpp"
+#include "cave/record/mcap_reader.hpp"
+#include "cave/record/replay.hpp"
+#include "cave/record/sample_codec.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    using namespace cave;
+    try {
+        const McapReader reader(std::span<const std::uint8_t>(data, size), "fuzz.mcap");
+        const std::vector<RecordedStream> streams = recorded_streams(reader);
+        static DepthFramePool pool(2, 640, 480);
+        std::size_t bytes = 0;
+        reader.for_each_message([&](const McapMessage& m) {
+            bytes += m.data.size();
+            for (const RecordedStream& s : streams) {
+                if (s.channel != m.channel_id) continue;
+                Sample sample;
+                std::string error;
+                if (decode_sample(s.info.kind, m.data, sample, pool, error) && sample.kind == SampleKind::depth_frame)
+                    pool.release(sample.data.depth);
+            }
+        });
+        McapCursor cursor(reader);
+        McapMessage m;
+        while (cursor.next(m)) bytes -= m.data.size();
+        cursor.seek(recording_end(reader));
+        (void)recorded_session(reader);
+    } catch (const RecordError&) {
+    }
+    return 0;
+}
