@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <fstream>
@@ -44,6 +45,8 @@ options:
   --replay FILE      drive the session from a recording (cave record), in lock-step with the
                      simulation: its devices replayed, its seed and length unless --seed,
                      --frames or --seconds say otherwise; a tracked head moves the --display rig
+  --replay-from S    with --replay: start S seconds into the recording (seek)
+  --replay-loop      with --replay: start over at the end (needs --seconds or --frames)
   --input FILE       the action map for --replay (default content/input/default.json)
   --no-render        simulate only: no frames, no Vulkan
   --window           show the session in a window, in real time, until it is closed
@@ -59,8 +62,8 @@ options:
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input"},
-                                {"help", "json", "no-render", "validation", "window", "no-vsync"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from"},
+                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync"},
                                 0});
     if (args.flag("help")) {
         std::cout << run_usage;
@@ -88,11 +91,15 @@ int cmd_run(const std::vector<std::string>& argv) {
                       << "); replaying the " << config.replay->message_count() << " messages recovered\n";
         }
         recorded = recorded_session(*config.replay);
+        config.replay_options.skip = static_cast<std::uint64_t>(seconds_to_ns(args.number_or("replay-from", 0.0, 0.0, 1e6)));
+        config.replay_options.loop = args.flag("replay-loop");
         // The session's recorded seed and length, unless told otherwise.
         if (!args.value("seed")) config.seed = recorded.seed;
         if (!args.value("seconds") && !args.value("frames")) {
             const std::uint64_t start = recording_start(*config.replay), end = recording_end(*config.replay);
-            config.seconds = ns_to_seconds(static_cast<Nanoseconds>(end - start)) + 1.0 / config.fps;
+            if (config.replay_options.loop) throw cli::UsageError("--replay-loop never ends: give --seconds or --frames");
+            config.seconds = std::max(0.0, ns_to_seconds(static_cast<Nanoseconds>(end - start)) - args.number_or("replay-from", 0.0, 0.0, 1e6)) +
+                             1.0 / config.fps;
         }
     }
     config.threads = static_cast<unsigned>(args.integer_or("threads", 0, 0, 256));

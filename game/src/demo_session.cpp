@@ -62,7 +62,7 @@ DemoSession::DemoSession(SessionConfig config)
     scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
     if (config_.replay) {
         // Replayed input first in the fixed step, so every system of that step sees it.
-        input_ = std::make_unique<SessionInput>(config_.replay, load_action_map(config_.input_map));
+        input_ = std::make_unique<SessionInput>(config_.replay, load_action_map(config_.input_map), config_.replay_options);
         head_entity_ = world_.create();
         world_.add<Name>(head_entity_, Name{"Head"});
         world_.add<Transform>(head_entity_, Transform(HeadPose{}.position));

@@ -48,6 +48,7 @@ struct SessionConfig {
     std::optional<RenderSettings> render;  // none: simulate only
     std::shared_ptr<const McapReader> replay;  // drive the session from a recording
     std::filesystem::path input_map;           // the action map (content/input/default.json)
+    ReplayOptions replay_options;              // seek, loop
 };
 
 struct SessionResult {

@@ -6,9 +6,9 @@
 
 namespace cave {
 
-SessionInput::SessionInput(std::shared_ptr<const McapReader> recording, ActionMapConfig actions)
+SessionInput::SessionInput(std::shared_ptr<const McapReader> recording, ActionMapConfig actions, ReplayOptions options)
     : recording_(std::move(recording)), hub_(clock_), actions_(std::move(actions)), digest_(StateHasher::offset_basis) {
-    for (auto& device : replay_devices(recording_)) hub_.add(std::move(device));
+    for (auto& device : replay_devices(recording_, options)) hub_.add(std::move(device));
     actions_.bind(hub_.streams());
     held_seconds_.assign(actions_.config().buttons.size(), 0.0);
     hub_.start();

@@ -12,12 +12,13 @@
 #include "cave/hal/device_hub.hpp"
 #include "cave/input/action_map.hpp"
 #include "cave/record/mcap_reader.hpp"
+#include "cave/record/replay.hpp"
 
 namespace cave {
 
 class SessionInput {
 public:
-    SessionInput(std::shared_ptr<const McapReader> recording, ActionMapConfig actions);
+    SessionInput(std::shared_ptr<const McapReader> recording, ActionMapConfig actions, ReplayOptions options = {});
 
     // Delivers the samples due up to `step_end` (session time from the start) to the
     // action map and updates it for a step of `dt` seconds.

@@ -110,7 +110,7 @@ ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
             continue;
         }
         const Nanoseconds due = origin_ + static_cast<Nanoseconds>(pending_.log_time - (start_ + options_.skip));
-        if (due > now) return {};
+        if (options_.pacing == ReplayPacing::clock && due > now) return {};
         const auto local = static_cast<std::uint16_t>(local_of_channel_[channel]);
         Sample s;
         std::string error;
@@ -126,6 +126,7 @@ ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
             sink.count_dropped(1);
         }
         has_pending_ = false;
+        if (options_.pacing == ReplayPacing::manual) return {};
     }
 }
 

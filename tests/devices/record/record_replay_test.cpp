@@ -2,6 +2,9 @@
 // presents the recorded devices with their streams, and lock-step replay is deterministic.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "cave/core/hash.hpp"
 #include "cave/hal/device_hub.hpp"
 #include "cave/hal/simulated_devices.hpp"
@@ -197,4 +200,112 @@ TEST(RecordReplay, SimulatedSessionReplaysLockStepTheSameEveryTime) {
         ASSERT_EQ(replayed.size(), recorded.size());
         for (std::size_t i = 0; i < recorded.size(); ++i) ASSERT_EQ(replayed[i], recorded[i]) << "sample " << i << " of " << recorded.size();
     }
+}
+
+namespace {
+
+std::shared_ptr<const McapReader> head_recording(const std::string& name) {
+    const auto path = test::output_dir(name) / "head.mcap";
+    ManualTimeSource clock;
+    DeviceHub hub(clock);
+    hub.add(make_simulated_device("head.0", 3));
+    hub.start();
+    McapWriterOptions o;
+    o.sync = false;
+    {
+        SessionRecorder rec(path, hub.streams(), {}, o);
+        for (Nanoseconds t = 0; t <= 1'000'000'000; t += 10'000'000) {  // 1 s at 30 Hz: 31 poses
+            clock.set(t);
+            hub.poll(t);
+            hub.drain([&](const Sample& s) { rec.record(s, hub.depth_pool()); });
+        }
+    }
+    return std::make_shared<const McapReader>(path);
+}
+
+}  // namespace
+
+TEST(Replay, ManualSteppingDeliversOneSampleAPoll) {
+    auto reader = head_recording("replay_manual");
+    ManualTimeSource clock;
+    DeviceHub hub(clock);
+    ReplayOptions o;
+    o.pacing = ReplayPacing::manual;
+    hub.add(std::make_unique<ReplayDevice>(reader, "head.0", o));
+    hub.start();
+    std::vector<std::uint32_t> seq;
+    std::vector<Nanoseconds> times;
+    for (int i = 0; i < 5; ++i) {
+        hub.poll(0);  // the clock does not move: stepping is by poll
+        hub.drain([&](const Sample& s) {
+            seq.push_back(s.sequence);
+            times.push_back(s.host_time);
+        });
+    }
+    EXPECT_EQ(seq, (std::vector<std::uint32_t>{0, 1, 2, 3, 4}));
+    EXPECT_EQ(times[4] - times[0], 4 * 33'333'333);  // the recorded spacing is kept in the time stamps
+}
+
+TEST(Replay, SeekSkipsAndLoopStartsOver) {
+    auto reader = head_recording("replay_seek");
+    {
+        ManualTimeSource clock;
+        DeviceHub hub(clock);
+        ReplayOptions o;
+        o.skip = 500'000'000;  // seek to 0.5 s
+        hub.add(std::make_unique<ReplayDevice>(reader, "head.0", o));
+        hub.start();
+        std::vector<std::uint32_t> seq;
+        for (Nanoseconds t = 0; !hub.all_finished(); t += 10'000'000) {
+            hub.poll(t);
+            hub.drain([&](const Sample& s) { seq.push_back(s.sequence); });
+        }
+        ASSERT_FALSE(seq.empty());
+        EXPECT_EQ(seq.front(), 16u);  // the first pose at or after 0.5 s (pose 15 is at 0.49999999 s)
+        EXPECT_EQ(seq.back(), 30u);
+    }
+    {
+        ManualTimeSource clock;
+        DeviceHub hub(clock);
+        ReplayOptions o;
+        o.loop = true;
+        hub.add(std::make_unique<ReplayDevice>(reader, "head.0", o));
+        hub.start();
+        std::size_t n = 0, laps = 0;
+        Nanoseconds last = -1;
+        for (Nanoseconds t = 0; t <= 3'500'000'000; t += 10'000'000) {
+            hub.poll(t);
+            hub.drain([&](const Sample& s) {
+                ++n;
+                if (s.sequence == 0) ++laps;
+                EXPECT_GT(s.host_time, last);
+                last = s.host_time;
+            });
+        }
+        EXPECT_FALSE(hub.all_finished());
+        EXPECT_EQ(laps, 4u);  // laps of 1.1 s: at 0, 1.1, 2.2 and 3.3 s
+        EXPECT_GT(n, 3u * 31u);
+    }
+}
+
+TEST(Replay, RealTimePacingFollowsASteadyClock) {
+    auto reader = head_recording("replay_real_time");
+    SteadyTimeSource clock;
+    DeviceHub hub(clock);
+    hub.add(std::make_unique<ReplayDevice>(reader, "head.0"));
+    hub.start();
+    const Nanoseconds start = clock.now();
+    Nanoseconds last_poll = start;
+    std::size_t n = 0;
+    while (clock.now() - start < 200'000'000) {  // 0.2 s of a 1 s recording
+        last_poll = clock.now();
+        hub.poll(last_poll);
+        hub.drain([&](const Sample&) { ++n; });
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    // What had come due by the last poll -- not the whole file at once -- however slow the machine.
+    const auto due = static_cast<std::size_t>((last_poll - start) / 33'333'333) + 1;
+    EXPECT_GE(n + 1, due);
+    EXPECT_LE(n, due + 1);
+    EXPECT_LT(n, 31u);
 }

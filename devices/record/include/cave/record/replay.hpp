@@ -28,8 +28,15 @@ SessionMetadata recorded_session(const McapReader& reader);           // the "se
 std::uint64_t recording_start(const McapReader& reader);              // first log time
 std::uint64_t recording_end(const McapReader& reader);                // last log time
 
+enum class ReplayPacing {
+    clock,   // samples come out when the hub's clock reaches their recorded time: lock-step
+             // with a simulation clock, real time with a steady one
+    manual,  // each poll delivers the next sample of this device, whatever the time (stepping)
+};
+
 struct ReplayOptions {
-    bool loop = false;             // start again at the end (after one sample period)
+    ReplayPacing pacing = ReplayPacing::clock;
+    bool loop = false;             // start again at the end (0.1 s after the last sample)
     std::uint64_t skip = 0;        // ns of the recording to skip at the start (seek)
 };
 
