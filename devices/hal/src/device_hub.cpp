@@ -55,6 +55,7 @@ struct DeviceHub::Slot final : SampleSink {
     bool ever_connected = false;
     bool finished = false;
     Nanoseconds retry_at = 0;  // polled devices
+    Nanoseconds reconnect_interval = 0;
     std::thread thread;
 };
 
@@ -63,11 +64,13 @@ DeviceHub::DeviceHub(const TimeSource& clock, HubOptions options)
 
 DeviceHub::~DeviceHub() { stop(); }
 
-std::uint16_t DeviceHub::add(std::unique_ptr<Device> device) {
+std::uint16_t DeviceHub::add(std::unique_ptr<Device> device, DeviceOptions options) {
     if (running_) throw std::logic_error("DeviceHub::add after start()");
     const auto index = static_cast<std::uint16_t>(devices_.size());
     const auto first = static_cast<std::uint16_t>(streams_.size());
-    auto slot = std::make_unique<Slot>(*this, std::move(device), index, first, options_.queue_capacity);
+    auto slot = std::make_unique<Slot>(*this, std::move(device), index, first,
+                                       options.queue_capacity ? options.queue_capacity : options_.queue_capacity);
+    slot->reconnect_interval = options.reconnect_interval ? options.reconnect_interval : options_.reconnect_interval;
     for (const StreamInfo& s : slot->streams) streams_.push_back({slot->device->id(), index, s});
     devices_.push_back(std::move(slot));
     return index;
@@ -113,7 +116,7 @@ void DeviceHub::run_threaded(Slot& slot) {
         if (!connected) {
             set_state(slot, slot.ever_connected ? DeviceState::reconnecting : DeviceState::absent, error);
             std::unique_lock lock(wake_mutex_);
-            wake_.wait_for(lock, std::chrono::nanoseconds(options_.reconnect_interval), [this] { return !running_; });
+            wake_.wait_for(lock, std::chrono::nanoseconds(slot.reconnect_interval), [this] { return !running_; });
             continue;
         }
         if (slot.ever_connected) slot.reconnects.fetch_add(1, std::memory_order_relaxed);
@@ -153,7 +156,7 @@ void DeviceHub::step_polled(Slot& slot, Nanoseconds now) {
         }
         if (!connected) {
             set_state(slot, slot.ever_connected ? DeviceState::reconnecting : DeviceState::absent, error);
-            slot.retry_at = now + options_.reconnect_interval;
+            slot.retry_at = now + slot.reconnect_interval;
             return;
         }
         if (slot.ever_connected) slot.reconnects.fetch_add(1, std::memory_order_relaxed);
@@ -174,7 +177,7 @@ void DeviceHub::step_polled(Slot& slot, Nanoseconds now) {
         return;
     }
     set_state(slot, DeviceState::lost, r.error);
-    slot.retry_at = now + options_.reconnect_interval;
+    slot.retry_at = now + slot.reconnect_interval;
 }
 
 void DeviceHub::poll(Nanoseconds now) {

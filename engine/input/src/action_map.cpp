@@ -75,6 +75,8 @@ void ActionMap::bind(const std::vector<HubStream>& streams) {
             if (src >= 0) button_state_[b].sources.push_back(src);
         }
     }
+    look_x_ = axis_index(config_.head.look_x);
+    look_y_ = axis_index(config_.head.look_y);
     head_stream_ = -1;
     if (!config_.head.channel.empty()) {
         for (std::size_t i = 0; i < streams.size(); ++i)
@@ -161,6 +163,12 @@ void ActionMap::update(double dt) {
         axis_values_[a] = cfg.invert ? -best : best;
     }
     for (Source& src : sources_) src.delta = 0;
+    if (!head_.tracked && (look_x_ >= 0 || look_y_ >= 0)) {
+        constexpr float max_pitch = 1.48352986f;  // 85 degrees
+        if (look_x_ >= 0) yaw_ -= axis_values_[static_cast<std::size_t>(look_x_)];
+        if (look_y_ >= 0) pitch_ = std::clamp(pitch_ - axis_values_[static_cast<std::size_t>(look_y_)], -max_pitch, max_pitch);
+        head_.orientation = glm::angleAxis(yaw_, vec3(0, 1, 0)) * glm::angleAxis(pitch_, vec3(1, 0, 0));
+    }
     for (ButtonState& b : button_state_) {
         b.was_down = b.down;
         b.down = false;

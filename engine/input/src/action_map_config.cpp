@@ -53,7 +53,15 @@ ActionMapConfig parse_action_map(const JsonDocument& doc) {
     }
     if (auto head = root.find("head")) {
         head->expect_object();
-        head->expect_only({"channel", "position", "min_confidence"});
+        head->expect_only({"channel", "position", "min_confidence", "look_x", "look_y"});
+        c.head.look_x = head->get_or<std::string>("look_x", "");
+        c.head.look_y = head->get_or<std::string>("look_y", "");
+        for (const char* key : {"look_x", "look_y"}) {
+            const std::string name = head->get_or<std::string>(key, "");
+            bool found = name.empty();
+            for (const AxisConfig& a : c.axes) found = found || a.name == name;
+            if (!found) (*head)[key].fail("names no axis of this map: \"" + name + "\"");
+        }
         c.head.channel = head->get_or<std::string>("channel", "");
         c.head.position = head->get_or<vec3>("position", c.head.position);
         c.head.min_confidence = head->get_or<float>("min_confidence", c.head.min_confidence);

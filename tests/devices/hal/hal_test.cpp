@@ -150,6 +150,27 @@ TEST(DeviceHub, PolledDeviceLifecycle) {
     EXPECT_EQ(hub.status(0).state, DeviceState::stopped);
 }
 
+TEST(DeviceHub, PerDeviceOptionsOverrideTheHubs) {
+    ManualTimeSource clock;
+    HubOptions o;
+    o.reconnect_interval = 10;
+    DeviceHub hub(clock, o);
+    DeviceOptions slow;
+    slow.reconnect_interval = 100;
+    slow.queue_capacity = 2;
+    hub.add(std::make_unique<FlakyDevice>(false), slow);
+    hub.start();
+    hub.poll(0);
+    hub.poll(10);  // the hub's interval would retry here; this device waits 100
+    hub.poll(50);
+    EXPECT_EQ(hub.status(0).state, DeviceState::absent);
+    hub.poll(100);
+    hub.poll(200);  // third attempt connects
+    EXPECT_EQ(hub.status(0).state, DeviceState::streaming);
+    for (Nanoseconds t = 201; t < 205; ++t) hub.poll(t);
+    EXPECT_EQ(hub.status(0).dropped, 3u);  // five samples into a queue of two
+}
+
 TEST(DeviceHub, ThreadedDeviceReconnectsByItself) {
     SteadyTimeSource clock;
     HubOptions o;

@@ -176,3 +176,22 @@ TEST(ActionMap, TheBundledDefaultMapLoads) {
     EXPECT_GE(m.axis_index("MoveX"), 0);
     EXPECT_GE(m.button_index("Spray"), 0);
 }
+
+TEST(ActionMap, MouseLookTurnsTheFixedHead) {
+    ActionMap m = make(R"({"axes": [{"name": "LookX", "bindings": [{"axis": "mouse.dx", "scale": 0.01}]},
+                                    {"name": "LookY", "bindings": [{"axis": "mouse.dy", "scale": 0.01}]}],
+        "head": {"look_x": "LookX", "look_y": "LookY"}})");
+    Sample motion;
+    motion.stream = 2;
+    motion.kind = SampleKind::axes;
+    motion.data.axes.count = 2;
+    motion.data.axes.value[0] = 50;   // 0.5 rad of yaw to the right
+    motion.data.axes.value[1] = 500;  // 5 rad of pitch down: held at -85 degrees
+    m.feed(motion);
+    m.update(0.01);
+    const vec3 forward = m.head().orientation * vec3(0, 0, -1);
+    EXPECT_FALSE(m.head().tracked);
+    EXPECT_NEAR(std::asin(-forward.y), glm::radians(85.0f), 1e-4f);  // looking down, at the limit
+    EXPECT_GT(forward.x, 0.0f);                                      // and to the right
+    EXPECT_THROW(parse_action_map(parse_json(R"({"head": {"look_x": "Nope"}})", "x.json")), ConfigError);
+}

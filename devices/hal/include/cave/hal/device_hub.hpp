@@ -27,6 +27,13 @@ struct HubOptions {
     std::uint32_t depth_width = 640, depth_height = 480;
 };
 
+// Per-device overrides of the hub's defaults (a depth camera wants a short queue of big
+// frames, a 1 kHz sensor a long one; a wireless remote reconnects less eagerly).
+struct DeviceOptions {
+    std::uint32_t queue_capacity = 0;     // 0: the hub's
+    Nanoseconds reconnect_interval = 0;   // 0: the hub's
+};
+
 struct HubStream {
     std::string device;     // the device's id
     std::uint16_t device_index = 0;
@@ -50,7 +57,7 @@ public:
     DeviceHub(const DeviceHub&) = delete;
     DeviceHub& operator=(const DeviceHub&) = delete;
 
-    std::uint16_t add(std::unique_ptr<Device> device);  // before start()
+    std::uint16_t add(std::unique_ptr<Device> device, DeviceOptions options = {});  // before start()
     void start();
     void stop();
 

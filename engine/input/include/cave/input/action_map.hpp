@@ -11,7 +11,8 @@
 //     rescaled to reach 1 at full deflection, times `sensitivity`, clamped to [-1, 1];
 //   - relative bindings (mouse motion): the step's summed delta times `sensitivity`;
 //   - `invert` negates the result.
-// The head pose comes from a tracker channel, or a fixed pose when none streams.
+// The head pose comes from a tracker channel, or a fixed pose when none streams, which
+// two look axes can turn (mouse-look on a desktop).
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -49,6 +50,9 @@ struct HeadConfig {
     std::string channel;            // a pose stream ("head.0.pose"); empty: fixed
     vec3 position{0.0f, 1.7f, 0.0f};
     float min_confidence = 0.5f;    // poses below it are ignored (the last good one stays)
+    // Desktop mouse-look: while no tracker streams, these axes turn the fixed head (yaw and
+    // pitch in radians per unit of axis value; pitch is held within +-85 degrees).
+    std::string look_x, look_y;     // axis names, e.g. "LookX", "LookY"; empty: no mouse-look
 };
 
 struct ActionMapConfig {
@@ -121,6 +125,8 @@ private:
     std::vector<float> axis_values_;
     std::vector<ButtonState> button_state_;
     int head_stream_ = -1;
+    int look_x_ = -1, look_y_ = -1;
+    float yaw_ = 0, pitch_ = 0;
     TrackedHead head_;
     std::vector<std::string> unbound_;
 };
