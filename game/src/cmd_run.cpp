@@ -11,6 +11,7 @@
 #include "content_paths.hpp"
 #include "demo_session.hpp"
 #include "display_views.hpp"
+#include "cave/core/hash.hpp"
 #include "cave/record/replay.hpp"
 #include "render_options.hpp"
 
@@ -43,11 +44,16 @@ options:
   --yaw DEG          with --display: head yaw
   --mode M           with --display: tracked (default) or paper
   --replay FILE      drive the session from a recording (cave record), in lock-step with the
-                     simulation: its devices replayed, its seed and length unless --seed,
-                     --frames or --seconds say otherwise; a tracked head moves the --display rig
+                     simulation: its devices replayed, its seed, scene, display and length
+                     unless --seed, --scene, --display, --frames or --seconds say otherwise;
+                     a tracked head moves the display rig
   --replay-from S    with --replay: start S seconds into the recording (seek)
   --replay-loop      with --replay: start over at the end (needs --seconds or --frames)
-  --input FILE       the action map for --replay (default content/input/default.json)
+  --input FILE       the action map (default content/input/default.json)
+  --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
+                     gamepad) and its seed, scene and display in an MCAP recording
+  --trainee NAME     with --record: the trainee's pseudonym (never a real name)
+  --scenario NAME    with --record: the scenario name stored with it
   --no-render        simulate only: no frames, no Vulkan
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
@@ -59,10 +65,19 @@ options:
   --json             print the summary as JSON instead of text
   -h, --help         this text
 )";
+std::string file_hash(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return hex64(fnv1a64(bytes));
+}
+
+void validate_pseudonym_if_given(const std::string& trainee) {
+    if (!trainee.empty()) validate_pseudonym(trainee);  // RecordError before anything runs
+}
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario"},
                                 {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync"},
                                 0});
     if (args.flag("help")) {
@@ -82,6 +97,7 @@ int cmd_run(const std::vector<std::string>& argv) {
     config.clock.step = seconds_to_ns(args.number_or("step-ms", 10.0, 0.1, 1000.0) * 1e-3);
     config.seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
     SessionMetadata recorded;
+    std::optional<std::string> recorded_display;
     config.input_map = args.value_or("input", (content / "input" / "default.json").string());
     if (auto file = args.value("replay")) {
         if (window) throw cli::UsageError("--replay runs in lock-step with the simulation, headless; leave out --window");
@@ -93,8 +109,16 @@ int cmd_run(const std::vector<std::string>& argv) {
         recorded = recorded_session(*config.replay);
         config.replay_options.skip = static_cast<std::uint64_t>(seconds_to_ns(args.number_or("replay-from", 0.0, 0.0, 1e6)));
         config.replay_options.loop = args.flag("replay-loop");
-        // The session's recorded seed and length, unless told otherwise.
+        // The session's recorded seed, scene, display and length, unless told otherwise.
         if (!args.value("seed")) config.seed = recorded.seed;
+        if (auto scene = recorded.extra.find("scene"); scene != recorded.extra.end() && !args.value("scene")) {
+            if (std::filesystem::exists(scene->second)) config.scene = scene->second;
+            else std::cerr << "cave run: warning: the recorded scene " << scene->second << " is not here; using " << config.scene.string() << "\n";
+        }
+        if (auto display = recorded.extra.find("display"); display != recorded.extra.end() && !args.value("display")) {
+            if (std::filesystem::exists(display->second)) recorded_display = display->second;
+            else std::cerr << "cave run: warning: the recorded display " << display->second << " is not here\n";
+        }
         if (!args.value("seconds") && !args.value("frames")) {
             const std::uint64_t start = recording_start(*config.replay), end = recording_end(*config.replay);
             if (config.replay_options.loop) throw cli::UsageError("--replay-loop never ends: give --seconds or --frames");
@@ -118,7 +142,7 @@ int cmd_run(const std::vector<std::string>& argv) {
             render.width = 1280;
             render.height = 720;
         }
-        if (auto file = args.value("display")) {
+        if (auto file = args.value("display") ? args.value("display") : recorded_display) {
             DisplayConfig display = load_display_config(*file);
             if (window && stereo_output(display.stereo) != StereoOutput::single) {
                 throw cli::UsageError(std::string("--window shows one image per frame; stereo mode ") + to_string(display.stereo) + " of " + *file +
@@ -132,6 +156,29 @@ int cmd_run(const std::vector<std::string>& argv) {
             render.display = std::move(display);
         }
         config.render = render;
+    }
+
+    if (auto file = args.value("record")) {
+        // What a replay needs to run the session again: seed, scene, display, and hashes of
+        // the files, so a changed file shows.
+        config.record = *file;
+        SessionMetadata& m = config.record_metadata;
+        m.scenario = args.value_or("scenario", config.replay ? recorded.scenario : "demo");
+        m.seed = config.seed;
+        m.trainee = args.value_or("trainee", config.replay ? recorded.trainee : "");
+        m.engine_version = CAVE_VERSION;
+        m.extra["scene"] = std::filesystem::absolute(config.scene).string();
+        m.config_hashes["scene"] = file_hash(config.scene);
+        m.config_hashes["input"] = file_hash(config.input_map);
+        if (config.render && config.render->display) {
+            const std::string display = std::filesystem::absolute(*(args.value("display") ? args.value("display") : recorded_display)).string();
+            m.extra["display"] = display;
+            m.config_hashes["display"] = file_hash(display);
+        }
+        m.extra["fps"] = std::to_string(config.fps);
+        m.extra["step_ms"] = std::to_string(static_cast<double>(config.clock.step) * 1e-6);
+        if (config.replay) m.extra["replayed_from"] = config.replay->path().string();
+        validate_pseudonym_if_given(m.trainee);
     }
 
     DemoSession session(config);
@@ -171,6 +218,10 @@ int cmd_run(const std::vector<std::string>& argv) {
                              {"samples", r.input_samples},
                              {"input_digest", hex64(r.input_digest)},
                              {"devices", devices}};
+    }
+    if (config.record) {
+        const SessionRecorder* rec = session.input()->recorder();
+        summary["recording"] = {{"file", config.record->string()}, {"messages", rec ? rec->stats().messages : 0}};
     }
     if (config.render) {
         summary["gpu"] = r.gpu_name;

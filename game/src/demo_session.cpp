@@ -8,6 +8,7 @@
 #include "cave/render/scene_camera.hpp"
 #include "display_views.hpp"
 #include "cave/render/window.hpp"
+#include "cave/glfw_input/glfw_devices.hpp"
 #include "cave/scene/scene_systems.hpp"
 #include "cave/scene/transform.hpp"
 #include "cave/core/hash.hpp"
@@ -60,14 +61,6 @@ DemoSession::DemoSession(SessionConfig config)
     world_.set_resource_ref(jobs_);
     add_scene_systems(schedule_, assets_);
     scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
-    if (config_.replay) {
-        // Replayed input first in the fixed step, so every system of that step sees it.
-        input_ = std::make_unique<SessionInput>(config_.replay, load_action_map(config_.input_map), config_.replay_options);
-        head_entity_ = world_.create();
-        world_.add<Name>(head_entity_, Name{"Head"});
-        world_.add<Transform>(head_entity_, Transform(HeadPose{}.position));
-        schedule_.add(Phase::fixed_update, "input.replay", [this](World&, const FrameContext& c) { apply_input(c); }, -1000);
-    }
     update_world_transforms(world_);
     if (config_.render && config_.render->display) {
         const DisplayConfig& display = *config_.render->display;
@@ -88,6 +81,32 @@ DemoSession::DemoSession(SessionConfig config)
         presentation_->target->set_sink([this](std::uint64_t submitted, const ImageRgba8& image) { deliver(submitted, image); });
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
     }
+    // Input: a recording replayed in lock-step, or a window's live keyboard, mouse and
+    // gamepad. It runs first in the fixed step, so every system of that step sees it.
+    if (config_.replay) {
+        input_ = SessionInput::replay(config_.replay, load_action_map(config_.input_map), config_.replay_options);
+    } else if (presentation_ && presentation_->window) {
+        std::vector<std::unique_ptr<Device>> devices;
+        devices.push_back(make_glfw_keyboard(presentation_->window->handle()));
+        devices.push_back(make_glfw_mouse(presentation_->window->handle()));
+        devices.push_back(make_glfw_gamepad(0));
+        input_ = SessionInput::live(std::move(devices), load_action_map(config_.input_map));
+    } else if (config_.record) {
+        input_ = SessionInput::live({}, load_action_map(config_.input_map));  // no device: the recording holds the session's metadata
+    }
+    if (input_ && config_.record) {
+        McapWriterOptions options;
+        options.compression = Compression::zstd;  // depth frames are large; zstd costs little (docs/devices.md)
+        options.library = std::string("cave-engine ") + CAVE_VERSION;
+        input_->record_to(*config_.record, config_.record_metadata, options);
+    }
+    if (config_.replay || (presentation_ && presentation_->window)) {
+        head_entity_ = world_.create();
+        world_.add<Name>(head_entity_, Name{"Head"});
+        world_.add<Transform>(head_entity_, Transform(HeadPose{}.position));
+        update_world_transforms(world_);
+    }
+    if (input_) schedule_.add(Phase::fixed_update, "input", [this](World&, const FrameContext& c) { apply_input(c); }, -1000);
 }
 
 // The target numbers its submissions; with two images per frame, even ones are the left
@@ -119,7 +138,7 @@ void DemoSession::deliver(std::uint64_t submitted, const ImageRgba8& image) {
 
 void DemoSession::apply_input(const FrameContext& context) {
     input_->step(seconds_to_ns(context.time + context.dt), context.dt);
-    if (const auto& head = input_->head()) {
+    if (const auto head = input_->head(); head && world_.alive(head_entity_)) {
         Transform& t = world_.get<Transform>(head_entity_);
         t.set_position(head->position);
         t.set_rotation(head->orientation);
@@ -174,6 +193,7 @@ SessionResult DemoSession::run_windowed() {
         last = now;
         ++frames;
     }
+    if (input_) input_->finish_recording();
     SessionResult r = result(clock, frames);
     r.images_written = window.frames_presented();
     return r;
@@ -189,7 +209,7 @@ SessionResult DemoSession::result(const FixedStepClock& clock, std::uint64_t fra
     r.dropped_seconds = ns_to_seconds(clock.dropped_time());
     r.threads = jobs_.thread_count();
     r.state_hash = hash_scene_state(world_);
-    if (input_) {
+    if (input_ && (config_.replay || input_->samples() > 0)) {
         r.input_samples = input_->samples();
         r.input_digest = input_->digest();
         r.state_hash = StateHasher{}.value(r.state_hash).value(r.input_digest).digest();
@@ -219,6 +239,7 @@ SessionResult DemoSession::run() {
         previous = end;
     }
     if (presentation_) presentation_->target->finish();  // the last frames' images
+    if (input_) input_->finish_recording();
     SessionResult r = result(clock, frames);
     if (presentation_) r.images_written = presentation_->written;
     return r;

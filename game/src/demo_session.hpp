@@ -49,6 +49,8 @@ struct SessionConfig {
     std::shared_ptr<const McapReader> replay;  // drive the session from a recording
     std::filesystem::path input_map;           // the action map (content/input/default.json)
     ReplayOptions replay_options;              // seek, loop
+    std::optional<std::filesystem::path> record;  // keep the session's input in an MCAP file
+    SessionMetadata record_metadata;              // what the recording says about the session
 };
 
 struct SessionResult {

@@ -1,9 +1,13 @@
 #pragma once
-// Recorded devices feeding a session. The recording's devices become replay devices on a
-// hub whose clock is the simulation's: every fixed step polls them up to the step's end
-// and applies what arrived (lock-step: the same recording gives the same steps, whatever
-// the machine or thread count). The tracked head pose drives the display rig; every
-// sample goes into a digest that joins the session's state hash.
+// The devices feeding a session, and optionally its recording.
+// - Replayed: a recording's devices on a hub whose clock is the simulation's. Every fixed
+//   step polls them up to the step's end and applies what arrived (lock-step: the same
+//   recording gives the same steps, whatever the machine or thread count).
+// - Live: devices on the host clock (a window's keyboard and mouse, gamepads), polled at
+//   every step.
+// Samples feed the action map; the tracked head drives the display rig; every sample goes
+// into a digest that joins the session's state hash, and into the recording if one is kept.
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -13,15 +17,22 @@
 #include "cave/input/action_map.hpp"
 #include "cave/record/mcap_reader.hpp"
 #include "cave/record/replay.hpp"
+#include "cave/record/session_recorder.hpp"
 
 namespace cave {
 
 class SessionInput {
 public:
-    SessionInput(std::shared_ptr<const McapReader> recording, ActionMapConfig actions, ReplayOptions options = {});
+    static std::unique_ptr<SessionInput> replay(std::shared_ptr<const McapReader> recording, ActionMapConfig actions,
+                                                ReplayOptions options = {});
+    static std::unique_ptr<SessionInput> live(std::vector<std::unique_ptr<Device>> devices, ActionMapConfig actions);
 
-    // Delivers the samples due up to `step_end` (session time from the start) to the
-    // action map and updates it for a step of `dt` seconds.
+    // Keeps every sample in an MCAP file (call before the first step). Throws RecordError.
+    void record_to(const std::filesystem::path& file, const SessionMetadata& session, McapWriterOptions options = {});
+    void finish_recording();
+
+    // Delivers the samples due up to `step_end` (session time from the start; live devices
+    // deliver what has arrived) to the action map and updates it for a step of `dt` seconds.
     void step(Nanoseconds step_end, double dt);
 
     // The tracked head pose; none until the tracker has streamed a confident one.
@@ -33,13 +44,19 @@ public:
     std::uint64_t samples() const { return samples_; }
     bool finished() const { return hub_.all_finished(); }
     const DeviceHub& hub() const { return hub_; }
+    const SessionRecorder* recorder() const { return recorder_.get(); }
 
 private:
-    std::shared_ptr<const McapReader> recording_;
-    ManualTimeSource clock_;
+    SessionInput(bool live, ActionMapConfig actions);
+    void start();
+
+    bool live_;
+    ManualTimeSource session_clock_;
+    SteadyTimeSource host_clock_;
     DeviceHub hub_;
-    std::vector<std::uint8_t> scratch_;
     ActionMap actions_;
+    std::unique_ptr<SessionRecorder> recorder_;
+    std::vector<std::uint8_t> scratch_;
     std::vector<double> held_seconds_;
     std::uint64_t digest_;
     std::uint64_t samples_ = 0;

@@ -135,9 +135,17 @@ TEST(Cli, RenderErrorsForMissingAssetsAndCameras) {
 TEST(Cli, RunInAWindowUnderXvfb) {
     cave::test::Xvfb display;
     const auto out = cave::test::output_dir("cli_window");
-    const Result r = run_cave("run --window --frames 4 --size 160x120 --validation --out " + out.string());
+    const Result r = run_cave("run --window --frames 4 --size 160x120 --validation --record " + (out / "live.mcap").string() +
+                              " --out " + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("presented 4 frames in a window"), std::string::npos) << r.output;
+    // The window's keyboard and mouse (and an absent gamepad) were the session's devices.
+    const Result info = run_cave("replay-info --json " + (out / "live.mcap").string(), false);
+    ASSERT_EQ(info.status, 0) << info.output;
+    const auto recording = nlohmann::json::parse(info.output);
+    std::vector<std::string> channels;
+    for (const auto& s : recording["streams"]) channels.push_back(s["channel"]);
+    EXPECT_EQ(channels, (std::vector<std::string>{"keyboard/keys", "mouse/buttons", "mouse/motion", "gamepad.0/axis", "gamepad.0/button"}));
 }
 
 TEST(Cli, RunInAWindowWithoutADisplayIsAClearError) {
@@ -286,6 +294,23 @@ TEST(Cli, RunFromARecordingIsDeterministicWhateverTheThreadCount) {
     ASSERT_EQ(rendered.status, 0) << rendered.output;
     EXPECT_TRUE(std::filesystem::exists(out / "cave" / "frame_00002.png"));
     EXPECT_EQ(run_cave("run --replay " + cave::test::content("scenes/demo.json").string()).status, 1);
+    // Recording a replayed session keeps its samples and config: replaying the copy gives the
+    // same state hash, with the scene and seed restored from the copy's metadata.
+    const auto copy = (out / "copy.mcap").string();
+    const auto recorded = run_json("--threads 2 --record " + copy + " --trainee trainee-5");
+    EXPECT_EQ(recorded["state_hash"], one["state_hash"]);
+    EXPECT_EQ(recorded["recording"]["messages"], one["replay"]["samples"]);
+    const Result again_from_copy = run_cave("run --no-render --json --replay " + copy + " --out " + (out / "copy").string(), false);
+    ASSERT_EQ(again_from_copy.status, 0) << again_from_copy.output;
+    const auto from_copy = nlohmann::json::parse(again_from_copy.output);
+    EXPECT_EQ(from_copy["state_hash"], one["state_hash"]);
+    EXPECT_EQ(from_copy["seed"], 9);
+    const auto copy_info = nlohmann::json::parse(run_cave("replay-info --json " + copy, false).output);
+    EXPECT_EQ(copy_info["metadata"]["session"]["trainee"], "trainee-5");
+    EXPECT_NE(copy_info["metadata"]["session"]["scene"].get<std::string>().find("demo.json"), std::string::npos);
+    const Result named = run_cave("run --no-render --replay " + file + " --record " + (out / "named.mcap").string() + " --trainee 'Real Name'");
+    EXPECT_EQ(named.status, 1) << named.output;
+    EXPECT_FALSE(std::filesystem::exists(out / "named.mcap"));
 }
 
 TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {
