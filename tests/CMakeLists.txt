@@ -77,6 +77,10 @@ add_test(NAME bench_record_smoke COMMAND cave bench record --seconds 1 --runs 1 
          --depth-frames ${CAVE_SHARED_DATA_DIR}/depth/skeltrack --out ${CMAKE_BINARY_DIR}/test-output/bench_record)
 set_tests_properties(bench_record_smoke PROPERTIES LABELS bench)
 
+cave_test(test_physics
+  SOURCES engine/physics/pbd_test.cpp
+  DEPS cave::physics LABELS unit)
+
 cave_test(test_input
   SOURCES engine/input/action_map_test.cpp
   DEPS cave::input LABELS unit)

@@ -1,0 +1,267 @@
+#include "cave/physics/pbd.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "cave/core/hash.hpp"
+
+namespace cave {
+
+namespace {
+
+constexpr float degenerate = 1e-9f;
+
+float cot_between(vec3 u, vec3 v) {
+    const float s = glm::length(glm::cross(u, v));
+    return s < 1e-12f ? 0.0f : glm::dot(u, v) / s;
+}
+
+// Reorders a set's per-constraint arrays by colour (stable within a colour).
+template <class Set>
+void reorder_by_colour(Set& set, std::uint32_t arity, std::uint32_t particle_count, ColouringOrder order) {
+    const Colouring c = colour_constraints(set.particles, arity, particle_count, order);
+    const std::size_t n = c.colour.size();
+    std::vector<std::uint32_t> perm(n);
+    std::iota(perm.begin(), perm.end(), 0u);
+    std::stable_sort(perm.begin(), perm.end(), [&](std::uint32_t a, std::uint32_t b) { return c.colour[a] < c.colour[b]; });
+    std::vector<std::uint32_t> particles(set.particles.size());
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t k = 0; k < arity; ++k) particles[i * arity + k] = set.particles[perm[i] * arity + k];
+    set.particles = std::move(particles);
+    if constexpr (requires { set.rest; }) {
+        std::vector<float> rest(n);
+        for (std::size_t i = 0; i < n; ++i) rest[i] = set.rest[perm[i]];
+        set.rest = std::move(rest);
+    }
+    if constexpr (requires { set.q; }) {
+        std::vector<std::array<float, 16>> q(n);
+        for (std::size_t i = 0; i < n; ++i) q[i] = set.q[perm[i]];
+        set.q = std::move(q);
+    }
+    set.colour_start.assign(c.colours + 1u, 0);
+    for (std::uint32_t col : c.colour) ++set.colour_start[col + 1u];
+    for (std::size_t k = 1; k < set.colour_start.size(); ++k) set.colour_start[k] += set.colour_start[k - 1];
+}
+
+}  // namespace
+
+std::uint32_t Particles::add(vec3 p, float inv_m) {
+    position.push_back(p);
+    previous.push_back(p);
+    velocity.push_back(vec3(0.0f));
+    force.push_back(vec3(0.0f));
+    inv_mass.push_back(inv_m);
+    return static_cast<std::uint32_t>(position.size() - 1);
+}
+
+void PbdSystem::add_stretch(std::uint32_t a, std::uint32_t b) {
+    stretch.particles.push_back(a);
+    stretch.particles.push_back(b);
+    stretch.rest.push_back(glm::length(particles.position.at(a) - particles.position.at(b)));
+    finalized_ = false;
+}
+
+void PbdSystem::add_bending(std::uint32_t e0, std::uint32_t e1, std::uint32_t o0, std::uint32_t o1) {
+    const vec3 x0 = particles.position.at(e0), x1 = particles.position.at(e1), x2 = particles.position.at(o0), x3 = particles.position.at(o1);
+    // Bergou et al.: K from the cotangents of the angles at the edge's ends in both
+    // triangles; Q = 3 / (A0 + A1) K K^T, positive semi-definite, zero energy when flat.
+    const vec3 e_edge = x1 - x0, e02 = x2 - x0, e03 = x3 - x0, e12 = x2 - x1, e13 = x3 - x1;
+    const float c01 = cot_between(e_edge, e02), c02 = cot_between(e_edge, e03);
+    const float c03 = cot_between(-e_edge, e12), c04 = cot_between(-e_edge, e13);
+    const float a0 = 0.5f * glm::length(glm::cross(e_edge, e02)), a1 = 0.5f * glm::length(glm::cross(e_edge, e03));
+    const float k[4] = {c03 + c04, c01 + c02, -c01 - c03, -c02 - c04};
+    const float scale = a0 + a1 > 1e-12f ? 3.0f / (a0 + a1) : 0.0f;
+    std::array<float, 16> q{};
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) q[static_cast<std::size_t>(i * 4 + j)] = scale * k[i] * k[j];
+    for (std::uint32_t p : {e0, e1, o0, o1}) bending.particles.push_back(p);
+    bending.q.push_back(q);
+    finalized_ = false;
+}
+
+void PbdSystem::add_tetrahedron(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+    const vec3 p1 = particles.position.at(a), p2 = particles.position.at(b), p3 = particles.position.at(c), p4 = particles.position.at(d);
+    for (std::uint32_t p : {a, b, c, d}) volume.particles.push_back(p);
+    volume.rest.push_back(glm::dot(glm::cross(p2 - p1, p3 - p1), p4 - p1) / 6.0f);
+    finalized_ = false;
+}
+
+void PbdSystem::finalize(ColouringOrder order) {
+    const auto n = static_cast<std::uint32_t>(particles.size());
+    for (std::uint32_t p : stretch.particles)
+        if (p >= n) throw std::out_of_range("PbdSystem: a stretch constraint names particle " + std::to_string(p));
+    reorder_by_colour(stretch, 2, n, order);
+    reorder_by_colour(bending, 4, n, order);
+    reorder_by_colour(volume, 4, n, order);
+    stretch_lambda_.assign(stretch.size(), 0.0f);
+    bending_lambda_.assign(bending.size(), 0.0f);
+    volume_lambda_.assign(volume.size(), 0.0f);
+    finalized_ = true;
+}
+
+template <class Fn>
+void PbdSystem::for_colour(std::uint32_t begin, std::uint32_t end, PbdSolver solver, JobSystem* jobs, Fn&& fn) {
+    if (solver == PbdSolver::serial || !jobs || jobs->thread_count() == 1 || end - begin < 512) {
+        for (std::uint32_t i = begin; i < end; ++i) fn(i);
+        return;
+    }
+    // Fixed chunk boundaries; the constraints of a colour are independent, so any split
+    // gives the same bits.
+    jobs->parallel_for(begin, end, 256, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) fn(static_cast<std::uint32_t>(i));
+    });
+}
+
+void PbdSystem::step(PbdSolver solver, JobSystem* jobs) {
+    if (!finalized_) finalize();
+    const int substeps = std::max(1, settings.substeps);
+    const float h = settings.dt / static_cast<float>(substeps);
+    for (int s = 0; s < substeps; ++s) substep(h, solver, jobs);
+}
+
+void PbdSystem::substep(float h, PbdSolver solver, JobSystem* jobs) {
+    Particles& P = particles;
+    const std::size_t n = P.size();
+    std::uint64_t clamped = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        P.previous[i] = P.position[i];
+        if (P.inv_mass[i] == 0.0f) continue;
+        vec3 v = P.velocity[i] + h * (settings.gravity + P.force[i] * P.inv_mass[i] + settings.wind_drag * (settings.wind - P.velocity[i]));
+        const float speed = glm::length(v);
+        if (!(speed <= settings.max_speed)) {  // also catches NaN from a caller's force
+            v = speed > 0 && std::isfinite(speed) ? v * (settings.max_speed / speed) : vec3(0.0f);
+            ++clamped;
+        }
+        P.velocity[i] = v;
+        P.position[i] += h * v;
+    }
+    stats_.clamped_speed += clamped;
+    std::fill(stretch_lambda_.begin(), stretch_lambda_.end(), 0.0f);
+    std::fill(bending_lambda_.begin(), bending_lambda_.end(), 0.0f);
+    std::fill(volume_lambda_.begin(), volume_lambda_.end(), 0.0f);
+    const float h2 = h * h;
+    std::atomic<std::uint64_t> skipped{0};
+
+    const auto project_stretch = [&](std::uint32_t c) {
+        const std::uint32_t a = stretch.particles[2 * c], b = stretch.particles[2 * c + 1];
+        const float wa = P.inv_mass[a], wb = P.inv_mass[b], w = wa + wb;
+        if (w == 0.0f) return;
+        const vec3 d = P.position[a] - P.position[b];
+        const float len = glm::length(d);
+        if (len < degenerate) {
+            skipped.fetch_add(1, std::memory_order_relaxed);
+            return;
+        }
+        const vec3 n_ab = d / len;
+        const float C = len - stretch.rest[c];
+        const float alpha = stretch.compliance / h2;
+        const float dl = (-C - alpha * stretch_lambda_[c]) / (w + alpha);
+        stretch_lambda_[c] += dl;
+        P.position[a] += (wa * dl) * n_ab;
+        P.position[b] -= (wb * dl) * n_ab;
+    };
+    const auto project_bending = [&](std::uint32_t c) {
+        const std::uint32_t* id = &bending.particles[4 * c];
+        const std::array<float, 16>& q = bending.q[c];
+        vec3 x[4], grad[4];
+        for (int i = 0; i < 4; ++i) x[i] = P.position[id[i]];
+        float C = 0;
+        for (int i = 0; i < 4; ++i) {
+            grad[i] = vec3(0.0f);
+            for (int j = 0; j < 4; ++j) grad[i] += q[static_cast<std::size_t>(i * 4 + j)] * x[j];
+            C += 0.5f * glm::dot(grad[i], x[i]);
+        }
+        float denom = 0;
+        for (int i = 0; i < 4; ++i) denom += P.inv_mass[id[i]] * glm::dot(grad[i], grad[i]);
+        const float alpha = bending.compliance / h2;
+        if (denom + alpha < 1e-12f) return;  // flat already: no gradient
+        const float dl = (-C - alpha * bending_lambda_[c]) / (denom + alpha);
+        bending_lambda_[c] += dl;
+        for (int i = 0; i < 4; ++i) P.position[id[i]] += (P.inv_mass[id[i]] * dl) * grad[i];
+    };
+    const auto project_volume = [&](std::uint32_t c) {
+        const std::uint32_t* id = &volume.particles[4 * c];
+        const vec3 p1 = P.position[id[0]], p2 = P.position[id[1]], p3 = P.position[id[2]], p4 = P.position[id[3]];
+        const vec3 p21 = p2 - p1, p31 = p3 - p1, p41 = p4 - p1;
+        // Eqs. 11-14.
+        vec3 grad[4];
+        grad[1] = glm::cross(p31, p41) / 6.0f;
+        grad[2] = glm::cross(p41, p21) / 6.0f;
+        grad[3] = glm::cross(p21, p31) / 6.0f;
+        grad[0] = -(grad[1] + grad[2] + grad[3]);
+        const float C = glm::dot(glm::cross(p21, p31), p41) / 6.0f - volume.rest[c];  // eq. 5
+        float denom = 0;
+        for (int i = 0; i < 4; ++i) denom += P.inv_mass[id[i]] * glm::dot(grad[i], grad[i]);
+        const float alpha = volume.compliance / h2;
+        if (denom < degenerate * degenerate) {
+            skipped.fetch_add(1, std::memory_order_relaxed);
+            return;
+        }
+        const float dl = (-C - alpha * volume_lambda_[c]) / (denom + alpha);  // eq. 10 with masses and compliance
+        volume_lambda_[c] += dl;
+        for (int i = 0; i < 4; ++i) P.position[id[i]] += (P.inv_mass[id[i]] * dl) * grad[i];
+    };
+
+    for (int it = 0; it < settings.iterations; ++it) {
+        for (std::uint32_t k = 0; k + 1 < stretch.colour_start.size(); ++k)
+            for_colour(stretch.colour_start[k], stretch.colour_start[k + 1], solver, jobs, project_stretch);
+        for (std::uint32_t k = 0; k + 1 < bending.colour_start.size(); ++k)
+            for_colour(bending.colour_start[k], bending.colour_start[k + 1], solver, jobs, project_bending);
+        for (std::uint32_t k = 0; k + 1 < volume.colour_start.size(); ++k)
+            for_colour(volume.colour_start[k], volume.colour_start[k + 1], solver, jobs, project_volume);
+        // Collisions: per particle, independent.
+        if (!colliders.empty()) {
+            for (std::size_t i = 0; i < n; ++i) {
+                if (P.inv_mass[i] == 0.0f) continue;
+                vec3& x = P.position[i];
+                for (const Collider& c : colliders) {
+                    vec3 normal;
+                    float depth;
+                    if (c.kind == Collider::Kind::plane) {
+                        normal = c.b;
+                        depth = settings.collision_margin - glm::dot(x - c.a, normal);
+                    } else {
+                        vec3 centre = c.a;
+                        if (c.kind == Collider::Kind::capsule) {
+                            const vec3 ab = c.b - c.a;
+                            const float t = std::clamp(glm::dot(x - c.a, ab) / std::max(glm::dot(ab, ab), 1e-12f), 0.0f, 1.0f);
+                            centre = c.a + t * ab;
+                        }
+                        const vec3 d = x - centre;
+                        const float len = glm::length(d);
+                        normal = len > 1e-9f ? d / len : vec3(0, 1, 0);
+                        depth = c.radius + settings.collision_margin - len;
+                    }
+                    if (depth <= 0) continue;
+                    x += depth * normal;
+                    if (it + 1 == settings.iterations) {
+                        // Friction, once per substep: remove part of the tangential motion.
+                        const vec3 moved = x - P.previous[i];
+                        const vec3 tangential = moved - glm::dot(moved, normal) * normal;
+                        x -= c.friction * tangential;
+                    }
+                }
+            }
+        }
+    }
+    stats_.skipped_degenerate += skipped.load();
+    const float damping = std::clamp(1.0f - settings.damping * h, 0.0f, 1.0f);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (P.inv_mass[i] == 0.0f) {
+            P.velocity[i] = vec3(0.0f);
+            continue;
+        }
+        P.velocity[i] = (P.position[i] - P.previous[i]) / h * damping;
+    }
+}
+
+std::uint64_t PbdSystem::state_hash() const {
+    StateHasher h;
+    h.span(std::span<const vec3>(particles.position)).span(std::span<const vec3>(particles.velocity));
+    return h.digest();
+}
+
+}  // namespace cave

@@ -1,0 +1,303 @@
+// PBD against analytic results, conservation laws and the paper's physics claims; the
+// colour-parallel solver against the serial one, bit for bit; and abuse.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "cave/core/rng.hpp"
+#include "cave/physics/cloth.hpp"
+#include "cave/physics/pbd.hpp"
+
+using namespace cave;
+
+namespace {
+
+PbdSettings still() {
+    PbdSettings s;
+    s.gravity = vec3(0.0f);
+    return s;
+}
+
+// A block of (n+1)^3 particles, each cube split into 5 tetrahedra, with a stretch
+// constraint per tetrahedron edge (shared edges once).
+void add_block(PbdSystem& s, vec3 origin, float size, int n, float inv_mass) {
+    const auto first = static_cast<std::uint32_t>(s.particles.size());
+    const auto id = [&](int i, int j, int k) { return first + static_cast<std::uint32_t>((k * (n + 1) + j) * (n + 1) + i); };
+    for (int k = 0; k <= n; ++k)
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) s.particles.add(origin + size * vec3(i, j, k) / static_cast<float>(n), inv_mass);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+    const auto tet = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+        // Positive orientation.
+        const vec3 pa = s.particles.position[a], pb = s.particles.position[b], pc = s.particles.position[c], pd = s.particles.position[d];
+        if (glm::dot(glm::cross(pb - pa, pc - pa), pd - pa) < 0) std::swap(c, d);
+        s.add_tetrahedron(a, b, c, d);
+        const std::uint32_t v[4] = {a, b, c, d};
+        for (int x = 0; x < 4; ++x)
+            for (int y = x + 1; y < 4; ++y) edges.insert({std::min(v[x], v[y]), std::max(v[x], v[y])});
+    };
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const std::uint32_t c000 = id(i, j, k), c100 = id(i + 1, j, k), c010 = id(i, j + 1, k), c110 = id(i + 1, j + 1, k);
+                const std::uint32_t c001 = id(i, j, k + 1), c101 = id(i + 1, j, k + 1), c011 = id(i, j + 1, k + 1), c111 = id(i + 1, j + 1, k + 1);
+                if ((i + j + k) % 2 == 0) {
+                    tet(c000, c100, c010, c001);
+                    tet(c110, c100, c010, c111);
+                    tet(c101, c100, c001, c111);
+                    tet(c011, c010, c001, c111);
+                    tet(c100, c010, c001, c111);
+                } else {
+                    tet(c100, c000, c110, c101);
+                    tet(c010, c000, c110, c011);
+                    tet(c001, c000, c101, c011);
+                    tet(c111, c110, c101, c011);
+                    tet(c000, c110, c101, c011);
+                }
+            }
+    for (const auto& [a, b] : edges) s.add_stretch(a, b);
+}
+
+double total_volume(const PbdSystem& s) {
+    double v = 0;
+    for (std::size_t c = 0; c < s.volume.size(); ++c) {
+        const std::uint32_t* id = &s.volume.particles[4 * c];
+        const vec3 p1 = s.particles.position[id[0]];
+        v += static_cast<double>(glm::dot(glm::cross(s.particles.position[id[1]] - p1, s.particles.position[id[2]] - p1), s.particles.position[id[3]] - p1)) / 6.0;
+    }
+    return v;
+}
+
+float max_stretch_error(const PbdSystem& s) {
+    float worst = 0;
+    for (std::size_t c = 0; c < s.stretch.size(); ++c) {
+        const float len = glm::length(s.particles.position[s.stretch.particles[2 * c]] - s.particles.position[s.stretch.particles[2 * c + 1]]);
+        worst = std::max(worst, std::abs(len - s.stretch.rest[c]) / s.stretch.rest[c]);
+    }
+    return worst;
+}
+
+}  // namespace
+
+TEST(Pbd, OneStretchConstraintProjectsAsEquations3And4WeightedByInverseMass) {
+    PbdSystem s;
+    s.settings = still();
+    s.settings.iterations = 1;
+    s.particles.add(vec3(0, 0, 0), 1.0f);
+    s.particles.add(vec3(1, 0, 0), 3.0f);
+    s.add_stretch(0, 1);
+    s.stretch.rest[0] = 0.5f;  // pulled to half its length
+    s.finalize();
+    s.step(PbdSolver::serial);
+    // Correction 0.5 shared 1 : 3 by inverse mass: 0.125 for the first, 0.375 for the second.
+    EXPECT_NEAR(s.particles.position[0].x, 0.125f, 1e-6f);
+    EXPECT_NEAR(s.particles.position[1].x, 1.0f - 0.375f, 1e-6f);
+    EXPECT_NEAR(glm::length(s.particles.position[1] - s.particles.position[0]), 0.5f, 1e-6f);
+}
+
+TEST(Pbd, OneTetrahedronRecoversItsVolumeAlongTheGradients) {
+    PbdSystem s;
+    s.settings = still();
+    s.settings.iterations = 16;
+    s.particles.add(vec3(0, 0, 0), 1);
+    s.particles.add(vec3(1, 0, 0), 1);
+    s.particles.add(vec3(0, 1, 0), 1);
+    s.particles.add(vec3(0, 0, 1), 1);
+    s.add_tetrahedron(0, 1, 2, 3);
+    EXPECT_NEAR(s.volume.rest[0], 1.0f / 6.0f, 1e-7f);
+    s.volume.rest[0] = 0.25f;
+    s.finalize();
+    s.step(PbdSolver::serial);
+    // Gauss-Seidel on the one constraint converges; the centroid does not move (momentum);
+    // the apex moves along +z and symmetrically in x and y, as eq. 13 says.
+    EXPECT_NEAR(total_volume(s), 0.25, 1e-5);
+    vec3 centroid(0.0f);
+    for (const vec3& p : s.particles.position) centroid += p / 4.0f;
+    EXPECT_NEAR(glm::length(centroid - vec3(0.25f)), 0.0f, 1e-6f);
+    EXPECT_GT(s.particles.position[3].z, 1.0f);
+    EXPECT_NEAR(s.particles.position[3].x, s.particles.position[3].y, 1e-6f);
+}
+
+TEST(Pbd, LinearAndAngularMomentumAreConservedForEqualMasses) {
+    PbdSystem s;
+    s.settings = still();
+    ClothSpec spec;
+    spec.columns = spec.rows = 8;
+    add_cloth(s, spec);
+    add_block(s, vec3(2, 0, 0), 0.5f, 2, 64.0f);
+    for (auto& m : s.particles.inv_mass) m = 64.0f;
+    Pcg32 rng = Pcg32::from_seed(5);
+    // Random velocities (the constraints then fight them), positions at rest.
+    for (auto& v : s.particles.velocity) v = vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const auto momenta = [&] {
+        glm::dvec3 linear(0.0), angular(0.0);
+        for (std::size_t i = 0; i < s.particles.size(); ++i) {
+            const glm::dvec3 v(s.particles.velocity[i]), x(s.particles.position[i]);
+            linear += v;
+            angular += glm::cross(x, v);
+        }
+        return std::pair{linear, angular};
+    };
+    s.finalize();
+    s.step(PbdSolver::serial);  // velocities now consistent with the constraints
+    const auto [l0, a0] = momenta();
+    for (int k = 0; k < 20; ++k) s.step(PbdSolver::serial);
+    const auto [l1, a1] = momenta();
+    EXPECT_NEAR(glm::length(l1 - l0), 0.0, 1e-3 * std::max(1.0, glm::length(l0)));
+    EXPECT_NEAR(glm::length(a1 - a0), 0.0, 2e-3 * std::max(1.0, glm::length(a0)));
+}
+
+TEST(Colouring, ValidOnRandomMeshesAndSmallestLastUsesNoMoreColours) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+        Pcg32 rng = Pcg32::from_seed(seed);
+        const std::uint32_t particles = 500;
+        std::vector<std::uint32_t> edges;
+        for (int e = 0; e < 3000; ++e) {
+            const std::uint32_t a = rng.bounded(particles), b = rng.bounded(particles);
+            if (a == b) continue;
+            edges.push_back(a);
+            edges.push_back(b);
+        }
+        const Colouring first = colour_constraints(edges, 2, particles, ColouringOrder::input);
+        const Colouring sl = colour_constraints(edges, 2, particles, ColouringOrder::smallest_last);
+        EXPECT_TRUE(colouring_valid(edges, 2, first));
+        EXPECT_TRUE(colouring_valid(edges, 2, sl));
+        EXPECT_LE(sl.colours, first.colours + 1);
+    }
+    // A cloth's stretch constraints as the paper colours them (Table 1: 8 colours).
+    PbdSystem s;
+    ClothSpec spec;
+    spec.columns = 30;
+    spec.rows = 30;
+    add_cloth(s, spec);
+    const Colouring c = colour_constraints(s.stretch.particles, 2, static_cast<std::uint32_t>(s.particles.size()), ColouringOrder::smallest_last);
+    EXPECT_TRUE(colouring_valid(s.stretch.particles, 2, c));
+    EXPECT_LE(c.colours, 9u);
+    EXPECT_GE(c.colours, 6u);  // a vertex of degree 6 needs 6
+}
+
+TEST(Cloth, ThePapersCountsForA60By20Cloth) {
+    PbdSystem s;
+    ClothSpec spec;
+    spec.columns = 60;
+    spec.rows = 20;
+    const ClothRange r = add_cloth(s, spec);
+    EXPECT_EQ(r.particle_count, 1200u);
+    EXPECT_EQ(r.stretch, 13764u / 4);
+    EXPECT_EQ(r.bending, 13140u / 4);
+    PbdSystem t;
+    spec.columns = spec.rows = 30;
+    EXPECT_EQ(add_cloth(t, spec).stretch, 41296u / 16);
+}
+
+TEST(Pbd, ColourParallelEqualsSerialBitForBitAtAnyThreadCount) {
+    const auto run = [](PbdSolver solver, unsigned threads) {
+        PbdSystem s;
+        ClothSpec spec;
+        spec.columns = 40;
+        spec.rows = 30;
+        spec.u = vec3(2, 0, 0);
+        spec.v = vec3(0, 0, 1.5f);
+        spec.origin = vec3(-1, 1, -0.75f);
+        spec.pin_first_row = true;
+        add_cloth(s, spec);
+        add_block(s, vec3(-0.3f, 0.2f, -0.3f), 0.6f, 5, 50.0f);
+        s.colliders.push_back({Collider::Kind::plane, vec3(0, 0, 0), vec3(0, 1, 0)});
+        s.colliders.push_back({Collider::Kind::capsule, vec3(-1, 0.5f, 0), vec3(1, 0.5f, 0), 0.15f});
+        s.settings.wind = vec3(2, 0, 1);
+        s.settings.wind_drag = 0.5f;
+        s.finalize();
+        JobSystem jobs(threads);
+        for (int k = 0; k < 30; ++k) s.step(solver, &jobs);
+        return s.state_hash();
+    };
+    const std::uint64_t serial = run(PbdSolver::serial, 1);
+    EXPECT_EQ(run(PbdSolver::colour_parallel, 1), serial);
+    EXPECT_EQ(run(PbdSolver::colour_parallel, 2), serial);
+    EXPECT_EQ(run(PbdSolver::colour_parallel, 4), serial);
+}
+
+TEST(Pbd, AHangingClothSettlesWithin1PercentOfItsRestLengths) {
+    PbdSystem s;
+    ClothSpec spec;
+    spec.columns = spec.rows = 16;
+    spec.u = vec3(1, 0, 0);
+    spec.v = vec3(0, -1, 0);  // hanging straight down from its pinned first row
+    spec.origin = vec3(0, 2, 0);
+    spec.pin_first_row = true;
+    add_cloth(s, spec);
+    s.settings.damping = 2.0f;
+    s.settings.substeps = 2;  // 5 ms: what it takes a 16-row chain of stiff PBD edges
+    s.finalize();
+    for (int k = 0; k < 300; ++k) s.step(PbdSolver::serial);
+    EXPECT_LT(max_stretch_error(s), 0.01f);
+}
+
+TEST(Pbd, ASquashedTetrahedralBodyRecoversItsVolume) {
+    PbdSystem s;
+    add_block(s, vec3(0, 0.5f, 0), 0.5f, 4, 125.0f / 2.0f);
+    s.colliders.push_back({Collider::Kind::plane, vec3(0, 0, 0), vec3(0, 1, 0)});
+    s.finalize();
+    const double rest = total_volume(s);
+    for (auto& p : s.particles.position) p.y = 0.5f + (p.y - 0.5f) * 0.4f;  // squashed to 40 %
+    for (auto& p : s.particles.previous) p = vec3(0.0f);
+    EXPECT_LT(total_volume(s), 0.5 * rest);
+    s.settings.damping = 1.0f;
+    for (int k = 0; k < 100; ++k) s.step(PbdSolver::serial);
+    EXPECT_NEAR(total_volume(s) / rest, 1.0, 0.01);
+}
+
+TEST(Pbd, XpbdStiffnessDoesNotDependOnTheIterationCount) {
+    const auto sag = [](int iterations) {
+        PbdSystem s;
+        ClothSpec spec;
+        spec.columns = 12;
+        spec.rows = 12;
+        spec.u = vec3(1, 0, 0);
+        spec.v = vec3(0, -1, 0);
+        spec.origin = vec3(0, 2, 0);
+        spec.pin_first_row = true;
+        spec.bending = false;
+        add_cloth(s, spec);
+        s.stretch.compliance = 2e-2f;  // soft: it stretches visibly under its own weight
+        s.settings.iterations = iterations;
+        s.settings.damping = 3.0f;
+        s.finalize();
+        for (int k = 0; k < 400; ++k) s.step(PbdSolver::serial);
+        float lowest = 10;
+        for (const vec3& p : s.particles.position) lowest = std::min(lowest, p.y);
+        return 2.0f - lowest;
+    };
+    const float at4 = sag(4), at16 = sag(16);
+    EXPECT_GT(at16, 1.05f);  // longer than the 1 m cloth: the compliance shows
+    EXPECT_NEAR(at4 / at16, 1.0f, 0.05f);
+}
+
+TEST(Pbd, AbuseStaysFiniteAndBounded) {
+    PbdSystem s;
+    ClothSpec spec;
+    spec.columns = spec.rows = 10;
+    add_cloth(s, spec);
+    add_block(s, vec3(3, 0, 0), 0.5f, 2, 10.0f);
+    // Zero-length edges and coincident particles.
+    const std::uint32_t a = s.particles.add(vec3(5, 5, 5), 1.0f), b = s.particles.add(vec3(5, 5, 5), 1.0f);
+    s.add_stretch(a, b);
+    s.add_stretch(a, a);
+    s.finalize();
+    // Inverted tetrahedra: mirror the block through x.
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+        if (s.particles.position[i].x > 2.5f) s.particles.position[i].x = 6.0f - s.particles.position[i].x;
+    s.settings.dt = 0.1f;  // ten times the paper's step
+    s.particles.force[3] = vec3(0, 1e6f, 0);
+    s.particles.force[7] = vec3(std::numeric_limits<float>::quiet_NaN(), 0, 0);
+    for (int k = 0; k < 50; ++k) s.step(PbdSolver::serial);
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(s.particles.position[i].x) && std::isfinite(s.particles.position[i].y) &&
+                    std::isfinite(s.particles.position[i].z)) << i;
+        ASSERT_LE(glm::length(s.particles.velocity[i]), s.settings.max_speed * 1.5f) << i;
+    }
+    EXPECT_GT(s.stats().skipped_degenerate, 0u);
+    EXPECT_GT(s.stats().clamped_speed, 0u);
+}
