@@ -76,6 +76,8 @@ set_tests_properties(bench_render_smoke PROPERTIES LABELS bench)
 add_test(NAME bench_record_smoke COMMAND cave bench record --seconds 1 --runs 1 --no-sync
          --depth-frames ${CAVE_SHARED_DATA_DIR}/depth/skeltrack --out ${CMAKE_BINARY_DIR}/test-output/bench_record)
 set_tests_properties(bench_record_smoke PROPERTIES LABELS bench)
+add_test(NAME bench_pbd_smoke COMMAND cave bench pbd --frames 2)
+set_tests_properties(bench_pbd_smoke PROPERTIES LABELS bench)
 
 cave_test(test_physics
   SOURCES engine/physics/pbd_test.cpp

@@ -4,4 +4,6 @@ cave_module(physics
     src/colouring.cpp
     src/pbd.cpp
     src/cloth.cpp
+    src/voxel_body.cpp
+    src/paper_scenes.cpp
   PUBLIC_DEPS cave::core)

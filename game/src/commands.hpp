@@ -11,6 +11,7 @@ int cmd_scene_info(const std::vector<std::string>& args);
 int cmd_render(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_bench_record(const std::vector<std::string>& args);
+int cmd_bench_pbd(const std::vector<std::string>& args);
 int cmd_views(const std::vector<std::string>& args);
 int cmd_mirror_plan(const std::vector<std::string>& args);
 int cmd_record(const std::vector<std::string>& args);

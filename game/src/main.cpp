@@ -22,7 +22,7 @@ commands:
   record       record devices (or the simulated ones) into an MCAP file
   replay-info  streams, rates, gaps, metadata and damage of a recording
   scene-info   load a scene or glTF model and print its entity tree
-  bench        benchmarks: `cave bench render`, `cave bench record`
+  bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
 Set CAVE_LOG=debug|info|warn|error|off for more or less logging.

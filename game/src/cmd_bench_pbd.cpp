@@ -1,0 +1,123 @@
+// cave bench pbd: the paper's Table 1 -- its three scenes, 16 iterations at 10 ms, timed
+// per frame for the serial reference and the colour-parallel solver on 1 and 2 threads,
+// beside the paper's numbers (2012 laptop: i7 4 cores, GeForce 610M).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "cave/core/config.hpp"
+#include "cave/physics/paper_scenes.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+
+namespace cave {
+
+namespace {
+
+constexpr const char* bench_pbd_usage = R"(usage: cave bench pbd [options]
+
+Runs the three scenes of Fratarcangeli & Pellacini's Table 1 (generated to its counts) for
+--frames frames each and prints, per scene, the particles, constraints and colours per
+type (smallest-last; first-fit in input order beside it), and the mean and median ms per
+frame of the serial solver and the colour-parallel solver on 1 and 2 threads, with the
+paper's times and our speed-up over them.
+
+options:
+  --frames N     frames per solver and scene (default 500)
+  --scene N      only scene 0, 1 or 2
+  --json FILE    also write the results as JSON
+  -h, --help     this text
+)";
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+struct Timing {
+    double mean = 0, median = 0;
+};
+
+Timing time_frames(int scene, PbdSolver solver, unsigned threads, int frames) {
+    PbdSystem s = make_paper_scene(scene);
+    s.finalize();
+    JobSystem jobs(threads);
+    std::vector<double> ms;
+    ms.reserve(static_cast<std::size_t>(frames));
+    for (int f = 0; f < frames; ++f) {
+        const auto t = std::chrono::steady_clock::now();
+        s.step(solver, &jobs);
+        ms.push_back(ms_since(t));
+    }
+    Timing r;
+    for (double v : ms) r.mean += v / frames;
+    std::sort(ms.begin(), ms.end());
+    r.median = ms[ms.size() / 2];
+    return r;
+}
+
+}  // namespace
+
+int cmd_bench_pbd(const std::vector<std::string>& argv) {
+    const cli::Args args(argv, {{"frames", "scene", "json"}, {"help"}, 0});
+    if (args.flag("help")) {
+        std::cout << bench_pbd_usage;
+        return 0;
+    }
+    const int frames = static_cast<int>(args.integer_or("frames", 500, 1, 100000));
+    const int only = static_cast<int>(args.integer_or("scene", -1, 0, 2));
+    Json report = {{"scenes", Json::array()}};
+    std::printf("cave bench pbd: %d frames, dt 10 ms, 16 iterations (ms per frame: median / mean)\n", frames);
+    std::printf("%-7s %9s  %-26s %-22s %-15s %-15s %-15s %-22s %s\n", "scene", "particles", "constraints/colours (first-fit)",
+                "colouring ms", "serial", "cpu 1 thread", "cpu 2 threads", "paper cpu1/cpuN/gpu", "speed-up vs paper cpu1, cpuN");
+    for (int scene = 0; scene < 3; ++scene) {
+        if (only >= 0 && scene != only) continue;
+        PbdSystem s = make_paper_scene(scene);
+        PbdSystem first_fit = make_paper_scene(scene);
+        first_fit.finalize(ColouringOrder::input);
+        const auto t = std::chrono::steady_clock::now();
+        s.finalize(ColouringOrder::smallest_last);
+        const double colouring_ms = ms_since(t);
+        Json constraints = Json::object(), colours = Json::object(), colours_ff = Json::object();
+        std::string text;
+        const auto type = [&](const char* name, std::size_t n, std::uint32_t c, std::uint32_t ff) {
+            if (n == 0) return;
+            constraints[name] = n;
+            colours[name] = c;
+            colours_ff[name] = ff;
+            text += std::string(text.empty() ? "" : " ") + name[0] + ":" + std::to_string(n) + "/" + std::to_string(c) + "(" + std::to_string(ff) + ")";
+        };
+        type("stretch", s.stretch.size(), s.colours(s.stretch.colour_start), first_fit.colours(first_fit.stretch.colour_start));
+        type("bending", s.bending.size(), s.colours(s.bending.colour_start), first_fit.colours(first_fit.bending.colour_start));
+        type("tetrahedral", s.volume.size(), s.colours(s.volume.colour_start), first_fit.colours(first_fit.volume.colour_start));
+        const Timing serial = time_frames(scene, PbdSolver::serial, 1, frames);
+        const Timing cpu1 = time_frames(scene, PbdSolver::colour_parallel, 1, frames);
+        const Timing cpu2 = time_frames(scene, PbdSolver::colour_parallel, 2, frames);
+        const PaperTimes paper = paper_times(scene);
+        std::printf("scene%-2d %9zu  %-26s %-22.1f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.1f / %5.1f / %4.1f   %5.1fx, %5.1fx\n", scene,
+                    s.particles.size(), text.c_str(), colouring_ms, serial.median, serial.mean, cpu1.median, cpu1.mean, cpu2.median,
+                    cpu2.mean, paper.cpu_single, paper.cpu_multi, paper.gpu, paper.cpu_single / cpu1.median, paper.cpu_multi / cpu2.median);
+        report["scenes"].push_back({{"name", "scene" + std::to_string(scene)},
+                                    {"particles", s.particles.size()},
+                                    {"iterations", s.settings.iterations},
+                                    {"dt", s.settings.dt},
+                                    {"frames", frames},
+                                    {"constraints", constraints},
+                                    {"colours", colours},
+                                    {"colours_first_fit", colours_ff},
+                                    {"colouring_ms", colouring_ms},
+                                    {"median_ms", {{"serial", serial.median}, {"cpu_1", cpu1.median}, {"cpu_2", cpu2.median}, {"vulkan", nullptr}}},
+                                    {"mean_ms", {{"serial", serial.mean}, {"cpu_1", cpu1.mean}, {"cpu_2", cpu2.mean}, {"vulkan", nullptr}}},
+                                    {"paper_ms", {{"cpu_single", paper.cpu_single}, {"cpu_multi", paper.cpu_multi}, {"gpu", paper.gpu}}}});
+    }
+    std::printf("(vulkan: the compute solver is not built yet)\n");
+    if (auto file = args.value("json")) {
+        std::ofstream out(*file);
+        out << report.dump(2) << "\n";
+        if (!out) throw std::runtime_error(*file + ": cannot write");
+    }
+    return 0;
+}
+
+}  // namespace cave
