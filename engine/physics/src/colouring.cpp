@@ -21,22 +21,22 @@ Graph build_graph(std::span<const std::uint32_t> particles, std::uint32_t arity,
         for (std::uint32_t k = 0; k < arity; ++k) incidence[fill[particles[c * arity + k]]++] = static_cast<std::uint32_t>(c);
     Graph g;
     g.offsets.assign(n + 1, 0);
-    std::vector<std::uint32_t> scratch;
-    std::vector<std::vector<std::uint32_t>> rows(n);
+    g.neighbours.reserve(n * arity * 8);
+    // Rows are appended in constraint order, so CSR comes out directly; a stamp per
+    // constraint removes duplicates without sorting.
+    std::vector<std::uint32_t> stamp(n, ~0u);
     for (std::size_t c = 0; c < n; ++c) {
-        scratch.clear();
         for (std::uint32_t k = 0; k < arity; ++k) {
             const std::uint32_t p = particles[c * arity + k];
-            for (std::uint32_t i = inc_offsets[p]; i < inc_offsets[p + 1]; ++i)
-                if (incidence[i] != c) scratch.push_back(incidence[i]);
+            for (std::uint32_t i = inc_offsets[p]; i < inc_offsets[p + 1]; ++i) {
+                const std::uint32_t other = incidence[i];
+                if (other == c || stamp[other] == c) continue;
+                stamp[other] = static_cast<std::uint32_t>(c);
+                g.neighbours.push_back(other);
+            }
         }
-        std::sort(scratch.begin(), scratch.end());
-        scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
-        g.offsets[c + 1] = g.offsets[c] + static_cast<std::uint32_t>(scratch.size());
-        rows[c] = scratch;
+        g.offsets[c + 1] = static_cast<std::uint32_t>(g.neighbours.size());
     }
-    g.neighbours.reserve(g.offsets[n]);
-    for (const auto& r : rows) g.neighbours.insert(g.neighbours.end(), r.begin(), r.end());
     return g;
 }
 
