@@ -23,6 +23,15 @@ struct JobSystem::Batch {
     std::exception_ptr error;  // guarded by JobSystem::mutex_
 };
 
+struct JobSystem::Team {
+    Team(FunctionRef<void(unsigned, unsigned)> f, unsigned n) : fn(f), count(n) {}
+    FunctionRef<void(unsigned, unsigned)> fn;
+    unsigned count;
+    std::atomic<unsigned> next_index{1};  // 0 is the caller's
+    int workers_inside = 0;               // guarded by JobSystem::mutex_
+    std::exception_ptr error;             // guarded by JobSystem::mutex_
+};
+
 JobSystem::JobSystem(unsigned threads) {
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     workers_.reserve(threads - 1);
@@ -64,6 +73,22 @@ void JobSystem::worker_main() {
         work_ready_.wait(lock, [&] { return stopping_ || generation_ != seen; });
         if (stopping_) return;
         seen = generation_;
+        if (Team* team = team_) {
+            ++team->workers_inside;
+            lock.unlock();
+            const unsigned index = team->next_index.fetch_add(1, std::memory_order_relaxed);
+            ++t_chunk_depth;
+            try {
+                if (index < team->count) team->fn(index, team->count);
+            } catch (...) {
+                std::lock_guard error_lock(mutex_);
+                if (!team->error) team->error = std::current_exception();
+            }
+            --t_chunk_depth;
+            lock.lock();
+            if (--team->workers_inside == 0) work_done_.notify_all();
+            continue;
+        }
         Batch* batch = current_;
         if (batch == nullptr) continue;
         ++batch->workers_inside;
@@ -111,6 +136,44 @@ void JobSystem::parallel_for(std::size_t begin, std::size_t end, std::size_t gra
         work_done_.wait(lock, [&] { return batch.workers_inside == 0; });
         current_ = nullptr;
         error = batch.error;
+    }
+    if (error) std::rethrow_exception(error);
+}
+
+void JobSystem::run_team(FunctionRef<void(unsigned, unsigned)> fn) {
+    if (workers_.empty() || t_chunk_depth > 0) {
+        ++t_chunk_depth;
+        try {
+            fn(0, 1);
+        } catch (...) {
+            --t_chunk_depth;
+            throw;
+        }
+        --t_chunk_depth;
+        return;
+    }
+    std::lock_guard submit(submit_mutex_);
+    Team team(fn, thread_count());
+    {
+        std::lock_guard lock(mutex_);
+        team_ = &team;
+        ++generation_;
+    }
+    work_ready_.notify_all();
+    std::exception_ptr error;
+    ++t_chunk_depth;
+    try {
+        fn(0, team.count);
+    } catch (...) {
+        error = std::current_exception();
+    }
+    --t_chunk_depth;
+    {
+        std::unique_lock lock(mutex_);
+        // Every worker takes an index (each exactly one: a worker runs once per generation).
+        work_done_.wait(lock, [&] { return team.next_index.load() >= team.count && team.workers_inside == 0; });
+        team_ = nullptr;
+        if (!error) error = team.error;
     }
     if (error) std::rethrow_exception(error);
 }

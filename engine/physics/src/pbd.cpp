@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 #include "cave/core/hash.hpp"
 
@@ -102,19 +103,6 @@ void PbdSystem::finalize(ColouringOrder order) {
     finalized_ = true;
 }
 
-template <class Fn>
-void PbdSystem::for_colour(std::uint32_t begin, std::uint32_t end, PbdSolver solver, JobSystem* jobs, Fn&& fn) {
-    if (solver == PbdSolver::serial || !jobs || jobs->thread_count() == 1 || end - begin < 512) {
-        for (std::uint32_t i = begin; i < end; ++i) fn(i);
-        return;
-    }
-    // Fixed chunk boundaries; the constraints of a colour are independent, so any split
-    // gives the same bits.
-    jobs->parallel_for(begin, end, 256, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) fn(static_cast<std::uint32_t>(i));
-    });
-}
-
 void PbdSystem::step(PbdSolver solver, JobSystem* jobs) {
     if (!finalized_) finalize();
     const int substeps = std::max(1, settings.substeps);
@@ -122,11 +110,10 @@ void PbdSystem::step(PbdSolver solver, JobSystem* jobs) {
     for (int s = 0; s < substeps; ++s) substep(h, solver, jobs);
 }
 
-void PbdSystem::substep(float h, PbdSolver solver, JobSystem* jobs) {
+void PbdSystem::integrate(float h) {
     Particles& P = particles;
-    const std::size_t n = P.size();
     std::uint64_t clamped = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < P.size(); ++i) {
         P.previous[i] = P.position[i];
         if (P.inv_mass[i] == 0.0f) continue;
         vec3 v = P.velocity[i] + h * (settings.gravity + P.force[i] * P.inv_mass[i] + settings.wind_drag * (settings.wind - P.velocity[i]));
@@ -142,120 +129,180 @@ void PbdSystem::substep(float h, PbdSolver solver, JobSystem* jobs) {
     std::fill(stretch_lambda_.begin(), stretch_lambda_.end(), 0.0f);
     std::fill(bending_lambda_.begin(), bending_lambda_.end(), 0.0f);
     std::fill(volume_lambda_.begin(), volume_lambda_.end(), 0.0f);
-    const float h2 = h * h;
-    std::atomic<std::uint64_t> skipped{0};
+}
 
-    const auto project_stretch = [&](std::uint32_t c) {
-        const std::uint32_t a = stretch.particles[2 * c], b = stretch.particles[2 * c + 1];
-        const float wa = P.inv_mass[a], wb = P.inv_mass[b], w = wa + wb;
-        if (w == 0.0f) return;
-        const vec3 d = P.position[a] - P.position[b];
-        const float len = glm::length(d);
-        if (len < degenerate) {
-            skipped.fetch_add(1, std::memory_order_relaxed);
-            return;
-        }
-        const vec3 n_ab = d / len;
-        const float C = len - stretch.rest[c];
-        const float alpha = stretch.compliance / h2;
-        const float dl = (-C - alpha * stretch_lambda_[c]) / (w + alpha);
-        stretch_lambda_[c] += dl;
-        P.position[a] += (wa * dl) * n_ab;
-        P.position[b] -= (wb * dl) * n_ab;
-    };
-    const auto project_bending = [&](std::uint32_t c) {
-        const std::uint32_t* id = &bending.particles[4 * c];
-        const std::array<float, 16>& q = bending.q[c];
-        vec3 x[4], grad[4];
-        for (int i = 0; i < 4; ++i) x[i] = P.position[id[i]];
-        float C = 0;
-        for (int i = 0; i < 4; ++i) {
-            grad[i] = vec3(0.0f);
-            for (int j = 0; j < 4; ++j) grad[i] += q[static_cast<std::size_t>(i * 4 + j)] * x[j];
-            C += 0.5f * glm::dot(grad[i], x[i]);
-        }
-        float denom = 0;
-        for (int i = 0; i < 4; ++i) denom += P.inv_mass[id[i]] * glm::dot(grad[i], grad[i]);
-        const float alpha = bending.compliance / h2;
-        if (denom + alpha < 1e-12f) return;  // flat already: no gradient
-        const float dl = (-C - alpha * bending_lambda_[c]) / (denom + alpha);
-        bending_lambda_[c] += dl;
-        for (int i = 0; i < 4; ++i) P.position[id[i]] += (P.inv_mass[id[i]] * dl) * grad[i];
-    };
-    const auto project_volume = [&](std::uint32_t c) {
-        const std::uint32_t* id = &volume.particles[4 * c];
-        const vec3 p1 = P.position[id[0]], p2 = P.position[id[1]], p3 = P.position[id[2]], p4 = P.position[id[3]];
-        const vec3 p21 = p2 - p1, p31 = p3 - p1, p41 = p4 - p1;
-        // Eqs. 11-14.
-        vec3 grad[4];
-        grad[1] = glm::cross(p31, p41) / 6.0f;
-        grad[2] = glm::cross(p41, p21) / 6.0f;
-        grad[3] = glm::cross(p21, p31) / 6.0f;
-        grad[0] = -(grad[1] + grad[2] + grad[3]);
-        const float C = glm::dot(glm::cross(p21, p31), p41) / 6.0f - volume.rest[c];  // eq. 5
-        float denom = 0;
-        for (int i = 0; i < 4; ++i) denom += P.inv_mass[id[i]] * glm::dot(grad[i], grad[i]);
-        const float alpha = volume.compliance / h2;
-        if (denom < degenerate * degenerate) {
-            skipped.fetch_add(1, std::memory_order_relaxed);
-            return;
-        }
-        const float dl = (-C - alpha * volume_lambda_[c]) / (denom + alpha);  // eq. 10 with masses and compliance
-        volume_lambda_[c] += dl;
-        for (int i = 0; i < 4; ++i) P.position[id[i]] += (P.inv_mass[id[i]] * dl) * grad[i];
-    };
+void PbdSystem::project_stretch(std::uint32_t c, float alpha) {
+    Particles& P = particles;
+    const std::uint32_t a = stretch.particles[2 * c], b = stretch.particles[2 * c + 1];
+    const float wa = P.inv_mass[a], wb = P.inv_mass[b], w = wa + wb;
+    if (w == 0.0f) return;
+    const vec3 d = P.position[a] - P.position[b];
+    const float len = glm::length(d);
+    if (len < degenerate) {
+        skipped_->fetch_add(1, std::memory_order_relaxed);
+        return;
+    }
+    const vec3 n_ab = d / len;
+    const float C = len - stretch.rest[c];
+    const float dl = (-C - alpha * stretch_lambda_[c]) / (w + alpha);
+    stretch_lambda_[c] += dl;
+    P.position[a] += (wa * dl) * n_ab;
+    P.position[b] -= (wb * dl) * n_ab;
+}
 
-    for (int it = 0; it < settings.iterations; ++it) {
-        for (std::uint32_t k = 0; k + 1 < stretch.colour_start.size(); ++k)
-            for_colour(stretch.colour_start[k], stretch.colour_start[k + 1], solver, jobs, project_stretch);
-        for (std::uint32_t k = 0; k + 1 < bending.colour_start.size(); ++k)
-            for_colour(bending.colour_start[k], bending.colour_start[k + 1], solver, jobs, project_bending);
-        for (std::uint32_t k = 0; k + 1 < volume.colour_start.size(); ++k)
-            for_colour(volume.colour_start[k], volume.colour_start[k + 1], solver, jobs, project_volume);
-        // Collisions: per particle, independent.
-        if (!colliders.empty()) {
-            for (std::size_t i = 0; i < n; ++i) {
-                if (P.inv_mass[i] == 0.0f) continue;
-                vec3& x = P.position[i];
-                for (const Collider& c : colliders) {
-                    vec3 normal;
-                    float depth;
-                    if (c.kind == Collider::Kind::plane) {
-                        normal = c.b;
-                        depth = settings.collision_margin - glm::dot(x - c.a, normal);
-                    } else {
-                        vec3 centre = c.a;
-                        if (c.kind == Collider::Kind::capsule) {
-                            const vec3 ab = c.b - c.a;
-                            const float t = std::clamp(glm::dot(x - c.a, ab) / std::max(glm::dot(ab, ab), 1e-12f), 0.0f, 1.0f);
-                            centre = c.a + t * ab;
-                        }
-                        const vec3 d = x - centre;
-                        const float len = glm::length(d);
-                        normal = len > 1e-9f ? d / len : vec3(0, 1, 0);
-                        depth = c.radius + settings.collision_margin - len;
-                    }
-                    if (depth <= 0) continue;
-                    x += depth * normal;
-                    if (it + 1 == settings.iterations) {
-                        // Friction, once per substep: remove part of the tangential motion.
-                        const vec3 moved = x - P.previous[i];
-                        const vec3 tangential = moved - glm::dot(moved, normal) * normal;
-                        x -= c.friction * tangential;
-                    }
-                }
+void PbdSystem::project_bending(std::uint32_t c, float alpha) {
+    Particles& P = particles;
+    const std::uint32_t* id = &bending.particles[4 * c];
+    const std::array<float, 16>& q = bending.q[c];
+    vec3 x[4], grad[4];
+    for (int i = 0; i < 4; ++i) x[i] = P.position[id[i]];
+    float C = 0;
+    for (int i = 0; i < 4; ++i) {
+        grad[i] = vec3(0.0f);
+        for (int j = 0; j < 4; ++j) grad[i] += q[static_cast<std::size_t>(i * 4 + j)] * x[j];
+        C += 0.5f * glm::dot(grad[i], x[i]);
+    }
+    float denom = 0;
+    for (int i = 0; i < 4; ++i) denom += P.inv_mass[id[i]] * glm::dot(grad[i], grad[i]);
+    if (denom + alpha < 1e-12f) return;  // flat already: no gradient
+    const float dl = (-C - alpha * bending_lambda_[c]) / (denom + alpha);
+    bending_lambda_[c] += dl;
+    for (int i = 0; i < 4; ++i) P.position[id[i]] += (P.inv_mass[id[i]] * dl) * grad[i];
+}
+
+void PbdSystem::project_volume(std::uint32_t c, float alpha) {
+    Particles& P = particles;
+    const std::uint32_t* id = &volume.particles[4 * c];
+    const vec3 p1 = P.position[id[0]], p2 = P.position[id[1]], p3 = P.position[id[2]], p4 = P.position[id[3]];
+    const vec3 p21 = p2 - p1, p31 = p3 - p1, p41 = p4 - p1;
+    // Eqs. 11-14.
+    vec3 grad[4];
+    grad[1] = glm::cross(p31, p41) / 6.0f;
+    grad[2] = glm::cross(p41, p21) / 6.0f;
+    grad[3] = glm::cross(p21, p31) / 6.0f;
+    grad[0] = -(grad[1] + grad[2] + grad[3]);
+    const float C = glm::dot(glm::cross(p21, p31), p41) / 6.0f - volume.rest[c];  // eq. 5
+    float denom = 0;
+    for (int i = 0; i < 4; ++i) denom += P.inv_mass[id[i]] * glm::dot(grad[i], grad[i]);
+    if (denom < degenerate * degenerate) {
+        skipped_->fetch_add(1, std::memory_order_relaxed);
+        return;
+    }
+    const float dl = (-C - alpha * volume_lambda_[c]) / (denom + alpha);  // eq. 10 with masses and compliance
+    volume_lambda_[c] += dl;
+    for (int i = 0; i < 4; ++i) P.position[id[i]] += (P.inv_mass[id[i]] * dl) * grad[i];
+}
+
+void PbdSystem::collide(std::uint32_t i, bool last_iteration) {
+    Particles& P = particles;
+    if (P.inv_mass[i] == 0.0f) return;
+    vec3& x = P.position[i];
+    for (const Collider& c : colliders) {
+        vec3 normal;
+        float depth;
+        if (c.kind == Collider::Kind::plane) {
+            normal = c.b;
+            depth = settings.collision_margin - glm::dot(x - c.a, normal);
+        } else {
+            vec3 centre = c.a;
+            if (c.kind == Collider::Kind::capsule) {
+                const vec3 ab = c.b - c.a;
+                const float t = std::clamp(glm::dot(x - c.a, ab) / std::max(glm::dot(ab, ab), 1e-12f), 0.0f, 1.0f);
+                centre = c.a + t * ab;
             }
+            const vec3 d = x - centre;
+            const float len = glm::length(d);
+            normal = len > 1e-9f ? d / len : vec3(0, 1, 0);
+            depth = c.radius + settings.collision_margin - len;
+        }
+        if (depth <= 0) continue;
+        x += depth * normal;
+        if (last_iteration) {
+            // Friction, once per substep: remove part of the tangential motion.
+            const vec3 moved = x - P.previous[i];
+            const vec3 tangential = moved - glm::dot(moved, normal) * normal;
+            x -= c.friction * tangential;
         }
     }
-    stats_.skipped_degenerate += skipped.load();
+}
+
+void PbdSystem::solve_iterations(float h, unsigned, unsigned threads) {
+    const float h2 = h * h;
+    const float a_stretch = stretch.compliance / h2, a_bending = bending.compliance / h2, a_volume = volume.compliance / h2;
+    const auto n = static_cast<std::uint32_t>(particles.size());
+    std::size_t phase = 0;
+    // Runs [begin, end) of one phase: all of it alone, or the chunks this thread claims,
+    // then waits until the phase is complete.
+    const auto run = [&](std::uint32_t begin, std::uint32_t end, auto&& fn) {
+        if (threads == 1) {
+            for (std::uint32_t i = begin; i < end; ++i) fn(i);
+            return;
+        }
+        constexpr std::uint32_t grain = 128;
+        Phase& ph = phases_[phase++];
+        const std::uint32_t size = end - begin;
+        for (;;) {
+            const std::uint32_t first = ph.claimed.fetch_add(grain, std::memory_order_relaxed);
+            if (first >= size) break;
+            const std::uint32_t last = std::min(size, first + grain);
+            for (std::uint32_t i = begin + first; i < begin + last; ++i) fn(i);
+            ph.done.fetch_add(last - first, std::memory_order_release);
+        }
+        // Spin briefly (the other thread is usually a few constraints behind), then yield
+        // the core, which is what lets a thread that was kept off it catch up.
+        for (int spin = 0; ph.done.load(std::memory_order_acquire) < size; ++spin) {
+            if (spin > 256) std::this_thread::yield();
+        }
+    };
+    for (int it = 0; it < settings.iterations; ++it) {
+        for (std::uint32_t k = 0; k + 1 < stretch.colour_start.size(); ++k)
+            run(stretch.colour_start[k], stretch.colour_start[k + 1], [&](std::uint32_t c) { project_stretch(c, a_stretch); });
+        for (std::uint32_t k = 0; k + 1 < bending.colour_start.size(); ++k)
+            run(bending.colour_start[k], bending.colour_start[k + 1], [&](std::uint32_t c) { project_bending(c, a_bending); });
+        for (std::uint32_t k = 0; k + 1 < volume.colour_start.size(); ++k)
+            run(volume.colour_start[k], volume.colour_start[k + 1], [&](std::uint32_t c) { project_volume(c, a_volume); });
+        if (!colliders.empty()) {
+            const bool last = it + 1 == settings.iterations;
+            run(0, n, [&](std::uint32_t i) { collide(i, last); });
+        }
+    }
+}
+
+void PbdSystem::finish_substep(float h) {
+    Particles& P = particles;
     const float damping = std::clamp(1.0f - settings.damping * h, 0.0f, 1.0f);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < P.size(); ++i) {
         if (P.inv_mass[i] == 0.0f) {
             P.velocity[i] = vec3(0.0f);
             continue;
         }
         P.velocity[i] = (P.position[i] - P.previous[i]) / h * damping;
     }
+    stats_.skipped_degenerate += skipped_->exchange(0);
+}
+
+void PbdSystem::substep(float h, PbdSolver solver, JobSystem* jobs) {
+    integrate(h);
+    const unsigned threads = solver == PbdSolver::colour_parallel && jobs ? jobs->thread_count() : 1;
+    if (threads == 1) {
+        solve_iterations(h, 0, 1);
+    } else {
+        const std::size_t colours_per_iteration = (stretch.colour_start.empty() ? 0 : stretch.colour_start.size() - 1) +
+                                                  (bending.colour_start.empty() ? 0 : bending.colour_start.size() - 1) +
+                                                  (volume.colour_start.empty() ? 0 : volume.colour_start.size() - 1) +
+                                                  (colliders.empty() ? 0 : 1);
+        const std::size_t phases = colours_per_iteration * static_cast<std::size_t>(std::max(settings.iterations, 0));
+        if (phases > phase_count_) {
+            phases_ = std::make_unique<Phase[]>(phases);
+            phase_count_ = phases;
+        }
+        for (std::size_t p = 0; p < phases; ++p) {
+            phases_[p].claimed.store(0, std::memory_order_relaxed);
+            phases_[p].done.store(0, std::memory_order_relaxed);
+        }
+        jobs->run_team([&](unsigned thread, unsigned count) { solve_iterations(h, thread, count); });
+    }
+    finish_substep(h);
 }
 
 std::uint64_t PbdSystem::state_hash() const {

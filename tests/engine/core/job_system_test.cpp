@@ -114,3 +114,26 @@ TEST(JobSystem, CallsFromSeveralOutsideThreadsAreSerialised) {
 }
 
 }  // namespace cave
+
+TEST(JobSystem, RunTeamGivesEveryThreadOneDistinctIndexAtOnce) {
+    for (unsigned threads : {1u, 2u, 4u}) {
+        cave::JobSystem jobs(threads);
+        std::vector<std::atomic<int>> seen(threads);
+        std::atomic<unsigned> arrived{0};
+        jobs.run_team([&](unsigned index, unsigned count) {
+            ASSERT_EQ(count, threads);
+            seen[index].fetch_add(1);
+            // All members run at the same time: each waits for the others to arrive.
+            arrived.fetch_add(1);
+            while (arrived.load() < count) std::this_thread::yield();
+        });
+        for (auto& s : seen) EXPECT_EQ(s.load(), 1);
+        // Nested inside a parallel_for chunk: inline, as a team of one.
+        jobs.parallel_for(0, 1, 1, [&](std::size_t, std::size_t) {
+            jobs.run_team([&](unsigned index, unsigned count) {
+                EXPECT_EQ(index, 0u);
+                EXPECT_EQ(count, 1u);
+            });
+        });
+    }
+}

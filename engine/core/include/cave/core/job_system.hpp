@@ -35,8 +35,16 @@ public:
     void parallel_for(std::size_t begin, std::size_t end, std::size_t grain,
                       FunctionRef<void(std::size_t, std::size_t)> fn);
 
+    // Runs fn(index, count) once on each of `count` = thread_count() threads at the same
+    // time (the caller is index 0), for work that synchronises inside with a barrier (one
+    // hand-off for a whole solver iteration instead of one per parallel_for). Nested or
+    // single-threaded: fn(0, 1) inline. The result must not depend on which thread got
+    // which index.
+    void run_team(FunctionRef<void(unsigned, unsigned)> fn);
+
 private:
     struct Batch;
+    struct Team;
     void worker_main();
     void run_chunks(Batch& batch);
 
@@ -46,6 +54,7 @@ private:
     std::condition_variable work_ready_;
     std::condition_variable work_done_;
     Batch* current_ = nullptr;
+    Team* team_ = nullptr;
     unsigned long long generation_ = 0;
     bool stopping_ = false;
 };

@@ -11,7 +11,9 @@
 // damped. Compliance (XPBD, m/N for stretch) makes stiffness independent of the iteration
 // count and the step; 0 is the paper's infinitely stiff PBD.
 #include <array>
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -114,9 +116,28 @@ public:
 
 private:
     void substep(float h, PbdSolver solver, JobSystem* jobs);
-    template <class Fn>
-    void for_colour(std::uint32_t begin, std::uint32_t end, PbdSolver solver, JobSystem* jobs, Fn&& fn);
+    void integrate(float h);
+    void finish_substep(float h);
+    // Every iteration, colour by colour, then the collisions: by one thread, or by a team
+    // sharing each phase's range in chunks claimed from an atomic cursor. A phase may start
+    // once every chunk of the one before is done -- not once every thread has arrived, so a
+    // thread that another process keeps off its core holds up at most the chunk it holds.
+    // A colour's constraints are independent, so any split gives the same bits.
+    void solve_iterations(float h, unsigned thread, unsigned threads);
+    void project_stretch(std::uint32_t c, float alpha);
+    void project_bending(std::uint32_t c, float alpha);
+    void project_volume(std::uint32_t c, float alpha);
+    void collide(std::uint32_t i, bool last_iteration);
     std::vector<float> stretch_lambda_, bending_lambda_, volume_lambda_;
+    // Parallel solve: per phase (iteration x (colours + collisions)) a claim cursor and a
+    // done count; allocated when the phase count grows, not per frame.
+    struct Phase {
+        alignas(64) std::atomic<std::uint32_t> claimed{0};
+        alignas(64) std::atomic<std::uint32_t> done{0};
+    };
+    std::unique_ptr<Phase[]> phases_;
+    std::size_t phase_count_ = 0;
+    std::unique_ptr<std::atomic<std::uint64_t>> skipped_ = std::make_unique<std::atomic<std::uint64_t>>(0);  // (boxed: keeps the system movable)
     PbdStats stats_;
     bool finalized_ = false;
 };
