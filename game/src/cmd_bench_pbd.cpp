@@ -1,7 +1,12 @@
 // cave bench pbd: the paper's Table 1 -- its three scenes, 16 iterations at 10 ms, timed
 // per frame for the serial reference and the colour-parallel solver on 1 and 2 threads,
 // beside the paper's numbers (2012 laptop: i7 4 cores, GeForce 610M).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <optional>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -27,6 +32,8 @@ paper's times and our speed-up over them.
 options:
   --frames N     frames per solver and scene (default 500)
   --scene N      only scene 0, 1 or 2
+  --busy-core    also time the 2-thread solver while another process spins on one core
+                 (the issue's graceful-degradation check: scene 1 within 3x of idle)
   --json FILE    also write the results as JSON
   -h, --help     this text
 )";
@@ -60,7 +67,7 @@ Timing time_frames(int scene, PbdSolver solver, unsigned threads, int frames) {
 }  // namespace
 
 int cmd_bench_pbd(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"frames", "scene", "json"}, {"help"}, 0});
+    const cli::Args args(argv, {{"frames", "scene", "json"}, {"help", "busy-core"}, 0});
     if (args.flag("help")) {
         std::cout << bench_pbd_usage;
         return 0;
@@ -94,10 +101,25 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
         const Timing serial = time_frames(scene, PbdSolver::serial, 1, frames);
         const Timing cpu1 = time_frames(scene, PbdSolver::colour_parallel, 1, frames);
         const Timing cpu2 = time_frames(scene, PbdSolver::colour_parallel, 2, frames);
+        std::optional<Timing> busy;
+        if (args.flag("busy-core")) {
+            // A competing process: one busy loop, as a compile or a browser would be.
+            const pid_t child = fork();
+            if (child == 0) {
+                volatile unsigned long k = 0;
+                for (;;) k += 1;
+            }
+            busy = time_frames(scene, PbdSolver::colour_parallel, 2, frames);
+            kill(child, SIGKILL);
+            waitpid(child, nullptr, 0);
+        }
         const PaperTimes paper = paper_times(scene);
         std::printf("scene%-2d %9zu  %-26s %-22.1f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.1f / %5.1f / %4.1f   %5.1fx, %5.1fx\n", scene,
                     s.particles.size(), text.c_str(), colouring_ms, serial.median, serial.mean, cpu1.median, cpu1.mean, cpu2.median,
                     cpu2.mean, paper.cpu_single, paper.cpu_multi, paper.gpu, paper.cpu_single / cpu1.median, paper.cpu_multi / cpu2.median);
+        if (busy)
+            std::printf("        with a busy process on one core: cpu 2 threads %.2f / %.2f ms (%.1fx its idle median)\n", busy->median, busy->mean,
+                        busy->median / cpu2.median);
         report["scenes"].push_back({{"name", "scene" + std::to_string(scene)},
                                     {"particles", s.particles.size()},
                                     {"iterations", s.settings.iterations},
@@ -107,7 +129,8 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
                                     {"colours", colours},
                                     {"colours_first_fit", colours_ff},
                                     {"colouring_ms", colouring_ms},
-                                    {"median_ms", {{"serial", serial.median}, {"cpu_1", cpu1.median}, {"cpu_2", cpu2.median}, {"vulkan", nullptr}}},
+                                    {"median_ms", {{"serial", serial.median}, {"cpu_1", cpu1.median}, {"cpu_2", cpu2.median}, {"vulkan", nullptr},
+                                                   {"cpu_2_busy_core", busy ? Json(busy->median) : Json(nullptr)}}},
                                     {"mean_ms", {{"serial", serial.mean}, {"cpu_1", cpu1.mean}, {"cpu_2", cpu2.mean}, {"vulkan", nullptr}}},
                                     {"paper_ms", {{"cpu_single", paper.cpu_single}, {"cpu_multi", paper.cpu_multi}, {"gpu", paper.gpu}}}});
     }
