@@ -107,7 +107,9 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
             const pid_t child = fork();
             if (child == 0) {
                 volatile unsigned long k = 0;
-                for (;;) k += 1;
+                for (;;) {
+                    k = k + 1;  // a volatile store per turn: the loop cannot be optimised away
+                }
             }
             busy = time_frames(scene, PbdSolver::colour_parallel, 2, frames);
             kill(child, SIGKILL);
