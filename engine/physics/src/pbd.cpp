@@ -211,9 +211,11 @@ void PbdSystem::collide(std::uint32_t i, bool last_iteration) {
                 centre = c.a + t * ab;
             }
             const vec3 d = x - centre;
+            const float reach = c.radius + settings.collision_margin;
+            if (glm::dot(d, d) >= reach * reach) continue;  // outside: no square root needed
             const float len = glm::length(d);
             normal = len > 1e-9f ? d / len : vec3(0, 1, 0);
-            depth = c.radius + settings.collision_margin - len;
+            depth = reach - len;
         }
         if (depth <= 0) continue;
         x += depth * normal;
@@ -238,9 +240,11 @@ void PbdSystem::solve_iterations(float h, unsigned, unsigned threads) {
             for (std::uint32_t i = begin; i < end; ++i) fn(i);
             return;
         }
-        constexpr std::uint32_t grain = 128;
         Phase& ph = phases_[phase++];
         const std::uint32_t size = end - begin;
+        // Chunks big enough that two threads rarely write particles on one cache line,
+        // small enough (8 per thread) to balance a thread that falls behind.
+        const std::uint32_t grain = std::max(128u, size / (threads * 8u));
         for (;;) {
             const std::uint32_t first = ph.claimed.fetch_add(grain, std::memory_order_relaxed);
             if (first >= size) break;
