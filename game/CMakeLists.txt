@@ -15,6 +15,7 @@ add_library(cave_game STATIC
   src/cmd_replay_info.cpp
   src/recording_info.cpp
   src/session_input.cpp
+  src/soft_body_mesh.cpp
   src/mirror_plan.cpp
   src/svg_chart.cpp
   src/display_views.cpp

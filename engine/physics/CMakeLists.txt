@@ -6,4 +6,5 @@ cave_module(physics
     src/cloth.cpp
     src/voxel_body.cpp
     src/paper_scenes.cpp
-  PUBLIC_DEPS cave::core)
+    src/soft_body.cpp
+  PUBLIC_DEPS cave::core cave::ecs)

@@ -9,6 +9,7 @@
 #include "display_views.hpp"
 #include "cave/render/window.hpp"
 #include "cave/glfw_input/glfw_devices.hpp"
+#include "soft_body_mesh.hpp"
 #include "cave/scene/scene_systems.hpp"
 #include "cave/scene/transform.hpp"
 #include "cave/core/hash.hpp"
@@ -61,6 +62,31 @@ DemoSession::DemoSession(SessionConfig config)
     world_.set_resource_ref(jobs_);
     add_scene_systems(schedule_, assets_);
     scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
+    if (config_.banner) {
+        // A banner on a pole by the crates, in a breeze: the PBD cloth as the engine runs
+        // it (its own system in the fixed step, drawn as a dynamic mesh).
+        ClothSpec spec;
+        spec.columns = 24;
+        spec.rows = 16;
+        spec.origin = vec3(-3.4f, 2.7f, -0.8f);
+        spec.u = vec3(1.6f, 0, 0);
+        spec.v = vec3(0, -1.1f, 0);
+        spec.mass = 0.3f;
+        spec.pin_first_row = true;
+        PbdSettings settings;
+        settings.wind = vec3(2.5f, 0, 1.5f);
+        settings.wind_drag = 0.8f;
+        settings.damping = 0.2f;
+        Material cloth;
+        cloth.name = "banner";
+        cloth.base_color_factor = vec4(0.85f, 0.12f, 0.1f, 1.0f);
+        cloth.roughness = 0.9f;
+        cloth.metallic = 0.0f;
+        cloth.double_sided = true;
+        spawn_cloth(world_, assets_, spec, cloth, settings, {{Collider::Kind::plane, vec3(0), vec3(0, 1, 0)}});
+        add_soft_body_systems(schedule_);
+        add_soft_body_mesh_system(schedule_, assets_);
+    }
     update_world_transforms(world_);
     if (config_.render && config_.render->display) {
         const DisplayConfig& display = *config_.render->display;
@@ -208,7 +234,7 @@ SessionResult DemoSession::result(const FixedStepClock& clock, std::uint64_t fra
     r.simulated_seconds = ns_to_seconds(clock.simulation_time());
     r.dropped_seconds = ns_to_seconds(clock.dropped_time());
     r.threads = jobs_.thread_count();
-    r.state_hash = hash_scene_state(world_);
+    r.state_hash = StateHasher{}.value(hash_scene_state(world_)).value(hash_soft_bodies(world_)).digest();
     if (input_ && (config_.replay || input_->samples() > 0)) {
         r.input_samples = input_->samples();
         r.input_digest = input_->digest();

@@ -46,6 +46,7 @@ struct SessionConfig {
     std::uint64_t seed = 1;
     FixedStepConfig clock{};
     std::optional<RenderSettings> render;  // none: simulate only
+    bool banner = true;                        // the demo's PBD cloth banner
     std::shared_ptr<const McapReader> replay;  // drive the session from a recording
     std::filesystem::path input_map;           // the action map (content/input/default.json)
     ReplayOptions replay_options;              // seek, loop
@@ -76,6 +77,7 @@ public:
     SessionResult run();
 
     World& world() { return world_; }
+    const AssetStore& assets() const { return assets_; }
     const LoadedScene& scene() const { return scene_; }
     const SessionInput* input() const { return input_.get(); }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cave/scene/components.hpp"
+#include "cave/physics/soft_body.hpp"
 #include "test_paths.hpp"
 
 namespace cave {
@@ -38,6 +40,30 @@ TEST(DemoSession, SameHashWhateverTheThreadCount) {
 
 TEST(DemoSession, TheSceneActuallyMoves) {
     EXPECT_NE(run(60, 1, 1.0).state_hash, run(60, 1, 2.0).state_hash);
+}
+
+TEST(DemoSession, TheBannerIsASoftBodyDrawnFromItsParticles) {
+    SessionConfig config;
+    config.scene = test::content("scenes/demo.json");
+    config.seconds = 1.0;
+    config.threads = 2;
+    DemoSession session(config);
+    session.run();
+    int bodies = 0;
+    session.world().view<SoftBody, MeshRenderer>().each([&](SoftBody& body, MeshRenderer& renderer) {
+        ++bodies;
+        const auto& particles = body.system->particles.position;
+        const MeshPrimitive& prim = session.assets().get(renderer.mesh).primitives.at(0);
+        ASSERT_EQ(prim.positions.size(), particles.size());
+        float moved = 0;
+        for (std::size_t i = 0; i < particles.size(); ++i) {
+            EXPECT_EQ(prim.positions[i], particles[i]);  // the mesh is the particles
+            moved = std::max(moved, std::abs(particles[i].z - (-0.8f)));
+        }
+        EXPECT_GT(moved, 0.05f);  // the breeze has blown it out of its plane
+        EXPECT_GT(body.system->stretch.size(), 0u);
+    });
+    EXPECT_EQ(bodies, 1);
 }
 
 TEST(DemoSession, ABadSceneIsAConfigError) {

@@ -1,0 +1,18 @@
+#pragma once
+// Soft bodies on screen: a cloth entity (SoftBody + a dynamic mesh drawn by its
+// MeshRenderer) and the late-update system that writes the particles into the mesh and
+// recomputes its normals every frame. The glue between engine/physics and the scene's
+// assets lives here because physics does not know meshes and the scene does not know PBD.
+#include "cave/ecs/schedule.hpp"
+#include "cave/physics/cloth.hpp"
+#include "cave/physics/soft_body.hpp"
+#include "cave/scene/assets.hpp"
+
+namespace cave {
+
+Entity spawn_cloth(World& world, AssetStore& assets, const ClothSpec& spec, const Material& material, const PbdSettings& settings,
+                   std::vector<Collider> colliders = {});
+
+void add_soft_body_mesh_system(Schedule& schedule, AssetStore& assets);
+
+}  // namespace cave
