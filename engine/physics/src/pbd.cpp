@@ -27,7 +27,19 @@ void reorder_by_colour(Set& set, std::uint32_t arity, std::uint32_t particle_cou
     const std::size_t n = c.colour.size();
     std::vector<std::uint32_t> perm(n);
     std::iota(perm.begin(), perm.end(), 0u);
-    std::stable_sort(perm.begin(), perm.end(), [&](std::uint32_t a, std::uint32_t b) { return c.colour[a] < c.colour[b]; });
+    // By colour, and within a colour by the lowest particle index: particles are laid out
+    // in space order by the generators, so a thread's contiguous chunk of a colour touches
+    // one region and two threads seldom write particles on one cache line.
+    std::vector<std::uint32_t> lowest(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t m = set.particles[i * arity];
+        for (std::uint32_t k = 1; k < arity; ++k) m = std::min(m, set.particles[i * arity + k]);
+        lowest[i] = m;
+    }
+    std::stable_sort(perm.begin(), perm.end(), [&](std::uint32_t a, std::uint32_t b) {
+        if (c.colour[a] != c.colour[b]) return c.colour[a] < c.colour[b];
+        return lowest[a] < lowest[b];
+    });
     std::vector<std::uint32_t> particles(set.particles.size());
     for (std::size_t i = 0; i < n; ++i)
         for (std::uint32_t k = 0; k < arity; ++k) particles[i * arity + k] = set.particles[perm[i] * arity + k];
