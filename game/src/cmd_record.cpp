@@ -1,6 +1,7 @@
 #include <GLFW/glfw3.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
@@ -42,6 +43,14 @@ options:
   --json               print the summary as JSON
   -h, --help           this text
 )";
+
+// Ctrl-C ends a recording cleanly (summary and footer written) instead of leaving it to
+// the crash recovery; a second Ctrl-C kills as usual.
+volatile std::sig_atomic_t g_stop = 0;
+void on_interrupt(int) {
+    g_stop = 1;
+    std::signal(SIGINT, SIG_DFL);
+}
 
 std::vector<std::string> split_list(const std::string& text) {
     std::vector<std::string> out;
@@ -106,7 +115,8 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
         SessionRecorder recorder(out, hub.streams(), session_metadata(args, seed, "live"), writer_options(compression));
         hub.start();
         const Nanoseconds end = wall.now() + seconds_to_ns(duration);
-        while (wall.now() < end && !(window && glfwWindowShouldClose(window))) {
+        std::signal(SIGINT, on_interrupt);
+        while (wall.now() < end && !(window && glfwWindowShouldClose(window)) && !g_stop) {
             glfwPollEvents();
             hub.poll(wall.now());
             hub.drain([&](const Sample& s) { recorder.record(s, hub.depth_pool()); });
@@ -167,7 +177,8 @@ int cmd_record(const std::vector<std::string>& argv) {
     const Nanoseconds step = 10'000'000;  // devices polled every 10 ms
     hub.start();
     std::uint64_t samples = 0;
-    for (Nanoseconds t = start; t <= end; t += step) {
+    std::signal(SIGINT, on_interrupt);
+    for (Nanoseconds t = start; t <= end && !g_stop; t += step) {
         if (real_time) {
             const Nanoseconds wait = t - wall.now();
             if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
@@ -183,12 +194,14 @@ int cmd_record(const std::vector<std::string>& argv) {
     }
     hub.stop();
     recorder.close();
+    const double recorded_s = g_stop ? ns_to_seconds(clock.now() - start) : duration;
+    if (g_stop) std::fprintf(stderr, "cave record: interrupted after %.1f s; the recording is closed and complete\n", recorded_s);
     const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     const double wall_s = ns_to_seconds(wall.now() - wall_start);
     const McapWriterStats& st = recorder.stats();
     Json summary = {{"file", *out},
                     {"devices", names},
-                    {"duration_s", duration},
+                    {"duration_s", recorded_s},
                     {"messages", st.messages},
                     {"chunks", st.chunks},
                     {"bytes", st.bytes_written},
@@ -206,7 +219,7 @@ int cmd_record(const std::vector<std::string>& argv) {
         return 0;
     }
     std::printf("cave record: %s: %llu messages from %zu devices over %.1f s (%s), %llu chunks, %.1f MB; %.2f s wall, %.2f s CPU\n",
-                out->c_str(), static_cast<unsigned long long>(st.messages), names.size(), duration, real_time ? "real time" : "simulated time",
+                out->c_str(), static_cast<unsigned long long>(st.messages), names.size(), recorded_s, real_time ? "real time" : "simulated time",
                 static_cast<unsigned long long>(st.chunks), static_cast<double>(st.bytes_written) / 1e6, wall_s, cpu_s);
     return 0;
 }
