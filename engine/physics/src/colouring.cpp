@@ -41,7 +41,11 @@ Graph build_graph(std::span<const std::uint32_t> particles, std::uint32_t arity,
 }
 
 // Matula & Beck: repeatedly remove a vertex of minimum remaining degree; colour in the
-// reverse of the removal order. Bucket queue: O(V + E).
+// reverse of the removal order. Degree buckets as one array sorted by degree with bucket
+// starts (Batagelj & Zaversnik's layout): removing a neighbour's edge moves it to the
+// front of its bucket and shifts the bucket start, O(1) in contiguous memory, O(V + E)
+// in all. A neighbour whose degree falls below the current minimum joins the queue of
+// vertices removed next.
 std::vector<std::uint32_t> smallest_last_order(const Graph& g) {
     const std::size_t n = g.offsets.size() - 1;
     std::vector<std::uint32_t> degree(n);
@@ -50,36 +54,38 @@ std::vector<std::uint32_t> smallest_last_order(const Graph& g) {
         degree[v] = g.offsets[v + 1] - g.offsets[v];
         max_degree = std::max(max_degree, degree[v]);
     }
-    // Doubly linked buckets by degree.
-    std::vector<std::int64_t> head(max_degree + 1u, -1), next(n, -1), prev(n, -1);
-    const auto insert = [&](std::uint32_t v) {
-        next[v] = head[degree[v]];
-        prev[v] = -1;
-        if (head[degree[v]] >= 0) prev[static_cast<std::size_t>(head[degree[v]])] = v;
-        head[degree[v]] = v;
-    };
-    const auto remove = [&](std::uint32_t v) {
-        if (prev[v] >= 0) next[static_cast<std::size_t>(prev[v])] = next[v];
-        else head[degree[v]] = next[v];
-        if (next[v] >= 0) prev[static_cast<std::size_t>(next[v])] = prev[v];
-    };
-    for (std::size_t v = n; v-- > 0;) insert(static_cast<std::uint32_t>(v));  // so that ties go in input order
-    std::vector<char> removed(n, 0);
+    std::vector<std::uint32_t> bin(max_degree + 2u, 0), vert(n), pos(n);
+    for (std::size_t v = 0; v < n; ++v) ++bin[degree[v] + 1u];
+    for (std::size_t d = 1; d < bin.size(); ++d) bin[d] += bin[d - 1];  // bin[d]: first position of degree d
+    {
+        std::vector<std::uint32_t> fill(bin.begin(), bin.end() - 1);
+        for (std::size_t v = 0; v < n; ++v) {  // stable: ties in input order
+            pos[v] = fill[degree[v]]++;
+            vert[pos[v]] = static_cast<std::uint32_t>(v);
+        }
+    }
     std::vector<std::uint32_t> order(n);
-    std::uint32_t low = 0;
-    for (std::size_t k = n; k-- > 0;) {
-        while (head[low] < 0) ++low;
-        const auto v = static_cast<std::uint32_t>(head[low]);
-        remove(v);
-        removed[v] = 1;
-        order[k] = v;  // removed last is coloured first
-        for (std::uint32_t i = g.offsets[v]; i < g.offsets[v + 1]; ++i) {
-            const std::uint32_t u = g.neighbours[i];
-            if (removed[u]) continue;
-            remove(u);
-            --degree[u];
-            insert(u);
-            low = std::min(low, degree[u]);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t v = vert[i];
+        order[n - 1 - i] = v;  // removed last is coloured first
+        const std::uint32_t level = degree[v];
+        for (std::uint32_t k = g.offsets[v]; k < g.offsets[v + 1]; ++k) {
+            const std::uint32_t u = g.neighbours[k];
+            if (pos[u] <= i) continue;  // already removed
+            const std::uint32_t du = degree[u];
+            if (du >= level && du > 0) {
+                // Swap u with the first vertex of its bucket, then shrink the bucket from the front.
+                const std::uint32_t first = std::max<std::uint32_t>(bin[du], static_cast<std::uint32_t>(i + 1));
+                const std::uint32_t w = vert[first];
+                if (w != u) {
+                    vert[pos[u]] = w;
+                    pos[w] = pos[u];
+                    vert[first] = u;
+                    pos[u] = first;
+                }
+                bin[du] = first + 1;
+            }
+            if (du > 0) --degree[u];
         }
     }
     return order;
