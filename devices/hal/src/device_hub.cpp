@@ -103,41 +103,55 @@ void DeviceHub::stop() {
     }
 }
 
+// One connection attempt, for both kinds of device: the state it leaves is
+// streaming, or absent / reconnecting with the reason.
+bool DeviceHub::try_connect(Slot& slot) {
+    std::string error;
+    bool connected = false;
+    try {
+        connected = slot.device->connect(error);
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    if (!connected) {
+        set_state(slot, slot.ever_connected ? DeviceState::reconnecting : DeviceState::absent, error);
+        return false;
+    }
+    if (slot.ever_connected) slot.reconnects.fetch_add(1, std::memory_order_relaxed);
+    set_state(slot, DeviceState::streaming);
+    slot.ever_connected = true;
+    return true;
+}
+
+// One read; false when the device is no longer streaming (lost, or a finished replay),
+// with the device disconnected and the state set.
+bool DeviceHub::read_once(Slot& slot, Nanoseconds now, Nanoseconds timeout) {
+    ReadResult r;
+    try {
+        r = slot.device->read(slot, now, timeout);
+    } catch (const std::exception& e) {
+        r = {ReadStatus::lost, e.what()};
+    }
+    if (r.status == ReadStatus::ok) return true;
+    slot.device->disconnect();
+    if (r.status == ReadStatus::finished) {
+        slot.finished = true;
+        set_state(slot, DeviceState::stopped);
+    } else {
+        set_state(slot, DeviceState::lost, r.error);
+    }
+    return false;
+}
+
 void DeviceHub::run_threaded(Slot& slot) {
-    while (running_) {
-        set_state(slot, slot.ever_connected ? DeviceState::reconnecting : DeviceState::connecting);
-        std::string error;
-        bool connected = false;
-        try {
-            connected = slot.device->connect(error);
-        } catch (const std::exception& e) {
-            error = e.what();
-        }
-        if (!connected) {
-            set_state(slot, slot.ever_connected ? DeviceState::reconnecting : DeviceState::absent, error);
+    while (running_ && !slot.finished) {
+        if (!slot.ever_connected) set_state(slot, DeviceState::connecting);
+        if (!try_connect(slot)) {
             std::unique_lock lock(wake_mutex_);
             wake_.wait_for(lock, std::chrono::nanoseconds(slot.reconnect_interval), [this] { return !running_; });
             continue;
         }
-        if (slot.ever_connected) slot.reconnects.fetch_add(1, std::memory_order_relaxed);
-        set_state(slot, DeviceState::streaming);
-        slot.ever_connected = true;
-        while (running_) {
-            ReadResult r;
-            try {
-                r = slot.device->read(slot, clock_.now(), options_.read_timeout);
-            } catch (const std::exception& e) {
-                r = {ReadStatus::lost, e.what()};
-            }
-            if (r.status == ReadStatus::ok) continue;
-            slot.device->disconnect();
-            if (r.status == ReadStatus::finished) {
-                slot.finished = true;
-                set_state(slot, DeviceState::stopped);
-                return;
-            }
-            set_state(slot, DeviceState::lost, r.error);
-            break;
+        while (running_ && read_once(slot, clock_.now(), options_.read_timeout)) {
         }
     }
     if (slot.state == DeviceState::streaming) slot.device->disconnect();
@@ -147,37 +161,12 @@ void DeviceHub::step_polled(Slot& slot, Nanoseconds now) {
     if (slot.finished) return;
     if (slot.state != DeviceState::streaming) {
         if (now < slot.retry_at) return;
-        std::string error;
-        bool connected = false;
-        try {
-            connected = slot.device->connect(error);
-        } catch (const std::exception& e) {
-            error = e.what();
-        }
-        if (!connected) {
-            set_state(slot, slot.ever_connected ? DeviceState::reconnecting : DeviceState::absent, error);
+        if (!try_connect(slot)) {
             slot.retry_at = now + slot.reconnect_interval;
             return;
         }
-        if (slot.ever_connected) slot.reconnects.fetch_add(1, std::memory_order_relaxed);
-        set_state(slot, DeviceState::streaming);
-        slot.ever_connected = true;
     }
-    ReadResult r;
-    try {
-        r = slot.device->read(slot, now, 0);
-    } catch (const std::exception& e) {
-        r = {ReadStatus::lost, e.what()};
-    }
-    if (r.status == ReadStatus::ok) return;
-    slot.device->disconnect();
-    if (r.status == ReadStatus::finished) {
-        slot.finished = true;
-        set_state(slot, DeviceState::stopped);
-        return;
-    }
-    set_state(slot, DeviceState::lost, r.error);
-    slot.retry_at = now + slot.reconnect_interval;
+    if (!read_once(slot, now, 0)) slot.retry_at = now + slot.reconnect_interval;
 }
 
 void DeviceHub::poll(Nanoseconds now) {

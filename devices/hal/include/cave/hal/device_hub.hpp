@@ -75,6 +75,8 @@ public:
 
 private:
     struct Slot;
+    bool try_connect(Slot& slot);
+    bool read_once(Slot& slot, Nanoseconds now, Nanoseconds timeout);
     void run_threaded(Slot& slot);
     void step_polled(Slot& slot, Nanoseconds now);
     void set_state(Slot& slot, DeviceState s, const std::string& error = {});
