@@ -8,6 +8,14 @@ namespace cave {
 namespace {
 // Depth of parallel_for chunks running on this thread: > 0 means a nested call.
 thread_local int t_chunk_depth = 0;
+
+// Marks this thread as inside a chunk (or team function) for the scope, exceptions included.
+struct ChunkScope {
+    ChunkScope() { ++t_chunk_depth; }
+    ~ChunkScope() { --t_chunk_depth; }
+    ChunkScope(const ChunkScope&) = delete;
+    ChunkScope& operator=(const ChunkScope&) = delete;
+};
 }  // namespace
 
 struct JobSystem::Batch {
@@ -48,7 +56,7 @@ JobSystem::~JobSystem() {
 }
 
 void JobSystem::run_chunks(Batch& batch) {
-    ++t_chunk_depth;
+    const ChunkScope scope;
     try {
         for (;;) {
             const std::size_t chunk = batch.next_chunk.fetch_add(1, std::memory_order_relaxed);
@@ -63,7 +71,6 @@ void JobSystem::run_chunks(Batch& batch) {
         std::lock_guard lock(mutex_);
         if (!batch.error) batch.error = std::current_exception();
     }
-    --t_chunk_depth;
 }
 
 void JobSystem::worker_main() {
@@ -77,14 +84,13 @@ void JobSystem::worker_main() {
             ++team->workers_inside;
             lock.unlock();
             const unsigned index = team->next_index.fetch_add(1, std::memory_order_relaxed);
-            ++t_chunk_depth;
             try {
+                const ChunkScope scope;
                 if (index < team->count) team->fn(index, team->count);
             } catch (...) {
                 std::lock_guard error_lock(mutex_);
                 if (!team->error) team->error = std::current_exception();
             }
-            --t_chunk_depth;
             lock.lock();
             if (--team->workers_inside == 0) work_done_.notify_all();
             continue;
@@ -107,16 +113,8 @@ void JobSystem::parallel_for(std::size_t begin, std::size_t end, std::size_t gra
     if (chunks == 1 || workers_.empty() || t_chunk_depth > 0) {
         // Serial, but with the same chunk boundaries as the parallel path, so anything a
         // system derives per chunk is the same whatever the thread count.
-        ++t_chunk_depth;
-        try {
-            for (std::size_t first = begin; first < end; first += std::min(grain, end - first)) {
-                fn(first, std::min(end, first + grain));
-            }
-        } catch (...) {
-            --t_chunk_depth;
-            throw;
-        }
-        --t_chunk_depth;
+        const ChunkScope scope;
+        for (std::size_t first = begin; first < end; first += std::min(grain, end - first)) fn(first, std::min(end, first + grain));
         return;
     }
 
@@ -142,14 +140,8 @@ void JobSystem::parallel_for(std::size_t begin, std::size_t end, std::size_t gra
 
 void JobSystem::run_team(FunctionRef<void(unsigned, unsigned)> fn) {
     if (workers_.empty() || t_chunk_depth > 0) {
-        ++t_chunk_depth;
-        try {
-            fn(0, 1);
-        } catch (...) {
-            --t_chunk_depth;
-            throw;
-        }
-        --t_chunk_depth;
+        const ChunkScope scope;
+        fn(0, 1);
         return;
     }
     std::lock_guard submit(submit_mutex_);
@@ -161,13 +153,12 @@ void JobSystem::run_team(FunctionRef<void(unsigned, unsigned)> fn) {
     }
     work_ready_.notify_all();
     std::exception_ptr error;
-    ++t_chunk_depth;
     try {
+        const ChunkScope scope;
         fn(0, team.count);
     } catch (...) {
         error = std::current_exception();
     }
-    --t_chunk_depth;
     {
         std::unique_lock lock(mutex_);
         // Every worker takes an index (each exactly one: a worker runs once per generation).
