@@ -4,11 +4,11 @@
 
 #include <cmath>
 #include <limits>
-#include <set>
 
 #include "cave/core/rng.hpp"
 #include "cave/physics/cloth.hpp"
 #include "cave/physics/pbd.hpp"
+#include "cave/physics/voxel_body.hpp"
 
 using namespace cave;
 
@@ -20,44 +20,10 @@ PbdSettings still() {
     return s;
 }
 
-// A block of (n+1)^3 particles, each cube split into 5 tetrahedra, with a stretch
-// constraint per tetrahedron edge (shared edges once).
+// A solid block of n^3 voxels, five tetrahedra each, through the library's generator.
 void add_block(PbdSystem& s, vec3 origin, float size, int n, float inv_mass) {
-    const auto first = static_cast<std::uint32_t>(s.particles.size());
-    const auto id = [&](int i, int j, int k) { return first + static_cast<std::uint32_t>((k * (n + 1) + j) * (n + 1) + i); };
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) s.particles.add(origin + size * vec3(i, j, k) / static_cast<float>(n), inv_mass);
-    std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
-    const auto tet = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
-        // Positive orientation.
-        const vec3 pa = s.particles.position[a], pb = s.particles.position[b], pc = s.particles.position[c], pd = s.particles.position[d];
-        if (glm::dot(glm::cross(pb - pa, pc - pa), pd - pa) < 0) std::swap(c, d);
-        s.add_tetrahedron(a, b, c, d);
-        const std::uint32_t v[4] = {a, b, c, d};
-        for (int x = 0; x < 4; ++x)
-            for (int y = x + 1; y < 4; ++y) edges.insert({std::min(v[x], v[y]), std::max(v[x], v[y])});
-    };
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i) {
-                const std::uint32_t c000 = id(i, j, k), c100 = id(i + 1, j, k), c010 = id(i, j + 1, k), c110 = id(i + 1, j + 1, k);
-                const std::uint32_t c001 = id(i, j, k + 1), c101 = id(i + 1, j, k + 1), c011 = id(i, j + 1, k + 1), c111 = id(i + 1, j + 1, k + 1);
-                if ((i + j + k) % 2 == 0) {
-                    tet(c000, c100, c010, c001);
-                    tet(c110, c100, c010, c111);
-                    tet(c101, c100, c001, c111);
-                    tet(c011, c010, c001, c111);
-                    tet(c100, c010, c001, c111);
-                } else {
-                    tet(c100, c000, c110, c101);
-                    tet(c010, c000, c110, c011);
-                    tet(c001, c000, c101, c011);
-                    tet(c111, c110, c101, c011);
-                    tet(c000, c110, c101, c011);
-                }
-            }
-    for (const auto& [a, b] : edges) s.add_stretch(a, b);
+    const auto particles = static_cast<float>((n + 1) * (n + 1) * (n + 1));
+    add_voxel_body(s, origin, size / static_cast<float>(n), glm::ivec3(n), [](vec3) { return true; }, particles / inv_mass);
 }
 
 double total_volume(const PbdSystem& s) {
