@@ -325,14 +325,7 @@ TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {
     // The recorder runs for 2 s; meanwhile keys are typed into its window.
     FILE* recorder = popen((std::string(CAVE_BINARY) + " record --devices keyboard,mouse --duration 2 --out " + file + " 2>&1").c_str(), "r");
     ASSERT_NE(recorder, nullptr);
-    std::string win;
-    for (int i = 0; i < 40 && win.empty(); ++i) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        FILE* p = popen("xdotool search --name 'cave record' 2>/dev/null | head -1", "r");
-        char buf[64] = {};
-        if (p && std::fgets(buf, sizeof buf, p)) win = std::string(buf, std::strcspn(buf, "\n"));
-        if (p) pclose(p);
-    }
+    const std::string win = cave::test::find_x_window("cave record");
     ASSERT_FALSE(win.empty()) << "the recorder's window did not appear";
     EXPECT_EQ(std::system(("xdotool key --window " + win + " --delay 50 w a s d").c_str()), 0);
     EXPECT_EQ(std::system(("xdotool mousemove --window " + win + " 10 10 mousemove --window " + win + " 60 40").c_str()), 0);

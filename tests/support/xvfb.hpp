@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -51,5 +53,20 @@ private:
     pid_t pid_ = -1;
     std::string previous_;
 };
+
+// The X id of a window whose title contains `title`, as xdotool finds it (empty if none
+// appears within `wait_ms`); used to send it keys and mouse motion.
+inline std::string find_x_window(const std::string& title, int wait_ms = 2000) {
+    for (int waited = 0;; waited += 50) {
+        std::string id;
+        if (FILE* p = popen(("xdotool search --name '" + title + "' 2>/dev/null | head -1").c_str(), "r")) {
+            char buf[64] = {};
+            if (std::fgets(buf, sizeof buf, p)) id = std::string(buf, std::strcspn(buf, "\n"));
+            pclose(p);
+        }
+        if (!id.empty() || waited >= wait_ms) return id;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+}
 
 }  // namespace cave::test

@@ -62,14 +62,7 @@ TEST(GlfwDevices, KeyboardAndMouseUnderXvfb) {
     EXPECT_TRUE(actions.unbound().empty());
     hub.drain([&](const Sample& s) { actions.feed(s); });
 
-    // The window's X id, as xdotool finds it by its title.
-    std::string win;
-    {
-        FILE* p = popen("xdotool search --name 'cave input test' | head -1", "r");
-        char buf[64] = {};
-        if (p && std::fgets(buf, sizeof buf, p)) win = std::string(buf, std::strcspn(buf, "\n"));
-        if (p) pclose(p);
-    }
+    const std::string win = test::find_x_window("cave input test");
     ASSERT_FALSE(win.empty()) << "xdotool did not find the window";
     ASSERT_EQ(std::system(("xdotool mousemove --window " + win + " 100 100").c_str()), 0);
     pump(hub, clock, 100);
