@@ -104,7 +104,6 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
         }
     }
     SteadyTimeSource wall;
-    int result = 0;
     {
         DeviceHub hub(wall);
         for (const std::string& n : names) {
@@ -135,7 +134,7 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
     }
     if (window) glfwDestroyWindow(window);
     glfwTerminate();
-    return result;
+    return 0;
 }
 
 }  // namespace

@@ -71,9 +71,6 @@ std::string file_hash(const std::filesystem::path& p) {
     return hex64(fnv1a64(bytes));
 }
 
-void validate_pseudonym_if_given(const std::string& trainee) {
-    if (!trainee.empty()) validate_pseudonym(trainee);  // RecordError before anything runs
-}
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
@@ -178,7 +175,7 @@ int cmd_run(const std::vector<std::string>& argv) {
         m.extra["fps"] = std::to_string(config.fps);
         m.extra["step_ms"] = std::to_string(static_cast<double>(config.clock.step) * 1e-6);
         if (config.replay) m.extra["replayed_from"] = config.replay->path().string();
-        validate_pseudonym_if_given(m.trainee);
+        if (!m.trainee.empty()) validate_pseudonym(m.trainee);  // RecordError before anything runs
     }
 
     DemoSession session(config);

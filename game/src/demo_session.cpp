@@ -176,12 +176,8 @@ void DemoSession::present() {
     build_draw_list(world_, assets_, p.draws);
     if (config_.render->display && input_ && input_->head()) {
         // Head tracked from the recording: the rig's views follow it every frame.
-        const auto views = rig_views(*config_.render->display, *input_->head(), config_.render->rig_mode);
-        for (std::uint32_t image = 0; image < 2; ++image) {
-            rig_views_[image].clear();
-            for (const DisplayView& v : views)
-                if (v.image == image) rig_views_[image].push_back(v);
-        }
+        rig_views(*config_.render->display, *input_->head(), config_.render->rig_mode, display_views_);
+        for (std::uint32_t image = 0; image < 2; ++image) to_render_views(display_views_, image, rig_views_[image]);
     }
     if (config_.render->display) {
         if (p.window) {

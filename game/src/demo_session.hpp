@@ -100,6 +100,7 @@ private:
     // A display rig's views per output image (the right eye's second image for pairs,
     // anaglyph and interleaved output); the head is fixed until tracking lands.
     std::vector<RenderView> rig_views_[2];
+    std::vector<DisplayView> display_views_;  // reused each frame when the head is tracked
     StereoOutput stereo_output_ = StereoOutput::single;
     void deliver(std::uint64_t submitted, const ImageRgba8& image);
     void apply_input(const FrameContext& context);

@@ -6,10 +6,15 @@ namespace cave {
 
 std::vector<RenderView> to_render_views(const std::vector<DisplayView>& views, std::uint32_t image) {
     std::vector<RenderView> out;
+    to_render_views(views, image, out);
+    return out;
+}
+
+void to_render_views(const std::vector<DisplayView>& views, std::uint32_t image, std::vector<RenderView>& out) {
+    out.clear();
     for (const DisplayView& v : views) {
         if (v.image == image) out.push_back(v);
     }
-    return out;
 }
 
 HeadPose head_pose(const cli::Args& args, const DisplayConfig& display) {

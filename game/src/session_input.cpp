@@ -59,7 +59,7 @@ void SessionInput::step(Nanoseconds step_end, double dt) {
         h.value(digest_).value(s.stream).value(s.sequence).value(s.host_time).value(s.device_time);
         h.bytes(scratch_.data(), scratch_.size());
         digest_ = h.digest();
-        if (recorder_) recorder_->record(s, hub_.depth_pool());
+        if (recorder_) recorder_->record(s, scratch_);  // the bytes just encoded for the digest
         actions_.feed(s);
     });
     if (recorder_) recorder_->flush_due(host_clock_.now());

@@ -212,7 +212,7 @@ bool McapReader::plausible_record_at(std::uint64_t at) const {
     }
 }
 
-bool McapReader::parse_top_level(std::uint8_t op, std::span<const std::uint8_t> content, std::uint64_t offset, bool) {
+bool McapReader::parse_top_level(std::uint8_t op, std::span<const std::uint8_t> content, std::uint64_t offset) {
     switch (static_cast<mcap::Op>(op)) {
         case mcap::Op::header: {
             ByteReader r(content);
@@ -337,7 +337,7 @@ void McapReader::scan() {
         if (complete && op == static_cast<std::uint8_t>(mcap::Op::footer) && pos + mcap::footer_record_size + sizeof mcap::magic == size_) break;
         const bool misplaced_footer = op == static_cast<std::uint8_t>(mcap::Op::footer);
         const bool parsed = complete && known_op(op) && !misplaced_footer &&
-                            parse_top_level(op, std::span<const std::uint8_t>(data_ + pos + mcap::record_prefix, static_cast<std::size_t>(len)), pos, false);
+                            parse_top_level(op, std::span<const std::uint8_t>(data_ + pos + mcap::record_prefix, static_cast<std::size_t>(len)), pos);
         if (parsed) {
             const std::uint64_t next = pos + mcap::record_prefix + len;
             // A damaged chunk's length may be the damaged part: trust it only if a record

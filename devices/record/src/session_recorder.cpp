@@ -75,7 +75,11 @@ SessionRecorder::SessionRecorder(const std::filesystem::path& path, const std::v
 
 void SessionRecorder::record(const Sample& s, const DepthFramePool& pool) {
     encode_sample(s, pool, scratch_);
-    writer_.write(channel_of_stream_.at(s.stream), s.sequence, s.host_time, s.device_time >= 0 ? s.device_time : s.host_time, scratch_);
+    record(s, scratch_);
+}
+
+void SessionRecorder::record(const Sample& s, std::span<const std::uint8_t> payload) {
+    writer_.write(channel_of_stream_.at(s.stream), s.sequence, s.host_time, s.device_time >= 0 ? s.device_time : s.host_time, payload);
 }
 
 }  // namespace cave

@@ -64,12 +64,22 @@ std::vector<DisplayView> mirror_views(const DisplayConfig& d) {
 }  // namespace
 
 std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode) {
-    if (display.mirror) return mirror_views(display);  // the head is fixed by the set-up
     std::vector<DisplayView> out;
-    std::vector<Eye> eyes{Eye::mono};
-    if (display.stereo != StereoMode::mono && display.stereo != StereoMode::mirror) eyes = {Eye::left, Eye::right};
+    rig_views(display, head, mode, out);
+    return out;
+}
+
+void rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode, std::vector<DisplayView>& out) {
+    out.clear();
+    if (display.mirror) {  // the head is fixed by the set-up
+        out = mirror_views(display);
+        return;
+    }
+    const bool stereo = display.stereo != StereoMode::mono && display.stereo != StereoMode::mirror;
+    const Eye eyes[2] = {stereo ? Eye::left : Eye::mono, Eye::right};
+    const std::size_t eye_count = stereo ? 2 : 1;
     const bool packed = display.stereo == StereoMode::side_by_side || display.stereo == StereoMode::top_bottom;
-    for (std::size_t e = 0; e < eyes.size(); ++e) {
+    for (std::size_t e = 0; e < eye_count; ++e) {
         const vec3 eye = eye_position(head, eyes[e], display.ipd);
         for (const Screen& screen : display.screens) {
             DisplayView v;
@@ -107,7 +117,6 @@ std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose&
             out.push_back(v);
         }
     }
-    return out;
 }
 
 std::optional<vec2> ray_hit_pixel(const Screen& s, vec3 eye, vec3 point) {

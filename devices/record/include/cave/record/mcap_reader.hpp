@@ -88,7 +88,7 @@ private:
     void scan();
     void read_summary();
     void drop_loose_messages(std::uint64_t offset);
-    bool parse_top_level(std::uint8_t op, std::span<const std::uint8_t> content, std::uint64_t offset, bool resyncing);
+    bool parse_top_level(std::uint8_t op, std::span<const std::uint8_t> content, std::uint64_t offset);
     bool open_chunk(std::span<const std::uint8_t> content, std::vector<std::uint8_t>& scratch,
                     std::span<const std::uint8_t>& records, McapChunk& info) const;
     bool plausible_record_at(std::uint64_t at) const;

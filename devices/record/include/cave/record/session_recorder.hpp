@@ -35,6 +35,8 @@ public:
                     McapWriterOptions options = {});
 
     void record(const Sample& s, const DepthFramePool& pool);
+    // The same with the payload already encoded (encode_sample), for callers that need it too.
+    void record(const Sample& s, std::span<const std::uint8_t> payload);
     void flush_due(Nanoseconds wall_now) { writer_.flush_due(wall_now); }
     void close() { writer_.close(); }
     const McapWriterStats& stats() const { return writer_.stats(); }

@@ -34,6 +34,8 @@ extern const char* const view_convention;
 vec3 eye_position(const HeadPose& head, Eye eye, float ipd);
 
 std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode);
+// The same into `out` (cleared first), reusing its storage: for a head that moves every frame.
+void rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode, std::vector<DisplayView>& out);
 
 // Where on `screen` the ray from `eye` through `point` hits, as a pixel of the output image
 // (x from the left, y from the top, continuous), or nothing if it misses the screen's plane
