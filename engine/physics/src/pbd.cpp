@@ -104,8 +104,13 @@ void PbdSystem::add_tetrahedron(std::uint32_t a, std::uint32_t b, std::uint32_t 
 
 void PbdSystem::finalize(ColouringOrder order) {
     const auto n = static_cast<std::uint32_t>(particles.size());
-    for (std::uint32_t p : stretch.particles)
-        if (p >= n) throw std::out_of_range("PbdSystem: a stretch constraint names particle " + std::to_string(p));
+    const auto check = [n](const std::vector<std::uint32_t>& ids, const char* kind) {
+        for (std::uint32_t p : ids)
+            if (p >= n) throw std::out_of_range(std::string("PbdSystem: a ") + kind + " constraint names particle " + std::to_string(p));
+    };
+    check(stretch.particles, "stretch");
+    check(bending.particles, "bending");
+    check(volume.particles, "volume");
     reorder_by_colour(stretch, 2, n, order);
     reorder_by_colour(bending, 4, n, order);
     reorder_by_colour(volume, 4, n, order);
