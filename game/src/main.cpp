@@ -15,7 +15,7 @@ namespace {
 constexpr const char* usage = R"(usage: cave <command> [options]
 
 commands:
-  run          run a session headless (the demo scene until the game exists)
+  run          run a session headless (the demo scene; --replay FILE drives it from a recording)
   render       render one frame of a scene or glTF model to a PNG, headless
   views        print the views a display rig makes for a head pose
   mirror-plan  the mirror stereo display study (paper Figs. 4-8) as CSV and SVG plots
