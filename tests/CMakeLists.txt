@@ -27,6 +27,7 @@ endfunction()
 cave_test(test_core
   SOURCES engine/core/clock_test.cpp engine/core/rng_test.cpp engine/core/job_system_test.cpp
           engine/core/log_test.cpp engine/core/hash_test.cpp engine/core/config_test.cpp
+          engine/core/one_euro_test.cpp
   DEPS cave::core LABELS unit)
 
 cave_test(test_ecs
@@ -99,3 +100,13 @@ cave_test(test_record
   SOURCES devices/record/mcap_test.cpp devices/record/mcap_official_reader_test.cpp devices/record/record_replay_test.cpp
   DEPS cave::record LABELS unit)
 target_compile_definitions(test_record PRIVATE CAVE_MCAP_CHECK_DIR="${CMAKE_SOURCE_DIR}/tools/mcap-check")
+
+cave_test(test_wiimote
+  SOURCES devices/wiimote/protocol_test.cpp devices/wiimote/calibration_test.cpp devices/wiimote/aim_test.cpp
+          devices/wiimote/driver_test.cpp
+  DEPS cave::wiimote LABELS unit)
+
+cave_test(test_gpio
+  SOURCES devices/gpio/debounce_test.cpp devices/gpio/gpio_config_test.cpp devices/gpio/gpio_device_test.cpp
+  DEPS cave::gpio LABELS unit)
+
