@@ -13,15 +13,17 @@ add_library(cave_game STATIC
   src/cmd_mirror_plan.cpp
   src/cmd_record.cpp
   src/cmd_replay_info.cpp
+  src/cmd_wiimote_decode.cpp
   src/recording_info.cpp
   src/session_input.cpp
+  src/session_devices.cpp
   src/soft_body_mesh.cpp
   src/mirror_plan.cpp
   src/svg_chart.cpp
   src/display_views.cpp
   src/render_options.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics)
+target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio)
 find_package(glfw3 3.3 REQUIRED)
 target_link_libraries(cave_game PRIVATE glfw)
 target_compile_definitions(cave_game PRIVATE CAVE_SOURCE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"

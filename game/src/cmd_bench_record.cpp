@@ -13,6 +13,8 @@
 #include "cave/core/config.hpp"
 #include "cave/hal/device_hub.hpp"
 #include "cave/hal/simulated_devices.hpp"
+#include "content_paths.hpp"
+#include "session_devices.hpp"
 #include "cave/record/mcap_reader.hpp"
 #include "cave/record/session_recorder.hpp"
 #include "cli.hpp"
@@ -80,7 +82,7 @@ RunResult run_once(const std::filesystem::path& file, Compression compression, d
     ManualTimeSource clock;
     DeviceHub hub(clock);
     hub.add(make_simulated_device("kinect.0", 1));
-    hub.add(make_simulated_device("wiimote.0", 1));
+    hub.add(make_simulated_session_device("wiimote.0", 1, find_content_dir(std::nullopt)));
     hub.start();
     McapWriterOptions options;
     options.compression = compression;

@@ -12,10 +12,11 @@
 #include "cave/core/config.hpp"
 #include "cave/hal/device_hub.hpp"
 #include "cave/glfw_input/glfw_devices.hpp"
-#include "cave/hal/simulated_devices.hpp"
 #include "cave/record/session_recorder.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "content_paths.hpp"
+#include "session_devices.hpp"
 
 namespace cave {
 
@@ -31,8 +32,11 @@ options:
   --simulate           record the simulated devices instead of live ones
   --devices LIST       comma-separated device ids. Live (default keyboard,mouse,gamepad.0):
                        keyboard, mouse (typed and moved in the small window it opens),
-                       gamepad.N; the Wii remote, GPIO and depth drivers are not built yet.
-                       Simulated (default all): wiimote.0, kinect.0, head.0, gpio.extinguisher
+                       gamepad.N, wiimote.0 (hidapi), gpio.extinguisher (libgpiod); the
+                       depth camera drivers are not built yet.
+                       Simulated (default all): wiimote.0 (the Wii remote driver over a
+                       simulated remote's report bytes), kinect.0, head.0, gpio.extinguisher
+  --content DIR        the content folder with devices/*.json (default: found as for run)
   --duration S         seconds to record (default 10)
   --real-time          with --simulate: pace the simulated devices in real time (default:
                        as fast as the machine allows, in simulated time)
@@ -77,19 +81,23 @@ McapWriterOptions writer_options(const std::string& compression) {
 }
 
 // Live devices: keyboard, mouse and gamepads through GLFW (a small window takes the
-// keyboard and mouse), in real time. The Wii remote, GPIO and depth camera drivers land
-// with their own issues; until then they are only simulated.
-int record_live(const cli::Args& args, const std::string& out, double duration, std::uint64_t seed, const std::string& compression) {
+// keyboard and mouse), the Wii remote (hidapi) and the GPIO extinguisher (libgpiod), in
+// real time. A driver whose device is not there keeps trying; the summary says why.
+int record_live(const cli::Args& args, const std::string& out, double duration, std::uint64_t seed, const std::string& compression,
+                const std::filesystem::path& content) {
     const std::vector<std::string> names = args.value("devices") ? split_list(*args.value("devices"))
                                                                  : std::vector<std::string>{"keyboard", "mouse", "gamepad.0"};
-    bool needs_window = false;
-    for (const std::string& n : names) {
-        if (n == "keyboard" || n == "mouse") needs_window = true;
-        else if (n.rfind("gamepad.", 0) != 0)
+    bool needs_window = false, needs_glfw = false;
+    std::vector<std::unique_ptr<Device>> drivers(names.size());
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        const std::string& n = names[i];
+        if (n == "keyboard" || n == "mouse") needs_window = needs_glfw = true;
+        else if (n.rfind("gamepad.", 0) == 0) needs_glfw = true;
+        else if (!(drivers[i] = make_live_driver(n, content)))
             throw cli::UsageError("--devices: no live driver for '" + n +
-                                  "' in this build (live: keyboard, mouse, gamepad.N; the others with --simulate)");
+                                  "' in this build (live: keyboard, mouse, gamepad.N, wiimote.0, gpio.extinguisher; the others with --simulate)");
     }
-    if (!glfwInit()) {
+    if (needs_glfw && !glfwInit()) {
         std::cerr << "cave record: GLFW cannot start: live keyboard, mouse and gamepad need a display (set DISPLAY, or run under Xvfb)\n";
         return 1;
     }
@@ -106,8 +114,10 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
     SteadyTimeSource wall;
     {
         DeviceHub hub(wall);
-        for (const std::string& n : names) {
-            if (n == "keyboard") hub.add(make_glfw_keyboard(window));
+        for (std::size_t i = 0; i < names.size(); ++i) {
+            const std::string& n = names[i];
+            if (drivers[i]) hub.add(std::move(drivers[i]));
+            else if (n == "keyboard") hub.add(make_glfw_keyboard(window));
             else if (n == "mouse") hub.add(make_glfw_mouse(window));
             else hub.add(make_glfw_gamepad(std::atoi(n.c_str() + 8)));
         }
@@ -116,7 +126,7 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
         const Nanoseconds end = wall.now() + seconds_to_ns(duration);
         std::signal(SIGINT, on_interrupt);
         while (wall.now() < end && !(window && glfwWindowShouldClose(window)) && !g_stop) {
-            glfwPollEvents();
+            if (needs_glfw) glfwPollEvents();
             hub.poll(wall.now());
             hub.drain([&](const Sample& s) { recorder.record(s, hub.depth_pool()); });
             recorder.flush_due(wall.now());
@@ -133,14 +143,14 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
         }
     }
     if (window) glfwDestroyWindow(window);
-    glfwTerminate();
+    if (needs_glfw) glfwTerminate();
     return 0;
 }
 
 }  // namespace
 
 int cmd_record(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"out", "devices", "duration", "compression", "seed", "trainee", "scenario"}, {"help", "simulate", "real-time", "json"}, 0});
+    const cli::Args args(argv, {{"out", "devices", "duration", "compression", "seed", "trainee", "scenario", "content"}, {"help", "simulate", "real-time", "json"}, 0});
     if (args.flag("help")) {
         std::cout << record_usage;
         return 0;
@@ -151,8 +161,9 @@ int cmd_record(const std::vector<std::string>& argv) {
     const auto seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
     const std::string compression = args.value_or("compression", "none");
     if (compression != "none" && compression != "zstd") throw cli::UsageError("--compression expects none or zstd, got '" + compression + "'");
-    if (!args.flag("simulate")) return record_live(args, *out, duration, seed, compression);
-    std::vector<std::string> names = args.value("devices") ? split_list(*args.value("devices")) : simulated_device_names();
+    const std::filesystem::path content = find_content_dir(args.value("content"));
+    if (!args.flag("simulate")) return record_live(args, *out, duration, seed, compression, content);
+    std::vector<std::string> names = args.value("devices") ? split_list(*args.value("devices")) : simulated_session_devices();
     if (names.empty()) throw cli::UsageError("--devices names no device");
 
     SteadyTimeSource wall;
@@ -162,7 +173,7 @@ int cmd_record(const std::vector<std::string>& argv) {
     DeviceHub hub(clock);
     for (const std::string& name : names) {
         try {
-            hub.add(make_simulated_device(name, seed));
+            hub.add(make_simulated_session_device(name, seed, content));
         } catch (const std::invalid_argument& e) {
             throw cli::UsageError(std::string("--devices: ") + e.what());
         }

@@ -208,7 +208,8 @@ int cmd_run(const std::vector<std::string>& argv) {
         const auto& buttons = session.input()->actions().config().buttons;
         for (std::size_t b = 0; b < buttons.size(); ++b) held[buttons[b].name] = session.input()->held_seconds()[b];
         summary["actions"] = {{"held_seconds", held}, {"unbound", session.input()->actions().unbound()},
-                              {"head_tracked", session.input()->actions().head().tracked}};
+                              {"head_tracked", session.input()->actions().head().tracked},
+                              {"aim_device_seconds", session.input()->aim_device_seconds()}};
         summary["replay"] = {{"file", config.replay->path().string()},
                              {"intact", config.replay->intact()},
                              {"scenario", recorded.scenario},

@@ -16,5 +16,6 @@ int cmd_views(const std::vector<std::string>& args);
 int cmd_mirror_plan(const std::vector<std::string>& args);
 int cmd_record(const std::vector<std::string>& args);
 int cmd_replay_info(const std::vector<std::string>& args);
+int cmd_wiimote_decode(const std::vector<std::string>& args);
 
 }  // namespace cave

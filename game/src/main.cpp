@@ -22,6 +22,7 @@ commands:
   record       record devices (or the simulated ones) into an MCAP file
   replay-info  streams, rates, gaps, metadata and damage of a recording
   scene-info   load a scene or glTF model and print its entity tree
+  wiimote-decode  Wii remote input reports (hex lines) as JSON lines
   bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
@@ -41,6 +42,7 @@ constexpr Command commands[] = {
     {"record", cave::cmd_record},
     {"replay-info", cave::cmd_replay_info},
     {"scene-info", cave::cmd_scene_info},
+    {"wiimote-decode", cave::cmd_wiimote_decode},
     {"bench", cave::cmd_bench},
 };
 

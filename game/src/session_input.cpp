@@ -66,6 +66,7 @@ void SessionInput::step(Nanoseconds step_end, double dt) {
     actions_.update(dt);
     for (std::size_t b = 0; b < held_seconds_.size(); ++b)
         if (actions_.button(static_cast<int>(b))) held_seconds_[b] += dt;
+    if (actions_.aim().from_device) aim_device_seconds_ += dt;
     digest_ = StateHasher{}.value(digest_).value(actions_.state_hash()).digest();
 }
 

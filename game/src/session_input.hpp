@@ -40,6 +40,8 @@ public:
     const ActionMap& actions() const { return actions_; }
     // Seconds each button action was held, in configuration order.
     const std::vector<double>& held_seconds() const { return held_seconds_; }
+    // How long the extinguisher's aim came from a device (the Wii remote) rather than the view.
+    double aim_device_seconds() const { return aim_device_seconds_; }
     std::uint64_t digest() const { return digest_; }
     std::uint64_t samples() const { return samples_; }
     bool finished() const { return hub_.all_finished(); }
@@ -58,6 +60,7 @@ private:
     std::unique_ptr<SessionRecorder> recorder_;
     std::vector<std::uint8_t> scratch_;
     std::vector<double> held_seconds_;
+    double aim_device_seconds_ = 0;
     std::uint64_t digest_;
     std::uint64_t samples_ = 0;
 };

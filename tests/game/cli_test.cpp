@@ -232,12 +232,14 @@ TEST(Cli, RecordSimulatedDevicesAndInspectTheRecording) {
     ASSERT_EQ(r.status, 0) << r.output;
     const auto info = nlohmann::json::parse(r.output);
     EXPECT_EQ(info["intact"], true);
-    ASSERT_EQ(info["streams"].size(), 4u);
+    // The Wii remote's nine streams (its driver over the simulated remote's bytes), then the head.
+    ASSERT_EQ(info["streams"].size(), 10u);
     EXPECT_EQ(info["streams"][0]["channel"], "wiimote.0/hid");
-    EXPECT_EQ(info["streams"][0]["messages"], 201);
-    EXPECT_NEAR(info["streams"][0]["rate_hz"].get<double>(), 100.0, 0.01);
-    EXPECT_EQ(info["streams"][3]["channel"], "head.0/pose");
-    EXPECT_EQ(info["streams"][3]["gaps"]["sequence_gaps"], 0);
+    EXPECT_GT(info["streams"][0]["messages"], 200);  // the handshake's replies and 100 Hz data
+    EXPECT_EQ(info["streams"][4]["channel"], "wiimote.0/aim");
+    EXPECT_NEAR(info["streams"][4]["rate_hz"].get<double>(), 100.0, 0.01);
+    EXPECT_EQ(info["streams"][9]["channel"], "head.0/pose");
+    EXPECT_EQ(info["streams"][9]["gaps"]["sequence_gaps"], 0);
     EXPECT_EQ(info["metadata"]["session"]["trainee"], "trainee-3");
     EXPECT_EQ(info["metadata"]["session"]["scenario"], "kitchen");
     // Cut it as a crash would: exit 2, the complete chunks recovered and the damage named.
@@ -259,7 +261,12 @@ TEST(Cli, RecordSimulatedDevicesAndInspectTheRecording) {
     r = run_cave("record --out " + (out / "live.mcap").string(), true, "env -u DISPLAY ");
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("display"), std::string::npos) << r.output;
-    EXPECT_EQ(run_cave("record --devices wiimote.0 --out " + (out / "live.mcap").string()).status, 2);
+    EXPECT_EQ(run_cave("record --devices kinect.0 --out " + (out / "live.mcap").string()).status, 2);
+    // A live driver whose hardware is not there: the recording runs, the summary says why.
+    r = run_cave("record --devices wiimote.0,gpio.extinguisher --duration 0.3 --out " + (out / "absent.mcap").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("wiimote.0: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("gpio.extinguisher: "), std::string::npos) << r.output;
     r = run_cave("record --simulate --trainee 'Anna Smith' --out " + (out / "named.mcap").string());
     EXPECT_EQ(r.status, 1);
     EXPECT_FALSE(std::filesystem::exists(out / "named.mcap"));
@@ -288,6 +295,9 @@ TEST(Cli, RunFromARecordingIsDeterministicWhateverTheThreadCount) {
     EXPECT_EQ(one["replay"]["samples"], nlohmann::json::parse(info.output)["messages"]);  // every one delivered
     EXPECT_EQ(one["replay"]["devices"].size(), 3u);
     EXPECT_EQ(one["fixed_steps"], 203);  // the recording's 2 s and one 30 Hz frame
+    // The recorded Wii remote aimed (through its driver and the IR emitters) nearly all along.
+    EXPECT_GT(one["actions"]["aim_device_seconds"].get<double>(), 1.5);
+    EXPECT_GT(one["actions"]["held_seconds"]["PullPin"].get<double>(), 0.5);  // the GPIO pin, pulled at 1 s
     // The input is part of the state: without it, or with another seed, the hash differs.
     const Result plain = run_cave("run --no-render --json --seed 9 --seconds 2 --out " + (out / "plain").string(), false);
     ASSERT_EQ(plain.status, 0);
@@ -341,4 +351,49 @@ TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {
     EXPECT_EQ(counts["keyboard/keys"], 8);  // four keys, down and up
     EXPECT_GE(counts["mouse/motion"], 1);
     EXPECT_EQ(j["metadata"]["session"]["devices"], "live");
+}
+
+TEST(Cli, WiimoteDecodePrintsOneJsonObjectPerReport) {
+    const auto out = cave::test::output_dir("cli_wiimote_decode");
+    const auto file = out / "reports.txt";
+    std::ofstream(file) << "# a capture\n"
+                           "a1 30 00 08\n"
+                           "37 00 00 80 80 80 23 58 93 e8 32 ff ff ff ff ff 7e 82 80 80 b3 fe\n"
+                           "33 00 00 80 80 80 ff ff ff 23 58 95 ff ff ff ff ff ff\n"
+                           "20 00 00 1b 00 00 c8\n"
+                           "21 00 00 90 00 16 84 82 86 30 9f 9d 9f 02 40 2e 00 00 00 00 00 00\n"
+                           "22 00 00 16 00\n"
+                           "37 00\n"
+                           "zz\n"
+                           "55\n";
+    Result r = run_cave("wiimote-decode " + file.string(), false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::vector<nlohmann::json> lines;
+    std::istringstream in(r.output);
+    for (std::string l; std::getline(in, l);) lines.push_back(nlohmann::json::parse(l));
+    ASSERT_EQ(lines.size(), 9u);
+    EXPECT_EQ(lines[0]["id"], "0x30");
+    EXPECT_EQ(lines[0]["buttons"], nlohmann::json::array({"A"}));
+    EXPECT_EQ(lines[1]["accel"], nlohmann::json::array({512, 512, 512}));
+    EXPECT_EQ(lines[1]["ir"], nlohmann::json::parse("[[291, 600, 0], [1000, 50, 0]]"));
+    EXPECT_EQ(lines[1]["nunchuk"]["stick"], nlohmann::json::array({126, 130}));
+    EXPECT_EQ(lines[1]["nunchuk"]["z"], true);
+    EXPECT_EQ(lines[1]["nunchuk"]["c"], false);
+    EXPECT_EQ(lines[2]["ir"], nlohmann::json::parse("[[291, 600, 5]]"));
+    EXPECT_EQ(lines[3]["status"]["battery"], 200);
+    EXPECT_EQ(lines[3]["status"]["extension"], true);
+    EXPECT_EQ(lines[3]["status"]["leds"], 1);
+    EXPECT_EQ(lines[4]["read"]["address"], 22);
+    EXPECT_EQ(lines[4]["read"]["size"], 10);
+    EXPECT_EQ(lines[4]["read"]["data"], "84 82 86 30 9f 9d 9f 02 40 2e");
+    EXPECT_EQ(lines[5]["ack"]["report"], 22);
+    EXPECT_EQ(lines[6]["error"], "line 8: report 0x37 is 22 bytes, got 2");
+    EXPECT_TRUE(lines[7].contains("error"));
+    EXPECT_EQ(lines[8]["error"], "line 10: unknown input report id 0x55");
+    // --mode flags data reports of another mode; --ir re-reads the IR bytes.
+    r = run_cave("wiimote-decode --mode 0x37 --ir extended " + file.string(), false);
+    ASSERT_EQ(r.status, 0);
+    EXPECT_NE(r.output.find("data report 0x30 while the remote is in mode 0x37"), std::string::npos) << r.output;
+    EXPECT_EQ(run_cave("wiimote-decode --ir fancy " + file.string()).status, 2);
+    EXPECT_EQ(run_cave("wiimote-decode " + (out / "missing.txt").string()).status, 1);
 }

@@ -48,44 +48,6 @@ protected:
     }
 };
 
-// A Wii remote on the extinguisher: the trainee sweeps the hose left and right, presses B
-// (the lever button) for a few seconds at a time. Report 0x31 is
-// [0x31, buttons hi, buttons lo, accel x, accel y, accel z] with the accelerometer's low
-// bits folded into the button bytes (ignored here: zero), as the Wii remote sends it.
-class SimulatedWiimote final : public PeriodicDevice {
-public:
-    SimulatedWiimote(std::string id, std::uint64_t seed) : PeriodicDevice(std::move(id), 100.0), rng_(Pcg32::from_seed(seed)) {}
-    std::vector<StreamInfo> streams() const override {
-        // Core button bits as report 0x31 carries them (byte 1 << 8 | byte 2).
-        return {{"hid", SampleKind::raw_bytes, 100.0, ""},
-                {"buttons", SampleKind::buttons, 100.0, "", {"2", "1", "B", "A", "Minus", "", "", "Home", "Left", "Right", "Down", "Up", "Plus"}, "button"},
-                {"accel", SampleKind::vector, 100.0, "g", {"x", "y", "z"}}};
-    }
-
-private:
-    void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) override {
-        const double s = ns_to_seconds(since);
-        const bool b_down = std::fmod(s, 6.0) > 2.0 && std::fmod(s, 6.0) < 4.5;
-        const std::uint16_t buttons = b_down ? 0x0004 : 0;  // B is bit 2 of the second button byte
-        const double sweep = std::sin(2 * pi * 0.4 * s);
-        const double gx = 0.3 * sweep + 0.01 * (rng_.uniform_double() - 0.5), gy = 0.05 * std::cos(2 * pi * 0.4 * s), gz = 1.0;
-        const auto raw = [](double g) { return static_cast<std::uint8_t>(std::clamp(std::lround(0x80 + g * 0x19), 0L, 255L)); };
-        const std::uint8_t report[6] = {0x31, static_cast<std::uint8_t>(buttons >> 8), static_cast<std::uint8_t>(buttons & 0xFF),
-                                        raw(gx), raw(gy), raw(gz)};
-        Sample hid;
-        hid.device_time = -1;  // the Wii remote has no clock of its own
-        hid.set_raw_bytes(report);
-        emit_at(sink, 0, hid, t);
-        Sample b;
-        b.data.buttons = buttons;
-        emit_at(sink, 1, b, t);
-        Sample a;
-        a.data.vector = {static_cast<float>(gx), static_cast<float>(gy), static_cast<float>(gz)};
-        emit_at(sink, 2, a, t);
-    }
-    Pcg32 rng_;
-};
-
 // A Kinect behind the trainee (the paper's 2.80 m): 640x480 depth in mm, background
 // removed (0), one person -- an ellipse of body and a head -- walking slowly sideways.
 // The device clock is the frame's own timestamp, starting at its power-up.
@@ -156,49 +118,15 @@ private:
     Pcg32 rng_;
 };
 
-// GPIO sensors in a real extinguisher: the safety pin pulled once, then the lever
-// squeezed and released every few seconds. Event driven: edges only.
-class SimulatedGpioExtinguisher final : public PeriodicDevice {
-public:
-    SimulatedGpioExtinguisher(std::string id, std::uint64_t) : PeriodicDevice(std::move(id), 100.0) {}
-    std::vector<StreamInfo> streams() const override {
-        return {{"lever", SampleKind::gpio_event, 0.0, ""}, {"pin", SampleKind::gpio_event, 0.0, ""}};
-    }
-
-private:
-    void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) override {
-        const double s = ns_to_seconds(since);
-        const bool pin_out = s >= 1.0;
-        const bool lever = pin_out && std::fmod(s, 5.0) > 2.0 && std::fmod(s, 5.0) < 4.0;
-        if (pin_out != pin_out_) {
-            Sample e;
-            e.device_time = since;  // the kernel's event timestamp
-            e.data.gpio = {1, static_cast<std::uint8_t>(pin_out ? 1 : 0)};
-            emit_at(sink, 1, e, t);
-            pin_out_ = pin_out;
-        }
-        if (lever != lever_) {
-            Sample e;
-            e.device_time = since;
-            e.data.gpio = {0, static_cast<std::uint8_t>(lever ? 1 : 0)};
-            emit_at(sink, 0, e, t);
-            lever_ = lever;
-        }
-    }
-    bool pin_out_ = false, lever_ = false;
-};
-
 }  // namespace
 
-std::vector<std::string> simulated_device_names() { return {"wiimote.0", "kinect.0", "head.0", "gpio.extinguisher"}; }
+std::vector<std::string> simulated_device_names() { return {"kinect.0", "head.0"}; }
 
 std::unique_ptr<Device> make_simulated_device(const std::string& name, std::uint64_t seed) {
     std::uint64_t state = seed ^ fnv1a64(name);  // each device its own stream, stable across platforms
     const std::uint64_t s = splitmix64(state);
-    if (name == "wiimote.0") return std::make_unique<SimulatedWiimote>(name, s);
     if (name == "kinect.0") return std::make_unique<SimulatedDepthCamera>(name, s);
     if (name == "head.0") return std::make_unique<SimulatedHeadTracker>(name, s);
-    if (name == "gpio.extinguisher") return std::make_unique<SimulatedGpioExtinguisher>(name, s);
     std::string known;
     for (const auto& n : simulated_device_names()) known += (known.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown simulated device '" + name + "' (there are: " + known + ")");

@@ -77,16 +77,27 @@ void ActionMap::bind(const std::vector<HubStream>& streams) {
     }
     look_x_ = axis_index(config_.head.look_x);
     look_y_ = axis_index(config_.head.look_y);
-    head_stream_ = -1;
-    if (!config_.head.channel.empty()) {
+    // A pose channel ("head.0.pose", "wiimote.0.aim"): its stream, or -1 (listed as unbound).
+    const auto pose_stream = [&](const std::string& channel) {
+        if (channel.empty()) return -1;
         for (std::size_t i = 0; i < streams.size(); ++i)
-            if (streams[i].info.kind == SampleKind::pose && streams[i].device + "." + streams[i].info.name == config_.head.channel)
-                head_stream_ = static_cast<int>(i);
-        if (head_stream_ < 0) unbound_.push_back(config_.head.channel);
-    }
+            if (streams[i].info.kind == SampleKind::pose && streams[i].device + "." + streams[i].info.name == channel) return static_cast<int>(i);
+        unbound_.push_back(channel);
+        return -1;
+    };
+    head_stream_ = pose_stream(config_.head.channel);
+    aim_stream_ = pose_stream(config_.aim.channel);
 }
 
 void ActionMap::feed(const Sample& s) {
+    if (aim_stream_ == s.stream && s.kind == SampleKind::pose && s.data.pose.confidence >= config_.aim.min_confidence) {
+        const auto& p = s.data.pose;
+        const quat q = glm::normalize(quat(p.orientation[3], p.orientation[0], p.orientation[1], p.orientation[2]));
+        device_aim_.origin = vec3(p.position[0], p.position[1], p.position[2]);
+        device_aim_.direction = glm::normalize(q * vec3(0, 0, -1));
+        device_aim_.from_device = true;
+        device_aim_age_ = 0;
+    }
     if (head_stream_ == s.stream && s.kind == SampleKind::pose && s.data.pose.confidence >= config_.head.min_confidence) {
         head_.position = vec3(s.data.pose.position[0], s.data.pose.position[1], s.data.pose.position[2]);
         head_.orientation = glm::normalize(quat(s.data.pose.orientation[3], s.data.pose.orientation[0], s.data.pose.orientation[1],
@@ -169,6 +180,14 @@ void ActionMap::update(double dt) {
         if (look_y_ >= 0) pitch_ = std::clamp(pitch_ - axis_values_[static_cast<std::size_t>(look_y_)], -max_pitch, max_pitch);
         head_.orientation = glm::angleAxis(yaw_, vec3(0, 1, 0)) * glm::angleAxis(pitch_, vec3(1, 0, 0));
     }
+    device_aim_age_ += dt;
+    if (device_aim_.from_device && device_aim_age_ <= static_cast<double>(config_.aim.hold_seconds) + 1e-9) {
+        aim_ = device_aim_;
+    } else {
+        aim_.origin = head_.position + head_.orientation * config_.aim.view_offset;
+        aim_.direction = glm::normalize(head_.orientation * vec3(0, 0, -1));
+        aim_.from_device = false;
+    }
     for (ButtonState& b : button_state_) {
         b.was_down = b.down;
         b.down = false;
@@ -213,6 +232,7 @@ std::uint64_t ActionMap::state_hash() const {
     h.span(std::span<const float>(axis_values_));
     for (const ButtonState& b : button_state_) h.value(static_cast<std::uint8_t>(b.down));
     h.value(head_.position).value(head_.orientation).value(static_cast<std::uint8_t>(head_.tracked));
+    h.value(aim_.origin).value(aim_.direction).value(static_cast<std::uint8_t>(aim_.from_device));
     return h.digest();
 }
 

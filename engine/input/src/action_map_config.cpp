@@ -5,7 +5,7 @@ namespace cave {
 ActionMapConfig parse_action_map(const JsonDocument& doc) {
     const ConfigNode root(doc);
     root.expect_object();
-    root.expect_only({"description", "axes", "buttons", "head"});
+    root.expect_only({"description", "axes", "buttons", "head", "aim"});
     ActionMapConfig c;
     if (auto axes = root.find("axes")) {
         for (const ConfigNode& a : axes->elements()) {
@@ -65,6 +65,15 @@ ActionMapConfig parse_action_map(const JsonDocument& doc) {
         c.head.channel = head->get_or<std::string>("channel", "");
         c.head.position = head->get_or<vec3>("position", c.head.position);
         c.head.min_confidence = head->get_or<float>("min_confidence", c.head.min_confidence);
+    }
+    if (auto aim = root.find("aim")) {
+        aim->expect_object();
+        aim->expect_only({"channel", "min_confidence", "hold_seconds", "view_offset"});
+        c.aim.channel = aim->get_or<std::string>("channel", "");
+        c.aim.min_confidence = aim->get_or<float>("min_confidence", c.aim.min_confidence);
+        c.aim.hold_seconds = aim->get_or<float>("hold_seconds", c.aim.hold_seconds);
+        if (c.aim.hold_seconds < 0) (*aim)["hold_seconds"].fail("expected seconds >= 0");
+        c.aim.view_offset = aim->get_or<vec3>("view_offset", c.aim.view_offset);
     }
     return c;
 }

@@ -206,10 +206,8 @@ TEST(DeviceHub, DrainIsInHostTimeOrderAcrossDevices) {
             ++per_stream[hub.streams()[s.stream].channel()];
         });
     }
-    EXPECT_EQ(per_stream["wiimote.0/hid"], 101u);
     EXPECT_EQ(per_stream["kinect.0/depth"], 31u);
     EXPECT_EQ(per_stream["head.0/pose"], 31u);
-    EXPECT_EQ(per_stream["gpio.extinguisher/pin"], 1u);
     EXPECT_EQ(hub.depth_pool().in_use(), 0u);  // drain released every frame
     EXPECT_THROW(make_simulated_device("kinect.9", 1), std::invalid_argument);
 }

@@ -18,6 +18,7 @@ std::vector<HubStream> streams() {
     s.push_back({"gpio.extinguisher", 3, {"lever", SampleKind::gpio_event, 0, ""}});
     s.push_back({"wiimote.0", 4, {"buttons", SampleKind::buttons, 100, "", {"2", "1", "B", "A"}, "button"}});
     s.push_back({"head.0", 5, {"pose", SampleKind::pose, 30, "m"}});
+    s.push_back({"wiimote.0", 4, {"aim", SampleKind::pose, 100, "m"}});
     return s;
 }
 
@@ -194,4 +195,29 @@ TEST(ActionMap, MouseLookTurnsTheFixedHead) {
     EXPECT_NEAR(std::asin(-forward.y), glm::radians(85.0f), 1e-4f);  // looking down, at the limit
     EXPECT_GT(forward.x, 0.0f);                                      // and to the right
     EXPECT_THROW(parse_action_map(parse_json(R"({"head": {"look_x": "Nope"}})", "x.json")), ConfigError);
+}
+
+TEST(ActionMap, AimFromTheRemoteHeldThroughDropoutsElseAlongTheView) {
+    ActionMap m = make(R"({"head": {"position": [0, 1.7, 0]}, "aim": {"channel": "wiimote.0.aim", "hold_seconds": 0.1}})");
+    m.update(0.01);
+    EXPECT_FALSE(m.aim().from_device);  // nothing aimed yet: along the view, from the hip
+    EXPECT_NEAR(m.aim().direction.z, -1.0f, 1e-6f);
+    EXPECT_NEAR(m.aim().origin.y, 1.2f, 1e-6f);
+    Sample a;
+    a.stream = 6;
+    a.kind = SampleKind::pose;
+    const quat left = glm::angleAxis(glm::radians(90.0f), vec3(0, 1, 0));  // local -z turned to -x
+    a.data.pose = {{0.2f, 1.1f, 0.0f}, {left.x, left.y, left.z, left.w}, 1.0f};
+    m.feed(a);
+    m.update(0.01);
+    EXPECT_TRUE(m.aim().from_device);
+    EXPECT_NEAR(m.aim().direction.x, -1.0f, 1e-5f);
+    EXPECT_FLOAT_EQ(m.aim().origin.x, 0.2f);
+    a.data.pose.confidence = 0.0f;  // lost: ignored, the last ray is held ...
+    m.feed(a);
+    for (int i = 0; i < 9; ++i) m.update(0.01);
+    EXPECT_TRUE(m.aim().from_device);
+    for (int i = 0; i < 3; ++i) m.update(0.01);
+    EXPECT_FALSE(m.aim().from_device);  // ... for hold_seconds, then the view takes over
+    EXPECT_THROW(parse_action_map(parse_json(R"({"aim": {"hold_seconds": -1}})", "x.json")), ConfigError);
 }

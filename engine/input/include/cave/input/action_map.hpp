@@ -2,7 +2,7 @@
 // The input action map, in the style of Unity's Input Manager: the game asks for named
 // axes and buttons ("MoveX", "Spray"), a JSON file (content/input/*.json) binds them to
 // device channels ("keyboard.W", "wiimote.0.button.B", "gpio.extinguisher.lever",
-// "nunchuk.0.stick.x", "mouse.dx"). An action may have several bindings; the one with the
+// "wiimote.0.stick.x", "mouse.dx"). An action may have several bindings; the one with the
 // largest magnitude wins. Axis settings, as in Unity:
 //   - digital bindings (a positive and an optional negative button) move the value towards
 //     +1/-1 at `sensitivity` units per second and back towards 0 at `gravity` per second
@@ -55,15 +55,32 @@ struct HeadConfig {
     std::string look_x, look_y;     // axis names, e.g. "LookX", "LookY"; empty: no mouse-look
 };
 
+// The extinguisher's aim ray: from a device's pose stream (the Wii remote's "aim", local
+// -z along the ray) while it is confident, held briefly through dropouts, else from the
+// head along the view direction (mouse-look on a desktop: "the mouse aims").
+struct AimInputConfig {
+    std::string channel;             // a pose stream ("wiimote.0.aim"); empty: always the view
+    float min_confidence = 0.5f;
+    float hold_seconds = 0.3f;       // a lost device ray is kept this long before the view takes over
+    vec3 view_offset{0.2f, -0.5f, 0.0f};  // the view fallback's origin, head frame (right hand, hip)
+};
+
 struct ActionMapConfig {
     std::vector<AxisConfig> axes;
     std::vector<ButtonConfig> buttons;
     HeadConfig head;
+    AimInputConfig aim;
 };
 
 // Throws ConfigError naming the file and field.
 ActionMapConfig parse_action_map(const JsonDocument& doc);
 ActionMapConfig load_action_map(const std::filesystem::path& file);
+
+struct AimRay {
+    vec3 origin{0.0f, 1.2f, 0.0f};
+    vec3 direction{0.0f, 0.0f, -1.0f};  // unit
+    bool from_device = false;           // false: the view fallback
+};
 
 struct TrackedHead {
     vec3 position{0.0f, 1.7f, 0.0f};
@@ -92,6 +109,7 @@ public:
     bool pressed(std::string_view name) const;   // went down in the last update
     bool released(std::string_view name) const;  // went up in the last update
     const TrackedHead& head() const { return head_; }
+    const AimRay& aim() const { return aim_; }
     const ActionMapConfig& config() const { return config_; }
 
     std::uint64_t state_hash() const;
@@ -125,6 +143,10 @@ private:
     std::vector<float> axis_values_;
     std::vector<ButtonState> button_state_;
     int head_stream_ = -1;
+    int aim_stream_ = -1;
+    AimRay device_aim_;
+    double device_aim_age_ = 1e9;
+    AimRay aim_;
     int look_x_ = -1, look_y_ = -1;
     float yaw_ = 0, pitch_ = 0;
     TrackedHead head_;

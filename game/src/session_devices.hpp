@@ -1,0 +1,21 @@
+#pragma once
+// The devices a session can record or play with, by id, configured from content/devices/:
+// the simulated set (`cave record --simulate`: the real drivers over simulated hardware
+// where a driver exists -- the Wii remote's bytes, the GPIO lines' edges) and the live
+// drivers (hidapi, libgpiod, GLFW).
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cave/hal/device.hpp"
+
+namespace cave {
+
+std::vector<std::string> simulated_session_devices();  // wiimote.0, kinect.0, head.0, gpio.extinguisher
+// Throws std::invalid_argument naming the valid ids; ConfigError for a bad device config.
+std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std::uint64_t seed, const std::filesystem::path& content);
+// wiimote.0 (hidapi) and gpio.extinguisher (libgpiod); nullptr for other ids.
+std::unique_ptr<Device> make_live_driver(const std::string& id, const std::filesystem::path& content);
+
+}  // namespace cave
