@@ -3,12 +3,14 @@
 #include <limits>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <tuple>
 
 #include "cave/core/config.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "content_paths.hpp"
+#include "session_devices.hpp"
 #include "demo_session.hpp"
 #include "display_views.hpp"
 #include "cave/core/hash.hpp"
@@ -58,6 +60,9 @@ options:
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
   --no-vsync         in a window: present as fast as possible
+  --devices LIST     in a window: the extinguisher's drivers to use besides keyboard, mouse
+                     and gamepad: wiimote.0 (hidapi), gpio.extinguisher (libgpiod); one that
+                     is not there is reported and retried every second
   --gpu NAME         Vulkan device whose name contains NAME (default: $CAVE_GPU or automatic)
   --lighting L       per_pixel (default) or per_vertex (faster on CPU rasterisers)
   --validation       enable the Vulkan validation layers (also CAVE_VALIDATION=1)
@@ -74,7 +79,7 @@ std::string file_hash(const std::filesystem::path& p) {
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices"},
                                 {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync"},
                                 0});
     if (args.flag("help")) {
@@ -96,6 +101,20 @@ int cmd_run(const std::vector<std::string>& argv) {
     SessionMetadata recorded;
     std::optional<std::string> recorded_display;
     config.input_map = args.value_or("input", (content / "input" / "default.json").string());
+    if (auto list = args.value("devices")) {
+        if (!window) throw cli::UsageError("--devices needs --window (a live session); a replay brings its own devices");
+        std::vector<std::string> names;
+        std::stringstream in(*list);
+        for (std::string n; std::getline(in, n, ',');) {
+            if (n != "wiimote.0" && n != "gpio.extinguisher") throw cli::UsageError("--devices: no live driver for '" + n + "' (wiimote.0, gpio.extinguisher)");
+            names.push_back(n);
+        }
+        config.live_drivers = [names, content] {
+            std::vector<std::unique_ptr<Device>> out;
+            for (const std::string& n : names) out.push_back(make_live_driver(n, content));
+            return out;
+        };
+    }
     if (auto file = args.value("replay")) {
         if (window) throw cli::UsageError("--replay runs in lock-step with the simulation, headless; leave out --window");
         config.replay = std::make_shared<const McapReader>(*file);  // RecordError (exit 1) when it is not a recording
@@ -197,12 +216,15 @@ int cmd_run(const std::vector<std::string>& argv) {
         {"images", r.images_written},
         {"out", out_dir.string()},
     };
-    if (config.replay) {
-        Json devices = Json::array();
+    Json devices = Json::array();
+    std::vector<std::string> device_problems;  // for the text summary: what did not work and why
+    if (session.input()) {
         const DeviceHub& hub = session.input()->hub();
         for (std::uint16_t d = 0; d < hub.device_count(); ++d) {
             const DeviceStatus st = hub.status(d);
-            devices.push_back({{"id", st.id}, {"state", to_string(st.state)}, {"samples", st.samples}, {"dropped", st.dropped}});
+            devices.push_back({{"id", st.id}, {"state", to_string(st.state)}, {"samples", st.samples}, {"dropped", st.dropped},
+                               {"reconnects", st.reconnects}, {"error", st.last_error}});
+            if (!st.last_error.empty()) device_problems.push_back(st.id + ": " + to_string(st.state) + " (" + st.last_error + ")");
         }
         Json held = Json::object();
         const auto& buttons = session.input()->actions().config().buttons;
@@ -210,6 +232,9 @@ int cmd_run(const std::vector<std::string>& argv) {
         summary["actions"] = {{"held_seconds", held}, {"unbound", session.input()->actions().unbound()},
                               {"head_tracked", session.input()->actions().head().tracked},
                               {"aim_device_seconds", session.input()->aim_device_seconds()}};
+        summary["devices"] = devices;
+    }
+    if (config.replay) {
         summary["replay"] = {{"file", config.replay->path().string()},
                              {"intact", config.replay->intact()},
                              {"scenario", recorded.scenario},
@@ -254,6 +279,7 @@ int cmd_run(const std::vector<std::string>& argv) {
                           << " on " << r.gpu_name << " to " << (out_dir / "frame_*.png").string() << "\n";
             }
         }
+        for (const std::string& p : device_problems) std::cout << "  device " << p << "\n";
         std::cout << "  wrote " << (out_dir / "summary.json").string() << "\n";
     }
     if (r.validation_errors > 0) {

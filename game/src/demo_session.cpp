@@ -108,7 +108,7 @@ DemoSession::DemoSession(SessionConfig config)
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
     }
     // Input: a recording replayed in lock-step, or a window's live keyboard, mouse and
-    // gamepad. It runs first in the fixed step, so every system of that step sees it.
+    // gamepad (and the extinguisher's drivers when asked for). It runs first in the fixed step, so every system of that step sees it.
     if (config_.replay) {
         input_ = SessionInput::replay(config_.replay, load_action_map(config_.input_map), config_.replay_options);
     } else if (presentation_ && presentation_->window) {
@@ -116,6 +116,8 @@ DemoSession::DemoSession(SessionConfig config)
         devices.push_back(make_glfw_keyboard(presentation_->window->handle()));
         devices.push_back(make_glfw_mouse(presentation_->window->handle()));
         devices.push_back(make_glfw_gamepad(0));
+        if (config_.live_drivers)
+            for (auto& d : config_.live_drivers()) devices.push_back(std::move(d));
         input_ = SessionInput::live(std::move(devices), load_action_map(config_.input_map));
     } else if (config_.record) {
         input_ = SessionInput::live({}, load_action_map(config_.input_map));  // no device: the recording holds the session's metadata

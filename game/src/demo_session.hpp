@@ -4,6 +4,7 @@
 // tests use it to check determinism across frame rates and thread counts.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -51,6 +52,9 @@ struct SessionConfig {
     std::filesystem::path input_map;           // the action map (content/input/default.json)
     ReplayOptions replay_options;              // seek, loop
     std::optional<std::filesystem::path> record;  // keep the session's input in an MCAP file
+    // A window session's hardware drivers besides keyboard, mouse and gamepad (the Wii
+    // remote, the GPIO extinguisher); made when the session starts.
+    std::function<std::vector<std::unique_ptr<Device>>()> live_drivers;
     SessionMetadata record_metadata;              // what the recording says about the session
 };
 

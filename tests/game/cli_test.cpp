@@ -148,6 +148,23 @@ TEST(Cli, RunInAWindowUnderXvfb) {
     EXPECT_EQ(channels, (std::vector<std::string>{"keyboard/keys", "mouse/buttons", "mouse/motion", "gamepad.0/axis", "gamepad.0/button"}));
 }
 
+TEST(Cli, AWindowSessionWithExtinguisherDriversThatAreNotThereSaysWhy) {
+    cave::test::Xvfb display;
+    const auto out = cave::test::output_dir("cli_window_devices");
+    const Result r = run_cave("run --window --frames 3 --size 160x120 --devices wiimote.0,gpio.extinguisher --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;  // the session runs without them
+    EXPECT_NE(r.output.find("device wiimote.0: absent (no Wii remote found"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("device gpio.extinguisher: absent (GPIO chip 'gpiochip0'"), std::string::npos) << r.output;
+    std::ifstream in(out / "summary.json");
+    const auto summary = nlohmann::json::parse(in);
+    ASSERT_EQ(summary["devices"].size(), 5u);
+    EXPECT_EQ(summary["devices"][3]["id"], "wiimote.0");
+    EXPECT_EQ(summary["devices"][3]["state"], "absent");
+    EXPECT_FALSE(summary["actions"]["aim_device_seconds"].get<double>() > 0);  // the view aimed
+    EXPECT_EQ(run_cave("run --devices wiimote.0 --frames 1").status, 2);          // needs --window
+    EXPECT_EQ(run_cave("run --window --devices kinect.0 --frames 1").status, 2);  // no live driver
+}
+
 TEST(Cli, RunInAWindowWithoutADisplayIsAClearError) {
     const Result r = run_cave("run --window --frames 1", true, "DISPLAY= ");
     EXPECT_EQ(r.status, 1);
