@@ -40,7 +40,9 @@ struct SimulatedRemoteOptions {
     std::vector<vec3> emitters;                 // CAVE frame
     IrCamera camera;
     bool nunchuk = true;                        // plugged at power-up
-    bool tr = false;                            // a Wii remote Plus (-TR): reports nothing else differently
+    // A Wii remote Plus (-TR). Its protocol is the same; it differs in listening only on the
+    // interrupt channel, which is all a Transport writes to (hid_write), so nothing here changes.
+    bool tr = false;
     Nanoseconds reply_delay = 2'000'000;        // status and read replies
     Nanoseconds ack_delay = 4'000'000;          // the ack after a write (the remote is slow here)
     Nanoseconds report_period = 10'000'000;     // 100 Hz data reports
