@@ -14,16 +14,18 @@ add_library(cave_game STATIC
   src/cmd_record.cpp
   src/cmd_replay_info.cpp
   src/cmd_wiimote_decode.cpp
+  src/cmd_audio.cpp
   src/recording_info.cpp
   src/session_input.cpp
   src/session_devices.cpp
+  src/session_audio.cpp
   src/soft_body_mesh.cpp
   src/mirror_plan.cpp
   src/svg_chart.cpp
   src/display_views.cpp
   src/render_options.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio)
+target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio)
 find_package(glfw3 3.3 REQUIRED)
 target_link_libraries(cave_game PRIVATE glfw)
 target_compile_definitions(cave_game PRIVATE CAVE_SOURCE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"
@@ -47,3 +49,13 @@ add_custom_command(
   COMMENT "Recording the bundled demo session (simulated devices)"
   VERBATIM)
 add_custom_target(demo_recording ALL DEPENDS ${CAVE_DEMO_RECORDING})
+
+# The game's sounds, synthesised by our own tool (no downloaded assets).
+set(CAVE_SOUNDS_DIR ${CMAKE_BINARY_DIR}/content/sounds)
+add_custom_command(
+  OUTPUT ${CAVE_SOUNDS_DIR}/fire_crackle_high.wav
+  COMMAND $<TARGET_FILE:cave> make-sounds --out ${CAVE_SOUNDS_DIR}
+  DEPENDS cave
+  COMMENT "Synthesising the game's sounds"
+  VERBATIM)
+add_custom_target(sounds ALL DEPENDS ${CAVE_SOUNDS_DIR}/fire_crackle_high.wav)

@@ -44,6 +44,12 @@ cave_test(test_display
   SOURCES engine/display/rig_test.cpp engine/display/mirror_test.cpp
   DEPS cave::display LABELS unit)
 
+cave_test(test_audio
+  SOURCES engine/audio/sound_synth_test.cpp engine/audio/spatial_mix_test.cpp
+  DEPS cave::audio LABELS unit)
+target_compile_definitions(test_audio PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>")
+add_dependencies(test_audio cave)
+
 cave_test(test_render
   SOURCES engine/render/draw_list_test.cpp engine/render/render_view_test.cpp
   DEPS cave::render LABELS unit)

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "content_paths.hpp"
 #include "session_devices.hpp"
+#include "cave/audio/audio_engine.hpp"
 #include "demo_session.hpp"
 #include "display_views.hpp"
 #include "cave/core/hash.hpp"
@@ -66,6 +67,12 @@ options:
   --gpu NAME         Vulkan device whose name contains NAME (default: $CAVE_GPU or automatic)
   --lighting L       per_pixel (default) or per_vertex (faster on CPU rasterisers)
   --validation       enable the Vulkan validation layers (also CAVE_VALIDATION=1)
+  --audio            play the session's sound on the sound card (OpenAL Soft)
+  --audio-wav FILE   mix the session's sound into FILE through OpenAL Soft's wave backend
+                     instead of a sound card; a headless run with sound keeps real time
+  --audio-layout L   stereo or 5.1 (default: the display's "audio" speakers, else stereo)
+  --hrtf             binaural sound for headphones
+  --audio-device N   a playback device by name
   --content DIR      content folder (default: found next to the program)
   --json             print the summary as JSON instead of text
   -h, --help         this text
@@ -79,8 +86,8 @@ std::string file_hash(const std::filesystem::path& p) {
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices"},
-                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device"},
+                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf"},
                                 0});
     if (args.flag("help")) {
         std::cout << run_usage;
@@ -174,6 +181,24 @@ int cmd_run(const std::vector<std::string>& argv) {
         config.render = render;
     }
 
+    if (args.flag("audio") || args.value("audio-wav") || args.value("audio-layout") || args.value("audio-device") || args.flag("hrtf")) {
+        audio::AudioSettings a;
+        // The room's speakers come with its display config (the Kassel CAVE: 5.1).
+        std::string speakers = "stereo";
+        if (config.render && config.render->display) speakers = config.render->display->speakers;
+        else if (auto file = args.value("display") ? args.value("display") : recorded_display) speakers = load_display_config(*file).speakers;
+        const std::string layout = args.value_or("audio-layout", speakers);
+        if (!audio::parse_speaker_layout(layout, a.layout)) throw cli::UsageError("--audio-layout expects stereo or 5.1, got '" + layout + "'");
+        if (auto w = args.value("audio-wav")) a.wave_file = *w;
+        a.device = args.value_or("audio-device", "");
+        a.hrtf = args.flag("hrtf");
+        config.audio = a;
+        // The generated sounds beside the program (build/content/sounds), else the built-in ones.
+        std::error_code ec;
+        const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+        config.sounds_dir = ec ? content / "sounds" : exe.parent_path().parent_path() / "content" / "sounds";
+        if (!std::filesystem::is_directory(config.sounds_dir)) config.sounds_dir = content / "sounds";
+    }
     if (auto file = args.value("record")) {
         // What a replay needs to run the session again: seed, scene, display, and hashes of
         // the files, so a changed file shows.
@@ -216,6 +241,9 @@ int cmd_run(const std::vector<std::string>& argv) {
         {"images", r.images_written},
         {"out", out_dir.string()},
     };
+    if (config.audio)
+        summary["audio"] = {{"device", r.audio_device}, {"error", r.audio_error}, {"layout", audio::to_string(config.audio->layout)},
+                            {"wav", config.audio->wave_file.string()}, {"hrtf", config.audio->hrtf}};
     Json devices = Json::array();
     std::vector<std::string> device_problems;  // for the text summary: what did not work and why
     if (session.input()) {
@@ -280,6 +308,11 @@ int cmd_run(const std::vector<std::string>& argv) {
             }
         }
         for (const std::string& p : device_problems) std::cout << "  device " << p << "\n";
+        if (config.audio) {
+            if (r.audio_error.empty()) std::cout << "  sound on " << r.audio_device << " (" << audio::to_string(config.audio->layout) << ")"
+                                                 << (config.audio->wave_file.empty() ? "" : " into " + config.audio->wave_file.string()) << "\n";
+            else std::cout << "  no sound: " << r.audio_error << "\n";
+        }
         std::cout << "  wrote " << (out_dir / "summary.json").string() << "\n";
     }
     if (r.validation_errors > 0) {

@@ -17,5 +17,7 @@ int cmd_mirror_plan(const std::vector<std::string>& args);
 int cmd_record(const std::vector<std::string>& args);
 int cmd_replay_info(const std::vector<std::string>& args);
 int cmd_wiimote_decode(const std::vector<std::string>& args);
+int cmd_make_sounds(const std::vector<std::string>& args);
+int cmd_audio_check(const std::vector<std::string>& args);
 
 }  // namespace cave

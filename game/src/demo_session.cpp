@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 
 #include "cave/render/scene_camera.hpp"
 #include "display_views.hpp"
@@ -135,6 +137,10 @@ DemoSession::DemoSession(SessionConfig config)
         update_world_transforms(world_);
     }
     if (input_) schedule_.add(Phase::fixed_update, "input", [this](World&, const FrameContext& c) { apply_input(c); }, -1000);
+    if (config_.audio) {
+        audio_ = std::make_unique<SessionAudio>(*config_.audio, config_.sounds_dir);
+        schedule_.add(Phase::presentation, "audio", [this](World& w, const FrameContext&) { audio_->update(w, head_entity_, input_.get()); });
+    }
 }
 
 // The target numbers its submissions; with two images per frame, even ones are the left
@@ -238,6 +244,10 @@ SessionResult DemoSession::result(const FixedStepClock& clock, std::uint64_t fra
         r.input_digest = input_->digest();
         r.state_hash = StateHasher{}.value(r.state_hash).value(r.input_digest).digest();
     }
+    if (audio_) {
+        r.audio_device = audio_->ok() ? audio_->device_name() : "none";
+        r.audio_error = audio_->error();
+    }
     if (presentation_) {
         r.gpu_name = presentation_->gpu.device_name();
         r.validation_errors = presentation_->gpu.validation_errors();
@@ -257,8 +267,13 @@ SessionResult DemoSession::run() {
     // 30, 60 and 120 Hz runs of the same duration take the same fixed steps.
     const auto frames = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));
     Nanoseconds previous = 0;
+    const SteadyTimeSource wall;
+    const Nanoseconds wall_start = wall.now();
     for (std::uint64_t k = 1; k <= frames; ++k) {
         const Nanoseconds end = static_cast<Nanoseconds>(std::llround(static_cast<double>(k) * 1e9 / config_.fps));
+        // Sound plays in real time: a session with audio keeps pace with the wall clock
+        // (never ahead of it; a slow renderer makes it lag, as a real machine would).
+        if (audio_) std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<Nanoseconds>(0, wall_start + previous - wall.now())));
         schedule_.run_frame(world_, clock, end - previous, &jobs_);
         previous = end;
     }

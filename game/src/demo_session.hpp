@@ -21,6 +21,8 @@
 #include "cave/scene/assets.hpp"
 #include "cave/scene/behaviour.hpp"
 #include "cave/scene/scene_loader.hpp"
+#include "cave/audio/audio_engine.hpp"
+#include "session_audio.hpp"
 #include "session_input.hpp"
 
 namespace cave {
@@ -55,6 +57,10 @@ struct SessionConfig {
     // A window session's hardware drivers besides keyboard, mouse and gamepad (the Wii
     // remote, the GPIO extinguisher); made when the session starts.
     std::function<std::vector<std::unique_ptr<Device>>()> live_drivers;
+    // Sound through OpenAL Soft (none: silent). A headless session with sound runs in real
+    // time, since the output (a sound card, or the wave backend's file) plays in real time.
+    std::optional<audio::AudioSettings> audio;
+    std::filesystem::path sounds_dir;  // content/sounds (generated); missing clips are synthesised
     SessionMetadata record_metadata;              // what the recording says about the session
 };
 
@@ -72,6 +78,7 @@ struct SessionResult {
     std::uint32_t validation_errors = 0;
     std::uint64_t input_samples = 0;  // replayed samples delivered
     std::uint64_t input_digest = 0;   // of every replayed sample (part of state_hash)
+    std::string audio_device, audio_error;  // with audio: what played it, or why nothing did
 };
 
 class DemoSession {
@@ -100,6 +107,7 @@ private:
     LoadedScene scene_;
     std::unique_ptr<Presentation> presentation_;
     std::unique_ptr<SessionInput> input_;
+    std::unique_ptr<SessionAudio> audio_;
     Entity head_entity_;
     // A display rig's views per output image (the right eye's second image for pairs,
     // anaglyph and interleaved output); the head is fixed until tracking lands.

@@ -23,6 +23,8 @@ commands:
   replay-info  streams, rates, gaps, metadata and damage of a recording
   scene-info   load a scene or glTF model and print its entity tree
   wiimote-decode  Wii remote input reports (hex lines) as JSON lines
+  make-sounds  synthesise the game's sounds into WAV files
+  audio-check  a test tone at a position through the audio output (or into a WAV)
   bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
@@ -43,6 +45,8 @@ constexpr Command commands[] = {
     {"replay-info", cave::cmd_replay_info},
     {"scene-info", cave::cmd_scene_info},
     {"wiimote-decode", cave::cmd_wiimote_decode},
+    {"make-sounds", cave::cmd_make_sounds},
+    {"audio-check", cave::cmd_audio_check},
     {"bench", cave::cmd_bench},
 };
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "cave/audio/sound_file.hpp"
 #include "test_paths.hpp"
 #include "xvfb.hpp"
 
@@ -413,4 +415,38 @@ TEST(Cli, WiimoteDecodePrintsOneJsonObjectPerReport) {
     EXPECT_NE(r.output.find("data report 0x30 while the remote is in mode 0x37"), std::string::npos) << r.output;
     EXPECT_EQ(run_cave("wiimote-decode --ir fancy " + file.string()).status, 2);
     EXPECT_EQ(run_cave("wiimote-decode " + (out / "missing.txt").string()).status, 1);
+}
+
+TEST(Cli, ASessionsSoundMixedIntoAWavFileThroughTheCaveSpeakers) {
+    // The bundled-style recording: the trainee squeezes the lever from 2 s on; the CAVE's
+    // display config says 5.1. The session keeps real time while it makes sound.
+    const auto out = cave::test::output_dir("cli_audio_session");
+    const auto rec = (out / "session.mcap").string();
+    ASSERT_EQ(run_cave("record --simulate --duration 4 --seed 1 --devices head.0,wiimote.0,gpio.extinguisher --out " + rec).status, 0);
+    const auto wav = out / "session.wav";
+    const Result r = run_cave("run --no-render --json --seconds 3.5 --replay " + rec + " --display " +
+                                  cave::test::content("displays/kassel-cave.json").string() + " --audio-wav " + wav.string() + " --out " +
+                                  (out / "run").string(),
+                              false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto summary = nlohmann::json::parse(r.output);
+    EXPECT_EQ(summary["audio"]["layout"], "5.1");
+    EXPECT_EQ(summary["audio"]["error"], "");
+    const cave::audio::PcmData d = cave::audio::read_sound(wav);
+    EXPECT_EQ(d.channels, 6);
+    EXPECT_NEAR(static_cast<double>(d.frames()) / d.sample_rate, 3.5, 0.3);
+    const auto level = [&](double from, double to) {
+        double sum = 0;
+        std::size_t n = 0;
+        for (std::size_t f = static_cast<std::size_t>(from * d.sample_rate); f < static_cast<std::size_t>(to * d.sample_rate) && f < d.frames(); ++f)
+            for (int c = 0; c < d.channels; ++c, ++n) sum += std::pow(static_cast<double>(d.samples[f * 6 + static_cast<std::size_t>(c)]), 2);
+        return 10.0 * std::log10(sum / static_cast<double>(std::max<std::size_t>(n, 1)) + 1e-30);
+    };
+    const double fire_only = level(0.3, 1.8), with_hiss = level(2.3, 3.4);
+    EXPECT_GT(fire_only, -60.0);             // the demo scene's fire crackles from the start
+    EXPECT_GT(with_hiss, fire_only + 3.0);   // the extinguisher hisses while the lever is squeezed
+    // No sound card: the session runs silent and says why.
+    const Result silent = run_cave("run --no-render --seconds 0.2 --audio-device 'no such card' --out " + (out / "silent").string());
+    EXPECT_EQ(silent.status, 0) << silent.output;
+    EXPECT_NE(silent.output.find("no sound: audio device 'no such card' could not be opened"), std::string::npos) << silent.output;
 }

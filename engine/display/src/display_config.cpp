@@ -60,7 +60,7 @@ PixelRect read_viewport(const ConfigNode& n, std::uint32_t width, std::uint32_t 
 DisplayConfig parse_display_config(const JsonDocument& doc) {
     const ConfigNode root(doc);
     root.expect_object();
-    root.expect_only({"name", "description", "output", "stereo", "head", "clip", "screens", "mirror"});
+    root.expect_only({"name", "description", "output", "stereo", "head", "clip", "screens", "mirror", "audio"});
     DisplayConfig d;
     d.name = root.get_or<std::string>("name", std::filesystem::path(doc.file).stem().string());
 
@@ -87,6 +87,11 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
     if (auto head = root.find("head")) {
         head->expect_only({"default_position"});
         d.default_head = head->get_or<vec3>("default_position", d.default_head);
+    }
+    if (auto audio = root.find("audio")) {
+        audio->expect_only({"speakers"});
+        d.speakers = audio->get_or<std::string>("speakers", d.speakers);
+        if (d.speakers != "stereo" && d.speakers != "5.1") (*audio)["speakers"].fail("expected \"stereo\" or \"5.1\"");
     }
     if (auto clip = root.find("clip")) {
         clip->expect_only({"near", "far"});

@@ -97,7 +97,8 @@ Material read_material(const ConfigNode& n) {
 }
 
 AudioSource read_audio_source(const ConfigNode& n) {
-    n.expect_only({"clip", "gain", "pitch", "loop", "spatial", "play_on_start"});
+    n.expect_only({"clip", "gain", "pitch", "loop", "spatial", "play_on_start", "stream", "bus", "reference_distance", "max_distance",
+                   "rolloff", "cone_inner_deg", "cone_outer_deg", "cone_outer_gain"});
     AudioSource a;
     a.clip = n.get<std::string>("clip");
     a.gain = n.get_or<float>("gain", 1.0f);
@@ -105,6 +106,19 @@ AudioSource read_audio_source(const ConfigNode& n) {
     a.loop = n.get_or<bool>("loop", false);
     a.spatial = n.get_or<bool>("spatial", true);
     a.play_on_start = n.get_or<bool>("play_on_start", true);
+    a.stream = n.get_or<bool>("stream", false);
+    a.bus = n.get_or<std::string>("bus", "effects");
+    if (a.bus != "effects" && a.bus != "voice" && a.bus != "ambience") n["bus"].fail("expected \"effects\", \"voice\" or \"ambience\"");
+    a.reference_distance = positive(n, "reference_distance", 1.0f);
+    a.max_distance = positive(n, "max_distance", 100.0f);
+    a.rolloff = n.get_or<float>("rolloff", 1.0f);
+    if (a.rolloff < 0) n["rolloff"].fail("expected a rolloff >= 0");
+    a.cone_inner_deg = n.get_or<float>("cone_inner_deg", 360.0f);
+    a.cone_outer_deg = n.get_or<float>("cone_outer_deg", 360.0f);
+    a.cone_outer_gain = n.get_or<float>("cone_outer_gain", 0.0f);
+    if (a.cone_inner_deg < 0 || a.cone_inner_deg > 360) n["cone_inner_deg"].fail("expected degrees 0..360");
+    if (a.cone_outer_deg < a.cone_inner_deg || a.cone_outer_deg > 360) n["cone_outer_deg"].fail("expected degrees from cone_inner_deg to 360");
+    if (a.cone_outer_gain < 0 || a.cone_outer_gain > 1) n["cone_outer_gain"].fail("expected a gain 0..1");
     return a;
 }
 

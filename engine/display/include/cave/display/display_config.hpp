@@ -62,6 +62,8 @@ struct DisplayConfig {
     vec3 default_head{0.0f, 1.7f, 0.0f};
     float near_clip = 0.05f;
     float far_clip = 500.0f;
+    // The speaker set the rig's room has ("audio": {"speakers": "5.1"}): "stereo" or "5.1".
+    std::string speakers = "stereo";
     std::vector<Screen> screens;    // for a mirror rig: none (the windows are computed)
     std::optional<MirrorSetup> mirror;
 

@@ -82,14 +82,20 @@ struct Light {
     float outer_cone = glm::radians(45.0f);
 };
 
-// Placeholder until engine/audio lands: what a scene says about a sound source.
+// A sound source on an entity (engine/audio plays it at the entity's world position).
 struct AudioSource {
-    std::string clip;
+    std::string clip;             // a sound's name: content/sounds/<clip>.wav or a built-in one
     float gain = 1.0f;
     float pitch = 1.0f;
     bool loop = false;
-    bool spatial = true;
+    bool spatial = true;          // false: heard as is, wherever the listener is (music, voice-over)
     bool play_on_start = true;
+    bool stream = false;          // read from its file while playing (long sounds)
+    std::string bus = "effects";  // effects, voice or ambience: each category has its own gain
+    float reference_distance = 1.0f;  // inverse distance, clamped: full gain up to here
+    float max_distance = 100.0f;      // no further attenuation beyond
+    float rolloff = 1.0f;
+    float cone_inner_deg = 360.0f, cone_outer_deg = 360.0f, cone_outer_gain = 0.0f;  // directional: along the entity's -z
 };
 
 // Plays an animation clip on the entities created for the model's nodes.

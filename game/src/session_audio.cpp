@@ -1,0 +1,37 @@
+#include "session_audio.hpp"
+
+#include "cave/core/log.hpp"
+#include "cave/scene/components.hpp"
+#include "cave/scene/transform.hpp"
+#include "session_input.hpp"
+
+namespace cave {
+
+SessionAudio::SessionAudio(const audio::AudioSettings& settings, std::filesystem::path sounds_dir)
+    : engine_(settings), scene_(engine_, std::move(sounds_dir)), extinguisher_(engine_, scene_) {
+    if (!engine_.ok()) log_warn("audio", "{}; the session runs silent", engine_.error());
+}
+
+void SessionAudio::update(World& world, Entity head, const SessionInput* input) {
+    if (!engine_.ok()) return;
+    // The listener: the tracked head, else the scene's first camera.
+    const Transform* listener = world.alive(head) ? world.try_get<Transform>(head) : nullptr;
+    if (!listener) world.view<Camera, Transform>().each([&](Entity, Camera&, Transform& t) {
+        if (!listener) listener = &t;
+    });
+    if (listener) {
+        const mat4& m = listener->world_matrix();
+        engine_.set_listener(vec3(m[3]), glm::quat_cast(mat3(glm::normalize(vec3(m[0])), glm::normalize(vec3(m[1])), glm::normalize(vec3(m[2])))));
+    }
+    // The extinguisher: hiss at the nozzle while the lever is squeezed (the game will say
+    // how much agent is left; until then it never runs out).
+    const bool spraying = input && input->actions().button("Spray");
+    const Nanoseconds now = SteadyTimeSource().now();
+    if (spraying && last_update_ >= 0) hiss_seconds_ += ns_to_seconds(now - last_update_);
+    last_update_ = now;
+    const AimRay aim = input ? input->actions().aim() : AimRay{};
+    extinguisher_.update(spraying, 1.0f, aim.origin + 0.6f * aim.direction, aim.direction);
+    scene_.sync(world);
+}
+
+}  // namespace cave

@@ -1,0 +1,39 @@
+#pragma once
+// A session's sound: the OpenAL Soft output, the scene's AudioSources, the listener on
+// the tracked head (the CAVE) or the scene camera (desktop), and the game's hooks -- the
+// extinguisher's hiss while the lever is squeezed, at the nozzle. With no audio device the
+// session runs silent and says why.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "cave/audio/audio_engine.hpp"
+#include "cave/audio/audio_scene.hpp"
+#include "cave/audio/sound_hooks.hpp"
+#include "cave/core/clock.hpp"
+#include "cave/ecs/world.hpp"
+
+namespace cave {
+
+class SessionInput;
+
+class SessionAudio {
+public:
+    SessionAudio(const audio::AudioSettings& settings, std::filesystem::path sounds_dir);
+    // Once per presented frame.
+    void update(World& world, Entity head, const SessionInput* input);
+    bool ok() const { return engine_.ok(); }
+    const std::string& error() const { return engine_.error(); }
+    std::string device_name() const { return engine_.device_name(); }
+    double hiss_seconds() const { return hiss_seconds_; }  // how long the extinguisher hissed
+    const audio::AudioScene& scene() const { return scene_; }
+
+private:
+    audio::AudioEngine engine_;
+    audio::AudioScene scene_;
+    audio::ExtinguisherSound extinguisher_;
+    double hiss_seconds_ = 0;
+    Nanoseconds last_update_ = -1;
+};
+
+}  // namespace cave
