@@ -51,6 +51,10 @@ options:
   --tone HZ         the test tone's frequency (default 500)
   --seconds S       how long it plays (default 1)
   --rolloff R       distance attenuation: gain = 1 / (1 + R (d - 1)) beyond 1 m (default 1)
+  --stream          stream the sound from a WAV file (written beside --wav, or in the
+                    temporary folder) instead of playing it from memory
+  --bus B           effects (default), voice or ambience
+  --bus-gain G      that bus's gain (default 1)
   --json            print what was opened as JSON
   -h, --help        this text
 exit status: 0 played (or, with no device, nothing to play on: see the message), 1 no audio
@@ -92,7 +96,7 @@ int cmd_make_sounds(const std::vector<std::string>& argv) {
 }
 
 int cmd_audio_check(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"layout", "wav", "device", "source", "head-yaw", "sound", "tone", "seconds", "rolloff"}, {"help", "hrtf", "json"}, 0});
+    const cli::Args args(argv, {{"layout", "wav", "device", "source", "head-yaw", "sound", "tone", "seconds", "rolloff", "bus", "bus-gain"}, {"help", "hrtf", "json", "stream"}, 0});
     if (args.flag("help")) {
         std::cout << audio_check_usage;
         return 0;
@@ -117,22 +121,32 @@ int cmd_audio_check(const std::vector<std::string>& argv) {
         if (args.flag("json")) std::cout << report.dump(2) << "\n";
         return 1;
     }
-    audio::SoundId sound = 0;
+    std::vector<float> samples;
     if (auto name = args.value("sound")) {
         for (const audio::SynthSound& s : audio::game_sounds())
-            if (s.name == *name) sound = engine.add_sound(s.name, s.samples, s.sample_rate);
-        if (!sound) throw cli::UsageError("--sound: no sound '" + *name + "' (cave make-sounds lists them)");
+            if (s.name == *name) samples = s.samples;
+        if (samples.empty()) throw cli::UsageError("--sound: no sound '" + *name + "' (cave make-sounds lists them)");
     } else {
-        std::vector<float> t(48000);
-        for (std::size_t i = 0; i < t.size(); ++i) t[i] = 0.5f * static_cast<float>(std::sin(6.283185307179586 * tone * static_cast<double>(i) / 48000.0));
-        sound = engine.add_sound("tone", t, 48000);
+        samples.resize(48000);  // one second: a whole number of periods for the default tone
+        for (std::size_t i = 0; i < samples.size(); ++i)
+            samples[i] = 0.5f * static_cast<float>(std::sin(6.283185307179586 * tone * static_cast<double>(i) / 48000.0));
     }
     engine.set_listener({0, 0, 0}, glm::angleAxis(static_cast<float>(glm::radians(yaw)), vec3(0, 1, 0)));
     audio::VoiceParams p;
     p.loop = true;
     p.rolloff = rolloff;
     p.max_distance = 1000.0f;
-    engine.play(sound, p, source);
+    const std::string bus = args.value_or("bus", "effects");
+    if (!audio::parse_bus(bus, p.bus)) throw cli::UsageError("--bus expects effects, voice or ambience, got '" + bus + "'");
+    engine.set_bus_gain(p.bus, static_cast<float>(args.number_or("bus-gain", 1.0, 0.0, 10.0)));
+    if (args.flag("stream")) {
+        const auto dir = settings.wave_file.empty() ? std::filesystem::temp_directory_path() : std::filesystem::absolute(settings.wave_file).parent_path();
+        const auto file = dir / "audio-check-stream.wav";
+        audio::write_wav16(file, 48000, 1, samples);
+        engine.stream(file, p, source);
+    } else {
+        engine.play(engine.add_sound("check", samples, 48000), p, source);
+    }
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (std::chrono::steady_clock::now() < end) {
         engine.update();

@@ -22,7 +22,8 @@ struct Mix {
 // Runs the program and measures the file; the first 0.15 s (the device starting) skipped.
 Mix mix(const std::string& name, const std::string& options) {
     const auto file = cave::test::output_dir("spatial_mix_" + name) / "out.wav";
-    const std::string cmd = std::string(CAVE_BINARY) + " audio-check --seconds 0.6 --wav " + file.string() + " " + options + " >/dev/null 2>&1";
+    const std::string seconds = options.find("--seconds") == std::string::npos ? " --seconds 0.6" : "";
+    const std::string cmd = std::string(CAVE_BINARY) + " audio-check" + seconds + " --wav " + file.string() + " " + options + " >/dev/null 2>&1";
     const int status = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
     const PcmData d = read_sound(file);
@@ -76,6 +77,24 @@ TEST(SpatialMix, GainFollowsTheDistanceModelWithinOneDecibel) {
         EXPECT_NEAR(measured, -20.0 * std::log10(d), 1.0) << "at " << d << " m";
         std::printf("distance %.0f m: %.2f dB (model %.2f dB)\n", d, measured, -20.0 * std::log10(d));
     }
+}
+
+TEST(SpatialMix, HrtfHearsWithBothEars) {
+    const Mix m = mix("hrtf_left", "--layout stereo --hrtf --source -3,0,0");
+    ASSERT_EQ(m.channels, 2);
+    EXPECT_GT(m.db[1], -60.0);             // binaural: the far ear hears it too ...
+    EXPECT_GT(m.db[0] - m.db[1], 2.0);     // ... through the head's shadow
+    std::printf("HRTF, source 3 m left: left - right = %.1f dB\n", m.db[0] - m.db[1]);
+}
+
+TEST(SpatialMix, StreamedSoundsAndBusGains) {
+    // A 1 s tone streamed in 250 ms buffers for longer than the queue holds: it rewinds and
+    // keeps its level; a bus at half gain is 6 dB down.
+    const Mix memory = mix("from_memory", "--source 0,0,-1");
+    const Mix streamed = mix("streamed", "--source 0,0,-1 --stream --seconds 1.6");
+    EXPECT_NEAR(streamed.db[0], memory.db[0], 0.5);
+    const Mix half = mix("bus_half", "--source 0,0,-1 --bus ambience --bus-gain 0.5");
+    EXPECT_NEAR(half.db[0] - memory.db[0], -6.02, 0.5);
 }
 
 TEST(SpatialMix, NoAudioDeviceIsAClearMessage) {
