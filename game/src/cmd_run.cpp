@@ -193,11 +193,12 @@ int cmd_run(const std::vector<std::string>& argv) {
         a.device = args.value_or("audio-device", "");
         a.hrtf = args.flag("hrtf");
         config.audio = a;
-        // The generated sounds beside the program (build/content/sounds), else the built-in ones.
+        // A designer's content/sounds first, then the generated ones beside the program
+        // (build/content/sounds); a clip in neither is synthesised.
+        config.sound_dirs.push_back(content / "sounds");
         std::error_code ec;
         const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-        config.sounds_dir = ec ? content / "sounds" : exe.parent_path().parent_path() / "content" / "sounds";
-        if (!std::filesystem::is_directory(config.sounds_dir)) config.sounds_dir = content / "sounds";
+        if (!ec) config.sound_dirs.push_back(exe.parent_path().parent_path() / "content" / "sounds");
     }
     if (auto file = args.value("record")) {
         // What a replay needs to run the session again: seed, scene, display, and hashes of

@@ -138,7 +138,7 @@ DemoSession::DemoSession(SessionConfig config)
     }
     if (input_) schedule_.add(Phase::fixed_update, "input", [this](World&, const FrameContext& c) { apply_input(c); }, -1000);
     if (config_.audio) {
-        audio_ = std::make_unique<SessionAudio>(*config_.audio, config_.sounds_dir);
+        audio_ = std::make_unique<SessionAudio>(*config_.audio, config_.sound_dirs);
         schedule_.add(Phase::presentation, "audio", [this](World& w, const FrameContext&) { audio_->update(w, head_entity_, input_.get()); });
     }
 }

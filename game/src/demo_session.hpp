@@ -60,7 +60,7 @@ struct SessionConfig {
     // Sound through OpenAL Soft (none: silent). A headless session with sound runs in real
     // time, since the output (a sound card, or the wave backend's file) plays in real time.
     std::optional<audio::AudioSettings> audio;
-    std::filesystem::path sounds_dir;  // content/sounds (generated); missing clips are synthesised
+    std::vector<std::filesystem::path> sound_dirs;  // searched in order; clips found in none are synthesised
     SessionMetadata record_metadata;              // what the recording says about the session
 };
 

@@ -7,8 +7,8 @@
 
 namespace cave {
 
-SessionAudio::SessionAudio(const audio::AudioSettings& settings, std::filesystem::path sounds_dir)
-    : engine_(settings), scene_(engine_, std::move(sounds_dir)), extinguisher_(engine_, scene_) {
+SessionAudio::SessionAudio(const audio::AudioSettings& settings, std::vector<std::filesystem::path> sound_dirs)
+    : engine_(settings), scene_(engine_, std::move(sound_dirs)), extinguisher_(engine_, scene_) {
     if (!engine_.ok()) log_warn("audio", "{}; the session runs silent", engine_.error());
 }
 

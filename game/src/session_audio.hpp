@@ -19,7 +19,7 @@ class SessionInput;
 
 class SessionAudio {
 public:
-    SessionAudio(const audio::AudioSettings& settings, std::filesystem::path sounds_dir);
+    SessionAudio(const audio::AudioSettings& settings, std::vector<std::filesystem::path> sound_dirs);
     // Once per presented frame.
     void update(World& world, Entity head, const SessionInput* input);
     bool ok() const { return engine_.ok(); }

@@ -19,13 +19,20 @@ VoiceParams voice_params(const AudioSource& s) {
     return p;
 }
 
-AudioScene::AudioScene(AudioEngine& engine, std::filesystem::path sounds_dir) : engine_(engine), sounds_dir_(std::move(sounds_dir)) {}
+AudioScene::AudioScene(AudioEngine& engine, std::vector<std::filesystem::path> sound_dirs) : engine_(engine), sound_dirs_(std::move(sound_dirs)) {}
+
+std::filesystem::path AudioScene::file_of(const std::string& clip) const {
+    std::error_code ec;
+    for (const auto& dir : sound_dirs_)
+        if (std::filesystem::is_regular_file(dir / (clip + ".wav"), ec)) return dir / (clip + ".wav");
+    return {};
+}
 
 SoundId AudioScene::sound(const std::string& clip) {
     if (SoundId id = engine_.find_sound(clip)) return id;
     if (!engine_.ok()) return 0;
-    const std::filesystem::path file = sounds_dir_ / (clip + ".wav");
-    if (!sounds_dir_.empty() && std::filesystem::exists(file)) {
+    const std::filesystem::path file = file_of(clip);
+    if (!file.empty()) {
         try {
             return engine_.load_sound(clip, file);
         } catch (const SoundFileError& e) {
@@ -35,7 +42,7 @@ SoundId AudioScene::sound(const std::string& clip) {
     for (const SynthSound& s : game_sounds())
         if (s.name == clip) return engine_.add_sound(clip, s.samples, s.sample_rate);
     if (std::find(missing_.begin(), missing_.end(), clip) == missing_.end()) {
-        log_warn("audio", "no sound '{}' (neither {} nor a built-in one); its sources stay silent", clip, file.string());
+        log_warn("audio", "no sound '{}' (no {}.wav in the sound folders, no built-in one); its sources stay silent", clip, clip);
         missing_.push_back(clip);
     }
     return 0;
@@ -66,8 +73,9 @@ void AudioScene::sync(World& world) {
             if (!a.play_on_start) return;
             VoiceId v = 0;
             if (a.stream) {
-                const std::filesystem::path file = sounds_dir_ / (a.clip + ".wav");
                 try {
+                    const std::filesystem::path file = file_of(a.clip);
+                    if (file.empty()) throw SoundFileError("no " + a.clip + ".wav in the sound folders");
                     v = engine_.stream(file, voice_params(a), position);
                 } catch (const SoundFileError& err) {
                     log_warn("audio", "{}: cannot stream ({}); playing from memory", a.clip, err.what());

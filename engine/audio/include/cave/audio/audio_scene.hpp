@@ -1,6 +1,6 @@
 #pragma once
-// Plays a world's AudioSource components: each entity's clip is found (content/sounds/
-// <clip>.wav, else the built-in synthesised sound of that name), started when the
+// Plays a world's AudioSource components: each entity's clip is found (<clip>.wav in the
+// sound folders, else the built-in synthesised sound of that name), started when the
 // component has play_on_start, moved with the entity's world transform every frame, and
 // stopped when the component or the entity goes. The listener is set by the caller (the
 // tracked head in the CAVE, the camera on a desktop).
@@ -17,7 +17,8 @@ namespace cave::audio {
 
 class AudioScene {
 public:
-    AudioScene(AudioEngine& engine, std::filesystem::path sounds_dir);
+    // `sound_dirs`: where <clip>.wav files are looked for, first match wins.
+    AudioScene(AudioEngine& engine, std::vector<std::filesystem::path> sound_dirs);
     void sync(World& world);
     // A clip by name (loaded or synthesised once); 0 when there is no such sound.
     SoundId sound(const std::string& clip);
@@ -27,7 +28,8 @@ public:
 
 private:
     AudioEngine& engine_;
-    std::filesystem::path sounds_dir_;
+    std::vector<std::filesystem::path> sound_dirs_;
+    std::filesystem::path file_of(const std::string& clip) const;  // empty when no folder has it
     std::unordered_map<Entity, VoiceId> voices_;
     std::vector<std::string> missing_;
 };
