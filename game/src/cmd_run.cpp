@@ -68,8 +68,10 @@ options:
   --lighting L       per_pixel (default) or per_vertex (faster on CPU rasterisers)
   --validation       enable the Vulkan validation layers (also CAVE_VALIDATION=1)
   --audio            play the session's sound on the sound card (OpenAL Soft)
-  --audio-wav FILE   mix the session's sound into FILE through OpenAL Soft's wave backend
-                     instead of a sound card; a headless run with sound keeps real time
+  --audio-wav FILE   mix the session's sound into FILE instead of a sound card: headless,
+                     in lock-step with the simulation (OpenAL Soft's loopback device, the
+                     file is the session's own time); in a window, through OpenAL Soft's
+                     wave backend in real time
   --audio-layout L   stereo or 5.1 (default: the display's "audio" speakers, else stereo)
   --hrtf             binaural sound for headphones
   --audio-device N   a playback device by name
@@ -189,9 +191,14 @@ int cmd_run(const std::vector<std::string>& argv) {
         else if (auto file = args.value("display") ? args.value("display") : recorded_display) speakers = load_display_config(*file).speakers;
         const std::string layout = args.value_or("audio-layout", speakers);
         if (!audio::parse_speaker_layout(layout, a.layout)) throw cli::UsageError("--audio-layout expects stereo or 5.1, got '" + layout + "'");
-        if (auto w = args.value("audio-wav")) a.wave_file = *w;
+        if (auto w = args.value("audio-wav")) {
+            a.wave_file = std::filesystem::absolute(*w);
+            std::error_code ec;
+            std::filesystem::create_directories(a.wave_file.parent_path(), ec);
+        }
         a.device = args.value_or("audio-device", "");
         a.hrtf = args.flag("hrtf");
+        a.lockstep = !window && !a.wave_file.empty();  // headless into a file: the session's own time (docs/audio.md)
         config.audio = a;
         // A designer's content/sounds first, then the generated ones beside the program
         // (build/content/sounds); a clip in neither is synthesised.

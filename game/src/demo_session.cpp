@@ -271,10 +271,13 @@ SessionResult DemoSession::run() {
     const Nanoseconds wall_start = wall.now();
     for (std::uint64_t k = 1; k <= frames; ++k) {
         const Nanoseconds end = static_cast<Nanoseconds>(std::llround(static_cast<double>(k) * 1e9 / config_.fps));
-        // Sound plays in real time: a session with audio keeps pace with the wall clock
-        // (never ahead of it; a slow renderer makes it lag, as a real machine would).
-        if (audio_) std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<Nanoseconds>(0, wall_start + previous - wall.now())));
+        // Sound on a sound card plays in real time: then the session keeps pace with the wall
+        // clock (never ahead of it). Into a file it is mixed in lock-step instead, exactly
+        // the frame's duration, however fast or slow the frame was made.
+        if (audio_ && !config_.audio->lockstep)
+            std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<Nanoseconds>(0, wall_start + previous - wall.now())));
         schedule_.run_frame(world_, clock, end - previous, &jobs_);
+        if (audio_) audio_->render_until(ns_to_seconds(end));
         previous = end;
     }
     if (presentation_) presentation_->target->finish();  // the last frames' images

@@ -22,6 +22,7 @@ public:
     SessionAudio(const audio::AudioSettings& settings, std::vector<std::filesystem::path> sound_dirs);
     // Once per presented frame.
     void update(World& world, Entity head, const SessionInput* input);
+    void render_until(double seconds) { engine_.render_until(seconds); }
     bool ok() const { return engine_.ok(); }
     const std::string& error() const { return engine_.error(); }
     std::string device_name() const { return engine_.device_name(); }

@@ -419,7 +419,8 @@ TEST(Cli, WiimoteDecodePrintsOneJsonObjectPerReport) {
 
 TEST(Cli, ASessionsSoundMixedIntoAWavFileThroughTheCaveSpeakers) {
     // The bundled-style recording: the trainee squeezes the lever from 2 s on; the CAVE's
-    // display config says 5.1. The session keeps real time while it makes sound.
+    // display config says 5.1. Headless into a file, the mix is in lock-step: exactly the
+    // session's duration, and the same bytes on every run and thread count.
     const auto out = cave::test::output_dir("cli_audio_session");
     const auto rec = (out / "session.mcap").string();
     ASSERT_EQ(run_cave("record --simulate --duration 4 --seed 1 --devices head.0,wiimote.0,gpio.extinguisher --out " + rec).status, 0);
@@ -434,7 +435,7 @@ TEST(Cli, ASessionsSoundMixedIntoAWavFileThroughTheCaveSpeakers) {
     EXPECT_EQ(summary["audio"]["error"], "");
     const cave::audio::PcmData d = cave::audio::read_sound(wav);
     EXPECT_EQ(d.channels, 6);
-    EXPECT_NEAR(static_cast<double>(d.frames()) / d.sample_rate, 3.5, 0.3);
+    EXPECT_EQ(d.frames(), 3u * 48000u + 24000u);
     const auto level = [&](double from, double to) {
         double sum = 0;
         std::size_t n = 0;
@@ -445,6 +446,12 @@ TEST(Cli, ASessionsSoundMixedIntoAWavFileThroughTheCaveSpeakers) {
     const double fire_only = level(0.3, 1.8), with_hiss = level(2.3, 3.4);
     EXPECT_GT(fire_only, -60.0);             // the demo scene's fire crackles from the start
     EXPECT_GT(with_hiss, fire_only + 3.0);   // the extinguisher hisses while the lever is squeezed
+    const auto again = out / "again.wav";
+    ASSERT_EQ(run_cave("run --no-render --threads 1 --seconds 3.5 --replay " + rec + " --display " +
+                       cave::test::content("displays/kassel-cave.json").string() + " --audio-wav " + again.string() + " --out " +
+                       (out / "run2").string()).status, 0);
+    std::ifstream a(wav, std::ios::binary), b(again, std::ios::binary);
+    EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(a), {}, std::istreambuf_iterator<char>(b)));
     // No sound card: the session runs silent and says why.
     const Result silent = run_cave("run --no-render --seconds 0.2 --audio-device 'no such card' --out " + (out / "silent").string());
     EXPECT_EQ(silent.status, 0) << silent.output;

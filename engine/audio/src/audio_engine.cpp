@@ -1,5 +1,6 @@
 #include "cave/audio/audio_engine.hpp"
 
+#define AL_ALEXT_PROTOTYPES
 #include <AL/al.h>
 #include <AL/alc.h>
 #include <AL/alext.h>
@@ -41,7 +42,7 @@ std::string openal_config_text(const AudioSettings& s) {
     c += "frequency = " + std::to_string(s.frequency) + "\n";
     c += std::string("hrtf = ") + (s.hrtf ? "true" : "false") + "\n";
     c += std::string("stereo-mode = ") + (s.hrtf ? "headphones" : "speakers") + "\n";
-    if (!s.wave_file.empty()) c += "drivers = wave\n\n[wave]\nfile = " + s.wave_file.string() + "\n";
+    if (!s.wave_file.empty() && !s.lockstep) c += "drivers = wave\n\n[wave]\nfile = " + s.wave_file.string() + "\n";
     return c;
 }
 
@@ -84,6 +85,10 @@ struct AudioEngine::Impl {
     VoiceId next_voice = 1;
     std::array<float, bus_count> bus_gain{1.0f, 1.0f, 1.0f};
     std::string config_path;
+    SNDFILE* lockstep_file = nullptr;  // the lock-step mix's WAV
+    std::uint64_t rendered_frames = 0;
+    std::vector<float> mix;
+    int channels() const { return settings.layout == SpeakerLayout::surround51 ? 6 : 2; }
 
     bool ok() const { return context != nullptr; }
     void apply_gain(const Voice& v) const {
@@ -120,13 +125,36 @@ AudioEngine::AudioEngine(const AudioSettings& settings) : impl_(std::make_unique
             return;
         }
     }
-    m.device = alcOpenDevice(settings.device.empty() ? nullptr : settings.device.c_str());
+    const bool lockstep = settings.lockstep && !settings.wave_file.empty();
+    if (lockstep) {
+        SF_INFO info{};
+        info.samplerate = settings.frequency;
+        info.channels = m.channels();
+        info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+        m.lockstep_file = sf_open(settings.wave_file.c_str(), SFM_WRITE, &info);
+        if (!m.lockstep_file) {
+            m.error = "cannot write " + settings.wave_file.string() + " (" + sf_strerror(nullptr) + ")";
+            return;
+        }
+        if (settings.layout == SpeakerLayout::surround51) {
+            // The WAV's channel mask, as the wave backend writes it: FL FR FC LFE SL SR.
+            int map[6] = {SF_CHANNEL_MAP_LEFT, SF_CHANNEL_MAP_RIGHT, SF_CHANNEL_MAP_CENTER, SF_CHANNEL_MAP_LFE, SF_CHANNEL_MAP_SIDE_LEFT, SF_CHANNEL_MAP_SIDE_RIGHT};
+            sf_command(m.lockstep_file, SFC_SET_CHANNEL_MAP_INFO, map, sizeof map);
+        }
+        m.device = alcLoopbackOpenDeviceSOFT(nullptr);
+    } else {
+        m.device = alcOpenDevice(settings.device.empty() ? nullptr : settings.device.c_str());
+    }
     if (!m.device) {
-        m.error = settings.device.empty() ? "no audio device could be opened (OpenAL Soft found no output)"
-                                          : "audio device '" + settings.device + "' could not be opened";
+        m.error = lockstep ? "OpenAL Soft's loopback device could not be opened"
+                  : settings.device.empty() ? "no audio device could be opened (OpenAL Soft found no output)"
+                                            : "audio device '" + settings.device + "' could not be opened";
         return;
     }
     std::vector<ALCint> attributes{ALC_FREQUENCY, settings.frequency};
+    if (lockstep)
+        attributes.insert(attributes.end(), {ALC_FORMAT_CHANNELS_SOFT, settings.layout == SpeakerLayout::surround51 ? ALC_5POINT1_SOFT : ALC_STEREO_SOFT,
+                                             ALC_FORMAT_TYPE_SOFT, ALC_FLOAT_SOFT});
     if (alcIsExtensionPresent(m.device, "ALC_SOFT_HRTF")) attributes.insert(attributes.end(), {ALC_HRTF_SOFT, settings.hrtf ? ALC_TRUE : ALC_FALSE});
     attributes.push_back(0);
     m.context = alcCreateContext(m.device, attributes.data());
@@ -155,6 +183,26 @@ AudioEngine::~AudioEngine() {
         alcDestroyContext(m.context);
     }
     if (m.device) alcCloseDevice(m.device);  // the wave backend finishes its file here
+    if (m.lockstep_file) sf_close(m.lockstep_file);
+}
+
+void AudioEngine::render_until(double seconds) {
+    Impl& m = *impl_;
+    if (!m.ok() || !m.lockstep_file) return;
+    const auto target = static_cast<std::uint64_t>(seconds * m.settings.frequency);
+    while (m.rendered_frames < target) {
+        const auto n = static_cast<ALCsizei>(std::min<std::uint64_t>(target - m.rendered_frames, 4096));
+        m.mix.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(m.channels()));
+        alcRenderSamplesSOFT(m.device, m.mix.data(), n);
+        for (float& v : m.mix) v = std::clamp(v, -1.0f, 1.0f);
+        sf_writef_float(m.lockstep_file, m.mix.data(), n);
+        m.rendered_frames += static_cast<std::uint64_t>(n);
+        update();  // streams refill between blocks as they would between device periods
+    }
+}
+
+double AudioEngine::rendered_seconds() const {
+    return static_cast<double>(impl_->rendered_frames) / impl_->settings.frequency;
 }
 
 bool AudioEngine::ok() const { return impl_->ok(); }

@@ -35,6 +35,11 @@ struct AudioSettings {
     int frequency = 48000;
     std::filesystem::path wave_file;               // not empty: the mix goes to this WAV (OpenAL Soft's wave backend)
     std::string device;                            // a playback device name; empty: the default
+    // With a wave_file: mix in lock-step with the simulation instead of in real time --
+    // OpenAL Soft's loopback device renders exactly the samples render() asks for and the
+    // engine writes them (a headless session renders faster or slower than real time, and
+    // its sound must still be the session's own time). Without: the wave backend.
+    bool lockstep = false;
 };
 
 // The alsoft.conf text the engine generates for the settings.
@@ -86,6 +91,9 @@ public:
 
     // Refills streams, frees finished one-shot voices. Call once per frame.
     void update();
+    // Lock-step output: mixes until `seconds` of output exist (no-op otherwise).
+    void render_until(double seconds);
+    double rendered_seconds() const;
 
 private:
     struct Impl;
