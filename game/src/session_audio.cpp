@@ -26,9 +26,6 @@ void SessionAudio::update(World& world, Entity head, const SessionInput* input) 
     // The extinguisher: hiss at the nozzle while the lever is squeezed (the game will say
     // how much agent is left; until then it never runs out).
     const bool spraying = input && input->actions().button("Spray");
-    const Nanoseconds now = SteadyTimeSource().now();
-    if (spraying && last_update_ >= 0) hiss_seconds_ += ns_to_seconds(now - last_update_);
-    last_update_ = now;
     const AimRay aim = input ? input->actions().aim() : AimRay{};
     extinguisher_.update(spraying, 1.0f, aim.origin + 0.6f * aim.direction, aim.direction);
     scene_.sync(world);

@@ -10,7 +10,6 @@
 #include "cave/audio/audio_engine.hpp"
 #include "cave/audio/audio_scene.hpp"
 #include "cave/audio/sound_hooks.hpp"
-#include "cave/core/clock.hpp"
 #include "cave/ecs/world.hpp"
 
 namespace cave {
@@ -26,15 +25,12 @@ public:
     bool ok() const { return engine_.ok(); }
     const std::string& error() const { return engine_.error(); }
     std::string device_name() const { return engine_.device_name(); }
-    double hiss_seconds() const { return hiss_seconds_; }  // how long the extinguisher hissed
     const audio::AudioScene& scene() const { return scene_; }
 
 private:
     audio::AudioEngine engine_;
     audio::AudioScene scene_;
     audio::ExtinguisherSound extinguisher_;
-    double hiss_seconds_ = 0;
-    Nanoseconds last_update_ = -1;
 };
 
 }  // namespace cave
