@@ -123,8 +123,7 @@ int cmd_audio_check(const std::vector<std::string>& argv) {
     }
     std::vector<float> samples;
     if (auto name = args.value("sound")) {
-        for (const audio::SynthSound& s : audio::game_sounds())
-            if (s.name == *name) samples = s.samples;
+        if (auto s = audio::game_sound(*name)) samples = std::move(s->samples);
         if (samples.empty()) throw cli::UsageError("--sound: no sound '" + *name + "' (cave make-sounds lists them)");
     } else {
         samples.resize(48000);  // one second: a whole number of periods for the default tone

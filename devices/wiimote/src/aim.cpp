@@ -1,7 +1,7 @@
 #include "cave/wiimote/aim.hpp"
 
 #include <cmath>
-#include <functional>
+#include <array>
 
 namespace cave::wiimote {
 
@@ -53,15 +53,14 @@ std::array<double, 4> largest_eigenvector(std::array<std::array<double, 4>, 4> a
     return {v[0][best], v[1][best], v[2][best], v[3][best]};
 }
 
+}  // namespace
+
 quat shortest_arc(vec3 from, vec3 to) {
     const vec3 axis = glm::cross(from, to);
     const float len = glm::length(axis);
-    const float angle = angle_between(from, to);
     if (len < 1e-9f) return quat(1, 0, 0, 0);
-    return glm::angleAxis(angle, axis / len);
+    return glm::angleAxis(angle_between(from, to), axis / len);
 }
-
-}  // namespace
 
 float IrCamera::focal() const { return 0.5f * width / std::tan(0.5f * hfov_deg * deg_to_rad); }
 
@@ -99,7 +98,7 @@ quat solve_rotation(std::span<const vec3> source, std::span<const vec3> target, 
 
 AimSolver::AimSolver(AimConfig config) : config_(std::move(config)) {}
 
-AimEstimate AimSolver::finish(quat r, std::span<const vec3> bodies, std::span<const int> match, bool commit) {
+AimEstimate AimSolver::finish(quat r, std::span<const vec3> bodies, std::span<const int> match) {
     AimEstimate e;
     e.valid = true;
     e.body_to_cave = r;
@@ -113,44 +112,43 @@ AimEstimate AimSolver::finish(quat r, std::span<const vec3> bodies, std::span<co
         sum += a * a;
     }
     e.rms_error_deg = bodies.empty() ? 0.0f : std::sqrt(sum / static_cast<float>(bodies.size()));
-    if (commit) last_ = e;
+    last_ = e;
     return e;
 }
 
 AimEstimate AimSolver::solve(std::span<const IrDot> dots, std::optional<vec3> accel_g) {
-    const std::size_t n = std::min<std::size_t>(dots.size(), 4);
-    const std::size_t m = config_.emitters.size();
+    // Runs 100 times a second on the device thread: fixed-size scratch, no allocation.
+    constexpr std::size_t max_dots = 4, max_emitters = 8;  // the camera tracks 4; configs allow 8
+    const std::size_t n = std::min(dots.size(), max_dots);
+    const std::size_t m = std::min(config_.emitters.size(), max_emitters);
     if (n == 0 || m == 0) return {};
-    std::vector<vec3> bodies(n);
+    std::array<vec3, max_dots> bodies{};
     for (std::size_t k = 0; k < n; ++k) bodies[k] = config_.camera.unproject({dots[k].x, dots[k].y});
-    std::vector<vec3> world(m);
+    std::array<vec3, max_emitters> world{};
     for (std::size_t j = 0; j < m; ++j) world[j] = glm::normalize(config_.emitters[j] - config_.remote_position);
     const vec3 up(0, 1, 0);
     const bool have_gravity = accel_g && glm::length(*accel_g) > 0.3f;
     const vec3 gravity_body = have_gravity ? glm::normalize(*accel_g) : vec3(0, 0, 1);
     const float max_err = config_.max_dot_error_deg * deg_to_rad;
 
-    struct Best {
-        float cost = 1e30f;
-        quat r{1, 0, 0, 0};
-        std::vector<int> match;
-    } best;
-
-    std::vector<int> match(n, -1);
-    std::vector<bool> used(m, false);
-    std::vector<vec3> src, dst;
-    std::vector<float> w;
+    float best_cost = 1e30f;
+    quat best_r{1, 0, 0, 0};
+    std::array<int, max_dots> match{}, best_match{};
+    bool found = false;
+    std::array<bool, max_emitters> used{};
     const auto evaluate = [&]() {
         quat r;
         if (n == 1 && last_.valid) {
             // One dot left: keep the previous roll, turn by the least that moves the dot onto its emitter.
             r = shortest_arc(last_.body_to_cave * bodies[0], world[static_cast<std::size_t>(match[0])]) * last_.body_to_cave;
         } else {
-            src.clear(), dst.clear(), w.clear();
-            for (std::size_t k = 0; k < n; ++k) src.push_back(bodies[k]), dst.push_back(world[static_cast<std::size_t>(match[k])]), w.push_back(1.0f);
-            if (have_gravity) src.push_back(gravity_body), dst.push_back(up), w.push_back(n == 1 ? 1.0f : config_.gravity_weight);
-            if (src.size() < 2) return;
-            r = solve_rotation(src, dst, w);
+            std::array<vec3, max_dots + 1> src{}, dst{};
+            std::array<float, max_dots + 1> w{};
+            std::size_t pairs = 0;
+            for (std::size_t k = 0; k < n; ++k, ++pairs) src[pairs] = bodies[k], dst[pairs] = world[static_cast<std::size_t>(match[k])], w[pairs] = 1.0f;
+            if (have_gravity) src[pairs] = gravity_body, dst[pairs] = up, w[pairs++] = n == 1 ? 1.0f : config_.gravity_weight;
+            if (pairs < 2) return;
+            r = solve_rotation(std::span(src).first(pairs), std::span(dst).first(pairs), std::span(w).first(pairs));
         }
         float cost = 0;
         for (std::size_t k = 0; k < n; ++k) {
@@ -163,20 +161,21 @@ AimEstimate AimSolver::solve(std::span<const IrDot> dots, std::optional<vec3> ac
             const float turn = angle_between(r * vec3(0, 1, 0), last_.direction) + angle_between(r * vec3(0, 0, 1), last_.body_to_cave * vec3(0, 0, 1));
             cost += 0.01f * turn * turn;
         }
-        if (cost < best.cost) best.cost = cost, best.r = r, best.match = match;
+        if (cost < best_cost) best_cost = cost, best_r = r, best_match = match, found = true;
     };
-    std::function<void(std::size_t)> assign = [&](std::size_t k) {
+    // Every assignment of the dots to distinct emitters.
+    const auto assign = [&](const auto& self, std::size_t k) -> void {
         if (k == n) return evaluate();
         for (std::size_t j = 0; j < m; ++j) {
             if (used[j]) continue;
             used[j] = true, match[k] = static_cast<int>(j);
-            assign(k + 1);
+            self(self, k + 1);
             used[j] = false;
         }
     };
-    assign(0);
-    if (best.match.empty()) return {};
-    return finish(best.r, bodies, best.match, true);
+    assign(assign, 0);
+    if (!found) return {};
+    return finish(best_r, std::span(bodies).first(n), std::span(best_match).first(n));
 }
 
 }  // namespace cave::wiimote

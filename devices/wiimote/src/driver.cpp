@@ -55,14 +55,22 @@ void Driver::queue_write(Memory space, std::uint32_t address, std::vector<std::u
     queue_.push_back(std::move(r));
 }
 
-void Driver::queue_read(Memory space, std::uint32_t address, std::uint16_t size, Purpose p) {
+Driver::Request Driver::read_request(Memory space, std::uint32_t address, std::uint16_t size, Purpose p, bool rumble) {
     Request r;
-    r.report = make_read(space, address, size, rumble_);
+    r.report = make_read(space, address, size, rumble);
     r.purpose = p;
     r.wait = Request::Wait::read;
     r.size = size;
     r.what = "read of " + hex24(address);
-    queue_.push_back(std::move(r));
+    return r;
+}
+
+void Driver::queue_read(Memory space, std::uint32_t address, std::uint16_t size, Purpose p) {
+    queue_.push_back(read_request(space, address, size, p, rumble_));
+}
+
+void Driver::read_next(Memory space, std::uint32_t address, std::uint16_t size, Purpose p) {
+    queue_.insert(queue_.begin() + 1, read_request(space, address, size, p, rumble_));
 }
 
 void Driver::queue_mode() {
@@ -171,8 +179,7 @@ void Driver::on_read(const ReadReply& r, Nanoseconds now) {
         const Purpose p = req.purpose;
         const std::string what = req.what;
         if (p == Purpose::accel_calibration) {
-            queue_.insert(queue_.begin() + 1, Request{make_read(Memory::eeprom, eeprom_accel_calibration_copy, 10, rumble_),
-                                                      Purpose::accel_calibration_copy, Request::Wait::read, 10, "read of 0x000020"});
+            read_next(Memory::eeprom, eeprom_accel_calibration_copy, 10, Purpose::accel_calibration_copy);
         } else if (p == Purpose::ext_id || p == Purpose::ext_calibration) {
             warnings_.push_back("extension did not answer the " + what + " (error " + std::to_string(r.error) + "); no Nunchuk");
         } else {
@@ -190,16 +197,14 @@ void Driver::on_read(const ReadReply& r, Nanoseconds now) {
                 accel_cal_ = *c;
             } else if (req.purpose == Purpose::accel_calibration) {
                 warnings_.push_back(why + "; trying the copy at 0x20");
-                queue_.insert(queue_.begin() + 1, Request{make_read(Memory::eeprom, eeprom_accel_calibration_copy, 10, rumble_),
-                                                          Purpose::accel_calibration_copy, Request::Wait::read, 10, "read of 0x000020"});
+                read_next(Memory::eeprom, eeprom_accel_calibration_copy, 10, Purpose::accel_calibration_copy);
             } else {
                 warnings_.push_back(why + "; using nominal accelerometer calibration");
             }
             break;
         case Purpose::ext_id:
             if (std::equal(nunchuk_id.begin(), nunchuk_id.end(), read_data_.begin())) {
-                queue_.insert(queue_.begin() + 1, Request{make_read(Memory::registers, reg_ext_calibration, 16, rumble_),
-                                                          Purpose::ext_calibration, Request::Wait::read, 16, "read of 0xa40020"});
+                read_next(Memory::registers, reg_ext_calibration, 16, Purpose::ext_calibration);
             } else {
                 warnings_.push_back("extension " + to_hex(read_data_) + " is not a Nunchuk; ignored");
             }

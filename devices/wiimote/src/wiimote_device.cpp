@@ -147,10 +147,7 @@ private:
             for (int k = 0; k < 3; ++k) d[k] = static_cast<float>(filters_[k].filter(static_cast<double>(held.direction[k]), ts));
             if (glm::length(d) > 1e-6f) {
                 d = glm::normalize(d);
-                const vec3 from = held.direction;
-                const vec3 axis = glm::cross(from, d);
-                const float len = glm::length(axis);
-                if (len > 1e-7f) smooth.body_to_cave = glm::angleAxis(std::atan2(len, glm::dot(from, d)), axis / len) * held.body_to_cave;
+                smooth.body_to_cave = shortest_arc(held.direction, d) * held.body_to_cave;
                 smooth.direction = d;
             }
         }

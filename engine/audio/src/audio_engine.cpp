@@ -70,6 +70,13 @@ struct Voice {
     float gain = 1.0f;
     bool one_shot = false;
     std::unique_ptr<Stream> stream;
+    // Stops it and frees its OpenAL source (and a stream's buffers).
+    void release() {
+        alSourceStop(source);
+        alSourcei(source, AL_BUFFER, 0);
+        alDeleteSources(1, &source);
+        if (stream) alDeleteBuffers(static_cast<ALsizei>(stream->buffers.size()), stream->buffers.data());
+    }
 };
 
 }  // namespace
@@ -172,12 +179,7 @@ AudioEngine::AudioEngine(const AudioSettings& settings) : impl_(std::make_unique
 AudioEngine::~AudioEngine() {
     Impl& m = *impl_;
     if (m.context) {
-        for (auto& [id, v] : m.voices) {
-            alSourceStop(v.source);
-            alSourcei(v.source, AL_BUFFER, 0);
-            alDeleteSources(1, &v.source);
-            if (v.stream) alDeleteBuffers(static_cast<ALsizei>(v.stream->buffers.size()), v.stream->buffers.data());
-        }
+        for (auto& [id, v] : m.voices) v.release();
         if (!m.buffers.empty()) alDeleteBuffers(static_cast<ALsizei>(m.buffers.size()), m.buffers.data());
         alcMakeContextCurrent(nullptr);
         alcDestroyContext(m.context);
@@ -333,11 +335,7 @@ void AudioEngine::set_pitch(VoiceId id, float pitch) {
 void AudioEngine::stop(VoiceId id) {
     const auto it = impl_->voices.find(id);
     if (it == impl_->voices.end()) return;
-    Voice& v = it->second;
-    alSourceStop(v.source);
-    alSourcei(v.source, AL_BUFFER, 0);
-    alDeleteSources(1, &v.source);
-    if (v.stream) alDeleteBuffers(static_cast<ALsizei>(v.stream->buffers.size()), v.stream->buffers.data());
+    it->second.release();
     impl_->voices.erase(it);
 }
 

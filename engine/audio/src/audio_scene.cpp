@@ -39,8 +39,7 @@ SoundId AudioScene::sound(const std::string& clip) {
             log_warn("audio", "{}; using the built-in sound", e.what());
         }
     }
-    for (const SynthSound& s : game_sounds())
-        if (s.name == clip) return engine_.add_sound(clip, s.samples, s.sample_rate);
+    if (const auto s = game_sound(clip)) return engine_.add_sound(clip, s->samples, s->sample_rate);
     if (std::find(missing_.begin(), missing_.end(), clip) == missing_.end()) {
         log_warn("audio", "no sound '{}' (no {}.wav in the sound folders, no built-in one); its sources stay silent", clip, clip);
         missing_.push_back(clip);

@@ -198,16 +198,33 @@ SynthSound door(std::uint64_t seed) {
     return out;
 }
 
+namespace {
+// The game's sounds by name, each with its own seed offset, in the order game_sounds() lists them.
+struct SoundRecipe {
+    const char* name;
+    SynthSound (*make)(std::uint64_t seed);
+};
+constexpr SoundRecipe recipes[] = {
+    {"fire_crackle_low", [](std::uint64_t seed) { return fire_crackle(0.2f, 4.0, seed + 1); }},
+    {"fire_crackle_high", [](std::uint64_t seed) { return fire_crackle(0.9f, 4.0, seed + 2); }},
+    {"extinguisher_hiss", [](std::uint64_t seed) { return extinguisher_hiss(2.0, seed + 3); }},
+    {"smoke_alarm", [](std::uint64_t) { return smoke_alarm(); }},
+    {"crowd_murmur", [](std::uint64_t seed) { return crowd_murmur(6.0, seed + 4); }},
+    {"footstep", [](std::uint64_t seed) { return footstep(seed + 5); }},
+    {"door", [](std::uint64_t seed) { return door(seed + 6); }},
+};
+}  // namespace
+
 std::vector<SynthSound> game_sounds(std::uint64_t seed) {
     std::vector<SynthSound> all;
-    all.push_back(fire_crackle(0.2f, 4.0, seed + 1));
-    all.push_back(fire_crackle(0.9f, 4.0, seed + 2));
-    all.push_back(extinguisher_hiss(2.0, seed + 3));
-    all.push_back(smoke_alarm());
-    all.push_back(crowd_murmur(6.0, seed + 4));
-    all.push_back(footstep(seed + 5));
-    all.push_back(door(seed + 6));
+    for (const SoundRecipe& r : recipes) all.push_back(r.make(seed));
     return all;
+}
+
+std::optional<SynthSound> game_sound(const std::string& name, std::uint64_t seed) {
+    for (const SoundRecipe& r : recipes)
+        if (name == r.name) return r.make(seed);
+    return std::nullopt;
 }
 
 }  // namespace cave::audio

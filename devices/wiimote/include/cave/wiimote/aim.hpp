@@ -51,6 +51,9 @@ struct AimEstimate {
 // quaternions): the least-squares answer to Wahba's problem. Needs two non-parallel pairs.
 quat solve_rotation(std::span<const vec3> source, std::span<const vec3> target, std::span<const float> weights);
 
+// The least rotation that turns unit vector `from` onto `to` (identity when parallel).
+quat shortest_arc(vec3 from, vec3 to);
+
 class AimSolver {
 public:
     explicit AimSolver(AimConfig config);
@@ -64,7 +67,7 @@ public:
     void reset() { last_ = {}; }
 
 private:
-    AimEstimate finish(quat r, std::span<const vec3> bodies, std::span<const int> match, bool commit);
+    AimEstimate finish(quat r, std::span<const vec3> bodies, std::span<const int> match);  // and keeps it as last()
     AimConfig config_;
     AimEstimate last_;
 };

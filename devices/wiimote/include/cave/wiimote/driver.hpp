@@ -94,6 +94,9 @@ private:
     void queue_mode();
     void queue_write(Memory space, std::uint32_t address, std::vector<std::uint8_t> data, Purpose p);
     void queue_read(Memory space, std::uint32_t address, std::uint16_t size, Purpose p);
+    // A read that follows the request being answered (a calibration copy, the Nunchuk's calibration).
+    void read_next(Memory space, std::uint32_t address, std::uint16_t size, Purpose p);
+    static Request read_request(Memory space, std::uint32_t address, std::uint16_t size, Purpose p, bool rumble);
     void pump(Nanoseconds now);
     void send(const Request& r, Nanoseconds now);
     void complete(Nanoseconds now);

@@ -3,6 +3,7 @@
 // in [-1, 1], peak-normalised below full scale so nothing clips. `cave make-sounds`
 // writes them to content/sounds/ as WAV; the build does so into build/content/sounds.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ SynthSound door(std::uint64_t seed);  // a creak, then the latch
 
 // Everything the game uses, with their names.
 std::vector<SynthSound> game_sounds(std::uint64_t seed = 1);
+// One of them by name (only that one is synthesised); nullopt for an unknown name.
+std::optional<SynthSound> game_sound(const std::string& name, std::uint64_t seed = 1);
 
 // Measurements the tests and the tool report.
 double rms_dbfs(const std::vector<float>& samples);
