@@ -85,6 +85,8 @@ add_test(NAME bench_record_smoke COMMAND cave bench record --seconds 1 --runs 1 
 set_tests_properties(bench_record_smoke PROPERTIES LABELS bench)
 add_test(NAME bench_pbd_smoke COMMAND cave bench pbd --frames 2)
 set_tests_properties(bench_pbd_smoke PROPERTIES LABELS bench)
+add_test(NAME bench_crowd_smoke COMMAND cave bench crowd --agents 1000 --threads 1,2 --runs 1 --steps 5)
+set_tests_properties(bench_crowd_smoke PROPERTIES LABELS bench)
 
 cave_test(test_physics
   SOURCES engine/physics/pbd_test.cpp
@@ -116,3 +118,7 @@ cave_test(test_gpio
   SOURCES devices/gpio/debounce_test.cpp devices/gpio/gpio_config_test.cpp devices/gpio/gpio_device_test.cpp
   DEPS cave::gpio LABELS unit)
 
+
+cave_test(test_crowd
+  SOURCES engine/crowd/contagion_model_test.cpp engine/crowd/navigation_test.cpp engine/crowd/avoidance_test.cpp
+  DEPS cave::crowd LABELS unit)

@@ -25,7 +25,8 @@ commands:
   wiimote-decode  Wii remote input reports (hex lines) as JSON lines
   make-sounds  synthesise the game's sounds into WAV files
   audio-check  a test tone at a position through the audio output (or into a WAV)
-  bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`
+  crowd-sim    a crowd scenario headless: emotion contagion time series, t50/t90, evacuation
+  bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`, `cave bench crowd`
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
 Set CAVE_LOG=debug|info|warn|error|off for more or less logging.
@@ -47,6 +48,7 @@ constexpr Command commands[] = {
     {"wiimote-decode", cave::cmd_wiimote_decode},
     {"make-sounds", cave::cmd_make_sounds},
     {"audio-check", cave::cmd_audio_check},
+    {"crowd-sim", cave::cmd_crowd_sim},
     {"bench", cave::cmd_bench},
 };
 

@@ -457,3 +457,33 @@ TEST(Cli, ASessionsSoundMixedIntoAWavFileThroughTheCaveSpeakers) {
     EXPECT_EQ(silent.status, 0) << silent.output;
     EXPECT_NE(silent.output.find("no sound: audio device 'no such card' could not be opened"), std::string::npos) << silent.output;
 }
+
+TEST(Cli, CrowdSimWritesTheTimeSeriesAndSummary) {
+    const auto out = cave::test::output_dir("cli_crowd_sim");
+    const std::string json_file = (out / "evacuation.json").string();
+    const Result r = run_cave("crowd-sim --config " + std::string(CAVE_CONTENT_DIR) + "/crowd/evacuation.json --threads 2 --json " + json_file);
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::ifstream in(json_file);
+    const auto j = nlohmann::json::parse(in);
+    for (const char* key : {"scenario", "seed", "agents", "samples", "t50", "t90", "appraisals", "contagions", "evacuation", "state_hash"})
+        EXPECT_TRUE(j.contains(key)) << key;
+    const auto& samples = j["samples"];
+    EXPECT_EQ(samples["time"].size(), samples["sad"].size());
+    EXPECT_NEAR(samples["time"][1].get<double>() - samples["time"][0].get<double>(), 0.1, 1e-9);
+    // Everyone who walks leaves, through both doors; fire in view frightened some.
+    EXPECT_EQ(j["evacuation"]["evacuated"].get<int>(), 60);
+    EXPECT_EQ(j["evacuation"]["doors"].size(), 2u);
+    double peak_fear = 0;
+    for (double f : samples["mean_fear"]) peak_fear = std::max(peak_fear, f);
+    EXPECT_GT(peak_fear, 0.05);
+    // Same seed, one thread: the same state hash (the crowd is deterministic).
+    const Result again = run_cave("crowd-sim --config " + std::string(CAVE_CONTENT_DIR) + "/crowd/evacuation.json --threads 1");
+    EXPECT_NE(again.output.find(j["state_hash"].get<std::string>()), std::string::npos) << again.output;
+
+    // Bad input: exit 1, the file and the field named.
+    std::ofstream(out / "bad.json") << R"({"agents": [{"position": [0, 0], "radius": -1}]})";
+    const Result bad = run_cave("crowd-sim --config " + (out / "bad.json").string());
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_NE(bad.output.find("bad.json: /agents/0/radius"), std::string::npos) << bad.output;
+    EXPECT_EQ(run_cave("crowd-sim").status, 2);
+}

@@ -1,0 +1,219 @@
+#pragma once
+// The crowd: agents over structure-of-arrays components, stepped as an engine system in
+// four stages -- navigation (A* paths on the waypoint graph -> preferred velocities,
+// shaped by emotion, fear and smoke), avoidance (ORCA against neighbours and walls),
+// perception (who sees whom, fire and calming agents in view) and contagion (the
+// appraisal events due in this step, emotion and fear updates, expressive movement).
+//
+// Coordinates: a vec2 is a point on the floor, (world x, world z).
+// Determinism: each agent draws from its own PCG32 stream, every stage reads the state
+// of the previous stage (or of the step's start) and writes only the agent's own slot,
+// so results are bit-identical whatever the thread count. Appraisal events live in
+// simulation time (each agent's next_appraisal), so 30, 60 and 120 Hz steps sample the
+// same process.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cave/core/job_system.hpp"
+#include "cave/core/math.hpp"
+#include "cave/core/rng.hpp"
+#include "cave/crowd/emotion.hpp"
+#include "cave/crowd/spatial_grid.hpp"
+#include "cave/crowd/waypoint_graph.hpp"
+
+namespace cave {
+
+class CrowdError : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+enum class AgentKind : std::uint8_t {
+    standing,  // static, in small groups facing each other (the paper's groups)
+    walker,    // walks A* paths between destination nodes
+    calming,   // a trainee or firefighter: unaffected, calms those who see it
+};
+
+struct AgentDesc {
+    vec2 position{0.0f};
+    vec2 heading{1.0f, 0.0f};  // facing direction (normalised on add)
+    float radius = 0.25f;
+    float free_speed = 1.34f;  // m/s, unimpeded walking speed
+    float emotion = 0.0f;      // e
+    float susceptibility = 0.5f;
+    float fear = 0.0f;
+    AgentKind kind = AgentKind::standing;
+    // Walkers: the destination node to reach; none: the nearest reachable destination.
+    std::optional<WaypointGraph::Node> destination;
+    // Or a goal point: straight there when in clear sight, else along the graph to the node
+    // nearest it, then to it.
+    std::optional<vec2> goal;
+    bool leaves_at_destination = false;  // an exit: the agent is evacuated on arrival
+    std::int32_t group = -1;             // walkers of one group keep together
+};
+
+// What the renderer's procedural mannequin reads (blended, never snapped).
+struct ExpressiveMotion {
+    float speed_scale = 1.0f;  // of the free speed
+    float stride = 1.0f;       // relative stride length
+    float head_pitch = 0.0f;   // radians, positive looks down
+    float torso_pitch = 0.0f;  // radians, positive leans forward
+    float arm_swing = 1.0f;    // relative amplitude
+};
+
+struct Wall {
+    vec2 a{0.0f}, b{0.0f};
+};
+
+struct FireSource {
+    vec2 position{0.0f};
+    float intensity = 1.0f;
+    float smoke_radius = 0.0f;      // smoke around it, extinction coefficient falling linearly to 0 there
+    float smoke_extinction = 0.0f;  // K (1/m) at the fire
+};
+
+struct AvoidanceParams {
+    bool enabled = true;  // off: agents move at their preferred velocity (static crowds, model tests)
+    float neighbour_distance = 3.0f;
+    std::uint32_t max_neighbours = 10;
+    float time_horizon = 2.0f;
+    float wall_time_horizon = 0.2f;
+    float jitter = 0.1f;  // sideways noise on the preferred direction (tan of the angle), breaks jams
+};
+
+// Panic (after Kim et al. 2012's stress mapping, as in Menge's StressGas) and herding
+// (Helbing, Farkas & Vicsek 2000) at fear 1; linear in fear in between.
+struct PanicParams {
+    float speed_gain = 0.6f;         // preferred speed x (1 + gain * fear)
+    float horizon_scale = 0.5f;      // time horizons x (1 - scale * fear)
+    float radius_scale = 0.2f;       // personal margin (radius) x (1 - scale * fear)
+    float herding = 0.5f;            // weight of the neighbours' mean direction at fear 1
+    float panic_threshold = 0.5f;    // fear above which an agent counts as panicking
+};
+
+struct CrowdParams {
+    EmotionParams emotion;
+    AvoidanceParams avoidance;
+    PanicParams panic;
+    float waypoint_reach = 0.6f;   // m: a waypoint counts as passed within this distance
+    float arrive_distance = 0.3f;     // m from a goal point
+    float destination_radius = 1.0f;  // m from a destination node
+    float expressive_time = 0.5f;  // s, blend time constant of expressive motion
+    std::uint64_t seed = 1;
+};
+
+struct StageTimes {
+    double navigation = 0, avoidance = 0, perception = 0, contagion = 0;  // ms, accumulated
+};
+
+class CrowdSystem {
+public:
+    explicit CrowdSystem(CrowdParams params = {});
+
+    // Throws CrowdError naming the field for a non-finite position, a radius <= 0, a
+    // negative speed, s outside [0, 1], e outside [-1, 1], fear outside [0, 1], or a walker
+    // that cannot reach a destination. Returns the agent's id (stable across removals).
+    std::uint32_t add_agent(const AgentDesc& desc);
+    bool remove_agent(std::uint32_t id);
+    // Places an agent (the trainee the game moves, an agent an instructor drags).
+    void move_agent(std::uint32_t id, vec2 position, std::optional<vec2> heading = std::nullopt);
+    void set_graph(WaypointGraph graph);  // replans every walker
+    void add_wall(Wall w);  // walls added after walkers plan do not replan them (set_graph does)
+    void clear_walls() { walls_.clear(); }
+    std::size_t add_fire(FireSource f);
+    void set_fire(std::size_t index, FireSource f) { fires_.at(index) = f; }
+
+    void step(float dt, JobSystem* jobs = nullptr);
+
+    // Component arrays (index = slot; ids()[slot] is the agent's id).
+    std::size_t size() const { return position_.size(); }
+    std::span<const std::uint32_t> ids() const { return id_; }
+    std::span<const vec2> positions() const { return position_; }
+    std::span<const vec2> velocities() const { return velocity_; }
+    std::span<const vec2> headings() const { return heading_; }
+    std::span<const float> radii() const { return radius_; }
+    std::span<const float> emotions() const { return emotion_; }
+    std::span<const float> fears() const { return fear_; }
+    std::span<const ExpressiveMotion> expressive() const { return expressive_; }
+    std::span<const AgentKind> kinds() const { return kind_; }
+    bool active(std::size_t slot) const { return active_[slot] != 0; }
+    bool arrived(std::size_t slot) const { return arrived_[slot] != 0; }
+    std::optional<std::size_t> slot_of(std::uint32_t id) const;
+
+    double time() const { return time_; }
+    const CrowdParams& params() const { return params_; }
+    CrowdParams& params() { return params_; }
+    const WaypointGraph& graph() const { return graph_; }
+    std::span<const Wall> walls() const { return walls_; }
+    const StageTimes& stage_times() const { return stage_ms_; }
+    void reset_stage_times() { stage_ms_ = {}; }
+    std::uint64_t appraisals() const { return appraisals_; }
+    std::uint64_t contagions() const { return contagions_; }
+
+    // The smoke extinction coefficient K (1/m) at p, and the walking speed factor it
+    // gives (FDS+Evac after Frantzich & Nilsson: 1 - 0.057 K / 0.706, at least 0.1).
+    float smoke_extinction_at(vec2 p) const;
+    static float smoke_speed_factor(float extinction);
+
+    std::uint64_t state_hash() const;
+
+private:
+    void plan(std::size_t slot);
+    const std::vector<float>& cost_to_go(WaypointGraph::Node destination);
+    void navigate(std::size_t begin, std::size_t end);
+    void avoid(std::size_t begin, std::size_t end, float dt);
+    void integrate(std::size_t begin, std::size_t end, float dt);
+    void perceive(std::size_t begin, std::size_t end, double t_end);
+    void appraise(std::size_t begin, std::size_t end, float dt);
+    bool in_view(std::size_t observer, vec2 target) const;
+    bool visible(vec2 from, vec2 to, float clearance) const;
+    std::optional<std::uint32_t> pick_witness(std::size_t observer);
+    double next_lapse(std::size_t slot);
+    vec2 closest_wall_point(const Wall& w, vec2 p) const;
+
+    CrowdParams params_;
+    WaypointGraph graph_;
+    std::vector<Wall> walls_;
+    std::vector<FireSource> fires_;
+    std::vector<std::pair<WaypointGraph::Node, std::vector<float>>> cost_to_go_;  // per destination, cached
+    double time_ = 0.0;
+    std::uint32_t next_id_ = 0;
+
+    // Components.
+    std::vector<std::uint32_t> id_;
+    std::vector<vec2> position_, velocity_, preferred_, heading_;
+    std::vector<float> radius_, free_speed_, emotion_, susceptibility_, fear_, history_;
+    std::vector<double> next_appraisal_;
+    std::vector<Pcg32> rng_;
+    std::vector<AgentKind> kind_;
+    std::vector<std::uint8_t> active_, arrived_, leaves_;
+    std::vector<std::int32_t> group_;
+    std::vector<std::optional<WaypointGraph::Node>> destination_;
+    std::vector<std::optional<vec2>> goal_;
+    std::vector<std::vector<vec2>> path_;  // the planned waypoints' positions, then the goal
+    std::vector<std::uint32_t> path_cursor_;
+    std::vector<ExpressiveMotion> expressive_;
+
+    // Per-step scratch (sized with the agents; nothing allocated per step once grown).
+    static constexpr std::size_t max_events_per_step = 4;
+    std::vector<vec2> grid_points_, new_velocity_;
+    std::vector<float> emotion_before_, fear_before_;
+    std::vector<std::array<std::uint32_t, max_events_per_step>> witness_;
+    std::vector<std::uint8_t> witness_count_;
+    std::vector<float> fear_drive_;  // d(fear)/dt from fire and calming agents in view
+    std::vector<float> smoke_factor_;
+    std::vector<std::uint32_t> calming_slots_;
+    SpatialGrid grid_;
+    float grid_cell_ = 0.0f;
+    StageTimes stage_ms_;
+    std::uint64_t appraisals_ = 0, contagions_ = 0;
+    std::vector<std::uint32_t> appraisal_count_, contagion_count_;  // per agent, summed after the stage
+    std::vector<std::uint32_t> slot_of_id_;  // id -> slot, UINT32_MAX once removed
+};
+
+}  // namespace cave

@@ -1,0 +1,70 @@
+#pragma once
+// A crowd scenario from a JSON file, run headless: what `cave crowd-sim` and the crowd's
+// statistical tests both use (one code path). The format is in docs/crowd.md.
+//
+// The run samples the share of agents in each mood (and mean fear, panicking, evacuated)
+// every sample_interval seconds, and reports t50 / t90 -- the first step end at which the
+// tracked mood's share reaches 50 % / 90 % -- plus evacuation and door-flow metrics.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cave/core/config.hpp"
+#include "cave/core/job_system.hpp"
+#include "cave/crowd/crowd.hpp"
+
+namespace cave {
+
+struct Door {
+    std::string name;
+    vec2 a{0.0f}, b{0.0f};
+};
+
+struct CrowdScenario {
+    std::string file;
+    CrowdParams params;
+    double duration = 30.0;
+    float step = 1.0f / 60.0f;
+    double sample_interval = 0.1;
+    int tracked_mood = -1;  // -1 sad, 0 neutral, 1 happy
+    bool stop_when_evacuated = false;
+    CrowdSystem crowd;
+    std::vector<Door> doors;
+};
+
+struct CrowdSamples {
+    std::vector<double> time;
+    std::vector<double> sad, neutral, happy, mean_fear, panicking, evacuated;
+};
+
+struct DoorFlow {
+    std::string name;
+    float width = 0.0f;
+    std::uint32_t crossings = 0;
+    std::optional<double> first, last;  // times of the first and last crossing
+    double flow_per_metre_second() const;  // crossings per metre of door per second between first and last
+};
+
+struct CrowdRunResult {
+    CrowdSamples samples;
+    std::optional<double> t50, t90;
+    std::optional<double> evacuation_time;  // when the last agent that leaves has left
+    std::uint32_t agents = 0, evacuated = 0, arrived = 0;
+    std::vector<DoorFlow> doors;
+    std::uint64_t appraisals = 0, contagions = 0;
+    std::uint64_t state_hash = 0;
+    double simulated = 0.0;
+};
+
+// Throws ConfigError naming the file and JSON path for anything wrong (unknown keys,
+// bad values, a walker that cannot reach a destination, ...). `seed` overrides the file's.
+CrowdScenario load_crowd_scenario(const JsonDocument& doc, std::optional<std::uint64_t> seed = std::nullopt);
+CrowdScenario load_crowd_scenario_file(const std::string& path, std::optional<std::uint64_t> seed = std::nullopt);
+
+CrowdRunResult run_crowd_scenario(CrowdScenario& scenario, JobSystem* jobs = nullptr);
+
+// The result as the JSON `cave crowd-sim --json` writes.
+Json crowd_result_json(const CrowdScenario& scenario, const CrowdRunResult& result);
+
+}  // namespace cave

@@ -1,0 +1,60 @@
+#pragma once
+// The navigation graph walkers plan on (the paper's "graph-mesh with static way points
+// and several destiny nodes"): nodes on the floor plane, undirected edges weighted by
+// their length, and A* with the straight-line distance as heuristic (admissible and
+// consistent, so the first time the goal is popped its path is optimal).
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cave/core/math.hpp"
+
+namespace cave {
+
+class NavigationError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+class WaypointGraph {
+public:
+    using Node = std::uint32_t;
+
+    Node add_node(vec2 position);
+    // An undirected edge; cost = its length unless given (>= the length keeps A* optimal).
+    // Throws NavigationError for an unknown node or a negative/non-finite cost.
+    void add_edge(Node a, Node b, std::optional<float> cost = std::nullopt);
+    void add_destination(Node n);
+
+    std::size_t node_count() const { return positions_.size(); }
+    vec2 position(Node n) const { return positions_[n]; }
+    std::span<const Node> destinations() const { return destinations_; }
+
+    // The node nearest to p (ties: the lower index); nullopt for an empty graph.
+    std::optional<Node> nearest(vec2 p) const;
+
+    // The cheapest path from `from` to `to`, both included; empty if `to` is unreachable.
+    std::vector<Node> find_path(Node from, Node to) const;
+    float path_cost(std::span<const Node> path) const;
+    // The cost of the cheapest path from every node to `to` (infinity where unreachable):
+    // Dijkstra from `to` over the undirected edges.
+    std::vector<float> costs_to(Node to) const;
+
+    // Nodes from which no destination can be reached (a walker placed there would never
+    // arrive). Empty when every node reaches some destination.
+    std::vector<Node> nodes_without_destination() const;
+
+private:
+    struct Edge {
+        Node to;
+        float cost;
+    };
+    std::vector<vec2> positions_;
+    std::vector<std::vector<Edge>> edges_;
+    std::vector<Node> destinations_;
+};
+
+}  // namespace cave

@@ -1,0 +1,635 @@
+#include "cave/crowd/crowd.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "cave/core/hash.hpp"
+#include "cave/crowd/orca.hpp"
+
+namespace cave {
+
+namespace {
+
+constexpr std::uint32_t no_slot = std::numeric_limits<std::uint32_t>::max();
+constexpr std::size_t grain = 256;
+constexpr float pi = 3.14159265358979f;
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+bool finite(vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+float length_sq(vec2 v) { return v.x * v.x + v.y * v.y; }
+float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+
+float point_segment_distance_sq(vec2 p, vec2 a, vec2 b) {
+    const vec2 ab = b - a;
+    const float len2 = length_sq(ab);
+    const float t = len2 > 0.0f ? std::clamp(((p.x - a.x) * ab.x + (p.y - a.y) * ab.y) / len2, 0.0f, 1.0f) : 0.0f;
+    return length_sq(p - (a + t * ab));
+}
+
+// Whether segment p-q stays at least `clearance` away from segment a-b.
+bool segment_clear(vec2 p, vec2 q, vec2 a, vec2 b, float clearance) {
+    const float d1 = cross2(b - a, p - a), d2 = cross2(b - a, q - a);
+    const float d3 = cross2(q - p, a - p), d4 = cross2(q - p, b - p);
+    if (((d1 < 0.0f) != (d2 < 0.0f)) && ((d3 < 0.0f) != (d4 < 0.0f))) return false;  // they cross
+    const float c2 = clearance * clearance;
+    return point_segment_distance_sq(p, a, b) >= c2 && point_segment_distance_sq(q, a, b) >= c2 &&
+           point_segment_distance_sq(a, p, q) >= c2 && point_segment_distance_sq(b, p, q) >= c2;
+}
+
+// An implicit-Euler blend factor: approaches a target with time constant tau, stable for
+// any dt, and uses no libm call whose last bit could differ between platforms.
+float blend_factor(float dt, float tau) { return tau > 0.0f ? 1.0f - 1.0f / (1.0f + dt / tau) : 1.0f; }
+
+template <class Fn>
+void for_range(JobSystem* jobs, std::size_t n, Fn&& fn) {
+    if (jobs && n > grain) jobs->parallel_for(0, n, grain, [&](std::size_t b, std::size_t e) { fn(b, e); });
+    else fn(std::size_t{0}, n);
+}
+
+template <class T>
+void swap_pop(std::vector<T>& v, std::size_t slot) {
+    if (slot + 1 != v.size()) v[slot] = std::move(v.back());
+    v.pop_back();
+}
+
+// Expressive body movement targets for an emotion e and a fear f. Directions follow the
+// gait studies the paper's animation corpora show (Roether et al. 2009: sad walking is
+// slower with the head lowered and less arm swing, happy walking faster with larger
+// swing); fear lengthens the stride, leans the torso into the flight and swings the arms.
+ExpressiveMotion expressive_target(float e, float f) {
+    const float happy = std::max(e, 0.0f), sad = std::max(-e, 0.0f);
+    ExpressiveMotion m;
+    m.speed_scale = 1.0f + 0.10f * happy - 0.15f * sad;
+    m.stride = 1.0f + 0.10f * happy - 0.15f * sad + 0.20f * f;
+    m.head_pitch = 0.35f * sad - 0.10f * happy;
+    m.torso_pitch = 0.15f * sad + 0.25f * f;
+    m.arm_swing = 1.0f + 0.30f * happy - 0.40f * sad + 0.50f * f;
+    return m;
+}
+
+}  // namespace
+
+CrowdSystem::CrowdSystem(CrowdParams params) : params_(params) {}
+
+std::uint32_t CrowdSystem::add_agent(const AgentDesc& d) {
+    const std::string who = "crowd agent " + std::to_string(next_id_) + ": ";
+    if (!finite(d.position)) throw CrowdError(who + "position is not finite");
+    if (!finite(d.heading)) throw CrowdError(who + "heading is not finite");
+    if (d.goal && !finite(*d.goal)) throw CrowdError(who + "goal is not finite");
+    if (!(d.radius > 0.0f) || !std::isfinite(d.radius)) throw CrowdError(who + "radius must be > 0");
+    if (!(d.free_speed >= 0.0f) || !std::isfinite(d.free_speed)) throw CrowdError(who + "free speed must be >= 0");
+    if (!(d.susceptibility >= 0.0f && d.susceptibility <= 1.0f)) throw CrowdError(who + "susceptibility must be in [0, 1]");
+    if (!(d.emotion >= -1.0f && d.emotion <= 1.0f)) throw CrowdError(who + "emotion must be in [-1, 1]");
+    if (!(d.fear >= 0.0f && d.fear <= 1.0f)) throw CrowdError(who + "fear must be in [0, 1]");
+
+    const std::uint32_t id = next_id_;
+    const std::size_t slot = size();
+    id_.push_back(id);
+    position_.push_back(d.position);
+    velocity_.push_back(vec2{0.0f});
+    preferred_.push_back(vec2{0.0f});
+    heading_.push_back(length_sq(d.heading) > 0.0f ? glm::normalize(d.heading) : vec2{1.0f, 0.0f});
+    radius_.push_back(d.radius);
+    free_speed_.push_back(d.free_speed);
+    const bool calming = d.kind == AgentKind::calming;
+    emotion_.push_back(d.emotion);
+    susceptibility_.push_back(calming ? 0.0f : d.susceptibility);
+    fear_.push_back(calming ? 0.0f : d.fear);
+    history_.push_back(0.0f);
+    std::uint64_t s = params_.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(id) + 1));
+    rng_.emplace_back(splitmix64(s), id);  // one PCG stream per agent id, seeded apart
+    next_appraisal_.push_back(0.0);
+    kind_.push_back(d.kind);
+    active_.push_back(1);
+    arrived_.push_back(0);
+    leaves_.push_back(d.leaves_at_destination ? 1 : 0);
+    group_.push_back(d.group);
+    destination_.push_back(d.destination);
+    goal_.push_back(d.goal);
+    path_.emplace_back();
+    path_cursor_.push_back(0);
+    expressive_.push_back(expressive_target(d.emotion, d.fear));
+    slot_of_id_.push_back(static_cast<std::uint32_t>(slot));
+    ++next_id_;
+
+    // The first appraisal: a whole lapse away for the Poisson clock (memoryless, so this is
+    // its stationary state); a uniform phase for fixed lapses, so clocks are not in step.
+    const float t = params_.emotion.immunity;
+    if (calming) next_appraisal_[slot] = std::numeric_limits<double>::infinity();
+    else if (params_.emotion.timer == AppraisalTimer::fixed) next_appraisal_[slot] = time_ + static_cast<double>(t) * rng_[slot].uniform_double();
+    else next_appraisal_[slot] = time_ + next_lapse(slot);
+
+    if (d.kind == AgentKind::walker) {
+        try {
+            plan(slot);
+        } catch (...) {
+            remove_agent(id);
+            throw;
+        }
+    }
+    return id;
+}
+
+std::optional<std::size_t> CrowdSystem::slot_of(std::uint32_t id) const {
+    if (id >= slot_of_id_.size() || slot_of_id_[id] == no_slot) return std::nullopt;
+    return slot_of_id_[id];
+}
+
+bool CrowdSystem::remove_agent(std::uint32_t id) {
+    const auto found = slot_of(id);
+    if (!found) return false;
+    const std::size_t slot = *found;
+    const std::uint32_t moved_id = id_.back();
+    swap_pop(id_, slot);
+    swap_pop(position_, slot);
+    swap_pop(velocity_, slot);
+    swap_pop(preferred_, slot);
+    swap_pop(heading_, slot);
+    swap_pop(radius_, slot);
+    swap_pop(free_speed_, slot);
+    swap_pop(emotion_, slot);
+    swap_pop(susceptibility_, slot);
+    swap_pop(fear_, slot);
+    swap_pop(history_, slot);
+    swap_pop(rng_, slot);
+    swap_pop(next_appraisal_, slot);
+    swap_pop(kind_, slot);
+    swap_pop(active_, slot);
+    swap_pop(arrived_, slot);
+    swap_pop(leaves_, slot);
+    swap_pop(group_, slot);
+    swap_pop(destination_, slot);
+    swap_pop(goal_, slot);
+    swap_pop(path_, slot);
+    swap_pop(path_cursor_, slot);
+    swap_pop(expressive_, slot);
+    slot_of_id_[moved_id] = static_cast<std::uint32_t>(slot);
+    slot_of_id_[id] = no_slot;
+    return true;
+}
+
+void CrowdSystem::move_agent(std::uint32_t id, vec2 position, std::optional<vec2> heading) {
+    const auto slot = slot_of(id);
+    if (!slot) throw CrowdError("crowd agent " + std::to_string(id) + " does not exist");
+    if (!finite(position)) throw CrowdError("crowd agent " + std::to_string(id) + ": position is not finite");
+    position_[*slot] = position;
+    if (heading && finite(*heading) && length_sq(*heading) > 0.0f) heading_[*slot] = glm::normalize(*heading);
+}
+
+void CrowdSystem::set_graph(WaypointGraph graph) {
+    graph_ = std::move(graph);
+    cost_to_go_.clear();
+    for (std::size_t i = 0; i < size(); ++i)
+        if (kind_[i] == AgentKind::walker && active_[i]) plan(i);
+}
+
+void CrowdSystem::add_wall(Wall w) {
+    if (!finite(w.a) || !finite(w.b)) throw CrowdError("wall " + std::to_string(walls_.size()) + ": end point is not finite");
+    walls_.push_back(w);
+}
+
+std::size_t CrowdSystem::add_fire(FireSource f) {
+    if (!finite(f.position) || !std::isfinite(f.intensity) || f.intensity < 0.0f)
+        throw CrowdError("fire " + std::to_string(fires_.size()) + ": position must be finite and intensity >= 0");
+    if (!(f.smoke_radius >= 0.0f) || !(f.smoke_extinction >= 0.0f))
+        throw CrowdError("fire " + std::to_string(fires_.size()) + ": smoke radius and extinction must be >= 0");
+    fires_.push_back(f);
+    return fires_.size() - 1;
+}
+
+const std::vector<float>& CrowdSystem::cost_to_go(WaypointGraph::Node destination) {
+    for (auto& [node, costs] : cost_to_go_)
+        if (node == destination) return costs;
+    cost_to_go_.emplace_back(destination, graph_.costs_to(destination));
+    return cost_to_go_.back().second;
+}
+
+void CrowdSystem::plan(std::size_t slot) {
+    const std::string who = "crowd agent " + std::to_string(id_[slot]) + ": ";
+    const vec2 p = position_[slot];
+    path_cursor_[slot] = 0;
+    arrived_[slot] = 0;
+    // A goal point in clear sight: walk straight there (open areas need no graph).
+    if (goal_[slot] && visible(p, *goal_[slot], radius_[slot])) {
+        path_[slot].assign(1, *goal_[slot]);
+        return;
+    }
+    if (graph_.node_count() == 0) throw CrowdError(who + "a walker needs a waypoint graph (or a goal in clear sight)");
+    std::vector<WaypointGraph::Node> candidates;
+    if (goal_[slot] && !destination_[slot]) {
+        candidates.push_back(*graph_.nearest(*goal_[slot]));  // through the graph to the node nearest the goal
+    } else if (destination_[slot]) {
+        if (*destination_[slot] >= graph_.node_count())
+            throw CrowdError(who + "destination " + std::to_string(*destination_[slot]) + " is not a waypoint");
+        candidates.push_back(*destination_[slot]);
+    } else {
+        candidates.assign(graph_.destinations().begin(), graph_.destinations().end());
+    }
+    // Enter the graph where the whole trip is shortest: the straight walk to a node in clear
+    // sight plus that node's cost to go (not merely the nearest node, which may lie behind
+    // the agent or on the far side of a wall). No node in sight: the nearest node, which must
+    // lead to a destination -- a graph whose destinations cannot be reached is an error.
+    float best_total = std::numeric_limits<float>::infinity();
+    std::optional<WaypointGraph::Node> best_start, best_destination;
+    for (WaypointGraph::Node d : candidates) {
+        const std::vector<float>& to_go = cost_to_go(d);
+        for (WaypointGraph::Node n = 0; n < graph_.node_count(); ++n) {
+            if (!std::isfinite(to_go[n]) || !visible(p, graph_.position(n), radius_[slot])) continue;
+            const float total = std::sqrt(length_sq(graph_.position(n) - p)) + to_go[n];
+            if (total < best_total) {
+                best_total = total;
+                best_start = n;
+                best_destination = d;
+            }
+        }
+    }
+    if (!best_start) {
+        const WaypointGraph::Node nearest = *graph_.nearest(p);
+        for (WaypointGraph::Node d : candidates) {
+            const float c = cost_to_go(d)[nearest];
+            if (std::isfinite(c) && c < best_total) {
+                best_total = c;
+                best_start = nearest;
+                best_destination = d;
+            }
+        }
+        if (!best_start)
+            throw CrowdError(who + "no destination in sight, and none can be reached from its nearest waypoint " + std::to_string(nearest));
+    }
+    path_[slot].clear();
+    for (WaypointGraph::Node n : graph_.find_path(*best_start, *best_destination)) path_[slot].push_back(graph_.position(n));
+    if (goal_[slot]) path_[slot].push_back(*goal_[slot]);
+    path_cursor_[slot] = 0;
+    arrived_[slot] = 0;
+}
+
+float CrowdSystem::smoke_extinction_at(vec2 p) const {
+    float k = 0.0f;
+    for (const FireSource& f : fires_) {
+        if (f.smoke_radius <= 0.0f) continue;
+        const float d = std::sqrt(length_sq(p - f.position));
+        if (d < f.smoke_radius) k += f.smoke_extinction * (1.0f - d / f.smoke_radius);
+    }
+    return k;
+}
+
+float CrowdSystem::smoke_speed_factor(float extinction) {
+    return std::max(0.1f, 1.0f - 0.057f * extinction / 0.706f);
+}
+
+double CrowdSystem::next_lapse(std::size_t slot) {
+    const auto t = static_cast<double>(params_.emotion.immunity);
+    if (params_.emotion.timer == AppraisalTimer::fixed) return t;
+    // Exponential of mean t by inversion; 1 - u is in (0, 1], so the log is finite.
+    return -t * deterministic_log(1.0 - rng_[slot].uniform_double());
+}
+
+bool CrowdSystem::in_view(std::size_t observer, vec2 target) const {
+    const EmotionParams& e = params_.emotion;
+    const vec2 d = target - position_[observer];
+    const float d2 = length_sq(d);
+    if (d2 > e.view_radius * e.view_radius) return false;
+    if (e.view_angle_deg >= 360.0f || d2 == 0.0f) return true;
+    const float cos_half = std::cos(0.5f * e.view_angle_deg * pi / 180.0f);
+    const float along = heading_[observer].x * d.x + heading_[observer].y * d.y;
+    // along / |d| >= cos_half without a square root (sign-aware).
+    if (cos_half >= 0.0f) return along >= 0.0f && along * along >= cos_half * cos_half * d2;
+    return along >= 0.0f || along * along <= cos_half * cos_half * d2;
+}
+
+std::optional<std::uint32_t> CrowdSystem::pick_witness(std::size_t observer) {
+    if (params_.emotion.well_mixed) {
+        const auto n = static_cast<std::uint32_t>(size());
+        if (n < 2) return std::nullopt;
+        // Uniform among the others (inactive agents are drawn too and skipped as "nothing seen",
+        // keeping the draw O(1); a well-mixed crowd is a model test, nobody leaves it).
+        std::uint32_t j = rng_[observer].bounded(n - 1);
+        if (j >= observer) ++j;
+        if (!active_[j]) return std::nullopt;
+        return j;
+    }
+    const float r = params_.emotion.view_radius;
+    std::uint32_t count = 0;
+    grid_.for_each_within(position_[observer], r, [&](std::uint32_t j) {
+        if (j != observer && in_view(observer, position_[j])) ++count;
+    });
+    if (count == 0) return std::nullopt;
+    std::uint32_t pick = rng_[observer].bounded(count);
+    std::optional<std::uint32_t> chosen;
+    grid_.for_each_within(position_[observer], r, [&](std::uint32_t j) {
+        if (chosen || j == observer || !in_view(observer, position_[j])) return;
+        if (pick == 0) chosen = j;
+        else --pick;
+    });
+    return chosen;
+}
+
+vec2 CrowdSystem::closest_wall_point(const Wall& w, vec2 p) const {
+    const vec2 ab = w.b - w.a;
+    const float len2 = length_sq(ab);
+    if (len2 <= 0.0f) return w.a;
+    const float t = std::clamp(((p.x - w.a.x) * ab.x + (p.y - w.a.y) * ab.y) / len2, 0.0f, 1.0f);
+    return w.a + t * ab;
+}
+
+bool CrowdSystem::visible(vec2 from, vec2 to, float clearance) const {
+    for (const Wall& w : walls_)
+        if (!segment_clear(from, to, w.a, w.b, clearance)) return false;
+    return true;
+}
+
+void CrowdSystem::navigate(std::size_t begin, std::size_t end) {
+    const PanicParams& panic = params_.panic;
+    for (std::size_t i = begin; i < end; ++i) {
+        preferred_[i] = vec2{0.0f};
+        if (!active_[i] || arrived_[i] || kind_[i] != AgentKind::walker || path_[i].empty()) continue;
+        const auto& path = path_[i];
+        std::uint32_t& cursor = path_cursor_[i];
+        const std::uint32_t last = static_cast<std::uint32_t>(path.size() - 1);
+        vec2 target = path[cursor];
+        while (cursor < last && length_sq(target - position_[i]) < params_.waypoint_reach * params_.waypoint_reach)
+            target = path[++cursor];
+        // Path smoothing: head for the furthest next waypoint in clear sight (a body's width
+        // from every wall), so nobody walks back to the node nearest its start or hugs a corner.
+        while (cursor < last && visible(position_[i], path[cursor + 1], radius_[i])) target = path[++cursor];
+        const vec2 to_target = target - position_[i];
+        const float distance = std::sqrt(length_sq(to_target));
+        // A goal point is reached within arrive_distance; a destination node (an exit, a
+        // meeting point many head for) within destination_radius, or they would queue for
+        // the one point.
+        const float arrive = goal_[i] ? params_.arrive_distance : params_.destination_radius;
+        if (cursor == last && distance < arrive) {
+            arrived_[i] = 1;
+            if (leaves_[i]) active_[i] = 0;
+            continue;
+        }
+        if (distance <= 0.0f) continue;
+        vec2 direction = to_target / distance;
+        const float f = fear_[i];
+        // Herding: a frightened agent follows where its neighbours go.
+        if (panic.herding > 0.0f && f > 0.0f) {
+            vec2 mean{0.0f};
+            grid_.for_each_within(position_[i], params_.avoidance.neighbour_distance, [&](std::uint32_t j) {
+                const float s2 = length_sq(velocity_[j]);
+                if (j != i && s2 > 1e-4f) mean += velocity_[j] / std::sqrt(s2);
+            });
+            if (length_sq(mean) > 1e-6f) {
+                const float w = panic.herding * f;
+                const vec2 mixed = (1.0f - w) * direction + w * glm::normalize(mean);
+                if (length_sq(mixed) > 1e-6f) direction = glm::normalize(mixed);
+            }
+        }
+        float speed = free_speed_[i] * expressive_[i].speed_scale * (1.0f + panic.speed_gain * f);
+        if (!fires_.empty()) speed *= smoke_speed_factor(smoke_extinction_at(position_[i]));
+        if (cursor == last) speed = std::min(speed, distance);  // slow down into the goal
+        // A slight sideways jitter breaks the symmetric standoffs that freeze ORCA agents
+        // in a jam (two agents pressing on each other's line); people shuffle too.
+        const float jitter = params_.avoidance.jitter * static_cast<float>(rng_[i].uniform(-1.0, 1.0));
+        direction = glm::normalize(direction + jitter * vec2{-direction.y, direction.x});
+        preferred_[i] = direction * speed;
+    }
+}
+
+void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
+    const AvoidanceParams& a = params_.avoidance;
+    const PanicParams& panic = params_.panic;
+    constexpr std::size_t max_n = 32;
+    std::array<std::uint32_t, max_n> nearest{};
+    std::array<float, max_n> nearest_d2{};
+    const std::size_t keep = std::min<std::size_t>(a.max_neighbours, max_n);
+    for (std::size_t i = begin; i < end; ++i) {
+        if (!active_[i]) {
+            new_velocity_[i] = vec2{0.0f};
+            continue;
+        }
+        const vec2 p = position_[i];
+        const float f = fear_[i];
+        const float radius = radius_[i] * (1.0f - panic.radius_scale * f);
+        const float horizon = a.time_horizon * (1.0f - panic.horizon_scale * f);
+        const float wall_horizon = a.wall_time_horizon * (1.0f - panic.horizon_scale * f);
+        // Walkers may go up to 1.3x their preferred speed to get out of the way (peak
+        // walking speeds in the pedestrian literature); standing agents may yield at half speed.
+        const float preferred_speed = std::sqrt(length_sq(preferred_[i]));
+        const float max_speed =
+            kind_[i] == AgentKind::walker && !arrived_[i] ? std::max(preferred_speed, 1.3f * free_speed_[i] * (1.0f + panic.speed_gain * f))
+                                                          : 0.5f * free_speed_[i];
+        orca::Problem problem;
+        const float wall_range = radius + wall_horizon * max_speed + 0.1f;
+        for (const Wall& w : walls_) {
+            const vec2 q = closest_wall_point(w, p);
+            if (length_sq(q - p) < wall_range * wall_range) problem.add_wall(p, radius, q, wall_horizon, dt);
+        }
+        // The `keep` nearest neighbours, by distance then index (a deterministic set).
+        std::size_t count = 0;
+        grid_.for_each_within(p, a.neighbour_distance, [&](std::uint32_t j) {
+            if (j == i || !active_[j]) return;
+            const float d2 = length_sq(position_[j] - p);
+            if (count == keep && d2 >= nearest_d2[count - 1]) return;
+            std::size_t k = count < keep ? count++ : count - 1;
+            while (k > 0 && (nearest_d2[k - 1] > d2 || (nearest_d2[k - 1] == d2 && nearest[k - 1] > j))) {
+                nearest[k] = nearest[k - 1];
+                nearest_d2[k] = nearest_d2[k - 1];
+                --k;
+            }
+            nearest[k] = j;
+            nearest_d2[k] = d2;
+        });
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::uint32_t j = nearest[k];
+            const float other_radius = radius_[j] * (1.0f - panic.radius_scale * fear_[j]);
+            problem.add_neighbour(p, velocity_[i], radius, position_[j], velocity_[j], other_radius, horizon, dt);
+        }
+        vec2 v = problem.solve(preferred_[i], max_speed);
+        if (!finite(v)) v = vec2{0.0f};
+        new_velocity_[i] = v;
+    }
+}
+
+void CrowdSystem::integrate(std::size_t begin, std::size_t end, float dt) {
+    const float turn = blend_factor(dt, 0.2f);
+    for (std::size_t i = begin; i < end; ++i) {
+        if (!active_[i]) {
+            velocity_[i] = vec2{0.0f};
+            continue;
+        }
+        const vec2 v = params_.avoidance.enabled ? new_velocity_[i] : preferred_[i];
+        velocity_[i] = v;
+        vec2 p = position_[i] + v * dt;
+        // Walls are hard: whatever avoidance chose, nobody ends a step inside one.
+        for (const Wall& w : walls_) {
+            const vec2 q = closest_wall_point(w, p);
+            const vec2 away = p - q;
+            const float d2 = length_sq(away);
+            if (d2 < radius_[i] * radius_[i] && d2 > 0.0f) p = q + away * (radius_[i] / std::sqrt(d2));
+        }
+        position_[i] = p;
+        const float s2 = length_sq(v);
+        if (s2 > 0.01f) {
+            const vec2 h = heading_[i] + (v / std::sqrt(s2) - heading_[i]) * turn;
+            if (length_sq(h) > 1e-8f) heading_[i] = glm::normalize(h);
+        }
+    }
+}
+
+void CrowdSystem::perceive(std::size_t begin, std::size_t end, double t_end) {
+    const EmotionParams& e = params_.emotion;
+    for (std::size_t i = begin; i < end; ++i) {
+        witness_count_[i] = 0;
+        fear_drive_[i] = 0.0f;
+        if (!active_[i] || kind_[i] == AgentKind::calming) continue;
+        // The appraisal events due in this step, each with the agent it perceives.
+        std::uint8_t n = 0;
+        while (n < max_events_per_step && next_appraisal_[i] <= t_end) {
+            const auto w = pick_witness(i);
+            witness_[i][n++] = w ? *w : no_slot;
+            next_appraisal_[i] += next_lapse(i);
+        }
+        witness_count_[i] = n;
+        // Fear sources in view: fire (seen from further than emotions are read) and calming agents.
+        float drive = 0.0f;
+        for (const FireSource& f : fires_) {
+            if (f.intensity <= 0.0f) continue;
+            const vec2 d = f.position - position_[i];
+            const float dist = std::sqrt(length_sq(d));
+            if (dist >= e.fire_view_distance) continue;
+            if (e.view_angle_deg < 360.0f && dist > 0.0f) {
+                const float c = (heading_[i].x * d.x + heading_[i].y * d.y) / dist;
+                if (c < std::cos(0.5f * e.view_angle_deg * pi / 180.0f)) continue;
+            }
+            drive += e.fire_fear_rate * f.intensity * (1.0f - dist / e.fire_view_distance);
+        }
+        for (std::uint32_t c : calming_slots_)
+            if (in_view(i, position_[c])) {
+                drive -= e.calm_rate;
+                break;
+            }
+        fear_drive_[i] = drive;
+    }
+}
+
+void CrowdSystem::appraise(std::size_t begin, std::size_t end, float dt) {
+    const EmotionParams& e = params_.emotion;
+    const float history_keep = 1.0f - blend_factor(dt, e.history_time);
+    const float express = blend_factor(dt, params_.expressive_time);
+    for (std::size_t i = begin; i < end; ++i) {
+        appraisal_count_[i] = 0;
+        contagion_count_[i] = 0;
+        if (!active_[i]) continue;
+        for (std::uint8_t k = 0; k < witness_count_[i]; ++k) {
+            const float draw = rng_[i].uniform_float();  // drawn for every event: streams stay aligned
+            ++appraisal_count_[i];
+            const std::uint32_t w = witness_[i][k];
+            if (w == no_slot) continue;
+            const float s = std::clamp(susceptibility_[i] + e.history_gain * history_[i] + e.fear_gain * fear_[i], 0.0f, 1.0f);
+            if (!(draw < s)) continue;
+            bool affected = false;
+            const float other = emotion_before_[w];
+            if (mood_of(other) != 0 || e.neutral_contagious || e.strategy == ContagionStrategy::continuous) {
+                const float next = contagion_result(e.strategy, emotion_[i], other, e.continuous_rate);
+                affected = next != emotion_[i];
+                emotion_[i] = next;
+            }
+            if (fear_before_[w] > fear_[i]) {
+                fear_[i] += e.fear_transfer * (fear_before_[w] - fear_[i]);
+                affected = true;
+            }
+            if (affected) {
+                ++contagion_count_[i];
+                history_[i] += 1.0f;
+            }
+        }
+        history_[i] *= history_keep;
+        float f = fear_[i];
+        if (fear_drive_[i] != 0.0f) f += fear_drive_[i] * dt;
+        else f -= e.fear_decay * dt;
+        fear_[i] = kind_[i] == AgentKind::calming ? 0.0f : std::clamp(f, 0.0f, 1.0f);
+        const ExpressiveMotion target = expressive_target(emotion_[i], fear_[i]);
+        ExpressiveMotion& m = expressive_[i];
+        m.speed_scale += (target.speed_scale - m.speed_scale) * express;
+        m.stride += (target.stride - m.stride) * express;
+        m.head_pitch += (target.head_pitch - m.head_pitch) * express;
+        m.torso_pitch += (target.torso_pitch - m.torso_pitch) * express;
+        m.arm_swing += (target.arm_swing - m.arm_swing) * express;
+    }
+}
+
+void CrowdSystem::step(float dt, JobSystem* jobs) {
+    if (!(dt > 0.0f) || !std::isfinite(dt)) throw CrowdError("crowd step: dt must be a positive number of seconds");
+    const std::size_t n = size();
+    const double t_end = time_ + static_cast<double>(dt);
+    grid_points_.resize(n);
+    new_velocity_.resize(n);
+    witness_.resize(n);
+    witness_count_.resize(n);
+    fear_drive_.resize(n);
+    appraisal_count_.resize(n);
+    contagion_count_.resize(n);
+
+    // Navigation: where everyone is (the grid), then paths and preferred velocities.
+    auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < n; ++i)
+        grid_points_[i] = active_[i] ? position_[i] : vec2{std::numeric_limits<float>::quiet_NaN()};
+    grid_cell_ = params_.avoidance.neighbour_distance;
+    grid_.build(grid_points_, grid_cell_);
+    calming_slots_.clear();
+    for (std::size_t i = 0; i < n; ++i)
+        if (kind_[i] == AgentKind::calming && active_[i]) calming_slots_.push_back(static_cast<std::uint32_t>(i));
+    for_range(jobs, n, [&](std::size_t b, std::size_t e) { navigate(b, e); });
+    stage_ms_.navigation += ms_since(t0);
+
+    // Avoidance, then every agent moves.
+    t0 = std::chrono::steady_clock::now();
+    if (params_.avoidance.enabled) for_range(jobs, n, [&](std::size_t b, std::size_t e) { avoid(b, e, dt); });
+    for_range(jobs, n, [&](std::size_t b, std::size_t e) { integrate(b, e, dt); });
+    stage_ms_.avoidance += ms_since(t0);
+
+    // Perception at the new positions (the grid is rebuilt only if someone moved).
+    t0 = std::chrono::steady_clock::now();
+    bool moved = false;
+    for (std::size_t i = 0; i < n && !moved; ++i)
+        moved = active_[i] && (grid_points_[i].x != position_[i].x || grid_points_[i].y != position_[i].y);
+    if (moved) {
+        for (std::size_t i = 0; i < n; ++i)
+            grid_points_[i] = active_[i] ? position_[i] : vec2{std::numeric_limits<float>::quiet_NaN()};
+        grid_.build(grid_points_, grid_cell_);
+    }
+    for_range(jobs, n, [&](std::size_t b, std::size_t e) { perceive(b, e, t_end); });
+    stage_ms_.perception += ms_since(t0);
+
+    // Contagion: every agent appraises what it perceived against the step's starting moods.
+    t0 = std::chrono::steady_clock::now();
+    emotion_before_.assign(emotion_.begin(), emotion_.end());
+    fear_before_.assign(fear_.begin(), fear_.end());
+    for_range(jobs, n, [&](std::size_t b, std::size_t e) { appraise(b, e, dt); });
+    for (std::size_t i = 0; i < n; ++i) {
+        appraisals_ += appraisal_count_[i];
+        contagions_ += contagion_count_[i];
+    }
+    stage_ms_.contagion += ms_since(t0);
+    time_ = t_end;
+}
+
+std::uint64_t CrowdSystem::state_hash() const {
+    StateHasher h;
+    h.value(time_);
+    h.span(std::span<const std::uint32_t>(id_));
+    h.span(std::span<const vec2>(position_));
+    h.span(std::span<const vec2>(velocity_));
+    h.span(std::span<const vec2>(heading_));
+    h.span(std::span<const float>(emotion_));
+    h.span(std::span<const float>(fear_));
+    h.span(std::span<const float>(history_));
+    h.span(std::span<const double>(next_appraisal_));
+    h.span(std::span<const std::uint8_t>(active_));
+    h.span(std::span<const std::uint8_t>(arrived_));
+    h.span(std::span<const std::uint32_t>(path_cursor_));
+    for (const Pcg32& r : rng_) h.value(r.state());
+    return h.digest();
+}
+
+}  // namespace cave

@@ -1,0 +1,395 @@
+#include "cave/crowd/crowd_scenario.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "cave/core/rng.hpp"
+
+namespace cave {
+
+namespace {
+
+vec2 read_vec2(const ConfigNode& n) {
+    if (!n.is_array() || n.size() != 2 || !n[0].is_number() || !n[1].is_number()) n.fail_expected("an array of 2 numbers [x, z]");
+    const vec2 v{n[0].as_float(), n[1].as_float()};
+    if (!std::isfinite(v.x) || !std::isfinite(v.y)) n.fail("coordinates must be finite");
+    return v;
+}
+
+float positive(const ConfigNode& parent, std::string_view key, float fallback) {
+    const float v = parent.get_or<float>(key, fallback);
+    if (!(v > 0.0f) || !std::isfinite(v)) parent[key].fail("must be a positive number");
+    return v;
+}
+
+double positive_seconds(const ConfigNode& parent, std::string_view key, double fallback) {
+    const double v = parent.get_or<double>(key, fallback);
+    if (!(v > 0.0) || !std::isfinite(v)) parent[key].fail("must be a positive number of seconds");
+    return v;
+}
+
+float non_negative(const ConfigNode& parent, std::string_view key, float fallback) {
+    const float v = parent.get_or<float>(key, fallback);
+    if (!(v >= 0.0f) || !std::isfinite(v)) parent[key].fail("must be a number >= 0");
+    return v;
+}
+
+float unit(const ConfigNode& parent, std::string_view key, float fallback) {
+    const float v = parent.get_or<float>(key, fallback);
+    if (!(v >= 0.0f && v <= 1.0f)) parent[key].fail("must be in [0, 1]");
+    return v;
+}
+
+void read_emotion(const ConfigNode& n, EmotionParams& e) {
+    n.expect_object().expect_only({"strategy", "timer", "immunity", "view_radius", "view_angle", "well_mixed", "neutral_contagious",
+                                   "continuous_rate", "history_gain", "history_time", "fear_gain", "fear_transfer", "fire_fear_rate",
+                                   "fire_view_distance", "calm_rate", "fear_decay"});
+    if (auto s = n.find("strategy"); s && !parse_strategy(s->as_string(), e.strategy))
+        s->fail("must be \"strong\", \"steps\" or \"continuous\"");
+    if (auto t = n.find("timer"); t && !parse_timer(t->as_string(), e.timer)) t->fail("must be \"exponential\" or \"fixed\"");
+    e.immunity = positive(n, "immunity", e.immunity);
+    e.view_radius = positive(n, "view_radius", e.view_radius);
+    e.view_angle_deg = positive(n, "view_angle", e.view_angle_deg);
+    if (e.view_angle_deg > 360.0f) n["view_angle"].fail("must be in (0, 360] degrees");
+    e.well_mixed = n.get_or<bool>("well_mixed", e.well_mixed);
+    e.neutral_contagious = n.get_or<bool>("neutral_contagious", e.neutral_contagious);
+    e.continuous_rate = unit(n, "continuous_rate", e.continuous_rate);
+    e.history_gain = non_negative(n, "history_gain", e.history_gain);
+    e.history_time = positive(n, "history_time", e.history_time);
+    e.fear_gain = non_negative(n, "fear_gain", e.fear_gain);
+    e.fear_transfer = unit(n, "fear_transfer", e.fear_transfer);
+    e.fire_fear_rate = non_negative(n, "fire_fear_rate", e.fire_fear_rate);
+    e.fire_view_distance = positive(n, "fire_view_distance", e.fire_view_distance);
+    e.calm_rate = non_negative(n, "calm_rate", e.calm_rate);
+    e.fear_decay = non_negative(n, "fear_decay", e.fear_decay);
+}
+
+void read_avoidance(const ConfigNode& n, AvoidanceParams& a) {
+    n.expect_object().expect_only({"enabled", "neighbour_distance", "max_neighbours", "time_horizon", "wall_time_horizon", "jitter"});
+    a.enabled = n.get_or<bool>("enabled", a.enabled);
+    a.neighbour_distance = positive(n, "neighbour_distance", a.neighbour_distance);
+    a.max_neighbours = n.get_or<std::uint32_t>("max_neighbours", a.max_neighbours);
+    if (a.max_neighbours > 32) n["max_neighbours"].fail("must be at most 32");
+    a.time_horizon = positive(n, "time_horizon", a.time_horizon);
+    a.wall_time_horizon = positive(n, "wall_time_horizon", a.wall_time_horizon);
+    a.jitter = unit(n, "jitter", a.jitter);
+}
+
+void read_panic(const ConfigNode& n, PanicParams& p) {
+    n.expect_object().expect_only({"speed_gain", "horizon_scale", "radius_scale", "herding", "panic_threshold"});
+    p.speed_gain = non_negative(n, "speed_gain", p.speed_gain);
+    p.horizon_scale = unit(n, "horizon_scale", p.horizon_scale);
+    p.radius_scale = unit(n, "radius_scale", p.radius_scale);
+    p.herding = unit(n, "herding", p.herding);
+    p.panic_threshold = unit(n, "panic_threshold", p.panic_threshold);
+}
+
+WaypointGraph read_graph(const ConfigNode& n) {
+    n.expect_object().expect_only({"nodes", "edges", "destinations"});
+    WaypointGraph g;
+    for (const ConfigNode& p : n["nodes"].expect_array().elements()) g.add_node(read_vec2(p));
+    if (auto edges = n.find("edges")) {
+        for (const ConfigNode& e : edges->expect_array().elements()) {
+            if (!e.is_array() || e.size() != 2) e.fail_expected("an edge [from, to]");
+            const auto a = e[0].as_uint32(), b = e[1].as_uint32();
+            if (a >= g.node_count() || b >= g.node_count())
+                e.fail("names a node that does not exist (" + std::to_string(g.node_count()) + " nodes)");
+            g.add_edge(a, b);
+        }
+    }
+    const ConfigNode dests = n["destinations"].expect_array();
+    if (dests.size() == 0) dests.fail("needs at least one destination node");
+    for (const ConfigNode& d : dests.elements()) {
+        const auto node = d.as_uint32();
+        if (node >= g.node_count()) d.fail("is not a node (" + std::to_string(g.node_count()) + " nodes)");
+        g.add_destination(node);
+    }
+    return g;
+}
+
+// A uniformly random unit vector without trigonometry (rejection in the unit disc), so
+// headings are the same bits on every libm.
+vec2 random_heading(Pcg32& rng) {
+    for (;;) {
+        const vec2 v{static_cast<float>(rng.uniform(-1.0, 1.0)), static_cast<float>(rng.uniform(-1.0, 1.0))};
+        const float l2 = v.x * v.x + v.y * v.y;
+        if (l2 > 1e-4f && l2 <= 1.0f) return v / std::sqrt(l2);
+    }
+}
+
+void read_agents(const ConfigNode& group, CrowdScenario& sc, Pcg32& rng) {
+    group.expect_object().expect_only({"count", "region", "disk", "positions", "position", "emotion", "susceptibility", "fear", "kind",
+                                       "radius", "speed", "destination", "goal", "goal_offset", "exit", "heading", "group",
+                                       "face_centre"});
+    AgentDesc d;
+    d.emotion = group.get_or<float>("emotion", 0.0f);
+    if (!(d.emotion >= -1.0f && d.emotion <= 1.0f)) group["emotion"].fail("must be in [-1, 1]");
+    d.susceptibility = unit(group, "susceptibility", d.susceptibility);
+    d.fear = unit(group, "fear", 0.0f);
+    d.radius = positive(group, "radius", d.radius);
+    d.free_speed = non_negative(group, "speed", d.free_speed);
+    const std::string kind = group.get_or<std::string>("kind", "standing");
+    if (kind == "standing") d.kind = AgentKind::standing;
+    else if (kind == "walker") d.kind = AgentKind::walker;
+    else if (kind == "calming") d.kind = AgentKind::calming;
+    else group["kind"].fail("must be \"standing\", \"walker\" or \"calming\"");
+    if (auto dest = group.find("destination")) {
+        d.destination = dest->as_uint32();
+        if (*d.destination >= sc.crowd.graph().node_count()) dest->fail("is not a waypoint node");
+    }
+    d.leaves_at_destination = group.get_or<bool>("exit", false);
+    d.group = group.get_or<int>("group", static_cast<int>(-1));
+    std::optional<vec2> heading, goal, goal_offset;
+    if (auto h = group.find("heading")) heading = read_vec2(*h);
+    if (auto g = group.find("goal")) goal = read_vec2(*g);
+    if (auto g = group.find("goal_offset")) goal_offset = read_vec2(*g);
+    if (goal && goal_offset) group.fail("give \"goal\" or \"goal_offset\", not both");
+
+    std::vector<vec2> positions;
+    int placements = 0;
+    if (auto p = group.find("positions")) {
+        ++placements;
+        for (const ConfigNode& e : p->expect_array().elements()) positions.push_back(read_vec2(e));
+    }
+    if (auto p = group.find("position")) {
+        ++placements;
+        positions.push_back(read_vec2(*p));
+    }
+    const auto count = group.get_or<std::uint32_t>("count", 1);
+    if (auto r = group.find("region")) {
+        ++placements;
+        r->expect_object().expect_only({"min", "max"});
+        const vec2 lo = read_vec2((*r)["min"]), hi = read_vec2((*r)["max"]);
+        if (!(hi.x >= lo.x && hi.y >= lo.y)) r->fail("max must not be below min");
+        for (std::uint32_t k = 0; k < count; ++k)
+            positions.push_back({static_cast<float>(rng.uniform(lo.x, hi.x)), static_cast<float>(rng.uniform(lo.y, hi.y))});
+    }
+    if (auto disk = group.find("disk")) {
+        ++placements;
+        disk->expect_object().expect_only({"centre", "radius"});
+        const vec2 c = read_vec2((*disk)["centre"]);
+        const float radius = positive(*disk, "radius", 1.0f);
+        for (std::uint32_t k = 0; k < count;) {
+            const vec2 v{static_cast<float>(rng.uniform(-1.0, 1.0)), static_cast<float>(rng.uniform(-1.0, 1.0))};
+            if (v.x * v.x + v.y * v.y > 1.0f) continue;
+            positions.push_back(c + radius * v);
+            ++k;
+        }
+    }
+    if (placements != 1) group.fail("needs exactly one of \"position\", \"positions\", \"region\" or \"disk\"");
+    const bool face_centre = group.get_or<bool>("face_centre", false);
+    vec2 centre{0.0f};
+    for (const vec2& p : positions) centre += p / static_cast<float>(positions.size());
+    for (const vec2& p : positions) {
+        d.position = p;
+        if (goal) d.goal = goal;
+        if (goal_offset) d.goal = p + *goal_offset;
+        if (heading) d.heading = *heading;
+        else if (face_centre && positions.size() > 1 && p != centre) d.heading = glm::normalize(centre - p);  // a group facing inwards
+        else d.heading = random_heading(rng);
+        try {
+            sc.crowd.add_agent(d);
+        } catch (const CrowdError& e) {
+            group.fail(e.what());
+        }
+    }
+}
+
+}  // namespace
+
+double DoorFlow::flow_per_metre_second() const {
+    if (!first || !last || *last <= *first || width <= 0.0f || crossings < 2) return 0.0;
+    return static_cast<double>(crossings - 1) / (static_cast<double>(width) * (*last - *first));
+}
+
+CrowdScenario load_crowd_scenario(const JsonDocument& doc, std::optional<std::uint64_t> seed) {
+    const ConfigNode root(doc);
+    root.expect_object().expect_only({"seed", "duration", "step", "sample_interval", "track", "stop_when_evacuated", "emotion", "avoidance",
+                                      "panic", "agents", "waypoints", "walls", "fires", "doors", "waypoint_reach", "arrive_distance", "destination_radius",
+                                      "expressive_time"});
+    CrowdParams params;
+    params.seed = seed ? *seed : static_cast<std::uint64_t>(root.get_or<std::int64_t>("seed", 1));
+    if (auto e = root.find("emotion")) read_emotion(*e, params.emotion);
+    if (auto a = root.find("avoidance")) read_avoidance(*a, params.avoidance);
+    if (auto p = root.find("panic")) read_panic(*p, params.panic);
+    params.waypoint_reach = positive(root, "waypoint_reach", params.waypoint_reach);
+    params.arrive_distance = positive(root, "arrive_distance", params.arrive_distance);
+    params.destination_radius = positive(root, "destination_radius", params.destination_radius);
+    params.expressive_time = non_negative(root, "expressive_time", params.expressive_time);
+
+    CrowdScenario sc{.file = doc.file, .params = params, .crowd = CrowdSystem(params)};
+    sc.duration = positive_seconds(root, "duration", 30.0);
+    sc.step = positive(root, "step", sc.step);
+    if (sc.step > 1.0f) root["step"].fail("must be at most 1 s");
+    sc.sample_interval = positive_seconds(root, "sample_interval", 0.1);
+    sc.stop_when_evacuated = root.get_or<bool>("stop_when_evacuated", false);
+    const std::string track = root.get_or<std::string>("track", "sad");
+    if (track == "sad") sc.tracked_mood = -1;
+    else if (track == "neutral") sc.tracked_mood = 0;
+    else if (track == "happy") sc.tracked_mood = 1;
+    else root["track"].fail("must be \"sad\", \"neutral\" or \"happy\"");
+
+    if (auto w = root.find("waypoints")) {
+        try {
+            sc.crowd.set_graph(read_graph(*w));
+        } catch (const NavigationError& e) {
+            w->fail(e.what());
+        }
+    }
+    if (auto walls = root.find("walls")) {
+        for (const ConfigNode& w : walls->expect_array().elements()) {
+            if (!w.is_array() || w.size() != 2) w.fail_expected("a wall [[x, z], [x, z]]");
+            sc.crowd.add_wall({read_vec2(w[0]), read_vec2(w[1])});
+        }
+    }
+    if (auto fires = root.find("fires")) {
+        for (const ConfigNode& f : fires->expect_array().elements()) {
+            f.expect_object().expect_only({"position", "intensity", "smoke_radius", "smoke_extinction"});
+            sc.crowd.add_fire({read_vec2(f["position"]), non_negative(f, "intensity", 1.0f), non_negative(f, "smoke_radius", 0.0f),
+                               non_negative(f, "smoke_extinction", 0.0f)});
+        }
+    }
+    if (auto doors = root.find("doors")) {
+        for (const ConfigNode& d : doors->expect_array().elements()) {
+            d.expect_object().expect_only({"name", "a", "b"});
+            sc.doors.push_back({d.get_or<std::string>("name", "door " + std::to_string(sc.doors.size())), read_vec2(d["a"]), read_vec2(d["b"])});
+        }
+    }
+    // Agent placement draws from the scenario's own stream (the agents' streams are their own).
+    std::uint64_t s = params.seed ^ 0xC0FFEEull;
+    Pcg32 rng(splitmix64(s), 0x5EEDull);
+    const ConfigNode agents = root["agents"].expect_array();
+    for (const ConfigNode& group : agents.elements()) read_agents(group, sc, rng);
+    return sc;
+}
+
+CrowdScenario load_crowd_scenario_file(const std::string& path, std::optional<std::uint64_t> seed) {
+    return load_crowd_scenario(load_json_file(path), seed);
+}
+
+namespace {
+
+float cross(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+
+// Whether the move p -> q crosses segment a-b.
+bool crosses(vec2 p, vec2 q, vec2 a, vec2 b) {
+    const float d1 = cross(b - a, p - a), d2 = cross(b - a, q - a);
+    const float d3 = cross(q - p, a - p), d4 = cross(q - p, b - p);
+    return ((d1 < 0.0f) != (d2 < 0.0f)) && ((d3 < 0.0f) != (d4 < 0.0f));
+}
+
+}  // namespace
+
+CrowdRunResult run_crowd_scenario(CrowdScenario& sc, JobSystem* jobs) {
+    CrowdSystem& crowd = sc.crowd;
+    CrowdRunResult r;
+    r.agents = static_cast<std::uint32_t>(crowd.size());
+    for (const Door& d : sc.doors) r.doors.push_back({d.name, glm::length(d.b - d.a), 0, {}, {}});
+    const float panic = crowd.params().panic.panic_threshold;
+    std::uint32_t leavers = 0;  // agents that left through an exit
+    std::vector<vec2> before;
+    std::vector<std::uint8_t> was_active;
+    auto sample = [&](double t) {
+        double sad = 0, neutral = 0, happy = 0, fear = 0, panicking = 0, evacuated = 0;
+        const std::size_t n = crowd.size();
+        for (std::size_t i = 0; i < n; ++i) {
+            const int m = mood_of(crowd.emotions()[i]);
+            (m < 0 ? sad : m > 0 ? happy : neutral) += 1;
+            fear += static_cast<double>(crowd.fears()[i]);
+            panicking += crowd.fears()[i] > panic ? 1.0 : 0.0;
+            evacuated += crowd.active(i) ? 0 : 1;
+        }
+        const double inv = n ? 1.0 / static_cast<double>(n) : 0.0;
+        r.samples.time.push_back(t);
+        r.samples.sad.push_back(sad * inv);
+        r.samples.neutral.push_back(neutral * inv);
+        r.samples.happy.push_back(happy * inv);
+        r.samples.mean_fear.push_back(fear * inv);
+        r.samples.panicking.push_back(panicking * inv);
+        r.samples.evacuated.push_back(evacuated);
+    };
+    auto tracked_share = [&]() {
+        std::size_t k = 0;
+        for (float e : crowd.emotions()) k += mood_of(e) == sc.tracked_mood ? 1u : 0u;
+        return crowd.size() ? static_cast<double>(k) / static_cast<double>(crowd.size()) : 0.0;
+    };
+    const std::size_t n = crowd.size();
+    sample(0.0);
+    double next_sample = sc.sample_interval;
+    const auto steps = static_cast<std::uint64_t>(std::ceil(sc.duration / static_cast<double>(sc.step) - 1e-9));
+    for (std::uint64_t k = 0; k < steps; ++k) {
+        before.assign(crowd.positions().begin(), crowd.positions().end());
+        was_active.resize(n);
+        for (std::size_t i = 0; i < n; ++i) was_active[i] = crowd.active(i) ? 1 : 0;
+        crowd.step(sc.step, jobs);
+        const double t = crowd.time();
+        for (std::size_t d = 0; d < sc.doors.size(); ++d)
+            for (std::size_t i = 0; i < n; ++i)
+                if (was_active[i] && crosses(before[i], crowd.positions()[i], sc.doors[d].a, sc.doors[d].b)) {
+                    DoorFlow& f = r.doors[d];
+                    ++f.crossings;
+                    if (!f.first) f.first = t;
+                    f.last = t;
+                }
+        for (std::size_t i = 0; i < n; ++i)
+            if (was_active[i] && !crowd.active(i)) {
+                ++leavers;
+                r.evacuation_time = t;
+            }
+        const double share = tracked_share();
+        if (!r.t50 && share >= 0.5) r.t50 = t;
+        if (!r.t90 && share >= 0.9) r.t90 = t;
+        while (t + 1e-9 >= next_sample) {
+            sample(next_sample);
+            next_sample += sc.sample_interval;
+        }
+        if (sc.stop_when_evacuated && leavers > 0) {
+            bool anyone = false;
+            for (std::size_t i = 0; i < n && !anyone; ++i) anyone = crowd.active(i) && crowd.kinds()[i] == AgentKind::walker && !crowd.arrived(i);
+            if (!anyone) break;
+        }
+    }
+    r.evacuated = leavers;
+    for (std::size_t i = 0; i < n; ++i) r.arrived += crowd.arrived(i) ? 1u : 0u;
+    r.appraisals = crowd.appraisals();
+    r.contagions = crowd.contagions();
+    r.state_hash = crowd.state_hash();
+    r.simulated = crowd.time();
+    return r;
+}
+
+Json crowd_result_json(const CrowdScenario& sc, const CrowdRunResult& r) {
+    auto opt = [](const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); };
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.state_hash));
+    Json doors = Json::array();
+    for (const DoorFlow& d : r.doors)
+        doors.push_back({{"name", d.name}, {"width", d.width}, {"crossings", d.crossings}, {"first", opt(d.first)}, {"last", opt(d.last)},
+                         {"flow_per_m_s", d.flow_per_metre_second()}});
+    const EmotionParams& e = sc.crowd.params().emotion;
+    return Json{{"scenario", sc.file},
+                {"seed", sc.crowd.params().seed},
+                {"agents", r.agents},
+                {"step", sc.step},
+                {"duration", r.simulated},
+                {"strategy", to_string(e.strategy)},
+                {"timer", to_string(e.timer)},
+                {"view_angle", e.view_angle_deg},
+                {"samples",
+                 {{"interval", sc.sample_interval},
+                  {"time", r.samples.time},
+                  {"sad", r.samples.sad},
+                  {"neutral", r.samples.neutral},
+                  {"happy", r.samples.happy},
+                  {"mean_fear", r.samples.mean_fear},
+                  {"panicking", r.samples.panicking},
+                  {"evacuated", r.samples.evacuated}}},
+                {"t50", opt(r.t50)},
+                {"t90", opt(r.t90)},
+                {"appraisals", r.appraisals},
+                {"contagions", r.contagions},
+                {"evacuation", {{"evacuated", r.evacuated}, {"arrived", r.arrived}, {"time", opt(r.evacuation_time)}, {"doors", doors}}},
+                {"state_hash", hash}};
+}
+
+}  // namespace cave

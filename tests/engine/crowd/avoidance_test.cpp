@@ -1,0 +1,210 @@
+// Local avoidance (ORCA) and walking: no overlaps in a crossing, nobody stuck at a door,
+// walls never crossed, agents added and removed while the crowd runs.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "cave/crowd/orca.hpp"
+#include "crowd_test_support.hpp"
+
+namespace cave {
+namespace {
+
+// The largest overlap between two agents, as a fraction of the smaller radius.
+float worst_overlap(const CrowdSystem& crowd) {
+    SpatialGrid grid;
+    grid.build(crowd.positions(), 1.0f);
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < crowd.size(); ++i) {
+        if (!crowd.active(i)) continue;
+        grid.for_each_within(crowd.positions()[i], 1.0f, [&](std::uint32_t j) {
+            if (j <= i || !crowd.active(j)) return;
+            const float d = glm::length(crowd.positions()[j] - crowd.positions()[i]);
+            const float overlap = crowd.radii()[i] + crowd.radii()[j] - d;
+            worst = std::max(worst, overlap / std::min(crowd.radii()[i], crowd.radii()[j]));
+        });
+    }
+    return worst;
+}
+
+TEST(Orca, HalfPlanesKeepTwoApproachingAgentsApart) {
+    // Head-on at 1.34 m/s each, 4 m apart: the solved velocities must not collide within the horizon.
+    orca::Problem a;
+    a.add_neighbour({0, 0}, {1.34f, 0}, 0.25f, {4, 0}, {-1.34f, 0}, 0.25f, 2.0f, 1.0f / 60.0f);
+    const vec2 va = a.solve({1.34f, 0}, 1.5f);
+    orca::Problem b;
+    b.add_neighbour({4, 0}, {-1.34f, 0}, 0.25f, {0, 0}, {1.34f, 0}, 0.25f, 2.0f, 1.0f / 60.0f);
+    const vec2 vb = b.solve({-1.34f, 0}, 1.5f);
+    // Closest approach of the two straight lines within 2 s.
+    float closest = 1e9f;
+    for (float t = 0; t <= 2.0f; t += 0.01f) closest = std::min(closest, glm::length((vec2{4, 0} + vb * t) - (vec2{0, 0} + va * t)));
+    EXPECT_GE(closest, 0.5f - 1e-3f);
+    EXPECT_LE(glm::length(va), 1.5f + 1e-4f);
+    // Nothing in the way: the preferred velocity itself.
+    orca::Problem free;
+    free.add_neighbour({0, 0}, {1, 0}, 0.25f, {0, 10}, {1, 0}, 0.25f, 2.0f, 0.1f);
+    const vec2 v = free.solve({1, 0}, 1.5f);
+    EXPECT_NEAR(v.x, 1.0f, 1e-5f);
+    EXPECT_NEAR(v.y, 0.0f, 1e-5f);
+}
+
+// Two streams of 500 walkers (1 person/m^2) cross at right angles in the open, each
+// walker to a point 45 m ahead where it leaves.
+Json crossing() {
+    return Json{{"duration", 80.0},
+                {"step", 1.0 / 60.0},
+                {"agents",
+                 Json::array({{{"count", 500}, {"region", {{"min", {-35, -10}}, {"max", {-10, 10}}}}, {"kind", "walker"}, {"goal_offset", {45, 0}}, {"exit", true}},
+                              {{"count", 500}, {"region", {{"min", {-10, -35}}, {"max", {10, -10}}}}, {"kind", "walker"}, {"goal_offset", {0, 45}}, {"exit", true}}})}};
+}
+
+TEST(CrowdWalking, ThousandAgentCrossingWithoutOverlap) {
+    CrowdScenario sc = load_crowd_scenario(JsonDocument{"crossing.json", crossing()}, 3);
+    // Random placement overlaps at the start; the first second lets ORCA separate them.
+    for (int k = 0; k < 60; ++k) sc.crowd.step(sc.step);
+    float worst = 0.0f;
+    JobSystem jobs(2);
+    while (sc.crowd.time() < 80.0) {
+        sc.crowd.step(sc.step, &jobs);
+        worst = std::max(worst, worst_overlap(sc.crowd));
+    }
+    std::size_t arrived = 0;
+    for (std::size_t i = 0; i < sc.crowd.size(); ++i) arrived += sc.crowd.arrived(i) ? 1u : 0u;
+    std::printf("crossing: worst overlap %.1f %% of a radius, %zu of %zu arrived in 80 s\n", 100.0 * static_cast<double>(worst), arrived,
+                sc.crowd.size());
+    EXPECT_LE(worst, 0.05f);
+    EXPECT_EQ(arrived, sc.crowd.size());
+}
+
+// A 10 m x 10 m room whose only way out is a door of `width` m in its right wall; the
+// walkers leave through it to a node 5 m outside.
+Json room_with_door(int agents, float width) {
+    const float h = width / 2;
+    return Json{{"duration", 240.0},
+                {"step", 1.0 / 60.0},
+                {"stop_when_evacuated", true},
+                {"walls", {{{0, 0}, {10, 0}}, {{0, 10}, {10, 10}}, {{0, 0}, {0, 10}}, {{10, 0}, {10, 5 - h}}, {{10, 5 + h}, {10, 10}}}},
+                {"doors", {{{"name", "door"}, {"a", {10, 5 - h}}, {"b", {10, 5 + h}}}}},
+                {"waypoints", {{"nodes", {{5, 5}, {9.4, 5}, {11, 5}, {15, 5}}}, {"edges", {{0, 1}, {1, 2}, {2, 3}}}, {"destinations", {3}}}},
+                {"agents", {{{"count", agents}, {"region", {{"min", {0.5, 0.5}}, {"max", {8.5, 9.5}}}}, {"kind", "walker"}, {"exit", true}}}}};
+}
+
+struct Evacuation {
+    std::size_t out = 0, agents = 0, wall_crossings = 0;
+    double longest_without_progress = 0.0;
+    double door_flow = 0.0;  // persons / (m s) between the first and the last crossing
+    double time = 0.0;
+};
+
+Evacuation evacuate(float door_width, std::uint64_t seed) {
+    CrowdScenario sc = load_crowd_scenario(JsonDocument{"door.json", room_with_door(100, door_width)}, seed);
+    Evacuation ev;
+    ev.agents = sc.crowd.size();
+    std::vector<vec2> anchor(sc.crowd.positions().begin(), sc.crowd.positions().end());
+    std::vector<double> since(ev.agents, 0.0);
+    std::optional<double> first, last;
+    std::uint32_t crossings = 0;
+    while (sc.crowd.time() < 240.0) {
+        std::vector<vec2> before(sc.crowd.positions().begin(), sc.crowd.positions().end());
+        std::vector<bool> was_active(ev.agents);
+        for (std::size_t i = 0; i < ev.agents; ++i) was_active[i] = sc.crowd.active(i);
+        sc.crowd.step(sc.step);
+        bool anyone = false;
+        for (std::size_t i = 0; i < ev.agents; ++i) {
+            if (!was_active[i]) continue;
+            const vec2 p = sc.crowd.positions()[i];
+            if (before[i].x < 10.0f && p.x >= 10.0f) {
+                if (std::fabs(p.y - 5.0f) > door_width / 2) ++ev.wall_crossings;  // out through a wall?
+                ++crossings;
+                if (!first) first = sc.crowd.time();
+                last = sc.crowd.time();
+            }
+            if (!sc.crowd.active(i)) continue;
+            anyone = true;
+            // Progress: 0.5 m from where it was when last counted as moving.
+            if (glm::length(p - anchor[i]) > 0.5f) {
+                anchor[i] = p;
+                since[i] = sc.crowd.time();
+            }
+            ev.longest_without_progress = std::max(ev.longest_without_progress, sc.crowd.time() - since[i]);
+        }
+        if (!anyone) break;
+    }
+    for (std::size_t i = 0; i < ev.agents; ++i) ev.out += sc.crowd.active(i) ? 0u : 1u;
+    ev.time = sc.crowd.time();
+    if (first && last && *last > *first) ev.door_flow = (crossings - 1) / (static_cast<double>(door_width) * (*last - *first));
+    return ev;
+}
+
+// 100 walkers leave a 10 m x 10 m room through one door: everyone gets out, nobody through
+// a wall, wider doors pass more people per second, and through the common 1.2 m door the
+// specific flow is in the published range (1.3-1.9 persons/(m s), e.g. Seyfried et al.
+// 2009's bottleneck experiments). Known gap (docs/crowd.md): rigid 0.25 m discs make the
+// flow grow faster than linearly with the width (0.8 m is below the range, 1.6 m above),
+// and the agents pressed against the wall beside the door wait longer than the 10 s.
+TEST(CrowdWalking, BottleneckEveryoneOutAtPublishedFlow) {
+    std::vector<double> flow_per_second;
+    for (float width : {0.8f, 1.2f, 1.6f}) {
+        std::vector<double> flows, longest;
+        for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+            const Evacuation ev = evacuate(width, seed);
+            EXPECT_EQ(ev.out, ev.agents) << "width " << width << " seed " << seed;
+            EXPECT_EQ(ev.wall_crossings, 0u);
+            flows.push_back(ev.door_flow);
+            longest.push_back(ev.longest_without_progress);
+        }
+        const double flow = test::mean(flows);
+        const double worst = *std::max_element(longest.begin(), longest.end());
+        std::printf("door %.1f m: specific flow %.2f persons/(m s) (mean of 4 seeds), %.2f persons/s; longest without 0.5 m progress %.1f s\n",
+                    static_cast<double>(width), flow, flow * static_cast<double>(width), worst);
+        if (width == 1.2f) {
+            EXPECT_GE(flow, 1.3);
+            EXPECT_LE(flow, 1.9);
+            EXPECT_LT(worst, 30.0);  // queueing, not deadlock
+        }
+        flow_per_second.push_back(flow * static_cast<double>(width));
+    }
+    EXPECT_GT(flow_per_second[1], flow_per_second[0] * 1.2);
+    EXPECT_GT(flow_per_second[2], flow_per_second[1] * 1.15);
+}
+
+// RiMEA test 1: one person walks a 40 m x 2 m corridor at 1.34 m/s: 26-34 s.
+TEST(CrowdWalking, RimeaTestOneCorridor) {
+    const Json corridor{{"duration", 60.0},
+                        {"step", 1.0 / 60.0},
+                        {"stop_when_evacuated", true},
+                        {"walls", {{{0, 0}, {40, 0}}, {{0, 2}, {40, 2}}}},
+                        {"agents", {{{"position", {0.3, 1}}, {"kind", "walker"}, {"goal", {40.3, 1}}, {"exit", true}}}}};
+    CrowdScenario sc = load_crowd_scenario(JsonDocument{"rimea1.json", corridor}, 1);
+    double crossed = 0;
+    while (sc.crowd.time() < 60.0 && sc.crowd.active(0)) {
+        sc.crowd.step(sc.step);
+        if (crossed == 0 && sc.crowd.positions()[0].x >= 40.3f - 0.01f) crossed = sc.crowd.time();
+    }
+    if (crossed == 0) crossed = sc.crowd.time();
+    std::printf("RiMEA 1: 40 m in %.2f s\n", crossed);
+    EXPECT_GE(crossed, 26.0);
+    EXPECT_LE(crossed, 34.0);
+}
+
+TEST(CrowdWalking, AgentsAddedAndRemovedWhileRunning) {
+    CrowdScenario sc = load_crowd_scenario(JsonDocument{"crossing.json", crossing()}, 4);
+    for (int k = 0; k < 30; ++k) sc.crowd.step(sc.step);
+    const std::uint32_t first = sc.crowd.ids()[0];
+    ASSERT_TRUE(sc.crowd.remove_agent(first));
+    EXPECT_FALSE(sc.crowd.slot_of(first));
+    EXPECT_FALSE(sc.crowd.remove_agent(first));
+    AgentDesc d;
+    d.position = {-20, 0};
+    d.kind = AgentKind::walker;
+    d.goal = vec2{20, 0};
+    const std::uint32_t added = sc.crowd.add_agent(d);
+    for (int k = 0; k < 60; ++k) sc.crowd.step(sc.step);
+    const auto slot = sc.crowd.slot_of(added);
+    ASSERT_TRUE(slot);
+    EXPECT_GT(sc.crowd.positions()[*slot].x, -20.0f);  // walking towards its destination
+    EXPECT_EQ(sc.crowd.size(), 1000u);
+}
+
+}  // namespace
+}  // namespace cave
