@@ -120,5 +120,12 @@ cave_test(test_gpio
 
 
 cave_test(test_crowd
-  SOURCES engine/crowd/contagion_model_test.cpp engine/crowd/navigation_test.cpp engine/crowd/avoidance_test.cpp
+  SOURCES engine/crowd/contagion_rules_test.cpp engine/crowd/navigation_test.cpp engine/crowd/avoidance_test.cpp
   DEPS cave::crowd LABELS unit)
+
+# The contagion model's statistical tests (hundreds of seeded runs): every ./tools/test,
+# but not again under the sanitizers, where they take minutes (the code they run is
+# covered there by test_crowd).
+cave_test(test_crowd_statistics
+  SOURCES engine/crowd/contagion_model_test.cpp
+  DEPS cave::crowd LABELS statistics)

@@ -426,7 +426,7 @@ void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
         }
         // The `keep` nearest neighbours, by distance then index (a deterministic set).
         std::size_t count = 0;
-        grid_.for_each_within(p, a.neighbour_distance, [&](std::uint32_t j) {
+        if (keep > 0) grid_.for_each_within(p, a.neighbour_distance, [&](std::uint32_t j) {
             if (j == i || !active_[j]) return;
             const float d2 = length_sq(position_[j] - p);
             if (count == keep && d2 >= nearest_d2[count - 1]) return;

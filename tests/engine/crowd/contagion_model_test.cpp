@@ -1,4 +1,5 @@
 // The paper's emotion contagion model against its analytic behaviour (many seeds, fixed).
+// Label `statistics`: run by ./tools/test, not repeated under the sanitizers (minutes there).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,17 +14,8 @@ namespace {
 using test::mean;
 using test::deviation;
 using test::run_scenario_json;
-
-// N agents, `sad` of them sad, every agent perceives every other (the SI model's mixing).
-Json well_mixed(int n, int sad, const char* strategy, const char* timer, double step, double duration) {
-    return Json{{"duration", duration},
-                {"step", step},
-                {"emotion", {{"strategy", strategy}, {"timer", timer}, {"immunity", 1.0}, {"well_mixed", true}}},
-                {"avoidance", {{"enabled", false}}},
-                {"agents",
-                 Json::array({{{"count", sad}, {"region", {{"min", {0, 0}}, {"max", {10, 10}}}}, {"emotion", -1}, {"susceptibility", 0.5}},
-                              {{"count", n - sad}, {"region", {{"min", {0, 0}}, {"max", {10, 10}}}}, {"emotion", 0}, {"susceptibility", 0.5}}})}};
-}
+using test::spatial;
+using test::well_mixed;
 
 struct Times {
     std::vector<double> t50, t90;
@@ -53,19 +45,6 @@ double ode_time(double i0, double target, Rate rate) {
         t += h;
     }
     return t;
-}
-
-TEST(ContagionModel, StrategiesMoveAsThePaperSays) {
-    // Strong: copy. Steps: one step of {-1, 0, 1} towards the perceived mood, never two.
-    EXPECT_EQ(contagion_result(ContagionStrategy::strong, 1.0f, -1.0f, 0.5f), -1.0f);
-    EXPECT_EQ(contagion_result(ContagionStrategy::steps, 1.0f, -1.0f, 0.5f), 0.0f);  // the paper's example
-    EXPECT_EQ(contagion_result(ContagionStrategy::steps, -1.0f, 1.0f, 0.5f), 0.0f);
-    EXPECT_EQ(contagion_result(ContagionStrategy::steps, 0.0f, 1.0f, 0.5f), 1.0f);
-    EXPECT_EQ(contagion_result(ContagionStrategy::steps, 1.0f, 1.0f, 0.5f), 1.0f);
-    for (float self : {-1.0f, 0.0f, 1.0f})
-        for (float other : {-1.0f, 0.0f, 1.0f})
-            EXPECT_LE(std::fabs(contagion_result(ContagionStrategy::steps, self, other, 0.5f) - self), 1.0f);
-    EXPECT_FLOAT_EQ(contagion_result(ContagionStrategy::continuous, 0.0f, -1.0f, 0.25f), -0.25f);
 }
 
 // The numbers: N = 1000, 10 sad, s = 0.5, t = 1 s, exponential lapses ->
@@ -168,16 +147,6 @@ TEST(ContagionModel, FrameRateIndependent) {
     EXPECT_NEAR(means[1], means[2], 0.5);
 }
 
-Json spatial(double view_angle, double duration) {
-    return Json{{"duration", duration},
-                {"step", 0.05},
-                {"emotion", {{"strategy", "strong"}, {"timer", "exponential"}, {"immunity", 1.0}, {"view_radius", 5.0}, {"view_angle", view_angle}}},
-                {"avoidance", {{"enabled", false}}},
-                {"agents",
-                 Json::array({{{"position", {25, 25}}, {"emotion", -1}, {"susceptibility", 0.5}},
-                              {{"count", 999}, {"region", {{"min", {0, 0}}, {"max", {50, 50}}}}, {"susceptibility", 0.5}}})}};
-}
-
 // The spatial reference: 1,000 static agents in 50 m x 50 m, 5 m view, one sad agent
 // at the centre, s = 0.5, t = 1 s (an independent Monte Carlo gives ~22 s at 360 deg, ~24 s at 180 deg).
 TEST(ContagionModel, SpatialReferenceT50) {
@@ -195,19 +164,6 @@ TEST(ContagionModel, SpatialReferenceT50) {
     EXPECT_NEAR(t360, 22.0, 0.2 * 22.0);
     EXPECT_NEAR(t180, 24.0, 0.2 * 24.0);
     EXPECT_GT(t180, t360);  // half the view, fewer chances to see the sad front coming
-}
-
-TEST(ContagionModel, SameSeedSameStateOnOneAndTwoThreads) {
-    Json scenario = spatial(180.0, 8.0);
-    scenario["avoidance"]["enabled"] = true;  // moving agents: avoidance and perception both in play
-    scenario["agents"][1]["count"] = 3000;    // enough agents for several parallel chunks
-    JobSystem one(1), two(2);
-    const CrowdRunResult a = run_scenario_json(scenario, 42, &one);
-    const CrowdRunResult b = run_scenario_json(scenario, 42, &two);
-    const CrowdRunResult c = run_scenario_json(scenario, 43, &two);
-    EXPECT_EQ(a.state_hash, b.state_hash);
-    EXPECT_EQ(a.contagions, b.contagions);
-    EXPECT_NE(a.state_hash, c.state_hash);
 }
 
 }  // namespace
