@@ -21,14 +21,15 @@ constexpr const char* bench_crowd_usage = R"(usage: cave bench crowd [options]
 
 Walkers fill a disk at 0.35 persons/m^2 (about 10 neighbours within the 3 m neighbour
 distance) and cross it towards the opposite side along A* paths on a ring of waypoints;
-10 start sad, s = 0.5, t = 1 s, 5 m view. Each run times --steps steps of 1/60 s after a
-warm-up and reports the mean ms per step; the median over --runs runs is printed per
+10 start sad, s = 0.5, t = 1 s, 5 m view. The agents are sorted along the floor first and
+every 30 steps (CrowdSystem::sort_spatially, timed with the steps). Each run times --steps
+steps of 1/60 s after a warm-up and reports the mean ms per step; the median over --runs runs is printed per
 agent count and thread count, with the stage split.
 
 options:
   --agents LIST  agent counts (default 1000,10000,50000,100000)
   --threads LIST thread counts (default 1,2)
-  --steps N      timed steps per run (default: 200 / 60 / 20 / 10 by size)
+  --steps N      timed steps per run (default: 200 / 60 / 30 / 30 by size)
   --runs N       runs per case (default 5)
   --json FILE    write {"runs": [{"agents", "threads", "median_ms", "stages_ms": {...}}]}
   -h, --help     this text
@@ -81,10 +82,15 @@ RunTimes time_run(std::uint32_t agents, unsigned threads, int steps) {
     CrowdSystem crowd = make_disk(agents);
     JobSystem jobs(threads);
     constexpr float dt = 1.0f / 60.0f;
+    crowd.sort_spatially();
     for (int k = 0; k < 3; ++k) crowd.step(dt, &jobs);  // warm-up: scratch arrays grow
     crowd.reset_stage_times();
     const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < steps; ++k) crowd.step(dt, &jobs);
+    // As the game does: the agents re-sorted along the floor every half second (timed too).
+    for (int k = 0; k < steps; ++k) {
+        if (k % 30 == 29) crowd.sort_spatially();
+        crowd.step(dt, &jobs);
+    }
     RunTimes r;
     r.total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / steps;
     const StageTimes& s = crowd.stage_times();
@@ -117,7 +123,7 @@ int cmd_bench_crowd(const std::vector<std::string>& argv) {
     Json out_runs = Json::array();
     for (double a : agent_list) {
         const auto agents = static_cast<std::uint32_t>(a);
-        const int steps = steps_option > 0 ? steps_option : agents <= 1000 ? 200 : agents <= 10000 ? 60 : agents <= 50000 ? 20 : 10;
+        const int steps = steps_option > 0 ? steps_option : agents <= 1000 ? 200 : agents <= 10000 ? 60 : 30;
         for (double t : thread_list) {
             const auto threads = static_cast<unsigned>(t);
             std::vector<double> total, nav, avoid, perceive, contagion;

@@ -13,7 +13,10 @@ namespace cave {
 namespace {
 
 constexpr std::uint32_t no_slot = std::numeric_limits<std::uint32_t>::max();
-constexpr std::size_t grain = 256;
+// Chunk sizes: avoidance is ~0.4 us per agent, the other stages a few ns -- they only pay
+// for waking the workers in big chunks.
+constexpr std::size_t avoidance_grain = 256;
+constexpr std::size_t light_grain = 4096;
 constexpr float pi = 3.14159265358979f;
 
 double ms_since(std::chrono::steady_clock::time_point t) {
@@ -46,7 +49,7 @@ bool segment_clear(vec2 p, vec2 q, vec2 a, vec2 b, float clearance) {
 float blend_factor(float dt, float tau) { return tau > 0.0f ? 1.0f - 1.0f / (1.0f + dt / tau) : 1.0f; }
 
 template <class Fn>
-void for_range(JobSystem* jobs, std::size_t n, Fn&& fn) {
+void for_range(JobSystem* jobs, std::size_t n, std::size_t grain, Fn&& fn) {
     if (jobs && n > grain) jobs->parallel_for(0, n, grain, [&](std::size_t b, std::size_t e) { fn(b, e); });
     else fn(std::size_t{0}, n);
 }
@@ -55,6 +58,25 @@ template <class T>
 void swap_pop(std::vector<T>& v, std::size_t slot) {
     if (slot + 1 != v.size()) v[slot] = std::move(v.back());
     v.pop_back();
+}
+
+// v[k] = old v[order[k]] (order is a permutation of v's slots).
+template <class T>
+void permute(std::vector<T>& v, std::span<const std::uint32_t> order) {
+    std::vector<T> sorted;
+    sorted.reserve(v.size());
+    for (std::uint32_t from : order) sorted.push_back(std::move(v[from]));
+    v.swap(sorted);
+}
+
+// Paths are copied, not moved: fresh allocations in the new slot order lie in the heap
+// in that order, so the navigation stage reads them front to back.
+template <class T>
+void permute(std::vector<std::vector<T>>& v, std::span<const std::uint32_t> order) {
+    std::vector<std::vector<T>> sorted;
+    sorted.reserve(v.size());
+    for (std::uint32_t from : order) sorted.push_back(v[from]);
+    v.swap(sorted);
 }
 
 // Expressive body movement targets for an emotion e and a fear f. Directions follow the
@@ -145,32 +167,25 @@ bool CrowdSystem::remove_agent(std::uint32_t id) {
     if (!found) return false;
     const std::size_t slot = *found;
     const std::uint32_t moved_id = id_.back();
-    swap_pop(id_, slot);
-    swap_pop(position_, slot);
-    swap_pop(velocity_, slot);
-    swap_pop(preferred_, slot);
-    swap_pop(heading_, slot);
-    swap_pop(radius_, slot);
-    swap_pop(free_speed_, slot);
-    swap_pop(emotion_, slot);
-    swap_pop(susceptibility_, slot);
-    swap_pop(fear_, slot);
-    swap_pop(history_, slot);
-    swap_pop(rng_, slot);
-    swap_pop(next_appraisal_, slot);
-    swap_pop(kind_, slot);
-    swap_pop(active_, slot);
-    swap_pop(arrived_, slot);
-    swap_pop(leaves_, slot);
-    swap_pop(group_, slot);
-    swap_pop(destination_, slot);
-    swap_pop(goal_, slot);
-    swap_pop(path_, slot);
-    swap_pop(path_cursor_, slot);
-    swap_pop(expressive_, slot);
+    for_each_component([&](auto& component) { swap_pop(component, slot); });
     slot_of_id_[moved_id] = static_cast<std::uint32_t>(slot);
     slot_of_id_[id] = no_slot;
     return true;
+}
+
+void CrowdSystem::sort_spatially() {
+    // Active agents in the order of the grid's cells (row by row), then the inactive ones in
+    // slot order: a deterministic permutation, so the state stays the same on every thread count.
+    const std::size_t n = size();
+    grid_points_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) grid_points_[i] = active_[i] ? position_[i] : vec2{std::numeric_limits<float>::quiet_NaN()};
+    grid_.build(grid_points_, params_.avoidance.neighbour_distance);
+    std::vector<std::uint32_t> order(grid_.order().begin(), grid_.order().end());
+    for (std::size_t i = 0; i < n; ++i)
+        if (!active_[i]) order.push_back(static_cast<std::uint32_t>(i));
+    for_each_component([&](auto& component) { permute(component, order); });
+    for (std::size_t slot = 0; slot < n; ++slot) slot_of_id_[id_[slot]] = static_cast<std::uint32_t>(slot);
+    calming_slots_.clear();  // rebuilt by the next step
 }
 
 void CrowdSystem::move_agent(std::uint32_t id, vec2 position, std::optional<vec2> heading) {
@@ -313,7 +328,7 @@ std::optional<std::uint32_t> CrowdSystem::pick_witness(std::size_t observer) {
         if (!active_[j]) return std::nullopt;
         return j;
     }
-    const float r = params_.emotion.view_radius;
+    const float r = params_.emotion.view_radius + grid_margin_;  // the grid is the step's start
     std::uint32_t count = 0;
     grid_.for_each_within(position_[observer], r, [&](std::uint32_t j) {
         if (j != observer && in_view(observer, position_[j])) ++count;
@@ -396,20 +411,20 @@ void CrowdSystem::navigate(std::size_t begin, std::size_t end) {
 }
 
 void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
+    // [begin, end) are ranks in the grid's cell order: neighbouring agents are processed
+    // together, and their data is read from the rank-ordered copies (contiguous).
     const AvoidanceParams& a = params_.avoidance;
     const PanicParams& panic = params_.panic;
+    const std::span<const std::uint32_t> order = grid_.order();
     constexpr std::size_t max_n = 32;
     std::array<std::uint32_t, max_n> nearest{};
     std::array<float, max_n> nearest_d2{};
     const std::size_t keep = std::min<std::size_t>(a.max_neighbours, max_n);
-    for (std::size_t i = begin; i < end; ++i) {
-        if (!active_[i]) {
-            new_velocity_[i] = vec2{0.0f};
-            continue;
-        }
+    for (std::size_t rank = begin; rank < end; ++rank) {
+        const std::uint32_t i = order[rank];
         const vec2 p = position_[i];
         const float f = fear_[i];
-        const float radius = radius_[i] * (1.0f - panic.radius_scale * f);
+        const float radius = ranked_radius_[rank];
         const float horizon = a.time_horizon * (1.0f - panic.horizon_scale * f);
         const float wall_horizon = a.wall_time_horizon * (1.0f - panic.horizon_scale * f);
         // Walkers may go up to 1.3x their preferred speed to get out of the way (peak
@@ -424,25 +439,24 @@ void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
             const vec2 q = closest_wall_point(w, p);
             if (length_sq(q - p) < wall_range * wall_range) problem.add_wall(p, radius, q, wall_horizon, dt);
         }
-        // The `keep` nearest neighbours, by distance then index (a deterministic set).
+        // The `keep` nearest neighbours, by distance then rank (a deterministic set).
+        // (Inactive agents are not in the grid.)
         std::size_t count = 0;
-        if (keep > 0) grid_.for_each_within(p, a.neighbour_distance, [&](std::uint32_t j) {
-            if (j == i || !active_[j]) return;
-            const float d2 = length_sq(position_[j] - p);
+        if (keep > 0) grid_.for_each_rank_within(p, a.neighbour_distance, [&](std::uint32_t k, float d2) {
+            if (k == rank) return;
             if (count == keep && d2 >= nearest_d2[count - 1]) return;
-            std::size_t k = count < keep ? count++ : count - 1;
-            while (k > 0 && (nearest_d2[k - 1] > d2 || (nearest_d2[k - 1] == d2 && nearest[k - 1] > j))) {
-                nearest[k] = nearest[k - 1];
-                nearest_d2[k] = nearest_d2[k - 1];
-                --k;
+            std::size_t slot = count < keep ? count++ : count - 1;
+            while (slot > 0 && (nearest_d2[slot - 1] > d2 || (nearest_d2[slot - 1] == d2 && nearest[slot - 1] > k))) {
+                nearest[slot] = nearest[slot - 1];
+                nearest_d2[slot] = nearest_d2[slot - 1];
+                --slot;
             }
-            nearest[k] = j;
-            nearest_d2[k] = d2;
+            nearest[slot] = k;
+            nearest_d2[slot] = d2;
         });
-        for (std::size_t k = 0; k < count; ++k) {
-            const std::uint32_t j = nearest[k];
-            const float other_radius = radius_[j] * (1.0f - panic.radius_scale * fear_[j]);
-            problem.add_neighbour(p, velocity_[i], radius, position_[j], velocity_[j], other_radius, horizon, dt);
+        for (std::size_t n = 0; n < count; ++n) {
+            const std::uint32_t k = nearest[n];
+            problem.add_neighbour(p, velocity_[i], radius, grid_.point_at_rank(k), ranked_velocity_[k], ranked_radius_[k], horizon, dt);
         }
         vec2 v = problem.solve(preferred_[i], max_speed);
         if (!finite(v)) v = vec2{0.0f};
@@ -574,38 +588,48 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
     auto t0 = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < n; ++i)
         grid_points_[i] = active_[i] ? position_[i] : vec2{std::numeric_limits<float>::quiet_NaN()};
-    grid_cell_ = params_.avoidance.neighbour_distance;
+    grid_cell_ = 0.75f * params_.avoidance.neighbour_distance;
     grid_.build(grid_points_, grid_cell_);
     calming_slots_.clear();
     for (std::size_t i = 0; i < n; ++i)
         if (kind_[i] == AgentKind::calming && active_[i]) calming_slots_.push_back(static_cast<std::uint32_t>(i));
-    for_range(jobs, n, [&](std::size_t b, std::size_t e) { navigate(b, e); });
+    for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) { navigate(b, e); });
     stage_ms_.navigation += ms_since(t0);
 
     // Avoidance, then every agent moves.
     t0 = std::chrono::steady_clock::now();
-    if (params_.avoidance.enabled) for_range(jobs, n, [&](std::size_t b, std::size_t e) { avoid(b, e, dt); });
-    for_range(jobs, n, [&](std::size_t b, std::size_t e) { integrate(b, e, dt); });
+    if (params_.avoidance.enabled) {
+        const std::span<const std::uint32_t> order = grid_.order();
+        ranked_velocity_.resize(order.size());
+        ranked_radius_.resize(order.size());
+        const float radius_scale = params_.panic.radius_scale;
+        for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) {
+            for (std::size_t k = b; k < e; ++k) {
+                const std::uint32_t i = order[k];
+                ranked_velocity_[k] = velocity_[i];
+                ranked_radius_[k] = radius_[i] * (1.0f - radius_scale * fear_[i]);  // panic shrinks the margin
+            }
+        });
+        for_range(jobs, order.size(), avoidance_grain, [&](std::size_t b, std::size_t e) { avoid(b, e, dt); });
+    }
+    for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) { integrate(b, e, dt); });
     stage_ms_.avoidance += ms_since(t0);
 
-    // Perception at the new positions (the grid is rebuilt only if someone moved).
+    // Perception at the new positions, through the step's grid: nobody moved further than
+    // max_move, so querying view_radius + max_move finds everyone now within view_radius
+    // (in_view checks the exact current distance) -- no second grid build per step.
     t0 = std::chrono::steady_clock::now();
-    bool moved = false;
-    for (std::size_t i = 0; i < n && !moved; ++i)
-        moved = active_[i] && (grid_points_[i].x != position_[i].x || grid_points_[i].y != position_[i].y);
-    if (moved) {
-        for (std::size_t i = 0; i < n; ++i)
-            grid_points_[i] = active_[i] ? position_[i] : vec2{std::numeric_limits<float>::quiet_NaN()};
-        grid_.build(grid_points_, grid_cell_);
-    }
-    for_range(jobs, n, [&](std::size_t b, std::size_t e) { perceive(b, e, t_end); });
+    float fastest = 0.0f;
+    for (std::size_t i = 0; i < n; ++i) fastest = std::max(fastest, length_sq(velocity_[i]));
+    grid_margin_ = 2.0f * std::sqrt(fastest) * dt + 1e-4f;
+    for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) { perceive(b, e, t_end); });
     stage_ms_.perception += ms_since(t0);
 
     // Contagion: every agent appraises what it perceived against the step's starting moods.
     t0 = std::chrono::steady_clock::now();
     emotion_before_.assign(emotion_.begin(), emotion_.end());
     fear_before_.assign(fear_.begin(), fear_.end());
-    for_range(jobs, n, [&](std::size_t b, std::size_t e) { appraise(b, e, dt); });
+    for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) { appraise(b, e, dt); });
     for (std::size_t i = 0; i < n; ++i) {
         appraisals_ += appraisal_count_[i];
         contagions_ += contagion_count_[i];

@@ -71,6 +71,8 @@ void SpatialGrid::build(std::span<const vec2> points, float cell_size) {
     }
     for (std::size_t c = cells; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
     cell_start_[0] = 0;
+    sorted_points_.resize(sorted_.size());
+    for (std::size_t k = 0; k < sorted_.size(); ++k) sorted_points_[k] = points[sorted_[k]];
 }
 
 }  // namespace cave

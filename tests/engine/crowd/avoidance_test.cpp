@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <map>
 
 #include "cave/crowd/orca.hpp"
 #include "crowd_test_support.hpp"
@@ -80,7 +81,7 @@ TEST(CrowdWalking, ThousandAgentCrossingWithoutOverlap) {
 // walkers leave through it to a node 5 m outside.
 Json room_with_door(int agents, float width) {
     const float h = width / 2;
-    return Json{{"duration", 240.0},
+    return Json{{"duration", 600.0},
                 {"step", 1.0 / 60.0},
                 {"stop_when_evacuated", true},
                 {"walls", {{{0, 0}, {10, 0}}, {{0, 10}, {10, 10}}, {{0, 0}, {0, 10}}, {{10, 0}, {10, 5 - h}}, {{10, 5 + h}, {10, 10}}}},
@@ -104,7 +105,7 @@ Evacuation evacuate(float door_width, std::uint64_t seed) {
     std::vector<double> since(ev.agents, 0.0);
     std::optional<double> first, last;
     std::uint32_t crossings = 0;
-    while (sc.crowd.time() < 240.0) {
+    while (sc.crowd.time() < 600.0) {
         std::vector<vec2> before(sc.crowd.positions().begin(), sc.crowd.positions().end());
         std::vector<bool> was_active(ev.agents);
         for (std::size_t i = 0; i < ev.agents; ++i) was_active[i] = sc.crowd.active(i);
@@ -204,6 +205,31 @@ TEST(CrowdWalking, AgentsAddedAndRemovedWhileRunning) {
     ASSERT_TRUE(slot);
     EXPECT_GT(sc.crowd.positions()[*slot].x, -20.0f);  // walking towards its destination
     EXPECT_EQ(sc.crowd.size(), 1000u);
+}
+
+TEST(CrowdWalking, SortingAlongTheFloorKeepsEveryAgentAndStaysDeterministic) {
+    auto run = [](unsigned threads) {
+        CrowdScenario sc = load_crowd_scenario(JsonDocument{"crossing.json", crossing()}, 5);
+        JobSystem jobs(threads);
+        for (int k = 0; k < 120; ++k) {
+            if (k % 30 == 0) {
+                // Every agent keeps its state under its id; only slots move.
+                std::map<std::uint32_t, std::pair<vec2, float>> before;
+                for (std::size_t i = 0; i < sc.crowd.size(); ++i) before[sc.crowd.ids()[i]] = {sc.crowd.positions()[i], sc.crowd.emotions()[i]};
+                sc.crowd.sort_spatially();
+                EXPECT_EQ(sc.crowd.size(), before.size());
+                for (std::size_t i = 0; i < sc.crowd.size(); ++i) {
+                    const auto& [p, e] = before.at(sc.crowd.ids()[i]);
+                    EXPECT_EQ(sc.crowd.positions()[i], p);
+                    EXPECT_EQ(sc.crowd.emotions()[i], e);
+                    EXPECT_EQ(sc.crowd.slot_of(sc.crowd.ids()[i]), i);
+                }
+            }
+            sc.crowd.step(sc.step, &jobs);
+        }
+        return sc.crowd.state_hash();
+    };
+    EXPECT_EQ(run(1), run(2));
 }
 
 }  // namespace

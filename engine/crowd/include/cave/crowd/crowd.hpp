@@ -130,6 +130,11 @@ public:
 
     void step(float dt, JobSystem* jobs = nullptr);
 
+    // Reorders the agents' slots along the floor (the grid's cells), so neighbours sit
+    // together in memory: call it every second or so in large crowds (it pays from ~10k
+    // agents). Ids stay; slots change, so do not hold slot numbers across the call.
+    void sort_spatially();
+
     // Component arrays (index = slot; ids()[slot] is the agent's id).
     std::size_t size() const { return position_.size(); }
     std::span<const std::uint32_t> ids() const { return id_; }
@@ -163,6 +168,14 @@ public:
     std::uint64_t state_hash() const;
 
 private:
+    // Calls f(vector&) on every per-agent component array (removal and reordering move
+    // them all alike; a new component only needs adding here).
+    template <class F>
+    void for_each_component(F&& f) {
+        f(id_), f(position_), f(velocity_), f(preferred_), f(heading_), f(radius_), f(free_speed_), f(emotion_);
+        f(susceptibility_), f(fear_), f(history_), f(rng_), f(next_appraisal_), f(kind_), f(active_), f(arrived_);
+        f(leaves_), f(group_), f(destination_), f(goal_), f(path_), f(path_cursor_), f(expressive_);
+    }
     void plan(std::size_t slot);
     const std::vector<float>& cost_to_go(WaypointGraph::Node destination);
     void navigate(std::size_t begin, std::size_t end);
@@ -202,14 +215,16 @@ private:
     // Per-step scratch (sized with the agents; nothing allocated per step once grown).
     static constexpr std::size_t max_events_per_step = 4;
     std::vector<vec2> grid_points_, new_velocity_;
+    std::vector<vec2> ranked_velocity_;  // velocity and effective radius in the grid's cell order
+    std::vector<float> ranked_radius_;
     std::vector<float> emotion_before_, fear_before_;
     std::vector<std::array<std::uint32_t, max_events_per_step>> witness_;
     std::vector<std::uint8_t> witness_count_;
     std::vector<float> fear_drive_;  // d(fear)/dt from fire and calming agents in view
-    std::vector<float> smoke_factor_;
     std::vector<std::uint32_t> calming_slots_;
     SpatialGrid grid_;
     float grid_cell_ = 0.0f;
+    float grid_margin_ = 0.0f;  // how far anyone moved since the grid was built
     StageTimes stage_ms_;
     std::uint64_t appraisals_ = 0, contagions_ = 0;
     std::vector<std::uint32_t> appraisal_count_, contagion_count_;  // per agent, summed after the stage

@@ -8,6 +8,7 @@
 // only on the positions, never on the thread that asks.
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "cave/core/math.hpp"
@@ -20,10 +21,20 @@ public:
     // Non-finite points are kept out of the grid (never found by a query).
     void build(std::span<const vec2> points, float cell_size);
 
-    // Calls fn(index) for every point within `radius` of `centre` (distance <= radius),
-    // cell by cell in row order, in index order inside a cell.
+    // Calls fn(index) -- or fn(index, distance_squared) -- for every point within `radius`
+    // of `centre` (distance <= radius), cell by cell in row order, in index order inside a
+    // cell. The points are read from the grid's own cell-ordered copy: a query touches
+    // contiguous memory, not the caller's arrays.
     template <class Fn>
     void for_each_within(vec2 centre, float radius, Fn&& fn) const;
+
+    // The same query, naming each point by its rank k in the grid's cell order (so callers
+    // can keep their own per-point data in that order, contiguous for the query):
+    // fn(k, distance_squared); order()[k] is the point's index.
+    template <class Fn>
+    void for_each_rank_within(vec2 centre, float radius, Fn&& fn) const;
+    std::span<const std::uint32_t> order() const { return sorted_; }  // indices by cell (points left out are absent)
+    vec2 point_at_rank(std::uint32_t k) const { return sorted_points_[k]; }
 
     std::size_t size() const { return points_.size(); }
     float cell_size() const { return cell_; }
@@ -38,25 +49,35 @@ private:
     std::int32_t columns_ = 0, rows_ = 0;
     std::vector<std::uint32_t> cell_start_;  // columns*rows + 1 offsets into sorted_
     std::vector<std::uint32_t> sorted_;      // point indices grouped by cell
+    std::vector<vec2> sorted_points_;        // the points in the same order
     std::vector<std::uint32_t> cell_of_;     // scratch: each point's cell (UINT32_MAX: left out)
 };
 
 template <class Fn>
-void SpatialGrid::for_each_within(vec2 centre, float radius, Fn&& fn) const {
+void SpatialGrid::for_each_rank_within(vec2 centre, float radius, Fn&& fn) const {
     if (columns_ == 0) return;
     const float r2 = radius * radius;
     const std::int32_t x0 = cell_x(centre.x - radius), x1 = cell_x(centre.x + radius);
     const std::int32_t y0 = cell_y(centre.y - radius), y1 = cell_y(centre.y + radius);
     for (std::int32_t y = y0; y <= y1; ++y) {
-        for (std::int32_t x = x0; x <= x1; ++x) {
-            const auto cell = static_cast<std::size_t>(y) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(x);
-            for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-                const std::uint32_t i = sorted_[k];
-                const vec2 d = points_[i] - centre;
-                if (d.x * d.x + d.y * d.y <= r2) fn(i);
-            }
+        const auto row = static_cast<std::size_t>(y) * static_cast<std::size_t>(columns_);
+        // The cells of a row are contiguous in the sorted arrays: one run per row.
+        const std::uint32_t first = cell_start_[row + static_cast<std::size_t>(x0)];
+        const std::uint32_t last = cell_start_[row + static_cast<std::size_t>(x1) + 1];
+        for (std::uint32_t k = first; k < last; ++k) {
+            const vec2 d = sorted_points_[k] - centre;
+            const float d2 = d.x * d.x + d.y * d.y;
+            if (d2 <= r2) fn(k, d2);
         }
     }
+}
+
+template <class Fn>
+void SpatialGrid::for_each_within(vec2 centre, float radius, Fn&& fn) const {
+    for_each_rank_within(centre, radius, [&](std::uint32_t k, float d2) {
+        if constexpr (std::is_invocable_v<Fn, std::uint32_t, float>) fn(sorted_[k], d2);
+        else fn(sorted_[k]);
+    });
 }
 
 }  // namespace cave
