@@ -454,11 +454,30 @@ void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
             nearest[slot] = k;
             nearest_d2[slot] = d2;
         });
+        // Headway (Seyfried et al. 2005's speed-spacing rule): a walker goes no faster than
+        // (d - a) / T, d the distance to the nearest person ahead in its lane -- what makes
+        // speed fall with density as Weidmann's data do; ORCA alone lets a dense crowd walking
+        // one way keep its free speed.
+        vec2 preferred = preferred_[i];
+        float front = std::numeric_limits<float>::infinity();
+        const bool headway = a.headway_time > 0.0f && preferred_speed > 0.0f;
+        const float inv_speed = headway ? 1.0f / preferred_speed : 0.0f;
         for (std::size_t n = 0; n < count; ++n) {
             const std::uint32_t k = nearest[n];
-            problem.add_neighbour(p, velocity_[i], radius, grid_.point_at_rank(k), ranked_velocity_[k], ranked_radius_[k], horizon, dt);
+            const vec2 other = grid_.point_at_rank(k);
+            problem.add_neighbour(p, velocity_[i], radius, other, ranked_velocity_[k], ranked_radius_[k], horizon, dt);
+            if (headway) {
+                const vec2 rel = other - p;
+                const float along = (rel.x * preferred.x + rel.y * preferred.y) * inv_speed;
+                const float lateral = std::fabs(rel.x * preferred.y - rel.y * preferred.x) * inv_speed;
+                if (along > 0.0f && lateral < a.headway_lane * (radius + ranked_radius_[k]) && ranked_velocity_[k].x * preferred.x + ranked_velocity_[k].y * preferred.y > 0.0f) front = std::min(front, along);
+            }
         }
-        vec2 v = problem.solve(preferred_[i], max_speed);
+        if (headway && std::isfinite(front)) {
+            const float cap = std::max(0.0f, (front - a.headway_length) / (a.headway_time * (1.0f - panic.horizon_scale * f)));
+            if (cap < preferred_speed) preferred *= cap / preferred_speed;
+        }
+        vec2 v = problem.solve(preferred, max_speed);
         if (!finite(v)) v = vec2{0.0f};
         new_velocity_[i] = v;
     }

@@ -65,7 +65,8 @@ void read_emotion(const ConfigNode& n, EmotionParams& e) {
 }
 
 void read_avoidance(const ConfigNode& n, AvoidanceParams& a) {
-    n.expect_object().expect_only({"enabled", "neighbour_distance", "max_neighbours", "time_horizon", "wall_time_horizon", "jitter"});
+    n.expect_object().expect_only({"enabled", "neighbour_distance", "max_neighbours", "time_horizon", "wall_time_horizon", "jitter", "headway_length",
+                                   "headway_time"});
     a.enabled = n.get_or<bool>("enabled", a.enabled);
     a.neighbour_distance = positive(n, "neighbour_distance", a.neighbour_distance);
     a.max_neighbours = n.get_or<std::uint32_t>("max_neighbours", a.max_neighbours);
@@ -73,6 +74,8 @@ void read_avoidance(const ConfigNode& n, AvoidanceParams& a) {
     a.time_horizon = positive(n, "time_horizon", a.time_horizon);
     a.wall_time_horizon = positive(n, "wall_time_horizon", a.wall_time_horizon);
     a.jitter = unit(n, "jitter", a.jitter);
+    a.headway_length = non_negative(n, "headway_length", a.headway_length);
+    a.headway_time = non_negative(n, "headway_time", a.headway_time);
 }
 
 void read_panic(const ConfigNode& n, PanicParams& p) {

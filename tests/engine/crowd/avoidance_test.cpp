@@ -2,6 +2,7 @@
 // walls never crossed, agents added and removed while the crowd runs.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <map>
 
@@ -186,6 +187,39 @@ TEST(CrowdWalking, RimeaTestOneCorridor) {
     std::printf("RiMEA 1: 40 m in %.2f s\n", crossed);
     EXPECT_GE(crossed, 26.0);
     EXPECT_LE(crossed, 34.0);
+}
+
+// Speed against density (Weidmann 1993: 1.30 / 1.06 / 0.61 / 0.33 m/s at 0.5 / 1 / 2 / 3
+// persons/m^2), one-way flow in an 80 m x 4 m corridor, speed measured in a 10 m window in
+// the middle from 5 s to 20 s, with the headway rule on (it is what makes speed fall).
+TEST(CrowdWalking, SpeedVersusDensityFollowsWeidmann) {
+    const std::array<std::pair<double, double>, 4> weidmann{{{0.5, 1.30}, {1.0, 1.06}, {2.0, 0.61}, {3.0, 0.33}}};
+    for (const auto& [density, expected] : weidmann) {
+        const int n = static_cast<int>(density * 80 * 4);
+        const Json corridor{{"duration", 20.0},
+                            {"step", 1.0 / 60.0},
+                            {"avoidance", {{"headway_time", 1.06}}},
+                            {"walls", {{{-10, 0}, {200, 0}}, {{-10, 4}, {200, 4}}}},
+                            {"agents", {{{"count", n}, {"region", {{"min", {0, 0.3}}, {"max", {80, 3.7}}}}, {"kind", "walker"}, {"goal_offset", {150, 0}}}}}};
+        CrowdScenario sc = load_crowd_scenario(JsonDocument{"weidmann.json", corridor}, 1);
+        double sum = 0;
+        long samples = 0;
+        JobSystem jobs(2);
+        while (sc.crowd.time() < 20.0) {
+            sc.crowd.step(sc.step, &jobs);
+            if (sc.crowd.time() < 5.0) continue;
+            for (std::size_t i = 0; i < sc.crowd.size(); ++i) {
+                const vec2 p = sc.crowd.positions()[i];
+                if (p.x > 40.0f && p.x < 50.0f) {
+                    sum += static_cast<double>(sc.crowd.velocities()[i].x);
+                    ++samples;
+                }
+            }
+        }
+        const double speed = sum / static_cast<double>(samples);
+        std::printf("density %.1f /m^2: %.2f m/s (Weidmann %.2f)\n", density, speed, expected);
+        EXPECT_NEAR(speed, expected, 0.2 * expected) << "density " << density;
+    }
 }
 
 TEST(CrowdWalking, AgentsAddedAndRemovedWhileRunning) {

@@ -84,6 +84,13 @@ struct AvoidanceParams {
     float time_horizon = 2.0f;
     float wall_time_horizon = 0.2f;
     float jitter = 0.1f;  // sideways noise on the preferred direction (tan of the angle), breaks jams
+    // Speed-spacing rule v <= (d - headway_length) / headway_time (the form of Seyfried et
+    // al. 2005's single-file fit), d the distance to the nearest person ahead in one's lane
+    // walking the same way. Off by default (headway_time 0): on, the crowd matches Weidmann's
+    // speed-density data but bottleneck flows fall below the published range (docs/crowd.md).
+    float headway_length = 0.30f;
+    float headway_time = 0.0f;  // 1.06 s: Weidmann-calibrated
+    float headway_lane = 0.5f;  // the lane ahead: lateral offset below this share of the two radii
 };
 
 // Panic (after Kim et al. 2012's stress mapping, as in Menge's StressGas) and herding
