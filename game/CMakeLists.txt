@@ -11,6 +11,8 @@ add_library(cave_game STATIC
   src/cmd_bench_pbd.cpp
   src/cmd_bench_crowd.cpp
   src/cmd_crowd_sim.cpp
+  src/crowd_render.cpp
+  src/mannequin.cpp
   src/cmd_views.cpp
   src/cmd_mirror_plan.cpp
   src/cmd_record.cpp

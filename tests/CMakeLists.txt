@@ -121,6 +121,7 @@ cave_test(test_gpio
 
 cave_test(test_crowd
   SOURCES engine/crowd/contagion_rules_test.cpp engine/crowd/navigation_test.cpp engine/crowd/avoidance_test.cpp
+          engine/crowd/fear_test.cpp
   DEPS cave::crowd LABELS unit)
 
 # The contagion model's statistical tests (hundreds of seeded runs): every ./tools/test,

@@ -6,6 +6,8 @@
 
 #include "cave/crowd/crowd_scenario.hpp"
 #include "cli.hpp"
+#include "crowd_render.hpp"
+#include "render_options.hpp"
 #include "commands.hpp"
 
 namespace cave {
@@ -22,12 +24,16 @@ options:
   --json OUT      write the time series (share per mood every sample interval) and the summary
   --seed N        override the scenario's seed
   --threads N     threads for the crowd's stages (default 1; 0: all cores)
+  --png FILE      render the crowd at the end (headless Vulkan): mannequins coloured by
+                  emotion, reddened by fear; walls, fires, the navigation graph
+  --size WxH      the picture's size (default 1280x720)
+  --gpu NAME      Vulkan device whose name contains NAME; --validation: validation layers
   -h, --help      this text
 )";
 }  // namespace
 
 int cmd_crowd_sim(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"config", "json", "seed", "threads"}, {"help"}, 0});
+    const cli::Args args(argv, {{"config", "json", "seed", "threads", "png", "size", "gpu"}, {"help", "validation"}, 0});
     if (args.flag("help")) {
         std::cout << crowd_sim_usage;
         return 0;
@@ -54,9 +60,18 @@ int cmd_crowd_sim(const std::vector<std::string>& argv) {
     std::cout << "  state hash " << json["state_hash"].get<std::string>() << "\n";
     if (const auto out = args.value("json")) {
         std::ofstream file(*out);
-        file << json.dump(1) << "\n";
+        file << json.dump() << "\n";  // compact: paths and maps make it large
         if (!file) {
             std::cerr << "cave crowd-sim: error: cannot write " << *out << "\n";
+            return 1;
+        }
+    }
+    if (const auto png = args.value("png")) {
+        const auto [width, height] = parse_size(args.value_or("size", "1280x720"));
+        const std::uint64_t errors = render_crowd_png(scenario.crowd, *png, width, height, gpu_options(args));
+        std::cout << "  picture " << *png << " (" << width << "x" << height << ")\n";
+        if (errors > 0) {
+            std::cerr << "cave crowd-sim: error: " << errors << " Vulkan validation errors\n";
             return 1;
         }
     }

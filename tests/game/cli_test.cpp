@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cave/audio/sound_file.hpp"
+#include "cave/render/image.hpp"
 #include "test_paths.hpp"
 #include "xvfb.hpp"
 
@@ -476,6 +477,12 @@ TEST(Cli, CrowdSimWritesTheTimeSeriesAndSummary) {
     double peak_fear = 0;
     for (double f : samples["mean_fear"]) peak_fear = std::max(peak_fear, f);
     EXPECT_GT(peak_fear, 0.05);
+    // The session report's crowd parts: a density map over the building, each agent's path.
+    const auto& map = j["density_map"];
+    EXPECT_EQ(map["peak"].size(), map["columns"].get<std::size_t>() * map["rows"].get<std::size_t>());
+    EXPECT_GT(map["peak_max"].get<double>(), 1.0);  // people crowd at the doors
+    EXPECT_EQ(j["paths"].size(), 69u);
+    EXPECT_GT(j["paths"][0]["points"].size(), 10u);
     // Same seed, one thread: the same state hash (the crowd is deterministic).
     const Result again = run_cave("crowd-sim --config " + std::string(CAVE_CONTENT_DIR) + "/crowd/evacuation.json --threads 1");
     EXPECT_NE(again.output.find(j["state_hash"].get<std::string>()), std::string::npos) << again.output;
@@ -486,4 +493,33 @@ TEST(Cli, CrowdSimWritesTheTimeSeriesAndSummary) {
     EXPECT_EQ(bad.status, 1);
     EXPECT_NE(bad.output.find("bad.json: /agents/0/radius"), std::string::npos) << bad.output;
     EXPECT_EQ(run_cave("crowd-sim").status, 2);
+}
+
+// The crowd drawn on lavapipe: three people standing apart -- sad, neutral, happy -- and
+// one frightened: each shows in its colour (the paper's Fig. 2 colouring, fear in red).
+TEST(Cli, CrowdSimDrawsAgentsColouredByEmotion) {
+    const auto out = cave::test::output_dir("cli_crowd_png");
+    std::ofstream(out / "four.json") << R"({"duration": 0.1, "avoidance": {"enabled": false},
+        "emotion": {"fear_decay": 0},
+        "agents": [{"position": [-3, 0], "emotion": -1, "susceptibility": 0},
+                   {"position": [-1, 0], "emotion": 0, "susceptibility": 0},
+                   {"position": [1, 0], "emotion": 1, "susceptibility": 0},
+                   {"position": [3, 0], "fear": 1, "susceptibility": 0}]})";
+    const std::string png = (out / "four.png").string();
+    const Result r = run_cave("crowd-sim --config " + (out / "four.json").string() + " --png " + png + " --size 320x180 --validation");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const cave::ImageRgba8 image = cave::read_png(png);
+    ASSERT_EQ(image.width, 320u);
+    ASSERT_EQ(image.height, 180u);
+    int blue = 0, yellow = 0, red = 0;
+    for (std::uint32_t y = 0; y < image.height; ++y)
+        for (std::uint32_t x = 0; x < image.width; ++x) {
+            const std::uint8_t* p = image.at(x, y);
+            if (p[2] > 120 && p[2] > p[0] + 60 && p[2] > p[1] + 40) ++blue;
+            if (p[0] > 120 && p[1] > 100 && p[2] < p[1] / 2) ++yellow;
+            if (p[0] > 150 && p[1] < p[0] / 2 && p[2] < p[0] / 2) ++red;
+        }
+    EXPECT_GT(blue, 20) << "the sad agent";
+    EXPECT_GT(yellow, 20) << "the happy agent";
+    EXPECT_GT(red, 20) << "the frightened agent";
 }

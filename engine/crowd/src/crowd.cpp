@@ -131,6 +131,13 @@ std::uint32_t CrowdSystem::add_agent(const AgentDesc& d) {
     arrived_.push_back(0);
     leaves_.push_back(d.leaves_at_destination ? 1 : 0);
     group_.push_back(d.group);
+    std::int32_t group_index = -1;
+    if (d.group >= 0) {
+        const auto found = std::find(group_numbers_.begin(), group_numbers_.end(), d.group);
+        group_index = static_cast<std::int32_t>(found - group_numbers_.begin());
+        if (found == group_numbers_.end()) group_numbers_.push_back(d.group);
+    }
+    group_index_.push_back(group_index);
     destination_.push_back(d.destination);
     goal_.push_back(d.goal);
     path_.emplace_back();
@@ -309,12 +316,15 @@ bool CrowdSystem::in_view(std::size_t observer, vec2 target) const {
     const vec2 d = target - position_[observer];
     const float d2 = length_sq(d);
     if (d2 > e.view_radius * e.view_radius) return false;
-    if (e.view_angle_deg >= 360.0f || d2 == 0.0f) return true;
-    const float cos_half = std::cos(0.5f * e.view_angle_deg * pi / 180.0f);
-    const float along = heading_[observer].x * d.x + heading_[observer].y * d.y;
-    // along / |d| >= cos_half without a square root (sign-aware).
-    if (cos_half >= 0.0f) return along >= 0.0f && along * along >= cos_half * cos_half * d2;
-    return along >= 0.0f || along * along <= cos_half * cos_half * d2;
+    if (e.view_angle_deg < 360.0f && d2 > 0.0f) {
+        const float cos_half = std::cos(0.5f * e.view_angle_deg * pi / 180.0f);
+        const float along = heading_[observer].x * d.x + heading_[observer].y * d.y;
+        // along / |d| >= cos_half without a square root (sign-aware).
+        const bool inside = cos_half >= 0.0f ? along >= 0.0f && along * along >= cos_half * cos_half * d2
+                                             : along >= 0.0f || along * along <= cos_half * cos_half * d2;
+        if (!inside) return false;
+    }
+    return walls_.empty() || visible(position_[observer], target, 0.0f);  // nobody sees through a wall
 }
 
 std::optional<std::uint32_t> CrowdSystem::pick_witness(std::size_t observer) {
@@ -356,6 +366,20 @@ bool CrowdSystem::visible(vec2 from, vec2 to, float clearance) const {
     for (const Wall& w : walls_)
         if (!segment_clear(from, to, w.a, w.b, clearance)) return false;
     return true;
+}
+
+void CrowdSystem::update_group_centres() {
+    // Serial, in slot order: the same sums whatever the thread count.
+    group_centre_.assign(group_numbers_.size(), vec2{0.0f});
+    group_count_.assign(group_numbers_.size(), 0);
+    for (std::size_t i = 0; i < size(); ++i) {
+        const std::int32_t g = group_index_[i];
+        if (g < 0 || !active_[i] || arrived_[i] || kind_[i] != AgentKind::walker) continue;
+        group_centre_[static_cast<std::size_t>(g)] += position_[i];
+        ++group_count_[static_cast<std::size_t>(g)];
+    }
+    for (std::size_t g = 0; g < group_centre_.size(); ++g)
+        if (group_count_[g] > 0) group_centre_[g] /= static_cast<float>(group_count_[g]);
 }
 
 void CrowdSystem::navigate(std::size_t begin, std::size_t end) {
@@ -400,6 +424,20 @@ void CrowdSystem::navigate(std::size_t begin, std::size_t end) {
             }
         }
         float speed = free_speed_[i] * expressive_[i].speed_scale * (1.0f + panic.speed_gain * f);
+        // Keep with the group: turn towards its centre when straying, wait or catch up.
+        if (const std::int32_t g = group_index_[i]; g >= 0 && group_count_[static_cast<std::size_t>(g)] > 1) {
+            const GroupParams& gp = params_.groups;
+            const vec2 to_centre = group_centre_[static_cast<std::size_t>(g)] - position_[i];
+            const float d = std::sqrt(length_sq(to_centre));
+            if (d > gp.radius) {
+                const float ahead = -(to_centre.x * direction.x + to_centre.y * direction.y);  // > 0: the centre is behind
+                if (ahead > gp.radius) speed *= gp.wait_speed;
+                else if (ahead < -gp.radius) speed *= gp.catch_up_speed;
+                const float w = gp.cohesion * std::min(1.0f, (d - gp.radius) / gp.radius);
+                const vec2 mixed = (1.0f - w) * direction + w * (to_centre / d);
+                if (length_sq(mixed) > 1e-6f) direction = glm::normalize(mixed);
+            }
+        }
         if (!fires_.empty()) speed *= smoke_speed_factor(smoke_extinction_at(position_[i]));
         if (cursor == last) speed = std::min(speed, distance);  // slow down into the goal
         // A slight sideways jitter breaks the symmetric standoffs that freeze ORCA agents
@@ -534,6 +572,7 @@ void CrowdSystem::perceive(std::size_t begin, std::size_t end, double t_end) {
                 const float c = (heading_[i].x * d.x + heading_[i].y * d.y) / dist;
                 if (c < std::cos(0.5f * e.view_angle_deg * pi / 180.0f)) continue;
             }
+            if (!walls_.empty() && !visible(position_[i], f.position, 0.0f)) continue;  // behind a wall
             drive += e.fire_fear_rate * f.intensity * (1.0f - dist / e.fire_view_distance);
         }
         for (std::uint32_t c : calming_slots_)
@@ -612,6 +651,7 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
     calming_slots_.clear();
     for (std::size_t i = 0; i < n; ++i)
         if (kind_[i] == AgentKind::calming && active_[i]) calming_slots_.push_back(static_cast<std::uint32_t>(i));
+    update_group_centres();
     for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) { navigate(b, e); });
     stage_ms_.navigation += ms_since(t0);
 

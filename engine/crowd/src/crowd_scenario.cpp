@@ -1,7 +1,9 @@
 #include "cave/crowd/crowd_scenario.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <limits>
 
 #include "cave/core/rng.hpp"
 
@@ -208,13 +210,20 @@ double DoorFlow::flow_per_metre_second() const {
 CrowdScenario load_crowd_scenario(const JsonDocument& doc, std::optional<std::uint64_t> seed) {
     const ConfigNode root(doc);
     root.expect_object().expect_only({"seed", "duration", "step", "sample_interval", "track", "stop_when_evacuated", "emotion", "avoidance",
-                                      "panic", "agents", "waypoints", "walls", "fires", "doors", "waypoint_reach", "arrive_distance", "destination_radius",
+                                      "panic", "groups", "report", "agents", "waypoints", "walls", "fires", "doors", "waypoint_reach", "arrive_distance", "destination_radius",
                                       "expressive_time"});
     CrowdParams params;
     params.seed = seed ? *seed : static_cast<std::uint64_t>(root.get_or<std::int64_t>("seed", 1));
     if (auto e = root.find("emotion")) read_emotion(*e, params.emotion);
     if (auto a = root.find("avoidance")) read_avoidance(*a, params.avoidance);
     if (auto p = root.find("panic")) read_panic(*p, params.panic);
+    if (auto g = root.find("groups")) {
+        g->expect_object().expect_only({"radius", "cohesion", "wait_speed", "catch_up_speed"});
+        params.groups.radius = positive(*g, "radius", params.groups.radius);
+        params.groups.cohesion = unit(*g, "cohesion", params.groups.cohesion);
+        params.groups.wait_speed = unit(*g, "wait_speed", params.groups.wait_speed);
+        params.groups.catch_up_speed = positive(*g, "catch_up_speed", params.groups.catch_up_speed);
+    }
     params.waypoint_reach = positive(root, "waypoint_reach", params.waypoint_reach);
     params.arrive_distance = positive(root, "arrive_distance", params.arrive_distance);
     params.destination_radius = positive(root, "destination_radius", params.destination_radius);
@@ -226,6 +235,11 @@ CrowdScenario load_crowd_scenario(const JsonDocument& doc, std::optional<std::ui
     if (sc.step > 1.0f) root["step"].fail("must be at most 1 s");
     sc.sample_interval = positive_seconds(root, "sample_interval", 0.1);
     sc.stop_when_evacuated = root.get_or<bool>("stop_when_evacuated", false);
+    if (auto r = root.find("report")) {
+        r->expect_object().expect_only({"paths", "density_cell"});
+        sc.report_paths = r->get_or<bool>("paths", false);
+        sc.density_cell = non_negative(*r, "density_cell", sc.density_cell);
+    }
     const std::string track = root.get_or<std::string>("track", "sad");
     if (track == "sad") sc.tracked_mood = -1;
     else if (track == "neutral") sc.tracked_mood = 0;
@@ -292,7 +306,46 @@ CrowdRunResult run_crowd_scenario(CrowdScenario& sc, JobSystem* jobs) {
     std::uint32_t leavers = 0;  // agents that left through an exit
     std::vector<vec2> before;
     std::vector<std::uint8_t> was_active;
+    // The density map covers where the agents start and the walls, with a metre to spare.
+    DensityMap& map = r.density;
+    std::vector<double> density_sum;
+    std::size_t density_samples = 0;
+    if (sc.density_cell > 0.0f && crowd.size() > 0) {
+        vec2 lo{std::numeric_limits<float>::max()}, hi{std::numeric_limits<float>::lowest()};
+        for (vec2 p : crowd.positions()) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        for (const Wall& w : crowd.walls()) lo = glm::min(lo, glm::min(w.a, w.b)), hi = glm::max(hi, glm::max(w.a, w.b));
+        map.cell = sc.density_cell;
+        map.origin = lo - vec2{1.0f};
+        const vec2 extent = (hi + vec2{1.0f} - map.origin) / map.cell;
+        map.columns = static_cast<std::uint32_t>(std::min(1024.0f, std::ceil(extent.x)));
+        map.rows = static_cast<std::uint32_t>(std::min(1024.0f, std::ceil(extent.y)));
+        map.peak.assign(static_cast<std::size_t>(map.columns) * map.rows, 0.0f);
+        density_sum.assign(map.peak.size(), 0.0);
+    }
+    std::vector<float> counts(map.peak.size());
+    if (sc.report_paths)
+        for (std::uint32_t id : crowd.ids()) r.paths.push_back({id, {}});
     auto sample = [&](double t) {
+        if (!map.peak.empty()) {
+            std::fill(counts.begin(), counts.end(), 0.0f);
+            for (std::size_t i = 0; i < crowd.size(); ++i) {
+                if (!crowd.active(i)) continue;
+                const vec2 c = (crowd.positions()[i] - map.origin) / map.cell;
+                if (!(c.x >= 0.0f && c.y >= 0.0f && c.x < static_cast<float>(map.columns) && c.y < static_cast<float>(map.rows))) continue;
+                counts[static_cast<std::size_t>(c.y) * map.columns + static_cast<std::size_t>(c.x)] += 1.0f / (map.cell * map.cell);
+            }
+            for (std::size_t k = 0; k < counts.size(); ++k) {
+                map.peak[k] = std::max(map.peak[k], counts[k]);
+                density_sum[k] += static_cast<double>(counts[k]);
+            }
+            ++density_samples;
+        }
+        if (sc.report_paths)
+            for (std::size_t i = 0; i < crowd.size(); ++i)
+                if (const std::uint32_t id = crowd.ids()[i]; crowd.active(i) && id < r.paths.size()) {  // paths[id]: ids from 0 at load
+                    const vec2 p = crowd.positions()[i];
+                    r.paths[id].points.push_back({static_cast<float>(t), p.x, p.y});
+                }
         double sad = 0, neutral = 0, happy = 0, fear = 0, panicking = 0, evacuated = 0;
         const std::size_t n = crowd.size();
         for (std::size_t i = 0; i < n; ++i) {
@@ -353,6 +406,9 @@ CrowdRunResult run_crowd_scenario(CrowdScenario& sc, JobSystem* jobs) {
         }
     }
     r.evacuated = leavers;
+    map.mean.resize(density_sum.size());
+    for (std::size_t k = 0; k < density_sum.size(); ++k)
+        map.mean[k] = static_cast<float>(density_sum[k] / static_cast<double>(std::max<std::size_t>(1, density_samples)));
     for (std::size_t i = 0; i < n; ++i) r.arrived += crowd.arrived(i) ? 1u : 0u;
     r.appraisals = crowd.appraisals();
     r.contagions = crowd.contagions();
@@ -369,6 +425,8 @@ Json crowd_result_json(const CrowdScenario& sc, const CrowdRunResult& r) {
     for (const DoorFlow& d : r.doors)
         doors.push_back({{"name", d.name}, {"width", d.width}, {"crossings", d.crossings}, {"first", opt(d.first)}, {"last", opt(d.last)},
                          {"flow_per_m_s", d.flow_per_metre_second()}});
+    Json paths = Json::array();
+    for (const AgentPath& p : r.paths) paths.push_back({{"id", p.id}, {"points", p.points}});
     const EmotionParams& e = sc.crowd.params().emotion;
     return Json{{"scenario", sc.file},
                 {"seed", sc.crowd.params().seed},
@@ -392,6 +450,15 @@ Json crowd_result_json(const CrowdScenario& sc, const CrowdRunResult& r) {
                 {"appraisals", r.appraisals},
                 {"contagions", r.contagions},
                 {"evacuation", {{"evacuated", r.evacuated}, {"arrived", r.arrived}, {"time", opt(r.evacuation_time)}, {"doors", doors}}},
+                {"density_map",
+                 {{"origin", {r.density.origin.x, r.density.origin.y}},
+                  {"cell", r.density.cell},
+                  {"columns", r.density.columns},
+                  {"rows", r.density.rows},
+                  {"peak_max", r.density.peak.empty() ? 0.0f : *std::max_element(r.density.peak.begin(), r.density.peak.end())},
+                  {"peak", r.density.peak},
+                  {"mean", r.density.mean}}},
+                {"paths", paths},
                 {"state_hash", hash}};
 }
 

@@ -32,6 +32,14 @@ void WaypointGraph::add_destination(Node n) {
     if (std::find(destinations_.begin(), destinations_.end(), n) == destinations_.end()) destinations_.push_back(n);
 }
 
+std::vector<std::pair<WaypointGraph::Node, WaypointGraph::Node>> WaypointGraph::edge_list() const {
+    std::vector<std::pair<Node, Node>> out;
+    for (Node a = 0; a < node_count(); ++a)
+        for (const Edge& e : edges_[a])
+            if (a <= e.to) out.emplace_back(a, e.to);
+    return out;
+}
+
 std::optional<WaypointGraph::Node> WaypointGraph::nearest(vec2 p) const {
     std::optional<Node> best;
     float best_d2 = std::numeric_limits<float>::infinity();

@@ -222,6 +222,36 @@ TEST(CrowdWalking, SpeedVersusDensityFollowsWeidmann) {
     }
 }
 
+// Four friends of different walking speeds (1.0 to 1.6 m/s) walk 40 m: as a group they stay
+// together; as strangers they spread out.
+TEST(CrowdWalking, GroupsKeepTogether) {
+    auto spread = [](bool grouped) {
+        Json agents = Json::array();
+        for (int k = 0; k < 4; ++k) {
+            Json a{{"position", {0.0, 0.8 * k}}, {"kind", "walker"}, {"speed", 1.0 + 0.2 * k}, {"goal_offset", {40, 0}}, {"exit", true}};
+            if (grouped) a["group"] = 7;
+            agents.push_back(a);
+        }
+        CrowdScenario sc = load_crowd_scenario(JsonDocument{"group.json", Json{{"duration", 40.0}, {"agents", agents}}}, 1);
+        float widest = 0.0f;
+        while (sc.crowd.time() < 25.0) {
+            sc.crowd.step(sc.step);
+            float lo = 1e9f, hi = -1e9f;
+            for (std::size_t i = 0; i < sc.crowd.size(); ++i) {
+                lo = std::min(lo, sc.crowd.positions()[i].x);
+                hi = std::max(hi, sc.crowd.positions()[i].x);
+            }
+            widest = std::max(widest, hi - lo);
+        }
+        return widest;
+    };
+    const float together = spread(true), apart = spread(false);
+    std::printf("four walkers over 25 s: spread %.1f m as a group, %.1f m as strangers\n", static_cast<double>(together),
+                static_cast<double>(apart));
+    EXPECT_LT(together, 4.0f);  // within the group radius (1.5 m) of the centre, give or take a stride
+    EXPECT_GT(apart, 10.0f);
+}
+
 TEST(CrowdWalking, AgentsAddedAndRemovedWhileRunning) {
     CrowdScenario sc = load_crowd_scenario(JsonDocument{"crossing.json", crossing()}, 4);
     for (int k = 0; k < 30; ++k) sc.crowd.step(sc.step);

@@ -54,7 +54,7 @@ struct AgentDesc {
     // nearest it, then to it.
     std::optional<vec2> goal;
     bool leaves_at_destination = false;  // an exit: the agent is evacuated on arrival
-    std::int32_t group = -1;             // walkers of one group keep together
+    std::int32_t group = -1;             // walkers with the same group number (>= 0) keep together
 };
 
 // What the renderer's procedural mannequin reads (blended, never snapped).
@@ -103,10 +103,22 @@ struct PanicParams {
     float panic_threshold = 0.5f;    // fear above which an agent counts as panicking
 };
 
+// Walking groups (friends, a family; after Moussaïd et al. 2010's observation that groups
+// walk together and slow down for each other): a member further than `radius` from the
+// group's centre turns towards it (weight `cohesion`, growing with the distance), a member
+// that is ahead waits (speed x wait_speed) and one that is behind hurries (x catch_up_speed).
+struct GroupParams {
+    float radius = 1.5f;
+    float cohesion = 0.6f;
+    float wait_speed = 0.4f;
+    float catch_up_speed = 1.2f;
+};
+
 struct CrowdParams {
     EmotionParams emotion;
     AvoidanceParams avoidance;
     PanicParams panic;
+    GroupParams groups;
     float waypoint_reach = 0.6f;   // m: a waypoint counts as passed within this distance
     float arrive_distance = 0.3f;     // m from a goal point
     float destination_radius = 1.0f;  // m from a destination node
@@ -162,6 +174,7 @@ public:
     CrowdParams& params() { return params_; }
     const WaypointGraph& graph() const { return graph_; }
     std::span<const Wall> walls() const { return walls_; }
+    std::span<const FireSource> fires() const { return fires_; }
     const StageTimes& stage_times() const { return stage_ms_; }
     void reset_stage_times() { stage_ms_ = {}; }
     std::uint64_t appraisals() const { return appraisals_; }
@@ -181,11 +194,12 @@ private:
     void for_each_component(F&& f) {
         f(id_), f(position_), f(velocity_), f(preferred_), f(heading_), f(radius_), f(free_speed_), f(emotion_);
         f(susceptibility_), f(fear_), f(history_), f(rng_), f(next_appraisal_), f(kind_), f(active_), f(arrived_);
-        f(leaves_), f(group_), f(destination_), f(goal_), f(path_), f(path_cursor_), f(expressive_);
+        f(leaves_), f(group_), f(group_index_), f(destination_), f(goal_), f(path_), f(path_cursor_), f(expressive_);
     }
     void plan(std::size_t slot);
     const std::vector<float>& cost_to_go(WaypointGraph::Node destination);
     void navigate(std::size_t begin, std::size_t end);
+    void update_group_centres();
     void avoid(std::size_t begin, std::size_t end, float dt);
     void integrate(std::size_t begin, std::size_t end, float dt);
     void perceive(std::size_t begin, std::size_t end, double t_end);
@@ -212,7 +226,11 @@ private:
     std::vector<Pcg32> rng_;
     std::vector<AgentKind> kind_;
     std::vector<std::uint8_t> active_, arrived_, leaves_;
-    std::vector<std::int32_t> group_;
+    std::vector<std::int32_t> group_;        // the agent's group number, -1 none
+    std::vector<std::int32_t> group_index_;  // its dense index into group_centre_, -1 none
+    std::vector<std::int32_t> group_numbers_;  // dense index -> group number
+    std::vector<vec2> group_centre_;           // per step: the mean position of each group's walkers
+    std::vector<std::uint32_t> group_count_;
     std::vector<std::optional<WaypointGraph::Node>> destination_;
     std::vector<std::optional<vec2>> goal_;
     std::vector<std::vector<vec2>> path_;  // the planned waypoints' positions, then the goal

@@ -5,6 +5,7 @@
 // The run samples the share of agents in each mood (and mean fear, panicking, evacuated)
 // every sample_interval seconds, and reports t50 / t90 -- the first step end at which the
 // tracked mood's share reaches 50 % / 90 % -- plus evacuation and door-flow metrics.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -29,6 +30,8 @@ struct CrowdScenario {
     double sample_interval = 0.1;
     int tracked_mood = -1;  // -1 sad, 0 neutral, 1 happy
     bool stop_when_evacuated = false;
+    bool report_paths = false;   // each agent's path, sampled every sample_interval
+    float density_cell = 1.0f;   // m; the density map's cells (0: no map)
     CrowdSystem crowd;
     std::vector<Door> doors;
 };
@@ -46,12 +49,28 @@ struct DoorFlow {
     double flow_per_metre_second() const;  // crossings per metre of door per second between first and last
 };
 
+// Persons per m^2 per cell over the scenario's area (row-major, `columns` x `rows` cells of
+// `cell` m from `origin`), at the samples: the peak and the time average.
+struct DensityMap {
+    vec2 origin{0.0f};
+    float cell = 1.0f;
+    std::uint32_t columns = 0, rows = 0;
+    std::vector<float> peak, mean;
+};
+
+struct AgentPath {
+    std::uint32_t id = 0;
+    std::vector<std::array<float, 3>> points;  // [t, x, z]
+};
+
 struct CrowdRunResult {
     CrowdSamples samples;
     std::optional<double> t50, t90;
     std::optional<double> evacuation_time;  // when the last agent that leaves has left
     std::uint32_t agents = 0, evacuated = 0, arrived = 0;
     std::vector<DoorFlow> doors;
+    DensityMap density;
+    std::vector<AgentPath> paths;
     std::uint64_t appraisals = 0, contagions = 0;
     std::uint64_t state_hash = 0;
     double simulated = 0.0;

@@ -8,6 +8,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cave/core/math.hpp"
@@ -32,6 +33,8 @@ public:
     std::size_t node_count() const { return positions_.size(); }
     vec2 position(Node n) const { return positions_[n]; }
     std::span<const Node> destinations() const { return destinations_; }
+    // Every undirected edge once, as (lower node, higher node), in node order.
+    std::vector<std::pair<Node, Node>> edge_list() const;
 
     // The node nearest to p (ties: the lower index); nullopt for an empty graph.
     std::optional<Node> nearest(vec2 p) const;
