@@ -12,6 +12,7 @@ add_library(cave_game STATIC
   src/cmd_bench_crowd.cpp
   src/cmd_crowd_sim.cpp
   src/crowd_render.cpp
+  src/crowd_mesh.cpp
   src/mannequin.cpp
   src/cmd_views.cpp
   src/cmd_mirror_plan.cpp

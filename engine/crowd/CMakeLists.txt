@@ -7,4 +7,5 @@ cave_module(crowd
     src/emotion.cpp
     src/crowd.cpp
     src/crowd_scenario.cpp
+    src/crowd_component.cpp
   PUBLIC_DEPS cave::core cave::ecs)

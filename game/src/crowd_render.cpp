@@ -9,15 +9,13 @@
 #include "cave/scene/components.hpp"
 #include "cave/scene/primitives.hpp"
 #include "cave/scene/transform.hpp"
-#include "mannequin.hpp"
+#include "crowd_mesh.hpp"
 
 namespace cave {
 
 namespace {
 
 vec3 floor_point(vec2 p, float y = 0.0f) { return {p.x, y, p.y}; }
-
-vec4 mix(vec4 a, vec4 b, float t) { return a + (b - a) * t; }
 
 MeshHandle add_mesh(AssetStore& assets, MeshPrimitive p) {
     Mesh m;
@@ -35,15 +33,6 @@ MaterialHandle add_material(AssetStore& assets, vec4 colour) {
 }
 
 }  // namespace
-
-vec4 emotion_colour(float emotion, float fear, AgentKind kind) {
-    if (kind == AgentKind::calming) return {0.1f, 0.75f, 0.3f, 1.0f};
-    const vec4 sad{0.15f, 0.3f, 0.9f, 1.0f}, neutral{0.6f, 0.6f, 0.6f, 1.0f}, happy{0.95f, 0.8f, 0.15f, 1.0f};
-    const vec4 afraid{0.9f, 0.12f, 0.08f, 1.0f};
-    const float e = std::clamp(emotion, -1.0f, 1.0f);
-    const vec4 mood = e < 0.0f ? mix(neutral, sad, -e) : mix(neutral, happy, e);
-    return mix(mood, afraid, std::clamp(fear, 0.0f, 1.0f));
-}
 
 std::uint64_t render_crowd_png(const CrowdSystem& crowd, const std::string& path, std::uint32_t width, std::uint32_t height,
                                const GpuOptions& gpu_options) {
@@ -67,31 +56,7 @@ std::uint64_t render_crowd_png(const CrowdSystem& crowd, const std::string& path
     world.add<Transform>(floor, floor_point(centre), quat(1, 0, 0, 0), vec3(extent.x, 1.0f, extent.y));
     world.add<MeshRenderer>(floor, MeshRenderer{add_mesh(assets, make_plane()), add_material(assets, {0.35f, 0.35f, 0.33f, 1}), true});
 
-    // The mannequin with a nose, as the paper's authors added one to read facing (-z is front).
-    const MeshPrimitive body = merged({{mannequin(), mat4(1.0f)},
-                                       {make_cube(1.0f), glm::scale(glm::translate(mat4(1.0f), {0, 1.62f, -0.13f}), vec3(0.04f, 0.05f, 0.06f))}});
-    const Entity people = world.create();
-    world.add<Transform>(people);
-    MeshInstances instances;
-    instances.mesh = add_mesh(assets, body);
-    instances.material = add_material(assets, vec4(1));
-    for (std::size_t i = 0; i < crowd.size(); ++i) {
-        if (!crowd.active(i)) continue;
-        const vec2 h = crowd.headings()[i];
-        const vec3 forward{h.x, 0.0f, h.y};
-        const vec3 z = -forward, y{0, 1, 0}, x = glm::cross(y, z);
-        mat4 m(1.0f);
-        m[0] = vec4(x, 0);
-        m[1] = vec4(y, 0);
-        m[2] = vec4(z, 0);
-        m[3] = vec4(floor_point(crowd.positions()[i]), 1);
-        const ExpressiveMotion& e = crowd.expressive()[i];
-        m = m * glm::rotate(mat4(1.0f), -e.torso_pitch, vec3(1, 0, 0));  // lean into the walk
-        const float scale = crowd.radii()[i] / 0.25f;                     // the figure is 0.5 m wide
-        m = m * glm::scale(mat4(1.0f), vec3(scale, 1.0f, scale));
-        instances.instances.push_back({m, emotion_colour(crowd.emotions()[i], crowd.fears()[i], crowd.kinds()[i])});
-    }
-    world.add<MeshInstances>(people, std::move(instances));
+    add_crowd_mannequins(world, assets, crowd);  // as the game draws them
 
     const MeshHandle cube = add_mesh(assets, make_cube(1.0f));
     const MaterialHandle wall_material = add_material(assets, {0.8f, 0.78f, 0.72f, 1});

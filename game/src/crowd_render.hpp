@@ -11,8 +11,6 @@
 
 namespace cave {
 
-vec4 emotion_colour(float emotion, float fear, AgentKind kind);
-
 // Returns the number of validation errors (0 when validation is off).
 std::uint64_t render_crowd_png(const CrowdSystem& crowd, const std::string& path, std::uint32_t width, std::uint32_t height,
                                const GpuOptions& gpu_options);
