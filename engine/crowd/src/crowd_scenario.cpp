@@ -68,7 +68,7 @@ void read_emotion(const ConfigNode& n, EmotionParams& e) {
 
 void read_avoidance(const ConfigNode& n, AvoidanceParams& a) {
     n.expect_object().expect_only({"enabled", "neighbour_distance", "max_neighbours", "time_horizon", "wall_time_horizon", "jitter", "headway_length",
-                                   "headway_time"});
+                                   "headway_time", "headway_lane"});
     a.enabled = n.get_or<bool>("enabled", a.enabled);
     a.neighbour_distance = positive(n, "neighbour_distance", a.neighbour_distance);
     a.max_neighbours = n.get_or<std::uint32_t>("max_neighbours", a.max_neighbours);
@@ -78,6 +78,7 @@ void read_avoidance(const ConfigNode& n, AvoidanceParams& a) {
     a.jitter = unit(n, "jitter", a.jitter);
     a.headway_length = non_negative(n, "headway_length", a.headway_length);
     a.headway_time = non_negative(n, "headway_time", a.headway_time);
+    a.headway_lane = positive(n, "headway_lane", a.headway_lane);
 }
 
 void read_panic(const ConfigNode& n, PanicParams& p) {
@@ -161,6 +162,9 @@ void read_agents(const ConfigNode& group, CrowdScenario& sc, Pcg32& rng) {
         positions.push_back(read_vec2(*p));
     }
     const auto count = group.get_or<std::uint32_t>("count", 1);
+    constexpr std::uint32_t max_agents = 1'000'000;  // beyond what a session simulates; a typo guard
+    if (count > max_agents) group["count"].fail("must be at most " + std::to_string(max_agents));
+    if (sc.crowd.size() + count > max_agents) group["count"].fail("the scenario would have more than " + std::to_string(max_agents) + " agents");
     if (auto r = group.find("region")) {
         ++placements;
         r->expect_object().expect_only({"min", "max"});
