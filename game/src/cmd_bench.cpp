@@ -13,6 +13,7 @@
 #include "cave/scene/components.hpp"
 #include "cave/scene/primitives.hpp"
 #include "cave/scene/transform.hpp"
+#include "bench_stats.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "mannequin.hpp"
@@ -141,11 +142,6 @@ std::vector<Case> cases() {
     }
     Case crowd{"mannequins_10k", 1024, 768, {look({0, 6, 4}, 0, {0, 0, 1024, 768}, 70)}, true};
     return {single, mono, stereo, crowd};
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
 }
 
 // Median seconds per frame over `runs` runs of `frames` pipelined frames.

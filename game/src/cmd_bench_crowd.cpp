@@ -10,6 +10,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave/crowd/crowd.hpp"
+#include "bench_stats.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -96,12 +97,6 @@ RunTimes time_run(std::uint32_t agents, unsigned threads, int steps) {
     const StageTimes& s = crowd.stage_times();
     r.stages = {s.navigation / steps, s.avoidance / steps, s.perception / steps, s.contagion / steps};
     return r;
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace

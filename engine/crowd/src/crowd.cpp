@@ -7,6 +7,7 @@
 
 #include "cave/core/hash.hpp"
 #include "cave/crowd/orca.hpp"
+#include "segment_geometry.hpp"
 
 namespace cave {
 
@@ -25,25 +26,6 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 bool finite(vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y); }
 float length_sq(vec2 v) { return v.x * v.x + v.y * v.y; }
-float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
-
-float point_segment_distance_sq(vec2 p, vec2 a, vec2 b) {
-    const vec2 ab = b - a;
-    const float len2 = length_sq(ab);
-    const float t = len2 > 0.0f ? std::clamp(((p.x - a.x) * ab.x + (p.y - a.y) * ab.y) / len2, 0.0f, 1.0f) : 0.0f;
-    return length_sq(p - (a + t * ab));
-}
-
-// Whether segment p-q stays at least `clearance` away from segment a-b.
-bool segment_clear(vec2 p, vec2 q, vec2 a, vec2 b, float clearance) {
-    const float d1 = cross2(b - a, p - a), d2 = cross2(b - a, q - a);
-    const float d3 = cross2(q - p, a - p), d4 = cross2(q - p, b - p);
-    if (((d1 < 0.0f) != (d2 < 0.0f)) && ((d3 < 0.0f) != (d4 < 0.0f))) return false;  // they cross
-    const float c2 = clearance * clearance;
-    return point_segment_distance_sq(p, a, b) >= c2 && point_segment_distance_sq(q, a, b) >= c2 &&
-           point_segment_distance_sq(a, p, q) >= c2 && point_segment_distance_sq(b, p, q) >= c2;
-}
-
 // An implicit-Euler blend factor: approaches a target with time constant tau, stable for
 // any dt, and uses no libm call whose last bit could differ between platforms.
 float blend_factor(float dt, float tau) { return tau > 0.0f ? 1.0f - 1.0f / (1.0f + dt / tau) : 1.0f; }
@@ -184,9 +166,7 @@ void CrowdSystem::sort_spatially() {
     // Active agents in the order of the grid's cells (row by row), then the inactive ones in
     // slot order: a deterministic permutation, so the state stays the same on every thread count.
     const std::size_t n = size();
-    grid_points_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) grid_points_[i] = active_[i] ? position_[i] : vec2{std::numeric_limits<float>::quiet_NaN()};
-    grid_.build(grid_points_, params_.avoidance.neighbour_distance);
+    build_grid();
     std::vector<std::uint32_t> order(grid_.order().begin(), grid_.order().end());
     for (std::size_t i = 0; i < n; ++i)
         if (!active_[i]) order.push_back(static_cast<std::uint32_t>(i));
@@ -311,11 +291,19 @@ double CrowdSystem::next_lapse(std::size_t slot) {
     return -t * deterministic_log(1.0 - rng_[slot].uniform_double());
 }
 
-bool CrowdSystem::in_view(std::size_t observer, vec2 target) const {
+void CrowdSystem::build_grid() {
+    // Inactive agents are left out (NaN points are not gridded). Cells of 3/4 of the
+    // neighbour distance: fewer candidates per query than whole-distance cells, few enough cells.
+    grid_points_.resize(size());
+    for (std::size_t i = 0; i < size(); ++i) grid_points_[i] = active_[i] ? position_[i] : vec2{std::numeric_limits<float>::quiet_NaN()};
+    grid_.build(grid_points_, 0.75f * params_.avoidance.neighbour_distance);
+}
+
+bool CrowdSystem::sees(std::size_t observer, vec2 target, float range) const {
     const EmotionParams& e = params_.emotion;
     const vec2 d = target - position_[observer];
     const float d2 = length_sq(d);
-    if (d2 > e.view_radius * e.view_radius) return false;
+    if (d2 > range * range) return false;
     if (e.view_angle_deg < 360.0f && d2 > 0.0f) {
         const float cos_half = std::cos(0.5f * e.view_angle_deg * pi / 180.0f);
         const float along = heading_[observer].x * d.x + heading_[observer].y * d.y;
@@ -341,30 +329,22 @@ std::optional<std::uint32_t> CrowdSystem::pick_witness(std::size_t observer) {
     const float r = params_.emotion.view_radius + grid_margin_;  // the grid is the step's start
     std::uint32_t count = 0;
     grid_.for_each_within(position_[observer], r, [&](std::uint32_t j) {
-        if (j != observer && in_view(observer, position_[j])) ++count;
+        if (j != observer && sees(observer, position_[j], params_.emotion.view_radius)) ++count;
     });
     if (count == 0) return std::nullopt;
     std::uint32_t pick = rng_[observer].bounded(count);
     std::optional<std::uint32_t> chosen;
     grid_.for_each_within(position_[observer], r, [&](std::uint32_t j) {
-        if (chosen || j == observer || !in_view(observer, position_[j])) return;
+        if (chosen || j == observer || !sees(observer, position_[j], params_.emotion.view_radius)) return;
         if (pick == 0) chosen = j;
         else --pick;
     });
     return chosen;
 }
 
-vec2 CrowdSystem::closest_wall_point(const Wall& w, vec2 p) const {
-    const vec2 ab = w.b - w.a;
-    const float len2 = length_sq(ab);
-    if (len2 <= 0.0f) return w.a;
-    const float t = std::clamp(((p.x - w.a.x) * ab.x + (p.y - w.a.y) * ab.y) / len2, 0.0f, 1.0f);
-    return w.a + t * ab;
-}
-
 bool CrowdSystem::visible(vec2 from, vec2 to, float clearance) const {
     for (const Wall& w : walls_)
-        if (!segment_clear(from, to, w.a, w.b, clearance)) return false;
+        if (!segment::clear_of(from, to, w.a, w.b, clearance)) return false;
     return true;
 }
 
@@ -474,7 +454,7 @@ void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
         orca::Problem problem;
         const float wall_range = radius + wall_horizon * max_speed + 0.1f;
         for (const Wall& w : walls_) {
-            const vec2 q = closest_wall_point(w, p);
+            const vec2 q = segment::closest_point(p, w.a, w.b);
             if (length_sq(q - p) < wall_range * wall_range) problem.add_wall(p, radius, q, wall_horizon, dt);
         }
         // The `keep` nearest neighbours, by distance then rank (a deterministic set).
@@ -533,7 +513,7 @@ void CrowdSystem::integrate(std::size_t begin, std::size_t end, float dt) {
         vec2 p = position_[i] + v * dt;
         // Walls are hard: whatever avoidance chose, nobody ends a step inside one.
         for (const Wall& w : walls_) {
-            const vec2 q = closest_wall_point(w, p);
+            const vec2 q = segment::closest_point(p, w.a, w.b);
             const vec2 away = p - q;
             const float d2 = length_sq(away);
             if (d2 < radius_[i] * radius_[i] && d2 > 0.0f) p = q + away * (radius_[i] / std::sqrt(d2));
@@ -564,19 +544,12 @@ void CrowdSystem::perceive(std::size_t begin, std::size_t end, double t_end) {
         // Fear sources in view: fire (seen from further than emotions are read) and calming agents.
         float drive = 0.0f;
         for (const FireSource& f : fires_) {
-            if (f.intensity <= 0.0f) continue;
-            const vec2 d = f.position - position_[i];
-            const float dist = std::sqrt(length_sq(d));
-            if (dist >= e.fire_view_distance) continue;
-            if (e.view_angle_deg < 360.0f && dist > 0.0f) {
-                const float c = (heading_[i].x * d.x + heading_[i].y * d.y) / dist;
-                if (c < std::cos(0.5f * e.view_angle_deg * pi / 180.0f)) continue;
-            }
-            if (!walls_.empty() && !visible(position_[i], f.position, 0.0f)) continue;  // behind a wall
-            drive += e.fire_fear_rate * f.intensity * (1.0f - dist / e.fire_view_distance);
+            if (f.intensity <= 0.0f || !sees(i, f.position, e.fire_view_distance)) continue;
+            const float dist = std::sqrt(length_sq(f.position - position_[i]));
+            drive += e.fire_fear_rate * f.intensity * std::max(0.0f, 1.0f - dist / e.fire_view_distance);
         }
         for (std::uint32_t c : calming_slots_)
-            if (in_view(i, position_[c])) {
+            if (sees(i, position_[c], e.view_radius)) {
                 drive -= e.calm_rate;
                 break;
             }
@@ -634,7 +607,6 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
     if (!(dt > 0.0f) || !std::isfinite(dt)) throw CrowdError("crowd step: dt must be a positive number of seconds");
     const std::size_t n = size();
     const double t_end = time_ + static_cast<double>(dt);
-    grid_points_.resize(n);
     new_velocity_.resize(n);
     witness_.resize(n);
     witness_count_.resize(n);
@@ -644,10 +616,7 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
 
     // Navigation: where everyone is (the grid), then paths and preferred velocities.
     auto t0 = std::chrono::steady_clock::now();
-    for (std::size_t i = 0; i < n; ++i)
-        grid_points_[i] = active_[i] ? position_[i] : vec2{std::numeric_limits<float>::quiet_NaN()};
-    grid_cell_ = 0.75f * params_.avoidance.neighbour_distance;
-    grid_.build(grid_points_, grid_cell_);
+    build_grid();
     calming_slots_.clear();
     for (std::size_t i = 0; i < n; ++i)
         if (kind_[i] == AgentKind::calming && active_[i]) calming_slots_.push_back(static_cast<std::uint32_t>(i));
@@ -676,7 +645,7 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
 
     // Perception at the new positions, through the step's grid: nobody moved further than
     // max_move, so querying view_radius + max_move finds everyone now within view_radius
-    // (in_view checks the exact current distance) -- no second grid build per step.
+    // (sees() checks the exact current distance) -- no second grid build per step.
     t0 = std::chrono::steady_clock::now();
     float fastest = 0.0f;
     for (std::size_t i = 0; i < n; ++i) fastest = std::max(fastest, length_sq(velocity_[i]));

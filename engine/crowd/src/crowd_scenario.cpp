@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "cave/core/rng.hpp"
+#include "segment_geometry.hpp"
 
 namespace cave {
 
@@ -288,19 +289,6 @@ CrowdScenario load_crowd_scenario_file(const std::string& path, std::optional<st
     return load_crowd_scenario(load_json_file(path), seed);
 }
 
-namespace {
-
-float cross(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
-
-// Whether the move p -> q crosses segment a-b.
-bool crosses(vec2 p, vec2 q, vec2 a, vec2 b) {
-    const float d1 = cross(b - a, p - a), d2 = cross(b - a, q - a);
-    const float d3 = cross(q - p, a - p), d4 = cross(q - p, b - p);
-    return ((d1 < 0.0f) != (d2 < 0.0f)) && ((d3 < 0.0f) != (d4 < 0.0f));
-}
-
-}  // namespace
-
 CrowdRunResult run_crowd_scenario(CrowdScenario& sc, JobSystem* jobs) {
     CrowdSystem& crowd = sc.crowd;
     CrowdRunResult r;
@@ -385,7 +373,7 @@ CrowdRunResult run_crowd_scenario(CrowdScenario& sc, JobSystem* jobs) {
         const double t = crowd.time();
         for (std::size_t d = 0; d < sc.doors.size(); ++d)
             for (std::size_t i = 0; i < n; ++i)
-                if (was_active[i] && crosses(before[i], crowd.positions()[i], sc.doors[d].a, sc.doors[d].b)) {
+                if (was_active[i] && segment::cross_each_other(before[i], crowd.positions()[i], sc.doors[d].a, sc.doors[d].b)) {
                     DoorFlow& f = r.doors[d];
                     ++f.crossings;
                     if (!f.first) f.first = t;

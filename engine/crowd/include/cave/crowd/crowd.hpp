@@ -204,11 +204,12 @@ private:
     void integrate(std::size_t begin, std::size_t end, float dt);
     void perceive(std::size_t begin, std::size_t end, double t_end);
     void appraise(std::size_t begin, std::size_t end, float dt);
-    bool in_view(std::size_t observer, vec2 target) const;
+    // Whether `observer` sees `target`: within `range`, inside its view cone, no wall between.
+    bool sees(std::size_t observer, vec2 target, float range) const;
+    void build_grid();
     bool visible(vec2 from, vec2 to, float clearance) const;
     std::optional<std::uint32_t> pick_witness(std::size_t observer);
     double next_lapse(std::size_t slot);
-    vec2 closest_wall_point(const Wall& w, vec2 p) const;
 
     CrowdParams params_;
     WaypointGraph graph_;
@@ -248,7 +249,6 @@ private:
     std::vector<float> fear_drive_;  // d(fear)/dt from fire and calming agents in view
     std::vector<std::uint32_t> calming_slots_;
     SpatialGrid grid_;
-    float grid_cell_ = 0.0f;
     float grid_margin_ = 0.0f;  // how far anyone moved since the grid was built
     StageTimes stage_ms_;
     std::uint64_t appraisals_ = 0, contagions_ = 0;
