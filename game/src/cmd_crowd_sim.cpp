@@ -44,6 +44,7 @@ int cmd_crowd_sim(const std::vector<std::string>& argv) {
     if (args.value("seed")) seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, (1ll << 62)));
     const auto threads = static_cast<unsigned>(args.integer_or("threads", 1, 0, 256));
 
+    const auto [width, height] = parse_size(args.value_or("size", "1280x720"));  // checked before a long run
     CrowdScenario scenario = load_crowd_scenario_file(*config, seed);
     JobSystem jobs(threads);
     const CrowdRunResult result = run_crowd_scenario(scenario, &jobs);
@@ -67,7 +68,6 @@ int cmd_crowd_sim(const std::vector<std::string>& argv) {
         }
     }
     if (const auto png = args.value("png")) {
-        const auto [width, height] = parse_size(args.value_or("size", "1280x720"));
         const std::uint64_t errors = render_crowd_png(scenario.crowd, *png, width, height, gpu_options(args));
         std::cout << "  picture " << *png << " (" << width << "x" << height << ")\n";
         if (errors > 0) {
