@@ -11,6 +11,8 @@ add_library(cave_game STATIC
   src/cmd_bench_pbd.cpp
   src/cmd_bench_crowd.cpp
   src/cmd_crowd_sim.cpp
+  src/cmd_depth_head.cpp
+  src/depth_picture.cpp
   src/crowd_render.cpp
   src/crowd_mesh.cpp
   src/mannequin.cpp
@@ -30,7 +32,7 @@ add_library(cave_game STATIC
   src/display_views.cpp
   src/render_options.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd)
+target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth)
 find_package(glfw3 3.3 REQUIRED)
 target_link_libraries(cave_game PRIVATE glfw)
 target_compile_definitions(cave_game PRIVATE CAVE_SOURCE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"

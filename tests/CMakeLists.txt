@@ -130,3 +130,7 @@ cave_test(test_crowd
 cave_test(test_crowd_statistics
   SOURCES engine/crowd/contagion_model_test.cpp
   DEPS cave::crowd LABELS statistics)
+
+cave_test(test_depth
+  SOURCES devices/depth/pixel_formats_test.cpp devices/depth/head_detector_test.cpp devices/depth/head_tracker_test.cpp
+  DEPS cave::depth LABELS unit)

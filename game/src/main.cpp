@@ -25,6 +25,7 @@ commands:
   wiimote-decode  Wii remote input reports (hex lines) as JSON lines
   make-sounds  synthesise the game's sounds into WAV files
   audio-check  a test tone at a position through the audio output (or into a WAV)
+  depth-head   the heads in one depth frame (head-and-shoulders detector), text or JSON
   crowd-sim    a crowd scenario headless: emotion contagion time series, t50/t90, evacuation
   bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`, `cave bench crowd`
 
@@ -49,6 +50,7 @@ constexpr Command commands[] = {
     {"make-sounds", cave::cmd_make_sounds},
     {"audio-check", cave::cmd_audio_check},
     {"crowd-sim", cave::cmd_crowd_sim},
+    {"depth-head", cave::cmd_depth_head},
     {"bench", cave::cmd_bench},
 };
 
