@@ -13,6 +13,11 @@ add_library(cave_game STATIC
   src/cmd_crowd_sim.cpp
   src/cmd_depth_head.cpp
   src/depth_picture.cpp
+  src/synthetic_person.cpp
+  src/synthetic_depth_camera.cpp
+  src/depth_sequences.cpp
+  src/depth_sequence_run.cpp
+  src/cmd_depth_sim.cpp
   src/crowd_render.cpp
   src/crowd_mesh.cpp
   src/mannequin.cpp

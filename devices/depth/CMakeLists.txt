@@ -10,4 +10,5 @@ cave_module(depth
     src/background_model.cpp
     src/head_detector.cpp
     src/head_tracker.cpp
+    src/sensor_model.cpp
   PUBLIC_DEPS cave::hal)

@@ -22,5 +22,6 @@ int cmd_audio_check(const std::vector<std::string>& args);
 int cmd_crowd_sim(const std::vector<std::string>& args);
 int cmd_bench_crowd(const std::vector<std::string>& args);
 int cmd_depth_head(const std::vector<std::string>& args);
+int cmd_depth_sim(const std::vector<std::string>& args);
 
 }  // namespace cave

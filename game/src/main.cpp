@@ -26,6 +26,7 @@ commands:
   make-sounds  synthesise the game's sounds into WAV files
   audio-check  a test tone at a position through the audio output (or into a WAV)
   depth-head   the heads in one depth frame (head-and-shoulders detector), text or JSON
+  depth-sim    the synthetic depth camera's sequences through the head tracker, errors vs the truth
   crowd-sim    a crowd scenario headless: emotion contagion time series, t50/t90, evacuation
   bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`, `cave bench crowd`
 
@@ -51,6 +52,7 @@ constexpr Command commands[] = {
     {"audio-check", cave::cmd_audio_check},
     {"crowd-sim", cave::cmd_crowd_sim},
     {"depth-head", cave::cmd_depth_head},
+    {"depth-sim", cave::cmd_depth_sim},
     {"bench", cave::cmd_bench},
 };
 

@@ -33,15 +33,24 @@ const std::array<Offset, 2> left_side{{{-0.2f, 0.0f}, {-0.2f, -0.05f}}};      //
 const std::array<Offset, 2> right_side{{{0.2f, 0.0f}, {0.2f, -0.05f}}};
 const std::array<Offset, 2> beside_neck{{{-0.13f, 0.16f}, {0.13f, 0.16f}}};   // the neck is narrow
 const std::array<Offset, 1> neck{{{0.0f, 0.15f}}};
-const std::array<Offset, 3> left_shoulder{{{-0.18f, 0.27f}, {-0.22f, 0.31f}, {-0.15f, 0.33f}}};
-const std::array<Offset, 3> right_shoulder{{{0.18f, 0.27f}, {0.22f, 0.31f}, {0.15f, 0.33f}}};
+// Shoulders -- or, seen from the side, the chest and back -- wider than any forearm.
+const std::array<Offset, 3> left_shoulder{{{-0.11f, 0.28f}, {-0.13f, 0.32f}, {-0.10f, 0.36f}}};
+const std::array<Offset, 3> right_shoulder{{{0.11f, 0.28f}, {0.13f, 0.32f}, {0.10f, 0.36f}}};
 
 // From the top edge of a head's silhouette to its centre, along gravity.
 constexpr float top_to_centre_m = 0.11f;
-// A template point is body when the reading there is this close to the point's own depth.
-constexpr float body_in_front_m = 0.30f, body_behind_m = 0.35f;
-// The head region the centre is refined over, as a sphere seen from outside.
-constexpr float refine_radius_m = 0.085f;
+// A template point is body when the reading there is this close to the point's own depth
+// (more in front: a trainee bending forward, away from a camera behind, shows the upper back
+// well in front of the head).
+constexpr float body_in_front_m = 0.45f, body_behind_m = 0.35f;
+// One person's head is the topmost head-like region within this of another: what is
+// head-like lower down is a shoulder (people's heads are farther apart than this).
+constexpr float one_person_m = 0.40f;
+// Refining the centre: the disc its depth is read over, the head's half width at most, and
+// its outline's radius (between the 16 cm breadth and 22 cm height of a head).
+constexpr float refine_disc_m = 0.06f;
+constexpr float head_half_width_limit_m = 0.14f;
+constexpr float apparent_radius_m = 0.10f;
 // Top edges: the reading above is missing or farther by more than this.
 constexpr float edge_jump_m = 0.10f;
 
@@ -110,35 +119,65 @@ float head_score(const Sampler& s, vec3 centre, vec3 down) {
     return (core + size + above + sides + 0.5f * narrow_neck + has_neck + 2.0f * shoulders) / 7.5f;
 }
 
-// Moves a head centre to the centroid of the head region around it and its median depth,
-// pushed behind the surface by a sphere's depth at the region's median radius.
-vec3 refine_centre(const Sampler& s, vec3 centre, float head_radius, std::vector<float>& scratch) {
+// Moves a head centre to the head's middle: across, the middle of the head's width over a
+// band of rows at its height; along the image's up, one head radius below the silhouette's
+// top (a sphere's outline has the same radius from any side, so this holds for a camera
+// looking down as well as for a level one); in depth, the median reading of the face or
+// back of the head pushed behind the surface as for a sphere.
+vec3 refine_centre(const Sampler& s, vec3 centre, vec3 down, float head_radius, std::vector<float>& scratch) {
     const DepthImage& img = s.image();
-    const float surface_to_centre = std::sqrt(std::max(0.0f, head_radius * head_radius - 0.5f * refine_radius_m * refine_radius_m));
-    for (int iteration = 0; iteration < 3; ++iteration) {
+    const float surface_to_centre = std::sqrt(std::max(0.0f, head_radius * head_radius - 0.5f * refine_disc_m * refine_disc_m));
+    auto is_head = [&](int u, int v, float z_centre) {
+        const float z = s.metres(u, v);
+        return z > 0.0f && z > z_centre - 0.25f && z < z_centre + 0.12f;
+    };
+    for (int iteration = 0; iteration < 4; ++iteration) {
         const vec2 c = img.project(centre);
-        const float r_px = refine_radius_m * img.intrinsics.fx / centre.z;
-        const int step = std::max(1, static_cast<int>(r_px / 10.0f));  // ~300 samples whatever the distance
-        const int u0 = static_cast<int>(std::floor(c.x - r_px)), u1 = static_cast<int>(std::ceil(c.x + r_px));
-        const int v0 = static_cast<int>(std::floor(c.y - r_px)), v1 = static_cast<int>(std::ceil(c.y + r_px));
-        double su = 0, sv = 0;
-        scratch.clear();
-        for (int v = v0; v <= v1; v += step) {
-            for (int u = u0; u <= u1; u += step) {
-                const float du = static_cast<float>(u) - c.x, dv = static_cast<float>(v) - c.y;
-                if (du * du + dv * dv > r_px * r_px) continue;
-                const float z = s.metres(u, v);
-                if (z <= 0.0f || z < centre.z - 0.25f || z > centre.z + 0.10f) continue;
-                su += u, sv += v;
-                scratch.push_back(z);
-            }
+        const float px_per_m = img.intrinsics.fx / centre.z;
+        const vec2 image_down = glm::normalize(img.project(centre + down * 0.1f) - c);
+        // Across: the run of head pixels through the centre column, row by row.
+        const int half_band = std::max(1, static_cast<int>(0.04f * px_per_m));
+        const int reach = static_cast<int>(head_half_width_limit_m * px_per_m);
+        const int cu = static_cast<int>(std::lround(c.x)), cv = static_cast<int>(std::lround(c.y));
+        double mid_sum = 0;
+        int rows = 0;
+        for (int v = cv - half_band; v <= cv + half_band; ++v) {
+            if (!is_head(cu, v, centre.z)) continue;
+            int left = cu, right = cu;
+            while (left > cu - reach && is_head(left - 1, v, centre.z)) --left;
+            while (right < cu + reach && is_head(right + 1, v, centre.z)) ++right;
+            mid_sum += 0.5 * (left + right);
+            ++rows;
         }
-        if (scratch.size() < 8) return centre;
+        if (rows == 0) return centre;
+        const float u = static_cast<float>(mid_sum / rows);
+        // Up: the silhouette's top along the image's up from the centre, gaps of a pixel allowed.
+        vec2 p{u, c.y}, top = p;
+        int misses = 0;
+        for (int k = 0; k < static_cast<int>(0.3f * px_per_m) && misses < 3; ++k) {
+            p -= image_down;
+            if (is_head(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)), centre.z)) top = p, misses = 0;
+            else ++misses;
+        }
+        const vec2 middle = top + image_down * (apparent_radius_m * px_per_m);
+        // Depth: the median reading over a disc about the middle.
+        const float disc_px = refine_disc_m * px_per_m;
+        const int step = std::max(1, static_cast<int>(disc_px / 8.0f));
+        scratch.clear();
+        for (int dv = -static_cast<int>(disc_px); dv <= static_cast<int>(disc_px); dv += step)
+            for (int du = -static_cast<int>(disc_px); du <= static_cast<int>(disc_px); du += step) {
+                if (static_cast<float>(du * du + dv * dv) > disc_px * disc_px) continue;
+                const int x = static_cast<int>(std::lround(middle.x)) + du, y = static_cast<int>(std::lround(middle.y)) + dv;
+                if (is_head(x, y, centre.z)) scratch.push_back(s.metres(x, y));
+            }
+        if (scratch.size() < 5) return centre;
         const auto mid = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
         std::nth_element(scratch.begin(), mid, scratch.end());
-        const double n = static_cast<double>(scratch.size());
-        const vec3 surface = img.unproject(static_cast<float>(su / n), static_cast<float>(sv / n), *mid);
-        centre = surface + glm::normalize(surface) * surface_to_centre;
+        const vec3 surface = img.unproject(middle.x, middle.y, *mid);
+        const vec3 next = surface + glm::normalize(surface) * surface_to_centre;
+        const bool settled = glm::length(next - centre) < 0.002f;
+        centre = next;
+        if (settled) break;
     }
     return centre;
 }
@@ -168,22 +207,24 @@ void HeadDetector::detect(const DepthImage& image, std::span<const std::uint8_t>
         }
     }
 
-    // Best first; equal scores prefer the higher candidate (a head over its shoulder).
+    // Topmost first: of the head-like regions of one person, the head is the highest (a
+    // shoulder can pass the template when the head is beside and above it).
     std::sort(candidates_.begin(), candidates_.end(), [&](const Candidate& a, const Candidate& b) {
-        if (a.score != b.score) return a.score > b.score;
-        return glm::dot(a.centre, down) < glm::dot(b.centre, down);
+        const float ha = glm::dot(a.centre, down), hb = glm::dot(b.centre, down);
+        if (ha != hb) return ha < hb;
+        return a.score > b.score;
     });
-    const float sep2 = p_.separation_m * p_.separation_m;
+    const float sep = std::max(p_.separation_m, one_person_m);
     auto near_a_head = [&](vec3 p) {
         for (const HeadDetection& h : heads) {
             const vec3 d = h.position - p;
-            if (glm::dot(d, d) < sep2) return true;
+            if (glm::dot(d, d) < sep * sep) return true;
         }
         return false;
     };
     for (const Candidate& c : candidates_) {
         if (near_a_head(c.centre)) continue;
-        const vec3 refined = refine_centre(s, c.centre, p_.head_radius_m, scratch_);
+        const vec3 refined = refine_centre(s, c.centre, down, p_.head_radius_m, scratch_);
         if (near_a_head(refined)) continue;
         const float score = head_score(s, refined, down);
         heads.push_back({image.project(refined), refined, score >= 0.0f ? score : 0.9f * c.score});

@@ -14,7 +14,8 @@ OffscreenTarget::OffscreenTarget(GpuContext& gpu, Renderer& renderer, std::uint3
     for (auto& slot : slots_) {
         slot.color = GpuImage(gpu, width, height, renderer.color_format(),
                               VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
-        slot.depth = GpuImage(gpu, width, height, Renderer::depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+        slot.depth = GpuImage(gpu, width, height, Renderer::depth_format,
+                              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
         slot.readback = GpuBuffer(gpu, VkDeviceSize{width} * height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
         slot.cmd = allocate_command_buffer(gpu, pool_.get());
         slot.fence = make_fence(gpu, true);
@@ -29,6 +30,15 @@ OffscreenTarget::~OffscreenTarget() {
         const VkFence fence = slot.fence.get();
         if (fence) vkWaitForFences(gpu_.device(), 1, &fence, VK_TRUE, 60'000'000'000ull);
     }
+}
+
+void OffscreenTarget::set_depth_sink(DepthSink sink) {
+    static_assert(Renderer::depth_format == VK_FORMAT_D32_SFLOAT, "depth readback copies 32-bit floats");
+    finish();
+    depth_sink_ = std::move(sink);
+    if (!depth_sink_) return;
+    for (auto& slot : slots_)
+        if (!slot.depth_readback.get()) slot.depth_readback = GpuBuffer(gpu_, VkDeviceSize{width_} * height_ * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
 }
 
 void OffscreenTarget::complete(std::uint32_t slot_index) {
@@ -46,6 +56,11 @@ void OffscreenTarget::complete(std::uint32_t slot_index) {
         scratch_.pixels.resize(std::size_t{width_} * height_ * 4);
         std::memcpy(scratch_.pixels.data(), slot.readback.mapped(), scratch_.pixels.size());
         sink_(slot.frame, scratch_);
+    }
+    if (depth_sink_ && slot.depth_readback.get()) {
+        depth_scratch_.resize(std::size_t{width_} * height_);
+        std::memcpy(depth_scratch_.data(), slot.depth_readback.mapped(), depth_scratch_.size() * sizeof(float));
+        depth_sink_(slot.frame, depth_scratch_);
     }
 }
 
@@ -80,6 +95,15 @@ std::uint64_t OffscreenTarget::submit_recorded(RecordFn record) {
     copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     copy.imageExtent = {width_, height_, 1};
     vkCmdCopyImageToBuffer(slot.cmd, slot.color.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, slot.readback.get(), 1, &copy);
+    if (depth_sink_) {
+        transition_image(slot.cmd, slot.depth.get(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                         VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+        VkBufferImageCopy depth_copy{};
+        depth_copy.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+        depth_copy.imageExtent = {width_, height_, 1};
+        vkCmdCopyImageToBuffer(slot.cmd, slot.depth.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, slot.depth_readback.get(), 1, &depth_copy);
+    }
     VkMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
     to_host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
     to_host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;

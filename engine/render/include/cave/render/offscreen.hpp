@@ -24,6 +24,11 @@ public:
     OffscreenTarget& operator=(const OffscreenTarget&) = delete;
 
     void set_sink(ImageSink sink) { sink_ = std::move(sink); }
+    // Also read back the depth buffer: window-space depth (0 near .. 1 far, 1 where nothing
+    // was drawn), row-major from the top-left, per frame in frame order. The synthetic
+    // depth camera turns it into a sensor's millimetres. Set before submitting.
+    using DepthSink = std::function<void(std::uint64_t frame, std::span<const float> depth)>;
+    void set_depth_sink(DepthSink sink);
 
     // Records and submits one frame; returns its frame number. May first deliver the image
     // of the frame that last used this slot.
@@ -48,6 +53,7 @@ private:
         GpuImage color;
         GpuImage depth;
         GpuBuffer readback;
+        GpuBuffer depth_readback;  // only with a depth sink
         VkCommandBuffer cmd = VK_NULL_HANDLE;
         UniqueFence fence;
         bool pending = false;
@@ -63,6 +69,8 @@ private:
     std::uint64_t next_frame_ = 0;
     ImageSink sink_;
     ImageRgba8 scratch_;
+    DepthSink depth_sink_;
+    std::vector<float> depth_scratch_;
     FrameStats last_stats_;
 };
 

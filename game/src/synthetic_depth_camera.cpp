@@ -1,0 +1,119 @@
+#include "synthetic_depth_camera.hpp"
+
+#include "cave/render/draw_list.hpp"
+#include "cave/scene/components.hpp"
+#include "cave/scene/primitives.hpp"
+#include "cave/scene/transform.hpp"
+
+namespace cave {
+
+mat4 projection_from_intrinsics(const DepthIntrinsics& k, std::uint32_t width, std::uint32_t height, float near_m, float far_m) {
+    const float w = static_cast<float>(width), h = static_cast<float>(height);
+    mat4 p(0.0f);
+    p[0][0] = 2.0f * k.fx / w;
+    p[1][1] = 2.0f * k.fy / h;
+    // Pixel u's centre is at u + 0.5 in framebuffer coordinates.
+    p[2][0] = 1.0f - 2.0f * (k.cx + 0.5f) / w;
+    p[2][1] = 2.0f * (k.cy + 0.5f) / h - 1.0f;
+    p[2][2] = far_m / (near_m - far_m);
+    p[2][3] = -1.0f;
+    p[3][2] = -(far_m * near_m) / (far_m - near_m);
+    return p;
+}
+
+mat4 view_from_camera_pose(const CameraPose& pose) {
+    // Eye space: x right, y up (= -down), z backwards (= -forward).
+    const mat4 world_from_eye(vec4(pose.rotation[0], 0.0f), vec4(-pose.rotation[1], 0.0f), vec4(-pose.rotation[2], 0.0f), vec4(pose.position, 1.0f));
+    return glm::inverse(world_from_eye);
+}
+
+namespace {
+
+MeshHandle add_mesh(AssetStore& assets, MeshPrimitive p) {
+    Mesh m;
+    m.primitives.push_back(std::move(p));
+    compute_bounds(m);
+    return assets.add(std::move(m));
+}
+
+void add_box(World& world, MeshHandle cube, MaterialHandle material, vec3 centre, vec3 size) {
+    const Entity e = world.create();
+    world.add<Transform>(e, centre, quat(1, 0, 0, 0), size);
+    world.add<MeshRenderer>(e, MeshRenderer{cube, material, true});
+}
+
+}  // namespace
+
+SyntheticDepthCamera::SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, DepthIntrinsics intrinsics, std::uint32_t width,
+                                           std::uint32_t height, DepthSensorModel model, std::uint64_t seed)
+    : pose_(pose), intrinsics_(intrinsics), width_(width), height_(height), model_(model), rng_(Pcg32::from_seed(seed)),
+      true_z_(static_cast<std::size_t>(width) * height, 0.0f) {
+    box_ = add_mesh(assets_, make_cube(1.0f));
+    ball_ = add_mesh(assets_, make_sphere(0.5f, 24, 16));
+    Material grey;
+    grey.base_color_factor = {0.7f, 0.7f, 0.7f, 1.0f};
+    const MaterialHandle material = assets_.add(grey);
+
+    // The Kassel CAVE: 2.5 m cube, floor, centre and side walls; beyond its open side the
+    // room's floor and back wall.
+    add_box(world_, box_, material, {0.0f, -0.05f, 0.0f}, {2.5f, 0.1f, 2.5f});
+    add_box(world_, box_, material, {0.0f, 1.25f, -1.30f}, {2.6f, 2.5f, 0.1f});
+    add_box(world_, box_, material, {-1.30f, 1.25f, 0.0f}, {0.1f, 2.5f, 2.6f});
+    add_box(world_, box_, material, {1.30f, 1.25f, 0.0f}, {0.1f, 2.5f, 2.6f});
+    add_box(world_, box_, material, {0.0f, -0.06f, 3.0f}, {8.0f, 0.1f, 3.5f});
+    add_box(world_, box_, material, {0.0f, 1.5f, 4.8f}, {8.0f, 3.0f, 0.1f});
+
+    for (std::size_t i = 0; i < max_people * body_part_count(); ++i) {
+        const Entity e = world_.create();
+        world_.add<Transform>(e);
+        world_.add<MeshRenderer>(e, MeshRenderer{box_, material, false});
+        parts_.push_back(e);
+    }
+    const Entity sun = world_.create();
+    world_.add<Transform>(sun, vec3(0), quat(glm::radians(vec3(-55, 25, 0))));
+    world_.add<Light>(sun, Light{Light::Type::directional, vec3(1), 1.0f});
+
+    RendererOptions options;
+    options.lighting = RendererOptions::Lighting::per_vertex;  // only the depth matters
+    renderer_ = std::make_unique<Renderer>(gpu, assets_, VK_FORMAT_R8G8B8A8_UNORM, 1, options);
+    target_ = std::make_unique<OffscreenTarget>(gpu, *renderer_, width, height);
+    target_->set_depth_sink([this](std::uint64_t, std::span<const float> depth) {
+        // Window depth -> z-depth: z = n f / (f - d (f - n)); the far plane means nothing drawn.
+        for (std::size_t i = 0; i < depth.size(); ++i) {
+            const float d = depth[i];
+            true_z_[i] = d >= 1.0f ? 0.0f : near_ * far_ / (far_ - d * (far_ - near_));
+        }
+    });
+    view_.name = "depth camera";
+    view_.eye_position = pose.position;
+    view_.view = view_from_camera_pose(pose);
+    view_.projection = projection_from_intrinsics(intrinsics, width, height, near_, far_);
+    view_.viewport = {0, 0, width, height};
+}
+
+SyntheticDepthCamera::~SyntheticDepthCamera() = default;
+
+void SyntheticDepthCamera::capture(std::span<const PersonPose> people, float dark, std::span<std::uint16_t> out_mm) {
+    const std::size_t per = body_part_count();
+    for (std::size_t p = 0; p < max_people; ++p) {
+        std::vector<BodyPart> parts;
+        if (p < people.size()) parts = body_parts(people[p]);
+        for (std::size_t k = 0; k < per; ++k) {
+            const Entity e = parts_[p * per + k];
+            MeshRenderer& r = world_.get<MeshRenderer>(e);
+            r.visible = k < parts.size();
+            if (!r.visible) continue;
+            r.mesh = parts[k].shape == BodyShape::box ? box_ : ball_;
+            world_.get<Transform>(e).set_local(parts[k].centre, parts[k].rotation, parts[k].size);
+        }
+    }
+    update_world_transforms(world_);
+    DrawList draws;
+    build_draw_list(world_, assets_, draws);
+    target_->render(draws, std::span<const RenderView>(&view_, 1));
+    DepthSensorModel model = model_;
+    model.dark = dark;
+    apply_sensor_model(true_z_, width_, height_, intrinsics_, model, rng_, out_mm);
+}
+
+}  // namespace cave
