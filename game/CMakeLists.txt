@@ -18,6 +18,9 @@ add_library(cave_game STATIC
   src/depth_sequences.cpp
   src/depth_sequence_run.cpp
   src/cmd_depth_sim.cpp
+  src/depth_calibration.cpp
+  src/cmd_calibrate_depth.cpp
+  src/cmd_bench_depth.cpp
   src/crowd_render.cpp
   src/crowd_mesh.cpp
   src/mannequin.cpp

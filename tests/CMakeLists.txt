@@ -67,6 +67,7 @@ cave_test(test_render_window
 
 cave_test(test_game
   SOURCES game/demo_session_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
+          game/synthetic_depth_test.cpp
   DEPS cave_game LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>")
 add_dependencies(test_game cave)
@@ -133,4 +134,5 @@ cave_test(test_crowd_statistics
 
 cave_test(test_depth
   SOURCES devices/depth/pixel_formats_test.cpp devices/depth/head_detector_test.cpp devices/depth/head_tracker_test.cpp
+          devices/depth/correction_table_test.cpp
   DEPS cave::depth LABELS unit)

@@ -11,4 +11,7 @@ cave_module(depth
     src/head_detector.cpp
     src/head_tracker.cpp
     src/sensor_model.cpp
+    src/checkerboard.cpp
+    src/correction_table.cpp
+    src/calibration_sweep.cpp
   PUBLIC_DEPS cave::hal)

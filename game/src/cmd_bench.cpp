@@ -23,7 +23,8 @@ namespace cave {
 
 namespace {
 
-constexpr const char* bench_usage = R"(usage: cave bench render [options]   (and: cave bench record --help, cave bench pbd --help, cave bench crowd --help)
+constexpr const char* bench_usage = R"(usage: cave bench render [options]   (and: cave bench record --help, cave bench pbd --help, cave bench crowd --help,
+                                      cave bench depth --help)
 
 Measures the renderer on the Vulkan device (Mesa lavapipe without a GPU) for four cases:
 one 1024x768 view of a ~100k-triangle scene; three 768x768 views (CAVE mono, 3072x768);
@@ -169,7 +170,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (argv[0] == "record") return cmd_bench_record(std::vector<std::string>(argv.begin() + 1, argv.end()));
     if (argv[0] == "pbd") return cmd_bench_pbd(std::vector<std::string>(argv.begin() + 1, argv.end()));
     if (argv[0] == "crowd") return cmd_bench_crowd(std::vector<std::string>(argv.begin() + 1, argv.end()));
-    if (argv[0] != "render") throw cli::UsageError("unknown benchmark '" + argv[0] + "' (available: render, record, pbd, crowd)");
+    if (argv[0] == "depth") return cmd_bench_depth(std::vector<std::string>(argv.begin() + 1, argv.end()));
+    if (argv[0] != "render") throw cli::UsageError("unknown benchmark '" + argv[0] + "' (available: render, record, pbd, crowd, depth)");
     const cli::Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), {{"frames", "runs", "case", "gpu", "lighting"}, {"help", "json", "validation"}, 0});
     if (args.flag("help")) {
         std::cout << bench_usage;

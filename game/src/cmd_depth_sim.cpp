@@ -27,6 +27,7 @@ sequences: walking, bending, arm_raise, leaving, two_people, dark (default: all)
 options:
   --sequence LIST  which sequences
   --seed N         the sensor's noise (default 1)
+  --correction T   the camera's depth correction table (cave calibrate-depth --out T)
   --no-error       no systematic depth error (what a perfect correction table would give)
   --no-noise       no noise, no quantisation
   --pictures DIR   every 15th frame as a PNG with the heads found ringed
@@ -41,7 +42,7 @@ options:
 }  // namespace
 
 int cmd_depth_sim(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"sequence", "seed", "pictures", "gpu"}, {"help", "json", "no-error", "no-noise", "validation"}, 0});
+    const cli::Args args(argv, {{"sequence", "seed", "pictures", "gpu", "correction"}, {"help", "json", "no-error", "no-noise", "validation"}, 0});
     if (args.flag("help")) {
         std::cout << depth_sim_usage;
         return 0;
@@ -69,6 +70,16 @@ int cmd_depth_sim(const std::vector<std::string>& argv) {
     if (args.flag("no-error")) options.sensor.systematic_scale = 0.0f;
     if (args.flag("no-noise")) options.sensor.noise_scale = 0.0f, options.sensor.quantise = false;
     if (auto dir = args.value("pictures")) options.pictures = *dir;
+    DepthCorrectionTable table;
+    if (auto t = args.value("correction")) {
+        try {
+            table = DepthCorrectionTable::load(*t);
+        } catch (const std::runtime_error& e) {
+            std::cerr << "cave depth-sim: " << e.what() << "\n";
+            return 1;
+        }
+        options.correction = &table;
+    }
 
     GpuContext gpu(gpu_options(args));
     Json out = {{"sequences", Json::array()}};

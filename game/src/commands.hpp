@@ -23,5 +23,7 @@ int cmd_crowd_sim(const std::vector<std::string>& args);
 int cmd_bench_crowd(const std::vector<std::string>& args);
 int cmd_depth_head(const std::vector<std::string>& args);
 int cmd_depth_sim(const std::vector<std::string>& args);
+int cmd_calibrate_depth(const std::vector<std::string>& args);
+int cmd_bench_depth(const std::vector<std::string>& args);
 
 }  // namespace cave

@@ -19,6 +19,7 @@ DepthSequenceReport run_depth_sequence(GpuContext& gpu, const std::string& name,
     const std::uint32_t w = 640, h = 480;
     SyntheticDepthCamera camera(gpu, o.tracker.pose, o.intrinsics, w, h, o.sensor, o.seed);
     HeadTracker tracker(o.tracker);
+    tracker.set_correction(o.correction);
     std::vector<std::uint16_t> mm(static_cast<std::size_t>(w) * h);
     for (int i = 0; i < 5; ++i) {
         camera.capture_empty(mm);

@@ -18,6 +18,7 @@ struct DepthSequenceOptions {
     DepthSensorModel sensor;
     HeadTrackerParams tracker;           // its pose is also the camera's (the paper's mount by default)
     DepthIntrinsics intrinsics{525.0f, 525.0f, 319.5f, 239.5f};
+    const DepthCorrectionTable* correction = nullptr;  // the camera's depth correction, if calibrated
     std::optional<std::filesystem::path> pictures;  // a PNG of every `picture_every`-th frame, heads ringed
     int picture_every = 15;
 };

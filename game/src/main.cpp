@@ -27,8 +27,10 @@ commands:
   audio-check  a test tone at a position through the audio output (or into a WAV)
   depth-head   the heads in one depth frame (head-and-shoulders detector), text or JSON
   depth-sim    the synthetic depth camera's sequences through the head tracker, errors vs the truth
+  calibrate-depth  the depth camera's correction table from a tracked checkerboard (simulated or recorded)
   crowd-sim    a crowd scenario headless: emotion contagion time series, t50/t90, evacuation
-  bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`, `cave bench crowd`
+  bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`, `cave bench crowd`,
+               `cave bench depth`
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
 Set CAVE_LOG=debug|info|warn|error|off for more or less logging.
@@ -53,6 +55,7 @@ constexpr Command commands[] = {
     {"crowd-sim", cave::cmd_crowd_sim},
     {"depth-head", cave::cmd_depth_head},
     {"depth-sim", cave::cmd_depth_sim},
+    {"calibrate-depth", cave::cmd_calibrate_depth},
     {"bench", cave::cmd_bench},
 };
 

@@ -63,7 +63,7 @@ SyntheticDepthCamera::SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, Dep
     add_box(world_, box_, material, {0.0f, -0.06f, 3.0f}, {8.0f, 0.1f, 3.5f});
     add_box(world_, box_, material, {0.0f, 1.5f, 4.8f}, {8.0f, 3.0f, 0.1f});
 
-    for (std::size_t i = 0; i < max_people * body_part_count(); ++i) {
+    for (std::size_t i = 0; i < max_people * body_part_count() + max_props; ++i) {
         const Entity e = world_.create();
         world_.add<Transform>(e);
         world_.add<MeshRenderer>(e, MeshRenderer{box_, material, false});
@@ -94,7 +94,19 @@ SyntheticDepthCamera::SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, Dep
 SyntheticDepthCamera::~SyntheticDepthCamera() = default;
 
 void SyntheticDepthCamera::capture(std::span<const PersonPose> people, float dark, std::span<std::uint16_t> out_mm) {
+    capture(people, {}, dark, out_mm);
+}
+
+void SyntheticDepthCamera::capture(std::span<const PersonPose> people, std::span<const BodyPart> props, float dark, std::span<std::uint16_t> out_mm) {
     const std::size_t per = body_part_count();
+    for (std::size_t k = 0; k < max_props; ++k) {
+        const Entity e = parts_[max_people * per + k];
+        MeshRenderer& r = world_.get<MeshRenderer>(e);
+        r.visible = k < props.size();
+        if (!r.visible) continue;
+        r.mesh = props[k].shape == BodyShape::box ? box_ : ball_;
+        world_.get<Transform>(e).set_local(props[k].centre, props[k].rotation, props[k].size);
+    }
     for (std::size_t p = 0; p < max_people; ++p) {
         std::vector<BodyPart> parts;
         if (p < people.size()) parts = body_parts(people[p]);

@@ -41,6 +41,9 @@ public:
     // One frame of `people` (up to max_people), `dark` 0..1 as in DepthSensorModel:
     // the sensor's millimetres into `out_mm` (width * height).
     void capture(std::span<const PersonPose> people, float dark, std::span<std::uint16_t> out_mm);
+    // The same with props (up to max_props boxes and ellipsoids: a calibration board).
+    void capture(std::span<const PersonPose> people, std::span<const BodyPart> props, float dark, std::span<std::uint16_t> out_mm);
+    static constexpr std::size_t max_props = 4;
     // The true z-depth of the last capture, metres (0 where nothing was drawn).
     std::span<const float> true_depth() const { return true_z_; }
 

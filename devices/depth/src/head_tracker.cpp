@@ -23,10 +23,17 @@ HeadTracker::HeadTracker(HeadTrackerParams params)
     last_.position = p_.default_head;
 }
 
+DepthImage HeadTracker::corrected(const DepthImage& frame) {
+    if (!correction_ || correction_->layout().width != frame.width || correction_->layout().height != frame.height) return frame;
+    corrected_.assign(frame.mm.begin(), frame.mm.end());
+    correction_->apply(corrected_);
+    return DepthImage{corrected_, frame.width, frame.height, frame.intrinsics};
+}
+
 void HeadTracker::learn_background(const DepthImage& empty_scene) {
-    if (background_.width() != empty_scene.width || background_.height() != empty_scene.height)
-        background_ = BackgroundModel(empty_scene.width, empty_scene.height);
-    background_.learn(empty_scene.mm);
+    const DepthImage scene = corrected(empty_scene);
+    if (background_.width() != scene.width || background_.height() != scene.height) background_ = BackgroundModel(scene.width, scene.height);
+    background_.learn(scene.mm);
 }
 
 vec3 HeadTracker::filter(vec3 p, double t) {
@@ -35,7 +42,8 @@ vec3 HeadTracker::filter(vec3 p, double t) {
     return out;
 }
 
-HeadEstimate HeadTracker::update(const DepthImage& frame, double t) {
+HeadEstimate HeadTracker::update(const DepthImage& raw, double t) {
+    const DepthImage frame = corrected(raw);
     std::span<const std::uint8_t> mask;
     if (!background_.empty() && background_.width() == frame.width && background_.height() == frame.height) {
         mask_.resize(frame.mm.size());

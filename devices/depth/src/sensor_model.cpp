@@ -14,9 +14,21 @@ float systematic_error_mm(float u, float v, float z_m, const DepthIntrinsics& k,
     return m.systematic_scale * at_2m * (z_m * 0.5f) * (z_m * 0.5f);
 }
 
+std::uint16_t sensor_reading_mm(float u, float v, float z, const DepthIntrinsics& k, const DepthSensorModel& model, Pcg32& rng) {
+    if (!(z >= model.min_range_m) || z > model.max_range_m) return 0;
+    float measured = z + 0.001f * systematic_error_mm(u, v, z, k, model);
+    if (model.noise_scale > 0.0f) measured += static_cast<float>(rng.normal()) * model.noise_scale * 0.0012f * z * z;
+    if (model.quantise && measured > 0.0f) {
+        const float fb = model.focal_px * model.baseline_m;
+        const float disparity = std::round(fb / measured * model.subpixel) / model.subpixel;
+        measured = disparity > 0.0f ? fb / disparity : 0.0f;
+    }
+    const float mm = std::round(measured * 1000.0f);
+    return mm >= 1.0f && mm <= 65535.0f ? static_cast<std::uint16_t>(mm) : 0;
+}
+
 void apply_sensor_model(std::span<const float> true_z_m, std::uint32_t width, std::uint32_t height, const DepthIntrinsics& k,
                         const DepthSensorModel& model, Pcg32& rng, std::span<std::uint16_t> out_mm) {
-    const float fb = model.focal_px * model.baseline_m;
     auto z_at = [&](std::uint32_t u, std::uint32_t v) { return true_z_m[static_cast<std::size_t>(v) * width + u]; };
     for (std::uint32_t v = 0; v < height; ++v) {
         for (std::uint32_t u = 0; u < width; ++u) {
@@ -32,14 +44,7 @@ void apply_sensor_model(std::span<const float> true_z_m, std::uint32_t width, st
                 const bool edge = (u + 1 < width && z_at(u + 1, v) - z > limit) || (u > 0 && z_at(u - 1, v) - z > limit);
                 if (edge && rng.uniform_float() < model.edge_dropout) continue;
             }
-            float measured = z + 0.001f * systematic_error_mm(static_cast<float>(u), static_cast<float>(v), z, k, model);
-            if (model.noise_scale > 0.0f) measured += static_cast<float>(rng.normal()) * model.noise_scale * 0.0012f * z * z;
-            if (model.quantise && measured > 0.0f) {
-                const float disparity = std::round(fb / measured * model.subpixel) / model.subpixel;
-                measured = disparity > 0.0f ? fb / disparity : 0.0f;
-            }
-            const float mm = std::round(measured * 1000.0f);
-            out_mm[i] = mm >= 1.0f && mm <= 65535.0f ? static_cast<std::uint16_t>(mm) : 0;
+            out_mm[i] = sensor_reading_mm(static_cast<float>(u), static_cast<float>(v), z, k, model, rng);
         }
     }
     if (model.dark > 0.0f) {

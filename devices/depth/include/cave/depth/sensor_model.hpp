@@ -31,6 +31,10 @@ struct DepthSensorModel {
 // The systematic error (measured minus true, mm) at pixel (u, v) for a true z-depth.
 float systematic_error_mm(float u, float v, float z_m, const DepthIntrinsics& k, const DepthSensorModel& m = {});
 
+// One pixel's reading (no edge or dark-scene losses, which need the image): the
+// systematic error, noise and quantisation of the model; 0 for no reading.
+std::uint16_t sensor_reading_mm(float u, float v, float true_z_m, const DepthIntrinsics& k, const DepthSensorModel& model, Pcg32& rng);
+
 // True z-depth in metres (width * height, 0 or negative where nothing is seen) -> the
 // sensor's millimetres (0 = no reading).
 void apply_sensor_model(std::span<const float> true_z_m, std::uint32_t width, std::uint32_t height, const DepthIntrinsics& k,

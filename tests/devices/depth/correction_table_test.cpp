@@ -1,0 +1,165 @@
+// The depth correction table (Avetisyan et al. eqs. 1-8): the corner equations by hand, the
+// table's storage and interpolation, and a simulated calibration sweep whose held-out
+// boards lose their Table-1-sized error.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "cave/depth/calibration_sweep.hpp"
+#include "cave/depth/correction_table.hpp"
+#include "test_paths.hpp"
+
+using namespace cave;
+
+namespace {
+
+const DepthIntrinsics kinect{525.0f, 525.0f, 319.5f, 239.5f};
+
+struct HeldOut {
+    double raw_mae_mm = 0, corrected_mae_mm = 0;
+    std::size_t corners = 0;
+};
+
+// Held-out boards read by `model`: the mean |measured - true| before and after the table.
+HeldOut held_out(const DepthCorrectionTable& table, const DepthSensorModel& model, std::uint64_t seed, const CameraPose& camera,
+                 const Checkerboard& board, const SweepVolume& volume) {
+    const auto extrinsics = tracker_to_camera(camera);
+    Pcg32 rng = Pcg32::from_seed(seed);
+    HeldOut h;
+    for (const TrackedBoardPose& pose : sweep_board_poses(200, seed, board, camera, kinect, 640, 480, volume)) {
+        for (const DepthObservation& o : simulate_corner_observations(board, pose, extrinsics, kinect, 640, 480, model, rng)) {
+            const float rx = (o.pixel.x - kinect.cx) / kinect.fx, ry = (o.pixel.y - kinect.cy) / kinect.fy;
+            const double true_mm = 1000.0 * double{o.true_distance_m} / std::sqrt(double{rx * rx + ry * ry + 1.0f});
+            h.raw_mae_mm += std::abs(double{o.measured_mm} - true_mm);
+            h.corrected_mae_mm += std::abs(double{o.measured_mm + table.correction_mm(o.pixel.x, o.pixel.y, o.measured_mm)} - true_mm);
+            ++h.corners;
+        }
+    }
+    h.raw_mae_mm /= static_cast<double>(h.corners);
+    h.corrected_mae_mm /= static_cast<double>(h.corners);
+    return h;
+}
+
+}  // namespace
+
+TEST(Checkerboard, CornersFollowEquationsOneToFive) {
+    // A 4 x 3 board of 0.1 m squares, turned 90 degrees about the tracker's y axis, centre
+    // at (1, 2, 3). R turns it back square to z (eq. 1); corners go from the top-left, row
+    // by row, x to the right and y up in the board (eqs. 2-4); R^-1 brings them back (eq. 5).
+    const Checkerboard board{4, 3, 0.1f};
+    const mat3 board_to_tracker = mat3(glm::mat4_cast(glm::angleAxis(1.5707963f, vec3{0, 1, 0})));
+    const TrackedBoardPose pose{{1, 2, 3}, glm::transpose(board_to_tracker)};
+    const std::vector<vec3> corners = checkerboard_corners(board, pose);
+    ASSERT_EQ(corners.size(), 12u);
+    // The board's x axis is the tracker's -z after the turn, its y axis the tracker's y.
+    // Corner 0: x offset (0 - 2) * 0.1 = -0.2, y offset (1 - 0) * 0.1 = +0.1.
+    EXPECT_NEAR(glm::distance(corners[0], vec3(1, 2.1f, 3.2f)), 0.0f, 1e-5f);
+    // Corner 5 (row 1, column 1): x offset -0.1, y offset 0.
+    EXPECT_NEAR(glm::distance(corners[5], vec3(1, 2.0f, 3.1f)), 0.0f, 1e-5f);
+    // Corner 11 (row 2, column 3): x offset +0.1, y offset -0.1.
+    EXPECT_NEAR(glm::distance(corners[11], vec3(1, 1.9f, 2.9f)), 0.0f, 1e-5f);
+    // Neighbours are alpha apart.
+    EXPECT_NEAR(glm::distance(corners[0], corners[1]), 0.1f, 1e-5f);
+    EXPECT_NEAR(glm::distance(corners[0], corners[4]), 0.1f, 1e-5f);
+
+    // Eqs. 6-7 and 9-10.
+    const TrackerToCamera extrinsics{mat3(1.0f), vec3{0, 0, 1}};
+    const std::vector<vec3> in_camera = corners_in_camera(corners, extrinsics);
+    EXPECT_NEAR(glm::distance(in_camera[5], vec3(1, 2, 4.1f)), 0.0f, 1e-5f);
+    EXPECT_NEAR(corner_distance({3, 4, 12}), 13.0f, 1e-6f);
+    EXPECT_EQ(ir_to_depth_pixel({100, 200}), vec2(105, 204));
+}
+
+TEST(DepthCorrectionTable, LearnsAConstantOffsetAndInterpolatesBetweenCells) {
+    DepthCorrectionTable table(CorrectionTableLayout{}, kinect);
+    // The sensor reads 30 mm long everywhere; observations at a few depths and pixels only.
+    for (float u = 8; u < 640; u += 32)
+        for (float v = 8; v < 480; v += 32)
+            for (float z : {1.0f, 2.0f, 3.0f}) {
+                const float rx = (u - kinect.cx) / kinect.fx, ry = (v - kinect.cy) / kinect.fy;
+                table.add(DepthObservation{{u, v}, 1000.0f * z + 30.0f, z * std::sqrt(rx * rx + ry * ry + 1.0f)});
+            }
+    table.finish();
+    EXPECT_GT(table.coverage().observed, 0u);
+    EXPECT_LT(table.coverage().fraction(), 0.2);
+    for (float u : {0.0f, 101.0f, 333.0f, 639.0f})
+        for (float v : {0.0f, 77.0f, 479.0f})
+            for (float d : {900.0f, 1530.0f, 2500.0f, 4500.0f}) EXPECT_NEAR(table.correction_mm(u, v, d), -30.0f, 0.5f) << u << " " << v << " " << d;
+    std::vector<std::uint16_t> frame(640 * 480, 2030);
+    frame[0] = 0, frame[1] = 300, frame[2] = 7000;  // no reading, and outside the table's range: untouched
+    table.apply(frame);
+    EXPECT_EQ(frame[0], 0);
+    EXPECT_EQ(frame[1], 300);
+    EXPECT_EQ(frame[2], 7000);
+    EXPECT_EQ(frame[640 * 240 + 320], 2000);
+}
+
+TEST(DepthCorrectionTable, SavesAndLoadsAndRefusesDamagedFiles) {
+    DepthCorrectionTable table(CorrectionTableLayout{}, kinect);
+    table.add(DepthObservation{{320, 240}, 2050.0f, 2.0f});
+    table.finish();
+    const auto dir = test::output_dir("depth_correction_table_io");
+    table.save(dir / "t.dlt");
+    const DepthCorrectionTable loaded = DepthCorrectionTable::load(dir / "t.dlt");
+    EXPECT_EQ(loaded.coverage().observations, 1u);
+    EXPECT_FLOAT_EQ(loaded.correction_mm(100, 100, 2000), table.correction_mm(100, 100, 2000));
+
+    const auto error_of = [&](const std::string& bytes) -> std::string {
+        {
+            std::ofstream f(dir / "bad.dlt", std::ios::binary);
+            f << bytes;
+        }
+        try {
+            DepthCorrectionTable::load(dir / "bad.dlt");
+        } catch (const std::runtime_error& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_NE(error_of("hello").find("not a depth correction table"), std::string::npos);
+    std::string good;
+    {
+        std::ifstream f(dir / "t.dlt", std::ios::binary);
+        good.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    }
+    EXPECT_NE(error_of(good.substr(0, 20)).find("truncated header"), std::string::npos);
+    EXPECT_NE(error_of(good.substr(0, good.size() - 4)).find("truncated"), std::string::npos);
+    EXPECT_NE(error_of(good + "x").find("trailing bytes"), std::string::npos);
+    std::string zero_fx = good;
+    std::memset(zero_fx.data() + 8 + 24, 0, 4);
+    EXPECT_NE(error_of(zero_fx).find("impossible layout"), std::string::npos);
+    EXPECT_NE(error_of("").find("bad.dlt"), std::string::npos);
+}
+
+TEST(DepthCorrectionTable, ASimulatedSweepRemovesTheTableOneError) {
+    // The paper's mount looking into the CAVE; a person sweeps a 9 x 7 board (8 cm squares)
+    // through 1.0-3.2 m, the trainee's range, in 1500 poses (~50 s at 30 Hz).
+    const CameraPose camera = paper_kinect_mount();
+    const Checkerboard board{9, 7, 0.08f};
+    SweepVolume volume;
+    volume.near_m = 1.0f, volume.far_m = 3.2f;
+    const DepthSensorModel sensor;  // Table-1-shaped error, noise, quantisation
+    DepthCorrectionTable table(CorrectionTableLayout{}, kinect);
+    const auto extrinsics = tracker_to_camera(camera);
+    Pcg32 rng = Pcg32::from_seed(7);
+    for (const TrackedBoardPose& pose : sweep_board_poses(1500, 11, board, camera, kinect, 640, 480, volume))
+        table.add(simulate_corner_observations(board, pose, extrinsics, kinect, 640, 480, sensor, rng));
+    table.finish();
+
+    // Held out, read without noise or quantisation: how well the table knows the error.
+    DepthSensorModel systematic_only;
+    systematic_only.noise_scale = 0.0f, systematic_only.quantise = false;
+    const HeldOut clean = held_out(table, systematic_only, 99, camera, board, volume);
+    // Held out with the sensor's noise: what a user gets (noise and quantisation stay).
+    const HeldOut noisy = held_out(table, sensor, 98, camera, board, volume);
+    std::printf("held-out corners %zu: systematic error %.1f -> %.1f mm; with noise %.1f -> %.1f mm; coverage %.1f %% of %u cells\n", clean.corners,
+                clean.raw_mae_mm, clean.corrected_mae_mm, noisy.raw_mae_mm, noisy.corrected_mae_mm, 100.0 * table.coverage().fraction(),
+                table.coverage().cells);
+    EXPECT_GT(clean.raw_mae_mm, 60.0);  // paper-like: Table 1 runs -9..183 mm at 2 m
+    EXPECT_LE(clean.corrected_mae_mm, 5.0);
+    EXPECT_LT(noisy.corrected_mae_mm, noisy.raw_mae_mm / 5.0);
+}
