@@ -136,3 +136,9 @@ cave_test(test_depth
   SOURCES devices/depth/pixel_formats_test.cpp devices/depth/head_detector_test.cpp devices/depth/head_tracker_test.cpp
           devices/depth/correction_table_test.cpp
   DEPS cave::depth LABELS unit)
+
+# The head tracker against the synthetic camera's rendered sequences: seconds of lavapipe
+# rendering per sequence, so not run again under the sanitizers (label statistics).
+cave_test(test_depth_tracking
+  SOURCES game/depth_tracking_test.cpp
+  DEPS cave_game LABELS statistics LOADS_VULKAN)

@@ -28,6 +28,7 @@ options:
   --sequence LIST  which sequences
   --seed N         the sensor's noise (default 1)
   --correction T   the camera's depth correction table (cave calibrate-depth --out T)
+  --error-scale S  the systematic error's size against the paper's Table 1 (default 1)
   --no-error       no systematic depth error (what a perfect correction table would give)
   --no-noise       no noise, no quantisation
   --pictures DIR   every 15th frame as a PNG with the heads found ringed
@@ -42,7 +43,7 @@ options:
 }  // namespace
 
 int cmd_depth_sim(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"sequence", "seed", "pictures", "gpu", "correction"}, {"help", "json", "no-error", "no-noise", "validation"}, 0});
+    const cli::Args args(argv, {{"sequence", "seed", "pictures", "gpu", "correction", "error-scale"}, {"help", "json", "no-error", "no-noise", "validation"}, 0});
     if (args.flag("help")) {
         std::cout << depth_sim_usage;
         return 0;
@@ -67,6 +68,7 @@ int cmd_depth_sim(const std::vector<std::string>& argv) {
     }
     DepthSequenceOptions options;
     options.seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, 1ll << 62));
+    options.sensor.systematic_scale = static_cast<float>(args.number_or("error-scale", 1.0, 0.0, 10.0));
     if (args.flag("no-error")) options.sensor.systematic_scale = 0.0f;
     if (args.flag("no-noise")) options.sensor.noise_scale = 0.0f, options.sensor.quantise = false;
     if (auto dir = args.value("pictures")) options.pictures = *dir;

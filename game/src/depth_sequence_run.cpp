@@ -57,6 +57,7 @@ DepthSequenceReport run_depth_sequence(GpuContext& gpu, const std::string& name,
         const float margin = 0.1f * o.intrinsics.fx / c.z;  // a head's width
         if (px.x < margin || px.y < margin || px.x > static_cast<float>(w) - margin || px.y > static_cast<float>(h) - margin) continue;
         ++r.frames_with_trainee;
+        if (f.dark > 0.5f) ++r.frames_dark;
         if (!e.detected) continue;
         ++r.detected;
         const float err = glm::distance(e.measured, truth);

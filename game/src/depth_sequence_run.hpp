@@ -27,6 +27,7 @@ struct DepthSequenceReport {
     std::string sequence;
     std::uint32_t frames = 0;
     std::uint32_t frames_with_trainee = 0;  // the trainee visible to a perfect tracker
+    std::uint32_t frames_dark = 0;          // of those, frames in a dark spell (most of the image lost)
     std::uint32_t detected = 0;             // of those, frames the tracker found a head in
     std::uint32_t wrong_person = 0;         // the head followed was someone else's
     std::uint32_t took_a_hand = 0;          // the head followed was nearer a fist than the head
