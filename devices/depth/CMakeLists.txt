@@ -14,4 +14,5 @@ cave_module(depth
     src/checkerboard.cpp
     src/correction_table.cpp
     src/calibration_sweep.cpp
+    src/head_tracking_device.cpp
   PUBLIC_DEPS cave::hal)

@@ -8,6 +8,7 @@
 
 #include "cave/core/config.hpp"
 #include "cli.hpp"
+#include "cave/depth/head_tracking_device.hpp"
 #include "commands.hpp"
 #include "content_paths.hpp"
 #include "session_devices.hpp"
@@ -51,6 +52,10 @@ options:
                      unless --seed, --scene, --display, --frames or --seconds say otherwise;
                      a tracked head moves the display rig
   --replay-from S    with --replay: start S seconds into the recording (seek)
+  --head-source S    where the tracked head comes from: recorded (default: the action
+                     map's pose channel, head.0.pose), kinect (the depth head tracker on
+                     the recording's kinect.0 frames, content/devices/kinect.json; a
+                     recording that kept kinect.0/head replays that), or fixed (no tracking)
   --replay-loop      with --replay: start over at the end (needs --seconds or --frames)
   --input FILE       the action map (default content/input/default.json)
   --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
@@ -88,7 +93,7 @@ std::string file_hash(const std::filesystem::path& p) {
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source"},
                                 {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf"},
                                 0});
     if (args.flag("help")) {
@@ -124,6 +129,8 @@ int cmd_run(const std::vector<std::string>& argv) {
             return out;
         };
     }
+    if (args.value("head-source") && !args.value("replay"))
+        throw cli::UsageError("--head-source needs --replay (live depth cameras: not in this build yet; see docs/depth.md)");
     if (auto file = args.value("replay")) {
         if (window) throw cli::UsageError("--replay runs in lock-step with the simulation, headless; leave out --window");
         config.replay = std::make_shared<const McapReader>(*file);  // RecordError (exit 1) when it is not a recording
@@ -132,6 +139,28 @@ int cmd_run(const std::vector<std::string>& argv) {
                       << "); replaying the " << config.replay->message_count() << " messages recovered\n";
         }
         recorded = recorded_session(*config.replay);
+        const std::string head_source = args.value_or("head-source", "recorded");
+        if (head_source == "kinect") {
+            bool has_depth = false, has_head = false;
+            for (const auto& [id, c] : config.replay->channels()) {
+                has_depth = has_depth || c.topic == "kinect.0/depth";
+                has_head = has_head || c.topic == "kinect.0/head";
+            }
+            if (!has_depth && !has_head) throw cli::UsageError("--head-source kinect: " + *file + " has no kinect.0/depth stream to track");
+            if (!has_head) {
+                const KinectHeadConfig kinect = load_kinect_head_config(content / "devices" / "kinect.json");  // ConfigError: exit 1
+                config.wrap_replayed = [kinect](std::unique_ptr<Device> d) -> std::unique_ptr<Device> {
+                    if (d->id() != "kinect.0") return d;
+                    return std::make_unique<HeadTrackingDevice>(std::move(d), kinect);
+                };
+            }
+            // The tracker holds and fades by itself: every pose it sends is the one to use.
+            config.adjust_actions = [](ActionMapConfig& a) { a.head.channel = "kinect.0.head", a.head.min_confidence = 0.0f; };
+        } else if (head_source == "fixed") {
+            config.adjust_actions = [](ActionMapConfig& a) { a.head.channel.clear(); };
+        } else if (head_source != "recorded") {
+            throw cli::UsageError("--head-source expects recorded, kinect or fixed, got '" + head_source + "'");
+        }
         config.replay_options.skip = static_cast<std::uint64_t>(seconds_to_ns(args.number_or("replay-from", 0.0, 0.0, 1e6)));
         config.replay_options.loop = args.flag("replay-loop");
         // The session's recorded seed, scene, display and length, unless told otherwise.
@@ -267,6 +296,9 @@ int cmd_run(const std::vector<std::string>& argv) {
         for (std::size_t b = 0; b < buttons.size(); ++b) held[buttons[b].name] = session.input()->held_seconds()[b];
         summary["actions"] = {{"held_seconds", held}, {"unbound", session.input()->actions().unbound()},
                               {"head_tracked", session.input()->actions().head().tracked},
+                              {"head_channel", session.input()->actions().config().head.channel},
+                              {"head_position", {session.input()->actions().head().position.x, session.input()->actions().head().position.y,
+                                                 session.input()->actions().head().position.z}},
                               {"aim_device_seconds", session.input()->aim_device_seconds()}};
         summary["devices"] = devices;
     }

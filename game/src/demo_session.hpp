@@ -53,6 +53,10 @@ struct SessionConfig {
     std::shared_ptr<const McapReader> replay;  // drive the session from a recording
     std::filesystem::path input_map;           // the action map (content/input/default.json)
     ReplayOptions replay_options;              // seek, loop
+    // Wraps each replayed device (the head tracker on a recorded depth camera); none: as recorded.
+    std::function<std::unique_ptr<Device>(std::unique_ptr<Device>)> wrap_replayed;
+    // Changes the action map after it is loaded (another head source).
+    std::function<void(ActionMapConfig&)> adjust_actions;
     std::optional<std::filesystem::path> record;  // keep the session's input in an MCAP file
     // A window session's hardware drivers besides keyboard, mouse and gamepad (the Wii
     // remote, the GPIO extinguisher); made when the session starts.

@@ -63,6 +63,7 @@ void save_observations_csv(const std::filesystem::path& path, const std::vector<
     std::ofstream f(path);
     if (!f) throw std::runtime_error(path.string() + ": cannot write");
     f << "u,v,measured_mm,true_distance_m\n";
+    f.precision(9);  // floats round-trip exactly
     for (const DepthObservation& o : observations) f << o.pixel.x << ',' << o.pixel.y << ',' << o.measured_mm << ',' << o.true_distance_m << '\n';
 }
 

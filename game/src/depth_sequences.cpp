@@ -46,6 +46,23 @@ double depth_sequence_duration(const std::string& name) {
     throw std::invalid_argument("unknown depth sequence '" + name + "' (there are: " + known + ")");
 }
 
+DepthSequenceFrame depth_session_at(double t) {
+    DepthSequenceFrame f;
+    if (t < 1.0) return f;
+    PersonPose p = walking(t - 2.5);
+    if (t < 2.5) {
+        // Stepping in from the open side towards the walk's start.
+        const float x = smooth((t - 1.0) / 1.5);
+        const PersonPose start = walking(0.0);
+        p = start;
+        p.feet = glm::mix(vec3{0.3f, 0.0f, 1.1f}, start.feet, x);
+    }
+    p.right_arm = std::max(p.right_arm, 1.3f * up_and_down(t, 4.0, 3.0));  // aiming the extinguisher
+    f.people = {p};
+    f.trainee = 0;
+    return f;
+}
+
 DepthSequenceFrame depth_sequence_at(const std::string& name, double t) {
     depth_sequence_duration(name);  // checks the name
     DepthSequenceFrame f;

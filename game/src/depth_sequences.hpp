@@ -22,4 +22,9 @@ double depth_sequence_duration(const std::string& name);
 // Throws std::invalid_argument naming the sequences for an unknown name.
 DepthSequenceFrame depth_sequence_at(const std::string& name, double t);
 
+// A training session as the CAVE's Kinect sees it (the simulated kinect.0 of `cave record
+// --simulate`): the empty CAVE for the first second (the head tracker's background), then
+// the trainee steps in from the open side, walks about, raises the extinguisher arm.
+DepthSequenceFrame depth_session_at(double t);
+
 }  // namespace cave

@@ -6,6 +6,7 @@
 #include "cave/gpio/gpio_config.hpp"
 #include "cave/gpio/gpio_extinguisher.hpp"
 #include "cave/hal/simulated_devices.hpp"
+#include "synthetic_kinect_device.hpp"
 #include "cave/wiimote/wiimote_device.hpp"
 
 namespace cave {
@@ -35,6 +36,7 @@ std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std
         return wiimote::make_simulated_wiimote(config, wiimote::make_demo_remote(config, device_seed(seed, id)));
     }
     if (id == "gpio.extinguisher") return make_simulated_gpio_extinguisher(device_seed(seed, id), gpio_config(content));
+    if (id == "kinect.0") return make_synthetic_kinect(id, device_seed(seed, id));  // rendered by the engine (docs/depth.md)
     try {
         return make_simulated_device(id, seed);
     } catch (const std::invalid_argument&) {

@@ -12,9 +12,9 @@ SessionInput::SessionInput(bool live, ActionMapConfig actions)
       digest_(StateHasher::offset_basis) {}
 
 std::unique_ptr<SessionInput> SessionInput::replay(std::shared_ptr<const McapReader> recording, ActionMapConfig actions,
-                                                   ReplayOptions options) {
+                                                   ReplayOptions options, const DeviceWrapper& wrap) {
     std::unique_ptr<SessionInput> in(new SessionInput(false, std::move(actions)));
-    for (auto& device : replay_devices(std::move(recording), options)) in->hub_.add(std::move(device));
+    for (auto& device : replay_devices(std::move(recording), options)) in->hub_.add(wrap ? wrap(std::move(device)) : std::move(device));
     in->start();
     return in;
 }

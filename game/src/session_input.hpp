@@ -8,6 +8,7 @@
 // Samples feed the action map; the tracked head drives the display rig; every sample goes
 // into a digest that joins the session's state hash, and into the recording if one is kept.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -23,8 +24,9 @@ namespace cave {
 
 class SessionInput {
 public:
+    using DeviceWrapper = std::function<std::unique_ptr<Device>(std::unique_ptr<Device>)>;
     static std::unique_ptr<SessionInput> replay(std::shared_ptr<const McapReader> recording, ActionMapConfig actions,
-                                                ReplayOptions options = {});
+                                                ReplayOptions options = {}, const DeviceWrapper& wrap = {});
     static std::unique_ptr<SessionInput> live(std::vector<std::unique_ptr<Device>> devices, ActionMapConfig actions);
 
     // Keeps every sample in an MCAP file (call before the first step). Throws RecordError.

@@ -1,0 +1,175 @@
+// The depth commands as a user runs them: cave depth-head on the real Kinect frames,
+// cave calibrate-depth, cave depth-sim, and cave run --head-source kinect over a recording
+// of the synthetic Kinect.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <iterator>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_paths.hpp"
+
+namespace {
+
+struct Result {
+    int status;
+    std::string output;
+};
+
+Result run_cave(const std::string& args, bool with_stderr = true) {
+    const std::string command = std::string(CAVE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return {-1, "popen failed"};
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe)) out += buf.data();
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string skeltrack(const std::string& name) { return cave::test::shared_data("depth/skeltrack/" + name).string(); }
+
+}  // namespace
+
+TEST(CliDepth, DepthHeadPrintsTheHeadsAsJson) {
+    const auto out = cave::test::output_dir("cli_depth_head");
+    // One fist raised high (image right): the head, not the fist.
+    const Result r = run_cave("depth-head --frame " + skeltrack("depth-data-1038901490") + " --size 640x480 --format u16mm --intrinsics 525,525,319.5,239.5 --json --png " +
+                                  (out / "heads.png").string(),
+                              false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    ASSERT_EQ(j["heads"].size(), 1u);
+    const auto& h = j["heads"][0];
+    EXPECT_NEAR(h["pixel"][0].get<double>(), 310, 20);
+    EXPECT_NEAR(h["pixel"][1].get<double>(), 155, 20);
+    EXPECT_NEAR(h["position"][2].get<double>(), 1.3, 0.15);
+    EXPECT_GT(h["confidence"].get<double>(), 0.8);
+    EXPECT_TRUE(std::filesystem::exists(out / "heads.png"));
+
+    // With extrinsics: the CAVE frame (a level camera 2.5 m in front at 1.4 m).
+    {
+        std::ofstream f(out / "camera.json");
+        f << R"({"position": [0, 1.4, 2.5], "look_at": [0, 1.4, 0]})";
+    }
+    const Result cave_frame = run_cave("depth-head --frame " + skeltrack("depth-data-1064898470") + " --extrinsics " + (out / "camera.json").string() + " --json", false);
+    ASSERT_EQ(cave_frame.status, 0) << cave_frame.output;
+    const auto c = nlohmann::json::parse(cave_frame.output)["heads"][0]["position"];
+    EXPECT_NEAR(c[1].get<double>(), 1.6, 0.06);
+    EXPECT_NEAR(c[2].get<double>(), 1.23, 0.1);
+}
+
+TEST(CliDepth, DepthHeadRefusesBadInputClearly) {
+    const auto out = cave::test::output_dir("cli_depth_head_bad");
+    {
+        std::ofstream f(out / "short.raw", std::ios::binary);
+        f << std::string(1000, '\0');
+    }
+    Result r = run_cave("depth-head --frame " + (out / "short.raw").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("short.raw"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
+    EXPECT_EQ(run_cave("depth-head --frame " + (out / "missing.raw").string()).status, 1);
+    EXPECT_EQ(run_cave("depth-head --frame x --format rgb").status, 2);
+    EXPECT_EQ(run_cave("depth-head --frame x --intrinsics 1,2,3").status, 2);
+    EXPECT_EQ(run_cave("depth-head").status, 2);
+    {
+        std::ofstream f(out / "bad-pose.json");
+        f << R"({"position": [0, 1, 0], "look_at": [0, 1, 0]})";
+    }
+    r = run_cave("depth-head --frame " + skeltrack("depth-data-1028894671") + " --extrinsics " + (out / "bad-pose.json").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("bad-pose.json: /look_at"), std::string::npos) << r.output;
+    // An all-zero frame (a covered lens) is read, and has no head.
+    {
+        std::ofstream f(out / "dark.raw", std::ios::binary);
+        f << std::string(614400, '\0');
+    }
+    r = run_cave("depth-head --frame " + (out / "dark.raw").string() + " --json", false);
+    EXPECT_EQ(r.status, 0);
+    EXPECT_EQ(nlohmann::json::parse(r.output)["heads"].size(), 0u);
+}
+
+TEST(CliDepth, CalibrateDepthWritesATableAndAReport) {
+    const auto out = cave::test::output_dir("cli_calibrate_depth");
+    const std::string table = (out / "kinect.dlt").string(), csv = (out / "obs.csv").string();
+    Result r = run_cave("calibrate-depth --simulate --poses 30 --out " + table + " --report " + (out / "report.json").string() + " --coverage " +
+                        (out / "coverage").string() + " --save-observations " + csv);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("30/30 board poses"), std::string::npos) << r.output;
+    std::ifstream f(out / "report.json");
+    const auto report = nlohmann::json::parse(f);
+    EXPECT_GT(report["observations"].get<int>(), 1000);
+    EXPECT_GT(report["held_out"]["systematic_mae_mm"]["before"].get<double>(), 50.0);
+    EXPECT_LT(report["held_out"]["systematic_mae_mm"]["after"].get<double>(), report["held_out"]["systematic_mae_mm"]["before"].get<double>());
+    EXPECT_TRUE(std::filesystem::exists(out / "coverage" / "coverage-050.png"));
+    EXPECT_TRUE(std::filesystem::exists(out / "coverage" / "coverage-100.png"));
+
+    // The recorded path reads what the simulated one saved, and makes the same table.
+    r = run_cave("calibrate-depth --observations " + csv + " --out " + (out / "again.dlt").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::ifstream a(table, std::ios::binary), b(out / "again.dlt", std::ios::binary);
+    EXPECT_TRUE(std::string(std::istreambuf_iterator<char>(a), {}) == std::string(std::istreambuf_iterator<char>(b), {})) << "the same table";
+
+    {
+        std::ofstream bad(out / "bad.csv");
+        bad << "u,v,measured_mm,true_distance_m\n100,200,1500,1.5\n100,200,abc,1.5\n";
+    }
+    r = run_cave("calibrate-depth --observations " + (out / "bad.csv").string() + " --out " + (out / "x.dlt").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("bad.csv: line 3"), std::string::npos) << r.output;
+    EXPECT_EQ(run_cave("calibrate-depth --out x.dlt").status, 2);
+    EXPECT_EQ(run_cave("calibrate-depth --simulate").status, 2);
+
+    // depth-sim uses the table; a damaged one is refused by name.
+    r = run_cave("depth-sim --sequence arm_raise --correction " + table + " --json", false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto sim = nlohmann::json::parse(r.output)["sequences"][0];
+    EXPECT_EQ(sim["name"], "arm_raise");
+    EXPECT_EQ(sim["took_a_hand"], 0);
+    EXPECT_GT(sim["detected"].get<int>(), 200);
+    {
+        std::ofstream bad(out / "bad.dlt");
+        bad << "CAVEDLT1";
+    }
+    r = run_cave("depth-sim --sequence arm_raise --correction " + (out / "bad.dlt").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("bad.dlt: truncated header"), std::string::npos) << r.output;
+    EXPECT_EQ(run_cave("depth-sim --sequence skiing").status, 2);
+}
+
+TEST(CliDepth, RunFollowsTheHeadTheKinectSees) {
+    const auto out = cave::test::output_dir("cli_run_kinect");
+    const std::string file = (out / "session.mcap").string();
+    ASSERT_EQ(run_cave("record --simulate --duration 4 --devices kinect.0,wiimote.0 --out " + file).status, 0);
+    auto run = [&](const std::string& extra) {
+        const Result r = run_cave("run --replay " + file + " --no-render --json " + extra, false);
+        EXPECT_EQ(r.status, 0) << r.output;
+        return nlohmann::json::parse(r.output);
+    };
+    const auto one = run("--head-source kinect --threads 1");
+    const auto two = run("--head-source kinect --threads 2");
+    EXPECT_EQ(one["actions"]["head_channel"], "kinect.0.head");
+    EXPECT_TRUE(one["actions"]["head_tracked"].get<bool>());
+    EXPECT_EQ(one["state_hash"], two["state_hash"]) << "the tracker on replayed frames is deterministic";
+    // The trainee walks about the middle of the CAVE at head height.
+    const auto p = one["actions"]["head_position"];
+    EXPECT_NEAR(p[1].get<double>(), 1.6, 0.15);
+    EXPECT_LT(std::abs(p[0].get<double>()), 0.8);
+    EXPECT_LT(std::abs(p[2].get<double>()), 1.2);
+
+    const auto fixed = run("--head-source fixed");
+    EXPECT_FALSE(fixed["actions"]["head_tracked"].get<bool>());
+    EXPECT_EQ(run_cave("run --replay " + file + " --head-source sonar --no-render").status, 2);
+    EXPECT_EQ(run_cave("run --head-source kinect --no-render").status, 2);
+    // A recording without a depth camera cannot give a Kinect head.
+    const std::string no_depth = (out / "remote.mcap").string();
+    ASSERT_EQ(run_cave("record --simulate --duration 1 --devices wiimote.0 --out " + no_depth).status, 0);
+    const Result r = run_cave("run --replay " + no_depth + " --head-source kinect --no-render");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("no kinect.0/depth"), std::string::npos) << r.output;
+}
