@@ -32,6 +32,7 @@ add_subdirectory(devices/glfw)
 add_subdirectory(devices/wiimote)
 add_subdirectory(devices/gpio)
 add_subdirectory(devices/depth)
+add_subdirectory(devices/kinect)
 add_subdirectory(engine/input)
 add_subdirectory(game)
 

@@ -69,7 +69,7 @@ cave_test(test_game
   SOURCES game/demo_session_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
           game/synthetic_depth_test.cpp game/cli_depth_test.cpp
   DEPS cave_game LABELS unit LOADS_VULKAN)
-target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>")
+target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_game cave)
 
 # Benchmarks are programs, never timed assertions; the smoke test only checks they run.
@@ -142,3 +142,8 @@ cave_test(test_depth
 cave_test(test_depth_tracking
   SOURCES game/depth_tracking_test.cpp
   DEPS cave_game LABELS statistics LOADS_VULKAN)
+
+cave_test(test_kinect
+  SOURCES devices/kinect/usb_plan_test.cpp
+  DEPS cave::kinect LABELS unit)
+target_compile_definitions(test_kinect PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

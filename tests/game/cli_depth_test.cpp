@@ -173,3 +173,35 @@ TEST(CliDepth, RunFollowsTheHeadTheKinectSees) {
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("no kinect.0/depth"), std::string::npos) << r.output;
 }
+
+TEST(CliDepth, UsbPlanWarnsAboutAnOverCommittedBus) {
+    const std::string data = std::string(CAVE_SOURCE_DIR) + "/tests/data/usb/";
+    Result r = run_cave("usb-plan --from " + data + "cave-pc-overcommitted.json");
+    EXPECT_EQ(r.status, 3) << r.output;
+    EXPECT_NE(r.output.find("warning: bus 1 (480 Mbit/s) is over its periodic budget"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("suggestion: move Xbox NUI Camera"), std::string::npos) << r.output;
+    const auto out = cave::test::output_dir("cli_usb_plan");
+    r = run_cave("usb-plan --from " + data + "cave-pc-fits.json --json --save " + (out / "saved.json").string(), false);
+    EXPECT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["buses"].size(), 2u);
+    EXPECT_NEAR(j["buses"][0]["claimed_mbps"].get<double>(), 245.76, 0.01);
+    EXPECT_TRUE(j["warnings"].empty());
+    // What --save wrote plans the same.
+    const Result again = run_cave("usb-plan --from " + (out / "saved.json").string() + " --json", false);
+    EXPECT_EQ(nlohmann::json::parse(again.output)["buses"], j["buses"]);
+    {
+        std::ofstream bad(out / "bad.json");
+        bad << R"({"devices": [{"bus": 1}]})";
+    }
+    r = run_cave("usb-plan --from " + (out / "bad.json").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("bad.json: /devices/0"), std::string::npos) << r.output;
+    // This machine's own buses (none in a container): it runs and says so.
+    EXPECT_NE(run_cave("usb-plan").status, 2);
+    EXPECT_EQ(run_cave("kinect-motor --led purple").status, 2);
+    r = run_cave("kinect-motor --state");
+    if (r.status != 0) {
+        EXPECT_NE(r.output.find("045e:02b0"), std::string::npos) << r.output;
+    }
+}
