@@ -1,4 +1,4 @@
-# devices/depth: depth cameras without their transports -- pixel formats (Y10B, Y16, Z16,
+# devices/depth: depth cameras -- V4L2 (libv4l2) and OpenNI2 capture, pixel formats (Y10B, Y16, Z16,
 # millimetres) decoded into millimetre frames, the camera's pose in the CAVE, and the head
 # tracker (background model, head-and-shoulders detection, One Euro filtering, hold then
 # fade). Pure code over frames, so recorded and synthetic frames exercise exactly what a
@@ -15,4 +15,7 @@ cave_module(depth
     src/correction_table.cpp
     src/calibration_sweep.cpp
     src/head_tracking_device.cpp
-  PUBLIC_DEPS cave::hal)
+    src/v4l2_camera.cpp
+    src/openni2_camera.cpp
+  PUBLIC_DEPS cave::hal
+  PRIVATE_DEPS PkgConfig::libv4l2 PkgConfig::openni2)

@@ -95,7 +95,7 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
         else if (n.rfind("gamepad.", 0) == 0) needs_glfw = true;
         else if (!(drivers[i] = make_live_driver(n, content)))
             throw cli::UsageError("--devices: no live driver for '" + n +
-                                  "' in this build (live: keyboard, mouse, gamepad.N, wiimote.0, gpio.extinguisher; the others with --simulate)");
+                                  "' in this build (live: keyboard, mouse, gamepad.N, wiimote.0, gpio.extinguisher, kinect.0; the others with --simulate)");
     }
     if (needs_glfw && !glfwInit()) {
         std::cerr << "cave record: GLFW cannot start: live keyboard, mouse and gamepad need a display (set DISPLAY, or run under Xvfb)\n";

@@ -54,7 +54,7 @@ options:
   --replay-from S    with --replay: start S seconds into the recording (seek)
   --head-source S    where the tracked head comes from: recorded (default: the action
                      map's pose channel, head.0.pose), kinect (the depth head tracker on
-                     the recording's kinect.0 frames, content/devices/kinect.json; a
+                     kinect.0's frames, recorded or live, content/devices/kinect.json; a
                      recording that kept kinect.0/head replays that), or fixed (no tracking)
   --replay-loop      with --replay: start over at the end (needs --seconds or --frames)
   --input FILE       the action map (default content/input/default.json)
@@ -66,9 +66,11 @@ options:
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
   --no-vsync         in a window: present as fast as possible
-  --devices LIST     in a window: the extinguisher's drivers to use besides keyboard, mouse
-                     and gamepad: wiimote.0 (hidapi), gpio.extinguisher (libgpiod); one that
-                     is not there is reported and retried every second
+  --devices LIST     in a window: the drivers to use besides keyboard, mouse and gamepad:
+                     wiimote.0 (hidapi), gpio.extinguisher (libgpiod), kinect.0 (V4L2 or
+                     OpenNI2 as content/devices/kinect.json says; with --head-source kinect
+                     its head tracker moves the rig); one that is not there is reported and
+                     retried every second
   --gpu NAME         Vulkan device whose name contains NAME (default: $CAVE_GPU or automatic)
   --lighting L       per_pixel (default) or per_vertex (faster on CPU rasterisers)
   --validation       enable the Vulkan validation layers (also CAVE_VALIDATION=1)
@@ -120,17 +122,26 @@ int cmd_run(const std::vector<std::string>& argv) {
         std::vector<std::string> names;
         std::stringstream in(*list);
         for (std::string n; std::getline(in, n, ',');) {
-            if (n != "wiimote.0" && n != "gpio.extinguisher") throw cli::UsageError("--devices: no live driver for '" + n + "' (wiimote.0, gpio.extinguisher)");
+            if (n != "wiimote.0" && n != "gpio.extinguisher" && n != "kinect.0")
+                throw cli::UsageError("--devices: no live driver for '" + n + "' (wiimote.0, gpio.extinguisher, kinect.0)");
             names.push_back(n);
         }
-        config.live_drivers = [names, content] {
+        const bool kinect_head = args.value_or("head-source", "recorded") == "kinect";
+        if (kinect_head && std::find(names.begin(), names.end(), "kinect.0") == names.end())
+            throw cli::UsageError("--head-source kinect in a window needs the camera: --devices ...,kinect.0");
+        config.live_drivers = [names, content, kinect_head] {
             std::vector<std::unique_ptr<Device>> out;
-            for (const std::string& n : names) out.push_back(make_live_driver(n, content));
+            for (const std::string& n : names) {
+                std::unique_ptr<Device> d = make_live_driver(n, content);
+                if (n == "kinect.0" && kinect_head) d = std::make_unique<HeadTrackingDevice>(std::move(d), kinect_config(content));
+                out.push_back(std::move(d));
+            }
             return out;
         };
+        if (kinect_head) config.adjust_actions = [](ActionMapConfig& a) { a.head.channel = "kinect.0.head", a.head.min_confidence = 0.0f; };
     }
-    if (args.value("head-source") && !args.value("replay"))
-        throw cli::UsageError("--head-source needs --replay (live depth cameras: not in this build yet; see docs/depth.md)");
+    if (args.value("head-source") && !args.value("replay") && !args.value("devices"))
+        throw cli::UsageError("--head-source needs --replay FILE, or --window --devices kinect.0 for the live camera");
     if (auto file = args.value("replay")) {
         if (window) throw cli::UsageError("--replay runs in lock-step with the simulation, headless; leave out --window");
         config.replay = std::make_shared<const McapReader>(*file);  // RecordError (exit 1) when it is not a recording

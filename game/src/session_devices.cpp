@@ -7,6 +7,7 @@
 #include "cave/gpio/gpio_extinguisher.hpp"
 #include "cave/hal/simulated_devices.hpp"
 #include "synthetic_kinect_device.hpp"
+#include "cave/depth/head_tracking_device.hpp"
 #include "cave/wiimote/wiimote_device.hpp"
 
 namespace cave {
@@ -20,6 +21,15 @@ GpioConfig gpio_config(const std::filesystem::path& content) {
     const auto file = content / "devices" / "gpio-extinguisher.json";
     return std::filesystem::exists(file) ? load_gpio_config(file) : GpioConfig{};
 }
+
+}  // namespace
+
+KinectHeadConfig kinect_config(const std::filesystem::path& content) {
+    const auto file = content / "devices" / "kinect.json";
+    return std::filesystem::exists(file) ? load_kinect_head_config(file) : KinectHeadConfig{};
+}
+
+namespace {
 
 // Each simulated device draws its own random stream from the session seed.
 std::uint64_t device_seed(std::uint64_t seed, const std::string& id) {
@@ -49,6 +59,7 @@ std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std
 std::unique_ptr<Device> make_live_driver(const std::string& id, const std::filesystem::path& content) {
     if (id == "wiimote.0") return wiimote::make_hidapi_wiimote(wiimote_config(content));
     if (id == "gpio.extinguisher") return make_gpio_extinguisher(gpio_config(content));
+    if (id == "kinect.0") return make_live_depth_camera(id, kinect_config(content));  // V4L2 or OpenNI2, as the config says
     return nullptr;
 }
 

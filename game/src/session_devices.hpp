@@ -5,6 +5,8 @@
 // drivers (hidapi, libgpiod, GLFW).
 #include <filesystem>
 #include <memory>
+
+#include "cave/depth/head_tracking_device.hpp"
 #include <string>
 #include <vector>
 
@@ -17,5 +19,7 @@ std::vector<std::string> simulated_session_devices();  // wiimote.0, kinect.0, h
 std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std::uint64_t seed, const std::filesystem::path& content);
 // wiimote.0 (hidapi) and gpio.extinguisher (libgpiod); nullptr for other ids.
 std::unique_ptr<Device> make_live_driver(const std::string& id, const std::filesystem::path& content);
+// content/devices/kinect.json (the defaults when there is none): the camera's mount, capture and tracker.
+KinectHeadConfig kinect_config(const std::filesystem::path& content);
 
 }  // namespace cave

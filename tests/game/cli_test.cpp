@@ -165,7 +165,7 @@ TEST(Cli, AWindowSessionWithExtinguisherDriversThatAreNotThereSaysWhy) {
     EXPECT_EQ(summary["devices"][3]["state"], "absent");
     EXPECT_FALSE(summary["actions"]["aim_device_seconds"].get<double>() > 0);  // the view aimed
     EXPECT_EQ(run_cave("run --devices wiimote.0 --frames 1").status, 2);          // needs --window
-    EXPECT_EQ(run_cave("run --window --devices kinect.0 --frames 1").status, 2);  // no live driver
+    EXPECT_EQ(run_cave("run --window --devices toaster.0 --frames 1").status, 2);  // no live driver
 }
 
 TEST(Cli, RunInAWindowWithoutADisplayIsAClearError) {
@@ -281,10 +281,11 @@ TEST(Cli, RecordSimulatedDevicesAndInspectTheRecording) {
     r = run_cave("record --out " + (out / "live.mcap").string(), true, "env -u DISPLAY ");
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("display"), std::string::npos) << r.output;
-    EXPECT_EQ(run_cave("record --devices kinect.0 --out " + (out / "live.mcap").string()).status, 2);
+    EXPECT_EQ(run_cave("record --devices toaster.0 --out " + (out / "live.mcap").string()).status, 2);
     // A live driver whose hardware is not there: the recording runs, the summary says why.
-    r = run_cave("record --devices wiimote.0,gpio.extinguisher --duration 0.3 --out " + (out / "absent.mcap").string());
+    r = run_cave("record --devices wiimote.0,gpio.extinguisher,kinect.0 --duration 0.3 --out " + (out / "absent.mcap").string());
     EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("kinect.0: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("wiimote.0: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("gpio.extinguisher: "), std::string::npos) << r.output;
     r = run_cave("record --simulate --trainee 'Anna Smith' --out " + (out / "named.mcap").string());

@@ -8,7 +8,7 @@ KinectHeadConfig load_kinect_head_config(const std::filesystem::path& path) {
     const JsonDocument doc = load_json_file(path);
     const ConfigNode root(doc);
     root.expect_object();
-    root.expect_only({"description", "pose", "intrinsics", "background_frames", "correction", "default_head", "hold_s", "fade_s"});
+    root.expect_only({"description", "pose", "intrinsics", "background_frames", "correction", "default_head", "hold_s", "fade_s", "capture"});
     KinectHeadConfig c;
     if (auto pose = root.find("pose")) c.tracker.pose = parse_camera_pose(*pose);
     if (auto k = root.find("intrinsics")) {
@@ -22,7 +22,33 @@ KinectHeadConfig load_kinect_head_config(const std::filesystem::path& path) {
     c.tracker.hold_s = root.get_or("hold_s", c.tracker.hold_s);
     c.tracker.fade_s = root.get_or("fade_s", c.tracker.fade_s);
     if (c.tracker.hold_s < 0 || c.tracker.fade_s < 0) root.fail("hold_s and fade_s must not be negative");
+    if (auto cap = root.find("capture")) {
+        cap->expect_object();
+        cap->expect_only({"backend", "device", "format", "uri", "depth_100_um"});
+        const std::string backend = cap->get_or<std::string>("backend", "v4l2");
+        if (backend == "openni2") c.capture.backend = DepthCaptureConfig::Backend::openni2;
+        else if (backend != "v4l2") (*cap)["backend"].fail_expected("v4l2 or openni2");
+        c.capture.device = cap->get_or<std::string>("device", c.capture.device);
+        if (auto f = cap->find("format")) {
+            c.capture.format = parse_depth_pixel_format(f->as_string());
+            if (!c.capture.format || *c.capture.format == DepthPixelFormat::u16mm) f->fail_expected("z16, y16 or y10b");
+        }
+        c.capture.uri = cap->get_or<std::string>("uri", "");
+        c.capture.hundred_um = cap->get_or("depth_100_um", false);
+    }
     return c;
+}
+
+std::unique_ptr<Device> make_live_depth_camera(const std::string& id, const KinectHeadConfig& config) {
+    if (config.capture.backend == DepthCaptureConfig::Backend::openni2) {
+        OpenNi2Options o;
+        o.uri = config.capture.uri, o.hundred_um = config.capture.hundred_um;
+        return make_openni2_depth_camera(id, o);
+    }
+    V4l2DepthOptions o;
+    o.device = config.capture.device, o.format = config.capture.format;
+    if (config.intrinsics) o.intrinsics = *config.intrinsics;
+    return make_v4l2_depth_camera(id, o);
 }
 
 // Sees the camera's samples on their way to the hub: tracks each depth frame (before

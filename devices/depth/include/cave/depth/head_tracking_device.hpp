@@ -14,22 +14,38 @@
 #include <memory>
 #include <optional>
 
+#include "cave/depth/capture.hpp"
 #include "cave/depth/correction_table.hpp"
 #include "cave/depth/head_tracker.hpp"
 #include "cave/hal/device.hpp"
 
 namespace cave {
 
+// How to reach the live camera: V4L2 (the Kinect v1 through gspca_kinect) or OpenNI2.
+struct DepthCaptureConfig {
+    enum class Backend { v4l2, openni2 } backend = Backend::v4l2;
+    std::string device = "/dev/video0";  // v4l2
+    std::optional<DepthPixelFormat> format;  // v4l2; none: the best offered
+    std::string uri;                     // openni2: a device URI or an .oni file; empty: the first camera
+    bool hundred_um = false;             // openni2
+};
+
 struct KinectHeadConfig {
     HeadTrackerParams tracker;  // pose: the paper's mount by default
     std::optional<DepthIntrinsics> intrinsics;  // overrides the frames' own; none: the frames'
     std::uint32_t background_frames = 15;
     std::optional<std::filesystem::path> correction;  // a cave calibrate-depth table
+    DepthCaptureConfig capture;
 };
+
+// The live camera the config describes (not yet connected).
+std::unique_ptr<Device> make_live_depth_camera(const std::string& id, const KinectHeadConfig& config);
 
 // content/devices/kinect.json: {"pose": {"position": [...], "look_at": [...]},
 // "intrinsics": [fx, fy, cx, cy], "background_frames": 15, "correction": "file" (relative
-// to the config's folder), "default_head": [x, y, z], "hold_s": 0.5, "fade_s": 1.5}.
+// to the config's folder), "default_head": [x, y, z], "hold_s": 0.5, "fade_s": 1.5,
+// "capture": {"backend": "v4l2", "device": "/dev/video0", "format": "y10b"} or
+// {"backend": "openni2", "uri": "", "depth_100_um": false}}.
 // Every field optional; ConfigErrors name the file and field.
 KinectHeadConfig load_kinect_head_config(const std::filesystem::path& path);
 
