@@ -111,10 +111,13 @@ DemoSession::DemoSession(SessionConfig config)
     }
     // Input: a recording replayed in lock-step, or a window's live keyboard, mouse and
     // gamepad (and the extinguisher's drivers when asked for). It runs first in the fixed step, so every system of that step sees it.
-    ActionMapConfig actions = load_action_map(config_.input_map);
-    if (config_.adjust_actions) config_.adjust_actions(actions);
+    auto actions = [this] {
+        ActionMapConfig a = load_action_map(config_.input_map);
+        if (config_.adjust_actions) config_.adjust_actions(a);
+        return a;
+    };
     if (config_.replay) {
-        input_ = SessionInput::replay(config_.replay, std::move(actions), config_.replay_options, config_.wrap_replayed);
+        input_ = SessionInput::replay(config_.replay, actions(), config_.replay_options, config_.wrap_replayed);
     } else if (presentation_ && presentation_->window) {
         std::vector<std::unique_ptr<Device>> devices;
         devices.push_back(make_glfw_keyboard(presentation_->window->handle()));
@@ -122,9 +125,9 @@ DemoSession::DemoSession(SessionConfig config)
         devices.push_back(make_glfw_gamepad(0));
         if (config_.live_drivers)
             for (auto& d : config_.live_drivers()) devices.push_back(std::move(d));
-        input_ = SessionInput::live(std::move(devices), std::move(actions));
+        input_ = SessionInput::live(std::move(devices), actions());
     } else if (config_.record) {
-        input_ = SessionInput::live({}, std::move(actions));  // no device: the recording holds the session's metadata
+        input_ = SessionInput::live({}, actions());  // no device: the recording holds the session's metadata
     }
     if (input_ && config_.record) {
         McapWriterOptions options;
