@@ -99,25 +99,21 @@ void SyntheticDepthCamera::capture(std::span<const PersonPose> people, float dar
 
 void SyntheticDepthCamera::capture(std::span<const PersonPose> people, std::span<const BodyPart> props, float dark, std::span<std::uint16_t> out_mm) {
     const std::size_t per = body_part_count();
-    for (std::size_t k = 0; k < max_props; ++k) {
-        const Entity e = parts_[max_people * per + k];
-        MeshRenderer& r = world_.get<MeshRenderer>(e);
-        r.visible = k < props.size();
-        if (!r.visible) continue;
-        r.mesh = props[k].shape == BodyShape::box ? box_ : ball_;
-        world_.get<Transform>(e).set_local(props[k].centre, props[k].rotation, props[k].size);
-    }
-    for (std::size_t p = 0; p < max_people; ++p) {
-        std::vector<BodyPart> parts;
-        if (p < people.size()) parts = body_parts(people[p]);
-        for (std::size_t k = 0; k < per; ++k) {
-            const Entity e = parts_[p * per + k];
+    // Entities [first, first + count) show `parts` (hidden beyond them).
+    auto place = [&](std::size_t first, std::size_t count, std::span<const BodyPart> parts) {
+        for (std::size_t k = 0; k < count; ++k) {
+            const Entity e = parts_[first + k];
             MeshRenderer& r = world_.get<MeshRenderer>(e);
             r.visible = k < parts.size();
             if (!r.visible) continue;
             r.mesh = parts[k].shape == BodyShape::box ? box_ : ball_;
             world_.get<Transform>(e).set_local(parts[k].centre, parts[k].rotation, parts[k].size);
         }
+    };
+    place(max_people * per, max_props, props);
+    for (std::size_t p = 0; p < max_people; ++p) {
+        const std::vector<BodyPart> parts = p < people.size() ? body_parts(people[p]) : std::vector<BodyPart>{};
+        place(p * per, per, parts);
     }
     update_world_transforms(world_);
     DrawList draws;

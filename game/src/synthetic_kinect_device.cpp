@@ -1,6 +1,7 @@
 #include "synthetic_kinect_device.hpp"
 
 #include "cave/depth/camera_pose.hpp"
+#include "cave/hal/periodic_device.hpp"
 #include "cave/render/context.hpp"
 #include "depth_sequences.hpp"
 #include "synthetic_depth_camera.hpp"
@@ -9,12 +10,10 @@ namespace cave {
 
 namespace {
 
-class SyntheticKinect final : public Device {
+class SyntheticKinect final : public PeriodicDevice {
 public:
-    SyntheticKinect(std::string id, std::uint64_t seed) : id_(std::move(id)), seed_(seed) {}
-    std::string id() const override { return id_; }
+    SyntheticKinect(std::string id, std::uint64_t seed) : PeriodicDevice(std::move(id), 30.0), seed_(seed) {}
     std::vector<StreamInfo> streams() const override { return {{"depth", SampleKind::depth_frame, 30.0, "mm"}}; }
-    bool threaded() const override { return false; }
 
     bool connect(std::string& error) override {
         try {
@@ -26,30 +25,14 @@ public:
             error = std::string("the synthetic Kinect needs a Vulkan device to render with: ") + e.what();
             return false;
         }
-        next_ = -1;
-        return true;
-    }
-    void disconnect() override {}
-
-    ReadResult read(SampleSink& sink, Nanoseconds now, Nanoseconds) override {
-        if (next_ < 0) next_ = now, start_ = now;
-        while (next_ <= now) {
-            produce(sink, next_, next_ - start_);
-            next_ += period_;
-        }
-        return {};
+        return PeriodicDevice::connect(error);
     }
 
 private:
-    void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) {
-        DepthFramePool& pool = sink.depth_pool();
-        const DepthFrameHandle h = pool.acquire();
-        if (!h.valid()) {
-            sink.count_dropped(1);
-            ++sequence_;
-            return;
-        }
-        DepthFrame& f = pool.frame(h);
+    void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) override {
+        const DepthFrameHandle h = acquire_depth_frame(sink, 0);
+        if (!h.valid()) return;
+        DepthFrame& f = sink.depth_pool().frame(h);
         f.intrinsics = intrinsics_;
         if (f.width == 640 && f.height == 480) {
             const DepthSequenceFrame scene = depth_session_at(ns_to_seconds(since));
@@ -58,20 +41,15 @@ private:
             std::fill(f.depth_mm.begin(), f.depth_mm.end(), std::uint16_t{0});  // a pool of another size: no picture
         }
         Sample s;
-        s.host_time = t;
         s.device_time = since + 1'000'000'000;
-        s.sequence = sequence_++;
         s.data.depth = h;
-        sink.emit_recorded(0, s);
+        emit_at(sink, 0, s, t);
     }
 
-    std::string id_;
     std::uint64_t seed_;
     DepthIntrinsics intrinsics_{525.0f, 525.0f, 319.5f, 239.5f};
     std::unique_ptr<GpuContext> gpu_;
     std::unique_ptr<SyntheticDepthCamera> camera_;
-    Nanoseconds period_ = 1'000'000'000 / 30, next_ = -1, start_ = 0;
-    std::uint32_t sequence_ = 0;
 };
 
 }  // namespace

@@ -11,25 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cave_cli.hpp"
 #include "test_paths.hpp"
 
 namespace {
 
-struct Result {
-    int status;
-    std::string output;
-};
-
-Result run_cave(const std::string& args, bool with_stderr = true) {
-    const std::string command = std::string(CAVE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return {-1, "popen failed"};
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe)) out += buf.data();
-    const int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Result = cave::test::CliResult;
+using cave::test::run_cave;
 
 std::string skeltrack(const std::string& name) { return cave::test::shared_data("depth/skeltrack/" + name).string(); }
 

@@ -15,27 +15,14 @@
 
 #include "cave/audio/sound_file.hpp"
 #include "cave/render/image.hpp"
+#include "cave_cli.hpp"
 #include "test_paths.hpp"
 #include "xvfb.hpp"
 
 namespace {
 
-struct Result {
-    int status;
-    std::string output;  // stdout and stderr
-};
-
-// stdout and stderr together, or stdout alone (for JSON output).
-Result run_cave(const std::string& args, bool with_stderr = true, const std::string& env = "") {
-    const std::string command = env + std::string(CAVE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return {-1, "popen failed"};
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe)) out += buf.data();
-    const int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Result = cave::test::CliResult;
+using cave::test::run_cave;
 
 }  // namespace
 
@@ -353,8 +340,9 @@ TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {
     cave::test::Xvfb xvfb;
     const auto out = cave::test::output_dir("cli_record_live");
     const auto file = (out / "live.mcap").string();
-    // The recorder runs for 2 s; meanwhile keys are typed into its window.
-    FILE* recorder = popen((std::string(CAVE_BINARY) + " record --devices keyboard,mouse --duration 2 --out " + file + " 2>&1").c_str(), "r");
+    // The recorder runs for 4 s (slack for a loaded machine: CI runs the rendering tests
+    // beside it); meanwhile keys are typed into its window.
+    FILE* recorder = popen((std::string(CAVE_BINARY) + " record --devices keyboard,mouse --duration 4 --out " + file + " 2>&1").c_str(), "r");
     ASSERT_NE(recorder, nullptr);
     const std::string win = cave::test::find_x_window("cave record");
     ASSERT_FALSE(win.empty()) << "the recorder's window did not appear";

@@ -33,6 +33,22 @@ void split(float g, std::uint32_t cells, std::uint32_t& lower, float& upper_weig
 
 }  // namespace
 
+template <class F>
+void DepthCorrectionTable::for_each_cell_around(float u, float v, float measured_mm, F&& visit) const {
+    std::uint32_t i, j, b;
+    float fx, fy, fd;
+    const auto cell_px = static_cast<float>(layout_.cell_px);
+    split(u / cell_px, nx_, i, fx);
+    split(v / cell_px, ny_, j, fy);
+    split((measured_mm - layout_.min_mm) / layout_.bin_mm - 0.5f, nb_, b, fd);
+    for (std::uint32_t dy = 0; dy < 2; ++dy)
+        for (std::uint32_t dx = 0; dx < 2; ++dx)
+            for (std::uint32_t db = 0; db < 2; ++db) {
+                const float w = (dx ? fx : 1.0f - fx) * (dy ? fy : 1.0f - fy) * (db ? fd : 1.0f - fd);
+                if (w > 0.0f) visit(cell(i + dx, j + dy, b + db), w);
+            }
+}
+
 DepthCorrectionTable::DepthCorrectionTable(const CorrectionTableLayout& layout, const DepthIntrinsics& intrinsics)
     : layout_(layout), intrinsics_(intrinsics) {
     if (layout.cell_px == 0 || layout.width < 2 || layout.height < 2 || !(layout.bin_mm > 0.0f) || !(layout.max_mm > layout.min_mm))
@@ -55,21 +71,10 @@ void DepthCorrectionTable::add(const DepthObservation& o) {
     const float true_z_mm = 1000.0f * o.true_distance_m / std::sqrt(rx * rx + ry * ry + 1.0f);
     const float correction = true_z_mm - d;
 
-    std::uint32_t i, j, b;
-    float fx, fy, fd;
-    const auto cell_px = static_cast<float>(layout_.cell_px);
-    split(u / cell_px, nx_, i, fx);
-    split(v / cell_px, ny_, j, fy);
-    split((d - layout_.min_mm) / layout_.bin_mm - 0.5f, nb_, b, fd);
-    for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx)
-            for (int db = 0; db < 2; ++db) {
-                const float w = (dx ? fx : 1.0f - fx) * (dy ? fy : 1.0f - fy) * (db ? fd : 1.0f - fd);
-                if (w <= 0.0f) continue;
-                const std::size_t c = cell(i + static_cast<std::uint32_t>(dx), j + static_cast<std::uint32_t>(dy), b + static_cast<std::uint32_t>(db));
-                sum_[c] += w * correction;
-                weight_[c] += w;
-            }
+    for_each_cell_around(u, v, d, [&](std::size_t c, float w) {
+        sum_[c] += w * correction;
+        weight_[c] += w;
+    });
     ++observations_;
 }
 
@@ -196,19 +201,8 @@ void DepthCorrectionTable::apply(std::span<std::uint16_t> mm) const {
 
 float DepthCorrectionTable::correction_mm(float u, float v, float measured_mm) const {
     if (value_.empty() || !(measured_mm >= layout_.min_mm && measured_mm < layout_.max_mm)) return 0.0f;
-    std::uint32_t i, j, b;
-    float fx, fy, fd;
-    const auto cell_px = static_cast<float>(layout_.cell_px);
-    split(u / cell_px, nx_, i, fx);
-    split(v / cell_px, ny_, j, fy);
-    split((measured_mm - layout_.min_mm) / layout_.bin_mm - 0.5f, nb_, b, fd);
     float c = 0.0f;
-    for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx)
-            for (int db = 0; db < 2; ++db) {
-                const float w = (dx ? fx : 1.0f - fx) * (dy ? fy : 1.0f - fy) * (db ? fd : 1.0f - fd);
-                c += w * value_[cell(i + static_cast<std::uint32_t>(dx), j + static_cast<std::uint32_t>(dy), b + static_cast<std::uint32_t>(db))];
-            }
+    for_each_cell_around(u, v, measured_mm, [&](std::size_t cell_index, float w) { c += w * value_[cell_index]; });
     return c;
 }
 

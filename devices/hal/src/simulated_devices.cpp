@@ -1,4 +1,5 @@
 #include "cave/hal/simulated_devices.hpp"
+#include "cave/hal/periodic_device.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,41 +14,6 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-// Emits samples at a fixed rate up to `now`, the first at the connect time.
-class PeriodicDevice : public Device {
-public:
-    PeriodicDevice(std::string id, double rate_hz) : id_(std::move(id)), period_(static_cast<Nanoseconds>(1e9 / rate_hz)) {}
-    std::string id() const override { return id_; }
-    bool connect(std::string&) override {
-        next_ = -1;
-        return true;
-    }
-    void disconnect() override {}
-    bool threaded() const override { return false; }
-    ReadResult read(SampleSink& sink, Nanoseconds now, Nanoseconds) override {
-        if (next_ < 0) next_ = now, start_ = now;
-        while (next_ <= now) {
-            produce(sink, next_, next_ - start_);
-            next_ += period_;
-        }
-        return {};
-    }
-
-protected:
-    // `t` is the host time the sample is due, `since` the time since the device came up.
-    virtual void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) = 0;
-    static void stamp(Sample& s, Nanoseconds t) { s.host_time = t; }
-    std::string id_;
-    Nanoseconds period_;
-    Nanoseconds next_ = -1, start_ = 0;
-    std::uint32_t sequence_[4] = {};
-    void emit_at(SampleSink& sink, std::uint16_t stream, Sample& s, Nanoseconds t) {
-        s.host_time = t;
-        s.sequence = sequence_[stream]++;
-        sink.emit_recorded(stream, s);
-    }
-};
-
 // A Kinect behind the trainee (the paper's 2.80 m): 640x480 depth in mm, background
 // removed (0), one person -- an ellipse of body and a head -- walking slowly sideways.
 // The device clock is the frame's own timestamp, starting at its power-up.
@@ -58,14 +24,9 @@ public:
 
 private:
     void produce(SampleSink& sink, Nanoseconds t, Nanoseconds since) override {
-        DepthFramePool& pool = sink.depth_pool();
-        const DepthFrameHandle h = pool.acquire();
-        if (!h.valid()) {
-            sink.count_dropped(1);
-            ++sequence_[0];  // the gap shows in the sequence numbers
-            return;
-        }
-        DepthFrame& f = pool.frame(h);
+        const DepthFrameHandle h = acquire_depth_frame(sink, 0);
+        if (!h.valid()) return;
+        DepthFrame& f = sink.depth_pool().frame(h);
         f.intrinsics = {525.0f, 525.0f, 319.5f, 239.5f};  // the Kinect v1's nominal depth intrinsics
         const double s = ns_to_seconds(since);
         const double cx = 320 + 120 * std::sin(2 * pi * 0.1 * s), cy = 270;

@@ -74,6 +74,9 @@ private:
     static constexpr float min_weight = 0.05f;
     static constexpr float dense_step_mm = 4.0f;
     void build_dense();
+    // The eight cells about (pixel, measured depth) with their trilinear weights.
+    template <class F>
+    void for_each_cell_around(float u, float v, float measured_mm, F&& visit) const;
     std::size_t cell(std::uint32_t x, std::uint32_t y, std::uint32_t b) const { return (static_cast<std::size_t>(y) * nx_ + x) * nb_ + b; }
 
     CorrectionTableLayout layout_;

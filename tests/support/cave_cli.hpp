@@ -1,0 +1,27 @@
+#pragma once
+// Running the `cave` program from tests as a user would (CAVE_BINARY: its path).
+#include <array>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+namespace cave::test {
+
+struct CliResult {
+    int status;
+    std::string output;  // stdout and stderr, or stdout alone
+};
+
+// `env` is prefixed to the command ("DISPLAY= ", "env -u DISPLAY ").
+inline CliResult run_cave(const std::string& args, bool with_stderr = true, const std::string& env = "") {
+    const std::string command = env + std::string(CAVE_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return {-1, "popen failed"};
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe)) out += buf.data();
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+}  // namespace cave::test
