@@ -135,6 +135,7 @@ cave_test(test_crowd_statistics
 cave_test(test_depth
   SOURCES devices/depth/pixel_formats_test.cpp devices/depth/head_detector_test.cpp devices/depth/head_tracker_test.cpp
           devices/depth/correction_table_test.cpp devices/depth/capture_test.cpp
+          devices/depth/multi_camera_test.cpp
   DEPS cave::depth LABELS unit)
 
 # The head tracker against the synthetic camera's rendered sequences: seconds of lavapipe

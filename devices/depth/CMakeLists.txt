@@ -15,6 +15,7 @@ cave_module(depth
     src/correction_table.cpp
     src/calibration_sweep.cpp
     src/head_tracking_device.cpp
+    src/multi_camera.cpp
     src/v4l2_camera.cpp
     src/openni2_camera.cpp
   PUBLIC_DEPS cave::hal
