@@ -13,6 +13,7 @@ cave_module(depth
     src/sensor_model.cpp
     src/checkerboard.cpp
     src/correction_table.cpp
+    src/correction_row_avx2.cpp
     src/calibration_sweep.cpp
     src/head_tracking_device.cpp
     src/multi_camera.cpp

@@ -1,5 +1,7 @@
 #include "cave/depth/correction_table.hpp"
 
+#include "correction_row.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -145,7 +147,7 @@ void DepthCorrectionTable::build_dense() {
         std::uint32_t i = u / layout_.cell_px;
         std::int32_t fx = static_cast<std::int32_t>(u % layout_.cell_px);
         if (i >= nx_ - 1) i = nx_ - 2, fx = static_cast<std::int32_t>(layout_.cell_px);
-        column_node_[u] = i;
+        column_node_[u] = static_cast<std::int32_t>(i);
         column_weight_[u] = fx;
     }
     // Laid out [node row][4 mm step][node column]: the two nodes either side of a pixel at
@@ -166,7 +168,7 @@ void DepthCorrectionTable::build_dense() {
     }
 }
 
-void DepthCorrectionTable::apply(std::span<std::uint16_t> mm) const {
+void DepthCorrectionTable::apply(std::span<std::uint16_t> mm, bool vectorised) const {
     if (dense_.empty()) throw std::logic_error("depth correction table: apply() before finish()");
     if (mm.size() != static_cast<std::size_t>(layout_.width) * layout_.height)
         throw std::invalid_argument("depth correction table: the frame is not " + std::to_string(layout_.width) + "x" + std::to_string(layout_.height));
@@ -187,10 +189,16 @@ void DepthCorrectionTable::apply(std::span<std::uint16_t> mm) const {
         const std::int16_t* row1 = row0 + row_stride;
         const std::int32_t wy0 = C - fy, wy1 = fy;
         std::uint16_t* px = mm.data() + static_cast<std::size_t>(v) * layout_.width;
-        for (std::uint32_t u = 0; u < layout_.width; ++u) {
+        std::uint32_t u = 0;
+        if (vectorised && power_of_two && detail::cpu_has_avx2()) {
+            const detail::CorrectionRow row{px, layout_.width, row0, row1, column_node_.data(), column_weight_.data(),
+                                            static_cast<std::int32_t>(nx_), C, wy0, wy1, lo, hi, base, shift};
+            u = detail::correct_row_avx2(row);
+        }
+        for (; u < layout_.width; ++u) {
             const std::int32_t d = px[u];
             if (d < lo || d >= hi) continue;
-            const std::size_t a = static_cast<std::size_t>((d - base) >> 2) * nx_ + column_node_[u];
+            const std::size_t a = static_cast<std::size_t>((d - base) >> 2) * nx_ + static_cast<std::size_t>(column_node_[u]);
             const std::int32_t fx = column_weight_[u], wx0 = C - fx;
             const std::int32_t q = (row0[a] * wx0 + row0[a + 1] * fx) * wy0 + (row1[a] * wx0 + row1[a + 1] * fx) * wy1;  // x 4 C^2
             const std::int32_t correction = power_of_two ? (q + half) >> shift : (q + (q >= 0 ? half : -half)) / scale;

@@ -163,3 +163,31 @@ TEST(DepthCorrectionTable, ASimulatedSweepRemovesTheTableOneError) {
     EXPECT_LE(clean.corrected_mae_mm, 5.0);
     EXPECT_LT(noisy.corrected_mae_mm, noisy.raw_mae_mm / 5.0);
 }
+
+TEST(DepthCorrectionTable, TheVectorisedLookupEqualsTheScalarOneBitForBit) {
+    // A table with a correction that varies in x, y and depth, and frames with every kind of
+    // pixel: no reading, out of range, at the range's edges, noise.
+    DepthCorrectionTable table(CorrectionTableLayout{}, kinect);
+    Pcg32 rng = Pcg32::from_seed(21);
+    for (int i = 0; i < 20000; ++i) {
+        const float u = static_cast<float>(rng.uniform(0, 639)), v = static_cast<float>(rng.uniform(0, 479));
+        const float d = static_cast<float>(rng.uniform(400, 6000));
+        const float rx = (u - kinect.cx) / kinect.fx, ry = (v - kinect.cy) / kinect.fy;
+        const float true_z = d - 40.0f * std::sin(u / 60.0f) + 0.02f * (v - 240.0f) - 0.01f * (d - 2000.0f);
+        table.add(DepthObservation{{u, v}, d, 0.001f * true_z * std::sqrt(rx * rx + ry * ry + 1.0f)});
+    }
+    table.finish();
+    std::vector<std::uint16_t> frame(640 * 480);
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+        const std::uint32_t kind = rng.bounded(10);
+        frame[i] = kind == 0 ? 0 : kind == 1 ? static_cast<std::uint16_t>(rng.bounded(65536)) : kind == 2 ? std::uint16_t{400} : kind == 3 ? std::uint16_t{5999}
+                 : static_cast<std::uint16_t>(400 + rng.bounded(5600));
+    }
+    std::vector<std::uint16_t> scalar = frame, simd = frame;
+    table.apply(scalar, false);
+    table.apply(simd, true);
+    EXPECT_TRUE(scalar == simd);
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < frame.size(); ++i) changed += scalar[i] != frame[i];
+    EXPECT_GT(changed, frame.size() / 2);
+}

@@ -49,8 +49,9 @@ public:
     bool finished() const { return !dense_.empty(); }
 
     // Corrects a frame in place (millimetres, the table's size); readings outside the
-    // table's depth range are left as they are.
-    void apply(std::span<std::uint16_t> mm) const;
+    // table's depth range are left as they are. With AVX2 (checked at run time) 8 pixels
+    // at a time, the same bit for bit as the scalar loop (`vectorised` false: scalar only).
+    void apply(std::span<std::uint16_t> mm, bool vectorised = true) const;
     // The correction (mm) the table gives at a pixel for a measured depth.
     float correction_mm(float u, float v, float measured_mm) const;
 
@@ -87,7 +88,7 @@ private:
     std::uint64_t observations_ = 0;
     std::uint32_t dense_bins_ = 0;
     std::vector<std::int16_t> dense_;  // per node, per 4 mm: quarter millimetres
-    std::vector<std::size_t> column_node_;     // per image column: its left node's first dense entry
+    std::vector<std::int32_t> column_node_;    // per image column: its left node
     std::vector<std::int32_t> column_weight_;  // and the right node's weight, in 1/cell_px
 };
 
