@@ -12,9 +12,10 @@
 // window around the point's own depth, "free" otherwise (no reading, background, or
 // something far behind).
 //
-// Candidates are the top edges of foreground regions on a grid of `step` pixels; the ones
-// passing every gate are refined (the centroid and median depth of the head region) and
-// merged when closer than `separation_m`. Allocation-free once warm.
+// Candidates are the top edges of foreground regions on a grid of `step` pixels; of those
+// passing every gate, the topmost within 0.4 m (or `separation_m` if larger) of each other
+// is the head -- a shoulder beside a head can pass the template too -- and is refined to the
+// head's middle (its outline and median depth). Allocation-free once warm.
 #include <cstdint>
 #include <span>
 #include <vector>
