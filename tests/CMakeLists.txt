@@ -6,9 +6,10 @@ get_filename_component(CAVE_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data"
 
 # Under ASan, LeakSanitizer reports allocations of the Vulkan driver and layers (Mesa,
 # dlopen-ed and unloaded at exit, so they cannot be suppressed by name). Tests that load
-# a Vulkan driver keep ASan and UBSan but run without leak detection (LOADS_VULKAN).
+# a Vulkan driver keep ASan and UBSan but run without leak detection (LOADS_VULKAN); so do
+# tests that load OpenNI2's drivers, which leak the same way (LOADS_OPENNI2).
 function(cave_test name)
-  cmake_parse_arguments(ARG "LOADS_VULKAN" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "LOADS_VULKAN;LOADS_OPENNI2" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -18,7 +19,7 @@ function(cave_test name)
     CAVE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
   cave_target_settings(${name})
   set(env "")
-  if(CAVE_SANITIZE AND ARG_LOADS_VULKAN)
+  if(CAVE_SANITIZE AND (ARG_LOADS_VULKAN OR ARG_LOADS_OPENNI2))
     set(env "ASAN_OPTIONS=detect_leaks=0")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "${env}")
@@ -134,9 +135,13 @@ cave_test(test_crowd_statistics
 
 cave_test(test_depth
   SOURCES devices/depth/pixel_formats_test.cpp devices/depth/head_detector_test.cpp devices/depth/head_tracker_test.cpp
-          devices/depth/correction_table_test.cpp devices/depth/capture_test.cpp
-          devices/depth/multi_camera_test.cpp
+          devices/depth/correction_table_test.cpp devices/depth/multi_camera_test.cpp
   DEPS cave::depth LABELS unit)
+
+# The live camera backends (V4L2, OpenNI2) on a machine without cameras.
+cave_test(test_depth_capture
+  SOURCES devices/depth/capture_test.cpp
+  DEPS cave::depth LABELS unit LOADS_OPENNI2)
 
 # The head tracker against the synthetic camera's rendered sequences: seconds of lavapipe
 # rendering per sequence, so not run again under the sanitizers (label statistics).

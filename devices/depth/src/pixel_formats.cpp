@@ -49,7 +49,7 @@ void unpack_y10b_row(const std::uint8_t* packed, std::uint32_t width, std::uint1
     std::size_t bit = 0;
     for (; x < width; ++x) {
         std::uint32_t v = 0;
-        for (int k = 0; k < 10; ++k, ++bit) v = (v << 1) | ((packed[bit / 8] >> (7 - bit % 8)) & 1u);
+        for (int k = 0; k < 10; ++k, ++bit) v = (v << 1) | ((static_cast<std::uint32_t>(packed[bit / 8]) >> (7u - bit % 8u)) & 1u);
         out[x] = static_cast<std::uint16_t>(v);
     }
 }
