@@ -30,7 +30,8 @@ mean over its frames:
                     (background already removed: no mask)
   track_synthetic   the tracker with its background model on the synthetic camera's frames
                     (the paper's mount, the walking sequence)
-  correct           applying the depth correction table to a frame
+  correct           applying the depth correction table to a frame (AVX2 when available)
+  correct_scalar    the same, scalar (the baseline for the ratio)
   track_corrected   the tracker with the correction on (what a calibrated camera costs)
   decode_y10b       unpacking a Kinect v1 Y10B frame to millimetres
 Targets (issue 9): tracking <= 2 ms, correction <= 1 ms.
@@ -143,7 +144,14 @@ int cmd_bench_depth(const std::vector<std::string>& argv) {
                    table.apply(scratch);
                }
            }),
-           "the table on a frame (includes copying the frame in)");
+           "the table on a frame (includes copying the frame in), AVX2 where the CPU has it");
+    record("correct_scalar", time_runs(runs, 50, [&] {
+               for (int i = 0; i < 50; ++i) {
+                   scratch = frames[static_cast<std::size_t>(i) % frames.size()];
+                   table.apply(scratch, false);
+               }
+           }),
+           "the same without SIMD (the baseline)");
     record("track_corrected", run_tracker(&table), "correction + tracking");
 
     std::vector<std::uint8_t> packed(640 * 480 * 10 / 8);
