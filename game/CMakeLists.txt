@@ -21,6 +21,7 @@ add_library(cave_game STATIC
   src/depth_calibration.cpp
   src/cmd_calibrate_depth.cpp
   src/cmd_bench_depth.cpp
+  src/depth_files.cpp
   src/synthetic_kinect_device.cpp
   src/cmd_usb_plan.cpp
   src/crowd_render.cpp

@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include <sstream>
+
 #include <cerrno>
 #include <cstdlib>
 
@@ -87,6 +89,14 @@ std::optional<std::vector<double>> Args::number_list(const std::string& name, do
         if (*end == '\0') break;
         p = end + 1;
     }
+    return out;
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream in(text);
+    for (std::string item; std::getline(in, item, ',');)
+        if (!item.empty()) out.push_back(item);
     return out;
 }
 

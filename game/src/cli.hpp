@@ -41,4 +41,7 @@ private:
     std::vector<std::string> positional_;
 };
 
+// "a,b,,c" -> {"a", "b", "c"}: a comma-separated option value, empty items dropped.
+std::vector<std::string> split_list(const std::string& text);
+
 }  // namespace cave::cli

@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "content_paths.hpp"
 #include "depth_calibration.hpp"
+#include "depth_files.hpp"
 #include "depth_sequences.hpp"
 #include "render_options.hpp"
 #include "synthetic_depth_camera.hpp"
@@ -43,22 +44,6 @@ options:
   --json FILE       {"cases": [{"name": ..., "median_ms": x, "min_ms": x, "runs": n}]}
   --gpu NAME        the Vulkan device that renders the synthetic frames
 )";
-
-std::vector<std::vector<std::uint16_t>> load_raw_frames(const std::filesystem::path& dir) {
-    std::vector<std::vector<std::uint16_t>> frames;
-    if (!std::filesystem::is_directory(dir)) return frames;
-    std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(dir))
-        if (e.is_regular_file() && e.file_size() == 640 * 480 * 2) files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files) {
-        std::ifstream in(f, std::ios::binary);
-        const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-        std::vector<std::uint16_t> mm(640 * 480);
-        if (decode_depth(DepthPixelFormat::u16mm, bytes, 640, 480, mm).ok) frames.push_back(std::move(mm));
-    }
-    return frames;
-}
 
 template <class F>
 std::pair<double, double> time_runs(int runs, std::size_t per_run, F&& body) {
@@ -93,12 +78,15 @@ int cmd_bench_depth(const std::vector<std::string>& argv) {
     };
     std::printf("cave bench depth: 640x480 frames, one core, %d runs; ms per frame\n%-16s %9s %9s\n", runs, "case", "median", "min");
 
-    const auto real = load_raw_frames(skeltrack);
-    if (real.empty()) {
-        std::fprintf(stderr, "cave bench depth: no 640x480 16-bit frames in %s (skipping track_real)\n", skeltrack.c_str());
-    } else {
+    std::vector<std::vector<std::uint16_t>> real;
+    try {
+        real = load_depth_frames(skeltrack);
+    } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "cave bench depth: %s (skipping track_real)\n", e.what());
+    }
+    if (!real.empty()) {
         HeadTrackerParams p;
-        p.pose = CameraPose{mat3(vec3(1, 0, 0), vec3(0, -1, 0), vec3(0, 0, -1)), vec3(0.0f)};
+        p.pose = camera_looking_at(vec3(0.0f), vec3(0.0f, 0.0f, -1.0f));
         HeadTracker tracker(p);
         double t = 0;
         const std::size_t per_run = real.size() * 10;

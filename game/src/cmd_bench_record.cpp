@@ -14,6 +14,7 @@
 #include "cave/hal/device_hub.hpp"
 #include "cave/hal/simulated_devices.hpp"
 #include "content_paths.hpp"
+#include "depth_files.hpp"
 #include "session_devices.hpp"
 #include "cave/record/mcap_reader.hpp"
 #include "cave/record/session_recorder.hpp"
@@ -59,23 +60,6 @@ double median(std::vector<double> v) {
 struct RunResult {
     double recorder_cpu_s, recorder_wall_s, bytes, payload, read_s, messages;
 };
-
-std::vector<std::vector<std::uint16_t>> load_depth_frames(const std::filesystem::path& dir) {
-    std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(dir))
-        if (e.is_regular_file() && e.file_size() == 640u * 480u * 2u) files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    std::vector<std::vector<std::uint16_t>> frames;
-    for (const auto& f : files) {
-        std::vector<std::uint16_t> frame(640u * 480u);
-        std::FILE* in = std::fopen(f.c_str(), "rb");
-        if (!in || std::fread(frame.data(), 2, frame.size(), in) != frame.size()) throw std::runtime_error(f.string() + ": cannot read");
-        std::fclose(in);
-        frames.push_back(std::move(frame));
-    }
-    if (frames.empty()) throw std::runtime_error(dir.string() + ": no 640x480 16-bit depth frames (614400-byte files)");
-    return frames;
-}
 
 RunResult run_once(const std::filesystem::path& file, Compression compression, double seconds, bool sync,
                    const std::vector<std::vector<std::uint16_t>>& real_frames) {

@@ -49,29 +49,6 @@ options:
   -h, --help           this text
 )";
 
-struct HeldOutError {
-    double raw_mm = 0, corrected_mm = 0;
-    std::size_t corners = 0;
-};
-
-// Held-out boards (another seed), read by `model` at their corners: |measured - true| z.
-HeldOutError held_out_error(const DepthCorrectionTable& table, const SimulatedSweep& sweep, const DepthSensorModel& model, std::uint64_t seed) {
-    const TrackerToCamera extrinsics = tracker_to_camera(sweep.camera);
-    Pcg32 rng = Pcg32::from_seed(seed);
-    HeldOutError e;
-    const DepthIntrinsics& k = sweep.intrinsics;
-    for (const TrackedBoardPose& pose : sweep_board_poses(200, seed, sweep.board, sweep.camera, k, 640, 480, sweep.volume))
-        for (const DepthObservation& o : simulate_corner_observations(sweep.board, pose, extrinsics, k, 640, 480, model, rng)) {
-            const float rx = (o.pixel.x - k.cx) / k.fx, ry = (o.pixel.y - k.cy) / k.fy;
-            const double true_mm = 1000.0 * double{o.true_distance_m} / std::sqrt(double{rx * rx + ry * ry + 1.0f});
-            e.raw_mm += std::abs(double{o.measured_mm} - true_mm);
-            e.corrected_mm += std::abs(double{o.measured_mm + table.correction_mm(o.pixel.x, o.pixel.y, o.measured_mm)} - true_mm);
-            ++e.corners;
-        }
-    if (e.corners) e.raw_mm /= static_cast<double>(e.corners), e.corrected_mm /= static_cast<double>(e.corners);
-    return e;
-}
-
 }  // namespace
 
 int cmd_calibrate_depth(const std::vector<std::string>& argv) {
@@ -153,10 +130,13 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
                 out->c_str());
     if (simulate) {
         report["poses"] = sweep.poses;
+        auto held_out = [&](const DepthCorrectionTable& t, const DepthSensorModel& model, std::uint64_t seed) {
+            return held_out_error(t, sweep.board, sweep.camera, sweep.intrinsics, sweep.volume, model, seed);
+        };
         DepthSensorModel clean = sweep.sensor;
         clean.noise_scale = 0.0f, clean.quantise = false;
-        const HeldOutError systematic = held_out_error(table, sweep, clean, sweep.seed + 1000);
-        const HeldOutError noisy = held_out_error(table, sweep, sweep.sensor, sweep.seed + 2000);
+        const HeldOutError systematic = held_out(table, clean, sweep.seed + 1000);
+        const HeldOutError noisy = held_out(table, sweep.sensor, sweep.seed + 2000);
         // What the table's resolution costs: a table filled from noise-free observations.
         DepthCorrectionTable ideal(CorrectionTableLayout{}, sweep.intrinsics);
         {
@@ -166,14 +146,14 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
                 ideal.add(simulate_corner_observations(sweep.board, pose, extrinsics, sweep.intrinsics, 640, 480, clean, rng));
             ideal.finish();
         }
-        const HeldOutError resolution = held_out_error(ideal, sweep, clean, sweep.seed + 1000);
+        const HeldOutError resolution = held_out(ideal, clean, sweep.seed + 1000);
         report["held_out"] = {{"corners", systematic.corners},
-                              {"systematic_mae_mm", {{"before", systematic.raw_mm}, {"after", systematic.corrected_mm}}},
-                              {"with_noise_mae_mm", {{"before", noisy.raw_mm}, {"after", noisy.corrected_mm}}},
-                              {"resolution_cost_mae_mm", resolution.corrected_mm}};
+                              {"systematic_mae_mm", {{"before", systematic.raw_mae_mm}, {"after", systematic.corrected_mae_mm}}},
+                              {"with_noise_mae_mm", {{"before", noisy.raw_mae_mm}, {"after", noisy.corrected_mae_mm}}},
+                              {"resolution_cost_mae_mm", resolution.corrected_mae_mm}};
         std::printf("held-out boards (%zu corners): systematic error %.1f -> %.1f mm mean absolute; with the sensor's noise %.1f -> %.1f mm;\n"
                     "the table's resolution alone (noise-free sweep, 4x the poses) leaves %.1f mm\n",
-                    systematic.corners, systematic.raw_mm, systematic.corrected_mm, noisy.raw_mm, noisy.corrected_mm, resolution.corrected_mm);
+                    systematic.corners, systematic.raw_mae_mm, systematic.corrected_mae_mm, noisy.raw_mae_mm, noisy.corrected_mae_mm, resolution.corrected_mae_mm);
     }
     if (auto r = args.value("report")) {
         std::ofstream f(*r);

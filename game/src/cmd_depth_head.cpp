@@ -100,7 +100,7 @@ int cmd_depth_head(const std::vector<std::string>& argv) {
             params.pose = load_camera_pose(*args.value("extrinsics"));
         } else {
             // A level camera at the origin: the image's down is gravity.
-            params.pose = CameraPose{mat3(vec3(1, 0, 0), vec3(0, -1, 0), vec3(0, 0, -1)), vec3(0.0f)};
+            params.pose = camera_looking_at(vec3(0.0f), vec3(0.0f, 0.0f, -1.0f));
         }
     } catch (const ConfigError& e) {
         std::cerr << "cave depth-head: " << e.what() << "\n";

@@ -50,14 +50,7 @@ int cmd_depth_sim(const std::vector<std::string>& argv) {
     }
     std::vector<std::string> names = depth_sequence_names();
     if (auto list = args.value("sequence")) {
-        names.clear();
-        std::size_t start = 0;
-        while (start <= list->size()) {
-            const std::size_t comma = list->find(',', start);
-            names.push_back(list->substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-            if (comma == std::string::npos) break;
-            start = comma + 1;
-        }
+        names = cli::split_list(*list);
         for (const auto& n : names) {
             try {
                 depth_sequence_duration(n);

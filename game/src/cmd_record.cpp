@@ -56,13 +56,6 @@ void on_interrupt(int) {
     std::signal(SIGINT, SIG_DFL);
 }
 
-std::vector<std::string> split_list(const std::string& text) {
-    std::vector<std::string> out;
-    std::stringstream in(text);
-    for (std::string item; std::getline(in, item, ',');)
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
 SessionMetadata session_metadata(const cli::Args& args, std::uint64_t seed, const std::string& devices) {
     SessionMetadata meta;
     meta.scenario = args.value_or("scenario", "none");
@@ -85,7 +78,7 @@ McapWriterOptions writer_options(const std::string& compression) {
 // real time. A driver whose device is not there keeps trying; the summary says why.
 int record_live(const cli::Args& args, const std::string& out, double duration, std::uint64_t seed, const std::string& compression,
                 const std::filesystem::path& content) {
-    const std::vector<std::string> names = args.value("devices") ? split_list(*args.value("devices"))
+    const std::vector<std::string> names = args.value("devices") ? cli::split_list(*args.value("devices"))
                                                                  : std::vector<std::string>{"keyboard", "mouse", "gamepad.0"};
     bool needs_window = false, needs_glfw = false;
     std::vector<std::unique_ptr<Device>> drivers(names.size());
@@ -163,7 +156,7 @@ int cmd_record(const std::vector<std::string>& argv) {
     if (compression != "none" && compression != "zstd") throw cli::UsageError("--compression expects none or zstd, got '" + compression + "'");
     const std::filesystem::path content = find_content_dir(args.value("content"));
     if (!args.flag("simulate")) return record_live(args, *out, duration, seed, compression, content);
-    std::vector<std::string> names = args.value("devices") ? split_list(*args.value("devices")) : simulated_session_devices();
+    std::vector<std::string> names = args.value("devices") ? cli::split_list(*args.value("devices")) : simulated_session_devices();
     if (names.empty()) throw cli::UsageError("--devices names no device");
 
     SteadyTimeSource wall;

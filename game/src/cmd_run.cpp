@@ -138,7 +138,7 @@ int cmd_run(const std::vector<std::string>& argv) {
             }
             return out;
         };
-        if (kinect_head) config.adjust_actions = [](ActionMapConfig& a) { a.head.channel = "kinect.0.head", a.head.min_confidence = 0.0f; };
+        if (kinect_head) config.adjust_actions = follow_kinect_head;
     }
     if (args.value("head-source") && !args.value("replay") && !args.value("devices"))
         throw cli::UsageError("--head-source needs --replay FILE, or --window --devices kinect.0 for the live camera");
@@ -165,8 +165,7 @@ int cmd_run(const std::vector<std::string>& argv) {
                     return std::make_unique<HeadTrackingDevice>(std::move(d), kinect);
                 };
             }
-            // The tracker holds and fades by itself: every pose it sends is the one to use.
-            config.adjust_actions = [](ActionMapConfig& a) { a.head.channel = "kinect.0.head", a.head.min_confidence = 0.0f; };
+            config.adjust_actions = follow_kinect_head;
         } else if (head_source == "fixed") {
             config.adjust_actions = [](ActionMapConfig& a) { a.head.channel.clear(); };
         } else if (head_source != "recorded") {

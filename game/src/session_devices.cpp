@@ -24,6 +24,11 @@ GpioConfig gpio_config(const std::filesystem::path& content) {
 
 }  // namespace
 
+void follow_kinect_head(ActionMapConfig& actions) {
+    actions.head.channel = "kinect.0.head";
+    actions.head.min_confidence = 0.0f;
+}
+
 KinectHeadConfig kinect_config(const std::filesystem::path& content) {
     const auto file = content / "devices" / "kinect.json";
     return std::filesystem::exists(file) ? load_kinect_head_config(file) : KinectHeadConfig{};

@@ -5,12 +5,12 @@
 // drivers (hidapi, libgpiod, GLFW).
 #include <filesystem>
 #include <memory>
-
-#include "cave/depth/head_tracking_device.hpp"
 #include <string>
 #include <vector>
 
+#include "cave/depth/head_tracking_device.hpp"
 #include "cave/hal/device.hpp"
+#include "cave/input/action_map.hpp"
 
 namespace cave {
 
@@ -21,5 +21,9 @@ std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std
 std::unique_ptr<Device> make_live_driver(const std::string& id, const std::filesystem::path& content);
 // content/devices/kinect.json (the defaults when there is none): the camera's mount, capture and tracker.
 KinectHeadConfig kinect_config(const std::filesystem::path& content);
+// Binds the tracked head to the Kinect tracker's stream (kinect.0.head). Its poses are bound
+// with min_confidence 0: the tracker holds and fades by itself, so every pose it sends is the
+// one to use.
+void follow_kinect_head(ActionMapConfig& actions);
 
 }  // namespace cave

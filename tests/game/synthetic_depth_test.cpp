@@ -48,8 +48,7 @@ TEST(SyntheticDepth, TheRenderedBoardIsWhereTheTrackerSaysItIs) {
         const std::vector<vec3> corners = corners_in_camera(checkerboard_corners(board, pose), extrinsics);
         for (const DepthObservation& o : observe_corners(corners, frame)) {
             // The board's z along the corner pixel's ray against the corner's own z.
-            const float rx = (o.pixel.x - kinect.cx) / kinect.fx, ry = (o.pixel.y - kinect.cy) / kinect.fy;
-            const float true_mm = 1000.0f * o.true_distance_m / std::sqrt(rx * rx + ry * ry + 1.0f);
+            const float true_mm = 1000.0f * distance_to_z(o.pixel, o.true_distance_m, kinect);
             const float err = std::abs(o.measured_mm - true_mm);
             sum += double{err};
             worst = std::max(worst, err);

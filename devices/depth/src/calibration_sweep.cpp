@@ -1,5 +1,7 @@
 #include "cave/depth/calibration_sweep.hpp"
 
+#include "cave/depth/correction_table.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -92,6 +94,23 @@ std::vector<DepthObservation> simulate_corner_observations(const Checkerboard& b
         out.push_back({vec2{u, v}, static_cast<float>(mm), corner_distance(corner)});
     }
     return out;
+}
+
+HeldOutError held_out_error(const DepthCorrectionTable& table, const Checkerboard& board, const CameraPose& camera, const DepthIntrinsics& k,
+                            const SweepVolume& volume, const DepthSensorModel& model, std::uint64_t seed, std::uint32_t poses) {
+    const TrackerToCamera extrinsics = tracker_to_camera(camera);
+    const std::uint32_t w = table.layout().width, h = table.layout().height;
+    Pcg32 rng = Pcg32::from_seed(seed);
+    HeldOutError e;
+    for (const TrackedBoardPose& pose : sweep_board_poses(poses, seed, board, camera, k, w, h, volume))
+        for (const DepthObservation& o : simulate_corner_observations(board, pose, extrinsics, k, w, h, model, rng)) {
+            const double true_mm = 1000.0 * double{distance_to_z(o.pixel, o.true_distance_m, k)};
+            e.raw_mae_mm += std::abs(double{o.measured_mm} - true_mm);
+            e.corrected_mae_mm += std::abs(double{o.measured_mm + table.correction_mm(o.pixel.x, o.pixel.y, o.measured_mm)} - true_mm);
+            ++e.corners;
+        }
+    if (e.corners) e.raw_mae_mm /= static_cast<double>(e.corners), e.corrected_mae_mm /= static_cast<double>(e.corners);
+    return e;
 }
 
 }  // namespace cave

@@ -28,6 +28,11 @@ std::vector<vec3> corners_in_camera(const std::vector<vec3>& corners, const Trac
 
 float corner_distance(vec3 c) { return std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z); }  // eq. 7
 
+float distance_to_z(vec2 pixel, float distance_m, const DepthIntrinsics& k) {
+    const float rx = (pixel.x - k.cx) / k.fx, ry = (pixel.y - k.cy) / k.fy;
+    return distance_m / std::sqrt(rx * rx + ry * ry + 1.0f);
+}
+
 vec2 ir_to_depth_pixel(vec2 ir_pixel) { return ir_pixel + vec2{5.0f, 4.0f}; }
 
 std::vector<DepthObservation> observe_corners(const std::vector<vec3>& corners_camera, const DepthFrame& frame) {

@@ -69,8 +69,7 @@ void DepthCorrectionTable::add(const DepthObservation& o) {
     if (!(u >= 0.0f && v >= 0.0f && u <= static_cast<float>(layout_.width - 1) && v <= static_cast<float>(layout_.height - 1))) return;
     if (!(d >= layout_.min_mm && d < layout_.max_mm) || !(o.true_distance_m > 0.0f)) return;
     // Eq. 8 stores the true distance; this table holds z-depth, the frames' quantity.
-    const float rx = (u - intrinsics_.cx) / intrinsics_.fx, ry = (v - intrinsics_.cy) / intrinsics_.fy;
-    const float true_z_mm = 1000.0f * o.true_distance_m / std::sqrt(rx * rx + ry * ry + 1.0f);
+    const float true_z_mm = 1000.0f * distance_to_z(o.pixel, o.true_distance_m, intrinsics_);
     const float correction = true_z_mm - d;
 
     for_each_cell_around(u, v, d, [&](std::size_t c, float w) {

@@ -19,29 +19,12 @@ namespace {
 
 const DepthIntrinsics kinect{525.0f, 525.0f, 319.5f, 239.5f};
 
-struct HeldOut {
-    double raw_mae_mm = 0, corrected_mae_mm = 0;
-    std::size_t corners = 0;
-};
+using HeldOut = HeldOutError;
 
 // Held-out boards read by `model`: the mean |measured - true| before and after the table.
 HeldOut held_out(const DepthCorrectionTable& table, const DepthSensorModel& model, std::uint64_t seed, const CameraPose& camera,
                  const Checkerboard& board, const SweepVolume& volume) {
-    const auto extrinsics = tracker_to_camera(camera);
-    Pcg32 rng = Pcg32::from_seed(seed);
-    HeldOut h;
-    for (const TrackedBoardPose& pose : sweep_board_poses(200, seed, board, camera, kinect, 640, 480, volume)) {
-        for (const DepthObservation& o : simulate_corner_observations(board, pose, extrinsics, kinect, 640, 480, model, rng)) {
-            const float rx = (o.pixel.x - kinect.cx) / kinect.fx, ry = (o.pixel.y - kinect.cy) / kinect.fy;
-            const double true_mm = 1000.0 * double{o.true_distance_m} / std::sqrt(double{rx * rx + ry * ry + 1.0f});
-            h.raw_mae_mm += std::abs(double{o.measured_mm} - true_mm);
-            h.corrected_mae_mm += std::abs(double{o.measured_mm + table.correction_mm(o.pixel.x, o.pixel.y, o.measured_mm)} - true_mm);
-            ++h.corners;
-        }
-    }
-    h.raw_mae_mm /= static_cast<double>(h.corners);
-    h.corrected_mae_mm /= static_cast<double>(h.corners);
-    return h;
+    return held_out_error(table, board, camera, kinect, volume, model, seed);
 }
 
 }  // namespace

@@ -36,4 +36,14 @@ std::vector<DepthObservation> simulate_corner_observations(const Checkerboard& b
                                                            const DepthIntrinsics& k, std::uint32_t width, std::uint32_t height,
                                                            const DepthSensorModel& model, Pcg32& rng);
 
+// How well a table corrects boards it never saw: `poses` boards of another seed, read by
+// `model` at their corners; the mean |measured - true| z before and after the table.
+struct HeldOutError {
+    double raw_mae_mm = 0, corrected_mae_mm = 0;
+    std::size_t corners = 0;
+};
+class DepthCorrectionTable;
+HeldOutError held_out_error(const DepthCorrectionTable& table, const Checkerboard& board, const CameraPose& camera, const DepthIntrinsics& k,
+                            const SweepVolume& volume, const DepthSensorModel& model, std::uint64_t seed, std::uint32_t poses = 200);
+
 }  // namespace cave

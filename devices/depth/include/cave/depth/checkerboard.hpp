@@ -34,6 +34,10 @@ std::vector<vec3> checkerboard_corners(const Checkerboard& board, const TrackedB
 std::vector<vec3> corners_in_camera(const std::vector<vec3>& corners, const TrackerToCamera& extrinsics);
 float corner_distance(vec3 corner_in_camera);  // eq. 7
 
+// The z-depth of the point `distance_m` from the camera along pixel (u, v)'s ray: what a
+// depth camera reports for it (eq. 7's distances are along rays, frames carry z).
+float distance_to_z(vec2 pixel, float distance_m, const DepthIntrinsics& k);
+
 // The depth image's pixel for an IR image's pixel on a Kinect v1 (eqs. 9-10, after
 // Macknojia et al.): the IR and depth images are offset by (5, 4) pixels.
 vec2 ir_to_depth_pixel(vec2 ir_pixel);
