@@ -24,6 +24,7 @@ add_library(cave_game STATIC
   src/depth_files.cpp
   src/synthetic_kinect_device.cpp
   src/cmd_usb_plan.cpp
+  src/cmd_kinect_motor.cpp
   src/crowd_render.cpp
   src/crowd_mesh.cpp
   src/mannequin.cpp

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include "cave/render/image.hpp"
 #include "depth_picture.hpp"
@@ -84,10 +83,6 @@ DepthSequenceReport run_depth_sequence(GpuContext& gpu, const std::string& name,
         const vec3 d = e.position - truth;
         sum_filtered += double{glm::dot(d, d)};
         r.max_measured_m = std::max(r.max_measured_m, double{err});
-        if (std::getenv("CAVE_DEPTH_DEBUG") && err > 0.08f)
-            std::fprintf(stderr, "%s t=%.2f err %.0f mm measured (%.2f %.2f %.2f) truth (%.2f %.2f %.2f) px (%.0f %.0f)\n", name.c_str(), t,
-                         double{err} * 1000, double{e.measured.x}, double{e.measured.y}, double{e.measured.z}, double{truth.x}, double{truth.y},
-                         double{truth.z}, double{e.pixel.x}, double{e.pixel.y});
     }
     if (r.detected) {
         r.rms_measured_m = std::sqrt(sum_measured / r.detected);

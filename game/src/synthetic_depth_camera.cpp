@@ -116,9 +116,8 @@ void SyntheticDepthCamera::capture(std::span<const PersonPose> people, std::span
         place(p * per, per, parts);
     }
     update_world_transforms(world_);
-    DrawList draws;
-    build_draw_list(world_, assets_, draws);
-    target_->render(draws, std::span<const RenderView>(&view_, 1));
+    build_draw_list(world_, assets_, draws_);
+    target_->render(draws_, std::span<const RenderView>(&view_, 1));
     DepthSensorModel model = model_;
     model.dark = dark;
     apply_sensor_model(true_z_, width_, height_, intrinsics_, model, rng_, out_mm);

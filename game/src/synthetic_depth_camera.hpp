@@ -14,6 +14,7 @@
 #include "cave/depth/sensor_model.hpp"
 #include "cave/ecs/world.hpp"
 #include "cave/render/context.hpp"
+#include "cave/render/draw_list.hpp"
 #include "cave/render/offscreen.hpp"
 #include "cave/render/renderer.hpp"
 #include "cave/scene/assets.hpp"
@@ -68,6 +69,7 @@ private:
     std::unique_ptr<Renderer> renderer_;
     std::unique_ptr<OffscreenTarget> target_;
     RenderView view_;
+    DrawList draws_;  // rebuilt every frame into the same storage
     std::vector<float> true_z_;
     float near_ = 0.3f, far_ = 12.0f;
 };

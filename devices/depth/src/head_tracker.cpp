@@ -92,8 +92,7 @@ HeadEstimate HeadTracker::coast(double t, std::uint32_t heads_in_view) {
     HeadEstimate e;
     e.heads_in_view = heads_in_view;
     e.measured = last_.measured;
-    if (!following_ && last_.state != HeadTrackState::lost && last_.state != HeadTrackState::fading &&
-        last_.state != HeadTrackState::holding) {
+    if (last_.state == HeadTrackState::searching) {  // no head found yet
         e.state = HeadTrackState::searching;
         e.position = p_.default_head;
         return last_ = e;
