@@ -3,6 +3,7 @@
 // over two buses. And the Kinect motor's requests and state report.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "cave/kinect/kinect_motor.hpp"
@@ -126,11 +127,13 @@ TEST(KinectMotor, StateReportDecodes) {
     EXPECT_NE(error.find("10 bytes, got 9"), std::string::npos);
 }
 
-TEST(KinectMotor, NoKinectHereIsAClearError) {
-    // This machine has no Kinect (CI has none either): the message says what to check.
+TEST(KinectMotor, OpensWhatIsThereAndSaysClearlyWhatIsNot) {
+    // Without a Kinect (this machine, CI) the message says what to check; with one attached,
+    // its state report reads back as a state.
     try {
         KinectMotor motor;
-        GTEST_SKIP() << "a Kinect motor is attached";
+        const KinectMotorState s = motor.state();
+        EXPECT_LE(std::abs(s.tilt_deg), 31.5);
     } catch (const std::runtime_error& e) {
         const std::string what = e.what();
         EXPECT_TRUE(what.find("045e:02b0") != std::string::npos || what.find("libusb") != std::string::npos) << what;
