@@ -1,3 +1,5 @@
+add_subdirectory(training)
+
 # The `cave` program: one executable with git-style subcommands.
 add_library(cave_game STATIC
   src/cli.cpp
@@ -44,7 +46,7 @@ add_library(cave_game STATIC
   src/display_views.cpp
   src/render_options.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth cave::kinect)
+target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth cave::kinect cave::training)
 find_package(glfw3 3.3 REQUIRED)
 target_link_libraries(cave_game PRIVATE glfw)
 target_compile_definitions(cave_game PRIVATE CAVE_SOURCE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"

@@ -121,6 +121,10 @@ cave_test(test_gpio
   DEPS cave::gpio LABELS unit)
 
 
+cave_test(test_training
+  SOURCES game/training/fire_field_test.cpp game/training/extinguisher_test.cpp game/training/pass_detector_test.cpp
+  DEPS cave::training LABELS unit)
+
 cave_test(test_crowd
   SOURCES engine/crowd/contagion_rules_test.cpp engine/crowd/navigation_test.cpp engine/crowd/avoidance_test.cpp
           engine/crowd/fear_test.cpp

@@ -1,0 +1,9 @@
+# game/training: the training simulation without devices or Vulkan -- fire as a field over
+# burnable surfaces, the extinguisher and its agent spray, PASS detection and the score.
+cave_module(training
+  SOURCES
+    src/fire_field.cpp
+    src/extinguisher.cpp
+    src/pass_detector.cpp
+    src/score.cpp
+  PUBLIC_DEPS cave::core)

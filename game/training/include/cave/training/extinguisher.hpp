@@ -1,0 +1,87 @@
+#pragma once
+// The hand-held extinguisher: its agent, charge and discharge, the safety pin and lever,
+// and the spray it throws -- agent particles leaving the nozzle in a cone, falling under
+// gravity against air drag, and giving their agent to the fire field where they meet it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cave/core/math.hpp"
+#include "cave/core/rng.hpp"
+#include "cave/training/fire_field.hpp"
+
+namespace cave::training {
+
+struct ExtinguisherSpec {
+    std::string agent = "powder";   // ABC dry powder
+    float capacity_kg = 6.0f;       // a 6 kg powder extinguisher ...
+    float discharge_s = 12.0f;      // ... empties in about 12 s (EN 3: at least 9 s)
+    float muzzle_speed = 12.0f;     // m/s at the nozzle
+    float drag_per_s = 2.0f;        // linear air drag on the powder cloud (range ~ speed / drag)
+    // Fine powder rides the air jet and settles slowly: the cloud falls with a fraction of g
+    // (CO2 hardly falls, a water jet with all of it).
+    float gravity_scale = 0.35f;
+    float cone_half_angle_deg = 7.0f;
+    float cooling_per_kg_m2 = 0.5f; // heat a kg/m^2 of agent takes (powder: little; water: much more)
+    float particle_lifetime_s = 1.6f;
+    float particles_per_s = 500.0f;
+};
+// The defaults above, and the others by name: "powder-6kg", "co2-5kg", "water-9l", "foam-9l".
+ExtinguisherSpec extinguisher_spec(const std::string& name);  // throws std::invalid_argument
+
+// Where the agent went, in kg.
+struct AgentAccount {
+    double used = 0;      // left the nozzle
+    double on_base = 0;   // reached the base of the flames
+    double on_tips = 0;   // passed through the flame tips
+    double on_fuel = 0;   // on fuel that was not burning (cooling embers, or nothing)
+    double wasted() const { return used - on_base - on_tips - on_fuel; }
+};
+
+class AgentSpray {
+public:
+    AgentSpray(const ExtinguisherSpec& spec, std::uint64_t seed);
+    // Emits `kg` of agent this step from `nozzle` along `direction`, then moves every
+    // particle by `dt` and hands those that meet the fire to it. `floor_y`: particles
+    // below it have landed (wasted, unless on fuel).
+    void step(float dt, float kg, vec3 nozzle, vec3 direction, float floor_y, FireField& fire);
+    const AgentAccount& account() const { return account_; }
+    std::size_t size() const { return position_.size(); }
+    std::span<const vec3> positions() const { return position_; }
+    std::span<const float> ages() const { return age_; }
+    std::uint64_t state_hash() const;
+
+private:
+    void emit(float kg, vec3 nozzle, vec3 direction);
+    ExtinguisherSpec spec_;
+    Pcg32 rng_;
+    double particle_kg_;
+    double pending_kg_ = 0;  // emitted agent not yet a whole particle
+    std::vector<vec3> position_, velocity_;
+    std::vector<float> mass_, age_, floor_;
+    AgentAccount account_;
+};
+
+// The extinguisher's state: what the lever does depends on the pin, the charge and a
+// fault the instructor may set.
+class Extinguisher {
+public:
+    explicit Extinguisher(ExtinguisherSpec spec) : spec_(std::move(spec)), remaining_kg_(spec_.capacity_kg) {}
+    const ExtinguisherSpec& spec() const { return spec_; }
+    void pull_pin() { pin_pulled_ = true; }
+    bool pin_pulled() const { return pin_pulled_; }
+    void set_failed(bool failed) { failed_ = failed; }
+    bool failed() const { return failed_; }
+    double remaining_kg() const { return remaining_kg_; }
+    // The agent leaving the nozzle this step while the lever is squeezed (0 with the pin
+    // in -- the lever is locked -- when failed or empty).
+    float discharge(bool lever, float dt);
+    bool discharging() const { return discharging_; }
+
+private:
+    ExtinguisherSpec spec_;
+    double remaining_kg_;
+    bool pin_pulled_ = false, failed_ = false, discharging_ = false;
+};
+
+}  // namespace cave::training

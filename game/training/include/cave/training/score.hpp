@@ -1,0 +1,41 @@
+#pragma once
+// The training score, 0..100, from what the session measured. The weights are the
+// instructor's view of a good drill (docs/training.md):
+//   outcome      40  the fire is out (partly: the share of the fire's peak that was knocked down)
+//   PASS         32  8 for each step detected ...
+//   order         8  ... and 8 more when they came in order
+//   stand-off    10  full between 1.5 and 4 m (closer is dangerous, farther wastes agent)
+//   on the base  10  the share of the agent that reached the flames' base
+// minus 10 for squeezing the locked lever before pulling the pin, and 3 for each
+// rekindle or flashback (at most 15).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cave/training/extinguisher.hpp"
+#include "cave/training/fire_field.hpp"
+#include "cave/training/pass_detector.hpp"
+
+namespace cave::training {
+
+struct ScoreInput {
+    bool extinguished = false;
+    float knocked_down_share = 0;  // 1 - (intensity at the end / peak intensity)
+    PassResult pass;
+    AgentAccount agent;
+    std::uint32_t rekindles = 0, flashbacks = 0;
+};
+
+struct ScoreItem {
+    std::string name;
+    double points = 0, max = 0;
+};
+
+struct Score {
+    int total = 0;
+    std::vector<ScoreItem> items;
+};
+
+Score score_session(const ScoreInput& in);
+
+}  // namespace cave::training

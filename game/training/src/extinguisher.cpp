@@ -1,0 +1,116 @@
+#include "cave/training/extinguisher.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "cave/core/hash.hpp"
+
+namespace cave::training {
+
+ExtinguisherSpec extinguisher_spec(const std::string& name) {
+    ExtinguisherSpec s;
+    if (name == "powder-6kg" || name == "powder") return s;
+    if (name == "co2-5kg") {
+        // CO2 leaves as a fast, short cloud and cools little; fine on class B, poor on A.
+        s.agent = "co2";
+        s.capacity_kg = 5.0f;
+        s.discharge_s = 15.0f;
+        s.muzzle_speed = 9.0f;
+        s.drag_per_s = 3.0f;
+        s.gravity_scale = 0.1f;
+        s.cone_half_angle_deg = 12.0f;
+        s.cooling_per_kg_m2 = 0.3f;
+        return s;
+    }
+    if (name == "water-9l" || name == "foam-9l") {
+        // A jet: reaches far, cools a lot (foam also smothers liquids; modelled alike).
+        s.agent = name == "water-9l" ? "water" : "foam";
+        s.capacity_kg = 9.0f;
+        s.discharge_s = 60.0f;
+        s.muzzle_speed = 11.0f;
+        s.drag_per_s = 0.6f;
+        s.gravity_scale = 1.0f;
+        s.cone_half_angle_deg = 3.0f;
+        s.cooling_per_kg_m2 = 2.5f;
+        return s;
+    }
+    throw std::invalid_argument("unknown extinguisher '" + name + "' (there are: powder-6kg, co2-5kg, water-9l, foam-9l)");
+}
+
+float Extinguisher::discharge(bool lever, float dt) {
+    discharging_ = lever && pin_pulled_ && !failed_ && remaining_kg_ > 0.0;
+    if (!discharging_) return 0.0f;
+    const double kg = std::min(remaining_kg_, static_cast<double>(spec_.capacity_kg / spec_.discharge_s * dt));
+    remaining_kg_ -= kg;
+    return static_cast<float>(kg);
+}
+
+AgentSpray::AgentSpray(const ExtinguisherSpec& spec, std::uint64_t seed)
+    : spec_(spec), rng_(Pcg32::from_seed(seed)), particle_kg_(static_cast<double>(spec.capacity_kg / spec.discharge_s / spec.particles_per_s)) {}
+
+void AgentSpray::emit(float kg, vec3 nozzle, vec3 direction) {
+    pending_kg_ += static_cast<double>(kg);
+    const vec3 d = glm::normalize(direction);
+    // Two axes across the nozzle, for the cone.
+    const vec3 helper = std::abs(d.y) < 0.9f ? vec3(0, 1, 0) : vec3(1, 0, 0);
+    const vec3 a = glm::normalize(glm::cross(d, helper));
+    const vec3 b = glm::cross(d, a);
+    const float tan_cone = std::tan(glm::radians(spec_.cone_half_angle_deg));
+    while (pending_kg_ >= particle_kg_) {
+        pending_kg_ -= particle_kg_;
+        // Uniform over the cone's disc, speeds within +-15 %.
+        const float r = tan_cone * std::sqrt(rng_.uniform_float());
+        const float phi = 6.2831853f * rng_.uniform_float();
+        const vec3 dir = glm::normalize(d + a * (r * std::cos(phi)) + b * (r * std::sin(phi)));
+        const float speed = spec_.muzzle_speed * (0.85f + 0.3f * rng_.uniform_float());
+        position_.push_back(nozzle);
+        velocity_.push_back(dir * speed);
+        mass_.push_back(static_cast<float>(particle_kg_));
+        age_.push_back(0.0f);
+        floor_.push_back(-1e9f);
+        account_.used += particle_kg_;
+    }
+}
+
+void AgentSpray::step(float dt, float kg, vec3 nozzle, vec3 direction, float floor_y, FireField& fire) {
+    const std::size_t before = position_.size();
+    if (kg > 0.0f) emit(kg, nozzle, direction);
+    for (std::size_t i = before; i < position_.size(); ++i) floor_[i] = floor_y;
+    const vec3 gravity(0, -9.81f * spec_.gravity_scale, 0);
+    const float keep = std::exp(-spec_.drag_per_s * dt);
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < position_.size(); ++i) {
+        velocity_[i] = velocity_[i] * keep + gravity * dt;
+        position_[i] += velocity_[i] * dt;
+        age_[i] += dt;
+        const AgentHit hit = fire.apply_agent(position_[i], mass_[i], spec_.cooling_per_kg_m2);
+        bool gone = hit != AgentHit::none || age_[i] > spec_.particle_lifetime_s || position_[i].y < floor_[i];
+        switch (hit) {
+            case AgentHit::base: account_.on_base += static_cast<double>(mass_[i]); break;
+            case AgentHit::tip: account_.on_tips += static_cast<double>(mass_[i]); break;
+            case AgentHit::fuel: account_.on_fuel += static_cast<double>(mass_[i]); break;
+            case AgentHit::none: break;
+        }
+        if (gone) continue;
+        position_[out] = position_[i];
+        velocity_[out] = velocity_[i];
+        mass_[out] = mass_[i];
+        age_[out] = age_[i];
+        floor_[out] = floor_[i];
+        ++out;
+    }
+    position_.resize(out);
+    velocity_.resize(out);
+    mass_.resize(out);
+    age_.resize(out);
+    floor_.resize(out);
+}
+
+std::uint64_t AgentSpray::state_hash() const {
+    StateHasher h;
+    h.span(std::span<const vec3>(position_)).span(std::span<const vec3>(velocity_)).value(account_.used).value(account_.on_base);
+    return h.digest();
+}
+
+}  // namespace cave::training

@@ -1,0 +1,30 @@
+#include "cave/training/score.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cave::training {
+
+Score score_session(const ScoreInput& in) {
+    Score s;
+    auto add = [&](std::string name, double points, double max) { s.items.push_back({std::move(name), points, max}); };
+    add("outcome", in.extinguished ? 40.0 : 30.0 * std::clamp(static_cast<double>(in.knocked_down_share), 0.0, 1.0), 40);
+    add("pass_steps", 8.0 * in.pass.steps_done(), 32);
+    add("pass_order", in.pass.in_order() ? 8.0 : 0.0, 8);
+    double standoff = 0;
+    if (const auto m = in.pass.mean_standoff_m()) {
+        const double d = *m;
+        standoff = d < 1.5 ? 10.0 * std::max(0.0, (d - 0.5) / 1.0) : d <= 4.0 ? 10.0 : 10.0 * std::max(0.0, (6.0 - d) / 2.0);
+    }
+    add("standoff", standoff, 10);
+    add("agent_on_base", in.agent.used > 0 ? 10.0 * std::clamp(in.agent.on_base / in.agent.used, 0.0, 1.0) : 0.0, 10);
+    if (in.pass.squeezed_before_pull) add("squeezed_before_pull", -10, 0);
+    const auto relights = in.rekindles + in.flashbacks;
+    if (relights > 0) add("rekindles_flashbacks", -std::min(15.0, 3.0 * relights), 0);
+    double total = 0;
+    for (const ScoreItem& i : s.items) total += i.points;
+    s.total = static_cast<int>(std::lround(std::clamp(total, 0.0, 100.0)));
+    return s;
+}
+
+}  // namespace cave::training
