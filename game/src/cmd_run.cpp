@@ -18,6 +18,9 @@
 #include "cave/core/hash.hpp"
 #include "cave/record/replay.hpp"
 #include "render_options.hpp"
+#include "training_game.hpp"
+#include "trainee_bot.hpp"
+#include "training_run.hpp"
 
 namespace cave {
 
@@ -61,7 +64,17 @@ options:
   --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
                      gamepad) and its seed, scene and display in an MCAP recording
   --trainee NAME     with --record: the trainee's pseudonym (never a real name)
-  --scenario NAME    with --record: the scenario name stored with it
+  --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential):
+                     the game on the Kassel CAVE display (a window: the desktop), every
+                     --every'th frame written, until the fire is out, the agent is spent or
+                     the scenario's time limit; writes DIR/report.json and DIR/report.html
+                     and prints "state-hash: HEX" last. A --replay of a recording made in
+                     a scenario plays that scenario. (For the demo scene, with --record:
+                     only the name stored with the recording.)
+  --bot PROFILE      with --scenario: a scripted trainee plays it through simulated
+                     devices (the Wii remote's bytes, the extinguisher's GPIO edges):
+                     pass, aim-high, squeeze-first or no-sweep; --record keeps its devices
+  --every N          headless: render and write every Nth frame (default 1; scenarios 10)
   --no-render        simulate only: no frames, no Vulkan
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
@@ -95,7 +108,7 @@ std::string file_hash(const std::filesystem::path& p) {
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every"},
                                 {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf"},
                                 0});
     if (args.flag("help")) {
@@ -173,6 +186,7 @@ int cmd_run(const std::vector<std::string>& argv) {
         }
         config.replay_options.skip = static_cast<std::uint64_t>(seconds_to_ns(args.number_or("replay-from", 0.0, 0.0, 1e6)));
         config.replay_options.loop = args.flag("replay-loop");
+        if (auto clock = recorded.extra.find("clock"); clock != recorded.extra.end() && clock->second == "session") config.replay_options.session_time = true;
         // The session's recorded seed, scene, display and length, unless told otherwise.
         if (!args.value("seed")) config.seed = recorded.seed;
         if (auto scene = recorded.extra.find("scene"); scene != recorded.extra.end() && !args.value("scene")) {
@@ -191,6 +205,12 @@ int cmd_run(const std::vector<std::string>& argv) {
         }
     }
     config.threads = static_cast<unsigned>(args.integer_or("threads", 0, 0, 256));
+    // A training scenario (named, or the one the replayed recording was made in).
+    std::optional<TrainingSetup> training;
+    if (const auto scenario = training_scenario(args, content, config.replay ? recorded.scenario : std::string())) {
+        training = setup_training(*scenario, args, content, config);
+        if (!args.value("display") && !recorded_display) recorded_display = default_training_display(content, window).string();
+    }
 
     const std::filesystem::path out_dir = args.value_or("out", "out/run");
     if (!args.flag("no-render")) {
@@ -202,6 +222,7 @@ int cmd_run(const std::vector<std::string>& argv) {
         render.camera = args.value_or("camera", "");
         render.window = window;
         render.vsync = !args.flag("no-vsync");
+        render.every = static_cast<std::uint32_t>(args.integer_or("every", training ? 10 : 1, 1, 100000));
         if (window && !args.value("size")) {
             render.width = 1280;
             render.height = 720;
@@ -251,7 +272,8 @@ int cmd_run(const std::vector<std::string>& argv) {
         // the files, so a changed file shows.
         config.record = *file;
         SessionMetadata& m = config.record_metadata;
-        m.scenario = args.value_or("scenario", config.replay ? recorded.scenario : "demo");
+        m.scenario = training ? training->scenario : args.value_or("scenario", config.replay ? recorded.scenario : "demo");
+        if (training && training->bot) m.extra["bot"] = to_string(training->bot->profile());
         m.seed = config.seed;
         m.trainee = args.value_or("trainee", config.replay ? recorded.trainee : "");
         m.engine_version = CAVE_VERSION;
@@ -365,10 +387,32 @@ int cmd_run(const std::vector<std::string>& argv) {
         }
         std::cout << "  wrote " << (out_dir / "summary.json").string() << "\n";
     }
+    if (training) {
+        ReportContext ctx;
+        ctx.seed = config.seed;
+        ctx.frames = r.frames;
+        ctx.state_hash = r.state_hash;
+        ctx.trainee = config.record ? config.record_metadata.trainee : recorded.trainee;
+        ctx.recording = config.replay ? config.replay->path().string() : std::string();
+        ctx.fps = config.fps;
+        if (config.render && !config.render->window) {
+            ctx.every = config.render->every;
+            ctx.frames_dir = config.render->out_dir;
+            ctx.display_config = config.render->display;
+            ctx.display = config.render->display ? config.render->display->name : std::string();
+        }
+        write_training_report(out_dir, *training->game, ctx);
+        const TrainingGame& g = *training->game;
+        const auto& t = g.outcome().time_to_extinguish_s;
+        std::cout << "cave run: scenario " << training->scenario << ": " << g.outcome().outcome << " (" << g.outcome().reason << ")"
+                  << (t ? ", fire out at " + std::to_string(*t).substr(0, std::to_string(*t).find('.') + 2) + " s" : std::string())
+                  << ", score " << g.score().total << "/100, " << g.time() << " s simulated; report " << (out_dir / "report.html").string() << "\n";
+    }
     if (r.validation_errors > 0) {
         std::cerr << "cave run: " << r.validation_errors << " Vulkan validation errors\n";
         return 1;
     }
+    if (training) std::cout << "state-hash: " << hex64(r.state_hash).substr(2) << "\n";
     return 0;
 }
 

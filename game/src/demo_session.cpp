@@ -118,6 +118,8 @@ DemoSession::DemoSession(SessionConfig config)
     };
     if (config_.replay) {
         input_ = SessionInput::replay(config_.replay, actions(), config_.replay_options, config_.wrap_replayed);
+    } else if (config_.simulated_devices) {
+        input_ = SessionInput::simulated(config_.simulated_devices(), actions());
     } else if (presentation_ && presentation_->window) {
         std::vector<std::unique_ptr<Device>> devices;
         devices.push_back(make_glfw_keyboard(presentation_->window->handle()));
@@ -133,15 +135,22 @@ DemoSession::DemoSession(SessionConfig config)
         McapWriterOptions options;
         options.compression = Compression::zstd;  // depth frames are large; zstd costs little (docs/devices.md)
         options.library = std::string("cave-engine ") + CAVE_VERSION;
-        input_->record_to(*config_.record, config_.record_metadata, options);
+        SessionMetadata metadata = config_.record_metadata;
+        // Simulated devices run on the session's clock: a replay can repeat it step for step.
+        if (config_.simulated_devices) metadata.extra["clock"] = "session";
+        input_->record_to(*config_.record, metadata, options);
     }
-    if (config_.replay || (presentation_ && presentation_->window)) {
+    if (config_.replay || config_.simulated_devices || (presentation_ && presentation_->window)) {
         head_entity_ = world_.create();
         world_.add<Name>(head_entity_, Name{"Head"});
         world_.add<Transform>(head_entity_, Transform(HeadPose{}.position));
         update_world_transforms(world_);
     }
     if (input_) schedule_.add(Phase::fixed_update, "input", [this](World&, const FrameContext& c) { apply_input(c); }, -1000);
+    if (config_.game) {
+        config_.game->install(world_, assets_, schedule_, input_.get());
+        update_world_transforms(world_);
+    }
     if (config_.audio) {
         audio_ = std::make_unique<SessionAudio>(*config_.audio, config_.sound_dirs);
         schedule_.add(Phase::presentation, "audio", [this](World& w, const FrameContext&) { audio_->update(w, head_entity_, input_.get()); });
@@ -177,19 +186,34 @@ void DemoSession::deliver(std::uint64_t submitted, const ImageRgba8& image) {
 
 void DemoSession::apply_input(const FrameContext& context) {
     input_->step(seconds_to_ns(context.time + context.dt), context.dt);
-    if (const auto head = input_->head(); head && world_.alive(head_entity_)) {
+    if (world_.alive(head_entity_)) {
+        // The listener's head in the world: the rig's frame moves with the game's navigation.
+        const HeadPose head = input_->head().value_or(HeadPose{input_->actions().head().position, input_->actions().head().orientation});
+        const mat4 rig = config_.game ? config_.game->rig_to_world() : mat4(1.0f);
         Transform& t = world_.get<Transform>(head_entity_);
-        t.set_position(head->position);
-        t.set_rotation(head->orientation);
+        t.set_position(vec3(rig * vec4(head.position, 1.0f)));
+        t.set_rotation(glm::quat_cast(mat3(rig)) * head.orientation);
     }
 }
 
 void DemoSession::present() {
     Presentation& p = *presentation_;
+    const std::uint64_t frame = presented_++;
+    if (!p.window && frame % config_.render->every != 0) return;
     build_draw_list(world_, assets_, p.draws);
-    if (config_.render->display && input_ && input_->head()) {
-        // Head tracked from the recording: the rig's views follow it every frame.
-        rig_views(*config_.render->display, *input_->head(), config_.render->rig_mode, display_views_);
+    if (config_.render->display && ((input_ && input_->head()) || config_.game)) {
+        // Head tracked from the recording: the rig's views follow it every frame. A game
+        // moves the rig through the world: the rig frame's views, seen from the world.
+        const HeadPose head = input_ && input_->head() ? *input_->head() : config_.render->head;
+        rig_views(*config_.render->display, head, config_.render->rig_mode, display_views_);
+        if (config_.game) {
+            const mat4 rig = config_.game->rig_to_world();
+            const mat4 world_to_rig = glm::inverse(rig);
+            for (DisplayView& v : display_views_) {
+                v.view = v.view * world_to_rig;
+                v.eye_position = vec3(rig * vec4(v.eye_position, 1.0f));
+            }
+        }
         for (std::uint32_t image = 0; image < 2; ++image) to_render_views(display_views_, image, rig_views_[image]);
     }
     if (config_.render->display) {
@@ -244,6 +268,7 @@ SessionResult DemoSession::result(const FixedStepClock& clock, std::uint64_t fra
     r.dropped_seconds = ns_to_seconds(clock.dropped_time());
     r.threads = jobs_.thread_count();
     r.state_hash = StateHasher{}.value(hash_scene_state(world_)).value(hash_soft_bodies(world_)).digest();
+    if (config_.game) r.state_hash = StateHasher{}.value(r.state_hash).value(config_.game->state_hash()).digest();
     if (input_ && (config_.replay || input_->samples() > 0)) {
         r.input_samples = input_->samples();
         r.input_digest = input_->digest();
@@ -271,6 +296,7 @@ SessionResult DemoSession::run() {
     // Frame k ends at round(k / fps) seconds, so the total is exact whatever the rate and
     // 30, 60 and 120 Hz runs of the same duration take the same fixed steps.
     const auto frames = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));
+    std::uint64_t frames_run = frames;
     Nanoseconds previous = 0;
     const SteadyTimeSource wall;
     const Nanoseconds wall_start = wall.now();
@@ -284,11 +310,16 @@ SessionResult DemoSession::run() {
         schedule_.run_frame(world_, clock, end - previous, &jobs_);
         if (audio_) audio_->render_until(ns_to_seconds(end));
         previous = end;
+        if (config_.game && config_.game->finished()) {
+            frames_run = k;
+            break;
+        }
     }
     if (presentation_) presentation_->target->finish();  // the last frames' images
     if (input_) input_->finish_recording();
-    SessionResult r = result(clock, frames);
+    SessionResult r = result(clock, frames_run);
     if (presentation_) r.images_written = presentation_->written;
+    r.game_finished = config_.game && config_.game->finished();
     return r;
 }
 

@@ -27,6 +27,23 @@
 
 namespace cave {
 
+class SessionInput;
+
+// The game logic a session runs on top of its scene (a training scenario); the demo scene
+// has none. The session calls install once, after the scene, the input and the renderer
+// exist; the game adds its entities and systems to the schedule.
+class SessionGame {
+public:
+    virtual ~SessionGame() = default;
+    virtual void install(World& world, AssetStore& assets, Schedule& schedule, const SessionInput* input) = 0;
+    // The display rig's frame in the world: navigation moves the CAVE through the scene,
+    // the tracked head moves within it (the paper's FPS_Cave_Controller).
+    virtual mat4 rig_to_world() const = 0;
+    virtual std::uint64_t state_hash() const = 0;
+    // The session may end before its duration (the fire is out, the agent is spent).
+    virtual bool finished() const { return false; }
+};
+
 struct RenderSettings {
     std::uint32_t width = 1024;
     std::uint32_t height = 768;
@@ -39,6 +56,7 @@ struct RenderSettings {
     RigMode rig_mode = RigMode::tracked;
     bool window = false;            // a GLFW window in real time instead of PNG frames
     bool vsync = true;
+    std::uint32_t every = 1;        // headless: render and write every Nth presentation frame only
 };
 
 struct SessionConfig {
@@ -66,6 +84,10 @@ struct SessionConfig {
     std::optional<audio::AudioSettings> audio;
     std::vector<std::filesystem::path> sound_dirs;  // searched in order; clips found in none are synthesised
     SessionMetadata record_metadata;              // what the recording says about the session
+    std::shared_ptr<SessionGame> game;            // none: the scene alone
+    // Devices simulated on the session's clock (a scripted trainee's Wii remote and
+    // extinguisher), polled in lock-step like a replay; recorded with --record.
+    std::function<std::vector<std::unique_ptr<Device>>()> simulated_devices;
 };
 
 struct SessionResult {
@@ -78,6 +100,7 @@ struct SessionResult {
     unsigned threads = 0;
     std::uint64_t state_hash = 0;
     std::uint64_t images_written = 0;
+    bool game_finished = false;       // the game ended the session early
     std::string gpu_name;
     std::uint32_t validation_errors = 0;
     std::uint64_t input_samples = 0;  // replayed samples delivered
@@ -119,6 +142,7 @@ private:
     std::vector<DisplayView> display_views_;  // reused each frame when the head is tracked
     StereoOutput stereo_output_ = StereoOutput::single;
     void deliver(std::uint64_t submitted, const ImageRgba8& image);
+    std::uint64_t presented_ = 0;  // presentation frames so far (for RenderSettings::every)
     void apply_input(const FrameContext& context);
 };
 

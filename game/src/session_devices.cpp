@@ -12,7 +12,6 @@
 
 namespace cave {
 
-namespace {
 wiimote::WiimoteConfig wiimote_config(const std::filesystem::path& content) {
     const auto file = content / "devices" / "wiimote.json";
     return std::filesystem::exists(file) ? wiimote::load_wiimote_config(file.string()) : wiimote::default_wiimote_config();
@@ -21,8 +20,6 @@ GpioConfig gpio_config(const std::filesystem::path& content) {
     const auto file = content / "devices" / "gpio-extinguisher.json";
     return std::filesystem::exists(file) ? load_gpio_config(file) : GpioConfig{};
 }
-
-}  // namespace
 
 void follow_kinect_head(ActionMapConfig& actions) {
     actions.head.channel = "kinect.0.head";
@@ -34,14 +31,11 @@ KinectHeadConfig kinect_config(const std::filesystem::path& content) {
     return std::filesystem::exists(file) ? load_kinect_head_config(file) : KinectHeadConfig{};
 }
 
-namespace {
-
 // Each simulated device draws its own random stream from the session seed.
 std::uint64_t device_seed(std::uint64_t seed, const std::string& id) {
     std::uint64_t state = seed ^ fnv1a64(id);
     return splitmix64(state);
 }
-}  // namespace
 
 std::vector<std::string> simulated_session_devices() { return {"wiimote.0", "kinect.0", "head.0", "gpio.extinguisher"}; }
 

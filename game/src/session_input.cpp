@@ -26,6 +26,13 @@ std::unique_ptr<SessionInput> SessionInput::live(std::vector<std::unique_ptr<Dev
     return in;
 }
 
+std::unique_ptr<SessionInput> SessionInput::simulated(std::vector<std::unique_ptr<Device>> devices, ActionMapConfig actions) {
+    std::unique_ptr<SessionInput> in(new SessionInput(false, std::move(actions)));
+    for (auto& device : devices) in->hub_.add(std::move(device));
+    in->start();
+    return in;
+}
+
 void SessionInput::start() {
     actions_.bind(hub_.streams());
     held_seconds_.assign(actions_.config().buttons.size(), 0.0);

@@ -28,6 +28,8 @@ public:
     static std::unique_ptr<SessionInput> replay(std::shared_ptr<const McapReader> recording, ActionMapConfig actions,
                                                 ReplayOptions options = {}, const DeviceWrapper& wrap = {});
     static std::unique_ptr<SessionInput> live(std::vector<std::unique_ptr<Device>> devices, ActionMapConfig actions);
+    // Simulated devices on the session clock, polled in lock-step as a replay is.
+    static std::unique_ptr<SessionInput> simulated(std::vector<std::unique_ptr<Device>> devices, ActionMapConfig actions);
 
     // Keeps every sample in an MCAP file (call before the first step). Throws RecordError.
     void record_to(const std::filesystem::path& file, const SessionMetadata& session, McapWriterOptions options = {});

@@ -6,4 +6,6 @@ cave_module(training
     src/extinguisher.cpp
     src/pass_detector.cpp
     src/score.cpp
+    src/scenario.cpp
+    src/building.cpp
   PUBLIC_DEPS cave::core)

@@ -4,8 +4,8 @@
 
 namespace cave {
 
-BouncingEdgeTimeline::BouncingEdgeTimeline(Script script, std::uint64_t seed, BounceModel model)
-    : script_(std::move(script)), rng_(Pcg32::from_seed(seed)), model_(model) {}
+BouncingEdgeTimeline::BouncingEdgeTimeline(Script script, std::uint64_t seed, BounceModel model, bool open_ended)
+    : script_(std::move(script)), rng_(Pcg32::from_seed(seed)), model_(model), open_ended_(open_ended) {}
 
 bool BouncingEdgeTimeline::level_of(std::uint16_t stream) const {
     for (auto it = queued_.rbegin(); it != queued_.rend(); ++it)
@@ -43,7 +43,7 @@ std::optional<RawGpioEdge> BouncingEdgeTimeline::peek() {
     for (;;) {
         if (!next_transition_ && !script_done_) {
             next_transition_ = script_ ? script_() : std::nullopt;
-            script_done_ = !next_transition_;
+            script_done_ = !next_transition_ && !open_ended_;
         }
         // A transition's edges all come at or after its time, so once the next one is
         // later than the earliest queued edge, that edge is final.

@@ -92,7 +92,7 @@ bool ReplayDevice::connect(std::string& error) {
 }
 
 ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
-    if (origin_ < 0) origin_ = now;
+    if (origin_ < 0) origin_ = options_.session_time ? 0 : now;
     for (;;) {
         if (!has_pending_) {
             if (!cursor_.next(pending_)) {
@@ -109,7 +109,8 @@ ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
             has_pending_ = false;  // another device's
             continue;
         }
-        const Nanoseconds due = origin_ + static_cast<Nanoseconds>(pending_.log_time - (start_ + options_.skip));
+        const std::uint64_t zero = options_.session_time ? options_.skip : start_ + options_.skip;
+        const Nanoseconds due = origin_ + (static_cast<Nanoseconds>(pending_.log_time) - static_cast<Nanoseconds>(zero));
         if (options_.pacing == ReplayPacing::clock && due > now) return {};
         const auto local = static_cast<std::uint16_t>(local_of_channel_[channel]);
         Sample s;

@@ -27,7 +27,9 @@ class BouncingEdgeTimeline {
 public:
     // The real transitions, in time order, each a RawGpioEdge; nullopt when there are no more.
     using Script = std::function<std::optional<RawGpioEdge>()>;
-    BouncingEdgeTimeline(Script script, std::uint64_t seed, BounceModel model = {});
+    // `open_ended`: a script returning nullopt has nothing yet (it is asked again), rather
+    // than nothing more.
+    BouncingEdgeTimeline(Script script, std::uint64_t seed, BounceModel model = {}, bool open_ended = false);
 
     // The next raw edge in time order (ties: the order they were made), nullopt at the end.
     std::optional<RawGpioEdge> peek();
@@ -42,6 +44,7 @@ private:
     BounceModel model_;
     std::optional<RawGpioEdge> next_transition_;
     bool script_done_ = false;
+    bool open_ended_ = false;
     std::vector<RawGpioEdge> queued_;       // sorted by time
     std::vector<bool> handed_level_;         // per stream, after the last edge handed out
 };

@@ -4,6 +4,7 @@
 // offset and rising = 1 when the line became active (lever squeezed, pin pulled out,
 // hose lifted), device_time = the first raw edge of the debounced transition.
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include "cave/gpio/gpio_config.hpp"
@@ -27,5 +28,16 @@ std::unique_ptr<Device> make_gpio_extinguisher(const GpioConfig& config);
 // device_time counts from connect, host_time is connect + when the edge settled (the
 // last chatter edge + the debounce window), sequences per stream from 0.
 std::unique_ptr<Device> make_simulated_gpio_extinguisher(std::uint64_t seed, const GpioConfig& config = {});
+
+// The contacts a scripted trainee holds at a moment of the session: the lever squeezed,
+// the pin out, the hose lifted.
+struct ExtinguisherContacts {
+    bool lever = false, pin = false, hose = false;
+};
+using ContactScript = std::function<ExtinguisherContacts(Nanoseconds now)>;
+// The same device, its contacts asked of `script` at every read (closed loop: a scripted
+// trainee that watches the game): each change becomes a real transition at that read's
+// time, bouncing and debounced like the others.
+std::unique_ptr<Device> make_scripted_gpio_extinguisher(std::uint64_t seed, const GpioConfig& config, ContactScript script);
 
 }  // namespace cave

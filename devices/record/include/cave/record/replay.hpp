@@ -38,6 +38,12 @@ struct ReplayOptions {
     ReplayPacing pacing = ReplayPacing::clock;
     bool loop = false;             // start again at the end (0.1 s after the last sample)
     std::uint64_t skip = 0;        // ns of the recording to skip at the start (seek)
+    // The recording's times are its session's own clock, from 0 at the session's start (a
+    // session on a manual clock: simulated devices, `cave run --bot --record`): each sample
+    // comes at its recorded time on the replaying hub's clock, so a replay repeats the
+    // recorded session step for step. Otherwise times count from the first sample, from
+    // when the replay connected (live recordings, whose clock is the host's).
+    bool session_time = false;
 };
 
 class ReplayDevice final : public Device {

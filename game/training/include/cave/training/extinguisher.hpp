@@ -22,7 +22,9 @@ struct ExtinguisherSpec {
     // (CO2 hardly falls, a water jet with all of it).
     float gravity_scale = 0.35f;
     float cone_half_angle_deg = 7.0f;
-    float cooling_per_kg_m2 = 0.5f; // heat a kg/m^2 of agent takes (powder: little; water: much more)
+    // Heat a kg/m^2 of agent takes. ABC powder on solids also melts into a crust over the
+    // embers; counted here as cooling (water cools far more).
+    float cooling_per_kg_m2 = 1.0f;
     float particle_lifetime_s = 1.6f;
     float particles_per_s = 500.0f;
 };

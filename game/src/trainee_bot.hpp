@@ -1,0 +1,55 @@
+#pragma once
+// A scripted trainee: it plays a scenario through the devices, so its sessions are made
+// of real device data (the Wii remote's report bytes, the extinguisher's GPIO edges) that
+// the recorder keeps and the game reads back through the drivers and the action map.
+// Closed loop: before each step it looks at the game (where the CAVE is, which doors
+// are open, what burns) and sets what its hands do; the simulated devices read that.
+//
+// Profiles: "pass" does the drill right; "aim-high" aims over the flames; "squeeze-first"
+// squeezes the locked lever before pulling the pin, then does the drill; "no-sweep" holds
+// the aim still on the middle of the fire.
+#include <string>
+#include <vector>
+
+#include "cave/core/math.hpp"
+
+namespace cave {
+
+class TrainingGame;
+
+enum class BotProfile { pass, aim_high, squeeze_first, no_sweep };
+BotProfile parse_bot_profile(const std::string& name);  // throws std::invalid_argument naming the profiles
+const char* to_string(BotProfile p);
+
+// What the trainee's hands do at the moment.
+struct BotCommand {
+    vec2 stick{0.0f};          // Nunchuk: x turns, y walks
+    bool interact = false;     // the Wii remote's 1 button
+    bool pin = false;          // the safety pin is out (the GPIO pin switch)
+    bool lever = false;        // the lever is squeezed (the GPIO lever switch)
+    vec3 aim{0, 0, -1};        // the extinguisher's direction, CAVE frame
+};
+
+class TraineeBot {
+public:
+    // `remote_position`: where the extinguisher is held in the CAVE (the aim ray's origin).
+    TraineeBot(BotProfile profile, vec3 remote_position) : profile_(profile), remote_position_(remote_position) {}
+    void update(const TrainingGame& game, double t);
+    const BotCommand& command() const { return command_; }
+    BotProfile profile() const { return profile_; }
+
+private:
+    void steer(const TrainingGame& game, vec2 target, bool walk);
+    bool face(const TrainingGame& game, vec2 target);  // true once facing it
+    void aim_at(const TrainingGame& game, vec3 target);
+    void fight(const TrainingGame& game, double t);
+
+    BotProfile profile_;
+    vec3 remote_position_;
+    BotCommand command_;
+    std::size_t step_ = 0;      // route step
+    enum class Phase { route, act, wait, standoff, fight } phase_ = Phase::route;
+    double phase_since_ = 0, fight_start_ = -1, squeeze_start_ = -1, quiet_since_ = -1;
+};
+
+}  // namespace cave

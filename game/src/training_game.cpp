@@ -1,0 +1,272 @@
+#include "training_game.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cave/core/hash.hpp"
+#include "cave/ecs/schedule.hpp"
+#include "session_input.hpp"
+#include "trainee_bot.hpp"
+#include "training_visuals.hpp"
+
+namespace cave {
+
+namespace {
+constexpr float walk_speed = 1.4f;                 // m/s at full stick
+constexpr float turn_rate = glm::radians(75.0f);   // rad/s at full stick
+constexpr float reach = 1.3f;                      // doors and the extinguisher, metres
+constexpr double sample_period = 0.1;              // the report's time series
+constexpr double out_confirm_s = 3.0;              // out this long: extinguished (no rekindle came)
+constexpr double empty_confirm_s = 3.0;            // empty and still burning this long: lost
+// The nozzle in the hand when no device aims it: the action map's view fallback does.
+}  // namespace
+
+TrainingGame::TrainingGame(training::Scenario scenario, std::uint64_t seed)
+    : scenario_(std::move(scenario)),
+      seed_(seed),
+      building_(scenario_),
+      fire_(scenario_.burnables, scenario_.fire),
+      extinguisher_(training::extinguisher_spec(scenario_.extinguisher_type)),
+      spray_(extinguisher_.spec(), seed ^ 0x5eed5a9a7ull),
+      rng_(Pcg32::from_seed(seed)) {
+    reset();
+}
+
+TrainingGame::~TrainingGame() = default;
+
+void TrainingGame::reset() {
+    building_ = training::Building(scenario_);
+    fire_ = training::FireField(scenario_.burnables, scenario_.fire);
+    fire_.ignite_nearest(scenario_.ignite_at);
+    extinguisher_ = training::Extinguisher(training::extinguisher_spec(scenario_.extinguisher_type));
+    spray_ = training::AgentSpray(extinguisher_.spec(), seed_ ^ 0x5eed5a9a7ull);
+    pass_ = training::PassDetector();
+    position_ = scenario_.start_position;
+    yaw_ = glm::radians(scenario_.start_yaw_deg);
+    holding_ = scenario_.extinguisher_in_hand;
+    out_since_.reset();
+    empty_since_.reset();
+    stage_ = holding_ ? "find_fire" : "start";
+    outcome_ = {};
+    peak_intensity_ = fire_.stats().intensity_sum;
+}
+
+vec2 TrainingGame::forward() const { return {-std::sin(yaw_), -std::cos(yaw_)}; }
+
+mat4 TrainingGame::rig_to_world() const {
+    return glm::rotate(glm::translate(mat4(1.0f), position_), yaw_, vec3(0, 1, 0));
+}
+
+void TrainingGame::event(std::string kind, std::string detail) { events_.push_back({time_, std::move(kind), std::move(detail)}); }
+
+std::string TrainingGame::instruction() const {
+    const auto it = scenario_.instructions.find(stage_);
+    return it == scenario_.instructions.end() ? std::string() : it->second;
+}
+
+void TrainingGame::install(World& world, AssetStore& assets, Schedule& schedule, const SessionInput* input) {
+    input_ = input;
+    if (bot_) schedule.add(Phase::fixed_update, "training.bot", [this](World&, const FrameContext& c) { bot_->update(*this, c.time); }, -2000);
+    schedule.add(Phase::fixed_update, "training", [this](World&, const FrameContext& c) {
+        static const ActionMap idle{ActionMapConfig{}};
+        step(input_ ? input_->actions() : idle, c.dt);
+    });
+    auto visuals = std::make_shared<TrainingVisuals>(world, assets, *this);
+    schedule.add(Phase::presentation, "training.visuals", [visuals](World& w, const FrameContext&) { visuals->update(w); }, -100);
+    event("start", scenario_.title);
+}
+
+void TrainingGame::navigate(const ActionMap& actions, float dt) {
+    yaw_ -= turn_rate * actions.axis("MoveX") * dt;
+    const vec2 delta = forward() * (walk_speed * actions.axis("MoveY") * dt);
+    const vec2 here(position_.x, position_.z);
+    const vec2 there = building_.move(here, position_.y, delta);
+    if (const auto floor = building_.floor_height(there, position_.y)) position_ = vec3(there.x, *floor, there.y);
+}
+
+void TrainingGame::interact() {
+    const vec2 here(position_.x, position_.z);
+    if (const auto door = building_.door_in_reach(here, position_.y, forward(), reach)) {
+        const std::string& name = building_.door(*door).name;
+        if (building_.open_door(*door)) event("door_opened", name);
+        else event("door_locked", name);
+        return;
+    }
+    if (!holding_) {
+        const vec3 e = scenario_.extinguisher_position;
+        if (glm::length(vec2(e.x, e.z) - here) <= reach && std::abs(e.y - position_.y) < 1.5f) {
+            holding_ = true;
+            event("extinguisher_taken", extinguisher_.spec().agent + " " + std::to_string(extinguisher_.spec().capacity_kg) + " kg");
+        }
+    }
+}
+
+void TrainingGame::instructor(const ActionMap& a) {
+    if (a.pressed("InstructorPause")) {
+        paused_ = !paused_;
+        event(paused_ ? "paused" : "resumed");
+    }
+    if (a.pressed("InstructorEscalate")) {
+        fire_.escalate(0.5f);
+        event("instructor_escalate");
+    }
+    if (a.pressed("InstructorRekindle")) event("instructor_rekindle", fire_.force_rekindle(rng_.next_u32()) ? "" : "nothing to rekindle");
+    if (a.pressed("InstructorFail")) {
+        extinguisher_.set_failed(!extinguisher_.failed());
+        event(extinguisher_.failed() ? "instructor_extinguisher_fails" : "instructor_extinguisher_works");
+    }
+    if (a.pressed("InstructorReset")) {
+        reset();
+        event("instructor_reset");
+    }
+}
+
+void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
+    const auto dt = static_cast<float>(dt_seconds);
+    ++steps_;
+    instructor(actions);
+    if (paused_ || finished_) return;
+    time_ += dt_seconds;
+    navigate(actions, dt);
+    if (actions.pressed("Interact")) interact();
+    building_.step(dt);
+
+    // The extinguisher: the aim ray from the action map (the Wii remote, else the view), in
+    // the CAVE's frame, carried into the world.
+    const mat4 rig = rig_to_world();
+    const AimRay& aim = actions.aim();
+    nozzle_ = vec3(rig * vec4(aim.origin, 1.0f));
+    aim_direction_ = glm::normalize(vec3(rig * vec4(aim.direction, 0.0f)));
+    const bool lever = holding_ && actions.button("Spray");
+    if (holding_ && actions.button("PullPin") && !extinguisher_.pin_pulled()) {
+        extinguisher_.pull_pin();
+        event("pin_pulled");
+    }
+    const bool was_discharging = extinguisher_.discharging();
+    const float kg = holding_ ? extinguisher_.discharge(lever, dt) : 0.0f;
+    if (extinguisher_.discharging() != was_discharging) event(extinguisher_.discharging() ? "discharge_start" : "discharge_stop");
+    spray_.step(dt, kg, nozzle_, aim_direction_, position_.y, fire_);
+    const auto rekindles = fire_.stats().rekindles, flashbacks = fire_.stats().flashbacks;
+    fire_.step(dt);
+    if (fire_.stats().rekindles > rekindles) event("rekindle");
+    if (fire_.stats().flashbacks > flashbacks) event("flashback");
+    peak_intensity_ = std::max(peak_intensity_, fire_.stats().intensity_sum);
+
+    training::PassFrame f;
+    f.time = time_;
+    f.holding = holding_;
+    f.pin_pulled = extinguisher_.pin_pulled();
+    f.lever = lever;
+    f.discharging = extinguisher_.discharging();
+    f.nozzle = nozzle_;
+    f.aim_direction = aim_direction_;
+    f.aim = fire_.trace(nozzle_, aim_direction_);
+    f.fire = fire_.burning_bounds();
+    const training::PassResult before = pass_.result();
+    pass_.update(f, dt_seconds);
+    const training::PassResult& after = pass_.result();
+    if (!before.aim && after.aim) event("pass_aim");
+    if (!before.squeeze && after.squeeze) event("pass_squeeze");
+    if (!before.sweep && after.sweep) event("pass_sweep");
+    if (!before.squeezed_before_pull && after.squeezed_before_pull) event("squeezed_before_pull", "the lever is locked until the pin is out");
+
+    update_stage();
+    decide_outcome();
+    if (time_ + 1e-9 >= next_sample_) {
+        next_sample_ += sample_period;
+        TrainingSample s;
+        s.t = time_;
+        s.fire_intensity = fire_.stats().intensity_sum;
+        s.burning_cells = fire_.stats().burning;
+        s.agent_kg = holding_ ? static_cast<float>(extinguisher_.remaining_kg()) : 0.0f;
+        s.position = position_;
+        if (const auto lateral = pass_.lateral()) {
+            const Aabb b = f.fire;
+            // Height where the aim crosses the fire's vertical plane, above its lowest cell.
+            const vec3 c = b.empty() ? scenario_.standoff.target : b.centre();
+            const float d = glm::length(vec2(c.x - nozzle_.x, c.z - nozzle_.z));
+            const float along = glm::length(vec2(aim_direction_.x, aim_direction_.z));
+            const float y = along > 1e-3f ? nozzle_.y + aim_direction_.y * (d / along) : nozzle_.y;
+            s.aim_point = vec2(*lateral, y - (b.empty() ? c.y : b.min.y));
+        }
+        s.discharging = extinguisher_.discharging();
+        s.stage = stage_;
+        samples_.push_back(std::move(s));
+    }
+}
+
+void TrainingGame::update_stage() {
+    std::string next = stage_;
+    const bool door_opened = std::any_of(events_.begin(), events_.end(), [](const TrainingEvent& e) { return e.kind == "door_opened"; });
+    const auto& p = pass_.result();
+    if (outcome_.outcome == "extinguished") next = "done";
+    else if (!holding_) next = door_opened ? "find_extinguisher" : "start";
+    else if (!p.pull) next = glm::length(vec2(fire_.burning_bounds().centre().x - position_.x, fire_.burning_bounds().centre().z - position_.z)) < 4.0f ? "pull_pin" : "find_fire";
+    else if (!p.aim) next = "aim";
+    else if (!p.squeeze) next = "squeeze";
+    else if (!p.sweep) next = "sweep";
+    else next = fire_.burning() ? "keep_going" : "watch";
+    if (extinguisher_.remaining_kg() <= 0 && fire_.burning()) next = "empty";
+    if (next != stage_) {
+        stage_ = next;
+        event("stage", stage_);
+    }
+}
+
+void TrainingGame::decide_outcome() {
+    if (fire_.out()) {
+        if (!out_since_) out_since_ = time_;
+        if (time_ - *out_since_ >= out_confirm_s - 1e-9 && outcome_.outcome == "in_progress") {
+            outcome_.outcome = "extinguished";
+            outcome_.reason = "fire_out";
+            outcome_.time_to_extinguish_s = *out_since_;
+            event("extinguished");
+            finished_ = true;
+        }
+    } else {
+        out_since_.reset();
+    }
+    if (holding_ && extinguisher_.remaining_kg() <= 0 && fire_.burning()) {
+        if (!empty_since_) empty_since_ = time_;
+        if (time_ - *empty_since_ >= empty_confirm_s - 1e-9 && outcome_.outcome == "in_progress") {
+            outcome_.outcome = "not_extinguished";
+            outcome_.reason = "agent_exhausted";
+            event("agent_exhausted");
+            finished_ = true;
+        }
+    }
+    if (time_ >= scenario_.time_limit_s && outcome_.outcome == "in_progress") {
+        outcome_.outcome = "not_extinguished";
+        outcome_.reason = "time_limit";
+        event("time_limit");
+        finished_ = true;
+    }
+}
+
+training::Score TrainingGame::score() const {
+    training::ScoreInput in;
+    in.extinguished = outcome_.outcome == "extinguished";
+    in.knocked_down_share = peak_intensity_ > 0 ? 1.0f - fire_.stats().intensity_sum / peak_intensity_ : 0.0f;
+    in.pass = pass_.result();
+    in.agent = spray_.account();
+    in.rekindles = fire_.stats().rekindles;
+    in.flashbacks = fire_.stats().flashbacks;
+    return training::score_session(in);
+}
+
+std::uint64_t TrainingGame::state_hash() const {
+    StateHasher h;
+    h.value(fire_.state_hash()).value(spray_.state_hash()).value(position_).value(yaw_).value(holding_).value(paused_);
+    h.value(extinguisher_.remaining_kg()).value(extinguisher_.pin_pulled()).value(time_).value(steps_);
+    for (std::size_t d = 0; d < building_.door_count(); ++d) h.value(building_.door_open(d));
+    const auto& p = pass_.result();
+    for (const auto& t : {p.pull, p.aim, p.squeeze, p.sweep, p.squeezed_before_pull}) h.value(t.value_or(-1.0));
+    h.string(outcome_.outcome);
+    return h.digest();
+}
+
+std::shared_ptr<TrainingGame> make_training_game(const std::filesystem::path& content, const std::string& scenario, std::uint64_t seed) {
+    return std::make_shared<TrainingGame>(training::load_scenario(training::scenario_file(content, scenario)), seed);
+}
+
+}  // namespace cave

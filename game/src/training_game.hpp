@@ -1,0 +1,127 @@
+#pragma once
+// The fire-training game as a session runs it: a scenario's building, the fire, the
+// extinguisher the trainee finds and uses, PASS detection, instructions, the instructor's
+// controls, and the log the report is made from. Input comes from the action map only
+// (Move, Interact, PullPin, Spray, the aim ray, the Instructor* buttons), so a live
+// session, a replayed recording and a scripted trainee drive it alike.
+//
+// Navigation (the paper's FPS_Cave_Controller): MoveY walks the CAVE forward and back
+// along its heading, MoveX turns it; the tracked head moves inside the CAVE. The aim ray
+// and the head come in the CAVE's frame and are carried into the world by its pose.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cave/core/rng.hpp"
+#include "cave/training/building.hpp"
+#include "cave/training/extinguisher.hpp"
+#include "cave/training/fire_field.hpp"
+#include "cave/training/pass_detector.hpp"
+#include "cave/training/scenario.hpp"
+#include "cave/training/score.hpp"
+#include "demo_session.hpp"
+
+namespace cave {
+
+class TraineeBot;
+
+// What the game wrote down, for the report.
+struct TrainingSample {
+    double t = 0;
+    float fire_intensity = 0;      // sum over burning cells
+    std::uint32_t burning_cells = 0;
+    float agent_kg = 0;            // left in the extinguisher (0 before it is found)
+    vec3 position{0.0f};           // the trainee (the CAVE's centre), world
+    std::optional<vec2> aim_point; // where the aim crosses the fire's plane: lateral, height above its base
+    bool discharging = false;
+    std::string stage;
+};
+struct TrainingEvent {
+    double t = 0;
+    std::string kind, detail;
+};
+
+struct TrainingOutcome {
+    std::string outcome = "in_progress";  // extinguished | not_extinguished | in_progress
+    std::string reason;                   // why it ended: fire_out, agent_exhausted, time_limit, session_end
+    std::optional<double> time_to_extinguish_s;
+};
+
+class TrainingGame final : public SessionGame {
+public:
+    TrainingGame(training::Scenario scenario, std::uint64_t seed);
+    ~TrainingGame() override;
+    // A scripted trainee updated before each step's input (it drives simulated devices).
+    void attach_bot(std::shared_ptr<TraineeBot> bot) { bot_ = std::move(bot); }
+
+    void install(World& world, AssetStore& assets, Schedule& schedule, const SessionInput* input) override;
+    mat4 rig_to_world() const override;
+    std::uint64_t state_hash() const override;
+    bool finished() const override { return finished_; }
+
+    // State, for the bot, the visuals and the report.
+    const training::Scenario& scenario() const { return scenario_; }
+    const training::Building& building() const { return building_; }
+    const training::FireField& fire() const { return fire_; }
+    const training::AgentSpray& spray() const { return spray_; }
+    const training::Extinguisher& extinguisher() const { return extinguisher_; }
+    const training::PassResult& pass() const { return pass_.result(); }
+    vec3 position() const { return position_; }   // the CAVE's floor centre, world
+    float yaw() const { return yaw_; }            // radians, 0 faces -z
+    vec2 forward() const;                          // heading in x-z
+    bool holding() const { return holding_; }
+    bool paused() const { return paused_; }
+    double time() const { return time_; }
+    const std::string& stage() const { return stage_; }
+    std::string instruction() const;               // the text shown for the stage
+    vec3 nozzle() const { return nozzle_; }
+    vec3 aim_direction() const { return aim_direction_; }
+    const TrainingOutcome& outcome() const { return outcome_; }
+    training::Score score() const;
+    float peak_intensity() const { return peak_intensity_; }
+    const std::vector<TrainingSample>& samples() const { return samples_; }
+    const std::vector<TrainingEvent>& events() const { return events_; }
+
+    // One fixed step with the action map's state (public for tests without a session).
+    void step(const ActionMap& actions, double dt);
+
+private:
+    void event(std::string kind, std::string detail = "");
+    void navigate(const ActionMap& actions, float dt);
+    void interact();
+    void instructor(const ActionMap& actions);
+    void update_stage();
+    void decide_outcome();
+    void reset();
+
+    training::Scenario scenario_;
+    std::uint64_t seed_;
+    training::Building building_;
+    training::FireField fire_;
+    training::Extinguisher extinguisher_;
+    training::AgentSpray spray_;
+    training::PassDetector pass_;
+    Pcg32 rng_;
+    std::shared_ptr<TraineeBot> bot_;
+    const SessionInput* input_ = nullptr;
+
+    vec3 position_{0.0f};
+    float yaw_ = 0;
+    bool holding_ = false, paused_ = false, finished_ = false;
+    double time_ = 0, next_sample_ = 0;
+    std::optional<double> out_since_, empty_since_;
+    std::string stage_ = "start";
+    vec3 nozzle_{0.0f}, aim_direction_{0, 0, -1};
+    float peak_intensity_ = 0;
+    TrainingOutcome outcome_;
+    std::vector<TrainingSample> samples_;
+    std::vector<TrainingEvent> events_;
+    std::uint64_t steps_ = 0;
+};
+
+// content/scenarios/NAME.json; throws ConfigError (the file and field) for a bad one.
+std::shared_ptr<TrainingGame> make_training_game(const std::filesystem::path& content, const std::string& scenario, std::uint64_t seed);
+
+}  // namespace cave

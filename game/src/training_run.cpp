@@ -1,0 +1,58 @@
+#include "training_run.hpp"
+
+#include "bot_devices.hpp"
+#include "trainee_bot.hpp"
+#include "training_game.hpp"
+
+namespace cave {
+
+namespace {
+std::string known_scenarios(const std::filesystem::path& content) {
+    std::string names;
+    std::error_code ec;
+    for (const auto& f : std::filesystem::directory_iterator(content / "scenarios", ec))
+        if (f.path().extension() == ".json") names += (names.empty() ? "" : ", ") + f.path().stem().string();
+    return names.empty() ? "none" : names;
+}
+}  // namespace
+
+std::optional<std::string> training_scenario(const cli::Args& args, const std::filesystem::path& content, const std::string& recorded_scenario) {
+    if (const auto named = args.value("scenario")) {
+        if (std::filesystem::exists(training::scenario_file(content, *named))) return *named;
+        if (args.value("record") && !args.value("bot")) return std::nullopt;  // a label for a recording of the demo scene
+        throw cli::UsageError("--scenario: no scenario '" + *named + "' in " + (content / "scenarios").string() + " (there are: " + known_scenarios(content) + ")");
+    }
+    if (args.value("bot")) throw cli::UsageError("--bot plays a scenario: give --scenario NAME (there are: " + known_scenarios(content) + ")");
+    if (!recorded_scenario.empty() && std::filesystem::exists(training::scenario_file(content, recorded_scenario))) return recorded_scenario;
+    return std::nullopt;
+}
+
+std::filesystem::path default_training_display(const std::filesystem::path& content, bool window) {
+    return content / "displays" / (window ? "desktop.json" : "kassel-cave.json");
+}
+
+TrainingSetup setup_training(const std::string& scenario, const cli::Args& args, const std::filesystem::path& content, SessionConfig& config) {
+    TrainingSetup s;
+    s.scenario = scenario;
+    s.game = make_training_game(content, scenario, config.seed);
+    if (!args.value("scene")) config.scene = s.game->scenario().scene;
+    config.banner = false;
+    if (!args.value("seconds") && !args.value("frames")) config.seconds = s.game->scenario().time_limit_s + 1.0;  // the game ends it sooner
+    if (const auto profile = args.value("bot")) {
+        if (config.replay) throw cli::UsageError("--bot plays the scenario itself; leave out --replay");
+        if (args.flag("window")) throw cli::UsageError("--bot runs headless on the session clock; leave out --window");
+        try {
+            s.bot = std::make_shared<TraineeBot>(parse_bot_profile(*profile), bot_remote_position(content));
+        } catch (const std::invalid_argument& e) {
+            throw cli::UsageError(std::string("--bot: ") + e.what());
+        }
+        s.game->attach_bot(s.bot);
+        const std::shared_ptr<const TraineeBot> bot = s.bot;
+        const std::uint64_t seed = config.seed;
+        config.simulated_devices = [bot, content, seed] { return make_bot_devices(bot, content, seed); };
+    }
+    config.game = s.game;
+    return s;
+}
+
+}  // namespace cave

@@ -1,0 +1,177 @@
+#include "training_visuals.hpp"
+
+#include <cmath>
+
+#include "cave/core/hash.hpp"
+#include "cave/scene/components.hpp"
+#include "cave/scene/primitives.hpp"
+#include "cave/scene/transform.hpp"
+#include "training_game.hpp"
+
+namespace cave {
+
+namespace {
+
+MeshHandle cube_mesh(AssetStore& assets) {
+    Mesh mesh;
+    mesh.name = "training-cube";
+    mesh.primitives.push_back(make_cube(1.0f));
+    compute_bounds(mesh);
+    return assets.add(std::move(mesh));
+}
+
+MaterialHandle matte(AssetStore& assets, std::string name, vec4 color = vec4(1.0f), vec3 emissive = vec3(0.0f)) {
+    Material m;
+    m.name = std::move(name);
+    m.base_color_factor = color;
+    m.metallic = 0.0f;
+    m.roughness = 0.85f;
+    m.emissive = emissive;
+    return assets.add(m);
+}
+
+mat4 box_matrix(vec3 min, vec3 max) { return glm::scale(glm::translate(mat4(1.0f), (min + max) * 0.5f), max - min); }
+
+// A slab under a floor area (its top face is the floor); a ramp is a tilted slab.
+mat4 floor_matrix(const training::FloorArea& f) {
+    constexpr float thickness = 0.15f;
+    if (f.y0 == f.y1) return box_matrix(vec3(f.min.x, f.y0 - thickness, f.min.y), vec3(f.max.x, f.y0, f.max.y));
+    const float run = f.ramp_along_x ? f.max.x - f.min.x : f.max.y - f.min.y;
+    const float rise = f.y1 - f.y0;
+    const float length = std::sqrt(run * run + rise * rise);
+    const vec3 centre((f.min.x + f.max.x) / 2, (f.y0 + f.y1) / 2 - thickness / 2, (f.min.y + f.max.y) / 2);
+    mat4 m = glm::translate(mat4(1.0f), centre);
+    if (f.ramp_along_x) {
+        m = glm::rotate(m, std::atan2(rise, run), vec3(0, 0, 1));
+        return glm::scale(m, vec3(length, thickness, f.max.y - f.min.y));
+    }
+    m = glm::rotate(m, -std::atan2(rise, run), vec3(1, 0, 0));  // rising towards +z
+    return glm::scale(m, vec3(f.max.x - f.min.x, thickness, length));
+}
+
+// A deterministic flicker in [0, 1) for a cell at a time (no RNG state: presentation only).
+float flicker(std::uint32_t cell, std::uint32_t k, double t) {
+    const auto tick = static_cast<std::uint64_t>(t * 12.0);
+    std::uint64_t s = (std::uint64_t{cell} << 32) ^ (std::uint64_t{k} << 20) ^ tick;
+    return static_cast<float>(splitmix64(s) >> 40) / static_cast<float>(1u << 24);
+}
+
+}  // namespace
+
+TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game) : game_(game) {
+    const MeshHandle cube = cube_mesh(assets);
+    // The building: one entity, one instanced draw.
+    {
+        const Entity e = world.create();
+        world.add<Name>(e, Name{"Building"});
+        world.add<Transform>(e, Transform{});
+        MeshInstances mi;
+        mi.mesh = cube;
+        mi.material = matte(assets, "building");
+        for (const training::Box3& b : game.building().boxes()) mi.instances.push_back({box_matrix(b.min, b.max), vec4(b.color, 1.0f)});
+        for (const training::FloorArea& f : game.building().floors())
+            if (f.visible) mi.instances.push_back({floor_matrix(f), f.y0 < -1.0f ? vec4(0.45f, 0.45f, 0.47f, 1) : vec4(0.62f, 0.55f, 0.45f, 1)});
+        world.add<MeshInstances>(e, std::move(mi));
+    }
+    auto make = [&](const char* name) {
+        const Entity e = world.create();
+        world.add<Name>(e, Name{name});
+        world.add<Transform>(e, Transform{});
+        return e;
+    };
+    doors_ = make("Doors");
+    {
+        MeshInstances mi;
+        mi.mesh = cube;
+        mi.material = matte(assets, "door");
+        for (std::size_t d = 0; d < game.building().door_count(); ++d) mi.instances.push_back({game.building().door_matrix(d), vec4(game.building().door(d).color, 1)});
+        world.add<MeshInstances>(doors_, std::move(mi));
+    }
+    extinguisher_ = make("Extinguisher");
+    {
+        // A red cylinder-ish body, a black head and a hose stub, standing on its foot.
+        MeshInstances mi;
+        mi.mesh = cube;
+        mi.material = matte(assets, "extinguisher");
+        mi.instances.push_back({box_matrix(vec3(-0.08f, 0.0f, -0.08f), vec3(0.08f, 0.5f, 0.08f)), vec4(0.75f, 0.05f, 0.04f, 1)});
+        mi.instances.push_back({box_matrix(vec3(-0.04f, 0.5f, -0.04f), vec3(0.04f, 0.6f, 0.04f)), vec4(0.08f, 0.08f, 0.08f, 1)});
+        mi.instances.push_back({box_matrix(vec3(0.04f, 0.52f, -0.25f), vec3(0.07f, 0.55f, 0.0f)), vec4(0.08f, 0.08f, 0.08f, 1)});
+        world.add<MeshInstances>(extinguisher_, std::move(mi));
+    }
+    flames_ = make("Flames");
+    world.add<ParticleSystem>(flames_, ParticleSystem{{}, ParticleBlend::additive});
+    smoke_ = make("Smoke");
+    world.add<ParticleSystem>(smoke_, ParticleSystem{{}, ParticleBlend::alpha});
+    spray_ = make("Agent");
+    world.add<ParticleSystem>(spray_, ParticleSystem{{}, ParticleBlend::alpha});
+    glow_ = make("Fire Glow");
+    Light light;
+    light.type = Light::Type::point;
+    light.color = vec3(1.0f, 0.55f, 0.2f);
+    light.range = 7.0f;
+    light.intensity = 0.0f;
+    world.add<Light>(glow_, light);
+    update(world);
+}
+
+void TrainingVisuals::update(World& world) {
+    const training::Building& building = game_.building();
+    auto& doors = world.get<MeshInstances>(doors_);
+    for (std::size_t d = 0; d < building.door_count(); ++d) doors.instances[d].local = building.door_matrix(d);
+
+    // The extinguisher: on its spot until taken, then in the hand along the aim.
+    Transform& ext = world.get<Transform>(extinguisher_);
+    if (game_.holding()) {
+        const vec3 dir = game_.aim_direction();
+        const float yaw = std::atan2(-dir.x, -dir.z);
+        ext.set_local(game_.nozzle() - vec3(0, 0.55f, 0), glm::angleAxis(yaw, vec3(0, 1, 0)), vec3(1.0f));
+    } else {
+        ext.set_local(game_.scenario().extinguisher_position, quat(1, 0, 0, 0), vec3(1.0f));
+    }
+
+    const training::FireField& fire = game_.fire();
+    const double t = game_.time();
+    auto& flames = world.get<ParticleSystem>(flames_).particles;
+    auto& smoke = world.get<ParticleSystem>(smoke_).particles;
+    flames.clear();
+    smoke.clear();
+    vec3 glow_at(0.0f);
+    float glow = 0;
+    for (std::uint32_t i = 0; i < fire.size(); ++i) {
+        const vec3 c = fire.centres()[i];
+        if (!fire.cell_burning(i)) {
+            if (fire.heat()[i] > fire.params().rekindle_heat && fire.fuel()[i] > 0)  // embers
+                flames.push_back({c + vec3(0, 0.03f, 0), 0.12f, vec4(0.9f, 0.2f, 0.05f, 0.6f * fire.heat()[i])});
+            continue;
+        }
+        const float h = fire.flame_height(i);
+        const float k = fire.intensity(i);
+        glow_at += c * k;
+        glow += k;
+        // Three tongues up the flame: yellow-white at the base, orange, red at the tips.
+        for (std::uint32_t j = 0; j < 3; ++j) {
+            const float f = flicker(i, j, t);
+            const float up = h * (0.15f + 0.33f * static_cast<float>(j)) * (0.8f + 0.4f * f);
+            const vec3 jitter(0.06f * (flicker(i, j + 7, t) - 0.5f), 0.0f, 0.06f * (flicker(i, j + 13, t) - 0.5f));
+            const vec4 colour = j == 0 ? vec4(1.0f, 0.85f, 0.4f, 0.9f) : j == 1 ? vec4(1.0f, 0.5f, 0.12f, 0.8f) : vec4(0.9f, 0.22f, 0.05f, 0.6f);
+            flames.push_back({c + vec3(0, up, 0) + jitter, std::max(0.12f, h * (0.55f - 0.12f * static_cast<float>(j))), colour * vec4(1, 1, 1, k)});
+        }
+        // Smoke rising from the tips, thinning as it goes.
+        const float phase = flicker(i, 99, 0.0);
+        const float rise = static_cast<float>(std::fmod(t * 0.5 + static_cast<double>(phase) * 1.5, 1.5));
+        smoke.push_back({c + vec3(0.1f * (phase - 0.5f), h + rise, 0.0f), 0.4f + 0.5f * rise, vec4(0.12f, 0.12f, 0.12f, 0.45f * (1.0f - rise / 1.5f) * k)});
+    }
+    auto& light = world.get<Light>(glow_);
+    light.intensity = std::min(3.0f, 0.15f * glow);
+    if (glow > 0) world.get<Transform>(glow_).set_position(glow_at / glow + vec3(0, 0.8f, 0));
+
+    const training::AgentSpray& spray = game_.spray();
+    auto& agent = world.get<ParticleSystem>(spray_).particles;
+    agent.clear();
+    for (std::size_t i = 0; i < spray.size(); ++i) {
+        const float age = spray.ages()[i];
+        agent.push_back({spray.positions()[i], 0.06f + 0.35f * age, vec4(0.92f, 0.92f, 0.88f, std::max(0.05f, 0.35f - 0.2f * age))});
+    }
+}
+
+}  // namespace cave

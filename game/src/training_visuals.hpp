@@ -1,0 +1,24 @@
+#pragma once
+// What the trainee sees of the training game: the building (walls, floors, furniture as
+// tinted cube instances), the doors swinging, the extinguisher where it stands or in the
+// hand, the flames and smoke over the burning cells, the agent cloud, and the fire's glow
+// as a point light. Presentation only: it reads the game, never changes it, and takes its
+// flicker from the game's time, so the session's state is the same whether it renders.
+#include "cave/ecs/world.hpp"
+#include "cave/scene/assets.hpp"
+
+namespace cave {
+
+class TrainingGame;
+
+class TrainingVisuals {
+public:
+    TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game);
+    void update(World& world);
+
+private:
+    const TrainingGame& game_;
+    Entity doors_, extinguisher_, flames_, smoke_, spray_, glow_;
+};
+
+}  // namespace cave

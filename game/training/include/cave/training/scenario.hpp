@@ -1,0 +1,99 @@
+#pragma once
+// A training scenario as content describes it (content/scenarios/<name>.json): the
+// building (floors, ramps, walls with their openings, doors, furniture), where the trainee
+// starts, the extinguisher to find, the fire (burnable surfaces, where it starts, its
+// parameters), the instructions shown at each stage and the routes the scripted trainees
+// (trainee_bot.hpp) follow. Walls and doors are axis-aligned: the collision and the door
+// swing stay simple and exact. load_scenario throws ConfigError naming the file and field.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cave/core/config.hpp"
+#include "cave/core/math.hpp"
+#include "cave/training/extinguisher.hpp"
+#include "cave/training/fire_field.hpp"
+
+namespace cave::training {
+
+// A walkable surface: a rectangle in x-z at height y, or a ramp whose height goes from
+// y0 at min.z to y1 at max.z (or along x).
+struct FloorArea {
+    vec2 min{0.0f}, max{0.0f};  // x, z
+    float y0 = 0, y1 = 0;
+    bool ramp_along_x = false;
+    bool visible = true;  // drawn as a slab (ramps too)
+    float height_at(vec2 p) const;
+    bool contains(vec2 p) const { return p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y; }
+};
+
+struct Opening {
+    float at = 0;       // its centre, metres along the wall from `from`
+    float width = 0.9f;
+    float height = 2.05f;
+};
+
+struct WallSegment {
+    vec2 from{0.0f}, to{0.0f};  // x, z; axis-aligned
+    float base = 0, height = 2.6f, thickness = 0.15f;
+    std::vector<Opening> openings;
+    vec3 color{0.85f, 0.83f, 0.78f};
+};
+
+struct DoorSpec {
+    std::string name;
+    vec3 hinge{0.0f};           // the hinge post's foot
+    vec2 closed_direction{1, 0};// from the hinge along the closed panel (axis-aligned, x-z)
+    float width = 0.9f, height = 2.05f;
+    float open_degrees = 90;    // + turns the panel counter-clockwise seen from above
+    bool locked = false;
+    vec3 color{0.55f, 0.38f, 0.22f};
+};
+
+struct BoxSpec {
+    std::string name;
+    vec3 min{0.0f}, max{0.0f};
+    vec3 color{0.6f};
+    bool solid = true;          // blocks walking
+    float emissive = 0;         // lamps
+};
+
+struct RouteStep {
+    vec2 to{0.0f};
+    std::string action;         // "", "open" (the nearest door), "pickup"
+};
+
+struct StandOff {
+    vec2 position{0.0f};        // where the trainee stands to fight the fire
+    vec3 target{0.0f};          // the base of the flames to aim at
+};
+
+struct Scenario {
+    std::string name, title, description;
+    std::filesystem::path file;
+    std::filesystem::path scene;      // lights and sky (a scene file, relative to the scenario)
+    double time_limit_s = 180;
+    vec3 start_position{0.0f};
+    float start_yaw_deg = 0;          // 0 faces -z, +90 faces -x
+    std::vector<FloorArea> floors;
+    std::vector<WallSegment> walls;
+    std::vector<DoorSpec> doors;
+    std::vector<BoxSpec> boxes;
+    std::string extinguisher_type = "powder-6kg";
+    vec3 extinguisher_position{0.0f};
+    bool extinguisher_in_hand = false;  // the trainee starts with it
+    std::vector<BurnableSurface> burnables;
+    vec3 ignite_at{0.0f};
+    FireParams fire;
+    std::map<std::string, std::string> instructions;  // stage -> text
+    std::vector<RouteStep> route;
+    StandOff standoff;
+};
+
+Scenario load_scenario(const std::filesystem::path& file);
+// content/scenarios/<name>.json
+std::filesystem::path scenario_file(const std::filesystem::path& content, const std::string& name);
+
+}  // namespace cave::training

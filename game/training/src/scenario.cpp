@@ -1,0 +1,205 @@
+#include "cave/training/scenario.hpp"
+
+#include <cmath>
+
+namespace cave::training {
+
+float FloorArea::height_at(vec2 p) const {
+    if (y0 == y1) return y0;
+    const float lo = ramp_along_x ? min.x : min.y, hi = ramp_along_x ? max.x : max.y;
+    const float s = hi > lo ? std::clamp(((ramp_along_x ? p.x : p.y) - lo) / (hi - lo), 0.0f, 1.0f) : 0.0f;
+    return y0 + (y1 - y0) * s;
+}
+
+namespace {
+
+vec2 as_vec2(const ConfigNode& n) {
+    if (!n.is_array() || n.size() != 2 || !n[0].is_number() || !n[1].is_number()) n.fail_expected("an array of 2 numbers");
+    return {n[0].as_float(), n[1].as_float()};
+}
+
+vec3 color_or(const ConfigNode& n, vec3 fallback) {
+    const auto c = n.find("color");
+    return c ? c->as_vec3() : fallback;
+}
+
+FloorArea read_floor(const ConfigNode& n) {
+    n.expect_only({"min", "max", "y", "ramp_along", "visible"});
+    FloorArea f;
+    f.min = as_vec2(n["min"]);
+    f.max = as_vec2(n["max"]);
+    if (f.min.x > f.max.x || f.min.y > f.max.y) n.fail("min must be below max in x and z");
+    const ConfigNode y = n["y"];
+    if (y.is_array()) {
+        const vec2 ys = as_vec2(y);
+        f.y0 = ys.x, f.y1 = ys.y;
+    } else {
+        f.y0 = f.y1 = y.as_float();
+    }
+    if (const auto along = n.find("ramp_along")) {
+        const std::string a = along->as_string();
+        if (a != "x" && a != "z") along->fail("expected \"x\" or \"z\"");
+        f.ramp_along_x = a == "x";
+    }
+    f.visible = n.get_or("visible", true);
+    return f;
+}
+
+WallSegment read_wall(const ConfigNode& n) {
+    n.expect_only({"from", "to", "base", "height", "thickness", "openings", "color"});
+    WallSegment w;
+    w.from = as_vec2(n["from"]);
+    w.to = as_vec2(n["to"]);
+    if (w.from.x != w.to.x && w.from.y != w.to.y) n.fail("walls are axis-aligned: from and to must share x or z");
+    if (w.from == w.to) n.fail("a wall needs two different ends");
+    w.base = n.get_or("base", 0.0f);
+    w.height = n.get_or("height", 2.6f);
+    w.thickness = n.get_or("thickness", 0.15f);
+    w.color = color_or(n, w.color);
+    const float length = glm::length(w.to - w.from);
+    if (const auto openings = n.find("openings")) {
+        for (const ConfigNode& o : openings->elements()) {
+            o.expect_only({"at", "width", "height"});
+            Opening op;
+            op.at = o.get<float>("at");
+            op.width = o.get_or("width", 0.9f);
+            op.height = o.get_or("height", 2.05f);
+            if (op.at - op.width / 2 < 0 || op.at + op.width / 2 > length) o.fail("the opening does not fit in the wall");
+            w.openings.push_back(op);
+        }
+    }
+    return w;
+}
+
+DoorSpec read_door(const ConfigNode& n) {
+    n.expect_only({"name", "hinge", "closed_direction", "width", "height", "open_degrees", "locked", "color"});
+    DoorSpec d;
+    d.name = n.get<std::string>("name");
+    d.hinge = n.get<vec3>("hinge");
+    d.closed_direction = as_vec2(n["closed_direction"]);
+    if (std::abs(std::abs(d.closed_direction.x) + std::abs(d.closed_direction.y) - 1.0f) > 1e-6f || (d.closed_direction.x != 0 && d.closed_direction.y != 0))
+        n["closed_direction"].fail("expected an axis: [1, 0], [-1, 0], [0, 1] or [0, -1]");
+    d.width = n.get_or("width", 0.9f);
+    d.height = n.get_or("height", 2.05f);
+    d.open_degrees = n.get_or("open_degrees", 90.0f);
+    if (std::abs(d.open_degrees) != 90.0f) n["open_degrees"].fail("doors open by 90 or -90 degrees");
+    d.locked = n.get_or("locked", false);
+    d.color = color_or(n, d.color);
+    return d;
+}
+
+BoxSpec read_box(const ConfigNode& n) {
+    n.expect_only({"name", "min", "max", "color", "solid", "emissive"});
+    BoxSpec b;
+    b.name = n.get_or<std::string>("name", "box");
+    b.min = n.get<vec3>("min");
+    b.max = n.get<vec3>("max");
+    if (b.min.x >= b.max.x || b.min.y >= b.max.y || b.min.z >= b.max.z) n.fail("min must be below max on every axis");
+    b.color = color_or(n, b.color);
+    b.solid = n.get_or("solid", true);
+    b.emissive = n.get_or("emissive", 0.0f);
+    return b;
+}
+
+BurnableSurface read_burnable(const ConfigNode& n) {
+    n.expect_only({"name", "origin", "u", "v", "class", "fuel_kg_per_m2", "cell_size"});
+    BurnableSurface s;
+    s.name = n.get<std::string>("name");
+    s.origin = n.get<vec3>("origin");
+    s.u = n.get<vec3>("u");
+    s.v = n.get<vec3>("v");
+    const std::string c = n.get_or<std::string>("class", "A");
+    if (c != "A" && c != "B") n["class"].fail("expected \"A\" (solids) or \"B\" (liquids)");
+    s.fire_class = c == "A" ? FireClass::A : FireClass::B;
+    s.fuel_kg_per_m2 = n.get_or("fuel_kg_per_m2", s.fuel_kg_per_m2);
+    s.cell_size = n.get_or("cell_size", s.cell_size);
+    if (!(s.cell_size > 0.05f)) n["cell_size"].fail("expected more than 0.05 m");
+    if (glm::length(glm::cross(s.u, s.v)) < 1e-4f) n.fail("u and v must span a rectangle");
+    return s;
+}
+
+FireParams read_fire_params(const ConfigNode& n, FireParams p) {
+    n.expect_only({"ignition_heat", "heat_rise_per_s", "cooling_per_s", "spread_per_s", "upward_spread_factor", "burn_kg_per_m2_s",
+                   "knockdown_kg_per_m2", "rekindle_heat", "rekindle_delay_s", "blanket_s"});
+    p.ignition_heat = n.get_or("ignition_heat", p.ignition_heat);
+    p.heat_rise_per_s = n.get_or("heat_rise_per_s", p.heat_rise_per_s);
+    p.cooling_per_s = n.get_or("cooling_per_s", p.cooling_per_s);
+    p.spread_per_s = n.get_or("spread_per_s", p.spread_per_s);
+    p.upward_spread_factor = n.get_or("upward_spread_factor", p.upward_spread_factor);
+    p.burn_kg_per_m2_s = n.get_or("burn_kg_per_m2_s", p.burn_kg_per_m2_s);
+    p.knockdown_kg_per_m2 = n.get_or("knockdown_kg_per_m2", p.knockdown_kg_per_m2);
+    p.rekindle_heat = n.get_or("rekindle_heat", p.rekindle_heat);
+    p.rekindle_delay_s = n.get_or("rekindle_delay_s", p.rekindle_delay_s);
+    p.blanket_s = n.get_or("blanket_s", p.blanket_s);
+    return p;
+}
+
+}  // namespace
+
+std::filesystem::path scenario_file(const std::filesystem::path& content, const std::string& name) {
+    return content / "scenarios" / (name + ".json");
+}
+
+Scenario load_scenario(const std::filesystem::path& file) {
+    const JsonDocument doc = load_json_file(file);
+    const ConfigNode root(doc);
+    root.expect_object();
+    root.expect_only({"name", "title", "description", "scene", "time_limit_s", "start", "floors", "walls", "doors", "boxes", "extinguisher",
+                      "fire", "instructions", "route", "standoff"});
+    Scenario s;
+    s.file = file;
+    s.name = root.get<std::string>("name");
+    s.title = root.get_or<std::string>("title", s.name);
+    s.description = root.get_or<std::string>("description", "");
+    s.scene = file.parent_path() / root.get<std::string>("scene");
+    s.time_limit_s = root.get_or("time_limit_s", 180.0);
+    if (!(s.time_limit_s > 0)) root["time_limit_s"].fail("expected a positive number of seconds");
+    const ConfigNode start = root["start"];
+    start.expect_only({"position", "yaw_deg"});
+    s.start_position = start.get<vec3>("position");
+    s.start_yaw_deg = start.get_or("yaw_deg", 0.0f);
+    for (const ConfigNode& f : root["floors"].elements()) s.floors.push_back(read_floor(f));
+    if (s.floors.empty()) root["floors"].fail("a scenario needs a floor to stand on");
+    if (const auto walls = root.find("walls"))
+        for (const ConfigNode& w : walls->elements()) s.walls.push_back(read_wall(w));
+    if (const auto doors = root.find("doors"))
+        for (const ConfigNode& d : doors->elements()) s.doors.push_back(read_door(d));
+    if (const auto boxes = root.find("boxes"))
+        for (const ConfigNode& b : boxes->elements()) s.boxes.push_back(read_box(b));
+    const ConfigNode ext = root["extinguisher"];
+    ext.expect_only({"type", "position", "in_hand"});
+    s.extinguisher_type = ext.get_or<std::string>("type", s.extinguisher_type);
+    try {
+        (void)extinguisher_spec(s.extinguisher_type);
+    } catch (const std::invalid_argument& e) {
+        ext["type"].fail(e.what());
+    }
+    s.extinguisher_in_hand = ext.get_or("in_hand", false);
+    if (!s.extinguisher_in_hand) s.extinguisher_position = ext.get<vec3>("position");
+    const ConfigNode fire = root["fire"];
+    fire.expect_only({"surfaces", "ignite", "params"});
+    for (const ConfigNode& b : fire["surfaces"].elements()) s.burnables.push_back(read_burnable(b));
+    if (s.burnables.empty()) fire["surfaces"].fail("a fire needs something to burn");
+    s.ignite_at = fire.get<vec3>("ignite");
+    if (const auto p = fire.find("params")) s.fire = read_fire_params(*p, s.fire);
+    if (const auto instructions = root.find("instructions")) {
+        for (const std::string& k : instructions->keys()) s.instructions[k] = (*instructions)[k].as_string();
+    }
+    if (const auto route = root.find("route")) {
+        for (const ConfigNode& r : route->elements()) {
+            r.expect_only({"to", "action"});
+            RouteStep step;
+            step.to = as_vec2(r["to"]);
+            step.action = r.get_or<std::string>("action", "");
+            if (!step.action.empty() && step.action != "open" && step.action != "pickup") r["action"].fail("expected \"open\" or \"pickup\"");
+            s.route.push_back(step);
+        }
+    }
+    const ConfigNode standoff = root["standoff"];
+    standoff.expect_only({"position", "target"});
+    s.standoff.position = as_vec2(standoff["position"]);
+    s.standoff.target = standoff.get<vec3>("target");
+    return s;
+}
+
+}  // namespace cave::training
