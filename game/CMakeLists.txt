@@ -84,6 +84,25 @@ add_custom_command(
   VERBATIM)
 add_custom_target(demo_recording ALL DEPENDS ${CAVE_DEMO_RECORDING})
 
+# The training scenarios' bundled recordings: a scripted trainee (pass: the drill done
+# right; aim-high: over the flames; squeeze-first: the locked lever before the pin) plays
+# each through the simulated Wii remote and GPIO extinguisher, and the recorder keeps the
+# devices' bytes and edges. The main job and the end-to-end tests replay them.
+set(CAVE_SCENARIO_RECORDINGS "")
+foreach(profile pass aim-high squeeze-first no-sweep)
+  set(file ${CMAKE_BINARY_DIR}/content/recordings/residential-${profile}.mcap)
+  add_custom_command(
+    OUTPUT ${file}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/content/recordings
+    COMMAND ${CMAKE_COMMAND} -E env ${CAVE_TOOL_ENV} $<TARGET_FILE:cave> run --scenario residential --bot ${profile} --no-render --seed 1
+            --trainee bot-${profile} --record ${file} --out ${CMAKE_BINARY_DIR}/recording-runs/residential-${profile}
+    DEPENDS cave ${CMAKE_SOURCE_DIR}/content/scenarios/residential.json ${CMAKE_SOURCE_DIR}/content/input/default.json
+    COMMENT "Recording the residential scenario played by the scripted trainee (${profile})"
+    VERBATIM)
+  list(APPEND CAVE_SCENARIO_RECORDINGS ${file})
+endforeach()
+add_custom_target(scenario_recordings ALL DEPENDS ${CAVE_SCENARIO_RECORDINGS})
+
 # The game's sounds, synthesised by our own tool (no downloaded assets).
 set(CAVE_SOUNDS_DIR ${CMAKE_BINARY_DIR}/content/sounds)
 add_custom_command(

@@ -73,6 +73,14 @@ cave_test(test_game
 target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_game cave)
 
+# The training game end to end: the bundled scenario recordings replayed headless.
+cave_test(test_training_session
+  SOURCES game/training_session_test.cpp game/cli_training_test.cpp
+  DEPS cave_game LABELS e2e LOADS_VULKAN)
+target_compile_definitions(test_training_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                         CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
+add_dependencies(test_training_session cave scenario_recordings)
+
 # Benchmarks are programs, never timed assertions; the smoke test only checks they run.
 add_executable(bench_ecs bench/ecs_bench.cpp)
 target_link_libraries(bench_ecs PRIVATE cave::ecs benchmark::benchmark)
@@ -123,6 +131,7 @@ cave_test(test_gpio
 
 cave_test(test_training
   SOURCES game/training/fire_field_test.cpp game/training/extinguisher_test.cpp game/training/pass_detector_test.cpp
+          game/training/building_test.cpp
   DEPS cave::training LABELS unit)
 
 cave_test(test_crowd

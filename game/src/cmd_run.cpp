@@ -237,6 +237,8 @@ int cmd_run(const std::vector<std::string>& argv) {
             render.width = display.width;
             render.height = display.height;
             render.head = head_pose(args, display);
+            // The game's untracked trainee stands at the action map's head height.
+            if (training && !args.value("head")) render.head.position = load_action_map(config.input_map).head.position;
             render.rig_mode = rig_mode(args);
             render.display = std::move(display);
         }

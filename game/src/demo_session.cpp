@@ -153,7 +153,7 @@ DemoSession::DemoSession(SessionConfig config)
     }
     if (config_.audio) {
         audio_ = std::make_unique<SessionAudio>(*config_.audio, config_.sound_dirs);
-        schedule_.add(Phase::presentation, "audio", [this](World& w, const FrameContext&) { audio_->update(w, head_entity_, input_.get()); });
+        schedule_.add(Phase::presentation, "audio", [this](World& w, const FrameContext&) { audio_->update(w, head_entity_, input_.get(), config_.game.get()); });
     }
 }
 

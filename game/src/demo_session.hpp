@@ -42,6 +42,14 @@ public:
     virtual std::uint64_t state_hash() const = 0;
     // The session may end before its duration (the fire is out, the agent is spent).
     virtual bool finished() const { return false; }
+    // The extinguisher as the sound hears it (world frame); none: the Spray button at the
+    // action map's aim ray.
+    struct Discharge {
+        bool spraying = false;
+        float fill = 1;  // agent left, 0..1
+        vec3 nozzle{0.0f}, direction{0, 0, -1};
+    };
+    virtual std::optional<Discharge> discharge() const { return std::nullopt; }
 };
 
 struct RenderSettings {

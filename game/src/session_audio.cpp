@@ -3,6 +3,7 @@
 #include "cave/core/log.hpp"
 #include "cave/scene/components.hpp"
 #include "cave/scene/transform.hpp"
+#include "demo_session.hpp"
 #include "session_input.hpp"
 
 namespace cave {
@@ -12,7 +13,7 @@ SessionAudio::SessionAudio(const audio::AudioSettings& settings, std::vector<std
     if (!engine_.ok()) log_warn("audio", "{}; the session runs silent", engine_.error());
 }
 
-void SessionAudio::update(World& world, Entity head, const SessionInput* input) {
+void SessionAudio::update(World& world, Entity head, const SessionInput* input, const SessionGame* game) {
     if (!engine_.ok()) return;
     // The listener: the tracked head, else the scene's first camera.
     const Transform* listener = world.alive(head) ? world.try_get<Transform>(head) : nullptr;
@@ -23,11 +24,15 @@ void SessionAudio::update(World& world, Entity head, const SessionInput* input) 
         const mat4& m = listener->world_matrix();
         engine_.set_listener(vec3(m[3]), glm::quat_cast(mat3(glm::normalize(vec3(m[0])), glm::normalize(vec3(m[1])), glm::normalize(vec3(m[2])))));
     }
-    // The extinguisher: hiss at the nozzle while the lever is squeezed (the game will say
-    // how much agent is left; until then it never runs out).
-    const bool spraying = input && input->actions().button("Spray");
-    const AimRay aim = input ? input->actions().aim() : AimRay{};
-    extinguisher_.update(spraying, 1.0f, aim.origin + 0.6f * aim.direction, aim.direction);
+    // The extinguisher: hiss at the nozzle while agent comes (the game says; without one,
+    // while the lever is squeezed, and it never runs out).
+    if (const auto d = game ? game->discharge() : std::nullopt) {
+        extinguisher_.update(d->spraying, d->fill, d->nozzle + 0.6f * d->direction, d->direction);
+    } else {
+        const bool spraying = input && input->actions().button("Spray");
+        const AimRay aim = input ? input->actions().aim() : AimRay{};
+        extinguisher_.update(spraying, 1.0f, aim.origin + 0.6f * aim.direction, aim.direction);
+    }
     scene_.sync(world);
 }
 

@@ -15,12 +15,13 @@
 namespace cave {
 
 class SessionInput;
+class SessionGame;
 
 class SessionAudio {
 public:
     SessionAudio(const audio::AudioSettings& settings, std::vector<std::filesystem::path> sound_dirs);
     // Once per presented frame.
-    void update(World& world, Entity head, const SessionInput* input);
+    void update(World& world, Entity head, const SessionInput* input, const SessionGame* game = nullptr);
     void render_until(double seconds) { engine_.render_until(seconds); }
     bool ok() const { return engine_.ok(); }
     const std::string& error() const { return engine_.error(); }

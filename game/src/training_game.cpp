@@ -243,6 +243,15 @@ void TrainingGame::decide_outcome() {
     }
 }
 
+std::optional<SessionGame::Discharge> TrainingGame::discharge() const {
+    Discharge d;
+    d.spraying = extinguisher_.discharging();
+    d.fill = static_cast<float>(extinguisher_.remaining_kg() / static_cast<double>(extinguisher_.spec().capacity_kg));
+    d.nozzle = nozzle_;
+    d.direction = aim_direction_;
+    return d;
+}
+
 training::Score TrainingGame::score() const {
     training::ScoreInput in;
     in.extinguished = outcome_.outcome == "extinguished";

@@ -60,6 +60,7 @@ public:
     mat4 rig_to_world() const override;
     std::uint64_t state_hash() const override;
     bool finished() const override { return finished_; }
+    std::optional<Discharge> discharge() const override;
 
     // State, for the bot, the visuals and the report.
     const training::Scenario& scenario() const { return scenario_; }

@@ -88,6 +88,7 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
         world.add<MeshInstances>(doors_, std::move(mi));
     }
     extinguisher_ = make("Extinguisher");
+    world.get<Transform>(extinguisher_).set_position(game.scenario().extinguisher_position);
     {
         // A red cylinder-ish body, a black head and a hose stub, standing on its foot.
         MeshInstances mi;
@@ -111,6 +112,13 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
     light.range = 7.0f;
     light.intensity = 0.0f;
     world.add<Light>(glow_, light);
+    AudioSource crackle;
+    crackle.clip = "fire_crackle_high";
+    crackle.loop = true;
+    crackle.gain = 0.0f;
+    crackle.reference_distance = 1.5f;
+    world.add<AudioSource>(glow_, crackle);
+    held_hidden_ = false;
     update(world);
 }
 
@@ -119,14 +127,12 @@ void TrainingVisuals::update(World& world) {
     auto& doors = world.get<MeshInstances>(doors_);
     for (std::size_t d = 0; d < building.door_count(); ++d) doors.instances[d].local = building.door_matrix(d);
 
-    // The extinguisher: on its spot until taken, then in the hand along the aim.
-    Transform& ext = world.get<Transform>(extinguisher_);
-    if (game_.holding()) {
-        const vec3 dir = game_.aim_direction();
-        const float yaw = std::atan2(-dir.x, -dir.z);
-        ext.set_local(game_.nozzle() - vec3(0, 0.55f, 0), glm::angleAxis(yaw, vec3(0, 1, 0)), vec3(1.0f));
-    } else {
-        ext.set_local(game_.scenario().extinguisher_position, quat(1, 0, 0, 0), vec3(1.0f));
+    // The extinguisher stands on its spot until taken; then the trainee holds the real one
+    // (the Wii remote's), so the virtual one is not drawn.
+    auto& ext = world.get<MeshInstances>(extinguisher_);
+    if (game_.holding() != held_hidden_) {
+        std::swap(ext.instances, stowed_);
+        held_hidden_ = game_.holding();
     }
 
     const training::FireField& fire = game_.fire();
@@ -163,6 +169,7 @@ void TrainingVisuals::update(World& world) {
     }
     auto& light = world.get<Light>(glow_);
     light.intensity = std::min(3.0f, 0.15f * glow);
+    world.get<AudioSource>(glow_).gain = std::min(1.0f, glow / 10.0f);
     if (glow > 0) world.get<Transform>(glow_).set_position(glow_at / glow + vec3(0, 0.8f, 0));
 
     const training::AgentSpray& spray = game_.spray();

@@ -6,6 +6,7 @@
 // flicker from the game's time, so the session's state is the same whether it renders.
 #include "cave/ecs/world.hpp"
 #include "cave/scene/assets.hpp"
+#include "cave/scene/components.hpp"
 
 namespace cave {
 
@@ -19,6 +20,8 @@ public:
 private:
     const TrainingGame& game_;
     Entity doors_, extinguisher_, flames_, smoke_, spray_, glow_;
+    std::vector<MeshInstance> stowed_;  // the extinguisher's parts while it is in the hand
+    bool held_hidden_ = false;
 };
 
 }  // namespace cave

@@ -1,10 +1,6 @@
 // Golden images: fixed scenes rendered small on the Vulkan device (Mesa lavapipe in CI),
-// with validation layers on, compared with PNGs reviewed into tests/engine/render/golden/.
-//
-// Tolerance: every channel within 2/255 on at least 99.5% of pixels (rasteriser and
-// driver versions differ in the last bit of edges and shading). On failure the actual
-// image and an amplified difference are written to build/test-output/golden/.
-// Regenerate (after looking at the images): tools/update-goldens. CI never does.
+// with validation layers on, compared with PNGs reviewed into tests/engine/render/golden/
+// (tolerance and updating: golden.hpp). Regenerate after looking: tools/update-goldens.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -18,6 +14,7 @@
 #include "cave/scene/gltf_import.hpp"
 #include "cave/scene/primitives.hpp"
 #include "cave/scene/transform.hpp"
+#include "golden.hpp"
 #include "test_paths.hpp"
 
 namespace cave {
@@ -30,27 +27,7 @@ std::filesystem::path golden_path(const std::string& name) {
     return std::filesystem::path(CAVE_SOURCE_DIR) / "tests/engine/render/golden" / (name + ".png");
 }
 
-void expect_golden(const ImageRgba8& image, const std::string& name) {
-    const auto golden = golden_path(name);
-    if (const char* update = std::getenv("CAVE_UPDATE_GOLDENS"); update && std::string(update) == "1") {
-        write_png(golden, image);
-        std::cout << "updated " << golden << "\n";
-        return;
-    }
-    const auto out = std::filesystem::path(CAVE_TEST_OUTPUT_DIR) / "golden";
-    if (!std::filesystem::exists(golden)) {
-        write_png(out / (name + ".actual.png"), image);
-        FAIL() << "no golden image " << golden << "; look at " << (out / (name + ".actual.png")) << " and run tools/update-goldens";
-    }
-    const ImageRgba8 expected = read_png(golden);
-    const ImageDifference d = compare_images(image, expected, 2);
-    if (!d.same_size || d.fraction_within < 0.995) {
-        write_png(out / (name + ".actual.png"), image);
-        if (d.same_size) write_png(out / (name + ".diff.png"), d.visual);
-        ADD_FAILURE() << name << ": " << (d.same_size ? "" : "size differs; ") << d.fraction_within * 100
-                      << "% of pixels within 2/255 (need 99.5%), max difference " << d.max_channel_difference << "; see " << out;
-    }
-}
+void expect_golden(const ImageRgba8& image, const std::string& name) { test::expect_golden(image, golden_path(name)); }
 
 class Golden : public ::testing::Test {
 protected:

@@ -1,0 +1,93 @@
+// `cave run --scenario` as a user (and the tools reading report.json) see it.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "cave/core/config.hpp"
+#include "cave_cli.hpp"
+
+namespace cave {
+namespace {
+
+std::filesystem::path out_dir(const std::string& name) {
+    const auto d = std::filesystem::path(CAVE_TEST_OUTPUT_DIR) / name;
+    std::filesystem::remove_all(d);
+    return d;
+}
+
+std::string last_line(const std::string& text) {
+    const auto end = text.find_last_not_of('\n');
+    const auto start = text.rfind('\n', end);
+    return text.substr(start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1) + 1);
+}
+
+TEST(CliTraining, TheMainJobsReportAndLastLine) {
+    const auto out = out_dir("cli-training-main");
+    const std::string recording = std::string(CAVE_RECORDINGS_DIR) + "/residential-pass.mcap";
+    const auto r = test::run_cave("run --replay " + recording + " --size 768x192 --every 60 --out " + out.string(), false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string last = last_line(r.output);
+    ASSERT_EQ(last.rfind("state-hash: ", 0), 0u) << r.output;
+    EXPECT_EQ(last.size(), std::string("state-hash: ").size() + 16);
+    EXPECT_NE(r.output.find("extinguished"), std::string::npos);
+    EXPECT_NE(r.output.find("score"), std::string::npos);
+
+    const Json report = load_json_file(out / "report.json").root;
+    EXPECT_EQ(report["scenario"], "residential");
+    EXPECT_EQ(report["outcome"], "extinguished");
+    EXPECT_TRUE(report["time_to_extinguish_s"].is_number());
+    for (const char* step : {"pull", "aim", "squeeze", "sweep"}) EXPECT_TRUE(report["pass"][step].is_number()) << step;
+    EXPECT_TRUE(report["agent_used_kg"].is_number());
+    EXPECT_GE(report["score"].get<int>(), 0);
+    EXPECT_LE(report["score"].get<int>(), 100);
+    EXPECT_TRUE(report["frames"].is_number_unsigned());
+    EXPECT_EQ(report["seed"], 1);
+    EXPECT_EQ("state-hash: " + report["state_hash"].get<std::string>().substr(2), last);
+    EXPECT_EQ(report["trainee"], "bot-pass");
+    // The HTML is self-contained: the frames are inside it.
+    std::ifstream html(out / "report.html");
+    const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+    EXPECT_NE(page.find("<svg"), std::string::npos);
+    EXPECT_NE(page.find("data:image/png;base64,"), std::string::npos);
+    EXPECT_EQ(page.find("src=\"frame_"), std::string::npos);
+}
+
+TEST(CliTraining, NotDoneStepsAreNull) {
+    const auto out = out_dir("cli-training-aim-high");
+    const auto r = test::run_cave("run --replay " + std::string(CAVE_RECORDINGS_DIR) + "/residential-aim-high.mcap --no-render --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Json report = load_json_file(out / "report.json").root;
+    EXPECT_EQ(report["outcome"], "not_extinguished");
+    EXPECT_TRUE(report["pass"]["aim"].is_null());
+    EXPECT_TRUE(report["pass"]["sweep"].is_null());
+    EXPECT_TRUE(report["time_to_extinguish_s"].is_null());
+}
+
+TEST(CliTraining, ClearErrors) {
+    auto r = test::run_cave("run --scenario atlantis --no-render");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("residential"), std::string::npos) << r.output;
+    r = test::run_cave("run --scenario residential --bot hero --no-render");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("aim-high"), std::string::npos) << r.output;
+    r = test::run_cave("run --bot pass --no-render");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("--scenario"), std::string::npos) << r.output;
+}
+
+TEST(CliTraining, ABotSessionRecordsAndReplaysToTheSameHash) {
+    const auto out = out_dir("cli-training-record");
+    std::filesystem::create_directories(out);
+    const auto file = out / "s.mcap";
+    const auto a = test::run_cave("run --scenario residential --bot squeeze-first --seed 4 --no-render --trainee t-1 --record " + file.string() + " --out " + (out / "a").string(), false);
+    ASSERT_EQ(a.status, 0) << a.output;
+    const auto b = test::run_cave("run --replay " + file.string() + " --no-render --out " + (out / "b").string(), false);
+    ASSERT_EQ(b.status, 0) << b.output;
+    EXPECT_EQ(last_line(a.output), last_line(b.output));
+    const Json report = load_json_file(out / "b" / "report.json").root;
+    EXPECT_EQ(report["seed"], 4);
+    EXPECT_TRUE(report["squeezed_before_pull"].is_number());
+}
+
+}  // namespace
+}  // namespace cave

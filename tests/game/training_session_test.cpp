@@ -1,0 +1,148 @@
+// Replayed-input end-to-end tests of the training game: the bundled recordings (made by the
+// build: the scripted trainee playing the residential scenario through the simulated Wii
+// remote and GPIO extinguisher) drive whole sessions headless, in lock-step, through the
+// real drivers, the action map and the game.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "cave/record/mcap_reader.hpp"
+#include "cave/render/image.hpp"
+#include "demo_session.hpp"
+#include "golden.hpp"
+#include "session_devices.hpp"
+#include "trainee_bot.hpp"
+#include "training_game.hpp"
+#include "training_run.hpp"
+#include "bot_devices.hpp"
+
+namespace cave {
+namespace {
+
+std::filesystem::path content() { return CAVE_CONTENT_DIR; }
+std::filesystem::path recording(const std::string& profile) {
+    return std::filesystem::path(CAVE_RECORDINGS_DIR) / ("residential-" + profile + ".mcap");
+}
+
+struct SessionRun {
+    std::shared_ptr<TrainingGame> game;
+    SessionResult result;
+};
+
+SessionConfig training_config(const std::shared_ptr<TrainingGame>& game, unsigned threads) {
+    SessionConfig c;
+    c.scene = game->scenario().scene;
+    c.banner = false;
+    c.seconds = game->scenario().time_limit_s + 1.0;
+    c.fps = 30;
+    c.threads = threads;
+    c.seed = 1;
+    c.input_map = content() / "input" / "default.json";
+    c.game = game;
+    return c;
+}
+
+SessionRun replay(const std::string& profile, unsigned threads = 1, std::optional<RenderSettings> render = {}) {
+    SessionRun r;
+    r.game = make_training_game(content(), "residential", 1);
+    SessionConfig c = training_config(r.game, threads);
+    c.replay = std::make_shared<const McapReader>(recording(profile));
+    c.replay_options.session_time = true;
+    c.render = std::move(render);
+    DemoSession session(c);
+    r.result = session.run();
+    return r;
+}
+
+TEST(TrainingSession, ACorrectDrillPutsTheFireOutWithPassInOrder) {
+    const SessionRun r = replay("pass");
+    const TrainingGame& g = *r.game;
+    EXPECT_TRUE(r.result.game_finished);
+    EXPECT_EQ(g.outcome().outcome, "extinguished");
+    ASSERT_TRUE(g.outcome().time_to_extinguish_s);
+    EXPECT_LT(*g.outcome().time_to_extinguish_s, 60.0) << "the route takes ~30 s, the drill ~10 s";
+    const auto& p = g.pass();
+    ASSERT_TRUE(p.pull && p.aim && p.squeeze && p.sweep);
+    EXPECT_TRUE(p.in_order());
+    EXPECT_FALSE(p.squeezed_before_pull);
+    EXPECT_LT(g.extinguisher().remaining_kg(), 6.0);
+    EXPECT_GT(g.extinguisher().remaining_kg(), 0.5) << "a good drill does not need all of it";
+    ASSERT_TRUE(p.mean_standoff_m());
+    EXPECT_GT(*p.mean_standoff_m(), 1.5);
+    EXPECT_LT(*p.mean_standoff_m(), 4.0);
+    EXPECT_GE(g.score().total, 80);
+    // It went the scenario's way: the doors, the basement, the living room.
+    std::vector<std::string> doors;
+    for (const auto& e : g.events())
+        if (e.kind == "door_opened") doors.push_back(e.detail);
+    EXPECT_EQ(doors, (std::vector<std::string>{"bathroom", "stairwell", "living room"}));
+}
+
+TEST(TrainingSession, AimingAboveTheFlamesDoesNotPutItOut) {
+    const SessionRun r = replay("aim-high");
+    const TrainingGame& g = *r.game;
+    EXPECT_EQ(g.outcome().outcome, "not_extinguished");
+    EXPECT_EQ(g.outcome().reason, "agent_exhausted");
+    EXPECT_TRUE(g.pass().pull && g.pass().squeeze);
+    EXPECT_FALSE(g.pass().aim) << "never on the base";
+    EXPECT_NEAR(g.spray().account().on_base, 0.0, 1e-9);
+    EXPECT_LT(g.score().total, 40);
+}
+
+TEST(TrainingSession, SqueezingBeforeThePinIsFlagged) {
+    const SessionRun r = replay("squeeze-first");
+    const auto& p = r.game->pass();
+    ASSERT_TRUE(p.squeezed_before_pull);
+    ASSERT_TRUE(p.pull);
+    EXPECT_LT(*p.squeezed_before_pull, *p.pull);
+    EXPECT_TRUE(std::any_of(r.game->events().begin(), r.game->events().end(), [](const TrainingEvent& e) { return e.kind == "squeezed_before_pull"; }));
+    const SessionRun good = replay("pass");
+    EXPECT_LT(r.game->score().total, good.game->score().total);
+}
+
+TEST(TrainingSession, AFixedAimIsNoSweepAndDoesNotPutThisFireOut) {
+    const SessionRun r = replay("no-sweep");
+    EXPECT_FALSE(r.game->pass().sweep);
+    EXPECT_EQ(r.game->outcome().outcome, "not_extinguished");
+}
+
+TEST(TrainingSession, SameStateHashTwiceAcrossThreadsAndAsRecorded) {
+    const SessionRun a = replay("pass", 1), b = replay("pass", 1), c = replay("pass", 2);
+    EXPECT_EQ(a.result.state_hash, b.result.state_hash);
+    EXPECT_EQ(a.result.state_hash, c.result.state_hash);
+    // The live session the recording came from: the scripted trainee on the simulated devices.
+    auto game = make_training_game(content(), "residential", 1);
+    auto bot = std::make_shared<TraineeBot>(BotProfile::pass, bot_remote_position(content()));
+    game->attach_bot(bot);
+    SessionConfig config = training_config(game, 2);
+    config.simulated_devices = [bot] { return make_bot_devices(bot, content(), 1); };
+    DemoSession live(config);
+    EXPECT_EQ(live.run().state_hash, a.result.state_hash) << "the replay repeats the recorded session step for step";
+    EXPECT_NE(replay("aim-high").result.state_hash, a.result.state_hash);
+}
+
+TEST(TrainingSession, GoldenFrames) {
+    // Three moments of the correct drill on the Kassel CAVE (scaled to 768x192): the
+    // basement with the extinguisher, the fire seen from the living room door, the sweep.
+    RenderSettings render;
+    const DisplayConfig display = load_display_config(content() / "displays" / "kassel-cave.json").scaled(0.25);
+    render.display = display;
+    render.width = display.width;
+    render.height = display.height;
+    render.head.position = vec3(0, 1.7f, 0);
+    render.every = 30;  // one a second
+    render.out_dir = std::filesystem::path(CAVE_TEST_OUTPUT_DIR) / "training-golden";
+    std::filesystem::remove_all(render.out_dir);
+    const SessionRun r = replay("pass", 2, render);
+    EXPECT_EQ(r.result.validation_errors, 0u);
+    for (const int second : {13, 30, 36}) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", second);
+        const auto file = render.out_dir / name;
+        ASSERT_TRUE(std::filesystem::exists(file)) << file;
+        test::expect_golden(read_png(file), std::filesystem::path(CAVE_SOURCE_DIR) / "tests/game/golden" / ("residential-pass-" + std::to_string(second) + "s.png"));
+    }
+}
+
+}  // namespace
+}  // namespace cave
