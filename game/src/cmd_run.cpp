@@ -74,6 +74,9 @@ options:
   --bot PROFILE      with --scenario: a scripted trainee plays it through simulated
                      devices (the Wii remote's bytes, the extinguisher's GPIO edges):
                      pass, aim-high, squeeze-first or no-sweep; --record keeps its devices
+  --instructor KEYS  with --bot: the instructor's keys at session times, e.g. F3@40,F1@20
+                     (F1 pause/resume, F2 escalate the fire, F3 force a rekindle, F4 make
+                     the extinguisher fail / work again, F5 reset), recorded with the rest
   --every N          headless: render and write every Nth frame (default 1; scenarios 10)
   --no-render        simulate only: no frames, no Vulkan
   --window           show the session in a window, in real time, until it is closed
@@ -108,7 +111,7 @@ std::string file_hash(const std::filesystem::path& p) {
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every", "instructor"},
                                 {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf"},
                                 0});
     if (args.flag("help")) {

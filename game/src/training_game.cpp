@@ -110,7 +110,11 @@ void TrainingGame::instructor(const ActionMap& a) {
         fire_.escalate(0.5f);
         event("instructor_escalate");
     }
-    if (a.pressed("InstructorRekindle")) event("instructor_rekindle", fire_.force_rekindle(rng_.next_u32()) ? "" : "nothing to rekindle");
+    if (a.pressed("InstructorRekindle")) {
+        const bool lit = fire_.force_rekindle(rng_.next_u32());
+        forced_rekindles_ += lit ? 1u : 0u;
+        event("instructor_rekindle", lit ? "" : "nothing to rekindle");
+    }
     if (a.pressed("InstructorFail")) {
         extinguisher_.set_failed(!extinguisher_.failed());
         event(extinguisher_.failed() ? "instructor_extinguisher_fails" : "instructor_extinguisher_works");
@@ -258,7 +262,7 @@ training::Score TrainingGame::score() const {
     in.knocked_down_share = peak_intensity_ > 0 ? 1.0f - fire_.stats().intensity_sum / peak_intensity_ : 0.0f;
     in.pass = pass_.result();
     in.agent = spray_.account();
-    in.rekindles = fire_.stats().rekindles;
+    in.rekindles = fire_.stats().rekindles - std::min(fire_.stats().rekindles, forced_rekindles_);  // the instructor's are not the trainee's
     in.flashbacks = fire_.stats().flashbacks;
     return training::score_session(in);
 }

@@ -82,6 +82,7 @@ public:
     const TrainingOutcome& outcome() const { return outcome_; }
     training::Score score() const;
     float peak_intensity() const { return peak_intensity_; }
+    std::uint32_t forced_rekindles() const { return forced_rekindles_; }
     const std::vector<TrainingSample>& samples() const { return samples_; }
     const std::vector<TrainingEvent>& events() const { return events_; }
 
@@ -120,6 +121,7 @@ private:
     std::vector<TrainingSample> samples_;
     std::vector<TrainingEvent> events_;
     std::uint64_t steps_ = 0;
+    std::uint32_t forced_rekindles_ = 0;  // by the instructor (F3)
 };
 
 // content/scenarios/NAME.json; throws ConfigError (the file and field) for a bad one.

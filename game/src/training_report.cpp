@@ -188,6 +188,7 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
                    {"wasted_kg", round3(agent.wasted())}, {"share_on_base", agent.used > 0 ? round3(agent.on_base / agent.used) : 0.0}}},
         {"rekindles", game.fire().stats().rekindles},
         {"flashbacks", game.fire().stats().flashbacks},
+        {"forced_rekindles", game.forced_rekindles()},
         {"score", score.total},
         {"score_items", items},
         {"frames", ctx.frames},

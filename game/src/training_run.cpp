@@ -1,6 +1,7 @@
 #include "training_run.hpp"
 
 #include "bot_devices.hpp"
+#include "instructor_keys.hpp"
 #include "trainee_bot.hpp"
 #include "training_game.hpp"
 
@@ -49,7 +50,21 @@ TrainingSetup setup_training(const std::string& scenario, const cli::Args& args,
         s.game->attach_bot(s.bot);
         const std::shared_ptr<const TraineeBot> bot = s.bot;
         const std::uint64_t seed = config.seed;
-        config.simulated_devices = [bot, content, seed] { return make_bot_devices(bot, content, seed); };
+        std::vector<ScriptedKey> keys;
+        if (const auto script = args.value("instructor")) {
+            try {
+                keys = parse_key_script(*script);
+            } catch (const std::invalid_argument& e) {
+                throw cli::UsageError(std::string("--instructor: ") + e.what());
+            }
+        }
+        config.simulated_devices = [bot, content, seed, keys] {
+            auto devices = make_bot_devices(bot, content, seed);
+            if (!keys.empty()) devices.push_back(make_scripted_keyboard(keys));
+            return devices;
+        };
+    } else if (args.value("instructor")) {
+        throw cli::UsageError("--instructor scripts the instructor's keys for a --bot session (live: press them; replayed: they are in the recording)");
     }
     config.game = s.game;
     return s;

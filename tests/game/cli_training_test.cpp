@@ -89,5 +89,30 @@ TEST(CliTraining, ABotSessionRecordsAndReplaysToTheSameHash) {
     EXPECT_TRUE(report["squeezed_before_pull"].is_number());
 }
 
+TEST(CliTraining, TheInstructorsKeysAreRecordedAndReplayed) {
+    // The extinguisher fails for two seconds mid-drill, then a rekindle is forced just
+    // after the fire is out: the trainee (the scripted one) has to put it out again.
+    const auto out = out_dir("cli-training-instructor");
+    std::filesystem::create_directories(out);
+    const auto file = out / "s.mcap";
+    const auto a = test::run_cave("run --scenario residential --bot pass --instructor F4@33,F4@35,F3@39.5 --no-render --record " + file.string() +
+                                  " --out " + (out / "a").string(), false);
+    ASSERT_EQ(a.status, 0) << a.output;
+    const auto b = test::run_cave("run --replay " + file.string() + " --no-render --out " + (out / "b").string(), false);
+    ASSERT_EQ(b.status, 0) << b.output;
+    EXPECT_EQ(last_line(a.output), last_line(b.output));
+    const Json report = load_json_file(out / "b" / "report.json").root;
+    std::vector<std::string> kinds;
+    for (const auto& e : report["events"])
+        if (e["kind"].get<std::string>().rfind("instructor_", 0) == 0) kinds.push_back(e["kind"]);
+    EXPECT_EQ(kinds, (std::vector<std::string>{"instructor_extinguisher_fails", "instructor_extinguisher_works", "instructor_rekindle"}));
+    EXPECT_EQ(report["forced_rekindles"], 1);
+    EXPECT_EQ(report["outcome"], "extinguished") << "put out again after the forced rekindle";
+    EXPECT_GT(report["time_to_extinguish_s"].get<double>(), 39.5);
+    const auto bad = test::run_cave("run --scenario residential --bot pass --instructor F3 --no-render");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.output.find("KEY@SECONDS"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace cave
