@@ -51,7 +51,8 @@ add_library(cave_game STATIC
   src/bot_devices.cpp
   src/training_report.cpp
   src/training_run.cpp
-  src/instructor_keys.cpp)
+  src/instructor_keys.cpp
+  src/stroke_text.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth cave::kinect cave::training)
 find_package(glfw3 3.3 REQUIRED)

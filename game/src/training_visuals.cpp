@@ -1,11 +1,13 @@
 #include "training_visuals.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "cave/core/hash.hpp"
 #include "cave/scene/components.hpp"
 #include "cave/scene/primitives.hpp"
 #include "cave/scene/transform.hpp"
+#include "stroke_text.hpp"
 #include "training_game.hpp"
 
 namespace cave {
@@ -119,6 +121,8 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
     crackle.reference_distance = 1.5f;
     world.add<AudioSource>(glow_, crackle);
     held_hidden_ = false;
+    text_ = make("Instructions");
+    world.add<DebugLines>(text_, DebugLines{{}, false});
     update(world);
 }
 
@@ -172,6 +176,8 @@ void TrainingVisuals::update(World& world) {
     world.get<AudioSource>(glow_).gain = std::min(1.0f, glow / 10.0f);
     if (glow > 0) world.get<Transform>(glow_).set_position(glow_at / glow + vec3(0, 0.8f, 0));
 
+    update_text(world);
+
     const training::AgentSpray& spray = game_.spray();
     auto& agent = world.get<ParticleSystem>(spray_).particles;
     agent.clear();
@@ -179,6 +185,29 @@ void TrainingVisuals::update(World& world) {
         const float age = spray.ages()[i];
         agent.push_back({spray.positions()[i], 0.06f + 0.35f * age, vec4(0.92f, 0.92f, 0.88f, std::max(0.05f, 0.35f - 0.2f * age))});
     }
+}
+
+void TrainingVisuals::update_text(World& world) {
+    // The instruction across the top of the centre wall (z = -1.25 in the CAVE's frame;
+    // on a desktop, a board 1.25 m ahead), the agent left and the time below it. The board
+    // rides with the CAVE through the building.
+    world.get<Transform>(text_).set_local(vec3(game_.rig_to_world()[3]), glm::angleAxis(game_.yaw(), vec3(0, 1, 0)), vec3(1.0f));
+    char status[64];
+    if (game_.holding()) std::snprintf(status, sizeof status, "%.1f kg left   %.0f s", game_.extinguisher().remaining_kg(), game_.time());
+    else std::snprintf(status, sizeof status, "%.0f s", game_.time());
+    const std::string shown = game_.instruction() + "\n" + status;
+    if (shown == shown_) return;
+    shown_ = shown;
+    auto& lines = world.get<DebugLines>(text_).segments;
+    lines.clear();
+    constexpr float unit = 0.011f;  // metres per font unit: a capital is 7.7 cm high
+    const vec3 right(unit, 0, 0), down(0, -unit, 0);
+    vec3 at(-1.15f, 2.35f, -1.24f);
+    for (const std::string& line : wrap_text(game_.instruction(), 34)) {
+        stroke_text(line, at, right, down, vec4(1.0f, 0.95f, 0.6f, 1.0f), lines);
+        at.y -= 12 * unit;
+    }
+    stroke_text(status, at, right, down, vec4(0.75f, 0.85f, 1.0f, 1.0f), lines);
 }
 
 }  // namespace cave

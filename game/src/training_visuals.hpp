@@ -4,6 +4,9 @@
 // hand, the flames and smoke over the burning cells, the agent cloud, and the fire's glow
 // as a point light. Presentation only: it reads the game, never changes it, and takes its
 // flicker from the game's time, so the session's state is the same whether it renders.
+#include <string>
+#include <vector>
+
 #include "cave/ecs/world.hpp"
 #include "cave/scene/assets.hpp"
 #include "cave/scene/components.hpp"
@@ -20,6 +23,9 @@ public:
 private:
     const TrainingGame& game_;
     Entity doors_, extinguisher_, flames_, smoke_, spray_, glow_;
+    void update_text(World& world);
+    Entity text_;
+    std::string shown_;
     std::vector<MeshInstance> stowed_;  // the extinguisher's parts while it is in the hand
     bool held_hidden_ = false;
 };
