@@ -52,7 +52,8 @@ add_library(cave_game STATIC
   src/training_report.cpp
   src/training_run.cpp
   src/instructor_keys.cpp
-  src/stroke_text.cpp)
+  src/stroke_text.cpp
+  src/evacuation_crowd.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth cave::kinect cave::training)
 find_package(glfw3 3.3 REQUIRED)
@@ -87,19 +88,24 @@ add_custom_command(
 add_custom_target(demo_recording ALL DEPENDS ${CAVE_DEMO_RECORDING})
 
 # The training scenarios' bundled recordings: a scripted trainee (pass: the drill done
-# right; aim-high: over the flames; squeeze-first: the locked lever before the pin) plays
-# each through the simulated Wii remote and GPIO extinguisher, and the recorder keeps the
-# devices' bytes and edges. The main job and the end-to-end tests replay them.
+# right; aim-high: over the flames; squeeze-first: the locked lever before the pin;
+# no-sweep: a still aim) plays each through the simulated Wii remote and GPIO
+# extinguisher, and the recorder keeps the devices' bytes and edges. The main job and the
+# end-to-end tests replay them.
 set(CAVE_SCENARIO_RECORDINGS "")
-foreach(profile pass aim-high squeeze-first no-sweep)
-  set(file ${CMAKE_BINARY_DIR}/content/recordings/residential-${profile}.mcap)
+foreach(run residential:pass residential:aim-high residential:squeeze-first residential:no-sweep evacuation:pass)
+  string(REPLACE ":" ";" parts ${run})
+  list(GET parts 0 scenario)
+  list(GET parts 1 profile)
+  set(file ${CMAKE_BINARY_DIR}/content/recordings/${scenario}-${profile}.mcap)
   add_custom_command(
     OUTPUT ${file}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/content/recordings
-    COMMAND ${CMAKE_COMMAND} -E env ${CAVE_TOOL_ENV} $<TARGET_FILE:cave> run --scenario residential --bot ${profile} --no-render --seed 1
-            --trainee bot-${profile} --record ${file} --out ${CMAKE_BINARY_DIR}/recording-runs/residential-${profile}
-    DEPENDS cave ${CMAKE_SOURCE_DIR}/content/scenarios/residential.json ${CMAKE_SOURCE_DIR}/content/input/default.json
-    COMMENT "Recording the residential scenario played by the scripted trainee (${profile})"
+    COMMAND ${CMAKE_COMMAND} -E env ${CAVE_TOOL_ENV} $<TARGET_FILE:cave> run --scenario ${scenario} --bot ${profile} --no-render --seed 1
+            --trainee bot-${profile} --record ${file} --out ${CMAKE_BINARY_DIR}/recording-runs/${scenario}-${profile}
+    DEPENDS cave ${CMAKE_SOURCE_DIR}/content/scenarios/residential.json ${CMAKE_SOURCE_DIR}/content/scenarios/${scenario}.json
+            ${CMAKE_SOURCE_DIR}/content/input/default.json
+    COMMENT "Recording the ${scenario} scenario played by the scripted trainee (${profile})"
     VERBATIM)
   list(APPEND CAVE_SCENARIO_RECORDINGS ${file})
 endforeach()

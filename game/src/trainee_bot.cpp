@@ -105,7 +105,7 @@ void TraineeBot::update(const TrainingGame& g, double t) {
         }
         case Phase::wait:
             // The door swings (1 s); the extinguisher is in hand at once.
-            if (t - phase_since_ > (route[step_].action == "open" ? 1.1 : 0.3)) {
+            if (t - phase_since_ > (route[step_].action == "open" ? 1.1 : 0.3)) {  // instruct, pickup: at once
                 ++step_;
                 enter(Phase::route);
             }

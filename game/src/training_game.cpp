@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "cave/core/hash.hpp"
 #include "cave/ecs/schedule.hpp"
 #include "session_input.hpp"
 #include "trainee_bot.hpp"
 #include "training_visuals.hpp"
+#include "crowd_mesh.hpp"
 
 namespace cave {
 
@@ -46,8 +48,11 @@ void TrainingGame::reset() {
     holding_ = scenario_.extinguisher_in_hand;
     out_since_.reset();
     empty_since_.reset();
-    stage_ = holding_ ? "find_fire" : "start";
+    stage_ = scenario_.goal == "evacuate" ? "evacuate" : holding_ ? "find_fire" : "start";
     outcome_ = {};
+    if (scenario_.evacuation) {
+        crowd_ = std::make_unique<EvacuationCrowd>(scenario_, building_, seed_);
+    }
     peak_intensity_ = fire_.stats().intensity_sum;
 }
 
@@ -66,12 +71,19 @@ std::string TrainingGame::instruction() const {
 
 void TrainingGame::install(World& world, AssetStore& assets, Schedule& schedule, const SessionInput* input) {
     input_ = input;
+    world_ = &world;
+    jobs_ = world.find_resource<JobSystem>();
+    if (crowd_) {
+        // The civilians drawn as the crowd's mannequins (the visuals redraw them); the
+        // game steps the crowd itself.
+        crowd_entity_ = add_crowd_mannequins(world, assets, *crowd_->system());
+    }
     if (bot_) schedule.add(Phase::fixed_update, "training.bot", [this](World&, const FrameContext& c) { bot_->update(*this, c.time); }, -2000);
     schedule.add(Phase::fixed_update, "training", [this](World&, const FrameContext& c) {
         static const ActionMap idle{ActionMapConfig{}};
         step(input_ ? input_->actions() : idle, c.dt);
     });
-    auto visuals = std::make_shared<TrainingVisuals>(world, assets, *this);
+    auto visuals = std::make_shared<TrainingVisuals>(world, assets, *this, crowd_entity_);
     schedule.add(Phase::presentation, "training.visuals", [visuals](World& w, const FrameContext&) { visuals->update(w); }, -100);
     event("start", scenario_.title);
 }
@@ -96,9 +108,14 @@ void TrainingGame::interact() {
         const vec3 e = scenario_.extinguisher_position;
         if (glm::length(vec2(e.x, e.z) - here) <= reach && std::abs(e.y - position_.y) < 1.5f) {
             holding_ = true;
-            event("extinguisher_taken", extinguisher_.spec().agent + " " + std::to_string(extinguisher_.spec().capacity_kg) + " kg");
+            char what[64];
+            std::snprintf(what, sizeof what, "%s %.0f kg", extinguisher_.spec().agent.c_str(), static_cast<double>(extinguisher_.spec().capacity_kg));
+            event("extinguisher_taken", what);
+            return;
         }
     }
+    if (crowd_)
+        if (const std::uint32_t told = crowd_->instruct(position_)) event("instructed", std::to_string(told) + (told == 1 ? " person" : " people"));
 }
 
 void TrainingGame::instructor(const ActionMap& a) {
@@ -133,7 +150,12 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
     time_ += dt_seconds;
     navigate(actions, dt);
     if (actions.pressed("Interact")) interact();
+    // A door that swung open changes the crowd's walls (the panel stands elsewhere now).
+    std::uint32_t open_before = 0, open_after = 0;
+    for (std::size_t d = 0; d < building_.door_count(); ++d) open_before += building_.door_open(d) >= 0.9f ? 1u : 0u;
     building_.step(dt);
+    for (std::size_t d = 0; d < building_.door_count(); ++d) open_after += building_.door_open(d) >= 0.9f ? 1u : 0u;
+    if (crowd_ && open_after != open_before) crowd_->rebuild_walls(building_);
 
     // The extinguisher: the aim ray from the action map (the Wii remote, else the view), in
     // the CAVE's frame, carried into the world.
@@ -174,6 +196,13 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
     if (!before.sweep && after.sweep) event("pass_sweep");
     if (!before.squeezed_before_pull && after.squeezed_before_pull) event("squeezed_before_pull", "the lever is locked until the pin is out");
 
+    if (crowd_) {
+        const std::uint32_t out_before = crowd_->out();
+        const bool alarm_before = crowd_->alarm_sounded();
+        crowd_->step(dt, time_, position_, forward(), fire_, jobs_);
+        if (!alarm_before && crowd_->alarm_sounded()) event("smoke_alarm", "everyone still inside leaves");
+        for (std::uint32_t k = out_before; k < crowd_->out(); ++k) event("person_out", std::to_string(k + 1) + " of " + std::to_string(crowd_->people()));
+    }
     update_stage();
     decide_outcome();
     if (time_ + 1e-9 >= next_sample_) {
@@ -196,6 +225,7 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
         s.discharging = extinguisher_.discharging();
         s.stage = stage_;
         samples_.push_back(std::move(s));
+        if (crowd_) crowd_samples_.push_back(crowd_->mix(time_));
     }
 }
 
@@ -203,7 +233,8 @@ void TrainingGame::update_stage() {
     std::string next = stage_;
     const bool door_opened = std::any_of(events_.begin(), events_.end(), [](const TrainingEvent& e) { return e.kind == "door_opened"; });
     const auto& p = pass_.result();
-    if (outcome_.outcome == "extinguished") next = "done";
+    if (outcome_.outcome == "extinguished" || outcome_.outcome == "evacuated") next = "done";
+    else if (crowd_ && crowd_->out() + crowd_->leaving() < crowd_->people()) next = "evacuate";
     else if (!holding_) next = door_opened ? "find_extinguisher" : "start";
     else if (!p.pull) next = glm::length(vec2(fire_.burning_bounds().centre().x - position_.x, fire_.burning_bounds().centre().z - position_.z)) < 4.0f ? "pull_pin" : "find_fire";
     else if (!p.aim) next = "aim";
@@ -218,6 +249,28 @@ void TrainingGame::update_stage() {
 }
 
 void TrainingGame::decide_outcome() {
+    if (scenario_.goal == "evacuate") {
+        if (crowd_ && crowd_->out() == crowd_->people() && outcome_.outcome == "in_progress") {
+            outcome_.outcome = "evacuated";
+            outcome_.reason = "everyone_out";
+            outcome_.evacuation_time_s = time_;
+            if (fire_.out()) outcome_.time_to_extinguish_s = out_since_.value_or(time_);
+            event("evacuated");
+            finished_ = true;
+        }
+        if (time_ >= scenario_.time_limit_s && outcome_.outcome == "in_progress") {
+            outcome_.outcome = "not_evacuated";
+            outcome_.reason = "time_limit";
+            event("time_limit");
+            finished_ = true;
+        }
+        if (fire_.out()) {
+            if (!out_since_) out_since_ = time_;
+        } else {
+            out_since_.reset();
+        }
+        return;
+    }
     if (fire_.out()) {
         if (!out_since_) out_since_ = time_;
         if (time_ - *out_since_ >= out_confirm_s - 1e-9 && outcome_.outcome == "in_progress") {
@@ -259,6 +312,8 @@ std::optional<SessionGame::Discharge> TrainingGame::discharge() const {
 training::Score TrainingGame::score() const {
     training::ScoreInput in;
     in.extinguished = outcome_.outcome == "extinguished";
+    if (crowd_ && scenario_.goal == "evacuate" && crowd_->people() > 0)
+        in.evacuated_share = static_cast<float>(crowd_->out()) / static_cast<float>(crowd_->people());
     in.knocked_down_share = peak_intensity_ > 0 ? 1.0f - fire_.stats().intensity_sum / peak_intensity_ : 0.0f;
     in.pass = pass_.result();
     in.agent = spray_.account();
@@ -275,6 +330,7 @@ std::uint64_t TrainingGame::state_hash() const {
     const auto& p = pass_.result();
     for (const auto& t : {p.pull, p.aim, p.squeeze, p.sweep, p.squeezed_before_pull}) h.value(t.value_or(-1.0));
     h.string(outcome_.outcome);
+    if (crowd_) h.value(crowd_->state_hash());
     return h.digest();
 }
 

@@ -22,6 +22,7 @@
 #include "cave/training/scenario.hpp"
 #include "cave/training/score.hpp"
 #include "demo_session.hpp"
+#include "evacuation_crowd.hpp"
 
 namespace cave {
 
@@ -44,9 +45,12 @@ struct TrainingEvent {
 };
 
 struct TrainingOutcome {
-    std::string outcome = "in_progress";  // extinguished | not_extinguished | in_progress
-    std::string reason;                   // why it ended: fire_out, agent_exhausted, time_limit, session_end
+    // extinguished | not_extinguished (goal "extinguish"); evacuated | not_evacuated (goal
+    // "evacuate"); in_progress while it runs.
+    std::string outcome = "in_progress";
+    std::string reason;  // why it ended: fire_out, agent_exhausted, everyone_out, time_limit
     std::optional<double> time_to_extinguish_s;
+    std::optional<double> evacuation_time_s;  // when the last person got out
 };
 
 class TrainingGame final : public SessionGame {
@@ -85,6 +89,8 @@ public:
     std::uint32_t forced_rekindles() const { return forced_rekindles_; }
     const std::vector<TrainingSample>& samples() const { return samples_; }
     const std::vector<TrainingEvent>& events() const { return events_; }
+    const EvacuationCrowd* crowd() const { return crowd_.get(); }   // none without civilians
+    const std::vector<CrowdMix>& crowd_samples() const { return crowd_samples_; }
 
     // One fixed step with the action map's state (public for tests without a session).
     void step(const ActionMap& actions, double dt);
@@ -122,6 +128,11 @@ private:
     std::vector<TrainingEvent> events_;
     std::uint64_t steps_ = 0;
     std::uint32_t forced_rekindles_ = 0;  // by the instructor (F3)
+    std::unique_ptr<EvacuationCrowd> crowd_;
+    std::vector<CrowdMix> crowd_samples_;
+    World* world_ = nullptr;
+    Entity crowd_entity_;
+    JobSystem* jobs_ = nullptr;
 };
 
 // content/scenarios/NAME.json; throws ConfigError (the file and field) for a bad one.

@@ -91,6 +91,28 @@ std::string aim_svg(const TrainingGame& game) {
     return s.str();
 }
 
+std::string crowd_chart(const TrainingGame& game) {
+    LineChart c;
+    c.title = "The people's emotions over time";
+    c.x_label = "time (s)";
+    c.y_label = "share of the people";
+    ChartSeries sad{"sad", {}}, neutral{"neutral", {}}, happy{"happy", {}}, fear{"mean fear", {}}, out{"out of the house", {}};
+    const auto& samples = game.crowd_samples();
+    const std::size_t stride = std::max<std::size_t>(1, samples.size() / 400);
+    const double people = game.crowd() ? std::max(1u, game.crowd()->people()) : 1.0;
+    for (std::size_t i = 0; i < samples.size(); i += stride) {
+        const CrowdMix& m = samples[i];
+        c.x.push_back(m.t);
+        sad.y.push_back(m.sad);
+        neutral.y.push_back(m.neutral);
+        happy.y.push_back(m.happy);
+        fear.y.push_back(m.mean_fear);
+        out.y.push_back(m.out / people);
+    }
+    c.series = {sad, neutral, happy, fear, out};
+    return render_svg(c);
+}
+
 std::string time_chart(const TrainingGame& game) {
     LineChart c;
     c.title = "Fire and agent over time";
@@ -189,6 +211,9 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
         {"rekindles", game.fire().stats().rekindles},
         {"flashbacks", game.fire().stats().flashbacks},
         {"forced_rekindles", game.forced_rekindles()},
+        {"evacuation", game.crowd() ? Json{{"people", game.crowd()->people()}, {"out", game.crowd()->out()},
+                                           {"time_s", seconds_or_null(game.outcome().evacuation_time_s)}, {"alarm_sounded", game.crowd()->alarm_sounded()}}
+                                    : Json(nullptr)},
         {"score", score.total},
         {"score_items", items},
         {"frames", ctx.frames},
@@ -245,6 +270,11 @@ void write_training_report(const std::filesystem::path& dir, const TrainingGame&
       << game.fire().stats().rekindles << "</td><td>" << game.fire().stats().flashbacks << "</td></tr></table>\n";
     h << "<h2>Score</h2>\n<table><tr><th>item</th><th>points</th><th>of</th></tr>";
     for (const auto& i : report["score_items"]) h << "<tr><td>" << i["name"].get<std::string>() << "</td><td>" << i["points"].get<double>() << "</td><td>" << i["max"].get<double>() << "</td></tr>";
+    if (const EvacuationCrowd* crowd = game.crowd()) {
+        h << "</table>\n<h2>Evacuation</h2>\n<p>" << crowd->out() << " of " << crowd->people() << " people out";
+        if (game.outcome().evacuation_time_s) h << " after " << fixed(*game.outcome().evacuation_time_s, 1) << " s";
+        h << (crowd->alarm_sounded() ? "; the smoke alarm sounded before everyone had been told" : "") << ".</p>\n" << crowd_chart(game) << "\n<table>";
+    }
     h << "</table>\n<h2>Plots</h2>\n" << aim_svg(game) << "\n" << time_chart(game) << "\n";
     h << "<h2>Key frames</h2>\n";
     if (frames.empty()) h << "<p>No frames were rendered in this session.</p>\n";

@@ -7,6 +7,7 @@
 #include "cave/scene/components.hpp"
 #include "cave/scene/primitives.hpp"
 #include "cave/scene/transform.hpp"
+#include "crowd_mesh.hpp"
 #include "stroke_text.hpp"
 #include "training_game.hpp"
 
@@ -60,7 +61,7 @@ float flicker(std::uint32_t cell, std::uint32_t k, double t) {
 
 }  // namespace
 
-TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game) : game_(game) {
+TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game, Entity crowd) : game_(game), crowd_(crowd) {
     const MeshHandle cube = cube_mesh(assets);
     // The building: one entity, one instanced draw.
     {
@@ -178,6 +179,22 @@ void TrainingVisuals::update(World& world) {
 
     update_text(world);
 
+    // The civilians, without the trainee's own agent (the trainee is the one looking).
+    if (const EvacuationCrowd* crowd = game_.crowd(); crowd && world.alive(crowd_)) {
+        auto& people = world.get<MeshInstances>(crowd_);
+        const CrowdSystem& c = *crowd->system();
+        write_crowd_instances(c, people);
+        std::size_t instance = 0;
+        for (std::size_t slot = 0; slot < c.size(); ++slot) {
+            if (!c.active(slot)) continue;
+            if (c.ids()[slot] == crowd->trainee_id()) {
+                people.instances.erase(people.instances.begin() + static_cast<std::ptrdiff_t>(instance));
+                break;
+            }
+            ++instance;
+        }
+    }
+
     const training::AgentSpray& spray = game_.spray();
     auto& agent = world.get<ParticleSystem>(spray_).particles;
     agent.clear();
@@ -203,7 +220,7 @@ void TrainingVisuals::update_text(World& world) {
     constexpr float unit = 0.011f;  // metres per font unit: a capital is 7.7 cm high
     const vec3 right(unit, 0, 0), down(0, -unit, 0);
     vec3 at(-1.15f, 2.35f, -1.24f);
-    for (const std::string& line : wrap_text(game_.instruction(), 34)) {
+    for (const std::string& line : wrap_text(game_.instruction(), 30)) {
         stroke_text(line, at, right, down, vec4(1.0f, 0.95f, 0.6f, 1.0f), lines);
         at.y -= 12 * unit;
     }

@@ -17,14 +17,15 @@ class TrainingGame;
 
 class TrainingVisuals {
 public:
-    TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game);
+    // `crowd`: the civilians' mannequins entity (none without civilians).
+    TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game, Entity crowd = {});
     void update(World& world);
 
 private:
     const TrainingGame& game_;
     Entity doors_, extinguisher_, flames_, smoke_, spray_, glow_;
     void update_text(World& world);
-    Entity text_;
+    Entity text_, crowd_;
     std::string shown_;
     std::vector<MeshInstance> stowed_;  // the extinguisher's parts while it is in the hand
     bool held_hidden_ = false;

@@ -20,8 +20,8 @@ namespace cave {
 namespace {
 
 std::filesystem::path content() { return CAVE_CONTENT_DIR; }
-std::filesystem::path recording(const std::string& profile) {
-    return std::filesystem::path(CAVE_RECORDINGS_DIR) / ("residential-" + profile + ".mcap");
+std::filesystem::path recording(const std::string& profile, const std::string& scenario = "residential") {
+    return std::filesystem::path(CAVE_RECORDINGS_DIR) / (scenario + "-" + profile + ".mcap");
 }
 
 struct SessionRun {
@@ -42,11 +42,11 @@ SessionConfig training_config(const std::shared_ptr<TrainingGame>& game, unsigne
     return c;
 }
 
-SessionRun replay(const std::string& profile, unsigned threads = 1, std::optional<RenderSettings> render = {}) {
+SessionRun replay(const std::string& profile, unsigned threads = 1, std::optional<RenderSettings> render = {}, const std::string& scenario = "residential") {
     SessionRun r;
-    r.game = make_training_game(content(), "residential", 1);
+    r.game = make_training_game(content(), scenario, 1);
     SessionConfig c = training_config(r.game, threads);
-    c.replay = std::make_shared<const McapReader>(recording(profile));
+    c.replay = std::make_shared<const McapReader>(recording(profile, scenario));
     c.replay_options.session_time = true;
     c.render = std::move(render);
     DemoSession session(c);
@@ -121,9 +121,32 @@ TEST(TrainingSession, SameStateHashTwiceAcrossThreadsAndAsRecorded) {
     EXPECT_NE(replay("aim-high").result.state_hash, a.result.state_hash);
 }
 
-TEST(TrainingSession, GoldenFrames) {
-    // Three moments of the correct drill on the Kassel CAVE (scaled to 768x192): the
-    // basement with the extinguisher, the fire seen from the living room door, the sweep.
+TEST(TrainingSession, AnEvacuationRunGetsEveryoneOut) {
+    const SessionRun r = replay("pass", 2, {}, "evacuation");
+    const TrainingGame& g = *r.game;
+    ASSERT_TRUE(g.crowd());
+    EXPECT_EQ(g.outcome().outcome, "evacuated");
+    EXPECT_EQ(g.crowd()->out(), g.crowd()->people());
+    EXPECT_EQ(g.crowd()->people(), 8u);
+    ASSERT_TRUE(g.outcome().evacuation_time_s);
+    EXPECT_FALSE(g.crowd()->alarm_sounded()) << "the trainee told everyone before the alarm";
+    // Without the trainee, people leave only when the alarm sounds, later and afraid.
+    auto idle = make_training_game(content(), "evacuation", 1);
+    DemoSession alone(training_config(idle, 2));
+    alone.run();
+    EXPECT_EQ(idle->outcome().outcome, "evacuated");
+    EXPECT_TRUE(idle->crowd()->alarm_sounded());
+    ASSERT_TRUE(idle->outcome().evacuation_time_s);
+    EXPECT_LT(*g.outcome().evacuation_time_s + 15.0, *idle->outcome().evacuation_time_s);
+    float fear_told = 0, fear_alone = 0;
+    for (const auto& m : g.crowd_samples()) fear_told = std::max(fear_told, m.mean_fear);
+    for (const auto& m : idle->crowd_samples()) fear_alone = std::max(fear_alone, m.mean_fear);
+    EXPECT_LT(fear_told, fear_alone) << "told calmly, they were less afraid";
+    // Same across threads.
+    EXPECT_EQ(replay("pass", 1, {}, "evacuation").result.state_hash, r.result.state_hash);
+}
+
+RenderSettings golden_render(const std::string& dir) {
     RenderSettings render;
     const DisplayConfig display = load_display_config(content() / "displays" / "kassel-cave.json").scaled(0.25);
     render.display = display;
@@ -131,17 +154,36 @@ TEST(TrainingSession, GoldenFrames) {
     render.height = display.height;
     render.head.position = vec3(0, 1.7f, 0);
     render.every = 30;  // one a second
-    render.out_dir = std::filesystem::path(CAVE_TEST_OUTPUT_DIR) / "training-golden";
+    render.out_dir = std::filesystem::path(CAVE_TEST_OUTPUT_DIR) / dir;
     std::filesystem::remove_all(render.out_dir);
-    const SessionRun r = replay("pass", 2, render);
-    EXPECT_EQ(r.result.validation_errors, 0u);
-    for (const int second : {13, 30, 36}) {
+    return render;
+}
+
+void expect_golden_frames(const std::filesystem::path& dir, const std::string& prefix, std::initializer_list<int> seconds) {
+    for (const int second : seconds) {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%05d.png", second);
-        const auto file = render.out_dir / name;
+        const auto file = dir / name;
         ASSERT_TRUE(std::filesystem::exists(file)) << file;
-        test::expect_golden(read_png(file), std::filesystem::path(CAVE_SOURCE_DIR) / "tests/game/golden" / ("residential-pass-" + std::to_string(second) + "s.png"));
+        test::expect_golden(read_png(file), std::filesystem::path(CAVE_SOURCE_DIR) / "tests/game/golden" / (prefix + std::to_string(second) + "s.png"));
     }
+}
+
+TEST(TrainingSession, EvacuationGoldenFrame) {
+    // The people told to leave walk past the trainee in the hall, calmed (yellow).
+    const RenderSettings render = golden_render("training-golden-evacuation");
+    const SessionRun r = replay("pass", 2, render, "evacuation");
+    EXPECT_EQ(r.result.validation_errors, 0u);
+    expect_golden_frames(render.out_dir, "evacuation-pass-", {6});
+}
+
+TEST(TrainingSession, GoldenFrames) {
+    // Three moments of the correct drill on the Kassel CAVE (scaled to 768x192): the
+    // basement with the extinguisher, the fire seen from the living room door, the sweep.
+    const RenderSettings render = golden_render("training-golden");
+    const SessionRun r = replay("pass", 2, render);
+    EXPECT_EQ(r.result.validation_errors, 0u);
+    expect_golden_frames(render.out_dir, "residential-pass-", {13, 30, 36});
 }
 
 }  // namespace

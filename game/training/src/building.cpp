@@ -61,7 +61,7 @@ Building::Building(const Scenario& s) : floors_(s.floors) {
         boxes_.push_back({b.min, b.max, b.color, b.emissive, b.name});
         solid_.push_back(b.solid);
     }
-    for (const DoorSpec& d : s.doors) doors_.push_back({d, 0.0f, false});
+    for (const DoorSpec& d : s.doors) doors_.push_back({d, d.open ? 1.0f : 0.0f, false});
 }
 
 std::optional<float> Building::floor_height(vec2 p, float y, float step) const {

@@ -72,7 +72,7 @@ WallSegment read_wall(const ConfigNode& n) {
 }
 
 DoorSpec read_door(const ConfigNode& n) {
-    n.expect_only({"name", "hinge", "closed_direction", "width", "height", "open_degrees", "locked", "color"});
+    n.expect_only({"name", "hinge", "closed_direction", "width", "height", "open_degrees", "locked", "open", "color"});
     DoorSpec d;
     d.name = n.get<std::string>("name");
     d.hinge = n.get<vec3>("hinge");
@@ -84,6 +84,7 @@ DoorSpec read_door(const ConfigNode& n) {
     d.open_degrees = n.get_or("open_degrees", 90.0f);
     if (std::abs(d.open_degrees) != 90.0f) n["open_degrees"].fail("doors open by 90 or -90 degrees");
     d.locked = n.get_or("locked", false);
+    d.open = n.get_or("open", false);
     d.color = color_or(n, d.color);
     return d;
 }
@@ -140,12 +141,28 @@ std::filesystem::path scenario_file(const std::filesystem::path& content, const 
     return content / "scenarios" / (name + ".json");
 }
 
+namespace {
+// The file with its "extends" chain merged in: members of the extending file replace the base's.
+JsonDocument load_merged(const std::filesystem::path& file, int depth = 0) {
+    JsonDocument doc = load_json_file(file);
+    if (!doc.root.is_object() || !doc.root.contains("extends")) return doc;
+    const ConfigNode ext = ConfigNode(doc)["extends"];
+    if (depth > 4) ext.fail("scenarios extend each other too deeply (a loop?)");
+    JsonDocument base = load_merged(file.parent_path() / ext.as_string(), depth + 1);
+    if (!base.root.is_object()) ext.fail("the base scenario is not an object");
+    for (auto it = doc.root.begin(); it != doc.root.end(); ++it)
+        if (it.key() != "extends") base.root[it.key()] = it.value();
+    base.file = doc.file + " (extending " + base.file + ")";
+    return base;
+}
+}  // namespace
+
 Scenario load_scenario(const std::filesystem::path& file) {
-    const JsonDocument doc = load_json_file(file);
+    const JsonDocument doc = load_merged(file);
     const ConfigNode root(doc);
     root.expect_object();
     root.expect_only({"name", "title", "description", "scene", "time_limit_s", "start", "floors", "walls", "doors", "boxes", "extinguisher",
-                      "fire", "instructions", "route", "standoff"});
+                      "fire", "instructions", "route", "standoff", "goal", "evacuation"});
     Scenario s;
     s.file = file;
     s.name = root.get<std::string>("name");
@@ -191,7 +208,8 @@ Scenario load_scenario(const std::filesystem::path& file) {
             RouteStep step;
             step.to = as_vec2(r["to"]);
             step.action = r.get_or<std::string>("action", "");
-            if (!step.action.empty() && step.action != "open" && step.action != "pickup") r["action"].fail("expected \"open\" or \"pickup\"");
+            if (!step.action.empty() && step.action != "open" && step.action != "pickup" && step.action != "instruct")
+                r["action"].fail("expected \"open\", \"pickup\" or \"instruct\"");
             s.route.push_back(step);
         }
     }
@@ -199,6 +217,19 @@ Scenario load_scenario(const std::filesystem::path& file) {
     standoff.expect_only({"position", "target"});
     s.standoff.position = as_vec2(standoff["position"]);
     s.standoff.target = standoff.get<vec3>("target");
+    s.goal = root.get_or<std::string>("goal", "extinguish");
+    if (s.goal != "extinguish" && s.goal != "evacuate") root["goal"].fail("expected \"extinguish\" or \"evacuate\"");
+    if (const auto ev = root.find("evacuation")) {
+        ev->expect_only({"crowd", "alarm_s", "instruct_radius"});
+        EvacuationSpec e;
+        e.crowd = (*ev)["crowd"].expect_object().json();
+        e.crowd_source = doc.file + "#" + (*ev)["crowd"].path();
+        e.alarm_s = ev->get_or("alarm_s", e.alarm_s);
+        e.instruct_radius = ev->get_or("instruct_radius", e.instruct_radius);
+        if (!(e.instruct_radius > 0)) (*ev)["instruct_radius"].fail("expected metres > 0");
+        s.evacuation = std::move(e);
+    }
+    if (s.goal == "evacuate" && !s.evacuation) root.fail("goal \"evacuate\" needs an \"evacuation\" with the people to get out");
     return s;
 }
 

@@ -8,7 +8,8 @@ namespace cave::training {
 Score score_session(const ScoreInput& in) {
     Score s;
     auto add = [&](std::string name, double points, double max) { s.items.push_back({std::move(name), points, max}); };
-    add("outcome", in.extinguished ? 40.0 : 30.0 * std::clamp(static_cast<double>(in.knocked_down_share), 0.0, 1.0), 40);
+    if (in.evacuated_share) add("outcome", 40.0 * std::clamp(static_cast<double>(*in.evacuated_share), 0.0, 1.0), 40);
+    else add("outcome", in.extinguished ? 40.0 : 30.0 * std::clamp(static_cast<double>(in.knocked_down_share), 0.0, 1.0), 40);
     add("pass_steps", 8.0 * in.pass.steps_done(), 32);
     add("pass_order", in.pass.in_order() ? 8.0 : 0.0, 8);
     double standoff = 0;

@@ -15,11 +15,24 @@ std::filesystem::path content() { return CAVE_CONTENT_DIR; }
 TEST(Scenario, TheResidentialScenarioLoads) {
     const Scenario s = load_scenario(scenario_file(content(), "residential"));
     EXPECT_EQ(s.name, "residential");
-    EXPECT_EQ(s.doors.size(), 4u);
+    EXPECT_EQ(s.doors.size(), 5u);  // front, bathroom, stairwell, kitchen, living room
     EXPECT_FALSE(s.route.empty());
     EXPECT_EQ(s.extinguisher_type, "powder-6kg");
     EXPECT_TRUE(std::filesystem::exists(s.scene));
     EXPECT_EQ(s.instructions.count("pull_pin"), 1u);
+}
+
+TEST(Scenario, EvacuationExtendsTheResidentialBuilding) {
+    const Scenario base = load_scenario(scenario_file(content(), "residential"));
+    const Scenario s = load_scenario(scenario_file(content(), "evacuation"));
+    EXPECT_EQ(s.name, "evacuation");
+    EXPECT_EQ(s.goal, "evacuate");
+    ASSERT_TRUE(s.evacuation);
+    EXPECT_EQ(s.walls.size(), base.walls.size()) << "the building comes from the base";
+    EXPECT_TRUE(s.extinguisher_in_hand);
+    EXPECT_TRUE(s.doors[0].open);
+    EXPECT_NE(s.evacuation->crowd_source.find("evacuation.json"), std::string::npos);
+    EXPECT_FALSE(base.evacuation);
 }
 
 std::string load_error(const std::string& text) {
@@ -46,6 +59,8 @@ TEST(Scenario, BadFilesNameTheFileAndField) {
     EXPECT_NE(load_error(base + R"(, "extinguisher": {"type": "halon", "position": [0,0,0]}})").find("powder-6kg"), std::string::npos);
     EXPECT_NE(load_error(base + R"(, "route": [{"to": [1, 2], "action": "dance"}]})").find("/route/0/action"), std::string::npos);
     EXPECT_NE(load_error(base + R"(, "colour": 1})").find("colour"), std::string::npos) << "a typo is an error";
+    EXPECT_NE(load_error(base + R"(, "goal": "evacuate"})").find("evacuation"), std::string::npos) << "evacuate needs people";
+    EXPECT_NE(load_error(base + R"(, "extends": "nowhere.json"})").find("nowhere.json"), std::string::npos);
 }
 
 class ResidentialBuilding : public ::testing::Test {

@@ -105,6 +105,9 @@ TEST(Score, AGoodDrillScoresHighAMistakeCosts) {
     bad.pass = run([] { Drill d; d.lever_early_at = 0.5; return d; }());
     bad.rekindles = 2;
     EXPECT_EQ(score_session(bad).total, g.total - 16);
+    ScoreInput evacuation = good;
+    evacuation.evacuated_share = 0.5f;
+    EXPECT_EQ(score_session(evacuation).total, g.total - 20) << "half the people out: half the outcome's 40";
     ScoreInput failed;
     failed.pass = run([] { Drill d; d.aim_high = true; return d; }());
     EXPECT_LT(score_session(failed).total, 30);

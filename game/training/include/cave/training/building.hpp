@@ -42,6 +42,9 @@ public:
     std::optional<std::size_t> door_in_reach(vec2 p, float y, vec2 forward, float reach = 1.3f) const;
     bool open_door(std::size_t i);  // false: locked or already open
     void step(float dt);
+    // The door panel's bounds as it blocks the way now (closed until nearly open).
+    Box3 door_bounds(std::size_t i) const { return door_box(doors_.at(i)); }
+    bool solid(std::size_t box) const { return solid_.at(box); }
     // The door panel's world matrix (a unit cube scaled and placed).
     mat4 door_matrix(std::size_t i) const;
 

@@ -49,6 +49,7 @@ struct DoorSpec {
     float width = 0.9f, height = 2.05f;
     float open_degrees = 90;    // + turns the panel counter-clockwise seen from above
     bool locked = false;
+    bool open = false;          // standing open at the start
     vec3 color{0.55f, 0.38f, 0.22f};
 };
 
@@ -62,12 +63,22 @@ struct BoxSpec {
 
 struct RouteStep {
     vec2 to{0.0f};
-    std::string action;         // "", "open" (the nearest door), "pickup"
+    std::string action;         // "", "open" (the nearest door), "pickup", "instruct" (the people near)
 };
 
 struct StandOff {
     vec2 position{0.0f};        // where the trainee stands to fight the fire
     vec3 target{0.0f};          // the base of the flames to aim at
+};
+
+// Civilians to get out (scenario 3): a crowd as docs/crowd.md describes it (the building's
+// walls and doors are added by the game), unaware of the fire until the trainee tells
+// them to leave or the smoke alarm sounds.
+struct EvacuationSpec {
+    Json crowd;                 // the crowd scenario document (agents, waypoints, emotion, ...)
+    std::string crowd_source;   // "file#/evacuation/crowd", for messages
+    double alarm_s = 30;        // the smoke alarm: everyone still inside starts to leave
+    float instruct_radius = 3;  // the trainee's instruction reaches this far (metres, in sight)
 };
 
 struct Scenario {
@@ -90,8 +101,11 @@ struct Scenario {
     std::map<std::string, std::string> instructions;  // stage -> text
     std::vector<RouteStep> route;
     StandOff standoff;
+    std::string goal = "extinguish";  // or "evacuate": everyone out is the outcome
+    std::optional<EvacuationSpec> evacuation;
 };
 
+// A scenario may "extend" another file (relative to it): its members replace the base's.
 Scenario load_scenario(const std::filesystem::path& file);
 // content/scenarios/<name>.json
 std::filesystem::path scenario_file(const std::filesystem::path& content, const std::string& name);

@@ -1,7 +1,8 @@
 #pragma once
 // The training score, 0..100, from what the session measured. The weights are the
 // instructor's view of a good drill (docs/training.md):
-//   outcome      40  the fire is out (partly: the share of the fire's peak that was knocked down)
+//   outcome      40  the fire is out (partly: the share of the fire's peak that was knocked down);
+//                    in an evacuation, the share of the people who got out
 //   PASS         32  8 for each step detected ...
 //   order         8  ... and 8 more when they came in order
 //   stand-off    10  full between 1.5 and 4 m (closer is dangerous, farther wastes agent)
@@ -20,6 +21,8 @@ namespace cave::training {
 
 struct ScoreInput {
     bool extinguished = false;
+    // An evacuation: the share of the people out makes the outcome's points instead.
+    std::optional<float> evacuated_share;
     float knocked_down_share = 0;  // 1 - (intensity at the end / peak intensity)
     PassResult pass;
     AgentAccount agent;

@@ -1,0 +1,63 @@
+#pragma once
+// The civilians of an evacuation scenario: the engine's crowd (emotion contagion, fear and
+// panic, A* + ORCA walking) in the scenario's building. The building's walls, furniture
+// and door panels at body height become the crowd's walls; the fire is its fire source,
+// with smoke growing with it; the trainee is a calming agent that moves with the CAVE.
+// People stand unaware until the trainee tells them to leave (calmer for it) or the smoke
+// alarm sounds (then they go, frightened); the exit nodes of the crowd's waypoint graph
+// take them out of the house.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "cave/core/job_system.hpp"
+#include "cave/crowd/crowd.hpp"
+#include "cave/training/building.hpp"
+#include "cave/training/fire_field.hpp"
+#include "cave/training/scenario.hpp"
+
+namespace cave {
+
+struct CrowdMix {
+    double t = 0;
+    float sad = 0, neutral = 0, happy = 0;  // shares of the people still inside and out
+    float mean_fear = 0, panicking = 0;
+    std::uint32_t out = 0;
+};
+
+class EvacuationCrowd {
+public:
+    // Throws ConfigError naming the scenario file's crowd section for a bad one.
+    EvacuationCrowd(const training::Scenario& scenario, const training::Building& building, std::uint64_t seed);
+
+    // One fixed step: the trainee's place, the fire's, the alarm, the crowd.
+    void step(float dt, double t, vec3 trainee, vec2 heading, const training::FireField& fire, JobSystem* jobs);
+    // The trainee tells the people within reach (same floor, not yet leaving) to get out; how many.
+    std::uint32_t instruct(vec3 trainee);
+    // Door panels moved: the crowd's walls follow.
+    void rebuild_walls(const training::Building& building);
+
+    const std::shared_ptr<CrowdSystem>& system() const { return crowd_; }
+    std::uint32_t people() const { return people_; }
+    std::uint32_t trainee_id() const { return trainee_id_; }
+    std::uint32_t out() const;
+    std::uint32_t leaving() const;  // told or alarmed, still inside
+    bool alarm_sounded() const { return alarmed_; }
+    CrowdMix mix(double t) const;
+    std::uint64_t state_hash() const;
+
+private:
+    void send_out(std::size_t slot, float emotion_change, float fear_change);
+
+    std::shared_ptr<CrowdSystem> crowd_;
+    std::uint32_t trainee_id_ = 0;
+    std::uint32_t people_ = 0;
+    std::vector<std::uint32_t> standing_;  // ids still unaware
+    double alarm_s_;
+    float instruct_radius_;
+    bool alarmed_ = false;
+    std::optional<std::size_t> fire_index_;
+};
+
+}  // namespace cave
