@@ -93,7 +93,7 @@ add_custom_target(demo_recording ALL DEPENDS ${CAVE_DEMO_RECORDING})
 # extinguisher, and the recorder keeps the devices' bytes and edges. The main job and the
 # end-to-end tests replay them.
 set(CAVE_SCENARIO_RECORDINGS "")
-foreach(run residential:pass residential:aim-high residential:squeeze-first residential:no-sweep evacuation:pass)
+foreach(run residential:pass residential:aim-high residential:squeeze-first residential:no-sweep evacuation:pass industrial:pass)
   string(REPLACE ":" ";" parts ${run})
   list(GET parts 0 scenario)
   list(GET parts 1 profile)

@@ -26,6 +26,8 @@ std::vector<std::unique_ptr<Device>> make_bot_devices(std::shared_ptr<const Trai
         p.body_to_cave = wiimote::aim_orientation(c.aim);
         p.stick = c.stick;
         if (c.interact) p.buttons |= wiimote::button_one;
+        p.c = c.extend;
+        p.z = c.retract;
         return p;
     });
     out.push_back(wiimote::make_simulated_wiimote(wii, remote));

@@ -27,6 +27,7 @@ struct BotCommand {
     bool interact = false;     // the Wii remote's 1 button
     bool pin = false;          // the safety pin is out (the GPIO pin switch)
     bool lever = false;        // the lever is squeezed (the GPIO lever switch)
+    bool extend = false, retract = false;  // the Nunchuk's C and Z (the ladder, in the basket)
     vec3 aim{0, 0, -1};        // the extinguisher's direction, CAVE frame
 };
 
@@ -42,7 +43,9 @@ private:
     void steer(const TrainingGame& game, vec2 target, bool walk);
     bool face(const TrainingGame& game, vec2 target);  // true once facing it
     void aim_at(const TrainingGame& game, vec3 target);
-    void fight(const TrainingGame& game, double t);
+    // Fights the current fire target; true once it is out (or everything is).
+    bool fight(const TrainingGame& game, double t);
+    bool work_ladder(const TrainingGame& game, float raise_deg, float turn_deg, float length);  // true once there
 
     BotProfile profile_;
     vec3 remote_position_;
@@ -50,6 +53,7 @@ private:
     std::size_t step_ = 0;      // route step
     enum class Phase { route, act, wait, standoff, fight } phase_ = Phase::route;
     double phase_since_ = 0, fight_start_ = -1, squeeze_start_ = -1, quiet_since_ = -1;
+    std::size_t fight_target_ = 0;  // the game's target index when this fight began
 };
 
 }  // namespace cave

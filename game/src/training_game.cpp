@@ -39,7 +39,17 @@ TrainingGame::~TrainingGame() = default;
 void TrainingGame::reset() {
     building_ = training::Building(scenario_);
     fire_ = training::FireField(scenario_.burnables, scenario_.fire);
-    fire_.ignite_nearest(scenario_.ignite_at);
+    for (const vec3& p : scenario_.ignite_at) fire_.ignite_nearest(p);
+    target_index_ = 0;
+    targets_done_.clear();
+    ladder_.reset();
+    fresh_pin_ = false;
+    if (scenario_.ladder) {
+        LadderState l;
+        l.turn = glm::radians(scenario_.ladder->rest_turn_deg);
+        l.length = scenario_.ladder->min_length;
+        ladder_ = l;
+    }
     extinguisher_ = training::Extinguisher(training::extinguisher_spec(scenario_.extinguisher_type));
     spray_ = training::AgentSpray(extinguisher_.spec(), seed_ ^ 0x5eed5a9a7ull);
     pass_ = training::PassDetector();
@@ -54,6 +64,30 @@ void TrainingGame::reset() {
         crowd_ = std::make_unique<EvacuationCrowd>(scenario_, building_, seed_);
     }
     peak_intensity_ = fire_.stats().intensity_sum;
+}
+
+const training::PassResult& TrainingGame::first_pass() const { return targets_done_.empty() ? pass_.result() : targets_done_.front().pass; }
+
+const training::FireTarget& TrainingGame::target() const { return scenario_.targets[std::min(target_index_, scenario_.targets.size() - 1)]; }
+
+vec3 TrainingGame::basket_position() const {
+    if (!ladder_) return position_;
+    const LadderState& l = *ladder_;
+    const vec3 along(-std::sin(l.turn) * std::cos(l.raise), std::sin(l.raise), -std::cos(l.turn) * std::cos(l.raise));
+    return scenario_.ladder->base + along * l.length;
+}
+
+void TrainingGame::work_ladder(const ActionMap& a, float dt) {
+    // In the basket the stick works the ladder (the paper's gamepad-driven vehicle), and
+    // the CAVE rides the basket, facing out along the ladder.
+    LadderState& l = *ladder_;
+    const training::LadderSpec& spec = *scenario_.ladder;
+    l.raise = std::clamp(l.raise + glm::radians(spec.raise_rate_deg) * a.axis("MoveY") * dt, 0.0f, glm::radians(spec.max_raise_deg));
+    l.turn -= glm::radians(spec.turn_rate_deg) * a.axis("MoveX") * dt;
+    const float extend = (a.button("LadderExtend") ? 1.0f : 0.0f) - (a.button("LadderRetract") ? 1.0f : 0.0f);
+    l.length = std::clamp(l.length + spec.extend_rate * extend * dt, spec.min_length, spec.max_length);
+    position_ = basket_position();
+    yaw_ = l.turn;
 }
 
 vec2 TrainingGame::forward() const { return {-std::sin(yaw_), -std::cos(yaw_)}; }
@@ -98,6 +132,22 @@ void TrainingGame::navigate(const ActionMap& actions, float dt) {
 
 void TrainingGame::interact() {
     const vec2 here(position_.x, position_.z);
+    if (ladder_ && !ladder_->in_basket) {
+        const vec3 b = basket_position();
+        if (glm::length(vec2(b.x, b.z) - here) <= reach + 0.5f) {
+            if (target_index_ == 0 && scenario_.targets.size() > 1) {
+                event("basket_refused", "put out the " + scenario_.targets.front().name + " first");
+                return;
+            }
+            ladder_->in_basket = true;
+            holding_ = true;
+            fresh_pin_ = true;  // this extinguisher's own pin: pulled once the old one's contact has been let go
+            extinguisher_ = training::Extinguisher(training::extinguisher_spec(scenario_.ladder->basket_extinguisher));
+            event("basket_entered", "the basket's extinguisher: " + extinguisher_.spec().agent);
+            pass_ = training::PassDetector();  // the drill starts again with this extinguisher
+            return;
+        }
+    }
     if (const auto door = building_.door_in_reach(here, position_.y, forward(), reach)) {
         const std::string& name = building_.door(*door).name;
         if (building_.open_door(*door)) event("door_opened", name);
@@ -148,7 +198,8 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
     instructor(actions);
     if (paused_ || finished_) return;
     time_ += dt_seconds;
-    navigate(actions, dt);
+    if (ladder_ && ladder_->in_basket) work_ladder(actions, dt);
+    else navigate(actions, dt);
     if (actions.pressed("Interact")) interact();
     // A door that swung open changes the crowd's walls (the panel stands elsewhere now).
     std::uint32_t open_before = 0, open_after = 0;
@@ -164,14 +215,18 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
     nozzle_ = vec3(rig * vec4(aim.origin, 1.0f));
     aim_direction_ = glm::normalize(vec3(rig * vec4(aim.direction, 0.0f)));
     const bool lever = holding_ && actions.button("Spray");
-    if (holding_ && actions.button("PullPin") && !extinguisher_.pin_pulled()) {
+    if (fresh_pin_ && !actions.button("PullPin")) fresh_pin_ = false;
+    if (holding_ && !fresh_pin_ && actions.button("PullPin") && !extinguisher_.pin_pulled()) {
         extinguisher_.pull_pin();
         event("pin_pulled");
     }
     const bool was_discharging = extinguisher_.discharging();
     const float kg = holding_ ? extinguisher_.discharge(lever, dt) : 0.0f;
     if (extinguisher_.discharging() != was_discharging) event(extinguisher_.discharging() ? "discharge_start" : "discharge_stop");
-    spray_.step(dt, kg, nozzle_, aim_direction_, position_.y, fire_);
+    // Agent falls until it lands: on the trainee's floor, or from the basket on the ground below.
+    const bool aloft = ladder_ && ladder_->in_basket;
+    const float landing = aloft ? building_.floor_height(vec2(position_.x, position_.z), position_.y - 0.5f).value_or(0.0f) - 0.5f : position_.y;
+    spray_.step(dt, kg, nozzle_, aim_direction_, landing, fire_);
     const auto rekindles = fire_.stats().rekindles, flashbacks = fire_.stats().flashbacks;
     fire_.step(dt);
     if (fire_.stats().rekindles > rekindles) event("rekindle");
@@ -187,7 +242,7 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
     f.nozzle = nozzle_;
     f.aim_direction = aim_direction_;
     f.aim = fire_.trace(nozzle_, aim_direction_);
-    f.fire = fire_.burning_bounds();
+    f.fire = target_bounds();
     const training::PassResult before = pass_.result();
     pass_.update(f, dt_seconds);
     const training::PassResult& after = pass_.result();
@@ -202,6 +257,13 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
         crowd_->step(dt, time_, position_, forward(), fire_, jobs_);
         if (!alarm_before && crowd_->alarm_sounded()) event("smoke_alarm", "everyone still inside leaves");
         for (std::uint32_t k = out_before; k < crowd_->out(); ++k) event("person_out", std::to_string(k + 1) + " of " + std::to_string(crowd_->people()));
+    }
+    // One fire out of several: on to the next.
+    if (target_index_ + 1 < scenario_.targets.size() && fire_.out(target().surfaces)) {
+        targets_done_.push_back({target().name, pass_.result(), time_});
+        event("target_out", target().name);
+        ++target_index_;
+        pass_ = training::PassDetector();
     }
     update_stage();
     decide_outcome();
@@ -236,7 +298,7 @@ void TrainingGame::update_stage() {
     if (outcome_.outcome == "extinguished" || outcome_.outcome == "evacuated") next = "done";
     else if (crowd_ && crowd_->out() + crowd_->leaving() < crowd_->people()) next = "evacuate";
     else if (!holding_) next = door_opened ? "find_extinguisher" : "start";
-    else if (!p.pull) next = glm::length(vec2(fire_.burning_bounds().centre().x - position_.x, fire_.burning_bounds().centre().z - position_.z)) < 4.0f ? "pull_pin" : "find_fire";
+    else if (!p.pull) next = glm::length(vec2(target_bounds().centre().x - position_.x, target_bounds().centre().z - position_.z)) < 4.5f ? "pull_pin" : (ladder_ && target_index_ > 0 ? (ladder_->in_basket ? "work_ladder" : "enter_basket") : "find_fire");
     else if (!p.aim) next = "aim";
     else if (!p.squeeze) next = "squeeze";
     else if (!p.sweep) next = "sweep";

@@ -53,6 +53,18 @@ struct TrainingOutcome {
     std::optional<double> evacuation_time_s;  // when the last person got out
 };
 
+// A fire target put out (scenarios with several fires fight them in order).
+struct TargetResult {
+    std::string name;
+    training::PassResult pass;
+    double out_at = 0;
+};
+
+struct LadderState {
+    float raise = 0, turn = 0, length = 0;  // radians, radians (0 faces -z), metres
+    bool in_basket = false;
+};
+
 class TrainingGame final : public SessionGame {
 public:
     TrainingGame(training::Scenario scenario, std::uint64_t seed);
@@ -72,7 +84,14 @@ public:
     const training::FireField& fire() const { return fire_; }
     const training::AgentSpray& spray() const { return spray_; }
     const training::Extinguisher& extinguisher() const { return extinguisher_; }
-    const training::PassResult& pass() const { return pass_.result(); }
+    const training::PassResult& pass() const { return pass_.result(); }         // the current target's
+    const training::PassResult& first_pass() const;                            // the first target's (the report's "pass")
+    const training::FireTarget& target() const;                                // the fire to put out now
+    std::size_t target_index() const { return target_index_; }
+    const std::vector<TargetResult>& targets_done() const { return targets_done_; }
+    Aabb target_bounds() const { return fire_.burning_bounds(target().surfaces); }
+    const std::optional<LadderState>& ladder() const { return ladder_; }
+    vec3 basket_position() const;
     vec3 position() const { return position_; }   // the CAVE's floor centre, world
     float yaw() const { return yaw_; }            // radians, 0 faces -z
     vec2 forward() const;                          // heading in x-z
@@ -103,6 +122,7 @@ private:
     void update_stage();
     void decide_outcome();
     void reset();
+    void work_ladder(const ActionMap& actions, float dt);
 
     training::Scenario scenario_;
     std::uint64_t seed_;
@@ -133,6 +153,10 @@ private:
     World* world_ = nullptr;
     Entity crowd_entity_;
     JobSystem* jobs_ = nullptr;
+    std::size_t target_index_ = 0;
+    std::vector<TargetResult> targets_done_;
+    std::optional<LadderState> ladder_;
+    bool fresh_pin_ = false;  // a new extinguisher was taken while the pin contact was active
 };
 
 // content/scenarios/NAME.json; throws ConfigError (the file and field) for a bad one.

@@ -178,9 +178,17 @@ std::optional<KeyFrame> key_frame(const ReportContext& ctx, const std::string& l
 }  // namespace
 
 Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
-    const auto& pass = game.pass();
+    const auto& pass = game.first_pass();
     const auto& agent = game.spray().account();
     const training::Score score = game.score();
+    Json targets = Json::array();
+    auto pass_json = [](const training::PassResult& p) {
+        return Json{{"pull", seconds_or_null(p.pull)}, {"aim", seconds_or_null(p.aim)}, {"squeeze", seconds_or_null(p.squeeze)}, {"sweep", seconds_or_null(p.sweep)}};
+    };
+    for (const TargetResult& t : game.targets_done()) targets.push_back({{"name", t.name}, {"out_at_s", round3(t.out_at)}, {"pass", pass_json(t.pass)}});
+    if (game.scenario().targets.size() > 1 || !game.targets_done().empty())
+        targets.push_back({{"name", game.target().name}, {"out_at_s", game.fire().out() ? seconds_or_null(game.outcome().time_to_extinguish_s) : Json(nullptr)},
+                           {"pass", pass_json(game.pass())}});
     Json items = Json::array();
     for (const auto& i : score.items) items.push_back({{"name", i.name}, {"points", round3(i.points)}, {"max", i.max}});
     Json events = Json::array();
@@ -199,7 +207,8 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
         {"reason", game.outcome().reason},
         {"time_to_extinguish_s", seconds_or_null(game.outcome().time_to_extinguish_s)},
         {"duration_s", round3(game.time())},
-        {"pass", {{"pull", seconds_or_null(pass.pull)}, {"aim", seconds_or_null(pass.aim)}, {"squeeze", seconds_or_null(pass.squeeze)}, {"sweep", seconds_or_null(pass.sweep)}}},
+        {"pass", pass_json(pass)},
+        {"targets", targets},
         {"pass_in_order", pass.in_order()},
         {"squeezed_before_pull", seconds_or_null(pass.squeezed_before_pull)},
         {"standoff_m", pass.mean_standoff_m() ? Json(round3(*pass.mean_standoff_m())) : Json(nullptr)},
@@ -249,7 +258,7 @@ void write_training_report(const std::filesystem::path& dir, const TrainingGame&
             if (auto k = key_frame(ctx, label, *t, dir)) frames.push_back(std::move(*k));
 
     std::ostringstream h;
-    const auto& pass = game.pass();
+    const auto& pass = game.first_pass();
     auto cell = [](const std::optional<double>& t) { return t ? fixed(*t, 1) + " s" : std::string("not done"); };
     h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escape_html(game.scenario().title) << " - training report</title>\n"
       << "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px}"

@@ -122,6 +122,14 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
     crackle.reference_distance = 1.5f;
     world.add<AudioSource>(glow_, crackle);
     held_hidden_ = false;
+    if (game.ladder()) {
+        ladder_ = make("Turntable Ladder");
+        MeshInstances mi;
+        mi.mesh = cube;
+        mi.material = matte(assets, "ladder");
+        mi.instances.resize(3, {mat4(1.0f), vec4(0.85f, 0.85f, 0.82f, 1)});  // the ladder, the basket's floor, its front rail
+        world.add<MeshInstances>(ladder_, std::move(mi));
+    }
     text_ = make("Instructions");
     world.add<DebugLines>(text_, DebugLines{{}, false});
     update(world);
@@ -178,6 +186,19 @@ void TrainingVisuals::update(World& world) {
     if (glow > 0) world.get<Transform>(glow_).set_position(glow_at / glow + vec3(0, 0.8f, 0));
 
     update_text(world);
+    if (game_.ladder() && world.alive(ladder_)) {
+        // The ladder from the turntable to the basket, the basket level at its tip.
+        auto& parts = world.get<MeshInstances>(ladder_).instances;
+        const vec3 base = game_.scenario().ladder->base, tip = game_.basket_position();
+        const LadderState& l = *game_.ladder();
+        const quat along = glm::angleAxis(l.turn, vec3(0, 1, 0)) * glm::angleAxis(l.raise, vec3(1, 0, 0));
+        parts[0].local = glm::translate(mat4(1.0f), (base + tip) * 0.5f) * glm::mat4_cast(along) * glm::scale(mat4(1.0f), vec3(0.7f, 0.3f, l.length));
+        const mat4 level = glm::translate(mat4(1.0f), tip) * glm::mat4_cast(glm::angleAxis(l.turn, vec3(0, 1, 0)));
+        parts[1].local = level * box_matrix(vec3(-0.8f, -0.12f, -0.7f), vec3(0.8f, 0.0f, 0.7f));
+        parts[2].local = level * box_matrix(vec3(-0.8f, 0.9f, -0.75f), vec3(0.8f, 1.0f, -0.68f));
+        parts[0].color = vec4(0.85f, 0.85f, 0.82f, 1);
+        parts[1].color = parts[2].color = vec4(0.8f, 0.12f, 0.08f, 1);
+    }
 
     // The civilians, without the trainee's own agent (the trainee is the one looking).
     if (const EvacuationCrowd* crowd = game_.crowd(); crowd && world.alive(crowd_)) {

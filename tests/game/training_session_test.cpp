@@ -146,6 +146,24 @@ TEST(TrainingSession, AnEvacuationRunGetsEveryoneOut) {
     EXPECT_EQ(replay("pass", 1, {}, "evacuation").result.state_hash, r.result.state_hash);
 }
 
+TEST(TrainingSession, TheIndustrialAreaTankTruckFirstThenTheRoofFromTheLadder) {
+    const SessionRun r = replay("pass", 2, {}, "industrial");
+    const TrainingGame& g = *r.game;
+    EXPECT_EQ(g.outcome().outcome, "extinguished");
+    ASSERT_EQ(g.targets_done().size(), 1u);
+    EXPECT_EQ(g.targets_done()[0].name, "tank truck");
+    EXPECT_EQ(g.target().name, "hall roof");
+    ASSERT_TRUE(g.outcome().time_to_extinguish_s);
+    EXPECT_GT(*g.outcome().time_to_extinguish_s, g.targets_done()[0].out_at);
+    // The roof was fought from the basket, up on the ladder, with the basket's extinguisher.
+    ASSERT_TRUE(g.ladder());
+    EXPECT_TRUE(g.ladder()->in_basket);
+    EXPECT_GT(g.position().y, 7.5f) << "the basket is up at the roof";
+    EXPECT_TRUE(g.pass().pull && g.pass().squeeze && g.pass().sweep) << "the drill again with the basket's extinguisher";
+    EXPECT_TRUE(g.first_pass().pull && g.first_pass().squeeze && g.first_pass().sweep);
+    EXPECT_TRUE(std::any_of(g.events().begin(), g.events().end(), [](const TrainingEvent& e) { return e.kind == "basket_entered"; }));
+}
+
 RenderSettings golden_render(const std::string& dir) {
     RenderSettings render;
     const DisplayConfig display = load_display_config(content() / "displays" / "kassel-cave.json").scaled(0.25);

@@ -38,6 +38,7 @@ void FireField::build_cells() {
                 area_.push_back(area);
                 fuel_.push_back(b.fuel_kg_per_m2 * area);
                 class_.push_back(b.fire_class);
+                surface_.push_back(static_cast<std::uint32_t>(s));
             }
         }
     }
@@ -331,6 +332,22 @@ Aabb FireField::burning_bounds() const {
     for (std::uint32_t i = 0; i < centre_.size(); ++i)
         if (burning_[i]) b.add(centre_[i]);
     return b;
+}
+
+Aabb FireField::burning_bounds(const std::vector<bool>& surfaces) const {
+    Aabb b;
+    for (std::uint32_t i = 0; i < centre_.size(); ++i)
+        if (burning_[i] && surface_[i] < surfaces.size() && surfaces[surface_[i]]) b.add(centre_[i]);
+    return b;
+}
+
+bool FireField::out(const std::vector<bool>& surfaces) const {
+    for (std::uint32_t i = 0; i < centre_.size(); ++i) {
+        if (surface_[i] >= surfaces.size() || !surfaces[surface_[i]]) continue;
+        if (burning_[i]) return false;
+        if (fuel_[i] > 0.0f && heat_[i] > (class_[i] == FireClass::A ? params_.rekindle_heat : params_.ignition_heat)) return false;
+    }
+    return true;
 }
 
 std::uint64_t FireField::state_hash() const {

@@ -1,6 +1,8 @@
 #include "cave/training/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace cave::training {
 
@@ -162,7 +164,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
     const ConfigNode root(doc);
     root.expect_object();
     root.expect_only({"name", "title", "description", "scene", "time_limit_s", "start", "floors", "walls", "doors", "boxes", "extinguisher",
-                      "fire", "instructions", "route", "standoff", "goal", "evacuation"});
+                      "fire", "instructions", "route", "standoff", "goal", "evacuation", "targets", "ladder"});
     Scenario s;
     s.file = file;
     s.name = root.get<std::string>("name");
@@ -197,26 +199,89 @@ Scenario load_scenario(const std::filesystem::path& file) {
     fire.expect_only({"surfaces", "ignite", "params"});
     for (const ConfigNode& b : fire["surfaces"].elements()) s.burnables.push_back(read_burnable(b));
     if (s.burnables.empty()) fire["surfaces"].fail("a fire needs something to burn");
-    s.ignite_at = fire.get<vec3>("ignite");
+    const ConfigNode ignite = fire["ignite"];
+    if (ignite.is_array() && ignite.size() > 0 && ignite[0].is_array()) {
+        for (const ConfigNode& p : ignite.elements()) s.ignite_at.push_back(p.as_vec3());
+    } else {
+        s.ignite_at.push_back(ignite.as_vec3());
+    }
+    if (const auto targets = root.find("targets")) {
+        for (const ConfigNode& t : targets->elements()) {
+            t.expect_only({"name", "surfaces", "aim"});
+            FireTarget target;
+            target.name = t.get<std::string>("name");
+            target.surfaces.assign(s.burnables.size(), false);
+            for (const ConfigNode& n : t["surfaces"].elements()) {
+                const std::string name = n.as_string();
+                bool found = false;
+                for (std::size_t i = 0; i < s.burnables.size(); ++i)
+                    if (s.burnables[i].name == name) target.surfaces[i] = found = true;
+                if (!found) n.fail("no burnable surface named \"" + name + "\" in /fire/surfaces");
+            }
+            target.aim = t.get<vec3>("aim");
+            s.targets.push_back(std::move(target));
+        }
+    }
     if (const auto p = fire.find("params")) s.fire = read_fire_params(*p, s.fire);
     if (const auto instructions = root.find("instructions")) {
         for (const std::string& k : instructions->keys()) s.instructions[k] = (*instructions)[k].as_string();
     }
     if (const auto route = root.find("route")) {
         for (const ConfigNode& r : route->elements()) {
-            r.expect_only({"to", "action"});
+            r.expect_only({"to", "action", "target", "raise_deg", "turn_deg", "length"});
             RouteStep step;
-            step.to = as_vec2(r["to"]);
+            step.walk = r.has("to");
+            if (step.walk) step.to = as_vec2(r["to"]);
             step.action = r.get_or<std::string>("action", "");
-            if (!step.action.empty() && step.action != "open" && step.action != "pickup" && step.action != "instruct")
-                r["action"].fail("expected \"open\", \"pickup\" or \"instruct\"");
+            static const char* actions[] = {"", "open", "pickup", "instruct", "fight", "enter_basket", "ladder"};
+            if (std::find(std::begin(actions), std::end(actions), step.action) == std::end(actions))
+                r["action"].fail("expected \"open\", \"pickup\", \"instruct\", \"fight\", \"enter_basket\" or \"ladder\"");
+            if (!step.walk && step.action != "fight" && step.action != "ladder") r.fail("a step needs \"to\" unless it fights or works the ladder");
+            step.target = r.get_or<std::string>("target", "");
+            if (step.action == "fight" && std::none_of(s.targets.begin(), s.targets.end(), [&](const FireTarget& t) { return t.name == step.target; }) &&
+                !(s.targets.empty() && step.target.empty()))
+                r["target"].fail("no fire target named \"" + step.target + "\" in /targets");
+            step.raise_deg = r.get_or("raise_deg", 0.0f);
+            step.turn_deg = r.get_or("turn_deg", 0.0f);
+            step.length = r.get_or("length", 0.0f);
             s.route.push_back(step);
         }
     }
-    const ConfigNode standoff = root["standoff"];
-    standoff.expect_only({"position", "target"});
-    s.standoff.position = as_vec2(standoff["position"]);
-    s.standoff.target = standoff.get<vec3>("target");
+    if (const auto standoff = root.find("standoff")) {
+        standoff->expect_only({"position", "target"});
+        s.standoff.position = as_vec2((*standoff)["position"]);
+        s.standoff.target = standoff->get<vec3>("target");
+    } else if (std::none_of(s.route.begin(), s.route.end(), [](const RouteStep& r) { return r.action == "fight"; })) {
+        root.fail("a scenario needs a \"standoff\" (or \"fight\" steps in its route) for the scripted trainee");
+    }
+    if (s.targets.empty()) {
+        FireTarget all;
+        all.name = "fire";
+        all.surfaces.assign(s.burnables.size(), true);
+        all.aim = s.standoff.target;
+        s.targets.push_back(std::move(all));
+    }
+    if (const auto l = root.find("ladder")) {
+        l->expect_only({"base", "rest_turn_deg", "min_length", "max_length", "max_raise_deg", "raise_rate_deg", "turn_rate_deg", "extend_rate",
+                        "basket_extinguisher"});
+        LadderSpec ladder;
+        ladder.base = l->get<vec3>("base");
+        ladder.rest_turn_deg = l->get_or("rest_turn_deg", ladder.rest_turn_deg);
+        ladder.min_length = l->get_or("min_length", ladder.min_length);
+        ladder.max_length = l->get_or("max_length", ladder.max_length);
+        if (!(ladder.min_length > 0 && ladder.max_length >= ladder.min_length)) l->fail("expected 0 < min_length <= max_length");
+        ladder.max_raise_deg = l->get_or("max_raise_deg", ladder.max_raise_deg);
+        ladder.raise_rate_deg = l->get_or("raise_rate_deg", ladder.raise_rate_deg);
+        ladder.turn_rate_deg = l->get_or("turn_rate_deg", ladder.turn_rate_deg);
+        ladder.extend_rate = l->get_or("extend_rate", ladder.extend_rate);
+        ladder.basket_extinguisher = l->get_or<std::string>("basket_extinguisher", ladder.basket_extinguisher);
+        try {
+            (void)extinguisher_spec(ladder.basket_extinguisher);
+        } catch (const std::invalid_argument& e) {
+            (*l)["basket_extinguisher"].fail(e.what());
+        }
+        s.ladder = ladder;
+    }
     s.goal = root.get_or<std::string>("goal", "extinguish");
     if (s.goal != "extinguish" && s.goal != "evacuate") root["goal"].fail("expected \"extinguish\" or \"evacuate\"");
     if (const auto ev = root.find("evacuation")) {

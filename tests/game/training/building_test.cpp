@@ -35,6 +35,15 @@ TEST(Scenario, EvacuationExtendsTheResidentialBuilding) {
     EXPECT_FALSE(base.evacuation);
 }
 
+TEST(Scenario, IndustrialHasTwoTargetsAndALadder) {
+    const Scenario s = load_scenario(scenario_file(content(), "industrial"));
+    ASSERT_EQ(s.targets.size(), 2u);
+    EXPECT_EQ(s.targets[0].name, "tank truck");
+    EXPECT_EQ(s.burnables[0].fire_class, FireClass::B);
+    ASSERT_TRUE(s.ladder);
+    EXPECT_EQ(s.ignite_at.size(), 5u);
+}
+
 std::string load_error(const std::string& text) {
     const auto file = std::filesystem::temp_directory_path() / "cave-bad-scenario.json";
     std::ofstream(file) << text;

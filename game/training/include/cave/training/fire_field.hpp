@@ -118,6 +118,11 @@ public:
     std::span<const BurnableSurface> surfaces() const { return surfaces_; }
     // The burning cells' bounds (empty when none burns); min > max when empty.
     Aabb burning_bounds() const;
+    // The same over some surfaces only (`surfaces[s]`: surface s counts), and whether those
+    // are out (nothing burns, nothing could flare up again): one fire among several.
+    Aabb burning_bounds(const std::vector<bool>& surfaces) const;
+    bool out(const std::vector<bool>& surfaces) const;
+    std::uint32_t cell_surface(std::uint32_t cell) const { return surface_[cell]; }
     // A hash of every cell's state, for the session's state hash.
     std::uint64_t state_hash() const;
 
@@ -137,6 +142,7 @@ private:
     std::vector<float> area_, fuel_, fuel_start_, heat_, agent_, glow_s_, blanket_s_, incoming_;  // agent: kg/m^2 counted, decaying
     std::vector<std::uint8_t> burning_, knocked_;  // knocked: its flames were put out once
     std::vector<FireClass> class_;
+    std::vector<std::uint32_t> surface_;
     std::vector<std::uint32_t> neighbour_start_, neighbours_;
     std::vector<float> neighbour_weight_;
     // The lookup grid (cells by bucket).

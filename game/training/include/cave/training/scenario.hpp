@@ -63,7 +63,32 @@ struct BoxSpec {
 
 struct RouteStep {
     vec2 to{0.0f};
-    std::string action;         // "", "open" (the nearest door), "pickup", "instruct" (the people near)
+    bool walk = true;           // false: no "to" (in the basket)
+    // "", "open" (the nearest door), "pickup", "instruct" (the people near), "fight" (the
+    // fire `target` from here), "enter_basket", "ladder" (move it to raise/turn/length)
+    std::string action;
+    std::string target;
+    float raise_deg = 0, turn_deg = 0, length = 0;
+};
+
+// A fire to put out, as the trainee meets it: some of the burnable surfaces. Targets are
+// fought in order (the paper's tutorial: the tank truck first, then the hall roof).
+struct FireTarget {
+    std::string name;
+    std::vector<bool> surfaces;  // by burnable surface index
+    vec3 aim{0.0f};              // the base of its flames (the scripted trainee aims here)
+};
+
+// A turntable ladder (scenario 2): the basket at the tip of a ladder that turns about its
+// base, raises and extends; the trainee rides it and works it with the stick (raise,
+// turn) and LadderExtend / LadderRetract.
+struct LadderSpec {
+    vec3 base{0.0f};                 // the turntable's pivot, world
+    float rest_turn_deg = 0;         // at rest: along the vehicle, lowered, retracted
+    float min_length = 4, max_length = 30;
+    float max_raise_deg = 75;
+    float raise_rate_deg = 8, turn_rate_deg = 12, extend_rate = 1.5f;  // at full input
+    std::string basket_extinguisher = "powder-6kg";  // waiting in the basket
 };
 
 struct StandOff {
@@ -96,7 +121,9 @@ struct Scenario {
     vec3 extinguisher_position{0.0f};
     bool extinguisher_in_hand = false;  // the trainee starts with it
     std::vector<BurnableSurface> burnables;
-    vec3 ignite_at{0.0f};
+    std::vector<vec3> ignite_at;
+    std::vector<FireTarget> targets;  // at least one (default: every surface, "fire")
+    std::optional<LadderSpec> ladder;
     FireParams fire;
     std::map<std::string, std::string> instructions;  // stage -> text
     std::vector<RouteStep> route;
