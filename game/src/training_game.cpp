@@ -310,56 +310,36 @@ void TrainingGame::update_stage() {
     }
 }
 
+void TrainingGame::end(const char* outcome, const char* reason, const char* event_kind) {
+    if (outcome_.outcome != "in_progress") return;  // the first to come decides
+    outcome_.outcome = outcome;
+    outcome_.reason = reason;
+    event(event_kind);
+    finished_ = true;
+}
+
 void TrainingGame::decide_outcome() {
-    if (scenario_.goal == "evacuate") {
-        if (crowd_ && crowd_->out() == crowd_->people() && outcome_.outcome == "in_progress") {
-            outcome_.outcome = "evacuated";
-            outcome_.reason = "everyone_out";
-            outcome_.evacuation_time_s = time_;
-            if (fire_.out()) outcome_.time_to_extinguish_s = out_since_.value_or(time_);
-            event("evacuated");
-            finished_ = true;
-        }
-        if (time_ >= scenario_.time_limit_s && outcome_.outcome == "in_progress") {
-            outcome_.outcome = "not_evacuated";
-            outcome_.reason = "time_limit";
-            event("time_limit");
-            finished_ = true;
-        }
-        if (fire_.out()) {
-            if (!out_since_) out_since_ = time_;
-        } else {
-            out_since_.reset();
-        }
-        return;
-    }
+    // How long the fire has been out (it must stay out: a rekindle resets this).
     if (fire_.out()) {
         if (!out_since_) out_since_ = time_;
-        if (time_ - *out_since_ >= out_confirm_s - 1e-9 && outcome_.outcome == "in_progress") {
-            outcome_.outcome = "extinguished";
-            outcome_.reason = "fire_out";
-            outcome_.time_to_extinguish_s = *out_since_;
-            event("extinguished");
-            finished_ = true;
-        }
     } else {
         out_since_.reset();
     }
-    if (holding_ && extinguisher_.remaining_kg() <= 0 && fire_.burning()) {
+    const bool evacuate = scenario_.goal == "evacuate";
+    if (evacuate && crowd_ && crowd_->out() == crowd_->people() && outcome_.outcome == "in_progress") {
+        outcome_.evacuation_time_s = time_;
+        if (out_since_) outcome_.time_to_extinguish_s = *out_since_;
+        end("evacuated", "everyone_out", "evacuated");
+    }
+    if (!evacuate && out_since_ && time_ - *out_since_ >= out_confirm_s - 1e-9 && outcome_.outcome == "in_progress") {
+        outcome_.time_to_extinguish_s = *out_since_;
+        end("extinguished", "fire_out", "extinguished");
+    }
+    if (!evacuate && holding_ && extinguisher_.remaining_kg() <= 0 && fire_.burning()) {
         if (!empty_since_) empty_since_ = time_;
-        if (time_ - *empty_since_ >= empty_confirm_s - 1e-9 && outcome_.outcome == "in_progress") {
-            outcome_.outcome = "not_extinguished";
-            outcome_.reason = "agent_exhausted";
-            event("agent_exhausted");
-            finished_ = true;
-        }
+        if (time_ - *empty_since_ >= empty_confirm_s - 1e-9) end("not_extinguished", "agent_exhausted", "agent_exhausted");
     }
-    if (time_ >= scenario_.time_limit_s && outcome_.outcome == "in_progress") {
-        outcome_.outcome = "not_extinguished";
-        outcome_.reason = "time_limit";
-        event("time_limit");
-        finished_ = true;
-    }
+    if (time_ >= scenario_.time_limit_s) end(evacuate ? "not_evacuated" : "not_extinguished", "time_limit", "time_limit");
 }
 
 std::optional<SessionGame::Discharge> TrainingGame::discharge() const {

@@ -121,6 +121,7 @@ private:
     void instructor(const ActionMap& actions);
     void update_stage();
     void decide_outcome();
+    void end(const char* outcome, const char* reason, const char* event_kind);
     void reset();
     void work_ladder(const ActionMap& actions, float dt);
 

@@ -8,34 +8,28 @@
 
 namespace cave::training {
 
+namespace {
+struct NamedSpec {
+    const char* name;
+    ExtinguisherSpec spec;
+};
+// agent, kg, s, muzzle m/s, drag 1/s, share of g, cone half angle deg, cooling, lifetime s, particles/s
+const NamedSpec known_specs[] = {
+    {"powder-6kg", {"powder", 6.0f, 12.0f, 12.0f, 2.0f, 0.35f, 7.0f, 1.0f, 1.6f, 500.0f}},
+    // CO2 leaves as a fast, short cloud that hardly falls and cools little: fine on class B, poor on A.
+    {"co2-5kg", {"co2", 5.0f, 15.0f, 9.0f, 3.0f, 0.1f, 12.0f, 0.3f, 1.6f, 500.0f}},
+    // Jets: reach far, fall with all of g, cool a lot (foam also smothers liquids; modelled alike).
+    {"water-9l", {"water", 9.0f, 60.0f, 11.0f, 0.6f, 1.0f, 3.0f, 2.5f, 1.6f, 500.0f}},
+    {"foam-9l", {"foam", 9.0f, 60.0f, 11.0f, 0.6f, 1.0f, 3.0f, 2.5f, 1.6f, 500.0f}},
+};
+}  // namespace
+
 ExtinguisherSpec extinguisher_spec(const std::string& name) {
-    ExtinguisherSpec s;
-    if (name == "powder-6kg" || name == "powder") return s;
-    if (name == "co2-5kg") {
-        // CO2 leaves as a fast, short cloud and cools little; fine on class B, poor on A.
-        s.agent = "co2";
-        s.capacity_kg = 5.0f;
-        s.discharge_s = 15.0f;
-        s.muzzle_speed = 9.0f;
-        s.drag_per_s = 3.0f;
-        s.gravity_scale = 0.1f;
-        s.cone_half_angle_deg = 12.0f;
-        s.cooling_per_kg_m2 = 0.3f;
-        return s;
-    }
-    if (name == "water-9l" || name == "foam-9l") {
-        // A jet: reaches far, cools a lot (foam also smothers liquids; modelled alike).
-        s.agent = name == "water-9l" ? "water" : "foam";
-        s.capacity_kg = 9.0f;
-        s.discharge_s = 60.0f;
-        s.muzzle_speed = 11.0f;
-        s.drag_per_s = 0.6f;
-        s.gravity_scale = 1.0f;
-        s.cone_half_angle_deg = 3.0f;
-        s.cooling_per_kg_m2 = 2.5f;
-        return s;
-    }
-    throw std::invalid_argument("unknown extinguisher '" + name + "' (there are: powder-6kg, co2-5kg, water-9l, foam-9l)");
+    for (const NamedSpec& k : known_specs)
+        if (name == k.name || (name == "powder" && k.spec.agent == "powder")) return k.spec;
+    std::string names;
+    for (const NamedSpec& k : known_specs) names += (names.empty() ? "" : ", ") + std::string(k.name);
+    throw std::invalid_argument("unknown extinguisher '" + name + "' (there are: " + names + ")");
 }
 
 float Extinguisher::discharge(bool lever, float dt) {
