@@ -305,3 +305,42 @@ TEST(LibgpiodExtinguisher, TheHubReportsTheMissingChip) {
     EXPECT_NE(st.state, DeviceState::streaming);
     EXPECT_NE(st.last_error.find("gpiochip-cave-test-missing"), std::string::npos) << st.last_error;
 }
+
+namespace cave {
+namespace {
+
+TEST(ScriptedGpioExtinguisher, ContactsAskedAtEveryReadBecomeDebouncedEdges) {
+    // A closed-loop script (a scripted trainee watching the game): the pin out from 0.5 s,
+    // the lever squeezed from 1.2 s to 2.0 s. Each change is a transition at the read that
+    // saw it, bouncing, debounced, stamped with the first edge.
+    auto device = make_scripted_gpio_extinguisher(3, GpioConfig{}, [](Nanoseconds now) {
+        ExtinguisherContacts c;
+        c.pin = now >= 500 * ms;
+        c.lever = now >= 1200 * ms && now < 2000 * ms;
+        return c;
+    });
+    EXPECT_EQ(device->id(), "gpio.extinguisher");
+    const auto out = poll(*device, 0, 3 * s, 10 * ms);
+    ASSERT_EQ(out.size(), 3u);
+    EXPECT_EQ(out[0].stream, 1);
+    EXPECT_TRUE(out[0].sample.data.gpio.rising);
+    EXPECT_EQ(out[0].sample.device_time, 500 * ms);
+    EXPECT_EQ(out[1].stream, 0);
+    EXPECT_TRUE(out[1].sample.data.gpio.rising);
+    EXPECT_EQ(out[1].sample.device_time, 1200 * ms);
+    EXPECT_FALSE(out[2].sample.data.gpio.rising);
+    EXPECT_EQ(out[2].sample.device_time, 2000 * ms);
+    // The same script and seed, polled another way: the same samples.
+    auto again = make_scripted_gpio_extinguisher(3, GpioConfig{}, [](Nanoseconds now) {
+        ExtinguisherContacts c;
+        c.pin = now >= 500 * ms;
+        c.lever = now >= 1200 * ms && now < 2000 * ms;
+        return c;
+    });
+    const auto other = poll(*again, 0, 3 * s, 10 * ms);
+    ASSERT_EQ(other.size(), out.size());
+    for (std::size_t i = 0; i < out.size(); ++i) EXPECT_EQ(other[i].sample.host_time, out[i].sample.host_time);
+}
+
+}  // namespace
+}  // namespace cave
