@@ -53,11 +53,14 @@ add_library(cave_game STATIC
   src/training_run.cpp
   src/instructor_keys.cpp
   src/stroke_text.cpp
-  src/evacuation_crowd.cpp)
+  src/evacuation_crowd.cpp
+  src/building_geometry.cpp
+  src/scenario_model.cpp
+  src/cmd_make_models.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth cave::kinect cave::training)
 find_package(glfw3 3.3 REQUIRED)
-target_link_libraries(cave_game PRIVATE glfw)
+target_link_libraries(cave_game PRIVATE glfw TinyGLTF::TinyGLTF)
 target_compile_definitions(cave_game PRIVATE CAVE_SOURCE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"
                                              CAVE_VERSION="${PROJECT_VERSION}")
 cave_target_settings(cave_game)
@@ -110,6 +113,17 @@ foreach(run residential:pass residential:aim-high residential:squeeze-first resi
   list(APPEND CAVE_SCENARIO_RECORDINGS ${file})
 endforeach()
 add_custom_target(scenario_recordings ALL DEPENDS ${CAVE_SCENARIO_RECORDINGS})
+
+# The scenarios' buildings as glTF models, written by our own tool.
+set(CAVE_MODELS_DIR ${CMAKE_BINARY_DIR}/content/models)
+file(GLOB CAVE_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/content/scenarios/*.json)
+add_custom_command(
+  OUTPUT ${CAVE_MODELS_DIR}/residential.glb
+  COMMAND $<TARGET_FILE:cave> make-models --out ${CAVE_MODELS_DIR}
+  DEPENDS cave ${CAVE_SCENARIO_FILES}
+  COMMENT "Writing the scenarios' buildings as glTF models"
+  VERBATIM)
+add_custom_target(models ALL DEPENDS ${CAVE_MODELS_DIR}/residential.glb)
 
 # The game's sounds, synthesised by our own tool (no downloaded assets).
 set(CAVE_SOUNDS_DIR ${CMAKE_BINARY_DIR}/content/sounds)

@@ -393,6 +393,7 @@ int cmd_run(const std::vector<std::string>& argv) {
         std::cout << "  wrote " << (out_dir / "summary.json").string() << "\n";
     }
     if (training) {
+        training->game->session_ended();  // no-op when the game ended it
         ReportContext ctx;
         ctx.seed = config.seed;
         ctx.frames = r.frames;

@@ -18,6 +18,7 @@ int cmd_record(const std::vector<std::string>& args);
 int cmd_replay_info(const std::vector<std::string>& args);
 int cmd_wiimote_decode(const std::vector<std::string>& args);
 int cmd_make_sounds(const std::vector<std::string>& args);
+int cmd_make_models(const std::vector<std::string>& args);
 int cmd_audio_check(const std::vector<std::string>& args);
 int cmd_crowd_sim(const std::vector<std::string>& args);
 int cmd_bench_crowd(const std::vector<std::string>& args);

@@ -24,6 +24,7 @@ commands:
   scene-info   load a scene or glTF model and print its entity tree
   wiimote-decode  Wii remote input reports (hex lines) as JSON lines
   make-sounds  synthesise the game's sounds into WAV files
+  make-models  the training scenarios' buildings as glTF models
   audio-check  a test tone at a position through the audio output (or into a WAV)
   depth-head   the heads in one depth frame (head-and-shoulders detector), text or JSON
   depth-sim    the synthetic depth camera's sequences through the head tracker, errors vs the truth
@@ -53,6 +54,7 @@ constexpr Command commands[] = {
     {"scene-info", cave::cmd_scene_info},
     {"wiimote-decode", cave::cmd_wiimote_decode},
     {"make-sounds", cave::cmd_make_sounds},
+    {"make-models", cave::cmd_make_models},
     {"audio-check", cave::cmd_audio_check},
     {"crowd-sim", cave::cmd_crowd_sim},
     {"depth-head", cave::cmd_depth_head},

@@ -111,6 +111,9 @@ public:
     const EvacuationCrowd* crowd() const { return crowd_.get(); }   // none without civilians
     const std::vector<CrowdMix>& crowd_samples() const { return crowd_samples_; }
 
+    // The session stopped before the game decided (a window closed, --seconds ran out):
+    // not extinguished / not evacuated, for the session's end.
+    void session_ended() { end(scenario_.goal == "evacuate" ? "not_evacuated" : "not_extinguished", "session_ended", "session_ended"); }
     // One fixed step with the action map's state (public for tests without a session).
     void step(const ActionMap& actions, double dt);
 

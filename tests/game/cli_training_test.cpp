@@ -5,6 +5,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave_cli.hpp"
+#include "xvfb.hpp"
 
 namespace cave {
 namespace {
@@ -61,6 +62,38 @@ TEST(CliTraining, NotDoneStepsAreNull) {
     EXPECT_TRUE(report["pass"]["aim"].is_null());
     EXPECT_TRUE(report["pass"]["sweep"].is_null());
     EXPECT_TRUE(report["time_to_extinguish_s"].is_null());
+}
+
+TEST(CliTraining, PlayedInAWindowUnderXvfb) {
+    // Desktop play: the scenario in a GLFW window (the desktop display), keyboard, mouse and
+    // gamepad; closed after a few frames, the report says the session ended first.
+    test::Xvfb display;
+    const auto out = out_dir("cli-training-window");
+    const auto r = test::run_cave("run --scenario residential --window --frames 6 --size 320x180 --validation --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("presented 6 frames in a window"), std::string::npos) << r.output;
+    const Json report = load_json_file(out / "report.json").root;
+    EXPECT_EQ(report["scenario"], "residential");
+    EXPECT_EQ(report["outcome"], "not_extinguished");
+    EXPECT_EQ(report["reason"], "session_ended");
+    EXPECT_TRUE(report["pass"]["pull"].is_null());
+}
+
+TEST(CliTraining, TheBuildingsAsGltfModels) {
+    // The scenarios' buildings written by our tool open in our glTF importer (tinygltf),
+    // a node per part, and render.
+    const auto out = out_dir("cli-training-models");
+    const auto r = test::run_cave("make-models --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* name : {"residential", "industrial", "evacuation"}) EXPECT_TRUE(std::filesystem::exists(out / (std::string(name) + ".glb"))) << name;
+    const auto info = test::run_cave("scene-info " + (out / "residential.glb").string(), false);
+    ASSERT_EQ(info.status, 0) << info.output;
+    EXPECT_NE(info.output.find("sofa seat"), std::string::npos) << info.output;
+    EXPECT_NE(info.output.find("ramp"), std::string::npos);
+    const auto png = out / "industrial.png";
+    const auto render = test::run_cave("render --scene " + (out / "industrial.glb").string() + " --size 320x180 --out " + png.string());
+    ASSERT_EQ(render.status, 0) << render.output;
+    EXPECT_TRUE(std::filesystem::exists(png));
 }
 
 TEST(CliTraining, ClearErrors) {

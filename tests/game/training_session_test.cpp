@@ -195,6 +195,14 @@ TEST(TrainingSession, EvacuationGoldenFrame) {
     expect_golden_frames(render.out_dir, "evacuation-pass-", {6});
 }
 
+TEST(TrainingSession, IndustrialGoldenFrame) {
+    // Up on the turntable ladder: the hall roof burning ahead, the basket's rail below.
+    const RenderSettings render = golden_render("training-golden-industrial");
+    const SessionRun r = replay("pass", 2, render, "industrial");
+    EXPECT_EQ(r.result.validation_errors, 0u);
+    expect_golden_frames(render.out_dir, "industrial-pass-", {8, 31});
+}
+
 TEST(TrainingSession, GoldenFrames) {
     // Three moments of the correct drill on the Kassel CAVE (scaled to 768x192): the
     // basement with the extinguisher, the fire seen from the living room door, the sweep.
