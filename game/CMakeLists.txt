@@ -56,7 +56,8 @@ add_library(cave_game STATIC
   src/evacuation_crowd.cpp
   src/building_geometry.cpp
   src/scenario_model.cpp
-  src/cmd_make_models.cpp)
+  src/cmd_make_models.cpp
+  src/extinguisher_hose.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth cave::kinect cave::training)
 find_package(glfw3 3.3 REQUIRED)

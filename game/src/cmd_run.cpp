@@ -240,13 +240,27 @@ int cmd_run(const std::vector<std::string>& argv) {
             render.width = display.width;
             render.height = display.height;
             render.head = head_pose(args, display);
-            // The game's untracked trainee stands at the action map's head height.
-            if (training && !args.value("head")) render.head.position = load_action_map(config.input_map).head.position;
+            // The game's untracked trainee stands at the action map's head height in a CAVE; at a
+            // desktop screen the head is the display's (seated), for the view and the aim alike.
+            if (training && !args.value("head")) {
+                if (display.screens.size() > 1) {
+                    render.head.position = load_action_map(config.input_map).head.position;
+                } else {
+                    const vec3 seated = render.head.position;
+                    config.adjust_actions = [seated, previous = config.adjust_actions](ActionMapConfig& a) {
+                        if (previous) previous(a);
+                        a.head.position = seated;
+                    };
+                }
+            }
             render.rig_mode = rig_mode(args);
             render.display = std::move(display);
         }
         config.render = render;
     }
+    // On one screen (a desktop) the held extinguisher and its hose are drawn; in a CAVE the
+    // trainee holds the real one.
+    if (training) training->game->set_show_held_extinguisher(!config.render || !config.render->display || config.render->display->screens.size() <= 1);
 
     if (args.flag("audio") || args.value("audio-wav") || args.value("audio-layout") || args.value("audio-device") || args.flag("hrtf")) {
         audio::AudioSettings a;

@@ -56,6 +56,8 @@ void TrainingGame::reset() {
     position_ = scenario_.start_position;
     yaw_ = glm::radians(scenario_.start_yaw_deg);
     holding_ = scenario_.extinguisher_in_hand;
+    hose_ = ExtinguisherHose(extinguisher_body(), holding_ ? vec3(rig_to_world() * vec4(0.2f, 1.1f, 0.0f, 1.0f))
+                                                           : scenario_.extinguisher_position + vec3(0.25f, 0.02f, -0.1f));
     out_since_.reset();
     empty_since_.reset();
     stage_ = scenario_.goal == "evacuate" ? "evacuate" : holding_ ? "find_fire" : "start";
@@ -88,6 +90,17 @@ void TrainingGame::work_ladder(const ActionMap& a, float dt) {
     l.length = std::clamp(l.length + spec.extend_rate * extend * dt, spec.min_length, spec.max_length);
     position_ = basket_position();
     yaw_ = l.turn;
+}
+
+namespace {
+// The held extinguisher's body in the CAVE's frame: hanging from the trainee's left hand
+// beside the hip, while the right hand holds the nozzle where the aim ray starts.
+const vec3 held_body_in_cave(-0.15f, 0.45f, -0.05f);
+}  // namespace
+
+vec3 TrainingGame::extinguisher_body() const {
+    if (!holding_) return scenario_.extinguisher_position + vec3(0.0f, 0.55f, 0.0f);
+    return vec3(rig_to_world() * vec4(held_body_in_cave, 1.0f));
 }
 
 vec2 TrainingGame::forward() const { return {-std::sin(yaw_), -std::cos(yaw_)}; }
@@ -227,6 +240,9 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
     const bool aloft = ladder_ && ladder_->in_basket;
     const float landing = aloft ? building_.floor_height(vec2(position_.x, position_.z), position_.y - 0.5f).value_or(0.0f) - 0.5f : position_.y;
     spray_.step(dt, kg, nozzle_, aim_direction_, landing, fire_);
+    // The hose: from the body to the nozzle in the hand, or lying by the standing extinguisher.
+    hose_.step(extinguisher_body(), holding_ ? nozzle_ : scenario_.extinguisher_position + vec3(0.25f, 0.02f, -0.1f),
+               holding_ ? position_.y : scenario_.extinguisher_position.y);
     const auto rekindles = fire_.stats().rekindles, flashbacks = fire_.stats().flashbacks;
     fire_.step(dt);
     if (fire_.stats().rekindles > rekindles) event("rekindle");
@@ -372,6 +388,7 @@ std::uint64_t TrainingGame::state_hash() const {
     const auto& p = pass_.result();
     for (const auto& t : {p.pull, p.aim, p.squeeze, p.sweep, p.squeezed_before_pull}) h.value(t.value_or(-1.0));
     h.string(outcome_.outcome);
+    h.value(hose_.state_hash());
     if (crowd_) h.value(crowd_->state_hash());
     return h.digest();
 }

@@ -23,6 +23,7 @@
 #include "cave/training/score.hpp"
 #include "demo_session.hpp"
 #include "evacuation_crowd.hpp"
+#include "extinguisher_hose.hpp"
 
 namespace cave {
 
@@ -101,6 +102,12 @@ public:
     const std::string& stage() const { return stage_; }
     std::string instruction() const;               // the text shown for the stage
     vec3 nozzle() const { return nozzle_; }
+    const ExtinguisherHose& hose() const { return hose_; }
+    vec3 extinguisher_body() const;   // where the held extinguisher hangs (world)
+    // Draw the held extinguisher and its hose: on a desktop (no real one in the hand);
+    // in the CAVE the trainee holds the real one.
+    void set_show_held_extinguisher(bool show) { show_held_ = show; }
+    bool show_held_extinguisher() const { return show_held_; }
     vec3 aim_direction() const { return aim_direction_; }
     const TrainingOutcome& outcome() const { return outcome_; }
     training::Score score() const;
@@ -160,7 +167,9 @@ private:
     std::size_t target_index_ = 0;
     std::vector<TargetResult> targets_done_;
     std::optional<LadderState> ladder_;
-    bool fresh_pin_ = false;  // a new extinguisher was taken while the pin contact was active
+    bool fresh_pin_ = false;
+    ExtinguisherHose hose_{vec3(0.0f), vec3(0.0f, 0.0f, -0.5f)};
+    bool show_held_ = false;  // a new extinguisher was taken while the pin contact was active
 };
 
 // content/scenarios/NAME.json; throws ConfigError (the file and field) for a bad one.

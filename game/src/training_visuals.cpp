@@ -82,6 +82,8 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
         mi.instances.push_back({box_matrix(vec3(0.04f, 0.52f, -0.25f), vec3(0.07f, 0.55f, 0.0f)), vec4(0.08f, 0.08f, 0.08f, 1)});
         world.add<MeshInstances>(extinguisher_, std::move(mi));
     }
+    hose_ = make("Hose");
+    world.add<DebugLines>(hose_, DebugLines{{}, true});
     flames_ = make("Flames");
     world.add<ParticleSystem>(flames_, ParticleSystem{{}, ParticleBlend::additive});
     smoke_ = make("Smoke");
@@ -120,12 +122,26 @@ void TrainingVisuals::update(World& world) {
     auto& doors = world.get<MeshInstances>(doors_);
     for (std::size_t d = 0; d < building.door_count(); ++d) doors.instances[d].local = building.door_matrix(d);
 
-    // The extinguisher stands on its spot until taken; then the trainee holds the real one
-    // (the Wii remote's), so the virtual one is not drawn.
+    // The extinguisher stands on its spot until taken; then, in the CAVE, the trainee holds
+    // the real one (the Wii remote's), so the virtual one is not drawn; on a desktop it hangs
+    // in the hand. Its hose is the game's PBD rope.
     auto& ext = world.get<MeshInstances>(extinguisher_);
-    if (game_.holding() != held_hidden_) {
+    const bool hide = game_.holding() && !game_.show_held_extinguisher();
+    if (hide != held_hidden_) {
         std::swap(ext.instances, stowed_);
-        held_hidden_ = game_.holding();
+        held_hidden_ = hide;
+    }
+    if (game_.holding() && !hide) {
+        const vec3 dir = game_.aim_direction();
+        world.get<Transform>(extinguisher_).set_local(game_.extinguisher_body() - vec3(0, 0.55f, 0), glm::angleAxis(std::atan2(-dir.x, -dir.z), vec3(0, 1, 0)), vec3(1.0f));
+    } else if (!game_.holding()) {
+        world.get<Transform>(extinguisher_).set_local(game_.scenario().extinguisher_position, quat(1, 0, 0, 0), vec3(1.0f));
+    }
+    auto& hose = world.get<DebugLines>(hose_).segments;
+    hose.clear();
+    if (!hide) {
+        const auto points = game_.hose().points();
+        for (std::size_t i = 0; i + 1 < points.size(); ++i) hose.push_back({points[i], points[i + 1], vec4(0.05f, 0.05f, 0.05f, 1.0f)});
     }
 
     const training::FireField& fire = game_.fire();

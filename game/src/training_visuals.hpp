@@ -25,7 +25,7 @@ private:
     const TrainingGame& game_;
     Entity doors_, extinguisher_, flames_, smoke_, spray_, glow_;
     void update_text(World& world);
-    Entity text_, crowd_, ladder_;
+    Entity text_, crowd_, ladder_, hose_;
     std::string shown_;
     std::vector<MeshInstance> stowed_;  // the extinguisher's parts while it is in the hand
     bool held_hidden_ = false;

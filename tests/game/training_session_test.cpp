@@ -15,6 +15,7 @@
 #include "training_game.hpp"
 #include "training_run.hpp"
 #include "bot_devices.hpp"
+#include "extinguisher_hose.hpp"
 
 namespace cave {
 namespace {
@@ -210,6 +211,35 @@ TEST(TrainingSession, GoldenFrames) {
     const SessionRun r = replay("pass", 2, render);
     EXPECT_EQ(r.result.validation_errors, 0u);
     expect_golden_frames(render.out_dir, "residential-pass-", {13, 30, 36});
+}
+
+}  // namespace
+}  // namespace cave
+
+namespace cave {
+namespace {
+
+TEST(ExtinguisherHose, HangsBetweenTheHandsAtItsLength) {
+    const vec3 body(0, 0.5f, 0), nozzle(0.4f, 0.9f, -0.2f);
+    ExtinguisherHose hose(body, nozzle, 0.75f);
+    for (int k = 0; k < 300; ++k) hose.step(body, nozzle, 0.0f);
+    const auto p = hose.points();
+    ASSERT_EQ(p.size(), ExtinguisherHose::segments + 1);
+    EXPECT_EQ(p.front(), body);
+    EXPECT_EQ(p.back(), nozzle);
+    float length = 0, lowest = 10;
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) length += glm::length(p[i + 1] - p[i]);
+    for (const vec3& q : p) lowest = std::min(lowest, q.y);
+    EXPECT_NEAR(length, 0.75f, 0.02f);
+    EXPECT_LT(lowest, 0.45f) << "it sags below the lower hand";
+    EXPECT_GE(lowest, 0.0f);
+    // Dropped to the floor: it lies on it, not through it.
+    for (int k = 0; k < 300; ++k) hose.step(vec3(0, 0.1f, 0), vec3(0.5f, 0.05f, 0), 0.0f);
+    for (const vec3& q : hose.points()) EXPECT_GE(q.y, -1e-3f);
+    // Deterministic.
+    ExtinguisherHose a(body, nozzle), b(body, nozzle);
+    for (int k = 0; k < 100; ++k) a.step(body, nozzle + vec3(0.001f * static_cast<float>(k)), 0.0f), b.step(body, nozzle + vec3(0.001f * static_cast<float>(k)), 0.0f);
+    EXPECT_EQ(a.state_hash(), b.state_hash());
 }
 
 }  // namespace
