@@ -1,6 +1,7 @@
 #include "bot_devices.hpp"
 
 #include "cave/gpio/gpio_extinguisher.hpp"
+#include "cave/hal/simulated_devices.hpp"
 #include "cave/wiimote/protocol.hpp"
 #include "cave/wiimote/simulated_remote.hpp"
 #include "cave/wiimote/wiimote_device.hpp"
@@ -38,6 +39,9 @@ std::vector<std::unique_ptr<Device>> make_bot_devices(std::shared_ptr<const Trai
         k.pin = c.pin;
         return k;
     }));
+    // The trainee's head as the tracker reports it: standing in the CAVE, swaying and
+    // looking about (the HAL's simulated head tracker); the rig's views follow it.
+    out.push_back(make_simulated_device("head.0", seed));
     return out;
 }
 

@@ -2,7 +2,7 @@
 // A scripted trainee's devices: the Wii remote on the extinguisher (simulated below the
 // real driver: report bytes from the remote's side of the protocol) and the GPIO
 // extinguisher (scripted line edges through the real debounce), both reading what the
-// bot's hands do. They run on the session clock; `cave record --scenario` keeps them.
+// bot's hands do, and its head as the tracker reports it (head.0). They run on the session clock; `cave record --scenario` keeps them.
 #include <filesystem>
 #include <memory>
 #include <vector>

@@ -28,6 +28,7 @@ std::filesystem::path recording(const std::string& profile, const std::string& s
 struct SessionRun {
     std::shared_ptr<TrainingGame> game;
     SessionResult result;
+    bool head_tracked = false;  // the recording's head moved the rig's eye
 };
 
 SessionConfig training_config(const std::shared_ptr<TrainingGame>& game, unsigned threads) {
@@ -52,6 +53,7 @@ SessionRun replay(const std::string& profile, unsigned threads = 1, std::optiona
     c.render = std::move(render);
     DemoSession session(c);
     r.result = session.run();
+    r.head_tracked = session.input() && session.input()->actions().head().tracked;
     return r;
 }
 
@@ -59,6 +61,7 @@ TEST(TrainingSession, ACorrectDrillPutsTheFireOutWithPassInOrder) {
     const SessionRun r = replay("pass");
     const TrainingGame& g = *r.game;
     EXPECT_TRUE(r.result.game_finished);
+    EXPECT_TRUE(r.head_tracked) << "the recorded head tracker moves the eye inside the CAVE";
     EXPECT_EQ(g.outcome().outcome, "extinguished");
     ASSERT_TRUE(g.outcome().time_to_extinguish_s);
     EXPECT_LT(*g.outcome().time_to_extinguish_s, 60.0) << "the route takes ~30 s, the drill ~10 s";
@@ -86,7 +89,9 @@ TEST(TrainingSession, AimingAboveTheFlamesDoesNotPutItOut) {
     EXPECT_EQ(g.outcome().reason, "agent_exhausted");
     EXPECT_TRUE(g.pass().pull && g.pass().squeeze);
     EXPECT_FALSE(g.pass().aim) << "never on the base";
-    EXPECT_NEAR(g.spray().account().on_base, 0.0, 1e-9);
+    // Hardly any agent reaches the base (only while the IR emitters are out of the remote's
+    // view and the aim falls back to the swaying head's view).
+    EXPECT_LT(g.spray().account().on_base, 0.05 * g.spray().account().used);
     EXPECT_LT(g.score().total, 40);
 }
 
