@@ -163,7 +163,10 @@ void TrainingGame::interact() {
     }
     if (const auto door = building_.door_in_reach(here, position_.y, forward(), reach)) {
         const std::string& name = building_.door(*door).name;
-        if (building_.open_door(*door)) event("door_opened", name);
+        if (building_.open_door(*door)) {
+            event("door_opened", name);
+            door_opened_ = true;
+        }
         else event("door_locked", name);
         return;
     }
@@ -309,11 +312,10 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
 
 void TrainingGame::update_stage() {
     std::string next = stage_;
-    const bool door_opened = std::any_of(events_.begin(), events_.end(), [](const TrainingEvent& e) { return e.kind == "door_opened"; });
     const auto& p = pass_.result();
     if (outcome_.outcome == "extinguished" || outcome_.outcome == "evacuated") next = "done";
     else if (crowd_ && crowd_->out() + crowd_->leaving() < crowd_->people()) next = "evacuate";
-    else if (!holding_) next = door_opened ? "find_extinguisher" : "start";
+    else if (!holding_) next = door_opened_ ? "find_extinguisher" : "start";
     else if (!p.pull) next = glm::length(vec2(target_bounds().centre().x - position_.x, target_bounds().centre().z - position_.z)) < 4.5f ? "pull_pin" : (ladder_ && target_index_ > 0 ? (ladder_->in_basket ? "work_ladder" : "enter_basket") : "find_fire");
     else if (!p.aim) next = "aim";
     else if (!p.squeeze) next = "squeeze";

@@ -149,6 +149,7 @@ private:
     vec3 position_{0.0f};
     float yaw_ = 0;
     bool holding_ = false, paused_ = false, finished_ = false;
+    bool door_opened_ = false;  // any door, ever (like the event log, it outlives a reset)
     double time_ = 0, next_sample_ = 0;
     std::optional<double> out_since_, empty_since_;
     std::string stage_ = "start";
