@@ -64,7 +64,8 @@ options:
   --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
                      gamepad) and its seed, scene and display in an MCAP recording
   --trainee NAME     with --record: the trainee's pseudonym (never a real name)
-  --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential):
+  --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential,
+                     industrial, evacuation):
                      the game on the Kassel CAVE display (a window: the desktop), every
                      --every'th frame written, until the fire is out, the agent is spent or
                      the scenario's time limit; writes DIR/report.json and DIR/report.html

@@ -1,5 +1,8 @@
 #include "training_run.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #include "bot_devices.hpp"
 #include "instructor_keys.hpp"
 #include "trainee_bot.hpp"
@@ -9,10 +12,13 @@ namespace cave {
 
 namespace {
 std::string known_scenarios(const std::filesystem::path& content) {
-    std::string names;
+    std::vector<std::string> found;
     std::error_code ec;
     for (const auto& f : std::filesystem::directory_iterator(content / "scenarios", ec))
-        if (f.path().extension() == ".json") names += (names.empty() ? "" : ", ") + f.path().stem().string();
+        if (f.path().extension() == ".json") found.push_back(f.path().stem().string());
+    std::sort(found.begin(), found.end());  // the directory's order is the file system's
+    std::string names;
+    for (const std::string& n : found) names += (names.empty() ? "" : ", ") + n;
     return names.empty() ? "none" : names;
 }
 }  // namespace
