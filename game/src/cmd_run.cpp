@@ -16,6 +16,9 @@
 #include "demo_session.hpp"
 #include "display_views.hpp"
 #include "cave/core/hash.hpp"
+#include "cave/cluster/mpi_link.hpp"
+#include "cave/cluster/screen_assignment.hpp"
+#include "bench_stats.hpp"
 #include "cave/record/replay.hpp"
 #include "render_options.hpp"
 #include "training_game.hpp"
@@ -79,6 +82,17 @@ options:
                      (F1 pause/resume, F2 escalate the fire, F3 force a rekindle, F4 make
                      the extinguisher fail / work again, F5 reset), recorded with the rest
   --every N          headless: render and write every Nth frame (default 1; scenarios 10)
+  --wall-images      with --display: also write each screen's part of every frame to
+                     DIR/wall-NAME/frame_NNNNN.png (what a render cluster's nodes write)
+  --cluster          under mpirun: a render cluster, one process per render node. Rank 0
+                     runs the session (devices, simulation, sound, recording) and sends a
+                     frame packet per frame; every rank draws its screens of the --display
+                     (a screen's "node", else round-robin over ranks 1..N-1) and waits at a
+                     swap barrier before writing DIR/wall-NAME/frame_NNNNN.png; DIR/
+                     cluster-progress.json holds the last frame every wall showed. Every rank
+                     gets the same options. See `cave cluster` and docs/cluster.md
+  --resume-frame K   with --cluster: a restarted job (cave cluster) -- simulate the frames
+                     before K without drawing them, then go on from frame K
   --no-render        simulate only: no frames, no Vulkan
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
@@ -109,16 +123,69 @@ std::string file_hash(const std::filesystem::path& p) {
     return hex64(fnv1a64(bytes));
 }
 
+
+Json stats_json(const std::vector<double>& v, double scale) {
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    double sum = 0;
+    for (double x : v) sum += x;
+    const auto at = [&](double q) { return sorted.empty() ? 0.0 : sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))] * scale; };
+    return {{"mean", v.empty() ? 0.0 : sum / static_cast<double>(v.size()) * scale}, {"median", median(v) * scale}, {"p95", at(0.95)}, {"max", at(1.0)}};
+}
+
+Json cluster_json(const ClusterResult& c, const DisplayConfig& display, const std::vector<std::uint32_t>& assignment, std::uint64_t resume_frame) {
+    Json screens = Json::object();
+    for (std::size_t s = 0; s < display.screens.size(); ++s) screens[display.screens[s].name] = assignment[s];
+    std::vector<double> packet(c.packet_bytes.begin(), c.packet_bytes.end()), body(c.body_bytes.begin(), c.body_bytes.end()), sync;
+    for (std::size_t i = 0; i < c.broadcast_s.size() && i < c.barrier_s.size(); ++i) sync.push_back(c.broadcast_s[i] + c.barrier_s[i]);
+    return {{"ranks", c.ranks},
+            {"screens", screens},
+            {"frames", c.frames_sent},
+            {"resume_frame", resume_frame},
+            {"packet_bytes", stats_json(packet, 1.0)},
+            {"body_bytes", stats_json(body, 1.0)},
+            {"broadcast_ms", stats_json(c.broadcast_s, 1e3)},
+            {"barrier_ms", stats_json(c.barrier_s, 1e3)},
+            {"sync_ms", stats_json(sync, 1e3)},
+            {"wall_seconds", c.wall_seconds},
+            {"frames_per_second", c.wall_seconds > 0 ? static_cast<double>(c.frames_sent) / c.wall_seconds : 0.0},
+            {"images_per_rank", c.images_per_rank}};
+}
+
+int run_session(const std::vector<std::string>& argv, MpiLink* link);
+
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every", "instructor"},
-                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf"},
+    if (std::find(argv.begin(), argv.end(), "--cluster") == argv.end() || std::find(argv.begin(), argv.end(), "--help") != argv.end() ||
+        std::find(argv.begin(), argv.end(), "-h") != argv.end())
+        return run_session(argv, nullptr);
+    // Every rank runs this with the same options. An error on one rank must end the job,
+    // or the others would wait for it in the next collective forever.
+    MpiLink link;
+    try {
+        return run_session(argv, &link);
+    } catch (const cli::UsageError& e) {
+        std::cerr << "cave run: " << e.what() << (link.master() ? "" : " (rank " + std::to_string(link.rank()) + ")") << "\n";
+        link.abort(2);
+    } catch (const std::exception& e) {
+        std::cerr << "cave run: rank " << link.rank() << ": " << e.what() << "\n";
+        link.abort(1);
+    }
+}
+
+namespace {
+
+int run_session(const std::vector<std::string>& argv, MpiLink* link) {
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every", "instructor", "resume-frame"},
+                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images"},
                                 0});
     if (args.flag("help")) {
         std::cout << run_usage;
         return 0;
     }
+    const bool node = link && !link->master();  // a render node: draws, keeps quiet, writes nothing else
+    if (args.value("resume-frame") && !link) throw cli::UsageError("--resume-frame restarts a render cluster: it needs --cluster");
     SessionConfig config;
     const auto content = find_content_dir(args.value("content"));
     config.scene = args.value_or("scene", (content / "scenes" / "demo.json").string());
@@ -227,6 +294,7 @@ int cmd_run(const std::vector<std::string>& argv) {
         render.window = window;
         render.vsync = !args.flag("no-vsync");
         render.every = static_cast<std::uint32_t>(args.integer_or("every", training ? 10 : 1, 1, 100000));
+        render.wall_images = args.flag("wall-images");
         if (window && !args.value("size")) {
             render.width = 1280;
             render.height = 720;
@@ -311,8 +379,36 @@ int cmd_run(const std::vector<std::string>& argv) {
         if (!m.trainee.empty()) validate_pseudonym(m.trainee);  // RecordError before anything runs
     }
 
+    std::vector<std::uint32_t> screen_rank;
+    if (link) {
+        if (window) throw cli::UsageError("--cluster renders headless (each node writes its walls); leave out --window");
+        if (!config.render || !config.render->display) throw cli::UsageError("--cluster draws a display rig's screens: give --display FILE (or a --scenario)");
+        const std::string display_file = *(args.value("display") ? args.value("display") : recorded_display);
+        screen_rank = assign_screens(*config.render->display, link->size(), display_file);  // ConfigError for a bad "node"
+        ClusterSettings cluster;
+        cluster.link = link;
+        cluster.screen_rank = screen_rank;
+        cluster.resume_frame = static_cast<std::uint64_t>(args.integer_or("resume-frame", 0, 0, std::numeric_limits<long long>::max()));
+        cluster.progress_file = out_dir / "cluster-progress.json";
+        config.cluster = cluster;
+        if (node) {
+            // The master alone has the devices' sound and keeps the recording.
+            config.audio.reset();
+            config.record.reset();
+        }
+    } else if (args.flag("wall-images") && (!config.render || !config.render->display)) {
+        throw cli::UsageError("--wall-images writes a display rig's screens: give --display FILE (or a --scenario)");
+    }
+
     DemoSession session(config);
     const SessionResult r = session.run();
+    if (node) {
+        if (r.validation_errors > 0) {
+            std::cerr << "cave run: rank " << link->rank() << ": " << r.validation_errors << " Vulkan validation errors\n";
+            return 1;
+        }
+        return 0;
+    }
 
     Json summary = {
         {"scene", r.scene_name},
@@ -366,6 +462,7 @@ int cmd_run(const std::vector<std::string>& argv) {
         const SessionRecorder* rec = session.input()->recorder();
         summary["recording"] = {{"file", config.record->string()}, {"messages", rec ? rec->stats().messages : 0}};
     }
+    if (r.cluster) summary["cluster"] = cluster_json(*r.cluster, *config.render->display, screen_rank, config.cluster->resume_frame);
     if (config.render) {
         summary["gpu"] = r.gpu_name;
         summary["size"] = {config.render->width, config.render->height};
@@ -394,6 +491,11 @@ int cmd_run(const std::vector<std::string>& argv) {
         if (config.render) {
             if (config.render->window) {
                 std::cout << "  presented " << r.images_written << " frames in a window on " << r.gpu_name << "\n";
+            } else if (r.cluster) {
+                const Json c = summary["cluster"];
+                std::cout << "  cluster of " << r.cluster->ranks << " ranks: " << r.cluster->frames_sent << " frames, " << r.images_written
+                          << " wall images to " << (out_dir / "wall-*").string() << "; packets " << c["packet_bytes"]["median"].get<double>() / 1024.0
+                          << " KiB median, sync " << c["sync_ms"]["median"].get<double>() << " ms median\n";
             } else {
                 std::cout << "  rendered " << r.images_written << " frames of " << config.render->width << "x" << config.render->height
                           << " on " << r.gpu_name << " to " << (out_dir / "frame_*.png").string() << "\n";
@@ -436,5 +538,7 @@ int cmd_run(const std::vector<std::string>& argv) {
     if (training) std::cout << "state-hash: " << hex64(r.state_hash).substr(2) << "\n";
     return 0;
 }
+
+}  // namespace
 
 }  // namespace cave

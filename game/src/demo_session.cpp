@@ -9,6 +9,8 @@
 
 #include "cave/render/scene_camera.hpp"
 #include "display_views.hpp"
+#include "demo_session_internals.hpp"
+#include "cave/cluster/mpi_link.hpp"
 #include "cave/render/window.hpp"
 #include "cave/glfw_input/glfw_devices.hpp"
 #include "soft_body_mesh.hpp"
@@ -18,43 +20,6 @@
 #include "cave/scene/components.hpp"
 
 namespace cave {
-
-struct DemoSession::Presentation {
-    // Headless: offscreen images read back to PNG.
-    Presentation(const RenderSettings& settings, const AssetStore& assets)
-        : gpu(settings.gpu), renderer(std::make_unique<Renderer>(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2, settings.renderer)),
-          target(std::make_unique<OffscreenTarget>(gpu, *renderer, settings.width, settings.height)) {}
-    // Windowed: GLFW first (the instance needs its extensions), then the swapchain's format.
-    Presentation(const RenderSettings& settings, const AssetStore& assets, std::unique_ptr<GlfwLibrary> library)
-        : glfw(std::move(library)), gpu(window_gpu_options(settings.gpu)) {
-        WindowOptions options;
-        options.width = settings.width;
-        options.height = settings.height;
-        options.vsync = settings.vsync;
-        options.title = "cave";
-        window = std::make_unique<Window>(gpu, options);
-        renderer = std::make_unique<Renderer>(gpu, assets, window->color_format(), 2, settings.renderer);
-    }
-    ~Presentation() {
-        gpu.wait_idle();
-        target.reset();
-        renderer.reset();
-        window.reset();
-    }
-    static GpuOptions window_gpu_options(GpuOptions o) {
-        o.instance_extensions = GlfwLibrary::required_instance_extensions();
-        o.want_swapchain = true;
-        return o;
-    }
-    std::unique_ptr<GlfwLibrary> glfw;
-    GpuContext gpu;
-    std::unique_ptr<Window> window;
-    std::unique_ptr<Renderer> renderer;
-    std::unique_ptr<OffscreenTarget> target;
-    DrawList draws;
-    std::uint64_t written = 0;
-    ImageRgba8 pending_left;  // anaglyph / interleaved: the left eye until its right arrives
-};
 
 DemoSession::~DemoSession() = default;
 
@@ -100,13 +65,25 @@ DemoSession::DemoSession(SessionConfig config)
         rig_views_[0] = to_render_views(views, 0);
         rig_views_[1] = to_render_views(views, 1);
     }
+    if (config_.cluster) {
+        if (!config_.render || !config_.render->display || config_.render->window)
+            throw std::invalid_argument("DemoSession: a render cluster draws a display rig's screens headless (a --display, no --window)");
+        if (stereo_output_ != StereoOutput::single)
+            throw std::invalid_argument(std::string("DemoSession: a render cluster draws one image per frame, not stereo mode ") +
+                                        to_string(config_.render->display->stereo));
+        cluster_ = std::make_unique<Cluster>(*config_.cluster, *config_.render->display);
+    }
     if (config_.render && config_.render->window) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
     } else if (config_.render) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_);
         std::filesystem::create_directories(config_.render->out_dir);
-        presentation_->target->set_sink([this](std::uint64_t submitted, const ImageRgba8& image) { deliver(submitted, image); });
+        if (cluster_) {
+            presentation_->target->set_sink([this](std::uint64_t, const ImageRgba8& image) { cluster_->drawn = image; });
+        } else {
+            presentation_->target->set_sink([this](std::uint64_t submitted, const ImageRgba8& image) { deliver(submitted, image); });
+        }
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
     }
     // Input: a recording replayed in lock-step, or a window's live keyboard, mouse and
@@ -180,8 +157,24 @@ void DemoSession::deliver(std::uint64_t submitted, const ImageRgba8& image) {
                                                                                                : compose_column_interleaved(p.pending_left, image));
     } else {
         write_png(config_.render->out_dir / name, image);
+        if (config_.render->wall_images && config_.render->display) write_wall_images(frame, image, true);
     }
     ++p.written;
+}
+
+void DemoSession::update_rig_views(bool head_tracked, const HeadPose& head, const mat4& rig) {
+    // Head tracked from the recording: the rig's views follow it every frame. A game
+    // moves the rig through the world: the rig frame's views, seen from the world.
+    if (!config_.render->display || !(head_tracked || config_.game)) return;  // the fixed views made at the start
+    rig_views(*config_.render->display, head_tracked ? head : config_.render->head, config_.render->rig_mode, display_views_);
+    if (config_.game) {
+        const mat4 world_to_rig = glm::inverse(rig);
+        for (DisplayView& v : display_views_) {
+            v.view = v.view * world_to_rig;
+            v.eye_position = vec3(rig * vec4(v.eye_position, 1.0f));
+        }
+    }
+    for (std::uint32_t image = 0; image < 2; ++image) to_render_views(display_views_, image, rig_views_[image]);
 }
 
 void DemoSession::apply_input(const FrameContext& context) {
@@ -200,22 +193,15 @@ void DemoSession::present() {
     Presentation& p = *presentation_;
     const std::uint64_t frame = presented_++;
     if (!p.window && frame % config_.render->every != 0) return;
-    build_draw_list(world_, assets_, p.draws);
-    if (config_.render->display && ((input_ && input_->head()) || config_.game)) {
-        // Head tracked from the recording: the rig's views follow it every frame. A game
-        // moves the rig through the world: the rig frame's views, seen from the world.
-        const HeadPose head = input_ && input_->head() ? *input_->head() : config_.render->head;
-        rig_views(*config_.render->display, head, config_.render->rig_mode, display_views_);
-        if (config_.game) {
-            const mat4 rig = config_.game->rig_to_world();
-            const mat4 world_to_rig = glm::inverse(rig);
-            for (DisplayView& v : display_views_) {
-                v.view = v.view * world_to_rig;
-                v.eye_position = vec3(rig * vec4(v.eye_position, 1.0f));
-            }
-        }
-        for (std::uint32_t image = 0; image < 2; ++image) to_render_views(display_views_, image, rig_views_[image]);
+    const bool head_tracked = input_ && input_->head();
+    const HeadPose head = head_tracked ? *input_->head() : config_.render->head;
+    const mat4 rig = config_.game ? config_.game->rig_to_world() : mat4(1.0f);
+    if (cluster_) {
+        present_cluster(frame / config_.render->every, head_tracked, head, rig);
+        return;
     }
+    build_draw_list(world_, assets_, p.draws);
+    update_rig_views(head_tracked, head, rig);
     if (config_.render->display) {
         if (p.window) {
             p.window->draw(*p.renderer, p.draws, [&](VkExtent2D, std::vector<RenderView>& out) {
@@ -287,6 +273,7 @@ SessionResult DemoSession::result(const FixedStepClock& clock, std::uint64_t fra
 
 SessionResult DemoSession::run() {
     if (presentation_ && presentation_->window) return run_windowed();
+    if (cluster_ && !cluster_->settings.link->master()) return run_render_node();
     // A manual clock is not real time: there is no spiral of death to guard against, so
     // every frame may run all the steps its duration holds (a 10 Hz run loses nothing).
     FixedStepConfig clock_config = config_.clock;
@@ -319,6 +306,10 @@ SessionResult DemoSession::run() {
     if (input_) input_->finish_recording();
     SessionResult r = result(clock, frames_run);
     if (presentation_) r.images_written = presentation_->written;
+    if (cluster_) {
+        cluster_->stats.wall_seconds = ns_to_seconds(wall.now() - wall_start);
+        finish_cluster(r);
+    }
     r.game_finished = config_.game && config_.game->finished();
     return r;
 }

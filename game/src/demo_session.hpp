@@ -65,6 +65,32 @@ struct RenderSettings {
     bool window = false;            // a GLFW window in real time instead of PNG frames
     bool vsync = true;
     std::uint32_t every = 1;        // headless: render and write every Nth presentation frame only
+    // Headless with a display: also each screen's part of the frame, as a render node of a
+    // cluster writes it (DIR/wall-NAME/frame_NNNNN.png).
+    bool wall_images = false;
+};
+
+class MpiLink;
+
+// A render cluster (`cave run --cluster` under mpirun): the master (rank 0) runs the session
+// and broadcasts a frame packet per presented frame; every rank draws its screens and waits
+// at the swap barrier before it writes them. docs/cluster.md.
+struct ClusterSettings {
+    MpiLink* link = nullptr;                 // this process's place in the job
+    std::vector<std::uint32_t> screen_rank;  // per display screen: the rank that draws it
+    std::uint64_t resume_frame = 0;          // frames before it are simulated, not drawn (a restart)
+    std::filesystem::path progress_file;     // the master writes the last frame every wall showed
+};
+
+// What a cluster run measured (the master's view; per frame: the frames sent).
+struct ClusterResult {
+    std::uint32_t ranks = 0;
+    std::uint64_t frames_sent = 0;
+    std::vector<std::size_t> packet_bytes, body_bytes;  // per frame: on the wire, before compression
+    std::vector<double> broadcast_s;  // per frame: the master's broadcast
+    std::vector<double> barrier_s;    // per frame: the swap barrier as the last rank to reach it saw it
+    std::vector<std::uint64_t> images_per_rank;
+    double wall_seconds = 0;          // the master's frame loop
 };
 
 struct SessionConfig {
@@ -93,6 +119,7 @@ struct SessionConfig {
     std::vector<std::filesystem::path> sound_dirs;  // searched in order; clips found in none are synthesised
     SessionMetadata record_metadata;              // what the recording says about the session
     std::shared_ptr<SessionGame> game;            // none: the scene alone
+    std::optional<ClusterSettings> cluster;       // none: one process draws every screen
     // Devices simulated on the session's clock (a scripted trainee's Wii remote and
     // extinguisher), polled in lock-step like a replay; recorded with --record.
     std::function<std::vector<std::unique_ptr<Device>>()> simulated_devices;
@@ -114,6 +141,7 @@ struct SessionResult {
     std::uint64_t input_samples = 0;  // replayed samples delivered
     std::uint64_t input_digest = 0;   // of every replayed sample (part of state_hash)
     std::string audio_device, audio_error;  // with audio: what played it, or why nothing did
+    std::optional<ClusterResult> cluster;
 };
 
 class DemoSession {
@@ -131,6 +159,17 @@ private:
     struct Presentation;  // the renderer and its target, when rendering
     void present();
     SessionResult run_windowed();
+    // The rig's views of this frame (rig_views_) for a head and the rig's place in the world.
+    void update_rig_views(bool head_tracked, const HeadPose& head, const mat4& rig_to_world);
+    // Cluster (demo_session_cluster.cpp): the master's side of present(), a render node's
+    // whole run, and the master's end of the job.
+    struct Cluster;
+    void present_cluster(std::uint64_t frame, bool head_tracked, const HeadPose& head, const mat4& rig);
+    SessionResult run_render_node();
+    void finish_cluster(SessionResult& r);
+    void write_wall_images(std::uint64_t frame, const ImageRgba8& image, bool all_screens);
+    void show_walls(std::uint64_t frame);  // after the swap barrier: write them, in the background
+    std::unique_ptr<Cluster> cluster_;
     SessionResult result(const FixedStepClock& clock, std::uint64_t frames);
 
     SessionConfig config_;

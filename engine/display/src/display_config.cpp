@@ -143,6 +143,7 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
         }
         screen.viewport = read_viewport(s["viewport"], d.width, d.height);
         if (auto yaw = s.find("paper_yaw_deg")) screen.paper_yaw_deg = yaw->as_float();
+        if (auto node = s.find("node")) screen.node = node->as_uint32();
         d.screens.push_back(screen);
     }
     return d;

@@ -82,4 +82,14 @@ ImageDifference compare_images(const ImageRgba8& a, const ImageRgba8& b, int tol
     return d;
 }
 
+ImageRgba8 crop_image(const ImageRgba8& image, std::uint32_t x, std::uint32_t y, std::uint32_t w, std::uint32_t h) {
+    ImageRgba8 out;
+    out.width = x < image.width ? std::min(w, image.width - x) : 0;
+    out.height = y < image.height ? std::min(h, image.height - y) : 0;
+    out.pixels.resize(std::size_t{out.width} * out.height * 4);
+    for (std::uint32_t row = 0; row < out.height; ++row)
+        std::copy_n(image.at(x, y + row), std::size_t{out.width} * 4, &out.pixels[std::size_t{row} * out.width * 4]);
+    return out;
+}
+
 }  // namespace cave

@@ -7,7 +7,8 @@
 //    "head": {"default_position": [0, 1.25, 0]},
 //    "clip": {"near": 0.05, "far": 500},
 //    "screens": [{"name": "centre", "lower_left": [x, y, z], "lower_right": [...],
-//                 "upper_left": [...], "viewport": [x, y, w, h], "paper_yaw_deg": 0}]}
+//                 "upper_left": [...], "viewport": [x, y, w, h], "paper_yaw_deg": 0,
+//                 "node": 1}]}
 //
 // Viewports are output pixels from the top-left. Any number of screens at any angle.
 #include <cstdint>
@@ -48,6 +49,9 @@ struct Screen {
     // (degrees, counter-clockwise seen from above: +90 looks left) with a 90 degree field
     // of view. Only meaningful for square walls around the default head.
     std::optional<float> paper_yaw_deg;
+    // The render cluster's node that draws this screen ("node": k, MPI rank k; 0 is the
+    // master); none: assigned round-robin (docs/cluster.md).
+    std::optional<std::uint32_t> node;
 
     vec3 upper_right() const { return lower_right + (upper_left - lower_left); }
     vec3 centre() const { return (lower_right + upper_left) * 0.5f; }

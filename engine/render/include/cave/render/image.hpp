@@ -18,6 +18,9 @@ struct ImageRgba8 {
 void write_png(const std::filesystem::path& path, const ImageRgba8& image);
 ImageRgba8 read_png(const std::filesystem::path& path);
 
+// The rectangle at (x, y) of size w x h (clipped to the image): one screen of a rig's output.
+ImageRgba8 crop_image(const ImageRgba8& image, std::uint32_t x, std::uint32_t y, std::uint32_t w, std::uint32_t h);
+
 // Stereo compositions of a left and a right image of the same size.
 // Anaglyph (red-cyan): red from the left eye, green and blue from the right.
 ImageRgba8 compose_anaglyph(const ImageRgba8& left, const ImageRgba8& right);
