@@ -6,6 +6,8 @@ add_library(cave_game STATIC
   src/content_paths.cpp
   src/demo_session.cpp
   src/demo_session_cluster.cpp
+  src/cluster_launcher.cpp
+  src/cmd_cluster.cpp
   src/cmd_run.cpp
   src/cmd_scene_info.cpp
   src/cmd_render.cpp

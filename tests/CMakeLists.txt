@@ -45,6 +45,10 @@ cave_test(test_display
   SOURCES engine/display/rig_test.cpp engine/display/mirror_test.cpp
   DEPS cave::display LABELS unit)
 
+cave_test(test_cluster
+  SOURCES engine/cluster/frame_packet_test.cpp engine/cluster/screen_assignment_test.cpp
+  DEPS cave::cluster LABELS unit)
+
 cave_test(test_audio
   SOURCES engine/audio/sound_synth_test.cpp engine/audio/spatial_mix_test.cpp
   DEPS cave::audio LABELS unit)
@@ -80,6 +84,13 @@ cave_test(test_training_session
 target_compile_definitions(test_training_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                          CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
 add_dependencies(test_training_session cave scenario_recordings)
+
+# The render cluster under mpirun on this machine (docs/cluster.md).
+cave_test(test_cluster_session
+  SOURCES game/cluster_test.cpp
+  DEPS cave_game LABELS e2e)
+target_compile_definitions(test_cluster_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
+add_dependencies(test_cluster_session cave scenario_recordings)
 
 # Benchmarks are programs, never timed assertions; the smoke test only checks they run.
 add_executable(bench_ecs bench/ecs_bench.cpp)

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <unistd.h>
 #include <cstdio>
 #include <limits>
 #include <fstream>
@@ -391,6 +392,12 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         cluster.resume_frame = static_cast<std::uint64_t>(args.integer_or("resume-frame", 0, 0, std::numeric_limits<long long>::max()));
         cluster.progress_file = out_dir / "cluster-progress.json";
         config.cluster = cluster;
+        {
+            // Which process is which rank: for an operator (and the test that kills one).
+            std::error_code ec;
+            std::filesystem::create_directories(out_dir, ec);
+            std::ofstream(out_dir / ("cluster-rank-" + std::to_string(link->rank()) + ".pid")) << getpid() << "\n";
+        }
         if (node) {
             // The master alone has the devices' sound and keeps the recording.
             config.audio.reset();

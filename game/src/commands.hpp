@@ -7,6 +7,7 @@ namespace cave {
 // Each subcommand takes the arguments after its name and returns the exit status:
 // 0 success, 1 failure (bad input, named in the message), 2 usage error.
 int cmd_run(const std::vector<std::string>& args);
+int cmd_cluster(const std::vector<std::string>& args);
 int cmd_scene_info(const std::vector<std::string>& args);
 int cmd_render(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);

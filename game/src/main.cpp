@@ -16,6 +16,7 @@ constexpr const char* usage = R"(usage: cave <command> [options]
 
 commands:
   run          run a session headless (the demo scene; --replay FILE drives it from a recording)
+  cluster      a render cluster on Open MPI (one process per wall), restarted when a rank dies
   render       render one frame of a scene or glTF model to a PNG, headless
   views        print the views a display rig makes for a head pose
   mirror-plan  the mirror stereo display study (paper Figs. 4-8) as CSV and SVG plots
@@ -33,7 +34,7 @@ commands:
   kinect-motor the Kinect v1's tilt, LED and accelerometer (libusb)
   crowd-sim    a crowd scenario headless: emotion contagion time series, t50/t90, evacuation
   bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`, `cave bench crowd`,
-               `cave bench depth`
+               `cave bench depth`, `cave bench cluster`
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
 Set CAVE_LOG=debug|info|warn|error|off for more or less logging.
@@ -46,6 +47,7 @@ struct Command {
 
 constexpr Command commands[] = {
     {"run", cave::cmd_run},
+    {"cluster", cave::cmd_cluster},
     {"render", cave::cmd_render},
     {"views", cave::cmd_views},
     {"mirror-plan", cave::cmd_mirror_plan},

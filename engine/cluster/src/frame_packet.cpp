@@ -142,7 +142,12 @@ struct BatchRecord {  // DrawBatch without padding
 
 }  // namespace
 
-FramePacketEncoder::FramePacketEncoder(int zstd_level) : level_(zstd_level), cctx_(ZSTD_createCCtx()) {}
+FramePacketEncoder::FramePacketEncoder(int zstd_level) : level_(zstd_level), cctx_(ZSTD_createCCtx()) {
+    auto* c = static_cast<ZSTD_CCtx*>(cctx_);
+    ZSTD_CCtx_setParameter(c, ZSTD_c_compressionLevel, level_);
+    // A checksum of the body: a damaged packet is an error, never a silently wrong frame.
+    ZSTD_CCtx_setParameter(c, ZSTD_c_checksumFlag, 1);
+}
 FramePacketEncoder::~FramePacketEncoder() { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(cctx_)); }
 
 void FramePacketEncoder::reset() {
@@ -215,8 +220,8 @@ std::span<const std::byte> FramePacketEncoder::encode(FrameHeader header, const 
     std::memcpy(packet_.data(), &packet_magic, 4);
     std::memcpy(packet_.data() + 4, &packet_version, 4);
     std::memcpy(packet_.data() + 8, &body_size, 8);
-    const std::size_t z = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(cctx_), packet_.data() + packet_prefix, packet_.size() - packet_prefix,
-                                            body_.data(), body_.size(), level_);
+    const std::size_t z = ZSTD_compress2(static_cast<ZSTD_CCtx*>(cctx_), packet_.data() + packet_prefix, packet_.size() - packet_prefix,
+                                         body_.data(), body_.size());
     if (ZSTD_isError(z)) throw PacketError(std::string("frame packet: zstd: ") + ZSTD_getErrorName(z));
     packet_.resize(packet_prefix + z);
     stats_.body_bytes = body_.size();

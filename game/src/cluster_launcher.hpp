@@ -1,0 +1,38 @@
+#pragma once
+// `cave cluster`: starts a render cluster job with mpirun and keeps it alive. When a rank
+// dies the job ends (MPI's model: a collective cannot go on without a member); the launcher
+// starts it again with --resume-frame at the last frame every wall showed
+// (OUT/cluster-progress.json), and the master fast-forwards the session -- it replays its
+// recording (or re-runs its scripted trainee) to that frame without drawing -- so a session
+// resumes within seconds with the state it would have had. docs/cluster.md.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace cave {
+
+struct ClusterJob {
+    std::vector<std::string> run_args;  // `cave run` options (without --cluster)
+    unsigned ranks = 4;                 // master + 3 walls (the Kassel CAVE)
+    unsigned max_restarts = 3;
+    std::string mpirun = "mpirun";
+    std::vector<std::string> mpi_args;  // extra mpirun options (a hostfile, ...)
+    bool oversubscribe = false;         // more ranks than cores (one machine)
+    bool quiet = false;                 // the job's output to /dev/null (benchmarks)
+};
+
+struct ClusterJobResult {
+    int exit_code = 0;       // of the last attempt
+    unsigned restarts = 0;
+    std::vector<std::uint64_t> resumed_at;  // the frame each restart resumed at
+    std::filesystem::path out_dir;
+};
+
+// Runs the job to its end (restarting it as needed). Throws std::runtime_error when mpirun
+// cannot be started.
+ClusterJobResult run_cluster_job(const ClusterJob& job);
+
+// The `cave run --out` folder of a run's options (default out/run).
+std::filesystem::path run_out_dir(const std::vector<std::string>& run_args);
+
+}  // namespace cave

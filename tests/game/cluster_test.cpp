@@ -1,0 +1,205 @@
+// The render cluster end to end (docs/cluster.md): mpirun on this one machine, one process
+// per rank, headless on lavapipe. The walls a cluster writes must be the walls one process
+// draws, bit for bit, with the same final state hash -- and stay so across a killed rank.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "cave/core/config.hpp"
+#include "cave_cli.hpp"
+
+namespace cave {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path out_dir(const std::string& name) {
+    const auto d = fs::path(CAVE_TEST_OUTPUT_DIR) / name;
+    fs::remove_all(d);
+    return d;
+}
+
+std::string mpirun(unsigned ranks) {
+    return std::string("mpirun ") + (geteuid() == 0 ? "--allow-run-as-root " : "") + "--oversubscribe -np " + std::to_string(ranks) + " ";
+}
+
+test::CliResult run_command(const std::string& command) {
+    FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+    if (!pipe) return {-1, "popen failed"};
+    std::string out;
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+test::CliResult run_cluster(unsigned ranks, const std::string& args) { return run_command(mpirun(ranks) + CAVE_BINARY + " run --cluster " + args); }
+
+std::string state_hash(const std::string& output) {
+    const auto at = output.rfind("state-hash: ");
+    return at == std::string::npos ? std::string() : output.substr(at + 12, 16);
+}
+
+std::string file_bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Every wall image of `one` (a single process's --wall-images) is in `cluster`, byte for
+// byte (stb's PNG encoder is deterministic: equal bytes are equal pixels). Returns how many.
+std::size_t expect_same_walls(const fs::path& one, const fs::path& cluster, const std::vector<std::string>& screens) {
+    std::size_t compared = 0;
+    for (const std::string& s : screens) {
+        const fs::path dir = one / ("wall-" + s);
+        EXPECT_TRUE(fs::is_directory(dir)) << dir;
+        std::size_t here = 0;
+        for (const auto& e : fs::directory_iterator(dir)) {
+            const fs::path other = cluster / ("wall-" + s) / e.path().filename();
+            EXPECT_TRUE(fs::exists(other)) << other;
+            EXPECT_TRUE(file_bytes(e.path()) == file_bytes(other)) << "wall " << s << " " << e.path().filename() << " differs";
+            ++here;
+        }
+        std::size_t there = 0;
+        for ([[maybe_unused]] const auto& e : fs::directory_iterator(cluster / ("wall-" + s))) ++there;
+        EXPECT_EQ(here, there) << s;
+        compared += here;
+    }
+    return compared;
+}
+
+const std::string recording = std::string(CAVE_RECORDINGS_DIR) + "/residential-pass.mcap";
+
+TEST(Cluster, TheKasselCaveOnFourRanksDrawsTheWallsOfOneProcess) {
+    const auto one = out_dir("cluster-kassel-one"), job = out_dir("cluster-kassel-job");
+    const std::string session = "--replay " + recording + " --seconds 4 --every 10 --size 768x192 ";
+    const auto single = test::run_cave("run " + session + "--wall-images --out " + one.string());
+    ASSERT_EQ(single.status, 0) << single.output;
+    const auto cluster = run_cluster(4, session + "--out " + job.string());
+    ASSERT_EQ(cluster.status, 0) << cluster.output;
+    ASSERT_FALSE(state_hash(single.output).empty()) << single.output;
+    EXPECT_EQ(state_hash(cluster.output), state_hash(single.output));
+    EXPECT_EQ(expect_same_walls(one, job, {"left", "centre", "right"}), 3u * 12u);
+
+    const Json summary = load_json_file(job / "summary.json").root;
+    const Json& c = summary["cluster"];
+    EXPECT_EQ(c["ranks"], 4);
+    EXPECT_EQ(c["screens"], Json({{"left", 1}, {"centre", 2}, {"right", 3}}));
+    EXPECT_EQ(c["frames"], 12);
+    EXPECT_EQ(c["images_per_rank"], Json({0, 12, 12, 12}));
+    EXPECT_GT(c["packet_bytes"]["max"].get<double>(), 0);
+    EXPECT_LE(c["packet_bytes"]["max"].get<double>(), c["body_bytes"]["max"].get<double>());
+    EXPECT_EQ(summary["images"], 36);
+    EXPECT_EQ(load_json_file(job / "cluster-progress.json").root["frame"], 11);
+    // The master keeps the session's report; it matches the single process's.
+    EXPECT_EQ(load_json_file(job / "report.json").root["state_hash"], load_json_file(one / "report.json").root["state_hash"]);
+}
+
+TEST(Cluster, FiveScreensOnThreeRanksWithTheMasterDrawingThePinnedFloor) {
+    const auto one = out_dir("cluster-five-one"), job = out_dir("cluster-five-job");
+    fs::create_directories(job);
+    // The bundled five-sided CAVE with its floor pinned to the master ("node": 0).
+    Json display = load_json_file(fs::path(CAVE_CONTENT_DIR) / "displays" / "five-sided-cave.json").root;
+    display["screens"][4]["node"] = 0;
+    const fs::path file = job.parent_path() / "cluster-five-display.json";
+    std::ofstream(file) << display.dump(2);
+    const std::string session = "--replay " + recording + " --display " + file.string() + " --seconds 3 --every 15 --size 960x192 ";
+    const auto single = test::run_cave("run " + session + "--wall-images --out " + one.string());
+    ASSERT_EQ(single.status, 0) << single.output;
+    const auto cluster = run_cluster(3, session + "--out " + job.string());
+    ASSERT_EQ(cluster.status, 0) << cluster.output;
+    EXPECT_EQ(state_hash(cluster.output), state_hash(single.output));
+    EXPECT_EQ(expect_same_walls(one, job, {"front", "left", "right", "back", "floor"}), 5u * 6u);
+    const Json summary = load_json_file(job / "summary.json").root;
+    const Json& c = summary["cluster"];
+    EXPECT_EQ(c["screens"], Json({{"front", 1}, {"left", 2}, {"right", 1}, {"back", 2}, {"floor", 0}}));
+    EXPECT_EQ(c["images_per_rank"], Json({6, 12, 12}));
+}
+
+std::optional<std::uint64_t> progress(const fs::path& dir) {
+    try {
+        return load_json_file(dir / "cluster-progress.json").root["frame"].get<std::uint64_t>();
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
+}
+pid_t pid_of_rank(const fs::path& dir, int rank) {
+    std::ifstream in(dir / ("cluster-rank-" + std::to_string(rank) + ".pid"));
+    pid_t pid = 0;
+    in >> pid;
+    return pid;
+}
+
+TEST(Cluster, AKilledRenderRankIsRestartedAndTheSessionResumesAtItsFrame) {
+    const auto one = out_dir("cluster-kill-one"), job = out_dir("cluster-kill-job");
+    const std::string session = "--replay " + recording + " --seconds 12 --every 5 --size 768x192 ";
+    const auto single = test::run_cave("run " + session + "--wall-images --out " + one.string());
+    ASSERT_EQ(single.status, 0) << single.output;
+
+    test::CliResult launched;
+    std::thread launcher([&] { launched = test::run_cave("cluster --oversubscribe --np 4 -- run " + session + "--out " + job.string()); });
+    // Kill rank 1 -- a wall's process, with SIGKILL: no goodbye -- once ten frames are on the walls.
+    using clock = std::chrono::steady_clock;
+    const auto give_up = clock::now() + std::chrono::seconds(120);
+    pid_t victim = 0;
+    std::uint64_t killed_after = 0;
+    while (clock::now() < give_up) {
+        if (auto f = progress(job); f && *f >= 10 && (victim = pid_of_rank(job, 1)) > 0) {
+            killed_after = *f;
+            ASSERT_EQ(kill(victim, SIGKILL), 0) << "rank 1 (pid " << victim << ") had already ended";
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_GT(victim, 0) << "the job never showed ten frames";
+    const auto killed_at = clock::now();
+    // The restarted job's rank 1 is a new process; its first new frame on the walls is the resume.
+    double resumed_s = -1;
+    while (clock::now() < give_up && resumed_s < 0) {
+        const pid_t now = pid_of_rank(job, 1);
+        if (now > 0 && now != victim) {
+            if (auto f = progress(job); f && *f > killed_after + 1) resumed_s = std::chrono::duration<double>(clock::now() - killed_at).count();
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    launcher.join();
+    ASSERT_EQ(launched.status, 0) << launched.output;
+    EXPECT_NE(launched.output.find("restarting it at frame"), std::string::npos) << launched.output;
+    EXPECT_NE(launched.output.find("1 restart(s)"), std::string::npos) << launched.output;
+    std::printf("killed rank 1 after frame %llu; the walls went on %.2f s later\n", static_cast<unsigned long long>(killed_after), resumed_s);
+    EXPECT_EQ(state_hash(launched.output), state_hash(single.output));
+    EXPECT_EQ(expect_same_walls(one, job, {"left", "centre", "right"}), 3u * 72u);
+    const Json summary = load_json_file(job / "summary.json").root;
+    EXPECT_GE(summary["cluster"]["resume_frame"].get<std::uint64_t>(), killed_after);
+}
+
+TEST(Cluster, BadSetUpsAreClearErrorsThatEndTheWholeJob) {
+    const auto out = out_dir("cluster-errors");
+    auto r = run_cluster(2, "--no-render --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--cluster draws a display rig's screens"), std::string::npos) << r.output;
+
+    Json display = load_json_file(fs::path(CAVE_CONTENT_DIR) / "displays" / "kassel-cave.json").root;
+    display["screens"][1]["node"] = 7;
+    fs::create_directories(out);
+    const fs::path file = out / "seven.json";
+    std::ofstream(file) << display.dump(2);
+    r = run_cluster(4, "--replay " + recording + " --display " + file.string() + " --seconds 1 --out " + out.string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find(file.string() + ": /screens/1/node: screen \"centre\" is on node 7, but the job has ranks 0..3"), std::string::npos)
+        << r.output;
+
+    r = test::run_cave("cluster --np 2 run --scenario residential");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("give the session after --"), std::string::npos) << r.output;
+    r = test::run_cave("run --resume-frame 3 --no-render");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--resume-frame restarts a render cluster"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace cave
