@@ -8,6 +8,7 @@ add_library(cave_game STATIC
   src/demo_session_cluster.cpp
   src/cluster_launcher.cpp
   src/cmd_cluster.cpp
+  src/cmd_bench_cluster.cpp
   src/cmd_run.cpp
   src/cmd_scene_info.cpp
   src/cmd_render.cpp

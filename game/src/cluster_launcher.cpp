@@ -19,14 +19,14 @@ extern char** environ;
 
 namespace cave {
 
-namespace {
-
 std::filesystem::path self_executable() {
     std::error_code ec;
     const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (ec) throw std::runtime_error("cave cluster: cannot find its own program (/proc/self/exe): " + ec.message());
     return exe;
 }
+
+namespace {
 
 // The last frame every wall showed, or none (no progress file yet, or an unreadable one).
 std::optional<std::uint64_t> read_progress(const std::filesystem::path& file) {
@@ -40,7 +40,9 @@ std::optional<std::uint64_t> read_progress(const std::filesystem::path& file) {
     }
 }
 
-int spawn_and_wait(const std::vector<std::string>& argv, bool quiet) {
+}  // namespace
+
+int run_program(const std::vector<std::string>& argv, bool quiet) {
     std::vector<char*> cargv;
     for (const std::string& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
     cargv.push_back(nullptr);
@@ -53,16 +55,14 @@ int spawn_and_wait(const std::vector<std::string>& argv, bool quiet) {
     pid_t pid = 0;
     const int err = posix_spawnp(&pid, cargv[0], &actions, nullptr, cargv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
-    if (err != 0) throw std::runtime_error("cave cluster: cannot start " + argv[0] + ": " + std::strerror(err) + " (is openmpi-bin installed?)");
+    if (err != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(err));
     int status = 0;
     while (waitpid(pid, &status, 0) < 0) {
-        if (errno != EINTR) throw std::runtime_error(std::string("cave cluster: waitpid: ") + std::strerror(errno));
+        if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
     }
     if (WIFEXITED(status)) return WEXITSTATUS(status);
     return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
-
-}  // namespace
 
 std::filesystem::path run_out_dir(const std::vector<std::string>& run_args) {
     std::filesystem::path out = "out/run";
@@ -78,7 +78,8 @@ ClusterJobResult run_cluster_job(const ClusterJob& job) {
     result.out_dir = run_out_dir(job.run_args);
     const std::filesystem::path progress = result.out_dir / "cluster-progress.json";
     std::error_code ec;
-    std::filesystem::remove(progress, ec);  // an earlier job's progress is not this one's
+    std::filesystem::remove(progress, ec);  // an earlier job's progress and error are not this one's
+    std::filesystem::remove(result.out_dir / cluster_error_file, ec);
     const std::string exe = self_executable().string();
     std::optional<std::uint64_t> resume;
     for (unsigned attempt = 0;; ++attempt) {
@@ -89,14 +90,19 @@ ClusterJobResult run_cluster_job(const ClusterJob& job) {
         argv.insert(argv.end(), {"-np", std::to_string(job.ranks), exe, "run", "--cluster"});
         argv.insert(argv.end(), job.run_args.begin(), job.run_args.end());
         if (resume) argv.insert(argv.end(), {"--resume-frame", std::to_string(*resume)});
-        result.exit_code = spawn_and_wait(argv, job.quiet);
+        try {
+            result.exit_code = run_program(argv, job.quiet);
+        } catch (const std::runtime_error& e) {
+            throw std::runtime_error(std::string("cave cluster: ") + e.what() + " (Open MPI's mpirun: tools/setup installs openmpi-bin)");
+        }
         if (result.exit_code == 0) return result;
-        // Exit status 1 or 2 from a rank is the session's own error (a bad file, bad
-        // options): starting again would fail the same way. A rank killed by a signal, or
-        // mpirun tearing the job down, is worth a restart.
+        // The session's own error (a bad file, bad options) would fail the same way again.
+        // Anything else -- a rank killed by a signal, a machine gone, mpirun tearing the
+        // job down (whatever exit status it reports) -- is worth a restart.
         const std::optional<std::uint64_t> shown = read_progress(progress);
-        if (result.exit_code == 1 || result.exit_code == 2) {
-            std::cerr << "cave cluster: the job failed (exit status " << result.exit_code << "); not restarting it\n";
+        if (std::filesystem::exists(result.out_dir / cluster_error_file)) {
+            std::cerr << "cave cluster: the job failed on its own error (exit status " << result.exit_code << ", "
+                      << (result.out_dir / cluster_error_file).string() << "); not restarting it\n";
             return result;
         }
         if (attempt >= job.max_restarts) {

@@ -11,6 +11,10 @@
 
 namespace cave {
 
+// A rank that fails on the session's own error (a bad file or option) leaves its message
+// in OUT/cluster-error.txt before it ends the job: that job is not restarted.
+inline constexpr const char* cluster_error_file = "cluster-error.txt";
+
 struct ClusterJob {
     std::vector<std::string> run_args;  // `cave run` options (without --cluster)
     unsigned ranks = 4;                 // master + 3 walls (the Kassel CAVE)
@@ -31,6 +35,12 @@ struct ClusterJobResult {
 // Runs the job to its end (restarting it as needed). Throws std::runtime_error when mpirun
 // cannot be started.
 ClusterJobResult run_cluster_job(const ClusterJob& job);
+
+// Runs a program (searched on PATH) to its end: its exit status, or 128 + the signal that
+// ended it. `quiet`: its output to /dev/null. Throws std::runtime_error when it cannot start.
+int run_program(const std::vector<std::string>& argv, bool quiet);
+// This program's path (/proc/self/exe).
+std::filesystem::path self_executable();
 
 // The `cave run --out` folder of a run's options (default out/run).
 std::filesystem::path run_out_dir(const std::vector<std::string>& run_args);

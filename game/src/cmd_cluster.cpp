@@ -16,8 +16,9 @@ Runs `cave run --cluster` under mpirun: rank 0 is the master (devices, simulatio
 recording), ranks 1..N-1 draw the display's screens (a screen's "node", else round-robin).
 When a rank dies the job ends (MPI's model); the launcher starts it again with
 --resume-frame at the last frame every wall showed (OUT/cluster-progress.json) and the
-master fast-forwards the session to it, so it goes on with the same state. A session the
-job itself rejects (exit status 1 or 2: a bad file or option) is not restarted.
+master fast-forwards the session to it, so it goes on with the same state. A job that
+ends on the session's own error (a bad file or option: OUT/cluster-error.txt) is not
+restarted.
 
 options:
   --np N             ranks, the master included (default 4: the Kassel CAVE's 3 walls)

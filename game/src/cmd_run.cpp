@@ -20,6 +20,7 @@
 #include "cave/cluster/mpi_link.hpp"
 #include "cave/cluster/screen_assignment.hpp"
 #include "bench_stats.hpp"
+#include "cluster_launcher.hpp"
 #include "cave/record/replay.hpp"
 #include "render_options.hpp"
 #include "training_game.hpp"
@@ -69,7 +70,7 @@ options:
                      gamepad) and its seed, scene and display in an MCAP recording
   --trainee NAME     with --record: the trainee's pseudonym (never a real name)
   --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential,
-                     industrial, evacuation):
+                     industrial, evacuation; or a scenario file of one's own, FILE.json):
                      the game on the Kassel CAVE display (a window: the desktop), every
                      --every'th frame written, until the fire is out, the agent is spent or
                      the scenario's time limit; writes DIR/report.json and DIR/report.html
@@ -82,6 +83,8 @@ options:
   --instructor KEYS  with --bot: the instructor's keys at session times, e.g. F3@40,F1@20
                      (F1 pause/resume, F2 escalate the fire, F3 force a rekindle, F4 make
                      the extinguisher fail / work again, F5 reset), recorded with the rest
+  --banner           with --scenario: add the demo scene's PBD cloth banner (a benchmark's
+                     load; the demo scene always has it)
   --every N          headless: render and write every Nth frame (default 1; scenarios 10)
   --wall-images      with --display: also write each screen's part of every frame to
                      DIR/wall-NAME/frame_NNNNN.png (what a render cluster's nodes write)
@@ -134,7 +137,8 @@ Json stats_json(const std::vector<double>& v, double scale) {
     return {{"mean", v.empty() ? 0.0 : sum / static_cast<double>(v.size()) * scale}, {"median", median(v) * scale}, {"p95", at(0.95)}, {"max", at(1.0)}};
 }
 
-Json cluster_json(const ClusterResult& c, const DisplayConfig& display, const std::vector<std::uint32_t>& assignment, std::uint64_t resume_frame) {
+Json cluster_json(const ClusterResult& c, const DisplayConfig& display, const std::vector<std::uint32_t>& assignment, std::uint64_t resume_frame,
+                  bool naps) {
     Json screens = Json::object();
     for (std::size_t s = 0; s < display.screens.size(); ++s) screens[display.screens[s].name] = assignment[s];
     std::vector<double> packet(c.packet_bytes.begin(), c.packet_bytes.end()), body(c.body_bytes.begin(), c.body_bytes.end()), sync;
@@ -143,6 +147,7 @@ Json cluster_json(const ClusterResult& c, const DisplayConfig& display, const st
             {"screens", screens},
             {"frames", c.frames_sent},
             {"resume_frame", resume_frame},
+            {"wait", naps ? "nap" : "spin"},
             {"packet_bytes", stats_json(packet, 1.0)},
             {"body_bytes", stats_json(body, 1.0)},
             {"broadcast_ms", stats_json(c.broadcast_s, 1e3)},
@@ -164,22 +169,30 @@ int cmd_run(const std::vector<std::string>& argv) {
     // Every rank runs this with the same options. An error on one rank must end the job,
     // or the others would wait for it in the next collective forever.
     MpiLink link;
+    // The session's own error, as opposed to a rank that died: `cave cluster` does not
+    // restart a job that left this file (it would fail the same way again).
+    const auto give_up = [&](const std::string& message, int code) {
+        std::cerr << message << "\n";
+        std::error_code ec;
+        std::filesystem::create_directories(run_out_dir(argv), ec);
+        std::ofstream(run_out_dir(argv) / cluster_error_file) << message << "\n";
+        link.abort(code);
+    };
     try {
         return run_session(argv, &link);
     } catch (const cli::UsageError& e) {
-        std::cerr << "cave run: " << e.what() << (link.master() ? "" : " (rank " + std::to_string(link.rank()) + ")") << "\n";
-        link.abort(2);
+        give_up(std::string("cave run: ") + e.what() + (link.master() ? "" : " (rank " + std::to_string(link.rank()) + ")"), 2);
     } catch (const std::exception& e) {
-        std::cerr << "cave run: rank " << link.rank() << ": " << e.what() << "\n";
-        link.abort(1);
+        give_up("cave run: rank " + std::to_string(link.rank()) + ": " + e.what(), 1);
     }
+    return 1;  // not reached: give_up ends the job
 }
 
 namespace {
 
 int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every", "instructor", "resume-frame"},
-                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images"},
+                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner"},
                                 0});
     if (args.flag("help")) {
         std::cout << run_usage;
@@ -281,6 +294,7 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     std::optional<TrainingSetup> training;
     if (const auto scenario = training_scenario(args, content, config.replay ? recorded.scenario : std::string())) {
         training = setup_training(*scenario, args, content, config);
+        config.banner = args.flag("banner");
         if (!args.value("display") && !recorded_display) recorded_display = default_training_display(content, window).string();
     }
 
@@ -396,7 +410,9 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
             // Which process is which rank: for an operator (and the test that kills one).
             std::error_code ec;
             std::filesystem::create_directories(out_dir, ec);
-            std::ofstream(out_dir / ("cluster-rank-" + std::to_string(link->rank()) + ".pid")) << getpid() << "\n";
+            const auto pid_file = out_dir / ("cluster-rank-" + std::to_string(link->rank()) + ".pid");
+            std::ofstream(pid_file.string() + ".tmp") << getpid() << "\n";
+            std::filesystem::rename(pid_file.string() + ".tmp", pid_file, ec);  // whole, or not at all
         }
         if (node) {
             // The master alone has the devices' sound and keeps the recording.
@@ -410,10 +426,7 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     DemoSession session(config);
     const SessionResult r = session.run();
     if (node) {
-        if (r.validation_errors > 0) {
-            std::cerr << "cave run: rank " << link->rank() << ": " << r.validation_errors << " Vulkan validation errors\n";
-            return 1;
-        }
+        if (r.validation_errors > 0) throw RenderError(std::to_string(r.validation_errors) + " Vulkan validation errors");
         return 0;
     }
 
@@ -431,6 +444,7 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         {"threads", r.threads},
         {"state_hash", hex64(r.state_hash)},
         {"images", r.images_written},
+        {"wall_seconds", r.wall_seconds},
         {"out", out_dir.string()},
     };
     if (config.audio)
@@ -469,7 +483,7 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         const SessionRecorder* rec = session.input()->recorder();
         summary["recording"] = {{"file", config.record->string()}, {"messages", rec ? rec->stats().messages : 0}};
     }
-    if (r.cluster) summary["cluster"] = cluster_json(*r.cluster, *config.render->display, screen_rank, config.cluster->resume_frame);
+    if (r.cluster) summary["cluster"] = cluster_json(*r.cluster, *config.render->display, screen_rank, config.cluster->resume_frame, link->naps());
     if (config.render) {
         summary["gpu"] = r.gpu_name;
         summary["size"] = {config.render->width, config.render->height};

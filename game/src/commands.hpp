@@ -27,6 +27,8 @@ int cmd_depth_head(const std::vector<std::string>& args);
 int cmd_depth_sim(const std::vector<std::string>& args);
 int cmd_calibrate_depth(const std::vector<std::string>& args);
 int cmd_bench_depth(const std::vector<std::string>& args);
+int cmd_bench_cluster(const std::vector<std::string>& args);
+int cmd_bench_cluster_transport(const std::vector<std::string>& args);  // under mpirun
 int cmd_usb_plan(const std::vector<std::string>& args);
 int cmd_kinect_motor(const std::vector<std::string>& args);
 

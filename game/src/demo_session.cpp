@@ -75,7 +75,7 @@ DemoSession::DemoSession(SessionConfig config)
     }
     if (config_.render && config_.render->window) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
-        schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
+        schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) { present(c.time); });
     } else if (config_.render) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_);
         std::filesystem::create_directories(config_.render->out_dir);
@@ -84,7 +84,7 @@ DemoSession::DemoSession(SessionConfig config)
         } else {
             presentation_->target->set_sink([this](std::uint64_t submitted, const ImageRgba8& image) { deliver(submitted, image); });
         }
-        schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext&) { present(); });
+        schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) { present(c.time); });
     }
     // Input: a recording replayed in lock-step, or a window's live keyboard, mouse and
     // gamepad (and the extinguisher's drivers when asked for). It runs first in the fixed step, so every system of that step sees it.
@@ -189,7 +189,7 @@ void DemoSession::apply_input(const FrameContext& context) {
     }
 }
 
-void DemoSession::present() {
+void DemoSession::present(double simulation_time) {
     Presentation& p = *presentation_;
     const std::uint64_t frame = presented_++;
     if (!p.window && frame % config_.render->every != 0) return;
@@ -197,7 +197,7 @@ void DemoSession::present() {
     const HeadPose head = head_tracked ? *input_->head() : config_.render->head;
     const mat4 rig = config_.game ? config_.game->rig_to_world() : mat4(1.0f);
     if (cluster_) {
-        present_cluster(frame / config_.render->every, head_tracked, head, rig);
+        present_cluster(frame / config_.render->every, simulation_time, head_tracked, head, rig);
         return;
     }
     build_draw_list(world_, assets_, p.draws);
@@ -306,8 +306,9 @@ SessionResult DemoSession::run() {
     if (input_) input_->finish_recording();
     SessionResult r = result(clock, frames_run);
     if (presentation_) r.images_written = presentation_->written;
+    r.wall_seconds = ns_to_seconds(wall.now() - wall_start);
     if (cluster_) {
-        cluster_->stats.wall_seconds = ns_to_seconds(wall.now() - wall_start);
+        cluster_->stats.wall_seconds = r.wall_seconds;
         finish_cluster(r);
     }
     r.game_finished = config_.game && config_.game->finished();

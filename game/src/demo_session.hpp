@@ -141,6 +141,7 @@ struct SessionResult {
     std::uint64_t input_samples = 0;  // replayed samples delivered
     std::uint64_t input_digest = 0;   // of every replayed sample (part of state_hash)
     std::string audio_device, audio_error;  // with audio: what played it, or why nothing did
+    double wall_seconds = 0;          // the frame loop's real time (headless)
     std::optional<ClusterResult> cluster;
 };
 
@@ -157,14 +158,14 @@ public:
 
 private:
     struct Presentation;  // the renderer and its target, when rendering
-    void present();
+    void present(double simulation_time);
     SessionResult run_windowed();
     // The rig's views of this frame (rig_views_) for a head and the rig's place in the world.
     void update_rig_views(bool head_tracked, const HeadPose& head, const mat4& rig_to_world);
     // Cluster (demo_session_cluster.cpp): the master's side of present(), a render node's
     // whole run, and the master's end of the job.
     struct Cluster;
-    void present_cluster(std::uint64_t frame, bool head_tracked, const HeadPose& head, const mat4& rig);
+    void present_cluster(std::uint64_t frame, double simulation_time, bool head_tracked, const HeadPose& head, const mat4& rig);
     SessionResult run_render_node();
     void finish_cluster(SessionResult& r);
     void write_wall_images(std::uint64_t frame, const ImageRgba8& image, bool all_screens);

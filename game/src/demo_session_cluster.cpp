@@ -26,6 +26,8 @@ std::string frame_file(std::uint64_t frame) {
 }
 
 // Atomically (a launcher may read it at any moment, and the job may die at any moment).
+// "frame": k means every wall drew frame k and wrote every frame before it: a restart
+// at k loses nothing.
 void write_progress(const std::filesystem::path& file, std::uint64_t frame) {
     if (file.empty()) return;
     const std::filesystem::path tmp = file.string() + ".tmp";
@@ -69,12 +71,13 @@ void DemoSession::show_walls(std::uint64_t frame) {
     c.writing = std::async(std::launch::async, [this, frame] { write_wall_images(frame, cluster_->showing, false); });
 }
 
-void DemoSession::present_cluster(std::uint64_t frame, bool head_tracked, const HeadPose& head, const mat4& rig) {
+void DemoSession::present_cluster(std::uint64_t frame, double simulation_time, bool head_tracked, const HeadPose& head, const mat4& rig) {
     Cluster& c = *cluster_;
     // A restarted job fast-forwards: the frames the walls already showed are simulated only.
     if (frame < c.settings.resume_frame) return;
     Presentation& p = *presentation_;
     if (c.unswapped) {
+        if (c.writing.valid()) c.writing.get();  // as the nodes: the frame before is on disk
         c.settings.link->swap_barrier();
         if (c.drawn_pending) show_walls(*c.unswapped);
         write_progress(c.settings.progress_file, *c.unswapped);
@@ -84,6 +87,7 @@ void DemoSession::present_cluster(std::uint64_t frame, bool head_tracked, const 
     build_draw_list(world_, assets_, p.draws);
     FrameHeader h;
     h.frame = frame;
+    h.simulation_time = simulation_time;
     h.head = head;
     h.head_tracked = head_tracked;
     h.rig_to_world = rig;
@@ -104,6 +108,7 @@ void DemoSession::finish_cluster(SessionResult& r) {
     Cluster& c = *cluster_;
     MpiLink& link = *c.settings.link;
     if (c.unswapped) {
+        if (c.writing.valid()) c.writing.get();
         link.swap_barrier();
         if (c.drawn_pending) show_walls(*c.unswapped);
         write_progress(c.settings.progress_file, *c.unswapped);
@@ -133,6 +138,9 @@ SessionResult DemoSession::run_render_node() {
         if (h.end) break;
         update_rig_views(h.head_tracked, h.head, h.rig_to_world);
         if (!c.own_screens.empty()) c.draw(*p.target, p.draws, rig_views_[0]);
+        // The frame before is on disk before this barrier: once it passes, every wall has
+        // written every frame before this one (what a restart relies on).
+        if (c.writing.valid()) c.writing.get();
         link.swap_barrier();
         if (!c.own_screens.empty()) show_walls(h.frame);
     }

@@ -136,39 +136,47 @@ struct KeyFrame {
     std::vector<std::pair<std::string, std::string>> walls;  // name, base64 PNG
 };
 
-// The frame closest to time `t` that was written, cut into the display's screens.
+// The frame closest to time `t` that was written, cut into the display's screens -- or,
+// from a render cluster, its walls' own images (DIR/wall-NAME/frame_N.png).
 std::optional<KeyFrame> key_frame(const ReportContext& ctx, const std::string& label, double t, const std::filesystem::path& dir) {
     if (ctx.frames_dir.empty()) return std::nullopt;
     const double per_image = ctx.every / ctx.fps;
+    const bool walls = ctx.display_config && !ctx.display_config->screens.empty();
     auto n = static_cast<long long>(std::llround(t / per_image));
     for (; n >= 0; --n) {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%05lld.png", n);
         const auto file = ctx.frames_dir / name;
-        if (!std::filesystem::exists(file)) continue;
+        bool from_walls = false;
+        if (!std::filesystem::exists(file)) {
+            from_walls = walls && std::all_of(ctx.display_config->screens.begin(), ctx.display_config->screens.end(), [&](const Screen& s) {
+                return std::filesystem::exists(ctx.frames_dir / ("wall-" + s.name) / name);
+            });
+            if (!from_walls) continue;
+        }
         KeyFrame k{label, static_cast<double>(n) * per_image, {}};
-        const ImageRgba8 image = read_png(file);
         std::filesystem::create_directories(dir / "keyframes");
-        auto add = [&](const std::string& wall, std::uint32_t x0, std::uint32_t y0, std::uint32_t cw, std::uint32_t ch) {
-            if (x0 + cw > image.width || y0 + ch > image.height || cw == 0 || ch == 0) return;
-            ImageRgba8 crop;
-            crop.width = cw;
-            crop.height = ch;
-            crop.pixels.resize(std::size_t{cw} * ch * 4);
-            for (std::uint32_t y = 0; y < ch; ++y)
-                std::copy_n(image.pixels.begin() + static_cast<std::ptrdiff_t>((std::size_t{y0 + y} * image.width + x0) * 4), std::size_t{cw} * 4,
-                            crop.pixels.begin() + static_cast<std::ptrdiff_t>(std::size_t{y} * cw * 4));
+        auto add = [&](const std::string& wall, const ImageRgba8& crop) {
+            if (crop.width == 0 || crop.height == 0) return;
             std::string safe = label;
             std::replace(safe.begin(), safe.end(), ' ', '_');
             const auto out = dir / "keyframes" / (safe + "-" + wall + ".png");
             write_png(out, crop);
             k.walls.emplace_back(wall, base64(read_bytes(out)));
         };
-        if (ctx.display_config && !ctx.display_config->screens.empty()) {
-            for (const Screen& s : ctx.display_config->screens)
-                add(s.name, static_cast<std::uint32_t>(std::max(0, s.viewport.x)), static_cast<std::uint32_t>(std::max(0, s.viewport.y)), s.viewport.width, s.viewport.height);
+        if (from_walls) {
+            for (const Screen& s : ctx.display_config->screens) add(s.name, read_png(ctx.frames_dir / ("wall-" + s.name) / name));
+            return k;
+        }
+        const ImageRgba8 image = read_png(file);
+        if (walls) {
+            for (const Screen& s : ctx.display_config->screens) {
+                const auto x0 = static_cast<std::uint32_t>(std::max(0, s.viewport.x)), y0 = static_cast<std::uint32_t>(std::max(0, s.viewport.y));
+                if (x0 + s.viewport.width <= image.width && y0 + s.viewport.height <= image.height)
+                    add(s.name, crop_image(image, x0, y0, s.viewport.width, s.viewport.height));
+            }
         } else {
-            add("view", 0, 0, image.width, image.height);
+            add("view", image);
         }
         return k;
     }

@@ -95,8 +95,11 @@ TEST(Cluster, TheKasselCaveOnFourRanksDrawsTheWallsOfOneProcess) {
     EXPECT_LE(c["packet_bytes"]["max"].get<double>(), c["body_bytes"]["max"].get<double>());
     EXPECT_EQ(summary["images"], 36);
     EXPECT_EQ(load_json_file(job / "cluster-progress.json").root["frame"], 11);
-    // The master keeps the session's report; it matches the single process's.
+    // The master keeps the session's report; it matches the single process's, and its key
+    // frames come from the walls' own images.
     EXPECT_EQ(load_json_file(job / "report.json").root["state_hash"], load_json_file(one / "report.json").root["state_hash"]);
+    EXPECT_TRUE(fs::exists(job / "keyframes" / "end-centre.png"));
+    EXPECT_NE(file_bytes(job / "report.html").find("data:image/png;base64,"), std::string::npos);
 }
 
 TEST(Cluster, FiveScreensOnThreeRanksWithTheMasterDrawingThePinnedFloor) {
@@ -192,6 +195,13 @@ TEST(Cluster, BadSetUpsAreClearErrorsThatEndTheWholeJob) {
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find(file.string() + ": /screens/1/node: screen \"centre\" is on node 7, but the job has ranks 0..3"), std::string::npos)
         << r.output;
+
+    // Through the launcher: the session's own error is not worth a restart.
+    r = test::run_cave("cluster --oversubscribe --np 4 -- run --replay " + recording + " --display " + file.string() + " --seconds 1 --out " +
+                       out.string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("not restarting it"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("restarting it at frame"), std::string::npos) << r.output;
 
     r = test::run_cave("cluster --np 2 run --scenario residential");
     EXPECT_EQ(r.status, 2) << r.output;

@@ -3,7 +3,10 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <cstdlib>
+#include <string>
 #include <stdexcept>
 
 namespace cave {
@@ -15,11 +18,31 @@ MPI_Comm& comm_of(void* p) { return *static_cast<MPI_Comm*>(p); }
 // MPI counts are ints: large packets go in pieces of 1 GiB.
 constexpr std::size_t piece = std::size_t{1} << 30;
 
-void bcast_bytes(std::byte* data, std::size_t bytes, MPI_Comm comm) {
+// Waits for a non-blocking collective: polls for `spin_seconds`, then naps between polls.
+void wait_for(MPI_Request& request, double spin_seconds) {
+    int done = 0;
+    const double spin_until = MPI_Wtime() + spin_seconds;
+    do {
+        MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    } while (!done && MPI_Wtime() < spin_until);
+    while (!done) {
+        std::this_thread::sleep_for(std::chrono::microseconds(50));
+        MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    }
+}
+
+void bcast_bytes(std::byte* data, std::size_t bytes, MPI_Comm comm, double spin_seconds) {
     for (std::size_t at = 0; at < bytes; at += piece) {
         const int n = static_cast<int>(std::min(piece, bytes - at));
-        MPI_Bcast(data + at, n, MPI_BYTE, 0, comm);
+        MPI_Request request;
+        MPI_Ibcast(data + at, n, MPI_BYTE, 0, comm, &request);
+        wait_for(request, spin_seconds);
     }
+}
+
+unsigned env_unsigned(const char* name) {
+    const char* v = std::getenv(name);
+    return v ? static_cast<unsigned>(std::strtoul(v, nullptr, 10)) : 0;
 }
 
 }  // namespace
@@ -43,6 +66,12 @@ MpiLink::MpiLink() {
     MPI_Comm_size(comm_of(comm_), &s);
     rank_ = static_cast<std::uint32_t>(r);
     size_ = static_cast<std::uint32_t>(s);
+    // How to wait (see spin_seconds_): CAVE_CLUSTER_WAIT=spin|nap, else nap when this
+    // machine runs more of the job's ranks than it has cores.
+    const char* wait = std::getenv("CAVE_CLUSTER_WAIT");
+    const unsigned local = std::max({env_unsigned("OMPI_COMM_WORLD_LOCAL_SIZE"), env_unsigned("MPI_LOCALNRANKS"), 1u});
+    const bool nap = wait ? std::string(wait) == "nap" : local > std::max(1u, std::thread::hardware_concurrency());
+    spin_seconds_ = nap ? 200e-6 : 1e9;
 }
 
 MpiLink::~MpiLink() {
@@ -63,24 +92,30 @@ std::string MpiLink::processor_name() const {
 void MpiLink::broadcast(std::span<const std::byte> bytes) {
     const double start = MPI_Wtime();
     std::uint64_t size = bytes.size();
-    MPI_Bcast(&size, 1, MPI_UINT64_T, 0, comm_of(comm_));
+    MPI_Request request;
+    MPI_Ibcast(&size, 1, MPI_UINT64_T, 0, comm_of(comm_), &request);
+    wait_for(request, spin_seconds_);
     // MPI_Bcast takes a non-const buffer; the root's is only read.
-    bcast_bytes(const_cast<std::byte*>(bytes.data()), bytes.size(), comm_of(comm_));
+    bcast_bytes(const_cast<std::byte*>(bytes.data()), bytes.size(), comm_of(comm_), spin_seconds_);
     broadcast_s_.push_back(MPI_Wtime() - start);
 }
 
 void MpiLink::receive(std::vector<std::byte>& packet) {
     const double start = MPI_Wtime();
     std::uint64_t size = 0;
-    MPI_Bcast(&size, 1, MPI_UINT64_T, 0, comm_of(comm_));
+    MPI_Request request;
+    MPI_Ibcast(&size, 1, MPI_UINT64_T, 0, comm_of(comm_), &request);
+    wait_for(request, spin_seconds_);
     packet.resize(size);
-    bcast_bytes(packet.data(), packet.size(), comm_of(comm_));
+    bcast_bytes(packet.data(), packet.size(), comm_of(comm_), spin_seconds_);
     broadcast_s_.push_back(MPI_Wtime() - start);
 }
 
 void MpiLink::swap_barrier() {
     const double start = MPI_Wtime();
-    MPI_Barrier(comm_of(comm_));
+    MPI_Request request;
+    MPI_Ibarrier(comm_of(comm_), &request);
+    wait_for(request, spin_seconds_);
     barrier_s_.push_back(MPI_Wtime() - start);
 }
 

@@ -140,6 +140,8 @@ FireParams read_fire_params(const ConfigNode& n, FireParams p) {
 }  // namespace
 
 std::filesystem::path scenario_file(const std::filesystem::path& content, const std::string& name) {
+    // A file of one's own (a designer's draft, a benchmark's load) by its path.
+    if (name.size() > 5 && name.ends_with(".json")) return name;
     return content / "scenarios" / (name + ".json");
 }
 

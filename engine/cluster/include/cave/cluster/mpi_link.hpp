@@ -29,6 +29,7 @@ public:
     std::uint32_t size() const { return size_; }
     bool master() const { return rank_ == 0; }
     std::string processor_name() const;
+    bool naps() const { return spin_seconds_ < 1.0; }  // the wait policy in use
 
     // Collective. The master sends `bytes` to every rank; the others receive into `packet`.
     void broadcast(std::span<const std::byte> bytes);
@@ -55,6 +56,12 @@ private:
     std::vector<double> reduce(const std::vector<double>& values, bool min);
 
     std::uint32_t rank_ = 0, size_ = 1;
+    // A rank that waits in a collective polls MPI: for ever on a machine of its own (MPI's
+    // latency, and nobody else needs the core), for 0.2 ms and then with 50 us naps between
+    // polls when the machine runs more ranks than it has cores -- there the spinning would
+    // take the cores the renderers and the simulation need (what Open MPI's own
+    // mpi_yield_when_idle is for). CAVE_CLUSTER_WAIT=spin|nap overrides.
+    double spin_seconds_ = 1e9;
     void* comm_ = nullptr;  // MPI_Comm: the job's world, duplicated (our collectives only)
     std::vector<double> broadcast_s_, barrier_s_;
 };
