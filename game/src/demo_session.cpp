@@ -77,7 +77,18 @@ DemoSession::DemoSession(SessionConfig config)
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) { present(c.time); });
     } else if (config_.render) {
-        presentation_ = std::make_unique<Presentation>(*config_.render, assets_);
+        RenderSettings target = *config_.render;
+        if (cluster_) {
+            // A rank draws its screens at their places in the output (the same viewports, so
+            // the same pixels as one machine), into an image that ends where they end.
+            target.width = target.height = 1;
+            for (const Screen& s : config_.render->display->screens) {
+                if (std::find(cluster_->own_screens.begin(), cluster_->own_screens.end(), s.name) == cluster_->own_screens.end()) continue;
+                target.width = std::max(target.width, static_cast<std::uint32_t>(s.viewport.x) + s.viewport.width);
+                target.height = std::max(target.height, static_cast<std::uint32_t>(s.viewport.y) + s.viewport.height);
+            }
+        }
+        presentation_ = std::make_unique<Presentation>(target, assets_);
         std::filesystem::create_directories(config_.render->out_dir);
         if (cluster_) {
             presentation_->target->set_sink([this](std::uint64_t, const ImageRgba8& image) { cluster_->drawn = image; });
