@@ -11,6 +11,9 @@
 #include <cstdio>
 #include <fstream>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include "cave/cluster/mpi_link.hpp"
 #include "cave/core/log.hpp"
 #include "demo_session_internals.hpp"
@@ -68,7 +71,12 @@ void DemoSession::show_walls(std::uint64_t frame) {
     Cluster& c = *cluster_;
     if (c.writing.valid()) c.writing.get();  // one at a time; a write error surfaces here
     std::swap(c.drawn, c.showing);
-    c.writing = std::async(std::launch::async, [this, frame] { write_wall_images(frame, cluster_->showing, false); });
+    c.writing = std::async(std::launch::async, [this, frame] {
+        // Background work: below the rank's own thread (drawing, receiving the next frame),
+        // which is what the other ranks wait for.
+        setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 10);
+        write_wall_images(frame, cluster_->showing, false);
+    });
 }
 
 void DemoSession::present_cluster(std::uint64_t frame, double simulation_time, bool head_tracked, const HeadPose& head, const mat4& rig) {
