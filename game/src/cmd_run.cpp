@@ -97,6 +97,9 @@ options:
                      gets the same options. See `cave cluster` and docs/cluster.md
   --resume-frame K   with --cluster: a restarted job (cave cluster) -- simulate the frames
                      before K without drawing them, then go on from frame K
+  --realtime         headless: keep pace with the wall clock, frame by frame (a replay shown
+                     on a cluster's walls at its own speed); after a late frame the next ones
+                     run without waiting until the session is on time again
   --no-render        simulate only: no frames, no Vulkan
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
@@ -192,7 +195,7 @@ namespace {
 
 int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every", "instructor", "resume-frame"},
-                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner"},
+                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime"},
                                 0});
     if (args.flag("help")) {
         std::cout << run_usage;
@@ -290,6 +293,8 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         }
     }
     config.threads = static_cast<unsigned>(args.integer_or("threads", 0, 0, 256));
+    if (args.flag("realtime") && window) throw cli::UsageError("--realtime is for headless runs; a window already runs in real time");
+    config.realtime = args.flag("realtime");
     // A training scenario (named, or the one the replayed recording was made in).
     std::optional<TrainingSetup> training;
     if (const auto scenario = training_scenario(args, content, config.replay ? recorded.scenario : std::string())) {

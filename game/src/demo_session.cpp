@@ -298,13 +298,21 @@ SessionResult DemoSession::run() {
     Nanoseconds previous = 0;
     const SteadyTimeSource wall;
     const Nanoseconds wall_start = wall.now();
+    // Sound on a sound card plays in real time, and so does a --realtime run: then the
+    // session keeps pace with the wall clock (never ahead of it; late frames catch up).
+    // Into a file sound is mixed in lock-step instead, exactly the frame's duration, however
+    // fast or slow the frame was made. A restarted cluster job's fast-forward never waits.
+    const bool paced = (audio_ && !config_.audio->lockstep) || config_.realtime;
+    Nanoseconds pace_start = wall_start;
+    bool fast_forward = cluster_ && cluster_->settings.resume_frame > 0;
     for (std::uint64_t k = 1; k <= frames; ++k) {
         const Nanoseconds end = static_cast<Nanoseconds>(std::llround(static_cast<double>(k) * 1e9 / config_.fps));
-        // Sound on a sound card plays in real time: then the session keeps pace with the wall
-        // clock (never ahead of it). Into a file it is mixed in lock-step instead, exactly
-        // the frame's duration, however fast or slow the frame was made.
-        if (audio_ && !config_.audio->lockstep)
-            std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<Nanoseconds>(0, wall_start + previous - wall.now())));
+        if (fast_forward && (k - 1) / (config_.render ? config_.render->every : 1) >= cluster_->settings.resume_frame) {
+            fast_forward = false;
+            pace_start = wall.now() - previous;  // the walls go on from here, in real time
+        }
+        if (paced && !fast_forward)
+            std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<Nanoseconds>(0, pace_start + previous - wall.now())));
         schedule_.run_frame(world_, clock, end - previous, &jobs_);
         if (audio_) audio_->render_until(ns_to_seconds(end));
         previous = end;

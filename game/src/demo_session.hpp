@@ -120,6 +120,7 @@ struct SessionConfig {
     SessionMetadata record_metadata;              // what the recording says about the session
     std::shared_ptr<SessionGame> game;            // none: the scene alone
     std::optional<ClusterSettings> cluster;       // none: one process draws every screen
+    bool realtime = false;  // headless: keep pace with the wall clock (never ahead of it)
     // Devices simulated on the session's clock (a scripted trainee's Wii remote and
     // extinguisher), polled in lock-step like a replay; recorded with --record.
     std::function<std::vector<std::unique_ptr<Device>>()> simulated_devices;

@@ -180,6 +180,20 @@ TEST(Cluster, AKilledRenderRankIsRestartedAndTheSessionResumesAtItsFrame) {
     EXPECT_GE(summary["cluster"]["resume_frame"].get<std::uint64_t>(), killed_after);
 }
 
+// --realtime keeps the walls at the session's pace, but a restarted job's fast-forward
+// never waits: resumed 2 s into a 3 s session, the frame loop takes about 1 s, not 3.
+TEST(Cluster, ARealTimeJobResumesWithoutReplayingInRealTime) {
+    const auto job = out_dir("cluster-realtime");
+    const auto r = run_cluster(2, "--replay " + recording + " --seconds 3 --every 5 --size 384x96 --realtime --resume-frame 12 --out " + job.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Json summary = load_json_file(job / "summary.json").root;
+    EXPECT_EQ(summary["cluster"]["frames"], 6);  // 12..17
+    EXPECT_GE(summary["wall_seconds"].get<double>(), 0.9);
+    EXPECT_LT(summary["wall_seconds"].get<double>(), 2.5);
+    EXPECT_FALSE(fs::exists(job / "wall-left" / "frame_00011.png"));
+    EXPECT_TRUE(fs::exists(job / "wall-left" / "frame_00012.png"));
+}
+
 TEST(Cluster, BadSetUpsAreClearErrorsThatEndTheWholeJob) {
     const auto out = out_dir("cluster-errors");
     auto r = run_cluster(2, "--no-render --out " + out.string());
