@@ -95,6 +95,9 @@ options:
                      swap barrier before writing DIR/wall-NAME/frame_NNNNN.png; DIR/
                      cluster-progress.json holds the last frame every wall showed. Every rank
                      gets the same options. See `cave cluster` and docs/cluster.md
+  --wall-windows     with --cluster: each render rank shows its screens in a window (its
+                     projector's output, frame-locked: the swap barrier sits between drawing
+                     and presenting) instead of writing them; needs a display
   --resume-frame K   with --cluster: a restarted job (cave cluster) -- simulate the frames
                      before K without drawing them, then go on from frame K
   --realtime         headless: keep pace with the wall clock, frame by frame (a replay shown
@@ -195,7 +198,7 @@ namespace {
 
 int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every", "instructor", "resume-frame"},
-                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime"},
+                                {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime", "wall-windows"},
                                 0});
     if (args.flag("help")) {
         std::cout << run_usage;
@@ -315,6 +318,7 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         render.vsync = !args.flag("no-vsync");
         render.every = static_cast<std::uint32_t>(args.integer_or("every", training ? 10 : 1, 1, 100000));
         render.wall_images = args.flag("wall-images");
+        render.wall_windows = args.flag("wall-windows");
         if (window && !args.value("size")) {
             render.width = 1280;
             render.height = 720;
@@ -405,6 +409,8 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         if (!config.render || !config.render->display) throw cli::UsageError("--cluster draws a display rig's screens: give --display FILE (or a --scenario)");
         const std::string display_file = *(args.value("display") ? args.value("display") : recorded_display);
         screen_rank = assign_screens(*config.render->display, link->size(), display_file);  // ConfigError for a bad "node"
+        if (args.flag("wall-windows") && std::find(screen_rank.begin(), screen_rank.end(), 0u) != screen_rank.end())
+            throw cli::UsageError("--wall-windows: the master shows no window, but it draws a screen (run 2 or more ranks, pin no screen to node 0)");
         ClusterSettings cluster;
         cluster.link = link;
         cluster.screen_rank = screen_rank;
@@ -424,6 +430,8 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
             config.audio.reset();
             config.record.reset();
         }
+    } else if (args.flag("wall-windows")) {
+        throw cli::UsageError("--wall-windows shows a render cluster's walls: it needs --cluster");
     } else if (args.flag("wall-images") && (!config.render || !config.render->display)) {
         throw cli::UsageError("--wall-images writes a display rig's screens: give --display FILE (or a --scenario)");
     }

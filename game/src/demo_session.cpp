@@ -72,8 +72,15 @@ DemoSession::DemoSession(SessionConfig config)
             throw std::invalid_argument(std::string("DemoSession: a render cluster draws one image per frame, not stereo mode ") +
                                         to_string(config_.render->display->stereo));
         cluster_ = std::make_unique<Cluster>(*config_.cluster, *config_.render->display);
+        if (config_.render->wall_windows && config_.cluster->link->master() && !cluster_->own_screens.empty())
+            throw std::invalid_argument("DemoSession: with wall windows the master draws no screen");
     }
-    if (config_.render && config_.render->window) {
+    if (cluster_ && config_.render->wall_windows && !cluster_->own_screens.empty()) {
+        RenderSettings wall = *config_.render;
+        wall.width = cluster_->own_rect.width;
+        wall.height = cluster_->own_rect.height;
+        presentation_ = std::make_unique<Presentation>(wall, assets_, std::make_unique<GlfwLibrary>());
+    } else if (config_.render && config_.render->window) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) { present(c.time); });
     } else if (config_.render) {
@@ -81,12 +88,8 @@ DemoSession::DemoSession(SessionConfig config)
         if (cluster_) {
             // A rank draws its screens at their places in the output (the same viewports, so
             // the same pixels as one machine), into an image that ends where they end.
-            target.width = target.height = 1;
-            for (const Screen& s : config_.render->display->screens) {
-                if (std::find(cluster_->own_screens.begin(), cluster_->own_screens.end(), s.name) == cluster_->own_screens.end()) continue;
-                target.width = std::max(target.width, static_cast<std::uint32_t>(s.viewport.x) + s.viewport.width);
-                target.height = std::max(target.height, static_cast<std::uint32_t>(s.viewport.y) + s.viewport.height);
-            }
+            target.width = std::max(1u, static_cast<std::uint32_t>(cluster_->own_rect.x) + cluster_->own_rect.width);
+            target.height = std::max(1u, static_cast<std::uint32_t>(cluster_->own_rect.y) + cluster_->own_rect.height);
         }
         presentation_ = std::make_unique<Presentation>(target, assets_);
         std::filesystem::create_directories(config_.render->out_dir);
@@ -283,8 +286,8 @@ SessionResult DemoSession::result(const FixedStepClock& clock, std::uint64_t fra
 }
 
 SessionResult DemoSession::run() {
-    if (presentation_ && presentation_->window) return run_windowed();
     if (cluster_ && !cluster_->settings.link->master()) return run_render_node();
+    if (presentation_ && presentation_->window) return run_windowed();
     // A manual clock is not real time: there is no spiral of death to guard against, so
     // every frame may run all the steps its duration holds (a 10 Hz run loses nothing).
     FixedStepConfig clock_config = config_.clock;

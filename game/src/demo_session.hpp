@@ -68,6 +68,9 @@ struct RenderSettings {
     // Headless with a display: also each screen's part of the frame, as a render node of a
     // cluster writes it (DIR/wall-NAME/frame_NNNNN.png).
     bool wall_images = false;
+    // A render cluster's ranks show their screens in a window each (a projector's output)
+    // instead of writing them; the master draws none.
+    bool wall_windows = false;
 };
 
 class MpiLink;

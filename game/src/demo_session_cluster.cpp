@@ -46,7 +46,21 @@ void write_progress(const std::filesystem::path& file, std::uint64_t frame) {
 }  // namespace
 
 DemoSession::Cluster::Cluster(const ClusterSettings& s, const DisplayConfig& display)
-    : settings(s), own_screens(screens_of_rank(display, s.screen_rank, s.link->rank())) {}
+    : settings(s), own_screens(screens_of_rank(display, s.screen_rank, s.link->rank())) {
+    std::int32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool any = false;
+    for (const Screen& screen : display.screens) {
+        if (std::find(own_screens.begin(), own_screens.end(), screen.name) == own_screens.end()) continue;
+        const PixelRect& v = screen.viewport;
+        const std::int32_t right = v.x + static_cast<std::int32_t>(v.width), bottom = v.y + static_cast<std::int32_t>(v.height);
+        x0 = any ? std::min(x0, v.x) : v.x;
+        y0 = any ? std::min(y0, v.y) : v.y;
+        x1 = any ? std::max(x1, right) : right;
+        y1 = any ? std::max(y1, bottom) : bottom;
+        any = true;
+    }
+    own_rect = {x0, y0, static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)};
+}
 
 void DemoSession::write_wall_images(std::uint64_t frame, const ImageRgba8& image, bool all_screens) {
     for (const Screen& screen : config_.render->display->screens) {
@@ -145,6 +159,30 @@ SessionResult DemoSession::run_render_node() {
         const FrameHeader h = c.decoder.decode(c.received, p.draws, assets_);
         if (h.end) break;
         update_rig_views(h.head_tracked, h.head, h.rig_to_world);
+        if (p.window) {
+            // A wall's window: its screens at their places within their bounds, shown when
+            // every rank has drawn the frame (the swap barrier between render and present).
+            p.window->poll_events();
+            if (p.window->should_close()) throw RenderError("the window of wall(s) " + c.own_screens.front() + "... was closed");
+            bool swapped = false;
+            p.window->draw(
+                *p.renderer, p.draws,
+                [&](VkExtent2D, std::vector<RenderView>& out) {
+                    for (RenderView v : rig_views_[0]) {
+                        if (std::find(c.own_screens.begin(), c.own_screens.end(), v.name) == c.own_screens.end()) continue;
+                        v.viewport.x -= c.own_rect.x;
+                        v.viewport.y -= c.own_rect.y;
+                        out.push_back(v);
+                    }
+                },
+                [&] {
+                    link.swap_barrier();
+                    swapped = true;
+                });
+            if (!swapped) link.swap_barrier();  // nothing drawn (minimised): still in step with the others
+            c.images = p.window->frames_presented();
+            continue;
+        }
         if (!c.own_screens.empty()) c.draw(*p.target, p.draws, rig_views_[0]);
         // The frame before is on disk before this barrier: once it passes, every wall has
         // written every frame before this one (what a restart relies on).

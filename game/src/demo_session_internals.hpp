@@ -58,6 +58,7 @@ struct DemoSession::Cluster {
 
     ClusterSettings settings;
     std::vector<std::string> own_screens;  // what this rank draws
+    PixelRect own_rect;                    // their bounds in the output (a wall window's extent)
     std::vector<RenderView> own_views;     // this frame's views of those screens
     FramePacketEncoder encoder;            // the master's
     FramePacketDecoder decoder;            // a node's

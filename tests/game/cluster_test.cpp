@@ -12,6 +12,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave_cli.hpp"
+#include "xvfb.hpp"
 
 namespace cave {
 namespace {
@@ -192,6 +193,23 @@ TEST(Cluster, ARealTimeJobResumesWithoutReplayingInRealTime) {
     EXPECT_LT(summary["wall_seconds"].get<double>(), 2.5);
     EXPECT_FALSE(fs::exists(job / "wall-left" / "frame_00011.png"));
     EXPECT_TRUE(fs::exists(job / "wall-left" / "frame_00012.png"));
+}
+
+// Each wall rank shows its screens in a window of its own (a projector), frame-locked.
+TEST(Cluster, WallWindowsUnderXvfbShowEveryFrame) {
+    test::Xvfb x;
+    const auto job = out_dir("cluster-windows");
+    const auto r = run_command(mpirun(4) + "-x DISPLAY " + CAVE_BINARY + " run --cluster --wall-windows --no-vsync --replay " + recording +
+                               " --seconds 2 --every 10 --size 768x192 --out " + job.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Json summary = load_json_file(job / "summary.json").root;
+    EXPECT_EQ(summary["cluster"]["frames"], 6);
+    EXPECT_EQ(summary["cluster"]["images_per_rank"], Json({0, 6, 6, 6}));  // presented in the windows
+    EXPECT_FALSE(fs::exists(job / "wall-left"));
+    const auto alone = run_command(mpirun(1) + "-x DISPLAY " + CAVE_BINARY + " run --cluster --wall-windows --replay " + recording +
+                                   " --seconds 1 --out " + job.string());
+    EXPECT_EQ(alone.status, 2) << alone.output;
+    EXPECT_NE(alone.output.find("--wall-windows: the master shows no window"), std::string::npos) << alone.output;
 }
 
 TEST(Cluster, BadSetUpsAreClearErrorsThatEndTheWholeJob) {

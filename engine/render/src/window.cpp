@@ -168,6 +168,14 @@ void Window::create_swapchain() {
 }
 
 bool Window::draw(Renderer& renderer, const DrawList& draws, ViewsForSize views_for_size) {
+    return draw_frame(renderer, draws, views_for_size, nullptr);
+}
+
+bool Window::draw(Renderer& renderer, const DrawList& draws, ViewsForSize views_for_size, FunctionRef<void()> before_present) {
+    return draw_frame(renderer, draws, views_for_size, &before_present);
+}
+
+bool Window::draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize views_for_size, FunctionRef<void()>* before_present) {
     if (renderer.frame_slots() < frames_in_flight || renderer.color_format() != format_.format) {
         throw RenderError("Window::draw: the renderer needs " + std::to_string(frames_in_flight) +
                           " frame slots and the window's colour format");
@@ -230,6 +238,14 @@ bool Window::draw(Renderer& renderer, const DrawList& draws, ViewsForSize views_
     const VkResult submitted = vkQueueSubmit(gpu_.queue(), 1, &submit, fence);
     if (submitted == VK_ERROR_DEVICE_LOST) throw RenderError("the Vulkan device was lost (" + gpu_.device_name() + ")");
     vk_check(submitted, "vkQueueSubmit");
+    if (before_present) {
+        // The frame is done on the GPU before the hook runs: a swap lock costs the overlap
+        // of this frame's GPU work with the next frame's CPU work.
+        const VkResult done = vkWaitForFences(gpu_.device(), 1, &fence, VK_TRUE, 60'000'000'000ull);
+        if (done == VK_ERROR_DEVICE_LOST) throw RenderError("the Vulkan device was lost (" + gpu_.device_name() + ")");
+        if (done == VK_TIMEOUT) throw RenderError("the GPU did not finish a frame within 60 s");
+        (*before_present)();
+    }
 
     VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
     present.waitSemaphoreCount = 1;

@@ -56,6 +56,15 @@ TEST(Window, PresentsResizesAndCloses) {
         EXPECT_TRUE(window.draw(renderer, draws, one_view));
     }
     EXPECT_EQ(window.frames_presented(), 5u);
+    // The hook a render cluster's swap barrier uses: once per presented frame, after the GPU
+    // finished it and before it is shown.
+    int hooked = 0;
+    for (int i = 0; i < 3; ++i) {
+        window.poll_events();
+        EXPECT_TRUE(window.draw(renderer, draws, one_view, [&] { ++hooked; }));
+        EXPECT_EQ(hooked, i + 1);
+    }
+    EXPECT_EQ(window.frames_presented(), 8u);
     EXPECT_EQ(window.swapchain_extent().width, 320u);
     EXPECT_EQ(window.present_mode(), VK_PRESENT_MODE_FIFO_KHR);
 

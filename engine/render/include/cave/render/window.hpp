@@ -60,6 +60,10 @@ public:
     // swapchain was rebuilt and the frame skipped).
     using ViewsForSize = FunctionRef<void(VkExtent2D, std::vector<RenderView>&)>;
     bool draw(Renderer& renderer, const DrawList& draws, ViewsForSize views);
+    // The same, and `before_present` runs once the GPU has finished the frame and before it
+    // is presented: a render cluster's swap barrier (every wall shows the frame together).
+    // It is not called when nothing was drawn.
+    bool draw(Renderer& renderer, const DrawList& draws, ViewsForSize views, FunctionRef<void()> before_present);
 
     std::uint64_t frames_presented() const { return presented_; }
     std::uint32_t swapchain_rebuilds() const { return rebuilds_; }
@@ -72,6 +76,7 @@ private:
         UniqueFence in_flight;
         UniqueSemaphore image_available;
     };
+    bool draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize views, FunctionRef<void()>* before_present);
     void create_swapchain();
     void destroy_swapchain();
 
