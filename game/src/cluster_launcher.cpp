@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -103,6 +104,13 @@ ClusterJobResult run_cluster_job(const ClusterJob& job) {
         if (std::filesystem::exists(result.out_dir / cluster_error_file)) {
             std::cerr << "cave cluster: the job failed on its own error (exit status " << result.exit_code << ", "
                       << (result.out_dir / cluster_error_file).string() << "); not restarting it\n";
+            return result;
+        }
+        if (std::find(job.run_args.begin(), job.run_args.end(), "--devices") != job.run_args.end()) {
+            // Its input was the trainee's, live: there is nothing to fast-forward through yet
+            // (docs/cluster.md, "What resume does not cover yet").
+            std::cerr << "cave cluster: the job ended (exit status " << result.exit_code
+                      << "); a live session (--devices) cannot be resumed yet, so it is not restarted\n";
             return result;
         }
         if (attempt >= job.max_restarts) {

@@ -107,7 +107,8 @@ options:
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given); needs a display
   --no-vsync         in a window: present as fast as possible
-  --devices LIST     in a window: the drivers to use besides keyboard, mouse and gamepad:
+  --devices LIST     in a window (or on a cluster's master, headless and in real time): the
+                     drivers to use (in a window besides keyboard, mouse and gamepad):
                      wiimote.0 (hidapi), gpio.extinguisher (libgpiod), kinect.0 (V4L2 or
                      OpenNI2 as content/devices/kinect.json says; with --head-source kinect
                      its head tracker moves the rig); one that is not there is reported and
@@ -222,7 +223,10 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     std::optional<std::string> recorded_display;
     config.input_map = args.value_or("input", (content / "input" / "default.json").string());
     if (auto list = args.value("devices")) {
-        if (!window) throw cli::UsageError("--devices needs --window (a live session); a replay brings its own devices");
+        if (!window && !link) throw cli::UsageError("--devices needs --window or --cluster (a live session); a replay brings its own devices");
+        if (link && args.value("resume-frame"))
+            throw cli::UsageError("--resume-frame: a live session cannot be fast-forwarded (its input is the trainee's, as it happens)");
+        if (link) config.realtime = true;  // a live session runs at the trainee's pace
         std::vector<std::string> names;
         std::stringstream in(*list);
         for (std::string n; std::getline(in, n, ',');) {
@@ -297,7 +301,7 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     }
     config.threads = static_cast<unsigned>(args.integer_or("threads", 0, 0, 256));
     if (args.flag("realtime") && window) throw cli::UsageError("--realtime is for headless runs; a window already runs in real time");
-    config.realtime = args.flag("realtime");
+    config.realtime = config.realtime || args.flag("realtime");
     // A training scenario (named, or the one the replayed recording was made in).
     std::optional<TrainingSetup> training;
     if (const auto scenario = training_scenario(args, content, config.replay ? recorded.scenario : std::string())) {

@@ -111,7 +111,10 @@ DemoSession::DemoSession(SessionConfig config)
         input_ = SessionInput::replay(config_.replay, actions(), config_.replay_options, config_.wrap_replayed);
     } else if (config_.simulated_devices) {
         input_ = SessionInput::simulated(config_.simulated_devices(), actions());
-    } else if (presentation_ && presentation_->window) {
+    } else if (cluster_ && config_.live_drivers) {
+        // A live render cluster: the master has the hardware; the nodes never step input.
+        input_ = SessionInput::live(cluster_->settings.link->master() ? config_.live_drivers() : std::vector<std::unique_ptr<Device>>{}, actions());
+    } else if (presentation_ && presentation_->window && !cluster_) {
         std::vector<std::unique_ptr<Device>> devices;
         devices.push_back(make_glfw_keyboard(presentation_->window->handle()));
         devices.push_back(make_glfw_mouse(presentation_->window->handle()));
@@ -131,7 +134,7 @@ DemoSession::DemoSession(SessionConfig config)
         if (config_.simulated_devices) metadata.extra["clock"] = "session";
         input_->record_to(*config_.record, metadata, options);
     }
-    if (config_.replay || config_.simulated_devices || (presentation_ && presentation_->window)) {
+    if (config_.replay || config_.simulated_devices || (presentation_ && presentation_->window) || (cluster_ && config_.live_drivers)) {
         head_entity_ = world_.create();
         world_.add<Name>(head_entity_, Name{"Head"});
         world_.add<Transform>(head_entity_, Transform(HeadPose{}.position));

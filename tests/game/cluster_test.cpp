@@ -212,6 +212,23 @@ TEST(Cluster, WallWindowsUnderXvfbShowEveryFrame) {
     EXPECT_NE(alone.output.find("--wall-windows: the master shows no window"), std::string::npos) << alone.output;
 }
 
+// A live session: the master has the hardware drivers (absent here: their state says why)
+// and runs at the trainee's pace; the walls draw as ever.
+TEST(Cluster, ALiveMasterRunsItsDriversInRealTime) {
+    const auto job = out_dir("cluster-live");
+    auto r = run_cluster(2, "--scenario residential --devices gpio.extinguisher --seconds 1.5 --every 10 --size 384x96 --out " + job.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Json summary = load_json_file(job / "summary.json").root;
+    ASSERT_EQ(summary["devices"].size(), 1u);
+    EXPECT_EQ(summary["devices"][0]["id"], "gpio.extinguisher");
+    EXPECT_EQ(summary["devices"][0]["state"], "absent");
+    EXPECT_GE(summary["wall_seconds"].get<double>(), 1.3);
+    EXPECT_EQ(summary["cluster"]["images_per_rank"], Json({0, 15}));
+    r = run_cluster(2, "--scenario residential --devices gpio.extinguisher --resume-frame 3 --out " + job.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("a live session cannot be fast-forwarded"), std::string::npos) << r.output;
+}
+
 TEST(Cluster, BadSetUpsAreClearErrorsThatEndTheWholeJob) {
     const auto out = out_dir("cluster-errors");
     auto r = run_cluster(2, "--no-render --out " + out.string());
