@@ -74,6 +74,15 @@ std::filesystem::path run_out_dir(const std::vector<std::string>& run_args) {
     return out;
 }
 
+std::vector<std::string> mpirun_command(const ClusterJob& job) {
+    std::vector<std::string> argv{job.mpirun};
+    if (geteuid() == 0) argv.push_back("--allow-run-as-root");  // containers and CI run as root
+    if (job.oversubscribe) argv.push_back("--oversubscribe");
+    argv.insert(argv.end(), job.mpi_args.begin(), job.mpi_args.end());
+    argv.insert(argv.end(), {"-np", std::to_string(job.ranks)});
+    return argv;
+}
+
 ClusterJobResult run_cluster_job(const ClusterJob& job) {
     ClusterJobResult result;
     result.out_dir = run_out_dir(job.run_args);
@@ -84,11 +93,8 @@ ClusterJobResult run_cluster_job(const ClusterJob& job) {
     const std::string exe = self_executable().string();
     std::optional<std::uint64_t> resume;
     for (unsigned attempt = 0;; ++attempt) {
-        std::vector<std::string> argv{job.mpirun};
-        if (geteuid() == 0) argv.push_back("--allow-run-as-root");  // containers and CI run as root
-        if (job.oversubscribe) argv.push_back("--oversubscribe");
-        argv.insert(argv.end(), job.mpi_args.begin(), job.mpi_args.end());
-        argv.insert(argv.end(), {"-np", std::to_string(job.ranks), exe, "run", "--cluster"});
+        std::vector<std::string> argv = mpirun_command(job);
+        argv.insert(argv.end(), {exe, "run", "--cluster"});
         argv.insert(argv.end(), job.run_args.begin(), job.run_args.end());
         if (resume) argv.insert(argv.end(), {"--resume-frame", std::to_string(*resume)});
         try {

@@ -32,6 +32,10 @@ struct ClusterJobResult {
     std::filesystem::path out_dir;
 };
 
+// `mpirun [--allow-run-as-root as root] [--oversubscribe] MPI_ARGS -np RANKS`: the command
+// line every cluster job of this program starts with.
+std::vector<std::string> mpirun_command(const ClusterJob& job);
+
 // Runs the job to its end (restarting it as needed). Throws std::runtime_error when mpirun
 // cannot be started.
 ClusterJobResult run_cluster_job(const ClusterJob& job);

@@ -6,12 +6,10 @@
 // between ranks that do nothing else). Every job is mpirun on this machine over loopback
 // (shared memory); docs/cluster.md says how to read the numbers.
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iostream>
-#include <cmath>
 #include <thread>
-
-#include <unistd.h>
 
 #include "bench_stats.hpp"
 #include "cave/cluster/mpi_link.hpp"
@@ -55,12 +53,7 @@ after each broadcast; rank 0 writes the per-frame times to --json FILE as
 {"bytes", "ranks", "broadcast_ms", "barrier_ms", "sync_ms"} (each {"median", "p95", "max"}).
 )";
 
-Json summary_of(const std::vector<double>& v) {
-    std::vector<double> s = v;
-    std::sort(s.begin(), s.end());
-    const auto at = [&](double q) { return s.empty() ? 0.0 : s[static_cast<std::size_t>(q * static_cast<double>(s.size() - 1))]; };
-    return {{"median", median(v)}, {"p95", at(0.95)}, {"max", at(1.0)}};
-}
+Json summary_of(const std::vector<double>& v) { return {{"median", median(v)}, {"p95", percentile(v, 0.95)}, {"max", percentile(v, 1.0)}}; }
 
 Json load_summary(const std::filesystem::path& dir) { return load_json_file(dir / "summary.json").root; }
 
@@ -200,12 +193,12 @@ int cmd_bench_cluster(const std::vector<std::string>& argv) {
     for (const RigCase& rig : {RigCase{"kassel-cave", 3, 4}, RigCase{"five-sided-cave", 5, 6}}) {
         for (const double bytes : {rigs[rig.walls == 3 ? 0 : 1]["packet_bytes_max"].get<double>(), crowd["packet_bytes_max"].get<double>()}) {
             const auto file = out / ("transport-" + std::to_string(rig.ranks) + "-" + std::to_string(static_cast<long long>(bytes)) + ".json");
-            std::vector<std::string> command{"mpirun"};
-            if (geteuid() == 0) command.push_back("--allow-run-as-root");
-            for (const std::string& a : {std::string("--oversubscribe"), std::string("-np"), std::to_string(rig.ranks), exe.string(), std::string("bench"),
-                                         std::string("cluster-transport"), std::string("--bytes"), std::to_string(static_cast<long long>(bytes)),
-                                         std::string("--frames"), std::string("600"), std::string("--json"), file.string()})
-                command.push_back(a);
+            ClusterJob job;
+            job.ranks = rig.ranks;
+            job.oversubscribe = true;
+            std::vector<std::string> command = mpirun_command(job);
+            command.insert(command.end(), {exe.string(), "bench", "cluster-transport", "--bytes", std::to_string(static_cast<long long>(bytes)),
+                                           "--frames", "600", "--json", file.string()});
             if (run_program(command, true) != 0) throw std::runtime_error("bench cluster: the transport run failed");
             const Json t = load_json_file(file).root;
             std::printf("  transport alone, %u ranks, %lld B: sync %.3f ms median (broadcast %.3f + barrier %.3f), p95 %.3f ms\n", rig.ranks,

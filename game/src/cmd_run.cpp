@@ -136,12 +136,10 @@ std::string file_hash(const std::filesystem::path& p) {
 
 
 Json stats_json(const std::vector<double>& v, double scale) {
-    std::vector<double> sorted = v;
-    std::sort(sorted.begin(), sorted.end());
     double sum = 0;
     for (double x : v) sum += x;
-    const auto at = [&](double q) { return sorted.empty() ? 0.0 : sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))] * scale; };
-    return {{"mean", v.empty() ? 0.0 : sum / static_cast<double>(v.size()) * scale}, {"median", median(v) * scale}, {"p95", at(0.95)}, {"max", at(1.0)}};
+    return {{"mean", v.empty() ? 0.0 : sum / static_cast<double>(v.size()) * scale}, {"median", median(v) * scale},
+            {"p95", percentile(v, 0.95) * scale}, {"max", percentile(v, 1.0) * scale}};
 }
 
 Json cluster_json(const ClusterResult& c, const DisplayConfig& display, const std::vector<std::uint32_t>& assignment, std::uint64_t resume_frame,

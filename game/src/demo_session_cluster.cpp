@@ -50,7 +50,7 @@ DemoSession::Cluster::Cluster(const ClusterSettings& s, const DisplayConfig& dis
     std::int32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     bool any = false;
     for (const Screen& screen : display.screens) {
-        if (std::find(own_screens.begin(), own_screens.end(), screen.name) == own_screens.end()) continue;
+        if (!draws_screen(screen.name)) continue;
         const PixelRect& v = screen.viewport;
         const std::int32_t right = v.x + static_cast<std::int32_t>(v.width), bottom = v.y + static_cast<std::int32_t>(v.height);
         x0 = any ? std::min(x0, v.x) : v.x;
@@ -64,7 +64,7 @@ DemoSession::Cluster::Cluster(const ClusterSettings& s, const DisplayConfig& dis
 
 void DemoSession::write_wall_images(std::uint64_t frame, const ImageRgba8& image, bool all_screens) {
     for (const Screen& screen : config_.render->display->screens) {
-        if (!all_screens && std::find(cluster_->own_screens.begin(), cluster_->own_screens.end(), screen.name) == cluster_->own_screens.end()) continue;
+        if (!all_screens && !cluster_->draws_screen(screen.name)) continue;
         const std::filesystem::path dir = config_.render->out_dir / ("wall-" + screen.name);
         std::filesystem::create_directories(dir);
         const PixelRect& v = screen.viewport;
@@ -76,7 +76,7 @@ void DemoSession::write_wall_images(std::uint64_t frame, const ImageRgba8& image
 void DemoSession::Cluster::draw(OffscreenTarget& target, const DrawList& draws, const std::vector<RenderView>& views) {
     own_views.clear();
     for (const RenderView& v : views)
-        if (std::find(own_screens.begin(), own_screens.end(), v.name) != own_screens.end()) own_views.push_back(v);
+        if (draws_screen(v.name)) own_views.push_back(v);
     target.submit(draws, own_views);
     target.finish();  // the swap barrier needs the image done
 }
@@ -169,7 +169,7 @@ SessionResult DemoSession::run_render_node() {
                 *p.renderer, p.draws,
                 [&](VkExtent2D, std::vector<RenderView>& out) {
                     for (RenderView v : rig_views_[0]) {
-                        if (std::find(c.own_screens.begin(), c.own_screens.end(), v.name) == c.own_screens.end()) continue;
+                        if (!c.draws_screen(v.name)) continue;
                         v.viewport.x -= c.own_rect.x;
                         v.viewport.y -= c.own_rect.y;
                         out.push_back(v);

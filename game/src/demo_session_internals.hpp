@@ -1,6 +1,7 @@
 #pragma once
 // DemoSession's insides, shared by its two source files only: the presentation (renderer
 // and target) and the cluster state (demo_session_cluster.cpp).
+#include <algorithm>
 #include <future>
 #include <optional>
 #include <string>
@@ -53,6 +54,7 @@ struct DemoSession::Presentation {
 
 struct DemoSession::Cluster {
     Cluster(const ClusterSettings& s, const DisplayConfig& display);
+    bool draws_screen(const std::string& name) const { return std::find(own_screens.begin(), own_screens.end(), name) != own_screens.end(); }
     // Draws this rank's screens of `views` and waits for the image (the swap barrier needs it done).
     void draw(OffscreenTarget& target, const DrawList& draws, const std::vector<RenderView>& views);
 

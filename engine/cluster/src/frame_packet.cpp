@@ -180,12 +180,11 @@ std::span<const std::byte> FramePacketEncoder::encode(FrameHeader header, const 
     put(body_, static_cast<std::uint8_t>((header.head_tracked ? 1 : 0) | (header.end ? 2 : 0) | (header.key ? 4 : 0)));
 
     section(key_instances, draws.instances);
-    std::vector<BatchRecord> batches;
-    batches.reserve(draws.batches.size());
+    scratch_.clear();  // reused: the per-frame path allocates nothing once warm
     for (const DrawBatch& b : draws.batches)
-        batches.push_back({b.mesh.index, b.primitive, b.material.index, b.first_instance, b.instance_count,
-                           (b.blended ? 1u : 0u) | (b.skinned ? 2u : 0u) | (b.external ? 4u : 0u)});
-    section(key_batches, batches);
+        put(scratch_, BatchRecord{b.mesh.index, b.primitive, b.material.index, b.first_instance, b.instance_count,
+                                  (b.blended ? 1u : 0u) | (b.skinned ? 2u : 0u) | (b.external ? 4u : 0u)});
+    section(key_batches, scratch_.data(), scratch_.size());
     section(key_joints, draws.joint_matrices);
     section(key_lines, draws.lines);
     section(key_overlay_lines, draws.overlay_lines);
@@ -269,11 +268,17 @@ FrameHeader FramePacketDecoder::decode(std::span<const std::byte> packet, DrawLi
     }
 
     draws.clear();
-    std::vector<BatchRecord> batches;
-    std::vector<std::byte> totals;
+    // The batches and totals are read from their sections' bytes (kept in previous_) once
+    // every section is in: the batches are checked against the instances.
+    std::span<const std::byte> batch_bytes, totals;
+    bool have_batches = false, have_totals = false;
     while (!in.done()) {
         const auto key = in.get<std::uint32_t>();
         const auto size = in.get<std::uint32_t>();
+        if ((key == key_batches && have_batches) || (key == key_totals && have_totals))
+            throw PacketError("frame packet: frame " + std::to_string(h.frame) + " has section " + std::to_string(key) + " twice");
+        have_batches = have_batches || key == key_batches;
+        have_totals = have_totals || key == key_totals;
         const auto delta = in.take(size);
         // In place: the previous bytes of this section become this frame's.
         std::vector<std::byte>& raw = previous_[key];
@@ -283,7 +288,7 @@ FrameHeader FramePacketDecoder::decode(std::span<const std::byte> packet, DrawLi
         const std::span<const std::byte> bytes(raw);
         switch (key) {
         case key_instances: read_array(bytes, draws.instances, "instances"); break;
-        case key_batches: read_array(bytes, batches, "batches"); break;
+        case key_batches: batch_bytes = bytes; break;
         case key_joints: read_array(bytes, draws.joint_matrices, "joints"); break;
         case key_lines: read_array(bytes, draws.lines, "lines"); break;
         case key_overlay_lines: read_array(bytes, draws.overlay_lines, "overlay lines"); break;
@@ -293,14 +298,18 @@ FrameHeader FramePacketDecoder::decode(std::span<const std::byte> packet, DrawLi
         case key_light_directional_color: read_array(bytes, draws.lights.directional_color, "lights"); break;
         case key_light_point_position: read_array(bytes, draws.lights.point_position, "lights"); break;
         case key_light_point_color: read_array(bytes, draws.lights.point_color, "lights"); break;
-        case key_totals: totals = raw; break;
+        case key_totals: totals = bytes; break;
         default:
             if (!(key & key_dynamic_mesh)) throw PacketError("frame packet: frame " + std::to_string(h.frame) + " has unknown section " + std::to_string(key));
             read_dynamic_mesh(bytes, key & ~key_dynamic_mesh, assets);
         }
     }
-    draws.batches.reserve(batches.size());
-    for (const BatchRecord& r : batches) {
+    if (batch_bytes.size() % sizeof(BatchRecord) != 0)
+        throw PacketError("frame packet: section batches has " + std::to_string(batch_bytes.size()) + " bytes, not a multiple of " +
+                          std::to_string(sizeof(BatchRecord)));
+    for (std::size_t at = 0; at < batch_bytes.size(); at += sizeof(BatchRecord)) {
+        BatchRecord r;
+        std::memcpy(&r, batch_bytes.data() + at, sizeof r);
         if (r.first_instance > draws.instances.size() || r.instance_count > draws.instances.size() - r.first_instance)
             throw PacketError("frame packet: frame " + std::to_string(h.frame) + " has a batch past its instances");
         const bool external = r.flags & 4;
