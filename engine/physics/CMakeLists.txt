@@ -3,6 +3,9 @@ cave_module(physics
   SOURCES
     src/colouring.cpp
     src/pbd.cpp
+    src/pbd_parallel.cpp
+    src/pbd_kernels_scalar.cpp
+    src/pbd_kernels_avx2.cpp
     src/cloth.cpp
     src/voxel_body.cpp
     src/paper_scenes.cpp

@@ -25,13 +25,16 @@ constexpr const char* bench_pbd_usage = R"(usage: cave bench pbd [options]
 
 Runs the three scenes of Fratarcangeli & Pellacini's Table 1 (generated to its counts) for
 --frames frames each and prints, per scene, the particles, constraints and colours per
-type (smallest-last; first-fit in input order beside it), and the mean and median ms per
-frame of the serial solver and the colour-parallel solver on 1 and 2 threads, with the
-paper's times and our speed-up over them.
+type (smallest-last; first-fit in input order beside it), and the median and mean ms per
+frame of the serial reference, the colour-parallel solver on 1 thread with its scalar
+kernels, and on 1 and 2 threads with the --simd kernels, with the paper's times and our
+speed-up over them; then the independent particle groups and the sync points per frame
+on 2 threads beside what one phase per colour would need (the paper's scheme).
 
 options:
   --frames N     frames per solver and scene (default 500)
   --scene N      only scene 0, 1 or 2
+  --simd KIND    auto (default: AVX2 when the processor has it), scalar or avx2
   --busy-core    also time the 2-thread solver while another process spins on one core
                  (the issue's graceful-degradation check: scene 1 within 3x of idle)
   --json FILE    also write the results as JSON
@@ -44,10 +47,12 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 struct Timing {
     double mean = 0, median = 0;
+    double sync_points = 0;  // per frame
 };
 
-Timing time_frames(int scene, PbdSolver solver, unsigned threads, int frames) {
+Timing time_frames(int scene, PbdSolver solver, unsigned threads, int frames, PbdSimd simd) {
     PbdSystem s = make_paper_scene(scene);
+    s.settings.simd = simd;
     s.finalize();
     JobSystem jobs(threads);
     std::vector<double> ms;
@@ -58,6 +63,7 @@ Timing time_frames(int scene, PbdSolver solver, unsigned threads, int frames) {
         ms.push_back(ms_since(t));
     }
     Timing r;
+    r.sync_points = static_cast<double>(s.stats().sync_points) / frames;
     for (double v : ms) r.mean += v / frames;
     std::sort(ms.begin(), ms.end());
     r.median = ms[ms.size() / 2];
@@ -67,17 +73,28 @@ Timing time_frames(int scene, PbdSolver solver, unsigned threads, int frames) {
 }  // namespace
 
 int cmd_bench_pbd(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"frames", "scene", "json"}, {"help", "busy-core"}, 0});
+    const cli::Args args(argv, {{"frames", "scene", "json", "simd"}, {"help", "busy-core"}, 0});
     if (args.flag("help")) {
         std::cout << bench_pbd_usage;
         return 0;
     }
     const int frames = static_cast<int>(args.integer_or("frames", 500, 1, 100000));
     const int only = static_cast<int>(args.integer_or("scene", -1, 0, 2));
+    const std::string simd_name = args.value("simd").value_or("auto");
+    PbdSimd simd = PbdSimd::automatic;
+    if (simd_name == "scalar")
+        simd = PbdSimd::scalar;
+    else if (simd_name == "avx2")
+        simd = PbdSimd::avx2;
+    else if (simd_name != "auto")
+        throw cli::UsageError("--simd: auto, scalar or avx2, not '" + simd_name + "'");
+    PbdSystem probe;
+    probe.settings.simd = simd;
+    const std::string kernels = probe.simd_in_use();
     Json report = {{"scenes", Json::array()}};
-    std::printf("cave bench pbd: %d frames, dt 10 ms, 16 iterations (ms per frame: median / mean)\n", frames);
-    std::printf("%-7s %9s  %-26s %-22s %-15s %-15s %-15s %-22s %s\n", "scene", "particles", "constraints/colours (first-fit)",
-                "colouring ms", "serial", "cpu 1 thread", "cpu 2 threads", "paper cpu1/cpuN/gpu", "speed-up vs paper cpu1, cpuN");
+    std::printf("cave bench pbd: %d frames, dt 10 ms, 16 iterations (ms per frame: median / mean), kernels: %s\n", frames, kernels.c_str());
+    std::printf("%-7s %9s  %-26s %-13s %-15s %-15s %-15s %-15s %-22s %s\n", "scene", "particles", "constraints/colours (first-fit)",
+                "colouring ms", "serial", "1 thr scalar", "cpu 1 thread", "cpu 2 threads", "paper cpu1/cpuN/gpu", "speed-up vs paper cpu1, cpuN");
     for (int scene = 0; scene < 3; ++scene) {
         if (only >= 0 && scene != only) continue;
         PbdSystem s = make_paper_scene(scene);
@@ -98,9 +115,13 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
         type("stretch", s.stretch.size(), s.colours(s.stretch.colour_start), first_fit.colours(first_fit.stretch.colour_start));
         type("bending", s.bending.size(), s.colours(s.bending.colour_start), first_fit.colours(first_fit.bending.colour_start));
         type("tetrahedral", s.volume.size(), s.colours(s.volume.colour_start), first_fit.colours(first_fit.volume.colour_start));
-        const Timing serial = time_frames(scene, PbdSolver::serial, 1, frames);
-        const Timing cpu1 = time_frames(scene, PbdSolver::colour_parallel, 1, frames);
-        const Timing cpu2 = time_frames(scene, PbdSolver::colour_parallel, 2, frames);
+        const Timing serial = time_frames(scene, PbdSolver::serial, 1, frames, simd);
+        const Timing scalar1 = time_frames(scene, PbdSolver::colour_parallel, 1, frames, PbdSimd::scalar);
+        const Timing cpu1 = time_frames(scene, PbdSolver::colour_parallel, 1, frames, simd);
+        const Timing cpu2 = time_frames(scene, PbdSolver::colour_parallel, 2, frames, simd);
+        // One phase per colour and one for the collisions, every iteration: the paper's scheme.
+        const double colour_phases = static_cast<double>(s.settings.iterations) * (s.colours(s.stretch.colour_start) + s.colours(s.bending.colour_start) +
+                                                              s.colours(s.volume.colour_start) + (s.colliders.empty() ? 0 : 1));
         std::optional<Timing> busy;
         if (args.flag("busy-core")) {
             // A competing process: one busy loop, as a compile or a browser would be.
@@ -111,14 +132,17 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
                     k = k + 1;  // a volatile store per turn: the loop cannot be optimised away
                 }
             }
-            busy = time_frames(scene, PbdSolver::colour_parallel, 2, frames);
+            busy = time_frames(scene, PbdSolver::colour_parallel, 2, frames, simd);
             kill(child, SIGKILL);
             waitpid(child, nullptr, 0);
         }
         const PaperTimes paper = paper_times(scene);
-        std::printf("scene%-2d %9zu  %-26s %-22.1f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.1f / %5.1f / %4.1f   %5.1fx, %5.1fx\n", scene,
-                    s.particles.size(), text.c_str(), colouring_ms, serial.median, serial.mean, cpu1.median, cpu1.mean, cpu2.median,
-                    cpu2.mean, paper.cpu_single, paper.cpu_multi, paper.gpu, paper.cpu_single / cpu1.median, paper.cpu_multi / cpu2.median);
+        std::printf("scene%-2d %9zu  %-26s %-13.1f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.1f / %5.1f / %4.1f   %5.1fx, %5.1fx\n",
+                    scene, s.particles.size(), text.c_str(), colouring_ms, serial.median, serial.mean, scalar1.median, scalar1.mean,
+                    cpu1.median, cpu1.mean, cpu2.median, cpu2.mean, paper.cpu_single, paper.cpu_multi, paper.gpu,
+                    paper.cpu_single / cpu1.median, paper.cpu_multi / cpu2.median);
+        std::printf("        %zu independent particle groups; sync points per frame on 2 threads: %.0f (one phase per colour: %.0f)\n",
+                    s.independent_groups(), cpu2.sync_points, colour_phases);
         if (busy)
             std::printf("        with a busy process on one core: cpu 2 threads %.2f / %.2f ms (%.1fx its idle median)\n", busy->median, busy->mean,
                         busy->median / cpu2.median);
@@ -131,9 +155,12 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
                                     {"colours", colours},
                                     {"colours_first_fit", colours_ff},
                                     {"colouring_ms", colouring_ms},
-                                    {"median_ms", {{"serial", serial.median}, {"cpu_1", cpu1.median}, {"cpu_2", cpu2.median}, {"vulkan", nullptr},
+                                    {"kernels", kernels},
+                                    {"independent_groups", s.independent_groups()},
+                                    {"sync_points_per_frame", {{"cpu_2", cpu2.sync_points}, {"one_phase_per_colour", colour_phases}}},
+                                    {"median_ms", {{"serial", serial.median}, {"cpu_1_scalar", scalar1.median}, {"cpu_1", cpu1.median}, {"cpu_2", cpu2.median}, {"vulkan", nullptr},
                                                    {"cpu_2_busy_core", busy ? Json(busy->median) : Json(nullptr)}}},
-                                    {"mean_ms", {{"serial", serial.mean}, {"cpu_1", cpu1.mean}, {"cpu_2", cpu2.mean}, {"vulkan", nullptr}}},
+                                    {"mean_ms", {{"serial", serial.mean}, {"cpu_1_scalar", scalar1.mean}, {"cpu_1", cpu1.mean}, {"cpu_2", cpu2.mean}, {"vulkan", nullptr}}},
                                     {"paper_ms", {{"cpu_single", paper.cpu_single}, {"cpu_multi", paper.cpu_multi}, {"gpu", paper.gpu}}}});
     }
     std::printf("(vulkan: the compute solver is not built yet)\n");

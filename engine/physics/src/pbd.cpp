@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-#include <thread>
 
 #include "cave/core/hash.hpp"
+#include "pbd_parallel.hpp"
 
 namespace cave {
 
@@ -49,10 +49,10 @@ void reorder_by_colour(Set& set, std::uint32_t arity, std::uint32_t particle_cou
         for (std::size_t i = 0; i < n; ++i) rest[i] = set.rest[perm[i]];
         set.rest = std::move(rest);
     }
-    if constexpr (requires { set.q; }) {
-        std::vector<std::array<float, 16>> q(n);
-        for (std::size_t i = 0; i < n; ++i) q[i] = set.q[perm[i]];
-        set.q = std::move(q);
+    if constexpr (requires { set.k; }) {
+        std::vector<std::array<float, 4>> k(n);
+        for (std::size_t i = 0; i < n; ++i) k[i] = set.k[perm[i]];
+        set.k = std::move(k);
     }
     set.colour_start.assign(c.colours + 1u, 0);
     for (std::uint32_t col : c.colour) ++set.colour_start[col + 1u];
@@ -60,6 +60,11 @@ void reorder_by_colour(Set& set, std::uint32_t arity, std::uint32_t particle_cou
 }
 
 }  // namespace
+
+PbdSystem::PbdSystem() = default;
+PbdSystem::~PbdSystem() = default;
+PbdSystem::PbdSystem(PbdSystem&&) noexcept = default;
+PbdSystem& PbdSystem::operator=(PbdSystem&&) noexcept = default;
 
 std::uint32_t Particles::add(vec3 p, float inv_m) {
     position.push_back(p);
@@ -86,19 +91,16 @@ void PbdSystem::add_bending(std::uint32_t e0, std::uint32_t e1, std::uint32_t o0
     const float c03 = cot_between(-e_edge, e12), c04 = cot_between(-e_edge, e13);
     const float a0 = 0.5f * glm::length(glm::cross(e_edge, e02)), a1 = 0.5f * glm::length(glm::cross(e_edge, e03));
     const float k[4] = {c03 + c04, c01 + c02, -c01 - c03, -c02 - c04};
-    const float scale = a0 + a1 > 1e-12f ? 3.0f / (a0 + a1) : 0.0f;
-    std::array<float, 16> q{};
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) q[static_cast<std::size_t>(i * 4 + j)] = scale * k[i] * k[j];
+    const float root_scale = a0 + a1 > 1e-12f ? std::sqrt(3.0f / (a0 + a1)) : 0.0f;
     for (std::uint32_t p : {e0, e1, o0, o1}) bending.particles.push_back(p);
-    bending.q.push_back(q);
+    bending.k.push_back({root_scale * k[0], root_scale * k[1], root_scale * k[2], root_scale * k[3]});
     finalized_ = false;
 }
 
 void PbdSystem::add_tetrahedron(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
     const vec3 p1 = particles.position.at(a), p2 = particles.position.at(b), p3 = particles.position.at(c), p4 = particles.position.at(d);
     for (std::uint32_t p : {a, b, c, d}) volume.particles.push_back(p);
-    volume.rest.push_back(glm::dot(glm::cross(p2 - p1, p3 - p1), p4 - p1) / 6.0f);
+    volume.rest.push_back(glm::dot(glm::cross(p2 - p1, p3 - p1), p4 - p1) * (1.0f / 6.0f));  // as the solver computes it: C = 0 at rest
     finalized_ = false;
 }
 
@@ -117,11 +119,17 @@ void PbdSystem::finalize(ColouringOrder order) {
     stretch_lambda_.assign(stretch.size(), 0.0f);
     bending_lambda_.assign(bending.size(), 0.0f);
     volume_lambda_.assign(volume.size(), 0.0f);
+    parallel_ = pbd_detail::build_solver_state(*this);
     finalized_ = true;
 }
 
+const char* PbdSystem::simd_in_use() const { return pbd_detail::choose_kernels(settings).name; }
+
+std::size_t PbdSystem::independent_groups() const { return parallel_ ? parallel_->groups.size() : 0; }
+
 void PbdSystem::step(PbdSolver solver, JobSystem* jobs) {
-    if (!finalized_) finalize();
+    // Particles added since finalize() need a place in the parallel layout.
+    if (!finalized_ || parallel_->particle_count != particles.size()) finalize();
     const int substeps = std::max(1, settings.substeps);
     const float h = settings.dt / static_cast<float>(substeps);
     for (int s = 0; s < substeps; ++s) substep(h, solver, jobs);
@@ -156,10 +164,10 @@ void PbdSystem::project_stretch(std::uint32_t c, float alpha) {
     const vec3 d = P.position[a] - P.position[b];
     const float len = glm::length(d);
     if (len < degenerate) {
-        skipped_->fetch_add(1, std::memory_order_relaxed);
+        ++skipped_;
         return;
     }
-    const vec3 n_ab = d / len;
+    const vec3 n_ab = d * (1.0f / len);  // one division, not three (the kernels do the same)
     const float C = len - stretch.rest[c];
     const float dl = (-C - alpha * stretch_lambda_[c]) / (w + alpha);
     stretch_lambda_[c] += dl;
@@ -170,21 +178,17 @@ void PbdSystem::project_stretch(std::uint32_t c, float alpha) {
 void PbdSystem::project_bending(std::uint32_t c, float alpha) {
     Particles& P = particles;
     const std::uint32_t* id = &bending.particles[4 * c];
-    const std::array<float, 16>& q = bending.q[c];
-    vec3 x[4], grad[4];
-    for (int i = 0; i < 4; ++i) x[i] = P.position[id[i]];
-    float C = 0;
-    for (int i = 0; i < 4; ++i) {
-        grad[i] = vec3(0.0f);
-        for (int j = 0; j < 4; ++j) grad[i] += q[static_cast<std::size_t>(i * 4 + j)] * x[j];
-        C += 0.5f * glm::dot(grad[i], x[i]);
-    }
-    float denom = 0;
-    for (int i = 0; i < 4; ++i) denom += P.inv_mass[id[i]] * glm::dot(grad[i], grad[i]);
+    const std::array<float, 4>& k = bending.k[c];
+    const vec3 v = k[0] * P.position[id[0]] + k[1] * P.position[id[1]] + k[2] * P.position[id[2]] + k[3] * P.position[id[3]];
+    const float vv = glm::dot(v, v);
+    const float C = 0.5f * vv;
+    float wk = 0;  // sum_i w_i k_i^2: the denominator is wk |v|^2
+    for (int i = 0; i < 4; ++i) wk += P.inv_mass[id[i]] * (k[static_cast<std::size_t>(i)] * k[static_cast<std::size_t>(i)]);
+    const float denom = wk * vv;
     if (denom + alpha < 1e-12f) return;  // flat already: no gradient
     const float dl = (-C - alpha * bending_lambda_[c]) / (denom + alpha);
     bending_lambda_[c] += dl;
-    for (int i = 0; i < 4; ++i) P.position[id[i]] += (P.inv_mass[id[i]] * dl) * grad[i];
+    for (int i = 0; i < 4; ++i) P.position[id[i]] += ((P.inv_mass[id[i]] * dl) * k[static_cast<std::size_t>(i)]) * v;
 }
 
 void PbdSystem::project_volume(std::uint32_t c, float alpha) {
@@ -193,16 +197,17 @@ void PbdSystem::project_volume(std::uint32_t c, float alpha) {
     const vec3 p1 = P.position[id[0]], p2 = P.position[id[1]], p3 = P.position[id[2]], p4 = P.position[id[3]];
     const vec3 p21 = p2 - p1, p31 = p3 - p1, p41 = p4 - p1;
     // Eqs. 11-14.
+    constexpr float sixth = 1.0f / 6.0f;  // multiplied, not divided: ten divisions fewer per tetrahedron
     vec3 grad[4];
-    grad[1] = glm::cross(p31, p41) / 6.0f;
-    grad[2] = glm::cross(p41, p21) / 6.0f;
-    grad[3] = glm::cross(p21, p31) / 6.0f;
+    grad[1] = glm::cross(p31, p41) * sixth;
+    grad[2] = glm::cross(p41, p21) * sixth;
+    grad[3] = glm::cross(p21, p31) * sixth;
     grad[0] = -(grad[1] + grad[2] + grad[3]);
-    const float C = glm::dot(glm::cross(p21, p31), p41) / 6.0f - volume.rest[c];  // eq. 5
+    const float C = glm::dot(glm::cross(p21, p31), p41) * sixth - volume.rest[c];  // eq. 5
     float denom = 0;
     for (int i = 0; i < 4; ++i) denom += P.inv_mass[id[i]] * glm::dot(grad[i], grad[i]);
     if (denom < degenerate * degenerate) {
-        skipped_->fetch_add(1, std::memory_order_relaxed);
+        ++skipped_;
         return;
     }
     const float dl = (-C - alpha * volume_lambda_[c]) / (denom + alpha);  // eq. 10 with masses and compliance
@@ -224,14 +229,14 @@ void PbdSystem::collide(std::uint32_t i, bool last_iteration) {
             vec3 centre = c.a;
             if (c.kind == Collider::Kind::capsule) {
                 const vec3 ab = c.b - c.a;
-                const float t = std::clamp(glm::dot(x - c.a, ab) / std::max(glm::dot(ab, ab), 1e-12f), 0.0f, 1.0f);
+                const float t = std::clamp(glm::dot(x - c.a, ab) * (1.0f / std::max(glm::dot(ab, ab), 1e-12f)), 0.0f, 1.0f);
                 centre = c.a + t * ab;
             }
             const vec3 d = x - centre;
             const float reach = c.radius + settings.collision_margin;
             if (glm::dot(d, d) >= reach * reach) continue;  // outside: no square root needed
             const float len = glm::length(d);
-            normal = len > 1e-9f ? d / len : vec3(0, 1, 0);
+            normal = len > 1e-9f ? d * (1.0f / len) : vec3(0, 1, 0);
             depth = reach - len;
         }
         if (depth <= 0) continue;
@@ -245,46 +250,17 @@ void PbdSystem::collide(std::uint32_t i, bool last_iteration) {
     }
 }
 
-void PbdSystem::solve_iterations(float h, unsigned, unsigned threads) {
+void PbdSystem::solve_iterations(float h) {
     const float h2 = h * h;
     const float a_stretch = stretch.compliance / h2, a_bending = bending.compliance / h2, a_volume = volume.compliance / h2;
     const auto n = static_cast<std::uint32_t>(particles.size());
-    std::size_t phase = 0;
-    // Runs [begin, end) of one phase: all of it alone, or the chunks this thread claims,
-    // then waits until the phase is complete.
-    const auto run = [&](std::uint32_t begin, std::uint32_t end, auto&& fn) {
-        if (threads == 1) {
-            for (std::uint32_t i = begin; i < end; ++i) fn(i);
-            return;
-        }
-        Phase& ph = phases_[phase++];
-        const std::uint32_t size = end - begin;
-        // Chunks big enough that two threads rarely write particles on one cache line,
-        // small enough (8 per thread) to balance a thread that falls behind.
-        const std::uint32_t grain = std::max(128u, size / (threads * 8u));
-        for (;;) {
-            const std::uint32_t first = ph.claimed.fetch_add(grain, std::memory_order_relaxed);
-            if (first >= size) break;
-            const std::uint32_t last = std::min(size, first + grain);
-            for (std::uint32_t i = begin + first; i < begin + last; ++i) fn(i);
-            ph.done.fetch_add(last - first, std::memory_order_release);
-        }
-        // Spin briefly (the other thread is usually a few constraints behind), then yield
-        // the core, which is what lets a thread that was kept off it catch up.
-        for (int spin = 0; ph.done.load(std::memory_order_acquire) < size; ++spin) {
-            if (spin > 256) std::this_thread::yield();
-        }
-    };
     for (int it = 0; it < settings.iterations; ++it) {
-        for (std::uint32_t k = 0; k + 1 < stretch.colour_start.size(); ++k)
-            run(stretch.colour_start[k], stretch.colour_start[k + 1], [&](std::uint32_t c) { project_stretch(c, a_stretch); });
-        for (std::uint32_t k = 0; k + 1 < bending.colour_start.size(); ++k)
-            run(bending.colour_start[k], bending.colour_start[k + 1], [&](std::uint32_t c) { project_bending(c, a_bending); });
-        for (std::uint32_t k = 0; k + 1 < volume.colour_start.size(); ++k)
-            run(volume.colour_start[k], volume.colour_start[k + 1], [&](std::uint32_t c) { project_volume(c, a_volume); });
+        for (std::uint32_t c = 0; c < stretch.size(); ++c) project_stretch(c, a_stretch);
+        for (std::uint32_t c = 0; c < bending.size(); ++c) project_bending(c, a_bending);
+        for (std::uint32_t c = 0; c < volume.size(); ++c) project_volume(c, a_volume);
         if (!colliders.empty()) {
             const bool last = it + 1 == settings.iterations;
-            run(0, n, [&](std::uint32_t i) { collide(i, last); });
+            for (std::uint32_t i = 0; i < n; ++i) collide(i, last);
         }
     }
 }
@@ -299,30 +275,17 @@ void PbdSystem::finish_substep(float h) {
         }
         P.velocity[i] = (P.position[i] - P.previous[i]) / h * damping;
     }
-    stats_.skipped_degenerate += skipped_->exchange(0);
+    stats_.skipped_degenerate += skipped_;
+    skipped_ = 0;
 }
 
 void PbdSystem::substep(float h, PbdSolver solver, JobSystem* jobs) {
-    integrate(h);
-    const unsigned threads = solver == PbdSolver::colour_parallel && jobs ? jobs->thread_count() : 1;
-    if (threads == 1) {
-        solve_iterations(h, 0, 1);
-    } else {
-        const std::size_t colours_per_iteration = (stretch.colour_start.empty() ? 0 : stretch.colour_start.size() - 1) +
-                                                  (bending.colour_start.empty() ? 0 : bending.colour_start.size() - 1) +
-                                                  (volume.colour_start.empty() ? 0 : volume.colour_start.size() - 1) +
-                                                  (colliders.empty() ? 0 : 1);
-        const std::size_t phases = colours_per_iteration * static_cast<std::size_t>(std::max(settings.iterations, 0));
-        if (phases > phase_count_) {
-            phases_ = std::make_unique<Phase[]>(phases);
-            phase_count_ = phases;
-        }
-        for (std::size_t p = 0; p < phases; ++p) {
-            phases_[p].claimed.store(0, std::memory_order_relaxed);
-            phases_[p].done.store(0, std::memory_order_relaxed);
-        }
-        jobs->run_team([&](unsigned thread, unsigned count) { solve_iterations(h, thread, count); });
+    if (solver == PbdSolver::colour_parallel) {
+        pbd_detail::parallel_substep(*parallel_, *this, h, jobs, stats_);
+        return;
     }
+    integrate(h);
+    solve_iterations(h);
     finish_substep(h);
 }
 

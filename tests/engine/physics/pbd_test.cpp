@@ -158,31 +158,78 @@ TEST(Cloth, ThePapersCountsForA60By20Cloth) {
     EXPECT_EQ(add_cloth(t, spec).stretch, 41296u / 16);
 }
 
-TEST(Pbd, ColourParallelEqualsSerialBitForBitAtAnyThreadCount) {
-    const auto run = [](PbdSolver solver, unsigned threads) {
-        PbdSystem s;
+// A cloth big enough to be solved by the whole team colour by colour, a tetrahedral block
+// small enough to be claimed whole, colliders of every kind, wind.
+void cloth_and_block(PbdSystem& s) {
+    ClothSpec spec;
+    spec.columns = 40;
+    spec.rows = 30;
+    spec.u = vec3(2, 0, 0);
+    spec.v = vec3(0, 0, 1.5f);
+    spec.origin = vec3(-1, 1, -0.75f);
+    spec.pin_first_row = true;
+    add_cloth(s, spec);
+    add_block(s, vec3(-0.3f, 0.2f, -0.3f), 0.6f, 5, 50.0f);
+    s.colliders.push_back({Collider::Kind::plane, vec3(0, 0, 0), vec3(0, 1, 0)});
+    s.colliders.push_back({Collider::Kind::capsule, vec3(-1, 0.5f, 0), vec3(1, 0.5f, 0), 0.15f});
+    s.colliders.push_back({Collider::Kind::sphere, vec3(0.5f, 0.4f, 0.2f), vec3(0.0f), 0.2f});
+    s.settings.wind = vec3(2, 0, 1);
+    s.settings.wind_drag = 0.5f;
+}
+
+// Nine small flags and three small blocks: independent groups claimed by the threads.
+void many_bodies(PbdSystem& s) {
+    for (int k = 0; k < 9; ++k) {
         ClothSpec spec;
-        spec.columns = 40;
-        spec.rows = 30;
-        spec.u = vec3(2, 0, 0);
-        spec.v = vec3(0, 0, 1.5f);
-        spec.origin = vec3(-1, 1, -0.75f);
-        spec.pin_first_row = true;
+        spec.columns = 9u + static_cast<std::uint32_t>(k);  // odd sizes: colour runs that are not multiples of 8
+        spec.rows = 7;
+        spec.origin = vec3(-2.0f + 0.45f * static_cast<float>(k), 1.2f, 0);
+        spec.u = vec3(0.4f, 0, 0);
+        spec.v = vec3(0, 0, 0.3f);
+        spec.pin_first_row = k % 2 == 0;
         add_cloth(s, spec);
-        add_block(s, vec3(-0.3f, 0.2f, -0.3f), 0.6f, 5, 50.0f);
-        s.colliders.push_back({Collider::Kind::plane, vec3(0, 0, 0), vec3(0, 1, 0)});
-        s.colliders.push_back({Collider::Kind::capsule, vec3(-1, 0.5f, 0), vec3(1, 0.5f, 0), 0.15f});
-        s.settings.wind = vec3(2, 0, 1);
-        s.settings.wind_drag = 0.5f;
-        s.finalize();
-        JobSystem jobs(threads);
-        for (int k = 0; k < 30; ++k) s.step(solver, &jobs);
-        return s.state_hash();
-    };
-    const std::uint64_t serial = run(PbdSolver::serial, 1);
-    EXPECT_EQ(run(PbdSolver::colour_parallel, 1), serial);
-    EXPECT_EQ(run(PbdSolver::colour_parallel, 2), serial);
-    EXPECT_EQ(run(PbdSolver::colour_parallel, 4), serial);
+        if (k % 3 == 0) add_block(s, vec3(-2.0f + 0.45f * static_cast<float>(k), 0.3f, 0.5f), 0.3f, 2 + k / 3, 40.0f);
+    }
+    s.colliders.push_back({Collider::Kind::plane, vec3(0, 0, 0), vec3(0, 1, 0)});
+    s.colliders.push_back({Collider::Kind::capsule, vec3(-2, 0.8f, 0.1f), vec3(2, 0.8f, 0.1f), 0.1f});
+    s.stretch.compliance = 1e-4f;
+    s.bending.compliance = 1e-2f;
+    s.volume.compliance = 1e-5f;
+    s.settings.substeps = 2;
+}
+
+std::uint64_t run_solver(void (*scene)(PbdSystem&), PbdSolver solver, unsigned threads, PbdSimd simd) {
+    PbdSystem s;
+    scene(s);
+    s.settings.simd = simd;
+    s.finalize();
+    JobSystem jobs(threads);
+    for (int k = 0; k < 30; ++k) s.step(solver, &jobs);
+    return s.state_hash();
+}
+
+TEST(Pbd, ColourParallelEqualsSerialBitForBitAtAnyThreadCount) {
+    for (auto* scene : {&cloth_and_block, &many_bodies}) {
+        const std::uint64_t serial = run_solver(scene, PbdSolver::serial, 1, PbdSimd::automatic);
+        for (PbdSimd simd : {PbdSimd::scalar, PbdSimd::avx2})
+            for (unsigned threads : {1u, 2u, 4u})
+                EXPECT_EQ(run_solver(scene, PbdSolver::colour_parallel, threads, simd), serial)
+                    << (scene == &many_bodies ? "many bodies" : "cloth and block") << ", " << threads << " threads, "
+                    << (simd == PbdSimd::scalar ? "scalar" : "avx2");
+    }
+}
+
+TEST(Pbd, TheParallelSolverCutsIndependentBodiesIntoGroupsAndSyncsOncePerSubstepForThem) {
+    PbdSystem s;
+    many_bodies(s);
+    s.finalize();
+    EXPECT_GE(s.independent_groups(), 6u);  // small bodies side by side are merged up to a claim's worth
+    JobSystem jobs(2);
+    s.step(PbdSolver::colour_parallel, &jobs);
+    EXPECT_EQ(s.stats().sync_points, 2u);  // two substeps, one join each: no phase per colour
+    PbdSystem probe;
+    probe.settings.simd = PbdSimd::scalar;
+    EXPECT_STREQ(probe.simd_in_use(), "scalar");
 }
 
 TEST(Pbd, AHangingClothSettlesWithin1PercentOfItsRestLengths) {
@@ -241,29 +288,36 @@ TEST(Pbd, XpbdStiffnessDoesNotDependOnTheIterationCount) {
     EXPECT_NEAR(at4 / at16, 1.0f, 0.05f);
 }
 
-TEST(Pbd, AbuseStaysFiniteAndBounded) {
-    PbdSystem s;
-    ClothSpec spec;
-    spec.columns = spec.rows = 10;
-    add_cloth(s, spec);
-    add_block(s, vec3(3, 0, 0), 0.5f, 2, 10.0f);
-    // Zero-length edges and coincident particles.
-    const std::uint32_t a = s.particles.add(vec3(5, 5, 5), 1.0f), b = s.particles.add(vec3(5, 5, 5), 1.0f);
-    s.add_stretch(a, b);
-    s.add_stretch(a, a);
-    s.finalize();
-    // Inverted tetrahedra: mirror the block through x.
-    for (std::size_t i = 0; i < s.particles.size(); ++i)
-        if (s.particles.position[i].x > 2.5f) s.particles.position[i].x = 6.0f - s.particles.position[i].x;
-    s.settings.dt = 0.1f;  // ten times the paper's step
-    s.particles.force[3] = vec3(0, 1e6f, 0);
-    s.particles.force[7] = vec3(std::numeric_limits<float>::quiet_NaN(), 0, 0);
-    for (int k = 0; k < 50; ++k) s.step(PbdSolver::serial);
-    for (std::size_t i = 0; i < s.particles.size(); ++i) {
-        ASSERT_TRUE(std::isfinite(s.particles.position[i].x) && std::isfinite(s.particles.position[i].y) &&
-                    std::isfinite(s.particles.position[i].z)) << i;
-        ASSERT_LE(glm::length(s.particles.velocity[i]), s.settings.max_speed * 1.5f) << i;
-    }
-    EXPECT_GT(s.stats().skipped_degenerate, 0u);
-    EXPECT_GT(s.stats().clamped_speed, 0u);
+TEST(Pbd, AbuseStaysFiniteAndBoundedAndBothSolversAgree) {
+    const auto abused = [](PbdSolver solver, unsigned threads) {
+        PbdSystem s;
+        ClothSpec spec;
+        spec.columns = spec.rows = 10;
+        add_cloth(s, spec);
+        add_block(s, vec3(3, 0, 0), 0.5f, 2, 10.0f);
+        // Zero-length edges and coincident particles.
+        const std::uint32_t a = s.particles.add(vec3(5, 5, 5), 1.0f), b = s.particles.add(vec3(5, 5, 5), 1.0f);
+        s.add_stretch(a, b);
+        s.add_stretch(a, a);
+        s.finalize();
+        // Inverted tetrahedra: mirror the block through x.
+        for (std::size_t i = 0; i < s.particles.size(); ++i)
+            if (s.particles.position[i].x > 2.5f) s.particles.position[i].x = 6.0f - s.particles.position[i].x;
+        s.settings.dt = 0.1f;  // ten times the paper's step
+        s.particles.force[3] = vec3(0, 1e6f, 0);
+        s.particles.force[7] = vec3(std::numeric_limits<float>::quiet_NaN(), 0, 0);
+        JobSystem jobs(threads);
+        for (int k = 0; k < 50; ++k) s.step(solver, &jobs);
+        for (std::size_t i = 0; i < s.particles.size(); ++i) {
+            EXPECT_TRUE(std::isfinite(s.particles.position[i].x) && std::isfinite(s.particles.position[i].y) &&
+                        std::isfinite(s.particles.position[i].z)) << i;
+            EXPECT_LE(glm::length(s.particles.velocity[i]), s.settings.max_speed * 1.5f) << i;
+        }
+        EXPECT_GT(s.stats().skipped_degenerate, 0u);
+        EXPECT_GT(s.stats().clamped_speed, 0u);
+        return std::pair{s.state_hash(), s.stats().skipped_degenerate};
+    };
+    const auto serial = abused(PbdSolver::serial, 1);
+    EXPECT_EQ(abused(PbdSolver::colour_parallel, 1), serial);
+    EXPECT_EQ(abused(PbdSolver::colour_parallel, 2), serial);
 }

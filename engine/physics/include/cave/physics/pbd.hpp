@@ -11,7 +11,6 @@
 // damped. Compliance (XPBD, m/N for stretch) makes stiffness independent of the iteration
 // count and the step; 0 is the paper's infinitely stiff PBD.
 #include <array>
-#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -43,13 +42,15 @@ struct StretchConstraints {
 };
 
 // Isometric bending (Bergou et al. 2006): per interior edge (x0, x1) with opposite
-// vertices x2, x3, C = 1/2 sum_ij Q_ij x_i . x_j, zero for the flat rest shape.
+// vertices x2, x3, C = 1/2 sum_ij Q_ij x_i . x_j, zero for the flat rest shape. Q is
+// 3 / (A0 + A1) K K^T, rank one, so it is kept as k = sqrt(3 / (A0 + A1)) K: with
+// v = sum_j k_j x_j, C = 1/2 |v|^2 and the gradient for x_i is k_i v.
 struct BendingConstraints {
     std::vector<std::uint32_t> particles;  // 4 per constraint: edge, edge, opposite, opposite
-    std::vector<std::array<float, 16>> q;
+    std::vector<std::array<float, 4>> k;
     float compliance = 0.0f;
     std::vector<std::uint32_t> colour_start;
-    std::size_t size() const { return q.size(); }
+    std::size_t size() const { return k.size(); }
 };
 
 // Tetrahedral volume (the paper's eqs. 5-14, inverse-mass weighted).
@@ -68,6 +69,10 @@ struct Collider {
     float friction = 0.2f;        // share of the tangential motion removed on contact
 };
 
+// The colour-parallel solver's inner loops: AVX2 when the processor has it (automatic),
+// or the scalar fallback; both give the serial solver's bits.
+enum class PbdSimd { automatic, scalar, avx2 };
+
 struct PbdSettings {
     float dt = 0.01f;            // the paper's 10 ms
     int iterations = 16;         // the paper's 16
@@ -78,20 +83,31 @@ struct PbdSettings {
     float damping = 0.0f;        // 1/s, on velocities
     float max_speed = 100.0f;    // m/s: a bound that keeps abuse (huge forces, dt) finite
     float collision_margin = 0.005f;
+    PbdSimd simd = PbdSimd::automatic;  // avx2 on a processor without it falls back to scalar
 };
 
 enum class PbdSolver {
-    serial,        // one thread, colour order: the reference
-    colour_parallel,
+    serial,           // one thread, colour order, array-of-vec3 code: the reference
+    colour_parallel,  // groups and colours over the job system, vectorised (pbd_parallel.hpp)
 };
 
 struct PbdStats {
     std::uint64_t skipped_degenerate = 0;  // zero-length edges, flat tetrahedra: no direction to push
     std::uint64_t clamped_speed = 0;
+    std::uint64_t sync_points = 0;  // colour_parallel: times the threads waited for each other
 };
+
+namespace pbd_detail {
+struct SolverState;
+}
 
 class PbdSystem {
 public:
+    PbdSystem();
+    ~PbdSystem();
+    PbdSystem(PbdSystem&&) noexcept;
+    PbdSystem& operator=(PbdSystem&&) noexcept;
+
     Particles particles;
     StretchConstraints stretch;
     BendingConstraints bending;
@@ -112,32 +128,25 @@ public:
     void step(PbdSolver solver, JobSystem* jobs = nullptr);
 
     const PbdStats& stats() const { return stats_; }
+    // "avx2" or "scalar": the kernels colour_parallel runs with under these settings.
+    const char* simd_in_use() const;
+    // colour_parallel: the particle groups no constraint crosses (see pbd_parallel.hpp).
+    std::size_t independent_groups() const;
     std::uint64_t state_hash() const;
 
 private:
     void substep(float h, PbdSolver solver, JobSystem* jobs);
     void integrate(float h);
     void finish_substep(float h);
-    // Every iteration, colour by colour, then the collisions: by one thread, or by a team
-    // sharing each phase's range in chunks claimed from an atomic cursor. A phase may start
-    // once every chunk of the one before is done -- not once every thread has arrived, so a
-    // thread that another process keeps off its core holds up at most the chunk it holds.
-    // A colour's constraints are independent, so any split gives the same bits.
-    void solve_iterations(float h, unsigned thread, unsigned threads);
+    // The serial reference: every iteration, colour by colour, then the collisions.
+    void solve_iterations(float h);
     void project_stretch(std::uint32_t c, float alpha);
     void project_bending(std::uint32_t c, float alpha);
     void project_volume(std::uint32_t c, float alpha);
     void collide(std::uint32_t i, bool last_iteration);
     std::vector<float> stretch_lambda_, bending_lambda_, volume_lambda_;
-    // Parallel solve: per phase (iteration x (colours + collisions)) a claim cursor and a
-    // done count; allocated when the phase count grows, not per frame.
-    struct Phase {
-        alignas(64) std::atomic<std::uint32_t> claimed{0};
-        alignas(64) std::atomic<std::uint32_t> done{0};
-    };
-    std::unique_ptr<Phase[]> phases_;
-    std::size_t phase_count_ = 0;
-    std::unique_ptr<std::atomic<std::uint64_t>> skipped_ = std::make_unique<std::atomic<std::uint64_t>>(0);  // (boxed: keeps the system movable)
+    std::unique_ptr<pbd_detail::SolverState> parallel_;  // built at finalize()
+    std::uint64_t skipped_ = 0;
     PbdStats stats_;
     bool finalized_ = false;
 };
