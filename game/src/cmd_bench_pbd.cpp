@@ -141,8 +141,8 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
                     scene, s.particles.size(), text.c_str(), colouring_ms, serial.median, serial.mean, scalar1.median, scalar1.mean,
                     cpu1.median, cpu1.mean, cpu2.median, cpu2.mean, paper.cpu_single, paper.cpu_multi, paper.gpu,
                     paper.cpu_single / cpu1.median, paper.cpu_multi / cpu2.median);
-        std::printf("        %zu independent particle groups; sync points per frame on 2 threads: %.0f (one phase per colour: %.0f)\n",
-                    s.independent_groups(), cpu2.sync_points, colour_phases);
+        std::printf("        %zu independent particle groups, %zu slabs; sync points per frame on 2 threads: %.0f (one phase per colour: %.0f)\n",
+                    s.independent_groups(), s.slabs(), cpu2.sync_points, colour_phases);
         if (busy)
             std::printf("        with a busy process on one core: cpu 2 threads %.2f / %.2f ms (%.1fx its idle median)\n", busy->median, busy->mean,
                         busy->median / cpu2.median);
@@ -157,6 +157,7 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
                                     {"colouring_ms", colouring_ms},
                                     {"kernels", kernels},
                                     {"independent_groups", s.independent_groups()},
+                                    {"slabs", s.slabs()},
                                     {"sync_points_per_frame", {{"cpu_2", cpu2.sync_points}, {"one_phase_per_colour", colour_phases}}},
                                     {"median_ms", {{"serial", serial.median}, {"cpu_1_scalar", scalar1.median}, {"cpu_1", cpu1.median}, {"cpu_2", cpu2.median}, {"vulkan", nullptr},
                                                    {"cpu_2_busy_core", busy ? Json(busy->median) : Json(nullptr)}}},

@@ -20,10 +20,43 @@ float cot_between(vec3 u, vec3 v) {
     return s < 1e-12f ? 0.0f : glm::dot(u, v) / s;
 }
 
+// Colours each stage's constraints on their own, the stages' colours one after another.
+Colouring colour_by_stage(std::span<const std::uint32_t> particles, std::uint32_t arity, std::uint32_t particle_count,
+                          ColouringOrder order, const pbd_detail::Partition& partition, std::array<std::uint32_t, 4>& stage_colour_start) {
+    const std::size_t n = particles.size() / arity;
+    std::vector<std::uint32_t> stage(n);
+    bool staged = false;
+    for (std::size_t c = 0; c < n; ++c) {
+        stage[c] = partition.place(&particles[c * arity], arity).stage;
+        staged = staged || stage[c] != 0;
+    }
+    Colouring all;
+    if (!staged) {  // the common case: one colouring of the whole set
+        all = colour_constraints(particles, arity, particle_count, order);
+        stage_colour_start = {0, all.colours, all.colours, all.colours};
+        return all;
+    }
+    all.colour.assign(n, 0);
+    stage_colour_start[0] = 0;
+    for (std::uint32_t s = 0; s < 3; ++s) {
+        std::vector<std::uint32_t> subset, members;
+        for (std::size_t c = 0; c < n; ++c) {
+            if (stage[c] != s) continue;
+            members.push_back(static_cast<std::uint32_t>(c));
+            subset.insert(subset.end(), particles.begin() + static_cast<std::ptrdiff_t>(c * arity), particles.begin() + static_cast<std::ptrdiff_t>((c + 1) * arity));
+        }
+        const Colouring part = colour_constraints(subset, arity, particle_count, order);
+        for (std::size_t i = 0; i < members.size(); ++i) all.colour[members[i]] = all.colours + part.colour[i];
+        all.colours += part.colours;
+        stage_colour_start[s + 1] = all.colours;
+    }
+    return all;
+}
+
 // Reorders a set's per-constraint arrays by colour (stable within a colour).
 template <class Set>
-void reorder_by_colour(Set& set, std::uint32_t arity, std::uint32_t particle_count, ColouringOrder order) {
-    const Colouring c = colour_constraints(set.particles, arity, particle_count, order);
+void reorder_by_colour(Set& set, std::uint32_t arity, std::uint32_t particle_count, ColouringOrder order, const pbd_detail::Partition& partition) {
+    const Colouring c = colour_by_stage(set.particles, arity, particle_count, order, partition, set.stage_colour_start);
     const std::size_t n = c.colour.size();
     std::vector<std::uint32_t> perm(n);
     std::iota(perm.begin(), perm.end(), 0u);
@@ -113,19 +146,27 @@ void PbdSystem::finalize(ColouringOrder order) {
     check(stretch.particles, "stretch");
     check(bending.particles, "bending");
     check(volume.particles, "volume");
-    reorder_by_colour(stretch, 2, n, order);
-    reorder_by_colour(bending, 4, n, order);
-    reorder_by_colour(volume, 4, n, order);
+    const pbd_detail::Partition partition = pbd_detail::partition_particles(*this);
+    reorder_by_colour(stretch, 2, n, order, partition);
+    reorder_by_colour(bending, 4, n, order, partition);
+    reorder_by_colour(volume, 4, n, order, partition);
     stretch_lambda_.assign(stretch.size(), 0.0f);
     bending_lambda_.assign(bending.size(), 0.0f);
     volume_lambda_.assign(volume.size(), 0.0f);
-    parallel_ = pbd_detail::build_solver_state(*this);
+    parallel_ = pbd_detail::build_solver_state(*this, partition);
     finalized_ = true;
 }
 
 const char* PbdSystem::simd_in_use() const { return pbd_detail::choose_kernels(settings).name; }
 
 std::size_t PbdSystem::independent_groups() const { return parallel_ ? parallel_->groups.size() : 0; }
+
+std::size_t PbdSystem::slabs() const {
+    std::size_t n = 0;
+    if (parallel_)
+        for (const pbd_detail::Group& g : parallel_->groups) n += g.slabs();
+    return n;
+}
 
 void PbdSystem::step(PbdSolver solver, JobSystem* jobs) {
     // Particles added since finalize() need a place in the parallel layout.
@@ -254,10 +295,17 @@ void PbdSystem::solve_iterations(float h) {
     const float h2 = h * h;
     const float a_stretch = stretch.compliance / h2, a_bending = bending.compliance / h2, a_volume = volume.compliance / h2;
     const auto n = static_cast<std::uint32_t>(particles.size());
+    // A stage's constraints, whose colours are consecutive, are one range of the set.
+    const auto stage_range = [](const auto& set, std::uint32_t stage) {
+        if (set.colour_start.empty()) return std::pair<std::uint32_t, std::uint32_t>{0, 0};
+        return std::pair{set.colour_start[set.stage_colour_start[stage]], set.colour_start[set.stage_colour_start[stage + 1]]};
+    };
     for (int it = 0; it < settings.iterations; ++it) {
-        for (std::uint32_t c = 0; c < stretch.size(); ++c) project_stretch(c, a_stretch);
-        for (std::uint32_t c = 0; c < bending.size(); ++c) project_bending(c, a_bending);
-        for (std::uint32_t c = 0; c < volume.size(); ++c) project_volume(c, a_volume);
+        for (std::uint32_t stage = 0; stage < 3; ++stage) {
+            for (auto [c, end] = stage_range(stretch, stage); c < end; ++c) project_stretch(c, a_stretch);
+            for (auto [c, end] = stage_range(bending, stage); c < end; ++c) project_bending(c, a_bending);
+            for (auto [c, end] = stage_range(volume, stage); c < end; ++c) project_volume(c, a_volume);
+        }
         if (!colliders.empty()) {
             const bool last = it + 1 == settings.iterations;
             for (std::uint32_t i = 0; i < n; ++i) collide(i, last);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <tuple>
 #include <thread>
 
 #include "cave/core/job_system.hpp"
@@ -17,6 +18,9 @@ namespace {
 // Groups below this cost are merged with their neighbours: a claim per few particles
 // would cost more than it spreads.
 constexpr std::uint64_t min_group_cost = 512;
+// Groups from this cost up are cut into slabs, when their constraints allow it.
+constexpr std::uint64_t min_slab_group_cost = 32768;
+constexpr std::uint32_t max_slabs = 4;
 // Work per constraint relative to a particle's integration and collisions.
 constexpr std::uint64_t stretch_cost = 1, bending_cost = 3, volume_cost = 3;
 
@@ -27,12 +31,6 @@ struct SetView {
     std::uint64_t cost;
     std::size_t size() const { return particles.size() / arity; }
 };
-
-std::uint32_t lowest_particle(const SetView& set, std::size_t c) {
-    std::uint32_t m = set.particles[c * set.arity];
-    for (std::uint32_t k = 1; k < set.arity; ++k) m = std::min(m, set.particles[c * set.arity + k]);
-    return m;
-}
 
 // Cuts [0, n) where no constraint of any set spans the cut: reach[i] is the highest
 // particle tied to a constraint whose lowest particle is i.
@@ -63,21 +61,21 @@ std::vector<std::uint32_t> group_starts(std::uint32_t n, std::initializer_list<S
     return starts;
 }
 
-// Copies a set into solver order: by group (of its lowest particle), then colour, then
-// the set's own order (by lowest particle within a colour).
+// Copies a set into solver order: by group (of its lowest particle), unit (slab or slab
+// boundary), colour, then the set's own order (by lowest particle within a colour).
 template <class Fill>
-void lay_out(const SetView& set, const std::vector<std::uint32_t>& group_of, ConstraintLayout& out, std::vector<Group>& groups,
+void lay_out(const SetView& set, const Partition& partition, ConstraintLayout& out, std::vector<Group>& groups, int type,
              Range Group::*member, Fill&& fill_fields) {
     const std::size_t n = set.size();
     std::vector<std::uint32_t> colour(n);
     for (std::size_t k = 0; k + 1 < set.colour_start.size(); ++k)
         for (std::uint32_t c = set.colour_start[k]; c < set.colour_start[k + 1]; ++c) colour[c] = static_cast<std::uint32_t>(k);
-    std::vector<std::uint32_t> group(n), order(n);
-    for (std::size_t c = 0; c < n; ++c) group[c] = group_of[lowest_particle(set, c)];
+    std::vector<Partition::Place> place(n);
+    std::vector<std::uint32_t> order(n);
+    for (std::size_t c = 0; c < n; ++c) place[c] = partition.place(&set.particles[c * set.arity], set.arity);
     std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return group[a] != group[b] ? group[a] < group[b] : colour[a] < colour[b];
-    });
+    const auto key = [&](std::uint32_t c) { return std::tuple(place[c].group, place[c].unit, colour[c]); };
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
     for (std::uint32_t k = 0; k < set.arity; ++k) out.index[k].resize(n);
     out.lambda.assign(n, 0.0f);
     for (std::size_t i = 0; i < n; ++i) {
@@ -87,16 +85,23 @@ void lay_out(const SetView& set, const std::vector<std::uint32_t>& group_of, Con
             for (std::uint32_t j = 0; j < k; ++j)
                 if (out.index[j][i] == out.index[k][i]) out.repeats_particle = true;
         }
-        fill_fields(i, c);
+        fill_fields(c);
     }
     for (std::size_t i = 0; i < n;) {
         std::size_t j = i;
-        while (j < n && group[order[j]] == group[order[i]] && colour[order[j]] == colour[order[i]]) ++j;
-        Group& g = groups[group[order[i]]];
-        Range& r = g.*member;
-        if (r.begin == r.end) r.begin = r.end = static_cast<std::uint32_t>(out.colours.size());
+        while (j < n && key(order[j]) == key(order[i])) ++j;
+        const Partition::Place& at = place[order[i]];
+        Group& g = groups[at.group];
+        const auto run = static_cast<std::uint32_t>(out.colours.size());
         out.colours.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
-        ++r.end;
+        Range& whole = g.*member;
+        if (whole.begin == whole.end) whole.begin = run;
+        whole.end = run + 1;
+        if (g.slabs() > 0) {
+            Range& unit = g.units[type][at.unit];
+            if (unit.begin == unit.end) unit.begin = run;
+            unit.end = run + 1;
+        }
         i = j;
     }
 }
@@ -181,19 +186,97 @@ struct Substep {
         kernels.collide(soa, colliders, system.settings.collision_margin, begin, end, last);
     }
 
+    // One unit's (or a whole plain group's) constraints for one iteration: per type its
+    // colour runs [begin, end), in the reference's type order.
+    void project_runs(Range stretch_runs, Range bending_runs, Range volume_runs, std::uint64_t& skipped) const {
+        for (std::uint32_t r = stretch_runs.begin; r < stretch_runs.end; ++r) skipped += project_stretch(st.stretch.colours[r].begin, st.stretch.colours[r].end);
+        for (std::uint32_t r = bending_runs.begin; r < bending_runs.end; ++r) project_bending(st.bending.colours[r].begin, st.bending.colours[r].end);
+        for (std::uint32_t r = volume_runs.begin; r < volume_runs.end; ++r) skipped += project_volume(st.volume.colours[r].begin, st.volume.colours[r].end);
+    }
+    void project_unit(const Group& g, std::uint32_t unit, std::uint64_t& skipped) const {
+        project_runs(g.units[0][unit], g.units[1][unit], g.units[2][unit], skipped);
+    }
+
+    // Slab s at the start of an iteration: integrated (first iteration) or collided for the
+    // previous one -- which the reference does after every constraint of that iteration,
+    // and nothing has touched these particles since -- then its inner constraints.
+    void slab_phase(const Group& g, std::uint32_t slab, int it, std::uint64_t& skipped, std::uint64_t& clamped) const {
+        const std::uint32_t b = g.slab_start[slab], e = g.slab_start[slab + 1];
+        if (it == 0)
+            clamped += integrate_range(st, system.particles, system.settings, h, b, e);
+        else if (!colliders.empty())
+            collide(b, e, false);
+        project_unit(g, slab, skipped);
+    }
+    void slab_finish(const Group& g, std::uint32_t slab) const {
+        const std::uint32_t b = g.slab_start[slab], e = g.slab_start[slab + 1];
+        if (!colliders.empty() && system.settings.iterations > 0) collide(b, e, true);
+        finish_range(st, system.particles, h, damping, b, e);
+    }
+
     // A group start to end on this thread: what the reference does to its particles.
     void solve_whole(const Group& g, std::uint64_t& skipped, std::uint64_t& clamped) const {
-        clamped += integrate_range(st, system.particles, system.settings, h, g.first_particle, g.end_particle);
         clear_lambdas(st.stretch, g.stretch);
         clear_lambdas(st.bending, g.bending);
         clear_lambdas(st.volume, g.volume);
+        const std::uint32_t slabs = g.slabs();
+        if (slabs > 0) {
+            for (int it = 0; it < system.settings.iterations; ++it) {
+                for (std::uint32_t k = 0; k < slabs; ++k) slab_phase(g, k, it, skipped, clamped);
+                for (std::uint32_t parity = 0; parity < 2; ++parity)
+                    for (std::uint32_t b = parity; b + 1 < slabs; b += 2) project_unit(g, slabs + b, skipped);
+            }
+            if (system.settings.iterations <= 0) clamped += integrate_range(st, system.particles, system.settings, h, g.first_particle, g.end_particle);
+            for (std::uint32_t k = 0; k < slabs; ++k) slab_finish(g, k);
+            return;
+        }
+        clamped += integrate_range(st, system.particles, system.settings, h, g.first_particle, g.end_particle);
         for (int it = 0; it < system.settings.iterations; ++it) {
-            for (std::uint32_t r = g.stretch.begin; r < g.stretch.end; ++r) skipped += project_stretch(st.stretch.colours[r].begin, st.stretch.colours[r].end);
-            for (std::uint32_t r = g.bending.begin; r < g.bending.end; ++r) project_bending(st.bending.colours[r].begin, st.bending.colours[r].end);
-            for (std::uint32_t r = g.volume.begin; r < g.volume.end; ++r) skipped += project_volume(st.volume.colours[r].begin, st.volume.colours[r].end);
+            project_runs(g.stretch, g.bending, g.volume, skipped);
             if (!colliders.empty()) collide(g.first_particle, g.end_particle, it + 1 == system.settings.iterations);
         }
         finish_range(st, system.particles, h, damping, g.first_particle, g.end_particle);
+    }
+
+    // Waits until every item of a phase is done: spin briefly (the other thread is usually
+    // a few items behind), then yield the core, which is what lets a thread that was kept
+    // off it catch up.
+    static void wait_for(const Phase& ph, std::uint32_t size) {
+        for (int spin = 0; ph.done.load(std::memory_order_acquire) < size; ++spin) {
+            if (spin > 256) std::this_thread::yield();
+        }
+    }
+
+    // A phase of `count` items (slabs or boundaries) claimed one at a time.
+    template <class Fn>
+    void run_items(std::size_t& phase, unsigned threads, std::uint32_t count, Fn&& fn) const {
+        if (threads == 1) {
+            for (std::uint32_t k = 0; k < count; ++k) fn(k);
+            return;
+        }
+        Phase& ph = st.phases[phase++];
+        for (;;) {
+            const std::uint32_t k = ph.claimed.fetch_add(1, std::memory_order_relaxed);
+            if (k >= count) break;
+            fn(k);
+            ph.done.fetch_add(1, std::memory_order_release);
+        }
+        wait_for(ph, count);
+    }
+
+    // A slab group by the whole team: per iteration the slabs, then the even boundaries,
+    // then the odd ones; then the last collisions and the finish, slab by slab.
+    void solve_slabs(const Group& g, std::size_t& phase, unsigned threads, std::uint64_t& skipped, std::uint64_t& clamped) const {
+        const std::uint32_t slabs = g.slabs();
+        const std::uint32_t even = slabs / 2, odd = (slabs - 1) / 2;  // boundaries 0, 2, ... and 1, 3, ...
+        if (system.settings.iterations <= 0)
+            run_items(phase, threads, slabs, [&](std::uint32_t k) { clamped += integrate_range(st, system.particles, system.settings, h, g.slab_start[k], g.slab_start[k + 1]); });
+        for (int it = 0; it < system.settings.iterations; ++it) {
+            run_items(phase, threads, slabs, [&](std::uint32_t k) { slab_phase(g, k, it, skipped, clamped); });
+            run_items(phase, threads, even, [&](std::uint32_t k) { project_unit(g, slabs + 2 * k, skipped); });
+            if (odd > 0) run_items(phase, threads, odd, [&](std::uint32_t k) { project_unit(g, slabs + 2 * k + 1, skipped); });
+        }
+        run_items(phase, threads, slabs, [&](std::uint32_t k) { slab_finish(g, k); });
     }
 
     // A group by the whole team: each phase (integration, a colour, the collisions, the
@@ -217,11 +300,7 @@ struct Substep {
                 fn(begin + first, begin + last);
                 ph.done.fetch_add(last - first, std::memory_order_release);
             }
-            // Spin briefly (the other thread is usually a few constraints behind), then
-            // yield the core, which is what lets a thread that was kept off it catch up.
-            for (int spin = 0; ph.done.load(std::memory_order_acquire) < size; ++spin) {
-                if (spin > 256) std::this_thread::yield();
-            }
+            wait_for(ph, size);
         };
         run(g.first_particle, g.end_particle, [&](std::uint32_t b, std::uint32_t e) { clamped += integrate_range(st, system.particles, system.settings, h, b, e); });
         for (int it = 0; it < system.settings.iterations; ++it) {
@@ -240,6 +319,8 @@ struct Substep {
     }
 
     std::size_t phases_of(const Group& g) const {
+        const std::size_t iterations = static_cast<std::size_t>(std::max(system.settings.iterations, 0));
+        if (g.slabs() > 0) return (iterations == 0 ? 1 : 0) + iterations * (g.slabs() > 2 ? 3 : 2) + 1;
         const std::size_t colours = (g.stretch.end - g.stretch.begin) + (g.bending.end - g.bending.begin) + (g.volume.end - g.volume.begin);
         return 2 + static_cast<std::size_t>(std::max(system.settings.iterations, 0)) * (colours + (colliders.empty() ? 0 : 1));
     }
@@ -253,7 +334,12 @@ struct Substep {
             solve_whole(st.groups[st.whole[k]], skipped, clamped);
         }
         std::size_t phase = 0;
-        for (std::uint32_t g : st.shared) solve_shared(st.groups[g], phase, threads, skipped, clamped);
+        for (std::uint32_t g : st.shared) {
+            if (st.groups[g].slabs() > 0)
+                solve_slabs(st.groups[g], phase, threads, skipped, clamped);
+            else
+                solve_shared(st.groups[g], phase, threads, skipped, clamped);
+        }
         if (threads > 1 && thread == 0) st.syncs.fetch_add(phase + 1, std::memory_order_relaxed);  // + the team's join
         st.skipped.fetch_add(skipped, std::memory_order_relaxed);
         st.clamped.fetch_add(clamped, std::memory_order_relaxed);
@@ -262,36 +348,100 @@ struct Substep {
 
 }  // namespace
 
-std::unique_ptr<SolverState> build_solver_state(const PbdSystem& system) {
+namespace {
+
+std::uint32_t slab_of(const std::vector<std::uint32_t>& slab_start, std::uint32_t particle) {
+    return static_cast<std::uint32_t>(std::upper_bound(slab_start.begin(), slab_start.end(), particle) - slab_start.begin()) - 1u;
+}
+
+}  // namespace
+
+Partition::Place Partition::place(const std::uint32_t* particles, std::uint32_t arity) const {
+    std::uint32_t lo = particles[0], hi = particles[0];
+    for (std::uint32_t k = 1; k < arity; ++k) lo = std::min(lo, particles[k]), hi = std::max(hi, particles[k]);
+    Place at;
+    at.group = group_of[lo];
+    const std::vector<std::uint32_t>& slabs = slab_start[at.group];
+    if (slabs.empty()) return at;
+    const std::uint32_t low_slab = slab_of(slabs, lo), high_slab = slab_of(slabs, hi);
+    if (low_slab == high_slab) {
+        at.unit = low_slab;
+    } else {
+        at.unit = static_cast<std::uint32_t>(slabs.size() - 1) + low_slab;
+        at.stage = 1 + low_slab % 2;
+    }
+    return at;
+}
+
+Partition partition_particles(const PbdSystem& system) {
+    Partition p;
+    const auto n = static_cast<std::uint32_t>(system.particles.size());
+    const SetView sets[] = {{system.stretch.particles, system.stretch.colour_start, 2, stretch_cost},
+                            {system.bending.particles, system.bending.colour_start, 4, bending_cost},
+                            {system.volume.particles, system.volume.colour_start, 4, volume_cost}};
+    std::vector<std::uint64_t> particle_cost;
+    p.group_start = group_starts(n, {sets[0], sets[1], sets[2]}, particle_cost);
+    const std::size_t groups = p.group_start.size();
+    p.group_of.resize(n);
+    p.group_cost.assign(groups, 0);
+    p.slab_start.resize(groups);
+    for (std::size_t g = 0; g < groups; ++g) {
+        const std::uint32_t end = g + 1 < groups ? p.group_start[g + 1] : n;
+        for (std::uint32_t i = p.group_start[g]; i < end; ++i) {
+            p.group_of[i] = static_cast<std::uint32_t>(g);
+            p.group_cost[g] += particle_cost[i];
+        }
+    }
+    for (std::size_t g = 0; g < groups; ++g) {
+        if (p.group_cost[g] < min_slab_group_cost) continue;
+        const std::uint32_t first = p.group_start[g], end = g + 1 < groups ? p.group_start[g + 1] : n;
+        // The most slabs (of equal particle counts) that no constraint of the group spans.
+        for (std::uint32_t slabs = max_slabs; slabs >= 2; --slabs) {
+            std::vector<std::uint32_t> bounds(slabs + 1);
+            for (std::uint32_t k = 0; k <= slabs; ++k)
+                bounds[k] = first + static_cast<std::uint32_t>(static_cast<std::uint64_t>(end - first) * k / slabs);
+            bool fits = true;
+            for (const SetView& set : sets) {
+                for (std::size_t c = 0; c < set.size() && fits; ++c) {
+                    const std::uint32_t* ids = &set.particles[c * set.arity];
+                    std::uint32_t lo = ids[0], hi = ids[0];
+                    for (std::uint32_t k = 1; k < set.arity; ++k) lo = std::min(lo, ids[k]), hi = std::max(hi, ids[k]);
+                    if (p.group_of[lo] == g && slab_of(bounds, hi) > slab_of(bounds, lo) + 1) fits = false;
+                }
+            }
+            if (fits) {
+                p.slab_start[g] = std::move(bounds);
+                break;
+            }
+        }
+    }
+    return p;
+}
+
+std::unique_ptr<SolverState> build_solver_state(const PbdSystem& system, const Partition& partition) {
     auto st = std::make_unique<SolverState>();
     const auto n = static_cast<std::uint32_t>(system.particles.size());
     st->particle_count = n;
     const SetView stretch{system.stretch.particles, system.stretch.colour_start, 2, stretch_cost};
     const SetView bending{system.bending.particles, system.bending.colour_start, 4, bending_cost};
     const SetView volume{system.volume.particles, system.volume.colour_start, 4, volume_cost};
-    std::vector<std::uint64_t> particle_cost;
-    const std::vector<std::uint32_t> starts = group_starts(n, {stretch, bending, volume}, particle_cost);
-    std::vector<std::uint32_t> group_of(n);
+    const std::vector<std::uint32_t>& starts = partition.group_start;
     st->groups.resize(starts.size());
     for (std::size_t g = 0; g < starts.size(); ++g) {
         Group& group = st->groups[g];
         group.first_particle = starts[g];
         group.end_particle = g + 1 < starts.size() ? starts[g + 1] : n;
-        for (std::uint32_t i = group.first_particle; i < group.end_particle; ++i) {
-            group_of[i] = static_cast<std::uint32_t>(g);
-            group.cost += particle_cost[i];
-        }
+        group.cost = partition.group_cost[g];
+        group.slab_start = partition.slab_start[g];
+        if (group.slabs() > 0)
+            for (auto& units : group.units) units.assign(2 * group.slabs() - 1, Range{});
         st->total_cost += group.cost;
     }
-    lay_out(stretch, group_of, st->stretch, st->groups, &Group::stretch,
-            [&](std::size_t i, std::uint32_t c) { st->stretch.rest.push_back(system.stretch.rest[c]); (void)i; });
-    lay_out(bending, group_of, st->bending, st->groups, &Group::bending,
-            [&](std::size_t i, std::uint32_t c) {
-                for (std::size_t j = 0; j < 4; ++j) st->bending.k[j].push_back(system.bending.k[c][j]);
-                (void)i;
-            });
-    lay_out(volume, group_of, st->volume, st->groups, &Group::volume,
-            [&](std::size_t i, std::uint32_t c) { st->volume.rest.push_back(system.volume.rest[c]); (void)i; });
+    lay_out(stretch, partition, st->stretch, st->groups, 0, &Group::stretch, [&](std::uint32_t c) { st->stretch.rest.push_back(system.stretch.rest[c]); });
+    lay_out(bending, partition, st->bending, st->groups, 1, &Group::bending, [&](std::uint32_t c) {
+        for (std::size_t j = 0; j < 4; ++j) st->bending.k[j].push_back(system.bending.k[c][j]);
+    });
+    lay_out(volume, partition, st->volume, st->groups, 2, &Group::volume, [&](std::uint32_t c) { st->volume.rest.push_back(system.volume.rest[c]); });
     st->by_cost.resize(st->groups.size());
     std::iota(st->by_cost.begin(), st->by_cost.end(), 0u);
     std::stable_sort(st->by_cost.begin(), st->by_cost.end(), [&](std::uint32_t a, std::uint32_t b) { return st->groups[a].cost > st->groups[b].cost; });

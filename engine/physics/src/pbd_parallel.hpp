@@ -13,6 +13,15 @@
 // than a fair share is solved by the whole team, colour by colour, with the phases of the
 // first solver.
 //
+// One big body (the paper's scene 2) is one group, and colour phases on it move its
+// particles between the cores' caches at every colour. So a big group is cut into 2-4
+// *slabs* of consecutive particles (generators number particles in space order), if no
+// constraint reaches past the next slab; then an iteration is three phases instead of one
+// per colour: every slab's inner constraints (slabs share no particle), the constraints
+// across even slab boundaries, then across odd ones (Jolt solves soft bodies in groups
+// the same way). The colouring is made per stage and the serial reference runs stage by
+// stage (pbd.hpp: stage_colour_start), so it still gives the same bits.
+//
 // Groups share no particle and a colour's constraints share none either, so any split
 // gives the serial solver's bits; the kernels see to the arithmetic (pbd_kernels.hpp).
 #include <array>
@@ -48,10 +57,29 @@ struct ConstraintLayout {
     bool repeats_particle = false;  // a constraint names a particle twice: scalar kernels
 };
 
+// Where the particles go: groups no constraint crosses, and the slabs of big groups.
+struct Partition {
+    std::vector<std::uint32_t> group_start;              // first particle of each group
+    std::vector<std::uint64_t> group_cost;
+    std::vector<std::vector<std::uint32_t>> slab_start;  // per group: empty, or slabs + 1 particle bounds
+    std::vector<std::uint32_t> group_of;                 // per particle
+    struct Place {
+        std::uint32_t group = 0;
+        std::uint32_t unit = 0;  // slab s: s; boundary between slabs b and b + 1: slabs + b
+        std::uint32_t stage = 0;  // 0 inside a slab (or no slabs), 1 even boundary, 2 odd boundary
+    };
+    Place place(const std::uint32_t* particles, std::uint32_t arity) const;
+};
+
+Partition partition_particles(const PbdSystem& system);
+
 struct Group {
     std::uint32_t first_particle = 0, end_particle = 0;
-    Range stretch, bending, volume;  // into ConstraintLayout::colours
+    Range stretch, bending, volume;  // into ConstraintLayout::colours: all of the group's runs
     std::uint64_t cost = 0;          // particles + weighted constraints
+    std::vector<std::uint32_t> slab_start;  // empty: no slabs
+    std::vector<Range> units[3];            // with slabs, per type (stretch, bending, volume), per unit
+    std::uint32_t slabs() const { return slab_start.empty() ? 0 : static_cast<std::uint32_t>(slab_start.size() - 1); }
 };
 
 struct Phase {
@@ -77,9 +105,9 @@ struct SolverState {
     std::atomic<std::uint64_t> skipped{0}, clamped{0}, syncs{0};
 };
 
-// Builds the groups and the layouts from a finalised system (its sets already coloured and
-// ordered by colour).
-std::unique_ptr<SolverState> build_solver_state(const PbdSystem& system);
+// Builds the groups and the layouts from a finalised system (its sets already coloured by
+// stage and ordered by colour) and the partition that coloured it.
+std::unique_ptr<SolverState> build_solver_state(const PbdSystem& system, const Partition& partition);
 
 // One substep of the colour-parallel solver, through `jobs` when it has more than one thread.
 void parallel_substep(SolverState& state, PbdSystem& system, float h, JobSystem* jobs, PbdStats& stats);

@@ -198,6 +198,15 @@ void many_bodies(PbdSystem& s) {
     s.settings.substeps = 2;
 }
 
+// One tetrahedral body big enough to be cut into slabs, squashed so every constraint works.
+void slab_body(PbdSystem& s) {
+    add_block(s, vec3(-0.3f, 0.3f, -0.3f), 0.6f, 12, 50.0f);
+    for (vec3& p : s.particles.position) p.y = 0.3f + (p.y - 0.3f) * 0.7f;
+    s.colliders.push_back({Collider::Kind::plane, vec3(0, 0.25f, 0), vec3(0, 1, 0)});
+    s.colliders.push_back({Collider::Kind::sphere, vec3(0, 0.9f, 0), vec3(0.0f), 0.25f});
+    s.volume.compliance = 1e-6f;
+}
+
 std::uint64_t run_solver(void (*scene)(PbdSystem&), PbdSolver solver, unsigned threads, PbdSimd simd) {
     PbdSystem s;
     scene(s);
@@ -209,12 +218,12 @@ std::uint64_t run_solver(void (*scene)(PbdSystem&), PbdSolver solver, unsigned t
 }
 
 TEST(Pbd, ColourParallelEqualsSerialBitForBitAtAnyThreadCount) {
-    for (auto* scene : {&cloth_and_block, &many_bodies}) {
+    for (auto* scene : {&cloth_and_block, &many_bodies, &slab_body}) {
         const std::uint64_t serial = run_solver(scene, PbdSolver::serial, 1, PbdSimd::automatic);
         for (PbdSimd simd : {PbdSimd::scalar, PbdSimd::avx2})
             for (unsigned threads : {1u, 2u, 4u})
                 EXPECT_EQ(run_solver(scene, PbdSolver::colour_parallel, threads, simd), serial)
-                    << (scene == &many_bodies ? "many bodies" : "cloth and block") << ", " << threads << " threads, "
+                    << (scene == &many_bodies ? "many bodies" : scene == &slab_body ? "slab body" : "cloth and block") << ", " << threads << " threads, "
                     << (simd == PbdSimd::scalar ? "scalar" : "avx2");
     }
 }
@@ -230,6 +239,28 @@ TEST(Pbd, TheParallelSolverCutsIndependentBodiesIntoGroupsAndSyncsOncePerSubstep
     PbdSystem probe;
     probe.settings.simd = PbdSimd::scalar;
     EXPECT_STREQ(probe.simd_in_use(), "scalar");
+}
+
+TEST(Pbd, ABigBodyIsCutIntoSlabsAndSyncsThreeTimesPerIterationNotOncePerColour) {
+    PbdSystem s;
+    slab_body(s);
+    s.finalize();
+    EXPECT_EQ(s.independent_groups(), 1u);
+    EXPECT_GE(s.slabs(), 3u);
+    // Stage 0 (inside the slabs) and the boundary stages are coloured apart, and every
+    // stage's colouring is valid.
+    for (const auto* set : {&s.stretch.stage_colour_start, &s.volume.stage_colour_start}) EXPECT_GT((*set)[3], (*set)[1]);
+    for (std::uint32_t k = 0; k < s.colours(s.volume.colour_start); ++k)
+        for (std::uint32_t a = s.volume.colour_start[k]; a < s.volume.colour_start[k + 1]; ++a)
+            for (std::uint32_t b = a + 1; b < s.volume.colour_start[k + 1]; ++b)
+                for (std::uint32_t i = 0; i < 4; ++i)
+                    for (std::uint32_t j = 0; j < 4; ++j) ASSERT_NE(s.volume.particles[4 * a + i], s.volume.particles[4 * b + j]);
+    JobSystem jobs(2);
+    s.step(PbdSolver::colour_parallel, &jobs);
+    const std::uint64_t per_colour = static_cast<std::uint64_t>(s.settings.iterations) *
+                                     (s.colours(s.stretch.colour_start) + s.colours(s.volume.colour_start) + 1);
+    EXPECT_LE(s.stats().sync_points, static_cast<std::uint64_t>(3 * s.settings.iterations + 2));
+    EXPECT_GT(per_colour, 10 * s.stats().sync_points);
 }
 
 TEST(Pbd, AHangingClothSettlesWithin1PercentOfItsRestLengths) {

@@ -32,12 +32,18 @@ struct Particles {
 };
 
 // Constraint sets: indices and rest values per constraint, reordered by colour at
-// finalize() so that colour k is [colour_start[k], colour_start[k + 1]).
+// finalize() so that colour k is [colour_start[k], colour_start[k + 1]). The colours come
+// in three stages, each coloured on its own: stage s is colours [stage_colour_start[s],
+// stage_colour_start[s + 1]). Stage 0 holds every constraint except, in a body big enough
+// to be cut into slabs for the parallel solver, those across slab boundaries (stage 1:
+// even boundaries, 2: odd; see engine/physics/src/pbd_parallel.hpp). The solvers project
+// stage by stage: all three types of stage 0, then of stage 1, then 2.
 struct StretchConstraints {
     std::vector<std::uint32_t> particles;  // 2 per constraint
     std::vector<float> rest;
     float compliance = 0.0f;
     std::vector<std::uint32_t> colour_start;
+    std::array<std::uint32_t, 4> stage_colour_start{};
     std::size_t size() const { return rest.size(); }
 };
 
@@ -50,6 +56,7 @@ struct BendingConstraints {
     std::vector<std::array<float, 4>> k;
     float compliance = 0.0f;
     std::vector<std::uint32_t> colour_start;
+    std::array<std::uint32_t, 4> stage_colour_start{};
     std::size_t size() const { return k.size(); }
 };
 
@@ -59,6 +66,7 @@ struct VolumeConstraints {
     std::vector<float> rest;               // signed rest volume
     float compliance = 0.0f;
     std::vector<std::uint32_t> colour_start;
+    std::array<std::uint32_t, 4> stage_colour_start{};
     std::size_t size() const { return rest.size(); }
 };
 
@@ -132,6 +140,8 @@ public:
     const char* simd_in_use() const;
     // colour_parallel: the particle groups no constraint crosses (see pbd_parallel.hpp).
     std::size_t independent_groups() const;
+    // colour_parallel: the slabs the big groups were cut into (0: none was).
+    std::size_t slabs() const;
     std::uint64_t state_hash() const;
 
 private:
