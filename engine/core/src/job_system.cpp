@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 
 namespace cave {
 
@@ -16,6 +17,28 @@ struct ChunkScope {
     ChunkScope(const ChunkScope&) = delete;
     ChunkScope& operator=(const ChunkScope&) = delete;
 };
+
+// Waking a sleeping thread costs tens of microseconds (here, in a virtual machine: an
+// empty run_team measured 81 us, a futex wake each way). So a worker that finished polls
+// for the next job a little before it sleeps, and a caller polls for its workers to finish
+// before it sleeps: work that comes in bursts (a frame's systems, a solver's substeps)
+// then passes from thread to thread without a wake-up. The polls are bounded and yield
+// the core, so a process that needs the core gets it.
+constexpr auto spin_before_sleep = std::chrono::microseconds(200);
+
+template <class Done>
+void spin_until(Done&& done) {
+    const auto until = std::chrono::steady_clock::now() + spin_before_sleep;
+    for (unsigned k = 1; !done(); ++k) {
+        if (k % 64 == 0) {
+            if (std::chrono::steady_clock::now() > until) return;
+            std::this_thread::yield();
+        }
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+    }
+}
 }  // namespace
 
 struct JobSystem::Batch {
@@ -27,7 +50,7 @@ struct JobSystem::Batch {
     std::size_t chunk_count;
     FunctionRef<void(std::size_t, std::size_t)> fn;
     std::atomic<std::size_t> next_chunk{0};
-    int workers_inside = 0;  // guarded by JobSystem::mutex_
+    std::atomic<int> workers_inside{0};  // changed under JobSystem::mutex_; polled without it
     std::exception_ptr error;  // guarded by JobSystem::mutex_
 };
 
@@ -36,7 +59,7 @@ struct JobSystem::Team {
     FunctionRef<void(unsigned, unsigned)> fn;
     unsigned count;
     std::atomic<unsigned> next_index{1};  // 0 is the caller's
-    int workers_inside = 0;               // guarded by JobSystem::mutex_
+    std::atomic<int> workers_inside{0};   // changed under JobSystem::mutex_; polled without it
     std::exception_ptr error;             // guarded by JobSystem::mutex_
 };
 
@@ -50,6 +73,7 @@ JobSystem::~JobSystem() {
     {
         std::lock_guard lock(mutex_);
         stopping_ = true;
+        stopping_flag_ = true;
     }
     work_ready_.notify_all();
     for (auto& worker : workers_) worker.join();
@@ -75,8 +99,9 @@ void JobSystem::run_chunks(Batch& batch) {
 
 void JobSystem::worker_main() {
     unsigned long long seen = 0;
-    std::unique_lock lock(mutex_);
     for (;;) {
+        spin_until([&] { return published_.load(std::memory_order_acquire) != seen || stopping_flag_.load(std::memory_order_relaxed); });
+        std::unique_lock lock(mutex_);
         work_ready_.wait(lock, [&] { return stopping_ || generation_ != seen; });
         if (stopping_) return;
         seen = generation_;
@@ -123,11 +148,12 @@ void JobSystem::parallel_for(std::size_t begin, std::size_t end, std::size_t gra
     {
         std::lock_guard lock(mutex_);
         current_ = &batch;
-        ++generation_;
+        published_.store(++generation_, std::memory_order_release);
     }
     work_ready_.notify_all();
     run_chunks(batch);
     std::exception_ptr error;
+    spin_until([&] { return batch.workers_inside.load() == 0; });
     {
         std::unique_lock lock(mutex_);
         // Every chunk is claimed now; the ones workers hold finish before they leave.
@@ -149,7 +175,7 @@ void JobSystem::run_team(FunctionRef<void(unsigned, unsigned)> fn) {
     {
         std::lock_guard lock(mutex_);
         team_ = &team;
-        ++generation_;
+        published_.store(++generation_, std::memory_order_release);
     }
     work_ready_.notify_all();
     std::exception_ptr error;
@@ -159,6 +185,7 @@ void JobSystem::run_team(FunctionRef<void(unsigned, unsigned)> fn) {
     } catch (...) {
         error = std::current_exception();
     }
+    spin_until([&] { return team.next_index.load() >= team.count && team.workers_inside.load() == 0; });
     {
         std::unique_lock lock(mutex_);
         // Every worker takes an index (each exactly one: a worker runs once per generation).

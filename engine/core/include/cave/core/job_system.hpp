@@ -8,6 +8,7 @@
 // Chunk boundaries depend only on (begin, end, grain), never on the thread count.
 // Results must not depend on which thread ran a chunk: that is what keeps simulations
 // deterministic whatever the thread count.
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -57,6 +58,9 @@ private:
     Team* team_ = nullptr;
     unsigned long long generation_ = 0;
     bool stopping_ = false;
+    // generation_ and stopping_ for workers polling before they sleep (written under mutex_).
+    std::atomic<unsigned long long> published_{0};
+    std::atomic<bool> stopping_flag_{false};
 };
 
 }  // namespace cave
