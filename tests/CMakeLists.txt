@@ -65,6 +65,10 @@ cave_test(test_render_gpu
   DEPS cave::render cave::display cave_shaders LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_render_gpu PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+cave_test(test_physics_gpu
+  SOURCES engine/physics_gpu/vulkan_pbd_test.cpp
+  DEPS cave::physics_gpu LABELS unit LOADS_VULKAN)
+
 # The window target under a private Xvfb.
 cave_test(test_render_window
   SOURCES engine/render/window_test.cpp

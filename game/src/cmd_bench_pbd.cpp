@@ -14,6 +14,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave/physics/paper_scenes.hpp"
+#include "cave/physics_gpu/vulkan_pbd.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 
@@ -35,6 +36,9 @@ options:
   --frames N     frames per solver and scene (default 500)
   --scene N      only scene 0, 1 or 2
   --simd KIND    auto (default: AVX2 when the processor has it), scalar or avx2
+  --gpu NAME     the Vulkan device for the compute solver's column (default: CAVE_GPU,
+                 else a discrete GPU, else an integrated one, else lavapipe)
+  --no-vulkan    leave the Vulkan compute column out
   --busy-core    also time the 2-thread solver while another process spins on one core
                  (the issue's graceful-degradation check: scene 1 within 3x of idle)
   --json FILE    also write the results as JSON
@@ -70,10 +74,30 @@ Timing time_frames(int scene, PbdSolver solver, unsigned threads, int frames, Pb
     return r;
 }
 
+// The compute solver: each frame submitted and waited for (the CPU columns' meaning too).
+Timing time_vulkan_frames(GpuContext& gpu, int scene, int frames) {
+    PbdSystem s = make_paper_scene(scene);
+    s.finalize();
+    VulkanPbdSolver solver(gpu, s);
+    solver.step();  // warm-up: first submissions compile pipelines lazily on some drivers
+    std::vector<double> ms;
+    for (int f = 0; f < frames; ++f) {
+        const auto t = std::chrono::steady_clock::now();
+        solver.step();
+        ms.push_back(ms_since(t));
+    }
+    Timing r;
+    r.sync_points = solver.dispatches_per_step();
+    for (double v : ms) r.mean += v / frames;
+    std::sort(ms.begin(), ms.end());
+    r.median = ms[ms.size() / 2];
+    return r;
+}
+
 }  // namespace
 
 int cmd_bench_pbd(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"frames", "scene", "json", "simd"}, {"help", "busy-core"}, 0});
+    const cli::Args args(argv, {{"frames", "scene", "json", "simd", "gpu"}, {"help", "busy-core", "no-vulkan"}, 0});
     if (args.flag("help")) {
         std::cout << bench_pbd_usage;
         return 0;
@@ -91,10 +115,24 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
     PbdSystem probe;
     probe.settings.simd = simd;
     const std::string kernels = probe.simd_in_use();
-    Json report = {{"scenes", Json::array()}};
-    std::printf("cave bench pbd: %d frames, dt 10 ms, 16 iterations (ms per frame: median / mean), kernels: %s\n", frames, kernels.c_str());
-    std::printf("%-7s %9s  %-26s %-13s %-15s %-15s %-15s %-15s %-22s %s\n", "scene", "particles", "constraints/colours (first-fit)",
-                "colouring ms", "serial", "1 thr scalar", "cpu 1 thread", "cpu 2 threads", "paper cpu1/cpuN/gpu", "speed-up vs paper cpu1, cpuN");
+    std::unique_ptr<GpuContext> gpu;
+    std::string gpu_note = "left out (--no-vulkan)";
+    if (!args.flag("no-vulkan")) {
+        try {
+            GpuOptions options;
+            options.gpu_name = args.value("gpu").value_or("");
+            gpu = std::make_unique<GpuContext>(options);
+            gpu_note = gpu->device_name();
+        } catch (const std::exception& e) {
+            gpu_note = std::string("no Vulkan device: ") + e.what();
+        }
+    }
+    Json report = {{"scenes", Json::array()}, {"vulkan_device", gpu_note}};
+    std::printf("cave bench pbd: %d frames, dt 10 ms, 16 iterations (ms per frame: median / mean), kernels: %s, vulkan: %s\n", frames,
+                kernels.c_str(), gpu_note.c_str());
+    std::printf("%-7s %9s  %-26s %-13s %-15s %-15s %-15s %-15s %-17s %-22s %s\n", "scene", "particles", "constraints/colours (first-fit)",
+                "colouring ms", "serial", "1 thr scalar", "cpu 1 thread", "cpu 2 threads", "vulkan", "paper cpu1/cpuN/gpu",
+                "speed-up vs paper cpu1, cpuN, gpu");
     for (int scene = 0; scene < 3; ++scene) {
         if (only >= 0 && scene != only) continue;
         PbdSystem s = make_paper_scene(scene);
@@ -122,6 +160,8 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
         // One phase per colour and one for the collisions, every iteration: the paper's scheme.
         const double colour_phases = static_cast<double>(s.settings.iterations) * (s.colours(s.stretch.colour_start) + s.colours(s.bending.colour_start) +
                                                               s.colours(s.volume.colour_start) + (s.colliders.empty() ? 0 : 1));
+        std::optional<Timing> vulkan;
+        if (gpu) vulkan = time_vulkan_frames(*gpu, scene, frames);
         std::optional<Timing> busy;
         if (args.flag("busy-core")) {
             // A competing process: one busy loop, as a compile or a browser would be.
@@ -137,12 +177,17 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
             waitpid(child, nullptr, 0);
         }
         const PaperTimes paper = paper_times(scene);
-        std::printf("scene%-2d %9zu  %-26s %-13.1f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.1f / %5.1f / %4.1f   %5.1fx, %5.1fx\n",
+        char vulkan_text[32] = "       -        ";
+        if (vulkan) std::snprintf(vulkan_text, sizeof vulkan_text, "%7.2f / %7.2f", vulkan->median, vulkan->mean);
+        char gpu_ratio[16] = "-";
+        if (vulkan) std::snprintf(gpu_ratio, sizeof gpu_ratio, "%.2fx", paper.gpu / vulkan->median);
+        std::printf("scene%-2d %9zu  %-26s %-13.1f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %-17s %6.1f / %5.1f / %4.1f   %5.1fx, %5.1fx, %s\n",
                     scene, s.particles.size(), text.c_str(), colouring_ms, serial.median, serial.mean, scalar1.median, scalar1.mean,
-                    cpu1.median, cpu1.mean, cpu2.median, cpu2.mean, paper.cpu_single, paper.cpu_multi, paper.gpu,
-                    paper.cpu_single / cpu1.median, paper.cpu_multi / cpu2.median);
-        std::printf("        %zu independent particle groups, %zu slabs; sync points per frame on 2 threads: %.0f (one phase per colour: %.0f)\n",
-                    s.independent_groups(), s.slabs(), cpu2.sync_points, colour_phases);
+                    cpu1.median, cpu1.mean, cpu2.median, cpu2.mean, vulkan_text, paper.cpu_single, paper.cpu_multi, paper.gpu,
+                    paper.cpu_single / cpu1.median, paper.cpu_multi / cpu2.median, gpu_ratio);
+        std::printf("        %zu independent particle groups, %zu slabs; sync points per frame on 2 threads: %.0f (one phase per colour: %.0f)%s\n",
+                    s.independent_groups(), s.slabs(), cpu2.sync_points, colour_phases,
+                    vulkan ? (", vulkan dispatches per frame: " + std::to_string(static_cast<int>(vulkan->sync_points))).c_str() : "");
         if (busy)
             std::printf("        with a busy process on one core: cpu 2 threads %.2f / %.2f ms (%.1fx its idle median)\n", busy->median, busy->mean,
                         busy->median / cpu2.median);
@@ -158,13 +203,13 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
                                     {"kernels", kernels},
                                     {"independent_groups", s.independent_groups()},
                                     {"slabs", s.slabs()},
-                                    {"sync_points_per_frame", {{"cpu_2", cpu2.sync_points}, {"one_phase_per_colour", colour_phases}}},
-                                    {"median_ms", {{"serial", serial.median}, {"cpu_1_scalar", scalar1.median}, {"cpu_1", cpu1.median}, {"cpu_2", cpu2.median}, {"vulkan", nullptr},
+                                    {"sync_points_per_frame", {{"cpu_2", cpu2.sync_points}, {"one_phase_per_colour", colour_phases},
+                                                               {"vulkan_dispatches", vulkan ? Json(vulkan->sync_points) : Json(nullptr)}}},
+                                    {"median_ms", {{"serial", serial.median}, {"cpu_1_scalar", scalar1.median}, {"cpu_1", cpu1.median}, {"cpu_2", cpu2.median}, {"vulkan", vulkan ? Json(vulkan->median) : Json(nullptr)},
                                                    {"cpu_2_busy_core", busy ? Json(busy->median) : Json(nullptr)}}},
-                                    {"mean_ms", {{"serial", serial.mean}, {"cpu_1_scalar", scalar1.mean}, {"cpu_1", cpu1.mean}, {"cpu_2", cpu2.mean}, {"vulkan", nullptr}}},
+                                    {"mean_ms", {{"serial", serial.mean}, {"cpu_1_scalar", scalar1.mean}, {"cpu_1", cpu1.mean}, {"cpu_2", cpu2.mean}, {"vulkan", vulkan ? Json(vulkan->mean) : Json(nullptr)}}},
                                     {"paper_ms", {{"cpu_single", paper.cpu_single}, {"cpu_multi", paper.cpu_multi}, {"gpu", paper.gpu}}}});
     }
-    std::printf("(vulkan: the compute solver is not built yet)\n");
     if (auto file = args.value("json")) {
         std::ofstream out(*file);
         out << report.dump(2) << "\n";

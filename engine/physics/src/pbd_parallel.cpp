@@ -20,7 +20,7 @@ namespace {
 constexpr std::uint64_t min_group_cost = 512;
 // Groups from this cost up are cut into slabs, when their constraints allow it.
 constexpr std::uint64_t min_slab_group_cost = 32768;
-constexpr std::uint32_t max_slabs = 4;
+constexpr std::uint32_t max_slabs = 8;
 // Work per constraint relative to a particle's integration and collisions.
 constexpr std::uint64_t stretch_cost = 1, bending_cost = 3, volume_cost = 3;
 
@@ -326,12 +326,14 @@ struct Substep {
     }
 
     void team(unsigned thread, unsigned threads) const {
-        (void)thread;
         std::uint64_t skipped = 0, clamped = 0;
-        for (;;) {
-            const std::uint32_t k = st.next_whole.fetch_add(1, std::memory_order_relaxed);
-            if (k >= st.whole.size()) break;
-            solve_whole(st.groups[st.whole[k]], skipped, clamped);
+        for (unsigned offset = 0; offset < st.home_count; ++offset) {  // its own home first, then the others'
+            SolverState::Home& home = st.homes[(thread + offset) % st.home_count];
+            for (;;) {
+                const std::uint32_t k = home.next.fetch_add(1, std::memory_order_relaxed);
+                if (k >= home.end) break;
+                solve_whole(st.groups[st.whole[k]], skipped, clamped);
+            }
         }
         std::size_t phase = 0;
         for (std::uint32_t g : st.shared) {
@@ -516,7 +518,24 @@ void parallel_substep(SolverState& st, PbdSystem& system, float h, JobSystem* jo
         st.phases[p].claimed.store(0, std::memory_order_relaxed);
         st.phases[p].done.store(0, std::memory_order_relaxed);
     }
-    st.next_whole.store(0, std::memory_order_relaxed);
+    // Home ranges of about equal cost over the whole groups in particle order.
+    std::sort(st.whole.begin(), st.whole.end());
+    if (threads > st.home_capacity) {
+        st.homes = std::make_unique<SolverState::Home[]>(threads);
+        st.home_capacity = threads;
+    }
+    st.home_count = threads;
+    {
+        std::uint64_t whole_cost = 0, so_far = 0;
+        for (std::uint32_t g : st.whole) whole_cost += st.groups[g].cost;
+        std::uint32_t k = 0;
+        for (unsigned t = 0; t < threads; ++t) {
+            st.homes[t].next.store(k, std::memory_order_relaxed);
+            const std::uint64_t target = whole_cost * (t + 1) / threads;
+            while (k < st.whole.size() && (t + 1 == threads || so_far + st.groups[st.whole[k]].cost / 2 <= target)) so_far += st.groups[st.whole[k++]].cost;
+            st.homes[t].end = k;
+        }
+    }
     st.skipped.store(0, std::memory_order_relaxed);
     st.clamped.store(0, std::memory_order_relaxed);
     st.syncs.store(0, std::memory_order_relaxed);

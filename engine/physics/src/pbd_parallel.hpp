@@ -98,7 +98,16 @@ struct SolverState {
     std::vector<float> records, previous;
     // Per substep: the schedule, the phases of the team-solved groups, the collider table.
     std::vector<std::uint32_t> whole, shared;  // group indices: claimed whole / solved by the team
-    alignas(64) std::atomic<std::uint32_t> next_whole{0};
+    // The whole groups, in particle order, cut into one home range per thread: a thread
+    // solves its own range first, then takes what is left of the others'. The same thread
+    // gets the same groups frame after frame, so their particles and constraints stay in
+    // its core's cache (claiming from one shared cursor moved half of them every frame).
+    struct alignas(64) Home {
+        std::atomic<std::uint32_t> next{0};
+        std::uint32_t end = 0;
+    };
+    std::unique_ptr<Home[]> homes;
+    unsigned home_capacity = 0, home_count = 0;
     std::unique_ptr<Phase[]> phases;
     std::size_t phase_capacity = 0;
     std::vector<ColliderSoa> colliders;
