@@ -10,4 +10,5 @@ cave_module(physics
     src/voxel_body.cpp
     src/paper_scenes.cpp
     src/soft_body.cpp
+    src/grab.cpp
   PUBLIC_DEPS cave::core cave::ecs)

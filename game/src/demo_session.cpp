@@ -13,6 +13,7 @@
 #include "cave/cluster/mpi_link.hpp"
 #include "cave/render/window.hpp"
 #include "cave/glfw_input/glfw_devices.hpp"
+#include "cave/physics/grab.hpp"
 #include "soft_body_mesh.hpp"
 #include "cave/scene/scene_systems.hpp"
 #include "cave/scene/transform.hpp"
@@ -141,6 +142,14 @@ DemoSession::DemoSession(SessionConfig config)
         update_world_transforms(world_);
     }
     if (input_) schedule_.add(Phase::fixed_update, "input", [this](World&, const FrameContext& c) { apply_input(c); }, -1000);
+    if (input_ && config_.banner && !config_.game) {
+        // Spray held with the aim ray on the banner grabs it and drags it along (the mouse on
+        // a desktop: the view is the aim, the left button Spray); before the PBD step.
+        schedule_.add(Phase::fixed_update, "physics.grab", [this](World& w, const FrameContext&) {
+            const AimRay& aim = input_->actions().aim();
+            update_soft_body_grab(w, grab_, aim.origin, aim.direction, input_->actions().button("Spray"));
+        }, -10);
+    }
     if (config_.game) {
         config_.game->install(world_, assets_, schedule_, input_.get());
         update_world_transforms(world_);

@@ -13,6 +13,7 @@
 #include "cave/core/job_system.hpp"
 #include "cave/core/rng.hpp"
 #include "cave/ecs/schedule.hpp"
+#include "cave/physics/grab.hpp"
 #include "cave/display/rig.hpp"
 #include "cave/render/context.hpp"
 #include "cave/render/draw_list.hpp"
@@ -186,6 +187,7 @@ private:
     LoadedScene scene_;
     std::unique_ptr<Presentation> presentation_;
     std::unique_ptr<SessionInput> input_;
+    SoftBodyGrab grab_;  // the banner held by the aim ray
     std::unique_ptr<SessionAudio> audio_;
     Entity head_entity_;
     // A display rig's views per output image (the right eye's second image for pairs,

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "cave/scene/components.hpp"
+#include "cave/gpio/gpio_extinguisher.hpp"
 #include "cave/physics/soft_body.hpp"
 #include "test_paths.hpp"
 
@@ -64,6 +65,60 @@ TEST(DemoSession, TheBannerIsASoftBodyDrawnFromItsParticles) {
         EXPECT_GT(body.system->stretch.size(), 0u);
     });
     EXPECT_EQ(bodies, 1);
+}
+
+// The extinguisher's lever squeezed from `from` to `to` seconds while the trainee stands
+// in front of the banner looking at it (the aim falls back to the view).
+SessionConfig grabbing_session(double from, double to) {
+    SessionConfig config;
+    config.scene = test::content("scenes/demo.json");
+    config.seconds = 2.0;
+    config.threads = 2;
+    config.input_map = test::content("input/default.json");
+    config.simulated_devices = [from, to] {
+        std::vector<std::unique_ptr<Device>> devices;
+        devices.push_back(make_scripted_gpio_extinguisher(7, GpioConfig{}, [from, to](Nanoseconds now) {
+            const double t = static_cast<double>(now) * 1e-9;
+            return ExtinguisherContacts{t >= from && t < to, false, false};
+        }));
+        return devices;
+    };
+    config.adjust_actions = [](ActionMapConfig& actions) {
+        actions.head.channel.clear();
+        actions.head.look_x.clear();
+        actions.head.look_y.clear();
+        actions.head.position = vec3(-2.6f, 2.2f, 3.0f);  // looking along -z at the banner's middle
+        actions.aim.channel.clear();
+        actions.aim.view_offset = vec3(0.0f);
+    };
+    return config;
+}
+
+std::vector<std::uint32_t> pinned_particles(DemoSession& session) {
+    std::vector<std::uint32_t> pinned;
+    session.world().view<SoftBody>().each([&](SoftBody& body) {
+        for (std::uint32_t i = 0; i < body.system->particles.size(); ++i)
+            if (body.system->particles.inv_mass[i] == 0.0f) pinned.push_back(i);
+    });
+    return pinned;
+}
+
+TEST(DemoSession, TheAimRayGrabsTheBannerWhileSprayIsHeldAndLetsGo) {
+    DemoSession held(grabbing_session(0.5, 10.0));
+    held.run();
+    const std::vector<std::uint32_t> pinned = pinned_particles(held);
+    ASSERT_EQ(pinned.size(), 24u + 1u);  // the top row, and the particle in the hand
+    const std::uint32_t grabbed = pinned.back();
+    EXPECT_GE(grabbed, 24u);
+    held.world().view<SoftBody>().each([&](SoftBody& body) {
+        const vec3 p = body.system->particles.position[grabbed];
+        EXPECT_NEAR(p.x, -2.6f, 0.13f);  // on the ray
+        EXPECT_NEAR(p.y, 2.2f, 0.13f);
+    });
+    DemoSession released(grabbing_session(0.5, 1.0));
+    const SessionResult r = released.run();
+    EXPECT_EQ(pinned_particles(released).size(), 24u);  // let go: its mass is back
+    EXPECT_NE(r.state_hash, run(60, 2, 2.0).state_hash);  // and it was held for a while
 }
 
 TEST(DemoSession, ABadSceneIsAConfigError) {

@@ -7,6 +7,8 @@
 
 #include "cave/core/rng.hpp"
 #include "cave/physics/cloth.hpp"
+#include "cave/physics/grab.hpp"
+#include "cave/physics/soft_body.hpp"
 #include "cave/physics/pbd.hpp"
 #include "cave/physics/voxel_body.hpp"
 
@@ -351,4 +353,76 @@ TEST(Pbd, AbuseStaysFiniteAndBoundedAndBothSolversAgree) {
     const auto serial = abused(PbdSolver::serial, 1);
     EXPECT_EQ(abused(PbdSolver::colour_parallel, 1), serial);
     EXPECT_EQ(abused(PbdSolver::colour_parallel, 2), serial);
+}
+
+TEST(Grab, PicksTheNearestMovableParticleAlongTheRayAndDragsTheClothAfterIt) {
+    PbdSystem s;
+    ClothSpec spec;
+    spec.columns = spec.rows = 10;
+    spec.u = vec3(1, 0, 0);
+    spec.v = vec3(0, -1, 0);
+    spec.origin = vec3(0, 2, 0);
+    spec.pin_first_row = true;
+    add_cloth(s, spec);
+    s.settings.gravity = vec3(0.0f);
+    s.finalize();
+    // Looking along -z at the cloth's bottom-right corner (particle 99 at (1, 1, 0)).
+    const vec3 eye(1.0f, 1.0f, 3.0f), ahead(0, 0, -1);
+    const auto pick = pick_particle(s.particles, eye, ahead, 0.05f);
+    ASSERT_TRUE(pick.has_value());
+    EXPECT_EQ(pick->particle, 99u);
+    EXPECT_NEAR(pick->distance, 3.0f, 1e-5f);
+    EXPECT_FALSE(pick_particle(s.particles, eye, -ahead, 0.05f).has_value());     // behind the eye
+    EXPECT_FALSE(pick_particle(s.particles, vec3(0.0f, 2.0f, 3.0f), ahead, 0.05f));  // only pinned particles there
+    ParticleGrab grab;
+    const float inverse_mass = s.particles.inv_mass[99];
+    ASSERT_TRUE(grab.grab(s, eye, ahead, 0.05f));
+    EXPECT_EQ(s.particles.inv_mass[99], 0.0f);
+    // Swing the ray up: the corner follows it at 3 m, folding up; its neighbour is pulled along.
+    const vec3 moved_ahead = glm::normalize(vec3(0, 1, -3));
+    JobSystem jobs(2);
+    for (int k = 0; k < 60; ++k) {
+        grab.drag(s, eye, moved_ahead);
+        s.step(PbdSolver::colour_parallel, &jobs);
+    }
+    EXPECT_NEAR(glm::length(s.particles.position[99] - (eye + 3.0f * moved_ahead)), 0.0f, 1e-5f);
+    EXPECT_GT(s.particles.position[99].y, 1.9f);
+    EXPECT_GT(s.particles.position[98].y, 1.15f);
+    grab.release(s);
+    EXPECT_FALSE(grab.holding());
+    EXPECT_EQ(s.particles.inv_mass[99], inverse_mass);
+}
+
+TEST(Grab, TheWorldsGrabTakesTheNearestBodyHoldsWhilePressedAndLetsGo) {
+    World world;
+    const auto body = [&](float z) {
+        auto system = std::make_shared<PbdSystem>();
+        ClothSpec spec;
+        spec.columns = spec.rows = 6;
+        spec.u = vec3(1, 0, 0);
+        spec.v = vec3(0, -1, 0);
+        spec.origin = vec3(0, 2, z);
+        spec.pin_first_row = true;
+        add_cloth(*system, spec);
+        system->finalize();
+        const Entity e = world.create();
+        world.add<SoftBody>(e, SoftBody{system, {}, PbdSolver::serial});
+        return e;
+    };
+    const Entity far = body(-1.0f), near = body(0.0f);
+    SoftBodyGrab state;
+    const vec3 eye(1.0f, 1.0f, 3.0f), ahead(0, 0, -1);
+    update_soft_body_grab(world, state, eye, ahead, true);
+    ASSERT_TRUE(state.grab.holding());
+    EXPECT_EQ(state.body, near);
+    EXPECT_EQ(world.try_get<SoftBody>(near)->system->particles.inv_mass[state.grab.particle()], 0.0f);
+    update_soft_body_grab(world, state, eye, glm::normalize(vec3(0.2f, 0, -1)), true);
+    EXPECT_GT(world.try_get<SoftBody>(near)->system->particles.position[state.grab.particle()].x, 1.3f);
+    const std::uint32_t held = state.grab.particle();
+    update_soft_body_grab(world, state, eye, ahead, false);
+    EXPECT_FALSE(state.grab.holding());
+    EXPECT_GT(world.try_get<SoftBody>(near)->system->particles.inv_mass[held], 0.0f);
+    EXPECT_TRUE(world.try_get<SoftBody>(far)->system->particles.inv_mass[35] > 0.0f);
+    update_soft_body_grab(world, state, eye, vec3(0, 1, 0), true);  // pressed at the sky: nothing
+    EXPECT_FALSE(state.grab.holding());
 }
