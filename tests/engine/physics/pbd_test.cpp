@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cave/core/log.hpp"
 #include "cave/core/rng.hpp"
 #include "cave/physics/cloth.hpp"
 #include "cave/physics/grab.hpp"
@@ -425,4 +426,35 @@ TEST(Grab, TheWorldsGrabTakesTheNearestBodyHoldsWhilePressedAndLetsGo) {
     EXPECT_TRUE(world.try_get<SoftBody>(far)->system->particles.inv_mass[35] > 0.0f);
     update_soft_body_grab(world, state, eye, vec3(0, 1, 0), true);  // pressed at the sky: nothing
     EXPECT_FALSE(state.grab.holding());
+}
+
+TEST(SoftBodySystem, AbuseIsWarnedOfAtTheFirstTimeAndEachTenfoldNotEveryStep) {
+    World world;
+    auto system = std::make_shared<PbdSystem>();
+    const std::uint32_t a = system->particles.add(vec3(0.0f), 1.0f), b = system->particles.add(vec3(0.0f), 1.0f);
+    system->add_stretch(a, b);                   // zero length: skipped every iteration
+    system->particles.force[a] = vec3(0, 1e9f, 0);  // clamped every step
+    system->finalize();
+    const Entity e = world.create();
+    world.add<SoftBody>(e, SoftBody{system, {}, PbdSolver::serial});
+    Schedule schedule;
+    add_soft_body_systems(schedule);
+    std::vector<std::string> warnings;
+    const LogSink previous = set_log_sink([&](LogLevel level, std::string_view, std::string_view message) {
+        if (level == LogLevel::warn) warnings.emplace_back(message);
+    });
+    FrameContext step;
+    step.dt = 0.01;
+    for (int k = 0; k < 100; ++k) schedule.run_phase(Phase::fixed_update, world, step);
+    set_log_sink(previous);
+    // 100 steps: 16 skips a step (16 iterations), warned at 16, 112, 1008; a clamp a step, warned at 1, 10, 100.
+    std::size_t skipped = 0, clamped = 0;
+    for (const std::string& w : warnings) {
+        if (w.find("degenerate constraints skipped") != std::string::npos) ++skipped;
+        if (w.find("speeds clamped") != std::string::npos) ++clamped;
+    }
+    EXPECT_EQ(skipped, 3u);
+    EXPECT_EQ(clamped, 3u);
+    EXPECT_EQ(warnings.size(), 6u);
+    for (const vec3& p : system->particles.position) EXPECT_TRUE(std::isfinite(p.y));
 }

@@ -15,9 +15,12 @@ struct SoftBody {
     std::shared_ptr<PbdSystem> system;
     std::vector<std::uint32_t> surface;  // particle triangles (3 per) for drawing
     PbdSolver solver = PbdSolver::colour_parallel;
+    PbdStats warned;  // what the system has warned of so far (it warns at 1, 10, 100, ... of each)
 };
 
-// Adds "physics.pbd" to the fixed update: each SoftBody steps by the fixed step.
+// Adds "physics.pbd" to the fixed update: each SoftBody steps by the fixed step. Abuse is
+// survived (degenerate constraints skipped, speeds bounded) and warned of in the log, at
+// the first occurrence and each tenfold after it.
 void add_soft_body_systems(Schedule& schedule);
 
 // FNV-1a over every soft body's particle state, in entity order, for state hashes.
