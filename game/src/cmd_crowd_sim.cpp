@@ -23,7 +23,7 @@ options:
   --config FILE   the scenario (JSON)
   --json OUT      write the time series (share per mood every sample interval) and the summary
   --seed N        override the scenario's seed
-  --threads N     threads for the crowd's stages (default 1; 0: all cores)
+  --threads N     threads for the crowd's stages (default 1; 0: every core but one)
   --png FILE      render the crowd at the end (headless Vulkan): mannequins coloured by
                   emotion, reddened by fear; walls, fires, the navigation graph
   --size WxH      the picture's size (default 1280x720)

@@ -44,7 +44,8 @@ options:
   --seconds S        simulated duration instead of --frames (frames = S * fps)
   --step-ms MS       fixed simulation step in milliseconds (default 10)
   --seed N           random seed (default 1)
-  --threads N        worker threads, 0 = all cores (default 0)
+  --threads N        worker threads, the main thread included; 0 = every core but one,
+                     left to the renderer and the devices (default 0)
   --out DIR          output folder (default out/run)
   --size WxH         frame size in pixels (default 960x540)
   --camera NAME      camera entity to look through (default: the primary camera)

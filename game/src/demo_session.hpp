@@ -101,7 +101,7 @@ struct SessionConfig {
     std::filesystem::path scene;
     double seconds = 5.0;      // simulated duration (in a window: 0 runs until it is closed)
     double fps = 60.0;         // presentation rate of the frames
-    unsigned threads = 0;      // 0: hardware concurrency
+    unsigned threads = 0;      // 0: every core but one (JobSystem::default_thread_count)
     std::uint64_t seed = 1;
     FixedStepConfig clock{};
     std::optional<RenderSettings> render;  // none: simulate only

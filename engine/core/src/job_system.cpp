@@ -64,9 +64,16 @@ struct JobSystem::Team {
 };
 
 JobSystem::JobSystem(unsigned threads) {
-    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    if (threads == 0) threads = default_thread_count();
     workers_.reserve(threads - 1);
     for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_main(); });
+}
+
+// One core is left to what runs beside the engine's jobs: the renderer (lavapipe's own
+// threads, a GPU driver's), device threads, audio, another process.
+unsigned JobSystem::default_thread_count() {
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    return cores > 1 ? cores - 1 : 1;
 }
 
 JobSystem::~JobSystem() {

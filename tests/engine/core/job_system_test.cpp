@@ -137,3 +137,12 @@ TEST(JobSystem, RunTeamGivesEveryThreadOneDistinctIndexAtOnce) {
         });
     }
 }
+
+namespace cave {
+TEST(JobSystemDefault, LeavesOneCoreToTheRendererAndTheDevices) {
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    EXPECT_EQ(JobSystem::default_thread_count(), cores > 1 ? cores - 1 : 1u);
+    JobSystem jobs;
+    EXPECT_EQ(jobs.thread_count(), JobSystem::default_thread_count());
+}
+}  // namespace cave

@@ -23,7 +23,8 @@ namespace cave {
 class JobSystem {
 public:
     // threads: total threads that work in a parallel_for, the caller included.
-    // 0 means std::thread::hardware_concurrency().
+    // 0 means default_thread_count(): every core but one.
+    static unsigned default_thread_count();
     explicit JobSystem(unsigned threads = 0);
     ~JobSystem();
     JobSystem(const JobSystem&) = delete;
