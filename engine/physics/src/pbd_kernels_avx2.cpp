@@ -195,6 +195,7 @@ CAVE_AVX2 void collide_avx2(const WorkParticles& s, std::span<const ColliderSoa>
         const __m256 movable = _mm256_cmp_ps(e.w, zero, _CMP_NEQ_UQ);  // reference: pinned particles skip
         if (_mm256_movemask_ps(movable) == 0) continue;
         __m256 x = e.x, y = e.y, z = e.z;
+        __m256 moved = _mm256_setzero_ps();  // lanes any collider pushed: the rest need no store
         const Eight prev = last_iteration ? load_run(s.prev + 4 * std::size_t{i}) : Eight{};
         for (const ColliderSoa& c : colliders) {
             const __m256 ax = _mm256_set1_ps(c.ax), ay = _mm256_set1_ps(c.ay), az = _mm256_set1_ps(c.az);
@@ -233,8 +234,9 @@ CAVE_AVX2 void collide_avx2(const WorkParticles& s, std::span<const ColliderSoa>
                 mx = sub(mx, mul(f, tx)), my = sub(my, mul(f, ty)), mz = sub(mz, mul(f, tz));
             }
             x = select(apply, mx, x), y = select(apply, my, y), z = select(apply, mz, z);
+            moved = _mm256_or_ps(moved, apply);
         }
-        store_run(run, {x, y, z, e.w});
+        if (_mm256_movemask_ps(moved) != 0) store_run(run, {x, y, z, e.w});
     }
     scalar_kernels().collide(s, colliders, margin, i, end, last_iteration);
 }
