@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cave/render/pipeline.hpp"
 #include "cave/shaders/pbd_bending.comp.h"
 #include "cave/shaders/pbd_collide.comp.h"
 #include "cave/shaders/pbd_finish.comp.h"
@@ -55,17 +56,8 @@ struct ColourPass {
     std::uint32_t first, count, lambda_offset;
 };
 
-UniqueShaderModule make_module(VkDevice device, const std::uint32_t* code, std::size_t bytes) {
-    VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    info.codeSize = bytes;
-    info.pCode = code;
-    VkShaderModule module = VK_NULL_HANDLE;
-    vk_check(vkCreateShaderModule(device, &info, nullptr, &module), "PBD shader module");
-    return UniqueShaderModule(device, module);
-}
-
 UniquePipeline make_pipeline(VkDevice device, VkPipelineLayout layout, const std::uint32_t* code, std::size_t bytes) {
-    const UniqueShaderModule module = make_module(device, code, bytes);
+    const UniqueShaderModule module = make_shader(device, code, bytes);
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, module.get(), "main", nullptr};
     info.layout = layout;
@@ -128,18 +120,26 @@ DescriptorBundle make_descriptors(VkDevice device, std::span<const VkBuffer> buf
     return d;
 }
 
-// Compute writes before the next compute pass, the renderer's vertex input, or a copy.
-void barrier(VkCommandBuffer cmd) {
+void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
+                    VkAccessFlags2 dst_access) {
     VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    b.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT;
-    b.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    b.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT;
-    b.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT |
-                      VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    b.srcStageMask = src_stage;
+    b.srcAccessMask = src_access;
+    b.dstStageMask = dst_stage;
+    b.dstAccessMask = dst_access;
     VkDependencyInfo info{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     info.memoryBarrierCount = 1;
     info.pMemoryBarriers = &b;
     vkCmdPipelineBarrier2(cmd, &info);
+}
+
+// Compute (or a fill) before the next compute pass or a copy.
+void barrier(VkCommandBuffer cmd) {
+    memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                   VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                   VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT |
+                       VK_ACCESS_2_TRANSFER_WRITE_BIT);
 }
 
 std::uint32_t groups_for(std::uint32_t count) { return (count + group_size - 1) / group_size; }
@@ -361,8 +361,12 @@ void VulkanPbdSolver::step(bool wait) {
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     vk_check(vkBeginCommandBuffer(m.cmd, &begin), "PBD command buffer");
-    // The renderer may have drawn the state since the last step: vertex reads before our writes.
-    barrier(m.cmd);
+    // The renderer may have drawn the state since the last step (its vertex reads must end
+    // before we write), and copies or the last step may have written it.
+    memory_barrier(m.cmd, VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                   VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                   VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT);
     const VkDescriptorSet set = m.descriptors.set;
     vkCmdBindDescriptorSets(m.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.descriptors.layout.get(), 0, 1, &set, 0, nullptr);
     for (int sub = 0; sub < substeps; ++sub) {
@@ -398,15 +402,9 @@ void VulkanPbdSolver::step(bool wait) {
         vkCmdDispatch(m.cmd, groups_for(count), 1, 1);
     }
     // Our writes before the renderer's vertex fetch (it also puts a barrier at frame start) and copies.
-    VkMemoryBarrier2 to_draw{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    to_draw.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    to_draw.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-    to_draw.dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    to_draw.dstAccessMask = VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &to_draw;
-    vkCmdPipelineBarrier2(m.cmd, &dep);
+    memory_barrier(m.cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                   VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     vk_check(vkEndCommandBuffer(m.cmd), "PBD command buffer");
     const VkFence f = m.fence.get();
     vk_check(vkResetFences(m.gpu.device(), 1, &f), "PBD fence reset");
