@@ -104,15 +104,7 @@ std::uint64_t OffscreenTarget::submit_recorded(RecordFn record) {
         depth_copy.imageExtent = {width_, height_, 1};
         vkCmdCopyImageToBuffer(slot.cmd, slot.depth.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, slot.depth_readback.get(), 1, &depth_copy);
     }
-    VkMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    to_host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    to_host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    to_host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
-    to_host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &to_host;
-    vkCmdPipelineBarrier2(slot.cmd, &dep);
+    memory_barrier(slot.cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
     vk_check(vkEndCommandBuffer(slot.cmd), "vkEndCommandBuffer");
 
     const VkFence fence = slot.fence.get();

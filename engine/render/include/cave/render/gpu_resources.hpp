@@ -60,6 +60,10 @@ VkCommandBuffer allocate_command_buffer(const GpuContext& gpu, VkCommandPool poo
 UniqueFence make_fence(const GpuContext& gpu, bool signaled);
 UniqueSemaphore make_semaphore(const GpuContext& gpu);
 
+// Records a global memory barrier: writes of src_stage/src_access made visible to dst.
+void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
+                    VkAccessFlags2 dst_access);
+
 // Records a layout transition with a full pipeline barrier on the given stages.
 void transition_image(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
                       VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
