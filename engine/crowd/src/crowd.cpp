@@ -76,6 +76,44 @@ ExpressiveMotion expressive_target(float e, float f) {
     return m;
 }
 
+// Walkers keep this far (beyond their radius) from a portal's ends.
+constexpr float portal_margin = 0.05f;
+
+float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+vec2 middle(const auto& w) { return 0.5f * (w.a + w.b); }
+
+// Where an agent at p (radius r) heads for at waypoint w: the point itself; for a portal,
+// the point of its opening (shrunk by the body's radius and a margin at each end) where
+// the straight line towards the next waypoint crosses it -- or, when that line does not
+// cross the portal, the point of the opening nearest the agent. So a crowd funnelling into
+// a door spreads over its width, and someone beside the door steps straight in.
+vec2 aim_point(const auto& w, vec2 p, float r, const auto* next) {
+    if (w.a == w.b) return w.a;
+    const vec2 ab = w.b - w.a;
+    const float len = std::sqrt(length_sq(ab));
+    const vec2 u = ab / len;
+    const float keep = r + portal_margin;
+    if (len <= 2.0f * keep) return middle(w);
+    const vec2 pa = p - w.a;
+    float s = pa.x * u.x + pa.y * u.y;
+    if (next) {
+        const vec2 q = middle(*next);
+        const float side_p = cross2(u, pa), side_q = cross2(u, q - w.a);
+        if (side_p * side_q < 0.0f) {
+            const vec2 pq = q - p;
+            s += (pq.x * u.x + pq.y * u.y) * (side_p / (side_p - side_q));
+        }
+    }
+    return w.a + std::clamp(s, keep, len - keep) * u;
+}
+
+// Whether an agent at p has gone through portal w: it is on the side of the next waypoint.
+bool through_portal(const auto& w, vec2 p, const auto& next) {
+    const vec2 u = w.b - w.a;
+    const float side_q = cross2(u, middle(next) - w.a);
+    return side_q != 0.0f && cross2(u, p - w.a) * side_q > 0.0f;
+}
+
 }  // namespace
 
 CrowdSystem::CrowdSystem(CrowdParams params) : params_(params) {}
@@ -99,6 +137,7 @@ std::uint32_t CrowdSystem::add_agent(const AgentDesc& d) {
     preferred_.push_back(vec2{0.0f});
     heading_.push_back(length_sq(d.heading) > 0.0f ? glm::normalize(d.heading) : vec2{1.0f, 0.0f});
     radius_.push_back(d.radius);
+    personal_radius_.push_back(d.radius * params_.avoidance.standing_radius);  // at rest
     free_speed_.push_back(d.free_speed);
     const bool calming = d.kind == AgentKind::calming;
     emotion_.push_back(d.emotion);
@@ -218,7 +257,7 @@ void CrowdSystem::plan(std::size_t slot) {
     arrived_[slot] = 0;
     // A goal point in clear sight: walk straight there (open areas need no graph).
     if (goal_[slot] && visible(p, *goal_[slot], radius_[slot])) {
-        path_[slot].assign(1, *goal_[slot]);
+        path_[slot].assign(1, PathPoint{*goal_[slot], *goal_[slot]});
         return;
     }
     if (graph_.node_count() == 0) throw CrowdError(who + "a walker needs a waypoint graph (or a goal in clear sight)");
@@ -241,8 +280,11 @@ void CrowdSystem::plan(std::size_t slot) {
     for (WaypointGraph::Node d : candidates) {
         const std::vector<float>& to_go = cost_to_go(d);
         for (WaypointGraph::Node n = 0; n < graph_.node_count(); ++n) {
-            if (!std::isfinite(to_go[n]) || !visible(p, graph_.position(n), radius_[slot])) continue;
-            const float total = std::sqrt(length_sq(graph_.position(n) - p)) + to_go[n];
+            if (!std::isfinite(to_go[n])) continue;
+            const PathPoint node{graph_.end_a(n), graph_.end_b(n)};
+            const vec2 aim = aim_point(node, p, radius_[slot], static_cast<const PathPoint*>(nullptr));
+            if (!in_clear_sight(p, node, aim, radius_[slot])) continue;
+            const float total = std::sqrt(length_sq(aim - p)) + std::sqrt(length_sq(graph_.position(n) - aim)) + to_go[n];
             if (total < best_total) {
                 best_total = total;
                 best_start = n;
@@ -264,8 +306,8 @@ void CrowdSystem::plan(std::size_t slot) {
             throw CrowdError(who + "no destination in sight, and none can be reached from its nearest waypoint " + std::to_string(nearest));
     }
     path_[slot].clear();
-    for (WaypointGraph::Node n : graph_.find_path(*best_start, *best_destination)) path_[slot].push_back(graph_.position(n));
-    if (goal_[slot]) path_[slot].push_back(*goal_[slot]);
+    for (WaypointGraph::Node n : graph_.find_path(*best_start, *best_destination)) path_[slot].push_back({graph_.end_a(n), graph_.end_b(n)});
+    if (goal_[slot]) path_[slot].push_back({*goal_[slot], *goal_[slot]});
     path_cursor_[slot] = 0;
     arrived_[slot] = 0;
 }
@@ -342,6 +384,13 @@ std::optional<std::uint32_t> CrowdSystem::pick_witness(std::size_t observer) {
     return chosen;
 }
 
+bool CrowdSystem::in_clear_sight(vec2 from, const PathPoint& w, vec2 aim, float radius) const {
+    // A point: the straight walk there keeps a body's width from every wall. A portal: the
+    // line to its opening crosses no wall -- the opening keeps the body clear of its jambs,
+    // and someone standing against the wall beside a door must still see the door.
+    return visible(from, aim, w.a == w.b ? radius : 0.0f);
+}
+
 bool CrowdSystem::visible(vec2 from, vec2 to, float clearance) const {
     for (const Wall& w : walls_)
         if (!segment::clear_of(from, to, w.a, w.b, clearance)) return false;
@@ -370,13 +419,24 @@ void CrowdSystem::navigate(std::size_t begin, std::size_t end) {
         const auto& path = path_[i];
         std::uint32_t& cursor = path_cursor_[i];
         const std::uint32_t last = static_cast<std::uint32_t>(path.size() - 1);
-        vec2 target = path[cursor];
-        while (cursor < last && length_sq(target - position_[i]) < params_.waypoint_reach * params_.waypoint_reach)
-            target = path[++cursor];
+        const vec2 p = position_[i];
+        const float reach2 = params_.waypoint_reach * params_.waypoint_reach;
+        const auto aim = [&](std::uint32_t k) { return aim_point(path[k], p, radius_[i], k < last ? &path[k + 1] : nullptr); };
+        // A point is passed within waypoint_reach; a portal once the agent is through it.
+        const auto passed = [&](std::uint32_t k, vec2 target) {
+            return path[k].a == path[k].b ? length_sq(target - p) < reach2 : through_portal(path[k], p, path[k + 1]);
+        };
+        vec2 target = aim(cursor);
+        while (cursor < last && passed(cursor, target)) target = aim(++cursor);
         // Path smoothing: head for the furthest next waypoint in clear sight (a body's width
         // from every wall), so nobody walks back to the node nearest its start or hugs a corner.
-        while (cursor < last && visible(position_[i], path[cursor + 1], radius_[i])) target = path[++cursor];
-        const vec2 to_target = target - position_[i];
+        while (cursor < last) {
+            const vec2 next = aim(cursor + 1);
+            if (!in_clear_sight(p, path[cursor + 1], next, radius_[i])) break;
+            target = next;
+            ++cursor;
+        }
+        const vec2 to_target = target - p;
         const float distance = std::sqrt(length_sq(to_target));
         // A goal point is reached within arrive_distance; a destination node (an exit, a
         // meeting point many head for) within destination_radius, or they would queue for
@@ -472,6 +532,8 @@ void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
             nearest[slot] = k;
             nearest_d2[slot] = d2;
         });
+        contact_count_[rank] = static_cast<std::uint8_t>(count);
+        std::copy_n(nearest.begin(), count, contact_rank_.begin() + static_cast<std::ptrdiff_t>(rank * keep));
         // Headway (Seyfried et al. 2005's speed-spacing rule): a walker goes no faster than
         // (d - a) / T, d the distance to the nearest person ahead in its lane -- what makes
         // speed fall with density as Weidmann's data do; ORCA alone lets a dense crowd walking
@@ -480,16 +542,23 @@ void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
         float front = std::numeric_limits<float>::infinity();
         const bool headway = a.headway_time > 0.0f && preferred_speed > 0.0f;
         const float inv_speed = headway ? 1.0f / preferred_speed : 0.0f;
+        const float cone2 = a.headway_cone * a.headway_cone;
         for (std::size_t n = 0; n < count; ++n) {
             const std::uint32_t k = nearest[n];
             const vec2 other = grid_.point_at_rank(k);
             problem.add_neighbour(p, velocity_[i], radius, other, ranked_velocity_[k], ranked_radius_[k], horizon, dt);
-            if (headway) {
-                const vec2 rel = other - p;
-                const float along = (rel.x * preferred.x + rel.y * preferred.y) * inv_speed;
-                const float lateral = std::fabs(rel.x * preferred.y - rel.y * preferred.x) * inv_speed;
-                if (along > 0.0f && lateral < a.headway_lane * (radius + ranked_radius_[k]) && ranked_velocity_[k].x * preferred.x + ranked_velocity_[k].y * preferred.y > 0.0f) front = std::min(front, along);
-            }
+            if (!headway) continue;
+            // The nearest person ahead in my lane walking my way (someone standing, crossing
+            // or merging at an angle is ORCA's business). Cheapest tests first.
+            const vec2 rel = other - p;
+            const float along = (rel.x * preferred.x + rel.y * preferred.y) * inv_speed;
+            if (!(along > 0.0f && along < front)) continue;
+            const float lateral = std::fabs(rel.x * preferred.y - rel.y * preferred.x) * inv_speed;
+            if (!(lateral < a.headway_lane * (radius + ranked_radius_[k]))) continue;
+            const vec2 vk = ranked_velocity_[k];
+            const float ahead_speed = vk.x * preferred.x + vk.y * preferred.y;  // x |preferred|
+            // Within acos(headway_cone) of my direction, without a square root.
+            if (ahead_speed > 0.0f && ahead_speed * ahead_speed > cone2 * preferred_speed * preferred_speed * length_sq(vk)) front = along;
         }
         if (headway && std::isfinite(front)) {
             const float cap = std::max(0.0f, (front - a.headway_length) / (a.headway_time * (1.0f - panic.horizon_scale * f)));
@@ -498,6 +567,58 @@ void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
         vec2 v = problem.solve(preferred, max_speed);
         if (!finite(v)) v = vec2{0.0f};
         new_velocity_[i] = v;
+    }
+}
+
+void CrowdSystem::update_personal_radii(std::size_t begin, std::size_t end, float dt) {
+    // From the velocity at the step's start (the same for every agent that reads it). The
+    // radius shrinks at once but grows over radius_growth_time from standing to walking: ORCA
+    // may change a velocity in one step, and a bubble that grew as fast would overlap the
+    // neighbours it was packed against.
+    const AvoidanceParams& a = params_.avoidance;
+    const float standing = a.standing_radius;
+    const float panic_scale = params_.panic.radius_scale;
+    for (std::size_t i = begin; i < end; ++i) {
+        const float v0 = free_speed_[i];
+        const float walking = v0 > 0.0f ? std::min(1.0f, std::sqrt(length_sq(velocity_[i])) / v0) : 0.0f;
+        // Panic shrinks the margin people keep, too.
+        const float target = radius_[i] * (standing + (1.0f - standing) * walking) * (1.0f - panic_scale * fear_[i]);
+        const float growth = radius_[i] * (1.0f - standing) * dt / a.radius_growth_time;
+        personal_radius_[i] = std::min(target, personal_radius_[i] + growth);
+    }
+}
+
+vec2 CrowdSystem::out_of_walls(vec2 p, float radius) const {
+    for (const Wall& w : walls_) {
+        const vec2 q = segment::closest_point(p, w.a, w.b);
+        const vec2 away = p - q;
+        const float d2 = length_sq(away);
+        if (d2 < radius * radius && d2 > 0.0f) p = q + away * (radius / std::sqrt(d2));
+    }
+    return p;
+}
+
+void CrowdSystem::separate(std::size_t begin, std::size_t end, std::span<const vec2> from, std::span<vec2> to) const {
+    // Bodies do not interpenetrate: where ORCA's half-planes left nothing feasible (a press
+    // at a door, a jam where streams cross) and it took the least-bad velocity, each agent
+    // steps out of half of every overlap with the neighbours avoidance considered -- Jacobi
+    // passes (`from` -> `to`), so the result does not depend on the order.
+    const std::span<const std::uint32_t> order = grid_.order();
+    const std::size_t stride = std::min<std::size_t>(params_.avoidance.max_neighbours, 32);
+    for (std::size_t rank = begin; rank < end; ++rank) {
+        const std::uint32_t i = order[rank];
+        const vec2 p = from[i];
+        vec2 push{0.0f};
+        for (std::size_t n = 0; n < contact_count_[rank]; ++n) {
+            const std::uint32_t j = order[contact_rank_[rank * stride + n]];
+            const vec2 d = p - from[j];
+            const float reach = personal_radius_[i] + personal_radius_[j];
+            const float d2 = length_sq(d);
+            if (d2 >= reach * reach || d2 <= 0.0f) continue;
+            const float dist = std::sqrt(d2);
+            push += d * (0.5f * (reach - dist) / dist);
+        }
+        to[i] = push == vec2{0.0f} ? p : out_of_walls(p + push, personal_radius_[i]);
     }
 }
 
@@ -510,15 +631,8 @@ void CrowdSystem::integrate(std::size_t begin, std::size_t end, float dt) {
         }
         const vec2 v = params_.avoidance.enabled ? new_velocity_[i] : preferred_[i];
         velocity_[i] = v;
-        vec2 p = position_[i] + v * dt;
         // Walls are hard: whatever avoidance chose, nobody ends a step inside one.
-        for (const Wall& w : walls_) {
-            const vec2 q = segment::closest_point(p, w.a, w.b);
-            const vec2 away = p - q;
-            const float d2 = length_sq(away);
-            if (d2 < radius_[i] * radius_[i] && d2 > 0.0f) p = q + away * (radius_[i] / std::sqrt(d2));
-        }
-        position_[i] = p;
+        position_[i] = out_of_walls(position_[i] + v * dt, personal_radius_[i]);
         const float s2 = length_sq(v);
         if (s2 > 0.01f) {
             const vec2 h = heading_[i] + (v / std::sqrt(s2) - heading_[i]) * turn;
@@ -608,6 +722,7 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
     const std::size_t n = size();
     const double t_end = time_ + static_cast<double>(dt);
     new_velocity_.resize(n);
+    separated_.resize(n);
     witness_.resize(n);
     witness_count_.resize(n);
     fear_drive_.resize(n);
@@ -626,21 +741,29 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
 
     // Avoidance, then every agent moves.
     t0 = std::chrono::steady_clock::now();
+    for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) { update_personal_radii(b, e, dt); });
     if (params_.avoidance.enabled) {
         const std::span<const std::uint32_t> order = grid_.order();
         ranked_velocity_.resize(order.size());
         ranked_radius_.resize(order.size());
-        const float radius_scale = params_.panic.radius_scale;
+        contact_count_.resize(order.size());
+        contact_rank_.resize(order.size() * std::min<std::size_t>(params_.avoidance.max_neighbours, 32));
         for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) {
             for (std::size_t k = b; k < e; ++k) {
                 const std::uint32_t i = order[k];
                 ranked_velocity_[k] = velocity_[i];
-                ranked_radius_[k] = radius_[i] * (1.0f - radius_scale * fear_[i]);  // panic shrinks the margin
+                ranked_radius_[k] = personal_radius_[i];
             }
         });
         for_range(jobs, order.size(), avoidance_grain, [&](std::size_t b, std::size_t e) { avoid(b, e, dt); });
     }
     for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) { integrate(b, e, dt); });
+    if (params_.avoidance.enabled) {
+        const std::span<const std::uint32_t> order = grid_.order();
+        // Two passes, ping-pong (agents outside the grid are inactive and never read).
+        for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) { separate(b, e, position_, separated_); });
+        for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) { separate(b, e, separated_, position_); });
+    }
     stage_ms_.avoidance += ms_since(t0);
 
     // Perception at the new positions, through the step's grid: nobody moved further than
@@ -675,6 +798,7 @@ std::uint64_t CrowdSystem::state_hash() const {
     h.span(std::span<const vec2>(heading_));
     h.span(std::span<const float>(emotion_));
     h.span(std::span<const float>(fear_));
+    h.span(std::span<const float>(personal_radius_));
     h.span(std::span<const float>(history_));
     h.span(std::span<const double>(next_appraisal_));
     h.span(std::span<const std::uint8_t>(active_));

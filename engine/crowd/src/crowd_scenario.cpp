@@ -69,7 +69,7 @@ void read_emotion(const ConfigNode& n, EmotionParams& e) {
 
 void read_avoidance(const ConfigNode& n, AvoidanceParams& a) {
     n.expect_object().expect_only({"enabled", "neighbour_distance", "max_neighbours", "time_horizon", "wall_time_horizon", "jitter", "headway_length",
-                                   "headway_time", "headway_lane"});
+                                   "headway_time", "headway_lane", "headway_cone", "standing_radius", "radius_growth_time"});
     a.enabled = n.get_or<bool>("enabled", a.enabled);
     a.neighbour_distance = positive(n, "neighbour_distance", a.neighbour_distance);
     a.max_neighbours = n.get_or<std::uint32_t>("max_neighbours", a.max_neighbours);
@@ -80,6 +80,10 @@ void read_avoidance(const ConfigNode& n, AvoidanceParams& a) {
     a.headway_length = non_negative(n, "headway_length", a.headway_length);
     a.headway_time = non_negative(n, "headway_time", a.headway_time);
     a.headway_lane = positive(n, "headway_lane", a.headway_lane);
+    a.headway_cone = unit(n, "headway_cone", a.headway_cone);
+    a.standing_radius = positive(n, "standing_radius", a.standing_radius);
+    if (a.standing_radius > 1.0f) n["standing_radius"].fail("must be in (0, 1]");
+    a.radius_growth_time = positive(n, "radius_growth_time", a.radius_growth_time);
 }
 
 void read_panic(const ConfigNode& n, PanicParams& p) {
@@ -94,7 +98,19 @@ void read_panic(const ConfigNode& n, PanicParams& p) {
 WaypointGraph read_graph(const ConfigNode& n) {
     n.expect_object().expect_only({"nodes", "edges", "destinations"});
     WaypointGraph g;
-    for (const ConfigNode& p : n["nodes"].expect_array().elements()) g.add_node(read_vec2(p));
+    // A node is [x, z], or {"portal": [[x, z], [x, z]]}: a door's two jambs.
+    for (const ConfigNode& p : n["nodes"].expect_array().elements()) {
+        if (!p.is_object()) {
+            g.add_node(read_vec2(p));
+            continue;
+        }
+        p.expect_only({"portal"});
+        const ConfigNode ends = p["portal"].expect_array();
+        if (ends.size() != 2) ends.fail_expected("two end points [[x, z], [x, z]]");
+        const vec2 a = read_vec2(ends[0]), b = read_vec2(ends[1]);
+        if (a == b) ends.fail("has two equal end points");
+        g.add_portal(a, b);
+    }
     if (auto edges = n.find("edges")) {
         for (const ConfigNode& e : edges->expect_array().elements()) {
             if (!e.is_array() || e.size() != 2) e.fail_expected("an edge [from, to]");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <string>
 
 namespace cave {
 
@@ -11,8 +12,19 @@ WaypointGraph::Node WaypointGraph::add_node(vec2 position) {
     if (!std::isfinite(position.x) || !std::isfinite(position.y))
         throw NavigationError("waypoint " + std::to_string(positions_.size()) + " has a non-finite position");
     positions_.push_back(position);
+    ends_.push_back({position, position});
     edges_.emplace_back();
     return static_cast<Node>(positions_.size() - 1);
+}
+
+WaypointGraph::Node WaypointGraph::add_portal(vec2 a, vec2 b) {
+    const std::string name = "waypoint " + std::to_string(positions_.size());
+    if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(b.x) || !std::isfinite(b.y))
+        throw NavigationError(name + ": a portal end point is not finite");
+    if (a == b) throw NavigationError(name + ": a portal needs two different end points");
+    const Node n = add_node(0.5f * (a + b));
+    ends_[n] = {a, b};
+    return n;
 }
 
 void WaypointGraph::add_edge(Node a, Node b, std::optional<float> cost) {

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <map>
+#include <span>
 
 #include "cave/crowd/orca.hpp"
 #include "crowd_test_support.hpp"
@@ -12,8 +13,10 @@
 namespace cave {
 namespace {
 
-// The largest overlap between two agents, as a fraction of the smaller radius.
-float worst_overlap(const CrowdSystem& crowd) {
+// The largest overlap between two agents, as a fraction of the smaller radius: the
+// walking radius (radii()) or the speed-dependent personal radius the last step used
+// (personal_radii(): the walking radius at the free speed, less when slow).
+float worst_overlap(const CrowdSystem& crowd, std::span<const float> radii) {
     SpatialGrid grid;
     grid.build(crowd.positions(), 1.0f);
     float worst = 0.0f;
@@ -22,8 +25,8 @@ float worst_overlap(const CrowdSystem& crowd) {
         grid.for_each_within(crowd.positions()[i], 1.0f, [&](std::uint32_t j) {
             if (j <= i || !crowd.active(j)) return;
             const float d = glm::length(crowd.positions()[j] - crowd.positions()[i]);
-            const float overlap = crowd.radii()[i] + crowd.radii()[j] - d;
-            worst = std::max(worst, overlap / std::min(crowd.radii()[i], crowd.radii()[j]));
+            const float overlap = radii[i] + radii[j] - d;
+            worst = std::max(worst, overlap / std::min(radii[i], radii[j]));
         });
     }
     return worst;
@@ -64,22 +67,23 @@ TEST(CrowdWalking, ThousandAgentCrossingWithoutOverlap) {
     CrowdScenario sc = load_crowd_scenario(JsonDocument{"crossing.json", crossing()}, 3);
     // Random placement overlaps at the start; the first second lets ORCA separate them.
     for (int k = 0; k < 60; ++k) sc.crowd.step(sc.step);
-    float worst = 0.0f;
+    float worst = 0.0f, worst_walking = 0.0f;
     JobSystem jobs(2);
     while (sc.crowd.time() < 80.0) {
         sc.crowd.step(sc.step, &jobs);
-        worst = std::max(worst, worst_overlap(sc.crowd));
+        worst = std::max(worst, worst_overlap(sc.crowd, sc.crowd.personal_radii()));
+        worst_walking = std::max(worst_walking, worst_overlap(sc.crowd, sc.crowd.radii()));
     }
     std::size_t arrived = 0;
     for (std::size_t i = 0; i < sc.crowd.size(); ++i) arrived += sc.crowd.arrived(i) ? 1u : 0u;
-    std::printf("crossing: worst overlap %.1f %% of a radius, %zu of %zu arrived in 80 s\n", 100.0 * static_cast<double>(worst), arrived,
-                sc.crowd.size());
+    std::printf("crossing: worst overlap %.1f %% of the personal radius (%.1f %% of the walking radius: slow agents pack closer), %zu of %zu arrived in 80 s\n",
+                100.0 * static_cast<double>(worst), 100.0 * static_cast<double>(worst_walking), arrived, sc.crowd.size());
     EXPECT_LE(worst, 0.05f);
     EXPECT_EQ(arrived, sc.crowd.size());
 }
 
-// A 10 m x 10 m room whose only way out is a door of `width` m in its right wall; the
-// walkers leave through it to a node 5 m outside.
+// A 10 m x 10 m room whose only way out is a door of `width` m in its right wall, a
+// portal in the waypoint graph; the walkers leave through it to a node 5 m outside.
 Json room_with_door(int agents, float width) {
     const float h = width / 2;
     return Json{{"duration", 600.0},
@@ -87,87 +91,129 @@ Json room_with_door(int agents, float width) {
                 {"stop_when_evacuated", true},
                 {"walls", {{{0, 0}, {10, 0}}, {{0, 10}, {10, 10}}, {{0, 0}, {0, 10}}, {{10, 0}, {10, 5 - h}}, {{10, 5 + h}, {10, 10}}}},
                 {"doors", {{{"name", "door"}, {"a", {10, 5 - h}}, {"b", {10, 5 + h}}}}},
-                {"waypoints", {{"nodes", {{5, 5}, {9.4, 5}, {11, 5}, {15, 5}}}, {"edges", {{0, 1}, {1, 2}, {2, 3}}}, {"destinations", {3}}}},
+                {"waypoints", {{"nodes", {{5, 5}, {{"portal", {{10, 5 - h}, {10, 5 + h}}}}, {15, 5}}}, {"edges", {{0, 1}, {1, 2}}}, {"destinations", {2}}}},
                 {"agents", {{{"count", agents}, {"region", {{"min", {0.5, 0.5}}, {"max", {8.5, 9.5}}}}, {"kind", "walker"}, {"exit", true}}}}};
 }
 
 struct Evacuation {
     std::size_t out = 0, agents = 0, wall_crossings = 0;
-    double longest_without_progress = 0.0;
-    double door_flow = 0.0;  // persons / (m s) between the first and the last crossing
-    double time = 0.0;
+    double longest_standing = 0.0;          // the longest time anyone moved less than 0.1 m (stuck)
+    double longest_without_progress = 0.0;  // ... less than 0.5 m (queueing at the back counts)
+    double longest_without_closing_in = 0.0;  // ... got no 0.1 m closer to the door than it had been (jostled)
+    double door_flow = 0.0;  // persons / (m s) in the steady state: from the 10th to the 90th crossing
+};
+
+// The longest time since an agent last moved `distance` from where it was then.
+struct Stillness {
+    float distance;
+    std::vector<vec2> anchor;
+    std::vector<double> since;
+    double longest = 0.0;
+    void update(std::size_t i, vec2 p, double t) {
+        if (glm::length(p - anchor[i]) > distance) {
+            anchor[i] = p;
+            since[i] = t;
+        }
+        longest = std::max(longest, t - since[i]);
+    }
 };
 
 Evacuation evacuate(float door_width, std::uint64_t seed) {
     CrowdScenario sc = load_crowd_scenario(JsonDocument{"door.json", room_with_door(100, door_width)}, seed);
     Evacuation ev;
     ev.agents = sc.crowd.size();
-    std::vector<vec2> anchor(sc.crowd.positions().begin(), sc.crowd.positions().end());
-    std::vector<double> since(ev.agents, 0.0);
-    std::optional<double> first, last;
-    std::uint32_t crossings = 0;
+    const std::vector<vec2> start(sc.crowd.positions().begin(), sc.crowd.positions().end());
+    Stillness standing{0.1f, start, std::vector<double>(ev.agents, 0.0)};
+    Stillness queueing{0.5f, start, std::vector<double>(ev.agents, 0.0)};
+    const vec2 door{10.0f, 5.0f};
+    std::vector<float> closest(ev.agents);
+    for (std::size_t i = 0; i < ev.agents; ++i) closest[i] = glm::length(start[i] - door);
+    std::vector<double> closed_in(ev.agents, 0.0);
+    std::vector<double> crossing_times;
+    std::vector<vec2> before;
+    std::vector<std::uint8_t> was_active(ev.agents);
     while (sc.crowd.time() < 600.0) {
-        std::vector<vec2> before(sc.crowd.positions().begin(), sc.crowd.positions().end());
-        std::vector<bool> was_active(ev.agents);
-        for (std::size_t i = 0; i < ev.agents; ++i) was_active[i] = sc.crowd.active(i);
+        before.assign(sc.crowd.positions().begin(), sc.crowd.positions().end());
+        for (std::size_t i = 0; i < ev.agents; ++i) was_active[i] = sc.crowd.active(i) ? 1 : 0;
         sc.crowd.step(sc.step);
+        const double t = sc.crowd.time();
         bool anyone = false;
         for (std::size_t i = 0; i < ev.agents; ++i) {
             if (!was_active[i]) continue;
             const vec2 p = sc.crowd.positions()[i];
             if (before[i].x < 10.0f && p.x >= 10.0f) {
                 if (std::fabs(p.y - 5.0f) > door_width / 2) ++ev.wall_crossings;  // out through a wall?
-                ++crossings;
-                if (!first) first = sc.crowd.time();
-                last = sc.crowd.time();
+                crossing_times.push_back(t);
             }
             if (!sc.crowd.active(i)) continue;
             anyone = true;
-            // Progress: 0.5 m from where it was when last counted as moving.
-            if (glm::length(p - anchor[i]) > 0.5f) {
-                anchor[i] = p;
-                since[i] = sc.crowd.time();
+            standing.update(i, p, t);
+            queueing.update(i, p, t);
+            if (p.x >= 10.0f || glm::length(p - door) < closest[i] - 0.1f) {
+                closest[i] = glm::length(p - door);
+                closed_in[i] = t;
             }
-            ev.longest_without_progress = std::max(ev.longest_without_progress, sc.crowd.time() - since[i]);
+            ev.longest_without_closing_in = std::max(ev.longest_without_closing_in, t - closed_in[i]);
         }
         if (!anyone) break;
     }
     for (std::size_t i = 0; i < ev.agents; ++i) ev.out += sc.crowd.active(i) ? 0u : 1u;
-    ev.time = sc.crowd.time();
-    if (first && last && *last > *first) ev.door_flow = (crossings - 1) / (static_cast<double>(door_width) * (*last - *first));
+    ev.longest_standing = standing.longest;
+    ev.longest_without_progress = queueing.longest;
+    // The first people out walk through an empty door and the last ones arrive one by one:
+    // like the bottleneck experiments, count the steady state between them.
+    if (crossing_times.size() >= 10) {
+        const std::size_t from = crossing_times.size() / 10, to = crossing_times.size() - 1 - crossing_times.size() / 10;
+        ev.door_flow = static_cast<double>(to - from) / (static_cast<double>(door_width) * (crossing_times[to] - crossing_times[from]));
+    }
     return ev;
 }
 
-// 100 walkers leave a 10 m x 10 m room through one door: everyone gets out, nobody through
-// a wall, wider doors pass more people per second, and through the common 1.2 m door the
-// specific flow is in the published range (1.3-1.9 persons/(m s), e.g. Seyfried et al.
-// 2009's bottleneck experiments). Known gap (docs/crowd.md): rigid 0.25 m discs make the
-// flow grow faster than linearly with the width (0.8 m is below the range, 1.6 m above),
-// and the agents pressed against the wall beside the door wait longer than the 10 s.
+// 100 walkers leave a 10 m x 10 m room through one door of 0.8 to 2.0 m: everyone gets out,
+// nobody through a wall, nobody stands stuck, and the specific flow is in the published
+// range (1.3-1.9 persons/(m s), e.g. Seyfried et al. 2009's and Kretz et al. 2006's
+// bottleneck experiments) at every width, so the flow grows about linearly with the width.
+//
+// "Stuck" is standing: moving less than 0.1 m (a shuffle) for 10 s. The time without 0.5 m
+// of progress is printed too but not bounded: at the back of a queue of ~100 it is what the
+// flow allows (the queue's edge recedes at J / (density x pi x radius), ~0.03 m/s), and so
+// is the time without closing in on the door (people jostled aside in the press; docs/crowd.md).
 TEST(CrowdWalking, BottleneckEveryoneOutAtPublishedFlow) {
-    std::vector<double> flow_per_second;
-    for (float width : {0.8f, 1.2f, 1.6f}) {
-        std::vector<double> flows, longest;
+    const std::vector<float> widths{0.8f, 1.0f, 1.2f, 1.6f, 2.0f};
+    std::vector<double> per_second;
+    for (float width : widths) {
+        std::vector<double> flows;
+        double standing = 0, progress = 0, closing = 0;
         for (std::uint64_t seed = 1; seed <= 4; ++seed) {
             const Evacuation ev = evacuate(width, seed);
             EXPECT_EQ(ev.out, ev.agents) << "width " << width << " seed " << seed;
             EXPECT_EQ(ev.wall_crossings, 0u);
+            EXPECT_LT(ev.longest_standing, 10.0) << "width " << width << " seed " << seed;
             flows.push_back(ev.door_flow);
-            longest.push_back(ev.longest_without_progress);
+            standing = std::max(standing, ev.longest_standing);
+            progress = std::max(progress, ev.longest_without_progress);
+            closing = std::max(closing, ev.longest_without_closing_in);
         }
         const double flow = test::mean(flows);
-        const double worst = *std::max_element(longest.begin(), longest.end());
-        std::printf("door %.1f m: specific flow %.2f persons/(m s) (mean of 4 seeds), %.2f persons/s; longest without 0.5 m progress %.1f s\n",
-                    static_cast<double>(width), flow, flow * static_cast<double>(width), worst);
-        if (width == 1.2f) {
-            EXPECT_GE(flow, 1.3);
-            EXPECT_LE(flow, 1.9);
-            EXPECT_LT(worst, 30.0);  // queueing, not deadlock
-        }
-        flow_per_second.push_back(flow * static_cast<double>(width));
+        std::printf("door %.1f m: specific flow %.2f persons/(m s) (mean of 4 seeds), %.2f persons/s; longest standing (< 0.1 m) %.1f s, "
+                    "without 0.5 m progress %.1f s, without closing in on the door %.1f s\n",
+                    static_cast<double>(width), flow, flow * static_cast<double>(width), standing, progress, closing);
+        EXPECT_GE(flow, 1.3) << "width " << width;
+        EXPECT_LE(flow, 1.9) << "width " << width;
+        per_second.push_back(flow * static_cast<double>(width));
     }
-    EXPECT_GT(flow_per_second[1], flow_per_second[0] * 1.2);
-    EXPECT_GT(flow_per_second[2], flow_per_second[1] * 1.15);
+    // About linear: a least-squares line through the persons/s explains them within 10 %.
+    const double n = static_cast<double>(widths.size());
+    double sw = 0, sj = 0, sww = 0, swj = 0;
+    for (std::size_t k = 0; k < widths.size(); ++k) {
+        const double w = static_cast<double>(widths[k]);
+        sw += w, sj += per_second[k], sww += w * w, swj += w * per_second[k];
+    }
+    const double slope = (n * swj - sw * sj) / (n * sww - sw * sw), intercept = (sj - slope * sw) / n;
+    std::printf("persons/s = %.2f + %.2f x width\n", intercept, slope);
+    EXPECT_GT(slope, 1.0);
+    for (std::size_t k = 0; k < widths.size(); ++k)
+        EXPECT_NEAR(per_second[k], intercept + slope * static_cast<double>(widths[k]), 0.1 * per_second[k]) << "width " << widths[k];
 }
 
 // RiMEA test 1: one person walks a 40 m x 2 m corridor at 1.34 m/s: 26-34 s.
@@ -191,14 +237,13 @@ TEST(CrowdWalking, RimeaTestOneCorridor) {
 
 // Speed against density (Weidmann 1993: 1.30 / 1.06 / 0.61 / 0.33 m/s at 0.5 / 1 / 2 / 3
 // persons/m^2), one-way flow in an 80 m x 4 m corridor, speed measured in a 10 m window in
-// the middle from 5 s to 20 s, with the headway rule on (it is what makes speed fall).
+// the middle from 5 s to 20 s, on the defaults (the headway rule is what makes speed fall).
 TEST(CrowdWalking, SpeedVersusDensityFollowsWeidmann) {
     const std::array<std::pair<double, double>, 4> weidmann{{{0.5, 1.30}, {1.0, 1.06}, {2.0, 0.61}, {3.0, 0.33}}};
     for (const auto& [density, expected] : weidmann) {
         const int n = static_cast<int>(density * 80 * 4);
         const Json corridor{{"duration", 20.0},
                             {"step", 1.0 / 60.0},
-                            {"avoidance", {{"headway_time", 1.06}}},
                             {"walls", {{{-10, 0}, {200, 0}}, {{-10, 4}, {200, 4}}}},
                             {"agents", {{{"count", n}, {"region", {{"min", {0, 0.3}}, {"max", {80, 3.7}}}}, {"kind", "walker"}, {"goal_offset", {150, 0}}}}}};
         CrowdScenario sc = load_crowd_scenario(JsonDocument{"weidmann.json", corridor}, 1);

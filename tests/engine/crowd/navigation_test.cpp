@@ -1,6 +1,7 @@
 // A* on the waypoint graph against brute force, and bad graphs.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <functional>
 #include <limits>
 
@@ -79,6 +80,50 @@ TEST(WaypointGraph, ReportsNodesThatReachNoDestination) {
     EXPECT_THROW(g.add_node({std::numeric_limits<float>::quiet_NaN(), 0.0f}), NavigationError);
 }
 
+// A door as a portal: its two jambs, not one point in front of it.
+Json room_with_portal(const Json& agents) {
+    return Json{{"duration", 30.0},
+                {"walls", {{{10, 0}, {10, 4}}, {{10, 6}, {10, 10}}}},
+                {"waypoints", {{"nodes", {{5, 5}, {{"portal", {{10, 4}, {10, 6}}}}, {15, 5}}}, {"edges", {{0, 1}, {1, 2}}}, {"destinations", {2}}}},
+                {"agents", agents}};
+}
+
+TEST(WaypointGraph, PortalsAreDoorsBetweenTwoJambs) {
+    WaypointGraph g;
+    const auto n = g.add_portal({10, 4}, {10, 6});
+    EXPECT_TRUE(g.is_portal(n));
+    EXPECT_EQ(g.position(n), vec2(10, 5));
+    EXPECT_FALSE(g.is_portal(g.add_node({0, 0})));
+    EXPECT_THROW(g.add_portal({1, 1}, {1, 1}), NavigationError);
+    EXPECT_THROW(g.add_portal({std::numeric_limits<float>::infinity(), 0.0f}, {1, 1}), NavigationError);
+}
+
+TEST(CrowdNavigation, WalkersThroughAPortalUseItsWidthAndNobodyTurnsBack) {
+    // Someone pressed against the wall just beside the door steps sideways into the opening
+    // (towards its nearer part), never back into the room towards a point in front of it.
+    CrowdScenario beside = load_crowd_scenario(JsonDocument{"portal.json", room_with_portal({{{"position", {9.7, 3.6}}, {"kind", "walker"}}})});
+    beside.crowd.step(1.0f / 60.0f);
+    const vec2 v = beside.crowd.velocities()[0];
+    EXPECT_GE(v.x, 0.0f);
+    EXPECT_GT(v.y, 0.5f);
+    // Walkers coming at the door from above and below go through it where their straight
+    // line to the next waypoint crosses it (clamped into the opening), not all at its middle.
+    CrowdScenario spread = load_crowd_scenario(JsonDocument{
+        "portal.json", room_with_portal({{{"position", {7, 9}}, {"kind", "walker"}, {"exit", true}}, {{"position", {7, 1}}, {"kind", "walker"}, {"exit", true}}})});
+    std::array<float, 2> crossed_at{0, 0};
+    for (int k = 0; k < 600; ++k) {
+        const std::vector<vec2> before(spread.crowd.positions().begin(), spread.crowd.positions().end());
+        spread.crowd.step(1.0f / 60.0f);
+        for (std::size_t i = 0; i < 2; ++i)
+            if (before[i].x < 10.0f && spread.crowd.positions()[i].x >= 10.0f) crossed_at[spread.crowd.ids()[i]] = spread.crowd.positions()[i].y;
+    }
+    EXPECT_GT(crossed_at[0], 5.4f);  // the upper part of the 2 m door
+    EXPECT_LT(crossed_at[1], 4.6f);  // the lower part
+    EXPECT_LE(crossed_at[0], 6.0f - 0.25f);
+    EXPECT_GE(crossed_at[1], 4.0f + 0.25f);
+    for (std::size_t i = 0; i < spread.crowd.size(); ++i) EXPECT_TRUE(spread.crowd.arrived(i));
+}
+
 // Bad scenario input: a clear error naming the file and the JSON path, never a crash.
 std::string load_error(const Json& scenario) {
     try {
@@ -113,6 +158,16 @@ TEST(CrowdScenarioInput, BadInputNamesFileAndField) {
     EXPECT_NE(e.find("/emotion/strategy"), std::string::npos) << e;
     e = load_error({{"waypoints", {{"nodes", {{0, 0}}}, {"edges", {{0, 3}}}, {"destinations", {0}}}}, {"agents", Json::array()}});
     EXPECT_NE(e.find("/waypoints/edges/0"), std::string::npos) << e;
+    // A portal with one end point, two equal ones, or an unknown key.
+    e = load_error({{"waypoints", {{"nodes", {{{"portal", {{0, 0}}}}}}, {"destinations", {0}}}}, {"agents", Json::array()}});
+    EXPECT_NE(e.find("/waypoints/nodes/0/portal"), std::string::npos) << e;
+    e = load_error({{"waypoints", {{"nodes", {{{"portal", {{1, 2}, {1, 2}}}}}}, {"destinations", {0}}}}, {"agents", Json::array()}});
+    EXPECT_NE(e.find("/waypoints/nodes/0/portal"), std::string::npos) << e;
+    EXPECT_NE(e.find("two equal end points"), std::string::npos) << e;
+    e = load_error({{"waypoints", {{"nodes", {{{"door", {{0, 0}, {1, 0}}}}}}, {"destinations", {0}}}}, {"agents", Json::array()}});
+    EXPECT_NE(e.find("door"), std::string::npos) << e;
+    e = load_error({{"avoidance", {{"standing_radius", 1.5}}}, {"agents", Json::array()}});
+    EXPECT_NE(e.find("/avoidance/standing_radius"), std::string::npos) << e;
     // The API itself refuses bad agents with a CrowdError naming the field.
     CrowdSystem crowd;
     AgentDesc d;

@@ -84,13 +84,24 @@ struct AvoidanceParams {
     float time_horizon = 2.0f;
     float wall_time_horizon = 0.2f;
     float jitter = 0.1f;  // sideways noise on the preferred direction (tan of the angle), breaks jams
-    // Speed-spacing rule v <= (d - headway_length) / headway_time (the form of Seyfried et
-    // al. 2005's single-file fit), d the distance to the nearest person ahead in one's lane
-    // walking the same way. Off by default (headway_time 0): on, the crowd matches Weidmann's
-    // speed-density data but bottleneck flows fall below the published range (docs/crowd.md).
-    float headway_length = 0.30f;
-    float headway_time = 0.0f;  // 1.06 s: Weidmann-calibrated
-    float headway_lane = 0.5f;  // the lane ahead: lateral offset below this share of the two radii
+    // Personal space grows with walking speed: the radius avoidance and walls use is
+    // radius x (standing_radius + (1 - standing_radius) x min(1, speed / free speed)) -- the
+    // full radius at the free speed, the body's depth (0.15 m for a 0.25 m walker) at a
+    // standstill. It is how queues pack as densely as real ones and a bottleneck passes more
+    // people than a corridor's capacity (the generalized centrifugal force model's
+    // speed-dependent semi-axis, Chraibi, Seyfried & Schadschneider 2010). 1: rigid discs.
+    float standing_radius = 0.6f;
+    float radius_growth_time = 0.15f;  // s from the standing to the walking radius (it shrinks at once)
+    // Speed-spacing rule v <= (d - headway_length) / headway_time, d the distance to the
+    // nearest person ahead in one's lane (lateral offset below headway_lane x the two radii)
+    // walking the same way (within acos(headway_cone) of one's own direction): Weidmann's
+    // own space requirement d = 0.36 m + 1.06 s x v, the form of Seyfried et al. 2005's
+    // single-file fit. ORCA alone lets a dense crowd walking one way keep its free speed;
+    // with it speed falls with density as Weidmann's data do. headway_time 0 turns it off.
+    float headway_length = 0.36f;
+    float headway_time = 1.06f;
+    float headway_lane = 0.7f;
+    float headway_cone = 0.9f;  // cos 26 degrees
 };
 
 // Panic (after Kim et al. 2012's stress mapping, as in Menge's StressGas) and herding
@@ -160,7 +171,10 @@ public:
     std::span<const vec2> positions() const { return position_; }
     std::span<const vec2> velocities() const { return velocity_; }
     std::span<const vec2> headings() const { return heading_; }
-    std::span<const float> radii() const { return radius_; }
+    std::span<const float> radii() const { return radius_; }  // the walking radius
+    // The radius avoidance used in the last step: the walking radius shrunk at low speed
+    // (AvoidanceParams::standing_radius) and by panic.
+    std::span<const float> personal_radii() const { return personal_radius_; }
     std::span<const float> emotions() const { return emotion_; }
     std::span<const float> fears() const { return fear_; }
     std::span<const ExpressiveMotion> expressive() const { return expressive_; }
@@ -192,22 +206,27 @@ private:
     // them all alike; a new component only needs adding here).
     template <class F>
     void for_each_component(F&& f) {
-        f(id_), f(position_), f(velocity_), f(preferred_), f(heading_), f(radius_), f(free_speed_), f(emotion_);
-        f(susceptibility_), f(fear_), f(history_), f(rng_), f(next_appraisal_), f(kind_), f(active_), f(arrived_);
+        f(id_), f(position_), f(velocity_), f(preferred_), f(heading_), f(radius_), f(personal_radius_), f(free_speed_);
+        f(emotion_), f(susceptibility_), f(fear_), f(history_), f(rng_), f(next_appraisal_), f(kind_), f(active_), f(arrived_);
         f(leaves_), f(group_), f(group_index_), f(destination_), f(goal_), f(path_), f(path_cursor_), f(expressive_);
     }
     void plan(std::size_t slot);
     const std::vector<float>& cost_to_go(WaypointGraph::Node destination);
     void navigate(std::size_t begin, std::size_t end);
     void update_group_centres();
+    void update_personal_radii(std::size_t begin, std::size_t end, float dt);
     void avoid(std::size_t begin, std::size_t end, float dt);
     void integrate(std::size_t begin, std::size_t end, float dt);
+    void separate(std::size_t begin, std::size_t end, std::span<const vec2> from, std::span<vec2> to) const;
+    vec2 out_of_walls(vec2 p, float radius) const;
     void perceive(std::size_t begin, std::size_t end, double t_end);
     void appraise(std::size_t begin, std::size_t end, float dt);
     // Whether `observer` sees `target`: within `range`, inside its view cone, no wall between.
     bool sees(std::size_t observer, vec2 target, float range) const;
     void build_grid();
     bool visible(vec2 from, vec2 to, float clearance) const;
+    struct PathPoint;
+    bool in_clear_sight(vec2 from, const PathPoint& w, vec2 aim, float radius) const;
     std::optional<std::uint32_t> pick_witness(std::size_t observer);
     double next_lapse(std::size_t slot);
 
@@ -222,7 +241,7 @@ private:
     // Components.
     std::vector<std::uint32_t> id_;
     std::vector<vec2> position_, velocity_, preferred_, heading_;
-    std::vector<float> radius_, free_speed_, emotion_, susceptibility_, fear_, history_;
+    std::vector<float> radius_, personal_radius_, free_speed_, emotion_, susceptibility_, fear_, history_;
     std::vector<double> next_appraisal_;
     std::vector<Pcg32> rng_;
     std::vector<AgentKind> kind_;
@@ -234,7 +253,11 @@ private:
     std::vector<std::uint32_t> group_count_;
     std::vector<std::optional<WaypointGraph::Node>> destination_;
     std::vector<std::optional<vec2>> goal_;
-    std::vector<std::vector<vec2>> path_;  // the planned waypoints' positions, then the goal
+    // A planned waypoint: a point (a == b) or a portal's opening from a to b.
+    struct PathPoint {
+        vec2 a, b;
+    };
+    std::vector<std::vector<PathPoint>> path_;  // the planned waypoints, then the goal
     std::vector<std::uint32_t> path_cursor_;
     std::vector<ExpressiveMotion> expressive_;
 
@@ -243,6 +266,9 @@ private:
     std::vector<vec2> grid_points_, new_velocity_;
     std::vector<vec2> ranked_velocity_;  // velocity and effective radius in the grid's cell order
     std::vector<float> ranked_radius_;
+    std::vector<std::uint32_t> contact_rank_;  // by rank: the neighbours avoidance considered (max_neighbours each)
+    std::vector<std::uint8_t> contact_count_;
+    std::vector<vec2> separated_;  // by slot: positions between the two overlap passes
     std::vector<float> emotion_before_, fear_before_;
     std::vector<std::array<std::uint32_t, max_events_per_step>> witness_;
     std::vector<std::uint8_t> witness_count_;

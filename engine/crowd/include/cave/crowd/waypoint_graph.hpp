@@ -3,6 +3,12 @@
 // and several destiny nodes"): nodes on the floor plane, undirected edges weighted by
 // their length, and A* with the straight-line distance as heuristic (admissible and
 // consistent, so the first time the goal is popped its path is optimal).
+//
+// A node may be a *portal*: a door or a gap between two end points (the jambs) rather
+// than one point. Walkers then head for the part of the opening they can pass through,
+// not for its middle -- a crowd funnelling into a door uses the whole width, and nobody
+// pressed against the wall beside it turns back to reach a point in front of it.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -25,6 +31,9 @@ public:
     using Node = std::uint32_t;
 
     Node add_node(vec2 position);
+    // A portal between its end points a and b (a door's jambs); its position is the middle.
+    // Throws NavigationError for non-finite or coincident end points.
+    Node add_portal(vec2 a, vec2 b);
     // An undirected edge; cost = its length unless given (>= the length keeps A* optimal).
     // Throws NavigationError for an unknown node or a negative/non-finite cost.
     void add_edge(Node a, Node b, std::optional<float> cost = std::nullopt);
@@ -32,6 +41,10 @@ public:
 
     std::size_t node_count() const { return positions_.size(); }
     vec2 position(Node n) const { return positions_[n]; }
+    bool is_portal(Node n) const { return ends_[n][0] != ends_[n][1]; }
+    // A portal's end points; a plain node's are both its position.
+    vec2 end_a(Node n) const { return ends_[n][0]; }
+    vec2 end_b(Node n) const { return ends_[n][1]; }
     std::span<const Node> destinations() const { return destinations_; }
     // Every undirected edge once, as (lower node, higher node), in node order.
     std::vector<std::pair<Node, Node>> edge_list() const;
@@ -56,6 +69,7 @@ private:
         float cost;
     };
     std::vector<vec2> positions_;
+    std::vector<std::array<vec2, 2>> ends_;
     std::vector<std::vector<Edge>> edges_;
     std::vector<Node> destinations_;
 };
