@@ -1,6 +1,7 @@
 #include "cave/crowd/crowd.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -415,6 +416,7 @@ void CrowdSystem::navigate(std::size_t begin, std::size_t end) {
     const PanicParams& panic = params_.panic;
     for (std::size_t i = begin; i < end; ++i) {
         preferred_[i] = vec2{0.0f};
+        if (!active_[i]) velocity_[i] = vec2{0.0f};  // out of the simulation: stands (and is not in the grid)
         if (!active_[i] || arrived_[i] || kind_[i] != AgentKind::walker || path_[i].empty()) continue;
         const auto& path = path_[i];
         std::uint32_t& cursor = path_cursor_[i];
@@ -488,7 +490,7 @@ void CrowdSystem::navigate(std::size_t begin, std::size_t end) {
     }
 }
 
-void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
+void CrowdSystem::avoid_and_move(std::size_t begin, std::size_t end, float dt) {
     // [begin, end) are ranks in the grid's cell order: neighbouring agents are processed
     // together, and their data is read from the rank-ordered copies (contiguous).
     const AvoidanceParams& a = params_.avoidance;
@@ -566,26 +568,23 @@ void CrowdSystem::avoid(std::size_t begin, std::size_t end, float dt) {
         }
         vec2 v = problem.solve(preferred, max_speed);
         if (!finite(v)) v = vec2{0.0f};
-        new_velocity_[i] = v;
+        move(i, v, dt);
     }
 }
 
-void CrowdSystem::update_personal_radii(std::size_t begin, std::size_t end, float dt) {
+void CrowdSystem::update_personal_radius(std::size_t i, float dt) {
     // From the velocity at the step's start (the same for every agent that reads it). The
     // radius shrinks at once but grows over radius_growth_time from standing to walking: ORCA
     // may change a velocity in one step, and a bubble that grew as fast would overlap the
     // neighbours it was packed against.
     const AvoidanceParams& a = params_.avoidance;
     const float standing = a.standing_radius;
-    const float panic_scale = params_.panic.radius_scale;
-    for (std::size_t i = begin; i < end; ++i) {
-        const float v0 = free_speed_[i];
-        const float walking = v0 > 0.0f ? std::min(1.0f, std::sqrt(length_sq(velocity_[i])) / v0) : 0.0f;
-        // Panic shrinks the margin people keep, too.
-        const float target = radius_[i] * (standing + (1.0f - standing) * walking) * (1.0f - panic_scale * fear_[i]);
-        const float growth = radius_[i] * (1.0f - standing) * dt / a.radius_growth_time;
-        personal_radius_[i] = std::min(target, personal_radius_[i] + growth);
-    }
+    const float v0 = free_speed_[i];
+    const float walking = v0 > 0.0f ? std::min(1.0f, std::sqrt(length_sq(velocity_[i])) / v0) : 0.0f;
+    // Panic shrinks the margin people keep, too.
+    const float target = radius_[i] * (standing + (1.0f - standing) * walking) * (1.0f - params_.panic.radius_scale * fear_[i]);
+    const float growth = radius_[i] * (1.0f - standing) * dt / a.radius_growth_time;
+    personal_radius_[i] = std::min(target, personal_radius_[i] + growth);
 }
 
 vec2 CrowdSystem::out_of_walls(vec2 p, float radius) const {
@@ -598,13 +597,14 @@ vec2 CrowdSystem::out_of_walls(vec2 p, float radius) const {
     return p;
 }
 
-void CrowdSystem::separate(std::size_t begin, std::size_t end, std::span<const vec2> from, std::span<vec2> to) const {
+bool CrowdSystem::separate(std::size_t begin, std::size_t end, std::span<const vec2> from, std::span<vec2> to) const {
     // Bodies do not interpenetrate: where ORCA's half-planes left nothing feasible (a press
     // at a door, a jam where streams cross) and it took the least-bad velocity, each agent
     // steps out of half of every overlap with the neighbours avoidance considered -- Jacobi
     // passes (`from` -> `to`), so the result does not depend on the order.
     const std::span<const std::uint32_t> order = grid_.order();
     const std::size_t stride = std::min<std::size_t>(params_.avoidance.max_neighbours, 32);
+    bool pushed = false;
     for (std::size_t rank = begin; rank < end; ++rank) {
         const std::uint32_t i = order[rank];
         const vec2 p = from[i];
@@ -618,26 +618,29 @@ void CrowdSystem::separate(std::size_t begin, std::size_t end, std::span<const v
             const float dist = std::sqrt(d2);
             push += d * (0.5f * (reach - dist) / dist);
         }
-        to[i] = push == vec2{0.0f} ? p : out_of_walls(p + push, personal_radius_[i]);
-    }
-}
-
-void CrowdSystem::integrate(std::size_t begin, std::size_t end, float dt) {
-    const float turn = blend_factor(dt, 0.2f);
-    for (std::size_t i = begin; i < end; ++i) {
-        if (!active_[i]) {
-            velocity_[i] = vec2{0.0f};
+        if (push == vec2{0.0f}) {
+            to[i] = p;
             continue;
         }
-        const vec2 v = params_.avoidance.enabled ? new_velocity_[i] : preferred_[i];
-        velocity_[i] = v;
-        // Walls are hard: whatever avoidance chose, nobody ends a step inside one.
-        position_[i] = out_of_walls(position_[i] + v * dt, personal_radius_[i]);
-        const float s2 = length_sq(v);
-        if (s2 > 0.01f) {
-            const vec2 h = heading_[i] + (v / std::sqrt(s2) - heading_[i]) * turn;
-            if (length_sq(h) > 1e-8f) heading_[i] = glm::normalize(h);
-        }
+        to[i] = out_of_walls(p + push, personal_radius_[i]);
+        pushed = true;
+    }
+    return pushed;
+}
+
+void CrowdSystem::move(std::size_t i, vec2 v, float dt) {
+    if (!active_[i]) {
+        velocity_[i] = vec2{0.0f};
+        return;
+    }
+    velocity_[i] = v;
+    // Walls are hard: whatever avoidance chose, nobody ends a step inside one.
+    position_[i] = out_of_walls(position_[i] + v * dt, personal_radius_[i]);
+    const float s2 = length_sq(v);
+    if (s2 > 0.01f) {
+        const float turn = blend_factor(dt, 0.2f);
+        const vec2 h = heading_[i] + (v / std::sqrt(s2) - heading_[i]) * turn;
+        if (length_sq(h) > 1e-8f) heading_[i] = glm::normalize(h);
     }
 }
 
@@ -721,7 +724,6 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
     if (!(dt > 0.0f) || !std::isfinite(dt)) throw CrowdError("crowd step: dt must be a positive number of seconds");
     const std::size_t n = size();
     const double t_end = time_ + static_cast<double>(dt);
-    new_velocity_.resize(n);
     separated_.resize(n);
     witness_.resize(n);
     witness_count_.resize(n);
@@ -741,8 +743,8 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
 
     // Avoidance, then every agent moves.
     t0 = std::chrono::steady_clock::now();
-    for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) { update_personal_radii(b, e, dt); });
     if (params_.avoidance.enabled) {
+        // Active agents only, in the grid's cell order (inactive ones stand: navigate).
         const std::span<const std::uint32_t> order = grid_.order();
         ranked_velocity_.resize(order.size());
         ranked_radius_.resize(order.size());
@@ -751,18 +753,28 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
         for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) {
             for (std::size_t k = b; k < e; ++k) {
                 const std::uint32_t i = order[k];
+                update_personal_radius(i, dt);
                 ranked_velocity_[k] = velocity_[i];
                 ranked_radius_[k] = personal_radius_[i];
             }
         });
-        for_range(jobs, order.size(), avoidance_grain, [&](std::size_t b, std::size_t e) { avoid(b, e, dt); });
-    }
-    for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) { integrate(b, e, dt); });
-    if (params_.avoidance.enabled) {
-        const std::span<const std::uint32_t> order = grid_.order();
-        // Two passes, ping-pong (agents outside the grid are inactive and never read).
-        for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) { separate(b, e, position_, separated_); });
-        for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) { separate(b, e, separated_, position_); });
+        // Each agent moves as soon as its velocity is chosen: avoidance reads the others
+        // only through the grid's points and the ranked copies, never position_ or velocity_.
+        for_range(jobs, order.size(), avoidance_grain, [&](std::size_t b, std::size_t e) { avoid_and_move(b, e, dt); });
+        // Contacts: a second pass only when the first moved anyone (ping-pong buffers).
+        std::atomic<bool> pushed{false};
+        for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) {
+            if (separate(b, e, position_, separated_)) pushed.store(true, std::memory_order_relaxed);
+        });
+        if (pushed.load())
+            for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) { separate(b, e, separated_, position_); });
+    } else {
+        for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                if (active_[i]) update_personal_radius(i, dt);
+                move(i, preferred_[i], dt);
+            }
+        });
     }
     stage_ms_.avoidance += ms_since(t0);
 

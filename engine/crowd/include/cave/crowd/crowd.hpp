@@ -214,10 +214,11 @@ private:
     const std::vector<float>& cost_to_go(WaypointGraph::Node destination);
     void navigate(std::size_t begin, std::size_t end);
     void update_group_centres();
-    void update_personal_radii(std::size_t begin, std::size_t end, float dt);
-    void avoid(std::size_t begin, std::size_t end, float dt);
-    void integrate(std::size_t begin, std::size_t end, float dt);
-    void separate(std::size_t begin, std::size_t end, std::span<const vec2> from, std::span<vec2> to) const;
+    void update_personal_radius(std::size_t slot, float dt);
+    void avoid_and_move(std::size_t begin, std::size_t end, float dt);  // ranks [begin, end)
+    void move(std::size_t slot, vec2 velocity, float dt);
+    // One contact pass over ranks [begin, end), `from` -> `to`; whether it pushed anyone.
+    bool separate(std::size_t begin, std::size_t end, std::span<const vec2> from, std::span<vec2> to) const;
     vec2 out_of_walls(vec2 p, float radius) const;
     void perceive(std::size_t begin, std::size_t end, double t_end);
     void appraise(std::size_t begin, std::size_t end, float dt);
@@ -263,7 +264,7 @@ private:
 
     // Per-step scratch (sized with the agents; nothing allocated per step once grown).
     static constexpr std::size_t max_events_per_step = 4;
-    std::vector<vec2> grid_points_, new_velocity_;
+    std::vector<vec2> grid_points_;
     std::vector<vec2> ranked_velocity_;  // velocity and effective radius in the grid's cell order
     std::vector<float> ranked_radius_;
     std::vector<std::uint32_t> contact_rank_;  // by rank: the neighbours avoidance considered (max_neighbours each)
