@@ -81,38 +81,38 @@ ExpressiveMotion expressive_target(float e, float f) {
 constexpr float portal_margin = 0.05f;
 
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
-vec2 middle(const auto& w) { return 0.5f * (w.a + w.b); }
 
-// Where an agent at p (radius r) heads for at waypoint w: the point itself; for a portal,
-// the point of its opening (shrunk by the body's radius and a margin at each end) where
-// the straight line towards the next waypoint crosses it -- or, when that line does not
-// cross the portal, the point of the opening nearest the agent. So a crowd funnelling into
-// a door spreads over its width, and someone beside the door steps straight in.
-vec2 aim_point(const auto& w, vec2 p, float r, const auto* next) {
-    if (w.a == w.b) return w.a;
-    const vec2 ab = w.b - w.a;
+// Where an agent at p (radius r) heads for at a waypoint from a to b: the point itself when
+// a == b; for a portal, the point of its opening (shrunk by the body's radius and a margin
+// at each end) where the straight line towards `toward` (the next waypoint's middle)
+// crosses it -- or, when that line does not cross the portal, the point of the opening
+// nearest the agent. So a crowd funnelling into a door spreads over its width, and someone
+// beside the door steps straight in.
+vec2 aim_point(vec2 a, vec2 b, vec2 p, float r, std::optional<vec2> toward) {
+    if (a == b) return a;
+    const vec2 ab = b - a;
     const float len = std::sqrt(length_sq(ab));
     const vec2 u = ab / len;
     const float keep = r + portal_margin;
-    if (len <= 2.0f * keep) return middle(w);
-    const vec2 pa = p - w.a;
+    if (len <= 2.0f * keep) return 0.5f * (a + b);
+    const vec2 pa = p - a;
     float s = pa.x * u.x + pa.y * u.y;
-    if (next) {
-        const vec2 q = middle(*next);
-        const float side_p = cross2(u, pa), side_q = cross2(u, q - w.a);
+    if (toward) {
+        const float side_p = cross2(u, pa), side_q = cross2(u, *toward - a);
         if (side_p * side_q < 0.0f) {
-            const vec2 pq = q - p;
+            const vec2 pq = *toward - p;
             s += (pq.x * u.x + pq.y * u.y) * (side_p / (side_p - side_q));
         }
     }
-    return w.a + std::clamp(s, keep, len - keep) * u;
+    return a + std::clamp(s, keep, len - keep) * u;
 }
 
-// Whether an agent at p has gone through portal w: it is on the side of the next waypoint.
-bool through_portal(const auto& w, vec2 p, const auto& next) {
-    const vec2 u = w.b - w.a;
-    const float side_q = cross2(u, middle(next) - w.a);
-    return side_q != 0.0f && cross2(u, p - w.a) * side_q > 0.0f;
+// Whether an agent at p has gone through the portal from a to b: it is on the side of
+// `next` (the next waypoint's middle).
+bool through_portal(vec2 a, vec2 b, vec2 p, vec2 next) {
+    const vec2 u = b - a;
+    const float side_q = cross2(u, next - a);
+    return side_q != 0.0f && cross2(u, p - a) * side_q > 0.0f;
 }
 
 }  // namespace
@@ -283,7 +283,7 @@ void CrowdSystem::plan(std::size_t slot) {
         for (WaypointGraph::Node n = 0; n < graph_.node_count(); ++n) {
             if (!std::isfinite(to_go[n])) continue;
             const PathPoint node{graph_.end_a(n), graph_.end_b(n)};
-            const vec2 aim = aim_point(node, p, radius_[slot], static_cast<const PathPoint*>(nullptr));
+            const vec2 aim = aim_point(node.a, node.b, p, radius_[slot], std::nullopt);
             if (!in_clear_sight(p, node, aim, radius_[slot])) continue;
             const float total = std::sqrt(length_sq(aim - p)) + std::sqrt(length_sq(graph_.position(n) - aim)) + to_go[n];
             if (total < best_total) {
@@ -423,10 +423,13 @@ void CrowdSystem::navigate(std::size_t begin, std::size_t end) {
         const std::uint32_t last = static_cast<std::uint32_t>(path.size() - 1);
         const vec2 p = position_[i];
         const float reach2 = params_.waypoint_reach * params_.waypoint_reach;
-        const auto aim = [&](std::uint32_t k) { return aim_point(path[k], p, radius_[i], k < last ? &path[k + 1] : nullptr); };
+        const auto middle = [&](std::uint32_t k) { return 0.5f * (path[k].a + path[k].b); };
+        const auto aim = [&](std::uint32_t k) {
+            return aim_point(path[k].a, path[k].b, p, radius_[i], k < last ? std::optional<vec2>(middle(k + 1)) : std::nullopt);
+        };
         // A point is passed within waypoint_reach; a portal once the agent is through it.
         const auto passed = [&](std::uint32_t k, vec2 target) {
-            return path[k].a == path[k].b ? length_sq(target - p) < reach2 : through_portal(path[k], p, path[k + 1]);
+            return path[k].a == path[k].b ? length_sq(target - p) < reach2 : through_portal(path[k].a, path[k].b, p, middle(k + 1));
         };
         vec2 target = aim(cursor);
         while (cursor < last && passed(cursor, target)) target = aim(++cursor);
@@ -496,10 +499,9 @@ void CrowdSystem::avoid_and_move(std::size_t begin, std::size_t end, float dt) {
     const AvoidanceParams& a = params_.avoidance;
     const PanicParams& panic = params_.panic;
     const std::span<const std::uint32_t> order = grid_.order();
-    constexpr std::size_t max_n = 32;
-    std::array<std::uint32_t, max_n> nearest{};
-    std::array<float, max_n> nearest_d2{};
-    const std::size_t keep = std::min<std::size_t>(a.max_neighbours, max_n);
+    std::array<std::uint32_t, max_neighbours_kept> nearest{};
+    std::array<float, max_neighbours_kept> nearest_d2{};
+    const std::size_t keep = neighbours_kept();
     for (std::size_t rank = begin; rank < end; ++rank) {
         const std::uint32_t i = order[rank];
         const vec2 p = position_[i];
@@ -603,7 +605,7 @@ bool CrowdSystem::separate(std::size_t begin, std::size_t end, std::span<const v
     // steps out of half of every overlap with the neighbours avoidance considered -- Jacobi
     // passes (`from` -> `to`), so the result does not depend on the order.
     const std::span<const std::uint32_t> order = grid_.order();
-    const std::size_t stride = std::min<std::size_t>(params_.avoidance.max_neighbours, 32);
+    const std::size_t stride = neighbours_kept();
     bool pushed = false;
     for (std::size_t rank = begin; rank < end; ++rank) {
         const std::uint32_t i = order[rank];
@@ -749,7 +751,7 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
         ranked_velocity_.resize(order.size());
         ranked_radius_.resize(order.size());
         contact_count_.resize(order.size());
-        contact_rank_.resize(order.size() * std::min<std::size_t>(params_.avoidance.max_neighbours, 32));
+        contact_rank_.resize(order.size() * neighbours_kept());
         for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) {
             for (std::size_t k = b; k < e; ++k) {
                 const std::uint32_t i = order[k];

@@ -11,6 +11,7 @@
 // so results are bit-identical whatever the thread count. Appraisal events live in
 // simulation time (each agent's next_appraisal), so 30, 60 and 120 Hz steps sample the
 // same process.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -214,6 +215,10 @@ private:
     const std::vector<float>& cost_to_go(WaypointGraph::Node destination);
     void navigate(std::size_t begin, std::size_t end);
     void update_group_centres();
+    // Avoidance keeps at most this many nearest neighbours (the scenario reader refuses more);
+    // the contact lists hold neighbours_kept() per agent, in the same layout avoidance writes.
+    static constexpr std::size_t max_neighbours_kept = 32;
+    std::size_t neighbours_kept() const { return std::min<std::size_t>(params_.avoidance.max_neighbours, max_neighbours_kept); }
     void update_personal_radius(std::size_t slot, float dt);
     void avoid_and_move(std::size_t begin, std::size_t end, float dt);  // ranks [begin, end)
     void move(std::size_t slot, vec2 velocity, float dt);
