@@ -340,12 +340,15 @@ TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {
     cave::test::Xvfb xvfb;
     const auto out = cave::test::output_dir("cli_record_live");
     const auto file = (out / "live.mcap").string();
-    // The recorder runs for 4 s (slack for a loaded machine: CI runs the rendering tests
-    // beside it); meanwhile keys are typed into its window.
-    FILE* recorder = popen((std::string(CAVE_BINARY) + " record --devices keyboard,mouse --duration 4 --out " + file + " 2>&1").c_str(), "r");
+    // The recorder runs for 6 s from the moment its window opens (slack for a loaded machine:
+    // CI runs the rendering tests beside it); meanwhile keys are typed into its window.
+    FILE* recorder = popen((std::string(CAVE_BINARY) + " record --devices keyboard,mouse --duration 6 --out " + file + " 2>&1").c_str(), "r");
     ASSERT_NE(recorder, nullptr);
     const std::string win = cave::test::find_x_window("cave record");
-    ASSERT_FALSE(win.empty()) << "the recorder's window did not appear";
+    if (win.empty()) {
+        pclose(recorder);  // it ends by itself; not left running past the test
+        FAIL() << "the recorder's window did not appear";
+    }
     EXPECT_EQ(std::system(("xdotool key --window " + win + " --delay 50 w a s d").c_str()), 0);
     EXPECT_EQ(std::system(("xdotool mousemove --window " + win + " 10 10 mousemove --window " + win + " 60 40").c_str()), 0);
     std::string output;

@@ -55,16 +55,20 @@ private:
 };
 
 // The X id of a window whose title contains `title`, as xdotool finds it (empty if none
-// appears within `wait_ms`); used to send it keys and mouse motion.
-inline std::string find_x_window(const std::string& title, int wait_ms = 2000) {
-    for (int waited = 0;; waited += 50) {
+// appears within `wait_ms` of wall-clock time); used to send it keys and mouse motion.
+// The default is generous on purpose: under the sanitizers, with CI running the rendering
+// tests beside it, a program can take several seconds to reach glfwCreateWindow (CI once
+// failed at a 2 s wait that, counting only the sleeps, was about 4 s of wall time).
+inline std::string find_x_window(const std::string& title, int wait_ms = 30000) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(wait_ms);
+    for (;;) {
         std::string id;
         if (FILE* p = popen(("xdotool search --name '" + title + "' 2>/dev/null | head -1").c_str(), "r")) {
             char buf[64] = {};
             if (std::fgets(buf, sizeof buf, p)) id = std::string(buf, std::strcspn(buf, "\n"));
             pclose(p);
         }
-        if (!id.empty() || waited >= wait_ms) return id;
+        if (!id.empty() || std::chrono::steady_clock::now() >= deadline) return id;
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
 }
