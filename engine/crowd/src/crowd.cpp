@@ -7,6 +7,8 @@
 #include <limits>
 
 #include "cave/core/hash.hpp"
+#include "cave/core/lanes.hpp"
+#include "cave/crowd/nearest_neighbours.hpp"
 #include "cave/crowd/orca.hpp"
 #include "segment_geometry.hpp"
 
@@ -113,6 +115,36 @@ bool through_portal(vec2 a, vec2 b, vec2 p, vec2 next) {
     const vec2 u = b - a;
     const float side_q = cross2(u, next - a);
     return side_q != 0.0f && cross2(u, p - a) * side_q > 0.0f;
+}
+
+// Headway's distance: how far ahead along `preferred` (of length preferred_speed, inverse
+// inv_speed) the nearest of the others is that is in my lane (lateral offset under
+// lane_factor x our two radii) and walking within acos(cone) of my direction; infinity if
+// nobody is. The minimum over the qualifying ones, four at a time: whether a neighbour is
+// ahead is a coin toss, and a branch per neighbour cost more than these few products.
+float headway_distance(const orca::Others& others, vec2 p, float radius, vec2 preferred, float preferred_speed, float inv_speed,
+                       float lane_factor, float cone) {
+    using lanes::Floats;
+    using lanes::Ints;
+    const float inf = std::numeric_limits<float>::infinity();
+    const float cone_term = cone * cone * preferred_speed * preferred_speed;
+    Floats front = Floats{} + inf;
+    for (std::size_t first = 0; first < others.size(); first += lanes::width) {
+        const Floats rx = others.lanes_of<Floats>(others.x(), first) - p.x, ry = others.lanes_of<Floats>(others.y(), first) - p.y;
+        const Floats vx = others.lanes_of<Floats>(others.vx(), first), vy = others.lanes_of<Floats>(others.vy(), first);
+        const Floats along = (rx * preferred.x + ry * preferred.y) * inv_speed;
+        const Floats lateral = lanes::abs(rx * preferred.y - ry * preferred.x) * inv_speed;
+        const Floats lane = lane_factor * (radius + others.lanes_of<Floats>(others.radius(), first));
+        const Floats ahead_speed = vx * preferred.x + vy * preferred.y;  // x |preferred|
+        // Within acos(cone) of my direction, without a square root. (Lanes past the end
+        // repeat the last neighbour: they change no minimum.)
+        const Ints walking_my_way = (ahead_speed > 0.0f) & (ahead_speed * ahead_speed > cone_term * (vx * vx + vy * vy));
+        const Ints ahead = (along > 0.0f) & (lateral < lane) & walking_my_way;
+        front = lanes::select(ahead & (along < front), along, front);
+    }
+    float nearest = inf;
+    for (int l = 0; l < lanes::width; ++l) nearest = std::min(nearest, front[l]);
+    return nearest;
 }
 
 }  // namespace
@@ -500,8 +532,11 @@ void CrowdSystem::avoid_and_move(std::size_t begin, std::size_t end, float dt) {
     const PanicParams& panic = params_.panic;
     const std::span<const std::uint32_t> order = grid_.order();
     std::array<std::uint32_t, max_neighbours_kept> nearest{};
-    std::array<float, max_neighbours_kept> nearest_d2{};
+    orca::Others others;
+    static_assert(orca::Others::capacity >= max_neighbours_kept);
     const std::size_t keep = neighbours_kept();
+    NearestNeighbours selector(keep);
+    const std::span<const vec2> points = grid_.points_by_rank();
     for (std::size_t rank = begin; rank < end; ++rank) {
         const std::uint32_t i = order[rank];
         const vec2 p = position_[i];
@@ -524,46 +559,32 @@ void CrowdSystem::avoid_and_move(std::size_t begin, std::size_t end, float dt) {
         // The `keep` nearest neighbours, by distance then rank (a deterministic set).
         // (Inactive agents are not in the grid.)
         std::size_t count = 0;
-        if (keep > 0) grid_.for_each_rank_within(p, a.neighbour_distance, [&](std::uint32_t k, float d2) {
-            if (k == rank) return;
-            if (count == keep && d2 >= nearest_d2[count - 1]) return;
-            std::size_t slot = count < keep ? count++ : count - 1;
-            while (slot > 0 && (nearest_d2[slot - 1] > d2 || (nearest_d2[slot - 1] == d2 && nearest[slot - 1] > k))) {
-                nearest[slot] = nearest[slot - 1];
-                nearest_d2[slot] = nearest_d2[slot - 1];
-                --slot;
-            }
-            nearest[slot] = k;
-            nearest_d2[slot] = d2;
-        });
+        if (keep > 0) {
+            const float r2 = a.neighbour_distance * a.neighbour_distance;
+            const auto self = static_cast<std::uint32_t>(rank);
+            grid_.for_each_run_near(p, a.neighbour_distance, [&](std::uint32_t first, std::uint32_t last) {
+                selector.offer_run(points, first, last, p, r2, self);
+            });
+            count = selector.finish(nearest.data());
+        }
         contact_count_[rank] = static_cast<std::uint8_t>(count);
         std::copy_n(nearest.begin(), count, contact_rank_.begin() + static_cast<std::ptrdiff_t>(rank * keep));
-        // Headway (Seyfried et al. 2005's speed-spacing rule): a walker goes no faster than
-        // (d - a) / T, d the distance to the nearest person ahead in its lane -- what makes
-        // speed fall with density as Weidmann's data do; ORCA alone lets a dense crowd walking
-        // one way keep its free speed.
-        vec2 preferred = preferred_[i];
-        float front = std::numeric_limits<float>::infinity();
-        const bool headway = a.headway_time > 0.0f && preferred_speed > 0.0f;
-        const float inv_speed = headway ? 1.0f / preferred_speed : 0.0f;
-        const float cone2 = a.headway_cone * a.headway_cone;
+        others.clear();
         for (std::size_t n = 0; n < count; ++n) {
             const std::uint32_t k = nearest[n];
-            const vec2 other = grid_.point_at_rank(k);
-            problem.add_neighbour(p, velocity_[i], radius, other, ranked_velocity_[k], ranked_radius_[k], horizon, dt);
-            if (!headway) continue;
-            // The nearest person ahead in my lane walking my way (someone standing, crossing
-            // or merging at an angle is ORCA's business). Cheapest tests first.
-            const vec2 rel = other - p;
-            const float along = (rel.x * preferred.x + rel.y * preferred.y) * inv_speed;
-            if (!(along > 0.0f && along < front)) continue;
-            const float lateral = std::fabs(rel.x * preferred.y - rel.y * preferred.x) * inv_speed;
-            if (!(lateral < a.headway_lane * (radius + ranked_radius_[k]))) continue;
-            const vec2 vk = ranked_velocity_[k];
-            const float ahead_speed = vk.x * preferred.x + vk.y * preferred.y;  // x |preferred|
-            // Within acos(headway_cone) of my direction, without a square root.
-            if (ahead_speed > 0.0f && ahead_speed * ahead_speed > cone2 * preferred_speed * preferred_speed * length_sq(vk)) front = along;
+            others.add(points[k], ranked_velocity_[k], ranked_radius_[k]);
         }
+        problem.add_neighbours(p, velocity_[i], radius, others, horizon, dt);
+        // Headway (Seyfried et al. 2005's speed-spacing rule): a walker goes no faster than
+        // (d - a) / T, d the distance to the nearest person ahead in its lane walking its way
+        // (someone standing, crossing or merging at an angle is ORCA's business) -- what
+        // makes speed fall with density as Weidmann's data do; ORCA alone lets a dense crowd
+        // walking one way keep its free speed.
+        vec2 preferred = preferred_[i];
+        const bool headway = a.headway_time > 0.0f && preferred_speed > 0.0f;
+        const float front = headway ? headway_distance(others, p, radius, preferred, preferred_speed, 1.0f / preferred_speed, a.headway_lane,
+                                                       a.headway_cone)
+                                    : std::numeric_limits<float>::infinity();
         if (headway && std::isfinite(front)) {
             const float cap = std::max(0.0f, (front - a.headway_length) / (a.headway_time * (1.0f - panic.horizon_scale * f)));
             if (cap < preferred_speed) preferred *= cap / preferred_speed;

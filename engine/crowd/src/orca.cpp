@@ -4,6 +4,8 @@
 #include <cmath>
 #include <span>
 
+#include "cave/core/lanes.hpp"
+
 namespace cave::orca {
 
 namespace {
@@ -166,6 +168,62 @@ void Problem::add_neighbour(vec2 position, vec2 velocity, float radius, vec2 oth
     }
     h.point = velocity + responsibility * u;
     push(h);
+}
+
+void Problem::add_neighbours(vec2 position, vec2 velocity, float radius, const Others& others, float time_horizon, float time_step,
+                             float responsibility) {
+    // add_neighbour's three cases in lanes, with its expressions. The truncating circle and
+    // the overlap share theirs: both are w = v_rel - p_rel / tau, unit w and the scale
+    // (r/tau - |w|), only with tau = the horizon or the time step, chosen per lane first.
+    // The leg's direction picks its numerators before dividing (-(a)/d and -(a/d) are the
+    // same float). Lanes past the end repeat the last neighbour and are never pushed; the
+    // case a lane does not take may hold NaN or infinity, harmlessly.
+    using lanes::Floats;
+    using lanes::Ints;
+    const std::size_t n = others.size();
+    const float inv_horizon = 1.0f / time_horizon;
+    const float inv_step = 1.0f / time_step;
+    for (std::size_t first = 0; first < n; first += lanes::width) {
+        const Floats ox = others.lanes_of<Floats>(others.x(), first), oy = others.lanes_of<Floats>(others.y(), first);
+        const Floats ovx = others.lanes_of<Floats>(others.vx(), first), ovy = others.lanes_of<Floats>(others.vy(), first);
+        const Floats orad = others.lanes_of<Floats>(others.radius(), first);
+        const Floats rpx = ox - position.x, rpy = oy - position.y;
+        const Floats rvx = velocity.x - ovx, rvy = velocity.y - ovy;
+        const Floats distance_sq = rpx * rpx + rpy * rpy;
+        const Floats combined_radius = radius + orad;
+        const Floats combined_radius_sq = combined_radius * combined_radius;
+        const Ints apart = distance_sq > combined_radius_sq;
+
+        const Floats inv_tau = lanes::select(apart, Floats{} + inv_horizon, Floats{} + inv_step);
+        const Floats wx = rvx - inv_tau * rpx, wy = rvy - inv_tau * rpy;
+        const Floats w_length_sq = wx * wx + wy * wy;
+        const Floats w_length = lanes::sqrt(w_length_sq);
+        const Floats uwx = wx / w_length, uwy = wy / w_length;
+        const Floats w_scale = combined_radius * inv_tau - w_length;
+        const Floats dot = wx * rpx + wy * rpy;
+        const Ints on_circle = (dot < 0.0f) & (dot * dot > combined_radius_sq * w_length_sq);
+
+        const Floats leg = lanes::sqrt(distance_sq - combined_radius_sq);
+        const Ints left_leg = rpx * wy - rpy * wx > 0.0f;
+        const Floats leg_x = lanes::select(left_leg, rpx * leg - rpy * combined_radius, -(rpx * leg + rpy * combined_radius)) / distance_sq;
+        const Floats leg_y = lanes::select(left_leg, rpx * combined_radius + rpy * leg, -(-rpx * combined_radius + rpy * leg)) / distance_sq;
+        const Floats leg_dot = rvx * leg_x + rvy * leg_y;
+
+        const Ints cone_leg = apart & ~on_circle;
+        const Floats dir_x = lanes::select(cone_leg, leg_x, uwy), dir_y = lanes::select(cone_leg, leg_y, -uwx);
+        const Floats u_x = lanes::select(cone_leg, leg_dot * leg_x - rvx, w_scale * uwx);
+        const Floats u_y = lanes::select(cone_leg, leg_dot * leg_y - rvy, w_scale * uwy);
+        const Ints kept = apart | ~(w_length <= epsilon);
+        const Floats point_x = velocity.x + responsibility * u_x, point_y = velocity.y + responsibility * u_y;
+        const std::size_t last = std::min(n - first, static_cast<std::size_t>(lanes::width));
+        for (std::size_t l = 0; l < last; ++l) {
+            if (!kept[l]) continue;
+            HalfPlane h;
+            h.point = vec2{point_x[l], point_y[l]};
+            h.direction = vec2{dir_x[l], dir_y[l]};
+            push(h);
+        }
+    }
 }
 
 vec2 Problem::solve(vec2 preferred, float max_speed) const {

@@ -2,11 +2,14 @@
 // walls never crossed, agents added and removed while the crowd runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdio>
 #include <map>
 #include <span>
 
+#include "cave/crowd/nearest_neighbours.hpp"
 #include "cave/crowd/orca.hpp"
 #include "crowd_test_support.hpp"
 
@@ -51,6 +54,83 @@ TEST(Orca, HalfPlanesKeepTwoApproachingAgentsApart) {
     const vec2 v = free.solve({1, 0}, 1.5f);
     EXPECT_NEAR(v.x, 1.0f, 1e-5f);
     EXPECT_NEAR(v.y, 0.0f, 1e-5f);
+}
+
+// The half-planes add_neighbours computes four at a time are add_neighbour's, bit for bit,
+// in every case: apart (the truncating circle, either leg), overlapping, and overlapping
+// with nothing to go by (no plane), with neighbour counts that fill and do not fill the
+// last four.
+TEST(Orca, BatchedNeighboursGiveTheScalarHalfPlanesBitForBit) {
+    Pcg32 rng = Pcg32::from_seed(21);
+    const auto u = [&](double lo, double hi) { return static_cast<float>(rng.uniform(lo, hi)); };
+    std::size_t compared = 0, overlapping = 0, skipped = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        const vec2 p{u(-5, 5), u(-5, 5)}, v{u(-1.5, 1.5), u(-1.5, 1.5)};
+        const float radius = u(0.1, 0.3);
+        const std::size_t n = static_cast<std::size_t>(trial % 33);  // 0 .. 32
+        orca::Problem one, batched;
+        orca::Others others;
+        for (std::size_t k = 0; k < n; ++k) {
+            // Mostly a few metres away, some touching or overlapping, some exactly on top
+            // of the agent with its velocity (no direction to leave by).
+            vec2 q{p.x + u(-3, 3), p.y + u(-3, 3)}, w{u(-1.5, 1.5), u(-1.5, 1.5)};
+            if (k % 5 == 1) q = p + vec2{u(-0.3, 0.3), u(-0.3, 0.3)};
+            if (k % 11 == 3) {
+                q = p;
+                w = v;
+            }
+            const float r = u(0.1, 0.3);
+            one.add_neighbour(p, v, radius, q, w, r, 2.0f, 1.0f / 60.0f);
+            others.add(q, w, r);
+            overlapping += glm::length(q - p) <= radius + r;
+        }
+        batched.add_neighbours(p, v, radius, others, 2.0f, 1.0f / 60.0f);
+        ASSERT_EQ(batched.size(), one.size()) << "trial " << trial;
+        skipped += n - one.size();
+        for (std::size_t h = 0; h < one.size(); ++h) {
+            EXPECT_EQ(std::bit_cast<std::uint32_t>(batched[h].point.x), std::bit_cast<std::uint32_t>(one[h].point.x)) << trial << "/" << h;
+            EXPECT_EQ(std::bit_cast<std::uint32_t>(batched[h].point.y), std::bit_cast<std::uint32_t>(one[h].point.y)) << trial << "/" << h;
+            EXPECT_EQ(std::bit_cast<std::uint32_t>(batched[h].direction.x), std::bit_cast<std::uint32_t>(one[h].direction.x)) << trial << "/" << h;
+            EXPECT_EQ(std::bit_cast<std::uint32_t>(batched[h].direction.y), std::bit_cast<std::uint32_t>(one[h].direction.y)) << trial << "/" << h;
+            ++compared;
+        }
+    }
+    EXPECT_GT(compared, 20000u);
+    EXPECT_GT(overlapping, 2000u);
+    EXPECT_GT(skipped, 500u);
+}
+
+// The k nearest by distance then rank, as a full sort finds them: with ties, with fewer
+// candidates than k, and with more than the selector holds at once (a jammed crowd).
+TEST(NearestNeighbours, TheKNearestByDistanceThenRankAsAFullSortFindsThem) {
+    Pcg32 rng = Pcg32::from_seed(5);
+    for (int trial = 0; trial < 600; ++trial) {
+        const std::size_t keep = static_cast<std::size_t>(trial % 34);  // 0 .. 33 (more than max_keep: capped)
+        const std::size_t points = trial % 7 == 0 ? 900 : static_cast<std::size_t>(rng.bounded(60));
+        std::vector<vec2> at(points);
+        // On a coarse lattice, so that equal distances (ties broken by rank) are common.
+        for (vec2& q : at) q = vec2{static_cast<float>(rng.bounded(13)) * 0.5f - 3.0f, static_cast<float>(rng.bounded(13)) * 0.5f - 3.0f};
+        const vec2 centre{0.0f, 0.0f};
+        const float r2 = 2.5f * 2.5f;
+        const auto self = static_cast<std::uint32_t>(points / 2);
+        NearestNeighbours selector(keep);
+        // Offered in runs, as a grid query does.
+        for (std::uint32_t first = 0; first < points; first += 37)
+            selector.offer_run(at, first, std::min<std::uint32_t>(first + 37, static_cast<std::uint32_t>(points)), centre, r2, self);
+        std::array<std::uint32_t, NearestNeighbours::max_keep> got{};
+        const std::size_t count = selector.finish(got.data());
+
+        std::vector<std::pair<float, std::uint32_t>> all;
+        for (std::uint32_t k = 0; k < points; ++k) {
+            const vec2 d = at[k] - centre;
+            const float d2 = d.x * d.x + d.y * d.y;
+            if (k != self && d2 <= r2) all.emplace_back(d2, k);
+        }
+        std::sort(all.begin(), all.end());
+        const std::size_t expected = std::min({all.size(), keep, NearestNeighbours::max_keep});
+        ASSERT_EQ(count, expected) << "trial " << trial;
+        for (std::size_t i = 0; i < count; ++i) EXPECT_EQ(got[i], all[i].second) << "trial " << trial << " place " << i;
+    }
 }
 
 // Two streams of 500 walkers (1 person/m^2) cross at right angles in the open, each

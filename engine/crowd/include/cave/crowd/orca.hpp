@@ -8,8 +8,11 @@
 // constraints least, keeping the walls' as hard limits).
 //
 // Everything here works in fixed-size arrays: no allocation per agent or per step.
+#include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstring>
+#include <span>
 
 #include "cave/core/math.hpp"
 
@@ -24,12 +27,62 @@ struct HalfPlane {
 
 constexpr std::size_t max_half_planes = 48;
 
+// The neighbours an agent avoids, as columns: what Problem::add_neighbours reads four at a
+// time (and what other per-neighbour rules can read the same way).
+class Others {
+public:
+    static constexpr std::size_t capacity = 32;
+    using Column = std::array<float, capacity>;
+
+    void clear() { count_ = 0; }
+    void add(vec2 position, vec2 velocity, float body_radius) {
+        if (count_ == capacity) return;
+        x_[count_] = position.x;
+        y_[count_] = position.y;
+        vx_[count_] = velocity.x;
+        vy_[count_] = velocity.y;
+        radius_[count_] = body_radius;
+        ++count_;
+    }
+    std::size_t size() const { return count_; }
+    // Only [0, size()) of a column is meaningful.
+    const Column& x() const { return x_; }
+    const Column& y() const { return y_; }
+    const Column& vx() const { return vx_; }
+    const Column& vy() const { return vy_; }
+    const Column& radius() const { return radius_; }
+
+    // `Lanes` (a vector of floats) from entry `first` of a column; past the end, the last
+    // entry again.
+    template <class Lanes>
+    Lanes lanes_of(const Column& column, std::size_t first) const {
+        constexpr std::size_t width = sizeof(Lanes) / sizeof(float);
+        Lanes v;
+        if (first + width <= count_) {
+            std::memcpy(&v, &column[first], sizeof v);
+        } else {
+            for (std::size_t l = 0; l < width; ++l) v[l] = column[std::min(first + l, count_ - 1)];
+        }
+        return v;
+    }
+
+private:
+    Column x_, y_, vx_, vy_, radius_;  // only [0, count_) is ever read
+    std::size_t count_ = 0;
+};
+
 class Problem {
 public:
     // Walls first (they stay hard when the problem is infeasible), then neighbours.
     void add_wall(vec2 position, float radius, vec2 closest_wall_point, float time_horizon, float time_step);
     void add_neighbour(vec2 position, vec2 velocity, float radius, vec2 other_position, vec2 other_velocity, float other_radius,
                        float time_horizon, float time_step, float responsibility = 0.5f);
+    // add_neighbour for each of the others, in order (the same half-planes, bit for bit),
+    // computed four at a time without a branch per neighbour: which side of the velocity
+    // obstacle a neighbour's plane lies on is a coin toss in a crowd, and the mispredicted
+    // branches were most of what one add_neighbour cost.
+    void add_neighbours(vec2 position, vec2 velocity, float radius, const Others& others, float time_horizon, float time_step,
+                        float responsibility = 0.5f);
     // The velocity within max_speed nearest `preferred` that satisfies every half-plane
     // (or violates the agent ones least).
     vec2 solve(vec2 preferred, float max_speed) const;

@@ -35,6 +35,13 @@ public:
     void for_each_rank_within(vec2 centre, float radius, Fn&& fn) const;
     std::span<const std::uint32_t> order() const { return sorted_; }  // indices by cell (points left out are absent)
     vec2 point_at_rank(std::uint32_t k) const { return sorted_points_[k]; }
+    std::span<const vec2> points_by_rank() const { return sorted_points_; }
+
+    // The runs of ranks [first, last) a query of `radius` around `centre` must look at (one
+    // per row of cells, in row order): fn(first, last). The caller tests the distances --
+    // for callers that want to do that without a branch per point.
+    template <class Fn>
+    void for_each_run_near(vec2 centre, float radius, Fn&& fn) const;
 
     std::size_t size() const { return points_.size(); }
     float cell_size() const { return cell_; }
@@ -54,22 +61,27 @@ private:
 };
 
 template <class Fn>
-void SpatialGrid::for_each_rank_within(vec2 centre, float radius, Fn&& fn) const {
+void SpatialGrid::for_each_run_near(vec2 centre, float radius, Fn&& fn) const {
     if (columns_ == 0) return;
-    const float r2 = radius * radius;
     const std::int32_t x0 = cell_x(centre.x - radius), x1 = cell_x(centre.x + radius);
     const std::int32_t y0 = cell_y(centre.y - radius), y1 = cell_y(centre.y + radius);
     for (std::int32_t y = y0; y <= y1; ++y) {
         const auto row = static_cast<std::size_t>(y) * static_cast<std::size_t>(columns_);
         // The cells of a row are contiguous in the sorted arrays: one run per row.
-        const std::uint32_t first = cell_start_[row + static_cast<std::size_t>(x0)];
-        const std::uint32_t last = cell_start_[row + static_cast<std::size_t>(x1) + 1];
+        fn(cell_start_[row + static_cast<std::size_t>(x0)], cell_start_[row + static_cast<std::size_t>(x1) + 1]);
+    }
+}
+
+template <class Fn>
+void SpatialGrid::for_each_rank_within(vec2 centre, float radius, Fn&& fn) const {
+    const float r2 = radius * radius;
+    for_each_run_near(centre, radius, [&](std::uint32_t first, std::uint32_t last) {
         for (std::uint32_t k = first; k < last; ++k) {
             const vec2 d = sorted_points_[k] - centre;
             const float d2 = d.x * d.x + d.y * d.y;
             if (d2 <= r2) fn(k, d2);
         }
-    }
+    });
 }
 
 template <class Fn>
