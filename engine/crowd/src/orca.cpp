@@ -215,13 +215,13 @@ void Problem::add_neighbours(vec2 position, vec2 velocity, float radius, const O
         const Floats u_y = lanes::select(cone_leg, leg_dot * leg_y - rvy, w_scale * uwy);
         const Ints kept = apart | ~(w_length <= epsilon);
         const Floats point_x = velocity.x + responsibility * u_x, point_y = velocity.y + responsibility * u_y;
+        // Written in any case, kept by moving the count on (planes_ has a spare slot).
         const std::size_t last = std::min(n - first, static_cast<std::size_t>(lanes::width));
         for (std::size_t l = 0; l < last; ++l) {
-            if (!kept[l]) continue;
-            HalfPlane h;
+            HalfPlane& h = planes_[count_];
             h.point = vec2{point_x[l], point_y[l]};
             h.direction = vec2{dir_x[l], dir_y[l]};
-            push(h);
+            count_ += static_cast<std::size_t>((kept[l] != 0) & (count_ < max_half_planes));
         }
     }
 }

@@ -32,42 +32,44 @@ constexpr std::size_t max_half_planes = 48;
 class Others {
 public:
     static constexpr std::size_t capacity = 32;
-    using Column = std::array<float, capacity>;
+    using Column = std::array<float, capacity + 3>;
 
     void clear() { count_ = 0; }
     void add(vec2 position, vec2 velocity, float body_radius) {
         if (count_ == capacity) return;
-        x_[count_] = position.x;
-        y_[count_] = position.y;
-        vx_[count_] = velocity.x;
-        vy_[count_] = velocity.y;
-        radius_[count_] = body_radius;
+        // Each value goes into the three slots after it too: the entries past the last one
+        // repeat it, so four at a time can be read from any entry without a check.
+        fill(x_, position.x);
+        fill(y_, position.y);
+        fill(vx_, velocity.x);
+        fill(vy_, velocity.y);
+        fill(radius_, body_radius);
         ++count_;
     }
     std::size_t size() const { return count_; }
-    // Only [0, size()) of a column is meaningful.
+    // [0, size()) of a column are the neighbours (the rest repeats the last one).
     const Column& x() const { return x_; }
     const Column& y() const { return y_; }
     const Column& vx() const { return vx_; }
     const Column& vy() const { return vy_; }
     const Column& radius() const { return radius_; }
 
-    // `Lanes` (a vector of floats) from entry `first` of a column; past the end, the last
-    // entry again.
+    // `Lanes` (up to four floats) from entry `first` < size() of a column; past the end, the
+    // last entry again.
     template <class Lanes>
     Lanes lanes_of(const Column& column, std::size_t first) const {
-        constexpr std::size_t width = sizeof(Lanes) / sizeof(float);
+        static_assert(sizeof(Lanes) <= pad * sizeof(float));
         Lanes v;
-        if (first + width <= count_) {
-            std::memcpy(&v, &column[first], sizeof v);
-        } else {
-            for (std::size_t l = 0; l < width; ++l) v[l] = column[std::min(first + l, count_ - 1)];
-        }
+        std::memcpy(&v, &column[first], sizeof v);
         return v;
     }
 
 private:
-    Column x_, y_, vx_, vy_, radius_;  // only [0, count_) is ever read
+    static constexpr std::size_t pad = 4;
+    void fill(Column& column, float value) {
+        for (std::size_t l = 0; l < pad; ++l) column[count_ + l] = value;
+    }
+    Column x_, y_, vx_, vy_, radius_;  // [0, count_), then copies of the last entry
     std::size_t count_ = 0;
 };
 
@@ -93,7 +95,7 @@ public:
 
 private:
     void push(const HalfPlane& h);
-    std::array<HalfPlane, max_half_planes> planes_;  // only [0, count_) is ever read
+    std::array<HalfPlane, max_half_planes + 1> planes_;  // only [0, count_) is ever read; one spare
     std::size_t count_ = 0;
     std::size_t walls_ = 0;
 };
