@@ -144,6 +144,7 @@ struct VulkanPbdSolver::Impl {
     std::uint32_t particles = 0;
     GpuBuffer state, work, velocity, force, stretch, bending, tetra, lambda, colliders, staging;
     std::size_t collider_capacity = 0;
+    std::vector<GpuCollider> collider_upload;  // reused each step: no allocation per frame once grown
     DescriptorBundle descriptors;
     std::array<UniquePipeline, kernel_count> pipelines;
     std::vector<ColourPass> passes;  // one iteration's colours, in the reference's order
@@ -324,7 +325,8 @@ void VulkanPbdSolver::step(bool wait) {
                                     m.bending.get(), m.tetra.get(), m.lambda.get(), m.colliders.get()};
         m.descriptors = make_descriptors(m.gpu.device(), buffers, sizeof(Push));
     }
-    std::vector<GpuCollider> colliders;
+    std::vector<GpuCollider>& colliders = m.collider_upload;
+    colliders.clear();
     for (const Collider& c : s.colliders) {
         const float kind = c.kind == Collider::Kind::plane ? 0.0f : c.kind == Collider::Kind::sphere ? 1.0f : 2.0f;
         colliders.push_back({{c.a.x, c.a.y, c.a.z, 0}, {c.b.x, c.b.y, c.b.z, 0}, {kind, c.radius, c.friction, 0}});
