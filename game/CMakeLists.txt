@@ -45,6 +45,7 @@ add_library(cave_game STATIC
   src/session_devices.cpp
   src/session_audio.cpp
   src/soft_body_mesh.cpp
+  src/soft_body_scene.cpp
   src/mirror_plan.cpp
   src/svg_chart.cpp
   src/display_views.cpp

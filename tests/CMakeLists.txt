@@ -76,7 +76,7 @@ cave_test(test_render_window
 
 cave_test(test_game
   SOURCES game/demo_session_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
-          game/synthetic_depth_test.cpp game/cli_depth_test.cpp
+          game/synthetic_depth_test.cpp game/cli_depth_test.cpp game/soft_body_scene_test.cpp
   DEPS cave_game LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_game cave)

@@ -15,6 +15,7 @@
 #include "display_views.hpp"
 #include "commands.hpp"
 #include "render_options.hpp"
+#include "soft_body_scene.hpp"
 
 namespace cave {
 
@@ -73,7 +74,8 @@ int cmd_render(const std::vector<std::string>& argv) {
         const GltfInstance instance = instantiate_gltf(world, *model, null_entity);
         if (!model->animations.empty() && !instance.roots.empty()) add_animator(world, instance.roots[0], *model, instance, 0);
     } else {
-        SceneLoader(world, assets, behaviours).load_file(path);
+        const ComponentReaders components = game_scene_components();
+        SceneLoader(world, assets, behaviours, &components).load_file(path);
     }
     if (time > 0.0) update_animators(world, assets, static_cast<float>(time));
     update_world_transforms(world);

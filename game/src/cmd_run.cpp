@@ -84,8 +84,8 @@ options:
   --instructor KEYS  with --bot: the instructor's keys at session times, e.g. F3@40,F1@20
                      (F1 pause/resume, F2 escalate the fire, F3 force a rekindle, F4 make
                      the extinguisher fail / work again, F5 reset), recorded with the rest
-  --banner           with --scenario: add the demo scene's PBD cloth banner (a benchmark's
-                     load; the demo scene always has it)
+  --banner           add the demo scene's PBD cloth banner to a scenario or another scene
+                     (a benchmark's load; the demo scene always has it)
   --every N          headless: render and write every Nth frame (default 1; scenarios 10)
   --wall-images      with --display: also write each screen's part of every frame to
                      DIR/wall-NAME/frame_NNNNN.png (what a render cluster's nodes write)
@@ -298,6 +298,8 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
                              1.0 / config.fps;
         }
     }
+    // The banner belongs to the demo scene; other scenes get it when asked.
+    config.banner = args.flag("banner") || std::filesystem::path(config.scene).filename() == "demo.json";
     config.threads = static_cast<unsigned>(args.integer_or("threads", 0, 0, 256));
     if (args.flag("realtime") && window) throw cli::UsageError("--realtime is for headless runs; a window already runs in real time");
     config.realtime = config.realtime || args.flag("realtime");

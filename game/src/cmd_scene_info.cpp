@@ -8,6 +8,7 @@
 #include "cave/scene/transform.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "soft_body_scene.hpp"
 
 namespace cave {
 
@@ -99,7 +100,8 @@ int cmd_scene_info(const std::vector<std::string>& argv) {
         roots = instantiate_gltf(world, model, null_entity).roots;
         bounds = model.bounds;
     } else {
-        roots = SceneLoader(world, assets, behaviours).load_file(file).roots;
+        const ComponentReaders components = game_scene_components();
+        roots = SceneLoader(world, assets, behaviours, &components).load_file(file).roots;
     }
     update_world_transforms(world);
 

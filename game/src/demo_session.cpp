@@ -15,6 +15,7 @@
 #include "cave/glfw_input/glfw_devices.hpp"
 #include "cave/physics/grab.hpp"
 #include "soft_body_mesh.hpp"
+#include "soft_body_scene.hpp"
 #include "cave/scene/scene_systems.hpp"
 #include "cave/scene/transform.hpp"
 #include "cave/core/hash.hpp"
@@ -29,7 +30,8 @@ DemoSession::DemoSession(SessionConfig config)
     world_.set_resource(Pcg32::from_seed(config_.seed));
     world_.set_resource_ref(jobs_);
     add_scene_systems(schedule_, assets_);
-    scene_ = SceneLoader(world_, assets_, behaviours_).load_file(config_.scene);
+    const ComponentReaders components = game_scene_components();
+    scene_ = SceneLoader(world_, assets_, behaviours_, &components).load_file(config_.scene);
     if (config_.banner) {
         // A banner on a pole by the crates, in a breeze: the PBD cloth as the engine runs
         // it (its own system in the fixed step, drawn as a dynamic mesh).
@@ -52,6 +54,12 @@ DemoSession::DemoSession(SessionConfig config)
         cloth.metallic = 0.0f;
         cloth.double_sided = true;
         spawn_cloth(world_, assets_, spec, cloth, settings, {{Collider::Kind::plane, vec3(0), vec3(0, 1, 0)}});
+    }
+    // Soft bodies from the scene file or the banner: the engine's PBD system in the fixed
+    // step and their meshes written each frame.
+    bool soft_bodies = false;
+    world_.view<SoftBody>().each([&](SoftBody&) { soft_bodies = true; });
+    if (soft_bodies) {
         add_soft_body_systems(schedule_);
         add_soft_body_mesh_system(schedule_, assets_);
     }

@@ -30,22 +30,9 @@ void write_mesh(const SoftBody& body, MeshPrimitive& prim) {
 
 }  // namespace
 
-Entity spawn_cloth(World& world, AssetStore& assets, const ClothSpec& spec, const Material& material, const PbdSettings& settings,
-                   std::vector<Collider> colliders) {
-    SoftBody body;
-    body.system = std::make_shared<PbdSystem>();
-    body.system->settings = settings;
-    body.system->colliders = std::move(colliders);
-    add_cloth(*body.system, spec);
-    body.system->finalize();
-    for (std::uint32_t j = 0; j + 1 < spec.rows; ++j) {
-        for (std::uint32_t i = 0; i + 1 < spec.columns; ++i) {
-            const std::uint32_t a = j * spec.columns + i, b = a + 1, c = a + spec.columns + 1, d = a + spec.columns;
-            body.surface.insert(body.surface.end(), {a, b, c, a, c, d});
-        }
-    }
+void attach_soft_body(World& world, AssetStore& assets, Entity e, SoftBody body, const Material& material) {
     Mesh mesh;
-    mesh.name = "cloth";
+    mesh.name = world.has<Name>(e) ? world.get<Name>(e).value : "soft body";
     mesh.dynamic = true;
     MeshPrimitive prim;
     prim.normals.assign(body.system->particles.size(), vec3(0, 1, 0));
@@ -55,11 +42,35 @@ Entity spawn_cloth(World& world, AssetStore& assets, const ClothSpec& spec, cons
     mesh.bounds = prim.bounds;
     mesh.primitives.push_back(std::move(prim));
     const MeshHandle handle = assets.add(std::move(mesh));
-    const Entity e = world.create();
-    world.add<Name>(e, Name{"Cloth"});
-    world.add<Transform>(e, Transform(vec3(0.0f)));  // particles are in world space
+    if (!world.has<Transform>(e)) world.add<Transform>(e);
+    world.get<Transform>(e).set_local_matrix(mat4(1.0f));  // particles are in world space
     world.add<MeshRenderer>(e, MeshRenderer{handle, {}, true});
     world.add<SoftBody>(e, std::move(body));
+}
+
+std::vector<std::uint32_t> cloth_surface(const ClothSpec& spec, std::uint32_t first_particle) {
+    std::vector<std::uint32_t> surface;
+    for (std::uint32_t j = 0; j + 1 < spec.rows; ++j) {
+        for (std::uint32_t i = 0; i + 1 < spec.columns; ++i) {
+            const std::uint32_t a = first_particle + j * spec.columns + i, b = a + 1, c = a + spec.columns + 1, d = a + spec.columns;
+            surface.insert(surface.end(), {a, b, c, a, c, d});
+        }
+    }
+    return surface;
+}
+
+Entity spawn_cloth(World& world, AssetStore& assets, const ClothSpec& spec, const Material& material, const PbdSettings& settings,
+                   std::vector<Collider> colliders) {
+    SoftBody body;
+    body.system = std::make_shared<PbdSystem>();
+    body.system->settings = settings;
+    body.system->colliders = std::move(colliders);
+    add_cloth(*body.system, spec);
+    body.system->finalize();
+    body.surface = cloth_surface(spec, 0);
+    const Entity e = world.create();
+    world.add<Name>(e, Name{"Cloth"});
+    attach_soft_body(world, assets, e, std::move(body), material);
     return e;
 }
 

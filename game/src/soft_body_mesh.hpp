@@ -3,12 +3,22 @@
 // MeshRenderer) and the late-update system that writes the particles into the mesh and
 // recomputes its normals every frame. The glue between engine/physics and the scene's
 // assets lives here because physics does not know meshes and the scene does not know PBD.
+#include <cstdint>
+#include <vector>
+
 #include "cave/ecs/schedule.hpp"
 #include "cave/physics/cloth.hpp"
 #include "cave/physics/soft_body.hpp"
 #include "cave/scene/assets.hpp"
 
 namespace cave {
+
+// Gives entity e the soft body, a dynamic mesh of its surface with `material` and a
+// MeshRenderer; its Transform becomes the identity (the particles are in world space).
+void attach_soft_body(World& world, AssetStore& assets, Entity e, SoftBody body, const Material& material);
+
+// A cloth's two triangles per grid cell, for particles numbered from first_particle.
+std::vector<std::uint32_t> cloth_surface(const ClothSpec& spec, std::uint32_t first_particle);
 
 Entity spawn_cloth(World& world, AssetStore& assets, const ClothSpec& spec, const Material& material, const PbdSettings& settings,
                    std::vector<Collider> colliders = {});

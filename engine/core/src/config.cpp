@@ -131,6 +131,10 @@ std::vector<std::string> ConfigNode::keys() const {
 }
 
 void ConfigNode::expect_only(std::initializer_list<std::string_view> allowed) const {
+    expect_only(std::vector<std::string_view>(allowed));
+}
+
+void ConfigNode::expect_only(const std::vector<std::string_view>& allowed) const {
     expect_object();
     for (auto it = value_->begin(); it != value_->end(); ++it) {
         bool known = false;

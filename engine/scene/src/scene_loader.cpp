@@ -166,7 +166,10 @@ Entity SceneLoader::build_entity(Context& ctx, const ConfigNode& in, Entity pare
         return build_entity(ctx, merged, parent, prefab_depth + 1);
     }
 
-    in.expect_only({"name", "transform", "camera", "light", "mesh_renderer", "audio_source", "behaviours", "model", "children"});
+    std::vector<std::string_view> allowed{"name", "transform", "camera", "light", "mesh_renderer", "audio_source", "behaviours", "model", "children"};
+    if (components_)
+        for (const auto& [key, reader] : components_->readers()) allowed.push_back(key);
+    in.expect_only(allowed);
     const Entity e = world_.create();
     ctx.created.push_back(e);
     world_.add<Name>(e, in.get_or<std::string>("name", "Entity"));
@@ -241,11 +244,17 @@ Entity SceneLoader::build_entity(Context& ctx, const ConfigNode& in, Entity pare
             a.speed = speed;
         }
     }
+    if (components_) {
+        for (const auto& [key, reader] : components_->readers())
+            if (auto value = in.find(key)) reader(world_, assets_, e, *value, ctx.base_dir);
+    }
     if (auto children = in.find("children")) {
         for (const ConfigNode& child : children->elements()) build_entity(ctx, child, e, prefab_depth);
     }
     return e;
 }
+
+Material read_scene_material(const ConfigNode& node) { return read_material(node); }
 
 Entity SceneLoader::instantiate(const ConfigNode& entity, const std::filesystem::path& base_dir, Entity parent) {
     Context ctx;

@@ -191,4 +191,51 @@ TEST_F(SceneLoaderTest, StateHashIsRepeatable) {
     EXPECT_NE(ha, hash_scene_state(empty));
 }
 
+// Components from modules above the scene: a registered key is read after the entity's own
+// components (with its transform set), an unregistered one is an unknown field, and a
+// reader's error unmakes everything the load created.
+struct ReaderTestTag {
+    float value = 0.0f;
+    vec3 position{0.0f};
+};
+
+TEST_F(SceneLoaderTest, ComponentReadersAddTheirComponentsAndTheirErrorsUndoTheLoad) {
+    ComponentReaders components;
+    components.add("tag", [](World& w, AssetStore&, Entity e, const ConfigNode& n, const std::filesystem::path&) {
+        n.expect_only({"value"});
+        const float v = n.get<float>("value");
+        if (v < 0.0f) n["value"].fail("must be zero or more");
+        w.add<ReaderTestTag>(e, ReaderTestTag{v, w.get<Transform>(e).position()});
+    });
+    const auto load_with = [&](const std::string& text) { return SceneLoader(world_, assets_, behaviours_, &components).load_file(write("tagged.json", text)); };
+    const LoadedScene scene = load_with(R"({"entities": [{"name": "A", "transform": {"position": [1, 2, 3]}, "tag": {"value": 4}},
+                                                         {"name": "B", "children": [{"name": "C", "tag": {"value": 5}}]}]})");
+    ASSERT_EQ(scene.entities.size(), 3u);
+    ASSERT_TRUE(world_.has<ReaderTestTag>(find("A")));
+    EXPECT_EQ(world_.get<ReaderTestTag>(find("A")).value, 4.0f);
+    EXPECT_EQ(world_.get<ReaderTestTag>(find("A")).position, vec3(1, 2, 3));
+    EXPECT_FALSE(world_.has<ReaderTestTag>(find("B")));
+    EXPECT_EQ(world_.get<ReaderTestTag>(find("C")).value, 5.0f);
+
+    const std::size_t before = world_.entity_count();
+    try {
+        load_with(R"({"entities": [{"name": "D", "tag": {"value": 1}}, {"name": "E", "tag": {"value": -1}}]})");
+        FAIL() << "a bad tag loaded";
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("/entities/1/tag/value"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("must be zero or more"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(world_.entity_count(), before);  // D was unmade too
+    // Without the readers, the key is a typo like any other.
+    const std::string unknown = error(R"({"entities": [{"name": "F", "tag": {"value": 1}}]})");
+    EXPECT_NE(unknown.find("unknown field \"tag\""), std::string::npos) << unknown;
+    try {
+        load_with(R"({"entities": [{"name": "G", "tagg": {}}]})");
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("allowed: "), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("tag"), std::string::npos) << e.what();
+    }
+}
+
 }  // namespace cave

@@ -88,6 +88,7 @@ public:
 
     // Rejects members not in `allowed`, so typos are errors instead of silently ignored.
     void expect_only(std::initializer_list<std::string_view> allowed) const;
+    void expect_only(const std::vector<std::string_view>& allowed) const;
     // Requires this value to be an object / array.
     const ConfigNode& expect_object() const;
     const ConfigNode& expect_array() const;

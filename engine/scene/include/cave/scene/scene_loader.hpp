@@ -5,6 +5,8 @@
 // Loading is all or nothing: on any error the entities created so far are destroyed
 // and a ConfigError names the file and the JSON path of the bad field.
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,10 +24,26 @@ struct LoadedScene {
     std::vector<Entity> entities;  // every entity created, parents first
 };
 
+// Components that modules above the scene define (a soft body, ...), read from an entity's
+// JSON under their own key: reader(world, assets, entity, value, base_dir) runs after the
+// entity's built-in components (its transform and parent are set) and before its children;
+// it adds components to that entity only (loading stays all or nothing) and throws
+// ConfigError through `value` on bad input. Keys not registered are unknown fields.
+class ComponentReaders {
+public:
+    using Reader = std::function<void(World&, AssetStore&, Entity, const ConfigNode& value, const std::filesystem::path& base_dir)>;
+
+    void add(std::string key, Reader reader) { readers_[std::move(key)] = std::move(reader); }
+    const std::map<std::string, Reader>& readers() const { return readers_; }
+
+private:
+    std::map<std::string, Reader> readers_;  // by key: run in key order, whatever the file's order
+};
+
 class SceneLoader {
 public:
-    SceneLoader(World& world, AssetStore& assets, const BehaviourRegistry& behaviours)
-        : world_(world), assets_(assets), behaviours_(behaviours) {}
+    SceneLoader(World& world, AssetStore& assets, const BehaviourRegistry& behaviours, const ComponentReaders* components = nullptr)
+        : world_(world), assets_(assets), behaviours_(behaviours), components_(components) {}
 
     LoadedScene load_file(const std::filesystem::path& path);
     // `base_dir` resolves relative paths (models, prefab files) in the document.
@@ -42,6 +60,11 @@ private:
     World& world_;
     AssetStore& assets_;
     const BehaviourRegistry& behaviours_;
+    const ComponentReaders* components_;
 };
+
+// The material fields a scene gives a mesh_renderer (name, base_color, metallic, roughness,
+// emissive, double_sided, alpha_mode), for component readers that make their own meshes.
+Material read_scene_material(const ConfigNode& node);
 
 }  // namespace cave
