@@ -74,12 +74,23 @@ cave_test(test_render_window
   SOURCES engine/render/window_test.cpp
   DEPS cave::render glfw LABELS unit LOADS_VULKAN)
 
+# A Vulkan layer that loses the device at the Nth queue submission: the device-lost tests
+# run the real program and driver with it in between (tests/support/lose_device_layer).
+find_package(Vulkan REQUIRED)
+add_library(cave_lose_device_layer MODULE support/lose_device_layer/lose_device_layer.cpp)
+target_link_libraries(cave_lose_device_layer PRIVATE Vulkan::Headers)
+cave_target_settings(cave_lose_device_layer)
+set(CAVE_LOSE_DEVICE_LAYER_DIR "${CMAKE_BINARY_DIR}/lose_device_layer")
+file(GENERATE OUTPUT "${CAVE_LOSE_DEVICE_LAYER_DIR}/VkLayer_cave_lose_device.json"
+     INPUT "${CMAKE_CURRENT_SOURCE_DIR}/support/lose_device_layer/VkLayer_cave_lose_device.json.in")
+
 cave_test(test_game
   SOURCES game/demo_session_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
           game/synthetic_depth_test.cpp game/cli_depth_test.cpp game/soft_body_scene_test.cpp
   DEPS cave_game LABELS unit LOADS_VULKAN)
-target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_game cave)
+target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                             CAVE_LOSE_DEVICE_LAYER_DIR="${CAVE_LOSE_DEVICE_LAYER_DIR}")
+add_dependencies(test_game cave cave_lose_device_layer)
 
 # The training game end to end: the bundled scenario recordings replayed headless.
 cave_test(test_training_session

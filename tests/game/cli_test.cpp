@@ -110,6 +110,34 @@ TEST(Cli, RenderWithoutAVulkanDriverNamesThePackage) {
     EXPECT_NE(r.output.find("mesa-vulkan-drivers"), std::string::npos) << r.output;
 }
 
+// A lost device (a GPU reset, a driver crash) is a clear error and a clean exit, never a
+// hang or a crash, wherever it happens: the first upload, a frame in flight, later frames,
+// a window's present, the Vulkan PBD solver. The loss comes from a layer between the
+// program and the real driver (tests/support/lose_device_layer) at the Nth submission.
+TEST(Cli, ALostDeviceIsAClearErrorNotAHangOrACrash) {
+    const auto out = cave::test::output_dir("cli_device_lost");
+    const auto lose_at = [](long n) {
+        return "VK_LAYER_PATH=" + std::string(CAVE_LOSE_DEVICE_LAYER_DIR) + " VK_INSTANCE_LAYERS=VK_LAYER_CAVE_lose_device CAVE_LOSE_DEVICE_AT_SUBMIT=" +
+               std::to_string(n) + " ";
+    };
+    const auto expect_lost = [](const Result& r, const std::string& what) {
+        EXPECT_EQ(r.status, 1) << what << "\n" << r.output;
+        EXPECT_NE(r.output.find("the Vulkan device was lost"), std::string::npos) << what << "\n" << r.output;
+        EXPECT_EQ(r.output.find("Sanitizer"), std::string::npos) << what << "\n" << r.output;
+    };
+    const std::string run = "run --frames 12 --size 64x48 --out " + (out / "run").string();
+    // With the layer in place but no loss in reach, the session runs as ever.
+    const Result fine = run_cave(run, true, lose_at(1000000));
+    ASSERT_EQ(fine.status, 0) << fine.output;
+    for (long n : {1, 3, 7}) expect_lost(run_cave(run, true, lose_at(n)), "run, loss at submission " + std::to_string(n));
+    expect_lost(run_cave("render --scene " + cave::test::content("scenes/demo.json").string() + " --size 64x48 --out " + (out / "one.png").string(),
+                         true, lose_at(2)),
+                "render");
+    expect_lost(run_cave("bench pbd --frames 3 --scene 0", true, lose_at(4)), "the Vulkan PBD solver");
+    cave::test::Xvfb xvfb;
+    expect_lost(run_cave("run --window --frames 20", true, lose_at(8)), "a window");
+}
+
 TEST(Cli, RenderErrorsForMissingAssetsAndCameras) {
     Result r = run_cave("render --scene /nonexistent/truck.gltf --out /tmp/unused.png");
     EXPECT_EQ(r.status, 1);

@@ -179,8 +179,11 @@ struct VulkanPbdSolver::Impl {
     void wait_in_flight() {
         if (!in_flight) return;
         const VkFence f = fence.get();
-        vk_check(vkWaitForFences(gpu.device(), 1, &f, VK_TRUE, UINT64_MAX), "PBD step fence");
-        in_flight = false;
+        // Bounded, as the renderer's frame waits are: a hung GPU is an error, not a hang.
+        const VkResult waited = vkWaitForFences(gpu.device(), 1, &f, VK_TRUE, 60'000'000'000ull);
+        in_flight = false;  // whatever happened, nothing of ours is left to wait for
+        if (waited == VK_TIMEOUT) throw RenderError("the GPU did not finish a PBD step within 60 s (" + gpu.device_name() + ")");
+        vk_check(waited, "PBD step fence");
     }
 
     void dispatch(Kernel k, const Push& push, std::uint32_t count) {

@@ -16,6 +16,7 @@ std::string vk_result_name(VkResult result);
 
 // Throws RenderError("what: VK_ERROR_...") unless result is VK_SUCCESS.
 inline void vk_check(VkResult result, const char* what) {
+    if (result == VK_ERROR_DEVICE_LOST) throw RenderError(std::string(what) + ": the Vulkan device was lost (VK_ERROR_DEVICE_LOST)");
     if (result != VK_SUCCESS) throw RenderError(std::string(what) + ": " + vk_result_name(result));
 }
 
