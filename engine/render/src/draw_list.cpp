@@ -1,6 +1,7 @@
 #include "cave/render/draw_list.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <optional>
 #include <tuple>
 
@@ -46,6 +47,22 @@ void DrawList::clear() {
     particles[1].clear();
     triangles = 0;
     bounds = Aabb{};
+}
+
+void sort_back_to_front(std::span<const ParticleInstance> particles, vec3 eye, std::vector<ParticleInstance>& sorted,
+                        std::vector<std::uint64_t>& keys) {
+    // One 64-bit key per sprite: the distance squared's bits, inverted so the farthest
+    // sorts first (non-negative floats order as their bits do), above the emission index.
+    keys.resize(particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        const vec3 d = vec3(particles[i].position_size) - eye;
+        float d2 = glm::dot(d, d);
+        if (!(d2 >= 0.0f)) d2 = 0.0f;  // NaN positions (never drawn sensibly): nearest, not a broken order
+        keys[i] = (std::uint64_t{~std::bit_cast<std::uint32_t>(d2)} << 32) | static_cast<std::uint32_t>(i);
+    }
+    std::sort(keys.begin(), keys.end());
+    sorted.resize(particles.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) sorted[i] = particles[keys[i] & 0xffffffffu];
 }
 
 void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {

@@ -427,7 +427,15 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
     }
     const std::size_t alpha_particles = draws.particles[0].size(), additive_particles = draws.particles[1].size();
     upload_per_frame(slot.particles, nullptr, (alpha_particles + additive_particles) * sizeof(ParticleInstance), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-    if (alpha_particles) slot.particles.write(draws.particles[0].data(), alpha_particles * sizeof(ParticleInstance));
+    if (alpha_particles) {
+        // Back to front from the views' eye (their mean: a stereo pair's middle; the CAVE's
+        // walls share one), so overlapping smoke and spray blend in the right order.
+        vec3 eye(0.0f);
+        for (const RenderView& v : views) eye += vec3(glm::inverse(v.view)[3]);
+        if (!views.empty()) eye /= static_cast<float>(views.size());
+        sort_back_to_front(draws.particles[0], eye, sorted_particles_, particle_keys_);
+        slot.particles.write(sorted_particles_.data(), alpha_particles * sizeof(ParticleInstance));
+    }
     if (additive_particles) {
         slot.particles.write(draws.particles[1].data(), additive_particles * sizeof(ParticleInstance), alpha_particles * sizeof(ParticleInstance));
     }

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "cave/scene/components.hpp"
 #include "cave/scene/primitives.hpp"
 #include "cave/scene/transform.hpp"
@@ -114,6 +116,27 @@ TEST(DrawList, LightsPointTowardsTheLight) {
     EXPECT_EQ(list.lights.directional_color[0], vec3(2.0f));
     ASSERT_EQ(list.lights.point_position.size(), 1u);
     EXPECT_EQ(list.lights.point_position[0], vec4(1, 2, 3, 5));
+}
+
+TEST(DrawList, AlphaSpritesSortFarthestFirstAndTiesKeepTheirOrder) {
+    const vec3 eye(1, 0, 0);
+    std::vector<ParticleInstance> sprites;
+    const auto add = [&](vec3 p, float tag) { sprites.push_back({vec4(p, 0.1f), vec4(tag)}); };
+    add({1, 0, -1}, 0);   // 1 m
+    add({1, 0, -5}, 1);   // 5 m
+    add({1, 3, 0}, 2);    // 3 m
+    add({-2, 0, 0}, 3);   // 3 m, emitted after its twin: drawn after it
+    add({1, 0, 1}, 4);    // 1 m
+    add({1, std::numeric_limits<float>::quiet_NaN(), 0}, 5);  // nonsense: last, not a broken order
+    std::vector<ParticleInstance> sorted;
+    std::vector<std::uint64_t> keys;
+    sort_back_to_front(sprites, eye, sorted, keys);
+    ASSERT_EQ(sorted.size(), sprites.size());
+    std::vector<float> order;
+    for (const ParticleInstance& p : sorted) order.push_back(p.color.x);
+    EXPECT_EQ(order, (std::vector<float>{1, 2, 3, 0, 4, 5}));
+    sort_back_to_front({}, eye, sorted, keys);
+    EXPECT_TRUE(sorted.empty());
 }
 
 TEST(DrawList, ReusedListStartsClean) {

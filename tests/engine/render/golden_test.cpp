@@ -261,6 +261,32 @@ TEST_F(Golden, LinesAndParticles) {
     expect_golden(image, "lines_and_particles");
 }
 
+// Alpha-blended sprites of different colours blend back to front whatever order they were
+// emitted in, and the same order serves views that look different ways from one eye (a
+// CAVE's walls): in every view the sprite nearer the eye is the one on top.
+TEST_F(Golden, AlphaParticlesBlendBackToFrontInEveryView) {
+    const vec3 eye(0, 1, 0);
+    ParticleSystem smoke;
+    // Ahead (-z): red near, emitted first, then blue far; to the right (+x): blue near,
+    // emitted last, green far. Big enough to cover their view's centre; opaque-ish.
+    smoke.particles.push_back({eye + vec3(0, 0, -2), 1.5f, vec4(1, 0, 0, 0.8f)});
+    smoke.particles.push_back({eye + vec3(0, 0, -4), 3.0f, vec4(0, 0, 1, 0.8f)});
+    smoke.particles.push_back({eye + vec3(4, 0, 0), 3.0f, vec4(0, 1, 0, 0.8f)});
+    smoke.particles.push_back({eye + vec3(2, 0, 0), 1.5f, vec4(0, 0, 1, 0.8f)});
+    const Entity e = world_.create();
+    world_.add<ParticleSystem>(e, smoke);
+    const RenderView views[] = {eye_view(eye, 0.0f, {0, 0, 96, 96}, 60.0f), eye_view(eye, -90.0f, {96, 0, 96, 96}, 60.0f)};
+    const ImageRgba8 image = render(views, 192, 96);
+    const std::uint8_t* ahead = image.at(48, 48);
+    const std::uint8_t* right = image.at(144, 48);
+    // Near over far at 0.8 alpha: the near colour is 0.8, the far one 0.16 (sRGB-encoded
+    // here, so compare the channels with each other, not with numbers).
+    EXPECT_GT(ahead[0], 2 * ahead[2]) << "ahead: red (near) over blue: " << int(ahead[0]) << " " << int(ahead[1]) << " " << int(ahead[2]);
+    EXPECT_GT(ahead[2], 40) << "the far blue shows through";
+    EXPECT_GT(right[2], 2 * right[1]) << "right: blue (near) over green: " << int(right[0]) << " " << int(right[1]) << " " << int(right[2]);
+    EXPECT_GT(right[1], 40) << "the far green shows through";
+}
+
 // The paper's CAVE layout scaled by 1/8: 384x96 output, three 96x96 views looking left,
 // ahead and right with 90-degree fields of view, 16-pixel black stripes on both sides.
 TEST_F(Golden, ThreeViewStripWithBlackStripes) {

@@ -3,6 +3,7 @@
 // batches of identical (primitive, material) so each batch is one instanced draw.
 // Pure data, no Vulkan: built and tested without a GPU. Storage is reused frame to frame.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "cave/core/math.hpp"
@@ -58,13 +59,21 @@ struct DrawList {
     std::vector<mat4> joint_matrices;  // palettes of all skinned instances, back to back
     std::vector<LineVertex> lines;          // pairs, depth tested
     std::vector<LineVertex> overlay_lines;  // pairs, drawn on top
-    std::vector<ParticleInstance> particles[2];  // [ParticleBlend], in emission order
+    std::vector<ParticleInstance> particles[2];  // [ParticleBlend], in emission order (the renderer sorts alpha ones)
     LightData lights;
     std::uint64_t triangles = 0;  // per view, instances included
     Aabb bounds;                  // world bounds of everything drawn
 
     void clear();
 };
+
+// Alpha-blended sprites must be drawn back to front: writes `particles` into `sorted`,
+// farthest from `eye` first (ties keep emission order). Distance to the eye, not depth
+// along one view's axis: the same order serves every view that shares the eye -- all the
+// walls of a CAVE. Additive particles need no order (their blending commutes). `keys`
+// is scratch (kept by the caller: no allocation once grown).
+void sort_back_to_front(std::span<const ParticleInstance> particles, vec3 eye, std::vector<ParticleInstance>& sorted,
+                        std::vector<std::uint64_t>& keys);
 
 // Gathers MeshRenderer (skinned with SkinnedMesh), MeshInstances, DebugLines and
 // ParticleSystem entities (with their world transforms: call

@@ -141,6 +141,8 @@ private:
     };
     std::unordered_map<std::uint32_t, std::vector<DynamicCopy>> dynamic_meshes_;  // per slot
     std::vector<Vertex> vertex_scratch_;
+    std::vector<ParticleInstance> sorted_particles_;  // this frame's alpha sprites, back to front
+    std::vector<std::uint64_t> particle_keys_;
     std::unordered_map<std::uint32_t, GpuImage> textures_;
     std::unordered_map<std::uint32_t, VkDescriptorSet> texture_sets_;
     GpuImage white_texture_;
