@@ -14,3 +14,15 @@ pkg_check_modules(gpiod REQUIRED IMPORTED_TARGET libgpiod)
 pkg_check_modules(libusb REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(libv4l2 REQUIRED IMPORTED_TARGET libv4l2)
 pkg_check_modules(openni2 REQUIRED IMPORTED_TARGET libopenni2)
+# devices/camera_calibration: OpenCV's checkerboard detection and calibrateCamera, from the
+# component packages (libopencv-{core,imgproc,calib3d}-dev; the libopencv-dev meta package
+# with its CMake config would pull in Qt, VTK and more). Found by hand for that reason.
+find_path(OPENCV_INCLUDE_DIR opencv2/calib3d.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(part core imgproc calib3d)
+  find_library(OPENCV_${part}_LIBRARY opencv_${part} REQUIRED)
+  if(NOT TARGET OpenCV::${part})
+    add_library(OpenCV::${part} UNKNOWN IMPORTED)
+    set_target_properties(OpenCV::${part} PROPERTIES IMPORTED_LOCATION "${OPENCV_${part}_LIBRARY}"
+                                                    INTERFACE_INCLUDE_DIRECTORIES "${OPENCV_INCLUDE_DIR}")
+  endif()
+endforeach()

@@ -84,6 +84,10 @@ set(CAVE_LOSE_DEVICE_LAYER_DIR "${CMAKE_BINARY_DIR}/lose_device_layer")
 file(GENERATE OUTPUT "${CAVE_LOSE_DEVICE_LAYER_DIR}/VkLayer_cave_lose_device.json"
      INPUT "${CMAKE_CURRENT_SOURCE_DIR}/support/lose_device_layer/VkLayer_cave_lose_device.json.in")
 
+cave_test(test_camera_calibration
+  SOURCES devices/camera_calibration/intrinsic_calibration_test.cpp
+  DEPS cave::camera_calibration LABELS unit)
+
 cave_test(test_game
   SOURCES game/demo_session_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
           game/synthetic_depth_test.cpp game/cli_depth_test.cpp game/soft_body_scene_test.cpp

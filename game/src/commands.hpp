@@ -26,6 +26,7 @@ int cmd_bench_crowd(const std::vector<std::string>& args);
 int cmd_depth_head(const std::vector<std::string>& args);
 int cmd_depth_sim(const std::vector<std::string>& args);
 int cmd_calibrate_depth(const std::vector<std::string>& args);
+int cmd_calibrate_intrinsics(const std::vector<std::string>& args);
 int cmd_bench_depth(const std::vector<std::string>& args);
 int cmd_bench_cluster(const std::vector<std::string>& args);
 int cmd_bench_cluster_transport(const std::vector<std::string>& args);  // under mpirun

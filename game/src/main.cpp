@@ -30,6 +30,7 @@ commands:
   depth-head   the heads in one depth frame (head-and-shoulders detector), text or JSON
   depth-sim    the synthetic depth camera's sequences through the head tracker, errors vs the truth
   calibrate-depth  the depth camera's correction table from a tracked checkerboard (simulated or recorded)
+  calibrate-intrinsics  a camera's intrinsics and lens distortion from checkerboard images (OpenCV)
   usb-plan     USB buses and the bandwidth their devices claim; warns when a bus is over-committed
   kinect-motor the Kinect v1's tilt, LED and accelerometer (libusb)
   crowd-sim    a crowd scenario headless: emotion contagion time series, t50/t90, evacuation
@@ -62,6 +63,7 @@ constexpr Command commands[] = {
     {"depth-head", cave::cmd_depth_head},
     {"depth-sim", cave::cmd_depth_sim},
     {"calibrate-depth", cave::cmd_calibrate_depth},
+    {"calibrate-intrinsics", cave::cmd_calibrate_intrinsics},
     {"usb-plan", cave::cmd_usb_plan},
     {"kinect-motor", cave::cmd_kinect_motor},
     {"bench", cave::cmd_bench},

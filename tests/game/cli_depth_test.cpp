@@ -82,6 +82,40 @@ TEST(CliDepth, DepthHeadRefusesBadInputClearly) {
     EXPECT_EQ(nlohmann::json::parse(r.output)["heads"].size(), 0u);
 }
 
+// The camera's lens from pictures of a checkerboard: --simulate draws them through a known
+// lens, the calibration gives it back; the lens file is what the depth tools read.
+TEST(CliDepth, CalibrateIntrinsicsRecoversTheSimulatedLens) {
+    const auto out = cave::test::output_dir("cli_calibrate_intrinsics");
+    const std::string pictures = (out / "views").string(), lens_file = (out / "lens.json").string();
+    const Result r = run_cave("calibrate-intrinsics --simulate " + pictures + " --board 7x5 --square 0.03 --json --out " + lens_file, false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    const auto truth = nlohmann::json::parse(std::ifstream(out / "views" / "true-lens.json"));
+    EXPECT_EQ(j["views_used"], 16);
+    EXPECT_EQ(j["views"].size(), 16u);
+    EXPECT_EQ(j["width"], 320);
+    EXPECT_LT(j["rms_px"].get<double>(), 0.25);
+    for (const char* k : {"fx", "fy"}) EXPECT_NEAR(j[k].get<double>(), truth[k].get<double>(), 0.01 * truth[k].get<double>()) << k;
+    for (const char* k : {"cx", "cy"}) EXPECT_NEAR(j[k].get<double>(), truth[k].get<double>(), 2.0) << k;
+    EXPECT_NEAR(j["distortion"][0].get<double>(), truth["distortion"][0].get<double>(), 0.03) << "k1";
+    const auto written = nlohmann::json::parse(std::ifstream(lens_file));
+    EXPECT_EQ(written["fx"], j["fx"]);
+    EXPECT_FALSE(written.contains("views"));
+    // Too few pictures of the board, a picture that is not there, a bad board: clear errors.
+    Result e = run_cave("calibrate-intrinsics --board 7x5 " + pictures + "/view_00.png " + pictures + "/view_01.png");
+    EXPECT_EQ(e.status, 1);
+    EXPECT_NE(e.output.find("found in 2 of 2 images; at least 3 are needed"), std::string::npos) << e.output;
+    e = run_cave("calibrate-intrinsics --board 7x5 " + pictures + "/view_00.png " + pictures + "/missing.png");
+    EXPECT_EQ(e.status, 1);
+    EXPECT_NE(e.output.find("missing.png"), std::string::npos) << e.output;
+    e = run_cave("calibrate-intrinsics --board 6x6 " + pictures + "/view_00.png");
+    EXPECT_EQ(e.status, 2);
+    EXPECT_NE(e.output.find("must differ"), std::string::npos) << e.output;
+    e = run_cave("calibrate-intrinsics --board seven " + pictures + "/view_00.png");
+    EXPECT_EQ(e.status, 2);
+    EXPECT_EQ(run_cave("calibrate-intrinsics").status, 2);
+}
+
 TEST(CliDepth, CalibrateDepthWritesATableAndAReport) {
     const auto out = cave::test::output_dir("cli_calibrate_depth");
     const std::string table = (out / "kinect.dlt").string(), csv = (out / "obs.csv").string();
