@@ -59,34 +59,20 @@ ImageRgba8 to_rgba(const GrayImage& g) {
     return out;
 }
 
-// Sixteen views of the board: near and far, tilted every way, over the whole image.
+// The views simulate_calibration_views draws, through a lens like a Kinect's IR camera's
+// at 320x240 with barrel distortion, as PNGs in `dir` beside the true lens.
 std::vector<std::string> simulate(const std::filesystem::path& dir, const Checkerboard& board) {
     LensModel lens;
     lens.fx = 300.0f, lens.fy = 302.0f, lens.cx = 163.0f, lens.cy = 117.0f;
     lens.k1 = -0.22f, lens.k2 = 0.06f, lens.p1 = 0.0012f, lens.p2 = -0.0008f;
     std::filesystem::create_directories(dir);
-    // Board-size independent: distances scale with the board's extent.
-    const float extent = static_cast<float>(std::max(board.columns, board.rows) + 1) * board.square / 0.24f;
-    const struct {
-        float x, y, z, yaw, pitch, roll;
-    } poses[] = {{0.00f, 0.00f, 0.55f, 0, 0, 0},     {0.06f, 0.03f, 0.50f, 25, 0, 5},   {-0.06f, -0.03f, 0.50f, -25, 0, -5},
-                 {0.03f, -0.05f, 0.55f, 0, 25, 0},   {-0.03f, 0.05f, 0.55f, 0, -25, 10}, {0.10f, 0.07f, 0.65f, 20, 20, 0},
-                 {-0.10f, 0.07f, 0.65f, -20, 20, 0}, {0.10f, -0.07f, 0.65f, 20, -20, 0}, {-0.10f, -0.07f, 0.65f, -20, -20, 0},
-                 {0.00f, 0.00f, 0.42f, 10, -10, 30}, {0.05f, 0.00f, 0.75f, -30, 10, -20}, {-0.05f, 0.02f, 0.45f, 15, 15, 45},
-                 {0.17f, 0.11f, 0.70f, 10, 10, 0},   {-0.17f, 0.11f, 0.70f, -10, 10, 0}, {0.17f, -0.11f, 0.70f, 10, -10, 0},
-                 {-0.17f, -0.11f, 0.70f, -10, -10, 0}};
+    const std::vector<GrayImage> views = simulate_calibration_views(lens, 320, 240, board);
     std::vector<std::string> files;
-    for (std::size_t i = 0; i < std::size(poses); ++i) {
-        const auto& p = poses[i];
-        const quat r = glm::angleAxis(glm::radians(p.yaw), vec3(0, 1, 0)) * glm::angleAxis(glm::radians(p.pitch), vec3(1, 0, 0)) *
-                       glm::angleAxis(glm::radians(p.roll), vec3(0, 0, 1));
-        const vec3 middle{0.5f * static_cast<float>(board.columns - 1) * board.square, 0.5f * static_cast<float>(board.rows - 1) * board.square, 0.0f};
-        const vec3 centre = vec3(p.x, p.y, p.z) * extent;
+    for (std::size_t i = 0; i < views.size(); ++i) {
         char name[32];
         std::snprintf(name, sizeof name, "view_%02zu.png", i);
-        const std::string file = (dir / name).string();
-        write_png(file, to_rgba(render_checkerboard(lens, 320, 240, board, r, centre - r * middle, 3)));
-        files.push_back(file);
+        files.push_back((dir / name).string());
+        write_png(files.back(), to_rgba(views[i]));
     }
     Json truth = lens_model_json(lens);
     truth["width"] = 320;

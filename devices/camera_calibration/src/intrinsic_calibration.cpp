@@ -150,4 +150,27 @@ GrayImage render_checkerboard(const LensModel& lens, std::uint32_t width, std::u
     return image;
 }
 
+std::vector<GrayImage> simulate_calibration_views(const LensModel& lens, std::uint32_t width, std::uint32_t height, const Checkerboard& board) {
+    // Poses made for a 0.24 m board seen by a 300 px lens on 320 px: scaled to this one.
+    const float size = static_cast<float>(std::max(board.columns, board.rows) + 1) * board.square / 0.24f;
+    const float field = (lens.fx / static_cast<float>(width)) / (300.0f / 320.0f);
+    const struct {
+        float x, y, z, yaw, pitch, roll;
+    } poses[] = {{0.00f, 0.00f, 0.55f, 0, 0, 0},     {0.06f, 0.03f, 0.50f, 25, 0, 5},   {-0.06f, -0.03f, 0.50f, -25, 0, -5},
+                 {0.03f, -0.05f, 0.55f, 0, 25, 0},   {-0.03f, 0.05f, 0.55f, 0, -25, 10}, {0.10f, 0.07f, 0.65f, 20, 20, 0},
+                 {-0.10f, 0.07f, 0.65f, -20, 20, 0}, {0.10f, -0.07f, 0.65f, 20, -20, 0}, {-0.10f, -0.07f, 0.65f, -20, -20, 0},
+                 {0.00f, 0.00f, 0.42f, 10, -10, 30}, {0.05f, 0.00f, 0.75f, -30, 10, -20}, {-0.05f, 0.02f, 0.45f, 15, 15, 45},
+                 {0.17f, 0.11f, 0.70f, 10, 10, 0},   {-0.17f, 0.11f, 0.70f, -10, 10, 0}, {0.17f, -0.11f, 0.70f, 10, -10, 0},
+                 {-0.17f, -0.11f, 0.70f, -10, -10, 0}};
+    const vec3 middle{0.5f * static_cast<float>(board.columns - 1) * board.square, 0.5f * static_cast<float>(board.rows - 1) * board.square, 0.0f};
+    std::vector<GrayImage> views;
+    for (const auto& p : poses) {
+        const quat r = glm::angleAxis(glm::radians(p.yaw), vec3(0, 1, 0)) * glm::angleAxis(glm::radians(p.pitch), vec3(1, 0, 0)) *
+                       glm::angleAxis(glm::radians(p.roll), vec3(0, 0, 1));
+        const vec3 centre = vec3(p.x, p.y, p.z * field) * size;
+        views.push_back(render_checkerboard(lens, width, height, board, r, centre - r * middle, 3));
+    }
+    return views;
+}
+
 }  // namespace cave

@@ -76,28 +76,19 @@ TEST(LensModel, JsonRoundTripsAndBadFieldsAreNamed) {
 
 TEST(IntrinsicCalibration, RecoversTheLensFromSixteenViewsOfABoard) {
     const Checkerboard board{7, 5, 0.03f};
-    std::vector<GrayImage> images;
+    // Near and far, tilted every way, off to the sides and into the corners (where the
+    // distortion is), and a picture without the board.
+    std::vector<GrayImage> images = simulate_calibration_views(true_lens(), width, height, board);
     std::vector<std::string> names;
-    // Near and far, tilted every way, off to the sides and corners (where the distortion is).
-    const struct {
-        vec3 centre;
-        float yaw, pitch, roll;
-    } poses[] = {{{0.00f, 0.00f, 0.55f}, 0, 0, 0},     {{0.06f, 0.03f, 0.50f}, 25, 0, 5},   {{-0.06f, -0.03f, 0.50f}, -25, 0, -5},
-                 {{0.03f, -0.05f, 0.55f}, 0, 25, 0},   {{-0.03f, 0.05f, 0.55f}, 0, -25, 10}, {{0.10f, 0.07f, 0.65f}, 20, 20, 0},
-                 {{-0.10f, 0.07f, 0.65f}, -20, 20, 0}, {{0.10f, -0.07f, 0.65f}, 20, -20, 0}, {{-0.10f, -0.07f, 0.65f}, -20, -20, 0},
-                 {{0.00f, 0.00f, 0.42f}, 10, -10, 30}, {{0.05f, 0.00f, 0.75f}, -30, 10, -20}, {{-0.05f, 0.02f, 0.45f}, 15, 15, 45},
-                 {{0.17f, 0.11f, 0.70f}, 10, 10, 0},   {{-0.17f, 0.11f, 0.70f}, -10, 10, 0}, {{0.17f, -0.11f, 0.70f}, 10, -10, 0},
-                 {{-0.17f, -0.11f, 0.70f}, -10, -10, 0}};
-    for (std::size_t i = 0; i < std::size(poses); ++i) {
-        images.push_back(view(board, poses[i].centre, poses[i].yaw, poses[i].pitch, poses[i].roll));
-        names.push_back("view " + std::to_string(i));
-    }
+    for (std::size_t i = 0; i < images.size(); ++i) names.push_back("view " + std::to_string(i));
+    const std::size_t boards = images.size();
     images.push_back(GrayImage{width, height, std::vector<std::uint8_t>(std::size_t{width} * height, 128)});  // no board in it
     names.push_back("blank");
     const IntrinsicCalibration c = calibrate_intrinsics(images, names, board);
     ASSERT_EQ(c.views.size(), images.size());
     EXPECT_FALSE(c.views.back().found);
-    EXPECT_EQ(c.views_used, std::size(poses)) << "every view of the board found";
+    EXPECT_EQ(c.views_used, boards) << "every view of the board found";
+    EXPECT_EQ(boards, 16u);
     const LensModel truth = true_lens();
     EXPECT_NEAR(c.lens.fx, truth.fx, 0.01f * truth.fx);
     EXPECT_NEAR(c.lens.fy, truth.fy, 0.01f * truth.fy);

@@ -69,4 +69,9 @@ IntrinsicCalibration calibrate_intrinsics(std::span<const GrayImage> images, std
 GrayImage render_checkerboard(const LensModel& lens, std::uint32_t width, std::uint32_t height, const Checkerboard& board, quat rotation,
                               vec3 translation, int supersampling = 4);
 
+// Sixteen such views of the board for a calibration whose answer is known: near and far,
+// tilted every way, over the whole image and into its corners (distances scaled to the
+// board's size and the lens's field of view).
+std::vector<GrayImage> simulate_calibration_views(const LensModel& lens, std::uint32_t width, std::uint32_t height, const Checkerboard& board);
+
 }  // namespace cave
