@@ -117,7 +117,6 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
         SessionRecorder recorder(out, hub.streams(), session_metadata(args, seed, "live"), writer_options(compression));
         hub.start();
         const Nanoseconds end = wall.now() + seconds_to_ns(duration);
-        std::signal(SIGINT, on_interrupt);
         while (wall.now() < end && !(window && glfwWindowShouldClose(window)) && !g_stop) {
             if (needs_glfw) glfwPollEvents();
             hub.poll(wall.now());
@@ -155,6 +154,9 @@ int cmd_record(const std::vector<std::string>& argv) {
     const std::string compression = args.value_or("compression", "none");
     if (compression != "none" && compression != "zstd") throw cli::UsageError("--compression expects none or zstd, got '" + compression + "'");
     const std::filesystem::path content = find_content_dir(args.value("content"));
+    // From here on Ctrl-C ends the recording cleanly, even while the devices are still being
+    // set up (the loop then records nothing and closes an intact file).
+    std::signal(SIGINT, on_interrupt);
     if (!args.flag("simulate")) return record_live(args, *out, duration, seed, compression, content);
     std::vector<std::string> names = args.value("devices") ? cli::split_list(*args.value("devices")) : simulated_session_devices();
     if (names.empty()) throw cli::UsageError("--devices names no device");
@@ -180,7 +182,6 @@ int cmd_record(const std::vector<std::string>& argv) {
     const Nanoseconds step = 10'000'000;  // devices polled every 10 ms
     hub.start();
     std::uint64_t samples = 0;
-    std::signal(SIGINT, on_interrupt);
     for (Nanoseconds t = start; t <= end && !g_stop; t += step) {
         if (real_time) {
             const Nanoseconds wait = t - wall.now();

@@ -307,9 +307,11 @@ TEST(Cli, RecordSimulatedDevicesAndInspectTheRecording) {
     EXPECT_EQ(r.status, 1);
     EXPECT_FALSE(std::filesystem::exists(out / "named.mcap"));
     EXPECT_EQ(run_cave("record --simulate --devices toaster.0 --out " + (out / "x.mcap").string()).status, 2);
-    // Ctrl-C ends a real-time recording cleanly: exit 0 and an intact file.
+    // Ctrl-C ends a real-time recording cleanly: exit 0 and an intact file. (Sent once the
+    // file exists, i.e. once the recorder runs, however slowly a loaded machine starts it.)
     const auto stopped = (out / "stopped.mcap").string();
-    r = run_cave("record --simulate --real-time --duration 60 --devices head.0 --out " + stopped + " & p=$!; sleep 1; kill -INT $p; wait $p");
+    r = run_cave("record --simulate --real-time --duration 60 --devices head.0 --out " + stopped +
+                 " & p=$!; for i in $(seq 300); do [ -s " + stopped + " ] && break; sleep 0.1; done; sleep 0.5; kill -INT $p; wait $p");
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(run_cave("replay-info " + stopped).status, 0);
 }
