@@ -431,7 +431,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
         // Back to front from the views' eye (their mean: a stereo pair's middle; the CAVE's
         // walls share one), so overlapping smoke and spray blend in the right order.
         vec3 eye(0.0f);
-        for (const RenderView& v : views) eye += vec3(glm::inverse(v.view)[3]);
+        for (const RenderView& v : views) eye += v.eye_position;  // what the lighting uses as the camera
         if (!views.empty()) eye /= static_cast<float>(views.size());
         sort_back_to_front(draws.particles[0], eye, sorted_particles_, particle_keys_);
         slot.particles.write(sorted_particles_.data(), alpha_particles * sizeof(ParticleInstance));

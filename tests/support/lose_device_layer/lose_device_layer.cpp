@@ -192,7 +192,6 @@ PFN_vkVoidFunction device_function(const char* name) {
         PFN_vkVoidFunction fn;
     };
     static const Entry entries[] = {
-        {"vkGetDeviceProcAddr", nullptr},  // filled by the caller (it is the exported one)
         {"vkDestroyDevice", reinterpret_cast<PFN_vkVoidFunction>(&DestroyDevice)},
         {"vkQueueSubmit", reinterpret_cast<PFN_vkVoidFunction>(&QueueSubmit)},
         {"vkQueueSubmit2", reinterpret_cast<PFN_vkVoidFunction>(&QueueSubmit2)},
@@ -205,7 +204,7 @@ PFN_vkVoidFunction device_function(const char* name) {
         {"vkQueuePresentKHR", reinterpret_cast<PFN_vkVoidFunction>(&QueuePresentKHR)},
     };
     for (const Entry& e : entries)
-        if (e.fn && std::strcmp(e.name, name) == 0) return e.fn;
+        if (std::strcmp(e.name, name) == 0) return e.fn;
     return nullptr;
 }
 
