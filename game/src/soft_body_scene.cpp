@@ -20,32 +20,20 @@ namespace {
 // scene file cannot ask for gigabytes.
 constexpr std::uint64_t max_particles = 200000;
 
-float non_negative(const ConfigNode& n, std::string_view key, float fallback) {
-    const float v = n.get_or<float>(key, fallback);
-    if (!(v >= 0.0f)) n[key].fail("must be zero or more");
-    return v;
-}
-
-float positive(const ConfigNode& n, std::string_view key, float fallback) {
-    const float v = n.get_or<float>(key, fallback);
-    if (!(v > 0.0f)) n[key].fail("must be more than zero");
-    return v;
-}
-
 PbdSettings read_settings(const ConfigNode& n) {
     n.expect_only({"dt", "iterations", "substeps", "gravity", "wind", "wind_drag", "damping", "max_speed", "collision_margin"});
     PbdSettings s;
-    s.dt = positive(n, "dt", s.dt);
+    s.dt = n.positive_or("dt", s.dt);
     s.iterations = static_cast<int>(n.get_or<std::uint32_t>("iterations", static_cast<std::uint32_t>(s.iterations)));
     if (s.iterations < 1 || s.iterations > 1000) n["iterations"].fail("must be 1 to 1000");
     s.substeps = static_cast<int>(n.get_or<std::uint32_t>("substeps", static_cast<std::uint32_t>(s.substeps)));
     if (s.substeps < 1 || s.substeps > 100) n["substeps"].fail("must be 1 to 100");
     s.gravity = n.get_or<vec3>("gravity", s.gravity);
     s.wind = n.get_or<vec3>("wind", s.wind);
-    s.wind_drag = non_negative(n, "wind_drag", s.wind_drag);
-    s.damping = non_negative(n, "damping", s.damping);
-    s.max_speed = positive(n, "max_speed", s.max_speed);
-    s.collision_margin = non_negative(n, "collision_margin", s.collision_margin);
+    s.wind_drag = n.non_negative_or("wind_drag", s.wind_drag);
+    s.damping = n.non_negative_or("damping", s.damping);
+    s.max_speed = n.positive_or("max_speed", s.max_speed);
+    s.collision_margin = n.non_negative_or("collision_margin", s.collision_margin);
     return s;
 }
 
@@ -65,14 +53,14 @@ Collider read_collider(const ConfigNode& n) {
         s->expect_only({"centre", "radius"});
         c.kind = Collider::Kind::sphere;
         c.a = s->get<vec3>("centre");
-        c.radius = positive(*s, "radius", 0.0f);
+        c.radius = s->positive_or("radius", 0.0f);
     } else {
         const ConfigNode cap = n["capsule"];
         cap.expect_only({"a", "b", "radius"});
         c.kind = Collider::Kind::capsule;
         c.a = cap.get<vec3>("a");
         c.b = cap.get<vec3>("b");
-        c.radius = positive(cap, "radius", 0.0f);
+        c.radius = cap.positive_or("radius", 0.0f);
     }
     c.friction = n.get_or<float>("friction", c.friction);
     if (!(c.friction >= 0.0f && c.friction <= 1.0f)) n["friction"].fail("must be 0 to 1");
@@ -95,7 +83,7 @@ std::vector<std::uint32_t> read_cloth(const ConfigNode& n, const mat4& placement
     if (spec.rows < 2) n["rows"].fail("a cloth needs at least 2 rows");
     if (std::uint64_t{spec.columns} * spec.rows > max_particles) n.fail("more than " + std::to_string(max_particles) + " particles");
     if (!(glm::length(glm::cross(spec.u, spec.v)) > 1e-8f)) n.fail("u and v must span an area (non-zero and not parallel)");
-    spec.mass = positive(n, "mass", spec.mass);
+    spec.mass = n.positive_or("mass", spec.mass);
     spec.bending = n.get_or<bool>("bending", spec.bending);
     spec.pin_first_row = n.get_or<bool>("pin_first_row", spec.pin_first_row);
     const ClothRange range = add_cloth(system, spec);
@@ -132,7 +120,7 @@ std::vector<std::uint32_t> tetrahedra_surface(const PbdSystem& system) {
 void read_voxels(const ConfigNode& n, const mat4& placement, PbdSystem& system) {
     n.expect_only({"origin", "voxel", "dims", "shape", "mass"});
     const vec3 origin = n.get_or<vec3>("origin", vec3(0.0f));
-    const float voxel = positive(n, "voxel", 0.1f);
+    const float voxel = n.positive_or("voxel", 0.1f);
     const ConfigNode dims_node = n["dims"];
     if (!dims_node.is_array() || dims_node.size() != 3) dims_node.fail_expected("[i, j, k] voxel counts");
     glm::ivec3 dims;
@@ -150,7 +138,7 @@ void read_voxels(const ConfigNode& n, const mat4& placement, PbdSystem& system) 
     if (shape == "box") inside = [](vec3) { return true; };
     else if (shape == "ball") inside = [centre, ball](vec3 p) { return glm::length(p - centre) <= ball; };
     else n["shape"].fail("expected \"box\" or \"ball\", got \"" + shape + "\"");
-    const float mass = positive(n, "mass", 1.0f);
+    const float mass = n.positive_or("mass", 1.0f);
     const std::uint32_t first = static_cast<std::uint32_t>(system.particles.size());
     add_voxel_body(system, origin, voxel, dims, inside, mass);
     // Built in the entity's frame, then placed.
@@ -177,9 +165,9 @@ void read_soft_body(World& world, AssetStore& assets, Entity e, const ConfigNode
     else read_voxels(n["voxels"], placement, system);
     if (auto c = n.find("compliance")) {
         c->expect_only({"stretch", "bending", "volume"});
-        system.stretch.compliance = non_negative(*c, "stretch", 0.0f);
-        system.bending.compliance = non_negative(*c, "bending", 0.0f);
-        system.volume.compliance = non_negative(*c, "volume", 0.0f);
+        system.stretch.compliance = c->non_negative_or("stretch", 0.0f);
+        system.bending.compliance = c->non_negative_or("bending", 0.0f);
+        system.volume.compliance = c->non_negative_or("volume", 0.0f);
     }
     const std::string solver = n.get_or<std::string>("solver", "colour_parallel");
     if (solver == "serial") body.solver = PbdSolver::serial;

@@ -153,6 +153,18 @@ bool ConfigNode::as_bool() const {
     return value_->get<bool>();
 }
 
+float ConfigNode::positive_or(std::string_view key, float fallback) const {
+    const float v = get_or<float>(key, fallback);
+    if (!(v > 0.0f)) (*this)[key].fail_expected("a number more than zero");
+    return v;
+}
+
+float ConfigNode::non_negative_or(std::string_view key, float fallback) const {
+    const float v = get_or<float>(key, fallback);
+    if (!(v >= 0.0f)) (*this)[key].fail_expected("a number, zero or more");
+    return v;
+}
+
 double ConfigNode::as_double() const {
     if (!value_->is_number()) fail_expected("a number");
     const double v = value_->get<double>();

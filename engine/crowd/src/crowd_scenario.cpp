@@ -19,21 +19,9 @@ vec2 read_vec2(const ConfigNode& n) {
     return v;
 }
 
-float positive(const ConfigNode& parent, std::string_view key, float fallback) {
-    const float v = parent.get_or<float>(key, fallback);
-    if (!(v > 0.0f) || !std::isfinite(v)) parent[key].fail("must be a positive number");
-    return v;
-}
-
 double positive_seconds(const ConfigNode& parent, std::string_view key, double fallback) {
     const double v = parent.get_or<double>(key, fallback);
     if (!(v > 0.0) || !std::isfinite(v)) parent[key].fail("must be a positive number of seconds");
-    return v;
-}
-
-float non_negative(const ConfigNode& parent, std::string_view key, float fallback) {
-    const float v = parent.get_or<float>(key, fallback);
-    if (!(v >= 0.0f) || !std::isfinite(v)) parent[key].fail("must be a number >= 0");
     return v;
 }
 
@@ -50,45 +38,45 @@ void read_emotion(const ConfigNode& n, EmotionParams& e) {
     if (auto s = n.find("strategy"); s && !parse_strategy(s->as_string(), e.strategy))
         s->fail("must be \"strong\", \"steps\" or \"continuous\"");
     if (auto t = n.find("timer"); t && !parse_timer(t->as_string(), e.timer)) t->fail("must be \"exponential\" or \"fixed\"");
-    e.immunity = positive(n, "immunity", e.immunity);
-    e.view_radius = positive(n, "view_radius", e.view_radius);
-    e.view_angle_deg = positive(n, "view_angle", e.view_angle_deg);
+    e.immunity = n.positive_or("immunity", e.immunity);
+    e.view_radius = n.positive_or("view_radius", e.view_radius);
+    e.view_angle_deg = n.positive_or("view_angle", e.view_angle_deg);
     if (e.view_angle_deg > 360.0f) n["view_angle"].fail("must be in (0, 360] degrees");
     e.well_mixed = n.get_or<bool>("well_mixed", e.well_mixed);
     e.neutral_contagious = n.get_or<bool>("neutral_contagious", e.neutral_contagious);
     e.continuous_rate = unit(n, "continuous_rate", e.continuous_rate);
-    e.history_gain = non_negative(n, "history_gain", e.history_gain);
-    e.history_time = positive(n, "history_time", e.history_time);
-    e.fear_gain = non_negative(n, "fear_gain", e.fear_gain);
+    e.history_gain = n.non_negative_or("history_gain", e.history_gain);
+    e.history_time = n.positive_or("history_time", e.history_time);
+    e.fear_gain = n.non_negative_or("fear_gain", e.fear_gain);
     e.fear_transfer = unit(n, "fear_transfer", e.fear_transfer);
-    e.fire_fear_rate = non_negative(n, "fire_fear_rate", e.fire_fear_rate);
-    e.fire_view_distance = positive(n, "fire_view_distance", e.fire_view_distance);
-    e.calm_rate = non_negative(n, "calm_rate", e.calm_rate);
-    e.fear_decay = non_negative(n, "fear_decay", e.fear_decay);
+    e.fire_fear_rate = n.non_negative_or("fire_fear_rate", e.fire_fear_rate);
+    e.fire_view_distance = n.positive_or("fire_view_distance", e.fire_view_distance);
+    e.calm_rate = n.non_negative_or("calm_rate", e.calm_rate);
+    e.fear_decay = n.non_negative_or("fear_decay", e.fear_decay);
 }
 
 void read_avoidance(const ConfigNode& n, AvoidanceParams& a) {
     n.expect_object().expect_only({"enabled", "neighbour_distance", "max_neighbours", "time_horizon", "wall_time_horizon", "jitter", "headway_length",
                                    "headway_time", "headway_lane", "headway_cone", "standing_radius", "radius_growth_time"});
     a.enabled = n.get_or<bool>("enabled", a.enabled);
-    a.neighbour_distance = positive(n, "neighbour_distance", a.neighbour_distance);
+    a.neighbour_distance = n.positive_or("neighbour_distance", a.neighbour_distance);
     a.max_neighbours = n.get_or<std::uint32_t>("max_neighbours", a.max_neighbours);
     if (a.max_neighbours > 32) n["max_neighbours"].fail("must be at most 32");
-    a.time_horizon = positive(n, "time_horizon", a.time_horizon);
-    a.wall_time_horizon = positive(n, "wall_time_horizon", a.wall_time_horizon);
+    a.time_horizon = n.positive_or("time_horizon", a.time_horizon);
+    a.wall_time_horizon = n.positive_or("wall_time_horizon", a.wall_time_horizon);
     a.jitter = unit(n, "jitter", a.jitter);
-    a.headway_length = non_negative(n, "headway_length", a.headway_length);
-    a.headway_time = non_negative(n, "headway_time", a.headway_time);
-    a.headway_lane = positive(n, "headway_lane", a.headway_lane);
+    a.headway_length = n.non_negative_or("headway_length", a.headway_length);
+    a.headway_time = n.non_negative_or("headway_time", a.headway_time);
+    a.headway_lane = n.positive_or("headway_lane", a.headway_lane);
     a.headway_cone = unit(n, "headway_cone", a.headway_cone);
-    a.standing_radius = positive(n, "standing_radius", a.standing_radius);
+    a.standing_radius = n.positive_or("standing_radius", a.standing_radius);
     if (a.standing_radius > 1.0f) n["standing_radius"].fail("must be in (0, 1]");
-    a.radius_growth_time = positive(n, "radius_growth_time", a.radius_growth_time);
+    a.radius_growth_time = n.positive_or("radius_growth_time", a.radius_growth_time);
 }
 
 void read_panic(const ConfigNode& n, PanicParams& p) {
     n.expect_object().expect_only({"speed_gain", "horizon_scale", "radius_scale", "herding", "panic_threshold"});
-    p.speed_gain = non_negative(n, "speed_gain", p.speed_gain);
+    p.speed_gain = n.non_negative_or("speed_gain", p.speed_gain);
     p.horizon_scale = unit(n, "horizon_scale", p.horizon_scale);
     p.radius_scale = unit(n, "radius_scale", p.radius_scale);
     p.herding = unit(n, "herding", p.herding);
@@ -149,8 +137,8 @@ void read_agents(const ConfigNode& group, CrowdScenario& sc, Pcg32& rng) {
     if (!(d.emotion >= -1.0f && d.emotion <= 1.0f)) group["emotion"].fail("must be in [-1, 1]");
     d.susceptibility = unit(group, "susceptibility", d.susceptibility);
     d.fear = unit(group, "fear", 0.0f);
-    d.radius = positive(group, "radius", d.radius);
-    d.free_speed = non_negative(group, "speed", d.free_speed);
+    d.radius = group.positive_or("radius", d.radius);
+    d.free_speed = group.non_negative_or("speed", d.free_speed);
     const std::string kind = group.get_or<std::string>("kind", "standing");
     if (kind == "standing") d.kind = AgentKind::standing;
     else if (kind == "walker") d.kind = AgentKind::walker;
@@ -194,7 +182,7 @@ void read_agents(const ConfigNode& group, CrowdScenario& sc, Pcg32& rng) {
         ++placements;
         disk->expect_object().expect_only({"centre", "radius"});
         const vec2 c = read_vec2((*disk)["centre"]);
-        const float radius = positive(*disk, "radius", 1.0f);
+        const float radius = disk->positive_or("radius", 1.0f);
         for (std::uint32_t k = 0; k < count;) {
             const vec2 v{static_cast<float>(rng.uniform(-1.0, 1.0)), static_cast<float>(rng.uniform(-1.0, 1.0))};
             if (v.x * v.x + v.y * v.y > 1.0f) continue;
@@ -240,26 +228,26 @@ CrowdScenario load_crowd_scenario(const JsonDocument& doc, std::optional<std::ui
     if (auto p = root.find("panic")) read_panic(*p, params.panic);
     if (auto g = root.find("groups")) {
         g->expect_object().expect_only({"radius", "cohesion", "wait_speed", "catch_up_speed"});
-        params.groups.radius = positive(*g, "radius", params.groups.radius);
+        params.groups.radius = g->positive_or("radius", params.groups.radius);
         params.groups.cohesion = unit(*g, "cohesion", params.groups.cohesion);
         params.groups.wait_speed = unit(*g, "wait_speed", params.groups.wait_speed);
-        params.groups.catch_up_speed = positive(*g, "catch_up_speed", params.groups.catch_up_speed);
+        params.groups.catch_up_speed = g->positive_or("catch_up_speed", params.groups.catch_up_speed);
     }
-    params.waypoint_reach = positive(root, "waypoint_reach", params.waypoint_reach);
-    params.arrive_distance = positive(root, "arrive_distance", params.arrive_distance);
-    params.destination_radius = positive(root, "destination_radius", params.destination_radius);
-    params.expressive_time = non_negative(root, "expressive_time", params.expressive_time);
+    params.waypoint_reach = root.positive_or("waypoint_reach", params.waypoint_reach);
+    params.arrive_distance = root.positive_or("arrive_distance", params.arrive_distance);
+    params.destination_radius = root.positive_or("destination_radius", params.destination_radius);
+    params.expressive_time = root.non_negative_or("expressive_time", params.expressive_time);
 
     CrowdScenario sc{.file = doc.file, .params = params, .crowd = CrowdSystem(params)};
     sc.duration = positive_seconds(root, "duration", 30.0);
-    sc.step = positive(root, "step", sc.step);
+    sc.step = root.positive_or("step", sc.step);
     if (sc.step > 1.0f) root["step"].fail("must be at most 1 s");
     sc.sample_interval = positive_seconds(root, "sample_interval", 0.1);
     sc.stop_when_evacuated = root.get_or<bool>("stop_when_evacuated", false);
     if (auto r = root.find("report")) {
         r->expect_object().expect_only({"paths", "density_cell"});
         sc.report_paths = r->get_or<bool>("paths", false);
-        sc.density_cell = non_negative(*r, "density_cell", sc.density_cell);
+        sc.density_cell = r->non_negative_or("density_cell", sc.density_cell);
     }
     const std::string track = root.get_or<std::string>("track", "sad");
     if (track == "sad") sc.tracked_mood = -1;
@@ -283,8 +271,8 @@ CrowdScenario load_crowd_scenario(const JsonDocument& doc, std::optional<std::ui
     if (auto fires = root.find("fires")) {
         for (const ConfigNode& f : fires->expect_array().elements()) {
             f.expect_object().expect_only({"position", "intensity", "smoke_radius", "smoke_extinction"});
-            sc.crowd.add_fire({read_vec2(f["position"]), non_negative(f, "intensity", 1.0f), non_negative(f, "smoke_radius", 0.0f),
-                               non_negative(f, "smoke_extinction", 0.0f)});
+            sc.crowd.add_fire({read_vec2(f["position"]), f.non_negative_or("intensity", 1.0f), f.non_negative_or("smoke_radius", 0.0f),
+                               f.non_negative_or("smoke_extinction", 0.0f)});
         }
     }
     if (auto doors = root.find("doors")) {

@@ -34,14 +34,6 @@ void read_transform(const ConfigNode& n, Transform& t) {
     if (auto s = n.find("scale")) t.set_scale(s->is_number() ? vec3(s->as_float()) : s->as_vec3());
 }
 
-float positive(const ConfigNode& parent, std::string_view key, float fallback) {
-    auto node = parent.find(key);
-    if (!node) return fallback;
-    const float v = node->as_float();
-    if (!(v > 0.0f)) node->fail_expected("a positive number");
-    return v;
-}
-
 Camera read_camera(const ConfigNode& n) {
     n.expect_only({"projection", "yfov_deg", "aspect", "znear", "zfar", "xmag", "ymag", "primary"});
     Camera c;
@@ -49,14 +41,14 @@ Camera read_camera(const ConfigNode& n) {
     if (projection == "perspective") c.projection = Camera::Projection::perspective;
     else if (projection == "orthographic") c.projection = Camera::Projection::orthographic;
     else n["projection"].fail("expected \"perspective\" or \"orthographic\", got \"" + projection + "\"");
-    c.yfov = glm::radians(positive(n, "yfov_deg", 60.0f));
+    c.yfov = glm::radians(n.positive_or("yfov_deg", 60.0f));
     if (c.yfov >= glm::radians(180.0f)) n["yfov_deg"].fail("field of view must be below 180 degrees");
     c.aspect = n.get_or<float>("aspect", 0.0f);
-    c.znear = positive(n, "znear", 0.1f);
+    c.znear = n.positive_or("znear", 0.1f);
     c.zfar = n.get_or<float>("zfar", 1000.0f);
     if (c.zfar != 0.0f && c.zfar <= c.znear) n["zfar"].fail("zfar must be greater than znear (or 0 for infinite)");
-    c.xmag = positive(n, "xmag", 1.0f);
-    c.ymag = positive(n, "ymag", 1.0f);
+    c.xmag = n.positive_or("xmag", 1.0f);
+    c.ymag = n.positive_or("ymag", 1.0f);
     c.primary = n.get_or<bool>("primary", false);
     return c;
 }
@@ -102,15 +94,15 @@ AudioSource read_audio_source(const ConfigNode& n) {
     AudioSource a;
     a.clip = n.get<std::string>("clip");
     a.gain = n.get_or<float>("gain", 1.0f);
-    a.pitch = positive(n, "pitch", 1.0f);
+    a.pitch = n.positive_or("pitch", 1.0f);
     a.loop = n.get_or<bool>("loop", false);
     a.spatial = n.get_or<bool>("spatial", true);
     a.play_on_start = n.get_or<bool>("play_on_start", true);
     a.stream = n.get_or<bool>("stream", false);
     a.bus = n.get_or<std::string>("bus", "effects");
     if (a.bus != "effects" && a.bus != "voice" && a.bus != "ambience") n["bus"].fail("expected \"effects\", \"voice\" or \"ambience\"");
-    a.reference_distance = positive(n, "reference_distance", 1.0f);
-    a.max_distance = positive(n, "max_distance", 100.0f);
+    a.reference_distance = n.positive_or("reference_distance", 1.0f);
+    a.max_distance = n.positive_or("max_distance", 100.0f);
     a.rolloff = n.get_or<float>("rolloff", 1.0f);
     if (a.rolloff < 0) n["rolloff"].fail("expected a rolloff >= 0");
     a.cone_inner_deg = n.get_or<float>("cone_inner_deg", 360.0f);

@@ -121,7 +121,7 @@ TEST_F(SceneLoaderTest, ErrorsNameTheFileAndField) {
     EXPECT_EQ(error(R"({"entities": [{"name": "A", "transform": {"position": [1, 2]}}]})"),
               file + ": /entities/0/transform/position: expected an array of 3 numbers, got an array of 2");
     EXPECT_EQ(error(R"({"entities": [{"camera": {"yfov_deg": -5}}]})"),
-              file + ": /entities/0/camera/yfov_deg: expected a positive number, got a number (-5)");
+              file + ": /entities/0/camera/yfov_deg: expected a number more than zero, got a number (-5)");
     EXPECT_EQ(error(R"({"entities": [{"mesh_renderer": {"mesh": "teapot"}}]})"),
               file + ": /entities/0/mesh_renderer/mesh: unknown built-in mesh \"teapot\" (cube, plane, sphere)");
     EXPECT_EQ(error(R"({"entities": [{"behaviours": [{"type": "dance"}]}]})"),

@@ -86,6 +86,11 @@ public:
         return node ? read<T>(*node) : fallback;
     }
 
+    // A number member that must be more than zero / zero or more, `fallback` when absent
+    // (a fallback outside the range makes the member required).
+    float positive_or(std::string_view key, float fallback) const;
+    float non_negative_or(std::string_view key, float fallback) const;
+
     // Rejects members not in `allowed`, so typos are errors instead of silently ignored.
     void expect_only(std::initializer_list<std::string_view> allowed) const;
     void expect_only(const std::vector<std::string_view>& allowed) const;
