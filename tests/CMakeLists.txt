@@ -141,7 +141,7 @@ cave_test(test_glfw_input
   DEPS cave::glfw_input cave::input glfw LABELS unit)
 
 cave_test(test_hal
-  SOURCES devices/hal/hal_test.cpp
+  SOURCES devices/hal/hal_test.cpp devices/hal/lens_model_test.cpp
   DEPS cave::hal LABELS unit)
 
 cave_test(test_record

@@ -34,6 +34,8 @@ mean over its frames:
   correct           applying the depth correction table to a frame (AVX2 when available)
   correct_scalar    the same, scalar (the baseline for the ratio)
   track_corrected   the tracker with the correction on (what a calibrated camera costs)
+  track_lens        track_synthetic's frames seen through a distorted lens, the tracker
+                    told the lens (undistorting its unprojections, distorting its projections)
   decode_y10b       unpacking a Kinect v1 Y10B frame to millimetres
 Targets (issue 9): tracking <= 2 ms, correction <= 1 ms.
 
@@ -101,29 +103,43 @@ int cmd_bench_depth(const std::vector<std::string>& argv) {
     GpuContext gpu(gpu_options(args));
     SimulatedSweep sweep;
     sweep.poses = 300;
-    std::vector<std::vector<std::uint16_t>> frames;
-    std::vector<std::uint16_t> empty(static_cast<std::size_t>(w) * h);
-    DepthCorrectionTable table(CorrectionTableLayout{}, kinect);
-    {
-        SyntheticDepthCamera camera(gpu, paper_kinect_mount(), kinect, w, h, DepthSensorModel{}, 1);
-        camera.capture_empty(empty);
+    // The walking sequence as `lens` sees it: the empty CAVE, then the frames.
+    struct Rendered {
+        std::vector<std::uint16_t> empty;
+        std::vector<std::vector<std::uint16_t>> frames;
+    };
+    auto render_walking = [&](const DepthIntrinsics& lens) {
+        Rendered r;
+        SyntheticDepthCamera camera(gpu, paper_kinect_mount(), lens, w, h, DepthSensorModel{}, 1);
+        r.empty.resize(static_cast<std::size_t>(w) * h);
+        camera.capture_empty(r.empty);
         for (std::size_t k = 0; k < synthetic_frames; ++k) {
-            frames.emplace_back(static_cast<std::size_t>(w) * h);
+            r.frames.emplace_back(static_cast<std::size_t>(w) * h);
             const DepthSequenceFrame f = depth_sequence_at("walking", static_cast<double>(k) / 30.0);
-            camera.capture(f.people, f.dark, frames.back());
+            camera.capture(f.people, f.dark, r.frames.back());
         }
-        table.add(rendered_sweep(gpu, sweep, {}));
-        table.finish();
-    }
-    auto run_tracker = [&](const DepthCorrectionTable* correction) {
+        return r;
+    };
+    const Rendered pinhole = render_walking(kinect);
+    const std::vector<std::vector<std::uint16_t>>& frames = pinhole.frames;
+    DepthCorrectionTable table(CorrectionTableLayout{}, kinect);
+    table.add(rendered_sweep(gpu, sweep, {}));
+    table.finish();
+    // The same sequence through a barrel-distorted lens (docs/depth.md's test lens).
+    DepthIntrinsics lens = kinect;
+    lens.k1 = -0.25f, lens.k2 = 0.12f, lens.p1 = 0.0015f, lens.p2 = -0.001f;
+    const Rendered distorted = render_walking(lens);
+    auto run_tracker_on = [&](const DepthCorrectionTable* correction, const std::vector<std::vector<std::uint16_t>>& seen,
+                              const std::vector<std::uint16_t>& background, const DepthIntrinsics& k) {
         HeadTracker tracker;
         tracker.set_correction(correction);
-        tracker.learn_background(DepthImage{empty, w, h, kinect});
+        tracker.learn_background(DepthImage{background, w, h, k});
         double t = 0;
-        return time_runs(runs, frames.size(), [&] {
-            for (const auto& f : frames) tracker.update(DepthImage{f, w, h, kinect}, t += 1.0 / 30.0);
+        return time_runs(runs, seen.size(), [&] {
+            for (const auto& f : seen) tracker.update(DepthImage{f, w, h, k}, t += 1.0 / 30.0);
         });
     };
+    auto run_tracker = [&](const DepthCorrectionTable* correction) { return run_tracker_on(correction, frames, pinhole.empty, kinect); };
     record("track_synthetic", run_tracker(nullptr), "the paper's mount, 1.9-2.6 m, with the background model");
     std::vector<std::uint16_t> scratch = frames.front();
     record("correct", time_runs(runs, 50, [&] {
@@ -141,6 +157,7 @@ int cmd_bench_depth(const std::vector<std::string>& argv) {
            }),
            "the same without SIMD (the baseline)");
     record("track_corrected", run_tracker(&table), "correction + tracking");
+    record("track_lens", run_tracker_on(nullptr, distorted.frames, distorted.empty, lens), "track_synthetic through a distorted lens");
 
     std::vector<std::uint8_t> packed(640 * 480 * 10 / 8);
     for (std::size_t i = 0; i < packed.size(); ++i) packed[i] = static_cast<std::uint8_t>(i * 37 + 11);

@@ -35,7 +35,7 @@ modes:
                        sweep with a tracker writes these; so does --save-observations)
 
 options:
-  --out TABLE          the table (binary, CAVEDLT1); cave depth-sim --correction reads it
+  --out TABLE          the table (binary, CAVEDLT2); cave depth-sim --correction reads it
   --poses N            simulated board poses (default 400)
   --seed N             the simulated sweep's seed (default 1)
   --intrinsics LIST    fx,fy,cx,cy of the depth camera (default 525,525,319.5,239.5)

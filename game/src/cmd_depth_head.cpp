@@ -19,7 +19,8 @@ namespace cave {
 namespace {
 
 constexpr const char* depth_head_usage = R"(usage: cave depth-head --frame FILE [--size 640x480] [--format u16mm]
-                       [--intrinsics FX,FY,CX,CY] [--extrinsics FILE] [--background FILE]
+                       [--intrinsics FX,FY,CX,CY | --lens FILE] [--extrinsics FILE]
+                       [--background FILE]
                        [--json] [--png FILE]
 
 Finds the heads in one raw depth frame (no header; rows from the top) by their
@@ -37,6 +38,8 @@ options:
   --units-mm U         millimetres per unit for z16 / y16 (default 1; 0.1 for 100 um)
   --intrinsics LIST    fx,fy,cx,cy in pixels (default: the Kinect v1's nominal depth
                        camera, 525,525,319.5,239.5, scaled to --size)
+  --lens FILE          the camera's lens instead: what cave calibrate-intrinsics writes
+                       (fx, fy, cx, cy and the distortion, undone before unprojecting)
   --extrinsics FILE    the camera's pose in the CAVE, JSON: {"position": [x, y, z],
                        "look_at": [x, y, z]} or {"position": ..., "rotation": [[...], ...]};
                        gravity then comes from the pose, else it is the image's down
@@ -56,14 +59,19 @@ std::vector<std::uint8_t> read_bytes(const std::string& path) {
 }
 
 DepthIntrinsics parse_intrinsics(const cli::Args& args, std::uint32_t width, std::uint32_t height) {
+    if (auto lens = args.value("lens")) {
+        if (args.value("intrinsics")) throw cli::UsageError("--lens and --intrinsics both give the intrinsics: pick one");
+        const JsonDocument doc = load_json_file(*lens);  // ConfigError naming the file: exit 1
+        return read_lens_model(ConfigNode(doc));
+    }
     const auto list = args.number_list("intrinsics", -1e6, 1e6);
     if (!list) {
         const float sx = static_cast<float>(width) / 640.0f, sy = static_cast<float>(height) / 480.0f;
-        return {525.0f * sx, 525.0f * sy, (static_cast<float>(width) - 1.0f) * 0.5f, (static_cast<float>(height) - 1.0f) * 0.5f};
+        return DepthIntrinsics{525.0f * sx, 525.0f * sy, (static_cast<float>(width) - 1.0f) * 0.5f, (static_cast<float>(height) - 1.0f) * 0.5f};
     }
     if (list->size() != 4) throw cli::UsageError("--intrinsics expects 4 numbers fx,fy,cx,cy, got " + std::to_string(list->size()));
     if (!((*list)[0] > 0) || !((*list)[1] > 0)) throw cli::UsageError("--intrinsics: fx and fy must be positive");
-    return {static_cast<float>((*list)[0]), static_cast<float>((*list)[1]), static_cast<float>((*list)[2]), static_cast<float>((*list)[3])};
+    return DepthIntrinsics{static_cast<float>((*list)[0]), static_cast<float>((*list)[1]), static_cast<float>((*list)[2]), static_cast<float>((*list)[3])};
 }
 
 std::vector<std::uint16_t> decode_file(const std::string& path, DepthPixelFormat format, std::uint32_t w, std::uint32_t h,
@@ -78,7 +86,7 @@ std::vector<std::uint16_t> decode_file(const std::string& path, DepthPixelFormat
 }  // namespace
 
 int cmd_depth_head(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"frame", "size", "format", "units-mm", "intrinsics", "extrinsics", "background", "png"}, {"help", "json"}, 0});
+    const cli::Args args(argv, {{"frame", "size", "format", "units-mm", "intrinsics", "lens", "extrinsics", "background", "png"}, {"help", "json"}, 0});
     if (args.flag("help")) {
         std::cout << depth_head_usage;
         return 0;

@@ -14,7 +14,7 @@ namespace cave {
 namespace {
 
 constexpr const char* depth_sim_usage = R"(usage: cave depth-sim [--sequence NAME[,NAME...]] [--seed N] [--no-error] [--no-noise]
-                      [--pictures DIR] [--json] [--gpu NAME]
+                      [--lens FILE [--ignore-lens]] [--pictures DIR] [--json] [--gpu NAME]
 
 Renders a scripted sequence with the synthetic depth camera -- the engine draws the CAVE
 and posed people from the paper's Kinect mount (2.80 m up at the open side) into its depth
@@ -31,6 +31,11 @@ options:
   --error-scale S  the systematic error's size against the paper's Table 1 (default 1)
   --no-error       no systematic depth error (what a perfect correction table would give)
   --no-noise       no noise, no quantisation
+  --lens FILE      the sensor's lens (a cave calibrate-intrinsics file: fx, fy, cx, cy,
+                   distortion) instead of the Kinect v1's nominal pinhole; the tracker is
+                   told the same lens
+  --ignore-lens    tell the tracker only the lens's pinhole (what an uncalibrated
+                   distortion costs)
   --pictures DIR   every 15th frame as a PNG with the heads found ringed
   --json           {"sequences": [{"name", "frames", "frames_with_trainee", "detected",
                    "wrong_person", "took_a_hand", "rms_measured_m", "rms_filtered_m",
@@ -43,7 +48,8 @@ options:
 }  // namespace
 
 int cmd_depth_sim(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"sequence", "seed", "pictures", "gpu", "correction", "error-scale"}, {"help", "json", "no-error", "no-noise", "validation"}, 0});
+    const cli::Args args(argv, {{"sequence", "seed", "pictures", "gpu", "correction", "error-scale", "lens"},
+                                {"help", "json", "no-error", "no-noise", "validation", "ignore-lens"}, 0});
     if (args.flag("help")) {
         std::cout << depth_sim_usage;
         return 0;
@@ -65,6 +71,14 @@ int cmd_depth_sim(const std::vector<std::string>& argv) {
     if (args.flag("no-error")) options.sensor.systematic_scale = 0.0f;
     if (args.flag("no-noise")) options.sensor.noise_scale = 0.0f, options.sensor.quantise = false;
     if (auto dir = args.value("pictures")) options.pictures = *dir;
+    if (auto lens = args.value("lens")) {
+        const JsonDocument doc = load_json_file(*lens);  // ConfigError naming the file: exit 1
+        options.intrinsics = read_lens_model(ConfigNode(doc));
+    }
+    if (args.flag("ignore-lens")) {
+        if (!args.value("lens")) throw cli::UsageError("--ignore-lens needs --lens FILE");
+        options.tracker_intrinsics = options.intrinsics.pinhole();
+    }
     DepthCorrectionTable table;
     if (auto t = args.value("correction")) {
         try {

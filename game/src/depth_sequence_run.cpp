@@ -20,9 +20,10 @@ DepthSequenceReport run_depth_sequence(GpuContext& gpu, const std::string& name,
     HeadTracker tracker(o.tracker);
     tracker.set_correction(o.correction);
     std::vector<std::uint16_t> mm(static_cast<std::size_t>(w) * h);
+    const DepthIntrinsics told = o.tracker_intrinsics.value_or(o.intrinsics);
     for (int i = 0; i < 5; ++i) {
         camera.capture_empty(mm);
-        tracker.learn_background(DepthImage{mm, w, h, o.intrinsics});
+        tracker.learn_background(DepthImage{mm, w, h, told});
     }
     if (o.pictures) std::filesystem::create_directories(*o.pictures);
 
@@ -36,14 +37,14 @@ DepthSequenceReport run_depth_sequence(GpuContext& gpu, const std::string& name,
         const DepthSequenceFrame f = depth_sequence_at(name, t);
         camera.capture(f.people, f.dark, mm);
         const auto t0 = std::chrono::steady_clock::now();
-        const HeadEstimate e = tracker.update(DepthImage{mm, w, h, o.intrinsics}, t);
+        const HeadEstimate e = tracker.update(DepthImage{mm, w, h, told}, t);
         tracking_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         ++r.frames;
         if (e.state == HeadTrackState::lost || e.state == HeadTrackState::fading) ++r.frames_lost_state;
         if (o.pictures && k % static_cast<std::uint32_t>(std::max(1, o.picture_every)) == 0) {
             char file[64];
             std::snprintf(file, sizeof file, "%s-%04u.png", name.c_str(), k);
-            write_png(*o.pictures / file, depth_picture(DepthImage{mm, w, h, o.intrinsics}, tracker.detections()));
+            write_png(*o.pictures / file, depth_picture(DepthImage{mm, w, h, told}, tracker.detections()));
         }
         const bool was_detected = have_previous;
         have_previous = false;

@@ -1,5 +1,8 @@
 #include "synthetic_depth_camera.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "cave/render/draw_list.hpp"
 #include "cave/scene/components.hpp"
 #include "cave/scene/primitives.hpp"
@@ -42,6 +45,23 @@ void add_box(World& world, MeshHandle cube, MaterialHandle material, vec3 centre
     world.add<MeshRenderer>(e, MeshRenderer{cube, material, true});
 }
 
+// How far past the sensor's edges (pixels, left/right and top/bottom) the pinhole picture
+// must reach for every sensor pixel's ray: the undistorted positions of the border pixels.
+glm::uvec2 lens_margin(const DepthIntrinsics& lens, std::uint32_t width, std::uint32_t height) {
+    float over_x = 0.0f, over_y = 0.0f;
+    const float right = static_cast<float>(width - 1), bottom = static_cast<float>(height - 1);
+    auto reach = [&](float u, float v) {
+        const vec2 p = lens.undistort({u, v});
+        over_x = std::max({over_x, -p.x, p.x - right});
+        over_y = std::max({over_y, -p.y, p.y - bottom});
+    };
+    for (std::uint32_t u = 0; u < width; ++u) reach(static_cast<float>(u), 0.0f), reach(static_cast<float>(u), bottom);
+    for (std::uint32_t v = 0; v < height; ++v) reach(0.0f, static_cast<float>(v)), reach(right, static_cast<float>(v));
+    // Beyond a quarter of the image more the lens model is being used outside its field.
+    return {static_cast<std::uint32_t>(std::ceil(std::min(over_x, 0.25f * static_cast<float>(width)))) + 1,
+            static_cast<std::uint32_t>(std::ceil(std::min(over_y, 0.25f * static_cast<float>(height)))) + 1};
+}
+
 }  // namespace
 
 SyntheticDepthCamera::SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, DepthIntrinsics intrinsics, std::uint32_t width,
@@ -75,20 +95,40 @@ SyntheticDepthCamera::SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, Dep
 
     RendererOptions options;
     options.lighting = RendererOptions::Lighting::per_vertex;  // only the depth matters
+    // The picture rendered: the sensor's own, or with a lens a larger pinhole one.
+    DepthIntrinsics pinhole = intrinsics.pinhole();
+    std::uint32_t render_w = width, render_h = height;
+    if (intrinsics.distorted()) {
+        const glm::uvec2 margin = lens_margin(intrinsics, width, height);
+        render_w += 2 * margin.x, render_h += 2 * margin.y;
+        pinhole.cx += static_cast<float>(margin.x), pinhole.cy += static_cast<float>(margin.y);
+        pinhole_z_.assign(static_cast<std::size_t>(render_w) * render_h, 0.0f);
+        lens_lookup_.resize(true_z_.size());
+        for (std::uint32_t v = 0; v < height; ++v)
+            for (std::uint32_t u = 0; u < width; ++u) {
+                const vec2 p = intrinsics.undistort({static_cast<float>(u), static_cast<float>(v)}) + vec2(margin);
+                const long x = std::lround(p.x), y = std::lround(p.y);
+                const bool inside = x >= 0 && y >= 0 && x < static_cast<long>(render_w) && y < static_cast<long>(render_h);
+                lens_lookup_[static_cast<std::size_t>(v) * width + u] = inside ? static_cast<std::int32_t>(y * render_w + x) : -1;
+            }
+    }
     renderer_ = std::make_unique<Renderer>(gpu, assets_, VK_FORMAT_R8G8B8A8_UNORM, 1, options);
-    target_ = std::make_unique<OffscreenTarget>(gpu, *renderer_, width, height);
+    target_ = std::make_unique<OffscreenTarget>(gpu, *renderer_, render_w, render_h);
     target_->set_depth_sink([this](std::uint64_t, std::span<const float> depth) {
         // Window depth -> z-depth: z = n f / (f - d (f - n)); the far plane means nothing drawn.
+        std::vector<float>& z = lens_lookup_.empty() ? true_z_ : pinhole_z_;
         for (std::size_t i = 0; i < depth.size(); ++i) {
             const float d = depth[i];
-            true_z_[i] = d >= 1.0f ? 0.0f : near_ * far_ / (far_ - d * (far_ - near_));
+            z[i] = d >= 1.0f ? 0.0f : near_ * far_ / (far_ - d * (far_ - near_));
         }
+        // A point's z is the same whichever pixel the lens shows it at.
+        for (std::size_t i = 0; i < lens_lookup_.size(); ++i) true_z_[i] = lens_lookup_[i] < 0 ? 0.0f : pinhole_z_[static_cast<std::size_t>(lens_lookup_[i])];
     });
     view_.name = "depth camera";
     view_.eye_position = pose.position;
     view_.view = view_from_camera_pose(pose);
-    view_.projection = projection_from_intrinsics(intrinsics, width, height, near_, far_);
-    view_.viewport = {0, 0, width, height};
+    view_.projection = projection_from_intrinsics(pinhole, render_w, render_h, near_, far_);
+    view_.viewport = {0, 0, render_w, render_h};
 }
 
 SyntheticDepthCamera::~SyntheticDepthCamera() = default;

@@ -4,7 +4,9 @@
 // sensor's intrinsics, reads the depth buffer back, turns it into true z-depth and then
 // into what a Kinect v1 would report (DepthSensorModel: Table-1-shaped error,
 // quantisation, noise, dropouts). The true head centres are known, so the head tracker
-// can be measured against them.
+// can be measured against them. A distorted lens (intrinsics with k1..k3, p1, p2) is
+// simulated by rendering a larger pinhole picture and looking each sensor pixel up where
+// the lens bent its ray from.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -71,6 +73,10 @@ private:
     RenderView view_;
     DrawList draws_;  // rebuilt every frame into the same storage
     std::vector<float> true_z_;
+    // With a distorted lens: the pinhole picture's z (its size and where each sensor pixel
+    // reads from it, -1 for outside it); empty without one (the render is the sensor's).
+    std::vector<float> pinhole_z_;
+    std::vector<std::int32_t> lens_lookup_;
     float near_ = 0.3f, far_ = 12.0f;
 };
 

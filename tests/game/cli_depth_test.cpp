@@ -49,6 +49,21 @@ TEST(CliDepth, DepthHeadPrintsTheHeadsAsJson) {
     const auto c = nlohmann::json::parse(cave_frame.output)["heads"][0]["position"];
     EXPECT_NEAR(c[1].get<double>(), 1.6, 0.06);
     EXPECT_NEAR(c[2].get<double>(), 1.23, 0.1);
+
+    // --lens: a lens file as calibrate-intrinsics writes it. Without distortion it is the
+    // pinhole of --intrinsics exactly; with barrel distortion the head's ray is bent back
+    // outwards (this head is near the image's centre: millimetres).
+    auto head_with_lens = [&](const std::string& distortion) {
+        std::ofstream(out / "lens.json") << R"({"fx": 525, "fy": 525, "cx": 319.5, "cy": 239.5, "distortion": )" << distortion << "}";
+        const Result l = run_cave("depth-head --frame " + skeltrack("depth-data-1038901490") + " --lens " + (out / "lens.json").string() + " --json", false);
+        EXPECT_EQ(l.status, 0) << l.output;
+        return nlohmann::json::parse(l.output)["heads"][0];
+    };
+    EXPECT_EQ(head_with_lens("[0, 0, 0, 0, 0]")["position"], h["position"]);
+    const auto bent = head_with_lens("[-0.25, 0.12, 0, 0, 0]")["position"];
+    const double moved = std::hypot(bent[0].get<double>() - h["position"][0].get<double>(), bent[1].get<double>() - h["position"][1].get<double>());
+    EXPECT_GT(moved, 0.0005);
+    EXPECT_LT(moved, 0.05);
 }
 
 TEST(CliDepth, DepthHeadRefusesBadInputClearly) {
@@ -64,6 +79,18 @@ TEST(CliDepth, DepthHeadRefusesBadInputClearly) {
     EXPECT_EQ(run_cave("depth-head --frame " + (out / "missing.raw").string()).status, 1);
     EXPECT_EQ(run_cave("depth-head --frame x --format rgb").status, 2);
     EXPECT_EQ(run_cave("depth-head --frame x --intrinsics 1,2,3").status, 2);
+    EXPECT_EQ(run_cave("depth-head --frame x --intrinsics 1,2,3,4 --lens lens.json").status, 2);
+    r = run_cave("depth-head --frame x --lens " + (out / "no-lens.json").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("no-lens.json"), std::string::npos) << r.output;
+    {
+        std::ofstream f(out / "bad-lens.json");
+        f << R"({"fx": 525, "fy": 525, "cx": 319.5, "cy": 239.5, "distortion": [-0.2]})";
+    }
+    r = run_cave("depth-head --frame x --lens " + (out / "bad-lens.json").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("bad-lens.json: /distortion"), std::string::npos) << r.output;
+    EXPECT_EQ(run_cave("depth-sim --ignore-lens").status, 2);
     EXPECT_EQ(run_cave("depth-head").status, 2);
     {
         std::ofstream f(out / "bad-pose.json");

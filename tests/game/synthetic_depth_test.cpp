@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cave/depth/calibration_sweep.hpp"
+#include "cave/depth/head_tracker.hpp"
 #include "depth_calibration.hpp"
 #include "synthetic_depth_camera.hpp"
 
@@ -12,6 +13,14 @@ namespace cave {
 namespace {
 
 const DepthIntrinsics kinect{525.0f, 525.0f, 319.5f, 239.5f};
+
+// The same camera behind a lens with barrel distortion as strong as a wide IR lens's
+// (a pixel at the image's corner is moved 40 px).
+DepthIntrinsics distorted_kinect() {
+    DepthIntrinsics k = kinect;
+    k.k1 = -0.25f, k.k2 = 0.12f, k.p1 = 0.0015f, k.p2 = -0.001f;
+    return k;
+}
 
 DepthSensorModel perfect_sensor() {
     DepthSensorModel m;
@@ -30,17 +39,18 @@ TEST(SyntheticDepth, ProjectionPutsPointsOnTheIntrinsicsPixel) {
     EXPECT_NEAR(v, 480.0f * -0.3f / 2.0f + 200.0f, 1e-3f);
 }
 
-TEST(SyntheticDepth, TheRenderedBoardIsWhereTheTrackerSaysItIs) {
+// The board's corners seen where `lens` projects them, at the depth the geometry gives.
+void expect_board_where_the_lens_puts_it(const DepthIntrinsics& lens) {
     GpuContext gpu;
     const CameraPose camera = paper_kinect_mount();
-    SyntheticDepthCamera depth(gpu, camera, kinect, 640, 480, perfect_sensor(), 1);
+    SyntheticDepthCamera depth(gpu, camera, lens, 640, 480, perfect_sensor(), 1);
     const Checkerboard board{9, 7, 0.08f};
     const TrackerToCamera extrinsics = tracker_to_camera(camera);
     double sum = 0;
     std::size_t n = 0;
     float worst = 0;
     DepthFrame frame;
-    frame.width = 640, frame.height = 480, frame.intrinsics = kinect;
+    frame.width = 640, frame.height = 480, frame.intrinsics = lens;
     frame.depth_mm.resize(640 * 480);
     for (const TrackedBoardPose& pose : sweep_board_poses(20, 5, board, camera, kinect, 640, 480, SweepVolume{1.0f, 3.2f, 0.6f, 0.35f, cave_interior()})) {
         const BodyPart prop = board_prop(board, pose);
@@ -48,7 +58,7 @@ TEST(SyntheticDepth, TheRenderedBoardIsWhereTheTrackerSaysItIs) {
         const std::vector<vec3> corners = corners_in_camera(checkerboard_corners(board, pose), extrinsics);
         for (const DepthObservation& o : observe_corners(corners, frame)) {
             // The board's z along the corner pixel's ray against the corner's own z.
-            const float true_mm = 1000.0f * distance_to_z(o.pixel, o.true_distance_m, kinect);
+            const float true_mm = 1000.0f * distance_to_z(o.pixel, o.true_distance_m, lens);
             const float err = std::abs(o.measured_mm - true_mm);
             sum += double{err};
             worst = std::max(worst, err);
@@ -58,6 +68,54 @@ TEST(SyntheticDepth, TheRenderedBoardIsWhereTheTrackerSaysItIs) {
     ASSERT_GT(n, 500u);
     EXPECT_LT(sum / static_cast<double>(n), 2.0) << "mean |rendered - true| mm";
     EXPECT_LT(worst, 10.0f);
+    EXPECT_EQ(gpu.validation_errors(), 0u);
+}
+
+TEST(SyntheticDepth, TheRenderedBoardIsWhereTheTrackerSaysItIs) { expect_board_where_the_lens_puts_it(kinect); }
+
+// Through a distorted lens the sensor pixels are looked up in a larger pinhole picture:
+// the board's corners still read the board's depth where the lens model projects them.
+TEST(SyntheticDepth, ThroughADistortedLensTheBoardIsWhereTheLensPutsIt) { expect_board_where_the_lens_puts_it(distorted_kinect()); }
+
+// People standing where their heads are seen near the image's edges, through the distorted
+// lens: a tracker told the lens places the head as well as through a perfect lens; one told
+// only the pinhole places it where the bent ray points.
+TEST(SyntheticDepth, TheTrackerUndoesTheLensBeforePlacingTheHead) {
+    GpuContext gpu;
+    const DepthIntrinsics lens = distorted_kinect();
+    const CameraPose camera = paper_kinect_mount();
+    SyntheticDepthCamera depth(gpu, camera, lens, 640, 480, perfect_sensor(), 1);
+    std::vector<std::uint16_t> empty(640 * 480), mm(640 * 480);
+    depth.capture_empty(empty);
+    HeadTrackerParams params;
+    params.pose = camera;
+    double sum_lens = 0, sum_pinhole = 0;
+    double worst_lens = 0;
+    int placed = 0;
+    for (const vec3 feet : {vec3{-0.95f, 0, -0.9f}, vec3{0.95f, 0, -0.9f}, vec3{-1.0f, 0, -0.2f}, vec3{1.0f, 0, -0.2f}, vec3{-0.9f, 0, 0.4f},
+                            vec3{0.9f, 0, 0.4f}, vec3{0.0f, 0, -1.0f}, vec3{0.0f, 0, 0.6f}}) {
+        PersonPose person;
+        person.feet = feet;
+        depth.capture(std::span<const PersonPose>(&person, 1), 0.0f, mm);
+        const vec3 truth = head_centre(person);
+        double err[2] = {0, 0};
+        for (int told_lens = 0; told_lens < 2; ++told_lens) {
+            const DepthIntrinsics told = told_lens ? lens : lens.pinhole();
+            HeadTracker tracker(params);
+            tracker.learn_background(DepthImage{empty, 640, 480, told});
+            const HeadEstimate e = tracker.update(DepthImage{mm, 640, 480, told}, 0.0);
+            ASSERT_TRUE(e.detected) << "feet at " << feet.x << ", " << feet.z << (told_lens ? " (lens)" : " (pinhole)");
+            err[told_lens] = double{glm::distance(e.measured, truth)};
+            if (told_lens) std::printf("feet (%5.2f, %5.2f): head seen at pixel (%3.0f, %3.0f); error %.1f mm with the lens, %.1f mm without\n",
+                                       double{feet.x}, double{feet.z}, double{e.pixel.x}, double{e.pixel.y}, 1000 * err[1], 1000 * err[0]);
+        }
+        sum_lens += err[1], sum_pinhole += err[0], worst_lens = std::max(worst_lens, err[1]);
+        ++placed;
+    }
+    EXPECT_LT(worst_lens, 0.025);
+    EXPECT_LT(sum_lens / placed, 0.015);
+    EXPECT_GT(sum_pinhole / placed, 2.0 * sum_lens / placed) << "the lens made no difference: the test does not reach the image's edges";
+    EXPECT_EQ(gpu.validation_errors(), 0u);
 }
 
 }  // namespace

@@ -21,12 +21,10 @@ TrackerToCamera tracker_to_camera(const CameraPose& pose) {
 
 namespace {
 
-vec2 project(const DepthIntrinsics& k, vec3 c) { return {k.fx * c.x / c.z + k.cx, k.fy * c.y / c.z + k.cy}; }
-
 bool all_in_image(const std::vector<vec3>& corners_camera, const DepthIntrinsics& k, std::uint32_t w, std::uint32_t h) {
     for (const vec3& c : corners_camera) {
         if (c.z <= 0.1f) return false;
-        const vec2 p = project(k, c);
+        const vec2 p = k.project(c);
         if (p.x < 2.0f || p.y < 2.0f || p.x > static_cast<float>(w) - 3.0f || p.y > static_cast<float>(h) - 3.0f) return false;
     }
     return true;
@@ -34,7 +32,7 @@ bool all_in_image(const std::vector<vec3>& corners_camera, const DepthIntrinsics
 
 // The depth of the board plane along pixel (u, v)'s ray, camera frame.
 float plane_z(vec3 point, vec3 normal, const DepthIntrinsics& k, float u, float v) {
-    const vec3 ray{(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0f};
+    const vec3 ray = k.ray({u, v});
     const float denom = glm::dot(normal, ray);
     if (std::abs(denom) < 1e-6f) return 0.0f;
     return glm::dot(normal, point) / denom;  // z, since ray.z = 1
@@ -51,7 +49,7 @@ std::vector<TrackedBoardPose> sweep_board_poses(std::uint32_t count, std::uint64
         // A board facing the camera (its normal along -z of the camera), turned a little.
         const float z = static_cast<float>(rng.uniform(volume.near_m, volume.far_m));
         const float u = static_cast<float>(rng.uniform(0.0, width)), v = static_cast<float>(rng.uniform(0.0, height));
-        const vec3 centre_camera{(u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z};
+        const vec3 centre_camera = k.unproject({u, v}, z);
         const float yaw = static_cast<float>(rng.uniform(-volume.max_tilt_rad, volume.max_tilt_rad));
         const float pitch = static_cast<float>(rng.uniform(-volume.max_tilt_rad, volume.max_tilt_rad));
         const float roll = static_cast<float>(rng.uniform(-volume.max_roll_rad, volume.max_roll_rad));
@@ -85,7 +83,7 @@ std::vector<DepthObservation> simulate_corner_observations(const Checkerboard& b
     const vec3 normal = glm::normalize(glm::cross(b - a, c - a));
     std::vector<DepthObservation> out;
     for (const vec3& corner : corners) {
-        const vec2 p = project(k, corner);
+        const vec2 p = k.project(corner);
         const float u = std::round(p.x), v = std::round(p.y);
         if (u < 0.0f || v < 0.0f || u >= static_cast<float>(width) || v >= static_cast<float>(height)) continue;
         // The camera reads the board where the pixel's ray meets it, not at the corner itself.

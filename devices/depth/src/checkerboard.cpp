@@ -29,8 +29,7 @@ std::vector<vec3> corners_in_camera(const std::vector<vec3>& corners, const Trac
 float corner_distance(vec3 c) { return std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z); }  // eq. 7
 
 float distance_to_z(vec2 pixel, float distance_m, const DepthIntrinsics& k) {
-    const float rx = (pixel.x - k.cx) / k.fx, ry = (pixel.y - k.cy) / k.fy;
-    return distance_m / std::sqrt(rx * rx + ry * ry + 1.0f);
+    return distance_m / glm::length(k.ray(pixel));  // the ray has z = 1
 }
 
 vec2 ir_to_depth_pixel(vec2 ir_pixel) { return ir_pixel + vec2{5.0f, 4.0f}; }
@@ -40,7 +39,7 @@ std::vector<DepthObservation> observe_corners(const std::vector<vec3>& corners_c
     const DepthIntrinsics& k = frame.intrinsics;
     for (const vec3& c : corners_camera) {
         if (c.z <= 0.0f) continue;
-        const vec2 px{k.fx * c.x / c.z + k.cx, k.fy * c.y / c.z + k.cy};
+        const vec2 px = k.project(c);
         const long u = std::lround(px.x), v = std::lround(px.y);
         if (u < 0 || v < 0 || u >= static_cast<long>(frame.width) || v >= static_cast<long>(frame.height)) continue;
         const std::uint16_t mm = frame.depth_mm[static_cast<std::size_t>(v) * frame.width + static_cast<std::size_t>(u)];

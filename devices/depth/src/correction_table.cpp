@@ -14,7 +14,10 @@ namespace cave {
 
 namespace {
 
-constexpr char magic[8] = {'C', 'A', 'V', 'E', 'D', 'L', 'T', '1'};
+// Version 2 adds the lens's five distortion coefficients after the pinhole; version 1
+// files (pinhole only) still load.
+constexpr char magic[8] = {'C', 'A', 'V', 'E', 'D', 'L', 'T', '2'};
+constexpr char magic_v1[8] = {'C', 'A', 'V', 'E', 'D', 'L', 'T', '1'};
 
 // The cell coordinate of a value along an axis whose cells are `step` apart: the lower
 // cell and the weight of the upper one, kept inside [0, cells - 1].
@@ -229,6 +232,7 @@ void DepthCorrectionTable::save(const std::filesystem::path& path) const {
     f.write(magic, sizeof magic);
     put(layout_.width), put(layout_.height), put(layout_.cell_px), put(layout_.min_mm), put(layout_.max_mm), put(layout_.bin_mm);
     put(intrinsics_.fx), put(intrinsics_.fy), put(intrinsics_.cx), put(intrinsics_.cy);
+    put(intrinsics_.k1), put(intrinsics_.k2), put(intrinsics_.p1), put(intrinsics_.p2), put(intrinsics_.k3);
     put(observations_);
     f.write(reinterpret_cast<const char*>(value_.data()), static_cast<std::streamsize>(value_.size() * sizeof(float)));
     f.write(reinterpret_cast<const char*>(weight_.data()), static_cast<std::streamsize>(weight_.size() * sizeof(float)));
@@ -240,17 +244,21 @@ DepthCorrectionTable DepthCorrectionTable::load(const std::filesystem::path& pat
     if (!f) throw std::runtime_error(path.string() + ": cannot read");
     char m[8];
     f.read(m, sizeof m);
-    if (!f || std::memcmp(m, magic, sizeof m) != 0) throw std::runtime_error(path.string() + ": not a depth correction table (no CAVEDLT1 header)");
+    const bool v1 = f && std::memcmp(m, magic_v1, sizeof m) == 0;
+    if (!f || (!v1 && std::memcmp(m, magic, sizeof m) != 0))
+        throw std::runtime_error(path.string() + ": not a depth correction table (no CAVEDLT2 or CAVEDLT1 header)");
     CorrectionTableLayout layout;
     DepthIntrinsics k;
     std::uint64_t observations = 0;
     auto get = [&](auto& v) { f.read(reinterpret_cast<char*>(&v), sizeof v); };
     get(layout.width), get(layout.height), get(layout.cell_px), get(layout.min_mm), get(layout.max_mm), get(layout.bin_mm);
     get(k.fx), get(k.fy), get(k.cx), get(k.cy);
+    if (!v1) get(k.k1), get(k.k2), get(k.p1), get(k.p2), get(k.k3);
     get(observations);
     if (!f) throw std::runtime_error(path.string() + ": truncated header");
     if (layout.width < 2 || layout.height < 2 || layout.width > 8192 || layout.height > 8192 || layout.cell_px == 0 || layout.cell_px > 1024 ||
-        !(layout.bin_mm >= 1.0f) || !(layout.max_mm > layout.min_mm) || layout.max_mm > 65535.0f || !(k.fx > 0.0f) || !(k.fy > 0.0f))
+        !(layout.bin_mm >= 1.0f) || !(layout.max_mm > layout.min_mm) || layout.max_mm > 65535.0f || !(k.fx > 0.0f) || !(k.fy > 0.0f) ||
+        !std::isfinite(k.k1 + k.k2 + k.p1 + k.p2 + k.k3))
         throw std::runtime_error(path.string() + ": header: impossible layout or intrinsics");
     DepthCorrectionTable t(layout, k);
     t.observations_ = observations;

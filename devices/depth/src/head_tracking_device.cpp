@@ -4,6 +4,22 @@
 
 namespace cave {
 
+DepthIntrinsics read_depth_intrinsics(const ConfigNode& node, const std::filesystem::path& folder) {
+    if (node.is_string()) {
+        // A lens file (what cave calibrate-intrinsics writes), relative to the config's folder.
+        const std::filesystem::path file = folder / node.as_string();
+        if (!std::filesystem::is_regular_file(file)) node.fail("no lens file " + file.string());
+        const JsonDocument lens = load_json_file(file);
+        return read_lens_model(ConfigNode(lens));
+    }
+    if (node.is_object()) return read_lens_model(node);
+    const vec4 v = node.as_vec4();
+    if (!(v.x > 0.0f) || !(v.y > 0.0f)) node.fail("fx and fy must be positive");
+    DepthIntrinsics k;
+    k.fx = v.x, k.fy = v.y, k.cx = v.z, k.cy = v.w;
+    return k;
+}
+
 KinectHeadConfig load_kinect_head_config(const std::filesystem::path& path) {
     const JsonDocument doc = load_json_file(path);
     const ConfigNode root(doc);
@@ -11,11 +27,7 @@ KinectHeadConfig load_kinect_head_config(const std::filesystem::path& path) {
     root.expect_only({"description", "pose", "intrinsics", "background_frames", "correction", "default_head", "hold_s", "fade_s", "capture"});
     KinectHeadConfig c;
     if (auto pose = root.find("pose")) c.tracker.pose = parse_camera_pose(*pose);
-    if (auto k = root.find("intrinsics")) {
-        const vec4 v = k->as_vec4();
-        if (!(v.x > 0.0f) || !(v.y > 0.0f)) k->fail("fx and fy must be positive");
-        c.intrinsics = DepthIntrinsics{v.x, v.y, v.z, v.w};
-    }
+    if (auto k = root.find("intrinsics")) c.intrinsics = read_depth_intrinsics(*k, path.parent_path());
     if (auto n = root.find("background_frames")) c.background_frames = n->as_uint32();
     if (auto t = root.find("correction")) c.correction = path.parent_path() / t->as_string();
     c.tracker.default_head = root.get_or("default_head", c.tracker.default_head);

@@ -40,6 +40,11 @@ void encode_sample(const Sample& s, const DepthFramePool& pool, std::vector<std:
             w.f32(f.intrinsics.fy);
             w.f32(f.intrinsics.cx);
             w.f32(f.intrinsics.cy);
+            if (f.intrinsics.distorted()) {
+                // Only a calibrated lens adds its five coefficients, so a pinhole camera's
+                // frames keep the first layout byte for byte (and old recordings still read).
+                for (float c : {f.intrinsics.k1, f.intrinsics.k2, f.intrinsics.p1, f.intrinsics.p2, f.intrinsics.k3}) w.f32(c);
+            }
             const std::size_t at = out.size();
             out.resize(at + f.depth_mm.size() * 2);
             // Little-endian hosts (x86-64, arm64) store u16 as the format does.
@@ -93,8 +98,12 @@ bool decode_sample(SampleKind kind, std::span<const std::uint8_t> payload, Sampl
             break;
         case SampleKind::depth_frame: {
             const std::uint32_t w = r.u32(), h = r.u32();
-            DepthIntrinsics k{r.f32(), r.f32(), r.f32(), r.f32()};
-            if (!r.ok() || static_cast<std::uint64_t>(w) * h * 2 != r.remaining()) {
+            DepthIntrinsics k;
+            k.fx = r.f32(), k.fy = r.f32(), k.cx = r.f32(), k.cy = r.f32();
+            constexpr std::size_t lens_bytes = 5 * sizeof(float);
+            const std::uint64_t depth_bytes = static_cast<std::uint64_t>(w) * h * 2;
+            if (r.ok() && r.remaining() == depth_bytes + lens_bytes) k.k1 = r.f32(), k.k2 = r.f32(), k.p1 = r.f32(), k.p2 = r.f32(), k.k3 = r.f32();
+            if (!r.ok() || depth_bytes != r.remaining()) {
                 error = "depth_frame: " + std::to_string(w) + "x" + std::to_string(h) + " does not match the " +
                         std::to_string(r.remaining()) + " bytes of depth";
                 return false;
@@ -147,7 +156,7 @@ std::string sample_schema_text(SampleKind kind) {
         case SampleKind::ir_dots: return head + "u8 n (<= 4), n x (f32 x px, f32 y px, f32 size)";
         case SampleKind::pose: return head + "f32 position[3] (m), f32 orientation[4] (quaternion x y z w), f32 confidence";
         case SampleKind::depth_frame:
-            return head + "u32 width, u32 height, f32 fx, f32 fy, f32 cx, f32 cy (px), u16 depth_mm[width*height] row-major from the top-left, 0 = no reading";
+            return head + "u32 width, u32 height, f32 fx, f32 fy, f32 cx, f32 cy (px), then only for a distorted lens f32 k1, k2, p1, p2, k3 (Brown-Conrady, OpenCV's order; the payload is 20 bytes longer), u16 depth_mm[width*height] row-major from the top-left, 0 = no reading";
         case SampleKind::gpio_event: return head + "u32 line, u8 rising (1 rising edge, 0 falling)";
         case SampleKind::raw_bytes: return head + "the transport bytes (a HID report: report id first), at most 64";
     }

@@ -1,7 +1,6 @@
 // Intrinsic calibration against images whose truth is known: a checkerboard drawn through
 // a lens with barrel distortion from sixteen poses; OpenCV's corner finder and
-// calibrateCamera must give back the lens. And the lens model on its own: undistort
-// inverts the distortion, the JSON round-trips, bad input is a clear error.
+// calibrateCamera must give back the lens (the lens model's own tests are hal's).
 #include "cave/camera_calibration/intrinsic_calibration.hpp"
 
 #include <gtest/gtest.h>
@@ -36,43 +35,6 @@ GrayImage view(const Checkerboard& board, vec3 centre, float yaw, float pitch, f
 }
 
 }  // namespace
-
-TEST(LensModel, UndistortInvertsTheDistortionAcrossTheImage) {
-    const LensModel lens = true_lens();
-    double worst = 0.0;
-    for (float x = -0.5f; x <= 0.5f; x += 0.05f)
-        for (float y = -0.4f; y <= 0.4f; y += 0.05f) {
-            const vec3 p{x, y, 1.0f};
-            const vec2 seen = lens.project(p);
-            const vec2 ideal = lens.undistort(seen);
-            const vec2 pinhole{lens.fx * x + lens.cx, lens.fy * y + lens.cy};
-            worst = std::max(worst, static_cast<double>(glm::length(ideal - pinhole)));
-        }
-    EXPECT_LT(worst, 0.01) << "pixels";
-    LensModel pinhole = lens;
-    pinhole.k1 = pinhole.k2 = pinhole.p1 = pinhole.p2 = 0.0f;
-    EXPECT_EQ(pinhole.undistort({12.5f, 40.0f}), vec2(12.5f, 40.0f));
-}
-
-TEST(LensModel, JsonRoundTripsAndBadFieldsAreNamed) {
-    const LensModel lens = true_lens();
-    const Json j = lens_model_json(lens);
-    const LensModel back = read_lens_model(ConfigNode(j, "lens.json"));
-    EXPECT_EQ(back.fx, lens.fx);
-    EXPECT_EQ(back.k2, lens.k2);
-    EXPECT_EQ(back.p2, lens.p2);
-    const auto error = [](const char* text) -> std::string {
-        try {
-            read_lens_model(ConfigNode(parse_json(text, "lens.json")));
-        } catch (const ConfigError& e) {
-            return e.what();
-        }
-        return "(read)";
-    };
-    EXPECT_NE(error(R"({"fx": 0, "fy": 1, "cx": 0, "cy": 0})").find("/fx"), std::string::npos);
-    EXPECT_NE(error(R"({"fx": 1, "fy": 1, "cx": 0, "cy": 0, "distortion": [0, 0]})").find("[k1, k2, p1, p2, k3]"), std::string::npos);
-    EXPECT_NE(error(R"({"fx": 1, "fy": 1, "cx": 0})").find("cy"), std::string::npos);
-}
 
 TEST(IntrinsicCalibration, RecoversTheLensFromSixteenViewsOfABoard) {
     const Checkerboard board{7, 5, 0.03f};

@@ -118,6 +118,39 @@ TEST(DepthCorrectionTable, SavesAndLoadsAndRefusesDamagedFiles) {
     EXPECT_NE(error_of("").find("bad.dlt"), std::string::npos);
 }
 
+// Version 2 keeps the lens the table was made with; a version 1 file (the pinhole only,
+// what earlier builds wrote) still loads.
+TEST(DepthCorrectionTable, KeepsTheLensAndReadsFirstVersionFiles) {
+    DepthIntrinsics lens = kinect;
+    lens.k1 = -0.2f, lens.k2 = 0.05f, lens.p1 = 0.001f, lens.p2 = -0.001f, lens.k3 = 0.002f;
+    DepthCorrectionTable table(CorrectionTableLayout{}, lens);
+    table.add(DepthObservation{{320, 240}, 2050.0f, 2.0f});
+    table.finish();
+    const auto dir = test::output_dir("depth_correction_table_v1");
+    table.save(dir / "t.dlt");
+    const DepthCorrectionTable loaded = DepthCorrectionTable::load(dir / "t.dlt");
+    EXPECT_EQ(loaded.intrinsics().k1, lens.k1);
+    EXPECT_EQ(loaded.intrinsics().k3, lens.k3);
+    EXPECT_EQ(loaded.intrinsics().p2, lens.p2);
+
+    std::string bytes;
+    {
+        std::ifstream f(dir / "t.dlt", std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    }
+    ASSERT_EQ(bytes.substr(0, 8), "CAVEDLT2");
+    // Version 1: the same header without the five coefficients (after magic, layout, pinhole).
+    std::string v1 = "CAVEDLT1" + bytes.substr(8, 24 + 16) + bytes.substr(8 + 24 + 16 + 20);
+    {
+        std::ofstream f(dir / "v1.dlt", std::ios::binary);
+        f << v1;
+    }
+    const DepthCorrectionTable old = DepthCorrectionTable::load(dir / "v1.dlt");
+    EXPECT_FALSE(old.intrinsics().distorted());
+    EXPECT_EQ(old.intrinsics().fx, kinect.fx);
+    EXPECT_FLOAT_EQ(old.correction_mm(100, 100, 2000), table.correction_mm(100, 100, 2000));
+}
+
 TEST(DepthCorrectionTable, ASimulatedSweepRemovesTheTableOneError) {
     // The paper's mount looking into the CAVE; a person sweeps a 9 x 7 board (8 cm squares)
     // through 1.0-3.2 m, the trainee's range, in 1500 poses (~50 s at 30 Hz).

@@ -1,12 +1,15 @@
 // The head tracker over frame sequences made of real Kinect frames: CAVE coordinates
 // through the camera pose, the user among two people, hold then fade on dropouts, the
-// background model, and the camera pose itself.
+// background model, the camera pose itself and the camera config's intrinsics.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "cave/depth/head_tracker.hpp"
+#include "cave/depth/head_tracking_device.hpp"
 #include "skeltrack_frames.hpp"
+#include "test_paths.hpp"
 
 using namespace cave;
 
@@ -179,4 +182,42 @@ TEST(HeadTracker, BackgroundModelKeepsTheRoomOut) {
     // The empty room: nothing.
     const HeadEstimate empty = tracker.update(DepthImage{room, 640, 480, kinect}, 1.0);
     EXPECT_EQ(empty.heads_in_view, 0u);
+}
+
+// kinect.json's "intrinsics": a pinhole list, a lens object, or the lens file cave
+// calibrate-intrinsics writes (relative to the config); bad ones are named.
+TEST(KinectConfig, IntrinsicsArePinholeLensOrLensFile) {
+    const auto dir = test::output_dir("kinect_config_intrinsics");
+    auto load = [&](const std::string& intrinsics) {
+        std::ofstream(dir / "kinect.json") << R"({"intrinsics": )" << intrinsics << "}";
+        return load_kinect_head_config(dir / "kinect.json");
+    };
+    const KinectHeadConfig pinhole = load("[520, 521, 320, 240]");
+    ASSERT_TRUE(pinhole.intrinsics);
+    EXPECT_EQ(pinhole.intrinsics->fy, 521.0f);
+    EXPECT_FALSE(pinhole.intrinsics->distorted());
+
+    const KinectHeadConfig object = load(R"({"fx": 520, "fy": 521, "cx": 320, "cy": 240, "distortion": [-0.2, 0.05, 0, 0, 0]})");
+    ASSERT_TRUE(object.intrinsics);
+    EXPECT_EQ(object.intrinsics->k1, -0.2f);
+
+    std::ofstream(dir / "ir-lens.json") << R"({"fx": 580, "fy": 581, "cx": 318, "cy": 244, "distortion": [-0.12, 0.3, 0.001, 0, 0], "width": 640, "height": 480, "rms_px": 0.2, "views_used": 20})";
+    const KinectHeadConfig file = load(R"("ir-lens.json")");
+    ASSERT_TRUE(file.intrinsics);
+    EXPECT_EQ(file.intrinsics->fx, 580.0f);
+    EXPECT_EQ(file.intrinsics->k2, 0.3f);
+
+    auto error_of = [&](const std::string& intrinsics) -> std::string {
+        try {
+            load(intrinsics);
+        } catch (const ConfigError& e) {
+            return e.what();
+        }
+        return "(loaded)";
+    };
+    EXPECT_NE(error_of("[0, 521, 320, 240]").find("kinect.json: /intrinsics"), std::string::npos);
+    EXPECT_NE(error_of(R"("missing.json")").find("no lens file"), std::string::npos);
+    EXPECT_NE(error_of(R"({"fx": 520, "fy": 521, "cx": 320})").find("cy"), std::string::npos);
+    std::ofstream(dir / "broken.json") << R"({"fx": 580, "fy": -1, "cx": 318, "cy": 244})";
+    EXPECT_NE(error_of(R"("broken.json")").find("broken.json: /fy"), std::string::npos);
 }

@@ -53,6 +53,7 @@ public:
                     const DepthFrameHandle h = sink.depth_pool().acquire();
                     DepthFrame& d = sink.depth_pool().frame(h);
                     d.intrinsics = {525, 526, 319.5f, 239.5f};
+                    if (n_ % 2) d.intrinsics.k1 = -0.21f, d.intrinsics.k2 = 0.07f, d.intrinsics.p1 = 0.001f, d.intrinsics.p2 = -0.002f, d.intrinsics.k3 = 0.01f;
                     for (std::size_t i = 0; i < d.depth_mm.size(); ++i) d.depth_mm[i] = static_cast<std::uint16_t>(i * 7 + n_);
                     s.data.depth = h;
                     break;
@@ -141,6 +142,35 @@ TEST(RecordReplay, EverySampleKindRoundTrips) {
     hub.poll(2'000'000'000);
     EXPECT_TRUE(hub.all_finished());
     EXPECT_EQ(replayed, recorded);  // the same samples at the same times with the same sequence numbers
+}
+
+// A pinhole camera's frame keeps the first layout (old recordings and new ones alike); a
+// calibrated lens adds its five coefficients, which come back exactly.
+TEST(SampleCodec, DepthFramesCarryTheLensOnlyWhenItIsDistorted) {
+    DepthFramePool pool(2, 4, 3);
+    Sample s;
+    s.kind = SampleKind::depth_frame;
+    s.data.depth = pool.acquire();
+    DepthFrame& f = pool.frame(s.data.depth);
+    f.intrinsics = {5.0f, 6.0f, 1.5f, 1.0f};
+    std::vector<std::uint8_t> payload;
+    encode_sample(s, pool, payload);
+    EXPECT_EQ(payload.size(), 1u + 8u + 16u + 4u * 3u * 2u);
+    f.intrinsics.k1 = -0.2f, f.intrinsics.p2 = 0.003f;
+    encode_sample(s, pool, payload);
+    ASSERT_EQ(payload.size(), 1u + 8u + 16u + 20u + 4u * 3u * 2u);
+    Sample back;
+    std::string error;
+    ASSERT_TRUE(decode_sample(SampleKind::depth_frame, payload, back, pool, error)) << error;
+    const DepthIntrinsics& k = pool.frame(back.data.depth).intrinsics;
+    EXPECT_EQ(k.fx, 5.0f);
+    EXPECT_EQ(k.k1, -0.2f);
+    EXPECT_EQ(k.p2, 0.003f);
+    EXPECT_EQ(k.k2, 0.0f);
+    // Neither layout's length: refused, saying why.
+    payload.resize(payload.size() - 8);
+    EXPECT_FALSE(decode_sample(SampleKind::depth_frame, payload, back, pool, error));
+    EXPECT_NE(error.find("does not match"), std::string::npos) << error;
 }
 
 TEST(RecordReplay, PseudonymsOnly) {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cave/camera_calibration/lens_model.hpp"
+#include "cave/hal/lens_model.hpp"
 #include "cave/core/math.hpp"
 
 namespace cave {

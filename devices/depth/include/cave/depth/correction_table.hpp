@@ -66,7 +66,7 @@ public:
         return weight_[cell(node_x, node_y, bin)] >= min_weight;
     }
 
-    // A binary file (magic "CAVEDLT1"); load() throws std::runtime_error naming the file and
+    // A binary file (magic "CAVEDLT2"; pinhole-only "CAVEDLT1" files still load); load() throws std::runtime_error naming the file and
     // what is wrong with it.
     void save(const std::filesystem::path& path) const;
     static DepthCorrectionTable load(const std::filesystem::path& path);

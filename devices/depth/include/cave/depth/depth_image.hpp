@@ -1,6 +1,7 @@
 #pragma once
 // A read-only view of one depth image: millimetres, row-major from the top-left, 0 = no
-// reading, with the pinhole intrinsics that turn a pixel and its depth into a point.
+// reading, with the intrinsics (pinhole and lens) that turn a pixel and its depth into a
+// point.
 #include <cstdint>
 #include <span>
 
@@ -18,10 +19,10 @@ struct DepthImage {
     std::uint16_t at(std::uint32_t u, std::uint32_t v) const { return mm[static_cast<std::size_t>(v) * width + u]; }
     // The camera-frame point (x right, y down, z forward; metres) seen at pixel (u, v) with
     // z-depth z (the Kinect reports z, not the distance along the ray).
-    vec3 unproject(float u, float v, float z) const {
-        return {(u - intrinsics.cx) / intrinsics.fx * z, (v - intrinsics.cy) / intrinsics.fy * z, z};
-    }
-    vec2 project(vec3 p) const { return {intrinsics.fx * p.x / p.z + intrinsics.cx, intrinsics.fy * p.y / p.z + intrinsics.cy}; }
+    // A distorted lens is undone first: the pixel is where the lens bent the ray to.
+    vec3 unproject(float u, float v, float z) const { return intrinsics.unproject({u, v}, z); }
+    // The pixel a camera-frame point is seen at, through the lens.
+    vec2 project(vec3 p) const { return intrinsics.project(p); }
 };
 
 }  // namespace cave

@@ -41,8 +41,13 @@ struct KinectHeadConfig {
 // The live camera the config describes (not yet connected).
 std::unique_ptr<Device> make_live_depth_camera(const std::string& id, const KinectHeadConfig& config);
 
+// A camera's intrinsics in a config: [fx, fy, cx, cy] (a pinhole), a lens object
+// {"fx", "fy", "cx", "cy", "distortion": [k1, k2, p1, p2, k3]}, or the name of a lens file
+// (what cave calibrate-intrinsics writes) relative to `folder`. ConfigErrors name the field.
+DepthIntrinsics read_depth_intrinsics(const ConfigNode& node, const std::filesystem::path& folder);
+
 // content/devices/kinect.json: {"pose": {"position": [...], "look_at": [...]},
-// "intrinsics": [fx, fy, cx, cy], "background_frames": 15, "correction": "file" (relative
+// "intrinsics": (as read_depth_intrinsics reads them), "background_frames": 15, "correction": "file" (relative
 // to the config's folder), "default_head": [x, y, z], "hold_s": 0.5, "fade_s": 1.5,
 // "capture": {"backend": "v4l2", "device": "/dev/video0", "format": "y10b"} or
 // {"backend": "openni2", "uri": "", "depth_100_um": false}}.

@@ -12,13 +12,13 @@
 #include <span>
 #include <vector>
 
+#include "cave/hal/lens_model.hpp"
 #include "cave/hal/sample.hpp"
 
 namespace cave {
 
-struct DepthIntrinsics {
-    float fx = 0, fy = 0, cx = 0, cy = 0;  // pixels
-};
+// A depth camera's intrinsics: the pinhole and, when calibrated, its lens distortion.
+using DepthIntrinsics = LensModel;
 
 struct DepthFrame {
     std::uint32_t width = 0, height = 0;

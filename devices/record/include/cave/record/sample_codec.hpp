@@ -8,7 +8,8 @@
 //   vec3         f32 x, y, z
 //   ir_dots      u8 n, n x (f32 x, f32 y, f32 size)   (n <= 4)
 //   pose         f32 position[3], f32 orientation[4] (x y z w), f32 confidence
-//   depth_frame  u32 width, u32 height, f32 fx, fy, cx, cy, u16 depth_mm[width*height]
+//   depth_frame  u32 width, u32 height, f32 fx, fy, cx, cy, [f32 k1, k2, p1, p2, k3],
+//                u16 depth_mm[width*height]   (the lens only when it is distorted)
 //   gpio_event   u32 line, u8 rising
 //   raw_bytes    the bytes (<= 64)
 #include <string>

@@ -1,4 +1,4 @@
-#include "cave/camera_calibration/lens_model.hpp"
+#include "cave/hal/lens_model.hpp"
 
 #include <cmath>
 
@@ -9,11 +9,6 @@ vec2 LensModel::distort_normalised(vec2 ideal) const {
     const float r2 = x * x + y * y;
     const float radial = 1.0f + r2 * (k1 + r2 * (k2 + r2 * k3));
     return {x * radial + 2.0f * p1 * x * y + p2 * (r2 + 2.0f * x * x), y * radial + p1 * (r2 + 2.0f * y * y) + 2.0f * p2 * x * y};
-}
-
-vec2 LensModel::project(vec3 p) const {
-    const vec2 d = distort_normalised({p.x / p.z, p.y / p.z});
-    return {fx * d.x + cx, fy * d.y + cy};
 }
 
 vec2 LensModel::undistort(vec2 pixel) const {
