@@ -32,10 +32,12 @@ options:
   --simulate           record the simulated devices instead of live ones
   --devices LIST       comma-separated device ids. Live (default keyboard,mouse,gamepad.0):
                        keyboard, mouse (typed and moved in the small window it opens),
-                       gamepad.N, wiimote.0 (hidapi), gpio.extinguisher (libgpiod); the
-                       depth camera drivers are not built yet.
+                       gamepad.N, wiimote.0 (hidapi), gpio.extinguisher (libgpiod),
+                       kinect.0 and kinect.1 (V4L2 or OpenNI2, as content/devices/kinect.json
+                       and kinect-1.json say).
                        Simulated (default all): wiimote.0 (the Wii remote driver over a
-                       simulated remote's report bytes), kinect.0, head.0, gpio.extinguisher
+                       simulated remote's report bytes), kinect.0, head.0, gpio.extinguisher;
+                       and when named, kinect.1 (a second camera where kinect-1.json puts it)
   --content DIR        the content folder with devices/*.json (default: found as for run)
   --duration S         seconds to record (default 10)
   --real-time          with --simulate: pace the simulated devices in real time (default:
@@ -88,7 +90,7 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
         else if (n.rfind("gamepad.", 0) == 0) needs_glfw = true;
         else if (!(drivers[i] = make_live_driver(n, content)))
             throw cli::UsageError("--devices: no live driver for '" + n +
-                                  "' in this build (live: keyboard, mouse, gamepad.N, wiimote.0, gpio.extinguisher, kinect.0; the others with --simulate)");
+                                  "' in this build (live: keyboard, mouse, gamepad.N, wiimote.0, gpio.extinguisher, kinect.0, kinect.1; the others with --simulate)");
     }
     if (needs_glfw && !glfwInit()) {
         std::cerr << "cave record: GLFW cannot start: live keyboard, mouse and gamepad need a display (set DISPLAY, or run under Xvfb)\n";

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <map>
 #include <unistd.h>
 #include <cstdio>
 #include <limits>
@@ -64,7 +65,9 @@ options:
   --head-source S    where the tracked head comes from: recorded (default: the action
                      map's pose channel, head.0.pose), kinect (the depth head tracker on
                      kinect.0's frames, recorded or live, content/devices/kinect.json; a
-                     recording that kept kinect.0/head replays that), or fixed (no tracking)
+                     recording that kept kinect.0/head replays that; with a second camera,
+                     kinect.1 and kinect-1.json, the two trackers' heads fused), or fixed
+                     (no tracking)
   --replay-loop      with --replay: start over at the end (needs --seconds or --frames)
   --input FILE       the action map (default content/input/default.json)
   --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
@@ -112,7 +115,8 @@ options:
                      drivers to use (in a window besides keyboard, mouse and gamepad):
                      wiimote.0 (hidapi), gpio.extinguisher (libgpiod), kinect.0 (V4L2 or
                      OpenNI2 as content/devices/kinect.json says; with --head-source kinect
-                     its head tracker moves the rig); one that is not there is reported and
+                     its head tracker moves the rig), kinect.1 (a second camera,
+                     kinect-1.json; fused with kinect.0); one that is not there is reported and
                      retried every second
   --gpu NAME         Vulkan device whose name contains NAME (default: $CAVE_GPU or automatic)
   --lighting L       per_pixel (default) or per_vertex (faster on CPU rasterisers)
@@ -229,23 +233,31 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         std::vector<std::string> names;
         std::stringstream in(*list);
         for (std::string n; std::getline(in, n, ',');) {
-            if (n != "wiimote.0" && n != "gpio.extinguisher" && n != "kinect.0")
-                throw cli::UsageError("--devices: no live driver for '" + n + "' (wiimote.0, gpio.extinguisher, kinect.0)");
+            if (n != "wiimote.0" && n != "gpio.extinguisher" && !is_kinect(n))
+                throw cli::UsageError("--devices: no live driver for '" + n + "' (wiimote.0, gpio.extinguisher, kinect.0, kinect.1)");
             names.push_back(n);
         }
         const bool kinect_head = args.value_or("head-source", "recorded") == "kinect";
-        if (kinect_head && std::find(names.begin(), names.end(), "kinect.0") == names.end())
+        const auto named = [&](const char* id) { return std::find(names.begin(), names.end(), id) != names.end(); };
+        if (kinect_head && !named("kinect.0"))
             throw cli::UsageError("--head-source kinect in a window needs the camera: --devices ...,kinect.0");
-        config.live_drivers = [names, content, kinect_head] {
+        // Each camera's config now, so a missing or bad one stops the session before it starts.
+        std::map<std::string, KinectHeadConfig> cameras;
+        for (const std::string& n : names)
+            if (is_kinect(n)) cameras[n] = kinect_config(content, n);  // ConfigError / runtime_error: exit 1
+        config.live_drivers = [names, content, kinect_head, cameras] {
             std::vector<std::unique_ptr<Device>> out;
             for (const std::string& n : names) {
                 std::unique_ptr<Device> d = make_live_driver(n, content);
-                if (n == "kinect.0" && kinect_head) d = std::make_unique<HeadTrackingDevice>(std::move(d), kinect_config(content));
+                if (is_kinect(n) && kinect_head) d = std::make_unique<HeadTrackingDevice>(std::move(d), cameras.at(n));
                 out.push_back(std::move(d));
             }
             return out;
         };
-        if (kinect_head) config.adjust_actions = follow_kinect_head;
+        if (kinect_head) {
+            const bool second = named("kinect.1");
+            config.adjust_actions = [second](ActionMapConfig& a) { follow_kinect_head(a, second); };
+        }
     }
     if (args.value("head-source") && !args.value("replay") && !args.value("devices"))
         throw cli::UsageError("--head-source needs --replay FILE, or --window --devices kinect.0 for the live camera");
@@ -259,20 +271,26 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         recorded = recorded_session(*config.replay);
         const std::string head_source = args.value_or("head-source", "recorded");
         if (head_source == "kinect") {
-            bool has_depth = false, has_head = false;
-            for (const auto& [id, c] : config.replay->channels()) {
-                has_depth = has_depth || c.topic == "kinect.0/depth";
-                has_head = has_head || c.topic == "kinect.0/head";
-            }
-            if (!has_depth && !has_head) throw cli::UsageError("--head-source kinect: " + *file + " has no kinect.0/depth stream to track");
-            if (!has_head) {
-                const KinectHeadConfig kinect = load_kinect_head_config(content / "devices" / "kinect.json");  // ConfigError: exit 1
-                config.wrap_replayed = [kinect](std::unique_ptr<Device> d) -> std::unique_ptr<Device> {
-                    if (d->id() != "kinect.0") return d;
-                    return std::make_unique<HeadTrackingDevice>(std::move(d), kinect);
+            // Per camera: recorded depth to track, or its recorded head to replay.
+            std::map<std::string, bool> depth, head;
+            for (const auto& [id, c] : config.replay->channels())
+                for (const char* camera : {"kinect.0", "kinect.1"}) {
+                    depth[camera] = depth[camera] || c.topic == std::string(camera) + "/depth";
+                    head[camera] = head[camera] || c.topic == std::string(camera) + "/head";
+                }
+            if (!depth["kinect.0"] && !head["kinect.0"]) throw cli::UsageError("--head-source kinect: " + *file + " has no kinect.0/depth stream to track");
+            std::map<std::string, KinectHeadConfig> track;  // the cameras whose frames are tracked now
+            for (const char* camera : {"kinect.0", "kinect.1"})
+                if (depth[camera] && !head[camera]) track[camera] = kinect_config(content, camera);  // ConfigError / runtime_error: exit 1
+            if (!track.empty()) {
+                config.wrap_replayed = [track](std::unique_ptr<Device> d) -> std::unique_ptr<Device> {
+                    const auto it = track.find(d->id());
+                    if (it == track.end()) return d;
+                    return std::make_unique<HeadTrackingDevice>(std::move(d), it->second);
                 };
             }
-            config.adjust_actions = follow_kinect_head;
+            const bool second = depth["kinect.1"] || head["kinect.1"];
+            config.adjust_actions = [second](ActionMapConfig& a) { follow_kinect_head(a, second); };
         } else if (head_source == "fixed") {
             config.adjust_actions = [](ActionMapConfig& a) { a.head.channel.clear(); };
         } else if (head_source != "recorded") {
@@ -484,6 +502,7 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         summary["actions"] = {{"held_seconds", held}, {"unbound", session.input()->actions().unbound()},
                               {"head_tracked", session.input()->actions().head().tracked},
                               {"head_channel", session.input()->actions().config().head.channel},
+                              {"head_fused_with", session.input()->actions().config().head.more_channels},
                               {"head_position", {session.input()->actions().head().position.x, session.input()->actions().head().position.y,
                                                  session.input()->actions().head().position.z}},
                               {"aim_device_seconds", session.input()->aim_device_seconds()}};

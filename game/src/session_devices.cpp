@@ -21,14 +21,24 @@ GpioConfig gpio_config(const std::filesystem::path& content) {
     return std::filesystem::exists(file) ? load_gpio_config(file) : GpioConfig{};
 }
 
-void follow_kinect_head(ActionMapConfig& actions) {
+void follow_kinect_head(ActionMapConfig& actions, bool second_camera) {
     actions.head.channel = "kinect.0.head";
+    actions.head.more_channels.clear();
+    if (second_camera) actions.head.more_channels.push_back("kinect.1.head");
     actions.head.min_confidence = 0.0f;
 }
 
-KinectHeadConfig kinect_config(const std::filesystem::path& content) {
-    const auto file = content / "devices" / "kinect.json";
-    return std::filesystem::exists(file) ? load_kinect_head_config(file) : KinectHeadConfig{};
+bool is_kinect(const std::string& id) { return id == "kinect.0" || id == "kinect.1"; }
+
+KinectHeadConfig kinect_config(const std::filesystem::path& content, const std::string& id) {
+    if (id == "kinect.0") {
+        const auto file = content / "devices" / "kinect.json";
+        return std::filesystem::exists(file) ? load_kinect_head_config(file) : KinectHeadConfig{};
+    }
+    // A second camera has no sensible default pose: it must say where it is.
+    const auto file = content / "devices" / ("kinect-" + id.substr(id.find('.') + 1) + ".json");
+    if (!std::filesystem::exists(file)) throw std::runtime_error(id + " needs its config " + file.string() + " (at least its \"pose\")");
+    return load_kinect_head_config(file);
 }
 
 // Each simulated device draws its own random stream from the session seed.
@@ -45,12 +55,14 @@ std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std
         return wiimote::make_simulated_wiimote(config, wiimote::make_demo_remote(config, device_seed(seed, id)));
     }
     if (id == "gpio.extinguisher") return make_simulated_gpio_extinguisher(device_seed(seed, id), gpio_config(content));
-    if (id == "kinect.0") return make_synthetic_kinect(id, device_seed(seed, id));  // rendered by the engine (docs/depth.md)
+    if (id == "kinect.0") return make_synthetic_kinect(id, device_seed(seed, id), paper_kinect_mount());  // rendered by the engine (docs/depth.md)
+    if (id == "kinect.1") return make_synthetic_kinect(id, device_seed(seed, id), kinect_config(content, id).tracker.pose);  // where its config says
     try {
         return make_simulated_device(id, seed);
     } catch (const std::invalid_argument&) {
         std::string known;
         for (const auto& n : simulated_session_devices()) known += (known.empty() ? "" : ", ") + n;
+        known += "; and kinect.1, a second camera";
         throw std::invalid_argument("unknown simulated device '" + id + "' (there are: " + known + ")");
     }
 }
@@ -58,7 +70,7 @@ std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std
 std::unique_ptr<Device> make_live_driver(const std::string& id, const std::filesystem::path& content) {
     if (id == "wiimote.0") return wiimote::make_hidapi_wiimote(wiimote_config(content));
     if (id == "gpio.extinguisher") return make_gpio_extinguisher(gpio_config(content));
-    if (id == "kinect.0") return make_live_depth_camera(id, kinect_config(content));  // V4L2 or OpenNI2, as the config says
+    if (is_kinect(id)) return make_live_depth_camera(id, kinect_config(content, id));  // V4L2 or OpenNI2, as the config says
     return nullptr;
 }
 

@@ -21,16 +21,20 @@ std::uint64_t device_seed(std::uint64_t seed, const std::string& id);
 std::vector<std::string> simulated_session_devices();  // wiimote.0, kinect.0, head.0, gpio.extinguisher
 // Throws std::invalid_argument naming the valid ids; ConfigError for a bad device config.
 std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std::uint64_t seed, const std::filesystem::path& content);
-// wiimote.0 (hidapi) and gpio.extinguisher (libgpiod); nullptr for other ids.
+// wiimote.0 (hidapi), gpio.extinguisher (libgpiod), kinect.0 / kinect.1 (V4L2 or OpenNI2);
+// nullptr for other ids.
 std::unique_ptr<Device> make_live_driver(const std::string& id, const std::filesystem::path& content);
 // content/devices/wiimote.json and gpio-extinguisher.json (the defaults when there is none).
 wiimote::WiimoteConfig wiimote_config(const std::filesystem::path& content);
 GpioConfig gpio_config(const std::filesystem::path& content);
-// content/devices/kinect.json (the defaults when there is none): the camera's mount, capture and tracker.
-KinectHeadConfig kinect_config(const std::filesystem::path& content);
-// Binds the tracked head to the Kinect tracker's stream (kinect.0.head). Its poses are bound
-// with min_confidence 0: the tracker holds and fades by itself, so every pose it sends is the
-// one to use.
-void follow_kinect_head(ActionMapConfig& actions);
+// The depth cameras that track the head: kinect.0 (the paper's) and kinect.1 (a second one).
+bool is_kinect(const std::string& id);
+// A camera's mount, capture and tracker: kinect.0's content/devices/kinect.json (the
+// defaults when there is none), kinect.N's kinect-N.json (required: std::runtime_error).
+KinectHeadConfig kinect_config(const std::filesystem::path& content, const std::string& id = "kinect.0");
+// Binds the tracked head to the Kinect tracker's stream (kinect.0.head), and with a second
+// camera fuses kinect.1.head with it. Its poses are bound with min_confidence 0: the tracker
+// holds and fades by itself, so every pose it sends is the one to use.
+void follow_kinect_head(ActionMapConfig& actions, bool second_camera = false);
 
 }  // namespace cave

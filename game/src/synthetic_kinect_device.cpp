@@ -12,14 +12,14 @@ namespace {
 
 class SyntheticKinect final : public PeriodicDevice {
 public:
-    SyntheticKinect(std::string id, std::uint64_t seed) : PeriodicDevice(std::move(id), 30.0), seed_(seed) {}
+    SyntheticKinect(std::string id, std::uint64_t seed, const CameraPose& pose) : PeriodicDevice(std::move(id), 30.0), seed_(seed), pose_(pose) {}
     std::vector<StreamInfo> streams() const override { return {{"depth", SampleKind::depth_frame, 30.0, "mm"}}; }
 
     bool connect(std::string& error) override {
         try {
             if (!camera_) {
                 gpu_ = std::make_unique<GpuContext>();
-                camera_ = std::make_unique<SyntheticDepthCamera>(*gpu_, paper_kinect_mount(), intrinsics_, 640, 480, DepthSensorModel{}, seed_);
+                camera_ = std::make_unique<SyntheticDepthCamera>(*gpu_, pose_, intrinsics_, 640, 480, DepthSensorModel{}, seed_);
             }
         } catch (const std::exception& e) {
             error = std::string("the synthetic Kinect needs a Vulkan device to render with: ") + e.what();
@@ -47,6 +47,7 @@ private:
     }
 
     std::uint64_t seed_;
+    CameraPose pose_;
     DepthIntrinsics intrinsics_{525.0f, 525.0f, 319.5f, 239.5f};
     std::unique_ptr<GpuContext> gpu_;
     std::unique_ptr<SyntheticDepthCamera> camera_;
@@ -54,6 +55,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Device> make_synthetic_kinect(const std::string& id, std::uint64_t seed) { return std::make_unique<SyntheticKinect>(id, seed); }
+std::unique_ptr<Device> make_synthetic_kinect(const std::string& id, std::uint64_t seed, const CameraPose& pose) {
+    return std::make_unique<SyntheticKinect>(id, seed, pose);
+}
 
 }  // namespace cave

@@ -211,6 +211,31 @@ TEST(CliDepth, RunFollowsTheHeadTheKinectSees) {
     EXPECT_LT(std::abs(p[0].get<double>()), 0.8);
     EXPECT_LT(std::abs(p[2].get<double>()), 1.2);
 
+    // A second camera (kinect.1, content/devices/kinect-1.json): both trackers run on the
+    // replayed frames and their heads are fused; still deterministic.
+    const std::string both = (out / "two-cameras.mcap").string();
+    ASSERT_EQ(run_cave("record --simulate --duration 3 --devices kinect.0,kinect.1,wiimote.0 --out " + both).status, 0);
+    auto run_both = [&](const std::string& threads) {
+        const Result r = run_cave("run --replay " + both + " --no-render --json --head-source kinect --threads " + threads, false);
+        EXPECT_EQ(r.status, 0) << r.output;
+        return nlohmann::json::parse(r.output);
+    };
+    const auto fused = run_both("1");
+    EXPECT_EQ(fused["actions"]["head_channel"], "kinect.0.head");
+    EXPECT_EQ(fused["actions"]["head_fused_with"], nlohmann::json::array({"kinect.1.head"}));
+    EXPECT_TRUE(fused["actions"]["head_tracked"].get<bool>());
+    EXPECT_EQ(fused["state_hash"], run_both("2")["state_hash"]);
+    const auto q = fused["actions"]["head_position"];
+    EXPECT_NEAR(q[1].get<double>(), 1.6, 0.15);
+    EXPECT_LT(std::abs(q[0].get<double>()), 0.8);
+    EXPECT_LT(std::abs(q[2].get<double>()), 1.2);
+    // kinect.1 without its config is refused by name (a second camera has no default pose).
+    const auto bare = out / "bare-content";
+    std::filesystem::create_directories(bare / "devices");
+    const Result no_config = run_cave("run --replay " + both + " --no-render --head-source kinect --content " + bare.string());
+    EXPECT_EQ(no_config.status, 1);
+    EXPECT_NE(no_config.output.find("kinect-1.json"), std::string::npos) << no_config.output;
+
     const auto fixed = run("--head-source fixed");
     EXPECT_FALSE(fixed["actions"]["head_tracked"].get<bool>());
     EXPECT_EQ(run_cave("run --replay " + file + " --head-source sonar --no-render").status, 2);

@@ -7,8 +7,10 @@
 #include <cstdio>
 
 #include "cave/depth/calibration_sweep.hpp"
+#include "cave/depth/head_tracking_device.hpp"
 #include "depth_sequence_run.hpp"
 #include "depth_sequences.hpp"
+#include "test_paths.hpp"
 
 namespace cave {
 namespace {
@@ -75,6 +77,24 @@ TEST_F(DepthTracking, WithoutATableWithinFiveCentimetresAtHalfThePapersError) {
         std::printf("%-11s uncorrected: %u/%u frames, rms %.1f mm (filtered %.1f)\n", name.c_str(), r.detected, r.frames_with_trainee,
                     1000 * r.rms_measured_m, 1000 * r.rms_filtered_m);
         expect_tracked(r);
+        EXPECT_LE(r.rms_measured_m, 0.050) << name;
+    }
+}
+
+// The second camera of content/devices/kinect-1.json (high on the left wall's middle,
+// looking across and down: it sees the trainee from the side) tracks as the paper's mount
+// does. (A mount in the front-left corner looking back lost the bending trainee: bent
+// towards the camera, the head hides the shoulders the detector looks for.)
+TEST_F(DepthTracking, TheSecondCameraOnTheLeftWallTracksTheHeadToo) {
+    DepthSequenceOptions o;
+    o.tracker = load_kinect_head_config(test::content("devices/kinect-1.json")).tracker;
+    o.sensor.systematic_scale = 0.5f;
+    for (const std::string name : {"walking", "arm_raise", "two_people", "bending"}) {
+        const DepthSequenceReport r = run_depth_sequence(*gpu_, name, o);
+        std::printf("%-11s kinect.1: %u/%u frames, rms %.1f mm (filtered %.1f)\n", name.c_str(), r.detected, r.frames_with_trainee, 1000 * r.rms_measured_m,
+                    1000 * r.rms_filtered_m);
+        expect_tracked(r);
+        EXPECT_GT(r.frames_with_trainee, 100u) << name;
         EXPECT_LE(r.rms_measured_m, 0.050) << name;
     }
 }

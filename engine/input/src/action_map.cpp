@@ -85,7 +85,12 @@ void ActionMap::bind(const std::vector<HubStream>& streams) {
         unbound_.push_back(channel);
         return -1;
     };
-    head_stream_ = pose_stream(config_.head.channel);
+    head_reports_.clear();
+    auto add_head_tracker = [&](const std::string& channel) {
+        if (const int stream = pose_stream(channel); stream >= 0) head_reports_.push_back(HeadReport{stream});
+    };
+    add_head_tracker(config_.head.channel);
+    for (const std::string& channel : config_.head.more_channels) add_head_tracker(channel);
     aim_stream_ = pose_stream(config_.aim.channel);
 }
 
@@ -98,12 +103,16 @@ void ActionMap::feed(const Sample& s) {
         device_aim_.from_device = true;
         device_aim_age_ = 0;
     }
-    if (head_stream_ == s.stream && s.kind == SampleKind::pose && s.data.pose.confidence >= config_.head.min_confidence) {
-        head_.position = vec3(s.data.pose.position[0], s.data.pose.position[1], s.data.pose.position[2]);
-        head_.orientation = glm::normalize(quat(s.data.pose.orientation[3], s.data.pose.orientation[0], s.data.pose.orientation[1],
+    if (s.kind == SampleKind::pose && s.data.pose.confidence >= config_.head.min_confidence)
+        for (HeadReport& r : head_reports_) {
+            if (r.stream != s.stream) continue;
+            r.position = vec3(s.data.pose.position[0], s.data.pose.position[1], s.data.pose.position[2]);
+            r.orientation = glm::normalize(quat(s.data.pose.orientation[3], s.data.pose.orientation[0], s.data.pose.orientation[1],
                                                 s.data.pose.orientation[2]));
-        head_.tracked = true;
-    }
+            r.confidence = s.data.pose.confidence;
+            r.age = 0.0;
+            fuse_head();
+        }
     if (s.stream >= sources_of_stream_.size()) return;
     for (int k : sources_of_stream_[s.stream]) {
         Source& src = sources_[static_cast<std::size_t>(k)];
@@ -127,6 +136,25 @@ void ActionMap::feed(const Sample& s) {
     }
 }
 
+void ActionMap::fuse_head() {
+    const HeadReport* best = nullptr;
+    for (const HeadReport& r : head_reports_)
+        if (r.age <= config_.head.fresh_s && (!best || r.confidence > best->confidence)) best = &r;
+    if (!best) return;
+    head_.orientation = best->orientation;
+    head_.tracked = true;
+    // The others that see the same head; alone, the best pose exactly as it came.
+    vec3 sum{0.0f};
+    float weight = 0.0f;
+    int agreeing = 0;
+    for (const HeadReport& r : head_reports_) {
+        if (r.age > config_.head.fresh_s || glm::distance(r.position, best->position) > config_.head.agree_m) continue;
+        const float w = std::max(r.confidence, 1e-3f);
+        sum += w * r.position, weight += w, ++agreeing;
+    }
+    head_.position = agreeing > 1 ? sum / weight : best->position;
+}
+
 namespace {
 
 float towards(float value, float target, float rate, double dt) {
@@ -138,6 +166,7 @@ float towards(float value, float target, float rate, double dt) {
 }  // namespace
 
 void ActionMap::update(double dt) {
+    for (HeadReport& r : head_reports_) r.age += dt;
     for (std::size_t a = 0; a < axes_.size(); ++a) {
         const AxisConfig& cfg = config_.axes[a];
         ResolvedAxis& axis = axes_[a];

@@ -53,7 +53,7 @@ ActionMapConfig parse_action_map(const JsonDocument& doc) {
     }
     if (auto head = root.find("head")) {
         head->expect_object();
-        head->expect_only({"channel", "position", "min_confidence", "look_x", "look_y"});
+        head->expect_only({"channel", "more_channels", "agree_m", "fresh_s", "position", "min_confidence", "look_x", "look_y"});
         c.head.look_x = head->get_or<std::string>("look_x", "");
         c.head.look_y = head->get_or<std::string>("look_y", "");
         for (const char* key : {"look_x", "look_y"}) {
@@ -63,6 +63,12 @@ ActionMapConfig parse_action_map(const JsonDocument& doc) {
             if (!found) (*head)[key].fail("names no axis of this map: \"" + name + "\"");
         }
         c.head.channel = head->get_or<std::string>("channel", "");
+        if (auto more = head->find("more_channels")) {
+            more->expect_array();
+            for (std::size_t i = 0; i < more->size(); ++i) c.head.more_channels.push_back((*more)[i].as_string());
+        }
+        c.head.agree_m = head->positive_or("agree_m", c.head.agree_m);
+        c.head.fresh_s = head->positive_or("fresh_s", static_cast<float>(c.head.fresh_s));
         c.head.position = head->get_or<vec3>("position", c.head.position);
         c.head.min_confidence = head->get_or<float>("min_confidence", c.head.min_confidence);
     }

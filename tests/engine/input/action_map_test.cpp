@@ -19,6 +19,8 @@ std::vector<HubStream> streams() {
     s.push_back({"wiimote.0", 4, {"buttons", SampleKind::buttons, 100, "", {"2", "1", "B", "A"}, "button"}});
     s.push_back({"head.0", 5, {"pose", SampleKind::pose, 30, "m"}});
     s.push_back({"wiimote.0", 4, {"aim", SampleKind::pose, 100, "m"}});
+    s.push_back({"kinect.0", 5, {"head", SampleKind::pose, 30, "m"}});
+    s.push_back({"kinect.1", 6, {"head", SampleKind::pose, 30, "m"}});
     return s;
 }
 
@@ -153,6 +155,32 @@ TEST(ActionMap, HeadFromTheTrackerOrTheFixedPose) {
     EXPECT_FLOAT_EQ(m.head().position.x, 0.3f);
 }
 
+// Two cameras tracking one head: the confidence-weighted mean of the fresh poses that
+// agree with the most confident; a camera that stopped reporting drops out after fresh_s;
+// one that sees someone else (beyond agree_m) does not pull the head.
+TEST(ActionMap, TwoTrackersOfOneHeadAreFused) {
+    ActionMap m = make(R"({"head": {"channel": "kinect.0.head", "more_channels": ["kinect.1.head"], "min_confidence": 0.1, "agree_m": 0.15, "fresh_s": 0.1}})");
+    EXPECT_TRUE(m.unbound().empty());
+    auto pose = [](std::uint16_t stream, float x, float confidence) {
+        Sample p;
+        p.stream = stream;
+        p.kind = SampleKind::pose;
+        p.data.pose = {{x, 1.7f, 0.0f}, {0, 0, 0, 1}, confidence};
+        return p;
+    };
+    m.feed(pose(7, 0.30f, 0.9f));
+    EXPECT_FLOAT_EQ(m.head().position.x, 0.30f);  // alone: as it came
+    m.feed(pose(8, 0.40f, 0.3f));
+    EXPECT_FLOAT_EQ(m.head().position.x, (0.9f * 0.30f + 0.3f * 0.40f) / 1.2f);
+    m.feed(pose(8, 0.90f, 0.5f));  // camera 1 now sees someone else: not pulled
+    EXPECT_FLOAT_EQ(m.head().position.x, 0.30f);
+    m.feed(pose(8, 0.35f, 0.6f));
+    for (int i = 0; i < 12; ++i) m.update(0.01);  // camera 0 goes quiet for 0.12 s...
+    m.feed(pose(8, 0.36f, 0.6f));
+    EXPECT_FLOAT_EQ(m.head().position.x, 0.36f);  // ...and no longer counts
+    EXPECT_TRUE(m.head().tracked);
+}
+
 TEST(ActionMap, BadConfigsNameTheFileAndField) {
     const auto fails_with = [](const std::string& json, const std::string& needle) {
         try {
@@ -167,6 +195,8 @@ TEST(ActionMap, BadConfigsNameTheFileAndField) {
     fails_with(R"({"axes": [{"name": "X", "bindings": [{"negative": "keyboard.A"}]}]})", "/axes/0/bindings/0");
     fails_with(R"({"buttons": [{"name": "Spray", "bindings": ["a"]}, {"name": "Spray", "bindings": []}]})", "twice");
     fails_with(R"({"axis": []})", "axis");
+    fails_with(R"({"head": {"channel": "kinect.0.head", "more_channels": "kinect.1.head"}})", "/head/more_channels");
+    fails_with(R"({"head": {"channel": "kinect.0.head", "agree_m": 0}})", "/head/agree_m");
 }
 
 TEST(ActionMap, TheBundledDefaultMapLoads) {

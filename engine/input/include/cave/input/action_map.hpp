@@ -48,6 +48,14 @@ struct ButtonConfig {
 
 struct HeadConfig {
     std::string channel;            // a pose stream ("head.0.pose"); empty: fixed
+    // Further trackers of the same head ("kinect.1.head": a second camera). Each stream's
+    // latest confident pose counts while it is younger than `fresh_s`; the head is then the
+    // confidence-weighted mean of those within `agree_m` of the most confident (another
+    // person's head does not pull it), facing as the most confident one does. With one
+    // tracker reporting, its pose as it is.
+    std::vector<std::string> more_channels;
+    float agree_m = 0.15f;
+    double fresh_s = 0.1;
     vec3 position{0.0f, 1.7f, 0.0f};
     float min_confidence = 0.5f;    // poses below it are ignored (the last good one stays)
     // Desktop mouse-look: while no tracker streams, these axes turn the fixed head (yaw and
@@ -142,7 +150,15 @@ private:
     std::vector<ResolvedAxis> axes_;
     std::vector<float> axis_values_;
     std::vector<ButtonState> button_state_;
-    int head_stream_ = -1;
+    struct HeadReport {  // a head tracker's latest confident pose
+        int stream = -1;
+        vec3 position{0.0f};
+        quat orientation{1, 0, 0, 0};
+        float confidence = 0;
+        double age = 1e9;  // seconds since it came
+    };
+    void fuse_head();
+    std::vector<HeadReport> head_reports_;  // channel first, then more_channels
     int aim_stream_ = -1;
     AimRay device_aim_;
     double device_aim_age_ = 1e9;
