@@ -25,6 +25,7 @@ add_library(cave_game STATIC
   src/depth_sequence_run.cpp
   src/cmd_depth_sim.cpp
   src/depth_calibration.cpp
+  src/board_sweep_session.cpp
   src/cmd_calibrate_depth.cpp
   src/cmd_calibrate_intrinsics.cpp
   src/cmd_bench_depth.cpp

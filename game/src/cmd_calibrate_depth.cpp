@@ -7,7 +7,10 @@
 #include <fstream>
 #include <iostream>
 
+#include "board_sweep_session.hpp"
 #include "cli.hpp"
+#include "content_paths.hpp"
+#include "session_devices.hpp"
 #include "commands.hpp"
 #include "depth_calibration.hpp"
 #include "render_options.hpp"
@@ -16,7 +19,7 @@ namespace cave {
 
 namespace {
 
-constexpr const char* calibrate_depth_usage = R"(usage: cave calibrate-depth (--simulate | --observations FILE) --out TABLE
+constexpr const char* calibrate_depth_usage = R"(usage: cave calibrate-depth (--simulate | --recording FILE | --observations FILE) --out TABLE
                             [--poses N] [--seed N] [--report FILE] [--coverage DIR]
                             [--save-observations FILE] [--gpu NAME]
 
@@ -31,8 +34,21 @@ modes:
   --simulate           the paper's Kinect mount looking into the CAVE; the engine renders a
                        9 x 7 board of 8 cm squares at N poses over 1.0-3.2 m for the
                        synthetic Kinect (its Table-1-shaped error, noise, quantisation)
-  --observations FILE  recorded pairs, CSV lines u,v,measured_mm,true_distance_m (a live
-                       sweep with a tracker writes these; so does --save-observations)
+  --recording FILE     a session recorded with the camera and a 6-DOF tracker of the board
+                       (cave record --devices kinect.0,board.0; --simulate makes one): each
+                       frame taken while the tracker saw the board stand still is paired
+                       with its pose; every 5th pose the board stood still in is held out
+                       to test the table on
+  --observations FILE  recorded pairs, CSV lines u,v,measured_mm,true_distance_m (as
+                       --save-observations writes them)
+
+options for --recording:
+  --camera ID          the depth camera (default kinect.0; its pose from its config,
+                       content/devices/kinect.json or kinect-N.json)
+  --tracker ID         the board's tracker (default board.0: its pose stream)
+  --board CxR          the board's inner corners (default 9x7)
+  --square M           its squares' edge in metres (default 0.08)
+  --content DIR        the content folder with devices/*.json (default: found as for run)
 
 options:
   --out TABLE          the table (binary, CAVEDLT2); cave depth-sim --correction reads it
@@ -52,7 +68,8 @@ options:
 }  // namespace
 
 int cmd_calibrate_depth(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"observations", "out", "poses", "seed", "intrinsics", "report", "coverage", "save-observations", "gpu"},
+    const cli::Args args(argv, {{"observations", "recording", "camera", "tracker", "board", "square", "content", "out", "poses", "seed", "intrinsics",
+                                 "report", "coverage", "save-observations", "gpu"},
                                 {"help", "simulate", "validation"}, 0});
     if (args.flag("help")) {
         std::cout << calibrate_depth_usage;
@@ -60,7 +77,24 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
     }
     const bool simulate = args.flag("simulate");
     const auto recorded = args.value("observations");
-    if (simulate == recorded.has_value()) throw cli::UsageError("give exactly one of --simulate and --observations FILE");
+    const auto recording = args.value("recording");
+    if (int{simulate} + int{recorded.has_value()} + int{recording.has_value()} != 1)
+        throw cli::UsageError("give exactly one of --simulate, --recording FILE and --observations FILE");
+    RecordedSweepOptions from_recording;
+    if (recording) {
+        from_recording.camera = args.value_or("camera", "kinect.0");
+        from_recording.tracker = args.value_or("tracker", "board.0");
+        if (!is_kinect(from_recording.camera)) throw cli::UsageError("--camera expects kinect.0 or kinect.1, got '" + from_recording.camera + "'");
+        if (auto b = args.value("board")) {
+            const auto [columns, rows] = parse_size(*b);
+            if (columns < 2 || rows < 2 || columns > 100 || rows > 100) throw cli::UsageError("--board expects CxR inner corners, 2 to 100 each");
+            from_recording.board.w = columns, from_recording.board.h = rows;
+        }
+        from_recording.board.alpha_m = static_cast<float>(args.number_or("square", from_recording.board.alpha_m, 0.001, 1.0));
+        if (args.value("intrinsics")) throw cli::UsageError("--intrinsics: a recording's frames carry the camera's own");
+    } else if (args.value("camera") || args.value("tracker") || args.value("board") || args.value("square")) {
+        throw cli::UsageError("--camera, --tracker, --board and --square are for --recording");
+    }
     const auto out = args.value("out");
     if (!out) throw cli::UsageError("--out TABLE is required");
 
@@ -75,12 +109,21 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
     if (coverage_dir) std::filesystem::create_directories(*coverage_dir);
     const float near_mm = 1000.0f * sweep.volume.near_m * 0.8f, far_mm = 1000.0f * sweep.volume.far_m * 1.3f;
 
-    DepthCorrectionTable table(CorrectionTableLayout{}, sweep.intrinsics);
     std::vector<DepthObservation> observations;
+    RecordedSweep sweep_recorded;
     const auto t0 = std::chrono::steady_clock::now();
     std::uint64_t validation_errors = 0;
     try {
-        if (simulate) {
+        if (recording) {
+            const std::filesystem::path content = find_content_dir(args.value("content"));
+            from_recording.camera_pose = kinect_config(content, from_recording.camera).tracker.pose;  // ConfigError: exit 1
+            auto reader = std::make_shared<const McapReader>(*recording);  // RecordError: exit 1
+            sweep_recorded = collect_recorded_sweep(reader, *recording, from_recording);
+            observations = sweep_recorded.observations;
+            sweep.intrinsics = sweep_recorded.intrinsics;  // the camera's own (its lens too)
+            std::fprintf(stderr, "cave calibrate-depth: %u frames, %u taken with the board still (%u while it moved), %u tracker reports\n",
+                         sweep_recorded.frames, sweep_recorded.frames_paired, sweep_recorded.frames_moving, sweep_recorded.poses);
+        } else if (simulate) {
             GpuContext gpu(gpu_options(args));
             std::uint32_t next_tenth = 1;
             observations = rendered_sweep(gpu, sweep, [&](std::uint32_t done, std::uint32_t total) {
@@ -96,6 +139,7 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
         std::cerr << "cave calibrate-depth: " << e.what() << "\n";
         return 1;
     }
+    DepthCorrectionTable table(CorrectionTableLayout{}, sweep.intrinsics);
     // Coverage as it grew: the table after each tenth of the observations.
     if (coverage_dir) {
         DepthCorrectionTable growing(CorrectionTableLayout{}, sweep.intrinsics);
@@ -128,6 +172,15 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
                    {"seconds", seconds}};
     std::printf("cave calibrate-depth: %zu observations, %.1f %% of %u table cells observed -> %s\n", observations.size(), 100.0 * c.fraction(), c.cells,
                 out->c_str());
+    if (recording) {
+        const HeldOutError e = held_out_error(table, sweep_recorded.held_out, sweep_recorded.intrinsics);
+        report["recording"] = {{"frames", sweep_recorded.frames},
+                               {"frames_paired", sweep_recorded.frames_paired},
+                               {"frames_moving", sweep_recorded.frames_moving},
+                               {"tracker_reports", sweep_recorded.poses}};
+        report["held_out"] = {{"corners", e.corners}, {"mae_mm", {{"before", e.raw_mae_mm}, {"after", e.corrected_mae_mm}}}};
+        std::printf("held-out frames (%zu corners): %.1f -> %.1f mm mean absolute error against the tracker\n", e.corners, e.raw_mae_mm, e.corrected_mae_mm);
+    }
     if (simulate) {
         report["poses"] = sweep.poses;
         auto held_out = [&](const DepthCorrectionTable& t, const DepthSensorModel& model, std::uint64_t seed) {

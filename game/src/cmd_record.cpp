@@ -38,6 +38,9 @@ options:
                        Simulated (default all): wiimote.0 (the Wii remote driver over a
                        simulated remote's report bytes), kinect.0, head.0, gpio.extinguisher;
                        and when named, kinect.1 (a second camera where kinect-1.json puts it)
+                       and board.0 (a 6-DOF tracker's reports of a checkerboard swept through
+                       kinect.0's view, which the cameras then show: a session for cave
+                       calibrate-depth --recording)
   --content DIR        the content folder with devices/*.json (default: found as for run)
   --duration S         seconds to record (default 10)
   --real-time          with --simulate: pace the simulated devices in real time (default:
@@ -168,12 +171,10 @@ int cmd_record(const std::vector<std::string>& argv) {
     const bool real_time = args.flag("real-time");
     const TimeSource& clock = real_time ? static_cast<const TimeSource&>(wall) : simulated;
     DeviceHub hub(clock);
-    for (const std::string& name : names) {
-        try {
-            hub.add(make_simulated_session_device(name, seed, content));
-        } catch (const std::invalid_argument& e) {
-            throw cli::UsageError(std::string("--devices: ") + e.what());
-        }
+    try {
+        for (auto& device : make_simulated_session_devices(names, seed, content)) hub.add(std::move(device));
+    } catch (const std::invalid_argument& e) {
+        throw cli::UsageError(std::string("--devices: ") + e.what());
     }
     SessionRecorder recorder(*out, hub.streams(), session_metadata(args, seed, "simulated"), writer_options(compression));
 

@@ -1,6 +1,9 @@
 #include "session_devices.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+
+#include "board_sweep_session.hpp"
 
 #include "cave/core/hash.hpp"
 #include "cave/gpio/gpio_config.hpp"
@@ -62,9 +65,24 @@ std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std
     } catch (const std::invalid_argument&) {
         std::string known;
         for (const auto& n : simulated_session_devices()) known += (known.empty() ? "" : ", ") + n;
-        known += "; and kinect.1, a second camera";
+        known += "; and kinect.1, a second camera, and board.0, a tracked checkerboard for cave calibrate-depth";
         throw std::invalid_argument("unknown simulated device '" + id + "' (there are: " + known + ")");
     }
+}
+
+std::vector<std::unique_ptr<Device>> make_simulated_session_devices(const std::vector<std::string>& ids, std::uint64_t seed,
+                                                                    const std::filesystem::path& content) {
+    std::shared_ptr<const BoardSweepScript> sweep;
+    if (std::find(ids.begin(), ids.end(), "board.0") != ids.end())
+        sweep = std::make_shared<const BoardSweepScript>(make_board_sweep_script(seed, paper_kinect_mount()));
+    std::vector<std::unique_ptr<Device>> out;
+    for (const std::string& id : ids) {
+        if (id == "board.0") out.push_back(make_simulated_board_tracker(id, sweep));
+        else if (sweep && id == "kinect.0") out.push_back(make_synthetic_kinect(id, device_seed(seed, id), paper_kinect_mount(), sweep));
+        else if (sweep && id == "kinect.1") out.push_back(make_synthetic_kinect(id, device_seed(seed, id), kinect_config(content, id).tracker.pose, sweep));
+        else out.push_back(make_simulated_session_device(id, seed, content));
+    }
+    return out;
 }
 
 std::unique_ptr<Device> make_live_driver(const std::string& id, const std::filesystem::path& content) {

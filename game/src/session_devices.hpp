@@ -21,6 +21,11 @@ std::uint64_t device_seed(std::uint64_t seed, const std::string& id);
 std::vector<std::string> simulated_session_devices();  // wiimote.0, kinect.0, head.0, gpio.extinguisher
 // Throws std::invalid_argument naming the valid ids; ConfigError for a bad device config.
 std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std::uint64_t seed, const std::filesystem::path& content);
+// The simulated devices of one session. With board.0 among them it is a depth-calibration
+// session: board.0 is a 6-DOF tracker reporting a checkerboard swept through kinect.0's
+// view, and the synthetic cameras render that board instead of the trainee.
+std::vector<std::unique_ptr<Device>> make_simulated_session_devices(const std::vector<std::string>& ids, std::uint64_t seed,
+                                                                    const std::filesystem::path& content);
 // wiimote.0 (hidapi), gpio.extinguisher (libgpiod), kinect.0 / kinect.1 (V4L2 or OpenNI2);
 // nullptr for other ids.
 std::unique_ptr<Device> make_live_driver(const std::string& id, const std::filesystem::path& content);

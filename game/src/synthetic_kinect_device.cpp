@@ -2,7 +2,9 @@
 
 #include "cave/depth/camera_pose.hpp"
 #include "cave/hal/periodic_device.hpp"
+#include "board_sweep_session.hpp"
 #include "cave/render/context.hpp"
+#include "depth_calibration.hpp"
 #include "depth_sequences.hpp"
 #include "synthetic_depth_camera.hpp"
 
@@ -12,7 +14,8 @@ namespace {
 
 class SyntheticKinect final : public PeriodicDevice {
 public:
-    SyntheticKinect(std::string id, std::uint64_t seed, const CameraPose& pose) : PeriodicDevice(std::move(id), 30.0), seed_(seed), pose_(pose) {}
+    SyntheticKinect(std::string id, std::uint64_t seed, const CameraPose& pose, std::shared_ptr<const BoardSweepScript> board_sweep)
+        : PeriodicDevice(std::move(id), 30.0), seed_(seed), pose_(pose), board_sweep_(std::move(board_sweep)) {}
     std::vector<StreamInfo> streams() const override { return {{"depth", SampleKind::depth_frame, 30.0, "mm"}}; }
 
     bool connect(std::string& error) override {
@@ -34,7 +37,10 @@ private:
         if (!h.valid()) return;
         DepthFrame& f = sink.depth_pool().frame(h);
         f.intrinsics = intrinsics_;
-        if (f.width == 640 && f.height == 480) {
+        if (f.width == 640 && f.height == 480 && board_sweep_) {
+            const BodyPart board = board_prop(board_sweep_->board, board_sweep_->at(ns_to_seconds(since)));
+            camera_->capture({}, std::span<const BodyPart>(&board, 1), 0.0f, f.depth_mm);
+        } else if (f.width == 640 && f.height == 480) {
             const DepthSequenceFrame scene = depth_session_at(ns_to_seconds(since));
             camera_->capture(scene.people, scene.dark, f.depth_mm);
         } else {
@@ -48,6 +54,7 @@ private:
 
     std::uint64_t seed_;
     CameraPose pose_;
+    std::shared_ptr<const BoardSweepScript> board_sweep_;
     DepthIntrinsics intrinsics_{525.0f, 525.0f, 319.5f, 239.5f};
     std::unique_ptr<GpuContext> gpu_;
     std::unique_ptr<SyntheticDepthCamera> camera_;
@@ -55,8 +62,9 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Device> make_synthetic_kinect(const std::string& id, std::uint64_t seed, const CameraPose& pose) {
-    return std::make_unique<SyntheticKinect>(id, seed, pose);
+std::unique_ptr<Device> make_synthetic_kinect(const std::string& id, std::uint64_t seed, const CameraPose& pose,
+                                              std::shared_ptr<const BoardSweepScript> board_sweep) {
+    return std::make_unique<SyntheticKinect>(id, seed, pose, std::move(board_sweep));
 }
 
 }  // namespace cave

@@ -12,6 +12,11 @@
 
 namespace cave {
 
-std::unique_ptr<Device> make_synthetic_kinect(const std::string& id, std::uint64_t seed, const CameraPose& pose);
+struct BoardSweepScript;
+
+// With `board_sweep`, a calibration session instead: the empty CAVE and the checkerboard
+// where the script holds it (what board.0, the simulated tracker, reports).
+std::unique_ptr<Device> make_synthetic_kinect(const std::string& id, std::uint64_t seed, const CameraPose& pose,
+                                              std::shared_ptr<const BoardSweepScript> board_sweep = nullptr);
 
 }  // namespace cave

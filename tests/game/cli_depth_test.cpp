@@ -191,6 +191,42 @@ TEST(CliDepth, CalibrateDepthWritesATableAndAReport) {
     EXPECT_EQ(run_cave("depth-sim --sequence skiing").status, 2);
 }
 
+// The paper's procedure from a recording: the camera's frames and a 6-DOF tracker's board
+// poses as two device streams (simulated: board.0 sweeps the board, kinect.0 renders it),
+// paired where the board stood still; the table is tested on board poses it never saw.
+TEST(CliDepth, CalibrateDepthFromARecordedSweep) {
+    const auto out = cave::test::output_dir("cli_calibrate_depth_recording");
+    const std::string session = (out / "sweep.mcap").string(), table = (out / "t.dlt").string(), report = (out / "report.json").string();
+    ASSERT_EQ(run_cave("record --simulate --duration 4 --devices kinect.0,board.0 --compression zstd --out " + session).status, 0);
+    Result r = run_cave("calibrate-depth --recording " + session + " --out " + table + " --report " + report);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(std::ifstream(report));
+    EXPECT_EQ(j["recording"]["frames"], 121);
+    EXPECT_GT(j["recording"]["frames_paired"].get<int>(), 60);
+    EXPECT_GT(j["recording"]["frames_moving"].get<int>(), 10) << "frames taken as the board moved are left out";
+    EXPECT_GT(j["held_out"]["corners"].get<int>(), 300);
+    const double before = j["held_out"]["mae_mm"]["before"].get<double>(), after = j["held_out"]["mae_mm"]["after"].get<double>();
+    EXPECT_GT(before, 50.0) << "the sensor's Table-1-shaped error";
+    EXPECT_LT(after, before / 3.0);
+    EXPECT_TRUE(std::filesystem::exists(table));
+    // depth-sim reads the table it made.
+    EXPECT_EQ(run_cave("depth-sim --sequence arm_raise --correction " + table).status, 0);
+
+    // Without the tracker's stream, or with options of the other modes: clear errors.
+    const std::string no_board = (out / "no-board.mcap").string();
+    ASSERT_EQ(run_cave("record --simulate --duration 1 --devices kinect.0 --out " + no_board).status, 0);
+    r = run_cave("calibrate-depth --recording " + no_board + " --out " + table);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("no board.0/pose stream"), std::string::npos) << r.output;
+    r = run_cave("calibrate-depth --recording " + (out / "missing.mcap").string() + " --out " + table);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("missing.mcap"), std::string::npos) << r.output;
+    EXPECT_EQ(run_cave("calibrate-depth --recording " + session + " --camera kinect.7 --out " + table).status, 2);
+    EXPECT_EQ(run_cave("calibrate-depth --recording " + session + " --intrinsics 1,2,3,4 --out " + table).status, 2);
+    EXPECT_EQ(run_cave("calibrate-depth --simulate --board 9x7 --out " + table).status, 2);
+    EXPECT_EQ(run_cave("calibrate-depth --simulate --recording " + session + " --out " + table).status, 2);
+}
+
 TEST(CliDepth, RunFollowsTheHeadTheKinectSees) {
     const auto out = cave::test::output_dir("cli_run_kinect");
     const std::string file = (out / "session.mcap").string();

@@ -6,6 +6,7 @@
 
 #include "cave/depth/calibration_sweep.hpp"
 #include "cave/depth/head_tracker.hpp"
+#include "board_sweep_session.hpp"
 #include "depth_calibration.hpp"
 #include "synthetic_depth_camera.hpp"
 
@@ -69,6 +70,24 @@ void expect_board_where_the_lens_puts_it(const DepthIntrinsics& lens) {
     EXPECT_LT(sum / static_cast<double>(n), 2.0) << "mean |rendered - true| mm";
     EXPECT_LT(worst, 10.0f);
     EXPECT_EQ(gpu.validation_errors(), 0u);
+}
+
+// board.0's reports carry the paper's (O, R) as a pose sample (position, quaternion of the
+// board's axes): the corners computed from a report are the script's corners; the script
+// holds each pose for hold_s and cycles through its poses.
+TEST(SyntheticDepth, TheBoardTrackersReportsGiveTheBoardsCorners) {
+    const BoardSweepScript script = make_board_sweep_script(4, paper_kinect_mount(), 50, 0.1);
+    ASSERT_EQ(script.poses.size(), 50u);
+    float worst = 0.0f;
+    for (const TrackedBoardPose& pose : script.poses) {
+        const std::vector<vec3> truth = checkerboard_corners(script.board, pose);
+        const std::vector<vec3> reported = checkerboard_corners(script.board, board_pose_of(board_pose_sample(pose)));
+        for (std::size_t i = 0; i < truth.size(); ++i) worst = std::max(worst, glm::distance(truth[i], reported[i]));
+    }
+    EXPECT_LT(worst, 1e-5f) << "metres";
+    EXPECT_EQ(&script.at(0.05), &script.poses[0]);
+    EXPECT_EQ(&script.at(0.15), &script.poses[1]);
+    EXPECT_EQ(&script.at(5.05), &script.poses[0]);
 }
 
 TEST(SyntheticDepth, TheRenderedBoardIsWhereTheTrackerSaysItIs) { expect_board_where_the_lens_puts_it(kinect); }

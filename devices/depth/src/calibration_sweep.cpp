@@ -99,14 +99,22 @@ HeldOutError held_out_error(const DepthCorrectionTable& table, const Checkerboar
     const TrackerToCamera extrinsics = tracker_to_camera(camera);
     const std::uint32_t w = table.layout().width, h = table.layout().height;
     Pcg32 rng = Pcg32::from_seed(seed);
+    std::vector<DepthObservation> observations;
+    for (const TrackedBoardPose& pose : sweep_board_poses(poses, seed, board, camera, k, w, h, volume)) {
+        const auto seen = simulate_corner_observations(board, pose, extrinsics, k, w, h, model, rng);
+        observations.insert(observations.end(), seen.begin(), seen.end());
+    }
+    return held_out_error(table, observations, k);
+}
+
+HeldOutError held_out_error(const DepthCorrectionTable& table, std::span<const DepthObservation> observations, const DepthIntrinsics& k) {
     HeldOutError e;
-    for (const TrackedBoardPose& pose : sweep_board_poses(poses, seed, board, camera, k, w, h, volume))
-        for (const DepthObservation& o : simulate_corner_observations(board, pose, extrinsics, k, w, h, model, rng)) {
-            const double true_mm = 1000.0 * double{distance_to_z(o.pixel, o.true_distance_m, k)};
-            e.raw_mae_mm += std::abs(double{o.measured_mm} - true_mm);
-            e.corrected_mae_mm += std::abs(double{o.measured_mm + table.correction_mm(o.pixel.x, o.pixel.y, o.measured_mm)} - true_mm);
-            ++e.corners;
-        }
+    for (const DepthObservation& o : observations) {
+        const double true_mm = 1000.0 * double{distance_to_z(o.pixel, o.true_distance_m, k)};
+        e.raw_mae_mm += std::abs(double{o.measured_mm} - true_mm);
+        e.corrected_mae_mm += std::abs(double{o.measured_mm + table.correction_mm(o.pixel.x, o.pixel.y, o.measured_mm)} - true_mm);
+        ++e.corners;
+    }
     if (e.corners) e.raw_mae_mm /= static_cast<double>(e.corners), e.corrected_mae_mm /= static_cast<double>(e.corners);
     return e;
 }

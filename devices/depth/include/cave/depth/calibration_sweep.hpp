@@ -4,6 +4,7 @@
 // "cover the whole volume"), each observed by a modelled sensor at its corners. The
 // tracker's frame is the CAVE's; the camera sits at its pose in it.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "cave/depth/camera_pose.hpp"
@@ -45,5 +46,8 @@ struct HeldOutError {
 class DepthCorrectionTable;
 HeldOutError held_out_error(const DepthCorrectionTable& table, const Checkerboard& board, const CameraPose& camera, const DepthIntrinsics& k,
                             const SweepVolume& volume, const DepthSensorModel& model, std::uint64_t seed, std::uint32_t poses = 200);
+// The same over given observations (a recorded sweep's held-out poses: measured against the
+// tracker's true z through intrinsics `k`).
+HeldOutError held_out_error(const DepthCorrectionTable& table, std::span<const DepthObservation> observations, const DepthIntrinsics& k);
 
 }  // namespace cave
