@@ -197,7 +197,7 @@ TEST(CliDepth, CalibrateDepthWritesATableAndAReport) {
 TEST(CliDepth, CalibrateDepthFromARecordedSweep) {
     const auto out = cave::test::output_dir("cli_calibrate_depth_recording");
     const std::string session = (out / "sweep.mcap").string(), table = (out / "t.dlt").string(), report = (out / "report.json").string();
-    ASSERT_EQ(run_cave("record --simulate --duration 4 --devices kinect.0,board.0 --compression zstd --out " + session).status, 0);
+    ASSERT_EQ(run_cave("record --simulate --duration 4 --devices kinect.0,kinect.1,board.0 --compression zstd --out " + session).status, 0);
     Result r = run_cave("calibrate-depth --recording " + session + " --out " + table + " --report " + report);
     ASSERT_EQ(r.status, 0) << r.output;
     const auto j = nlohmann::json::parse(std::ifstream(report));
@@ -211,6 +211,12 @@ TEST(CliDepth, CalibrateDepthFromARecordedSweep) {
     EXPECT_TRUE(std::filesystem::exists(table));
     // depth-sim reads the table it made.
     EXPECT_EQ(run_cave("depth-sim --sequence arm_raise --correction " + table).status, 0);
+    // The same sweep calibrates the second camera (the paper: several cameras at once).
+    r = run_cave("calibrate-depth --recording " + session + " --camera kinect.1 --out " + (out / "t1.dlt").string() + " --report " + report);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto second = nlohmann::json::parse(std::ifstream(report));
+    EXPECT_GT(second["held_out"]["corners"].get<int>(), 100);
+    EXPECT_LT(second["held_out"]["mae_mm"]["after"].get<double>(), second["held_out"]["mae_mm"]["before"].get<double>());
 
     // Without the tracker's stream, or with options of the other modes: clear errors.
     const std::string no_board = (out / "no-board.mcap").string();
