@@ -66,7 +66,7 @@ add_library(cave_game STATIC
   src/cmd_make_models.cpp
   src/extinguisher_hose.cpp)
 target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth cave::camera_calibration cave::kinect cave::training cave::cluster cave::physics_gpu)
+target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth cave::camera_calibration cave::kinect cave::tracker cave::training cave::cluster cave::physics_gpu)
 find_package(glfw3 3.3 REQUIRED)
 target_link_libraries(cave_game PRIVATE glfw TinyGLTF::TinyGLTF)
 target_compile_definitions(cave_game PRIVATE CAVE_SOURCE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"

@@ -140,6 +140,10 @@ cave_test(test_glfw_input
   SOURCES devices/glfw/glfw_devices_test.cpp
   DEPS cave::glfw_input cave::input glfw LABELS unit)
 
+cave_test(test_tracker
+  SOURCES devices/tracker/dtrack_test.cpp
+  DEPS cave::tracker LABELS unit)
+
 cave_test(test_hal
   SOURCES devices/hal/hal_test.cpp devices/hal/lens_model_test.cpp
   DEPS cave::hal LABELS unit)

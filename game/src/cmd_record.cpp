@@ -34,7 +34,8 @@ options:
                        keyboard, mouse (typed and moved in the small window it opens),
                        gamepad.N, wiimote.0 (hidapi), gpio.extinguisher (libgpiod),
                        kinect.0 and kinect.1 (V4L2 or OpenNI2, as content/devices/kinect.json
-                       and kinect-1.json say).
+                       and kinect-1.json say), dtrack.0 (an ART DTrack tracker's UDP output,
+                       content/devices/dtrack.json: the tracked board for calibrate-depth).
                        Simulated (default all): wiimote.0 (the Wii remote driver over a
                        simulated remote's report bytes), kinect.0, head.0, gpio.extinguisher;
                        and when named, kinect.1 (a second camera where kinect-1.json puts it)
@@ -93,7 +94,7 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
         else if (n.rfind("gamepad.", 0) == 0) needs_glfw = true;
         else if (!(drivers[i] = make_live_driver(n, content)))
             throw cli::UsageError("--devices: no live driver for '" + n +
-                                  "' in this build (live: keyboard, mouse, gamepad.N, wiimote.0, gpio.extinguisher, kinect.0, kinect.1; the others with --simulate)");
+                                  "' in this build (live: keyboard, mouse, gamepad.N, wiimote.0, gpio.extinguisher, kinect.0, kinect.1, dtrack.0; the others with --simulate)");
     }
     if (needs_glfw && !glfwInit()) {
         std::cerr << "cave record: GLFW cannot start: live keyboard, mouse and gamepad need a display (set DISPLAY, or run under Xvfb)\n";

@@ -11,6 +11,7 @@
 #include "cave/hal/simulated_devices.hpp"
 #include "synthetic_kinect_device.hpp"
 #include "cave/depth/head_tracking_device.hpp"
+#include "cave/tracker/dtrack.hpp"
 #include "cave/wiimote/wiimote_device.hpp"
 
 namespace cave {
@@ -89,6 +90,10 @@ std::unique_ptr<Device> make_live_driver(const std::string& id, const std::files
     if (id == "wiimote.0") return wiimote::make_hidapi_wiimote(wiimote_config(content));
     if (id == "gpio.extinguisher") return make_gpio_extinguisher(gpio_config(content));
     if (is_kinect(id)) return make_live_depth_camera(id, kinect_config(content, id));  // V4L2 or OpenNI2, as the config says
+    if (id == "dtrack.0") {  // an ART tracker's UDP output (a tracked checkerboard for calibrate-depth)
+        const auto file = content / "devices" / "dtrack.json";
+        return make_dtrack_tracker(id, std::filesystem::exists(file) ? load_dtrack_config(file) : DTrackOptions{});
+    }
     return nullptr;
 }
 

@@ -26,8 +26,8 @@ std::unique_ptr<Device> make_simulated_session_device(const std::string& id, std
 // view, and the synthetic cameras render that board instead of the trainee.
 std::vector<std::unique_ptr<Device>> make_simulated_session_devices(const std::vector<std::string>& ids, std::uint64_t seed,
                                                                     const std::filesystem::path& content);
-// wiimote.0 (hidapi), gpio.extinguisher (libgpiod), kinect.0 / kinect.1 (V4L2 or OpenNI2);
-// nullptr for other ids.
+// wiimote.0 (hidapi), gpio.extinguisher (libgpiod), kinect.0 / kinect.1 (V4L2 or OpenNI2),
+// dtrack.0 (an ART tracker's UDP output, content/devices/dtrack.json); nullptr for other ids.
 std::unique_ptr<Device> make_live_driver(const std::string& id, const std::filesystem::path& content);
 // content/devices/wiimote.json and gpio-extinguisher.json (the defaults when there is none).
 wiimote::WiimoteConfig wiimote_config(const std::filesystem::path& content);

@@ -1,5 +1,6 @@
 // libFuzzer: arbitrary bytes as a depth frame (tools/fuzz). The first bytes pick the format,
-// the size (small, so the detector runs on every input) and the intrinsics; the rest is the
+// the size (small, so the detector runs on every input) and the intrinsics (a distorted lens
+// too); the rest is the
 // frame, decoded and, when it decodes, searched for heads by the tracker.
 #include <cstddef>
 #include <cstdint>
@@ -13,8 +14,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (size < 6) return 0;
     const auto format = static_cast<cave::DepthPixelFormat>(data[0] % 4);
     const std::uint32_t width = 1u + data[1] % 96u, height = 1u + data[2] % 72u;
-    const cave::DepthIntrinsics k{static_cast<float>(data[3]) + 0.5f, static_cast<float>(data[4]) + 0.5f, static_cast<float>(width) / 2.0f,
-                                  static_cast<float>(data[5] % 80)};
+    cave::DepthIntrinsics k{static_cast<float>(data[3]) + 0.5f, static_cast<float>(data[4]) + 0.5f, static_cast<float>(width) / 2.0f,
+                            static_cast<float>(data[5] % 80)};
+    if (data[0] & 0x20) {  // a distorted lens, from mild to absurd
+        k.k1 = static_cast<float>(static_cast<int>(data[4]) - 128) / 100.0f;
+        k.k2 = static_cast<float>(static_cast<int>(data[3]) - 128) / 50.0f;
+        k.p1 = static_cast<float>(static_cast<int>(data[5]) - 128) / 1000.0f;
+    }
     const std::span<const std::uint8_t> bytes(data + 6, size - 6);
     std::vector<std::uint16_t> mm(static_cast<std::size_t>(width) * height);
     cave::DepthDecodeOptions options;

@@ -1,7 +1,15 @@
 // The depth commands as a user runs them: cave depth-head on the real Kinect frames,
 // cave calibrate-depth, cave depth-sim, and cave run --head-source kinect over a recording
 // of the synthetic Kinect.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
 
 #include <array>
 #include <cmath>
@@ -231,6 +239,47 @@ TEST(CliDepth, CalibrateDepthFromARecordedSweep) {
     EXPECT_EQ(run_cave("calibrate-depth --recording " + session + " --intrinsics 1,2,3,4 --out " + table).status, 2);
     EXPECT_EQ(run_cave("calibrate-depth --simulate --board 9x7 --out " + table).status, 2);
     EXPECT_EQ(run_cave("calibrate-depth --simulate --recording " + session + " --out " + table).status, 2);
+}
+
+// A live DTrack tracker (dtrack.0) recorded by cave record: the datagrams a DTrack
+// controller would send, over UDP on this machine, become the recording's dtrack.0/pose.
+TEST(CliDepth, RecordsALiveDTrackTracker) {
+    const auto out = cave::test::output_dir("cli_record_dtrack");
+    std::filesystem::create_directories(out / "content" / "devices");
+    const int port = 40000 + ::getpid() % 20000 + 1;
+    std::ofstream(out / "content" / "devices" / "dtrack.json") << R"({"port": )" << port << R"(, "body": 1})";
+    const std::string file = (out / "tracker.mcap").string();
+    FILE* recorder = popen((std::string(CAVE_BINARY) + " record --devices dtrack.0 --duration 3 --content " + (out / "content").string() + " --out " +
+                            file + " 2>&1").c_str(),
+                           "r");
+    ASSERT_NE(recorder, nullptr);
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(port));
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    // 60 Hz for 2.5 s: the board 1.2 m up (DTrack's z), then moved.
+    for (int k = 0; k < 150; ++k) {
+        const std::string datagram = "fr " + std::to_string(k) + "\n6d 1 [1 1.000][" + std::to_string(k < 75 ? 0 : 100) +
+                                     " -500 1200][1 0 0 0 1 0 0 0 1]\n";
+        ::sendto(fd, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+        std::this_thread::sleep_for(std::chrono::milliseconds(16));
+    }
+    ::close(fd);
+    std::string log;
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, recorder)) log += buf;
+    ASSERT_EQ(pclose(recorder), 0) << log;
+    const Result info = run_cave("replay-info " + file + " --json", false);
+    ASSERT_EQ(info.status, 0) << info.output;
+    const auto j = nlohmann::json::parse(info.output);
+    bool found = false;
+    for (const auto& c : j["streams"])
+        if (c["channel"] == "dtrack.0/pose") {
+            found = true;
+            EXPECT_GT(c["messages"].get<int>(), 60) << log;  // the first datagrams may come before the socket is open
+        }
+    EXPECT_TRUE(found) << info.output;
 }
 
 TEST(CliDepth, RunFollowsTheHeadTheKinectSees) {

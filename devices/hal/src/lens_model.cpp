@@ -22,7 +22,9 @@ vec2 LensModel::undistort(vec2 pixel) const {
         const float radial = 1.0f + r2 * (k1 + r2 * (k2 + r2 * k3));
         const vec2 tangential{2.0f * p1 * x * y + p2 * (r2 + 2.0f * x * x), p1 * (r2 + 2.0f * y * y) + 2.0f * p2 * x * y};
         if (!(radial > 0.0f)) break;  // far outside the lens's calibrated field: keep the last estimate
-        ideal = (measured - tangential) / radial;
+        const vec2 next = (measured - tangential) / radial;
+        if (!std::isfinite(next.x) || !std::isfinite(next.y)) break;  // diverging (absurd coefficients): the same
+        ideal = next;
     }
     return {fx * ideal.x + cx, fy * ideal.y + cy};
 }
