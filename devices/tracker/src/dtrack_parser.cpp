@@ -60,6 +60,8 @@ private:
 };
 
 constexpr long long max_bodies = 1000;
+// Beyond any room (mm) or a rotation matrix's entries: a corrupt datagram, not a pose.
+constexpr double max_location_mm = 1e6, max_matrix_entry = 1.5;
 
 bool parse_6d(LineReader& r, DTrackFrame& frame) {
     long long n = 0;
@@ -72,6 +74,11 @@ bool parse_6d(LineReader& r, DTrackFrame& frame) {
         if (count != 3 && count != 6) return r.fail("a location block of " + std::to_string(count) + " numbers, expected x y z (and 3 angles)");
         if (!r.block(matrix, 9, 9, count)) return false;
         if (head[0] < 0 || head[0] > 1e6) return r.fail("body id " + std::to_string(head[0]));
+        if (!(head[1] >= -1.0 && head[1] <= 1.0)) return r.fail("quality " + std::to_string(head[1]) + ", expected -1 to 1");
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(location[k]) > max_location_mm) return r.fail("a position of " + std::to_string(location[k]) + " mm");
+        for (double m : matrix)
+            if (std::abs(m) > max_matrix_entry) return r.fail("a rotation matrix entry of " + std::to_string(m));
         DTrackBody b;
         b.id = static_cast<int>(head[0]);
         b.quality = static_cast<float>(head[1]);

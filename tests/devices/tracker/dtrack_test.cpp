@@ -94,6 +94,9 @@ TEST(DTrack, BrokenFramesAreErrorsThatSayWhere) {
     EXPECT_NE(parse_error("6d 1 [0 1.0][1 2 nan][1 0 0 0 1 0 0 0 1]").find("expected a number"), std::string::npos);
     EXPECT_NE(parse_error("6d 99999999").find("bodies"), std::string::npos);
     EXPECT_NE(parse_error("6d 1 [0 1.0").find("line 1"), std::string::npos);
+    EXPECT_NE(parse_error("6d 1 [0 1.0][1e300 2 3][1 0 0 0 1 0 0 0 1]").find("a position of"), std::string::npos);
+    EXPECT_NE(parse_error("6d 1 [0 7.0][1 2 3][1 0 0 0 1 0 0 0 1]").find("quality"), std::string::npos);
+    EXPECT_NE(parse_error("6d 1 [0 1.0][1 2 3][1 0 0 0 100 0 0 0 1]").find("rotation matrix entry"), std::string::npos);
     EXPECT_EQ(parse_error(std::string("6d 1 [0 1.0][1 2 3][1 0 0 0 1 0 0 0 1]\n\0\0\0", 42)), "(parsed)");  // trailing NULs: a line of no kind
 }
 
