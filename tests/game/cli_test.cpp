@@ -376,8 +376,11 @@ TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {
     ASSERT_NE(recorder, nullptr);
     const std::string win = cave::test::find_x_window("cave record");
     if (win.empty()) {
-        pclose(recorder);  // it ends by itself; not left running past the test
-        FAIL() << "the recorder's window did not appear";
+        std::string said;  // what the recorder printed: why it has no window
+        std::array<char, 512> line{};
+        while (std::fgets(line.data(), static_cast<int>(line.size()), recorder)) said += line.data();
+        const int status = pclose(recorder);  // it ends by itself; not left running past the test
+        FAIL() << "the recorder's window did not appear on " << xvfb.display() << " (recorder exit " << status << "): " << said;
     }
     EXPECT_EQ(std::system(("xdotool key --window " + win + " --delay 50 w a s d").c_str()), 0);
     EXPECT_EQ(std::system(("xdotool mousemove --window " + win + " 10 10 mousemove --window " + win + " 60 40").c_str()), 0);

@@ -1,5 +1,6 @@
 #pragma once
 // Starts a private Xvfb X server for a test that needs a display, and stops it after.
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,21 +19,37 @@ namespace cave::test {
 class Xvfb {
 public:
     Xvfb() {
-        // A display number no other server (or parallel test) holds.
-        for (int n = 100 + static_cast<int>(getpid() % 400); n < 1000; ++n) {
-            if (std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock")) continue;
-            display_ = n;
-            break;
-        }
-        const std::string name = ":" + std::to_string(display_);
+        // Xvfb picks a display no other server (or parallel test) holds and writes its number
+        // to a pipe once it accepts connections (-displayfd): no race between two tests
+        // choosing the same number, no client connecting before the server is up.
+        int fds[2];
+        if (pipe(fds) != 0) throw std::runtime_error("Xvfb: pipe failed");
         pid_ = fork();
         if (pid_ == 0) {
-            execlp("Xvfb", "Xvfb", name.c_str(), "-screen", "0", "1024x768x24", "-nolisten", "tcp", static_cast<char*>(nullptr));
+            close(fds[0]);
+            const std::string fd = std::to_string(fds[1]);
+            execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1024x768x24", "-nolisten", "tcp", static_cast<char*>(nullptr));
             _exit(127);
         }
-        const std::string socket = "/tmp/.X11-unix/X" + std::to_string(display_);
-        for (int i = 0; i < 100 && !std::filesystem::exists(socket); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        if (!std::filesystem::exists(socket)) throw std::runtime_error("Xvfb did not start (Debian package xvfb)");
+        close(fds[1]);
+        std::string number;
+        pollfd p{fds[0], POLLIN, 0};
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+        while (std::chrono::steady_clock::now() < deadline) {
+            if (poll(&p, 1, 100) <= 0) continue;
+            char c;
+            const ssize_t n = read(fds[0], &c, 1);
+            if (n <= 0 || c == '\n') break;
+            number += c;
+        }
+        close(fds[0]);
+        if (number.empty()) {
+            if (pid_ > 0) kill(pid_, SIGTERM), waitpid(pid_, nullptr, 0);
+            pid_ = -1;
+            throw std::runtime_error("Xvfb did not start (Debian package xvfb)");
+        }
+        display_ = std::stoi(number);
+        const std::string name = ":" + number;
         previous_ = std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "";
         setenv("DISPLAY", name.c_str(), 1);
     }
