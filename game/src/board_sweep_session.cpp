@@ -6,6 +6,7 @@
 #include "cave/hal/device_hub.hpp"
 #include "cave/hal/periodic_device.hpp"
 #include "cave/record/replay.hpp"
+#include "depth_calibration.hpp"
 
 namespace cave {
 
@@ -17,8 +18,8 @@ const TrackedBoardPose& BoardSweepScript::at(double t) const {
 BoardSweepScript make_board_sweep_script(std::uint64_t seed, const CameraPose& camera, std::uint32_t count, double hold_s) {
     BoardSweepScript script;
     script.hold_s = hold_s;
-    const DepthIntrinsics kinect{525.0f, 525.0f, 319.5f, 239.5f};
-    script.poses = sweep_board_poses(count, seed, script.board, camera, kinect, 640, 480, SweepVolume{1.0f, 3.2f, 0.6f, 0.35f, cave_interior()});
+    const SimulatedSweep simulated;  // the same camera model and volume as calibrate-depth --simulate
+    script.poses = sweep_board_poses(count, seed, script.board, camera, simulated.intrinsics, 640, 480, simulated.volume);
     if (script.poses.empty()) throw std::runtime_error("no board pose fits the camera's view inside the CAVE");
     return script;
 }

@@ -61,8 +61,7 @@ std::vector<std::uint8_t> read_bytes(const std::string& path) {
 DepthIntrinsics parse_intrinsics(const cli::Args& args, std::uint32_t width, std::uint32_t height) {
     if (auto lens = args.value("lens")) {
         if (args.value("intrinsics")) throw cli::UsageError("--lens and --intrinsics both give the intrinsics: pick one");
-        const JsonDocument doc = load_json_file(*lens);  // ConfigError naming the file: exit 1
-        return read_lens_model(ConfigNode(doc));
+        return load_lens_model(*lens);  // ConfigError naming the file: exit 1
     }
     const auto list = args.number_list("intrinsics", -1e6, 1e6);
     if (!list) {

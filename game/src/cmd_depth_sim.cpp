@@ -72,8 +72,7 @@ int cmd_depth_sim(const std::vector<std::string>& argv) {
     if (args.flag("no-noise")) options.sensor.noise_scale = 0.0f, options.sensor.quantise = false;
     if (auto dir = args.value("pictures")) options.pictures = *dir;
     if (auto lens = args.value("lens")) {
-        const JsonDocument doc = load_json_file(*lens);  // ConfigError naming the file: exit 1
-        options.intrinsics = read_lens_model(ConfigNode(doc));
+        options.intrinsics = load_lens_model(*lens);  // ConfigError naming the file: exit 1
     }
     if (args.flag("ignore-lens")) {
         if (!args.value("lens")) throw cli::UsageError("--ignore-lens needs --lens FILE");

@@ -9,8 +9,7 @@ DepthIntrinsics read_depth_intrinsics(const ConfigNode& node, const std::filesys
         // A lens file (what cave calibrate-intrinsics writes), relative to the config's folder.
         const std::filesystem::path file = folder / node.as_string();
         if (!std::filesystem::is_regular_file(file)) node.fail("no lens file " + file.string());
-        const JsonDocument lens = load_json_file(file);
-        return read_lens_model(ConfigNode(lens));
+        return load_lens_model(file);
     }
     if (node.is_object()) return read_lens_model(node);
     const vec4 v = node.as_vec4();

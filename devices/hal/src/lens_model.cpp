@@ -49,6 +49,11 @@ LensModel read_lens_model(const ConfigNode& n) {
     return lens;
 }
 
+LensModel load_lens_model(const std::filesystem::path& path) {
+    const JsonDocument doc = load_json_file(path);
+    return read_lens_model(ConfigNode(doc));
+}
+
 Json lens_model_json(const LensModel& lens) {
     return Json{{"fx", lens.fx}, {"fy", lens.fy}, {"cx", lens.cx}, {"cy", lens.cy}, {"distortion", {lens.k1, lens.k2, lens.p1, lens.p2, lens.k3}}};
 }

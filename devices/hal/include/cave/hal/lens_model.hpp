@@ -5,6 +5,8 @@
 // calibrate-intrinsics` writes, what a depth frame carries (DepthIntrinsics), and what
 // turns a measured pixel back into the ray it saw before a depth pixel is unprojected.
 // With every coefficient zero it is the plain pinhole, and costs what the pinhole costs.
+#include <filesystem>
+
 #include "cave/core/config.hpp"
 #include "cave/core/math.hpp"
 
@@ -41,6 +43,8 @@ struct LensModel {
 // {"fx", "fy", "cx", "cy", "distortion": [k1, k2, p1, p2, k3]} (distortion optional; the
 // "width", "height", "rms_px" and "views_used" that calibrate-intrinsics adds are allowed).
 LensModel read_lens_model(const ConfigNode& node);
+// A lens file (what calibrate-intrinsics writes); ConfigErrors name the file and field.
+LensModel load_lens_model(const std::filesystem::path& path);
 Json lens_model_json(const LensModel& lens);
 
 }  // namespace cave
