@@ -89,7 +89,7 @@ cave_test(test_camera_calibration
   DEPS cave::camera_calibration LABELS unit)
 
 cave_test(test_game
-  SOURCES game/demo_session_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
+  SOURCES game/demo_session_test.cpp game/live_replay_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
           game/synthetic_depth_test.cpp game/cli_depth_test.cpp game/soft_body_scene_test.cpp
   DEPS cave_game LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -150,6 +150,7 @@ cave_test(test_hal
 
 cave_test(test_record
   SOURCES devices/record/mcap_test.cpp devices/record/mcap_official_reader_test.cpp devices/record/record_replay_test.cpp
+          devices/record/step_log_test.cpp
   DEPS cave::record LABELS unit)
 target_compile_definitions(test_record PRIVATE CAVE_MCAP_CHECK_DIR="${CMAKE_SOURCE_DIR}/tools/mcap-check")
 

@@ -9,5 +9,6 @@ cave_module(record
     src/sample_codec.cpp
     src/session_recorder.cpp
     src/replay.cpp
+    src/step_log.cpp
   PUBLIC_DEPS cave::core cave::hal
   PRIVATE_DEPS PkgConfig::zstd)

@@ -83,6 +83,31 @@ std::vector<std::string> mpirun_command(const ClusterJob& job) {
     return argv;
 }
 
+namespace {
+
+std::optional<std::string> option_value(const std::vector<std::string>& args, const std::string& name) {
+    std::optional<std::string> value;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (args[i] == name && i + 1 < args.size()) value = args[i + 1];
+        else if (args[i].rfind(name + "=", 0) == 0) value = args[i].substr(name.size() + 1);
+    }
+    return value;
+}
+
+// The recording as it was when the job died, kept beside the one the restart writes:
+// session.mcap -> session.part1.mcap (the next free number; nothing is overwritten).
+std::filesystem::path keep_part(const std::filesystem::path& recording) {
+    for (unsigned n = 1;; ++n) {
+        std::filesystem::path part = recording;
+        part.replace_filename(recording.stem().string() + ".part" + std::to_string(n) + recording.extension().string());
+        if (std::filesystem::exists(part)) continue;
+        std::filesystem::rename(recording, part);  // throws filesystem_error (the launcher's caller reports it)
+        return part;
+    }
+}
+
+}  // namespace
+
 ClusterJobResult run_cluster_job(const ClusterJob& job) {
     ClusterJobResult result;
     result.out_dir = run_out_dir(job.run_args);
@@ -91,12 +116,28 @@ ClusterJobResult run_cluster_job(const ClusterJob& job) {
     std::filesystem::remove(progress, ec);  // an earlier job's progress and error are not this one's
     std::filesystem::remove(result.out_dir / cluster_error_file, ec);
     const std::string exe = self_executable().string();
+    std::vector<std::string> run_args = job.run_args;
+    // A live session (the trainee's devices on the master) resumes from its own recording:
+    // record one if the command does not.
+    const bool live = option_value(run_args, "--devices").has_value();
+    std::optional<std::filesystem::path> recording;
+    if (live) {
+        if (auto r = option_value(run_args, "--record")) {
+            recording = *r;
+        } else {
+            recording = result.out_dir / "session.mcap";
+            run_args.insert(run_args.end(), {"--record", recording->string()});
+            std::cerr << "cave cluster: recording the live session to " << recording->string() << " (what a restart resumes from)\n";
+        }
+    }
     std::optional<std::uint64_t> resume;
+    std::optional<std::filesystem::path> resume_from;
     for (unsigned attempt = 0;; ++attempt) {
         std::vector<std::string> argv = mpirun_command(job);
         argv.insert(argv.end(), {exe, "run", "--cluster"});
-        argv.insert(argv.end(), job.run_args.begin(), job.run_args.end());
+        argv.insert(argv.end(), run_args.begin(), run_args.end());
         if (resume) argv.insert(argv.end(), {"--resume-frame", std::to_string(*resume)});
+        if (resume_from) argv.insert(argv.end(), {"--resume-from", resume_from->string()});
         try {
             result.exit_code = run_program(argv, job.quiet);
         } catch (const std::runtime_error& e) {
@@ -112,13 +153,6 @@ ClusterJobResult run_cluster_job(const ClusterJob& job) {
                       << (result.out_dir / cluster_error_file).string() << "); not restarting it\n";
             return result;
         }
-        if (std::find(job.run_args.begin(), job.run_args.end(), "--devices") != job.run_args.end()) {
-            // Its input was the trainee's, live: there is nothing to fast-forward through yet
-            // (docs/cluster.md, "What resume does not cover yet").
-            std::cerr << "cave cluster: the job ended (exit status " << result.exit_code
-                      << "); a live session (--devices) cannot be resumed yet, so it is not restarted\n";
-            return result;
-        }
         if (attempt >= job.max_restarts) {
             std::cerr << "cave cluster: the job ended (exit status " << result.exit_code << ") after " << job.max_restarts
                       << " restarts; giving up\n";
@@ -127,10 +161,18 @@ ClusterJobResult run_cluster_job(const ClusterJob& job) {
         // Every wall showed `shown`; a node may have died before writing its image of it,
         // so that frame is drawn again.
         resume = shown.value_or(0);
+        if (live) {
+            // Replayed up to where it goes (the master may resume earlier than `shown` when
+            // the last chunk did not reach the disk); none yet: the session starts again.
+            resume_from.reset();
+            if (std::filesystem::exists(*recording)) resume_from = keep_part(*recording);
+            else resume = 0;
+        }
         result.resumed_at.push_back(*resume);
         ++result.restarts;
-        std::cerr << "cave cluster: the job ended (exit status " << result.exit_code << ": a rank died?); restarting it at frame " << *resume
-                  << " (restart " << result.restarts << " of at most " << job.max_restarts << ")\n";
+        std::cerr << "cave cluster: the job ended (exit status " << result.exit_code << ": a rank died?); restarting it at frame " << *resume;
+        if (resume_from) std::cerr << ", its live input replayed from " << resume_from->string();
+        std::cerr << " (restart " << result.restarts << " of at most " << job.max_restarts << ")\n";
     }
 }
 

@@ -4,7 +4,10 @@
 // starts it again with --resume-frame at the last frame every wall showed
 // (OUT/cluster-progress.json), and the master fast-forwards the session -- it replays its
 // recording (or re-runs its scripted trainee) to that frame without drawing -- so a session
-// resumes within seconds with the state it would have had. docs/cluster.md.
+// resumes within seconds with the state it would have had. A live session (--devices) is
+// recorded (OUT/session.mcap unless --record says where); a restart keeps that file as
+// NAME.partN.mcap and passes it as --resume-from: the master replays it step for step to
+// where it ends, then the live devices go on. docs/cluster.md.
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -16,9 +16,12 @@ Runs `cave run --cluster` under mpirun: rank 0 is the master (devices, simulatio
 recording), ranks 1..N-1 draw the display's screens (a screen's "node", else round-robin).
 When a rank dies the job ends (MPI's model); the launcher starts it again with
 --resume-frame at the last frame every wall showed (OUT/cluster-progress.json) and the
-master fast-forwards the session to it, so it goes on with the same state. A job that
-ends on the session's own error (a bad file or option: OUT/cluster-error.txt) is not
-restarted.
+master fast-forwards the session to it, so it goes on with the same state. A live session
+(--devices) is recorded (to OUT/session.mcap unless --record says where); a restart keeps
+that file as NAME.partN.mcap and the master replays it step for step as far as it goes
+(at most the last chunk written before the death is missing: the resume frame is then
+earlier), then the live devices take over. A job that ends on the session's own error (a
+bad file or option: OUT/cluster-error.txt) is not restarted.
 
 options:
   --np N             ranks, the master included (default 4: the Kassel CAVE's 3 walls)
@@ -46,8 +49,8 @@ int cmd_cluster(const std::vector<std::string>& argv) {
     ClusterJob job;
     job.run_args.assign(split + 2, argv.end());
     for (const std::string& a : job.run_args)
-        if (a == "--cluster" || a == "--resume-frame" || a == "--window")
-            throw cli::UsageError("cave cluster adds --cluster and --resume-frame itself, and runs headless: leave out " + a);
+        if (a == "--cluster" || a == "--resume-frame" || a == "--resume-from" || a == "--window")
+            throw cli::UsageError("cave cluster adds --cluster, --resume-frame and --resume-from itself, and runs headless: leave out " + a);
     job.ranks = static_cast<unsigned>(args.integer_or("np", 4, 1, 4096));
     job.max_restarts = static_cast<unsigned>(args.integer_or("restarts", 3, 0, 1000));
     job.mpirun = args.value_or("mpirun", "mpirun");

@@ -66,8 +66,9 @@ options:
                      map's pose channel, head.0.pose), kinect (the depth head tracker on
                      kinect.0's frames, recorded or live, content/devices/kinect.json; a
                      recording that kept kinect.0/head replays that; with a second camera,
-                     kinect.1 and kinect-1.json, the two trackers' heads fused), or fixed
-                     (no tracking)
+                     kinect.1 and kinect-1.json, the two trackers' heads fused), dtrack (an
+                     ART DTrack tracker's body, dtrack.0's pose: the tracked glasses), or
+                     fixed (no tracking). A replay takes the recorded session's by default
   --replay-loop      with --replay: start over at the end (needs --seconds or --frames)
   --input FILE       the action map (default content/input/default.json)
   --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
@@ -104,6 +105,10 @@ options:
                      and presenting) instead of writing them; needs a display
   --resume-frame K   with --cluster: a restarted job (cave cluster) -- simulate the frames
                      before K without drawing them, then go on from frame K
+  --resume-from FILE with --resume-frame and --devices: the live session's own recording
+                     up to the restart; it is replayed step for step (its step log) as far
+                     as it goes -- the resume frame is then at most its end -- and the live
+                     devices go on from there (cave cluster passes it)
   --realtime         headless: keep pace with the wall clock, frame by frame (a replay shown
                      on a cluster's walls at its own speed); after a late frame the next ones
                      run without waiting until the session is on time again
@@ -116,8 +121,10 @@ options:
                      wiimote.0 (hidapi), gpio.extinguisher (libgpiod), kinect.0 (V4L2 or
                      OpenNI2 as content/devices/kinect.json says; with --head-source kinect
                      its head tracker moves the rig), kinect.1 (a second camera,
-                     kinect-1.json; fused with kinect.0); one that is not there is reported and
-                     retried every second
+                     kinect-1.json; fused with kinect.0), dtrack.0 (an ART tracker's UDP
+                     output, content/devices/dtrack.json; --head-source dtrack); one that is
+                     not there is reported and retried every second. A live session's
+                     recording keeps a step log: its replay is the same session, bit for bit
   --gpu NAME         Vulkan device whose name contains NAME (default: $CAVE_GPU or automatic)
   --lighting L       per_pixel (default) or per_vertex (faster on CPU rasterisers)
   --validation       enable the Vulkan validation layers (also CAVE_VALIDATION=1)
@@ -201,7 +208,7 @@ int cmd_run(const std::vector<std::string>& argv) {
 namespace {
 
 int run_session(const std::vector<std::string>& argv, MpiLink* link) {
-    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every", "instructor", "resume-frame"},
+    const cli::Args args(argv, {{"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head", "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device", "head-source", "bot", "every", "instructor", "resume-frame", "resume-from"},
                                 {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime", "wall-windows"},
                                 0});
     if (args.flag("help")) {
@@ -227,20 +234,31 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     config.input_map = args.value_or("input", (content / "input" / "default.json").string());
     if (auto list = args.value("devices")) {
         if (!window && !link) throw cli::UsageError("--devices needs --window or --cluster (a live session); a replay brings its own devices");
-        if (link && args.value("resume-frame"))
-            throw cli::UsageError("--resume-frame: a live session cannot be fast-forwarded (its input is the trainee's, as it happens)");
+        if (link && args.value("resume-frame") && !args.value("resume-from"))
+            throw cli::UsageError("--resume-frame: a live session resumes from its own recording: --resume-from FILE (cave cluster passes it)");
+        if (auto file = args.value("resume-from")) {
+            if (!args.value("resume-frame")) throw cli::UsageError("--resume-from restarts a live render cluster: it needs --cluster and --resume-frame");
+            config.resume_from = std::make_shared<const McapReader>(*file);  // RecordError (exit 1) when it is not a recording
+        }
         if (link) config.realtime = true;  // a live session runs at the trainee's pace
         std::vector<std::string> names;
         std::stringstream in(*list);
         for (std::string n; std::getline(in, n, ',');) {
-            if (n != "wiimote.0" && n != "gpio.extinguisher" && !is_kinect(n))
-                throw cli::UsageError("--devices: no live driver for '" + n + "' (wiimote.0, gpio.extinguisher, kinect.0, kinect.1)");
+            if (n != "wiimote.0" && n != "gpio.extinguisher" && n != "dtrack.0" && !is_kinect(n))
+                throw cli::UsageError("--devices: no live driver for '" + n + "' (wiimote.0, gpio.extinguisher, kinect.0, kinect.1, dtrack.0)");
             names.push_back(n);
         }
-        const bool kinect_head = args.value_or("head-source", "recorded") == "kinect";
+        const std::string live_head = args.value_or("head-source", "recorded");
+        const bool kinect_head = live_head == "kinect";
         const auto named = [&](const char* id) { return std::find(names.begin(), names.end(), id) != names.end(); };
         if (kinect_head && !named("kinect.0"))
             throw cli::UsageError("--head-source kinect in a window needs the camera: --devices ...,kinect.0");
+        if (live_head == "dtrack") {
+            if (!named("dtrack.0")) throw cli::UsageError("--head-source dtrack needs the tracker: --devices ...,dtrack.0");
+            config.adjust_actions = [](ActionMapConfig& a) { follow_dtrack_head(a); };
+        } else if (live_head != "kinect" && live_head != "recorded" && live_head != "fixed") {
+            throw cli::UsageError("--head-source expects recorded, kinect, dtrack or fixed, got '" + live_head + "'");
+        }
         // Each camera's config now, so a missing or bad one stops the session before it starts.
         std::map<std::string, KinectHeadConfig> cameras;
         for (const std::string& n : names)
@@ -260,7 +278,8 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         }
     }
     if (args.value("head-source") && !args.value("replay") && !args.value("devices"))
-        throw cli::UsageError("--head-source needs --replay FILE, or --window --devices kinect.0 for the live camera");
+        throw cli::UsageError("--head-source needs --replay FILE, or --window --devices kinect.0 (or dtrack.0) for a live tracker");
+    if (args.value("resume-from") && !args.value("devices")) throw cli::UsageError("--resume-from resumes a live session: it needs --devices");
     if (auto file = args.value("replay")) {
         if (window) throw cli::UsageError("--replay runs in lock-step with the simulation, headless; leave out --window");
         config.replay = std::make_shared<const McapReader>(*file);  // RecordError (exit 1) when it is not a recording
@@ -269,7 +288,12 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
                       << "); replaying the " << config.replay->message_count() << " messages recovered\n";
         }
         recorded = recorded_session(*config.replay);
-        const std::string head_source = args.value_or("head-source", "recorded");
+        // A live session's step log places every sample in the step it came in.
+        config.replay_options.steps = StepLog::read(*config.replay);
+        if (config.replay_options.steps && config.replay_options.steps->undecodable() > 0)
+            std::cerr << "cave run: warning: " << *file << ": its step log ends early (" << config.replay_options.steps->first_error() << ")\n";
+        const auto recorded_head = recorded.extra.find("head_source");
+        const std::string head_source = args.value_or("head-source", recorded_head != recorded.extra.end() ? recorded_head->second : "recorded");
         if (head_source == "kinect") {
             // Per camera: recorded depth to track, or its recorded head to replay.
             std::map<std::string, bool> depth, head;
@@ -291,10 +315,15 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
             }
             const bool second = depth["kinect.1"] || head["kinect.1"];
             config.adjust_actions = [second](ActionMapConfig& a) { follow_kinect_head(a, second); };
+        } else if (head_source == "dtrack") {
+            bool tracker = false;
+            for (const auto& [id, c] : config.replay->channels()) tracker = tracker || c.topic == "dtrack.0/pose";
+            if (!tracker) throw cli::UsageError("--head-source dtrack: " + *file + " has no dtrack.0/pose stream");
+            config.adjust_actions = [](ActionMapConfig& a) { follow_dtrack_head(a); };
         } else if (head_source == "fixed") {
             config.adjust_actions = [](ActionMapConfig& a) { a.head.channel.clear(); };
         } else if (head_source != "recorded") {
-            throw cli::UsageError("--head-source expects recorded, kinect or fixed, got '" + head_source + "'");
+            throw cli::UsageError("--head-source expects recorded, kinect, dtrack or fixed, got '" + head_source + "'");
         }
         config.replay_options.skip = static_cast<std::uint64_t>(seconds_to_ns(args.number_or("replay-from", 0.0, 0.0, 1e6)));
         config.replay_options.loop = args.flag("replay-loop");
@@ -312,8 +341,14 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         if (!args.value("seconds") && !args.value("frames")) {
             const std::uint64_t start = recording_start(*config.replay), end = recording_end(*config.replay);
             if (config.replay_options.loop) throw cli::UsageError("--replay-loop never ends: give --seconds or --frames");
-            config.seconds = std::max(0.0, ns_to_seconds(static_cast<Nanoseconds>(end - start)) - args.number_or("replay-from", 0.0, 0.0, 1e6)) +
-                             1.0 / config.fps;
+            const double from = args.number_or("replay-from", 0.0, 0.0, 1e6);
+            if (config.replay_options.steps) {
+                // As many frames as the recorded session ran: the last whose steps the log holds.
+                const double frames = std::ceil(ns_to_seconds(config.replay_options.steps->covered_until()) * config.fps - 1e-6);
+                config.seconds = std::max(0.0, frames / config.fps - from);
+            } else {
+                config.seconds = std::max(0.0, ns_to_seconds(static_cast<Nanoseconds>(end - start)) - from) + 1.0 / config.fps;
+            }
         }
     }
     // The banner belongs to the demo scene; other scenes get it when asked.
@@ -423,6 +458,12 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         m.extra["fps"] = std::to_string(config.fps);
         m.extra["step_ms"] = std::to_string(static_cast<double>(config.clock.step) * 1e-6);
         if (config.replay) m.extra["replayed_from"] = config.replay->path().string();
+        if (auto h = args.value("head-source")) m.extra["head_source"] = *h;
+        else if (config.replay && recorded.extra.count("head_source")) m.extra["head_source"] = recorded.extra.at("head_source");
+        if (config.resume_from) {
+            m.extra["resumed_from"] = config.resume_from->path().string();
+            m.extra["resumed_at_frame"] = *args.value("resume-frame");
+        }
         if (!m.trainee.empty()) validate_pseudonym(m.trainee);  // RecordError before anything runs
     }
 
@@ -508,6 +549,11 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
                               {"aim_device_seconds", session.input()->aim_device_seconds()}};
         summary["devices"] = devices;
     }
+    const auto step_check_json = [&] {
+        const SessionInput::StepCheck& c = session.input()->step_check();
+        return Json{{"steps_checked", c.checked}, {"steps_mismatched", c.mismatched},
+                    {"first_mismatch_s", c.first_mismatch >= 0 ? Json(ns_to_seconds(c.first_mismatch)) : Json(nullptr)}};
+    };
     if (config.replay) {
         summary["replay"] = {{"file", config.replay->path().string()},
                              {"intact", config.replay->intact()},
@@ -515,12 +561,23 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
                              {"samples", r.input_samples},
                              {"input_digest", hex64(r.input_digest)},
                              {"devices", devices}};
+        if (config.replay_options.steps) {
+            Json log = step_check_json();
+            log["steps"] = config.replay_options.steps->steps();
+            summary["replay"]["step_log"] = log;
+        }
+    }
+    if (config.resume_from && session.input() && session.input()->resumed_until()) {
+        Json resume = step_check_json();
+        resume["recording"] = config.resume_from->path().string();
+        resume["input_until_s"] = ns_to_seconds(*session.input()->resumed_until());
+        summary["resume"] = resume;
     }
     if (config.record) {
         const SessionRecorder* rec = session.input()->recorder();
         summary["recording"] = {{"file", config.record->string()}, {"messages", rec ? rec->stats().messages : 0}};
     }
-    if (r.cluster) summary["cluster"] = cluster_json(*r.cluster, *config.render->display, screen_rank, config.cluster->resume_frame, link->naps());
+    if (r.cluster) summary["cluster"] = cluster_json(*r.cluster, *config.render->display, screen_rank, r.cluster->resume_frame, link->naps());
     if (config.render) {
         summary["gpu"] = r.gpu_name;
         summary["size"] = {config.render->width, config.render->height};

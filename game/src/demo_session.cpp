@@ -122,7 +122,9 @@ DemoSession::DemoSession(SessionConfig config)
         input_ = SessionInput::simulated(config_.simulated_devices(), actions());
     } else if (cluster_ && config_.live_drivers) {
         // A live render cluster: the master has the hardware; the nodes never step input.
-        input_ = SessionInput::live(cluster_->settings.link->master() ? config_.live_drivers() : std::vector<std::unique_ptr<Device>>{}, actions());
+        if (!cluster_->settings.link->master()) input_ = SessionInput::live({}, actions());
+        else if (config_.resume_from) input_ = SessionInput::resume(config_.resume_from, config_.live_drivers(), actions());
+        else input_ = SessionInput::live(config_.live_drivers(), actions());
     } else if (presentation_ && presentation_->window && !cluster_) {
         std::vector<std::unique_ptr<Device>> devices;
         devices.push_back(make_glfw_keyboard(presentation_->window->handle()));
@@ -327,6 +329,15 @@ SessionResult DemoSession::run() {
     // fast or slow the frame was made. A restarted cluster job's fast-forward never waits.
     const bool paced = (audio_ && !config_.audio->lockstep) || config_.realtime;
     Nanoseconds pace_start = wall_start;
+    if (cluster_ && input_ && input_->resumed_until()) {
+        // A live session resumes where its recording ends if that is before the frame asked
+        // for: the frames after it were the trainee's, and are not on record.
+        const std::uint32_t every = config_.render ? config_.render->every : 1;
+        std::uint64_t covered = 0;  // frames whose steps all lie within the recording
+        while (static_cast<Nanoseconds>(std::llround(static_cast<double>(covered + 1) * 1e9 / config_.fps)) <= *input_->resumed_until()) ++covered;
+        cluster_->settings.resume_frame = std::min<std::uint64_t>(cluster_->settings.resume_frame, covered / every);
+    }
+    if (cluster_) cluster_->stats.resume_frame = cluster_->settings.resume_frame;
     bool fast_forward = cluster_ && cluster_->settings.resume_frame > 0;
     for (std::uint64_t k = 1; k <= frames; ++k) {
         const Nanoseconds end = static_cast<Nanoseconds>(std::llround(static_cast<double>(k) * 1e9 / config_.fps));

@@ -94,6 +94,7 @@ struct ClusterResult {
     std::vector<double> broadcast_s;  // per frame: the master's broadcast
     std::vector<double> barrier_s;    // per frame: the swap barrier as the last rank to reach it saw it
     std::vector<std::uint64_t> images_per_rank;
+    std::uint64_t resume_frame = 0;   // the frame a restarted job went on from (at most the one asked for)
     double wall_seconds = 0;          // the master's frame loop
 };
 
@@ -117,6 +118,9 @@ struct SessionConfig {
     // A window session's hardware drivers besides keyboard, mouse and gamepad (the Wii
     // remote, the GPIO extinguisher); made when the session starts.
     std::function<std::vector<std::unique_ptr<Device>>()> live_drivers;
+    // A restarted live cluster session (with cluster.resume_frame): its own recording up
+    // to the restart, replayed step for step before the live drivers take over.
+    std::shared_ptr<const McapReader> resume_from;
     // Sound through OpenAL Soft (none: silent). A headless session with sound runs in real
     // time, since the output (a sound card, or the wave backend's file) plays in real time.
     std::optional<audio::AudioSettings> audio;

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <map>
 
+#include "cave/record/step_log.hpp"
 #include "cave/record/replay.hpp"
 
 namespace cave {
@@ -61,8 +62,11 @@ Json recording_info(const McapReader& r) {
         for (const char* key : {"device", "stream", "kind", "unit"})
             if (auto it = c.metadata.find(key); it != c.metadata.end()) s[key] = it->second;
         if (auto it = c.metadata.find("rate_hz"); it != c.metadata.end()) s["nominal_rate_hz"] = std::strtod(it->second.c_str(), nullptr);
+        if (c.topic == step_log_topic) s["kind"] = "step-log";  // not a device's stream: a live session's steps
         info["streams"].push_back(s);
     }
+    if (const auto log = StepLog::read(r))
+        info["step_log"] = {{"steps", log->steps()}, {"session_s", ns_to_seconds(log->covered_until())}, {"undecodable", log->undecodable()}};
     info["damage"] = Json::array();
     for (const McapDamage& d : r.damage()) info["damage"].push_back({{"offset", d.offset}, {"what", d.what}});
     return info;

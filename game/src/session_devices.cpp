@@ -32,6 +32,11 @@ void follow_kinect_head(ActionMapConfig& actions, bool second_camera) {
     actions.head.min_confidence = 0.0f;
 }
 
+void follow_dtrack_head(ActionMapConfig& actions) {
+    actions.head.channel = "dtrack.0.pose";
+    actions.head.more_channels.clear();
+}
+
 bool is_kinect(const std::string& id) { return id == "kinect.0" || id == "kinect.1"; }
 
 KinectHeadConfig kinect_config(const std::filesystem::path& content, const std::string& id) {

@@ -40,6 +40,8 @@ KinectHeadConfig kinect_config(const std::filesystem::path& content, const std::
 // Binds the tracked head to the Kinect tracker's stream (kinect.0.head), and with a second
 // camera fuses kinect.1.head with it. Its poses are bound with min_confidence 0: the tracker
 // holds and fades by itself, so every pose it sends is the one to use.
+// The head from an ART DTrack tracker's body (dtrack.0's pose: the trainee's tracked glasses).
+void follow_dtrack_head(ActionMapConfig& actions);
 void follow_kinect_head(ActionMapConfig& actions, bool second_camera = false);
 
 }  // namespace cave

@@ -5,8 +5,12 @@
 //   recording gives the same steps, whatever the machine or thread count).
 // - Live: devices on the host clock (a window's keyboard and mouse, gamepads), polled at
 //   every step.
+// - Resumed: a live session restarted part-way (a render cluster's rank died): its own
+//   recording replayed step for step up to where its step log ends, then the live devices.
 // Samples feed the action map; the tracked head drives the display rig; every sample goes
 // into a digest that joins the session's state hash, and into the recording if one is kept.
+// A live session's recording keeps a step log (cave/record/step_log.hpp) that says which
+// step delivered each sample and the digest after it: replays of it are exact, and checked.
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -30,6 +34,22 @@ public:
     static std::unique_ptr<SessionInput> live(std::vector<std::unique_ptr<Device>> devices, ActionMapConfig actions);
     // Simulated devices on the session clock, polled in lock-step as a replay is.
     static std::unique_ptr<SessionInput> simulated(std::vector<std::unique_ptr<Device>> devices, ActionMapConfig actions);
+    // A live session resumed from its own recording (which must have a step log and the
+    // same streams as `devices`; throws RecordError naming the file otherwise).
+    static std::unique_ptr<SessionInput> resume(std::shared_ptr<const McapReader> recording, std::vector<std::unique_ptr<Device>> devices,
+                                                ActionMapConfig actions);
+
+    // Steps replayed from a step log whose recorded digest was compared with this session's.
+    struct StepCheck {
+        std::uint64_t checked = 0, mismatched = 0;
+        Nanoseconds first_mismatch = -1;  // the end of the first step that differed
+    };
+    const StepCheck& step_check() const { return step_check_; }
+    bool replays_step_log() const { return step_log_ != nullptr; }
+    // A resumed session: the session time up to which the recording was replayed (its step
+    // log's end); none otherwise. catching_up(): the recording is still being replayed.
+    std::optional<Nanoseconds> resumed_until() const { return resumed_until_; }
+    bool catching_up() const { return catch_up_ != nullptr; }
 
     // Keeps every sample in an MCAP file (call before the first step). Throws RecordError.
     void record_to(const std::filesystem::path& file, const SessionMetadata& session, McapWriterOptions options = {});
@@ -55,6 +75,8 @@ public:
 private:
     SessionInput(bool live, ActionMapConfig actions);
     void start();
+    void deliver(DeviceHub& hub);
+    void check_step(Nanoseconds step_end);
 
     bool live_;
     ManualTimeSource session_clock_;
@@ -62,6 +84,14 @@ private:
     DeviceHub hub_;
     ActionMap actions_;
     std::unique_ptr<SessionRecorder> recorder_;
+    std::shared_ptr<const StepLog> step_log_;    // the replayed recording's: checked step by step
+    std::unique_ptr<DeviceHub> catch_up_;        // a resumed session's own recording, until its log ends
+    std::optional<Nanoseconds> resumed_until_;
+    StepCheck step_check_;
+    std::vector<std::int64_t> last_sequence_;    // per stream, in this step (-1: none)
+    std::vector<std::pair<std::uint16_t, std::uint32_t>> delivered_;
+    std::vector<std::uint32_t> caught_up_to_;    // per stream: the next sequence after the replayed ones
+    std::vector<std::uint32_t> sequence_base_;   // per stream: added to live sequences after a resume
     std::vector<std::uint8_t> scratch_;
     std::vector<double> held_seconds_;
     double aim_device_seconds_ = 0;

@@ -44,7 +44,8 @@ TrainingSetup setup_training(const std::string& scenario, const cli::Args& args,
     s.game = make_training_game(content, scenario, config.seed);
     if (!args.value("scene")) config.scene = s.game->scenario().scene;
     config.banner = false;
-    if (!args.value("seconds") && !args.value("frames")) config.seconds = s.game->scenario().time_limit_s + 1.0;  // the game ends it sooner
+    // The game ends it sooner. A live session's recording says how long it ran (its step log).
+    if (!args.value("seconds") && !args.value("frames") && !config.replay_options.steps) config.seconds = s.game->scenario().time_limit_s + 1.0;
     if (const auto profile = args.value("bot")) {
         if (config.replay) throw cli::UsageError("--bot plays the scenario itself; leave out --replay");
         if (args.flag("window")) throw cli::UsageError("--bot runs headless on the session clock; leave out --window");

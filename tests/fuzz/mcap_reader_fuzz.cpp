@@ -1,7 +1,8 @@
 // libFuzzer target for the recording reader: any bytes, from a truncated session to a
 // hostile file, must give a report or a RecordError -- never a crash, a hang or a read
 // outside the buffer. Everything a replay does with a file is exercised: the scan, both
-// message walks, and decoding every message as the sample its channel says it is.
+// message walks, decoding every message as the sample its channel says it is, and the
+// step log of a live session.
 // Build and run: tools/fuzz [seconds]   (clang with libFuzzer; see the script)
 #include <cstdint>
 #include <span>
@@ -10,6 +11,7 @@
 #include "cave/record/mcap_reader.hpp"
 #include "cave/record/replay.hpp"
 #include "cave/record/sample_codec.hpp"
+#include "cave/record/step_log.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace cave;
@@ -33,6 +35,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         while (cursor.next(m)) bytes -= m.data.size();
         cursor.seek(recording_end(reader));
         (void)recorded_session(reader);
+        // A live session's step log, and where it places each message.
+        if (const auto log = StepLog::read(reader)) {
+            reader.for_each_message([&](const McapMessage& msg) { (void)log->delivered_at(msg.channel_id, msg.sequence); });
+            (void)log->step(log->covered_until());
+        }
     } catch (const RecordError&) {
     }
     return 0;

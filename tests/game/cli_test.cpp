@@ -163,7 +163,18 @@ TEST(Cli, RunInAWindowUnderXvfb) {
     const auto recording = nlohmann::json::parse(info.output);
     std::vector<std::string> channels;
     for (const auto& s : recording["streams"]) channels.push_back(s["channel"]);
-    EXPECT_EQ(channels, (std::vector<std::string>{"keyboard/keys", "mouse/buttons", "mouse/motion", "gamepad.0/axis", "gamepad.0/button"}));
+    EXPECT_EQ(channels, (std::vector<std::string>{"keyboard/keys", "mouse/buttons", "mouse/motion", "gamepad.0/axis", "gamepad.0/button",
+                                                  "session/steps"}));
+    // A live session keeps its steps: a replay delivers every sample in the step it came in,
+    // and checks each step's input digest against the recorded one.
+    ASSERT_TRUE(recording.contains("step_log")) << info.output;
+    const int steps = recording["step_log"]["steps"].get<int>();
+    EXPECT_GT(steps, 0);
+    const Result replay = run_cave("run --replay " + (out / "live.mcap").string() + " --no-render --json", false);
+    ASSERT_EQ(replay.status, 0) << replay.output;
+    const auto replayed = nlohmann::json::parse(replay.output);
+    EXPECT_EQ(replayed["replay"]["step_log"]["steps_checked"], steps);
+    EXPECT_EQ(replayed["replay"]["step_log"]["steps_mismatched"], 0);
 }
 
 TEST(Cli, AWindowSessionWithExtinguisherDriversThatAreNotThereSaysWhy) {

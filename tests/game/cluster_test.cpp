@@ -3,8 +3,14 @@
 // draws, bit for bit, with the same final state hash -- and stay so across a killed rank.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <cmath>
 
 #include <chrono>
 #include <fstream>
@@ -138,6 +144,25 @@ pid_t pid_of_rank(const fs::path& dir, int rank) {
     return pid;
 }
 
+struct KilledRank {
+    pid_t victim = 0;         // none: the job never got there (or the rank had ended)
+    std::uint64_t after = 0;  // the progress frame when it was killed
+};
+
+// Kills rank 1 -- a wall's process, with SIGKILL: no goodbye -- once `frames` frames are on
+// the walls (gives up after two minutes).
+KilledRank kill_rank_1_after(const fs::path& job, std::uint64_t frames) {
+    using clock = std::chrono::steady_clock;
+    const auto give_up = clock::now() + std::chrono::seconds(120);
+    while (clock::now() < give_up) {
+        if (auto f = progress(job); f && *f >= frames) {
+            if (const pid_t victim = pid_of_rank(job, 1); victim > 0) return kill(victim, SIGKILL) == 0 ? KilledRank{victim, *f} : KilledRank{};
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return {};
+}
+
 TEST(Cluster, AKilledRenderRankIsRestartedAndTheSessionResumesAtItsFrame) {
     const auto one = out_dir("cluster-kill-one"), job = out_dir("cluster-kill-job");
     const std::string session = "--replay " + recording + " --seconds 12 --every 5 --size 768x192 ";
@@ -146,20 +171,13 @@ TEST(Cluster, AKilledRenderRankIsRestartedAndTheSessionResumesAtItsFrame) {
 
     test::CliResult launched;
     std::thread launcher([&] { launched = test::run_cave("cluster --oversubscribe --np 4 -- run " + session + "--out " + job.string()); });
-    // Kill rank 1 -- a wall's process, with SIGKILL: no goodbye -- once ten frames are on the walls.
+    const KilledRank killed = kill_rank_1_after(job, 10);
+    if (killed.victim <= 0) launcher.join();
+    ASSERT_GT(killed.victim, 0) << "the job never showed ten frames, or rank 1 had already ended";
+    const pid_t victim = killed.victim;
+    const std::uint64_t killed_after = killed.after;
     using clock = std::chrono::steady_clock;
     const auto give_up = clock::now() + std::chrono::seconds(120);
-    pid_t victim = 0;
-    std::uint64_t killed_after = 0;
-    while (clock::now() < give_up) {
-        if (auto f = progress(job); f && *f >= 10 && (victim = pid_of_rank(job, 1)) > 0) {
-            killed_after = *f;
-            ASSERT_EQ(kill(victim, SIGKILL), 0) << "rank 1 (pid " << victim << ") had already ended";
-            break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    ASSERT_GT(victim, 0) << "the job never showed ten frames";
     const auto killed_at = clock::now();
     // The restarted job's rank 1 is a new process; its first new frame on the walls is the resume.
     double resumed_s = -1;
@@ -226,7 +244,94 @@ TEST(Cluster, ALiveMasterRunsItsDriversInRealTime) {
     EXPECT_EQ(summary["cluster"]["images_per_rank"], Json({0, 15}));
     r = run_cluster(2, "--scenario residential --devices gpio.extinguisher --resume-frame 3 --out " + job.string());
     EXPECT_EQ(r.status, 2) << r.output;
-    EXPECT_NE(r.output.find("a live session cannot be fast-forwarded"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("a live session resumes from its own recording: --resume-from FILE"), std::string::npos) << r.output;
+}
+
+// The bundled content, with dtrack.json listening on `port` (a test's own, so parallel
+// tests and a real tracker on 5000 do not meet).
+fs::path content_with_dtrack_port(const fs::path& dir, int port) {
+    fs::create_directories(dir / "devices");
+    for (const auto& e : fs::directory_iterator(CAVE_CONTENT_DIR))
+        if (e.path().filename() != "devices") fs::create_directory_symlink(e.path(), dir / e.path().filename());
+    for (const auto& e : fs::directory_iterator(fs::path(CAVE_CONTENT_DIR) / "devices"))
+        if (e.path().filename() != "dtrack.json") fs::create_symlink(e.path(), dir / "devices" / e.path().filename());
+    std::ofstream(dir / "devices" / "dtrack.json") << R"({"port": )" << port << R"(, "body": 1, "up": "z"})";
+    return dir;
+}
+
+// What an ART controller sends for the trainee's tracked glasses: 60 Hz datagrams, the head
+// walking left and right at 1.7 m (DTrack's z up, millimetres), until told to stop.
+class GlassesSender {
+public:
+    explicit GlassesSender(int port) : fd_(::socket(AF_INET, SOCK_DGRAM, 0)) {
+        sockaddr_in to{};
+        to.sin_family = AF_INET;
+        to.sin_port = htons(static_cast<std::uint16_t>(port));
+        to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        thread_ = std::thread([this, to] {
+            for (int k = 0; !stop_; ++k) {
+                const int x = static_cast<int>(600.0 * std::sin(k * 0.02));
+                const std::string datagram = "fr " + std::to_string(k) + "\n6d 1 [1 1.000][" + std::to_string(x) + " 0 1700][1 0 0 0 1 0 0 0 1]\n";
+                ::sendto(fd_, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+                std::this_thread::sleep_for(std::chrono::microseconds(16667));
+            }
+        });
+    }
+    ~GlassesSender() {
+        stop_ = true;
+        thread_.join();
+        ::close(fd_);
+    }
+
+private:
+    int fd_;
+    std::atomic<bool> stop_{false};
+    std::thread thread_;
+};
+
+// A live session -- the head from a DTrack tracker over UDP -- survives a killed wall: the
+// launcher keeps the recording as it was (session.part1.mcap), the master replays it step
+// for step (every step's input digest as recorded), and the live tracker takes over. The
+// resumed session's own recording is the whole session: its replay ends in the same state.
+TEST(Cluster, AKilledRankOfALiveSessionResumesFromItsRecording) {
+    const auto job = out_dir("cluster-live-kill");
+    const int port = 40000 + ::getpid() % 20000 + 2;
+    const fs::path content = content_with_dtrack_port(job / "content", port);
+    GlassesSender glasses(port);
+    const std::string session = "--scenario residential --devices dtrack.0 --head-source dtrack --seconds 6 --every 5 --size 768x192 --content " +
+                                content.string() + " ";
+    test::CliResult launched;
+    std::thread launcher([&] { launched = test::run_cave("cluster --oversubscribe --np 4 -- run " + session + "--out " + job.string()); });
+    const KilledRank killed = kill_rank_1_after(job, 8);
+    launcher.join();
+    ASSERT_GT(killed.victim, 0) << "the job never showed eight frames, or rank 1 had already ended";
+    const std::uint64_t killed_after = killed.after;
+    ASSERT_EQ(launched.status, 0) << launched.output;
+    EXPECT_NE(launched.output.find("recording the live session to"), std::string::npos) << launched.output;
+    EXPECT_NE(launched.output.find("its live input replayed from"), std::string::npos) << launched.output;
+    EXPECT_TRUE(fs::exists(job / "session.part1.mcap")) << "the recording as it was when the job died is kept";
+
+    const Json summary = load_json_file(job / "summary.json").root;
+    ASSERT_TRUE(summary.contains("resume")) << summary.dump(2);
+    EXPECT_EQ(summary["resume"]["steps_mismatched"], 0) << "the replayed part is the session that died, step for step";
+    EXPECT_GT(summary["resume"]["steps_checked"].get<int>(), 100);
+    const auto resumed_at = summary["cluster"]["resume_frame"].get<std::uint64_t>();
+    std::printf("killed rank 1 after frame %llu; resumed at frame %llu, the recording replayed to %.2f s\n",
+                static_cast<unsigned long long>(killed_after), static_cast<unsigned long long>(resumed_at),
+                summary["resume"]["input_until_s"].get<double>());
+    EXPECT_GT(resumed_at, 0u);
+    EXPECT_LE(resumed_at, killed_after + 1);
+    EXPECT_GE(resumed_at + 4, killed_after) << "at most the last chunk (0.25 s) and a frame are not on record";
+    EXPECT_TRUE(summary["actions"]["head_tracked"].get<bool>()) << "the tracker drove the head";
+
+    // The whole session, replayed in one process, ends as the resumed one did.
+    const auto replay = test::run_cave("run --replay " + (job / "session.mcap").string() + " --every 5 --size 768x192 --content " + content.string() +
+                                       " --out " + (job / "replayed").string());
+    ASSERT_EQ(replay.status, 0) << replay.output;
+    EXPECT_EQ(state_hash(replay.output), state_hash(launched.output)) << replay.output;
+    const Json replayed = load_json_file(job / "replayed" / "summary.json").root;
+    EXPECT_EQ(replayed["replay"]["step_log"]["steps_mismatched"], 0);
+    EXPECT_EQ(replayed["actions"]["head_channel"], "dtrack.0.pose") << "the replay follows the recorded head source";
 }
 
 TEST(Cluster, BadSetUpsAreClearErrorsThatEndTheWholeJob) {

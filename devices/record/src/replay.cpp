@@ -85,21 +85,27 @@ bool ReplayDevice::connect(std::string& error) {
         error = reader_->path().string() + " holds no streams of " + device_;
         return false;
     }
-    cursor_.seek(start_ + options_.skip);
+    // With a step log, skip is session time: the steps before it are dropped as they come.
+    connect_cursor();
     has_pending_ = false;
     origin_ = -1;
+    lap_ = 0;
     return true;
 }
 
 ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
-    if (origin_ < 0) origin_ = options_.session_time ? 0 : now;
+    const Nanoseconds skip = static_cast<Nanoseconds>(options_.skip);
+    if (origin_ < 0) origin_ = options_.session_time || options_.steps ? 0 : now;
     for (;;) {
         if (!has_pending_) {
-            if (!cursor_.next(pending_)) {
+            if (past_log_ || !cursor_.next(pending_)) {
                 if (!options_.loop) return {ReadStatus::finished, {}};
                 // Next lap: the recording's length (plus a tenth of a second) later.
-                origin_ += static_cast<Nanoseconds>(end_ - start_ - options_.skip) + 100'000'000;
-                cursor_.seek(start_ + options_.skip);
+                const Nanoseconds length = options_.steps ? options_.steps->covered_until() - skip
+                                                          : static_cast<Nanoseconds>(end_ - start_ - options_.skip);
+                origin_ += length + 100'000'000;
+                ++lap_;
+                connect_cursor();
                 continue;
             }
             has_pending_ = true;
@@ -109,15 +115,34 @@ ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
             has_pending_ = false;  // another device's
             continue;
         }
-        const std::uint64_t zero = options_.session_time ? options_.skip : start_ + options_.skip;
-        const Nanoseconds due = origin_ + (static_cast<Nanoseconds>(pending_.log_time) - static_cast<Nanoseconds>(zero));
+        Nanoseconds due = 0, host_time = 0;
+        if (options_.steps) {
+            const auto at = options_.steps->delivered_at(channel, pending_.sequence);
+            if (!at) {
+                // Past the log's end: this device's part of the recording ends here (what
+                // follows in the file came after the last step the log holds).
+                past_log_ = true;
+                has_pending_ = false;
+                continue;
+            }
+            if (*at <= skip) {
+                has_pending_ = false;
+                continue;
+            }
+            due = origin_ + (*at - skip);
+            // The recorded host time, so the session's input digest is the recorded one.
+            host_time = lap_ == 0 && skip == 0 ? static_cast<Nanoseconds>(pending_.log_time) : due;
+        } else {
+            const std::uint64_t zero = options_.session_time ? options_.skip : start_ + options_.skip;
+            due = host_time = origin_ + (static_cast<Nanoseconds>(pending_.log_time) - static_cast<Nanoseconds>(zero));
+        }
         if (options_.pacing == ReplayPacing::clock && due > now) return {};
         const auto local = static_cast<std::uint16_t>(local_of_channel_[channel]);
         Sample s;
         std::string error;
         if (decode_sample(streams_[local].info.kind, pending_.data, s, sink.depth_pool(), error)) {
             if (s.device_time >= 0) s.device_time = static_cast<Nanoseconds>(pending_.publish_time);
-            s.host_time = due;
+            s.host_time = host_time;
             s.sequence = pending_.sequence;
             sink.emit_recorded(local, s);
         } else {
@@ -129,6 +154,11 @@ ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
         has_pending_ = false;
         if (options_.pacing == ReplayPacing::manual) return {};
     }
+}
+
+void ReplayDevice::connect_cursor() {
+    cursor_.seek(options_.steps ? start_ : start_ + options_.skip);
+    past_log_ = false;
 }
 
 std::vector<std::unique_ptr<Device>> replay_devices(std::shared_ptr<const McapReader> reader, ReplayOptions options) {

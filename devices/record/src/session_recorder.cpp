@@ -82,4 +82,23 @@ void SessionRecorder::record(const Sample& s, std::span<const std::uint8_t> payl
     writer_.write(channel_of_stream_.at(s.stream), s.sequence, s.host_time, s.device_time >= 0 ? s.device_time : s.host_time, payload);
 }
 
+void SessionRecorder::keep_step_log() {
+    if (step_channel_ >= 0) return;
+    const std::string text = step_record_schema_text();
+    const auto schema = writer_.add_schema(step_log_schema, step_log_encoding, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+    // No "device" in its metadata: replays do not take it for a device's stream.
+    step_channel_ = writer_.add_channel(schema, step_log_topic, step_log_encoding, {{"cave", "step log"}});
+}
+
+void SessionRecorder::record_step(Nanoseconds step_end, Nanoseconds host_time, std::uint64_t digest,
+                                  std::span<const std::pair<std::uint16_t, std::uint32_t>> delivered) {
+    if (step_channel_ < 0) return;
+    step_.step_end = step_end;
+    step_.digest = digest;
+    step_.delivered.clear();
+    for (const auto& [stream, sequence] : delivered) step_.delivered.emplace_back(channel_of_stream_.at(stream), sequence);
+    encode_step_record(step_, scratch_);
+    writer_.write(static_cast<std::uint16_t>(step_channel_), steps_++, host_time, step_end, scratch_);
+}
+
 }  // namespace cave

@@ -12,6 +12,7 @@
 #include "cave/hal/device.hpp"
 #include "cave/record/mcap_reader.hpp"
 #include "cave/record/session_recorder.hpp"
+#include "cave/record/step_log.hpp"
 
 namespace cave {
 
@@ -44,6 +45,11 @@ struct ReplayOptions {
     // recorded session step for step. Otherwise times count from the first sample, from
     // when the replay connected (live recordings, whose clock is the host's).
     bool session_time = false;
+    // A live session's step log (step_log.hpp): each sample comes in the fixed step that
+    // delivered it in the recorded session, with its recorded host time -- the session
+    // repeated bit for bit. Times count in session time, as with session_time; `skip` drops
+    // the steps up to it. Samples past the log's end (a truncated recording) never come.
+    std::shared_ptr<const StepLog> steps;
 };
 
 class ReplayDevice final : public Device {
@@ -60,6 +66,8 @@ public:
     std::uint64_t undecodable() const { return undecodable_; }
 
 private:
+    void connect_cursor();  // to the start (with skip, unless a step log places samples)
+
     std::shared_ptr<const McapReader> reader_;
     std::string device_;
     ReplayOptions options_;
@@ -68,7 +76,9 @@ private:
     McapCursor cursor_;
     McapMessage pending_{};
     bool has_pending_ = false;
+    bool past_log_ = false;  // the step log ended before the recording (a truncated file)
     Nanoseconds origin_ = -1;       // session time of the recording's start (+ skip)
+    std::uint64_t lap_ = 0;
     std::uint64_t start_ = 0, end_ = 0;
     std::uint64_t undecodable_ = 0;
 };

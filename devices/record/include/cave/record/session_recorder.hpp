@@ -5,11 +5,14 @@
 // the host receipt time, publish_time the device time or, without one, the host time).
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cave/hal/device_hub.hpp"
 #include "cave/record/mcap_writer.hpp"
+#include "cave/record/step_log.hpp"
 
 namespace cave {
 
@@ -37,6 +40,13 @@ public:
     void record(const Sample& s, const DepthFramePool& pool);
     // The same with the payload already encoded (encode_sample), for callers that need it too.
     void record(const Sample& s, std::span<const std::uint8_t> payload);
+    // A live session's step log (step_log.hpp): call once, before the first sample.
+    void keep_step_log();
+    bool keeps_step_log() const { return step_channel_ >= 0; }
+    // After each step: its end (session time), the host time it ran at, the input digest
+    // after it, and (hub stream, last sequence) of each stream that delivered samples in it.
+    void record_step(Nanoseconds step_end, Nanoseconds host_time, std::uint64_t digest,
+                     std::span<const std::pair<std::uint16_t, std::uint32_t>> delivered);
     void flush_due(Nanoseconds wall_now) { writer_.flush_due(wall_now); }
     void close() { writer_.close(); }
     const McapWriterStats& stats() const { return writer_.stats(); }
@@ -46,6 +56,9 @@ private:
     McapWriter writer_;
     std::vector<std::uint16_t> channel_of_stream_;
     std::vector<std::uint8_t> scratch_;
+    int step_channel_ = -1;
+    std::uint32_t steps_ = 0;
+    StepRecord step_;
 };
 
 }  // namespace cave
