@@ -1,7 +1,7 @@
 // cave bench cluster: the render cluster against one process, for the main scenario's
-// bundled recording at 60 Hz on the Kassel CAVE (3 walls, 4 ranks) and the five-sided CAVE
-// (5 walls, 6 ranks) -- frame rate, bytes per frame packet, synchronisation (broadcast +
-// swap barrier) -- plus the packet of the residential scenario with 1,000 agents and a PBD
+// bundled recording at 60 Hz on the Kassel CAVE (3 walls, 4 ranks), the five-sided CAVE
+// (5 walls, 6 ranks) and the Kassel CAVE on 2 ranks (a core per rank here) -- frame rate,
+// bytes per frame packet, synchronisation (broadcast + swap barrier) -- plus the packet of the residential scenario with 1,000 agents and a PBD
 // cloth, and the transport alone (bench cluster-transport: the same broadcasts and barriers
 // between ranks that do nothing else). Every job is mpirun on this machine over loopback
 // (shared memory); docs/cluster.md says how to read the numbers.
@@ -27,7 +27,8 @@ namespace {
 constexpr const char* bench_cluster_usage = R"(usage: cave bench cluster [options]
 
 For each rig (the Kassel CAVE, 3 walls on 4 ranks; the five-sided CAVE, 5 walls on 6
-ranks) and each of --runs runs: the main scenario's bundled recording
+ranks; the Kassel CAVE's 3 walls on 2 ranks, one render node drawing them all -- on a
+2-core machine the only case with a core per rank) and each of --runs runs: the main scenario's bundled recording
 (residential-pass.mcap) at 60 Hz, every frame drawn, once in one process and once as a
 cluster (mpirun --oversubscribe on this machine). Reports the median over the runs of the
 frame rate (frames / the master's frame-loop time), the cluster's per-frame packet bytes
@@ -36,6 +37,12 @@ to reach it sees it), and their ratio to the single process. Then the packet of 
 residential scenario with 1,000 walking agents and the PBD cloth banner
 (content/bench/residential-crowd.json), and the transport alone: the same packet sizes
 broadcast between ranks that do nothing else, each followed by a barrier.
+
+The walls write PNG frames (the headless stand-in for projectors: their encoding competes
+for the cores, and on a machine with fewer cores than ranks it delays every rank's next
+receive). With a display ($DISPLAY; headless: xvfb-run -a cave bench cluster) the 4- and
+6-rank rigs are measured again with --wall-windows, the walls presenting in a window each
+as a CAVE's wall nodes do.
 
 options:
   --seconds S    session length per run (default 2)
@@ -119,15 +126,19 @@ int cmd_bench_cluster(const std::vector<std::string>& argv) {
                                         std::to_string(seconds), "--size", std::to_string(width) + "x" + std::to_string(height), "--out", dir.string()};
     };
 
-    Json rigs = Json::array();
     std::cout << "cave bench cluster: the main scenario at 60 Hz, " << seconds << " s per run, median of " << runs << " runs, output at "
               << scale << "x the display's size, " << std::thread::hardware_concurrency() << " cores\n";
-    for (const RigCase& rig : {RigCase{"kassel-cave", 3, 4}, RigCase{"five-sided-cave", 5, 6}}) {
+    // One rig's runs: the single process (headless, PNG frames) and the cluster, whose walls
+    // either write PNG frames (a headless stand-in for the projectors, whose encoding
+    // competes for the cores) or present in a window each (--wall-windows: what a CAVE's
+    // wall nodes do; needs a display).
+    auto measure = [&](const RigCase& rig, bool windows) {
         const std::filesystem::path display = content / "displays" / (rig.display + ".json");
+        const std::string name = rig.display + "-" + std::to_string(rig.ranks) + "ranks" + (windows ? "-windows" : "");
         std::string wait;
         std::vector<double> single_fps, cluster_fps, packet_median, packet_max, sync_median, sync_p95, broadcast_median, barrier_median;
         for (int run = 0; run < runs; ++run) {
-            const auto one_dir = out / (rig.display + "-one");
+            const auto one_dir = out / (name + "-one");
             std::vector<std::string> single{exe.string(), "run"};
             for (const std::string& a : session(display, one_dir)) single.push_back(a);
             if (run_program(single, true) != 0) throw std::runtime_error("bench cluster: the single-process run failed (see " + one_dir.string() + ")");
@@ -139,9 +150,13 @@ int cmd_bench_cluster(const std::vector<std::string>& argv) {
             job.oversubscribe = true;
             job.max_restarts = 0;
             job.quiet = true;
-            job.run_args = session(display, out / (rig.display + "-cluster"));
-            if (run_cluster_job(job).exit_code != 0) throw std::runtime_error("bench cluster: the cluster run failed on " + rig.display);
-            const Json c = load_summary(out / (rig.display + "-cluster"))["cluster"];
+            job.run_args = session(display, out / (name + "-cluster"));
+            if (windows) {
+                job.run_args.insert(job.run_args.end(), {"--wall-windows", "--no-vsync"});
+                job.mpi_args = {"-x", "DISPLAY"};
+            }
+            if (run_cluster_job(job).exit_code != 0) throw std::runtime_error("bench cluster: the cluster run failed on " + name);
+            const Json c = load_summary(out / (name + "-cluster"))["cluster"];
             cluster_fps.push_back(c["frames_per_second"].get<double>());
             packet_median.push_back(c["packet_bytes"]["median"].get<double>());
             packet_max.push_back(c["packet_bytes"]["max"].get<double>());
@@ -151,19 +166,29 @@ int cmd_bench_cluster(const std::vector<std::string>& argv) {
             barrier_median.push_back(c["barrier_ms"]["median"].get<double>());
             wait = c["wait"].get<std::string>();
         }
-        const Json r = {{"display", rig.display}, {"walls", rig.walls}, {"ranks", rig.ranks},
+        const Json r = {{"display", rig.display}, {"walls", rig.walls}, {"ranks", rig.ranks}, {"walls_output", windows ? "windows" : "png"},
                         {"single_fps", median(single_fps)}, {"cluster_fps", median(cluster_fps)},
                         {"fps_ratio", median(cluster_fps) / median(single_fps)},
                         {"packet_bytes_median", median(packet_median)}, {"packet_bytes_max", median(packet_max)},
                         {"sync_ms_median", median(sync_median)}, {"sync_ms_p95", median(sync_p95)},
                         {"broadcast_ms_median", median(broadcast_median)}, {"barrier_ms_median", median(barrier_median)}, {"wait", wait},
                         {"runs", {{"single_fps", single_fps}, {"cluster_fps", cluster_fps}, {"sync_ms_median", sync_median}}}};
-        std::printf("  %-16s %u walls, %u ranks: %6.1f fps one process, %6.1f fps cluster (x%.2f); packet %.0f B median, %.0f B max; "
+        std::printf("  %-16s %u walls, %u ranks, walls %-7s: %6.1f fps one process, %6.1f fps cluster (x%.2f); packet %.0f B median, %.0f B max; "
                     "sync %.2f ms median (broadcast %.2f + barrier %.2f), p95 %.2f ms; waits %s\n",
-                    rig.display.c_str(), rig.walls, rig.ranks, median(single_fps), median(cluster_fps), median(cluster_fps) / median(single_fps),
-                    median(packet_median), median(packet_max), median(sync_median), median(broadcast_median), median(barrier_median),
-                    median(sync_p95), wait.c_str());
-        rigs.push_back(r);
+                    rig.display.c_str(), rig.walls, rig.ranks, windows ? "windows" : "PNG", median(single_fps), median(cluster_fps),
+                    median(cluster_fps) / median(single_fps), median(packet_median), median(packet_max), median(sync_median),
+                    median(broadcast_median), median(barrier_median), median(sync_p95), wait.c_str());
+        return r;
+    };
+    // The last PNG case has a core per rank on a 2-core machine (one render node draws the
+    // three walls); the others share the cores.
+    Json rigs = Json::array();
+    for (const RigCase& rig : {RigCase{"kassel-cave", 3, 4}, RigCase{"five-sided-cave", 5, 6}, RigCase{"kassel-cave", 3, 2}}) rigs.push_back(measure(rig, false));
+    Json windowed = Json::array();
+    if (std::getenv("DISPLAY")) {
+        for (const RigCase& rig : {RigCase{"kassel-cave", 3, 4}, RigCase{"five-sided-cave", 5, 6}}) windowed.push_back(measure(rig, true));
+    } else {
+        std::printf("  wall windows: skipped (no DISPLAY; run the bench under xvfb-run -a, or on a desktop)\n");
     }
 
     // The packet target's load: the residential scenario, 1,000 walkers in the street, the cloth.
@@ -209,7 +234,7 @@ int cmd_bench_cluster(const std::vector<std::string>& argv) {
     }
     if (auto file = args.value("json")) {
         const Json all = {{"seconds", seconds}, {"runs", runs}, {"scale", scale}, {"cores", std::thread::hardware_concurrency()},
-                          {"rigs", rigs}, {"crowd_packet", crowd}, {"transport", transport}, {"targets", {{"sync_ms", 1.0}, {"packet_bytes", 262144}}}};
+                          {"rigs", rigs}, {"wall_windows", windowed}, {"crowd_packet", crowd}, {"transport", transport}, {"targets", {{"sync_ms", 1.0}, {"packet_bytes", 262144}}}};
         std::ofstream(*file) << all.dump(2) << "\n";
     }
     return 0;
