@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <chrono>
 #include <map>
 #include <unistd.h>
 #include <cstdio>
@@ -6,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 #include "cave/core/config.hpp"
@@ -198,6 +200,9 @@ int cmd_run(const std::vector<std::string>& argv) {
     try {
         return run_session(argv, &link);
     } catch (const cli::UsageError& e) {
+        // Every rank has the same options, so every rank meets the same usage error: the
+        // master says it and ends the job; another rank speaks only if the master did not.
+        if (!link.master()) std::this_thread::sleep_for(std::chrono::milliseconds(500));
         give_up(std::string("cave run: ") + e.what() + (link.master() ? "" : " (rank " + std::to_string(link.rank()) + ")"), 2);
     } catch (const std::exception& e) {
         give_up("cave run: rank " + std::to_string(link.rank()) + ": " + e.what(), 1);
@@ -462,7 +467,7 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         else if (config.replay && recorded.extra.count("head_source")) m.extra["head_source"] = recorded.extra.at("head_source");
         if (config.resume_from) {
             m.extra["resumed_from"] = config.resume_from->path().string();
-            m.extra["resumed_at_frame"] = *args.value("resume-frame");
+            m.extra["resume_frame_asked"] = *args.value("resume-frame");  // the launcher's; the summary says where it went on
         }
         if (!m.trainee.empty()) validate_pseudonym(m.trainee);  // RecordError before anything runs
     }
@@ -601,8 +606,17 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
                   << static_cast<double>(config.clock.step) * 1e-6 << " ms (" << r.simulated_seconds << " s simulated), "
                   << r.threads << " threads, seed " << config.seed << "\n"
                   << "  state hash " << hex64(r.state_hash) << "\n";
-        if (config.replay)
-            std::cout << "  replayed " << r.input_samples << " samples from " << config.replay->path().string() << "\n";
+        if (config.replay) {
+            std::cout << "  replayed " << r.input_samples << " samples from " << config.replay->path().string();
+            if (summary["replay"].contains("step_log"))
+                std::cout << ", step for step (its step log: " << summary["replay"]["step_log"]["steps_checked"] << " steps checked, "
+                          << summary["replay"]["step_log"]["steps_mismatched"] << " differed)";
+            std::cout << "\n";
+        }
+        if (summary.contains("resume"))
+            std::cout << "  resumed at frame " << (r.cluster ? r.cluster->resume_frame : 0) << ": " << config.resume_from->path().string() << " replayed to "
+                      << summary["resume"]["input_until_s"].get<double>() << " s (" << summary["resume"]["steps_checked"] << " steps checked, "
+                      << summary["resume"]["steps_mismatched"] << " differed), then the live devices\n";
         if (config.render) {
             if (config.render->window) {
                 std::cout << "  presented " << r.images_written << " frames in a window on " << r.gpu_name << "\n";
