@@ -243,7 +243,8 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
             throw cli::UsageError("--resume-frame: a live session resumes from its own recording: --resume-from FILE (cave cluster passes it)");
         if (auto file = args.value("resume-from")) {
             if (!args.value("resume-frame")) throw cli::UsageError("--resume-from restarts a live render cluster: it needs --cluster and --resume-frame");
-            config.resume_from = std::make_shared<const McapReader>(*file);  // RecordError (exit 1) when it is not a recording
+            // The master alone replays it (a render node on another machine need not have it).
+            if (!node) config.resume_from = std::make_shared<const McapReader>(*file);  // RecordError (exit 1) when it is not a recording
         }
         if (link) config.realtime = true;  // a live session runs at the trainee's pace
         std::vector<std::string> names;
