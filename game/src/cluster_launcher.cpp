@@ -65,13 +65,20 @@ int run_program(const std::vector<std::string>& argv, bool quiet) {
     return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
+namespace {
+// The last value of a `cave run` option, given as `NAME VALUE` or `NAME=VALUE`.
+std::optional<std::string> option_value(const std::vector<std::string>& args, const std::string& name) {
+    std::optional<std::string> value;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (args[i] == name && i + 1 < args.size()) value = args[i + 1];
+        else if (args[i].rfind(name + "=", 0) == 0) value = args[i].substr(name.size() + 1);
+    }
+    return value;
+}
+}  // namespace
+
 std::filesystem::path run_out_dir(const std::vector<std::string>& run_args) {
-    std::filesystem::path out = "out/run";
-    for (std::size_t i = 0; i + 1 < run_args.size(); ++i)
-        if (run_args[i] == "--out") out = run_args[i + 1];
-    for (const std::string& a : run_args)
-        if (a.rfind("--out=", 0) == 0) out = a.substr(6);
-    return out;
+    return option_value(run_args, "--out").value_or("out/run");
 }
 
 std::vector<std::string> mpirun_command(const ClusterJob& job) {
@@ -84,15 +91,6 @@ std::vector<std::string> mpirun_command(const ClusterJob& job) {
 }
 
 namespace {
-
-std::optional<std::string> option_value(const std::vector<std::string>& args, const std::string& name) {
-    std::optional<std::string> value;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == name && i + 1 < args.size()) value = args[i + 1];
-        else if (args[i].rfind(name + "=", 0) == 0) value = args[i].substr(name.size() + 1);
-    }
-    return value;
-}
 
 // The recording as it was when the job died, kept beside the one the restart writes:
 // session.mcap -> session.part1.mcap (the next free number; nothing is overwritten).

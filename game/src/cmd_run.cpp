@@ -156,7 +156,7 @@ Json stats_json(const std::vector<double>& v, double scale) {
             {"p95", percentile(v, 0.95) * scale}, {"max", percentile(v, 1.0) * scale}};
 }
 
-Json cluster_json(const ClusterResult& c, const DisplayConfig& display, const std::vector<std::uint32_t>& assignment, std::uint64_t resume_frame,
+Json cluster_json(const ClusterResult& c, const DisplayConfig& display, const std::vector<std::uint32_t>& assignment,
                   bool naps) {
     Json screens = Json::object();
     for (std::size_t s = 0; s < display.screens.size(); ++s) screens[display.screens[s].name] = assignment[s];
@@ -165,7 +165,7 @@ Json cluster_json(const ClusterResult& c, const DisplayConfig& display, const st
     return {{"ranks", c.ranks},
             {"screens", screens},
             {"frames", c.frames_sent},
-            {"resume_frame", resume_frame},
+            {"resume_frame", c.resume_frame},
             {"wait", naps ? "nap" : "spin"},
             {"packet_bytes", stats_json(packet, 1.0)},
             {"body_bytes", stats_json(body, 1.0)},
@@ -583,7 +583,7 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         const SessionRecorder* rec = session.input()->recorder();
         summary["recording"] = {{"file", config.record->string()}, {"messages", rec ? rec->stats().messages : 0}};
     }
-    if (r.cluster) summary["cluster"] = cluster_json(*r.cluster, *config.render->display, screen_rank, r.cluster->resume_frame, link->naps());
+    if (r.cluster) summary["cluster"] = cluster_json(*r.cluster, *config.render->display, screen_rank, link->naps());
     if (config.render) {
         summary["gpu"] = r.gpu_name;
         summary["size"] = {config.render->width, config.render->height};

@@ -46,7 +46,6 @@ std::unique_ptr<SessionInput> SessionInput::resume(std::shared_ptr<const McapRea
     if (!difference.empty()) throw RecordError(file + ": its devices are not this session's (" + difference + "): resume with the --devices it was recorded with");
     in->step_log_ = log;
     in->resumed_until_ = log->covered_until();
-    in->caught_up_to_.assign(live.size(), 0);
     in->catch_up_->start();
     in->start();
     return in;
@@ -103,16 +102,16 @@ void SessionInput::deliver(DeviceHub& hub) {
         h.bytes(scratch_.data(), scratch_.size());
         digest_ = h.digest();
         if (recorder_) recorder_->record(s, scratch_);  // the bytes just encoded for the digest
-        if (s.stream < last_sequence_.size()) last_sequence_[s.stream] = std::max<std::int64_t>(last_sequence_[s.stream], s.sequence);
+        if (s.stream < last_sequence_.size()) {
+            last_sequence_[s.stream] = std::max<std::int64_t>(last_sequence_[s.stream], s.sequence);
+            if (next_sequence_.size() <= s.stream) next_sequence_.resize(s.stream + 1u, 0);
+            next_sequence_[s.stream] = std::max(next_sequence_[s.stream], s.sequence + 1);
+        }
         actions_.feed(s);
     });
-    if (&hub == catch_up_.get())
-        for (std::size_t i = 0; i < last_sequence_.size() && i < caught_up_to_.size(); ++i)
-            if (last_sequence_[i] >= 0) caught_up_to_[i] = static_cast<std::uint32_t>(last_sequence_[i]) + 1;
 }
 
-void SessionInput::check_step(Nanoseconds step_end) {
-    const StepLog::Step* recorded = step_log_->step(step_end);
+void SessionInput::check_step(const StepLog::Step* recorded, Nanoseconds step_end) {
     if (!recorded) return;
     ++step_check_.checked;
     if (recorded->digest == digest_) return;
@@ -135,7 +134,7 @@ void SessionInput::step(Nanoseconds step_end, double dt) {
                  ns_to_seconds(*resumed_until_), step_check_.checked, step_check_.mismatched);
         // The live streams go on numbering where the recording's ended (its step log and
         // the new recording need each stream's sequence to keep rising).
-        sequence_base_ = caught_up_to_;
+        sequence_base_ = next_sequence_;
     }
     if (from_recording) {
         session_clock_.set(step_end);
@@ -154,15 +153,16 @@ void SessionInput::step(Nanoseconds step_end, double dt) {
         if (actions_.button(static_cast<int>(b))) held_seconds_[b] += dt;
     if (actions_.aim().from_device) aim_device_seconds_ += dt;
     digest_ = StateHasher{}.value(digest_).value(actions_.state_hash()).digest();
-    if (step_log_ && (!live_ || from_recording)) check_step(step_end);
+    // The recorded step this one repeats (a replay, or a resume's catch-up), if any.
+    const StepLog::Step* recorded = step_log_ && (!live_ || from_recording) ? step_log_->step(step_end) : nullptr;
+    check_step(recorded, step_end);
     if (recorder_) {
         if (recorder_->keeps_step_log()) {
             delivered_.clear();
             for (std::size_t i = 0; i < last_sequence_.size(); ++i)
                 if (last_sequence_[i] >= 0) delivered_.emplace_back(static_cast<std::uint16_t>(i), static_cast<std::uint32_t>(last_sequence_[i]));
             // A replayed step keeps its recorded time (chunks stay in time order).
-            const StepLog::Step* replayed = from_recording ? step_log_->step(step_end) : nullptr;
-            recorder_->record_step(step_end, replayed ? replayed->host_time : host_clock_.now(), digest_, delivered_);
+            recorder_->record_step(step_end, recorded ? recorded->host_time : host_clock_.now(), digest_, delivered_);
         }
         recorder_->flush_due(host_clock_.now());
     }

@@ -45,7 +45,6 @@ public:
         Nanoseconds first_mismatch = -1;  // the end of the first step that differed
     };
     const StepCheck& step_check() const { return step_check_; }
-    bool replays_step_log() const { return step_log_ != nullptr; }
     // A resumed session: the session time up to which the recording was replayed (its step
     // log's end); none otherwise. catching_up(): the recording is still being replayed.
     std::optional<Nanoseconds> resumed_until() const { return resumed_until_; }
@@ -76,7 +75,7 @@ private:
     SessionInput(bool live, ActionMapConfig actions);
     void start();
     void deliver(DeviceHub& hub);
-    void check_step(Nanoseconds step_end);
+    void check_step(const StepLog::Step* recorded, Nanoseconds step_end);
 
     bool live_;
     ManualTimeSource session_clock_;
@@ -90,7 +89,7 @@ private:
     StepCheck step_check_;
     std::vector<std::int64_t> last_sequence_;    // per stream, in this step (-1: none)
     std::vector<std::pair<std::uint16_t, std::uint32_t>> delivered_;
-    std::vector<std::uint32_t> caught_up_to_;    // per stream: the next sequence after the replayed ones
+    std::vector<std::uint32_t> next_sequence_;   // per stream: one past the last sequence delivered
     std::vector<std::uint32_t> sequence_base_;   // per stream: added to live sequences after a resume
     std::vector<std::uint8_t> scratch_;
     std::vector<double> held_seconds_;
