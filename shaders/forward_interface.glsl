@@ -14,7 +14,7 @@ layout(push_constant) uniform Push {  // 128 bytes: the minimum every device gua
     vec4 camera_position;   // xyz
     vec4 base_color;
     vec4 emissive;          // rgb
-    vec4 material;          // x metallic, y roughness, z flags (1: unlit, 2: textured), w alpha cutoff (0: none)
+    vec4 material;          // x metallic, y roughness, z unused, w alpha cutoff (ALPHA_MASK)
 } pc;
 
 layout(location = 0) out vec3 out_world_position;

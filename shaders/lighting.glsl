@@ -9,14 +9,20 @@ const int MAX_POINT = 8;
 layout(set = 0, binding = 0) uniform Lights {
     vec4 sky_ambient;        // rgb
     vec4 ground_ambient;
-    ivec4 counts;            // x: directional, y: point
-    vec4 directional_direction[MAX_DIRECTIONAL];  // towards the light
+    ivec4 counts;            // x: directional, y: point (the shaders use DIRECTIONAL_LIGHTS, POINT_LIGHTS)
+    vec4 directional_direction[MAX_DIRECTIONAL];  // towards the light, unit length
     vec4 directional_color[MAX_DIRECTIONAL];      // rgb * intensity
     vec4 point_position[MAX_POINT];               // xyz, w: range (0 = unlimited)
     vec4 point_color[MAX_POINT];
 } lights;
 
 layout(constant_id = 0) const bool VERTEX_LIGHTING = false;
+// How many of the block's lights the loops visit (the renderer's pipeline for the frame's
+// light setup). Constants, not lights.counts: a loop with a bound known at compile time
+// is unrolled, where a uniform bound costs a CPU rasteriser a masked loop per pixel --
+// on lavapipe that was two thirds of a lit frame.
+layout(constant_id = 3) const int DIRECTIONAL_LIGHTS = 1;
+layout(constant_id = 4) const int POINT_LIGHTS = 0;
 
 struct LightSum {
     vec3 ambient;   // multiplies albedo
@@ -38,10 +44,10 @@ LightSum gather_lights(vec3 position, vec3 n, vec3 v, float roughness) {
     sum.ambient = mix(lights.ground_ambient.rgb, lights.sky_ambient.rgb, n.y * 0.5 + 0.5);
     sum.diffuse = vec3(0.0);
     sum.specular = vec3(0.0);
-    for (int i = 0; i < lights.counts.x && i < MAX_DIRECTIONAL; ++i) {
-        add_light(sum, n, v, normalize(lights.directional_direction[i].xyz), lights.directional_color[i].rgb, roughness);
+    for (int i = 0; i < DIRECTIONAL_LIGHTS; ++i) {
+        add_light(sum, n, v, lights.directional_direction[i].xyz, lights.directional_color[i].rgb, roughness);
     }
-    for (int i = 0; i < lights.counts.y && i < MAX_POINT; ++i) {
+    for (int i = 0; i < POINT_LIGHTS; ++i) {
         vec3 to_light = lights.point_position[i].xyz - position;
         float d = length(to_light);
         float range = lights.point_position[i].w;

@@ -1,5 +1,8 @@
 // cave: the CAVE fire-training engine's one program, with git-style subcommands.
 #include <exception>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <iostream>
 #include <string>
 #include <vector>
@@ -69,9 +72,24 @@ constexpr Command commands[] = {
     {"bench", cave::cmd_bench},
 };
 
+// Mesa's CPU rasteriser (lavapipe: every headless run, CI, the benchmarks) allocates and
+// frees vertex and bin storage of a few megabytes on every draw. Under glibc's default
+// thresholds those come as fresh mmapped pages and go back at free, so each frame
+// page-faults its way through them again (measured: 23 vs 13 ms for the 1024x768 bench
+// frame). These are the values glibc itself adapts towards after its first large frees;
+// fixing them from the start removes the churn. Freed memory up to 64 MB stays in the
+// process.
+void keep_large_allocations_mapped() {
+#if defined(__GLIBC__)
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    keep_large_allocations_mapped();
     const std::vector<std::string> all(argv + 1, argv + argc);
     if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
         std::cout << usage;

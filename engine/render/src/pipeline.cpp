@@ -18,9 +18,10 @@ UniquePipeline build_graphics_pipeline(const GpuContext& gpu, const PipelineDesc
     const VkDevice device = gpu.device();
     const UniqueShaderModule vert = make_shader(device, d.vert.data(), d.vert.size_bytes());
     const UniqueShaderModule frag = make_shader(device, d.frag.data(), d.frag.size_bytes());
-    const VkBool32 vertex_lighting = d.vertex_lighting ? VK_TRUE : VK_FALSE;
-    const VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
-    const VkSpecializationInfo specialization{1, &entry, sizeof vertex_lighting, &vertex_lighting};
+    std::vector<VkSpecializationMapEntry> entries(d.specialization.size());
+    for (std::uint32_t i = 0; i < entries.size(); ++i) entries[i] = {i, i * 4u, 4u};
+    const VkSpecializationInfo specialization{static_cast<std::uint32_t>(entries.size()), entries.data(), d.specialization.size() * 4u,
+                                              d.specialization.data()};
     std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vert.get(), "main", &specialization};
     stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, frag.get(), "main", &specialization};

@@ -36,12 +36,24 @@ struct PushConstants {  // 128 bytes, matches forward.vert/frag
     vec4 camera_position;
     vec4 base_color;
     vec4 emissive;
-    vec4 material;  // metallic, roughness, unlit, alpha cutoff
+    vec4 material;  // metallic, roughness, (unused), alpha cutoff
 };
 static_assert(sizeof(PushConstants) == 128);
 
-// forward.frag's material flags: 2 when the material samples a base colour texture.
-float material_flags(const Material& m) { return m.base_color_texture.valid() ? 2.0f : 0.0f; }
+// The lights a frame's shaders loop over (their counts are specialisation constants).
+// A scene without lights (most glTF samples) gets one directional key light.
+struct LightCounts {
+    int directional = 0;
+    int point = 0;
+    bool default_key_light = false;
+};
+LightCounts light_counts(const LightData& l) {
+    LightCounts c;
+    c.directional = std::min(static_cast<int>(l.directional_direction.size()), max_directional);
+    c.point = std::min(static_cast<int>(l.point_position.size()), max_point);
+    if (c.directional == 0 && c.point == 0) c = {1, 0, true};
+    return c;
+}
 
 struct ParticlePush {  // matches particles.vert
     mat4 view_projection;
@@ -195,40 +207,20 @@ void Renderer::create_pipelines() {
         {10, 2, VK_FORMAT_R16G16B16A16_UINT, offsetof(SkinVertex, joints)},
         {11, 2, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(SkinVertex, weights)},
     };
-    for (int skinned = 0; skinned < 2; ++skinned) {
-        for (int blended = 0; blended < 2; ++blended) {
-            PipelineDesc d;
-            d.vert = skinned ? std::span<const std::uint32_t>(spirv_forward_skinned_vert) : std::span<const std::uint32_t>(spirv_forward_vert);
-            d.frag = spirv_forward_frag;
-            d.bindings.assign(bindings.begin(), bindings.begin() + (skinned ? 3 : 2));
-            d.attributes.assign(attributes.begin(), attributes.begin() + (skinned ? 12 : 10));
-            d.depth_write = blended == 0;
-            d.blend = blended ? PipelineDesc::Blend::alpha : PipelineDesc::Blend::none;
-            d.vertex_lighting = per_vertex_lighting_;
-            pipelines_[skinned][blended] = build_pipeline(d);
-        }
-    }
-
+    forward_inputs_[static_cast<int>(VertexKind::mesh)] = {{bindings.begin(), bindings.begin() + 2}, {attributes.begin(), attributes.begin() + 10}};
+    forward_inputs_[static_cast<int>(VertexKind::skinned)] = {bindings, attributes};
     // External meshes: positions and normals as vec4 streams from someone else's buffers
     // (bindings 0 and 3), uv + colour constants (binding 4), instances as usual.
-    for (int blended = 0; blended < 2; ++blended) {
-        PipelineDesc d;
-        d.vert = spirv_forward_vert;
-        d.frag = spirv_forward_frag;
-        d.bindings = {{0, sizeof(vec4), VK_VERTEX_INPUT_RATE_VERTEX},
-                      {1, sizeof(InstanceData), VK_VERTEX_INPUT_RATE_INSTANCE},
-                      {3, sizeof(vec4), VK_VERTEX_INPUT_RATE_VERTEX},
-                      {4, sizeof(vec2) + sizeof(vec4), VK_VERTEX_INPUT_RATE_VERTEX}};
-        d.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                        {1, 3, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                        {2, 4, VK_FORMAT_R32G32_SFLOAT, 0},
-                        {3, 4, VK_FORMAT_R32G32B32A32_SFLOAT, sizeof(vec2)}};
-        d.attributes.insert(d.attributes.end(), attributes.begin() + 4, attributes.begin() + 10);
-        d.depth_write = blended == 0;
-        d.blend = blended ? PipelineDesc::Blend::alpha : PipelineDesc::Blend::none;
-        d.vertex_lighting = per_vertex_lighting_;
-        external_pipelines_[blended] = build_pipeline(d);
-    }
+    VertexInput& external = forward_inputs_[static_cast<int>(VertexKind::external)];
+    external.bindings = {{0, sizeof(vec4), VK_VERTEX_INPUT_RATE_VERTEX},
+                         {1, sizeof(InstanceData), VK_VERTEX_INPUT_RATE_INSTANCE},
+                         {3, sizeof(vec4), VK_VERTEX_INPUT_RATE_VERTEX},
+                         {4, sizeof(vec2) + sizeof(vec4), VK_VERTEX_INPUT_RATE_VERTEX}};
+    external.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                           {1, 3, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                           {2, 4, VK_FORMAT_R32G32_SFLOAT, 0},
+                           {3, 4, VK_FORMAT_R32G32B32A32_SFLOAT, sizeof(vec2)}};
+    external.attributes.insert(external.attributes.end(), attributes.begin() + 4, attributes.begin() + 10);
 
     PipelineDesc lines;
     lines.vert = spirv_lines_vert;
@@ -254,6 +246,29 @@ void Renderer::create_pipelines() {
     particle_pipelines_[0] = build_pipeline(particles);
     particles.blend = PipelineDesc::Blend::additive;
     particle_pipelines_[1] = build_pipeline(particles);
+}
+
+std::uint32_t Renderer::ForwardVariant::key() const {
+    return static_cast<std::uint32_t>(kind) | (blended ? 1u << 2 : 0u) | (textured ? 1u << 3 : 0u) | (alpha_mask ? 1u << 4 : 0u) |
+           (double_sided ? 1u << 5 : 0u) | (std::uint32_t{directional_lights} << 8) | (std::uint32_t{point_lights} << 16);
+}
+
+VkPipeline Renderer::forward_pipeline(const ForwardVariant& v) {
+    const std::uint32_t key = v.key();
+    auto it = forward_pipelines_.find(key);
+    if (it != forward_pipelines_.end()) return it->second.get();
+    PipelineDesc d;
+    d.vert = v.kind == VertexKind::skinned ? std::span<const std::uint32_t>(spirv_forward_skinned_vert) : std::span<const std::uint32_t>(spirv_forward_vert);
+    d.frag = spirv_forward_frag;
+    const VertexInput& input = forward_inputs_[static_cast<int>(v.kind)];
+    d.bindings = input.bindings;
+    d.attributes = input.attributes;
+    d.depth_write = !v.blended;
+    d.blend = v.blended ? PipelineDesc::Blend::alpha : PipelineDesc::Blend::none;
+    // lighting.glsl / forward.frag constant_ids 0-5.
+    d.specialization = {per_vertex_lighting_ ? 1u : 0u, v.textured ? 1u : 0u, v.alpha_mask ? 1u : 0u, v.directional_lights, v.point_lights,
+                        v.double_sided ? 1u : 0u};
+    return forward_pipelines_.emplace(key, build_pipeline(d)).first->second.get();
 }
 
 UniquePipeline Renderer::build_pipeline(const PipelineDesc& d) {
@@ -359,8 +374,8 @@ void Renderer::write_lights(Slot& slot, const DrawList& draws) {
     const LightData& l = draws.lights;
     block.sky_ambient = vec4(0.22f, 0.24f, 0.28f, 0.0f);
     block.ground_ambient = vec4(0.10f, 0.09f, 0.08f, 0.0f);
-    int directional = std::min(static_cast<int>(l.directional_direction.size()), max_directional);
-    const int point = std::min(static_cast<int>(l.point_position.size()), max_point);
+    const LightCounts counts = light_counts(l);
+    const int directional = counts.default_key_light ? 0 : counts.directional, point = counts.point;
     for (int i = 0; i < directional; ++i) {
         block.directional_direction[i] = l.directional_direction[static_cast<std::size_t>(i)];
         block.directional_color[i] = vec4(l.directional_color[static_cast<std::size_t>(i)], 0.0f);
@@ -369,13 +384,11 @@ void Renderer::write_lights(Slot& slot, const DrawList& draws) {
         block.point_position[i] = l.point_position[static_cast<std::size_t>(i)];
         block.point_color[i] = vec4(l.point_color[static_cast<std::size_t>(i)], 0.0f);
     }
-    if (directional == 0 && point == 0) {
-        // A scene without lights (most glTF samples) gets a key light from the upper left front.
+    if (counts.default_key_light) {  // from the upper left front
         block.directional_direction[0] = vec4(glm::normalize(vec3(-0.4f, 0.8f, 0.6f)), 0.0f);
         block.directional_color[0] = vec4(1.0f, 0.97f, 0.92f, 0.0f);
-        directional = 1;
     }
-    block.counts = glm::ivec4(directional, point, 0, 0);
+    block.counts = glm::ivec4(counts.directional, counts.point, 0, 0);
     slot.lights.write(&block, sizeof block);
 }
 
@@ -441,6 +454,19 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
     }
     write_lights(slot, draws);
     write_joints(slot, draws);
+    const LightCounts lights = light_counts(draws.lights);
+    // What a batch's forward pipeline needs to know.
+    auto forward_variant = [&lights](VertexKind kind, bool blended, const Material& m, bool alpha_mask) {
+        ForwardVariant v;
+        v.kind = kind;
+        v.blended = blended;
+        v.textured = m.base_color_texture.valid();
+        v.alpha_mask = alpha_mask;
+        v.double_sided = m.double_sided;
+        v.directional_lights = static_cast<std::uint8_t>(lights.directional);
+        v.point_lights = static_cast<std::uint8_t>(lights.point);
+        return v;
+    };
 
     // Resolve GPU resources before recording (uploads wait on the queue).
     for (const DrawBatch& b : draws.batches) {
@@ -491,15 +517,15 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
                 auto it = externals_.find(b.mesh.index);
                 if (it == externals_.end()) continue;  // removed: nothing to draw
                 const External& ext = *it->second;
-                const VkPipeline pipeline = external_pipelines_[b.blended ? 1 : 0].get();
+                const Material& m = material_or_default(b.material);
+                const VkPipeline pipeline = forward_pipeline(forward_variant(VertexKind::external, b.blended, m, false));
                 if (pipeline != bound) {
                     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
                     bound = pipeline;
                 }
-                const Material& m = material_or_default(b.material);
                 push.base_color = m.base_color_factor;
                 push.emissive = vec4(m.emissive, 0.0f);
-                push.material = vec4(m.metallic, m.roughness, material_flags(m), 0.0f);
+                push.material = vec4(m.metallic, m.roughness, 0.0f, 0.0f);
                 vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
                 vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
                 const VkDescriptorSet texture = texture_set(m.base_color_texture);
@@ -517,15 +543,17 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
             const GpuPrimitive& prim = gpu_mesh(b.mesh, slot_index)[b.primitive];
             if (prim.count == 0) continue;
             const bool skinned = b.skinned && static_cast<bool>(prim.skin);
-            const VkPipeline pipeline = pipelines_[skinned ? 1 : 0][b.blended ? 1 : 0].get();
+            const Material& m = material_or_default(b.material);
+            const bool alpha_mask = m.alpha_mode == AlphaMode::mask && m.alpha_cutoff > 0.0f;
+            const VkPipeline pipeline =
+                forward_pipeline(forward_variant(skinned ? VertexKind::skinned : VertexKind::mesh, b.blended, m, alpha_mask));
             if (pipeline != bound) {
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
                 bound = pipeline;
             }
-            const Material& m = material_or_default(b.material);
             push.base_color = m.base_color_factor;
             push.emissive = vec4(m.emissive, 0.0f);
-            push.material = vec4(m.metallic, m.roughness, material_flags(m), m.alpha_mode == AlphaMode::mask ? m.alpha_cutoff : 0.0f);
+            push.material = vec4(m.metallic, m.roughness, 0.0f, alpha_mask ? m.alpha_cutoff : 0.0f);
             vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
             vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
             const VkDescriptorSet texture = texture_set(m.base_color_texture);

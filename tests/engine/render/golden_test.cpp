@@ -184,6 +184,63 @@ TEST_F(Golden, PerVertexLightingTier) {
     expect_golden(cheap, "grid_room_per_vertex_lighting");
 }
 
+// Every material and light permutation the forward shaders are specialised for, in one
+// frame: textured and plain, alpha-masked (a fence with square holes), double-sided (a
+// leaf seen from below, lit on that side), two suns and two point lights (one with a
+// range, one without). The renderer builds one pipeline per combination.
+TEST_F(Golden, MaterialAndLightPermutations) {
+    grid_room();
+    Texture fence;
+    fence.width = fence.height = 32;
+    fence.rgba.resize(32 * 32 * 4);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            const bool hole = x % 8 >= 3 && y % 8 >= 3;
+            std::uint8_t* p = &fence.rgba[static_cast<std::size_t>(y * 32 + x) * 4];
+            p[0] = 200, p[1] = 170, p[2] = 90, p[3] = hole ? 0 : 255;
+        }
+    const MaterialHandle fence_material = material(vec4(1), 0.7f, AlphaMode::mask, assets_.add(std::move(fence)));
+    object(mesh(make_plane(1.4f, 0.9f)), fence_material, {0.9f, 0.7f, -0.2f}, glm::angleAxis(glm::radians(90.0f), vec3(1, 0, 0)));
+    Material leaf;
+    leaf.base_color_factor = vec4(0.3f, 0.8f, 0.3f, 1);
+    leaf.roughness = 0.6f;
+    leaf.double_sided = true;
+    // Faces +y; tilted so the camera sees its underside, which the suns do not light.
+    object(mesh(make_plane(0.8f, 0.8f)), assets_.add(leaf), {-0.6f, 1.6f, -0.6f}, glm::angleAxis(glm::radians(-30.0f), vec3(1, 0, 0)));
+    sun({-20, -60, 0}, 0.4f);
+    const Entity warm = world_.create();
+    world_.add<Transform>(warm, vec3(-1.6f, 0.4f, -1.6f));
+    world_.add<Light>(warm, Light{Light::Type::point, vec3(1.0f, 0.5f, 0.1f), 3.0f, 2.5f});
+    const Entity cold = world_.create();
+    world_.add<Transform>(cold, vec3(1.8f, 2.0f, -1.8f));
+    world_.add<Light>(cold, Light{Light::Type::point, vec3(0.2f, 0.4f, 1.0f), 2.0f, 0.0f});
+    const RenderView v = eye_view({0, 1.2f, 1.8f}, 0.0f, {0, 0, width, height}, 70.0f);
+    expect_golden(render(std::span<const RenderView>(&v, 1)), "material_light_permutations");
+}
+
+// The pipelines follow the frame's light setup: a renderer that drew one setup draws the
+// next exactly as a fresh renderer does.
+TEST_F(Golden, ARendererFollowsTheLightSetupFromFrameToFrame) {
+    grid_room();
+    const RenderView v = eye_view({0, 1.2f, 1.8f}, 0.0f, {0, 0, width, height}, 70.0f);
+    update_world_transforms(world_);
+    build_draw_list(world_, assets_, draws_);
+    Renderer renderer(gpu_, assets_, VK_FORMAT_R8G8B8A8_SRGB, 2, options_);
+    OffscreenTarget target(gpu_, renderer, width, height);
+    const ImageRgba8 one_sun = target.render(draws_, std::span<const RenderView>(&v, 1));
+    const Entity lamp = world_.create();
+    world_.add<Transform>(lamp, vec3(0.0f, 1.0f, -1.0f));
+    world_.add<Light>(lamp, Light{Light::Type::point, vec3(1.0f, 0.6f, 0.2f), 4.0f, 3.0f});
+    update_world_transforms(world_);
+    build_draw_list(world_, assets_, draws_);
+    const ImageRgba8 with_lamp = target.render(draws_, std::span<const RenderView>(&v, 1));
+    EXPECT_LT(compare_images(one_sun, with_lamp, 8).fraction_within, 0.9) << "the lamp must show";
+    EXPECT_EQ(compare_images(with_lamp, render(std::span<const RenderView>(&v, 1)), 0).fraction_within, 1.0);
+    world_.destroy(lamp);
+    build_draw_list(world_, assets_, draws_);
+    EXPECT_EQ(compare_images(one_sun, target.render(draws_, std::span<const RenderView>(&v, 1)), 0).fraction_within, 1.0);
+}
+
 TEST_F(Golden, TenThousandInstancedCubes) {
     const Entity field = world_.create();
     world_.add<Transform>(field);

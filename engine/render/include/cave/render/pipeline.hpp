@@ -19,8 +19,9 @@ struct PipelineDesc {
     bool depth_test = true;
     bool depth_write = true;
     Blend blend = Blend::none;
-    // Specialisation constant 0 of both stages (the forward shaders' VERTEX_LIGHTING).
-    bool vertex_lighting = false;
+    // Specialisation constants of both stages: constant_id i takes specialization[i]
+    // (32 bits: a bool is 0 or 1, an int its value). Empty: the shaders' defaults.
+    std::vector<std::uint32_t> specialization;
 };
 
 UniqueShaderModule make_shader(VkDevice device, const std::uint32_t* code, std::size_t bytes);

@@ -152,8 +152,28 @@ private:
     UniqueDescriptorSetLayout joints_layout_;
     std::vector<UniqueDescriptorPool> pools_;
     UniquePipelineLayout pipeline_layout_;
-    UniquePipeline pipelines_[2][2];  // [skinned][blended]
-    UniquePipeline external_pipelines_[2];  // [blended]
+    // The forward shaders' permutations, one pipeline per combination in use, built on
+    // first use (specialisation constants: a CPU rasteriser runs every branch it cannot
+    // rule out at compile time, so what a material or the light setup does not need must
+    // not be in its shader).
+    enum class VertexKind : std::uint8_t { mesh, skinned, external };
+    struct ForwardVariant {
+        VertexKind kind = VertexKind::mesh;
+        bool blended = false;
+        bool textured = false;
+        bool alpha_mask = false;
+        bool double_sided = false;
+        std::uint8_t directional_lights = 0;
+        std::uint8_t point_lights = 0;
+        std::uint32_t key() const;
+    };
+    struct VertexInput {
+        std::vector<VkVertexInputBindingDescription> bindings;
+        std::vector<VkVertexInputAttributeDescription> attributes;
+    };
+    VkPipeline forward_pipeline(const ForwardVariant& variant);
+    VertexInput forward_inputs_[3];  // [VertexKind]
+    std::unordered_map<std::uint32_t, UniquePipeline> forward_pipelines_;  // by ForwardVariant::key
     std::unordered_map<std::uint32_t, std::unique_ptr<External>> externals_;
     std::uint32_t next_external_ = 0;
     UniquePipeline lines_pipeline_;
