@@ -145,19 +145,14 @@ std::vector<Case> cases() {
     return {single, mono, stereo, crowd};
 }
 
-// Median seconds per frame over `runs` runs of `frames` pipelined frames.
+// Seconds per frame of `frames` pipelined frames, after waiting for what was in flight.
 template <class Submit>
-double time_frames(OffscreenTarget& target, int frames, int runs, Submit&& submit) {
-    for (int i = 0; i < 3; ++i) submit();  // warm-up: uploads, pipeline caches
+double time_run(OffscreenTarget& target, int frames, Submit&& submit) {
     target.finish();
-    std::vector<double> per_frame;
-    for (int r = 0; r < runs; ++r) {
-        const auto start = std::chrono::steady_clock::now();
-        for (int f = 0; f < frames; ++f) submit();
-        target.finish();
-        per_frame.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / frames);
-    }
-    return median(per_frame);
+    const auto start = std::chrono::steady_clock::now();
+    for (int f = 0; f < frames; ++f) submit();
+    target.finish();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / frames;
 }
 
 }  // namespace
@@ -202,28 +197,32 @@ int cmd_bench(const std::vector<std::string>& argv) {
         if (c.mannequins) mannequin_scene(scene);
         else hundred_k_scene(scene);
 
-        double ours = 0, base = 0;
-        std::uint64_t triangles = 0;
-        {
-            Renderer renderer(gpu, scene.assets, VK_FORMAT_R8G8B8A8_SRGB, 2, options);
-            if (c.name == cases().front().name || !only.empty()) report["per_vertex_lighting"] = renderer.per_vertex_lighting();
-            OffscreenTarget target(gpu, renderer, c.width, c.height);
-            ours = time_frames(target, frames, runs, [&] { target.submit(scene.draws, c.views); });
-            triangles = target.last_stats().triangles;
-        }
-        {
-            BaselineRenderer baseline(gpu, scene.assets, scene.draws, VK_FORMAT_R8G8B8A8_SRGB);
-            Renderer unused(gpu, scene.assets, VK_FORMAT_R8G8B8A8_SRGB, 2);
-            OffscreenTarget target(gpu, unused, c.width, c.height);
-            base = time_frames(target, frames, runs, [&] {
-                target.submit_recorded([&](VkCommandBuffer cmd, std::uint32_t, VkImageView color, VkImageView depth, VkExtent2D extent) {
-                    FrameStats s;
-                    s.triangles = baseline.record(cmd, c.views, color, depth, extent);
-                    s.views = static_cast<std::uint32_t>(c.views.size());
-                    return s;
-                });
+        // Ours and the baseline run by turns, so a change in this machine's speed during the
+        // case (a shared VM drifts) is in both medians alike.
+        Renderer renderer(gpu, scene.assets, VK_FORMAT_R8G8B8A8_SRGB, 2, options);
+        if (c.name == cases().front().name || !only.empty()) report["per_vertex_lighting"] = renderer.per_vertex_lighting();
+        OffscreenTarget target(gpu, renderer, c.width, c.height);
+        BaselineRenderer baseline(gpu, scene.assets, scene.draws, VK_FORMAT_R8G8B8A8_SRGB);
+        Renderer unused(gpu, scene.assets, VK_FORMAT_R8G8B8A8_SRGB, 2);
+        OffscreenTarget baseline_target(gpu, unused, c.width, c.height);
+        auto submit_ours = [&] { target.submit(scene.draws, c.views); };
+        auto submit_baseline = [&] {
+            baseline_target.submit_recorded([&](VkCommandBuffer cmd, std::uint32_t, VkImageView color, VkImageView depth, VkExtent2D extent) {
+                FrameStats s;
+                s.triangles = baseline.record(cmd, c.views, color, depth, extent);
+                s.views = static_cast<std::uint32_t>(c.views.size());
+                return s;
             });
+        };
+        time_run(target, 3, submit_ours);  // warm-up: uploads, pipelines, the driver's shader variants
+        time_run(baseline_target, 3, submit_baseline);
+        std::vector<double> ours_runs, baseline_runs;
+        for (int r = 0; r < runs; ++r) {
+            ours_runs.push_back(time_run(target, frames, submit_ours));
+            baseline_runs.push_back(time_run(baseline_target, frames, submit_baseline));
         }
+        const double ours = median(ours_runs), base = median(baseline_runs);
+        const std::uint64_t triangles = target.last_stats().triangles;
         const double ratio = base > 0 ? ours / base : 0.0;
         report["cases"].push_back({{"name", c.name},
                                    {"views", c.views.size()},
