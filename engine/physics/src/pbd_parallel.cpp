@@ -21,6 +21,7 @@ constexpr std::uint64_t min_group_cost = 512;
 // Groups from this cost up are cut into slabs, when their constraints allow it.
 constexpr std::uint64_t min_slab_group_cost = 32768;
 constexpr std::uint32_t max_slabs = 8;
+static_assert(max_slabs <= 32, "run_items claims a phase's slabs with one bit each");
 // Work per constraint relative to a particle's integration and collisions.
 constexpr std::uint64_t stretch_cost = 1, bending_cost = 3, volume_cost = 3;
 
@@ -247,17 +248,23 @@ struct Substep {
         }
     }
 
-    // A phase of `count` items (slabs or boundaries) claimed one at a time.
+    // A phase of `count` items (slabs or boundaries; at most 32) claimed one at a time,
+    // each thread starting at its own share (thread t of n at item t * count / n) and going
+    // round: the same thread takes the same slabs and the boundaries beside them every
+    // iteration, so their particles and constraints stay in its core's cache, and a thread
+    // held off its core has its items taken by the other. `claimed` is a bit per item.
     template <class Fn>
-    void run_items(std::size_t& phase, unsigned threads, std::uint32_t count, Fn&& fn) const {
+    void run_items(std::size_t& phase, unsigned thread, unsigned threads, std::uint32_t count, Fn&& fn) const {
         if (threads == 1) {
             for (std::uint32_t k = 0; k < count; ++k) fn(k);
             return;
         }
         Phase& ph = st.phases[phase++];
-        for (;;) {
-            const std::uint32_t k = ph.claimed.fetch_add(1, std::memory_order_relaxed);
-            if (k >= count) break;
+        const std::uint32_t home = static_cast<std::uint32_t>(std::uint64_t{thread} * count / threads);
+        for (std::uint32_t i = 0; i < count; ++i) {
+            const std::uint32_t k = (home + i) % count, bit = 1u << k;
+            if (ph.claimed.load(std::memory_order_relaxed) & bit) continue;
+            if (ph.claimed.fetch_or(bit, std::memory_order_relaxed) & bit) continue;
             fn(k);
             ph.done.fetch_add(1, std::memory_order_release);
         }
@@ -266,17 +273,17 @@ struct Substep {
 
     // A slab group by the whole team: per iteration the slabs, then the even boundaries,
     // then the odd ones; then the last collisions and the finish, slab by slab.
-    void solve_slabs(const Group& g, std::size_t& phase, unsigned threads, std::uint64_t& skipped, std::uint64_t& clamped) const {
+    void solve_slabs(const Group& g, std::size_t& phase, unsigned thread, unsigned threads, std::uint64_t& skipped, std::uint64_t& clamped) const {
         const std::uint32_t slabs = g.slabs();
         const std::uint32_t even = slabs / 2, odd = (slabs - 1) / 2;  // boundaries 0, 2, ... and 1, 3, ...
         if (system.settings.iterations <= 0)
-            run_items(phase, threads, slabs, [&](std::uint32_t k) { clamped += integrate_range(st, system.particles, system.settings, h, g.slab_start[k], g.slab_start[k + 1]); });
+            run_items(phase, thread, threads, slabs, [&](std::uint32_t k) { clamped += integrate_range(st, system.particles, system.settings, h, g.slab_start[k], g.slab_start[k + 1]); });
         for (int it = 0; it < system.settings.iterations; ++it) {
-            run_items(phase, threads, slabs, [&](std::uint32_t k) { slab_phase(g, k, it, skipped, clamped); });
-            run_items(phase, threads, even, [&](std::uint32_t k) { project_unit(g, slabs + 2 * k, skipped); });
-            if (odd > 0) run_items(phase, threads, odd, [&](std::uint32_t k) { project_unit(g, slabs + 2 * k + 1, skipped); });
+            run_items(phase, thread, threads, slabs, [&](std::uint32_t k) { slab_phase(g, k, it, skipped, clamped); });
+            run_items(phase, thread, threads, even, [&](std::uint32_t k) { project_unit(g, slabs + 2 * k, skipped); });
+            if (odd > 0) run_items(phase, thread, threads, odd, [&](std::uint32_t k) { project_unit(g, slabs + 2 * k + 1, skipped); });
         }
-        run_items(phase, threads, slabs, [&](std::uint32_t k) { slab_finish(g, k); });
+        run_items(phase, thread, threads, slabs, [&](std::uint32_t k) { slab_finish(g, k); });
     }
 
     // A group by the whole team: each phase (integration, a colour, the collisions, the
@@ -338,7 +345,7 @@ struct Substep {
         std::size_t phase = 0;
         for (std::uint32_t g : st.shared) {
             if (st.groups[g].slabs() > 0)
-                solve_slabs(st.groups[g], phase, threads, skipped, clamped);
+                solve_slabs(st.groups[g], phase, thread, threads, skipped, clamped);
             else
                 solve_shared(st.groups[g], phase, threads, skipped, clamped);
         }
