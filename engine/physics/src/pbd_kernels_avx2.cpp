@@ -50,25 +50,34 @@ CAVE_AVX2 inline Eight load_records(const float* p, const std::uint32_t* index) 
 
 // A colour's lanes name distinct particles, so the stores cannot collide. Lanes that were
 // not updated store the record they loaded.
+// Written out (not a loop over k): the loop kept the four rows on the stack and went
+// back for them and the indices after every store.
 CAVE_AVX2 inline void store_records(float* p, const std::uint32_t* index, const Eight& e) {
-    __m256 r[4];
-    transpose_out(e, r[0], r[1], r[2], r[3]);
-    for (int k = 0; k < 4; ++k) {
-        _mm_storeu_ps(p + 4 * std::size_t{index[k]}, _mm256_castps256_ps128(r[k]));
-        _mm_storeu_ps(p + 4 * std::size_t{index[k + 4]}, _mm256_extractf128_ps(r[k], 1));
-    }
+    __m256 r0, r1, r2, r3;
+    transpose_out(e, r0, r1, r2, r3);
+    const auto at = [p, index](int k) { return p + 4 * std::size_t{index[k]}; };
+    float* const p0 = at(0), *const p1 = at(1), *const p2 = at(2), *const p3 = at(3);
+    float* const p4 = at(4), *const p5 = at(5), *const p6 = at(6), *const p7 = at(7);
+    _mm_storeu_ps(p0, _mm256_castps256_ps128(r0));
+    _mm_storeu_ps(p4, _mm256_extractf128_ps(r0, 1));
+    _mm_storeu_ps(p1, _mm256_castps256_ps128(r1));
+    _mm_storeu_ps(p5, _mm256_extractf128_ps(r1, 1));
+    _mm_storeu_ps(p2, _mm256_castps256_ps128(r2));
+    _mm_storeu_ps(p6, _mm256_extractf128_ps(r2, 1));
+    _mm_storeu_ps(p3, _mm256_castps256_ps128(r3));
+    _mm_storeu_ps(p7, _mm256_extractf128_ps(r3, 1));
 }
 
 // Eight consecutive particle records from `first`.
 CAVE_AVX2 inline Eight load_run(const float* p) { return transpose_in(pair(p, p + 16), pair(p + 4, p + 20), pair(p + 8, p + 24), pair(p + 12, p + 28)); }
 
 CAVE_AVX2 inline void store_run(float* p, const Eight& e) {
-    __m256 r[4];
-    transpose_out(e, r[0], r[1], r[2], r[3]);
-    for (int k = 0; k < 4; ++k) {
-        _mm_storeu_ps(p + 4 * k, _mm256_castps256_ps128(r[k]));
-        _mm_storeu_ps(p + 16 + 4 * k, _mm256_extractf128_ps(r[k], 1));
-    }
+    __m256 r0, r1, r2, r3;
+    transpose_out(e, r0, r1, r2, r3);
+    _mm256_storeu_ps(p, _mm256_permute2f128_ps(r0, r1, 0x20));       // records 0, 1
+    _mm256_storeu_ps(p + 8, _mm256_permute2f128_ps(r2, r3, 0x20));   // 2, 3
+    _mm256_storeu_ps(p + 16, _mm256_permute2f128_ps(r0, r1, 0x31));  // 4, 5
+    _mm256_storeu_ps(p + 24, _mm256_permute2f128_ps(r2, r3, 0x31));  // 6, 7
 }
 
 CAVE_AVX2 inline __m256 add(__m256 a, __m256 b) { return _mm256_add_ps(a, b); }
