@@ -120,28 +120,40 @@ void collide(const WorkParticles& s, std::span<const ColliderSoa> colliders, flo
     }
 }
 
+// Named scalars, not float p[4] / k[4] arrays: the compiler paired the arrays' 4-byte
+// stores into 8-byte reloads, which the processor cannot forward from the stores -- a
+// stall per constraint that made this kernel 2.5x slower than the serial reference.
 void bending(const WorkParticles& s, const BendingSoa& c, std::uint32_t begin, std::uint32_t end, float alpha) {
     for (std::uint32_t i = begin; i < end; ++i) {
-        float* p[4];
-        float k[4];
-        for (int j = 0; j < 4; ++j) p[j] = s.p + 4 * std::size_t{c.p[j][i]}, k[j] = c.k[j][i];
-        const float vx = k[0] * p[0][0] + k[1] * p[1][0] + k[2] * p[2][0] + k[3] * p[3][0];
-        const float vy = k[0] * p[0][1] + k[1] * p[1][1] + k[2] * p[2][1] + k[3] * p[3][1];
-        const float vz = k[0] * p[0][2] + k[1] * p[1][2] + k[2] * p[2][2] + k[3] * p[3][2];
+        float* const p0 = s.p + 4 * std::size_t{c.p[0][i]};
+        float* const p1 = s.p + 4 * std::size_t{c.p[1][i]};
+        float* const p2 = s.p + 4 * std::size_t{c.p[2][i]};
+        float* const p3 = s.p + 4 * std::size_t{c.p[3][i]};
+        const float k0 = c.k[0][i], k1 = c.k[1][i], k2 = c.k[2][i], k3 = c.k[3][i];
+        const float vx = k0 * p0[0] + k1 * p1[0] + k2 * p2[0] + k3 * p3[0];
+        const float vy = k0 * p0[1] + k1 * p1[1] + k2 * p2[1] + k3 * p3[1];
+        const float vz = k0 * p0[2] + k1 * p1[2] + k2 * p2[2] + k3 * p3[2];
         const float vv = vx * vx + vy * vy + vz * vz;
         const float C = 0.5f * vv;
+        const float w0 = p0[3], w1 = p1[3], w2 = p2[3], w3 = p3[3];
         float wk = 0;
-        for (int j = 0; j < 4; ++j) wk += p[j][3] * (k[j] * k[j]);
+        wk += w0 * (k0 * k0);
+        wk += w1 * (k1 * k1);
+        wk += w2 * (k2 * k2);
+        wk += w3 * (k3 * k3);
         const float denom = wk * vv;
         if (denom + alpha < 1e-12f) continue;
         const float dl = (-C - alpha * c.lambda[i]) / (denom + alpha);
         c.lambda[i] += dl;
-        for (int j = 0; j < 4; ++j) {
-            const float sj = (p[j][3] * dl) * k[j];
-            p[j][0] += sj * vx;
-            p[j][1] += sj * vy;
-            p[j][2] += sj * vz;
-        }
+        const auto move = [vx, vy, vz](float* p, float sj) {
+            p[0] += sj * vx;
+            p[1] += sj * vy;
+            p[2] += sj * vz;
+        };
+        move(p0, (w0 * dl) * k0);
+        move(p1, (w1 * dl) * k1);
+        move(p2, (w2 * dl) * k2);
+        move(p3, (w3 * dl) * k3);
     }
 }
 
