@@ -1,7 +1,7 @@
 // Lighting shared by the forward shaders: Blinn-Phong with PBR-style material inputs
 // (base colour, metallic, roughness), a few directional and point lights and a hemisphere
 // ambient. Evaluated per pixel, or per vertex when VERTEX_LIGHTING is set (the cheap tier
-// for CPU rasterisers such as lavapipe, where per-pixel lighting costs 4-5x the frame).
+// for CPU rasterisers such as lavapipe, where per-pixel shading is most of the frame).
 
 const int MAX_DIRECTIONAL = 4;
 const int MAX_POINT = 8;

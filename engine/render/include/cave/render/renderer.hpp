@@ -38,7 +38,7 @@ struct ExternalMeshDesc {
 
 struct RendererOptions {
     // Per-pixel lighting is the reference and the default. Per-vertex lighting is the
-    // cheap tier for CPU rasterisers (on lavapipe it roughly halves the frame time) at a
+    // cheap tier for CPU rasterisers (on lavapipe about 15 % off the frame time) at a
     // visible cost: point lights on large polygons (a fire's glow on a floor) vanish.
     enum class Lighting { per_pixel, per_vertex };
     Lighting lighting = Lighting::per_pixel;
