@@ -9,7 +9,6 @@ const int MAX_POINT = 8;
 layout(set = 0, binding = 0) uniform Lights {
     vec4 sky_ambient;        // rgb
     vec4 ground_ambient;
-    ivec4 counts;            // x: directional, y: point (the shaders use DIRECTIONAL_LIGHTS, POINT_LIGHTS)
     vec4 directional_direction[MAX_DIRECTIONAL];  // towards the light, unit length
     vec4 directional_color[MAX_DIRECTIONAL];      // rgb * intensity
     vec4 point_position[MAX_POINT];               // xyz, w: range (0 = unlimited)
@@ -18,7 +17,7 @@ layout(set = 0, binding = 0) uniform Lights {
 
 layout(constant_id = 0) const bool VERTEX_LIGHTING = false;
 // How many of the block's lights the loops visit (the renderer's pipeline for the frame's
-// light setup). Constants, not lights.counts: a loop with a bound known at compile time
+// light setup). Constants, not uniforms: a loop with a bound known at compile time
 // is unrolled, where a uniform bound costs a CPU rasteriser a masked loop per pixel --
 // on lavapipe that was two thirds of a lit frame.
 layout(constant_id = 3) const int DIRECTIONAL_LIGHTS = 1;

@@ -24,7 +24,6 @@ constexpr int max_point = 8;
 struct LightsBlock {  // std140, matches forward.frag
     vec4 sky_ambient;
     vec4 ground_ambient;
-    glm::ivec4 counts;
     vec4 directional_direction[max_directional];
     vec4 directional_color[max_directional];
     vec4 point_position[max_point];
@@ -53,6 +52,27 @@ LightCounts light_counts(const LightData& l) {
     c.point = std::min(static_cast<int>(l.point_position.size()), max_point);
     if (c.directional == 0 && c.point == 0) c = {1, 0, true};
     return c;
+}
+
+// The frame's lights as the shaders read them (the first `counts` of each kind).
+LightsBlock lights_block(const LightData& l, const LightCounts& counts) {
+    LightsBlock block{};
+    block.sky_ambient = vec4(0.22f, 0.24f, 0.28f, 0.0f);
+    block.ground_ambient = vec4(0.10f, 0.09f, 0.08f, 0.0f);
+    if (counts.default_key_light) {  // from the upper left front
+        block.directional_direction[0] = vec4(glm::normalize(vec3(-0.4f, 0.8f, 0.6f)), 0.0f);
+        block.directional_color[0] = vec4(1.0f, 0.97f, 0.92f, 0.0f);
+        return block;
+    }
+    for (int i = 0; i < counts.directional; ++i) {
+        block.directional_direction[i] = l.directional_direction[static_cast<std::size_t>(i)];
+        block.directional_color[i] = vec4(l.directional_color[static_cast<std::size_t>(i)], 0.0f);
+    }
+    for (int i = 0; i < counts.point; ++i) {
+        block.point_position[i] = l.point_position[static_cast<std::size_t>(i)];
+        block.point_color[i] = vec4(l.point_color[static_cast<std::size_t>(i)], 0.0f);
+    }
+    return block;
 }
 
 struct ParticlePush {  // matches particles.vert
@@ -369,29 +389,6 @@ VkDescriptorSet Renderer::texture_set(TextureHandle texture) {
     return set;
 }
 
-void Renderer::write_lights(Slot& slot, const DrawList& draws) {
-    LightsBlock block{};
-    const LightData& l = draws.lights;
-    block.sky_ambient = vec4(0.22f, 0.24f, 0.28f, 0.0f);
-    block.ground_ambient = vec4(0.10f, 0.09f, 0.08f, 0.0f);
-    const LightCounts counts = light_counts(l);
-    const int directional = counts.default_key_light ? 0 : counts.directional, point = counts.point;
-    for (int i = 0; i < directional; ++i) {
-        block.directional_direction[i] = l.directional_direction[static_cast<std::size_t>(i)];
-        block.directional_color[i] = vec4(l.directional_color[static_cast<std::size_t>(i)], 0.0f);
-    }
-    for (int i = 0; i < point; ++i) {
-        block.point_position[i] = l.point_position[static_cast<std::size_t>(i)];
-        block.point_color[i] = vec4(l.point_color[static_cast<std::size_t>(i)], 0.0f);
-    }
-    if (counts.default_key_light) {  // from the upper left front
-        block.directional_direction[0] = vec4(glm::normalize(vec3(-0.4f, 0.8f, 0.6f)), 0.0f);
-        block.directional_color[0] = vec4(1.0f, 0.97f, 0.92f, 0.0f);
-    }
-    block.counts = glm::ivec4(counts.directional, counts.point, 0, 0);
-    slot.lights.write(&block, sizeof block);
-}
-
 const Material& Renderer::material_or_default(MaterialHandle handle) const {
     static const Material plain = [] {
         Material m;  // what a primitive without a material looks like: matte white
@@ -452,9 +449,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
     if (additive_particles) {
         slot.particles.write(draws.particles[1].data(), additive_particles * sizeof(ParticleInstance), alpha_particles * sizeof(ParticleInstance));
     }
-    write_lights(slot, draws);
-    write_joints(slot, draws);
     const LightCounts lights = light_counts(draws.lights);
+    const LightsBlock block = lights_block(draws.lights, lights);
+    slot.lights.write(&block, sizeof block);
+    write_joints(slot, draws);
     // What a batch's forward pipeline needs to know.
     auto forward_variant = [&lights](VertexKind kind, bool blended, const Material& m, bool alpha_mask) {
         ForwardVariant v;

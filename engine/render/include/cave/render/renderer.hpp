@@ -127,7 +127,6 @@ private:
     // Makes `buffer` hold at least `bytes` (this slot's last frame has retired) and fills it.
     void upload_per_frame(GpuBuffer& buffer, const void* data, VkDeviceSize bytes, VkBufferUsageFlags usage);
     void write_joints(Slot& slot, const DrawList& draws);
-    void write_lights(Slot& slot, const DrawList& draws);
 
     GpuContext& gpu_;
     const AssetStore& assets_;
