@@ -7,8 +7,6 @@ const int MAX_DIRECTIONAL = 4;
 const int MAX_POINT = 8;
 
 layout(set = 0, binding = 0) uniform Lights {
-    vec4 sky_ambient;        // rgb
-    vec4 ground_ambient;
     vec4 directional_direction[MAX_DIRECTIONAL];  // towards the light, unit length
     vec4 directional_color[MAX_DIRECTIONAL];      // rgb * intensity
     vec4 point_position[MAX_POINT];               // xyz, w: range (0 = unlimited)
@@ -23,28 +21,47 @@ layout(constant_id = 0) const bool VERTEX_LIGHTING = false;
 layout(constant_id = 3) const int DIRECTIONAL_LIGHTS = 1;
 layout(constant_id = 4) const int POINT_LIGHTS = 0;
 
+// The hemisphere ambient mix(ground, sky, n.y * 0.5 + 0.5), written as
+// AMBIENT_MEAN + AMBIENT_SLOPE * n.y: the mean (sky + ground) / 2 and the slope
+// (sky - ground) / 2, set by the renderer. Constants rather than uniforms, so no pixel
+// pays for reading them.
+layout(constant_id = 8) const float AMBIENT_MEAN_R = 0.16;
+layout(constant_id = 9) const float AMBIENT_MEAN_G = 0.165;
+layout(constant_id = 10) const float AMBIENT_MEAN_B = 0.18;
+layout(constant_id = 11) const float AMBIENT_SLOPE_R = 0.06;
+layout(constant_id = 12) const float AMBIENT_SLOPE_G = 0.075;
+layout(constant_id = 13) const float AMBIENT_SLOPE_B = 0.10;
+const vec3 AMBIENT_MEAN = vec3(AMBIENT_MEAN_R, AMBIENT_MEAN_G, AMBIENT_MEAN_B);
+const vec3 AMBIENT_SLOPE = vec3(AMBIENT_SLOPE_R, AMBIENT_SLOPE_G, AMBIENT_SLOPE_B);
+
+// Roughness (in [0, 1]) to Blinn-Phong: a rough surface has a wide, dim highlight.
+float specular_exponent(float roughness) { return mix(256.0, 4.0, roughness); }
+float specular_strength(float roughness) { return 1.0 - 0.7 * roughness; }
+
 struct LightSum {
     vec3 ambient;   // multiplies albedo
-    vec3 diffuse;   // multiplies albedo * (1 - metallic)
+    vec3 diffuse;   // multiplies albedo * diffuse weight (1 - metallic)
     vec3 specular;  // multiplies the specular colour
 };
 
-void add_light(inout LightSum sum, vec3 n, vec3 v, vec3 l, vec3 radiance, float roughness) {
+void add_light(inout LightSum sum, vec3 n, vec3 v, vec3 l, vec3 radiance, float shininess, float strength) {
     float diffuse = max(dot(n, l), 0.0);
     vec3 h = normalize(l + v);
-    float shininess = mix(256.0, 4.0, roughness);
-    float specular = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), shininess) * (1.0 - 0.7 * roughness) : 0.0;
+    float specular = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), shininess) * strength : 0.0;
     sum.diffuse += radiance * diffuse;
     sum.specular += radiance * specular;
 }
 
+// n and v unit length; position is read for point lights only.
 LightSum gather_lights(vec3 position, vec3 n, vec3 v, float roughness) {
+    float shininess = specular_exponent(roughness);
+    float strength = specular_strength(roughness);
     LightSum sum;
-    sum.ambient = mix(lights.ground_ambient.rgb, lights.sky_ambient.rgb, n.y * 0.5 + 0.5);
+    sum.ambient = AMBIENT_MEAN + AMBIENT_SLOPE * n.y;
     sum.diffuse = vec3(0.0);
     sum.specular = vec3(0.0);
     for (int i = 0; i < DIRECTIONAL_LIGHTS; ++i) {
-        add_light(sum, n, v, lights.directional_direction[i].xyz, lights.directional_color[i].rgb, roughness);
+        add_light(sum, n, v, lights.directional_direction[i].xyz, lights.directional_color[i].rgb, shininess, strength);
     }
     for (int i = 0; i < POINT_LIGHTS; ++i) {
         vec3 to_light = lights.point_position[i].xyz - position;
@@ -55,7 +72,7 @@ LightSum gather_lights(vec3 position, vec3 n, vec3 v, float roughness) {
             float x = clamp(1.0 - pow(d / range, 4.0), 0.0, 1.0);
             falloff *= x * x;
         }
-        add_light(sum, n, v, to_light / max(d, 1e-4), lights.point_color[i].rgb * falloff, roughness);
+        add_light(sum, n, v, to_light / max(d, 1e-4), lights.point_color[i].rgb * falloff, shininess, strength);
     }
     return sum;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstring>
 
 #include "cave/core/log.hpp"
@@ -21,23 +22,33 @@ namespace {
 constexpr int max_directional = 4;
 constexpr int max_point = 8;
 
-struct LightsBlock {  // std140, matches forward.frag
-    vec4 sky_ambient;
-    vec4 ground_ambient;
+struct LightsBlock {  // std140, matches lighting.glsl
     vec4 directional_direction[max_directional];
     vec4 directional_color[max_directional];
     vec4 point_position[max_point];
     vec4 point_color[max_point];
 };
 
-struct PushConstants {  // 128 bytes, matches forward.vert/frag
+struct PushConstants {  // 128 bytes, matches forward_push.glsl
     mat4 view_projection;
     vec4 camera_position;
     vec4 base_color;
     vec4 emissive;
-    vec4 material;  // metallic, roughness, (unused), alpha cutoff
+    vec4 material;  // 1 - metallic, roughness, (unused), alpha cutoff
 };
 static_assert(sizeof(PushConstants) == 128);
+
+// A material's part of the push constants, clamped here once per draw, not per pixel.
+void set_material(PushConstants& push, const Material& m, float alpha_cutoff) {
+    push.base_color = m.base_color_factor;
+    push.emissive = vec4(m.emissive, 0.0f);
+    push.material = vec4(1.0f - std::clamp(m.metallic, 0.0f, 1.0f), std::clamp(m.roughness, 0.0f, 1.0f), 0.0f, alpha_cutoff);
+}
+
+// The hemisphere ambient: sky from above, ground from below (lighting.glsl reads its mean
+// and slope as specialisation constants).
+constexpr vec3 sky_ambient(0.22f, 0.24f, 0.28f);
+constexpr vec3 ground_ambient(0.10f, 0.09f, 0.08f);
 
 // The lights a frame's shaders loop over (their counts are specialisation constants).
 // A scene without lights (most glTF samples) gets one directional key light.
@@ -57,8 +68,6 @@ LightCounts light_counts(const LightData& l) {
 // The frame's lights as the shaders read them (the first `counts` of each kind).
 LightsBlock lights_block(const LightData& l, const LightCounts& counts) {
     LightsBlock block{};
-    block.sky_ambient = vec4(0.22f, 0.24f, 0.28f, 0.0f);
-    block.ground_ambient = vec4(0.10f, 0.09f, 0.08f, 0.0f);
     if (counts.default_key_light) {  // from the upper left front
         block.directional_direction[0] = vec4(glm::normalize(vec3(-0.4f, 0.8f, 0.6f)), 0.0f);
         block.directional_color[0] = vec4(1.0f, 0.97f, 0.92f, 0.0f);
@@ -270,7 +279,8 @@ void Renderer::create_pipelines() {
 
 std::uint32_t Renderer::ForwardVariant::key() const {
     return static_cast<std::uint32_t>(kind) | (blended ? 1u << 2 : 0u) | (textured ? 1u << 3 : 0u) | (alpha_mask ? 1u << 4 : 0u) |
-           (double_sided ? 1u << 5 : 0u) | (std::uint32_t{directional_lights} << 8) | (std::uint32_t{point_lights} << 16);
+           (double_sided ? 1u << 5 : 0u) | (emissive ? 1u << 6 : 0u) | (metallic ? 1u << 7 : 0u) | (std::uint32_t{directional_lights} << 8) |
+           (std::uint32_t{point_lights} << 16);
 }
 
 VkPipeline Renderer::forward_pipeline(const ForwardVariant& v) {
@@ -285,9 +295,23 @@ VkPipeline Renderer::forward_pipeline(const ForwardVariant& v) {
     d.attributes = input.attributes;
     d.depth_write = !v.blended;
     d.blend = v.blended ? PipelineDesc::Blend::alpha : PipelineDesc::Blend::none;
-    // lighting.glsl / forward.frag constant_ids 0-5.
-    d.specialization = {per_vertex_lighting_ ? 1u : 0u, v.textured ? 1u : 0u, v.alpha_mask ? 1u : 0u, v.directional_lights, v.point_lights,
-                        v.double_sided ? 1u : 0u};
+    // forward_push.glsl / lighting.glsl constant_ids 0-13.
+    const vec3 ambient_mean = 0.5f * (sky_ambient + ground_ambient), ambient_slope = 0.5f * (sky_ambient - ground_ambient);
+    auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
+    d.specialization = {per_vertex_lighting_ ? 1u : 0u,
+                        v.textured ? 1u : 0u,
+                        v.alpha_mask ? 1u : 0u,
+                        v.directional_lights,
+                        v.point_lights,
+                        v.double_sided ? 1u : 0u,
+                        v.emissive ? 1u : 0u,
+                        v.metallic ? 1u : 0u,
+                        bits(ambient_mean.r),
+                        bits(ambient_mean.g),
+                        bits(ambient_mean.b),
+                        bits(ambient_slope.r),
+                        bits(ambient_slope.g),
+                        bits(ambient_slope.b)};
     return forward_pipelines_.emplace(key, build_pipeline(d)).first->second.get();
 }
 
@@ -461,6 +485,8 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
         v.textured = m.base_color_texture.valid();
         v.alpha_mask = alpha_mask;
         v.double_sided = m.double_sided;
+        v.emissive = m.emissive != vec3(0.0f);
+        v.metallic = m.metallic > 0.0f;
         v.directional_lights = static_cast<std::uint8_t>(lights.directional);
         v.point_lights = static_cast<std::uint8_t>(lights.point);
         return v;
@@ -521,9 +547,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
                     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
                     bound = pipeline;
                 }
-                push.base_color = m.base_color_factor;
-                push.emissive = vec4(m.emissive, 0.0f);
-                push.material = vec4(m.metallic, m.roughness, 0.0f, 0.0f);
+                set_material(push, m, 0.0f);
                 vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
                 vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
                 const VkDescriptorSet texture = texture_set(m.base_color_texture);
@@ -549,9 +573,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
                 bound = pipeline;
             }
-            push.base_color = m.base_color_factor;
-            push.emissive = vec4(m.emissive, 0.0f);
-            push.material = vec4(m.metallic, m.roughness, 0.0f, alpha_mask ? m.alpha_cutoff : 0.0f);
+            set_material(push, m, alpha_mask ? m.alpha_cutoff : 0.0f);
             vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
             vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
             const VkDescriptorSet texture = texture_set(m.base_color_texture);

@@ -162,6 +162,8 @@ private:
         bool textured = false;
         bool alpha_mask = false;
         bool double_sided = false;
+        bool emissive = false;  // emission not black
+        bool metallic = false;  // metallic > 0
         std::uint8_t directional_lights = 0;
         std::uint8_t point_lights = 0;
         std::uint32_t key() const;
