@@ -56,7 +56,7 @@ target_compile_definitions(test_audio PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>")
 add_dependencies(test_audio cave)
 
 cave_test(test_render
-  SOURCES engine/render/draw_list_test.cpp engine/render/render_view_test.cpp
+  SOURCES engine/render/draw_list_test.cpp engine/render/render_view_test.cpp engine/render/view_culling_test.cpp
   DEPS cave::render LABELS unit)
 
 # Tests that draw on the Vulkan device (lavapipe without a GPU), validation layers on.

@@ -12,6 +12,7 @@ cave_module(render
     src/image.cpp
     src/pipeline.cpp
     src/renderer.cpp
+    src/view_culling.cpp
     src/baseline.cpp
     src/offscreen.cpp
     src/scene_camera.cpp

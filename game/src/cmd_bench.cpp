@@ -31,11 +31,13 @@ one 1024x768 view of a ~100k-triangle scene; three 768x768 views (CAVE mono, 307
 six views (CAVE stereo, 3072x1536); 10,000 instanced mannequins. Each case also runs a
 raw baseline with the same triangles (one pre-transformed vertex buffer, transform-only
 vertex shader, constant colour) and reports our frame time as a ratio to it.
-Frames are pipelined two in flight and read back, as headless runs do.
+Frames are pipelined two in flight and read back, as headless runs do. Ours and the
+baseline run by turns (a run of ours, a run of the baseline, R times), so a change in the
+machine's speed during a case lands in both medians alike.
 
 options:
   --frames N    frames per run (default 20)
-  --runs R      runs per case; the median is reported (default 5)
+  --runs R      runs of each per case; the medians are reported (default 5)
   --case NAME   only this case (single_view_100k, cave_mono, cave_stereo, mannequins_10k)
   --lighting L  per_pixel (default, the reference) or per_vertex (the cheap tier)
   --json        print JSON
@@ -222,13 +224,17 @@ int cmd_bench(const std::vector<std::string>& argv) {
             baseline_runs.push_back(time_run(baseline_target, frames, submit_baseline));
         }
         const double ours = median(ours_runs), base = median(baseline_runs);
-        const std::uint64_t triangles = target.last_stats().triangles;
+        // The case's triangles (what the baseline draws); ours draws fewer where a view
+        // culls instances it cannot see.
+        const std::uint64_t triangles = baseline_target.last_stats().triangles;
+        const std::uint64_t drawn = target.last_stats().triangles;
         const double ratio = base > 0 ? ours / base : 0.0;
         report["cases"].push_back({{"name", c.name},
                                    {"views", c.views.size()},
                                    {"width", c.width},
                                    {"height", c.height},
                                    {"triangles", triangles},
+                                   {"triangles_drawn", drawn},
                                    {"ms_per_frame", ours * 1e3},
                                    {"fps", 1.0 / ours},
                                    {"triangles_per_second", static_cast<double>(triangles) / ours},

@@ -357,6 +357,7 @@ void Renderer::refresh_vertices(std::vector<GpuPrimitive>& gpu, const Mesh& mesh
         const VkDeviceSize bytes = vertices.size() * sizeof(Vertex);
         if (bytes != gpu[i].vertices.size()) throw RenderError("dynamic mesh \"" + mesh.name + "\" changed its vertex count");
         gpu[i].vertices.write(vertices.data(), bytes);
+        gpu[i].bounds = bounding_sphere(mesh.primitives[i].positions);
     }
 }
 
@@ -372,6 +373,7 @@ std::vector<Renderer::GpuPrimitive> Renderer::upload_mesh(const Mesh& mesh) {
         build_vertices(p, vertices);
         g.vertices = GpuBuffer(gpu_, vertices.size() * sizeof(Vertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
         g.vertices.write(vertices.data(), vertices.size() * sizeof(Vertex));
+        g.bounds = bounding_sphere(p.positions);
         if (p.joints.size() == p.positions.size() && p.weights.size() == p.positions.size()) {
             std::vector<SkinVertex> skin(p.positions.size());
             for (std::size_t i = 0; i < skin.size(); ++i) skin[i] = {p.joints[i], p.weights[i]};
@@ -447,13 +449,44 @@ void Renderer::write_joints(Slot& slot, const DrawList& draws) {
     slot.joints.write(draws.joint_matrices.data(), bytes);
 }
 
+void Renderer::cull_instances(const DrawList& draws, std::span<const RenderView> views, std::uint32_t slot_index) {
+    frame_instances_.assign(draws.instances.begin(), draws.instances.end());
+    view_ranges_.assign(views.size() * draws.batches.size(), {});
+    for (std::size_t v = 0; v < views.size(); ++v) {
+        const Frustum frustum = frustum_from_clip(vulkan_clip_from_view(views[v]) * views[v].view);
+        for (std::size_t b = 0; b < draws.batches.size(); ++b) {
+            const DrawBatch& batch = draws.batches[b];
+            InstanceRange& range = view_ranges_[v * draws.batches.size() + b];
+            range = {batch.first_instance, batch.instance_count};
+            // Skinned vertices move with their joints and external ones are written on the
+            // GPU: neither has bounds to trust here.
+            if (batch.external || batch.skinned) continue;
+            const std::vector<GpuPrimitive>& primitives = gpu_mesh(batch.mesh, slot_index);
+            if (batch.primitive >= primitives.size() || !primitives[batch.primitive].bounds.valid()) continue;
+            const BoundingSphere& local = primitives[batch.primitive].bounds;
+            const auto first = static_cast<std::uint32_t>(frame_instances_.size());
+            for (std::uint32_t i = 0; i < batch.instance_count; ++i) {
+                const InstanceData& instance = draws.instances[batch.first_instance + i];
+                if (!outside(frustum, transformed(local, instance.model))) frame_instances_.push_back(instance);
+            }
+            const auto visible = static_cast<std::uint32_t>(frame_instances_.size()) - first;
+            if (visible == batch.instance_count) {
+                frame_instances_.resize(first);  // all in view: draw the list's own copy
+            } else {
+                range = {first, visible};
+            }
+        }
+    }
+}
+
 FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const DrawList& draws, std::span<const RenderView> views,
                             VkImageView color, VkImageView depth, VkExtent2D extent) {
     Slot& slot = slots_.at(slot_index);
     FrameStats stats;
     stats.views = static_cast<std::uint32_t>(views.size());
 
-    upload_per_frame(slot.instances, draws.instances.data(), draws.instances.size() * sizeof(InstanceData), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    cull_instances(draws, views, slot_index);
+    upload_per_frame(slot.instances, frame_instances_.data(), frame_instances_.size() * sizeof(InstanceData), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     upload_per_frame(slot.lines, nullptr, (draws.lines.size() + draws.overlay_lines.size()) * sizeof(LineVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     if (!draws.lines.empty()) slot.lines.write(draws.lines.data(), draws.lines.size() * sizeof(LineVertex));
     if (!draws.overlay_lines.empty()) {
@@ -513,7 +546,9 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 0, 1, &slot.lights_set, 0, nullptr);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 2, 1, &slot.joints_set, 0, nullptr);
 
-    for (const RenderView& view : views) {
+    for (std::size_t view_index = 0; view_index < views.size(); ++view_index) {
+        const RenderView& view = views[view_index];
+        const InstanceRange* ranges = view_ranges_.data() + view_index * draws.batches.size();
         // Clip the viewport to the image: a rig may describe rectangles partly outside.
         const std::int32_t x0 = std::max(view.viewport.x, 0), y0 = std::max(view.viewport.y, 0);
         const std::int32_t x1 = std::min(view.viewport.x + static_cast<std::int32_t>(view.viewport.width), static_cast<std::int32_t>(extent.width));
@@ -536,7 +571,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
         push.view_projection = vulkan_clip_from_view(view) * view.view;
         push.camera_position = vec4(view.eye_position, 1.0f);
         VkPipeline bound = VK_NULL_HANDLE;
-        for (const DrawBatch& b : draws.batches) {
+        for (std::size_t batch_index = 0; batch_index < draws.batches.size(); ++batch_index) {
+            const DrawBatch& b = draws.batches[batch_index];
+            const InstanceRange range = ranges[batch_index];
+            if (range.count == 0) continue;  // nothing of it in this view
             if (b.external) {
                 auto it = externals_.find(b.mesh.index);
                 if (it == externals_.end()) continue;  // removed: nothing to draw
@@ -557,9 +595,9 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
                 vkCmdBindVertexBuffers(cmd, 3, 1, &streams[1], &zero);
                 vkCmdBindVertexBuffers(cmd, 4, 1, &streams[2], &zero);
                 vkCmdBindIndexBuffer(cmd, ext.desc.indices, 0, VK_INDEX_TYPE_UINT32);
-                vkCmdDrawIndexed(cmd, ext.desc.index_count, b.instance_count, 0, 0, b.first_instance);
+                vkCmdDrawIndexed(cmd, ext.desc.index_count, range.count, 0, 0, range.first);
                 ++stats.draw_calls;
-                stats.triangles += std::uint64_t{ext.desc.index_count / 3} * b.instance_count;
+                stats.triangles += std::uint64_t{ext.desc.index_count / 3} * range.count;
                 continue;
             }
             const GpuPrimitive& prim = gpu_mesh(b.mesh, slot_index)[b.primitive];
@@ -586,12 +624,12 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
             }
             if (prim.indexed) {
                 vkCmdBindIndexBuffer(cmd, prim.indices.get(), 0, VK_INDEX_TYPE_UINT32);
-                vkCmdDrawIndexed(cmd, prim.count, b.instance_count, 0, 0, b.first_instance);
+                vkCmdDrawIndexed(cmd, prim.count, range.count, 0, 0, range.first);
             } else {
-                vkCmdDraw(cmd, prim.count, b.instance_count, 0, b.first_instance);
+                vkCmdDraw(cmd, prim.count, range.count, 0, range.first);
             }
             ++stats.draw_calls;
-            stats.triangles += std::uint64_t{prim.count / 3} * b.instance_count;
+            stats.triangles += std::uint64_t{prim.count / 3} * range.count;
         }
 
         // Debug lines (depth tested, then on top), then particles (alpha, then additive).

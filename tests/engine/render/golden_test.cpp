@@ -48,8 +48,11 @@ protected:
         build_draw_list(world_, assets_, draws_);
         Renderer renderer(gpu_, assets_, VK_FORMAT_R8G8B8A8_SRGB, 2, options_);
         OffscreenTarget target(gpu_, renderer, w, h);
-        return target.render(draws_, views);
+        ImageRgba8 image = target.render(draws_, views);
+        last_stats_ = target.last_stats();
+        return image;
     }
+    FrameStats last_stats_;  // of the last render()
     ImageRgba8 render_through_camera(const std::string& camera = "") {
         update_world_transforms(world_);
         build_draw_list(world_, assets_, draws_);
@@ -261,6 +264,10 @@ TEST_F(Golden, TenThousandInstancedCubes) {
     const ImageRgba8 image = render(std::span<const RenderView>(&tilted, 1));
     EXPECT_EQ(draws_.batches.size(), 1u);
     EXPECT_EQ(draws_.instances.size(), 10000u);
+    // The cubes beside the near rows are out of view and culled; the golden predates
+    // culling, so matching it shows culling took nothing visible away.
+    EXPECT_LT(last_stats_.triangles, 10000u * 12u);
+    EXPECT_GT(last_stats_.triangles, 5000u * 12u);
     expect_golden(image, "instanced_cubes_10k");
 }
 

@@ -17,6 +17,7 @@
 #include "cave/render/gpu_resources.hpp"
 #include "cave/render/pipeline.hpp"
 #include "cave/render/render_view.hpp"
+#include "cave/render/view_culling.hpp"
 #include "cave/scene/assets.hpp"
 
 namespace cave {
@@ -98,6 +99,7 @@ private:
         GpuBuffer indices;
         std::uint32_t count = 0;  // indices, or vertices when not indexed
         bool indexed = false;
+        BoundingSphere bounds;    // of the vertices uploaded, for per-view culling
     };
     struct External {
         ExternalMeshDesc desc;
@@ -140,6 +142,15 @@ private:
     };
     std::unordered_map<std::uint32_t, std::vector<DynamicCopy>> dynamic_meshes_;  // per slot
     std::vector<Vertex> vertex_scratch_;
+    // This frame's instance list: the draw list's, then each view's visible instances of
+    // the batches culling thinned out; and per (view, batch) the range a draw uses.
+    struct InstanceRange {
+        std::uint32_t first = 0;
+        std::uint32_t count = 0;
+    };
+    void cull_instances(const DrawList& draws, std::span<const RenderView> views, std::uint32_t slot_index);
+    std::vector<InstanceData> frame_instances_;
+    std::vector<InstanceRange> view_ranges_;  // [view * batches + batch]
     std::vector<ParticleInstance> sorted_particles_;  // this frame's alpha sprites, back to front
     std::vector<std::uint64_t> particle_keys_;
     std::unordered_map<std::uint32_t, GpuImage> textures_;
