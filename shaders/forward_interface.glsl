@@ -7,7 +7,8 @@ layout(location = 2) in vec2 in_uv;
 layout(location = 3) in vec4 in_color;
 layout(location = 4) in mat4 in_model;  // per instance, locations 4..7
 layout(location = 8) in vec4 in_instance_color;
-layout(location = 9) in uvec4 in_instance_extra;  // x: first joint matrix of a skinned instance
+// Location 9 (the first joint matrix of a skinned instance) is forward_skinned.vert's own:
+// the other pipelines leave it out, and a CPU rasteriser fetches only what is declared.
 
 #include "forward_push.glsl"
 

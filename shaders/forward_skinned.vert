@@ -4,6 +4,7 @@
 // instance (glTF: joint matrix = inverse(mesh world) * joint world * inverse bind).
 #include "forward_interface.glsl"
 
+layout(location = 9) in uvec4 in_instance_extra;  // x: first joint matrix of this instance
 layout(location = 10) in uvec4 in_joints;
 layout(location = 11) in vec4 in_weights;
 

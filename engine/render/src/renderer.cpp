@@ -236,7 +236,8 @@ void Renderer::create_pipelines() {
         {10, 2, VK_FORMAT_R16G16B16A16_UINT, offsetof(SkinVertex, joints)},
         {11, 2, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(SkinVertex, weights)},
     };
-    forward_inputs_[static_cast<int>(VertexKind::mesh)] = {{bindings.begin(), bindings.begin() + 2}, {attributes.begin(), attributes.begin() + 10}};
+    // Only skinned instances read location 9 (their first joint matrix).
+    forward_inputs_[static_cast<int>(VertexKind::mesh)] = {{bindings.begin(), bindings.begin() + 2}, {attributes.begin(), attributes.begin() + 9}};
     forward_inputs_[static_cast<int>(VertexKind::skinned)] = {bindings, attributes};
     // External meshes: positions and normals as vec4 streams from someone else's buffers
     // (bindings 0 and 3), uv + colour constants (binding 4), instances as usual.
@@ -249,7 +250,7 @@ void Renderer::create_pipelines() {
                            {1, 3, VK_FORMAT_R32G32B32_SFLOAT, 0},
                            {2, 4, VK_FORMAT_R32G32_SFLOAT, 0},
                            {3, 4, VK_FORMAT_R32G32B32A32_SFLOAT, sizeof(vec2)}};
-    external.attributes.insert(external.attributes.end(), attributes.begin() + 4, attributes.begin() + 10);
+    external.attributes.insert(external.attributes.end(), attributes.begin() + 4, attributes.begin() + 9);
 
     PipelineDesc lines;
     lines.vert = spirv_lines_vert;
