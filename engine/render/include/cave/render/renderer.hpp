@@ -39,7 +39,7 @@ struct ExternalMeshDesc {
 
 struct RendererOptions {
     // Per-pixel lighting is the reference and the default. Per-vertex lighting is the
-    // cheap tier for CPU rasterisers (on lavapipe about 15 % off the frame time) at a
+    // cheap tier for CPU rasterisers (on lavapipe 15-20 % off the frame time) at a
     // visible cost: point lights on large polygons (a fire's glow on a floor) vanish.
     enum class Lighting { per_pixel, per_vertex };
     Lighting lighting = Lighting::per_pixel;
