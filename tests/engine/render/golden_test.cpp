@@ -3,6 +3,8 @@
 // (tolerance and updating: golden.hpp). Regenerate after looking: tools/update-goldens.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdlib>
 
 #include "cave/display/rig.hpp"
@@ -242,6 +244,38 @@ TEST_F(Golden, ARendererFollowsTheLightSetupFromFrameToFrame) {
     world_.destroy(lamp);
     build_draw_list(world_, assets_, draws_);
     EXPECT_EQ(compare_images(one_sun, target.render(draws_, std::span<const RenderView>(&v, 1)), 0).fraction_within, 1.0);
+}
+
+// The emissive and metallic permutations against the formula: a black dielectric that
+// glows shows its emission (plus the 4 % specular), a metal with the light behind it only
+// its ambient reflection of its colour.
+TEST_F(Golden, EmissionAndMetalReachThePixel) {
+    Material glowing;
+    glowing.base_color_factor = vec4(0, 0, 0, 1);
+    glowing.metallic = 0.0f;
+    glowing.roughness = 1.0f;
+    glowing.emissive = vec3(0.5f, 0.25f, 0.0f);
+    object(mesh(make_cube(1.0f)), assets_.add(glowing), {-0.8f, 0, -2});
+    Material metal;
+    metal.base_color_factor = vec4(1, 1, 1, 1);
+    metal.metallic = 1.0f;
+    metal.roughness = 1.0f;
+    object(mesh(make_cube(1.0f)), assets_.add(metal), {0.8f, 0, -2});
+    sun({0, 180, 0});  // shining away from the camera: the faces seen get no direct light
+    const RenderView v = eye_view({0, 0, 0}, 0.0f, {0, 0, width, height}, 60.0f);
+    const ImageRgba8 image = render(std::span<const RenderView>(&v, 1));
+    auto srgb = [](float linear) { return static_cast<int>(std::lround(255.0f * (linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f))); };
+    // The glowing cube's front face: emission only (black albedo, no direct light).
+    const auto glow = image.at(width / 2 - 52, height / 2);
+    EXPECT_NEAR(glow[0], srgb(0.5f), 3);
+    EXPECT_NEAR(glow[1], srgb(0.25f), 3);
+    EXPECT_LE(glow[2], 3);
+    // The metal's front face: no diffuse (metallic 1), the ambient at a horizontal normal
+    // ((sky + ground) / 2) times albedo 1, and no specular from a light behind it.
+    const auto shine = image.at(width / 2 + 52, height / 2);
+    EXPECT_NEAR(shine[0], srgb(0.16f), 3);
+    EXPECT_NEAR(shine[1], srgb(0.165f), 3);
+    EXPECT_NEAR(shine[2], srgb(0.18f), 3);
 }
 
 TEST_F(Golden, TenThousandInstancedCubes) {
