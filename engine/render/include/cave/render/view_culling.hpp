@@ -16,7 +16,8 @@ struct BoundingSphere {
     bool valid() const { return radius >= 0.0f; }
 };
 
-// The smallest sphere around a box's corners' centre; invalid for no points.
+// The sphere about the centre of the points' box that holds them all (not the smallest,
+// conservative either way); invalid for no points.
 BoundingSphere bounding_sphere(std::span<const vec3> points);
 
 // A sphere in local space through an instance's model matrix (radius by its largest axis
