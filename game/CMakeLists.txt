@@ -1,82 +1,17 @@
 add_subdirectory(training)
 
-# The `cave` program: one executable with git-style subcommands.
-add_library(cave_game STATIC
-  src/cli.cpp
-  src/content_paths.cpp
-  src/demo_session.cpp
-  src/demo_session_cluster.cpp
-  src/cluster_launcher.cpp
-  src/cmd_cluster.cpp
-  src/cmd_bench_cluster.cpp
-  src/cmd_run.cpp
-  src/cmd_scene_info.cpp
-  src/cmd_render.cpp
-  src/cmd_bench.cpp
-  src/cmd_bench_record.cpp
-  src/cmd_bench_pbd.cpp
-  src/cmd_bench_crowd.cpp
-  src/cmd_crowd_sim.cpp
-  src/cmd_depth_head.cpp
-  src/depth_picture.cpp
-  src/synthetic_person.cpp
-  src/synthetic_depth_camera.cpp
-  src/depth_sequences.cpp
-  src/depth_sequence_run.cpp
-  src/cmd_depth_sim.cpp
-  src/depth_calibration.cpp
-  src/board_sweep_session.cpp
-  src/cmd_calibrate_depth.cpp
-  src/cmd_calibrate_intrinsics.cpp
-  src/cmd_bench_depth.cpp
-  src/depth_files.cpp
-  src/synthetic_kinect_device.cpp
-  src/cmd_usb_plan.cpp
-  src/cmd_kinect_motor.cpp
-  src/crowd_render.cpp
-  src/crowd_mesh.cpp
-  src/mannequin.cpp
-  src/cmd_views.cpp
-  src/cmd_mirror_plan.cpp
-  src/cmd_record.cpp
-  src/cmd_replay_info.cpp
-  src/cmd_wiimote_decode.cpp
-  src/cmd_audio.cpp
-  src/recording_info.cpp
-  src/session_input.cpp
-  src/session_devices.cpp
-  src/session_audio.cpp
-  src/soft_body_mesh.cpp
-  src/soft_body_scene.cpp
-  src/mirror_plan.cpp
-  src/svg_chart.cpp
-  src/display_views.cpp
-  src/render_options.cpp
-  src/training_game.cpp
-  src/training_visuals.cpp
-  src/trainee_bot.cpp
-  src/bot_devices.cpp
-  src/training_report.cpp
-  src/training_run.cpp
-  src/instructor_keys.cpp
-  src/stroke_text.cpp
-  src/evacuation_crowd.cpp
-  src/building_geometry.cpp
-  src/scenario_model.cpp
-  src/cmd_make_models.cpp
-  src/extinguisher_hose.cpp)
-target_include_directories(cave_game PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cave_game PUBLIC cave::scene cave::render cave::display cave::hal cave::record cave::input cave::glfw_input cave::physics cave::wiimote cave::gpio cave::audio cave::crowd cave::depth cave::camera_calibration cave::kinect cave::tracker cave::training cave::cluster cave::physics_gpu)
-find_package(glfw3 3.3 REQUIRED)
-target_link_libraries(cave_game PRIVATE glfw TinyGLTF::TinyGLTF)
-target_compile_definitions(cave_game PRIVATE CAVE_SOURCE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"
-                                             CAVE_VERSION="${PROJECT_VERSION}")
-cave_target_settings(cave_game)
-
-add_executable(cave src/main.cpp)
-target_link_libraries(cave PRIVATE cave_game)
-target_compile_definitions(cave PRIVATE CAVE_VERSION="${PROJECT_VERSION}")
-cave_target_settings(cave)
+# The game's rooms, each a library with its own target; dependencies run downward in this
+# order, the command line on top (docs/architecture.md).
+add_compile_definitions(CAVE_VERSION="${PROJECT_VERSION}")
+add_subdirectory(visuals)
+add_subdirectory(sim_devices)
+add_subdirectory(session)
+add_subdirectory(play)
+add_subdirectory(options)
+add_subdirectory(run)
+add_subdirectory(bench)
+add_subdirectory(tools)
+add_subdirectory(cli)
 
 # The simulated Kinect renders on the Vulkan device: under the sanitizers, without leak
 # detection (Mesa's allocations, see tests/CMakeLists.txt).
@@ -142,3 +77,8 @@ add_custom_command(
   COMMENT "Synthesising the game's sounds"
   VERBATIM)
 add_custom_target(sounds ALL DEPENDS ${CAVE_SOUNDS_DIR}/fire_crackle_high.wav)
+
+# What the main job (README: ./tools/run) needs and no more: the program, the recording it
+# replays and the sounds it mixes. The first ./tools/run builds only this; ./tools/test
+# builds everything.
+add_custom_target(main_job DEPENDS cave ${CMAKE_BINARY_DIR}/content/recordings/residential-pass.mcap ${CAVE_SOUNDS_DIR}/fire_crackle_high.wav)

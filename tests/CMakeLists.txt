@@ -57,6 +57,7 @@ add_dependencies(test_audio cave)
 
 cave_test(test_render
   SOURCES engine/render/draw_list_test.cpp engine/render/render_view_test.cpp engine/render/view_culling_test.cpp
+          engine/render/stereo_frames_test.cpp
   DEPS cave::render LABELS unit)
 
 # Tests that draw on the Vulkan device (lavapipe without a GPU), validation layers on.
@@ -89,9 +90,9 @@ cave_test(test_camera_calibration
   DEPS cave::camera_calibration LABELS unit)
 
 cave_test(test_game
-  SOURCES game/demo_session_test.cpp game/live_replay_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
+  SOURCES game/session_test.cpp game/run_plan_test.cpp game/live_replay_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
           game/synthetic_depth_test.cpp game/cli_depth_test.cpp game/soft_body_scene_test.cpp
-  DEPS cave_game LABELS unit LOADS_VULKAN)
+  DEPS cave::run cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              CAVE_LOSE_DEVICE_LAYER_DIR="${CAVE_LOSE_DEVICE_LAYER_DIR}")
 add_dependencies(test_game cave cave_lose_device_layer)
@@ -99,7 +100,7 @@ add_dependencies(test_game cave cave_lose_device_layer)
 # The training game end to end: the bundled scenario recordings replayed headless.
 cave_test(test_training_session
   SOURCES game/training_session_test.cpp game/cli_training_test.cpp
-  DEPS cave_game LABELS e2e LOADS_VULKAN)
+  DEPS cave::run cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS e2e LOADS_VULKAN)
 target_compile_definitions(test_training_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                          CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
 add_dependencies(test_training_session cave scenario_recordings)
@@ -107,7 +108,7 @@ add_dependencies(test_training_session cave scenario_recordings)
 # The render cluster under mpirun on this machine (docs/cluster.md).
 cave_test(test_cluster_session
   SOURCES game/cluster_test.cpp
-  DEPS cave_game LABELS e2e)
+  DEPS cave::run cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS e2e)
 target_compile_definitions(test_cluster_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
 add_dependencies(test_cluster_session cave scenario_recordings)
 
@@ -145,7 +146,7 @@ cave_test(test_tracker
   DEPS cave::tracker LABELS unit)
 
 cave_test(test_hal
-  SOURCES devices/hal/hal_test.cpp devices/hal/lens_model_test.cpp
+  SOURCES engine/hal/hal_test.cpp engine/hal/lens_model_test.cpp
   DEPS cave::hal LABELS unit)
 
 cave_test(test_record
@@ -195,7 +196,7 @@ cave_test(test_depth_capture
 # rendering per sequence, so not run again under the sanitizers (label statistics).
 cave_test(test_depth_tracking
   SOURCES game/depth_tracking_test.cpp
-  DEPS cave_game LABELS statistics LOADS_VULKAN)
+  DEPS cave::run cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS statistics LOADS_VULKAN)
 
 cave_test(test_kinect
   SOURCES devices/kinect/usb_plan_test.cpp

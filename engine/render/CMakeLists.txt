@@ -10,6 +10,7 @@ cave_module(render
     src/render_view.cpp
     src/draw_list.cpp
     src/image.cpp
+    src/stereo_frames.cpp
     src/pipeline.cpp
     src/renderer.cpp
     src/view_culling.cpp
@@ -17,5 +18,5 @@ cave_module(render
     src/offscreen.cpp
     src/scene_camera.cpp
     src/window.cpp
-  PUBLIC_DEPS cave::scene Vulkan::Vulkan
+  PUBLIC_DEPS cave::scene cave::display Vulkan::Vulkan
   PRIVATE_DEPS cave_shaders PkgConfig::STB glfw)

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+#include <set>
+#include <atomic>
 
 #include <chrono>
 #include <thread>
@@ -280,6 +282,71 @@ TEST(CliDepth, RecordsALiveDTrackTracker) {
             EXPECT_GT(c["messages"].get<int>(), 60) << log;  // the first datagrams may come before the socket is open
         }
     EXPECT_TRUE(found) << info.output;
+}
+
+// `cave devices`: the device catalog as an installer sees it. On this machine every device
+// is absent, each with its driver's own reason; a DTrack sender on the wire makes dtrack.0
+// present.
+TEST(CliDevices, EveryDeviceWithWhyItIsAbsent) {
+    const Result r = run_cave("devices --json", false, "env -u DISPLAY ");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    std::set<std::string> ids;
+    for (const auto& d : j["devices"]) {
+        for (const char* key : {"id", "kind", "driver", "config", "present", "reason"}) EXPECT_TRUE(d.contains(key)) << key << ": " << d.dump();
+        EXPECT_TRUE(ids.insert(d["id"].get<std::string>()).second) << "listed twice: " << d["id"];
+        EXPECT_FALSE(d["present"].get<bool>()) << d.dump();
+        ASSERT_TRUE(d["reason"].is_string()) << d.dump();
+        EXPECT_FALSE(d["reason"].get<std::string>().empty()) << d.dump();
+        if (!d["config"].is_null()) {
+            EXPECT_TRUE(std::filesystem::exists(d["config"].get<std::string>())) << d.dump();
+        }
+    }
+    for (const char* id : {"keyboard", "mouse", "gamepad.0", "wiimote.0", "gpio.extinguisher", "kinect.0", "kinect.1", "dtrack.0", "head.0", "board.0"})
+        EXPECT_EQ(ids.count(id), 1u) << id;
+    const auto reason = [&](const std::string& id) {
+        for (const auto& d : j["devices"])
+            if (d["id"] == id) return d["reason"].get<std::string>();
+        return std::string();
+    };
+    EXPECT_NE(reason("wiimote.0").find("0x057e"), std::string::npos) << reason("wiimote.0");
+    EXPECT_NE(reason("gpio.extinguisher").find("gpiochip0"), std::string::npos) << reason("gpio.extinguisher");
+    EXPECT_NE(reason("kinect.0").find("/dev/video0"), std::string::npos) << reason("kinect.0");
+    EXPECT_NE(reason("keyboard").find("display"), std::string::npos) << reason("keyboard");
+    EXPECT_NE(reason("head.0").find("simulated"), std::string::npos) << reason("head.0");
+    const Result text = run_cave("devices", true, "env -u DISPLAY ");
+    EXPECT_EQ(text.status, 0) << text.output;
+    EXPECT_NE(text.output.find("dtrack.0"), std::string::npos) << text.output;
+}
+
+TEST(CliDevices, ATrackerThatSendsIsPresent) {
+    const auto out = cave::test::output_dir("cli_devices_dtrack");
+    std::filesystem::create_directories(out / "content" / "devices");
+    const int port = 40000 + ::getpid() % 20000 + 2;
+    std::ofstream(out / "content" / "devices" / "dtrack.json") << R"({"port": )" << port << R"(, "body": 1})";
+    std::atomic<bool> done{false};
+    std::thread sender([&] {
+        const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+        sockaddr_in to{};
+        to.sin_family = AF_INET;
+        to.sin_port = htons(static_cast<std::uint16_t>(port));
+        to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        for (int k = 0; !done; ++k) {
+            const std::string datagram = "fr " + std::to_string(k) + "\n6d 1 [1 1.000][0 -500 1200][1 0 0 0 1 0 0 0 1]\n";
+            ::sendto(fd, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+            std::this_thread::sleep_for(std::chrono::milliseconds(16));
+        }
+        ::close(fd);
+    });
+    const Result r = run_cave("devices --json --content " + (out / "content").string(), false, "env -u DISPLAY ");
+    done = true;
+    sender.join();
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const auto& d : nlohmann::json::parse(r.output)["devices"]) {
+        if (d["id"] != "dtrack.0") continue;
+        EXPECT_TRUE(d["present"].get<bool>()) << d.dump();
+        EXPECT_TRUE(d["reason"].is_null()) << d.dump();
+    }
 }
 
 TEST(CliDepth, RunFollowsTheHeadTheKinectSees) {

@@ -53,6 +53,33 @@ TEST(CliTraining, TheMainJobsReportAndLastLine) {
     EXPECT_EQ(page.find("src=\"frame_"), std::string::npos);
 }
 
+// The state hash is the simulation's own: the same session gives the same last line
+// rendered or not, at any size, on the CAVE and on a desktop display (whose seated head
+// the simulation gets whether or not it is drawn). Render-only state -- the visuals'
+// entities, the particles drawn -- stays out of it.
+TEST(CliTraining, TheStateHashDoesNotDependOnRendering) {
+    const auto out = out_dir("cli-training-render-independent");
+    const std::string rec = std::string(CAVE_RECORDINGS_DIR) + "/residential-pass.mcap";
+    for (const char* display : {"kassel-cave.json", "desktop.json"}) {
+        const std::string base = "run --replay " + rec + " --display " + std::string(CAVE_SOURCE_DIR) + "/content/displays/" + display;
+        const auto none = test::run_cave(base + " --no-render --out " + (out / display / "none").string(), false);
+        const auto small = test::run_cave(base + " --size 384x96 --every 200 --out " + (out / display / "small").string(), false);
+        const auto large = test::run_cave(base + " --size 768x192 --every 200 --out " + (out / display / "large").string(), false);
+        ASSERT_EQ(none.status, 0) << none.output;
+        ASSERT_EQ(small.status, 0) << small.output;
+        ASSERT_EQ(large.status, 0) << large.output;
+        ASSERT_EQ(last_line(none.output).rfind("state-hash: ", 0), 0u) << none.output;
+        EXPECT_EQ(last_line(small.output), last_line(none.output)) << display;
+        EXPECT_EQ(last_line(large.output), last_line(none.output)) << display;
+    }
+    // A scene without a game: the demo, its banner blowing, the same.
+    const auto none = test::run_cave("run --seconds 1 --no-render --out " + (out / "demo-none").string(), false);
+    const auto drawn = test::run_cave("run --seconds 1 --size 160x90 --every 10 --out " + (out / "demo-drawn").string(), false);
+    ASSERT_EQ(drawn.status, 0) << drawn.output;
+    ASSERT_EQ(last_line(none.output).rfind("state-hash: ", 0), 0u) << none.output;
+    EXPECT_EQ(last_line(drawn.output), last_line(none.output));
+}
+
 TEST(CliTraining, NotDoneStepsAreNull) {
     const auto out = out_dir("cli-training-aim-high");
     const auto r = test::run_cave("run --replay " + std::string(CAVE_RECORDINGS_DIR) + "/residential-aim-high.mcap --no-render --out " + out.string());

@@ -4,7 +4,7 @@
 
 #include "cave/core/job_system.hpp"
 #include "cave/scene/assets.hpp"
-#include "crowd_mesh.hpp"
+#include "cave/visuals/crowd_mesh.hpp"
 
 namespace cave {
 namespace {

@@ -8,8 +8,8 @@
 
 #include "cave/depth/calibration_sweep.hpp"
 #include "cave/depth/head_tracking_device.hpp"
-#include "depth_sequence_run.hpp"
-#include "depth_sequences.hpp"
+#include "cave/sim_devices/depth_sequence_run.hpp"
+#include "cave/sim_devices/depth_sequences.hpp"
 #include "test_paths.hpp"
 
 namespace cave {

@@ -9,7 +9,7 @@
 
 #include "cave/input/action_map.hpp"
 #include "cave/record/step_log.hpp"
-#include "session_input.hpp"
+#include "cave/session/session_input.hpp"
 #include "test_paths.hpp"
 
 namespace cave {

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <string>
 
-#include "mirror_plan.hpp"
-#include "svg_chart.hpp"
+#include "cave/tools/mirror_plan.hpp"
+#include "cave/visuals/svg_chart.hpp"
 
 using namespace cave;
 

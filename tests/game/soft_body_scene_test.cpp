@@ -1,7 +1,7 @@
 // Soft bodies in scene files ("soft_body", docs/scene-format.md): the bundled scene's cloth
 // and jelly block are placed by their transforms, fall, drape and land the same way on any
 // thread count; bad soft bodies are errors naming the field.
-#include "soft_body_scene.hpp"
+#include "cave/visuals/soft_body_scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "cave/physics/soft_body.hpp"
 #include "cave/scene/components.hpp"
-#include "demo_session.hpp"
+#include "cave/session/session.hpp"
 #include "test_paths.hpp"
 
 namespace cave {
@@ -21,11 +21,10 @@ SessionConfig soft_scene(double seconds, unsigned threads) {
     config.scene = test::content("scenes/soft-bodies.json");
     config.seconds = seconds;
     config.threads = threads;
-    config.banner = false;
     return config;
 }
 
-const SoftBody& body_named(DemoSession& session, const std::string& name) {
+const SoftBody& body_named(Session& session, const std::string& name) {
     const SoftBody* found = nullptr;
     session.world().view<Name, SoftBody>().each([&](Name& n, SoftBody& b) {
         if (n.value == name) found = &b;
@@ -43,7 +42,7 @@ vec3 centroid(const SoftBody& b) {
 }  // namespace
 
 TEST(SoftBodyScene, TheBundledSceneDrapesAClothAndDropsAJellyTheSameOnAnyThreadCount) {
-    DemoSession session(soft_scene(1.5, 2));
+    Session session(soft_scene(1.5, 2));
     const SoftBody& cloth = body_named(session, "Tablecloth");
     const SoftBody& jelly = body_named(session, "Jelly");
     // The counts the specs ask for: a 30 x 30 cloth, a 5 x 5 x 5 block of voxels.
@@ -78,8 +77,8 @@ TEST(SoftBodyScene, TheBundledSceneDrapesAClothAndDropsAJellyTheSameOnAnyThreadC
     EXPECT_NEAR(cloth_high, 0.85f, 0.05f);
     EXPECT_GT(cloth_low, -0.02f);
 
-    EXPECT_EQ(DemoSession(soft_scene(1.5, 1)).run().state_hash, two.state_hash);
-    EXPECT_NE(DemoSession(soft_scene(1.0, 1)).run().state_hash, two.state_hash);
+    EXPECT_EQ(Session(soft_scene(1.5, 1)).run().state_hash, two.state_hash);
+    EXPECT_NE(Session(soft_scene(1.0, 1)).run().state_hash, two.state_hash);
 }
 
 TEST(SoftBodyScene, BadSoftBodiesNameTheField) {

@@ -6,9 +6,9 @@
 
 #include "cave/depth/calibration_sweep.hpp"
 #include "cave/depth/head_tracker.hpp"
-#include "board_sweep_session.hpp"
-#include "depth_calibration.hpp"
-#include "synthetic_depth_camera.hpp"
+#include "cave/sim_devices/board_sweep_session.hpp"
+#include "cave/sim_devices/depth_calibration.hpp"
+#include "cave/sim_devices/synthetic_depth_camera.hpp"
 
 namespace cave {
 namespace {

@@ -8,14 +8,15 @@
 
 #include "cave/record/mcap_reader.hpp"
 #include "cave/render/image.hpp"
-#include "demo_session.hpp"
+#include "cave/session/session.hpp"
+#include "cave/session/session_input.hpp"
 #include "golden.hpp"
-#include "session_devices.hpp"
-#include "trainee_bot.hpp"
-#include "training_game.hpp"
-#include "training_run.hpp"
-#include "bot_devices.hpp"
-#include "extinguisher_hose.hpp"
+#include "cave/session/device_catalog.hpp"
+#include "cave/play/trainee_bot.hpp"
+#include "cave/play/training_game.hpp"
+#include "cave/run/training_setup.hpp"
+#include "cave/play/bot_devices.hpp"
+#include "cave/play/extinguisher_hose.hpp"
 
 namespace cave {
 namespace {
@@ -34,12 +35,11 @@ struct SessionRun {
 SessionConfig training_config(const std::shared_ptr<TrainingGame>& game, unsigned threads) {
     SessionConfig c;
     c.scene = game->scenario().scene;
-    c.banner = false;
     c.seconds = game->scenario().time_limit_s + 1.0;
     c.fps = 30;
     c.threads = threads;
     c.seed = 1;
-    c.input_map = content() / "input" / "default.json";
+    c.actions = load_action_map(content() / "input" / "default.json");
     c.game = game;
     return c;
 }
@@ -48,10 +48,12 @@ SessionRun replay(const std::string& profile, unsigned threads = 1, std::optiona
     SessionRun r;
     r.game = make_training_game(content(), scenario, 1);
     SessionConfig c = training_config(r.game, threads);
-    c.replay = std::make_shared<const McapReader>(recording(profile, scenario));
-    c.replay_options.session_time = true;
+    ReplayInput replayed;
+    replayed.recording = std::make_shared<const McapReader>(recording(profile, scenario));
+    replayed.options.session_time = true;
+    c.input = replayed;
     c.render = std::move(render);
-    DemoSession session(c);
+    Session session(c);
     r.result = session.run();
     r.head_tracked = session.input() && session.input()->actions().head().tracked;
     return r;
@@ -121,8 +123,8 @@ TEST(TrainingSession, SameStateHashTwiceAcrossThreadsAndAsRecorded) {
     auto bot = std::make_shared<TraineeBot>(BotProfile::pass, bot_remote_position(content()));
     game->attach_bot(bot);
     SessionConfig config = training_config(game, 2);
-    config.simulated_devices = [bot] { return make_bot_devices(bot, content(), 1); };
-    DemoSession live(config);
+    config.input = SimulatedInput{[bot] { return make_bot_devices(bot, content(), 1); }};
+    Session live(config);
     EXPECT_EQ(live.run().state_hash, a.result.state_hash) << "the replay repeats the recorded session step for step";
     EXPECT_NE(replay("aim-high").result.state_hash, a.result.state_hash);
 }
@@ -138,7 +140,7 @@ TEST(TrainingSession, AnEvacuationRunGetsEveryoneOut) {
     EXPECT_FALSE(g.crowd()->alarm_sounded()) << "the trainee told everyone before the alarm";
     // Without the trainee, people leave only when the alarm sounds, later and afraid.
     auto idle = make_training_game(content(), "evacuation", 1);
-    DemoSession alone(training_config(idle, 2));
+    Session alone(training_config(idle, 2));
     alone.run();
     EXPECT_EQ(idle->outcome().outcome, "evacuated");
     EXPECT_TRUE(idle->crowd()->alarm_sounded());

@@ -119,6 +119,18 @@ void rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode,
     }
 }
 
+std::vector<DisplayView> views_of_image(const std::vector<DisplayView>& views, std::uint32_t image) {
+    std::vector<DisplayView> out;
+    views_of_image(views, image, out);
+    return out;
+}
+
+void views_of_image(const std::vector<DisplayView>& views, std::uint32_t image, std::vector<DisplayView>& out) {
+    out.clear();
+    for (const DisplayView& v : views)
+        if (v.image == image) out.push_back(v);
+}
+
 std::optional<vec2> ray_hit_pixel(const Screen& s, vec3 eye, vec3 point) {
     const vec3 right = s.lower_right - s.lower_left, up = s.upper_left - s.lower_left;
     const vec3 normal = glm::normalize(glm::cross(right, up));

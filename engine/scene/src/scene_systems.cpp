@@ -22,6 +22,7 @@ std::uint64_t hash_scene_state(World& world) {
     // Dense order depends only on the sequence of adds/removes, which is deterministic.
     const auto entities = pool->entities();
     for (std::size_t i = 0; i < entities.size(); ++i) {
+        if (world.has<RenderOnly>(entities[i])) continue;
         const Transform& t = pool->value_at(i);
         h.value(entities[i].index).value(entities[i].generation);
         const vec3 p = t.position(), s = t.scale();

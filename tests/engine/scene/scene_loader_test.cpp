@@ -168,7 +168,11 @@ TEST_F(SceneLoaderTest, MissingAndMalformedSceneFiles) {
 }
 
 TEST_F(SceneLoaderTest, BundledDemoSceneLoads) {
-    const LoadedScene scene = SceneLoader(world_, assets_, behaviours_).load_file(test::content("scenes/demo.json"));
+    // Its banner is a soft_body, a component of the game's (game/visuals reads it): here
+    // it is only accepted, so the scene module alone loads the rest.
+    ComponentReaders game_components;
+    game_components.add("soft_body", [](World&, AssetStore&, Entity, const ConfigNode&, const std::filesystem::path&) {});
+    const LoadedScene scene = SceneLoader(world_, assets_, behaviours_, &game_components).load_file(test::content("scenes/demo.json"));
     EXPECT_EQ(scene.name, "Demo");
     EXPECT_GT(scene.entities.size(), 5u);
 }

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <string>
 #include <string_view>
 #include <type_traits>
 
@@ -55,5 +56,13 @@ private:
 
 inline std::uint64_t fnv1a64(const void* data, std::size_t size) { return StateHasher{}.bytes(data, size).digest(); }
 inline std::uint64_t fnv1a64(std::string_view s) { return fnv1a64(s.data(), s.size()); }
+
+// "0x" and sixteen lower-case hex digits: how summaries and reports print a state hash.
+inline std::string hex64(std::uint64_t v) {
+    static constexpr char digits[] = "0123456789abcdef";
+    std::string text = "0x0000000000000000";
+    for (int i = 17; i >= 2; --i, v >>= 4) text[static_cast<std::size_t>(i)] = digits[v & 0xf];
+    return text;
+}
 
 }  // namespace cave

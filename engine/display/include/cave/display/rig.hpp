@@ -37,6 +37,11 @@ std::vector<DisplayView> rig_views(const DisplayConfig& display, const HeadPose&
 // The same into `out` (cleared first), reusing its storage: for a head that moves every frame.
 void rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode, std::vector<DisplayView>& out);
 
+// The views that draw output image `image` (0, or 1 for a stereo output's right eye:
+// StereoOutput::two_images, anaglyph and column-interleaved draw two images per frame).
+std::vector<DisplayView> views_of_image(const std::vector<DisplayView>& views, std::uint32_t image);
+void views_of_image(const std::vector<DisplayView>& views, std::uint32_t image, std::vector<DisplayView>& out);  // reuses out
+
 // Where on `screen` the ray from `eye` through `point` hits, as a pixel of the output image
 // (x from the left, y from the top, continuous), or nothing if it misses the screen's plane
 // in front of the eye. For tests and calibration.

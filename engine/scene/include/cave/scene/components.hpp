@@ -13,6 +13,11 @@ struct Name {
     std::string value;
 };
 
+// Marks an entity that only shows the simulation (a game's visuals: the building's
+// instances, the flames, the extinguisher in the hand): hash_scene_state leaves it out, so
+// a session's state hash is the simulation's alone, the same whether it is rendered.
+struct RenderOnly {};
+
 struct Camera {
     enum class Projection { perspective, orthographic };
     Projection projection = Projection::perspective;

@@ -1,0 +1,39 @@
+#include <iostream>
+
+#include "cave/options/args.hpp"
+#include "commands.hpp"
+#include "recording_info.hpp"
+
+namespace cave {
+
+namespace {
+constexpr const char* replay_info_usage = R"(usage: cave replay-info FILE.mcap [--json]
+
+Prints a recording's streams (messages, measured and nominal rates, durations, sequence
+gaps and the longest interval), its metadata, and any damage found. A damaged file --
+truncated by a crash, a chunk with a bad CRC -- is read as far as it can be and what was
+recovered is reported.
+
+exit status: 0 intact, 2 damage found and the rest recovered, 1 nothing readable.
+
+options:
+  --json       JSON output
+  -h, --help   this text
+)";
+}  // namespace
+
+int cmd_replay_info(const std::vector<std::string>& argv) {
+    const cli::Args args(argv, {{}, {"help", "json"}, 1});
+    if (args.flag("help")) {
+        std::cout << replay_info_usage;
+        return 0;
+    }
+    if (args.positional().empty()) throw cli::UsageError("a recording FILE.mcap is required");
+    const McapReader reader(args.positional()[0]);  // RecordError (exit 1) when it is not MCAP at all
+    const Json info = recording_info(reader);
+    if (args.flag("json")) std::cout << info.dump(2) << "\n";
+    else std::cout << recording_info_text(info);
+    return recording_exit_status(reader);
+}
+
+}  // namespace cave

@@ -1,0 +1,83 @@
+// `cave run`: the options parsed (game/run/run_options), the session planned
+// (run_plan), run (game/session), and reported (run_report). Under mpirun with --cluster
+// every rank runs this; an error on one rank ends the whole job.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "cave/cluster/mpi_link.hpp"
+#include "cave/options/args.hpp"
+#include "cave/render/context.hpp"
+#include "cave/run/run_options.hpp"
+#include "cave/run/run_plan.hpp"
+#include "cave/run/run_report.hpp"
+#include "cave/session/cluster_launcher.hpp"
+#include "cave/session/session.hpp"
+#include "commands.hpp"
+
+namespace cave {
+
+namespace {
+
+// Which process is which rank: for an operator (and the test that kills one).
+void write_rank_pid(const std::filesystem::path& out_dir, std::uint32_t rank) {
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    const auto pid_file = out_dir / ("cluster-rank-" + std::to_string(rank) + ".pid");
+    std::ofstream(pid_file.string() + ".tmp") << getpid() << "\n";
+    std::filesystem::rename(pid_file.string() + ".tmp", pid_file, ec);  // whole, or not at all
+}
+
+int run_session(const std::vector<std::string>& argv, MpiLink* link) {
+    const RunOptions options = parse_run_options(argv);
+    if (options.help) {
+        std::cout << run_usage();
+        return 0;
+    }
+    const RunPlan plan = plan_run(options, link);
+    if (link) write_rank_pid(plan.out_dir, link->rank());
+    Session session(plan.session);
+    const SessionResult result = session.run();
+    if (plan.render_node) {
+        if (result.validation_errors > 0) throw RenderError(std::to_string(result.validation_errors) + " Vulkan validation errors");
+        return 0;
+    }
+    return report_run(plan, session, result, options.json, std::cout);
+}
+
+}  // namespace
+
+int cmd_run(const std::vector<std::string>& argv) {
+    if (std::find(argv.begin(), argv.end(), "--cluster") == argv.end() || std::find(argv.begin(), argv.end(), "--help") != argv.end() ||
+        std::find(argv.begin(), argv.end(), "-h") != argv.end())
+        return run_session(argv, nullptr);
+    // Every rank runs this with the same options. An error on one rank must end the job,
+    // or the others would wait for it in the next collective forever.
+    MpiLink link;
+    // The session's own error, as opposed to a rank that died: `cave cluster` does not
+    // restart a job that left this file (it would fail the same way again).
+    const auto give_up = [&](const std::string& message, int code) {
+        std::cerr << message << "\n";
+        std::error_code ec;
+        std::filesystem::create_directories(run_out_dir(argv), ec);
+        std::ofstream(run_out_dir(argv) / cluster_error_file) << message << "\n";
+        link.abort(code);
+    };
+    try {
+        return run_session(argv, &link);
+    } catch (const cli::UsageError& e) {
+        // Every rank has the same options, so every rank meets the same usage error: the
+        // master says it and ends the job; another rank speaks only if the master did not.
+        if (!link.master()) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        give_up(std::string("cave run: ") + e.what() + (link.master() ? "" : " (rank " + std::to_string(link.rank()) + ")"), 2);
+    } catch (const std::exception& e) {
+        give_up("cave run: rank " + std::to_string(link.rank()) + ": " + e.what(), 1);
+    }
+    return 1;  // not reached: give_up ends the job
+}
+
+}  // namespace cave

@@ -1,0 +1,16 @@
+# game/play: the training game in a session -- TrainingGame (a SessionGame over the
+# training simulation), what the trainee sees of it, the scripted trainee and its devices,
+# the instructor's scripted keys, the evacuation's civilians, the hose, and the report.
+cave_module(play
+  SOURCES
+    src/bot_devices.cpp
+    src/evacuation_crowd.cpp
+    src/extinguisher_hose.cpp
+    src/instructor_keys.cpp
+    src/trainee_bot.cpp
+    src/training_game.cpp
+    src/training_report.cpp
+    src/training_visuals.cpp
+  PUBLIC_DEPS cave::session cave::training cave::crowd cave::physics cave::scene
+  PRIVATE_DEPS cave::visuals cave::glfw_input cave::gpio cave::wiimote cave::render
+)

@@ -1,0 +1,182 @@
+#pragma once
+// The fire-training game as a session runs it: a scenario's building, the fire, the
+// extinguisher the trainee finds and uses, PASS detection, instructions, the instructor's
+// controls, and the log the report is made from. Input comes from the action map only
+// (Move, Interact, PullPin, Spray, the aim ray, the Instructor* buttons), so a live
+// session, a replayed recording and a scripted trainee drive it alike.
+//
+// Navigation (the paper's FPS_Cave_Controller): MoveY walks the CAVE forward and back
+// along its heading, MoveX turns it; the tracked head moves inside the CAVE. The aim ray
+// and the head come in the CAVE's frame and are carried into the world by its pose.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cave/core/job_system.hpp"
+#include "cave/core/rng.hpp"
+#include "cave/ecs/world.hpp"
+#include "cave/input/action_map.hpp"
+#include "cave/training/building.hpp"
+#include "cave/training/extinguisher.hpp"
+#include "cave/training/fire_field.hpp"
+#include "cave/training/pass_detector.hpp"
+#include "cave/training/scenario.hpp"
+#include "cave/training/score.hpp"
+#include "cave/session/session_game.hpp"
+#include "cave/play/evacuation_crowd.hpp"
+#include "cave/play/extinguisher_hose.hpp"
+
+namespace cave {
+
+class TraineeBot;
+
+// What the game wrote down, for the report.
+struct TrainingSample {
+    double t = 0;
+    float fire_intensity = 0;      // sum over burning cells
+    std::uint32_t burning_cells = 0;
+    float agent_kg = 0;            // left in the extinguisher (0 before it is found)
+    vec3 position{0.0f};           // the trainee (the CAVE's centre), world
+    std::optional<vec2> aim_point; // where the aim crosses the fire's plane: lateral, height above its base
+    bool discharging = false;
+    std::string stage;
+};
+struct TrainingEvent {
+    double t = 0;
+    std::string kind, detail;
+};
+
+struct TrainingOutcome {
+    // extinguished | not_extinguished (goal "extinguish"); evacuated | not_evacuated (goal
+    // "evacuate"); in_progress while it runs.
+    std::string outcome = "in_progress";
+    std::string reason;  // why it ended: fire_out, agent_exhausted, everyone_out, time_limit
+    std::optional<double> time_to_extinguish_s;
+    std::optional<double> evacuation_time_s;  // when the last person got out
+};
+
+// A fire target put out (scenarios with several fires fight them in order).
+struct TargetResult {
+    std::string name;
+    training::PassResult pass;
+    double out_at = 0;
+};
+
+struct LadderState {
+    float raise = 0, turn = 0, length = 0;  // radians, radians (0 faces -z), metres
+    bool in_basket = false;
+};
+
+class TrainingGame final : public SessionGame {
+public:
+    TrainingGame(training::Scenario scenario, std::uint64_t seed);
+    ~TrainingGame() override;
+    // A scripted trainee updated before each step's input (it drives simulated devices).
+    void attach_bot(std::shared_ptr<TraineeBot> bot) { bot_ = std::move(bot); }
+
+    void install(World& world, AssetStore& assets, Schedule& schedule, const SessionInput* input) override;
+    mat4 rig_to_world() const override;
+    std::uint64_t state_hash() const override;
+    bool finished() const override { return finished_; }
+    std::optional<Discharge> discharge() const override;
+
+    // State, for the bot, the visuals and the report.
+    const training::Scenario& scenario() const { return scenario_; }
+    const training::Building& building() const { return building_; }
+    const training::FireField& fire() const { return fire_; }
+    const training::AgentSpray& spray() const { return spray_; }
+    const training::Extinguisher& extinguisher() const { return extinguisher_; }
+    const training::PassResult& pass() const { return pass_.result(); }         // the current target's
+    const training::PassResult& first_pass() const;                            // the first target's (the report's "pass")
+    const training::FireTarget& target() const;                                // the fire to put out now
+    std::size_t target_index() const { return target_index_; }
+    const std::vector<TargetResult>& targets_done() const { return targets_done_; }
+    Aabb target_bounds() const { return fire_.burning_bounds(target().surfaces); }
+    const std::optional<LadderState>& ladder() const { return ladder_; }
+    vec3 basket_position() const;
+    vec3 position() const { return position_; }   // the CAVE's floor centre, world
+    float yaw() const { return yaw_; }            // radians, 0 faces -z
+    vec2 forward() const;                          // heading in x-z
+    bool holding() const { return holding_; }
+    bool paused() const { return paused_; }
+    double time() const { return time_; }
+    const std::string& stage() const { return stage_; }
+    std::string instruction() const;               // the text shown for the stage
+    vec3 nozzle() const { return nozzle_; }
+    const ExtinguisherHose& hose() const { return hose_; }
+    vec3 extinguisher_body() const;   // where the held extinguisher hangs (world)
+    // Draw the held extinguisher and its hose: on a desktop (no real one in the hand);
+    // in the CAVE the trainee holds the real one.
+    void set_show_held_extinguisher(bool show) { show_held_ = show; }
+    bool show_held_extinguisher() const { return show_held_; }
+    vec3 aim_direction() const { return aim_direction_; }
+    const TrainingOutcome& outcome() const { return outcome_; }
+    training::Score score() const;
+    float peak_intensity() const { return peak_intensity_; }
+    std::uint32_t forced_rekindles() const { return forced_rekindles_; }
+    const std::vector<TrainingSample>& samples() const { return samples_; }
+    const std::vector<TrainingEvent>& events() const { return events_; }
+    const EvacuationCrowd* crowd() const { return crowd_.get(); }   // none without civilians
+    const std::vector<CrowdMix>& crowd_samples() const { return crowd_samples_; }
+
+    // The session stopped before the game decided (a window closed, --seconds ran out):
+    // not extinguished / not evacuated, for the session's end.
+    void session_ended() { end(scenario_.goal == "evacuate" ? "not_evacuated" : "not_extinguished", "session_ended", "session_ended"); }
+    // One fixed step with the action map's state (public for tests without a session).
+    void step(const ActionMap& actions, double dt);
+
+private:
+    void event(std::string kind, std::string detail = "");
+    void navigate(const ActionMap& actions, float dt);
+    void interact();
+    void instructor(const ActionMap& actions);
+    void update_stage();
+    void decide_outcome();
+    void end(const char* outcome, const char* reason, const char* event_kind);
+    void reset();
+    void work_ladder(const ActionMap& actions, float dt);
+
+    training::Scenario scenario_;
+    std::uint64_t seed_;
+    training::Building building_;
+    training::FireField fire_;
+    training::Extinguisher extinguisher_;
+    training::AgentSpray spray_;
+    training::PassDetector pass_;
+    Pcg32 rng_;
+    std::shared_ptr<TraineeBot> bot_;
+    const SessionInput* input_ = nullptr;
+
+    vec3 position_{0.0f};
+    float yaw_ = 0;
+    bool holding_ = false, paused_ = false, finished_ = false;
+    bool door_opened_ = false;  // any door, ever (like the event log, it outlives a reset)
+    double time_ = 0, next_sample_ = 0;
+    std::optional<double> out_since_, empty_since_;
+    std::string stage_ = "start";
+    vec3 nozzle_{0.0f}, aim_direction_{0, 0, -1};
+    float peak_intensity_ = 0;
+    TrainingOutcome outcome_;
+    std::vector<TrainingSample> samples_;
+    std::vector<TrainingEvent> events_;
+    std::uint64_t steps_ = 0;
+    std::uint32_t forced_rekindles_ = 0;  // by the instructor (F3)
+    std::unique_ptr<EvacuationCrowd> crowd_;
+    std::vector<CrowdMix> crowd_samples_;
+    World* world_ = nullptr;
+    Entity crowd_entity_;
+    JobSystem* jobs_ = nullptr;
+    std::size_t target_index_ = 0;
+    std::vector<TargetResult> targets_done_;
+    std::optional<LadderState> ladder_;
+    bool fresh_pin_ = false;
+    ExtinguisherHose hose_{vec3(0.0f), vec3(0.0f, 0.0f, -0.5f)};
+    bool show_held_ = false;  // a new extinguisher was taken while the pin contact was active
+};
+
+// content/scenarios/NAME.json; throws ConfigError (the file and field) for a bad one.
+std::shared_ptr<TrainingGame> make_training_game(const std::filesystem::path& content, const std::string& scenario, std::uint64_t seed);
+
+}  // namespace cave

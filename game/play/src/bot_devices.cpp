@@ -1,0 +1,48 @@
+#include "cave/play/bot_devices.hpp"
+
+#include "cave/gpio/gpio_extinguisher.hpp"
+#include "cave/hal/simulated_devices.hpp"
+#include "cave/wiimote/protocol.hpp"
+#include "cave/wiimote/simulated_remote.hpp"
+#include "cave/wiimote/wiimote_device.hpp"
+#include "cave/session/device_catalog.hpp"
+#include "cave/play/trainee_bot.hpp"
+
+namespace cave {
+
+vec3 bot_remote_position(const std::filesystem::path& content) { return wiimote_config(content).aim.remote_position; }
+
+std::vector<std::unique_ptr<Device>> make_bot_devices(std::shared_ptr<const TraineeBot> bot, const std::filesystem::path& content, std::uint64_t seed) {
+    std::vector<std::unique_ptr<Device>> out;
+    const wiimote::WiimoteConfig wii = wiimote_config(content);
+    wiimote::SimulatedRemoteOptions o;
+    o.emitters = wii.aim.emitters;
+    o.camera = wii.aim.camera;
+    o.seed = device_seed(seed, "wiimote.0");
+    const vec3 held_at = wii.aim.remote_position;
+    auto remote = std::make_shared<wiimote::SimulatedRemote>(o, [bot, held_at](double) {
+        const BotCommand& c = bot->command();
+        wiimote::RemotePose p;
+        p.position = held_at;
+        p.body_to_cave = wiimote::aim_orientation(c.aim);
+        p.stick = c.stick;
+        if (c.interact) p.buttons |= wiimote::button_one;
+        p.c = c.extend;
+        p.z = c.retract;
+        return p;
+    });
+    out.push_back(wiimote::make_simulated_wiimote(wii, remote));
+    out.push_back(make_scripted_gpio_extinguisher(device_seed(seed, "gpio.extinguisher"), gpio_config(content), [bot](Nanoseconds) {
+        const BotCommand& c = bot->command();
+        ExtinguisherContacts k;
+        k.lever = c.lever;
+        k.pin = c.pin;
+        return k;
+    }));
+    // The trainee's head as the tracker reports it: standing in the CAVE, swaying and
+    // looking about (the HAL's simulated head tracker); the rig's views follow it.
+    out.push_back(make_simulated_device("head.0", seed));
+    return out;
+}
+
+}  // namespace cave

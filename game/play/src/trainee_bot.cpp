@@ -1,0 +1,231 @@
+#include "cave/play/trainee_bot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "cave/play/training_game.hpp"
+
+namespace cave {
+
+BotProfile parse_bot_profile(const std::string& name) {
+    if (name == "pass") return BotProfile::pass;
+    if (name == "aim-high") return BotProfile::aim_high;
+    if (name == "squeeze-first") return BotProfile::squeeze_first;
+    if (name == "no-sweep") return BotProfile::no_sweep;
+    throw std::invalid_argument("unknown trainee profile '" + name + "' (there are: pass, aim-high, squeeze-first, no-sweep)");
+}
+
+const char* to_string(BotProfile p) {
+    switch (p) {
+        case BotProfile::pass: return "pass";
+        case BotProfile::aim_high: return "aim-high";
+        case BotProfile::squeeze_first: return "squeeze-first";
+        case BotProfile::no_sweep: return "no-sweep";
+    }
+    return "?";
+}
+
+namespace {
+constexpr float arrive_m = 0.25f;
+constexpr float pi = 3.14159265f;
+
+float wrap(float a) {
+    while (a > pi) a -= 2 * pi;
+    while (a < -pi) a += 2 * pi;
+    return a;
+}
+// The heading error towards `target` (radians; + means turn left, counter-clockwise).
+float heading_error(const TrainingGame& g, vec2 target) {
+    const vec2 d = target - vec2(g.position().x, g.position().z);
+    const float wanted = std::atan2(-d.x, -d.y);  // yaw that faces d (0 faces -z)
+    return wrap(wanted - g.yaw());
+}
+}  // namespace
+
+void TraineeBot::steer(const TrainingGame& g, vec2 target, bool walk) {
+    const float e = heading_error(g, target);
+    // MoveX turns right for +1: a positive (leftward) error wants a negative stick.
+    command_.stick.x = std::clamp(-e * 2.5f, -1.0f, 1.0f);
+    if (std::abs(command_.stick.x) < 0.2f && std::abs(e) > 0.02f) command_.stick.x = e > 0 ? -0.2f : 0.2f;  // past the dead zone
+    if (std::abs(e) < 0.02f) command_.stick.x = 0;
+    const float distance = glm::length(target - vec2(g.position().x, g.position().z));
+    command_.stick.y = walk && std::abs(e) < 0.3f ? std::clamp(distance * 1.5f, 0.3f, 1.0f) * std::cos(e) : 0.0f;
+}
+
+bool TraineeBot::face(const TrainingGame& g, vec2 target) {
+    steer(g, target, false);
+    return std::abs(heading_error(g, target)) < 0.04f;
+}
+
+void TraineeBot::aim_at(const TrainingGame& g, vec3 target) {
+    const mat4 rig = g.rig_to_world();
+    const vec3 nozzle = vec3(rig * vec4(remote_position_, 1.0f));
+    const vec3 world_dir = glm::normalize(target - nozzle);
+    command_.aim = glm::normalize(vec3(glm::inverse(rig) * vec4(world_dir, 0.0f)));
+}
+
+void TraineeBot::update(const TrainingGame& g, double t) {
+    command_.interact = false;
+    command_.extend = command_.retract = false;
+    command_.stick = vec2(0.0f);
+    const auto& route = g.scenario().route;
+    const vec2 here(g.position().x, g.position().z);
+    auto enter = [&](Phase p) {
+        phase_ = p;
+        phase_since_ = t;
+    };
+    auto next_step = [&] {
+        ++step_;
+        enter(Phase::route);
+    };
+    auto start_fight = [&] {
+        enter(Phase::fight);
+        fight_start_ = t;
+        squeeze_start_ = quiet_since_ = -1;
+        fight_target_ = g.target_index();
+    };
+    switch (phase_) {
+        case Phase::route: {
+            if (step_ >= route.size()) {
+                // A route without fights ends at the scenario's stand-off.
+                const bool fought = std::any_of(route.begin(), route.end(), [](const training::RouteStep& r) { return r.action == "fight"; });
+                if (!fought) enter(Phase::standoff);
+                break;
+            }
+            const auto& s = route[step_];
+            if (s.walk && glm::length(s.to - here) > arrive_m) {
+                steer(g, s.to, true);
+                break;
+            }
+            if (s.action.empty()) next_step();
+            else enter(Phase::act);
+            break;
+        }
+        case Phase::act: {
+            const auto& s = route[step_];
+            if (s.action == "fight") {
+                if (face(g, vec2(g.target().aim.x, g.target().aim.z))) start_fight();
+                break;
+            }
+            if (s.action == "ladder") {
+                if (work_ladder(g, s.raise_deg, s.turn_deg, s.length)) next_step();
+                break;
+            }
+            if (s.action == "enter_basket") {
+                command_.pin = false;  // a fresh extinguisher waits in the basket: the pin goes back in
+                if (g.ladder() && g.ladder()->in_basket) {
+                    next_step();
+                    break;
+                }
+            }
+            // Turn to what to use (a door: towards the next step through it; the
+            // extinguisher or the basket: to it), then press the button briefly.
+            const vec3 e = g.scenario().extinguisher_position;
+            const vec3 basket = g.basket_position();
+            const vec2 look = s.action == "pickup" ? vec2(e.x, e.z)
+                              : s.action == "enter_basket" ? vec2(basket.x, basket.z)
+                              : (step_ + 1 < route.size() && route[step_ + 1].walk ? route[step_ + 1].to : s.to);
+            if (!face(g, look)) {
+                phase_since_ = t;
+                break;
+            }
+            command_.interact = t - phase_since_ < 0.2;
+            if (t - phase_since_ > 0.3) enter(Phase::wait);
+            break;
+        }
+        case Phase::wait: {
+            const std::string& action = route[step_].action;
+            if (action == "enter_basket") {
+                if (g.ladder() && g.ladder()->in_basket) next_step();
+                else if (t - phase_since_ > 2.0) enter(Phase::act);  // refused or missed: try again
+                break;
+            }
+            // The door swings (1 s); the extinguisher is in hand at once.
+            if (t - phase_since_ > (action == "open" ? 1.1 : 0.3)) next_step();
+            break;
+        }
+        case Phase::standoff: {
+            const auto& so = g.scenario().standoff;
+            if (glm::length(so.position - here) > arrive_m) {
+                steer(g, so.position, true);
+                break;
+            }
+            if (face(g, vec2(so.target.x, so.target.z))) start_fight();
+            break;
+        }
+        case Phase::fight:
+            if (fight(g, t) && step_ < route.size()) {
+                command_.lever = false;
+                next_step();
+            }
+            break;
+    }
+    if (phase_ != Phase::fight) aim_at(g, vec3(g.position()) + vec3(g.forward().x, 0.0f, g.forward().y) * 3.0f + vec3(0, 0.6f, 0));
+}
+
+bool TraineeBot::work_ladder(const TrainingGame& g, float raise_deg, float turn_deg, float length) {
+    if (!g.ladder()) return true;
+    const LadderState& l = *g.ladder();
+    const float raise_error = glm::radians(raise_deg) - l.raise;
+    const float turn_error = wrap(glm::radians(turn_deg) - l.turn);
+    const float length_error = length - l.length;
+    auto drive = [](float error, float gain) {
+        const float v = std::clamp(error * gain, -1.0f, 1.0f);
+        return std::abs(v) < 0.2f && std::abs(error) > 0.005f ? (v > 0 ? 0.2f : -0.2f) : v;  // past the dead zone
+    };
+    const bool raised = std::abs(raise_error) < glm::radians(0.5f), turned = std::abs(turn_error) < glm::radians(0.5f), extended = std::abs(length_error) < 0.1f;
+    command_.stick.y = raised ? 0.0f : drive(raise_error, 6.0f);
+    command_.stick.x = turned ? 0.0f : -drive(turn_error, 6.0f);  // +x turns right (the turn angle falls)
+    command_.extend = !extended && length_error > 0;
+    command_.retract = !extended && length_error < 0;
+    return raised && turned && extended;
+}
+
+bool TraineeBot::fight(const TrainingGame& g, double t) {
+    if (g.target_index() != fight_target_ || g.fire().out()) {
+        // This fire is out (or all are): the next step, once the lever is let go.
+        command_.lever = false;
+        return true;
+    }
+    const double since = t - fight_start_;
+    // The drill's timing, seconds after standing at the stand-off facing the fire.
+    double pull_at = 0.6, aim_at_s = 1.2, squeeze_at = 2.0;
+    if (profile_ == BotProfile::squeeze_first) {
+        command_.lever = since > 0.5 && since < 1.5;  // the locked lever: nothing comes
+        pull_at = 2.2, aim_at_s = 2.8, squeeze_at = 3.6;
+    }
+    if (since >= pull_at) command_.pin = true;
+    // Aim at the base of what still burns of this fire (else its aim point), sweeping across it.
+    const Aabb b = g.target_bounds();
+    vec3 base = g.target().aim;
+    if (!b.empty()) base = vec3(b.centre().x, b.min.y + 0.1f, b.centre().z);
+    const vec2 to_fire = glm::normalize(vec2(base.x - g.position().x, base.z - g.position().z));
+    if (!b.empty()) {
+        // Work from the near side of the fire to the far one: aim a little short of its middle.
+        const float half_depth = 0.5f * (std::abs(to_fire.x) * (b.max.x - b.min.x) + std::abs(to_fire.y) * (b.max.z - b.min.z));
+        base -= vec3(to_fire.x, 0.0f, to_fire.y) * (0.3f * half_depth);
+    }
+    const vec3 side(-to_fire.y, 0.0f, to_fire.x);
+    float sweep = 0;
+    if (squeeze_start_ >= 0 && profile_ != BotProfile::no_sweep) {
+        const float half_width = b.empty() ? 0.5f : std::max(0.4f, 0.5f * glm::length(vec2(b.max.x - b.min.x, b.max.z - b.min.z)));
+        sweep = half_width * static_cast<float>(std::sin(2.0 * 3.14159265358979 * 0.45 * (t - squeeze_start_)));
+    }
+    vec3 target = base + side * sweep;
+    if (profile_ == BotProfile::aim_high) target += vec3(0, 1.9f, 0);
+    if (since >= aim_at_s) aim_at(g, target);
+    else aim_at(g, base + vec3(0, 0.8f, 0));
+    // Keep squeezing while this fire burns or glows, and a moment after.
+    if (since >= squeeze_at) {
+        const bool needed = !g.fire().out(g.target().surfaces);
+        if (needed) quiet_since_ = -1;
+        else if (quiet_since_ < 0) quiet_since_ = t;
+        const bool keep = needed || t - quiet_since_ < 1.0;
+        command_.lever = keep && g.extinguisher().remaining_kg() > 0;
+        if (command_.lever && squeeze_start_ < 0) squeeze_start_ = t;
+    }
+    return false;
+}
+
+}  // namespace cave

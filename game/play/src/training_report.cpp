@@ -1,0 +1,311 @@
+#include "cave/play/training_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "cave/core/hash.hpp"
+#include "cave/render/image.hpp"
+#include "cave/session/session.hpp"
+#include "cave/visuals/svg_chart.hpp"
+#include "cave/play/training_game.hpp"
+
+namespace cave {
+
+namespace {
+
+Json seconds_or_null(const std::optional<double>& t) { return t ? Json(std::round(*t * 1000.0) / 1000.0) : Json(nullptr); }
+double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
+
+std::string fixed(double v, int decimals) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.*f", decimals, v);
+    return text;
+}
+
+std::string escape_html(const std::string& s) {
+    std::string out;
+    for (const char c : s) {
+        switch (c) {
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '&': out += "&amp;"; break;
+            case '"': out += "&quot;"; break;
+            default: out += c;
+        }
+    }
+    return out;
+}
+
+std::string base64(const std::string& bytes) {
+    static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((bytes.size() + 2) / 3 * 4);
+    for (std::size_t i = 0; i < bytes.size(); i += 3) {
+        const auto b0 = static_cast<unsigned char>(bytes[i]);
+        const auto b1 = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0u;
+        const auto b2 = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0u;
+        const unsigned v = (unsigned{b0} << 16) | (unsigned{b1} << 8) | b2;
+        out += table[(v >> 18) & 63];
+        out += table[(v >> 12) & 63];
+        out += i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=';
+        out += i + 2 < bytes.size() ? table[v & 63] : '=';
+    }
+    return out;
+}
+
+std::string read_bytes(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The aim's path across the fire while discharging: lateral offset against height above
+// the fire's base, with the base band drawn in.
+std::string aim_svg(const TrainingGame& game) {
+    const int w = 520, h = 300, pad = 40;
+    const double x_lo = -1.5, x_hi = 1.5, y_lo = -0.5, y_hi = 2.5;
+    auto px = [&](double x) { return pad + (x - x_lo) / (x_hi - x_lo) * (w - 2 * pad); };
+    auto py = [&](double y) { return h - pad - (y - y_lo) / (y_hi - y_lo) * (h - 2 * pad); };
+    std::ostringstream s;
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+    s << "<text x=\"" << w / 2 << "\" y=\"16\" text-anchor=\"middle\" font-size=\"13\">Aim across the fire while discharging</text>\n";
+    const double band = static_cast<double>(game.fire().params().base_band_min_m);
+    s << "<rect x=\"" << px(-1.0) << "\" y=\"" << py(band) << "\" width=\"" << px(1.0) - px(-1.0) << "\" height=\"" << py(0) - py(band)
+      << "\" fill=\"#f4a460\" opacity=\"0.35\"/>\n";
+    s << "<text x=\"" << px(1.0) + 4 << "\" y=\"" << py(band / 2) << "\">base</text>\n";
+    s << "<line x1=\"" << px(x_lo) << "\" y1=\"" << py(0) << "\" x2=\"" << px(x_hi) << "\" y2=\"" << py(0) << "\" stroke=\"#555\"/>\n";
+    s << "<line x1=\"" << px(0) << "\" y1=\"" << py(y_lo) << "\" x2=\"" << px(0) << "\" y2=\"" << py(y_hi) << "\" stroke=\"#bbb\"/>\n";
+    for (double t = y_lo; t <= y_hi + 1e-9; t += 0.5) s << "<text x=\"" << pad - 4 << "\" y=\"" << py(t) + 4 << "\" text-anchor=\"end\">" << t << "</text>\n";
+    for (double t = x_lo; t <= x_hi + 1e-9; t += 0.5) s << "<text x=\"" << px(t) << "\" y=\"" << h - pad + 14 << "\" text-anchor=\"middle\">" << t << "</text>\n";
+    s << "<text x=\"" << w / 2 << "\" y=\"" << h - 6 << "\" text-anchor=\"middle\">across the fire (m)</text>\n";
+    s << "<text x=\"12\" y=\"" << h / 2 << "\" transform=\"rotate(-90 12 " << h / 2 << ")\" text-anchor=\"middle\">above its base (m)</text>\n";
+    s << "<polyline fill=\"none\" stroke=\"#c0392b\" stroke-width=\"1.5\" points=\"";
+    for (const TrainingSample& m : game.samples()) {
+        if (!m.discharging || !m.aim_point) continue;
+        const double x = std::clamp(static_cast<double>(m.aim_point->x), x_lo, x_hi), y = std::clamp(static_cast<double>(m.aim_point->y), y_lo, y_hi);
+        s << px(x) << "," << py(y) << " ";
+    }
+    s << "\"/>\n</svg>\n";
+    return s.str();
+}
+
+std::string crowd_chart(const TrainingGame& game) {
+    LineChart c;
+    c.title = "The people's emotions over time";
+    c.x_label = "time (s)";
+    c.y_label = "share of the people";
+    ChartSeries sad{"sad", {}}, neutral{"neutral", {}}, happy{"happy", {}}, fear{"mean fear", {}}, out{"out of the house", {}};
+    const auto& samples = game.crowd_samples();
+    const std::size_t stride = std::max<std::size_t>(1, samples.size() / 400);
+    const double people = game.crowd() ? std::max(1u, game.crowd()->people()) : 1.0;
+    for (std::size_t i = 0; i < samples.size(); i += stride) {
+        const CrowdMix& m = samples[i];
+        c.x.push_back(m.t);
+        sad.y.push_back(m.sad);
+        neutral.y.push_back(m.neutral);
+        happy.y.push_back(m.happy);
+        fear.y.push_back(m.mean_fear);
+        out.y.push_back(m.out / people);
+    }
+    c.series = {sad, neutral, happy, fear, out};
+    return render_svg(c);
+}
+
+std::string time_chart(const TrainingGame& game) {
+    LineChart c;
+    c.title = "Fire and agent over time";
+    c.x_label = "time (s)";
+    c.y_label = "fire intensity (sum) / agent left (kg)";
+    ChartSeries fire{"fire intensity", {}}, agent{"agent left (kg)", {}};
+    const auto& samples = game.samples();
+    const std::size_t stride = std::max<std::size_t>(1, samples.size() / 400);
+    for (std::size_t i = 0; i < samples.size(); i += stride) {
+        c.x.push_back(samples[i].t);
+        fire.y.push_back(samples[i].fire_intensity);
+        agent.y.push_back(samples[i].agent_kg);
+    }
+    c.series = {fire, agent};
+    return render_svg(c);
+}
+
+struct KeyFrame {
+    std::string label;
+    double t = 0;
+    std::vector<std::pair<std::string, std::string>> walls;  // name, base64 PNG
+};
+
+// The frame closest to time `t` that was written, cut into the display's screens -- or,
+// from a render cluster, its walls' own images (DIR/wall-NAME/frame_N.png).
+std::optional<KeyFrame> key_frame(const ReportContext& ctx, const std::string& label, double t, const std::filesystem::path& dir) {
+    if (ctx.frames_dir.empty()) return std::nullopt;
+    const double per_image = ctx.every / ctx.fps;
+    const bool walls = ctx.display_config && !ctx.display_config->screens.empty();
+    auto n = static_cast<long long>(std::llround(t / per_image));
+    for (; n >= 0; --n) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05lld.png", n);
+        const auto file = ctx.frames_dir / name;
+        bool from_walls = false;
+        if (!std::filesystem::exists(file)) {
+            from_walls = walls && std::all_of(ctx.display_config->screens.begin(), ctx.display_config->screens.end(), [&](const Screen& s) {
+                return std::filesystem::exists(ctx.frames_dir / ("wall-" + s.name) / name);
+            });
+            if (!from_walls) continue;
+        }
+        KeyFrame k{label, static_cast<double>(n) * per_image, {}};
+        std::filesystem::create_directories(dir / "keyframes");
+        auto add = [&](const std::string& wall, const ImageRgba8& crop) {
+            if (crop.width == 0 || crop.height == 0) return;
+            std::string safe = label;
+            std::replace(safe.begin(), safe.end(), ' ', '_');
+            const auto out = dir / "keyframes" / (safe + "-" + wall + ".png");
+            write_png(out, crop);
+            k.walls.emplace_back(wall, base64(read_bytes(out)));
+        };
+        if (from_walls) {
+            for (const Screen& s : ctx.display_config->screens) add(s.name, read_png(ctx.frames_dir / ("wall-" + s.name) / name));
+            return k;
+        }
+        const ImageRgba8 image = read_png(file);
+        if (walls) {
+            for (const Screen& s : ctx.display_config->screens) {
+                const auto x0 = static_cast<std::uint32_t>(std::max(0, s.viewport.x)), y0 = static_cast<std::uint32_t>(std::max(0, s.viewport.y));
+                if (x0 + s.viewport.width <= image.width && y0 + s.viewport.height <= image.height)
+                    add(s.name, crop_image(image, x0, y0, s.viewport.width, s.viewport.height));
+            }
+        } else {
+            add("view", image);
+        }
+        return k;
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
+Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
+    const auto& pass = game.first_pass();
+    const auto& agent = game.spray().account();
+    const training::Score score = game.score();
+    Json targets = Json::array();
+    auto pass_json = [](const training::PassResult& p) {
+        return Json{{"pull", seconds_or_null(p.pull)}, {"aim", seconds_or_null(p.aim)}, {"squeeze", seconds_or_null(p.squeeze)}, {"sweep", seconds_or_null(p.sweep)}};
+    };
+    for (const TargetResult& t : game.targets_done()) targets.push_back({{"name", t.name}, {"out_at_s", round3(t.out_at)}, {"pass", pass_json(t.pass)}});
+    if (game.scenario().targets.size() > 1 || !game.targets_done().empty())
+        targets.push_back({{"name", game.target().name}, {"out_at_s", game.fire().out() ? seconds_or_null(game.outcome().time_to_extinguish_s) : Json(nullptr)},
+                           {"pass", pass_json(game.pass())}});
+    Json items = Json::array();
+    for (const auto& i : score.items) items.push_back({{"name", i.name}, {"points", round3(i.points)}, {"max", i.max}});
+    Json events = Json::array();
+    for (const TrainingEvent& e : game.events()) events.push_back({{"t", round3(e.t)}, {"kind", e.kind}, {"detail", e.detail}});
+    Json timeline = Json::array();
+    for (std::size_t i = 0; i < game.samples().size(); i += 5) {  // every 0.5 s
+        const TrainingSample& s = game.samples()[i];
+        timeline.push_back({{"t", round3(s.t)}, {"fire_intensity", round3(s.fire_intensity)}, {"burning_cells", s.burning_cells},
+                            {"agent_kg", round3(s.agent_kg)}, {"position", {round3(s.position.x), round3(s.position.y), round3(s.position.z)}},
+                            {"stage", s.stage}});
+    }
+    return {
+        {"scenario", game.scenario().name},
+        {"title", game.scenario().title},
+        {"outcome", game.outcome().outcome},
+        {"reason", game.outcome().reason},
+        {"time_to_extinguish_s", seconds_or_null(game.outcome().time_to_extinguish_s)},
+        {"duration_s", round3(game.time())},
+        {"pass", pass_json(pass)},
+        {"targets", targets},
+        {"pass_in_order", pass.in_order()},
+        {"squeezed_before_pull", seconds_or_null(pass.squeezed_before_pull)},
+        {"standoff_m", pass.mean_standoff_m() ? Json(round3(*pass.mean_standoff_m())) : Json(nullptr)},
+        {"discharge_s", round3(pass.discharge_s)},
+        {"agent_used_kg", round3(agent.used)},
+        {"agent", {{"capacity_kg", game.extinguisher().spec().capacity_kg}, {"type", game.extinguisher().spec().agent}, {"used_kg", round3(agent.used)},
+                   {"on_base_kg", round3(agent.on_base)}, {"on_tips_kg", round3(agent.on_tips)}, {"on_fuel_kg", round3(agent.on_fuel)},
+                   {"wasted_kg", round3(agent.wasted())}, {"share_on_base", agent.used > 0 ? round3(agent.on_base / agent.used) : 0.0}}},
+        {"rekindles", game.fire().stats().rekindles},
+        {"flashbacks", game.fire().stats().flashbacks},
+        {"forced_rekindles", game.forced_rekindles()},
+        {"evacuation", game.crowd() ? Json{{"people", game.crowd()->people()}, {"out", game.crowd()->out()},
+                                           {"time_s", seconds_or_null(game.outcome().evacuation_time_s)}, {"alarm_sounded", game.crowd()->alarm_sounded()}}
+                                    : Json(nullptr)},
+        {"score", score.total},
+        {"score_items", items},
+        {"frames", ctx.frames},
+        {"seed", ctx.seed},
+        {"state_hash", hex64(ctx.state_hash)},
+        {"trainee", ctx.trainee},
+        {"recording", ctx.recording},
+        {"display", ctx.display},
+        {"events", events},
+        {"timeline", timeline},
+    };
+}
+
+void write_training_report(const std::filesystem::path& dir, const TrainingGame& game, const ReportContext& ctx) {
+    std::filesystem::create_directories(dir);
+    const Json report = training_report_json(game, ctx);
+    {
+        std::ofstream out(dir / "report.json");
+        if (!out || !(out << report.dump(2) << "\n")) throw std::runtime_error("cannot write " + (dir / "report.json").string());
+    }
+    // Key frames: the extinguisher taken, the first squeeze, the fire out (or the end).
+    std::vector<KeyFrame> frames;
+    auto when = [&](const char* kind) -> std::optional<double> {
+        for (const TrainingEvent& e : game.events())
+            if (e.kind == kind) return e.t;
+        return std::nullopt;
+    };
+    const std::pair<const char*, std::optional<double>> moments[] = {
+        {"extinguisher taken", when("extinguisher_taken")}, {"first squeeze", when("discharge_start")},
+        {"sweeping", game.pass().sweep}, {"end", game.time()}};
+    for (const auto& [label, t] : moments)
+        if (t)
+            if (auto k = key_frame(ctx, label, *t, dir)) frames.push_back(std::move(*k));
+
+    std::ostringstream h;
+    const auto& pass = game.first_pass();
+    auto cell = [](const std::optional<double>& t) { return t ? fixed(*t, 1) + " s" : std::string("not done"); };
+    h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escape_html(game.scenario().title) << " - training report</title>\n"
+      << "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px}"
+         "img{max-width:32%;margin:2px}.big{font-size:1.4em}</style></head><body>\n";
+    h << "<h1>" << escape_html(game.scenario().title) << "</h1>\n";
+    h << "<p class=\"big\">Outcome: <b>" << escape_html(game.outcome().outcome) << "</b> (" << escape_html(game.outcome().reason) << "), score <b>"
+      << report["score"].get<int>() << "</b> / 100";
+    if (game.outcome().time_to_extinguish_s) h << ", out after " << cell(game.outcome().time_to_extinguish_s);
+    h << "</p>\n<p>Trainee: " << escape_html(ctx.trainee.empty() ? "(not recorded)" : ctx.trainee) << ". Seed " << ctx.seed << ", state hash "
+      << hex64(ctx.state_hash) << ". " << escape_html(ctx.recording.empty() ? "" : "Replayed from " + ctx.recording + ".") << "</p>\n";
+    h << "<h2>PASS</h2>\n<table><tr><th>Pull</th><th>Aim</th><th>Squeeze</th><th>Sweep</th><th>in order</th><th>squeezed the locked lever</th></tr><tr><td>"
+      << cell(pass.pull) << "</td><td>" << cell(pass.aim) << "</td><td>" << cell(pass.squeeze) << "</td><td>" << cell(pass.sweep) << "</td><td>"
+      << (pass.in_order() ? "yes" : "no") << "</td><td>" << (pass.squeezed_before_pull ? "at " + cell(pass.squeezed_before_pull) : std::string("no")) << "</td></tr></table>\n";
+    const auto& agent = game.spray().account();
+    h << "<h2>Agent and fire</h2>\n<table><tr><th>used</th><th>at the base</th><th>at the tips</th><th>wasted</th><th>stand-off</th><th>rekindles</th><th>flashbacks</th></tr><tr><td>"
+      << round3(agent.used) << " kg</td><td>" << round3(agent.on_base) << " kg</td><td>" << round3(agent.on_tips) << " kg</td><td>" << round3(agent.wasted())
+      << " kg</td><td>" << (pass.mean_standoff_m() ? fixed(*pass.mean_standoff_m(), 2) + " m" : std::string("-")) << "</td><td>"
+      << game.fire().stats().rekindles << "</td><td>" << game.fire().stats().flashbacks << "</td></tr></table>\n";
+    h << "<h2>Score</h2>\n<table><tr><th>item</th><th>points</th><th>of</th></tr>";
+    for (const auto& i : report["score_items"]) h << "<tr><td>" << i["name"].get<std::string>() << "</td><td>" << i["points"].get<double>() << "</td><td>" << i["max"].get<double>() << "</td></tr>";
+    if (const EvacuationCrowd* crowd = game.crowd()) {
+        h << "</table>\n<h2>Evacuation</h2>\n<p>" << crowd->out() << " of " << crowd->people() << " people out";
+        if (game.outcome().evacuation_time_s) h << " after " << fixed(*game.outcome().evacuation_time_s, 1) << " s";
+        h << (crowd->alarm_sounded() ? "; the smoke alarm sounded before everyone had been told" : "") << ".</p>\n" << crowd_chart(game) << "\n<table>";
+    }
+    h << "</table>\n<h2>Plots</h2>\n" << aim_svg(game) << "\n" << time_chart(game) << "\n";
+    h << "<h2>Key frames</h2>\n";
+    if (frames.empty()) h << "<p>No frames were rendered in this session.</p>\n";
+    for (const KeyFrame& k : frames) {
+        h << "<h3>" << escape_html(k.label) << " (" << round3(k.t) << " s)</h3>\n<div>";
+        for (const auto& [wall, png] : k.walls) h << "<img alt=\"" << escape_html(wall) << "\" title=\"" << escape_html(wall) << "\" src=\"data:image/png;base64," << png << "\">";
+        h << "</div>\n";
+    }
+    h << "<h2>Events</h2>\n<table><tr><th>t (s)</th><th>event</th><th></th></tr>";
+    for (const TrainingEvent& e : game.events()) h << "<tr><td>" << round3(e.t) << "</td><td>" << escape_html(e.kind) << "</td><td>" << escape_html(e.detail) << "</td></tr>";
+    h << "</table>\n</body></html>\n";
+    std::ofstream out(dir / "report.html");
+    if (!out || !(out << h.str())) throw std::runtime_error("cannot write " + (dir / "report.html").string());
+}
+
+}  // namespace cave

@@ -1,0 +1,249 @@
+#include "cave/play/training_visuals.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "cave/core/hash.hpp"
+#include "cave/scene/components.hpp"
+#include "cave/scene/primitives.hpp"
+#include "cave/scene/transform.hpp"
+#include "cave/visuals/building_geometry.hpp"
+#include "cave/visuals/crowd_mesh.hpp"
+#include "cave/visuals/stroke_text.hpp"
+#include "cave/play/training_game.hpp"
+
+namespace cave {
+
+namespace {
+
+MeshHandle cube_mesh(AssetStore& assets) {
+    Mesh mesh;
+    mesh.name = "training-cube";
+    mesh.primitives.push_back(make_cube(1.0f));
+    compute_bounds(mesh);
+    return assets.add(std::move(mesh));
+}
+
+MaterialHandle matte(AssetStore& assets, std::string name, vec4 color = vec4(1.0f), vec3 emissive = vec3(0.0f)) {
+    Material m;
+    m.name = std::move(name);
+    m.base_color_factor = color;
+    m.metallic = 0.0f;
+    m.roughness = 0.85f;
+    m.emissive = emissive;
+    return assets.add(m);
+}
+
+// A deterministic flicker in [0, 1) for a cell at a time (no RNG state: presentation only).
+float flicker(std::uint32_t cell, std::uint32_t k, double t) {
+    const auto tick = static_cast<std::uint64_t>(t * 12.0);
+    std::uint64_t s = (std::uint64_t{cell} << 32) ^ (std::uint64_t{k} << 20) ^ tick;
+    return static_cast<float>(splitmix64(s) >> 40) / static_cast<float>(1u << 24);
+}
+
+}  // namespace
+
+TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game, Entity crowd) : game_(game), crowd_(crowd) {
+    const MeshHandle cube = cube_mesh(assets);
+    // The building: one entity, one instanced draw.
+    {
+        const Entity e = world.create();
+        world.add<Name>(e, Name{"Building"});
+        world.add<Transform>(e, Transform{});
+        world.add<RenderOnly>(e, RenderOnly{});
+        MeshInstances mi;
+        mi.mesh = cube;
+        mi.material = matte(assets, "building");
+        for (const BuildingPart& p : building_parts(game.building())) mi.instances.push_back({p.matrix, p.color});
+        world.add<MeshInstances>(e, std::move(mi));
+    }
+    auto make = [&](const char* name) {
+        const Entity e = world.create();
+        world.add<Name>(e, Name{name});
+        world.add<Transform>(e, Transform{});
+        world.add<RenderOnly>(e, RenderOnly{});  // presentation only: out of the state hash
+        return e;
+    };
+    doors_ = make("Doors");
+    {
+        MeshInstances mi;
+        mi.mesh = cube;
+        mi.material = matte(assets, "door");
+        for (std::size_t d = 0; d < game.building().door_count(); ++d) mi.instances.push_back({game.building().door_matrix(d), vec4(game.building().door(d).color, 1)});
+        world.add<MeshInstances>(doors_, std::move(mi));
+    }
+    extinguisher_ = make("Extinguisher");
+    world.get<Transform>(extinguisher_).set_position(game.scenario().extinguisher_position);
+    {
+        // A red cylinder-ish body, a black head and a hose stub, standing on its foot.
+        MeshInstances mi;
+        mi.mesh = cube;
+        mi.material = matte(assets, "extinguisher");
+        mi.instances.push_back({box_matrix(vec3(-0.08f, 0.0f, -0.08f), vec3(0.08f, 0.5f, 0.08f)), vec4(0.75f, 0.05f, 0.04f, 1)});
+        mi.instances.push_back({box_matrix(vec3(-0.04f, 0.5f, -0.04f), vec3(0.04f, 0.6f, 0.04f)), vec4(0.08f, 0.08f, 0.08f, 1)});
+        mi.instances.push_back({box_matrix(vec3(0.04f, 0.52f, -0.25f), vec3(0.07f, 0.55f, 0.0f)), vec4(0.08f, 0.08f, 0.08f, 1)});
+        world.add<MeshInstances>(extinguisher_, std::move(mi));
+    }
+    hose_ = make("Hose");
+    world.add<DebugLines>(hose_, DebugLines{{}, true});
+    flames_ = make("Flames");
+    world.add<ParticleSystem>(flames_, ParticleSystem{{}, ParticleBlend::additive});
+    smoke_ = make("Smoke");
+    world.add<ParticleSystem>(smoke_, ParticleSystem{{}, ParticleBlend::alpha});
+    spray_ = make("Agent");
+    world.add<ParticleSystem>(spray_, ParticleSystem{{}, ParticleBlend::alpha});
+    glow_ = make("Fire Glow");
+    Light light;
+    light.type = Light::Type::point;
+    light.color = vec3(1.0f, 0.55f, 0.2f);
+    light.range = 7.0f;
+    light.intensity = 0.0f;
+    world.add<Light>(glow_, light);
+    AudioSource crackle;
+    crackle.clip = "fire_crackle_high";
+    crackle.loop = true;
+    crackle.gain = 0.0f;
+    crackle.reference_distance = 1.5f;
+    world.add<AudioSource>(glow_, crackle);
+    held_hidden_ = false;
+    if (game.ladder()) {
+        ladder_ = make("Turntable Ladder");
+        MeshInstances mi;
+        mi.mesh = cube;
+        mi.material = matte(assets, "ladder");
+        mi.instances.resize(3, {mat4(1.0f), vec4(0.85f, 0.85f, 0.82f, 1)});  // the ladder, the basket's floor, its front rail
+        world.add<MeshInstances>(ladder_, std::move(mi));
+    }
+    text_ = make("Instructions");
+    world.add<DebugLines>(text_, DebugLines{{}, false});
+    update(world);
+}
+
+void TrainingVisuals::update(World& world) {
+    const training::Building& building = game_.building();
+    auto& doors = world.get<MeshInstances>(doors_);
+    for (std::size_t d = 0; d < building.door_count(); ++d) doors.instances[d].local = building.door_matrix(d);
+
+    // The extinguisher stands on its spot until taken; then, in the CAVE, the trainee holds
+    // the real one (the Wii remote's), so the virtual one is not drawn; on a desktop it hangs
+    // in the hand. Its hose is the game's PBD rope.
+    auto& ext = world.get<MeshInstances>(extinguisher_);
+    const bool hide = game_.holding() && !game_.show_held_extinguisher();
+    if (hide != held_hidden_) {
+        std::swap(ext.instances, stowed_);
+        held_hidden_ = hide;
+    }
+    if (game_.holding() && !hide) {
+        const vec3 dir = game_.aim_direction();
+        world.get<Transform>(extinguisher_).set_local(game_.extinguisher_body() - vec3(0, 0.55f, 0), glm::angleAxis(std::atan2(-dir.x, -dir.z), vec3(0, 1, 0)), vec3(1.0f));
+    } else if (!game_.holding()) {
+        world.get<Transform>(extinguisher_).set_local(game_.scenario().extinguisher_position, quat(1, 0, 0, 0), vec3(1.0f));
+    }
+    auto& hose = world.get<DebugLines>(hose_).segments;
+    hose.clear();
+    if (!hide) {
+        const auto points = game_.hose().points();
+        for (std::size_t i = 0; i + 1 < points.size(); ++i) hose.push_back({points[i], points[i + 1], vec4(0.05f, 0.05f, 0.05f, 1.0f)});
+    }
+
+    const training::FireField& fire = game_.fire();
+    const double t = game_.time();
+    auto& flames = world.get<ParticleSystem>(flames_).particles;
+    auto& smoke = world.get<ParticleSystem>(smoke_).particles;
+    flames.clear();
+    smoke.clear();
+    vec3 glow_at(0.0f);
+    float glow = 0;
+    for (std::uint32_t i = 0; i < fire.size(); ++i) {
+        const vec3 c = fire.centres()[i];
+        if (!fire.cell_burning(i)) {
+            if (fire.heat()[i] > fire.params().rekindle_heat && fire.fuel()[i] > 0)  // embers
+                flames.push_back({c + vec3(0, 0.03f, 0), 0.12f, vec4(0.9f, 0.2f, 0.05f, 0.6f * fire.heat()[i])});
+            continue;
+        }
+        const float h = fire.flame_height(i);
+        const float k = fire.intensity(i);
+        glow_at += c * k;
+        glow += k;
+        // Three tongues up the flame: yellow-white at the base, orange, red at the tips.
+        for (std::uint32_t j = 0; j < 3; ++j) {
+            const float f = flicker(i, j, t);
+            const float up = h * (0.15f + 0.33f * static_cast<float>(j)) * (0.8f + 0.4f * f);
+            const vec3 jitter(0.06f * (flicker(i, j + 7, t) - 0.5f), 0.0f, 0.06f * (flicker(i, j + 13, t) - 0.5f));
+            const vec4 colour = j == 0 ? vec4(1.0f, 0.85f, 0.4f, 0.9f) : j == 1 ? vec4(1.0f, 0.5f, 0.12f, 0.8f) : vec4(0.9f, 0.22f, 0.05f, 0.6f);
+            flames.push_back({c + vec3(0, up, 0) + jitter, std::max(0.12f, h * (0.55f - 0.12f * static_cast<float>(j))), colour * vec4(1, 1, 1, k)});
+        }
+        // Smoke rising from the tips, thinning as it goes.
+        const float phase = flicker(i, 99, 0.0);
+        const float rise = static_cast<float>(std::fmod(t * 0.5 + static_cast<double>(phase) * 1.5, 1.5));
+        smoke.push_back({c + vec3(0.1f * (phase - 0.5f), h + rise, 0.0f), 0.4f + 0.5f * rise, vec4(0.12f, 0.12f, 0.12f, 0.45f * (1.0f - rise / 1.5f) * k)});
+    }
+    auto& light = world.get<Light>(glow_);
+    light.intensity = std::min(3.0f, 0.15f * glow);
+    world.get<AudioSource>(glow_).gain = std::min(1.0f, glow / 10.0f);
+    if (glow > 0) world.get<Transform>(glow_).set_position(glow_at / glow + vec3(0, 0.8f, 0));
+
+    update_text(world);
+    if (game_.ladder() && world.alive(ladder_)) {
+        // The ladder from the turntable to the basket, the basket level at its tip.
+        auto& parts = world.get<MeshInstances>(ladder_).instances;
+        const vec3 base = game_.scenario().ladder->base, tip = game_.basket_position();
+        const LadderState& l = *game_.ladder();
+        const quat along = glm::angleAxis(l.turn, vec3(0, 1, 0)) * glm::angleAxis(l.raise, vec3(1, 0, 0));
+        parts[0].local = glm::translate(mat4(1.0f), (base + tip) * 0.5f) * glm::mat4_cast(along) * glm::scale(mat4(1.0f), vec3(0.7f, 0.3f, l.length));
+        const mat4 level = glm::translate(mat4(1.0f), tip) * glm::mat4_cast(glm::angleAxis(l.turn, vec3(0, 1, 0)));
+        parts[1].local = level * box_matrix(vec3(-0.8f, -0.12f, -0.7f), vec3(0.8f, 0.0f, 0.7f));
+        parts[2].local = level * box_matrix(vec3(-0.8f, 0.9f, -0.75f), vec3(0.8f, 1.0f, -0.68f));
+        parts[0].color = vec4(0.85f, 0.85f, 0.82f, 1);
+        parts[1].color = parts[2].color = vec4(0.8f, 0.12f, 0.08f, 1);
+    }
+
+    // The civilians, without the trainee's own agent (the trainee is the one looking).
+    if (const EvacuationCrowd* crowd = game_.crowd(); crowd && world.alive(crowd_)) {
+        auto& people = world.get<MeshInstances>(crowd_);
+        const CrowdSystem& c = *crowd->system();
+        write_crowd_instances(c, people);
+        std::size_t instance = 0;
+        for (std::size_t slot = 0; slot < c.size(); ++slot) {
+            if (!c.active(slot)) continue;
+            if (c.ids()[slot] == crowd->trainee_id()) {
+                people.instances.erase(people.instances.begin() + static_cast<std::ptrdiff_t>(instance));
+                break;
+            }
+            ++instance;
+        }
+    }
+
+    const training::AgentSpray& spray = game_.spray();
+    auto& agent = world.get<ParticleSystem>(spray_).particles;
+    agent.clear();
+    for (std::size_t i = 0; i < spray.size(); ++i) {
+        const float age = spray.ages()[i];
+        agent.push_back({spray.positions()[i], 0.06f + 0.35f * age, vec4(0.92f, 0.92f, 0.88f, std::max(0.05f, 0.35f - 0.2f * age))});
+    }
+}
+
+void TrainingVisuals::update_text(World& world) {
+    // The instruction across the top of the centre wall (z = -1.25 in the CAVE's frame;
+    // on a desktop, a board 1.25 m ahead), the agent left and the time below it. The board
+    // rides with the CAVE through the building.
+    world.get<Transform>(text_).set_local(vec3(game_.rig_to_world()[3]), glm::angleAxis(game_.yaw(), vec3(0, 1, 0)), vec3(1.0f));
+    char status[64];
+    if (game_.holding()) std::snprintf(status, sizeof status, "%.1f kg left   %.0f s", game_.extinguisher().remaining_kg(), game_.time());
+    else std::snprintf(status, sizeof status, "%.0f s", game_.time());
+    const std::string shown = game_.instruction() + "\n" + status;
+    if (shown == shown_) return;
+    shown_ = shown;
+    auto& lines = world.get<DebugLines>(text_).segments;
+    lines.clear();
+    constexpr float unit = 0.011f;  // metres per font unit: a capital is 7.7 cm high
+    const vec3 right(unit, 0, 0), down(0, -unit, 0);
+    vec3 at(-1.15f, 2.35f, -1.24f);
+    for (const std::string& line : wrap_text(game_.instruction(), 30)) {
+        stroke_text(line, at, right, down, vec4(1.0f, 0.95f, 0.6f, 1.0f), lines);
+        at.y -= 12 * unit;
+    }
+    stroke_text(status, at, right, down, vec4(0.75f, 0.85f, 1.0f, 1.0f), lines);
+}
+
+}  // namespace cave

@@ -1,0 +1,12 @@
+# game/run: `cave run` in three steps -- the options as a plain struct (no I/O), the
+# planner that makes the session's configuration (each file read once), and the summary
+# and report writer.
+cave_module(run
+  SOURCES
+    src/run_options.cpp
+    src/run_plan.cpp
+    src/run_report.cpp
+    src/training_setup.cpp
+  PUBLIC_DEPS cave::session cave::display cave::record cave::render
+  PRIVATE_DEPS cave::options cave::play cave::training cave::cluster
+)

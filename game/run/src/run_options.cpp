@@ -1,0 +1,250 @@
+#include "cave/run/run_options.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+
+#include "cave/options/args.hpp"
+#include "cave/options/render_options.hpp"
+#include "cave/session/device_catalog.hpp"
+
+namespace cave {
+
+namespace {
+
+constexpr long long max_seed = std::numeric_limits<long long>::max();
+
+const cli::OptionSpec run_spec{
+    {"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head",
+     "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device",
+     "head-source", "bot", "every", "instructor", "resume-frame", "resume-from"},
+    {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime",
+     "wall-windows"},
+    0};
+
+vec3 parse_head(const std::string& text) {
+    float x = 0, y = 0, z = 0;
+    char tail = 0;
+    if (std::sscanf(text.c_str(), "%f,%f,%f%c", &x, &y, &z, &tail) != 3)
+        throw cli::UsageError("--head expects X,Y,Z in metres (e.g. 0.3,1.6,-0.2), got '" + text + "'");
+    return vec3(x, y, z);
+}
+
+// The live devices asked for, each one the catalog has a driver for.
+std::vector<std::string> parse_devices(const std::string& list) {
+    std::vector<std::string> ids = cli::split_list(list);
+    for (const std::string& id : ids) {
+        const DeviceEntry* e = find_device(id);
+        if (!e || !e->live() || e->glfw)
+            throw cli::UsageError("--devices: no live driver for '" + id + "' (" + device_ids(DeviceFilter::live_hardware) + ")");
+    }
+    return ids;
+}
+
+void read_values(const cli::Args& args, RunOptions& o) {
+    o.json = args.flag("json");
+    o.content = args.value("content");
+    o.scene = args.value("scene");
+    o.scenario = args.value("scenario");
+    o.bot = args.value("bot");
+    o.instructor = args.value("instructor");
+    o.banner = args.flag("banner");
+    o.input = args.value("input");
+    if (args.value("frames")) o.frames = args.integer_or("frames", 0, 0, 10'000'000);
+    if (args.value("seconds")) o.seconds = args.number_or("seconds", 5.0, 0.0, 86400.0);
+    o.fps = args.number_or("fps", 30.0, 1.0, 1000.0);
+    o.step_ms = args.number_or("step-ms", 10.0, 0.1, 1000.0);
+    if (args.value("seed")) o.seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, max_seed));
+    o.threads = static_cast<unsigned>(args.integer_or("threads", 0, 0, 256));
+    o.realtime = args.flag("realtime");
+    o.replay = args.value("replay");
+    o.replay_from = args.number_or("replay-from", 0.0, 0.0, 1e6);
+    o.replay_loop = args.flag("replay-loop");
+    o.head_source = args.value("head-source");
+    if (auto list = args.value("devices")) o.devices = parse_devices(*list);
+    o.record = args.value("record");
+    o.trainee = args.value("trainee");
+    o.out = args.value_or("out", "out/run");
+    o.no_render = args.flag("no-render");
+    o.window = args.flag("window");
+    o.vsync = !args.flag("no-vsync");
+    if (auto size = args.value("size")) o.size = parse_size(*size);
+    o.camera = args.value_or("camera", "");
+    o.display = args.value("display");
+    if (auto head = args.value("head")) o.head = parse_head(*head);
+    o.yaw_deg = args.number_or("yaw", 0.0, -360.0, 360.0);
+    o.rig_mode = rig_mode(args);
+    if (args.value("every")) o.every = static_cast<std::uint32_t>(args.integer_or("every", 1, 1, 100000));
+    o.wall_images = args.flag("wall-images");
+    o.gpu = gpu_options(args);
+    o.renderer = renderer_options(args);
+    o.cluster = args.flag("cluster");
+    o.wall_windows = args.flag("wall-windows");
+    if (args.value("resume-frame")) o.resume_frame = static_cast<std::uint64_t>(args.integer_or("resume-frame", 0, 0, max_seed));
+    o.resume_from = args.value("resume-from");
+    o.audio = args.flag("audio");
+    o.audio_wav = args.value("audio-wav");
+    o.audio_layout = args.value("audio-layout");
+    o.audio_device = args.value("audio-device");
+    o.hrtf = args.flag("hrtf");
+}
+
+bool listed(const std::vector<std::string>& ids, const char* id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); }
+
+// What the options alone say cannot work together.
+void check_combinations(const RunOptions& o) {
+    const auto fail = [](const std::string& why) { throw cli::UsageError(why); };
+    if (o.resume_frame && !o.cluster) fail("--resume-frame restarts a render cluster: it needs --cluster");
+    if (o.frames && o.seconds) fail("give --frames or --seconds, not both");
+    if (o.window && o.no_render) fail("--window and --no-render exclude each other");
+    if (o.head_source && *o.head_source != "recorded" && *o.head_source != "kinect" && *o.head_source != "dtrack" && *o.head_source != "fixed")
+        fail("--head-source expects recorded, kinect, dtrack or fixed, got '" + *o.head_source + "'");
+    if (o.devices) {
+        if (!o.window && !o.cluster) fail("--devices needs --window or --cluster (a live session); a replay brings its own devices");
+        if (o.cluster && o.resume_frame && !o.resume_from)
+            fail("--resume-frame: a live session resumes from its own recording: --resume-from FILE (cave cluster passes it)");
+        if (o.resume_from && !o.resume_frame) fail("--resume-from restarts a live render cluster: it needs --cluster and --resume-frame");
+        if (o.head_source == "kinect" && !listed(*o.devices, "kinect.0")) fail("--head-source kinect in a window needs the camera: --devices ...,kinect.0");
+        if (o.head_source == "dtrack" && !listed(*o.devices, "dtrack.0")) fail("--head-source dtrack needs the tracker: --devices ...,dtrack.0");
+    }
+    if (o.head_source && !o.replay && !o.devices)
+        fail("--head-source needs --replay FILE, or --window --devices kinect.0 (or dtrack.0) for a live tracker");
+    if (o.resume_from && !o.devices) fail("--resume-from resumes a live session: it needs --devices");
+    if (o.replay && o.window) fail("--replay runs in lock-step with the simulation, headless; leave out --window");
+    if (o.replay && o.replay_loop && !o.seconds && !o.frames) fail("--replay-loop never ends: give --seconds or --frames");
+    if (o.realtime && o.window) fail("--realtime is for headless runs; a window already runs in real time");
+    if (o.bot && o.replay) fail("--bot plays the scenario itself; leave out --replay");
+    if (o.bot && o.window) fail("--bot runs headless on the session clock; leave out --window");
+    if (o.bot && o.devices) fail("--bot plays through simulated devices; leave out --devices");
+    if (o.instructor && !o.bot)
+        fail("--instructor scripts the instructor's keys for a --bot session (live: press them; replayed: they are in the recording)");
+    if (o.cluster && o.window) fail("--cluster renders headless (each node writes its walls); leave out --window");
+    if (o.wall_windows && !o.cluster) fail("--wall-windows shows a render cluster's walls: it needs --cluster");
+}
+
+}  // namespace
+
+RunOptions parse_run_options(const std::vector<std::string>& argv) {
+    const cli::Args args(argv, run_spec);
+    RunOptions o;
+    o.help = args.flag("help");
+    if (o.help) return o;
+    read_values(args, o);
+    check_combinations(o);
+    return o;
+}
+
+std::string run_usage() {
+    std::string text = R"(usage: cave run [options]
+
+Runs a session: a scene (default the demo, content/scenes/demo.json) or a training
+scenario (--scenario), driven by a recording (--replay), a scripted trainee (--bot) or
+live devices (--window, --devices). Headless, the simulation runs at a fixed step on a
+manual clock and each presentation frame is rendered (Vulkan; Mesa lavapipe on a machine
+without a GPU) to DIR/frame_NNNNN.png. Prints the session summary, writes it to
+DIR/summary.json, and prints "state-hash: HEX" last: the simulation's own hash, the same
+rendered or not (--no-render), at any --size.
+
+options:
+  --scene FILE       scene to run (default: the scenario's, else <content>/scenes/demo.json)
+  --frames N         presentation frames to run (default 150)
+  --fps F            presentation frames per second (default 30)
+  --seconds S        simulated duration instead of --frames (frames = S * fps)
+  --step-ms MS       fixed simulation step in milliseconds (default 10)
+  --seed N           random seed (default 1)
+  --threads N        worker threads, the main thread included; 0 = every core but one,
+                     left to the renderer and the devices (default 0)
+  --out DIR          output folder (default out/run)
+  --size WxH         frame size in pixels (default 960x540)
+  --camera NAME      camera entity to look through (default: the primary camera)
+  --display FILE     draw a display rig's views (content/displays/*.json); the frame size is
+                     the display's output, or that scaled to --size's width; stereo
+                     pairs write frame_N-left.png and frame_N-right.png, anaglyph and
+                     column-interleaved modes combine both eyes into frame_N.png
+  --head X,Y,Z       with --display: head position in the rig frame, metres
+  --yaw DEG          with --display: head yaw
+  --mode M           with --display: tracked (default) or paper
+  --replay FILE      drive the session from a recording (cave record), in lock-step with the
+                     simulation: its devices replayed, its seed, scene, display and length
+                     unless --seed, --scene, --display, --frames or --seconds say otherwise;
+                     a tracked head moves the display rig
+  --replay-from S    with --replay: start S seconds into the recording (seek)
+  --head-source S    where the tracked head comes from: recorded (default: the action
+                     map's pose channel, head.0.pose), kinect (the depth head tracker on
+                     kinect.0's frames, recorded or live, content/devices/kinect.json; a
+                     recording that kept kinect.0/head replays that; with a second camera,
+                     kinect.1 and kinect-1.json, the two trackers' heads fused), dtrack (an
+                     ART DTrack tracker's body, dtrack.0's pose: the tracked glasses), or
+                     fixed (no tracking). A replay takes the recorded session's by default
+  --replay-loop      with --replay: start over at the end (needs --seconds or --frames)
+  --input FILE       the action map (default content/input/default.json)
+  --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
+                     gamepad) and its seed, scene and display in an MCAP recording
+  --trainee NAME     with --record: the trainee's pseudonym (never a real name)
+  --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential,
+                     industrial, evacuation; or a scenario file of one's own, FILE.json):
+                     the game on the Kassel CAVE display (a window: the desktop), every
+                     --every'th frame written, until the fire is out, the agent is spent or
+                     the scenario's time limit; writes DIR/report.json and DIR/report.html.
+                     A --replay of a recording made in a scenario plays that scenario. (For
+                     the demo scene, with --record: only the name stored with the recording.)
+  --bot PROFILE      with --scenario: a scripted trainee plays it through simulated
+                     devices (the Wii remote's bytes, the extinguisher's GPIO edges):
+                     pass, aim-high, squeeze-first or no-sweep; --record keeps its devices
+  --instructor KEYS  with --bot: the instructor's keys at session times, e.g. F3@40,F1@20
+                     (F1 pause/resume, F2 escalate the fire, F3 force a rekindle, F4 make
+                     the extinguisher fail / work again, F5 reset), recorded with the rest
+  --banner           add the demo scene's PBD cloth banner (content/prefabs/banner.json) to
+                     a scenario or another scene (a benchmark's load)
+  --every N          headless: render and write every Nth frame (default 1; scenarios 10)
+  --wall-images      with --display: also write each screen's part of every frame to
+                     DIR/wall-NAME/frame_NNNNN.png (what a render cluster's nodes write)
+  --cluster          under mpirun: a render cluster, one process per render node. Rank 0
+                     runs the session (devices, simulation, sound, recording) and sends a
+                     frame packet per frame; every rank draws its screens of the --display
+                     (a screen's "node", else round-robin over ranks 1..N-1) and waits at a
+                     swap barrier before writing DIR/wall-NAME/frame_NNNNN.png; DIR/
+                     cluster-progress.json holds the last frame every wall showed. Every rank
+                     gets the same options. See `cave cluster` and docs/cluster.md
+  --wall-windows     with --cluster: each render rank shows its screens in a window (its
+                     projector's output, frame-locked: the swap barrier sits between drawing
+                     and presenting) instead of writing them; needs a display
+  --resume-frame K   with --cluster: a restarted job (cave cluster) -- simulate the frames
+                     before K without drawing them, then go on from frame K
+  --resume-from FILE with --resume-frame and --devices: the live session's own recording
+                     up to the restart; it is replayed step for step (its step log) as far
+                     as it goes -- the resume frame is then at most its end -- and the live
+                     devices go on from there (cave cluster passes it)
+  --realtime         headless: keep pace with the wall clock, frame by frame (a replay shown
+                     on a cluster's walls at its own speed); after a late frame the next ones
+                     run without waiting until the session is on time again
+  --no-render        simulate only: no frames, no Vulkan (the same state hash)
+  --window           show the session in a window, in real time, until it is closed
+                     (or for --frames/--seconds when given), with keyboard, mouse and
+                     gamepad; needs a display
+  --no-vsync         in a window: present as fast as possible
+  --devices LIST     in a window (or on a cluster's master, headless and in real time): the
+                     live drivers to use besides keyboard, mouse and gamepad; one that is not
+                     there is reported and retried every second (`cave devices` lists them
+                     and says which are there). A live session's recording keeps a step log:
+                     its replay is the same session, bit for bit. The drivers:
+@DEVICES@  --gpu NAME         Vulkan device whose name contains NAME (default: $CAVE_GPU or automatic)
+  --lighting L       per_pixel (default) or per_vertex (faster on CPU rasterisers)
+  --validation       enable the Vulkan validation layers (also CAVE_VALIDATION=1)
+  --audio            play the session's sound on the sound card (OpenAL Soft)
+  --audio-wav FILE   mix the session's sound into FILE instead of a sound card: headless,
+                     in lock-step with the simulation (OpenAL Soft's loopback device, the
+                     file is the session's own time); in a window, through OpenAL Soft's
+                     wave backend in real time
+  --audio-layout L   stereo or 5.1 (default: the display's "audio" speakers, else stereo)
+  --hrtf             binaural sound for headphones
+  --audio-device N   a playback device by name
+  --content DIR      content folder (default: found next to the program)
+  --json             print the summary as JSON instead of text
+  -h, --help         this text
+)";
+    text.replace(text.find("@DEVICES@"), 9, device_usage(DeviceFilter::live_hardware, 21));
+    return text;
+}
+
+}  // namespace cave

@@ -1,0 +1,86 @@
+#pragma once
+// A session: a scene, and on it the game (if any), the input (a replay, simulated or live
+// devices), the presentation (frames to PNG, a window, a render cluster's walls) and the
+// sound, run frame by frame -- fixed simulation steps on a manual clock headless, in real
+// time in a window. Every `cave run` is one; tests use it to check determinism across
+// frame rates, thread counts and rendering. What it runs is a SessionConfig
+// (session_config.hpp), what it ran a SessionResult.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "cave/core/clock.hpp"
+#include "cave/core/job_system.hpp"
+#include "cave/display/rig.hpp"
+#include "cave/ecs/schedule.hpp"
+#include "cave/physics/grab.hpp"
+#include "cave/render/image.hpp"
+#include "cave/render/render_view.hpp"
+#include "cave/render/stereo_frames.hpp"
+#include "cave/scene/assets.hpp"
+#include "cave/scene/behaviour.hpp"
+#include "cave/scene/scene_loader.hpp"
+#include "cave/session/session_config.hpp"
+
+namespace cave {
+
+class SessionInput;
+class SessionAudio;
+
+class Session {
+public:
+    explicit Session(SessionConfig config);  // throws ConfigError for a bad scene, RenderError without Vulkan
+    ~Session();
+    SessionResult run();
+
+    World& world() { return world_; }
+    const AssetStore& assets() const { return assets_; }
+    const LoadedScene& scene() const { return scene_; }
+    const SessionInput* input() const { return input_.get(); }
+
+private:
+    // The constructor's steps, in order.
+    void load_scene();         // the scene, the prefabs added to it, the soft bodies' systems
+    void make_presentation();  // the renderer and its target (PNG frames, a window, a cluster's walls)
+    void make_input();         // the input source, opened, and its recording
+
+    struct Presentation;  // the renderer and its target, when rendering
+    void present(double simulation_time);
+    SessionResult run_windowed();
+    // The rig's views of this frame (rig_views_) for a head and the rig's place in the world.
+    void update_rig_views(bool head_tracked, const HeadPose& head, const mat4& rig_to_world);
+    // Cluster (session_cluster.cpp): the master's side of present(), a render node's
+    // whole run, and the master's end of the job.
+    struct Cluster;
+    void present_cluster(std::uint64_t frame, double simulation_time, bool head_tracked, const HeadPose& head, const mat4& rig);
+    SessionResult run_render_node();
+    void finish_cluster(SessionResult& r);
+    void write_wall_images(std::uint64_t frame, const ImageRgba8& image, bool all_screens);
+    void show_walls(std::uint64_t frame);  // after the swap barrier: write them, in the background
+    std::unique_ptr<Cluster> cluster_;
+    SessionResult result(const FixedStepClock& clock, std::uint64_t frames);
+
+    SessionConfig config_;
+    JobSystem jobs_;
+    AssetStore assets_;
+    BehaviourRegistry behaviours_;
+    World world_;
+    Schedule schedule_;
+    LoadedScene scene_;
+    std::unique_ptr<Presentation> presentation_;
+    std::unique_ptr<SessionInput> input_;
+    bool has_soft_bodies_ = false;
+    SoftBodyGrab grab_;  // a soft body (the demo's banner) held by the aim ray
+    std::unique_ptr<SessionAudio> audio_;
+    Entity head_entity_;
+    // A display rig's views per output image (the right eye's second image for pairs,
+    // anaglyph and interleaved output); the head is fixed until tracking lands.
+    std::vector<RenderView> rig_views_[2];
+    std::vector<DisplayView> display_views_;  // reused each frame when the head is tracked
+    StereoFrameWriter frames_{StereoOutput::single};  // headless: the frames' files (a stereo pair's eyes)
+    void deliver(std::uint64_t submitted, const ImageRgba8& image);
+    std::uint64_t presented_ = 0;  // presentation frames so far (for RenderSettings::every)
+    void apply_input(const FrameContext& context);
+};
+
+}  // namespace cave

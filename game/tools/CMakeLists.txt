@@ -1,0 +1,20 @@
+# game/tools: the installer's, designer's and researcher's commands -- depth and camera
+# calibration, the head tracker's tools, USB planning, the Kinect's motor, content
+# generation (models, sounds), the mirror display study, crowd runs.
+cave_module(tools
+  SOURCES
+    src/cmd_audio.cpp
+    src/cmd_calibrate_depth.cpp
+    src/cmd_calibrate_intrinsics.cpp
+    src/cmd_crowd_sim.cpp
+    src/cmd_depth_head.cpp
+    src/cmd_depth_sim.cpp
+    src/cmd_kinect_motor.cpp
+    src/cmd_make_models.cpp
+    src/cmd_mirror_plan.cpp
+    src/cmd_usb_plan.cpp
+    src/cmd_wiimote_decode.cpp
+    src/mirror_plan.cpp
+  PUBLIC_DEPS cave::display
+  PRIVATE_DEPS cave::options cave::session cave::sim_devices cave::visuals cave::audio cave::camera_calibration cave::crowd cave::depth cave::kinect cave::wiimote cave::render
+)

@@ -1,0 +1,19 @@
+# game/visuals: what the game and its tools draw, made from the engine's parts -- the
+# buildings as cube instances and glTF models, the crowd's mannequins, soft bodies as
+# dynamic meshes (and the scene files' soft_body component), stroke text, SVG charts, and
+# pictures of crowds and depth frames. Knows no session, device or command line.
+cave_module(visuals
+  SOURCES
+    src/building_geometry.cpp
+    src/crowd_mesh.cpp
+    src/crowd_render.cpp
+    src/depth_picture.cpp
+    src/mannequin.cpp
+    src/scenario_model.cpp
+    src/soft_body_mesh.cpp
+    src/soft_body_scene.cpp
+    src/stroke_text.cpp
+    src/svg_chart.cpp
+  PUBLIC_DEPS cave::scene cave::render cave::physics cave::crowd cave::depth cave::training
+  PRIVATE_DEPS TinyGLTF::TinyGLTF
+)
