@@ -480,12 +480,11 @@ void Renderer::cull_instances(const DrawList& draws, std::span<const RenderView>
     }
 }
 
-FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const DrawList& draws, std::span<const RenderView> views,
-                            VkImageView color, VkImageView depth, VkExtent2D extent) {
+// This frame's per-frame buffers: the instances (culled per view), the lines, the
+// particles (alpha ones back to front), the lights and the joints; and the GPU meshes and
+// textures the batches use (uploads wait on the queue, so before recording).
+void Renderer::upload_frame(std::uint32_t slot_index, const DrawList& draws, std::span<const RenderView> views) {
     Slot& slot = slots_.at(slot_index);
-    FrameStats stats;
-    stats.views = static_cast<std::uint32_t>(views.size());
-
     cull_instances(draws, views, slot_index);
     upload_per_frame(slot.instances, frame_instances_.data(), frame_instances_.size() * sizeof(InstanceData), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     upload_per_frame(slot.lines, nullptr, (draws.lines.size() + draws.overlay_lines.size()) * sizeof(LineVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
@@ -508,30 +507,38 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
         slot.particles.write(draws.particles[1].data(), additive_particles * sizeof(ParticleInstance), alpha_particles * sizeof(ParticleInstance));
     }
     const LightCounts lights = light_counts(draws.lights);
+    frame_directional_lights_ = static_cast<std::uint8_t>(lights.directional);
+    frame_point_lights_ = static_cast<std::uint8_t>(lights.point);
     const LightsBlock block = lights_block(draws.lights, lights);
     slot.lights.write(&block, sizeof block);
     write_joints(slot, draws);
-    // What a batch's forward pipeline needs to know.
-    auto forward_variant = [&lights](VertexKind kind, bool blended, const Material& m, bool alpha_mask) {
-        ForwardVariant v;
-        v.kind = kind;
-        v.blended = blended;
-        v.textured = m.base_color_texture.valid();
-        v.alpha_mask = alpha_mask;
-        v.double_sided = m.double_sided;
-        v.emissive = m.emissive != vec3(0.0f);
-        v.metallic = m.metallic > 0.0f;
-        v.directional_lights = static_cast<std::uint8_t>(lights.directional);
-        v.point_lights = static_cast<std::uint8_t>(lights.point);
-        return v;
-    };
-
-    // Resolve GPU resources before recording (uploads wait on the queue).
     for (const DrawBatch& b : draws.batches) {
         if (!b.external) gpu_mesh(b.mesh, slot_index);
         texture_set(b.material.valid() ? assets_.get(b.material).base_color_texture : TextureHandle{});
     }
+}
 
+// What a batch's forward pipeline needs to know.
+Renderer::ForwardVariant Renderer::forward_variant(VertexKind kind, bool blended, const Material& m, bool alpha_mask) const {
+    ForwardVariant v;
+    v.kind = kind;
+    v.blended = blended;
+    v.textured = m.base_color_texture.valid();
+    v.alpha_mask = alpha_mask;
+    v.double_sided = m.double_sided;
+    v.emissive = m.emissive != vec3(0.0f);
+    v.metallic = m.metallic > 0.0f;
+    v.directional_lights = frame_directional_lights_;
+    v.point_lights = frame_point_lights_;
+    return v;
+}
+
+FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const DrawList& draws, std::span<const RenderView> views,
+                            VkImageView color, VkImageView depth, VkExtent2D extent) {
+    Slot& slot = slots_.at(slot_index);
+    FrameStats stats;
+    stats.views = static_cast<std::uint32_t>(views.size());
+    upload_frame(slot_index, draws, views);
     if (!externals_.empty()) {
         // Compute work submitted before this frame wrote vertex data we read directly.
         memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,
@@ -540,144 +547,145 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
     }
 
     begin_rendering(cmd, color, depth, extent);
-
     const VkDeviceSize zero = 0;
     const VkBuffer instance_buffer = slot.instances.get();
     vkCmdBindVertexBuffers(cmd, 1, 1, &instance_buffer, &zero);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 0, 1, &slot.lights_set, 0, nullptr);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 2, 1, &slot.joints_set, 0, nullptr);
-
     for (std::size_t view_index = 0; view_index < views.size(); ++view_index) {
         const RenderView& view = views[view_index];
+        if (!begin_view(cmd, view, extent)) continue;
+        const mat4 view_projection = vulkan_clip_from_view(view) * view.view;
         const InstanceRange* ranges = view_ranges_.data() + view_index * draws.batches.size();
-        // Clip the viewport to the image: a rig may describe rectangles partly outside.
-        const std::int32_t x0 = std::max(view.viewport.x, 0), y0 = std::max(view.viewport.y, 0);
-        const std::int32_t x1 = std::min(view.viewport.x + static_cast<std::int32_t>(view.viewport.width), static_cast<std::int32_t>(extent.width));
-        const std::int32_t y1 = std::min(view.viewport.y + static_cast<std::int32_t>(view.viewport.height), static_cast<std::int32_t>(extent.height));
-        if (x1 <= x0 || y1 <= y0) continue;
-        const VkViewport vp{static_cast<float>(view.viewport.x), static_cast<float>(view.viewport.y), static_cast<float>(view.viewport.width),
-                            static_cast<float>(view.viewport.height), 0.0f, 1.0f};
-        const VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
-        vkCmdSetViewport(cmd, 0, 1, &vp);
-        vkCmdSetScissor(cmd, 0, 1, &scissor);
-        // Views may overlap (packed stereo, insets): each starts from a clear depth.
-        VkClearAttachment clear_depth{VK_IMAGE_ASPECT_DEPTH_BIT, 0, {}};
-        clear_depth.clearValue.depthStencil = {1.0f, 0};
-        const VkClearRect rect{scissor, 0, 1};
-        vkCmdClearAttachments(cmd, 1, &clear_depth, 1, &rect);
-        // Mirrored views reverse winding, so what faces the viewer is clockwise there.
-        vkCmdSetFrontFace(cmd, view.flip_x ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-
-        PushConstants push{};
-        push.view_projection = vulkan_clip_from_view(view) * view.view;
-        push.camera_position = vec4(view.eye_position, 1.0f);
         VkPipeline bound = VK_NULL_HANDLE;
-        for (std::size_t batch_index = 0; batch_index < draws.batches.size(); ++batch_index) {
-            const DrawBatch& b = draws.batches[batch_index];
-            const InstanceRange range = ranges[batch_index];
-            if (range.count == 0) continue;  // nothing of it in this view
-            if (b.external) {
-                auto it = externals_.find(b.mesh.index);
-                if (it == externals_.end()) continue;  // removed: nothing to draw
-                const External& ext = *it->second;
-                const Material& m = material_or_default(b.material);
-                const VkPipeline pipeline = forward_pipeline(forward_variant(VertexKind::external, b.blended, m, false));
-                if (pipeline != bound) {
-                    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-                    bound = pipeline;
-                }
-                set_material(push, m, 0.0f);
-                vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
-                vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
-                const VkDescriptorSet texture = texture_set(m.base_color_texture);
-                vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 1, 1, &texture, 0, nullptr);
-                const VkBuffer streams[3] = {ext.desc.positions, ext.desc.normals, ext.constants.get()};
-                vkCmdBindVertexBuffers(cmd, 0, 1, &streams[0], &zero);
-                vkCmdBindVertexBuffers(cmd, 3, 1, &streams[1], &zero);
-                vkCmdBindVertexBuffers(cmd, 4, 1, &streams[2], &zero);
-                vkCmdBindIndexBuffer(cmd, ext.desc.indices, 0, VK_INDEX_TYPE_UINT32);
-                vkCmdDrawIndexed(cmd, ext.desc.index_count, range.count, 0, 0, range.first);
-                ++stats.draw_calls;
-                stats.triangles += std::uint64_t{ext.desc.index_count / 3} * range.count;
-                continue;
-            }
-            const GpuPrimitive& prim = gpu_mesh(b.mesh, slot_index)[b.primitive];
-            if (prim.count == 0) continue;
-            const bool skinned = b.skinned && static_cast<bool>(prim.skin);
-            const Material& m = material_or_default(b.material);
-            const bool alpha_mask = m.alpha_mode == AlphaMode::mask && m.alpha_cutoff > 0.0f;
-            const VkPipeline pipeline =
-                forward_pipeline(forward_variant(skinned ? VertexKind::skinned : VertexKind::mesh, b.blended, m, alpha_mask));
-            if (pipeline != bound) {
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-                bound = pipeline;
-            }
-            set_material(push, m, alpha_mask ? m.alpha_cutoff : 0.0f);
-            vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
-            vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
-            const VkDescriptorSet texture = texture_set(m.base_color_texture);
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 1, 1, &texture, 0, nullptr);
-            const VkBuffer vertex_buffer = prim.vertices.get();
-            vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
-            if (skinned) {
-                const VkBuffer skin_buffer = prim.skin.get();
-                vkCmdBindVertexBuffers(cmd, 2, 1, &skin_buffer, &zero);
-            }
-            if (prim.indexed) {
-                vkCmdBindIndexBuffer(cmd, prim.indices.get(), 0, VK_INDEX_TYPE_UINT32);
-                vkCmdDrawIndexed(cmd, prim.count, range.count, 0, 0, range.first);
-            } else {
-                vkCmdDraw(cmd, prim.count, range.count, 0, range.first);
-            }
-            ++stats.draw_calls;
-            stats.triangles += std::uint64_t{prim.count / 3} * range.count;
-        }
-
-        // Debug lines (depth tested, then on top), then particles (alpha, then additive).
-        const VkBuffer lines = slot.lines.get();
-        const auto line_count = static_cast<std::uint32_t>(draws.lines.size());
-        const auto overlay_count = static_cast<std::uint32_t>(draws.overlay_lines.size());
-        if (line_count + overlay_count > 0) {
-            vkCmdBindVertexBuffers(cmd, 0, 1, &lines, &zero);
-            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
-            vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(mat4),
-                               &push.view_projection);
-            if (line_count) {
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lines_pipeline_.get());
-                vkCmdDraw(cmd, line_count, 1, 0, 0);
-            }
-            if (overlay_count) {
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, overlay_lines_pipeline_.get());
-                vkCmdDraw(cmd, overlay_count, 1, line_count, 0);
-            }
-            stats.draw_calls += (line_count ? 1u : 0u) + (overlay_count ? 1u : 0u);
-        }
-        const auto alpha_count = static_cast<std::uint32_t>(draws.particles[0].size());
-        const auto additive_count = static_cast<std::uint32_t>(draws.particles[1].size());
-        if (alpha_count + additive_count > 0) {
-            // The view's right and up axes in world space: rows of the view rotation.
-            ParticlePush p{};
-            p.view_projection = push.view_projection;
-            p.right = vec4(view.view[0][0], view.view[1][0], view.view[2][0], 0.0f);
-            p.up = vec4(view.view[0][1], view.view[1][1], view.view[2][1], 0.0f);
-            const VkBuffer particles = slot.particles.get();
-            vkCmdBindVertexBuffers(cmd, 0, 1, &particles, &zero);
-            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
-            vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof p, &p);
-            if (alpha_count) {
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, particle_pipelines_[0].get());
-                vkCmdDraw(cmd, 6, alpha_count, 0, 0);
-            }
-            if (additive_count) {
-                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, particle_pipelines_[1].get());
-                vkCmdDraw(cmd, 6, additive_count, 0, alpha_count);
-            }
-            stats.draw_calls += (alpha_count ? 1u : 0u) + (additive_count ? 1u : 0u);
-            stats.triangles += 2ull * (alpha_count + additive_count);
-        }
+        for (std::size_t b = 0; b < draws.batches.size(); ++b)
+            if (ranges[b].count > 0) draw_batch(cmd, slot_index, draws.batches[b], ranges[b], view_projection, view.eye_position, bound, stats);
+        draw_lines_and_particles(cmd, slot, draws, view, view_projection, stats);
     }
     vkCmdEndRendering(cmd);
     return stats;
+}
+
+// The view's viewport and scissor (clipped to the image: a rig may describe rectangles
+// partly outside), a clear depth and the winding; false when it shows nothing.
+bool Renderer::begin_view(VkCommandBuffer cmd, const RenderView& view, VkExtent2D extent) {
+    const std::int32_t x0 = std::max(view.viewport.x, 0), y0 = std::max(view.viewport.y, 0);
+    const std::int32_t x1 = std::min(view.viewport.x + static_cast<std::int32_t>(view.viewport.width), static_cast<std::int32_t>(extent.width));
+    const std::int32_t y1 = std::min(view.viewport.y + static_cast<std::int32_t>(view.viewport.height), static_cast<std::int32_t>(extent.height));
+    if (x1 <= x0 || y1 <= y0) return false;
+    const VkViewport vp{static_cast<float>(view.viewport.x), static_cast<float>(view.viewport.y), static_cast<float>(view.viewport.width),
+                        static_cast<float>(view.viewport.height), 0.0f, 1.0f};
+    const VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    // Views may overlap (packed stereo, insets): each starts from a clear depth.
+    VkClearAttachment clear_depth{VK_IMAGE_ASPECT_DEPTH_BIT, 0, {}};
+    clear_depth.clearValue.depthStencil = {1.0f, 0};
+    const VkClearRect rect{scissor, 0, 1};
+    vkCmdClearAttachments(cmd, 1, &clear_depth, 1, &rect);
+    // Mirrored views reverse winding, so what faces the viewer is clockwise there.
+    vkCmdSetFrontFace(cmd, view.flip_x ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    return true;
+}
+
+// One batch's instances in `range` through its forward pipeline (bound only when it changes).
+void Renderer::draw_batch(VkCommandBuffer cmd, std::uint32_t slot_index, const DrawBatch& b, InstanceRange range, const mat4& view_projection,
+                          vec3 eye, VkPipeline& bound, FrameStats& stats) {
+    const VkDeviceSize zero = 0;
+    PushConstants push{};
+    push.view_projection = view_projection;
+    push.camera_position = vec4(eye, 1.0f);
+    const Material& m = material_or_default(b.material);
+    const auto use = [&](VkPipeline pipeline, float alpha_cutoff) {
+        if (pipeline != bound) {
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+            bound = pipeline;
+        }
+        set_material(push, m, alpha_cutoff);
+        vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
+        vkCmdSetCullMode(cmd, m.double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+        const VkDescriptorSet texture = texture_set(m.base_color_texture);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 1, 1, &texture, 0, nullptr);
+    };
+    if (b.external) {
+        auto it = externals_.find(b.mesh.index);
+        if (it == externals_.end()) return;  // removed: nothing to draw
+        const External& ext = *it->second;
+        use(forward_pipeline(forward_variant(VertexKind::external, b.blended, m, false)), 0.0f);
+        const VkBuffer streams[3] = {ext.desc.positions, ext.desc.normals, ext.constants.get()};
+        vkCmdBindVertexBuffers(cmd, 0, 1, &streams[0], &zero);
+        vkCmdBindVertexBuffers(cmd, 3, 1, &streams[1], &zero);
+        vkCmdBindVertexBuffers(cmd, 4, 1, &streams[2], &zero);
+        vkCmdBindIndexBuffer(cmd, ext.desc.indices, 0, VK_INDEX_TYPE_UINT32);
+        vkCmdDrawIndexed(cmd, ext.desc.index_count, range.count, 0, 0, range.first);
+        ++stats.draw_calls;
+        stats.triangles += std::uint64_t{ext.desc.index_count / 3} * range.count;
+        return;
+    }
+    const GpuPrimitive& prim = gpu_mesh(b.mesh, slot_index)[b.primitive];
+    if (prim.count == 0) return;
+    const bool skinned = b.skinned && static_cast<bool>(prim.skin);
+    const bool alpha_mask = m.alpha_mode == AlphaMode::mask && m.alpha_cutoff > 0.0f;
+    use(forward_pipeline(forward_variant(skinned ? VertexKind::skinned : VertexKind::mesh, b.blended, m, alpha_mask)), alpha_mask ? m.alpha_cutoff : 0.0f);
+    const VkBuffer vertex_buffer = prim.vertices.get();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
+    if (skinned) {
+        const VkBuffer skin_buffer = prim.skin.get();
+        vkCmdBindVertexBuffers(cmd, 2, 1, &skin_buffer, &zero);
+    }
+    if (prim.indexed) {
+        vkCmdBindIndexBuffer(cmd, prim.indices.get(), 0, VK_INDEX_TYPE_UINT32);
+        vkCmdDrawIndexed(cmd, prim.count, range.count, 0, 0, range.first);
+    } else {
+        vkCmdDraw(cmd, prim.count, range.count, 0, range.first);
+    }
+    ++stats.draw_calls;
+    stats.triangles += std::uint64_t{prim.count / 3} * range.count;
+}
+
+// A view's debug lines (depth tested, then on top), then its particles (alpha, then additive).
+void Renderer::draw_lines_and_particles(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const RenderView& view, const mat4& view_projection,
+                                        FrameStats& stats) {
+    const VkDeviceSize zero = 0;
+    const auto line_count = static_cast<std::uint32_t>(draws.lines.size());
+    const auto overlay_count = static_cast<std::uint32_t>(draws.overlay_lines.size());
+    if (line_count + overlay_count > 0) {
+        const VkBuffer lines = slot.lines.get();
+        vkCmdBindVertexBuffers(cmd, 0, 1, &lines, &zero);
+        vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+        vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(mat4), &view_projection);
+        if (line_count) {
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lines_pipeline_.get());
+            vkCmdDraw(cmd, line_count, 1, 0, 0);
+        }
+        if (overlay_count) {
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, overlay_lines_pipeline_.get());
+            vkCmdDraw(cmd, overlay_count, 1, line_count, 0);
+        }
+        stats.draw_calls += (line_count ? 1u : 0u) + (overlay_count ? 1u : 0u);
+    }
+    const auto alpha_count = static_cast<std::uint32_t>(draws.particles[0].size());
+    const auto additive_count = static_cast<std::uint32_t>(draws.particles[1].size());
+    if (alpha_count + additive_count == 0) return;
+    // The view's right and up axes in world space: rows of the view rotation.
+    ParticlePush p{};
+    p.view_projection = view_projection;
+    p.right = vec4(view.view[0][0], view.view[1][0], view.view[2][0], 0.0f);
+    p.up = vec4(view.view[0][1], view.view[1][1], view.view[2][1], 0.0f);
+    const VkBuffer particles = slot.particles.get();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &particles, &zero);
+    vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+    vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof p, &p);
+    if (alpha_count) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, particle_pipelines_[0].get());
+        vkCmdDraw(cmd, 6, alpha_count, 0, 0);
+    }
+    if (additive_count) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, particle_pipelines_[1].get());
+        vkCmdDraw(cmd, 6, additive_count, 0, alpha_count);
+    }
+    stats.draw_calls += (alpha_count ? 1u : 0u) + (additive_count ? 1u : 0u);
+    stats.triangles += 2ull * (alpha_count + additive_count);
 }
 
 std::uint32_t Renderer::add_external_mesh(const ExternalMeshDesc& desc) {

@@ -332,71 +332,38 @@ mat4 GltfModel::node_matrix(int node) const {
     return m;
 }
 
-GltfModel import_gltf(const std::filesystem::path& path, AssetStore& assets) {
-    const std::string file = path.string();
-    if (!std::filesystem::exists(path)) throw ConfigError(file, "", "file not found");
-    tinygltf::TinyGLTF loader;
-    tinygltf::Model m;
-    std::string err, warn;
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&m, &err, &warn, file) : loader.LoadASCIIFromFile(&m, &err, &warn, file);
-    if (!ok) {
-        while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-        throw ConfigError(file, "", "not a valid glTF file: " + (err.empty() ? std::string("unknown error") : err));
+namespace {
+
+// A material; its base colour texture one of the images already converted.
+Material convert_material(const GltfReader& r, const tinygltf::Model& m, std::size_t i, const std::vector<TextureHandle>& textures) {
+    const auto& in = m.materials[i];
+    Material mat;
+    mat.name = in.name;
+    const auto& pbr = in.pbrMetallicRoughness;
+    if (pbr.baseColorFactor.size() == 4) {
+        mat.base_color_factor = vec4(static_cast<float>(pbr.baseColorFactor[0]), static_cast<float>(pbr.baseColorFactor[1]),
+                                     static_cast<float>(pbr.baseColorFactor[2]), static_cast<float>(pbr.baseColorFactor[3]));
     }
-
-    GltfReader r(m, file);
-    r.validate_buffers();
-    GltfModel model;
-    model.file = file;
-    if (!warn.empty()) model.warnings.push_back(warn);
-
-    for (std::size_t i = 0; i < m.images.size(); ++i) model.textures.push_back(assets.add(convert_image(r, m.images[i], i)));
-
-    for (std::size_t i = 0; i < m.materials.size(); ++i) {
-        const auto& in = m.materials[i];
-        Material mat;
-        mat.name = in.name;
-        const auto& pbr = in.pbrMetallicRoughness;
-        if (pbr.baseColorFactor.size() == 4) {
-            mat.base_color_factor = vec4(static_cast<float>(pbr.baseColorFactor[0]), static_cast<float>(pbr.baseColorFactor[1]),
-                                         static_cast<float>(pbr.baseColorFactor[2]), static_cast<float>(pbr.baseColorFactor[3]));
-        }
-        if (pbr.baseColorTexture.index >= 0) {
-            const std::string tpath = field("materials", i) + "/pbrMetallicRoughness/baseColorTexture/index";
-            r.check_index(pbr.baseColorTexture.index, m.textures, tpath, "texture");
-            const int source = m.textures[static_cast<std::size_t>(pbr.baseColorTexture.index)].source;
-            r.check_index(source, model.textures, field("textures", static_cast<std::size_t>(pbr.baseColorTexture.index)) + "/source", "image");
-            mat.base_color_texture = model.textures[static_cast<std::size_t>(source)];
-        }
-        mat.metallic = static_cast<float>(pbr.metallicFactor);
-        mat.roughness = static_cast<float>(pbr.roughnessFactor);
-        if (in.emissiveFactor.size() == 3) {
-            mat.emissive = vec3(static_cast<float>(in.emissiveFactor[0]), static_cast<float>(in.emissiveFactor[1]), static_cast<float>(in.emissiveFactor[2]));
-        }
-        mat.alpha_mode = in.alphaMode == "BLEND" ? AlphaMode::blend : in.alphaMode == "MASK" ? AlphaMode::mask : AlphaMode::opaque;
-        mat.alpha_cutoff = static_cast<float>(in.alphaCutoff);
-        mat.double_sided = in.doubleSided;
-        model.materials.push_back(assets.add(std::move(mat)));
+    if (pbr.baseColorTexture.index >= 0) {
+        const std::string tpath = field("materials", i) + "/pbrMetallicRoughness/baseColorTexture/index";
+        r.check_index(pbr.baseColorTexture.index, m.textures, tpath, "texture");
+        const int source = m.textures[static_cast<std::size_t>(pbr.baseColorTexture.index)].source;
+        r.check_index(source, textures, field("textures", static_cast<std::size_t>(pbr.baseColorTexture.index)) + "/source", "image");
+        mat.base_color_texture = textures[static_cast<std::size_t>(source)];
     }
-
-    for (std::size_t i = 0; i < m.meshes.size(); ++i) {
-        Mesh mesh;
-        mesh.name = m.meshes[i].name.empty() ? "mesh " + std::to_string(i) : m.meshes[i].name;
-        for (std::size_t p = 0; p < m.meshes[i].primitives.size(); ++p) {
-            mesh.primitives.push_back(convert_primitive(r, m.meshes[i].primitives[p], field("meshes", i) + "/primitives/" + std::to_string(p), model.materials));
-            mesh.bounds.add(mesh.primitives.back().bounds);
-        }
-        model.meshes.push_back(assets.add(std::move(mesh)));
+    mat.metallic = static_cast<float>(pbr.metallicFactor);
+    mat.roughness = static_cast<float>(pbr.roughnessFactor);
+    if (in.emissiveFactor.size() == 3) {
+        mat.emissive = vec3(static_cast<float>(in.emissiveFactor[0]), static_cast<float>(in.emissiveFactor[1]), static_cast<float>(in.emissiveFactor[2]));
     }
+    mat.alpha_mode = in.alphaMode == "BLEND" ? AlphaMode::blend : in.alphaMode == "MASK" ? AlphaMode::mask : AlphaMode::opaque;
+    mat.alpha_cutoff = static_cast<float>(in.alphaCutoff);
+    mat.double_sided = in.doubleSided;
+    return mat;
+}
 
-    for (std::size_t i = 0; i < m.cameras.size(); ++i) {
-        model.cameras.push_back(convert_camera(r, m.cameras[i], i));
-        model.camera_names.push_back(m.cameras[i].name);
-    }
-
-    // Nodes: TRS or matrix, and a strict tree (each node has at most one parent).
+// Nodes: TRS or matrix, and a strict tree (each node has at most one parent).
+void convert_nodes(const GltfReader& r, const tinygltf::Model& m, GltfModel& model) {
     model.nodes.resize(m.nodes.size());
     for (std::size_t i = 0; i < m.nodes.size(); ++i) {
         const auto& in = m.nodes[i];
@@ -444,23 +411,72 @@ GltfModel import_gltf(const std::filesystem::path& path, AssetStore& assets) {
             if (++steps > model.nodes.size()) r.fail(field("nodes", i), "node hierarchy has a cycle");
         }
     }
+}
+
+Skin convert_skin(const GltfReader& r, const tinygltf::Model& m, std::size_t i) {
+    const auto& in = m.skins[i];
+    const std::string spath = field("skins", i);
+    Skin skin;
+    skin.name = in.name;
+    for (std::size_t j = 0; j < in.joints.size(); ++j) {
+        r.check_index(in.joints[j], m.nodes, spath + "/joints/" + std::to_string(j), "node");
+        skin.joint_nodes.push_back(in.joints[j]);
+    }
+    if (in.inverseBindMatrices >= 0) {
+        const auto flat = r.floats(in.inverseBindMatrices, 16, spath + "/inverseBindMatrices");
+        if (flat.size() / 16 < skin.joint_nodes.size()) r.fail(spath + "/inverseBindMatrices", "fewer matrices than joints");
+        for (std::size_t j = 0; j < skin.joint_nodes.size(); ++j) skin.inverse_bind_matrices.push_back(glm::make_mat4(&flat[j * 16]));
+    } else {
+        skin.inverse_bind_matrices.assign(skin.joint_nodes.size(), mat4(1.0f));
+    }
+    return skin;
+}
+
+}  // namespace
+
+GltfModel import_gltf(const std::filesystem::path& path, AssetStore& assets) {
+    const std::string file = path.string();
+    if (!std::filesystem::exists(path)) throw ConfigError(file, "", "file not found");
+    tinygltf::TinyGLTF loader;
+    tinygltf::Model m;
+    std::string err, warn;
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&m, &err, &warn, file) : loader.LoadASCIIFromFile(&m, &err, &warn, file);
+    if (!ok) {
+        while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+        throw ConfigError(file, "", "not a valid glTF file: " + (err.empty() ? std::string("unknown error") : err));
+    }
+
+    GltfReader r(m, file);
+    r.validate_buffers();
+    GltfModel model;
+    model.file = file;
+    if (!warn.empty()) model.warnings.push_back(warn);
+
+    for (std::size_t i = 0; i < m.images.size(); ++i) model.textures.push_back(assets.add(convert_image(r, m.images[i], i)));
+
+    for (std::size_t i = 0; i < m.materials.size(); ++i) model.materials.push_back(assets.add(convert_material(r, m, i, model.textures)));
+
+    for (std::size_t i = 0; i < m.meshes.size(); ++i) {
+        Mesh mesh;
+        mesh.name = m.meshes[i].name.empty() ? "mesh " + std::to_string(i) : m.meshes[i].name;
+        for (std::size_t p = 0; p < m.meshes[i].primitives.size(); ++p) {
+            mesh.primitives.push_back(convert_primitive(r, m.meshes[i].primitives[p], field("meshes", i) + "/primitives/" + std::to_string(p), model.materials));
+            mesh.bounds.add(mesh.primitives.back().bounds);
+        }
+        model.meshes.push_back(assets.add(std::move(mesh)));
+    }
+
+    for (std::size_t i = 0; i < m.cameras.size(); ++i) {
+        model.cameras.push_back(convert_camera(r, m.cameras[i], i));
+        model.camera_names.push_back(m.cameras[i].name);
+    }
+
+    convert_nodes(r, m, model);
 
     for (std::size_t i = 0; i < m.skins.size(); ++i) {
-        const auto& in = m.skins[i];
-        const std::string spath = field("skins", i);
-        Skin skin;
-        skin.name = in.name;
-        for (std::size_t j = 0; j < in.joints.size(); ++j) {
-            r.check_index(in.joints[j], m.nodes, spath + "/joints/" + std::to_string(j), "node");
-            skin.joint_nodes.push_back(in.joints[j]);
-        }
-        if (in.inverseBindMatrices >= 0) {
-            const auto flat = r.floats(in.inverseBindMatrices, 16, spath + "/inverseBindMatrices");
-            if (flat.size() / 16 < skin.joint_nodes.size()) r.fail(spath + "/inverseBindMatrices", "fewer matrices than joints");
-            for (std::size_t j = 0; j < skin.joint_nodes.size(); ++j) skin.inverse_bind_matrices.push_back(glm::make_mat4(&flat[j * 16]));
-        } else {
-            skin.inverse_bind_matrices.assign(skin.joint_nodes.size(), mat4(1.0f));
-        }
+        Skin skin = convert_skin(r, m, i);
         model.skin_joints.push_back(skin.joint_nodes);
         model.skins.push_back(assets.add(std::move(skin)));
     }

@@ -65,6 +65,22 @@ options:
   -h, --help           this text
 )";
 
+// --recording's options: which streams are the camera and the tracker, and the board.
+RecordedSweepOptions recorded_sweep_options(const cli::Args& args) {
+    RecordedSweepOptions o;
+    o.camera = args.value_or("camera", "kinect.0");
+    o.tracker = args.value_or("tracker", "board.0");
+    if (!is_depth_camera(o.camera)) throw cli::UsageError("--camera expects kinect.0 or kinect.1, got '" + o.camera + "'");
+    if (auto b = args.value("board")) {
+        const auto [columns, rows] = parse_size(*b);
+        if (columns < 2 || rows < 2 || columns > 100 || rows > 100) throw cli::UsageError("--board expects CxR inner corners, 2 to 100 each");
+        o.board.w = columns, o.board.h = rows;
+    }
+    o.board.alpha_m = static_cast<float>(args.number_or("square", o.board.alpha_m, 0.001, 1.0));
+    if (args.value("intrinsics")) throw cli::UsageError("--intrinsics: a recording's frames carry the camera's own");
+    return o;
+}
+
 }  // namespace
 
 int cmd_calibrate_depth(const std::vector<std::string>& argv) {
@@ -82,16 +98,7 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
         throw cli::UsageError("give exactly one of --simulate, --recording FILE and --observations FILE");
     RecordedSweepOptions from_recording;
     if (recording) {
-        from_recording.camera = args.value_or("camera", "kinect.0");
-        from_recording.tracker = args.value_or("tracker", "board.0");
-        if (!is_depth_camera(from_recording.camera)) throw cli::UsageError("--camera expects kinect.0 or kinect.1, got '" + from_recording.camera + "'");
-        if (auto b = args.value("board")) {
-            const auto [columns, rows] = parse_size(*b);
-            if (columns < 2 || rows < 2 || columns > 100 || rows > 100) throw cli::UsageError("--board expects CxR inner corners, 2 to 100 each");
-            from_recording.board.w = columns, from_recording.board.h = rows;
-        }
-        from_recording.board.alpha_m = static_cast<float>(args.number_or("square", from_recording.board.alpha_m, 0.001, 1.0));
-        if (args.value("intrinsics")) throw cli::UsageError("--intrinsics: a recording's frames carry the camera's own");
+        from_recording = recorded_sweep_options(args);
     } else if (args.value("camera") || args.value("tracker") || args.value("board") || args.value("square")) {
         throw cli::UsageError("--camera, --tracker, --board and --square are for --recording");
     }

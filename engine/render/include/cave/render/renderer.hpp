@@ -184,6 +184,15 @@ private:
         std::vector<VkVertexInputAttributeDescription> attributes;
     };
     VkPipeline forward_pipeline(const ForwardVariant& variant);
+    ForwardVariant forward_variant(VertexKind kind, bool blended, const Material& material, bool alpha_mask) const;
+    std::uint8_t frame_directional_lights_ = 0, frame_point_lights_ = 0;  // this frame's light setup
+    // record()'s parts, in order.
+    void upload_frame(std::uint32_t slot, const DrawList& draws, std::span<const RenderView> views);
+    static bool begin_view(VkCommandBuffer cmd, const RenderView& view, VkExtent2D extent);
+    void draw_batch(VkCommandBuffer cmd, std::uint32_t slot, const DrawBatch& batch, InstanceRange range, const mat4& view_projection, vec3 eye,
+                    VkPipeline& bound, FrameStats& stats);
+    void draw_lines_and_particles(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const RenderView& view, const mat4& view_projection,
+                                  FrameStats& stats);
     VertexInput forward_inputs_[3];  // [VertexKind]
     std::unordered_map<std::uint32_t, UniquePipeline> forward_pipelines_;  // by ForwardVariant::key
     std::unordered_map<std::uint32_t, std::unique_ptr<External>> externals_;
