@@ -13,6 +13,7 @@ option(CAVE_FUZZ "Build the libFuzzer targets (clang; see tools/fuzz)" OFF)
 
 include(cmake/CaveTarget.cmake)
 include(cmake/Dependencies.cmake)
+cave_add_pch()
 
 # Where the engine finds the repository's content/ and the shared test data by default.
 set(CAVE_SOURCE_DIR ${CMAKE_SOURCE_DIR})

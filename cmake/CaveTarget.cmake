@@ -11,7 +11,9 @@ function(cave_target_settings target)
     # `VkFooInfo info{VK_STRUCTURE_TYPE_FOO_INFO};` zero-fills the rest by design; that is
     # the idiom for every Vulkan struct, so this -Wextra member is off.
     -Wno-missing-field-initializers
-    -ffp-contract=off)
+    -ffp-contract=off
+    # A precompiled header GCC cannot use is said, not silently parsed again.
+    $<$<CXX_COMPILER_ID:GNU>:-Winvalid-pch>)
   if(CAVE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
@@ -19,6 +21,29 @@ function(cave_target_settings target)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  # The shared precompiled header (cave_pch below): the same flags, so it can be reused.
+  # Shared objects are compiled position-independent and cannot take it.
+  get_target_property(type ${target} TYPE)
+  if(CAVE_PCH AND NOT target STREQUAL "cave_pch" AND NOT type MATCHES "SHARED_LIBRARY|MODULE_LIBRARY")
+    target_precompile_headers(${target} REUSE_FROM cave_pch)
+  endif()
+endfunction()
+
+# One precompiled header for the whole project (cmake/pch.hpp: standard, nlohmann-json,
+# GLM and Vulkan headers), built once and reused by every target that takes
+# cave_target_settings. Measured on 2 cores: see docs/architecture.md, "Build".
+option(CAVE_PCH "Precompile the heavy third-party headers once for every target" ON)
+function(cave_add_pch)
+  if(NOT CAVE_PCH)
+    return()
+  endif()
+  find_package(Vulkan REQUIRED)
+  add_library(cave_pch STATIC ${CMAKE_SOURCE_DIR}/cmake/pch.cpp)
+  # What every target defines and sees before the header (cave::core's GLM settings).
+  target_compile_definitions(cave_pch PRIVATE GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL)
+  target_link_libraries(cave_pch PRIVATE glm::glm nlohmann_json::nlohmann_json Vulkan::Headers)
+  target_precompile_headers(cave_pch PRIVATE ${CMAKE_SOURCE_DIR}/cmake/pch.hpp)
+  cave_target_settings(cave_pch)
 endfunction()
 
 # cave_module(NAME SOURCES... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])

@@ -23,6 +23,9 @@ function(cave_test name)
     set(env "ASAN_OPTIONS=detect_leaks=0")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "${env}")
+  if("unit" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY CAVE_UNIT_TESTS ${name})
+  endif()
 endfunction()
 
 cave_test(test_core
@@ -111,6 +114,10 @@ cave_test(test_cluster_session
   DEPS cave::run cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS e2e)
 target_compile_definitions(test_cluster_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
 add_dependencies(test_cluster_session cave scenario_recordings)
+
+# The sources stay formatted as .clang-format says (tools/format applies it).
+add_test(NAME clang_format COMMAND ${CMAKE_SOURCE_DIR}/tools/format --check)
+set_tests_properties(clang_format PROPERTIES LABELS style)
 
 # Benchmarks are programs, never timed assertions; the smoke test only checks they run.
 add_executable(bench_ecs bench/ecs_bench.cpp)
@@ -202,3 +209,9 @@ cave_test(test_kinect
   SOURCES devices/kinect/usb_plan_test.cpp
   DEPS cave::kinect LABELS unit)
 target_compile_definitions(test_kinect PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The unit tests' programs and what they run (the cave program, the device-lost layer), and
+# nothing else: the sanitizer pass of .ci/run builds this instead of everything (no
+# benchmarks, no statistical or end-to-end tests, no generated recordings).
+get_property(unit_test_programs GLOBAL PROPERTY CAVE_UNIT_TESTS)
+add_custom_target(unit_tests DEPENDS ${unit_test_programs} cave cave_lose_device_layer)

@@ -39,7 +39,9 @@ int cmd_devices(const std::vector<std::string>& argv) {
     DeviceContext context;
     context.content = find_content_dir(args.value("content"));
     Json list = Json::array();
+    std::vector<std::string> about;  // for the text listing: what each one is
     for (const DeviceEntry& e : device_catalog()) {
+        about.push_back(e.help ? e.help : e.simulated_help);
         // A numbered family is listed by its first member (gamepad.0).
         std::string id = e.id;
         if (id.ends_with(".N")) id.replace(id.size() - 1, 1, "0");
@@ -56,9 +58,10 @@ int cmd_devices(const std::vector<std::string>& argv) {
         return 0;
     }
     std::cout << "cave devices: " << list.size() << " devices known (content " << context.content.string() << ")\n";
-    for (const Json& d : list) {
-        std::cout << "  " << d["id"].get<std::string>() << " (" << d["kind"].get<std::string>() << ", "
-                  << (d["driver"].is_null() ? std::string("simulated only") : d["driver"].get<std::string>()) << "): "
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const Json& d = list[i];
+        std::cout << "  " << d["id"].get<std::string>() << ": " << about[i] << "\n      " << d["kind"].get<std::string>() << ", "
+                  << (d["driver"].is_null() ? std::string("simulated only") : d["driver"].get<std::string>()) << "; "
                   << (d["present"].get<bool>() ? std::string("present") : "absent: " + d["reason"].get<std::string>()) << "\n";
         if (!d["config"].is_null()) std::cout << "      config " << d["config"].get<std::string>() << "\n";
     }

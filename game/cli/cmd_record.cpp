@@ -75,7 +75,7 @@ SessionMetadata session_metadata(const cli::Args& args, std::uint64_t seed, cons
 McapWriterOptions writer_options(const std::string& compression) {
     McapWriterOptions options;
     options.compression = compression == "zstd" ? Compression::zstd : Compression::none;
-    options.library = std::string("cave-engine ") + CAVE_VERSION;
+    options.library = "cave-engine " CAVE_VERSION;
     return options;
 }
 

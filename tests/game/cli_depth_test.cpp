@@ -342,7 +342,8 @@ TEST(CliDevices, ATrackerThatSendsIsPresent) {
     done = true;
     sender.join();
     ASSERT_EQ(r.status, 0) << r.output;
-    for (const auto& d : nlohmann::json::parse(r.output)["devices"]) {
+    const auto j = nlohmann::json::parse(r.output);
+    for (const auto& d : j["devices"]) {
         if (d["id"] != "dtrack.0") continue;
         EXPECT_TRUE(d["present"].get<bool>()) << d.dump();
         EXPECT_TRUE(d["reason"].is_null()) << d.dump();

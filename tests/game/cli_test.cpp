@@ -522,6 +522,9 @@ TEST(Cli, CrowdSimWritesTheTimeSeriesAndSummary) {
     // Same seed, one thread: the same state hash (the crowd is deterministic).
     const Result again = run_cave("crowd-sim --config " + std::string(CAVE_CONTENT_DIR) + "/crowd/evacuation.json --threads 1");
     EXPECT_NE(again.output.find(j["state_hash"].get<std::string>()), std::string::npos) << again.output;
+    // ... and says it last, as every command that has a state hash does.
+    EXPECT_NE(again.output.find("\nstate-hash: " + j["state_hash"].get<std::string>().substr(2) + "\n"), std::string::npos) << again.output;
+    EXPECT_EQ(again.output.substr(again.output.rfind('\n', again.output.size() - 2) + 1), "state-hash: " + j["state_hash"].get<std::string>().substr(2) + "\n");
 
     // Bad input: exit 1, the file and the field named.
     std::ofstream(out / "bad.json") << R"({"agents": [{"position": [0, 0], "radius": -1}]})";

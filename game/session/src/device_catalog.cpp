@@ -56,27 +56,22 @@ std::unique_ptr<Device> simulated_board(const std::string& id, const DeviceConte
 // In this order the lists and texts name them; the simulated default set keeps the order
 // the bundled recordings were made in (wiimote.0, kinect.0, head.0, gpio.extinguisher).
 const std::vector<DeviceEntry> catalog = {
-    {"keyboard", "keyboard", "GLFW", nullptr, "the keyboard (typed into the session's window)", live_keyboard, nullptr, false, true, false},
-    {"mouse", "mouse", "GLFW", nullptr, "the mouse (moved and clicked in the session's window)", live_mouse, nullptr, false, true, false},
-    {"gamepad.N", "gamepad", "GLFW", nullptr, "gamepad N in GLFW's standard layout (an Xbox 360 controller)", live_gamepad, nullptr, false, true, false},
-    {"wiimote.0", "wiimote", "hidapi", "devices/wiimote.json",
-     "the Wii remote + Nunchuk on the extinguisher, over hidraw; simulated: the driver over a simulated remote's report bytes",
-     live_wiimote, simulated_wiimote, true, false, false},
-    {"kinect.0", "depth_camera", "V4L2 or OpenNI2", "devices/kinect.json",
-     "the CAVE's Kinect (the paper's mount), its head tracker with --head-source kinect; simulated: rendered by the engine",
-     live_depth, simulated_kinect, true, false, true},
-    {"kinect.1", "depth_camera", "V4L2 or OpenNI2", "devices/kinect-1.json",
-     "a second depth camera where kinect-1.json puts it, fused with kinect.0's head", live_depth, simulated_kinect, false, false, true},
-    {"head.0", "head_tracker", nullptr, nullptr, "a head tracker's poses: a trainee standing in the CAVE, swaying and looking about", nullptr,
-     simulated_head, true, false, false},
-    {"gpio.extinguisher", "gpio", "libgpiod", "devices/gpio-extinguisher.json",
-     "the extinguisher's pin and lever switches on GPIO lines; simulated: bouncing contacts through the real debounce",
-     live_gpio, simulated_gpio, true, false, false},
-    {"dtrack.0", "tracker", "UDP (ART DTrack)", "devices/dtrack.json",
-     "an ART DTrack tracker's body: the tracked glasses (--head-source dtrack) or calibrate-depth's board", live_dtrack, nullptr, false, false,
-     false},
-    {"board.0", "board_tracker", nullptr, nullptr,
-     "a 6-DOF tracker's reports of a checkerboard swept through kinect.0's view, which the cameras then show (for calibrate-depth)", nullptr,
+    {"keyboard", "keyboard", "GLFW", nullptr, "the keyboard, typed into the session's window", nullptr, live_keyboard, nullptr, false, true, false},
+    {"mouse", "mouse", "GLFW", nullptr, "the mouse, moved and clicked in the session's window", nullptr, live_mouse, nullptr, false, true, false},
+    {"gamepad.N", "gamepad", "GLFW", nullptr, "gamepad N, in GLFW's standard (Xbox 360) layout", nullptr, live_gamepad, nullptr, false, true, false},
+    {"wiimote.0", "wiimote", "hidapi", "devices/wiimote.json", "the Wii remote + Nunchuk on the extinguisher (hidraw)",
+     "the real driver over a simulated remote's report bytes", live_wiimote, simulated_wiimote, true, false, false},
+    {"kinect.0", "depth_camera", "V4L2 or OpenNI2", "devices/kinect.json", "the CAVE's depth camera at the paper's mount (V4L2 or OpenNI2)",
+     "what the camera would see, rendered by the engine", live_depth, simulated_kinect, true, false, true},
+    {"kinect.1", "depth_camera", "V4L2 or OpenNI2", "devices/kinect-1.json", "a second depth camera (kinect-1.json), fused with kinect.0",
+     "rendered from where kinect-1.json puts it", live_depth, simulated_kinect, false, false, true},
+    {"head.0", "head_tracker", nullptr, nullptr, nullptr, "a head tracker's poses: a trainee swaying and looking about", nullptr, simulated_head, true,
+     false, false},
+    {"gpio.extinguisher", "gpio", "libgpiod", "devices/gpio-extinguisher.json", "the extinguisher's pin and lever switches (libgpiod)",
+     "bouncing contacts through the real debounce", live_gpio, simulated_gpio, true, false, false},
+    {"dtrack.0", "tracker", "UDP (ART DTrack)", "devices/dtrack.json", "an ART DTrack body over UDP: the tracked glasses, or the board",
+     nullptr, live_dtrack, nullptr, false, false, false},
+    {"board.0", "board_tracker", nullptr, nullptr, nullptr, "a tracked checkerboard swept through kinect.0's view (calibrate-depth)", nullptr,
      simulated_board, false, false, false},
 };
 
@@ -145,9 +140,7 @@ std::string device_usage(DeviceFilter filter, std::size_t indent, std::size_t wi
         if (!wanted(e, filter)) continue;
         std::string line = std::string(indent, ' ') + e.id + std::string(id_width + 2 - std::string_view(e.id).size(), ' ');
         const std::size_t hang = line.size();
-        std::string help = e.help;
-        if (filter != DeviceFilter::simulated && e.driver) help += std::string(" [") + e.driver + "]";
-        if (e.config) help += std::string(" (content/") + e.config + ")";
+        const std::string help = filter == DeviceFilter::simulated ? e.simulated_help : e.help;
         std::size_t column = line.size();
         std::size_t start = 0;
         while (start < help.size()) {

@@ -170,7 +170,7 @@ void Session::make_input() {
     if (input_ && config_.record) {
         McapWriterOptions options;
         options.compression = Compression::zstd;  // depth frames are large; zstd costs little (docs/devices.md)
-        options.library = std::string("cave-engine ") + CAVE_VERSION;
+        options.library = "cave-engine " CAVE_VERSION;
         SessionMetadata metadata = config_.record->metadata;
         // Simulated devices run on the session's clock: a replay can repeat it step for step.
         if (std::holds_alternative<SimulatedInput>(config_.input)) metadata.extra["clock"] = "session";

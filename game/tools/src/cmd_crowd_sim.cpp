@@ -75,6 +75,7 @@ int cmd_crowd_sim(const std::vector<std::string>& argv) {
             return 1;
         }
     }
+    std::cout << "state-hash: " << json["state_hash"].get<std::string>().substr(2) << "\n";  // last, as every command that has one
     return 0;
 }
 

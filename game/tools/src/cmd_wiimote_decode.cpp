@@ -91,7 +91,10 @@ bool parse_hex_line(const std::string& line, std::vector<std::uint8_t>& out, std
         else if (c == ' ' || c == '\t' || c == ',' || c == ':' || c == '\r') {
             if (digits.size() % 2) digits.insert(digits.size() - 1, "0");  // "a 30" as "0a 30"
         } else {
-            why = std::string("'") + c + "' is not a hex digit";
+            // Built in steps: GCC 12 warns falsely (-Warray-bounds) on the one-line concatenation.
+            why.assign(1, '\'');
+            why += c;
+            why += "' is not a hex digit";
             return false;
         }
     }

@@ -59,7 +59,7 @@ TEST(GpioConfig, ReadsEveryField) {
 }
 
 TEST(GpioConfig, TheShippedFileLoads) {
-    const GpioConfig c = load_gpio_config(std::string(CAVE_CONTENT_DIR) + "/devices/gpio-extinguisher.json");
+    const GpioConfig c = load_gpio_config(CAVE_CONTENT_DIR "/devices/gpio-extinguisher.json");
     const GpioConfig defaults;
     EXPECT_EQ(c.chip, defaults.chip);
     EXPECT_EQ(c.lever.offset, defaults.lever.offset);

@@ -23,7 +23,8 @@ struct Mix {
 Mix mix(const std::string& name, const std::string& options) {
     const auto file = cave::test::output_dir("spatial_mix_" + name) / "out.wav";
     const std::string seconds = options.find("--seconds") == std::string::npos ? " --seconds 0.6" : "";
-    const std::string cmd = std::string(CAVE_BINARY) + " audio-check" + seconds + " --wav " + file.string() + " " + options + " >/dev/null 2>&1";
+    std::string cmd = CAVE_BINARY " audio-check";  // appended in steps: GCC 12's -Warray-bounds false positive (bug 105329)
+    cmd += seconds + " --wav " + file.string() + " " + options + " >/dev/null 2>&1";
     const int status = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
     const PcmData d = read_sound(file);
@@ -98,7 +99,7 @@ TEST(SpatialMix, StreamedSoundsAndBusGains) {
 }
 
 TEST(SpatialMix, NoAudioDeviceIsAClearMessage) {
-    const std::string cmd = std::string(CAVE_BINARY) + " audio-check --device 'no such card' 2>&1";
+    const std::string cmd = CAVE_BINARY " audio-check --device 'no such card' 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_TRUE(p);
     char buf[512] = {};

@@ -1,7 +1,7 @@
 #pragma once
 // The crowd as an engine system: a Crowd component holds a CrowdSystem, and the
 // fixed-update system steps every one at the fixed step through the frame's job system.
-// (Drawing the agents is the game's glue -- game/src/crowd_mesh -- since the crowd does
+// (Drawing the agents is the game's glue -- game/visuals/src/crowd_mesh.cpp -- since the crowd does
 // not know meshes and the scene does not know crowds.)
 #include <memory>
 

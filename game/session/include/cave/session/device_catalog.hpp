@@ -40,7 +40,8 @@ struct DeviceEntry {
     const char* kind;    // keyboard, mouse, gamepad, wiimote, gpio, depth_camera, tracker, head_tracker, board_tracker
     const char* driver;  // what the live driver reads through (GLFW, hidapi, ...); nullptr: simulated only
     const char* config;  // its config file in the content folder, nullptr: none
-    const char* help;    // one line: what it is, for usage texts and `cave devices`
+    const char* help;            // what the live device is, in a few words (usage texts); nullptr: none
+    const char* simulated_help;  // what its simulated stand-in is; nullptr: none
     std::unique_ptr<Device> (*make_live)(const std::string& id, const DeviceContext& context);       // nullptr: none
     std::unique_ptr<Device> (*make_simulated)(const std::string& id, const DeviceContext& context);  // nullptr: none
     bool simulated_by_default = false;  // in `cave record --simulate`'s set when --devices is not given

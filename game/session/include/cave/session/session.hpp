@@ -74,7 +74,8 @@ private:
     std::unique_ptr<SessionAudio> audio_;
     Entity head_entity_;
     // A display rig's views per output image (the right eye's second image for pairs,
-    // anaglyph and interleaved output); the head is fixed until tracking lands.
+    // anaglyph and interleaved output): made once for a fixed head, again each frame when
+    // the head is tracked or a game moves the rig.
     std::vector<RenderView> rig_views_[2];
     std::vector<DisplayView> display_views_;  // reused each frame when the head is tracked
     StereoFrameWriter frames_{StereoOutput::single};  // headless: the frames' files (a stereo pair's eyes)

@@ -1,0 +1,1 @@
+// The precompiled header's own translation unit (cmake/pch.hpp is its whole content).
