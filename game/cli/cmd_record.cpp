@@ -84,8 +84,8 @@ McapWriterOptions writer_options(const std::string& compression) {
 // real time. A driver whose device is not there keeps trying; the summary says why.
 int record_live(const cli::Args& args, const std::string& out, double duration, std::uint64_t seed, const std::string& compression,
                 const std::filesystem::path& content) {
-    const std::vector<std::string> names = args.value("devices") ? cli::split_list(*args.value("devices"))
-                                                                 : std::vector<std::string>{"keyboard", "mouse", "gamepad.0"};
+    const std::vector<std::string> names =
+        args.value("devices") ? cli::split_list(*args.value("devices")) : std::vector<std::string>{"keyboard", "mouse", "gamepad.0"};
     bool needs_window = false, needs_glfw = false;
     for (const std::string& n : names) {
         const DeviceEntry* e = find_device(n);
@@ -144,7 +144,9 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
 }  // namespace
 
 int cmd_record(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"out", "devices", "duration", "compression", "seed", "trainee", "scenario", "content"}, {"help", "simulate", "real-time", "json"}, 0});
+    const cli::Args args(
+        argv,
+        {{"out", "devices", "duration", "compression", "seed", "trainee", "scenario", "content"}, {"help", "simulate", "real-time", "json"}, 0});
     if (args.flag("help")) {
         std::cout << record_usage();
         return 0;
@@ -203,14 +205,8 @@ int cmd_record(const std::vector<std::string>& argv) {
     const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     const double wall_s = ns_to_seconds(wall.now() - wall_start);
     const McapWriterStats& st = recorder.stats();
-    Json summary = {{"file", *out},
-                    {"devices", names},
-                    {"duration_s", recorded_s},
-                    {"messages", st.messages},
-                    {"chunks", st.chunks},
-                    {"bytes", st.bytes_written},
-                    {"compression", compression},
-                    {"wall_s", wall_s},
+    Json summary = {{"file", *out},        {"devices", names},          {"duration_s", recorded_s},   {"messages", st.messages},
+                    {"chunks", st.chunks}, {"bytes", st.bytes_written}, {"compression", compression}, {"wall_s", wall_s},
                     {"cpu_s", cpu_s}};
     Json status = Json::array();
     for (std::uint16_t d = 0; d < hub.device_count(); ++d) {
@@ -222,8 +218,8 @@ int cmd_record(const std::vector<std::string>& argv) {
         std::cout << summary.dump(2) << "\n";
         return 0;
     }
-    std::printf("cave record: %s: %llu messages from %zu devices over %.1f s (%s), %llu chunks, %.1f MB; %.2f s wall, %.2f s CPU\n",
-                out->c_str(), static_cast<unsigned long long>(st.messages), names.size(), recorded_s, real_time ? "real time" : "simulated time",
+    std::printf("cave record: %s: %llu messages from %zu devices over %.1f s (%s), %llu chunks, %.1f MB; %.2f s wall, %.2f s CPU\n", out->c_str(),
+                static_cast<unsigned long long>(st.messages), names.size(), recorded_s, real_time ? "real time" : "simulated time",
                 static_cast<unsigned long long>(st.chunks), static_cast<double>(st.bytes_written) / 1e6, wall_s, cpu_s);
     return 0;
 }

@@ -47,7 +47,8 @@ options:
 }  // namespace
 
 int cmd_render(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"scene", "out", "size", "camera", "time", "gpu", "lighting", "display", "head", "yaw", "mode"}, {"help", "validation"}, 0});
+    const cli::Args args(
+        argv, {{"scene", "out", "size", "camera", "time", "gpu", "lighting", "display", "head", "yaw", "mode"}, {"help", "validation"}, 0});
     if (args.flag("help")) {
         std::cout << render_usage;
         return 0;
@@ -96,9 +97,9 @@ int cmd_render(const std::vector<std::string>& argv) {
         write_png(*out, target.render(draws, std::span<const RenderView>(&view, 1)));
         written.push_back(*out);
     }
-    std::cout << "cave render: " << path.string() << " -> " << written.front() << (written.size() > 1 ? " (+ right eye)" : "") << " (" << width << "x" << height << ", "
-              << target.last_stats().triangles << " triangles, " << target.last_stats().draw_calls << " draws, " << gpu.device_name()
-              << ")\n";
+    std::cout << "cave render: " << path.string() << " -> " << written.front() << (written.size() > 1 ? " (+ right eye)" : "") << " (" << width << "x"
+              << height << ", " << target.last_stats().triangles << " triangles, " << target.last_stats().draw_calls << " draws, "
+              << gpu.device_name() << ")\n";
     if (gpu.validation_errors() > 0) {
         std::cerr << "cave render: " << gpu.validation_errors() << " Vulkan validation errors\n";
         return 1;

@@ -46,7 +46,9 @@ Json entity_json(World& world, const AssetStore& assets, Entity e) {
     if (auto* c = world.try_get<Camera>(e)) {
         components.push_back({{"type", "Camera"},
                               {"projection", c->projection == Camera::Projection::perspective ? "perspective" : "orthographic"},
-                              {"yfov_deg", glm::degrees(c->yfov)}, {"znear", c->znear}, {"zfar", c->zfar}});
+                              {"yfov_deg", glm::degrees(c->yfov)},
+                              {"znear", c->znear},
+                              {"zfar", c->zfar}});
     }
     if (world.has<Light>(e)) components.push_back({{"type", "Light"}});
     if (world.has<AudioSource>(e)) components.push_back({{"type", "AudioSource"}, {"clip", world.get<AudioSource>(e).clip}});

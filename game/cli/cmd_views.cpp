@@ -61,11 +61,11 @@ int cmd_views(const std::vector<std::string>& argv) {
         std::cout << out.dump(2) << "\n";
         return 0;
     }
-    std::cout << display.name << ": " << display.width << "x" << display.height << " at " << display.refresh_hz << " Hz, head ("
-              << head.position.x << ", " << head.position.y << ", " << head.position.z << ")\n";
+    std::cout << display.name << ": " << display.width << "x" << display.height << " at " << display.refresh_hz << " Hz, head (" << head.position.x
+              << ", " << head.position.y << ", " << head.position.z << ")\n";
     for (const DisplayView& v : views) {
-        std::cout << "  " << v.name << " [" << to_string(v.eye) << "] viewport " << v.viewport.x << "," << v.viewport.y << " "
-                  << v.viewport.width << "x" << v.viewport.height << (v.flip_x ? " mirrored" : "") << "\n";
+        std::cout << "  " << v.name << " [" << to_string(v.eye) << "] viewport " << v.viewport.x << "," << v.viewport.y << " " << v.viewport.width
+                  << "x" << v.viewport.height << (v.flip_x ? " mirrored" : "") << "\n";
     }
     return 0;
 }

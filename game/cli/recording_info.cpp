@@ -51,14 +51,15 @@ Json recording_info(const McapReader& r) {
     for (const auto& [id, c] : r.channels()) {
         const Gaps& g = gaps[id];
         const double span = c.message_count > 1 ? ns_to_seconds(static_cast<Nanoseconds>(c.last_time - c.first_time)) : 0.0;
-        Json s = {{"channel", c.topic},
-                  {"id", id},
-                  {"message_encoding", c.message_encoding},
-                  {"messages", c.message_count},
-                  {"first_s", c.message_count ? ns_to_seconds(static_cast<Nanoseconds>(c.first_time - start)) : 0.0},
-                  {"duration_s", span},
-                  {"rate_hz", span > 0 ? static_cast<double>(c.message_count - 1) / span : 0.0},
-                  {"gaps", {{"sequence_gaps", g.sequence_gaps}, {"missing", g.missing}, {"max_interval_ms", static_cast<double>(g.max_interval) * 1e-6}}}};
+        Json s = {
+            {"channel", c.topic},
+            {"id", id},
+            {"message_encoding", c.message_encoding},
+            {"messages", c.message_count},
+            {"first_s", c.message_count ? ns_to_seconds(static_cast<Nanoseconds>(c.first_time - start)) : 0.0},
+            {"duration_s", span},
+            {"rate_hz", span > 0 ? static_cast<double>(c.message_count - 1) / span : 0.0},
+            {"gaps", {{"sequence_gaps", g.sequence_gaps}, {"missing", g.missing}, {"max_interval_ms", static_cast<double>(g.max_interval) * 1e-6}}}};
         for (const char* key : {"device", "stream", "kind", "unit"})
             if (auto it = c.metadata.find(key); it != c.metadata.end()) s[key] = it->second;
         if (auto it = c.metadata.find("rate_hz"); it != c.metadata.end()) s["nominal_rate_hz"] = std::strtod(it->second.c_str(), nullptr);

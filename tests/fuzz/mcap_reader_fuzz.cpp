@@ -40,7 +40,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             reader.for_each_message([&](const McapMessage& msg) { (void)log->delivered_at(msg.channel_id, msg.sequence); });
             (void)log->step(log->covered_until());
         }
-    } catch (const RecordError&) {
-    }
+    } catch (const RecordError&) {}
     return 0;
 }

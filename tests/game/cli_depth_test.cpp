@@ -36,8 +36,8 @@ std::string skeltrack(const std::string& name) { return cave::test::shared_data(
 TEST(CliDepth, DepthHeadPrintsTheHeadsAsJson) {
     const auto out = cave::test::output_dir("cli_depth_head");
     // One fist raised high (image right): the head, not the fist.
-    const Result r = run_cave("depth-head --frame " + skeltrack("depth-data-1038901490") + " --size 640x480 --format u16mm --intrinsics 525,525,319.5,239.5 --json --png " +
-                                  (out / "heads.png").string(),
+    const Result r = run_cave("depth-head --frame " + skeltrack("depth-data-1038901490") +
+                                  " --size 640x480 --format u16mm --intrinsics 525,525,319.5,239.5 --json --png " + (out / "heads.png").string(),
                               false);
     ASSERT_EQ(r.status, 0) << r.output;
     const auto j = nlohmann::json::parse(r.output);
@@ -54,7 +54,8 @@ TEST(CliDepth, DepthHeadPrintsTheHeadsAsJson) {
         std::ofstream f(out / "camera.json");
         f << R"({"position": [0, 1.4, 2.5], "look_at": [0, 1.4, 0]})";
     }
-    const Result cave_frame = run_cave("depth-head --frame " + skeltrack("depth-data-1064898470") + " --extrinsics " + (out / "camera.json").string() + " --json", false);
+    const Result cave_frame =
+        run_cave("depth-head --frame " + skeltrack("depth-data-1064898470") + " --extrinsics " + (out / "camera.json").string() + " --json", false);
     ASSERT_EQ(cave_frame.status, 0) << cave_frame.output;
     const auto c = nlohmann::json::parse(cave_frame.output)["heads"][0]["position"];
     EXPECT_NEAR(c[1].get<double>(), 1.6, 0.06);
@@ -65,7 +66,8 @@ TEST(CliDepth, DepthHeadPrintsTheHeadsAsJson) {
     // outwards (this head is near the image's centre: millimetres).
     auto head_with_lens = [&](const std::string& distortion) {
         std::ofstream(out / "lens.json") << R"({"fx": 525, "fy": 525, "cx": 319.5, "cy": 239.5, "distortion": )" << distortion << "}";
-        const Result l = run_cave("depth-head --frame " + skeltrack("depth-data-1038901490") + " --lens " + (out / "lens.json").string() + " --json", false);
+        const Result l =
+            run_cave("depth-head --frame " + skeltrack("depth-data-1038901490") + " --lens " + (out / "lens.json").string() + " --json", false);
         EXPECT_EQ(l.status, 0) << l.output;
         return nlohmann::json::parse(l.output)["heads"][0];
     };
@@ -251,9 +253,10 @@ TEST(CliDepth, RecordsALiveDTrackTracker) {
     const int port = 40000 + ::getpid() % 20000 + 1;
     std::ofstream(out / "content" / "devices" / "dtrack.json") << R"({"port": )" << port << R"(, "body": 1})";
     const std::string file = (out / "tracker.mcap").string();
-    FILE* recorder = popen((std::string(CAVE_BINARY) + " record --devices dtrack.0 --duration 3 --content " + (out / "content").string() + " --out " +
-                            file + " 2>&1").c_str(),
-                           "r");
+    FILE* recorder = popen(
+        (std::string(CAVE_BINARY) + " record --devices dtrack.0 --duration 3 --content " + (out / "content").string() + " --out " + file + " 2>&1")
+            .c_str(),
+        "r");
     ASSERT_NE(recorder, nullptr);
     const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
     sockaddr_in to{};
@@ -262,8 +265,8 @@ TEST(CliDepth, RecordsALiveDTrackTracker) {
     to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     // 60 Hz for 2.5 s: the board 1.2 m up (DTrack's z), then moved.
     for (int k = 0; k < 150; ++k) {
-        const std::string datagram = "fr " + std::to_string(k) + "\n6d 1 [1 1.000][" + std::to_string(k < 75 ? 0 : 100) +
-                                     " -500 1200][1 0 0 0 1 0 0 0 1]\n";
+        const std::string datagram =
+            "fr " + std::to_string(k) + "\n6d 1 [1 1.000][" + std::to_string(k < 75 ? 0 : 100) + " -500 1200][1 0 0 0 1 0 0 0 1]\n";
         ::sendto(fd, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
         std::this_thread::sleep_for(std::chrono::milliseconds(16));
     }
@@ -302,7 +305,8 @@ TEST(CliDevices, EveryDeviceWithWhyItIsAbsent) {
             EXPECT_TRUE(std::filesystem::exists(d["config"].get<std::string>())) << d.dump();
         }
     }
-    for (const char* id : {"keyboard", "mouse", "gamepad.0", "wiimote.0", "gpio.extinguisher", "kinect.0", "kinect.1", "dtrack.0", "head.0", "board.0"})
+    for (const char* id :
+         {"keyboard", "mouse", "gamepad.0", "wiimote.0", "gpio.extinguisher", "kinect.0", "kinect.1", "dtrack.0", "head.0", "board.0"})
         EXPECT_EQ(ids.count(id), 1u) << id;
     const auto reason = [&](const std::string& id) {
         for (const auto& d : j["devices"])

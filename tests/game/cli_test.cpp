@@ -76,8 +76,7 @@ TEST(Cli, BadInputExitsOneAndNamesTheFile) {
     std::ofstream(dir / "bad.json") << R"({"entities": [{"light": {"type": "laser"}}]})";
     Result r = run_cave("run --no-render --scene " + (dir / "bad.json").string());
     EXPECT_EQ(r.status, 1);
-    EXPECT_NE(r.output.find("bad.json: /entities/0/light/type: expected \"directional\", \"point\" or \"spot\", got \"laser\""),
-              std::string::npos)
+    EXPECT_NE(r.output.find("bad.json: /entities/0/light/type: expected \"directional\", \"point\" or \"spot\", got \"laser\""), std::string::npos)
         << r.output;
     r = run_cave("scene-info " + (dir / "missing.gltf").string());
     EXPECT_EQ(r.status, 1);
@@ -94,8 +93,8 @@ TEST(Cli, SceneInfoOnAKhronosSample) {
 
 TEST(Cli, RenderWritesAPngOfAKhronosSample) {
     const auto out = cave::test::output_dir("cli_render") / "box.png";
-    const Result r = run_cave("render --validation --size 96x64 --scene " + cave::test::shared_data("gltf/Box.gltf").string() +
-                              " --out " + out.string());
+    const Result r =
+        run_cave("render --validation --size 96x64 --scene " + cave::test::shared_data("gltf/Box.gltf").string() + " --out " + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("12 triangles"), std::string::npos) << r.output;
     EXPECT_TRUE(std::filesystem::exists(out));
@@ -103,8 +102,8 @@ TEST(Cli, RenderWritesAPngOfAKhronosSample) {
 
 TEST(Cli, RenderWithoutAVulkanDriverNamesThePackage) {
     // The loader finds no driver manifest: what a machine without mesa-vulkan-drivers sees.
-    const Result r = run_cave("render --scene " + cave::test::shared_data("gltf/Box.gltf").string() + " --out /tmp/unused.png",
-                              true, "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json ");
+    const Result r = run_cave("render --scene " + cave::test::shared_data("gltf/Box.gltf").string() + " --out /tmp/unused.png", true,
+                              "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json ");
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("no Vulkan device found"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("mesa-vulkan-drivers"), std::string::npos) << r.output;
@@ -117,8 +116,8 @@ TEST(Cli, RenderWithoutAVulkanDriverNamesThePackage) {
 TEST(Cli, ALostDeviceIsAClearErrorNotAHangOrACrash) {
     const auto out = cave::test::output_dir("cli_device_lost");
     const auto lose_at = [](long n) {
-        return "VK_LAYER_PATH=" + std::string(CAVE_LOSE_DEVICE_LAYER_DIR) + " VK_INSTANCE_LAYERS=VK_LAYER_CAVE_lose_device CAVE_LOSE_DEVICE_AT_SUBMIT=" +
-               std::to_string(n) + " ";
+        return "VK_LAYER_PATH=" + std::string(CAVE_LOSE_DEVICE_LAYER_DIR) +
+               " VK_INSTANCE_LAYERS=VK_LAYER_CAVE_lose_device CAVE_LOSE_DEVICE_AT_SUBMIT=" + std::to_string(n) + " ";
     };
     const auto expect_lost = [](const Result& r, const std::string& what) {
         EXPECT_EQ(r.status, 1) << what << "\n" << r.output;
@@ -153,8 +152,8 @@ TEST(Cli, RenderErrorsForMissingAssetsAndCameras) {
 TEST(Cli, RunInAWindowUnderXvfb) {
     cave::test::Xvfb display;
     const auto out = cave::test::output_dir("cli_window");
-    const Result r = run_cave("run --window --frames 4 --size 160x120 --validation --record " + (out / "live.mcap").string() +
-                              " --out " + out.string());
+    const Result r =
+        run_cave("run --window --frames 4 --size 160x120 --validation --record " + (out / "live.mcap").string() + " --out " + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("presented 4 frames in a window"), std::string::npos) << r.output;
     // The window's keyboard and mouse (and an absent gamepad) were the session's devices.
@@ -163,8 +162,8 @@ TEST(Cli, RunInAWindowUnderXvfb) {
     const auto recording = nlohmann::json::parse(info.output);
     std::vector<std::string> channels;
     for (const auto& s : recording["streams"]) channels.push_back(s["channel"]);
-    EXPECT_EQ(channels, (std::vector<std::string>{"keyboard/keys", "mouse/buttons", "mouse/motion", "gamepad.0/axis", "gamepad.0/button",
-                                                  "session/steps"}));
+    EXPECT_EQ(channels,
+              (std::vector<std::string>{"keyboard/keys", "mouse/buttons", "mouse/motion", "gamepad.0/axis", "gamepad.0/button", "session/steps"}));
     // A live session keeps its steps: a replay delivers every sample in the step it came in,
     // and checks each step's input digest against the recorded one.
     ASSERT_TRUE(recording.contains("step_log")) << info.output;
@@ -190,7 +189,7 @@ TEST(Cli, AWindowSessionWithExtinguisherDriversThatAreNotThereSaysWhy) {
     EXPECT_EQ(summary["devices"][3]["id"], "wiimote.0");
     EXPECT_EQ(summary["devices"][3]["state"], "absent");
     EXPECT_FALSE(summary["actions"]["aim_device_seconds"].get<double>() > 0);  // the view aimed
-    EXPECT_EQ(run_cave("run --devices wiimote.0 --frames 1").status, 2);          // needs --window
+    EXPECT_EQ(run_cave("run --devices wiimote.0 --frames 1").status, 2);  // needs --window
     EXPECT_EQ(run_cave("run --window --devices toaster.0 --frames 1").status, 2);  // no live driver
 }
 
@@ -253,8 +252,8 @@ TEST(Cli, MirrorPlanWritesTheStudyAsCsvAndPlots) {
     const auto out = cave::test::output_dir("cli_mirror_plan");
     const Result r = run_cave("mirror-plan --out " + out.string() + " --displays 0.3,0.531 --mirrors 0.1,0.6,0.05");
     ASSERT_EQ(r.status, 0) << r.output;
-    for (const char* name : {"mirror_plan.csv", "fig4_left_window.svg", "fig5_left_window_ratio.svg", "fig6_fov_front.svg",
-                             "fig7_fov_behind.svg", "fig8_window_angle.svg"}) {
+    for (const char* name : {"mirror_plan.csv", "fig4_left_window.svg", "fig5_left_window_ratio.svg", "fig6_fov_front.svg", "fig7_fov_behind.svg",
+                             "fig8_window_angle.svg"}) {
         EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
     }
     std::ifstream csv(out / "mirror_plan.csv");
@@ -321,8 +320,8 @@ TEST(Cli, RecordSimulatedDevicesAndInspectTheRecording) {
     // Ctrl-C ends a real-time recording cleanly: exit 0 and an intact file. (Sent once the
     // file exists, i.e. once the recorder runs, however slowly a loaded machine starts it.)
     const auto stopped = (out / "stopped.mcap").string();
-    r = run_cave("record --simulate --real-time --duration 60 --devices head.0 --out " + stopped +
-                 " & p=$!; for i in $(seq 300); do [ -s " + stopped + " ] && break; sleep 0.1; done; sleep 0.5; kill -INT $p; wait $p");
+    r = run_cave("record --simulate --real-time --duration 60 --devices head.0 --out " + stopped + " & p=$!; for i in $(seq 300); do [ -s " +
+                 stopped + " ] && break; sleep 0.1; done; sleep 0.5; kill -INT $p; wait $p");
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(run_cave("replay-info " + stopped).status, 0);
 }
@@ -462,10 +461,10 @@ TEST(Cli, ASessionsSoundMixedIntoAWavFileThroughTheCaveSpeakers) {
     const auto rec = (out / "session.mcap").string();
     ASSERT_EQ(run_cave("record --simulate --duration 4 --seed 1 --devices head.0,wiimote.0,gpio.extinguisher --out " + rec).status, 0);
     const auto wav = out / "session.wav";
-    const Result r = run_cave("run --no-render --json --seconds 3.5 --replay " + rec + " --display " +
-                                  cave::test::content("displays/kassel-cave.json").string() + " --audio-wav " + wav.string() + " --out " +
-                                  (out / "run").string(),
-                              false);
+    const Result r =
+        run_cave("run --no-render --json --seconds 3.5 --replay " + rec + " --display " + cave::test::content("displays/kassel-cave.json").string() +
+                     " --audio-wav " + wav.string() + " --out " + (out / "run").string(),
+                 false);
     ASSERT_EQ(r.status, 0) << r.output;
     const auto summary = nlohmann::json::parse(r.output);
     EXPECT_EQ(summary["audio"]["layout"], "5.1");
@@ -481,12 +480,14 @@ TEST(Cli, ASessionsSoundMixedIntoAWavFileThroughTheCaveSpeakers) {
         return 10.0 * std::log10(sum / static_cast<double>(std::max<std::size_t>(n, 1)) + 1e-30);
     };
     const double fire_only = level(0.3, 1.8), with_hiss = level(2.3, 3.4);
-    EXPECT_GT(fire_only, -60.0);             // the demo scene's fire crackles from the start
-    EXPECT_GT(with_hiss, fire_only + 3.0);   // the extinguisher hisses while the lever is squeezed
+    EXPECT_GT(fire_only, -60.0);  // the demo scene's fire crackles from the start
+    EXPECT_GT(with_hiss, fire_only + 3.0);  // the extinguisher hisses while the lever is squeezed
     const auto again = out / "again.wav";
-    ASSERT_EQ(run_cave("run --no-render --threads 1 --seconds 3.5 --replay " + rec + " --display " +
-                       cave::test::content("displays/kassel-cave.json").string() + " --audio-wav " + again.string() + " --out " +
-                       (out / "run2").string()).status, 0);
+    ASSERT_EQ(
+        run_cave("run --no-render --threads 1 --seconds 3.5 --replay " + rec + " --display " +
+                 cave::test::content("displays/kassel-cave.json").string() + " --audio-wav " + again.string() + " --out " + (out / "run2").string())
+            .status,
+        0);
     std::ifstream a(wav, std::ios::binary), b(again, std::ios::binary);
     EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(a), {}, std::istreambuf_iterator<char>(b)));
     // No sound card: the session runs silent and says why.
@@ -524,7 +525,8 @@ TEST(Cli, CrowdSimWritesTheTimeSeriesAndSummary) {
     EXPECT_NE(again.output.find(j["state_hash"].get<std::string>()), std::string::npos) << again.output;
     // ... and says it last, as every command that has a state hash does.
     EXPECT_NE(again.output.find("\nstate-hash: " + j["state_hash"].get<std::string>().substr(2) + "\n"), std::string::npos) << again.output;
-    EXPECT_EQ(again.output.substr(again.output.rfind('\n', again.output.size() - 2) + 1), "state-hash: " + j["state_hash"].get<std::string>().substr(2) + "\n");
+    EXPECT_EQ(again.output.substr(again.output.rfind('\n', again.output.size() - 2) + 1),
+              "state-hash: " + j["state_hash"].get<std::string>().substr(2) + "\n");
 
     // Bad input: exit 1, the file and the field named.
     std::ofstream(out / "bad.json") << R"({"agents": [{"position": [0, 0], "radius": -1}]})";

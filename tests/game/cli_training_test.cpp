@@ -82,7 +82,8 @@ TEST(CliTraining, TheStateHashDoesNotDependOnRendering) {
 
 TEST(CliTraining, NotDoneStepsAreNull) {
     const auto out = out_dir("cli-training-aim-high");
-    const auto r = test::run_cave("run --replay " + std::string(CAVE_RECORDINGS_DIR) + "/residential-aim-high.mcap --no-render --out " + out.string());
+    const auto r =
+        test::run_cave("run --replay " + std::string(CAVE_RECORDINGS_DIR) + "/residential-aim-high.mcap --no-render --out " + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
     const Json report = load_json_file(out / "report.json").root;
     EXPECT_EQ(report["outcome"], "not_extinguished");
@@ -112,7 +113,8 @@ TEST(CliTraining, TheBuildingsAsGltfModels) {
     const auto out = out_dir("cli-training-models");
     const auto r = test::run_cave("make-models --out " + out.string());
     ASSERT_EQ(r.status, 0) << r.output;
-    for (const char* name : {"residential", "industrial", "evacuation"}) EXPECT_TRUE(std::filesystem::exists(out / (std::string(name) + ".glb"))) << name;
+    for (const char* name : {"residential", "industrial", "evacuation"})
+        EXPECT_TRUE(std::filesystem::exists(out / (std::string(name) + ".glb"))) << name;
     const auto info = test::run_cave("scene-info " + (out / "residential.glb").string(), false);
     ASSERT_EQ(info.status, 0) << info.output;
     EXPECT_NE(info.output.find("sofa seat"), std::string::npos) << info.output;
@@ -139,7 +141,9 @@ TEST(CliTraining, ABotSessionRecordsAndReplaysToTheSameHash) {
     const auto out = out_dir("cli-training-record");
     std::filesystem::create_directories(out);
     const auto file = out / "s.mcap";
-    const auto a = test::run_cave("run --scenario residential --bot squeeze-first --seed 4 --no-render --trainee t-1 --record " + file.string() + " --out " + (out / "a").string(), false);
+    const auto a = test::run_cave("run --scenario residential --bot squeeze-first --seed 4 --no-render --trainee t-1 --record " + file.string() +
+                                      " --out " + (out / "a").string(),
+                                  false);
     ASSERT_EQ(a.status, 0) << a.output;
     const auto b = test::run_cave("run --replay " + file.string() + " --no-render --out " + (out / "b").string(), false);
     ASSERT_EQ(b.status, 0) << b.output;
@@ -156,7 +160,8 @@ TEST(CliTraining, TheInstructorsKeysAreRecordedAndReplayed) {
     std::filesystem::create_directories(out);
     const auto file = out / "s.mcap";
     const auto a = test::run_cave("run --scenario residential --bot pass --instructor F4@33,F4@35,F3@39.5 --no-render --record " + file.string() +
-                                  " --out " + (out / "a").string(), false);
+                                      " --out " + (out / "a").string(),
+                                  false);
     ASSERT_EQ(a.status, 0) << a.output;
     const auto b = test::run_cave("run --replay " + file.string() + " --no-render --out " + (out / "b").string(), false);
     ASSERT_EQ(b.status, 0) << b.output;

@@ -145,7 +145,7 @@ pid_t pid_of_rank(const fs::path& dir, int rank) {
 }
 
 struct KilledRank {
-    pid_t victim = 0;         // none: the job never got there (or the rank had ended)
+    pid_t victim = 0;  // none: the job never got there (or the rank had ended)
     std::uint64_t after = 0;  // the progress frame when it was killed
 };
 
@@ -203,7 +203,8 @@ TEST(Cluster, AKilledRenderRankIsRestartedAndTheSessionResumesAtItsFrame) {
 // never waits: resumed 2 s into a 3 s session, the frame loop takes about 1 s, not 3.
 TEST(Cluster, ARealTimeJobResumesWithoutReplayingInRealTime) {
     const auto job = out_dir("cluster-realtime");
-    const auto r = run_cluster(2, "--replay " + recording + " --seconds 3 --every 5 --size 384x96 --realtime --resume-frame 12 --out " + job.string());
+    const auto r =
+        run_cluster(2, "--replay " + recording + " --seconds 3 --every 5 --size 384x96 --realtime --resume-frame 12 --out " + job.string());
     ASSERT_EQ(r.status, 0) << r.output;
     const Json summary = load_json_file(job / "summary.json").root;
     EXPECT_EQ(summary["cluster"]["frames"], 6);  // 12..17
@@ -298,8 +299,8 @@ TEST(Cluster, AKilledRankOfALiveSessionResumesFromItsRecording) {
     const int port = 40000 + ::getpid() % 20000 + 2;
     const fs::path content = content_with_dtrack_port(job / "content", port);
     GlassesSender glasses(port);
-    const std::string session = "--scenario residential --devices dtrack.0 --head-source dtrack --seconds 6 --every 5 --size 768x192 --content " +
-                                content.string() + " ";
+    const std::string session =
+        "--scenario residential --devices dtrack.0 --head-source dtrack --seconds 6 --every 5 --size 768x192 --content " + content.string() + " ";
     test::CliResult launched;
     std::thread launcher([&] { launched = test::run_cave("cluster --oversubscribe --np 4 -- run " + session + "--out " + job.string()); });
     const KilledRank killed = kill_rank_1_after(job, 8);

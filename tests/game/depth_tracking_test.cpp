@@ -91,8 +91,8 @@ TEST_F(DepthTracking, TheSecondCameraOnTheLeftWallTracksTheHeadToo) {
     o.sensor.systematic_scale = 0.5f;
     for (const std::string name : {"walking", "arm_raise", "two_people", "bending"}) {
         const DepthSequenceReport r = run_depth_sequence(*gpu_, name, o);
-        std::printf("%-11s kinect.1: %u/%u frames, rms %.1f mm (filtered %.1f)\n", name.c_str(), r.detected, r.frames_with_trainee, 1000 * r.rms_measured_m,
-                    1000 * r.rms_filtered_m);
+        std::printf("%-11s kinect.1: %u/%u frames, rms %.1f mm (filtered %.1f)\n", name.c_str(), r.detected, r.frames_with_trainee,
+                    1000 * r.rms_measured_m, 1000 * r.rms_filtered_m);
         expect_tracked(r);
         EXPECT_GT(r.frames_with_trainee, 100u) << name;
         EXPECT_LE(r.rms_measured_m, 0.050) << name;

@@ -39,9 +39,7 @@ TEST(Session, SameHashWhateverTheThreadCount) {
     EXPECT_EQ(run(60, 4).state_hash, one);
 }
 
-TEST(Session, TheSceneActuallyMoves) {
-    EXPECT_NE(run(60, 1, 1.0).state_hash, run(60, 1, 2.0).state_hash);
-}
+TEST(Session, TheSceneActuallyMoves) { EXPECT_NE(run(60, 1, 1.0).state_hash, run(60, 1, 2.0).state_hash); }
 
 TEST(Session, TheBannerIsASoftBodyDrawnFromItsParticles) {
     SessionConfig config;

@@ -53,7 +53,8 @@ void expect_board_where_the_lens_puts_it(const DepthIntrinsics& lens) {
     DepthFrame frame;
     frame.width = 640, frame.height = 480, frame.intrinsics = lens;
     frame.depth_mm.resize(640 * 480);
-    for (const TrackedBoardPose& pose : sweep_board_poses(20, 5, board, camera, kinect, 640, 480, SweepVolume{1.0f, 3.2f, 0.6f, 0.35f, cave_interior()})) {
+    for (const TrackedBoardPose& pose :
+         sweep_board_poses(20, 5, board, camera, kinect, 640, 480, SweepVolume{1.0f, 3.2f, 0.6f, 0.35f, cave_interior()})) {
         const BodyPart prop = board_prop(board, pose);
         depth.capture({}, std::span<const BodyPart>(&prop, 1), 0.0f, frame.depth_mm);
         const std::vector<vec3> corners = corners_in_camera(checkerboard_corners(board, pose), extrinsics);
@@ -125,8 +126,9 @@ TEST(SyntheticDepth, TheTrackerUndoesTheLensBeforePlacingTheHead) {
             const HeadEstimate e = tracker.update(DepthImage{mm, 640, 480, told}, 0.0);
             ASSERT_TRUE(e.detected) << "feet at " << feet.x << ", " << feet.z << (told_lens ? " (lens)" : " (pinhole)");
             err[told_lens] = double{glm::distance(e.measured, truth)};
-            if (told_lens) std::printf("feet (%5.2f, %5.2f): head seen at pixel (%3.0f, %3.0f); error %.1f mm with the lens, %.1f mm without\n",
-                                       double{feet.x}, double{feet.z}, double{e.pixel.x}, double{e.pixel.y}, 1000 * err[1], 1000 * err[0]);
+            if (told_lens)
+                std::printf("feet (%5.2f, %5.2f): head seen at pixel (%3.0f, %3.0f); error %.1f mm with the lens, %.1f mm without\n", double{feet.x},
+                            double{feet.z}, double{e.pixel.x}, double{e.pixel.y}, 1000 * err[1], 1000 * err[0]);
         }
         sum_lens += err[1], sum_pinhole += err[0], worst_lens = std::max(worst_lens, err[1]);
         ++placed;

@@ -44,7 +44,8 @@ SessionConfig training_config(const std::shared_ptr<TrainingGame>& game, unsigne
     return c;
 }
 
-SessionRun replay(const std::string& profile, unsigned threads = 1, std::optional<RenderSettings> render = {}, const std::string& scenario = "residential") {
+SessionRun replay(const std::string& profile, unsigned threads = 1, std::optional<RenderSettings> render = {},
+                  const std::string& scenario = "residential") {
     SessionRun r;
     r.game = make_training_game(content(), scenario, 1);
     SessionConfig c = training_config(r.game, threads);
@@ -103,7 +104,8 @@ TEST(TrainingSession, SqueezingBeforeThePinIsFlagged) {
     ASSERT_TRUE(p.squeezed_before_pull);
     ASSERT_TRUE(p.pull);
     EXPECT_LT(*p.squeezed_before_pull, *p.pull);
-    EXPECT_TRUE(std::any_of(r.game->events().begin(), r.game->events().end(), [](const TrainingEvent& e) { return e.kind == "squeezed_before_pull"; }));
+    EXPECT_TRUE(
+        std::any_of(r.game->events().begin(), r.game->events().end(), [](const TrainingEvent& e) { return e.kind == "squeezed_before_pull"; }));
     const SessionRun good = replay("pass");
     EXPECT_LT(r.game->score().total, good.game->score().total);
 }
@@ -191,7 +193,8 @@ void expect_golden_frames(const std::filesystem::path& dir, const std::string& p
         std::snprintf(name, sizeof name, "frame_%05d.png", second);
         const auto file = dir / name;
         ASSERT_TRUE(std::filesystem::exists(file)) << file;
-        test::expect_golden(read_png(file), std::filesystem::path(CAVE_SOURCE_DIR) / "tests/game/golden" / (prefix + std::to_string(second) + "s.png"));
+        test::expect_golden(read_png(file),
+                            std::filesystem::path(CAVE_SOURCE_DIR) / "tests/game/golden" / (prefix + std::to_string(second) + "s.png"));
     }
 }
 
@@ -245,7 +248,8 @@ TEST(ExtinguisherHose, HangsBetweenTheHandsAtItsLength) {
     for (const vec3& q : hose.points()) EXPECT_GE(q.y, -1e-3f);
     // Deterministic.
     ExtinguisherHose a(body, nozzle), b(body, nozzle);
-    for (int k = 0; k < 100; ++k) a.step(body, nozzle + vec3(0.001f * static_cast<float>(k)), 0.0f), b.step(body, nozzle + vec3(0.001f * static_cast<float>(k)), 0.0f);
+    for (int k = 0; k < 100; ++k)
+        a.step(body, nozzle + vec3(0.001f * static_cast<float>(k)), 0.0f), b.step(body, nozzle + vec3(0.001f * static_cast<float>(k)), 0.0f);
     EXPECT_EQ(a.state_hash(), b.state_hash());
 }
 

@@ -14,9 +14,7 @@ inline std::filesystem::path shared_data(const std::string& relative) {
     return p;
 }
 
-inline std::filesystem::path content(const std::string& relative) {
-    return std::filesystem::path(CAVE_CONTENT_DIR) / relative;
-}
+inline std::filesystem::path content(const std::string& relative) { return std::filesystem::path(CAVE_CONTENT_DIR) / relative; }
 
 // A fresh folder for one test's files under the build tree.
 inline std::filesystem::path output_dir(const std::string& name) {

@@ -40,7 +40,8 @@ std::vector<vec2> find_checkerboard(const GrayImage& image, const Checkerboard& 
 IntrinsicCalibration calibrate_intrinsics(std::span<const GrayImage> images, std::span<const std::string> names, const Checkerboard& board,
                                           const IntrinsicOptions& options) {
     if (board.columns < 2 || board.rows < 2 || board.columns == board.rows)
-        throw CalibrationError("the board needs at least 2 x 2 inner corners, and a different count along and across (else its orientation is ambiguous)");
+        throw CalibrationError(
+            "the board needs at least 2 x 2 inner corners, and a different count along and across (else its orientation is ambiguous)");
     if (!(board.square > 0.0f)) throw CalibrationError("the board's square size must be more than zero");
     const auto name_of = [&](std::size_t i) { return i < names.size() ? names[i] : "image " + std::to_string(i); };
     IntrinsicCalibration result;
@@ -76,8 +77,8 @@ IntrinsicCalibration calibrate_intrinsics(std::span<const GrayImage> images, std
                                std::to_string(image_points.size()) + " of " + std::to_string(images.size()) + " images; at least 3 are needed");
     cv::Mat camera = cv::Mat::eye(3, 3, CV_64F), distortion = cv::Mat::zeros(1, 5, CV_64F);
     std::vector<cv::Mat> rotations, translations;
-    result.rms_px = cv::calibrateCamera(object_points, image_points, cv::Size(static_cast<int>(result.width), static_cast<int>(result.height)), camera,
-                                        distortion, rotations, translations, options.fit_k3 ? 0 : cv::CALIB_FIX_K3);
+    result.rms_px = cv::calibrateCamera(object_points, image_points, cv::Size(static_cast<int>(result.width), static_cast<int>(result.height)),
+                                        camera, distortion, rotations, translations, options.fit_k3 ? 0 : cv::CALIB_FIX_K3);
     LensModel& lens = result.lens;
     lens.fx = static_cast<float>(camera.at<double>(0, 0));
     lens.fy = static_cast<float>(camera.at<double>(1, 1));
@@ -156,11 +157,11 @@ std::vector<GrayImage> simulate_calibration_views(const LensModel& lens, std::ui
     const float field = (lens.fx / static_cast<float>(width)) / (300.0f / 320.0f);
     const struct {
         float x, y, z, yaw, pitch, roll;
-    } poses[] = {{0.00f, 0.00f, 0.55f, 0, 0, 0},     {0.06f, 0.03f, 0.50f, 25, 0, 5},   {-0.06f, -0.03f, 0.50f, -25, 0, -5},
-                 {0.03f, -0.05f, 0.55f, 0, 25, 0},   {-0.03f, 0.05f, 0.55f, 0, -25, 10}, {0.10f, 0.07f, 0.65f, 20, 20, 0},
-                 {-0.10f, 0.07f, 0.65f, -20, 20, 0}, {0.10f, -0.07f, 0.65f, 20, -20, 0}, {-0.10f, -0.07f, 0.65f, -20, -20, 0},
-                 {0.00f, 0.00f, 0.42f, 10, -10, 30}, {0.05f, 0.00f, 0.75f, -30, 10, -20}, {-0.05f, 0.02f, 0.45f, 15, 15, 45},
-                 {0.17f, 0.11f, 0.70f, 10, 10, 0},   {-0.17f, 0.11f, 0.70f, -10, 10, 0}, {0.17f, -0.11f, 0.70f, 10, -10, 0},
+    } poses[] = {{0.00f, 0.00f, 0.55f, 0, 0, 0},      {0.06f, 0.03f, 0.50f, 25, 0, 5},     {-0.06f, -0.03f, 0.50f, -25, 0, -5},
+                 {0.03f, -0.05f, 0.55f, 0, 25, 0},    {-0.03f, 0.05f, 0.55f, 0, -25, 10},  {0.10f, 0.07f, 0.65f, 20, 20, 0},
+                 {-0.10f, 0.07f, 0.65f, -20, 20, 0},  {0.10f, -0.07f, 0.65f, 20, -20, 0},  {-0.10f, -0.07f, 0.65f, -20, -20, 0},
+                 {0.00f, 0.00f, 0.42f, 10, -10, 30},  {0.05f, 0.00f, 0.75f, -30, 10, -20}, {-0.05f, 0.02f, 0.45f, 15, 15, 45},
+                 {0.17f, 0.11f, 0.70f, 10, 10, 0},    {-0.17f, 0.11f, 0.70f, -10, 10, 0},  {0.17f, -0.11f, 0.70f, 10, -10, 0},
                  {-0.17f, -0.11f, 0.70f, -10, -10, 0}};
     const vec3 middle{0.5f * static_cast<float>(board.columns - 1) * board.square, 0.5f * static_cast<float>(board.rows - 1) * board.square, 0.0f};
     std::vector<GrayImage> views;

@@ -55,8 +55,8 @@ std::vector<TrackedBoardPose> sweep_board_poses(std::uint32_t count, std::uint64
         const float roll = static_cast<float>(rng.uniform(-volume.max_roll_rad, volume.max_roll_rad));
         // Board axes in the camera frame: x right, y up (the camera's -y), normal towards the camera.
         const mat3 facing(vec3{1, 0, 0}, vec3{0, -1, 0}, vec3{0, 0, -1});
-        const mat3 turn = mat3(glm::mat4_cast(glm::angleAxis(yaw, vec3{0, 1, 0}) * glm::angleAxis(pitch, vec3{1, 0, 0}) *
-                                              glm::angleAxis(roll, vec3{0, 0, 1})));
+        const mat3 turn =
+            mat3(glm::mat4_cast(glm::angleAxis(yaw, vec3{0, 1, 0}) * glm::angleAxis(pitch, vec3{1, 0, 0}) * glm::angleAxis(roll, vec3{0, 0, 1})));
         const mat3 board_in_camera = turn * facing;
         // Into the tracker's frame: X = R_K^-1 (X_K - T_K).
         const mat3 camera_to_tracker = glm::transpose(extrinsics.rotation);
@@ -65,8 +65,9 @@ std::vector<TrackedBoardPose> sweep_board_poses(std::uint32_t count, std::uint64
         pose.rotation = glm::transpose(camera_to_tracker * board_in_camera);  // R: the board turned square (eq. 1)
         const std::vector<vec3> corners = checkerboard_corners(board, pose);
         if (!all_in_image(corners_in_camera(corners, extrinsics), k, width, height)) continue;
-        if (!volume.room.empty() &&
-            !std::all_of(corners.begin(), corners.end(), [&](vec3 c) { return glm::all(glm::greaterThanEqual(c, volume.room.min)) && glm::all(glm::lessThanEqual(c, volume.room.max)); }))
+        if (!volume.room.empty() && !std::all_of(corners.begin(), corners.end(), [&](vec3 c) {
+                return glm::all(glm::greaterThanEqual(c, volume.room.min)) && glm::all(glm::lessThanEqual(c, volume.room.max));
+            }))
             continue;
         poses.push_back(pose);
     }

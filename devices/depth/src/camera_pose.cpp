@@ -45,7 +45,8 @@ CameraPose parse_camera_pose(const ConfigNode& node) {
     const mat3 should_be_identity = glm::transpose(r) * r;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-            if (std::abs(should_be_identity[i][j] - (i == j ? 1.0f : 0.0f)) > 1e-3f) rotation->fail("is not a rotation (its rows must be orthonormal)");
+            if (std::abs(should_be_identity[i][j] - (i == j ? 1.0f : 0.0f)) > 1e-3f)
+                rotation->fail("is not a rotation (its rows must be orthonormal)");
     if (glm::determinant(r) < 0.0f) rotation->fail("is a reflection, not a rotation (determinant -1)");
     return CameraPose{r, position};
 }

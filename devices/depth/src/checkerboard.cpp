@@ -11,10 +11,10 @@ std::vector<vec3> checkerboard_corners(const Checkerboard& board, const TrackedB
     corners.reserve(static_cast<std::size_t>(board.w) * board.h);
     const auto half_w = static_cast<float>(board.w / 2), half_h = static_cast<float>(board.h / 2);
     for (std::uint32_t i = 0; i < board.w * board.h; ++i) {
-        const vec3 rotated{rotated_centre.x + (static_cast<float>(i % board.w) - half_w) * board.alpha_m,   // eq. 2
+        const vec3 rotated{rotated_centre.x + (static_cast<float>(i % board.w) - half_w) * board.alpha_m,  // eq. 2
                            rotated_centre.y + (half_h - static_cast<float>(i / board.w)) * board.alpha_m,  // eq. 3
-                           rotated_centre.z};                                                               // eq. 4
-        corners.push_back(back * rotated);                                                                  // eq. 5
+                           rotated_centre.z};  // eq. 4
+        corners.push_back(back * rotated);  // eq. 5
     }
     return corners;
 }

@@ -99,7 +99,8 @@ void DepthCorrectionTable::finish() {
                 if (last < 0) {
                     for (int k = 0; k < b; ++k) p[k] = p[b];
                 } else {
-                    for (int k = last + 1; k < b; ++k) p[k] = p[last] + (p[b] - p[last]) * static_cast<float>(k - last) / static_cast<float>(b - last);
+                    for (int k = last + 1; k < b; ++k)
+                        p[k] = p[last] + (p[b] - p[last]) * static_cast<float>(k - last) / static_cast<float>(b - last);
                 }
                 last = b;
             }
@@ -173,7 +174,8 @@ void DepthCorrectionTable::build_dense() {
 void DepthCorrectionTable::apply(std::span<std::uint16_t> mm, bool vectorised) const {
     if (dense_.empty()) throw std::logic_error("depth correction table: apply() before finish()");
     if (mm.size() != static_cast<std::size_t>(layout_.width) * layout_.height)
-        throw std::invalid_argument("depth correction table: the frame is not " + std::to_string(layout_.width) + "x" + std::to_string(layout_.height));
+        throw std::invalid_argument("depth correction table: the frame is not " + std::to_string(layout_.width) + "x" +
+                                    std::to_string(layout_.height));
     // Fixed point: weights in 1/C, corrections in quarter millimetres; per column the node
     // and weight are precomputed (column_node_, column_weight_), per row the two node rows.
     const auto C = static_cast<std::int32_t>(layout_.cell_px);
@@ -193,8 +195,9 @@ void DepthCorrectionTable::apply(std::span<std::uint16_t> mm, bool vectorised) c
         std::uint16_t* px = mm.data() + static_cast<std::size_t>(v) * layout_.width;
         std::uint32_t u = 0;
         if (vectorised && power_of_two && detail::cpu_has_avx2()) {
-            const detail::CorrectionRow row{px, layout_.width, row0, row1, column_node_.data(), column_weight_.data(),
-                                            static_cast<std::int32_t>(nx_), C, wy0, wy1, lo, hi, base, shift};
+            const detail::CorrectionRow row{
+                px, layout_.width, row0, row1, column_node_.data(), column_weight_.data(), static_cast<std::int32_t>(nx_), C, wy0, wy1, lo,
+                hi, base,          shift};
             u = detail::correct_row_avx2(row);
         }
         for (; u < layout_.width; ++u) {

@@ -27,11 +27,11 @@ std::array<Offset, N> ring(float radius, float from_deg, float to_deg) {
 
 // The head-and-shoulders template. Angles in the (right, down) plane: -90 deg is straight up.
 const std::array<Offset, 5> core_points{{{0, 0}, {0.035f, 0}, {-0.035f, 0}, {0, 0.035f}, {0, -0.035f}}};
-const std::array<Offset, 8> ring_points = ring<8>(0.065f, 0.0f, 315.0f);      // head-sized, not fist-sized
-const std::array<Offset, 5> above_points = ring<5>(0.19f, -160.0f, -20.0f);   // nothing on top of a head
-const std::array<Offset, 2> left_side{{{-0.2f, 0.0f}, {-0.2f, -0.05f}}};      // free beside the head
+const std::array<Offset, 8> ring_points = ring<8>(0.065f, 0.0f, 315.0f);  // head-sized, not fist-sized
+const std::array<Offset, 5> above_points = ring<5>(0.19f, -160.0f, -20.0f);  // nothing on top of a head
+const std::array<Offset, 2> left_side{{{-0.2f, 0.0f}, {-0.2f, -0.05f}}};  // free beside the head
 const std::array<Offset, 2> right_side{{{0.2f, 0.0f}, {0.2f, -0.05f}}};
-const std::array<Offset, 2> beside_neck{{{-0.13f, 0.16f}, {0.13f, 0.16f}}};   // the neck is narrow
+const std::array<Offset, 2> beside_neck{{{-0.13f, 0.16f}, {0.13f, 0.16f}}};  // the neck is narrow
 const std::array<Offset, 1> neck{{{0.0f, 0.15f}}};
 // Shoulders -- or, seen from the side, the chest and back -- wider than any forearm.
 const std::array<Offset, 3> left_shoulder{{{-0.11f, 0.28f}, {-0.13f, 0.32f}, {-0.10f, 0.36f}}};

@@ -10,7 +10,8 @@ namespace {
 // rotation taking a onto b is the unit quaternion of N's largest eigenvalue; found by power
 // iteration on N shifted to be positive definite.
 glm::dquat best_rotation(const double S[3][3]) {
-    const double sxx = S[0][0], sxy = S[0][1], sxz = S[0][2], syx = S[1][0], syy = S[1][1], syz = S[1][2], szx = S[2][0], szy = S[2][1], szz = S[2][2];
+    const double sxx = S[0][0], sxy = S[0][1], sxz = S[0][2], syx = S[1][0], syy = S[1][1], syz = S[1][2], szx = S[2][0], szy = S[2][1],
+                 szz = S[2][2];
     double n[4][4] = {{sxx + syy + szz, syz - szy, szx - sxz, sxy - syx},
                       {syz - szy, sxx - syy - szz, sxy + syx, szx + sxz},
                       {szx - sxz, sxy + syx, -sxx + syy - szz, syz + szy},
@@ -58,7 +59,8 @@ std::optional<PoseFit> fit_camera_pose(std::span<const vec3> in_camera, std::spa
     }
     double off_line = 0;
     if (glm::length(axis) > 0)
-        for (std::size_t i = 0; i < n; ++i) off_line = std::max(off_line, glm::length(glm::cross(glm::dvec3(in_camera[i]) - glm::dvec3(in_camera[0]), glm::normalize(axis))));
+        for (std::size_t i = 0; i < n; ++i)
+            off_line = std::max(off_line, glm::length(glm::cross(glm::dvec3(in_camera[i]) - glm::dvec3(in_camera[0]), glm::normalize(axis))));
     if (off_line < 1e-4) return std::nullopt;
     PoseFit fit;
     fit.pose.rotation = mat3(r);

@@ -49,8 +49,8 @@ public:
             mode.setFps(static_cast<int>(o_.fps));
             mode.setPixelFormat(o_.hundred_um ? openni::PIXEL_FORMAT_DEPTH_100_UM : openni::PIXEL_FORMAT_DEPTH_1_MM);
             if (depth_.setVideoMode(mode) != openni::STATUS_OK) {
-                error = "OpenNI2: the camera refuses " + std::to_string(o_.width) + "x" + std::to_string(o_.height) + " at " + std::to_string(o_.fps) +
-                        " Hz in " + (o_.hundred_um ? "DEPTH_100_UM" : "DEPTH_1_MM");
+                error = "OpenNI2: the camera refuses " + std::to_string(o_.width) + "x" + std::to_string(o_.height) + " at " +
+                        std::to_string(o_.fps) + " Hz in " + (o_.hundred_um ? "DEPTH_100_UM" : "DEPTH_1_MM");
                 return fail();
             }
         }
@@ -90,7 +90,9 @@ public:
         DepthDecodeOptions d;
         d.units_mm = units_mm_, d.stride_bytes = static_cast<std::size_t>(frame.getStrideInBytes());
         if (f.width != w || f.height != hgt ||
-            !decode_depth(DepthPixelFormat::z16, std::span<const std::uint8_t>(bytes, static_cast<std::size_t>(frame.getDataSize())), w, hgt, f.depth_mm, d).ok) {
+            !decode_depth(DepthPixelFormat::z16, std::span<const std::uint8_t>(bytes, static_cast<std::size_t>(frame.getDataSize())), w, hgt,
+                          f.depth_mm, d)
+                 .ok) {
             pool.release(h);
             sink.count_dropped(1);
             return {};

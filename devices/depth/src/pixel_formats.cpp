@@ -69,8 +69,7 @@ struct Y10bTable {
 
 const std::array<std::uint16_t, 1024>& y10b_table(const KinectDisparityFit& fit) {
     thread_local Y10bTable table;
-    if (!table.built || table.fit.k1 != fit.k1 || table.fit.k2 != fit.k2 || table.fit.k3 != fit.k3 ||
-        table.fit.max_range_mm != fit.max_range_mm) {
+    if (!table.built || table.fit.k1 != fit.k1 || table.fit.k2 != fit.k2 || table.fit.k3 != fit.k3 || table.fit.max_range_mm != fit.max_range_mm) {
         table.fit = fit;
         for (std::uint32_t v = 0; v < 1024; ++v) table.mm[v] = v == 1023 ? 0 : kinect_disparity_to_mm(2 * v + 1, fit);
         table.built = true;
@@ -80,8 +79,8 @@ const std::array<std::uint16_t, 1024>& y10b_table(const KinectDisparityFit& fit)
 
 }  // namespace
 
-DepthDecodeResult decode_depth(DepthPixelFormat format, std::span<const std::uint8_t> bytes, std::uint32_t width,
-                               std::uint32_t height, std::span<std::uint16_t> out_mm, const DepthDecodeOptions& options) {
+DepthDecodeResult decode_depth(DepthPixelFormat format, std::span<const std::uint8_t> bytes, std::uint32_t width, std::uint32_t height,
+                               std::span<std::uint16_t> out_mm, const DepthDecodeOptions& options) {
     DepthDecodeResult result;
     const std::size_t row_bytes = packed_row_bytes(format, width);
     const std::size_t stride = options.stride_bytes ? options.stride_bytes : row_bytes;

@@ -70,7 +70,8 @@ public:
             return fail();
         }
         std::vector<std::uint32_t> offered;
-        for (v4l2_fmtdesc d{.index = 0, .type = V4L2_BUF_TYPE_VIDEO_CAPTURE}; v4l2_ioctl(fd_, VIDIOC_ENUM_FMT, &d) == 0; ++d.index) offered.push_back(d.pixelformat);
+        for (v4l2_fmtdesc d{.index = 0, .type = V4L2_BUF_TYPE_VIDEO_CAPTURE}; v4l2_ioctl(fd_, VIDIOC_ENUM_FMT, &d) == 0; ++d.index)
+            offered.push_back(d.pixelformat);
         const auto chosen = o_.format ? o_.format : choose_v4l2_depth_format(offered);
         if (!chosen) {
             std::string names;
@@ -85,7 +86,8 @@ public:
         fmt.fmt.pix.pixelformat = v4l2_fourcc_of(*chosen);
         fmt.fmt.pix.field = V4L2_FIELD_NONE;
         if (v4l2_ioctl(fd_, VIDIOC_S_FMT, &fmt) < 0 || fmt.fmt.pix.pixelformat != v4l2_fourcc_of(*chosen)) {
-            error = o_.device + ": refuses " + fourcc_name(v4l2_fourcc_of(*chosen)) + " at " + std::to_string(o_.width) + "x" + std::to_string(o_.height);
+            error =
+                o_.device + ": refuses " + fourcc_name(v4l2_fourcc_of(*chosen)) + " at " + std::to_string(o_.width) + "x" + std::to_string(o_.height);
             return fail();
         }
         format_ = *chosen;

@@ -22,11 +22,21 @@ const std::vector<KeyName>& key_table() {
         for (int i = 0; i < 26; ++i) t.push_back({GLFW_KEY_A + i, letters[i]});
         static const char* digits[] = {"0", "1", "2", "3", "4", "5", "6", "7", "8", "9"};
         for (int i = 0; i < 10; ++i) t.push_back({GLFW_KEY_0 + i, digits[i]});
-        const KeyName named[] = {{GLFW_KEY_SPACE, "Space"},         {GLFW_KEY_ENTER, "Enter"},          {GLFW_KEY_ESCAPE, "Escape"},
-                                 {GLFW_KEY_TAB, "Tab"},             {GLFW_KEY_BACKSPACE, "Backspace"},  {GLFW_KEY_LEFT, "Left"},
-                                 {GLFW_KEY_RIGHT, "Right"},         {GLFW_KEY_UP, "Up"},                {GLFW_KEY_DOWN, "Down"},
-                                 {GLFW_KEY_LEFT_SHIFT, "LeftShift"}, {GLFW_KEY_RIGHT_SHIFT, "RightShift"}, {GLFW_KEY_LEFT_CONTROL, "LeftControl"},
-                                 {GLFW_KEY_RIGHT_CONTROL, "RightControl"}, {GLFW_KEY_LEFT_ALT, "LeftAlt"}, {GLFW_KEY_RIGHT_ALT, "RightAlt"}};
+        const KeyName named[] = {{GLFW_KEY_SPACE, "Space"},
+                                 {GLFW_KEY_ENTER, "Enter"},
+                                 {GLFW_KEY_ESCAPE, "Escape"},
+                                 {GLFW_KEY_TAB, "Tab"},
+                                 {GLFW_KEY_BACKSPACE, "Backspace"},
+                                 {GLFW_KEY_LEFT, "Left"},
+                                 {GLFW_KEY_RIGHT, "Right"},
+                                 {GLFW_KEY_UP, "Up"},
+                                 {GLFW_KEY_DOWN, "Down"},
+                                 {GLFW_KEY_LEFT_SHIFT, "LeftShift"},
+                                 {GLFW_KEY_RIGHT_SHIFT, "RightShift"},
+                                 {GLFW_KEY_LEFT_CONTROL, "LeftControl"},
+                                 {GLFW_KEY_RIGHT_CONTROL, "RightControl"},
+                                 {GLFW_KEY_LEFT_ALT, "LeftAlt"},
+                                 {GLFW_KEY_RIGHT_ALT, "RightAlt"}};
         for (const KeyName& k : named) t.push_back(k);
         static const char* f[] = {"F1", "F2", "F3", "F4", "F5", "F6", "F7", "F8", "F9", "F10", "F11", "F12"};
         for (int i = 0; i < 12; ++i) t.push_back({GLFW_KEY_F1 + i, f[i]});
@@ -63,9 +73,7 @@ class GlfwKeyboard final : public Device {
 public:
     explicit GlfwKeyboard(GLFWwindow* w) : window_(w) {}
     std::string id() const override { return "keyboard"; }
-    std::vector<StreamInfo> streams() const override {
-        return {{"keys", SampleKind::gpio_event, 0, "", keyboard_key_names(), "-"}};
-    }
+    std::vector<StreamInfo> streams() const override { return {{"keys", SampleKind::gpio_event, 0, "", keyboard_key_names(), "-"}}; }
     bool connect(std::string& error) override {
         if (!window_) {
             error = "no window to read the keyboard from";
@@ -170,9 +178,12 @@ public:
     std::string id() const override { return id_; }
     std::vector<StreamInfo> streams() const override {
         return {{"axis", SampleKind::axes, 0, "", {"left_x", "left_y", "right_x", "right_y", "left_trigger", "right_trigger"}},
-                {"button", SampleKind::buttons, 0, "",
-                 {"a", "b", "x", "y", "left_bumper", "right_bumper", "back", "start", "guide", "left_thumb", "right_thumb", "dpad_up",
-                  "dpad_right", "dpad_down", "dpad_left", "left_trigger", "right_trigger"}}};
+                {"button",
+                 SampleKind::buttons,
+                 0,
+                 "",
+                 {"a", "b", "x", "y", "left_bumper", "right_bumper", "back", "start", "guide", "left_thumb", "right_thumb", "dpad_up", "dpad_right",
+                  "dpad_down", "dpad_left", "left_trigger", "right_trigger"}}};
     }
     bool connect(std::string& error) override {
         if (!glfwJoystickPresent(GLFW_JOYSTICK_1 + index_)) {

@@ -4,8 +4,7 @@
 
 namespace cave {
 
-LineDebouncer::LineDebouncer(Nanoseconds window, bool initial)
-    : window_(std::max<Nanoseconds>(window, 0)), stable_(initial), raw_(initial) {}
+LineDebouncer::LineDebouncer(Nanoseconds window, bool initial) : window_(std::max<Nanoseconds>(window, 0)), stable_(initial), raw_(initial) {}
 
 void LineDebouncer::reset(bool level) {
     stable_ = raw_ = level;

@@ -20,9 +20,7 @@ void BouncingEdgeTimeline::expand(const RawGpioEdge& transition) {
     std::erase_if(queued_, [&](const RawGpioEdge& e) { return e.stream == transition.stream && e.time >= transition.time; });
     if (level_of(transition.stream) == transition.active) return;  // already there
     const auto insert = [&](RawGpioEdge e) {
-        queued_.insert(std::upper_bound(queued_.begin(), queued_.end(), e.time,
-                                        [](Nanoseconds t, const RawGpioEdge& q) { return t < q.time; }),
-                       e);
+        queued_.insert(std::upper_bound(queued_.begin(), queued_.end(), e.time, [](Nanoseconds t, const RawGpioEdge& q) { return t < q.time; }), e);
     };
     insert(transition);
     if (model_.span < 2 || model_.max_chatter < 2) return;
@@ -67,7 +65,7 @@ BouncingEdgeTimeline::Script extinguisher_script(bool with_hose) {
     return [with_hose, n = std::int64_t{0}]() mutable -> std::optional<RawGpioEdge> {
         constexpr Nanoseconds s = 1'000'000'000;
         const std::int64_t i = n++;
-        if (i == 0) return RawGpioEdge{1, 1 * s, true};                 // the safety pin pulled
+        if (i == 0) return RawGpioEdge{1, 1 * s, true};  // the safety pin pulled
         if (with_hose && i == 1) return RawGpioEdge{2, 3 * s / 2, true};  // the hose lifted
         const std::int64_t m = i - (with_hose ? 2 : 1);
         const Nanoseconds period = 5 * s * (m / 2);

@@ -31,12 +31,14 @@ std::string open_error(const std::string& chip, int err) {
     const std::string head = "GPIO chip '" + chip + "': ";
     switch (err) {
         case ENOENT:
-            return head + "no such chip (gpiodetect lists the chips; set \"chip\" in the GPIO config to a name such as "
-                          "gpiochip0, a number, a /dev path or a label)";
+            return head +
+                   "no such chip (gpiodetect lists the chips; set \"chip\" in the GPIO config to a name such as "
+                   "gpiochip0, a number, a /dev path or a label)";
         case EACCES:
         case EPERM:
-            return head + "permission denied opening it (install the udev rule in docs/gpio.md that gives the gpio group "
-                          "/dev/gpiochip*, and add this user to that group)";
+            return head +
+                   "permission denied opening it (install the udev rule in docs/gpio.md that gives the gpio group "
+                   "/dev/gpiochip*, and add this user to that group)";
         case ENOTTY:
         case ENODEV:
         case EINVAL: return head + "not a GPIO chip (" + std::strerror(err) + ")";
@@ -146,8 +148,7 @@ private:
         std::size_t n = 0;
         for (const GpioLineSpec& spec : lines_.lines()) {
             const std::string which = chip_label() + ": the " + spec.name + " line (offset " + std::to_string(spec.offset) + ")";
-            if (spec.offset >= count)
-                return which + " is not on this chip, which has " + std::to_string(count) + " lines (gpioinfo lists them)";
+            if (spec.offset >= count) return which + " is not on this chip, which has " + std::to_string(count) + " lines (gpioinfo lists them)";
             gpiod_line* line = gpiod_chip_get_line(chip_, spec.offset);
             if (!line) return which + ": " + std::strerror(errno);
             if (gpiod_line_request_both_edges_events_flags(line, consumer, request_flags(config_, spec.active_low)) < 0) {

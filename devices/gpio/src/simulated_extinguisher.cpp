@@ -23,12 +23,14 @@ public:
             // Closed loop: transitions as the contacts change, read by read.
             pending_.clear();
             held_ = {};
-            timeline_.emplace([this]() -> std::optional<RawGpioEdge> {
-                if (pending_.empty()) return std::nullopt;
-                const RawGpioEdge e = pending_.front();
-                pending_.erase(pending_.begin());
-                return e;
-            }, seed_, BounceModel{}, true);
+            timeline_.emplace(
+                [this]() -> std::optional<RawGpioEdge> {
+                    if (pending_.empty()) return std::nullopt;
+                    const RawGpioEdge e = pending_.front();
+                    pending_.erase(pending_.begin());
+                    return e;
+                },
+                seed_, BounceModel{}, true);
         } else {
             timeline_.emplace(extinguisher_script(with_hose_), seed_);  // each connect replays the same script
         }
@@ -86,8 +88,8 @@ private:
     std::optional<BouncingEdgeTimeline> timeline_;
     bool started_ = false;
     Nanoseconds start_ = 0;
-    ContactScript contacts_;           // closed loop, when set
-    ExtinguisherContacts held_;        // the contacts as last handed to the timeline
+    ContactScript contacts_;  // closed loop, when set
+    ExtinguisherContacts held_;  // the contacts as last handed to the timeline
     std::vector<RawGpioEdge> pending_;
 };
 

@@ -35,7 +35,8 @@ std::optional<KinectMotorState> parse_kinect_state(std::span<const std::uint8_t>
     }
     KinectMotorState s;
     for (int i = 0; i < 3; ++i)
-        s.accel_counts[static_cast<std::size_t>(i)] = static_cast<std::int16_t>((r[static_cast<std::size_t>(2 + 2 * i)] << 8) | r[static_cast<std::size_t>(3 + 2 * i)]);
+        s.accel_counts[static_cast<std::size_t>(i)] =
+            static_cast<std::int16_t>((r[static_cast<std::size_t>(2 + 2 * i)] << 8) | r[static_cast<std::size_t>(3 + 2 * i)]);
     const auto half_degrees = static_cast<std::int8_t>(r[8]);
     s.tilt_deg = half_degrees == -128 ? 0.0 : half_degrees / 2.0;  // -128: the angle is not known (moving)
     switch (r[9]) {
@@ -72,8 +73,9 @@ KinectMotor::KinectMotor(int index) : usb_(std::make_unique<Usb>()) {
     libusb_exit(usb_->ctx);
     usb_->ctx = nullptr;
     if (rc == LIBUSB_ERROR_ACCESS)
-        throw std::runtime_error("the Kinect motor (045e:02b0) is there but this user may not open it: install the udev rule in docs/depth.md "
-                                 "(SUBSYSTEM==\"usb\", ATTR{idVendor}==\"045e\", ATTR{idProduct}==\"02b0\", MODE=\"0660\", GROUP=\"plugdev\")");
+        throw std::runtime_error(
+            "the Kinect motor (045e:02b0) is there but this user may not open it: install the udev rule in docs/depth.md "
+            "(SUBSYSTEM==\"usb\", ATTR{idVendor}==\"045e\", ATTR{idProduct}==\"02b0\", MODE=\"0660\", GROUP=\"plugdev\")");
     if (rc == LIBUSB_ERROR_BUSY)
         throw std::runtime_error("the Kinect motor (045e:02b0) is busy: another program (libfreenect, a kernel driver) has claimed it");
     throw std::runtime_error(seen == 0 ? "no Kinect v1 motor (USB 045e:02b0) found: is the Kinect plugged in and powered (its own 12 V supply)?"

@@ -23,10 +23,16 @@ std::string known_usb_device(std::uint16_t vendor, std::uint16_t product) {
         const char* name;
     };
     static const Known known[] = {
-        {0x045E, 0x02AE, "Kinect v1 camera"},  {0x045E, 0x02B0, "Kinect v1 motor"},     {0x045E, 0x02AD, "Kinect v1 audio"},
-        {0x045E, 0x02C2, "Kinect for Windows camera"}, {0x045E, 0x02D8, "Kinect v2"},    {0x057E, 0x0306, "Wii remote (USB Bluetooth)"},
-        {0x1D27, 0x0600, "PrimeSense / Xtion depth camera"}, {0x1D27, 0x0601, "PrimeSense / Xtion depth camera"},
-        {0x045E, 0x028E, "Xbox 360 controller"}, {0x0955, 0x7003, "NVIDIA 3D Vision IR emitter"},
+        {0x045E, 0x02AE, "Kinect v1 camera"},
+        {0x045E, 0x02B0, "Kinect v1 motor"},
+        {0x045E, 0x02AD, "Kinect v1 audio"},
+        {0x045E, 0x02C2, "Kinect for Windows camera"},
+        {0x045E, 0x02D8, "Kinect v2"},
+        {0x057E, 0x0306, "Wii remote (USB Bluetooth)"},
+        {0x1D27, 0x0600, "PrimeSense / Xtion depth camera"},
+        {0x1D27, 0x0601, "PrimeSense / Xtion depth camera"},
+        {0x045E, 0x028E, "Xbox 360 controller"},
+        {0x0955, 0x7003, "NVIDIA 3D Vision IR emitter"},
     };
     for (const Known& k : known)
         if (k.vendor == vendor && k.product == product) return k.name;
@@ -41,9 +47,9 @@ double periodic_bytes_per_second(const UsbEndpoint& e, double speed_mbps) {
     if (speed_mbps >= 480.0) {
         period_s = 125e-6 * std::ldexp(1.0, std::min(interval, 16) - 1);  // 2^(bInterval-1) microframes
     } else if (e.transfer == UsbTransfer::isochronous) {
-        period_s = 1e-3 * std::ldexp(1.0, std::min(interval, 16) - 1);   // full speed: 2^(bInterval-1) frames
+        period_s = 1e-3 * std::ldexp(1.0, std::min(interval, 16) - 1);  // full speed: 2^(bInterval-1) frames
     } else {
-        period_s = 1e-3 * interval;                                        // full/low-speed interrupt: bInterval frames
+        period_s = 1e-3 * interval;  // full/low-speed interrupt: bInterval frames
     }
     return bytes / period_s;
 }
@@ -62,8 +68,8 @@ namespace {
 
 double periodic_budget(double speed_mbps) {
     if (speed_mbps >= 5000.0) return 0.9 * speed_mbps * 1e6 * 0.8 / 8.0;  // 8b/10b (USB 3.0) coding, 90 % periodic
-    if (speed_mbps >= 480.0) return 0.8 * speed_mbps * 1e6 / 8.0;          // 80 % of each microframe
-    return 0.9 * speed_mbps * 1e6 / 8.0;                                    // 90 % of each frame
+    if (speed_mbps >= 480.0) return 0.8 * speed_mbps * 1e6 / 8.0;  // 80 % of each microframe
+    return 0.9 * speed_mbps * 1e6 / 8.0;  // 90 % of each frame
 }
 
 std::string describe(const UsbDeviceInfo& d) {
@@ -127,8 +133,9 @@ UsbPlan plan_usb(const UsbTopology& t) {
             if (target) {
                 load[k] -= claim;
                 load[*target] += claim;
-                plan.suggestions.push_back("move " + describe(d) + " (" + mbps(claim) + ") to a port of bus " + std::to_string(plan.buses[*target].bus) +
-                                           " (" + mbps(plan.buses[*target].periodic_budget_bps - load[*target] + claim) + " free)");
+                plan.suggestions.push_back("move " + describe(d) + " (" + mbps(claim) + ") to a port of bus " +
+                                           std::to_string(plan.buses[*target].bus) + " (" +
+                                           mbps(plan.buses[*target].periodic_budget_bps - load[*target] + claim) + " free)");
             } else {
                 plan.suggestions.push_back("no other bus has room for " + describe(d) + " (" + mbps(claim) +
                                            "): add a USB controller (a PCIe card is a bus of its own) or use fewer devices at once");
@@ -149,11 +156,22 @@ Json usb_topology_json(const UsbTopology& t) {
         for (const UsbEndpoint& e : d.endpoints) {
             char address[8];
             std::snprintf(address, sizeof address, "0x%02x", e.address);
-            endpoints.push_back({{"interface", e.interface}, {"alt", e.alt_setting}, {"address", address}, {"transfer", to_string(e.transfer)},
-                                 {"max_packet", e.max_packet}, {"transactions", e.transactions}, {"interval", e.interval}});
+            endpoints.push_back({{"interface", e.interface},
+                                 {"alt", e.alt_setting},
+                                 {"address", address},
+                                 {"transfer", to_string(e.transfer)},
+                                 {"max_packet", e.max_packet},
+                                 {"transactions", e.transactions},
+                                 {"interval", e.interval}});
         }
-        devices.push_back({{"bus", d.bus}, {"port_path", d.port_path}, {"vendor", vid}, {"product", pid}, {"name", d.name},
-                           {"speed_mbps", d.speed_mbps}, {"hub", d.hub}, {"endpoints", endpoints}});
+        devices.push_back({{"bus", d.bus},
+                           {"port_path", d.port_path},
+                           {"vendor", vid},
+                           {"product", pid},
+                           {"name", d.name},
+                           {"speed_mbps", d.speed_mbps},
+                           {"hub", d.hub},
+                           {"endpoints", endpoints}});
     }
     return {{"format", "cave-usb-topology 1"}, {"devices", devices}};
 }

@@ -151,8 +151,8 @@ McapReader::~McapReader() {
     if (data_ && mapped_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
 }
 
-bool McapReader::open_chunk(std::span<const std::uint8_t> content, std::vector<std::uint8_t>& scratch,
-                            std::span<const std::uint8_t>& records, McapChunk& info) const {
+bool McapReader::open_chunk(std::span<const std::uint8_t> content, std::vector<std::uint8_t>& scratch, std::span<const std::uint8_t>& records,
+                            McapChunk& info) const {
     ChunkHead h;
     if (!parse_chunk_head(content, h)) return false;
     info.start_time = h.start;
@@ -325,8 +325,7 @@ void McapReader::scan() {
             if (d.at_end()) {
                 const bool damaged_before = !damage_.empty();
                 const bool crc_bad = crc != 0 && crc != crc32(std::span<const std::uint8_t>(data_, static_cast<std::size_t>(pos)));
-                if (crc_bad && !damaged_before)
-                    damage_.push_back({pos, "data section CRC mismatch (a record outside the chunks is damaged)"});
+                if (crc_bad && !damaged_before) damage_.push_back({pos, "data section CRC mismatch (a record outside the chunks is damaged)"});
                 if (crc_bad) drop_loose_messages(pos);
                 data_end_offset_ = pos;
                 data_end = true;
@@ -354,10 +353,9 @@ void McapReader::scan() {
         while (next < size_ && !plausible_record_at(next)) ++next;
         if (next >= size_) {
             if (!complete && known_op(op))
-                damage_.push_back({pos, std::string("truncated: the last record (opcode ") + hex(op) + ") needs " +
-                                            std::to_string(len) + " bytes, " + std::to_string(left < 9 ? 0 : left - 9) + " are left"});
-            else
-                damage_.push_back({pos, "unreadable bytes to the end of the file (" + std::to_string(left) + " bytes)"});
+                damage_.push_back({pos, std::string("truncated: the last record (opcode ") + hex(op) + ") needs " + std::to_string(len) + " bytes, " +
+                                            std::to_string(left < 9 ? 0 : left - 9) + " are left"});
+            else damage_.push_back({pos, "unreadable bytes to the end of the file (" + std::to_string(left) + " bytes)"});
             break;
         }
         damage_.push_back({pos, "unreadable record (opcode " + hex(op) + ", length " + std::to_string(len) + "): skipped " +
@@ -365,8 +363,9 @@ void McapReader::scan() {
         pos = next;
     }
     if (!data_end) {
-        damage_.push_back({pos, "no Data End record: the recording was not closed (a crash, or still being written); "
-                                "the complete chunks before this offset are recovered"});
+        damage_.push_back({pos,
+                           "no Data End record: the recording was not closed (a crash, or still being written); "
+                           "the complete chunks before this offset are recovered"});
         return;
     }
     read_summary();
@@ -384,8 +383,8 @@ void McapReader::drop_loose_messages(std::uint64_t offset) {
         if (it != channels_.end() && it->second.message_count > 0) --it->second.message_count;
         --message_count_;
     }
-    damage_.push_back({offset, std::to_string(loose_messages_.size()) +
-                                   " messages outside chunks dropped: they have no CRC and the data section's fails"});
+    damage_.push_back(
+        {offset, std::to_string(loose_messages_.size()) + " messages outside chunks dropped: they have no CRC and the data section's fails"});
     loose_messages_.clear();
 }
 
@@ -434,8 +433,8 @@ void McapReader::read_summary() {
         ByteReader s(content);
         const std::uint64_t messages = s.u64();
         if (s.ok() && messages != message_count_)
-            damage_.push_back({at, "the summary counts " + std::to_string(messages) + " messages, " + std::to_string(message_count_) +
-                                       " were recovered"});
+            damage_.push_back(
+                {at, "the summary counts " + std::to_string(messages) + " messages, " + std::to_string(message_count_) + " were recovered"});
     }
 }
 
@@ -459,8 +458,8 @@ void McapReader::for_each_message(FunctionRef<void(const McapMessage&)> visit, s
         if (!c.ok || c.end_time < from) continue;
         std::span<const std::uint8_t> records;
         McapChunk info;
-        const auto content = std::span<const std::uint8_t>(data_ + c.offset + mcap::record_prefix,
-                                                           static_cast<std::size_t>(c.length - mcap::record_prefix));
+        const auto content =
+            std::span<const std::uint8_t>(data_ + c.offset + mcap::record_prefix, static_cast<std::size_t>(c.length - mcap::record_prefix));
         if (!open_chunk(content, scratch, records, info)) continue;
         walk_chunk_records(records, [&](std::uint8_t op, std::span<const std::uint8_t> inner) {
             if (op == static_cast<std::uint8_t>(mcap::Op::message)) visit_record(inner);
@@ -478,8 +477,8 @@ bool McapCursor::open(std::size_t chunk) {
         const McapChunk& c = reader_.chunks_[chunk_];
         if (!c.ok || c.end_time < from_) continue;
         McapChunk info;
-        const auto content = std::span<const std::uint8_t>(reader_.data_ + c.offset + mcap::record_prefix,
-                                                           static_cast<std::size_t>(c.length - mcap::record_prefix));
+        const auto content =
+            std::span<const std::uint8_t>(reader_.data_ + c.offset + mcap::record_prefix, static_cast<std::size_t>(c.length - mcap::record_prefix));
         if (reader_.open_chunk(content, scratch_, records_, info)) return true;
     }
     return false;

@@ -28,8 +28,7 @@ std::vector<std::uint8_t> record(mcap::Op op, std::span<const std::uint8_t> cont
 
 }  // namespace
 
-McapWriter::McapWriter(const std::filesystem::path& path, McapWriterOptions options)
-    : path_(path), options_(std::move(options)) {
+McapWriter::McapWriter(const std::filesystem::path& path, McapWriterOptions options) : path_(path), options_(std::move(options)) {
     file_ = std::fopen(path.c_str(), "wb");
     if (!file_) throw RecordError(path.string() + ": cannot create: " + std::strerror(errno));
     emit(mcap::magic);
@@ -150,8 +149,8 @@ void McapWriter::close_chunk() {
     std::span<const std::uint8_t> body = chunk_records_;
     if (options_.compression == Compression::zstd) {
         compressed_.resize(ZSTD_compressBound(chunk_records_.size()));
-        const std::size_t n = ZSTD_compress(compressed_.data(), compressed_.size(), chunk_records_.data(), chunk_records_.size(),
-                                            options_.zstd_level);
+        const std::size_t n =
+            ZSTD_compress(compressed_.data(), compressed_.size(), chunk_records_.data(), chunk_records_.size(), options_.zstd_level);
         if (ZSTD_isError(n)) throw RecordError(path_.string() + ": zstd: " + ZSTD_getErrorName(n));
         body = std::span<const std::uint8_t>(compressed_.data(), n);
     }

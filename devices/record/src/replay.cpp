@@ -101,8 +101,8 @@ ReadResult ReplayDevice::read(SampleSink& sink, Nanoseconds now, Nanoseconds) {
             if (past_log_ || !cursor_.next(pending_)) {
                 if (!options_.loop) return {ReadStatus::finished, {}};
                 // Next lap: the recording's length (plus a tenth of a second) later.
-                const Nanoseconds length = options_.steps ? options_.steps->covered_until() - skip
-                                                          : static_cast<Nanoseconds>(end_ - start_ - options_.skip);
+                const Nanoseconds length =
+                    options_.steps ? options_.steps->covered_until() - skip : static_cast<Nanoseconds>(end_ - start_ - options_.skip);
                 origin_ += length + 100'000'000;
                 ++lap_;
                 connect_cursor();

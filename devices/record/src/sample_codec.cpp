@@ -104,8 +104,8 @@ bool decode_sample(SampleKind kind, std::span<const std::uint8_t> payload, Sampl
             const std::uint64_t depth_bytes = static_cast<std::uint64_t>(w) * h * 2;
             if (r.ok() && r.remaining() == depth_bytes + lens_bytes) k.k1 = r.f32(), k.k2 = r.f32(), k.p1 = r.f32(), k.p2 = r.f32(), k.k3 = r.f32();
             if (!r.ok() || depth_bytes != r.remaining()) {
-                error = "depth_frame: " + std::to_string(w) + "x" + std::to_string(h) + " does not match the " +
-                        std::to_string(r.remaining()) + " bytes of depth";
+                error = "depth_frame: " + std::to_string(w) + "x" + std::to_string(h) + " does not match the " + std::to_string(r.remaining()) +
+                        " bytes of depth";
                 return false;
             }
             const DepthFrameHandle handle = pool.acquire();
@@ -116,8 +116,8 @@ bool decode_sample(SampleKind kind, std::span<const std::uint8_t> payload, Sampl
             DepthFrame& f = pool.frame(handle);
             if (f.width != w || f.height != h) {
                 pool.release(handle);
-                error = "depth_frame: " + std::to_string(w) + "x" + std::to_string(h) + " frames, the pool holds " +
-                        std::to_string(f.width) + "x" + std::to_string(f.height);
+                error = "depth_frame: " + std::to_string(w) + "x" + std::to_string(h) + " frames, the pool holds " + std::to_string(f.width) + "x" +
+                        std::to_string(f.height);
                 return false;
             }
             f.intrinsics = k;
@@ -156,7 +156,10 @@ std::string sample_schema_text(SampleKind kind) {
         case SampleKind::ir_dots: return head + "u8 n (<= 4), n x (f32 x px, f32 y px, f32 size)";
         case SampleKind::pose: return head + "f32 position[3] (m), f32 orientation[4] (quaternion x y z w), f32 confidence";
         case SampleKind::depth_frame:
-            return head + "u32 width, u32 height, f32 fx, f32 fy, f32 cx, f32 cy (px), then only for a distorted lens f32 k1, k2, p1, p2, k3 (Brown-Conrady, OpenCV's order; the payload is 20 bytes longer), u16 depth_mm[width*height] row-major from the top-left, 0 = no reading";
+            return head +
+                   "u32 width, u32 height, f32 fx, f32 fy, f32 cx, f32 cy (px), then only for a distorted lens f32 k1, k2, p1, p2, k3 "
+                   "(Brown-Conrady, OpenCV's order; the payload is 20 bytes longer), u16 depth_mm[width*height] row-major from the top-left, 0 = no "
+                   "reading";
         case SampleKind::gpio_event: return head + "u32 line, u8 rising (1 rising edge, 0 falling)";
         case SampleKind::raw_bytes: return head + "the transport bytes (a HID report: report id first), at most 64";
     }

@@ -41,12 +41,13 @@ void validate_pseudonym(const std::string& p) {
     bool ok = !p.empty() && p.size() <= 32;
     for (char c : p) ok = ok && ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_');
     if (!ok)
-        throw RecordError("trainee pseudonym '" + p + "' refused: use 1-32 lower-case letters, digits, '-' or '_' (e.g. trainee-17); "
+        throw RecordError("trainee pseudonym '" + p +
+                          "' refused: use 1-32 lower-case letters, digits, '-' or '_' (e.g. trainee-17); "
                           "recordings never hold a real name");
 }
 
-SessionRecorder::SessionRecorder(const std::filesystem::path& path, const std::vector<HubStream>& streams,
-                                 const SessionMetadata& session, McapWriterOptions options)
+SessionRecorder::SessionRecorder(const std::filesystem::path& path, const std::vector<HubStream>& streams, const SessionMetadata& session,
+                                 McapWriterOptions options)
     // The pseudonym is checked before the file exists, so a refused name leaves nothing behind.
     : writer_((session.trainee.empty() ? void() : validate_pseudonym(session.trainee), path), std::move(options)) {
     std::map<SampleKind, std::uint16_t> schema_of_kind;
@@ -85,7 +86,8 @@ void SessionRecorder::record(const Sample& s, std::span<const std::uint8_t> payl
 void SessionRecorder::keep_step_log() {
     if (step_channel_ >= 0) return;
     const std::string text = step_record_schema_text();
-    const auto schema = writer_.add_schema(step_log_schema, step_log_encoding, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+    const auto schema =
+        writer_.add_schema(step_log_schema, step_log_encoding, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
     // No "device" in its metadata: replays do not take it for a device's stream.
     step_channel_ = writer_.add_channel(schema, step_log_topic, step_log_encoding, {{"cave", "step log"}});
 }

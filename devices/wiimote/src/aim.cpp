@@ -9,9 +9,7 @@ namespace {
 
 constexpr float deg_to_rad = 0.0174532925199432958f;
 
-float angle_between(vec3 a, vec3 b) {
-    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
-}
+float angle_between(vec3 a, vec3 b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)); }
 
 // Cyclic Jacobi on a symmetric 4x4 matrix: returns the eigenvector of the largest
 // eigenvalue. 4x4 converges in a handful of sweeps; done in double for the small angles.
@@ -83,9 +81,10 @@ quat solve_rotation(std::span<const vec3> source, std::span<const vec3> target, 
     double s[3][3] = {};  // s[a][b] = sum w * source_a * target_b
     for (std::size_t i = 0; i < source.size(); ++i)
         for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) s[a][b] += static_cast<double>(weights[i]) * static_cast<double>(source[i][a]) * static_cast<double>(target[i][b]);
-    const double sxx = s[0][0], sxy = s[0][1], sxz = s[0][2], syx = s[1][0], syy = s[1][1], syz = s[1][2], szx = s[2][0],
-                 szy = s[2][1], szz = s[2][2];
+            for (int b = 0; b < 3; ++b)
+                s[a][b] += static_cast<double>(weights[i]) * static_cast<double>(source[i][a]) * static_cast<double>(target[i][b]);
+    const double sxx = s[0][0], sxy = s[0][1], sxz = s[0][2], syx = s[1][0], syy = s[1][1], syz = s[1][2], szx = s[2][0], szy = s[2][1],
+                 szz = s[2][2];
     const std::array<std::array<double, 4>, 4> n{{
         {sxx + syy + szz, syz - szy, szx - sxz, sxy - syx},
         {syz - szy, sxx - syy - szz, sxy + syx, szx + sxz},
@@ -145,7 +144,8 @@ AimEstimate AimSolver::solve(std::span<const IrDot> dots, std::optional<vec3> ac
             std::array<vec3, max_dots + 1> src{}, dst{};
             std::array<float, max_dots + 1> w{};
             std::size_t pairs = 0;
-            for (std::size_t k = 0; k < n; ++k, ++pairs) src[pairs] = bodies[k], dst[pairs] = world[static_cast<std::size_t>(match[k])], w[pairs] = 1.0f;
+            for (std::size_t k = 0; k < n; ++k, ++pairs)
+                src[pairs] = bodies[k], dst[pairs] = world[static_cast<std::size_t>(match[k])], w[pairs] = 1.0f;
             if (have_gravity) src[pairs] = gravity_body, dst[pairs] = up, w[pairs++] = n == 1 ? 1.0f : config_.gravity_weight;
             if (pairs < 2) return;
             r = solve_rotation(std::span(src).first(pairs), std::span(dst).first(pairs), std::span(w).first(pairs));
@@ -158,7 +158,8 @@ AimEstimate AimSolver::solve(std::span<const IrDot> dots, std::optional<vec3> ac
         }
         if (have_gravity) cost += config_.gravity_weight * glm::dot(r * gravity_body - up, r * gravity_body - up);
         if (last_.valid) {
-            const float turn = angle_between(r * vec3(0, 1, 0), last_.direction) + angle_between(r * vec3(0, 0, 1), last_.body_to_cave * vec3(0, 0, 1));
+            const float turn =
+                angle_between(r * vec3(0, 1, 0), last_.direction) + angle_between(r * vec3(0, 0, 1), last_.body_to_cave * vec3(0, 0, 1));
             cost += 0.01f * turn * turn;
         }
         if (cost < best_cost) best_cost = cost, best_r = r, best_match = match, found = true;

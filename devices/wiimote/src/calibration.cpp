@@ -25,16 +25,15 @@ std::uint8_t checksum(std::span<const std::uint8_t> bytes, std::uint8_t seed) {
 }
 
 Accel10 with_low_bits(const std::uint8_t* high, std::uint8_t low) {
-    return {static_cast<std::uint16_t>((high[0] << 2) | ((low >> 4) & 0x3)),
-            static_cast<std::uint16_t>((high[1] << 2) | ((low >> 2) & 0x3)),
+    return {static_cast<std::uint16_t>((high[0] << 2) | ((low >> 4) & 0x3)), static_cast<std::uint16_t>((high[1] << 2) | ((low >> 2) & 0x3)),
             static_cast<std::uint16_t>((high[2] << 2) | (low & 0x3))};
 }
 
 constexpr std::uint8_t reference_head[0x2A] = {
     0x88, 0x85, 0x8b, 0x8b, 0x8a, 0x97, 0x3f, 0x30, 0x8c, 0x39, 0xcd,  // IR camera calibration
     0x88, 0x85, 0x8b, 0x8b, 0x8a, 0x97, 0x3f, 0x30, 0x8c, 0x39, 0xcd,  // its copy
-    0x84, 0x82, 0x86, 0x30, 0x9f, 0x9d, 0x9f, 0x02, 0x40, 0x2e,        // accelerometer (0x16)
-    0x84, 0x82, 0x86, 0x30, 0x9f, 0x9d, 0x9f, 0x02, 0x40, 0x2e,        // its copy (0x20)
+    0x84, 0x82, 0x86, 0x30, 0x9f, 0x9d, 0x9f, 0x02, 0x40, 0x2e,  // accelerometer (0x16)
+    0x84, 0x82, 0x86, 0x30, 0x9f, 0x9d, 0x9f, 0x02, 0x40, 0x2e,  // its copy (0x20)
 };
 
 }  // namespace
@@ -124,8 +123,7 @@ std::vector<std::uint8_t> parse_eeprom_dump(const std::string& text, const std::
         if (colon == std::string::npos) continue;
         char* end = nullptr;
         const unsigned long address = std::strtoul(line.c_str(), &end, 16);
-        if (end != line.c_str() + colon)
-            throw std::runtime_error(source_name + ":" + std::to_string(line_no) + ": malformed address");
+        if (end != line.c_str() + colon) throw std::runtime_error(source_name + ":" + std::to_string(line_no) + ": malformed address");
         if (line.find("read error") != std::string::npos) break;  // the readable part ends here
         if (address != bytes.size())
             throw std::runtime_error(source_name + ":" + std::to_string(line_no) + ": address " + line.substr(0, colon) +
@@ -136,8 +134,7 @@ std::vector<std::uint8_t> parse_eeprom_dump(const std::string& text, const std::
             if (token.rfind("0x", 0) != 0)
                 throw std::runtime_error(source_name + ":" + std::to_string(line_no) + ": '" + token + "' is not a 0x byte");
             const unsigned long v = std::strtoul(token.c_str(), &end, 16);
-            if (*end != '\0' || v > 0xFF)
-                throw std::runtime_error(source_name + ":" + std::to_string(line_no) + ": '" + token + "' is not a byte");
+            if (*end != '\0' || v > 0xFF) throw std::runtime_error(source_name + ":" + std::to_string(line_no) + ": '" + token + "' is not a byte");
             bytes.push_back(static_cast<std::uint8_t>(v));
         }
     }

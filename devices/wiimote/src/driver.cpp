@@ -231,7 +231,8 @@ void Driver::on_ack(const AckReply& a, Nanoseconds now) {
         if (req.purpose == Purpose::ext_init) {
             // The extension went away (error 7) between the status report and the init.
             warnings_.push_back("extension init refused (error " + std::to_string(a.error) + "); no Nunchuk");
-            while (queue_.size() > 1 && (queue_[1].purpose == Purpose::ext_init || queue_[1].purpose == Purpose::ext_id)) queue_.erase(queue_.begin() + 1);
+            while (queue_.size() > 1 && (queue_[1].purpose == Purpose::ext_init || queue_[1].purpose == Purpose::ext_id))
+                queue_.erase(queue_.begin() + 1);
         } else {
             return fail("IR camera init: the " + req.what + " was refused (error " + std::to_string(a.error) + ")");
         }

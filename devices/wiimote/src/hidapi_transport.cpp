@@ -80,7 +80,8 @@ std::unique_ptr<Transport> open_hidapi_transport(const std::string& wanted_path,
     }
     hid_device* h = hid_open_path(path.c_str());
     if (!h) {
-        error = "cannot open " + path + " (" + name + "): permission denied or in use by the kernel's hid-wiimote driver "
+        error = "cannot open " + path + " (" + name +
+                "): permission denied or in use by the kernel's hid-wiimote driver "
                 "(docs/wiimote.md: udev rule, unbinding hid-wiimote)";
         return nullptr;
     }
@@ -90,7 +91,8 @@ std::unique_ptr<Transport> open_hidapi_transport(const std::string& wanted_path,
 
 std::unique_ptr<Device> make_hidapi_wiimote(WiimoteConfig config) {
     const std::string path = config.hid_path;
-    return make_wiimote_device(std::move(config), [path](std::string& error) { return open_hidapi_transport(path, error); }, false);
+    return make_wiimote_device(
+        std::move(config), [path](std::string& error) { return open_hidapi_transport(path, error); }, false);
 }
 
 }  // namespace cave::wiimote

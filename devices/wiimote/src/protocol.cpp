@@ -56,21 +56,29 @@ std::optional<DataLayout> data_layout(std::uint8_t id) {
     DataLayout l;
     switch (id) {
         case in_buttons: return l;
-        case in_buttons_accel: l.accel = true; l.accel_offset = 3; return l;
-        case in_buttons_ext8: l.ext_bytes = 8; l.ext_offset = 3; return l;
-        case in_buttons_accel_ir12:
-            l.accel = true, l.accel_offset = 3, l.ir_format = IrFormat::extended, l.ir_bytes = 12, l.ir_offset = 6;
+        case in_buttons_accel:
+            l.accel = true;
+            l.accel_offset = 3;
             return l;
-        case in_buttons_ext19: l.ext_bytes = 19; l.ext_offset = 3; return l;
+        case in_buttons_ext8:
+            l.ext_bytes = 8;
+            l.ext_offset = 3;
+            return l;
+        case in_buttons_accel_ir12: l.accel = true, l.accel_offset = 3, l.ir_format = IrFormat::extended, l.ir_bytes = 12, l.ir_offset = 6; return l;
+        case in_buttons_ext19:
+            l.ext_bytes = 19;
+            l.ext_offset = 3;
+            return l;
         case in_buttons_accel_ext16: l.accel = true, l.accel_offset = 3, l.ext_bytes = 16, l.ext_offset = 6; return l;
-        case in_buttons_ir10_ext9:
-            l.ir_format = IrFormat::basic, l.ir_bytes = 10, l.ir_offset = 3, l.ext_bytes = 9, l.ext_offset = 13;
-            return l;
+        case in_buttons_ir10_ext9: l.ir_format = IrFormat::basic, l.ir_bytes = 10, l.ir_offset = 3, l.ext_bytes = 9, l.ext_offset = 13; return l;
         case in_buttons_accel_ir10_ext6:
             l.accel = true, l.accel_offset = 3, l.ir_format = IrFormat::basic, l.ir_bytes = 10, l.ir_offset = 6;
             l.ext_bytes = 6, l.ext_offset = 16;
             return l;
-        case in_ext21: l.ext_bytes = 21; l.ext_offset = 1; return l;
+        case in_ext21:
+            l.ext_bytes = 21;
+            l.ext_offset = 1;
+            return l;
         case in_interleaved_a:
         case in_interleaved_b: l.ir_format = IrFormat::full, l.ir_bytes = 18, l.ir_offset = 4; return l;
         default: return std::nullopt;

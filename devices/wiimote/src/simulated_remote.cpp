@@ -10,9 +10,7 @@ namespace {
 constexpr std::size_t eeprom_size = 0x1700;  // the readable user EEPROM (the dump's contiguous part)
 constexpr std::uint8_t err_ok = 0, err_no_extension = 7, err_no_memory = 8;
 
-std::uint32_t address_of(std::span<const std::uint8_t> r) {
-    return static_cast<std::uint32_t>((r[2] << 16) | (r[3] << 8) | r[4]);
-}
+std::uint32_t address_of(std::span<const std::uint8_t> r) { return static_cast<std::uint32_t>((r[2] << 16) | (r[3] << 8) | r[4]); }
 
 }  // namespace
 
@@ -231,7 +229,8 @@ std::vector<std::uint8_t> SimulatedRemote::data_report(std::uint8_t mode, const 
         std::uint8_t* e = r.data() + l.ext_offset;
         if (extension_) {
             const auto stick = [](float v, std::uint8_t lo, std::uint8_t mid, std::uint8_t hi) {
-                const float c = v >= 0 ? static_cast<float>(mid) + v * static_cast<float>(hi - mid) : static_cast<float>(mid) + v * static_cast<float>(mid - lo);
+                const float c =
+                    v >= 0 ? static_cast<float>(mid) + v * static_cast<float>(hi - mid) : static_cast<float>(mid) + v * static_cast<float>(mid - lo);
                 return static_cast<std::uint8_t>(std::clamp(std::lround(c), 0L, 255L));
             };
             const NunchukCalibration& c = nunchuk_cal_;

@@ -20,7 +20,12 @@ public:
     bool threaded() const override { return !polled_; }
     std::vector<StreamInfo> streams() const override {
         return {{"hid", SampleKind::raw_bytes, 100.0, ""},
-                {"buttons", SampleKind::buttons, 100.0, "", {"2", "1", "B", "A", "Minus", "", "", "Home", "Left", "Right", "Down", "Up", "Plus"}, "button"},
+                {"buttons",
+                 SampleKind::buttons,
+                 100.0,
+                 "",
+                 {"2", "1", "B", "A", "Minus", "", "", "Home", "Left", "Right", "Down", "Up", "Plus"},
+                 "button"},
                 {"accel", SampleKind::vector, 100.0, "g", {"x", "y", "z"}},
                 {"ir", SampleKind::ir_dots, 100.0, "px"},
                 {"aim", SampleKind::pose, 100.0, "m"},
@@ -245,12 +250,13 @@ RemoteScript demo_extinguisher_script(const WiimoteConfig& config) {
         RemotePose p;
         p.position = origin;
         // Sweep across the base of the fire, left and right, a little up and down.
-        const vec3 aim_at = target + vec3(static_cast<float>(0.35 * std::sin(2 * pi * 0.4 * s)), static_cast<float>(0.1 * std::sin(2 * pi * 0.23 * s)), 0.0f);
+        const vec3 aim_at =
+            target + vec3(static_cast<float>(0.35 * std::sin(2 * pi * 0.4 * s)), static_cast<float>(0.1 * std::sin(2 * pi * 0.23 * s)), 0.0f);
         p.body_to_cave = aim_orientation(aim_at - origin);
         const double phase = std::fmod(s, 6.0);
         if (phase > 2.0 && phase < 4.5) p.buttons |= button_b;  // the lever
-        if (std::fmod(s, 10.0) < 1.5) p.stick = {0.0f, 0.8f};     // a few steps forward
-        p.occluded = std::fmod(s, 5.0) > 3.5 ? 0x2 : 0x0;         // the arm hides emitter 1
+        if (std::fmod(s, 10.0) < 1.5) p.stick = {0.0f, 0.8f};  // a few steps forward
+        p.occluded = std::fmod(s, 5.0) > 3.5 ? 0x2 : 0x0;  // the arm hides emitter 1
         return p;
     };
 }

@@ -56,7 +56,7 @@ struct Stream {
     SNDFILE* file = nullptr;
     SF_INFO info{};
     std::array<ALuint, 4> buffers{};
-    bool loop = false;   // rewinds the file at its end
+    bool loop = false;  // rewinds the file at its end
     bool ended = false;
     std::vector<short> scratch;
     ~Stream() {
@@ -98,9 +98,7 @@ struct AudioEngine::Impl {
     int channels() const { return settings.layout == SpeakerLayout::surround51 ? 6 : 2; }
 
     bool ok() const { return context != nullptr; }
-    void apply_gain(const Voice& v) const {
-        alSourcef(v.source, AL_GAIN, v.gain * bus_gain[static_cast<std::size_t>(v.bus)]);
-    }
+    void apply_gain(const Voice& v) const { alSourcef(v.source, AL_GAIN, v.gain * bus_gain[static_cast<std::size_t>(v.bus)]); }
     bool fill(Stream& s, ALuint buffer, bool loop) {
         const sf_count_t want = s.info.samplerate / 4;  // 250 ms per buffer
         s.scratch.resize(static_cast<std::size_t>(want * s.info.channels));
@@ -145,7 +143,8 @@ AudioEngine::AudioEngine(const AudioSettings& settings) : impl_(std::make_unique
         }
         if (settings.layout == SpeakerLayout::surround51) {
             // The WAV's channel mask, as the wave backend writes it: FL FR FC LFE SL SR.
-            int map[6] = {SF_CHANNEL_MAP_LEFT, SF_CHANNEL_MAP_RIGHT, SF_CHANNEL_MAP_CENTER, SF_CHANNEL_MAP_LFE, SF_CHANNEL_MAP_SIDE_LEFT, SF_CHANNEL_MAP_SIDE_RIGHT};
+            int map[6] = {SF_CHANNEL_MAP_LEFT, SF_CHANNEL_MAP_RIGHT,     SF_CHANNEL_MAP_CENTER,
+                          SF_CHANNEL_MAP_LFE,  SF_CHANNEL_MAP_SIDE_LEFT, SF_CHANNEL_MAP_SIDE_RIGHT};
             sf_command(m.lockstep_file, SFC_SET_CHANNEL_MAP_INFO, map, sizeof map);
         }
         m.device = alcLoopbackOpenDeviceSOFT(nullptr);
@@ -153,15 +152,16 @@ AudioEngine::AudioEngine(const AudioSettings& settings) : impl_(std::make_unique
         m.device = alcOpenDevice(settings.device.empty() ? nullptr : settings.device.c_str());
     }
     if (!m.device) {
-        m.error = lockstep ? "OpenAL Soft's loopback device could not be opened"
+        m.error = lockstep                  ? "OpenAL Soft's loopback device could not be opened"
                   : settings.device.empty() ? "no audio device could be opened (OpenAL Soft found no output)"
                                             : "audio device '" + settings.device + "' could not be opened";
         return;
     }
     std::vector<ALCint> attributes{ALC_FREQUENCY, settings.frequency};
     if (lockstep)
-        attributes.insert(attributes.end(), {ALC_FORMAT_CHANNELS_SOFT, settings.layout == SpeakerLayout::surround51 ? ALC_5POINT1_SOFT : ALC_STEREO_SOFT,
-                                             ALC_FORMAT_TYPE_SOFT, ALC_FLOAT_SOFT});
+        attributes.insert(attributes.end(),
+                          {ALC_FORMAT_CHANNELS_SOFT, settings.layout == SpeakerLayout::surround51 ? ALC_5POINT1_SOFT : ALC_STEREO_SOFT,
+                           ALC_FORMAT_TYPE_SOFT, ALC_FLOAT_SOFT});
     if (alcIsExtensionPresent(m.device, "ALC_SOFT_HRTF")) attributes.insert(attributes.end(), {ALC_HRTF_SOFT, settings.hrtf ? ALC_TRUE : ALC_FALSE});
     attributes.push_back(0);
     m.context = alcCreateContext(m.device, attributes.data());
@@ -203,9 +203,7 @@ void AudioEngine::render_until(double seconds) {
     }
 }
 
-double AudioEngine::rendered_seconds() const {
-    return static_cast<double>(impl_->rendered_frames) / impl_->settings.frequency;
-}
+double AudioEngine::rendered_seconds() const { return static_cast<double>(impl_->rendered_frames) / impl_->settings.frequency; }
 
 bool AudioEngine::ok() const { return impl_->ok(); }
 const std::string& AudioEngine::error() const { return impl_->error; }
@@ -293,7 +291,8 @@ VoiceId AudioEngine::stream(const std::filesystem::path& file, const VoiceParams
     auto s = std::make_unique<Stream>();
     s->file = sf_open(file.c_str(), SFM_READ, &s->info);
     if (!s->file) throw SoundFileError(file.string() + ": cannot read as a sound file");
-    if (s->info.channels > 2) throw SoundFileError(file.string() + ": streams are mono or stereo, this has " + std::to_string(s->info.channels) + " channels");
+    if (s->info.channels > 2)
+        throw SoundFileError(file.string() + ": streams are mono or stereo, this has " + std::to_string(s->info.channels) + " channels");
     Voice v;
     alGenSources(1, &v.source);
     if (alGetError() != AL_NO_ERROR) return 0;

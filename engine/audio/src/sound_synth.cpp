@@ -104,7 +104,7 @@ SynthSound extinguisher_hiss(double seconds, std::uint64_t seed) {
     OnePole flutter(8.0);
     for (float& v : out.samples) {
         const double n = white(rng);
-        const double hp = air(n) - low(n);                        // a band of hiss, 0.9-9 kHz
+        const double hp = air(n) - low(n);  // a band of hiss, 0.9-9 kHz
         const double wobble = 1.0 + 2.0 * flutter(white(rng));  // the jet's unsteadiness
         v = static_cast<float>(hp * wobble);
     }

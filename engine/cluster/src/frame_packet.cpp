@@ -53,14 +53,16 @@ void put_bytes(std::vector<std::byte>& out, const void* data, std::size_t bytes)
 class Reader {
 public:
     Reader(std::span<const std::byte> bytes, std::string what) : bytes_(bytes), what_(std::move(what)) {}
-    template <class T> T get() {
+    template <class T>
+    T get() {
         T v;
         std::memcpy(&v, take(sizeof(T)).data(), sizeof(T));
         return v;
     }
     std::span<const std::byte> take(std::size_t n) {
-        if (n > bytes_.size() - at_) throw PacketError("frame packet: " + what_ + " is cut short (" + std::to_string(n) + " bytes wanted at " +
-                                                       std::to_string(at_) + " of " + std::to_string(bytes_.size()) + ")");
+        if (n > bytes_.size() - at_)
+            throw PacketError("frame packet: " + what_ + " is cut short (" + std::to_string(n) + " bytes wanted at " + std::to_string(at_) + " of " +
+                              std::to_string(bytes_.size()) + ")");
         const auto s = bytes_.subspan(at_, n);
         at_ += n;
         return s;
@@ -219,8 +221,8 @@ std::span<const std::byte> FramePacketEncoder::encode(FrameHeader header, const 
     std::memcpy(packet_.data(), &packet_magic, 4);
     std::memcpy(packet_.data() + 4, &packet_version, 4);
     std::memcpy(packet_.data() + 8, &body_size, 8);
-    const std::size_t z = ZSTD_compress2(static_cast<ZSTD_CCtx*>(cctx_), packet_.data() + packet_prefix, packet_.size() - packet_prefix,
-                                         body_.data(), body_.size());
+    const std::size_t z =
+        ZSTD_compress2(static_cast<ZSTD_CCtx*>(cctx_), packet_.data() + packet_prefix, packet_.size() - packet_prefix, body_.data(), body_.size());
     if (ZSTD_isError(z)) throw PacketError(std::string("frame packet: zstd: ") + ZSTD_getErrorName(z));
     packet_.resize(packet_prefix + z);
     stats_.body_bytes = body_.size();
@@ -244,8 +246,8 @@ FrameHeader FramePacketDecoder::decode(std::span<const std::byte> packet, DrawLi
                           " (mixed builds in one job?)");
     if (body_size > (std::uint64_t{1} << 32)) throw PacketError("frame packet: body of " + std::to_string(body_size) + " bytes is implausible");
     body_.resize(body_size);
-    const std::size_t z = ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(dctx_), body_.data(), body_.size(), packet.data() + packet_prefix,
-                                              packet.size() - packet_prefix);
+    const std::size_t z =
+        ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(dctx_), body_.data(), body_.size(), packet.data() + packet_prefix, packet.size() - packet_prefix);
     if (ZSTD_isError(z)) throw PacketError(std::string("frame packet: zstd: ") + ZSTD_getErrorName(z));
     if (z != body_size) throw PacketError("frame packet: body is " + std::to_string(z) + " bytes, its prefix says " + std::to_string(body_size));
 
@@ -287,21 +289,22 @@ FrameHeader FramePacketDecoder::decode(std::span<const std::byte> packet, DrawLi
         for (std::size_t i = 0; i < size; ++i) raw[i] = i < old ? raw[i] ^ delta[i] : delta[i];
         const std::span<const std::byte> bytes(raw);
         switch (key) {
-        case key_instances: read_array(bytes, draws.instances, "instances"); break;
-        case key_batches: batch_bytes = bytes; break;
-        case key_joints: read_array(bytes, draws.joint_matrices, "joints"); break;
-        case key_lines: read_array(bytes, draws.lines, "lines"); break;
-        case key_overlay_lines: read_array(bytes, draws.overlay_lines, "overlay lines"); break;
-        case key_particles_alpha: read_array(bytes, draws.particles[0], "particles"); break;
-        case key_particles_additive: read_array(bytes, draws.particles[1], "additive particles"); break;
-        case key_light_directional_direction: read_array(bytes, draws.lights.directional_direction, "lights"); break;
-        case key_light_directional_color: read_array(bytes, draws.lights.directional_color, "lights"); break;
-        case key_light_point_position: read_array(bytes, draws.lights.point_position, "lights"); break;
-        case key_light_point_color: read_array(bytes, draws.lights.point_color, "lights"); break;
-        case key_totals: totals = bytes; break;
-        default:
-            if (!(key & key_dynamic_mesh)) throw PacketError("frame packet: frame " + std::to_string(h.frame) + " has unknown section " + std::to_string(key));
-            read_dynamic_mesh(bytes, key & ~key_dynamic_mesh, assets);
+            case key_instances: read_array(bytes, draws.instances, "instances"); break;
+            case key_batches: batch_bytes = bytes; break;
+            case key_joints: read_array(bytes, draws.joint_matrices, "joints"); break;
+            case key_lines: read_array(bytes, draws.lines, "lines"); break;
+            case key_overlay_lines: read_array(bytes, draws.overlay_lines, "overlay lines"); break;
+            case key_particles_alpha: read_array(bytes, draws.particles[0], "particles"); break;
+            case key_particles_additive: read_array(bytes, draws.particles[1], "additive particles"); break;
+            case key_light_directional_direction: read_array(bytes, draws.lights.directional_direction, "lights"); break;
+            case key_light_directional_color: read_array(bytes, draws.lights.directional_color, "lights"); break;
+            case key_light_point_position: read_array(bytes, draws.lights.point_position, "lights"); break;
+            case key_light_point_color: read_array(bytes, draws.lights.point_color, "lights"); break;
+            case key_totals: totals = bytes; break;
+            default:
+                if (!(key & key_dynamic_mesh))
+                    throw PacketError("frame packet: frame " + std::to_string(h.frame) + " has unknown section " + std::to_string(key));
+                read_dynamic_mesh(bytes, key & ~key_dynamic_mesh, assets);
         }
     }
     if (batch_bytes.size() % sizeof(BatchRecord) != 0)

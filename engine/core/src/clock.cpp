@@ -5,9 +5,7 @@
 namespace cave {
 
 Nanoseconds SteadyTimeSource::now() const {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::steady_clock::now().time_since_epoch())
-        .count();
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 FixedStepClock::FixedStepClock(FixedStepConfig config) : config_(config) {
@@ -40,8 +38,6 @@ int FixedStepClock::advance_from(const TimeSource& source) {
     return advance(dt);
 }
 
-double FixedStepClock::alpha() const {
-    return static_cast<double>(accumulator_) / static_cast<double>(config_.step);
-}
+double FixedStepClock::alpha() const { return static_cast<double>(accumulator_) / static_cast<double>(config_.step); }
 
 }  // namespace cave

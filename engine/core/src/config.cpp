@@ -23,7 +23,12 @@ std::string escape_pointer_token(std::string_view key) {
 std::pair<std::size_t, std::size_t> line_column(std::string_view text, std::size_t byte) {
     std::size_t line = 1, column = 1;
     for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-        if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
+        if (text[i] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
+        }
     }
     return {line, column};
 }
@@ -32,7 +37,9 @@ std::pair<std::size_t, std::size_t> line_column(std::string_view text, std::size
 
 ConfigError::ConfigError(std::string file, std::string json_path, std::string problem)
     : std::runtime_error(file + ": " + (json_path.empty() ? std::string("(root)") : json_path) + ": " + problem),
-      file_(std::move(file)), json_path_(std::move(json_path)), problem_(std::move(problem)) {}
+      file_(std::move(file)),
+      json_path_(std::move(json_path)),
+      problem_(std::move(problem)) {}
 
 JsonDocument parse_json(std::string_view text, std::string file_name) {
     try {
@@ -44,8 +51,8 @@ JsonDocument parse_json(std::string_view text, std::string file_name) {
         std::string what = e.what();
         // Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: " prefix.
         if (auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
-        throw ConfigError(std::move(file_name), "", "malformed JSON at line " + std::to_string(line) + ", column " +
-                                                         std::to_string(column) + ": " + what);
+        throw ConfigError(std::move(file_name), "",
+                          "malformed JSON at line " + std::to_string(line) + ", column " + std::to_string(column) + ": " + what);
     }
 }
 
@@ -71,8 +78,7 @@ std::string describe_json_type(const Json& value) {
     }
 }
 
-ConfigNode::ConfigNode(const Json& value, std::string file, std::string path)
-    : value_(&value), file_(std::move(file)), path_(std::move(path)) {}
+ConfigNode::ConfigNode(const Json& value, std::string file, std::string path) : value_(&value), file_(std::move(file)), path_(std::move(path)) {}
 
 void ConfigNode::fail(std::string_view problem) const { throw ConfigError(file_, path_, std::string(problem)); }
 
@@ -90,9 +96,7 @@ const ConfigNode& ConfigNode::expect_array() const {
     return *this;
 }
 
-bool ConfigNode::has(std::string_view key) const {
-    return value_->is_object() && value_->find(key) != value_->end();
-}
+bool ConfigNode::has(std::string_view key) const { return value_->is_object() && value_->find(key) != value_->end(); }
 
 std::optional<ConfigNode> ConfigNode::find(std::string_view key) const {
     expect_object();
@@ -130,9 +134,7 @@ std::vector<std::string> ConfigNode::keys() const {
     return out;
 }
 
-void ConfigNode::expect_only(std::initializer_list<std::string_view> allowed) const {
-    expect_only(std::vector<std::string_view>(allowed));
-}
+void ConfigNode::expect_only(std::initializer_list<std::string_view> allowed) const { expect_only(std::vector<std::string_view>(allowed)); }
 
 void ConfigNode::expect_only(const std::vector<std::string_view>& allowed) const {
     expect_object();
@@ -142,8 +144,7 @@ void ConfigNode::expect_only(const std::vector<std::string_view>& allowed) const
         if (!known) {
             std::string list;
             for (auto name : allowed) list += (list.empty() ? "" : ", ") + std::string(name);
-            ConfigNode(*it, file_, path_ + "/" + escape_pointer_token(it.key()))
-                .fail("unknown field \"" + it.key() + "\" (allowed: " + list + ")");
+            ConfigNode(*it, file_, path_ + "/" + escape_pointer_token(it.key())).fail("unknown field \"" + it.key() + "\" (allowed: " + list + ")");
         }
     }
 }

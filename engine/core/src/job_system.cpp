@@ -59,8 +59,8 @@ struct JobSystem::Team {
     FunctionRef<void(unsigned, unsigned)> fn;
     unsigned count;
     std::atomic<unsigned> next_index{1};  // 0 is the caller's
-    std::atomic<int> workers_inside{0};   // changed under JobSystem::mutex_; polled without it
-    std::exception_ptr error;             // guarded by JobSystem::mutex_
+    std::atomic<int> workers_inside{0};  // changed under JobSystem::mutex_; polled without it
+    std::exception_ptr error;  // guarded by JobSystem::mutex_
 };
 
 JobSystem::JobSystem(unsigned threads) {
@@ -137,8 +137,7 @@ void JobSystem::worker_main() {
     }
 }
 
-void JobSystem::parallel_for(std::size_t begin, std::size_t end, std::size_t grain,
-                             FunctionRef<void(std::size_t, std::size_t)> fn) {
+void JobSystem::parallel_for(std::size_t begin, std::size_t end, std::size_t grain, FunctionRef<void(std::size_t, std::size_t)> fn) {
     if (end <= begin) return;
     grain = std::max<std::size_t>(grain, 1);
     const std::size_t chunks = (end - begin + grain - 1) / grain;

@@ -67,8 +67,8 @@ void log_write(LogLevel level, std::string_view tag, std::string_view message) {
         return;
     }
     const std::string_view name = to_string(level);
-    std::fprintf(stderr, "[%.*s] %.*s: %.*s\n", static_cast<int>(name.size()), name.data(), static_cast<int>(tag.size()),
-                 tag.data(), static_cast<int>(message.size()), message.data());
+    std::fprintf(stderr, "[%.*s] %.*s: %.*s\n", static_cast<int>(name.size()), name.data(), static_cast<int>(tag.size()), tag.data(),
+                 static_cast<int>(message.size()), message.data());
 }
 
 }  // namespace cave

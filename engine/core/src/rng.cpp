@@ -34,13 +34,9 @@ std::uint64_t Pcg32::next_u64() {
     return (hi << 32) | next_u32();
 }
 
-float Pcg32::uniform_float() {
-    return static_cast<float>(next_u32() >> 8) * (1.0f / 16777216.0f);
-}
+float Pcg32::uniform_float() { return static_cast<float>(next_u32() >> 8) * (1.0f / 16777216.0f); }
 
-double Pcg32::uniform_double() {
-    return static_cast<double>(next_u64() >> 11) * (1.0 / 9007199254740992.0);
-}
+double Pcg32::uniform_double() { return static_cast<double>(next_u64() >> 11) * (1.0 / 9007199254740992.0); }
 
 std::uint32_t Pcg32::bounded(std::uint32_t bound) {
     if (bound == 0) return 0;

@@ -122,8 +122,8 @@ bool through_portal(vec2 a, vec2 b, vec2 p, vec2 next) {
 // lane_factor x our two radii) and walking within acos(cone) of my direction; infinity if
 // nobody is. The minimum over the qualifying ones, four at a time: whether a neighbour is
 // ahead is a coin toss, and a branch per neighbour cost more than these few products.
-float headway_distance(const orca::Others& others, vec2 p, float radius, vec2 preferred, float preferred_speed, float inv_speed,
-                       float lane_factor, float cone) {
+float headway_distance(const orca::Others& others, vec2 p, float radius, vec2 preferred, float preferred_speed, float inv_speed, float lane_factor,
+                       float cone) {
     using lanes::Floats;
     using lanes::Ints;
     const float inf = std::numeric_limits<float>::infinity();
@@ -355,9 +355,7 @@ float CrowdSystem::smoke_extinction_at(vec2 p) const {
     return k;
 }
 
-float CrowdSystem::smoke_speed_factor(float extinction) {
-    return std::max(0.1f, 1.0f - 0.057f * extinction / 0.706f);
-}
+float CrowdSystem::smoke_speed_factor(float extinction) { return std::max(0.1f, 1.0f - 0.057f * extinction / 0.706f); }
 
 double CrowdSystem::next_lapse(std::size_t slot) {
     const auto t = static_cast<double>(params_.emotion.immunity);
@@ -547,9 +545,9 @@ void CrowdSystem::avoid_and_move(std::size_t begin, std::size_t end, float dt) {
         // Walkers may go up to 1.3x their preferred speed to get out of the way (peak
         // walking speeds in the pedestrian literature); standing agents may yield at half speed.
         const float preferred_speed = std::sqrt(length_sq(preferred_[i]));
-        const float max_speed =
-            kind_[i] == AgentKind::walker && !arrived_[i] ? std::max(preferred_speed, 1.3f * free_speed_[i] * (1.0f + panic.speed_gain * f))
-                                                          : 0.5f * free_speed_[i];
+        const float max_speed = kind_[i] == AgentKind::walker && !arrived_[i]
+                                    ? std::max(preferred_speed, 1.3f * free_speed_[i] * (1.0f + panic.speed_gain * f))
+                                    : 0.5f * free_speed_[i];
         orca::Problem problem;
         const float wall_range = radius + wall_horizon * max_speed + 0.1f;
         for (const Wall& w : walls_) {
@@ -562,9 +560,8 @@ void CrowdSystem::avoid_and_move(std::size_t begin, std::size_t end, float dt) {
         if (keep > 0) {
             const float r2 = a.neighbour_distance * a.neighbour_distance;
             const auto self = static_cast<std::uint32_t>(rank);
-            grid_.for_each_run_near(p, a.neighbour_distance, [&](std::uint32_t first, std::uint32_t last) {
-                selector.offer_run(points, first, last, p, r2, self);
-            });
+            grid_.for_each_run_near(p, a.neighbour_distance,
+                                    [&](std::uint32_t first, std::uint32_t last) { selector.offer_run(points, first, last, p, r2, self); });
             count = selector.finish(nearest.data());
         }
         contact_count_[rank] = static_cast<std::uint8_t>(count);
@@ -582,9 +579,9 @@ void CrowdSystem::avoid_and_move(std::size_t begin, std::size_t end, float dt) {
         // walking one way keep its free speed.
         vec2 preferred = preferred_[i];
         const bool headway = a.headway_time > 0.0f && preferred_speed > 0.0f;
-        const float front = headway ? headway_distance(others, p, radius, preferred, preferred_speed, 1.0f / preferred_speed, a.headway_lane,
-                                                       a.headway_cone)
-                                    : std::numeric_limits<float>::infinity();
+        const float front =
+            headway ? headway_distance(others, p, radius, preferred, preferred_speed, 1.0f / preferred_speed, a.headway_lane, a.headway_cone)
+                    : std::numeric_limits<float>::infinity();
         if (headway && std::isfinite(front)) {
             const float cap = std::max(0.0f, (front - a.headway_length) / (a.headway_time * (1.0f - panic.horizon_scale * f)));
             if (cap < preferred_speed) preferred *= cap / preferred_speed;
@@ -789,8 +786,7 @@ void CrowdSystem::step(float dt, JobSystem* jobs) {
         for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) {
             if (separate(b, e, position_, separated_)) pushed.store(true, std::memory_order_relaxed);
         });
-        if (pushed.load())
-            for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) { separate(b, e, separated_, position_); });
+        if (pushed.load()) for_range(jobs, order.size(), light_grain, [&](std::size_t b, std::size_t e) { separate(b, e, separated_, position_); });
     } else {
         for_range(jobs, n, light_grain, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {

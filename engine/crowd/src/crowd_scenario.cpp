@@ -35,8 +35,7 @@ void read_emotion(const ConfigNode& n, EmotionParams& e) {
     n.expect_object().expect_only({"strategy", "timer", "immunity", "view_radius", "view_angle", "well_mixed", "neutral_contagious",
                                    "continuous_rate", "history_gain", "history_time", "fear_gain", "fear_transfer", "fire_fear_rate",
                                    "fire_view_distance", "calm_rate", "fear_decay"});
-    if (auto s = n.find("strategy"); s && !parse_strategy(s->as_string(), e.strategy))
-        s->fail("must be \"strong\", \"steps\" or \"continuous\"");
+    if (auto s = n.find("strategy"); s && !parse_strategy(s->as_string(), e.strategy)) s->fail("must be \"strong\", \"steps\" or \"continuous\"");
     if (auto t = n.find("timer"); t && !parse_timer(t->as_string(), e.timer)) t->fail("must be \"exponential\" or \"fixed\"");
     e.immunity = n.positive_or("immunity", e.immunity);
     e.view_radius = n.positive_or("view_radius", e.view_radius);
@@ -103,8 +102,7 @@ WaypointGraph read_graph(const ConfigNode& n) {
         for (const ConfigNode& e : edges->expect_array().elements()) {
             if (!e.is_array() || e.size() != 2) e.fail_expected("an edge [from, to]");
             const auto a = e[0].as_uint32(), b = e[1].as_uint32();
-            if (a >= g.node_count() || b >= g.node_count())
-                e.fail("names a node that does not exist (" + std::to_string(g.node_count()) + " nodes)");
+            if (a >= g.node_count() || b >= g.node_count()) e.fail("names a node that does not exist (" + std::to_string(g.node_count()) + " nodes)");
             g.add_edge(a, b);
         }
     }
@@ -129,9 +127,8 @@ vec2 random_heading(Pcg32& rng) {
 }
 
 void read_agents(const ConfigNode& group, CrowdScenario& sc, Pcg32& rng) {
-    group.expect_object().expect_only({"count", "region", "disk", "positions", "position", "emotion", "susceptibility", "fear", "kind",
-                                       "radius", "speed", "destination", "goal", "goal_offset", "exit", "heading", "group",
-                                       "face_centre"});
+    group.expect_object().expect_only({"count", "region", "disk", "positions", "position", "emotion", "susceptibility", "fear", "kind", "radius",
+                                       "speed", "destination", "goal", "goal_offset", "exit", "heading", "group", "face_centre"});
     AgentDesc d;
     d.emotion = group.get_or<float>("emotion", 0.0f);
     if (!(d.emotion >= -1.0f && d.emotion <= 1.0f)) group["emotion"].fail("must be in [-1, 1]");
@@ -218,8 +215,25 @@ double DoorFlow::flow_per_metre_second() const {
 
 CrowdScenario load_crowd_scenario(const JsonDocument& doc, std::optional<std::uint64_t> seed) {
     const ConfigNode root(doc);
-    root.expect_object().expect_only({"seed", "duration", "step", "sample_interval", "track", "stop_when_evacuated", "emotion", "avoidance",
-                                      "panic", "groups", "report", "agents", "waypoints", "walls", "fires", "doors", "waypoint_reach", "arrive_distance", "destination_radius",
+    root.expect_object().expect_only({"seed",
+                                      "duration",
+                                      "step",
+                                      "sample_interval",
+                                      "track",
+                                      "stop_when_evacuated",
+                                      "emotion",
+                                      "avoidance",
+                                      "panic",
+                                      "groups",
+                                      "report",
+                                      "agents",
+                                      "waypoints",
+                                      "walls",
+                                      "fires",
+                                      "doors",
+                                      "waypoint_reach",
+                                      "arrive_distance",
+                                      "destination_radius",
                                       "expressive_time"});
     CrowdParams params;
     params.seed = seed ? *seed : static_cast<std::uint64_t>(root.get_or<std::int64_t>("seed", 1));
@@ -419,7 +433,11 @@ Json crowd_result_json(const CrowdScenario& sc, const CrowdRunResult& r) {
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.state_hash));
     Json doors = Json::array();
     for (const DoorFlow& d : r.doors)
-        doors.push_back({{"name", d.name}, {"width", d.width}, {"crossings", d.crossings}, {"first", opt(d.first)}, {"last", opt(d.last)},
+        doors.push_back({{"name", d.name},
+                         {"width", d.width},
+                         {"crossings", d.crossings},
+                         {"first", opt(d.first)},
+                         {"last", opt(d.last)},
                          {"flow_per_m_s", d.flow_per_metre_second()}});
     Json paths = Json::array();
     for (const AgentPath& p : r.paths) paths.push_back({{"id", p.id}, {"points", p.points}});

@@ -7,16 +7,14 @@ namespace cave {
 
 float contagion_result(ContagionStrategy strategy, float self, float other, float continuous_rate) {
     switch (strategy) {
-    case ContagionStrategy::strong:
-        return other;
-    case ContagionStrategy::steps: {
-        // One step of the three-mood scale towards the perceived mood; a continuous e
-        // (from other strategies or a scenario) snaps to the mood it moves to.
-        const int from = mood_of(self), to = mood_of(other);
-        return static_cast<float>(from + (to > from) - (to < from));
-    }
-    case ContagionStrategy::continuous:
-        return std::clamp(self + continuous_rate * (other - self), -1.0f, 1.0f);
+        case ContagionStrategy::strong: return other;
+        case ContagionStrategy::steps: {
+            // One step of the three-mood scale towards the perceived mood; a continuous e
+            // (from other strategies or a scenario) snaps to the mood it moves to.
+            const int from = mood_of(self), to = mood_of(other);
+            return static_cast<float>(from + (to > from) - (to < from));
+        }
+        case ContagionStrategy::continuous: return std::clamp(self + continuous_rate * (other - self), -1.0f, 1.0f);
     }
     return self;
 }
@@ -29,9 +27,9 @@ int mood_of(float e) {
 
 const char* to_string(ContagionStrategy s) {
     switch (s) {
-    case ContagionStrategy::strong: return "strong";
-    case ContagionStrategy::steps: return "steps";
-    case ContagionStrategy::continuous: return "continuous";
+        case ContagionStrategy::strong: return "strong";
+        case ContagionStrategy::steps: return "steps";
+        case ContagionStrategy::continuous: return "continuous";
     }
     return "?";
 }

@@ -81,8 +81,7 @@ void solve_least_violation(std::span<const HalfPlane> planes, std::size_t walls,
                 if (dot2(planes[i].direction, planes[j].direction) > 0.0f) continue;  // same direction
                 p.point = 0.5f * (planes[i].point + planes[j].point);
             } else {
-                p.point = planes[i].point +
-                          (det(planes[j].direction, planes[i].point - planes[j].point) / determinant) * planes[i].direction;
+                p.point = planes[i].point + (det(planes[j].direction, planes[i].point - planes[j].point) / determinant) * planes[i].direction;
             }
             const vec2 dir = planes[j].direction - planes[i].direction;
             const float len = std::sqrt(length_squared(dir));

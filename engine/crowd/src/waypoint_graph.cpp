@@ -39,8 +39,7 @@ void WaypointGraph::add_edge(Node a, Node b, std::optional<float> cost) {
 }
 
 void WaypointGraph::add_destination(Node n) {
-    if (n >= node_count())
-        throw NavigationError("destination " + std::to_string(n) + " is not a node (" + std::to_string(node_count()) + " nodes)");
+    if (n >= node_count()) throw NavigationError("destination " + std::to_string(n) + " is not a node (" + std::to_string(node_count()) + " nodes)");
     if (std::find(destinations_.begin(), destinations_.end(), n) == destinations_.end()) destinations_.push_back(n);
 }
 

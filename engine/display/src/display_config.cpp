@@ -39,7 +39,8 @@ namespace {
 PixelRect read_viewport(const ConfigNode& n, std::uint32_t width, std::uint32_t height) {
     const Json& j = n.json();
     bool ok = j.is_array() && j.size() == 4;
-    for (std::size_t i = 0; ok && i < 4; ++i) ok = j[i].is_number_integer() || (j[i].is_number() && std::floor(j[i].get<double>()) == j[i].get<double>());
+    for (std::size_t i = 0; ok && i < 4; ++i)
+        ok = j[i].is_number_integer() || (j[i].is_number() && std::floor(j[i].get<double>()) == j[i].get<double>());
     if (!ok) n.fail_expected("[x, y, width, height] in whole output pixels");
     PixelRect r;
     r.x = static_cast<std::int32_t>(j[0].get<double>());
@@ -49,8 +50,8 @@ PixelRect read_viewport(const ConfigNode& n, std::uint32_t width, std::uint32_t 
     r.width = static_cast<std::uint32_t>(w);
     r.height = static_cast<std::uint32_t>(h);
     if (r.x < 0 || r.y < 0 || r.x + static_cast<std::int64_t>(r.width) > width || r.y + static_cast<std::int64_t>(r.height) > height) {
-        n.fail("viewport [" + std::to_string(r.x) + ", " + std::to_string(r.y) + ", " + std::to_string(r.width) + ", " +
-               std::to_string(r.height) + "] leaves the " + std::to_string(width) + "x" + std::to_string(height) + " output");
+        n.fail("viewport [" + std::to_string(r.x) + ", " + std::to_string(r.y) + ", " + std::to_string(r.width) + ", " + std::to_string(r.height) +
+               "] leaves the " + std::to_string(width) + "x" + std::to_string(height) + " output");
     }
     return r;
 }
@@ -77,8 +78,10 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
         const std::string mode = stereo->get_or<std::string>("mode", "mono");
         const auto parsed = parse_stereo_mode(mode);
         if (!parsed) {
-            (*stereo)["mode"].fail("expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\", \"column_interleaved\" or "
-                                   "\"mirror\", got \"" + mode + "\" (quad-buffered stereo is not portable in Vulkan)");
+            (*stereo)["mode"].fail(
+                "expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\", \"column_interleaved\" or "
+                "\"mirror\", got \"" +
+                mode + "\" (quad-buffered stereo is not portable in Vulkan)");
         }
         d.stereo = *parsed;
         d.ipd = stereo->get_or<float>("ipd", 0.065f);

@@ -9,10 +9,8 @@ namespace cave {
 mat4 reflection_matrix(vec4 p) {
     const float a = p.x, b = p.y, c = p.z, d = p.w;
     // Eq. 1 of the paper, written row by row; GLM stores columns, hence the transpose.
-    const mat4 rows(1 - 2 * a * a, -2 * a * b, -2 * a * c, -2 * a * d,
-                    -2 * a * b, 1 - 2 * b * b, -2 * b * c, -2 * b * d,
-                    -2 * a * c, -2 * b * c, 1 - 2 * c * c, -2 * c * d,
-                    0, 0, 0, 1);
+    const mat4 rows(1 - 2 * a * a, -2 * a * b, -2 * a * c, -2 * a * d, -2 * a * b, 1 - 2 * b * b, -2 * b * c, -2 * b * d, -2 * a * c, -2 * b * c,
+                    1 - 2 * c * c, -2 * c * d, 0, 0, 0, 1);
     return glm::transpose(rows);
 }
 

@@ -39,8 +39,8 @@ std::vector<DisplayView> mirror_views(const DisplayConfig& d) {
     left.name = "left window";
     left.eye = Eye::left;
     left.eye_position = g.left_eye;
-    const OffAxisView l = off_axis_projection(g.left_window_corners[0], g.left_window_corners[1], g.left_window_corners[2], g.left_eye,
-                                              d.near_clip, d.far_clip);
+    const OffAxisView l =
+        off_axis_projection(g.left_window_corners[0], g.left_window_corners[1], g.left_window_corners[2], g.left_eye, d.near_clip, d.far_clip);
     left.view = l.view;
     left.projection = l.projection;
     left.viewport = window_pixels(d, g.left_window_corners);
@@ -51,8 +51,8 @@ std::vector<DisplayView> mirror_views(const DisplayConfig& d) {
     right.name = "right window";
     right.eye = Eye::right;
     right.eye_position = g.right_eye;
-    const OffAxisView r = off_axis_projection(g.reflected_right_corners[0], g.reflected_right_corners[1], g.reflected_right_corners[2],
-                                              g.right_eye, d.near_clip, d.far_clip);
+    const OffAxisView r = off_axis_projection(g.reflected_right_corners[0], g.reflected_right_corners[1], g.reflected_right_corners[2], g.right_eye,
+                                              d.near_clip, d.far_clip);
     right.view = r.view;
     right.projection = r.projection;
     right.viewport = window_pixels(d, g.right_window_corners);
@@ -105,12 +105,13 @@ void rig_views(const DisplayConfig& display, const HeadPose& head, RigMode mode,
                 // Unity's set-up: a camera at the eye turned by the screen's yaw, 90 degrees,
                 // symmetric, aspect of the viewport.
                 const float aspect = static_cast<float>(screen.viewport.width) / static_cast<float>(screen.viewport.height);
-                const mat4 camera = glm::translate(mat4(1.0f), eye) * glm::mat4_cast(glm::angleAxis(glm::radians(*screen.paper_yaw_deg), vec3(0, 1, 0)));
+                const mat4 camera =
+                    glm::translate(mat4(1.0f), eye) * glm::mat4_cast(glm::angleAxis(glm::radians(*screen.paper_yaw_deg), vec3(0, 1, 0)));
                 v.view = glm::inverse(camera);
                 v.projection = glm::perspectiveRH_ZO(glm::radians(90.0f), aspect, display.near_clip, display.far_clip);
             } else {
-                const OffAxisView o = off_axis_projection(screen.lower_left, screen.lower_right, screen.upper_left, eye, display.near_clip,
-                                                          display.far_clip);
+                const OffAxisView o =
+                    off_axis_projection(screen.lower_left, screen.lower_right, screen.upper_left, eye, display.near_clip, display.far_clip);
                 v.view = o.view;
                 v.projection = o.projection;
             }
@@ -141,7 +142,7 @@ std::optional<vec2> ray_hit_pixel(const Screen& s, vec3 eye, vec3 point) {
     if (t <= 0.0f) return std::nullopt;
     const vec3 hit = eye + dir * t;
     const float u = glm::dot(hit - s.lower_left, right) / glm::dot(right, right);  // 0 left .. 1 right
-    const float w = glm::dot(hit - s.lower_left, up) / glm::dot(up, up);           // 0 bottom .. 1 top
+    const float w = glm::dot(hit - s.lower_left, up) / glm::dot(up, up);  // 0 bottom .. 1 top
     return vec2(static_cast<float>(s.viewport.x) + u * static_cast<float>(s.viewport.width),
                 static_cast<float>(s.viewport.y) + (1.0f - w) * static_cast<float>(s.viewport.height));
 }

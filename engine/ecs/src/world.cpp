@@ -10,8 +10,8 @@ void CommandBuffer::destroy(Entity e) {
 
 void World::require_alive(Entity e, const char* what) const {
     if (!entities_.alive(e)) {
-        throw std::logic_error(std::string("World: ") + what + " on a dead or stale entity " + std::to_string(e.index) +
-                               ":" + std::to_string(e.generation));
+        throw std::logic_error(std::string("World: ") + what + " on a dead or stale entity " + std::to_string(e.index) + ":" +
+                               std::to_string(e.generation));
     }
 }
 

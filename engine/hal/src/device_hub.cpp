@@ -68,8 +68,8 @@ std::uint16_t DeviceHub::add(std::unique_ptr<Device> device, DeviceOptions optio
     if (running_) throw std::logic_error("DeviceHub::add after start()");
     const auto index = static_cast<std::uint16_t>(devices_.size());
     const auto first = static_cast<std::uint16_t>(streams_.size());
-    auto slot = std::make_unique<Slot>(*this, std::move(device), index, first,
-                                       options.queue_capacity ? options.queue_capacity : options_.queue_capacity);
+    auto slot =
+        std::make_unique<Slot>(*this, std::move(device), index, first, options.queue_capacity ? options.queue_capacity : options_.queue_capacity);
     slot->reconnect_interval = options.reconnect_interval ? options.reconnect_interval : options_.reconnect_interval;
     for (const StreamInfo& s : slot->streams) streams_.push_back({slot->device->id(), index, s});
     devices_.push_back(std::move(slot));
@@ -151,8 +151,7 @@ void DeviceHub::run_threaded(Slot& slot) {
             wake_.wait_for(lock, std::chrono::nanoseconds(slot.reconnect_interval), [this] { return !running_; });
             continue;
         }
-        while (running_ && read_once(slot, clock_.now(), options_.read_timeout)) {
-        }
+        while (running_ && read_once(slot, clock_.now(), options_.read_timeout)) {}
     }
     if (slot.state == DeviceState::streaming) slot.device->disconnect();
 }

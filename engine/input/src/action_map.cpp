@@ -107,8 +107,8 @@ void ActionMap::feed(const Sample& s) {
         for (HeadReport& r : head_reports_) {
             if (r.stream != s.stream) continue;
             r.position = vec3(s.data.pose.position[0], s.data.pose.position[1], s.data.pose.position[2]);
-            r.orientation = glm::normalize(quat(s.data.pose.orientation[3], s.data.pose.orientation[0], s.data.pose.orientation[1],
-                                                s.data.pose.orientation[2]));
+            r.orientation =
+                glm::normalize(quat(s.data.pose.orientation[3], s.data.pose.orientation[0], s.data.pose.orientation[1], s.data.pose.orientation[2]));
             r.confidence = s.data.pose.confidence;
             r.age = 0.0;
             fuse_head();

@@ -32,7 +32,8 @@ ClothRange add_cloth(PbdSystem& s, const ClothSpec& spec) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> edges;
     for (const auto& t : triangles) {
         for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>((k + 1) % 3)], o = t[static_cast<std::size_t>((k + 2) % 3)];
+            const std::uint32_t a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>((k + 1) % 3)],
+                                o = t[static_cast<std::size_t>((k + 2) % 3)];
             edges[{std::min(a, b), std::max(a, b)}].push_back(o);
         }
     }

@@ -93,8 +93,7 @@ std::vector<std::uint32_t> smallest_last_order(const Graph& g) {
 
 }  // namespace
 
-Colouring colour_constraints(std::span<const std::uint32_t> particles, std::uint32_t arity, std::uint32_t particle_count,
-                             ColouringOrder order) {
+Colouring colour_constraints(std::span<const std::uint32_t> particles, std::uint32_t arity, std::uint32_t particle_count, ColouringOrder order) {
     const std::size_t n = particles.size() / arity;
     Colouring c;
     c.colour.assign(n, ~0u);

@@ -21,8 +21,8 @@ float cot_between(vec3 u, vec3 v) {
 }
 
 // Colours each stage's constraints on their own, the stages' colours one after another.
-Colouring colour_by_stage(std::span<const std::uint32_t> particles, std::uint32_t arity, std::uint32_t particle_count,
-                          ColouringOrder order, const pbd_detail::Partition& partition, std::array<std::uint32_t, 4>& stage_colour_start) {
+Colouring colour_by_stage(std::span<const std::uint32_t> particles, std::uint32_t arity, std::uint32_t particle_count, ColouringOrder order,
+                          const pbd_detail::Partition& partition, std::array<std::uint32_t, 4>& stage_colour_start) {
     const std::size_t n = particles.size() / arity;
     std::vector<std::uint32_t> stage(n);
     bool staged = false;
@@ -43,7 +43,8 @@ Colouring colour_by_stage(std::span<const std::uint32_t> particles, std::uint32_
         for (std::size_t c = 0; c < n; ++c) {
             if (stage[c] != s) continue;
             members.push_back(static_cast<std::uint32_t>(c));
-            subset.insert(subset.end(), particles.begin() + static_cast<std::ptrdiff_t>(c * arity), particles.begin() + static_cast<std::ptrdiff_t>((c + 1) * arity));
+            subset.insert(subset.end(), particles.begin() + static_cast<std::ptrdiff_t>(c * arity),
+                          particles.begin() + static_cast<std::ptrdiff_t>((c + 1) * arity));
         }
         const Colouring part = colour_constraints(subset, arity, particle_count, order);
         for (std::size_t i = 0; i < members.size(); ++i) all.colour[members[i]] = all.colours + part.colour[i];

@@ -23,7 +23,7 @@ constexpr float degenerate_length = 1e-9f;
 
 // The solver's working copy of the particles during a substep.
 struct WorkParticles {
-    float* p;           // 4 per particle: x, y, z, inverse mass
+    float* p;  // 4 per particle: x, y, z, inverse mass
     const float* prev;  // 4 per particle: the position at the start of the substep (friction needs it), 0
 };
 
@@ -51,11 +51,11 @@ struct BendingSoa {
 struct ColliderSoa {
     int kind;  // 0 plane, 1 sphere, 2 capsule
     float ax, ay, az;
-    float bx, by, bz;     // plane normal; capsule end
+    float bx, by, bz;  // plane normal; capsule end
     float abx, aby, abz;  // capsule: b - a
-    float inv_ab_len2;    // capsule: 1 / max(dot(ab, ab), 1e-12)
-    float reach;          // sphere/capsule: radius + margin
-    float reach2;         // reach * reach
+    float inv_ab_len2;  // capsule: 1 / max(dot(ab, ab), 1e-12)
+    float reach;  // sphere/capsule: radius + margin
+    float reach2;  // reach * reach
     float friction;
 };
 
@@ -66,8 +66,7 @@ struct Kernels {
     std::uint64_t (*tetra)(const WorkParticles&, const TetraSoa&, std::uint32_t begin, std::uint32_t end, float alpha);
     void (*bending)(const WorkParticles&, const BendingSoa&, std::uint32_t begin, std::uint32_t end, float alpha);
     // Particles [begin, end), every collider in order, as the reference's collide().
-    void (*collide)(const WorkParticles&, std::span<const ColliderSoa>, float margin, std::uint32_t begin, std::uint32_t end,
-                    bool last_iteration);
+    void (*collide)(const WorkParticles&, std::span<const ColliderSoa>, float margin, std::uint32_t begin, std::uint32_t end, bool last_iteration);
 };
 
 const Kernels& scalar_kernels();

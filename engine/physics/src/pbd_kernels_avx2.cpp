@@ -56,8 +56,8 @@ CAVE_AVX2 inline void store_records(float* p, const std::uint32_t* index, const 
     __m256 r0, r1, r2, r3;
     transpose_out(e, r0, r1, r2, r3);
     const auto at = [p, index](int k) { return p + 4 * std::size_t{index[k]}; };
-    float* const p0 = at(0), *const p1 = at(1), *const p2 = at(2), *const p3 = at(3);
-    float* const p4 = at(4), *const p5 = at(5), *const p6 = at(6), *const p7 = at(7);
+    float *const p0 = at(0), *const p1 = at(1), *const p2 = at(2), *const p3 = at(3);
+    float *const p4 = at(4), *const p5 = at(5), *const p6 = at(6), *const p7 = at(7);
     _mm_storeu_ps(p0, _mm256_castps256_ps128(r0));
     _mm_storeu_ps(p4, _mm256_extractf128_ps(r0, 1));
     _mm_storeu_ps(p1, _mm256_castps256_ps128(r1));
@@ -69,13 +69,15 @@ CAVE_AVX2 inline void store_records(float* p, const std::uint32_t* index, const 
 }
 
 // Eight consecutive particle records from `first`.
-CAVE_AVX2 inline Eight load_run(const float* p) { return transpose_in(pair(p, p + 16), pair(p + 4, p + 20), pair(p + 8, p + 24), pair(p + 12, p + 28)); }
+CAVE_AVX2 inline Eight load_run(const float* p) {
+    return transpose_in(pair(p, p + 16), pair(p + 4, p + 20), pair(p + 8, p + 24), pair(p + 12, p + 28));
+}
 
 CAVE_AVX2 inline void store_run(float* p, const Eight& e) {
     __m256 r0, r1, r2, r3;
     transpose_out(e, r0, r1, r2, r3);
-    _mm256_storeu_ps(p, _mm256_permute2f128_ps(r0, r1, 0x20));       // records 0, 1
-    _mm256_storeu_ps(p + 8, _mm256_permute2f128_ps(r2, r3, 0x20));   // 2, 3
+    _mm256_storeu_ps(p, _mm256_permute2f128_ps(r0, r1, 0x20));  // records 0, 1
+    _mm256_storeu_ps(p + 8, _mm256_permute2f128_ps(r2, r3, 0x20));  // 2, 3
     _mm256_storeu_ps(p + 16, _mm256_permute2f128_ps(r0, r1, 0x31));  // 4, 5
     _mm256_storeu_ps(p + 24, _mm256_permute2f128_ps(r2, r3, 0x31));  // 6, 7
 }
@@ -113,8 +115,12 @@ CAVE_AVX2 std::uint64_t stretch_avx2(const WorkParticles& s, const StretchSoa& c
         const __m256 dl = div(sub(neg(C), mul(va, lambda)), add(w, va));
         _mm256_storeu_ps(c.lambda + i, select(update, add(lambda, dl), lambda));
         const __m256 sa = mul(wa, dl), sb = mul(wb, dl);
-        store_records(s.p, c.a + i, {select(update, add(xa, mul(sa, nx)), xa), select(update, add(ya, mul(sa, ny)), ya), select(update, add(za, mul(sa, nz)), za), wa});
-        store_records(s.p, c.b + i, {select(update, sub(xb, mul(sb, nx)), xb), select(update, sub(yb, mul(sb, ny)), yb), select(update, sub(zb, mul(sb, nz)), zb), wb});
+        store_records(
+            s.p, c.a + i,
+            {select(update, add(xa, mul(sa, nx)), xa), select(update, add(ya, mul(sa, ny)), ya), select(update, add(za, mul(sa, nz)), za), wa});
+        store_records(
+            s.p, c.b + i,
+            {select(update, sub(xb, mul(sb, nx)), xb), select(update, sub(yb, mul(sb, ny)), yb), select(update, sub(zb, mul(sb, nz)), zb), wb});
     }
     return skipped + scalar_kernels().stretch(s, c, i, end, alpha);
 }
@@ -194,8 +200,8 @@ CAVE_AVX2 void bending_avx2(const WorkParticles& s, const BendingSoa& c, std::ui
     scalar_kernels().bending(s, c, i, end, alpha);
 }
 
-CAVE_AVX2 void collide_avx2(const WorkParticles& s, std::span<const ColliderSoa> colliders, float margin, std::uint32_t begin,
-                            std::uint32_t end, bool last_iteration) {
+CAVE_AVX2 void collide_avx2(const WorkParticles& s, std::span<const ColliderSoa> colliders, float margin, std::uint32_t begin, std::uint32_t end,
+                            bool last_iteration) {
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), tiny = _mm256_set1_ps(1e-9f), vmargin = _mm256_set1_ps(margin);
     std::uint32_t i = begin;
     for (; i + 8 <= end; i += 8) {

@@ -65,8 +65,8 @@ std::vector<std::uint32_t> group_starts(std::uint32_t n, std::initializer_list<S
 // Copies a set into solver order: by group (of its lowest particle), unit (slab or slab
 // boundary), colour, then the set's own order (by lowest particle within a colour).
 template <class Fill>
-void lay_out(const SetView& set, const Partition& partition, ConstraintLayout& out, std::vector<Group>& groups, int type,
-             Range Group::*member, Fill&& fill_fields) {
+void lay_out(const SetView& set, const Partition& partition, ConstraintLayout& out, std::vector<Group>& groups, int type, Range Group::*member,
+             Fill&& fill_fields) {
     const std::size_t n = set.size();
     std::vector<std::uint32_t> colour(n);
     for (std::size_t k = 0; k + 1 < set.colour_start.size(); ++k)
@@ -159,12 +159,11 @@ struct Substep {
     float h, damping, a_stretch, a_bending, a_volume;
     std::span<const ColliderSoa> colliders;
 
-    StretchSoa stretch() const {
-        return {st.stretch.index[0].data(), st.stretch.index[1].data(), st.stretch.rest.data(), st.stretch.lambda.data()};
-    }
+    StretchSoa stretch() const { return {st.stretch.index[0].data(), st.stretch.index[1].data(), st.stretch.rest.data(), st.stretch.lambda.data()}; }
     TetraSoa volume() const {
         return {{st.volume.index[0].data(), st.volume.index[1].data(), st.volume.index[2].data(), st.volume.index[3].data()},
-                st.volume.rest.data(), st.volume.lambda.data()};
+                st.volume.rest.data(),
+                st.volume.lambda.data()};
     }
     BendingSoa bending() const {
         return {{st.bending.index[0].data(), st.bending.index[1].data(), st.bending.index[2].data(), st.bending.index[3].data()},
@@ -190,9 +189,11 @@ struct Substep {
     // One unit's (or a whole plain group's) constraints for one iteration: per type its
     // colour runs [begin, end), in the reference's type order.
     void project_runs(Range stretch_runs, Range bending_runs, Range volume_runs, std::uint64_t& skipped) const {
-        for (std::uint32_t r = stretch_runs.begin; r < stretch_runs.end; ++r) skipped += project_stretch(st.stretch.colours[r].begin, st.stretch.colours[r].end);
+        for (std::uint32_t r = stretch_runs.begin; r < stretch_runs.end; ++r)
+            skipped += project_stretch(st.stretch.colours[r].begin, st.stretch.colours[r].end);
         for (std::uint32_t r = bending_runs.begin; r < bending_runs.end; ++r) project_bending(st.bending.colours[r].begin, st.bending.colours[r].end);
-        for (std::uint32_t r = volume_runs.begin; r < volume_runs.end; ++r) skipped += project_volume(st.volume.colours[r].begin, st.volume.colours[r].end);
+        for (std::uint32_t r = volume_runs.begin; r < volume_runs.end; ++r)
+            skipped += project_volume(st.volume.colours[r].begin, st.volume.colours[r].end);
     }
     void project_unit(const Group& g, std::uint32_t unit, std::uint64_t& skipped) const {
         project_runs(g.units[0][unit], g.units[1][unit], g.units[2][unit], skipped);
@@ -203,10 +204,8 @@ struct Substep {
     // and nothing has touched these particles since -- then its inner constraints.
     void slab_phase(const Group& g, std::uint32_t slab, int it, std::uint64_t& skipped, std::uint64_t& clamped) const {
         const std::uint32_t b = g.slab_start[slab], e = g.slab_start[slab + 1];
-        if (it == 0)
-            clamped += integrate_range(st, system.particles, system.settings, h, b, e);
-        else if (!colliders.empty())
-            collide(b, e, false);
+        if (it == 0) clamped += integrate_range(st, system.particles, system.settings, h, b, e);
+        else if (!colliders.empty()) collide(b, e, false);
         project_unit(g, slab, skipped);
     }
     void slab_finish(const Group& g, std::uint32_t slab) const {
@@ -227,7 +226,8 @@ struct Substep {
                 for (std::uint32_t parity = 0; parity < 2; ++parity)
                     for (std::uint32_t b = parity; b + 1 < slabs; b += 2) project_unit(g, slabs + b, skipped);
             }
-            if (system.settings.iterations <= 0) clamped += integrate_range(st, system.particles, system.settings, h, g.first_particle, g.end_particle);
+            if (system.settings.iterations <= 0)
+                clamped += integrate_range(st, system.particles, system.settings, h, g.first_particle, g.end_particle);
             for (std::uint32_t k = 0; k < slabs; ++k) slab_finish(g, k);
             return;
         }
@@ -277,7 +277,9 @@ struct Substep {
         const std::uint32_t slabs = g.slabs();
         const std::uint32_t even = slabs / 2, odd = (slabs - 1) / 2;  // boundaries 0, 2, ... and 1, 3, ...
         if (system.settings.iterations <= 0)
-            run_items(phase, thread, threads, slabs, [&](std::uint32_t k) { clamped += integrate_range(st, system.particles, system.settings, h, g.slab_start[k], g.slab_start[k + 1]); });
+            run_items(phase, thread, threads, slabs, [&](std::uint32_t k) {
+                clamped += integrate_range(st, system.particles, system.settings, h, g.slab_start[k], g.slab_start[k + 1]);
+            });
         for (int it = 0; it < system.settings.iterations; ++it) {
             run_items(phase, thread, threads, slabs, [&](std::uint32_t k) { slab_phase(g, k, it, skipped, clamped); });
             run_items(phase, thread, threads, even, [&](std::uint32_t k) { project_unit(g, slabs + 2 * k, skipped); });
@@ -309,10 +311,12 @@ struct Substep {
             }
             wait_for(ph, size);
         };
-        run(g.first_particle, g.end_particle, [&](std::uint32_t b, std::uint32_t e) { clamped += integrate_range(st, system.particles, system.settings, h, b, e); });
+        run(g.first_particle, g.end_particle,
+            [&](std::uint32_t b, std::uint32_t e) { clamped += integrate_range(st, system.particles, system.settings, h, b, e); });
         for (int it = 0; it < system.settings.iterations; ++it) {
             for (std::uint32_t r = g.stretch.begin; r < g.stretch.end; ++r)
-                run(st.stretch.colours[r].begin, st.stretch.colours[r].end, [&](std::uint32_t b, std::uint32_t e) { skipped += project_stretch(b, e); });
+                run(st.stretch.colours[r].begin, st.stretch.colours[r].end,
+                    [&](std::uint32_t b, std::uint32_t e) { skipped += project_stretch(b, e); });
             for (std::uint32_t r = g.bending.begin; r < g.bending.end; ++r)
                 run(st.bending.colours[r].begin, st.bending.colours[r].end, [&](std::uint32_t b, std::uint32_t e) { project_bending(b, e); });
             for (std::uint32_t r = g.volume.begin; r < g.volume.end; ++r)
@@ -344,10 +348,8 @@ struct Substep {
         }
         std::size_t phase = 0;
         for (std::uint32_t g : st.shared) {
-            if (st.groups[g].slabs() > 0)
-                solve_slabs(st.groups[g], phase, thread, threads, skipped, clamped);
-            else
-                solve_shared(st.groups[g], phase, threads, skipped, clamped);
+            if (st.groups[g].slabs() > 0) solve_slabs(st.groups[g], phase, thread, threads, skipped, clamped);
+            else solve_shared(st.groups[g], phase, threads, skipped, clamped);
         }
         if (threads > 1 && thread == 0) st.syncs.fetch_add(phase + 1, std::memory_order_relaxed);  // + the team's join
         st.skipped.fetch_add(skipped, std::memory_order_relaxed);
@@ -446,14 +448,16 @@ std::unique_ptr<SolverState> build_solver_state(const PbdSystem& system, const P
             for (auto& units : group.units) units.assign(2 * group.slabs() - 1, Range{});
         st->total_cost += group.cost;
     }
-    lay_out(stretch, partition, st->stretch, st->groups, 0, &Group::stretch, [&](std::uint32_t c) { st->stretch.rest.push_back(system.stretch.rest[c]); });
+    lay_out(stretch, partition, st->stretch, st->groups, 0, &Group::stretch,
+            [&](std::uint32_t c) { st->stretch.rest.push_back(system.stretch.rest[c]); });
     lay_out(bending, partition, st->bending, st->groups, 1, &Group::bending, [&](std::uint32_t c) {
         for (std::size_t j = 0; j < 4; ++j) st->bending.k[j].push_back(system.bending.k[c][j]);
     });
     lay_out(volume, partition, st->volume, st->groups, 2, &Group::volume, [&](std::uint32_t c) { st->volume.rest.push_back(system.volume.rest[c]); });
     st->by_cost.resize(st->groups.size());
     std::iota(st->by_cost.begin(), st->by_cost.end(), 0u);
-    std::stable_sort(st->by_cost.begin(), st->by_cost.end(), [&](std::uint32_t a, std::uint32_t b) { return st->groups[a].cost > st->groups[b].cost; });
+    std::stable_sort(st->by_cost.begin(), st->by_cost.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return st->groups[a].cost > st->groups[b].cost; });
     st->records.assign(4 * std::size_t{n}, 0.0f);
     st->previous.assign(4 * std::size_t{n}, 0.0f);
     return st;
@@ -539,17 +543,16 @@ void parallel_substep(SolverState& st, PbdSystem& system, float h, JobSystem* jo
         for (unsigned t = 0; t < threads; ++t) {
             st.homes[t].next.store(k, std::memory_order_relaxed);
             const std::uint64_t target = whole_cost * (t + 1) / threads;
-            while (k < st.whole.size() && (t + 1 == threads || so_far + st.groups[st.whole[k]].cost / 2 <= target)) so_far += st.groups[st.whole[k++]].cost;
+            while (k < st.whole.size() && (t + 1 == threads || so_far + st.groups[st.whole[k]].cost / 2 <= target))
+                so_far += st.groups[st.whole[k++]].cost;
             st.homes[t].end = k;
         }
     }
     st.skipped.store(0, std::memory_order_relaxed);
     st.clamped.store(0, std::memory_order_relaxed);
     st.syncs.store(0, std::memory_order_relaxed);
-    if (threads > 1)
-        jobs->run_team([&](unsigned thread, unsigned count) { step.team(thread, count); });
-    else
-        step.team(0, 1);
+    if (threads > 1) jobs->run_team([&](unsigned thread, unsigned count) { step.team(thread, count); });
+    else step.team(0, 1);
     stats.skipped_degenerate += st.skipped.load(std::memory_order_relaxed);
     stats.clamped_speed += st.clamped.load(std::memory_order_relaxed);
     stats.sync_points += st.syncs.load(std::memory_order_relaxed);

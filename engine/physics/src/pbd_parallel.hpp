@@ -59,10 +59,10 @@ struct ConstraintLayout {
 
 // Where the particles go: groups no constraint crosses, and the slabs of big groups.
 struct Partition {
-    std::vector<std::uint32_t> group_start;              // first particle of each group
+    std::vector<std::uint32_t> group_start;  // first particle of each group
     std::vector<std::uint64_t> group_cost;
     std::vector<std::vector<std::uint32_t>> slab_start;  // per group: empty, or slabs + 1 particle bounds
-    std::vector<std::uint32_t> group_of;                 // per particle
+    std::vector<std::uint32_t> group_of;  // per particle
     struct Place {
         std::uint32_t group = 0;
         std::uint32_t unit = 0;  // slab s: s; boundary between slabs b and b + 1: slabs + b
@@ -76,9 +76,9 @@ Partition partition_particles(const PbdSystem& system);
 struct Group {
     std::uint32_t first_particle = 0, end_particle = 0;
     Range stretch, bending, volume;  // into ConstraintLayout::colours: all of the group's runs
-    std::uint64_t cost = 0;          // particles + weighted constraints
+    std::uint64_t cost = 0;  // particles + weighted constraints
     std::vector<std::uint32_t> slab_start;  // empty: no slabs
-    std::vector<Range> units[3];            // with slabs, per type (stretch, bending, volume), per unit
+    std::vector<Range> units[3];  // with slabs, per type (stretch, bending, volume), per unit
     std::uint32_t slabs() const { return slab_start.empty() ? 0 : static_cast<std::uint32_t>(slab_start.size() - 1); }
 };
 

@@ -6,8 +6,7 @@
 
 namespace cave {
 
-VoxelBodyRange add_voxel_body(PbdSystem& s, vec3 origin, float voxel, glm::ivec3 dims, const std::function<bool(vec3)>& inside,
-                              float mass) {
+VoxelBodyRange add_voxel_body(PbdSystem& s, vec3 origin, float voxel, glm::ivec3 dims, const std::function<bool(vec3)>& inside, float mass) {
     VoxelBodyRange r;
     r.first_particle = static_cast<std::uint32_t>(s.particles.size());
     std::map<std::array<int, 3>, std::uint32_t> corner;
@@ -24,7 +23,8 @@ VoxelBodyRange add_voxel_body(PbdSystem& s, vec3 origin, float voxel, glm::ivec3
                 for (int dx = 0; dx < 2; ++dx) {
                     const std::array<int, 3> c{v[0] + dx, v[1] + dy, v[2] + dz};
                     if (corner.count(c)) continue;
-                    corner[c] = s.particles.add(origin + voxel * vec3(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])), 1.0f);
+                    corner[c] =
+                        s.particles.add(origin + voxel * vec3(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])), 1.0f);
                 }
     r.particle_count = static_cast<std::uint32_t>(s.particles.size()) - r.first_particle;
     const float inv_m = r.particle_count > 0 ? static_cast<float>(r.particle_count) / mass : 0.0f;

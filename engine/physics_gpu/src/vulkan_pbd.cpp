@@ -77,7 +77,8 @@ struct DescriptorBundle {
 DescriptorBundle make_descriptors(VkDevice device, std::span<const VkBuffer> buffers, std::uint32_t push_bytes) {
     DescriptorBundle d;
     std::vector<VkDescriptorSetLayoutBinding> bindings;
-    for (std::uint32_t i = 0; i < buffers.size(); ++i) bindings.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    for (std::uint32_t i = 0; i < buffers.size(); ++i)
+        bindings.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     set_info.bindingCount = static_cast<std::uint32_t>(bindings.size());
     set_info.pBindings = bindings.data();
@@ -122,11 +123,11 @@ DescriptorBundle make_descriptors(VkDevice device, std::span<const VkBuffer> buf
 
 // Compute (or a fill) before the next compute pass or a copy.
 void barrier(VkCommandBuffer cmd) {
-    memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                   VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                   VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT |
-                       VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    memory_barrier(
+        cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
+        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT);
 }
 
 std::uint32_t groups_for(std::uint32_t count) { return (count + group_size - 1) / group_size; }
@@ -162,7 +163,8 @@ struct VulkanPbdSolver::Impl {
     Impl(GpuContext& g, PbdSystem& s) : gpu(g), system(s) {}
 
     GpuBuffer device_buffer(VkDeviceSize bytes, VkBufferUsageFlags usage) const {
-        return GpuBuffer(gpu, bytes, usage | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false);
+        return GpuBuffer(gpu, bytes, usage | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                         false);
     }
 
     // Copies host data into a device-local buffer through a temporary staging buffer.
@@ -212,7 +214,9 @@ VulkanPbdSolver::VulkanPbdSolver(GpuContext& gpu, PbdSystem& system) : impl_(std
         stretch[c] = {system.stretch.particles[2 * c], system.stretch.particles[2 * c + 1], system.stretch.rest[c], 0.0f};
     std::vector<GpuBending> bending(system.bending.size());
     for (std::size_t c = 0; c < bending.size(); ++c)
-        for (int j = 0; j < 4; ++j) bending[c].p[j] = system.bending.particles[4 * c + static_cast<std::size_t>(j)], bending[c].k[j] = system.bending.k[c][static_cast<std::size_t>(j)];
+        for (int j = 0; j < 4; ++j)
+            bending[c].p[j] = system.bending.particles[4 * c + static_cast<std::size_t>(j)],
+            bending[c].k[j] = system.bending.k[c][static_cast<std::size_t>(j)];
     std::vector<GpuTetra> tetra(system.volume.size());
     for (std::size_t c = 0; c < tetra.size(); ++c) {
         for (int j = 0; j < 4; ++j) tetra[c].p[j] = system.volume.particles[4 * c + static_cast<std::size_t>(j)];
@@ -235,17 +239,19 @@ VulkanPbdSolver::VulkanPbdSolver(GpuContext& gpu, PbdSystem& system) : impl_(std
                                 std::uint32_t stage, std::uint32_t lambda_offset) {
         if (colour_start.empty()) return;
         for (std::uint32_t k = stages[stage]; k < stages[stage + 1]; ++k)
-            if (colour_start[k + 1] > colour_start[k]) m.passes.push_back({kernel, colour_start[k], colour_start[k + 1] - colour_start[k], lambda_offset});
+            if (colour_start[k + 1] > colour_start[k])
+                m.passes.push_back({kernel, colour_start[k], colour_start[k + 1] - colour_start[k], lambda_offset});
     };
     for (std::uint32_t stage = 0; stage < 3; ++stage) {
         add_passes(Kernel::stretch, system.stretch.colour_start, system.stretch.stage_colour_start, stage, 0);
-        add_passes(Kernel::bending, system.bending.colour_start, system.bending.stage_colour_start, stage, static_cast<std::uint32_t>(stretch.size()));
+        add_passes(Kernel::bending, system.bending.colour_start, system.bending.stage_colour_start, stage,
+                   static_cast<std::uint32_t>(stretch.size()));
         add_passes(Kernel::volume, system.volume.colour_start, system.volume.stage_colour_start, stage,
                    static_cast<std::uint32_t>(stretch.size() + bending.size()));
     }
 
-    const VkBuffer buffers[] = {m.state.get(), m.work.get(), m.velocity.get(), m.force.get(), m.stretch.get(),
-                                m.bending.get(), m.tetra.get(), m.lambda.get(), m.colliders.get()};
+    const VkBuffer buffers[] = {m.state.get(),   m.work.get(),  m.velocity.get(), m.force.get(),    m.stretch.get(),
+                                m.bending.get(), m.tetra.get(), m.lambda.get(),   m.colliders.get()};
     m.descriptors = make_descriptors(gpu.device(), buffers, sizeof(Push));
     const VkDevice device = gpu.device();
     const VkPipelineLayout layout = m.descriptors.layout.get();
@@ -278,8 +284,9 @@ void VulkanPbdSolver::upload() {
     const std::size_t n = m.particles;
     std::vector<float> data(12 * n);
     for (std::size_t i = 0; i < n; ++i) {
-        const float record[12] = {p.position[i].x, p.position[i].y, p.position[i].z, p.inv_mass[i], p.velocity[i].x, p.velocity[i].y,
-                                  p.velocity[i].z, 0.0f, p.force[i].x, p.force[i].y, p.force[i].z, 0.0f};
+        const float record[12] = {p.position[i].x, p.position[i].y, p.position[i].z, p.inv_mass[i],
+                                  p.velocity[i].x, p.velocity[i].y, p.velocity[i].z, 0.0f,
+                                  p.force[i].x,    p.force[i].y,    p.force[i].z,    0.0f};
         std::memcpy(&data[4 * i], record, 16);
         std::memcpy(&data[4 * (n + i)], record + 4, 16);
         std::memcpy(&data[4 * (2 * n + i)], record + 8, 16);
@@ -324,8 +331,8 @@ void VulkanPbdSolver::step(bool wait) {
     if (s.colliders.size() > m.collider_capacity) {
         m.collider_capacity = s.colliders.size();
         m.colliders = GpuBuffer(m.gpu, m.collider_capacity * sizeof(GpuCollider), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-        const VkBuffer buffers[] = {m.state.get(), m.work.get(), m.velocity.get(), m.force.get(), m.stretch.get(),
-                                    m.bending.get(), m.tetra.get(), m.lambda.get(), m.colliders.get()};
+        const VkBuffer buffers[] = {m.state.get(),   m.work.get(),  m.velocity.get(), m.force.get(),    m.stretch.get(),
+                                    m.bending.get(), m.tetra.get(), m.lambda.get(),   m.colliders.get()};
         m.descriptors = make_descriptors(m.gpu.device(), buffers, sizeof(Push));
     }
     std::vector<GpuCollider>& colliders = m.collider_upload;

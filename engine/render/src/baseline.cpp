@@ -52,8 +52,12 @@ std::uint64_t BaselineRenderer::record(VkCommandBuffer cmd, std::span<const Rend
     vkCmdSetCullMode(cmd, VK_CULL_MODE_BACK_BIT);
     std::uint64_t drawn = 0;
     for (const RenderView& view : views) {
-        const VkViewport vp{static_cast<float>(view.viewport.x), static_cast<float>(view.viewport.y), static_cast<float>(view.viewport.width),
-                            static_cast<float>(view.viewport.height), 0.0f, 1.0f};
+        const VkViewport vp{static_cast<float>(view.viewport.x),
+                            static_cast<float>(view.viewport.y),
+                            static_cast<float>(view.viewport.width),
+                            static_cast<float>(view.viewport.height),
+                            0.0f,
+                            1.0f};
         const VkRect2D scissor{{std::max(view.viewport.x, 0), std::max(view.viewport.y, 0)}, {view.viewport.width, view.viewport.height}};
         vkCmdSetViewport(cmd, 0, 1, &vp);
         vkCmdSetScissor(cmd, 0, 1, &scissor);

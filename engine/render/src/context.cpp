@@ -10,17 +10,33 @@
 namespace cave {
 
 std::string vk_result_name(VkResult r) {
+    // A table of cases the formatter cannot lay out stably:
+    // clang-format off
     switch (r) {
 #define CAVE_VK_CASE(x) case x: return #x;
-        CAVE_VK_CASE(VK_SUCCESS) CAVE_VK_CASE(VK_NOT_READY) CAVE_VK_CASE(VK_TIMEOUT) CAVE_VK_CASE(VK_INCOMPLETE)
-        CAVE_VK_CASE(VK_SUBOPTIMAL_KHR) CAVE_VK_CASE(VK_ERROR_OUT_OF_HOST_MEMORY) CAVE_VK_CASE(VK_ERROR_OUT_OF_DEVICE_MEMORY)
-        CAVE_VK_CASE(VK_ERROR_INITIALIZATION_FAILED) CAVE_VK_CASE(VK_ERROR_DEVICE_LOST) CAVE_VK_CASE(VK_ERROR_MEMORY_MAP_FAILED)
-        CAVE_VK_CASE(VK_ERROR_LAYER_NOT_PRESENT) CAVE_VK_CASE(VK_ERROR_EXTENSION_NOT_PRESENT) CAVE_VK_CASE(VK_ERROR_FEATURE_NOT_PRESENT)
-        CAVE_VK_CASE(VK_ERROR_INCOMPATIBLE_DRIVER) CAVE_VK_CASE(VK_ERROR_TOO_MANY_OBJECTS) CAVE_VK_CASE(VK_ERROR_FORMAT_NOT_SUPPORTED)
-        CAVE_VK_CASE(VK_ERROR_SURFACE_LOST_KHR) CAVE_VK_CASE(VK_ERROR_OUT_OF_DATE_KHR) CAVE_VK_CASE(VK_ERROR_NATIVE_WINDOW_IN_USE_KHR)
+        CAVE_VK_CASE(VK_SUCCESS)
+        CAVE_VK_CASE(VK_NOT_READY)
+        CAVE_VK_CASE(VK_TIMEOUT)
+        CAVE_VK_CASE(VK_INCOMPLETE)
+        CAVE_VK_CASE(VK_SUBOPTIMAL_KHR)
+        CAVE_VK_CASE(VK_ERROR_OUT_OF_HOST_MEMORY)
+        CAVE_VK_CASE(VK_ERROR_OUT_OF_DEVICE_MEMORY)
+        CAVE_VK_CASE(VK_ERROR_INITIALIZATION_FAILED)
+        CAVE_VK_CASE(VK_ERROR_DEVICE_LOST)
+        CAVE_VK_CASE(VK_ERROR_MEMORY_MAP_FAILED)
+        CAVE_VK_CASE(VK_ERROR_LAYER_NOT_PRESENT)
+        CAVE_VK_CASE(VK_ERROR_EXTENSION_NOT_PRESENT)
+        CAVE_VK_CASE(VK_ERROR_FEATURE_NOT_PRESENT)
+        CAVE_VK_CASE(VK_ERROR_INCOMPATIBLE_DRIVER)
+        CAVE_VK_CASE(VK_ERROR_TOO_MANY_OBJECTS)
+        CAVE_VK_CASE(VK_ERROR_FORMAT_NOT_SUPPORTED)
+        CAVE_VK_CASE(VK_ERROR_SURFACE_LOST_KHR)
+        CAVE_VK_CASE(VK_ERROR_OUT_OF_DATE_KHR)
+        CAVE_VK_CASE(VK_ERROR_NATIVE_WINDOW_IN_USE_KHR)
 #undef CAVE_VK_CASE
         default: return "VkResult " + std::to_string(static_cast<int>(r));
     }
+    // clang-format on
 }
 
 namespace {
@@ -80,8 +96,7 @@ VkInstance create_bare_instance() {
 
 }  // namespace
 
-VKAPI_ATTR VkBool32 VKAPI_CALL GpuContext::on_debug_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                                            VkDebugUtilsMessageTypeFlagsEXT,
+VKAPI_ATTR VkBool32 VKAPI_CALL GpuContext::on_debug_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
                                                             const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
     auto* self = static_cast<GpuContext*>(user);
     const char* message = data && data->pMessage ? data->pMessage : "(no message)";
@@ -181,8 +196,8 @@ GpuContext::GpuContext(const GpuOptions& options) {
         }
     }
     if (!best) {
-        const std::string why = wanted.empty() ? "no Vulkan 1.3 device among: " + names
-                                               : "no Vulkan 1.3 device matches '" + wanted + "' (devices: " + names + ")";
+        const std::string why =
+            wanted.empty() ? "no Vulkan 1.3 device among: " + names : "no Vulkan 1.3 device matches '" + wanted + "' (devices: " + names + ")";
         release();
         throw RenderError(why);
     }

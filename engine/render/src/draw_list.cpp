@@ -101,8 +101,8 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
     world.view<ExternalMeshRenderer, Transform>().each([&](ExternalMeshRenderer& r, Transform& t) {
         const bool blended = r.material.valid() && assets.get(r.material).alpha_mode == AlphaMode::blend;
         out.bounds.add(r.bounds.transformed(t.world_matrix()));
-        items.push_back({blended, false, true, r.mesh_id, 0, r.material.index, static_cast<std::uint32_t>(items.size()),
-                         {t.world_matrix(), vec4(1.0f)}});
+        items.push_back(
+            {blended, false, true, r.mesh_id, 0, r.material.index, static_cast<std::uint32_t>(items.size()), {t.world_matrix(), vec4(1.0f)}});
     });
     // Stable: within a batch, instances keep entity order (deterministic images).
     std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {

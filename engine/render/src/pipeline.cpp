@@ -51,8 +51,7 @@ UniquePipeline build_graphics_pipeline(const GpuContext& gpu, const PipelineDesc
         // "over" for alpha; additive (glowing fire) adds colour scaled by alpha.
         blend_attachment.blendEnable = VK_TRUE;
         blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-        blend_attachment.dstColorBlendFactor =
-            d.blend == PipelineDesc::Blend::alpha ? VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA : VK_BLEND_FACTOR_ONE;
+        blend_attachment.dstColorBlendFactor = d.blend == PipelineDesc::Blend::alpha ? VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA : VK_BLEND_FACTOR_ONE;
         blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
         blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
         blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;

@@ -90,7 +90,6 @@ struct ParticlePush {  // matches particles.vert
     vec4 up;
 };
 
-
 // Normals for meshes that come without: area-weighted face normals summed per vertex.
 std::vector<vec3> generate_normals(const MeshPrimitive& p) {
     std::vector<vec3> normals(p.positions.size(), vec3(0.0f));
@@ -188,9 +187,8 @@ VkDescriptorSet Renderer::allocate_set(VkDescriptorSetLayout layout) {
             if (r != VK_ERROR_OUT_OF_POOL_MEMORY && r != VK_ERROR_FRAGMENTED_POOL) vk_check(r, "vkAllocateDescriptorSets");
         }
         // A new pool when the last one is full.
-        const std::array<VkDescriptorPoolSize, 3> sizes{{{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 64},
-                                                         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64},
-                                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 256}}};
+        const std::array<VkDescriptorPoolSize, 3> sizes{
+            {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 64}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64}, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 256}}};
         VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         info.maxSets = 320;
         info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
@@ -289,7 +287,8 @@ VkPipeline Renderer::forward_pipeline(const ForwardVariant& v) {
     auto it = forward_pipelines_.find(key);
     if (it != forward_pipelines_.end()) return it->second.get();
     PipelineDesc d;
-    d.vert = v.kind == VertexKind::skinned ? std::span<const std::uint32_t>(spirv_forward_skinned_vert) : std::span<const std::uint32_t>(spirv_forward_vert);
+    d.vert = v.kind == VertexKind::skinned ? std::span<const std::uint32_t>(spirv_forward_skinned_vert)
+                                           : std::span<const std::uint32_t>(spirv_forward_vert);
     d.frag = spirv_forward_frag;
     const VertexInput& input = forward_inputs_[static_cast<int>(v.kind)];
     d.bindings = input.bindings;
@@ -299,20 +298,9 @@ VkPipeline Renderer::forward_pipeline(const ForwardVariant& v) {
     // forward_push.glsl / lighting.glsl constant_ids 0-13.
     const vec3 ambient_mean = 0.5f * (sky_ambient + ground_ambient), ambient_slope = 0.5f * (sky_ambient - ground_ambient);
     auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
-    d.specialization = {per_vertex_lighting_ ? 1u : 0u,
-                        v.textured ? 1u : 0u,
-                        v.alpha_mask ? 1u : 0u,
-                        v.directional_lights,
-                        v.point_lights,
-                        v.double_sided ? 1u : 0u,
-                        v.emissive ? 1u : 0u,
-                        v.metallic ? 1u : 0u,
-                        bits(ambient_mean.r),
-                        bits(ambient_mean.g),
-                        bits(ambient_mean.b),
-                        bits(ambient_slope.r),
-                        bits(ambient_slope.g),
-                        bits(ambient_slope.b)};
+    d.specialization = {per_vertex_lighting_ ? 1u : 0u, v.textured ? 1u : 0u,  v.alpha_mask ? 1u : 0u, v.directional_lights, v.point_lights,
+                        v.double_sided ? 1u : 0u,       v.emissive ? 1u : 0u,  v.metallic ? 1u : 0u,   bits(ambient_mean.r), bits(ambient_mean.g),
+                        bits(ambient_mean.b),           bits(ambient_slope.r), bits(ambient_slope.g),  bits(ambient_slope.b)};
     return forward_pipelines_.emplace(key, build_pipeline(d)).first->second.get();
 }
 
@@ -573,8 +561,12 @@ bool Renderer::begin_view(VkCommandBuffer cmd, const RenderView& view, VkExtent2
     const std::int32_t x1 = std::min(view.viewport.x + static_cast<std::int32_t>(view.viewport.width), static_cast<std::int32_t>(extent.width));
     const std::int32_t y1 = std::min(view.viewport.y + static_cast<std::int32_t>(view.viewport.height), static_cast<std::int32_t>(extent.height));
     if (x1 <= x0 || y1 <= y0) return false;
-    const VkViewport vp{static_cast<float>(view.viewport.x), static_cast<float>(view.viewport.y), static_cast<float>(view.viewport.width),
-                        static_cast<float>(view.viewport.height), 0.0f, 1.0f};
+    const VkViewport vp{static_cast<float>(view.viewport.x),
+                        static_cast<float>(view.viewport.y),
+                        static_cast<float>(view.viewport.width),
+                        static_cast<float>(view.viewport.height),
+                        0.0f,
+                        1.0f};
     const VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
     vkCmdSetViewport(cmd, 0, 1, &vp);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
@@ -626,7 +618,8 @@ void Renderer::draw_batch(VkCommandBuffer cmd, std::uint32_t slot_index, const D
     if (prim.count == 0) return;
     const bool skinned = b.skinned && static_cast<bool>(prim.skin);
     const bool alpha_mask = m.alpha_mode == AlphaMode::mask && m.alpha_cutoff > 0.0f;
-    use(forward_pipeline(forward_variant(skinned ? VertexKind::skinned : VertexKind::mesh, b.blended, m, alpha_mask)), alpha_mask ? m.alpha_cutoff : 0.0f);
+    use(forward_pipeline(forward_variant(skinned ? VertexKind::skinned : VertexKind::mesh, b.blended, m, alpha_mask)),
+        alpha_mask ? m.alpha_cutoff : 0.0f);
     const VkBuffer vertex_buffer = prim.vertices.get();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
     if (skinned) {
@@ -644,8 +637,8 @@ void Renderer::draw_batch(VkCommandBuffer cmd, std::uint32_t slot_index, const D
 }
 
 // A view's debug lines (depth tested, then on top), then its particles (alpha, then additive).
-void Renderer::draw_lines_and_particles(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const RenderView& view, const mat4& view_projection,
-                                        FrameStats& stats) {
+void Renderer::draw_lines_and_particles(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const RenderView& view,
+                                        const mat4& view_projection, FrameStats& stats) {
     const VkDeviceSize zero = 0;
     const auto line_count = static_cast<std::uint32_t>(draws.lines.size());
     const auto overlay_count = static_cast<std::uint32_t>(draws.overlay_lines.size());

@@ -34,8 +34,7 @@ RenderView camera_view(World& world, Entity camera, PixelRect viewport) {
     const Camera& c = world.get<Camera>(camera);
     const float aspect = static_cast<float>(viewport.width) / static_cast<float>(std::max(viewport.height, 1u));
     const Name* n = world.try_get<Name>(camera);
-    return view_from_camera_matrix(world.get<Transform>(camera).world_matrix(), c.projection_matrix(aspect), viewport,
-                                   n ? n->value : "camera");
+    return view_from_camera_matrix(world.get<Transform>(camera).world_matrix(), c.projection_matrix(aspect), viewport, n ? n->value : "camera");
 }
 
 RenderView choose_view(World& world, const DrawList& draws, PixelRect viewport, const std::string& camera_name) {

@@ -10,9 +10,7 @@ std::vector<std::filesystem::path> StereoFrameWriter::files(const std::filesyste
 
 std::vector<std::filesystem::path> StereoFrameWriter::add(const std::filesystem::path& file, std::uint32_t eye, const ImageRgba8& image) {
     switch (output_) {
-        case StereoOutput::single:
-            write_png(file, image);
-            return {file};
+        case StereoOutput::single: write_png(file, image); return {file};
         case StereoOutput::two_images: {
             std::filesystem::path written = files(file).at(eye == 0 ? 0 : 1);
             write_png(written, image);

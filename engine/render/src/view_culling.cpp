@@ -17,8 +17,8 @@ BoundingSphere bounding_sphere(std::span<const vec3> points) {
 
 BoundingSphere transformed(const BoundingSphere& local, const mat4& model) {
     if (!local.valid()) return local;
-    const float scale = std::sqrt(std::max({glm::dot(vec3(model[0]), vec3(model[0])), glm::dot(vec3(model[1]), vec3(model[1])),
-                                            glm::dot(vec3(model[2]), vec3(model[2]))}));
+    const float scale = std::sqrt(
+        std::max({glm::dot(vec3(model[0]), vec3(model[0])), glm::dot(vec3(model[1]), vec3(model[1])), glm::dot(vec3(model[2]), vec3(model[2]))}));
     return {vec3(model * vec4(local.centre, 1.0f)), local.radius * scale};
 }
 

@@ -14,9 +14,7 @@ namespace {
 constexpr std::uint32_t frames_in_flight = 2;
 std::string g_glfw_error;
 
-void on_glfw_error(int code, const char* text) {
-    g_glfw_error = std::string(text ? text : "unknown") + " (GLFW error " + std::to_string(code) + ")";
-}
+void on_glfw_error(int code, const char* text) { g_glfw_error = std::string(text ? text : "unknown") + " (GLFW error " + std::to_string(code) + ")"; }
 }  // namespace
 
 GlfwLibrary::GlfwLibrary() {
@@ -161,8 +159,8 @@ void Window::create_swapchain() {
         views_.emplace_back(gpu_.device(), handle);
         render_finished_.push_back(make_semaphore(gpu_));
     }
-    depth_ = GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-                      VK_IMAGE_ASPECT_DEPTH_BIT);
+    depth_ =
+        GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
     resized_ = false;
     ++rebuilds_;
 }
@@ -177,8 +175,7 @@ bool Window::draw(Renderer& renderer, const DrawList& draws, ViewsForSize views_
 
 bool Window::draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize views_for_size, FunctionRef<void()>* before_present) {
     if (renderer.frame_slots() < frames_in_flight || renderer.color_format() != format_.format) {
-        throw RenderError("Window::draw: the renderer needs " + std::to_string(frames_in_flight) +
-                          " frame slots and the window's colour format");
+        throw RenderError("Window::draw: the renderer needs " + std::to_string(frames_in_flight) + " frame slots and the window's colour format");
     }
     if (resized_ || !swapchain_) {
         const VkExtent2D fb = framebuffer_size();
@@ -220,8 +217,7 @@ bool Window::draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize 
     views_for_size(extent_, views_scratch_);
     renderer.record(frame.cmd, frame_index_, draws, views_scratch_, views_[image_index].get(), depth_.view(), extent_);
     transition_image(frame.cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
-                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                     VK_PIPELINE_STAGE_2_NONE, 0);
+                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_NONE, 0);
     vk_check(vkEndCommandBuffer(frame.cmd), "vkEndCommandBuffer");
 
     const VkSemaphore wait = frame.image_available.get();

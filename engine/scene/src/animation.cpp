@@ -38,8 +38,7 @@ vec4 sample(const AnimationSampler& s, AnimationPath path, float t) {
     const float u = (t - t0) / delta;
 
     switch (s.interpolation) {
-        case Interpolation::step:
-            return normalise_if_rotation(value(k), path);
+        case Interpolation::step: return normalise_if_rotation(value(k), path);
         case Interpolation::linear:
             if (path == AnimationPath::rotation) {
                 return from_quat(glm::normalize(glm::slerp(to_quat(value(k)), to_quat(value(k + 1)), u)));

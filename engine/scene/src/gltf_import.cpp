@@ -21,9 +21,7 @@ class GltfReader {
 public:
     GltfReader(const tinygltf::Model& model, std::string file) : m_(model), file_(std::move(file)) {}
 
-    [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
-        throw ConfigError(file_, path, problem);
-    }
+    [[noreturn]] void fail(const std::string& path, const std::string& problem) const { throw ConfigError(file_, path, problem); }
 
     template <class T>
     void check_index(int index, const std::vector<T>& v, const std::string& path, std::string_view what) const {
@@ -40,9 +38,9 @@ public:
             check_index(v.buffer, m_.buffers, field("bufferViews", i) + "/buffer", "buffer");
             const auto& buffer = m_.buffers[static_cast<std::size_t>(v.buffer)];
             if (v.byteOffset > buffer.data.size() || v.byteLength > buffer.data.size() - v.byteOffset) {
-                fail(field("bufferViews", i), "byteOffset " + std::to_string(v.byteOffset) + " + byteLength " +
-                                                  std::to_string(v.byteLength) + " exceeds buffer " + std::to_string(v.buffer) +
-                                                  " (" + std::to_string(buffer.data.size()) + " bytes)");
+                fail(field("bufferViews", i), "byteOffset " + std::to_string(v.byteOffset) + " + byteLength " + std::to_string(v.byteLength) +
+                                                  " exceeds buffer " + std::to_string(v.buffer) + " (" + std::to_string(buffer.data.size()) +
+                                                  " bytes)");
             }
         }
     }
@@ -55,14 +53,13 @@ public:
         const auto& a = m_.accessors[static_cast<std::size_t>(index)];
         const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
         if (components != expected_components) {
-            fail(path, "has " + std::to_string(components) + " components per element, " + used_by + " needs " +
-                           std::to_string(expected_components));
+            fail(path, "has " + std::to_string(components) + " components per element, " + used_by + " needs " + std::to_string(expected_components));
         }
         const std::size_t n = static_cast<std::size_t>(components);
         std::vector<float> out(a.count * n, 0.0f);
-        if (a.bufferView >= 0) read_elements(a, a.bufferView, a.byteOffset, a.count, path, [&](std::size_t e, std::size_t c, double v) {
-            out[e * n + c] = static_cast<float>(v);
-        });
+        if (a.bufferView >= 0)
+            read_elements(a, a.bufferView, a.byteOffset, a.count, path,
+                          [&](std::size_t e, std::size_t c, double v) { out[e * n + c] = static_cast<float>(v); });
         if (a.sparse.isSparse) apply_sparse(a, path, [&](std::size_t e, std::size_t c, double v) { out[e * n + c] = static_cast<float>(v); });
         return out;
     }
@@ -82,8 +79,8 @@ public:
         if (a.sparse.isSparse) apply_sparse(a, path, store);
         for (std::size_t i = 0; i < out.size(); ++i) {
             if (out[i] >= vertex_count) {
-                fail(path, "index " + std::to_string(out[i]) + " at element " + std::to_string(i) + " is past the " +
-                               std::to_string(vertex_count) + " vertices");
+                fail(path, "index " + std::to_string(out[i]) + " at element " + std::to_string(i) + " is past the " + std::to_string(vertex_count) +
+                               " vertices");
             }
         }
         return out;
@@ -95,12 +92,36 @@ public:
 private:
     static double read_component(const unsigned char* p, int type, bool normalized) {
         switch (type) {
-            case TINYGLTF_COMPONENT_TYPE_BYTE: { std::int8_t v; std::memcpy(&v, p, 1); return normalized ? std::max(v / 127.0, -1.0) : v; }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: { std::uint8_t v; std::memcpy(&v, p, 1); return normalized ? v / 255.0 : v; }
-            case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t v; std::memcpy(&v, p, 2); return normalized ? std::max(v / 32767.0, -1.0) : v; }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t v; std::memcpy(&v, p, 2); return normalized ? v / 65535.0 : v; }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-            case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, p, 4); return static_cast<double>(v); }
+            case TINYGLTF_COMPONENT_TYPE_BYTE: {
+                std::int8_t v;
+                std::memcpy(&v, p, 1);
+                return normalized ? std::max(v / 127.0, -1.0) : v;
+            }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
+                std::uint8_t v;
+                std::memcpy(&v, p, 1);
+                return normalized ? v / 255.0 : v;
+            }
+            case TINYGLTF_COMPONENT_TYPE_SHORT: {
+                std::int16_t v;
+                std::memcpy(&v, p, 2);
+                return normalized ? std::max(v / 32767.0, -1.0) : v;
+            }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+                std::uint16_t v;
+                std::memcpy(&v, p, 2);
+                return normalized ? v / 65535.0 : v;
+            }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+                std::uint32_t v;
+                std::memcpy(&v, p, 4);
+                return v;
+            }
+            case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+                float v;
+                std::memcpy(&v, p, 4);
+                return static_cast<double>(v);
+            }
             default: return 0.0;
         }
     }
@@ -109,8 +130,8 @@ private:
     // layout read from bufferView `view_index` at `offset`, after checking every byte
     // it will touch lies inside the view.
     template <class Store>
-    void read_elements(const tinygltf::Accessor& a, int view_index, std::size_t offset, std::size_t count,
-                       const std::string& path, Store&& store, int component_type = -1, int components = -1) const {
+    void read_elements(const tinygltf::Accessor& a, int view_index, std::size_t offset, std::size_t count, const std::string& path, Store&& store,
+                       int component_type = -1, int components = -1) const {
         if (component_type < 0) component_type = a.componentType;
         if (components < 0) components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
         check_index(view_index, m_.bufferViews, path + "/bufferView", "bufferView");
@@ -120,14 +141,15 @@ private:
         if (components <= 0) fail(path, "unknown type");
         const std::size_t element_size = static_cast<std::size_t>(component_size) * static_cast<std::size_t>(components);
         const std::size_t stride = view.byteStride != 0 ? view.byteStride : element_size;
-        if (stride < element_size) fail(path, "bufferView byteStride " + std::to_string(stride) + " is smaller than an element (" + std::to_string(element_size) + " bytes)");
+        if (stride < element_size)
+            fail(path,
+                 "bufferView byteStride " + std::to_string(stride) + " is smaller than an element (" + std::to_string(element_size) + " bytes)");
         if (count == 0) return;
         const std::size_t needed = offset + stride * (count - 1) + element_size;
         if (offset > view.byteLength || needed > view.byteLength) {
-            fail(path, "needs " + std::to_string(needed) + " bytes (offset " + std::to_string(offset) + ", " +
-                           std::to_string(count) + " elements of " + std::to_string(element_size) + " bytes, stride " +
-                           std::to_string(stride) + ") but bufferView " + std::to_string(view_index) + " has " +
-                           std::to_string(view.byteLength));
+            fail(path, "needs " + std::to_string(needed) + " bytes (offset " + std::to_string(offset) + ", " + std::to_string(count) +
+                           " elements of " + std::to_string(element_size) + " bytes, stride " + std::to_string(stride) + ") but bufferView " +
+                           std::to_string(view_index) + " has " + std::to_string(view.byteLength));
         }
         const auto& buffer = m_.buffers[static_cast<std::size_t>(view.buffer)];
         const unsigned char* base = buffer.data.data() + view.byteOffset + offset;
@@ -142,14 +164,15 @@ private:
     void apply_sparse(const tinygltf::Accessor& a, const std::string& path, Store&& store) const {
         const auto count = static_cast<std::size_t>(std::max(a.sparse.count, 0));
         std::vector<std::size_t> targets(count);
-        read_elements(a, a.sparse.indices.bufferView, static_cast<std::size_t>(a.sparse.indices.byteOffset), count,
-                      path + "/sparse/indices", [&](std::size_t e, std::size_t, double v) { targets[e] = static_cast<std::size_t>(v); },
-                      a.sparse.indices.componentType, 1);
+        read_elements(
+            a, a.sparse.indices.bufferView, static_cast<std::size_t>(a.sparse.indices.byteOffset), count, path + "/sparse/indices",
+            [&](std::size_t e, std::size_t, double v) { targets[e] = static_cast<std::size_t>(v); }, a.sparse.indices.componentType, 1);
         for (std::size_t t : targets) {
-            if (t >= a.count) fail(path + "/sparse/indices", "index " + std::to_string(t) + " is past the accessor's " + std::to_string(a.count) + " elements");
+            if (t >= a.count)
+                fail(path + "/sparse/indices", "index " + std::to_string(t) + " is past the accessor's " + std::to_string(a.count) + " elements");
         }
-        read_elements(a, a.sparse.values.bufferView, static_cast<std::size_t>(a.sparse.values.byteOffset), count,
-                      path + "/sparse/values", [&](std::size_t e, std::size_t c, double v) { store(targets[e], c, v); });
+        read_elements(a, a.sparse.values.bufferView, static_cast<std::size_t>(a.sparse.values.byteOffset), count, path + "/sparse/values",
+                      [&](std::size_t e, std::size_t c, double v) { store(targets[e], c, v); });
     }
 
     const tinygltf::Model& m_;
@@ -182,7 +205,10 @@ Texture convert_image(const GltfReader& r, const tinygltf::Image& image, std::si
         std::uint8_t c[4] = {0, 0, 0, 255};
         for (std::size_t k = 0; k < comps; ++k) c[k] = image.image[(p * comps + k) * bytes + (bytes - 1)];  // 16-bit: high byte (little endian)
         if (comps == 1) c[1] = c[2] = c[0];
-        if (comps == 2) { c[3] = c[1]; c[1] = c[2] = c[0]; }
+        if (comps == 2) {
+            c[3] = c[1];
+            c[1] = c[2] = c[0];
+        }
         std::memcpy(&t.rgba[p * 4], c, 4);
     }
     return t;
@@ -209,8 +235,14 @@ MeshPrimitive convert_primitive(const GltfReader& r, const tinygltf::Primitive& 
     auto same_count = [&](std::size_t got, const char* name) {
         if (got != n) r.fail(attr_path + name, std::string(name) + " has " + std::to_string(got) + " elements, POSITION has " + std::to_string(n));
     };
-    if (int a = attribute("NORMAL"); a >= 0) { out.normals = to_vectors<3>(r.floats(a, 3, attr_path + "NORMAL")); same_count(out.normals.size(), "NORMAL"); }
-    if (int a = attribute("TEXCOORD_0"); a >= 0) { out.uvs = to_vectors<2>(r.floats(a, 2, attr_path + "TEXCOORD_0")); same_count(out.uvs.size(), "TEXCOORD_0"); }
+    if (int a = attribute("NORMAL"); a >= 0) {
+        out.normals = to_vectors<3>(r.floats(a, 3, attr_path + "NORMAL"));
+        same_count(out.normals.size(), "NORMAL");
+    }
+    if (int a = attribute("TEXCOORD_0"); a >= 0) {
+        out.uvs = to_vectors<2>(r.floats(a, 2, attr_path + "TEXCOORD_0"));
+        same_count(out.uvs.size(), "TEXCOORD_0");
+    }
     if (int a = attribute("COLOR_0"); a >= 0) {
         r.check_index(a, r.model().accessors, attr_path + "COLOR_0", "accessor");
         const auto& acc = r.model().accessors[static_cast<std::size_t>(a)];
@@ -226,7 +258,10 @@ MeshPrimitive convert_primitive(const GltfReader& r, const tinygltf::Primitive& 
         for (vec4 j : to_vectors<4>(r.floats(a, 4, attr_path + "JOINTS_0"))) out.joints.emplace_back(glm::u16vec4(j));
         same_count(out.joints.size(), "JOINTS_0");
     }
-    if (int a = attribute("WEIGHTS_0"); a >= 0) { out.weights = to_vectors<4>(r.floats(a, 4, attr_path + "WEIGHTS_0")); same_count(out.weights.size(), "WEIGHTS_0"); }
+    if (int a = attribute("WEIGHTS_0"); a >= 0) {
+        out.weights = to_vectors<4>(r.floats(a, 4, attr_path + "WEIGHTS_0"));
+        same_count(out.weights.size(), "WEIGHTS_0");
+    }
     if (p.indices >= 0) out.indices = r.indices(p.indices, n, path + "/indices");
     if (p.material >= 0) {
         r.check_index(p.material, materials, path + "/material", "material");
@@ -236,8 +271,7 @@ MeshPrimitive convert_primitive(const GltfReader& r, const tinygltf::Primitive& 
     return out;
 }
 
-AnimationClip convert_animation(const GltfReader& r, const tinygltf::Animation& anim, std::size_t index,
-                                std::vector<std::string>& warnings) {
+AnimationClip convert_animation(const GltfReader& r, const tinygltf::Animation& anim, std::size_t index, std::vector<std::string>& warnings) {
     const std::string path = field("animations", index);
     AnimationClip clip;
     clip.name = anim.name.empty() ? "animation " + std::to_string(index) : anim.name;
@@ -251,7 +285,8 @@ AnimationClip convert_animation(const GltfReader& r, const tinygltf::Animation& 
         else r.fail(spath + "/interpolation", "unknown interpolation \"" + in.interpolation + "\"");
         sampler.times = r.floats(in.input, 1, spath + "/input");
         for (std::size_t k = 1; k < sampler.times.size(); ++k) {
-            if (!(sampler.times[k] > sampler.times[k - 1])) r.fail(spath + "/input", "key times must increase strictly (key " + std::to_string(k) + ")");
+            if (!(sampler.times[k] > sampler.times[k - 1]))
+                r.fail(spath + "/input", "key times must increase strictly (key " + std::to_string(k) + ")");
         }
         if (!sampler.times.empty()) clip.duration = std::max(clip.duration, sampler.times.back());
         clip.samplers.push_back(std::move(sampler));
@@ -281,9 +316,9 @@ AnimationClip convert_animation(const GltfReader& r, const tinygltf::Animation& 
             }
             const std::size_t expected = sampler.times.size() * (sampler.interpolation == Interpolation::cubic_spline ? 3 : 1);
             if (sampler.values.size() != expected) {
-                r.fail(path + "/samplers/" + std::to_string(in.sampler) + "/output",
-                       "has " + std::to_string(sampler.values.size()) + " values, " + std::to_string(expected) + " expected for " +
-                           std::to_string(sampler.times.size()) + " keys");
+                r.fail(path + "/samplers/" + std::to_string(in.sampler) + "/output", "has " + std::to_string(sampler.values.size()) + " values, " +
+                                                                                         std::to_string(expected) + " expected for " +
+                                                                                         std::to_string(sampler.times.size()) + " keys");
             }
         }
         clip.channels.push_back(channel);
@@ -354,7 +389,8 @@ Material convert_material(const GltfReader& r, const tinygltf::Model& m, std::si
     mat.metallic = static_cast<float>(pbr.metallicFactor);
     mat.roughness = static_cast<float>(pbr.roughnessFactor);
     if (in.emissiveFactor.size() == 3) {
-        mat.emissive = vec3(static_cast<float>(in.emissiveFactor[0]), static_cast<float>(in.emissiveFactor[1]), static_cast<float>(in.emissiveFactor[2]));
+        mat.emissive =
+            vec3(static_cast<float>(in.emissiveFactor[0]), static_cast<float>(in.emissiveFactor[1]), static_cast<float>(in.emissiveFactor[2]));
     }
     mat.alpha_mode = in.alphaMode == "BLEND" ? AlphaMode::blend : in.alphaMode == "MASK" ? AlphaMode::mask : AlphaMode::opaque;
     mat.alpha_cutoff = static_cast<float>(in.alphaCutoff);
@@ -383,17 +419,30 @@ void convert_nodes(const GltfReader& r, const tinygltf::Model& m, GltfModel& mod
             node.rotation = t.rotation();
             node.scale = t.scale();
         } else {
-            if (in.translation.size() == 3) node.translation = vec3(static_cast<float>(in.translation[0]), static_cast<float>(in.translation[1]), static_cast<float>(in.translation[2]));
+            if (in.translation.size() == 3)
+                node.translation =
+                    vec3(static_cast<float>(in.translation[0]), static_cast<float>(in.translation[1]), static_cast<float>(in.translation[2]));
             if (in.rotation.size() == 4) {
-                const quat q(static_cast<float>(in.rotation[3]), static_cast<float>(in.rotation[0]), static_cast<float>(in.rotation[1]), static_cast<float>(in.rotation[2]));
+                const quat q(static_cast<float>(in.rotation[3]), static_cast<float>(in.rotation[0]), static_cast<float>(in.rotation[1]),
+                             static_cast<float>(in.rotation[2]));
                 if (glm::length(q) < 1e-6f) r.fail(npath + "/rotation", "rotation quaternion is zero");
                 node.rotation = glm::normalize(q);
             }
-            if (in.scale.size() == 3) node.scale = vec3(static_cast<float>(in.scale[0]), static_cast<float>(in.scale[1]), static_cast<float>(in.scale[2]));
+            if (in.scale.size() == 3)
+                node.scale = vec3(static_cast<float>(in.scale[0]), static_cast<float>(in.scale[1]), static_cast<float>(in.scale[2]));
         }
-        if (in.mesh >= 0) { r.check_index(in.mesh, model.meshes, npath + "/mesh", "mesh"); node.mesh = in.mesh; }
-        if (in.camera >= 0) { r.check_index(in.camera, model.cameras, npath + "/camera", "camera"); node.camera = in.camera; }
-        if (in.skin >= 0) { r.check_index(in.skin, m.skins, npath + "/skin", "skin"); node.skin = in.skin; }
+        if (in.mesh >= 0) {
+            r.check_index(in.mesh, model.meshes, npath + "/mesh", "mesh");
+            node.mesh = in.mesh;
+        }
+        if (in.camera >= 0) {
+            r.check_index(in.camera, model.cameras, npath + "/camera", "camera");
+            node.camera = in.camera;
+        }
+        if (in.skin >= 0) {
+            r.check_index(in.skin, m.skins, npath + "/skin", "skin");
+            node.skin = in.skin;
+        }
         for (std::size_t c = 0; c < in.children.size(); ++c) {
             const int child = in.children[c];
             r.check_index(child, m.nodes, npath + "/children/" + std::to_string(c), "node");
@@ -462,7 +511,8 @@ GltfModel import_gltf(const std::filesystem::path& path, AssetStore& assets) {
         Mesh mesh;
         mesh.name = m.meshes[i].name.empty() ? "mesh " + std::to_string(i) : m.meshes[i].name;
         for (std::size_t p = 0; p < m.meshes[i].primitives.size(); ++p) {
-            mesh.primitives.push_back(convert_primitive(r, m.meshes[i].primitives[p], field("meshes", i) + "/primitives/" + std::to_string(p), model.materials));
+            mesh.primitives.push_back(
+                convert_primitive(r, m.meshes[i].primitives[p], field("meshes", i) + "/primitives/" + std::to_string(p), model.materials));
             mesh.bounds.add(mesh.primitives.back().bounds);
         }
         model.meshes.push_back(assets.add(std::move(mesh)));
@@ -481,7 +531,8 @@ GltfModel import_gltf(const std::filesystem::path& path, AssetStore& assets) {
         model.skins.push_back(assets.add(std::move(skin)));
     }
 
-    for (std::size_t i = 0; i < m.animations.size(); ++i) model.animations.push_back(assets.add(convert_animation(r, m.animations[i], i, model.warnings)));
+    for (std::size_t i = 0; i < m.animations.size(); ++i)
+        model.animations.push_back(assets.add(convert_animation(r, m.animations[i], i, model.warnings)));
 
     // The scene to instantiate: the default one, else the first, else every root node.
     if (!m.scenes.empty()) {
@@ -562,8 +613,8 @@ GltfInstance instantiate_gltf(World& world, const GltfModel& model, Entity paren
 
 Animator& add_animator(World& world, Entity holder, const GltfModel& model, const GltfInstance& instance, std::size_t clip) {
     if (clip >= model.animations.size()) {
-        throw std::out_of_range(model.file + ": animation " + std::to_string(clip) + " does not exist (" +
-                                std::to_string(model.animations.size()) + " in the file)");
+        throw std::out_of_range(model.file + ": animation " + std::to_string(clip) + " does not exist (" + std::to_string(model.animations.size()) +
+                                " in the file)");
     }
     Animator a;
     a.clip = model.animations[clip];

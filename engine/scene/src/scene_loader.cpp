@@ -14,9 +14,9 @@ namespace cave {
 struct SceneLoader::Context {
     std::string file;
     std::filesystem::path base_dir;
-    const Json* prefabs = nullptr;      // the scene's "prefabs" object, if any
+    const Json* prefabs = nullptr;  // the scene's "prefabs" object, if any
     std::string prefabs_path;
-    std::list<JsonDocument> merged;     // prefab instances after overrides (stable addresses)
+    std::list<JsonDocument> merged;  // prefab instances after overrides (stable addresses)
     std::vector<Entity> created;
 };
 
@@ -89,8 +89,8 @@ Material read_material(const ConfigNode& n) {
 }
 
 AudioSource read_audio_source(const ConfigNode& n) {
-    n.expect_only({"clip", "gain", "pitch", "loop", "spatial", "play_on_start", "stream", "bus", "reference_distance", "max_distance",
-                   "rolloff", "cone_inner_deg", "cone_outer_deg", "cone_outer_gain"});
+    n.expect_only({"clip", "gain", "pitch", "loop", "spatial", "play_on_start", "stream", "bus", "reference_distance", "max_distance", "rolloff",
+                   "cone_inner_deg", "cone_outer_deg", "cone_outer_gain"});
     AudioSource a;
     a.clip = n.get<std::string>("clip");
     a.gain = n.get_or<float>("gain", 1.0f);
@@ -134,7 +134,8 @@ Entity SceneLoader::build_entity(Context& ctx, const ConfigNode& in, Entity pare
     in.expect_object();
     if (auto prefab = in.find("prefab")) {
         in.expect_only({"prefab", "name", "overrides"});
-        if (prefab_depth >= max_prefab_depth) prefab->fail("prefabs nest deeper than " + std::to_string(max_prefab_depth) + " (a prefab that uses itself?)");
+        if (prefab_depth >= max_prefab_depth)
+            prefab->fail("prefabs nest deeper than " + std::to_string(max_prefab_depth) + " (a prefab that uses itself?)");
         const std::string name = prefab->as_string();
         JsonDocument source;
         std::string source_path;
@@ -285,8 +286,6 @@ LoadedScene SceneLoader::load(const JsonDocument& doc, const std::filesystem::pa
     return scene;
 }
 
-LoadedScene SceneLoader::load_file(const std::filesystem::path& path) {
-    return load(load_json_file(path), path.parent_path());
-}
+LoadedScene SceneLoader::load_file(const std::filesystem::path& path) { return load(load_json_file(path), path.parent_path()); }
 
 }  // namespace cave

@@ -9,10 +9,13 @@
 namespace cave {
 
 void add_scene_systems(Schedule& schedule, const AssetStore& assets) {
-    schedule.add(Phase::fixed_update, "scene.behaviours", [](World& w, const FrameContext& c) { run_behaviours(w, c); }, 0);
-    schedule.add(Phase::fixed_update, "scene.animators",
-                 [&assets](World& w, const FrameContext& c) { update_animators(w, assets, static_cast<float>(c.dt)); }, 100);
-    schedule.add(Phase::late_update, "scene.transforms", [](World& w, const FrameContext&) { update_world_transforms(w); }, 0);
+    schedule.add(
+        Phase::fixed_update, "scene.behaviours", [](World& w, const FrameContext& c) { run_behaviours(w, c); }, 0);
+    schedule.add(
+        Phase::fixed_update, "scene.animators", [&assets](World& w, const FrameContext& c) { update_animators(w, assets, static_cast<float>(c.dt)); },
+        100);
+    schedule.add(
+        Phase::late_update, "scene.transforms", [](World& w, const FrameContext&) { update_world_transforms(w); }, 0);
 }
 
 std::uint64_t hash_scene_state(World& world) {

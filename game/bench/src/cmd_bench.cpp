@@ -23,7 +23,8 @@ namespace cave {
 
 namespace {
 
-constexpr const char* bench_usage = R"(usage: cave bench render [options]   (and: cave bench record --help, cave bench pbd --help, cave bench crowd --help,
+constexpr const char* bench_usage =
+    R"(usage: cave bench render [options]   (and: cave bench record --help, cave bench pbd --help, cave bench crowd --help,
                                       cave bench depth --help, cave bench cluster --help)
 
 Measures the renderer on the Vulkan device (Mesa lavapipe without a GPU) for four cases:
@@ -77,8 +78,8 @@ struct BenchScene {
 // 100 spheres of 1,024 triangles around the viewer in four materials, and a floor.
 void hundred_k_scene(BenchScene& s) {
     const MeshHandle sphere = s.mesh(make_sphere(0.45f, 32, 16));
-    const MaterialHandle materials[4] = {s.material({0.8f, 0.2f, 0.1f, 1}), s.material({0.2f, 0.6f, 0.2f, 1}),
-                                         s.material({0.2f, 0.3f, 0.8f, 1}), s.material({0.8f, 0.8f, 0.7f, 1})};
+    const MaterialHandle materials[4] = {s.material({0.8f, 0.2f, 0.1f, 1}), s.material({0.2f, 0.6f, 0.2f, 1}), s.material({0.2f, 0.3f, 0.8f, 1}),
+                                         s.material({0.8f, 0.8f, 0.7f, 1})};
     for (int i = 0; i < 100; ++i) {
         const float angle = static_cast<float>(i) * 0.3f;
         const float radius = 2.0f + static_cast<float>(i % 10) * 0.6f;
@@ -115,7 +116,8 @@ RenderView look(vec3 eye, float yaw_deg, PixelRect viewport, float fov_deg) {
     v.eye_position = eye;
     v.view = glm::inverse(glm::translate(mat4(1.0f), eye) * glm::mat4_cast(glm::angleAxis(glm::radians(yaw_deg), vec3(0, 1, 0))) *
                           glm::mat4_cast(glm::angleAxis(glm::radians(-10.0f), vec3(1, 0, 0))));
-    v.projection = glm::perspectiveRH_ZO(glm::radians(fov_deg), static_cast<float>(viewport.width) / static_cast<float>(viewport.height), 0.05f, 200.0f);
+    v.projection =
+        glm::perspectiveRH_ZO(glm::radians(fov_deg), static_cast<float>(viewport.width) / static_cast<float>(viewport.height), 0.05f, 200.0f);
     v.viewport = viewport;
     return v;
 }
@@ -171,7 +173,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (argv[0] == "cluster") return cmd_bench_cluster(std::vector<std::string>(argv.begin() + 1, argv.end()));
     if (argv[0] == "cluster-transport") return cmd_bench_cluster_transport(std::vector<std::string>(argv.begin() + 1, argv.end()));
     if (argv[0] != "render") throw cli::UsageError("unknown benchmark '" + argv[0] + "' (available: render, record, pbd, crowd, depth, cluster)");
-    const cli::Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), {{"frames", "runs", "case", "gpu", "lighting"}, {"help", "json", "validation"}, 0});
+    const cli::Args args(std::vector<std::string>(argv.begin() + 1, argv.end()),
+                         {{"frames", "runs", "case", "gpu", "lighting"}, {"help", "json", "validation"}, 0});
     if (args.flag("help")) {
         std::cout << bench_usage;
         return 0;
@@ -185,11 +188,10 @@ int cmd_bench(const std::vector<std::string>& argv) {
     GpuContext gpu(gpu_options(args));
     Json report = {{"device", gpu.device_name()}, {"frames_per_run", frames}, {"runs", runs}, {"cases", Json::array()}};
     if (!args.flag("json")) {
-        std::cout << "cave bench render on " << gpu.device_name() << " (" << frames << " frames x " << runs << " runs, medians, lighting "
-                  << lighting << ")\n"
-                  << std::left << std::setw(18) << "case" << std::right << std::setw(7) << "views" << std::setw(11) << "triangles"
-                  << std::setw(10) << "ms/frame" << std::setw(8) << "fps" << std::setw(10) << "Mtri/s" << std::setw(13) << "baseline ms"
-                  << std::setw(8) << "ratio\n";
+        std::cout << "cave bench render on " << gpu.device_name() << " (" << frames << " frames x " << runs << " runs, medians, lighting " << lighting
+                  << ")\n"
+                  << std::left << std::setw(18) << "case" << std::right << std::setw(7) << "views" << std::setw(11) << "triangles" << std::setw(10)
+                  << "ms/frame" << std::setw(8) << "fps" << std::setw(10) << "Mtri/s" << std::setw(13) << "baseline ms" << std::setw(8) << "ratio\n";
     }
     bool matched = false;
     for (const Case& c : cases()) {

@@ -69,6 +69,68 @@ struct RigCase {
     unsigned walls, ranks;
 };
 
+// The packet target's load: the residential scenario, 1,000 walkers in the street, the cloth.
+Json measure_crowd_packet(const std::filesystem::path& content, const std::filesystem::path& out, double seconds) {
+    ClusterJob job;
+    job.ranks = 2;
+    job.oversubscribe = true;
+    job.max_restarts = 0;
+    job.quiet = true;
+    const auto dir = out / "residential-crowd";
+    job.run_args = {"--scenario",
+                    (content / "bench" / "residential-crowd.json").string(),
+                    "--bot",
+                    "pass",
+                    "--banner",
+                    "--fps",
+                    "60",
+                    "--every",
+                    "1",
+                    "--seconds",
+                    std::to_string(seconds),
+                    "--size",
+                    "384x96",
+                    "--out",
+                    dir.string()};
+    if (run_cluster_job(job).exit_code != 0) throw std::runtime_error("bench cluster: the crowd run failed (see " + dir.string() + ")");
+    const Json c = load_summary(dir)["cluster"];
+    const Json report = load_json_file(dir / "report.json").root;
+    const Json crowd = {{"agents", report["evacuation"]["people"]},
+                        {"cloth", true},
+                        {"frames", c["frames"]},
+                        {"packet_bytes_median", c["packet_bytes"]["median"]},
+                        {"packet_bytes_max", c["packet_bytes"]["max"]},
+                        {"body_bytes_max", c["body_bytes"]["max"]},
+                        {"target_bytes", 256 * 1024}};
+    std::printf("  residential + %d agents + cloth: packet %.0f B median, %.0f B max (%.0f B before compression; target <= 262144 B)\n",
+                report["evacuation"]["people"].get<int>(), c["packet_bytes"]["median"].get<double>(), c["packet_bytes"]["max"].get<double>(),
+                c["body_bytes"]["max"].get<double>());
+    return crowd;
+}
+
+// The transport alone, at the sizes the sessions sent.
+Json measure_transport(const std::filesystem::path& exe, const std::filesystem::path& out, const Json& rigs, const Json& crowd) {
+    Json transport = Json::array();
+    for (const RigCase& rig : {RigCase{"kassel-cave", 3, 4}, RigCase{"five-sided-cave", 5, 6}}) {
+        for (const double bytes : {rigs[rig.walls == 3 ? 0 : 1]["packet_bytes_max"].get<double>(), crowd["packet_bytes_max"].get<double>()}) {
+            const auto file = out / ("transport-" + std::to_string(rig.ranks) + "-" + std::to_string(static_cast<long long>(bytes)) + ".json");
+            ClusterJob job;
+            job.ranks = rig.ranks;
+            job.oversubscribe = true;
+            std::vector<std::string> command = mpirun_command(job);
+            command.insert(command.end(), {exe.string(), "bench", "cluster-transport", "--bytes", std::to_string(static_cast<long long>(bytes)),
+                                           "--frames", "600", "--json", file.string()});
+            if (run_program(command, true) != 0) throw std::runtime_error("bench cluster: the transport run failed");
+            const Json t = load_json_file(file).root;
+            std::printf("  transport alone, %u ranks, %lld B: sync %.3f ms median (broadcast %.3f + barrier %.3f), p95 %.3f ms\n", rig.ranks,
+                        static_cast<long long>(bytes), t["sync_ms"]["median"].get<double>(), t["broadcast_ms"]["median"].get<double>(),
+                        t["barrier_ms"]["median"].get<double>(), t["sync_ms"]["p95"].get<double>());
+            transport.push_back(t);
+        }
+    }
+    return transport;
+}
+
 }  // namespace
 
 int cmd_bench_cluster_transport(const std::vector<std::string>& argv) {
@@ -95,8 +157,12 @@ int cmd_bench_cluster_transport(const std::vector<std::string>& argv) {
         barrier_ms.push_back(barrier[static_cast<std::size_t>(f)] * 1e3);
         sync_ms.push_back(broadcast_ms.back() + barrier_ms.back());
     }
-    const Json out = {{"bytes", bytes}, {"ranks", link.size()}, {"frames", frames},
-                      {"broadcast_ms", summary_of(broadcast_ms)}, {"barrier_ms", summary_of(barrier_ms)}, {"sync_ms", summary_of(sync_ms)}};
+    const Json out = {{"bytes", bytes},
+                      {"ranks", link.size()},
+                      {"frames", frames},
+                      {"broadcast_ms", summary_of(broadcast_ms)},
+                      {"barrier_ms", summary_of(barrier_ms)},
+                      {"sync_ms", summary_of(sync_ms)}};
     if (auto file = args.value("json")) std::ofstream(*file) << out.dump(2) << "\n";
     else std::cout << out.dump(2) << "\n";
     return 0;
@@ -115,19 +181,25 @@ int cmd_bench_cluster(const std::vector<std::string>& argv) {
     const std::filesystem::path content = find_content_dir(std::nullopt);
     const std::filesystem::path exe = self_executable();
     const std::filesystem::path recording = exe.parent_path().parent_path() / "content" / "recordings" / "residential-pass.mcap";
-    if (!std::filesystem::exists(recording)) throw cli::UsageError("bench cluster: no " + recording.string() + " (build the scenario_recordings target)");
+    if (!std::filesystem::exists(recording))
+        throw cli::UsageError("bench cluster: no " + recording.string() + " (build the scenario_recordings target)");
     std::filesystem::create_directories(out);
 
     auto session = [&](const std::filesystem::path& display, const std::filesystem::path& dir) {
         const DisplayConfig d = load_display_config(display);
         const auto width = static_cast<std::uint32_t>(std::max(1.0, std::round(static_cast<double>(d.width) * scale)));
         const auto height = static_cast<std::uint32_t>(std::max(1.0, std::round(static_cast<double>(d.height) * scale)));
-        return std::vector<std::string>{"--replay", recording.string(), "--display", display.string(), "--fps", "60", "--every", "1", "--seconds",
-                                        std::to_string(seconds), "--size", std::to_string(width) + "x" + std::to_string(height), "--out", dir.string()};
+        return std::vector<std::string>{"--replay",  recording.string(),
+                                        "--display", display.string(),
+                                        "--fps",     "60",
+                                        "--every",   "1",
+                                        "--seconds", std::to_string(seconds),
+                                        "--size",    std::to_string(width) + "x" + std::to_string(height),
+                                        "--out",     dir.string()};
     };
 
-    std::cout << "cave bench cluster: the main scenario at 60 Hz, " << seconds << " s per run, median of " << runs << " runs, output at "
-              << scale << "x the display's size, " << std::thread::hardware_concurrency() << " cores\n";
+    std::cout << "cave bench cluster: the main scenario at 60 Hz, " << seconds << " s per run, median of " << runs << " runs, output at " << scale
+              << "x the display's size, " << std::thread::hardware_concurrency() << " cores\n";
     // One rig's runs: the single process (headless, PNG frames) and the cluster, whose walls
     // either write PNG frames (a headless stand-in for the projectors, whose encoding
     // competes for the cores) or present in a window each (--wall-windows: what a CAVE's
@@ -141,7 +213,8 @@ int cmd_bench_cluster(const std::vector<std::string>& argv) {
             const auto one_dir = out / (name + "-one");
             std::vector<std::string> single{exe.string(), "run"};
             for (const std::string& a : session(display, one_dir)) single.push_back(a);
-            if (run_program(single, true) != 0) throw std::runtime_error("bench cluster: the single-process run failed (see " + one_dir.string() + ")");
+            if (run_program(single, true) != 0)
+                throw std::runtime_error("bench cluster: the single-process run failed (see " + one_dir.string() + ")");
             const Json s = load_summary(one_dir);
             single_fps.push_back(s["frames"].get<double>() / s["wall_seconds"].get<double>());
 
@@ -166,24 +239,34 @@ int cmd_bench_cluster(const std::vector<std::string>& argv) {
             barrier_median.push_back(c["barrier_ms"]["median"].get<double>());
             wait = c["wait"].get<std::string>();
         }
-        const Json r = {{"display", rig.display}, {"walls", rig.walls}, {"ranks", rig.ranks}, {"walls_output", windows ? "windows" : "png"},
-                        {"single_fps", median(single_fps)}, {"cluster_fps", median(cluster_fps)},
+        const Json r = {{"display", rig.display},
+                        {"walls", rig.walls},
+                        {"ranks", rig.ranks},
+                        {"walls_output", windows ? "windows" : "png"},
+                        {"single_fps", median(single_fps)},
+                        {"cluster_fps", median(cluster_fps)},
                         {"fps_ratio", median(cluster_fps) / median(single_fps)},
-                        {"packet_bytes_median", median(packet_median)}, {"packet_bytes_max", median(packet_max)},
-                        {"sync_ms_median", median(sync_median)}, {"sync_ms_p95", median(sync_p95)},
-                        {"broadcast_ms_median", median(broadcast_median)}, {"barrier_ms_median", median(barrier_median)}, {"wait", wait},
+                        {"packet_bytes_median", median(packet_median)},
+                        {"packet_bytes_max", median(packet_max)},
+                        {"sync_ms_median", median(sync_median)},
+                        {"sync_ms_p95", median(sync_p95)},
+                        {"broadcast_ms_median", median(broadcast_median)},
+                        {"barrier_ms_median", median(barrier_median)},
+                        {"wait", wait},
                         {"runs", {{"single_fps", single_fps}, {"cluster_fps", cluster_fps}, {"sync_ms_median", sync_median}}}};
-        std::printf("  %-16s %u walls, %u ranks, walls %-7s: %6.1f fps one process, %6.1f fps cluster (x%.2f); packet %.0f B median, %.0f B max; "
-                    "sync %.2f ms median (broadcast %.2f + barrier %.2f), p95 %.2f ms; waits %s\n",
-                    rig.display.c_str(), rig.walls, rig.ranks, windows ? "windows" : "PNG", median(single_fps), median(cluster_fps),
-                    median(cluster_fps) / median(single_fps), median(packet_median), median(packet_max), median(sync_median),
-                    median(broadcast_median), median(barrier_median), median(sync_p95), wait.c_str());
+        std::printf(
+            "  %-16s %u walls, %u ranks, walls %-7s: %6.1f fps one process, %6.1f fps cluster (x%.2f); packet %.0f B median, %.0f B max; "
+            "sync %.2f ms median (broadcast %.2f + barrier %.2f), p95 %.2f ms; waits %s\n",
+            rig.display.c_str(), rig.walls, rig.ranks, windows ? "windows" : "PNG", median(single_fps), median(cluster_fps),
+            median(cluster_fps) / median(single_fps), median(packet_median), median(packet_max), median(sync_median), median(broadcast_median),
+            median(barrier_median), median(sync_p95), wait.c_str());
         return r;
     };
     // The last PNG case has a core per rank on a 2-core machine (one render node draws the
     // three walls); the others share the cores.
     Json rigs = Json::array();
-    for (const RigCase& rig : {RigCase{"kassel-cave", 3, 4}, RigCase{"five-sided-cave", 5, 6}, RigCase{"kassel-cave", 3, 2}}) rigs.push_back(measure(rig, false));
+    for (const RigCase& rig : {RigCase{"kassel-cave", 3, 4}, RigCase{"five-sided-cave", 5, 6}, RigCase{"kassel-cave", 3, 2}})
+        rigs.push_back(measure(rig, false));
     Json windowed = Json::array();
     if (std::getenv("DISPLAY")) {
         for (const RigCase& rig : {RigCase{"kassel-cave", 3, 4}, RigCase{"five-sided-cave", 5, 6}}) windowed.push_back(measure(rig, true));
@@ -191,50 +274,18 @@ int cmd_bench_cluster(const std::vector<std::string>& argv) {
         std::printf("  wall windows: skipped (no DISPLAY; run the bench under xvfb-run -a, or on a desktop)\n");
     }
 
-    // The packet target's load: the residential scenario, 1,000 walkers in the street, the cloth.
-    Json crowd;
-    {
-        ClusterJob job;
-        job.ranks = 2;
-        job.oversubscribe = true;
-        job.max_restarts = 0;
-        job.quiet = true;
-        const auto dir = out / "residential-crowd";
-        job.run_args = {"--scenario", (content / "bench" / "residential-crowd.json").string(), "--bot", "pass", "--banner", "--fps", "60",
-                        "--every", "1", "--seconds", std::to_string(seconds), "--size", "384x96", "--out", dir.string()};
-        if (run_cluster_job(job).exit_code != 0) throw std::runtime_error("bench cluster: the crowd run failed (see " + dir.string() + ")");
-        const Json c = load_summary(dir)["cluster"];
-        const Json report = load_json_file(dir / "report.json").root;
-        crowd = {{"agents", report["evacuation"]["people"]}, {"cloth", true}, {"frames", c["frames"]},
-                 {"packet_bytes_median", c["packet_bytes"]["median"]}, {"packet_bytes_max", c["packet_bytes"]["max"]},
-                 {"body_bytes_max", c["body_bytes"]["max"]}, {"target_bytes", 256 * 1024}};
-        std::printf("  residential + %d agents + cloth: packet %.0f B median, %.0f B max (%.0f B before compression; target <= 262144 B)\n",
-                    report["evacuation"]["people"].get<int>(), c["packet_bytes"]["median"].get<double>(), c["packet_bytes"]["max"].get<double>(),
-                    c["body_bytes"]["max"].get<double>());
-    }
-
-    // The transport alone, at the sizes the sessions sent.
-    Json transport = Json::array();
-    for (const RigCase& rig : {RigCase{"kassel-cave", 3, 4}, RigCase{"five-sided-cave", 5, 6}}) {
-        for (const double bytes : {rigs[rig.walls == 3 ? 0 : 1]["packet_bytes_max"].get<double>(), crowd["packet_bytes_max"].get<double>()}) {
-            const auto file = out / ("transport-" + std::to_string(rig.ranks) + "-" + std::to_string(static_cast<long long>(bytes)) + ".json");
-            ClusterJob job;
-            job.ranks = rig.ranks;
-            job.oversubscribe = true;
-            std::vector<std::string> command = mpirun_command(job);
-            command.insert(command.end(), {exe.string(), "bench", "cluster-transport", "--bytes", std::to_string(static_cast<long long>(bytes)),
-                                           "--frames", "600", "--json", file.string()});
-            if (run_program(command, true) != 0) throw std::runtime_error("bench cluster: the transport run failed");
-            const Json t = load_json_file(file).root;
-            std::printf("  transport alone, %u ranks, %lld B: sync %.3f ms median (broadcast %.3f + barrier %.3f), p95 %.3f ms\n", rig.ranks,
-                        static_cast<long long>(bytes), t["sync_ms"]["median"].get<double>(), t["broadcast_ms"]["median"].get<double>(),
-                        t["barrier_ms"]["median"].get<double>(), t["sync_ms"]["p95"].get<double>());
-            transport.push_back(t);
-        }
-    }
+    const Json crowd = measure_crowd_packet(content, out, seconds);
+    const Json transport = measure_transport(exe, out, rigs, crowd);
     if (auto file = args.value("json")) {
-        const Json all = {{"seconds", seconds}, {"runs", runs}, {"scale", scale}, {"cores", std::thread::hardware_concurrency()},
-                          {"rigs", rigs}, {"wall_windows", windowed}, {"crowd_packet", crowd}, {"transport", transport}, {"targets", {{"sync_ms", 1.0}, {"packet_bytes", 262144}}}};
+        const Json all = {{"seconds", seconds},
+                          {"runs", runs},
+                          {"scale", scale},
+                          {"cores", std::thread::hardware_concurrency()},
+                          {"rigs", rigs},
+                          {"wall_windows", windowed},
+                          {"crowd_packet", crowd},
+                          {"transport", transport},
+                          {"targets", {{"sync_ms", 1.0}, {"packet_bytes", 262144}}}};
         std::ofstream(*file) << all.dump(2) << "\n";
     }
     return 0;

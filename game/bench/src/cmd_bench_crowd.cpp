@@ -112,8 +112,7 @@ int cmd_bench_crowd(const std::vector<std::string>& argv) {
     const int runs = static_cast<int>(args.integer_or("runs", 5, 1, 1000));
     const int steps_option = static_cast<int>(args.integer_or("steps", 0, 0, 100000));  // 0: by size
 
-    std::cout << "cave bench crowd: full step (navigation + ORCA + perception + contagion), ms per 1/60 s step, median of " << runs
-              << " runs\n";
+    std::cout << "cave bench crowd: full step (navigation + ORCA + perception + contagion), ms per 1/60 s step, median of " << runs << " runs\n";
     std::cout << "  agents threads   step_ms  navigation avoidance perception contagion   RVO2 2.0.3 ORCA-only reference\n";
     Json out_runs = Json::array();
     for (double a : agent_list) {
@@ -137,14 +136,12 @@ int cmd_bench_crowd(const std::vector<std::string>& argv) {
             std::snprintf(line, sizeof line, "  %6u %7u %9.3f %11.3f %9.3f %10.3f %9.3f   %s\n", agents, threads, median(total), median(nav),
                           median(avoid), median(perceive), median(contagion), reference);
             std::cout << line << std::flush;
-            out_runs.push_back({{"agents", agents},
-                                {"threads", threads},
-                                {"median_ms", median(total)},
-                                {"stages_ms",
-                                 {{"navigation", median(nav)},
-                                  {"avoidance", median(avoid)},
-                                  {"perception", median(perceive)},
-                                  {"contagion", median(contagion)}}}});
+            out_runs.push_back(
+                {{"agents", agents},
+                 {"threads", threads},
+                 {"median_ms", median(total)},
+                 {"stages_ms",
+                  {{"navigation", median(nav)}, {"avoidance", median(avoid)}, {"perception", median(perceive)}, {"contagion", median(contagion)}}}});
         }
     }
     if (const auto file = args.value("json")) {

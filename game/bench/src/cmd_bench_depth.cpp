@@ -92,10 +92,12 @@ int cmd_bench_depth(const std::vector<std::string>& argv) {
         HeadTracker tracker(p);
         double t = 0;
         const std::size_t per_run = real.size() * 10;
-        record("track_real", time_runs(runs, per_run, [&] {
-                   for (int rep = 0; rep < 10; ++rep)
-                       for (const auto& f : real) tracker.update(DepthImage{f, w, h, kinect}, t += 1.0 / 30.0);
-               }),
+        record("track_real",
+               time_runs(runs, per_run,
+                         [&] {
+                             for (int rep = 0; rep < 10; ++rep)
+                                 for (const auto& f : real) tracker.update(DepthImage{f, w, h, kinect}, t += 1.0 / 30.0);
+                         }),
                "Skeltrack's frames, 0.9-1.5 m: big heads");
     }
 
@@ -142,28 +144,34 @@ int cmd_bench_depth(const std::vector<std::string>& argv) {
     auto run_tracker = [&](const DepthCorrectionTable* correction) { return run_tracker_on(correction, frames, pinhole.empty, kinect); };
     record("track_synthetic", run_tracker(nullptr), "the paper's mount, 1.9-2.6 m, with the background model");
     std::vector<std::uint16_t> scratch = frames.front();
-    record("correct", time_runs(runs, 50, [&] {
-               for (int i = 0; i < 50; ++i) {
-                   scratch = frames[static_cast<std::size_t>(i) % frames.size()];
-                   table.apply(scratch);
-               }
-           }),
+    record("correct",
+           time_runs(runs, 50,
+                     [&] {
+                         for (int i = 0; i < 50; ++i) {
+                             scratch = frames[static_cast<std::size_t>(i) % frames.size()];
+                             table.apply(scratch);
+                         }
+                     }),
            "the table on a frame (includes copying the frame in), AVX2 where the CPU has it");
-    record("correct_scalar", time_runs(runs, 50, [&] {
-               for (int i = 0; i < 50; ++i) {
-                   scratch = frames[static_cast<std::size_t>(i) % frames.size()];
-                   table.apply(scratch, false);
-               }
-           }),
+    record("correct_scalar",
+           time_runs(runs, 50,
+                     [&] {
+                         for (int i = 0; i < 50; ++i) {
+                             scratch = frames[static_cast<std::size_t>(i) % frames.size()];
+                             table.apply(scratch, false);
+                         }
+                     }),
            "the same without SIMD (the baseline)");
     record("track_corrected", run_tracker(&table), "correction + tracking");
     record("track_lens", run_tracker_on(nullptr, distorted.frames, distorted.empty, lens), "track_synthetic through a distorted lens");
 
     std::vector<std::uint8_t> packed(640 * 480 * 10 / 8);
     for (std::size_t i = 0; i < packed.size(); ++i) packed[i] = static_cast<std::uint8_t>(i * 37 + 11);
-    record("decode_y10b", time_runs(runs, 50, [&] {
-               for (int i = 0; i < 50; ++i) decode_depth(DepthPixelFormat::y10b, packed, w, h, scratch);
-           }),
+    record("decode_y10b",
+           time_runs(runs, 50,
+                     [&] {
+                         for (int i = 0; i < 50; ++i) decode_depth(DepthPixelFormat::y10b, packed, w, h, scratch);
+                     }),
            "V4L2 Y10BPACK -> mm through the disparity fit");
 
     if (auto j = args.value("json")) {

@@ -106,12 +106,9 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
     const int only = static_cast<int>(args.integer_or("scene", -1, 0, 2));
     const std::string simd_name = args.value("simd").value_or("auto");
     PbdSimd simd = PbdSimd::automatic;
-    if (simd_name == "scalar")
-        simd = PbdSimd::scalar;
-    else if (simd_name == "avx2")
-        simd = PbdSimd::avx2;
-    else if (simd_name != "auto")
-        throw cli::UsageError("--simd: auto, scalar or avx2, not '" + simd_name + "'");
+    if (simd_name == "scalar") simd = PbdSimd::scalar;
+    else if (simd_name == "avx2") simd = PbdSimd::avx2;
+    else if (simd_name != "auto") throw cli::UsageError("--simd: auto, scalar or avx2, not '" + simd_name + "'");
     PbdSystem probe;
     probe.settings.simd = simd;
     const std::string kernels = probe.simd_in_use();
@@ -148,7 +145,8 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
             constraints[name] = n;
             colours[name] = c;
             colours_ff[name] = ff;
-            text += std::string(text.empty() ? "" : " ") + name[0] + ":" + std::to_string(n) + "/" + std::to_string(c) + "(" + std::to_string(ff) + ")";
+            text +=
+                std::string(text.empty() ? "" : " ") + name[0] + ":" + std::to_string(n) + "/" + std::to_string(c) + "(" + std::to_string(ff) + ")";
         };
         type("stretch", s.stretch.size(), s.colours(s.stretch.colour_start), first_fit.colours(first_fit.stretch.colour_start));
         type("bending", s.bending.size(), s.colours(s.bending.colour_start), first_fit.colours(first_fit.bending.colour_start));
@@ -158,8 +156,9 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
         const Timing cpu1 = time_frames(scene, PbdSolver::colour_parallel, 1, frames, simd);
         const Timing cpu2 = time_frames(scene, PbdSolver::colour_parallel, 2, frames, simd);
         // One phase per colour and one for the collisions, every iteration: the paper's scheme.
-        const double colour_phases = static_cast<double>(s.settings.iterations) * (s.colours(s.stretch.colour_start) + s.colours(s.bending.colour_start) +
-                                                              s.colours(s.volume.colour_start) + (s.colliders.empty() ? 0 : 1));
+        const double colour_phases =
+            static_cast<double>(s.settings.iterations) * (s.colours(s.stretch.colour_start) + s.colours(s.bending.colour_start) +
+                                                          s.colours(s.volume.colour_start) + (s.colliders.empty() ? 0 : 1));
         std::optional<Timing> vulkan;
         if (gpu) vulkan = time_vulkan_frames(*gpu, scene, frames);
         std::optional<Timing> busy;
@@ -181,10 +180,12 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
         if (vulkan) std::snprintf(vulkan_text, sizeof vulkan_text, "%7.2f / %7.2f", vulkan->median, vulkan->mean);
         char gpu_ratio[16] = "-";
         if (vulkan) std::snprintf(gpu_ratio, sizeof gpu_ratio, "%.2fx", paper.gpu / vulkan->median);
-        std::printf("scene%-2d %9zu  %-26s %-13.1f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %-17s %6.1f / %5.1f / %4.1f   %5.1fx, %5.1fx, %s\n",
-                    scene, s.particles.size(), text.c_str(), colouring_ms, serial.median, serial.mean, scalar1.median, scalar1.mean,
-                    cpu1.median, cpu1.mean, cpu2.median, cpu2.mean, vulkan_text, paper.cpu_single, paper.cpu_multi, paper.gpu,
-                    paper.cpu_single / cpu1.median, paper.cpu_multi / cpu2.median, gpu_ratio);
+        std::printf(
+            "scene%-2d %9zu  %-26s %-13.1f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %6.2f / %6.2f %-17s %6.1f / %5.1f / %4.1f   %5.1fx, %5.1fx, "
+            "%s\n",
+            scene, s.particles.size(), text.c_str(), colouring_ms, serial.median, serial.mean, scalar1.median, scalar1.mean, cpu1.median, cpu1.mean,
+            cpu2.median, cpu2.mean, vulkan_text, paper.cpu_single, paper.cpu_multi, paper.gpu, paper.cpu_single / cpu1.median,
+            paper.cpu_multi / cpu2.median, gpu_ratio);
         std::printf("        %zu independent particle groups, %zu slabs; sync points per frame on 2 threads: %.0f (one phase per colour: %.0f)%s\n",
                     s.independent_groups(), s.slabs(), cpu2.sync_points, colour_phases,
                     vulkan ? (", vulkan dispatches per frame: " + std::to_string(static_cast<int>(vulkan->sync_points))).c_str() : "");
@@ -203,11 +204,23 @@ int cmd_bench_pbd(const std::vector<std::string>& argv) {
                                     {"kernels", kernels},
                                     {"independent_groups", s.independent_groups()},
                                     {"slabs", s.slabs()},
-                                    {"sync_points_per_frame", {{"cpu_2", cpu2.sync_points}, {"one_phase_per_colour", colour_phases},
-                                                               {"vulkan_dispatches", vulkan ? Json(vulkan->sync_points) : Json(nullptr)}}},
-                                    {"median_ms", {{"serial", serial.median}, {"cpu_1_scalar", scalar1.median}, {"cpu_1", cpu1.median}, {"cpu_2", cpu2.median}, {"vulkan", vulkan ? Json(vulkan->median) : Json(nullptr)},
-                                                   {"cpu_2_busy_core", busy ? Json(busy->median) : Json(nullptr)}}},
-                                    {"mean_ms", {{"serial", serial.mean}, {"cpu_1_scalar", scalar1.mean}, {"cpu_1", cpu1.mean}, {"cpu_2", cpu2.mean}, {"vulkan", vulkan ? Json(vulkan->mean) : Json(nullptr)}}},
+                                    {"sync_points_per_frame",
+                                     {{"cpu_2", cpu2.sync_points},
+                                      {"one_phase_per_colour", colour_phases},
+                                      {"vulkan_dispatches", vulkan ? Json(vulkan->sync_points) : Json(nullptr)}}},
+                                    {"median_ms",
+                                     {{"serial", serial.median},
+                                      {"cpu_1_scalar", scalar1.median},
+                                      {"cpu_1", cpu1.median},
+                                      {"cpu_2", cpu2.median},
+                                      {"vulkan", vulkan ? Json(vulkan->median) : Json(nullptr)},
+                                      {"cpu_2_busy_core", busy ? Json(busy->median) : Json(nullptr)}}},
+                                    {"mean_ms",
+                                     {{"serial", serial.mean},
+                                      {"cpu_1_scalar", scalar1.mean},
+                                      {"cpu_1", cpu1.mean},
+                                      {"cpu_2", cpu2.mean},
+                                      {"vulkan", vulkan ? Json(vulkan->mean) : Json(nullptr)}}},
                                     {"paper_ms", {{"cpu_single", paper.cpu_single}, {"cpu_multi", paper.cpu_multi}, {"gpu", paper.gpu}}}});
     }
     if (auto file = args.value("json")) {

@@ -130,11 +130,14 @@ int cmd_bench_record(const std::vector<std::string>& argv) {
     std::vector<std::vector<std::uint16_t>> real_frames;
     if (auto d = args.value("depth-frames")) real_frames = load_depth_frames(*d);
 
-    Json report = {{"seconds", seconds}, {"runs", runs}, {"sync", sync}, {"depth", real_frames.empty() ? "synthetic" : "real"}, {"cases", Json::array()}};
+    Json report = {
+        {"seconds", seconds}, {"runs", runs}, {"sync", sync}, {"depth", real_frames.empty() ? "synthetic" : "real"}, {"cases", Json::array()}};
     if (!args.flag("json"))
-        std::printf("cave bench record: 640x480x16-bit depth at 30 Hz + Wii remote at 100 Hz, %.0f s simulated, %d runs, medians%s\n"
-                    "depth frames: %s; throughputs in uncompressed bytes\n%-6s %12s %12s %12s %12s %12s\n",
-                    seconds, runs, sync ? ", fdatasync per chunk" : "", real_frames.empty() ? "synthetic" : "real (recorded Kinect frames, cycled)", "codec", "CPU %core", "MB/s rec", "write MB/s", "read MB/s", "file MB");
+        std::printf(
+            "cave bench record: 640x480x16-bit depth at 30 Hz + Wii remote at 100 Hz, %.0f s simulated, %d runs, medians%s\n"
+            "depth frames: %s; throughputs in uncompressed bytes\n%-6s %12s %12s %12s %12s %12s\n",
+            seconds, runs, sync ? ", fdatasync per chunk" : "", real_frames.empty() ? "synthetic" : "real (recorded Kinect frames, cycled)", "codec",
+            "CPU %core", "MB/s rec", "write MB/s", "read MB/s", "file MB");
     for (const Compression c : {Compression::none, Compression::zstd}) {
         const std::string name = c == Compression::zstd ? "zstd" : "none";
         if (which != "both" && which != name) continue;
@@ -156,7 +159,8 @@ int cmd_bench_record(const std::vector<std::string>& argv) {
                                    {"file_mb", median(size)},
                                    {"cpu_percent_runs", cpu}});
         if (!args.flag("json"))
-            std::printf("%-6s %12.2f %12.2f %12.0f %12.0f %12.1f\n", name.c_str(), median(cpu), median(rate), median(write), median(read), median(size));
+            std::printf("%-6s %12.2f %12.2f %12.0f %12.0f %12.1f\n", name.c_str(), median(cpu), median(rate), median(write), median(read),
+                        median(size));
     }
     if (args.flag("json")) std::cout << report.dump(2) << "\n";
     return 0;

@@ -42,9 +42,7 @@ std::optional<std::string> Args::value(const std::string& name) const {
     return it->second;
 }
 
-std::string Args::value_or(const std::string& name, const std::string& fallback) const {
-    return value(name).value_or(fallback);
-}
+std::string Args::value_or(const std::string& name, const std::string& fallback) const { return value(name).value_or(fallback); }
 
 long long Args::integer_or(const std::string& name, long long fallback, long long min, long long max) const {
     auto text = value(name);
@@ -53,8 +51,7 @@ long long Args::integer_or(const std::string& name, long long fallback, long lon
     char* end = nullptr;
     const long long v = std::strtoll(text->c_str(), &end, 10);
     if (text->empty() || *end != '\0' || errno != 0 || v < min || v > max) {
-        throw UsageError("--" + name + " expects an integer from " + std::to_string(min) + " to " + std::to_string(max) +
-                         ", got '" + *text + "'");
+        throw UsageError("--" + name + " expects an integer from " + std::to_string(min) + " to " + std::to_string(max) + ", got '" + *text + "'");
     }
     return v;
 }
@@ -66,8 +63,7 @@ double Args::number_or(const std::string& name, double fallback, double min, dou
     char* end = nullptr;
     const double v = std::strtod(text->c_str(), &end);
     if (text->empty() || *end != '\0' || errno != 0 || !(v >= min && v <= max)) {
-        throw UsageError("--" + name + " expects a number from " + std::to_string(min) + " to " + std::to_string(max) +
-                         ", got '" + *text + "'");
+        throw UsageError("--" + name + " expects a number from " + std::to_string(min) + " to " + std::to_string(max) + ", got '" + *text + "'");
     }
     return v;
 }
@@ -82,8 +78,8 @@ std::optional<std::vector<double>> Args::number_list(const std::string& name, do
         char* end = nullptr;
         const double v = std::strtod(p, &end);
         if (end == p || errno != 0 || !(v >= min && v <= max) || (*end != ',' && *end != '\0')) {
-            throw UsageError("--" + name + " expects comma-separated numbers from " + std::to_string(min) + " to " +
-                             std::to_string(max) + ", got '" + *text + "'");
+            throw UsageError("--" + name + " expects comma-separated numbers from " + std::to_string(min) + " to " + std::to_string(max) + ", got '" +
+                             *text + "'");
         }
         out.push_back(v);
         if (*end == '\0') break;

@@ -12,7 +12,8 @@ namespace cave {
 
 vec3 bot_remote_position(const std::filesystem::path& content) { return wiimote_config(content).aim.remote_position; }
 
-std::vector<std::unique_ptr<Device>> make_bot_devices(std::shared_ptr<const TraineeBot> bot, const std::filesystem::path& content, std::uint64_t seed) {
+std::vector<std::unique_ptr<Device>> make_bot_devices(std::shared_ptr<const TraineeBot> bot, const std::filesystem::path& content,
+                                                      std::uint64_t seed) {
     std::vector<std::unique_ptr<Device>> out;
     const wiimote::WiimoteConfig wii = wiimote_config(content);
     wiimote::SimulatedRemoteOptions o;

@@ -123,9 +123,9 @@ void TraineeBot::update(const TrainingGame& g, double t) {
             // extinguisher or the basket: to it), then press the button briefly.
             const vec3 e = g.scenario().extinguisher_position;
             const vec3 basket = g.basket_position();
-            const vec2 look = s.action == "pickup" ? vec2(e.x, e.z)
+            const vec2 look = s.action == "pickup"         ? vec2(e.x, e.z)
                               : s.action == "enter_basket" ? vec2(basket.x, basket.z)
-                              : (step_ + 1 < route.size() && route[step_ + 1].walk ? route[step_ + 1].to : s.to);
+                                                           : (step_ + 1 < route.size() && route[step_ + 1].walk ? route[step_ + 1].to : s.to);
             if (!face(g, look)) {
                 phase_since_ = t;
                 break;
@@ -174,7 +174,8 @@ bool TraineeBot::work_ladder(const TrainingGame& g, float raise_deg, float turn_
         const float v = std::clamp(error * gain, -1.0f, 1.0f);
         return std::abs(v) < 0.2f && std::abs(error) > 0.005f ? (v > 0 ? 0.2f : -0.2f) : v;  // past the dead zone
     };
-    const bool raised = std::abs(raise_error) < glm::radians(0.5f), turned = std::abs(turn_error) < glm::radians(0.5f), extended = std::abs(length_error) < 0.1f;
+    const bool raised = std::abs(raise_error) < glm::radians(0.5f), turned = std::abs(turn_error) < glm::radians(0.5f),
+               extended = std::abs(length_error) < 0.1f;
     command_.stick.y = raised ? 0.0f : drive(raise_error, 6.0f);
     command_.stick.x = turned ? 0.0f : -drive(turn_error, 6.0f);  // +x turns right (the turn angle falls)
     command_.extend = !extended && length_error > 0;

@@ -14,12 +14,12 @@
 namespace cave {
 
 namespace {
-constexpr float walk_speed = 1.4f;                 // m/s at full stick
-constexpr float turn_rate = glm::radians(75.0f);   // rad/s at full stick
-constexpr float reach = 1.3f;                      // doors and the extinguisher, metres
-constexpr double sample_period = 0.1;              // the report's time series
-constexpr double out_confirm_s = 3.0;              // out this long: extinguished (no rekindle came)
-constexpr double empty_confirm_s = 3.0;            // empty and still burning this long: lost
+constexpr float walk_speed = 1.4f;  // m/s at full stick
+constexpr float turn_rate = glm::radians(75.0f);  // rad/s at full stick
+constexpr float reach = 1.3f;  // doors and the extinguisher, metres
+constexpr double sample_period = 0.1;  // the report's time series
+constexpr double out_confirm_s = 3.0;  // out this long: extinguished (no rekindle came)
+constexpr double empty_confirm_s = 3.0;  // empty and still burning this long: lost
 // The nozzle in the hand when no device aims it: the action map's view fallback does.
 }  // namespace
 
@@ -105,9 +105,7 @@ vec3 TrainingGame::extinguisher_body() const {
 
 vec2 TrainingGame::forward() const { return {-std::sin(yaw_), -std::cos(yaw_)}; }
 
-mat4 TrainingGame::rig_to_world() const {
-    return glm::rotate(glm::translate(mat4(1.0f), position_), yaw_, vec3(0, 1, 0));
-}
+mat4 TrainingGame::rig_to_world() const { return glm::rotate(glm::translate(mat4(1.0f), position_), yaw_, vec3(0, 1, 0)); }
 
 void TrainingGame::event(std::string kind, std::string detail) { events_.push_back({time_, std::move(kind), std::move(detail)}); }
 
@@ -126,13 +124,16 @@ void TrainingGame::install(World& world, AssetStore& assets, Schedule& schedule,
         crowd_entity_ = add_crowd_mannequins(world, assets, *crowd_->system());
         world.add<RenderOnly>(crowd_entity_, RenderOnly{});
     }
-    if (bot_) schedule.add(Phase::fixed_update, "training.bot", [this](World&, const FrameContext& c) { bot_->update(*this, c.time); }, -2000);
+    if (bot_)
+        schedule.add(
+            Phase::fixed_update, "training.bot", [this](World&, const FrameContext& c) { bot_->update(*this, c.time); }, -2000);
     schedule.add(Phase::fixed_update, "training", [this](World&, const FrameContext& c) {
         static const ActionMap idle{ActionMapConfig{}};
         step(input_ ? input_->actions() : idle, c.dt);
     });
     auto visuals = std::make_shared<TrainingVisuals>(world, assets, *this, crowd_entity_);
-    schedule.add(Phase::presentation, "training.visuals", [visuals](World& w, const FrameContext&) { visuals->update(w); }, -100);
+    schedule.add(
+        Phase::presentation, "training.visuals", [visuals](World& w, const FrameContext&) { visuals->update(w); }, -100);
     event("start", scenario_.title);
 }
 
@@ -167,8 +168,7 @@ void TrainingGame::interact() {
         if (building_.open_door(*door)) {
             event("door_opened", name);
             door_opened_ = true;
-        }
-        else event("door_locked", name);
+        } else event("door_locked", name);
         return;
     }
     if (!holding_) {
@@ -276,7 +276,8 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
         const bool alarm_before = crowd_->alarm_sounded();
         crowd_->step(dt, time_, position_, forward(), fire_, jobs_);
         if (!alarm_before && crowd_->alarm_sounded()) event("smoke_alarm", "everyone still inside leaves");
-        for (std::uint32_t k = out_before; k < crowd_->out(); ++k) event("person_out", std::to_string(k + 1) + " of " + std::to_string(crowd_->people()));
+        for (std::uint32_t k = out_before; k < crowd_->out(); ++k)
+            event("person_out", std::to_string(k + 1) + " of " + std::to_string(crowd_->people()));
     }
     // One fire out of several: on to the next.
     if (target_index_ + 1 < scenario_.targets.size() && fire_.out(target().surfaces)) {
@@ -317,7 +318,10 @@ void TrainingGame::update_stage() {
     if (outcome_.outcome == "extinguished" || outcome_.outcome == "evacuated") next = "done";
     else if (crowd_ && crowd_->out() + crowd_->leaving() < crowd_->people()) next = "evacuate";
     else if (!holding_) next = door_opened_ ? "find_extinguisher" : "start";
-    else if (!p.pull) next = glm::length(vec2(target_bounds().centre().x - position_.x, target_bounds().centre().z - position_.z)) < 4.5f ? "pull_pin" : (ladder_ && target_index_ > 0 ? (ladder_->in_basket ? "work_ladder" : "enter_basket") : "find_fire");
+    else if (!p.pull)
+        next = glm::length(vec2(target_bounds().centre().x - position_.x, target_bounds().centre().z - position_.z)) < 4.5f
+                   ? "pull_pin"
+                   : (ladder_ && target_index_ > 0 ? (ladder_->in_basket ? "work_ladder" : "enter_basket") : "find_fire");
     else if (!p.aim) next = "aim";
     else if (!p.squeeze) next = "squeeze";
     else if (!p.sweep) next = "sweep";

@@ -78,8 +78,10 @@ std::string aim_svg(const TrainingGame& game) {
     s << "<text x=\"" << px(1.0) + 4 << "\" y=\"" << py(band / 2) << "\">base</text>\n";
     s << "<line x1=\"" << px(x_lo) << "\" y1=\"" << py(0) << "\" x2=\"" << px(x_hi) << "\" y2=\"" << py(0) << "\" stroke=\"#555\"/>\n";
     s << "<line x1=\"" << px(0) << "\" y1=\"" << py(y_lo) << "\" x2=\"" << px(0) << "\" y2=\"" << py(y_hi) << "\" stroke=\"#bbb\"/>\n";
-    for (double t = y_lo; t <= y_hi + 1e-9; t += 0.5) s << "<text x=\"" << pad - 4 << "\" y=\"" << py(t) + 4 << "\" text-anchor=\"end\">" << t << "</text>\n";
-    for (double t = x_lo; t <= x_hi + 1e-9; t += 0.5) s << "<text x=\"" << px(t) << "\" y=\"" << h - pad + 14 << "\" text-anchor=\"middle\">" << t << "</text>\n";
+    for (double t = y_lo; t <= y_hi + 1e-9; t += 0.5)
+        s << "<text x=\"" << pad - 4 << "\" y=\"" << py(t) + 4 << "\" text-anchor=\"end\">" << t << "</text>\n";
+    for (double t = x_lo; t <= x_hi + 1e-9; t += 0.5)
+        s << "<text x=\"" << px(t) << "\" y=\"" << h - pad + 14 << "\" text-anchor=\"middle\">" << t << "</text>\n";
     s << "<text x=\"" << w / 2 << "\" y=\"" << h - 6 << "\" text-anchor=\"middle\">across the fire (m)</text>\n";
     s << "<text x=\"12\" y=\"" << h / 2 << "\" transform=\"rotate(-90 12 " << h / 2 << ")\" text-anchor=\"middle\">above its base (m)</text>\n";
     s << "<polyline fill=\"none\" stroke=\"#c0392b\" stroke-width=\"1.5\" points=\"";
@@ -150,9 +152,8 @@ std::optional<KeyFrame> key_frame(const ReportContext& ctx, const std::string& l
         const auto file = ctx.frames_dir / name;
         bool from_walls = false;
         if (!std::filesystem::exists(file)) {
-            from_walls = walls && std::all_of(ctx.display_config->screens.begin(), ctx.display_config->screens.end(), [&](const Screen& s) {
-                return std::filesystem::exists(ctx.frames_dir / ("wall-" + s.name) / name);
-            });
+            from_walls = walls && std::all_of(ctx.display_config->screens.begin(), ctx.display_config->screens.end(),
+                                              [&](const Screen& s) { return std::filesystem::exists(ctx.frames_dir / ("wall-" + s.name) / name); });
             if (!from_walls) continue;
         }
         KeyFrame k{label, static_cast<double>(n) * per_image, {}};
@@ -192,11 +193,16 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
     const training::Score score = game.score();
     Json targets = Json::array();
     auto pass_json = [](const training::PassResult& p) {
-        return Json{{"pull", seconds_or_null(p.pull)}, {"aim", seconds_or_null(p.aim)}, {"squeeze", seconds_or_null(p.squeeze)}, {"sweep", seconds_or_null(p.sweep)}};
+        return Json{{"pull", seconds_or_null(p.pull)},
+                    {"aim", seconds_or_null(p.aim)},
+                    {"squeeze", seconds_or_null(p.squeeze)},
+                    {"sweep", seconds_or_null(p.sweep)}};
     };
-    for (const TargetResult& t : game.targets_done()) targets.push_back({{"name", t.name}, {"out_at_s", round3(t.out_at)}, {"pass", pass_json(t.pass)}});
+    for (const TargetResult& t : game.targets_done())
+        targets.push_back({{"name", t.name}, {"out_at_s", round3(t.out_at)}, {"pass", pass_json(t.pass)}});
     if (game.scenario().targets.size() > 1 || !game.targets_done().empty())
-        targets.push_back({{"name", game.target().name}, {"out_at_s", game.fire().out() ? seconds_or_null(game.outcome().time_to_extinguish_s) : Json(nullptr)},
+        targets.push_back({{"name", game.target().name},
+                           {"out_at_s", game.fire().out() ? seconds_or_null(game.outcome().time_to_extinguish_s) : Json(nullptr)},
                            {"pass", pass_json(game.pass())}});
     Json items = Json::array();
     for (const auto& i : score.items) items.push_back({{"name", i.name}, {"points", round3(i.points)}, {"max", i.max}});
@@ -205,8 +211,11 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
     Json timeline = Json::array();
     for (std::size_t i = 0; i < game.samples().size(); i += 5) {  // every 0.5 s
         const TrainingSample& s = game.samples()[i];
-        timeline.push_back({{"t", round3(s.t)}, {"fire_intensity", round3(s.fire_intensity)}, {"burning_cells", s.burning_cells},
-                            {"agent_kg", round3(s.agent_kg)}, {"position", {round3(s.position.x), round3(s.position.y), round3(s.position.z)}},
+        timeline.push_back({{"t", round3(s.t)},
+                            {"fire_intensity", round3(s.fire_intensity)},
+                            {"burning_cells", s.burning_cells},
+                            {"agent_kg", round3(s.agent_kg)},
+                            {"position", {round3(s.position.x), round3(s.position.y), round3(s.position.z)}},
                             {"stage", s.stage}});
     }
     return {
@@ -223,14 +232,22 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
         {"standoff_m", pass.mean_standoff_m() ? Json(round3(*pass.mean_standoff_m())) : Json(nullptr)},
         {"discharge_s", round3(pass.discharge_s)},
         {"agent_used_kg", round3(agent.used)},
-        {"agent", {{"capacity_kg", game.extinguisher().spec().capacity_kg}, {"type", game.extinguisher().spec().agent}, {"used_kg", round3(agent.used)},
-                   {"on_base_kg", round3(agent.on_base)}, {"on_tips_kg", round3(agent.on_tips)}, {"on_fuel_kg", round3(agent.on_fuel)},
-                   {"wasted_kg", round3(agent.wasted())}, {"share_on_base", agent.used > 0 ? round3(agent.on_base / agent.used) : 0.0}}},
+        {"agent",
+         {{"capacity_kg", game.extinguisher().spec().capacity_kg},
+          {"type", game.extinguisher().spec().agent},
+          {"used_kg", round3(agent.used)},
+          {"on_base_kg", round3(agent.on_base)},
+          {"on_tips_kg", round3(agent.on_tips)},
+          {"on_fuel_kg", round3(agent.on_fuel)},
+          {"wasted_kg", round3(agent.wasted())},
+          {"share_on_base", agent.used > 0 ? round3(agent.on_base / agent.used) : 0.0}}},
         {"rekindles", game.fire().stats().rekindles},
         {"flashbacks", game.fire().stats().flashbacks},
         {"forced_rekindles", game.forced_rekindles()},
-        {"evacuation", game.crowd() ? Json{{"people", game.crowd()->people()}, {"out", game.crowd()->out()},
-                                           {"time_s", seconds_or_null(game.outcome().evacuation_time_s)}, {"alarm_sounded", game.crowd()->alarm_sounded()}}
+        {"evacuation", game.crowd() ? Json{{"people", game.crowd()->people()},
+                                           {"out", game.crowd()->out()},
+                                           {"time_s", seconds_or_null(game.outcome().evacuation_time_s)},
+                                           {"alarm_sounded", game.crowd()->alarm_sounded()}}
                                     : Json(nullptr)},
         {"score", score.total},
         {"score_items", items},
@@ -259,9 +276,10 @@ void write_training_report(const std::filesystem::path& dir, const TrainingGame&
             if (e.kind == kind) return e.t;
         return std::nullopt;
     };
-    const std::pair<const char*, std::optional<double>> moments[] = {
-        {"extinguisher taken", when("extinguisher_taken")}, {"first squeeze", when("discharge_start")},
-        {"sweeping", game.pass().sweep}, {"end", game.time()}};
+    const std::pair<const char*, std::optional<double>> moments[] = {{"extinguisher taken", when("extinguisher_taken")},
+                                                                     {"first squeeze", when("discharge_start")},
+                                                                     {"sweeping", game.pass().sweep},
+                                                                     {"end", game.time()}};
     for (const auto& [label, t] : moments)
         if (t)
             if (auto k = key_frame(ctx, label, *t, dir)) frames.push_back(std::move(*k));
@@ -270,7 +288,8 @@ void write_training_report(const std::filesystem::path& dir, const TrainingGame&
     const auto& pass = game.first_pass();
     auto cell = [](const std::optional<double>& t) { return t ? fixed(*t, 1) + " s" : std::string("not done"); };
     h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escape_html(game.scenario().title) << " - training report</title>\n"
-      << "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px}"
+      << "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid "
+         "#ccc;padding:4px 8px}"
          "img{max-width:32%;margin:2px}.big{font-size:1.4em}</style></head><body>\n";
     h << "<h1>" << escape_html(game.scenario().title) << "</h1>\n";
     h << "<p class=\"big\">Outcome: <b>" << escape_html(game.outcome().outcome) << "</b> (" << escape_html(game.outcome().reason) << "), score <b>"
@@ -278,31 +297,39 @@ void write_training_report(const std::filesystem::path& dir, const TrainingGame&
     if (game.outcome().time_to_extinguish_s) h << ", out after " << cell(game.outcome().time_to_extinguish_s);
     h << "</p>\n<p>Trainee: " << escape_html(ctx.trainee.empty() ? "(not recorded)" : ctx.trainee) << ". Seed " << ctx.seed << ", state hash "
       << hex64(ctx.state_hash) << ". " << escape_html(ctx.recording.empty() ? "" : "Replayed from " + ctx.recording + ".") << "</p>\n";
-    h << "<h2>PASS</h2>\n<table><tr><th>Pull</th><th>Aim</th><th>Squeeze</th><th>Sweep</th><th>in order</th><th>squeezed the locked lever</th></tr><tr><td>"
+    h << "<h2>PASS</h2>\n<table><tr><th>Pull</th><th>Aim</th><th>Squeeze</th><th>Sweep</th><th>in order</th><th>squeezed the locked "
+         "lever</th></tr><tr><td>"
       << cell(pass.pull) << "</td><td>" << cell(pass.aim) << "</td><td>" << cell(pass.squeeze) << "</td><td>" << cell(pass.sweep) << "</td><td>"
-      << (pass.in_order() ? "yes" : "no") << "</td><td>" << (pass.squeezed_before_pull ? "at " + cell(pass.squeezed_before_pull) : std::string("no")) << "</td></tr></table>\n";
+      << (pass.in_order() ? "yes" : "no") << "</td><td>" << (pass.squeezed_before_pull ? "at " + cell(pass.squeezed_before_pull) : std::string("no"))
+      << "</td></tr></table>\n";
     const auto& agent = game.spray().account();
-    h << "<h2>Agent and fire</h2>\n<table><tr><th>used</th><th>at the base</th><th>at the tips</th><th>wasted</th><th>stand-off</th><th>rekindles</th><th>flashbacks</th></tr><tr><td>"
-      << round3(agent.used) << " kg</td><td>" << round3(agent.on_base) << " kg</td><td>" << round3(agent.on_tips) << " kg</td><td>" << round3(agent.wasted())
-      << " kg</td><td>" << (pass.mean_standoff_m() ? fixed(*pass.mean_standoff_m(), 2) + " m" : std::string("-")) << "</td><td>"
-      << game.fire().stats().rekindles << "</td><td>" << game.fire().stats().flashbacks << "</td></tr></table>\n";
+    h << "<h2>Agent and fire</h2>\n<table><tr><th>used</th><th>at the base</th><th>at the "
+         "tips</th><th>wasted</th><th>stand-off</th><th>rekindles</th><th>flashbacks</th></tr><tr><td>"
+      << round3(agent.used) << " kg</td><td>" << round3(agent.on_base) << " kg</td><td>" << round3(agent.on_tips) << " kg</td><td>"
+      << round3(agent.wasted()) << " kg</td><td>" << (pass.mean_standoff_m() ? fixed(*pass.mean_standoff_m(), 2) + " m" : std::string("-"))
+      << "</td><td>" << game.fire().stats().rekindles << "</td><td>" << game.fire().stats().flashbacks << "</td></tr></table>\n";
     h << "<h2>Score</h2>\n<table><tr><th>item</th><th>points</th><th>of</th></tr>";
-    for (const auto& i : report["score_items"]) h << "<tr><td>" << i["name"].get<std::string>() << "</td><td>" << i["points"].get<double>() << "</td><td>" << i["max"].get<double>() << "</td></tr>";
+    for (const auto& i : report["score_items"])
+        h << "<tr><td>" << i["name"].get<std::string>() << "</td><td>" << i["points"].get<double>() << "</td><td>" << i["max"].get<double>()
+          << "</td></tr>";
     if (const EvacuationCrowd* crowd = game.crowd()) {
         h << "</table>\n<h2>Evacuation</h2>\n<p>" << crowd->out() << " of " << crowd->people() << " people out";
         if (game.outcome().evacuation_time_s) h << " after " << fixed(*game.outcome().evacuation_time_s, 1) << " s";
-        h << (crowd->alarm_sounded() ? "; the smoke alarm sounded before everyone had been told" : "") << ".</p>\n" << crowd_chart(game) << "\n<table>";
+        h << (crowd->alarm_sounded() ? "; the smoke alarm sounded before everyone had been told" : "") << ".</p>\n"
+          << crowd_chart(game) << "\n<table>";
     }
     h << "</table>\n<h2>Plots</h2>\n" << aim_svg(game) << "\n" << time_chart(game) << "\n";
     h << "<h2>Key frames</h2>\n";
     if (frames.empty()) h << "<p>No frames were rendered in this session.</p>\n";
     for (const KeyFrame& k : frames) {
         h << "<h3>" << escape_html(k.label) << " (" << round3(k.t) << " s)</h3>\n<div>";
-        for (const auto& [wall, png] : k.walls) h << "<img alt=\"" << escape_html(wall) << "\" title=\"" << escape_html(wall) << "\" src=\"data:image/png;base64," << png << "\">";
+        for (const auto& [wall, png] : k.walls)
+            h << "<img alt=\"" << escape_html(wall) << "\" title=\"" << escape_html(wall) << "\" src=\"data:image/png;base64," << png << "\">";
         h << "</div>\n";
     }
     h << "<h2>Events</h2>\n<table><tr><th>t (s)</th><th>event</th><th></th></tr>";
-    for (const TrainingEvent& e : game.events()) h << "<tr><td>" << round3(e.t) << "</td><td>" << escape_html(e.kind) << "</td><td>" << escape_html(e.detail) << "</td></tr>";
+    for (const TrainingEvent& e : game.events())
+        h << "<tr><td>" << round3(e.t) << "</td><td>" << escape_html(e.kind) << "</td><td>" << escape_html(e.detail) << "</td></tr>";
     h << "</table>\n</body></html>\n";
     std::ofstream out(dir / "report.html");
     if (!out || !(out << h.str())) throw std::runtime_error("cannot write " + (dir / "report.html").string());

@@ -69,7 +69,8 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
         MeshInstances mi;
         mi.mesh = cube;
         mi.material = matte(assets, "door");
-        for (std::size_t d = 0; d < game.building().door_count(); ++d) mi.instances.push_back({game.building().door_matrix(d), vec4(game.building().door(d).color, 1)});
+        for (std::size_t d = 0; d < game.building().door_count(); ++d)
+            mi.instances.push_back({game.building().door_matrix(d), vec4(game.building().door(d).color, 1)});
         world.add<MeshInstances>(doors_, std::move(mi));
     }
     extinguisher_ = make("Extinguisher");
@@ -135,7 +136,8 @@ void TrainingVisuals::update(World& world) {
     }
     if (game_.holding() && !hide) {
         const vec3 dir = game_.aim_direction();
-        world.get<Transform>(extinguisher_).set_local(game_.extinguisher_body() - vec3(0, 0.55f, 0), glm::angleAxis(std::atan2(-dir.x, -dir.z), vec3(0, 1, 0)), vec3(1.0f));
+        world.get<Transform>(extinguisher_)
+            .set_local(game_.extinguisher_body() - vec3(0, 0.55f, 0), glm::angleAxis(std::atan2(-dir.x, -dir.z), vec3(0, 1, 0)), vec3(1.0f));
     } else if (!game_.holding()) {
         world.get<Transform>(extinguisher_).set_local(game_.scenario().extinguisher_position, quat(1, 0, 0, 0), vec3(1.0f));
     }
@@ -176,7 +178,8 @@ void TrainingVisuals::update(World& world) {
         // Smoke rising from the tips, thinning as it goes.
         const float phase = flicker(i, 99, 0.0);
         const float rise = static_cast<float>(std::fmod(t * 0.5 + static_cast<double>(phase) * 1.5, 1.5));
-        smoke.push_back({c + vec3(0.1f * (phase - 0.5f), h + rise, 0.0f), 0.4f + 0.5f * rise, vec4(0.12f, 0.12f, 0.12f, 0.45f * (1.0f - rise / 1.5f) * k)});
+        smoke.push_back(
+            {c + vec3(0.1f * (phase - 0.5f), h + rise, 0.0f), 0.4f + 0.5f * rise, vec4(0.12f, 0.12f, 0.12f, 0.45f * (1.0f - rise / 1.5f) * k)});
     }
     auto& light = world.get<Light>(glow_);
     light.intensity = std::min(3.0f, 0.15f * glow);

@@ -15,9 +15,10 @@ namespace {
 constexpr long long max_seed = std::numeric_limits<long long>::max();
 
 const cli::OptionSpec run_spec{
-    {"scene", "frames", "seconds", "fps", "step-ms", "seed", "threads", "out", "content", "size", "camera", "gpu", "lighting", "display", "head",
-     "yaw", "mode", "replay", "input", "replay-from", "record", "trainee", "scenario", "devices", "audio-wav", "audio-layout", "audio-device",
-     "head-source", "bot", "every", "instructor", "resume-frame", "resume-from"},
+    {"scene",       "frames",      "seconds", "fps",        "step-ms",      "seed",       "threads",   "out",          "content",
+     "size",        "camera",      "gpu",     "lighting",   "display",      "head",       "yaw",       "mode",         "replay",
+     "input",       "replay-from", "record",  "trainee",    "scenario",     "devices",    "audio-wav", "audio-layout", "audio-device",
+     "head-source", "bot",         "every",   "instructor", "resume-frame", "resume-from"},
     {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime",
      "wall-windows"},
     0};
@@ -104,7 +105,8 @@ void check_combinations(const RunOptions& o) {
         if (o.cluster && o.resume_frame && !o.resume_from)
             fail("--resume-frame: a live session resumes from its own recording: --resume-from FILE (cave cluster passes it)");
         if (o.resume_from && !o.resume_frame) fail("--resume-from restarts a live render cluster: it needs --cluster and --resume-frame");
-        if (o.head_source == "kinect" && !listed(*o.devices, "kinect.0")) fail("--head-source kinect in a window needs the camera: --devices ...,kinect.0");
+        if (o.head_source == "kinect" && !listed(*o.devices, "kinect.0"))
+            fail("--head-source kinect in a window needs the camera: --devices ...,kinect.0");
         if (o.head_source == "dtrack" && !listed(*o.devices, "dtrack.0")) fail("--head-source dtrack needs the tracker: --devices ...,dtrack.0");
     }
     if (o.head_source && !o.replay && !o.devices)

@@ -113,7 +113,7 @@ ResolvedDisplay resolve_display(const std::filesystem::path& file) {
 // missing or bad one stops the session before it starts.
 struct HeadSource {
     std::string name = "recorded";  // recorded, kinect, dtrack or fixed
-    bool second_camera = false;     // kinect: kinect.1's head fused with kinect.0's
+    bool second_camera = false;  // kinect: kinect.1's head fused with kinect.0's
     HeadTrackedCameras track;
 };
 
@@ -162,14 +162,15 @@ ActionMapConfig plan_actions(const RunOptions& o, RunPlan& plan, HeadTrackedCame
         actions.head.channel.clear();
         actions.head.more_channels.clear();
     }
-    if (plan.training && plan.display && !o.head && plan.display->config.screens.size() <= 1) actions.head.position = plan.display->config.default_head;
+    if (plan.training && plan.display && !o.head && plan.display->config.screens.size() <= 1)
+        actions.head.position = plan.display->config.default_head;
     return actions;
 }
 
 RenderSettings plan_render(const RunOptions& o, const RunPlan& plan) {
     RenderSettings render;
-    std::tie(render.width, render.height) = o.size.value_or(o.window ? std::pair<std::uint32_t, std::uint32_t>{1280, 720}
-                                                                      : std::pair<std::uint32_t, std::uint32_t>{960, 540});
+    std::tie(render.width, render.height) =
+        o.size.value_or(o.window ? std::pair<std::uint32_t, std::uint32_t>{1280, 720} : std::pair<std::uint32_t, std::uint32_t>{960, 540});
     render.out_dir = plan.out_dir;
     render.gpu = o.gpu;
     render.renderer = o.renderer;

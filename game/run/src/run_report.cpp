@@ -17,8 +17,10 @@ namespace {
 Json stats_json(const std::vector<double>& v, double scale) {
     double sum = 0;
     for (double x : v) sum += x;
-    return {{"mean", v.empty() ? 0.0 : sum / static_cast<double>(v.size()) * scale}, {"median", median(v) * scale},
-            {"p95", percentile(v, 0.95) * scale}, {"max", percentile(v, 1.0) * scale}};
+    return {{"mean", v.empty() ? 0.0 : sum / static_cast<double>(v.size()) * scale},
+            {"median", median(v) * scale},
+            {"p95", percentile(v, 0.95) * scale},
+            {"max", percentile(v, 1.0) * scale}};
 }
 
 Json cluster_json(const ClusterResult& c, const DisplayConfig& display, const std::vector<std::uint32_t>& assignment, bool naps) {
@@ -47,8 +49,12 @@ void add_input(const SessionInput& in, Json& summary) {
     const DeviceHub& hub = in.hub();
     for (std::uint16_t d = 0; d < hub.device_count(); ++d) {
         const DeviceStatus st = hub.status(d);
-        devices.push_back({{"id", st.id}, {"state", to_string(st.state)}, {"samples", st.samples}, {"dropped", st.dropped},
-                           {"reconnects", st.reconnects}, {"error", st.last_error}});
+        devices.push_back({{"id", st.id},
+                           {"state", to_string(st.state)},
+                           {"samples", st.samples},
+                           {"dropped", st.dropped},
+                           {"reconnects", st.reconnects},
+                           {"error", st.last_error}});
     }
     Json held = Json::object();
     const ActionMap& actions = in.actions();
@@ -94,9 +100,9 @@ void print_text(const RunPlan& plan, const SessionResult& r, const Json& summary
             out << "  presented " << r.images_written << " frames in a window on " << r.gpu_name << "\n";
         } else if (r.cluster) {
             const Json& c = summary["cluster"];
-            out << "  cluster of " << r.cluster->ranks << " ranks: " << r.cluster->frames_sent << " frames, " << r.images_written << " wall images to "
-                << (plan.out_dir / "wall-*").string() << "; packets " << c["packet_bytes"]["median"].get<double>() / 1024.0 << " KiB median, sync "
-                << c["sync_ms"]["median"].get<double>() << " ms median\n";
+            out << "  cluster of " << r.cluster->ranks << " ranks: " << r.cluster->frames_sent << " frames, " << r.images_written
+                << " wall images to " << (plan.out_dir / "wall-*").string() << "; packets " << c["packet_bytes"]["median"].get<double>() / 1024.0
+                << " KiB median, sync " << c["sync_ms"]["median"].get<double>() << " ms median\n";
         } else {
             out << "  rendered " << r.images_written << " frames of " << s.render->width << "x" << s.render->height << " on " << r.gpu_name << " to "
                 << (plan.out_dir / "frame_*.png").string() << "\n";
@@ -105,7 +111,8 @@ void print_text(const RunPlan& plan, const SessionResult& r, const Json& summary
     if (summary.contains("devices"))
         for (const Json& d : summary["devices"])
             if (!d["error"].get<std::string>().empty())
-                out << "  device " << d["id"].get<std::string>() << ": " << d["state"].get<std::string>() << " (" << d["error"].get<std::string>() << ")\n";
+                out << "  device " << d["id"].get<std::string>() << ": " << d["state"].get<std::string>() << " (" << d["error"].get<std::string>()
+                    << ")\n";
     if (s.audio) {
         if (r.audio_error.empty())
             out << "  sound on " << r.audio_device << " (" << audio::to_string(s.audio->layout) << ")"
@@ -166,18 +173,18 @@ Json run_summary(const RunPlan& plan, const Session& session, const SessionResul
         {"out", plan.out_dir.string()},
     };
     if (s.audio)
-        summary["audio"] = {{"device", r.audio_device}, {"error", r.audio_error}, {"layout", audio::to_string(s.audio->layout)},
-                            {"wav", s.audio->wave_file.string()}, {"hrtf", s.audio->hrtf}};
+        summary["audio"] = {{"device", r.audio_device},
+                            {"error", r.audio_error},
+                            {"layout", audio::to_string(s.audio->layout)},
+                            {"wav", s.audio->wave_file.string()},
+                            {"hrtf", s.audio->hrtf}};
     const SessionInput* in = session.input();
     if (in) add_input(*in, summary);
     if (plan.replay) {
         const auto& replay = std::get<ReplayInput>(s.input);
-        summary["replay"] = {{"file", plan.replay->path().string()},
-                             {"intact", plan.replay->intact()},
-                             {"scenario", plan.recorded.scenario},
-                             {"samples", r.input_samples},
-                             {"input_digest", hex64(r.input_digest)},
-                             {"devices", summary.contains("devices") ? summary["devices"] : Json::array()}};
+        summary["replay"] = {{"file", plan.replay->path().string()},  {"intact", plan.replay->intact()},
+                             {"scenario", plan.recorded.scenario},    {"samples", r.input_samples},
+                             {"input_digest", hex64(r.input_digest)}, {"devices", summary.contains("devices") ? summary["devices"] : Json::array()}};
         if (replay.options.steps) {
             Json log = step_check_json(*in);
             log["steps"] = replay.options.steps->steps();

@@ -29,7 +29,8 @@ std::optional<std::string> training_scenario(const RunOptions& options, const st
     if (const auto& named = options.scenario) {
         if (std::filesystem::exists(training::scenario_file(content, *named))) return *named;
         if (options.record && !options.bot) return std::nullopt;  // a label for a recording of the demo scene
-        throw cli::UsageError("--scenario: no scenario '" + *named + "' in " + (content / "scenarios").string() + " (there are: " + known_scenarios(content) + ")");
+        throw cli::UsageError("--scenario: no scenario '" + *named + "' in " + (content / "scenarios").string() +
+                              " (there are: " + known_scenarios(content) + ")");
     }
     if (options.bot) throw cli::UsageError("--bot plays a scenario: give --scenario NAME (there are: " + known_scenarios(content) + ")");
     if (!recorded_scenario.empty() && std::filesystem::exists(training::scenario_file(content, recorded_scenario))) return recorded_scenario;
@@ -40,8 +41,8 @@ std::filesystem::path default_training_display(const std::filesystem::path& cont
     return content / "displays" / (window ? "desktop.json" : "kassel-cave.json");
 }
 
-TrainingSetup setup_training(const std::string& scenario, const RunOptions& options, const std::filesystem::path& content,
-                             bool replay_has_step_log, SessionConfig& config) {
+TrainingSetup setup_training(const std::string& scenario, const RunOptions& options, const std::filesystem::path& content, bool replay_has_step_log,
+                             SessionConfig& config) {
     TrainingSetup s;
     s.scenario = scenario;
     s.game = make_training_game(content, scenario, config.seed);

@@ -77,9 +77,7 @@ std::optional<std::string> option_value(const std::vector<std::string>& args, co
 }
 }  // namespace
 
-std::filesystem::path run_out_dir(const std::vector<std::string>& run_args) {
-    return option_value(run_args, "--out").value_or("out/run");
-}
+std::filesystem::path run_out_dir(const std::vector<std::string>& run_args) { return option_value(run_args, "--out").value_or("out/run"); }
 
 std::vector<std::string> mpirun_command(const ClusterJob& job) {
     std::vector<std::string> argv{job.mpirun};

@@ -65,12 +65,12 @@ const std::vector<DeviceEntry> catalog = {
      "what the camera would see, rendered by the engine", live_depth, simulated_kinect, true, false, true},
     {"kinect.1", "depth_camera", "V4L2 or OpenNI2", "devices/kinect-1.json", "a second depth camera (kinect-1.json), fused with kinect.0",
      "rendered from where kinect-1.json puts it", live_depth, simulated_kinect, false, false, true},
-    {"head.0", "head_tracker", nullptr, nullptr, nullptr, "a head tracker's poses: a trainee swaying and looking about", nullptr, simulated_head, true,
-     false, false},
+    {"head.0", "head_tracker", nullptr, nullptr, nullptr, "a head tracker's poses: a trainee swaying and looking about", nullptr, simulated_head,
+     true, false, false},
     {"gpio.extinguisher", "gpio", "libgpiod", "devices/gpio-extinguisher.json", "the extinguisher's pin and lever switches (libgpiod)",
      "bouncing contacts through the real debounce", live_gpio, simulated_gpio, true, false, false},
-    {"dtrack.0", "tracker", "UDP (ART DTrack)", "devices/dtrack.json", "an ART DTrack body over UDP: the tracked glasses, or the board",
-     nullptr, live_dtrack, nullptr, false, false, false},
+    {"dtrack.0", "tracker", "UDP (ART DTrack)", "devices/dtrack.json", "an ART DTrack body over UDP: the tracked glasses, or the board", nullptr,
+     live_dtrack, nullptr, false, false, false},
     {"board.0", "board_tracker", nullptr, nullptr, nullptr, "a tracked checkerboard swept through kinect.0's view (calibrate-depth)", nullptr,
      simulated_board, false, false, false},
 };
@@ -100,10 +100,12 @@ private:
 DevicePresence probe_glfw(const std::string& id, const DeviceEntry& e) {
     if (!glfwInit()) {
         const char* display = std::getenv("DISPLAY");
-        return {false, std::string("no display: GLFW cannot start (") + (display && *display ? "DISPLAY=" + std::string(display) : "DISPLAY is not set") + ")"};
+        return {false, std::string("no display: GLFW cannot start (") +
+                           (display && *display ? "DISPLAY=" + std::string(display) : "DISPLAY is not set") + ")"};
     }
     DevicePresence p{true, ""};
-    if (std::string_view(e.kind) == "gamepad" && !glfwJoystickPresent(gamepad_index(id))) p = {false, "no joystick at GLFW index " + std::to_string(gamepad_index(id))};
+    if (std::string_view(e.kind) == "gamepad" && !glfwJoystickPresent(gamepad_index(id)))
+        p = {false, "no joystick at GLFW index " + std::to_string(gamepad_index(id))};
     glfwTerminate();
     return p;
 }
@@ -170,7 +172,8 @@ std::vector<std::unique_ptr<Device>> make_live_devices(const std::vector<std::st
     std::vector<std::unique_ptr<Device>> out;
     for (const std::string& id : ids) {
         const DeviceEntry* e = find_device(id);
-        if (!e || !e->live() || e->glfw) throw std::invalid_argument("no live driver for '" + id + "' (" + device_ids(DeviceFilter::live_hardware) + ")");
+        if (!e || !e->live() || e->glfw)
+            throw std::invalid_argument("no live driver for '" + id + "' (" + device_ids(DeviceFilter::live_hardware) + ")");
         std::unique_ptr<Device> d = e->make_live(id, context);
         if (const auto it = track_heads.find(id); it != track_heads.end()) d = std::make_unique<HeadTrackingDevice>(std::move(d), it->second);
         out.push_back(std::move(d));
@@ -205,10 +208,12 @@ std::vector<std::unique_ptr<Device>> make_simulated_devices(const std::vector<st
     std::vector<std::unique_ptr<Device>> out;
     for (const std::string& id : ids) {
         const DeviceEntry* e = find_device(id);
-        if (!e || !e->simulated()) throw std::invalid_argument("unknown simulated device '" + id + "' (there are: " + device_ids(DeviceFilter::simulated) + ")");
+        if (!e || !e->simulated())
+            throw std::invalid_argument("unknown simulated device '" + id + "' (there are: " + device_ids(DeviceFilter::simulated) + ")");
         if (sweep && id == "board.0") out.push_back(make_simulated_board_tracker(id, sweep));
         else if (sweep && is_depth_camera(id))
-            out.push_back(make_synthetic_kinect(id, device_seed(seed, id), id == "kinect.0" ? paper_kinect_mount() : kinect_config(content, id).tracker.pose, sweep));
+            out.push_back(make_synthetic_kinect(id, device_seed(seed, id),
+                                                id == "kinect.0" ? paper_kinect_mount() : kinect_config(content, id).tracker.pose, sweep));
         else out.push_back(e->make_simulated(id, context));
     }
     return out;

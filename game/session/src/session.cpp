@@ -44,8 +44,7 @@ SessionInput::DeviceWrapper track_recorded_heads(const HeadTrackedCameras& camer
 
 Session::~Session() = default;
 
-Session::Session(SessionConfig config)
-    : config_(std::move(config)), jobs_(config_.threads), behaviours_(BehaviourRegistry::with_builtins()) {
+Session::Session(SessionConfig config) : config_(std::move(config)), jobs_(config_.threads), behaviours_(BehaviourRegistry::with_builtins()) {
     world_.set_resource(Pcg32::from_seed(config_.seed));
     world_.set_resource_ref(jobs_);
     add_scene_systems(schedule_, assets_);
@@ -59,15 +58,20 @@ Session::Session(SessionConfig config)
         world_.add<Transform>(head_entity_, Transform(HeadPose{}.position));
         update_world_transforms(world_);
     }
-    if (input_) schedule_.add(Phase::fixed_update, "input", [this](World&, const FrameContext& c) { apply_input(c); }, -1000);
+    if (input_)
+        schedule_.add(
+            Phase::fixed_update, "input", [this](World&, const FrameContext& c) { apply_input(c); }, -1000);
     if (input_ && has_soft_bodies_ && !config_.game) {
         // Spray held with the aim ray on a soft body (the demo's banner) grabs it and drags it
         // along (the mouse on a desktop: the view is the aim, the left button Spray); before
         // the PBD step.
-        schedule_.add(Phase::fixed_update, "physics.grab", [this](World& w, const FrameContext&) {
-            const AimRay& aim = input_->actions().aim();
-            update_soft_body_grab(w, grab_, aim.origin, aim.direction, input_->actions().button("Spray"));
-        }, -10);
+        schedule_.add(
+            Phase::fixed_update, "physics.grab",
+            [this](World& w, const FrameContext&) {
+                const AimRay& aim = input_->actions().aim();
+                update_soft_body_grab(w, grab_, aim.origin, aim.direction, input_->actions().button("Spray"));
+            },
+            -10);
     }
     if (config_.game) {
         config_.game->install(world_, assets_, schedule_, input_.get());
@@ -75,7 +79,8 @@ Session::Session(SessionConfig config)
     }
     if (config_.audio) {
         audio_ = std::make_unique<SessionAudio>(*config_.audio, config_.sound_dirs);
-        schedule_.add(Phase::presentation, "audio", [this](World& w, const FrameContext&) { audio_->update(w, head_entity_, input_.get(), config_.game.get()); });
+        schedule_.add(Phase::presentation, "audio",
+                      [this](World& w, const FrameContext&) { audio_->update(w, head_entity_, input_.get(), config_.game.get()); });
     }
 }
 
@@ -156,8 +161,9 @@ void Session::make_input() {
         input_ = SessionInput::simulated(simulated->make_devices(), config_.actions);
     } else if (const auto* resume = std::get_if<ResumeInput>(&config_.input)) {
         if (node) input_ = SessionInput::live({}, config_.actions);
-        else input_ = SessionInput::resume(resume->recording, make_live_devices(resume->live.devices, resume->live.content, resume->live.track_heads),
-                                           config_.actions);
+        else
+            input_ = SessionInput::resume(resume->recording, make_live_devices(resume->live.devices, resume->live.content, resume->live.track_heads),
+                                          config_.actions);
     } else if (const auto* live = std::get_if<LiveInput>(&config_.input)) {
         std::vector<std::unique_ptr<Device>> devices;
         if (window) devices = make_window_devices(presentation_->window->handle());
@@ -234,9 +240,8 @@ void Session::present(double simulation_time) {
     update_rig_views(head_tracked, head, rig);
     if (config_.render->display) {
         if (p.window) {
-            p.window->draw(*p.renderer, p.draws, [&](VkExtent2D, std::vector<RenderView>& out) {
-                out.insert(out.end(), rig_views_[0].begin(), rig_views_[0].end());
-            });
+            p.window->draw(*p.renderer, p.draws,
+                           [&](VkExtent2D, std::vector<RenderView>& out) { out.insert(out.end(), rig_views_[0].begin(), rig_views_[0].end()); });
         } else {
             p.target->submit(p.draws, rig_views_[0]);
             if (frames_.eyes() > 1) p.target->submit(p.draws, rig_views_[1]);

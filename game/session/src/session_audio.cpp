@@ -17,9 +17,10 @@ void SessionAudio::update(World& world, Entity head, const SessionInput* input, 
     if (!engine_.ok()) return;
     // The listener: the tracked head, else the scene's first camera.
     const Transform* listener = world.alive(head) ? world.try_get<Transform>(head) : nullptr;
-    if (!listener) world.view<Camera, Transform>().each([&](Entity, Camera&, Transform& t) {
-        if (!listener) listener = &t;
-    });
+    if (!listener)
+        world.view<Camera, Transform>().each([&](Entity, Camera&, Transform& t) {
+            if (!listener) listener = &t;
+        });
     if (listener) {
         const mat4& m = listener->world_matrix();
         engine_.set_listener(vec3(m[3]), glm::quat_cast(mat3(glm::normalize(vec3(m[0])), glm::normalize(vec3(m[1])), glm::normalize(vec3(m[2])))));

@@ -12,8 +12,8 @@ SessionInput::SessionInput(bool live, ActionMapConfig actions)
       actions_(std::move(actions)),
       digest_(StateHasher::offset_basis) {}
 
-std::unique_ptr<SessionInput> SessionInput::replay(std::shared_ptr<const McapReader> recording, ActionMapConfig actions,
-                                                   ReplayOptions options, const DeviceWrapper& wrap) {
+std::unique_ptr<SessionInput> SessionInput::replay(std::shared_ptr<const McapReader> recording, ActionMapConfig actions, ReplayOptions options,
+                                                   const DeviceWrapper& wrap) {
     std::unique_ptr<SessionInput> in(new SessionInput(false, std::move(actions)));
     // A looped or seeked replay is not the recorded session: its steps are not checked.
     if (options.steps && options.skip == 0 && !options.loop) in->step_log_ = options.steps;
@@ -26,7 +26,8 @@ std::unique_ptr<SessionInput> SessionInput::resume(std::shared_ptr<const McapRea
                                                    ActionMapConfig actions) {
     const std::string file = recording->path().string();
     auto log = StepLog::read(*recording);
-    if (!log) throw RecordError(file + ": no session/steps log (recorded by an older version, or not a live session): it cannot resume a live session");
+    if (!log)
+        throw RecordError(file + ": no session/steps log (recorded by an older version, or not a live session): it cannot resume a live session");
     std::unique_ptr<SessionInput> in(new SessionInput(true, std::move(actions)));
     for (auto& device : devices) in->hub_.add(std::move(device));
     ReplayOptions options;
@@ -43,7 +44,8 @@ std::unique_ptr<SessionInput> SessionInput::resume(std::shared_ptr<const McapRea
         else if (live[i].channel() != recorded[i].channel() || live[i].info.kind != recorded[i].info.kind)
             difference = "stream " + std::to_string(i) + " is " + recorded[i].channel() + " there, " + live[i].channel() + " live";
     }
-    if (!difference.empty()) throw RecordError(file + ": its devices are not this session's (" + difference + "): resume with the --devices it was recorded with");
+    if (!difference.empty())
+        throw RecordError(file + ": its devices are not this session's (" + difference + "): resume with the --devices it was recorded with");
     in->step_log_ = log;
     in->resumed_until_ = log->covered_until();
     in->catch_up_->start();
@@ -117,8 +119,9 @@ void SessionInput::check_step(const StepLog::Step* recorded, Nanoseconds step_en
     if (recorded->digest == digest_) return;
     if (step_check_.mismatched++ == 0) {
         step_check_.first_mismatch = step_end;
-        log_warn("input", "the replay left the recorded session at {} s: the input digest after that step is not the one recorded "
-                          "(a different engine version or action map?); it goes on, no longer exact",
+        log_warn("input",
+                 "the replay left the recorded session at {} s: the input digest after that step is not the one recorded "
+                 "(a different engine version or action map?); it goes on, no longer exact",
                  ns_to_seconds(step_end));
     }
 }

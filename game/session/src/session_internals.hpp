@@ -24,7 +24,8 @@ namespace cave {
 struct Session::Presentation {
     // Headless: offscreen images read back to PNG.
     Presentation(const RenderSettings& settings, const AssetStore& assets)
-        : gpu(settings.gpu), renderer(std::make_unique<Renderer>(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2, settings.renderer)),
+        : gpu(settings.gpu),
+          renderer(std::make_unique<Renderer>(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2, settings.renderer)),
           target(std::make_unique<OffscreenTarget>(gpu, *renderer, settings.width, settings.height)) {}
     // Windowed: GLFW first (the instance needs its extensions), then the swapchain's format.
     Presentation(const RenderSettings& settings, const AssetStore& assets, std::unique_ptr<GlfwLibrary> library)
@@ -65,18 +66,18 @@ struct Session::Cluster {
 
     ClusterSettings settings;
     std::vector<std::string> own_screens;  // what this rank draws
-    PixelRect own_rect;                    // their bounds in the output (a wall window's extent)
-    std::vector<RenderView> own_views;     // this frame's views of those screens
-    FramePacketEncoder encoder;            // the master's
-    FramePacketDecoder decoder;            // a node's
+    PixelRect own_rect;  // their bounds in the output (a wall window's extent)
+    std::vector<RenderView> own_views;  // this frame's views of those screens
+    FramePacketEncoder encoder;  // the master's
+    FramePacketDecoder decoder;  // a node's
     std::vector<std::byte> received;
-    ImageRgba8 drawn;                      // the sink's: this rank's frame, all its screens
-    ImageRgba8 showing;                    // the frame being written, after its swap barrier
-    std::future<void> writing;             // writes `showing` (headless "present": PNG encoding is slow)
+    ImageRgba8 drawn;  // the sink's: this rank's frame, all its screens
+    ImageRgba8 showing;  // the frame being written, after its swap barrier
+    std::future<void> writing;  // writes `showing` (headless "present": PNG encoding is slow)
     std::optional<std::uint64_t> unswapped;  // the master: sent, its swap barrier still to come
-    bool drawn_pending = false;              // `drawn` waits for that barrier
+    bool drawn_pending = false;  // `drawn` waits for that barrier
     ClusterResult stats;
-    std::uint64_t images = 0;                // wall images this rank wrote
+    std::uint64_t images = 0;  // wall images this rank wrote
 };
 
 }  // namespace cave

@@ -42,7 +42,8 @@ namespace {
 
 class SimulatedBoardTracker final : public PeriodicDevice {
 public:
-    SimulatedBoardTracker(std::string id, std::shared_ptr<const BoardSweepScript> script) : PeriodicDevice(std::move(id), 60.0), script_(std::move(script)) {}
+    SimulatedBoardTracker(std::string id, std::shared_ptr<const BoardSweepScript> script)
+        : PeriodicDevice(std::move(id), 60.0), script_(std::move(script)) {}
     std::vector<StreamInfo> streams() const override { return {{"pose", SampleKind::pose, 60.0, "m"}}; }
 
 private:
@@ -125,8 +126,8 @@ RecordedSweep collect_recorded_sweep(std::shared_ptr<const McapReader> recording
     hub.stop();
     if (out.frames == 0) throw std::runtime_error(file + ": " + o.camera + "/depth holds no frame");
     if (out.frames_paired == 0)
-        throw std::runtime_error(file + ": none of the " + std::to_string(out.frames) + " frames was taken while the tracker saw the board stand still (" +
-                                 std::to_string(out.poses) + " tracker reports)");
+        throw std::runtime_error(file + ": none of the " + std::to_string(out.frames) +
+                                 " frames was taken while the tracker saw the board stand still (" + std::to_string(out.poses) + " tracker reports)");
     return out;
 }
 

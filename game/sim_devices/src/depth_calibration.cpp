@@ -25,7 +25,8 @@ std::vector<DepthObservation> rendered_sweep(GpuContext& gpu, const SimulatedSwe
     const std::uint32_t w = 640, h = 480;
     SyntheticDepthCamera camera(gpu, sweep.camera, sweep.intrinsics, w, h, sweep.sensor, sweep.seed);
     const TrackerToCamera extrinsics = tracker_to_camera(sweep.camera);
-    const std::vector<TrackedBoardPose> poses = sweep_board_poses(sweep.poses, sweep.seed, sweep.board, sweep.camera, sweep.intrinsics, w, h, sweep.volume);
+    const std::vector<TrackedBoardPose> poses =
+        sweep_board_poses(sweep.poses, sweep.seed, sweep.board, sweep.camera, sweep.intrinsics, w, h, sweep.volume);
     DepthFrame frame;
     frame.width = w, frame.height = h, frame.intrinsics = sweep.intrinsics;
     frame.depth_mm.resize(static_cast<std::size_t>(w) * h);

@@ -64,9 +64,14 @@ glm::uvec2 lens_margin(const DepthIntrinsics& lens, std::uint32_t width, std::ui
 
 }  // namespace
 
-SyntheticDepthCamera::SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, DepthIntrinsics intrinsics, std::uint32_t width,
-                                           std::uint32_t height, DepthSensorModel model, std::uint64_t seed)
-    : pose_(pose), intrinsics_(intrinsics), width_(width), height_(height), model_(model), rng_(Pcg32::from_seed(seed)),
+SyntheticDepthCamera::SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, DepthIntrinsics intrinsics, std::uint32_t width, std::uint32_t height,
+                                           DepthSensorModel model, std::uint64_t seed)
+    : pose_(pose),
+      intrinsics_(intrinsics),
+      width_(width),
+      height_(height),
+      model_(model),
+      rng_(Pcg32::from_seed(seed)),
       true_z_(static_cast<std::size_t>(width) * height, 0.0f) {
     box_ = add_mesh(assets_, make_cube(1.0f));
     ball_ = add_mesh(assets_, make_sphere(0.5f, 24, 16));
@@ -122,7 +127,8 @@ SyntheticDepthCamera::SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, Dep
             z[i] = d >= 1.0f ? 0.0f : near_ * far_ / (far_ - d * (far_ - near_));
         }
         // A point's z is the same whichever pixel the lens shows it at.
-        for (std::size_t i = 0; i < lens_lookup_.size(); ++i) true_z_[i] = lens_lookup_[i] < 0 ? 0.0f : pinhole_z_[static_cast<std::size_t>(lens_lookup_[i])];
+        for (std::size_t i = 0; i < lens_lookup_.size(); ++i)
+            true_z_[i] = lens_lookup_[i] < 0 ? 0.0f : pinhole_z_[static_cast<std::size_t>(lens_lookup_[i])];
     });
     view_.name = "depth camera";
     view_.eye_position = pose.position;

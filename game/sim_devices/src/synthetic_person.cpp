@@ -12,7 +12,7 @@ constexpr vec3 up{0.0f, 1.0f, 0.0f};
 struct Skeleton {
     quat yaw, torso;  // the body's turn, and the torso's (turn and lean)
     vec3 feet;
-    float s;          // scale: height / 1.75 m
+    float s;  // scale: height / 1.75 m
     vec3 hip, shoulders, head;  // person frame (feet at the origin, facing -z)
 
     vec3 world(vec3 local) const { return feet + yaw * local; }
@@ -70,7 +70,7 @@ std::vector<BodyPart> body_parts(const PersonPose& p) {
 
     parts.push_back({BodyShape::ellipsoid, k.world(k.head), k.torso, vec3{0.16f, 0.22f, 0.20f} * s});
     parts.push_back(limb(k, k.shoulders - lean * up * (0.02f * s), k.shoulders + lean * up * (0.11f * s), vec2{0.11f, 0.11f} * s));  // neck
-    parts.push_back({BodyShape::box, k.world(k.hip + lean * up * (0.26f * s)), k.torso, vec3{0.36f, 0.52f, 0.22f} * s});           // torso
+    parts.push_back({BodyShape::box, k.world(k.hip + lean * up * (0.26f * s)), k.torso, vec3{0.36f, 0.52f, 0.22f} * s});  // torso
     for (float side : {-1.0f, 1.0f}) {
         const vec3 joint = k.shoulders + lean * vec3{side * 0.19f * s, -0.03f * s, 0.0f};
         parts.push_back({BodyShape::ellipsoid, k.world(joint), k.torso, vec3{0.13f, 0.11f, 0.13f} * s});  // the shoulder's round

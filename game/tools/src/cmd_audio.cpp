@@ -85,8 +85,13 @@ int cmd_make_sounds(const std::vector<std::string>& argv) {
         const auto file = std::filesystem::path(*out) / (s.name + ".wav");
         audio::write_wav16(file, s.sample_rate, 1, s.samples);
         const double seconds = static_cast<double>(s.samples.size()) / s.sample_rate;
-        summary.push_back({{"name", s.name}, {"file", file.string()}, {"seconds", seconds}, {"rms_dbfs", audio::rms_dbfs(s.samples)},
-                           {"peak", audio::peak(s.samples)}, {"loopable", s.loopable}, {"description", s.description}});
+        summary.push_back({{"name", s.name},
+                           {"file", file.string()},
+                           {"seconds", seconds},
+                           {"rms_dbfs", audio::rms_dbfs(s.samples)},
+                           {"peak", audio::peak(s.samples)},
+                           {"loopable", s.loopable},
+                           {"description", s.description}});
         if (!args.flag("json"))
             std::printf("  %-20s %5.2f s  RMS %6.1f dBFS  peak %.2f  %s\n", s.name.c_str(), seconds, audio::rms_dbfs(s.samples),
                         static_cast<double>(audio::peak(s.samples)), s.description.c_str());
@@ -96,7 +101,9 @@ int cmd_make_sounds(const std::vector<std::string>& argv) {
 }
 
 int cmd_audio_check(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"layout", "wav", "device", "source", "head-yaw", "sound", "tone", "seconds", "rolloff", "bus", "bus-gain"}, {"help", "hrtf", "json", "stream"}, 0});
+    const cli::Args args(argv, {{"layout", "wav", "device", "source", "head-yaw", "sound", "tone", "seconds", "rolloff", "bus", "bus-gain"},
+                                {"help", "hrtf", "json", "stream"},
+                                0});
     if (args.flag("help")) {
         std::cout << audio_check_usage;
         return 0;
@@ -114,8 +121,12 @@ int cmd_audio_check(const std::vector<std::string>& argv) {
     const float rolloff = static_cast<float>(args.number_or("rolloff", 1.0, 0.0, 100.0));
 
     audio::AudioEngine engine(settings);
-    Json report = {{"device", engine.device_name()}, {"layout", audio::to_string(settings.layout)}, {"hrtf", settings.hrtf},
-                   {"wav", settings.wave_file.string()}, {"ok", engine.ok()}, {"error", engine.error()}};
+    Json report = {{"device", engine.device_name()},
+                   {"layout", audio::to_string(settings.layout)},
+                   {"hrtf", settings.hrtf},
+                   {"wav", settings.wave_file.string()},
+                   {"ok", engine.ok()},
+                   {"error", engine.error()}};
     if (!engine.ok()) {
         std::cerr << "cave audio-check: " << engine.error() << "\n";
         if (args.flag("json")) std::cout << report.dump(2) << "\n";
@@ -139,7 +150,8 @@ int cmd_audio_check(const std::vector<std::string>& argv) {
     if (!audio::parse_bus(bus, p.bus)) throw cli::UsageError("--bus expects effects, voice or ambience, got '" + bus + "'");
     engine.set_bus_gain(p.bus, static_cast<float>(args.number_or("bus-gain", 1.0, 0.0, 10.0)));
     if (args.flag("stream")) {
-        const auto dir = settings.wave_file.empty() ? std::filesystem::temp_directory_path() : std::filesystem::absolute(settings.wave_file).parent_path();
+        const auto dir =
+            settings.wave_file.empty() ? std::filesystem::temp_directory_path() : std::filesystem::absolute(settings.wave_file).parent_path();
         const auto file = dir / "audio-check-stream.wav";
         audio::write_wav16(file, 48000, 1, samples);
         engine.stream(file, p, source);
@@ -152,9 +164,10 @@ int cmd_audio_check(const std::vector<std::string>& argv) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     if (args.flag("json")) std::cout << report.dump(2) << "\n";
-    else std::printf("cave audio-check: played %.2f s at (%.2f, %.2f, %.2f) on %s (%s%s)%s%s\n", seconds, static_cast<double>(source.x),
-                     static_cast<double>(source.y), static_cast<double>(source.z), engine.device_name().c_str(), audio::to_string(settings.layout),
-                     settings.hrtf ? ", HRTF" : "", settings.wave_file.empty() ? "" : " into ", settings.wave_file.string().c_str());
+    else
+        std::printf("cave audio-check: played %.2f s at (%.2f, %.2f, %.2f) on %s (%s%s)%s%s\n", seconds, static_cast<double>(source.x),
+                    static_cast<double>(source.y), static_cast<double>(source.z), engine.device_name().c_str(), audio::to_string(settings.layout),
+                    settings.hrtf ? ", HRTF" : "", settings.wave_file.empty() ? "" : " into ", settings.wave_file.string().c_str());
     return 0;
 }
 

@@ -81,12 +81,60 @@ RecordedSweepOptions recorded_sweep_options(const cli::Args& args) {
     return o;
 }
 
+// Coverage as it grew: the table after each tenth of the observations.
+void write_coverage_pictures(const std::filesystem::path& dir, const std::vector<DepthObservation>& observations, const DepthIntrinsics& intrinsics,
+                             float near_mm, float far_mm) {
+    DepthCorrectionTable growing(CorrectionTableLayout{}, intrinsics);
+    for (int tenth = 1; tenth <= 10; ++tenth) {
+        const std::size_t from = observations.size() * static_cast<std::size_t>(tenth - 1) / 10,
+                          to = observations.size() * static_cast<std::size_t>(tenth) / 10;
+        growing.add(std::span<const DepthObservation>(observations.data() + from, to - from));
+        char name[32];
+        std::snprintf(name, sizeof name, "coverage-%03d.png", tenth * 10);
+        write_png(dir / name, coverage_picture(growing, near_mm, far_mm));
+    }
+}
+
+// The simulated sweep's table on boards it never saw: its systematic error, with the
+// sensor's noise, and what the table's resolution alone leaves (a noise-free sweep).
+Json simulated_held_out(const SimulatedSweep& sweep, const DepthCorrectionTable& table) {
+    auto held_out = [&](const DepthCorrectionTable& t, const DepthSensorModel& model, std::uint64_t seed) {
+        return held_out_error(t, sweep.board, sweep.camera, sweep.intrinsics, sweep.volume, model, seed);
+    };
+    DepthSensorModel clean = sweep.sensor;
+    clean.noise_scale = 0.0f, clean.quantise = false;
+    const HeldOutError systematic = held_out(table, clean, sweep.seed + 1000);
+    const HeldOutError noisy = held_out(table, sweep.sensor, sweep.seed + 2000);
+    // What the table's resolution costs: a table filled from noise-free observations.
+    DepthCorrectionTable ideal(CorrectionTableLayout{}, sweep.intrinsics);
+    {
+        const TrackerToCamera extrinsics = tracker_to_camera(sweep.camera);
+        Pcg32 rng = Pcg32::from_seed(sweep.seed + 3000);
+        for (const TrackedBoardPose& pose :
+             sweep_board_poses(sweep.poses * 4, sweep.seed + 3000, sweep.board, sweep.camera, sweep.intrinsics, 640, 480, sweep.volume))
+            ideal.add(simulate_corner_observations(sweep.board, pose, extrinsics, sweep.intrinsics, 640, 480, clean, rng));
+        ideal.finish();
+    }
+    const HeldOutError resolution = held_out(ideal, clean, sweep.seed + 1000);
+    const Json j = {{"corners", systematic.corners},
+                    {"systematic_mae_mm", {{"before", systematic.raw_mae_mm}, {"after", systematic.corrected_mae_mm}}},
+                    {"with_noise_mae_mm", {{"before", noisy.raw_mae_mm}, {"after", noisy.corrected_mae_mm}}},
+                    {"resolution_cost_mae_mm", resolution.corrected_mae_mm}};
+    std::printf(
+        "held-out boards (%zu corners): systematic error %.1f -> %.1f mm mean absolute; with the sensor's noise %.1f -> %.1f mm;\n"
+        "the table's resolution alone (noise-free sweep, 4x the poses) leaves %.1f mm\n",
+        systematic.corners, systematic.raw_mae_mm, systematic.corrected_mae_mm, noisy.raw_mae_mm, noisy.corrected_mae_mm,
+        resolution.corrected_mae_mm);
+    return j;
+}
+
 }  // namespace
 
 int cmd_calibrate_depth(const std::vector<std::string>& argv) {
     const cli::Args args(argv, {{"observations", "recording", "camera", "tracker", "board", "square", "content", "out", "poses", "seed", "intrinsics",
                                  "report", "coverage", "save-observations", "gpu"},
-                                {"help", "simulate", "validation"}, 0});
+                                {"help", "simulate", "validation"},
+                                0});
     if (args.flag("help")) {
         std::cout << calibrate_depth_usage;
         return 0;
@@ -147,17 +195,7 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
         return 1;
     }
     DepthCorrectionTable table(CorrectionTableLayout{}, sweep.intrinsics);
-    // Coverage as it grew: the table after each tenth of the observations.
-    if (coverage_dir) {
-        DepthCorrectionTable growing(CorrectionTableLayout{}, sweep.intrinsics);
-        for (int tenth = 1; tenth <= 10; ++tenth) {
-            const std::size_t from = observations.size() * static_cast<std::size_t>(tenth - 1) / 10, to = observations.size() * static_cast<std::size_t>(tenth) / 10;
-            growing.add(std::span<const DepthObservation>(observations.data() + from, to - from));
-            char name[32];
-            std::snprintf(name, sizeof name, "coverage-%03d.png", tenth * 10);
-            write_png(std::filesystem::path(*coverage_dir) / name, coverage_picture(growing, near_mm, far_mm));
-        }
-    }
+    if (coverage_dir) write_coverage_pictures(*coverage_dir, observations, sweep.intrinsics, near_mm, far_mm);
     table.add(observations);
     table.finish();
     try {
@@ -173,12 +211,16 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
                    {"cells", c.cells},
                    {"cells_observed", c.observed},
                    {"coverage", c.fraction()},
-                   {"table", {{"nodes", {table.nodes_x(), table.nodes_y()}}, {"cell_px", table.layout().cell_px}, {"bins", table.bins()},
-                              {"bin_mm", table.layout().bin_mm}, {"range_mm", {table.layout().min_mm, table.layout().max_mm}},
-                              {"file_bytes", std::filesystem::file_size(*out)}}},
+                   {"table",
+                    {{"nodes", {table.nodes_x(), table.nodes_y()}},
+                     {"cell_px", table.layout().cell_px},
+                     {"bins", table.bins()},
+                     {"bin_mm", table.layout().bin_mm},
+                     {"range_mm", {table.layout().min_mm, table.layout().max_mm}},
+                     {"file_bytes", std::filesystem::file_size(*out)}}},
                    {"seconds", seconds}};
-    std::printf("cave calibrate-depth: %zu observations, %.1f %% of %u table cells observed -> %s\n", observations.size(), 100.0 * c.fraction(), c.cells,
-                out->c_str());
+    std::printf("cave calibrate-depth: %zu observations, %.1f %% of %u table cells observed -> %s\n", observations.size(), 100.0 * c.fraction(),
+                c.cells, out->c_str());
     if (recording) {
         const HeldOutError e = held_out_error(table, sweep_recorded.held_out, sweep_recorded.intrinsics);
         report["recording"] = {{"frames", sweep_recorded.frames},
@@ -186,34 +228,12 @@ int cmd_calibrate_depth(const std::vector<std::string>& argv) {
                                {"frames_moving", sweep_recorded.frames_moving},
                                {"tracker_reports", sweep_recorded.poses}};
         report["held_out"] = {{"corners", e.corners}, {"mae_mm", {{"before", e.raw_mae_mm}, {"after", e.corrected_mae_mm}}}};
-        std::printf("held-out frames (%zu corners): %.1f -> %.1f mm mean absolute error against the tracker\n", e.corners, e.raw_mae_mm, e.corrected_mae_mm);
+        std::printf("held-out frames (%zu corners): %.1f -> %.1f mm mean absolute error against the tracker\n", e.corners, e.raw_mae_mm,
+                    e.corrected_mae_mm);
     }
     if (simulate) {
         report["poses"] = sweep.poses;
-        auto held_out = [&](const DepthCorrectionTable& t, const DepthSensorModel& model, std::uint64_t seed) {
-            return held_out_error(t, sweep.board, sweep.camera, sweep.intrinsics, sweep.volume, model, seed);
-        };
-        DepthSensorModel clean = sweep.sensor;
-        clean.noise_scale = 0.0f, clean.quantise = false;
-        const HeldOutError systematic = held_out(table, clean, sweep.seed + 1000);
-        const HeldOutError noisy = held_out(table, sweep.sensor, sweep.seed + 2000);
-        // What the table's resolution costs: a table filled from noise-free observations.
-        DepthCorrectionTable ideal(CorrectionTableLayout{}, sweep.intrinsics);
-        {
-            const TrackerToCamera extrinsics = tracker_to_camera(sweep.camera);
-            Pcg32 rng = Pcg32::from_seed(sweep.seed + 3000);
-            for (const TrackedBoardPose& pose : sweep_board_poses(sweep.poses * 4, sweep.seed + 3000, sweep.board, sweep.camera, sweep.intrinsics, 640, 480, sweep.volume))
-                ideal.add(simulate_corner_observations(sweep.board, pose, extrinsics, sweep.intrinsics, 640, 480, clean, rng));
-            ideal.finish();
-        }
-        const HeldOutError resolution = held_out(ideal, clean, sweep.seed + 1000);
-        report["held_out"] = {{"corners", systematic.corners},
-                              {"systematic_mae_mm", {{"before", systematic.raw_mae_mm}, {"after", systematic.corrected_mae_mm}}},
-                              {"with_noise_mae_mm", {{"before", noisy.raw_mae_mm}, {"after", noisy.corrected_mae_mm}}},
-                              {"resolution_cost_mae_mm", resolution.corrected_mae_mm}};
-        std::printf("held-out boards (%zu corners): systematic error %.1f -> %.1f mm mean absolute; with the sensor's noise %.1f -> %.1f mm;\n"
-                    "the table's resolution alone (noise-free sweep, 4x the poses) leaves %.1f mm\n",
-                    systematic.corners, systematic.raw_mae_mm, systematic.corrected_mae_mm, noisy.raw_mae_mm, noisy.corrected_mae_mm, resolution.corrected_mae_mm);
+        report["held_out"] = simulated_held_out(sweep, table);
     }
     if (auto r = args.value("report")) {
         std::ofstream f(*r);

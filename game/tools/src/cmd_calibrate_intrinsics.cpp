@@ -94,7 +94,8 @@ int cmd_calibrate_intrinsics(const std::vector<std::string>& argv) {
     if (std::sscanf(board_text.c_str(), "%dx%d", &board.columns, &board.rows) != 2 || board.columns < 2 || board.rows < 2 || board.columns > 100 ||
         board.rows > 100)
         throw cli::UsageError("--board expects COLUMNSxROWS inner corners (2 to 100 each), got '" + board_text + "'");
-    if (board.columns == board.rows) throw cli::UsageError("--board: the corner counts along and across must differ (a square board's orientation is ambiguous)");
+    if (board.columns == board.rows)
+        throw cli::UsageError("--board: the corner counts along and across must differ (a square board's orientation is ambiguous)");
     board.square = static_cast<float>(args.number_or("square", 0.025, 1e-4, 10.0));
     std::vector<std::string> files = args.positional();
     if (auto dir = args.value("simulate")) {
@@ -135,8 +136,8 @@ int cmd_calibrate_intrinsics(const std::vector<std::string>& argv) {
     }
     std::printf("%ux%u, board found in %zu of %zu pictures, reprojection error %.3f px\n", c.width, c.height, c.views_used, c.views.size(), c.rms_px);
     std::printf("  fx %.2f  fy %.2f  cx %.2f  cy %.2f px\n", double{c.lens.fx}, double{c.lens.fy}, double{c.lens.cx}, double{c.lens.cy});
-    std::printf("  distortion k1 %.5f  k2 %.5f  p1 %.6f  p2 %.6f  k3 %.5f\n", double{c.lens.k1}, double{c.lens.k2}, double{c.lens.p1}, double{c.lens.p2},
-                double{c.lens.k3});
+    std::printf("  distortion k1 %.5f  k2 %.5f  p1 %.6f  p2 %.6f  k3 %.5f\n", double{c.lens.k1}, double{c.lens.k2}, double{c.lens.p1},
+                double{c.lens.p2}, double{c.lens.k3});
     for (const BoardView& v : c.views) {
         if (v.found) std::printf("  %s: %.3f px\n", v.name.c_str(), v.rms_px);
         else std::printf("  %s: board not found\n", v.name.c_str());

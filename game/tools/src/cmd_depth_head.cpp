@@ -70,7 +70,8 @@ DepthIntrinsics parse_intrinsics(const cli::Args& args, std::uint32_t width, std
     }
     if (list->size() != 4) throw cli::UsageError("--intrinsics expects 4 numbers fx,fy,cx,cy, got " + std::to_string(list->size()));
     if (!((*list)[0] > 0) || !((*list)[1] > 0)) throw cli::UsageError("--intrinsics: fx and fy must be positive");
-    return DepthIntrinsics{static_cast<float>((*list)[0]), static_cast<float>((*list)[1]), static_cast<float>((*list)[2]), static_cast<float>((*list)[3])};
+    return DepthIntrinsics{static_cast<float>((*list)[0]), static_cast<float>((*list)[1]), static_cast<float>((*list)[2]),
+                           static_cast<float>((*list)[3])};
 }
 
 std::vector<std::uint16_t> decode_file(const std::string& path, DepthPixelFormat format, std::uint32_t w, std::uint32_t h,
@@ -85,7 +86,8 @@ std::vector<std::uint16_t> decode_file(const std::string& path, DepthPixelFormat
 }  // namespace
 
 int cmd_depth_head(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"frame", "size", "format", "units-mm", "intrinsics", "lens", "extrinsics", "background", "png"}, {"help", "json"}, 0});
+    const cli::Args args(argv,
+                         {{"frame", "size", "format", "units-mm", "intrinsics", "lens", "extrinsics", "background", "png"}, {"help", "json"}, 0});
     if (args.flag("help")) {
         std::cout << depth_head_usage;
         return 0;
@@ -140,8 +142,8 @@ int cmd_depth_head(const std::vector<std::string>& argv) {
         std::printf("%s: %zu head%s (%s frame)\n", frame_path->c_str(), heads.size(), heads.size() == 1 ? "" : "s", in_cave ? "CAVE" : "camera");
         for (const HeadDetection& h : heads) {
             const vec3 p = in_cave ? params.pose.to_cave(h.position) : h.position;
-            std::printf("  pixel (%.1f, %.1f)  position (%.3f, %.3f, %.3f) m  confidence %.2f\n", double{h.pixel.x}, double{h.pixel.y},
-                        double{p.x}, double{p.y}, double{p.z}, double{h.confidence});
+            std::printf("  pixel (%.1f, %.1f)  position (%.3f, %.3f, %.3f) m  confidence %.2f\n", double{h.pixel.x}, double{h.pixel.y}, double{p.x},
+                        double{p.y}, double{p.z}, double{h.confidence});
         }
     }
     return 0;

@@ -49,7 +49,8 @@ options:
 
 int cmd_depth_sim(const std::vector<std::string>& argv) {
     const cli::Args args(argv, {{"sequence", "seed", "pictures", "gpu", "correction", "error-scale", "lens"},
-                                {"help", "json", "no-error", "no-noise", "validation", "ignore-lens"}, 0});
+                                {"help", "json", "no-error", "no-noise", "validation", "ignore-lens"},
+                                0});
     if (args.flag("help")) {
         std::cout << depth_sim_usage;
         return 0;
@@ -97,11 +98,18 @@ int cmd_depth_sim(const std::vector<std::string>& argv) {
     for (const std::string& name : names) {
         const DepthSequenceReport r = run_depth_sequence(gpu, name, options);
         if (args.flag("json")) {
-            out["sequences"].push_back({{"name", r.sequence}, {"frames", r.frames}, {"frames_with_trainee", r.frames_with_trainee},
-                                        {"detected", r.detected}, {"wrong_person", r.wrong_person}, {"took_a_hand", r.took_a_hand},
-                                        {"rms_measured_m", r.rms_measured_m}, {"rms_filtered_m", r.rms_filtered_m},
-                                        {"max_measured_m", r.max_measured_m}, {"jitter_measured_m", r.jitter_measured_m},
-                                        {"jitter_filtered_m", r.jitter_filtered_m}, {"ms_per_frame_tracking", r.ms_per_frame_tracking}});
+            out["sequences"].push_back({{"name", r.sequence},
+                                        {"frames", r.frames},
+                                        {"frames_with_trainee", r.frames_with_trainee},
+                                        {"detected", r.detected},
+                                        {"wrong_person", r.wrong_person},
+                                        {"took_a_hand", r.took_a_hand},
+                                        {"rms_measured_m", r.rms_measured_m},
+                                        {"rms_filtered_m", r.rms_filtered_m},
+                                        {"max_measured_m", r.max_measured_m},
+                                        {"jitter_measured_m", r.jitter_measured_m},
+                                        {"jitter_filtered_m", r.jitter_filtered_m},
+                                        {"ms_per_frame_tracking", r.ms_per_frame_tracking}});
         } else {
             std::printf("%-11s %6u %8u %8u %6u %5u %9.1f %9.1f %8.1f %9.1f %9.1f %8.2f\n", r.sequence.c_str(), r.frames, r.frames_with_trainee,
                         r.detected, r.wrong_person, r.took_a_hand, 1000 * r.rms_measured_m, 1000 * r.rms_filtered_m, 1000 * r.max_measured_m,

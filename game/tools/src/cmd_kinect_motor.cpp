@@ -41,8 +41,10 @@ int cmd_kinect_motor(const std::vector<std::string>& argv) {
             const KinectMotorState s = motor.state();
             const auto g = s.accel_g();
             std::printf("tilt %.1f deg (%s), accelerometer (%.3f, %.3f, %.3f) g\n", s.tilt_deg,
-                        s.status == KinectTiltStatus::stopped ? "stopped" : s.status == KinectTiltStatus::moving ? "moving"
-                                                                          : s.status == KinectTiltStatus::at_limit ? "at its limit" : "unknown",
+                        s.status == KinectTiltStatus::stopped    ? "stopped"
+                        : s.status == KinectTiltStatus::moving   ? "moving"
+                        : s.status == KinectTiltStatus::at_limit ? "at its limit"
+                                                                 : "unknown",
                         g[0], g[1], g[2]);
         }
     } catch (const std::runtime_error& e) {

@@ -43,8 +43,7 @@ int cmd_mirror_plan(const std::vector<std::string>& argv) {
         for (double d : *displays) o.display_widths.push_back(static_cast<float>(d));
     }
     if (auto mirrors = args.number_list("mirrors", 0.001, 10.0)) {
-        if (mirrors->size() != 3 || (*mirrors)[1] < (*mirrors)[0])
-            throw cli::UsageError("--mirrors expects MIN,MAX,STEP with MIN <= MAX");
+        if (mirrors->size() != 3 || (*mirrors)[1] < (*mirrors)[0]) throw cli::UsageError("--mirrors expects MIN,MAX,STEP with MIN <= MAX");
         o.mirror_min = static_cast<float>((*mirrors)[0]);
         o.mirror_max = static_cast<float>((*mirrors)[1]);
         o.mirror_step = static_cast<float>((*mirrors)[2]);
@@ -72,9 +71,8 @@ int cmd_mirror_plan(const std::vector<std::string>& argv) {
         std::printf("%.3f m  %-12s ", static_cast<double>(display), from);
         if (same) {
             const MirrorGeometry& g = same->geometry;
-            std::printf("%.3f m, %.3f, %.1f/%.1f deg, %.1f deg\n", static_cast<double>(g.left_window),
-                        static_cast<double>(g.left_window / display), static_cast<double>(g.fov_front_deg),
-                        static_cast<double>(g.fov_behind_deg), static_cast<double>(g.window_angle_deg));
+            std::printf("%.3f m, %.3f, %.1f/%.1f deg, %.1f deg\n", static_cast<double>(g.left_window), static_cast<double>(g.left_window / display),
+                        static_cast<double>(g.fov_front_deg), static_cast<double>(g.fov_behind_deg), static_cast<double>(g.window_angle_deg));
         } else {
             std::printf("-\n");
         }

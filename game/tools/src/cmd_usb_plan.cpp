@@ -70,12 +70,19 @@ int cmd_usb_plan(const std::vector<std::string>& argv) {
             char id[16];
             std::snprintf(id, sizeof id, "%04x:%04x", d.vendor, d.product);
             const double claim = device_periodic_bytes_per_second(d);
-            devices.push_back({{"port_path", d.port_path}, {"id", id}, {"name", d.name}, {"speed_mbps", d.speed_mbps}, {"claimed_mbps", to_mbps(claim)}});
+            devices.push_back(
+                {{"port_path", d.port_path}, {"id", id}, {"name", d.name}, {"speed_mbps", d.speed_mbps}, {"claimed_mbps", to_mbps(claim)}});
             if (!args.flag("json"))
-                std::printf("  %-10s %s %-32s %7.1f Mbit/s device  %7.1f Mbit/s periodic\n", d.port_path.c_str(), id, d.name.c_str(), d.speed_mbps, to_mbps(claim));
+                std::printf("  %-10s %s %-32s %7.1f Mbit/s device  %7.1f Mbit/s periodic\n", d.port_path.c_str(), id, d.name.c_str(), d.speed_mbps,
+                            to_mbps(claim));
         }
-        out["buses"].push_back({{"bus", b.bus}, {"speed_mbps", b.speed_mbps}, {"budget_mbps", to_mbps(b.periodic_budget_bps)},
-                                {"claimed_mbps", to_mbps(b.periodic_bps)}, {"share", b.share()}, {"over", b.over()}, {"devices", devices}});
+        out["buses"].push_back({{"bus", b.bus},
+                                {"speed_mbps", b.speed_mbps},
+                                {"budget_mbps", to_mbps(b.periodic_budget_bps)},
+                                {"claimed_mbps", to_mbps(b.periodic_bps)},
+                                {"share", b.share()},
+                                {"over", b.over()},
+                                {"devices", devices}});
     }
     if (args.flag("json")) {
         std::cout << out.dump(2) << "\n";

@@ -68,10 +68,16 @@ OrderedJson report_json(const wiimote::Report& r) {
         j["nunchuk"] = {{"stick", {n.stick_x, n.stick_y}}, {"accel", accel_json(n.accel)}, {"c", n.c}, {"z", n.z}};
     }
     if (r.status)
-        j["status"] = {{"battery", r.status->battery}, {"battery_low", r.status->battery_low}, {"extension", r.status->extension},
-                       {"speaker", r.status->speaker}, {"ir", r.status->ir}, {"leds", r.status->leds}};
+        j["status"] = {{"battery", r.status->battery},
+                       {"battery_low", r.status->battery_low},
+                       {"extension", r.status->extension},
+                       {"speaker", r.status->speaker},
+                       {"ir", r.status->ir},
+                       {"leds", r.status->leds}};
     if (r.read)
-        j["read"] = {{"address", r.read->address}, {"size", r.read->size}, {"error", r.read->error},
+        j["read"] = {{"address", r.read->address},
+                     {"size", r.read->size},
+                     {"error", r.read->error},
                      {"data", r.read->error ? std::string() : to_hex(std::span(r.read->data).first(r.read->size))}};
     if (r.ack) j["ack"] = {{"report", r.ack->report}, {"error", r.ack->error}};
     return j;

@@ -47,8 +47,8 @@ std::string mirror_plan_csv(const std::vector<MirrorPlanRow>& rows) {
                           static_cast<double>(g.fov_behind_deg), static_cast<double>(g.window_angle_deg),
                           static_cast<double>(g.symmetry_error * 1000.0f));
         } else {
-            std::snprintf(line, sizeof line, "%.3f,%.3f,0,,,,,,,\"%s\"\n", static_cast<double>(r.display_width),
-                          static_cast<double>(r.mirror_width), g.why);
+            std::snprintf(line, sizeof line, "%.3f,%.3f,0,,,,,,,\"%s\"\n", static_cast<double>(r.display_width), static_cast<double>(r.mirror_width),
+                          g.why);
         }
         out += line;
     }
@@ -98,18 +98,16 @@ std::vector<std::filesystem::path> write_mirror_plan(const std::filesystem::path
     };
     emit("mirror_plan.csv", mirror_plan_csv(rows));
     const auto f = [](float v) { return static_cast<double>(v); };
-    emit("fig4_left_window.svg", render_svg(chart(o, rows, "Fig. 4: left viewing window size (symmetric stereo region)",
-                                                  "left window (m)", [&](const MirrorPlanRow& r) { return f(r.geometry.left_window); })));
-    emit("fig5_left_window_ratio.svg",
-         render_svg(chart(o, rows, "Fig. 5: left window size / horizontal display size", "ratio",
-                          [&](const MirrorPlanRow& r) { return f(r.geometry.left_window / r.display_width); })));
+    emit("fig4_left_window.svg", render_svg(chart(o, rows, "Fig. 4: left viewing window size (symmetric stereo region)", "left window (m)",
+                                                  [&](const MirrorPlanRow& r) { return f(r.geometry.left_window); })));
+    emit("fig5_left_window_ratio.svg", render_svg(chart(o, rows, "Fig. 5: left window size / horizontal display size", "ratio",
+                                                        [&](const MirrorPlanRow& r) { return f(r.geometry.left_window / r.display_width); })));
     emit("fig6_fov_front.svg", render_svg(chart(o, rows, "Fig. 6: FoV F, stereo region in front of the window", "FoV F (deg)",
                                                 [&](const MirrorPlanRow& r) { return f(r.geometry.fov_front_deg); })));
     emit("fig7_fov_behind.svg", render_svg(chart(o, rows, "Fig. 7: FoV B, stereo region behind the window", "FoV B (deg)",
                                                  [&](const MirrorPlanRow& r) { return f(r.geometry.fov_behind_deg); })));
-    emit("fig8_window_angle.svg",
-         render_svg(chart(o, rows, "Fig. 8: angle between left and reflected right windows", "angle (deg)",
-                          [&](const MirrorPlanRow& r) { return f(r.geometry.window_angle_deg); })));
+    emit("fig8_window_angle.svg", render_svg(chart(o, rows, "Fig. 8: angle between left and reflected right windows", "angle (deg)",
+                                                   [&](const MirrorPlanRow& r) { return f(r.geometry.window_angle_deg); })));
     return written;
 }
 

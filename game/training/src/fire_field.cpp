@@ -177,7 +177,8 @@ void FireField::step(float dt) {
             blanket_s_[i] -= dt;
             if (blanket_s_[i] <= 0.0f) {
                 bool neighbour_burns = false;
-                for (std::uint32_t k = neighbour_start_[i]; k < neighbour_start_[i + 1]; ++k) neighbour_burns = neighbour_burns || burning_[neighbours_[k]];
+                for (std::uint32_t k = neighbour_start_[i]; k < neighbour_start_[i + 1]; ++k)
+                    neighbour_burns = neighbour_burns || burning_[neighbours_[k]];
                 if (neighbour_burns || heat_[i] > params_.ignition_heat) {
                     burning_[i] = 1;  // the vapour finds the flames again
                     heat_[i] = std::max(heat_[i], params_.ignition_heat);

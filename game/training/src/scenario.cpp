@@ -79,7 +79,8 @@ DoorSpec read_door(const ConfigNode& n) {
     d.name = n.get<std::string>("name");
     d.hinge = n.get<vec3>("hinge");
     d.closed_direction = as_vec2(n["closed_direction"]);
-    if (std::abs(std::abs(d.closed_direction.x) + std::abs(d.closed_direction.y) - 1.0f) > 1e-6f || (d.closed_direction.x != 0 && d.closed_direction.y != 0))
+    if (std::abs(std::abs(d.closed_direction.x) + std::abs(d.closed_direction.y) - 1.0f) > 1e-6f ||
+        (d.closed_direction.x != 0 && d.closed_direction.y != 0))
         n["closed_direction"].fail("expected an axis: [1, 0], [-1, 0], [0, 1] or [0, -1]");
     d.width = n.get_or("width", 0.9f);
     d.height = n.get_or("height", 2.05f);
@@ -165,8 +166,8 @@ Scenario load_scenario(const std::filesystem::path& file) {
     const JsonDocument doc = load_merged(file);
     const ConfigNode root(doc);
     root.expect_object();
-    root.expect_only({"name", "title", "description", "scene", "time_limit_s", "start", "floors", "walls", "doors", "boxes", "extinguisher",
-                      "fire", "instructions", "route", "standoff", "goal", "evacuation", "targets", "ladder"});
+    root.expect_only({"name", "title", "description", "scene", "time_limit_s", "start", "floors", "walls", "doors", "boxes", "extinguisher", "fire",
+                      "instructions", "route", "standoff", "goal", "evacuation", "targets", "ladder"});
     Scenario s;
     s.file = file;
     s.name = root.get<std::string>("name");
@@ -240,7 +241,8 @@ Scenario load_scenario(const std::filesystem::path& file) {
                 r["action"].fail("expected \"open\", \"pickup\", \"instruct\", \"fight\", \"enter_basket\" or \"ladder\"");
             if (!step.walk && step.action != "fight" && step.action != "ladder") r.fail("a step needs \"to\" unless it fights or works the ladder");
             step.target = r.get_or<std::string>("target", "");
-            if (step.action == "fight" && std::none_of(s.targets.begin(), s.targets.end(), [&](const FireTarget& t) { return t.name == step.target; }) &&
+            if (step.action == "fight" &&
+                std::none_of(s.targets.begin(), s.targets.end(), [&](const FireTarget& t) { return t.name == step.target; }) &&
                 !(s.targets.empty() && step.target.empty()))
                 r["target"].fail("no fire target named \"" + step.target + "\" in /targets");
             step.raise_deg = r.get_or("raise_deg", 0.0f);

@@ -30,7 +30,8 @@ std::vector<BuildingPart> building_parts(const training::Building& building) {
     for (const training::Box3& b : building.boxes()) parts.push_back({b.name, box_matrix(b.min, b.max), vec4(b.color, 1.0f)});
     for (const training::FloorArea& f : building.floors())
         if (f.visible)
-            parts.push_back({f.y0 == f.y1 ? "floor" : "ramp", floor_matrix(f), f.y0 < -1.0f ? vec4(0.45f, 0.45f, 0.47f, 1) : vec4(0.62f, 0.55f, 0.45f, 1)});
+            parts.push_back(
+                {f.y0 == f.y1 ? "floor" : "ramp", floor_matrix(f), f.y0 < -1.0f ? vec4(0.45f, 0.45f, 0.47f, 1) : vec4(0.62f, 0.55f, 0.45f, 1)});
     return parts;
 }
 

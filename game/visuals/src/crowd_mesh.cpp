@@ -34,7 +34,7 @@ void write_crowd_instances(const CrowdSystem& crowd, MeshInstances& instances) {
         m[3] = vec4(crowd.positions()[i].x, 0.0f, crowd.positions()[i].y, 1);
         const ExpressiveMotion& e = crowd.expressive()[i];
         m = m * glm::rotate(mat4(1.0f), -e.torso_pitch, vec3(1, 0, 0));  // lean into the walk
-        const float width = crowd.radii()[i] / 0.25f;                     // the figure is 0.5 m wide
+        const float width = crowd.radii()[i] / 0.25f;  // the figure is 0.5 m wide
         m = m * glm::scale(mat4(1.0f), vec3(width, 1.0f, width));
         instances.instances.push_back({m, emotion_colour(crowd.emotions()[i], crowd.fears()[i], crowd.kinds()[i])});
     }
@@ -44,8 +44,8 @@ Entity add_crowd_mannequins(World& world, AssetStore& assets, const CrowdSystem&
     // The mannequin with a nose, as the paper's authors added one to read facing.
     Mesh mesh;
     mesh.name = "mannequin";
-    mesh.primitives.push_back(merged({{mannequin(), mat4(1.0f)},
-                                      {make_cube(1.0f), glm::scale(glm::translate(mat4(1.0f), {0, 1.62f, -0.13f}), vec3(0.04f, 0.05f, 0.06f))}}));
+    mesh.primitives.push_back(merged(
+        {{mannequin(), mat4(1.0f)}, {make_cube(1.0f), glm::scale(glm::translate(mat4(1.0f), {0, 1.62f, -0.13f}), vec3(0.04f, 0.05f, 0.06f))}}));
     compute_bounds(mesh);
     Material material;
     material.base_color_factor = vec4(1);  // the instances carry the colour

@@ -18,7 +18,7 @@ ImageRgba8 depth_picture(const DepthImage& frame, std::span<const HeadDetection>
         const auto g = static_cast<std::uint8_t>(230.0f - 180.0f * static_cast<float>(frame.mm[i] - lo) / range);
         px[0] = px[1] = px[2] = g;
     }
-    auto plot = [&](int x, int y, const std::uint8_t (&c)[3]) {
+    auto plot = [&](int x, int y, const std::uint8_t(&c)[3]) {
         if (x < 0 || y < 0 || x >= static_cast<int>(frame.width) || y >= static_cast<int>(frame.height)) return;
         std::uint8_t* px = &img.pixels[(static_cast<std::size_t>(y) * frame.width + static_cast<std::size_t>(x)) * 4];
         px[0] = c[0], px[1] = c[1], px[2] = c[2];
@@ -31,7 +31,8 @@ ImageRgba8 depth_picture(const DepthImage& frame, std::span<const HeadDetection>
         for (int a = 0; a < 720; ++a) {
             const float t = static_cast<float>(a) * 3.14159265f / 360.0f;
             for (float w = -1.0f; w <= 1.0f; w += 1.0f)
-                plot(static_cast<int>(std::lround(h.pixel.x + (r + w) * std::cos(t))), static_cast<int>(std::lround(h.pixel.y + (r + w) * std::sin(t))), colour);
+                plot(static_cast<int>(std::lround(h.pixel.x + (r + w) * std::cos(t))),
+                     static_cast<int>(std::lround(h.pixel.y + (r + w) * std::sin(t))), colour);
         }
         for (int d = -4; d <= 4; ++d) {
             plot(static_cast<int>(h.pixel.x) + d, static_cast<int>(h.pixel.y), colour);

@@ -82,8 +82,8 @@ std::string render_svg(const LineChart& c) {
     const auto py = [&](double y) { return top + plot_h - (y - y0) / (y1 - y0) * plot_h; };
 
     std::ostringstream o;
-    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
-      << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 " << width << " " << height
+      << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
     o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
     o << "<text x=\"" << width / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" << escape(c.title) << "</text>\n";
     // Grid and ticks.
@@ -91,22 +91,18 @@ std::string render_svg(const LineChart& c) {
     for (double t : yt) {
         o << "<line x1=\"" << left << "\" x2=\"" << left + plot_w << "\" y1=\"" << number(py(t)) << "\" y2=\"" << number(py(t))
           << "\" stroke=\"#ddd\"/>\n";
-        o << "<text x=\"" << left - 6 << "\" y=\"" << number(py(t) + 4) << "\" text-anchor=\"end\">" << tick_label(t, y_step)
-          << "</text>\n";
+        o << "<text x=\"" << left - 6 << "\" y=\"" << number(py(t) + 4) << "\" text-anchor=\"end\">" << tick_label(t, y_step) << "</text>\n";
     }
     for (double t : xt) {
         if (t < x0 - 1e-12 || t > x1 + 1e-12) continue;
         o << "<line y1=\"" << top << "\" y2=\"" << top + plot_h << "\" x1=\"" << number(px(t)) << "\" x2=\"" << number(px(t))
           << "\" stroke=\"#eee\"/>\n";
-        o << "<text y=\"" << top + plot_h + band + 16 << "\" x=\"" << number(px(t)) << "\" text-anchor=\"middle\">"
-          << tick_label(t, x_step) << "</text>\n";
+        o << "<text y=\"" << top + plot_h + band + 16 << "\" x=\"" << number(px(t)) << "\" text-anchor=\"middle\">" << tick_label(t, x_step)
+          << "</text>\n";
     }
-    o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << plot_w << "\" height=\"" << plot_h
-      << "\" fill=\"none\" stroke=\"#444\"/>\n";
-    o << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << height - 14 << "\" text-anchor=\"middle\">" << escape(c.x_label)
-      << "</text>\n";
-    o << "<text transform=\"translate(20," << top + plot_h / 2 << ") rotate(-90)\" text-anchor=\"middle\">" << escape(c.y_label)
-      << "</text>\n";
+    o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << plot_w << "\" height=\"" << plot_h << "\" fill=\"none\" stroke=\"#444\"/>\n";
+    o << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << height - 14 << "\" text-anchor=\"middle\">" << escape(c.x_label) << "</text>\n";
+    o << "<text transform=\"translate(20," << top + plot_h / 2 << ") rotate(-90)\" text-anchor=\"middle\">" << escape(c.y_label) << "</text>\n";
 
     // Series: polylines broken where a value is missing, crosses in the band for those.
     for (std::size_t i = 0; i < c.series.size(); ++i) {
@@ -114,8 +110,7 @@ std::string render_svg(const LineChart& c) {
         const char* colour = palette[i % std::size(palette)];
         std::string run;
         const auto flush = [&] {
-            if (!run.empty())
-                o << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" points=\"" << run << "\"/>\n";
+            if (!run.empty()) o << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" points=\"" << run << "\"/>\n";
             run.clear();
         };
         const double band_y = top + plot_h + 8 + 7.0 * static_cast<double>(i);
@@ -131,8 +126,8 @@ std::string render_svg(const LineChart& c) {
         }
         flush();
         const int ly = top + 14 + static_cast<int>(i) * 20;
-        o << "<line x1=\"" << left + plot_w + 14 << "\" x2=\"" << left + plot_w + 40 << "\" y1=\"" << ly - 4 << "\" y2=\"" << ly - 4
-          << "\" stroke=\"" << colour << "\" stroke-width=\"2\"/>\n";
+        o << "<line x1=\"" << left + plot_w + 14 << "\" x2=\"" << left + plot_w + 40 << "\" y1=\"" << ly - 4 << "\" y2=\"" << ly - 4 << "\" stroke=\""
+          << colour << "\" stroke-width=\"2\"/>\n";
         o << "<text x=\"" << left + plot_w + 46 << "\" y=\"" << ly << "\">" << escape(s.label) << "</text>\n";
     }
     if (band > 0) {

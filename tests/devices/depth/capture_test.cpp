@@ -24,7 +24,7 @@ TEST(DepthCapture, LostFramesFromSequenceNumbers) {
     EXPECT_EQ(s.observe(10), 0u);  // the first frame: nothing known before it
     EXPECT_EQ(s.observe(11), 0u);
     EXPECT_EQ(s.observe(14), 2u);  // 12 and 13 lost
-    EXPECT_EQ(s.observe(3), 0u);   // the driver restarted its count
+    EXPECT_EQ(s.observe(3), 0u);  // the driver restarted its count
     EXPECT_EQ(s.observe(4), 0u);
     EXPECT_EQ(s.lost(), 2u);
 }

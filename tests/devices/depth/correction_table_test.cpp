@@ -196,8 +196,11 @@ TEST(DepthCorrectionTable, TheVectorisedLookupEqualsTheScalarOneBitForBit) {
     std::vector<std::uint16_t> frame(640 * 480);
     for (std::size_t i = 0; i < frame.size(); ++i) {
         const std::uint32_t kind = rng.bounded(10);
-        frame[i] = kind == 0 ? 0 : kind == 1 ? static_cast<std::uint16_t>(rng.bounded(65536)) : kind == 2 ? std::uint16_t{400} : kind == 3 ? std::uint16_t{5999}
-                 : static_cast<std::uint16_t>(400 + rng.bounded(5600));
+        frame[i] = kind == 0   ? 0
+                   : kind == 1 ? static_cast<std::uint16_t>(rng.bounded(65536))
+                   : kind == 2 ? std::uint16_t{400}
+                   : kind == 3 ? std::uint16_t{5999}
+                               : static_cast<std::uint16_t>(400 + rng.bounded(5600));
     }
     std::vector<std::uint16_t> scalar = frame, simd = frame;
     table.apply(scalar, false);

@@ -201,7 +201,8 @@ TEST(KinectConfig, IntrinsicsArePinholeLensOrLensFile) {
     ASSERT_TRUE(object.intrinsics);
     EXPECT_EQ(object.intrinsics->k1, -0.2f);
 
-    std::ofstream(dir / "ir-lens.json") << R"({"fx": 580, "fy": 581, "cx": 318, "cy": 244, "distortion": [-0.12, 0.3, 0.001, 0, 0], "width": 640, "height": 480, "rms_px": 0.2, "views_used": 20})";
+    std::ofstream(dir / "ir-lens.json")
+        << R"({"fx": 580, "fy": 581, "cx": 318, "cy": 244, "distortion": [-0.12, 0.3, 0.001, 0, 0], "width": 640, "height": 480, "rms_px": 0.2, "views_used": 20})";
     const KinectHeadConfig file = load(R"("ir-lens.json")");
     ASSERT_TRUE(file.intrinsics);
     EXPECT_EQ(file.intrinsics->fx, 580.0f);

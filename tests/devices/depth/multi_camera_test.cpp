@@ -50,7 +50,8 @@ TEST(MultiCamera, TwoKinectsFromTheBoardTheyBothSee) {
     Pcg32 rng = Pcg32::from_seed(5);
     for (const CameraPose* camera : {&a, &b}) {
         std::vector<vec3> in_camera, in_cave;
-        for (const TrackedBoardPose& pose : sweep_board_poses(40, 9, board, *camera, kinect, 640, 480, SweepVolume{1.0f, 3.0f, 0.5f, 0.3f, cave_interior()})) {
+        for (const TrackedBoardPose& pose :
+             sweep_board_poses(40, 9, board, *camera, kinect, 640, 480, SweepVolume{1.0f, 3.0f, 0.5f, 0.3f, cave_interior()})) {
             const auto seen = simulate_corner_observations(board, pose, tracker_to_camera(*camera), kinect, 640, 480, sensor, rng);
             const auto corners = checkerboard_corners(board, pose);
             const auto measured = measured_corners(seen);

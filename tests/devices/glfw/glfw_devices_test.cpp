@@ -57,7 +57,8 @@ TEST(GlfwDevices, KeyboardAndMouseUnderXvfb) {
     ActionMap actions(parse_action_map(parse_json(R"({
         "axes": [{"name": "MoveY", "sensitivity": 1000, "bindings": [{"positive": "keyboard.W", "negative": "keyboard.S"}]},
                  {"name": "LookX", "bindings": [{"axis": "mouse.dx"}]}],
-        "buttons": [{"name": "Spray", "bindings": ["keyboard.Space", "mouse.left"]}]})", "test.json")));
+        "buttons": [{"name": "Spray", "bindings": ["keyboard.Space", "mouse.left"]}]})",
+                                                  "test.json")));
     actions.bind(hub.streams());
     EXPECT_TRUE(actions.unbound().empty());
     hub.drain([&](const Sample& s) { actions.feed(s); });

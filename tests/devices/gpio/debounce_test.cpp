@@ -34,15 +34,15 @@ std::vector<DebouncedEdge> run(LineDebouncer& d, const std::vector<Raw>& edges, 
 TEST(Debounce, ChatterShorterThanTheWindowIsSwallowedAndTheFirstEdgeIsKept) {
     LineDebouncer d(5 * ms);
     // Press at 100 ms with 2.5 ms of chatter, release at 300 ms with its own chatter.
-    const std::vector<Raw> edges = {{100 * ms, true},           {100 * ms + 300 * us, false}, {100 * ms + 700 * us, true},
-                                    {100 * ms + 1900 * us, false}, {100 * ms + 2500 * us, true}, {300 * ms, false},
-                                    {300 * ms + 400 * us, true},    {300 * ms + 1 * ms, false}};
+    const std::vector<Raw> edges = {
+        {100 * ms, true},  {100 * ms + 300 * us, false}, {100 * ms + 700 * us, true}, {100 * ms + 1900 * us, false}, {100 * ms + 2500 * us, true},
+        {300 * ms, false}, {300 * ms + 400 * us, true},  {300 * ms + 1 * ms, false}};
     const auto out = run(d, edges, 400 * ms);
     ASSERT_EQ(out.size(), 2u);
     EXPECT_TRUE(out[0].active);
-    EXPECT_EQ(out[0].time, 100 * ms);                      // when the contact first closed
+    EXPECT_EQ(out[0].time, 100 * ms);  // when the contact first closed
     EXPECT_EQ(out[0].settled, 100 * ms + 2500 * us + 5 * ms);  // the last chatter + the window
-    EXPECT_FALSE(out[1].active);                           // release bounce swallowed too
+    EXPECT_FALSE(out[1].active);  // release bounce swallowed too
     EXPECT_EQ(out[1].time, 300 * ms);
     EXPECT_EQ(out[1].settled, 301 * ms + 5 * ms);
     EXPECT_TRUE(!d.stable() && !d.pending());

@@ -52,7 +52,7 @@ TEST(GpioConfig, ReadsEveryField) {
     ASSERT_EQ(lines.size(), 3u);
     EXPECT_EQ(lines[0].offset, 5u);
     EXPECT_FALSE(lines[0].active_low);  // the file's default
-    EXPECT_TRUE(lines[1].active_low);   // its own
+    EXPECT_TRUE(lines[1].active_low);  // its own
     EXPECT_EQ(lines[2].name, "hose");
     EXPECT_EQ(lines[2].offset, 13u);
     EXPECT_STREQ(to_string(c.bias), "pull-up");
@@ -72,19 +72,15 @@ TEST(GpioConfig, ErrorsNameTheFileAndTheField) {
     EXPECT_EQ(error_of(R"({"lines": {"nozzle": {"offset": 4}}})"),
               "gpio.json: /lines/nozzle: unknown line \"nozzle\" (the lines are lever, pin and hose)");
     EXPECT_EQ(error_of(R"({"lines": {"lever": {}}})"), "gpio.json: /lines/lever: missing required field \"offset\"");
-    EXPECT_EQ(error_of(R"({"lines": {"lever": {"offset": -1}}})"),
-              "gpio.json: /lines/lever/offset: line offset -1 is out of range (0 to 65535)");
-    EXPECT_EQ(error_of(R"({"lines": {"pin": {"offset": 70000}}})"),
-              "gpio.json: /lines/pin/offset: line offset 70000 is out of range (0 to 65535)");
+    EXPECT_EQ(error_of(R"({"lines": {"lever": {"offset": -1}}})"), "gpio.json: /lines/lever/offset: line offset -1 is out of range (0 to 65535)");
+    EXPECT_EQ(error_of(R"({"lines": {"pin": {"offset": 70000}}})"), "gpio.json: /lines/pin/offset: line offset 70000 is out of range (0 to 65535)");
     EXPECT_NE(error_of(R"({"lines": {"pin": {"offset": 1e30}}})").find("/lines/pin/offset: expected an integer"), std::string::npos);
     EXPECT_NE(error_of(R"({"lines": {"pin": {"offset": 2.5}}})").find("/lines/pin/offset: expected an integer"), std::string::npos);
-    EXPECT_NE(error_of(R"({"lines": {"pin": {"offset": "27"}}})").find("/lines/pin/offset: expected an integer, got a string"),
-              std::string::npos);
+    EXPECT_NE(error_of(R"({"lines": {"pin": {"offset": "27"}}})").find("/lines/pin/offset: expected an integer, got a string"), std::string::npos);
     EXPECT_EQ(error_of(R"({"debounce_ms": -1})"), "gpio.json: /debounce_ms: debounce of -1 ms is out of range (0 to 1000 ms)");
     EXPECT_EQ(error_of(R"({"debounce_ms": 5000})"), "gpio.json: /debounce_ms: debounce of 5000 ms is out of range (0 to 1000 ms)");
     EXPECT_EQ(error_of(R"({"debounce_ms": "5"})"), "gpio.json: /debounce_ms: expected a number of milliseconds, got a string");
-    EXPECT_EQ(error_of(R"({"bias": "up"})"),
-              "gpio.json: /bias: unknown bias \"up\" (expected as-is, disable, pull-up or pull-down)");
+    EXPECT_EQ(error_of(R"({"bias": "up"})"), "gpio.json: /bias: unknown bias \"up\" (expected as-is, disable, pull-up or pull-down)");
     EXPECT_NE(error_of(R"({"chip": ""})").find("gpio.json: /chip: the chip is empty"), std::string::npos);
     EXPECT_NE(error_of(R"({"chip": 0})").find("gpio.json: /chip: expected a string"), std::string::npos);
     EXPECT_NE(error_of(R"({"active_low": "yes"})").find("gpio.json: /active_low: expected true or false"), std::string::npos);

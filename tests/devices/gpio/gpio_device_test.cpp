@@ -53,8 +53,7 @@ std::vector<Emitted> poll(Device& device, Nanoseconds start, Nanoseconds end, Na
 
 // What identifies a sample, for comparing runs.
 auto key(const Emitted& e) {
-    return std::make_tuple(e.stream, e.sample.data.gpio.line, e.sample.data.gpio.rising, e.sample.device_time, e.sample.host_time,
-                           e.sample.sequence);
+    return std::make_tuple(e.stream, e.sample.data.gpio.line, e.sample.data.gpio.rising, e.sample.device_time, e.sample.host_time, e.sample.sequence);
 }
 
 }  // namespace
@@ -100,10 +99,12 @@ TEST(GpioTimeline, ALaterTransitionCutsTheChatterShort) {
     // Scripted: the line moves at 0 and back 1 ms later, inside the first chatter.
     std::vector<RawGpioEdge> script = {{0, 0, true}, {0, 1 * ms, false}};
     std::size_t i = 0;
-    BouncingEdgeTimeline timeline([&]() -> std::optional<RawGpioEdge> {
-        if (i < script.size()) return script[i++];
-        return std::nullopt;
-    }, 9, BounceModel{6, 6, 3 * ms});
+    BouncingEdgeTimeline timeline(
+        [&]() -> std::optional<RawGpioEdge> {
+            if (i < script.size()) return script[i++];
+            return std::nullopt;
+        },
+        9, BounceModel{6, 6, 3 * ms});
     bool level = false;
     Nanoseconds last = -1;
     int n = 0;
@@ -141,8 +142,8 @@ TEST(SimulatedGpioExtinguisher, EmitsTheDebouncedEdgesOfTheScript) {
         Nanoseconds time;
         std::uint32_t sequence;
     };
-    const Expect expect[] = {{1, 27, true, 1 * s, 0},  {0, 17, true, 2 * s, 0},  {0, 17, false, 4 * s, 1},
-                             {0, 17, true, 7 * s, 2}, {0, 17, false, 9 * s, 3}};
+    const Expect expect[] = {
+        {1, 27, true, 1 * s, 0}, {0, 17, true, 2 * s, 0}, {0, 17, false, 4 * s, 1}, {0, 17, true, 7 * s, 2}, {0, 17, false, 9 * s, 3}};
     ASSERT_EQ(out.size(), std::size(expect));
     for (std::size_t i = 0; i < out.size(); ++i) {
         SCOPED_TRACE(i);
@@ -217,7 +218,7 @@ TEST(SimulatedGpioExtinguisher, ErraticPollingNeverBreaksIt) {
     Nanoseconds now = 0;
     for (int i = 0; i < 2000; ++i) {
         now += rng.uniform_int(-50, 100) * ms;  // backwards now and then, same time twice
-        if (i == 1000) now += 3600 * s;          // an hour in one step
+        if (i == 1000) now += 3600 * s;  // an hour in one step
         EXPECT_EQ(device->read(sink, now, 0).status, ReadStatus::ok);
     }
     std::vector<std::uint32_t> next(2, 0);

@@ -78,14 +78,19 @@ TEST(UsbBandwidth, BadDescriptorFilesNameTheField) {
         }
         return "";
     };
-    EXPECT_NE(error_of(R"({"devices": [{"bus": 1, "vendor": "xyz", "product": "0001", "speed_mbps": 480}]})").find("/devices/0/vendor"), std::string::npos);
+    EXPECT_NE(error_of(R"({"devices": [{"bus": 1, "vendor": "xyz", "product": "0001", "speed_mbps": 480}]})").find("/devices/0/vendor"),
+              std::string::npos);
     EXPECT_NE(error_of(R"({"devices": [{"bus": 1, "vendor": "0001", "product": "0001", "speed_mbps": 0}]})").find("speed_mbps"), std::string::npos);
-    EXPECT_NE(error_of(R"({"devices": [{"bus": 1, "vendor": "0001", "product": "0001", "speed_mbps": 12, "endpoints": [{"interface": 0, "transfer": "warp", "max_packet": 8}]}]})")
-                  .find("/devices/0/endpoints/0/transfer"),
-              std::string::npos);
-    EXPECT_NE(error_of(R"({"devices": [{"bus": 1, "vendor": "0001", "product": "0001", "speed_mbps": 12, "endpoints": [{"interface": 0, "transfer": "bulk", "max_packet": 4096}]}]})")
-                  .find("max_packet"),
-              std::string::npos);
+    EXPECT_NE(
+        error_of(
+            R"({"devices": [{"bus": 1, "vendor": "0001", "product": "0001", "speed_mbps": 12, "endpoints": [{"interface": 0, "transfer": "warp", "max_packet": 8}]}]})")
+            .find("/devices/0/endpoints/0/transfer"),
+        std::string::npos);
+    EXPECT_NE(
+        error_of(
+            R"({"devices": [{"bus": 1, "vendor": "0001", "product": "0001", "speed_mbps": 12, "endpoints": [{"interface": 0, "transfer": "bulk", "max_packet": 4096}]}]})")
+            .find("max_packet"),
+        std::string::npos);
     EXPECT_NE(error_of(R"({"devices": [], "colour": 1})").find("colour"), std::string::npos);
 }
 
@@ -95,7 +100,7 @@ TEST(KinectMotor, RequestsAsLibfreenectSendsThem) {
     EXPECT_EQ(up.request, 0x31);
     EXPECT_EQ(up.value, 30);  // degrees doubled
     EXPECT_EQ(kinect_tilt_request(-10).value, static_cast<std::uint16_t>(-20));
-    EXPECT_EQ(kinect_tilt_request(90).value, 62);   // clamped to +31
+    EXPECT_EQ(kinect_tilt_request(90).value, 62);  // clamped to +31
     EXPECT_EQ(kinect_tilt_request(-90).value, static_cast<std::uint16_t>(-62));
     const KinectControlRequest led = kinect_led_request(KinectLed::blink_red_yellow);
     EXPECT_EQ(led.request, 0x06);

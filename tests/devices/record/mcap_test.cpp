@@ -44,15 +44,18 @@ std::vector<Written> write_sample(const std::filesystem::path& path, Compression
     o.sync = false;
     McapWriter w(path, o);
     const std::string schema_text = "counter: u32 little-endian, then text";
-    const std::uint16_t schema = w.add_schema("test.Counter", "cave-sample-text",
-                                              std::span(reinterpret_cast<const std::uint8_t*>(schema_text.data()), schema_text.size()));
+    const std::uint16_t schema =
+        w.add_schema("test.Counter", "cave-sample-text", std::span(reinterpret_cast<const std::uint8_t*>(schema_text.data()), schema_text.size()));
     const std::uint16_t a = w.add_channel(schema, "/test/a", "cave-sample-v1", {{"device", "sim"}});
     const std::uint16_t b = w.add_channel(schema, "/test/b", "cave-sample-v1");
     w.add_metadata("session", {{"scenario", "kitchen"}, {"seed", "7"}});
     std::vector<Written> out;
     for (int i = 0; i < count; ++i) {
-        Written m{i % 3 == 0 ? b : a, static_cast<std::uint32_t>(i), std::uint64_t{1'000'000'000} + static_cast<std::uint64_t>(i) * 10'000'000,
-                  static_cast<std::uint64_t>(i) * 7, {}};
+        Written m{i % 3 == 0 ? b : a,
+                  static_cast<std::uint32_t>(i),
+                  std::uint64_t{1'000'000'000} + static_cast<std::uint64_t>(i) * 10'000'000,
+                  static_cast<std::uint64_t>(i) * 7,
+                  {}};
         const std::string text = "message " + std::to_string(i) + std::string(static_cast<std::size_t>(i % 5), '*');
         m.data.assign(text.begin(), text.end());
         w.write(m.channel, m.sequence, static_cast<Nanoseconds>(m.log_time), static_cast<Nanoseconds>(m.publish_time), m.data);

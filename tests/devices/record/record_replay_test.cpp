@@ -46,14 +46,14 @@ public:
                     s.data.ir.dot[0] = {100, 200, 3};
                     s.data.ir.dot[1] = {1023, 767, f};
                     break;
-                case SampleKind::pose:
-                    s.data.pose = {{0.1f, 1.6f, f}, {0, 0.38268343f, 0, 0.92387953f}, 0.75f};
-                    break;
+                case SampleKind::pose: s.data.pose = {{0.1f, 1.6f, f}, {0, 0.38268343f, 0, 0.92387953f}, 0.75f}; break;
                 case SampleKind::depth_frame: {
                     const DepthFrameHandle h = sink.depth_pool().acquire();
                     DepthFrame& d = sink.depth_pool().frame(h);
                     d.intrinsics = {525, 526, 319.5f, 239.5f};
-                    if (n_ % 2) d.intrinsics.k1 = -0.21f, d.intrinsics.k2 = 0.07f, d.intrinsics.p1 = 0.001f, d.intrinsics.p2 = -0.002f, d.intrinsics.k3 = 0.01f;
+                    if (n_ % 2)
+                        d.intrinsics.k1 = -0.21f, d.intrinsics.k2 = 0.07f, d.intrinsics.p1 = 0.001f, d.intrinsics.p2 = -0.002f,
+                        d.intrinsics.k3 = 0.01f;
                     for (std::size_t i = 0; i < d.depth_mm.size(); ++i) d.depth_mm[i] = static_cast<std::uint16_t>(i * 7 + n_);
                     s.data.depth = h;
                     break;

@@ -87,7 +87,8 @@ TEST(DTrack, ParsesAFrameOfBodies) {
 
 TEST(DTrack, BrokenFramesAreErrorsThatSayWhere) {
     EXPECT_NE(parse_error("fr x\n").find("line 1 (\"fr\"): expected an integer"), std::string::npos);
-    EXPECT_NE(parse_error("fr 1\n6d 1 [0 1.0][1 2 3][1 0 0 0 1 0 0 0]\n").find("line 2 (\"6d\"): a block of 8 numbers, expected 9"), std::string::npos);
+    EXPECT_NE(parse_error("fr 1\n6d 1 [0 1.0][1 2 3][1 0 0 0 1 0 0 0]\n").find("line 2 (\"6d\"): a block of 8 numbers, expected 9"),
+              std::string::npos);
     EXPECT_NE(parse_error("6d 1 [0 1.0][1 2 3 4][1 0 0 0 1 0 0 0 1]").find("location block of 4"), std::string::npos);
     EXPECT_NE(parse_error("6d 2 [0 1.0][1 2 3][1 0 0 0 1 0 0 0 1]").find("expected '['"), std::string::npos);  // one body short
     EXPECT_NE(parse_error("6d 1 [0 1.0][1 2 3][1 0 0 0 1 0 0 0 1 5]").find("more than 9"), std::string::npos);

@@ -18,14 +18,12 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-float angle_deg(vec3 a, vec3 b) {
-    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)) * 57.29578f;
-}
+float angle_deg(vec3 a, vec3 b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)) * 57.29578f; }
 
 vec3 scripted_direction(const WiimoteConfig& c, double s) {
     const vec3 centre{0.0f, 1.05f, -1.25f};
     const vec3 d0 = glm::normalize(centre - c.aim.remote_position);
-    const float yaw = static_cast<float>(0.30 * std::sin(2 * pi * 0.3 * s));     // +-17 degrees
+    const float yaw = static_cast<float>(0.30 * std::sin(2 * pi * 0.3 * s));  // +-17 degrees
     const float pitch = static_cast<float>(0.12 * std::sin(2 * pi * 0.17 * s));  // +-7 degrees
     return glm::angleAxis(yaw, vec3(0, 1, 0)) * glm::angleAxis(pitch, vec3(1, 0, 0)) * d0;
 }
@@ -118,7 +116,7 @@ TEST(WiimoteAim, CameraModelRoundTripsAndKnowsItsFieldOfView) {
     EXPECT_GT(px->x, cam.cx);  // to the right
     EXPECT_GT(px->y, cam.cy);  // below: v grows downward
     EXPECT_LT(angle_deg(cam.unproject(*px), d), 1e-3f);
-    EXPECT_FALSE(cam.project(vec3(0, -1, 0)));                          // behind
+    EXPECT_FALSE(cam.project(vec3(0, -1, 0)));  // behind
     EXPECT_FALSE(cam.project(glm::normalize(vec3(0.5f, 1.0f, 0.0f))));  // 26.6 degrees: outside 21
 }
 

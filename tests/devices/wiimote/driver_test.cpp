@@ -17,11 +17,13 @@ namespace {
 struct Rig {
     explicit Rig(SimulatedRemoteOptions o = {}, DriverConfig dc = {})
         : config(default_wiimote_config()),
-          remote([&] {
-              o.emitters = config.aim.emitters;
-              o.camera = config.aim.camera;
-              return o;
-          }(), demo_extinguisher_script(config)),
+          remote(
+              [&] {
+                  o.emitters = config.aim.emitters;
+                  o.camera = config.aim.camera;
+                  return o;
+              }(),
+              demo_extinguisher_script(config)),
           transport(remote),
           driver(transport, dc) {}
     // Runs the driver on the simulation clock until `until`, collecting data frames.

@@ -31,8 +31,12 @@ TEST(SoundSynth, EveryGameSoundHasItsDurationLevelAndNoClipping) {
         const char* name;
         double seconds, min_rms, max_rms;
     };
-    const Expect expected[] = {{"fire_crackle_low", 4.0, -40, -20}, {"fire_crackle_high", 4.0, -30, -12}, {"extinguisher_hiss", 2.0, -20, -6},
-                               {"smoke_alarm", 4.0, -14, -4},       {"crowd_murmur", 6.0, -32, -14},     {"footstep", 0.25, -30, -12},
+    const Expect expected[] = {{"fire_crackle_low", 4.0, -40, -20},
+                               {"fire_crackle_high", 4.0, -30, -12},
+                               {"extinguisher_hiss", 2.0, -20, -6},
+                               {"smoke_alarm", 4.0, -14, -4},
+                               {"crowd_murmur", 6.0, -32, -14},
+                               {"footstep", 0.25, -30, -12},
                                {"door", 1.2, -36, -15}};
     const auto sounds = game_sounds();
     ASSERT_EQ(sounds.size(), std::size(expected));
@@ -62,7 +66,8 @@ TEST(SoundSynth, CrackleFollowsTheFiresIntensity) {
 TEST(SoundSynth, TheAlarmBeepsInTheTemporalThreePattern) {
     const SynthSound a = smoke_alarm();
     const auto level = [&](double from, double to) {
-        std::vector<float> part(a.samples.begin() + static_cast<long>(from * a.sample_rate), a.samples.begin() + static_cast<long>(to * a.sample_rate));
+        std::vector<float> part(a.samples.begin() + static_cast<long>(from * a.sample_rate),
+                                a.samples.begin() + static_cast<long>(to * a.sample_rate));
         return rms_dbfs(part);
     };
     for (int beep = 0; beep < 3; ++beep) {
@@ -122,9 +127,9 @@ TEST(SoundHooks, FireAndCrowdMixesFollowTheGame) {
     EXPECT_FLOAT_EQ(fire_mix(0.0f).low_gain + fire_mix(0.0f).high_gain, 0.0f);  // no fire, no sound
     const FireMix small = fire_mix(0.2f), big = fire_mix(0.9f);
     EXPECT_GT(small.low_gain, small.high_gain);  // a small fire: sparse crackle
-    EXPECT_GT(big.high_gain, big.low_gain);      // a big one: dense crackle
+    EXPECT_GT(big.high_gain, big.low_gain);  // a big one: dense crackle
     const auto power = [](FireMix m) { return m.low_gain * m.low_gain + m.high_gain * m.high_gain; };
-    EXPECT_GT(power(big), power(small));         // and louder
+    EXPECT_GT(power(big), power(small));  // and louder
     EXPECT_NEAR(power(fire_mix(0.5f)), 0.5f, 1e-5f);  // equal power: level^2 = intensity
     const CrowdMix calm = crowd_mix(1.0f, 0.0f), panic = crowd_mix(1.0f, 1.0f);
     EXPECT_GT(panic.gain, calm.gain);

@@ -65,8 +65,8 @@ TEST(SpatialMix, SurroundBehindGoesToTheSurroundsInFrontToTheFronts) {
     // A source to the left, the tracked head turned 90 degrees right: now it is behind.
     const Mix left = mix("51_left_turned", "--layout 5.1 --source -3,0,0 --head-yaw -90");
     EXPECT_GT(surround(left), front(left) + 6.0);
-    std::printf("5.1 surround - front: behind %.1f dB, in front %.1f dB, left with the head turned right %.1f dB\n",
-                surround(behind) - front(behind), surround(ahead) - front(ahead), surround(left) - front(left));
+    std::printf("5.1 surround - front: behind %.1f dB, in front %.1f dB, left with the head turned right %.1f dB\n", surround(behind) - front(behind),
+                surround(ahead) - front(ahead), surround(left) - front(left));
 }
 
 TEST(SpatialMix, GainFollowsTheDistanceModelWithinOneDecibel) {
@@ -83,8 +83,8 @@ TEST(SpatialMix, GainFollowsTheDistanceModelWithinOneDecibel) {
 TEST(SpatialMix, HrtfHearsWithBothEars) {
     const Mix m = mix("hrtf_left", "--layout stereo --hrtf --source -3,0,0");
     ASSERT_EQ(m.channels, 2);
-    EXPECT_GT(m.db[1], -60.0);             // binaural: the far ear hears it too ...
-    EXPECT_GT(m.db[0] - m.db[1], 2.0);     // ... through the head's shadow
+    EXPECT_GT(m.db[1], -60.0);  // binaural: the far ear hears it too ...
+    EXPECT_GT(m.db[0] - m.db[1], 2.0);  // ... through the head's shadow
     std::printf("HRTF, source 3 m left: left - right = %.1f dB\n", m.db[0] - m.db[1]);
 }
 

@@ -18,7 +18,8 @@ std::string error_of(const std::function<void()>& fn) {
 
 TEST(Config, ReadsTypedValuesAndDefaults) {
     const JsonDocument doc = parse_json(R"({"step_ms": 10, "name": "demo", "on": true, "pos": [1, 2, 3],
-                                            "rot": [0, 0, 0, 2], "nested": {"threads": 4}})", "test.json");
+                                            "rot": [0, 0, 0, 2], "nested": {"threads": 4}})",
+                                        "test.json");
     const ConfigNode root(doc);
     EXPECT_DOUBLE_EQ(root.get<double>("step_ms"), 10.0);
     EXPECT_EQ(root.get<std::string>("name"), "demo");
@@ -36,8 +37,7 @@ TEST(Config, ErrorsNameFilePathAndExpectation) {
     const ConfigNode root(doc);
     EXPECT_EQ(error_of([&] { root["entities"][0]["transform"].get<vec3>("position"); }),
               "content/scenes/x.json: /entities/0/transform/position: expected an array of 3 numbers, got a string");
-    EXPECT_EQ(error_of([&] { root["entities"][0].get<std::string>("name"); }),
-              "content/scenes/x.json: /entities/0: missing required field \"name\"");
+    EXPECT_EQ(error_of([&] { root["entities"][0].get<std::string>("name"); }), "content/scenes/x.json: /entities/0: missing required field \"name\"");
     EXPECT_EQ(error_of([&] { root["entities"][3]; }), "content/scenes/x.json: /entities: index 3 out of range (1 elements)");
     EXPECT_EQ(error_of([&] { root.get<int>("n"); }), "content/scenes/x.json: /n: expected an integer, got a number (1.5)");
     EXPECT_EQ(error_of([&] { root.get<std::uint32_t>("u"); }),
@@ -58,7 +58,9 @@ TEST(Config, ConfigErrorKeepsItsParts) {
 
 TEST(Config, UnknownFieldsAreRejectedWithTheAllowedList) {
     const JsonDocument doc = parse_json(R"({"camera": {"yfov": 60}})", "s.json");
-    EXPECT_EQ(error_of([&] { ConfigNode(doc)["camera"].expect_only({"yfov_deg", "znear"}); }),
+    EXPECT_EQ(error_of([&] {
+                  ConfigNode(doc)["camera"].expect_only({"yfov_deg", "znear"});
+              }),
               "s.json: /camera/yfov: unknown field \"yfov\" (allowed: yfov_deg, znear)");
 }
 

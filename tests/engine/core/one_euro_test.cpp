@@ -68,8 +68,8 @@ TEST(OneEuroFilter, LagOnTheVectorsSineAtTheAuthorsParameters) {
     const double lag_ms = best_shift * 1000.0 / 120.0;
     RecordProperty("lag_ms", std::to_string(lag_ms));
     std::printf("1-euro lag on a 0.16 Hz sine at mincutoff 1 Hz, beta 0.1: %.1f ms\n", lag_ms);
-    EXPECT_GT(best_shift, 0);   // a causal low-pass lags
-    EXPECT_LT(lag_ms, 200.0);   // ... but not by more than a fifth of a second here
+    EXPECT_GT(best_shift, 0);  // a causal low-pass lags
+    EXPECT_LT(lag_ms, 200.0);  // ... but not by more than a fifth of a second here
 }
 
 TEST(OneEuroFilter, FirstSamplePassesAndStaysPutOnAConstant) {

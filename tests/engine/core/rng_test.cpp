@@ -109,8 +109,7 @@ TEST(DeterministicLog, AgreesWithLibmToAFewUlp) {
     for (int i = 0; i < 100000; ++i) {
         const double x = std::ldexp(1.0 + rng.uniform_double(), rng.uniform_int(-1060, 1000));
         const double ours = deterministic_log(x), reference = std::log(x);
-        ASSERT_NEAR(ours, reference, 4 * std::nextafter(std::fabs(reference), INFINITY) - 4 * std::fabs(reference) + 1e-300)
-            << "x = " << x;
+        ASSERT_NEAR(ours, reference, 4 * std::nextafter(std::fabs(reference), INFINITY) - 4 * std::fabs(reference) + 1e-300) << "x = " << x;
     }
     EXPECT_EQ(deterministic_log(1.0), 0.0);
     EXPECT_NEAR(deterministic_log(std::exp(1.0)), 1.0, 1e-15);

@@ -136,11 +136,17 @@ TEST(NearestNeighbours, TheKNearestByDistanceThenRankAsAFullSortFindsThem) {
 // Two streams of 500 walkers (1 person/m^2) cross at right angles in the open, each
 // walker to a point 45 m ahead where it leaves.
 Json crossing() {
-    return Json{{"duration", 80.0},
-                {"step", 1.0 / 60.0},
-                {"agents",
-                 Json::array({{{"count", 500}, {"region", {{"min", {-35, -10}}, {"max", {-10, 10}}}}, {"kind", "walker"}, {"goal_offset", {45, 0}}, {"exit", true}},
-                              {{"count", 500}, {"region", {{"min", {-10, -35}}, {"max", {10, -10}}}}, {"kind", "walker"}, {"goal_offset", {0, 45}}, {"exit", true}}})}};
+    return Json{
+        {"duration", 80.0},
+        {"step", 1.0 / 60.0},
+        {"agents",
+         Json::array(
+             {{{"count", 500}, {"region", {{"min", {-35, -10}}, {"max", {-10, 10}}}}, {"kind", "walker"}, {"goal_offset", {45, 0}}, {"exit", true}},
+              {{"count", 500},
+               {"region", {{"min", {-10, -35}}, {"max", {10, -10}}}},
+               {"kind", "walker"},
+               {"goal_offset", {0, 45}},
+               {"exit", true}}})}};
 }
 
 TEST(CrowdWalking, ThousandAgentCrossingWithoutOverlap) {
@@ -156,8 +162,10 @@ TEST(CrowdWalking, ThousandAgentCrossingWithoutOverlap) {
     }
     std::size_t arrived = 0;
     for (std::size_t i = 0; i < sc.crowd.size(); ++i) arrived += sc.crowd.arrived(i) ? 1u : 0u;
-    std::printf("crossing: worst overlap %.1f %% of the personal radius (%.1f %% of the walking radius: slow agents pack closer), %zu of %zu arrived in 80 s\n",
-                100.0 * static_cast<double>(worst), 100.0 * static_cast<double>(worst_walking), arrived, sc.crowd.size());
+    std::printf(
+        "crossing: worst overlap %.1f %% of the personal radius (%.1f %% of the walking radius: slow agents pack closer), %zu of %zu arrived in 80 "
+        "s\n",
+        100.0 * static_cast<double>(worst), 100.0 * static_cast<double>(worst_walking), arrived, sc.crowd.size());
     EXPECT_LE(worst, 0.05f);
     EXPECT_EQ(arrived, sc.crowd.size());
 }
@@ -166,18 +174,19 @@ TEST(CrowdWalking, ThousandAgentCrossingWithoutOverlap) {
 // portal in the waypoint graph; the walkers leave through it to a node 5 m outside.
 Json room_with_door(int agents, float width) {
     const float h = width / 2;
-    return Json{{"duration", 600.0},
-                {"step", 1.0 / 60.0},
-                {"stop_when_evacuated", true},
-                {"walls", {{{0, 0}, {10, 0}}, {{0, 10}, {10, 10}}, {{0, 0}, {0, 10}}, {{10, 0}, {10, 5 - h}}, {{10, 5 + h}, {10, 10}}}},
-                {"doors", {{{"name", "door"}, {"a", {10, 5 - h}}, {"b", {10, 5 + h}}}}},
-                {"waypoints", {{"nodes", {{5, 5}, {{"portal", {{10, 5 - h}, {10, 5 + h}}}}, {15, 5}}}, {"edges", {{0, 1}, {1, 2}}}, {"destinations", {2}}}},
-                {"agents", {{{"count", agents}, {"region", {{"min", {0.5, 0.5}}, {"max", {8.5, 9.5}}}}, {"kind", "walker"}, {"exit", true}}}}};
+    return Json{
+        {"duration", 600.0},
+        {"step", 1.0 / 60.0},
+        {"stop_when_evacuated", true},
+        {"walls", {{{0, 0}, {10, 0}}, {{0, 10}, {10, 10}}, {{0, 0}, {0, 10}}, {{10, 0}, {10, 5 - h}}, {{10, 5 + h}, {10, 10}}}},
+        {"doors", {{{"name", "door"}, {"a", {10, 5 - h}}, {"b", {10, 5 + h}}}}},
+        {"waypoints", {{"nodes", {{5, 5}, {{"portal", {{10, 5 - h}, {10, 5 + h}}}}, {15, 5}}}, {"edges", {{0, 1}, {1, 2}}}, {"destinations", {2}}}},
+        {"agents", {{{"count", agents}, {"region", {{"min", {0.5, 0.5}}, {"max", {8.5, 9.5}}}}, {"kind", "walker"}, {"exit", true}}}}};
 }
 
 struct Evacuation {
     std::size_t out = 0, agents = 0, wall_crossings = 0;
-    double longest_standing = 0.0;          // the longest time anyone moved less than 0.1 m (stuck)
+    double longest_standing = 0.0;  // the longest time anyone moved less than 0.1 m (stuck)
     double longest_without_progress = 0.0;  // ... less than 0.5 m (queueing at the back counts)
     double longest_without_closing_in = 0.0;  // ... got no 0.1 m closer to the door than it had been (jostled)
     double door_flow = 0.0;  // persons / (m s) in the steady state: from the 10th to the 90th crossing
@@ -275,9 +284,10 @@ TEST(CrowdWalking, BottleneckEveryoneOutAtPublishedFlow) {
             closing = std::max(closing, ev.longest_without_closing_in);
         }
         const double flow = test::mean(flows);
-        std::printf("door %.1f m: specific flow %.2f persons/(m s) (mean of 4 seeds), %.2f persons/s; longest standing (< 0.1 m) %.1f s, "
-                    "without 0.5 m progress %.1f s, without closing in on the door %.1f s\n",
-                    static_cast<double>(width), flow, flow * static_cast<double>(width), standing, progress, closing);
+        std::printf(
+            "door %.1f m: specific flow %.2f persons/(m s) (mean of 4 seeds), %.2f persons/s; longest standing (< 0.1 m) %.1f s, "
+            "without 0.5 m progress %.1f s, without closing in on the door %.1f s\n",
+            static_cast<double>(width), flow, flow * static_cast<double>(width), standing, progress, closing);
         EXPECT_GE(flow, 1.3) << "width " << width;
         EXPECT_LE(flow, 1.9) << "width " << width;
         per_second.push_back(flow * static_cast<double>(width));
@@ -322,10 +332,11 @@ TEST(CrowdWalking, SpeedVersusDensityFollowsWeidmann) {
     const std::array<std::pair<double, double>, 4> weidmann{{{0.5, 1.30}, {1.0, 1.06}, {2.0, 0.61}, {3.0, 0.33}}};
     for (const auto& [density, expected] : weidmann) {
         const int n = static_cast<int>(density * 80 * 4);
-        const Json corridor{{"duration", 20.0},
-                            {"step", 1.0 / 60.0},
-                            {"walls", {{{-10, 0}, {200, 0}}, {{-10, 4}, {200, 4}}}},
-                            {"agents", {{{"count", n}, {"region", {{"min", {0, 0.3}}, {"max", {80, 3.7}}}}, {"kind", "walker"}, {"goal_offset", {150, 0}}}}}};
+        const Json corridor{
+            {"duration", 20.0},
+            {"step", 1.0 / 60.0},
+            {"walls", {{{-10, 0}, {200, 0}}, {{-10, 4}, {200, 4}}}},
+            {"agents", {{{"count", n}, {"region", {{"min", {0, 0.3}}, {"max", {80, 3.7}}}}, {"kind", "walker"}, {"goal_offset", {150, 0}}}}}};
         CrowdScenario sc = load_crowd_scenario(JsonDocument{"weidmann.json", corridor}, 1);
         double sum = 0;
         long samples = 0;
@@ -371,8 +382,7 @@ TEST(CrowdWalking, GroupsKeepTogether) {
         return widest;
     };
     const float together = spread(true), apart = spread(false);
-    std::printf("four walkers over 25 s: spread %.1f m as a group, %.1f m as strangers\n", static_cast<double>(together),
-                static_cast<double>(apart));
+    std::printf("four walkers over 25 s: spread %.1f m as a group, %.1f m as strangers\n", static_cast<double>(together), static_cast<double>(apart));
     EXPECT_LT(together, 4.0f);  // within the group radius (1.5 m) of the centre, give or take a stride
     EXPECT_GT(apart, 10.0f);
 }

@@ -11,8 +11,8 @@
 namespace cave {
 namespace {
 
-using test::mean;
 using test::deviation;
+using test::mean;
 using test::run_scenario_json;
 using test::spatial;
 using test::well_mixed;
@@ -54,8 +54,8 @@ TEST(ContagionModel, StrongWellMixedFollowsTheLogisticModel) {
     const double t50 = std::log(99.0) / 0.5, t90 = std::log(0.9 / 0.1 * 99.0) / 0.5;
     EXPECT_NEAR(t50, 9.19, 0.005);
     EXPECT_NEAR(t90, 13.58, 0.005);
-    std::printf("well-mixed strong, exponential lapses (100 seeds): t50 %.3f s (SI %.3f), t90 %.3f s (SI %.3f)\n", mean(t.t50), t50,
-                mean(t.t90), t90);
+    std::printf("well-mixed strong, exponential lapses (100 seeds): t50 %.3f s (SI %.3f), t90 %.3f s (SI %.3f)\n", mean(t.t50), t50, mean(t.t90),
+                t90);
     EXPECT_NEAR(mean(t.t50), t50, 0.05 * t50);
     EXPECT_NEAR(mean(t.t90), t90, 0.05 * t90);
 }
@@ -66,8 +66,7 @@ TEST(ContagionModel, StrongWellMixedWithFixedLapsesFollowsItsRate) {
     const Times t = run_seeds(well_mixed(1000, 10, "strong", "fixed", 1.0 / 60.0, 20.0), 100);
     auto rate = [](double i) { return -std::log(1.0 - 0.5 * i) / 1.0; };
     const double t50 = ode_time(0.01, 0.5, rate), t90 = ode_time(0.01, 0.9, rate);
-    std::printf("well-mixed strong, fixed lapses (100 seeds): t50 %.3f s (ODE %.3f), t90 %.3f s (ODE %.3f)\n", mean(t.t50), t50,
-                mean(t.t90), t90);
+    std::printf("well-mixed strong, fixed lapses (100 seeds): t50 %.3f s (ODE %.3f), t90 %.3f s (ODE %.3f)\n", mean(t.t50), t50, mean(t.t90), t90);
     EXPECT_NEAR(mean(t.t50), t50, 0.05 * t50);
     EXPECT_NEAR(mean(t.t90), t90, 0.05 * t90);
 }
@@ -112,8 +111,8 @@ TEST(ContagionModel, ByStepsExponentialLapsesTakeNtOverSOnAverage) {
     const StepTimes r = time_two_steps("exponential", 4000, 90001);
     EXPECT_FALSE(r.jumped);
     const double n = 2, t = 1, s = 0.5;
-    std::printf("by steps, exponential: mean %.3f s (n t/s %.3f), sd %.3f s (sqrt(n) t/s %.3f)\n", mean(r.times), n * t / s,
-                deviation(r.times), std::sqrt(n) * t / s);
+    std::printf("by steps, exponential: mean %.3f s (n t/s %.3f), sd %.3f s (sqrt(n) t/s %.3f)\n", mean(r.times), n * t / s, deviation(r.times),
+                std::sqrt(n) * t / s);
     EXPECT_NEAR(mean(r.times), n * t / s, 0.05 * n * t / s);
     EXPECT_NEAR(deviation(r.times), std::sqrt(n) * t / s, 0.07 * std::sqrt(n) * t / s);
 }
@@ -127,8 +126,8 @@ TEST(ContagionModel, ByStepsFixedLapsesMatchTheIssueFormula) {
     EXPECT_FALSE(r.jumped);
     const double n = 2, t = 1, s = 0.5;
     const double expected_mean = n * t / s - t / 2, expected_sd = std::sqrt(n * (1 - s) * t * t / (s * s) + t * t / 12);
-    std::printf("by steps, fixed: mean %.3f s (expected %.3f), sd %.3f s (expected %.3f; issue's sqrt(n(1-s)) t/s = %.3f)\n",
-                mean(r.times), expected_mean, deviation(r.times), expected_sd, std::sqrt(n * (1 - s)) * t / s);
+    std::printf("by steps, fixed: mean %.3f s (expected %.3f), sd %.3f s (expected %.3f; issue's sqrt(n(1-s)) t/s = %.3f)\n", mean(r.times),
+                expected_mean, deviation(r.times), expected_sd, std::sqrt(n * (1 - s)) * t / s);
     EXPECT_NEAR(mean(r.times) + t / 2, n * t / s, 0.05 * n * t / s);
     EXPECT_NEAR(deviation(r.times), expected_sd, 0.07 * expected_sd);
 }

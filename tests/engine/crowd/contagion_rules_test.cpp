@@ -20,15 +20,14 @@ TEST(ContagionModel, StrategiesMoveAsThePaperSays) {
     EXPECT_EQ(contagion_result(ContagionStrategy::steps, 0.0f, 1.0f, 0.5f), 1.0f);
     EXPECT_EQ(contagion_result(ContagionStrategy::steps, 1.0f, 1.0f, 0.5f), 1.0f);
     for (float self : {-1.0f, 0.0f, 1.0f})
-        for (float other : {-1.0f, 0.0f, 1.0f})
-            EXPECT_LE(std::fabs(contagion_result(ContagionStrategy::steps, self, other, 0.5f) - self), 1.0f);
+        for (float other : {-1.0f, 0.0f, 1.0f}) EXPECT_LE(std::fabs(contagion_result(ContagionStrategy::steps, self, other, 0.5f) - self), 1.0f);
     EXPECT_FLOAT_EQ(contagion_result(ContagionStrategy::continuous, 0.0f, -1.0f, 0.25f), -0.25f);
 }
 
 TEST(ContagionModel, SameSeedSameStateOnOneAndTwoThreads) {
     Json scenario = spatial(180.0, 8.0);
     scenario["avoidance"]["enabled"] = true;  // moving agents: avoidance and perception both in play
-    scenario["agents"][1]["count"] = 3000;    // enough agents for several parallel chunks
+    scenario["agents"][1]["count"] = 3000;  // enough agents for several parallel chunks
     JobSystem one(1), two(2);
     const CrowdRunResult a = run_scenario_json(scenario, 42, &one);
     const CrowdRunResult b = run_scenario_json(scenario, 42, &two);

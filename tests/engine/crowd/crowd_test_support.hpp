@@ -26,13 +26,13 @@ inline double deviation(const std::vector<double>& v) {
 
 // N agents, `sad` of them sad, every agent perceives every other (the SI model's mixing).
 inline Json well_mixed(int n, int sad, const char* strategy, const char* timer, double step, double duration) {
-    return Json{{"duration", duration},
-                {"step", step},
-                {"emotion", {{"strategy", strategy}, {"timer", timer}, {"immunity", 1.0}, {"well_mixed", true}}},
-                {"avoidance", {{"enabled", false}}},
-                {"agents",
-                 Json::array({{{"count", sad}, {"region", {{"min", {0, 0}}, {"max", {10, 10}}}}, {"emotion", -1}, {"susceptibility", 0.5}},
-                              {{"count", n - sad}, {"region", {{"min", {0, 0}}, {"max", {10, 10}}}}, {"emotion", 0}, {"susceptibility", 0.5}}})}};
+    return Json{
+        {"duration", duration},
+        {"step", step},
+        {"emotion", {{"strategy", strategy}, {"timer", timer}, {"immunity", 1.0}, {"well_mixed", true}}},
+        {"avoidance", {{"enabled", false}}},
+        {"agents", Json::array({{{"count", sad}, {"region", {{"min", {0, 0}}, {"max", {10, 10}}}}, {"emotion", -1}, {"susceptibility", 0.5}},
+                                {{"count", n - sad}, {"region", {{"min", {0, 0}}, {"max", {10, 10}}}}, {"emotion", 0}, {"susceptibility", 0.5}}})}};
 }
 
 // The spatial reference: static agents in 50 m x 50 m, one sad at the centre.
@@ -41,9 +41,8 @@ inline Json spatial(double view_angle, double duration) {
                 {"step", 0.05},
                 {"emotion", {{"strategy", "strong"}, {"timer", "exponential"}, {"immunity", 1.0}, {"view_radius", 5.0}, {"view_angle", view_angle}}},
                 {"avoidance", {{"enabled", false}}},
-                {"agents",
-                 Json::array({{{"position", {25, 25}}, {"emotion", -1}, {"susceptibility", 0.5}},
-                              {{"count", 999}, {"region", {{"min", {0, 0}}, {"max", {50, 50}}}}, {"susceptibility", 0.5}}})}};
+                {"agents", Json::array({{{"position", {25, 25}}, {"emotion", -1}, {"susceptibility", 0.5}},
+                                        {{"count", 999}, {"region", {{"min", {0, 0}}, {"max", {50, 50}}}}, {"susceptibility", 0.5}}})}};
 }
 
 }  // namespace cave::test

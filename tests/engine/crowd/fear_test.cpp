@@ -70,10 +70,12 @@ TEST(CrowdFear, PanicHurriesAndSmokeSlows) {
 }
 
 TEST(CrowdFear, ExpressiveMotionBlendsTowardsTheMood) {
-    const Json scenario{{"step", 0.05},
-                        {"avoidance", {{"enabled", false}}},
-                        {"emotion", {{"well_mixed", true}, {"strategy", "strong"}}},
-                        {"agents", {{{"position", {0, 0}}, {"emotion", -1}, {"susceptibility", 0}}, {{"position", {1, 0}}, {"emotion", 0}, {"susceptibility", 1.0}}}}};
+    const Json scenario{
+        {"step", 0.05},
+        {"avoidance", {{"enabled", false}}},
+        {"emotion", {{"well_mixed", true}, {"strategy", "strong"}}},
+        {"agents",
+         {{{"position", {0, 0}}, {"emotion", -1}, {"susceptibility", 0}}, {{"position", {1, 0}}, {"emotion", 0}, {"susceptibility", 1.0}}}}};
     CrowdScenario sc = load_crowd_scenario(JsonDocument{"mood.json", scenario}, 3);
     float previous_pitch = sc.crowd.expressive()[1].head_pitch;
     float largest_change = 0.0f;
@@ -83,7 +85,7 @@ TEST(CrowdFear, ExpressiveMotionBlendsTowardsTheMood) {
         largest_change = std::max(largest_change, std::fabs(pitch - previous_pitch));
         previous_pitch = pitch;
     }
-    ASSERT_EQ(sc.crowd.emotions()[1], -1.0f);                  // caught the sadness
+    ASSERT_EQ(sc.crowd.emotions()[1], -1.0f);  // caught the sadness
     EXPECT_NEAR(sc.crowd.expressive()[1].head_pitch, 0.35f, 0.02f);  // head lowered ~20 degrees
     EXPECT_LT(sc.crowd.expressive()[1].arm_swing, 0.7f);
     EXPECT_LT(largest_change, 0.05f);  // blended over ~0.5 s, never snapped (0.35 rad in one step)

@@ -109,7 +109,8 @@ TEST(CrowdNavigation, WalkersThroughAPortalUseItsWidthAndNobodyTurnsBack) {
     // Walkers coming at the door from above and below go through it where their straight
     // line to the next waypoint crosses it (clamped into the opening), not all at its middle.
     CrowdScenario spread = load_crowd_scenario(JsonDocument{
-        "portal.json", room_with_portal({{{"position", {7, 9}}, {"kind", "walker"}, {"exit", true}}, {{"position", {7, 1}}, {"kind", "walker"}, {"exit", true}}})});
+        "portal.json",
+        room_with_portal({{{"position", {7, 9}}, {"kind", "walker"}, {"exit", true}}, {{"position", {7, 1}}, {"kind", "walker"}, {"exit", true}}})});
     std::array<float, 2> crossed_at{0, 0};
     for (int k = 0; k < 600; ++k) {
         const std::vector<vec2> before(spread.crowd.positions().begin(), spread.crowd.positions().end());
@@ -137,8 +138,7 @@ std::string load_error(const Json& scenario) {
 TEST(CrowdScenarioInput, BadInputNamesFileAndField) {
     const Json graph{{"nodes", {{0, 0}, {10, 0}, {20, 0}}}, {"edges", {{0, 1}}}, {"destinations", {2}}};
     // A walker whose only destination is behind a wall and cannot be reached along the graph.
-    std::string e = load_error(
-        {{"waypoints", graph}, {"walls", {{{15, -5}, {15, 5}}}}, {"agents", {{{"position", {0, 0}}, {"kind", "walker"}}}}});
+    std::string e = load_error({{"waypoints", graph}, {"walls", {{{15, -5}, {15, 5}}}}, {"agents", {{{"position", {0, 0}}, {"kind", "walker"}}}}});
     EXPECT_NE(e.find("bad.json"), std::string::npos) << e;
     EXPECT_NE(e.find("/agents/0"), std::string::npos) << e;
     EXPECT_NE(e.find("none can be reached from its nearest waypoint 0"), std::string::npos) << e;

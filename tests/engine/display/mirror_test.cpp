@@ -96,7 +96,8 @@ TEST(Mirror, RightEyeRaysThroughTheMirrorLandWhereThePointIsDrawn) {
     int checked = 0;
     for (int i = 0; i < 5000 && checked < 1000; ++i) {
         // Candidates around the monitor, in front of and behind it.
-        const vec3 p(static_cast<float>(rng.uniform(-0.6, 0.6)), static_cast<float>(rng.uniform(-0.3, 0.3)), static_cast<float>(rng.uniform(-0.6, 0.2)));
+        const vec3 p(static_cast<float>(rng.uniform(-0.6, 0.6)), static_cast<float>(rng.uniform(-0.3, 0.3)),
+                     static_cast<float>(rng.uniform(-0.6, 0.2)));
         // In the stereo region: seen by both eyes through their windows.
         const auto lp = project_to_pixel(left, p);
         const auto rp = project_to_pixel(right, p);
@@ -123,7 +124,6 @@ TEST(Mirror, RightEyeRaysThroughTheMirrorLandWhereThePointIsDrawn) {
     }
     EXPECT_GT(checked, 200);
 }
-
 
 // At the symmetric optimum the stereo region is symmetric about the left window's centre,
 // and its fields of view follow from the eye distance alone: FoV F = 2 atan((L + ipd) / 2z),

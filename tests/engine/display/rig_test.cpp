@@ -51,17 +51,19 @@ TEST(DisplayConfig, KasselCaveIsThePapersLayout) {
 }
 
 TEST(DisplayConfig, ErrorsNameTheField) {
-    const std::string screens = R"("screens": [{"name": "a", "lower_left": [0,0,-1], "lower_right": [1,0,-1], "upper_left": [0,1,-1], "viewport": [0,0,100,100]}])";
+    const std::string screens =
+        R"("screens": [{"name": "a", "lower_left": [0,0,-1], "lower_right": [1,0,-1], "upper_left": [0,1,-1], "viewport": [0,0,100,100]}])";
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, )" + screens + "}"), "(loaded)");
     EXPECT_EQ(error_of(R"({"output": {"width": 50, "height": 100}, )" + screens + "}"),
               "d.json: /screens/0/viewport: viewport [0, 0, 100, 100] leaves the 50x100 output");
-    EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "anaglyph"}, )" + screens + "}"),
-              "(loaded)");
+    EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "anaglyph"}, )" + screens + "}"), "(loaded)");
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "quad_buffer"}, )" + screens + "}"),
               "d.json: /stereo/mode: expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\", "
               "\"column_interleaved\" or \"mirror\", got \"quad_buffer\" (quad-buffered stereo is not portable in Vulkan)");
-    EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "screens": [{"name": "a", "lower_left": [0,0,-1], "lower_right": [1,0,-1], "upper_left": [0.5,1,-1], "viewport": [0,0,100,100]}]})"),
-              "d.json: /screens/0/upper_left: the screen's edges are not at right angles (lower_left->lower_right and lower_left->upper_left)");
+    EXPECT_EQ(
+        error_of(
+            R"({"output": {"width": 100, "height": 100}, "screens": [{"name": "a", "lower_left": [0,0,-1], "lower_right": [1,0,-1], "upper_left": [0.5,1,-1], "viewport": [0,0,100,100]}]})"),
+        "d.json: /screens/0/upper_left: the screen's edges are not at right angles (lower_left->lower_right and lower_left->upper_left)");
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "screens": []})"), "d.json: /screens: a display needs at least one screen");
     EXPECT_EQ(error_of(R"({"output": {"width": 100}, )" + screens + "}"), "d.json: /output: missing required field \"height\"");
 }
@@ -189,11 +191,12 @@ TEST(CaveRig, AnyScreenAtAnyAngleWorks) {
     const DisplayConfig d = parse_display_config(parse_json(R"({"output": {"width": 400, "height": 200}, "screens": [
         {"name": "floor", "lower_left": [-1, 0, 1], "lower_right": [1, 0, 1], "upper_left": [-1, 0, -1], "viewport": [0, 0, 200, 200]},
         {"name": "tilted", "lower_left": [-1, 0.5, -1.5], "lower_right": [1, 0.5, -1.5], "upper_left": [-1, 2.2, -0.9], "viewport": [200, 0, 200, 200]}]})",
-                                                             "rig.json"));
+                                                            "rig.json"));
     Pcg32 rng = Pcg32::from_seed(6);
     int checked = 0;
     for (int i = 0; i < 1000; ++i) {
-        const vec3 eye(static_cast<float>(rng.uniform(-0.5, 0.5)), static_cast<float>(rng.uniform(1.0, 1.9)), static_cast<float>(rng.uniform(-0.3, 0.8)));
+        const vec3 eye(static_cast<float>(rng.uniform(-0.5, 0.5)), static_cast<float>(rng.uniform(1.0, 1.9)),
+                       static_cast<float>(rng.uniform(-0.3, 0.8)));
         const auto views = rig_views(d, {eye, quat(1, 0, 0, 0)}, RigMode::tracked);
         const vec3 point(static_cast<float>(rng.uniform(-3, 3)), static_cast<float>(rng.uniform(-2, 1)), static_cast<float>(rng.uniform(-4, 2)));
         for (std::size_t s = 0; s < 2; ++s) {

@@ -130,7 +130,7 @@ TEST(ActionMap, ButtonsFromAnyBindingWithEdges) {
     m.feed(b);
     m.update(0.01);
     EXPECT_TRUE(m.button("Spray"));  // the Wii remote still holds it
-    b.data.buttons = 1u << 3;        // A only
+    b.data.buttons = 1u << 3;  // A only
     m.feed(b);
     m.update(0.01);
     EXPECT_FALSE(m.button("Spray"));
@@ -159,7 +159,8 @@ TEST(ActionMap, HeadFromTheTrackerOrTheFixedPose) {
 // agree with the most confident; a camera that stopped reporting drops out after fresh_s;
 // one that sees someone else (beyond agree_m) does not pull the head.
 TEST(ActionMap, TwoTrackersOfOneHeadAreFused) {
-    ActionMap m = make(R"({"head": {"channel": "kinect.0.head", "more_channels": ["kinect.1.head"], "min_confidence": 0.1, "agree_m": 0.15, "fresh_s": 0.1}})");
+    ActionMap m =
+        make(R"({"head": {"channel": "kinect.0.head", "more_channels": ["kinect.1.head"], "min_confidence": 0.1, "agree_m": 0.15, "fresh_s": 0.1}})");
     EXPECT_TRUE(m.unbound().empty());
     auto pose = [](std::uint16_t stream, float x, float confidence) {
         Sample p;
@@ -216,14 +217,14 @@ TEST(ActionMap, MouseLookTurnsTheFixedHead) {
     motion.stream = 2;
     motion.kind = SampleKind::axes;
     motion.data.axes.count = 2;
-    motion.data.axes.value[0] = 50;   // 0.5 rad of yaw to the right
+    motion.data.axes.value[0] = 50;  // 0.5 rad of yaw to the right
     motion.data.axes.value[1] = 500;  // 5 rad of pitch down: held at -85 degrees
     m.feed(motion);
     m.update(0.01);
     const vec3 forward = m.head().orientation * vec3(0, 0, -1);
     EXPECT_FALSE(m.head().tracked);
     EXPECT_NEAR(std::asin(-forward.y), glm::radians(85.0f), 1e-4f);  // looking down, at the limit
-    EXPECT_GT(forward.x, 0.0f);                                      // and to the right
+    EXPECT_GT(forward.x, 0.0f);  // and to the right
     EXPECT_THROW(parse_action_map(parse_json(R"({"head": {"look_x": "Nope"}})", "x.json")), ConfigError);
 }
 

@@ -26,7 +26,8 @@ PbdSettings still() {
 // A solid block of n^3 voxels, five tetrahedra each, through the library's generator.
 void add_block(PbdSystem& s, vec3 origin, float size, int n, float inv_mass) {
     const auto particles = static_cast<float>((n + 1) * (n + 1) * (n + 1));
-    add_voxel_body(s, origin, size / static_cast<float>(n), glm::ivec3(n), [](vec3) { return true; }, particles / inv_mass);
+    add_voxel_body(
+        s, origin, size / static_cast<float>(n), glm::ivec3(n), [](vec3) { return true; }, particles / inv_mass);
 }
 
 double total_volume(const PbdSystem& s) {
@@ -34,7 +35,9 @@ double total_volume(const PbdSystem& s) {
     for (std::size_t c = 0; c < s.volume.size(); ++c) {
         const std::uint32_t* id = &s.volume.particles[4 * c];
         const vec3 p1 = s.particles.position[id[0]];
-        v += static_cast<double>(glm::dot(glm::cross(s.particles.position[id[1]] - p1, s.particles.position[id[2]] - p1), s.particles.position[id[3]] - p1)) / 6.0;
+        v += static_cast<double>(
+                 glm::dot(glm::cross(s.particles.position[id[1]] - p1, s.particles.position[id[2]] - p1), s.particles.position[id[3]] - p1)) /
+             6.0;
     }
     return v;
 }
@@ -226,8 +229,10 @@ TEST(Pbd, ColourParallelEqualsSerialBitForBitAtAnyThreadCount) {
         for (PbdSimd simd : {PbdSimd::scalar, PbdSimd::avx2})
             for (unsigned threads : {1u, 2u, 4u})
                 EXPECT_EQ(run_solver(scene, PbdSolver::colour_parallel, threads, simd), serial)
-                    << (scene == &many_bodies ? "many bodies" : scene == &slab_body ? "slab body" : "cloth and block") << ", " << threads << " threads, "
-                    << (simd == PbdSimd::scalar ? "scalar" : "avx2");
+                    << (scene == &many_bodies ? "many bodies"
+                        : scene == &slab_body ? "slab body"
+                                              : "cloth and block")
+                    << ", " << threads << " threads, " << (simd == PbdSimd::scalar ? "scalar" : "avx2");
     }
 }
 
@@ -260,8 +265,8 @@ TEST(Pbd, ABigBodyIsCutIntoSlabsAndSyncsThreeTimesPerIterationNotOncePerColour) 
                     for (std::uint32_t j = 0; j < 4; ++j) ASSERT_NE(s.volume.particles[4 * a + i], s.volume.particles[4 * b + j]);
     JobSystem jobs(2);
     s.step(PbdSolver::colour_parallel, &jobs);
-    const std::uint64_t per_colour = static_cast<std::uint64_t>(s.settings.iterations) *
-                                     (s.colours(s.stretch.colour_start) + s.colours(s.volume.colour_start) + 1);
+    const std::uint64_t per_colour =
+        static_cast<std::uint64_t>(s.settings.iterations) * (s.colours(s.stretch.colour_start) + s.colours(s.volume.colour_start) + 1);
     EXPECT_LE(s.stats().sync_points, static_cast<std::uint64_t>(3 * s.settings.iterations + 2));
     EXPECT_GT(per_colour, 10 * s.stats().sync_points);
 }
@@ -344,7 +349,8 @@ TEST(Pbd, AbuseStaysFiniteAndBoundedAndBothSolversAgree) {
         for (int k = 0; k < 50; ++k) s.step(solver, &jobs);
         for (std::size_t i = 0; i < s.particles.size(); ++i) {
             EXPECT_TRUE(std::isfinite(s.particles.position[i].x) && std::isfinite(s.particles.position[i].y) &&
-                        std::isfinite(s.particles.position[i].z)) << i;
+                        std::isfinite(s.particles.position[i].z))
+                << i;
             EXPECT_LE(glm::length(s.particles.velocity[i]), s.settings.max_speed * 1.5f) << i;
         }
         EXPECT_GT(s.stats().skipped_degenerate, 0u);
@@ -373,7 +379,7 @@ TEST(Grab, PicksTheNearestMovableParticleAlongTheRayAndDragsTheClothAfterIt) {
     ASSERT_TRUE(pick.has_value());
     EXPECT_EQ(pick->particle, 99u);
     EXPECT_NEAR(pick->distance, 3.0f, 1e-5f);
-    EXPECT_FALSE(pick_particle(s.particles, eye, -ahead, 0.05f).has_value());     // behind the eye
+    EXPECT_FALSE(pick_particle(s.particles, eye, -ahead, 0.05f).has_value());  // behind the eye
     EXPECT_FALSE(pick_particle(s.particles, vec3(0.0f, 2.0f, 3.0f), ahead, 0.05f));  // only pinned particles there
     ParticleGrab grab;
     const float inverse_mass = s.particles.inv_mass[99];
@@ -432,7 +438,7 @@ TEST(SoftBodySystem, AbuseIsWarnedOfAtTheFirstTimeAndEachTenfoldNotEveryStep) {
     World world;
     auto system = std::make_shared<PbdSystem>();
     const std::uint32_t a = system->particles.add(vec3(0.0f), 1.0f), b = system->particles.add(vec3(0.0f), 1.0f);
-    system->add_stretch(a, b);                   // zero length: skipped every iteration
+    system->add_stretch(a, b);  // zero length: skipped every iteration
     system->particles.force[a] = vec3(0, 1e9f, 0);  // clamped every step
     system->finalize();
     const Entity e = world.create();

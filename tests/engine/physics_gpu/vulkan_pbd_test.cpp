@@ -31,7 +31,8 @@ void test_scene(PbdSystem& s) {
     flag.v = vec3(0, 0, 1.2f);
     flag.pin_first_row = true;
     add_cloth(s, flag);
-    add_voxel_body(s, vec3(1.5f, 0.4f, -0.3f), 0.1f, glm::ivec3(4), [](vec3) { return true; }, 20.0f);
+    add_voxel_body(
+        s, vec3(1.5f, 0.4f, -0.3f), 0.1f, glm::ivec3(4), [](vec3) { return true; }, 20.0f);
     s.colliders.push_back({Collider::Kind::plane, vec3(0, 0, 0), vec3(0, 1, 0)});
     s.colliders.push_back({Collider::Kind::sphere, vec3(0, 1.6f, 0.7f), vec3(0.0f), 0.3f});
     s.colliders.push_back({Collider::Kind::capsule, vec3(1.4f, 0.1f, -0.5f), vec3(2.2f, 0.1f, 0.3f), 0.08f});

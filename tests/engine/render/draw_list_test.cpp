@@ -122,11 +122,11 @@ TEST(DrawList, AlphaSpritesSortFarthestFirstAndTiesKeepTheirOrder) {
     const vec3 eye(1, 0, 0);
     std::vector<ParticleInstance> sprites;
     const auto add = [&](vec3 p, float tag) { sprites.push_back({vec4(p, 0.1f), vec4(tag)}); };
-    add({1, 0, -1}, 0);   // 1 m
-    add({1, 0, -5}, 1);   // 5 m
-    add({1, 3, 0}, 2);    // 3 m
-    add({-2, 0, 0}, 3);   // 3 m, emitted after its twin: drawn after it
-    add({1, 0, 1}, 4);    // 1 m
+    add({1, 0, -1}, 0);  // 1 m
+    add({1, 0, -5}, 1);  // 5 m
+    add({1, 3, 0}, 2);  // 3 m
+    add({-2, 0, 0}, 3);  // 3 m, emitted after its twin: drawn after it
+    add({1, 0, 1}, 4);  // 1 m
     add({1, std::numeric_limits<float>::quiet_NaN(), 0}, 5);  // nonsense: last, not a broken order
     std::vector<ParticleInstance> sorted;
     std::vector<std::uint64_t> keys;

@@ -38,9 +38,7 @@ protected:
     AssetStore assets_;
     DrawList draws_;
 
-    void TearDown() override {
-        EXPECT_EQ(gpu_.validation_errors(), 0u) << "Vulkan validation: " << gpu_.last_validation_error();
-    }
+    void TearDown() override { EXPECT_EQ(gpu_.validation_errors(), 0u) << "Vulkan validation: " << gpu_.last_validation_error(); }
 
     // Goldens use the reference lighting (per pixel) unless a test says otherwise.
     RendererOptions options_{RendererOptions::Lighting::per_pixel};
@@ -112,9 +110,9 @@ protected:
         const MeshHandle floor = mesh(make_plane(5, 5));
         const MaterialHandle mat = material(vec4(1), 0.9f, AlphaMode::opaque, tex);
         object(floor, mat, {0, 0, 0});
-        object(floor, mat, {0, 2.5f, -2.5f}, glm::angleAxis(glm::radians(90.0f), vec3(1, 0, 0)));   // front wall
+        object(floor, mat, {0, 2.5f, -2.5f}, glm::angleAxis(glm::radians(90.0f), vec3(1, 0, 0)));  // front wall
         object(floor, mat, {-2.5f, 2.5f, 0}, glm::angleAxis(glm::radians(-90.0f), vec3(0, 0, 1)));  // left wall
-        object(floor, mat, {2.5f, 2.5f, 0}, glm::angleAxis(glm::radians(90.0f), vec3(0, 0, 1)));    // right wall
+        object(floor, mat, {2.5f, 2.5f, 0}, glm::angleAxis(glm::radians(90.0f), vec3(0, 0, 1)));  // right wall
         object(mesh(make_cube(0.6f)), material(vec4(0.9f, 0.2f, 0.1f, 1)), {0.5f, 0.3f, -1.0f}, glm::angleAxis(0.5f, vec3(0, 1, 0)));
         object(mesh(make_sphere(0.4f)), material(vec4(0.2f, 0.5f, 0.9f, 1), 0.2f), {-0.8f, 0.4f, -0.5f});
         sun({-50, 30, 0});
@@ -124,7 +122,8 @@ protected:
         v.eye_position = eye;
         const mat4 camera = glm::translate(mat4(1.0f), eye) * glm::mat4_cast(glm::angleAxis(glm::radians(yaw_deg), vec3(0, 1, 0)));
         v.view = glm::inverse(camera);
-        v.projection = glm::perspectiveRH_ZO(glm::radians(fov_deg), static_cast<float>(viewport.width) / static_cast<float>(viewport.height), 0.05f, 50.0f);
+        v.projection =
+            glm::perspectiveRH_ZO(glm::radians(fov_deg), static_cast<float>(viewport.width) / static_cast<float>(viewport.height), 0.05f, 50.0f);
         v.viewport = viewport;
         return v;
     }
@@ -264,7 +263,9 @@ TEST_F(Golden, EmissionAndMetalReachThePixel) {
     sun({0, 180, 0});  // shining away from the camera: the faces seen get no direct light
     const RenderView v = eye_view({0, 0, 0}, 0.0f, {0, 0, width, height}, 60.0f);
     const ImageRgba8 image = render(std::span<const RenderView>(&v, 1));
-    auto srgb = [](float linear) { return static_cast<int>(std::lround(255.0f * (linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f))); };
+    auto srgb = [](float linear) {
+        return static_cast<int>(std::lround(255.0f * (linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f)));
+    };
     // The glowing cube's front face: emission only (black albedo, no direct light).
     const auto glow = image.at(width / 2 - 52, height / 2);
     EXPECT_NEAR(glow[0], srgb(0.5f), 3);
@@ -331,14 +332,15 @@ TEST_F(Golden, LinesAndParticles) {
     world_.add<Transform>(axes, vec3(-1.5f, 0.0f, 0.5f));
     DebugLines gizmo;
     gizmo.depth_test = false;
-    gizmo.segments = {{vec3(0), vec3(0.5f, 0, 0), vec4(1, 0, 0, 1)}, {vec3(0), vec3(0, 0.5f, 0), vec4(0, 1, 0, 1)},
-                      {vec3(0), vec3(0, 0, 0.5f), vec4(0, 0, 1, 1)}};
+    gizmo.segments = {
+        {vec3(0), vec3(0.5f, 0, 0), vec4(1, 0, 0, 1)}, {vec3(0), vec3(0, 0.5f, 0), vec4(0, 1, 0, 1)}, {vec3(0), vec3(0, 0, 0.5f), vec4(0, 0, 1, 1)}};
     world_.add<DebugLines>(axes, gizmo);
     const Entity smoke = world_.create();
     ParticleSystem smoke_particles;
     for (int i = 0; i < 12; ++i) {
         const float t = static_cast<float>(i) / 11.0f;
-        smoke_particles.particles.push_back({vec3(-0.3f + 0.2f * std::sin(t * 6.0f), 0.6f + 1.4f * t, -0.8f), 0.5f + 0.6f * t, vec4(0.2f, 0.2f, 0.22f, 0.5f)});
+        smoke_particles.particles.push_back(
+            {vec3(-0.3f + 0.2f * std::sin(t * 6.0f), 0.6f + 1.4f * t, -0.8f), 0.5f + 0.6f * t, vec4(0.2f, 0.2f, 0.22f, 0.5f)});
     }
     world_.add<ParticleSystem>(smoke, smoke_particles);
     const Entity fire = world_.create();
@@ -433,9 +435,11 @@ TEST_F(Golden, StereoOutputModes) {
     grid_room();
     DisplayConfig display = parse_display_config(parse_json(R"({"output": {"width": 256, "height": 192},
         "screens": [{"name": "window", "lower_left": [-0.3, 0.975, 0.2], "lower_right": [0.3, 0.975, 0.2],
-                     "upper_left": [-0.3, 1.425, 0.2], "viewport": [0, 0, 256, 192]}]})", "stereo-test.json"));
+                     "upper_left": [-0.3, 1.425, 0.2], "viewport": [0, 0, 256, 192]}]})",
+                                                            "stereo-test.json"));
     const HeadPose head{vec3(0, 1.2f, 1.0f), quat(1, 0, 0, 0)};
-    for (StereoMode mode : {StereoMode::pairs, StereoMode::side_by_side, StereoMode::top_bottom, StereoMode::anaglyph, StereoMode::column_interleaved}) {
+    for (StereoMode mode :
+         {StereoMode::pairs, StereoMode::side_by_side, StereoMode::top_bottom, StereoMode::anaglyph, StereoMode::column_interleaved}) {
         display.stereo = mode;
         const auto views = rig_views(display, head, RigMode::tracked);
         std::vector<RenderView> first, second;
@@ -483,8 +487,7 @@ TEST_F(Golden, FlippedViewIsTheMirrorImage) {
     const ImageRgba8 flipped = render(std::span<const RenderView>(&v, 1));
     ImageRgba8 mirrored = plain;
     for (std::uint32_t y = 0; y < height; ++y)
-        for (std::uint32_t x = 0; x < width; ++x)
-            std::copy_n(plain.at(width - 1 - x, y), 4, &mirrored.pixels[(std::size_t{y} * width + x) * 4]);
+        for (std::uint32_t x = 0; x < width; ++x) std::copy_n(plain.at(width - 1 - x, y), 4, &mirrored.pixels[(std::size_t{y} * width + x) * 4]);
     const ImageDifference d = compare_images(flipped, mirrored, 2);
     EXPECT_GE(d.fraction_within, 0.99) << "max difference " << d.max_channel_difference;
     expect_golden(flipped, "flipped_view");

@@ -125,7 +125,8 @@ TEST_F(GpuGeometry, DrawsStraightFromComputeWrittenBuffers) {
     vk_check(vkCreateShaderModule(device, &module_info, nullptr, &module_handle), "shader");
     const UniqueShaderModule module(device, module_handle);
     VkComputePipelineCreateInfo pipeline_info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    pipeline_info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, module_handle, "main", nullptr};
+    pipeline_info.stage = {
+        VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, module_handle, "main", nullptr};
     pipeline_info.layout = layout_handle;
     VkPipeline pipeline_handle = VK_NULL_HANDLE;
     vk_check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pipeline_info, nullptr, &pipeline_handle), "compute pipeline");

@@ -21,13 +21,13 @@ Frustum frustum_of(const RenderView& v) { return frustum_from_clip(vulkan_clip_f
 
 TEST(ViewCulling, ASphereIsOutsideOnlyWhenWhollyBeyondAPlane) {
     const Frustum f = frustum_of(ahead());
-    EXPECT_FALSE(outside(f, {vec3(0, 0, -5), 0.5f}));   // straight ahead
-    EXPECT_TRUE(outside(f, {vec3(0, 0, 5), 0.5f}));     // behind the eye
-    EXPECT_TRUE(outside(f, {vec3(-8, 0, -5), 0.5f}));   // far to the left of the 45-degree edge
+    EXPECT_FALSE(outside(f, {vec3(0, 0, -5), 0.5f}));  // straight ahead
+    EXPECT_TRUE(outside(f, {vec3(0, 0, 5), 0.5f}));  // behind the eye
+    EXPECT_TRUE(outside(f, {vec3(-8, 0, -5), 0.5f}));  // far to the left of the 45-degree edge
     EXPECT_FALSE(outside(f, {vec3(-5.3f, 0, -5), 0.5f}));  // straddles the left edge: kept
-    EXPECT_TRUE(outside(f, {vec3(0, 7, -5), 1.0f}));    // above
+    EXPECT_TRUE(outside(f, {vec3(0, 7, -5), 1.0f}));  // above
     EXPECT_FALSE(outside(f, {vec3(0, 0, -50), 1.0f}));  // beyond the far plane: kept (no far test)
-    EXPECT_FALSE(outside(f, BoundingSphere{}));         // no bounds: never culled
+    EXPECT_FALSE(outside(f, BoundingSphere{}));  // no bounds: never culled
 }
 
 TEST(ViewCulling, AMirroredViewCullsTheSameWorld) {
@@ -46,7 +46,7 @@ TEST(ViewCulling, AnOffAxisWallFrustumFromACaveHead) {
     v.view = glm::translate(mat4(1.0f), vec3(1.0f, 0.0f, 0.0f));  // world -> eye: the eye sits at x = -1
     const Frustum f = frustum_of(v);
     EXPECT_FALSE(outside(f, {vec3(1.4f, 0, -1.5f), 0.05f}));  // near the wall's right edge
-    EXPECT_TRUE(outside(f, {vec3(1.7f, 0, -1.5f), 0.05f}));   // just past it
+    EXPECT_TRUE(outside(f, {vec3(1.7f, 0, -1.5f), 0.05f}));  // just past it
     EXPECT_FALSE(outside(f, {vec3(-1.4f, 0, -1.5f), 0.05f}));
     EXPECT_TRUE(outside(f, {vec3(-1.7f, 0, -1.5f), 0.05f}));
 }

@@ -11,9 +11,7 @@ AnimationSampler translation_sampler(Interpolation interpolation) {
     s.times = {0.0f, 1.0f, 3.0f};
     if (interpolation == Interpolation::cubic_spline) {
         // in-tangent, value, out-tangent per key
-        s.values = {vec4(0), vec4(0, 0, 0, 0), vec4(1, 0, 0, 0),
-                    vec4(0), vec4(2, 0, 0, 0), vec4(0),
-                    vec4(0), vec4(4, 0, 0, 0), vec4(0)};
+        s.values = {vec4(0), vec4(0, 0, 0, 0), vec4(1, 0, 0, 0), vec4(0), vec4(2, 0, 0, 0), vec4(0), vec4(0), vec4(4, 0, 0, 0), vec4(0)};
     } else {
         s.values = {vec4(0, 0, 0, 0), vec4(2, 0, 0, 0), vec4(4, 6, 0, 0)};
     }

@@ -51,11 +51,11 @@ using ::testing::HasSubstr;
 
 }  // namespace
 
-TEST_F(GltfBadInput, TheUneditedSampleLoads) { EXPECT_EQ(edited("Box.gltf", [](auto&) {}), ""); }
-
-TEST_F(GltfBadInput, MissingFile) {
-    EXPECT_THAT(import_error(dir_ / "no-such-model.gltf"), HasSubstr("no-such-model.gltf: (root): file not found"));
+TEST_F(GltfBadInput, TheUneditedSampleLoads) {
+    EXPECT_EQ(edited("Box.gltf", [](auto&) {}), "");
 }
+
+TEST_F(GltfBadInput, MissingFile) { EXPECT_THAT(import_error(dir_ / "no-such-model.gltf"), HasSubstr("no-such-model.gltf: (root): file not found")); }
 
 TEST_F(GltfBadInput, MalformedJson) {
     EXPECT_THAT(import_error(write(dir_, "broken.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [")),
@@ -128,10 +128,11 @@ TEST_F(GltfBadInput, NodeCycle) {
 }
 
 TEST_F(GltfBadInput, NodeWithTwoParents) {
-    EXPECT_THAT(edited("SimpleMeshes.gltf", [](auto& j) {
-                    j["nodes"][0]["children"] = {1};
-                    j["nodes"].push_back({{"children", {1}}});
-                }),
+    EXPECT_THAT(edited("SimpleMeshes.gltf",
+                       [](auto& j) {
+                           j["nodes"][0]["children"] = {1};
+                           j["nodes"].push_back({{"children", {1}}});
+                       }),
                 HasSubstr("already has a parent"));
 }
 
@@ -147,8 +148,7 @@ TEST_F(GltfBadInput, AnimationKeysOutOfOrder) {
 }
 
 TEST_F(GltfBadInput, AnimationTargetsAMissingNode) {
-    EXPECT_THAT(edited("AnimatedTriangle.gltf", [](auto& j) { j["animations"][0]["channels"][0]["target"]["node"] = 4; }),
-                HasSubstr("edited.gltf"));
+    EXPECT_THAT(edited("AnimatedTriangle.gltf", [](auto& j) { j["animations"][0]["channels"][0]["target"]["node"] = 4; }), HasSubstr("edited.gltf"));
 }
 
 TEST_F(GltfBadInput, SkinJointOutOfRange) {
@@ -156,8 +156,7 @@ TEST_F(GltfBadInput, SkinJointOutOfRange) {
 }
 
 TEST_F(GltfBadInput, WrongAccessorTypeForAnAttribute) {
-    EXPECT_THAT(edited("Box.gltf", [](auto& j) { j["accessors"][1]["type"] = "VEC2"; }),
-                HasSubstr("/accessors/1: has 2 components per element"));
+    EXPECT_THAT(edited("Box.gltf", [](auto& j) { j["accessors"][1]["type"] = "VEC2"; }), HasSubstr("/accessors/1: has 2 components per element"));
 }
 
 }  // namespace cave

@@ -86,9 +86,9 @@ TEST(GltfSamples, BoxWithAnExternalBufferAndAsGlb) {
     while (bin_chunk.size() % 4) bin_chunk.push_back('\0');
     auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
     const auto total = static_cast<std::uint32_t>(12 + 8 + json_text.size() + 8 + bin_chunk.size());
-    std::ofstream(dir / "box.glb", std::ios::binary) << "glTF" << u32(2) << u32(total) << u32(static_cast<std::uint32_t>(json_text.size()))
-                                                     << "JSON" << json_text << u32(static_cast<std::uint32_t>(bin_chunk.size())) << std::string("BIN\0", 4)
-                                                     << bin_chunk;
+    std::ofstream(dir / "box.glb", std::ios::binary)
+        << "glTF" << u32(2) << u32(total) << u32(static_cast<std::uint32_t>(json_text.size())) << "JSON" << json_text
+        << u32(static_cast<std::uint32_t>(bin_chunk.size())) << std::string("BIN\0", 4) << bin_chunk;
     AssetStore b;
     expect_box(import_gltf(dir / "box.glb", b), b);
 }
@@ -232,7 +232,7 @@ TEST(GltfSamples, AnimatedTriangleRotates) {
     expect_quat(sample(s, AnimationPath::rotation, 0.25f), glm::normalize(vec4(0, 0, 0.707f, 0.707f)));
     expect_quat(sample(s, AnimationPath::rotation, 0.5f), {0, 0, 1, 0});
     expect_quat(sample(s, AnimationPath::rotation, -1.0f), {0, 0, 0, 1});  // clamped before the first key
-    expect_quat(sample(s, AnimationPath::rotation, 7.0f), {0, 0, 0, 1});   // and after the last
+    expect_quat(sample(s, AnimationPath::rotation, 7.0f), {0, 0, 0, 1});  // and after the last
 
     // Played through an Animator on the entities.
     World w;
@@ -269,8 +269,7 @@ TEST(GltfSamples, SimpleSkinPosedAtOneSecond) {
     World w;
     const GltfInstance inst = instantiate_gltf(w, m);
     ASSERT_TRUE(w.has<SkinnedMesh>(inst.node_entities[0]));
-    EXPECT_EQ(w.get<SkinnedMesh>(inst.node_entities[0]).joints,
-              (std::vector<Entity>{inst.node_entities[1], inst.node_entities[2]}));
+    EXPECT_EQ(w.get<SkinnedMesh>(inst.node_entities[0]).joints, (std::vector<Entity>{inst.node_entities[1], inst.node_entities[2]}));
     std::vector<mat4> palette;
 
     // Bind pose: every joint matrix is the identity.
@@ -294,9 +293,9 @@ TEST(GltfSamples, SimpleSkinPosedAtOneSecond) {
         for (int k = 0; k < 4; ++k) out += p.weights[v][k] * (palette[p.joints[v][k]] * pos);
         return vec3(out);
     };
-    expect_vec(skin_vertex(0), {-0.5f, 0.0f, 0.0f}, 1e-4f);   // weight 1 on joint 0: unmoved
-    expect_vec(skin_vertex(9), {-1.0f, 1.5f, 0.0f}, 1e-3f);   // (0.5, 2) turned about (0, 1)
-    expect_vec(skin_vertex(8), {-1.0f, 0.5f, 0.0f}, 1e-3f);   // (-0.5, 2) turned about (0, 1)
+    expect_vec(skin_vertex(0), {-0.5f, 0.0f, 0.0f}, 1e-4f);  // weight 1 on joint 0: unmoved
+    expect_vec(skin_vertex(9), {-1.0f, 1.5f, 0.0f}, 1e-3f);  // (0.5, 2) turned about (0, 1)
+    expect_vec(skin_vertex(8), {-1.0f, 0.5f, 0.0f}, 1e-3f);  // (-0.5, 2) turned about (0, 1)
     // Half-weighted vertex 4 at (-0.5, 1): the blend of unmoved and turned positions.
     expect_vec(skin_vertex(4), (vec3(-0.5f, 1.0f, 0.0f) + vec3(0.0f, 0.5f, 0.0f)) * 0.5f, 1e-3f);
 }

@@ -93,9 +93,8 @@ TEST_F(SceneLoaderTest, LoadsComponentsChildrenAndPrefabs) {
 
 TEST_F(SceneLoaderTest, ModelsComeFromGltfWithTheirAnimation) {
     const auto model = test::shared_data("gltf/AnimatedTriangle.gltf");
-    const LoadedScene scene = load(R"({"entities": [{"name": "Tri", "transform": {"position": [0, 0, -2]}, "model": ")" +
-                                   model.string() + R"("}, {"name": "Still", "model": {"path": ")" + model.string() +
-                                   R"(", "animation": null}}]})");
+    const LoadedScene scene = load(R"({"entities": [{"name": "Tri", "transform": {"position": [0, 0, -2]}, "model": ")" + model.string() +
+                                   R"("}, {"name": "Still", "model": {"path": ")" + model.string() + R"(", "animation": null}}]})");
     EXPECT_EQ(scene.entities.size(), 4u);
     EXPECT_TRUE(world_.has<Animator>(find("Tri")));
     EXPECT_FALSE(world_.has<Animator>(find("Still")));
@@ -126,11 +125,11 @@ TEST_F(SceneLoaderTest, ErrorsNameTheFileAndField) {
               file + ": /entities/0/mesh_renderer/mesh: unknown built-in mesh \"teapot\" (cube, plane, sphere)");
     EXPECT_EQ(error(R"({"entities": [{"behaviours": [{"type": "dance"}]}]})"),
               file + ": /entities/0/behaviours/0/type: unknown behaviour type \"dance\" (known: bob, spin)");
-    EXPECT_EQ(error(R"({"entities": [{"prefab": "ghost"}]})"),
-              file + ": /entities/0/prefab: no prefab named \"ghost\" in this scene's \"prefabs\"");
+    EXPECT_EQ(error(R"({"entities": [{"prefab": "ghost"}]})"), file + ": /entities/0/prefab: no prefab named \"ghost\" in this scene's \"prefabs\"");
     EXPECT_EQ(error(R"({"entities": [{"nmae": "typo"}]})"),
-              file + ": /entities/0/nmae: unknown field \"nmae\" (allowed: name, transform, camera, light, mesh_renderer, "
-                     "audio_source, behaviours, model, children)");
+              file +
+                  ": /entities/0/nmae: unknown field \"nmae\" (allowed: name, transform, camera, light, mesh_renderer, "
+                  "audio_source, behaviours, model, children)");
     EXPECT_EQ(error(R"({"entities": {}})"), file + ": /entities: expected an array, got an object");
     EXPECT_EQ(error(R"({"name": "x"})"), file + ": (root): missing required field \"entities\"");
     EXPECT_NE(error(R"({"prefabs": {"p": {"prefab": "p"}}, "entities": [{"prefab": "p"}]})").find("prefabs nest deeper than 16"), std::string::npos);
@@ -150,9 +149,9 @@ TEST_F(SceneLoaderTest, ABadModelNamesTheSceneFieldAndTheModelsOwnError) {
 
 TEST_F(SceneLoaderTest, AFailedLoadLeavesNoEntitiesBehind) {
     const auto model = test::shared_data("gltf/Box.gltf");
-    EXPECT_NE(error(R"({"entities": [{"name": "A", "children": [{"name": "B"}]}, {"model": ")" + model.string() +
-                    R"("}, {"light": {"type": "laser"}}]})"),
-              "(loaded)");
+    EXPECT_NE(
+        error(R"({"entities": [{"name": "A", "children": [{"name": "B"}]}, {"model": ")" + model.string() + R"("}, {"light": {"type": "laser"}}]})"),
+        "(loaded)");
     EXPECT_EQ(world_.entity_count(), 0u);
 }
 
@@ -211,7 +210,9 @@ TEST_F(SceneLoaderTest, ComponentReadersAddTheirComponentsAndTheirErrorsUndoTheL
         if (v < 0.0f) n["value"].fail("must be zero or more");
         w.add<ReaderTestTag>(e, ReaderTestTag{v, w.get<Transform>(e).position()});
     });
-    const auto load_with = [&](const std::string& text) { return SceneLoader(world_, assets_, behaviours_, &components).load_file(write("tagged.json", text)); };
+    const auto load_with = [&](const std::string& text) {
+        return SceneLoader(world_, assets_, behaviours_, &components).load_file(write("tagged.json", text));
+    };
     const LoadedScene scene = load_with(R"({"entities": [{"name": "A", "transform": {"position": [1, 2, 3]}, "tag": {"value": 4}},
                                                          {"name": "B", "children": [{"name": "C", "tag": {"value": 5}}]}]})");
     ASSERT_EQ(scene.entities.size(), 3u);

@@ -64,7 +64,8 @@ TEST(Scenario, BadFilesNameTheFileAndField) {
     EXPECT_NE(slanted.find("cave-bad-scenario.json"), std::string::npos) << slanted;
     EXPECT_NE(slanted.find("/walls/0"), std::string::npos) << slanted;
     EXPECT_NE(slanted.find("axis-aligned"), std::string::npos) << slanted;
-    EXPECT_NE(load_error(base + R"(, "doors": [{"name": "d", "hinge": [0,0,0], "closed_direction": [1,1]}]})").find("/doors/0/closed_direction"), std::string::npos);
+    EXPECT_NE(load_error(base + R"(, "doors": [{"name": "d", "hinge": [0,0,0], "closed_direction": [1,1]}]})").find("/doors/0/closed_direction"),
+              std::string::npos);
     EXPECT_NE(load_error(base + R"(, "extinguisher": {"type": "halon", "position": [0,0,0]}})").find("powder-6kg"), std::string::npos);
     EXPECT_NE(load_error(base + R"(, "route": [{"to": [1, 2], "action": "dance"}]})").find("/route/0/action"), std::string::npos);
     EXPECT_NE(load_error(base + R"(, "colour": 1})").find("colour"), std::string::npos) << "a typo is an error";
@@ -114,7 +115,8 @@ TEST_F(ResidentialBuilding, LockedDoorsStayShutAndDoorsOutOfReachAreNotFound) {
     ASSERT_TRUE(door);
     EXPECT_EQ(building_.door(*door).name, "kitchen");
     EXPECT_FALSE(building_.open_door(*door));
-    EXPECT_FALSE(building_.door_in_reach({4.4f, -1.55f}, 0.0f, {-1, 0}) && building_.door(*building_.door_in_reach({4.4f, -1.55f}, 0.0f, {-1, 0})).name == "kitchen")
+    EXPECT_FALSE(building_.door_in_reach({4.4f, -1.55f}, 0.0f, {-1, 0}) &&
+                 building_.door(*building_.door_in_reach({4.4f, -1.55f}, 0.0f, {-1, 0})).name == "kitchen")
         << "behind the trainee";
     EXPECT_FALSE(building_.door_in_reach({8.0f, -5.0f}, 0.0f, {1, 0})) << "nothing near the sofa";
     EXPECT_FALSE(building_.door_in_reach({2.4f, -1.55f}, -3.0f, {1, 0})) << "a door on another floor";

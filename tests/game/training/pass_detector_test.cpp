@@ -12,7 +12,7 @@ namespace {
 struct Drill {
     double pull_at = 1.0, aim_at = 2.0, squeeze_at = 3.0;
     double sweep_amplitude_m = 0.5;  // 0: a fixed aim
-    double lever_early_at = -1;      // squeeze before the pull
+    double lever_early_at = -1;  // squeeze before the pull
     bool aim_high = false;
 };
 
@@ -102,14 +102,22 @@ TEST(Score, AGoodDrillScoresHighAMistakeCosts) {
     const Score g = score_session(good);
     EXPECT_GE(g.total, 95);
     ScoreInput bad = good;
-    bad.pass = run([] { Drill d; d.lever_early_at = 0.5; return d; }());
+    bad.pass = run([] {
+        Drill d;
+        d.lever_early_at = 0.5;
+        return d;
+    }());
     bad.rekindles = 2;
     EXPECT_EQ(score_session(bad).total, g.total - 16);
     ScoreInput evacuation = good;
     evacuation.evacuated_share = 0.5f;
     EXPECT_EQ(score_session(evacuation).total, g.total - 20) << "half the people out: half the outcome's 40";
     ScoreInput failed;
-    failed.pass = run([] { Drill d; d.aim_high = true; return d; }());
+    failed.pass = run([] {
+        Drill d;
+        d.aim_high = true;
+        return d;
+    }());
     EXPECT_LT(score_session(failed).total, 30);
 }
 

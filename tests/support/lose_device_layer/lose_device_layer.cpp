@@ -100,8 +100,8 @@ VKAPI_ATTR VkResult VKAPI_CALL DeviceWaitIdle(VkDevice device) {
     return d.lost.load() ? VK_ERROR_DEVICE_LOST : r;
 }
 
-VKAPI_ATTR VkResult VKAPI_CALL AcquireNextImageKHR(VkDevice device, VkSwapchainKHR swapchain, uint64_t timeout, VkSemaphore semaphore,
-                                                   VkFence fence, uint32_t* index) {
+VKAPI_ATTR VkResult VKAPI_CALL AcquireNextImageKHR(VkDevice device, VkSwapchainKHR swapchain, uint64_t timeout, VkSemaphore semaphore, VkFence fence,
+                                                   uint32_t* index) {
     Device& d = device_of(device);
     return d.lost.load() ? VK_ERROR_DEVICE_LOST : d.acquire(device, swapchain, timeout, semaphore, fence, index);
 }

@@ -27,14 +27,14 @@ struct GrayImage {
 
 struct Checkerboard {
     int columns = 9, rows = 6;  // inner corners along a row and down a column
-    float square = 0.025f;      // edge of a square, metres
+    float square = 0.025f;  // edge of a square, metres
 };
 
 struct BoardView {
     std::string name;
     bool found = false;
-    std::vector<vec2> corners;   // row by row from the board's first inner corner, pixels
-    double rms_px = 0.0;         // this view's reprojection error (found views)
+    std::vector<vec2> corners;  // row by row from the board's first inner corner, pixels
+    double rms_px = 0.0;  // this view's reprojection error (found views)
 };
 
 struct IntrinsicCalibration {

@@ -15,7 +15,7 @@ namespace cave {
 
 struct SweepVolume {
     float near_m = 0.8f, far_m = 3.6f;  // board distances from the camera
-    float max_tilt_rad = 0.6f;          // yaw and pitch of the board towards the camera, each way
+    float max_tilt_rad = 0.6f;  // yaw and pitch of the board towards the camera, each way
     float max_roll_rad = 0.35f;
     // Where the board can be, tracker frame (a board inside the CAVE cannot be behind its
     // walls); empty: anywhere.

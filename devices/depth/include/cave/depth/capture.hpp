@@ -44,14 +44,14 @@ struct V4l2DepthOptions {
     std::string device = "/dev/video0";
     std::uint32_t width = 640, height = 480;
     std::optional<DepthPixelFormat> format;  // none: the best the camera offers
-    double units_mm = 1.0;                   // z16 / y16 units
+    double units_mm = 1.0;  // z16 / y16 units
     DepthIntrinsics intrinsics{525.0f, 525.0f, 319.5f, 239.5f};  // V4L2 does not report them
     std::uint32_t buffers = 4;
 };
 std::unique_ptr<Device> make_v4l2_depth_camera(std::string id, V4l2DepthOptions options);
 
 struct OpenNi2Options {
-    std::string uri;          // empty: the first device; a path ending in .oni: that recording
+    std::string uri;  // empty: the first device; a path ending in .oni: that recording
     bool hundred_um = false;  // DEPTH_100_UM instead of DEPTH_1_MM
     std::uint32_t width = 640, height = 480, fps = 30;
 };

@@ -14,7 +14,7 @@ namespace cave {
 
 struct Checkerboard {
     std::uint32_t w = 8, h = 6;  // inner corners (Table 1's board: 8 x 6)
-    float alpha_m = 0.06f;       // edge of one square
+    float alpha_m = 0.06f;  // edge of one square
 };
 
 struct TrackedBoardPose {

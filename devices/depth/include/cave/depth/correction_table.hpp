@@ -27,7 +27,7 @@ struct CorrectionTableLayout {
 };
 
 struct CorrectionCoverage {
-    std::uint32_t cells = 0;     // nodes x depth bins
+    std::uint32_t cells = 0;  // nodes x depth bins
     std::uint32_t observed = 0;  // cells some observation reached
     std::uint64_t observations = 0;
     double fraction() const { return cells ? static_cast<double>(observed) / cells : 0.0; }
@@ -62,9 +62,7 @@ public:
     std::uint32_t nodes_y() const { return ny_; }
     std::uint32_t bins() const { return nb_; }
     // Was cell (node, bin) reached by an observation (not interpolated)?
-    bool observed(std::uint32_t node_x, std::uint32_t node_y, std::uint32_t bin) const {
-        return weight_[cell(node_x, node_y, bin)] >= min_weight;
-    }
+    bool observed(std::uint32_t node_x, std::uint32_t node_y, std::uint32_t bin) const { return weight_[cell(node_x, node_y, bin)] >= min_weight; }
 
     // A binary file (magic "CAVEDLT2"; pinhole-only "CAVEDLT1" files still load); load() throws std::runtime_error naming the file and
     // what is wrong with it.
@@ -84,11 +82,11 @@ private:
     DepthIntrinsics intrinsics_;
     std::uint32_t nx_ = 0, ny_ = 0, nb_ = 0;
     std::vector<float> sum_, weight_;  // per cell: weighted corrections and weights
-    std::vector<float> value_;         // per cell after finish(): the correction, mm
+    std::vector<float> value_;  // per cell after finish(): the correction, mm
     std::uint64_t observations_ = 0;
     std::uint32_t dense_bins_ = 0;
     std::vector<std::int16_t> dense_;  // per node, per 4 mm: quarter millimetres
-    std::vector<std::int32_t> column_node_;    // per image column: its left node
+    std::vector<std::int32_t> column_node_;  // per image column: its left node
     std::vector<std::int32_t> column_weight_;  // and the right node's weight, in 1/cell_px
 };
 

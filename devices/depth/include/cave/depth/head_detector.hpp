@@ -26,18 +26,18 @@
 namespace cave {
 
 struct HeadDetectorParams {
-    std::uint32_t step = 2;             // candidate grid, pixels
+    std::uint32_t step = 2;  // candidate grid, pixels
     float min_depth_m = 0.4f, max_depth_m = 8.0f;
-    float head_radius_m = 0.095f;       // the head as a sphere: its centre lies behind the visible surface
+    float head_radius_m = 0.095f;  // the head as a sphere: its centre lies behind the visible surface
     float min_confidence = 0.55f;
-    float separation_m = 0.25f;         // two detections closer than this are one head
+    float separation_m = 0.25f;  // two detections closer than this are one head
     vec3 down_in_camera{0.0f, 1.0f, 0.0f};  // gravity in camera coordinates; image-down for a level camera
 };
 
 struct HeadDetection {
-    vec2 pixel;          // the head centre's image position, from the top-left
-    vec3 position;       // the head centre, camera frame (x right, y down, z forward), m
-    float confidence;    // 0..1: how well the head-and-shoulders template fits
+    vec2 pixel;  // the head centre's image position, from the top-left
+    vec3 position;  // the head centre, camera frame (x right, y down, z forward), m
+    float confidence;  // 0..1: how well the head-and-shoulders template fits
 };
 
 class HeadDetector {

@@ -33,20 +33,20 @@ struct HeadTrackerParams {
 
 enum class HeadTrackState : std::uint8_t {
     searching,  // nothing tracked yet: the default head
-    tracking,   // found this frame
-    holding,    // not found: the last good pose
-    fading,     // not found for longer: towards the default head
-    lost,       // gone: the default head
+    tracking,  // found this frame
+    holding,  // not found: the last good pose
+    fading,  // not found for longer: towards the default head
+    lost,  // gone: the default head
 };
 const char* to_string(HeadTrackState s);
 
 struct HeadEstimate {
-    vec3 position{0.0f};        // CAVE frame, m: what the display rig should use
-    float confidence = 0.0f;    // 0..1; falls while holding and fading
+    vec3 position{0.0f};  // CAVE frame, m: what the display rig should use
+    float confidence = 0.0f;  // 0..1; falls while holding and fading
     HeadTrackState state = HeadTrackState::searching;
-    bool detected = false;      // a head was found in this frame
-    vec3 measured{0.0f};        // this frame's unfiltered head (CAVE frame), when detected
-    vec2 pixel{0.0f};           // and where it was in the image
+    bool detected = false;  // a head was found in this frame
+    vec3 measured{0.0f};  // this frame's unfiltered head (CAVE frame), when detected
+    vec2 pixel{0.0f};  // and where it was in the image
     std::uint32_t heads_in_view = 0;
 };
 
@@ -84,7 +84,7 @@ private:
     std::vector<std::uint8_t> mask_;
     std::vector<HeadDetection> detections_;
     std::array<OneEuroFilter, 3> filters_;
-    bool following_ = false;     // the filters hold a head that is being followed
+    bool following_ = false;  // the filters hold a head that is being followed
     double last_found_t_ = 0.0;
     vec3 last_good_{0.0f};
     float last_confidence_ = 0.0f;

@@ -26,8 +26,8 @@ struct DepthCaptureConfig {
     enum class Backend { v4l2, openni2 } backend = Backend::v4l2;
     std::string device = "/dev/video0";  // v4l2
     std::optional<DepthPixelFormat> format;  // v4l2; none: the best offered
-    std::string uri;                     // openni2: a device URI or an .oni file; empty: the first camera
-    bool hundred_um = false;             // openni2
+    std::string uri;  // openni2: a device URI or an .oni file; empty: the first camera
+    bool hundred_um = false;  // openni2
 };
 
 struct KinectHeadConfig {

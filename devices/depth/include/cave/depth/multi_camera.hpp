@@ -13,8 +13,8 @@
 namespace cave {
 
 struct PoseFit {
-    CameraPose pose;      // camera -> tracker (CAVE) frame
-    float rms_m = 0.0f;   // residual of the fitted points
+    CameraPose pose;  // camera -> tracker (CAVE) frame
+    float rms_m = 0.0f;  // residual of the fitted points
     std::size_t points = 0;
 };
 

@@ -42,21 +42,21 @@ struct KinectDisparityFit {
 std::uint16_t kinect_disparity_to_mm(std::uint32_t raw11, const KinectDisparityFit& fit = {});
 
 struct DepthDecodeOptions {
-    double units_mm = 1.0;          // z16 / y16: millimetres per unit
-    std::size_t stride_bytes = 0;   // bytes from one row to the next (V4L2 bytesperline); 0 = packed
-    KinectDisparityFit disparity;   // y10b
+    double units_mm = 1.0;  // z16 / y16: millimetres per unit
+    std::size_t stride_bytes = 0;  // bytes from one row to the next (V4L2 bytesperline); 0 = packed
+    KinectDisparityFit disparity;  // y10b
 };
 
 struct DepthDecodeResult {
     bool ok = false;
-    std::string error;               // why not, naming the sizes involved
+    std::string error;  // why not, naming the sizes involved
     std::uint32_t valid_pixels = 0;  // pixels with a reading; 0 = an all-zero (dark, covered) frame
 };
 
 // Decodes width x height pixels from `bytes` into `out_mm` (width * height values). A
 // wrong or truncated buffer is an error that says what was expected; nothing is written.
-DepthDecodeResult decode_depth(DepthPixelFormat format, std::span<const std::uint8_t> bytes, std::uint32_t width,
-                               std::uint32_t height, std::span<std::uint16_t> out_mm, const DepthDecodeOptions& options = {});
+DepthDecodeResult decode_depth(DepthPixelFormat format, std::span<const std::uint8_t> bytes, std::uint32_t width, std::uint32_t height,
+                               std::span<std::uint16_t> out_mm, const DepthDecodeOptions& options = {});
 
 // One row of Y10B into 10-bit values (0..1023).
 void unpack_y10b_row(const std::uint8_t* packed, std::uint32_t width, std::uint16_t* out);

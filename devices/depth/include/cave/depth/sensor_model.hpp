@@ -20,12 +20,12 @@ namespace cave {
 struct DepthSensorModel {
     float min_range_m = 0.5f, max_range_m = 6.0f;
     float systematic_scale = 1.0f;  // 1: the paper's magnitude; 0: none
-    float noise_scale = 1.0f;       // 0: no noise
+    float noise_scale = 1.0f;  // 0: no noise
     bool quantise = true;
     float focal_px = 580.0f, baseline_m = 0.075f, subpixel = 8.0f;
-    float dropout = 0.002f;         // probability of a single missing pixel
-    float edge_dropout = 0.5f;      // probability of a missing pixel at a depth edge
-    float dark = 0.0f;              // 0..1: share of 16x16 blocks missing (a dark scene)
+    float dropout = 0.002f;  // probability of a single missing pixel
+    float edge_dropout = 0.5f;  // probability of a missing pixel at a depth edge
+    float dark = 0.0f;  // 0..1: share of 16x16 blocks missing (a dark scene)
 };
 
 // The systematic error (measured minus true, mm) at pixel (u, v) for a true z-depth.

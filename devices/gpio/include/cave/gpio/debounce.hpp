@@ -21,9 +21,9 @@
 namespace cave {
 
 struct DebouncedEdge {
-    Nanoseconds time = 0;     // the first raw edge towards the new level
+    Nanoseconds time = 0;  // the first raw edge towards the new level
     Nanoseconds settled = 0;  // when the line had been quiet for the window
-    bool active = false;      // the new level
+    bool active = false;  // the new level
 };
 
 class LineDebouncer {
@@ -49,7 +49,7 @@ private:
     bool stable_;
     bool raw_;
     bool unsettled_ = false;  // a raw edge came less than the window ago
-    Nanoseconds last_ = 0;    // the last raw edge
+    Nanoseconds last_ = 0;  // the last raw edge
     Nanoseconds since_ = -1;  // the first raw edge away from stable_ in this burst; -1: none
     bool have_last_ = false;
 };

@@ -20,7 +20,7 @@ struct RawGpioEdge {
 
 struct BounceModel {
     std::uint32_t min_chatter = 2, max_chatter = 6;  // chatter edges after each transition (rounded to pairs)
-    Nanoseconds span = 3'000'000;                    // all within this time after the transition
+    Nanoseconds span = 3'000'000;  // all within this time after the transition
 };
 
 class BouncingEdgeTimeline {
@@ -45,8 +45,8 @@ private:
     std::optional<RawGpioEdge> next_transition_;
     bool script_done_ = false;
     bool open_ended_ = false;
-    std::vector<RawGpioEdge> queued_;       // sorted by time
-    std::vector<bool> handed_level_;         // per stream, after the last edge handed out
+    std::vector<RawGpioEdge> queued_;  // sorted by time
+    std::vector<bool> handed_level_;  // per stream, after the last edge handed out
 };
 
 // The extinguisher's script, streams 0 lever, 1 pin, 2 hose: the pin pulled at 1 s, the

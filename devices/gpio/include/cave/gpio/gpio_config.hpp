@@ -17,21 +17,21 @@ enum class GpioBias : std::uint8_t { as_is, disable, pull_up, pull_down };
 const char* to_string(GpioBias b);
 
 struct GpioLineConfig {
-    std::uint32_t offset = 0;             // the line's offset on the chip (what gpioinfo lists)
-    std::optional<bool> active_low;       // unset: the config's active_low
+    std::uint32_t offset = 0;  // the line's offset on the chip (what gpioinfo lists)
+    std::optional<bool> active_low;  // unset: the config's active_low
 };
 
 struct GpioConfig {
     static constexpr std::uint32_t max_offset = 65535;
     static constexpr Nanoseconds max_debounce = 1'000'000'000;
 
-    std::string chip = "gpiochip0";       // a name, a number, a /dev path or a label (gpiod_chip_open_lookup)
-    bool active_low = true;               // contacts pull the line to ground; the pull-up holds it high
+    std::string chip = "gpiochip0";  // a name, a number, a /dev path or a label (gpiod_chip_open_lookup)
+    bool active_low = true;  // contacts pull the line to ground; the pull-up holds it high
     GpioBias bias = GpioBias::as_is;
-    Nanoseconds debounce = 5'000'000;     // the quiet time a level must hold; 0: none
-    GpioLineConfig lever{17, {}};         // the squeeze lever's switch
-    GpioLineConfig pin{27, {}};           // the safety pin's switch
-    std::optional<GpioLineConfig> hose;   // the hose-holder switch, when there is one
+    Nanoseconds debounce = 5'000'000;  // the quiet time a level must hold; 0: none
+    GpioLineConfig lever{17, {}};  // the squeeze lever's switch
+    GpioLineConfig pin{27, {}};  // the safety pin's switch
+    std::optional<GpioLineConfig> hose;  // the hose-holder switch, when there is one
 };
 
 // A configured line, resolved: its stream name ("lever", "pin", "hose") in stream order.

@@ -35,7 +35,7 @@ enum class KinectTiltStatus : std::uint8_t { stopped = 0, at_limit = 1, moving =
 
 struct KinectMotorState {
     std::array<std::int16_t, 3> accel_counts{};  // x, y, z; 819 counts per g
-    double tilt_deg = 0;                          // the motor's angle, half-degree steps
+    double tilt_deg = 0;  // the motor's angle, half-degree steps
     KinectTiltStatus status = KinectTiltStatus::unknown;
     std::array<double, 3> accel_g() const {
         return {accel_counts[0] / kinect_counts_per_g, accel_counts[1] / kinect_counts_per_g, accel_counts[2] / kinect_counts_per_g};

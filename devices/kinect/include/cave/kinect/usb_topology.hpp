@@ -23,19 +23,19 @@ const char* to_string(UsbTransfer t);
 
 struct UsbEndpoint {
     std::uint8_t interface = 0, alt_setting = 0;
-    std::uint8_t address = 0;        // bit 7 set: IN
+    std::uint8_t address = 0;  // bit 7 set: IN
     UsbTransfer transfer = UsbTransfer::bulk;
-    std::uint16_t max_packet = 0;    // wMaxPacketSize bits 0-10
-    std::uint8_t transactions = 1;   // per (micro)frame: 1 + wMaxPacketSize bits 11-12 (high-speed), or SuperSpeed burst x mult
-    std::uint8_t interval = 1;       // bInterval as in the descriptor
+    std::uint16_t max_packet = 0;  // wMaxPacketSize bits 0-10
+    std::uint8_t transactions = 1;  // per (micro)frame: 1 + wMaxPacketSize bits 11-12 (high-speed), or SuperSpeed burst x mult
+    std::uint8_t interval = 1;  // bInterval as in the descriptor
 };
 
 struct UsbDeviceInfo {
     int bus = 0;
-    std::string port_path;           // "1-2.3": bus, then the ports from the root; "1" for a root hub
+    std::string port_path;  // "1-2.3": bus, then the ports from the root; "1" for a root hub
     std::uint16_t vendor = 0, product = 0;
-    std::string name;                // the product string when readable, else a known name, else ""
-    double speed_mbps = 0;           // 1.5, 12, 480, 5000, 10000; 0 unknown
+    std::string name;  // the product string when readable, else a known name, else ""
+    double speed_mbps = 0;  // 1.5, 12, 480, 5000, 10000; 0 unknown
     bool hub = false;
     std::vector<UsbEndpoint> endpoints;
 };
@@ -51,9 +51,9 @@ double device_periodic_bytes_per_second(const UsbDeviceInfo& d);
 
 struct UsbBusLoad {
     int bus = 0;
-    double speed_mbps = 0;             // the root hub's
-    double periodic_budget_bps = 0;    // bytes per second periodic transfers may use
-    double periodic_bps = 0;           // what its devices claim
+    double speed_mbps = 0;  // the root hub's
+    double periodic_budget_bps = 0;  // bytes per second periodic transfers may use
+    double periodic_bps = 0;  // what its devices claim
     std::vector<std::size_t> devices;  // indices into the topology, by claim, largest first
     double share() const { return periodic_budget_bps > 0 ? periodic_bps / periodic_budget_bps : 0.0; }
     bool over() const { return periodic_bps > periodic_budget_bps; }
@@ -61,7 +61,7 @@ struct UsbBusLoad {
 
 struct UsbPlan {
     std::vector<UsbBusLoad> buses;
-    std::vector<std::string> warnings;     // one per over-committed bus
+    std::vector<std::string> warnings;  // one per over-committed bus
     std::vector<std::string> suggestions;  // which device to move where
 };
 

@@ -33,7 +33,7 @@ enum class Op : std::uint8_t {
     data_end = 0x0F,
 };
 
-inline constexpr std::size_t record_prefix = 9;        // opcode + u64 length
+inline constexpr std::size_t record_prefix = 9;  // opcode + u64 length
 inline constexpr std::size_t footer_record_size = 29;  // prefix + u64 + u64 + u32
 
 }  // namespace mcap

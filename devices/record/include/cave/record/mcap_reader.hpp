@@ -34,7 +34,7 @@ struct McapChannel {
     std::uint16_t id = 0, schema_id = 0;
     std::string topic, message_encoding;
     std::map<std::string, std::string> metadata;
-    std::uint64_t message_count = 0;      // recovered
+    std::uint64_t message_count = 0;  // recovered
     std::uint64_t first_time = 0, last_time = 0;  // log times of the recovered messages
 };
 
@@ -89,8 +89,8 @@ private:
     void read_summary();
     void drop_loose_messages(std::uint64_t offset);
     bool parse_top_level(std::uint8_t op, std::span<const std::uint8_t> content, std::uint64_t offset);
-    bool open_chunk(std::span<const std::uint8_t> content, std::vector<std::uint8_t>& scratch,
-                    std::span<const std::uint8_t>& records, McapChunk& info) const;
+    bool open_chunk(std::span<const std::uint8_t> content, std::vector<std::uint8_t>& scratch, std::span<const std::uint8_t>& records,
+                    McapChunk& info) const;
     bool plausible_record_at(std::uint64_t at) const;
 
     std::filesystem::path path_;

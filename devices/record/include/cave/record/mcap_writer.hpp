@@ -21,9 +21,9 @@ struct McapWriterOptions {
     std::string library = "cave-engine";
     Compression compression = Compression::none;
     int zstd_level = 3;
-    Nanoseconds chunk_span = 250'000'000;     // log time (and wall time, see flush_due) per chunk
-    std::size_t chunk_bytes = 4u << 20;       // uncompressed
-    bool sync = true;                         // fdatasync each chunk: power loss too loses <= one chunk
+    Nanoseconds chunk_span = 250'000'000;  // log time (and wall time, see flush_due) per chunk
+    std::size_t chunk_bytes = 4u << 20;  // uncompressed
+    bool sync = true;  // fdatasync each chunk: power loss too loses <= one chunk
 };
 
 struct McapWriterStats {
@@ -45,8 +45,7 @@ public:
                               const std::map<std::string, std::string>& metadata = {});
     void add_metadata(const std::string& name, const std::map<std::string, std::string>& values);
 
-    void write(std::uint16_t channel, std::uint32_t sequence, Nanoseconds log_time, Nanoseconds publish_time,
-               std::span<const std::uint8_t> data);
+    void write(std::uint16_t channel, std::uint32_t sequence, Nanoseconds log_time, Nanoseconds publish_time, std::span<const std::uint8_t> data);
 
     // Closes the open chunk if it was opened at least chunk_span before `wall_now` (any
     // clock, as long as the same one is passed each time).

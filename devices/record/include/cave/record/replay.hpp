@@ -25,20 +25,20 @@ struct RecordedStream {
 // The streams a cave recording holds (channels with our metadata), in channel order.
 std::vector<RecordedStream> recorded_streams(const McapReader& reader);
 std::vector<std::string> recorded_devices(const McapReader& reader);  // in first-channel order
-SessionMetadata recorded_session(const McapReader& reader);           // the "session" metadata record
-std::uint64_t recording_start(const McapReader& reader);              // first log time
-std::uint64_t recording_end(const McapReader& reader);                // last log time
+SessionMetadata recorded_session(const McapReader& reader);  // the "session" metadata record
+std::uint64_t recording_start(const McapReader& reader);  // first log time
+std::uint64_t recording_end(const McapReader& reader);  // last log time
 
 enum class ReplayPacing {
-    clock,   // samples come out when the hub's clock reaches their recorded time: lock-step
-             // with a simulation clock, real time with a steady one
+    clock,  // samples come out when the hub's clock reaches their recorded time: lock-step
+    // with a simulation clock, real time with a steady one
     manual,  // each poll delivers the next sample of this device, whatever the time (stepping)
 };
 
 struct ReplayOptions {
     ReplayPacing pacing = ReplayPacing::clock;
-    bool loop = false;             // start again at the end (0.1 s after the last sample)
-    std::uint64_t skip = 0;        // ns of the recording to skip at the start (seek)
+    bool loop = false;  // start again at the end (0.1 s after the last sample)
+    std::uint64_t skip = 0;  // ns of the recording to skip at the start (seek)
     // The recording's times are its session's own clock, from 0 at the session's start (a
     // session on a manual clock: simulated devices, `cave run --bot --record`): each sample
     // comes at its recorded time on the replaying hub's clock, so a replay repeats the
@@ -77,7 +77,7 @@ private:
     McapMessage pending_{};
     bool has_pending_ = false;
     bool past_log_ = false;  // the step log ended before the recording (a truncated file)
-    Nanoseconds origin_ = -1;       // session time of the recording's start (+ skip)
+    Nanoseconds origin_ = -1;  // session time of the recording's start (+ skip)
     std::uint64_t lap_ = 0;
     std::uint64_t start_ = 0, end_ = 0;
     std::uint64_t undecodable_ = 0;

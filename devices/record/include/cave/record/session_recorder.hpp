@@ -19,7 +19,7 @@ namespace cave {
 struct SessionMetadata {
     std::string scenario = "none";
     std::uint64_t seed = 0;
-    std::string trainee;         // a pseudonym ("trainee-17"), never a real name: see validate_pseudonym
+    std::string trainee;  // a pseudonym ("trainee-17"), never a real name: see validate_pseudonym
     std::string engine_version;
     std::map<std::string, std::string> config_hashes;  // e.g. "display" -> "0x1234..."
     std::map<std::string, std::string> extra;

@@ -56,8 +56,8 @@ public:
     // is past the end of the log (the tail of a truncated recording).
     std::optional<Nanoseconds> delivered_at(std::uint16_t channel, std::uint32_t sequence) const;
     struct Step {
-        Nanoseconds end = 0;        // session time
-        std::uint64_t digest = 0;   // the input digest after it
+        Nanoseconds end = 0;  // session time
+        std::uint64_t digest = 0;  // the input digest after it
         Nanoseconds host_time = 0;  // when it ran (the message's log time)
     };
     // The recorded step that ended at `step_end`; null: no such step recorded.

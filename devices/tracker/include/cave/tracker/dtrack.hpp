@@ -23,14 +23,14 @@ namespace cave {
 
 struct DTrackBody {
     int id = 0;
-    float quality = 0.0f;   // 0..1; bodies not tracked are not listed
-    vec3 position_mm{0.0f}; // room frame
-    mat3 rotation{1.0f};    // body -> room
+    float quality = 0.0f;  // 0..1; bodies not tracked are not listed
+    vec3 position_mm{0.0f};  // room frame
+    mat3 rotation{1.0f};  // body -> room
 };
 
 struct DTrackFrame {
-    std::uint32_t frame = 0;   // "fr"
-    double timestamp = -1.0;   // "ts", seconds of the day; -1 when not sent
+    std::uint32_t frame = 0;  // "fr"
+    double timestamp = -1.0;  // "ts", seconds of the day; -1 when not sent
     std::vector<DTrackBody> bodies;
 };
 
@@ -40,11 +40,11 @@ bool parse_dtrack(std::string_view datagram, DTrackFrame& frame, std::string& er
 
 struct DTrackOptions {
     std::uint16_t port = 5000;  // where DTrack sends its output
-    int body = 0;               // the standard body to stream
+    int body = 0;  // the standard body to stream
     // The room frame as DTrack was calibrated: z up (its default) or y up. The CAVE's
     // frame is y up, x to the right, z towards the open side: z-up (x, y, z) is (x, z, -y).
     bool z_up = true;
-    vec3 offset_m{0.0f};        // the room origin in CAVE coordinates
+    vec3 offset_m{0.0f};  // the room origin in CAVE coordinates
 };
 
 // content/devices/dtrack.json: {"port": 5000, "body": 0, "up": "z" | "y",

@@ -20,29 +20,29 @@ namespace cave::wiimote {
 
 struct IrCamera {
     float width = 1024, height = 768;
-    float hfov_deg = 42.0f;       // horizontal field of view
+    float hfov_deg = 42.0f;  // horizontal field of view
     float cx = 511.5f, cy = 383.5f;
-    float focal() const;          // pixels
+    float focal() const;  // pixels
     // The pixel where a direction in the body frame lands; nullopt behind or outside the sensor.
     std::optional<vec2> project(vec3 direction_body) const;
     vec3 unproject(vec2 pixel) const;  // a unit direction in the body frame
 };
 
 struct AimConfig {
-    std::vector<vec3> emitters;           // metres, CAVE frame
+    std::vector<vec3> emitters;  // metres, CAVE frame
     vec3 remote_position{0.2f, 1.2f, 0.0f};  // where the extinguisher is held (the ray's origin)
     IrCamera camera;
-    float gravity_weight = 0.05f;         // the accelerometer's say against the dots'
-    float max_dot_error_deg = 4.0f;       // a dot farther than this from its emitter: a wrong match
+    float gravity_weight = 0.05f;  // the accelerometer's say against the dots'
+    float max_dot_error_deg = 4.0f;  // a dot farther than this from its emitter: a wrong match
 };
 
 struct AimEstimate {
     bool valid = false;
     quat body_to_cave{1, 0, 0, 0};  // the remote's orientation
     vec3 origin{0.0f};
-    vec3 direction{0, 0, -1};       // unit, CAVE frame: the body's +y
+    vec3 direction{0, 0, -1};  // unit, CAVE frame: the body's +y
     int dots_used = 0;
-    float rms_error_deg = 0;        // how well the dots fit their emitters
+    float rms_error_deg = 0;  // how well the dots fit their emitters
     // The orientation as an engine pose: local -z along the aim, local +y the button face.
     quat pose_orientation() const;
 };

@@ -16,7 +16,7 @@ namespace cave::wiimote {
 struct AccelCalibration {
     Accel10 zero{512, 512, 512};  // counts at 0 g
     Accel10 one_g{612, 612, 612};  // counts at +1 g on each axis
-    bool from_device = false;     // false: the nominal values above
+    bool from_device = false;  // false: the nominal values above
     // Counts to g along each axis.
     std::array<float, 3> to_g(const Accel10& a) const;
 };

@@ -25,11 +25,11 @@ namespace cave::wiimote {
 
 struct DriverConfig {
     std::uint8_t reporting_mode = in_buttons_accel_ir10_ext6;  // 0x30..0x37
-    int ir_sensitivity = 3;                                    // 1..5
-    std::uint8_t leds = 0x1;                                   // player 1
+    int ir_sensitivity = 3;  // 1..5
+    std::uint8_t leds = 0x1;  // player 1
     Nanoseconds reply_timeout = 250'000'000;
-    int attempts = 3;                                          // per request
-    Nanoseconds data_timeout = 1'000'000'000;                  // no report this long: lost
+    int attempts = 3;  // per request
+    Nanoseconds data_timeout = 1'000'000'000;  // no report this long: lost
 };
 
 enum class DriverState : std::uint8_t { idle, handshake, streaming, lost };
@@ -78,15 +78,13 @@ public:
     void set_rumble(bool on, Nanoseconds now);
 
 private:
-    enum class Purpose : std::uint8_t {
-        none, status, accel_calibration, accel_calibration_copy, ir_write, ext_init, ext_id, ext_calibration, mode
-    };
+    enum class Purpose : std::uint8_t { none, status, accel_calibration, accel_calibration_copy, ir_write, ext_init, ext_id, ext_calibration, mode };
     struct Request {
         std::vector<std::uint8_t> report;
         Purpose purpose = Purpose::none;
         enum class Wait : std::uint8_t { nothing, status, read, ack } wait = Wait::nothing;
         std::uint16_t size = 0;  // for reads
-        std::string what;        // for messages: "write 0xb00030"
+        std::string what;  // for messages: "write 0xb00030"
     };
     void queue_handshake_after_status();
     void queue_ir_init();

@@ -14,14 +14,21 @@
 namespace cave::wiimote {
 
 inline constexpr std::uint16_t vendor_nintendo = 0x057E;
-inline constexpr std::uint16_t product_rvl_cnt_01 = 0x0306;     // the original remote
+inline constexpr std::uint16_t product_rvl_cnt_01 = 0x0306;  // the original remote
 inline constexpr std::uint16_t product_rvl_cnt_01_tr = 0x0330;  // Wii remote Plus (-TR)
 
 // Core buttons as a 16-bit mask: first report byte in the high half, second in the low.
 enum Button : std::uint16_t {
-    button_two = 0x0001, button_one = 0x0002, button_b = 0x0004, button_a = 0x0008,
-    button_minus = 0x0010, button_home = 0x0080,
-    button_left = 0x0100, button_right = 0x0200, button_down = 0x0400, button_up = 0x0800,
+    button_two = 0x0001,
+    button_one = 0x0002,
+    button_b = 0x0004,
+    button_a = 0x0008,
+    button_minus = 0x0010,
+    button_home = 0x0080,
+    button_left = 0x0100,
+    button_right = 0x0200,
+    button_down = 0x0400,
+    button_up = 0x0800,
     button_plus = 0x1000,
 };
 inline constexpr std::uint16_t core_button_mask = 0x1F9F;  // the other bits carry accelerometer LSBs
@@ -30,22 +37,48 @@ struct ButtonName {
     const char* name;
     std::uint16_t mask;
 };
-inline constexpr std::array<ButtonName, 11> button_names{{
-    {"Left", button_left}, {"Right", button_right}, {"Down", button_down}, {"Up", button_up}, {"Plus", button_plus},
-    {"Two", button_two}, {"One", button_one}, {"B", button_b}, {"A", button_a}, {"Minus", button_minus}, {"Home", button_home}}};
+inline constexpr std::array<ButtonName, 11> button_names{{{"Left", button_left},
+                                                          {"Right", button_right},
+                                                          {"Down", button_down},
+                                                          {"Up", button_up},
+                                                          {"Plus", button_plus},
+                                                          {"Two", button_two},
+                                                          {"One", button_one},
+                                                          {"B", button_b},
+                                                          {"A", button_a},
+                                                          {"Minus", button_minus},
+                                                          {"Home", button_home}}};
 
 // Output reports (host to remote).
 enum OutputReport : std::uint8_t {
-    out_rumble = 0x10, out_leds = 0x11, out_reporting_mode = 0x12, out_ir_enable = 0x13, out_speaker_enable = 0x14,
-    out_status_request = 0x15, out_write_memory = 0x16, out_read_memory = 0x17, out_speaker_data = 0x18,
-    out_speaker_mute = 0x19, out_ir_enable_2 = 0x1A,
+    out_rumble = 0x10,
+    out_leds = 0x11,
+    out_reporting_mode = 0x12,
+    out_ir_enable = 0x13,
+    out_speaker_enable = 0x14,
+    out_status_request = 0x15,
+    out_write_memory = 0x16,
+    out_read_memory = 0x17,
+    out_speaker_data = 0x18,
+    out_speaker_mute = 0x19,
+    out_ir_enable_2 = 0x1A,
 };
 // Input reports (remote to host).
 enum InputReport : std::uint8_t {
-    in_status = 0x20, in_read_data = 0x21, in_ack = 0x22,
-    in_buttons = 0x30, in_buttons_accel = 0x31, in_buttons_ext8 = 0x32, in_buttons_accel_ir12 = 0x33,
-    in_buttons_ext19 = 0x34, in_buttons_accel_ext16 = 0x35, in_buttons_ir10_ext9 = 0x36,
-    in_buttons_accel_ir10_ext6 = 0x37, in_ext21 = 0x3D, in_interleaved_a = 0x3E, in_interleaved_b = 0x3F,
+    in_status = 0x20,
+    in_read_data = 0x21,
+    in_ack = 0x22,
+    in_buttons = 0x30,
+    in_buttons_accel = 0x31,
+    in_buttons_ext8 = 0x32,
+    in_buttons_accel_ir12 = 0x33,
+    in_buttons_ext19 = 0x34,
+    in_buttons_accel_ext16 = 0x35,
+    in_buttons_ir10_ext9 = 0x36,
+    in_buttons_accel_ir10_ext6 = 0x37,
+    in_ext21 = 0x3D,
+    in_interleaved_a = 0x3E,
+    in_interleaved_b = 0x3F,
 };
 // Total length of an input report including its id; 0 for an unknown id.
 std::size_t input_report_size(std::uint8_t id);
@@ -71,8 +104,8 @@ struct Accel10 {  // 10-bit counts (Y and Z carry 9 bits of information, the LSB
 };
 struct IrPoint {
     std::uint16_t x = 1023, y = 1023;  // camera pixels, 0..1023 x 0..767
-    std::uint8_t size = 0;             // 0..15 in extended and full formats, 0 in basic
-    bool present = false;              // an all-0xFF slot is empty
+    std::uint8_t size = 0;  // 0..15 in extended and full formats, 0 in basic
+    bool present = false;  // an all-0xFF slot is empty
 };
 struct NunchukRaw {
     std::uint8_t stick_x = 0, stick_y = 0;
@@ -82,17 +115,17 @@ struct NunchukRaw {
 struct StatusBits {
     std::uint8_t battery = 0;  // raw level, 0..255 (0xC8 is about full)
     bool battery_low = false, extension = false, speaker = false, ir = false;
-    std::uint8_t leds = 0;     // bit 0 = LED 1
+    std::uint8_t leds = 0;  // bit 0 = LED 1
 };
 struct ReadReply {
     std::uint16_t address = 0;  // the low 16 bits of the first byte's address
-    std::uint8_t size = 0;      // 1..16
-    std::uint8_t error = 0;     // 0 ok, 7 write-only register or no extension, 8 no such address
+    std::uint8_t size = 0;  // 1..16
+    std::uint8_t error = 0;  // 0 ok, 7 write-only register or no extension, 8 no such address
     std::array<std::uint8_t, 16> data{};
 };
 struct AckReply {
     std::uint8_t report = 0;  // the output report acknowledged
-    std::uint8_t error = 0;   // 0 success
+    std::uint8_t error = 0;  // 0 success
 };
 
 // One parsed input report. Fields a report does not carry stay empty.
@@ -138,10 +171,8 @@ std::vector<std::uint8_t> make_write(Memory space, std::uint32_t address, std::s
 std::vector<std::uint8_t> make_read(Memory space, std::uint32_t address, std::uint16_t size, bool rumble);
 
 // Register addresses (24-bit, in Memory::registers).
-inline constexpr std::uint32_t reg_ir_control = 0xB00030, reg_ir_block1 = 0xB00000, reg_ir_block2 = 0xB0001A,
-                               reg_ir_mode = 0xB00033;
-inline constexpr std::uint32_t reg_ext_init1 = 0xA400F0, reg_ext_init2 = 0xA400FB, reg_ext_id = 0xA400FA,
-                               reg_ext_calibration = 0xA40020;
+inline constexpr std::uint32_t reg_ir_control = 0xB00030, reg_ir_block1 = 0xB00000, reg_ir_block2 = 0xB0001A, reg_ir_mode = 0xB00033;
+inline constexpr std::uint32_t reg_ext_init1 = 0xA400F0, reg_ext_init2 = 0xA400FB, reg_ext_id = 0xA400FA, reg_ext_calibration = 0xA40020;
 inline constexpr std::uint32_t eeprom_accel_calibration = 0x0016, eeprom_accel_calibration_copy = 0x0020;
 
 // The IR camera's sensitivity blocks (WiiBrew's levels 1..5; 3 is the common default).

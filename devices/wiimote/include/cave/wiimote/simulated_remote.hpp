@@ -26,10 +26,10 @@ namespace cave::wiimote {
 struct RemotePose {
     vec3 position{0.2f, 1.2f, 0.0f};
     quat body_to_cave{1, 0, 0, 0};
-    std::uint16_t buttons = 0;        // core button mask (protocol.hpp)
-    vec2 stick{0.0f};                 // Nunchuk stick, each in [-1, 1]
-    bool c = false, z = false;        // Nunchuk buttons pressed
-    std::uint8_t occluded = 0;        // bit j: emitter j hidden from the camera (a hand, smoke)
+    std::uint16_t buttons = 0;  // core button mask (protocol.hpp)
+    vec2 stick{0.0f};  // Nunchuk stick, each in [-1, 1]
+    bool c = false, z = false;  // Nunchuk buttons pressed
+    std::uint8_t occluded = 0;  // bit j: emitter j hidden from the camera (a hand, smoke)
 };
 using RemoteScript = std::function<RemotePose(double seconds)>;
 
@@ -37,18 +37,18 @@ using RemoteScript = std::function<RemotePose(double seconds)>;
 quat aim_orientation(vec3 direction);
 
 struct SimulatedRemoteOptions {
-    std::vector<vec3> emitters;                 // CAVE frame
+    std::vector<vec3> emitters;  // CAVE frame
     IrCamera camera;
-    bool nunchuk = true;                        // plugged at power-up
+    bool nunchuk = true;  // plugged at power-up
     // A Wii remote Plus (-TR). Its protocol is the same; it differs in listening only on the
     // interrupt channel, which is all a Transport writes to (hid_write), so nothing here changes.
     bool tr = false;
-    Nanoseconds reply_delay = 2'000'000;        // status and read replies
-    Nanoseconds ack_delay = 4'000'000;          // the ack after a write (the remote is slow here)
-    Nanoseconds report_period = 10'000'000;     // 100 Hz data reports
+    Nanoseconds reply_delay = 2'000'000;  // status and read replies
+    Nanoseconds ack_delay = 4'000'000;  // the ack after a write (the remote is slow here)
+    Nanoseconds report_period = 10'000'000;  // 100 Hz data reports
     std::uint8_t battery = 0xC0;
-    float ir_noise_px = 0.4f;                   // camera jitter (uniform, +-)
-    int unanswered_writes = 0;                  // the first N memory writes get no ack (a lossy link)
+    float ir_noise_px = 0.4f;  // camera jitter (uniform, +-)
+    int unanswered_writes = 0;  // the first N memory writes get no ack (a lossy link)
     std::uint64_t seed = 1;
 };
 
@@ -64,7 +64,7 @@ public:
     // Events a test (or a demo) makes happen.
     void plug_extension(bool plugged, Nanoseconds now);  // sends an unsolicited 0x20
     void set_battery(std::uint8_t level, Nanoseconds now);
-    void set_powered(bool on);                           // off: silent, writes go nowhere
+    void set_powered(bool on);  // off: silent, writes go nowhere
     bool powered() const { return powered_; }
 
     // What the host set, for the tests.

@@ -11,7 +11,7 @@
 namespace cave::wiimote {
 
 struct Received {
-    int size = 0;           // > 0: a report; 0: nothing within the timeout; -1: the link is gone
+    int size = 0;  // > 0: a report; 0: nothing within the timeout; -1: the link is gone
     Nanoseconds time = -1;  // when it arrived, where the transport knows (simulation); -1: now
 };
 

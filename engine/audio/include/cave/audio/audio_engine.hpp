@@ -31,10 +31,10 @@ bool parse_bus(const std::string& text, Bus& out);
 
 struct AudioSettings {
     SpeakerLayout layout = SpeakerLayout::stereo;  // desktop: stereo; the CAVE: 5.1 (display config)
-    bool hrtf = false;                             // headphones
+    bool hrtf = false;  // headphones
     int frequency = 48000;
-    std::filesystem::path wave_file;               // not empty: the mix goes to this WAV (OpenAL Soft's wave backend)
-    std::string device;                            // a playback device name; empty: the default
+    std::filesystem::path wave_file;  // not empty: the mix goes to this WAV (OpenAL Soft's wave backend)
+    std::string device;  // a playback device name; empty: the default
     // With a wave_file: mix in lock-step with the simulation instead of in real time --
     // OpenAL Soft's loopback device renders exactly the samples render() asks for and the
     // engine writes them (a headless session renders faster or slower than real time, and
@@ -48,8 +48,8 @@ std::string openal_config_text(const AudioSettings& settings);
 struct VoiceParams {
     float gain = 1.0f, pitch = 1.0f;
     bool loop = false;
-    bool spatial = true;                 // false: plays as is, relative to the listener
-    float reference_distance = 1.0f;     // inverse distance clamped: gain = ref / (ref + rolloff (d - ref))
+    bool spatial = true;  // false: plays as is, relative to the listener
+    float reference_distance = 1.0f;  // inverse distance clamped: gain = ref / (ref + rolloff (d - ref))
     float max_distance = 100.0f;
     float rolloff = 1.0f;
     float cone_inner_deg = 360.0f, cone_outer_deg = 360.0f, cone_outer_gain = 0.0f;  // directional sources

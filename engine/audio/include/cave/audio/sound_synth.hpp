@@ -10,7 +10,7 @@
 namespace cave::audio {
 
 struct SynthSound {
-    std::string name;       // the clip name scenes use ("fire_crackle_high")
+    std::string name;  // the clip name scenes use ("fire_crackle_high")
     int sample_rate = 48000;
     std::vector<float> samples;
     bool loopable = false;  // starts and ends without a click, for looping sources

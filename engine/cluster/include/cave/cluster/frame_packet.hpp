@@ -30,19 +30,19 @@
 namespace cave {
 
 struct FrameHeader {
-    std::uint64_t frame = 0;       // the presented frame's number (its images are frame_NNNNN.png)
-    double simulation_time = 0;    // seconds
-    HeadPose head;                 // in the rig frame
-    bool head_tracked = false;     // the views follow `head` (else the display's fixed head)
-    mat4 rig_to_world{1.0f};       // navigation: where the rig is in the world
-    bool end = false;              // the session is over: nodes leave their loop
-    bool key = false;              // XORed with nothing: decodable without the packets before it
+    std::uint64_t frame = 0;  // the presented frame's number (its images are frame_NNNNN.png)
+    double simulation_time = 0;  // seconds
+    HeadPose head;  // in the rig frame
+    bool head_tracked = false;  // the views follow `head` (else the display's fixed head)
+    mat4 rig_to_world{1.0f};  // navigation: where the rig is in the world
+    bool end = false;  // the session is over: nodes leave their loop
+    bool key = false;  // XORed with nothing: decodable without the packets before it
 };
 
 struct PacketStats {
-    std::size_t body_bytes = 0;     // before compression
-    std::size_t packet_bytes = 0;   // on the wire
-    std::size_t dynamic_meshes = 0; // meshes whose vertices were sent
+    std::size_t body_bytes = 0;  // before compression
+    std::size_t packet_bytes = 0;  // on the wire
+    std::size_t dynamic_meshes = 0;  // meshes whose vertices were sent
 };
 
 class PacketError : public std::runtime_error {
@@ -67,14 +67,17 @@ public:
 
 private:
     void section(std::uint32_t key, const void* data, std::size_t bytes);
-    template <class T> void section(std::uint32_t key, const std::vector<T>& v) { section(key, v.data(), v.size() * sizeof(T)); }
+    template <class T>
+    void section(std::uint32_t key, const std::vector<T>& v) {
+        section(key, v.data(), v.size() * sizeof(T));
+    }
 
     int level_;
     void* cctx_ = nullptr;  // ZSTD_CCtx, reused
     bool key_next_ = true;
     std::vector<std::byte> body_, packet_, scratch_;
     std::unordered_map<std::uint32_t, std::vector<std::byte>> previous_;  // section key -> last bytes sent
-    std::unordered_map<std::uint32_t, std::uint64_t> sent_version_;      // dynamic mesh -> version sent
+    std::unordered_map<std::uint32_t, std::uint64_t> sent_version_;  // dynamic mesh -> version sent
     PacketStats stats_;
 };
 

@@ -39,8 +39,8 @@ private:
 };
 
 struct FixedStepConfig {
-    Nanoseconds step = 10'000'000;   // 10 ms, the PBD paper's time step
-    int max_catch_up_steps = 8;      // per frame; beyond that, time is dropped (and counted)
+    Nanoseconds step = 10'000'000;  // 10 ms, the PBD paper's time step
+    int max_catch_up_steps = 8;  // per frame; beyond that, time is dropped (and counted)
 };
 
 // Accumulator for a fixed simulation step (Glenn Fiedler's "Fix Your Timestep").
@@ -56,7 +56,7 @@ public:
     // Convenience: measures the frame time from a time source (first call yields 0 steps).
     int advance_from(const TimeSource& source);
 
-    double alpha() const;                         // [0, 1): accumulator / step
+    double alpha() const;  // [0, 1): accumulator / step
     Nanoseconds step() const { return config_.step; }
     double step_seconds() const { return ns_to_seconds(config_.step); }
     std::uint64_t steps_taken() const { return steps_taken_; }

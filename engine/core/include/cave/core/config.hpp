@@ -61,12 +61,12 @@ public:
     bool is_number() const { return value_->is_number(); }
 
     bool has(std::string_view key) const;
-    ConfigNode operator[](std::string_view key) const;           // required member
+    ConfigNode operator[](std::string_view key) const;  // required member
     std::optional<ConfigNode> find(std::string_view key) const;  // optional member
-    ConfigNode operator[](std::size_t index) const;              // array element
-    std::size_t size() const;                                     // array length / object size
-    std::vector<ConfigNode> elements() const;                     // array elements (requires an array)
-    std::vector<std::string> keys() const;                        // object keys, document order not kept
+    ConfigNode operator[](std::size_t index) const;  // array element
+    std::size_t size() const;  // array length / object size
+    std::vector<ConfigNode> elements() const;  // array elements (requires an array)
+    std::vector<std::string> keys() const;  // object keys, document order not kept
 
     // Typed reads of this value.
     bool as_bool() const;
@@ -80,8 +80,12 @@ public:
     quat as_quat() const;  // [x, y, z, w] as in glTF; must be non-zero, is normalised
 
     // Typed reads of a member, required or with a default.
-    template <class T> T get(std::string_view key) const { return read<T>((*this)[key]); }
-    template <class T> T get_or(std::string_view key, T fallback) const {
+    template <class T>
+    T get(std::string_view key) const {
+        return read<T>((*this)[key]);
+    }
+    template <class T>
+    T get_or(std::string_view key, T fallback) const {
         auto node = find(key);
         return node ? read<T>(*node) : fallback;
     }
@@ -102,7 +106,8 @@ public:
     [[noreturn]] void fail_expected(std::string_view expected) const;  // "expected X, got Y"
 
 private:
-    template <class T> static T read(const ConfigNode& node);
+    template <class T>
+    static T read(const ConfigNode& node);
 
     const Json* value_;
     std::string file_;

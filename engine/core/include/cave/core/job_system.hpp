@@ -34,8 +34,7 @@ public:
 
     // fn(chunk_begin, chunk_end) is called for disjoint chunks covering [begin, end).
     // An exception thrown by fn is rethrown here (the first one; the others are dropped).
-    void parallel_for(std::size_t begin, std::size_t end, std::size_t grain,
-                      FunctionRef<void(std::size_t, std::size_t)> fn);
+    void parallel_for(std::size_t begin, std::size_t end, std::size_t grain, FunctionRef<void(std::size_t, std::size_t)> fn);
 
     // Runs fn(index, count) once on each of `count` = thread_count() threads at the same
     // time (the caller is index 0), for work that synchronises inside with a barrier (one

@@ -55,12 +55,20 @@ void log(LogLevel level, std::string_view tag, std::string_view fmt, const Args&
     if (log_enabled(level)) log_write(level, tag, format(fmt, args...));
 }
 template <class... Args>
-void log_debug(std::string_view tag, std::string_view fmt, const Args&... args) { log(LogLevel::debug, tag, fmt, args...); }
+void log_debug(std::string_view tag, std::string_view fmt, const Args&... args) {
+    log(LogLevel::debug, tag, fmt, args...);
+}
 template <class... Args>
-void log_info(std::string_view tag, std::string_view fmt, const Args&... args) { log(LogLevel::info, tag, fmt, args...); }
+void log_info(std::string_view tag, std::string_view fmt, const Args&... args) {
+    log(LogLevel::info, tag, fmt, args...);
+}
 template <class... Args>
-void log_warn(std::string_view tag, std::string_view fmt, const Args&... args) { log(LogLevel::warn, tag, fmt, args...); }
+void log_warn(std::string_view tag, std::string_view fmt, const Args&... args) {
+    log(LogLevel::warn, tag, fmt, args...);
+}
 template <class... Args>
-void log_error(std::string_view tag, std::string_view fmt, const Args&... args) { log(LogLevel::error, tag, fmt, args...); }
+void log_error(std::string_view tag, std::string_view fmt, const Args&... args) {
+    log(LogLevel::error, tag, fmt, args...);
+}
 
 }  // namespace cave

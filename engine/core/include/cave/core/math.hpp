@@ -9,12 +9,12 @@
 #include <glm/gtc/type_ptr.hpp>
 
 namespace cave {
-using glm::vec2;
-using glm::vec3;
-using glm::vec4;
 using glm::mat3;
 using glm::mat4;
 using glm::quat;
+using glm::vec2;
+using glm::vec3;
+using glm::vec4;
 
 // Axis-aligned bounding box; empty() until something is added.
 struct Aabb {
@@ -27,7 +27,10 @@ struct Aabb {
         max = glm::max(max, p);
     }
     void add(const Aabb& other) {
-        if (!other.empty()) { add(other.min); add(other.max); }
+        if (!other.empty()) {
+            add(other.min);
+            add(other.max);
+        }
     }
     vec3 centre() const { return (min + max) * 0.5f; }
     vec3 extent() const { return max - min; }

@@ -9,9 +9,9 @@ namespace cave {
 
 struct OneEuroParams {
     double frequency = 120.0;  // Hz, until two timestamps give the real rate
-    double min_cutoff = 1.0;   // Hz: the cutoff at rest (lower: less jitter, more lag)
-    double beta = 0.0;         // cutoff increase per unit of speed (higher: less lag when moving)
-    double d_cutoff = 1.0;     // Hz: the cutoff of the speed estimate
+    double min_cutoff = 1.0;  // Hz: the cutoff at rest (lower: less jitter, more lag)
+    double beta = 0.0;  // cutoff increase per unit of speed (higher: less lag when moving)
+    double d_cutoff = 1.0;  // Hz: the cutoff of the speed estimate
 };
 
 class OneEuroFilter {

@@ -36,8 +36,8 @@ public:
 
 enum class AgentKind : std::uint8_t {
     standing,  // static, in small groups facing each other (the paper's groups)
-    walker,    // walks A* paths between destination nodes
-    calming,   // a trainee or firefighter: unaffected, calms those who see it
+    walker,  // walks A* paths between destination nodes
+    calming,  // a trainee or firefighter: unaffected, calms those who see it
 };
 
 struct AgentDesc {
@@ -45,7 +45,7 @@ struct AgentDesc {
     vec2 heading{1.0f, 0.0f};  // facing direction (normalised on add)
     float radius = 0.25f;
     float free_speed = 1.34f;  // m/s, unimpeded walking speed
-    float emotion = 0.0f;      // e
+    float emotion = 0.0f;  // e
     float susceptibility = 0.5f;
     float fear = 0.0f;
     AgentKind kind = AgentKind::standing;
@@ -55,16 +55,16 @@ struct AgentDesc {
     // nearest it, then to it.
     std::optional<vec2> goal;
     bool leaves_at_destination = false;  // an exit: the agent is evacuated on arrival
-    std::int32_t group = -1;             // walkers with the same group number (>= 0) keep together
+    std::int32_t group = -1;  // walkers with the same group number (>= 0) keep together
 };
 
 // What the renderer's procedural mannequin reads (blended, never snapped).
 struct ExpressiveMotion {
     float speed_scale = 1.0f;  // of the free speed
-    float stride = 1.0f;       // relative stride length
-    float head_pitch = 0.0f;   // radians, positive looks down
+    float stride = 1.0f;  // relative stride length
+    float head_pitch = 0.0f;  // radians, positive looks down
     float torso_pitch = 0.0f;  // radians, positive leans forward
-    float arm_swing = 1.0f;    // relative amplitude
+    float arm_swing = 1.0f;  // relative amplitude
 };
 
 struct Wall {
@@ -74,7 +74,7 @@ struct Wall {
 struct FireSource {
     vec2 position{0.0f};
     float intensity = 1.0f;
-    float smoke_radius = 0.0f;      // smoke around it, extinction coefficient falling linearly to 0 there
+    float smoke_radius = 0.0f;  // smoke around it, extinction coefficient falling linearly to 0 there
     float smoke_extinction = 0.0f;  // K (1/m) at the fire
 };
 
@@ -108,11 +108,11 @@ struct AvoidanceParams {
 // Panic (after Kim et al. 2012's stress mapping, as in Menge's StressGas) and herding
 // (Helbing, Farkas & Vicsek 2000) at fear 1; linear in fear in between.
 struct PanicParams {
-    float speed_gain = 0.6f;         // preferred speed x (1 + gain * fear)
-    float horizon_scale = 0.5f;      // time horizons x (1 - scale * fear)
-    float radius_scale = 0.2f;       // personal margin (radius) x (1 - scale * fear)
-    float herding = 0.5f;            // weight of the neighbours' mean direction at fear 1
-    float panic_threshold = 0.5f;    // fear above which an agent counts as panicking
+    float speed_gain = 0.6f;  // preferred speed x (1 + gain * fear)
+    float horizon_scale = 0.5f;  // time horizons x (1 - scale * fear)
+    float radius_scale = 0.2f;  // personal margin (radius) x (1 - scale * fear)
+    float herding = 0.5f;  // weight of the neighbours' mean direction at fear 1
+    float panic_threshold = 0.5f;  // fear above which an agent counts as panicking
 };
 
 // Walking groups (friends, a family; after Moussaïd et al. 2010's observation that groups
@@ -131,8 +131,8 @@ struct CrowdParams {
     AvoidanceParams avoidance;
     PanicParams panic;
     GroupParams groups;
-    float waypoint_reach = 0.6f;   // m: a waypoint counts as passed within this distance
-    float arrive_distance = 0.3f;     // m from a goal point
+    float waypoint_reach = 0.6f;  // m: a waypoint counts as passed within this distance
+    float arrive_distance = 0.3f;  // m from a goal point
     float destination_radius = 1.0f;  // m from a destination node
     float expressive_time = 0.5f;  // s, blend time constant of expressive motion
     std::uint64_t seed = 1;
@@ -252,10 +252,10 @@ private:
     std::vector<Pcg32> rng_;
     std::vector<AgentKind> kind_;
     std::vector<std::uint8_t> active_, arrived_, leaves_;
-    std::vector<std::int32_t> group_;        // the agent's group number, -1 none
+    std::vector<std::int32_t> group_;  // the agent's group number, -1 none
     std::vector<std::int32_t> group_index_;  // its dense index into group_centre_, -1 none
     std::vector<std::int32_t> group_numbers_;  // dense index -> group number
-    std::vector<vec2> group_centre_;           // per step: the mean position of each group's walkers
+    std::vector<vec2> group_centre_;  // per step: the mean position of each group's walkers
     std::vector<std::uint32_t> group_count_;
     std::vector<std::optional<WaypointGraph::Node>> destination_;
     std::vector<std::optional<vec2>> goal_;

@@ -30,8 +30,8 @@ struct CrowdScenario {
     double sample_interval = 0.1;
     int tracked_mood = -1;  // -1 sad, 0 neutral, 1 happy
     bool stop_when_evacuated = false;
-    bool report_paths = false;   // each agent's path, sampled every sample_interval
-    float density_cell = 1.0f;   // m; the density map's cells (0: no map)
+    bool report_paths = false;  // each agent's path, sampled every sample_interval
+    float density_cell = 1.0f;  // m; the density map's cells (0: no map)
     CrowdSystem crowd;
     std::vector<Door> doors;
 };

@@ -19,8 +19,8 @@
 namespace cave {
 
 enum class ContagionStrategy : std::uint8_t {
-    strong,      // B copies A's e
-    steps,       // B moves one step of {-1, 0, 1} towards A's e
+    strong,  // B copies A's e
+    steps,  // B moves one step of {-1, 0, 1} towards A's e
     continuous,  // beyond the paper: B moves `continuous_rate` of the way towards A's e
 };
 
@@ -29,10 +29,10 @@ enum class AppraisalTimer : std::uint8_t { exponential, fixed };
 struct EmotionParams {
     ContagionStrategy strategy = ContagionStrategy::strong;
     AppraisalTimer timer = AppraisalTimer::exponential;
-    float immunity = 1.0f;          // t, seconds between appraisals
-    float view_radius = 5.0f;       // the paper's 5 m field of view
+    float immunity = 1.0f;  // t, seconds between appraisals
+    float view_radius = 5.0f;  // the paper's 5 m field of view
     float view_angle_deg = 360.0f;  // view cone (full angle); 360 sees all around
-    bool well_mixed = false;        // every agent perceives every other (the SI model's assumption)
+    bool well_mixed = false;  // every agent perceives every other (the SI model's assumption)
     bool neutral_contagious = false;
     float continuous_rate = 0.5f;
 

@@ -77,8 +77,8 @@ class Problem {
 public:
     // Walls first (they stay hard when the problem is infeasible), then neighbours.
     void add_wall(vec2 position, float radius, vec2 closest_wall_point, float time_horizon, float time_step);
-    void add_neighbour(vec2 position, vec2 velocity, float radius, vec2 other_position, vec2 other_velocity, float other_radius,
-                       float time_horizon, float time_step, float responsibility = 0.5f);
+    void add_neighbour(vec2 position, vec2 velocity, float radius, vec2 other_position, vec2 other_velocity, float other_radius, float time_horizon,
+                       float time_step, float responsibility = 0.5f);
     // add_neighbour for each of the others, in order (the same half-planes, bit for bit),
     // computed four at a time without a branch per neighbour: which side of the velocity
     // obstacle a neighbour's plane lies on is a coin toss in a crowd, and the mispredicted

@@ -55,9 +55,9 @@ private:
     vec2 origin_{0.0f};
     std::int32_t columns_ = 0, rows_ = 0;
     std::vector<std::uint32_t> cell_start_;  // columns*rows + 1 offsets into sorted_
-    std::vector<std::uint32_t> sorted_;      // point indices grouped by cell
-    std::vector<vec2> sorted_points_;        // the points in the same order
-    std::vector<std::uint32_t> cell_of_;     // scratch: each point's cell (UINT32_MAX: left out)
+    std::vector<std::uint32_t> sorted_;  // point indices grouped by cell
+    std::vector<vec2> sorted_points_;  // the points in the same order
+    std::vector<std::uint32_t> cell_of_;  // scratch: each point's cell (UINT32_MAX: left out)
 };
 
 template <class Fn>

@@ -68,7 +68,7 @@ struct DisplayConfig {
     float far_clip = 500.0f;
     // The speaker set the rig's room has ("audio": {"speakers": "5.1"}): "stereo" or "5.1".
     std::string speakers = "stereo";
-    std::vector<Screen> screens;    // for a mirror rig: none (the windows are computed)
+    std::vector<Screen> screens;  // for a mirror rig: none (the windows are computed)
     std::optional<MirrorSetup> mirror;
 
     // The same rig drawn into an output `factor` times the size (viewports scaled and

@@ -7,9 +7,9 @@
 namespace cave {
 
 struct OffAxisView {
-    mat4 view;        // world -> eye space aligned with the screen (x right, y up, -z into it)
+    mat4 view;  // world -> eye space aligned with the screen (x right, y up, -z into it)
     mat4 projection;  // right-handed, clip depth 0..1, NDC y up
-    float distance;   // eye to the screen plane, metres (negative: eye behind the screen)
+    float distance;  // eye to the screen plane, metres (negative: eye behind the screen)
 };
 
 // pa, pb, pc: the screen's lower-left, lower-right and upper-left corners; pe: the eye.

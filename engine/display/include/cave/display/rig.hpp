@@ -16,7 +16,7 @@ namespace cave {
 
 enum class RigMode {
     tracked,  // off-axis projection per screen and eye from the head pose (Kooima)
-    paper,    // the paper's fixed cameras: 90 degrees, turned by each screen's paper_yaw_deg
+    paper,  // the paper's fixed cameras: 90 degrees, turned by each screen's paper_yaw_deg
 };
 
 struct HeadPose {

@@ -109,8 +109,8 @@ public:
 
     T& get(Entity e) {
         if (T* p = try_get(e)) return *p;
-        throw std::logic_error("World: entity " + std::to_string(e.index) + ":" + std::to_string(e.generation) +
-                               " has no " + std::string(component_name()));
+        throw std::logic_error("World: entity " + std::to_string(e.index) + ":" + std::to_string(e.generation) + " has no " +
+                               std::string(component_name()));
     }
 
     // Dense value i belongs to entities()[i].

@@ -24,9 +24,7 @@ public:
     Entity create();
     // Frees the slot; returns false (and does nothing) for a dead or stale handle.
     bool destroy(Entity e);
-    bool alive(Entity e) const {
-        return e.index < slots_.size() && slots_[e.index].alive && slots_[e.index].generation == e.generation;
-    }
+    bool alive(Entity e) const { return e.index < slots_.size() && slots_[e.index].alive && slots_[e.index].generation == e.generation; }
     std::size_t alive_count() const { return alive_count_; }
     std::size_t slot_count() const { return slots_.size(); }
     // The live handle for a slot index, or null_entity.
@@ -49,7 +47,5 @@ private:
 
 template <>
 struct std::hash<cave::Entity> {
-    std::size_t operator()(cave::Entity e) const noexcept {
-        return std::hash<std::uint64_t>{}((std::uint64_t{e.generation} << 32) | e.index);
-    }
+    std::size_t operator()(cave::Entity e) const noexcept { return std::hash<std::uint64_t>{}((std::uint64_t{e.generation} << 32) | e.index); }
 };

@@ -21,12 +21,12 @@ inline constexpr Phase all_phases[] = {Phase::input, Phase::fixed_update, Phase:
 std::string_view to_string(Phase phase);
 
 struct FrameContext {
-    double dt = 0;                  // seconds: the fixed step in fixed_update, the frame time elsewhere
-    double time = 0;                // simulation time in seconds at the start of this step/frame
-    double alpha = 0;               // presentation interpolation between the last two fixed steps
-    std::uint64_t frame = 0;        // presentation frame number
-    std::uint64_t step = 0;         // fixed step number (in fixed_update)
-    JobSystem* jobs = nullptr;      // may be null: run serially
+    double dt = 0;  // seconds: the fixed step in fixed_update, the frame time elsewhere
+    double time = 0;  // simulation time in seconds at the start of this step/frame
+    double alpha = 0;  // presentation interpolation between the last two fixed steps
+    std::uint64_t frame = 0;  // presentation frame number
+    std::uint64_t step = 0;  // fixed step number (in fixed_update)
+    JobSystem* jobs = nullptr;  // may be null: run serially
 };
 
 using SystemFn = std::function<void(World&, const FrameContext&)>;

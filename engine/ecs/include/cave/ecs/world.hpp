@@ -199,8 +199,12 @@ private:
     using Pools = std::tuple<ComponentPool<Ts>*...>;
 
     struct LockAll {
-        explicit LockAll(Pools& p) : pools(p) { std::apply([](auto*... x) { (x->lock(), ...); }, pools); }
-        ~LockAll() { std::apply([](auto*... x) { (x->unlock(), ...); }, pools); }
+        explicit LockAll(Pools& p) : pools(p) {
+            std::apply([](auto*... x) { (x->lock(), ...); }, pools);
+        }
+        ~LockAll() {
+            std::apply([](auto*... x) { (x->unlock(), ...); }, pools);
+        }
         Pools& pools;
     };
 

@@ -16,10 +16,10 @@
 namespace cave {
 
 struct StreamInfo {
-    std::string name;     // e.g. "accel"; the channel is "<device id>/<name>"
+    std::string name;  // e.g. "accel"; the channel is "<device id>/<name>"
     SampleKind kind = SampleKind::buttons;
-    double rate_hz = 0;   // nominal; 0 for event streams
-    std::string unit;     // e.g. "m/s^2", "mm", "px"; empty when unitless
+    double rate_hz = 0;  // nominal; 0 for event streams
+    std::string unit;  // e.g. "m/s^2", "mm", "px"; empty when unitless
     // Names of the stream's elements, so input bindings can say "wiimote.0.button.B":
     // bits of a buttons stream, values of an axes stream, x/y/z of a vector stream.
     std::vector<std::string> elements;

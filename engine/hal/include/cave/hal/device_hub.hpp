@@ -20,9 +20,9 @@
 namespace cave {
 
 struct HubOptions {
-    std::uint32_t queue_capacity = 4096;       // per device, power of two
+    std::uint32_t queue_capacity = 4096;  // per device, power of two
     Nanoseconds reconnect_interval = 1'000'000'000;
-    Nanoseconds read_timeout = 100'000'000;    // threaded devices: how long read() may block
+    Nanoseconds read_timeout = 100'000'000;  // threaded devices: how long read() may block
     std::uint32_t depth_frames = 8;
     std::uint32_t depth_width = 640, depth_height = 480;
 };
@@ -30,12 +30,12 @@ struct HubOptions {
 // Per-device overrides of the hub's defaults (a depth camera wants a short queue of big
 // frames, a 1 kHz sensor a long one; a wireless remote reconnects less eagerly).
 struct DeviceOptions {
-    std::uint32_t queue_capacity = 0;     // 0: the hub's
-    Nanoseconds reconnect_interval = 0;   // 0: the hub's
+    std::uint32_t queue_capacity = 0;  // 0: the hub's
+    Nanoseconds reconnect_interval = 0;  // 0: the hub's
 };
 
 struct HubStream {
-    std::string device;     // the device's id
+    std::string device;  // the device's id
     std::uint16_t device_index = 0;
     StreamInfo info;
     std::string channel() const { return device + "/" + info.name; }
@@ -44,8 +44,8 @@ struct HubStream {
 struct DeviceStatus {
     std::string id;
     DeviceState state = DeviceState::absent;
-    std::uint64_t samples = 0;     // delivered into the queue
-    std::uint64_t dropped = 0;     // oldest dropped from a full queue, or never made (no free frame)
+    std::uint64_t samples = 0;  // delivered into the queue
+    std::uint64_t dropped = 0;  // oldest dropped from a full queue, or never made (no free frame)
     std::uint64_t reconnects = 0;
     std::string last_error;
 };

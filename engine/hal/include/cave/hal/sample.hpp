@@ -12,22 +12,22 @@
 namespace cave {
 
 enum class SampleKind : std::uint8_t {
-    buttons,      // a bit mask of pressed buttons
-    axes,         // up to 8 values in [-1, 1] (sticks, triggers) or raw units, per stream
-    vector,       // "vec3": a 3-vector: acceleration (m/s^2 or g, per stream), angular rate, ...
-    ir_dots,      // up to 4 tracked IR points in camera pixels (the Wii remote's camera)
-    pose,         // a position (m) and orientation, with a confidence in [0, 1]
+    buttons,  // a bit mask of pressed buttons
+    axes,  // up to 8 values in [-1, 1] (sticks, triggers) or raw units, per stream
+    vector,  // "vec3": a 3-vector: acceleration (m/s^2 or g, per stream), angular rate, ...
+    ir_dots,  // up to 4 tracked IR points in camera pixels (the Wii remote's camera)
+    pose,  // a position (m) and orientation, with a confidence in [0, 1]
     depth_frame,  // a depth image (mm) with its intrinsics, in a pool
-    gpio_event,   // a GPIO line edge
-    raw_bytes,    // transport bytes as they came (a HID report), up to 64
+    gpio_event,  // a GPIO line edge
+    raw_bytes,  // transport bytes as they came (a HID report), up to 64
 };
 inline constexpr int sample_kind_count = 8;
 const char* to_string(SampleKind kind);
 bool parse_sample_kind(const char* name, SampleKind& out);
 
 struct IrDot {
-    float x, y;   // pixels, 0..1023 x 0..767 on a Wii remote
-    float size;   // blob size, 0 when the device does not report it
+    float x, y;  // pixels, 0..1023 x 0..767 on a Wii remote
+    float size;  // blob size, 0 when the device does not report it
 };
 
 struct DepthFrameHandle {
@@ -38,11 +38,11 @@ struct DepthFrameHandle {
 struct Sample {
     static constexpr std::size_t max_axes = 8, max_ir_dots = 4, max_raw_bytes = 64;
 
-    std::uint16_t stream = 0;        // the hub's stream index
+    std::uint16_t stream = 0;  // the hub's stream index
     SampleKind kind = SampleKind::buttons;
-    std::uint32_t sequence = 0;      // per stream, from 0, gap = lost samples
-    Nanoseconds host_time = 0;       // host monotonic time at receipt
-    Nanoseconds device_time = -1;    // the device's own clock where it has one, else -1
+    std::uint32_t sequence = 0;  // per stream, from 0, gap = lost samples
+    Nanoseconds host_time = 0;  // host monotonic time at receipt
+    Nanoseconds device_time = -1;  // the device's own clock where it has one, else -1
     union {
         std::uint32_t buttons;
         struct {

@@ -27,8 +27,8 @@ namespace cave {
 
 struct AxisBinding {
     std::string positive, negative;  // digital: buttons/keys/lines
-    std::string axis;                // analog or relative: an element of an axes/vector stream
-    float scale = 1.0f;              // per-binding factor (e.g. mouse counts to axis units)
+    std::string axis;  // analog or relative: an element of an axes/vector stream
+    float scale = 1.0f;  // per-binding factor (e.g. mouse counts to axis units)
 };
 
 struct AxisConfig {
@@ -36,7 +36,7 @@ struct AxisConfig {
     std::vector<AxisBinding> bindings;
     float dead_zone = 0.0f;
     float sensitivity = 1.0f;
-    float gravity = 0.0f;   // 0: a released digital axis snaps back at once
+    float gravity = 0.0f;  // 0: a released digital axis snaps back at once
     bool snap = false;
     bool invert = false;
 };
@@ -47,7 +47,7 @@ struct ButtonConfig {
 };
 
 struct HeadConfig {
-    std::string channel;            // a pose stream ("head.0.pose"); empty: fixed
+    std::string channel;  // a pose stream ("head.0.pose"); empty: fixed
     // Further trackers of the same head ("kinect.1.head": a second camera). Each stream's
     // latest confident pose counts while it is younger than `fresh_s`; the head is then the
     // confidence-weighted mean of those within `agree_m` of the most confident (another
@@ -57,19 +57,19 @@ struct HeadConfig {
     float agree_m = 0.15f;
     double fresh_s = 0.1;
     vec3 position{0.0f, 1.7f, 0.0f};
-    float min_confidence = 0.5f;    // poses below it are ignored (the last good one stays)
+    float min_confidence = 0.5f;  // poses below it are ignored (the last good one stays)
     // Desktop mouse-look: while no tracker streams, these axes turn the fixed head (yaw and
     // pitch in radians per unit of axis value; pitch is held within +-85 degrees).
-    std::string look_x, look_y;     // axis names, e.g. "LookX", "LookY"; empty: no mouse-look
+    std::string look_x, look_y;  // axis names, e.g. "LookX", "LookY"; empty: no mouse-look
 };
 
 // The extinguisher's aim ray: from a device's pose stream (the Wii remote's "aim", local
 // -z along the ray) while it is confident, held briefly through dropouts, else from the
 // head along the view direction (mouse-look on a desktop: "the mouse aims").
 struct AimInputConfig {
-    std::string channel;             // a pose stream ("wiimote.0.aim"); empty: always the view
+    std::string channel;  // a pose stream ("wiimote.0.aim"); empty: always the view
     float min_confidence = 0.5f;
-    float hold_seconds = 0.3f;       // a lost device ray is kept this long before the view takes over
+    float hold_seconds = 0.3f;  // a lost device ray is kept this long before the view takes over
     vec3 view_offset{0.2f, -0.5f, 0.0f};  // the view fallback's origin, head frame (right hand, hip)
 };
 
@@ -87,7 +87,7 @@ ActionMapConfig load_action_map(const std::filesystem::path& file);
 struct AimRay {
     vec3 origin{0.0f, 1.2f, 0.0f};
     vec3 direction{0.0f, 0.0f, -1.0f};  // unit
-    bool from_device = false;           // false: the view fallback
+    bool from_device = false;  // false: the view fallback
 };
 
 struct TrackedHead {
@@ -106,15 +106,15 @@ public:
     const std::vector<std::string>& unbound() const { return unbound_; }
 
     void feed(const Sample& s);  // a sample from the hub (any stream; unbound ones are ignored)
-    void update(double dt);      // once per fixed step, after the step's samples
+    void update(double dt);  // once per fixed step, after the step's samples
 
-    int axis_index(std::string_view name) const;    // -1 if there is no such axis
+    int axis_index(std::string_view name) const;  // -1 if there is no such axis
     int button_index(std::string_view name) const;
     float axis(int index) const { return axis_values_.at(static_cast<std::size_t>(index)); }
     float axis(std::string_view name) const;
     bool button(int index) const { return button_state_.at(static_cast<std::size_t>(index)).down; }
     bool button(std::string_view name) const;
-    bool pressed(std::string_view name) const;   // went down in the last update
+    bool pressed(std::string_view name) const;  // went down in the last update
     bool released(std::string_view name) const;  // went up in the last update
     const TrackedHead& head() const { return head_; }
     const AimRay& aim() const { return aim_; }
@@ -125,9 +125,9 @@ public:
 private:
     struct Source {  // one element of one stream, e.g. bit 2 of wiimote.0/buttons
         std::uint16_t stream;
-        int element;          // bit / value / component index; -1: the whole stream (a GPIO line)
-        float value = 0;      // current reading (digital 0/1, analog as read)
-        float delta = 0;      // relative: summed since the last update
+        int element;  // bit / value / component index; -1: the whole stream (a GPIO line)
+        float value = 0;  // current reading (digital 0/1, analog as read)
+        float delta = 0;  // relative: summed since the last update
         bool relative = false;
     };
     struct ResolvedAxis {

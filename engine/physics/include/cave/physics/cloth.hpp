@@ -10,11 +10,11 @@
 namespace cave {
 
 struct ClothSpec {
-    vec3 origin{0.0f};           // corner of particle (0, 0)
-    vec3 u{1.0f, 0.0f, 0.0f};    // full extent along the columns
-    vec3 v{0.0f, 0.0f, 1.0f};    // full extent along the rows
+    vec3 origin{0.0f};  // corner of particle (0, 0)
+    vec3 u{1.0f, 0.0f, 0.0f};  // full extent along the columns
+    vec3 v{0.0f, 0.0f, 1.0f};  // full extent along the rows
     std::uint32_t columns = 10, rows = 10;  // particles per row / column
-    float mass = 1.0f;           // kg, the whole cloth
+    float mass = 1.0f;  // kg, the whole cloth
     bool bending = true;
     bool pin_first_row = false;  // hang it from its first row
 };

@@ -19,8 +19,7 @@ struct Colouring {
 
 // `particles` holds `arity` particle indices per constraint (2 for stretch, 4 for bending
 // and tetrahedra); `particle_count` bounds them.
-Colouring colour_constraints(std::span<const std::uint32_t> particles, std::uint32_t arity, std::uint32_t particle_count,
-                             ColouringOrder order);
+Colouring colour_constraints(std::span<const std::uint32_t> particles, std::uint32_t arity, std::uint32_t particle_count, ColouringOrder order);
 
 // True if no two constraints of one colour share a particle.
 bool colouring_valid(std::span<const std::uint32_t> particles, std::uint32_t arity, const Colouring& c);

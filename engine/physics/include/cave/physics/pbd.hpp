@@ -63,7 +63,7 @@ struct BendingConstraints {
 // Tetrahedral volume (the paper's eqs. 5-14, inverse-mass weighted).
 struct VolumeConstraints {
     std::vector<std::uint32_t> particles;  // 4 per constraint
-    std::vector<float> rest;               // signed rest volume
+    std::vector<float> rest;  // signed rest volume
     float compliance = 0.0f;
     std::vector<std::uint32_t> colour_start;
     std::array<std::uint32_t, 4> stage_colour_start{};
@@ -72,9 +72,9 @@ struct VolumeConstraints {
 
 struct Collider {
     enum class Kind { plane, sphere, capsule } kind = Kind::plane;
-    vec3 a{0.0f}, b{0.0f};        // plane: a point and b the normal; sphere: a centre; capsule: segment a-b
+    vec3 a{0.0f}, b{0.0f};  // plane: a point and b the normal; sphere: a centre; capsule: segment a-b
     float radius = 0.0f;
-    float friction = 0.2f;        // share of the tangential motion removed on contact
+    float friction = 0.2f;  // share of the tangential motion removed on contact
 };
 
 // The colour-parallel solver's inner loops: AVX2 when the processor has it (automatic),
@@ -82,20 +82,20 @@ struct Collider {
 enum class PbdSimd { automatic, scalar, avx2 };
 
 struct PbdSettings {
-    float dt = 0.01f;            // the paper's 10 ms
-    int iterations = 16;         // the paper's 16
+    float dt = 0.01f;  // the paper's 10 ms
+    int iterations = 16;  // the paper's 16
     int substeps = 1;
     vec3 gravity{0.0f, -9.81f, 0.0f};
-    vec3 wind{0.0f};             // m/s; drag on particles moving slower than the air
-    float wind_drag = 0.0f;      // 1/s
-    float damping = 0.0f;        // 1/s, on velocities
-    float max_speed = 100.0f;    // m/s: a bound that keeps abuse (huge forces, dt) finite
+    vec3 wind{0.0f};  // m/s; drag on particles moving slower than the air
+    float wind_drag = 0.0f;  // 1/s
+    float damping = 0.0f;  // 1/s, on velocities
+    float max_speed = 100.0f;  // m/s: a bound that keeps abuse (huge forces, dt) finite
     float collision_margin = 0.005f;
     PbdSimd simd = PbdSimd::automatic;  // avx2 on a processor without it falls back to scalar
 };
 
 enum class PbdSolver {
-    serial,           // one thread, colour order, array-of-vec3 code: the reference
+    serial,  // one thread, colour order, array-of-vec3 code: the reference
     colour_parallel,  // groups and colours over the job system, vectorised (pbd_parallel.hpp)
 };
 
@@ -123,7 +123,7 @@ public:
     std::vector<Collider> colliders;
     PbdSettings settings;
 
-    void add_stretch(std::uint32_t a, std::uint32_t b);           // rest length from the current positions
+    void add_stretch(std::uint32_t a, std::uint32_t b);  // rest length from the current positions
     void add_bending(std::uint32_t e0, std::uint32_t e1, std::uint32_t o0, std::uint32_t o1);
     void add_tetrahedron(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d);
 

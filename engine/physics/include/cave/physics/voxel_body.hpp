@@ -17,7 +17,7 @@ struct VoxelBodyRange {
 
 // Voxels (i, j, k) in [0, dims) whose centre `inside` accepts; voxel (0,0,0)'s corner at
 // `origin`; total mass spread evenly over the particles.
-VoxelBodyRange add_voxel_body(PbdSystem& system, vec3 origin, float voxel, glm::ivec3 dims,
-                              const std::function<bool(vec3 centre)>& inside, float mass);
+VoxelBodyRange add_voxel_body(PbdSystem& system, vec3 origin, float voxel, glm::ivec3 dims, const std::function<bool(vec3 centre)>& inside,
+                              float mass);
 
 }  // namespace cave

@@ -17,9 +17,9 @@
 namespace cave {
 
 struct GpuOptions {
-    std::string gpu_name;                           // empty: CAVE_GPU, else automatic
-    bool validation = false;                        // also on when CAVE_VALIDATION=1
-    std::vector<std::string> instance_extensions;   // e.g. what GLFW needs for a surface
+    std::string gpu_name;  // empty: CAVE_GPU, else automatic
+    bool validation = false;  // also on when CAVE_VALIDATION=1
+    std::vector<std::string> instance_extensions;  // e.g. what GLFW needs for a surface
     bool want_swapchain = false;
 };
 
@@ -61,8 +61,7 @@ private:
     void release();  // destroys what was created so far (also for a failed constructor)
     VkCommandBuffer begin_one_time();
     void end_one_time(VkCommandBuffer cmd);
-    static VKAPI_ATTR VkBool32 VKAPI_CALL on_debug_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                                           VkDebugUtilsMessageTypeFlagsEXT type,
+    static VKAPI_ATTR VkBool32 VKAPI_CALL on_debug_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT type,
                                                            const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
 
     VkInstance instance_ = VK_NULL_HANDLE;

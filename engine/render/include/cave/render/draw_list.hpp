@@ -34,9 +34,9 @@ struct DrawBatch {
     MaterialHandle material;  // resolved: override, else the primitive's, else invalid (default)
     std::uint32_t first_instance = 0;
     std::uint32_t instance_count = 0;
-    bool blended = false;      // drawn after opaque batches, without depth writes
-    bool skinned = false;      // vertices skinned with the joint palette
-    bool external = false;     // mesh.index is an ExternalMeshRenderer id, not an asset
+    bool blended = false;  // drawn after opaque batches, without depth writes
+    bool skinned = false;  // vertices skinned with the joint palette
+    bool external = false;  // mesh.index is an ExternalMeshRenderer id, not an asset
 };
 
 // Draws geometry registered with Renderer::add_external_mesh (GPU-written buffers).
@@ -48,8 +48,8 @@ struct ExternalMeshRenderer {
 
 struct LightData {
     std::vector<vec4> directional_direction;  // towards the light, xyz
-    std::vector<vec3> directional_color;      // colour * intensity
-    std::vector<vec4> point_position;         // xyz, w: range
+    std::vector<vec3> directional_color;  // colour * intensity
+    std::vector<vec4> point_position;  // xyz, w: range
     std::vector<vec3> point_color;
 };
 
@@ -57,12 +57,12 @@ struct DrawList {
     std::vector<InstanceData> instances;
     std::vector<DrawBatch> batches;
     std::vector<mat4> joint_matrices;  // palettes of all skinned instances, back to back
-    std::vector<LineVertex> lines;          // pairs, depth tested
+    std::vector<LineVertex> lines;  // pairs, depth tested
     std::vector<LineVertex> overlay_lines;  // pairs, drawn on top
     std::vector<ParticleInstance> particles[2];  // [ParticleBlend], in emission order (the renderer sorts alpha ones)
     LightData lights;
     std::uint64_t triangles = 0;  // per view, instances included
-    Aabb bounds;                  // world bounds of everything drawn
+    Aabb bounds;  // world bounds of everything drawn
 
     void clear();
 };

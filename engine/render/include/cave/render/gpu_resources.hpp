@@ -35,8 +35,7 @@ private:
 class GpuImage {
 public:
     GpuImage() = default;
-    GpuImage(const GpuContext& gpu, std::uint32_t width, std::uint32_t height, VkFormat format, VkImageUsageFlags usage,
-             VkImageAspectFlags aspect);
+    GpuImage(const GpuContext& gpu, std::uint32_t width, std::uint32_t height, VkFormat format, VkImageUsageFlags usage, VkImageAspectFlags aspect);
 
     VkImage get() const { return image_.get(); }
     VkImageView view() const { return view_.get(); }
@@ -66,8 +65,7 @@ void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAcce
 
 // Records a layout transition with a full pipeline barrier on the given stages.
 void transition_image(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
-                      VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
-                      VkAccessFlags2 dst_access);
+                      VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
 
 // Uploads RGBA8 pixels into a new sampled image (waits for the copy).
 GpuImage upload_texture(GpuContext& gpu, std::uint32_t width, std::uint32_t height, std::span<const std::uint8_t> rgba, bool srgb);

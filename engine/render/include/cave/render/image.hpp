@@ -31,7 +31,7 @@ struct ImageDifference {
     bool same_size = false;
     double fraction_within = 0;  // of pixels whose every channel differs by <= tolerance
     int max_channel_difference = 0;
-    ImageRgba8 visual;           // |a - b| amplified, for a person to look at
+    ImageRgba8 visual;  // |a - b| amplified, for a person to look at
 };
 
 ImageDifference compare_images(const ImageRgba8& a, const ImageRgba8& b, int tolerance);

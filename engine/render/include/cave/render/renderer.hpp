@@ -66,8 +66,8 @@ public:
     // Records the frame into `cmd`. The attachments must be in COLOR_ATTACHMENT_OPTIMAL /
     // DEPTH_ATTACHMENT_OPTIMAL; both are cleared (black, far) first, so pixels outside
     // every viewport stay black.
-    FrameStats record(VkCommandBuffer cmd, std::uint32_t slot, const DrawList& draws, std::span<const RenderView> views,
-                      VkImageView color, VkImageView depth, VkExtent2D extent);
+    FrameStats record(VkCommandBuffer cmd, std::uint32_t slot, const DrawList& draws, std::span<const RenderView> views, VkImageView color,
+                      VkImageView depth, VkExtent2D extent);
 
     // The GPU has finished the frame last recorded in `slot`: free what it used.
     void retire(std::uint32_t slot);
@@ -99,7 +99,7 @@ private:
         GpuBuffer indices;
         std::uint32_t count = 0;  // indices, or vertices when not indexed
         bool indexed = false;
-        BoundingSphere bounds;    // of the vertices uploaded, for per-view culling
+        BoundingSphere bounds;  // of the vertices uploaded, for per-view culling
     };
     struct External {
         ExternalMeshDesc desc;

@@ -66,7 +66,7 @@ struct Material {
     std::string name;
     vec4 base_color_factor{1.0f};
     TextureHandle base_color_texture;
-    float metallic = 1.0f;   // glTF defaults
+    float metallic = 1.0f;  // glTF defaults
     float roughness = 1.0f;
     vec3 emissive{0.0f};
     AlphaMode alpha_mode = AlphaMode::opaque;
@@ -83,7 +83,7 @@ struct Texture {
 
 struct Skin {
     std::string name;
-    std::vector<int> joint_nodes;             // node indices in the model it came from
+    std::vector<int> joint_nodes;  // node indices in the model it came from
     std::vector<mat4> inverse_bind_matrices;  // one per joint (identity when the file gives none)
 };
 

@@ -22,12 +22,12 @@ struct Camera {
     enum class Projection { perspective, orthographic };
     Projection projection = Projection::perspective;
     float yfov = glm::radians(60.0f);  // perspective: vertical field of view, radians
-    float aspect = 0.0f;               // 0: use the viewport's aspect ratio
-    float xmag = 1.0f;                 // orthographic half-width
-    float ymag = 1.0f;                 // orthographic half-height
+    float aspect = 0.0f;  // 0: use the viewport's aspect ratio
+    float xmag = 1.0f;  // orthographic half-width
+    float ymag = 1.0f;  // orthographic half-height
     float znear = 0.1f;
-    float zfar = 1000.0f;              // perspective: 0 means infinite
-    bool primary = false;              // the camera `cave render` uses when none is named
+    float zfar = 1000.0f;  // perspective: 0 means infinite
+    bool primary = false;  // the camera `cave render` uses when none is named
 
     // Right-handed view space looking down -z, Vulkan clip space (depth 0..1, y down is
     // the renderer's business: this is the glTF/OpenGL-convention projection).
@@ -69,7 +69,7 @@ struct DebugLines {
 struct Particle {
     vec3 position{0.0f};
     float size = 0.1f;  // world-space edge length of the sprite
-    vec4 color{1.0f};   // alpha fades the sprite
+    vec4 color{1.0f};  // alpha fades the sprite
 };
 enum class ParticleBlend { alpha, additive };
 struct ParticleSystem {
@@ -89,16 +89,16 @@ struct Light {
 
 // A sound source on an entity (engine/audio plays it at the entity's world position).
 struct AudioSource {
-    std::string clip;             // a sound's name: content/sounds/<clip>.wav or a built-in one
+    std::string clip;  // a sound's name: content/sounds/<clip>.wav or a built-in one
     float gain = 1.0f;
     float pitch = 1.0f;
     bool loop = false;
-    bool spatial = true;          // false: heard as is, wherever the listener is (music, voice-over)
+    bool spatial = true;  // false: heard as is, wherever the listener is (music, voice-over)
     bool play_on_start = true;
-    bool stream = false;          // read from its file while playing (long sounds)
+    bool stream = false;  // read from its file while playing (long sounds)
     std::string bus = "effects";  // effects, voice or ambience: each category has its own gain
     float reference_distance = 1.0f;  // inverse distance, clamped: full gain up to here
-    float max_distance = 100.0f;      // no further attenuation beyond
+    float max_distance = 100.0f;  // no further attenuation beyond
     float rolloff = 1.0f;
     float cone_inner_deg = 360.0f, cone_outer_deg = 360.0f, cone_outer_gain = 0.0f;  // directional: along the entity's -z
 };

@@ -25,9 +25,9 @@ struct GltfNode {
     vec3 scale{1.0f};
     int parent = -1;
     std::vector<int> children;
-    int mesh = -1;    // index into GltfModel::meshes
+    int mesh = -1;  // index into GltfModel::meshes
     int camera = -1;  // index into GltfModel::cameras
-    int skin = -1;    // index into GltfModel::skins
+    int skin = -1;  // index into GltfModel::skins
 };
 
 struct GltfModel {
@@ -67,7 +67,6 @@ struct GltfInstance {
 GltfInstance instantiate_gltf(World& world, const GltfModel& model, Entity parent = null_entity);
 
 // Adds an Animator that plays model.animations[clip] on the instance.
-Animator& add_animator(World& world, Entity holder, const GltfModel& model, const GltfInstance& instance,
-                       std::size_t clip = 0);
+Animator& add_animator(World& world, Entity holder, const GltfModel& model, const GltfInstance& instance, std::size_t clip = 0);
 
 }  // namespace cave

@@ -7,7 +7,7 @@
 
 namespace cave {
 
-MeshPrimitive make_cube(float size = 1.0f);                        // centred, 24 vertices
+MeshPrimitive make_cube(float size = 1.0f);  // centred, 24 vertices
 MeshPrimitive make_plane(float width = 1.0f, float depth = 1.0f);  // in XZ, facing +y
 MeshPrimitive make_sphere(float radius = 0.5f, int segments = 24, int rings = 16);
 

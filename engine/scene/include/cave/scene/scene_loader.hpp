@@ -20,7 +20,7 @@ namespace cave {
 struct LoadedScene {
     std::string name;
     std::string file;
-    std::vector<Entity> roots;     // top-level entities, in file order
+    std::vector<Entity> roots;  // top-level entities, in file order
     std::vector<Entity> entities;  // every entity created, parents first
 };
 

@@ -14,16 +14,29 @@ namespace cave {
 class Transform {
 public:
     Transform() = default;
-    Transform(vec3 position, quat rotation = quat(1, 0, 0, 0), vec3 scale = vec3(1))
-        : position_(position), rotation_(rotation), scale_(scale) {}
+    Transform(vec3 position, quat rotation = quat(1, 0, 0, 0), vec3 scale = vec3(1)) : position_(position), rotation_(rotation), scale_(scale) {}
 
     vec3 position() const { return position_; }
     quat rotation() const { return rotation_; }
     vec3 scale() const { return scale_; }
-    void set_position(vec3 p) { position_ = p; dirty_ = true; }
-    void set_rotation(quat r) { rotation_ = r; dirty_ = true; }
-    void set_scale(vec3 s) { scale_ = s; dirty_ = true; }
-    void set_local(vec3 p, quat r, vec3 s) { position_ = p; rotation_ = r; scale_ = s; dirty_ = true; }
+    void set_position(vec3 p) {
+        position_ = p;
+        dirty_ = true;
+    }
+    void set_rotation(quat r) {
+        rotation_ = r;
+        dirty_ = true;
+    }
+    void set_scale(vec3 s) {
+        scale_ = s;
+        dirty_ = true;
+    }
+    void set_local(vec3 p, quat r, vec3 s) {
+        position_ = p;
+        rotation_ = r;
+        scale_ = s;
+        dirty_ = true;
+    }
     // Decomposes an affine matrix (glTF nodes may give one) into position/rotation/scale.
     void set_local_matrix(const mat4& m);
 

@@ -17,7 +17,7 @@ public:
 
 struct OptionSpec {
     std::set<std::string> with_value;  // e.g. "scene", "frames"
-    std::set<std::string> flags;       // e.g. "help", "json"
+    std::set<std::string> flags;  // e.g. "help", "json"
     std::size_t max_positional = 0;
 };
 

@@ -14,7 +14,8 @@ namespace cave {
 
 class TraineeBot;
 
-std::vector<std::unique_ptr<Device>> make_bot_devices(std::shared_ptr<const TraineeBot> bot, const std::filesystem::path& content, std::uint64_t seed);
+std::vector<std::unique_ptr<Device>> make_bot_devices(std::shared_ptr<const TraineeBot> bot, const std::filesystem::path& content,
+                                                      std::uint64_t seed);
 // Where the trainee holds the extinguisher in the CAVE (content/devices/wiimote.json).
 vec3 bot_remote_position(const std::filesystem::path& content);
 

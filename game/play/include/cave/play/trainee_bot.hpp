@@ -23,12 +23,12 @@ const char* to_string(BotProfile p);
 
 // What the trainee's hands do at the moment.
 struct BotCommand {
-    vec2 stick{0.0f};          // Nunchuk: x turns, y walks
-    bool interact = false;     // the Wii remote's 1 button
-    bool pin = false;          // the safety pin is out (the GPIO pin switch)
-    bool lever = false;        // the lever is squeezed (the GPIO lever switch)
+    vec2 stick{0.0f};  // Nunchuk: x turns, y walks
+    bool interact = false;  // the Wii remote's 1 button
+    bool pin = false;  // the safety pin is out (the GPIO pin switch)
+    bool lever = false;  // the lever is squeezed (the GPIO lever switch)
     bool extend = false, retract = false;  // the Nunchuk's C and Z (the ladder, in the basket)
-    vec3 aim{0, 0, -1};        // the extinguisher's direction, CAVE frame
+    vec3 aim{0, 0, -1};  // the extinguisher's direction, CAVE frame
 };
 
 class TraineeBot {
@@ -50,7 +50,7 @@ private:
     BotProfile profile_;
     vec3 remote_position_;
     BotCommand command_;
-    std::size_t step_ = 0;      // route step
+    std::size_t step_ = 0;  // route step
     enum class Phase { route, act, wait, standoff, fight } phase_ = Phase::route;
     double phase_since_ = 0, fight_start_ = -1, squeeze_start_ = -1, quiet_since_ = -1;
     std::size_t fight_target_ = 0;  // the game's target index when this fight began

@@ -35,11 +35,11 @@ class TraineeBot;
 // What the game wrote down, for the report.
 struct TrainingSample {
     double t = 0;
-    float fire_intensity = 0;      // sum over burning cells
+    float fire_intensity = 0;  // sum over burning cells
     std::uint32_t burning_cells = 0;
-    float agent_kg = 0;            // left in the extinguisher (0 before it is found)
-    vec3 position{0.0f};           // the trainee (the CAVE's centre), world
-    std::optional<vec2> aim_point; // where the aim crosses the fire's plane: lateral, height above its base
+    float agent_kg = 0;  // left in the extinguisher (0 before it is found)
+    vec3 position{0.0f};  // the trainee (the CAVE's centre), world
+    std::optional<vec2> aim_point;  // where the aim crosses the fire's plane: lateral, height above its base
     bool discharging = false;
     std::string stage;
 };
@@ -88,25 +88,25 @@ public:
     const training::FireField& fire() const { return fire_; }
     const training::AgentSpray& spray() const { return spray_; }
     const training::Extinguisher& extinguisher() const { return extinguisher_; }
-    const training::PassResult& pass() const { return pass_.result(); }         // the current target's
-    const training::PassResult& first_pass() const;                            // the first target's (the report's "pass")
-    const training::FireTarget& target() const;                                // the fire to put out now
+    const training::PassResult& pass() const { return pass_.result(); }  // the current target's
+    const training::PassResult& first_pass() const;  // the first target's (the report's "pass")
+    const training::FireTarget& target() const;  // the fire to put out now
     std::size_t target_index() const { return target_index_; }
     const std::vector<TargetResult>& targets_done() const { return targets_done_; }
     Aabb target_bounds() const { return fire_.burning_bounds(target().surfaces); }
     const std::optional<LadderState>& ladder() const { return ladder_; }
     vec3 basket_position() const;
-    vec3 position() const { return position_; }   // the CAVE's floor centre, world
-    float yaw() const { return yaw_; }            // radians, 0 faces -z
-    vec2 forward() const;                          // heading in x-z
+    vec3 position() const { return position_; }  // the CAVE's floor centre, world
+    float yaw() const { return yaw_; }  // radians, 0 faces -z
+    vec2 forward() const;  // heading in x-z
     bool holding() const { return holding_; }
     bool paused() const { return paused_; }
     double time() const { return time_; }
     const std::string& stage() const { return stage_; }
-    std::string instruction() const;               // the text shown for the stage
+    std::string instruction() const;  // the text shown for the stage
     vec3 nozzle() const { return nozzle_; }
     const ExtinguisherHose& hose() const { return hose_; }
-    vec3 extinguisher_body() const;   // where the held extinguisher hangs (world)
+    vec3 extinguisher_body() const;  // where the held extinguisher hangs (world)
     // Draw the held extinguisher and its hose: on a desktop (no real one in the hand);
     // in the CAVE the trainee holds the real one.
     void set_show_held_extinguisher(bool show) { show_held_ = show; }
@@ -118,7 +118,7 @@ public:
     std::uint32_t forced_rekindles() const { return forced_rekindles_; }
     const std::vector<TrainingSample>& samples() const { return samples_; }
     const std::vector<TrainingEvent>& events() const { return events_; }
-    const EvacuationCrowd* crowd() const { return crowd_.get(); }   // none without civilians
+    const EvacuationCrowd* crowd() const { return crowd_.get(); }  // none without civilians
     const std::vector<CrowdMix>& crowd_samples() const { return crowd_samples_; }
 
     // The session stopped before the game decided (a window closed, --seconds ran out):

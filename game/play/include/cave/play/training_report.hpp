@@ -17,12 +17,12 @@ class TrainingGame;
 
 struct ReportContext {
     std::uint64_t seed = 0;
-    std::uint64_t frames = 0;       // presentation frames run
+    std::uint64_t frames = 0;  // presentation frames run
     std::uint64_t state_hash = 0;
     std::string trainee, recording, display;
     double fps = 30;
-    std::uint32_t every = 1;        // frame_N.png is presentation frame N * every
-    std::filesystem::path frames_dir;          // where frame_N.png were written (empty: none)
+    std::uint32_t every = 1;  // frame_N.png is presentation frame N * every
+    std::filesystem::path frames_dir;  // where frame_N.png were written (empty: none)
     std::optional<DisplayConfig> display_config;  // to cut the frames into walls
 };
 

@@ -22,12 +22,12 @@ struct RunOptions {
     std::optional<std::string> content;  // the content folder (default: found next to the program)
 
     // What runs.
-    std::optional<std::string> scene;     // default: the scenario's, else content/scenes/demo.json
+    std::optional<std::string> scene;  // default: the scenario's, else content/scenes/demo.json
     std::optional<std::string> scenario;  // a training scenario: a name in content/scenarios or a file
-    std::optional<std::string> bot;       // a scripted trainee's profile (with a scenario)
+    std::optional<std::string> bot;  // a scripted trainee's profile (with a scenario)
     std::optional<std::string> instructor;  // the instructor's keys at session times (with --bot)
-    bool banner = false;                  // add the demo's cloth banner (content/prefabs/banner.json)
-    std::optional<std::string> input;     // the action map file (default content/input/default.json)
+    bool banner = false;  // add the demo's cloth banner (content/prefabs/banner.json)
+    std::optional<std::string> input;  // the action map file (default content/input/default.json)
 
     // How long, how fast.
     std::optional<long long> frames;
@@ -35,17 +35,17 @@ struct RunOptions {
     double fps = 30;
     double step_ms = 10;
     std::optional<std::uint64_t> seed;  // default: the replay's, else 1
-    unsigned threads = 0;               // 0: every core but one
+    unsigned threads = 0;  // 0: every core but one
     bool realtime = false;
 
     // Where the input comes from.
     std::optional<std::string> replay;
     double replay_from = 0;  // seconds into the recording
     bool replay_loop = false;
-    std::optional<std::string> head_source;           // recorded, kinect, dtrack or fixed
+    std::optional<std::string> head_source;  // recorded, kinect, dtrack or fixed
     std::optional<std::vector<std::string>> devices;  // live drivers (a window, or a cluster's master)
-    std::optional<std::string> record;                // keep the session in this MCAP file
-    std::optional<std::string> trainee;               // the pseudonym stored with --record
+    std::optional<std::string> record;  // keep the session in this MCAP file
+    std::optional<std::string> trainee;  // the pseudonym stored with --record
 
     // What is shown.
     std::string out = "out/run";

@@ -26,8 +26,8 @@ class MpiLink;
 // a scenario's default.
 struct ResolvedDisplay {
     std::filesystem::path file;  // absolute
-    DisplayConfig config;        // as the file says (the render settings hold it scaled to --size)
-    std::string hash;            // of the file's bytes, for a recording's metadata
+    DisplayConfig config;  // as the file says (the render settings hold it scaled to --size)
+    std::string hash;  // of the file's bytes, for a recording's metadata
 };
 
 struct RunPlan {
@@ -36,11 +36,11 @@ struct RunPlan {
     SessionConfig session;
     std::optional<ResolvedDisplay> display;
     std::shared_ptr<const McapReader> replay;  // the replayed recording, if any
-    SessionMetadata recorded;                  // its metadata (empty without --replay)
-    std::string head_source = "recorded";      // recorded, kinect, dtrack or fixed
-    std::optional<TrainingSetup> training;     // a training scenario's game, bot and name
-    std::vector<std::uint32_t> screen_rank;    // on a cluster: per display screen, the rank that draws it
-    bool render_node = false;                  // a cluster rank besides the master: draws, writes nothing else
+    SessionMetadata recorded;  // its metadata (empty without --replay)
+    std::string head_source = "recorded";  // recorded, kinect, dtrack or fixed
+    std::optional<TrainingSetup> training;  // a training scenario's game, bot and name
+    std::vector<std::uint32_t> screen_rank;  // on a cluster: per display screen, the rank that draws it
+    bool render_node = false;  // a cluster rank besides the master: draws, writes nothing else
 };
 
 // Throws cli::UsageError for options the files make impossible, ConfigError naming a bad

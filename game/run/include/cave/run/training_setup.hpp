@@ -30,8 +30,8 @@ std::optional<std::string> training_scenario(const RunOptions& options, const st
 // Loads the scenario (ConfigError names the file and field) and sets the session up for it:
 // its scene (unless --scene), its length (unless given, or a replay's step log says), the
 // game, and with --bot the scripted trainee's devices as the session's input.
-TrainingSetup setup_training(const std::string& scenario, const RunOptions& options, const std::filesystem::path& content,
-                             bool replay_has_step_log, SessionConfig& config);
+TrainingSetup setup_training(const std::string& scenario, const RunOptions& options, const std::filesystem::path& content, bool replay_has_step_log,
+                             SessionConfig& config);
 // The display a scenario run shows by default: the Kassel CAVE headless, the desktop in a window.
 std::filesystem::path default_training_display(const std::filesystem::path& content, bool window);
 

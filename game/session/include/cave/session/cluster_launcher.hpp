@@ -20,16 +20,16 @@ inline constexpr const char* cluster_error_file = "cluster-error.txt";
 
 struct ClusterJob {
     std::vector<std::string> run_args;  // `cave run` options (without --cluster)
-    unsigned ranks = 4;                 // master + 3 walls (the Kassel CAVE)
+    unsigned ranks = 4;  // master + 3 walls (the Kassel CAVE)
     unsigned max_restarts = 3;
     std::string mpirun = "mpirun";
     std::vector<std::string> mpi_args;  // extra mpirun options (a hostfile, ...)
-    bool oversubscribe = false;         // more ranks than cores (one machine)
-    bool quiet = false;                 // the job's output to /dev/null (benchmarks)
+    bool oversubscribe = false;  // more ranks than cores (one machine)
+    bool quiet = false;  // the job's output to /dev/null (benchmarks)
 };
 
 struct ClusterJobResult {
-    int exit_code = 0;       // of the last attempt
+    int exit_code = 0;  // of the last attempt
     unsigned restarts = 0;
     std::vector<std::uint64_t> resumed_at;  // the frame each restart resumed at
     std::filesystem::path out_dir;

@@ -31,22 +31,22 @@ namespace cave {
 // What a device factory may need besides its id.
 struct DeviceContext {
     std::filesystem::path content;  // content/: the devices' configs (content/devices/*.json)
-    std::uint64_t seed = 1;         // simulated devices draw their own random streams from it
-    GLFWwindow* window = nullptr;   // keyboard and mouse read a window's events
+    std::uint64_t seed = 1;  // simulated devices draw their own random streams from it
+    GLFWwindow* window = nullptr;  // keyboard and mouse read a window's events
 };
 
 struct DeviceEntry {
-    const char* id;      // "wiimote.0"; "gamepad.N" stands for gamepad.0, gamepad.1, ...
-    const char* kind;    // keyboard, mouse, gamepad, wiimote, gpio, depth_camera, tracker, head_tracker, board_tracker
+    const char* id;  // "wiimote.0"; "gamepad.N" stands for gamepad.0, gamepad.1, ...
+    const char* kind;  // keyboard, mouse, gamepad, wiimote, gpio, depth_camera, tracker, head_tracker, board_tracker
     const char* driver;  // what the live driver reads through (GLFW, hidapi, ...); nullptr: simulated only
     const char* config;  // its config file in the content folder, nullptr: none
-    const char* help;            // what the live device is, in a few words (usage texts); nullptr: none
+    const char* help;  // what the live device is, in a few words (usage texts); nullptr: none
     const char* simulated_help;  // what its simulated stand-in is; nullptr: none
-    std::unique_ptr<Device> (*make_live)(const std::string& id, const DeviceContext& context);       // nullptr: none
+    std::unique_ptr<Device> (*make_live)(const std::string& id, const DeviceContext& context);  // nullptr: none
     std::unique_ptr<Device> (*make_simulated)(const std::string& id, const DeviceContext& context);  // nullptr: none
     bool simulated_by_default = false;  // in `cave record --simulate`'s set when --devices is not given
-    bool glfw = false;                  // keyboard, mouse, gamepads: a window's (set up by make_window_devices)
-    bool tracks_head = false;           // a depth camera whose head tracker can move the rig
+    bool glfw = false;  // keyboard, mouse, gamepads: a window's (set up by make_window_devices)
+    bool tracks_head = false;  // a depth camera whose head tracker can move the rig
 
     bool live() const { return make_live != nullptr; }
     bool simulated() const { return make_simulated != nullptr; }
@@ -58,9 +58,9 @@ const DeviceEntry* find_device(std::string_view id);
 
 // Which entries a list or a text is about.
 enum class DeviceFilter {
-    live,           // every live driver
+    live,  // every live driver
     live_hardware,  // live drivers besides a window's keyboard, mouse and gamepad (cave run --devices)
-    simulated,      // every simulated device
+    simulated,  // every simulated device
 };
 // "wiimote.0, gpio.extinguisher, ...": the ids, in catalog order.
 std::string device_ids(DeviceFilter filter);

@@ -40,9 +40,9 @@ public:
 
 private:
     // The constructor's steps, in order.
-    void load_scene();         // the scene, the prefabs added to it, the soft bodies' systems
+    void load_scene();  // the scene, the prefabs added to it, the soft bodies' systems
     void make_presentation();  // the renderer and its target (PNG frames, a window, a cluster's walls)
-    void make_input();         // the input source, opened, and its recording
+    void make_input();  // the input source, opened, and its recording
 
     struct Presentation;  // the renderer and its target, when rendering
     void present(double simulation_time);

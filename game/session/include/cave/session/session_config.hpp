@@ -35,13 +35,13 @@ struct RenderSettings {
     std::filesystem::path out_dir;  // frame_00000.png, ... (stereo pairs: frame_00000-left.png, -right.png)
     GpuOptions gpu;
     RendererOptions renderer;
-    std::string camera;             // empty: the scene's primary camera
+    std::string camera;  // empty: the scene's primary camera
     std::optional<DisplayConfig> display;  // draw a display rig's views instead of the camera
     HeadPose head;
     RigMode rig_mode = RigMode::tracked;
-    bool window = false;            // a GLFW window in real time instead of PNG frames
+    bool window = false;  // a GLFW window in real time instead of PNG frames
     bool vsync = true;
-    std::uint32_t every = 1;        // headless: render and write every Nth presentation frame only
+    std::uint32_t every = 1;  // headless: render and write every Nth presentation frame only
     // Headless with a display: also each screen's part of the frame, as a render node of a
     // cluster writes it (DIR/wall-NAME/frame_NNNNN.png).
     bool wall_images = false;
@@ -54,10 +54,10 @@ struct RenderSettings {
 // and broadcasts a frame packet per presented frame; every rank draws its screens and waits
 // at the swap barrier before it writes them. docs/cluster.md.
 struct ClusterSettings {
-    MpiLink* link = nullptr;                 // this process's place in the job
+    MpiLink* link = nullptr;  // this process's place in the job
     std::vector<std::uint32_t> screen_rank;  // per display screen: the rank that draws it
-    std::uint64_t resume_frame = 0;          // frames before it are simulated, not drawn (a restart)
-    std::filesystem::path progress_file;     // the master writes the last frame every wall showed
+    std::uint64_t resume_frame = 0;  // frames before it are simulated, not drawn (a restart)
+    std::filesystem::path progress_file;  // the master writes the last frame every wall showed
 };
 
 // What a cluster run measured (the master's view; per frame: the frames sent).
@@ -66,10 +66,10 @@ struct ClusterResult {
     std::uint64_t frames_sent = 0;
     std::vector<std::size_t> packet_bytes, body_bytes;  // per frame: on the wire, before compression
     std::vector<double> broadcast_s;  // per frame: the master's broadcast
-    std::vector<double> barrier_s;    // per frame: the swap barrier as the last rank to reach it saw it
+    std::vector<double> barrier_s;  // per frame: the swap barrier as the last rank to reach it saw it
     std::vector<std::uint64_t> images_per_rank;
-    std::uint64_t resume_frame = 0;   // the frame a restarted job went on from (at most the one asked for)
-    double wall_seconds = 0;          // the master's frame loop
+    std::uint64_t resume_frame = 0;  // the frame a restarted job went on from (at most the one asked for)
+    double wall_seconds = 0;  // the master's frame loop
 };
 
 // Depth cameras whose frames the head tracker follows while the session runs, by device id
@@ -81,7 +81,7 @@ using HeadTrackedCameras = std::map<std::string, KinectHeadConfig>;
 // places every sample in the step it came in).
 struct ReplayInput {
     std::shared_ptr<const McapReader> recording;
-    ReplayOptions options;          // seek, loop, step log, session clock
+    ReplayOptions options;  // seek, loop, step log, session clock
     HeadTrackedCameras track_heads;  // recorded depth frames tracked now (a recorded head replays as it is)
 };
 // Devices simulated on the session's clock (a scripted trainee's Wii remote and
@@ -93,8 +93,8 @@ struct SimulatedInput {
 // adds its keyboard, mouse and gamepad; on a render cluster only the master opens them.
 struct LiveInput {
     std::vector<std::string> devices;  // catalog ids: wiimote.0, gpio.extinguisher, kinect.0, ...
-    std::filesystem::path content;     // where their configs are (content/devices/*.json)
-    HeadTrackedCameras track_heads;     // the cameras among them whose head tracker moves the rig
+    std::filesystem::path content;  // where their configs are (content/devices/*.json)
+    HeadTrackedCameras track_heads;  // the cameras among them whose head tracker moves the rig
 };
 // A live render-cluster session restarted part-way: its own recording replayed step for
 // step up to where its step log ends, then the live devices.
@@ -114,21 +114,21 @@ struct SessionConfig {
     std::filesystem::path scene;
     // Entities added to the scene from prefab files (`cave run --banner`: the demo's cloth).
     std::vector<std::filesystem::path> prefabs;
-    double seconds = 5.0;      // simulated duration (in a window: 0 runs until it is closed)
-    double fps = 60.0;         // presentation rate of the frames
-    unsigned threads = 0;      // 0: every core but one (JobSystem::default_thread_count)
+    double seconds = 5.0;  // simulated duration (in a window: 0 runs until it is closed)
+    double fps = 60.0;  // presentation rate of the frames
+    unsigned threads = 0;  // 0: every core but one (JobSystem::default_thread_count)
     std::uint64_t seed = 1;
     FixedStepConfig clock{};
     std::optional<RenderSettings> render;  // none: simulate only
-    SessionSource input;                   // none: the scene alone
-    ActionMapConfig actions;               // what the input means (content/input/default.json)
+    SessionSource input;  // none: the scene alone
+    ActionMapConfig actions;  // what the input means (content/input/default.json)
     std::optional<RecordSettings> record;
     // Sound through OpenAL Soft (none: silent). A headless session with sound runs in real
     // time, since the output (a sound card, or the wave backend's file) plays in real time.
     std::optional<audio::AudioSettings> audio;
     std::vector<std::filesystem::path> sound_dirs;  // searched in order; clips found in none are synthesised
-    std::shared_ptr<SessionGame> game;            // none: the scene alone
-    std::optional<ClusterSettings> cluster;       // none: one process draws every screen
+    std::shared_ptr<SessionGame> game;  // none: the scene alone
+    std::optional<ClusterSettings> cluster;  // none: one process draws every screen
     bool realtime = false;  // headless: keep pace with the wall clock (never ahead of it)
 };
 
@@ -142,13 +142,13 @@ struct SessionResult {
     unsigned threads = 0;
     std::uint64_t state_hash = 0;
     std::uint64_t images_written = 0;
-    bool game_finished = false;       // the game ended the session early
+    bool game_finished = false;  // the game ended the session early
     std::string gpu_name;
     std::uint32_t validation_errors = 0;
     std::uint64_t input_samples = 0;  // replayed samples delivered
-    std::uint64_t input_digest = 0;   // of every replayed sample (part of state_hash)
+    std::uint64_t input_digest = 0;  // of every replayed sample (part of state_hash)
     std::string audio_device, audio_error;  // with audio: what played it, or why nothing did
-    double wall_seconds = 0;          // the frame loop's real time (headless)
+    double wall_seconds = 0;  // the frame loop's real time (headless)
     std::optional<ClusterResult> cluster;
 };
 

@@ -29,8 +29,8 @@ namespace cave {
 class SessionInput {
 public:
     using DeviceWrapper = std::function<std::unique_ptr<Device>(std::unique_ptr<Device>)>;
-    static std::unique_ptr<SessionInput> replay(std::shared_ptr<const McapReader> recording, ActionMapConfig actions,
-                                                ReplayOptions options = {}, const DeviceWrapper& wrap = {});
+    static std::unique_ptr<SessionInput> replay(std::shared_ptr<const McapReader> recording, ActionMapConfig actions, ReplayOptions options = {},
+                                                const DeviceWrapper& wrap = {});
     static std::unique_ptr<SessionInput> live(std::vector<std::unique_ptr<Device>> devices, ActionMapConfig actions);
     // Simulated devices on the session clock, polled in lock-step as a replay is.
     static std::unique_ptr<SessionInput> simulated(std::vector<std::unique_ptr<Device>> devices, ActionMapConfig actions);
@@ -83,14 +83,14 @@ private:
     DeviceHub hub_;
     ActionMap actions_;
     std::unique_ptr<SessionRecorder> recorder_;
-    std::shared_ptr<const StepLog> step_log_;    // the replayed recording's: checked step by step
-    std::unique_ptr<DeviceHub> catch_up_;        // a resumed session's own recording, until its log ends
+    std::shared_ptr<const StepLog> step_log_;  // the replayed recording's: checked step by step
+    std::unique_ptr<DeviceHub> catch_up_;  // a resumed session's own recording, until its log ends
     std::optional<Nanoseconds> resumed_until_;
     StepCheck step_check_;
-    std::vector<std::int64_t> last_sequence_;    // per stream, in this step (-1: none)
+    std::vector<std::int64_t> last_sequence_;  // per stream, in this step (-1: none)
     std::vector<std::pair<std::uint16_t, std::uint32_t>> delivered_;
-    std::vector<std::uint32_t> next_sequence_;   // per stream: one past the last sequence delivered
-    std::vector<std::uint32_t> sequence_base_;   // per stream: added to live sequences after a resume
+    std::vector<std::uint32_t> next_sequence_;  // per stream: one past the last sequence delivered
+    std::vector<std::uint32_t> sequence_base_;  // per stream: added to live sequences after a resume
     std::vector<std::uint8_t> scratch_;
     std::vector<double> held_seconds_;
     double aim_device_seconds_ = 0;

@@ -38,8 +38,8 @@ TrackedBoardPose board_pose_of(const Sample& pose_sample);
 std::unique_ptr<Device> make_simulated_board_tracker(const std::string& id, std::shared_ptr<const BoardSweepScript> script);
 
 struct RecordedSweepOptions {
-    std::string camera = "kinect.0";       // its depth stream: "<camera>/depth"
-    std::string tracker = "board.0";       // its pose stream: "<tracker>/pose"
+    std::string camera = "kinect.0";  // its depth stream: "<camera>/depth"
+    std::string tracker = "board.0";  // its pose stream: "<tracker>/pose"
     CameraPose camera_pose = paper_kinect_mount();  // the camera in the tracker's (CAVE) frame
     Checkerboard board{9, 7, 0.08f};
     // A frame counts when the tracker's reports on either side of it (at most max_gap_s

@@ -14,7 +14,7 @@ namespace cave {
 struct DepthSequenceFrame {
     std::vector<PersonPose> people;
     std::optional<std::size_t> trainee;  // which of them the tracker should follow; none: nobody to track
-    float dark = 0.0f;                   // the sensor's clumped dropouts this frame
+    float dark = 0.0f;  // the sensor's clumped dropouts this frame
 };
 
 std::vector<std::string> depth_sequence_names();

@@ -35,8 +35,8 @@ class SyntheticDepthCamera {
 public:
     static constexpr std::size_t max_people = 4;
 
-    SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, DepthIntrinsics intrinsics, std::uint32_t width = 640,
-                         std::uint32_t height = 480, DepthSensorModel model = {}, std::uint64_t seed = 1);
+    SyntheticDepthCamera(GpuContext& gpu, CameraPose pose, DepthIntrinsics intrinsics, std::uint32_t width = 640, std::uint32_t height = 480,
+                         DepthSensorModel model = {}, std::uint64_t seed = 1);
     ~SyntheticDepthCamera();
     SyntheticDepthCamera(const SyntheticDepthCamera&) = delete;
     SyntheticDepthCamera& operator=(const SyntheticDepthCamera&) = delete;

@@ -11,23 +11,23 @@
 namespace cave {
 
 struct PersonPose {
-    vec3 feet{0.0f};           // the floor point between the feet, CAVE frame
-    float yaw = 0.0f;          // radians about +y; 0 faces -z (the centre wall)
-    float height = 1.75f;      // standing height, m; every length scales with it
-    float crouch = 0.0f;       // 0 standing .. 1 squatting (the hips drop 0.42 m)
-    float lean = 0.0f;         // the torso bent forward about the hips, radians
-    float left_arm = 0.0f;     // arm raised from hanging, radians (pi: straight up)
+    vec3 feet{0.0f};  // the floor point between the feet, CAVE frame
+    float yaw = 0.0f;  // radians about +y; 0 faces -z (the centre wall)
+    float height = 1.75f;  // standing height, m; every length scales with it
+    float crouch = 0.0f;  // 0 standing .. 1 squatting (the hips drop 0.42 m)
+    float lean = 0.0f;  // the torso bent forward about the hips, radians
+    float left_arm = 0.0f;  // arm raised from hanging, radians (pi: straight up)
     float right_arm = 0.0f;
-    float arms_forward = 0.0f; // 0 raised sideways .. 1 raised to the front
+    float arms_forward = 0.0f;  // 0 raised sideways .. 1 raised to the front
 };
 
 enum class BodyShape : std::uint8_t { box, ellipsoid };
 
 struct BodyPart {
     BodyShape shape;
-    vec3 centre;    // CAVE frame
+    vec3 centre;  // CAVE frame
     quat rotation;
-    vec3 size;      // full extents along the part's axes, m
+    vec3 size;  // full extents along the part's axes, m
 };
 
 // Always the same number of parts in the same order, so a renderer can keep one entity per part.

@@ -35,7 +35,7 @@ public:
     static constexpr float door_swing_s = 1.0f;
     std::size_t door_count() const { return doors_.size(); }
     const DoorSpec& door(std::size_t i) const { return doors_[i].spec; }
-    float door_open(std::size_t i) const { return doors_[i].open; }     // 0 closed .. 1 open
+    float door_open(std::size_t i) const { return doors_[i].open; }  // 0 closed .. 1 open
     bool door_opening(std::size_t i) const { return doors_[i].opening; }
     // The closed door nearest `p` within `reach` of its middle and in front (along
     // `forward`); none if there is none. Locked doors count (the trainee can try).

@@ -13,11 +13,11 @@
 namespace cave::training {
 
 struct ExtinguisherSpec {
-    std::string agent = "powder";   // ABC dry powder
-    float capacity_kg = 6.0f;       // a 6 kg powder extinguisher ...
-    float discharge_s = 12.0f;      // ... empties in about 12 s (EN 3: at least 9 s)
-    float muzzle_speed = 12.0f;     // m/s at the nozzle
-    float drag_per_s = 2.0f;        // linear air drag on the powder cloud (range ~ speed / drag)
+    std::string agent = "powder";  // ABC dry powder
+    float capacity_kg = 6.0f;  // a 6 kg powder extinguisher ...
+    float discharge_s = 12.0f;  // ... empties in about 12 s (EN 3: at least 9 s)
+    float muzzle_speed = 12.0f;  // m/s at the nozzle
+    float drag_per_s = 2.0f;  // linear air drag on the powder cloud (range ~ speed / drag)
     // Fine powder rides the air jet and settles slowly: the cloud falls with a fraction of g
     // (CO2 hardly falls, a water jet with all of it).
     float gravity_scale = 0.35f;
@@ -33,10 +33,10 @@ ExtinguisherSpec extinguisher_spec(const std::string& name);  // throws std::inv
 
 // Where the agent went, in kg.
 struct AgentAccount {
-    double used = 0;      // left the nozzle
-    double on_base = 0;   // reached the base of the flames
-    double on_tips = 0;   // passed through the flame tips
-    double on_fuel = 0;   // on fuel that was not burning (cooling embers, or nothing)
+    double used = 0;  // left the nozzle
+    double on_base = 0;  // reached the base of the flames
+    double on_tips = 0;  // passed through the flame tips
+    double on_fuel = 0;  // on fuel that was not burning (cooling embers, or nothing)
     double wasted() const { return used - on_base - on_tips - on_fuel; }
 };
 

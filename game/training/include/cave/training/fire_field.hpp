@@ -32,31 +32,31 @@ const char* to_string(FireClass c);
 
 struct BurnableSurface {
     std::string name;
-    vec3 origin{0.0f};                 // a corner, metres, world frame
-    vec3 u{1, 0, 0}, v{0, 0, 1};       // the rectangle's edges from the corner
+    vec3 origin{0.0f};  // a corner, metres, world frame
+    vec3 u{1, 0, 0}, v{0, 0, 1};  // the rectangle's edges from the corner
     FireClass fire_class = FireClass::A;
-    float fuel_kg_per_m2 = 8.0f;       // what burns (wood, textiles ~ 5-20 kg/m^2)
-    float cell_size = 0.25f;           // metres; the cells are as close to this as the edges allow
+    float fuel_kg_per_m2 = 8.0f;  // what burns (wood, textiles ~ 5-20 kg/m^2)
+    float cell_size = 0.25f;  // metres; the cells are as close to this as the edges allow
 };
 
 struct FireParams {
-    float ignition_heat = 0.35f;       // a cell above it ignites (when it has fuel)
-    float heat_rise_per_s = 0.35f;     // a burning cell's approach to full heat
-    float cooling_per_s = 0.02f;       // a cell that does not burn loses heat
-    float spread_per_s = 0.06f;        // heat each burning neighbour passes per second (times its heat)
-    float upward_spread_factor = 2.5f; // neighbours higher up get this much more (flames rise)
-    float burn_kg_per_m2_s = 0.012f;   // fuel a fully developed cell consumes
-    float flame_height_a = 1.1f;       // metres at intensity 1
+    float ignition_heat = 0.35f;  // a cell above it ignites (when it has fuel)
+    float heat_rise_per_s = 0.35f;  // a burning cell's approach to full heat
+    float cooling_per_s = 0.02f;  // a cell that does not burn loses heat
+    float spread_per_s = 0.06f;  // heat each burning neighbour passes per second (times its heat)
+    float upward_spread_factor = 2.5f;  // neighbours higher up get this much more (flames rise)
+    float burn_kg_per_m2_s = 0.012f;  // fuel a fully developed cell consumes
+    float flame_height_a = 1.1f;  // metres at intensity 1
     float flame_height_b = 1.6f;
-    float base_band = 0.35f;           // of the flame height: below it agent hits the "base"
-    float base_band_min_m = 0.3f;      // ... and never less than this
-    float tip_efficiency = 0.1f;       // agent at the flame tips counts this much
-    float knockdown_kg_per_m2 = 0.35f; // agent (counted at the base) that puts a cell's flames out
-    float agent_decay_per_s = 1.5f;    // agent on a burning cell blows away at this rate
-    float rekindle_heat = 0.25f;       // class A: a glowing cell above it flares up again ...
-    float rekindle_delay_s = 4.0f;     // ... after this long
-    float out_heat = 0.1f;             // below it a cell counts as cold
-    float blanket_s = 1.2f;            // class B: how long knocked-down fuel stays covered
+    float base_band = 0.35f;  // of the flame height: below it agent hits the "base"
+    float base_band_min_m = 0.3f;  // ... and never less than this
+    float tip_efficiency = 0.1f;  // agent at the flame tips counts this much
+    float knockdown_kg_per_m2 = 0.35f;  // agent (counted at the base) that puts a cell's flames out
+    float agent_decay_per_s = 1.5f;  // agent on a burning cell blows away at this rate
+    float rekindle_heat = 0.25f;  // class A: a glowing cell above it flares up again ...
+    float rekindle_delay_s = 4.0f;  // ... after this long
+    float out_heat = 0.1f;  // below it a cell counts as cold
+    float blanket_s = 1.2f;  // class B: how long knocked-down fuel stays covered
 };
 
 // Where agent landed, for the scoring.
@@ -64,7 +64,7 @@ enum class AgentHit : std::uint8_t { none, base, tip, fuel };  // fuel: a cell t
 
 struct FireStats {
     std::uint32_t cells = 0, burning = 0, glowing = 0;  // glowing: not burning, above the rekindle heat
-    float intensity_sum = 0;        // sum of burning cells' intensity
+    float intensity_sum = 0;  // sum of burning cells' intensity
     float burning_area_m2 = 0;
     float max_heat = 0;
     std::uint32_t rekindles = 0, flashbacks = 0, ignitions = 0;
@@ -96,7 +96,7 @@ public:
     RayHit trace(vec3 origin, vec3 direction, float max_distance = 8.0f, float step = 0.05f) const;
 
     // Instructor controls.
-    void escalate(float heat);            // every burning cell and its neighbours gain heat
+    void escalate(float heat);  // every burning cell and its neighbours gain heat
     bool force_rekindle(std::uint32_t seed_index);  // re-lights a knocked-down cell (chosen from seed_index); false when none
 
     bool burning() const { return stats().burning > 0; }

@@ -26,15 +26,15 @@ struct PassSettings {
 };
 
 struct PassFrame {
-    double time = 0;             // session seconds at the end of the step
-    bool holding = false;        // the trainee has the extinguisher
+    double time = 0;  // session seconds at the end of the step
+    bool holding = false;  // the trainee has the extinguisher
     bool pin_pulled = false;
-    bool lever = false;          // squeezed (whether or not agent comes)
-    bool discharging = false;    // agent is leaving the nozzle
+    bool lever = false;  // squeezed (whether or not agent comes)
+    bool discharging = false;  // agent is leaving the nozzle
     vec3 nozzle{0.0f};
     vec3 aim_direction{0, 0, -1};
-    FireField::RayHit aim;       // what the aim ray meets
-    Aabb fire;                   // burning cells' bounds (empty: nothing burns)
+    FireField::RayHit aim;  // what the aim ray meets
+    Aabb fire;  // burning cells' bounds (empty: nothing burns)
 };
 
 struct PassResult {
@@ -42,10 +42,10 @@ struct PassResult {
     std::optional<double> squeezed_before_pull;  // the first squeeze of the locked lever
     bool in_order() const { return pull && aim && squeeze && sweep && *pull <= *aim && *aim <= *squeeze && *squeeze <= *sweep; }
     int steps_done() const { return int(bool(pull)) + int(bool(aim)) + int(bool(squeeze)) + int(bool(sweep)); }
-    double discharge_s = 0;      // time the agent flowed
-    double standoff_sum = 0;     // metres * seconds while discharging at a fire
+    double discharge_s = 0;  // time the agent flowed
+    double standoff_sum = 0;  // metres * seconds while discharging at a fire
     double standoff_s = 0;
-    double aim_on_base_s = 0;    // while discharging
+    double aim_on_base_s = 0;  // while discharging
     std::optional<double> mean_standoff_m() const { return standoff_s > 0 ? std::optional<double>(standoff_sum / standoff_s) : std::nullopt; }
 };
 

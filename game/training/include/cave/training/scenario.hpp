@@ -30,7 +30,7 @@ struct FloorArea {
 };
 
 struct Opening {
-    float at = 0;       // its centre, metres along the wall from `from`
+    float at = 0;  // its centre, metres along the wall from `from`
     float width = 0.9f;
     float height = 2.05f;
 };
@@ -44,12 +44,12 @@ struct WallSegment {
 
 struct DoorSpec {
     std::string name;
-    vec3 hinge{0.0f};           // the hinge post's foot
-    vec2 closed_direction{1, 0};// from the hinge along the closed panel (axis-aligned, x-z)
+    vec3 hinge{0.0f};  // the hinge post's foot
+    vec2 closed_direction{1, 0};  // from the hinge along the closed panel (axis-aligned, x-z)
     float width = 0.9f, height = 2.05f;
-    float open_degrees = 90;    // + turns the panel counter-clockwise seen from above
+    float open_degrees = 90;  // + turns the panel counter-clockwise seen from above
     bool locked = false;
-    bool open = false;          // standing open at the start
+    bool open = false;  // standing open at the start
     vec3 color{0.55f, 0.38f, 0.22f};
 };
 
@@ -57,13 +57,13 @@ struct BoxSpec {
     std::string name;
     vec3 min{0.0f}, max{0.0f};
     vec3 color{0.6f};
-    bool solid = true;          // blocks walking
-    float emissive = 0;         // lamps
+    bool solid = true;  // blocks walking
+    float emissive = 0;  // lamps
 };
 
 struct RouteStep {
     vec2 to{0.0f};
-    bool walk = true;           // false: no "to" (in the basket)
+    bool walk = true;  // false: no "to" (in the basket)
     // "", "open" (the nearest door), "pickup", "instruct" (the people near), "fight" (the
     // fire `target` from here), "enter_basket", "ladder" (move it to raise/turn/length)
     std::string action;
@@ -76,15 +76,15 @@ struct RouteStep {
 struct FireTarget {
     std::string name;
     std::vector<bool> surfaces;  // by burnable surface index
-    vec3 aim{0.0f};              // the base of its flames (the scripted trainee aims here)
+    vec3 aim{0.0f};  // the base of its flames (the scripted trainee aims here)
 };
 
 // A turntable ladder (scenario 2): the basket at the tip of a ladder that turns about its
 // base, raises and extends; the trainee rides it and works it with the stick (raise,
 // turn) and LadderExtend / LadderRetract.
 struct LadderSpec {
-    vec3 base{0.0f};                 // the turntable's pivot, world
-    float rest_turn_deg = 0;         // at rest: along the vehicle, lowered, retracted
+    vec3 base{0.0f};  // the turntable's pivot, world
+    float rest_turn_deg = 0;  // at rest: along the vehicle, lowered, retracted
     float min_length = 4, max_length = 30;
     float max_raise_deg = 75;
     float raise_rate_deg = 8, turn_rate_deg = 12, extend_rate = 1.5f;  // at full input
@@ -92,27 +92,27 @@ struct LadderSpec {
 };
 
 struct StandOff {
-    vec2 position{0.0f};        // where the trainee stands to fight the fire
-    vec3 target{0.0f};          // the base of the flames to aim at
+    vec2 position{0.0f};  // where the trainee stands to fight the fire
+    vec3 target{0.0f};  // the base of the flames to aim at
 };
 
 // Civilians to get out (scenario 3): a crowd as docs/crowd.md describes it (the building's
 // walls and doors are added by the game), unaware of the fire until the trainee tells
 // them to leave or the smoke alarm sounds.
 struct EvacuationSpec {
-    Json crowd;                 // the crowd scenario document (agents, waypoints, emotion, ...)
-    std::string crowd_source;   // "file#/evacuation/crowd", for messages
-    double alarm_s = 30;        // the smoke alarm: everyone still inside starts to leave
+    Json crowd;  // the crowd scenario document (agents, waypoints, emotion, ...)
+    std::string crowd_source;  // "file#/evacuation/crowd", for messages
+    double alarm_s = 30;  // the smoke alarm: everyone still inside starts to leave
     float instruct_radius = 3;  // the trainee's instruction reaches this far (metres, in sight)
 };
 
 struct Scenario {
     std::string name, title, description;
     std::filesystem::path file;
-    std::filesystem::path scene;      // lights and sky (a scene file, relative to the scenario)
+    std::filesystem::path scene;  // lights and sky (a scene file, relative to the scenario)
     double time_limit_s = 180;
     vec3 start_position{0.0f};
-    float start_yaw_deg = 0;          // 0 faces -z, +90 faces -x
+    float start_yaw_deg = 0;  // 0 faces -z, +90 faces -x
     std::vector<FloorArea> floors;
     std::vector<WallSegment> walls;
     std::vector<DoorSpec> doors;
