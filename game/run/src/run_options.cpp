@@ -144,8 +144,9 @@ scenario (--scenario), driven by a recording (--replay), a scripted trainee (--b
 live devices (--window, --devices). Headless, the simulation runs at a fixed step on a
 manual clock and each presentation frame is rendered (Vulkan; Mesa lavapipe on a machine
 without a GPU) to DIR/frame_NNNNN.png. Prints the session summary, writes it to
-DIR/summary.json, and prints "state-hash: HEX" last: the simulation's own hash, the same
-rendered or not (--no-render), at any --size.
+DIR/summary.json, and prints "state-hash: HEX" last (with --json: the summary as JSON,
+its "state_hash"): the simulation's own hash, the same rendered or not (--no-render), at
+any --size.
 
 options:
   --scene FILE       scene to run (default: the scenario's, else <content>/scenes/demo.json)
