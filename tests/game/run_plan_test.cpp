@@ -92,8 +92,7 @@ TEST(RunPlan, TheDemoSceneAloneHasNoInputAndItsOwnBanner) {
     EXPECT_FALSE(p.session.render);
     EXPECT_FALSE(p.display);
     EXPECT_FALSE(p.training);
-    EXPECT_TRUE(p.session.prefabs.empty()) << "the demo scene holds its banner; --banner does not add a second";
-    EXPECT_TRUE(plan({"--no-render", "--banner"}).session.prefabs.empty());
+    EXPECT_TRUE(p.session.prefabs.empty()) << "the demo scene holds its banner";
     const RunPlan other = plan({"--no-render", "--banner", "--scene", test::content("scenes/soft-bodies.json").string()});
     ASSERT_EQ(other.session.prefabs.size(), 1u);
     EXPECT_EQ(other.session.prefabs[0].filename(), "banner.json");

@@ -119,6 +119,26 @@ TEST(Session, TheAimRayGrabsTheBannerWhileSprayIsHeldAndLetsGo) {
     EXPECT_NE(r.state_hash, run(60, 2, 2.0).state_hash);  // and it was held for a while
 }
 
+TEST(Session, APrefabTheSceneHasAlreadyIsNotAddedTwice) {
+    // --banner on the demo scene: its banner is the scene's own, not a second one.
+    SessionConfig config;
+    config.scene = test::content("scenes/demo.json");
+    config.seconds = 0.1;
+    const std::size_t alone = Session(config).world().entity_count();
+    config.prefabs.push_back(test::content("prefabs/banner.json"));
+    Session with(config);
+    EXPECT_EQ(with.world().entity_count(), alone);
+    int bodies = 0;
+    with.world().view<SoftBody>().each([&](SoftBody&) { ++bodies; });
+    EXPECT_EQ(bodies, 1);
+    // Another scene gets it.
+    config.scene = test::content("scenes/residential.json");
+    Session other(config);
+    bodies = 0;
+    other.world().view<SoftBody>().each([&](SoftBody&) { ++bodies; });
+    EXPECT_EQ(bodies, 1);
+}
+
 TEST(Session, ABadSceneIsAConfigError) {
     SessionConfig config;
     config.scene = "/nonexistent/scene.json";

@@ -18,6 +18,7 @@ struct SceneLoader::Context {
     std::string prefabs_path;
     std::list<JsonDocument> merged;  // prefab instances after overrides (stable addresses)
     std::vector<Entity> created;
+    std::vector<std::filesystem::path> prefab_files;
 };
 
 namespace {
@@ -141,6 +142,8 @@ Entity SceneLoader::build_entity(Context& ctx, const ConfigNode& in, Entity pare
         std::string source_path;
         if (name.size() > 5 && name.ends_with(".json")) {
             source = load_json_file(ctx.base_dir / name);  // a prefab file holds one entity object
+            std::error_code ec;
+            ctx.prefab_files.push_back(std::filesystem::weakly_canonical(ctx.base_dir / name, ec));
         } else {
             if (!ctx.prefabs || !ctx.prefabs->contains(name)) prefab->fail("no prefab named \"" + name + "\" in this scene's \"prefabs\"");
             source = JsonDocument{ctx.file, ctx.prefabs->at(name)};
@@ -283,6 +286,7 @@ LoadedScene SceneLoader::load(const JsonDocument& doc, const std::filesystem::pa
         throw;
     }
     scene.entities = std::move(ctx.created);
+    scene.prefab_files = std::move(ctx.prefab_files);
     return scene;
 }
 

@@ -95,11 +95,6 @@ std::optional<std::filesystem::path> plan_replay(const RunOptions& o, RunPlan& p
     return std::nullopt;
 }
 
-bool is_demo_scene(const std::filesystem::path& scene, const std::filesystem::path& content) {
-    std::error_code ec;
-    return std::filesystem::equivalent(scene, content / "scenes" / "demo.json", ec);
-}
-
 ResolvedDisplay resolve_display(const std::filesystem::path& file) {
     ResolvedDisplay d;
     d.file = std::filesystem::absolute(file);
@@ -292,9 +287,9 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
         plan.training = setup_training(*scenario, o, plan.content, replay.options.steps != nullptr, s);
         if (!display_file) display_file = default_training_display(plan.content, o.window);
     }
-    // The banner is the demo scene's own (content/scenes/demo.json holds it); another scene
-    // gets it when asked.
-    if (o.banner && !is_demo_scene(s.scene, plan.content)) s.prefabs.push_back(plan.content / "prefabs" / "banner.json");
+    // The demo's cloth banner, for a scene that does not have it (the session adds a prefab
+    // the scene instantiates itself only once).
+    if (o.banner) s.prefabs.push_back(plan.content / "prefabs" / "banner.json");
     if (display_file) plan.display = resolve_display(*display_file);
 
     HeadTrackedCameras track_heads;

@@ -89,6 +89,10 @@ void Session::load_scene() {
     SceneLoader loader(world_, assets_, behaviours_, &components);
     scene_ = loader.load_file(config_.scene);
     for (const std::filesystem::path& file : config_.prefabs) {
+        // A prefab the scene instantiates itself (the demo scene's banner) is there already.
+        std::error_code ec;
+        const auto canonical = std::filesystem::weakly_canonical(file, ec);
+        if (std::find(scene_.prefab_files.begin(), scene_.prefab_files.end(), canonical) != scene_.prefab_files.end()) continue;
         const JsonDocument doc = load_json_file(file);
         scene_.roots.push_back(loader.instantiate(ConfigNode(doc), file.parent_path()));
     }

@@ -22,6 +22,7 @@ struct LoadedScene {
     std::string file;
     std::vector<Entity> roots;  // top-level entities, in file order
     std::vector<Entity> entities;  // every entity created, parents first
+    std::vector<std::filesystem::path> prefab_files;  // the prefab files it instantiated (canonical paths)
 };
 
 // Components that modules above the scene define (a soft body, ...), read from an entity's

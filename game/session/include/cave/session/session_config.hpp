@@ -112,7 +112,8 @@ struct RecordSettings {
 
 struct SessionConfig {
     std::filesystem::path scene;
-    // Entities added to the scene from prefab files (`cave run --banner`: the demo's cloth).
+    // Entities added to the scene from prefab files (`cave run --banner`: the demo's cloth),
+    // but for one the scene instantiates itself.
     std::vector<std::filesystem::path> prefabs;
     double seconds = 5.0;  // simulated duration (in a window: 0 runs until it is closed)
     double fps = 60.0;  // presentation rate of the frames
