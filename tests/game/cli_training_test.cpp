@@ -72,6 +72,17 @@ TEST(CliTraining, TheStateHashDoesNotDependOnRendering) {
         EXPECT_EQ(last_line(small.output), last_line(none.output)) << display;
         EXPECT_EQ(last_line(large.output), last_line(none.output)) << display;
     }
+    // In a window (under Xvfb) a replay keeps the session clock, so over the same frames it
+    // is the same session as headless.
+    {
+        test::Xvfb x;
+        const std::string base = "run --replay " + rec + " --display " + std::string(CAVE_SOURCE_DIR) + "/content/displays/desktop.json --frames 45";
+        const auto window = test::run_cave(base + " --window --size 320x180 --out " + (out / "window").string(), false);
+        const auto headless = test::run_cave(base + " --no-render --out " + (out / "headless").string(), false);
+        ASSERT_EQ(window.status, 0) << window.output;
+        EXPECT_NE(window.output.find("presented 45 frames in a window"), std::string::npos) << window.output;
+        EXPECT_EQ(last_line(window.output), last_line(headless.output));
+    }
     // A scene without a game: the demo, its banner blowing, the same.
     const auto none = test::run_cave("run --seconds 1 --no-render --out " + (out / "demo-none").string(), false);
     const auto drawn = test::run_cave("run --seconds 1 --size 160x90 --every 10 --out " + (out / "demo-drawn").string(), false);

@@ -59,7 +59,6 @@ TEST(RunOptions, OptionsThatExcludeOrNeedEachOtherAreUsageErrors) {
              {"--devices", "wiimote.0"},  // neither a window nor a cluster
              {"--window", "--devices", "toaster.0"},
              {"--window", "--devices", "keyboard"},  // a window has its own
-             {"--replay", "x.mcap", "--window"},
              {"--replay", "x.mcap", "--replay-loop"},
              {"--head-source", "kinect"},
              {"--replay", "x.mcap", "--head-source", "magic"},
@@ -143,6 +142,13 @@ TEST(RunPlan, OneInputSource) {
     EXPECT_EQ(live.session.actions.head.channel, "kinect.0.head");
 }
 
+TEST(RunPlan, AScriptedTraineeInAWindowKeepsItsSimulatedDevices) {
+    const RunPlan p = plan({"--scenario", "residential", "--bot", "pass", "--window"});
+    EXPECT_TRUE(std::holds_alternative<SimulatedInput>(p.session.input)) << "the window shows it; the bot plays it";
+    ASSERT_TRUE(p.session.render);
+    EXPECT_TRUE(p.session.render->window);
+}
+
 TEST(RunPlan, AReplayTakesItsRecordedSessionUnlessToldOtherwise) {
     // Record a short bot session, then plan its replay.
     const auto dir = test::output_dir("run-plan-replay");
@@ -159,6 +165,7 @@ TEST(RunPlan, AReplayTakesItsRecordedSessionUnlessToldOtherwise) {
     ASSERT_TRUE(p.training) << "the recording names its scenario";
     EXPECT_TRUE(std::get<ReplayInput>(p.session.input).options.session_time);
     EXPECT_EQ(plan({"--replay", file, "--no-render", "--seed", "3"}).session.seed, 3u);
+    EXPECT_TRUE(std::holds_alternative<ReplayInput>(plan({"--replay", file, "--window"}).session.input)) << "a window shows the replay";
 }
 
 TEST(RunReport, TheTextSummaryEndsWithTheStateHash) {

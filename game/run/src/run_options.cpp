@@ -112,11 +112,9 @@ void check_combinations(const RunOptions& o) {
     if (o.head_source && !o.replay && !o.devices)
         fail("--head-source needs --replay FILE, or --window --devices kinect.0 (or dtrack.0) for a live tracker");
     if (o.resume_from && !o.devices) fail("--resume-from resumes a live session: it needs --devices");
-    if (o.replay && o.window) fail("--replay runs in lock-step with the simulation, headless; leave out --window");
     if (o.replay && o.replay_loop && !o.seconds && !o.frames) fail("--replay-loop never ends: give --seconds or --frames");
     if (o.realtime && o.window) fail("--realtime is for headless runs; a window already runs in real time");
     if (o.bot && o.replay) fail("--bot plays the scenario itself; leave out --replay");
-    if (o.bot && o.window) fail("--bot runs headless on the session clock; leave out --window");
     if (o.bot && o.devices) fail("--bot plays through simulated devices; leave out --devices");
     if (o.instructor && !o.bot)
         fail("--instructor scripts the instructor's keys for a --bot session (live: press them; replayed: they are in the recording)");
@@ -170,7 +168,8 @@ options:
   --replay FILE      drive the session from a recording (cave record), in lock-step with the
                      simulation: its devices replayed, its seed, scene, display and length
                      unless --seed, --scene, --display, --frames or --seconds say otherwise;
-                     a tracked head moves the display rig
+                     a tracked head moves the display rig. With --window, shown at the
+                     recording's own pace: the same frames, the same state hash as headless
   --replay-from S    with --replay: start S seconds into the recording (seek)
   --head-source S    where the tracked head comes from: recorded (default: the action
                      map's pose channel, head.0.pose), kinect (the depth head tracker on
@@ -193,7 +192,8 @@ options:
                      the demo scene, with --record: only the name stored with the recording.)
   --bot PROFILE      with --scenario: a scripted trainee plays it through simulated
                      devices (the Wii remote's bytes, the extinguisher's GPIO edges):
-                     pass, aim-high, squeeze-first or no-sweep; --record keeps its devices
+                     pass, aim-high, squeeze-first or no-sweep; --record keeps its devices;
+                     with --window it is shown playing, at the session clock's pace
   --instructor KEYS  with --bot: the instructor's keys at session times, e.g. F3@40,F1@20
                      (F1 pause/resume, F2 escalate the fire, F3 force a rekindle, F4 make
                      the extinguisher fail / work again, F5 reset), recorded with the rest
@@ -224,7 +224,8 @@ options:
   --no-render        simulate only: no frames, no Vulkan (the same state hash)
   --window           show the session in a window, in real time, until it is closed
                      (or for --frames/--seconds when given), with keyboard, mouse and
-                     gamepad; needs a display
+                     gamepad (a replay or a --bot session: their own devices, on the session
+                     clock paced to the wall clock); needs a display
   --no-vsync         in a window: present as fast as possible
   --devices LIST     in a window (or on a cluster's master, headless and in real time): the
                      live drivers to use besides keyboard, mouse and gamepad; one that is not

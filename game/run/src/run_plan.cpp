@@ -298,7 +298,7 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
     if (plan.replay) {
         replay.track_heads = track_heads;
         s.input = std::move(replay);
-    } else if (o.devices || o.window) {
+    } else if ((o.devices || o.window) && std::holds_alternative<std::monostate>(s.input)) {
         LiveInput live{o.devices.value_or(std::vector<std::string>{}), plan.content, track_heads};
         if (o.resume_from) {
             // The master alone replays its recording (a render node on another machine need not have it).

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <chrono>
 #include <stdexcept>
@@ -312,7 +313,11 @@ SessionResult Session::result(const FixedStepClock& clock, std::uint64_t frames)
 
 SessionResult Session::run() {
     if (cluster_ && !cluster_->settings.link->master()) return run_render_node();
-    if (presentation_ && presentation_->window) return run_windowed();
+    // A window's live input runs in real time. A replay or a scripted trainee keeps the
+    // session clock in a window too, paced to the wall clock: the frames of a headless run.
+    Window* const window = presentation_ && !cluster_ ? presentation_->window.get() : nullptr;
+    const bool session_clock = std::holds_alternative<ReplayInput>(config_.input) || std::holds_alternative<SimulatedInput>(config_.input);
+    if (window && !session_clock) return run_windowed();
     // A manual clock is not real time: there is no spiral of death to guard against, so
     // every frame may run all the steps its duration holds (a 10 Hz run loses nothing).
     FixedStepConfig clock_config = config_.clock;
@@ -321,7 +326,8 @@ SessionResult Session::run() {
     FixedStepClock clock(clock_config);
     // Frame k ends at round(k / fps) seconds, so the total is exact whatever the rate and
     // 30, 60 and 120 Hz runs of the same duration take the same fixed steps.
-    const auto frames = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));
+    auto frames = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));
+    if (window && frames == 0) frames = std::numeric_limits<std::uint64_t>::max();  // until the window is closed
     std::uint64_t frames_run = frames;
     Nanoseconds previous = 0;
     const SteadyTimeSource wall;
@@ -330,7 +336,7 @@ SessionResult Session::run() {
     // session keeps pace with the wall clock (never ahead of it; late frames catch up).
     // Into a file sound is mixed in lock-step instead, exactly the frame's duration, however
     // fast or slow the frame was made. A restarted cluster job's fast-forward never waits.
-    const bool paced = (audio_ && !config_.audio->lockstep) || config_.realtime;
+    const bool paced = window || (audio_ && !config_.audio->lockstep) || config_.realtime;
     Nanoseconds pace_start = wall_start;
     if (cluster_ && input_ && input_->resumed_until()) {
         // A live session resumes where its recording ends if that is before the frame asked
@@ -343,6 +349,13 @@ SessionResult Session::run() {
     if (cluster_) cluster_->stats.resume_frame = cluster_->settings.resume_frame;
     bool fast_forward = cluster_ && cluster_->settings.resume_frame > 0;
     for (std::uint64_t k = 1; k <= frames; ++k) {
+        if (window) {
+            window->poll_events();
+            if (window->should_close()) {
+                frames_run = k - 1;
+                break;
+            }
+        }
         const Nanoseconds end = static_cast<Nanoseconds>(std::llround(static_cast<double>(k) * 1e9 / config_.fps));
         if (fast_forward && (k - 1) / (config_.render ? config_.render->every : 1) >= cluster_->settings.resume_frame) {
             fast_forward = false;
@@ -358,10 +371,10 @@ SessionResult Session::run() {
             break;
         }
     }
-    if (presentation_) presentation_->target->finish();  // the last frames' images
+    if (presentation_ && presentation_->target) presentation_->target->finish();  // the last frames' images
     if (input_) input_->finish_recording();
     SessionResult r = result(clock, frames_run);
-    if (presentation_) r.images_written = presentation_->written;
+    if (presentation_) r.images_written = window ? window->frames_presented() : presentation_->written;
     r.wall_seconds = ns_to_seconds(wall.now() - wall_start);
     if (cluster_) {
         cluster_->stats.wall_seconds = r.wall_seconds;
