@@ -27,6 +27,13 @@ function(cave_target_settings target)
   if(CAVE_PCH AND NOT target STREQUAL "cave_pch" AND NOT type MATCHES "SHARED_LIBRARY|MODULE_LIBRARY")
     target_precompile_headers(${target} REUSE_FROM cave_pch)
   endif()
+  # GCC 12 with a precompiled header reports -Warray-bounds and -Wstringop-overflow falsely
+  # on std::string concatenations inlined from <string> (GCC bugs 105329, 105651; never
+  # without the header, and only at -O2). Out-of-bounds accesses are the sanitizer pass's
+  # to find.
+  if(CAVE_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
+  endif()
 endfunction()
 
 # One precompiled header for the whole project (cmake/pch.hpp: standard, nlohmann-json,

@@ -3,6 +3,7 @@ add_subdirectory(training)
 # The game's rooms, each a library with its own target; dependencies run downward in this
 # order, the command line on top (docs/architecture.md).
 add_compile_definitions(CAVE_VERSION="${PROJECT_VERSION}")
+add_subdirectory(records)
 add_subdirectory(visuals)
 add_subdirectory(sim_devices)
 add_subdirectory(session)
@@ -48,7 +49,7 @@ foreach(run residential:pass residential:aim-high residential:squeeze-first resi
     OUTPUT ${file}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/content/recordings
     COMMAND ${CMAKE_COMMAND} -E env ${CAVE_TOOL_ENV} $<TARGET_FILE:cave> run --scenario ${scenario} --bot ${profile} --no-render --seed 1
-            --trainee bot-${profile} --record ${file} --out ${CMAKE_BINARY_DIR}/recording-runs/${scenario}-${profile}
+            --trainee bot-${profile} --record ${file} --no-records --out ${CMAKE_BINARY_DIR}/recording-runs/${scenario}-${profile}
     DEPENDS cave ${CMAKE_SOURCE_DIR}/content/scenarios/residential.json ${CMAKE_SOURCE_DIR}/content/scenarios/${scenario}.json
             ${CMAKE_SOURCE_DIR}/content/input/default.json
     COMMENT "Recording the ${scenario} scenario played by the scripted trainee (${profile})"

@@ -18,9 +18,10 @@ function(cave_test name)
     CAVE_CONTENT_DIR="${CMAKE_SOURCE_DIR}/content"
     CAVE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
   cave_target_settings(${name})
-  set(env "")
+  # The training records a test's sessions add stay in the build, not in the user's home.
+  set(env "XDG_DATA_HOME=${CMAKE_BINARY_DIR}/test-output/xdg-data")
   if(CAVE_SANITIZE AND (ARG_LOADS_VULKAN OR ARG_LOADS_OPENNI2))
-    set(env "ASAN_OPTIONS=detect_leaks=0")
+    list(APPEND env "ASAN_OPTIONS=detect_leaks=0")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "${env}")
   if("unit" IN_LIST ARG_LABELS)
@@ -31,7 +32,7 @@ endfunction()
 cave_test(test_core
   SOURCES engine/core/clock_test.cpp engine/core/rng_test.cpp engine/core/job_system_test.cpp
           engine/core/log_test.cpp engine/core/hash_test.cpp engine/core/config_test.cpp
-          engine/core/one_euro_test.cpp
+          engine/core/one_euro_test.cpp engine/core/sha256_test.cpp
   DEPS cave::core LABELS unit)
 
 cave_test(test_ecs
@@ -95,14 +96,20 @@ cave_test(test_camera_calibration
 cave_test(test_game
   SOURCES game/session_test.cpp game/run_plan_test.cpp game/live_replay_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
           game/synthetic_depth_test.cpp game/cli_depth_test.cpp game/soft_body_scene_test.cpp
-  DEPS cave::run cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS unit LOADS_VULKAN)
+  DEPS cave::run cave::records cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              CAVE_LOSE_DEVICE_LAYER_DIR="${CAVE_LOSE_DEVICE_LAYER_DIR}")
 add_dependencies(test_game cave cave_lose_device_layer)
 
+# The training records on real SQLite files; their xAPI export checked by npm's xapi-validation.
+cave_test(test_records
+  SOURCES game/records_test.cpp game/records_xapi_test.cpp
+  DEPS cave::records PkgConfig::sqlite3 LABELS unit)
+target_compile_definitions(test_records PRIVATE CAVE_XAPI_CHECK_DIR="${CMAKE_SOURCE_DIR}/tools/xapi-check")
+
 # The training game end to end: the bundled scenario recordings replayed headless.
 cave_test(test_training_session
-  SOURCES game/training_session_test.cpp game/cli_training_test.cpp
+  SOURCES game/training_session_test.cpp game/cli_training_test.cpp game/cli_records_test.cpp
   DEPS cave::run cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS e2e LOADS_VULKAN)
 target_compile_definitions(test_training_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                          CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")

@@ -7,6 +7,7 @@ cave_module(core
     src/config.cpp
     src/view.cpp
     src/one_euro.cpp
+    src/sha256.cpp
   PUBLIC_DEPS glm::glm nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(cave_core PUBLIC
   GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL)

@@ -41,12 +41,13 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     const RunPlan plan = plan_run(options, link);
     if (link) write_rank_pid(plan.out_dir, link->rank());
     Session session(plan.session);
+    const auto started_at = std::chrono::system_clock::now();  // the training record's start
     const SessionResult result = session.run();
     if (plan.render_node) {
         if (result.validation_errors > 0) throw RenderError(std::to_string(result.validation_errors) + " Vulkan validation errors");
         return 0;
     }
-    return report_run(plan, session, result, options.json, std::cout);
+    return report_run(plan, session, result, options.json, std::cout, started_at);
 }
 
 }  // namespace

@@ -27,6 +27,7 @@ commands:
   mirror-plan  the mirror stereo display study (paper Figs. 4-8) as CSV and SVG plots
   record       record devices (or the simulated ones) into an MCAP file
   replay-info  streams, rates, gaps, metadata and damage of a recording
+  records      the training records: sessions listed by trainee, scenario or date, shown, exported (CSV, xAPI)
   devices      every device the build knows, and which are present now (with the reason when not)
   scene-info   load a scene or glTF model and print its entity tree
   wiimote-decode  Wii remote input reports (hex lines) as JSON lines
@@ -61,6 +62,7 @@ constexpr Command commands[] = {
     {"record", cave::cmd_record},
     {"replay-info", cave::cmd_replay_info},
     {"devices", cave::cmd_devices},
+    {"records", cave::cmd_records},
     {"scene-info", cave::cmd_scene_info},
     {"wiimote-decode", cave::cmd_wiimote_decode},
     {"make-sounds", cave::cmd_make_sounds},

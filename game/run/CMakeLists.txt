@@ -5,8 +5,9 @@ cave_module(run
   SOURCES
     src/run_options.cpp
     src/run_plan.cpp
+    src/run_records.cpp
     src/run_report.cpp
     src/training_setup.cpp
   PUBLIC_DEPS cave::session cave::display cave::record cave::render
-  PRIVATE_DEPS cave::options cave::play cave::training cave::cluster
+  PRIVATE_DEPS cave::records cave::options cave::play cave::training cave::cluster
 )

@@ -10,6 +10,7 @@
 #include "cave/core/hash.hpp"
 #include "cave/options/args.hpp"
 #include "cave/play/training_game.hpp"
+#include "cave/records/record_store.hpp"
 #include "cave/run/run_options.hpp"
 #include "cave/run/run_report.hpp"
 #include "cave/session/session.hpp"
@@ -166,6 +167,29 @@ TEST(RunPlan, AReplayTakesItsRecordedSessionUnlessToldOtherwise) {
     EXPECT_TRUE(std::get<ReplayInput>(p.session.input).options.session_time);
     EXPECT_EQ(plan({"--replay", file, "--no-render", "--seed", "3"}).session.seed, 3u);
     EXPECT_TRUE(std::holds_alternative<ReplayInput>(plan({"--replay", file, "--window"}).session.input)) << "a window shows the replay";
+    // Its training record: only when asked for, from the recording's trainee.
+    EXPECT_FALSE(p.records);
+    const RunPlan kept = plan({"--replay", file, "--no-render", "--records", (dir / "r.sqlite").string()});
+    ASSERT_TRUE(kept.records);
+    EXPECT_EQ(kept.records->source, "replay");
+    EXPECT_EQ(kept.trainee, "t-1");
+}
+
+TEST(RunPlan, WhichSessionsAddATrainingRecord) {
+    const RunPlan bot = plan({"--scenario", "residential", "--bot", "pass", "--no-render"});
+    ASSERT_TRUE(bot.records);
+    EXPECT_EQ(bot.records->source, "bot");
+    EXPECT_EQ(bot.records->file, RecordStore::default_path());
+    const RunPlan live = plan({"--scenario", "residential", "--window", "--records", "x.sqlite"});
+    ASSERT_TRUE(live.records);
+    EXPECT_EQ(live.records->source, "live");
+    EXPECT_EQ(live.records->file, "x.sqlite");
+    EXPECT_FALSE(plan({"--scenario", "residential", "--bot", "pass", "--no-render", "--no-records"}).records);
+    EXPECT_FALSE(plan({"--scenario", "residential", "--no-render"}).records) << "no one plays it";
+    EXPECT_FALSE(plan({"--no-render", "--records", "x.sqlite"}).records) << "a scene is no training";
+    EXPECT_THROW(parse({"--records", "x.sqlite", "--no-records"}), cli::UsageError);
+    EXPECT_THROW(plan({"--scenario", "residential", "--bot", "pass", "--no-render", "--trainee", "Anna Schmidt"}), RecordError)
+        << "a real name is refused without --record too";
 }
 
 TEST(RunReport, TheTextSummaryEndsWithTheStateHash) {

@@ -81,6 +81,7 @@ Json measure_crowd_packet(const std::filesystem::path& content, const std::files
                     (content / "bench" / "residential-crowd.json").string(),
                     "--bot",
                     "pass",
+                    "--no-records",  // a benchmark's load, no one's training
                     "--banner",
                     "--fps",
                     "60",

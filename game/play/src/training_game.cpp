@@ -404,4 +404,9 @@ std::shared_ptr<TrainingGame> make_training_game(const std::filesystem::path& co
     return std::make_shared<TrainingGame>(training::load_scenario(training::scenario_file(content, scenario)), seed);
 }
 
+bool TrainingGame::passed() const {
+    const bool goal = outcome_.outcome == "extinguished" || outcome_.outcome == "evacuated";
+    return goal && score().total >= scenario_.pass_mark;
+}
+
 }  // namespace cave

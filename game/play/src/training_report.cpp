@@ -250,6 +250,8 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
                                            {"alarm_sounded", game.crowd()->alarm_sounded()}}
                                     : Json(nullptr)},
         {"score", score.total},
+        {"pass_mark", game.scenario().pass_mark},
+        {"passed", game.passed()},
         {"score_items", items},
         {"frames", ctx.frames},
         {"seed", ctx.seed},

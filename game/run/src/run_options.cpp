@@ -15,12 +15,12 @@ namespace {
 constexpr long long max_seed = std::numeric_limits<long long>::max();
 
 const cli::OptionSpec run_spec{
-    {"scene",       "frames",      "seconds", "fps",        "step-ms",      "seed",       "threads",   "out",          "content",
-     "size",        "camera",      "gpu",     "lighting",   "display",      "head",       "yaw",       "mode",         "replay",
-     "input",       "replay-from", "record",  "trainee",    "scenario",     "devices",    "audio-wav", "audio-layout", "audio-device",
-     "head-source", "bot",         "every",   "instructor", "resume-frame", "resume-from"},
+    {"scene",       "frames",      "seconds", "fps",        "step-ms",      "seed",        "threads",   "out",          "content",
+     "size",        "camera",      "gpu",     "lighting",   "display",      "head",        "yaw",       "mode",         "replay",
+     "input",       "replay-from", "record",  "trainee",    "scenario",     "devices",     "audio-wav", "audio-layout", "audio-device",
+     "head-source", "bot",         "every",   "instructor", "resume-frame", "resume-from", "records"},
     {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime",
-     "wall-windows"},
+     "wall-windows", "no-records"},
     0};
 
 vec3 parse_head(const std::string& text) {
@@ -65,6 +65,8 @@ void read_values(const cli::Args& args, RunOptions& o) {
     if (auto list = args.value("devices")) o.devices = parse_devices(*list);
     o.record = args.value("record");
     o.trainee = args.value("trainee");
+    o.records = args.value("records");
+    o.no_records = args.flag("no-records");
     o.out = args.value_or("out", "out/run");
     o.no_render = args.flag("no-render");
     o.window = args.flag("window");
@@ -118,6 +120,7 @@ void check_combinations(const RunOptions& o) {
     if (o.bot && o.devices) fail("--bot plays through simulated devices; leave out --devices");
     if (o.instructor && !o.bot)
         fail("--instructor scripts the instructor's keys for a --bot session (live: press them; replayed: they are in the recording)");
+    if (o.records && o.no_records) fail("--records FILE and --no-records exclude each other");
     if (o.cluster && o.window) fail("--cluster renders headless (each node writes its walls); leave out --window");
     if (o.wall_windows && !o.cluster) fail("--wall-windows shows a render cluster's walls: it needs --cluster");
 }
@@ -182,7 +185,15 @@ options:
   --input FILE       the action map (default content/input/default.json)
   --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
                      gamepad) and its seed, scene and display in an MCAP recording
-  --trainee NAME     with --record: the trainee's pseudonym (never a real name)
+  --trainee NAME     the trainee's pseudonym (never a real name), kept with --record, in
+                     the report and in the training records
+  --records FILE     the training records (SQLite) a finished scenario session is added to
+                     (default: $XDG_DATA_HOME/cave/records.sqlite, else
+                     ~/.local/share/cave/records.sqlite). A live or --bot session adds its
+                     record by default, a --replay only when --records is given; see
+                     `cave records`. When the database cannot take it (locked, read-only,
+                     corrupt) the session still ends and its report is written; exit 1
+  --no-records       add no training record
   --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential,
                      industrial, evacuation; or a scenario file of one's own, FILE.json):
                      the game on the Kassel CAVE display (a window: the desktop), every

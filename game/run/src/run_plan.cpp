@@ -226,7 +226,7 @@ RecordSettings plan_record(const RunOptions& o, const RunPlan& plan) {
     m.scenario = plan.training ? plan.training->scenario : o.scenario.value_or(plan.replay ? plan.recorded.scenario : "demo");
     if (plan.training && plan.training->bot) m.extra["bot"] = to_string(plan.training->bot->profile());
     m.seed = s.seed;
-    m.trainee = o.trainee.value_or(plan.replay ? plan.recorded.trainee : "");
+    m.trainee = plan.trainee;
     m.engine_version = CAVE_VERSION;
     m.extra["scene"] = std::filesystem::absolute(s.scene).string();
     m.config_hashes["scene"] = file_hash(s.scene);
@@ -244,7 +244,6 @@ RecordSettings plan_record(const RunOptions& o, const RunPlan& plan) {
         m.extra["resumed_from"] = resume->recording->path().string();
         m.extra["resume_frame_asked"] = std::to_string(*o.resume_frame);  // the launcher's; the summary says where it went on
     }
-    if (!m.trainee.empty()) validate_pseudonym(m.trainee);  // RecordError before anything runs
     return r;
 }
 
@@ -314,10 +313,13 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
     // trainee holds the real one.
     if (plan.training) plan.training->game->set_show_held_extinguisher(!plan.display || plan.display->config.screens.size() <= 1);
     if (o.wants_audio()) s.audio = plan_audio(o, plan, s.sound_dirs);
+    plan.trainee = o.trainee.value_or(plan.replay ? plan.recorded.trainee : "");
+    if (!plan.trainee.empty()) validate_pseudonym(plan.trainee);  // RecordError before anything runs
     if (o.record) s.record = plan_record(o, plan);
     if (link) plan_cluster(o, plan, *link);
     else if (o.wall_images && (!s.render || !s.render->display))
         throw cli::UsageError("--wall-images writes a display rig's screens: give --display FILE (or a --scenario)");
+    plan.records = plan_records(o, plan);
     return plan;
 }
 

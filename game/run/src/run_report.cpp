@@ -8,6 +8,7 @@
 #include "cave/options/bench_stats.hpp"
 #include "cave/play/training_game.hpp"
 #include "cave/play/training_report.hpp"
+#include "cave/run/run_records.hpp"
 #include "cave/session/session_input.hpp"
 
 namespace cave {
@@ -122,8 +123,9 @@ void print_text(const RunPlan& plan, const SessionResult& r, const Json& summary
     out << "  wrote " << (plan.out_dir / "summary.json").string() << "\n";
 }
 
-// A scenario's report (report.json, report.html) and its outcome, for the summary.
-Json report_training(const RunPlan& plan, const SessionResult& r) {
+// A scenario's report (report.json, report.html) and its outcome, for the summary; its
+// training record added where the plan says.
+Json report_training(const RunPlan& plan, const SessionResult& r, std::chrono::system_clock::time_point started_at) {
     const SessionConfig& s = plan.session;
     TrainingGame& game = *plan.training->game;
     game.session_ended();  // no-op when the game ended it
@@ -131,7 +133,7 @@ Json report_training(const RunPlan& plan, const SessionResult& r) {
     ctx.seed = s.seed;
     ctx.frames = r.frames;
     ctx.state_hash = r.state_hash;
-    ctx.trainee = s.record ? s.record->metadata.trainee : plan.recorded.trainee;
+    ctx.trainee = plan.trainee;
     ctx.recording = plan.replay ? plan.replay->path().string() : std::string();
     ctx.fps = s.fps;
     if (s.render && !s.render->window) {
@@ -142,13 +144,20 @@ Json report_training(const RunPlan& plan, const SessionResult& r) {
     }
     write_training_report(plan.out_dir, game, ctx);
     const auto& t = game.outcome().time_to_extinguish_s;
-    return {{"scenario", plan.training->scenario},
-            {"outcome", game.outcome().outcome},
-            {"reason", game.outcome().reason},
-            {"time_to_extinguish_s", t ? Json(*t) : Json(nullptr)},
-            {"score", game.score().total},
-            {"simulated_seconds", game.time()},
-            {"report", (plan.out_dir / "report.html").string()}};
+    Json training = {{"scenario", plan.training->scenario},
+                     {"outcome", game.outcome().outcome},
+                     {"reason", game.outcome().reason},
+                     {"time_to_extinguish_s", t ? Json(*t) : Json(nullptr)},
+                     {"score", game.score().total},
+                     {"simulated_seconds", game.time()},
+                     {"report", (plan.out_dir / "report.html").string()}};
+    if (plan.records) {
+        const AddedRecord added = add_training_record(plan, training_report_json(game, ctx), started_at, plan.out_dir / "report.html");
+        training["record"] = {{"file", plan.records->file.string()},
+                              {"id", added.id.empty() ? Json(nullptr) : Json(added.id)},
+                              {"error", added.error.empty() ? Json(nullptr) : Json(added.error)}};
+    }
+    return training;
 }
 
 }  // namespace
@@ -210,9 +219,10 @@ Json run_summary(const RunPlan& plan, const Session& session, const SessionResul
     return summary;
 }
 
-int report_run(const RunPlan& plan, const Session& session, const SessionResult& r, bool json, std::ostream& out) {
+int report_run(const RunPlan& plan, const Session& session, const SessionResult& r, bool json, std::ostream& out,
+               std::chrono::system_clock::time_point started_at) {
     Json summary = run_summary(plan, session, r);
-    if (plan.training) summary["training"] = report_training(plan, r);
+    if (plan.training) summary["training"] = report_training(plan, r, started_at);
     {
         std::error_code ec;
         std::filesystem::create_directories(plan.out_dir, ec);
@@ -237,14 +247,22 @@ int report_run(const RunPlan& plan, const Session& session, const SessionResult&
             }
             out << ", score " << t["score"].get<int>() << "/100, " << t["simulated_seconds"].get<double>() << " s simulated; report "
                 << t["report"].get<std::string>() << "\n";
+            if (t.contains("record") && t["record"]["id"].is_string())
+                out << "  training record " << t["record"]["id"].get<std::string>() << " in " << t["record"]["file"].get<std::string>() << "\n";
         }
+    }
+    int status = 0;
+    if (plan.training && summary["training"].contains("record") && summary["training"]["record"]["error"].is_string()) {
+        std::cerr << "cave run: no training record added: " << summary["training"]["record"]["error"].get<std::string>()
+                  << " (the session's report is written: " << (plan.out_dir / "report.json").string() << ")\n";
+        status = 1;
     }
     if (r.validation_errors > 0) {
         std::cerr << "cave run: " << r.validation_errors << " Vulkan validation errors\n";
         return 1;
     }
     if (!json) out << "state-hash: " << hex64(r.state_hash).substr(2) << "\n";
-    return 0;
+    return status;
 }
 
 }  // namespace cave

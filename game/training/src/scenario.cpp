@@ -166,8 +166,8 @@ Scenario load_scenario(const std::filesystem::path& file) {
     const JsonDocument doc = load_merged(file);
     const ConfigNode root(doc);
     root.expect_object();
-    root.expect_only({"name", "title", "description", "scene", "time_limit_s", "start", "floors", "walls", "doors", "boxes", "extinguisher", "fire",
-                      "instructions", "route", "standoff", "goal", "evacuation", "targets", "ladder"});
+    root.expect_only({"name",         "title", "description",  "scene", "time_limit_s", "start", "floors",     "walls",   "doors",  "boxes",
+                      "extinguisher", "fire",  "instructions", "route", "standoff",     "goal",  "evacuation", "targets", "ladder", "pass_mark"});
     Scenario s;
     s.file = file;
     s.name = root.get<std::string>("name");
@@ -176,6 +176,8 @@ Scenario load_scenario(const std::filesystem::path& file) {
     s.scene = file.parent_path() / root.get<std::string>("scene");
     s.time_limit_s = root.get_or("time_limit_s", 180.0);
     if (!(s.time_limit_s > 0)) root["time_limit_s"].fail("expected a positive number of seconds");
+    s.pass_mark = static_cast<int>(root.get_or<std::uint32_t>("pass_mark", static_cast<std::uint32_t>(s.pass_mark)));
+    if (s.pass_mark > 100) root["pass_mark"].fail("expected a score from 0 to 100");
     const ConfigNode start = root["start"];
     start.expect_only({"position", "yaw_deg"});
     s.start_position = start.get<vec3>("position");

@@ -114,6 +114,8 @@ public:
     vec3 aim_direction() const { return aim_direction_; }
     const TrainingOutcome& outcome() const { return outcome_; }
     training::Score score() const;
+    // The goal reached (the fire out, everyone out) with the scenario's pass mark or more.
+    bool passed() const;
     float peak_intensity() const { return peak_intensity_; }
     std::uint32_t forced_rekindles() const { return forced_rekindles_; }
     const std::vector<TrainingSample>& samples() const { return samples_; }

@@ -15,6 +15,7 @@
 #include "cave/display/display_config.hpp"
 #include "cave/record/session_recorder.hpp"
 #include "cave/run/run_options.hpp"
+#include "cave/run/run_records.hpp"
 #include "cave/run/training_setup.hpp"
 #include "cave/session/session_config.hpp"
 
@@ -41,6 +42,8 @@ struct RunPlan {
     std::optional<TrainingSetup> training;  // a training scenario's game, bot and name
     std::vector<std::uint32_t> screen_rank;  // on a cluster: per display screen, the rank that draws it
     bool render_node = false;  // a cluster rank besides the master: draws, writes nothing else
+    std::string trainee;  // the pseudonym (--trainee, else a replay's), "" when none is known
+    std::optional<RecordsPlan> records;  // where the session's training record goes, if anywhere
 };
 
 // Throws cli::UsageError for options the files make impossible, ConfigError naming a bad

@@ -3,6 +3,7 @@
 // fixed: other tools read them), the summary on stdout (text, or the same JSON with
 // --json), a training scenario's report (DIR/report.json and report.html) and outcome
 // line, and `state-hash: HEX` as the last line of the text output.
+#include <chrono>
 #include <iosfwd>
 
 #include "cave/core/config.hpp"
@@ -14,9 +15,11 @@ namespace cave {
 // The summary as summary.json holds it.
 Json run_summary(const RunPlan& plan, const Session& session, const SessionResult& result);
 
-// Writes summary.json (and a scenario's report) and prints the summary to `out`; returns
-// the exit status: 1 when a file cannot be written or Vulkan reported validation errors
-// (said on stderr), else 0.
-int report_run(const RunPlan& plan, const Session& session, const SessionResult& result, bool json, std::ostream& out);
+// Writes summary.json (and a scenario's report, and adds its training record where the plan
+// says: `started_at` is when the session began) and prints the summary to `out`; returns
+// the exit status: 1 when a file cannot be written, the record cannot be added or Vulkan
+// reported validation errors (said on stderr), else 0.
+int report_run(const RunPlan& plan, const Session& session, const SessionResult& result, bool json, std::ostream& out,
+               std::chrono::system_clock::time_point started_at = std::chrono::system_clock::now());
 
 }  // namespace cave

@@ -111,6 +111,8 @@ struct Scenario {
     std::filesystem::path file;
     std::filesystem::path scene;  // lights and sky (a scene file, relative to the scenario)
     double time_limit_s = 180;
+    // The score a session needs, with the goal reached, to pass (training records, xAPI).
+    int pass_mark = 70;
     vec3 start_position{0.0f};
     float start_yaw_deg = 0;  // 0 faces -z, +90 faces -x
     std::vector<FloorArea> floors;
