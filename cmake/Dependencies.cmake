@@ -15,6 +15,7 @@ pkg_check_modules(libusb REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(libv4l2 REQUIRED IMPORTED_TARGET libv4l2)
 pkg_check_modules(openni2 REQUIRED IMPORTED_TARGET libopenni2)
 pkg_check_modules(sqlite3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)
 # devices/camera_calibration: OpenCV's checkerboard detection and calibrateCamera, from the
 # component packages (libopencv-{core,imgproc,calib3d}-dev; the libopencv-dev meta package
 # with its CMake config would pull in Qt, VTK and more). Found by hand for that reason.

@@ -4,6 +4,7 @@ add_subdirectory(training)
 # order, the command line on top (docs/architecture.md).
 add_compile_definitions(CAVE_VERSION="${PROJECT_VERSION}")
 add_subdirectory(records)
+add_subdirectory(console)
 add_subdirectory(visuals)
 add_subdirectory(sim_devices)
 add_subdirectory(session)

@@ -107,10 +107,16 @@ cave_test(test_records
   DEPS cave::records PkgConfig::sqlite3 LABELS unit)
 target_compile_definitions(test_records PRIVATE CAVE_XAPI_CHECK_DIR="${CMAKE_SOURCE_DIR}/tools/xapi-check")
 
+# The instructor's console over real HTTP (cpp-httplib's client), tried as an attacker would.
+cave_test(test_console
+  SOURCES game/console_test.cpp
+  DEPS cave::console PkgConfig::httplib LABELS unit)
+
 # The training game end to end: the bundled scenario recordings replayed headless.
 cave_test(test_training_session
-  SOURCES game/training_session_test.cpp game/cli_training_test.cpp game/cli_records_test.cpp
-  DEPS cave::run cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS e2e LOADS_VULKAN)
+  SOURCES game/training_session_test.cpp game/cli_training_test.cpp game/cli_records_test.cpp game/cli_console_test.cpp
+  DEPS cave::run cave::records cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session
+       PkgConfig::httplib LABELS e2e LOADS_VULKAN)
 target_compile_definitions(test_training_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                          CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
 add_dependencies(test_training_session cave scenario_recordings)

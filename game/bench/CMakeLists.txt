@@ -1,9 +1,10 @@
 # game/bench: the `cave bench ...` commands (renderer, recording, PBD, crowd, depth,
-# cluster), each a program measuring against a named baseline.
+# cluster, the instructor's console), each a program measuring against a named baseline.
 cave_module(bench
   SOURCES
     src/cmd_bench.cpp
     src/cmd_bench_cluster.cpp
+    src/cmd_bench_console.cpp
     src/cmd_bench_crowd.cpp
     src/cmd_bench_depth.cpp
     src/cmd_bench_pbd.cpp

@@ -91,11 +91,12 @@ int list(const cli::Args& args) {
         return 0;
     }
     if (records.empty()) {
-        std::cout << "no sessions in " << store.file().string() << (args.value("trainee") || args.value("scenario") || args.value("since") ? " match" : "")
-                  << "\n";
+        std::cout << "no sessions in " << store.file().string()
+                  << (args.value("trainee") || args.value("scenario") || args.value("since") ? " match" : "") << "\n";
         return 0;
     }
-    std::cout << "id        started (UTC)         trainee          scenario     outcome          score     length   PASS pull/aim/squeeze/sweep (s)\n";
+    std::cout
+        << "id        started (UTC)         trainee          scenario     outcome          score     length   PASS pull/aim/squeeze/sweep (s)\n";
     for (const TrainingRecord& t : records) print_line(t);
     return 0;
 }
@@ -121,8 +122,9 @@ int show(const cli::Args& args) {
               << "\n  PASS (s)   pull " << seconds_or_dash(t->pull_s) << ", aim " << seconds_or_dash(t->aim_s) << ", squeeze "
               << seconds_or_dash(t->squeeze_s) << ", sweep " << seconds_or_dash(t->sweep_s) << "\n  fire out   "
               << seconds_or_dash(t->time_to_extinguish_s) << " s\n  agent used " << t->agent_used_kg << " kg\n  state hash " << t->state_hash
-              << "\n  source     " << t->source << "\n  recording  " << (t->recording.empty() ? "(none)" : t->recording + " (SHA-256 " + t->recording_sha256 + ")")
-              << "\n  report     " << t->report << "\n";
+              << "\n  source     " << t->source << "\n  recording  "
+              << (t->recording.empty() ? "(none)" : t->recording + " (SHA-256 " + t->recording_sha256 + ")") << "\n  report     " << t->report
+              << "\n";
     return 0;
 }
 
@@ -141,8 +143,8 @@ int export_records(const cli::Args& args) {
         write_file(*csv, records_csv(records));
         std::cout << "cave records: " << records.size() << " sessions to " << *csv << "\n";
     } else {
-        const std::filesystem::path config =
-            args.value("xapi-config") ? std::filesystem::path(*args.value("xapi-config")) : find_content_dir(args.value("content")) / "records" / "xapi.json";
+        const std::filesystem::path config = args.value("xapi-config") ? std::filesystem::path(*args.value("xapi-config"))
+                                                                       : find_content_dir(args.value("content")) / "records" / "xapi.json";
         if (args.value("xapi-config") && !std::filesystem::exists(config)) throw cli::UsageError("--xapi-config: no file " + config.string());
         const Json statements = xapi_statements(records, load_xapi_settings(config));
         write_file(*xapi, statements.dump(2) + "\n");
@@ -161,7 +163,8 @@ int cmd_records(const std::vector<std::string>& argv) {
     }
     if (args.positional().empty()) throw cli::UsageError("records needs what to do: list, show ID or export");
     const std::string& what = args.positional()[0];
-    if (what != "show" && args.positional().size() > 1) throw cli::UsageError("records " + what + " takes no argument '" + args.positional()[1] + "'");
+    if (what != "show" && args.positional().size() > 1)
+        throw cli::UsageError("records " + what + " takes no argument '" + args.positional()[1] + "'");
     if (what != "export" && (args.value("csv") || args.value("xapi") || args.value("xapi-config")))
         throw cli::UsageError("--csv, --xapi and --xapi-config are for records export");
     if (what == "list") return list(args);

@@ -12,6 +12,7 @@
 #include "cave/cluster/mpi_link.hpp"
 #include "cave/options/args.hpp"
 #include "cave/render/context.hpp"
+#include "cave/run/run_console.hpp"
 #include "cave/run/run_options.hpp"
 #include "cave/run/run_plan.hpp"
 #include "cave/run/run_report.hpp"
@@ -40,9 +41,14 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
     }
     const RunPlan plan = plan_run(options, link);
     if (link) write_rank_pid(plan.out_dir, link->rank());
+    // The instructor's console listens before the session starts (the page shows it from its
+    // first step) and says where, on stdout (stderr with --json, whose stdout is the summary).
+    const std::unique_ptr<ConsoleServer> console = start_console(plan);
+    if (console) (options.json ? std::cerr : std::cout) << "console: " << console->url() << std::endl;
     Session session(plan.session);
     const auto started_at = std::chrono::system_clock::now();  // the training record's start
     const SessionResult result = session.run();
+    end_console(plan);
     if (plan.render_node) {
         if (result.validation_errors > 0) throw RenderError(std::to_string(result.validation_errors) + " Vulkan validation errors");
         return 0;

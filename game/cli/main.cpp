@@ -42,7 +42,7 @@ commands:
   kinect-motor the Kinect v1's tilt, LED and accelerometer (libusb)
   crowd-sim    a crowd scenario headless: emotion contagion time series, t50/t90, evacuation
   bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`, `cave bench crowd`,
-               `cave bench depth`, `cave bench cluster`
+               `cave bench depth`, `cave bench cluster`, `cave bench console`
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
 Set CAVE_LOG=debug|info|warn|error|off for more or less logging.

@@ -3,11 +3,12 @@
 # and report writer.
 cave_module(run
   SOURCES
+    src/run_console.cpp
     src/run_options.cpp
     src/run_plan.cpp
     src/run_records.cpp
     src/run_report.cpp
     src/training_setup.cpp
-  PUBLIC_DEPS cave::session cave::display cave::record cave::render
+  PUBLIC_DEPS cave::session cave::display cave::record cave::render cave::console
   PRIVATE_DEPS cave::records cave::options cave::play cave::training cave::cluster
 )

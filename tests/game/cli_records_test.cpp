@@ -107,7 +107,8 @@ TEST(CliRecords, ListShowAndExportAsAnInstructorDoes) {
     const auto db = dir / "records.sqlite";
     for (const char* run : {"residential --bot pass --trainee trainee-1", "residential --bot no-sweep --trainee trainee-2",
                             "industrial --bot pass --trainee trainee-1"}) {
-        const auto r = test::run_cave(std::string("run --no-render --scenario ") + run + " --records " + db.string() + " --out " + (dir / "out").string());
+        const auto r =
+            test::run_cave(std::string("run --no-render --scenario ") + run + " --records " + db.string() + " --out " + (dir / "out").string());
         ASSERT_EQ(r.status, 0) << r.output;
     }
     EXPECT_EQ(sessions(db).size(), 3u);

@@ -16,11 +16,7 @@ std::filesystem::path out_dir(const std::string& name) {
     return d;
 }
 
-std::string last_line(const std::string& text) {
-    const auto end = text.find_last_not_of('\n');
-    const auto start = text.rfind('\n', end);
-    return text.substr(start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1) + 1);
-}
+using test::last_line;
 
 TEST(CliTraining, TheMainJobsReportAndLastLine) {
     const auto out = out_dir("cli-training-main");

@@ -24,4 +24,11 @@ inline CliResult run_cave(const std::string& args, bool with_stderr = true, cons
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+// The last line of a program's output ("state-hash: ..." for `cave run`).
+inline std::string last_line(const std::string& text) {
+    const auto end = text.find_last_not_of('\n');
+    const auto start = text.rfind('\n', end);
+    return text.substr(start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1) + 1);
+}
+
 }  // namespace cave::test

@@ -24,6 +24,19 @@ void write_png(const std::filesystem::path& path, const ImageRgba8& image) {
     }
 }
 
+std::string encode_png(const ImageRgba8& image) {
+    if (image.width == 0 || image.height == 0 || image.pixels.size() < std::size_t{image.width} * image.height * 4)
+        throw RenderError("cannot encode an empty image as PNG");
+    std::string out;
+    const auto append = [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
+    };
+    if (!stbi_write_png_to_func(append, &out, static_cast<int>(image.width), static_cast<int>(image.height), 4, image.pixels.data(),
+                                static_cast<int>(image.width * 4)))
+        throw RenderError("cannot encode an image as PNG");
+    return out;
+}
+
 ImageRgba8 read_png(const std::filesystem::path& path) {
     int w = 0, h = 0, channels = 0;
     stbi_uc* data = stbi_load(path.string().c_str(), &w, &h, &channels, 4);

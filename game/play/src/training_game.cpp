@@ -130,6 +130,7 @@ void TrainingGame::install(World& world, AssetStore& assets, Schedule& schedule,
     schedule.add(Phase::fixed_update, "training", [this](World&, const FrameContext& c) {
         static const ActionMap idle{ActionMapConfig{}};
         step(input_ ? input_->actions() : idle, c.dt);
+        if (observer_) observer_(*this);
     });
     auto visuals = std::make_shared<TrainingVisuals>(world, assets, *this, crowd_entity_);
     schedule.add(
@@ -186,8 +187,11 @@ void TrainingGame::interact() {
 }
 
 void TrainingGame::instructor(const ActionMap& a) {
-    if (a.pressed("InstructorPause")) {
-        paused_ = !paused_;
+    // F1 and F4 toggle; the console's buttons say which way (InstructorHold / Resume,
+    // InstructorBreak / Restore) and do nothing when it is that way already.
+    const bool pause = a.pressed("InstructorPause") ? !paused_ : a.pressed("InstructorHold") ? true : a.pressed("InstructorResume") ? false : paused_;
+    if (pause != paused_) {
+        paused_ = pause;
         event(paused_ ? "paused" : "resumed");
     }
     if (a.pressed("InstructorEscalate")) {
@@ -199,9 +203,13 @@ void TrainingGame::instructor(const ActionMap& a) {
         forced_rekindles_ += lit ? 1u : 0u;
         event("instructor_rekindle", lit ? "" : "nothing to rekindle");
     }
-    if (a.pressed("InstructorFail")) {
-        extinguisher_.set_failed(!extinguisher_.failed());
-        event(extinguisher_.failed() ? "instructor_extinguisher_fails" : "instructor_extinguisher_works");
+    const bool failed = a.pressed("InstructorFail")      ? !extinguisher_.failed()
+                        : a.pressed("InstructorBreak")   ? true
+                        : a.pressed("InstructorRestore") ? false
+                                                         : extinguisher_.failed();
+    if (failed != extinguisher_.failed()) {
+        extinguisher_.set_failed(failed);
+        event(failed ? "instructor_extinguisher_fails" : "instructor_extinguisher_works");
     }
     if (a.pressed("InstructorReset")) {
         reset();

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "cave/console/console_requests.hpp"
+#include "cave/console/console_server.hpp"
 #include "cave/options/args.hpp"
 #include "cave/options/render_options.hpp"
 #include "cave/session/device_catalog.hpp"
@@ -18,7 +20,7 @@ const cli::OptionSpec run_spec{
     {"scene",       "frames",      "seconds", "fps",        "step-ms",      "seed",        "threads",   "out",          "content",
      "size",        "camera",      "gpu",     "lighting",   "display",      "head",        "yaw",       "mode",         "replay",
      "input",       "replay-from", "record",  "trainee",    "scenario",     "devices",     "audio-wav", "audio-layout", "audio-device",
-     "head-source", "bot",         "every",   "instructor", "resume-frame", "resume-from", "records"},
+     "head-source", "bot",         "every",   "instructor", "resume-frame", "resume-from", "records",   "console",      "console-token"},
     {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime",
      "wall-windows", "no-records"},
     0};
@@ -67,6 +69,8 @@ void read_values(const cli::Args& args, RunOptions& o) {
     o.trainee = args.value("trainee");
     o.records = args.value("records");
     o.no_records = args.flag("no-records");
+    o.console = args.value("console");
+    o.console_token = args.value("console-token");
     o.out = args.value_or("out", "out/run");
     o.no_render = args.flag("no-render");
     o.window = args.flag("window");
@@ -121,6 +125,17 @@ void check_combinations(const RunOptions& o) {
     if (o.instructor && !o.bot)
         fail("--instructor scripts the instructor's keys for a --bot session (live: press them; replayed: they are in the recording)");
     if (o.records && o.no_records) fail("--records FILE and --no-records exclude each other");
+    if (o.console) {
+        ConsoleSettings settings;
+        try {
+            parse_console_address(*o.console, settings);
+        } catch (const std::invalid_argument& e) {
+            fail(e.what());
+        }
+    }
+    if (o.console_token && !o.console) fail("--console-token is the token of a --console");
+    if (o.console_token)
+        if (const auto problem = console_token_problem(*o.console_token)) fail("--console-token: " + *problem);
     if (o.cluster && o.window) fail("--cluster renders headless (each node writes its walls); leave out --window");
     if (o.wall_windows && !o.cluster) fail("--wall-windows shows a render cluster's walls: it needs --cluster");
 }
@@ -194,6 +209,17 @@ options:
                      `cave records`. When the database cannot take it (locked, read-only,
                      corrupt) the session still ends and its report is written; exit 1
   --no-records       add no training record
+  --console [ADDR:]PORT
+                     with a scenario: the instructor's live console, a web page at
+                     http://HOST:PORT/?token=TOKEN (printed as "console: URL" before the
+                     session starts; with --json on stderr): the stage, the PASS steps, the
+                     fire, the extinguisher, the trainee on floor plans of the CAVE and the
+                     building, the event log, and the instructor's actions (pause, resume,
+                     escalate, rekindle, fail / restore the extinguisher, reset), which enter
+                     the session on its next step, recorded like the F-keys. Binds 127.0.0.1
+                     unless ADDR is given; port 0 picks a free one. See docs/instructor.md
+  --console-token T  the console's token (16-128 letters, digits, '-', '_'; default: 128
+                     random bits, new for each session)
   --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential,
                      industrial, evacuation; or a scenario file of one's own, FILE.json):
                      the game on the Kassel CAVE display (a window: the desktop), every

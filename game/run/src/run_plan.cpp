@@ -1,3 +1,4 @@
+#include "cave/console/console_device.hpp"
 #include "cave/run/run_plan.hpp"
 
 #include <unistd.h>
@@ -293,6 +294,8 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
 
     HeadTrackedCameras track_heads;
     s.actions = plan_actions(o, plan, track_heads);
+    // A recording with the console's actions replays them as the console's twins of the F-keys.
+    if (plan.replay && has_stream(*plan.replay, std::string(console_device_id) + "/actions")) add_console_bindings(s.actions);
     // The input source: one of them.
     if (plan.replay) {
         replay.track_heads = track_heads;
@@ -320,6 +323,7 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
     else if (o.wall_images && (!s.render || !s.render->display))
         throw cli::UsageError("--wall-images writes a display rig's screens: give --display FILE (or a --scenario)");
     plan.records = plan_records(o, plan);
+    plan.console = plan_console(o, plan);
     return plan;
 }
 

@@ -160,21 +160,27 @@ void Session::make_presentation() {
 void Session::make_input() {
     const bool window = presentation_ && presentation_->window && !cluster_;
     const bool node = cluster_ && !cluster_->settings.link->master();  // a render node never steps input
+    const auto with_extras = [&](std::vector<std::unique_ptr<Device>> devices) {
+        if (!node)
+            for (const auto& make : config_.extra_devices) devices.push_back(make());
+        return devices;
+    };
     if (const auto* replay = std::get_if<ReplayInput>(&config_.input)) {
         input_ = SessionInput::replay(replay->recording, config_.actions, replay->options, track_recorded_heads(replay->track_heads));
     } else if (const auto* simulated = std::get_if<SimulatedInput>(&config_.input)) {
-        input_ = SessionInput::simulated(simulated->make_devices(), config_.actions);
+        input_ = SessionInput::simulated(with_extras(simulated->make_devices()), config_.actions);
     } else if (const auto* resume = std::get_if<ResumeInput>(&config_.input)) {
         if (node) input_ = SessionInput::live({}, config_.actions);
         else
-            input_ = SessionInput::resume(resume->recording, make_live_devices(resume->live.devices, resume->live.content, resume->live.track_heads),
+            input_ = SessionInput::resume(resume->recording,
+                                          with_extras(make_live_devices(resume->live.devices, resume->live.content, resume->live.track_heads)),
                                           config_.actions);
     } else if (const auto* live = std::get_if<LiveInput>(&config_.input)) {
         std::vector<std::unique_ptr<Device>> devices;
         if (window) devices = make_window_devices(presentation_->window->handle());
         if (!node)
             for (auto& d : make_live_devices(live->devices, live->content, live->track_heads)) devices.push_back(std::move(d));
-        input_ = SessionInput::live(std::move(devices), config_.actions);
+        input_ = SessionInput::live(with_extras(std::move(devices)), config_.actions);
     } else if (config_.record) {
         input_ = SessionInput::live({}, config_.actions);  // no device: the recording holds the session's metadata
     }
@@ -200,6 +206,7 @@ void Session::deliver(std::uint64_t submitted, const ImageRgba8& image) {
     const bool composed = frames_.output() == StereoOutput::anaglyph || frames_.output() == StereoOutput::column_interleaved;
     if (frames_.add(config_.render->out_dir / name, eye, image).empty()) return;  // a composition's left eye
     if (!composed && config_.render->wall_images && config_.render->display) write_wall_images(frame, image, true);
+    if (!composed && config_.render->frame_tap) config_.render->frame_tap(frame, image);
     ++presentation_->written;
 }
 

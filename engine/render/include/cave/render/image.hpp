@@ -2,6 +2,7 @@
 // 8-bit RGBA images in memory, PNG files (stb), and image comparison for golden tests.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace cave {
@@ -16,6 +17,8 @@ struct ImageRgba8 {
 
 // Throw RenderError naming the file on failure.
 void write_png(const std::filesystem::path& path, const ImageRgba8& image);
+// The PNG file's bytes write_png would write, in memory.
+std::string encode_png(const ImageRgba8& image);
 ImageRgba8 read_png(const std::filesystem::path& path);
 
 // The rectangle at (x, y) of size w x h (clipped to the image): one screen of a rig's output.

@@ -9,6 +9,7 @@
 // along its heading, MoveX turns it; the tracked head moves inside the CAVE. The aim ray
 // and the head come in the CAVE's frame and are carried into the world by its pose.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -128,6 +129,10 @@ public:
     void session_ended() { end(scenario_.goal == "evacuate" ? "not_evacuated" : "not_extinguished", "session_ended", "session_ended"); }
     // One fixed step with the action map's state (public for tests without a session).
     void step(const ActionMap& actions, double dt);
+    // Called after every fixed step of a session, on the session's thread (the instructor's
+    // console publishes the state from it). It must not change the game, nor wait.
+    void set_observer(std::function<void(const TrainingGame&)> observer) { observer_ = std::move(observer); }
+    const SessionInput* input() const { return input_; }  // none before install()
 
 private:
     void event(std::string kind, std::string detail = "");
@@ -150,6 +155,7 @@ private:
     Pcg32 rng_;
     std::shared_ptr<TraineeBot> bot_;
     const SessionInput* input_ = nullptr;
+    std::function<void(const TrainingGame&)> observer_;
 
     vec3 position_{0.0f};
     float yaw_ = 0;

@@ -48,6 +48,8 @@ struct RunOptions {
     std::optional<std::string> trainee;  // the pseudonym kept with --record, in the report and the records
     std::optional<std::string> records;  // the training records' database (default: RecordStore::default_path)
     bool no_records = false;
+    std::optional<std::string> console;  // [ADDR:]PORT of the instructor's console
+    std::optional<std::string> console_token;
 
     // What is shown.
     std::string out = "out/run";

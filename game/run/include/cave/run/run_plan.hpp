@@ -14,6 +14,7 @@
 
 #include "cave/display/display_config.hpp"
 #include "cave/record/session_recorder.hpp"
+#include "cave/run/run_console.hpp"
 #include "cave/run/run_options.hpp"
 #include "cave/run/run_records.hpp"
 #include "cave/run/training_setup.hpp"
@@ -44,6 +45,7 @@ struct RunPlan {
     bool render_node = false;  // a cluster rank besides the master: draws, writes nothing else
     std::string trainee;  // the pseudonym (--trainee, else a replay's), "" when none is known
     std::optional<RecordsPlan> records;  // where the session's training record goes, if anywhere
+    std::optional<ConsolePlan> console;  // the instructor's live console (--console)
 };
 
 // Throws cli::UsageError for options the files make impossible, ConfigError naming a bad

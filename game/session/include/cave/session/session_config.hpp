@@ -22,6 +22,7 @@
 #include "cave/record/replay.hpp"
 #include "cave/record/session_recorder.hpp"
 #include "cave/render/context.hpp"
+#include "cave/render/image.hpp"
 #include "cave/render/renderer.hpp"
 
 namespace cave {
@@ -48,6 +49,9 @@ struct RenderSettings {
     // A render cluster's ranks show their screens in a window each (a projector's output)
     // instead of writing them; the master draws none.
     bool wall_windows = false;
+    // Headless: each written frame's image (frame number, the whole output) as it is written,
+    // e.g. for the instructor's console's wall thumbnails. Not for a stereo composition.
+    std::function<void(std::uint64_t frame, const ImageRgba8& image)> frame_tap;
 };
 
 // A render cluster (`cave run --cluster` under mpirun): the master (rank 0) runs the session
@@ -123,6 +127,9 @@ struct SessionConfig {
     std::optional<RenderSettings> render;  // none: simulate only
     SessionSource input;  // none: the scene alone
     ActionMapConfig actions;  // what the input means (content/input/default.json)
+    // Devices added to a simulated or live session's own (the instructor's console): made
+    // when the session starts, recorded with the rest. A replay brings its recorded ones.
+    std::vector<std::function<std::unique_ptr<Device>()>> extra_devices;
     std::optional<RecordSettings> record;
     // Sound through OpenAL Soft (none: silent). A headless session with sound runs in real
     // time, since the output (a sound card, or the wave backend's file) plays in real time.

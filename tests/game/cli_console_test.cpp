@@ -1,0 +1,197 @@
+// The instructor's console as an instructor meets it: `cave run --console` prints its URL,
+// the page in a real browser (Debian's chromium, driven by puppeteer-core from
+// tools/console-check) fills in a scripted trainee's PASS steps live, Escalate raises the
+// fire and is in the recording and its replay, the records page lists the sessions with a
+// hostile pseudonym shown as text; and clients hammering the console change nothing in the
+// session or its state hash.
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <atomic>
+#include <cstdio>
+#include <thread>
+
+#include "cave/core/config.hpp"
+#include "cave/records/record_store.hpp"
+#include "cave_cli.hpp"
+
+namespace cave {
+namespace {
+
+std::filesystem::path fresh_dir(const std::string& name) {
+    const auto d = std::filesystem::path(CAVE_TEST_OUTPUT_DIR) / "cli-console" / name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
+}
+
+using test::last_line;
+
+// `cave run ... --console 0` in the background: its console's URL once it has printed it,
+// then everything it printed and its exit status when it ends.
+class Running {
+public:
+    explicit Running(const std::string& args) {
+        pipe_ = popen((std::string(CAVE_BINARY) + " " + args + " 2>&1").c_str(), "r");
+        char line[4096];
+        while (pipe_ && std::fgets(line, sizeof line, pipe_)) {
+            output_ += line;
+            const std::string l = line;
+            if (l.rfind("console: ", 0) == 0) {
+                url_ = l.substr(9, l.find_last_not_of("\r\n") - 8);
+                break;
+            }
+        }
+    }
+    ~Running() { finish(); }
+    const std::string& url() const { return url_; }
+    std::string token() const { return url_.substr(url_.find("token=") + 6); }
+    int port() const { return std::stoi(url_.substr(url_.rfind(':') + 1)); }
+    int finish() {
+        if (!pipe_) return status_;
+        char line[4096];
+        while (std::fgets(line, sizeof line, pipe_)) output_ += line;
+        const int s = pclose(pipe_);
+        pipe_ = nullptr;
+        status_ = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+        return status_;
+    }
+    const std::string& output() const { return output_; }
+
+private:
+    FILE* pipe_ = nullptr;
+    std::string url_, output_;
+    int status_ = -1;
+};
+
+// node tools/console-check/check.mjs MODE URL OUT: what the browser saw.
+Json browser(const std::string& mode, const std::string& url, const std::filesystem::path& out) {
+    const std::filesystem::path dir = std::filesystem::path(CAVE_SOURCE_DIR) / "tools" / "console-check";
+    if (!std::filesystem::exists(dir / "node_modules" / "puppeteer-core")) return Json{{"error", "tools/console-check has no node_modules: run tools/setup"}};
+    FILE* pipe = popen(("node " + (dir / "check.mjs").string() + " " + mode + " '" + url + "' " + out.string() + " 2>&1").c_str(), "r");
+    std::string text;
+    char buffer[65536];
+    while (pipe && std::fgets(buffer, sizeof buffer, pipe)) text += buffer;
+    if (pipe) pclose(pipe);
+    const Json j = Json::parse(last_line(text), nullptr, false);
+    return j.is_discarded() ? Json{{"error", "the browser check printed no JSON: " + text}} : j;
+}
+
+TEST(ConsoleInABrowser, TheInstructorWatchesSteersAndLooksUpTheRecords) {
+    const auto dir = fresh_dir("browser");
+    const auto db = dir / "records.sqlite", mcap = dir / "session.mcap";
+    {
+        // An earlier session whose pseudonym is markup (a database someone else wrote).
+        TrainingRecord t;
+        t.id = new_uuid();
+        t.trainee = "<script>alert(1)</script>";
+        t.scenario = "residential";
+        t.started_at = "2026-12-01T09:00:00Z";
+        t.outcome = "<img src=x onerror=alert(2)>";
+        t.score = 55;
+        t.pull_s = 12.5;
+        RecordStore(db).add(t);
+    }
+    Running run("run --scenario residential --bot pass --no-render --realtime --console 0 --trainee trainee-21 --record " + mcap.string() +
+                " --records " + db.string() + " --out " + (dir / "out").string());
+    ASSERT_FALSE(run.url().empty()) << run.output();
+    EXPECT_EQ(run.url().rfind("http://127.0.0.1:", 0), 0u) << run.url();
+    EXPECT_EQ(run.token().size(), 32u);
+
+    // The records page first (the session is short): the earlier session, its markup as text.
+    const std::string records_url = run.url().substr(0, run.url().find("/?")) + "/records?token=" + run.token();
+    const Json records = browser("records", records_url, dir / "shots");
+    ASSERT_FALSE(records.contains("error")) << records.dump(2);
+    ASSERT_EQ(records["rows"].size(), 1u) << records.dump(2);
+    EXPECT_EQ(records["rows"][0][1], "<script>alert(1)</script>");
+    EXPECT_EQ(records["rows"][0][3], "<img src=x onerror=alert(2)>");
+    EXPECT_TRUE(records["dialogs"].empty()) << records.dump(2);
+    EXPECT_EQ(records["scripts"], 1) << "the page's own script only";
+    EXPECT_GE(records["points"].get<int>(), 1);
+
+    // The live console: the PASS steps as they happen, Escalate.
+    const Json live = browser("live", run.url(), dir / "shots");
+    ASSERT_FALSE(live.contains("error")) << live.dump(2);
+    EXPECT_EQ(live["scenario"], "Fire in a residential building");
+    EXPECT_GT(live["intensity_after"].get<double>(), live["intensity_before"].get<double>()) << live.dump(2);
+    for (const char* step : {"pull", "aim", "squeeze", "sweep"}) {
+        EXPECT_EQ(live["pass"][step]["shown"].get<std::string>().rfind("at ", 0), 0u) << step;
+        EXPECT_TRUE(live["pass"][step]["while_running"].get<bool>()) << step << ": filled in live";
+    }
+    EXPECT_TRUE(live["console_errors"].empty()) << live.dump(2);
+    EXPECT_TRUE(live["dialogs"].empty());
+    ASSERT_EQ(run.finish(), 0) << run.output();
+
+    // The instructor's action is in the recording, and its replay is the same session.
+    const auto replay = test::run_cave("run --replay " + mcap.string() + " --no-render --out " + (dir / "replay").string());
+    ASSERT_EQ(replay.status, 0) << replay.output;
+    EXPECT_EQ(last_line(replay.output), last_line(run.output()));
+    const Json report = load_json_file(dir / "replay" / "report.json").root;
+    bool escalated = false;
+    for (const Json& e : report["events"]) escalated = escalated || e["kind"] == "instructor_escalate";
+    EXPECT_TRUE(escalated) << report["events"].dump();
+    // And the records have the new session.
+    EXPECT_EQ(RecordStore(db, RecordStore::Access::read).list({.trainee = "trainee-21"}).size(), 1u);
+}
+
+TEST(ConsoleInABrowser, WithoutItsTokenThePageSaysWhatIsMissing) {
+    const auto dir = fresh_dir("no-token");
+    Running run("run --scenario residential --bot pass --no-render --realtime --seconds 6 --no-records --console 0 --out " + dir.string());
+    ASSERT_FALSE(run.url().empty()) << run.output();
+    const Json page = browser("no-token", run.url().substr(0, run.url().find("?")), dir / "shots");
+    ASSERT_FALSE(page.contains("error")) << page.dump(2);
+    EXPECT_NE(page["problem"].get<std::string>().find("token"), std::string::npos) << page.dump(2);
+    EXPECT_EQ(run.finish(), 0) << run.output();
+}
+
+// Ten clients on the console -- event streams read and left unread, the state, the plan
+// and the walls polled as fast as the rate limit lets them -- change nothing in the session:
+// its state hash is that of the same session with its console and nobody on it. (The
+// console itself is an input device, its buttons part of the action map, as a keyboard's.)
+TEST(ConsoleCli, ClientsOnTheConsoleChangeNothingInTheSession) {
+    const auto dir = fresh_dir("hash");
+    const std::string session = "run --scenario residential --bot pass --seconds 4 --size 192x48 --every 15 --no-records --console 0";
+    const auto plain = test::run_cave(session + " --out " + (dir / "plain").string(), false);
+    ASSERT_EQ(plain.status, 0) << plain.output;
+
+    Running run(session + " --realtime --out " + (dir / "watched").string());
+    ASSERT_FALSE(run.url().empty()) << run.output();
+    std::atomic<bool> stop{false};
+    std::atomic<int> answered{0};
+    std::vector<std::thread> clients;
+    for (int i = 0; i < 10; ++i)
+        clients.emplace_back([&, i] {
+            httplib::Client c("127.0.0.1", run.port());
+            c.set_bearer_token_auth(run.token());
+            c.set_read_timeout(2, 0);
+            if (i < 4) {
+                c.Get("/api/events", [&](const char*, std::size_t) {
+                    ++answered;
+                    if (i % 2) std::this_thread::sleep_for(std::chrono::milliseconds(500));  // a slow reader
+                    return !stop;
+                });
+            } else {
+                const char* paths[] = {"/api/state", "/api/plan", "/api/info", "/api/walls/centre.png"};
+                for (int k = 0; !stop; ++k)
+                    if (c.Get(paths[k % 4])) ++answered;
+            }
+        });
+    EXPECT_EQ(run.finish(), 0) << run.output();
+    stop = true;
+    for (auto& t : clients) t.join();
+    EXPECT_GT(answered.load(), 20);
+    EXPECT_EQ(last_line(run.output()), last_line(plain.output)) << "the state hash";
+}
+
+TEST(ConsoleCli, BadConsoleOptionsAreUsageErrors) {
+    EXPECT_EQ(test::run_cave("run --scenario residential --console 99999").status, 2);
+    EXPECT_EQ(test::run_cave("run --scenario residential --console host:").status, 2);
+    EXPECT_EQ(test::run_cave("run --scenario residential --console 0 --console-token short").status, 2);
+    EXPECT_EQ(test::run_cave("run --scenario residential --console-token 0123456789abcdef0123").status, 2);
+    const auto scene = test::run_cave("run --no-render --console 0");
+    EXPECT_EQ(scene.status, 2);
+    EXPECT_NE(scene.output.find("--console shows a training scenario"), std::string::npos) << scene.output;
+}
+
+}  // namespace
+}  // namespace cave

@@ -1,0 +1,111 @@
+// Drives the instructor's console in a real browser (Debian's chromium, headless, through
+// puppeteer-core) as an instructor would, and prints what it saw as one JSON object.
+// Usage: node check.mjs live URL OUT_DIR      a live session's console: the PASS steps fill
+//                                            in, Escalate raises the fire, the session ends
+//        node check.mjs records URL OUT_DIR   the records page: its sessions as text
+//        node check.mjs debrief URL OUT_DIR SECONDS   the debrief scrubbed to SECONDS
+//        node check.mjs no-token URL OUT_DIR  the page without its token
+//        node check.mjs watch - OUT_DIR       the console open until the session ends (a
+//                                            browser connected, for `cave bench console`):
+//                                            the browser starts, writes OUT_DIR/ready, reads
+//                                            the console's URL from stdin and opens it
+// Screenshots go to OUT_DIR. Exits 1 with {"error"} when the page could not be driven.
+import puppeteer from 'puppeteer-core';
+import { mkdirSync, writeFileSync } from 'node:fs';
+
+const [mode, url, out, arg] = process.argv.slice(2);
+mkdirSync(out, { recursive: true });
+const result = { mode, dialogs: [], console_errors: [] };
+
+const browser = await puppeteer.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run'],
+});
+try {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1280, height: 1000 });
+  page.on('dialog', async (d) => { result.dialogs.push(d.message()); await d.dismiss(); });
+  page.on('console', (m) => { if (m.type() === 'error') result.console_errors.push(m.text()); });
+  page.on('pageerror', (e) => result.console_errors.push(String(e)));
+  const text = (selector) => page.$eval(selector, (e) => e.textContent);
+
+  if (mode === 'live') {
+    await page.goto(url);
+    await page.waitForFunction(() => document.getElementById('scenario').textContent !== 'connecting\u2026', { timeout: 20000 });
+    result.scenario = await text('#scenario');
+    // The fire before and after the instructor escalates it (the POST answers with the new state).
+    await page.waitForFunction(() => document.getElementById('fire-now').textContent.includes('intensity'), { timeout: 20000 });
+    const intensity = async () => Number((await text('#fire-now')).match(/intensity ([0-9.]+)/)[1]);
+    result.intensity_before = await intensity();
+    await page.click('button[data-action="escalate"]');
+    await page.waitForFunction(() => [...document.querySelectorAll('#events li')].some((li) => li.textContent.includes('instructor_escalate')), { timeout: 10000 });
+    result.intensity_after = await intensity();
+    result.problem = await page.$eval('#problem', (e) => (e.hidden ? '' : e.textContent));
+    // The PASS steps as they happen: each one's time, and whether the session was still on.
+    result.pass = {};
+    for (const step of ['pull', 'aim', 'squeeze', 'sweep']) {
+      await page.waitForSelector('#pass-' + step + '.done', { timeout: 90000 });
+      result.pass[step] = { shown: await text('#pass-' + step + ' span'), while_running: (await page.$eval('body', (b) => b.dataset.ended)) !== 'true' };
+      if (step === 'squeeze') await page.screenshot({ path: out + '/console-live.png', fullPage: true });
+    }
+    await page.waitForFunction(() => document.body.dataset.ended === 'true', { timeout: 90000 });
+    result.outcome = await text('#outcome');
+    result.events = await page.$$eval('#events li', (l) => l.map((li) => li.textContent));
+    await page.screenshot({ path: out + '/console-end.png', fullPage: true });
+  } else if (mode === 'records') {
+    await page.goto(url);
+    await page.waitForFunction(() => document.body.dataset.loaded === 'true', { timeout: 20000 });
+    result.rows = await page.$$eval('#sessions tbody tr', (rows) => rows.map((r) => [...r.querySelectorAll('td')].map((td) => td.textContent)));
+    result.scripts = await page.$$eval('script', (s) => s.length);
+    result.problem = await page.$eval('#problem', (e) => (e.hidden ? '' : e.textContent));
+    result.points = await page.$$eval('#history circle', (c) => c.length);
+    await page.screenshot({ path: out + '/records.png', fullPage: true });
+  } else if (mode === 'debrief') {
+    const t = Number(arg);
+    await page.goto(url + '&t=' + t);
+    await page.waitForFunction((want) => document.body.dataset.shown === want.toFixed(3), { timeout: 60000 }, t);
+    await page.waitForFunction(() => [...document.querySelectorAll('#walls img')].every((i) => i.complete && i.naturalWidth > 0), { timeout: 30000 });
+    result.time = await text('#clock');
+    result.walls = await page.$$eval('#walls img', (imgs) => imgs.map((i) => ({ wall: i.dataset.wall, width: i.naturalWidth, height: i.naturalHeight })));
+    // The images as the page got them, to compare with the files `cave run --wall-images` writes.
+    result.frames = await page.$$eval('#walls img', async (imgs) => Promise.all(imgs.map(async (i) => {
+      const blob = await (await fetch(i.src)).blob();
+      const bytes = new Uint8Array(await blob.arrayBuffer());
+      let s = '';
+      for (const b of bytes) s += String.fromCharCode(b);
+      return { wall: i.dataset.wall, png_base64: btoa(s) };
+    })));
+    result.events_on_timeline = await page.$$eval('#timeline line', (l) => l.length);
+    await page.screenshot({ path: out + '/debrief.png', fullPage: true });
+  } else if (mode === 'watch') {
+    // Started and idle before the session: what is measured is a connected browser, not its launch.
+    writeFileSync(out + '/ready', 'ready\n');
+    const target = url !== '-' ? url : await new Promise((resolve) => {
+      let input = '';
+      process.stdin.on('data', (d) => {
+        input += d;
+        if (input.includes('\n')) resolve(input.trim());
+      });
+    });
+    await page.goto(target);
+    let updates = 0;
+    await page.exposeFunction('countUpdate', () => { updates++; });
+    await page.evaluate(() => new MutationObserver(() => window.countUpdate()).observe(document.body, { attributes: true, attributeFilter: ['data-time'] }));
+    await page.waitForFunction(() => document.body.dataset.ended === 'true', { timeout: 600000, polling: 500 });
+    result.updates = updates;
+    result.time = await text('#clock');
+  } else if (mode === 'no-token') {
+    await page.goto(url);
+    await page.waitForFunction(() => !document.getElementById('problem').hidden, { timeout: 20000 });
+    result.problem = await text('#problem');
+  } else {
+    throw new Error('unknown mode ' + mode);
+  }
+} catch (e) {
+  result.error = String(e && e.stack ? e.stack : e);
+} finally {
+  await browser.close();
+}
+console.log(JSON.stringify(result));
+process.exit(result.error ? 1 : 0);
