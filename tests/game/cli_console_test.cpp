@@ -67,7 +67,8 @@ private:
 // node tools/console-check/check.mjs MODE URL OUT: what the browser saw.
 Json browser(const std::string& mode, const std::string& url, const std::filesystem::path& out) {
     const std::filesystem::path dir = std::filesystem::path(CAVE_SOURCE_DIR) / "tools" / "console-check";
-    if (!std::filesystem::exists(dir / "node_modules" / "puppeteer-core")) return Json{{"error", "tools/console-check has no node_modules: run tools/setup"}};
+    if (!std::filesystem::exists(dir / "node_modules" / "puppeteer-core"))
+        return Json{{"error", "tools/console-check has no node_modules: run tools/setup"}};
     FILE* pipe = popen(("node " + (dir / "check.mjs").string() + " " + mode + " '" + url + "' " + out.string() + " 2>&1").c_str(), "r");
     std::string text;
     char buffer[65536];

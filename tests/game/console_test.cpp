@@ -114,9 +114,10 @@ TEST(ConsoleServer, ThePageShellNeedsNoTokenEverythingElseDoes) {
 TEST(ConsoleServer, NoPathReachesTheFileSystem) {
     Console c;
     auto client = c.client();
-    for (const char* path : {"/../../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/console.js/../../etc/passwd", "/api/walls/..%2F..%2Fetc%2Fpasswd.png",
-                             "/api/walls/../../etc/passwd.png", "/etc/passwd", "/CMakeLists.txt", "/web/console.html", "/api/frame?t=1&wall=../../etc/passwd",
-                             "/console.html", "//etc/passwd", "/api/walls/front.png%00.txt"}) {
+    for (const char* path :
+         {"/../../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/console.js/../../etc/passwd", "/api/walls/..%2F..%2Fetc%2Fpasswd.png",
+          "/api/walls/../../etc/passwd.png", "/etc/passwd", "/CMakeLists.txt", "/web/console.html", "/api/frame?t=1&wall=../../etc/passwd",
+          "/console.html", "//etc/passwd", "/api/walls/front.png%00.txt"}) {
         const auto r = client.Get(path);
         EXPECT_TRUE(status(r) == 404 || status(r) == 400) << path << ": " << status(r);
         if (r) {
@@ -290,7 +291,8 @@ TEST(ConsoleDevice, AnActionIsALinePressedForOneStep) {
     device->read(sink, 20, 0);
     device->read(sink, 30, 0);
     device->read(sink, 40, 0);
-    const auto line = static_cast<std::uint32_t>(std::find(console_actions().begin(), console_actions().end(), "escalate") - console_actions().begin());
+    const auto line =
+        static_cast<std::uint32_t>(std::find(console_actions().begin(), console_actions().end(), "escalate") - console_actions().begin());
     EXPECT_EQ(sink.edges, (std::vector<std::pair<std::uint32_t, int>>{{line, 1}, {line, 0}, {line, 1}, {line, 0}}));
 }
 
@@ -304,7 +306,8 @@ TEST(ConsoleRequests, AddressesAndTokens) {
     EXPECT_EQ(s.port, 0);
     parse_console_address("[::1]:9000", s);
     EXPECT_EQ(s.host, "::1");
-    for (const char* bad : {"", "x", "70000", ":80", "host:", "1.2.3.4:-1", "1.2.3.4:123456"}) EXPECT_THROW(parse_console_address(bad, s), std::invalid_argument) << bad;
+    for (const char* bad : {"", "x", "70000", ":80", "host:", "1.2.3.4:-1", "1.2.3.4:123456"})
+        EXPECT_THROW(parse_console_address(bad, s), std::invalid_argument) << bad;
     EXPECT_FALSE(console_token_problem(token));
     EXPECT_TRUE(console_token_problem("short"));
     EXPECT_TRUE(console_token_problem("0123456789abcdef<script>"));

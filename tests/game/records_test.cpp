@@ -3,6 +3,7 @@
 // writer, a crash that loses no committed record, and the clear errors of a corrupt,
 // read-only or locked database.
 #include <gtest/gtest.h>
+#include <grp.h>
 #include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
@@ -244,7 +245,8 @@ TEST(Records, AReadOnlyDatabaseGetsAClearErrorAndStaysReadable) {
     const pid_t child = fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
-        if (geteuid() == 0 && setuid(65534) != 0) _exit(10);  // nobody
+        // nobody, and none of root's groups (a folder's group bits would speak for root's).
+        if (geteuid() == 0 && (setgroups(0, nullptr) != 0 || setgid(65534) != 0 || setuid(65534) != 0)) _exit(10);
         try {
             RecordStore store(file);
             _exit(11);  // opened for writing: wrong

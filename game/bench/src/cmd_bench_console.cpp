@@ -45,7 +45,8 @@ std::string shell_quote(const std::string& s) {
 
 // One session; with a browser, Chromium is started (and idle) before the session and opens
 // its console as soon as the URL is printed.
-Ran run_session(const std::string& exe, const std::vector<std::string>& args, const std::filesystem::path& dir, const std::filesystem::path& checker) {
+Ran run_session(const std::string& exe, const std::vector<std::string>& args, const std::filesystem::path& dir,
+                const std::filesystem::path& checker) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir / "browser");
     FILE* browser = nullptr;
@@ -54,8 +55,10 @@ Ran run_session(const std::string& exe, const std::vector<std::string>& args, co
                                   shell_quote((dir / "browser" / "result.json").string()) + " 2>&1";
         browser = popen(watch.c_str(), "w");
         if (!browser) throw std::runtime_error("bench console: cannot start the browser");
-        for (int i = 0; i < 600 && !std::filesystem::exists(dir / "browser" / "ready"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        if (!std::filesystem::exists(dir / "browser" / "ready")) throw std::runtime_error("bench console: the browser did not start (see " + (dir / "browser").string() + ")");
+        for (int i = 0; i < 600 && !std::filesystem::exists(dir / "browser" / "ready"); ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (!std::filesystem::exists(dir / "browser" / "ready"))
+            throw std::runtime_error("bench console: the browser did not start (see " + (dir / "browser").string() + ")");
     }
     std::string command = shell_quote(exe);
     for (const std::string& a : args) command += " " + shell_quote(a);
@@ -75,7 +78,9 @@ Ran run_session(const std::string& exe, const std::vector<std::string>& args, co
     const int status = pclose(session);
     if (browser) {
         const int b = pclose(browser);
-        if (!WIFEXITED(b) || WEXITSTATUS(b) != 0) throw std::runtime_error("bench console: the browser could not watch the session (see " + (dir / "browser" / "result.json").string() + ")");
+        if (!WIFEXITED(b) || WEXITSTATUS(b) != 0)
+            throw std::runtime_error("bench console: the browser could not watch the session (see " + (dir / "browser" / "result.json").string() +
+                                     ")");
     }
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("bench console: the session failed:\n" + output);
     const Json summary = load_json_file(dir / "summary.json").root;
@@ -97,8 +102,20 @@ int cmd_bench_console(const std::vector<std::string>& argv) {
     if (!std::filesystem::exists(checker.parent_path() / "node_modules" / "puppeteer-core"))
         throw std::runtime_error("bench console: " + checker.parent_path().string() + " has no node_modules (run tools/setup)");
     const std::string exe = std::filesystem::canonical("/proc/self/exe").string();
-    const std::vector<std::string> session = {"run",     "--scenario", "residential", "--bot", "pass", "--size", args.value_or("size", "768x192"),
-                                              "--every", args.value_or("every", "3"), "--no-records", "--console", "0", "--content", content.string()};
+    const std::vector<std::string> session = {"run",
+                                              "--scenario",
+                                              "residential",
+                                              "--bot",
+                                              "pass",
+                                              "--size",
+                                              args.value_or("size", "768x192"),
+                                              "--every",
+                                              args.value_or("every", "3"),
+                                              "--no-records",
+                                              "--console",
+                                              "0",
+                                              "--content",
+                                              content.string()};
     std::vector<double> without, with;
     std::string hash;
     std::cout << "cave bench console: residential --bot pass, " << args.value_or("size", "768x192") << " every " << args.value_or("every", "3")
@@ -107,7 +124,8 @@ int cmd_bench_console(const std::vector<std::string>& argv) {
         for (const bool browser : {false, true}) {
             const auto dir = out / ((browser ? "with-browser-" : "without-") + std::to_string(r));
             const Ran ran = run_session(exe, session, dir, browser ? checker : std::filesystem::path());
-            if (!hash.empty() && ran.state_hash != hash) throw std::runtime_error("bench console: the state hash changed with a browser on the console");
+            if (!hash.empty() && ran.state_hash != hash)
+                throw std::runtime_error("bench console: the state hash changed with a browser on the console");
             hash = ran.state_hash;
             (browser ? with : without).push_back(ran.wall_seconds);
             std::printf("  run %d %-13s %.3f s\n", r + 1, browser ? "with browser" : "without", ran.wall_seconds);
@@ -115,7 +133,7 @@ int cmd_bench_console(const std::vector<std::string>& argv) {
     const double a = median(without), b = median(with);
     std::printf("median without a browser %.3f s, with one %.3f s: with / without = %.3f (state hash %s in every run)\n", a, b, b / a, hash.c_str());
     if (const auto file = args.value("json")) {
-        const Json j = {{"runs", runs}, {"without_s", without}, {"with_browser_s", with}, {"median_without_s", a}, {"median_with_browser_s", b},
+        const Json j = {{"runs", runs},   {"without_s", without}, {"with_browser_s", with}, {"median_without_s", a}, {"median_with_browser_s", b},
                         {"ratio", b / a}, {"state_hash", hash}};
         std::ofstream(*file) << j.dump(2) << "\n";
     }

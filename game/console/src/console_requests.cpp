@@ -51,7 +51,8 @@ std::variant<double, ConsoleRequestError> parse_session_time(std::string_view te
 bool valid_wall_name(std::string_view name) { return !name.empty() && name.size() <= 32 && std::all_of(name.begin(), name.end(), name_char); }
 
 bool valid_trainee_filter(std::string_view name) {
-    return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) >= 0x20 && c != 0x7f; });
+    return !name.empty() && name.size() <= 64 &&
+           std::all_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) >= 0x20 && c != 0x7f; });
 }
 
 std::string json_error(std::string_view message) { return Json{{"error", std::string(message)}}.dump(); }

@@ -71,7 +71,8 @@ void parse_console_address(const std::string& text, ConsoleSettings& s) {
         if (host.empty()) throw std::invalid_argument("--console ADDR:PORT: the address before ':' is empty");
         s.host = host;
     }
-    if (port.empty() || port.size() > 5 || !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }) || std::stoi(port) > 65535)
+    if (port.empty() || port.size() > 5 || !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+        std::stoi(port) > 65535)
         throw std::invalid_argument("--console expects [ADDR:]PORT with a port 0-65535 (0: a free one), got '" + text + "'");
     s.port = std::stoi(port);
 }
@@ -86,7 +87,8 @@ struct ConsoleServer::Impl {
     std::atomic<int> streams{0};
     int port = 0;
 
-    Impl(ConsoleSettings s, std::unique_ptr<ConsoleBackend> b) : settings(std::move(s)), backend(std::move(b)), limiter(settings.requests_per_second) {}
+    Impl(ConsoleSettings s, std::unique_ptr<ConsoleBackend> b)
+        : settings(std::move(s)), backend(std::move(b)), limiter(settings.requests_per_second) {}
 
     // The Host header a browser sends for this server (a loopback server answers to no other).
     bool host_allowed(const httplib::Request& req) const {
@@ -214,7 +216,8 @@ struct ConsoleServer::Impl {
                                "frame-ancestors 'none'; base-uri 'none'; form-action 'none'");
                 res.set_content(std::string(a->bytes), a->content_type);
             });
-        server.Get("/api/info", [this](const httplib::Request&, httplib::Response& res) { res.set_content(backend->info().dump(), "application/json"); });
+        server.Get("/api/info",
+                   [this](const httplib::Request&, httplib::Response& res) { res.set_content(backend->info().dump(), "application/json"); });
         server.Get("/api/state", [this](const httplib::Request& req, httplib::Response& res) {
             bool bad = false;
             const auto t = time_param(req, res, bad);
@@ -227,9 +230,8 @@ struct ConsoleServer::Impl {
             if (const auto* e = std::get_if<ConsoleRequestError>(&parsed)) return error(res, e->status, e->message);
             answer(res, backend->instructor(std::get<std::string>(parsed)));
         });
-        server.Get(R"(/api/walls/([A-Za-z0-9_-]{1,32})\.png)", [this](const httplib::Request& req, httplib::Response& res) {
-            answer(res, backend->wall(req.matches[1].str(), std::nullopt));
-        });
+        server.Get(R"(/api/walls/([A-Za-z0-9_-]{1,32})\.png)",
+                   [this](const httplib::Request& req, httplib::Response& res) { answer(res, backend->wall(req.matches[1].str(), std::nullopt)); });
         server.Get("/api/frame", [this](const httplib::Request& req, httplib::Response& res) {
             bool bad = false;
             const auto t = time_param(req, res, bad);
@@ -254,8 +256,7 @@ struct ConsoleServer::Impl {
                 if (ep) std::rethrow_exception(ep);
             } catch (const std::exception& e) {
                 why += std::string(": ") + e.what();
-            } catch (...) {
-            }
+            } catch (...) {}
             error(res, 500, why);
         });
     }
@@ -273,7 +274,8 @@ ConsoleServer::ConsoleServer(ConsoleSettings settings, std::unique_ptr<ConsoleBa
     const int pool = m.settings.max_event_streams + 16;  // every event stream holds a thread
     m.server.new_task_queue = [pool] { return new httplib::ThreadPool(static_cast<std::size_t>(pool)); };
     m.routes();
-    m.port = m.settings.port == 0 ? m.server.bind_to_any_port(m.settings.host) : (m.server.bind_to_port(m.settings.host, m.settings.port) ? m.settings.port : -1);
+    m.port = m.settings.port == 0 ? m.server.bind_to_any_port(m.settings.host)
+                                  : (m.server.bind_to_port(m.settings.host, m.settings.port) ? m.settings.port : -1);
     if (m.port <= 0) throw std::runtime_error("the console cannot listen on " + m.settings.host + ":" + std::to_string(m.settings.port));
     m.thread = std::thread([&m] { m.server.listen_after_bind(); });
     // Serving before the constructor returns: a server stopped before it has started

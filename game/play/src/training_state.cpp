@@ -41,7 +41,10 @@ Json training_state_json(const TrainingGame& game, const TrainingStateOptions& o
         {"paused", game.paused()},
         {"outcome", game.finished() ? Json(game.outcome().outcome) : Json(nullptr)},
         {"pass",
-         {{"pull", seconds_or_null(pass.pull)}, {"aim", seconds_or_null(pass.aim)}, {"squeeze", seconds_or_null(pass.squeeze)}, {"sweep", seconds_or_null(pass.sweep)}}},
+         {{"pull", seconds_or_null(pass.pull)},
+          {"aim", seconds_or_null(pass.aim)},
+          {"squeeze", seconds_or_null(pass.squeeze)},
+          {"sweep", seconds_or_null(pass.sweep)}}},
         {"fire", {{"intensity", round3(fire.intensity_sum)}, {"burning", fire.burning}}},
         {"extinguisher",
          {{"agent_left_kg", round3(ex.remaining_kg())},
@@ -86,7 +89,9 @@ Json training_plan_json(const TrainingGame& game, const DisplayConfig* display) 
     float extent = 1.5f;
     if (display)
         for (const Screen& s : display->screens) {
-            walls.push_back({{"name", s.name}, {"a", {round3(s.lower_left.x), round3(s.lower_left.z)}}, {"b", {round3(s.lower_right.x), round3(s.lower_right.z)}}});
+            walls.push_back({{"name", s.name},
+                             {"a", {round3(s.lower_left.x), round3(s.lower_left.z)}},
+                             {"b", {round3(s.lower_right.x), round3(s.lower_right.z)}}});
             extent = std::max({extent, std::abs(s.lower_left.x), std::abs(s.lower_left.z), std::abs(s.lower_right.x), std::abs(s.lower_right.z)});
         }
     return {{"building", building}, {"cave", {{"walls", walls}, {"half_extent", round3(extent + 0.3f)}}}};
