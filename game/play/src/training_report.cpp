@@ -12,13 +12,11 @@
 #include "cave/session/session.hpp"
 #include "cave/visuals/svg_chart.hpp"
 #include "cave/play/training_game.hpp"
+#include "json_numbers.hpp"
 
 namespace cave {
 
 namespace {
-
-Json seconds_or_null(const std::optional<double>& t) { return t ? Json(std::round(*t * 1000.0) / 1000.0) : Json(nullptr); }
-double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 std::string fixed(double v, int decimals) {
     char text[32];
@@ -264,7 +262,7 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
     };
 }
 
-void write_training_report(const std::filesystem::path& dir, const TrainingGame& game, const ReportContext& ctx) {
+Json write_training_report(const std::filesystem::path& dir, const TrainingGame& game, const ReportContext& ctx) {
     std::filesystem::create_directories(dir);
     const Json report = training_report_json(game, ctx);
     {
@@ -335,6 +333,7 @@ void write_training_report(const std::filesystem::path& dir, const TrainingGame&
     h << "</table>\n</body></html>\n";
     std::ofstream out(dir / "report.html");
     if (!out || !(out << h.str())) throw std::runtime_error("cannot write " + (dir / "report.html").string());
+    return report;
 }
 
 }  // namespace cave

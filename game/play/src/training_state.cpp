@@ -5,13 +5,12 @@
 
 #include "cave/play/training_game.hpp"
 #include "cave/session/session_input.hpp"
+#include "json_numbers.hpp"
 
 namespace cave {
 
 namespace {
 
-Json seconds_or_null(const std::optional<double>& t) { return t ? Json(std::round(*t * 1000.0) / 1000.0) : Json(nullptr); }
-double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
 Json vec(vec3 v) { return {round3(v.x), round3(v.y), round3(v.z)}; }
 
 }  // namespace

@@ -76,6 +76,17 @@ std::string number(double v) {
 }
 std::string number(const std::optional<double>& v) { return v ? number(*v) : std::string(); }
 
+// The file a store opens: a writer's folder made, a reader's database there already.
+const std::filesystem::path& prepared_path(const std::filesystem::path& file, RecordStore::Access access) {
+    if (access == RecordStore::Access::write && !file.parent_path().empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(file.parent_path(), ec);  // when it fails, opening says why
+    }
+    if (access == RecordStore::Access::read && !std::filesystem::exists(file))
+        throw RecordsError(file.string() + ": no records database (a finished scenario session makes one)");
+    return file;
+}
+
 }  // namespace
 
 const std::vector<RecordsMigration>& records_migrations() {
@@ -110,17 +121,7 @@ const std::vector<RecordsMigration>& records_migrations() {
 }
 
 RecordStore::RecordStore(const std::filesystem::path& file, Access access, const std::vector<RecordsMigration>& migrations)
-    : db_(
-          [&] {
-              if (access == Access::write && !file.parent_path().empty()) {
-                  std::error_code ec;
-                  std::filesystem::create_directories(file.parent_path(), ec);
-              }
-              if (access == Access::read && !std::filesystem::exists(file))
-                  throw RecordsError(file.string() + ": no records database (a finished scenario session makes one)");
-              return file;
-          }(),
-          access == Access::write ? SqliteDatabase::Mode::read_write_create : SqliteDatabase::Mode::read_only) {
+    : db_(prepared_path(file, access), access == Access::write ? SqliteDatabase::Mode::read_write_create : SqliteDatabase::Mode::read_only) {
     if (access == Access::write) {
         if (db_.read_only()) throw RecordsError(file.string() + ": the records database is read-only: no record can be added");
         // WAL: readers go on while a session writes; FULL: a committed record survives a crash.

@@ -1,5 +1,6 @@
 #include "cave/records/training_record.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -61,6 +62,17 @@ Json to_json(const TrainingRecord& t) {
             {"report", t.report}};
 }
 
+std::string uuid_text(const std::uint8_t* bytes, unsigned version) {
+    std::uint8_t b[16];
+    std::copy(bytes, bytes + 16, b);
+    b[6] = static_cast<std::uint8_t>((b[6] & 0x0f) | (version << 4));
+    b[8] = static_cast<std::uint8_t>((b[8] & 0x3f) | 0x80);  // the RFC 4122 variant
+    char text[37];
+    std::snprintf(text, sizeof text, "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1], b[2], b[3], b[4], b[5], b[6],
+                  b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14], b[15]);
+    return text;
+}
+
 std::string new_uuid() {
     std::random_device device;  // /dev/urandom on Linux
     std::uint8_t b[16];
@@ -68,12 +80,7 @@ std::string new_uuid() {
         const std::uint32_t r = device();
         for (int j = 0; j < 4; ++j) b[i + j] = static_cast<std::uint8_t>(r >> (8 * j));
     }
-    b[6] = static_cast<std::uint8_t>((b[6] & 0x0f) | 0x40);  // version 4
-    b[8] = static_cast<std::uint8_t>((b[8] & 0x3f) | 0x80);  // the RFC 4122 variant
-    char text[37];
-    std::snprintf(text, sizeof text, "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1], b[2], b[3], b[4], b[5], b[6],
-                  b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14], b[15]);
-    return text;
+    return uuid_text(b, 4);
 }
 
 std::string iso8601_utc(std::chrono::system_clock::time_point t) {

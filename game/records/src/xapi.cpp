@@ -16,13 +16,7 @@ constexpr const char* adl_verbs = "http://adlnet.gov/expapi/verbs/";
 std::string statement_id(const std::string& session, const std::string& verb) {
     Sha256 h;
     h.update(session + "/" + verb);
-    auto b = h.digest();
-    b[6] = static_cast<std::uint8_t>((b[6] & 0x0f) | 0x80);
-    b[8] = static_cast<std::uint8_t>((b[8] & 0x3f) | 0x80);
-    char text[37];
-    std::snprintf(text, sizeof text, "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1], b[2], b[3], b[4], b[5], b[6],
-                  b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14], b[15]);
-    return text;
+    return uuid_text(h.digest().data(), 8);
 }
 
 // started_at + the session's duration, as ISO 8601 UTC (the record's times are UTC).

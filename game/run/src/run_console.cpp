@@ -13,15 +13,15 @@
 namespace cave {
 
 // The game's state to the channel after a step: at most every 100 ms of wall time, and at
-// once after an event (a PASS step, an instructor's action taken in) or a pause.
+// once after an event (a PASS step, an instructor's action taken in, a pause, the end: each
+// of them is an event).
 class StatePublisher {
 public:
     explicit StatePublisher(std::shared_ptr<ConsoleChannel> channel) : channel_(std::move(channel)) {}
 
     void operator()(const TrainingGame& game) {
         const auto now = std::chrono::steady_clock::now();
-        const bool news = game.events().size() != events_sent_ || game.paused() != paused_ || game.finished() != finished_;
-        if (!news && now - last_ < std::chrono::milliseconds(100)) return;
+        if (game.events().size() == events_sent_ && now - last_ < std::chrono::milliseconds(100)) return;
         publish(game, now);
     }
 
@@ -30,8 +30,6 @@ public:
         const auto& all = game.events();
         for (std::size_t i = events_sent_; i < all.size(); ++i) events.push_back(training_event_json(all[i].t, all[i].kind, all[i].detail).dump());
         events_sent_ = all.size();
-        paused_ = game.paused();
-        finished_ = game.finished();
         last_ = now;
         channel_->publish(training_state_json(game).dump(), std::move(events));
     }
@@ -39,7 +37,6 @@ public:
 private:
     std::shared_ptr<ConsoleChannel> channel_;
     std::size_t events_sent_ = 0;
-    bool paused_ = false, finished_ = false;
     std::chrono::steady_clock::time_point last_{};
 };
 

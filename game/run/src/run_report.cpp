@@ -142,7 +142,7 @@ Json report_training(const RunPlan& plan, const SessionResult& r, std::chrono::s
         ctx.display_config = s.render->display;
         ctx.display = s.render->display ? s.render->display->name : std::string();
     }
-    write_training_report(plan.out_dir, game, ctx);
+    const Json report = write_training_report(plan.out_dir, game, ctx);
     const auto& t = game.outcome().time_to_extinguish_s;
     Json training = {{"scenario", plan.training->scenario},
                      {"outcome", game.outcome().outcome},
@@ -152,7 +152,7 @@ Json report_training(const RunPlan& plan, const SessionResult& r, std::chrono::s
                      {"simulated_seconds", game.time()},
                      {"report", (plan.out_dir / "report.html").string()}};
     if (plan.records) {
-        const AddedRecord added = add_training_record(plan, training_report_json(game, ctx), started_at, plan.out_dir / "report.html");
+        const AddedRecord added = add_training_record(plan, report, started_at, plan.out_dir / "report.html");
         training["record"] = {{"file", plan.records->file.string()},
                               {"id", added.id.empty() ? Json(nullptr) : Json(added.id)},
                               {"error", added.error.empty() ? Json(nullptr) : Json(added.error)}};

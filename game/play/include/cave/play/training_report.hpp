@@ -27,7 +27,8 @@ struct ReportContext {
 };
 
 Json training_report_json(const TrainingGame& game, const ReportContext& context);
-// Writes report.json and report.html into `dir`; throws std::runtime_error naming a file it cannot write.
-void write_training_report(const std::filesystem::path& dir, const TrainingGame& game, const ReportContext& context);
+// Writes report.json and report.html into `dir` and returns report.json's JSON; throws
+// std::runtime_error naming a file it cannot write.
+Json write_training_report(const std::filesystem::path& dir, const TrainingGame& game, const ReportContext& context);
 
 }  // namespace cave

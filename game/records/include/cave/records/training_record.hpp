@@ -38,6 +38,9 @@ Json to_json(const TrainingRecord& record);
 
 // A fresh random (version 4) UUID, from the system's random device.
 std::string new_uuid();
+// 16 bytes as a UUID's text (8-4-4-4-12 hex digits), its version nibble set to `version`
+// and its variant to RFC 4122's.
+std::string uuid_text(const std::uint8_t* bytes, unsigned version);
 // "2026-12-23T20:11:42Z"
 std::string iso8601_utc(std::chrono::system_clock::time_point t);
 // "PT41.01S": a duration as ISO 8601 (xAPI's result.duration).
