@@ -121,6 +121,15 @@ target_compile_definitions(test_training_session PRIVATE CAVE_BINARY="$<TARGET_F
                                                          CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
 add_dependencies(test_training_session cave scenario_recordings)
 
+# cave debrief: recordings replayed from snapshots, their frames against cave run's, the
+# page in a real browser, the API as an attacker sees it; and the replay's messages.
+cave_test(test_debrief
+  SOURCES game/debrief_link_test.cpp game/cli_debrief_test.cpp
+  DEPS cave::debrief cave::records cave::core PkgConfig::httplib LABELS e2e LOADS_VULKAN)
+target_compile_definitions(test_debrief PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
+add_dependencies(test_debrief cave scenario_recordings)
+
 # The render cluster under mpirun on this machine (docs/cluster.md).
 cave_test(test_cluster_session
   SOURCES game/cluster_test.cpp

@@ -16,5 +16,6 @@ int cmd_record(const std::vector<std::string>& args);
 int cmd_replay_info(const std::vector<std::string>& args);
 int cmd_devices(const std::vector<std::string>& args);
 int cmd_records(const std::vector<std::string>& args);
+int cmd_debrief(const std::vector<std::string>& args);
 
 }  // namespace cave

@@ -28,6 +28,7 @@ commands:
   record       record devices (or the simulated ones) into an MCAP file
   replay-info  streams, rates, gaps, metadata and damage of a recording
   records      the training records: sessions listed by trainee, scenario or date, shown, exported (CSV, xAPI)
+  debrief      a recorded session in the instructor's console: timeline, scrub bar, the walls at any moment
   devices      every device the build knows, and which are present now (with the reason when not)
   scene-info   load a scene or glTF model and print its entity tree
   wiimote-decode  Wii remote input reports (hex lines) as JSON lines
@@ -42,7 +43,8 @@ commands:
   kinect-motor the Kinect v1's tilt, LED and accelerometer (libusb)
   crowd-sim    a crowd scenario headless: emotion contagion time series, t50/t90, evacuation
   bench        benchmarks: `cave bench render`, `cave bench record`, `cave bench pbd`, `cave bench crowd`,
-               `cave bench depth`, `cave bench cluster`, `cave bench console`
+               `cave bench depth`, `cave bench cluster`, `cave bench console`,
+               `cave bench debrief`
 
 Run `cave <command> --help` for a command's options. `cave --version` prints the version.
 Set CAVE_LOG=debug|info|warn|error|off for more or less logging.
@@ -63,6 +65,7 @@ constexpr Command commands[] = {
     {"replay-info", cave::cmd_replay_info},
     {"devices", cave::cmd_devices},
     {"records", cave::cmd_records},
+    {"debrief", cave::cmd_debrief},
     {"scene-info", cave::cmd_scene_info},
     {"wiimote-decode", cave::cmd_wiimote_decode},
     {"make-sounds", cave::cmd_make_sounds},

@@ -15,6 +15,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (e->status != 400 || e->message.empty()) __builtin_trap();
         (void)cave::json_error(e->message);
     }
+    const auto session = cave::parse_debrief_request(text);
+    if (const auto* e = std::get_if<cave::ConsoleRequestError>(&session); e && (e->status != 400 || e->message.empty())) __builtin_trap();
+    if (const auto* id = std::get_if<std::string>(&session); id && id->size() != 36) __builtin_trap();
     (void)cave::parse_session_time(text);
     (void)cave::valid_wall_name(text);
     (void)cave::valid_trainee_filter(text);

@@ -14,6 +14,7 @@
 #include "cave/core/config.hpp"
 #include "cave/records/record_store.hpp"
 #include "cave_cli.hpp"
+#include "console_browser.hpp"
 
 namespace cave {
 namespace {
@@ -64,20 +65,6 @@ private:
     int status_ = -1;
 };
 
-// node tools/console-check/check.mjs MODE URL OUT: what the browser saw.
-Json browser(const std::string& mode, const std::string& url, const std::filesystem::path& out) {
-    const std::filesystem::path dir = std::filesystem::path(CAVE_SOURCE_DIR) / "tools" / "console-check";
-    if (!std::filesystem::exists(dir / "node_modules" / "puppeteer-core"))
-        return Json{{"error", "tools/console-check has no node_modules: run tools/setup"}};
-    FILE* pipe = popen(("node " + (dir / "check.mjs").string() + " " + mode + " '" + url + "' " + out.string() + " 2>&1").c_str(), "r");
-    std::string text;
-    char buffer[65536];
-    while (pipe && std::fgets(buffer, sizeof buffer, pipe)) text += buffer;
-    if (pipe) pclose(pipe);
-    const Json j = Json::parse(last_line(text), nullptr, false);
-    return j.is_discarded() ? Json{{"error", "the browser check printed no JSON: " + text}} : j;
-}
-
 TEST(ConsoleInABrowser, TheInstructorWatchesSteersAndLooksUpTheRecords) {
     const auto dir = fresh_dir("browser");
     const auto db = dir / "records.sqlite", mcap = dir / "session.mcap";
@@ -101,7 +88,7 @@ TEST(ConsoleInABrowser, TheInstructorWatchesSteersAndLooksUpTheRecords) {
 
     // The records page first (the session is short): the earlier session, its markup as text.
     const std::string records_url = run.url().substr(0, run.url().find("/?")) + "/records?token=" + run.token();
-    const Json records = browser("records", records_url, dir / "shots");
+    const Json records = test::console_browser("records", records_url, dir / "shots");
     ASSERT_FALSE(records.contains("error")) << records.dump(2);
     ASSERT_EQ(records["rows"].size(), 1u) << records.dump(2);
     EXPECT_EQ(records["rows"][0][1], "<script>alert(1)</script>");
@@ -111,7 +98,7 @@ TEST(ConsoleInABrowser, TheInstructorWatchesSteersAndLooksUpTheRecords) {
     EXPECT_GE(records["points"].get<int>(), 1);
 
     // The live console: the PASS steps as they happen, Escalate.
-    const Json live = browser("live", run.url(), dir / "shots");
+    const Json live = test::console_browser("live", run.url(), dir / "shots");
     ASSERT_FALSE(live.contains("error")) << live.dump(2);
     EXPECT_EQ(live["scenario"], "Fire in a residential building");
     EXPECT_GT(live["intensity_after"].get<double>(), live["intensity_before"].get<double>()) << live.dump(2);
@@ -139,7 +126,7 @@ TEST(ConsoleInABrowser, WithoutItsTokenThePageSaysWhatIsMissing) {
     const auto dir = fresh_dir("no-token");
     Running run("run --scenario residential --bot pass --no-render --realtime --seconds 6 --no-records --console 0 --out " + dir.string());
     ASSERT_FALSE(run.url().empty()) << run.output();
-    const Json page = browser("no-token", run.url().substr(0, run.url().find("?")), dir / "shots");
+    const Json page = test::console_browser("no-token", run.url().substr(0, run.url().find("?")), dir / "shots");
     ASSERT_FALSE(page.contains("error")) << page.dump(2);
     EXPECT_NE(page["problem"].get<std::string>().find("token"), std::string::npos) << page.dump(2);
     EXPECT_EQ(run.finish(), 0) << run.output();

@@ -4,6 +4,8 @@
 //                                            in, Escalate raises the fire, the session ends
 //        node check.mjs records URL OUT_DIR   the records page: its sessions as text
 //        node check.mjs debrief URL OUT_DIR SECONDS   the debrief scrubbed to SECONDS
+//        node check.mjs open-debrief URL OUT_DIR   the records page of a debrief's console:
+//                                            the first session's debrief link followed
 //        node check.mjs no-token URL OUT_DIR  the page without its token
 //        node check.mjs watch - OUT_DIR       the console open until the session ends (a
 //                                            browser connected, for `cave bench console`):
@@ -63,21 +65,40 @@ try {
     await page.screenshot({ path: out + '/records.png', fullPage: true });
   } else if (mode === 'debrief') {
     const t = Number(arg);
+    // Each blob the page makes an image of, kept by its URL: the bytes each <img> shows.
+    await page.evaluateOnNewDocument(() => {
+      const make = URL.createObjectURL.bind(URL);
+      window.__blobs = {};
+      URL.createObjectURL = (blob) => { const u = make(blob); window.__blobs[u] = blob; return u; };
+    });
     await page.goto(url + '&t=' + t);
     await page.waitForFunction((want) => document.body.dataset.shown === want.toFixed(3), { timeout: 60000 }, t);
     await page.waitForFunction(() => [...document.querySelectorAll('#walls img')].every((i) => i.complete && i.naturalWidth > 0), { timeout: 30000 });
     result.time = await text('#clock');
     result.walls = await page.$$eval('#walls img', (imgs) => imgs.map((i) => ({ wall: i.dataset.wall, width: i.naturalWidth, height: i.naturalHeight })));
-    // The images as the page got them, to compare with the files `cave run --wall-images` writes.
+    // The images the page shows, byte for byte (its CSP keeps fetch() off blob: URLs), to
+    // compare with the files `cave run --wall-images` writes.
     result.frames = await page.$$eval('#walls img', async (imgs) => Promise.all(imgs.map(async (i) => {
-      const blob = await (await fetch(i.src)).blob();
-      const bytes = new Uint8Array(await blob.arrayBuffer());
+      const bytes = new Uint8Array(await window.__blobs[i.src].arrayBuffer());
       let s = '';
       for (const b of bytes) s += String.fromCharCode(b);
       return { wall: i.dataset.wall, png_base64: btoa(s) };
     })));
     result.events_on_timeline = await page.$$eval('#timeline line', (l) => l.length);
     await page.screenshot({ path: out + '/debrief.png', fullPage: true });
+  } else if (mode === 'open-debrief') {
+    await page.goto(url);
+    await page.waitForFunction(() => document.body.dataset.loaded === 'true', { timeout: 20000 });
+    result.links = await page.$$eval('#sessions a.debrief-link', (a) => a.map((l) => l.getAttribute('href')));
+    if (result.links.length === 0) throw new Error('the records page links no session to its debrief');
+    await Promise.all([page.waitForNavigation(), page.click('#sessions a.debrief-link')]);
+    await page.waitForFunction(() => document.body.dataset.shown === '0.000', { timeout: 60000 });
+    await page.waitForFunction(() => [...document.querySelectorAll('#walls img')].every((i) => i.complete && i.naturalWidth > 0), { timeout: 30000 });
+    result.page_mode = await page.evaluate(() => document.body.dataset.mode);
+    result.scenario = await text('#scenario');
+    result.walls = await page.$$eval('#walls img', (imgs) => imgs.length);
+    result.events_on_timeline = await page.$$eval('#timeline line', (l) => l.length);
+    await page.screenshot({ path: out + '/opened-debrief.png', fullPage: true });
   } else if (mode === 'watch') {
     // Started and idle before the session: what is measured is a connected browser, not its launch.
     writeFileSync(out + '/ready', 'ready\n');
@@ -107,5 +128,6 @@ try {
 } finally {
   await browser.close();
 }
-console.log(JSON.stringify(result));
-process.exit(result.error ? 1 : 0);
+// Ends once the line is out: process.exit() would cut a write to a pipe short (the
+// debrief's frames make the line long).
+process.stdout.write(JSON.stringify(result) + '\n', () => process.exit(result.error ? 1 : 0));

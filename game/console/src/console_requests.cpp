@@ -38,6 +38,21 @@ std::variant<std::string, ConsoleRequestError> parse_instructor_request(std::str
     return action;
 }
 
+std::variant<std::string, ConsoleRequestError> parse_debrief_request(std::string_view body) {
+    const Json j = Json::parse(body.begin(), body.end(), nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return ConsoleRequestError{400, "expected a JSON object {\"session\": \"ID\"} (a training record's id)"};
+    for (const auto& [key, value] : j.items())
+        if (key != "session") return ConsoleRequestError{400, "unknown key '" + key + "' (only \"session\")"};
+    const auto it = j.find("session");
+    if (it == j.end() || !it->is_string()) return ConsoleRequestError{400, "\"session\" must be a training record's id, a string"};
+    const std::string id = it->get<std::string>();
+    const bool uuid = id.size() == 36 && std::all_of(id.begin(), id.end(), [](char c) {
+                          return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F') || c == '-';
+                      });
+    if (!uuid) return ConsoleRequestError{400, "\"session\": expected a training record's id (36 characters: hex digits and '-')"};
+    return id;
+}
+
 std::variant<double, ConsoleRequestError> parse_session_time(std::string_view text) {
     if (text.empty() || text.size() > 32) return ConsoleRequestError{400, "t: expected seconds of session time, e.g. t=33.5"};
     const std::string s(text);

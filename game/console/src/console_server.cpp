@@ -200,10 +200,28 @@ struct ConsoleServer::Impl {
             RecordStore store(*settings.records, RecordStore::Access::read);
             Json sessions = Json::array();
             for (const TrainingRecord& r : store.list(filter)) sessions.push_back(to_json(r));
-            res.set_content(Json{{"sessions", sessions}}.dump(), "application/json");
+            res.set_content(Json{{"sessions", sessions}, {"debrief", backend->debriefs_records()}}.dump(), "application/json");
         } catch (const std::exception& e) {
             error(res, 503, std::string("the training records cannot be read: ") + e.what());
         }
+    }
+
+    // The session a training record names, debriefed (the records page's link).
+    void open_session(const httplib::Request& req, httplib::Response& res) {
+        const auto parsed = parse_debrief_request(req.body);
+        if (const auto* e = std::get_if<ConsoleRequestError>(&parsed)) return error(res, e->status, e->message);
+        if (!backend->debriefs_records()) return error(res, 409, "this console shows a live session: debrief a recorded one with cave debrief");
+        if (!settings.records) return error(res, 404, "this console has no training records");
+        std::optional<TrainingRecord> record;
+        try {
+            RecordStore store(*settings.records, RecordStore::Access::read);
+            record = store.find(std::get<std::string>(parsed));
+        } catch (const std::exception& e) {
+            return error(res, 503, std::string("the training records cannot be read: ") + e.what());
+        }
+        if (!record || record->id != std::get<std::string>(parsed)) return error(res, 404, "no training record " + std::get<std::string>(parsed));
+        if (record->recording.empty()) return error(res, 404, "that session was not recorded: there is nothing to debrief");
+        answer(res, backend->open_recording(record->recording));  // the path the records hold, never one from the request
     }
 
     void routes() {
@@ -241,6 +259,7 @@ struct ConsoleServer::Impl {
             answer(res, backend->wall(wall, t));
         });
         server.Get("/api/records", [this](const httplib::Request& req, httplib::Response& res) { records(req, res); });
+        server.Post("/api/debrief", [this](const httplib::Request& req, httplib::Response& res) { open_session(req, res); });
         // Every other answer of 400 or more without a body (no route: 404; too large: 413) says why as JSON.
         server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
             if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
@@ -261,6 +280,10 @@ struct ConsoleServer::Impl {
         });
     }
 };
+
+ConsoleAnswer ConsoleBackend::open_recording(const std::filesystem::path&) {
+    return {409, json_error("this console shows a live session: debrief a recorded one with cave debrief")};
+}
 
 ConsoleServer::ConsoleServer(ConsoleSettings settings, std::unique_ptr<ConsoleBackend> backend)
     : impl_(std::make_unique<Impl>(std::move(settings), std::move(backend))) {

@@ -307,9 +307,21 @@ async function playLoop() {
 }
 
 async function startConsole() {
-  $('records-link').href = '/records?token=' + encodeURIComponent(token);
+  const recordsUrl = '/records?token=' + encodeURIComponent(token);
+  $('records-link').href = recordsUrl;
   try {
+    // Opened from the records page: that session's recording, replayed for its debrief.
+    const session = new URLSearchParams(location.search).get('session');
+    if (session) {
+      problem('opening the session ...');
+      await apiJson('/api/debrief', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ session }) });
+      problem('');
+    }
     consolePage.info = await apiJson('/api/info');
+    if (consolePage.info.mode === 'debrief' && consolePage.info.recording === null) {
+      location.replace(recordsUrl);  // no session open yet: pick one
+      return;
+    }
     consolePage.plan = await apiJson('/api/plan');
   } catch (e) {
     problem('the console cannot start: ' + e.message);
@@ -383,8 +395,15 @@ async function loadRecords() {
       const steps = ['pull', 'aim', 'squeeze', 'sweep'].map((k) => (s.pass[k] === null ? '-' : s.pass[k].toFixed(1))).join(' / ');
       for (const v of [s.started_at, s.trainee, s.scenario, s.outcome, s.score + (s.passed ? ' pass' : ' fail'), steps]) tr.appendChild(element(null, 'td', {}, v));
       const cell = element(null, 'td');
-      if (s.recording) cell.appendChild(element(null, 'code', { title: 'run this to debrief the session' }, 'cave debrief ' + s.recording));
-      else cell.textContent = '(not recorded)';
+      if (s.recording && all.debrief) {
+        // A debrief's console opens the session itself (POST /api/debrief with its id).
+        const href = '/?token=' + encodeURIComponent(token) + '&session=' + encodeURIComponent(s.id);
+        cell.appendChild(element(null, 'a', { href, class: 'debrief-link', title: s.recording }, 'debrief'));
+      } else if (s.recording) {
+        cell.appendChild(element(null, 'code', { title: 'run this to debrief the session' }, 'cave debrief ' + s.recording));
+      } else {
+        cell.textContent = '(not recorded)';
+      }
       tr.appendChild(cell);
       body.appendChild(tr);
     }

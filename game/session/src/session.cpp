@@ -136,6 +136,19 @@ void Session::make_presentation() {
     } else if (config_.render && config_.render->window) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) { present(c.time); });
+    } else if (config_.render && config_.render->deferred) {
+        if (cluster_) throw std::invalid_argument("Session: a render cluster draws every frame, not only those asked for");
+        if (frames_.eyes() > 1)
+            throw std::invalid_argument(std::string("Session: frames drawn on demand are one image each, not stereo mode ") +
+                                        to_string(config_.render->display->stereo));
+        // At the frame's place among the presentation systems, as a rendered run draws it.
+        schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) {
+            if (!capture_) return;
+            if (!presentation_) open_deferred_presentation();
+            present(c.time);
+            presentation_->target->finish();  // the sink has the image
+            capture_ = nullptr;
+        });
     } else if (config_.render) {
         RenderSettings target = *config_.render;
         if (cluster_) {
@@ -153,6 +166,13 @@ void Session::make_presentation() {
         }
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) { present(c.time); });
     }
+}
+
+void Session::open_deferred_presentation() {
+    presentation_ = std::make_unique<Presentation>(*config_.render, assets_);
+    presentation_->target->set_sink([this](std::uint64_t, const ImageRgba8& image) {
+        if (capture_) *capture_ = image;
+    });
 }
 
 // The session's input source, opened. It runs first in the fixed step, so every system of
@@ -240,7 +260,7 @@ void Session::apply_input(const FrameContext& context) {
 void Session::present(double simulation_time) {
     Presentation& p = *presentation_;
     const std::uint64_t frame = presented_++;
-    if (!p.window && frame % config_.render->every != 0) return;
+    if (!p.window && !config_.render->deferred && frame % config_.render->every != 0) return;
     const bool head_tracked = input_ && input_->head();
     const HeadPose head = head_tracked ? *input_->head() : config_.render->head;
     const mat4 rig = config_.game ? config_.game->rig_to_world() : mat4(1.0f);
@@ -318,6 +338,28 @@ SessionResult Session::result(const FixedStepClock& clock, std::uint64_t frames)
     return r;
 }
 
+// A manual clock is not real time: there is no spiral of death to guard against, so
+// every frame may run all the steps its duration holds (a 10 Hz run loses nothing).
+FixedStepClock Session::frame_clock() const {
+    FixedStepConfig clock_config = config_.clock;
+    const double steps_per_frame = 1e9 / config_.fps / static_cast<double>(clock_config.step);
+    clock_config.max_catch_up_steps = std::max(clock_config.max_catch_up_steps, static_cast<int>(std::ceil(steps_per_frame)) + 1);
+    return FixedStepClock(clock_config);
+}
+
+// Frame k ends at round(k / fps) seconds, so the total is exact whatever the rate and 30,
+// 60 and 120 Hz runs of the same duration take the same fixed steps.
+Nanoseconds Session::frame_end(std::uint64_t k) const { return static_cast<Nanoseconds>(std::llround(static_cast<double>(k) * 1e9 / config_.fps)); }
+
+bool Session::step_frame() {
+    if (!stepping_clock_) stepping_clock_.emplace(frame_clock());
+    const auto frames = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));
+    if (stepped_frames_ >= frames || (config_.game && config_.game->finished())) return false;
+    schedule_.run_frame(world_, *stepping_clock_, frame_end(stepped_frames_ + 1) - frame_end(stepped_frames_), &jobs_);
+    ++stepped_frames_;
+    return true;
+}
+
 SessionResult Session::run() {
     if (cluster_ && !cluster_->settings.link->master()) return run_render_node();
     // A window's live input runs in real time. A replay or a scripted trainee keeps the
@@ -325,14 +367,7 @@ SessionResult Session::run() {
     Window* const window = presentation_ && !cluster_ ? presentation_->window.get() : nullptr;
     const bool session_clock = std::holds_alternative<ReplayInput>(config_.input) || std::holds_alternative<SimulatedInput>(config_.input);
     if (window && !session_clock) return run_windowed();
-    // A manual clock is not real time: there is no spiral of death to guard against, so
-    // every frame may run all the steps its duration holds (a 10 Hz run loses nothing).
-    FixedStepConfig clock_config = config_.clock;
-    const double steps_per_frame = 1e9 / config_.fps / static_cast<double>(clock_config.step);
-    clock_config.max_catch_up_steps = std::max(clock_config.max_catch_up_steps, static_cast<int>(std::ceil(steps_per_frame)) + 1);
-    FixedStepClock clock(clock_config);
-    // Frame k ends at round(k / fps) seconds, so the total is exact whatever the rate and
-    // 30, 60 and 120 Hz runs of the same duration take the same fixed steps.
+    FixedStepClock clock = frame_clock();
     auto frames = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));
     if (window && frames == 0) frames = std::numeric_limits<std::uint64_t>::max();  // until the window is closed
     std::uint64_t frames_run = frames;
@@ -363,7 +398,7 @@ SessionResult Session::run() {
                 break;
             }
         }
-        const Nanoseconds end = static_cast<Nanoseconds>(std::llround(static_cast<double>(k) * 1e9 / config_.fps));
+        const Nanoseconds end = frame_end(k);
         if (fast_forward && (k - 1) / (config_.render ? config_.render->every : 1) >= cluster_->settings.resume_frame) {
             fast_forward = false;
             pace_start = wall.now() - previous;  // the walls go on from here, in real time

@@ -16,6 +16,9 @@ struct ConsoleRequestError {
 // POST /api/instructor: {"action": "pause" | "resume" | ...} (console_actions()); other
 // keys refused, so a typo is not silently ignored.
 std::variant<std::string, ConsoleRequestError> parse_instructor_request(std::string_view body);
+// POST /api/debrief: {"session": ID} -- a training record's id (a UUID: 36 hex digits and
+// hyphens); other keys refused.
+std::variant<std::string, ConsoleRequestError> parse_debrief_request(std::string_view body);
 // ?t=S: seconds of session time, a finite number >= 0.
 std::variant<double, ConsoleRequestError> parse_session_time(std::string_view text);
 // A wall's name as a URL may carry it: 1-32 letters, digits, '-' or '_'.

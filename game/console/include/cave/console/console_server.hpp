@@ -41,6 +41,10 @@ public:
     virtual ConsoleAnswer wall(const std::string& name, std::optional<double> t) = 0;
     // The live session's channel for GET /api/events (SSE); none in debrief.
     virtual ConsoleChannel* channel() { return nullptr; }
+    // POST /api/debrief: debrief the recording a training record names (the records page
+    // opens a session this way); answers with the new /api/info. A live console cannot.
+    virtual bool debriefs_records() const { return false; }
+    virtual ConsoleAnswer open_recording(const std::filesystem::path& recording);
 };
 
 // A live session's backend: its channel, and the plans the session fixed at its start.

@@ -7,6 +7,7 @@
 // (session_config.hpp), what it ran a SessionResult.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "cave/core/clock.hpp"
@@ -33,6 +34,15 @@ public:
     ~Session();
     SessionResult run();
 
+    // Frame by frame, headless and unpaced (cave debrief): the frames run() makes, one per
+    // call, on the same clock -- frame k ends at round(k / fps) seconds. step_frame() runs the
+    // next one; false once the frames asked for are done or the game has finished.
+    bool step_frame();
+    std::uint64_t frames_stepped() const { return stepped_frames_; }
+    // The next step_frame() draws its frame into `image` (the whole output image, as the
+    // frame's PNG holds it). With RenderSettings::deferred the renderer opens on first use.
+    void capture_next_frame(ImageRgba8& image) { capture_ = &image; }
+
     World& world() { return world_; }
     const AssetStore& assets() const { return assets_; }
     const LoadedScene& scene() const { return scene_; }
@@ -46,6 +56,10 @@ private:
 
     struct Presentation;  // the renderer and its target, when rendering
     void present(double simulation_time);
+    void open_deferred_presentation();  // RenderSettings::deferred: the renderer, when a frame is asked for
+    // The headless clock (every step a frame's duration holds) and where frame k ends.
+    FixedStepClock frame_clock() const;
+    Nanoseconds frame_end(std::uint64_t k) const;
     SessionResult run_windowed();
     // The rig's views of this frame (rig_views_) for a head and the rig's place in the world.
     void update_rig_views(bool head_tracked, const HeadPose& head, const mat4& rig_to_world);
@@ -81,6 +95,9 @@ private:
     StereoFrameWriter frames_{StereoOutput::single};  // headless: the frames' files (a stereo pair's eyes)
     void deliver(std::uint64_t submitted, const ImageRgba8& image);
     std::uint64_t presented_ = 0;  // presentation frames so far (for RenderSettings::every)
+    std::optional<FixedStepClock> stepping_clock_;  // step_frame()'s
+    std::uint64_t stepped_frames_ = 0;
+    ImageRgba8* capture_ = nullptr;  // where the next step_frame() draws (capture_next_frame)
     void apply_input(const FrameContext& context);
 };
 

@@ -52,6 +52,10 @@ struct RenderSettings {
     // Headless: each written frame's image (frame number, the whole output) as it is written,
     // e.g. for the instructor's console's wall thumbnails. Not for a stereo composition.
     std::function<void(std::uint64_t frame, const ImageRgba8& image)> frame_tap;
+    // Headless: draw only the frames asked for (Session::capture_next_frame), opening the
+    // renderer for the first. Nothing is written. cave debrief forks its snapshots of the
+    // simulation before any renderer (and its threads) exists.
+    bool deferred = false;
 };
 
 // A render cluster (`cave run --cluster` under mpirun): the master (rank 0) runs the session
