@@ -13,7 +13,8 @@
 //                                            the console's URL from stdin and opens it
 // Screenshots go to OUT_DIR. Exits 1 with {"error"} when the page could not be driven.
 import puppeteer from 'puppeteer-core';
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { setPriority } from 'node:os';
 
 const [mode, url, out, arg] = process.argv.slice(2);
 mkdirSync(out, { recursive: true });
@@ -22,9 +23,36 @@ const result = { mode, dialogs: [], console_errors: [] };
 const browser = await puppeteer.launch({
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
   headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run'],
+  // Chromium's own housekeeping off (updates, sync, background networking, crash reports):
+  // what is measured is the console's page, not the browser's chores.
+  args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run', '--disable-background-networking', '--disable-component-update',
+    '--disable-sync', '--disable-breakpad', '--disable-extensions', '--mute-audio', '--no-default-browser-check'],
 });
+// CONSOLE_CHECK_NICE=N: the browser and every process it started at that niceness --
+// their scheduler autogroups too, since Chromium puts its processes in sessions of their
+// own, where a process's niceness alone counts for nothing against other sessions.
+function lowerPriority() {
+  const nice = Number(process.env.CONSOLE_CHECK_NICE || 0);
+  if (!nice) return;
+  const parent = {};
+  for (const pid of readdirSync('/proc').filter((n) => /^[0-9]+$/.test(n))) {
+    try {
+      const stat = readFileSync('/proc/' + pid + '/stat', 'utf8');
+      parent[pid] = stat.slice(stat.lastIndexOf(')') + 2).split(' ')[1];
+    } catch { /* gone */ }
+  }
+  const root = String(browser.process().pid);
+  for (const pid of Object.keys(parent)) {
+    let p = pid;
+    while (p && p !== root && p !== '1' && p !== '0') p = parent[p];
+    if (p !== root) continue;
+    try { setPriority(Number(pid), nice); } catch { /* gone */ }
+    try { writeFileSync('/proc/' + pid + '/autogroup', String(nice)); } catch { /* no autogroups */ }
+  }
+}
+
 try {
+  lowerPriority();
   const page = await browser.newPage();
   await page.setViewport({ width: 1280, height: 1000 });
   page.on('dialog', async (d) => { result.dialogs.push(d.message()); await d.dismiss(); });
@@ -110,11 +138,15 @@ try {
       });
     });
     await page.goto(target);
-    let updates = 0;
-    await page.exposeFunction('countUpdate', () => { updates++; });
-    await page.evaluate(() => new MutationObserver(() => window.countUpdate()).observe(document.body, { attributes: true, attributeFilter: ['data-time'] }));
-    await page.waitForFunction(() => document.body.dataset.ended === 'true', { timeout: 600000, polling: 500 });
-    result.updates = updates;
+    lowerPriority();  // the page's renderer process is new
+    // Counted in the page and read once at the end: the harness adds no traffic of its own
+    // while the session runs (but one check a second whether it has ended).
+    await page.evaluate(() => {
+      window.__updates = 0;
+      new MutationObserver(() => { window.__updates++; }).observe(document.body, { attributes: true, attributeFilter: ['data-time'] });
+    });
+    await page.waitForFunction(() => document.body.dataset.ended === 'true', { timeout: 600000, polling: 1000 });
+    result.updates = await page.evaluate(() => window.__updates);
     result.time = await text('#clock');
   } else if (mode === 'no-token') {
     await page.goto(url);

@@ -45,13 +45,16 @@ std::string shell_quote(const std::string& s) {
 
 // One session; with a browser, Chromium is started (and idle) before the session and opens
 // its console as soon as the URL is printed.
-Ran run_session(const std::string& exe, const std::vector<std::string>& args, const std::filesystem::path& dir,
-                const std::filesystem::path& checker) {
+Ran run_session(const std::string& exe, const std::vector<std::string>& args, const std::filesystem::path& dir, const std::filesystem::path& checker,
+                int browser_nice) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir / "browser");
     FILE* browser = nullptr;
     if (!checker.empty()) {
-        const std::string watch = "node " + shell_quote(checker.string()) + " watch - " + shell_quote((dir / "browser").string()) + " > " +
+        // At low priority: every thread (nice, inherited) and Chromium's own scheduler
+        // autogroups (check.mjs: CONSOLE_CHECK_NICE).
+        const std::string watch = "CONSOLE_CHECK_NICE=" + std::to_string(browser_nice) + " nice -n " + std::to_string(browser_nice) + " node " +
+                                  shell_quote(checker.string()) + " watch - " + shell_quote((dir / "browser").string()) + " > " +
                                   shell_quote((dir / "browser" / "result.json").string()) + " 2>&1";
         browser = popen(watch.c_str(), "w");
         if (!browser) throw std::runtime_error("bench console: cannot start the browser");
@@ -90,12 +93,13 @@ Ran run_session(const std::string& exe, const std::vector<std::string>& args, co
 }  // namespace
 
 int cmd_bench_console(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"runs", "out", "json", "size", "every", "content"}, {"help"}, 0});
+    const cli::Args args(argv, {{"runs", "out", "json", "size", "every", "content", "browser-nice"}, {"help"}, 0});
     if (args.flag("help")) {
         std::cout << usage;
         return 0;
     }
     const int runs = static_cast<int>(args.integer_or("runs", 5, 1, 100));
+    const int browser_nice = static_cast<int>(args.integer_or("browser-nice", 0, 0, 19));
     const std::filesystem::path out = args.value_or("out", "out/bench-console");
     const std::filesystem::path content = find_content_dir(args.value("content"));
     const std::filesystem::path checker = content.parent_path() / "tools" / "console-check" / "check.mjs";
@@ -123,7 +127,7 @@ int cmd_bench_console(const std::vector<std::string>& argv) {
     for (int r = 0; r < runs; ++r)
         for (const bool browser : {false, true}) {
             const auto dir = out / ((browser ? "with-browser-" : "without-") + std::to_string(r));
-            const Ran ran = run_session(exe, session, dir, browser ? checker : std::filesystem::path());
+            const Ran ran = run_session(exe, session, dir, browser ? checker : std::filesystem::path(), browser_nice);
             if (!hash.empty() && ran.state_hash != hash)
                 throw std::runtime_error("bench console: the state hash changed with a browser on the console");
             hash = ran.state_hash;

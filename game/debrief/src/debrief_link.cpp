@@ -65,7 +65,7 @@ std::optional<Message> decode_message(std::string_view bytes) {
     std::uint64_t size = 0;
     std::memcpy(&k, bytes.data(), sizeof k);
     std::memcpy(&size, bytes.data() + sizeof k, sizeof size);
-    if (size != bytes.size() - header_bytes || k < 1 || k > 6) return std::nullopt;
+    if (size != bytes.size() - header_bytes || k < 1 || k > last_message_kind) return std::nullopt;
     return Message{static_cast<MessageKind>(k), std::string(bytes.substr(header_bytes))};
 }
 
@@ -81,7 +81,7 @@ std::optional<Message> read_message(int fd, std::optional<int> timeout_ms) {
     std::uint64_t size = 0;
     std::memcpy(&k, header, sizeof k);
     std::memcpy(&size, header + sizeof k, sizeof size);
-    if (k < 1 || k > 6) throw LinkError("the debrief's link carried an unknown message (kind " + std::to_string(k) + ")");
+    if (k < 1 || k > last_message_kind) throw LinkError("the debrief's link carried an unknown message (kind " + std::to_string(k) + ")");
     if (size > max_message_bytes) throw LinkError("the debrief's link carried a message of " + std::to_string(size) + " bytes, more than it takes");
     Message m{static_cast<MessageKind>(k), std::string(size, '\0')};
     if (size > 0 && !read_all(fd, m.bytes.data(), size, timeout_ms)) throw LinkError("the debrief's link ended within a message");

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
+#include <future>
 
 #include "cave/debrief/debrief_link.hpp"
 
@@ -154,16 +155,28 @@ std::string DebriefReplay::wall_png(std::uint64_t frame, const std::string& wall
         for (const CachedText& c : texts_)
             if (c.frame == frame && c.key == wall) return c.text;
     }
+    // Every wall of the frame at once, on threads of their own: the page asks for each of
+    // them next, and encoding is most of what a seek costs once the frame is drawn.
     const std::shared_ptr<const ImageRgba8> whole = image(frame);
-    const Json& v = viewports[wall];
-    const ImageRgba8 part =
-        crop_image(*whole, v[0].get<std::uint32_t>(), v[1].get<std::uint32_t>(), v[2].get<std::uint32_t>(), v[3].get<std::uint32_t>());
-    if (part.width == 0 || part.height == 0) throw DebriefError("wall '" + wall + "' lies outside the frame");
-    std::string png = encode_png(part);
+    std::vector<std::pair<std::string, std::future<std::string>>> encoding;
+    for (const auto& [name, v] : viewports.items()) {
+        encoding.emplace_back(name, std::async(std::launch::async, [whole, v = v] {
+                                  const ImageRgba8 part = crop_image(*whole, v[0].get<std::uint32_t>(), v[1].get<std::uint32_t>(),
+                                                                     v[2].get<std::uint32_t>(), v[3].get<std::uint32_t>());
+                                  return part.width == 0 || part.height == 0 ? std::string() : encode_png(part);
+                              }));
+    }
+    std::string wanted;
     std::lock_guard lock(mutex_);
-    texts_.push_back({frame, wall, png});
-    if (texts_.size() > cached_texts) texts_.pop_front();
-    return png;
+    for (auto& [name, future] : encoding) {
+        std::string png = future.get();
+        if (name == wall) wanted = png;
+        if (png.empty()) continue;
+        texts_.push_back({frame, name, std::move(png)});
+        if (texts_.size() > cached_texts) texts_.pop_front();
+    }
+    if (wanted.empty()) throw DebriefError("wall '" + wall + "' lies outside the frame");
+    return wanted;
 }
 
 }  // namespace cave::debrief

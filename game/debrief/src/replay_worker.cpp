@@ -98,17 +98,58 @@ struct Replay {
             if (session->frames_stepped() == frame) session->step_frame();
             return encode_message(MessageKind::state, state_json(frame));
         }
+        if (request.kind == MessageKind::packet_request) {
+            std::vector<std::byte> packet;
+            session->capture_next_packet(packet);
+            if (session->frames_stepped() != frame || !session->step_frame() || packet.empty())
+                return encode_message(MessageKind::failed, "frame " + std::to_string(frame) + " is past the session's end");
+            return encode_message(MessageKind::packet, std::string_view(reinterpret_cast<const char*>(packet.data()), packet.size()));
+        }
         ImageRgba8 image;
         session->capture_next_frame(image);
         if (session->frames_stepped() != frame || !session->step_frame() || image.width == 0)
             return encode_message(MessageKind::failed, "frame " + std::to_string(frame) + " is past the session's end");
+        return encode_message(MessageKind::frame, frame_bytes(image));
+    }
+
+    static std::string frame_bytes(const ImageRgba8& image) {
         std::string bytes(8 + image.pixels.size(), '\0');
         std::memcpy(bytes.data(), &image.width, 4);
         std::memcpy(bytes.data() + 4, &image.height, 4);
         std::memcpy(bytes.data() + 8, image.pixels.data(), image.pixels.size());
-        return encode_message(MessageKind::frame, bytes);
+        return bytes;
     }
 };
+
+// The renderer's life: a copy of the replay at its start (the same scene and assets), which
+// opens the renderer once and draws the frame packets the snapshots' forks make -- as a
+// render cluster's node draws the master's. A seek then costs no renderer start.
+[[noreturn]] void serve_renderer(Replay& replay, int fd) {
+    for (;;) {
+        std::optional<Message> packet;
+        try {
+            packet = read_message(fd);
+        } catch (const std::exception&) {
+            _exit(1);
+        }
+        if (!packet) _exit(0);
+        MessageKind kind = MessageKind::frame;
+        std::string answer;
+        try {
+            ImageRgba8 image;
+            replay.session->draw_packet(std::span(reinterpret_cast<const std::byte*>(packet->bytes.data()), packet->bytes.size()), image);
+            answer = Replay::frame_bytes(image);
+        } catch (const std::exception& e) {
+            kind = MessageKind::failed;
+            answer = std::string("the renderer cannot draw the packet: ") + e.what();
+        }
+        try {
+            write_message(fd, kind, answer);
+        } catch (const std::exception&) {
+            _exit(1);
+        }
+    }
+}
 
 // A snapshot's life: parked at its frame, it answers each request through a fork of itself
 // (which replays on from here) and stays where it is.
@@ -192,14 +233,18 @@ class SnapshotTree {
 public:
     SnapshotTree(Replay& replay, int server_fd) : replay_(replay), server_fd_(server_fd) {}
     ~SnapshotTree() {
-        for (const Snapshot& s : snapshots_) ::close(s.fd);  // each sees the end and leaves
+        if (renderer_.fd >= 0) ::close(renderer_.fd);
+        if (renderer_.pid > 0) snapshots_.push_back({0, renderer_.pid, -1});
+        for (const Snapshot& s : snapshots_)
+            if (s.fd >= 0) ::close(s.fd);  // each sees the end and leaves
         for (const Snapshot& s : snapshots_) {
             int status = 0;
             while (waitpid(s.pid, &status, 0) < 0 && errno == EINTR) {}
         }
     }
 
-    void take() {
+    // A copy of the replay as it is now, in a process of its own serving `serve` on its link.
+    Snapshot fork_copy(void (*serve)(Replay&, int)) {
         if (const int threads = thread_count(); threads != 1)
             throw std::runtime_error("a snapshot needs the replay on one thread; it runs " + std::to_string(threads));
         int link[2];
@@ -214,18 +259,42 @@ public:
             ::close(link[0]);
             ::close(server_fd_);  // the server's end of the stream is the replay process's alone
             for (const Snapshot& s : snapshots_) ::close(s.fd);
-            serve_snapshot(replay_, link[1]);
+            if (renderer_.fd >= 0) ::close(renderer_.fd);
+            serve(replay_, link[1]);
+            _exit(0);
         }
         ::close(link[1]);
-        snapshots_.push_back({replay_.session->frames_stepped(), pid, link[0]});
+        return {replay_.session->frames_stepped(), pid, link[0]};
     }
 
-    // Relays a request to the last snapshot at or before its frame and its answer back.
+    void take() { snapshots_.push_back(fork_copy(serve_snapshot)); }
+    // The renderer, forked before the first frame. With a display only: a frame packet
+    // carries a display rig's frame (else each fork draws its own).
+    void start_renderer() {
+        if (replay_.plan.session.render->display) renderer_ = fork_copy(serve_renderer);
+    }
+
+    // Relays a request to the last snapshot at or before its frame and its answer back; a
+    // frame goes as a packet through the renderer while it takes them.
     std::optional<Message> ask(const Message& request) {
         const std::uint64_t frame = decode_frame_number(request);
         const Snapshot* best = &snapshots_.front();
         for (const Snapshot& s : snapshots_)
             if (s.frame <= frame) best = &s;
+        if (request.kind == MessageKind::frame_request && renderer_.fd >= 0) {
+            write_message(best->fd, MessageKind::packet_request, request.bytes);
+            std::optional<Message> packet = read_message(best->fd);
+            if (!packet || packet->kind != MessageKind::packet) return packet;
+            write_message(renderer_.fd, MessageKind::packet, packet->bytes);
+            std::optional<Message> drawn = read_message(renderer_.fd);
+            if (drawn && drawn->kind == MessageKind::frame) return drawn;
+            // A packet the renderer cannot take (say, a mesh made after the start): the
+            // forks draw their frames themselves from now on.
+            std::cerr << "cave debrief: " << (drawn ? drawn->bytes : std::string("the renderer has ended"))
+                      << "; each frame is drawn on its own now\n";
+            ::close(renderer_.fd);
+            renderer_.fd = -1;
+        }
         write_message(best->fd, request.kind, request.bytes);
         return read_message(best->fd);
     }
@@ -236,6 +305,7 @@ private:
     Replay& replay_;
     int server_fd_;
     std::vector<Snapshot> snapshots_;
+    Snapshot renderer_;
 };
 
 Json info_json(const Replay& r, std::uint64_t frames, const Json& events, std::size_t snapshots, double every_s, const DebriefOptions& o) {
@@ -282,6 +352,7 @@ int run_replay_worker(const DebriefOptions& options, int fd) {
         // Run through once: the snapshots, and the events at the session times they came.
         Json events = Json::array();
         std::size_t seen = 0;
+        tree->start_renderer();
         tree->take();
         while (replay.session->step_frame()) {
             if (const TrainingGame* g = replay.game()) {

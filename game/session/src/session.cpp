@@ -143,6 +143,7 @@ void Session::make_presentation() {
                                         to_string(config_.render->display->stereo));
         // At the frame's place among the presentation systems, as a rendered run draws it.
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) {
+            if (capture_packet_) encode_packet(c.time);
             if (!capture_) return;
             if (!presentation_) open_deferred_presentation();
             present(c.time);
@@ -173,6 +174,36 @@ void Session::open_deferred_presentation() {
     presentation_->target->set_sink([this](std::uint64_t, const ImageRgba8& image) {
         if (capture_) *capture_ = image;
     });
+}
+
+void Session::encode_packet(double simulation_time) {
+    if (!config_.render->display) throw std::invalid_argument("Session: a frame packet carries a display rig's frame");
+    FrameHeader h;
+    h.frame = stepped_frames_;
+    h.simulation_time = simulation_time;
+    h.head_tracked = input_ && input_->head();
+    h.head = h.head_tracked ? *input_->head() : config_.render->head;
+    h.rig_to_world = config_.game ? config_.game->rig_to_world() : mat4(1.0f);
+    DrawList draws;
+    build_draw_list(world_, assets_, draws);
+    FramePacketEncoder encoder;  // fresh: a key packet, decodable alone
+    const auto bytes = encoder.encode(h, draws, assets_);
+    capture_packet_->assign(bytes.begin(), bytes.end());
+    capture_packet_ = nullptr;
+}
+
+void Session::draw_packet(std::span<const std::byte> packet, ImageRgba8& image) {
+    if (!config_.render || !config_.render->deferred || !config_.render->display)
+        throw std::invalid_argument("Session: draws a packet only with a deferred render of a display rig");
+    if (!presentation_) open_deferred_presentation();
+    Presentation& p = *presentation_;
+    FramePacketDecoder decoder;
+    const FrameHeader h = decoder.decode(packet, p.draws, assets_);
+    update_rig_views(h.head_tracked, h.head, h.rig_to_world);
+    capture_ = &image;
+    p.target->submit(p.draws, rig_views_[0]);
+    p.target->finish();
+    capture_ = nullptr;
 }
 
 // The session's input source, opened. It runs first in the fixed step, so every system of

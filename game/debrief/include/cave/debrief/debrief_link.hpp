@@ -21,7 +21,10 @@ enum class MessageKind : std::uint32_t {
     frame_request = 4,  // u64 frame: that frame's whole output image
     state = 5,  // JSON text
     frame = 6,  // u32 width, u32 height, width * height RGBA pixels
+    packet_request = 7,  // u64 frame: that frame as a render cluster's key frame packet
+    packet = 8,  // the packet (cave/cluster/frame_packet.hpp)
 };
+inline constexpr std::uint32_t last_message_kind = 8;
 
 struct Message {
     MessageKind kind = MessageKind::failed;

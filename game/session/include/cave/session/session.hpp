@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "cave/core/clock.hpp"
@@ -42,6 +43,14 @@ public:
     // The next step_frame() draws its frame into `image` (the whole output image, as the
     // frame's PNG holds it). With RenderSettings::deferred the renderer opens on first use.
     void capture_next_frame(ImageRgba8& image) { capture_ = &image; }
+    // With a display: the next step_frame() encodes its frame as a render cluster's key
+    // frame packet (the draw list, the dynamic meshes, the head, the rig) instead of drawing
+    // it; draw_packet() draws such a packet of a session of the same scene, as a cluster's
+    // render node does -- the same pixels. cave debrief's renderer stays open this way
+    // while the frames come from its snapshots. draw_packet throws PacketError for a packet
+    // that does not fit this session's assets.
+    void capture_next_packet(std::vector<std::byte>& packet) { capture_packet_ = &packet; }
+    void draw_packet(std::span<const std::byte> packet, ImageRgba8& image);
 
     World& world() { return world_; }
     const AssetStore& assets() const { return assets_; }
@@ -98,6 +107,8 @@ private:
     std::optional<FixedStepClock> stepping_clock_;  // step_frame()'s
     std::uint64_t stepped_frames_ = 0;
     ImageRgba8* capture_ = nullptr;  // where the next step_frame() draws (capture_next_frame)
+    std::vector<std::byte>* capture_packet_ = nullptr;  // where it encodes its frame (capture_next_packet)
+    void encode_packet(double simulation_time);
     void apply_input(const FrameContext& context);
 };
 
