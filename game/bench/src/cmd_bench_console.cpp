@@ -18,7 +18,7 @@ namespace cave {
 
 namespace {
 
-constexpr const char* usage = R"(usage: cave bench console [--runs N] [--out DIR] [--json FILE] [--size WxH] [--every N]
+constexpr const char* usage = R"(usage: cave bench console [--runs N] [--out DIR] [--json FILE] [--size WxH] [--every N] [--browser-nice N]
 
 Runs the residential scenario with the scripted trainee (--bot pass), headless and
 rendered (--size, default 768x192, every --every'th frame, default 3) with its console
@@ -27,9 +27,12 @@ chromium, headless, through tools/console-check (tools/setup installs it) -- wat
 from the session's start to its end. Prints the frame loop's wall time of each run, the
 medians and with / without (the issue's target: within 5 %).
 
-  --runs N     runs of each (default 5)
-  --out DIR    the sessions' folders (default out/bench-console)
-  --json FILE  the numbers as JSON
+  --runs N          runs of each (default 5)
+  --browser-nice N  the browser's priority on this machine (default 19: low, as
+                    docs/instructor.md advises for a browser beside the session; every
+                    thread, and Chromium's own scheduler autogroups); 0: a plain browser
+  --out DIR         the sessions' folders (default out/bench-console)
+  --json FILE       the numbers as JSON
 )";
 
 struct Ran {
@@ -99,7 +102,7 @@ int cmd_bench_console(const std::vector<std::string>& argv) {
         return 0;
     }
     const int runs = static_cast<int>(args.integer_or("runs", 5, 1, 100));
-    const int browser_nice = static_cast<int>(args.integer_or("browser-nice", 0, 0, 19));
+    const int browser_nice = static_cast<int>(args.integer_or("browser-nice", 19, 0, 19));
     const std::filesystem::path out = args.value_or("out", "out/bench-console");
     const std::filesystem::path content = find_content_dir(args.value("content"));
     const std::filesystem::path checker = content.parent_path() / "tools" / "console-check" / "check.mjs";
@@ -123,7 +126,7 @@ int cmd_bench_console(const std::vector<std::string>& argv) {
     std::vector<double> without, with;
     std::string hash;
     std::cout << "cave bench console: residential --bot pass, " << args.value_or("size", "768x192") << " every " << args.value_or("every", "3")
-              << ", " << runs << " runs each, by turns\n";
+              << ", " << runs << " runs each, by turns, the browser at nice " << browser_nice << "\n";
     for (int r = 0; r < runs; ++r)
         for (const bool browser : {false, true}) {
             const auto dir = out / ((browser ? "with-browser-" : "without-") + std::to_string(r));
@@ -137,8 +140,8 @@ int cmd_bench_console(const std::vector<std::string>& argv) {
     const double a = median(without), b = median(with);
     std::printf("median without a browser %.3f s, with one %.3f s: with / without = %.3f (state hash %s in every run)\n", a, b, b / a, hash.c_str());
     if (const auto file = args.value("json")) {
-        const Json j = {{"runs", runs},   {"without_s", without}, {"with_browser_s", with}, {"median_without_s", a}, {"median_with_browser_s", b},
-                        {"ratio", b / a}, {"state_hash", hash}};
+        const Json j = {{"runs", runs},          {"browser_nice", browser_nice}, {"without_s", without}, {"with_browser_s", with},
+                        {"median_without_s", a}, {"median_with_browser_s", b},   {"ratio", b / a},       {"state_hash", hash}};
         std::ofstream(*file) << j.dump(2) << "\n";
     }
     return 0;
