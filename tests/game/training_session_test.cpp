@@ -131,6 +131,27 @@ TEST(TrainingSession, SameStateHashTwiceAcrossThreadsAndAsRecorded) {
     EXPECT_NE(replay("aim-high").result.state_hash, a.result.state_hash);
 }
 
+// cave debrief steps a replay by hand (and forks it at its snapshots): frame by frame, it
+// must take the very steps run() takes and end in the same state.
+TEST(TrainingSession, SteppedFrameByFrameItEndsWhereRunDoes) {
+    const SessionRun ran = replay("pass");
+    auto game = make_training_game(content(), "residential", 1);
+    SessionConfig c = training_config(game, 1);
+    ReplayInput replayed;
+    replayed.recording = std::make_shared<const McapReader>(recording("pass"));
+    replayed.options.session_time = true;
+    c.input = replayed;
+    Session session(c);
+    std::uint64_t middle = 0;
+    while (session.step_frame())
+        if (session.frames_stepped() == 600) middle = session.state_hash();
+    EXPECT_EQ(session.frames_stepped(), ran.result.frames);
+    EXPECT_EQ(session.state_hash(), ran.result.state_hash);
+    EXPECT_NE(middle, 0u);
+    EXPECT_NE(middle, ran.result.state_hash) << "the hash moves with the session";
+    EXPECT_FALSE(session.step_frame()) << "the game has finished";
+}
+
 TEST(TrainingSession, AnEvacuationRunGetsEveryoneOut) {
     const SessionRun r = replay("pass", 2, {}, "evacuation");
     const TrainingGame& g = *r.game;

@@ -342,6 +342,14 @@ SessionResult Session::run_windowed() {
     return r;
 }
 
+std::uint64_t Session::state_hash() {
+    std::uint64_t h = StateHasher{}.value(hash_scene_state(world_)).value(hash_soft_bodies(world_)).digest();
+    if (config_.game) h = StateHasher{}.value(h).value(config_.game->state_hash()).digest();
+    if (input_ && (std::holds_alternative<ReplayInput>(config_.input) || input_->samples() > 0))
+        h = StateHasher{}.value(h).value(input_->digest()).digest();
+    return h;
+}
+
 SessionResult Session::result(const FixedStepClock& clock, std::uint64_t frames) {
     SessionResult r;
     r.scene_name = scene_.name;
@@ -351,12 +359,10 @@ SessionResult Session::result(const FixedStepClock& clock, std::uint64_t frames)
     r.simulated_seconds = ns_to_seconds(clock.simulation_time());
     r.dropped_seconds = ns_to_seconds(clock.dropped_time());
     r.threads = jobs_.thread_count();
-    r.state_hash = StateHasher{}.value(hash_scene_state(world_)).value(hash_soft_bodies(world_)).digest();
-    if (config_.game) r.state_hash = StateHasher{}.value(r.state_hash).value(config_.game->state_hash()).digest();
+    r.state_hash = state_hash();
     if (input_ && (std::holds_alternative<ReplayInput>(config_.input) || input_->samples() > 0)) {
         r.input_samples = input_->samples();
         r.input_digest = input_->digest();
-        r.state_hash = StateHasher{}.value(r.state_hash).value(r.input_digest).digest();
     }
     if (audio_) {
         r.audio_device = audio_->ok() ? audio_->device_name() : "none";

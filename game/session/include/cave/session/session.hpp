@@ -40,6 +40,9 @@ public:
     // next one; false once the frames asked for are done or the game has finished.
     bool step_frame();
     std::uint64_t frames_stepped() const { return stepped_frames_; }
+    // The state hash as SessionResult has it: the scene, the soft bodies, the game, the
+    // input replayed (the simulation's alone).
+    std::uint64_t state_hash();  // not const: the hashes walk the world's views
     // The next step_frame() draws its frame into `image` (the whole output image, as the
     // frame's PNG holds it). With RenderSettings::deferred the renderer opens on first use.
     void capture_next_frame(ImageRgba8& image) { capture_ = &image; }
