@@ -63,7 +63,7 @@ debrief::DebriefOptions debrief_options(const cli::Args& args) {
 }
 
 int export_moment(debrief::DebriefReplay& replay, double t, const std::filesystem::path& out) {
-    if (t > replay.duration_s() + 1.0 / replay.info()["fps"].get<double>())
+    if (replay.after_end(t))
         throw cli::UsageError("--export " + std::to_string(t) + ": the session lasts " + std::to_string(replay.duration_s()) + " s");
     const std::uint64_t frame = replay.frame_at(t);
     std::filesystem::create_directories(out);

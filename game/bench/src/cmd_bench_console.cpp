@@ -13,6 +13,7 @@
 #include "cave/options/args.hpp"
 #include "cave/options/bench_stats.hpp"
 #include "cave/options/content_paths.hpp"
+#include "shell_quote.hpp"
 
 namespace cave {
 
@@ -39,12 +40,6 @@ struct Ran {
     double wall_seconds = 0;
     std::string state_hash;
 };
-
-std::string shell_quote(const std::string& s) {
-    std::string out = "'";
-    for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
 
 // One session; with a browser, Chromium is started (and idle) before the session and opens
 // its console as soon as the URL is printed.

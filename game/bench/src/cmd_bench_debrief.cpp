@@ -15,6 +15,7 @@
 #include "cave/options/args.hpp"
 #include "cave/options/bench_stats.hpp"
 #include "cave/options/content_paths.hpp"
+#include "shell_quote.hpp"
 #include "cave/options/render_options.hpp"
 
 namespace cave {
@@ -36,12 +37,6 @@ and their ratio; the issue's target is a median at most 1 s for a 60 s session.
   --out DIR         where the made recording goes (default out/bench-debrief)
   --json FILE       the numbers as JSON
 )";
-
-std::string shell_quote(const std::string& s) {
-    std::string out = "'";
-    for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
 
 std::filesystem::path make_recording(const std::filesystem::path& out, const std::filesystem::path& content) {
     const std::filesystem::path file = out / "residential-paused.mcap";

@@ -83,8 +83,7 @@ private:
     // last frame's own duration is still in it).
     static std::optional<std::uint64_t> frame_of(const DebriefReplay& replay, std::optional<double> t) {
         if (!t) return replay.frames() == 0 ? 0 : replay.frames() - 1;
-        const double fps = replay.info()["fps"].get<double>();
-        if (*t > replay.duration_s() + 1.0 / fps + 1e-9) return std::nullopt;
+        if (replay.after_end(*t)) return std::nullopt;
         return replay.frame_at(*t);
     }
 

@@ -69,10 +69,9 @@ std::optional<Message> decode_message(std::string_view bytes) {
     return Message{static_cast<MessageKind>(k), std::string(bytes.substr(header_bytes))};
 }
 
-void write_message(int fd, MessageKind kind, std::string_view bytes) {
-    const std::string m = encode_message(kind, bytes);
-    write_all(fd, m.data(), m.size());
-}
+void write_message(int fd, MessageKind kind, std::string_view bytes) { write_bytes(fd, encode_message(kind, bytes)); }
+
+void write_bytes(int fd, std::string_view bytes) { write_all(fd, bytes.data(), bytes.size()); }
 
 std::optional<Message> read_message(int fd, std::optional<int> timeout_ms) {
     char header[header_bytes];

@@ -75,7 +75,9 @@ DebriefReplay::DebriefReplay(DebriefOptions options) : options_(std::move(option
         int status = 0;
         waitpid(pid_, &status, 0);
         pid_ = -1;
-        throw DebriefError(options_.recording.string() + ": " + why);
+        // Named once: the reader's own errors name the file already.
+        const std::string file = options_.recording.string();
+        throw DebriefError(why.find(file) != std::string::npos ? why : file + ": " + why);
     }
     info_ = Json::parse(ready->bytes);
 }
@@ -100,11 +102,11 @@ std::uint64_t DebriefReplay::frame_at(double t) const {
     return f >= static_cast<double>(last) ? last : static_cast<std::uint64_t>(f);
 }
 
-std::string DebriefReplay::ask(std::uint32_t kind, std::uint64_t frame) {
+std::string DebriefReplay::ask(MessageKind kind, std::uint64_t frame) {
     if (fd_ < 0) throw DebriefError("the replay process has ended");
     std::optional<Message> answer;
     try {
-        write_message(fd_, static_cast<MessageKind>(kind), encode_frame_request(frame));
+        write_message(fd_, kind, encode_frame_request(frame));
         answer = read_message(fd_, answer_timeout_ms);
     } catch (const LinkError& e) {
         ::close(fd_);
@@ -124,7 +126,7 @@ std::string DebriefReplay::state(std::uint64_t frame) {
     std::lock_guard lock(mutex_);
     for (const CachedText& c : texts_)
         if (c.frame == frame && c.key.empty()) return c.text;
-    std::string s = ask(static_cast<std::uint32_t>(MessageKind::state_request), frame);
+    std::string s = ask(MessageKind::state_request, frame);
     texts_.push_back({frame, "", s});
     if (texts_.size() > cached_texts) texts_.pop_front();
     return s;
@@ -134,7 +136,7 @@ std::shared_ptr<const ImageRgba8> DebriefReplay::image(std::uint64_t frame) {
     std::lock_guard lock(mutex_);
     for (const CachedImage& c : images_)
         if (c.frame == frame) return c.image;
-    const std::string bytes = ask(static_cast<std::uint32_t>(MessageKind::frame_request), frame);
+    const std::string bytes = ask(MessageKind::frame_request, frame);
     auto image = std::make_shared<ImageRgba8>();
     if (bytes.size() < 8) throw DebriefError("the replay's frame " + std::to_string(frame) + " has no image");
     std::memcpy(&image->width, bytes.data(), 4);

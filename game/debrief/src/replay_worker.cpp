@@ -22,6 +22,8 @@ namespace cave::debrief {
 
 namespace {
 
+constexpr std::size_t max_snapshots = 120;  // a longer session gets them further apart
+
 // A fork is a faithful copy of this process only while it runs one thread.
 int thread_count() {
     std::ifstream status("/proc/self/status");
@@ -121,23 +123,30 @@ struct Replay {
     }
 };
 
+// The next request on a child's link; a child leaves when its parent has gone (the link's
+// end) or the link is broken.
+Message next_request_or_exit(int fd) {
+    std::optional<Message> m;
+    try {
+        m = read_message(fd);
+    } catch (const std::exception&) {
+        _exit(1);
+    }
+    if (!m) _exit(0);
+    return std::move(*m);
+}
+
 // The renderer's life: a copy of the replay at its start (the same scene and assets), which
 // opens the renderer once and draws the frame packets the snapshots' forks make -- as a
 // render cluster's node draws the master's. A seek then costs no renderer start.
 [[noreturn]] void serve_renderer(Replay& replay, int fd) {
     for (;;) {
-        std::optional<Message> packet;
-        try {
-            packet = read_message(fd);
-        } catch (const std::exception&) {
-            _exit(1);
-        }
-        if (!packet) _exit(0);
+        const Message packet = next_request_or_exit(fd);
         MessageKind kind = MessageKind::frame;
         std::string answer;
         try {
             ImageRgba8 image;
-            replay.session->draw_packet(std::span(reinterpret_cast<const std::byte*>(packet->bytes.data()), packet->bytes.size()), image);
+            replay.session->draw_packet(std::span(reinterpret_cast<const std::byte*>(packet.bytes.data()), packet.bytes.size()), image);
             answer = Replay::frame_bytes(image);
         } catch (const std::exception& e) {
             kind = MessageKind::failed;
@@ -155,13 +164,7 @@ struct Replay {
 // (which replays on from here) and stays where it is.
 [[noreturn]] void serve_snapshot(Replay& replay, int fd) {
     for (;;) {
-        std::optional<Message> request;
-        try {
-            request = read_message(fd);
-        } catch (const std::exception&) {
-            _exit(1);
-        }
-        if (!request) _exit(0);  // the replay process has gone
+        const Message request = next_request_or_exit(fd);
         int out[2];
         if (pipe(out) != 0) {
             write_message(fd, MessageKind::failed, std::string("cannot make a pipe: ") + std::strerror(errno));
@@ -174,18 +177,14 @@ struct Replay {
             prctl(PR_SET_PDEATHSIG, SIGKILL);
             std::string answer;
             try {
-                answer = replay.answer(*request);
+                answer = replay.answer(request);
             } catch (const std::exception& e) {
                 answer = encode_message(MessageKind::failed, e.what());
             }
-            const char* p = answer.data();
-            std::size_t left = answer.size();
-            while (left > 0) {
-                const ssize_t n = ::write(out[1], p, left);
-                if (n < 0 && errno == EINTR) continue;
-                if (n <= 0) _exit(1);
-                p += n;
-                left -= static_cast<std::size_t>(n);
+            try {
+                write_bytes(out[1], answer);
+            } catch (const std::exception&) {
+                _exit(1);
             }
             _exit(0);  // no destructors: they are the snapshot's, and it lives on
         }
@@ -203,19 +202,12 @@ struct Replay {
         while (pid > 0 && waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
         try {
             if (pid > 0 && decode_message(answer)) {
-                const std::size_t n = answer.size();
-                std::size_t sent = 0;
-                while (sent < n) {
-                    const ssize_t w = ::send(fd, answer.data() + sent, n - sent, MSG_NOSIGNAL);
-                    if (w < 0 && errno == EINTR) continue;
-                    if (w <= 0) _exit(1);
-                    sent += static_cast<std::size_t>(w);
-                }
+                write_bytes(fd, answer);  // relayed whole
             } else {
                 const std::string why = pid < 0               ? std::string("cannot fork: ") + std::strerror(errno)
                                         : WIFSIGNALED(status) ? "it ended on signal " + std::to_string(WTERMSIG(status))
                                                               : "it ended with status " + std::to_string(WEXITSTATUS(status));
-                write_message(fd, MessageKind::failed, "the replay of frame " + std::to_string(decode_frame_number(*request)) + " failed: " + why);
+                write_message(fd, MessageKind::failed, "the replay of frame " + std::to_string(decode_frame_number(request)) + " failed: " + why);
             }
         } catch (const std::exception&) {
             _exit(1);
@@ -309,13 +301,11 @@ private:
 };
 
 Json info_json(const Replay& r, std::uint64_t frames, const Json& events, std::size_t snapshots, double every_s, const DebriefOptions& o) {
-    Json walls = Json::array();
     const Json viewports = wall_viewports(r.plan);
-    for (const auto& [name, v] : viewports.items()) walls.push_back(name);
-    if (r.plan.session.render->display) {
-        walls = Json::array();
-        for (const Screen& s : r.plan.session.render->display->screens) walls.push_back(s.name);  // the display's order
-    }
+    Json walls = Json::array();  // the display's order (the viewports' keys are sorted)
+    if (const auto& display = r.plan.session.render->display)
+        for (const Screen& s : display->screens) walls.push_back(s.name);
+    else walls.push_back("view");
     Json plan = Json::object();
     if (const TrainingGame* g = r.game()) plan = training_plan_json(*g, r.plan.display ? &r.plan.display->config : nullptr);
     return {{"mode", "debrief"},
@@ -347,8 +337,7 @@ int run_replay_worker(const DebriefOptions& options, int fd) {
         // Snapshots every few seconds of session time, further apart for a long session.
         const double planned = std::round(replay.plan.session.seconds * replay.fps);
         auto every = static_cast<std::uint64_t>(std::max(1.0, std::round(options.snapshot_every_s * replay.fps)));
-        if (options.max_snapshots > 0)
-            every = std::max(every, static_cast<std::uint64_t>(std::ceil(planned / static_cast<double>(options.max_snapshots))));
+        every = std::max(every, static_cast<std::uint64_t>(std::ceil(planned / static_cast<double>(max_snapshots))));
         // Run through once: the snapshots, and the events at the session times they came.
         Json events = Json::array();
         std::size_t seen = 0;

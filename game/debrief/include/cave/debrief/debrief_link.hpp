@@ -42,6 +42,8 @@ inline constexpr std::uint64_t max_message_bytes = std::uint64_t{1} << 28;
 
 // Writes the whole message; throws LinkError when the other end has gone.
 void write_message(int fd, MessageKind kind, std::string_view bytes);
+// Writes bytes as they are (an encoded message relayed whole); LinkError as above.
+void write_bytes(int fd, std::string_view bytes);
 // The next message; none at a clean end of the stream (the other end closed it between
 // messages). Throws LinkError for an end within a message, a message too large, or -- with
 // a timeout -- when none came in time.

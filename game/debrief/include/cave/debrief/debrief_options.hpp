@@ -16,8 +16,7 @@ struct DebriefOptions {
     std::optional<std::string> content;  // the content folder (default: found next to the program)
     std::optional<std::pair<std::uint32_t, std::uint32_t>> size;  // --size, as cave run takes it
     double fps = 30;  // cave run's default
-    double snapshot_every_s = 5;  // session time between snapshots
-    std::size_t max_snapshots = 120;  // a longer session gets them further apart
+    double snapshot_every_s = 5;  // session time between snapshots (further apart past 120)
     std::filesystem::path program = "/proc/self/exe";  // the cave program that runs the replay
 };
 

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "cave/core/config.hpp"
+#include "cave/debrief/debrief_link.hpp"
 #include "cave/debrief/debrief_options.hpp"
 #include "cave/render/image.hpp"
 
@@ -42,6 +43,8 @@ public:
 
     // The presentation frame at session time t: round(t * fps), the last one past the end.
     std::uint64_t frame_at(double t) const;
+    // Whether t lies past the session, the last frame's own duration and all.
+    bool after_end(double t) const { return t > duration_s() + 1.0 / info_["fps"].get<double>() + 1e-9; }
     // The console's state after that frame (JSON text). Throws DebriefError.
     std::string state(std::uint64_t frame);
     // The frame's whole output image, and one wall of it as PNG (the bytes `cave run
@@ -51,7 +54,7 @@ public:
     std::string wall_png(std::uint64_t frame, const std::string& wall);
 
 private:
-    std::string ask(std::uint32_t kind, std::uint64_t frame);  // the answer's bytes; DebriefError
+    std::string ask(MessageKind kind, std::uint64_t frame);  // the answer's bytes; DebriefError
 
     DebriefOptions options_;
     pid_t pid_ = -1;
