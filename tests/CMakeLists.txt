@@ -209,7 +209,7 @@ cave_test(test_fire_validation
 
 cave_test(test_training
   SOURCES game/training/fire_field_test.cpp game/training/extinguisher_test.cpp game/training/pass_detector_test.cpp
-          game/training/building_test.cpp game/training/building_smoke_test.cpp
+          game/training/building_test.cpp game/training/building_smoke_test.cpp game/training/kitchen_test.cpp
   DEPS cave::training LABELS unit)
 
 cave_test(test_crowd

@@ -9,6 +9,7 @@ cave_module(play
     src/instructor_keys.cpp
     src/trainee_bot.cpp
     src/training_game.cpp
+    src/training_kitchen.cpp
     src/training_report.cpp
     src/training_state.cpp
     src/training_visuals.cpp

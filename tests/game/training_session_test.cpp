@@ -345,3 +345,75 @@ TEST(ExtinguisherHose, HangsBetweenTheHandsAtItsLength) {
 
 }  // namespace
 }  // namespace cave
+
+namespace cave {
+namespace {
+
+// The kitchen's four scripted trainees from their bundled recordings (docs/fire.md, "The
+// kitchen"): the blanket with the stove off puts the pan out; the wet chemical does; water
+// flares up; the blanket with the stove left on lets the oil light again under it.
+const TrainingEvent* find_event(const TrainingGame& g, const std::string& kind) {
+    for (const TrainingEvent& e : g.events())
+        if (e.kind == kind) return &e;
+    return nullptr;
+}
+
+TEST(KitchenSession, TheBlanketWithTheStoveOffPutsThePanOut) {
+    const SessionRun r = replay("blanket", 1, std::nullopt, "kitchen");
+    const TrainingGame& g = *r.game;
+    EXPECT_EQ(g.outcome().outcome, "extinguished");
+    EXPECT_EQ(g.outcome().reason, "fire_out");
+    const TrainingEvent* off = find_event(g, "power_off");
+    const TrainingEvent* laid = find_event(g, "blanket_laid");
+    ASSERT_TRUE(off && laid && find_event(g, "smothered"));
+    EXPECT_LT(off->t, laid->t);  // the right order
+    EXPECT_EQ(laid->detail, "100 % of the pan's rim covered");
+    EXPECT_FALSE(find_event(g, "rekindle"));
+    EXPECT_LT(g.oil()->temperature_c(), g.oil()->spec().autoignition_c);
+    EXPECT_TRUE(g.passed());
+    EXPECT_EQ(g.score().total, 100);
+}
+
+TEST(KitchenSession, TheWetChemicalExtinguisherPutsItOut) {
+    const SessionRun r = replay("wet-chemical", 1, std::nullopt, "kitchen");
+    const TrainingGame& g = *r.game;
+    EXPECT_EQ(g.outcome().outcome, "extinguished");
+    EXPECT_EQ(g.extinguisher().spec().agent, "wet_chemical");
+    EXPECT_GT(g.oil()->seal(), 0.0);  // a soap layer over the oil
+    EXPECT_TRUE(g.oil()->safe());  // cooled below its autoignition by the agent
+    EXPECT_FALSE(find_event(g, "flare_up"));
+}
+
+TEST(KitchenSession, WaterOnBurningOilIsAFlareUpAndAFailure) {
+    const SessionRun r = replay("water", 1, std::nullopt, "kitchen");
+    const TrainingGame& g = *r.game;
+    EXPECT_EQ(g.outcome().outcome, "not_extinguished");
+    EXPECT_EQ(g.outcome().reason, "flare_up");
+    const TrainingEvent* flare = find_event(g, "flare_up");
+    ASSERT_TRUE(flare);
+    EXPECT_NE(flare->detail.find("water"), std::string::npos);
+    // The fireball: the heat release spikes, the trainee's dose with it, and it lights the hood.
+    double peak_hrr = 0;
+    for (const TrainingSample& s : g.samples()) peak_hrr = std::max(peak_hrr, static_cast<double>(s.hrr_kw));
+    EXPECT_GT(peak_hrr, 500.0);
+    EXPECT_GT(g.exposure().dose.fed(), 0.02);
+    EXPECT_LT(g.exposure().dose.fed(), 1.0);
+    EXPECT_TRUE(g.fire().surface_burning(1));  // the cooker hood
+    EXPECT_FALSE(g.passed());
+}
+
+TEST(KitchenSession, TheBlanketWithTheStoveLeftOnLetsItRekindle) {
+    const SessionRun r = replay("no-power-off", 1, std::nullopt, "kitchen");
+    const TrainingGame& g = *r.game;
+    EXPECT_NE(g.outcome().outcome, "extinguished");
+    const TrainingEvent* smothered = find_event(g, "smothered");
+    const TrainingEvent* rekindle = find_event(g, "rekindle");
+    ASSERT_TRUE(smothered && rekindle);
+    EXPECT_LT(smothered->t, rekindle->t);
+    EXPECT_NE(rekindle->detail.find("the stove is still on"), std::string::npos);
+    EXPECT_FALSE(find_event(g, "power_off"));
+    EXPECT_GT(g.oil()->max_temperature_c(), g.oil()->spec().autoignition_c + g.oil()->spec().reignite_margin_c);
+}
+
+}  // namespace
+}  // namespace cave

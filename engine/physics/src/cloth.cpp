@@ -1,10 +1,22 @@
 #include "cave/physics/cloth.hpp"
 
+#include <algorithm>
 #include <map>
 #include <utility>
 #include <vector>
 
 namespace cave {
+
+std::vector<std::uint32_t> cloth_triangles(const ClothSpec& spec, std::uint32_t first_particle) {
+    std::vector<std::uint32_t> triangles;
+    for (std::uint32_t j = 0; j + 1 < spec.rows; ++j) {
+        for (std::uint32_t i = 0; i + 1 < spec.columns; ++i) {
+            const std::uint32_t a = first_particle + j * spec.columns + i, b = a + 1, c = a + spec.columns + 1, d = a + spec.columns;
+            triangles.insert(triangles.end(), {a, b, c, a, c, d});
+        }
+    }
+    return triangles;
+}
 
 ClothRange add_cloth(PbdSystem& s, const ClothSpec& spec) {
     ClothRange r;
@@ -19,21 +31,12 @@ ClothRange add_cloth(PbdSystem& s, const ClothSpec& spec) {
         }
     }
     r.particle_count = nu * nv;
-    const auto id = [&](std::uint32_t i, std::uint32_t j) { return r.first_particle + j * nu + i; };
-    // Two triangles per quad, split along the (i, j) - (i + 1, j + 1) diagonal.
-    std::vector<std::array<std::uint32_t, 3>> triangles;
-    for (std::uint32_t j = 0; j + 1 < nv; ++j) {
-        for (std::uint32_t i = 0; i + 1 < nu; ++i) {
-            triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-            triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-        }
-    }
+    const std::vector<std::uint32_t> triangles = cloth_triangles(spec, r.first_particle);
     // Every edge once, in a stable order, with the vertices opposite it.
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> edges;
-    for (const auto& t : triangles) {
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>((k + 1) % 3)],
-                                o = t[static_cast<std::size_t>((k + 2) % 3)];
+    for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::uint32_t a = triangles[t + k], b = triangles[t + (k + 1) % 3], o = triangles[t + (k + 2) % 3];
             edges[{std::min(a, b), std::max(a, b)}].push_back(o);
         }
     }

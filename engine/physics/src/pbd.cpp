@@ -1,5 +1,7 @@
 #include "cave/physics/pbd.hpp"
 
+#include "collider_contact.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -257,6 +259,27 @@ void PbdSystem::project_volume(std::uint32_t c, float alpha) {
     for (int i = 0; i < 4; ++i) P.position[id[i]] += (P.inv_mass[id[i]] * dl) * grad[i];
 }
 
+vec3 push_out(const Collider& c, vec3 x, float margin) {
+    pbd_detail::Contact k;
+    switch (c.kind) {
+        case Collider::Kind::plane: k = {c.b, margin - glm::dot(x - c.a, c.b)}; break;
+        case Collider::Kind::box: k = pbd_detail::box_contact(x, c.a, c.b, margin); break;
+        case Collider::Kind::cylinder: k = pbd_detail::cylinder_contact(x, c.a, c.b, c.radius, margin); break;
+        case Collider::Kind::sphere:
+        case Collider::Kind::capsule: {
+            vec3 centre = c.a;
+            if (c.kind == Collider::Kind::capsule) {
+                const vec3 ab = c.b - c.a;
+                centre = c.a + std::clamp(glm::dot(x - c.a, ab) / std::max(glm::dot(ab, ab), 1e-12f), 0.0f, 1.0f) * ab;
+            }
+            const float len = glm::length(x - centre);
+            k = {len > 1e-9f ? (x - centre) / len : vec3(0, 1, 0), c.radius + margin - len};
+            break;
+        }
+    }
+    return k.depth > 0 ? x + k.depth * k.normal : x;
+}
+
 void PbdSystem::collide(std::uint32_t i, bool last_iteration) {
     Particles& P = particles;
     if (P.inv_mass[i] == 0.0f) return;
@@ -267,6 +290,12 @@ void PbdSystem::collide(std::uint32_t i, bool last_iteration) {
         if (c.kind == Collider::Kind::plane) {
             normal = c.b;
             depth = settings.collision_margin - glm::dot(x - c.a, normal);
+        } else if (c.kind == Collider::Kind::box || c.kind == Collider::Kind::cylinder) {
+            const pbd_detail::Contact k = c.kind == Collider::Kind::box
+                                              ? pbd_detail::box_contact(x, c.a, c.b, settings.collision_margin)
+                                              : pbd_detail::cylinder_contact(x, c.a, c.b, c.radius, settings.collision_margin);
+            normal = k.normal;
+            depth = k.depth;
         } else {
             vec3 centre = c.a;
             if (c.kind == Collider::Kind::capsule) {

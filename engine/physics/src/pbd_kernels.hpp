@@ -49,13 +49,14 @@ struct BendingSoa {
 // A collider with what the reference computes once per particle hoisted out (the same
 // operations, so the same values).
 struct ColliderSoa {
-    int kind;  // 0 plane, 1 sphere, 2 capsule
-    float ax, ay, az;
-    float bx, by, bz;  // plane normal; capsule end
+    int kind;  // 0 plane, 1 sphere, 2 capsule, 3 box, 4 cylinder
+    float ax, ay, az;  // box: min
+    float bx, by, bz;  // plane normal; capsule and cylinder end; box: max
     float abx, aby, abz;  // capsule: b - a
     float inv_ab_len2;  // capsule: 1 / max(dot(ab, ab), 1e-12)
     float reach;  // sphere/capsule: radius + margin
     float reach2;  // reach * reach
+    float radius;  // cylinder
     float friction;
 };
 

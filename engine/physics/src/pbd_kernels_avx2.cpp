@@ -9,6 +9,8 @@
 #if defined(__x86_64__) && defined(__GNUC__)
 #define CAVE_PBD_HAVE_AVX2 1
 #include <immintrin.h>
+
+#include <algorithm>
 #endif
 
 namespace cave::pbd_detail {
@@ -202,6 +204,12 @@ CAVE_AVX2 void bending_avx2(const WorkParticles& s, const BendingSoa& c, std::ui
 
 CAVE_AVX2 void collide_avx2(const WorkParticles& s, std::span<const ColliderSoa> colliders, float margin, std::uint32_t begin, std::uint32_t end,
                             bool last_iteration) {
+    // Boxes and cylinders (a fire blanket's stove and pan: few particles) take the scalar
+    // kernel's path, which is the reference's to the bit; the vector code knows the rest.
+    if (std::any_of(colliders.begin(), colliders.end(), [](const ColliderSoa& c) { return c.kind >= 3; })) {
+        scalar_kernels().collide(s, colliders, margin, begin, end, last_iteration);
+        return;
+    }
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), tiny = _mm256_set1_ps(1e-9f), vmargin = _mm256_set1_ps(margin);
     std::uint32_t i = begin;
     for (; i + 8 <= end; i += 8) {

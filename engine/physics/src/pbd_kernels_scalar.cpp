@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "collider_contact.hpp"
 #include "pbd_kernels.hpp"
 
 namespace cave::pbd_detail {
@@ -89,6 +90,11 @@ void collide(const WorkParticles& s, std::span<const ColliderSoa> colliders, flo
             if (c.kind == 0) {
                 nx = c.bx, ny = c.by, nz = c.bz;
                 depth = margin - ((x - c.ax) * c.bx + (y - c.ay) * c.by + (z - c.az) * c.bz);
+            } else if (c.kind >= 3) {
+                const vec3 a(c.ax, c.ay, c.az), b(c.bx, c.by, c.bz);
+                const Contact k = c.kind == 3 ? box_contact(vec3(x, y, z), a, b, margin) : cylinder_contact(vec3(x, y, z), a, b, c.radius, margin);
+                nx = k.normal.x, ny = k.normal.y, nz = k.normal.z;
+                depth = k.depth;
             } else {
                 float cx = c.ax, cy = c.ay, cz = c.az;
                 if (c.kind == 2) {

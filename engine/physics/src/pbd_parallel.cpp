@@ -475,7 +475,7 @@ void parallel_substep(SolverState& st, PbdSystem& system, float h, JobSystem* jo
     st.colliders.clear();
     for (const Collider& c : system.colliders) {
         ColliderSoa t{};
-        t.kind = c.kind == Collider::Kind::plane ? 0 : c.kind == Collider::Kind::sphere ? 1 : 2;
+        t.kind = static_cast<int>(c.kind);  // the enum's order is the kernels' numbering
         t.ax = c.a.x, t.ay = c.a.y, t.az = c.a.z;
         t.bx = c.b.x, t.by = c.b.y, t.bz = c.b.z;
         const vec3 ab = c.b - c.a;
@@ -483,6 +483,7 @@ void parallel_substep(SolverState& st, PbdSystem& system, float h, JobSystem* jo
         t.inv_ab_len2 = 1.0f / std::max(glm::dot(ab, ab), 1e-12f);
         t.reach = c.radius + settings.collision_margin;
         t.reach2 = t.reach * t.reach;
+        t.radius = c.radius;
         t.friction = c.friction;
         st.colliders.push_back(t);
     }

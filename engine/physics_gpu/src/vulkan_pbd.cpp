@@ -338,7 +338,7 @@ void VulkanPbdSolver::step(bool wait) {
     std::vector<GpuCollider>& colliders = m.collider_upload;
     colliders.clear();
     for (const Collider& c : s.colliders) {
-        const float kind = c.kind == Collider::Kind::plane ? 0.0f : c.kind == Collider::Kind::sphere ? 1.0f : 2.0f;
+        const auto kind = static_cast<float>(static_cast<int>(c.kind));  // 0 plane ... 4 cylinder, as the shader reads them
         colliders.push_back({{c.a.x, c.a.y, c.a.z, 0}, {c.b.x, c.b.y, c.b.z, 0}, {kind, c.radius, c.friction, 0}});
     }
     if (!colliders.empty()) m.colliders.write(colliders.data(), colliders.size() * sizeof(GpuCollider));

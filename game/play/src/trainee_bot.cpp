@@ -14,7 +14,12 @@ BotProfile parse_bot_profile(const std::string& name) {
     if (name == "squeeze-first") return BotProfile::squeeze_first;
     if (name == "no-sweep") return BotProfile::no_sweep;
     if (name == "stand") return BotProfile::stand;
-    throw std::invalid_argument("unknown trainee profile '" + name + "' (there are: pass, aim-high, squeeze-first, no-sweep, stand)");
+    if (name == "blanket") return BotProfile::blanket;
+    if (name == "wet-chemical") return BotProfile::wet_chemical;
+    if (name == "water") return BotProfile::water;
+    if (name == "no-power-off") return BotProfile::no_power_off;
+    throw std::invalid_argument("unknown trainee profile '" + name +
+                                "' (there are: pass, aim-high, squeeze-first, no-sweep, stand, blanket, wet-chemical, water, no-power-off)");
 }
 
 const char* to_string(BotProfile p) {
@@ -24,6 +29,10 @@ const char* to_string(BotProfile p) {
         case BotProfile::squeeze_first: return "squeeze-first";
         case BotProfile::no_sweep: return "no-sweep";
         case BotProfile::stand: return "stand";
+        case BotProfile::blanket: return "blanket";
+        case BotProfile::wet_chemical: return "wet-chemical";
+        case BotProfile::water: return "water";
+        case BotProfile::no_power_off: return "no-power-off";
     }
     return "?";
 }
@@ -79,7 +88,7 @@ void TraineeBot::keep_low(const TrainingGame& g, double t) {
     const float dt = last_t_ < 0 ? 0.0f : static_cast<float>(t - last_t_);
     last_t_ = t;
     float want = 0;
-    if (profile_ == BotProfile::pass) {  // the faulty drills stand as they always did
+    if (careful()) {  // the faulty drills stand as they always did
         const vec3 standing = g.position() + vec3(0, standing_head_m, 0);
         const vec2 ahead = g.forward() * 1.2f;
         for (const vec3 p : {standing, standing + vec3(ahead.x, 0, ahead.y)}) {
@@ -94,12 +103,33 @@ void TraineeBot::keep_low(const TrainingGame& g, double t) {
     command_.crouch_m = std::clamp(want, command_.crouch_m - step, command_.crouch_m + step);
 }
 
+bool TraineeBot::careful() const { return profile_ == BotProfile::pass || profile_ == BotProfile::blanket || profile_ == BotProfile::wet_chemical; }
+
+namespace {
+// The blanket is held out at arm's length along the aim, which the remote's IR camera
+// follows within some 15 degrees of the screens: carried a little above level, a shield
+// before the body; over the pan, lowered until its tabs are just above the far rim.
+constexpr float carry_pitch = 0.2f, laid_pitch = -0.26f;
+constexpr float lay_from_m = 1.25f, lay_at_m = 0.66f;  // the hand's distance from the pan's centre
+}  // namespace
+
+void TraineeBot::hold_blanket(const TrainingGame& g, float pitch, bool towards_pan) {
+    // The tabs on the aim ray at `pitch`.
+    const vec3 rim = g.scenario().kitchen->pan.rim_centre;
+    const mat4 rig = g.rig_to_world();
+    const vec3 hand = vec3(rig * vec4(remote_position_, 1.0f));
+    vec2 ahead = vec2(rim.x - hand.x, rim.z - hand.z);
+    ahead = towards_pan && glm::length(ahead) > 1e-3f ? glm::normalize(ahead) : g.forward();
+    const vec3 world_dir(ahead.x * std::cos(pitch), std::sin(pitch), ahead.y * std::cos(pitch));
+    command_.aim = glm::normalize(vec3(glm::inverse(rig) * vec4(world_dir, 0.0f)));
+}
+
 void TraineeBot::update(const TrainingGame& g, double t) {
     keep_low(g, t);
     command_.interact = false;
     command_.extend = command_.retract = false;
     command_.stick = vec2(0.0f);
-    const auto& route = g.scenario().route;
+    const auto& route = g.scenario().route_for(to_string(profile_));
     const vec2 here(g.position().x, g.position().z);
     auto enter = [&](Phase p) {
         phase_ = p;
@@ -119,7 +149,8 @@ void TraineeBot::update(const TrainingGame& g, double t) {
         case Phase::route: {
             if (step_ >= route.size()) {
                 // A route without fights ends at the scenario's stand-off.
-                const bool fought = std::any_of(route.begin(), route.end(), [](const training::RouteStep& r) { return r.action == "fight"; });
+                const bool fought = std::any_of(route.begin(), route.end(),
+                                                [](const training::RouteStep& r) { return r.action == "fight" || r.action == "lay_blanket"; });
                 if (!fought) enter(Phase::standoff);
                 break;
             }
@@ -142,6 +173,16 @@ void TraineeBot::update(const TrainingGame& g, double t) {
                 if (work_ladder(g, s.raise_deg, s.turn_deg, s.length)) next_step();
                 break;
             }
+            if (s.action == "lay_blanket") {
+                const vec3 rim = g.scenario().kitchen->pan.rim_centre;
+                if (face(g, vec2(rim.x, rim.z))) {
+                    enter(Phase::lay);
+                    lay_closest_ = 1e9f;
+                    lay_moved_at_ = t;
+                    lay_down_at_ = -1;
+                }
+                break;
+            }
             if (s.action == "enter_basket") {
                 command_.pin = false;  // a fresh extinguisher waits in the basket: the pin goes back in
                 if (g.ladder() && g.ladder()->in_basket) {
@@ -151,11 +192,17 @@ void TraineeBot::update(const TrainingGame& g, double t) {
             }
             // Turn to what to use (a door: towards the next step through it; the
             // extinguisher or the basket: to it), then press the button briefly.
-            const vec3 e = g.scenario().extinguisher_position;
+            vec3 e = g.scenario().extinguisher_position;
+            for (const training::ExtinguisherStand& stand : g.scenario().extinguishers)
+                if (stand.type == s.target) e = stand.position;
             const vec3 basket = g.basket_position();
+            const auto& kitchen = g.scenario().kitchen;
+            const vec3 kitchen_item = !kitchen ? vec3(0.0f) : s.action == "power_off" ? kitchen->isolator : kitchen->blanket.holder;
             const vec2 look = s.action == "pickup"         ? vec2(e.x, e.z)
                               : s.action == "enter_basket" ? vec2(basket.x, basket.z)
-                                                           : (step_ + 1 < route.size() && route[step_ + 1].walk ? route[step_ + 1].to : s.to);
+                              : (s.action == "power_off" || s.action == "take_blanket")
+                                  ? vec2(kitchen_item.x, kitchen_item.z)
+                                  : (step_ + 1 < route.size() && route[step_ + 1].walk ? route[step_ + 1].to : s.to);
             if (!face(g, look)) {
                 phase_since_ = t;
                 break;
@@ -190,8 +237,37 @@ void TraineeBot::update(const TrainingGame& g, double t) {
                 next_step();
             }
             break;
+        case Phase::lay: {
+            // Walking slowly up to the stove with the blanket held before the body, it goes
+            // over the pan away from the trainee, lowered as the pan comes near; at the stove
+            // (or stopped by it) it comes down on the far rim, and is let go.
+            const vec3 rim = g.scenario().kitchen->pan.rim_centre;
+            const vec3 hand = vec3(g.rig_to_world() * vec4(remote_position_, 1.0f));
+            const float d = glm::length(vec2(rim.x - hand.x, rim.z - hand.z));
+            if (d < lay_closest_ - 0.005f) lay_closest_ = d, lay_moved_at_ = t;
+            const bool there = d <= lay_at_m || t - lay_moved_at_ > 0.6;
+            if (!there) {
+                // Walking so that the hand, not the body's middle, comes up to the pan.
+                const vec3 right = vec3(g.rig_to_world() * vec4(1, 0, 0, 0)) * remote_position_.x;
+                steer(g, vec2(rim.x - right.x, rim.z - right.z), true);
+                command_.stick.y *= 0.35f;
+                lay_down_at_ = -1;
+            } else if (lay_down_at_ < 0) {
+                lay_down_at_ = t;
+            }
+            const float near = std::clamp((lay_from_m - d) / (lay_from_m - lay_at_m), 0.0f, 1.0f);
+            const float down = lay_down_at_ < 0 ? 0.0f : static_cast<float>(std::min(1.0, (t - lay_down_at_) / 1.0));
+            hold_blanket(g, carry_pitch + (laid_pitch - carry_pitch) * std::max(0.6f * near, down), true);
+            const double since = lay_down_at_ < 0 ? -1 : t - lay_down_at_;
+            command_.interact = since > 1.5 && since < 1.7;
+            if (since > 2.2) next_step();
+            break;
+        }
     }
-    if (phase_ != Phase::fight) aim_at(g, vec3(g.position()) + vec3(g.forward().x, 0.0f, g.forward().y) * 3.0f + vec3(0, 0.6f, 0));
+    const bool carrying = g.blanket() && g.blanket()->state() == training::FireBlanket::State::held;
+    if (phase_ == Phase::lay) return;
+    if (carrying && g.scenario().kitchen) hold_blanket(g, carry_pitch, false);
+    else if (phase_ != Phase::fight) aim_at(g, vec3(g.position()) + vec3(g.forward().x, 0.0f, g.forward().y) * 3.0f + vec3(0, 0.6f, 0));
 }
 
 bool TraineeBot::work_ladder(const TrainingGame& g, float raise_deg, float turn_deg, float length) {
@@ -214,7 +290,8 @@ bool TraineeBot::work_ladder(const TrainingGame& g, float raise_deg, float turn_
 }
 
 bool TraineeBot::fight(const TrainingGame& g, double t) {
-    if (g.target_index() != fight_target_ || g.fire().out()) {
+    const bool oil_unsealed = g.oil() && !g.oil()->sealed() && !g.oil()->flared_up();
+    if (g.target_index() != fight_target_ || (g.fire().out() && !oil_unsealed)) {
         // This fire is out (or all are): the next step, once the lever is let go.
         command_.lever = false;
         return true;
@@ -249,7 +326,8 @@ bool TraineeBot::fight(const TrainingGame& g, double t) {
     else aim_at(g, base + vec3(0, 0.8f, 0));
     // Keep squeezing while this fire burns or glows, and a moment after.
     if (since >= squeeze_at) {
-        const bool needed = !g.fire().out(g.target().surfaces);
+        // Burning oil takes its wet chemical until the soap layer covers it.
+        const bool needed = !g.fire().out(g.target().surfaces) || oil_unsealed;
         if (needed) quiet_since_ = -1;
         else if (quiet_since_ < 0) quiet_since_ = t;
         const bool keep = needed || t - quiet_since_ < 1.0;

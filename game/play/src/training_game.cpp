@@ -43,6 +43,7 @@ void TrainingGame::reset() {
     smoke_ = std::make_unique<training::BuildingSmoke>(scenario_, building_);
     if (scenario_.smoke && scenario_.smoke->preburn_s > 0) smoke_->preburn(scenario_.smoke->preburn_s, fire_, building_);
     exposure_ = {};
+    reset_kitchen();
     target_index_ = 0;
     targets_done_.clear();
     ladder_.reset();
@@ -173,6 +174,7 @@ void TrainingGame::interact() {
             return;
         }
     }
+    if (interact_kitchen()) return;
     if (const auto door = building_.door_in_reach(here, position_.y, forward(), reach)) {
         const std::string& name = building_.door(*door).name;
         if (building_.open_door(*door)) {
@@ -181,10 +183,23 @@ void TrainingGame::interact() {
         } else event("door_locked", name);
         return;
     }
-    if (!holding_) {
-        const vec3 e = scenario_.extinguisher_position;
-        if (glm::length(vec2(e.x, e.z) - here) <= reach && std::abs(e.y - position_.y) < 1.5f) {
+    if (!holding_ && !(blanket_ && blanket_->state() == training::FireBlanket::State::held)) {
+        // The nearest stand within reach.
+        std::optional<std::size_t> nearest;
+        float nearest_m = reach;
+        for (std::size_t k = 0; k < scenario_.extinguishers.size(); ++k) {
+            const vec3 e = scenario_.extinguishers[k].position;
+            const float d = glm::length(vec2(e.x, e.z) - here);
+            if (d <= nearest_m && std::abs(e.y - position_.y) < 1.5f) nearest = k, nearest_m = d;
+        }
+        if (nearest) {
             holding_ = true;
+            stand_taken_ = nearest;
+            const std::string& type = scenario_.extinguishers[*nearest].type;
+            if (type != extinguisher_.spec().name) {
+                extinguisher_ = training::Extinguisher(training::extinguisher_spec(type));
+                spray_ = training::AgentSpray(extinguisher_.spec(), seed_ ^ 0x5eed5a9a7ull);
+            }
             char what[64];
             std::snprintf(what, sizeof what, "%s %.0f kg", extinguisher_.spec().agent.c_str(), static_cast<double>(extinguisher_.spec().capacity_kg));
             event("extinguisher_taken", what);
@@ -269,6 +284,7 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
     if (fire_.stats().rekindles > rekindles) event("rekindle");
     if (fire_.stats().flashbacks > flashbacks) event("flashback");
     peak_intensity_ = std::max(peak_intensity_, fire_.stats().intensity_sum);
+    if (oil_) step_kitchen(dt_seconds);
     smoke_->step(dt_seconds, fire_, building_);
     breathe(actions, dt_seconds);
 
@@ -327,6 +343,7 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
         s.discharging = extinguisher_.discharging();
         s.stage = stage_;
         s.hrr_kw = static_cast<float>(smoke_->total_hrr_kw());
+        if (oil_) s.oil_c = static_cast<float>(oil_->temperature_c());
         const vec3 head = head_world(actions);
         const training::SmokeAtPoint air = smoke_->at(head);
         if (air.room >= 0) {  // both above the trainee's feet: what "keep low" is about
@@ -347,7 +364,9 @@ void TrainingGame::breathe(const ActionMap& actions, double dt) {
     if (air.room < 0) return;  // in the open air
     e.min_layer_height_m = std::min(e.min_layer_height_m.value_or(air.layer_height_m), air.layer_height_m);
     e.visibility_min_m = std::min(e.visibility_min_m, air.visibility_m);
-    e.dose.add(dt, air.co_ppm, air.temp_c, air.radiant_kw_m2);
+    double radiant = air.radiant_kw_m2, temp_c = air.temp_c;
+    if (oil_) fireball_at(head_world(actions), radiant, temp_c);  // a flare-up's heat on top of the room's
+    e.dose.add(dt, air.co_ppm, temp_c, radiant);
     if (e.in_smoke) e.head_in_smoke_s += dt;
     if (e.in_smoke && !was_in_smoke && time_ - e.left_smoke_at >= 2.0) {
         char what[96];
@@ -365,7 +384,11 @@ void TrainingGame::breathe(const ActionMap& actions, double dt) {
 void TrainingGame::update_stage() {
     std::string next = stage_;
     const auto& p = pass_.result();
+    const bool blanket_work = blanket_ && !holding_ && blanket_->state() != training::FireBlanket::State::stowed;
     if (outcome_.outcome == "extinguished" || outcome_.outcome == "evacuated") next = "done";
+    else if (kitchen_log_.flare_up_s) next = "flare_up";
+    else if (blanket_work) next = blanket_->state() == training::FireBlanket::State::held ? "lay_blanket" : oil_->sealed() ? "wait" : "lay_blanket";
+    else if (oil_ && !holding_ && power_on_ && fire_.burning()) next = "power_off";
     else if (crowd_ && crowd_->out() + crowd_->leaving() < crowd_->people()) next = "evacuate";
     else if (!holding_) next = door_opened_ ? "find_extinguisher" : "start";
     else if (!p.pull)
@@ -393,7 +416,7 @@ void TrainingGame::end(const char* outcome, const char* reason, const char* even
 
 void TrainingGame::decide_outcome() {
     // How long the fire has been out (it must stay out: a rekindle resets this).
-    if (fire_.out()) {
+    if (fire_out()) {
         if (!out_since_) out_since_ = time_;
     } else {
         out_since_.reset();
@@ -412,6 +435,8 @@ void TrainingGame::decide_outcome() {
         if (!empty_since_) empty_since_ = time_;
         if (time_ - *empty_since_ >= empty_confirm_s - 1e-9) end("not_extinguished", "agent_exhausted", "agent_exhausted");
     }
+    if (kitchen_log_.flare_up_s && oil_ && time_ - *kitchen_log_.flare_up_s >= oil_->spec().flare_up_s - 1e-9)
+        end("not_extinguished", "flare_up", "drill_failed");  // once the fireball has burnt out
     if (time_ >= scenario_.time_limit_s) end(evacuate ? "not_evacuated" : "not_extinguished", "time_limit", "time_limit");
 }
 
@@ -425,6 +450,7 @@ std::optional<SessionGame::Discharge> TrainingGame::discharge() const {
 }
 
 training::Score TrainingGame::score() const {
+    using ScoreKitchen = training::ScoreInput::Kitchen;
     training::ScoreInput in;
     in.extinguished = outcome_.outcome == "extinguished";
     if (crowd_ && scenario_.goal == "evacuate" && crowd_->people() > 0)
@@ -434,6 +460,16 @@ training::Score TrainingGame::score() const {
     in.agent = spray_.account();
     in.rekindles = fire_.stats().rekindles - std::min(fire_.stats().rekindles, forced_rekindles_);  // the instructor's are not the trainee's
     in.flashbacks = fire_.stats().flashbacks;
+    if (oil_) {
+        ScoreKitchen k;
+        k.blanket = kitchen_log_.blanket_laid_s && spray_.account().used <= 0;
+        const std::optional<double> first_act = kitchen_log_.covered_s ? kitchen_log_.covered_s : kitchen_log_.first_agent_s;
+        k.power_off_first = kitchen_log_.power_off_s && (!first_act || *kitchen_log_.power_off_s <= *first_act);
+        k.cover_when_laid = kitchen_log_.cover_when_laid;
+        k.lifted_hot = kitchen_log_.lifted_hot;
+        k.water_on_oil = kitchen_log_.flare_up_s.has_value();
+        in.kitchen = k;
+    }
     return training::score_session(in);
 }
 
@@ -448,6 +484,7 @@ std::uint64_t TrainingGame::state_hash() const {
     h.value(hose_.state_hash());
     if (crowd_) h.value(crowd_->state_hash());
     h.value(smoke_->state_hash()).value(exposure_.dose.co).value(exposure_.dose.heat).value(exposure_.head_in_smoke_s);
+    if (oil_) h.value(oil_->state_hash()).value(blanket_->state_hash()).value(power_on_);
     return h.digest();
 }
 

@@ -9,6 +9,7 @@
 #include "cave/scene/transform.hpp"
 #include "cave/visuals/building_geometry.hpp"
 #include "cave/visuals/crowd_mesh.hpp"
+#include "cave/visuals/soft_body_mesh.hpp"
 #include "cave/visuals/stroke_text.hpp"
 #include "cave/play/training_game.hpp"
 
@@ -43,7 +44,8 @@ float flicker(std::uint32_t cell, std::uint32_t k, double t) {
 
 }  // namespace
 
-TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game, Entity crowd) : game_(game), crowd_(crowd) {
+TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game, Entity crowd)
+    : game_(game), assets_(assets), crowd_(crowd) {
     const MeshHandle cube = cube_mesh(assets);
     for (std::size_t r = 0; r < game.smoke().zone().room_count(); ++r) {
         const Entity e = world.create();
@@ -122,6 +124,14 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
         mi.instances.resize(3, {mat4(1.0f), vec4(0.85f, 0.85f, 0.82f, 1)});  // the ladder, the basket's floor, its front rail
         world.add<MeshInstances>(ladder_, std::move(mi));
     }
+    if (game.scenario().extinguishers.size() > 1) {
+        stands_ = make("Extinguisher Stands");
+        MeshInstances mi;
+        mi.mesh = cube;
+        mi.material = matte(assets, "extinguisher stands");
+        world.add<MeshInstances>(stands_, std::move(mi));
+    }
+    if (game.blanket()) blanket_ = make("Fire Blanket");  // its mesh comes when it leaves the holder
     text_ = make("Instructions");
     world.add<DebugLines>(text_, DebugLines{{}, false});
     update(world);
@@ -166,7 +176,8 @@ void TrainingVisuals::update(World& world) {
     for (std::uint32_t i = 0; i < fire.size(); ++i) {
         const vec3 c = fire.centres()[i];
         if (!fire.cell_burning(i)) {
-            if (fire.heat()[i] > fire.params().rekindle_heat && fire.fuel()[i] > 0)  // embers
+            const bool covered_oil = fire.cell_class(i) == training::FireClass::F && game_.oil() && game_.oil()->sealed();
+            if (!covered_oil && fire.heat()[i] > fire.params().rekindle_heat && fire.fuel()[i] > 0)  // embers
                 flames.push_back({c + vec3(0, 0.03f, 0), 0.12f, vec4(0.9f, 0.2f, 0.05f, 0.6f * fire.heat()[i])});
             continue;
         }
@@ -195,6 +206,7 @@ void TrainingVisuals::update(World& world) {
 
     update_text(world);
     update_smoke(world);
+    update_kitchen(world);
     if (game_.ladder() && world.alive(ladder_)) {
         // The ladder from the turntable to the basket, the basket level at its tip.
         auto& parts = world.get<MeshInstances>(ladder_).instances;
@@ -231,6 +243,74 @@ void TrainingVisuals::update(World& world) {
     for (std::size_t i = 0; i < spray.size(); ++i) {
         const float age = spray.ages()[i];
         agent.push_back({spray.positions()[i], 0.06f + 0.35f * age, vec4(0.92f, 0.92f, 0.88f, std::max(0.05f, 0.35f - 0.2f * age))});
+    }
+}
+
+void TrainingVisuals::update_kitchen(World& world) {
+    // The other extinguishers on their stands (the first is the extinguisher entity's), each
+    // with its agent's colour band (EN 3: wet chemical yellow, water white, powder blue).
+    if (world.alive(stands_) && stands_drawn_for_ != game_.stand_taken().value_or(1000)) {
+        stands_drawn_for_ = game_.stand_taken().value_or(1000);
+        auto& parts = world.get<MeshInstances>(stands_).instances;
+        parts.clear();
+        const auto& stands = game_.scenario().extinguishers;
+        for (std::size_t k = 0; k < stands.size(); ++k) {
+            const bool drawn_elsewhere = k == 0 ? !game_.stand_taken() || *game_.stand_taken() == 0 : *stands_drawn_for_ == k;
+            if (drawn_elsewhere) continue;
+            const vec3 p = stands[k].position;
+            const std::string agent = training::extinguisher_spec(stands[k].type).agent;
+            const vec4 band = agent == "wet_chemical" ? vec4(0.95f, 0.8f, 0.1f, 1)
+                              : agent == "water"      ? vec4(0.95f, 0.95f, 0.92f, 1)
+                              : agent == "co2"        ? vec4(0.05f, 0.05f, 0.05f, 1)
+                                                      : vec4(0.1f, 0.3f, 0.85f, 1);
+            parts.push_back({box_matrix(p + vec3(-0.08f, 0.0f, -0.08f), p + vec3(0.08f, 0.5f, 0.08f)), vec4(0.75f, 0.05f, 0.04f, 1)});
+            parts.push_back({box_matrix(p + vec3(-0.085f, 0.32f, -0.085f), p + vec3(0.085f, 0.42f, 0.085f)), band});
+            parts.push_back({box_matrix(p + vec3(-0.04f, 0.5f, -0.04f), p + vec3(0.04f, 0.6f, 0.04f)), vec4(0.08f, 0.08f, 0.08f, 1)});
+        }
+    }
+    // The blanket as the cloth lies, once it is out of its holder.
+    if (const training::FireBlanket* b = game_.blanket(); b && b->state() != training::FireBlanket::State::stowed) {
+        if (!blanket_mesh_.valid()) {
+            Material m;
+            m.name = "fire blanket";
+            m.base_color_factor = vec4(0.86f, 0.84f, 0.78f, 1.0f);  // glass-fibre cloth
+            m.metallic = 0.0f;
+            m.roughness = 0.95f;
+            m.double_sided = true;
+            Mesh mesh;
+            mesh.name = "fire blanket";
+            mesh.dynamic = true;
+            MeshPrimitive prim;
+            prim.material = assets_.add(m);
+            prim.indices = b->triangles();
+            write_particle_mesh(b->particles().position, b->triangles(), prim);
+            mesh.bounds = prim.bounds;
+            mesh.primitives.push_back(std::move(prim));
+            blanket_mesh_ = assets_.add(std::move(mesh));
+            world.add<MeshRenderer>(blanket_, MeshRenderer{blanket_mesh_, {}, true});
+        }
+        Mesh& mesh = assets_.edit(blanket_mesh_);
+        write_particle_mesh(b->particles().position, b->triangles(), mesh.primitives.at(0));
+        mesh.bounds = mesh.primitives[0].bounds;
+    }
+    // A flare-up's fireball: burning oil thrown up, a ball of flame rolling up from the pan.
+    if (const double kw = game_.fireball_kw(); kw > 0 && game_.flare_up_at()) {
+        const float age = static_cast<float>(game_.time() - *game_.flare_up_at());
+        const float share = static_cast<float>(kw / game_.oil()->spec().flare_up_kw);
+        const vec3 centre = game_.scenario().kitchen->pan.rim_centre + vec3(0.0f, 0.3f + 0.5f * age, 0.0f);
+        const float radius = static_cast<float>(game_.oil()->spec().flare_up_radius_m) * (0.4f + 0.4f * age);
+        auto& flames = world.get<ParticleSystem>(flames_).particles;
+        for (std::uint32_t k = 0; k < 40; ++k) {
+            // A deterministic spread over the ball (golden-angle spiral), flickering with time.
+            const float u = (static_cast<float>(k) + 0.5f) / 40.0f;
+            const float phi = 2.39996f * static_cast<float>(k);
+            const float ring = std::sqrt(1.0f - (1.0f - 2.0f * u) * (1.0f - 2.0f * u));
+            const float f = flicker(k, 77, game_.time());
+            const vec3 at = centre + radius * (0.6f + 0.4f * f) * vec3(ring * std::cos(phi), 1.0f - 2.0f * u, ring * std::sin(phi));
+            const vec4 colour = k % 3 == 0 ? vec4(1.0f, 0.9f, 0.5f, 0.9f) : vec4(1.0f, 0.45f, 0.1f, 0.8f);
+            flames.push_back({at, 0.5f * radius + 0.2f, colour * vec4(1, 1, 1, share)});
+        }
+        world.get<Light>(glow_).intensity = std::max(world.get<Light>(glow_).intensity, 6.0f * share);
     }
 }
 

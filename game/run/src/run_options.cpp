@@ -221,7 +221,7 @@ options:
   --console-token T  the console's token (16-128 letters, digits, '-', '_'; default: 128
                      random bits, new for each session)
   --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential,
-                     industrial, evacuation; or a scenario file of one's own, FILE.json):
+                     industrial, evacuation, kitchen; or a scenario file of one's own, FILE.json):
                      the game on the Kassel CAVE display (a window: the desktop), every
                      --every'th frame written, until the fire is out, the agent is spent or
                      the scenario's time limit; writes DIR/report.json and DIR/report.html.

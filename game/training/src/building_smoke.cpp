@@ -121,12 +121,19 @@ BuildingSmoke::BuildingSmoke(const Scenario& scenario, Parts&& parts)
       surface_peak_(scenario.burnables.size(), 0.0f),
       vent_door_(std::move(parts.vent_door)) {
     for (const SurfaceHeatRelease& h : scenario.heat_release) items_.emplace_back(h.design);
+    extra_kw_.assign(items_.size(), 0.0);
 }
+
+void BuildingSmoke::set_oxygen_access(std::size_t surface, double access) {
+    if (surface_fire_.at(surface) >= 0) zone_.set_fire_oxygen_access(static_cast<std::size_t>(surface_fire_[surface]), access);
+}
+
+void BuildingSmoke::set_extra_hrr_kw(std::size_t surface, double kw) { extra_kw_.at(surface) = std::max(0.0, kw); }
 
 void BuildingSmoke::release(double dt, const std::vector<float>& shares) {
     for (std::size_t s = 0; s < items_.size(); ++s) {
         items_[s].step(dt, static_cast<double>(shares[s]));
-        if (surface_fire_[s] >= 0) zone_.set_fire_hrr(static_cast<std::size_t>(surface_fire_[s]), items_[s].hrr_kw());
+        if (surface_fire_[s] >= 0) zone_.set_fire_hrr(static_cast<std::size_t>(surface_fire_[s]), items_[s].hrr_kw() + extra_kw_[s]);
     }
 }
 
@@ -170,7 +177,7 @@ double BuildingSmoke::total_hrr_kw() const {
     // A surface in a room burns as its O2 lets it (the zone model's); one in the open as its curve.
     double q = 0;
     for (std::size_t s = 0; s < items_.size(); ++s)
-        q += surface_fire_[s] >= 0 ? zone_.fire_hrr_kw(static_cast<std::size_t>(surface_fire_[s])) : items_[s].hrr_kw();
+        q += surface_fire_[s] >= 0 ? zone_.fire_hrr_kw(static_cast<std::size_t>(surface_fire_[s])) : items_[s].hrr_kw() + extra_kw_[s];
     return q;
 }
 
@@ -199,7 +206,7 @@ std::uint64_t BuildingSmoke::state_hash() const {
     StateHasher h;
     h.value(zone_.state_hash());
     for (const fire::HeatRelease& item : items_) h.value(item.hrr_kw()).value(item.released_mj());
-    for (float peak : surface_peak_) h.value(peak);
+    for (float peak : surface_peak_) h.value(peak);  // (the extra heat is in the zone model's fires)
     return h.digest();
 }
 

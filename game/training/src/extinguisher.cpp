@@ -21,12 +21,19 @@ const NamedSpec known_specs[] = {
     // Jets: reach far, fall with all of g, cool a lot (foam also smothers liquids; modelled alike).
     {"water-9l", {"water", 9.0f, 60.0f, 11.0f, 0.6f, 1.0f, 3.0f, 2.5f, 1.6f, 500.0f}},
     {"foam-9l", {"foam", 9.0f, 60.0f, 11.0f, 0.6f, 1.0f, 3.0f, 2.5f, 1.6f, 500.0f}},
+    // Class F: a potassium salt solution through a lance, a slow, soft spray that settles on
+    // burning oil (it must not splash it) and turns its top into soap (oil_pan.hpp).
+    {"wet-chemical-6l", {"wet_chemical", 6.0f, 30.0f, 8.0f, 1.5f, 0.5f, 10.0f, 2.0f, 1.6f, 400.0f}},
 };
 }  // namespace
 
 ExtinguisherSpec extinguisher_spec(const std::string& name) {
     for (const NamedSpec& k : known_specs)
-        if (name == k.name || (name == "powder" && k.spec.agent == "powder")) return k.spec;
+        if (name == k.name || (name == "powder" && k.spec.agent == "powder")) {
+            ExtinguisherSpec spec = k.spec;
+            spec.name = k.name;
+            return spec;
+        }
     std::string names;
     for (const NamedSpec& k : known_specs) names += (names.empty() ? "" : ", ") + std::string(k.name);
     throw std::invalid_argument("unknown extinguisher '" + name + "' (there are: " + names + ")");

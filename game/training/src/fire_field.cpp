@@ -9,7 +9,7 @@
 
 namespace cave::training {
 
-const char* to_string(FireClass c) { return c == FireClass::A ? "A" : "B"; }
+const char* to_string(FireClass c) { return c == FireClass::A ? "A" : c == FireClass::B ? "B" : "F"; }
 
 namespace {
 constexpr float below_surface_m = 0.12f;  // a column starts a little under its cell (agent skimming the fuel)
@@ -51,6 +51,7 @@ void FireField::build_cells() {
     incoming_.assign(n, 0.0f);
     burning_.assign(n, 0);
     knocked_.assign(n, 0);
+    agent_on_surface_.assign(surfaces_.size(), 0.0);
 
     // A 2D grid over x and z: flame columns are vertical, so a point's candidates are the
     // cells of its bucket and the buckets around it.
@@ -142,7 +143,7 @@ float FireField::intensity(std::uint32_t cell) const {
 }
 
 float FireField::flame_height(std::uint32_t cell) const {
-    return intensity(cell) * (class_[cell] == FireClass::A ? params_.flame_height_a : params_.flame_height_b);
+    return intensity(cell) * (class_[cell] == FireClass::A ? params_.flame_height_a : params_.flame_height_b);  // oil's as a liquid's
 }
 
 void FireField::step(float dt) {
@@ -163,7 +164,7 @@ void FireField::step(float dt) {
             continue;
         }
         heat_[i] = std::clamp(heat_[i] + incoming_[i] - params_.cooling_per_s * heat_[i] * dt, 0.0f, 1.0f);
-        if (fuel_[i] <= 0.0f) continue;
+        if (fuel_[i] <= 0.0f || class_[i] == FireClass::F) continue;  // oil lights by its temperature (oil_pan.hpp)
         if (class_[i] == FireClass::A) {
             if (glow_s_[i] > 0.0f) {
                 glow_s_[i] -= dt;
@@ -239,6 +240,7 @@ AgentHit FireField::apply_agent(vec3 point, float kg, float cooling_per_kg_m2) {
         best = i, best_d = dh, kind = k;
     });
     if (kind == AgentHit::none) return kind;
+    agent_on_surface_[surface_[best]] += static_cast<double>(kg);
     const float per_m2 = kg / area_[best];
     const float effective = kind == AgentHit::tip ? params_.tip_efficiency * per_m2 : per_m2;
     heat_[best] = std::max(0.0f, heat_[best] - cooling_per_kg_m2 * effective);
@@ -322,7 +324,7 @@ void FireField::refresh_stats() const {
             ++stats_.burning;
             stats_.intensity_sum += intensity(i);
             stats_.burning_area_m2 += area_[i];
-        } else if (fuel_[i] > 0.0f && heat_[i] > (class_[i] == FireClass::A ? params_.rekindle_heat : params_.ignition_heat)) {
+        } else if (could_flare(i)) {
             ++stats_.glowing;
         }
     }
@@ -346,9 +348,60 @@ bool FireField::out(const std::vector<bool>& surfaces) const {
     for (std::uint32_t i = 0; i < centre_.size(); ++i) {
         if (surface_[i] >= surfaces.size() || !surfaces[surface_[i]]) continue;
         if (burning_[i]) return false;
-        if (fuel_[i] > 0.0f && heat_[i] > (class_[i] == FireClass::A ? params_.rekindle_heat : params_.ignition_heat)) return false;
+        if (could_flare(i)) return false;
     }
     return true;
+}
+
+bool FireField::could_flare(std::uint32_t i) const {
+    if (fuel_[i] <= 0.0f || class_[i] == FireClass::F) return false;
+    return heat_[i] > (class_[i] == FireClass::A ? params_.rekindle_heat : params_.ignition_heat);
+}
+
+std::uint32_t FireField::knock_down_surface(std::uint32_t surface) {
+    std::uint32_t changed = 0;
+    for (std::uint32_t i = 0; i < centre_.size(); ++i)
+        if (surface_[i] == surface && burning_[i]) {
+            knock_down(i);
+            ++changed;
+        }
+    return changed;
+}
+
+std::uint32_t FireField::ignite_surface(std::uint32_t surface) {
+    std::uint32_t changed = 0;
+    for (std::uint32_t i = 0; i < centre_.size(); ++i) {
+        if (surface_[i] != surface || burning_[i] || fuel_[i] <= 0.0f) continue;
+        burning_[i] = 1;
+        heat_[i] = std::max(heat_[i], 0.8f);
+        glow_s_[i] = blanket_s_[i] = agent_[i] = 0.0f;
+        ++changed;
+    }
+    if (changed > 0) {
+        ++stats_.rekindles;
+        stats_stale_ = true;
+    }
+    return changed;
+}
+
+std::uint32_t FireField::ignite_within(vec3 centre, float radius) {
+    std::uint32_t lit = 0;
+    for (std::uint32_t i = 0; i < centre_.size(); ++i) {
+        if (burning_[i] || fuel_[i] <= 0.0f || glm::length(centre_[i] - centre) > radius) continue;
+        burning_[i] = 1;
+        heat_[i] = std::max(heat_[i], 0.8f);
+        glow_s_[i] = blanket_s_[i] = 0.0f;
+        ++stats_.ignitions;
+        ++lit;
+    }
+    stats_stale_ = stats_stale_ || lit > 0;
+    return lit;
+}
+
+bool FireField::surface_burning(std::uint32_t surface) const {
+    for (std::uint32_t i = 0; i < centre_.size(); ++i)
+        if (surface_[i] == surface && burning_[i]) return true;
+    return false;
 }
 
 std::uint64_t FireField::state_hash() const {

@@ -114,8 +114,8 @@ BurnableSurface read_burnable(const ConfigNode& n) {
     s.u = n.get<vec3>("u");
     s.v = n.get<vec3>("v");
     const std::string c = n.get_or<std::string>("class", "A");
-    if (c != "A" && c != "B") n["class"].fail("expected \"A\" (solids) or \"B\" (liquids)");
-    s.fire_class = c == "A" ? FireClass::A : FireClass::B;
+    if (c != "A" && c != "B" && c != "F") n["class"].fail("expected \"A\" (solids), \"B\" (liquids) or \"F\" (cooking oil)");
+    s.fire_class = c == "A" ? FireClass::A : c == "B" ? FireClass::B : FireClass::F;
     s.fuel_kg_per_m2 = n.get_or("fuel_kg_per_m2", s.fuel_kg_per_m2);
     s.cell_size = n.get_or("cell_size", s.cell_size);
     if (!(s.cell_size > 0.05f)) n["cell_size"].fail("expected more than 0.05 m");
@@ -126,7 +126,8 @@ BurnableSurface read_burnable(const ConfigNode& n) {
 SurfaceHeatRelease read_heat_release(const ConfigNode& n, const BurnableSurface& surface) {
     SurfaceHeatRelease h;
     const bool solid = surface.fire_class == FireClass::A;
-    if (!solid) h.fuel = {43, 0.06, 0.01, 0.35};  // hydrocarbon liquids (SFPE handbook: heptane-like)
+    if (surface.fire_class == FireClass::B) h.fuel = {43, 0.06, 0.01, 0.35};  // hydrocarbon liquids (SFPE handbook: heptane-like)
+    if (surface.fire_class == FireClass::F) h.fuel = {37, 0.03, 0.01, 0.3};  // vegetable oils (SFPE handbook: ~37 MJ/kg)
     fire::Growth growth = solid ? fire::Growth::medium : fire::Growth::ultrafast;
     if (const auto g = n.find("growth")) {
         const auto parsed = fire::parse_growth(g->as_string());
@@ -241,15 +242,78 @@ JsonDocument load_merged(const std::filesystem::path& file, int depth = 0) {
     base.file = doc.file + " (extending " + base.file + ")";
     return base;
 }
+
+ExtinguisherStand read_stand(const ConfigNode& n, bool& in_hand) {
+    n.expect_only({"type", "position", "in_hand"});
+    ExtinguisherStand stand;
+    stand.type = n.get_or<std::string>("type", stand.type);
+    try {
+        (void)extinguisher_spec(stand.type);
+    } catch (const std::invalid_argument& e) {
+        n["type"].fail(e.what());
+    }
+    in_hand = n.get_or("in_hand", false);
+    if (!in_hand) stand.position = n.get<vec3>("position");
+    return stand;
+}
+
+// One extinguisher ({"type", "position"} or {"type", "in_hand": true}), or several stands.
+void read_extinguishers(const ConfigNode& n, Scenario& s) {
+    bool in_hand = false;
+    if (n.is_array()) {
+        for (const ConfigNode& e : n.elements()) {
+            s.extinguishers.push_back(read_stand(e, in_hand));
+            if (in_hand) e["in_hand"].fail("a list of stands cannot start in the hand");
+        }
+        if (s.extinguishers.empty()) n.fail("expected at least one extinguisher");
+    } else {
+        s.extinguishers.push_back(read_stand(n, in_hand));
+    }
+    s.extinguisher_type = s.extinguishers.front().type;
+    s.extinguisher_position = s.extinguishers.front().position;
+    s.extinguisher_in_hand = in_hand;
+    if (in_hand) s.extinguishers.clear();
+}
+
+std::vector<RouteStep> read_route(const ConfigNode& route, const Scenario& s) {
+    std::vector<RouteStep> steps;
+    for (const ConfigNode& r : route.elements()) {
+        r.expect_only({"to", "action", "target", "raise_deg", "turn_deg", "length"});
+        RouteStep step;
+        step.walk = r.has("to");
+        if (step.walk) step.to = as_vec2(r["to"]);
+        step.action = r.get_or<std::string>("action", "");
+        static const char* actions[] = {"",       "open",      "pickup",       "instruct",   "fight", "enter_basket",
+                                        "ladder", "power_off", "take_blanket", "lay_blanket"};
+        if (std::find(std::begin(actions), std::end(actions), step.action) == std::end(actions))
+            r["action"].fail(
+                "expected \"open\", \"pickup\", \"instruct\", \"fight\", \"enter_basket\", \"ladder\", \"power_off\", "
+                "\"take_blanket\" or \"lay_blanket\"");
+        if (!step.walk && step.action != "fight" && step.action != "ladder") r.fail("a step needs \"to\" unless it fights or works the ladder");
+        step.target = r.get_or<std::string>("target", "");
+        if (step.action == "fight" && std::none_of(s.targets.begin(), s.targets.end(), [&](const FireTarget& t) { return t.name == step.target; }) &&
+            !(s.targets.empty() && step.target.empty()))
+            r["target"].fail("no fire target named \"" + step.target + "\" in /targets");
+        if (step.action == "pickup" && !step.target.empty() &&
+            std::none_of(s.extinguishers.begin(), s.extinguishers.end(), [&](const ExtinguisherStand& e) { return e.type == step.target; }))
+            r["target"].fail("no extinguisher of type \"" + step.target + "\" in /extinguisher");
+        step.raise_deg = r.get_or("raise_deg", 0.0f);
+        step.turn_deg = r.get_or("turn_deg", 0.0f);
+        step.length = r.get_or("length", 0.0f);
+        steps.push_back(step);
+    }
+    return steps;
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::filesystem::path& file) {
     const JsonDocument doc = load_merged(file);
     const ConfigNode root(doc);
     root.expect_object();
-    root.expect_only({"name",     "title", "description", "scene",        "time_limit_s", "start",        "floors",
-                      "walls",    "doors", "boxes",       "extinguisher", "fire",         "instructions", "route",
-                      "standoff", "goal",  "evacuation",  "targets",      "ladder",       "pass_mark",    "smoke"});
+    root.expect_only({"name",       "title",   "description",  "scene",     "time_limit_s", "start",  "floors",   "walls",
+                      "doors",      "boxes",   "extinguisher", "fire",      "instructions", "route",  "standoff", "goal",
+                      "evacuation", "targets", "ladder",       "pass_mark", "smoke",        "routes", "kitchen"});
     Scenario s;
     s.file = file;
     s.name = root.get<std::string>("name");
@@ -272,16 +336,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
         for (const ConfigNode& d : doors->elements()) s.doors.push_back(read_door(d));
     if (const auto boxes = root.find("boxes"))
         for (const ConfigNode& b : boxes->elements()) s.boxes.push_back(read_box(b));
-    const ConfigNode ext = root["extinguisher"];
-    ext.expect_only({"type", "position", "in_hand"});
-    s.extinguisher_type = ext.get_or<std::string>("type", s.extinguisher_type);
-    try {
-        (void)extinguisher_spec(s.extinguisher_type);
-    } catch (const std::invalid_argument& e) {
-        ext["type"].fail(e.what());
-    }
-    s.extinguisher_in_hand = ext.get_or("in_hand", false);
-    if (!s.extinguisher_in_hand) s.extinguisher_position = ext.get<vec3>("position");
+    read_extinguishers(root["extinguisher"], s);
     const ConfigNode fire = root["fire"];
     fire.expect_only({"surfaces", "ignite", "params"});
     for (const ConfigNode& b : fire["surfaces"].elements()) {
@@ -316,28 +371,9 @@ Scenario load_scenario(const std::filesystem::path& file) {
     if (const auto instructions = root.find("instructions")) {
         for (const std::string& k : instructions->keys()) s.instructions[k] = (*instructions)[k].as_string();
     }
-    if (const auto route = root.find("route")) {
-        for (const ConfigNode& r : route->elements()) {
-            r.expect_only({"to", "action", "target", "raise_deg", "turn_deg", "length"});
-            RouteStep step;
-            step.walk = r.has("to");
-            if (step.walk) step.to = as_vec2(r["to"]);
-            step.action = r.get_or<std::string>("action", "");
-            static const char* actions[] = {"", "open", "pickup", "instruct", "fight", "enter_basket", "ladder"};
-            if (std::find(std::begin(actions), std::end(actions), step.action) == std::end(actions))
-                r["action"].fail("expected \"open\", \"pickup\", \"instruct\", \"fight\", \"enter_basket\" or \"ladder\"");
-            if (!step.walk && step.action != "fight" && step.action != "ladder") r.fail("a step needs \"to\" unless it fights or works the ladder");
-            step.target = r.get_or<std::string>("target", "");
-            if (step.action == "fight" &&
-                std::none_of(s.targets.begin(), s.targets.end(), [&](const FireTarget& t) { return t.name == step.target; }) &&
-                !(s.targets.empty() && step.target.empty()))
-                r["target"].fail("no fire target named \"" + step.target + "\" in /targets");
-            step.raise_deg = r.get_or("raise_deg", 0.0f);
-            step.turn_deg = r.get_or("turn_deg", 0.0f);
-            step.length = r.get_or("length", 0.0f);
-            s.route.push_back(step);
-        }
-    }
+    if (const auto route = root.find("route")) s.route = read_route(*route, s);
+    if (const auto routes = root.find("routes"))
+        for (const std::string& profile : routes->keys()) s.routes[profile] = read_route((*routes)[profile], s);
     if (const auto standoff = root.find("standoff")) {
         standoff->expect_only({"position", "target"});
         s.standoff.position = as_vec2((*standoff)["position"]);
@@ -387,7 +423,17 @@ Scenario load_scenario(const std::filesystem::path& file) {
     }
     if (s.goal == "evacuate" && !s.evacuation) root.fail("goal \"evacuate\" needs an \"evacuation\" with the people to get out");
     if (const auto smoke = root.find("smoke")) s.smoke = read_smoke(*smoke);
+    if (const auto kitchen = root.find("kitchen")) {
+        std::vector<std::string> box_names;
+        for (const BoxSpec& b : s.boxes) box_names.push_back(b.name);
+        s.kitchen = read_kitchen(*kitchen, s.burnables, box_names);
+    }
     return s;
+}
+
+const std::vector<RouteStep>& Scenario::route_for(const std::string& profile) const {
+    const auto it = routes.find(profile);
+    return it == routes.end() ? route : it->second;
 }
 
 }  // namespace cave::training

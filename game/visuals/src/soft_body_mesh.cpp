@@ -6,14 +6,11 @@
 
 namespace cave {
 
-namespace {
-
-void write_mesh(const SoftBody& body, MeshPrimitive& prim) {
-    const auto& x = body.system->particles.position;
+void write_particle_mesh(std::span<const vec3> x, std::span<const std::uint32_t> triangles, MeshPrimitive& prim) {
     prim.positions.assign(x.begin(), x.end());
-    std::fill(prim.normals.begin(), prim.normals.end(), vec3(0.0f));
-    for (std::size_t t = 0; t + 2 < body.surface.size(); t += 3) {
-        const std::uint32_t a = body.surface[t], b = body.surface[t + 1], c = body.surface[t + 2];
+    prim.normals.assign(x.size(), vec3(0.0f));
+    for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+        const std::uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
         const vec3 n = glm::cross(x[b] - x[a], x[c] - x[a]);  // area-weighted
         prim.normals[a] += n;
         prim.normals[b] += n;
@@ -28,6 +25,8 @@ void write_mesh(const SoftBody& body, MeshPrimitive& prim) {
     prim.bounds = bounds;
 }
 
+namespace {
+void write_mesh(const SoftBody& body, MeshPrimitive& prim) { write_particle_mesh(body.system->particles.position, body.surface, prim); }
 }  // namespace
 
 void attach_soft_body(World& world, AssetStore& assets, Entity e, SoftBody body, const Material& material) {
@@ -48,17 +47,6 @@ void attach_soft_body(World& world, AssetStore& assets, Entity e, SoftBody body,
     world.add<SoftBody>(e, std::move(body));
 }
 
-std::vector<std::uint32_t> cloth_surface(const ClothSpec& spec, std::uint32_t first_particle) {
-    std::vector<std::uint32_t> surface;
-    for (std::uint32_t j = 0; j + 1 < spec.rows; ++j) {
-        for (std::uint32_t i = 0; i + 1 < spec.columns; ++i) {
-            const std::uint32_t a = first_particle + j * spec.columns + i, b = a + 1, c = a + spec.columns + 1, d = a + spec.columns;
-            surface.insert(surface.end(), {a, b, c, a, c, d});
-        }
-    }
-    return surface;
-}
-
 Entity spawn_cloth(World& world, AssetStore& assets, const ClothSpec& spec, const Material& material, const PbdSettings& settings,
                    std::vector<Collider> colliders) {
     SoftBody body;
@@ -67,7 +55,7 @@ Entity spawn_cloth(World& world, AssetStore& assets, const ClothSpec& spec, cons
     body.system->colliders = std::move(colliders);
     add_cloth(*body.system, spec);
     body.system->finalize();
-    body.surface = cloth_surface(spec, 0);
+    body.surface = cloth_triangles(spec, 0);
     const Entity e = world.create();
     world.add<Name>(e, Name{"Cloth"});
     attach_soft_body(world, assets, e, std::move(body), material);

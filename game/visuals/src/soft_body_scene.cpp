@@ -87,7 +87,7 @@ std::vector<std::uint32_t> read_cloth(const ConfigNode& n, const mat4& placement
     spec.bending = n.get_or<bool>("bending", spec.bending);
     spec.pin_first_row = n.get_or<bool>("pin_first_row", spec.pin_first_row);
     const ClothRange range = add_cloth(system, spec);
-    return cloth_surface(spec, range.first_particle);
+    return cloth_triangles(spec, range.first_particle);
 }
 
 // The faces that belong to one tetrahedron only, turned to face away from it.

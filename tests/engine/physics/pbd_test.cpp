@@ -179,6 +179,8 @@ void cloth_and_block(PbdSystem& s) {
     s.colliders.push_back({Collider::Kind::plane, vec3(0, 0, 0), vec3(0, 1, 0)});
     s.colliders.push_back({Collider::Kind::capsule, vec3(-1, 0.5f, 0), vec3(1, 0.5f, 0), 0.15f});
     s.colliders.push_back({Collider::Kind::sphere, vec3(0.5f, 0.4f, 0.2f), vec3(0.0f), 0.2f});
+    s.colliders.push_back({Collider::Kind::box, vec3(-0.9f, 0.0f, -0.6f), vec3(-0.5f, 0.45f, -0.2f)});
+    s.colliders.push_back({Collider::Kind::cylinder, vec3(0.6f, 0.0f, -0.4f), vec3(0.6f, 0.35f, -0.4f), 0.18f});
     s.settings.wind = vec3(2, 0, 1);
     s.settings.wind_drag = 0.5f;
 }
@@ -269,6 +271,51 @@ TEST(Pbd, ABigBodyIsCutIntoSlabsAndSyncsThreeTimesPerIterationNotOncePerColour) 
         static_cast<std::uint64_t>(s.settings.iterations) * (s.colours(s.stretch.colour_start) + s.colours(s.volume.colour_start) + 1);
     EXPECT_LE(s.stats().sync_points, static_cast<std::uint64_t>(3 * s.settings.iterations + 2));
     EXPECT_GT(per_colour, 10 * s.stats().sync_points);
+}
+
+TEST(Pbd, AClothDropsOntoABoxAndACylinderAndRestsOnTheirTopsAtTheMargin) {
+    // A fire blanket over a pan on a stove: a cloth laid flat above a box (the stove) with a
+    // short cylinder (the pan) on it settles on the pan's top and the box's, its overhang
+    // hanging down outside them -- never inside either.
+    PbdSystem s;
+    ClothSpec spec;
+    spec.columns = spec.rows = 13;
+    spec.origin = vec3(-0.6f, 1.2f, -0.6f);
+    spec.u = vec3(1.2f, 0, 0);
+    spec.v = vec3(0, 0, 1.2f);
+    add_cloth(s, spec);
+    const vec3 lo(-0.3f, 0.0f, -0.3f), hi(0.3f, 0.9f, 0.3f);
+    s.colliders.push_back({Collider::Kind::box, lo, hi});
+    s.colliders.push_back({Collider::Kind::cylinder, vec3(0, 0.9f, 0), vec3(0, 1.0f, 0), 0.12f});
+    s.colliders.push_back({Collider::Kind::plane, vec3(0), vec3(0, 1, 0)});
+    s.bending.compliance = 1e-2f;
+    s.settings.damping = 1.0f;
+    s.finalize();
+    for (int k = 0; k < 300; ++k) s.step(PbdSolver::serial);
+    const float margin = s.settings.collision_margin;
+    float lowest_over_pan = 10, highest_over_pan = -10;
+    for (const vec3& p : s.particles.position) {
+        const bool in_box = p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y && p.z > lo.z && p.z < hi.z;
+        EXPECT_FALSE(in_box) << p.x << " " << p.y << " " << p.z;
+        const float r = std::sqrt(p.x * p.x + p.z * p.z);
+        EXPECT_FALSE(r < 0.12f && p.y > 0.9f && p.y < 1.0f) << "inside the pan at " << p.x << " " << p.y << " " << p.z;
+        if (r < 0.1f) {
+            lowest_over_pan = std::min(lowest_over_pan, p.y);
+            highest_over_pan = std::max(highest_over_pan, p.y);
+        }
+    }
+    EXPECT_GE(lowest_over_pan, 1.0f + margin * 0.5f);  // resting on the pan's lid of cloth
+    EXPECT_LT(highest_over_pan, 1.0f + margin + 0.02f);
+    // The same bits from the colour-parallel solver (box and cylinder in its kernels too).
+    PbdSystem t;
+    add_cloth(t, spec);
+    t.colliders = s.colliders;
+    t.bending.compliance = s.bending.compliance;
+    t.settings = s.settings;
+    t.finalize();
+    JobSystem jobs(2);
+    for (int k = 0; k < 300; ++k) t.step(PbdSolver::colour_parallel, &jobs);
+    EXPECT_EQ(t.state_hash(), s.state_hash());
 }
 
 TEST(Pbd, AHangingClothSettlesWithin1PercentOfItsRestLengths) {

@@ -20,8 +20,8 @@ namespace {
 constexpr std::uint32_t cloth_columns = 24, cloth_rows = 16;
 
 // A flag in the wind with stretch and bending, pinned at its top row, over a sphere; a
-// tetrahedral block dropped onto the floor beside a capsule: every constraint type,
-// every collider, wind, compliance.
+// tetrahedral block dropped onto the floor beside a capsule, a box and a cylinder the flag
+// drapes over: every constraint type, every collider, wind, compliance.
 void test_scene(PbdSystem& s) {
     ClothSpec flag;
     flag.columns = cloth_columns;
@@ -36,6 +36,8 @@ void test_scene(PbdSystem& s) {
     s.colliders.push_back({Collider::Kind::plane, vec3(0, 0, 0), vec3(0, 1, 0)});
     s.colliders.push_back({Collider::Kind::sphere, vec3(0, 1.6f, 0.7f), vec3(0.0f), 0.3f});
     s.colliders.push_back({Collider::Kind::capsule, vec3(1.4f, 0.1f, -0.5f), vec3(2.2f, 0.1f, 0.3f), 0.08f});
+    s.colliders.push_back({Collider::Kind::box, vec3(-0.9f, 0.0f, 0.2f), vec3(-0.3f, 1.3f, 0.8f)});
+    s.colliders.push_back({Collider::Kind::cylinder, vec3(0.5f, 0.0f, 0.4f), vec3(0.5f, 1.4f, 0.4f), 0.2f});
     s.settings.wind = vec3(0.5f, 0, 3.0f);
     s.settings.wind_drag = 0.8f;
     s.settings.damping = 0.5f;

@@ -4,6 +4,7 @@
 // constraint per interior edge -- exactly the paper's counts (a 60 x 20 cloth: 1,200
 // particles, 3,441 stretch, 3,285 bending).
 #include <cstdint>
+#include <vector>
 
 #include "cave/physics/pbd.hpp"
 
@@ -25,5 +26,10 @@ struct ClothRange {
 };
 
 ClothRange add_cloth(PbdSystem& system, const ClothSpec& spec);
+
+// The cloth's two triangles per grid cell (3 indices each, counter-clockwise seen along
+// u x v's opposite), split along the (i, j) - (i + 1, j + 1) diagonal, for particles numbered
+// from `first_particle`: what its constraints are built on, and what a mesh draws.
+std::vector<std::uint32_t> cloth_triangles(const ClothSpec& spec, std::uint32_t first_particle);
 
 }  // namespace cave

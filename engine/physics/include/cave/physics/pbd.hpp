@@ -71,11 +71,17 @@ struct VolumeConstraints {
 };
 
 struct Collider {
-    enum class Kind { plane, sphere, capsule } kind = Kind::plane;
-    vec3 a{0.0f}, b{0.0f};  // plane: a point and b the normal; sphere: a centre; capsule: segment a-b
-    float radius = 0.0f;
+    enum class Kind { plane, sphere, capsule, box, cylinder } kind = Kind::plane;
+    // plane: a point and b the normal; sphere: a centre; capsule: segment a-b; box: its
+    // corners a (min) and b (max), axis-aligned; cylinder: its axis from a to b, flat caps.
+    vec3 a{0.0f}, b{0.0f};
+    float radius = 0.0f;  // sphere, capsule, cylinder
     float friction = 0.2f;  // share of the tangential motion removed on contact
 };
+
+// A point put `margin` outside a collider if it is nearer (as the solvers push a particle,
+// without friction): where a kinematic particle a hand holds may go.
+vec3 push_out(const Collider& collider, vec3 point, float margin);
 
 // The colour-parallel solver's inner loops: AVX2 when the processor has it (automatic),
 // or the scalar fallback; both give the serial solver's bits.

@@ -19,7 +19,11 @@ class TrainingGame;
 
 // pass: the drill done right, keeping low under smoke; stand: the same, walking upright
 // through the smoke; aim-high, squeeze-first, no-sweep: the drill's usual faults (upright).
-enum class BotProfile { pass, aim_high, squeeze_first, no_sweep, stand };
+// The kitchen's (each follows the scenario's route of its name): blanket: the stove's power
+// off, the fire blanket over the pan, then waiting; wet-chemical: power off, the class F
+// extinguisher; water: the water extinguisher on burning oil; no-power-off: the blanket
+// with the stove left on.
+enum class BotProfile { pass, aim_high, squeeze_first, no_sweep, stand, blanket, wet_chemical, water, no_power_off };
 BotProfile parse_bot_profile(const std::string& name);  // throws std::invalid_argument naming the profiles
 const char* to_string(BotProfile p);
 
@@ -50,15 +54,20 @@ private:
     // Fights the current fire target; true once it is out (or everything is).
     bool fight(const TrainingGame& game, double t);
     bool work_ladder(const TrainingGame& game, float raise_deg, float turn_deg, float length);  // true once there
+    // Holds the blanket's tabs out at `pitch` (radians above level), towards the pan or ahead.
+    void hold_blanket(const TrainingGame& game, float pitch, bool towards_pan);
+    bool careful() const;  // keeps low under smoke
 
     BotProfile profile_;
     vec3 remote_position_;
     BotCommand command_;
     std::size_t step_ = 0;  // route step
-    enum class Phase { route, act, wait, standoff, fight } phase_ = Phase::route;
+    enum class Phase { route, act, wait, standoff, fight, lay } phase_ = Phase::route;
     double last_t_ = -1;
     double phase_since_ = 0, fight_start_ = -1, squeeze_start_ = -1, quiet_since_ = -1;
     std::size_t fight_target_ = 0;  // the game's target index when this fight began
+    float lay_closest_ = 1e9f;  // laying the blanket: the nearest the hand has come to the pan
+    double lay_moved_at_ = 0, lay_down_at_ = -1;
 };
 
 }  // namespace cave

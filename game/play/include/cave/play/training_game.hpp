@@ -23,6 +23,8 @@
 #include "cave/training/building.hpp"
 #include "cave/training/building_smoke.hpp"
 #include "cave/training/extinguisher.hpp"
+#include "cave/training/fire_blanket.hpp"
+#include "cave/training/oil_pan.hpp"
 #include "cave/training/fire_field.hpp"
 #include "cave/training/pass_detector.hpp"
 #include "cave/training/scenario.hpp"
@@ -46,6 +48,7 @@ struct TrainingSample {
     bool discharging = false;
     std::string stage;
     float hrr_kw = 0;  // every burning item's heat release
+    std::optional<float> oil_c;  // the kitchen's pan of oil
     // The smoke layer's interface in the room the head is in, and the head, both above the
     // trainee's feet; none outside the smoke model's rooms.
     std::optional<float> layer_height_m, head_height_m;
@@ -61,6 +64,13 @@ struct SmokeExposure {
     bool in_smoke = false;
     double left_smoke_at = -1e9;
 };
+// What happened at the kitchen's stove (none elsewhere), for the report.
+struct KitchenLog {
+    std::optional<double> power_off_s, blanket_taken_s, blanket_laid_s, covered_s, smothered_s, flare_up_s, first_agent_s;
+    std::uint32_t rekindles = 0;  // the oil lit again: lifted too soon, or the stove left on
+    double cover_when_laid = 0;  // the share of the rim the blanket covered when first let go
+    bool lifted_hot = false;  // the blanket was taken off the pan with the oil still above its autoignition
+};
 struct TrainingEvent {
     double t = 0;
     std::string kind, detail;
@@ -70,7 +80,8 @@ struct TrainingOutcome {
     // extinguished | not_extinguished (goal "extinguish"); evacuated | not_evacuated (goal
     // "evacuate"); incapacitated (the smoke's dose reached 1); in_progress while it runs.
     std::string outcome = "in_progress";
-    std::string reason;  // why it ended: fire_out, agent_exhausted, everyone_out, time_limit, forced_retreat, fed
+    // why it ended: fire_out, agent_exhausted, everyone_out, time_limit, forced_retreat, fed, flare_up
+    std::string reason;
     std::optional<double> time_to_extinguish_s;
     std::optional<double> evacuation_time_s;  // when the last person got out
 };
@@ -107,6 +118,15 @@ public:
     const training::BuildingSmoke& smoke() const { return *smoke_; }
     const SmokeExposure& exposure() const { return exposure_; }
     const training::AgentSpray& spray() const { return spray_; }
+    // The kitchen (none elsewhere): the pan of oil, the fire blanket, the stove's power.
+    const training::OilPan* oil() const { return oil_ ? &*oil_ : nullptr; }
+    const training::FireBlanket* blanket() const { return blanket_.get(); }
+    bool stove_power_on() const { return power_on_; }
+    const KitchenLog& kitchen_log() const { return kitchen_log_; }
+    std::optional<double> flare_up_at() const { return kitchen_log_.flare_up_s; }
+    double fireball_kw() const;  // a flare-up's fireball now (0: none)
+    // Which of the scenario's extinguisher stands the one in hand came from; none before.
+    std::optional<std::size_t> stand_taken() const { return stand_taken_; }
     const training::Extinguisher& extinguisher() const { return extinguisher_; }
     const training::PassResult& pass() const { return pass_.result(); }  // the current target's
     const training::PassResult& first_pass() const;  // the first target's (the report's "pass")
@@ -165,12 +185,24 @@ private:
     void end(const char* outcome, const char* reason, const char* event_kind);
     void reset();
     void work_ladder(const ActionMap& actions, float dt);
+    void reset_kitchen();
+    bool interact_kitchen();  // the stove's switch, the blanket: true when one was used
+    void step_kitchen(double dt);
+    // The fireball's heat on the head: radiant kW/m^2 and, inside it, the gas temperature.
+    void fireball_at(vec3 head, double& radiant_kw_m2, double& temp_c) const;
+    bool fire_out() const;  // nothing burns or glows, and the oil is below its autoignition
 
     training::Scenario scenario_;
     std::uint64_t seed_;
     training::Building building_;
     training::FireField fire_;
     std::unique_ptr<training::BuildingSmoke> smoke_;
+    std::optional<training::OilPan> oil_;
+    std::unique_ptr<training::FireBlanket> blanket_;
+    bool power_on_ = true;
+    double pan_agent_kg_ = 0;  // agent that had reached the oil up to the last step
+    KitchenLog kitchen_log_;
+    std::optional<std::size_t> stand_taken_;
     SmokeExposure exposure_;
     training::Extinguisher extinguisher_;
     training::AgentSpray spray_;

@@ -5,6 +5,7 @@
 // as a point light, and the smoke model's hot layers as boxes of smoke under the ceilings
 // (their density from the soot: Jin's visibility). Presentation only: it reads the game, never changes it, and takes its
 // flicker from the game's time, so the session's state is the same whether it renders.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,11 @@ private:
     Entity doors_, extinguisher_, flames_, smoke_, spray_, glow_;
     void update_text(World& world);
     void update_smoke(World& world);
+    void update_kitchen(World& world);
+    AssetStore& assets_;
+    Entity blanket_, stands_;
+    MeshHandle blanket_mesh_;
+    std::optional<std::size_t> stands_drawn_for_;  // the stand taken when the stands were last drawn
     std::vector<Entity> smoke_layers_;  // one per smoke room
     Entity text_, crowd_, ladder_, hose_;
     std::string shown_;

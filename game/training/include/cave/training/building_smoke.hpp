@@ -43,6 +43,11 @@ public:
     // What the surface's design fire would give (before the O2 limit).
     double surface_hrr_kw(std::size_t surface) const { return items_.at(surface).hrr_kw(); }
     SmokeAtPoint at(vec3 p) const;
+    // The share of the air that reaches a surface's flames, 0..1 (a blanket over a pan).
+    void set_oxygen_access(std::size_t surface, double access);
+    // Heat a surface releases beyond its design fire, kW (a flare-up's fireball): in the
+    // zone model's fire from the next step, and in total_hrr_kw().
+    void set_extra_hrr_kw(std::size_t surface, double kw);
     std::uint64_t state_hash() const;
     // Which door an opening follows (for tests and docs), by opening index; -1: none.
     int vent_door(std::size_t vent) const { return vent_door_.at(vent); }
@@ -60,6 +65,7 @@ private:
     std::vector<float> surface_peak_;  // the most intensity each surface has burnt at
     std::vector<int> vent_door_;
     std::vector<float> shares_;  // per step: each surface's share still burning (scratch)
+    std::vector<double> extra_kw_;  // per surface
 };
 
 }  // namespace cave::training

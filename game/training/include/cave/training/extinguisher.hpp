@@ -27,8 +27,10 @@ struct ExtinguisherSpec {
     float cooling_per_kg_m2 = 1.0f;
     float particle_lifetime_s = 1.6f;
     float particles_per_s = 500.0f;
+    std::string name;  // the catalogue's ("powder-6kg"); empty for one made by hand
 };
-// The defaults above, and the others by name: "powder-6kg", "co2-5kg", "water-9l", "foam-9l".
+// The defaults above, and the others by name: "powder-6kg", "co2-5kg", "water-9l", "foam-9l",
+// "wet-chemical-6l" (class F).
 ExtinguisherSpec extinguisher_spec(const std::string& name);  // throws std::invalid_argument
 
 // Where the agent went, in kg.

@@ -27,7 +27,10 @@
 
 namespace cave::training {
 
-enum class FireClass : std::uint8_t { A, B };
+// F: cooking oil (EN 2's class F). Its cells burn and are knocked down as B's are, but
+// whether the oil lights again is the oil's own temperature's doing (oil_pan.hpp), so the
+// field neither re-ignites nor counts as glowing a class F cell that is not burning.
+enum class FireClass : std::uint8_t { A, B, F };
 const char* to_string(FireClass c);
 
 struct BurnableSurface {
@@ -85,6 +88,17 @@ public:
     // holds the point and gives it the agent; none when no cell's column does.
     // `cooling_per_kg_m2`: heat taken per kg/m^2 counted (the agent's cooling power).
     AgentHit apply_agent(vec3 point, float kg, float cooling_per_kg_m2);
+    // Agent that reached a surface's cells (base, tips or its hot fuel), kg, since the start.
+    double agent_on_surface(std::uint32_t surface) const { return agent_on_surface_.at(surface); }
+
+    // A surface's fire as a whole (a pan of oil under a blanket): every burning cell of it
+    // knocked down; or every cell of it with fuel lit again (a rekindle; counted once).
+    // Returns the cells changed.
+    std::uint32_t knock_down_surface(std::uint32_t surface);
+    std::uint32_t ignite_surface(std::uint32_t surface);
+    bool surface_burning(std::uint32_t surface) const;
+    // Every cell with fuel within `radius` of `centre` alight (a fireball); returns how many.
+    std::uint32_t ignite_within(vec3 centre, float radius);
 
     // What a ray meets first within `max_distance` (the extinguisher's aim): the flames'
     // base, their tips, or none, and where.
@@ -130,6 +144,7 @@ private:
     void build_cells();
     void build_neighbours();
     void knock_down(std::uint32_t cell);
+    bool could_flare(std::uint32_t cell) const;  // not burning, but hot enough to light again by itself
     void refresh_stats() const;
     // Cells near a point through a uniform grid over the cells.
     template <class F>
@@ -143,6 +158,7 @@ private:
     std::vector<std::uint8_t> burning_, knocked_;  // knocked: its flames were put out once
     std::vector<FireClass> class_;
     std::vector<std::uint32_t> surface_;
+    std::vector<double> agent_on_surface_;
     std::vector<std::uint32_t> neighbour_start_, neighbours_;
     std::vector<float> neighbour_weight_;
     // The lookup grid (cells by bucket).

@@ -17,6 +17,7 @@
 #include "cave/fire_dynamics/zone_model.hpp"
 #include "cave/training/extinguisher.hpp"
 #include "cave/training/fire_field.hpp"
+#include "cave/training/kitchen.hpp"
 
 namespace cave::training {
 
@@ -66,8 +67,10 @@ struct BoxSpec {
 struct RouteStep {
     vec2 to{0.0f};
     bool walk = true;  // false: no "to" (in the basket)
-    // "", "open" (the nearest door), "pickup", "instruct" (the people near), "fight" (the
-    // fire `target` from here), "enter_basket", "ladder" (move it to raise/turn/length)
+    // "", "open" (the nearest door), "pickup" (the extinguisher of type `target`, else the
+    // nearest), "instruct" (the people near), "fight" (the fire `target` from here),
+    // "enter_basket", "ladder" (move it to raise/turn/length), "power_off" (the stove's
+    // isolator), "take_blanket" (from its holder), "lay_blanket" (over the pan, from here)
     std::string action;
     std::string target;
     float raise_deg = 0, turn_deg = 0, length = 0;
@@ -91,6 +94,12 @@ struct LadderSpec {
     float max_raise_deg = 75;
     float raise_rate_deg = 8, turn_rate_deg = 12, extend_rate = 1.5f;  // at full input
     std::string basket_extinguisher = "powder-6kg";  // waiting in the basket
+};
+
+// An extinguisher waiting on its stand for the trainee to take.
+struct ExtinguisherStand {
+    std::string type = "powder-6kg";
+    vec3 position{0.0f};
 };
 
 struct StandOff {
@@ -152,9 +161,12 @@ struct Scenario {
     std::vector<WallSegment> walls;
     std::vector<DoorSpec> doors;
     std::vector<BoxSpec> boxes;
+    // The first extinguisher (the one in hand, or on the first stand); "extinguisher" may
+    // also list several stands (the kitchen's water and wet chemical side by side).
     std::string extinguisher_type = "powder-6kg";
     vec3 extinguisher_position{0.0f};
     bool extinguisher_in_hand = false;  // the trainee starts with it
+    std::vector<ExtinguisherStand> extinguishers;  // every stand (none when in hand)
     std::vector<BurnableSurface> burnables;
     std::vector<SurfaceHeatRelease> heat_release;  // by burnable surface
     std::vector<vec3> ignite_at;
@@ -163,10 +175,14 @@ struct Scenario {
     FireParams fire;
     std::map<std::string, std::string> instructions;  // stage -> text
     std::vector<RouteStep> route;
+    std::map<std::string, std::vector<RouteStep>> routes;  // a scripted trainee profile's own route
     StandOff standoff;
     std::string goal = "extinguish";  // or "evacuate": everyone out is the outcome
     std::optional<EvacuationSpec> evacuation;
     std::optional<SmokeSpec> smoke;  // none: no rooms to fill (outdoors)
+    std::optional<KitchenSpec> kitchen;  // the pan of oil, the stove's switch, the blanket
+    // The route a scripted trainee of this profile follows (its own, else `route`).
+    const std::vector<RouteStep>& route_for(const std::string& profile) const;
 };
 
 // A scenario may "extend" another file (relative to it): its members replace the base's.

@@ -8,7 +8,13 @@
 //   stand-off    10  full between 1.5 and 4 m (closer is dangerous, farther wastes agent)
 //   on the base  10  the share of the agent that reached the flames' base
 // minus 10 for squeezing the locked lever before pulling the pin, and 3 for each
-// rekindle or flashback (at most 15).
+// rekindle or flashback (at most 15). In the kitchen (a pan of oil): a fire put out with
+// the blanket scores the drill instead of PASS, the stand-off and the agent:
+//   stove off    20  the power switched off before the pan was covered
+//   covered      20  the share of the pan's rim the blanket covered when let go
+//   left on      20  the blanket not lifted while the oil was still hot
+// and with an extinguisher the stove left on costs 10 and water on the oil 20.
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +33,14 @@ struct ScoreInput {
     PassResult pass;
     AgentAccount agent;
     std::uint32_t rekindles = 0, flashbacks = 0;
+    struct Kitchen {
+        bool blanket = false;  // the drill was the blanket's (no extinguisher used)
+        bool power_off_first = false;  // before the pan was covered or the agent came
+        double cover_when_laid = 0;
+        bool lifted_hot = false;
+        bool water_on_oil = false;
+    };
+    std::optional<Kitchen> kitchen;
 };
 
 struct ScoreItem {

@@ -4,6 +4,7 @@
 // recomputes its normals every frame. The glue between engine/physics and the scene's
 // assets lives here because physics does not know meshes and the scene does not know PBD.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "cave/ecs/schedule.hpp"
@@ -17,12 +18,13 @@ namespace cave {
 // MeshRenderer; its Transform becomes the identity (the particles are in world space).
 void attach_soft_body(World& world, AssetStore& assets, Entity e, SoftBody body, const Material& material);
 
-// A cloth's two triangles per grid cell, for particles numbered from first_particle.
-std::vector<std::uint32_t> cloth_surface(const ClothSpec& spec, std::uint32_t first_particle);
-
 Entity spawn_cloth(World& world, AssetStore& assets, const ClothSpec& spec, const Material& material, const PbdSettings& settings,
                    std::vector<Collider> colliders = {});
 
 void add_soft_body_mesh_system(Schedule& schedule, AssetStore& assets);
+
+// A mesh primitive's positions from particles and its normals from their triangles
+// (area-weighted), and its bounds: a cloth as it moves (the soft bodies', the fire blanket).
+void write_particle_mesh(std::span<const vec3> positions, std::span<const std::uint32_t> triangles, MeshPrimitive& prim);
 
 }  // namespace cave
