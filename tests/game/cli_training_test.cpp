@@ -140,6 +140,35 @@ TEST(CliTraining, TheEvacuationsPeopleBreatheTheSameSmoke) {
     EXPECT_TRUE(report["smoke"]["min_layer_height_m"].is_number());  // the house's rooms, as in the residential scenario
 }
 
+TEST(CliTraining, TheKitchensReportSaysWhatHappenedAtTheStove) {
+    // The bundled kitchen recordings through cave run: the report's kitchen block, the
+    // flare-up among its events, the fireball in the heat release and the dose.
+    auto replay = [](const std::string& profile) {
+        const auto out = out_dir("cli-training-kitchen-" + profile);
+        const auto r =
+            test::run_cave("run --replay " + std::string(CAVE_RECORDINGS_DIR) + "/kitchen-" + profile + ".mcap --no-render --out " + out.string());
+        EXPECT_EQ(r.status, 0) << r.output;
+        return load_json_file(out / "report.json").root;
+    };
+    const Json water = replay("water"), blanket = replay("blanket");
+    EXPECT_EQ(water["outcome"], "not_extinguished");
+    EXPECT_EQ(water["reason"], "flare_up");
+    bool flare = false;
+    for (const Json& e : water["events"]) flare = flare || e["kind"] == "flare_up";
+    EXPECT_TRUE(flare);
+    EXPECT_TRUE(water["kitchen"]["flare_up_s"].is_number());
+    EXPECT_GT(water["smoke"]["hrr_peak_kw"].get<double>(), 1000);
+    EXPECT_GT(water["smoke"]["fed_heat"].get<double>(), 0.05);
+    EXPECT_EQ(blanket["outcome"], "extinguished");
+    const Json& k = blanket["kitchen"];
+    for (const char* key : {"power_off_s", "blanket_laid_s", "smothered_s", "oil_max_c", "oil_end_c"}) EXPECT_TRUE(k[key].is_number()) << key;
+    EXPECT_LT(k["power_off_s"].get<double>(), k["blanket_laid_s"].get<double>());
+    EXPECT_EQ(k["cover_when_laid"].get<double>(), 1.0);
+    EXPECT_TRUE(k["flare_up_s"].is_null());
+    EXPECT_FALSE(k["stove_on_at_end"].get<bool>());
+    EXPECT_TRUE(blanket["timeline"].front().contains("oil_c"));
+}
+
 TEST(CliTraining, PlayedInAWindowUnderXvfb) {
     // Desktop play: the scenario in a GLFW window (the desktop display), keyboard, mouse and
     // gamepad; closed after a few frames, the report says the session ended first.

@@ -304,6 +304,17 @@ TEST(TrainingSession, GoldenFrames) {
     expect_golden_frames(render.out_dir, "residential-pass-", {13, 30, 36});
 }
 
+TEST(TrainingSession, KitchenGoldenFrames) {
+    // The blanket held before the trainee over the burning pan, then lying over it with the
+    // flames gone; and water's flare-up: the fireball under the hood, the cabinet alight.
+    const RenderSettings blanket = golden_render("training-golden-kitchen-blanket");
+    EXPECT_EQ(replay("blanket", 2, blanket, "kitchen").result.validation_errors, 0u);
+    expect_golden_frames(blanket.out_dir, "kitchen-blanket-", {10, 16});
+    const RenderSettings water = golden_render("training-golden-kitchen-water");
+    EXPECT_EQ(replay("water", 2, water, "kitchen").result.validation_errors, 0u);
+    expect_golden_frames(water.out_dir, "kitchen-water-", {8});
+}
+
 TEST(TrainingSession, SmokeGoldenFrames) {
     // The trainee who stays upright (stand): the living room's door opening on its smoke
     // layer, then the head in it -- a few metres of sight at most, the flames' glow.

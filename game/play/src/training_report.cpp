@@ -181,6 +181,32 @@ Json smoke_json(const TrainingGame& game) {
             {"hrr_peak_kw", round3(e.peak_hrr_kw)}};
 }
 
+// The kitchen's stove, blanket and pan (none elsewhere).
+Json kitchen_json(const TrainingGame& game) {
+    const training::OilPan* oil = game.oil();
+    if (!oil) return nullptr;
+    const KitchenLog& k = game.kitchen_log();
+    return {{"power_off_s", seconds_or_null(k.power_off_s)},
+            {"stove_on_at_end", game.stove_power_on()},
+            {"blanket_taken_s", seconds_or_null(k.blanket_taken_s)},
+            {"blanket_laid_s", seconds_or_null(k.blanket_laid_s)},
+            {"cover_when_laid", round3(k.cover_when_laid)},
+            {"covered_s", seconds_or_null(k.covered_s)},
+            {"smothered_s", seconds_or_null(k.smothered_s)},
+            {"flare_up_s", seconds_or_null(k.flare_up_s)},
+            {"rekindles", k.rekindles},
+            {"lifted_hot", k.lifted_hot},
+            {"oil_max_c", round3(oil->max_temperature_c())},
+            {"oil_end_c", round3(oil->temperature_c())},
+            {"autoignition_c", oil->spec().autoignition_c}};
+}
+
+std::string oil_chart(const TrainingGame& game) {
+    return samples_chart(game, "The pan of oil", "temperature (C)",
+                         {{"oil", [](const TrainingSample& s) { return maybe(s.oil_c); }},
+                          {"autoignition", [&game](const TrainingSample&) { return std::optional<double>(game.oil()->spec().autoignition_c); }}});
+}
+
 struct KeyFrame {
     std::string label;
     double t = 0;
@@ -268,6 +294,7 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
                             {"hrr_kw", round3(s.hrr_kw)},
                             {"layer_height_m", s.layer_height_m ? Json(round3(*s.layer_height_m)) : Json(nullptr)},
                             {"head_height_m", s.head_height_m ? Json(round3(*s.head_height_m)) : Json(nullptr)}});
+        if (s.oil_c) timeline.back()["oil_c"] = round3(*s.oil_c);
     }
     return {
         {"scenario", game.scenario().name},
@@ -297,6 +324,7 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
         {"forced_rekindles", game.forced_rekindles()},
         {"evacuation", evacuation_json(game)},
         {"smoke", smoke_json(game)},
+        {"kitchen", kitchen_json(game)},
         {"score", score.total},
         {"pass_mark", game.scenario().pass_mark},
         {"passed", game.passed()},
@@ -375,6 +403,16 @@ Json write_training_report(const std::filesystem::path& dir, const TrainingGame&
       << " s</td><td>" << fixed(smoke.dose.fed(), 3) << "</td><td>" << fixed(smoke.dose.co, 3) << "</td><td>" << fixed(smoke.dose.heat, 3)
       << "</td><td>" << fixed(smoke.visibility_min_m, 1) << " m</td><td>" << fixed(smoke.peak_hrr_kw, 0) << " kW</td></tr></table>\n"
       << smoke_chart(game) << "\n";
+    if (const training::OilPan* oil = game.oil()) {
+        const KitchenLog& k = game.kitchen_log();
+        auto at_s = [](const std::optional<double>& t) { return t ? fixed(*t, 1) + " s" : std::string("-"); };
+        h << "<h2>The stove</h2>\n<table><tr><th>power off</th><th>blanket laid</th><th>rim covered</th><th>flames smothered</th>"
+             "<th>flare-up</th><th>rekindles</th><th>oil, hottest</th><th>oil, at the end</th></tr><tr><td>"
+          << at_s(k.power_off_s) << "</td><td>" << at_s(k.blanket_laid_s) << "</td><td>" << fixed(100 * k.cover_when_laid, 0) << " %</td><td>"
+          << at_s(k.smothered_s) << "</td><td>" << at_s(k.flare_up_s) << "</td><td>" << k.rekindles << "</td><td>"
+          << fixed(oil->max_temperature_c(), 0) << " C</td><td>" << fixed(oil->temperature_c(), 0) << " C</td></tr></table>\n"
+          << oil_chart(game) << "\n";
+    }
     h << "<h2>Plots</h2>\n" << aim_svg(game) << "\n" << time_chart(game) << "\n" << hrr_chart(game) << "\n";
     h << "<h2>Key frames</h2>\n";
     if (frames.empty()) h << "<p>No frames were rendered in this session.</p>\n";

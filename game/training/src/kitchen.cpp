@@ -43,6 +43,8 @@ void read_pan(const ConfigNode& n, OilPanSpec& pan) {
     positive("start_c", pan.start_c);
     positive("autoignition_c", pan.autoignition_c);
     non_negative("reignite_margin_c", pan.reignite_margin_c);
+    positive("boiling_c", pan.boiling_c);
+    if (pan.boiling_c <= pan.autoignition_c + pan.reignite_margin_c) n["boiling_c"].fail("expected more than autoignition_c + reignite_margin_c");
     non_negative("stove_kw", pan.stove_kw);
     non_negative("flame_feedback_kw", pan.flame_feedback_kw);
     positive("loss_w_per_k", pan.loss_w_per_k);
@@ -62,13 +64,13 @@ void read_pan(const ConfigNode& n, OilPanSpec& pan) {
 KitchenSpec read_kitchen(const ConfigNode& n, std::span<const BurnableSurface> burnables, std::span<const std::string> box_names) {
     n.expect_only({"pan", "stove", "isolator", "power_on", "blanket"});
     KitchenSpec k;
+    k.stove = n.get<std::string>("stove");
+    if (std::find(box_names.begin(), box_names.end(), k.stove) == box_names.end()) n["stove"].fail("no box named \"" + k.stove + "\" in /boxes");
     read_pan(n["pan"], k.pan);
     const auto surface = std::find_if(burnables.begin(), burnables.end(), [&](const BurnableSurface& b) { return b.name == k.pan.surface; });
     if (surface == burnables.end()) n["pan"]["surface"].fail("no burnable surface named \"" + k.pan.surface + "\" in /fire/surfaces");
     if (surface->fire_class != FireClass::F) n["pan"]["surface"].fail("the pan's oil must be a class \"F\" surface");
     k.pan_surface = static_cast<std::uint32_t>(surface - burnables.begin());
-    k.stove = n.get<std::string>("stove");
-    if (std::find(box_names.begin(), box_names.end(), k.stove) == box_names.end()) n["stove"].fail("no box named \"" + k.stove + "\" in /boxes");
     k.isolator = n.get<vec3>("isolator");
     k.power_on = n.get_or("power_on", true);
     const ConfigNode b = n["blanket"];

@@ -47,7 +47,7 @@ OilEvent OilPan::step(double dt, const OilInputs& in) {
     watts -= (sealed() ? spec_.covered_loss_w_per_k : spec_.loss_w_per_k) * (temperature_c_ - ambient_c);
     temperature_c_ += watts * dt / spec_.heat_capacity_j_per_k;
     temperature_c_ -= in.wet_chemical_kg * spec_.wet_chemical_cooling_kj_per_kg * 1000 / spec_.heat_capacity_j_per_k;
-    temperature_c_ = std::max(ambient_c, temperature_c_);
+    temperature_c_ = std::clamp(temperature_c_, ambient_c, spec_.boiling_c);
     max_temperature_c_ = std::max(max_temperature_c_, temperature_c_);
 
     if (temperature_c_ >= water_boils_under_oil_c) water_kg_ += in.water_kg;

@@ -44,6 +44,18 @@ TEST(Scenario, IndustrialHasTwoTargetsAndALadder) {
     EXPECT_EQ(s.ignite_at.size(), 5u);
 }
 
+TEST(Scenario, TheKitchenHasItsPanItsBlanketAndItsStands) {
+    const Scenario s = load_scenario(scenario_file(content(), "kitchen"));
+    ASSERT_TRUE(s.kitchen);
+    EXPECT_EQ(s.burnables[s.kitchen->pan_surface].fire_class, FireClass::F);
+    EXPECT_EQ(s.kitchen->stove, "stove");
+    ASSERT_EQ(s.extinguishers.size(), 2u);
+    EXPECT_EQ(s.extinguishers[0].type, "wet-chemical-6l");
+    EXPECT_EQ(s.extinguisher_type, "wet-chemical-6l");
+    EXPECT_EQ(s.route_for("water").back().action, "fight");
+    EXPECT_EQ(s.route_for("blanket").back().action, "lay_blanket");  // the default route
+}
+
 std::string load_error(const std::string& text) {
     const auto file = std::filesystem::temp_directory_path() / "cave-bad-scenario.json";
     std::ofstream(file) << text;
@@ -71,6 +83,19 @@ TEST(Scenario, BadFilesNameTheFileAndField) {
     EXPECT_NE(load_error(base + R"(, "colour": 1})").find("colour"), std::string::npos) << "a typo is an error";
     EXPECT_NE(load_error(base + R"(, "goal": "evacuate"})").find("evacuation"), std::string::npos) << "evacuate needs people";
     EXPECT_NE(load_error(base + R"(, "extends": "nowhere.json"})").find("nowhere.json"), std::string::npos);
+    // The kitchen's section: its names must be the scenario's, its oil class F.
+    const std::string kitchen =
+        R"(, "boxes": [{"name": "stove", "min": [0,0,0], "max": [1,1,1]}], "kitchen": {"pan": {"surface": "a", "rim_centre": [0,1,0]},
+      "stove": "stove", "isolator": [0,1,0], "blanket": {"holder": [0,1,0]}}})";
+    const std::string not_oil = load_error(base + kitchen);
+    EXPECT_NE(not_oil.find("/kitchen/pan/surface"), std::string::npos) << not_oil;
+    EXPECT_NE(not_oil.find("class \"F\""), std::string::npos) << not_oil;
+    std::string no_stove = kitchen;
+    no_stove.replace(no_stove.find("\"stove\": \"stove\""), 16, "\"stove\": \"oven\"");
+    EXPECT_NE(load_error(base + no_stove).find("/kitchen/stove"), std::string::npos);
+    EXPECT_NE(load_error(base + R"(, "extinguisher": [{"type": "water-9l", "in_hand": true}]})").find("/extinguisher/0/in_hand"), std::string::npos);
+    EXPECT_NE(load_error(base + R"(, "route": [{"to": [1, 2], "action": "pickup", "target": "co2-5kg"}]})").find("/route/0/target"),
+              std::string::npos);
 }
 
 class ResidentialBuilding : public ::testing::Test {

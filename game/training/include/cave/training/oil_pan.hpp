@@ -29,6 +29,7 @@ struct OilPanSpec {
     double start_c = 380;  // it self-ignited on the stove at full power
     double autoignition_c = 370;
     double reignite_margin_c = 40;  // under a cover, the leaking vapour needs this much more
+    double boiling_c = 430;  // hotter it does not get: the heat beyond boils the oil off
     double stove_kw = 1.2;  // the ring's heat into the pan while the power is on
     double flame_feedback_kw = 1.5;  // the flames' heat back into the oil: a pan fire keeps itself hot
     double loss_w_per_k = 4.0, covered_loss_w_per_k = 2.5;  // to the room, open and covered
