@@ -84,7 +84,18 @@ add_custom_command(
   VERBATIM)
 add_custom_target(sounds ALL DEPENDS ${CAVE_SOUNDS_DIR}/fire_crackle_high.wav)
 
+# The game's textures, made from noise by our own tool (the flames' flip-book; docs/fire.md).
+set(CAVE_TEXTURES_DIR ${CMAKE_BINARY_DIR}/content/textures)
+add_custom_command(
+  OUTPUT ${CAVE_TEXTURES_DIR}/flames.png
+  COMMAND $<TARGET_FILE:cave> make-textures --out ${CAVE_TEXTURES_DIR}
+  DEPENDS cave
+  COMMENT "Making the game's textures (the flames' flip-book)"
+  VERBATIM)
+add_custom_target(textures ALL DEPENDS ${CAVE_TEXTURES_DIR}/flames.png)
+
 # What the main job (README: ./tools/run) needs and no more: the program, the recording it
-# replays and the sounds it mixes. The first ./tools/run builds only this; ./tools/test
+# replays, the sounds it mixes and the flames' texture. The first ./tools/run builds only this; ./tools/test
 # builds everything.
-add_custom_target(main_job DEPENDS cave ${CMAKE_BINARY_DIR}/content/recordings/residential-pass.mcap ${CAVE_SOUNDS_DIR}/fire_crackle_high.wav)
+add_custom_target(main_job DEPENDS cave ${CMAKE_BINARY_DIR}/content/recordings/residential-pass.mcap ${CAVE_SOUNDS_DIR}/fire_crackle_high.wav
+                                   ${CAVE_TEXTURES_DIR}/flames.png)

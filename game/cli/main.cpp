@@ -34,6 +34,7 @@ commands:
   wiimote-decode  Wii remote input reports (hex lines) as JSON lines
   make-sounds  synthesise the game's sounds into WAV files
   make-models  the training scenarios' buildings as glTF models
+  make-textures  the fire's flame flip-book, made from noise
   audio-check  a test tone at a position through the audio output (or into a WAV)
   depth-head   the heads in one depth frame (head-and-shoulders detector), text or JSON
   depth-sim    the synthetic depth camera's sequences through the head tracker, errors vs the truth
@@ -71,6 +72,7 @@ constexpr Command commands[] = {
     {"wiimote-decode", cave::cmd_wiimote_decode},
     {"make-sounds", cave::cmd_make_sounds},
     {"make-models", cave::cmd_make_models},
+    {"make-textures", cave::cmd_make_textures},
     {"audio-check", cave::cmd_audio_check},
     {"crowd-sim", cave::cmd_crowd_sim},
     {"fire-sim", cave::cmd_fire_sim},

@@ -12,6 +12,7 @@ cave_module(tools
     src/cmd_fire_sim.cpp
     src/cmd_kinect_motor.cpp
     src/cmd_make_models.cpp
+    src/cmd_make_textures.cpp
     src/cmd_mirror_plan.cpp
     src/cmd_usb_plan.cpp
     src/cmd_wiimote_decode.cpp

@@ -8,6 +8,7 @@ cave_module(visuals
     src/crowd_mesh.cpp
     src/crowd_render.cpp
     src/depth_picture.cpp
+    src/flame_flipbook.cpp
     src/mannequin.cpp
     src/scenario_model.cpp
     src/soft_body_mesh.cpp

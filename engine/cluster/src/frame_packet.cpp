@@ -11,7 +11,7 @@ namespace cave {
 namespace {
 
 constexpr std::uint32_t packet_magic = 0x46564143u;  // "CAVF" little-endian
-constexpr std::uint32_t packet_version = 2;  // 2: smoke volumes
+constexpr std::uint32_t packet_version = 3;  // 2: smoke volumes; 3: particle flip-books
 constexpr std::size_t packet_prefix = 16;  // magic, version, body size
 
 // Section keys. Dynamic meshes take the upper half: the flag plus the mesh's index.
@@ -29,6 +29,7 @@ enum : std::uint32_t {
     key_light_point_color,
     key_totals,
     key_smoke,
+    key_particle_flipbooks,
 };
 constexpr std::uint32_t key_dynamic_mesh = 0x80000000u;
 
@@ -36,7 +37,7 @@ constexpr std::uint32_t key_dynamic_mesh = 0x80000000u;
 // padding's garbage would defeat the XOR delta (and the digest tests).
 static_assert(std::is_trivially_copyable_v<InstanceData> && sizeof(InstanceData) == 96);
 static_assert(std::is_trivially_copyable_v<LineVertex> && sizeof(LineVertex) == 28);
-static_assert(std::is_trivially_copyable_v<ParticleInstance> && sizeof(ParticleInstance) == 32);
+static_assert(std::is_trivially_copyable_v<ParticleInstance> && sizeof(ParticleInstance) == 48);
 static_assert(sizeof(mat4) == 64 && sizeof(vec3) == 12 && sizeof(vec4) == 16 && sizeof(quat) == 16 && sizeof(Aabb) == 24);
 
 template <class T>
@@ -198,6 +199,8 @@ std::span<const std::byte> FramePacketEncoder::encode(FrameHeader header, const 
     section(key_light_point_position, draws.lights.point_position);
     section(key_light_point_color, draws.lights.point_color);
     section(key_smoke, draws.smoke);
+    const std::uint32_t flipbooks[2] = {draws.particle_flipbook[0].index, draws.particle_flipbook[1].index};
+    section(key_particle_flipbooks, flipbooks, sizeof flipbooks);
     scratch_.clear();
     put(scratch_, draws.triangles);
     put(scratch_, draws.bounds);
@@ -308,6 +311,20 @@ FrameHeader FramePacketDecoder::decode(std::span<const std::byte> packet, DrawLi
                     throw PacketError("frame packet: frame " + std::to_string(h.frame) + " has " + std::to_string(draws.smoke.size()) +
                                       " smoke volumes (at most " + std::to_string(max_smoke_volumes) + ")");
                 break;
+            case key_particle_flipbooks: {
+                std::vector<std::uint32_t> books;
+                read_array(bytes, books, "particle flip-books");
+                if (books.size() != 2)
+                    throw PacketError("frame packet: frame " + std::to_string(h.frame) + " names " + std::to_string(books.size()) +
+                                      " particle flip-books, not 2");
+                for (std::size_t b = 0; b < 2; ++b) {
+                    if (books[b] != TextureHandle::invalid && books[b] >= assets.texture_count())
+                        throw PacketError("frame packet: frame " + std::to_string(h.frame) + " draws particles with texture " +
+                                          std::to_string(books[b]) + ", which this node's scene does not hold (not the same content?)");
+                    draws.particle_flipbook[b] = TextureHandle{books[b]};
+                }
+                break;
+            }
             case key_totals: totals = bytes; break;
             default:
                 if (!(key & key_dynamic_mesh))

@@ -46,6 +46,7 @@ void DrawList::clear() {
     overlay_lines.clear();
     particles[0].clear();
     particles[1].clear();
+    particle_flipbook[0] = particle_flipbook[1] = TextureHandle{};
     triangles = 0;
     bounds = Aabb{};
 }
@@ -137,8 +138,17 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
         }
     });
     world.view<ParticleSystem>().each([&](ParticleSystem& p) {
-        auto& target = out.particles[p.blend == ParticleBlend::alpha ? 0 : 1];
-        for (const Particle& q : p.particles) target.push_back({vec4(q.position, q.size), q.color});
+        const std::size_t blend = p.blend == ParticleBlend::alpha ? 0 : 1;
+        auto& target = out.particles[blend];
+        if (p.flipbook.valid() && !out.particle_flipbook[blend].valid()) out.particle_flipbook[blend] = p.flipbook;
+        const bool textured = p.flipbook.valid() && p.flipbook == out.particle_flipbook[blend];
+        const vec4 layout(0.0f, static_cast<float>(std::max(1u, p.flipbook_columns)), static_cast<float>(std::max(1u, p.flipbook_rows)),
+                          std::max(0.0f, p.soft_m));
+        for (const Particle& q : p.particles) {
+            vec4 sprite = layout;
+            sprite.x = textured && q.frame >= 0 ? q.frame : -1.0f;
+            target.push_back({vec4(q.position, q.size), q.color, sprite});
+        }
     });
 
     world.view<Light, Transform>().each([&](Light& l, Transform& t) {

@@ -15,7 +15,8 @@ OffscreenTarget::OffscreenTarget(GpuContext& gpu, Renderer& renderer, std::uint3
         slot.color = GpuImage(gpu, width, height, renderer.color_format(), VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                               VK_IMAGE_ASPECT_COLOR_BIT);
         slot.depth = GpuImage(gpu, width, height, Renderer::depth_format,
-                              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+                              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                              VK_IMAGE_ASPECT_DEPTH_BIT);
         slot.readback = GpuBuffer(gpu, VkDeviceSize{width} * height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
         slot.cmd = allocate_command_buffer(gpu, pool_.get());
         slot.fence = make_fence(gpu, true);
@@ -67,7 +68,7 @@ void OffscreenTarget::complete(std::uint32_t slot_index) {
 
 std::uint64_t OffscreenTarget::submit(const DrawList& draws, std::span<const RenderView> views) {
     return submit_recorded([&](VkCommandBuffer cmd, std::uint32_t slot, VkImageView color, VkImageView depth, VkExtent2D extent) {
-        return renderer_.record(cmd, slot, draws, views, color, depth, extent);
+        return renderer_.record(cmd, slot, draws, views, color, depth, extent, slots_[slot].depth.get());
     });
 }
 

@@ -86,11 +86,13 @@ LightsBlock lights_block(const LightData& l, const LightCounts& counts, std::spa
     return block;
 }
 
-struct ParticlePush {  // matches particles.vert
+struct ParticlePush {  // matches particles.vert and particles.frag
     mat4 view_projection;
     vec4 right;
     vec4 up;
+    vec4 depth;  // the projection's [2][2], [3][2]; 1 when the scene's depth is bound for soft particles
 };
+static_assert(sizeof(ParticlePush) <= sizeof(PushConstants));
 
 // Normals for meshes that come without: area-weighted face normals summed per vertex.
 std::vector<vec3> generate_normals(const MeshPrimitive& p) {
@@ -130,6 +132,12 @@ Renderer::Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_for
     VkSampler s = VK_NULL_HANDLE;
     vk_check(vkCreateSampler(device, &sampler, nullptr, &s), "vkCreateSampler");
     sampler_ = UniqueSampler(device, s);
+    // The scene's depth is read texel by texel (soft particles): no filtering.
+    sampler.magFilter = sampler.minFilter = VK_FILTER_NEAREST;
+    sampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    sampler.addressModeU = sampler.addressModeV = sampler.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    vk_check(vkCreateSampler(device, &sampler, nullptr, &s), "vkCreateSampler");
+    depth_sampler_ = UniqueSampler(device, s);
 
     auto make_layout = [&](VkDescriptorType type, VkShaderStageFlags stages) {
         VkDescriptorSetLayoutBinding binding{0, type, 1, stages, nullptr};
@@ -143,9 +151,11 @@ Renderer::Renderer(GpuContext& gpu, const AssetStore& assets, VkFormat color_for
     lights_layout_ = make_layout(VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
     texture_layout_ = make_layout(VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT);
     joints_layout_ = make_layout(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT);
+    depth_layout_ = make_layout(VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT);
 
     const std::uint8_t white[4] = {255, 255, 255, 255};
     white_texture_ = upload_texture(gpu_, 1, 1, white, true);
+    no_depth_set_ = image_set(depth_layout_.get(), depth_sampler_.get(), white_texture_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 
     for (auto& slot : slots_) {
         slot.lights = GpuBuffer(gpu_, sizeof(LightsBlock), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
@@ -204,7 +214,7 @@ VkDescriptorSet Renderer::allocate_set(VkDescriptorSetLayout layout) {
 
 void Renderer::create_pipelines() {
     const VkDevice device = gpu_.device();
-    const std::array<VkDescriptorSetLayout, 3> set_layouts{lights_layout_.get(), texture_layout_.get(), joints_layout_.get()};
+    const std::array<VkDescriptorSetLayout, 4> set_layouts{lights_layout_.get(), texture_layout_.get(), joints_layout_.get(), depth_layout_.get()};
     VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(PushConstants)};
     VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     layout_info.setLayoutCount = static_cast<std::uint32_t>(set_layouts.size());
@@ -270,7 +280,8 @@ void Renderer::create_pipelines() {
     particles.frag = spirv_particles_frag;
     particles.bindings = {{0, sizeof(ParticleInstance), VK_VERTEX_INPUT_RATE_INSTANCE}};
     particles.attributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(ParticleInstance, position_size)},
-                            {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(ParticleInstance, color)}};
+                            {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(ParticleInstance, color)},
+                            {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(ParticleInstance, sprite)}};
     particles.depth_write = false;
     particles.blend = PipelineDesc::Blend::alpha;
     particle_pipelines_[0] = build_pipeline(particles);
@@ -384,6 +395,18 @@ std::vector<Renderer::GpuPrimitive> Renderer::upload_mesh(const Mesh& mesh) {
     return out;
 }
 
+VkDescriptorSet Renderer::image_set(VkDescriptorSetLayout layout, VkSampler sampler, VkImageView view, VkImageLayout image_layout) {
+    const VkDescriptorSet set = allocate_set(layout);
+    VkDescriptorImageInfo image_info{sampler, view, image_layout};
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = set;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    write.pImageInfo = &image_info;
+    vkUpdateDescriptorSets(gpu_.device(), 1, &write, 0, nullptr);
+    return set;
+}
+
 VkDescriptorSet Renderer::texture_set(TextureHandle texture) {
     auto it = texture_sets_.find(texture.index);
     if (it != texture_sets_.end()) return it->second;
@@ -394,15 +417,16 @@ VkDescriptorSet Renderer::texture_set(TextureHandle texture) {
             texture.index, upload_texture(gpu_, static_cast<std::uint32_t>(t.width), static_cast<std::uint32_t>(t.height), t.rgba, true));
         view = image->second.view();
     }
-    const VkDescriptorSet set = allocate_set(texture_layout_.get());
-    VkDescriptorImageInfo image_info{sampler_.get(), view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set;
-    write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    write.pImageInfo = &image_info;
-    vkUpdateDescriptorSets(gpu_.device(), 1, &write, 0, nullptr);
+    const VkDescriptorSet set = image_set(texture_layout_.get(), sampler_.get(), view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     texture_sets_.emplace(texture.index, set);
+    return set;
+}
+
+VkDescriptorSet Renderer::depth_set(VkImageView depth) {
+    auto it = depth_sets_.find(depth);
+    if (it != depth_sets_.end()) return it->second;
+    const VkDescriptorSet set = image_set(depth_layout_.get(), depth_sampler_.get(), depth, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL);
+    depth_sets_.emplace(depth, set);
     return set;
 }
 
@@ -526,7 +550,7 @@ Renderer::ForwardVariant Renderer::forward_variant(VertexKind kind, bool blended
 }
 
 FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const DrawList& draws, std::span<const RenderView> views,
-                            VkImageView color, VkImageView depth, VkExtent2D extent) {
+                            VkImageView color, VkImageView depth, VkExtent2D extent, VkImage depth_image) {
     Slot& slot = slots_.at(slot_index);
     FrameStats stats;
     stats.views = static_cast<std::uint32_t>(views.size());
@@ -538,21 +562,57 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
                        VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_2_INDEX_READ_BIT);
     }
 
+    // Soft particles read the scene's depth: after a view's meshes, its rendering pauses, the
+    // depth turns read-only (still tested against, now also sampled), the particles are
+    // drawn, and the depth is writable again for the next view.
+    const auto soft = [](const std::vector<ParticleInstance>& ps) {
+        return std::any_of(ps.begin(), ps.end(), [](const ParticleInstance& p) { return p.sprite.w > 0.0f; });
+    };
+    const bool read_depth = depth_image != VK_NULL_HANDLE && (soft(draws.particles[0]) || soft(draws.particles[1]));
     begin_rendering(cmd, color, depth, extent);
     const VkDeviceSize zero = 0;
     const VkBuffer instance_buffer = slot.instances.get();
-    vkCmdBindVertexBuffers(cmd, 1, 1, &instance_buffer, &zero);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 0, 1, &slot.lights_set, 0, nullptr);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 2, 1, &slot.joints_set, 0, nullptr);
+    const auto bind_frame_state = [&] {
+        vkCmdBindVertexBuffers(cmd, 1, 1, &instance_buffer, &zero);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 0, 1, &slot.lights_set, 0, nullptr);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 2, 1, &slot.joints_set, 0, nullptr);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 3, 1, &no_depth_set_, 0, nullptr);
+    };
+    bind_frame_state();
     for (std::size_t view_index = 0; view_index < views.size(); ++view_index) {
         const RenderView& view = views[view_index];
         if (!begin_view(cmd, view, extent)) continue;
-        const mat4 view_projection = vulkan_clip_from_view(view) * view.view;
+        const mat4 clip_from_view = vulkan_clip_from_view(view);
+        const mat4 view_projection = clip_from_view * view.view;
         const InstanceRange* ranges = view_ranges_.data() + view_index * draws.batches.size();
         VkPipeline bound = VK_NULL_HANDLE;
         for (std::size_t b = 0; b < draws.batches.size(); ++b)
             if (ranges[b].count > 0) draw_batch(cmd, slot_index, draws.batches[b], ranges[b], view_projection, view.eye_position, bound, stats);
-        draw_lines_and_particles(cmd, slot, draws, view, view_projection, stats);
+        draw_lines(cmd, slot, draws, view_projection, stats);
+        const vec4 depth_terms(clip_from_view[2][2], clip_from_view[3][2], read_depth ? 1.0f : 0.0f, 0.0f);
+        if (!read_depth) {
+            draw_particles(cmd, slot, draws, view, view_projection, depth_terms, stats);
+            continue;
+        }
+        vkCmdEndRendering(cmd);
+        transition_image(cmd, depth_image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                         VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT,
+                         VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+        resume_rendering(cmd, color, depth, extent, true);
+        const VkDescriptorSet scene_depth = depth_set(depth);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 3, 1, &scene_depth, 0, nullptr);
+        draw_particles(cmd, slot, draws, view, view_projection, depth_terms, stats);
+        vkCmdEndRendering(cmd);
+        transition_image(cmd, depth_image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL,
+                         VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                         VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                         VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
+                         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+        resume_rendering(cmd, color, depth, extent, false);
+        bind_frame_state();
     }
     vkCmdEndRendering(cmd);
     return stats;
@@ -640,9 +700,8 @@ void Renderer::draw_batch(VkCommandBuffer cmd, std::uint32_t slot_index, const D
     stats.triangles += std::uint64_t{prim.count / 3} * range.count;
 }
 
-// A view's debug lines (depth tested, then on top), then its particles (alpha, then additive).
-void Renderer::draw_lines_and_particles(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const RenderView& view,
-                                        const mat4& view_projection, FrameStats& stats) {
+// A view's debug lines: depth tested, then on top.
+void Renderer::draw_lines(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const mat4& view_projection, FrameStats& stats) {
     const VkDeviceSize zero = 0;
     const auto line_count = static_cast<std::uint32_t>(draws.lines.size());
     const auto overlay_count = static_cast<std::uint32_t>(draws.overlay_lines.size());
@@ -661,6 +720,12 @@ void Renderer::draw_lines_and_particles(VkCommandBuffer cmd, const Slot& slot, c
         }
         stats.draw_calls += (line_count ? 1u : 0u) + (overlay_count ? 1u : 0u);
     }
+}
+
+// A view's particles: alpha ones (back to front), then additive ones, each with its blend's flip-book.
+void Renderer::draw_particles(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const RenderView& view, const mat4& view_projection,
+                              vec4 depth_terms, FrameStats& stats) {
+    const VkDeviceSize zero = 0;
     const auto alpha_count = static_cast<std::uint32_t>(draws.particles[0].size());
     const auto additive_count = static_cast<std::uint32_t>(draws.particles[1].size());
     if (alpha_count + additive_count == 0) return;
@@ -669,18 +734,20 @@ void Renderer::draw_lines_and_particles(VkCommandBuffer cmd, const Slot& slot, c
     p.view_projection = view_projection;
     p.right = vec4(view.view[0][0], view.view[1][0], view.view[2][0], 0.0f);
     p.up = vec4(view.view[0][1], view.view[1][1], view.view[2][1], 0.0f);
+    p.depth = depth_terms;
     const VkBuffer particles = slot.particles.get();
     vkCmdBindVertexBuffers(cmd, 0, 1, &particles, &zero);
     vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
     vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof p, &p);
-    if (alpha_count) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, particle_pipelines_[0].get());
-        vkCmdDraw(cmd, 6, alpha_count, 0, 0);
-    }
-    if (additive_count) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, particle_pipelines_[1].get());
-        vkCmdDraw(cmd, 6, additive_count, 0, alpha_count);
-    }
+    const auto draw = [&](std::size_t blend, std::uint32_t count, std::uint32_t first) {
+        if (!count) return;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, particle_pipelines_[blend].get());
+        const VkDescriptorSet flipbook = texture_set(draws.particle_flipbook[blend]);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 1, 1, &flipbook, 0, nullptr);
+        vkCmdDraw(cmd, 6, count, 0, first);
+    };
+    draw(0, alpha_count, 0);
+    draw(1, additive_count, alpha_count);
     stats.draw_calls += (alpha_count ? 1u : 0u) + (additive_count ? 1u : 0u);
     stats.triangles += 2ull * (alpha_count + additive_count);
 }

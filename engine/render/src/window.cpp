@@ -159,8 +159,8 @@ void Window::create_swapchain() {
         views_.emplace_back(gpu_.device(), handle);
         render_finished_.push_back(make_semaphore(gpu_));
     }
-    depth_ =
-        GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+    depth_ = GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format,
+                      VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
     resized_ = false;
     ++rebuilds_;
 }
@@ -215,7 +215,7 @@ bool Window::draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize 
                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
     views_scratch_.clear();
     views_for_size(extent_, views_scratch_);
-    renderer.record(frame.cmd, frame_index_, draws, views_scratch_, views_[image_index].get(), depth_.view(), extent_);
+    renderer.record(frame.cmd, frame_index_, draws, views_scratch_, views_[image_index].get(), depth_.view(), extent_, depth_.get());
     transition_image(frame.cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_NONE, 0);
     vk_check(vkEndCommandBuffer(frame.cmd), "vkEndCommandBuffer");

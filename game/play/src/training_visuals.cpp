@@ -9,6 +9,7 @@
 #include "cave/scene/transform.hpp"
 #include "cave/visuals/building_geometry.hpp"
 #include "cave/visuals/crowd_mesh.hpp"
+#include "cave/visuals/flame_flipbook.hpp"
 #include "cave/visuals/soft_body_mesh.hpp"
 #include "cave/visuals/stroke_text.hpp"
 #include "cave/play/training_game.hpp"
@@ -97,9 +98,21 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
     hose_ = make("Hose");
     world.add<DebugLines>(hose_, DebugLines{{}, true});
     flames_ = make("Flames");
-    world.add<ParticleSystem>(flames_, ParticleSystem{{}, ParticleBlend::additive});
+    // The flames play the generated flip-book (docs/fire.md) as soft particles: they fade
+    // where they meet the floor or a wall instead of cutting a line through it.
+    const FlameFlipbookSpec flipbook;
+    flipbook_frames_ = flipbook.frames();
+    flipbook_fps_ = flipbook.fps;
+    ParticleSystem flames{{}, ParticleBlend::additive};
+    flames.flipbook = add_flame_flipbook(assets, flipbook);
+    flames.flipbook_columns = flipbook.columns;
+    flames.flipbook_rows = flipbook.rows;
+    flames.soft_m = 0.15f;
+    world.add<ParticleSystem>(flames_, std::move(flames));
     smoke_ = make("Smoke");
-    world.add<ParticleSystem>(smoke_, ParticleSystem{{}, ParticleBlend::alpha});
+    ParticleSystem smoke{{}, ParticleBlend::alpha};
+    smoke.soft_m = 0.3f;
+    world.add<ParticleSystem>(smoke_, std::move(smoke));
     spray_ = make("Agent");
     world.add<ParticleSystem>(spray_, ParticleSystem{{}, ParticleBlend::alpha});
     glow_ = make("Fire Glow");
@@ -181,17 +194,20 @@ void TrainingVisuals::update(World& world) {
                 flames.push_back({c + vec3(0, 0.03f, 0), 0.12f, vec4(0.9f, 0.2f, 0.05f, 0.6f * fire.heat()[i])});
             continue;
         }
-        const float h = fire.flame_height(i);
+        const float h = std::max(0.15f, fire.flame_height(i));
         const float k = fire.intensity(i);
         glow_at += c * k;
         glow += k;
-        // Three tongues up the flame: yellow-white at the base, orange, red at the tips.
-        for (std::uint32_t j = 0; j < 3; ++j) {
-            const float f = flicker(i, j, t);
-            const float up = h * (0.15f + 0.33f * static_cast<float>(j)) * (0.8f + 0.4f * f);
-            const vec3 jitter(0.06f * (flicker(i, j + 7, t) - 0.5f), 0.0f, 0.06f * (flicker(i, j + 13, t) - 0.5f));
-            const vec4 colour = j == 0 ? vec4(1.0f, 0.85f, 0.4f, 0.9f) : j == 1 ? vec4(1.0f, 0.5f, 0.12f, 0.8f) : vec4(0.9f, 0.22f, 0.05f, 0.6f);
-            flames.push_back({c + vec3(0, up, 0) + jitter, std::max(0.12f, h * (0.55f - 0.12f * static_cast<float>(j))), colour * vec4(1, 1, 1, k)});
+        // Two flames from the flip-book per cell, each at its own place in the loop (so
+        // neighbours never lick in step): one as tall as the cell's flames, a smaller one
+        // beside it. The flame stands on its sprite's bottom edge.
+        const double frames = flipbook_frames_;
+        for (std::uint32_t j = 0; j < 2; ++j) {
+            const float size = h * (j == 0 ? 1.15f : 0.75f);
+            const vec3 beside(0.08f * (flicker(i, j + 7, 0.0) - 0.5f), 0.0f, 0.08f * (flicker(i, j + 13, 0.0) - 0.5f));
+            const double phase = frames * static_cast<double>(flicker(i, j + 21, 0.0));
+            const auto frame = static_cast<float>(std::fmod(t * flipbook_fps_ * (j == 0 ? 1.0 : 1.3) + phase, frames));
+            flames.push_back({c + beside + vec3(0.0f, 0.45f * size - 0.03f, 0.0f), size, vec4(1.0f, 1.0f, 1.0f, std::min(1.0f, 0.35f + k)), frame});
         }
         // Smoke rising from the tips, thinning as it goes.
         const float phase = flicker(i, 99, 0.0);

@@ -387,6 +387,81 @@ TEST_F(Golden, AlphaParticlesBlendBackToFrontInEveryView) {
     EXPECT_GT(right[1], 40) << "the far green shows through";
 }
 
+// A flip-book's frames: a 2 x 1 atlas, its left frame red, its right one green (each a
+// disc, premultiplied, transparent round it): frame 0 draws red, frame 1 green, frame 0.5
+// both at half, and the tint multiplies the frame.
+TEST_F(Golden, FlipbookParticlesDrawTheirFrame) {
+    Texture atlas;
+    atlas.width = 32;
+    atlas.height = 16;
+    atlas.rgba.assign(32 * 16 * 4, 0);
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 32; ++x) {
+            const int cx = x < 16 ? 8 : 24;
+            if ((x - cx) * (x - cx) + (y - 8) * (y - 8) > 36) continue;
+            std::uint8_t* p = &atlas.rgba[static_cast<std::size_t>(y * 32 + x) * 4];
+            p[x < 16 ? 0 : 1] = 255;
+            p[3] = 255;
+        }
+    ParticleSystem fire;
+    fire.blend = ParticleBlend::additive;
+    fire.flipbook = assets_.add(std::move(atlas));
+    fire.flipbook_columns = 2;
+    const vec3 eye(0, 1, 0);
+    fire.particles.push_back({eye + vec3(-1.0f, 0, -3), 1.2f, vec4(1), 0.0f});
+    fire.particles.push_back({eye + vec3(0.0f, 0, -3), 1.2f, vec4(1), 1.0f});
+    fire.particles.push_back({eye + vec3(1.0f, 0, -3), 1.2f, vec4(1), 0.5f});
+    fire.particles.push_back({eye + vec3(0.0f, 1.0f, -3), 0.6f, vec4(1, 1, 1, 1)});  // no frame: the round sprite
+    const Entity e = world_.create();
+    world_.add<ParticleSystem>(e, fire);
+    const RenderView v = eye_view(eye, 0.0f, {0, 0, 192, 96}, 60.0f);
+    const ImageRgba8 image = render(std::span<const RenderView>(&v, 1), 192, 96);
+    // 60 degrees over 96 pixels: 27.7 pixels a metre at 3 m.
+    const std::uint8_t *red = image.at(96 - 28, 48), *green = image.at(96, 48), *both = image.at(96 + 28, 48);
+    EXPECT_GT(red[0], 200);
+    EXPECT_LT(red[1], 20);
+    EXPECT_GT(green[1], 200);
+    EXPECT_LT(green[0], 20);
+    EXPECT_GT(both[0], 100);
+    EXPECT_GT(both[1], 100);
+    EXPECT_LT(both[0], 230);  // half of each (sRGB-encoded: more than 128)
+    EXPECT_EQ(image.at(96 - 28 + 13, 48 + 13)[0], 0) << "round the disc the frame is transparent: no square";
+    EXPECT_GT(image.at(96, 48 - 28)[2], 100) << "the particle without a frame is the soft round sprite";
+}
+
+// Soft particles: a sprite standing half into a floor fades towards the line where it meets
+// it instead of ending at a hard edge; drawn hard, it is as bright right down to the floor.
+TEST_F(Golden, SoftParticlesFadeWhereTheyMeetTheScene) {
+    object(mesh(make_plane(6, 6)), material(vec4(0.1f, 0.1f, 0.1f, 1.0f), 0.9f), {0, 0, 0});
+    sun({-60, 20, 0}, 0.2f);
+    const vec3 eye(0, 1.2f, 2.5f);
+    auto brightness_above_floor = [&](float soft_m) {
+        std::vector<Entity> old;
+        world_.view<ParticleSystem>().each([&](Entity e, ParticleSystem&) { old.push_back(e); });
+        for (const Entity e : old) world_.destroy(e);
+        ParticleSystem glow;
+        glow.blend = ParticleBlend::additive;
+        glow.soft_m = soft_m;
+        glow.particles.push_back({vec3(0, 0, 0), 1.6f, vec4(1.0f, 0.6f, 0.2f, 1.0f)});
+        world_.add<ParticleSystem>(world_.create(), glow);
+        RenderView v = eye_view(eye, 0.0f, {0, 0, 96, 96}, 50.0f);
+        v.view = glm::lookAt(eye, vec3(0, 0.1f, 0), vec3(0, 1, 0));
+        const ImageRgba8 image = render(std::span<const RenderView>(&v, 1), 96, 96);
+        // The column through the sprite's middle, from its top down to the floor line.
+        std::vector<int> column;
+        for (std::uint32_t y = 0; y < 96; ++y) column.push_back(image.at(48, y)[0]);
+        return column;
+    };
+    const std::vector<int> hard = brightness_above_floor(0.0f), soft = brightness_above_floor(0.4f);
+    int fainter = 0, brighter = 0;
+    for (std::size_t y = 0; y < hard.size(); ++y) {
+        fainter += soft[y] + 8 < hard[y] ? 1 : 0;
+        brighter += soft[y] > hard[y] + 2 ? 1 : 0;
+    }
+    EXPECT_GT(fainter, 4) << "the soft sprite fades near the floor";
+    EXPECT_EQ(brighter, 0) << "and is nowhere brighter than the hard one";
+}
+
 // The paper's CAVE layout scaled by 1/8: 384x96 output, three 96x96 views looking left,
 // ahead and right with 90-degree fields of view, 16-pixel black stripes on both sides.
 TEST_F(Golden, ThreeViewStripWithBlackStripes) {

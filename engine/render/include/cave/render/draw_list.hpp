@@ -26,6 +26,7 @@ struct LineVertex {  // matches lines.vert
 struct ParticleInstance {  // matches particles.vert
     vec4 position_size;  // xyz, w: size
     vec4 color;
+    vec4 sprite{-1.0f, 1.0f, 1.0f, 0.0f};  // the flip-book's frame (< 0: none), columns, rows; the soft distance, m
 };
 
 struct DrawBatch {
@@ -67,6 +68,7 @@ struct DrawList {
     std::vector<LineVertex> lines;  // pairs, depth tested
     std::vector<LineVertex> overlay_lines;  // pairs, drawn on top
     std::vector<ParticleInstance> particles[2];  // [ParticleBlend], in emission order (the renderer sorts alpha ones)
+    TextureHandle particle_flipbook[2];  // [ParticleBlend]: the atlas those particles with a frame sample
     LightData lights;
     std::vector<SmokeBox> smoke;  // at most max_smoke_volumes, none empty or clear
     std::uint64_t triangles = 0;  // per view, instances included

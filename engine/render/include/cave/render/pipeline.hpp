@@ -33,5 +33,8 @@ UniquePipeline build_graphics_pipeline(const GpuContext& gpu, const PipelineDesc
 // Begins dynamic rendering into `color` (cleared to black) and `depth` (cleared to far),
 // both in their attachment layouts; end it with vkCmdEndRendering.
 void begin_rendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent);
+// Rendering again into what begin_rendering cleared, keeping both attachments' contents;
+// `depth_read_only`: the depth in DEPTH_READ_ONLY_OPTIMAL (tested, and sampled too).
+void resume_rendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent, bool depth_read_only);
 
 }  // namespace cave

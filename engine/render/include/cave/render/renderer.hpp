@@ -65,9 +65,11 @@ public:
 
     // Records the frame into `cmd`. The attachments must be in COLOR_ATTACHMENT_OPTIMAL /
     // DEPTH_ATTACHMENT_OPTIMAL; both are cleared (black, far) first, so pixels outside
-    // every viewport stay black.
+    // every viewport stay black. `depth_image` (made with VK_IMAGE_USAGE_SAMPLED_BIT) lets soft
+    // particles read the scene's depth; without it they are drawn hard. The depth ends in
+    // DEPTH_ATTACHMENT_OPTIMAL either way.
     FrameStats record(VkCommandBuffer cmd, std::uint32_t slot, const DrawList& draws, std::span<const RenderView> views, VkImageView color,
-                      VkImageView depth, VkExtent2D extent);
+                      VkImageView depth, VkExtent2D extent, VkImage depth_image = VK_NULL_HANDLE);
 
     // The GPU has finished the frame last recorded in `slot`: free what it used.
     void retire(std::uint32_t slot);
@@ -122,6 +124,8 @@ private:
     static void build_vertices(const MeshPrimitive& primitive, std::vector<Vertex>& vertices);
     void refresh_vertices(std::vector<GpuPrimitive>& gpu, const Mesh& mesh);
     VkDescriptorSet texture_set(TextureHandle texture);
+    VkDescriptorSet depth_set(VkImageView depth);  // the scene's depth for soft particles, one per depth image
+    VkDescriptorSet image_set(VkDescriptorSetLayout layout, VkSampler sampler, VkImageView view, VkImageLayout image_layout);
     VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
     const Material& material_or_default(MaterialHandle handle) const;
     void create_pipelines();
@@ -156,7 +160,10 @@ private:
     std::unordered_map<std::uint32_t, GpuImage> textures_;
     std::unordered_map<std::uint32_t, VkDescriptorSet> texture_sets_;
     GpuImage white_texture_;
-    UniqueSampler sampler_;
+    UniqueSampler sampler_, depth_sampler_;
+    std::unordered_map<VkImageView, VkDescriptorSet> depth_sets_;
+    VkDescriptorSet no_depth_set_ = VK_NULL_HANDLE;  // bound when no depth is read (a white texel)
+    UniqueDescriptorSetLayout depth_layout_;
     UniqueDescriptorSetLayout lights_layout_;
     UniqueDescriptorSetLayout texture_layout_;
     UniqueDescriptorSetLayout joints_layout_;
@@ -192,8 +199,9 @@ private:
     static bool begin_view(VkCommandBuffer cmd, const RenderView& view, VkExtent2D extent);
     void draw_batch(VkCommandBuffer cmd, std::uint32_t slot, const DrawBatch& batch, InstanceRange range, const mat4& view_projection, vec3 eye,
                     VkPipeline& bound, FrameStats& stats);
-    void draw_lines_and_particles(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const RenderView& view, const mat4& view_projection,
-                                  FrameStats& stats);
+    void draw_lines(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const mat4& view_projection, FrameStats& stats);
+    void draw_particles(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const RenderView& view, const mat4& view_projection,
+                        vec4 depth_terms, FrameStats& stats);
     VertexInput forward_inputs_[3];  // [VertexKind]
     std::unordered_map<std::uint32_t, UniquePipeline> forward_pipelines_;  // by ForwardVariant::key
     std::unordered_map<std::uint32_t, std::unique_ptr<External>> externals_;

@@ -69,12 +69,20 @@ struct DebugLines {
 struct Particle {
     vec3 position{0.0f};
     float size = 0.1f;  // world-space edge length of the sprite
-    vec4 color{1.0f};  // alpha fades the sprite
+    vec4 color{1.0f};  // alpha fades the sprite; with a flip-book, it tints the frame
+    float frame = -1;  // the flip-book's frame (fractions blend two); < 0: a soft round sprite
 };
 enum class ParticleBlend { alpha, additive };
 struct ParticleSystem {
     std::vector<Particle> particles;
     ParticleBlend blend = ParticleBlend::alpha;
+    // An atlas of frames played row by row (flames: docs/fire.md). One flip-book per blend
+    // is drawn in a frame: the first system of that blend that names one.
+    TextureHandle flipbook;
+    std::uint32_t flipbook_columns = 1, flipbook_rows = 1;
+    // Soft particles: a sprite fades out where it comes within this distance in front of
+    // what it overlaps (the floor, a wall) instead of cutting a hard line through it. 0: off.
+    float soft_m = 0;
 };
 
 // A box of smoke (world frame, axis-aligned; no Transform): what a view ray passes through

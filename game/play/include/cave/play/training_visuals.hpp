@@ -30,6 +30,7 @@ private:
     void update_smoke(World& world);
     void update_kitchen(World& world);
     AssetStore& assets_;
+    double flipbook_frames_ = 1, flipbook_fps_ = 24;  // the flames' flip-book
     Entity blanket_, stands_;
     MeshHandle blanket_mesh_;
     std::optional<std::size_t> stands_drawn_for_;  // the stand taken when the stands were last drawn

@@ -11,6 +11,7 @@ int cmd_mirror_plan(const std::vector<std::string>& args);
 int cmd_wiimote_decode(const std::vector<std::string>& args);
 int cmd_make_sounds(const std::vector<std::string>& args);
 int cmd_make_models(const std::vector<std::string>& args);
+int cmd_make_textures(const std::vector<std::string>& args);
 int cmd_audio_check(const std::vector<std::string>& args);
 int cmd_crowd_sim(const std::vector<std::string>& args);
 int cmd_fire_sim(const std::vector<std::string>& args);
