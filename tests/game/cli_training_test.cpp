@@ -169,6 +169,36 @@ TEST(CliTraining, TheKitchensReportSaysWhatHappenedAtTheStove) {
     EXPECT_TRUE(blanket["timeline"].front().contains("oil_c"));
 }
 
+TEST(CliTraining, TheBlanketLiftedTooSoonLetsItRekindleAndWetChemicalFromTooNearSplashes) {
+    // Two more kitchen trainees, played live by the scripted trainee: the blanket taken off
+    // again two seconds after it smothered the flames, and the wet chemical from under a metre.
+    auto play = [](const std::string& profile) {
+        const auto out = out_dir("cli-training-kitchen-" + profile);
+        const auto r = test::run_cave("run --scenario kitchen --bot " + profile + " --no-render --no-records --out " + out.string());
+        EXPECT_EQ(r.status, 0) << r.output;
+        return load_json_file(out / "report.json").root;
+    };
+    auto event = [](const Json& report, const std::string& kind) {
+        for (const Json& e : report["events"])
+            if (e["kind"] == kind) return e;
+        return Json();
+    };
+    const Json lifted = play("lift-early"), close = play("wet-chemical-close");
+    EXPECT_NE(lifted["outcome"], "extinguished");
+    ASSERT_TRUE(event(lifted, "blanket_lifted").is_object());
+    const Json rekindle = event(lifted, "rekindle");
+    ASSERT_TRUE(rekindle.is_object());
+    EXPECT_NE(rekindle["detail"].get<std::string>().find("too soon"), std::string::npos);
+    EXPECT_GT(rekindle["t"].get<double>(), event(lifted, "blanket_lifted")["t"].get<double>());
+    EXPECT_TRUE(lifted["kitchen"]["lifted_hot"].get<bool>());
+    EXPECT_NE(close["outcome"], "extinguished");
+    EXPECT_TRUE(event(close, "splash").is_object());
+    EXPECT_TRUE(close["kitchen"]["splash_s"].is_number());
+    bool penalised = false;
+    for (const Json& i : close["score_items"]) penalised = penalised || i["name"] == "oil_splashed";
+    EXPECT_TRUE(penalised);
+}
+
 TEST(CliTraining, PlayedInAWindowUnderXvfb) {
     // Desktop play: the scenario in a GLFW window (the desktop display), keyboard, mouse and
     // gamepad; closed after a few frames, the report says the session ended first.

@@ -18,8 +18,11 @@ BotProfile parse_bot_profile(const std::string& name) {
     if (name == "wet-chemical") return BotProfile::wet_chemical;
     if (name == "water") return BotProfile::water;
     if (name == "no-power-off") return BotProfile::no_power_off;
+    if (name == "lift-early") return BotProfile::lift_early;
+    if (name == "wet-chemical-close") return BotProfile::wet_chemical_close;
     throw std::invalid_argument("unknown trainee profile '" + name +
-                                "' (there are: pass, aim-high, squeeze-first, no-sweep, stand, blanket, wet-chemical, water, no-power-off)");
+                                "' (there are: pass, aim-high, squeeze-first, no-sweep, stand, blanket, wet-chemical, water, no-power-off, "
+                                "lift-early, wet-chemical-close)");
 }
 
 const char* to_string(BotProfile p) {
@@ -33,6 +36,8 @@ const char* to_string(BotProfile p) {
         case BotProfile::wet_chemical: return "wet-chemical";
         case BotProfile::water: return "water";
         case BotProfile::no_power_off: return "no-power-off";
+        case BotProfile::lift_early: return "lift-early";
+        case BotProfile::wet_chemical_close: return "wet-chemical-close";
     }
     return "?";
 }
@@ -181,6 +186,17 @@ void TraineeBot::update(const TrainingGame& g, double t) {
                     lay_moved_at_ = t;
                     lay_down_at_ = -1;
                 }
+                break;
+            }
+            if (s.action == "lift_blanket") {
+                // Facing the pan, a moment later (its tabs are in reach where it lies), taken
+                // by the tabs and carried off the pan, stepping back.
+                const vec3 rim = g.scenario().kitchen->pan.rim_centre;
+                const double since = t - phase_since_;
+                if (since < 2.3) (void)face(g, vec2(rim.x, rim.z));
+                command_.interact = since > 2.0 && since < 2.2;
+                if (since > 2.3) command_.stick = vec2(0.0f, -0.6f);
+                if (since > 4.0) next_step();
                 break;
             }
             if (s.action == "enter_basket") {

@@ -468,6 +468,7 @@ training::Score TrainingGame::score() const {
         k.cover_when_laid = kitchen_log_.cover_when_laid;
         k.lifted_hot = kitchen_log_.lifted_hot;
         k.water_on_oil = kitchen_log_.flare_up_s.has_value();
+        k.splashed = kitchen_log_.splash_s.has_value();
         in.kitchen = k;
     }
     return training::score_session(in);

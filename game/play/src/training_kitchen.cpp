@@ -92,6 +92,22 @@ void TrainingGame::step_kitchen(double dt) {
     in.water_kg = holding_ && (agent == "water" || agent == "foam") ? agent_kg : 0.0;  // both water-based
     in.wet_chemical_kg = holding_ && agent == "wet_chemical" ? agent_kg : 0.0;
     in.burning = fire_.surface_burning(k.pan_surface);
+    if (in.wet_chemical_kg > 0) {
+        // Used right, wet chemical is laid on gently from the stand-off; from nearer, its jet
+        // throws the burning oil about instead of settling on it.
+        const vec3 rim = k.pan.rim_centre;
+        const double d = glm::length(vec2(nozzle_.x - rim.x, nozzle_.z - rim.z));
+        if (d < k.pan.splash_within_m) {
+            if (!kitchen_log_.splash_s) {
+                kitchen_log_.splash_s = time_;
+                char what[96];
+                std::snprintf(what, sizeof what, "wet chemical from %.1f m: too close, the burning oil splashes", d);
+                event("splash", what);
+                fire_.ignite_within(rim + vec3(0.0f, 0.3f, 0.0f), 0.5f);
+            }
+            in.wet_chemical_kg = 0;  // thrown about, not laid on
+        }
+    }
     const bool was_sealed = oil_->sealed();
     const training::OilEvent happened = oil_->step(dt, in);
     if (oil_->sealed() && !was_sealed && !kitchen_log_.covered_s) kitchen_log_.covered_s = time_;

@@ -194,6 +194,7 @@ Json kitchen_json(const TrainingGame& game) {
             {"covered_s", seconds_or_null(k.covered_s)},
             {"smothered_s", seconds_or_null(k.smothered_s)},
             {"flare_up_s", seconds_or_null(k.flare_up_s)},
+            {"splash_s", seconds_or_null(k.splash_s)},
             {"rekindles", k.rekindles},
             {"lifted_hot", k.lifted_hot},
             {"oil_max_c", round3(oil->max_temperature_c())},

@@ -230,7 +230,8 @@ options:
   --bot PROFILE      with --scenario: a scripted trainee plays it through simulated
                      devices (the Wii remote's bytes, the extinguisher's GPIO edges):
                      pass, aim-high, squeeze-first, no-sweep or stand (upright through the
-                     smoke); --record keeps its devices;
+                     smoke); in the kitchen blanket, wet-chemical, water, no-power-off,
+                     lift-early or wet-chemical-close; --record keeps its devices;
                      with --window it is shown playing, at the session clock's pace
   --instructor KEYS  with --bot: the instructor's keys at session times, e.g. F3@40,F1@20
                      (F1 pause/resume, F2 escalate the fire, F3 force a rekindle, F4 make

@@ -54,6 +54,7 @@ void read_pan(const ConfigNode& n, OilPanSpec& pan) {
     non_negative("flare_up_kw", pan.flare_up_kw);
     positive("flare_up_s", pan.flare_up_s);
     positive("flare_up_radius_m", pan.flare_up_radius_m);
+    non_negative("splash_within_m", pan.splash_within_m);
     non_negative("wet_chemical_cooling_kj_per_kg", pan.wet_chemical_cooling_kj_per_kg);
     positive("wet_chemical_seal_kg_per_m2", pan.wet_chemical_seal_kg_per_m2);
     non_negative("seal_decay_per_s", pan.seal_decay_per_s);

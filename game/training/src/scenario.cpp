@@ -283,13 +283,14 @@ std::vector<RouteStep> read_route(const ConfigNode& route, const Scenario& s) {
         step.walk = r.has("to");
         if (step.walk) step.to = as_vec2(r["to"]);
         step.action = r.get_or<std::string>("action", "");
-        static const char* actions[] = {"",       "open",      "pickup",       "instruct",   "fight", "enter_basket",
-                                        "ladder", "power_off", "take_blanket", "lay_blanket"};
+        static const char* actions[] = {"",       "open",      "pickup",       "instruct",    "fight",       "enter_basket",
+                                        "ladder", "power_off", "take_blanket", "lay_blanket", "lift_blanket"};
         if (std::find(std::begin(actions), std::end(actions), step.action) == std::end(actions))
             r["action"].fail(
                 "expected \"open\", \"pickup\", \"instruct\", \"fight\", \"enter_basket\", \"ladder\", \"power_off\", "
                 "\"take_blanket\" or \"lay_blanket\"");
-        if (!step.walk && step.action != "fight" && step.action != "ladder") r.fail("a step needs \"to\" unless it fights or works the ladder");
+        if (!step.walk && step.action != "fight" && step.action != "ladder" && step.action != "lift_blanket")
+            r.fail("a step needs \"to\" unless it fights, works the ladder or lifts the blanket");
         step.target = r.get_or<std::string>("target", "");
         if (step.action == "fight" && std::none_of(s.targets.begin(), s.targets.end(), [&](const FireTarget& t) { return t.name == step.target; }) &&
             !(s.targets.empty() && step.target.empty()))

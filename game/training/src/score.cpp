@@ -31,6 +31,7 @@ Score score_session(const ScoreInput& in) {
     }
     if (in.kitchen && !in.kitchen->power_off_first) add("stove_left_on", -10, 0);
     if (in.kitchen && in.kitchen->water_on_oil) add("water_on_oil", -20, 0);
+    if (in.kitchen && in.kitchen->splashed) add("oil_splashed", -10, 0);
     add("pass_steps", 8.0 * in.pass.steps_done(), 32);
     add("pass_order", in.pass.in_order() ? 8.0 : 0.0, 8);
     double standoff = 0;

@@ -66,7 +66,7 @@ struct SmokeExposure {
 };
 // What happened at the kitchen's stove (none elsewhere), for the report.
 struct KitchenLog {
-    std::optional<double> power_off_s, blanket_taken_s, blanket_laid_s, covered_s, smothered_s, flare_up_s, first_agent_s;
+    std::optional<double> power_off_s, blanket_taken_s, blanket_laid_s, covered_s, smothered_s, flare_up_s, first_agent_s, splash_s;
     std::uint32_t rekindles = 0;  // the oil lit again: lifted too soon, or the stove left on
     double cover_when_laid = 0;  // the share of the rim the blanket covered when first let go
     bool lifted_hot = false;  // the blanket was taken off the pan with the oil still above its autoignition

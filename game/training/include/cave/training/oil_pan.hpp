@@ -36,6 +36,7 @@ struct OilPanSpec {
     double smother_s = 2.0;  // starved this long, the flames are out
     double reflash_s = 1.5;  // hot and open this long, it lights again
     double flare_up_kw = 1500, flare_up_s = 2.5, flare_up_radius_m = 1.2;  // the fireball
+    double splash_within_m = 1.0;  // wet chemical from nearer than this splashes the burning oil about
     double wet_chemical_cooling_kj_per_kg = 150;  // what a kg of wet chemical takes from the oil
     double wet_chemical_seal_kg_per_m2 = 4.0;  // a whole soap layer
     double seal_decay_per_s = 0.004;  // the hot oil breaks the soap down

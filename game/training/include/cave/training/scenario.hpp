@@ -70,7 +70,8 @@ struct RouteStep {
     // "", "open" (the nearest door), "pickup" (the extinguisher of type `target`, else the
     // nearest), "instruct" (the people near), "fight" (the fire `target` from here),
     // "enter_basket", "ladder" (move it to raise/turn/length), "power_off" (the stove's
-    // isolator), "take_blanket" (from its holder), "lay_blanket" (over the pan, from here)
+    // isolator), "take_blanket" (from its holder), "lay_blanket" (over the pan, from here),
+    // "lift_blanket" (take it off the pan again, two seconds on)
     std::string action;
     std::string target;
     float raise_deg = 0, turn_deg = 0, length = 0;

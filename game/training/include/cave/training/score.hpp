@@ -13,7 +13,8 @@
 //   stove off    20  the power switched off before the pan was covered
 //   covered      20  the share of the pan's rim the blanket covered when let go
 //   left on      20  the blanket not lifted while the oil was still hot
-// and with an extinguisher the stove left on costs 10 and water on the oil 20.
+// and with an extinguisher the stove left on costs 10, splashing the oil (wet chemical from
+// too near) 10 and water on the oil 20.
 
 #include <optional>
 #include <string>
@@ -39,6 +40,7 @@ struct ScoreInput {
         double cover_when_laid = 0;
         bool lifted_hot = false;
         bool water_on_oil = false;
+        bool splashed = false;
     };
     std::optional<Kitchen> kitchen;
 };
