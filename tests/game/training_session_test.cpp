@@ -315,6 +315,17 @@ TEST(TrainingSession, KitchenGoldenFrames) {
     expect_golden_frames(water.out_dir, "kitchen-water-", {8});
 }
 
+TEST(TrainingSession, KitchenGoldenFramesWetChemicalAndTheStoveLeftOn) {
+    // The wet chemical's soft spray settling on the pan; and the blanket over the pan with
+    // the stove left on, the oil alight again round it.
+    const RenderSettings chemical = golden_render("training-golden-kitchen-wet-chemical");
+    EXPECT_EQ(replay("wet-chemical", 2, chemical, "kitchen").result.validation_errors, 0u);
+    expect_golden_frames(chemical.out_dir, "kitchen-wet-chemical-", {14});
+    const RenderSettings left_on = golden_render("training-golden-kitchen-no-power-off");
+    EXPECT_EQ(replay("no-power-off", 2, left_on, "kitchen").result.validation_errors, 0u);
+    expect_golden_frames(left_on.out_dir, "kitchen-no-power-off-", {20, 40});
+}
+
 TEST(TrainingSession, SmokeGoldenFrames) {
     // The trainee who stays upright (stand): the living room's door opening on its smoke
     // layer, then the head in it -- a few metres of sight at most, the flames' glow.

@@ -387,6 +387,7 @@ void TrainingGame::update_stage() {
     const bool blanket_work = blanket_ && !holding_ && blanket_->state() != training::FireBlanket::State::stowed;
     if (outcome_.outcome == "extinguished" || outcome_.outcome == "evacuated") next = "done";
     else if (kitchen_log_.flare_up_s) next = "flare_up";
+    else if (oil_ && power_on_ && kitchen_log_.rekindles > 0 && fire_.burning()) next = "power_off";  // alight again on a live stove
     else if (blanket_work) next = blanket_->state() == training::FireBlanket::State::held ? "lay_blanket" : oil_->sealed() ? "wait" : "lay_blanket";
     else if (oil_ && !holding_ && power_on_ && fire_.burning()) next = "power_off";
     else if (crowd_ && crowd_->out() + crowd_->leaving() < crowd_->people()) next = "evacuate";
