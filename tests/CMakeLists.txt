@@ -51,7 +51,7 @@ cave_test(test_display
 
 cave_test(test_cluster
   SOURCES engine/cluster/frame_packet_test.cpp engine/cluster/screen_assignment_test.cpp
-  DEPS cave::cluster LABELS unit)
+  DEPS cave::cluster PkgConfig::zstd LABELS unit)
 
 cave_test(test_audio
   SOURCES engine/audio/sound_synth_test.cpp engine/audio/spatial_mix_test.cpp
@@ -244,6 +244,22 @@ cave_test(test_kinect
   SOURCES devices/kinect/usb_plan_test.cpp
   DEPS cave::kinect LABELS unit)
 target_compile_definitions(test_kinect PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Every fuzz target's kept corpus and regression inputs, replayed through its entry point
+# (tests/fuzz/replay_main.cpp instead of libFuzzer's): a crash found once stays found.
+include(${CMAKE_SOURCE_DIR}/tests/fuzz/targets.cmake)
+foreach(entry ${CAVE_FUZZ_TARGETS})
+  string(REPLACE "=" ";" parts ${entry})
+  list(POP_FRONT parts name)
+  string(REPLACE "," ";" parts ${parts})
+  add_executable(replay_${name} fuzz/${name}_fuzz.cpp fuzz/replay_main.cpp)
+  target_link_libraries(replay_${name} PRIVATE ${parts})
+  cave_target_settings(replay_${name})
+  add_test(NAME fuzz_replay_${name} COMMAND replay_${name} ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/${name}
+                                                          ${CMAKE_SOURCE_DIR}/tests/fuzz/regressions/${name})
+  set_tests_properties(fuzz_replay_${name} PROPERTIES LABELS unit)
+  set_property(GLOBAL APPEND PROPERTY CAVE_UNIT_TESTS replay_${name})
+endforeach()
 
 # The unit tests' programs and what they run (the cave program, the device-lost layer), and
 # nothing else: the sanitizer pass of .ci/run builds this instead of everything (no

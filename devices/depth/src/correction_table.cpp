@@ -54,14 +54,19 @@ void DepthCorrectionTable::for_each_cell_around(float u, float v, float measured
             }
 }
 
+void DepthCorrectionTable::grid(const CorrectionTableLayout& layout, std::uint32_t& nx, std::uint32_t& ny, std::uint32_t& nb) {
+    nx = (layout.width - 1 + layout.cell_px - 1) / layout.cell_px + 1;
+    ny = (layout.height - 1 + layout.cell_px - 1) / layout.cell_px + 1;
+    // (Clamped before the cast: a float past the integer's range has no integer to be.)
+    const float bins = std::ceil((layout.max_mm - layout.min_mm) / layout.bin_mm);
+    nb = bins >= 2.0f && bins < 1e9f ? static_cast<std::uint32_t>(bins) : bins >= 1e9f ? 1000000000u : 2u;
+}
+
 DepthCorrectionTable::DepthCorrectionTable(const CorrectionTableLayout& layout, const DepthIntrinsics& intrinsics)
     : layout_(layout), intrinsics_(intrinsics) {
     if (layout.cell_px == 0 || layout.width < 2 || layout.height < 2 || !(layout.bin_mm > 0.0f) || !(layout.max_mm > layout.min_mm))
         throw std::invalid_argument("depth correction table: a bad layout");
-    nx_ = (layout.width - 1 + layout.cell_px - 1) / layout.cell_px + 1;
-    ny_ = (layout.height - 1 + layout.cell_px - 1) / layout.cell_px + 1;
-    nb_ = static_cast<std::uint32_t>(std::ceil((layout.max_mm - layout.min_mm) / layout.bin_mm));
-    nb_ = std::max(nb_, 2u);
+    grid(layout, nx_, ny_, nb_);
     const std::size_t cells = static_cast<std::size_t>(nx_) * ny_ * nb_;
     sum_.assign(cells, 0.0f);
     weight_.assign(cells, 0.0f);
@@ -260,9 +265,21 @@ DepthCorrectionTable DepthCorrectionTable::load(const std::filesystem::path& pat
     get(observations);
     if (!f) throw std::runtime_error(path.string() + ": truncated header");
     if (layout.width < 2 || layout.height < 2 || layout.width > 8192 || layout.height > 8192 || layout.cell_px == 0 || layout.cell_px > 1024 ||
-        !(layout.bin_mm >= 1.0f) || !(layout.max_mm > layout.min_mm) || layout.max_mm > 65535.0f || !(k.fx > 0.0f) || !(k.fy > 0.0f) ||
-        !std::isfinite(k.k1 + k.k2 + k.p1 + k.p2 + k.k3))
+        !(layout.bin_mm >= 1.0f) || !(layout.min_mm >= 0.0f) || !(layout.max_mm - layout.min_mm >= layout.bin_mm) || layout.max_mm > 65535.0f ||
+        !(k.fx > 0.0f) || !(k.fy > 0.0f) || !std::isfinite(k.k1 + k.k2 + k.p1 + k.p2 + k.k3))
         throw std::runtime_error(path.string() + ": header: impossible layout or intrinsics");
+    // The cells the header promises against the bytes the file holds, before anything is
+    // allocated for them: a few bytes of header must not claim gigabytes.
+    std::uint32_t nx = 0, ny = 0, nb = 0;
+    grid(layout, nx, ny, nb);
+    const std::uint64_t cells = std::uint64_t{nx} * ny * nb;
+    const auto header_end = f.tellg();
+    f.seekg(0, std::ios::end);
+    const auto remaining = static_cast<std::uint64_t>(f.tellg() - header_end);
+    f.seekg(header_end);
+    if (remaining < cells * 2 * sizeof(float))
+        throw std::runtime_error(path.string() + ": truncated: the header promises " + std::to_string(cells) + " cells");
+    if (remaining > cells * 2 * sizeof(float)) throw std::runtime_error(path.string() + ": trailing bytes after the table");
     DepthCorrectionTable t(layout, k);
     t.observations_ = observations;
     std::vector<float> values(t.sum_.size());

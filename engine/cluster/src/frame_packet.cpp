@@ -13,6 +13,7 @@ namespace {
 constexpr std::uint32_t packet_magic = 0x46564143u;  // "CAVF" little-endian
 constexpr std::uint32_t packet_version = 3;  // 2: smoke volumes; 3: particle flip-books
 constexpr std::size_t packet_prefix = 16;  // magic, version, body size
+constexpr std::uint64_t max_body_bytes = std::uint64_t{1} << 28;  // 256 MB: far past any frame's draw list
 
 // Section keys. Dynamic meshes take the upper half: the flag plus the mesh's index.
 enum : std::uint32_t {
@@ -249,7 +250,15 @@ FrameHeader FramePacketDecoder::decode(std::span<const std::byte> packet, DrawLi
     if (version != packet_version)
         throw PacketError("frame packet: version " + std::to_string(version) + ", this node reads " + std::to_string(packet_version) +
                           " (mixed builds in one job?)");
-    if (body_size > (std::uint64_t{1} << 32)) throw PacketError("frame packet: body of " + std::to_string(body_size) + " bytes is implausible");
+    // What the prefix and the zstd frame say must agree, and be a frame's size, before
+    // anything is allocated for it: sixteen bytes must not claim gigabytes.
+    if (body_size > max_body_bytes) throw PacketError("frame packet: body of " + std::to_string(body_size) + " bytes is implausible");
+    const unsigned long long framed = ZSTD_getFrameContentSize(packet.data() + packet_prefix, packet.size() - packet_prefix);
+    if (framed != body_size)
+        throw PacketError("frame packet: its prefix says a body of " + std::to_string(body_size) + " bytes, its zstd frame " +
+                          (framed == ZSTD_CONTENTSIZE_ERROR     ? std::string("is damaged")
+                           : framed == ZSTD_CONTENTSIZE_UNKNOWN ? std::string("does not say")
+                                                                : std::to_string(framed)));
     body_.resize(body_size);
     const std::size_t z =
         ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(dctx_), body_.data(), body_.size(), packet.data() + packet_prefix, packet.size() - packet_prefix);

@@ -3,7 +3,12 @@
 // crash or a silently wrong frame.
 #include <gtest/gtest.h>
 
+#include <zstd.h>
+
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "cave/cluster/frame_packet.hpp"
 
@@ -96,9 +101,43 @@ void expect_same(const DrawList& a, const DrawList& b) {
     EXPECT_TRUE(same_bytes(a.lights.point_position, b.lights.point_position));
     EXPECT_TRUE(same_bytes(a.lights.point_color, b.lights.point_color));
     EXPECT_TRUE(same_bytes(a.smoke, b.smoke));
+    EXPECT_EQ(a.particle_flipbook[0], b.particle_flipbook[0]);
+    EXPECT_EQ(a.particle_flipbook[1], b.particle_flipbook[1]);
     EXPECT_EQ(a.triangles, b.triangles);
     EXPECT_EQ(a.bounds.min, b.bounds.min);
     EXPECT_EQ(a.bounds.max, b.bounds.max);
+}
+
+TEST(FramePacket, TheFuzzersSeedsAreTheEncodersPackets) {
+    // tests/fuzz/corpus/frame_packet/: a key packet and a delta after it, each as a body
+    // (mode byte 0: the fuzz target compresses it) and as the packet itself (mode byte 1),
+    // written by the encoder when CAVE_WRITE_FUZZ_SEEDS names the folder; here, at least,
+    // the seeds as the encoder writes them now decode.
+    AssetStore master = make_assets(), node = make_assets();
+    FramePacketEncoder encoder;
+    FramePacketDecoder decoder;
+    const char* dir = std::getenv("CAVE_WRITE_FUZZ_SEEDS");
+    for (int k = 0; k < 2; ++k) {
+        DrawList draws = make_draws(0.5f + static_cast<float>(k));
+        draws.particle_flipbook[1] = TextureHandle{};
+        FrameHeader h;
+        h.frame = static_cast<std::uint64_t>(k);
+        const auto packet = encoder.encode(h, draws, master);
+        std::uint64_t body_size = 0;
+        std::memcpy(&body_size, packet.data() + 8, 8);
+        std::vector<std::byte> body(body_size);
+        ASSERT_EQ(ZSTD_decompress(body.data(), body.size(), packet.data() + 16, packet.size() - 16), body_size);
+        DrawList decoded;
+        EXPECT_NO_THROW((void)decoder.decode(packet, decoded, node));
+        if (!dir) continue;
+        const std::string name = k == 0 ? "key" : "delta";
+        std::ofstream(std::filesystem::path(dir) / (name + "-body"), std::ios::binary)
+            .put('\0')
+            .write(reinterpret_cast<const char*>(body.data()), static_cast<std::streamsize>(body.size()));
+        std::ofstream(std::filesystem::path(dir) / (name + "-packet"), std::ios::binary)
+            .put('\1')
+            .write(reinterpret_cast<const char*>(packet.data()), static_cast<std::streamsize>(packet.size()));
+    }
 }
 
 TEST(FramePacket, NodesDecodeExactlyWhatTheMasterDrewFrameAfterFrame) {

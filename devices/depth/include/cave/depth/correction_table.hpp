@@ -71,6 +71,8 @@ public:
 
 private:
     static constexpr float min_weight = 0.05f;
+    // The nodes across and down and the depth bins a layout has.
+    static void grid(const CorrectionTableLayout& layout, std::uint32_t& nx, std::uint32_t& ny, std::uint32_t& nb);
     static constexpr float dense_step_mm = 4.0f;
     void build_dense();
     // The eight cells about (pixel, measured depth) with their trilinear weights.

@@ -1,0 +1,33 @@
+// libFuzzer: arbitrary bytes as a depth-correction table file, CAVEDLT1 or CAVEDLT2
+// (tools/fuzz): load() must read it or throw std::runtime_error naming the file; a table
+// it reads must correct a pixel without trouble.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cave/depth/correction_table.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    static const std::filesystem::path file = std::filesystem::temp_directory_path() / ("cave-fuzz-dlt-" + std::to_string(::getpid()) + ".bin");
+    {
+        std::ofstream out(file, std::ios::binary | std::ios::trunc);
+        out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    }
+    try {
+        const cave::DepthCorrectionTable table = cave::DepthCorrectionTable::load(file);
+        const auto& layout = table.layout();
+        (void)table.correction_mm(0.5f * static_cast<float>(layout.width), 0.5f * static_cast<float>(layout.height), 1500.0f);
+        (void)table.coverage();
+        if (std::uint64_t{layout.width} * layout.height <= (1u << 20)) {
+            std::vector<std::uint16_t> frame(std::size_t{layout.width} * layout.height, 1500);
+            table.apply(frame);
+        }
+    } catch (const std::runtime_error&) {}
+    return 0;
+}

@@ -1,0 +1,13 @@
+# The fuzz targets (docs/testing.md, "Fuzzing"): NAME=LIBRARY[,LIBRARY...], each
+# tests/fuzz/NAME_fuzz.cpp. tools/fuzz builds them under libFuzzer (build-fuzz/, clang);
+# tests/CMakeLists.txt replays each one's kept corpus and regression inputs through the same
+# entry point in every build (ctest fuzz_replay_NAME, label unit).
+set(CAVE_FUZZ_TARGETS
+  mcap_reader=cave::record
+  wiimote_report=cave::wiimote
+  depth_frame=cave::depth
+  dtrack=cave::tracker
+  console_request=cave::console
+  frame_packet=cave::cluster,PkgConfig::zstd
+  scenario=cave::training
+  depth_table=cave::depth)
