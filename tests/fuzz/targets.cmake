@@ -10,4 +10,6 @@ set(CAVE_FUZZ_TARGETS
   console_request=cave::console
   frame_packet=cave::cluster,PkgConfig::zstd
   scenario=cave::training
-  depth_table=cave::depth)
+  depth_table=cave::depth
+  config_files=cave::display,cave::input,cave::hal,cave::scene
+  gltf=cave::scene)

@@ -53,6 +53,12 @@ JsonDocument parse_json(std::string_view text, std::string file_name) {
         if (auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
         throw ConfigError(std::move(file_name), "",
                           "malformed JSON at line " + std::to_string(line) + ", column " + std::to_string(column) + ": " + what);
+    } catch (const Json::exception& e) {
+        // Not a syntax error but still the text's fault: a number past a double's range
+        // ("1e400" is out_of_range 406), bytes that are not UTF-8.
+        std::string what = e.what();
+        if (auto bracket = what.find("] "); bracket != std::string::npos) what = what.substr(bracket + 2);
+        throw ConfigError(std::move(file_name), "", "malformed JSON: " + what);
     }
 }
 

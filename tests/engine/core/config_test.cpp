@@ -69,6 +69,12 @@ TEST(Config, MalformedJsonGivesLineAndColumn) {
     EXPECT_NE(e.find("bad.json: (root): malformed JSON at line 3, column 8"), std::string::npos) << e;
 }
 
+TEST(Config, ANumberPastADoublesRangeIsAConfigErrorNotAnotherException) {
+    // Found by the config_files fuzz target: nlohmann throws out_of_range, not parse_error.
+    const std::string e = error_of([] { parse_json(R"({"fx": 4464444444444e444444444444444})", "lens.json"); });
+    EXPECT_NE(e.find("lens.json: (root): malformed JSON: number overflow"), std::string::npos) << e;
+}
+
 TEST(Config, MissingFileIsAClearError) {
     EXPECT_EQ(error_of([] { load_json_file("/nonexistent/scene.json"); }), "/nonexistent/scene.json: (root): cannot open file (does it exist?)");
 }
