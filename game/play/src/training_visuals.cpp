@@ -144,7 +144,31 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
         mi.material = matte(assets, "extinguisher stands");
         world.add<MeshInstances>(stands_, std::move(mi));
     }
-    if (game.blanket()) blanket_ = make("Fire Blanket");  // its mesh comes when it leaves the holder
+    if (const training::FireBlanket* b = game.blanket()) {
+        // Its mesh exists from the start (so a render cluster's nodes hold it at the same
+        // index), folded into the holder and hidden until the blanket is taken.
+        blanket_ = make("Fire Blanket");
+        Material m;
+        m.name = "fire blanket";
+        m.base_color_factor = vec4(0.86f, 0.84f, 0.78f, 1.0f);  // glass-fibre cloth
+        m.metallic = 0.0f;
+        m.roughness = 0.95f;
+        m.double_sided = true;
+        ClothSpec grid;
+        grid.columns = grid.rows = b->columns();
+        Mesh mesh;
+        mesh.name = "fire blanket";
+        mesh.dynamic = true;
+        MeshPrimitive prim;
+        prim.material = assets.add(m);
+        prim.indices = cloth_triangles(grid, 0);
+        const std::vector<vec3> folded(std::size_t{grid.columns} * grid.rows, b->spec().holder);
+        write_particle_mesh(folded, prim.indices, prim);
+        mesh.bounds = prim.bounds;
+        mesh.primitives.push_back(std::move(prim));
+        blanket_mesh_ = assets.add(std::move(mesh));
+        world.add<MeshRenderer>(blanket_, MeshRenderer{blanket_mesh_, {}, false});
+    }
     text_ = make("Instructions");
     world.add<DebugLines>(text_, DebugLines{{}, false});
     update(world);
@@ -286,25 +310,7 @@ void TrainingVisuals::update_kitchen(World& world) {
     }
     // The blanket as the cloth lies, once it is out of its holder.
     if (const training::FireBlanket* b = game_.blanket(); b && b->state() != training::FireBlanket::State::stowed) {
-        if (!blanket_mesh_.valid()) {
-            Material m;
-            m.name = "fire blanket";
-            m.base_color_factor = vec4(0.86f, 0.84f, 0.78f, 1.0f);  // glass-fibre cloth
-            m.metallic = 0.0f;
-            m.roughness = 0.95f;
-            m.double_sided = true;
-            Mesh mesh;
-            mesh.name = "fire blanket";
-            mesh.dynamic = true;
-            MeshPrimitive prim;
-            prim.material = assets_.add(m);
-            prim.indices = b->triangles();
-            write_particle_mesh(b->particles().position, b->triangles(), prim);
-            mesh.bounds = prim.bounds;
-            mesh.primitives.push_back(std::move(prim));
-            blanket_mesh_ = assets_.add(std::move(mesh));
-            world.add<MeshRenderer>(blanket_, MeshRenderer{blanket_mesh_, {}, true});
-        }
+        world.get<MeshRenderer>(blanket_).visible = true;
         Mesh& mesh = assets_.edit(blanket_mesh_);
         write_particle_mesh(b->particles().position, b->triangles(), mesh.primitives.at(0));
         mesh.bounds = mesh.primitives[0].bounds;
