@@ -3,12 +3,10 @@
 // scene -- the rest is the file. JSON through ConfigNode into its loader; the only answer
 // to bad input is a ConfigError naming the file and field. (Scenario files have their own
 // target.)
-#include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "cave/core/config.hpp"
@@ -18,20 +16,12 @@
 #include "cave/input/action_map.hpp"
 #include "cave/scene/behaviour.hpp"
 #include "cave/scene/scene_loader.hpp"
+#include "fuzz_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 1) return 0;
     // In a folder of its own: a scene's relative paths (models, prefabs) resolve inside it.
-    static const std::filesystem::path dir = [] {
-        const auto d = std::filesystem::temp_directory_path() / ("cave-fuzz-config-" + std::to_string(::getpid()));
-        std::filesystem::create_directories(d);
-        return d;
-    }();
-    const std::filesystem::path file = dir / "file.json";
-    {
-        std::ofstream out(file, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
-    }
+    const auto file = cave::fuzz::write_input("file.json", data + 1, size - 1);
     try {
         switch (data[0] % 4) {
             case 0: (void)cave::load_display_config(file); break;

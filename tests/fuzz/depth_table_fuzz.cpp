@@ -1,24 +1,19 @@
 // libFuzzer: arbitrary bytes as a depth-correction table file, CAVEDLT1 or CAVEDLT2
 // (tools/fuzz): load() must read it or throw std::runtime_error naming the file; a table
 // it reads must correct a pixel without trouble.
-#include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "cave/depth/correction_table.hpp"
+#include "fuzz_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const std::filesystem::path file = std::filesystem::temp_directory_path() / ("cave-fuzz-dlt-" + std::to_string(::getpid()) + ".bin");
-    {
-        std::ofstream out(file, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-    }
+    const auto file = cave::fuzz::write_input("table.dlt", data, size);
     try {
         const cave::DepthCorrectionTable table = cave::DepthCorrectionTable::load(file);
         const auto& layout = table.layout();

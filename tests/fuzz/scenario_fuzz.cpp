@@ -2,26 +2,20 @@
 // ConfigNode into load_scenario, the building and the smoke model the game makes of it.
 // The only answer to bad input is a ConfigError naming the file and field; any other
 // exception, a crash or a hang is a finding.
-#include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "cave/core/config.hpp"
+#include "fuzz_file.hpp"
 #include "cave/training/building.hpp"
 #include "cave/training/building_smoke.hpp"
 #include "cave/training/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    // load_scenario reads a file (a scenario may extend another beside it).
-    static const std::filesystem::path file = std::filesystem::temp_directory_path() / ("cave-fuzz-scenario-" + std::to_string(::getpid()) + ".json");
-    {
-        std::ofstream out(file, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-    }
+    const auto file = cave::fuzz::write_input("scenario.json", data, size);  // load_scenario reads a file (it may extend another)
     try {
         const cave::training::Scenario s = cave::training::load_scenario(file);
         const cave::training::Building building(s);

@@ -129,6 +129,90 @@ void TraineeBot::hold_blanket(const TrainingGame& g, float pitch, bool towards_p
     command_.aim = glm::normalize(vec3(glm::inverse(rig) * vec4(world_dir, 0.0f)));
 }
 
+// A route step's action, once the trainee has walked there.
+void TraineeBot::act(const TrainingGame& g, double t, const std::vector<training::RouteStep>& route) {
+    const auto& s = route[step_];
+    if (s.action == "fight") {
+        if (face(g, vec2(g.target().aim.x, g.target().aim.z))) start_fight(g, t);
+        return;
+    }
+    if (s.action == "ladder") {
+        if (work_ladder(g, s.raise_deg, s.turn_deg, s.length)) next_step(t);
+        return;
+    }
+    if (s.action == "lay_blanket") {
+        const vec3 rim = g.scenario().kitchen->pan.rim_centre;
+        if (face(g, vec2(rim.x, rim.z))) {
+            enter(Phase::lay, t);
+            lay_closest_ = 1e9f;
+            lay_moved_at_ = t;
+            lay_down_at_ = -1;
+        }
+        return;
+    }
+    if (s.action == "lift_blanket") {
+        // Facing the pan, a moment later (its tabs are in reach where it lies), taken
+        // by the tabs and carried off the pan, stepping back.
+        const vec3 rim = g.scenario().kitchen->pan.rim_centre;
+        const double since = t - phase_since_;
+        if (since < 2.3) (void)face(g, vec2(rim.x, rim.z));
+        command_.interact = since > 2.0 && since < 2.2;
+        if (since > 2.3) command_.stick = vec2(0.0f, -0.6f);
+        if (since > 4.0) next_step(t);
+        return;
+    }
+    if (s.action == "enter_basket") {
+        command_.pin = false;  // a fresh extinguisher waits in the basket: the pin goes back in
+        if (g.ladder() && g.ladder()->in_basket) {
+            next_step(t);
+            return;
+        }
+    }
+    // Turn to what to use, then press the button briefly.
+    const vec2 look = look_target(g, route);
+    if (!face(g, look)) {
+        phase_since_ = t;
+        return;
+    }
+    command_.interact = t - phase_since_ < 0.2;
+    if (t - phase_since_ > 0.3) enter(Phase::wait, t);
+    return;
+}
+
+// What a step's button is pressed facing: a door, towards the next step through it; the
+// extinguisher of the step's type, the basket, the stove's switch or the blanket: to it.
+vec2 TraineeBot::look_target(const TrainingGame& g, const std::vector<training::RouteStep>& route) const {
+    const auto& s = route[step_];
+    vec3 e = g.scenario().extinguisher_position;
+    for (const training::ExtinguisherStand& stand : g.scenario().extinguishers)
+        if (stand.type == s.target) e = stand.position;
+    const vec3 basket = g.basket_position();
+    const auto& kitchen = g.scenario().kitchen;
+    const vec3 kitchen_item = !kitchen ? vec3(0.0f) : s.action == "power_off" ? kitchen->isolator : kitchen->blanket.holder;
+    return s.action == "pickup"         ? vec2(e.x, e.z)
+           : s.action == "enter_basket" ? vec2(basket.x, basket.z)
+           : (s.action == "power_off" || s.action == "take_blanket")
+               ? vec2(kitchen_item.x, kitchen_item.z)
+               : (step_ + 1 < route.size() && route[step_ + 1].walk ? route[step_ + 1].to : s.to);
+}
+
+void TraineeBot::enter(Phase p, double t) {
+    phase_ = p;
+    phase_since_ = t;
+}
+
+void TraineeBot::next_step(double t) {
+    ++step_;
+    enter(Phase::route, t);
+}
+
+void TraineeBot::start_fight(const TrainingGame& g, double t) {
+    enter(Phase::fight, t);
+    fight_start_ = t;
+    squeeze_start_ = quiet_since_ = -1;
+    fight_target_ = g.target_index();
+}
+
 void TraineeBot::update(const TrainingGame& g, double t) {
     keep_low(g, t);
     command_.interact = false;
@@ -136,27 +220,13 @@ void TraineeBot::update(const TrainingGame& g, double t) {
     command_.stick = vec2(0.0f);
     const auto& route = g.scenario().route_for(to_string(profile_));
     const vec2 here(g.position().x, g.position().z);
-    auto enter = [&](Phase p) {
-        phase_ = p;
-        phase_since_ = t;
-    };
-    auto next_step = [&] {
-        ++step_;
-        enter(Phase::route);
-    };
-    auto start_fight = [&] {
-        enter(Phase::fight);
-        fight_start_ = t;
-        squeeze_start_ = quiet_since_ = -1;
-        fight_target_ = g.target_index();
-    };
     switch (phase_) {
         case Phase::route: {
             if (step_ >= route.size()) {
                 // A route without fights ends at the scenario's stand-off.
                 const bool fought = std::any_of(route.begin(), route.end(),
                                                 [](const training::RouteStep& r) { return r.action == "fight" || r.action == "lay_blanket"; });
-                if (!fought) enter(Phase::standoff);
+                if (!fought) enter(Phase::standoff, t);
                 break;
             }
             const auto& s = route[step_];
@@ -164,78 +234,20 @@ void TraineeBot::update(const TrainingGame& g, double t) {
                 steer(g, s.to, true);
                 break;
             }
-            if (s.action.empty()) next_step();
-            else enter(Phase::act);
+            if (s.action.empty()) next_step(t);
+            else enter(Phase::act, t);
             break;
         }
-        case Phase::act: {
-            const auto& s = route[step_];
-            if (s.action == "fight") {
-                if (face(g, vec2(g.target().aim.x, g.target().aim.z))) start_fight();
-                break;
-            }
-            if (s.action == "ladder") {
-                if (work_ladder(g, s.raise_deg, s.turn_deg, s.length)) next_step();
-                break;
-            }
-            if (s.action == "lay_blanket") {
-                const vec3 rim = g.scenario().kitchen->pan.rim_centre;
-                if (face(g, vec2(rim.x, rim.z))) {
-                    enter(Phase::lay);
-                    lay_closest_ = 1e9f;
-                    lay_moved_at_ = t;
-                    lay_down_at_ = -1;
-                }
-                break;
-            }
-            if (s.action == "lift_blanket") {
-                // Facing the pan, a moment later (its tabs are in reach where it lies), taken
-                // by the tabs and carried off the pan, stepping back.
-                const vec3 rim = g.scenario().kitchen->pan.rim_centre;
-                const double since = t - phase_since_;
-                if (since < 2.3) (void)face(g, vec2(rim.x, rim.z));
-                command_.interact = since > 2.0 && since < 2.2;
-                if (since > 2.3) command_.stick = vec2(0.0f, -0.6f);
-                if (since > 4.0) next_step();
-                break;
-            }
-            if (s.action == "enter_basket") {
-                command_.pin = false;  // a fresh extinguisher waits in the basket: the pin goes back in
-                if (g.ladder() && g.ladder()->in_basket) {
-                    next_step();
-                    break;
-                }
-            }
-            // Turn to what to use (a door: towards the next step through it; the
-            // extinguisher or the basket: to it), then press the button briefly.
-            vec3 e = g.scenario().extinguisher_position;
-            for (const training::ExtinguisherStand& stand : g.scenario().extinguishers)
-                if (stand.type == s.target) e = stand.position;
-            const vec3 basket = g.basket_position();
-            const auto& kitchen = g.scenario().kitchen;
-            const vec3 kitchen_item = !kitchen ? vec3(0.0f) : s.action == "power_off" ? kitchen->isolator : kitchen->blanket.holder;
-            const vec2 look = s.action == "pickup"         ? vec2(e.x, e.z)
-                              : s.action == "enter_basket" ? vec2(basket.x, basket.z)
-                              : (s.action == "power_off" || s.action == "take_blanket")
-                                  ? vec2(kitchen_item.x, kitchen_item.z)
-                                  : (step_ + 1 < route.size() && route[step_ + 1].walk ? route[step_ + 1].to : s.to);
-            if (!face(g, look)) {
-                phase_since_ = t;
-                break;
-            }
-            command_.interact = t - phase_since_ < 0.2;
-            if (t - phase_since_ > 0.3) enter(Phase::wait);
-            break;
-        }
+        case Phase::act: act(g, t, route); break;
         case Phase::wait: {
             const std::string& action = route[step_].action;
             if (action == "enter_basket") {
-                if (g.ladder() && g.ladder()->in_basket) next_step();
-                else if (t - phase_since_ > 2.0) enter(Phase::act);  // refused or missed: try again
+                if (g.ladder() && g.ladder()->in_basket) next_step(t);
+                else if (t - phase_since_ > 2.0) enter(Phase::act, t);  // refused or missed: try again
                 break;
             }
             // The door swings (1 s); the extinguisher is in hand at once.
-            if (t - phase_since_ > (action == "open" ? 1.1 : 0.3)) next_step();
+            if (t - phase_since_ > (action == "open" ? 1.1 : 0.3)) next_step(t);
             break;
         }
         case Phase::standoff: {
@@ -244,13 +256,13 @@ void TraineeBot::update(const TrainingGame& g, double t) {
                 steer(g, so.position, true);
                 break;
             }
-            if (face(g, vec2(so.target.x, so.target.z))) start_fight();
+            if (face(g, vec2(so.target.x, so.target.z))) start_fight(g, t);
             break;
         }
         case Phase::fight:
             if (fight(g, t) && step_ < route.size()) {
                 command_.lever = false;
-                next_step();
+                next_step(t);
             }
             break;
         case Phase::lay: {
@@ -276,7 +288,7 @@ void TraineeBot::update(const TrainingGame& g, double t) {
             hold_blanket(g, carry_pitch + (laid_pitch - carry_pitch) * std::max(0.6f * near, down), true);
             const double since = lay_down_at_ < 0 ? -1 : t - lay_down_at_;
             command_.interact = since > 1.5 && since < 1.7;
-            if (since > 2.2) next_step();
+            if (since > 2.2) next_step(t);
             break;
         }
     }

@@ -16,6 +16,9 @@
 namespace cave {
 
 class TrainingGame;
+namespace training {
+struct RouteStep;
+}
 
 // pass: the drill done right, keeping low under smoke; stand: the same, walking upright
 // through the smoke; aim-high, squeeze-first, no-sweep: the drill's usual faults (upright).
@@ -58,12 +61,18 @@ private:
     // Holds the blanket's tabs out at `pitch` (radians above level), towards the pan or ahead.
     void hold_blanket(const TrainingGame& game, float pitch, bool towards_pan);
     bool careful() const;  // keeps low under smoke
+    enum class Phase { route, act, wait, standoff, fight, lay };
+    void enter(Phase p, double t);
+    void next_step(double t);
+    void start_fight(const TrainingGame& game, double t);
+    void act(const TrainingGame& game, double t, const std::vector<training::RouteStep>& route);
+    vec2 look_target(const TrainingGame& game, const std::vector<training::RouteStep>& route) const;
 
     BotProfile profile_;
     vec3 remote_position_;
     BotCommand command_;
     std::size_t step_ = 0;  // route step
-    enum class Phase { route, act, wait, standoff, fight, lay } phase_ = Phase::route;
+    Phase phase_ = Phase::route;
     double last_t_ = -1;
     double phase_since_ = 0, fight_start_ = -1, squeeze_start_ = -1, quiet_since_ = -1;
     std::size_t fight_target_ = 0;  // the game's target index when this fight began
