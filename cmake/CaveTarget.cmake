@@ -13,13 +13,22 @@ function(cave_target_settings target)
     -Wno-missing-field-initializers
     -ffp-contract=off
     # A precompiled header GCC cannot use is said, not silently parsed again.
-    $<$<CXX_COMPILER_ID:GNU>:-Winvalid-pch>)
+    $<$<CXX_COMPILER_ID:GNU>:-Winvalid-pch>
+    # Clang's -Wdouble-promotion also flags a float passed to a double parameter (every
+    # glm/JSON call with a float); GCC's, which the release build applies, keeps the useful
+    # part (float arithmetic silently done in double).
+    $<$<CXX_COMPILER_ID:Clang>:-Wno-double-promotion>)
   if(CAVE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(CAVE_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+  # The libFuzzer targets' coverage: every library compiled with it, so one sanitizer build
+  # serves the unit tests and the fuzzers alike (tools/fuzz; the fuzz targets link libFuzzer).
+  if(CAVE_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
   # The shared precompiled header (cave_pch below): the same flags, so it can be reused.
   # Shared objects are compiled position-independent and cannot take it.

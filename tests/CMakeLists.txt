@@ -32,7 +32,7 @@ endfunction()
 cave_test(test_core
   SOURCES engine/core/clock_test.cpp engine/core/rng_test.cpp engine/core/job_system_test.cpp
           engine/core/log_test.cpp engine/core/hash_test.cpp engine/core/config_test.cpp
-          engine/core/one_euro_test.cpp engine/core/sha256_test.cpp
+          engine/core/one_euro_test.cpp engine/core/sha256_test.cpp engine/core/utf8_test.cpp
   DEPS cave::core LABELS unit)
 
 cave_test(test_ecs
@@ -244,6 +244,10 @@ cave_test(test_kinect
   SOURCES devices/kinect/usb_plan_test.cpp
   DEPS cave::kinect LABELS unit)
 target_compile_definitions(test_kinect PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+cave_test(test_fuzz_mutators
+  SOURCES fuzz/mutator_test.cpp
+  DEPS cave::record PkgConfig::zstd nlohmann_json::nlohmann_json LABELS unit)
 
 # Every fuzz target's kept corpus and regression inputs, replayed through its entry point
 # (tests/fuzz/replay_main.cpp instead of libFuzzer's): a crash found once stays found.

@@ -4,6 +4,8 @@
 // message walks, decoding every message as the sample its channel says it is, and the
 // step log of a live session.
 // Build and run: tools/fuzz [seconds]   (clang with libFuzzer; see the script)
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <span>
 
@@ -12,6 +14,7 @@
 #include "cave/record/replay.hpp"
 #include "cave/record/sample_codec.hpp"
 #include "cave/record/step_log.hpp"
+#include "mcap_mutator.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace cave;
@@ -35,6 +38,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         while (cursor.next(m)) bytes -= m.data.size();
         cursor.seek(recording_end(reader));
         (void)recorded_session(reader);
+        // What `cave replay-info --json` and a replay's report put into JSON: the file's
+        // names and metadata (dump() throws on text that is not UTF-8).
+        nlohmann::json names = {{"profile", reader.profile()}, {"library", reader.library()}};
+        for (const auto& [id, c] : reader.channels()) names["channels"].push_back({c.topic, c.message_encoding, c.metadata});
+        for (const auto& [id, sc] : reader.schemas()) names["schemas"].push_back({sc.name, sc.encoding});
+        for (const auto& [name, values] : reader.metadata()) names["metadata"][name] = values;
+        (void)names.dump();
         // A live session's step log, and where it places each message.
         if (const auto log = StepLog::read(reader)) {
             reader.for_each_message([&](const McapMessage& msg) { (void)log->delivered_at(msg.channel_id, msg.sequence); });
@@ -43,3 +53,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const RecordError&) {}
     return 0;
 }
+
+#ifdef CAVE_LIBFUZZER
+// Structure-aware: records changed inside their chunks, the CRCs made right again
+// (mcap_mutator.hpp), so what the decoders do with well-framed nonsense is explored.
+extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);
+extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size, unsigned seed) {
+    return cave::fuzz::mutate_mcap(data, size, max_size, seed, LLVMFuzzerMutate);
+}
+#endif

@@ -10,6 +10,7 @@
 
 #include "cave/core/config.hpp"
 #include "fuzz_file.hpp"
+#include "json_mutator.hpp"
 #include "cave/training/building.hpp"
 #include "cave/training/building_smoke.hpp"
 #include "cave/training/scenario.hpp"
@@ -24,3 +25,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const cave::ConfigError&) {}
     return 0;
 }
+
+#ifdef CAVE_LIBFUZZER
+// Structure-aware: the file stays JSON, one node changed (json_mutator.hpp).
+extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);
+extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size, unsigned seed) {
+    return cave::fuzz::mutate_json(data, size, max_size, seed, LLVMFuzzerMutate);
+}
+#endif

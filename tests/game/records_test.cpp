@@ -144,17 +144,43 @@ TEST(Records, AnOlderDatabaseIsMigratedAndKeepsItsRecords) {
     EXPECT_EQ(store.list()[0].id, t.id);
 }
 
-TEST(Records, ANewerProgramsDatabaseIsRefusedAndLeftAsItIs) {
-    const auto file = fresh_file("newer");
-    RecordStore(file).add(sample("trainee-4", "residential", "2026-12-20T12:00:00Z"));
-    { SqliteDatabase(file, SqliteDatabase::Mode::read_write).exec("PRAGMA user_version = 99"); }
-    const std::string before = sha256_file_hex(file);
-    for (const auto access : {RecordStore::Access::write, RecordStore::Access::read}) {
-        const std::string e = error_of([&] { RecordStore store(file, access); });
-        EXPECT_NE(e.find(file.string()), std::string::npos) << e;
-        EXPECT_NE(e.find("version 99, made by a newer cave"), std::string::npos) << e;
+// Found by the records fuzz target: a row whose text is not UTF-8 (a hand edit, another
+// program's export) made every JSON view of the records throw -- `cave records --json`,
+// the console's history, xAPI. Read back, the bad bytes are replacement characters.
+TEST(Records, ARowThatIsNotUtf8IsReadBackAsValidText) {
+    const auto file = fresh_file("not-utf8");
+    TrainingRecord t = sample("trainee-8", "residential", "2026-12-20T12:00:00Z");
+    RecordStore(file).add(t);
+    {
+        SqliteDatabase db(file, SqliteDatabase::Mode::read_write);
+        db.exec("UPDATE sessions SET trainee = CAST(X'747261696E6565B7' AS TEXT), reason = CAST(X'C3' AS TEXT)");
     }
-    EXPECT_EQ(sha256_file_hex(file), before);
+    RecordStore store(file, RecordStore::Access::read);
+    const auto records = store.list();
+    ASSERT_EQ(records.size(), 1u);
+    EXPECT_EQ(records[0].trainee, "trainee\xEF\xBF\xBD");
+    EXPECT_EQ(records[0].reason, "\xEF\xBF\xBD");
+    EXPECT_NO_THROW((void)to_json(records[0]).dump());
+    EXPECT_NO_THROW((void)records_csv(records));
+}
+
+// A version this program cannot migrate from: a newer program's, or a negative one (found
+// by the records fuzz target, tests/fuzz/records_fuzz.cpp: the migrations are indexed by
+// the version a database claims, and -1 read before the first).
+TEST(Records, ADatabaseOfAVersionThisProgramCannotMigrateIsRefusedAndLeftAsItIs) {
+    const std::pair<int, std::string> cases[] = {{99, "version 99, made by a newer cave"}, {-1, "claims schema version -1, which no cave writes"}};
+    for (const auto& [version, message] : cases) {
+        const auto file = fresh_file("version" + std::to_string(version));
+        RecordStore(file).add(sample("trainee-4", "residential", "2026-12-20T12:00:00Z"));
+        { SqliteDatabase(file, SqliteDatabase::Mode::read_write).exec("PRAGMA user_version = " + std::to_string(version)); }
+        const std::string before = sha256_file_hex(file);
+        for (const auto access : {RecordStore::Access::write, RecordStore::Access::read}) {
+            const std::string e = error_of([&] { RecordStore store(file, access); });
+            EXPECT_NE(e.find(file.string()), std::string::npos) << e;
+            EXPECT_NE(e.find(message), std::string::npos) << e;
+        }
+        EXPECT_EQ(sha256_file_hex(file), before);
+    }
 }
 
 TEST(Records, AReaderGoesOnWhileASessionWrites) {

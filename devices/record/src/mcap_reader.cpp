@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "cave/core/utf8.hpp"
 #include "cave/record/bytes.hpp"
 #include "cave/record/crc32.hpp"
 
@@ -46,11 +47,21 @@ bool parse_chunk_head(std::span<const std::uint8_t> content, ChunkHead& h) {
     return r.at_end();
 }
 
+// A recording's names and metadata, made valid UTF-8 as they are read (MCAP's strings are
+// UTF-8 by the spec, but a damaged or foreign file's need not be): they go into JSON --
+// `cave replay-info --json`, a replayed session's report -- which cannot hold a bad byte.
+std::string text(ByteReader& r) { return valid_utf8(r.string()); }
+std::map<std::string, std::string> text_map(ByteReader& r) {
+    std::map<std::string, std::string> out;
+    for (auto& [k, v] : r.string_map()) out.emplace(valid_utf8(k), valid_utf8(std::move(v)));
+    return out;
+}
+
 bool parse_schema(std::span<const std::uint8_t> content, McapSchema& s) {
     ByteReader r(content);
     s.id = r.u16();
-    s.name = r.string();
-    s.encoding = r.string();
+    s.name = text(r);
+    s.encoding = text(r);
     const auto data = r.bytes(r.u32());
     s.data.assign(data.begin(), data.end());
     return r.at_end() && s.id != 0;
@@ -60,16 +71,16 @@ bool parse_channel(std::span<const std::uint8_t> content, McapChannel& c) {
     ByteReader r(content);
     c.id = r.u16();
     c.schema_id = r.u16();
-    c.topic = r.string();
-    c.message_encoding = r.string();
-    c.metadata = r.string_map();
+    c.topic = text(r);
+    c.message_encoding = text(r);
+    c.metadata = text_map(r);
     return r.at_end();
 }
 
 bool parse_metadata(std::span<const std::uint8_t> content, std::pair<std::string, std::map<std::string, std::string>>& m) {
     ByteReader r(content);
-    m.first = r.string();
-    m.second = r.string_map();
+    m.first = text(r);
+    m.second = text_map(r);
     return r.at_end();
 }
 
@@ -216,8 +227,8 @@ bool McapReader::parse_top_level(std::uint8_t op, std::span<const std::uint8_t> 
     switch (static_cast<mcap::Op>(op)) {
         case mcap::Op::header: {
             ByteReader r(content);
-            profile_ = r.string();
-            library_ = r.string();
+            profile_ = text(r);
+            library_ = text(r);
             return r.at_end() && offset == sizeof mcap::magic;
         }
         case mcap::Op::schema: {

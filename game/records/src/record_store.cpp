@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <thread>
 
+#include "cave/core/utf8.hpp"
+
 namespace cave {
 
 namespace {
@@ -12,7 +14,17 @@ constexpr const char* columns =
     "id, trainee, scenario, scenario_title, started_at, duration_s, outcome, reason, score, pass_mark, passed, pull_s, aim_s, squeeze_s, "
     "sweep_s, time_to_extinguish_s, agent_used_kg, state_hash, source, recording, recording_sha256, report";
 
-TrainingRecord read_row(const SqliteStatement& s) {
+// A row as the store holds it. Its text is made valid UTF-8 (cave/core/utf8.hpp): the file
+// may have been edited by hand or by another program, and a record goes into JSON (the
+// console, `cave records --json`, xAPI), which cannot hold a bad byte.
+TrainingRecord read_row(const SqliteStatement& sql) {
+    struct Reader {
+        const SqliteStatement& s;
+        std::string text(int column) const { return valid_utf8(s.text(column)); }
+        std::int64_t integer(int column) const { return s.integer(column); }
+        double real(int column) const { return s.real(column); }
+        std::optional<double> optional_real(int column) const { return s.optional_real(column); }
+    } s{sql};
     TrainingRecord t;
     int c = 0;
     t.id = s.text(c++);
@@ -40,7 +52,13 @@ TrainingRecord read_row(const SqliteStatement& s) {
     return t;
 }
 
-void refuse_newer(const SqliteDatabase& db, std::int64_t have, std::int64_t latest) {
+// The schema version a database claims: one this program can migrate from, or an error.
+// Migrations are indexed by it, so a negative one (a hand edit, another program's file)
+// is refused like a newer one.
+void check_version(const SqliteDatabase& db, std::int64_t have, std::int64_t latest) {
+    if (have < 0)
+        throw RecordsError(db.file().string() + ": the records database claims schema version " + std::to_string(have) +
+                           ", which no cave writes; it is left as it is");
     if (have > latest)
         throw RecordsError(db.file().string() + ": the records database is version " + std::to_string(have) +
                            ", made by a newer cave (this one knows " + std::to_string(latest) + "); it is left as it is");
@@ -53,7 +71,7 @@ void migrate(SqliteDatabase& db, const std::vector<RecordsMigration>& migrations
     for (;;) {
         SqliteTransaction t(db);
         const std::int64_t have = db.user_version();
-        refuse_newer(db, have, latest);
+        check_version(db, have, latest);
         if (have == latest) return;  // the transaction ends unchanged
         migrations[static_cast<std::size_t>(have)].apply(db);
         db.exec("PRAGMA user_version = " + std::to_string(have + 1));
@@ -146,7 +164,7 @@ RecordStore::RecordStore(const std::filesystem::path& file, Access access, const
     } else {
         const auto latest = static_cast<std::int64_t>(migrations.size());
         const std::int64_t have = db_.user_version();
-        refuse_newer(db_, have, latest);
+        check_version(db_, have, latest);
         if (have < latest) {
             // An older program's database: brought up to date by a writer of its own (which
             // says so clearly when the file cannot be written), then read as usual.

@@ -224,6 +224,30 @@ TEST_P(McapTruncation, SingleBitFlipsAreReportedAndTheRestRecovered) {
 INSTANTIATE_TEST_SUITE_P(Compression, McapTruncation, ::testing::Values(Compression::none, Compression::zstd),
                          [](const auto& p) { return std::string(p.param == Compression::zstd ? "zstd" : "none"); });
 
+// Names and metadata go into JSON (`cave replay-info --json`, a replay's report), which
+// cannot hold text that is not UTF-8: a foreign or damaged file's is made valid on reading,
+// each bad byte a replacement character. (A recording whose trainee name ended in 0xB7
+// made replay-info fail with nlohmann's type_error 316.)
+TEST(McapReader, NamesAndMetadataThatAreNotUtf8AreReadAsValidText) {
+    const auto path = test::output_dir("mcap_not_utf8") / "not_utf8.mcap";
+    {
+        McapWriter w(path);
+        const std::uint16_t ch = w.add_channel(0, "device/\xFF", "cave-sample-v1", {{"name", "Kinect\xC3"}});
+        w.add_metadata("session", {{"trainee", "bot-pas\xB7"}, {"scenario", "residential"}});
+        const std::uint8_t payload[1] = {1};
+        w.write(ch, 0, 1, 1, payload);
+    }
+    const McapReader r(path);
+    EXPECT_TRUE(r.intact());
+    ASSERT_EQ(r.channels().size(), 1u);
+    const McapChannel& c = r.channels().begin()->second;
+    EXPECT_EQ(c.topic, "device/\xEF\xBF\xBD");
+    EXPECT_EQ(c.metadata.at("name"), "Kinect\xEF\xBF\xBD");
+    ASSERT_EQ(r.metadata().size(), 1u);
+    EXPECT_EQ(r.metadata()[0].second.at("trainee"), "bot-pas\xEF\xBF\xBD");
+    EXPECT_EQ(r.metadata()[0].second.at("scenario"), "residential");
+}
+
 TEST(McapWriter, WallClockFlushClosesAnIdleChunk) {
     const auto path = test::output_dir("mcap_wall_flush") / "wall_flush.mcap";
     McapWriterOptions o;

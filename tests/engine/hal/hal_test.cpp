@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstring>
+#include <new>
 #include <thread>
 
 #include "cave/hal/device_hub.hpp"
@@ -22,6 +24,32 @@ Sample numbered(std::uint32_t n) {
 }
 
 }  // namespace
+
+// A device fills one member of the union; the digest and the recordings take whole
+// members, so the rest must be zero, not what the stack held (Clang's `{}` on a union
+// zeroes its first member only: a pose's unset orientation made a replay's input digest
+// depend on the thread count).
+TEST(Sample, EveryByteOfItsDataStartsZero) {
+    for (int i = 0; i < 3; ++i) {
+        alignas(Sample) unsigned char storage[sizeof(Sample)];
+        std::memset(storage, 0xA5, sizeof storage);  // what a reused stack slot may hold
+        const Sample* s = new (storage) Sample;
+        const auto* bytes = reinterpret_cast<const unsigned char*>(&s->data);
+        for (std::size_t b = 0; b < sizeof s->data; ++b) ASSERT_EQ(bytes[b], 0u) << "byte " << b;
+        EXPECT_EQ(s->data.pose.orientation[0], 0.0f);
+    }
+}
+
+// Found by the recording fuzz target: a raw sample of no bytes copied from an empty
+// span's null data() (undefined behaviour, reported by UBSan).
+TEST(Sample, RawBytesMayBeEmpty) {
+    Sample s;
+    s.set_raw_bytes({});
+    EXPECT_TRUE(s.raw_bytes().empty());
+    const std::uint8_t bytes[3] = {1, 2, 3};
+    s.set_raw_bytes(bytes);
+    EXPECT_EQ(s.raw_bytes().size(), 3u);
+}
 
 TEST(SampleQueue, FifoAndDropsTheOldestWhenFull) {
     SampleQueue q(8);

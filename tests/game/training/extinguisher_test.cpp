@@ -9,8 +9,8 @@ namespace {
 TEST(Extinguisher, SixKilogramsInTwelveSeconds) {
     Extinguisher e(extinguisher_spec("powder-6kg"));
     e.pull_pin();
-    double out = 0, t = 0;
-    while (e.discharge(true, 0.01f) > 0.0f) out += 0.01, t += 0.01;
+    double t = 0;
+    while (e.discharge(true, 0.01f) > 0.0f) t += 0.01;
     EXPECT_NEAR(t, 12.0, 0.02);
     EXPECT_NEAR(e.remaining_kg(), 0.0, 1e-6);
     EXPECT_FALSE(e.discharging());

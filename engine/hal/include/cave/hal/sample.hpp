@@ -38,6 +38,12 @@ struct DepthFrameHandle {
 struct Sample {
     static constexpr std::size_t max_axes = 8, max_ir_dots = 4, max_raw_bytes = 64;
 
+    // Every byte of `data` zero, whichever member a device fills: a union's `{}` zeroes only
+    // its first member (GCC happens to clear the rest, Clang does not), and the input digest
+    // and the recordings take whole members -- a pose's unset orientation read as stack
+    // garbage made a replay's digest depend on the thread count under Clang.
+    Sample() { std::memset(static_cast<void*>(&data), 0, sizeof data); }  // after data{}: the union needs an initializer
+
     std::uint16_t stream = 0;  // the hub's stream index
     SampleKind kind = SampleKind::buttons;
     std::uint32_t sequence = 0;  // per stream, from 0, gap = lost samples
@@ -75,7 +81,7 @@ struct Sample {
     std::span<const std::uint8_t> raw_bytes() const { return {data.raw.bytes, data.raw.size}; }
     void set_raw_bytes(std::span<const std::uint8_t> b) {
         data.raw.size = static_cast<std::uint16_t>(b.size() < max_raw_bytes ? b.size() : max_raw_bytes);
-        std::memcpy(data.raw.bytes, b.data(), data.raw.size);
+        if (data.raw.size > 0) std::memcpy(data.raw.bytes, b.data(), data.raw.size);  // an empty span's data() may be null
     }
 };
 static_assert(std::is_trivially_copyable_v<Sample>);
