@@ -10,5 +10,6 @@ cave_module(record
     src/session_recorder.cpp
     src/replay.cpp
     src/step_log.cpp
+    src/mcap_rewrite.cpp
   PUBLIC_DEPS cave::core cave::hal
   PRIVATE_DEPS PkgConfig::zstd)

@@ -376,6 +376,47 @@ TEST(Cli, RunFromARecordingIsDeterministicWhateverTheThreadCount) {
     EXPECT_FALSE(std::filesystem::exists(out / "named.mcap"));
 }
 
+// `cave mcap recover|filter`: a crash's truncated recording written anew replays exactly as
+// the damaged one does (the same messages, the same state hash); a filtered one keeps the
+// streams asked for; bad input names the file and the option.
+TEST(Cli, McapRecoverAndFilterRewriteARecording) {
+    const auto out = cave::test::output_dir("cli_mcap");
+    const auto file = out / "session.mcap", truncated = out / "truncated.mcap", recovered = out / "recovered.mcap";
+    ASSERT_EQ(run_cave("record --simulate --duration 3 --seed 4 --devices head.0,wiimote.0 --out " + file.string()).status, 0);
+    std::filesystem::copy_file(file, truncated, std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::resize_file(truncated, std::filesystem::file_size(file) * 2 / 3);
+    const Result rec = run_cave("mcap recover " + truncated.string() + " " + recovered.string());
+    ASSERT_EQ(rec.status, 0) << rec.output;
+    EXPECT_NE(rec.output.find("recovered, "), std::string::npos) << rec.output;
+    const auto info = [](const std::filesystem::path& f) {
+        return nlohmann::json::parse(run_cave("replay-info --json " + f.string(), false).output);
+    };
+    EXPECT_EQ(run_cave("replay-info " + recovered.string()).status, 0);  // intact
+    EXPECT_EQ(info(recovered)["messages"], info(truncated)["messages"]);
+    const auto hash = [&](const std::filesystem::path& f) {
+        const Result r = run_cave("run --no-render --json --replay " + f.string() + " --out " + (out / f.stem()).string(), false);
+        EXPECT_EQ(r.status, 0) << r.output;
+        return nlohmann::json::parse(r.output)["state_hash"];
+    };
+    EXPECT_EQ(hash(recovered), hash(truncated));
+
+    const auto filtered = out / "filtered.mcap";
+    const Result f = run_cave("mcap filter " + file.string() + " " + filtered.string() + " --streams 'wiimote.0/a*,head.0/*'");
+    ASSERT_EQ(f.status, 0) << f.output;
+    std::vector<std::string> streams;
+    const auto filtered_info = info(filtered);  // (a range-for over info(...)["streams"] would outlive its temporary)
+    for (const auto& s : filtered_info["streams"]) streams.push_back(s["channel"].get<std::string>());
+    EXPECT_EQ(streams, (std::vector<std::string>{"head.0/pose", "wiimote.0/accel", "wiimote.0/aim", "wiimote.0/aim_raw"}));
+
+    const Result no_match = run_cave("mcap filter " + file.string() + " " + (out / "x.mcap").string() + " --streams 'kinect.0/*'");
+    EXPECT_EQ(no_match.status, 1);
+    EXPECT_NE(no_match.output.find(file.string() + ": --streams 'kinect.0/*' matches no stream"), std::string::npos) << no_match.output;
+    EXPECT_FALSE(std::filesystem::exists(out / "x.mcap"));
+    EXPECT_EQ(run_cave("mcap recover " + file.string() + " " + file.string()).status, 1);
+    EXPECT_EQ(run_cave("mcap cut " + file.string() + " " + (out / "y.mcap").string()).status, 2);
+    EXPECT_EQ(run_cave("mcap filter " + file.string() + " " + (out / "y.mcap").string()).status, 2);  // no --streams
+}
+
 TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {
     cave::test::Xvfb xvfb;
     const auto out = cave::test::output_dir("cli_record_live");

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cave/record/mcap_reader.hpp"
+#include "cave/record/mcap_rewrite.hpp"
 #include "cave/record/mcap_writer.hpp"
 #include "test_paths.hpp"
 
@@ -87,3 +89,34 @@ TEST_P(OfficialReader, OpensOurFilesWithTheExpectedChannelsAndCounts) {
 
 INSTANTIATE_TEST_SUITE_P(Compression, OfficialReader, ::testing::Values(Compression::none, Compression::zstd),
                          [](const auto& p) { return std::string(p.param == Compression::zstd ? "zstd" : "none"); });
+
+// `cave mcap recover`'s file (rewrite_recording): a crash's truncated recording, written
+// anew, opens in the official reader's indexed reader with every message that survived.
+TEST(OfficialReader, OpensARecoveredTruncatedFile) {
+    const auto dir = test::output_dir("mcap_official_recovered");
+    const auto damaged = dir / "truncated.mcap", recovered = dir / "recovered.mcap";
+    {
+        McapWriterOptions o;
+        o.chunk_span = 50'000'000;
+        o.sync = false;
+        McapWriter w(damaged, o);
+        const auto accel = w.add_channel(0, "wiimote.0/accel", "cave-sample-v1", {{"device", "wiimote.0"}});
+        w.add_metadata("session", {{"trainee", "trainee-17"}});
+        const std::vector<std::uint8_t> payload(12, 0x42);
+        for (int i = 0; i < 300; ++i)
+            w.write(accel, static_cast<std::uint32_t>(i), Nanoseconds{i} * 10'000'000, Nanoseconds{i} * 10'000'000, payload);
+    }
+    std::filesystem::resize_file(damaged, std::filesystem::file_size(damaged) * 6 / 10);  // the crash
+    const McapReader in(damaged);
+    ASSERT_FALSE(in.intact());
+    const std::uint64_t survived = in.channels().begin()->second.message_count;
+    ASSERT_GT(survived, 100u);
+    const McapRewriteResult r = rewrite_recording(in, recovered);
+    EXPECT_EQ(r.messages, survived);
+    EXPECT_TRUE(McapReader(recovered).intact());
+    const auto j = official_reader(recovered);
+    EXPECT_EQ(j["channels"][0]["messages"], survived);
+    EXPECT_EQ(j["statistics"]["messages"], survived);
+    EXPECT_EQ(j["metadata"][0]["values"]["trainee"], "trainee-17");
+    EXPECT_EQ(j["stream_done"], true);
+}
