@@ -1,5 +1,6 @@
 // `cave mcap`: tools for recordings. recover (a damaged file's recoverable part as a clean
-// file) and filter (some streams only); both through rewrite_recording (mcap_rewrite.hpp).
+// file), filter (some streams only), merge (two recordings of one session as one); through
+// rewrite_recording and merge_recordings (mcap_rewrite.hpp).
 #include <fnmatch.h>
 
 #include <iostream>
@@ -14,6 +15,7 @@ namespace {
 
 constexpr const char* mcap_usage = R"(usage: cave mcap recover IN.mcap OUT.mcap [--compression zstd|none]
        cave mcap filter IN.mcap OUT.mcap --streams GLOB[,GLOB...] [--compression zstd|none]
+       cave mcap merge A.mcap B.mcap OUT.mcap [--compression zstd|none]
 
 recover  writes what a damaged recording still holds (a crash's truncated file, a chunk
          with a bad CRC: what `cave replay-info` reports as recovered) as a clean file,
@@ -21,9 +23,12 @@ recover  writes what a damaged recording still holds (a crash's truncated file, 
 filter   keeps only the streams whose names match one of the globs (fnmatch: `*` also
          matches `/`), e.g. --streams 'wiimote.0/*,head.0/pose'. A live session's step log
          (session/steps) is always kept, rewritten to the streams kept.
+merge    two recordings of one session (a second camera's recorder beside the session's)
+         as one: every message of both in log-time order, A's streams then B's, A's step
+         log. A stream both have is an error: filter it out of one first.
 
 Both keep the header, the schemas, the channels' metadata, the metadata records and every
-message's sequence, log and publish times. OUT must not be IN.
+message's sequence, log and publish times. OUT must not be an input.
 
 exit status: 0 written, 1 bad input (named in the message), 2 usage error.
 
@@ -42,23 +47,30 @@ Compression compression_option(const cli::Args& args) {
 
 void print_result(const std::string& what, const std::string& out, const McapRewriteResult& r) {
     std::cout << out << ": " << what << ", " << r.channels << " streams, " << r.messages << " messages written";
-    if (r.messages_dropped > 0) std::cout << " (" << r.messages_dropped << " of other streams left out)";
+    if (r.messages_dropped > 0) std::cout << " (" << r.messages_dropped << " of streams not kept left out)";
     std::cout << "\n";
 }
 
 }  // namespace
 
 int cmd_mcap(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"streams", "compression"}, {"help"}, 3});
+    const cli::Args args(argv, {{"streams", "compression"}, {"help"}, 4});
     if (args.flag("help")) {
         std::cout << mcap_usage;
         return 0;
     }
     const auto& p = args.positional();
-    if (p.empty()) throw cli::UsageError("a tool is required: recover or filter (cave mcap --help)");
+    if (p.empty()) throw cli::UsageError("a tool is required: recover, filter or merge (cave mcap --help)");
     const std::string& tool = p[0];
-    if (tool != "recover" && tool != "filter") throw cli::UsageError("no mcap tool '" + tool + "' (there are: recover, filter)");
-    if (p.size() < 3) throw cli::UsageError("cave mcap " + tool + " needs IN.mcap and OUT.mcap");
+    if (tool != "recover" && tool != "filter" && tool != "merge")
+        throw cli::UsageError("no mcap tool '" + tool + "' (there are: recover, filter, merge)");
+    if (tool == "merge") {
+        if (p.size() != 4) throw cli::UsageError("cave mcap merge needs A.mcap, B.mcap and OUT.mcap");
+        const McapReader a(p[1]), b(p[2]);
+        print_result("merged", p[3], merge_recordings(a, b, p[3], compression_option(args)));
+        return 0;
+    }
+    if (p.size() != 3) throw cli::UsageError("cave mcap " + tool + " needs IN.mcap and OUT.mcap");
     McapRewriteOptions options;
     options.compression = compression_option(args);
     if (tool == "filter") {

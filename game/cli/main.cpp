@@ -27,7 +27,7 @@ commands:
   mirror-plan  the mirror stereo display study (paper Figs. 4-8) as CSV and SVG plots
   record       record devices (or the simulated ones) into an MCAP file
   replay-info  streams, rates, gaps, metadata and damage of a recording
-  mcap         recordings rewritten: `cave mcap recover` (a damaged file as a clean one), `cave mcap filter` (some streams)
+  mcap         recordings rewritten: `cave mcap recover` (a damaged file as a clean one), `filter` (some streams), `merge` (two as one)
   records      the training records: sessions listed by trainee, scenario or date, shown, exported (CSV, xAPI)
   debrief      a recorded session in the instructor's console: timeline, scrub bar, the walls at any moment
   devices      every device the build knows, and which are present now (with the reason when not)

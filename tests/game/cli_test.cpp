@@ -376,10 +376,11 @@ TEST(Cli, RunFromARecordingIsDeterministicWhateverTheThreadCount) {
     EXPECT_FALSE(std::filesystem::exists(out / "named.mcap"));
 }
 
-// `cave mcap recover|filter`: a crash's truncated recording written anew replays exactly as
-// the damaged one does (the same messages, the same state hash); a filtered one keeps the
-// streams asked for; bad input names the file and the option.
-TEST(Cli, McapRecoverAndFilterRewriteARecording) {
+// `cave mcap recover|filter|merge`: a crash's truncated recording written anew replays
+// exactly as the damaged one does (the same messages, the same state hash); a filtered one
+// keeps the streams asked for; a merged one holds both; bad input names the file and the
+// option.
+TEST(Cli, McapRecoverFilterAndMergeRewriteRecordings) {
     const auto out = cave::test::output_dir("cli_mcap");
     const auto file = out / "session.mcap", truncated = out / "truncated.mcap", recovered = out / "recovered.mcap";
     ASSERT_EQ(run_cave("record --simulate --duration 3 --seed 4 --devices head.0,wiimote.0 --out " + file.string()).status, 0);
@@ -412,6 +413,16 @@ TEST(Cli, McapRecoverAndFilterRewriteARecording) {
     EXPECT_EQ(no_match.status, 1);
     EXPECT_NE(no_match.output.find(file.string() + ": --streams 'kinect.0/*' matches no stream"), std::string::npos) << no_match.output;
     EXPECT_FALSE(std::filesystem::exists(out / "x.mcap"));
+    // A second recorder's file (the GPIO extinguisher) merged into the session's.
+    const auto gpio = out / "gpio.mcap", merged = out / "merged.mcap";
+    ASSERT_EQ(run_cave("record --simulate --duration 3 --seed 4 --devices gpio.extinguisher --out " + gpio.string()).status, 0);
+    const Result m = run_cave("mcap merge " + file.string() + " " + gpio.string() + " " + merged.string());
+    ASSERT_EQ(m.status, 0) << m.output;
+    EXPECT_EQ(info(merged)["messages"].get<int>(), info(file)["messages"].get<int>() + info(gpio)["messages"].get<int>());
+    EXPECT_EQ(info(merged)["streams"].size(), info(file)["streams"].size() + info(gpio)["streams"].size());
+    const Result twice = run_cave("mcap merge " + file.string() + " " + file.string() + " " + (out / "z.mcap").string());
+    EXPECT_EQ(twice.status, 1);
+    EXPECT_NE(twice.output.find("has stream head.0/pose too"), std::string::npos) << twice.output;
     EXPECT_EQ(run_cave("mcap recover " + file.string() + " " + file.string()).status, 1);
     EXPECT_EQ(run_cave("mcap cut " + file.string() + " " + (out / "y.mcap").string()).status, 2);
     EXPECT_EQ(run_cave("mcap filter " + file.string() + " " + (out / "y.mcap").string()).status, 2);  // no --streams

@@ -95,7 +95,72 @@ TEST(McapRewrite, TheInputItselfIsRefusedAsTheOutput) {
         (void)rewrite_recording(in, file);
         FAIL() << "no error";
     } catch (const RecordError& e) {
-        EXPECT_NE(std::string(e.what()).find("is the input itself"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("is an input itself"), std::string::npos) << e.what();
     }
     EXPECT_EQ(std::filesystem::file_size(file), size);
+}
+
+namespace {
+
+// A second camera's recorder: one stream at 30 Hz, its own step log, times interleaving
+// with write_live_session's.
+void write_camera(const std::filesystem::path& file, const std::string& topic) {
+    McapWriterOptions o;
+    o.sync = false;
+    McapWriter w(file, o);
+    const std::uint16_t cam = w.add_channel(0, topic, "cave-sample-v1", {{"device", "kinect.1"}});
+    const std::uint16_t steps = w.add_channel(0, step_log_topic, step_log_encoding);
+    w.add_metadata("camera", {{"serial", "B00367"}});
+    std::vector<std::uint8_t> payload(4, 7), step_bytes;
+    for (std::uint32_t i = 0; i < 30; ++i) {
+        const Nanoseconds t = Nanoseconds{i} * 33'333'333 + 5'000'000;
+        w.write(cam, i, t, t, payload);
+        encode_step_record(StepRecord{t, i, {{cam, i}}}, step_bytes);
+        w.write(steps, i, t, t, step_bytes);
+    }
+}
+
+}  // namespace
+
+TEST(McapRewrite, AMergeHoldsEveryMessageOfBothOnceInLogTimeOrder) {
+    const auto dir = test::output_dir("mcap_rewrite_merge");
+    write_live_session(dir / "session.mcap");
+    write_camera(dir / "camera.mcap", "kinect.1/depth");
+    const McapReader a(dir / "session.mcap"), b(dir / "camera.mcap");
+    const McapRewriteResult r = merge_recordings(a, b, dir / "merged.mcap");
+    EXPECT_EQ(r.messages, 400u + 30u);
+    EXPECT_EQ(r.messages_dropped, 30u);  // the camera's own step log
+    const McapReader m(dir / "merged.mcap");
+    EXPECT_TRUE(m.intact());
+    std::vector<std::string> topics;
+    for (const auto& [id, c] : m.channels()) topics.push_back(c.topic);
+    EXPECT_EQ(topics, (std::vector<std::string>{"wiimote.0/aim", "wiimote.0/hid", "head.0/pose", "session/steps", "kinect.1/depth"}));
+    ASSERT_EQ(m.metadata().size(), 2u);
+    EXPECT_EQ(m.metadata()[1].second.at("serial"), "B00367");
+    std::uint64_t last = 0, camera = 0;
+    std::vector<std::uint32_t> camera_sequences;
+    bool ordered = true;
+    m.for_each_message([&](const McapMessage& msg) {
+        ordered &= msg.log_time >= last;
+        last = msg.log_time;
+        if (m.channels().at(msg.channel_id).topic == "kinect.1/depth") ++camera, camera_sequences.push_back(msg.sequence);
+    });
+    EXPECT_TRUE(ordered);
+    EXPECT_EQ(camera, 30u);
+    for (std::uint32_t i = 0; i < camera_sequences.size(); ++i) EXPECT_EQ(camera_sequences[i], i);
+    // The session's step log still places its own streams.
+    const auto log = StepLog::read(m);
+    ASSERT_TRUE(log);
+    EXPECT_EQ(log->steps(), 100u);
+    EXPECT_EQ(log->delivered_at(2, 7), StepLog::read(a)->delivered_at(2, 7));
+
+    // Two recordings of one stream are refused, naming it.
+    write_camera(dir / "same.mcap", "head.0/pose");
+    try {
+        (void)merge_recordings(a, McapReader(dir / "same.mcap"), dir / "refused.mcap");
+        FAIL() << "no error";
+    } catch (const RecordError& e) {
+        EXPECT_NE(std::string(e.what()).find("has stream head.0/pose too"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "refused.mcap"));
 }
