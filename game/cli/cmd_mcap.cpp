@@ -27,8 +27,8 @@ merge    two recordings of one session (a second camera's recorder beside the se
          as one: every message of both in log-time order, A's streams then B's, A's step
          log. A stream both have is an error: filter it out of one first.
 
-Both keep the header, the schemas, the channels' metadata, the metadata records and every
-message's sequence, log and publish times. OUT must not be an input.
+All keep the header, the schemas, the channels' metadata, the metadata records, the
+attachments and every message's sequence, log and publish times. OUT must not be an input.
 
 exit status: 0 written, 1 bad input (named in the message), 2 usage error.
 

@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "cave/options/content_paths.hpp"
 #include "cave/session/device_catalog.hpp"
+#include "cave/session/session_attachments.hpp"
 
 namespace cave {
 
@@ -72,6 +73,13 @@ SessionMetadata session_metadata(const cli::Args& args, std::uint64_t seed, cons
     return meta;
 }
 
+// The recorded devices' configs, kept in the recording (session_attachments.hpp).
+void attach_device_configs(SessionRecorder& recorder, const DeviceHub& hub, const std::filesystem::path& content) {
+    attach_session_files(hub.streams(), {}, content, [&](const std::string& name, const std::string& type, std::span<const std::uint8_t> data) {
+        recorder.attach(name, type, data);
+    });
+}
+
 McapWriterOptions writer_options(const std::string& compression) {
     McapWriterOptions options;
     options.compression = compression == "zstd" ? Compression::zstd : Compression::none;
@@ -117,6 +125,7 @@ int record_live(const cli::Args& args, const std::string& out, double duration, 
         context.window = window;
         for (const std::string& n : names) hub.add(find_device(n)->make_live(n, context));
         SessionRecorder recorder(out, hub.streams(), session_metadata(args, seed, "live"), writer_options(compression));
+        attach_device_configs(recorder, hub, content);
         hub.start();
         const Nanoseconds end = wall.now() + seconds_to_ns(duration);
         while (wall.now() < end && !(window && glfwWindowShouldClose(window)) && !g_stop) {
@@ -176,6 +185,7 @@ int cmd_record(const std::vector<std::string>& argv) {
         throw cli::UsageError(std::string("--devices: ") + e.what());
     }
     SessionRecorder recorder(*out, hub.streams(), session_metadata(args, seed, "simulated"), writer_options(compression));
+    attach_device_configs(recorder, hub, content);
 
     const auto cpu_start = std::clock();
     const Nanoseconds wall_start = wall.now();

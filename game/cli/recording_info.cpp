@@ -1,6 +1,9 @@
 #include "recording_info.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <fstream>
 #include <map>
 
 #include "cave/record/step_log.hpp"
@@ -44,6 +47,9 @@ Json recording_info(const McapReader& r) {
     std::size_t damaged = 0;
     for (const McapChunk& c : r.chunks()) damaged += c.ok ? 0 : 1;
     info["chunks"] = {{"total", r.chunks().size()}, {"damaged", damaged}};
+    info["attachments"] = Json::array();
+    for (const McapAttachment& a : r.attachments())
+        info["attachments"].push_back({{"name", a.name}, {"media_type", a.media_type}, {"size_bytes", a.data.size()}});
     Json metadata = Json::object();
     for (const auto& [name, values] : r.metadata()) metadata[name] = values;
     info["metadata"] = metadata;
@@ -86,6 +92,11 @@ std::string recording_info_text(const Json& info) {
         for (const auto& [k, v] : values.items()) out += " " + k + "=" + v.get<std::string>();
         out += "\n";
     }
+    for (const auto& a : info["attachments"]) {
+        std::snprintf(line, sizeof line, "  attachment %s (%s, %llu bytes)\n", a["name"].get<std::string>().c_str(),
+                      a["media_type"].get<std::string>().c_str(), static_cast<unsigned long long>(a["size_bytes"].get<std::uint64_t>()));
+        out += line;
+    }
     std::snprintf(line, sizeof line, "  %-28s %-12s %9s %9s %9s %7s %9s\n", "stream", "kind", "messages", "rate Hz", "duration", "gaps", "max gap");
     out += line;
     for (const auto& s : info["streams"]) {
@@ -106,6 +117,42 @@ std::string recording_info_text(const Json& info) {
 int recording_exit_status(const McapReader& r) {
     if (r.intact()) return 0;
     return r.message_count() > 0 ? 2 : 1;
+}
+
+}  // namespace cave
+
+namespace cave {
+
+std::filesystem::path attachment_file(const std::filesystem::path& dir, const std::string& name) {
+    // Inside `dir`, whatever the name says: only its plain components ("..", "." and a root
+    // dropped), each kept to characters a file name may safely hold.
+    std::filesystem::path relative;
+    for (const auto& part : std::filesystem::path(name).relative_path()) {
+        const std::string p = part.string();
+        if (p.empty() || p == "." || p == "..") continue;
+        std::string safe;
+        for (const char ch : p) safe += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.') ? ch : '_';
+        relative /= safe;
+    }
+    if (relative.empty()) relative = "attachment";
+    return dir / relative;
+}
+
+std::vector<std::filesystem::path> extract_attachments(const McapReader& r, const std::filesystem::path& dir) {
+    std::vector<std::filesystem::path> written;
+    for (const McapAttachment& a : r.attachments()) {
+        std::filesystem::path file = attachment_file(dir, a.name);
+        // Two attachments of one name (a merge of two sessions' files): the second gets -2.
+        for (int n = 2; std::find(written.begin(), written.end(), file) != written.end(); ++n)
+            file = attachment_file(dir, a.name).replace_filename(file.stem().string() + "-" + std::to_string(n) + file.extension().string());
+        std::error_code ec;
+        std::filesystem::create_directories(file.parent_path(), ec);
+        std::ofstream out(file, std::ios::binary | std::ios::trunc);
+        out.write(reinterpret_cast<const char*>(a.data.data()), static_cast<std::streamsize>(a.data.size()));
+        if (!out.flush()) throw RecordError(file.string() + ": cannot write the attachment " + a.name);
+        written.push_back(file);
+    }
+    return written;
 }
 
 }  // namespace cave

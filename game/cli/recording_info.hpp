@@ -1,6 +1,11 @@
 #pragma once
 // What `cave replay-info` reports about a recording: streams with their counts, measured
-// rates, durations and gaps, the metadata, and any damage found and recovered.
+// rates, durations and gaps, the metadata and attachments, and any damage found and
+// recovered; and the attachments written out.
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include "cave/core/config.hpp"
 #include "cave/record/mcap_reader.hpp"
 
@@ -10,5 +15,11 @@ Json recording_info(const McapReader& reader);
 std::string recording_info_text(const Json& info);
 // 0 intact, 2 damage found and the rest recovered, 1 nothing readable.
 int recording_exit_status(const McapReader& reader);
+
+// `replay-info --extract DIR`: every attachment written under DIR by its name (a path in a
+// content folder: "scenarios/kitchen.json"), made safe -- never outside DIR, whatever the
+// file says. Returns the files written; RecordError names one that cannot be.
+std::filesystem::path attachment_file(const std::filesystem::path& dir, const std::string& name);
+std::vector<std::filesystem::path> extract_attachments(const McapReader& reader, const std::filesystem::path& dir);
 
 }  // namespace cave

@@ -7,6 +7,7 @@ cave_module(session
     src/cluster_launcher.cpp
     src/device_catalog.cpp
     src/session.cpp
+    src/session_attachments.cpp
     src/session_audio.cpp
     src/session_cluster.cpp
     src/session_input.cpp

@@ -1,7 +1,9 @@
 // The `cave` program as a user runs it: exit codes, messages, output files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include <thread>
 
 #include "cave/audio/sound_file.hpp"
+#include "cave/record/mcap_writer.hpp"
 #include "cave/render/image.hpp"
 #include "cave_cli.hpp"
 #include "test_paths.hpp"
@@ -426,6 +429,55 @@ TEST(Cli, McapRecoverFilterAndMergeRewriteRecordings) {
     EXPECT_EQ(run_cave("mcap recover " + file.string() + " " + file.string()).status, 1);
     EXPECT_EQ(run_cave("mcap cut " + file.string() + " " + (out / "y.mcap").string()).status, 2);
     EXPECT_EQ(run_cave("mcap filter " + file.string() + " " + (out / "y.mcap").string()).status, 2);  // no --streams
+}
+
+// A recording carries the files that made the session (attachments: the scenario, scene,
+// input map, display, the recorded devices' configs), byte for byte; `replay-info
+// --extract` writes them as a content folder, and never outside it, whatever names a file
+// gives them.
+TEST(Cli, ARecordingCarriesTheFilesThatMadeTheSession) {
+    const auto out = cave::test::output_dir("cli_attachments");
+    const auto file = out / "kitchen.mcap";
+    const Result run =
+        run_cave("run --scenario kitchen --bot blanket --seconds 2 --no-render --record " + file.string() + " --out " + (out / "run").string());
+    ASSERT_EQ(run.status, 0) << run.output;
+    const auto info = nlohmann::json::parse(run_cave("replay-info --json " + file.string(), false).output);
+    std::vector<std::string> names;
+    for (const auto& a : info["attachments"]) names.push_back(a["name"].get<std::string>());
+    for (const char* expected :
+         {"scenarios/kitchen.json", "scenes/kitchen.json", "input/default.json", "devices/wiimote.json", "devices/gpio-extinguisher.json"})
+        EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+    const Result extracted = run_cave("replay-info " + file.string() + " --extract " + (out / "content").string());
+    EXPECT_EQ(extracted.status, 0) << extracted.output;
+    const auto slurp = [](const std::filesystem::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    };
+    EXPECT_EQ(slurp(out / "content/scenarios/kitchen.json"), slurp(cave::test::content("scenarios/kitchen.json")));
+    EXPECT_EQ(slurp(out / "content/devices/wiimote.json"), slurp(cave::test::content("devices/wiimote.json")));
+
+    // A hostile file's names stay inside the folder.
+    const auto hostile = out / "hostile.mcap";
+    {
+        cave::McapWriter w(hostile);
+        const std::string x = "x";
+        for (const char* name : {"../../escaped.txt", "/etc/cave-escaped", "a/../../b", "..", "we ird\n$(name)", ""})
+            w.add_attachment(name, "text/plain", std::span(reinterpret_cast<const std::uint8_t*>(x.data()), x.size()), 0);
+    }
+    const auto into = out / "hostile-out" / "inside";
+    const Result h = run_cave("replay-info " + hostile.string() + " --extract " + into.string());
+    EXPECT_EQ(h.status, 0) << h.output;
+    EXPECT_FALSE(std::filesystem::exists(out / "escaped.txt"));
+    EXPECT_FALSE(std::filesystem::exists(out / "hostile-out" / "escaped.txt"));
+    EXPECT_FALSE(std::filesystem::exists("/etc/cave-escaped"));
+    std::size_t files = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(out / "hostile-out")) {
+        if (!e.is_regular_file()) continue;
+        ++files;
+        const auto rel = std::filesystem::relative(e.path(), into);
+        EXPECT_NE(*rel.begin(), "..") << e.path();
+    }
+    EXPECT_EQ(files, 6u);  // each written, none lost to a clash of its cleaned name
 }
 
 TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {

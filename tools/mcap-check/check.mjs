@@ -1,6 +1,7 @@
 // Opens an MCAP file with the official reader (@mcap/core) twice -- indexed (summary,
 // chunk indexes, message indexes) and streamed with every CRC validated -- and prints
-// what it found as JSON: channels with their message counts, metadata, statistics.
+// what it found as JSON: channels with their message counts, metadata, attachments (read
+// through their index, CRCs validated), statistics.
 // Usage: node check.mjs FILE.mcap     Exit 0 when both readers accept the file.
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { decompress } from "fzstd";
@@ -28,6 +29,9 @@ for await (const m of indexed.readMessages({ validateCrcs: true })) {
 }
 const metadata = [];
 for await (const m of indexed.readMetadata()) metadata.push({ name: m.name, values: Object.fromEntries(m.metadata) });
+const attachments = [];
+for await (const a of indexed.readAttachments({ validateCrcs: true }))
+  attachments.push({ name: a.name, media_type: a.mediaType, size: a.data.length, text: new TextDecoder().decode(a.data) });
 await handle.close();
 
 const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
@@ -46,6 +50,8 @@ console.log(JSON.stringify({
   chunk_indexes: indexed.chunkIndexes.length,
   log_time_ordered: ordered,
   metadata,
+  attachment_indexes: indexed.attachmentIndexes.length,
+  attachments,
   stream_done: stream.done(),
   stream_records: records,
 }));

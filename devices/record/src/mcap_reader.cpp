@@ -187,6 +187,26 @@ bool McapReader::open_chunk(std::span<const std::uint8_t> content, std::vector<s
     return h.crc == 0 || crc32(records) == h.crc;
 }
 
+namespace {
+
+// An attachment record: u64 log time, u64 create time, name, media type, u64 length + data,
+// then a CRC of everything before it in the record (0: not computed).
+enum class AttachmentParse { ok, malformed, bad_crc };
+AttachmentParse parse_attachment(std::span<const std::uint8_t> content, McapAttachment& a) {
+    ByteReader r(content);
+    a.log_time = r.u64();
+    a.create_time = r.u64();
+    a.name = text(r);
+    a.media_type = text(r);
+    a.data = r.bytes(r.u64());
+    const std::size_t covered = content.size() - r.remaining();
+    const std::uint32_t crc = r.u32();
+    if (!r.at_end()) return AttachmentParse::malformed;
+    return crc == 0 || crc == crc32(content.first(covered)) ? AttachmentParse::ok : AttachmentParse::bad_crc;
+}
+
+}  // namespace
+
 bool McapReader::plausible_record_at(std::uint64_t at) const {
     if (size_ - at < mcap::record_prefix) return false;
     ByteReader r(std::span<const std::uint8_t>(data_ + at, static_cast<std::size_t>(size_ - at)));
@@ -208,6 +228,10 @@ bool McapReader::plausible_record_at(std::uint64_t at) const {
             return parse_metadata(content, m);
         }
         case mcap::Op::message_index: return parse_message_index(content);
+        case mcap::Op::attachment: {
+            McapAttachment a;
+            return parse_attachment(content, a) == AttachmentParse::ok;
+        }
         case mcap::Op::chunk: {
             std::vector<std::uint8_t> scratch;
             std::span<const std::uint8_t> records;
@@ -248,6 +272,18 @@ bool McapReader::parse_top_level(std::uint8_t op, std::span<const std::uint8_t> 
             std::pair<std::string, std::map<std::string, std::string>> m;
             if (!parse_metadata(content, m)) return false;
             metadata_.push_back(std::move(m));
+            return true;
+        }
+        case mcap::Op::attachment: {
+            McapAttachment a;
+            a.offset = offset;
+            const AttachmentParse parsed = parse_attachment(content, a);
+            if (parsed == AttachmentParse::malformed) return false;
+            if (parsed == AttachmentParse::bad_crc) {
+                damage_.push_back({offset, "attachment " + a.name + " fails its CRC: skipped"});
+                return true;  // the record's extent is known; the scan goes on after it
+            }
+            attachments_.push_back(std::move(a));
             return true;
         }
         case mcap::Op::message: {

@@ -66,7 +66,12 @@ public:
         ++result_.messages;
     }
 
-    void writer_metadata(const std::string& name, const std::map<std::string, std::string>& values) { writer_.add_metadata(name, values); }
+    // The input's metadata records and attachments, as they were.
+    void copy_records(const McapReader& in) {
+        for (const auto& [name, values] : in.metadata()) writer_.add_metadata(name, values);
+        for (const McapAttachment& a : in.attachments())
+            writer_.add_attachment(a.name, a.media_type, a.data, static_cast<Nanoseconds>(a.log_time), static_cast<Nanoseconds>(a.create_time));
+    }
     const McapRewriteResult& result() const { return result_; }
 
 private:
@@ -108,7 +113,7 @@ McapRewriteResult rewrite_recording(const McapReader& in, const std::filesystem:
     return write_file({&in}, out, options.compression, [&](Rewriter& rewriter) {
         Input input{in, {}, {}};
         rewriter.add_channels(input, options.keep, true);
-        for (const auto& [name, values] : in.metadata()) rewriter.writer_metadata(name, values);
+        rewriter.copy_records(in);
         in.for_each_message([&](const McapMessage& m) { rewriter.write(input, m); });
     });
 }
@@ -124,8 +129,8 @@ McapRewriteResult merge_recordings(const McapReader& a, const McapReader& b, con
         Input in_a{a, {}, {}}, in_b{b, {}, {}};
         rewriter.add_channels(in_a, {}, true);
         rewriter.add_channels(in_b, {}, false);  // one step log: the first recording's
-        for (const McapReader* r : {&a, &b})
-            for (const auto& [name, values] : r->metadata()) rewriter.writer_metadata(name, values);
+        rewriter.copy_records(a);
+        rewriter.copy_records(b);
         // In log-time order; a tie goes to the first recording, each file's own order kept.
         McapCursor ca(a), cb(b);
         McapMessage ma{}, mb{};

@@ -106,6 +106,23 @@ void McapWriter::add_metadata(const std::string& name, const std::map<std::strin
     ++metadata_count_;
 }
 
+void McapWriter::add_attachment(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data, Nanoseconds log_time,
+                                Nanoseconds create_time) {
+    std::vector<std::uint8_t> content;
+    ByteWriter w(content);
+    w.u64(static_cast<std::uint64_t>(log_time));
+    w.u64(static_cast<std::uint64_t>(create_time));
+    w.string(name);
+    w.string(media_type);
+    w.u64(data.size());
+    w.bytes(data);
+    w.u32(crc32(content));
+    attachment_index_.push_back({offset_, content.size() + mcap::record_prefix, static_cast<std::uint64_t>(log_time),
+                                 static_cast<std::uint64_t>(create_time), data.size(), name, media_type});
+    emit_record(mcap::Op::attachment, content);
+    if (std::fflush(file_) != 0) throw RecordError(path_.string() + ": cannot write: " + std::strerror(errno));
+}
+
 void McapWriter::write(std::uint16_t channel, std::uint32_t sequence, Nanoseconds log_time, Nanoseconds publish_time,
                        std::span<const std::uint8_t> data) {
     const auto t = static_cast<std::uint64_t>(log_time);
@@ -238,7 +255,7 @@ void McapWriter::close() {
         w.u64(stats_.messages);
         w.u16(static_cast<std::uint16_t>(schema_records_.size()));
         w.u32(static_cast<std::uint32_t>(channel_records_.size()));
-        w.u32(0);  // attachments
+        w.u32(static_cast<std::uint32_t>(attachment_index_.size()));
         w.u32(metadata_count_);
         w.u32(static_cast<std::uint32_t>(chunk_index_.size()));
         w.u64(message_start_);
@@ -270,6 +287,20 @@ void McapWriter::close() {
         records.push_back(record(mcap::Op::chunk_index, content));
     }
     group(mcap::Op::chunk_index, records);
+    records.clear();
+    for (const AttachmentIndexEntry& a : attachment_index_) {
+        content.clear();
+        ByteWriter w(content);
+        w.u64(a.offset);
+        w.u64(a.length);
+        w.u64(a.log_time);
+        w.u64(a.create_time);
+        w.u64(a.data_size);
+        w.string(a.name);
+        w.string(a.media_type);
+        records.push_back(record(mcap::Op::attachment_index, content));
+    }
+    group(mcap::Op::attachment_index, records);
     records.clear();
     for (const MetadataIndexEntry& m : metadata_index_) {
         content.clear();

@@ -239,6 +239,12 @@ RecordSettings plan_record(const RunOptions& o, const RunPlan& plan) {
     m.extra["fps"] = std::to_string(s.fps);
     m.extra["step_ms"] = std::to_string(static_cast<double>(s.clock.step) * 1e-6);
     if (plan.replay) m.extra["replayed_from"] = plan.replay->path().string();
+    // The files that made it, attached to the recording (with the devices' configs).
+    r.content = plan.content;
+    r.attach.push_back(s.scene);
+    if (plan.training) r.attach.push_back(plan.content / "scenarios" / (plan.training->scenario + ".json"));
+    r.attach.push_back(o.input ? std::filesystem::path(*o.input) : plan.content / "input" / "default.json");
+    if (s.render && plan.display) r.attach.push_back(plan.display->file);
     if (o.head_source) m.extra["head_source"] = *o.head_source;
     else if (plan.replay && plan.recorded.extra.count("head_source")) m.extra["head_source"] = plan.recorded.extra.at("head_source");
     if (const auto* resume = std::get_if<ResumeInput>(&s.input); resume && resume->recording) {

@@ -1,6 +1,7 @@
 #include "cave/session/session.hpp"
 #include "cave/session/session_game.hpp"
 #include "cave/session/session_input.hpp"
+#include "cave/session/session_attachments.hpp"
 #include "cave/session/session_audio.hpp"
 
 #include <algorithm>
@@ -243,6 +244,10 @@ void Session::make_input() {
         // Simulated devices run on the session's clock: a replay can repeat it step for step.
         if (std::holds_alternative<SimulatedInput>(config_.input)) metadata.extra["clock"] = "session";
         input_->record_to(config_.record->file, metadata, options);
+        attach_session_files(input_->hub().streams(), config_.record->attach, config_.record->content,
+                             [&](const std::string& name, const std::string& type, std::span<const std::uint8_t> data) {
+                                 input_->attach_to_recording(name, type, data);
+                             });
     }
 }
 

@@ -120,3 +120,28 @@ TEST(OfficialReader, OpensARecoveredTruncatedFile) {
     EXPECT_EQ(j["metadata"][0]["values"]["trainee"], "trainee-17");
     EXPECT_EQ(j["stream_done"], true);
 }
+
+// The files that made a session, as attachments: the official reader finds them through
+// their index, their CRCs valid, byte for byte.
+TEST(OfficialReader, ReadsOurAttachments) {
+    const auto path = test::output_dir("mcap_official_attachments") / "attachments.mcap";
+    const std::string scenario = R"({"title": "Kitchen fire"})", map = R"({"buttons": []})";
+    {
+        McapWriter w(path);
+        const auto ch = w.add_channel(0, "wiimote.0/accel", "cave-sample-v1");
+        w.add_attachment("scenarios/kitchen.json", "application/json",
+                         std::span(reinterpret_cast<const std::uint8_t*>(scenario.data()), scenario.size()), 0);
+        const std::vector<std::uint8_t> payload(12, 1);
+        w.write(ch, 0, 5, 5, payload);
+        w.add_attachment("input/default.json", "application/json", std::span(reinterpret_cast<const std::uint8_t*>(map.data()), map.size()), 7, 123);
+    }
+    const auto j = official_reader(path);
+    EXPECT_EQ(j["attachment_indexes"], 2);
+    ASSERT_EQ(j["attachments"].size(), 2u);
+    EXPECT_EQ(j["attachments"][0]["name"], "scenarios/kitchen.json");
+    EXPECT_EQ(j["attachments"][0]["media_type"], "application/json");
+    EXPECT_EQ(j["attachments"][0]["text"], scenario);
+    EXPECT_EQ(j["attachments"][1]["text"], map);
+    EXPECT_EQ(j["stream_records"]["Attachment"], 2);
+    EXPECT_EQ(j["stream_done"], true);
+}

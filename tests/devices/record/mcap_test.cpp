@@ -2,7 +2,9 @@
 // from bit flips -- what a crash, a full disk or a bad USB stick does to a session file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -246,6 +248,41 @@ TEST(McapReader, NamesAndMetadataThatAreNotUtf8AreReadAsValidText) {
     ASSERT_EQ(r.metadata().size(), 1u);
     EXPECT_EQ(r.metadata()[0].second.at("trainee"), "bot-pas\xEF\xBF\xBD");
     EXPECT_EQ(r.metadata()[0].second.at("scenario"), "residential");
+}
+
+TEST(McapReader, AttachmentsComeBackAndADamagedOneIsReportedNotListed) {
+    const auto path = test::output_dir("mcap_attachments") / "attachments.mcap";
+    const std::string a = "{\"scene\": 1}", b = "second file";
+    {
+        McapWriter w(path);
+        w.add_attachment("scenes/demo.json", "application/json", std::span(reinterpret_cast<const std::uint8_t*>(a.data()), a.size()), 0, 42);
+        w.add_attachment("notes.txt", "text/plain", std::span(reinterpret_cast<const std::uint8_t*>(b.data()), b.size()), 9);
+    }
+    {
+        const McapReader r(path);
+        EXPECT_TRUE(r.intact());
+        ASSERT_EQ(r.attachments().size(), 2u);
+        EXPECT_EQ(r.attachments()[0].name, "scenes/demo.json");
+        EXPECT_EQ(r.attachments()[0].media_type, "application/json");
+        EXPECT_EQ(r.attachments()[0].create_time, 42u);
+        EXPECT_EQ(std::string(r.attachments()[0].data.begin(), r.attachments()[0].data.end()), a);
+        EXPECT_EQ(r.attachments()[1].log_time, 9u);
+    }
+    // One byte of the first file's data changed: its CRC fails, it is damage, the second stays.
+    std::vector<std::uint8_t> bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const auto at = std::search(bytes.begin(), bytes.end(), a.begin(), a.end());
+    ASSERT_NE(at, bytes.end());
+    *at = '[';
+    const McapReader r(bytes, "damaged.mcap");
+    ASSERT_EQ(r.attachments().size(), 1u);
+    EXPECT_EQ(r.attachments()[0].name, "notes.txt");
+    bool reported = false;
+    for (const auto& d : r.damage()) reported |= d.what == "attachment scenes/demo.json fails its CRC: skipped";
+    EXPECT_TRUE(reported);
 }
 
 TEST(McapWriter, WallClockFlushClosesAnIdleChunk) {

@@ -47,6 +47,15 @@ struct McapChunk {
     bool ok = false;  // CRC valid and every record inside parsed
 };
 
+// A file that made the session (the scenario, a config, the report), as MCAP keeps it:
+// outside the chunks, with a CRC of its own.
+struct McapAttachment {
+    std::string name, media_type;
+    std::uint64_t log_time = 0, create_time = 0;
+    std::uint64_t offset = 0;  // the record in the file
+    std::span<const std::uint8_t> data;  // into the file: valid while the reader lives
+};
+
 struct McapMessage {
     std::uint16_t channel_id;
     std::uint32_t sequence;
@@ -73,6 +82,8 @@ public:
     const std::map<std::uint16_t, McapChannel>& channels() const { return channels_; }
     const std::vector<std::pair<std::string, std::map<std::string, std::string>>>& metadata() const { return metadata_; }
     const std::vector<McapChunk>& chunks() const { return chunks_; }
+    // The attachments whose CRC checks, in file order (one that fails is reported as damage).
+    const std::vector<McapAttachment>& attachments() const { return attachments_; }
     const std::vector<McapDamage>& damage() const { return damage_; }
     bool has_summary() const { return has_summary_; }  // a footer and a summary whose CRC checks
     std::uint64_t message_count() const { return message_count_; }  // recovered
@@ -102,6 +113,7 @@ private:
     std::map<std::uint16_t, McapChannel> channels_;
     std::vector<std::pair<std::string, std::map<std::string, std::string>>> metadata_;
     std::vector<McapChunk> chunks_;
+    std::vector<McapAttachment> attachments_;
     std::vector<std::uint64_t> loose_messages_;  // offsets of Message records outside chunks
     std::vector<McapDamage> damage_;
     std::uint64_t data_end_offset_ = 0;

@@ -5,7 +5,8 @@
 // recordings of one session one. What is written is what
 // the reader recovers -- the header's profile and library, the schemas and channels, every
 // recovered message in file order with its sequence, log and publish times, the metadata
-// records -- so a replay of the result is the replay of the input (of the streams kept).
+// records and the attachments -- so a replay of the result is the replay of the input (of
+// the streams kept).
 //
 // Channel ids are given afresh in the input's order; a live session's step log (channel
 // "session/steps", step_log.hpp), which names channels by id, is rewritten to the new ids
@@ -38,7 +39,7 @@ McapRewriteResult rewrite_recording(const McapReader& in, const std::filesystem:
 // Two recordings of one session (a second camera's recorder beside the session's) as one:
 // every message of both in log-time order (a tie: the first's first), each file's own order
 // kept, the channels of `a` then those of `b`, both files' metadata records. One step log,
-// `a`'s; `b`'s is left out (counted in messages_dropped). A stream both have is an error
+// `a`'s; `b`'s is left out (counted in messages_dropped). Both files' attachments. A stream both have is an error
 // naming it (filter one of them first), as is `out` being an input.
 McapRewriteResult merge_recordings(const McapReader& a, const McapReader& b, const std::filesystem::path& out,
                                    Compression compression = Compression::zstd);

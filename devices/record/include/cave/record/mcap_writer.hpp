@@ -44,6 +44,11 @@ public:
     std::uint16_t add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                               const std::map<std::string, std::string>& metadata = {});
     void add_metadata(const std::string& name, const std::map<std::string, std::string>& values);
+    // A file that made the session (the scenario, a config, the report), written at once
+    // (outside the chunks, flushed) and indexed in the summary. log_time: when in the
+    // session; create_time: the file's own time, 0 when unknown.
+    void add_attachment(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data, Nanoseconds log_time,
+                        Nanoseconds create_time = 0);
 
     void write(std::uint16_t channel, std::uint32_t sequence, Nanoseconds log_time, Nanoseconds publish_time, std::span<const std::uint8_t> data);
 
@@ -61,6 +66,10 @@ private:
         std::uint64_t start_time, end_time, offset, length;
         std::map<std::uint16_t, std::uint64_t> message_index_offsets;
         std::uint64_t message_index_length, compressed_size, uncompressed_size;
+    };
+    struct AttachmentIndexEntry {
+        std::uint64_t offset, length, log_time, create_time, data_size;
+        std::string name, media_type;
     };
     struct MetadataIndexEntry {
         std::uint64_t offset, length;
@@ -80,6 +89,7 @@ private:
     std::vector<std::vector<std::uint8_t>> schema_records_, channel_records_;  // for the summary
     std::vector<ChunkIndexEntry> chunk_index_;
     std::vector<MetadataIndexEntry> metadata_index_;
+    std::vector<AttachmentIndexEntry> attachment_index_;
     std::map<std::uint16_t, std::uint64_t> channel_counts_;
     std::uint64_t message_start_ = 0, message_end_ = 0;
     std::uint32_t metadata_count_ = 0;

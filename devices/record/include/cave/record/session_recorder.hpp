@@ -47,6 +47,12 @@ public:
     // after it, and (hub stream, last sequence) of each stream that delivered samples in it.
     void record_step(Nanoseconds step_end, Nanoseconds host_time, std::uint64_t digest,
                      std::span<const std::pair<std::uint16_t, std::uint32_t>> delivered);
+    // A file that made the session, kept in the recording (an MCAP attachment at the
+    // session's start): the scenario, the scene, the display, the input map, the devices'
+    // configs. `name` is its path in a content folder ("scenarios/kitchen.json").
+    void attach(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data) {
+        writer_.add_attachment(name, media_type, data, 0);
+    }
     void flush_due(Nanoseconds wall_now) { writer_.flush_due(wall_now); }
     void close() { writer_.close(); }
     const McapWriterStats& stats() const { return writer_.stats(); }

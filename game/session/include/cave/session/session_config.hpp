@@ -116,6 +116,11 @@ using SessionSource = std::variant<std::monostate, ReplayInput, SimulatedInput, 
 struct RecordSettings {
     std::filesystem::path file;
     SessionMetadata metadata;
+    // The files that made the session, attached to the recording (with the configs of the
+    // devices recorded, found under `content`): named by their path under `content` when
+    // they are there, else by their file name.
+    std::vector<std::filesystem::path> attach;
+    std::filesystem::path content;
 };
 
 struct SessionConfig {

@@ -53,6 +53,10 @@ public:
     // Keeps every sample in an MCAP file (call before the first step). Throws RecordError.
     void record_to(const std::filesystem::path& file, const SessionMetadata& session, McapWriterOptions options = {});
     void finish_recording();
+    // A file that made the session, into the recording (nothing when not recording).
+    void attach_to_recording(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data) {
+        if (recorder_) recorder_->attach(name, media_type, data);
+    }
 
     // Delivers the samples due up to `step_end` (session time from the start; live devices
     // deliver what has arrived) to the action map and updates it for a step of `dt` seconds.
