@@ -12,4 +12,4 @@ cave_module(record
     src/step_log.cpp
     src/mcap_rewrite.cpp
   PUBLIC_DEPS cave::core cave::hal
-  PRIVATE_DEPS PkgConfig::zstd)
+  PRIVATE_DEPS PkgConfig::zstd PkgConfig::lz4)

@@ -13,9 +13,9 @@ namespace cave {
 
 namespace {
 
-constexpr const char* mcap_usage = R"(usage: cave mcap recover IN.mcap OUT.mcap [--compression zstd|none]
-       cave mcap filter IN.mcap OUT.mcap --streams GLOB[,GLOB...] [--compression zstd|none]
-       cave mcap merge A.mcap B.mcap OUT.mcap [--compression zstd|none]
+constexpr const char* mcap_usage = R"(usage: cave mcap recover IN.mcap OUT.mcap [--compression zstd|lz4|none]
+       cave mcap filter IN.mcap OUT.mcap --streams GLOB[,GLOB...] [--compression zstd|lz4|none]
+       cave mcap merge A.mcap B.mcap OUT.mcap [--compression zstd|lz4|none]
 
 recover  writes what a damaged recording still holds (a crash's truncated file, a chunk
          with a bad CRC: what `cave replay-info` reports as recovered) as a clean file,
@@ -34,15 +34,14 @@ exit status: 0 written, 1 bad input (named in the message), 2 usage error.
 
 options:
   --streams GLOBS       filter: the streams to keep, comma-separated
-  --compression C       zstd (default) or none
+  --compression C       zstd (default), lz4 or none
   -h, --help            this text
 )";
 
 Compression compression_option(const cli::Args& args) {
     const std::string c = args.value_or("compression", "zstd");
-    if (c == "zstd") return Compression::zstd;
-    if (c == "none") return Compression::none;
-    throw cli::UsageError("--compression expects zstd or none, got '" + c + "'");
+    if (const auto named = compression_named(c)) return *named;
+    throw cli::UsageError("--compression expects zstd, lz4 or none, got '" + c + "'");
 }
 
 void print_result(const std::string& what, const std::string& out, const McapRewriteResult& r) {

@@ -40,7 +40,8 @@ options:
   --duration S         seconds to record (default 10)
   --real-time          with --simulate: pace the simulated devices in real time (default:
                        as fast as the machine allows, in simulated time)
-  --compression C      none (default) or zstd
+  --compression C      lz4, zstd or none (default: lz4 live -- the least CPU while the
+                       devices run --, none with --simulate)
   --seed N             seed of the simulated devices, stored with the session (default 1)
   --trainee NAME       the trainee's pseudonym (lower-case, digits, - and _; never a real name)
   --scenario NAME      scenario name stored with the session (default none)
@@ -82,7 +83,7 @@ void attach_device_configs(SessionRecorder& recorder, const DeviceHub& hub, cons
 
 McapWriterOptions writer_options(const std::string& compression) {
     McapWriterOptions options;
-    options.compression = compression == "zstd" ? Compression::zstd : Compression::none;
+    options.compression = compression_named(compression).value_or(Compression::none);
     options.library = "cave-engine " CAVE_VERSION;
     return options;
 }
@@ -164,8 +165,8 @@ int cmd_record(const std::vector<std::string>& argv) {
     if (!out) throw cli::UsageError("--out FILE.mcap is required");
     const double duration = args.number_or("duration", 10.0, 0.0, 86400.0);
     const auto seed = static_cast<std::uint64_t>(args.integer_or("seed", 1, 0, std::numeric_limits<long long>::max()));
-    const std::string compression = args.value_or("compression", "none");
-    if (compression != "none" && compression != "zstd") throw cli::UsageError("--compression expects none or zstd, got '" + compression + "'");
+    const std::string compression = args.value_or("compression", args.flag("simulate") ? "none" : "lz4");
+    if (!compression_named(compression)) throw cli::UsageError("--compression expects lz4, zstd or none, got '" + compression + "'");
     const std::filesystem::path content = find_content_dir(args.value("content"));
     // From here on Ctrl-C ends the recording cleanly, even while the devices are still being
     // set up (the loop then records nothing and closes an intact file).

@@ -3,7 +3,7 @@
 // chunk's CRC or its zstd frame, so a byte-level fuzzer mostly explores the reader's
 // "damaged chunk: skipped" path and never what the decoders behind it do with a message
 // that is well framed but wrong. This mutator works on records: it splits the file into
-// its top-level records, opens a chunk (zstd or uncompressed), and changes one thing --
+// its top-level records, opens a chunk (zstd, lz4 or uncompressed), and changes one thing --
 // a message's or another record's content (through the byte mutator, the length fixed up),
 // a record deleted, duplicated or moved, a chunk's time range, the file cut at a record
 // boundary as a crash would -- then frames it all again with correct lengths, chunk CRCs
@@ -14,6 +14,7 @@
 //
 // Header-only and independent of libFuzzer: the byte mutator is a parameter, so the unit
 // tests (tests/fuzz/mutator_test.cpp) drive it with their own.
+#include <lz4frame.h>
 #include <zstd.h>
 
 #include <algorithm>
@@ -23,6 +24,7 @@
 #include <optional>
 #include <random>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "cave/record/crc32.hpp"
@@ -88,7 +90,7 @@ inline void frame(const std::vector<Record>& records, Bytes& out) {
 // compression, u64 length + records.
 struct Chunk {
     std::uint64_t start = 0, end = 0;
-    bool zstd = false;
+    std::string compression;  // "", "zstd" or "lz4"
     std::vector<Record> records;
 };
 
@@ -105,12 +107,19 @@ inline std::optional<Chunk> open_chunk(const Bytes& c) {
     if (get_u64(c.data() + 32 + name_len) != c.size() - body_at) return std::nullopt;
     const std::span<const std::uint8_t> body(c.data() + body_at, c.size() - body_at);
     Bytes plain;
+    if (uncompressed > (64u << 20)) return std::nullopt;
     if (compression == "zstd") {
-        if (uncompressed > (64u << 20)) return std::nullopt;
         plain.resize(static_cast<std::size_t>(uncompressed));
         const std::size_t n = ZSTD_decompress(plain.data(), plain.size(), body.data(), body.size());
         if (ZSTD_isError(n) || n != plain.size()) return std::nullopt;
-        chunk.zstd = true;
+    } else if (compression == "lz4") {
+        plain.resize(static_cast<std::size_t>(uncompressed));
+        LZ4F_dctx* dctx = nullptr;
+        if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION))) return std::nullopt;
+        std::size_t out_size = plain.size(), in_size = body.size();
+        const std::size_t left = LZ4F_decompress(dctx, plain.data(), &out_size, body.data(), &in_size, nullptr);
+        LZ4F_freeDecompressionContext(dctx);
+        if (LZ4F_isError(left) || left != 0 || out_size != plain.size()) return std::nullopt;
     } else if (compression.empty()) {
         plain.assign(body.begin(), body.end());
     } else {
@@ -119,6 +128,7 @@ inline std::optional<Chunk> open_chunk(const Bytes& c) {
     auto records = split(plain);
     if (!records) return std::nullopt;
     chunk.records = std::move(*records);
+    chunk.compression = compression;
     return chunk;
 }
 
@@ -126,10 +136,16 @@ inline Bytes close_chunk(const Chunk& chunk) {
     Bytes plain;
     frame(chunk.records, plain);
     Bytes body;
-    if (chunk.zstd) {
+    if (chunk.compression == "zstd") {
         body.resize(ZSTD_compressBound(plain.size()));
         const std::size_t n = ZSTD_compress(body.data(), body.size(), plain.data(), plain.size(), 1);
         body.resize(ZSTD_isError(n) ? 0 : n);
+    } else if (chunk.compression == "lz4") {
+        LZ4F_preferences_t prefs{};
+        prefs.frameInfo.contentSize = plain.size();
+        body.resize(LZ4F_compressFrameBound(plain.size(), &prefs));
+        const std::size_t n = LZ4F_compressFrame(body.data(), body.size(), plain.data(), plain.size(), &prefs);
+        body.resize(LZ4F_isError(n) ? 0 : n);
     } else {
         body = plain;
     }
@@ -138,9 +154,8 @@ inline Bytes close_chunk(const Chunk& chunk) {
     put_u64(c, chunk.end);
     put_u64(c, plain.size());
     put_u32(c, crc32(plain));
-    const std::string name = chunk.zstd ? "zstd" : "";
-    put_u32(c, static_cast<std::uint32_t>(name.size()));
-    c.insert(c.end(), name.begin(), name.end());
+    put_u32(c, static_cast<std::uint32_t>(chunk.compression.size()));
+    c.insert(c.end(), chunk.compression.begin(), chunk.compression.end());
     put_u64(c, body.size());
     c.insert(c.end(), body.begin(), body.end());
     return c;

@@ -71,10 +71,10 @@ TEST(FuzzMutators, AMutatorNeverWritesPastTheRoomItIsGiven) {
 }
 
 TEST(FuzzMutators, AMutatedRecordingKeepsItsFramingAndCrcs) {
-    // The kept corpus's intact recordings (one uncompressed, one zstd).
+    // The kept corpus's intact recordings (uncompressed, zstd, lz4).
     const std::filesystem::path corpus = std::filesystem::path(CAVE_CONTENT_DIR).parent_path() / "tests/fuzz/corpus/mcap_reader";
     int intact_inputs = 0;
-    for (const char* name : {"plain.mcap", "zstd.mcap"}) {
+    for (const char* name : {"plain.mcap", "zstd.mcap", "lz4.mcap"}) {
         const auto original = read_bytes(corpus / name);
         ASSERT_FALSE(original.empty()) << name;
         ASSERT_TRUE(cave::McapReader(original, name).intact()) << name;
@@ -95,5 +95,5 @@ TEST(FuzzMutators, AMutatedRecordingKeepsItsFramingAndCrcs) {
         // The byte mutator's share (one call in eight) may break a CRC; the rest may not.
         EXPECT_GE(framed, runs * 3 / 4) << name;
     }
-    EXPECT_EQ(intact_inputs, 2);
+    EXPECT_EQ(intact_inputs, 3);
 }

@@ -4,6 +4,8 @@
 // an Activity per scenario, the result, the PASS times as extensions, a timestamp each.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -69,6 +71,20 @@ TEST(RecordsXapi, EachSessionIsAttemptedThenPassedOrFailedThenCompleted) {
     EXPECT_EQ(all[0]["timestamp"], "2026-12-23T20:11:42Z");
     EXPECT_EQ(all[2]["timestamp"], "2026-12-23T20:12:23Z");  // the end: started + 41 s
     EXPECT_EQ(validator_complaints(all, "two_sessions"), "");
+}
+
+// A hand-edited or foreign row's times: found by the records fuzz target (a year 9553
+// overflowed the clock's nanoseconds). Where the end cannot be computed, the start is it.
+TEST(RecordsXapi, ATimeTheClockCannotHoldEndsAtTheStart) {
+    TrainingRecord far = sample(true), huge = sample(true), bad = sample(true);
+    far.started_at = "9553-01-01T00:00:00Z";
+    huge.duration_s = 1e300;
+    bad.duration_s = std::numeric_limits<double>::quiet_NaN();
+    const Json all = xapi_statements({far, huge, bad}, XapiSettings{});
+    ASSERT_EQ(all.size(), 9u);
+    EXPECT_EQ(all[2]["timestamp"], "9553-01-01T00:00:00Z");
+    EXPECT_EQ(all[5]["timestamp"], "2026-12-23T20:11:42Z");
+    EXPECT_EQ(all[8]["timestamp"], "2026-12-23T20:11:42Z");
 }
 
 TEST(RecordsXapi, TheActorIsAnAccountNeverAName) {

@@ -5,10 +5,14 @@
 // Usage: node check.mjs FILE.mcap     Exit 0 when both readers accept the file.
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { decompress } from "fzstd";
+import lz4 from "lz4js";
 import { open, readFile } from "node:fs/promises";
 
 const file = process.argv[2];
-const decompressHandlers = { zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))) };
+const decompressHandlers = {
+  zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))),
+  lz4: (buffer, size) => Uint8Array.from(lz4.decompress(buffer, Number(size))),
+};
 
 const handle = await open(file, "r");
 const readable = {

@@ -4,6 +4,7 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <lz4frame.h>
 #include <zstd.h>
 
 #include <algorithm>
@@ -28,6 +29,23 @@ std::string hex(std::uint64_t v) {
 }
 
 bool known_op(std::uint8_t op) { return op >= 0x01 && op <= 0x0F; }
+
+// The whole of `frame` as one LZ4 frame into exactly `out`; false when it is not one, ends
+// early, holds more, or does not fill `out`.
+bool decompress_lz4_frame(std::span<const std::uint8_t> frame, std::span<std::uint8_t> out) {
+    LZ4F_dctx* dctx = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION))) return false;
+    std::size_t in_pos = 0, out_pos = 0, hint = 1;
+    while (hint != 0 && in_pos < frame.size()) {
+        std::size_t in_size = frame.size() - in_pos, out_size = out.size() - out_pos;
+        hint = LZ4F_decompress(dctx, out.data() + out_pos, &out_size, frame.data() + in_pos, &in_size, nullptr);
+        if (LZ4F_isError(hint) || (in_size == 0 && out_size == 0)) break;
+        in_pos += in_size;
+        out_pos += out_size;
+    }
+    LZ4F_freeDecompressionContext(dctx);
+    return !LZ4F_isError(hint) && hint == 0 && in_pos == frame.size() && out_pos == out.size();
+}
 
 struct ChunkHead {
     std::uint64_t start, end, uncompressed_size;
@@ -181,8 +199,15 @@ bool McapReader::open_chunk(std::span<const std::uint8_t> content, std::vector<s
         const std::size_t n = ZSTD_decompress(scratch.data(), scratch.size(), h.body.data(), h.body.size());
         if (ZSTD_isError(n) || n != h.uncompressed_size) return false;
         records = scratch;
+    } else if (h.compression == "lz4") {
+        // An LZ4 frame. LZ4's best ratio is about 1:255: a bigger size claim is refused
+        // before allocating, and the frame must decode to exactly the size the chunk says.
+        if (h.uncompressed_size > max_chunk_uncompressed || h.uncompressed_size > h.body.size() * 256 + 4096) return false;
+        scratch.resize(static_cast<std::size_t>(h.uncompressed_size));
+        if (!decompress_lz4_frame(h.body, scratch)) return false;
+        records = scratch;
     } else {
-        return false;  // lz4 or unknown: not built in
+        return false;  // unknown: not built in
     }
     return h.crc == 0 || crc32(records) == h.crc;
 }

@@ -1,6 +1,7 @@
 #include "cave/record/mcap_writer.hpp"
 
 #include <unistd.h>
+#include <lz4frame.h>
 #include <zstd.h>
 
 #include <cerrno>
@@ -12,7 +13,21 @@
 
 namespace cave {
 
-const char* to_string(Compression c) { return c == Compression::zstd ? "zstd" : ""; }
+const char* to_string(Compression c) {
+    switch (c) {
+        case Compression::zstd: return "zstd";
+        case Compression::lz4: return "lz4";
+        case Compression::none: break;
+    }
+    return "";
+}
+
+std::optional<Compression> compression_named(const std::string& name) {
+    if (name == "none") return Compression::none;
+    if (name == "zstd") return Compression::zstd;
+    if (name == "lz4") return Compression::lz4;
+    return std::nullopt;
+}
 
 namespace {
 
@@ -169,6 +184,15 @@ void McapWriter::close_chunk() {
         const std::size_t n =
             ZSTD_compress(compressed_.data(), compressed_.size(), chunk_records_.data(), chunk_records_.size(), options_.zstd_level);
         if (ZSTD_isError(n)) throw RecordError(path_.string() + ": zstd: " + ZSTD_getErrorName(n));
+        body = std::span<const std::uint8_t>(compressed_.data(), n);
+    } else if (options_.compression == Compression::lz4) {
+        // One LZ4 frame per chunk, its content size in the header (readers size their buffer by it).
+        LZ4F_preferences_t prefs{};
+        prefs.frameInfo.contentSize = chunk_records_.size();
+        prefs.frameInfo.blockSizeID = LZ4F_max4MB;
+        compressed_.resize(LZ4F_compressFrameBound(chunk_records_.size(), &prefs));
+        const std::size_t n = LZ4F_compressFrame(compressed_.data(), compressed_.size(), chunk_records_.data(), chunk_records_.size(), &prefs);
+        if (LZ4F_isError(n)) throw RecordError(path_.string() + ": lz4: " + LZ4F_getErrorName(n));
         body = std::span<const std::uint8_t>(compressed_.data(), n);
     }
     scratch_.clear();

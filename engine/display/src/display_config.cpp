@@ -1,6 +1,7 @@
 #include "cave/display/display_config.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace cave {
 
@@ -36,17 +37,28 @@ StereoOutput stereo_output(StereoMode mode) {
 
 namespace {
 
+std::string number_text(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.0f", v);
+    return text;
+}
+
 PixelRect read_viewport(const ConfigNode& n, std::uint32_t width, std::uint32_t height) {
     const Json& j = n.json();
     bool ok = j.is_array() && j.size() == 4;
     for (std::size_t i = 0; ok && i < 4; ++i)
         ok = j[i].is_number_integer() || (j[i].is_number() && std::floor(j[i].get<double>()) == j[i].get<double>());
     if (!ok) n.fail_expected("[x, y, width, height] in whole output pixels");
-    PixelRect r;
-    r.x = static_cast<std::int32_t>(j[0].get<double>());
-    r.y = static_cast<std::int32_t>(j[1].get<double>());
-    const double w = j[2].get<double>(), h = j[3].get<double>();
+    // Checked against the output as doubles first: a number past an int's range (1e308)
+    // would make the casts below undefined (found by the config_files fuzz target).
+    const double x = j[0].get<double>(), y = j[1].get<double>(), w = j[2].get<double>(), h = j[3].get<double>();
     if (w <= 0 || h <= 0) n.fail("viewport width and height must be positive");
+    if (x < 0 || y < 0 || x + w > width || y + h > height)
+        n.fail("viewport [" + number_text(x) + ", " + number_text(y) + ", " + number_text(w) + ", " + number_text(h) + "] leaves the " +
+               std::to_string(width) + "x" + std::to_string(height) + " output");
+    PixelRect r;
+    r.x = static_cast<std::int32_t>(x);
+    r.y = static_cast<std::int32_t>(y);
     r.width = static_cast<std::uint32_t>(w);
     r.height = static_cast<std::uint32_t>(h);
     if (r.x < 0 || r.y < 0 || r.x + static_cast<std::int64_t>(r.width) > width || r.y + static_cast<std::int64_t>(r.height) > height) {

@@ -35,7 +35,7 @@ write throughput, and the read-back throughput (open with CRC checks + every mes
 options:
   --seconds S       simulated seconds per run (default 60)
   --runs N          runs per compression (default 3)
-  --compression C   none, zstd or both (default both)
+  --compression C   none, zstd, lz4 or all (default all; "both" is taken as all)
   --out DIR         where the recordings go (default out/bench-record)
   --no-sync         skip the fdatasync after each chunk
   --depth-frames D  record real depth frames instead of the synthetic ones: every raw
@@ -122,8 +122,9 @@ int cmd_bench_record(const std::vector<std::string>& argv) {
     }
     const double seconds = args.number_or("seconds", 60.0, 0.1, 3600.0);
     const int runs = static_cast<int>(args.integer_or("runs", 3, 1, 100));
-    const std::string which = args.value_or("compression", "both");
-    if (which != "none" && which != "zstd" && which != "both") throw cli::UsageError("--compression expects none, zstd or both");
+    std::string which = args.value_or("compression", "all");
+    if (which == "both") which = "all";  // what it was called when there were two
+    if (which != "all" && !compression_named(which)) throw cli::UsageError("--compression expects none, zstd, lz4 or all");
     const std::filesystem::path dir = args.value_or("out", "out/bench-record");
     std::filesystem::create_directories(dir);
     const bool sync = !args.flag("no-sync");
@@ -138,9 +139,9 @@ int cmd_bench_record(const std::vector<std::string>& argv) {
             "depth frames: %s; throughputs in uncompressed bytes\n%-6s %12s %12s %12s %12s %12s\n",
             seconds, runs, sync ? ", fdatasync per chunk" : "", real_frames.empty() ? "synthetic" : "real (recorded Kinect frames, cycled)", "codec",
             "CPU %core", "MB/s rec", "write MB/s", "read MB/s", "file MB");
-    for (const Compression c : {Compression::none, Compression::zstd}) {
-        const std::string name = c == Compression::zstd ? "zstd" : "none";
-        if (which != "both" && which != name) continue;
+    for (const Compression c : {Compression::none, Compression::zstd, Compression::lz4}) {
+        const std::string name = c == Compression::none ? "none" : to_string(c);
+        if (which != "all" && which != name) continue;
         std::vector<double> cpu, rate, write, read, size;
         for (int k = 0; k < runs; ++k) {
             const RunResult r = run_once(dir / ("bench-" + name + ".mcap"), c, seconds, sync, real_frames);

@@ -1,5 +1,6 @@
 #include "cave/records/xapi.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 
@@ -24,7 +25,13 @@ std::string end_time(const TrainingRecord& r) {
     std::tm t{};
     if (!strptime(r.started_at.c_str(), "%Y-%m-%dT%H:%M:%SZ", &t)) return r.started_at;
     const std::time_t start = timegm(&t);
-    return iso8601_utc(std::chrono::system_clock::from_time_t(start + static_cast<std::time_t>(std::llround(r.duration_s))));
+    // A hand-edited or foreign row may hold any duration or year: the end is computed only
+    // where the clock can hold it (its nanoseconds reach 2262), else the start is given
+    // (found by the records fuzz target: a year 9553 overflowed from_time_t).
+    constexpr double latest = 9.0e9;  // seconds since 1970: the year 2255
+    const double end = static_cast<double>(start) + (std::isfinite(r.duration_s) && r.duration_s > 0 ? r.duration_s : 0.0);
+    if (start < 0 || end > latest) return r.started_at;
+    return iso8601_utc(std::chrono::system_clock::from_time_t(static_cast<std::time_t>(std::llround(end))));
 }
 
 Json verb(const std::string& name) { return {{"id", std::string(adl_verbs) + name}, {"display", {{"en-US", name}}}}; }

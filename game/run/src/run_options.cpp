@@ -8,6 +8,7 @@
 #include "cave/console/console_server.hpp"
 #include "cave/options/args.hpp"
 #include "cave/options/render_options.hpp"
+#include "cave/record/mcap.hpp"
 #include "cave/session/device_catalog.hpp"
 
 namespace cave {
@@ -17,10 +18,10 @@ namespace {
 constexpr long long max_seed = std::numeric_limits<long long>::max();
 
 const cli::OptionSpec run_spec{
-    {"scene",       "frames",      "seconds", "fps",        "step-ms",      "seed",        "threads",   "out",          "content",
-     "size",        "camera",      "gpu",     "lighting",   "display",      "head",        "yaw",       "mode",         "replay",
-     "input",       "replay-from", "record",  "trainee",    "scenario",     "devices",     "audio-wav", "audio-layout", "audio-device",
-     "head-source", "bot",         "every",   "instructor", "resume-frame", "resume-from", "records",   "console",      "console-token"},
+    {"scene",      "frames",       "seconds",     "fps",     "step-ms",   "seed",          "threads",      "out",         "content", "size",
+     "camera",     "gpu",          "lighting",    "display", "head",      "yaw",           "mode",         "replay",      "input",   "replay-from",
+     "record",     "trainee",      "scenario",    "devices", "audio-wav", "audio-layout",  "audio-device", "head-source", "bot",     "every",
+     "instructor", "resume-frame", "resume-from", "records", "console",   "console-token", "compression"},
     {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime",
      "wall-windows", "no-records"},
     0};
@@ -66,6 +67,10 @@ void read_values(const cli::Args& args, RunOptions& o) {
     o.head_source = args.value("head-source");
     if (auto list = args.value("devices")) o.devices = parse_devices(*list);
     o.record = args.value("record");
+    o.record_compression = args.value("compression");
+    if (o.record_compression && !compression_named(*o.record_compression))
+        throw cli::UsageError("--compression expects lz4, zstd or none, got '" + *o.record_compression + "'");
+    if (o.record_compression && !o.record) throw cli::UsageError("--compression is how --record compresses: give --record FILE");
     o.trainee = args.value("trainee");
     o.records = args.value("records");
     o.no_records = args.flag("no-records");
@@ -200,6 +205,8 @@ options:
   --input FILE       the action map (default content/input/default.json)
   --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
                      gamepad) and its seed, scene and display in an MCAP recording
+  --compression C    with --record: lz4, zstd or none (default: lz4 for a live session,
+                     the least CPU while devices run; zstd for the others, the smallest)
   --trainee NAME     the trainee's pseudonym (never a real name), kept with --record, in
                      the report and in the training records
   --records FILE     the training records (SQLite) a finished scenario session is added to

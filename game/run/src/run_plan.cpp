@@ -223,6 +223,7 @@ RecordSettings plan_record(const RunOptions& o, const RunPlan& plan) {
     const SessionConfig& s = plan.session;
     RecordSettings r;
     r.file = *o.record;
+    if (o.record_compression) r.compression = compression_named(*o.record_compression);
     SessionMetadata& m = r.metadata;
     m.scenario = plan.training ? plan.training->scenario : o.scenario.value_or(plan.replay ? plan.recorded.scenario : "demo");
     if (plan.training && plan.training->bot) m.extra["bot"] = to_string(plan.training->bot->profile());

@@ -238,7 +238,10 @@ void Session::make_input() {
     }
     if (input_ && config_.record) {
         McapWriterOptions options;
-        options.compression = Compression::zstd;  // depth frames are large; zstd costs little (docs/devices.md)
+        // Live: lz4, the least CPU beside the devices; otherwise zstd, the smallest (depth
+        // frames are large). docs/devices.md has the measurements.
+        const bool live = std::holds_alternative<LiveInput>(config_.input) || std::holds_alternative<ResumeInput>(config_.input);
+        options.compression = config_.record->compression.value_or(live ? Compression::lz4 : Compression::zstd);
         options.library = "cave-engine " CAVE_VERSION;
         SessionMetadata metadata = config_.record->metadata;
         // Simulated devices run on the session's clock: a replay can repeat it step for step.

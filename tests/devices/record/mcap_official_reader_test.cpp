@@ -19,7 +19,7 @@ using namespace cave;
 
 namespace {
 
-std::string compression_name(Compression c) { return c == Compression::zstd ? "zstd" : "none"; }
+std::string compression_name(Compression c) { return c == Compression::none ? "none" : to_string(c); }
 
 std::string run(const std::string& command, int& status) {
     FILE* pipe = popen((command + " 2>&1").c_str(), "r");
@@ -87,8 +87,8 @@ TEST_P(OfficialReader, OpensOurFilesWithTheExpectedChannelsAndCounts) {
     EXPECT_EQ(j["stream_records"]["DataEnd"], 1);
 }
 
-INSTANTIATE_TEST_SUITE_P(Compression, OfficialReader, ::testing::Values(Compression::none, Compression::zstd),
-                         [](const auto& p) { return std::string(p.param == Compression::zstd ? "zstd" : "none"); });
+INSTANTIATE_TEST_SUITE_P(Compression, OfficialReader, ::testing::Values(Compression::none, Compression::zstd, Compression::lz4),
+                         [](const auto& p) { return compression_name(p.param); });
 
 // `cave mcap recover`'s file (rewrite_recording): a crash's truncated recording, written
 // anew, opens in the official reader's indexed reader with every message that survived.

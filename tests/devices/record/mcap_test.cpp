@@ -17,7 +17,7 @@ using namespace cave;
 
 namespace {
 
-std::string compression_name(Compression c) { return c == Compression::zstd ? "zstd" : "none"; }
+std::string compression_name(Compression c) { return c == Compression::none ? "none" : to_string(c); }
 
 std::vector<std::uint8_t> read_file(const std::filesystem::path& p) {
     std::ifstream f(p, std::ios::binary);
@@ -127,8 +127,8 @@ TEST_P(McapRoundTrip, EverythingComesBack) {
     EXPECT_EQ(later, 50u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Compression, McapRoundTrip, ::testing::Values(Compression::none, Compression::zstd),
-                         [](const auto& p) { return std::string(p.param == Compression::zstd ? "zstd" : "none"); });
+INSTANTIATE_TEST_SUITE_P(Compression, McapRoundTrip, ::testing::Values(Compression::none, Compression::zstd, Compression::lz4),
+                         [](const auto& p) { return compression_name(p.param); });
 
 TEST(McapReader, NotMcapIsAClearError) {
     const auto dir = test::output_dir("mcap_not_mcap");
@@ -223,8 +223,8 @@ TEST_P(McapTruncation, SingleBitFlipsAreReportedAndTheRestRecovered) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Compression, McapTruncation, ::testing::Values(Compression::none, Compression::zstd),
-                         [](const auto& p) { return std::string(p.param == Compression::zstd ? "zstd" : "none"); });
+INSTANTIATE_TEST_SUITE_P(Compression, McapTruncation, ::testing::Values(Compression::none, Compression::zstd, Compression::lz4),
+                         [](const auto& p) { return compression_name(p.param); });
 
 // Names and metadata go into JSON (`cave replay-info --json`, a replay's report), which
 // cannot hold text that is not UTF-8: a foreign or damaged file's is made valid on reading,

@@ -56,6 +56,10 @@ TEST(DisplayConfig, ErrorsNameTheField) {
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, )" + screens + "}"), "(loaded)");
     EXPECT_EQ(error_of(R"({"output": {"width": 50, "height": 100}, )" + screens + "}"),
               "d.json: /screens/0/viewport: viewport [0, 0, 100, 100] leaves the 50x100 output");
+    // Found by the config_files fuzz target: a number past an int's range was cast first.
+    const std::string far =
+        R"("screens": [{"name": "a", "lower_left": [0,0,-1], "lower_right": [1,0,-1], "upper_left": [0,1,-1], "viewport": [1e308,0,10,10]}])";
+    EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, )" + far + "}").find("d.json: /screens/0/viewport: viewport [1"), 0u);
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "anaglyph"}, )" + screens + "}"), "(loaded)");
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "quad_buffer"}, )" + screens + "}"),
               "d.json: /stereo/mode: expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\", "

@@ -6,6 +6,7 @@
 // records; Metadata; Data End with the data section's CRC; a Summary (schemas, channels,
 // statistics, chunk and metadata indexes), Summary Offsets, Footer with the summary CRC.
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -38,8 +39,12 @@ inline constexpr std::size_t footer_record_size = 29;  // prefix + u64 + u64 + u
 
 }  // namespace mcap
 
-enum class Compression { none, zstd };
+// A chunk's compression: none, zstd (small files) or lz4 (LZ4 frames: the least CPU for
+// the recorder, the default of live sessions). MCAP names them "", "zstd", "lz4".
+enum class Compression { none, zstd, lz4 };
 const char* to_string(Compression c);
+// "none", "zstd", "lz4" (a command line's spelling); none for anything else.
+std::optional<Compression> compression_named(const std::string& name);
 
 // A recording that cannot be written or opened at all. Damage inside a readable file is
 // not an exception: the reader reports it and recovers the rest.

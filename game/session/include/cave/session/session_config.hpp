@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cave/audio/audio_engine.hpp"
+#include "cave/record/mcap.hpp"
 #include "cave/core/clock.hpp"
 #include "cave/depth/head_tracking_device.hpp"
 #include "cave/display/display_config.hpp"
@@ -121,6 +122,8 @@ struct RecordSettings {
     // they are there, else by their file name.
     std::vector<std::filesystem::path> attach;
     std::filesystem::path content;
+    // None: lz4 for a live session (the least CPU beside the devices), zstd otherwise.
+    std::optional<Compression> compression;
 };
 
 struct SessionConfig {
