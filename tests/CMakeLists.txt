@@ -183,6 +183,7 @@ cave_test(test_hal
 cave_test(test_record
   SOURCES devices/record/mcap_test.cpp devices/record/mcap_official_reader_test.cpp devices/record/record_replay_test.cpp
           devices/record/step_log_test.cpp devices/record/mcap_rewrite_test.cpp
+          devices/record/ring_recorder_test.cpp
   DEPS cave::record LABELS unit)
 target_compile_definitions(test_record PRIVATE CAVE_MCAP_CHECK_DIR="${CMAKE_SOURCE_DIR}/tools/mcap-check")
 

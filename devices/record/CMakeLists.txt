@@ -11,5 +11,6 @@ cave_module(record
     src/replay.cpp
     src/step_log.cpp
     src/mcap_rewrite.cpp
+    src/ring_recorder.cpp
   PUBLIC_DEPS cave::core cave::hal
   PRIVATE_DEPS PkgConfig::zstd PkgConfig::lz4)

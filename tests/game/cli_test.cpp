@@ -480,6 +480,31 @@ TEST(Cli, ARecordingCarriesTheFilesThatMadeTheSession) {
     EXPECT_EQ(files, 6u);  // each written, none lost to a clash of its cleaned name
 }
 
+// `cave record --ring S`: nothing is written until the process gets SIGUSR1; then the last
+// S seconds go to OUT-0001.mcap (and the next request to -0002), a recording like any other.
+// (The signal is sent once the program says it is listening, 1.5 s into the ring.)
+TEST(Cli, ARingRecordingKeepsTheLastSecondsWhenAsked) {
+    const auto out = cave::test::output_dir("cli_ring");
+    const auto file = out / "ring.mcap", log = out / "log.txt";
+    std::filesystem::remove(log);
+    const std::string command = std::string(CAVE_BINARY) + " record --simulate --real-time --duration 4 --ring 1 --devices head.0 --out " +
+                                file.string() + " > " + log.string() +
+                                " 2>&1 & pid=$!; "
+                                "for i in $(seq 300); do grep -q USR1 " +
+                                log.string() + " && break; sleep 0.1; done; sleep 1.5; kill -USR1 $pid; wait $pid";
+    ASSERT_EQ(std::system(("sh -c '" + command + "'").c_str()), 0);
+    EXPECT_FALSE(std::filesystem::exists(file));
+    const auto kept = out / "ring-0001.mcap";
+    ASSERT_TRUE(std::filesystem::exists(kept));
+    EXPECT_FALSE(std::filesystem::exists(out / "ring-0002.mcap"));
+    const auto info = nlohmann::json::parse(run_cave("replay-info --json " + kept.string(), false).output);
+    EXPECT_EQ(info["intact"], true);
+    EXPECT_NEAR(info["duration_s"].get<double>(), 1.0, 0.05);  // the last second, at 30 Hz
+    EXPECT_NEAR(info["messages"].get<double>(), 31, 2);
+    EXPECT_EQ(run_cave("record --simulate --ring 1 --out " + file.string()).status, 2);  // simulated time has no "last seconds"
+    EXPECT_EQ(run_cave("record --simulate --ring-mb 5 --out " + file.string()).status, 2);
+}
+
 TEST(Cli, RecordLiveKeyboardAndMouseUnderXvfb) {
     cave::test::Xvfb xvfb;
     const auto out = cave::test::output_dir("cli_record_live");
