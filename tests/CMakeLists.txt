@@ -248,7 +248,7 @@ target_compile_definitions(test_kinect PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_D
 
 cave_test(test_fuzz_mutators
   SOURCES fuzz/mutator_test.cpp
-  DEPS cave::record PkgConfig::zstd PkgConfig::lz4 nlohmann_json::nlohmann_json LABELS unit)
+  DEPS cave::record nlohmann_json::nlohmann_json LABELS unit)
 
 # Every fuzz target's kept corpus and regression inputs, replayed through its entry point
 # (tests/fuzz/replay_main.cpp instead of libFuzzer's): a crash found once stays found.

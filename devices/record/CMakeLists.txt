@@ -3,6 +3,7 @@
 cave_module(record
   SOURCES
     src/bytes.cpp
+    src/chunk_codec.cpp
     src/crc32.cpp
     src/mcap_writer.cpp
     src/mcap_reader.cpp

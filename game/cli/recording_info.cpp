@@ -123,6 +123,8 @@ int recording_exit_status(const McapReader& r) {
 
 namespace cave {
 
+namespace {
+
 std::filesystem::path attachment_file(const std::filesystem::path& dir, const std::string& name) {
     // Inside `dir`, whatever the name says: only its plain components ("..", "." and a root
     // dropped), each kept to characters a file name may safely hold.
@@ -138,13 +140,16 @@ std::filesystem::path attachment_file(const std::filesystem::path& dir, const st
     return dir / relative;
 }
 
+}  // namespace
+
 std::vector<std::filesystem::path> extract_attachments(const McapReader& r, const std::filesystem::path& dir) {
     std::vector<std::filesystem::path> written;
     for (const McapAttachment& a : r.attachments()) {
-        std::filesystem::path file = attachment_file(dir, a.name);
-        // Two attachments of one name (a merge of two sessions' files): the second gets -2.
+        const std::filesystem::path named = attachment_file(dir, a.name);
+        std::filesystem::path file = named;
+        // Two attachments of one name (a merge of two sessions' files): the second gets -2, the third -3.
         for (int n = 2; std::find(written.begin(), written.end(), file) != written.end(); ++n)
-            file = attachment_file(dir, a.name).replace_filename(file.stem().string() + "-" + std::to_string(n) + file.extension().string());
+            file = std::filesystem::path(named).replace_filename(named.stem().string() + "-" + std::to_string(n) + named.extension().string());
         std::error_code ec;
         std::filesystem::create_directories(file.parent_path(), ec);
         std::ofstream out(file, std::ios::binary | std::ios::trunc);

@@ -19,7 +19,6 @@ int recording_exit_status(const McapReader& reader);
 // `replay-info --extract DIR`: every attachment written under DIR by its name (a path in a
 // content folder: "scenarios/kitchen.json"), made safe -- never outside DIR, whatever the
 // file says. Returns the files written; RecordError names one that cannot be.
-std::filesystem::path attachment_file(const std::filesystem::path& dir, const std::string& name);
 std::vector<std::filesystem::path> extract_attachments(const McapReader& reader, const std::filesystem::path& dir);
 
 }  // namespace cave

@@ -14,9 +14,6 @@
 //
 // Header-only and independent of libFuzzer: the byte mutator is a parameter, so the unit
 // tests (tests/fuzz/mutator_test.cpp) drive it with their own.
-#include <lz4frame.h>
-#include <zstd.h>
-
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -27,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "cave/record/bytes.hpp"
+#include "cave/record/chunk_codec.hpp"
 #include "cave/record/crc32.hpp"
 #include "cave/record/mcap.hpp"
 
@@ -41,48 +40,25 @@ struct Record {
     Bytes content;
 };
 
-inline std::uint64_t get_u64(const std::uint8_t* p) {
-    std::uint64_t v = 0;
-    for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];
-    return v;
-}
-inline std::uint32_t get_u32(const std::uint8_t* p) {
-    return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 | static_cast<std::uint32_t>(p[2]) << 16 |
-           static_cast<std::uint32_t>(p[3]) << 24;
-}
-inline void put_u64(Bytes& out, std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-inline void put_u32(Bytes& out, std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-inline void set_u64(std::uint8_t* p, std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-inline void set_u32(std::uint8_t* p, std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-
 // Records `op | u64 length | content` back to back; none if they do not tile the span.
 inline std::optional<std::vector<Record>> split(std::span<const std::uint8_t> bytes) {
     std::vector<Record> records;
-    std::size_t pos = 0;
-    while (pos < bytes.size()) {
-        if (bytes.size() - pos < mcap::record_prefix) return std::nullopt;
-        const std::uint64_t len = get_u64(bytes.data() + pos + 1);
-        if (len > bytes.size() - pos - mcap::record_prefix) return std::nullopt;
-        const auto* begin = bytes.data() + pos + mcap::record_prefix;
-        records.push_back({bytes[pos], Bytes(begin, begin + len)});
-        pos += mcap::record_prefix + static_cast<std::size_t>(len);
+    ByteReader r(bytes);
+    while (r.remaining() > 0) {
+        const std::uint8_t op = r.u8();
+        const auto content = r.bytes(r.u64());
+        if (!r.ok()) return std::nullopt;
+        records.push_back({op, Bytes(content.begin(), content.end())});
     }
     return records;
 }
 
 inline void frame(const std::vector<Record>& records, Bytes& out) {
+    ByteWriter w(out);
     for (const Record& r : records) {
-        out.push_back(r.op);
-        put_u64(out, r.content.size());
-        out.insert(out.end(), r.content.begin(), r.content.end());
+        w.u8(r.op);
+        w.u64(r.content.size());
+        w.bytes(r.content);
     }
 }
 
@@ -90,45 +66,24 @@ inline void frame(const std::vector<Record>& records, Bytes& out) {
 // compression, u64 length + records.
 struct Chunk {
     std::uint64_t start = 0, end = 0;
-    std::string compression;  // "", "zstd" or "lz4"
+    std::string compression;  // as MCAP names it: "", "zstd" or "lz4"
     std::vector<Record> records;
 };
 
 inline std::optional<Chunk> open_chunk(const Bytes& c) {
-    if (c.size() < 40) return std::nullopt;
+    ByteReader r(c);
     Chunk chunk;
-    chunk.start = get_u64(c.data());
-    chunk.end = get_u64(c.data() + 8);
-    const std::uint64_t uncompressed = get_u64(c.data() + 16);
-    const std::uint32_t name_len = get_u32(c.data() + 28);
-    if (name_len > c.size() - 40) return std::nullopt;
-    const std::string compression(c.begin() + 32, c.begin() + 32 + name_len);
-    const std::size_t body_at = 32 + name_len + 8;
-    if (get_u64(c.data() + 32 + name_len) != c.size() - body_at) return std::nullopt;
-    const std::span<const std::uint8_t> body(c.data() + body_at, c.size() - body_at);
+    chunk.start = r.u64();
+    chunk.end = r.u64();
+    const std::uint64_t uncompressed = r.u64();
+    (void)r.u32();  // the CRC: made anew when the chunk is closed
+    chunk.compression = r.string();
+    const auto body = r.bytes(r.u64());
     Bytes plain;
-    if (uncompressed > (64u << 20)) return std::nullopt;
-    if (compression == "zstd") {
-        plain.resize(static_cast<std::size_t>(uncompressed));
-        const std::size_t n = ZSTD_decompress(plain.data(), plain.size(), body.data(), body.size());
-        if (ZSTD_isError(n) || n != plain.size()) return std::nullopt;
-    } else if (compression == "lz4") {
-        plain.resize(static_cast<std::size_t>(uncompressed));
-        LZ4F_dctx* dctx = nullptr;
-        if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION))) return std::nullopt;
-        std::size_t out_size = plain.size(), in_size = body.size();
-        const std::size_t left = LZ4F_decompress(dctx, plain.data(), &out_size, body.data(), &in_size, nullptr);
-        LZ4F_freeDecompressionContext(dctx);
-        if (LZ4F_isError(left) || left != 0 || out_size != plain.size()) return std::nullopt;
-    } else if (compression.empty()) {
-        plain.assign(body.begin(), body.end());
-    } else {
-        return std::nullopt;
-    }
+    if (!r.at_end() || uncompressed > (64u << 20) || !decompress_chunk(chunk.compression, body, uncompressed, plain)) return std::nullopt;
     auto records = split(plain);
     if (!records) return std::nullopt;
     chunk.records = std::move(*records);
-    chunk.compression = compression;
     return chunk;
 }
 
@@ -136,28 +91,21 @@ inline Bytes close_chunk(const Chunk& chunk) {
     Bytes plain;
     frame(chunk.records, plain);
     Bytes body;
-    if (chunk.compression == "zstd") {
-        body.resize(ZSTD_compressBound(plain.size()));
-        const std::size_t n = ZSTD_compress(body.data(), body.size(), plain.data(), plain.size(), 1);
-        body.resize(ZSTD_isError(n) ? 0 : n);
-    } else if (chunk.compression == "lz4") {
-        LZ4F_preferences_t prefs{};
-        prefs.frameInfo.contentSize = plain.size();
-        body.resize(LZ4F_compressFrameBound(plain.size(), &prefs));
-        const std::size_t n = LZ4F_compressFrame(body.data(), body.size(), plain.data(), plain.size(), &prefs);
-        body.resize(LZ4F_isError(n) ? 0 : n);
-    } else {
-        body = plain;
+    try {
+        compress_chunk(chunk.compression.empty() ? Compression::none : compression_named(chunk.compression).value_or(Compression::none), plain, body,
+                       1);
+    } catch (const RecordError&) {
+        body.clear();  // a body that does not decode: the reader's damage path, which is fine too
     }
     Bytes c;
-    put_u64(c, chunk.start);
-    put_u64(c, chunk.end);
-    put_u64(c, plain.size());
-    put_u32(c, crc32(plain));
-    put_u32(c, static_cast<std::uint32_t>(chunk.compression.size()));
-    c.insert(c.end(), chunk.compression.begin(), chunk.compression.end());
-    put_u64(c, body.size());
-    c.insert(c.end(), body.begin(), body.end());
+    ByteWriter w(c);
+    w.u64(chunk.start);
+    w.u64(chunk.end);
+    w.u64(plain.size());
+    w.u32(crc32(plain));
+    w.string(chunk.compression);
+    w.u64(body.size());
+    w.bytes(body);
     return c;
 }
 
@@ -190,27 +138,29 @@ inline bool reorder(std::vector<Record>& records, std::minstd_rand& rng) {
 // The file's CRCs as the reader checks them: Data End covers every byte before it; the
 // footer's covers the summary from its start through the footer's own fields.
 inline void seal(Bytes& file) {
+    ByteWriter patch(file);
     std::size_t pos = sizeof mcap::magic;
     std::size_t data_end = 0, summary = 0, summary_offsets = 0;
     while (pos + mcap::record_prefix <= file.size()) {
         const auto op = static_cast<mcap::Op>(file[pos]);
-        const std::size_t len = static_cast<std::size_t>(get_u64(file.data() + pos + 1));
+        const auto len = static_cast<std::size_t>(ByteReader(std::span<const std::uint8_t>(file).subspan(pos + 1, 8)).u64());
+        const std::size_t content = pos + mcap::record_prefix;
         if (op == mcap::Op::data_end && len == 4 && data_end == 0) {
             data_end = pos;
-            set_u32(file.data() + pos + mcap::record_prefix, crc32(std::span<const std::uint8_t>(file.data(), pos)));
+            patch.patch_u32(content, crc32(std::span<const std::uint8_t>(file.data(), pos)));
         } else if (data_end != 0 && op != mcap::Op::footer && summary == 0) {
             summary = pos;
         }
         if (data_end != 0 && op == mcap::Op::summary_offset && summary_offsets == 0) summary_offsets = pos;
-        if (op == mcap::Op::footer && len == 20 && pos + mcap::record_prefix + len + sizeof mcap::magic == file.size()) {
-            std::uint8_t* f = file.data() + pos + mcap::record_prefix;
-            set_u64(f, summary);
-            set_u64(f + 8, summary_offsets);
+        if (op == mcap::Op::footer && len == 20 && content + len + sizeof mcap::magic == file.size()) {
+            patch.patch_u64(content, summary);
+            patch.patch_u64(content + 8, summary_offsets);
             const std::size_t covered_from = summary != 0 ? summary : pos;
-            set_u32(f + 16, summary != 0 ? crc32(std::span<const std::uint8_t>(file.data() + covered_from, pos + 1 + 8 + 16 - covered_from)) : 0);
+            patch.patch_u32(content + 16,
+                            summary != 0 ? crc32(std::span<const std::uint8_t>(file.data() + covered_from, pos + 1 + 8 + 16 - covered_from)) : 0);
             return;
         }
-        pos += mcap::record_prefix + len;
+        pos = content + len;
     }
 }
 

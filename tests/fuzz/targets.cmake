@@ -3,7 +3,7 @@
 # tests/CMakeLists.txt replays each one's kept corpus and regression inputs through the same
 # entry point in every build (ctest fuzz_replay_NAME, label unit).
 set(CAVE_FUZZ_TARGETS
-  mcap_reader=cave::record,PkgConfig::zstd,PkgConfig::lz4
+  mcap_reader=cave::record
   step_log=cave::record
   wiimote_report=cave::wiimote
   depth_frame=cave::depth

@@ -4,8 +4,6 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <lz4frame.h>
-#include <zstd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -13,14 +11,13 @@
 #include <cstring>
 
 #include "cave/core/utf8.hpp"
+#include "cave/record/chunk_codec.hpp"
 #include "cave/record/bytes.hpp"
 #include "cave/record/crc32.hpp"
 
 namespace cave {
 
 namespace {
-
-constexpr std::uint64_t max_chunk_uncompressed = 1ull << 30;  // refuse allocation bombs
 
 std::string hex(std::uint64_t v) {
     char buf[32];
@@ -29,23 +26,6 @@ std::string hex(std::uint64_t v) {
 }
 
 bool known_op(std::uint8_t op) { return op >= 0x01 && op <= 0x0F; }
-
-// The whole of `frame` as one LZ4 frame into exactly `out`; false when it is not one, ends
-// early, holds more, or does not fill `out`.
-bool decompress_lz4_frame(std::span<const std::uint8_t> frame, std::span<std::uint8_t> out) {
-    LZ4F_dctx* dctx = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION))) return false;
-    std::size_t in_pos = 0, out_pos = 0, hint = 1;
-    while (hint != 0 && in_pos < frame.size()) {
-        std::size_t in_size = frame.size() - in_pos, out_size = out.size() - out_pos;
-        hint = LZ4F_decompress(dctx, out.data() + out_pos, &out_size, frame.data() + in_pos, &in_size, nullptr);
-        if (LZ4F_isError(hint) || (in_size == 0 && out_size == 0)) break;
-        in_pos += in_size;
-        out_pos += out_size;
-    }
-    LZ4F_freeDecompressionContext(dctx);
-    return !LZ4F_isError(hint) && hint == 0 && in_pos == frame.size() && out_pos == out.size();
-}
 
 struct ChunkHead {
     std::uint64_t start, end, uncompressed_size;
@@ -190,24 +170,10 @@ bool McapReader::open_chunk(std::span<const std::uint8_t> content, std::vector<s
     info.uncompressed_size = h.uncompressed_size;
     if (h.compression.empty()) {
         if (h.body.size() != h.uncompressed_size) return false;
-        records = h.body;
-    } else if (h.compression == "zstd") {
-        // zstd's best case (RLE blocks) is about 1:43000, so a size claim beyond 64 Ki times
-        // the compressed bytes is a lie: refuse it before allocating.
-        if (h.uncompressed_size > max_chunk_uncompressed || h.uncompressed_size > h.body.size() * 65536 + 4096) return false;
-        scratch.resize(static_cast<std::size_t>(h.uncompressed_size));
-        const std::size_t n = ZSTD_decompress(scratch.data(), scratch.size(), h.body.data(), h.body.size());
-        if (ZSTD_isError(n) || n != h.uncompressed_size) return false;
-        records = scratch;
-    } else if (h.compression == "lz4") {
-        // An LZ4 frame. LZ4's best ratio is about 1:255: a bigger size claim is refused
-        // before allocating, and the frame must decode to exactly the size the chunk says.
-        if (h.uncompressed_size > max_chunk_uncompressed || h.uncompressed_size > h.body.size() * 256 + 4096) return false;
-        scratch.resize(static_cast<std::size_t>(h.uncompressed_size));
-        if (!decompress_lz4_frame(h.body, scratch)) return false;
-        records = scratch;
+        records = h.body;  // read in place: no copy
     } else {
-        return false;  // unknown: not built in
+        if (!decompress_chunk(h.compression, h.body, h.uncompressed_size, scratch)) return false;
+        records = scratch;
     }
     return h.crc == 0 || crc32(records) == h.crc;
 }
@@ -224,7 +190,7 @@ AttachmentParse parse_attachment(std::span<const std::uint8_t> content, McapAtta
     a.name = text(r);
     a.media_type = text(r);
     a.data = r.bytes(r.u64());
-    const std::size_t covered = content.size() - r.remaining();
+    const std::size_t covered = r.position();
     const std::uint32_t crc = r.u32();
     if (!r.at_end()) return AttachmentParse::malformed;
     return crc == 0 || crc == crc32(content.first(covered)) ? AttachmentParse::ok : AttachmentParse::bad_crc;

@@ -1,14 +1,13 @@
 #include "cave/record/mcap_writer.hpp"
 
 #include <unistd.h>
-#include <lz4frame.h>
-#include <zstd.h>
 
 #include <cerrno>
 #include <cstring>
 
 #include "cave/core/log.hpp"
 #include "cave/record/bytes.hpp"
+#include "cave/record/chunk_codec.hpp"
 #include "cave/record/crc32.hpp"
 
 namespace cave {
@@ -179,21 +178,13 @@ void McapWriter::close_chunk() {
     chunk_open_ = false;
     const std::uint32_t crc = crc32(chunk_records_);
     std::span<const std::uint8_t> body = chunk_records_;
-    if (options_.compression == Compression::zstd) {
-        compressed_.resize(ZSTD_compressBound(chunk_records_.size()));
-        const std::size_t n =
-            ZSTD_compress(compressed_.data(), compressed_.size(), chunk_records_.data(), chunk_records_.size(), options_.zstd_level);
-        if (ZSTD_isError(n)) throw RecordError(path_.string() + ": zstd: " + ZSTD_getErrorName(n));
-        body = std::span<const std::uint8_t>(compressed_.data(), n);
-    } else if (options_.compression == Compression::lz4) {
-        // One LZ4 frame per chunk, its content size in the header (readers size their buffer by it).
-        LZ4F_preferences_t prefs{};
-        prefs.frameInfo.contentSize = chunk_records_.size();
-        prefs.frameInfo.blockSizeID = LZ4F_max4MB;
-        compressed_.resize(LZ4F_compressFrameBound(chunk_records_.size(), &prefs));
-        const std::size_t n = LZ4F_compressFrame(compressed_.data(), compressed_.size(), chunk_records_.data(), chunk_records_.size(), &prefs);
-        if (LZ4F_isError(n)) throw RecordError(path_.string() + ": lz4: " + LZ4F_getErrorName(n));
-        body = std::span<const std::uint8_t>(compressed_.data(), n);
+    if (options_.compression != Compression::none) {
+        try {
+            compress_chunk(options_.compression, chunk_records_, compressed_, options_.zstd_level);
+        } catch (const RecordError& e) {
+            throw RecordError(path_.string() + ": " + e.what());
+        }
+        body = compressed_;
     }
     scratch_.clear();
     ByteWriter w(scratch_);

@@ -4,8 +4,6 @@
 #include <cstdlib>
 #include <thread>
 
-#include "cave/core/utf8.hpp"
-
 namespace cave {
 
 namespace {
@@ -14,17 +12,8 @@ constexpr const char* columns =
     "id, trainee, scenario, scenario_title, started_at, duration_s, outcome, reason, score, pass_mark, passed, pull_s, aim_s, squeeze_s, "
     "sweep_s, time_to_extinguish_s, agent_used_kg, state_hash, source, recording, recording_sha256, report";
 
-// A row as the store holds it. Its text is made valid UTF-8 (cave/core/utf8.hpp): the file
-// may have been edited by hand or by another program, and a record goes into JSON (the
-// console, `cave records --json`, xAPI), which cannot hold a bad byte.
-TrainingRecord read_row(const SqliteStatement& sql) {
-    struct Reader {
-        const SqliteStatement& s;
-        std::string text(int column) const { return valid_utf8(s.text(column)); }
-        std::int64_t integer(int column) const { return s.integer(column); }
-        double real(int column) const { return s.real(column); }
-        std::optional<double> optional_real(int column) const { return s.optional_real(column); }
-    } s{sql};
+// A row as the store holds it (its text valid UTF-8: SqliteStatement::text).
+TrainingRecord read_row(const SqliteStatement& s) {
     TrainingRecord t;
     int c = 0;
     t.id = s.text(c++);

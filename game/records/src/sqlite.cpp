@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include "cave/core/utf8.hpp"
+
 namespace cave {
 
 SqliteDatabase::SqliteDatabase(const std::filesystem::path& file, Mode mode) : file_(file) {
@@ -85,7 +87,8 @@ void SqliteStatement::run() {
 
 std::string SqliteStatement::text(int column) const {
     const auto* p = sqlite3_column_text(statement_, column);
-    return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(statement_, column))) : std::string();
+    if (!p) return {};
+    return valid_utf8(std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(statement_, column))));
 }
 
 std::int64_t SqliteStatement::integer(int column) const { return sqlite3_column_int64(statement_, column); }

@@ -36,12 +36,14 @@ public:
         u64(0);
         return at;
     }
-    void patch_u64(std::size_t at, std::uint64_t v) {
-        for (int i = 0; i < 8; ++i) out_[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
-    }
+    void patch_u64(std::size_t at, std::uint64_t v) { patch(at, v, 8); }
+    void patch_u32(std::size_t at, std::uint32_t v) { patch(at, v, 4); }
     std::size_t size() const { return out_.size(); }
 
 private:
+    void patch(std::size_t at, std::uint64_t v, int n) {
+        for (int i = 0; i < n; ++i) out_[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+    }
     void put(std::uint64_t v, int n) {
         for (int i = 0; i < n; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
     }

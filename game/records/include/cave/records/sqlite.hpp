@@ -62,7 +62,11 @@ public:
     bool step();
     void run();  // steps to the end (an INSERT, an UPDATE)
 
-    std::string text(int column) const;  // "" for NULL
+    // "" for NULL. Valid UTF-8 whatever the file holds (cave/core/utf8.hpp: each bad byte a
+    // replacement character): a row may have been edited by hand or by another program, and
+    // a record goes into JSON (the console, `cave records --json`, xAPI), which cannot hold
+    // a bad byte.
+    std::string text(int column) const;
     std::int64_t integer(int column) const;
     double real(int column) const;
     std::optional<double> optional_real(int column) const;
