@@ -32,7 +32,7 @@ endfunction()
 cave_test(test_core
   SOURCES engine/core/clock_test.cpp engine/core/rng_test.cpp engine/core/job_system_test.cpp
           engine/core/log_test.cpp engine/core/hash_test.cpp engine/core/config_test.cpp
-          engine/core/one_euro_test.cpp engine/core/sha256_test.cpp engine/core/utf8_test.cpp
+          engine/core/one_euro_test.cpp engine/core/sha256_test.cpp engine/core/utf8_test.cpp engine/core/base64_test.cpp
   DEPS cave::core LABELS unit)
 
 cave_test(test_ecs
@@ -114,12 +114,13 @@ cave_test(test_console
 
 # The training game end to end: the bundled scenario recordings replayed headless.
 cave_test(test_training_session
-  SOURCES game/training_session_test.cpp game/cli_training_test.cpp game/cli_records_test.cpp game/cli_console_test.cpp
+  SOURCES game/training_session_test.cpp game/cli_training_test.cpp game/cli_records_test.cpp game/cli_console_test.cpp game/cli_export_test.cpp
   DEPS cave::run cave::records cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session
        PkgConfig::httplib LABELS e2e LOADS_VULKAN)
 target_compile_definitions(test_training_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                                                         CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings")
-add_dependencies(test_training_session cave scenario_recordings)
+                                                         CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings"
+                                                         CAVE_MCAP_CHECK_DIR="${CMAKE_SOURCE_DIR}/tools/mcap-check")
+add_dependencies(test_training_session cave scenario_recordings demo_recording)
 
 # cave debrief: recordings replayed from snapshots, their frames against cave run's, the
 # page in a real browser, the API as an attacker sees it; and the replay's messages.

@@ -27,6 +27,7 @@ commands:
   mirror-plan  the mirror stereo display study (paper Figs. 4-8) as CSV and SVG plots
   record       record devices (or the simulated ones) into an MCAP file
   replay-info  streams, rates, gaps, metadata and damage of a recording
+  export       a recording for other tools: `cave export FILE --foxglove OUT` (Foxglove's schemas, with the game's events and state)
   mcap         recordings rewritten: `cave mcap recover` (a damaged file as a clean one), `filter` (some streams), `merge` (two as one)
   records      the training records: sessions listed by trainee, scenario or date, shown, exported (CSV, xAPI)
   debrief      a recorded session in the instructor's console: timeline, scrub bar, the walls at any moment
@@ -67,6 +68,7 @@ constexpr Command commands[] = {
     {"record", cave::cmd_record},
     {"replay-info", cave::cmd_replay_info},
     {"mcap", cave::cmd_mcap},
+    {"export", cave::cmd_export},
     {"devices", cave::cmd_devices},
     {"records", cave::cmd_records},
     {"debrief", cave::cmd_debrief},

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cave/core/base64.hpp"
 #include "cave/core/hash.hpp"
 #include "cave/render/image.hpp"
 #include "cave/session/session.hpp"
@@ -35,23 +36,6 @@ std::string escape_html(const std::string& s) {
             case '"': out += "&quot;"; break;
             default: out += c;
         }
-    }
-    return out;
-}
-
-std::string base64(const std::string& bytes) {
-    static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    out.reserve((bytes.size() + 2) / 3 * 4);
-    for (std::size_t i = 0; i < bytes.size(); i += 3) {
-        const auto b0 = static_cast<unsigned char>(bytes[i]);
-        const auto b1 = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0u;
-        const auto b2 = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0u;
-        const unsigned v = (unsigned{b0} << 16) | (unsigned{b1} << 8) | b2;
-        out += table[(v >> 18) & 63];
-        out += table[(v >> 12) & 63];
-        out += i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=';
-        out += i + 2 < bytes.size() ? table[v & 63] : '=';
     }
     return out;
 }
