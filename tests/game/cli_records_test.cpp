@@ -8,6 +8,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave/core/sha256.hpp"
+#include "cave/record/mcap_reader.hpp"
 #include "cave_cli.hpp"
 
 namespace cave {
@@ -49,7 +50,19 @@ TEST(CliRecords, AScriptedTraineesSessionAddsItsRecord) {
     EXPECT_TRUE(t["passed"].get<bool>());
     for (const char* step : {"pull", "aim", "squeeze", "sweep"}) EXPECT_TRUE(t["pass"][step].is_number()) << step;
     EXPECT_EQ(t["recording"], std::filesystem::absolute(mcap).lexically_normal().string());
+    // The hash is the closed file's, the report attached to it (the same bytes as report.json).
     EXPECT_EQ(t["recording_sha256"], sha256_file_hex(mcap));
+    const McapReader reader(mcap);
+    EXPECT_TRUE(reader.intact());
+    ASSERT_FALSE(reader.attachments().empty());
+    const McapAttachment& report = reader.attachments().back();
+    EXPECT_EQ(report.name, "report.json");
+    EXPECT_EQ(report.media_type, "application/json");
+    std::ifstream written(dir / "out" / "report.json", std::ios::binary);
+    EXPECT_EQ(std::string(report.data.begin(), report.data.end()), std::string(std::istreambuf_iterator<char>(written), {}));
+    std::uint64_t last_message = 0;  // the report comes at the session's end
+    for (const auto& [id, c] : reader.channels()) last_message = std::max(last_message, c.last_time);
+    EXPECT_EQ(report.log_time, last_message);
     EXPECT_EQ(t["report"], std::filesystem::absolute(dir / "out" / "report.html").lexically_normal().string());
     const std::string started = t["started_at"];
     ASSERT_EQ(started.size(), 20u) << started;

@@ -122,6 +122,7 @@ void McapWriter::add_metadata(const std::string& name, const std::map<std::strin
 
 void McapWriter::add_attachment(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data, Nanoseconds log_time,
                                 Nanoseconds create_time) {
+    if (closed_ || !file_) throw RecordError(path_.string() + ": the recording is closed: cannot attach " + name);
     std::vector<std::uint8_t> content;
     ByteWriter w(content);
     w.u64(static_cast<std::uint64_t>(log_time));

@@ -326,6 +326,8 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
     plan.trainee = o.trainee.value_or(plan.replay ? plan.recorded.trainee : "");
     if (!plan.trainee.empty()) validate_pseudonym(plan.trainee);  // RecordError before anything runs
     if (o.record) s.record = plan_record(o, plan);
+    // A scenario's report is attached to its recording once written (report_run).
+    if (s.record && plan.training) s.record->keep_open_after_run = true;
     if (link) plan_cluster(o, plan, *link);
     else if (o.wall_images && (!s.render || !s.render->display))
         throw cli::UsageError("--wall-images writes a display rig's screens: give --display FILE (or a --scenario)");

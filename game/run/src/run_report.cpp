@@ -126,7 +126,7 @@ void print_text(const RunPlan& plan, const SessionResult& r, const Json& summary
 
 // A scenario's report (report.json, report.html) and its outcome, for the summary; its
 // training record added where the plan says.
-Json report_training(const RunPlan& plan, const SessionResult& r, std::chrono::system_clock::time_point started_at) {
+Json report_training(const RunPlan& plan, Session& session, const SessionResult& r, std::chrono::system_clock::time_point started_at) {
     const SessionConfig& s = plan.session;
     TrainingGame& game = *plan.training->game;
     game.session_ended();  // no-op when the game ended it
@@ -144,6 +144,14 @@ Json report_training(const RunPlan& plan, const SessionResult& r, std::chrono::s
         ctx.display = s.render->display ? s.render->display->name : std::string();
     }
     const Json report = write_training_report(plan.out_dir, game, ctx);
+    if (s.record) {
+        // The report, as written, kept with the session's input; then the recording is
+        // whole, and its hash (the training record's) final.
+        const std::string text = report.dump(2) + "\n";
+        session.attach_to_recording("report.json", "application/json",
+                                    std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+        session.finish_recording();
+    }
     const auto& t = game.outcome().time_to_extinguish_s;
     Json training = {{"scenario", plan.training->scenario},
                      {"outcome", game.outcome().outcome},
@@ -221,10 +229,11 @@ Json run_summary(const RunPlan& plan, const Session& session, const SessionResul
     return summary;
 }
 
-int report_run(const RunPlan& plan, const Session& session, const SessionResult& r, bool json, std::ostream& out,
+int report_run(const RunPlan& plan, Session& session, const SessionResult& r, bool json, std::ostream& out,
                std::chrono::system_clock::time_point started_at) {
     Json summary = run_summary(plan, session, r);
-    if (plan.training) summary["training"] = report_training(plan, r, started_at);
+    if (plan.training) summary["training"] = report_training(plan, session, r, started_at);
+    session.finish_recording();
     {
         std::error_code ec;
         std::filesystem::create_directories(plan.out_dir, ec);

@@ -44,6 +44,14 @@ SessionInput::DeviceWrapper track_recorded_heads(const HeadTrackedCameras& camer
 
 }  // namespace
 
+void Session::attach_to_recording(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data) {
+    if (input_) input_->attach_at_end_of_recording(name, media_type, data);
+}
+
+void Session::finish_recording() {
+    if (input_) input_->finish_recording();
+}
+
 Session::~Session() = default;
 
 Session::Session(SessionConfig config) : config_(std::move(config)), jobs_(config_.threads), behaviours_(BehaviourRegistry::with_builtins()) {
@@ -344,7 +352,7 @@ SessionResult Session::run_windowed() {
         last = now;
         ++frames;
     }
-    if (input_) input_->finish_recording();
+    if (input_ && !(config_.record && config_.record->keep_open_after_run)) input_->finish_recording();
     SessionResult r = result(clock, frames);
     r.images_written = window.frames_presented();
     return r;
@@ -459,7 +467,7 @@ SessionResult Session::run() {
         }
     }
     if (presentation_ && presentation_->target) presentation_->target->finish();  // the last frames' images
-    if (input_) input_->finish_recording();
+    if (input_ && !(config_.record && config_.record->keep_open_after_run)) input_->finish_recording();
     SessionResult r = result(clock, frames_run);
     if (presentation_) r.images_written = window ? window->frames_presented() : presentation_->written;
     r.wall_seconds = ns_to_seconds(wall.now() - wall_start);

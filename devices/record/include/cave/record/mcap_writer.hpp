@@ -60,6 +60,7 @@ public:
 
     const std::filesystem::path& path() const { return path_; }
     const McapWriterStats& stats() const { return stats_; }
+    std::uint64_t last_log_time() const { return message_end_; }  // of the messages written so far (0: none)
 
 private:
     struct ChunkIndexEntry {

@@ -53,6 +53,10 @@ public:
     void attach(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data) {
         writer_.add_attachment(name, media_type, data, 0);
     }
+    // A file the session made (its report), at the time of the last message recorded.
+    void attach_at_end(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data) {
+        writer_.add_attachment(name, media_type, data, static_cast<Nanoseconds>(writer_.last_log_time()));
+    }
     void flush_due(Nanoseconds wall_now) { writer_.flush_due(wall_now); }
     void close() { writer_.close(); }
     const McapWriterStats& stats() const { return writer_.stats(); }

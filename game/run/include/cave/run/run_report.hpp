@@ -15,11 +15,12 @@ namespace cave {
 // The summary as summary.json holds it.
 Json run_summary(const RunPlan& plan, const Session& session, const SessionResult& result);
 
-// Writes summary.json (and a scenario's report, and adds its training record where the plan
-// says: `started_at` is when the session began) and prints the summary to `out`; returns
+// Writes summary.json (and a scenario's report, attached to the session's recording, which
+// is then closed, and adds its training record where the plan says -- with the recording's
+// SHA-256 as closed: `started_at` is when the session began) and prints the summary to `out`; returns
 // the exit status: 1 when a file cannot be written, the record cannot be added or Vulkan
 // reported validation errors (said on stderr), else 0.
-int report_run(const RunPlan& plan, const Session& session, const SessionResult& result, bool json, std::ostream& out,
+int report_run(const RunPlan& plan, Session& session, const SessionResult& result, bool json, std::ostream& out,
                std::chrono::system_clock::time_point started_at = std::chrono::system_clock::now());
 
 }  // namespace cave

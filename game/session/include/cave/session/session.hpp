@@ -59,6 +59,11 @@ public:
     const AssetStore& assets() const { return assets_; }
     const LoadedScene& scene() const { return scene_; }
     const SessionInput* input() const { return input_.get(); }
+    // With RecordSettings::keep_open_after_run: a file the session made, attached to its
+    // recording (at the time of its last message), and the recording closed. No-ops
+    // without a recording; finish_recording() twice closes once.
+    void attach_to_recording(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data);
+    void finish_recording();
 
 private:
     // The constructor's steps, in order.

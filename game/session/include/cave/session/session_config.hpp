@@ -124,6 +124,10 @@ struct RecordSettings {
     std::filesystem::path content;
     // None: lz4 for a live session (the least CPU beside the devices), zstd otherwise.
     std::optional<Compression> compression;
+    // run() leaves the recording open, for what the session made to be attached (cave run's
+    // report.json) before Session::finish_recording() closes it. Closed with the session
+    // in any case.
+    bool keep_open_after_run = false;
 };
 
 struct SessionConfig {

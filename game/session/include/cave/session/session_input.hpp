@@ -57,6 +57,9 @@ public:
     void attach_to_recording(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data) {
         if (recorder_) recorder_->attach(name, media_type, data);
     }
+    void attach_at_end_of_recording(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data) {
+        if (recorder_) recorder_->attach_at_end(name, media_type, data);
+    }
 
     // Delivers the samples due up to `step_end` (session time from the start; live devices
     // deliver what has arrived) to the action map and updates it for a step of `dt` seconds.
