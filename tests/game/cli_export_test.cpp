@@ -14,16 +14,10 @@
 #include "cave/record/replay.hpp"
 #include "cave/record/sample_codec.hpp"
 #include "cave_cli.hpp"
+#include "test_paths.hpp"
 
 namespace cave {
 namespace {
-
-std::filesystem::path out_dir(const std::string& name) {
-    const auto d = std::filesystem::path(CAVE_TEST_OUTPUT_DIR) / name;
-    std::filesystem::remove_all(d);
-    std::filesystem::create_directories(d);
-    return d;
-}
 
 std::string recording(const std::string& name) { return std::string(CAVE_RECORDINGS_DIR) + "/" + name + ".mcap"; }
 
@@ -62,7 +56,7 @@ std::string file_bytes(const std::filesystem::path& p) {
 }
 
 TEST(CliExport, ATrainingRecordingExportsWithTheGameAndEveryMessageValidates) {
-    const auto out = out_dir("cli-export-residential");
+    const auto out = test::output_dir("cli-export-residential");
     const auto r = test::run_cave("export " + recording("residential-pass") + " --foxglove " + (out / "fg.mcap").string() + " --json", false);
     ASSERT_EQ(r.status, 0) << r.output;
     const Json summary = Json::parse(r.output);
@@ -117,7 +111,7 @@ TEST(CliExport, ATrainingRecordingExportsWithTheGameAndEveryMessageValidates) {
 }
 
 TEST(CliExport, AnEvacuationExportsTheCrowdsMoods) {
-    const auto out = out_dir("cli-export-evacuation");
+    const auto out = test::output_dir("cli-export-evacuation");
     ASSERT_EQ(test::run_cave("export " + recording("evacuation-pass") + " --foxglove " + (out / "fg.mcap").string()).status, 0);
     const Checked c = foxglove_check(out / "fg.mcap");
     ASSERT_EQ(c.status, 0) << c.output;
@@ -130,7 +124,7 @@ TEST(CliExport, AnEvacuationExportsTheCrowdsMoods) {
 }
 
 TEST(CliExport, ADepthFrameExportedAsRawImageDecodesToTheSameMillimetres) {
-    const auto out = out_dir("cli-export-depth");
+    const auto out = test::output_dir("cli-export-depth");
     const auto r = test::run_cave("export " + recording("demo-session") + " --foxglove " + (out / "fg.mcap").string() + " --compression lz4");
     ASSERT_EQ(r.status, 0) << r.output;
     const Checked c = foxglove_check(out / "fg.mcap");
@@ -163,7 +157,7 @@ TEST(CliExport, ADepthFrameExportedAsRawImageDecodesToTheSameMillimetres) {
 }
 
 TEST(CliExport, TheSameRecordingExportsToTheSameBytes) {
-    const auto out = out_dir("cli-export-deterministic");
+    const auto out = test::output_dir("cli-export-deterministic");
     for (const std::string name : {"a.mcap", "b.mcap"})
         ASSERT_EQ(test::run_cave("export " + recording("kitchen-blanket") + " --foxglove " + (out / name).string()).status, 0);
     const std::string a = file_bytes(out / "a.mcap"), b = file_bytes(out / "b.mcap");
@@ -173,7 +167,7 @@ TEST(CliExport, TheSameRecordingExportsToTheSameBytes) {
 
 TEST(CliExport, TheCheckerCatchesAMessageFoxgloveWouldNotRead) {
     // The validation is not vacuous: a pose without its pose, on a foxglove.PoseInFrame channel.
-    const auto out = out_dir("cli-export-negative");
+    const auto out = test::output_dir("cli-export-negative");
     {
         FoxgloveWriter w(out / "bad.mcap", Compression::none);
         const auto ch = w.add_channel("/head.0/pose", foxglove_schema("foxglove.PoseInFrame"));
@@ -187,7 +181,7 @@ TEST(CliExport, TheCheckerCatchesAMessageFoxgloveWouldNotRead) {
 }
 
 TEST(CliExport, BadInputIsNamed) {
-    const auto out = out_dir("cli-export-bad");
+    const auto out = test::output_dir("cli-export-bad");
     EXPECT_EQ(test::run_cave("export " + recording("residential-pass")).status, 2);  // no --foxglove
     EXPECT_EQ(test::run_cave("export --foxglove " + (out / "x.mcap").string()).status, 2);  // no recording
     EXPECT_EQ(test::run_cave("export " + recording("residential-pass") + " --foxglove " + (out / "x.mcap").string() + " --compression brotli").status,

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cave/input/action_map.hpp"
+#include "cave/record/mcap_rewrite.hpp"
 #include "cave/record/step_log.hpp"
 #include "cave/session/session_input.hpp"
 #include "test_paths.hpp"
@@ -201,6 +202,74 @@ TEST(LiveReplay, ResumeRefusesARecordingItCannotContinue) {
         EXPECT_NE(std::string(e.what()).find("head.0/pose"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("--devices"), std::string::npos) << e.what();
     }
+}
+
+namespace {
+
+// The action map's state after each step (what the game sees), replayed by a step log.
+std::vector<std::uint64_t> action_states(const std::filesystem::path& file, int from, int to) {
+    auto reader = std::make_shared<const McapReader>(file);
+    ReplayOptions options;
+    options.steps = StepLog::read(*reader);
+    auto replay = SessionInput::replay(reader, actions(), options);
+    std::vector<std::uint64_t> states;
+    for (int k = from; k <= to; ++k) {
+        replay->step(k * step, 0.01);
+        states.push_back(replay->actions().state_hash());
+    }
+    EXPECT_EQ(replay->step_check().mismatched, 0u) << file;
+    return states;
+}
+
+}  // namespace
+
+TEST(LiveReplay, ACutRecordingReplaysFromItsStartAsTheFullOneDidFromThere) {
+    const LiveSession live = record_live("live_cut");
+    const McapReader full(live.file);
+    const auto out = test::output_dir("live_cut_out") / "cut.mcap";
+    McapCutOptions cut;
+    cut.from = 40 * step;
+    cut.to = 100 * step;
+    const McapCutResult r = cut_recording(full, out, cut);
+    EXPECT_EQ(r.clock, "steps");
+    EXPECT_EQ(r.state_messages, 1u);  // the head's last pose before the cut
+    const McapReader in(out);
+    ASSERT_TRUE(in.intact());
+    const auto log = StepLog::read(in);
+    ASSERT_NE(log, nullptr);
+    EXPECT_EQ(log->steps(), 60u);
+    EXPECT_EQ(log->covered_until(), 60 * step);
+    // Step k of the cut is step 40 + k of the full recording: the same action-map state.
+    const auto whole = action_states(live.file, 1, steps);
+    const auto part = action_states(out, 1, 60);
+    const std::vector<std::uint64_t> same(whole.begin() + 40, whole.begin() + 100);
+    EXPECT_EQ(part, same);
+    // Its digests are not known, so nothing is checked (and nothing is said to differ).
+    auto reader = std::make_shared<const McapReader>(out);
+    ReplayOptions options;
+    options.steps = StepLog::read(*reader);
+    auto replay = SessionInput::replay(reader, actions(), options);
+    run_lockstep(*replay, 1, 60);
+    EXPECT_EQ(replay->step_check().checked, 0u);
+}
+
+TEST(LiveReplay, ACutOutsideTheRecordingIsRefusedNamingTheFileAndOption) {
+    const LiveSession live = record_live("live_cut_bad");
+    const McapReader full(live.file);
+    const auto out = test::output_dir("live_cut_bad_out") / "cut.mcap";
+    McapCutOptions cut;
+    cut.from = 200 * step;  // the session was 120 steps
+    try {
+        cut_recording(full, out, cut);
+        FAIL() << "a cut past the end was written";
+    } catch (const RecordError& e) {
+        EXPECT_NE(std::string(e.what()).find("--from"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(live.file.string()), std::string::npos) << e.what();
+    }
+    cut.from = 50 * step;
+    cut.to = 50 * step;
+    EXPECT_THROW(cut_recording(full, out, cut), RecordError);
+    EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace cave

@@ -114,7 +114,7 @@ void SessionInput::deliver(DeviceHub& hub) {
 }
 
 void SessionInput::check_step(const StepLog::Step* recorded, Nanoseconds step_end) {
-    if (!recorded) return;
+    if (!recorded || recorded->digest == 0) return;  // 0: not known (a cut recording, cave mcap cut)
     ++step_check_.checked;
     if (recorded->digest == digest_) return;
     if (step_check_.mismatched++ == 0) {

@@ -14,7 +14,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
+#include <string>
 
+#include "cave/core/clock.hpp"
 #include "cave/record/mcap.hpp"
 #include "cave/record/mcap_reader.hpp"
 
@@ -43,5 +46,31 @@ McapRewriteResult rewrite_recording(const McapReader& in, const std::filesystem:
 // naming it (filter one of them first), as is `out` being an input.
 McapRewriteResult merge_recordings(const McapReader& a, const McapReader& b, const std::filesystem::path& out,
                                    Compression compression = Compression::zstd);
+
+// `cave mcap cut`: the interval [from, to) of a recording as a recording of its own, which
+// replays from its start. Times are the recording's session time: a step-logged live
+// recording's step ends, a session clock's times, else time since the first message.
+//   - Every device stream's last message before `from` comes first (the state the devices
+//     were in: a held button, the head's pose, the last depth frame, a GPIO line's level),
+//     delivered in the cut's first step; relative streams (mouse motion) have none.
+//   - A session clock's times, and a step log's step ends, count from `from`: the replay
+//     of the cut is at its 0 where the recording was at `from`. Host times stay.
+//   - The step log keeps the steps in the interval; their input digests are unknown (0:
+//     the digest runs over the whole session), so a replay of the cut checks none.
+//   - The metadata records and attachments are kept; a "cut" record says what was cut.
+struct McapCutOptions {
+    Nanoseconds from = 0;
+    std::optional<Nanoseconds> to;  // none: to the end
+    Compression compression = Compression::zstd;
+};
+struct McapCutResult {
+    McapRewriteResult written;
+    std::uint64_t state_messages = 0;  // the streams' last messages before `from`
+    std::string clock;  // "steps", "session" or "first-message": what the times count
+    Nanoseconds length = 0;  // the recording's, on that clock
+};
+// Throws RecordError naming the file and the option for a `from` at or past the end, a `to`
+// not after `from`, or an unwritable `out`.
+McapCutResult cut_recording(const McapReader& in, const std::filesystem::path& out, const McapCutOptions& options);
 
 }  // namespace cave

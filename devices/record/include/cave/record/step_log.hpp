@@ -12,6 +12,9 @@
 // cluster resumes a live session (docs/cluster.md): the log says exactly how far the
 // recording goes (a crash leaves a file truncated at its last flushed chunk).
 //
+// A digest of 0 is not known: a cut recording's steps (cave mcap cut) come without the
+// history the digest runs over, and are not checked.
+//
 // Payload (little-endian): i64 step end (ns of session time), u64 digest, u16 n, then n
 // times (u16 channel id, u32 last sequence). The message's log time is the host time of
 // the step (so chunks stay in time order), its publish time the step end.
