@@ -13,6 +13,7 @@ cave_module(record
     src/step_log.cpp
     src/mcap_rewrite.cpp
     src/foxglove.cpp
+    src/attachment_files.cpp
     src/ring_recorder.cpp
   PUBLIC_DEPS cave::core cave::hal
   PRIVATE_DEPS PkgConfig::zstd PkgConfig::lz4)

@@ -2,6 +2,7 @@
 
 #include "cave/options/args.hpp"
 #include "commands.hpp"
+#include "cave/record/attachment_files.hpp"
 #include "recording_info.hpp"
 
 namespace cave {

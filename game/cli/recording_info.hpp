@@ -16,9 +16,4 @@ std::string recording_info_text(const Json& info);
 // 0 intact, 2 damage found and the rest recovered, 1 nothing readable.
 int recording_exit_status(const McapReader& reader);
 
-// `replay-info --extract DIR`: every attachment written under DIR by its name (a path in a
-// content folder: "scenarios/kitchen.json"), made safe -- never outside DIR, whatever the
-// file says. Returns the files written; RecordError names one that cannot be.
-std::vector<std::filesystem::path> extract_attachments(const McapReader& reader, const std::filesystem::path& dir);
-
 }  // namespace cave

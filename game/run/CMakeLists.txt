@@ -3,6 +3,7 @@
 # and report writer.
 cave_module(run
   SOURCES
+    src/attached_content.cpp
     src/run_console.cpp
     src/run_options.cpp
     src/run_plan.cpp

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "cave/core/config.hpp"
+#include "cave/record/mcap_writer.hpp"
 #include "cave_cli.hpp"
 #include "xvfb.hpp"
 
@@ -284,6 +285,54 @@ TEST(CliTraining, TheInstructorsKeysAreRecordedAndReplayed) {
     const auto bad = test::run_cave("run --scenario residential --bot pass --instructor F3 --no-render");
     EXPECT_EQ(bad.status, 2);
     EXPECT_NE(bad.output.find("KEY@SECONDS"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace cave
+
+namespace cave {
+namespace {
+
+// `--from-attachments`: the content folder changed after the session (a scenario edited);
+// the recording's own files replay it as it was.
+TEST(CliTraining, AReplayFromTheRecordingsAttachmentsIsTheSessionAsRecorded) {
+    const auto dir = out_dir("cli-training-from-attachments");
+    const auto content = dir / "content";
+    std::filesystem::create_directories(dir);
+    std::filesystem::copy(std::filesystem::path(CAVE_SOURCE_DIR) / "content", content, std::filesystem::copy_options::recursive);
+    const std::string mcap = (dir / "session.mcap").string(), c = " --content " + content.string();
+    auto r = test::run_cave(
+        "run --scenario residential --bot pass --no-render --no-records --record " + mcap + c + " --out " + (dir / "rec").string(), false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string recorded = last_line(r.output);
+
+    // Since then the scenario's time limit was cut to 20 s: the session is another.
+    const auto scenario = content / "scenarios" / "residential.json";
+    Json changed = load_json_file(scenario).root;
+    changed["time_limit_s"] = 20;
+    std::ofstream(scenario) << changed.dump(2);
+    r = test::run_cave("run --replay " + mcap + " --no-render" + c + " --out " + (dir / "now").string(), false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(last_line(r.output), recorded);
+    EXPECT_NE(r.output.find("time_limit"), std::string::npos) << r.output;
+
+    r = test::run_cave("run --replay " + mcap + " --from-attachments --no-render" + c + " --out " + (dir / "then").string(), false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(last_line(r.output), recorded);
+    EXPECT_NE(r.output.find("extinguished (fire_out)"), std::string::npos) << r.output;
+    // The attached scenario is what it read; the rest of the content folder is linked in.
+    EXPECT_EQ(load_json_file(dir / "then" / "recording-content" / "scenarios" / "residential.json").root["time_limit_s"], 180);
+    EXPECT_TRUE(std::filesystem::is_symlink(dir / "then" / "recording-content" / "prefabs"));
+    const Json summary = load_json_file(dir / "then" / "summary.json").root;
+    const Json& files = summary["from_attachments"]["files"];
+    EXPECT_NE(std::find(files.begin(), files.end(), "scenarios/residential.json"), files.end()) << summary["from_attachments"].dump();
+
+    // Without --replay, or from a recording without attachments: said, and nothing runs.
+    EXPECT_EQ(test::run_cave("run --scenario residential --from-attachments --no-render --out " + (dir / "x").string()).status, 2);
+    { McapWriter bare(dir / "bare.mcap"); }
+    r = test::run_cave("run --replay " + (dir / "bare.mcap").string() + " --from-attachments --no-render --out " + (dir / "y").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("bare.mcap: --from-attachments: the recording has no attachments"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -22,8 +22,8 @@ const cli::OptionSpec run_spec{
      "camera",     "gpu",          "lighting",    "display", "head",      "yaw",           "mode",         "replay",      "input",   "replay-from",
      "record",     "trainee",      "scenario",    "devices", "audio-wav", "audio-layout",  "audio-device", "head-source", "bot",     "every",
      "instructor", "resume-frame", "resume-from", "records", "console",   "console-token", "compression"},
-    {"help", "json", "replay-loop", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images", "banner", "realtime",
-     "wall-windows", "no-records"},
+    {"help", "json", "replay-loop", "from-attachments", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images",
+     "banner", "realtime", "wall-windows", "no-records"},
     0};
 
 vec3 parse_head(const std::string& text) {
@@ -64,6 +64,7 @@ void read_values(const cli::Args& args, RunOptions& o) {
     o.replay = args.value("replay");
     o.replay_from = args.number_or("replay-from", 0.0, 0.0, 1e6);
     o.replay_loop = args.flag("replay-loop");
+    o.from_attachments = args.flag("from-attachments");
     o.head_source = args.value("head-source");
     if (auto list = args.value("devices")) o.devices = parse_devices(*list);
     o.record = args.value("record");
@@ -124,6 +125,7 @@ void check_combinations(const RunOptions& o) {
         fail("--head-source needs --replay FILE, or --window --devices kinect.0 (or dtrack.0) for a live tracker");
     if (o.resume_from && !o.devices) fail("--resume-from resumes a live session: it needs --devices");
     if (o.replay && o.replay_loop && !o.seconds && !o.frames) fail("--replay-loop never ends: give --seconds or --frames");
+    if (o.from_attachments && !o.replay) fail("--from-attachments replays with a recording's own files: it needs --replay FILE");
     if (o.realtime && o.window) fail("--realtime is for headless runs; a window already runs in real time");
     if (o.bot && o.replay) fail("--bot plays the scenario itself; leave out --replay");
     if (o.bot && o.devices) fail("--bot plays through simulated devices; leave out --devices");
@@ -202,6 +204,10 @@ options:
                      ART DTrack tracker's body, dtrack.0's pose: the tracked glasses), or
                      fixed (no tracking). A replay takes the recorded session's by default
   --replay-loop      with --replay: start over at the end (needs --seconds or --frames)
+  --from-attachments with --replay: the scenario, scene, input map, display and device
+                     configs as the recording attached them, not the content folder's
+                     (which may have changed since); written to OUT/recording-content,
+                     the rest of the content folder (--content) linked in beside them
   --input FILE       the action map (default content/input/default.json)
   --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
                      gamepad) and its seed, scene and display in an MCAP recording

@@ -75,7 +75,14 @@ std::optional<std::filesystem::path> plan_replay(const RunOptions& o, RunPlan& p
     replay.options.loop = o.replay_loop;
     if (recorded_extra(plan.recorded, "clock") == "session") replay.options.session_time = true;
     if (!o.seed) s.seed = plan.recorded.seed;
-    if (const std::string scene = recorded_extra(plan.recorded, "scene"); !scene.empty() && !o.scene) {
+    // With --from-attachments the files the recording names are its attached ones, where it has them.
+    const auto recorded_file = [&](const char* key) {
+        std::string named = recorded_extra(plan.recorded, key);
+        if (plan.attached && !named.empty())
+            if (const auto attached = plan.attached->find(named)) named = attached->string();
+        return named;
+    };
+    if (const std::string scene = recorded_file("scene"); !scene.empty() && !o.scene) {
         if (std::filesystem::exists(scene)) s.scene = scene;
         else std::cerr << "cave run: warning: the recorded scene " << scene << " is not here; using " << s.scene.string() << "\n";
     }
@@ -89,7 +96,7 @@ std::optional<std::filesystem::path> plan_replay(const RunOptions& o, RunPlan& p
             s.seconds = std::max(0.0, ns_to_seconds(static_cast<Nanoseconds>(end - start)) - o.replay_from) + 1.0 / s.fps;
         }
     }
-    const std::string display = recorded_extra(plan.recorded, "display");
+    const std::string display = recorded_file("display");
     if (display.empty() || o.display) return std::nullopt;
     if (std::filesystem::exists(display)) return std::filesystem::path(display);
     std::cerr << "cave run: warning: the recorded display " << display << " is not here\n";
@@ -245,7 +252,7 @@ RecordSettings plan_record(const RunOptions& o, const RunPlan& plan) {
     r.attach.push_back(s.scene);
     if (plan.training) r.attach.push_back(plan.content / "scenarios" / (plan.training->scenario + ".json"));
     r.attach.push_back(o.input ? std::filesystem::path(*o.input) : plan.content / "input" / "default.json");
-    if (s.render && plan.display) r.attach.push_back(plan.display->file);
+    if (plan.display) r.attach.push_back(plan.display->file);  // what the simulation takes from it (a seated head) too
     if (o.head_source) m.extra["head_source"] = *o.head_source;
     else if (plan.replay && plan.recorded.extra.count("head_source")) m.extra["head_source"] = plan.recorded.extra.at("head_source");
     if (const auto* resume = std::get_if<ResumeInput>(&s.input); resume && resume->recording) {
@@ -281,6 +288,10 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
     plan.render_node = link && !link->master();
     plan.content = find_content_dir(o.content);
     plan.out_dir = o.out;
+    if (o.from_attachments) {
+        plan.attached = attached_content(McapReader(*o.replay), plan.content, plan.out_dir / "recording-content");
+        plan.content = plan.attached->dir;
+    }
     SessionConfig& s = plan.session;
     plan_basics(o, plan.content, s);
 

@@ -191,6 +191,7 @@ Json run_summary(const RunPlan& plan, const Session& session, const SessionResul
         {"wall_seconds", r.wall_seconds},
         {"out", plan.out_dir.string()},
     };
+    if (plan.attached) summary["from_attachments"] = {{"content", plan.attached->dir.string()}, {"files", plan.attached->files}};
     if (s.audio)
         summary["audio"] = {{"device", r.audio_device},
                             {"error", r.audio_error},

@@ -42,6 +42,7 @@ struct RunOptions {
     std::optional<std::string> replay;
     double replay_from = 0;  // seconds into the recording
     bool replay_loop = false;
+    bool from_attachments = false;  // replay with the recording's attached files (attached_content.hpp)
     std::optional<std::string> head_source;  // recorded, kinect, dtrack or fixed
     std::optional<std::vector<std::string>> devices;  // live drivers (a window, or a cluster's master)
     std::optional<std::string> record;  // keep the session in this MCAP file

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cave/display/display_config.hpp"
+#include "cave/run/attached_content.hpp"
 #include "cave/record/session_recorder.hpp"
 #include "cave/run/run_console.hpp"
 #include "cave/run/run_options.hpp"
@@ -46,6 +47,7 @@ struct RunPlan {
     std::string trainee;  // the pseudonym (--trainee, else a replay's), "" when none is known
     std::optional<RecordsPlan> records;  // where the session's training record goes, if anywhere
     std::optional<ConsolePlan> console;  // the instructor's live console (--console)
+    std::optional<AttachedContent> attached;  // --from-attachments: the recording's files, as `content`
 };
 
 // Throws cli::UsageError for options the files make impossible, ConfigError naming a bad
