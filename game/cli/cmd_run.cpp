@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -11,6 +12,7 @@
 
 #include "cave/cluster/mpi_link.hpp"
 #include "cave/options/args.hpp"
+#include "cave/record/ring_recorder.hpp"
 #include "cave/render/context.hpp"
 #include "cave/run/run_console.hpp"
 #include "cave/run/run_options.hpp"
@@ -23,6 +25,10 @@
 namespace cave {
 
 namespace {
+
+// SIGUSR1 with --record-ring: keep what the ring holds (read by the session every step).
+volatile std::sig_atomic_t g_keep = 0;
+void on_keep(int) { g_keep = 1; }
 
 // Which process is which rank: for an operator (and the test that kills one).
 void write_rank_pid(const std::filesystem::path& out_dir, std::uint32_t rank) {
@@ -39,7 +45,17 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         std::cout << run_usage();
         return 0;
     }
-    const RunPlan plan = plan_run(options, link);
+    RunPlan plan = plan_run(options, link);
+    if (plan.session.record && plan.session.record->ring) {
+        std::signal(SIGUSR1, on_keep);
+        plan.session.record->keep_requested = [] {
+            if (!g_keep) return false;
+            g_keep = 0;
+            return true;
+        };
+        std::cerr << "cave run: keeping the last " << *options.record_ring << " s in memory; F9, the console's Keep or kill -USR1 " << getpid()
+                  << " writes them to " << ring_file(plan.session.record->file, 1).string() << " (then -0002, ...)" << std::endl;
+    }
     if (link) write_rank_pid(plan.out_dir, link->rank());
     // The instructor's console listens before the session starts (the page shows it from its
     // first step) and says where, on stdout (stderr with --json, whose stdout is the summary).

@@ -13,6 +13,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave/records/record_store.hpp"
+#include "cave/record/replay.hpp"
 #include "cave_cli.hpp"
 #include "console_browser.hpp"
 
@@ -169,6 +170,37 @@ TEST(ConsoleCli, ClientsOnTheConsoleChangeNothingInTheSession) {
     for (auto& t : clients) t.join();
     EXPECT_GT(answered.load(), 20);
     EXPECT_EQ(last_line(run.output()), last_line(plain.output)) << "the state hash";
+}
+
+// "Keep this" from the console with --record-ring: the last seconds written out, while the
+// session goes on.
+TEST(ConsoleCli, KeepThisWritesTheRingsLastSeconds) {
+    const auto dir = fresh_dir("keep");
+    const auto base = dir / "ring.mcap";
+    Running run("run --scenario residential --bot pass --no-render --realtime --seconds 5 --no-records --console 0 --record-ring 2 --record " +
+                base.string() + " --out " + (dir / "out").string());
+    ASSERT_FALSE(run.url().empty()) << run.output();
+    std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+    httplib::Client c("127.0.0.1", run.port());
+    c.set_bearer_token_auth(run.token());
+    const auto res = c.Post("/api/instructor", R"({"action": "keep"})", "application/json");
+    ASSERT_TRUE(res) << "no answer";
+    EXPECT_EQ(res->status, 200) << res->body;
+    ASSERT_EQ(run.finish(), 0) << run.output();
+    const auto kept = dir / "ring-0001.mcap";
+    ASSERT_TRUE(std::filesystem::exists(kept)) << run.output();
+    EXPECT_FALSE(std::filesystem::exists(dir / "ring-0002.mcap"));
+    EXPECT_FALSE(std::filesystem::exists(base)) << "a ring writes only what is kept";
+    const McapReader r(kept);
+    EXPECT_TRUE(r.intact());
+    const double span = static_cast<double>(recording_end(r) - recording_start(r)) * 1e-9;
+    EXPECT_LE(span, 2.0 + 1e-6);
+    EXPECT_GT(span, 1.8);
+    EXPECT_GT(recording_end(r), 2'500'000'000u) << "kept about 3 s into the session";
+    const Json summary = load_json_file(dir / "out" / "summary.json").root;
+    ASSERT_EQ(summary["ring"]["kept"].size(), 1u) << summary.dump(2);
+    EXPECT_EQ(summary["ring"]["kept"][0], kept.string());
+    EXPECT_NE(run.output().find("kept the last"), std::string::npos) << run.output();
 }
 
 TEST(ConsoleCli, BadConsoleOptionsAreUsageErrors) {

@@ -1,10 +1,12 @@
 // `cave run --scenario` as a user (and the tools reading report.json) see it.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include "cave/core/config.hpp"
 #include "cave/record/mcap_writer.hpp"
+#include "cave/record/replay.hpp"
 #include "cave_cli.hpp"
 #include "xvfb.hpp"
 
@@ -333,6 +335,44 @@ TEST(CliTraining, AReplayFromTheRecordingsAttachmentsIsTheSessionAsRecorded) {
     r = test::run_cave("run --replay " + (dir / "bare.mcap").string() + " --from-attachments --no-render --out " + (dir / "y").string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("bare.mcap: --from-attachments: the recording has no attachments"), std::string::npos) << r.output;
+}
+
+// --record-ring: the instructor's F9 (scripted here) and SIGUSR1 each keep the last seconds.
+TEST(CliTraining, TheRingKeepsTheLastSecondsEachTimeTheInstructorAsks) {
+    const auto dir = out_dir("cli-training-ring");
+    std::filesystem::create_directories(dir);
+    const auto base = dir / "ring.mcap";
+    auto r = test::run_cave("run --scenario residential --bot pass --no-render --no-records --record-ring 5 --instructor F9@10,F9@30 --record " +
+                            base.string() + " --out " + (dir / "out").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const auto& [file, kept_at] : {std::pair{"ring-0001.mcap", 10.0}, {"ring-0002.mcap", 30.0}}) {
+        const McapReader k(dir / file);
+        ASSERT_TRUE(k.intact()) << file;
+        const double start = static_cast<double>(recording_start(k)) * 1e-9, end = static_cast<double>(recording_end(k)) * 1e-9;
+        EXPECT_NEAR(end, kept_at, 0.05) << file << ": kept in the step F9 went down";
+        EXPECT_LE(end - start, 5.0 + 1e-6) << file;
+        EXPECT_GT(end - start, 4.9) << file;
+        bool clock = false;
+        for (const auto& [name, values] : k.metadata()) clock |= name == "session" && values.count("clock") && values.at("clock") == "session";
+        EXPECT_TRUE(clock) << file << ": the session's metadata";
+        EXPECT_FALSE(k.attachments().empty()) << file << ": the files that made the session";
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "ring-0003.mcap"));
+    EXPECT_FALSE(std::filesystem::exists(base));
+    // The ring does not change the session.
+    const auto plain = test::run_cave(
+        "run --scenario residential --bot pass --no-render --no-records --instructor F9@10,F9@30 --out " + (dir / "plain").string(), false);
+    EXPECT_EQ(last_line(plain.output), last_line(r.output));
+
+    // SIGUSR1, in a real-time session.
+    const std::string session = std::string(CAVE_BINARY) + " run --scenario residential --bot pass --no-render --no-records --realtime --seconds 3 " +
+                                "--record-ring 1 --out " + (dir / "sig").string();
+    const int status =
+        std::system(("sh -c '" + session + " > " + (dir / "sig.log").string() + " 2>&1 & p=$!; sleep 2; kill -USR1 $p; wait $p'").c_str());
+    EXPECT_EQ(status, 0);
+    EXPECT_TRUE(std::filesystem::exists(dir / "sig" / "kept-0001.mcap"));
+
+    EXPECT_EQ(test::run_cave("run --scenario residential --bot pass --no-render --ring-mb 64").status, 2);  // no ring to bound
 }
 
 }  // namespace

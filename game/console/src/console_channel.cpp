@@ -3,7 +3,8 @@
 namespace cave {
 
 const std::vector<std::string>& console_actions() {
-    static const std::vector<std::string> all = {"pause", "resume", "escalate", "rekindle", "fail_extinguisher", "restore_extinguisher", "reset"};
+    static const std::vector<std::string> all = {"pause", "resume", "escalate", "rekindle", "fail_extinguisher", "restore_extinguisher",
+                                                 "reset", "keep"};
     return all;
 }
 

@@ -18,10 +18,10 @@ namespace {
 constexpr long long max_seed = std::numeric_limits<long long>::max();
 
 const cli::OptionSpec run_spec{
-    {"scene",      "frames",       "seconds",     "fps",     "step-ms",   "seed",          "threads",      "out",         "content", "size",
-     "camera",     "gpu",          "lighting",    "display", "head",      "yaw",           "mode",         "replay",      "input",   "replay-from",
-     "record",     "trainee",      "scenario",    "devices", "audio-wav", "audio-layout",  "audio-device", "head-source", "bot",     "every",
-     "instructor", "resume-frame", "resume-from", "records", "console",   "console-token", "compression"},
+    {"scene",  "frames",      "seconds",    "fps",          "step-ms",     "seed",    "threads",   "out",           "content",      "size",
+     "camera", "gpu",         "lighting",   "display",      "head",        "yaw",     "mode",      "replay",        "input",        "replay-from",
+     "record", "record-ring", "ring-mb",    "trainee",      "scenario",    "devices", "audio-wav", "audio-layout",  "audio-device", "head-source",
+     "bot",    "every",       "instructor", "resume-frame", "resume-from", "records", "console",   "console-token", "compression"},
     {"help", "json", "replay-loop", "from-attachments", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images",
      "banner", "realtime", "wall-windows", "no-records"},
     0};
@@ -68,10 +68,13 @@ void read_values(const cli::Args& args, RunOptions& o) {
     o.head_source = args.value("head-source");
     if (auto list = args.value("devices")) o.devices = parse_devices(*list);
     o.record = args.value("record");
+    if (args.value("record-ring")) o.record_ring = args.number_or("record-ring", 0.0, 0.1, 86400.0);
+    o.ring_mb = args.number_or("ring-mb", 512.0, 1.0, 65536.0);
+    if (args.value("ring-mb") && !o.record_ring) throw cli::UsageError("--ring-mb bounds --record-ring's memory: give --record-ring S");
     o.record_compression = args.value("compression");
     if (o.record_compression && !compression_named(*o.record_compression))
         throw cli::UsageError("--compression expects lz4, zstd or none, got '" + *o.record_compression + "'");
-    if (o.record_compression && !o.record) throw cli::UsageError("--compression is how --record compresses: give --record FILE");
+    if (o.record_compression && !o.record && !o.record_ring) throw cli::UsageError("--compression is how --record compresses: give --record FILE");
     o.trainee = args.value("trainee");
     o.records = args.value("records");
     o.no_records = args.flag("no-records");
@@ -213,6 +216,11 @@ options:
                      gamepad) and its seed, scene and display in an MCAP recording
   --compression C    with --record: lz4, zstd or none (default: lz4 for a live session,
                      the least CPU while devices run; zstd for the others, the smallest)
+  --record-ring S    keep only the last S seconds of input in memory and write them out
+                     when the instructor asks -- F9, the console's "Keep", or SIGUSR1
+                     (kill -USR1 PID) -- each time to a new file: --record FILE's
+                     FILE-0001.mcap, FILE-0002.mcap, ... (default OUT/kept.mcap's)
+  --ring-mb MB       the ring's memory bound (default 512; the oldest samples leave first)
   --trainee NAME     the trainee's pseudonym (never a real name), kept with --record, in
                      the report and in the training records
   --records FILE     the training records (SQLite) a finished scenario session is added to

@@ -229,7 +229,11 @@ audio::AudioSettings plan_audio(const RunOptions& o, const RunPlan& plan, std::v
 RecordSettings plan_record(const RunOptions& o, const RunPlan& plan) {
     const SessionConfig& s = plan.session;
     RecordSettings r;
-    r.file = *o.record;
+    r.file = o.record ? std::filesystem::path(*o.record) : plan.out_dir / "kept.mcap";
+    if (o.record_ring) {
+        r.ring = seconds_to_ns(*o.record_ring);
+        r.ring_bytes = static_cast<std::size_t>(o.ring_mb * 1024.0 * 1024.0);
+    }
     if (o.record_compression) r.compression = compression_named(*o.record_compression);
     SessionMetadata& m = r.metadata;
     m.scenario = plan.training ? plan.training->scenario : o.scenario.value_or(plan.replay ? plan.recorded.scenario : "demo");
@@ -336,9 +340,9 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
     if (o.wants_audio()) s.audio = plan_audio(o, plan, s.sound_dirs);
     plan.trainee = o.trainee.value_or(plan.replay ? plan.recorded.trainee : "");
     if (!plan.trainee.empty()) validate_pseudonym(plan.trainee);  // RecordError before anything runs
-    if (o.record) s.record = plan_record(o, plan);
+    if (o.record || o.record_ring) s.record = plan_record(o, plan);
     // A scenario's report is attached to its recording once written (report_run).
-    if (s.record && plan.training) s.record->keep_open_after_run = true;
+    if (s.record && plan.training && !s.record->ring) s.record->keep_open_after_run = true;
     if (link) plan_cluster(o, plan, *link);
     else if (o.wall_images && (!s.render || !s.render->display))
         throw cli::UsageError("--wall-images writes a display rig's screens: give --display FILE (or a --scenario)");

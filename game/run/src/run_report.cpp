@@ -121,6 +121,12 @@ void print_text(const RunPlan& plan, const SessionResult& r, const Json& summary
                 << (s.audio->wave_file.empty() ? "" : " into " + s.audio->wave_file.string()) << "\n";
         else out << "  no sound: " << r.audio_error << "\n";
     }
+    if (summary.contains("ring")) {
+        const Json& kept = summary["ring"]["kept"];
+        out << "  ring of the last " << summary["ring"]["window_s"].get<double>() << " s: " << kept.size() << " kept";
+        for (const Json& f : kept) out << " " << f.get<std::string>();
+        out << "\n";
+    }
     out << "  wrote " << (plan.out_dir / "summary.json").string() << "\n";
 }
 
@@ -191,6 +197,11 @@ Json run_summary(const RunPlan& plan, const Session& session, const SessionResul
         {"wall_seconds", r.wall_seconds},
         {"out", plan.out_dir.string()},
     };
+    if (s.record && s.record->ring) {
+        Json kept = Json::array();
+        for (const auto& f : r.ring_kept) kept.push_back(f.string());
+        summary["ring"] = {{"window_s", ns_to_seconds(*s.record->ring)}, {"kept", kept}};
+    }
     if (plan.attached) summary["from_attachments"] = {{"content", plan.attached->dir.string()}, {"files", plan.attached->files}};
     if (s.audio)
         summary["audio"] = {{"device", r.audio_device},

@@ -254,7 +254,8 @@ void Session::make_input() {
         SessionMetadata metadata = config_.record->metadata;
         // Simulated devices run on the session's clock: a replay can repeat it step for step.
         if (std::holds_alternative<SimulatedInput>(config_.input)) metadata.extra["clock"] = "session";
-        input_->record_to(config_.record->file, metadata, options);
+        if (config_.record->ring) input_->ring_to(config_.record->file, *config_.record->ring, config_.record->ring_bytes, metadata, options);
+        else input_->record_to(config_.record->file, metadata, options);
         attach_session_files(input_->hub().streams(), config_.record->attach, config_.record->content,
                              [&](const std::string& name, const std::string& type, std::span<const std::uint8_t> data) {
                                  input_->attach_to_recording(name, type, data);
@@ -293,6 +294,7 @@ void Session::update_rig_views(bool head_tracked, const HeadPose& head, const ma
 }
 
 void Session::apply_input(const FrameContext& context) {
+    if (config_.record && config_.record->keep_requested && config_.record->keep_requested()) input_->request_keep();
     input_->step(seconds_to_ns(context.time + context.dt), context.dt);
     if (world_.alive(head_entity_)) {
         // The listener's head in the world: the rig's frame moves with the game's navigation.
@@ -376,6 +378,7 @@ SessionResult Session::result(const FixedStepClock& clock, std::uint64_t frames)
     r.dropped_seconds = ns_to_seconds(clock.dropped_time());
     r.threads = jobs_.thread_count();
     r.state_hash = state_hash();
+    if (input_) r.ring_kept = input_->kept();
     if (input_ && (std::holds_alternative<ReplayInput>(config_.input) || input_->samples() > 0)) {
         r.input_samples = input_->samples();
         r.input_digest = input_->digest();

@@ -1,5 +1,8 @@
 #include "cave/session/session_input.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "cave/core/hash.hpp"
 #include "cave/core/log.hpp"
 #include "cave/record/sample_codec.hpp"
@@ -78,6 +81,48 @@ void SessionInput::record_to(const std::filesystem::path& file, const SessionMet
     if (live_) recorder_->keep_step_log();  // the host clock's steps, for exact replays and resuming
 }
 
+void SessionInput::ring_to(const std::filesystem::path& base, Nanoseconds window, std::size_t max_bytes, const SessionMetadata& session,
+                           McapWriterOptions options) {
+    ring_ = std::make_unique<RingRecorder>(hub_.streams(), session, std::move(options), window, max_bytes);
+    ring_base_ = base;
+    // "Keep this": F9, or the console's keep (which is also what a replay of it presses).
+    const auto& streams = hub_.streams();
+    for (std::size_t i = 0; i < streams.size(); ++i) {
+        const HubStream& s = streams[i];
+        const auto& e = s.info.elements;
+        const char* wanted = s.device == "keyboard" ? "F9" : s.device == "console.0" ? "keep" : nullptr;
+        if (!wanted || (s.info.kind != SampleKind::buttons && s.info.kind != SampleKind::gpio_event)) continue;
+        if (const auto it = std::find(e.begin(), e.end(), wanted); it != e.end())
+            keep_triggers_.push_back({static_cast<std::uint16_t>(i), static_cast<std::uint32_t>(it - e.begin())});
+    }
+}
+
+void SessionInput::watch_keep(const Sample& s) {
+    for (KeepTrigger& t : keep_triggers_) {
+        if (t.stream != s.stream) continue;
+        bool down = t.down;
+        if (s.kind == SampleKind::buttons && t.element < 32) down = ((s.data.buttons >> t.element) & 1u) != 0;
+        else if (s.kind == SampleKind::gpio_event && s.data.gpio.line == t.element) down = s.data.gpio.rising != 0;
+        if (down && !t.down) keep_requested_ = true;
+        t.down = down;
+    }
+}
+
+void SessionInput::keep_ring() {
+    keep_requested_ = false;
+    const auto file = ring_file(ring_base_, static_cast<unsigned>(kept_.size() + 1));
+    try {
+        std::error_code ec;
+        if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);  // --out is made at the end
+        const McapWriterStats st = ring_->keep(file);
+        kept_.push_back(file);
+        log_info("record", "kept the last {} s ({} messages) in {}{}", std::round(ns_to_seconds(ring_->span()) * 10.0) / 10.0, st.messages,
+                 file.string(), ring_->dropped_for_bytes() ? " (the memory bound cut the window short)" : "");
+    } catch (const RecordError& e) {
+        log_warn("record", "could not keep the ring's samples: {}", e.what());  // the session goes on; the ring still holds them
+    }
+}
+
 void SessionInput::finish_recording() {
     if (recorder_) recorder_->close();
 }
@@ -104,6 +149,10 @@ void SessionInput::deliver(DeviceHub& hub) {
         h.bytes(scratch_.data(), scratch_.size());
         digest_ = h.digest();
         if (recorder_) recorder_->record(s, scratch_);  // the bytes just encoded for the digest
+        if (ring_) {
+            ring_->record(s, hub.depth_pool());
+            watch_keep(s);
+        }
         if (s.stream < last_sequence_.size()) {
             last_sequence_[s.stream] = std::max<std::int64_t>(last_sequence_[s.stream], s.sequence);
             if (next_sequence_.size() <= s.stream) next_sequence_.resize(s.stream + 1u, 0);
@@ -169,6 +218,7 @@ void SessionInput::step(Nanoseconds step_end, double dt) {
         }
         recorder_->flush_due(host_clock_.now());
     }
+    if (ring_ && keep_requested_) keep_ring();
 }
 
 }  // namespace cave

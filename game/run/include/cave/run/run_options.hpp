@@ -46,6 +46,8 @@ struct RunOptions {
     std::optional<std::string> head_source;  // recorded, kinect, dtrack or fixed
     std::optional<std::vector<std::string>> devices;  // live drivers (a window, or a cluster's master)
     std::optional<std::string> record;  // keep the session in this MCAP file
+    std::optional<double> record_ring;  // seconds: keep only the last of them, written when asked
+    double ring_mb = 512;
     std::optional<std::string> record_compression;  // --compression: lz4, zstd or none (checked)
     std::optional<std::string> trainee;  // the pseudonym kept with --record, in the report and the records
     std::optional<std::string> records;  // the training records' database (default: RecordStore::default_path)

@@ -128,6 +128,12 @@ struct RecordSettings {
     // report.json) before Session::finish_recording() closes it. Closed with the session
     // in any case.
     bool keep_open_after_run = false;
+    // Ring-buffer capture (cave run --record-ring): nothing written but the last `ring`
+    // of samples, kept as file-0001.mcap, file-0002.mcap, ... when the instructor asks
+    // (SessionInput::ring_to); `keep_requested`, polled every step, asks too (SIGUSR1).
+    std::optional<Nanoseconds> ring;
+    std::size_t ring_bytes = std::size_t{512} << 20;
+    std::function<bool()> keep_requested;
 };
 
 struct SessionConfig {
@@ -174,6 +180,7 @@ struct SessionResult {
     std::string audio_device, audio_error;  // with audio: what played it, or why nothing did
     double wall_seconds = 0;  // the frame loop's real time (headless)
     std::optional<ClusterResult> cluster;
+    std::vector<std::filesystem::path> ring_kept;  // with RecordSettings::ring: the files kept
 };
 
 }  // namespace cave

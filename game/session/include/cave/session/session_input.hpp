@@ -22,6 +22,7 @@
 #include "cave/input/action_map.hpp"
 #include "cave/record/mcap_reader.hpp"
 #include "cave/record/replay.hpp"
+#include "cave/record/ring_recorder.hpp"
 #include "cave/record/session_recorder.hpp"
 
 namespace cave {
@@ -53,9 +54,19 @@ public:
     // Keeps every sample in an MCAP file (call before the first step). Throws RecordError.
     void record_to(const std::filesystem::path& file, const SessionMetadata& session, McapWriterOptions options = {});
     void finish_recording();
+    // Ring-buffer capture instead (cave run --record-ring): the last `window` of samples in
+    // memory (at most `max_bytes`), written to ring_file(base, 1), (base, 2), ... each time
+    // the instructor asks to keep them -- keyboard F9, the console's "keep" (console.0's
+    // line), or request_keep() (SIGUSR1) -- at the end of that step. Call before the first
+    // step. The files have no step log: a live one replays by its samples' times.
+    void ring_to(const std::filesystem::path& base, Nanoseconds window, std::size_t max_bytes, const SessionMetadata& session,
+                 McapWriterOptions options = {});
+    void request_keep() { keep_requested_ = true; }
+    const std::vector<std::filesystem::path>& kept() const { return kept_; }
     // A file that made the session, into the recording (nothing when not recording).
     void attach_to_recording(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data) {
         if (recorder_) recorder_->attach(name, media_type, data);
+        if (ring_) ring_->attach(name, media_type, data);
     }
     void attach_at_end_of_recording(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data) {
         if (recorder_) recorder_->attach_at_end(name, media_type, data);
@@ -83,6 +94,8 @@ private:
     void start();
     void deliver(DeviceHub& hub);
     void check_step(const StepLog::Step* recorded, Nanoseconds step_end);
+    void watch_keep(const Sample& s);  // the instructor's "keep this" in a sample
+    void keep_ring();
 
     bool live_;
     ManualTimeSource session_clock_;
@@ -90,6 +103,16 @@ private:
     DeviceHub hub_;
     ActionMap actions_;
     std::unique_ptr<SessionRecorder> recorder_;
+    std::unique_ptr<RingRecorder> ring_;
+    std::filesystem::path ring_base_;
+    struct KeepTrigger {
+        std::uint16_t stream;
+        std::uint32_t element;  // a buttons stream's bit, a GPIO stream's line
+        bool down = false;
+    };
+    std::vector<KeepTrigger> keep_triggers_;
+    bool keep_requested_ = false;
+    std::vector<std::filesystem::path> kept_;
     std::shared_ptr<const StepLog> step_log_;  // the replayed recording's: checked step by step
     std::unique_ptr<DeviceHub> catch_up_;  // a resumed session's own recording, until its log ends
     std::optional<Nanoseconds> resumed_until_;
