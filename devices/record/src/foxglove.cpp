@@ -252,7 +252,10 @@ FoxgloveExportStats export_device_streams(const McapReader& in, FoxgloveWriter& 
         const Json schema = s.info.kind == SampleKind::pose          ? foxglove_schema("foxglove.PoseInFrame")
                             : s.info.kind == SampleKind::depth_frame ? foxglove_schema("foxglove.RawImage")
                                                                      : stream_schema(s);
-        std::map<std::string, std::string> metadata = in.channels().at(s.channel).metadata;
+        // The stream's metadata, under "cave." (a replay must not take these JSON channels
+        // for device streams, if they ever sit in one file beside them).
+        std::map<std::string, std::string> metadata;
+        for (const auto& [key, value] : in.channels().at(s.channel).metadata) metadata["cave." + key] = value;
         e.channel = out.add_channel("/" + s.device + "/" + s.info.name, schema, metadata);
         streams.emplace(s.channel, std::move(e));
         ++stats.channels;
