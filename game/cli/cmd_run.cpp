@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "cave/cluster/mpi_link.hpp"
+#include "cave/export/foxglove_session.hpp"
 #include "cave/options/args.hpp"
 #include "cave/record/ring_recorder.hpp"
 #include "cave/render/context.hpp"
@@ -46,6 +47,12 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         return 0;
     }
     RunPlan plan = plan_run(options, link);
+    if (options.record_foxglove)
+        plan.after_recording_closed = [content = options.content](const std::filesystem::path& file) {
+            const FoxgloveExportResult r = add_foxglove_channels(file, content);
+            std::cerr << "cave run: " << file.string() << ": the Foxglove channels added (" << r.device_channels << " streams"
+                      << (r.scenario.empty() ? "" : ", the game's") << ")" << std::endl;
+        };
     if (plan.session.record && plan.session.record->ring) {
         std::signal(SIGUSR1, on_keep);
         plan.session.record->keep_requested = [] {

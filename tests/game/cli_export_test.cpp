@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <iterator>
 
 #include "cave/core/config.hpp"
@@ -27,11 +28,12 @@ struct Checked {
     std::string output;
 };
 
-Checked foxglove_check(const std::filesystem::path& file) {
+// tools/mcap-check's foxglove.mjs (Foxglove's view) or check.mjs (the official reader's).
+Checked node_check(const std::string& script, const std::filesystem::path& file) {
     const std::filesystem::path dir = CAVE_MCAP_CHECK_DIR;
     if (!std::filesystem::exists(dir / "node_modules" / "@foxglove" / "schemas"))
         throw std::runtime_error("@foxglove/schemas is not installed: run tools/setup");
-    const std::string command = "node " + (dir / "foxglove.mjs").string() + " " + file.string() + " 2>&1";
+    const std::string command = "node " + (dir / script).string() + " " + file.string() + " 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
     std::string out;
     std::array<char, 4096> buf{};
@@ -43,6 +45,7 @@ Checked foxglove_check(const std::filesystem::path& file) {
     c.report = Json::parse(out, nullptr, false);
     return c;
 }
+Checked foxglove_check(const std::filesystem::path& file) { return node_check("foxglove.mjs", file); }
 
 const Json* channel(const Json& report, const std::string& topic) {
     for (const Json& c : report["channels"])
@@ -108,6 +111,21 @@ TEST(CliExport, ATrainingRecordingExportsWithTheGameAndEveryMessageValidates) {
     // The recording's metadata and attachments came along.
     EXPECT_NE(std::find(j["metadata"].begin(), j["metadata"].end(), "session"), j["metadata"].end());
     EXPECT_EQ(j["attachments"], in.attachments().size());
+}
+
+TEST(CliExport, EveryBundledRecordingExportsToAFileThatValidates) {
+    const auto out = test::output_dir("cli-export-all");
+    int exported = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(CAVE_RECORDINGS_DIR)) {
+        if (entry.path().extension() != ".mcap") continue;
+        const auto file = out / entry.path().filename();
+        const auto r = test::run_cave("export " + entry.path().string() + " --foxglove " + file.string() + " --no-game --compression lz4");
+        ASSERT_EQ(r.status, 0) << entry.path() << ": " << r.output;
+        const Checked c = foxglove_check(file);
+        EXPECT_EQ(c.status, 0) << entry.path() << ": " << c.output.substr(0, 2000);
+        ++exported;
+    }
+    EXPECT_GE(exported, 12);  // the demo's and the scenarios' (the game channels: the tests above)
 }
 
 TEST(CliExport, AnEvacuationExportsTheCrowdsMoods) {
@@ -195,6 +213,31 @@ TEST(CliExport, BadInputIsNamed) {
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("overwrite"), std::string::npos) << r.output;
     EXPECT_EQ(file_bytes(out / "same.mcap"), file_bytes(recording("residential-pass")));  // the recording is untouched
+}
+
+TEST(CliExport, RecordFoxgloveKeepsTheChannelsBesideTheRawOnesAndTheReplayReadsTheRaw) {
+    const auto out = test::output_dir("cli-export-record-foxglove");
+    const auto mcap = (out / "session.mcap").string();
+    const auto r = test::run_cave("run --scenario residential --bot pass --no-render --no-records --record " + mcap + " --record-foxglove --out " +
+                                  (out / "run").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("the Foxglove channels added"), std::string::npos) << r.output;
+    const Checked c = node_check("check.mjs", mcap);  // the official reader, indexed and streamed
+    ASSERT_EQ(c.status, 0) << c.output;
+    std::map<std::string, std::string> encoding;
+    for (const Json& ch : c.report["channels"]) encoding[ch["topic"]] = ch["message_encoding"];
+    EXPECT_EQ(encoding["head.0/pose"], "cave-sample-v1");
+    EXPECT_EQ(encoding["/head.0/pose"], "json");
+    EXPECT_EQ(encoding["/game/events"], "json");
+    EXPECT_TRUE(c.report["log_time_ordered"]);
+    bool report_attached = false;
+    for (const Json& a : c.report["attachments"]) report_attached |= a["name"] == "report.json";
+    EXPECT_TRUE(report_attached);
+    // The replay reads the raw channels alone: the session as it ran.
+    const auto replay = test::run_cave("run --replay " + mcap + " --no-render --no-records --out " + (out / "replay").string());
+    ASSERT_EQ(replay.status, 0) << replay.output;
+    EXPECT_EQ(test::last_line(replay.output), test::last_line(r.output));
+    EXPECT_EQ(test::run_cave("run --scenario residential --bot pass --no-render --record-foxglove").status, 2);  // no --record
 }
 
 }  // namespace

@@ -356,6 +356,9 @@ TEST(CliTraining, TheRingKeepsTheLastSecondsEachTimeTheInstructorAsks) {
         for (const auto& [name, values] : k.metadata()) clock |= name == "session" && values.count("clock") && values.at("clock") == "session";
         EXPECT_TRUE(clock) << file << ": the session's metadata";
         EXPECT_FALSE(k.attachments().empty()) << file << ": the files that made the session";
+        const std::string command =
+            "node " + (std::filesystem::path(CAVE_MCAP_CHECK_DIR) / "check.mjs").string() + " " + (dir / file).string() + " >/dev/null 2>&1";
+        EXPECT_EQ(std::system(command.c_str()), 0) << file << ": the official reader refused it";
     }
     EXPECT_FALSE(std::filesystem::exists(dir / "ring-0003.mcap"));
     EXPECT_FALSE(std::filesystem::exists(base));

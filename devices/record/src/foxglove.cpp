@@ -243,7 +243,7 @@ void FoxgloveWriter::write(const FoxgloveMessage& m) {
                   std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(m.json.data()), m.json.size()));
 }
 
-FoxgloveExportStats export_device_streams(const McapReader& in, FoxgloveWriter& out, std::span<const FoxgloveMessage> extra) {
+FoxgloveExportStats export_device_streams(const McapReader& in, FoxgloveWriter& out, std::span<const FoxgloveMessage> extra, bool copy_records) {
     FoxgloveExportStats stats;
     std::map<std::uint16_t, ExportedStream> streams;  // by input channel
     for (const RecordedStream& s : recorded_streams(in)) {
@@ -260,9 +260,11 @@ FoxgloveExportStats export_device_streams(const McapReader& in, FoxgloveWriter& 
         streams.emplace(s.channel, std::move(e));
         ++stats.channels;
     }
-    for (const auto& [name, values] : in.metadata()) out.mcap().add_metadata(name, values);
+    for (const auto& [name, values] : in.metadata())
+        if (copy_records) out.mcap().add_metadata(name, values);
     for (const McapAttachment& a : in.attachments())
-        out.mcap().add_attachment(a.name, a.media_type, a.data, static_cast<Nanoseconds>(a.log_time), static_cast<Nanoseconds>(a.create_time));
+        if (copy_records)
+            out.mcap().add_attachment(a.name, a.media_type, a.data, static_cast<Nanoseconds>(a.log_time), static_cast<Nanoseconds>(a.create_time));
     std::size_t next_extra = 0;
     in.for_each_message([&](const McapMessage& m) {
         const auto it = streams.find(m.channel_id);

@@ -7,6 +7,7 @@
 #include "cave/depth/camera_pose.hpp"
 #include "cave/play/training_game.hpp"
 #include "cave/record/foxglove.hpp"
+#include "cave/record/mcap_rewrite.hpp"
 #include "cave/record/replay.hpp"
 #include "cave/record/step_log.hpp"
 #include "cave/run/run_options.hpp"
@@ -205,7 +206,7 @@ FoxgloveExportResult write_export(const McapReader& recording, const FoxgloveExp
     std::stable_sort(game_messages.begin(), game_messages.end(),
                      [](const FoxgloveMessage& a, const FoxgloveMessage& b) { return a.log_time < b.log_time; });
     result.game_messages = game_messages.size();
-    const FoxgloveExportStats stats = export_device_streams(recording, out, game_messages);
+    const FoxgloveExportStats stats = export_device_streams(recording, out, game_messages, options.copy_records);
     result.device_channels = stats.channels;
     result.device_messages = stats.messages;
     result.undecodable = stats.undecodable;
@@ -239,6 +240,38 @@ FoxgloveExportResult export_foxglove(const FoxgloveExportOptions& options) {
         std::filesystem::remove(part, ec);
         throw;
     }
+}
+
+FoxgloveExportResult add_foxglove_channels(const std::filesystem::path& recording, const std::optional<std::string>& content) {
+    const std::filesystem::path channels = recording.string() + ".foxglove", merged = recording.string() + ".merged";
+    FoxgloveExportOptions o;
+    o.recording = recording;
+    o.out = channels;
+    o.content = content;
+    o.copy_records = false;
+    Compression compression = Compression::zstd;
+    {
+        const McapReader in(recording);
+        if (!in.chunks().empty())
+            if (const auto c = compression_named(in.chunks().front().compression.empty() ? "none" : in.chunks().front().compression))
+                compression = *c;
+    }
+    o.compression = compression;
+    const FoxgloveExportResult result = export_foxglove(o);
+    try {
+        {
+            const McapReader raw(recording), fox(channels);
+            merge_recordings(raw, fox, merged, compression);
+        }
+        std::filesystem::rename(merged, recording);
+    } catch (...) {
+        std::error_code ec;
+        std::filesystem::remove(channels, ec);
+        std::filesystem::remove(merged, ec);
+        throw;
+    }
+    std::filesystem::remove(channels);
+    return result;
 }
 
 }  // namespace cave

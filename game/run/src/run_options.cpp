@@ -22,8 +22,8 @@ const cli::OptionSpec run_spec{
      "camera", "gpu",         "lighting",   "display",      "head",        "yaw",     "mode",      "replay",        "input",        "replay-from",
      "record", "record-ring", "ring-mb",    "trainee",      "scenario",    "devices", "audio-wav", "audio-layout",  "audio-device", "head-source",
      "bot",    "every",       "instructor", "resume-frame", "resume-from", "records", "console",   "console-token", "compression"},
-    {"help", "json", "replay-loop", "from-attachments", "no-render", "validation", "window", "no-vsync", "audio", "hrtf", "cluster", "wall-images",
-     "banner", "realtime", "wall-windows", "no-records"},
+    {"help", "json", "replay-loop", "from-attachments", "record-foxglove", "no-render", "validation", "window", "no-vsync", "audio", "hrtf",
+     "cluster", "wall-images", "banner", "realtime", "wall-windows", "no-records"},
     0};
 
 vec3 parse_head(const std::string& text) {
@@ -65,6 +65,7 @@ void read_values(const cli::Args& args, RunOptions& o) {
     o.replay_from = args.number_or("replay-from", 0.0, 0.0, 1e6);
     o.replay_loop = args.flag("replay-loop");
     o.from_attachments = args.flag("from-attachments");
+    o.record_foxglove = args.flag("record-foxglove");
     o.head_source = args.value("head-source");
     if (auto list = args.value("devices")) o.devices = parse_devices(*list);
     o.record = args.value("record");
@@ -128,6 +129,8 @@ void check_combinations(const RunOptions& o) {
         fail("--head-source needs --replay FILE, or --window --devices kinect.0 (or dtrack.0) for a live tracker");
     if (o.resume_from && !o.devices) fail("--resume-from resumes a live session: it needs --devices");
     if (o.replay && o.replay_loop && !o.seconds && !o.frames) fail("--replay-loop never ends: give --seconds or --frames");
+    if (o.record_foxglove && (!o.record || o.record_ring))
+        fail("--record-foxglove adds the Foxglove channels to the --record FILE (not to a --record-ring's)");
     if (o.from_attachments && !o.replay) fail("--from-attachments replays with a recording's own files: it needs --replay FILE");
     if (o.realtime && o.window) fail("--realtime is for headless runs; a window already runs in real time");
     if (o.bot && o.replay) fail("--bot plays the scenario itself; leave out --replay");
@@ -216,6 +219,9 @@ options:
                      gamepad) and its seed, scene and display in an MCAP recording
   --compression C    with --record: lz4, zstd or none (default: lz4 for a live session,
                      the least CPU while devices run; zstd for the others, the smallest)
+  --record-foxglove  with --record: once the session is done, the Foxglove channels (cave
+                     export --foxglove) added to the same file beside the raw ones, which
+                     a replay reads alone (the session is replayed once more for them)
   --record-ring S    keep only the last S seconds of input in memory and write them out
                      when the instructor asks -- F9, the console's "Keep", or SIGUSR1
                      (kill -USR1 PID) -- each time to a new file: --record FILE's

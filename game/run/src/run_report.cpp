@@ -130,6 +130,12 @@ void print_text(const RunPlan& plan, const SessionResult& r, const Json& summary
     out << "  wrote " << (plan.out_dir / "summary.json").string() << "\n";
 }
 
+// The recording closed, and what the plan does with it then (once).
+void close_recording(const RunPlan& plan, Session& session) {
+    if (session.finish_recording() && plan.after_recording_closed && plan.session.record && !plan.session.record->ring)
+        plan.after_recording_closed(plan.session.record->file);
+}
+
 // A scenario's report (report.json, report.html) and its outcome, for the summary; its
 // training record added where the plan says.
 Json report_training(const RunPlan& plan, Session& session, const SessionResult& r, std::chrono::system_clock::time_point started_at) {
@@ -156,7 +162,7 @@ Json report_training(const RunPlan& plan, Session& session, const SessionResult&
         const std::string text = report.dump(2) + "\n";
         session.attach_to_recording("report.json", "application/json",
                                     std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
-        session.finish_recording();
+        close_recording(plan, session);
     }
     const auto& t = game.outcome().time_to_extinguish_s;
     Json training = {{"scenario", plan.training->scenario},
@@ -245,7 +251,7 @@ int report_run(const RunPlan& plan, Session& session, const SessionResult& r, bo
                std::chrono::system_clock::time_point started_at) {
     Json summary = run_summary(plan, session, r);
     if (plan.training) summary["training"] = report_training(plan, session, r, started_at);
-    session.finish_recording();
+    close_recording(plan, session);
     {
         std::error_code ec;
         std::filesystem::create_directories(plan.out_dir, ec);

@@ -48,9 +48,7 @@ void Session::attach_to_recording(const std::string& name, const std::string& me
     if (input_) input_->attach_at_end_of_recording(name, media_type, data);
 }
 
-void Session::finish_recording() {
-    if (input_) input_->finish_recording();
-}
+bool Session::finish_recording() { return input_ && input_->finish_recording(); }
 
 Session::~Session() = default;
 

@@ -123,8 +123,11 @@ void SessionInput::keep_ring() {
     }
 }
 
-void SessionInput::finish_recording() {
-    if (recorder_) recorder_->close();
+bool SessionInput::finish_recording() {
+    if (!recorder_ || recording_closed_) return false;
+    recorder_->close();
+    recording_closed_ = true;
+    return true;
 }
 
 std::optional<HeadPose> SessionInput::head() const {

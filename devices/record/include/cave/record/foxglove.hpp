@@ -83,7 +83,9 @@ struct FoxgloveExportStats {
 //   gpio_event   {"line", "rising"}   raw_bytes {"size", "hex"}
 // The step log and channels that are not device streams are left out. `extra` (sorted by
 // log time, on channels already added) is written in between where its times fall, so the
-// file stays in log-time order. The metadata records and attachments are copied.
-FoxgloveExportStats export_device_streams(const McapReader& in, FoxgloveWriter& out, std::span<const FoxgloveMessage> extra = {});
+// file stays in log-time order. The metadata records and attachments are copied, unless
+// `copy_records` is false (channels that join the recording itself: it has them).
+FoxgloveExportStats export_device_streams(const McapReader& in, FoxgloveWriter& out, std::span<const FoxgloveMessage> extra = {},
+                                          bool copy_records = true);
 
 }  // namespace cave

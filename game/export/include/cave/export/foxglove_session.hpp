@@ -25,6 +25,7 @@ struct FoxgloveExportOptions {
     Compression compression = Compression::zstd;
     std::optional<std::string> content;  // the content folder (default: found next to the program)
     bool game = true;  // replay a training session for its game channels
+    bool copy_records = true;  // the recording's metadata records and attachments too
 };
 
 struct FoxgloveExportResult {
@@ -37,5 +38,10 @@ struct FoxgloveExportResult {
 // Throws RecordError naming a file that is not a recording or cannot be written,
 // ConfigError naming a bad content file. `out` must not be the recording.
 FoxgloveExportResult export_foxglove(const FoxgloveExportOptions& options);
+
+// `cave run --record F --record-foxglove`: the Foxglove channels added to the recording
+// itself, beside its raw ones (merged in log-time order; a replay reads only the raw
+// ones, which keep their step log). The file is replaced when the new one is whole.
+FoxgloveExportResult add_foxglove_channels(const std::filesystem::path& recording, const std::optional<std::string>& content);
 
 }  // namespace cave

@@ -46,6 +46,7 @@ struct RunOptions {
     std::optional<std::string> head_source;  // recorded, kinect, dtrack or fixed
     std::optional<std::vector<std::string>> devices;  // live drivers (a window, or a cluster's master)
     std::optional<std::string> record;  // keep the session in this MCAP file
+    bool record_foxglove = false;  // the Foxglove channels in the --record file too
     std::optional<double> record_ring;  // seconds: keep only the last of them, written when asked
     double ring_mb = 512;
     std::optional<std::string> record_compression;  // --compression: lz4, zstd or none (checked)

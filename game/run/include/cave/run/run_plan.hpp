@@ -8,6 +8,7 @@
 // hash does not either.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +49,9 @@ struct RunPlan {
     std::optional<RecordsPlan> records;  // where the session's training record goes, if anywhere
     std::optional<ConsolePlan> console;  // the instructor's live console (--console)
     std::optional<AttachedContent> attached;  // --from-attachments: the recording's files, as `content`
+    // Called once the session's recording is closed (report attached), before the training
+    // record takes its hash: cave run --record-foxglove adds the Foxglove channels there.
+    std::function<void(const std::filesystem::path& recording)> after_recording_closed;
 };
 
 // Throws cli::UsageError for options the files make impossible, ConfigError naming a bad

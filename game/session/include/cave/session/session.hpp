@@ -63,7 +63,7 @@ public:
     // recording (at the time of its last message), and the recording closed. No-ops
     // without a recording; finish_recording() twice closes once.
     void attach_to_recording(const std::string& name, const std::string& media_type, std::span<const std::uint8_t> data);
-    void finish_recording();
+    bool finish_recording();  // true when this call closed it
 
 private:
     // The constructor's steps, in order.

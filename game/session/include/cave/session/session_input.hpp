@@ -53,7 +53,7 @@ public:
 
     // Keeps every sample in an MCAP file (call before the first step). Throws RecordError.
     void record_to(const std::filesystem::path& file, const SessionMetadata& session, McapWriterOptions options = {});
-    void finish_recording();
+    bool finish_recording();  // true when this call closed the recording
     // Ring-buffer capture instead (cave run --record-ring): the last `window` of samples in
     // memory (at most `max_bytes`), written to ring_file(base, 1), (base, 2), ... each time
     // the instructor asks to keep them -- keyboard F9, the console's "keep" (console.0's
@@ -103,6 +103,7 @@ private:
     DeviceHub hub_;
     ActionMap actions_;
     std::unique_ptr<SessionRecorder> recorder_;
+    bool recording_closed_ = false;
     std::unique_ptr<RingRecorder> ring_;
     std::filesystem::path ring_base_;
     struct KeepTrigger {
