@@ -95,6 +95,17 @@ add_custom_command(
   VERBATIM)
 add_custom_target(textures ALL DEPENDS ${CAVE_TEXTURES_DIR}/flames.png)
 
+# The physics prediction's models (docs/physics.md), trained by our own tool from the
+# effects' simulations: deterministic, nothing downloaded.
+set(CAVE_PREDICTION_DIR ${CMAKE_BINARY_DIR}/content/models/prediction)
+add_custom_command(
+  OUTPUT ${CAVE_PREDICTION_DIR}/stream/model.json ${CAVE_PREDICTION_DIR}/flare/model.json
+  COMMAND $<TARGET_FILE:cave> train-prediction --out ${CAVE_PREDICTION_DIR}
+  DEPENDS cave
+  COMMENT "Training the physics prediction's models (SVR)"
+  VERBATIM)
+add_custom_target(prediction_models ALL DEPENDS ${CAVE_PREDICTION_DIR}/stream/model.json ${CAVE_PREDICTION_DIR}/flare/model.json)
+
 # What the main job (README: ./tools/run) needs and no more: the program, the recording it
 # replays, the sounds it mixes and the flames' texture. The first ./tools/run builds only this; ./tools/test
 # builds everything.

@@ -160,10 +160,22 @@ add_test(NAME bench_crowd_smoke COMMAND cave bench crowd --agents 1000 --threads
 set_tests_properties(bench_crowd_smoke PROPERTIES LABELS bench)
 add_test(NAME bench_smoke_smoke COMMAND cave bench smoke --seconds 5 --runs 1)
 set_tests_properties(bench_smoke_smoke PROPERTIES LABELS bench)
+# The prediction paper's evaluation on the build's trained models (its errors are the
+# unit test's to check; this runs the command as a user would).
+foreach(effect stream flare)
+  add_test(NAME predict_check_${effect} COMMAND cave predict-check --effect ${effect} --runs 1
+           --json ${CMAKE_BINARY_DIR}/test-output/predict-check-${effect}.json)
+  set_tests_properties(predict_check_${effect} PROPERTIES LABELS bench)
+endforeach()
 
 cave_test(test_physics
   SOURCES engine/physics/pbd_test.cpp
   DEPS cave::physics LABELS unit)
+
+# Physics prediction (the SVR paper): trained on a grid of impulses, tested on other events.
+cave_test(test_physics_predict
+  SOURCES engine/physics_predict/trajectory_model_test.cpp
+  DEPS cave::physics_predict LABELS unit)
 
 cave_test(test_input
   SOURCES engine/input/action_map_test.cpp

@@ -37,6 +37,8 @@ commands:
   make-sounds  synthesise the game's sounds into WAV files
   make-models  the training scenarios' buildings as glTF models
   make-textures  the fire's flame flip-book, made from noise
+  train-prediction  the physics prediction's models (SVR) for the particle effects
+  predict-check  the prediction paper's evaluation: track errors and CPU time, predicted against simulated
   audio-check  a test tone at a position through the audio output (or into a WAV)
   depth-head   the heads in one depth frame (head-and-shoulders detector), text or JSON
   depth-sim    the synthetic depth camera's sequences through the head tracker, errors vs the truth
@@ -77,6 +79,8 @@ constexpr Command commands[] = {
     {"make-sounds", cave::cmd_make_sounds},
     {"make-models", cave::cmd_make_models},
     {"make-textures", cave::cmd_make_textures},
+    {"train-prediction", cave::cmd_train_prediction},
+    {"predict-check", cave::cmd_predict_check},
     {"audio-check", cave::cmd_audio_check},
     {"crowd-sim", cave::cmd_crowd_sim},
     {"fire-sim", cave::cmd_fire_sim},

@@ -1,6 +1,7 @@
 # game/tools: the installer's, designer's and researcher's commands -- depth and camera
 # calibration, the head tracker's tools, USB planning, the Kinect's motor, content
-# generation (models, sounds), the mirror display study, crowd runs, the smoke model's room.
+# generation (models, sounds, the prediction models), the mirror display study, crowd runs,
+# the smoke model's room, the physics prediction's evaluation.
 cave_module(tools
   SOURCES
     src/cmd_audio.cpp
@@ -14,9 +15,10 @@ cave_module(tools
     src/cmd_make_models.cpp
     src/cmd_make_textures.cpp
     src/cmd_mirror_plan.cpp
+    src/cmd_prediction.cpp
     src/cmd_usb_plan.cpp
     src/cmd_wiimote_decode.cpp
     src/mirror_plan.cpp
   PUBLIC_DEPS cave::display
-  PRIVATE_DEPS cave::options cave::session cave::sim_devices cave::visuals cave::audio cave::camera_calibration cave::crowd cave::fire_dynamics cave::depth cave::kinect cave::wiimote cave::render
+  PRIVATE_DEPS cave::options cave::session cave::sim_devices cave::visuals cave::audio cave::camera_calibration cave::crowd cave::fire_dynamics cave::depth cave::kinect cave::wiimote cave::render cave::training cave::physics_predict
 )

@@ -1,6 +1,6 @@
 # game/training: the training simulation without devices or Vulkan -- fire as a field over
 # burnable surfaces, the extinguisher and its agent spray, PASS detection and the score,
-# the building as the smoke model sees it, the kitchen's pan of oil and fire blanket.
+# the building as the smoke model sees it, the kitchen's pan of oil and fire blanket, the particle effects physics prediction learns.
 cave_module(training
   SOURCES
     src/fire_field.cpp
@@ -13,4 +13,5 @@ cave_module(training
     src/oil_pan.cpp
     src/fire_blanket.cpp
     src/kitchen.cpp
-  PUBLIC_DEPS cave::core cave::fire_dynamics cave::physics)
+    src/predicted_effects.cpp
+  PUBLIC_DEPS cave::core cave::fire_dynamics cave::physics cave::physics_predict)

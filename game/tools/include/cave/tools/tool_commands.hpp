@@ -12,6 +12,8 @@ int cmd_wiimote_decode(const std::vector<std::string>& args);
 int cmd_make_sounds(const std::vector<std::string>& args);
 int cmd_make_models(const std::vector<std::string>& args);
 int cmd_make_textures(const std::vector<std::string>& args);
+int cmd_train_prediction(const std::vector<std::string>& args);
+int cmd_predict_check(const std::vector<std::string>& args);
 int cmd_audio_check(const std::vector<std::string>& args);
 int cmd_crowd_sim(const std::vector<std::string>& args);
 int cmd_fire_sim(const std::vector<std::string>& args);

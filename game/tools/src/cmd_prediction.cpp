@@ -1,0 +1,258 @@
+// `cave train-prediction` and `cave predict-check`: physics prediction after Dupre,
+// Argyriou and Greenhill (../shared/seeds/physics-prediction.txt; engine/physics_predict)
+// for the game's particle effects (game/training/predicted_effects.hpp). The build trains
+// the models like it makes the sounds; predict-check runs the paper's evaluation.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "cave/core/config.hpp"
+#include "cave/core/rng.hpp"
+#include "cave/options/args.hpp"
+#include "cave/options/bench_stats.hpp"
+#include "cave/tools/tool_commands.hpp"
+#include "cave/training/predicted_effects.hpp"
+#include "cave/visuals/svg_chart.hpp"
+
+namespace cave {
+
+namespace {
+
+using predict::Track;
+
+constexpr const char* train_usage = R"(usage: cave train-prediction --out DIR [--effect stream|flare] [--json]
+
+Trains the physics prediction models (docs/physics.md, "Predicted particles"): each effect
+simulated under a grid of impulses (directions on a sphere x magnitudes), each track's
+curve fitted, and one support vector regression per coefficient (libsvm, a polynomial
+kernel) learning it from the track's first 10 %. Writes DIR/EFFECT/ (model.json and the
+SVR files) for every effect, or the one named. Deterministic: the same build trains the
+same models. The build runs it into build/content/models/prediction.
+
+exit status: 0 written, 1 an error (named), 2 usage error.
+)";
+
+constexpr const char* check_usage = R"(usage: cave predict-check --effect stream|flare [--model DIR] [--json OUT] [--svg OUT] [--runs N] [--seed N]
+
+The paper's evaluation (its Table 2 and Fig. 2) on events the model was not trained on:
+5 events x 3 forces, 100 particles each, every particle simulated in full and predicted
+from its first 10 %. Reports the normalised track error per case (the mean Euclidean
+distance between predicted and simulated positions over the predicted samples, over the
+diagonal of the box holding the simulated tracks), the CPU time of simulating the
+particles against predicting them (the first 10 % simulated, the match, the curve
+evaluated every step; medians of --runs), and writes the energy over time of one event
+simulated and predicted as an SVG (--svg, default beside --json).
+
+JSON: {"effect", "cases": [{"force", "speed_m_s", "error", "simulated_ms", "predicted_ms",
+"matching_ms"}], "mean_error", "simulated_ms", "predicted_ms", "ratio"}.
+
+options:
+  --effect E     stream (the water extinguisher's) or flare (a flare-up's oil droplets)
+  --model DIR    the trained model (default: the build's, content/models/prediction/E
+                 beside the program)
+  --json OUT     write the results as JSON
+  --svg OUT      the energy curves (default: OUT of --json with .svg)
+  --runs N       timing runs per case (default 5; the median is reported)
+  --seed N       the test events' seed (default 7)
+)";
+
+std::filesystem::path default_model_dir(const std::string& effect) {
+    std::error_code ec;
+    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return (ec ? std::filesystem::path("build/bin/cave") : exe).parent_path().parent_path() / "content" / "models" / "prediction" / effect;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Kinetic and potential energy of unit-mass particles per sample (the paper's Fig. 2).
+std::vector<double> energy(const std::vector<Track>& tracks, const predict::BallisticEffect& e) {
+    std::vector<double> out(e.samples, 0.0);
+    for (const Track& t : tracks)
+        for (std::size_t s = 1; s < t.size() && s < e.samples; ++s) {
+            const vec3 v = (t[s] - t[s - 1]) / e.dt;
+            out[s] += 0.5 * static_cast<double>(glm::dot(v, v)) + static_cast<double>(e.gravity * t[s].y);
+        }
+    if (e.samples > 1) out[0] = out[1];
+    return out;
+}
+
+struct Case {
+    int event = 0, force = 0;
+    float speed = 0;
+    std::vector<vec3> v0;  // the particles' velocities
+};
+
+std::vector<Case> test_cases(const training::PredictedEffect& effect, std::uint64_t seed) {
+    Pcg32 rng = Pcg32::from_seed(seed);
+    const auto u = [&](float lo, float hi) { return static_cast<float>(rng.uniform(lo, hi)); };
+    std::vector<Case> cases;
+    for (int event = 0; event < 5; ++event) {
+        const vec3 axis = glm::normalize(vec3(u(-1.0f, 1.0f), u(-0.2f, 1.0f), u(-1.0f, 1.0f)));
+        for (int force = 0; force < 3; ++force) {
+            Case c{
+                event, force, effect.test_speed_lo + (effect.test_speed_hi - effect.test_speed_lo) * (static_cast<float>(force) + 0.5f) / 3.0f, {}};
+            for (int p = 0; p < 100; ++p) {
+                const vec3 d = glm::normalize(axis + vec3(u(-effect.cone, effect.cone), u(-effect.cone, effect.cone), u(-effect.cone, effect.cone)));
+                c.v0.push_back(d * c.speed * u(0.9f, 1.1f));
+            }
+            cases.push_back(std::move(c));
+        }
+    }
+    return cases;
+}
+
+}  // namespace
+
+int cmd_train_prediction(const std::vector<std::string>& argv) {
+    const cli::Args args(argv, {{"out", "effect"}, {"help", "json"}, 0});
+    if (args.flag("help")) {
+        std::cout << train_usage;
+        return 0;
+    }
+    const auto out = args.value("out");
+    if (!out) throw cli::UsageError("cave train-prediction needs --out DIR");
+    std::vector<std::string> effects = training::predicted_effect_names();
+    if (const auto one = args.value("effect")) {
+        try {
+            (void)training::predicted_effect(*one);
+        } catch (const std::invalid_argument& e) {
+            throw cli::UsageError(std::string("--effect: ") + e.what());
+        }
+        effects = {*one};
+    }
+    Json written = Json::array();
+    for (const std::string& name : effects) {
+        const training::PredictedEffect effect = training::predicted_effect(name);
+        const auto start = std::chrono::steady_clock::now();
+        const auto tracks = training::training_tracks(effect);
+        const predict::TrajectoryModel model = predict::TrajectoryModel::train(tracks, training::model_config(effect));
+        const auto dir = std::filesystem::path(*out) / name;
+        model.save(dir);
+        written.push_back({{"effect", name},
+                           {"dir", dir.string()},
+                           {"tracks", tracks.size()},
+                           {"support_vectors", model.support_vectors()},
+                           {"seconds", ms_since(start) / 1000.0}});
+        if (!args.flag("json"))
+            std::cout << dir.string() << ": " << name << ", " << tracks.size() << " training tracks, " << model.support_vectors()
+                      << " support vectors\n";
+    }
+    if (args.flag("json")) std::cout << written.dump(2) << "\n";
+    return 0;
+}
+
+int cmd_predict_check(const std::vector<std::string>& argv) {
+    const cli::Args args(argv, {{"effect", "model", "json", "svg", "runs", "seed"}, {"help"}, 0});
+    if (args.flag("help")) {
+        std::cout << check_usage;
+        return 0;
+    }
+    const auto name = args.value("effect");
+    if (!name) throw cli::UsageError("cave predict-check needs --effect stream|flare");
+    training::PredictedEffect effect;
+    try {
+        effect = training::predicted_effect(*name);
+    } catch (const std::invalid_argument& e) {
+        throw cli::UsageError(std::string("--effect: ") + e.what());
+    }
+    const int runs = static_cast<int>(args.integer_or("runs", 5, 1, 1000));
+    const auto seed = static_cast<std::uint64_t>(args.integer_or("seed", 7, 0, 1LL << 53));
+    const std::filesystem::path model_dir = args.value("model") ? std::filesystem::path(*args.value("model")) : default_model_dir(*name);
+    if (!std::filesystem::exists(model_dir / "model.json"))
+        throw std::runtime_error(model_dir.string() + ": no trained model (cave train-prediction --out " + model_dir.parent_path().string() + ")");
+    const predict::TrajectoryModel model = predict::TrajectoryModel::load(model_dir);
+    if (model.config().samples != effect.physics.samples)
+        throw std::runtime_error((model_dir / "model.json").string() + ": samples: the model's tracks are not this effect's (train it again)");
+    const predict::BallisticEffect& e = effect.physics;
+    const std::size_t matched = model.config().matched, samples = e.samples;
+
+    Json cases = Json::array();
+    double error_sum = 0, simulated_total = 0, predicted_total = 0;
+    std::vector<double> energy_simulated, energy_predicted;
+    std::printf("%-6s %-5s %8s %9s %13s %13s %12s\n", "event", "force", "speed", "error", "simulated ms", "predicted ms", "matching ms");
+    for (const Case& c : test_cases(effect, seed)) {
+        // The full simulation, step by step as a session runs it, every sample kept.
+        std::vector<Track> simulated(c.v0.size(), Track(samples)), predicted(c.v0.size(), Track(samples));
+        std::vector<double> simulated_ms, predicted_ms, matching_ms;
+        for (int run = 0; run < runs; ++run) {
+            auto t0 = std::chrono::steady_clock::now();
+            std::vector<vec3> p(c.v0.size(), vec3(0.0f)), v = c.v0;
+            for (std::size_t s = 0; s < samples; ++s) {
+                for (std::size_t i = 0; i < p.size(); ++i) simulated[i][s] = p[i];
+                predict::step_particles(e, p, v);
+            }
+            simulated_ms.push_back(ms_since(t0));
+            // Predicted: the first 10 % simulated, then each particle matched, then its curve every step.
+            t0 = std::chrono::steady_clock::now();
+            std::vector<vec3> q(c.v0.size(), vec3(0.0f)), w = c.v0;
+            for (std::size_t s = 0; s < matched; ++s) {
+                for (std::size_t i = 0; i < q.size(); ++i) predicted[i][s] = q[i];
+                predict::step_particles(e, q, w);
+            }
+            const auto t_match = std::chrono::steady_clock::now();
+            std::vector<predict::PredictedTrack> curves;
+            curves.reserve(q.size());
+            for (std::size_t i = 0; i < q.size(); ++i) curves.push_back(model.match(std::span<const vec3>(predicted[i]).first(matched)));
+            matching_ms.push_back(ms_since(t_match));
+            for (std::size_t s = matched; s < samples; ++s)
+                for (std::size_t i = 0; i < q.size(); ++i) predicted[i][s] = model.position(curves[i], s);
+            predicted_ms.push_back(ms_since(t0));
+        }
+        const double error = predict::normalised_track_error(simulated, predicted, matched);
+        const double sim = median(simulated_ms), pred = median(predicted_ms), match = median(matching_ms);
+        error_sum += error;
+        simulated_total += sim;
+        predicted_total += pred;
+        cases.push_back({{"event", c.event},
+                         {"force", c.force + 1},
+                         {"speed_m_s", c.speed},
+                         {"error", error},
+                         {"simulated_ms", sim},
+                         {"predicted_ms", pred},
+                         {"matching_ms", match}});
+        std::printf("%-6d %-5d %6.2f m/s %9.4f %13.3f %13.3f %12.3f\n", c.event, c.force + 1, static_cast<double>(c.speed), error, sim, pred, match);
+        if (c.event == 0 && c.force == 2) energy_simulated = energy(simulated, e), energy_predicted = energy(predicted, e);
+    }
+    const double mean_error = error_sum / static_cast<double>(cases.size());
+    const double ratio = simulated_total > 0 ? predicted_total / simulated_total : 0.0;
+    std::printf("%s: mean normalised track error %.4f (the paper's worst: 0.036); predicted / simulated CPU time %.2f (median of %d runs)\n",
+                name->c_str(), mean_error, ratio, runs);
+    Json j{{"effect", *name},
+           {"model", model_dir.string()},
+           {"cases", cases},
+           {"mean_error", mean_error},
+           {"simulated_ms", simulated_total},
+           {"predicted_ms", predicted_total},
+           {"ratio", ratio},
+           {"runs", runs},
+           {"particles_per_case", 100},
+           {"samples", samples},
+           {"matched", matched}};
+    std::optional<std::string> svg = args.value("svg");
+    if (const auto json = args.value("json")) {
+        std::ofstream(*json) << j.dump(2) << "\n";
+        if (!svg) svg = std::filesystem::path(*json).replace_extension(".svg").string();
+    }
+    if (svg) {
+        LineChart chart;
+        chart.title = "Energy over time, " + *name + " (event 1, force 3): simulated and predicted from the first 10 %";
+        chart.x_label = "time (s)";
+        chart.y_label = "energy per unit mass, summed over 100 particles (J/kg)";
+        ChartSeries a{"simulated", {}}, b{"predicted", {}};
+        for (std::size_t s = 0; s < samples; ++s) {
+            chart.x.push_back(static_cast<double>(s) * static_cast<double>(e.dt));
+            a.y.push_back(energy_simulated[s]);
+            b.y.push_back(energy_predicted[s]);
+        }
+        chart.series = {a, b};
+        std::ofstream(*svg) << render_svg(chart);
+    }
+    return 0;
+}
+
+}  // namespace cave
