@@ -13,6 +13,9 @@
 #include "cave/core/rng.hpp"
 #include "cave/options/args.hpp"
 #include "cave/options/bench_stats.hpp"
+#include "cave/options/content_paths.hpp"
+#include "cave/training/fire_field.hpp"
+#include "cave/training/scenario.hpp"
 #include "cave/tools/tool_commands.hpp"
 #include "cave/training/predicted_effects.hpp"
 #include "cave/visuals/svg_chart.hpp"
@@ -36,6 +39,7 @@ exit status: 0 written, 1 an error (named), 2 usage error.
 )";
 
 constexpr const char* check_usage = R"(usage: cave predict-check --effect stream|flare [--model DIR] [--json OUT] [--svg OUT] [--runs N] [--seed N]
+                          [--fire SCENARIO [--content DIR]]
 
 The paper's evaluation (its Table 2 and Fig. 2) on events the model was not trained on:
 5 events x 3 forces, 100 particles each, every particle simulated in full and predicted
@@ -57,6 +61,12 @@ options:
   --svg OUT      the energy curves (default: OUT of --json with .svg)
   --runs N       timing runs per case (default 5; the median is reported)
   --seed N       the test events' seed (default 7)
+  --fire S       also time them as the game's spray runs: the particles leave from the
+                 scenario's stand-off point, and every simulated particle-step asks the
+                 scenario's fire field about the agent (FireField::apply_agent, a fresh
+                 copy each run); a predicted particle only tests its curve against the
+                 burning box (what the switch back to simulation would need). Adds
+                 "simulated_fire_ms", "predicted_fire_ms" and "ratio_fire".
 )";
 
 std::filesystem::path default_model_dir(const std::string& effect) {
@@ -147,7 +157,7 @@ int cmd_train_prediction(const std::vector<std::string>& argv) {
 }
 
 int cmd_predict_check(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"effect", "model", "json", "svg", "runs", "seed"}, {"help"}, 0});
+    const cli::Args args(argv, {{"effect", "model", "json", "svg", "runs", "seed", "fire", "content"}, {"help"}, 0});
     if (args.flag("help")) {
         std::cout << check_usage;
         return 0;
@@ -170,6 +180,18 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
         throw std::runtime_error((model_dir / "model.json").string() + ": samples: the model's tracks are not this effect's (train it again)");
     const predict::BallisticEffect& e = effect.physics;
     const std::size_t matched = model.config().matched, samples = e.samples;
+    // --fire: the scenario's fire field, and where its trainee stands to fight it.
+    std::optional<training::FireField> fire;
+    vec3 nozzle(0.0f);
+    Aabb burning;
+    if (const auto scenario = args.value("fire")) {
+        const training::Scenario s = training::load_scenario(training::scenario_file(find_content_dir(args.value("content")), *scenario));
+        fire.emplace(s.burnables, s.fire);
+        nozzle = vec3(s.standoff.position.x, 1.0f, s.standoff.position.y);
+        burning = fire->burning_bounds();
+    }
+    const float particle_kg = 9.0f / (60.0f * 500.0f);  // water-9l: 9 kg over 60 s at 500 particles/s
+    double simulated_fire_total = 0, predicted_fire_total = 0;
 
     Json cases = Json::array();
     double error_sum = 0, simulated_total = 0, predicted_total = 0;
@@ -203,6 +225,38 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
                 for (std::size_t i = 0; i < q.size(); ++i) predicted[i][s] = model.position(curves[i], s);
             predicted_ms.push_back(ms_since(t0));
         }
+        // As the game's spray: every particle-step also asks the fire field; predicted ones test the box.
+        std::vector<double> simulated_fire_ms, predicted_fire_ms;
+        for (int run = 0; fire && run < runs; ++run) {
+            training::FireField field = *fire;
+            auto t0 = std::chrono::steady_clock::now();
+            std::vector<vec3> p(c.v0.size(), vec3(0.0f)), v = c.v0;
+            std::size_t hits = 0;
+            for (std::size_t s = 0; s < samples; ++s) {
+                predict::step_particles(e, p, v);
+                for (const vec3& q : p) hits += field.apply_agent(nozzle + q, particle_kg, 1.0f) != training::AgentHit::none;
+            }
+            simulated_fire_ms.push_back(ms_since(t0));
+            field = *fire;
+            t0 = std::chrono::steady_clock::now();
+            std::vector<vec3> q(c.v0.size(), vec3(0.0f)), w = c.v0;
+            std::vector<Track> first(c.v0.size(), Track(matched));
+            for (std::size_t s = 0; s < matched; ++s) {
+                for (std::size_t i = 0; i < q.size(); ++i) first[i][s] = q[i];
+                predict::step_particles(e, q, w);
+                for (const vec3& x : q) hits += field.apply_agent(nozzle + x, particle_kg, 1.0f) != training::AgentHit::none;
+            }
+            std::vector<predict::PredictedTrack> curves;
+            for (std::size_t i = 0; i < q.size(); ++i) curves.push_back(model.match(first[i]));
+            std::size_t inside = 0;
+            for (std::size_t s = matched; s < samples; ++s)
+                for (std::size_t i = 0; i < q.size(); ++i) {
+                    const vec3 x = nozzle + model.position(curves[i], s);
+                    inside += !burning.empty() && glm::all(glm::greaterThanEqual(x, burning.min)) && glm::all(glm::lessThanEqual(x, burning.max));
+                }
+            predicted_fire_ms.push_back(ms_since(t0));
+            if (hits + inside == 0xFFFFFFFFu) std::printf(" ");  // keeps the loops' results alive
+        }
         const double error = predict::normalised_track_error(simulated, predicted, matched);
         const double sim = median(simulated_ms), pred = median(predicted_ms), match = median(matching_ms);
         error_sum += error;
@@ -215,6 +269,12 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
                          {"simulated_ms", sim},
                          {"predicted_ms", pred},
                          {"matching_ms", match}});
+        if (fire) {
+            cases.back()["simulated_fire_ms"] = median(simulated_fire_ms);
+            cases.back()["predicted_fire_ms"] = median(predicted_fire_ms);
+            simulated_fire_total += median(simulated_fire_ms);
+            predicted_fire_total += median(predicted_fire_ms);
+        }
         std::printf("%-6d %-5d %6.2f m/s %9.4f %13.3f %13.3f %12.3f\n", c.event, c.force + 1, static_cast<double>(c.speed), error, sim, pred, match);
         if (c.event == 0 && c.force == 2) energy_simulated = energy(simulated, e), energy_predicted = energy(predicted, e);
     }
@@ -233,6 +293,14 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
            {"particles_per_case", 100},
            {"samples", samples},
            {"matched", matched}};
+    if (fire) {
+        j["fire"] = *args.value("fire");
+        j["simulated_fire_ms"] = simulated_fire_total;
+        j["predicted_fire_ms"] = predicted_fire_total;
+        j["ratio_fire"] = simulated_fire_total > 0 ? predicted_fire_total / simulated_fire_total : 0.0;
+        std::printf("with the %s fire field's queries: simulated %.3f ms, predicted %.3f ms: ratio %.2f\n", args.value("fire")->c_str(),
+                    simulated_fire_total, predicted_fire_total, j["ratio_fire"].get<double>());
+    }
     std::optional<std::string> svg = args.value("svg");
     if (const auto json = args.value("json")) {
         std::ofstream(*json) << j.dump(2) << "\n";
