@@ -101,8 +101,9 @@ std::string recording_info_text(const Json& info) {
     out += line;
     for (const auto& s : info["streams"]) {
         std::snprintf(line, sizeof line, "  %-28s %-12s %9llu %9.2f %8.2fs %7llu %7.1fms\n", s["channel"].get<std::string>().c_str(),
-                      s.value("kind", std::string("?")).c_str(), static_cast<unsigned long long>(s["messages"].get<std::uint64_t>()),
-                      s["rate_hz"].get<double>(), s["duration_s"].get<double>(),
+                      // Not a device's stream (a Foxglove channel beside them): its message encoding.
+                      s.value("kind", s.value("message_encoding", std::string("?"))).c_str(),
+                      static_cast<unsigned long long>(s["messages"].get<std::uint64_t>()), s["rate_hz"].get<double>(), s["duration_s"].get<double>(),
                       static_cast<unsigned long long>(s["gaps"]["sequence_gaps"].get<std::uint64_t>()), s["gaps"]["max_interval_ms"].get<double>());
         out += line;
     }
