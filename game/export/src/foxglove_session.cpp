@@ -31,7 +31,11 @@ public:
     std::uint64_t log_time(Nanoseconds session_time) {
         if (session_clock_) return static_cast<std::uint64_t>(session_time);
         if (steps_) {
-            if (const StepLog::Step* s = steps_->step(session_time)) {
+            // The session's step ends come from a double clock: allow a nanosecond's rounding.
+            const StepLog::Step* s = steps_->step(session_time);
+            if (!s) s = steps_->step(session_time - 1);
+            if (!s) s = steps_->step(session_time + 1);
+            if (s) {
                 last_ = {session_time, s->host_time};
                 return static_cast<std::uint64_t>(s->host_time);
             }
