@@ -5,6 +5,8 @@
 // action reaches the session's next step and the answer is the state after it; the event
 // stream carries the state at >= 5 Hz and every event.
 #include <gtest/gtest.h>
+
+#include <map>
 #include <httplib.h>
 
 #include <atomic>
@@ -187,15 +189,22 @@ TEST(ConsoleServer, ABodyOver64KiBIsRefused) {
 TEST(ConsoleServer, AFloodIsSlowedDown) {
     Console c(20);  // 20 requests a second, bursts of 40
     FakeSessionLoop loop(c.channel);
+    // The session's first state published before the flood (a request before it is a 503,
+    // which is not the limiter's doing).
+    for (int i = 0; i < 500 && c.channel->latest().version == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     auto client = c.client();
     int refused = 0, ok = 0;
+    std::map<int, int> other;  // any other answer (-1: none), for the message
     for (int i = 0; i < 200; ++i) {
         const int s = status(client.Get("/api/state"));
         refused += s == 429;
         ok += s == 200;
+        if (s != 429 && s != 200) ++other[s];
     }
-    EXPECT_GT(refused, 100);
-    EXPECT_GE(ok, 40);
+    std::string others;
+    for (const auto& [s, n] : other) others += " " + std::to_string(s) + " x" + std::to_string(n);
+    EXPECT_GT(refused, 100) << "other answers:" << others;
+    EXPECT_GE(ok, 40) << "other answers:" << others;
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     EXPECT_EQ(status(client.Get("/api/state")), 200) << "the bucket fills again";
 }
