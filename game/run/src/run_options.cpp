@@ -165,6 +165,7 @@ RunOptions parse_run_options(const std::vector<std::string>& argv) {
     return o;
 }
 
+// One text, the options in the order a user meets them: it stays whole.
 std::string run_usage() {
     std::string text = R"(usage: cave run [options]
 

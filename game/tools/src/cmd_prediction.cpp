@@ -116,6 +116,108 @@ std::vector<Case> test_cases(const training::PredictedEffect& effect, std::uint6
     return cases;
 }
 
+// One test case timed as predict-check's table has it (medians of `runs`): every particle
+// simulated in full into `simulated`; predicted into `predicted` (the first 10 % simulated,
+// the match, the curve every step).
+struct CaseTimes {
+    double simulated_ms = 0, predicted_ms = 0, matching_ms = 0;
+};
+CaseTimes time_case(const predict::BallisticEffect& e, const predict::TrajectoryModel& model, const Case& c, int runs, std::vector<Track>& simulated,
+                    std::vector<Track>& predicted) {
+    const std::size_t matched = model.config().matched, samples = e.samples;
+    std::vector<double> simulated_ms, predicted_ms, matching_ms;
+    for (int run = 0; run < runs; ++run) {
+        auto t0 = std::chrono::steady_clock::now();
+        std::vector<vec3> p(c.v0.size(), vec3(0.0f)), v = c.v0;
+        for (std::size_t s = 0; s < samples; ++s) {
+            for (std::size_t i = 0; i < p.size(); ++i) simulated[i][s] = p[i];
+            predict::step_particles(e, p, v);
+        }
+        simulated_ms.push_back(ms_since(t0));
+        t0 = std::chrono::steady_clock::now();
+        std::vector<vec3> q(c.v0.size(), vec3(0.0f)), w = c.v0;
+        for (std::size_t s = 0; s < matched; ++s) {
+            for (std::size_t i = 0; i < q.size(); ++i) predicted[i][s] = q[i];
+            predict::step_particles(e, q, w);
+        }
+        const auto t_match = std::chrono::steady_clock::now();
+        std::vector<predict::PredictedTrack> curves;
+        curves.reserve(q.size());
+        for (std::size_t i = 0; i < q.size(); ++i) curves.push_back(model.match(std::span<const vec3>(predicted[i]).first(matched)));
+        matching_ms.push_back(ms_since(t_match));
+        for (std::size_t s = matched; s < samples; ++s)
+            for (std::size_t i = 0; i < q.size(); ++i) predicted[i][s] = model.position(curves[i], s);
+        predicted_ms.push_back(ms_since(t0));
+    }
+    return {median(simulated_ms), median(predicted_ms), median(matching_ms)};
+}
+
+// --fire: a scenario's fire field and where its trainee stands to fight it.
+struct FireSetup {
+    training::FireField field;
+    vec3 nozzle{0.0f};
+    Aabb burning;
+};
+
+// The case timed as the game's spray runs: every simulated particle-step also asks the fire
+// field (a fresh copy each run); a predicted particle only tests its curve against the
+// burning box. Medians of `runs`: (simulated ms, predicted ms).
+std::pair<double, double> time_case_with_fire(const predict::BallisticEffect& e, const predict::TrajectoryModel& model, const Case& c, int runs,
+                                              const FireSetup& fire) {
+    const std::size_t matched = model.config().matched, samples = e.samples;
+    const float particle_kg = 9.0f / (60.0f * 500.0f);  // water-9l: 9 kg over 60 s at 500 particles/s
+    std::vector<double> simulated_ms, predicted_ms;
+    for (int run = 0; run < runs; ++run) {
+        training::FireField field = fire.field;
+        auto t0 = std::chrono::steady_clock::now();
+        std::vector<vec3> p(c.v0.size(), vec3(0.0f)), v = c.v0;
+        std::size_t hits = 0;
+        for (std::size_t s = 0; s < samples; ++s) {
+            predict::step_particles(e, p, v);
+            for (const vec3& q : p) hits += field.apply_agent(fire.nozzle + q, particle_kg, 1.0f) != training::AgentHit::none;
+        }
+        simulated_ms.push_back(ms_since(t0));
+        field = fire.field;
+        t0 = std::chrono::steady_clock::now();
+        std::vector<vec3> q(c.v0.size(), vec3(0.0f)), w = c.v0;
+        std::vector<Track> first(c.v0.size(), Track(matched));
+        for (std::size_t s = 0; s < matched; ++s) {
+            for (std::size_t i = 0; i < q.size(); ++i) first[i][s] = q[i];
+            predict::step_particles(e, q, w);
+            for (const vec3& x : q) hits += field.apply_agent(fire.nozzle + x, particle_kg, 1.0f) != training::AgentHit::none;
+        }
+        std::vector<predict::PredictedTrack> curves;
+        for (std::size_t i = 0; i < q.size(); ++i) curves.push_back(model.match(first[i]));
+        std::size_t inside = 0;
+        const Aabb& b = fire.burning;
+        for (std::size_t s = matched; s < samples; ++s)
+            for (std::size_t i = 0; i < q.size(); ++i) {
+                const vec3 x = fire.nozzle + model.position(curves[i], s);
+                inside += !b.empty() && glm::all(glm::greaterThanEqual(x, b.min)) && glm::all(glm::lessThanEqual(x, b.max));
+            }
+        predicted_ms.push_back(ms_since(t0));
+        if (hits + inside == 0xFFFFFFFFu) std::printf(" ");  // keeps the loops' results alive
+    }
+    return {median(simulated_ms), median(predicted_ms)};
+}
+
+// The paper's Fig. 2 for one event: energy over time, simulated and predicted.
+void write_energy_svg(const std::string& file, const std::string& effect, const predict::BallisticEffect& e, const std::vector<double>& simulated,
+                      const std::vector<double>& predicted) {
+    LineChart chart;
+    chart.title = "Energy over time, " + effect + " (event 1, force 3): simulated and predicted from the first 10 %";
+    chart.x_label = "time (s)";
+    chart.y_label = "energy per unit mass, summed over 100 particles (J/kg)";
+    ChartSeries a{"simulated", {}}, b{"predicted", {}};
+    for (std::size_t s = 0; s < e.samples; ++s) {
+        chart.x.push_back(static_cast<double>(s) * static_cast<double>(e.dt));
+        a.y.push_back(simulated[s]);
+        b.y.push_back(predicted[s]);
+    }
+    chart.series = {a, b};
+    std::ofstream(file) << render_svg(chart);
+}
+
 }  // namespace
 
 int cmd_train_prediction(const std::vector<std::string>& argv) {
@@ -180,17 +282,12 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
         throw std::runtime_error((model_dir / "model.json").string() + ": samples: the model's tracks are not this effect's (train it again)");
     const predict::BallisticEffect& e = effect.physics;
     const std::size_t matched = model.config().matched, samples = e.samples;
-    // --fire: the scenario's fire field, and where its trainee stands to fight it.
-    std::optional<training::FireField> fire;
-    vec3 nozzle(0.0f);
-    Aabb burning;
+    std::optional<FireSetup> fire;
     if (const auto scenario = args.value("fire")) {
-        const training::Scenario s = training::load_scenario(training::scenario_file(find_content_dir(args.value("content")), *scenario));
-        fire.emplace(s.burnables, s.fire);
-        nozzle = vec3(s.standoff.position.x, 1.0f, s.standoff.position.y);
-        burning = fire->burning_bounds();
+        const training::Scenario sc = training::load_scenario(training::scenario_file(find_content_dir(args.value("content")), *scenario));
+        fire.emplace(FireSetup{training::FireField(sc.burnables, sc.fire), vec3(sc.standoff.position.x, 1.0f, sc.standoff.position.y), {}});
+        fire->burning = fire->field.burning_bounds();
     }
-    const float particle_kg = 9.0f / (60.0f * 500.0f);  // water-9l: 9 kg over 60 s at 500 particles/s
     double simulated_fire_total = 0, predicted_fire_total = 0;
 
     Json cases = Json::array();
@@ -198,67 +295,11 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
     std::vector<double> energy_simulated, energy_predicted;
     std::printf("%-6s %-5s %8s %9s %13s %13s %12s\n", "event", "force", "speed", "error", "simulated ms", "predicted ms", "matching ms");
     for (const Case& c : test_cases(effect, seed)) {
-        // The full simulation, step by step as a session runs it, every sample kept.
+        // The full simulation, step by step as a session runs it, every sample kept; then predicted.
         std::vector<Track> simulated(c.v0.size(), Track(samples)), predicted(c.v0.size(), Track(samples));
-        std::vector<double> simulated_ms, predicted_ms, matching_ms;
-        for (int run = 0; run < runs; ++run) {
-            auto t0 = std::chrono::steady_clock::now();
-            std::vector<vec3> p(c.v0.size(), vec3(0.0f)), v = c.v0;
-            for (std::size_t s = 0; s < samples; ++s) {
-                for (std::size_t i = 0; i < p.size(); ++i) simulated[i][s] = p[i];
-                predict::step_particles(e, p, v);
-            }
-            simulated_ms.push_back(ms_since(t0));
-            // Predicted: the first 10 % simulated, then each particle matched, then its curve every step.
-            t0 = std::chrono::steady_clock::now();
-            std::vector<vec3> q(c.v0.size(), vec3(0.0f)), w = c.v0;
-            for (std::size_t s = 0; s < matched; ++s) {
-                for (std::size_t i = 0; i < q.size(); ++i) predicted[i][s] = q[i];
-                predict::step_particles(e, q, w);
-            }
-            const auto t_match = std::chrono::steady_clock::now();
-            std::vector<predict::PredictedTrack> curves;
-            curves.reserve(q.size());
-            for (std::size_t i = 0; i < q.size(); ++i) curves.push_back(model.match(std::span<const vec3>(predicted[i]).first(matched)));
-            matching_ms.push_back(ms_since(t_match));
-            for (std::size_t s = matched; s < samples; ++s)
-                for (std::size_t i = 0; i < q.size(); ++i) predicted[i][s] = model.position(curves[i], s);
-            predicted_ms.push_back(ms_since(t0));
-        }
-        // As the game's spray: every particle-step also asks the fire field; predicted ones test the box.
-        std::vector<double> simulated_fire_ms, predicted_fire_ms;
-        for (int run = 0; fire && run < runs; ++run) {
-            training::FireField field = *fire;
-            auto t0 = std::chrono::steady_clock::now();
-            std::vector<vec3> p(c.v0.size(), vec3(0.0f)), v = c.v0;
-            std::size_t hits = 0;
-            for (std::size_t s = 0; s < samples; ++s) {
-                predict::step_particles(e, p, v);
-                for (const vec3& q : p) hits += field.apply_agent(nozzle + q, particle_kg, 1.0f) != training::AgentHit::none;
-            }
-            simulated_fire_ms.push_back(ms_since(t0));
-            field = *fire;
-            t0 = std::chrono::steady_clock::now();
-            std::vector<vec3> q(c.v0.size(), vec3(0.0f)), w = c.v0;
-            std::vector<Track> first(c.v0.size(), Track(matched));
-            for (std::size_t s = 0; s < matched; ++s) {
-                for (std::size_t i = 0; i < q.size(); ++i) first[i][s] = q[i];
-                predict::step_particles(e, q, w);
-                for (const vec3& x : q) hits += field.apply_agent(nozzle + x, particle_kg, 1.0f) != training::AgentHit::none;
-            }
-            std::vector<predict::PredictedTrack> curves;
-            for (std::size_t i = 0; i < q.size(); ++i) curves.push_back(model.match(first[i]));
-            std::size_t inside = 0;
-            for (std::size_t s = matched; s < samples; ++s)
-                for (std::size_t i = 0; i < q.size(); ++i) {
-                    const vec3 x = nozzle + model.position(curves[i], s);
-                    inside += !burning.empty() && glm::all(glm::greaterThanEqual(x, burning.min)) && glm::all(glm::lessThanEqual(x, burning.max));
-                }
-            predicted_fire_ms.push_back(ms_since(t0));
-            if (hits + inside == 0xFFFFFFFFu) std::printf(" ");  // keeps the loops' results alive
-        }
+        const CaseTimes times = time_case(e, model, c, runs, simulated, predicted);
         const double error = predict::normalised_track_error(simulated, predicted, matched);
-        const double sim = median(simulated_ms), pred = median(predicted_ms), match = median(matching_ms);
+        const double sim = times.simulated_ms, pred = times.predicted_ms, match = times.matching_ms;
         error_sum += error;
         simulated_total += sim;
         predicted_total += pred;
@@ -270,10 +311,11 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
                          {"predicted_ms", pred},
                          {"matching_ms", match}});
         if (fire) {
-            cases.back()["simulated_fire_ms"] = median(simulated_fire_ms);
-            cases.back()["predicted_fire_ms"] = median(predicted_fire_ms);
-            simulated_fire_total += median(simulated_fire_ms);
-            predicted_fire_total += median(predicted_fire_ms);
+            const auto [with_fire_simulated, with_fire_predicted] = time_case_with_fire(e, model, c, runs, *fire);
+            cases.back()["simulated_fire_ms"] = with_fire_simulated;
+            cases.back()["predicted_fire_ms"] = with_fire_predicted;
+            simulated_fire_total += with_fire_simulated;
+            predicted_fire_total += with_fire_predicted;
         }
         std::printf("%-6d %-5d %6.2f m/s %9.4f %13.3f %13.3f %12.3f\n", c.event, c.force + 1, static_cast<double>(c.speed), error, sim, pred, match);
         if (c.event == 0 && c.force == 2) energy_simulated = energy(simulated, e), energy_predicted = energy(predicted, e);
@@ -306,20 +348,7 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
         std::ofstream(*json) << j.dump(2) << "\n";
         if (!svg) svg = std::filesystem::path(*json).replace_extension(".svg").string();
     }
-    if (svg) {
-        LineChart chart;
-        chart.title = "Energy over time, " + *name + " (event 1, force 3): simulated and predicted from the first 10 %";
-        chart.x_label = "time (s)";
-        chart.y_label = "energy per unit mass, summed over 100 particles (J/kg)";
-        ChartSeries a{"simulated", {}}, b{"predicted", {}};
-        for (std::size_t s = 0; s < samples; ++s) {
-            chart.x.push_back(static_cast<double>(s) * static_cast<double>(e.dt));
-            a.y.push_back(energy_simulated[s]);
-            b.y.push_back(energy_predicted[s]);
-        }
-        chart.series = {a, b};
-        std::ofstream(*svg) << render_svg(chart);
-    }
+    if (svg) write_energy_svg(*svg, *name, e, energy_simulated, energy_predicted);
     return 0;
 }
 
