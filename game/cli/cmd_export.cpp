@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cave/core/config.hpp"
+#include "cave/core/hash.hpp"
 
 #include "cave/export/foxglove_session.hpp"
 #include "cave/options/args.hpp"
@@ -62,11 +63,7 @@ int cmd_export(const std::vector<std::string>& argv) {
     if (args.flag("json")) {
         Json j{{"out", o.out.string()},        {"device_channels", r.device_channels}, {"device_messages", r.device_messages},
                {"undecodable", r.undecodable}, {"game_messages", r.game_messages},     {"scenario", r.scenario}};
-        if (!r.scenario.empty()) {
-            char hex[17];
-            std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(r.replay_state_hash));
-            j["replay_state_hash"] = hex;
-        }
+        if (!r.scenario.empty()) j["replay_state_hash"] = hex64(r.replay_state_hash).substr(2);  // as cave run's state-hash: line
         std::cout << j.dump(2) << "\n";
         return 0;
     }

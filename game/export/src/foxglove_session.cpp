@@ -4,6 +4,7 @@
 #include <memory>
 #include <set>
 
+#include "cave/core/hash.hpp"
 #include "cave/depth/camera_pose.hpp"
 #include "cave/play/training_game.hpp"
 #include "cave/record/foxglove.hpp"
@@ -216,12 +217,7 @@ FoxgloveExportResult write_export(const McapReader& recording, const FoxgloveExp
     result.undecodable = stats.undecodable;
     out.mcap().add_metadata("foxglove_export", {{"source", options.recording.filename().string()},
                                                 {"scenario", result.scenario},
-                                                {"replay_state_hash", result.scenario.empty() ? "" : [&] {
-                                                     char hex[17];
-                                                     std::snprintf(hex, sizeof hex, "%016llx",
-                                                                   static_cast<unsigned long long>(result.replay_state_hash));
-                                                     return std::string(hex);
-                                                 }()}});
+                                                {"replay_state_hash", result.scenario.empty() ? "" : hex64(result.replay_state_hash).substr(2)}});
     out.close();
     return result;
 }
