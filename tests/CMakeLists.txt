@@ -66,7 +66,7 @@ cave_test(test_render
 
 # Tests that draw on the Vulkan device (lavapipe without a GPU), validation layers on.
 cave_test(test_render_gpu
-  SOURCES engine/render/golden_test.cpp engine/render/gpu_geometry_test.cpp
+  SOURCES engine/render/golden_test.cpp engine/render/gpu_geometry_test.cpp engine/render/screen_layer_test.cpp
   DEPS cave::render cave::display cave_shaders LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_render_gpu PRIVATE CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

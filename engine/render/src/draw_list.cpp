@@ -44,6 +44,7 @@ void DrawList::clear() {
     joint_matrices.clear();
     lines.clear();
     overlay_lines.clear();
+    screen.clear();
     particles[0].clear();
     particles[1].clear();
     particle_flipbook[0] = particle_flipbook[1] = TextureHandle{};

@@ -14,6 +14,8 @@
 #include "cave/shaders/lines.vert.h"
 #include "cave/shaders/particles.frag.h"
 #include "cave/shaders/particles.vert.h"
+#include "cave/shaders/screen.frag.h"
+#include "cave/shaders/screen.vert.h"
 
 namespace cave {
 
@@ -287,6 +289,18 @@ void Renderer::create_pipelines() {
     particle_pipelines_[0] = build_pipeline(particles);
     particles.blend = PipelineDesc::Blend::additive;
     particle_pipelines_[1] = build_pipeline(particles);
+
+    PipelineDesc screen;
+    screen.vert = spirv_screen_vert;
+    screen.frag = spirv_screen_frag;
+    screen.bindings = {{0, sizeof(ScreenVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+    screen.attributes = {{0, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(ScreenVertex, position)},
+                         {1, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(ScreenVertex, uv)},
+                         {2, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(ScreenVertex, color)}};
+    screen.depth_test = false;
+    screen.depth_write = false;
+    screen.blend = PipelineDesc::Blend::alpha;
+    screen_pipeline_ = build_pipeline(screen);
 }
 
 std::uint32_t Renderer::ForwardVariant::key() const {
@@ -520,6 +534,11 @@ void Renderer::upload_frame(std::uint32_t slot_index, const DrawList& draws, std
     if (additive_particles) {
         slot.particles.write(draws.particles[1].data(), additive_particles * sizeof(ParticleInstance), alpha_particles * sizeof(ParticleInstance));
     }
+    upload_per_frame(slot.screen_vertices, draws.screen.vertices.data(), draws.screen.vertices.size() * sizeof(ScreenVertex),
+                     VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    upload_per_frame(slot.screen_indices, draws.screen.indices.data(), draws.screen.indices.size() * sizeof(std::uint32_t),
+                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    for (const ScreenDraw& d : draws.screen.draws) texture_set(d.texture);  // uploaded before recording
     const LightCounts lights = light_counts(draws.lights);
     frame_directional_lights_ = static_cast<std::uint8_t>(lights.directional);
     frame_point_lights_ = static_cast<std::uint8_t>(lights.point);
@@ -614,8 +633,40 @@ FrameStats Renderer::record(VkCommandBuffer cmd, std::uint32_t slot_index, const
         resume_rendering(cmd, color, depth, extent, false);
         bind_frame_state();
     }
+    draw_screen(cmd, slot, draws.screen, extent, stats);
     vkCmdEndRendering(cmd);
     return stats;
+}
+
+// The screen layer over the whole image, after every view: each draw clipped to its
+// rectangle, with its texture.
+void Renderer::draw_screen(VkCommandBuffer cmd, const Slot& slot, const ScreenLayer& screen, VkExtent2D extent, FrameStats& stats) {
+    if (screen.empty() || screen.indices.empty() || extent.width == 0 || extent.height == 0) return;
+    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height), 0.0f, 1.0f};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, screen_pipeline_.get());
+    const VkDeviceSize zero = 0;
+    const VkBuffer vertices = slot.screen_vertices.get();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vertices, &zero);
+    vkCmdBindIndexBuffer(cmd, slot.screen_indices.get(), 0, VK_INDEX_TYPE_UINT32);
+    const vec4 scale_translate(2.0f / static_cast<float>(extent.width), 2.0f / static_cast<float>(extent.height), -1.0f, -1.0f);
+    vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof scale_translate,
+                       &scale_translate);
+    const auto width = static_cast<std::int32_t>(extent.width), height = static_cast<std::int32_t>(extent.height);
+    const auto index_total = static_cast<std::uint32_t>(screen.indices.size());
+    for (const ScreenDraw& d : screen.draws) {
+        const std::int32_t x0 = std::clamp(d.clip.x, 0, width), y0 = std::clamp(d.clip.y, 0, height);
+        const std::int32_t x1 = std::clamp(d.clip.z, 0, width), y1 = std::clamp(d.clip.w, 0, height);
+        if (x1 <= x0 || y1 <= y0 || d.index_count == 0 || d.first_index >= index_total) continue;
+        const VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
+        vkCmdSetScissor(cmd, 0, 1, &scissor);
+        const VkDescriptorSet texture = texture_set(d.texture);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_.get(), 1, 1, &texture, 0, nullptr);
+        vkCmdDrawIndexed(cmd, std::min(d.index_count, index_total - d.first_index), 1, d.first_index, d.vertex_offset, 0);
+        ++stats.draw_calls;
+        stats.triangles += d.index_count / 3;
+    }
 }
 
 // The view's viewport and scissor (clipped to the image: a rig may describe rectangles

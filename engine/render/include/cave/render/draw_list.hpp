@@ -61,6 +61,35 @@ struct SmokeBox {
 };
 inline constexpr std::size_t max_smoke_volumes = 8;
 
+// The screen layer: 2D triangles in the output image's pixels (from its top-left corner),
+// drawn over every view after the scene, without depth -- a HUD, a menu (engine/ui turns
+// Dear ImGui's draw data into this). Colours are 8-bit sRGB, as ImGui writes them.
+struct ScreenVertex {  // matches screen.vert
+    vec2 position;
+    vec2 uv;
+    std::uint32_t color;  // RGBA, R in the low byte
+};
+static_assert(sizeof(ScreenVertex) == 20);
+struct ScreenDraw {
+    glm::ivec4 clip{0, 0, 0, 0};  // x0, y0, x1, y1 in pixels (clipped again to the image)
+    TextureHandle texture;  // sampled, multiplied by the vertex colour; invalid: white
+    std::uint32_t first_index = 0;
+    std::uint32_t index_count = 0;
+    std::int32_t vertex_offset = 0;
+};
+struct ScreenLayer {
+    std::vector<ScreenVertex> vertices;
+    std::vector<std::uint32_t> indices;
+    std::vector<ScreenDraw> draws;  // in order, each over what came before
+
+    bool empty() const { return draws.empty(); }
+    void clear() {
+        vertices.clear();
+        indices.clear();
+        draws.clear();
+    }
+};
+
 struct DrawList {
     std::vector<InstanceData> instances;
     std::vector<DrawBatch> batches;
@@ -71,6 +100,7 @@ struct DrawList {
     TextureHandle particle_flipbook[2];  // [ParticleBlend]: the atlas those particles with a frame sample
     LightData lights;
     std::vector<SmokeBox> smoke;  // at most max_smoke_volumes, none empty or clear
+    ScreenLayer screen;  // over all views; not part of a render cluster's frame packets
     std::uint64_t triangles = 0;  // per view, instances included
     Aabb bounds;  // world bounds of everything drawn
 

@@ -114,6 +114,8 @@ private:
         GpuBuffer joints;  // storage buffer: the frame's joint palettes
         GpuBuffer lines;
         GpuBuffer particles;
+        GpuBuffer screen_vertices;
+        GpuBuffer screen_indices;
         VkDescriptorSet joints_set = VK_NULL_HANDLE;
         std::vector<std::function<void()>> deletions;  // run at retire()
     };
@@ -202,6 +204,7 @@ private:
     void draw_lines(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const mat4& view_projection, FrameStats& stats);
     void draw_particles(VkCommandBuffer cmd, const Slot& slot, const DrawList& draws, const RenderView& view, const mat4& view_projection,
                         vec4 depth_terms, FrameStats& stats);
+    void draw_screen(VkCommandBuffer cmd, const Slot& slot, const ScreenLayer& screen, VkExtent2D extent, FrameStats& stats);
     VertexInput forward_inputs_[3];  // [VertexKind]
     std::unordered_map<std::uint32_t, UniquePipeline> forward_pipelines_;  // by ForwardVariant::key
     std::unordered_map<std::uint32_t, std::unique_ptr<External>> externals_;
@@ -209,6 +212,7 @@ private:
     UniquePipeline lines_pipeline_;
     UniquePipeline overlay_lines_pipeline_;
     UniquePipeline particle_pipelines_[2];  // [ParticleBlend]
+    UniquePipeline screen_pipeline_;
 };
 
 }  // namespace cave
