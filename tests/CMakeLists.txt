@@ -74,6 +74,11 @@ cave_test(test_physics_gpu
   SOURCES engine/physics_gpu/vulkan_pbd_test.cpp
   DEPS cave::physics_gpu LABELS unit LOADS_VULKAN)
 
+# Dear ImGui's frames through the screen layer, rendered on lavapipe.
+cave_test(test_ui
+  SOURCES engine/ui/ui_context_test.cpp
+  DEPS cave::ui LABELS unit LOADS_VULKAN)
+
 # The window target under a private Xvfb.
 cave_test(test_render_window
   SOURCES engine/render/window_test.cpp
