@@ -183,7 +183,7 @@ cave_test(test_physics_predict
   DEPS cave::physics_predict LABELS unit)
 
 cave_test(test_input
-  SOURCES engine/input/action_map_test.cpp
+  SOURCES engine/input/action_map_test.cpp engine/input/binding_names_test.cpp
   DEPS cave::input LABELS unit)
 
 cave_test(test_glfw_input

@@ -3,4 +3,5 @@ cave_module(input
   SOURCES
     src/action_map.cpp
     src/action_map_config.cpp
+    src/binding_names.cpp
   PUBLIC_DEPS cave::core cave::hal)

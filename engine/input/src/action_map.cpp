@@ -44,10 +44,12 @@ int ActionMap::resolve(const std::string& channel, const std::vector<HubStream>&
         if (std::find(unbound_.begin(), unbound_.end(), channel) == unbound_.end()) unbound_.push_back(channel);
         return -1;
     }
+    if (!is_bound(channel)) bound_channels_.push_back(channel);
     for (std::size_t k = 0; k < sources_.size(); ++k)
         if (sources_[k].stream == best_stream && sources_[k].element == best_element) return static_cast<int>(k);
     Source src{static_cast<std::uint16_t>(best_stream), best_element};
     src.relative = streams[static_cast<std::size_t>(best_stream)].info.relative;
+    src.device = streams[static_cast<std::size_t>(best_stream)].device;
     sources_.push_back(src);
     sources_of_stream_.at(static_cast<std::size_t>(best_stream)).push_back(static_cast<int>(sources_.size() - 1));
     return static_cast<int>(sources_.size() - 1);
@@ -56,6 +58,8 @@ int ActionMap::resolve(const std::string& channel, const std::vector<HubStream>&
 void ActionMap::bind(const std::vector<HubStream>& streams) {
     sources_.clear();
     unbound_.clear();
+    bound_channels_.clear();
+    active_device_.clear();
     sources_of_stream_.assign(streams.size(), {});
     for (std::size_t a = 0; a < config_.axes.size(); ++a) {
         axes_[a].bindings.clear();
@@ -131,9 +135,28 @@ void ActionMap::feed(const Sample& s) {
                 break;
             default: continue;
         }
-        if (src.relative) src.delta += v;
-        else src.value = v;
+        if (src.relative) {
+            src.delta += v;
+        } else {
+            // A press (or a stick pushed past half way) says which device the player uses.
+            if (std::abs(v) > 0.5f && std::abs(src.value) <= 0.5f) active_device_ = src.device;
+            src.value = v;
+        }
     }
+}
+
+bool ActionMap::is_bound(std::string_view channel) const {
+    return std::find(bound_channels_.begin(), bound_channels_.end(), channel) != bound_channels_.end();
+}
+
+std::string ActionMap::input_device() const {
+    if (!active_device_.empty()) return active_device_;
+    // Nothing pressed yet: the Wii remote on the extinguisher in a CAVE, else the keyboard,
+    // else a gamepad, whichever the session has.
+    for (const char* device : {"wiimote.0", "keyboard", "gamepad.0"})
+        for (const Source& s : sources_)
+            if (s.device == device) return device;
+    return sources_.empty() ? std::string() : sources_.front().device;
 }
 
 void ActionMap::fuse_head() {

@@ -104,6 +104,12 @@ public:
     // there (no Wii remote on a desktop) stay unbound and are listed, not errors.
     void bind(const std::vector<HubStream>& streams);
     const std::vector<std::string>& unbound() const { return unbound_; }
+    bool is_bound(std::string_view channel) const;  // a binding's channel that resolved
+    // The device the player uses: the last one whose bound button went down (or stick past
+    // half way); before any, the Wii remote, else the keyboard, else a gamepad of the
+    // session. "wiimote.0", "keyboard", "gamepad.0", "mouse", "gpio.extinguisher"; empty
+    // without bindings. Presentation only: it is no part of the state hash.
+    std::string input_device() const;
 
     void feed(const Sample& s);  // a sample from the hub (any stream; unbound ones are ignored)
     void update(double dt);  // once per fixed step, after the step's samples
@@ -129,6 +135,7 @@ private:
         float value = 0;  // current reading (digital 0/1, analog as read)
         float delta = 0;  // relative: summed since the last update
         bool relative = false;
+        std::string device;  // the stream's device ("keyboard", "wiimote.0")
     };
     struct ResolvedAxis {
         struct Binding {
@@ -167,6 +174,8 @@ private:
     float yaw_ = 0, pitch_ = 0;
     TrackedHead head_;
     std::vector<std::string> unbound_;
+    std::vector<std::string> bound_channels_;
+    std::string active_device_;
 };
 
 }  // namespace cave
