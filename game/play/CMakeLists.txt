@@ -9,10 +9,11 @@ cave_module(play
     src/instructor_keys.cpp
     src/trainee_bot.cpp
     src/training_game.cpp
+    src/training_hud.cpp
     src/training_kitchen.cpp
     src/training_report.cpp
     src/training_state.cpp
     src/training_visuals.cpp
   PUBLIC_DEPS cave::session cave::training cave::crowd cave::physics cave::scene
-  PRIVATE_DEPS cave::visuals cave::glfw_input cave::gpio cave::wiimote cave::render
+  PRIVATE_DEPS cave::visuals cave::glfw_input cave::gpio cave::wiimote cave::render cave::ui cave::input
 )

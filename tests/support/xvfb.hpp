@@ -18,7 +18,8 @@ namespace cave::test {
 
 class Xvfb {
 public:
-    Xvfb() {
+    // `screen`: Xvfb's -screen 0 geometry (WIDTHxHEIGHTxDEPTH).
+    explicit Xvfb(const std::string& screen = "1024x768x24") {
         // Xvfb picks a display no other server (or parallel test) holds and writes its number
         // to a pipe once it accepts connections (-displayfd): no race between two tests
         // choosing the same number, no client connecting before the server is up.
@@ -28,7 +29,7 @@ public:
         if (pid_ == 0) {
             close(fds[0]);
             const std::string fd = std::to_string(fds[1]);
-            execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1024x768x24", "-nolisten", "tcp", static_cast<char*>(nullptr));
+            execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", screen.c_str(), "-nolisten", "tcp", static_cast<char*>(nullptr));
             _exit(127);
         }
         close(fds[1]);

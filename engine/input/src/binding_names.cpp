@@ -47,7 +47,6 @@ std::string wiimote_name(std::string_view rest) {
     if (starts_with(rest, "button.")) {
         const std::string_view b = rest.substr(7);
         if (b == "1" || b == "2") return "button " + std::string(b);
-        if (b == "B") return "B (the trigger)";
         if (b == "plus") return "+";
         if (b == "minus") return "-";
         if (b == "home") return "Home";
@@ -112,7 +111,7 @@ std::string channel_display_name(std::string_view channel) {
         return gamepad_name(dot == std::string_view::npos ? rest : rest.substr(dot + 1));
     }
     if (starts_with(device, "wiimote.")) return wiimote_name(rest);
-    if (starts_with(device, "gpio.")) return "the " + std::string(rest);
+    if (starts_with(device, "gpio.")) return "the extinguisher's " + std::string(rest);
     if (starts_with(device, "console.")) return "the console";
     const std::size_t dot = channel.rfind('.');
     return std::string(dot == std::string_view::npos ? channel : channel.substr(dot + 1));

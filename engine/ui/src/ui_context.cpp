@@ -79,7 +79,7 @@ void UiContext::begin_frame(glm::uvec2 size, float dt) {
     if (window_attached_) ImGui_ImplGlfw_NewFrame();  // the window's size, mouse and keys
     io.DisplaySize = ImVec2(static_cast<float>(std::max(size.x, 1u)), static_cast<float>(std::max(size.y, 1u)));
     io.DisplayFramebufferScale = ImVec2(1, 1);
-    io.DeltaTime = dt > 0 ? dt : 1.0f / 60.0f;
+    io.DeltaTime = dt > 0 ? dt : 1e-6f;  // ImGui needs time to pass, if only a little
     scale_ = io.DisplaySize.y / reference_height_;
     io.FontGlobalScale = scale_;
     ImGui::NewFrame();

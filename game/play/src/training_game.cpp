@@ -6,6 +6,8 @@
 
 #include "cave/core/hash.hpp"
 #include "cave/ecs/schedule.hpp"
+#include "cave/input/binding_names.hpp"
+#include "cave/play/training_hud.hpp"
 #include "cave/session/session_input.hpp"
 #include "cave/play/trainee_bot.hpp"
 #include "cave/play/training_visuals.hpp"
@@ -115,6 +117,55 @@ mat4 TrainingGame::rig_to_world() const { return glm::rotate(glm::translate(mat4
 
 void TrainingGame::event(std::string kind, std::string detail) { events_.push_back({time_, std::move(kind), std::move(detail)}); }
 
+bool TrainingGame::use_one_screen_start() {
+    if (!scenario_.one_screen_start || one_screen_start_) return one_screen_start_;
+    if (world_) throw std::logic_error("TrainingGame::use_one_screen_start: the session has started");
+    scenario_.start_position = scenario_.one_screen_start->position;
+    scenario_.start_yaw_deg = scenario_.one_screen_start->yaw_deg;
+    one_screen_start_ = true;
+    reset();  // everything that starts from the start pose (the evacuation's trainee among it)
+    return true;
+}
+
+void TrainingGame::draw_screen(ScreenLayer& out, glm::uvec2 size, double time) {
+    if (!screen_hud_ || !assets_) return;
+    if (!hud_) hud_ = std::make_unique<TrainingHud>(*assets_, *this);
+    hud_->draw(out, size, time);
+}
+
+std::string TrainingGame::player_instruction() const {
+    const std::string text = instruction();
+    if (text.find('{') == std::string::npos) return text;
+    if (!input_) {  // no input at all (a headless run without devices): the actions' names
+        std::string plain;
+        for (const char c : text)
+            if (c != '{' && c != '}') plain += c;
+        return plain;
+    }
+    const ActionMap& actions = input_->actions();
+    return fill_action_names(text, actions.config(), actions.input_device(), &actions);
+}
+
+std::optional<vec3> TrainingGame::goal() const {
+    if (finished_) return std::nullopt;
+    if (scenario_.kitchen && power_on_) return scenario_.kitchen->isolator;
+    if (!holding_ && !scenario_.extinguishers.empty()) {
+        const auto& stands = scenario_.extinguishers;
+        const auto nearest = std::min_element(stands.begin(), stands.end(), [&](const auto& a, const auto& b) {
+            return glm::length(vec3(a.position) - position_) < glm::length(vec3(b.position) - position_);
+        });
+        return nearest->position;
+    }
+    return target().aim;
+}
+
+vec2 TrainingGame::view_forward() const {
+    const quat head = input_ ? input_->actions().head().orientation : quat(1, 0, 0, 0);
+    const vec3 f = mat3(rig_to_world()) * (head * vec3(0, 0, -1));
+    const vec2 flat(f.x, f.z);
+    return glm::length(flat) > 1e-4f ? glm::normalize(flat) : forward();
+}
+
 std::string TrainingGame::instruction() const {
     if (exposure_.in_smoke) {
         const auto low = scenario_.instructions.find("keep_low");
@@ -126,6 +177,7 @@ std::string TrainingGame::instruction() const {
 
 void TrainingGame::install(World& world, AssetStore& assets, Schedule& schedule, const SessionInput* input) {
     input_ = input;
+    assets_ = &assets;
     world_ = &world;
     jobs_ = world.find_resource<JobSystem>();
     if (crowd_) {

@@ -357,10 +357,12 @@ void TrainingVisuals::update_text(World& world) {
     // on a desktop, a board 1.25 m ahead), the agent left and the time below it. The board
     // rides with the CAVE through the building.
     world.get<Transform>(text_).set_local(vec3(game_.rig_to_world()[3]), glm::angleAxis(game_.yaw(), vec3(0, 1, 0)), vec3(1.0f));
+    if (game_.screen_hud()) return;  // one screen: the HUD shows it
     char status[64];
     if (game_.holding()) std::snprintf(status, sizeof status, "%.1f kg left   %.0f s", game_.extinguisher().remaining_kg(), game_.time());
     else std::snprintf(status, sizeof status, "%.0f s", game_.time());
-    const std::string shown = game_.instruction() + "\n" + status;
+    const std::string instruction = game_.player_instruction();
+    const std::string shown = instruction + "\n" + status;
     if (shown == shown_) return;
     shown_ = shown;
     auto& lines = world.get<DebugLines>(text_).segments;
@@ -368,7 +370,7 @@ void TrainingVisuals::update_text(World& world) {
     constexpr float unit = 0.011f;  // metres per font unit: a capital is 7.7 cm high
     const vec3 right(unit, 0, 0), down(0, -unit, 0);
     vec3 at(-1.15f, 2.35f, -1.24f);
-    for (const std::string& line : wrap_text(game_.instruction(), 30)) {
+    for (const std::string& line : wrap_text(instruction, 30)) {
         stroke_text(line, at, right, down, vec4(1.0f, 0.95f, 0.6f, 1.0f), lines);
         at.y -= 12 * unit;
     }

@@ -238,6 +238,7 @@ RecordSettings plan_record(const RunOptions& o, const RunPlan& plan) {
     SessionMetadata& m = r.metadata;
     m.scenario = plan.training ? plan.training->scenario : o.scenario.value_or(plan.replay ? plan.recorded.scenario : "demo");
     if (plan.training && plan.training->bot) m.extra["bot"] = to_string(plan.training->bot->profile());
+    if (plan.training && plan.training->game->one_screen_start()) m.extra["start"] = "one_screen";
     m.seed = s.seed;
     m.trainee = plan.trainee;
     m.engine_version = CAVE_VERSION;
@@ -336,7 +337,17 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
     if (!o.no_render) s.render = plan_render(o, plan);
     // On one screen (a desktop) the held extinguisher and its hose are drawn; in a CAVE the
     // trainee holds the real one.
-    if (plan.training) plan.training->game->set_show_held_extinguisher(!plan.display || plan.display->config.screens.size() <= 1);
+    // And the HUD: the instruction, time, agent, PASS and the way on the screen itself.
+    if (plan.training) {
+        const bool one_screen = !plan.display || plan.display->config.screens.size() <= 1;
+        plan.training->game->set_show_held_extinguisher(one_screen);
+        plan.training->game->set_screen_hud(one_screen);
+        // Where the trainee starts: a scenario may give one screen a start of its own (the
+        // first thing to do in view); a replay starts where its recording did, whatever
+        // display shows it now.
+        const bool recorded_one_screen = plan.recorded.extra.count("start") && plan.recorded.extra.at("start") == "one_screen";
+        if (plan.replay ? recorded_one_screen : one_screen) plan.training->game->use_one_screen_start();
+    }
     if (o.wants_audio()) s.audio = plan_audio(o, plan, s.sound_dirs);
     plan.trainee = o.trainee.value_or(plan.replay ? plan.recorded.trainee : "");
     if (!plan.trainee.empty()) validate_pseudonym(plan.trainee);  // RecordError before anything runs

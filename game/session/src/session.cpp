@@ -316,6 +316,10 @@ void Session::present(double simulation_time) {
         return;
     }
     build_draw_list(world_, assets_, p.draws);
+    if (config_.game) {
+        const VkExtent2D size = p.window ? p.window->framebuffer_size() : VkExtent2D{p.target->width(), p.target->height()};
+        if (size.width > 0 && size.height > 0) config_.game->draw_screen(p.draws.screen, {size.width, size.height}, simulation_time);
+    }
     update_rig_views(head_tracked, head, rig);
     if (config_.render->display) {
         if (p.window) {

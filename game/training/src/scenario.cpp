@@ -326,9 +326,13 @@ Scenario load_scenario(const std::filesystem::path& file) {
     s.pass_mark = static_cast<int>(root.get_or<std::uint32_t>("pass_mark", static_cast<std::uint32_t>(s.pass_mark)));
     if (s.pass_mark > 100) root["pass_mark"].fail("expected a score from 0 to 100");
     const ConfigNode start = root["start"];
-    start.expect_only({"position", "yaw_deg"});
+    start.expect_only({"position", "yaw_deg", "one_screen"});
     s.start_position = start.get<vec3>("position");
     s.start_yaw_deg = start.get_or("yaw_deg", 0.0f);
+    if (const auto one = start.find("one_screen")) {
+        one->expect_only({"position", "yaw_deg"});
+        s.one_screen_start = Scenario::StartPose{one->get<vec3>("position"), one->get_or("yaw_deg", s.start_yaw_deg)};
+    }
     for (const ConfigNode& f : root["floors"].elements()) s.floors.push_back(read_floor(f));
     if (s.floors.empty()) root["floors"].fail("a scenario needs a floor to stand on");
     if (const auto walls = root.find("walls"))

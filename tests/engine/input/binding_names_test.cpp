@@ -38,10 +38,10 @@ TEST(BindingNames, ChannelsReadAsAPlayerNamesThem) {
     EXPECT_EQ(channel_display_name("gamepad.0.button.right_trigger"), "RT");
     EXPECT_EQ(channel_display_name("gamepad.0.axis.left_y"), "the left stick");
     EXPECT_EQ(channel_display_name("wiimote.0.button.1"), "button 1");
-    EXPECT_EQ(channel_display_name("wiimote.0.button.B"), "B (the trigger)");
+    EXPECT_EQ(channel_display_name("wiimote.0.button.B"), "B");
     EXPECT_EQ(channel_display_name("wiimote.0.nunchuk.C"), "C");
     EXPECT_EQ(channel_display_name("wiimote.0.stick.x"), "the Nunchuk stick");
-    EXPECT_EQ(channel_display_name("gpio.extinguisher.lever"), "the lever");
+    EXPECT_EQ(channel_display_name("gpio.extinguisher.lever"), "the extinguisher's lever");
     EXPECT_EQ(channel_device("gpio.extinguisher.lever"), "gpio.extinguisher");
     EXPECT_EQ(channel_device("wiimote.0.button.1"), "wiimote.0");
     EXPECT_EQ(channel_device("keyboard.E"), "keyboard");
@@ -55,7 +55,7 @@ TEST(BindingNames, TheShippedMapNamesEachDevicesOwnInput) {
     EXPECT_EQ(fill_action_names(text, map, "wiimote.0"), "Open the door (button 1) and find it.");
     EXPECT_EQ(fill_action_names("{MoveY}", map, "keyboard"), "W / S");
     EXPECT_EQ(fill_action_names("{Spray}", map, "mouse"), "the left mouse button");
-    EXPECT_EQ(fill_action_names("{Spray}", map, "gpio.extinguisher"), "the lever");
+    EXPECT_EQ(fill_action_names("{Spray}", map, "gpio.extinguisher"), "the extinguisher's lever");
     EXPECT_EQ(fill_action_names("{LadderExtend}, {LadderRetract}", map, "wiimote.0"), "C, Z");
 }
 

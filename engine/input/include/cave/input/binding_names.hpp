@@ -18,7 +18,7 @@ std::string channel_device(std::string_view channel);
 // A channel's name for a player: "keyboard.Space" -> "Space", "mouse.left" -> "the left
 // mouse button", "gamepad.0.button.right_trigger" -> "RT", "wiimote.0.button.1" ->
 // "button 1", "wiimote.0.nunchuk.C" -> "C", "wiimote.0.stick.y" -> "the Nunchuk stick",
-// "gpio.extinguisher.lever" -> "the lever". Unknown channels read as their last part.
+// "gpio.extinguisher.lever" -> "the extinguisher's lever". Unknown channels read as their last part.
 std::string channel_display_name(std::string_view channel);
 
 // How `device` works the action `name` (a button or an axis of `map`): its first binding on

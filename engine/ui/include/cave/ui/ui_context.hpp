@@ -47,7 +47,7 @@ public:
     void attach_window(GLFWwindow* window);
 
     // A frame for an image of `size` pixels: ImGui:: calls build it until end_frame, which
-    // appends its triangles to `out`.
+    // appends its triangles to `out`. `dt`: seconds since the last frame (0: none).
     void begin_frame(glm::uvec2 size, float dt);
     void end_frame(ScreenLayer& out);
 

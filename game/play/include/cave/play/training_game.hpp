@@ -36,6 +36,7 @@
 namespace cave {
 
 class TraineeBot;
+class TrainingHud;
 
 // What the game wrote down, for the report.
 struct TrainingSample {
@@ -110,6 +111,16 @@ public:
     std::uint64_t state_hash() const override;
     bool finished() const override { return finished_; }
     std::optional<Discharge> discharge() const override;
+    // On one screen (a desktop, the mirror rig) the HUD: the instruction, the time, the
+    // agent, the PASS steps and the way to the goal (training_hud.hpp). In a CAVE the
+    // centre wall's board shows the instruction instead.
+    void draw_screen(ScreenLayer& out, glm::uvec2 size, double time) override;
+    void set_screen_hud(bool on) { screen_hud_ = on; }
+    // Start where the scenario puts a one-screen player (Scenario::one_screen_start), if it
+    // says; before the session. True when the start moved.
+    bool use_one_screen_start();
+    bool one_screen_start() const { return one_screen_start_; }
+    bool screen_hud() const { return screen_hud_; }
 
     // State, for the bot, the visuals and the report.
     const training::Scenario& scenario() const { return scenario_; }
@@ -143,7 +154,16 @@ public:
     bool paused() const { return paused_; }
     double time() const { return time_; }
     const std::string& stage() const { return stage_; }
-    std::string instruction() const;  // the text shown for the stage
+    std::string instruction() const;  // the text for the stage, as written ("Open the door ({Interact})")
+    // The same with each {Action} named as the device in use works it ("(E)" at a
+    // keyboard, "(button 1)" with the Wii remote): what the HUD and the board show.
+    std::string player_instruction() const;
+    // Where the trainee should head now: the stove's switch, the nearest extinguisher
+    // while the hands are empty, else the fire to put out; none once the game is over.
+    std::optional<vec3> goal() const;
+    // The trainee's view direction in the world, in x-z (the CAVE's heading turned by the
+    // head's yaw: mouse-look on a desktop), unit.
+    vec2 view_forward() const;
     vec3 nozzle() const { return nozzle_; }
     const ExtinguisherHose& hose() const { return hose_; }
     vec3 extinguisher_body() const;  // where the held extinguisher hangs (world)
@@ -211,6 +231,10 @@ private:
     std::shared_ptr<TraineeBot> bot_;
     const SessionInput* input_ = nullptr;
     std::function<void(const TrainingGame&)> observer_;
+    AssetStore* assets_ = nullptr;
+    bool screen_hud_ = false;
+    bool one_screen_start_ = false;
+    std::unique_ptr<TrainingHud> hud_;  // made on the first frame drawn
 
     vec3 position_{0.0f};
     float yaw_ = 0;

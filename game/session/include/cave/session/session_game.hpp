@@ -11,6 +11,7 @@ namespace cave {
 
 class World;
 class AssetStore;
+struct ScreenLayer;
 class Schedule;
 class SessionInput;
 
@@ -35,6 +36,11 @@ public:
         vec3 nozzle{0.0f}, direction{0, 0, -1};
     };
     virtual std::optional<Discharge> discharge() const { return std::nullopt; }
+    // What the game draws on the output image itself (a HUD), into the frame's screen
+    // layer: `size` is the image in pixels, `time` the session's. Called by the
+    // presentation for each frame it draws, after the scene's draw list; it must not change
+    // the game.
+    virtual void draw_screen(ScreenLayer& /*out*/, glm::uvec2 /*size*/, double /*time*/) {}
 };
 
 }  // namespace cave

@@ -158,6 +158,14 @@ struct Scenario {
     int pass_mark = 70;
     vec3 start_position{0.0f};
     float start_yaw_deg = 0;  // 0 faces -z, +90 faces -x
+    // Where a one-screen player (a desktop, the mirror rig) starts instead, so that the
+    // first thing to do is in view ("start": {"one_screen": {"position", "yaw_deg"}}); a
+    // CAVE keeps the start above. None: the same start on every display.
+    struct StartPose {
+        vec3 position{0.0f};
+        float yaw_deg = 0;
+    };
+    std::optional<StartPose> one_screen_start;
     std::vector<FloorArea> floors;
     std::vector<WallSegment> walls;
     std::vector<DoorSpec> doors;

@@ -1,0 +1,38 @@
+#pragma once
+// The training game's HUD on one screen (a desktop, the mirror rig), drawn with Dear ImGui
+// into the frame's screen layer: the instruction (naming the player's own inputs) across
+// the top, the time and the agent left at the bottom left, the PASS steps as they happen on
+// the right, and a compass at the bottom pointing the way to the goal with its distance.
+// Sizes are for a 1280 x 720 image (text capitals 21 px high) and scale with the image.
+#include <memory>
+#include <string>
+
+#include "cave/core/math.hpp"
+#include "cave/render/draw_list.hpp"
+#include "cave/scene/assets.hpp"
+
+namespace cave {
+
+class TrainingGame;
+class UiContext;
+
+class TrainingHud {
+public:
+    TrainingHud(AssetStore& assets, const TrainingGame& game);
+    ~TrainingHud();
+    void draw(ScreenLayer& out, glm::uvec2 size, double time);
+
+private:
+    void instruction_panel(float width, float scale);
+    void status_panel(float height, float scale);
+    void pass_panel(float width, float scale);
+    void compass(float width, float height, float scale);
+    void banner(float width, float height, float scale);
+
+    const TrainingGame& game_;
+    std::unique_ptr<UiContext> ui_;
+    double last_time_ = -1;
+    std::string logged_;  // the last instruction logged
+};
+
+}  // namespace cave

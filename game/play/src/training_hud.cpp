@@ -1,0 +1,170 @@
+#include "cave/play/training_hud.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "cave/core/log.hpp"
+#include "cave/play/training_game.hpp"
+#include "cave/ui/ui_context.hpp"
+
+namespace cave {
+
+namespace {
+
+constexpr ImGuiWindowFlags panel_flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings |
+                                         ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_AlwaysAutoResize;
+const ImVec4 instruction_color(1.0f, 0.95f, 0.6f, 1.0f);
+const ImVec4 status_color(0.75f, 0.85f, 1.0f, 1.0f);
+const ImVec4 done_color(0.45f, 0.9f, 0.45f, 1.0f);
+const ImVec4 todo_color(0.7f, 0.7f, 0.7f, 1.0f);
+
+// "1:05" from seconds.
+std::string clock_text(double seconds) {
+    const auto s = static_cast<long>(std::max(0.0, seconds));
+    char text[32];
+    std::snprintf(text, sizeof text, "%ld:%02ld", s / 60, s % 60);
+    return text;
+}
+
+// A panel window at `pos` (its `pivot` there: 0,0 top left .. 1,1 bottom right).
+bool begin_panel(const char* name, ImVec2 pos, ImVec2 pivot, float scale, float width = 0) {
+    ImGui::SetNextWindowPos(pos, ImGuiCond_Always, pivot);
+    if (width > 0) ImGui::SetNextWindowSize(ImVec2(width, 0), ImGuiCond_Always);
+    ImGui::SetNextWindowBgAlpha(0.6f);
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(14 * scale, 10 * scale));
+    const bool open = ImGui::Begin(name, nullptr, width > 0 ? panel_flags & ~ImGuiWindowFlags_AlwaysAutoResize : panel_flags);
+    ImGui::PopStyleVar();
+    return open;
+}
+
+}  // namespace
+
+TrainingHud::TrainingHud(AssetStore& assets, const TrainingGame& game) : game_(game), ui_(std::make_unique<UiContext>(assets)) {}
+TrainingHud::~TrainingHud() = default;
+
+void TrainingHud::draw(ScreenLayer& out, glm::uvec2 size, double time) {
+    const float dt = last_time_ >= 0 && time > last_time_ ? static_cast<float>(time - last_time_) : 1.0f / 60.0f;
+    last_time_ = time;
+    // ImGui sizes a window that fits its contents in the frame after the one it appears in
+    // (and hides it in that first one). A headless run draws every Nth frame only, so each
+    // drawn frame is built twice: the first to lay out, the second to keep.
+    ScreenLayer layout;
+    for (ScreenLayer* target : {&layout, &out}) {
+        ui_->begin_frame(size, target == &layout ? dt : 0.0f);
+        const float scale = ui_->scale();
+        const auto width = static_cast<float>(size.x), height = static_cast<float>(size.y);
+        instruction_panel(width, scale);
+        status_panel(height, scale);
+        if (game_.holding() || game_.pass().steps_done() > 0) pass_panel(width, scale);
+        compass(width, height, scale);
+        banner(width, height, scale);
+        ui_->end_frame(*target);
+    }
+}
+
+void TrainingHud::instruction_panel(float width, float scale) {
+    const std::string text = game_.player_instruction();
+    if (text != logged_) {  // what the player was told, in the session's log (and tests)
+        logged_ = text;
+        if (!text.empty()) log_info("hud", "{}", text);
+    }
+    if (text.empty()) return;
+    const float panel = std::min(width * 0.7f, 900.0f * scale);
+    if (begin_panel("hud.instruction", ImVec2(width * 0.5f, 14 * scale), ImVec2(0.5f, 0.0f), scale, panel)) {
+        ImGui::PushStyleColor(ImGuiCol_Text, instruction_color);
+        ImGui::TextWrapped("%s", text.c_str());
+        ImGui::PopStyleColor();
+    }
+    ImGui::End();
+}
+
+void TrainingHud::status_panel(float height, float scale) {
+    if (begin_panel("hud.status", ImVec2(14 * scale, height - 14 * scale), ImVec2(0.0f, 1.0f), scale)) {
+        ImGui::PushStyleColor(ImGuiCol_Text, status_color);
+        ImGui::Text("Time %s", clock_text(game_.time()).c_str());
+        if (game_.holding()) {
+            const training::Extinguisher& e = game_.extinguisher();
+            ImGui::Text("Agent %.1f kg", e.remaining_kg());
+            const float capacity = e.spec().capacity_kg;
+            ImGui::PushStyleColor(ImGuiCol_PlotHistogram, ImVec4(0.95f, 0.3f, 0.25f, 1.0f));
+            ImGui::ProgressBar(capacity > 0 ? e.remaining_kg() / capacity : 0.0f, ImVec2(240 * scale, 12 * scale), "");
+            ImGui::PopStyleColor();
+        } else {
+            ImGui::TextUnformatted("No extinguisher");
+        }
+        ImGui::PopStyleColor();
+    }
+    ImGui::End();
+}
+
+void TrainingHud::pass_panel(float width, float scale) {
+    const training::PassResult& pass = game_.pass();
+    const std::pair<const char*, const std::optional<double>*> steps[] = {
+        {"Pull the pin", &pass.pull}, {"Aim at the base", &pass.aim}, {"Squeeze", &pass.squeeze}, {"Sweep", &pass.sweep}};
+    if (begin_panel("hud.pass", ImVec2(width - 14 * scale, 170 * scale), ImVec2(1.0f, 0.0f), scale)) {
+        ImGui::TextUnformatted("PASS");
+        ImDrawList& draw = *ImGui::GetWindowDrawList();
+        const float line = ImGui::GetTextLineHeight();
+        for (const auto& [name, at] : steps) {
+            const ImVec2 cursor = ImGui::GetCursorScreenPos();
+            const ImVec2 centre(cursor.x + line * 0.4f, cursor.y + line * 0.5f);
+            const bool done = at->has_value();
+            const ImU32 color = ImGui::GetColorU32(done ? done_color : todo_color);
+            if (done) draw.AddCircleFilled(centre, line * 0.3f, color);
+            else draw.AddCircle(centre, line * 0.3f, color, 0, 2 * scale);
+            ImGui::Dummy(ImVec2(line, line));
+            ImGui::SameLine();
+            ImGui::PushStyleColor(ImGuiCol_Text, done ? done_color : todo_color);
+            if (done) ImGui::Text("%s  %.0f s", name, **at);
+            else ImGui::TextUnformatted(name);
+            ImGui::PopStyleColor();
+        }
+    }
+    ImGui::End();
+}
+
+// An arrow in a ring at the bottom centre: up is straight ahead.
+void TrainingHud::compass(float width, float height, float scale) {
+    const std::optional<vec3> goal = game_.goal();
+    if (!goal) return;
+    const vec3 here = game_.position();
+    const vec2 to(goal->x - here.x, goal->z - here.z);
+    const float distance = glm::length(vec3(goal->x - here.x, goal->y - here.y, goal->z - here.z));
+    const vec2 ahead = game_.view_forward();
+    const vec2 right(-ahead.y, ahead.x);
+    const float radius = 34 * scale;
+    const ImVec2 centre(width * 0.5f, height - 30 * scale - radius);
+    ImDrawList& draw = *ImGui::GetBackgroundDrawList();
+    draw.AddCircleFilled(centre, radius, IM_COL32(0, 0, 0, 150));
+    draw.AddCircle(centre, radius, IM_COL32(200, 220, 255, 200), 0, 2 * scale);
+    if (glm::length(to) > 0.3f) {
+        const vec2 d = glm::normalize(vec2(glm::dot(to, right), -glm::dot(to, ahead)));  // screen: x right, y down
+        const vec2 side(-d.y, d.x);
+        const auto at = [&](vec2 v) { return ImVec2(centre.x + v.x * radius, centre.y + v.y * radius); };
+        draw.AddTriangleFilled(at(d * 0.8f), at(-d * 0.45f + side * 0.42f), at(-d * 0.45f - side * 0.42f), IM_COL32(255, 210, 90, 255));
+    } else {
+        draw.AddCircleFilled(centre, radius * 0.3f, IM_COL32(255, 210, 90, 255));
+    }
+    char label[32];
+    std::snprintf(label, sizeof label, "%.0f m", distance);
+    const ImVec2 text = ImGui::CalcTextSize(label);
+    draw.AddText(ImVec2(centre.x + radius + 10 * scale, centre.y - text.y * 0.5f), IM_COL32(200, 220, 255, 255), label);
+}
+
+// PAUSED, or the outcome once the game is over, across the middle.
+void TrainingHud::banner(float width, float height, float scale) {
+    std::string text;
+    if (game_.finished()) {
+        const TrainingOutcome& o = game_.outcome();
+        text = o.outcome == "extinguished" ? "The fire is out" : o.outcome == "evacuated" ? "Everyone is out" : "Training over: " + o.outcome;
+    } else if (game_.paused()) {
+        text = "PAUSED";
+    }
+    if (text.empty()) return;
+    ImGui::PushFont(ui_->title());
+    if (begin_panel("hud.banner", ImVec2(width * 0.5f, height * 0.45f), ImVec2(0.5f, 0.5f), scale)) ImGui::TextUnformatted(text.c_str());
+    ImGui::End();
+    ImGui::PopFont();
+}
+
+}  // namespace cave
