@@ -7,10 +7,11 @@ cave_module(session
     src/cluster_launcher.cpp
     src/device_catalog.cpp
     src/session.cpp
+    src/window_ui_input.cpp
     src/session_attachments.cpp
     src/session_audio.cpp
     src/session_cluster.cpp
     src/session_input.cpp
-  PUBLIC_DEPS cave::scene cave::render cave::display cave::physics cave::hal cave::input cave::record cave::audio cave::depth cave::wiimote cave::gpio
+  PUBLIC_DEPS cave::scene cave::render cave::display cave::physics cave::hal cave::input cave::record cave::audio cave::depth cave::wiimote cave::gpio cave::ui
   PRIVATE_DEPS cave::cluster cave::glfw_input cave::tracker cave::sim_devices cave::visuals glfw
 )

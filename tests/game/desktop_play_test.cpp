@@ -49,26 +49,87 @@ std::size_t instruction_pixels(const ImageRgba8& image, glm::uvec4 rect) {
 
 bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0; }
 
+// The tops of the menu's buttons down column `x` (ImGui's blue over the dark panel; a
+// column left of the labels), top to bottom.
+std::vector<std::uint32_t> button_rows(const ImageRgba8& image, std::uint32_t x) {
+    std::vector<std::uint32_t> tops;
+    bool inside = false;
+    for (std::uint32_t y = 0; y < image.height; ++y) {
+        const std::uint8_t* p = image.at(x, y);
+        const bool blue = p[2] > 150 && p[0] < 110 && p[2] > p[0] + 60;
+        if (blue && !inside) tops.push_back(y);
+        inside = blue;
+    }
+    return tops;
+}
+
+// A `cave run` in a window under the test's Xvfb, its output in OUT/log.txt.
+class WindowRun {
+public:
+    WindowRun(const std::filesystem::path& out, const std::string& args) : log_(out / "log.txt") {
+        const std::string command = std::string(CAVE_BINARY) + " run " + args + " --out " + out.string() + " > " + log_.string() + " 2>&1 &";
+        if (std::system(command.c_str()) != 0) throw std::runtime_error("cannot start cave");
+        window_ = test::find_x_window("cave", 60000);
+    }
+    const std::string& window() const { return window_; }
+    std::string log() const { return read_text(log_); }
+    bool wait_for(const std::string& text, double seconds) const { return wait_for_text(log_, text, seconds); }
+    // Waits until `text` is in the log `count` times.
+    bool wait_for_count(const std::string& text, std::size_t count, double seconds) const {
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+        while (std::chrono::steady_clock::now() < deadline) {
+            const std::string all = log();
+            std::size_t n = 0;
+            for (std::size_t at = all.find(text); at != std::string::npos; at = all.find(text, at + 1)) ++n;
+            if (n >= count) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+        return false;
+    }
+    // Key presses and clicks as X events into the window (xdotool).
+    void press(const std::string& key, double hold_s = 0.3) const {
+        run("xdotool keydown --window " + window_ + " " + key + " sleep " + std::to_string(hold_s) + " keyup --window " + window_ + " " + key);
+    }
+    void click(std::uint32_t x, std::uint32_t y) const {
+        run("xdotool mousemove --window " + window_ + " " + std::to_string(x) + " " + std::to_string(y) +
+            " sleep 0.3 mousedown 1 sleep 0.3 mouseup 1");
+    }
+    ImageRgba8 capture(const std::filesystem::path& png) const {
+        ImageRgba8 image = test::capture_x_window(window_);
+        write_png(png, image);
+        return image;
+    }
+
+private:
+    static void run(const std::string& command) {
+        if (std::system(command.c_str()) != 0) ADD_FAILURE() << "failed: " << command;
+    }
+    std::filesystem::path log_;
+    std::string window_;
+};
+
+const Json* find_event(const Json& report, const std::string& kind, std::size_t nth = 0) {
+    for (const Json& e : report["events"])
+        if (e["kind"] == kind && nth-- == 0) return &e;
+    return nullptr;
+}
+
 }  // namespace
 
-TEST(DesktopPlay, TheHudNamesTheKeyboardsKeysAndTheKeyboardOpensTheDoor) {
+// Played as a newcomer: the HUD names E for the door; W walks up to it and E opens it; Esc
+// pauses (the scenario's clock stops) and the menu's Resume goes on; Quit ends the session.
+TEST(DesktopPlay, TheHudNamesTheKeysTheKeyboardPlaysAndEscPauses) {
     ASSERT_TRUE(have("xdotool")) << "xdotool is not installed (tools/setup installs it)";
     ASSERT_TRUE(have("xwd")) << "xwd is not installed (x11-apps; tools/setup installs it)";
     test::Xvfb display("1280x800x24");
     const auto out = test::output_dir("desktop-play");
-    const auto log = out / "log.txt";
-    // The session runs 20 s of real time in its window, then writes its report and ends.
-    const std::string command = std::string(CAVE_BINARY) + " run --scenario residential --window --seconds 20 --size 1280x720 --no-records --out " +
-                                out.string() + " > " + log.string() + " 2>&1 &";
-    ASSERT_EQ(std::system(command.c_str()), 0);
-    const std::string window = test::find_x_window("cave", 60000);
-    ASSERT_FALSE(window.empty()) << read_text(log);
+    const WindowRun run(out, "--scenario residential --window --seconds 300 --size 1280x720 --no-records --record " + (out / "play.mcap").string());
+    ASSERT_FALSE(run.window().empty()) << run.log();
 
     // The first instruction names the keyboard's key, on the screen.
-    ASSERT_TRUE(wait_for_text(log, "Open the door (E) and find it.", 60)) << read_text(log);
+    ASSERT_TRUE(run.wait_for("Open the door (E) and find it.", 60)) << run.log();
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // a few frames presented
-    const ImageRgba8 start = test::capture_x_window(window);
-    write_png(out / "start.png", start);
+    const ImageRgba8 start = run.capture(out / "start.png");
     ASSERT_EQ(start.width, 1280u);
     ASSERT_EQ(start.height, 720u);
     EXPECT_GT(instruction_pixels(start, {190, 14, 1090, 110}), 1500u) << "no instruction text across the top (" << (out / "start.png") << ")";
@@ -76,17 +137,50 @@ TEST(DesktopPlay, TheHudNamesTheKeyboardsKeysAndTheKeyboardOpensTheDoor) {
 
     // Walk up to the door (W, about 2.5 m: it stops us) and open it (E): the next
     // instruction sends us to the basement.
-    ASSERT_EQ(std::system(("xdotool keydown --window " + window + " w sleep 2.5 keyup --window " + window + " w").c_str()), 0);
-    ASSERT_EQ(std::system(("xdotool keydown --window " + window + " e sleep 0.3 keyup --window " + window + " e").c_str()), 0);
-    EXPECT_TRUE(wait_for_text(log, "Fetch the fire extinguisher from the basement", 10)) << read_text(log);
-    const ImageRgba8 opened = test::capture_x_window(window);
-    write_png(out / "door-open.png", opened);
+    run.press("w", 2.5);
+    run.press("e");
+    EXPECT_TRUE(run.wait_for("Fetch the fire extinguisher from the basement", 10)) << run.log();
+    run.capture(out / "door-open.png");
 
-    ASSERT_TRUE(wait_for_text(log, "state-hash:", 90)) << read_text(log);
+    // Esc: paused, the menu open; its first button resumes.
+    run.press("Escape");
+    ASSERT_TRUE(run.wait_for("paused: the menu is open", 10)) << run.log();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // paused for a while
+    const ImageRgba8 paused = run.capture(out / "paused.png");
+    const std::vector<std::uint32_t> buttons = button_rows(paused, 476);
+    ASSERT_EQ(buttons.size(), 3u) << "resume, restart, quit (" << (out / "paused.png") << ")";
+    run.click(640, buttons[0] + 12);
+    ASSERT_TRUE(run.wait_for("the menu is closed", 10)) << run.log();
+
+    // Esc again, and quit: the session ends and writes its report.
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    run.press("Escape");
+    ASSERT_TRUE(run.wait_for_count("paused: the menu is open", 2, 10)) << run.log();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    const std::vector<std::uint32_t> again = button_rows(run.capture(out / "paused-again.png"), 476);
+    ASSERT_EQ(again.size(), 3u);
+    run.click(640, again[2] + 12);
+    ASSERT_TRUE(run.wait_for("state-hash:", 60)) << run.log();
+
     const Json report = load_json_file(out / "report.json").root;
-    bool door_opened = false;
-    for (const Json& e : report["events"]) door_opened = door_opened || e["kind"] == "door_opened";
-    EXPECT_TRUE(door_opened) << report["events"].dump();
+    EXPECT_TRUE(find_event(report, "door_opened")) << report["events"].dump();
+    const Json* pause = find_event(report, "paused");
+    const Json* resume = find_event(report, "resumed");
+    ASSERT_TRUE(pause && resume) << report["events"].dump();
+    // The scenario's clock stood still while paused (events carry the game's time).
+    EXPECT_DOUBLE_EQ((*pause)["t"].get<double>(), (*resume)["t"].get<double>());
+    EXPECT_TRUE(find_event(report, "paused", 1)) << "paused again before quitting";
+    EXPECT_EQ(report["reason"], "session_ended");
+
+    // The keys and the menu's clicks were recorded (the menu's as the console's actions):
+    // a replay pauses and resumes at the same moments, step for step.
+    const auto replay = test::run_cave("run --replay " + (out / "play.mcap").string() + " --no-render --out " + (out / "replay").string());
+    ASSERT_EQ(replay.status, 0) << replay.output;
+    const Json replayed = load_json_file(out / "replay" / "report.json").root;
+    for (const char* kind : {"door_opened", "paused", "resumed"}) {
+        ASSERT_TRUE(find_event(replayed, kind)) << kind << ": " << replayed["events"].dump();
+        EXPECT_DOUBLE_EQ((*find_event(replayed, kind))["t"].get<double>(), (*find_event(report, kind))["t"].get<double>()) << kind;
+    }
 }
 
 }  // namespace cave

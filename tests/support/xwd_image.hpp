@@ -41,7 +41,8 @@ inline ImageRgba8 capture_x_window(const std::string& window_id) {
             std::uint32_t v = 0;
             for (std::uint32_t b = 0; b < bpp / 8; ++b) v |= std::uint32_t{p[b]} << (byte_order == 0 ? 8 * b : 8 * (bpp / 8 - 1 - b));
             std::uint8_t* out = &image.pixels[(std::size_t{y} * width + x) * 4];
-            out[0] = static_cast<std::uint8_t>(v >> 16), out[1] = static_cast<std::uint8_t>(v >> 8), out[2] = static_cast<std::uint8_t>(v), out[3] = 255;
+            out[0] = static_cast<std::uint8_t>(v >> 16), out[1] = static_cast<std::uint8_t>(v >> 8), out[2] = static_cast<std::uint8_t>(v),
+            out[3] = 255;
         }
     return image;
 }

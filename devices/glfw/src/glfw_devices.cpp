@@ -235,6 +235,13 @@ private:
 
 }  // namespace
 
+std::vector<std::string> held_keys(GLFWwindow* window) {
+    std::vector<std::string> held;
+    for (const KeyName& k : key_table())
+        if (glfwGetKey(window, k.key) == GLFW_PRESS) held.push_back(k.name);
+    return held;
+}
+
 const std::vector<std::string>& keyboard_key_names() {
     static const std::vector<std::string> names = [] {
         std::vector<std::string> n;

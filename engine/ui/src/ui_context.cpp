@@ -1,7 +1,7 @@
 #include "cave/ui/ui_context.hpp"
 
-#include <backends/imgui_impl_glfw.h>
-
+#include <algorithm>
+#include <cfloat>
 #include <stdexcept>
 #include <system_error>
 
@@ -59,29 +59,42 @@ UiContext::UiContext(AssetStore& assets, const UiOptions& options) {
     if (previous) ImGui::SetCurrentContext(previous);
 }
 
-UiContext::~UiContext() {
-    ImGui::SetCurrentContext(context_);
-    if (window_attached_) ImGui_ImplGlfw_Shutdown();
-    ImGui::DestroyContext(context_);
-}
+UiContext::~UiContext() { ImGui::DestroyContext(context_); }
 
-void UiContext::attach_window(GLFWwindow* window) {
-    ImGui::SetCurrentContext(context_);
-    if (window_attached_) throw std::logic_error("UiContext::attach_window: a window is attached already");
-    if (!ImGui_ImplGlfw_InitForVulkan(window, true)) throw std::runtime_error("ui: ImGui's GLFW backend did not start");
-    window_attached_ = true;
-}
+bool UiInput::held(std::string_view key) const { return std::find(keys_down.begin(), keys_down.end(), key) != keys_down.end(); }
 
-void UiContext::begin_frame(glm::uvec2 size, float dt) {
+namespace {
+
+// ImGui 1.86's navigation keys, as the keyboard stream names them.
+constexpr std::pair<ImGuiKey_, const char*> nav_keys[] = {
+    {ImGuiKey_Tab, "Tab"},       {ImGuiKey_LeftArrow, "Left"}, {ImGuiKey_RightArrow, "Right"},
+    {ImGuiKey_UpArrow, "Up"},    {ImGuiKey_DownArrow, "Down"}, {ImGuiKey_Enter, "Enter"},
+    {ImGuiKey_Escape, "Escape"}, {ImGuiKey_Space, "Space"},    {ImGuiKey_Backspace, "Backspace"},
+};
+
+}  // namespace
+
+void UiContext::begin_frame(glm::uvec2 size, float dt, const UiInput* input) {
     ImGui::SetCurrentContext(context_);
     if (in_frame_) ImGui::EndFrame();  // a frame begun and never drawn (a skipped image)
     ImGuiIO& io = ImGui::GetIO();
-    if (window_attached_) ImGui_ImplGlfw_NewFrame();  // the window's size, mouse and keys
     io.DisplaySize = ImVec2(static_cast<float>(std::max(size.x, 1u)), static_cast<float>(std::max(size.y, 1u)));
     io.DisplayFramebufferScale = ImVec2(1, 1);
     io.DeltaTime = dt > 0 ? dt : 1e-6f;  // ImGui needs time to pass, if only a little
     scale_ = io.DisplaySize.y / reference_height_;
     io.FontGlobalScale = scale_;
+    const UiInput none;
+    const UiInput& in = input ? *input : none;
+    io.MousePos = in.mouse.x >= 0 && in.mouse.y >= 0 ? ImVec2(in.mouse.x, in.mouse.y) : ImVec2(-FLT_MAX, -FLT_MAX);
+    for (int b = 0; b < 3; ++b) io.MouseDown[b] = in.mouse_down[b];
+    io.MouseWheel = in.wheel;
+    int slot = 0;
+    for (const auto& [key, name] : nav_keys) {
+        io.KeyMap[key] = slot;
+        io.KeysDown[slot] = in.held(name);
+        ++slot;
+    }
+    if (input) io.ConfigFlags |= ImGuiConfigFlags_NavEnableKeyboard;
     ImGui::NewFrame();
     in_frame_ = true;
 }

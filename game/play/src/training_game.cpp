@@ -127,11 +127,13 @@ bool TrainingGame::use_one_screen_start() {
     return true;
 }
 
-void TrainingGame::draw_screen(ScreenLayer& out, glm::uvec2 size, double time) {
+void TrainingGame::draw_screen(ScreenLayer& out, glm::uvec2 size, double time, const UiInput* input) {
     if (!screen_hud_ || !assets_) return;
-    if (!hud_) hud_ = std::make_unique<TrainingHud>(*assets_, *this);
-    hud_->draw(out, size, time);
+    if (!hud_) hud_ = std::make_unique<TrainingHud>(*assets_, *this, menu_actions_);
+    hud_->draw(out, size, time, input);
 }
+
+bool TrainingGame::quit_requested() const { return hud_ && hud_->quit_requested(); }
 
 std::string TrainingGame::player_instruction() const {
     const std::string text = instruction();

@@ -39,25 +39,34 @@ bool begin_panel(const char* name, ImVec2 pos, ImVec2 pivot, float scale, float 
 
 }  // namespace
 
-TrainingHud::TrainingHud(AssetStore& assets, const TrainingGame& game) : game_(game), ui_(std::make_unique<UiContext>(assets)) {}
+TrainingHud::TrainingHud(AssetStore& assets, const TrainingGame& game, MenuActions menu)
+    : game_(game), ui_(std::make_unique<UiContext>(assets)), menu_(std::move(menu)) {}
 TrainingHud::~TrainingHud() = default;
 
-void TrainingHud::draw(ScreenLayer& out, glm::uvec2 size, double time) {
+void TrainingHud::draw(ScreenLayer& out, glm::uvec2 size, double time, const UiInput* input) {
     const float dt = last_time_ >= 0 && time > last_time_ ? static_cast<float>(time - last_time_) : 1.0f / 60.0f;
     last_time_ = time;
     // ImGui sizes a window that fits its contents in the frame after the one it appears in
     // (and hides it in that first one). A headless run draws every Nth frame only, so each
     // drawn frame is built twice: the first to lay out, the second to keep.
+    // Both builds see the input (ImGui takes a click on the frame its button is released,
+    // once), and what either does is done.
     ScreenLayer layout;
     for (ScreenLayer* target : {&layout, &out}) {
-        ui_->begin_frame(size, target == &layout ? dt : 0.0f);
+        ui_->begin_frame(size, target == &layout ? dt : 0.0f, input);
         const float scale = ui_->scale();
         const auto width = static_cast<float>(size.x), height = static_cast<float>(size.y);
         instruction_panel(width, scale);
         status_panel(height, scale);
         if (game_.holding() || game_.pass().steps_done() > 0) pass_panel(width, scale);
         compass(width, height, scale);
-        banner(width, height, scale);
+        const bool menu = menu_ && game_.paused() && !game_.finished();
+        if (menu != menu_open_ && target == &out) {  // in the session's log, for the instructor (and tests)
+            menu_open_ = menu;
+            log_info("hud", "{}", menu ? "paused: the menu is open" : "the menu is closed");
+        }
+        if (menu) pause_menu(width, height, scale);
+        else banner(width, height, scale);
         ui_->end_frame(*target);
     }
 }
@@ -165,6 +174,33 @@ void TrainingHud::banner(float width, float height, float scale) {
     if (begin_panel("hud.banner", ImVec2(width * 0.5f, height * 0.45f), ImVec2(0.5f, 0.5f), scale)) ImGui::TextUnformatted(text.c_str());
     ImGui::End();
     ImGui::PopFont();
+}
+
+}  // namespace cave
+
+namespace cave {
+
+// Paused in a window: resume, restart, quit to the menu. Esc (the pause key) resumes too.
+void TrainingHud::pause_menu(float width, float height, float scale) {
+    ImGui::SetNextWindowPos(ImVec2(width * 0.5f, height * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowBgAlpha(0.85f);
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(28 * scale, 20 * scale));
+    ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(10 * scale, 12 * scale));
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize;
+    if (ImGui::Begin("hud.pause", nullptr, flags)) {
+        ImGui::PushFont(ui_->title());
+        ImGui::TextUnformatted("Paused");
+        ImGui::PopFont();
+        const ImVec2 button(340 * scale, 0);
+        if (ImGui::Button("Resume (Esc)", button)) menu_("resume");
+        if (ImGui::Button("Restart the scenario", button)) {
+            menu_("reset");
+            menu_("resume");
+        }
+        if (ImGui::Button("Quit to the menu", button)) quit_ = true;
+    }
+    ImGui::End();
+    ImGui::PopStyleVar(2);
 }
 
 }  // namespace cave

@@ -130,6 +130,17 @@ std::optional<ConsolePlan> plan_console(const RunOptions& o, RunPlan& plan) {
     return c;
 }
 
+void plan_pause_menu(const RunOptions& o, RunPlan& plan) {
+    if (!o.window || !plan.training || plan.render_node || !std::holds_alternative<LiveInput>(plan.session.input)) return;
+    std::shared_ptr<ConsoleChannel> channel = plan.console ? plan.console->channel : nullptr;
+    if (!channel) {  // the console's device without its server: the menu is the instructor at the desk
+        channel = std::make_shared<ConsoleChannel>();
+        add_console_bindings(plan.session.actions);
+        plan.session.extra_devices.push_back([channel] { return make_console_device(channel); });
+    }
+    plan.training->game->set_menu_actions([channel](const std::string& action) { return channel->push_action(action).has_value(); });
+}
+
 std::unique_ptr<ConsoleServer> start_console(const RunPlan& plan) {
     if (!plan.console) return nullptr;
     const Json floor_plans = training_plan_json(*plan.training->game, plan.display ? &plan.display->config : nullptr);

@@ -359,6 +359,7 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
         throw cli::UsageError("--wall-images writes a display rig's screens: give --display FILE (or a --scenario)");
     plan.records = plan_records(o, plan);
     plan.console = plan_console(o, plan);
+    plan_pause_menu(o, plan);
     return plan;
 }
 

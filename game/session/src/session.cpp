@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cave/render/scene_camera.hpp"
+#include "cave/session/window_ui_input.hpp"
 #include "session_internals.hpp"
 #include "cave/cluster/mpi_link.hpp"
 #include "cave/render/window.hpp"
@@ -318,7 +319,9 @@ void Session::present(double simulation_time) {
     build_draw_list(world_, assets_, p.draws);
     if (config_.game) {
         const VkExtent2D size = p.window ? p.window->framebuffer_size() : VkExtent2D{p.target->width(), p.target->height()};
-        if (size.width > 0 && size.height > 0) config_.game->draw_screen(p.draws.screen, {size.width, size.height}, simulation_time);
+        const std::optional<UiInput> ui = p.window ? std::optional<UiInput>(poll_ui_input(p.window->handle())) : std::nullopt;
+        if (size.width > 0 && size.height > 0)
+            config_.game->draw_screen(p.draws.screen, {size.width, size.height}, simulation_time, ui ? &*ui : nullptr);
     }
     update_rig_views(head_tracked, head, rig);
     if (config_.render->display) {
@@ -349,7 +352,7 @@ SessionResult Session::run_windowed() {
     const auto frame_limit = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));
     std::uint64_t frames = 0;
     Nanoseconds last = time.now();
-    while (!window.should_close() && (frame_limit == 0 || frames < frame_limit)) {
+    while (!window.should_close() && !(config_.game && config_.game->quit_requested()) && (frame_limit == 0 || frames < frame_limit)) {
         window.poll_events();
         const Nanoseconds now = time.now();
         schedule_.run_frame(world_, clock, now - last, &jobs_);

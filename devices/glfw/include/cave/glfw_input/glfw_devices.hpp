@@ -28,6 +28,9 @@ namespace cave {
 // "Space", "Enter", "Escape", "Tab", "Backspace", "Left", "Right", "Up", "Down",
 // "LeftShift", "RightShift", "LeftControl", "RightControl", "LeftAlt", "RightAlt", "F1".."F12").
 const std::vector<std::string>& keyboard_key_names();
+// The keys of that table held down in `window` now, polled (glfwGetKey: what the last
+// glfwPollEvents saw), for an interface drawn over the game.
+std::vector<std::string> held_keys(GLFWwindow* window);
 
 // Keyboard and mouse need the window whose callbacks they install (one of each per window;
 // they restore no previous callbacks). Gamepad N reads GLFW joystick N.

@@ -8,12 +8,16 @@
 //   ImGui::Begin("hud"); ImGui::TextUnformatted("Open the door (E)"); ImGui::End();
 //   ui.end_frame(draws.screen);
 //
-// Text is DejaVu Sans (Debian's fonts-dejavu-core) at sizes made for a 720-pixel-high
+// Input comes as a UiInput the caller fills each frame (a window's cursor, buttons and held
+// keys, polled): ImGui's GLFW backend would install GLFW callbacks over the engine's own
+// keyboard and mouse devices'. Text is DejaVu Sans (Debian's fonts-dejavu-core) at sizes made for a 720-pixel-high
 // image and scaled with the image's height; without the font file, ImGui's own font,
 // scaled up, and a warning. ImGui's context is process-global: one UiContext per thread
 // that draws, made and used on that thread.
 #include <filesystem>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <imgui.h>
 
@@ -21,9 +25,17 @@
 #include "cave/render/draw_list.hpp"
 #include "cave/scene/assets.hpp"
 
-struct GLFWwindow;
-
 namespace cave {
+
+// What the player does to the interface this frame.
+struct UiInput {
+    vec2 mouse{-1.0f};  // pixels from the image's top left; negative: not over it
+    bool mouse_down[3] = {false, false, false};  // left, right, middle
+    float wheel = 0;  // notches, up positive
+    // The keys held now, by the keyboard stream's names ("Escape", "Enter", "Up", "E").
+    std::vector<std::string> keys_down;
+    bool held(std::string_view key) const;
+};
 
 struct UiOptions {
     std::filesystem::path font_file = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
@@ -42,13 +54,9 @@ public:
     UiContext(const UiContext&) = delete;
     UiContext& operator=(const UiContext&) = delete;
 
-    // The window's mouse and keys reach ImGui (its GLFW backend, with its callbacks chained
-    // after those already installed). Call once, after the window's input devices exist.
-    void attach_window(GLFWwindow* window);
-
     // A frame for an image of `size` pixels: ImGui:: calls build it until end_frame, which
     // appends its triangles to `out`. `dt`: seconds since the last frame (0: none).
-    void begin_frame(glm::uvec2 size, float dt);
+    void begin_frame(glm::uvec2 size, float dt, const UiInput* input = nullptr);
     void end_frame(ScreenLayer& out);
 
     // The fonts (push one with ImGui::PushFont).
@@ -69,7 +77,6 @@ private:
     TextureHandle atlas_;
     float scale_ = 1;
     float reference_height_ = 720;
-    bool window_attached_ = false;
     bool in_frame_ = false;
     std::string font_warning_;
 };

@@ -114,7 +114,10 @@ public:
     // On one screen (a desktop, the mirror rig) the HUD: the instruction, the time, the
     // agent, the PASS steps and the way to the goal (training_hud.hpp). In a CAVE the
     // centre wall's board shows the instruction instead.
-    void draw_screen(ScreenLayer& out, glm::uvec2 size, double time) override;
+    void draw_screen(ScreenLayer& out, glm::uvec2 size, double time, const UiInput* input) override;
+    bool quit_requested() const override;
+    // In a window, the pause menu's actions (training_hud.hpp); before the first frame.
+    void set_menu_actions(std::function<bool(const std::string&)> send) { menu_actions_ = std::move(send); }
     void set_screen_hud(bool on) { screen_hud_ = on; }
     // Start where the scenario puts a one-screen player (Scenario::one_screen_start), if it
     // says; before the session. True when the start moved.
@@ -234,6 +237,7 @@ private:
     AssetStore* assets_ = nullptr;
     bool screen_hud_ = false;
     bool one_screen_start_ = false;
+    std::function<bool(const std::string&)> menu_actions_;
     std::unique_ptr<TrainingHud> hud_;  // made on the first frame drawn
 
     vec3 position_{0.0f};

@@ -4,6 +4,7 @@
 // the top, the time and the agent left at the bottom left, the PASS steps as they happen on
 // the right, and a compass at the bottom pointing the way to the goal with its distance.
 // Sizes are for a 1280 x 720 image (text capitals 21 px high) and scale with the image.
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -15,12 +16,20 @@ namespace cave {
 
 class TrainingGame;
 class UiContext;
+struct UiInput;
+
+// What the pause menu does: its buttons send the instructor's console actions ("resume",
+// "reset"), which reach the game as recorded input (the console.0 device), so a replay
+// repeats them; none: the HUD shows PAUSED and no menu (a replay, a headless run).
+using MenuActions = std::function<bool(const std::string& action)>;
 
 class TrainingHud {
 public:
-    TrainingHud(AssetStore& assets, const TrainingGame& game);
+    TrainingHud(AssetStore& assets, const TrainingGame& game, MenuActions menu = {});
     ~TrainingHud();
-    void draw(ScreenLayer& out, glm::uvec2 size, double time);
+    void draw(ScreenLayer& out, glm::uvec2 size, double time, const UiInput* input = nullptr);
+    // The pause menu's "Quit to the menu" was chosen.
+    bool quit_requested() const { return quit_; }
 
 private:
     void instruction_panel(float width, float scale);
@@ -28,11 +37,15 @@ private:
     void pass_panel(float width, float scale);
     void compass(float width, float height, float scale);
     void banner(float width, float height, float scale);
+    void pause_menu(float width, float height, float scale);
 
     const TrainingGame& game_;
     std::unique_ptr<UiContext> ui_;
     double last_time_ = -1;
     std::string logged_;  // the last instruction logged
+    MenuActions menu_;
+    bool quit_ = false;
+    bool menu_open_ = false;
 };
 
 }  // namespace cave

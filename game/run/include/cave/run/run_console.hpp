@@ -29,6 +29,11 @@ struct ConsolePlan {
 // (a replayed recording with a console.0 stream gets them too).
 void add_console_bindings(ActionMapConfig& actions);
 
+// A live session in a window: the pause menu's buttons send console actions through the
+// console.0 device (the console's own channel with --console, else one of its own), so
+// they are recorded and replayed like the instructor's.
+void plan_pause_menu(const RunOptions& o, RunPlan& plan);
+
 // Sets the console up in the plan (its channel, the device, the game's observer); none
 // without --console or on a render node. Throws cli::UsageError for a --console without a
 // scenario.

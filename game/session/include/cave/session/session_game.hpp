@@ -12,6 +12,7 @@ namespace cave {
 class World;
 class AssetStore;
 struct ScreenLayer;
+struct UiInput;
 class Schedule;
 class SessionInput;
 
@@ -36,11 +37,15 @@ public:
         vec3 nozzle{0.0f}, direction{0, 0, -1};
     };
     virtual std::optional<Discharge> discharge() const { return std::nullopt; }
-    // What the game draws on the output image itself (a HUD), into the frame's screen
-    // layer: `size` is the image in pixels, `time` the session's. Called by the
-    // presentation for each frame it draws, after the scene's draw list; it must not change
-    // the game.
-    virtual void draw_screen(ScreenLayer& /*out*/, glm::uvec2 /*size*/, double /*time*/) {}
+    // What the game draws on the output image itself (a HUD, a menu), into the frame's
+    // screen layer: `size` is the image in pixels, `time` the session's, `input` the
+    // window's cursor, buttons and keys (none headless). Called by the presentation for
+    // each frame it draws, after the scene's draw list; it must not change the game (what
+    // a menu does reaches it as recorded input).
+    virtual void draw_screen(ScreenLayer& /*out*/, glm::uvec2 /*size*/, double /*time*/, const UiInput* /*input*/) {}
+    // A menu asked to leave the session (a window's "quit to the menu"): it ends as when
+    // its window is closed.
+    virtual bool quit_requested() const { return false; }
 };
 
 }  // namespace cave
