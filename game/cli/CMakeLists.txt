@@ -16,6 +16,6 @@ add_executable(cave
   cmd_scene_info.cpp
   cmd_views.cpp
   recording_info.cpp)
-target_link_libraries(cave PRIVATE cave::run cave::export cave::debrief cave::console cave::records cave::bench cave::tools cave::options cave::session cave::visuals cave::cluster
+target_link_libraries(cave PRIVATE cave::run cave::desktop cave::play cave::export cave::debrief cave::console cave::records cave::bench cave::tools cave::options cave::session cave::visuals cave::cluster
                                    cave::glfw_input cave::record cave::render cave::scene glfw TinyGLTF::TinyGLTF)
 cave_target_settings(cave)

@@ -11,6 +11,9 @@
 #include <thread>
 
 #include "cave/cluster/mpi_link.hpp"
+#include "cave/desktop/desktop_loop.hpp"
+#include "cave/options/content_paths.hpp"
+#include "cave/play/training_game.hpp"
 #include "cave/export/foxglove_session.hpp"
 #include "cave/options/args.hpp"
 #include "cave/record/ring_recorder.hpp"
@@ -40,12 +43,35 @@ void write_rank_pid(const std::filesystem::path& out_dir, std::uint32_t rank) {
     std::filesystem::rename(pid_file.string() + ".tmp", pid_file, ec);  // whole, or not at all
 }
 
-int run_session(const std::vector<std::string>& argv, MpiLink* link) {
+// Desktop play (a live training session in a window, not scripted by --frames or
+// --seconds): the start menu, the sessions and the end screen (game/desktop).
+bool desktop_play(const RunOptions& o) {
+    return o.window && !o.help && !o.replay && !o.bot && !o.scene && !o.frames && !o.seconds && !o.resume_from && !o.cluster;
+}
+
+int run_session(const std::vector<std::string>& argv, MpiLink* link, DesktopSessionEnd* desktop_end = nullptr);
+
+int run_desktop(const std::vector<std::string>& argv, const RunOptions& options) {
+    DesktopLoopOptions loop;
+    loop.argv = argv;
+    loop.scenario = options.scenario;
+    loop.content = find_content_dir(options.content);
+    if (options.size) std::tie(loop.width, loop.height) = *options.size;
+    loop.gpu = options.gpu;
+    return run_desktop_loop(loop, [](const std::vector<std::string>& session_argv) {
+        DesktopSessionEnd end;
+        end.exit_code = run_session(session_argv, nullptr, &end);
+        return end;
+    });
+}
+
+int run_session(const std::vector<std::string>& argv, MpiLink* link, DesktopSessionEnd* desktop_end) {
     const RunOptions options = parse_run_options(argv);
     if (options.help) {
         std::cout << run_usage();
         return 0;
     }
+    if (!desktop_end && !link && desktop_play(options)) return run_desktop(argv, options);
     RunPlan plan = plan_run(options, link);
     if (options.record_foxglove)
         plan.after_recording_closed = [content = options.content](const std::filesystem::path& file) {
@@ -76,7 +102,17 @@ int run_session(const std::vector<std::string>& argv, MpiLink* link) {
         if (result.validation_errors > 0) throw RenderError(std::to_string(result.validation_errors) + " Vulkan validation errors");
         return 0;
     }
-    return report_run(plan, session, result, options.json, std::cout, started_at);
+    const int code = report_run(plan, session, result, options.json, std::cout, started_at);
+    if (desktop_end && plan.training) {
+        const TrainingGame& game = *plan.training->game;
+        using How = DesktopSessionEnd::How;
+        desktop_end->how = game.restart_requested() ? How::restart
+                           : game.quit_requested()  ? How::quit
+                           : game.finished()        ? How::finished
+                                                    : How::closed;
+        desktop_end->out_dir = plan.out_dir;
+    }
+    return code;
 }
 
 }  // namespace

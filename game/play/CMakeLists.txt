@@ -4,12 +4,14 @@
 cave_module(play
   SOURCES
     src/bot_devices.cpp
+    src/desktop_settings.cpp
     src/evacuation_crowd.cpp
     src/extinguisher_hose.cpp
     src/instructor_keys.cpp
     src/trainee_bot.cpp
     src/training_game.cpp
     src/training_hud.cpp
+    src/settings_page.cpp
     src/training_kitchen.cpp
     src/training_report.cpp
     src/training_state.cpp

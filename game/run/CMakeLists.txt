@@ -5,6 +5,7 @@ cave_module(run
   SOURCES
     src/attached_content.cpp
     src/run_console.cpp
+    src/run_desktop.cpp
     src/run_options.cpp
     src/run_plan.cpp
     src/run_records.cpp

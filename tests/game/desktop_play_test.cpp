@@ -4,12 +4,15 @@
 // keyboard-driven start -- walk up to the bathroom door, open it -- moves the game on.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <fstream>
 #include <sstream>
 #include <thread>
 
 #include "cave/core/config.hpp"
+#include "cave/play/desktop_settings.hpp"
 #include "cave_cli.hpp"
 #include "test_paths.hpp"
 #include "xvfb.hpp"
@@ -66,11 +69,26 @@ std::vector<std::uint32_t> button_rows(const ImageRgba8& image, std::uint32_t x)
 // A `cave run` in a window under the test's Xvfb, its output in OUT/log.txt.
 class WindowRun {
 public:
-    WindowRun(const std::filesystem::path& out, const std::string& args) : log_(out / "log.txt") {
-        const std::string command = std::string(CAVE_BINARY) + " run " + args + " --out " + out.string() + " > " + log_.string() + " 2>&1 &";
+    // The player's settings live in OUT/config (XDG_CONFIG_HOME), not the tester's.
+    WindowRun(const std::filesystem::path& out, const std::string& args) : log_(out / "log.txt"), pid_file_(out / "pid.txt") {
+        const std::string command = "XDG_CONFIG_HOME=" + (out / "config").string() + " " + std::string(CAVE_BINARY) + " run " + args + " --out " +
+                                    out.string() + " > " + log_.string() + " 2>&1 & echo $! > " + pid_file_.string();
         if (std::system(command.c_str()) != 0) throw std::runtime_error("cannot start cave");
         window_ = test::find_x_window("cave", 60000);
     }
+    // Waits (wall clock) for the program to end; false if it is still running after `seconds`.
+    bool wait_for_exit(double seconds) const {
+        std::string pid = read_text(pid_file_);
+        pid.erase(std::remove_if(pid.begin(), pid.end(), [](char c) { return !std::isdigit(static_cast<unsigned char>(c)); }), pid.end());
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+        while (std::chrono::steady_clock::now() < deadline) {
+            if (std::system(("kill -0 " + pid + " 2>/dev/null").c_str()) != 0) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+        return false;
+    }
+    // The window's id now (the menus and each session open a window of their own).
+    std::string find_window() { return window_ = test::find_x_window("cave", 60000); }
     const std::string& window() const { return window_; }
     std::string log() const { return read_text(log_); }
     bool wait_for(const std::string& text, double seconds) const { return wait_for_text(log_, text, seconds); }
@@ -104,9 +122,22 @@ private:
     static void run(const std::string& command) {
         if (std::system(command.c_str()) != 0) ADD_FAILURE() << "failed: " << command;
     }
-    std::filesystem::path log_;
+    std::filesystem::path log_, pid_file_;
     std::string window_;
 };
+
+// The left edges of the blue button spans along row `y`, left to right.
+std::vector<std::uint32_t> button_columns(const ImageRgba8& image, std::uint32_t y) {
+    std::vector<std::uint32_t> lefts;
+    bool inside = false;
+    for (std::uint32_t x = 0; x < image.width; ++x) {
+        const std::uint8_t* p = image.at(x, y);
+        const bool blue = p[2] > 150 && p[0] < 110 && p[2] > p[0] + 60;
+        if (blue && !inside) lefts.push_back(x);
+        inside = blue;
+    }
+    return lefts;
+}
 
 const Json* find_event(const Json& report, const std::string& kind, std::size_t nth = 0) {
     for (const Json& e : report["events"])
@@ -123,7 +154,7 @@ TEST(DesktopPlay, TheHudNamesTheKeysTheKeyboardPlaysAndEscPauses) {
     ASSERT_TRUE(have("xwd")) << "xwd is not installed (x11-apps; tools/setup installs it)";
     test::Xvfb display("1280x800x24");
     const auto out = test::output_dir("desktop-play");
-    const WindowRun run(out, "--scenario residential --window --seconds 300 --size 1280x720 --no-records --record " + (out / "play.mcap").string());
+    WindowRun run(out, "--scenario residential --window --seconds 300 --size 1280x720 --no-records --record " + (out / "play.mcap").string());
     ASSERT_FALSE(run.window().empty()) << run.log();
 
     // The first instruction names the keyboard's key, on the screen.
@@ -148,7 +179,7 @@ TEST(DesktopPlay, TheHudNamesTheKeysTheKeyboardPlaysAndEscPauses) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // paused for a while
     const ImageRgba8 paused = run.capture(out / "paused.png");
     const std::vector<std::uint32_t> buttons = button_rows(paused, 476);
-    ASSERT_EQ(buttons.size(), 3u) << "resume, restart, quit (" << (out / "paused.png") << ")";
+    ASSERT_EQ(buttons.size(), 4u) << "resume, restart, settings, quit (" << (out / "paused.png") << ")";
     run.click(640, buttons[0] + 12);
     ASSERT_TRUE(run.wait_for("the menu is closed", 10)) << run.log();
 
@@ -158,8 +189,8 @@ TEST(DesktopPlay, TheHudNamesTheKeysTheKeyboardPlaysAndEscPauses) {
     ASSERT_TRUE(run.wait_for_count("paused: the menu is open", 2, 10)) << run.log();
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     const std::vector<std::uint32_t> again = button_rows(run.capture(out / "paused-again.png"), 476);
-    ASSERT_EQ(again.size(), 3u);
-    run.click(640, again[2] + 12);
+    ASSERT_EQ(again.size(), 4u);
+    run.click(640, again[3] + 12);
     ASSERT_TRUE(run.wait_for("state-hash:", 60)) << run.log();
 
     const Json report = load_json_file(out / "report.json").root;
@@ -181,6 +212,90 @@ TEST(DesktopPlay, TheHudNamesTheKeysTheKeyboardPlaysAndEscPauses) {
         ASSERT_TRUE(find_event(replayed, kind)) << kind << ": " << replayed["events"].dump();
         EXPECT_DOUBLE_EQ((*find_event(replayed, kind))["t"].get<double>(), (*find_event(report, kind))["t"].get<double>()) << kind;
     }
+}
+
+// `cave run --window` as a newcomer types it: the start menu; its settings page takes a new
+// key for "Open, take, use" (saved to the user's input.json), Start goes into residential
+// with the HUD naming that key; the pause menu's Quit goes back to the start menu, whose
+// Quit ends the program.
+TEST(DesktopPlay, TheStartMenuTheSettingsPageAndAChangedKey) {
+    test::Xvfb display("1280x800x24");
+    const auto out = test::output_dir("desktop-menu");
+    WindowRun run(out, "--window --size 1280x720 --no-records");
+    ASSERT_FALSE(run.window().empty()) << run.log();
+    ASSERT_TRUE(run.wait_for("the start menu is open", 60)) << run.log();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    const ImageRgba8 menu = run.capture(out / "menu.png");
+    // Start, Settings, Quit along the bottom row of buttons.
+    std::uint32_t row = 0;
+    for (std::uint32_t y = menu.height - 1; y > menu.height / 2 && !row; --y)
+        if (button_columns(menu, y).size() == 3) row = y;
+    ASSERT_NE(row, 0u) << "no row of three buttons (" << (out / "menu.png") << ")";
+    const std::vector<std::uint32_t> bottom = button_columns(menu, row);
+
+    run.click(bottom[1] + 40, row);  // Settings
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    const ImageRgba8 page = run.capture(out / "settings.png");
+    // The keys' buttons down the right column: walk forward, back, right, left, interact, ...
+    std::uint32_t column = 0;
+    for (std::uint32_t x = page.width / 2; x < page.width && !column; ++x)
+        if (button_rows(page, x).size() == rebindable_keys().size()) column = x;
+    ASSERT_NE(column, 0u) << "no column of key buttons (" << (out / "settings.png") << ")";
+    const std::vector<std::uint32_t> keys = button_rows(page, column);
+    run.click(column + 20, keys[4] + 10);  // "Open, take, use"
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    run.press("g");
+    ASSERT_TRUE(run.wait_for("settings: saved", 10)) << run.log();
+    const Json saved = load_json_file(out / "config" / "cave" / "input.json").root;
+    EXPECT_EQ(saved["keys"]["Interact"], "G") << saved.dump();
+    // Back (the page's last button, bottom left), then Start.
+    const std::vector<std::uint32_t> left = button_rows(run.capture(out / "settings-changed.png"), 20);
+    ASSERT_FALSE(left.empty());
+    run.click(60, left.back() + 10);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    run.click(bottom[0] + 40, row);
+    ASSERT_TRUE(run.wait_for("Open the door (G) and find it.", 60)) << run.log();
+
+    // The pause menu's last button goes back to the start menu; its Quit ends the program.
+    run.find_window();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    run.press("Escape");
+    ASSERT_TRUE(run.wait_for("paused: the menu is open", 10)) << run.log();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    const std::vector<std::uint32_t> pause = button_rows(run.capture(out / "paused.png"), 476);
+    ASSERT_EQ(pause.size(), 4u) << "resume, restart, settings, quit (" << (out / "paused.png") << ")";
+    run.click(640, pause[3] + 12);
+    ASSERT_TRUE(run.wait_for_count("the start menu is open", 2, 60)) << run.log();
+    run.find_window();
+    bool shown = false;  // its first frame drawn
+    for (int attempt = 0; attempt < 100 && !shown; ++attempt) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        shown = button_columns(test::capture_x_window(run.window()), row).size() == 3;
+    }
+    ASSERT_TRUE(shown) << "the start menu did not come back";
+    run.click(bottom[2] + 40, row);  // Quit
+    EXPECT_TRUE(run.wait_for_exit(30)) << run.log();
+    const Json report = load_json_file(out / "report.json").root;
+    EXPECT_EQ(report["reason"], "session_ended");
+}
+
+// A bad user file is reported, naming the file and the field, and the defaults are used.
+TEST(DesktopPlay, ABadUserConfigIsReportedAndIgnored) {
+    test::Xvfb display;
+    const auto out = test::output_dir("desktop-bad-config");
+    std::filesystem::create_directories(out / "config" / "cave");
+    std::ofstream(out / "config" / "cave" / "input.json") << R"({"keys": {"Interact": "Hyperspace"}})";
+    std::ofstream(out / "config" / "cave" / "desktop.json") << R"({"volume": 3})";
+    const auto r = test::run_cave("run --scenario residential --window --frames 4 --size 320x180 --no-records --out " + (out / "run").string(), true,
+                                  "XDG_CONFIG_HOME=" + (out / "config").string() + " ");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("input.json"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("/keys/Interact"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("Hyperspace"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("desktop.json"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("/volume"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("is ignored"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("Open the door (E)"), std::string::npos) << "the default key" << r.output;
 }
 
 }  // namespace cave

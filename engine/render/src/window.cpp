@@ -43,7 +43,11 @@ std::vector<std::string> GlfwLibrary::required_instance_extensions() {
 Window::Window(GpuContext& gpu, const WindowOptions& options) : gpu_(gpu), options_(options) {
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     glfwWindowHint(GLFW_RESIZABLE, options.resizable ? GLFW_TRUE : GLFW_FALSE);
-    window_ = glfwCreateWindow(static_cast<int>(options.width), static_cast<int>(options.height), options.title.c_str(), nullptr, nullptr);
+    GLFWmonitor* monitor = options.fullscreen ? glfwGetPrimaryMonitor() : nullptr;
+    const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
+    if (options.fullscreen && !mode) log_warn("render", "full screen: no monitor reports a video mode; a window instead");
+    if (mode) window_ = glfwCreateWindow(mode->width, mode->height, options.title.c_str(), monitor, nullptr);
+    else window_ = glfwCreateWindow(static_cast<int>(options.width), static_cast<int>(options.height), options.title.c_str(), nullptr, nullptr);
     if (!window_) throw RenderError("cannot create a window: " + g_glfw_error);
     glfwSetWindowUserPointer(window_, this);
     glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int, int) { static_cast<Window*>(glfwGetWindowUserPointer(w))->resized_ = true; });

@@ -7,6 +7,8 @@
 #include "cave/core/hash.hpp"
 #include "cave/ecs/schedule.hpp"
 #include "cave/input/binding_names.hpp"
+#include "cave/play/desktop_settings.hpp"
+#include "cave/play/settings_page.hpp"
 #include "cave/play/training_hud.hpp"
 #include "cave/session/session_input.hpp"
 #include "cave/play/trainee_bot.hpp"
@@ -129,11 +131,22 @@ bool TrainingGame::use_one_screen_start() {
 
 void TrainingGame::draw_screen(ScreenLayer& out, glm::uvec2 size, double time, const UiInput* input) {
     if (!screen_hud_ || !assets_) return;
-    if (!hud_) hud_ = std::make_unique<TrainingHud>(*assets_, *this, menu_actions_);
+    if (!hud_)
+        hud_ = std::make_unique<TrainingHud>(*assets_, *this, menu_actions_,
+                                             desktop_ ? std::make_unique<SettingsPage>(desktop_, desktop_dir_, desktop_base_) : nullptr);
     hud_->draw(out, size, time, input);
 }
 
 bool TrainingGame::quit_requested() const { return hud_ && hud_->quit_requested(); }
+bool TrainingGame::restart_requested() const { return hud_ && hud_->restart_requested(); }
+
+void TrainingGame::set_desktop_settings(std::shared_ptr<DesktopSettings> settings, std::filesystem::path dir, ActionMapConfig base) {
+    desktop_ = std::move(settings);
+    desktop_dir_ = std::move(dir);
+    desktop_base_ = std::move(base);
+}
+
+float TrainingGame::volume() const { return desktop_ ? desktop_->volume : 1.0f; }
 
 std::string TrainingGame::player_instruction() const {
     const std::string text = instruction();
@@ -145,7 +158,8 @@ std::string TrainingGame::player_instruction() const {
         return plain;
     }
     const ActionMap& actions = input_->actions();
-    return fill_action_names(text, actions.config(), actions.input_device(), &actions);
+    const std::string device = actions.pressed_device().empty() && !preferred_input_.empty() ? preferred_input_ : actions.input_device();
+    return fill_action_names(text, actions.config(), device, &actions);
 }
 
 std::optional<vec3> TrainingGame::goal() const {

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cave/core/log.hpp"
+#include "cave/play/settings_page.hpp"
 #include "cave/play/training_game.hpp"
 #include "cave/ui/ui_context.hpp"
 
@@ -39,8 +40,8 @@ bool begin_panel(const char* name, ImVec2 pos, ImVec2 pivot, float scale, float 
 
 }  // namespace
 
-TrainingHud::TrainingHud(AssetStore& assets, const TrainingGame& game, MenuActions menu)
-    : game_(game), ui_(std::make_unique<UiContext>(assets)), menu_(std::move(menu)) {}
+TrainingHud::TrainingHud(AssetStore& assets, const TrainingGame& game, MenuActions menu, std::unique_ptr<SettingsPage> settings)
+    : game_(game), ui_(std::make_unique<UiContext>(assets)), menu_(std::move(menu)), settings_(std::move(settings)) {}
 TrainingHud::~TrainingHud() = default;
 
 void TrainingHud::draw(ScreenLayer& out, glm::uvec2 size, double time, const UiInput* input) {
@@ -65,7 +66,7 @@ void TrainingHud::draw(ScreenLayer& out, glm::uvec2 size, double time, const UiI
             menu_open_ = menu;
             log_info("hud", "{}", menu ? "paused: the menu is open" : "the menu is closed");
         }
-        if (menu) pause_menu(width, height, scale);
+        if (menu) pause_menu(width, height, scale, input);
         else banner(width, height, scale);
         ui_->end_frame(*target);
     }
@@ -181,7 +182,7 @@ void TrainingHud::banner(float width, float height, float scale) {
 namespace cave {
 
 // Paused in a window: resume, restart, quit to the menu. Esc (the pause key) resumes too.
-void TrainingHud::pause_menu(float width, float height, float scale) {
+void TrainingHud::pause_menu(float width, float height, float scale, const UiInput* input) {
     ImGui::SetNextWindowPos(ImVec2(width * 0.5f, height * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
     ImGui::SetNextWindowBgAlpha(0.85f);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(28 * scale, 20 * scale));
@@ -189,15 +190,19 @@ void TrainingHud::pause_menu(float width, float height, float scale) {
     const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize;
     if (ImGui::Begin("hud.pause", nullptr, flags)) {
         ImGui::PushFont(ui_->title());
-        ImGui::TextUnformatted("Paused");
+        ImGui::TextUnformatted(settings_open_ ? "Settings" : "Paused");
         ImGui::PopFont();
-        const ImVec2 button(340 * scale, 0);
-        if (ImGui::Button("Resume (Esc)", button)) menu_("resume");
-        if (ImGui::Button("Restart the scenario", button)) {
-            menu_("reset");
-            menu_("resume");
+        if (settings_open_) {
+            ImGui::PushFont(ui_->small());
+            settings_open_ = settings_->draw(input, scale);
+            ImGui::PopFont();
+        } else {
+            const ImVec2 button(340 * scale, 0);
+            if (ImGui::Button("Resume (Esc)", button)) menu_("resume");
+            if (ImGui::Button("Restart the scenario", button)) restart_ = true;
+            if (settings_ && ImGui::Button("Settings", button)) settings_open_ = true;
+            if (ImGui::Button("Quit to the menu", button)) quit_ = true;
         }
-        if (ImGui::Button("Quit to the menu", button)) quit_ = true;
     }
     ImGui::End();
     ImGui::PopStyleVar(2);

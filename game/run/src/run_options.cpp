@@ -21,7 +21,7 @@ const cli::OptionSpec run_spec{
     {"scene",  "frames",      "seconds",    "fps",          "step-ms",     "seed",    "threads",   "out",           "content",      "size",
      "camera", "gpu",         "lighting",   "display",      "head",        "yaw",     "mode",      "replay",        "input",        "replay-from",
      "record", "record-ring", "ring-mb",    "trainee",      "scenario",    "devices", "audio-wav", "audio-layout",  "audio-device", "head-source",
-     "bot",    "every",       "instructor", "resume-frame", "resume-from", "records", "console",   "console-token", "compression"},
+     "bot",    "every",       "instructor", "resume-frame", "resume-from", "records", "console",   "console-token", "compression",  "prefer-input"},
     {"help", "json", "replay-loop", "from-attachments", "record-foxglove", "no-render", "validation", "window", "no-vsync", "audio", "hrtf",
      "cluster", "wall-images", "banner", "realtime", "wall-windows", "no-records"},
     0};
@@ -85,6 +85,7 @@ void read_values(const cli::Args& args, RunOptions& o) {
     o.no_render = args.flag("no-render");
     o.window = args.flag("window");
     o.vsync = !args.flag("no-vsync");
+    if (const auto device = args.value("prefer-input")) o.prefer_input = *device;
     if (auto size = args.value("size")) o.size = parse_size(*size);
     o.camera = args.value_or("camera", "");
     o.display = args.value("display");
@@ -294,6 +295,9 @@ options:
                      gamepad (a replay or a --bot session: their own devices, on the session
                      clock paced to the wall clock); needs a display
   --no-vsync         in a window: present as fast as possible
+  --prefer-input D   whose inputs a scenario's instructions name until the player presses
+                     something: keyboard, gamepad.0 or wiimote.0 (the start menu's choice;
+                     default: the Wii remote if there is one, else the keyboard)
   --devices LIST     in a window (or on a cluster's master, headless and in real time): the
                      live drivers to use besides keyboard, mouse and gamepad; one that is not
                      there is reported and retried every second (`cave devices` lists them

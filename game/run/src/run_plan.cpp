@@ -1,5 +1,6 @@
 #include "cave/console/console_device.hpp"
 #include "cave/run/run_plan.hpp"
+#include "cave/run/run_desktop.hpp"
 
 #include <unistd.h>
 
@@ -167,6 +168,7 @@ ActionMapConfig plan_actions(const RunOptions& o, RunPlan& plan, HeadTrackedCame
     }
     if (plan.training && plan.display && !o.head && plan.display->config.screens.size() <= 1)
         actions.head.position = plan.display->config.default_head;
+    plan_desktop_input(o, plan, actions);
     return actions;
 }
 
@@ -239,6 +241,7 @@ RecordSettings plan_record(const RunOptions& o, const RunPlan& plan) {
     m.scenario = plan.training ? plan.training->scenario : o.scenario.value_or(plan.replay ? plan.recorded.scenario : "demo");
     if (plan.training && plan.training->bot) m.extra["bot"] = to_string(plan.training->bot->profile());
     if (plan.training && plan.training->game->one_screen_start()) m.extra["start"] = "one_screen";
+    if (!plan.input_settings.empty()) m.extra["input_settings"] = plan.input_settings;
     m.seed = s.seed;
     m.trainee = plan.trainee;
     m.engine_version = CAVE_VERSION;
@@ -335,6 +338,8 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
         if (o.cluster) s.realtime = true;  // a live session runs at the trainee's pace
     }
     if (!o.no_render) s.render = plan_render(o, plan);
+    plan_desktop_display(o, plan);
+    if (plan.training && o.prefer_input) plan.training->game->set_preferred_input(*o.prefer_input);
     // On one screen (a desktop) the held extinguisher and its hose are drawn; in a CAVE the
     // trainee holds the real one.
     // And the HUD: the instruction, time, agent, PASS and the way on the screen itself.

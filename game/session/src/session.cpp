@@ -352,7 +352,9 @@ SessionResult Session::run_windowed() {
     const auto frame_limit = static_cast<std::uint64_t>(std::llround(config_.seconds * config_.fps));
     std::uint64_t frames = 0;
     Nanoseconds last = time.now();
-    while (!window.should_close() && !(config_.game && config_.game->quit_requested()) && (frame_limit == 0 || frames < frame_limit)) {
+    // It ends when the window closes, the frames run out, the game is over or a menu quits it.
+    const auto game_done = [&] { return config_.game && (config_.game->quit_requested() || config_.game->finished()); };
+    while (!window.should_close() && !game_done() && (frame_limit == 0 || frames < frame_limit)) {
         window.poll_events();
         const Nanoseconds now = time.now();
         schedule_.run_frame(world_, clock, now - last, &jobs_);

@@ -15,6 +15,9 @@ SessionAudio::SessionAudio(const audio::AudioSettings& settings, std::vector<std
 
 void SessionAudio::update(World& world, Entity head, const SessionInput* input, const SessionGame* game) {
     if (!engine_.ok()) return;
+    if (game)  // the player's volume on every bus (a desktop's settings page changes it at once)
+        for (int b = 0; b < audio::bus_count; ++b)
+            if (engine_.bus_gain(static_cast<audio::Bus>(b)) != game->volume()) engine_.set_bus_gain(static_cast<audio::Bus>(b), game->volume());
     // The listener: the tracked head, else the scene's first camera.
     const Transform* listener = world.alive(head) ? world.try_get<Transform>(head) : nullptr;
     if (!listener)

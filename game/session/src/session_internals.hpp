@@ -34,6 +34,7 @@ struct Session::Presentation {
         options.width = settings.width;
         options.height = settings.height;
         options.vsync = settings.vsync;
+        options.fullscreen = settings.fullscreen;
         options.title = "cave";
         window = std::make_unique<Window>(gpu, options);
         renderer = std::make_unique<Renderer>(gpu, assets, window->color_format(), 2, settings.renderer);

@@ -312,14 +312,15 @@ Scenario load_scenario(const std::filesystem::path& file) {
     const JsonDocument doc = load_merged(file);
     const ConfigNode root(doc);
     root.expect_object();
-    root.expect_only({"name",       "title",   "description",  "scene",     "time_limit_s", "start",  "floors",   "walls",
-                      "doors",      "boxes",   "extinguisher", "fire",      "instructions", "route",  "standoff", "goal",
-                      "evacuation", "targets", "ladder",       "pass_mark", "smoke",        "routes", "kitchen"});
+    root.expect_only({"name",  "title",      "summary", "description",  "scene",     "time_limit_s", "start",  "floors",
+                      "walls", "doors",      "boxes",   "extinguisher", "fire",      "instructions", "route",  "standoff",
+                      "goal",  "evacuation", "targets", "ladder",       "pass_mark", "smoke",        "routes", "kitchen"});
     Scenario s;
     s.file = file;
     s.name = root.get<std::string>("name");
     s.title = root.get_or<std::string>("title", s.name);
     s.description = root.get_or<std::string>("description", "");
+    s.summary = root.get_or<std::string>("summary", "");
     s.scene = file.parent_path() / root.get<std::string>("scene");
     s.time_limit_s = root.get_or("time_limit_s", 180.0);
     if (!(s.time_limit_s > 0)) root["time_limit_s"].fail("expected a positive number of seconds");

@@ -110,6 +110,7 @@ public:
     // session. "wiimote.0", "keyboard", "gamepad.0", "mouse", "gpio.extinguisher"; empty
     // without bindings. Presentation only: it is no part of the state hash.
     std::string input_device() const;
+    const std::string& pressed_device() const { return active_device_; }  // the last one pressed; empty before any
 
     void feed(const Sample& s);  // a sample from the hub (any stream; unbound ones are ignored)
     void update(double dt);  // once per fixed step, after the step's samples

@@ -35,6 +35,7 @@ struct WindowOptions {
     std::string title = "cave";
     bool vsync = true;  // FIFO; off: MAILBOX if offered, else IMMEDIATE
     bool resizable = true;
+    bool fullscreen = false;  // on the primary monitor at its current mode (none there: a window, logged)
 };
 
 class Window {

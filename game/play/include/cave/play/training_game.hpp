@@ -9,6 +9,7 @@
 // along its heading, MoveX turns it; the tracked head moves inside the CAVE. The aim ray
 // and the head come in the CAVE's frame and are carried into the world by its pose.
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -36,6 +37,7 @@
 namespace cave {
 
 class TraineeBot;
+struct DesktopSettings;
 class TrainingHud;
 
 // What the game wrote down, for the report.
@@ -118,6 +120,15 @@ public:
     bool quit_requested() const override;
     // In a window, the pause menu's actions (training_hud.hpp); before the first frame.
     void set_menu_actions(std::function<bool(const std::string&)> send) { menu_actions_ = std::move(send); }
+    // A desktop player's settings: the pause menu's settings page edits and saves them
+    // (to `dir`, over the action map `base`), the volume follows them.
+    void set_desktop_settings(std::shared_ptr<DesktopSettings> settings, std::filesystem::path dir, ActionMapConfig base);
+    float volume() const override;
+    // The pause menu's Restart: the session ends for the scenario to start again.
+    bool restart_requested() const;
+    // Whose inputs the instructions name until the player presses something ("gamepad.0",
+    // "wiimote.0": what the start menu's input choice says); empty: the action map's guess.
+    void set_preferred_input(std::string device) { preferred_input_ = std::move(device); }
     void set_screen_hud(bool on) { screen_hud_ = on; }
     // Start where the scenario puts a one-screen player (Scenario::one_screen_start), if it
     // says; before the session. True when the start moved.
@@ -238,6 +249,10 @@ private:
     bool screen_hud_ = false;
     bool one_screen_start_ = false;
     std::function<bool(const std::string&)> menu_actions_;
+    std::shared_ptr<DesktopSettings> desktop_;
+    std::string preferred_input_;
+    std::filesystem::path desktop_dir_;
+    ActionMapConfig desktop_base_;
     std::unique_ptr<TrainingHud> hud_;  // made on the first frame drawn
 
     vec3 position_{0.0f};

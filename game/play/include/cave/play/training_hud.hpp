@@ -16,6 +16,7 @@ namespace cave {
 
 class TrainingGame;
 class UiContext;
+class SettingsPage;
 struct UiInput;
 
 // What the pause menu does: its buttons send the instructor's console actions ("resume",
@@ -25,11 +26,15 @@ using MenuActions = std::function<bool(const std::string& action)>;
 
 class TrainingHud {
 public:
-    TrainingHud(AssetStore& assets, const TrainingGame& game, MenuActions menu = {});
+    // `settings`: the pause menu's settings page (a desktop player's); none: no such button.
+    TrainingHud(AssetStore& assets, const TrainingGame& game, MenuActions menu = {}, std::unique_ptr<SettingsPage> settings = nullptr);
     ~TrainingHud();
     void draw(ScreenLayer& out, glm::uvec2 size, double time, const UiInput* input = nullptr);
     // The pause menu's "Quit to the menu" was chosen.
-    bool quit_requested() const { return quit_; }
+    bool quit_requested() const { return quit_ || restart_; }
+    // The pause menu's "Restart" was chosen: the session ends, and the scenario starts again
+    // as a new one (with the settings as they are now).
+    bool restart_requested() const { return restart_; }
 
 private:
     void instruction_panel(float width, float scale);
@@ -37,7 +42,7 @@ private:
     void pass_panel(float width, float scale);
     void compass(float width, float height, float scale);
     void banner(float width, float height, float scale);
-    void pause_menu(float width, float height, float scale);
+    void pause_menu(float width, float height, float scale, const UiInput* input);
 
     const TrainingGame& game_;
     std::unique_ptr<UiContext> ui_;
@@ -45,6 +50,9 @@ private:
     std::string logged_;  // the last instruction logged
     MenuActions menu_;
     bool quit_ = false;
+    bool restart_ = false;
+    std::unique_ptr<SettingsPage> settings_;
+    bool settings_open_ = false;
     bool menu_open_ = false;
 };
 

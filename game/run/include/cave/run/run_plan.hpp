@@ -9,11 +9,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "cave/display/display_config.hpp"
+#include "cave/input/action_map.hpp"
 #include "cave/run/attached_content.hpp"
 #include "cave/record/session_recorder.hpp"
 #include "cave/run/run_console.hpp"
@@ -25,6 +27,7 @@
 namespace cave {
 
 class MpiLink;
+struct DesktopSettings;
 
 // The display a run shows, resolved once: --display, else the replayed recording's, else
 // a scenario's default.
@@ -49,6 +52,12 @@ struct RunPlan {
     std::optional<RecordsPlan> records;  // where the session's training record goes, if anywhere
     std::optional<ConsolePlan> console;  // the instructor's live console (--console)
     std::optional<AttachedContent> attached;  // --from-attachments: the recording's files, as `content`
+    // A desktop player's settings (run_desktop.hpp): what a live window session uses and its
+    // settings page edits, the action map they were applied over, and the input part as the
+    // recording's metadata keeps it ("" without).
+    std::shared_ptr<DesktopSettings> desktop;
+    ActionMapConfig desktop_base_actions;
+    std::string input_settings;
     // Called once the session's recording is closed (report attached), before the training
     // record takes its hash: cave run --record-foxglove adds the Foxglove channels there.
     std::function<void(const std::filesystem::path& recording)> after_recording_closed;

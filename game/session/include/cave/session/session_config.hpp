@@ -43,6 +43,7 @@ struct RenderSettings {
     RigMode rig_mode = RigMode::tracked;
     bool window = false;  // a GLFW window in real time instead of PNG frames
     bool vsync = true;
+    bool fullscreen = false;  // the window on the primary monitor, at its size
     std::uint32_t every = 1;  // headless: render and write every Nth presentation frame only
     // Headless with a display: also each screen's part of the frame, as a render node of a
     // cluster writes it (DIR/wall-NAME/frame_NNNNN.png).

@@ -46,6 +46,8 @@ public:
     // A menu asked to leave the session (a window's "quit to the menu"): it ends as when
     // its window is closed.
     virtual bool quit_requested() const { return false; }
+    // The player's volume, 0..1, for every audio bus (a desktop's settings).
+    virtual float volume() const { return 1.0f; }
 };
 
 }  // namespace cave

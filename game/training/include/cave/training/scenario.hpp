@@ -151,6 +151,7 @@ struct SmokeSpec {
 
 struct Scenario {
     std::string name, title, description;
+    std::string summary;  // for the player (the start menu): what happens and what to do, briefly
     std::filesystem::path file;
     std::filesystem::path scene;  // lights and sky (a scene file, relative to the scenario)
     double time_limit_s = 180;
