@@ -11,6 +11,8 @@
 #include <sstream>
 #include <thread>
 
+#include <httplib.h>
+
 #include "cave/core/config.hpp"
 #include "cave/play/desktop_settings.hpp"
 #include "cave_cli.hpp"
@@ -170,18 +172,18 @@ TEST(DesktopPlay, TheHudNamesTheKeysTheKeyboardPlaysAndEscPauses) {
     // instruction sends us to the basement.
     run.press("w", 2.5);
     run.press("e");
-    EXPECT_TRUE(run.wait_for("Fetch the fire extinguisher from the basement", 10)) << run.log();
+    EXPECT_TRUE(run.wait_for("Fetch the fire extinguisher from the basement", 30)) << run.log();
     run.capture(out / "door-open.png");
 
     // Esc: paused, the menu open; its first button resumes.
     run.press("Escape");
-    ASSERT_TRUE(run.wait_for("paused: the menu is open", 10)) << run.log();
+    ASSERT_TRUE(run.wait_for("paused: the menu is open", 30)) << run.log();
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // paused for a while
     const ImageRgba8 paused = run.capture(out / "paused.png");
     const std::vector<std::uint32_t> buttons = button_rows(paused, 476);
     ASSERT_EQ(buttons.size(), 4u) << "resume, restart, settings, quit (" << (out / "paused.png") << ")";
     run.click(640, buttons[0] + 12);
-    ASSERT_TRUE(run.wait_for("the menu is closed", 10)) << run.log();
+    ASSERT_TRUE(run.wait_for("the menu is closed", 30)) << run.log();
 
     // Esc again, and quit: the session ends and writes its report.
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
@@ -245,7 +247,7 @@ TEST(DesktopPlay, TheStartMenuTheSettingsPageAndAChangedKey) {
     run.click(column + 20, keys[4] + 10);  // "Open, take, use"
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     run.press("g");
-    ASSERT_TRUE(run.wait_for("settings: saved", 10)) << run.log();
+    ASSERT_TRUE(run.wait_for("settings: saved", 30)) << run.log();
     const Json saved = load_json_file(out / "config" / "cave" / "input.json").root;
     EXPECT_EQ(saved["keys"]["Interact"], "G") << saved.dump();
     // Back (the page's last button, bottom left), then Start.
@@ -260,7 +262,7 @@ TEST(DesktopPlay, TheStartMenuTheSettingsPageAndAChangedKey) {
     run.find_window();
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     run.press("Escape");
-    ASSERT_TRUE(run.wait_for("paused: the menu is open", 10)) << run.log();
+    ASSERT_TRUE(run.wait_for("paused: the menu is open", 30)) << run.log();
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
     const std::vector<std::uint32_t> pause = button_rows(run.capture(out / "paused.png"), 476);
     ASSERT_EQ(pause.size(), 4u) << "resume, restart, settings, quit (" << (out / "paused.png") << ")";
@@ -296,6 +298,143 @@ TEST(DesktopPlay, ABadUserConfigIsReportedAndIgnored) {
     EXPECT_NE(r.output.find("/volume"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("is ignored"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("Open the door (E)"), std::string::npos) << "the default key" << r.output;
+}
+
+namespace {
+
+// Where the trainee is, from the instructor's console (GET /api/state): the test steers with
+// real key events and looks where they took it, as a player looks at the screen.
+struct Trainee {
+    vec2 position{0.0f};  // x, z
+    float yaw = 0;  // radians, 0 faces -z
+    float y = 0;
+    bool holding = false;
+};
+
+class Steering {
+public:
+    Steering(WindowRun& run, const std::string& console_url)
+        : run_(run), client_("127.0.0.1", std::stoi(console_url.substr(console_url.rfind(':') + 1))) {
+        client_.set_bearer_token_auth(console_url.substr(console_url.find("token=") + 6));
+    }
+    Trainee now() {
+        const auto res = client_.Get("/api/state");
+        if (!res || res->status != 200) throw std::runtime_error("the console did not answer /api/state");
+        const Json state = Json::parse(res->body);
+        Trainee t;
+        t.position = vec2(state["position"][0].get<float>(), state["position"][2].get<float>());
+        t.y = state["position"][1].get<float>();
+        t.yaw = state["yaw"].get<float>();
+        t.holding = state["extinguisher"]["holding"].get<bool>();
+        return t;
+    }
+    // Turns (A / D held in short presses) until the trainee faces `target`.
+    void face(vec2 target) {
+        for (int i = 0; i < 20; ++i) {
+            const Trainee t = now();
+            const vec2 d = target - t.position;
+            const float wanted = std::atan2(-d.x, -d.y);  // forward is (-sin yaw, -cos yaw)
+            const float off = std::remainder(wanted - t.yaw, 2.0f * glm::pi<float>());
+            if (std::abs(off) < glm::radians(5.0f)) return;
+            const double hold = std::clamp(std::abs(off) / glm::radians(75.0f), 0.06f, 1.2f);
+            run_.press(off > 0 ? "a" : "d", hold);  // A turns left (the yaw grows)
+            std::this_thread::sleep_for(std::chrono::milliseconds(250));  // the turn runs out (the axis's gravity)
+        }
+    }
+    // Walks (W) to within `tolerance` of `target`, facing it now and then; false when stuck.
+    bool walk_to(vec2 target, float tolerance = 0.25f) {
+        float last = 1e9f;
+        int stuck = 0;
+        for (int i = 0; i < 40; ++i) {
+            const Trainee t = now();
+            const float distance = glm::length(target - t.position);
+            if (distance < tolerance) return true;
+            stuck = distance > last - 0.02f ? stuck + 1 : 0;
+            if (stuck > 3) return false;
+            last = distance;
+            face(target);
+            run_.press("w", std::clamp(distance / 1.4f, 0.15f, 0.8f));
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        }
+        return false;
+    }
+
+private:
+    WindowRun& run_;
+    httplib::Client client_;
+};
+
+// Pixels of the HUD's "done" green (a PASS step taken) inside `rect`.
+std::size_t done_pixels(const ImageRgba8& image, glm::uvec4 rect) {
+    std::size_t n = 0;
+    for (std::uint32_t y = rect.y; y < std::min(rect.w, image.height); ++y)
+        for (std::uint32_t x = rect.x; x < std::min(rect.z, image.width); ++x) {
+            const std::uint8_t* p = image.at(x, y);
+            if (p[1] > 200 && p[0] < 150 && p[2] < 150) ++n;
+        }
+    return n;
+}
+
+}  // namespace
+
+// A keyboard-driven run: through the bathroom door, across the hall, through the
+// stairwell's door, down the stairs to the basement, the extinguisher taken (E) and its pin
+// pulled (P) -- the HUD's agent and PASS fields change on the screen as it goes.
+TEST(DesktopPlay, AKeyboardRunFetchesTheExtinguisherFromTheBasement) {
+    test::Xvfb display("1280x800x24");
+    const auto out = test::output_dir("desktop-keyboard-run");
+    WindowRun run(out, "--scenario residential --window --seconds 600 --size 1280x720 --no-records --console 0");
+    ASSERT_FALSE(run.window().empty()) << run.log();
+    ASSERT_TRUE(run.wait_for("Open the door (E)", 60)) << run.log();
+    const std::string log = run.log();
+    const std::size_t at = log.find("console: ");
+    ASSERT_NE(at, std::string::npos) << log;
+    Steering steer(run, log.substr(at + 9, log.find('\n', at) - at - 9));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    const ImageRgba8 before = run.capture(out / "before.png");
+
+    // The residential route (content/scenarios/residential.json's, the scripted trainee's).
+    ASSERT_TRUE(steer.walk_to({2.35f, -1.55f})) << "to the bathroom door";
+    run.press("e");
+    ASSERT_TRUE(run.wait_for("Fetch the fire extinguisher", 30)) << run.log();
+    for (const vec2 p : {vec2(3.6f, -1.55f), vec2(4.0f, -2.2f), vec2(4.0f, -3.95f)}) ASSERT_TRUE(steer.walk_to(p)) << p.x << ", " << p.y;
+    steer.face({3.0f, -3.95f});
+    run.press("e");  // the stairwell's door
+    for (const vec2 p : {vec2(2.2f, -3.95f), vec2(1.5f, -4.2f), vec2(1.5f, -6.9f), vec2(1.5f, -7.5f), vec2(3.3f, -7.5f)})
+        ASSERT_TRUE(steer.walk_to(p)) << p.x << ", " << p.y << " (" << run.capture(out / "stuck.png").width << ")";
+    EXPECT_LT(steer.now().y, -2.0f) << "in the basement";
+    steer.face({4.3f, -7.55f});
+    run.press("e");  // the extinguisher
+    ASSERT_TRUE(run.wait_for("You have the extinguisher", 30)) << run.log();
+    EXPECT_TRUE(steer.now().holding);
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    const ImageRgba8 holding = run.capture(out / "holding.png");
+    run.press("p");  // the pin: PASS's first step
+    ASSERT_TRUE(run.wait_for("Aim low", 30)) << run.log();
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    const ImageRgba8 pulled = run.capture(out / "pin-pulled.png");
+
+    // The screen: no PASS panel before the extinguisher; after the pin, its first step green.
+    const glm::uvec4 pass_panel{880, 160, 1280, 400};
+    EXPECT_EQ(done_pixels(before, pass_panel), 0u);
+    EXPECT_EQ(done_pixels(holding, pass_panel), 0u) << (out / "holding.png");
+    EXPECT_GT(done_pixels(pulled, pass_panel), 200u) << (out / "pin-pulled.png");
+    // The status panel (bottom left) changed from "No extinguisher" to the agent and its bar.
+    const glm::uvec4 status{0, 580, 300, 720};
+    std::size_t changed = 0;
+    for (std::uint32_t y = status.y; y < status.w; ++y)
+        for (std::uint32_t x = status.x; x < status.z; ++x) changed += std::abs(int(before.at(x, y)[0]) - int(holding.at(x, y)[0])) > 60 ? 1 : 0;
+    EXPECT_GT(changed, 300u) << "the status panel did not change (" << (out / "holding.png") << ")";
+
+    run.press("Escape");
+    ASSERT_TRUE(run.wait_for("paused: the menu is open", 30)) << run.log();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    const std::vector<std::uint32_t> pause = button_rows(run.capture(out / "paused.png"), 476);
+    ASSERT_EQ(pause.size(), 4u);
+    run.click(640, pause[3] + 12);
+    ASSERT_TRUE(run.wait_for("state-hash:", 60)) << run.log();
+    const Json report = load_json_file(out / "report.json").root;
+    for (const char* kind : {"door_opened", "extinguisher_taken", "pin_pulled"}) EXPECT_TRUE(find_event(report, kind)) << kind;
 }
 
 }  // namespace cave

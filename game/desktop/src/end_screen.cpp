@@ -49,10 +49,12 @@ EndChoice run_end_screen(MenuWindow& window, const Json& report, const std::file
         ImGui::PopFont();
         const std::string line = outcome + (reason.empty() ? "" : " (" + reason + ")");
         ImGui::Text("Outcome: %s", line.c_str());
-        ImGui::TextColored(passed ? ImVec4(0.45f, 0.9f, 0.45f, 1) : ImVec4(1.0f, 0.55f, 0.4f, 1), "Score %d / 100: %s", score, passed ? "passed" : "not passed");
+        ImGui::TextColored(passed ? ImVec4(0.45f, 0.9f, 0.45f, 1) : ImVec4(1.0f, 0.55f, 0.4f, 1), "Score %d / 100: %s", score,
+                           passed ? "passed" : "not passed");
         ImGui::Separator();
         if (ImGui::BeginTable("pass", 2, ImGuiTableFlags_BordersInnerH)) {
-            const std::pair<const char*, const char*> steps[] = {{"pull", "Pull the pin"}, {"aim", "Aim at the base"}, {"squeeze", "Squeeze"}, {"sweep", "Sweep"}};
+            const std::pair<const char*, const char*> steps[] = {
+                {"pull", "Pull the pin"}, {"aim", "Aim at the base"}, {"squeeze", "Squeeze"}, {"sweep", "Sweep"}};
             for (const auto& [key, label] : steps) {
                 ImGui::TableNextRow();
                 ImGui::TableNextColumn();

@@ -87,10 +87,14 @@ void write_whole(const std::filesystem::path& file, const std::string& text) {
 
 const std::vector<RebindableKey>& rebindable_keys() {
     static const std::vector<RebindableKey> keys = {
-        {"MoveY", 0, "Walk forward"},          {"MoveY", 1, "Walk back"},
-        {"MoveX", 0, "Turn right"},            {"MoveX", 1, "Turn left"},
-        {"Interact", 0, "Open, take, use"},    {"PullPin", 0, "Pull the pin"},
-        {"Spray", 0, "Squeeze the lever"},     {"LadderExtend", 0, "Extend the ladder"},
+        {"MoveY", 0, "Walk forward"},
+        {"MoveY", 1, "Walk back"},
+        {"MoveX", 0, "Turn right"},
+        {"MoveX", 1, "Turn left"},
+        {"Interact", 0, "Open, take, use"},
+        {"PullPin", 0, "Pull the pin"},
+        {"Spray", 0, "Squeeze the lever"},
+        {"LadderExtend", 0, "Extend the ladder"},
         {"LadderRetract", 0, "Retract the ladder"},
     };
     return keys;
