@@ -18,6 +18,7 @@
 #include "cave_cli.hpp"
 #include "test_paths.hpp"
 #include "xvfb.hpp"
+#include "screen_buttons.hpp"
 #include "xwd_image.hpp"
 
 namespace cave {
@@ -53,20 +54,6 @@ std::size_t instruction_pixels(const ImageRgba8& image, glm::uvec4 rect) {
 }
 
 bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0; }
-
-// The tops of the menu's buttons down column `x` (ImGui's blue over the dark panel; a
-// column left of the labels), top to bottom.
-std::vector<std::uint32_t> button_rows(const ImageRgba8& image, std::uint32_t x) {
-    std::vector<std::uint32_t> tops;
-    bool inside = false;
-    for (std::uint32_t y = 0; y < image.height; ++y) {
-        const std::uint8_t* p = image.at(x, y);
-        const bool blue = p[2] > 150 && p[0] < 110 && p[2] > p[0] + 60;
-        if (blue && !inside) tops.push_back(y);
-        inside = blue;
-    }
-    return tops;
-}
 
 // A `cave run` in a window under the test's Xvfb, its output in OUT/log.txt.
 class WindowRun {
@@ -128,19 +115,6 @@ private:
     std::string window_;
 };
 
-// The left edges of the blue button spans along row `y`, left to right.
-std::vector<std::uint32_t> button_columns(const ImageRgba8& image, std::uint32_t y) {
-    std::vector<std::uint32_t> lefts;
-    bool inside = false;
-    for (std::uint32_t x = 0; x < image.width; ++x) {
-        const std::uint8_t* p = image.at(x, y);
-        const bool blue = p[2] > 150 && p[0] < 110 && p[2] > p[0] + 60;
-        if (blue && !inside) lefts.push_back(x);
-        inside = blue;
-    }
-    return lefts;
-}
-
 const Json* find_event(const Json& report, const std::string& kind, std::size_t nth = 0) {
     for (const Json& e : report["events"])
         if (e["kind"] == kind && nth-- == 0) return &e;
@@ -180,7 +154,7 @@ TEST(DesktopPlay, TheHudNamesTheKeysTheKeyboardPlaysAndEscPauses) {
     ASSERT_TRUE(run.wait_for("paused: the menu is open", 30)) << run.log();
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // paused for a while
     const ImageRgba8 paused = run.capture(out / "paused.png");
-    const std::vector<std::uint32_t> buttons = button_rows(paused, 476);
+    const std::vector<std::uint32_t> buttons = test::button_rows(paused, 476);
     ASSERT_EQ(buttons.size(), 4u) << "resume, restart, settings, quit (" << (out / "paused.png") << ")";
     run.click(640, buttons[0] + 12);
     ASSERT_TRUE(run.wait_for("the menu is closed", 30)) << run.log();
@@ -190,7 +164,7 @@ TEST(DesktopPlay, TheHudNamesTheKeysTheKeyboardPlaysAndEscPauses) {
     run.press("Escape");
     ASSERT_TRUE(run.wait_for_count("paused: the menu is open", 2, 10)) << run.log();
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    const std::vector<std::uint32_t> again = button_rows(run.capture(out / "paused-again.png"), 476);
+    const std::vector<std::uint32_t> again = test::button_rows(run.capture(out / "paused-again.png"), 476);
     ASSERT_EQ(again.size(), 4u);
     run.click(640, again[3] + 12);
     ASSERT_TRUE(run.wait_for("state-hash:", 60)) << run.log();
@@ -231,9 +205,9 @@ TEST(DesktopPlay, TheStartMenuTheSettingsPageAndAChangedKey) {
     // Start, Settings, Quit along the bottom row of buttons.
     std::uint32_t row = 0;
     for (std::uint32_t y = menu.height - 1; y > menu.height / 2 && !row; --y)
-        if (button_columns(menu, y).size() == 3) row = y;
+        if (test::button_columns(menu, y).size() == 3) row = y;
     ASSERT_NE(row, 0u) << "no row of three buttons (" << (out / "menu.png") << ")";
-    const std::vector<std::uint32_t> bottom = button_columns(menu, row);
+    const std::vector<std::uint32_t> bottom = test::button_columns(menu, row);
 
     run.click(bottom[1] + 40, row);  // Settings
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
@@ -241,9 +215,9 @@ TEST(DesktopPlay, TheStartMenuTheSettingsPageAndAChangedKey) {
     // The keys' buttons down the right column: walk forward, back, right, left, interact, ...
     std::uint32_t column = 0;
     for (std::uint32_t x = page.width / 2; x < page.width && !column; ++x)
-        if (button_rows(page, x).size() == rebindable_keys().size()) column = x;
+        if (test::button_rows(page, x).size() == rebindable_keys().size()) column = x;
     ASSERT_NE(column, 0u) << "no column of key buttons (" << (out / "settings.png") << ")";
-    const std::vector<std::uint32_t> keys = button_rows(page, column);
+    const std::vector<std::uint32_t> keys = test::button_rows(page, column);
     run.click(column + 20, keys[4] + 10);  // "Open, take, use"
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     run.press("g");
@@ -251,7 +225,7 @@ TEST(DesktopPlay, TheStartMenuTheSettingsPageAndAChangedKey) {
     const Json saved = load_json_file(out / "config" / "cave" / "input.json").root;
     EXPECT_EQ(saved["keys"]["Interact"], "G") << saved.dump();
     // Back (the page's last button, bottom left), then Start.
-    const std::vector<std::uint32_t> left = button_rows(run.capture(out / "settings-changed.png"), 20);
+    const std::vector<std::uint32_t> left = test::button_rows(run.capture(out / "settings-changed.png"), 20);
     ASSERT_FALSE(left.empty());
     run.click(60, left.back() + 10);
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
@@ -264,7 +238,7 @@ TEST(DesktopPlay, TheStartMenuTheSettingsPageAndAChangedKey) {
     run.press("Escape");
     ASSERT_TRUE(run.wait_for("paused: the menu is open", 30)) << run.log();
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-    const std::vector<std::uint32_t> pause = button_rows(run.capture(out / "paused.png"), 476);
+    const std::vector<std::uint32_t> pause = test::button_rows(run.capture(out / "paused.png"), 476);
     ASSERT_EQ(pause.size(), 4u) << "resume, restart, settings, quit (" << (out / "paused.png") << ")";
     run.click(640, pause[3] + 12);
     ASSERT_TRUE(run.wait_for_count("the start menu is open", 2, 60)) << run.log();
@@ -272,7 +246,7 @@ TEST(DesktopPlay, TheStartMenuTheSettingsPageAndAChangedKey) {
     bool shown = false;  // its first frame drawn
     for (int attempt = 0; attempt < 100 && !shown; ++attempt) {
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
-        shown = button_columns(test::capture_x_window(run.window()), row).size() == 3;
+        shown = test::button_columns(test::capture_x_window(run.window()), row).size() == 3;
     }
     ASSERT_TRUE(shown) << "the start menu did not come back";
     run.click(bottom[2] + 40, row);  // Quit
@@ -429,7 +403,7 @@ TEST(DesktopPlay, AKeyboardRunFetchesTheExtinguisherFromTheBasement) {
     run.press("Escape");
     ASSERT_TRUE(run.wait_for("paused: the menu is open", 30)) << run.log();
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-    const std::vector<std::uint32_t> pause = button_rows(run.capture(out / "paused.png"), 476);
+    const std::vector<std::uint32_t> pause = test::button_rows(run.capture(out / "paused.png"), 476);
     ASSERT_EQ(pause.size(), 4u);
     run.click(640, pause[3] + 12);
     ASSERT_TRUE(run.wait_for("state-hash:", 60)) << run.log();
