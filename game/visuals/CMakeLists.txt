@@ -1,6 +1,7 @@
 # game/visuals: what the game and its tools draw, made from the engine's parts -- the
 # buildings as cube instances and glTF models, the crowd's mannequins, soft bodies as
-# dynamic meshes (and the scene files' soft_body component), stroke text, SVG charts, and
+# dynamic meshes (and the scene files' soft_body component), stroke text and text boards in
+# the UI's font, SVG charts, and
 # pictures of crowds and depth frames. Knows no session, device or command line.
 cave_module(visuals
   SOURCES
@@ -15,6 +16,7 @@ cave_module(visuals
     src/soft_body_scene.cpp
     src/stroke_text.cpp
     src/svg_chart.cpp
-  PUBLIC_DEPS cave::scene cave::render cave::physics cave::crowd cave::depth cave::training
+    src/text_board.cpp
+  PUBLIC_DEPS cave::scene cave::render cave::physics cave::crowd cave::depth cave::training cave::ui
   PRIVATE_DEPS TinyGLTF::TinyGLTF
 )

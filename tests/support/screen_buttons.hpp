@@ -35,7 +35,6 @@ inline std::vector<std::uint32_t> button_columns(const ImageRgba8& image, std::u
     return lefts;
 }
 
-
 // The first row, from the bottom up, with exactly `count` buttons along it; 0 when none.
 inline std::uint32_t row_of_buttons(const ImageRgba8& image, std::size_t count) {
     for (std::uint32_t y = image.height - 1; y > 0; --y)

@@ -14,8 +14,10 @@ namespace cave {
 namespace {
 
 struct Item {
-    // Sorted by (blended, skinned, external, mesh, primitive, material) so batches are
-    // contiguous, then by order of appearance so instances within a batch keep entity order.
+    // Sorted by (on top, blended, skinned, external, mesh, primitive, material) so batches
+    // are contiguous and those on top come last, then by order of appearance so instances
+    // within a batch keep entity order.
+    bool on_top;
     bool blended;
     bool skinned;
     bool external;
@@ -25,7 +27,7 @@ struct Item {
     std::uint32_t order;
     InstanceData instance;
 
-    auto batch_key() const { return std::tie(blended, skinned, external, mesh, primitive, material); }
+    auto batch_key() const { return std::tie(on_top, blended, skinned, external, mesh, primitive, material); }
 };
 
 thread_local std::vector<Item> t_items;  // reused: no allocation per frame in steady state
@@ -81,9 +83,11 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
             if (prim.topology != Topology::triangles) continue;
             const MaterialHandle material = override_material.valid() ? override_material : prim.material;
             const bool blended = material.valid() && assets.get(material).alpha_mode == AlphaMode::blend;
+            const bool on_top = material.valid() && assets.get(material).on_top;
             const bool skinned = joint_offset.has_value() && !prim.joints.empty() && !prim.weights.empty();
             InstanceData instance{model, color, glm::uvec4(skinned ? *joint_offset : 0u, 0u, 0u, 0u)};
-            items.push_back({blended, skinned, false, mesh_handle.index, p, material.index, static_cast<std::uint32_t>(items.size()), instance});
+            items.push_back(
+                {on_top, blended, skinned, false, mesh_handle.index, p, material.index, static_cast<std::uint32_t>(items.size()), instance});
             out.triangles += prim.triangle_count();
         }
     };
@@ -103,9 +107,10 @@ void build_draw_list(World& world, const AssetStore& assets, DrawList& out) {
     });
     world.view<ExternalMeshRenderer, Transform>().each([&](ExternalMeshRenderer& r, Transform& t) {
         const bool blended = r.material.valid() && assets.get(r.material).alpha_mode == AlphaMode::blend;
+        const bool on_top = r.material.valid() && assets.get(r.material).on_top;
         out.bounds.add(r.bounds.transformed(t.world_matrix()));
         items.push_back(
-            {blended, false, true, r.mesh_id, 0, r.material.index, static_cast<std::uint32_t>(items.size()), {t.world_matrix(), vec4(1.0f)}});
+            {on_top, blended, false, true, r.mesh_id, 0, r.material.index, static_cast<std::uint32_t>(items.size()), {t.world_matrix(), vec4(1.0f)}});
     });
     // Stable: within a batch, instances keep entity order (deterministic images).
     std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {

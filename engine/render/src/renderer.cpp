@@ -303,14 +303,14 @@ void Renderer::create_pipelines() {
     screen_pipeline_ = build_pipeline(screen);
 }
 
-std::uint32_t Renderer::ForwardVariant::key() const {
-    return static_cast<std::uint32_t>(kind) | (blended ? 1u << 2 : 0u) | (textured ? 1u << 3 : 0u) | (alpha_mask ? 1u << 4 : 0u) |
-           (double_sided ? 1u << 5 : 0u) | (emissive ? 1u << 6 : 0u) | (metallic ? 1u << 7 : 0u) | (std::uint32_t{directional_lights} << 8) |
-           (std::uint32_t{point_lights} << 16) | (std::uint32_t{smoke_volumes} << 24);
+std::uint64_t Renderer::ForwardVariant::key() const {
+    return (on_top ? std::uint64_t{1} << 32 : 0u) | static_cast<std::uint32_t>(kind) | (blended ? 1u << 2 : 0u) | (textured ? 1u << 3 : 0u) |
+           (alpha_mask ? 1u << 4 : 0u) | (double_sided ? 1u << 5 : 0u) | (emissive ? 1u << 6 : 0u) | (metallic ? 1u << 7 : 0u) |
+           (std::uint32_t{directional_lights} << 8) | (std::uint32_t{point_lights} << 16) | (std::uint32_t{smoke_volumes} << 24);
 }
 
 VkPipeline Renderer::forward_pipeline(const ForwardVariant& v) {
-    const std::uint32_t key = v.key();
+    const std::uint64_t key = v.key();
     auto it = forward_pipelines_.find(key);
     if (it != forward_pipelines_.end()) return it->second.get();
     PipelineDesc d;
@@ -320,7 +320,8 @@ VkPipeline Renderer::forward_pipeline(const ForwardVariant& v) {
     const VertexInput& input = forward_inputs_[static_cast<int>(v.kind)];
     d.bindings = input.bindings;
     d.attributes = input.attributes;
-    d.depth_write = !v.blended;
+    d.depth_write = !v.blended && !v.on_top;
+    d.depth_test = !v.on_top;
     d.blend = v.blended ? PipelineDesc::Blend::alpha : PipelineDesc::Blend::none;
     // forward_push.glsl / lighting.glsl constant_ids 0-14.
     const vec3 ambient_mean = 0.5f * (sky_ambient + ground_ambient), ambient_slope = 0.5f * (sky_ambient - ground_ambient);
@@ -560,11 +561,12 @@ Renderer::ForwardVariant Renderer::forward_variant(VertexKind kind, bool blended
     v.textured = m.base_color_texture.valid();
     v.alpha_mask = alpha_mask;
     v.double_sided = m.double_sided;
+    v.on_top = m.on_top;
     v.emissive = m.emissive != vec3(0.0f);
     v.metallic = m.metallic > 0.0f;
     v.directional_lights = frame_directional_lights_;
     v.point_lights = frame_point_lights_;
-    v.smoke_volumes = frame_smoke_volumes_;
+    v.smoke_volumes = m.on_top ? 0 : frame_smoke_volumes_;  // a label on top is read through the smoke
     return v;
 }
 

@@ -1,5 +1,6 @@
 #include "cave/play/training_visuals.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -11,7 +12,9 @@
 #include "cave/visuals/crowd_mesh.hpp"
 #include "cave/visuals/flame_flipbook.hpp"
 #include "cave/visuals/soft_body_mesh.hpp"
-#include "cave/visuals/stroke_text.hpp"
+#include "cave/session/session_input.hpp"
+#include "cave/ui/ui_context.hpp"
+#include "cave/visuals/text_board.hpp"
 #include "cave/play/training_game.hpp"
 
 namespace cave {
@@ -44,6 +47,8 @@ float flicker(std::uint32_t cell, std::uint32_t k, double t) {
 }
 
 }  // namespace
+
+TrainingVisuals::~TrainingVisuals() = default;
 
 TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game, Entity crowd)
     : game_(game), assets_(assets), crowd_(crowd) {
@@ -170,7 +175,11 @@ TrainingVisuals::TrainingVisuals(World& world, AssetStore& assets, const Trainin
         world.add<MeshRenderer>(blanket_, MeshRenderer{blanket_mesh_, {}, false});
     }
     text_ = make("Instructions");
-    world.add<DebugLines>(text_, DebugLines{{}, false});
+    if (!game.screen_hud()) {  // a CAVE: the board in the UI's font (a screen has the HUD)
+        board_ui_ = std::make_unique<UiContext>(assets);
+        board_ = std::make_unique<TextBoard>(assets, *board_ui_);
+        world.add<MeshRenderer>(text_, MeshRenderer{board_->mesh(), {}, true});
+    }
     update(world);
 }
 
@@ -353,11 +362,19 @@ void TrainingVisuals::update_smoke(World& world) {
 }
 
 void TrainingVisuals::update_text(World& world) {
-    // The instruction across the top of the centre wall (z = -1.25 in the CAVE's frame;
-    // on a desktop, a board 1.25 m ahead), the agent left and the time below it. The board
-    // rides with the CAVE through the building.
-    world.get<Transform>(text_).set_local(vec3(game_.rig_to_world()[3]), glm::angleAxis(game_.yaw(), vec3(0, 1, 0)), vec3(1.0f));
     if (game_.screen_hud()) return;  // one screen: the HUD shows it
+    // The board on the wall the head faces (the centre, left or right one, 1.24 m from the
+    // CAVE's centre), its top a little above the eyes: it rides with the CAVE through the
+    // building. The wall changes only once the head has turned well past the corner.
+    const TrackedHead head = game_.input() ? game_.input()->actions().head() : TrackedHead{};
+    const vec3 f = head.orientation * vec3(0, 0, -1);
+    const float look = std::atan2(-f.x, -f.z);  // 0: the centre wall, +pi/2: the left one
+    const float quarter = glm::half_pi<float>();
+    if (std::abs(look - static_cast<float>(board_wall_) * quarter) > glm::radians(55.0f))
+        board_wall_ = std::clamp(static_cast<int>(std::lround(look / quarter)), -1, 1);
+    const float top = std::clamp(head.position.y + 0.65f, 1.6f, 2.4f);
+    const quat facing = glm::angleAxis(game_.yaw() + static_cast<float>(board_wall_) * quarter, vec3(0, 1, 0));
+    world.get<Transform>(text_).set_local(vec3(game_.rig_to_world()[3]) + facing * vec3(-1.1f, top, -1.24f), facing, vec3(1.0f));
     char status[64];
     if (game_.holding()) std::snprintf(status, sizeof status, "%.1f kg left   %.0f s", game_.extinguisher().remaining_kg(), game_.time());
     else std::snprintf(status, sizeof status, "%.0f s", game_.time());
@@ -365,16 +382,7 @@ void TrainingVisuals::update_text(World& world) {
     const std::string shown = instruction + "\n" + status;
     if (shown == shown_) return;
     shown_ = shown;
-    auto& lines = world.get<DebugLines>(text_).segments;
-    lines.clear();
-    constexpr float unit = 0.011f;  // metres per font unit: a capital is 7.7 cm high
-    const vec3 right(unit, 0, 0), down(0, -unit, 0);
-    vec3 at(-1.15f, 2.35f, -1.24f);
-    for (const std::string& line : wrap_text(instruction, 30)) {
-        stroke_text(line, at, right, down, vec4(1.0f, 0.95f, 0.6f, 1.0f), lines);
-        at.y -= 12 * unit;
-    }
-    stroke_text(status, at, right, down, vec4(0.75f, 0.85f, 1.0f, 1.0f), lines);
+    board_->set_text(assets_, {{instruction, 0}, {status, 1}});
 }
 
 }  // namespace cave

@@ -187,7 +187,8 @@ private:
         std::uint8_t directional_lights = 0;
         std::uint8_t point_lights = 0;
         std::uint8_t smoke_volumes = 0;  // boxes of smoke the view rays pass through (lighting.glsl)
-        std::uint32_t key() const;
+        bool on_top = false;  // no depth test (Material::on_top)
+        std::uint64_t key() const;
     };
     struct VertexInput {
         std::vector<VkVertexInputBindingDescription> bindings;
@@ -206,7 +207,7 @@ private:
                         vec4 depth_terms, FrameStats& stats);
     void draw_screen(VkCommandBuffer cmd, const Slot& slot, const ScreenLayer& screen, VkExtent2D extent, FrameStats& stats);
     VertexInput forward_inputs_[3];  // [VertexKind]
-    std::unordered_map<std::uint32_t, UniquePipeline> forward_pipelines_;  // by ForwardVariant::key
+    std::unordered_map<std::uint64_t, UniquePipeline> forward_pipelines_;  // by ForwardVariant::key
     std::unordered_map<std::uint32_t, std::unique_ptr<External>> externals_;
     std::uint32_t next_external_ = 0;
     UniquePipeline lines_pipeline_;

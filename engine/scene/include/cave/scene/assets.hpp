@@ -72,6 +72,9 @@ struct Material {
     AlphaMode alpha_mode = AlphaMode::opaque;
     float alpha_cutoff = 0.5f;
     bool double_sided = false;
+    // Drawn after everything else and over it, without the depth test and the smoke: a sign
+    // or a label that the scene must not hide (a CAVE's text board on its wall).
+    bool on_top = false;
 };
 
 struct Texture {

@@ -5,6 +5,7 @@
 // as a point light, and the smoke model's hot layers as boxes of smoke under the ceilings
 // (their density from the soot: Jin's visibility). Presentation only: it reads the game, never changes it, and takes its
 // flicker from the game's time, so the session's state is the same whether it renders.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,11 +17,14 @@
 namespace cave {
 
 class TrainingGame;
+class UiContext;
+class TextBoard;
 
 class TrainingVisuals {
 public:
     // `crowd`: the civilians' mannequins entity (none without civilians).
     TrainingVisuals(World& world, AssetStore& assets, const TrainingGame& game, Entity crowd = {});
+    ~TrainingVisuals();
     void update(World& world);
 
 private:
@@ -37,6 +41,9 @@ private:
     std::vector<Entity> smoke_layers_;  // one per smoke room
     Entity text_, crowd_, ladder_, hose_;
     std::string shown_;
+    std::unique_ptr<UiContext> board_ui_;  // lends the board its font atlas
+    std::unique_ptr<TextBoard> board_;
+    int board_wall_ = 0;  // -1 right, 0 centre, 1 left
     std::vector<MeshInstance> stowed_;  // the extinguisher's parts while it is in the hand
     bool held_hidden_ = false;
 };
