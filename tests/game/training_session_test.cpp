@@ -326,6 +326,33 @@ TEST(TrainingSession, KitchenGoldenFramesWetChemicalAndTheStoveLeftOn) {
     expect_golden_frames(left_on.out_dir, "kitchen-no-power-off-", {20, 40});
 }
 
+TEST(TrainingSession, DesktopHudGoldenFrame) {
+    // The desktop's HUD over the correct drill's sweep, at 1280 x 720: the instruction, the
+    // PASS steps all taken, the agent left, the compass to the fire (the replay's Wii remote
+    // names its buttons).
+    RenderSettings render;
+    const DisplayConfig display = load_display_config(content() / "displays" / "desktop.json");
+    render.display = display;
+    render.width = display.width;
+    render.height = display.height;
+    render.head.position = display.default_head;
+    render.every = 30;
+    render.out_dir = std::filesystem::path(CAVE_TEST_OUTPUT_DIR) / "training-golden-desktop-hud";
+    std::filesystem::remove_all(render.out_dir);
+    SessionRun r;
+    r.game = make_training_game(content(), "residential", 1);
+    r.game->set_screen_hud(true);
+    SessionConfig c = training_config(r.game, 2);
+    ReplayInput replayed;
+    replayed.recording = std::make_shared<const McapReader>(recording("pass", "residential"));
+    replayed.options.session_time = true;
+    c.input = replayed;
+    c.render = render;
+    Session session(c);
+    EXPECT_EQ(session.run().validation_errors, 0u);
+    expect_golden_frames(render.out_dir, "desktop-hud-pass-", {35});
+}
+
 TEST(TrainingSession, SmokeGoldenFrames) {
     // The trainee who stays upright (stand): the living room's door opening on its smoke
     // layer, then the head in it -- a few metres of sight at most, the flames' glow.

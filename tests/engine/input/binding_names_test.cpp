@@ -83,3 +83,18 @@ TEST(BindingNames, TheDeviceInUseIsTheLastOnePressed) {
     // A device without its own binding of the action: the first binding the session has.
     EXPECT_EQ(action_binding_name(actions.config(), "Interact", "mouse", &actions), "E");
 }
+
+TEST(BindingNames, EveryShippedScenarioNamesOnlyActionsTheMapHas) {
+    const ActionMapConfig map = shipped();
+    std::size_t named = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(test::content("scenarios"))) {
+        const JsonDocument doc = load_json_file(entry.path());
+        if (!doc.root.contains("instructions")) continue;
+        for (const auto& [stage, text] : doc.root["instructions"].items()) {
+            const std::string t = text.get<std::string>();
+            EXPECT_EQ(unknown_action_names(t, map), std::vector<std::string>{}) << entry.path() << ": " << stage;
+            named += t.find('{') != std::string::npos;
+        }
+    }
+    EXPECT_GE(named, 10u) << "the scenarios write their inputs as {Action}";
+}
