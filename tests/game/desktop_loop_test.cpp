@@ -11,6 +11,7 @@
 
 #include "cave/desktop/desktop_loop.hpp"
 #include "cave/render/image.hpp"
+#include "golden.hpp"
 #include "screen_buttons.hpp"
 #include "test_paths.hpp"
 #include "xvfb.hpp"
@@ -102,11 +103,17 @@ TEST(DesktopLoop, TheEndScreenShowsTheReportAndTryAgainPlaysTheScenarioAgain) {
         EXPECT_EQ(*(scenario + 1), "residential");
         EXPECT_EQ(std::count(argv.begin(), argv.end(), "--scenario"), 1);
     }
+    // The second session writes beside the first, not over it.
+    const auto out_option = std::find(sessions[1].begin(), sessions[1].end(), "--out");
+    ASSERT_NE(out_option, sessions[1].end());
+    EXPECT_NE((out_option + 1)->find("attempt-2"), std::string::npos) << *(out_option + 1);
+    EXPECT_EQ(std::find(sessions[0].begin(), sessions[0].end(), "--out"), sessions[0].end());
     // The end screen as the player saw it: its title and score are there (white and green text).
     const ImageRgba8 shot = read_png(out / "end-screen.png");
+    test::expect_golden(shot, std::filesystem::path(CAVE_SOURCE_DIR) / "tests/game/golden/desktop-end-screen.png");
     std::size_t green = 0;
     for (std::uint32_t y = 0; y < shot.height; ++y)
-        for (std::uint32_t x = 0; x < shot.width; ++x) green += shot.at(x, y)[1] > 200 && shot.at(x, y)[0] < 150 ? 1 : 0;
+        for (std::uint32_t x = 0; x < shot.width; ++x) green += shot.at(x, y)[1] > 200 && shot.at(x, y)[0] < 150 ? 1u : 0u;
     EXPECT_GT(green, 300u) << "the passed score in green (" << (out / "end-screen.png") << ")";
 }
 

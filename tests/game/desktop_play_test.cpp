@@ -18,6 +18,7 @@
 #include "cave_cli.hpp"
 #include "test_paths.hpp"
 #include "xvfb.hpp"
+#include "golden.hpp"
 #include "screen_buttons.hpp"
 #include "xwd_image.hpp"
 
@@ -202,6 +203,8 @@ TEST(DesktopPlay, TheStartMenuTheSettingsPageAndAChangedKey) {
     ASSERT_TRUE(run.wait_for("the start menu is open", 60)) << run.log();
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
     const ImageRgba8 menu = run.capture(out / "menu.png");
+    // Nothing of it is 3D: the window's pixels compare with a reviewed golden.
+    test::expect_golden(menu, std::filesystem::path(CAVE_SOURCE_DIR) / "tests/game/golden/desktop-start-menu.png");
     // Start, Settings, Quit along the bottom row of buttons.
     std::uint32_t row = 0;
     for (std::uint32_t y = menu.height - 1; y > menu.height / 2 && !row; --y)
@@ -397,7 +400,7 @@ TEST(DesktopPlay, AKeyboardRunFetchesTheExtinguisherFromTheBasement) {
     const glm::uvec4 status{0, 580, 300, 720};
     std::size_t changed = 0;
     for (std::uint32_t y = status.y; y < status.w; ++y)
-        for (std::uint32_t x = status.x; x < status.z; ++x) changed += std::abs(int(before.at(x, y)[0]) - int(holding.at(x, y)[0])) > 60 ? 1 : 0;
+        for (std::uint32_t x = status.x; x < status.z; ++x) changed += std::abs(int(before.at(x, y)[0]) - int(holding.at(x, y)[0])) > 60 ? 1u : 0u;
     EXPECT_GT(changed, 300u) << "the status panel did not change (" << (out / "holding.png") << ")";
 
     run.press("Escape");

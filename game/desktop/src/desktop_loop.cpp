@@ -45,16 +45,30 @@ int run_desktop_loop(const DesktopLoopOptions& o, const RunDesktopSession& run) 
         return run_start_menu(window, setup);
     };
     std::optional<StartChoice> choice = o.scenario ? std::optional<StartChoice>(StartChoice{*o.scenario, "keyboard"}) : menu();
-    while (choice) {
+    for (int attempt = 1; choice; ++attempt) {
         setup.selected = choice->scenario;
-        std::vector<std::string> argv;  // as given, but for --scenario: the choice's
+        // As given, but for --scenario (the choice's); from the second session on, its
+        // output in OUT/attempt-N and its recording in FILE-N.mcap, so none is overwritten.
+        std::vector<std::string> argv;
+        bool has_out = false;
         for (std::size_t i = 0; i < o.argv.size(); ++i) {
-            if (o.argv[i] == "--scenario") {
+            const std::string& a = o.argv[i];
+            if (a == "--scenario" && i + 1 < o.argv.size()) {
                 ++i;
                 continue;
             }
-            argv.push_back(o.argv[i]);
+            argv.push_back(a);
+            if (attempt > 1 && i + 1 < o.argv.size() && (a == "--out" || a == "--record")) {
+                const std::filesystem::path value = o.argv[++i];
+                has_out = has_out || a == "--out";
+                argv.push_back(
+                    a == "--out"
+                        ? (value / ("attempt-" + std::to_string(attempt))).string()
+                        : (value.parent_path() / (value.stem().string() + "-" + std::to_string(attempt) + value.extension().string())).string());
+            }
         }
+        if (attempt > 1 && !has_out)
+            argv.insert(argv.end(), {"--out", (std::filesystem::path("out/run") / ("attempt-" + std::to_string(attempt))).string()});
         argv.insert(argv.end(), {"--scenario", choice->scenario});
         argv.insert(argv.end(), {"--prefer-input", choice->input});
         if (choice->input == "wiimote.0") argv.insert(argv.end(), {"--devices", "wiimote.0"});

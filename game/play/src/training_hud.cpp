@@ -97,7 +97,8 @@ void TrainingHud::status_panel(float height, float scale) {
             ImGui::Text("Agent %.1f kg", e.remaining_kg());
             const float capacity = e.spec().capacity_kg;
             ImGui::PushStyleColor(ImGuiCol_PlotHistogram, ImVec4(0.95f, 0.3f, 0.25f, 1.0f));
-            ImGui::ProgressBar(capacity > 0 ? e.remaining_kg() / capacity : 0.0f, ImVec2(240 * scale, 12 * scale), "");
+            const float left = capacity > 0 ? static_cast<float>(e.remaining_kg()) / capacity : 0.0f;
+            ImGui::ProgressBar(left, ImVec2(240 * scale, 12 * scale), "");
             ImGui::PopStyleColor();
         } else {
             ImGui::TextUnformatted("No extinguisher");
@@ -156,7 +157,7 @@ void TrainingHud::compass(float width, float height, float scale) {
         draw.AddCircleFilled(centre, radius * 0.3f, IM_COL32(255, 210, 90, 255));
     }
     char label[32];
-    std::snprintf(label, sizeof label, "%.0f m", distance);
+    std::snprintf(label, sizeof label, "%.0f m", static_cast<double>(distance));
     const ImVec2 text = ImGui::CalcTextSize(label);
     draw.AddText(ImVec2(centre.x + radius + 10 * scale, centre.y - text.y * 0.5f), IM_COL32(200, 220, 255, 255), label);
 }

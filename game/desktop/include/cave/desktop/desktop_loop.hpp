@@ -3,6 +3,8 @@
 // and after it the end screen (the game over), the menu again (its "Quit to the menu"), the
 // same scenario again (its "Restart", the end screen's "Try again"), or the end of the
 // program (the window closed). `cave run --window` runs it for a live training session.
+// The second session and those after it write to OUT/attempt-N (and a --record FILE to
+// FILE-N.mcap): no session's report or recording overwrites another's.
 #include <filesystem>
 #include <functional>
 #include <optional>
