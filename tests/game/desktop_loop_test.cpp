@@ -67,34 +67,57 @@ TEST(DesktopLoop, TheEndScreenShowsTheReportAndTryAgainPlaysTheScenarioAgain) {
     const auto out = test::output_dir("desktop-loop");
     write_report(out);
     std::vector<std::vector<std::string>> sessions;
+    std::atomic<int> started{0};  // sessions run so far (the stand-in counts them)
     std::atomic<bool> done{false};
-    // The player, on a thread of their own: the end screen's Try again, then its Menu, then
-    // the start menu's Quit.
+    const auto wait_for_sessions = [&](int n) {
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+        while (started < n && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        return started >= n;
+    };
+    // The player, on a thread of their own: the end screen's Try again, then (once the
+    // second session has run, so that the first end screen is gone) its Menu, then the start
+    // menu's Quit. A player who cannot go on ends the X server, so the loop's window fails
+    // at once instead of waiting for a click that will not come.
     std::thread player([&] {
-        const ButtonRow end = wait_for_buttons(4, out / "end-screen.png");
-        ASSERT_FALSE(end.window.empty()) << "no end screen";
-        click(end, 1);  // Try again
-        const ButtonRow again = wait_for_buttons(4, out / "end-screen-2.png");
-        ASSERT_FALSE(again.window.empty()) << "no second end screen";
-        click(again, 2);  // Menu
-        const ButtonRow menu = wait_for_buttons(3, out / "start-menu.png");
-        ASSERT_FALSE(menu.window.empty()) << "no start menu";
-        click(menu, 2);  // Quit
-        done = true;
+        const auto play = [&] {
+            const ButtonRow end = wait_for_buttons(4, out / "end-screen.png");
+            if (end.window.empty()) return "no end screen";
+            click(end, 1);  // Try again
+            if (!wait_for_sessions(2)) return "Try again did not start a session";
+            const ButtonRow again = wait_for_buttons(4, out / "end-screen-2.png");
+            if (again.window.empty()) return "no second end screen";
+            click(again, 2);  // Menu
+            const ButtonRow menu = wait_for_buttons(3, out / "start-menu.png");
+            if (menu.window.empty()) return "no start menu";
+            click(menu, 2);  // Quit
+            return "";
+        };
+        const std::string problem = play();
+        done = problem.empty();
+        if (!done) {
+            ADD_FAILURE() << problem;
+            display.kill_server();
+        }
     });
     DesktopLoopOptions options;
     options.argv = {"--window", "--scenario", "residential"};
     options.scenario = "residential";
     options.content = test::content("");
-    const int code = run_desktop_loop(options, [&](const std::vector<std::string>& argv) {
-        sessions.push_back(argv);
-        DesktopSessionEnd end;
-        end.how = DesktopSessionEnd::How::finished;
-        end.out_dir = out;
-        return end;
-    });
+    int code = -1;
+    try {
+        code = run_desktop_loop(options, [&](const std::vector<std::string>& argv) {
+            sessions.push_back(argv);
+            ++started;
+            DesktopSessionEnd end;
+            end.how = DesktopSessionEnd::How::finished;
+            end.out_dir = out;
+            return end;
+        });
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "the loop threw: " << e.what();
+    }
     player.join();
-    EXPECT_TRUE(done);
+    ASSERT_TRUE(done);
     EXPECT_EQ(code, 0);
     ASSERT_EQ(sessions.size(), 2u) << "the first session and Try again's";
     for (const auto& argv : sessions) {

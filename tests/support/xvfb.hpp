@@ -1,6 +1,9 @@
 #pragma once
 // Starts a private Xvfb X server for a test that needs a display, and stops it after.
 #include <poll.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,6 +30,9 @@ public:
         if (pipe(fds) != 0) throw std::runtime_error("Xvfb: pipe failed");
         pid_ = fork();
         if (pid_ == 0) {
+            // The server ends with the test, even one that aborts: a server left running
+            // would hold the test's output open and ctest would wait for its timeout.
+            prctl(PR_SET_PDEATHSIG, SIGTERM);
             close(fds[0]);
             const std::string fd = std::to_string(fds[1]);
             execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", screen.c_str(), "-nolisten", "tcp", static_cast<char*>(nullptr));
@@ -50,6 +56,7 @@ public:
             throw std::runtime_error("Xvfb did not start (Debian package xvfb)");
         }
         display_ = std::stoi(number);
+        wait_until_accepting();
         const std::string name = ":" + number;
         previous_ = std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "";
         setenv("DISPLAY", name.c_str(), 1);
@@ -65,8 +72,32 @@ public:
     Xvfb(const Xvfb&) = delete;
     Xvfb& operator=(const Xvfb&) = delete;
     std::string display() const { return ":" + std::to_string(display_); }
+    // Ends the server now: every client's connection breaks (Xlib then ends the client's
+    // process). A test whose program waits in a window for input that will not come uses it
+    // to fail at once rather than hang until ctest's timeout.
+    void kill_server() {
+        if (pid_ > 0) kill(pid_, SIGKILL), waitpid(pid_, nullptr, 0);
+        pid_ = -1;
+    }
 
 private:
+    // A client's first connection right after -displayfd answered was once refused
+    // ("Failed to open display :0"): the server's socket is tried until it accepts.
+    void wait_until_accepting() const {
+        const std::string path = "/tmp/.X11-unix/X" + std::to_string(display_);
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+        while (std::chrono::steady_clock::now() < deadline) {
+            const int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+            sockaddr_un address{};
+            address.sun_family = AF_UNIX;
+            std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
+            const bool accepted = fd >= 0 && connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+            if (fd >= 0) close(fd);
+            if (accepted) return;
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+    }
+
     int display_ = 99;
     pid_t pid_ = -1;
     std::string previous_;
