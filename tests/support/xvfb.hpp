@@ -23,38 +23,17 @@ class Xvfb {
 public:
     // `screen`: Xvfb's -screen 0 geometry (WIDTHxHEIGHTxDEPTH).
     explicit Xvfb(const std::string& screen = "1024x768x24") {
-        // Xvfb picks a display no other server (or parallel test) holds and writes its number
-        // to a pipe once it accepts connections (-displayfd): no race between two tests
-        // choosing the same number, no client connecting before the server is up.
-        int fds[2];
-        if (pipe(fds) != 0) throw std::runtime_error("Xvfb: pipe failed");
-        pid_ = fork();
-        if (pid_ == 0) {
-            // The server ends with the test, even one that aborts: a server left running
-            // would hold the test's output open and ctest would wait for its timeout.
-            prctl(PR_SET_PDEATHSIG, SIGTERM);
-            close(fds[0]);
-            const std::string fd = std::to_string(fds[1]);
-            execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", screen.c_str(), "-nolisten", "tcp", static_cast<char*>(nullptr));
-            _exit(127);
-        }
-        close(fds[1]);
+        // Each test asks for a display number of its own (from its process id, the next ones
+        // when taken): servers left to find a free number themselves (-displayfd alone) all
+        // probe :0 first, and a loser's probe once broke the winner's socket ("Failed to open
+        // display :0"). -displayfd still says when the server accepts connections.
         std::string number;
-        pollfd p{fds[0], POLLIN, 0};
-        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-        while (std::chrono::steady_clock::now() < deadline) {
-            if (poll(&p, 1, 100) <= 0) continue;
-            char c;
-            const ssize_t n = read(fds[0], &c, 1);
-            if (n <= 0 || c == '\n') break;
-            number += c;
+        for (int attempt = 0; attempt < 40 && number.empty(); ++attempt) {
+            const int candidate = 100 + (static_cast<int>(getpid()) * 7 + attempt * 13) % 800;
+            if (std::filesystem::exists("/tmp/.X" + std::to_string(candidate) + "-lock")) continue;
+            number = start(candidate, screen);
         }
-        close(fds[0]);
-        if (number.empty()) {
-            if (pid_ > 0) kill(pid_, SIGTERM), waitpid(pid_, nullptr, 0);
-            pid_ = -1;
-            throw std::runtime_error("Xvfb did not start (Debian package xvfb)");
-        }
+        if (number.empty()) throw std::runtime_error("Xvfb did not start (Debian package xvfb)");
         display_ = std::stoi(number);
         wait_until_accepting();
         const std::string name = ":" + number;
@@ -81,6 +60,43 @@ public:
     }
 
 private:
+    // Starts Xvfb on display :`display`; its number once it accepts connections, "" when it
+    // could not (the number taken meanwhile).
+    std::string start(int display, const std::string& screen) {
+        int fds[2];
+        if (pipe(fds) != 0) throw std::runtime_error("Xvfb: pipe failed");
+        pid_ = fork();
+        if (pid_ == 0) {
+            // The server ends with the test, even one that aborts: a server left running
+            // would hold the test's output open and ctest would wait for its timeout.
+            prctl(PR_SET_PDEATHSIG, SIGTERM);
+            close(fds[0]);
+            const std::string fd = std::to_string(fds[1]);
+            const std::string name = ":" + std::to_string(display);
+            execlp("Xvfb", "Xvfb", name.c_str(), "-displayfd", fd.c_str(), "-screen", "0", screen.c_str(), "-nolisten", "tcp",
+                   static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        close(fds[1]);
+        std::string number;
+        pollfd p{fds[0], POLLIN, 0};
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+        while (std::chrono::steady_clock::now() < deadline) {
+            if (poll(&p, 1, 100) <= 0) continue;
+            char c;
+            const ssize_t n = read(fds[0], &c, 1);
+            if (n <= 0 || c == '\n') break;
+            number += c;
+        }
+        close(fds[0]);
+        if (number.empty() && pid_ > 0) {
+            kill(pid_, SIGTERM);
+            waitpid(pid_, nullptr, 0);
+            pid_ = -1;
+        }
+        return number;
+    }
+
     // A client's first connection right after -displayfd answered was once refused
     // ("Failed to open display :0"): the server's socket is tried until it accepts.
     void wait_until_accepting() const {
