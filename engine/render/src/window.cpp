@@ -1,6 +1,8 @@
 #include "cave/render/window.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <cstdlib>
 
 #define GLFW_INCLUDE_VULKAN
@@ -19,7 +21,14 @@ void on_glfw_error(int code, const char* text) { g_glfw_error = std::string(text
 
 GlfwLibrary::GlfwLibrary() {
     glfwSetErrorCallback(on_glfw_error);
-    if (!glfwInit()) {
+    // A display that is there can still refuse a connection for a moment (a busy X server:
+    // seen under parallel tests when a process opens its second window): tried a few times.
+    bool initialised = glfwInit() == GLFW_TRUE;
+    for (int attempt = 0; attempt < 10 && !initialised && std::getenv("DISPLAY") && *std::getenv("DISPLAY"); ++attempt) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        initialised = glfwInit() == GLFW_TRUE;
+    }
+    if (!initialised) {
         const char* display = std::getenv("DISPLAY");
         throw RenderError("cannot open a window: " + g_glfw_error +
                           (display && *display ? "" : "; DISPLAY is not set (run under Xvfb, or use headless rendering)"));
