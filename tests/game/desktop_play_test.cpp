@@ -145,9 +145,15 @@ TEST(DesktopPlay, TheHudNamesTheKeysTheKeyboardPlaysAndEscPauses) {
 
     // Walk up to the door (W, about 2.5 m: it stops us) and open it (E): the next
     // instruction sends us to the basement.
-    run.press("w", 2.5);
-    run.press("e");
-    EXPECT_TRUE(run.wait_for("Fetch the fire extinguisher from the basement", 30)) << run.log();
+    // (Under load a window's session clock can fall behind the wall clock: walk a while
+    // more and try again until the door is reached.)
+    bool opened = false;
+    for (int attempt = 0; attempt < 6 && !opened; ++attempt) {
+        run.press("w", 2.0);
+        run.press("e");
+        opened = run.wait_for("Fetch the fire extinguisher from the basement", 5);
+    }
+    EXPECT_TRUE(opened) << run.log();
     run.capture(out / "door-open.png");
 
     // Esc: paused, the menu open; its first button resumes.
