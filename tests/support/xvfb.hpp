@@ -39,6 +39,12 @@ public:
         const std::string name = ":" + number;
         previous_ = std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "";
         setenv("DISPLAY", name.c_str(), 1);
+        // And until a real client completes the X handshake (xdotool, when installed): the
+        // socket accepting was not always enough for the first glfwInit.
+        const auto ready_by = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+        if (std::system("command -v xdotool >/dev/null 2>&1") == 0)
+            while (std::system("xdotool getdisplaygeometry >/dev/null 2>&1") != 0 && std::chrono::steady_clock::now() < ready_by)
+                std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     ~Xvfb() {
         if (pid_ > 0) {
