@@ -52,7 +52,8 @@ void TrainingHud::draw(ScreenLayer& out, glm::uvec2 size, double time, const UiI
     // drawn frame is built twice: the first to lay out, the second to keep.
     // Both builds see the input (ImGui takes a click on the frame its button is released,
     // once), and what either does is done.
-    ScreenLayer layout;
+    ScreenLayer& layout = layout_scratch_;  // kept: no allocation per frame once grown
+    layout.clear();
     for (ScreenLayer* target : {&layout, &out}) {
         ui_->begin_frame(size, target == &layout ? dt : 0.0f, input);
         const float scale = ui_->scale();

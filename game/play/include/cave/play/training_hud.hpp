@@ -47,6 +47,7 @@ private:
     const TrainingGame& game_;
     std::unique_ptr<UiContext> ui_;
     double last_time_ = -1;
+    ScreenLayer layout_scratch_;  // the first of a frame's two builds, thrown away
     std::string logged_;  // the last instruction logged
     MenuActions menu_;
     bool quit_ = false;
