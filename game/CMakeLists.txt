@@ -46,6 +46,8 @@ add_custom_target(demo_recording ALL DEPENDS ${CAVE_DEMO_RECORDING})
 # each through the simulated Wii remote, head tracker and GPIO extinguisher, and the recorder keeps the devices' bytes and edges. The main job and the
 # end-to-end tests replay them.
 set(CAVE_SCENARIO_RECORDINGS "")
+# A scenario marking "predicted" effects loads their trained models (below).
+set(CAVE_PREDICTION_DIR ${CMAKE_BINARY_DIR}/content/models/prediction)
 foreach(run residential:pass residential:aim-high residential:squeeze-first residential:no-sweep residential:stand evacuation:pass industrial:pass
         kitchen:blanket kitchen:wet-chemical kitchen:water kitchen:no-power-off)
   string(REPLACE ":" ";" parts ${run})
@@ -58,7 +60,7 @@ foreach(run residential:pass residential:aim-high residential:squeeze-first resi
     COMMAND ${CMAKE_COMMAND} -E env ${CAVE_TOOL_ENV} $<TARGET_FILE:cave> run --scenario ${scenario} --bot ${profile} --no-render --seed 1
             --trainee bot-${profile} --record ${file} --no-records --out ${CMAKE_BINARY_DIR}/recording-runs/${scenario}-${profile}
     DEPENDS cave ${CMAKE_SOURCE_DIR}/content/scenarios/residential.json ${CMAKE_SOURCE_DIR}/content/scenarios/${scenario}.json
-            ${CMAKE_SOURCE_DIR}/content/input/default.json
+            ${CMAKE_SOURCE_DIR}/content/input/default.json ${CAVE_PREDICTION_DIR}/stream/model.json ${CAVE_PREDICTION_DIR}/flare/model.json
     COMMENT "Recording the ${scenario} scenario played by the scripted trainee (${profile})"
     VERBATIM)
   list(APPEND CAVE_SCENARIO_RECORDINGS ${file})
@@ -97,8 +99,8 @@ add_custom_command(
 add_custom_target(textures ALL DEPENDS ${CAVE_TEXTURES_DIR}/flames.png)
 
 # The physics prediction's models (docs/physics.md), trained by our own tool from the
-# effects' simulations: deterministic, nothing downloaded.
-set(CAVE_PREDICTION_DIR ${CMAKE_BINARY_DIR}/content/models/prediction)
+# effects' simulations: deterministic, nothing downloaded. (CAVE_PREDICTION_DIR is set
+# above: the kitchen's recordings need them.)
 add_custom_command(
   OUTPUT ${CAVE_PREDICTION_DIR}/stream/model.json ${CAVE_PREDICTION_DIR}/flare/model.json
   COMMAND $<TARGET_FILE:cave> train-prediction --out ${CAVE_PREDICTION_DIR}

@@ -120,13 +120,13 @@ cave_test(test_console
 # The training game end to end: the bundled scenario recordings replayed headless.
 cave_test(test_training_session
   SOURCES game/training_session_test.cpp game/cli_training_test.cpp game/cli_records_test.cpp game/cli_console_test.cpp game/cli_export_test.cpp game/mcap_cut_test.cpp
-          game/desktop_play_test.cpp game/desktop_loop_test.cpp
+          game/desktop_play_test.cpp game/desktop_loop_test.cpp game/prediction_outcome_test.cpp
   DEPS cave::run cave::records cave::play cave::desktop cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session
        PkgConfig::httplib LABELS e2e LOADS_VULKAN)
 target_compile_definitions(test_training_session PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                          CAVE_RECORDINGS_DIR="${CMAKE_BINARY_DIR}/content/recordings"
                                                          CAVE_MCAP_CHECK_DIR="${CMAKE_SOURCE_DIR}/tools/mcap-check")
-add_dependencies(test_training_session cave scenario_recordings demo_recording)
+add_dependencies(test_training_session cave scenario_recordings demo_recording prediction_models)
 
 # cave debrief: recordings replayed from snapshots, their frames against cave run's, the
 # page in a real browser, the API as an attacker sees it; and the replay's messages.
@@ -231,6 +231,13 @@ cave_test(test_training
   SOURCES game/training/fire_field_test.cpp game/training/extinguisher_test.cpp game/training/pass_detector_test.cpp
           game/training/building_test.cpp game/training/building_smoke_test.cpp game/training/kitchen_test.cpp
   DEPS cave::training LABELS unit)
+
+# Physics prediction inside the game's particle effects, on the build's trained models.
+cave_test(test_particle_prediction
+  SOURCES game/training/particle_prediction_test.cpp
+  DEPS cave::training LABELS unit)
+target_compile_definitions(test_particle_prediction PRIVATE CAVE_PREDICTION_DIR="${CMAKE_BINARY_DIR}/content/models/prediction")
+add_dependencies(test_particle_prediction prediction_models)
 
 cave_test(test_crowd
   SOURCES engine/crowd/contagion_rules_test.cpp engine/crowd/navigation_test.cpp engine/crowd/avoidance_test.cpp

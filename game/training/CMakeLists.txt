@@ -14,4 +14,6 @@ cave_module(training
     src/fire_blanket.cpp
     src/kitchen.cpp
     src/predicted_effects.cpp
+    src/particle_prediction.cpp
+    src/flare_droplets.cpp
   PUBLIC_DEPS cave::core cave::fire_dynamics cave::physics cave::physics_predict)

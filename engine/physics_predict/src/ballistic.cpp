@@ -18,6 +18,8 @@ void advance(const BallisticEffect& e, float keep, vec3& p, vec3& v) {
 
 }  // namespace
 
+void advance_particle(const BallisticEffect& effect, float keep, vec3& p, vec3& v) { advance(effect, keep, p, v); }
+
 Track simulate_track(const BallisticEffect& effect, vec3 v0) {
     Track track;
     track.reserve(effect.samples);

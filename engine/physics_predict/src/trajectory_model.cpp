@@ -83,6 +83,16 @@ void TrajectoryModel::expand() {
         const std::vector<double> w = s.polynomial(monomials_);
         weights_.insert(weights_.end(), w.begin(), w.end());
     }
+    // Output j = coordinate * n + k (libsvm files' order) goes to lane `coordinate` of term k.
+    const std::size_t n = static_cast<std::size_t>(config_.basis_degree) + 1, monomials = monomials_.size();
+    match_weights_.assign(monomials * n, Lanes4{});
+    match_bias_.assign(n, Lanes4{});
+    for (std::size_t j = 0; j < models_->svr.size(); ++j) {
+        const std::size_t c = j / n, term = j % n;
+        match_bias_[term][c] = static_cast<float>(target_mean_[j]);
+        for (std::size_t m = 0; m < monomials; ++m)
+            match_weights_[m * n + term][c] = static_cast<float>(target_scale_[j] * weights_[j * monomials + m]);
+    }
 }
 
 double TrajectoryModel::polynomial_output(std::size_t output, std::span<const double> f) const {
@@ -111,7 +121,10 @@ void TrajectoryModel::make_basis() {
 std::array<double, 6> TrajectoryModel::features(std::span<const vec3> first) const {
     // Where the particle got to halfway through the matched samples and at their end: its
     // speed and direction, and how drag and gravity began to bend them.
-    const vec3 half = first[first.size() / 2] - first[0], end = first.back() - first[0];
+    return scaled(first[first.size() / 2] - first[0], first.back() - first[0]);
+}
+
+std::array<double, 6> TrajectoryModel::scaled(vec3 half, vec3 end) const {
     std::array<double, 6> f = {half.x, half.y, half.z, end.x, end.y, end.z};
     for (std::size_t i = 0; i < f.size(); ++i) f[i] = (f[i] - feature_mean_[i]) / feature_scale_[i];
     return f;
@@ -189,43 +202,62 @@ TrajectoryModel TrajectoryModel::train(std::span<const Track> tracks, const Traj
 }
 
 PredictedTrack TrajectoryModel::match(std::span<const vec3> first) const {
-    PredictedTrack out;
     if (first.size() < config_.matched) throw std::invalid_argument("match needs the first " + std::to_string(config_.matched) + " samples");
-    const auto f = features(first.first(config_.matched));
+    return match(first[config_.matched / 2] - first[0], first[config_.matched - 1] - first[0]);
+}
+
+PredictedTrack TrajectoryModel::match(vec3 half, vec3 end) const {
+    PredictedTrack out;
+    const auto f = scaled(half, end);
     const std::size_t n = static_cast<std::size_t>(config_.basis_degree) + 1;
     // The monomials of the features once, then every SVR's polynomial over them.
     const int d = config_.svr.degree;
-    std::array<std::array<double, 11>, 6> power{};
+    std::array<std::array<float, 11>, 6> power{};
     for (std::size_t j = 0; j < 6; ++j) {
-        power[j][0] = 1.0;
-        for (int e = 1; e <= d; ++e) power[j][static_cast<std::size_t>(e)] = power[j][static_cast<std::size_t>(e - 1)] * f[j];
+        power[j][0] = 1.0f;
+        for (int e = 1; e <= d; ++e) power[j][static_cast<std::size_t>(e)] = power[j][static_cast<std::size_t>(e - 1)] * static_cast<float>(f[j]);
     }
-    std::vector<double> monomial(monomials_.size());
+    std::copy(match_bias_.begin(), match_bias_.end(), out.coefficients.begin());
     for (std::size_t m = 0; m < monomials_.size(); ++m) {
-        double v = 1.0;
+        float v = 1.0f;
         for (std::size_t j = 0; j < 6; ++j) v *= power[j][static_cast<std::size_t>(monomials_[m][j])];
-        monomial[m] = v;
+        const Lanes4* w = &match_weights_[m * n];
+        for (std::size_t k = 0; k < n; ++k) out.coefficients[k] += w[k] * v;
     }
-    for (std::size_t j = 0; j < 3 * n; ++j) {
-        const double* w = &weights_[j * monomials_.size()];
-        double y = 0;
-        for (std::size_t m = 0; m < monomials_.size(); ++m) y += w[m] * monomial[m];
-        out.coefficients[j / n][j % n] = static_cast<float>(target_mean_[j] + target_scale_[j] * y);
-    }
-    out.offset = first[config_.matched - 1] - position(out, config_.matched - 1);
+    const vec3 at = end - position(out, config_.matched - 1);
+    out.offset = Lanes4{at.x, at.y, at.z, 0.0f};
     return out;
-}
-
-vec3 TrajectoryModel::position(const PredictedTrack& track, std::size_t sample) const {
-    const std::size_t n = static_cast<std::size_t>(config_.basis_degree) + 1;
-    const float* t = &basis_[std::min(sample, config_.samples - 1) * n];
-    vec3 p = track.offset;
-    for (std::size_t k = 0; k < n; ++k) p += vec3(track.coefficients[0][k], track.coefficients[1][k], track.coefficients[2][k]) * t[k];
-    return p;
 }
 
 void TrajectoryModel::positions(const PredictedTrack& track, std::span<vec3> out) const {
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = position(track, i);
+}
+
+Aabb TrajectoryModel::remaining_bounds(const PredictedTrack& track, std::size_t from, float margin, std::size_t stride) const {
+    Aabb box{vec3(std::numeric_limits<float>::max()), vec3(-std::numeric_limits<float>::max())};
+    const std::size_t last = config_.samples - 1;
+    for (std::size_t s = std::min(from, last);; s += std::max<std::size_t>(stride, 1)) {
+        const vec3 p = position(track, std::min(s, last));
+        box.min = glm::min(box.min, p), box.max = glm::max(box.max, p);
+        if (s >= last) break;
+    }
+    box.min -= vec3(margin), box.max += vec3(margin);
+    return box;
+}
+
+void TrajectoryModel::remaining_segments(const PredictedTrack& track, std::size_t from, float margin, std::vector<Aabb>& out,
+                                         std::size_t stride) const {
+    out.clear();
+    const std::size_t last = config_.samples - 1;
+    stride = std::max<std::size_t>(stride, 1);
+    vec3 a = position(track, std::min(from, last));
+    for (std::size_t s = std::min(from, last); s < last;) {
+        s = std::min(s + stride, last);
+        const vec3 b = position(track, s);
+        out.push_back({glm::min(a, b) - vec3(margin), glm::max(a, b) + vec3(margin)});
+        a = b;
+    }
+    if (out.empty()) out.push_back({a - vec3(margin), a + vec3(margin)});
 }
 
 std::size_t TrajectoryModel::support_vectors() const {

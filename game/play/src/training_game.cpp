@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "cave/core/hash.hpp"
 #include "cave/ecs/schedule.hpp"
@@ -11,6 +12,7 @@
 #include "cave/play/settings_page.hpp"
 #include "cave/play/training_hud.hpp"
 #include "cave/session/session_input.hpp"
+#include "cave/training/predicted_effects.hpp"
 #include "cave/play/trainee_bot.hpp"
 #include "cave/play/training_visuals.hpp"
 #include "cave/visuals/crowd_mesh.hpp"
@@ -34,11 +36,33 @@ TrainingGame::TrainingGame(training::Scenario scenario, std::uint64_t seed)
       fire_(scenario_.burnables, scenario_.fire),
       extinguisher_(training::extinguisher_spec(scenario_.extinguisher_type)),
       spray_(extinguisher_.spec(), seed ^ 0x5eed5a9a7ull),
+      flare_rng_(Pcg32::from_seed(seed ^ 0xf1a2e0d20ull)),
       rng_(Pcg32::from_seed(seed)) {
     reset();
 }
 
 TrainingGame::~TrainingGame() = default;
+
+std::shared_ptr<const predict::TrajectoryModel> TrainingGame::prediction_model(const std::string& effect) const {
+    if (!scenario_.predicted) return nullptr;
+    const auto& marked = scenario_.predicted->effects;
+    if (std::find(marked.begin(), marked.end(), effect) == marked.end()) return nullptr;
+    const auto it = prediction_models_.find(effect);
+    return it == prediction_models_.end() ? nullptr : it->second;
+}
+
+training::AgentSpray TrainingGame::make_spray() const {
+    training::AgentSpray spray(extinguisher_.spec(), seed_ ^ 0x5eed5a9a7ull);
+    // The stream's model is water-9l's physics (foam-9l's too); other agents fly otherwise.
+    if (auto model = prediction_model("stream"); model && training::stream_model_fits(extinguisher_.spec()))
+        spray.enable_prediction(std::move(model), scenario_.predicted->policy, training::stream_effect().physics.dt);
+    return spray;
+}
+
+void TrainingGame::set_prediction_models(PredictionModels models) {
+    prediction_models_ = std::move(models);
+    spray_ = make_spray();
+}
 
 void TrainingGame::reset() {
     building_ = training::Building(scenario_);
@@ -59,7 +83,9 @@ void TrainingGame::reset() {
         ladder_ = l;
     }
     extinguisher_ = training::Extinguisher(training::extinguisher_spec(scenario_.extinguisher_type));
-    spray_ = training::AgentSpray(extinguisher_.spec(), seed_ ^ 0x5eed5a9a7ull);
+    spray_ = make_spray();
+    flare_.reset();
+    flare_rng_ = Pcg32::from_seed(seed_ ^ 0xf1a2e0d20ull);
     pass_ = training::PassDetector();
     position_ = scenario_.start_position;
     yaw_ = glm::radians(scenario_.start_yaw_deg);
@@ -266,7 +292,7 @@ void TrainingGame::interact() {
             const std::string& type = scenario_.extinguishers[*nearest].type;
             if (type != extinguisher_.spec().name) {
                 extinguisher_ = training::Extinguisher(training::extinguisher_spec(type));
-                spray_ = training::AgentSpray(extinguisher_.spec(), seed_ ^ 0x5eed5a9a7ull);
+                spray_ = make_spray();
             }
             char what[64];
             std::snprintf(what, sizeof what, "%s %.0f kg", extinguisher_.spec().agent.c_str(), static_cast<double>(extinguisher_.spec().capacity_kg));
@@ -343,7 +369,16 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
     // Agent falls until it lands: on the trainee's floor, or from the basket on the ground below.
     const bool aloft = ladder_ && ladder_->in_basket;
     const float landing = aloft ? building_.floor_height(vec2(position_.x, position_.z), position_.y - 0.5f).value_or(0.0f) - 0.5f : position_.y;
+    const vec3 head = head_world(actions);
+    if (spray_.predictor() && std::abs(dt - training::stream_effect().physics.dt) > 1e-6f)
+        throw std::runtime_error("the predicted stream's model was trained at " + std::to_string(training::stream_effect().physics.dt) +
+                                 " s steps; this session steps at " + std::to_string(dt) + " s");
+    spray_.set_head(head);
     spray_.step(dt, kg, nozzle_, aim_direction_, landing, fire_);
+    if (flare_) {
+        flare_->set_head(head);
+        flare_->step();
+    }
     // The hose: from the body to the nozzle in the hand, or lying by the standing extinguisher.
     hose_.step(extinguisher_body(), holding_ ? nozzle_ : scenario_.extinguisher_position + vec3(0.25f, 0.02f, -0.1f),
                holding_ ? position_.y : scenario_.extinguisher_position.y);
@@ -412,7 +447,6 @@ void TrainingGame::step(const ActionMap& actions, double dt_seconds) {
         s.stage = stage_;
         s.hrr_kw = static_cast<float>(smoke_->total_hrr_kw());
         if (oil_) s.oil_c = static_cast<float>(oil_->temperature_c());
-        const vec3 head = head_world(actions);
         const training::SmokeAtPoint air = smoke_->at(head);
         if (air.room >= 0) {  // both above the trainee's feet: what "keep low" is about
             s.layer_height_m = static_cast<float>(air.floor_y + air.layer_height_m) - position_.y;
@@ -552,6 +586,7 @@ std::uint64_t TrainingGame::state_hash() const {
     for (const auto& t : {p.pull, p.aim, p.squeeze, p.sweep, p.squeezed_before_pull}) h.value(t.value_or(-1.0));
     h.string(outcome_.outcome);
     h.value(hose_.state_hash());
+    if (flare_) h.value(flare_->state_hash());
     if (crowd_) h.value(crowd_->state_hash());
     h.value(smoke_->state_hash()).value(exposure_.dose.co).value(exposure_.dose.heat).value(exposure_.head_in_smoke_s);
     if (oil_) h.value(oil_->state_hash()).value(blanket_->state_hash()).value(power_on_);

@@ -3,8 +3,10 @@
 // they do to the fire field, the smoke model and the trainee.
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "cave/play/training_game.hpp"
+#include "cave/training/predicted_effects.hpp"
 
 namespace cave {
 
@@ -42,6 +44,12 @@ void TrainingGame::reset_kitchen() {
         if (building_.solid(b)) solids.push_back({box.min, box.max});
     }
     blanket_ = std::make_unique<training::FireBlanket>(k.blanket, training::kitchen_colliders(k, solids, floor_y));
+    // Flare droplets bounce off the same solids (not the pan they leave, nor the floor:
+    // their physics has it).
+    kitchen_solids_.clear();
+    for (const Collider& c : training::kitchen_colliders(k, solids, floor_y))
+        if (c.kind == Collider::Kind::box) kitchen_solids_.push_back(c);
+    kitchen_floor_y_ = floor_y;
     smoke_->set_oxygen_access(k.pan_surface, oil_->oxygen_access());
 }
 
@@ -141,10 +149,25 @@ void TrainingGame::step_kitchen(double dt) {
                                 static_cast<float>(k.pan.flare_up_radius_m));
             std::snprintf(what, sizeof what, "%s on burning oil at %.0f C", agent.c_str(), oil_->temperature_c());
             event("flare_up", what);
+            throw_flare_droplets();
             break;
     }
     smoke_->set_oxygen_access(k.pan_surface, oil_->oxygen_access());
     smoke_->set_extra_hrr_kw(k.pan_surface, fireball_kw());
+}
+
+void TrainingGame::throw_flare_droplets() {
+    const training::KitchenSpec& k = *scenario_.kitchen;
+    training::PredictedEffect effect = training::flare_effect();
+    const bool fits = std::abs(k.pan.rim_centre.y - kitchen_floor_y_ - effect.physics.floor_below) < 0.01f;
+    if (!flare_) {
+        // The effect's floor is where this kitchen's is (the model is trained for a rim
+        // 0.97 m up); a pan elsewhere throws droplets on the simulation alone.
+        effect.physics.floor_below = k.pan.rim_centre.y - kitchen_floor_y_;
+        flare_.emplace(effect.physics, kitchen_solids_);
+        if (auto model = prediction_model("flare"); model && fits) flare_->enable_prediction(std::move(model), scenario_.predicted->policy);
+    }
+    flare_->burst(k.pan.rim_centre, training::FlareBurst{}, flare_rng_);
 }
 
 double TrainingGame::fireball_kw() const {

@@ -244,6 +244,26 @@ std::optional<KeyFrame> key_frame(const ReportContext& ctx, const std::string& l
     return std::nullopt;
 }
 
+// The physics prediction (docs/physics.md): the effects the scenario marks, whether the
+// session predicted them, and what each predictor decided; null when none is marked.
+Json prediction_json(const TrainingGame& game) {
+    const auto& marked = game.scenario().predicted;
+    if (!marked) return nullptr;
+    const auto counts = [](const training::ParticlePredictor* p) -> Json {
+        if (!p) return nullptr;
+        const training::PredictionCounts& c = p->counts();
+        return {{"matched", c.matched},
+                {"predicted", c.predicted},
+                {"kept_for_the_game", c.kept_for_the_game},
+                {"kept_near_the_head", c.kept_near_the_head},
+                {"back_near_the_head", c.back_near_the_head}};
+    };
+    return {{"effects", marked->effects},
+            {"on", game.prediction_on()},
+            {"stream", counts(game.spray().predictor())},
+            {"flare", counts(game.flare_droplets() ? game.flare_droplets()->predictor() : nullptr)}};
+}
+
 }  // namespace
 
 Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
@@ -310,6 +330,7 @@ Json training_report_json(const TrainingGame& game, const ReportContext& ctx) {
         {"evacuation", evacuation_json(game)},
         {"smoke", smoke_json(game)},
         {"kitchen", kitchen_json(game)},
+        {"prediction", prediction_json(game)},
         {"score", score.total},
         {"pass_mark", game.scenario().pass_mark},
         {"passed", game.passed()},

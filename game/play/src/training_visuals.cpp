@@ -293,6 +293,30 @@ void TrainingVisuals::update(World& world) {
         const float age = spray.ages()[i];
         agent.push_back({spray.positions()[i], 0.06f + 0.35f * age, vec4(0.92f, 0.92f, 0.88f, std::max(0.05f, 0.35f - 0.2f * age))});
     }
+    update_flare_droplets(world);
+}
+
+void TrainingVisuals::update_flare_droplets(World& world) {
+    const training::FlareDroplets* flare = game_.flare_droplets();
+    if (!flare) {
+        if (!droplets_.is_null()) world.get<ParticleSystem>(droplets_).particles.clear();  // a restart
+        return;
+    }
+    if (droplets_.is_null()) {
+        droplets_ = world.create();
+        world.add<Name>(droplets_, Name{"Flare Droplets"});
+        world.add<Transform>(droplets_, Transform{});
+        world.add<RenderOnly>(droplets_, RenderOnly{});
+        world.add<ParticleSystem>(droplets_, ParticleSystem{{}, ParticleBlend::additive});
+    }
+    // Burning oil: bright yellow-orange when thrown, dimming to red as it burns out.
+    auto& drops = world.get<ParticleSystem>(droplets_).particles;
+    drops.clear();
+    const float life = flare->lifetime_s();
+    for (std::size_t i = 0; i < flare->size(); ++i) {
+        const float left = std::max(0.0f, 1.0f - flare->ages()[i] / life);
+        drops.push_back({flare->position(i), 0.035f + 0.02f * left, vec4(1.0f, 0.35f + 0.4f * left, 0.08f, 0.25f + 0.6f * left)});
+    }
 }
 
 void TrainingVisuals::update_kitchen(World& world) {

@@ -18,10 +18,11 @@ namespace {
 constexpr long long max_seed = std::numeric_limits<long long>::max();
 
 const cli::OptionSpec run_spec{
-    {"scene",  "frames",      "seconds",    "fps",          "step-ms",     "seed",    "threads",   "out",           "content",      "size",
-     "camera", "gpu",         "lighting",   "display",      "head",        "yaw",     "mode",      "replay",        "input",        "replay-from",
-     "record", "record-ring", "ring-mb",    "trainee",      "scenario",    "devices", "audio-wav", "audio-layout",  "audio-device", "head-source",
-     "bot",    "every",       "instructor", "resume-frame", "resume-from", "records", "console",   "console-token", "compression",  "prefer-input"},
+    {"scene",        "frames",        "seconds",     "fps",          "step-ms",   "seed",       "threads",      "out",         "content",
+     "size",         "camera",        "gpu",         "lighting",     "display",   "head",       "yaw",          "mode",        "replay",
+     "input",        "replay-from",   "record",      "record-ring",  "ring-mb",   "trainee",    "scenario",     "devices",     "audio-wav",
+     "audio-layout", "audio-device",  "head-source", "bot",          "every",     "instructor", "resume-frame", "resume-from", "records",
+     "console",      "console-token", "compression", "prefer-input", "prediction"},
     {"help", "json", "replay-loop", "from-attachments", "record-foxglove", "no-render", "validation", "window", "no-vsync", "audio", "hrtf",
      "cluster", "wall-images", "banner", "realtime", "wall-windows", "no-records"},
     0};
@@ -86,6 +87,10 @@ void read_values(const cli::Args& args, RunOptions& o) {
     o.window = args.flag("window");
     o.vsync = !args.flag("no-vsync");
     if (const auto device = args.value("prefer-input")) o.prefer_input = *device;
+    if (const auto p = args.value("prediction")) {
+        if (*p != "on" && *p != "off") throw cli::UsageError("--prediction expects on or off, got '" + *p + "'");
+        o.prediction = *p == "on";
+    }
     if (auto size = args.value("size")) o.size = parse_size(*size);
     o.camera = args.value_or("camera", "");
     o.display = args.value("display");
@@ -298,6 +303,10 @@ options:
   --prefer-input D   whose inputs a scenario's instructions name until the player presses
                      something: keyboard, gamepad.0 or wiimote.0 (the start menu's choice;
                      default: the Wii remote if there is one, else the keyboard)
+  --prediction on|off  the particle effects a scenario marks "predicted" (docs/physics.md):
+                     on (default) follows the trained models where a particle cannot
+                     matter, off simulates every particle; a replay does as its recording
+                     did (metadata "prediction")
   --devices LIST     in a window (or on a cluster's master, headless and in real time): the
                      live drivers to use besides keyboard, mouse and gamepad; one that is not
                      there is reported and retried every second (`cave devices` lists them

@@ -1,5 +1,6 @@
 #include "cave/console/console_device.hpp"
 #include "cave/run/run_plan.hpp"
+#include "cave/run/run_prediction.hpp"
 #include "cave/run/run_desktop.hpp"
 
 #include <unistd.h>
@@ -242,6 +243,7 @@ RecordSettings plan_record(const RunOptions& o, const RunPlan& plan) {
     if (plan.training && plan.training->bot) m.extra["bot"] = to_string(plan.training->bot->profile());
     if (plan.training && plan.training->game->one_screen_start()) m.extra["start"] = "one_screen";
     if (!plan.input_settings.empty()) m.extra["input_settings"] = plan.input_settings;
+    if (!plan.prediction.empty()) m.extra["prediction"] = plan.prediction;
     m.seed = s.seed;
     m.trainee = plan.trainee;
     m.engine_version = CAVE_VERSION;
@@ -340,6 +342,7 @@ RunPlan plan_run(const RunOptions& o, MpiLink* link) {
     if (!o.no_render) s.render = plan_render(o, plan);
     plan_desktop_display(o, plan);
     if (plan.training && o.prefer_input) plan.training->game->set_preferred_input(*o.prefer_input);
+    plan_prediction(o, plan);
     // On one screen (a desktop) the held extinguisher and its hose are drawn; in a CAVE the
     // trainee holds the real one.
     // And the HUD: the instruction, time, agent, PASS and the way on the screen itself.

@@ -8,13 +8,18 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "cave/core/config.hpp"
 #include "cave/core/rng.hpp"
 #include "cave/options/args.hpp"
 #include "cave/options/bench_stats.hpp"
 #include "cave/options/content_paths.hpp"
+#include "cave/training/building.hpp"
+#include "cave/training/extinguisher.hpp"
 #include "cave/training/fire_field.hpp"
+#include "cave/training/flare_droplets.hpp"
+#include "cave/training/kitchen.hpp"
 #include "cave/training/scenario.hpp"
 #include "cave/tools/tool_commands.hpp"
 #include "cave/training/predicted_effects.hpp"
@@ -67,6 +72,17 @@ options:
                  copy each run); a predicted particle only tests its curve against the
                  burning box (what the switch back to simulation would need). Adds
                  "simulated_fire_ms", "predicted_fire_ms" and "ratio_fire".
+  --session S    also time the effect as a session runs it, through the game's classes,
+                 prediction off against on (particle_prediction.hpp's switch, the
+                 scenario's "predicted" policy): the stream as water-9l sprayed 3 s from
+                 S's stand-off point along each event's direction (AgentSpray, the fire
+                 field asked about every simulated particle), the flare as a burst of 300
+                 droplets out of S's pan (FlareDroplets, bouncing off its solids). Adds
+                 "session": {"simulated_ms", "predicted_ms", "ratio", "particles",
+                 "predicted", "kept_for_the_game", "kept_near_the_head", "events": [...]},
+                 and the same with every particle predicted after its match whatever
+                 it meets (what a predicted particle costs where prediction applies):
+                 "all_predicted_ms", "ratio_all_predicted".
 )";
 
 std::filesystem::path default_model_dir(const std::string& effect) {
@@ -201,6 +217,153 @@ std::pair<double, double> time_case_with_fire(const predict::BallisticEffect& e,
     return {median(simulated_ms), median(predicted_ms)};
 }
 
+// --session: the effect timed as a session runs it, through the game's own classes, with
+// prediction off (every particle simulated) and on (particle_prediction.hpp's switch):
+// the stream as AgentSpray sprays water-9l from the scenario's stand-off point along each
+// test event's direction for 3 s, asking the fire field about every simulated particle;
+// the flare as FlareDroplets throws bursts out of the kitchen's pan, bouncing off the
+// solids near the stove. The head stands 1.7 m up at the stand-off point.
+struct SessionRun {
+    double ms = 0;
+    std::uint64_t particle_steps = 0;
+    training::PredictionCounts counts;
+};
+
+struct SessionSetup {
+    training::Scenario scenario;
+    training::FireField field;
+    vec3 stand{0.0f}, head{0.0f};
+    std::vector<Collider> solids;
+    float floor_y = 0;
+};
+
+SessionSetup session_setup(const std::filesystem::path& scenario_file) {
+    SessionSetup s{training::load_scenario(scenario_file), training::FireField({}, {}), {}, {}, {}, 0};
+    s.field = training::FireField(s.scenario.burnables, s.scenario.fire);
+    for (const vec3& p : s.scenario.ignite_at) s.field.ignite_nearest(p);
+    s.stand = vec3(s.scenario.standoff.position.x, 0.0f, s.scenario.standoff.position.y);
+    s.head = s.stand + vec3(0.0f, 1.7f, 0.0f);
+    if (s.scenario.kitchen) {
+        const training::Building building(s.scenario);
+        std::vector<Aabb> solids;
+        for (std::size_t b = 0; b < building.boxes().size(); ++b) {
+            const training::Box3& box = building.boxes()[b];
+            if (box.name == s.scenario.kitchen->stove) s.floor_y = box.min.y;
+            if (building.solid(b)) solids.push_back({box.min, box.max});
+        }
+        for (const Collider& c : training::kitchen_colliders(*s.scenario.kitchen, solids, s.floor_y))
+            if (c.kind == Collider::Kind::box) s.solids.push_back(c);
+    }
+    return s;
+}
+
+SessionRun run_stream(const SessionSetup& setup, const std::shared_ptr<const predict::TrajectoryModel>& model, vec3 aim,
+                      const training::PredictionPolicy& policy) {
+    const training::ExtinguisherSpec spec = training::extinguisher_spec("water-9l");
+    training::AgentSpray spray(spec, 11);
+    if (model) spray.enable_prediction(model, policy, 0.01f);
+    spray.set_head(setup.head);
+    training::FireField field = setup.field;
+    const vec3 nozzle = setup.head + vec3(0.0f, -0.5f, 0.0f) + 0.5f * glm::normalize(vec3(aim.x, 0.0f, aim.z));
+    const float kg = spec.capacity_kg / spec.discharge_s * 0.01f;
+    SessionRun run;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int step = 0; step < 460; ++step) {  // 3 s of spraying, then its last particles' 1.6 s
+        spray.step(0.01f, step < 300 ? kg : 0.0f, nozzle, aim, setup.floor_y, field);
+        run.particle_steps += spray.size();
+    }
+    run.ms = ms_since(t0);
+    if (spray.predictor()) run.counts = spray.predictor()->counts();
+    return run;
+}
+
+SessionRun run_flare(const SessionSetup& setup, const std::shared_ptr<const predict::TrajectoryModel>& model, std::uint64_t seed,
+                     const training::PredictionPolicy& policy) {
+    training::PredictedEffect effect = training::flare_effect();
+    const vec3 rim = setup.scenario.kitchen->pan.rim_centre;
+    effect.physics.floor_below = rim.y - setup.floor_y;
+    training::FlareDroplets droplets(effect.physics, setup.solids);
+    if (model) droplets.enable_prediction(model, policy);
+    droplets.set_head(setup.head);
+    Pcg32 rng = Pcg32::from_seed(seed);
+    SessionRun run;
+    const auto t0 = std::chrono::steady_clock::now();
+    droplets.burst(rim, training::FlareBurst{}, rng);
+    for (std::size_t step = 0; step < effect.physics.samples; ++step) {
+        droplets.step();
+        run.particle_steps += droplets.size();
+    }
+    run.ms = ms_since(t0);
+    if (droplets.predictor()) run.counts = droplets.predictor()->counts();
+    return run;
+}
+
+Json time_in_session(const std::string& effect, const std::shared_ptr<const predict::TrajectoryModel>& model, const std::filesystem::path& scenario,
+                     const std::vector<Case>& cases, int runs) {
+    const SessionSetup setup = session_setup(scenario);
+    if (effect == "flare" && !setup.scenario.kitchen)
+        throw cli::UsageError("--session: the flare needs a scenario with a kitchen (its pan and solids): " + scenario.string());
+    const training::PredictionPolicy policy = setup.scenario.predicted ? setup.scenario.predicted->policy : training::PredictionPolicy{};
+    Json events = Json::array();
+    double off_total = 0, on_total = 0, all_total = 0;
+    training::PredictionCounts counts;
+    std::uint64_t steps_off = 0;
+    for (const Case& c : cases) {
+        if (c.force != 0) continue;  // one run per event: the session's own speeds
+        std::vector<double> off_ms, on_ms, all_ms;
+        SessionRun off, on, all;
+        training::PredictionPolicy everything = policy;
+        everything.predict_everything = true;
+        const auto run = [&](const std::shared_ptr<const predict::TrajectoryModel>& m, const training::PredictionPolicy& p) {
+            const vec3 aim = glm::normalize(c.v0.front());
+            return effect == "stream" ? run_stream(setup, m, aim, p) : run_flare(setup, m, 100 + static_cast<std::uint64_t>(c.event), p);
+        };
+        for (int r = 0; r < runs; ++r) {
+            off = run(nullptr, policy);
+            on = run(model, policy);
+            all = run(model, everything);
+            off_ms.push_back(off.ms);
+            on_ms.push_back(on.ms);
+            all_ms.push_back(all.ms);
+        }
+        const double a = median(off_ms), b = median(on_ms), every = median(all_ms);
+        off_total += a, on_total += b, all_total += every, steps_off += off.particle_steps;
+        counts.matched += on.counts.matched, counts.predicted += on.counts.predicted;
+        counts.kept_for_the_game += on.counts.kept_for_the_game, counts.kept_near_the_head += on.counts.kept_near_the_head;
+        counts.back_near_the_head += on.counts.back_near_the_head;
+        events.push_back({{"event", c.event},
+                          {"simulated_ms", a},
+                          {"predicted_ms", b},
+                          {"ratio", a > 0 ? b / a : 0.0},
+                          {"all_predicted_ms", every},
+                          {"particles", on.counts.matched},
+                          {"predicted", on.counts.predicted},
+                          {"kept_for_the_game", on.counts.kept_for_the_game},
+                          {"kept_near_the_head", on.counts.kept_near_the_head},
+                          {"back_near_the_head", on.counts.back_near_the_head}});
+    }
+    const double ratio = off_total > 0 ? on_total / off_total : 0.0, ratio_all = off_total > 0 ? all_total / off_total : 0.0;
+    std::printf(
+        "in a session (%s): every particle simulated %.3f ms, predicted where it cannot matter %.3f ms: ratio %.2f; %.0f %% of the particles "
+        "predicted (median of %d runs)\n",
+        scenario.stem().string().c_str(), off_total, on_total, ratio,
+        counts.matched ? 100.0 * static_cast<double>(counts.predicted) / static_cast<double>(counts.matched) : 0.0, runs);
+    std::printf("  every particle predicted after its match (what prediction costs where it applies): %.3f ms: ratio %.2f\n", all_total, ratio_all);
+    return {{"scenario", scenario.stem().string()},
+            {"events", events},
+            {"simulated_ms", off_total},
+            {"predicted_ms", on_total},
+            {"ratio", ratio},
+            {"all_predicted_ms", all_total},
+            {"ratio_all_predicted", ratio_all},
+            {"simulated_ns_per_particle_step", steps_off ? 1e6 * off_total / static_cast<double>(steps_off) : 0.0},
+            {"particles", counts.matched},
+            {"predicted", counts.predicted},
+            {"kept_for_the_game", counts.kept_for_the_game},
+            {"kept_near_the_head", counts.kept_near_the_head},
+            {"back_near_the_head", counts.back_near_the_head}};
+}
+
 // The paper's Fig. 2 for one event: energy over time, simulated and predicted.
 void write_energy_svg(const std::string& file, const std::string& effect, const predict::BallisticEffect& e, const std::vector<double>& simulated,
                       const std::vector<double>& predicted) {
@@ -259,7 +422,7 @@ int cmd_train_prediction(const std::vector<std::string>& argv) {
 }
 
 int cmd_predict_check(const std::vector<std::string>& argv) {
-    const cli::Args args(argv, {{"effect", "model", "json", "svg", "runs", "seed", "fire", "content"}, {"help"}, 0});
+    const cli::Args args(argv, {{"effect", "model", "json", "svg", "runs", "seed", "fire", "content", "session"}, {"help"}, 0});
     if (args.flag("help")) {
         std::cout << check_usage;
         return 0;
@@ -277,7 +440,8 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
     const std::filesystem::path model_dir = args.value("model") ? std::filesystem::path(*args.value("model")) : default_model_dir(*name);
     if (!std::filesystem::exists(model_dir / "model.json"))
         throw std::runtime_error(model_dir.string() + ": no trained model (cave train-prediction --out " + model_dir.parent_path().string() + ")");
-    const predict::TrajectoryModel model = predict::TrajectoryModel::load(model_dir);
+    const auto shared_model = std::make_shared<const predict::TrajectoryModel>(predict::TrajectoryModel::load(model_dir));
+    const predict::TrajectoryModel& model = *shared_model;
     if (model.config().samples != effect.physics.samples)
         throw std::runtime_error((model_dir / "model.json").string() + ": samples: the model's tracks are not this effect's (train it again)");
     const predict::BallisticEffect& e = effect.physics;
@@ -343,6 +507,9 @@ int cmd_predict_check(const std::vector<std::string>& argv) {
         std::printf("with the %s fire field's queries: simulated %.3f ms, predicted %.3f ms: ratio %.2f\n", args.value("fire")->c_str(),
                     simulated_fire_total, predicted_fire_total, j["ratio_fire"].get<double>());
     }
+    if (const auto scenario = args.value("session"))
+        j["session"] = time_in_session(*name, shared_model, training::scenario_file(find_content_dir(args.value("content")), *scenario),
+                                       test_cases(effect, seed), runs);
     std::optional<std::string> svg = args.value("svg");
     if (const auto json = args.value("json")) {
         std::ofstream(*json) << j.dump(2) << "\n";

@@ -74,7 +74,42 @@ void AgentSpray::emit(float kg, vec3 nozzle, vec3 direction) {
     }
 }
 
+void AgentSpray::enable_prediction(std::shared_ptr<const predict::TrajectoryModel> model, PredictionPolicy policy, float dt) {
+    predictor_ = std::make_unique<ParticlePredictor>(std::move(model), policy, dt);
+    track_.assign(position_.size(), ParticleTrack{});
+    for (std::size_t i = 0; i < position_.size(); ++i) track_[i].track = ParticleTrack::simulated_to_the_end;  // already under way
+}
+
+void AgentSpray::move_particle(std::size_t to, std::size_t from) {
+    position_[to] = position_[from];
+    velocity_[to] = velocity_[from];
+    mass_[to] = mass_[from];
+    age_[to] = age_[from];
+    floor_[to] = floor_[from];
+}
+
+void AgentSpray::keep_first(std::size_t n) {
+    position_.resize(n);
+    velocity_.resize(n);
+    mass_.resize(n);
+    age_.resize(n);
+    floor_.resize(n);
+}
+
+void AgentSpray::count_hit(AgentHit hit, float kg) {
+    switch (hit) {
+        case AgentHit::base: account_.on_base += static_cast<double>(kg); break;
+        case AgentHit::tip: account_.on_tips += static_cast<double>(kg); break;
+        case AgentHit::fuel: account_.on_fuel += static_cast<double>(kg); break;
+        case AgentHit::none: break;
+    }
+}
+
 void AgentSpray::step(float dt, float kg, vec3 nozzle, vec3 direction, float floor_y, FireField& fire) {
+    if (predictor_) {
+        step_predicted(dt, kg, nozzle, direction, floor_y, fire);
+        return;
+    }
     const std::size_t before = position_.size();
     if (kg > 0.0f) emit(kg, nozzle, direction);
     for (std::size_t i = before; i < position_.size(); ++i) floor_[i] = floor_y;
@@ -87,25 +122,54 @@ void AgentSpray::step(float dt, float kg, vec3 nozzle, vec3 direction, float flo
         age_[i] += dt;
         const AgentHit hit = fire.apply_agent(position_[i], mass_[i], spec_.cooling_per_kg_m2);
         bool gone = hit != AgentHit::none || age_[i] > spec_.particle_lifetime_s || position_[i].y < floor_[i];
-        switch (hit) {
-            case AgentHit::base: account_.on_base += static_cast<double>(mass_[i]); break;
-            case AgentHit::tip: account_.on_tips += static_cast<double>(mass_[i]); break;
-            case AgentHit::fuel: account_.on_fuel += static_cast<double>(mass_[i]); break;
-            case AgentHit::none: break;
-        }
+        count_hit(hit, mass_[i]);
         if (gone) continue;
-        position_[out] = position_[i];
-        velocity_[out] = velocity_[i];
-        mass_[out] = mass_[i];
-        age_[out] = age_[i];
-        floor_[out] = floor_[i];
+        move_particle(out, i);
         ++out;
     }
-    position_.resize(out);
-    velocity_.resize(out);
-    mass_.resize(out);
-    age_.resize(out);
-    floor_.resize(out);
+    keep_first(out);
+}
+
+// step() with prediction on: the same physics for the simulated particles, the curve for
+// the predicted ones (which, by the predictor's test, cannot reach the fire: not asked).
+void AgentSpray::step_predicted(float dt, float kg, vec3 nozzle, vec3 direction, float floor_y, FireField& fire) {
+    const std::size_t before = position_.size();
+    if (kg > 0.0f) emit(kg, nozzle, direction);
+    track_.resize(position_.size());
+    for (std::size_t i = before; i < position_.size(); ++i) {
+        floor_[i] = floor_y;
+        track_[i] = ParticleTrack{};
+        track_[i].start = position_[i];
+    }
+    const std::span<const Aabb> matters = fire.agent_reach();
+    const vec3 gravity(0, -9.81f * spec_.gravity_scale, 0);
+    const float keep = std::exp(-spec_.drag_per_s * dt);
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < position_.size(); ++i) {
+        ParticleTrack& track = track_[i];
+        AgentHit hit = AgentHit::none;
+        if (track.predicted()) {
+            // On the curve (or, near the head, handed back to the simulation from the next step).
+            predictor_->predicted_step(track, position_[i], velocity_[i], head_);
+        } else {
+            velocity_[i] = velocity_[i] * keep + gravity * dt;
+            position_[i] += velocity_[i] * dt;
+            hit = fire.apply_agent(position_[i], mass_[i], spec_.cooling_per_kg_m2);
+            predictor_->after_simulated_step(track, position_[i], matters, head_);
+        }
+        age_[i] += dt;
+        const bool gone = hit != AgentHit::none || age_[i] > spec_.particle_lifetime_s || position_[i].y < floor_[i];
+        count_hit(hit, mass_[i]);
+        if (gone) {
+            predictor_->release(track);
+            continue;
+        }
+        move_particle(out, i);
+        track_[out] = track;
+        ++out;
+    }
+    keep_first(out);
+    track_.resize(out);
 }
 
 std::uint64_t AgentSpray::state_hash() const {

@@ -18,6 +18,14 @@ constexpr float below_surface_m = 0.12f;  // a column starts a little under its 
 FireField::FireField(std::vector<BurnableSurface> surfaces, FireParams params) : surfaces_(std::move(surfaces)), params_(params) {
     build_cells();
     build_neighbours();
+    agent_reach_.assign(surfaces_.size(), Aabb{});
+    for (std::size_t i = 0; i < centre_.size(); ++i) {
+        // apply_agent's test: horizontally within the cell's radius, at most below_surface_m under it.
+        const float r = 0.6f * std::sqrt(area_[i]) + 0.05f;
+        Aabb& box = agent_reach_[surface_[i]];
+        box.add(centre_[i] - vec3(r, below_surface_m, r));
+        box.add(centre_[i] + vec3(r, 1e6f, r));
+    }
     stats_stale_ = true;
 }
 

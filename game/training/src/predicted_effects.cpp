@@ -20,13 +20,19 @@ PredictedEffect stream_effect() {
     return e;
 }
 
+bool stream_model_fits(const ExtinguisherSpec& spec) {
+    const ExtinguisherSpec water = extinguisher_spec("water-9l");
+    return spec.drag_per_s == water.drag_per_s && spec.gravity_scale == water.gravity_scale && spec.muzzle_speed == water.muzzle_speed &&
+           spec.particle_lifetime_s == water.particle_lifetime_s && spec.cone_half_angle_deg == water.cone_half_angle_deg;
+}
+
 PredictedEffect flare_effect() {
     PredictedEffect e;
     e.name = "flare";
     e.physics.dt = 0.01f;
     e.physics.samples = 150;  // 1.5 s: the droplets burn out
     e.physics.drag_per_s = 1.5f;  // mm-sized droplets
-    e.physics.floor_below = 0.9f;  // a stove top's height over the kitchen floor
+    e.physics.floor_below = 0.97f;  // the kitchen's pan rim over its floor (content/scenarios/kitchen.json)
     e.physics.restitution = 0.3f, e.physics.friction = 0.7f;
     e.train_speed_lo = 1.0f, e.train_speed_hi = 7.0f;
     e.test_speed_lo = 2.0f, e.test_speed_hi = 6.0f;

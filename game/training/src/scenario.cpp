@@ -1,5 +1,7 @@
 #include "cave/training/scenario.hpp"
 
+#include "cave/training/predicted_effects.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -312,9 +314,9 @@ Scenario load_scenario(const std::filesystem::path& file) {
     const JsonDocument doc = load_merged(file);
     const ConfigNode root(doc);
     root.expect_object();
-    root.expect_only({"name",  "title",      "summary", "description",  "scene",     "time_limit_s", "start",  "floors",
-                      "walls", "doors",      "boxes",   "extinguisher", "fire",      "instructions", "route",  "standoff",
-                      "goal",  "evacuation", "targets", "ladder",       "pass_mark", "smoke",        "routes", "kitchen"});
+    root.expect_only({"name",    "title",  "summary",      "description", "scene",        "time_limit_s", "start",    "floors", "walls",
+                      "doors",   "boxes",  "extinguisher", "fire",        "instructions", "route",        "standoff", "goal",   "evacuation",
+                      "targets", "ladder", "pass_mark",    "smoke",       "routes",       "kitchen",      "predicted"});
     Scenario s;
     s.file = file;
     s.name = root.get<std::string>("name");
@@ -433,6 +435,21 @@ Scenario load_scenario(const std::filesystem::path& file) {
         std::vector<std::string> box_names;
         for (const BoxSpec& b : s.boxes) box_names.push_back(b.name);
         s.kitchen = read_kitchen(*kitchen, s.burnables, box_names);
+    }
+    if (const auto predicted = root.find("predicted")) {
+        predicted->expect_only({"effects", "near_head_m", "margin_m"});
+        Scenario::Prediction p;
+        const std::vector<std::string> known = predicted_effect_names();
+        for (const ConfigNode& e : (*predicted)["effects"].elements()) {
+            const std::string name = e.as_string();
+            if (std::find(known.begin(), known.end(), name) == known.end()) e.fail("no predicted effect '" + name + "' (there are: stream, flare)");
+            p.effects.push_back(name);
+        }
+        p.policy.near_head_m = predicted->get_or("near_head_m", p.policy.near_head_m);
+        if (!(p.policy.near_head_m >= 0)) (*predicted)["near_head_m"].fail("expected metres >= 0");
+        p.policy.margin_m = predicted->get_or("margin_m", p.policy.margin_m);
+        if (!(p.policy.margin_m >= 0)) (*predicted)["margin_m"].fail("expected metres >= 0");
+        s.predicted = std::move(p);
     }
     return s;
 }

@@ -131,6 +131,21 @@ TEST(TrajectoryModel, ThePolynomialFormIsTheSupportVectorExpansion) {
     }
 }
 
+TEST(TrajectoryModel, TheRemainingBoundsHoldTheRestOfTheTrack) {
+    // What a session asks before it trusts a prediction: the box must hold where the
+    // particle really goes from the match on (and not where it was before).
+    const BallisticEffect e = flare();
+    const TrajectoryModel model = TrajectoryModel::train(grid(e, 1.0f, 7.0f, 32, 4), config(e));
+    const std::size_t from = model.config().matched;
+    for (const vec3 v : {vec3(1, 4, 2), vec3(-3, 1, 0.5f), vec3(0.2f, 2, 5), vec3(4, 0.5f, -1)}) {
+        const Track t = simulate_track(e, v);
+        const Aabb box = model.remaining_bounds(model.match(t), from, 0.1f);
+        for (std::size_t s = from; s < t.size(); ++s)
+            EXPECT_TRUE(glm::all(glm::greaterThanEqual(t[s], box.min)) && glm::all(glm::lessThanEqual(t[s], box.max))) << s;
+        EXPECT_FALSE(glm::all(glm::greaterThanEqual(t[0], box.min)) && glm::all(glm::lessThanEqual(t[0], box.max))) << "the start is behind it";
+    }
+}
+
 TEST(TrajectoryModel, BadTrainingInputIsRefused) {
     const BallisticEffect e = stream();
     auto tracks = grid(e, 4.0f, 14.0f, 8, 2);

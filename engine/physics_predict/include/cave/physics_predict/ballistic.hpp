@@ -27,6 +27,10 @@ using Track = std::vector<vec3>;
 // One particle's track, from velocity v0.
 Track simulate_track(const BallisticEffect& effect, vec3 v0);
 
+// One particle one step, relative to where the track began (`keep` = exp(-drag dt)): what
+// simulate_track does per sample, for an effect that keeps its particles itself.
+void advance_particle(const BallisticEffect& effect, float keep, vec3& p, vec3& v);
+
 // Advances particles by one step in place (what the full simulation does per frame).
 void step_particles(const BallisticEffect& effect, std::vector<vec3>& position, std::vector<vec3>& velocity);
 

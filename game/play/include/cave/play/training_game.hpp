@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +28,7 @@
 #include "cave/training/fire_blanket.hpp"
 #include "cave/training/oil_pan.hpp"
 #include "cave/training/fire_field.hpp"
+#include "cave/training/flare_droplets.hpp"
 #include "cave/training/pass_detector.hpp"
 #include "cave/training/scenario.hpp"
 #include "cave/training/score.hpp"
@@ -143,6 +145,14 @@ public:
     const training::BuildingSmoke& smoke() const { return *smoke_; }
     const SmokeExposure& exposure() const { return exposure_; }
     const training::AgentSpray& spray() const { return spray_; }
+    // Burning oil a flare-up threw out of the pan (none before one).
+    const training::FlareDroplets* flare_droplets() const { return flare_ ? &*flare_ : nullptr; }
+    // The trained models of the scenario's predicted effects ("predicted", docs/physics.md),
+    // by effect name; the run plan loads them (build/content/models/prediction). Without
+    // them, or for an effect the scenario does not mark, everything is simulated.
+    using PredictionModels = std::map<std::string, std::shared_ptr<const predict::TrajectoryModel>>;
+    void set_prediction_models(PredictionModels models);
+    bool prediction_on() const { return !prediction_models_.empty(); }
     // The kitchen (none elsewhere): the pan of oil, the fire blanket, the stove's power.
     const training::OilPan* oil() const { return oil_ ? &*oil_ : nullptr; }
     const training::FireBlanket* blanket() const { return blanket_.get(); }
@@ -222,6 +232,7 @@ private:
     void reset_kitchen();
     bool interact_kitchen();  // the stove's switch, the blanket: true when one was used
     void step_kitchen(double dt);
+    void throw_flare_droplets();  // the flare-up's burning oil, out of the pan
     // The fireball's heat on the head: radiant kW/m^2 and, inside it, the gas temperature.
     void fireball_at(vec3 head, double& radiant_kw_m2, double& temp_c) const;
     bool fire_out() const;  // nothing burns or glows, and the oil is below its autoignition
@@ -240,6 +251,13 @@ private:
     SmokeExposure exposure_;
     training::Extinguisher extinguisher_;
     training::AgentSpray spray_;
+    PredictionModels prediction_models_;
+    std::vector<Collider> kitchen_solids_;  // what flare droplets bounce off
+    float kitchen_floor_y_ = 0;
+    std::optional<training::FlareDroplets> flare_;
+    Pcg32 flare_rng_;
+    training::AgentSpray make_spray() const;  // this extinguisher's, predicted where the scenario says
+    std::shared_ptr<const predict::TrajectoryModel> prediction_model(const std::string& effect) const;
     training::PassDetector pass_;
     Pcg32 rng_;
     std::shared_ptr<TraineeBot> bot_;

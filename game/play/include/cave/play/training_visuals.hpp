@@ -33,7 +33,9 @@ private:
     void update_text(World& world);
     void update_smoke(World& world);
     void update_kitchen(World& world);
+    void update_flare_droplets(World& world);
     AssetStore& assets_;
+    Entity droplets_;  // made at the first flare-up (entities before it keep their ids)
     double flipbook_frames_ = 1, flipbook_fps_ = 24;  // the flames' flip-book
     Entity blanket_, stands_;
     MeshHandle blanket_mesh_;

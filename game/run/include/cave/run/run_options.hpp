@@ -62,6 +62,7 @@ struct RunOptions {
     bool window = false;
     bool vsync = true;
     std::optional<std::string> prefer_input;  // --prefer-input: the device the instructions name at first
+    std::optional<bool> prediction;  // --prediction on|off; none: on (a replay: as recorded)
     std::optional<std::pair<std::uint32_t, std::uint32_t>> size;
     std::string camera;  // empty: the scene's primary camera
     std::optional<std::string> display;

@@ -58,6 +58,9 @@ struct RunPlan {
     std::shared_ptr<DesktopSettings> desktop;
     ActionMapConfig desktop_base_actions;
     std::string input_settings;
+    // The scenario's predicted effects, as the session runs them (run_prediction.hpp):
+    // "on" or "off" ("" when the scenario marks none); kept in the recording's metadata.
+    std::string prediction;
     // Called once the session's recording is closed (report attached), before the training
     // record takes its hash: cave run --record-foxglove adds the Foxglove channels there.
     std::function<void(const std::filesystem::path& recording)> after_recording_closed;

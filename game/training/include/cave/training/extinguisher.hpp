@@ -3,12 +3,14 @@
 // and the spray it throws -- agent particles leaving the nozzle in a cone, falling under
 // gravity against air drag, and giving their agent to the fire field where they meet it.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "cave/core/math.hpp"
 #include "cave/core/rng.hpp"
 #include "cave/training/fire_field.hpp"
+#include "cave/training/particle_prediction.hpp"
 
 namespace cave::training {
 
@@ -55,8 +57,20 @@ public:
     std::span<const float> ages() const { return age_; }
     std::uint64_t state_hash() const;
 
+    // Physics prediction (particle_prediction.hpp): particles whose rest cannot reach the
+    // fire's surfaces nor come near the head follow the model's curve after their first
+    // samples. The model must be this spray's physics at `dt` (stream_effect matches
+    // water-9l and foam-9l at 10 ms).
+    void enable_prediction(std::shared_ptr<const predict::TrajectoryModel> model, PredictionPolicy policy, float dt);
+    const ParticlePredictor* predictor() const { return predictor_.get(); }
+    void set_head(vec3 head) { head_ = head; }
+
 private:
     void emit(float kg, vec3 nozzle, vec3 direction);
+    void step_predicted(float dt, float kg, vec3 nozzle, vec3 direction, float floor_y, FireField& fire);
+    void move_particle(std::size_t to, std::size_t from);  // the per-particle arrays (not the tracks)
+    void keep_first(std::size_t n);
+    void count_hit(AgentHit hit, float kg);
     ExtinguisherSpec spec_;
     Pcg32 rng_;
     double particle_kg_;
@@ -64,6 +78,9 @@ private:
     std::vector<vec3> position_, velocity_;
     std::vector<float> mass_, age_, floor_;
     AgentAccount account_;
+    std::unique_ptr<ParticlePredictor> predictor_;
+    std::vector<ParticleTrack> track_;  // per particle, while prediction is on
+    vec3 head_{0.0f};
 };
 
 // The extinguisher's state: what the lever does depends on the pin, the charge and a

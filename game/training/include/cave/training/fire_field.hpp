@@ -137,6 +137,10 @@ public:
     Aabb burning_bounds(const std::vector<bool>& surfaces) const;
     bool out(const std::vector<bool>& surfaces) const;
     std::uint32_t cell_surface(std::uint32_t cell) const { return surface_[cell]; }
+    // Per surface, the box a particle must be in for apply_agent to find any of its cells --
+    // their columns, from a little under the fuel up without bound (flames grow) -- whether
+    // they burn now or not: a particle that never enters one cannot matter to the fire.
+    std::span<const Aabb> agent_reach() const { return agent_reach_; }
     // A hash of every cell's state, for the session's state hash.
     std::uint64_t state_hash() const;
 
@@ -159,6 +163,7 @@ private:
     std::vector<FireClass> class_;
     std::vector<std::uint32_t> surface_;
     std::vector<double> agent_on_surface_;
+    std::vector<Aabb> agent_reach_;  // per surface
     std::vector<std::uint32_t> neighbour_start_, neighbours_;
     std::vector<float> neighbour_weight_;
     // The lookup grid (cells by bucket).

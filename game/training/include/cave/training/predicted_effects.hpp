@@ -10,6 +10,7 @@
 
 #include "cave/physics_predict/ballistic.hpp"
 #include "cave/physics_predict/trajectory_model.hpp"
+#include "cave/training/extinguisher.hpp"
 
 namespace cave::training {
 
@@ -24,6 +25,9 @@ struct PredictedEffect {
 };
 
 PredictedEffect stream_effect();  // water-9l's stream (extinguisher.cpp's spec)
+// Whether an extinguisher's spray flies as the stream effect's particles do (water-9l and
+// foam-9l): the only sprays its model may predict.
+bool stream_model_fits(const ExtinguisherSpec& spec);
 PredictedEffect flare_effect();  // the droplets of burning oil water throws out of a pan
 std::vector<std::string> predicted_effect_names();
 PredictedEffect predicted_effect(const std::string& name);  // throws std::invalid_argument

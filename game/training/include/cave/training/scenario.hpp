@@ -18,6 +18,7 @@
 #include "cave/training/extinguisher.hpp"
 #include "cave/training/fire_field.hpp"
 #include "cave/training/kitchen.hpp"
+#include "cave/training/particle_prediction.hpp"
 
 namespace cave::training {
 
@@ -191,6 +192,13 @@ struct Scenario {
     std::optional<EvacuationSpec> evacuation;
     std::optional<SmokeSpec> smoke;  // none: no rooms to fill (outdoors)
     std::optional<KitchenSpec> kitchen;  // the pan of oil, the stove's switch, the blanket
+    // Particle effects a session predicts rather than simulates where it cannot matter
+    // ("predicted": {"effects": ["stream", "flare"], "near_head_m", "margin_m"}; docs/physics.md).
+    struct Prediction {
+        std::vector<std::string> effects;
+        PredictionPolicy policy;
+    };
+    std::optional<Prediction> predicted;
     // The route a scripted trainee of this profile follows (its own, else `route`).
     const std::vector<RouteStep>& route_for(const std::string& profile) const;
 };
