@@ -175,6 +175,7 @@ void AgentSpray::step_predicted(float dt, float kg, vec3 nozzle, vec3 direction,
 std::uint64_t AgentSpray::state_hash() const {
     StateHasher h;
     h.span(std::span<const vec3>(position_)).span(std::span<const vec3>(velocity_)).value(account_.used).value(account_.on_base);
+    if (predictor_) hash_counts(h, predictor_->counts());  // what was predicted, even once every particle has gone
     return h.digest();
 }
 

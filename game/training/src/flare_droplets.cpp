@@ -115,6 +115,7 @@ void FlareDroplets::enable_prediction(std::shared_ptr<const predict::TrajectoryM
 std::uint64_t FlareDroplets::state_hash() const {
     StateHasher h;
     h.value(origin_).span(std::span<const vec3>(position_)).span(std::span<const vec3>(velocity_));
+    if (predictor_) hash_counts(h, predictor_->counts());
     return h.digest();
 }
 

@@ -4,6 +4,10 @@
 
 namespace cave::training {
 
+void hash_counts(StateHasher& h, const PredictionCounts& c) {
+    h.value(c.matched).value(c.predicted).value(c.kept_for_the_game).value(c.kept_near_the_head).value(c.back_near_the_head);
+}
+
 float distance_to_box(vec3 p, const Aabb& box) { return glm::length(glm::max(glm::max(box.min - p, p - box.max), vec3(0.0f))); }
 
 bool boxes_overlap(const Aabb& a, const Aabb& b) { return glm::all(glm::lessThanEqual(a.min, b.max)) && glm::all(glm::lessThanEqual(b.min, a.max)); }

@@ -14,6 +14,7 @@
 #include <span>
 #include <vector>
 
+#include "cave/core/hash.hpp"
 #include "cave/core/math.hpp"
 #include "cave/physics_predict/trajectory_model.hpp"
 
@@ -81,6 +82,9 @@ private:
     std::vector<Aabb> segments_, near_boxes_;  // scratch: the rest of the track being decided, what its box meets
     PredictionCounts counts_;
 };
+
+// The counts into an effect's state hash.
+void hash_counts(StateHasher& h, const PredictionCounts& c);
 
 // Distance from a point to a box (0 inside).
 float distance_to_box(vec3 p, const Aabb& box);
