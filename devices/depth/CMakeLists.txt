@@ -1,7 +1,7 @@
 # devices/depth: depth cameras -- V4L2 (libv4l2) and OpenNI2 capture, pixel formats (Y10B, Y16, Z16,
 # millimetres) decoded into millimetre frames, the camera's pose in the CAVE, and the head
 # tracker (background model, head-and-shoulders detection, One Euro filtering, hold then
-# fade). Pure code over frames, so recorded and synthetic frames exercise exactly what a
+# fade), and a skeleton from one frame (geodesic extremes over the body's surface). Pure code over frames, so recorded and synthetic frames exercise exactly what a
 # live camera does.
 cave_module(depth
   SOURCES
@@ -9,6 +9,7 @@ cave_module(depth
     src/camera_pose.cpp
     src/background_model.cpp
     src/head_detector.cpp
+    src/skeleton_tracker.cpp
     src/head_tracker.cpp
     src/sensor_model.cpp
     src/checkerboard.cpp

@@ -41,6 +41,7 @@ commands:
   predict-check  the prediction paper's evaluation: track errors and CPU time, predicted against simulated
   audio-check  a test tone at a position through the audio output (or into a WAV)
   depth-head   the heads in one depth frame (head-and-shoulders detector), text or JSON
+  depth-skeleton  a person's 15 joints in one depth frame (geodesic extremes), text or JSON
   depth-sim    the synthetic depth camera's sequences through the head tracker, errors vs the truth
   calibrate-depth  the depth camera's correction table from a tracked checkerboard (simulated or recorded)
   calibrate-intrinsics  a camera's intrinsics and lens distortion from checkerboard images (OpenCV)
@@ -85,6 +86,7 @@ constexpr Command commands[] = {
     {"crowd-sim", cave::cmd_crowd_sim},
     {"fire-sim", cave::cmd_fire_sim},
     {"depth-head", cave::cmd_depth_head},
+    {"depth-skeleton", cave::cmd_depth_skeleton},
     {"depth-sim", cave::cmd_depth_sim},
     {"calibrate-depth", cave::cmd_calibrate_depth},
     {"calibrate-intrinsics", cave::cmd_calibrate_intrinsics},

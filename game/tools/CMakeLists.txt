@@ -9,6 +9,8 @@ cave_module(tools
     src/cmd_calibrate_intrinsics.cpp
     src/cmd_crowd_sim.cpp
     src/cmd_depth_head.cpp
+    src/cmd_depth_skeleton.cpp
+    src/depth_frame_file.cpp
     src/cmd_depth_sim.cpp
     src/cmd_fire_sim.cpp
     src/cmd_kinect_motor.cpp

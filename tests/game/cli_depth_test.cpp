@@ -121,6 +121,49 @@ TEST(CliDepth, DepthHeadRefusesBadInputClearly) {
     EXPECT_EQ(nlohmann::json::parse(r.output)["heads"].size(), 0u);
 }
 
+TEST(CliDepth, DepthSkeletonPrintsFifteenJointsAsJson) {
+    // One fist raised high (image right: the person's left hand), the other arm hanging.
+    const Result r = run_cave(
+        "depth-skeleton --frame " + skeltrack("depth-data-1038901490") + " --size 640x480 --format u16mm --intrinsics 525,525,319.5,239.5 --json",
+        false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    ASSERT_EQ(j["skeletons"].size(), 1u);
+    const auto& joints = j["skeletons"][0]["joints"];
+    const std::set<std::string> names{"head",  "neck",     "left_shoulder", "right_shoulder", "left_elbow", "right_elbow", "left_hand", "right_hand",
+                                      "torso", "left_hip", "right_hip",     "left_knee",      "right_knee", "left_foot",   "right_foot"};
+    EXPECT_EQ(joints.size(), names.size());
+    for (const std::string& n : names) {
+        ASSERT_TRUE(joints.contains(n)) << n;
+        EXPECT_EQ(joints[n]["pixel"].size(), 2u) << n;
+        EXPECT_EQ(joints[n]["position"].size(), 3u) << n;
+        EXPECT_GE(joints[n]["confidence"].get<double>(), 0.0) << n;
+        EXPECT_LE(joints[n]["confidence"].get<double>(), 1.0) << n;
+    }
+    EXPECT_NEAR(joints["head"]["pixel"][0].get<double>(), 310, 30);
+    EXPECT_NEAR(joints["left_hand"]["pixel"][0].get<double>(), 515, 30);
+    EXPECT_NEAR(joints["left_hand"]["pixel"][1].get<double>(), 105, 30);
+    EXPECT_NEAR(joints["right_hand"]["pixel"][1].get<double>(), 410, 30);
+    EXPECT_NEAR(joints["head"]["position"][2].get<double>(), 1.3, 0.15);
+
+    // No person: an empty list; a short frame: named, status 1.
+    const auto out = cave::test::output_dir("cli_depth_skeleton");
+    {
+        std::ofstream f(out / "dark.raw", std::ios::binary);
+        f << std::string(614400, '\0');
+        std::ofstream g(out / "short.raw", std::ios::binary);
+        g << std::string(1000, '\0');
+    }
+    const Result dark = run_cave("depth-skeleton --frame " + (out / "dark.raw").string() + " --json", false);
+    EXPECT_EQ(dark.status, 0);
+    EXPECT_EQ(nlohmann::json::parse(dark.output)["skeletons"].size(), 0u);
+    const Result bad = run_cave("depth-skeleton --frame " + (out / "short.raw").string());
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_NE(bad.output.find("short.raw"), std::string::npos) << bad.output;
+    EXPECT_EQ(run_cave("depth-skeleton").status, 2);
+    EXPECT_EQ(run_cave("depth-skeleton --frame x --intrinsics 1,2").status, 2);
+}
+
 // The camera's lens from pictures of a checkerboard: --simulate draws them through a known
 // lens, the calibration gives it back; the lens file is what the depth tools read.
 TEST(CliDepth, CalibrateIntrinsicsRecoversTheSimulatedLens) {

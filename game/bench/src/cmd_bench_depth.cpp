@@ -9,6 +9,7 @@
 
 #include "cave/options/bench_stats.hpp"
 #include "cave/depth/head_tracker.hpp"
+#include "cave/depth/skeleton_tracker.hpp"
 #include "cave/depth/pixel_formats.hpp"
 #include "cave/options/args.hpp"
 #include "cave/bench/bench_commands.hpp"
@@ -37,7 +38,8 @@ mean over its frames:
   track_lens        track_synthetic's frames seen through a distorted lens, the tracker
                     told the lens (undistorting its unprojections, distorting its projections)
   decode_y10b       unpacking a Kinect v1 Y10B frame to millimetres
-Targets (issue 9): tracking <= 2 ms, correction <= 1 ms.
+  skeleton_real     the skeleton tracker (skeleton_tracker.hpp: 15 joints) on the real frames
+Targets (issue 9): tracking <= 2 ms, correction <= 1 ms; (issue 31) a skeleton <= 5 ms.
 
 options:
   --runs N          runs per case (default 7)
@@ -99,6 +101,14 @@ int cmd_bench_depth(const std::vector<std::string>& argv) {
                                  for (const auto& f : real) tracker.update(DepthImage{f, w, h, kinect}, t += 1.0 / 30.0);
                          }),
                "Skeltrack's frames, 0.9-1.5 m: big heads");
+        SkeletonTracker skeletons;
+        record("skeleton_real",
+               time_runs(runs, per_run,
+                         [&] {
+                             for (int rep = 0; rep < 10; ++rep)
+                                 for (const auto& f : real) (void)skeletons.detect(DepthImage{f, w, h, kinect});
+                         }),
+               "the skeleton tracker (15 joints) on the same frames");
     }
 
     // Synthetic frames: rendered once, then only the tracker is timed.

@@ -11,6 +11,7 @@
 #include "cave/depth/pixel_formats.hpp"
 #include "cave/options/args.hpp"
 #include "cave/tools/tool_commands.hpp"
+#include "depth_frame_file.hpp"
 #include "cave/visuals/depth_picture.hpp"
 #include "cave/options/render_options.hpp"
 
@@ -52,37 +53,6 @@ exit status: 0 when the frame was read (whether or not it shows a head), 1 when 
 be read or decoded, 2 for a usage error.
 )";
 
-std::vector<std::uint8_t> read_bytes(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw std::runtime_error(path + ": cannot read");
-    return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-
-DepthIntrinsics parse_intrinsics(const cli::Args& args, std::uint32_t width, std::uint32_t height) {
-    if (auto lens = args.value("lens")) {
-        if (args.value("intrinsics")) throw cli::UsageError("--lens and --intrinsics both give the intrinsics: pick one");
-        return load_lens_model(*lens);  // ConfigError naming the file: exit 1
-    }
-    const auto list = args.number_list("intrinsics", -1e6, 1e6);
-    if (!list) {
-        const float sx = static_cast<float>(width) / 640.0f, sy = static_cast<float>(height) / 480.0f;
-        return DepthIntrinsics{525.0f * sx, 525.0f * sy, (static_cast<float>(width) - 1.0f) * 0.5f, (static_cast<float>(height) - 1.0f) * 0.5f};
-    }
-    if (list->size() != 4) throw cli::UsageError("--intrinsics expects 4 numbers fx,fy,cx,cy, got " + std::to_string(list->size()));
-    if (!((*list)[0] > 0) || !((*list)[1] > 0)) throw cli::UsageError("--intrinsics: fx and fy must be positive");
-    return DepthIntrinsics{static_cast<float>((*list)[0]), static_cast<float>((*list)[1]), static_cast<float>((*list)[2]),
-                           static_cast<float>((*list)[3])};
-}
-
-std::vector<std::uint16_t> decode_file(const std::string& path, DepthPixelFormat format, std::uint32_t w, std::uint32_t h,
-                                       const DepthDecodeOptions& options) {
-    const std::vector<std::uint8_t> bytes = read_bytes(path);
-    std::vector<std::uint16_t> mm(static_cast<std::size_t>(w) * h);
-    const DepthDecodeResult r = decode_depth(format, bytes, w, h, mm, options);
-    if (!r.ok) throw std::runtime_error(path + ": " + r.error);
-    return mm;
-}
-
 }  // namespace
 
 int cmd_depth_head(const std::vector<std::string>& argv) {
@@ -92,15 +62,9 @@ int cmd_depth_head(const std::vector<std::string>& argv) {
         std::cout << depth_head_usage;
         return 0;
     }
-    const auto frame_path = args.value("frame");
-    if (!frame_path) throw cli::UsageError("--frame FILE is required");
-    const auto [width, height] = parse_size(args.value_or("size", "640x480"));
-    const std::string format_name = args.value_or("format", "u16mm");
-    const auto format = parse_depth_pixel_format(format_name);
-    if (!format) throw cli::UsageError("--format expects one of " + depth_pixel_format_names() + ", got '" + format_name + "'");
-    DepthDecodeOptions decode;
-    decode.units_mm = args.number_or("units-mm", 1.0, 1e-6, 1e6);
-    const DepthIntrinsics intrinsics = parse_intrinsics(args, width, height);
+    const DepthFrameArgs frame = parse_depth_frame_args(args);
+    const std::uint32_t width = frame.width, height = frame.height;
+    const DepthIntrinsics intrinsics = parse_depth_intrinsics(args, width, height);
 
     HeadTrackerParams params;
     const bool in_cave = args.value("extrinsics").has_value();
@@ -118,8 +82,8 @@ int cmd_depth_head(const std::vector<std::string>& argv) {
 
     std::vector<std::uint16_t> mm, background;
     try {
-        mm = decode_file(*frame_path, *format, width, height, decode);
-        if (auto b = args.value("background")) background = decode_file(*b, *format, width, height, decode);
+        mm = decode_depth_file(frame.path, frame.format, width, height, frame.decode);
+        if (auto b = args.value("background")) background = decode_depth_file(*b, frame.format, width, height, frame.decode);
     } catch (const std::exception& e) {
         std::cerr << "cave depth-head: " << e.what() << "\n";
         return 1;
@@ -139,7 +103,7 @@ int cmd_depth_head(const std::vector<std::string>& argv) {
         }
         std::cout << out.dump() << "\n";
     } else {
-        std::printf("%s: %zu head%s (%s frame)\n", frame_path->c_str(), heads.size(), heads.size() == 1 ? "" : "s", in_cave ? "CAVE" : "camera");
+        std::printf("%s: %zu head%s (%s frame)\n", frame.path.c_str(), heads.size(), heads.size() == 1 ? "" : "s", in_cave ? "CAVE" : "camera");
         for (const HeadDetection& h : heads) {
             const vec3 p = in_cave ? params.pose.to_cave(h.position) : h.position;
             std::printf("  pixel (%.1f, %.1f)  position (%.3f, %.3f, %.3f) m  confidence %.2f\n", double{h.pixel.x}, double{h.pixel.y}, double{p.x},

@@ -18,6 +18,7 @@ int cmd_audio_check(const std::vector<std::string>& args);
 int cmd_crowd_sim(const std::vector<std::string>& args);
 int cmd_fire_sim(const std::vector<std::string>& args);
 int cmd_depth_head(const std::vector<std::string>& args);
+int cmd_depth_skeleton(const std::vector<std::string>& args);
 int cmd_depth_sim(const std::vector<std::string>& args);
 int cmd_calibrate_depth(const std::vector<std::string>& args);
 int cmd_calibrate_intrinsics(const std::vector<std::string>& args);
