@@ -254,6 +254,7 @@ cave_test(test_crowd_statistics
 cave_test(test_depth
   SOURCES devices/depth/pixel_formats_test.cpp devices/depth/head_detector_test.cpp devices/depth/head_tracker_test.cpp
           devices/depth/correction_table_test.cpp devices/depth/multi_camera_test.cpp devices/depth/skeleton_tracker_test.cpp
+          devices/depth/skeleton_filter_test.cpp
   DEPS cave::depth LABELS unit)
 
 # The live camera backends (V4L2, OpenNI2) on a machine without cameras.

@@ -10,6 +10,7 @@ cave_module(depth
     src/background_model.cpp
     src/head_detector.cpp
     src/skeleton_tracker.cpp
+    src/skeleton_filter.cpp
     src/head_tracker.cpp
     src/sensor_model.cpp
     src/checkerboard.cpp
