@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <tuple>
 
 #include "cave/depth/calibration_sweep.hpp"
 #include "cave/depth/head_tracker.hpp"
+#include "cave/depth/skeleton_tracker.hpp"
 #include "cave/sim_devices/board_sweep_session.hpp"
 #include "cave/sim_devices/depth_calibration.hpp"
 #include "cave/sim_devices/synthetic_depth_camera.hpp"
@@ -136,6 +139,61 @@ TEST(SyntheticDepth, TheTrackerUndoesTheLensBeforePlacingTheHead) {
     EXPECT_LT(worst_lens, 0.025);
     EXPECT_LT(sum_lens / placed, 0.015);
     EXPECT_GT(sum_pinhole / placed, 2.0 * sum_lens / placed) << "the lens made no difference: the test does not reach the image's edges";
+    EXPECT_EQ(gpu.validation_errors(), 0u);
+}
+
+// The skeleton tracker against the synthetic person's known joints: a Kinect in front of
+// the trainee at chest height (the third-person mode's camera: on the centre wall), the
+// person 2.55 m away facing it, near the open side, through a range of poses. Means over the poses: head and hands within 6 cm,
+// elbows, knees and feet within 10 cm (issue 31).
+TEST(SyntheticDepth, TheSkeletonTrackerFindsTheJointsTheGeometryHas) {
+    GpuContext gpu;
+    // On the centre wall, looking out through the CAVE to its open side.
+    const CameraPose camera = camera_looking_at(vec3{0.0f, 1.0f, -1.35f}, vec3{0.0f, 1.0f, 1.0f});
+    // The sensor's noise, quantisation and dropouts, without its systematic depth error: a
+    // calibrated camera's (the correction table takes that out; docs/depth.md).
+    DepthSensorModel sensor;
+    sensor.systematic_scale = 0.0f;
+    SyntheticDepthCamera depth(gpu, camera, kinect, 640, 480, sensor, 3);
+    std::vector<std::uint16_t> empty(640 * 480), mm(640 * 480);
+    std::vector<std::uint8_t> person(640 * 480);
+    depth.capture_empty(empty);
+    std::vector<PersonPose> poses;
+    for (const auto& [left, right, forward] :
+         {std::tuple{0.15f, 0.15f, 0.0f}, std::tuple{1.5f, 0.2f, 0.0f}, std::tuple{0.3f, 2.6f, 0.0f}, std::tuple{2.4f, 2.4f, 0.0f},
+          std::tuple{1.3f, 1.3f, 0.0f}, std::tuple{0.9f, 1.9f, 0.0f}, std::tuple{1.1f, 0.6f, 0.0f}, std::tuple{2.0f, 0.4f, 0.0f}}) {
+        PersonPose p;
+        p.feet = vec3{0.0f, 0.0f, 1.2f};  // yaw 0: facing -z, where the camera stands
+        p.left_arm = left, p.right_arm = right, p.arms_forward = forward;
+        poses.push_back(p);
+    }
+    SkeletonTracker tracker;
+    double head = 0, hands = 0, elbows = 0, knees = 0, feet = 0;
+    int n = 0;
+    for (const PersonPose& p : poses) {
+        depth.capture(std::span<const PersonPose>(&p, 1), 0.0f, mm);
+        // The person: what is nearer than the empty CAVE by 5 cm.
+        for (std::size_t i = 0; i < mm.size(); ++i) person[i] = mm[i] > 0 && (empty[i] == 0 || mm[i] + 50 < empty[i]);
+        const std::optional<Skeleton> s = tracker.detect(DepthImage{mm, 640, 480, kinect}, person);
+        ASSERT_TRUE(s.has_value());
+        const auto truth = skeleton_joints(p);
+        const auto err = [&](SkeletonJoint j) { return double{glm::distance(camera.to_cave((*s)[j].position), truth[static_cast<std::size_t>(j)])}; };
+        head += err(SkeletonJoint::head);
+        hands += 0.5 * (err(SkeletonJoint::left_hand) + err(SkeletonJoint::right_hand));
+        elbows += 0.5 * (err(SkeletonJoint::left_elbow) + err(SkeletonJoint::right_elbow));
+        knees += 0.5 * (err(SkeletonJoint::left_knee) + err(SkeletonJoint::right_knee));
+        feet += 0.5 * (err(SkeletonJoint::left_foot) + err(SkeletonJoint::right_foot));
+        std::printf("arms %.1f/%.1f: head %.3f, hands %.3f %.3f, elbows %.3f %.3f, knees %.3f %.3f, feet %.3f %.3f m\n", double{p.left_arm},
+                    double{p.right_arm}, err(SkeletonJoint::head), err(SkeletonJoint::left_hand), err(SkeletonJoint::right_hand),
+                    err(SkeletonJoint::left_elbow), err(SkeletonJoint::right_elbow), err(SkeletonJoint::left_knee), err(SkeletonJoint::right_knee),
+                    err(SkeletonJoint::left_foot), err(SkeletonJoint::right_foot));
+        ++n;
+    }
+    EXPECT_LT(head / n, 0.06);
+    EXPECT_LT(hands / n, 0.06);
+    EXPECT_LT(elbows / n, 0.10);
+    EXPECT_LT(knees / n, 0.10);
+    EXPECT_LT(feet / n, 0.10);
     EXPECT_EQ(gpu.validation_errors(), 0u);
 }
 

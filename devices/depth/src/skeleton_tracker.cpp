@@ -50,8 +50,13 @@ void SkeletonTracker::build_graph(const DepthImage& image, std::span<const std::
                     if (rr < 0 || cc < 0 || rr >= static_cast<int>(rows_) || cc >= static_cast<int>(cols_)) continue;
                     const std::int32_t b = grid_[static_cast<std::size_t>(rr) * cols_ + static_cast<std::size_t>(cc)];
                     if (b < 0) continue;
-                    const float d = glm::length(nodes_[static_cast<std::size_t>(a)].point - nodes_[static_cast<std::size_t>(b)].point);
-                    if (d <= p_.max_gap_m) edges_.push_back({static_cast<std::uint32_t>(b), d});
+                    const vec3 pa = nodes_[static_cast<std::size_t>(a)].point, pb = nodes_[static_cast<std::size_t>(b)].point;
+                    const float d = glm::length(pa - pb);
+                    // A surface seen at a grazing angle steps in depth by more than the
+                    // nodes' spacing: up to `max_slope` times it (at 2.5 m a thigh's
+                    // inner side steps 7 cm from node to node), never under max_gap_m.
+                    const float spacing = static_cast<float>(step) * 0.5f * (pa.z + pb.z) / image.intrinsics.fx;
+                    if (d <= std::max(p_.max_gap_m, p_.max_slope * spacing)) edges_.push_back({static_cast<std::uint32_t>(b), d});
                 }
             ++n;
         }
@@ -214,7 +219,7 @@ std::optional<Skeleton> SkeletonTracker::detect(const DepthImage& image, std::sp
     }
     std::vector<std::uint32_t> extremes;
     geodesic(sources, dist_);
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < 8; ++k) {  // head, two hands, two feet, and what else sticks out (a bent elbow, a shoulder)
         std::uint32_t far = none;
         float far_d = 0.0f;
         for (const std::uint32_t i : kept_)
@@ -250,11 +255,11 @@ std::optional<Skeleton> SkeletonTracker::detect(const DepthImage& image, std::sp
     }
     // A hand (a foot): the middle of the limb's end -- the surface near its extreme that is
     // about as far from the torso (a fist held forward ends at its knuckles' edge).
-    const auto blob = [&](std::uint32_t e) {
+    const auto blob = [&](std::uint32_t e, float radius) {
         vec3 sum(0.0f);
         float count = 0;
         for (const std::uint32_t i : kept_)
-            if (from_torso[i] >= from_torso[e] - p_.hand_radius_m && glm::length(nodes_[i].point - nodes_[e].point) <= 1.5f * p_.hand_radius_m)
+            if (from_torso[i] >= from_torso[e] - radius && glm::length(nodes_[i].point - nodes_[e].point) <= 1.5f * radius)
                 sum += nodes_[i].point, ++count;
         return sum / std::max(count, 1.0f);
     };
@@ -269,17 +274,19 @@ std::optional<Skeleton> SkeletonTracker::detect(const DepthImage& image, std::sp
     };
     const auto side_of = [&](std::uint32_t e) { return glm::dot(nodes_[e].point - nodes_[torso].point, lateral); };
     const auto place_pair = [&](std::vector<std::uint32_t>& ends, SkeletonJoint left_end, SkeletonJoint right_end, SkeletonJoint left_mid,
-                                SkeletonJoint right_mid, float mid_length) {
+                                SkeletonJoint right_mid, float mid_length, float end_radius) {
         if (ends.size() == 2 && side_of(ends[0]) < side_of(ends[1])) std::swap(ends[0], ends[1]);
         for (std::size_t k = 0; k < ends.size(); ++k) {
             const bool left = ends.size() == 2 ? k == 0 : side_of(ends[k]) > 0.0f;
-            const vec3 end = blob(ends[k]), mid = middle(along_path(ends[k], mid_length + 0.5f * p_.hand_radius_m, from_torso, from_));
+            const vec3 end = blob(ends[k], end_radius), mid = middle(along_path(ends[k], mid_length + 0.5f * p_.hand_radius_m, from_torso, from_));
             s[left ? left_end : right_end] = {image.project(end), end, 1.0f};
             s[left ? left_mid : right_mid] = {image.project(mid), mid, 0.8f};
         }
     };
-    place_pair(hands, SkeletonJoint::left_hand, SkeletonJoint::right_hand, SkeletonJoint::left_elbow, SkeletonJoint::right_elbow, p_.forearm_m);
-    place_pair(feet, SkeletonJoint::left_foot, SkeletonJoint::right_foot, SkeletonJoint::left_knee, SkeletonJoint::right_knee, p_.shank_m);
+    place_pair(hands, SkeletonJoint::left_hand, SkeletonJoint::right_hand, SkeletonJoint::left_elbow, SkeletonJoint::right_elbow, p_.forearm_m,
+               p_.hand_radius_m);
+    place_pair(feet, SkeletonJoint::left_foot, SkeletonJoint::right_foot, SkeletonJoint::left_knee, SkeletonJoint::right_knee, p_.shank_m,
+               p_.foot_radius_m);
 
     // Neck and shoulders from the head, hips from the torso, at a body's proportions.
     const vec3 top = head ? head->position : nodes_[torso].point - down * 0.5f;
@@ -304,6 +311,15 @@ std::optional<Skeleton> SkeletonTracker::detect(const DepthImage& image, std::sp
         const vec3 hip = s[left ? SkeletonJoint::left_hip : SkeletonJoint::right_hip].position;
         guess(left ? SkeletonJoint::left_knee : SkeletonJoint::right_knee, hip + down * 0.45f);
         guess(left ? SkeletonJoint::left_foot : SkeletonJoint::right_foot, hip + down * 0.88f);
+    }
+    // The camera sees a limb's surface; its joint lies behind it by about the limb's half
+    // thickness: pushed back along the ray (the pixel stays). The head is already the
+    // detector's centre.
+    static constexpr float behind_m[skeleton_joint_count] = {0.0f,  0.05f, 0.06f, 0.06f, 0.05f, 0.05f, 0.045f, 0.045f,
+                                                             0.11f, 0.09f, 0.09f, 0.07f, 0.07f, 0.05f, 0.05f};
+    for (std::size_t j = 1; j < skeleton_joint_count; ++j) {
+        const float len = glm::length(s.joints[j].position);
+        if (len > 1e-6f) s.joints[j].position *= (len + behind_m[j]) / len;
     }
     return s;
 }

@@ -9,7 +9,8 @@ namespace {
 
 constexpr vec3 up{0.0f, 1.0f, 0.0f};
 
-struct Skeleton {
+// The body's frame and its trunk's joints: what every part and joint is placed from.
+struct Frame {
     quat yaw, torso;  // the body's turn, and the torso's (turn and lean)
     vec3 feet;
     float s;  // scale: height / 1.75 m
@@ -18,8 +19,8 @@ struct Skeleton {
     vec3 world(vec3 local) const { return feet + yaw * local; }
 };
 
-Skeleton skeleton(const PersonPose& p) {
-    Skeleton k;
+Frame skeleton(const PersonPose& p) {
+    Frame k;
     k.s = p.height / 1.75f;
     k.yaw = glm::angleAxis(p.yaw, up);
     const quat lean = glm::angleAxis(-p.lean, vec3{1.0f, 0.0f, 0.0f});  // the head goes towards -z
@@ -34,7 +35,7 @@ Skeleton skeleton(const PersonPose& p) {
 }
 
 // A box from a to b (person frame), `thick` across.
-BodyPart limb(const Skeleton& k, vec3 a, vec3 b, vec2 thick) {
+BodyPart limb(const Frame& k, vec3 a, vec3 b, vec2 thick) {
     const vec3 d = b - a;
     const float length = glm::length(d);
     const quat along = length > 1e-6f ? quat(up, d / length) : quat(1, 0, 0, 0);
@@ -47,12 +48,39 @@ vec3 arm_direction(float raise, float forward, float side) {
     return {side * std::sin(raise) * std::cos(plane), -std::cos(raise), -std::sin(raise) * std::sin(plane)};
 }
 
+// An arm's joints (person frame) and its direction; `side` -1 is the person's left (-x).
+struct Arm {
+    vec3 shoulder, elbow, wrist, direction;
+};
+Arm arm(const Frame& k, const PersonPose& p, const quat& lean, float side) {
+    Arm a;
+    a.shoulder = k.shoulders + lean * vec3{side * 0.19f * k.s, -0.03f * k.s, 0.0f};
+    a.direction = lean * arm_direction(side < 0 ? p.left_arm : p.right_arm, p.arms_forward, side);
+    a.elbow = a.shoulder + a.direction * (0.30f * k.s);
+    a.wrist = a.elbow + a.direction * (0.26f * k.s);
+    return a;
+}
+
+struct Leg {
+    vec3 hip, knee, ankle;
+};
+Leg leg(const Frame& k, float side) {
+    Leg l;
+    l.hip = k.hip + vec3{side * 0.10f * k.s, 0.0f, 0.0f};
+    l.ankle = vec3{side * 0.11f * k.s, 0.07f * k.s, 0.0f};
+    const float bone = 0.44f * k.s, reach = glm::length(l.ankle - l.hip);
+    // The knee bends forwards, as far as the two leg bones allow.
+    const float bend = reach < 2.0f * bone ? std::sqrt(bone * bone - 0.25f * reach * reach) : 0.0f;
+    l.knee = 0.5f * (l.hip + l.ankle) + vec3{0.0f, 0.0f, -bend};
+    return l;
+}
+
 }  // namespace
 
 std::size_t body_part_count() { return 17; }
 
 vec3 head_centre(const PersonPose& pose) {
-    const Skeleton k = skeleton(pose);
+    const Frame k = skeleton(pose);
     return k.world(k.head);
 }
 
@@ -61,8 +89,32 @@ std::array<vec3, 2> fist_centres(const PersonPose& pose) {
     return {parts[6].centre, parts[10].centre};  // head, neck, torso, then per arm: shoulder, upper, fore, fist
 }
 
+std::array<vec3, skeleton_joint_count> skeleton_joints(const PersonPose& p) {
+    // The same construction as body_parts (below), its joints rather than its parts.
+    const Frame k = skeleton(p);
+    const float s = k.s;
+    const quat lean = glm::inverse(k.yaw) * k.torso;
+    std::array<vec3, skeleton_joint_count> j{};
+    const auto set = [&](SkeletonJoint which, vec3 local) { j[static_cast<std::size_t>(which)] = k.world(local); };
+    set(SkeletonJoint::head, k.head);
+    set(SkeletonJoint::neck, k.shoulders + lean * up * (0.05f * s));
+    set(SkeletonJoint::torso, k.hip + lean * up * (0.26f * s));
+    for (float side : {-1.0f, 1.0f}) {
+        const bool left = side < 0;  // facing -z, the person's left is -x
+        const Arm a = arm(k, p, lean, side);
+        set(left ? SkeletonJoint::left_shoulder : SkeletonJoint::right_shoulder, a.shoulder);
+        set(left ? SkeletonJoint::left_elbow : SkeletonJoint::right_elbow, a.elbow);
+        set(left ? SkeletonJoint::left_hand : SkeletonJoint::right_hand, a.wrist + a.direction * (0.05f * s));
+        const Leg l = leg(k, side);
+        set(left ? SkeletonJoint::left_hip : SkeletonJoint::right_hip, l.hip);
+        set(left ? SkeletonJoint::left_knee : SkeletonJoint::right_knee, l.knee);
+        set(left ? SkeletonJoint::left_foot : SkeletonJoint::right_foot, l.ankle + vec3{0.0f, -0.035f * s, -0.06f * s});
+    }
+    return j;
+}
+
 std::vector<BodyPart> body_parts(const PersonPose& p) {
-    const Skeleton k = skeleton(p);
+    const Frame k = skeleton(p);
     const float s = k.s;
     const quat lean = glm::inverse(k.yaw) * k.torso;
     std::vector<BodyPart> parts;
@@ -72,24 +124,17 @@ std::vector<BodyPart> body_parts(const PersonPose& p) {
     parts.push_back(limb(k, k.shoulders - lean * up * (0.02f * s), k.shoulders + lean * up * (0.11f * s), vec2{0.11f, 0.11f} * s));  // neck
     parts.push_back({BodyShape::box, k.world(k.hip + lean * up * (0.26f * s)), k.torso, vec3{0.36f, 0.52f, 0.22f} * s});  // torso
     for (float side : {-1.0f, 1.0f}) {
-        const vec3 joint = k.shoulders + lean * vec3{side * 0.19f * s, -0.03f * s, 0.0f};
-        parts.push_back({BodyShape::ellipsoid, k.world(joint), k.torso, vec3{0.13f, 0.11f, 0.13f} * s});  // the shoulder's round
-        const vec3 d = lean * arm_direction(side < 0 ? p.left_arm : p.right_arm, p.arms_forward, side);
-        const vec3 elbow = joint + d * (0.30f * s), wrist = elbow + d * (0.26f * s);
-        parts.push_back(limb(k, joint, elbow, vec2{0.10f, 0.10f} * s));
-        parts.push_back(limb(k, elbow, wrist, vec2{0.08f, 0.08f} * s));
-        parts.push_back({BodyShape::ellipsoid, k.world(wrist + d * (0.05f * s)), k.torso, vec3{0.09f, 0.10f, 0.09f} * s});  // fist
+        const Arm a = arm(k, p, lean, side);
+        parts.push_back({BodyShape::ellipsoid, k.world(a.shoulder), k.torso, vec3{0.13f, 0.11f, 0.13f} * s});  // the shoulder's round
+        parts.push_back(limb(k, a.shoulder, a.elbow, vec2{0.10f, 0.10f} * s));
+        parts.push_back(limb(k, a.elbow, a.wrist, vec2{0.08f, 0.08f} * s));
+        parts.push_back({BodyShape::ellipsoid, k.world(a.wrist + a.direction * (0.05f * s)), k.torso, vec3{0.09f, 0.10f, 0.09f} * s});  // fist
     }
     for (float side : {-1.0f, 1.0f}) {
-        const vec3 hip_joint = k.hip + vec3{side * 0.10f * s, 0.0f, 0.0f};
-        const vec3 ankle{side * 0.11f * s, 0.07f * s, 0.0f};
-        const float leg = 0.44f * s, reach = glm::length(ankle - hip_joint);
-        // The knee bends forwards, as far as the two leg bones allow.
-        const float bend = reach < 2.0f * leg ? std::sqrt(leg * leg - 0.25f * reach * reach) : 0.0f;
-        const vec3 knee = 0.5f * (hip_joint + ankle) + vec3{0.0f, 0.0f, -bend};
-        parts.push_back(limb(k, hip_joint, knee, vec2{0.15f, 0.16f} * s));
-        parts.push_back(limb(k, knee, ankle, vec2{0.11f, 0.12f} * s));
-        parts.push_back({BodyShape::box, k.world(ankle + vec3{0.0f, -0.035f * s, -0.06f * s}), k.yaw, vec3{0.10f, 0.07f, 0.26f} * s});
+        const Leg l = leg(k, side);
+        parts.push_back(limb(k, l.hip, l.knee, vec2{0.15f, 0.16f} * s));
+        parts.push_back(limb(k, l.knee, l.ankle, vec2{0.11f, 0.12f} * s));
+        parts.push_back({BodyShape::box, k.world(l.ankle + vec3{0.0f, -0.035f * s, -0.06f * s}), k.yaw, vec3{0.10f, 0.07f, 0.26f} * s});
     }
     return parts;
 }

@@ -11,7 +11,8 @@
 // A hand is the middle of the surface within `hand_radius_m` of its extreme; an elbow (a
 // knee) lies on the shortest surface path from the hand (foot) to the torso, a forearm's
 // (a shank's) length along it; neck, shoulders and hips sit at a body's proportions from
-// the head and the torso, snapped to the surface. Each joint has a confidence: 1 found, less
+// the head and the torso, snapped to the surface; a joint found on the surface is pushed
+// back along its ray by its limb's half thickness. Each joint has a confidence: 1 found, less
 // where it was placed by proportion or its point is off the surface, 0 not seen (then its
 // position is the proportional guess).
 //
@@ -66,13 +67,16 @@ struct Skeleton {
 struct SkeletonParams {
     std::uint32_t step = 4;  // pixels between graph nodes (160 x 120 at 640 x 480)
     float min_depth_m = 0.4f, max_depth_m = 6.0f;
-    float max_gap_m = 0.06f;  // neighbours farther apart in 3-D are not joined (a hand before the chest)
+    float max_gap_m = 0.06f;  // neighbours farther apart in 3-D are not joined (a hand before the chest) ...
+    float max_slope = 4.0f;  // ... unless within this many times their spacing (a surface at up to 76 degrees)
     float max_bridge_m = 0.35f;  // a separate piece this near the body joins it (a hand thrust forward)
     std::size_t min_piece_nodes = 15;
     std::size_t min_nodes = 150;  // a smaller body is noise
     float hand_radius_m = 0.08f;  // a hand is the end this long of its limb
     float limb_radius_m = 0.07f;  // an arm's half thickness and some: what an elbow is the middle of
-    float forearm_m = 0.30f, shank_m = 0.42f;  // elbow from the hand, knee from the foot, along the surface
+    float foot_radius_m = 0.10f;  // a foot is the end this long of its leg (the toes are its extreme)
+    // Elbow from the hand's extreme, knee from the foot's (the toes), along the surface.
+    float forearm_m = 0.30f, shank_m = 0.58f;
     float foot_below_torso_m = 0.6f;  // an extreme this far under the torso is a foot
     float min_limb_m = 0.30f;  // an extreme nearer the torso than this (along the surface) is no limb's end
     float neck_below_head_m = 0.20f, shoulder_half_width_m = 0.18f;

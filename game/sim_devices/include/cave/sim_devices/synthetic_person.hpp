@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cave/core/math.hpp"
+#include "cave/depth/skeleton_tracker.hpp"
 
 namespace cave {
 
@@ -35,5 +36,8 @@ std::vector<BodyPart> body_parts(const PersonPose& pose);
 std::size_t body_part_count();
 vec3 head_centre(const PersonPose& pose);  // the truth the tracker is measured against
 std::array<vec3, 2> fist_centres(const PersonPose& pose);  // left, right: what must never be taken for the head
+// The joints' centres, CAVE frame, in the skeleton tracker's order (SkeletonJoint): the
+// truth its skeleton is measured against (a hand: the fist's centre; a foot: the foot's).
+std::array<vec3, skeleton_joint_count> skeleton_joints(const PersonPose& pose);
 
 }  // namespace cave
