@@ -133,7 +133,8 @@ void SkeletonTracker::geodesic(std::span<const std::uint32_t> sources, std::vect
         open.push({0.0f, s});
     }
     while (!open.empty()) {
-        const auto [d, a] = open.top();
+        const float d = open.top().first;
+        const std::uint32_t a = open.top().second;
         open.pop();
         if (d > dist[a] || d > limit) continue;
         const auto relax = [&](const Edge& edge) {
