@@ -171,9 +171,10 @@ RunOptions parse_run_options(const std::vector<std::string>& argv) {
     return o;
 }
 
-// One text, the options in the order a user meets them: it stays whole.
-std::string run_usage() {
-    std::string text = R"(usage: cave run [options]
+namespace {
+
+// cave run --help, in the order a user meets the options: what runs and how it is seen: the scene, frames, display, replay.
+constexpr const char* usage_what_runs = R"(usage: cave run [options]
 
 Runs a session: a scene (default the demo, content/scenes/demo.json) or a training
 scenario (--scenario), driven by a recording (--replay), a scripted trainee (--bot) or
@@ -221,7 +222,10 @@ options:
                      configs as the recording attached them, not the content folder's
                      (which may have changed since); written to OUT/recording-content,
                      the rest of the content folder (--content) linked in beside them
-  --input FILE       the action map (default content/input/default.json)
+)";
+
+// cave run --help, in the order a user meets the options: input, recording, training records and the console.
+constexpr const char* usage_input_and_records = R"(  --input FILE       the action map (default content/input/default.json)
   --record FILE      keep the session's input (replayed, or a window's keyboard, mouse and
                      gamepad) and its seed, scene and display in an MCAP recording
   --compression C    with --record: lz4, zstd or none (default: lz4 for a live session,
@@ -254,7 +258,10 @@ options:
                      unless ADDR is given; port 0 picks a free one. See docs/instructor.md
   --console-token T  the console's token (16-128 letters, digits, '-', '_'; default: 128
                      random bits, new for each session)
-  --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential,
+)";
+
+// cave run --help, in the order a user meets the options: scenarios, the scripted trainee, the cluster, the window.
+constexpr const char* usage_training_and_cluster = R"(  --scenario NAME    play a training scenario (content/scenarios/NAME.json: residential,
                      industrial, evacuation, kitchen; or a scenario file of one's own, FILE.json):
                      the game on the Kassel CAVE display (a window: the desktop), every
                      --every'th frame written, until the fire is out, the agent is spent or
@@ -307,7 +314,10 @@ options:
                      on (default) follows the trained models where a particle cannot
                      matter, off simulates every particle; a replay does as its recording
                      did (metadata "prediction")
-  --devices LIST     in a window (or on a cluster's master, headless and in real time): the
+)";
+
+// cave run --help, in the order a user meets the options: live devices, rendering, sound, content.
+constexpr const char* usage_devices_and_sound = R"(  --devices LIST     in a window (or on a cluster's master, headless and in real time): the
                      live drivers to use besides keyboard, mouse and gamepad; one that is not
                      there is reported and retried every second (`cave devices` lists them
                      and says which are there). A live session's recording keeps a step log:
@@ -327,6 +337,13 @@ options:
   --json             print the summary as JSON instead of text
   -h, --help         this text
 )";
+
+}  // namespace
+
+// The four parts in order, the device list filled in.
+std::string run_usage() {
+    std::string text;
+    for (const char* part : {usage_what_runs, usage_input_and_records, usage_training_and_cluster, usage_devices_and_sound}) text += part;
     text.replace(text.find("@DEVICES@"), 9, device_usage(DeviceFilter::live_hardware, 21));
     return text;
 }
