@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 
 namespace cave {
 
@@ -64,9 +63,12 @@ void SkeletonTracker::build_graph(const DepthImage& image, std::span<const std::
 }
 
 void SkeletonTracker::keep_largest_component() {
-    std::vector<std::int32_t> label(nodes_.size(), -1);
-    std::vector<std::size_t> sizes;
-    std::vector<std::uint32_t> stack;
+    // Scratch kept between frames (label_, sizes_, stack_, joined_): no allocation once warm.
+    std::vector<std::int32_t>& label = label_;
+    std::vector<std::size_t>& sizes = sizes_;
+    std::vector<std::uint32_t>& stack = stack_;
+    label.assign(nodes_.size(), -1);
+    sizes.clear();
     for (std::uint32_t s = 0; s < nodes_.size(); ++s) {
         if (label[s] >= 0) continue;
         const auto id = static_cast<std::int32_t>(sizes.size());
@@ -84,7 +86,6 @@ void SkeletonTracker::keep_largest_component() {
     }
     bridges_.clear();
     kept_.clear();
-    in_body_.assign(nodes_.size(), 0);
     if (sizes.empty()) return;
     const auto body = static_cast<std::int32_t>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
     // A hand thrust towards the camera is a step in depth from its forearm: a piece of its
@@ -92,7 +93,8 @@ void SkeletonTracker::keep_largest_component() {
     // the body joins it there, by one edge that long.
     const std::uint32_t step = std::max<std::uint32_t>(p_.step, 1);
     const int window = static_cast<int>(std::ceil(p_.max_bridge_m * 600.0f / 1.0f / static_cast<float>(step)));  // cells: ~600 px/m at 1 m
-    std::vector<std::int32_t> joined(sizes.size(), 0);
+    std::vector<std::uint8_t>& joined = joined_;
+    joined.assign(sizes.size(), 0);
     joined[static_cast<std::size_t>(body)] = 1;
     for (std::size_t piece = 0; piece < sizes.size(); ++piece) {
         if (joined[piece] || sizes[piece] < p_.min_piece_nodes) continue;
@@ -117,7 +119,7 @@ void SkeletonTracker::keep_largest_component() {
         }
     }
     for (std::uint32_t i = 0; i < nodes_.size(); ++i)
-        if (joined[static_cast<std::size_t>(label[i])]) kept_.push_back(i), in_body_[i] = 1;
+        if (joined[static_cast<std::size_t>(label[i])]) kept_.push_back(i);
 }
 
 void SkeletonTracker::geodesic(std::span<const std::uint32_t> sources, std::vector<float>& dist, std::vector<std::uint32_t>* from, float limit,
@@ -126,23 +128,29 @@ void SkeletonTracker::geodesic(std::span<const std::uint32_t> sources, std::vect
     // bring nearer is visited (adding a source to a multi-source search).
     if (!keep) dist.assign(nodes_.size(), unreached);
     if (from && !keep) from->assign(nodes_.size(), none);
-    using Item = std::pair<float, std::uint32_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+    // A binary min-heap over heap_ (kept between calls: no allocation once warm).
+    std::vector<HeapItem>& open = heap_;
+    open.clear();
+    const auto push = [&](float d, std::uint32_t n) {
+        open.push_back({d, n});
+        std::push_heap(open.begin(), open.end(), std::greater<>());
+    };
     for (const std::uint32_t s : sources) {
         dist[s] = 0.0f;
-        open.push({0.0f, s});
+        push(0.0f, s);
     }
     while (!open.empty()) {
-        const float d = open.top().first;
-        const std::uint32_t a = open.top().second;
-        open.pop();
+        std::pop_heap(open.begin(), open.end(), std::greater<>());
+        const float d = open.back().first;
+        const std::uint32_t a = open.back().second;
+        open.pop_back();
         if (d > dist[a] || d > limit) continue;
         const auto relax = [&](const Edge& edge) {
             const float nd = d + edge.length;
             if (nd < dist[edge.to]) {
                 dist[edge.to] = nd;
                 if (from) (*from)[edge.to] = a;
-                open.push({nd, edge.to});
+                push(nd, edge.to);
             }
         };
         for (std::uint32_t e = edge_start_[a]; e < edge_start_[a + 1]; ++e) relax(edges_[e]);
@@ -193,7 +201,7 @@ std::optional<Skeleton> SkeletonTracker::detect(const DepthImage& image, std::sp
     for (const std::uint32_t i : kept_) centroid += nodes_[i].point;
     centroid /= static_cast<float>(kept_.size());
     const std::uint32_t torso = nearest_node(centroid);
-    std::vector<float> from_torso;
+    std::vector<float>& from_torso = from_torso_;
     geodesic(std::span<const std::uint32_t>(&torso, 1), from_torso, &from_);
 
     const vec3 down = glm::normalize(p_.head.down_in_camera);
@@ -212,13 +220,15 @@ std::optional<Skeleton> SkeletonTracker::detect(const DepthImage& image, std::sp
 
     // The limbs' ends: geodesic extremes from the torso and from the frame's edges (a body
     // the image cuts off ends there, in no limb), each one found joining the sources.
-    std::vector<std::uint32_t> sources{torso};
+    std::vector<std::uint32_t>& sources = sources_;
+    sources.assign(1, torso);
     for (const std::uint32_t i : kept_) {
         const auto c = static_cast<std::uint32_t>(nodes_[i].pixel.x) / std::max<std::uint32_t>(p_.step, 1);
         const auto r = static_cast<std::uint32_t>(nodes_[i].pixel.y) / std::max<std::uint32_t>(p_.step, 1);
         if (r == 0 || c == 0 || r + 1 >= rows_ || c + 1 >= cols_) sources.push_back(i);
     }
-    std::vector<std::uint32_t> extremes;
+    std::vector<std::uint32_t>& extremes = extremes_;
+    extremes.clear();
     geodesic(sources, dist_);
     for (int k = 0; k < 8; ++k) {  // head, two hands, two feet, and what else sticks out (a bent elbow, a shoulder)
         std::uint32_t far = none;

@@ -120,8 +120,14 @@ private:
     std::vector<Edge> edges_;
     std::vector<std::pair<std::uint32_t, Edge>> bridges_;  // from a node: the pieces' joins to the body (few)
     std::vector<std::uint32_t> kept_;  // the body's nodes
-    std::vector<std::uint8_t> in_body_;
-    std::vector<float> dist_, scratch_;
+    // Scratch, kept between frames so a warm tracker does not allocate.
+    std::vector<float> dist_, from_torso_;
+    std::vector<std::int32_t> label_;
+    std::vector<std::size_t> sizes_;
+    std::vector<std::uint32_t> stack_, sources_, extremes_;
+    std::vector<std::uint8_t> joined_;
+    using HeapItem = std::pair<float, std::uint32_t>;
+    std::vector<HeapItem> heap_;
     std::vector<std::uint32_t> from_;
     std::vector<HeadDetection> head_found_;
 };
