@@ -234,14 +234,11 @@ void TrajectoryModel::positions(const PredictedTrack& track, std::span<vec3> out
 }
 
 Aabb TrajectoryModel::remaining_bounds(const PredictedTrack& track, std::size_t from, float margin, std::size_t stride) const {
-    Aabb box{vec3(std::numeric_limits<float>::max()), vec3(-std::numeric_limits<float>::max())};
-    const std::size_t last = config_.samples - 1;
-    for (std::size_t s = std::min(from, last);; s += std::max<std::size_t>(stride, 1)) {
-        const vec3 p = position(track, std::min(s, last));
-        box.min = glm::min(box.min, p), box.max = glm::max(box.max, p);
-        if (s >= last) break;
-    }
-    box.min -= vec3(margin), box.max += vec3(margin);
+    // The pieces' union: each is already the curve at its ends grown by the margin.
+    std::vector<Aabb> pieces;
+    remaining_segments(track, from, margin, pieces, stride);
+    Aabb box;
+    for (const Aabb& piece : pieces) box.add(piece);
     return box;
 }
 
