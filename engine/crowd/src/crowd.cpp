@@ -264,21 +264,27 @@ void CrowdSystem::move_agent(std::uint32_t id, vec2 position, std::optional<vec2
 void CrowdSystem::set_graph(WaypointGraph graph) {
     graph_ = std::move(graph);
     cost_to_go_.clear();
-    exit_widths_.clear();
+    doors_next_to_.clear();
     for (std::size_t i = 0; i < size(); ++i)
         if (kind_[i] == AgentKind::walker && active_[i]) plan(i);
 }
 
-float CrowdSystem::exit_width(WaypointGraph::Node d) const {
-    for (const auto& [node, width] : exit_widths_)
-        if (node == d) return width;
-    float width = 0.0f;
+const std::vector<WaypointGraph::Node>& CrowdSystem::doors_next_to(WaypointGraph::Node d) const {
+    for (const auto& [node, doors] : doors_next_to_)
+        if (node == d) return doors;
+    std::vector<WaypointGraph::Node> doors;
     for (const auto& [a, b] : graph_.edge_list()) {
         const WaypointGraph::Node other = a == d ? b : b == d ? a : d;
-        if (other != d && graph_.is_portal(other)) width = std::max(width, std::sqrt(length_sq(graph_.end_b(other) - graph_.end_a(other))));
+        if (other != d && graph_.is_portal(other)) doors.push_back(other);
     }
-    exit_widths_.emplace_back(d, width > 0.0f ? width : 1.0f);  // no door before it: a metre
-    return exit_widths_.back().second;
+    doors_next_to_.emplace_back(d, std::move(doors));
+    return doors_next_to_.back().second;
+}
+
+float CrowdSystem::exit_width(WaypointGraph::Node d) const {
+    float width = 0.0f;
+    for (const WaypointGraph::Node door : doors_next_to(d)) width = std::max(width, std::sqrt(length_sq(graph_.end_b(door) - graph_.end_a(door))));
+    return width > 0.0f ? width : 1.0f;  // no door before it: a metre
 }
 
 double CrowdSystem::queue_s(WaypointGraph::Node d, std::size_t except) const {
@@ -301,11 +307,8 @@ void CrowdSystem::close_destination(WaypointGraph::Node d, bool closed) {
     // out still crosses a door next to it (one that set off with the way out in sight, its
     // path that one point, has not gone through yet).
     const auto still_inside = [&](std::size_t i) {
-        for (const auto& [a, b] : graph_.edge_list()) {
-            const WaypointGraph::Node door = a == d ? b : b == d ? a : d;
-            if (door != d && graph_.is_portal(door) && segment::cross_each_other(position_[i], at, graph_.end_a(door), graph_.end_b(door)))
-                return true;
-        }
+        for (const WaypointGraph::Node door : doors_next_to(d))
+            if (segment::cross_each_other(position_[i], at, graph_.end_a(door), graph_.end_b(door))) return true;
         return false;
     };
     for (std::size_t i = 0; i < size(); ++i) {
@@ -319,10 +322,7 @@ void CrowdSystem::close_destination(WaypointGraph::Node d, bool closed) {
 float CrowdSystem::smoke_at_exit(WaypointGraph::Node d) const {
     // At the way out, and at the middle of every door (portal) next to it.
     float k = smoke_extinction_at(graph_.position(d));
-    for (const auto& [a, b] : graph_.edge_list()) {
-        const WaypointGraph::Node other = a == d ? b : b == d ? a : d;
-        if (other != d && graph_.is_portal(other)) k = std::max(k, smoke_extinction_at(graph_.position(other)));
-    }
+    for (const WaypointGraph::Node door : doors_next_to(d)) k = std::max(k, smoke_extinction_at(graph_.position(door)));
     return k;
 }
 

@@ -8,6 +8,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave/crowd/crowd_scenario.hpp"
+#include "crowd_test_support.hpp"
 
 namespace cave {
 namespace {
@@ -41,14 +42,7 @@ TEST(BodySize, EachPersonOfAGroupDrawsTheirOwnWithinItsRange) {
 }
 
 TEST(BodySize, ADistributionThatCouldDrawNoBodyIsRefused) {
-    const auto error = [](const Json& radius) {
-        try {
-            (void)load_crowd_scenario(JsonDocument{"hall.json", hall(radius)}, 1);
-        } catch (const ConfigError& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
+    const auto error = [](const Json& radius) { return test::load_error("hall.json", hall(radius)); };
     const std::string zero = error({{"distribution", "uniform"}, {"min", 0}, {"max", 0.3}});
     EXPECT_NE(zero.find("/agents/0/radius/min"), std::string::npos) << zero;
     EXPECT_NE(error({{"distribution", "normal"}, {"mean", 0.25}, {"sd", 0.02}}).find("/agents/0/radius"), std::string::npos)

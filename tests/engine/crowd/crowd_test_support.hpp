@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cave/core/config.hpp"
 #include "cave/crowd/crowd_scenario.hpp"
 
 namespace cave::test {
@@ -13,6 +14,16 @@ namespace cave::test {
 inline CrowdRunResult run_scenario_json(const Json& scenario, std::uint64_t seed, JobSystem* jobs = nullptr) {
     CrowdScenario sc = load_crowd_scenario(JsonDocument{"test-scenario.json", scenario}, seed);
     return run_crowd_scenario(sc, jobs);
+}
+
+// The ConfigError a scenario's JSON gets from the loader ("no error" when it loads).
+inline std::string load_error(const char* file, const Json& scenario) {
+    try {
+        (void)load_crowd_scenario(JsonDocument{file, scenario}, 1);
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "no error";
 }
 
 inline double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); }

@@ -8,6 +8,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave/crowd/crowd_scenario.hpp"
+#include "crowd_test_support.hpp"
 
 namespace cave {
 namespace {
@@ -85,14 +86,7 @@ TEST(PreMovement, TheDrawsAreSeededAndFollowTheirDistribution) {
 }
 
 TEST(PreMovement, ABadDistributionIsNamed) {
-    const auto error = [](const Json& pm) {
-        try {
-            (void)load_crowd_scenario(JsonDocument{"bad.json", room(pm)}, 1);
-        } catch (const ConfigError& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
+    const auto error = [](const Json& pm) { return test::load_error("bad.json", room(pm)); };
     EXPECT_NE(error({{"distribution", "weibull"}}).find("/agents/0/pre_movement/distribution"), std::string::npos)
         << error({{"distribution", "weibull"}});
     EXPECT_NE(error({{"distribution", "uniform"}, {"min", 50}, {"max", 10}}).find("must not be below min"), std::string::npos);

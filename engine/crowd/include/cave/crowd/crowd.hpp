@@ -310,7 +310,8 @@ private:
     std::vector<std::optional<WaypointGraph::Node>> bound_;  // the way out each walker is bound for
     double next_exit_review_ = 0.0;
     float exit_width(WaypointGraph::Node destination) const;  // its widest door (portal next to it), m
-    mutable std::vector<std::pair<WaypointGraph::Node, float>> exit_widths_;  // cached, per destination
+    const std::vector<WaypointGraph::Node>& doors_next_to(WaypointGraph::Node destination) const;  // its portals
+    mutable std::vector<std::pair<WaypointGraph::Node, std::vector<WaypointGraph::Node>>> doors_next_to_;  // cached, per destination
     double queue_s(WaypointGraph::Node destination, std::size_t except) const;
     double time_ = 0.0;
     std::uint32_t next_id_ = 0;
