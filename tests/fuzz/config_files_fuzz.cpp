@@ -1,7 +1,7 @@
 // libFuzzer: arbitrary bytes as the JSON files an installer or a designer writes
 // (tools/fuzz): the first byte picks which -- a display rig, an input map, a lens file, a
-// scene, a device's file (a Kinect's head tracking, DTrack, GPIO, a camera pose, a USB
-// topology, the Wii remote) or the xAPI settings -- the rest is the file. JSON through ConfigNode into its loader; the only answer
+// scene, a device's file (a Kinect's head tracking, DTrack, NatNet, VRPN, GPIO, a camera
+// pose, a USB topology, the Wii remote) or the xAPI settings -- the rest is the file. JSON through ConfigNode into its loader; the only answer
 // to bad input is a ConfigError naming the file and field. (Scenario files have their own
 // target.)
 
@@ -23,6 +23,8 @@
 #include "cave/scene/behaviour.hpp"
 #include "cave/scene/scene_loader.hpp"
 #include "cave/tracker/dtrack.hpp"
+#include "cave/tracker/natnet.hpp"
+#include "cave/tracker/vrpn.hpp"
 #include "cave/wiimote/wiimote_device.hpp"
 #include "fuzz_file.hpp"
 #include "json_mutator.hpp"
@@ -32,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // In a folder of its own: a scene's relative paths (models, prefabs) resolve inside it.
     const auto file = cave::fuzz::write_input("file.json", data + 1, size - 1);
     try {
-        switch (data[0] % 11) {
+        switch (data[0] % 13) {
             case 0: (void)cave::load_display_config(file); break;
             case 1: (void)cave::load_action_map(file); break;
             case 2: (void)cave::load_lens_model(file); break;
@@ -50,6 +52,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             case 7: (void)cave::load_camera_pose(file); break;
             case 8: (void)cave::load_usb_topology(file); break;
             case 9: (void)cave::wiimote::load_wiimote_config(file.string()); break;
+            case 10: (void)cave::natnet::load_config(file); break;
+            case 11: (void)cave::vrpn::load_config(file); break;
             default: (void)cave::load_xapi_settings(file);  // content/records/xapi.json
         }
     } catch (const cave::ConfigError&) {}

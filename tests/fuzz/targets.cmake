@@ -8,6 +8,8 @@ set(CAVE_FUZZ_TARGETS
   wiimote_report=cave::wiimote
   depth_frame=cave::depth
   dtrack=cave::tracker
+  natnet=cave::tracker
+  vrpn=cave::tracker
   console_request=cave::console
   frame_packet=cave::cluster,PkgConfig::zstd
   scenario=cave::training

@@ -348,8 +348,8 @@ TEST(CliDevices, EveryDeviceWithWhyItIsAbsent) {
             EXPECT_TRUE(std::filesystem::exists(d["config"].get<std::string>())) << d.dump();
         }
     }
-    for (const char* id :
-         {"keyboard", "mouse", "gamepad.0", "wiimote.0", "gpio.extinguisher", "kinect.0", "kinect.1", "dtrack.0", "head.0", "board.0"})
+    for (const char* id : {"keyboard", "mouse", "gamepad.0", "wiimote.0", "gpio.extinguisher", "kinect.0", "kinect.1", "dtrack.0", "natnet.0",
+                           "vrpn.0", "head.0", "board.0"})
         EXPECT_EQ(ids.count(id), 1u) << id;
     const auto reason = [&](const std::string& id) {
         for (const auto& d : j["devices"])
@@ -361,6 +361,8 @@ TEST(CliDevices, EveryDeviceWithWhyItIsAbsent) {
     EXPECT_NE(reason("kinect.0").find("/dev/video0"), std::string::npos) << reason("kinect.0");
     EXPECT_NE(reason("keyboard").find("display"), std::string::npos) << reason("keyboard");
     EXPECT_NE(reason("head.0").find("simulated"), std::string::npos) << reason("head.0");
+    EXPECT_NE(reason("vrpn.0").find("VRPN server Tracker0@localhost:3883"), std::string::npos) << reason("vrpn.0");
+    EXPECT_NE(reason("natnet.0").find("no tracker output"), std::string::npos) << reason("natnet.0");
     const Result text = run_cave("devices", true, "env -u DISPLAY ");
     EXPECT_EQ(text.status, 0) << text.output;
     EXPECT_NE(text.output.find("dtrack.0"), std::string::npos) << text.output;

@@ -51,6 +51,7 @@ TEST(RunOptions, DefaultsWithoutReadingAnything) {
     EXPECT_FLOAT_EQ(p.head->y, 1.6f);
     EXPECT_EQ(*p.display, "/nonexistent.json");
     EXPECT_EQ(*parse({"--window", "--devices", "wiimote.0,dtrack.0"}).devices, (std::vector<std::string>{"wiimote.0", "dtrack.0"}));
+    EXPECT_EQ(*parse({"--window", "--devices", "natnet.0,vrpn.0", "--head-source", "vrpn"}).head_source, "vrpn");
 }
 
 TEST(RunOptions, OptionsThatExcludeOrNeedEachOtherAreUsageErrors) {
@@ -64,6 +65,8 @@ TEST(RunOptions, OptionsThatExcludeOrNeedEachOtherAreUsageErrors) {
              {"--head-source", "kinect"},
              {"--replay", "x.mcap", "--head-source", "magic"},
              {"--window", "--devices", "wiimote.0", "--head-source", "kinect"},
+             {"--window", "--devices", "dtrack.0", "--head-source", "natnet"},  // natnet.0 not listed
+             {"--window", "--devices", "natnet.0", "--head-source", "vrpn"},
              {"--scenario", "residential", "--bot", "pass", "--replay", "x.mcap"},
              {"--instructor", "F1@2"},
              {"--resume-frame", "4"},
@@ -80,7 +83,8 @@ TEST(RunOptions, OptionsThatExcludeOrNeedEachOtherAreUsageErrors) {
 
 TEST(RunOptions, TheHelpListsTheCatalogsLiveDrivers) {
     const std::string help = run_usage();
-    for (const char* id : {"wiimote.0", "gpio.extinguisher", "kinect.0", "kinect.1", "dtrack.0"}) EXPECT_NE(help.find(id), std::string::npos) << id;
+    for (const char* id : {"wiimote.0", "gpio.extinguisher", "kinect.0", "kinect.1", "dtrack.0", "natnet.0", "vrpn.0"})
+        EXPECT_NE(help.find(id), std::string::npos) << id;
     EXPECT_EQ(help.find("Until the game exists"), std::string::npos);
     EXPECT_EQ(help.find("@DEVICES@"), std::string::npos);
 }

@@ -13,6 +13,7 @@
 #include "cave/core/config.hpp"
 #include "cave/core/log.hpp"
 #include "cave/tracker/dtrack.hpp"
+#include "cave/tracker/room_frame.hpp"
 
 namespace cave {
 
@@ -32,24 +33,14 @@ DTrackOptions load_dtrack_config(const std::filesystem::path& path) {
         if (body > 1000000) b->fail_expected("a body id");
         o.body = static_cast<int>(body);
     }
-    if (auto up = root.find("up")) {
-        const std::string axis = up->as_string();
-        if (axis != "z" && axis != "y") up->fail_expected("\"z\" (DTrack's default) or \"y\"");
-        o.z_up = axis == "z";
-    }
-    o.offset_m = root.get_or("offset", o.offset_m);
+    const RoomFrame frame = read_room_frame(root, {true, o.offset_m});  // DTrack's default: z up
+    o.z_up = frame.z_up;
+    o.offset_m = frame.offset_m;
     return o;
 }
 
 Sample dtrack_pose_sample(const DTrackBody& body, const DTrackOptions& o) {
-    // Room -> CAVE: z up (x, y, z) -> (x, z, -y); y up as it is.
-    const mat3 room_to_cave = o.z_up ? mat3(vec3(1, 0, 0), vec3(0, 0, -1), vec3(0, 1, 0)) : mat3(1.0f);
-    const vec3 p = room_to_cave * (body.position_mm * 0.001f) + o.offset_m;
-    const quat q = glm::normalize(glm::quat_cast(room_to_cave * body.rotation));
-    Sample s;
-    s.kind = SampleKind::pose;
-    s.data.pose = {{p.x, p.y, p.z}, {q.x, q.y, q.z, q.w}, std::clamp(body.quality, 0.0f, 1.0f)};
-    return s;
+    return room_pose_sample(body.position_mm * 0.001f, body.rotation, body.quality, RoomFrame{o.z_up, o.offset_m});
 }
 
 namespace {

@@ -91,7 +91,8 @@ std::string channel_device(std::string_view channel) {
     if (first == std::string_view::npos) return std::string(channel);
     const std::string_view head = channel.substr(0, first);
     // Devices with an instance ("gamepad.0", "wiimote.1") or a name ("gpio.extinguisher").
-    if (head == "gamepad" || head == "wiimote" || head == "gpio" || head == "kinect" || head == "head" || head == "dtrack") {
+    if (head == "gamepad" || head == "wiimote" || head == "gpio" || head == "kinect" || head == "head" || head == "dtrack" || head == "natnet" ||
+        head == "vrpn") {
         const std::size_t second = channel.find('.', first + 1);
         return std::string(channel.substr(0, second));
     }

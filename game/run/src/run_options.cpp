@@ -123,8 +123,9 @@ void check_combinations(const RunOptions& o) {
     if (o.window && o.no_render) fail("--window and --no-render exclude each other");
     if (o.view && *o.view != "first-person" && *o.view != "third-person") fail("--view expects first-person or third-person, got '" + *o.view + "'");
     if (o.view == "third-person" && o.no_render) fail("--view third-person draws the player's avatar: it needs rendering (not --no-render)");
-    if (o.head_source && *o.head_source != "recorded" && *o.head_source != "kinect" && *o.head_source != "dtrack" && *o.head_source != "fixed")
-        fail("--head-source expects recorded, kinect, dtrack or fixed, got '" + *o.head_source + "'");
+    const HeadPoseTracker* tracker = o.head_source ? find_head_tracker(*o.head_source) : nullptr;
+    if (o.head_source && *o.head_source != "recorded" && *o.head_source != "kinect" && !tracker && *o.head_source != "fixed")
+        fail("--head-source expects recorded, kinect, dtrack, natnet, vrpn or fixed, got '" + *o.head_source + "'");
     if (o.devices) {
         if (!o.window && !o.cluster) fail("--devices needs --window or --cluster (a live session); a replay brings its own devices");
         if (o.cluster && o.resume_frame && !o.resume_from)
@@ -132,10 +133,11 @@ void check_combinations(const RunOptions& o) {
         if (o.resume_from && !o.resume_frame) fail("--resume-from restarts a live render cluster: it needs --cluster and --resume-frame");
         if (o.head_source == "kinect" && !listed(*o.devices, "kinect.0"))
             fail("--head-source kinect in a window needs the camera: --devices ...,kinect.0");
-        if (o.head_source == "dtrack" && !listed(*o.devices, "dtrack.0")) fail("--head-source dtrack needs the tracker: --devices ...,dtrack.0");
+        if (tracker && !listed(*o.devices, tracker->device))
+            fail("--head-source " + *o.head_source + " needs the tracker: --devices ...," + tracker->device);
     }
     if (o.head_source && !o.replay && !o.devices)
-        fail("--head-source needs --replay FILE, or --window --devices kinect.0 (or dtrack.0) for a live tracker");
+        fail("--head-source needs --replay FILE, or --window --devices kinect.0 (or dtrack.0, natnet.0, vrpn.0) for a live tracker");
     if (o.resume_from && !o.devices) fail("--resume-from resumes a live session: it needs --devices");
     if (o.replay && o.replay_loop && !o.seconds && !o.frames) fail("--replay-loop never ends: give --seconds or --frames");
     if (o.record_foxglove && (!o.record || o.record_ring))
@@ -218,8 +220,10 @@ options:
                      kinect.0's frames, recorded or live, content/devices/kinect.json; a
                      recording that kept kinect.0/head replays that; with a second camera,
                      kinect.1 and kinect-1.json, the two trackers' heads fused), dtrack (an
-                     ART DTrack tracker's body, dtrack.0's pose: the tracked glasses), or
-                     fixed (no tracking). A replay takes the recorded session's by default
+                     ART DTrack tracker's body, dtrack.0's pose: the tracked glasses), natnet
+                     (an OptiTrack Motive rigid body, natnet.0's), vrpn (a VRPN tracker's
+                     sensor, vrpn.0's), or fixed (no tracking). A replay takes the recorded
+                     session's by default
   --view V           first-person (default) or third-person: the player's avatar in front
                      of them, posed by the body tracker on kinect.0's frames (recorded or
                      live; else kinect.1's; with neither it stands under the tracked head),

@@ -118,7 +118,7 @@ ResolvedDisplay resolve_display(const std::filesystem::path& file) {
 // frames the head tracker follows (recorded or live). Their configs are read now, so a
 // missing or bad one stops the session before it starts.
 struct HeadSource {
-    std::string name = "recorded";  // recorded, kinect, dtrack or fixed
+    std::string name = "recorded";  // recorded, kinect, a tracker (dtrack, natnet, vrpn) or fixed
     bool second_camera = false;  // kinect: kinect.1's head fused with kinect.0's
     HeadTrackedCameras track;
 };
@@ -146,8 +146,8 @@ HeadSource plan_head_source(const RunOptions& o, const RunPlan& plan) {
             if (depth(camera) && !head(camera)) h.track[camera] = kinect_config(plan.content, camera);  // ConfigError / runtime_error: exit 1
         h.second_camera = depth("kinect.1") || head("kinect.1");
     }
-    if (h.name == "dtrack" && plan.replay && !has_stream(*plan.replay, "dtrack.0/pose"))
-        throw cli::UsageError("--head-source dtrack: " + *o.replay + " has no dtrack.0/pose stream");
+    if (const HeadPoseTracker* t = find_head_tracker(h.name); t && plan.replay && !has_stream(*plan.replay, std::string(t->device) + "/pose"))
+        throw cli::UsageError("--head-source " + h.name + ": " + *o.replay + " has no " + t->device + "/pose stream");
     return h;
 }
 
@@ -162,8 +162,8 @@ ActionMapConfig plan_actions(const RunOptions& o, RunPlan& plan, HeadTrackedCame
     ActionMapConfig actions = load_action_map(file);
     if (head.name == "kinect") {
         follow_kinect_head(actions, head.second_camera);
-    } else if (head.name == "dtrack") {
-        follow_dtrack_head(actions);
+    } else if (const HeadPoseTracker* tracker = find_head_tracker(head.name)) {
+        follow_tracker_head(actions, *tracker);
     } else if (head.name == "fixed") {
         actions.head.channel.clear();
         actions.head.more_channels.clear();

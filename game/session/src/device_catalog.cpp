@@ -15,6 +15,8 @@
 #include "cave/sim_devices/board_sweep_session.hpp"
 #include "cave/sim_devices/synthetic_kinect_device.hpp"
 #include "cave/tracker/dtrack.hpp"
+#include "cave/tracker/natnet.hpp"
+#include "cave/tracker/vrpn.hpp"
 
 namespace cave {
 
@@ -34,6 +36,16 @@ std::unique_ptr<Device> live_depth(const std::string& id, const DeviceContext& c
 std::unique_ptr<Device> live_dtrack(const std::string& id, const DeviceContext& c) {
     const auto file = c.content / "devices" / "dtrack.json";
     return make_dtrack_tracker(id, std::filesystem::exists(file) ? load_dtrack_config(file) : DTrackOptions{});
+}
+std::unique_ptr<Device> live_natnet(const std::string& id, const DeviceContext& c) {
+    const auto file = c.content / "devices" / "natnet.json";
+    natnet::Options defaults;
+    defaults.body_id = 1;
+    return natnet::make_tracker(id, std::filesystem::exists(file) ? natnet::load_config(file) : defaults);
+}
+std::unique_ptr<Device> live_vrpn(const std::string& id, const DeviceContext& c) {
+    const auto file = c.content / "devices" / "vrpn.json";
+    return vrpn::make_tracker(id, std::filesystem::exists(file) ? vrpn::load_config(file) : vrpn::Options{});
 }
 
 // Simulated factories.
@@ -71,6 +83,10 @@ const std::vector<DeviceEntry> catalog = {
      "bouncing contacts through the real debounce", live_gpio, simulated_gpio, true, false, false},
     {"dtrack.0", "tracker", "UDP (ART DTrack)", "devices/dtrack.json", "an ART DTrack body over UDP: the tracked glasses, or the board", nullptr,
      live_dtrack, nullptr, false, false, false},
+    {"natnet.0", "tracker", "UDP (OptiTrack NatNet)", "devices/natnet.json",
+     "an OptiTrack Motive rigid body over NatNet: the tracked glasses, or the board", nullptr, live_natnet, nullptr, false, false, false},
+    {"vrpn.0", "tracker", "TCP (VRPN)", "devices/vrpn.json", "a VRPN tracker's sensor (Tracker0@host): the tracked glasses, or the board", nullptr,
+     live_vrpn, nullptr, false, false, false},
     {"board.0", "board_tracker", nullptr, nullptr, nullptr, "a tracked checkerboard swept through kinect.0's view (calibrate-depth)", nullptr,
      simulated_board, false, false, false},
 };
@@ -268,8 +284,23 @@ void follow_kinect_head(ActionMapConfig& actions, bool second_camera) {
     actions.head.min_confidence = 0.0f;
 }
 
-void follow_dtrack_head(ActionMapConfig& actions) {
-    actions.head.channel = "dtrack.0.pose";
+const std::vector<HeadPoseTracker>& head_trackers() {
+    static const std::vector<HeadPoseTracker> trackers = {
+        {"dtrack", "dtrack.0", "an ART DTrack tracker's body"},
+        {"natnet", "natnet.0", "an OptiTrack Motive rigid body (NatNet)"},
+        {"vrpn", "vrpn.0", "a VRPN tracker's sensor"},
+    };
+    return trackers;
+}
+
+const HeadPoseTracker* find_head_tracker(std::string_view source) {
+    for (const HeadPoseTracker& t : head_trackers())
+        if (source == t.source) return &t;
+    return nullptr;
+}
+
+void follow_tracker_head(ActionMapConfig& actions, const HeadPoseTracker& tracker) {
+    actions.head.channel = std::string(tracker.device) + ".pose";
     actions.head.more_channels.clear();
 }
 

@@ -13,6 +13,7 @@
 
 #include "cave/tracker/dtrack.hpp"
 #include "test_paths.hpp"
+#include "tracker_peers.hpp"
 
 using namespace cave;
 
@@ -33,28 +34,10 @@ std::string parse_error(const std::string& datagram) {
     return parse_dtrack(datagram, f, error) ? "(parsed)" : error;
 }
 
-class Collect final : public SampleSink {
-public:
-    void emit(std::uint16_t, Sample& s) override { samples.push_back(s); }
-    void emit_recorded(std::uint16_t, Sample& s) override { samples.push_back(s); }
-    DepthFramePool& depth_pool() override { return pool_; }
-    void count_dropped(std::uint64_t) override {}
-    std::vector<Sample> samples;
-
-private:
-    DepthFramePool pool_{1, 1, 1};
-};
-
 void send_udp(std::uint16_t port, const std::string& datagram) {
-    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    ASSERT_GE(fd, 0);
-    sockaddr_in to{};
-    to.sin_family = AF_INET;
-    to.sin_port = htons(port);
-    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    EXPECT_EQ(::sendto(fd, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to),
-              static_cast<ssize_t>(datagram.size()));
-    ::close(fd);
+    test::UdpPeer from;
+    ASSERT_TRUE(from.open());
+    from.send_to(port, std::vector<std::uint8_t>(datagram.begin(), datagram.end()));
 }
 
 }  // namespace
@@ -127,7 +110,7 @@ TEST(DTrack, TheTrackerStreamsTheBodyItIsToldToFromUdpDatagrams) {
     auto tracker = make_dtrack_tracker("dtrack.0", o);
     std::string error;
     ASSERT_TRUE(tracker->connect(error)) << error;
-    Collect sink;
+    test::CollectSamples sink;
     send_udp(o.port, "fr 1\n6d 2 [3 1.0][0 0 0][1 0 0 0 1 0 0 0 1][4 0.9][1000 0 1700][1 0 0 0 1 0 0 0 1]\n");
     send_udp(o.port, "not dtrack at all");
     send_udp(o.port, "fr 2\n6d 1 [3 1.0][0 0 0][1 0 0 0 1 0 0 0 1]\n");  // body 4 not seen: nothing

@@ -43,7 +43,7 @@ struct RunOptions {
     double replay_from = 0;  // seconds into the recording
     bool replay_loop = false;
     bool from_attachments = false;  // replay with the recording's attached files (attached_content.hpp)
-    std::optional<std::string> head_source;  // recorded, kinect, dtrack or fixed
+    std::optional<std::string> head_source;  // recorded, kinect, dtrack, natnet, vrpn or fixed
     std::optional<std::string> view;  // first-person or third-person (run_view.hpp)
     std::optional<std::vector<std::string>> devices;  // live drivers (a window, or a cluster's master)
     std::optional<std::string> record;  // keep the session in this MCAP file

@@ -44,7 +44,7 @@ struct RunPlan {
     std::optional<ResolvedDisplay> display;
     std::shared_ptr<const McapReader> replay;  // the replayed recording, if any
     SessionMetadata recorded;  // its metadata (empty without --replay)
-    std::string head_source = "recorded";  // recorded, kinect, dtrack or fixed
+    std::string head_source = "recorded";  // recorded, kinect, dtrack, natnet, vrpn or fixed
     std::optional<TrainingSetup> training;  // a training scenario's game, bot and name
     std::vector<std::uint32_t> screen_rank;  // on a cluster: per display screen, the rank that draws it
     bool render_node = false;  // a cluster rank besides the master: draws, writes nothing else

@@ -108,7 +108,16 @@ KinectHeadConfig kinect_config(const std::filesystem::path& content, const std::
 // camera fuses kinect.1.head with it. Its poses are bound with min_confidence 0: the tracker
 // holds and fades by itself, so every pose it sends is the one to use.
 void follow_kinect_head(ActionMapConfig& actions, bool second_camera = false);
-// The head from an ART DTrack tracker's body (dtrack.0's pose: the trainee's tracked glasses).
-void follow_dtrack_head(ActionMapConfig& actions);
+// The network trackers that can be the head source (`--head-source dtrack|natnet|vrpn`): each
+// one's pose stream is the trainee's tracked glasses.
+struct HeadPoseTracker {
+    const char* source;  // the --head-source name
+    const char* device;  // its device id ("dtrack.0")
+    const char* what;  // for help texts
+};
+const std::vector<HeadPoseTracker>& head_trackers();
+const HeadPoseTracker* find_head_tracker(std::string_view source);  // null when not a tracker's
+// The head from the tracker's pose stream.
+void follow_tracker_head(ActionMapConfig& actions, const HeadPoseTracker& tracker);
 
 }  // namespace cave
