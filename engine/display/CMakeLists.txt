@@ -4,4 +4,5 @@ cave_module(display
     src/off_axis.cpp
     src/rig.cpp
     src/mirror.cpp
+    src/monitor_outputs.cpp
   PUBLIC_DEPS cave::core)

@@ -13,6 +13,7 @@ cave_module(session
     src/session_cluster.cpp
     src/session_input.cpp
     src/session_third_person.cpp
+    src/session_windows.cpp
   PUBLIC_DEPS cave::scene cave::render cave::display cave::physics cave::hal cave::input cave::record cave::audio cave::depth cave::wiimote cave::gpio cave::ui
   PRIVATE_DEPS cave::cluster cave::glfw_input cave::tracker cave::sim_devices cave::visuals glfw
 )

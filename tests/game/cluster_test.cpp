@@ -18,6 +18,7 @@
 
 #include "cave/core/config.hpp"
 #include "cave_cli.hpp"
+#include "xorg_dummy.hpp"
 #include "xvfb.hpp"
 
 namespace cave {
@@ -229,6 +230,42 @@ TEST(Cluster, WallWindowsUnderXvfbShowEveryFrame) {
                                    " --seconds 1 --out " + job.string());
     EXPECT_EQ(alone.status, 2) << alone.output;
     EXPECT_NE(alone.output.find("--wall-windows: the master shows no window"), std::string::npos) << alone.output;
+}
+
+// A CAVE's walls on their projectors: each rank's wall window goes full screen on the
+// monitor its screen names ("monitor" in the display), under Xorg with three dummy outputs.
+TEST(Cluster, WallWindowsGoFullScreenOnTheMonitorsTheirScreensName) {
+    const auto job = out_dir("cluster-monitors");
+    test::XorgDummy x(3, "1024x768", job / "xorg");
+    if (!x.available()) GTEST_SKIP() << x.why_not();
+    Json display = load_json_file(std::string(CAVE_CONTENT_DIR) + "/displays/kassel-cave.json").root;
+    const char* outputs[] = {"DUMMY2", "DUMMY1", "DUMMY0"};  // the left wall on the right-hand monitor: the names decide
+    for (std::size_t i = 0; i < 3; ++i) display["screens"][i]["monitor"] = outputs[i];
+    std::ofstream(job / "display.json") << display.dump(1);
+    std::string geometry;
+    std::thread look([&] {
+        // While the walls show: where each window is (title: the rank's walls).
+        for (int attempt = 0; attempt < 150 && geometry.find("right") == std::string::npos; ++attempt) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            geometry.clear();
+            if (FILE* p = popen("for w in $(xdotool search --name '^cave' 2>/dev/null); do xwininfo -id $w | "
+                                "awk '/xwininfo:/{t=$NF} /Absolute upper-left X/{x=$NF} /Width/{w=$NF} /Height/{print t, x, w, $NF}'; done",
+                                "r")) {
+                char line[256];
+                while (std::fgets(line, sizeof line, p)) geometry += line;
+                pclose(p);
+            }
+            if (std::count(geometry.begin(), geometry.end(), '\n') < 3) geometry.clear();
+        }
+    });
+    const auto r = run_command(mpirun(4) + "-x DISPLAY " + CAVE_BINARY + " run --cluster --wall-windows --no-vsync --realtime --replay " + recording +
+                               " --display " + (job / "display.json").string() + " --seconds 6 --every 10 --out " + job.string());
+    look.join();
+    ASSERT_EQ(r.status, 0) << r.output;
+    // Each window covers its monitor: left at x 2048, centre at 1024, right at 0.
+    EXPECT_NE(geometry.find("left\" 2048 1024 768"), std::string::npos) << geometry;
+    EXPECT_NE(geometry.find("centre\" 1024 1024 768"), std::string::npos) << geometry;
+    EXPECT_NE(geometry.find("right\" 0 1024 768"), std::string::npos) << geometry;
 }
 
 // A live session: the master has the hardware drivers (absent here: their state says why)

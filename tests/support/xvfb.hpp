@@ -19,6 +19,18 @@
 
 namespace cave::test {
 
+// Whether the X server of display :`display` accepts a connection on its socket now.
+inline bool x_server_accepts(int display) {
+    const std::string path = "/tmp/.X11-unix/X" + std::to_string(display);
+    const int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
+    const bool accepted = fd >= 0 && connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+    if (fd >= 0) close(fd);
+    return accepted;
+}
+
 class Xvfb {
 public:
     // `screen`: Xvfb's -screen 0 geometry (WIDTHxHEIGHTxDEPTH).
@@ -106,18 +118,8 @@ private:
     // A client's first connection right after -displayfd answered was once refused
     // ("Failed to open display :0"): the server's socket is tried until it accepts.
     void wait_until_accepting() const {
-        const std::string path = "/tmp/.X11-unix/X" + std::to_string(display_);
         const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-        while (std::chrono::steady_clock::now() < deadline) {
-            const int fd = socket(AF_UNIX, SOCK_STREAM, 0);
-            sockaddr_un address{};
-            address.sun_family = AF_UNIX;
-            std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
-            const bool accepted = fd >= 0 && connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
-            if (fd >= 0) close(fd);
-            if (accepted) return;
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
+        while (std::chrono::steady_clock::now() < deadline && !x_server_accepts(display_)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
 
     int display_ = 99;

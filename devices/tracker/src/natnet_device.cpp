@@ -109,7 +109,8 @@ public:
             ipv4(o_.multicast, join.imr_multiaddr);
             join.imr_interface = local;
             if (::setsockopt(data_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &join, sizeof join) != 0)
-                return fail(error, "NatNet: cannot join the multicast group " + o_.multicast + " on " + o_.local_interface + ": " + std::strerror(errno));
+                return fail(error,
+                            "NatNet: cannot join the multicast group " + o_.multicast + " on " + o_.local_interface + ": " + std::strerror(errno));
         }
         info_.reset();
         models_.reset();

@@ -114,7 +114,8 @@ bool rigid_body(Reader& r, RigidBody& b) {
     if (!r.real(b.mean_error, "a rigid body's mean error") || !r.read(params, "a rigid body's params")) return false;
     b.tracking_valid = (params & 1) != 0;
     if (std::abs(b.position.x) > 1e5f || std::abs(b.position.y) > 1e5f || std::abs(b.position.z) > 1e5f)
-        return r.fail("a rigid body at " + std::to_string(b.position.x) + ", " + std::to_string(b.position.y) + ", " + std::to_string(b.position.z) + " m");
+        return r.fail("a rigid body at " + std::to_string(b.position.x) + ", " + std::to_string(b.position.y) + ", " + std::to_string(b.position.z) +
+                      " m");
     const float norm = glm::length(glm::vec4(q[0], q[1], q[2], q[3]));
     if (b.tracking_valid && (norm < 0.5f || norm > 2.0f)) return r.fail("a tracked rigid body whose quaternion has length " + std::to_string(norm));
     return true;
@@ -278,7 +279,8 @@ bool split_packet(std::span<const std::uint8_t> datagram, Packet& packet, std::s
     packet.id = static_cast<std::uint16_t>(datagram[0] | datagram[1] << 8);
     const std::size_t size = static_cast<std::size_t>(datagram[2] | datagram[3] << 8);
     if (4 + size > datagram.size()) {
-        error = "message " + std::to_string(packet.id) + " says " + std::to_string(size) + " bytes, the datagram holds " + std::to_string(datagram.size() - 4);
+        error = "message " + std::to_string(packet.id) + " says " + std::to_string(size) + " bytes, the datagram holds " +
+                std::to_string(datagram.size() - 4);
         return false;
     }
     packet.payload = datagram.subspan(4, size);

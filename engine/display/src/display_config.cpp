@@ -142,7 +142,7 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
     if (screens.expect_array().size() == 0) screens.fail("a display needs at least one screen");
     for (const ConfigNode& s : screens.elements()) {
         s.expect_object();
-        s.expect_only({"name", "lower_left", "lower_right", "upper_left", "viewport", "paper_yaw_deg", "node"});
+        s.expect_only({"name", "lower_left", "lower_right", "upper_left", "viewport", "paper_yaw_deg", "node", "monitor"});
         Screen screen;
         screen.name = s.get<std::string>("name");
         for (const Screen& other : d.screens) {
@@ -159,10 +159,22 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
         screen.viewport = read_viewport(s["viewport"], d.width, d.height);
         if (auto yaw = s.find("paper_yaw_deg")) screen.paper_yaw_deg = yaw->as_float();
         if (auto node = s.find("node")) screen.node = node->as_uint32();
+        if (auto monitor = s.find("monitor")) {
+            MonitorRef m;
+            if (monitor->is_string()) {
+                m.name = monitor->as_string();
+                if (m.name.empty()) monitor->fail_expected("a monitor's name (as the windowing system names it) or its index");
+            } else {
+                m.index = monitor->as_uint32();
+            }
+            screen.monitor = m;
+        }
         d.screens.push_back(screen);
     }
     return d;
 }
+
+std::string MonitorRef::text() const { return name.empty() ? "#" + std::to_string(index) : "\"" + name + "\""; }
 
 DisplayConfig load_display_config(const std::filesystem::path& path) { return parse_display_config(load_json_file(path)); }
 

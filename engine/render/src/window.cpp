@@ -49,14 +49,66 @@ std::vector<std::string> GlfwLibrary::required_instance_extensions() {
     return out;
 }
 
+std::vector<MonitorInfo> GlfwLibrary::monitors() const {
+    int count = 0;
+    GLFWmonitor** list = glfwGetMonitors(&count);
+    std::vector<MonitorInfo> out;
+    for (int i = 0; i < count; ++i) {
+        MonitorInfo m;
+        const char* name = glfwGetMonitorName(list[i]);
+        m.name = name ? name : "";
+        const GLFWvidmode* mode = glfwGetVideoMode(list[i]);
+        glfwGetMonitorPos(list[i], &m.desktop.x, &m.desktop.y);
+        if (mode) m.desktop.width = static_cast<std::uint32_t>(mode->width), m.desktop.height = static_cast<std::uint32_t>(mode->height);
+        m.primary = list[i] == glfwGetPrimaryMonitor();
+        out.push_back(std::move(m));
+    }
+    return out;
+}
+
+namespace {
+
+// GLFW's monitor at `index` of glfwGetMonitors (GlfwLibrary::monitors), with its mode.
+GLFWmonitor* monitor_at(std::size_t index, const GLFWvidmode*& mode) {
+    int count = 0;
+    GLFWmonitor** list = glfwGetMonitors(&count);
+    if (index >= static_cast<std::size_t>(count))
+        throw RenderError("full screen on monitor " + std::to_string(index) + ": there are " + std::to_string(count));
+    mode = glfwGetVideoMode(list[index]);
+    if (!mode) throw RenderError(std::string("full screen on monitor \"") + glfwGetMonitorName(list[index]) + "\": it reports no video mode");
+    return list[index];
+}
+
+}  // namespace
+
 Window::Window(GpuContext& gpu, const WindowOptions& options) : gpu_(gpu), options_(options) {
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
-    glfwWindowHint(GLFW_RESIZABLE, options.resizable ? GLFW_TRUE : GLFW_FALSE);
-    GLFWmonitor* monitor = options.fullscreen ? glfwGetPrimaryMonitor() : nullptr;
-    const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
-    if (options.fullscreen && !mode) log_warn("render", "full screen: no monitor reports a video mode; a window instead");
-    if (mode) window_ = glfwCreateWindow(mode->width, mode->height, options.title.c_str(), monitor, nullptr);
-    else window_ = glfwCreateWindow(static_cast<int>(options.width), static_cast<int>(options.height), options.title.c_str(), nullptr, nullptr);
+    glfwWindowHint(GLFW_RESIZABLE, options.resizable && !options.span ? GLFW_TRUE : GLFW_FALSE);
+    glfwWindowHint(GLFW_DECORATED, options.span ? GLFW_FALSE : GLFW_TRUE);
+    const GLFWvidmode* mode = nullptr;
+    GLFWmonitor* monitor = nullptr;
+    if (options.monitor) {
+        monitor = monitor_at(*options.monitor, mode);
+        // The monitor's own mode: a borderless full-screen window, no mode switch.
+        glfwWindowHint(GLFW_RED_BITS, mode->redBits);
+        glfwWindowHint(GLFW_GREEN_BITS, mode->greenBits);
+        glfwWindowHint(GLFW_BLUE_BITS, mode->blueBits);
+        glfwWindowHint(GLFW_REFRESH_RATE, mode->refreshRate);
+    } else if (options.fullscreen && !options.span) {
+        monitor = glfwGetPrimaryMonitor();
+        mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
+        if (!mode) log_warn("render", "full screen: no monitor reports a video mode; a window instead");
+    }
+    if (options.span) {
+        window_ =
+            glfwCreateWindow(static_cast<int>(options.span->width), static_cast<int>(options.span->height), options.title.c_str(), nullptr, nullptr);
+        if (window_) glfwSetWindowPos(window_, options.span->x, options.span->y);
+    } else if (mode) {
+        window_ = glfwCreateWindow(mode->width, mode->height, options.title.c_str(), monitor, nullptr);
+    } else {
+        window_ = glfwCreateWindow(static_cast<int>(options.width), static_cast<int>(options.height), options.title.c_str(), nullptr, nullptr);
+    }
+    glfwDefaultWindowHints();
     if (!window_) throw RenderError("cannot create a window: " + g_glfw_error);
     glfwSetWindowUserPointer(window_, this);
     glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int, int) { static_cast<Window*>(glfwGetWindowUserPointer(w))->resized_ = true; });

@@ -54,7 +54,7 @@ void plan_desktop_display(const RunOptions& o, RunPlan& plan) {
     const DesktopSettings& d = *plan.desktop;
     if (RenderSettings* r = plan.session.render ? &*plan.session.render : nullptr) {
         if (d.fov_deg && r->display && r->display->screens.size() == 1) r->display = with_horizontal_fov(*r->display, r->head.position, *d.fov_deg);
-        r->fullscreen = d.fullscreen && !o.size;  // an asked-for size wins
+        r->fullscreen = o.fullscreen || (d.fullscreen && !o.size);  // an asked-for size wins over the setting
     }
     plan.training->game->set_desktop_settings(plan.desktop, user_config_dir(), plan.desktop_base_actions);
 }

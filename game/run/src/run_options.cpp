@@ -24,7 +24,7 @@ const cli::OptionSpec run_spec{
      "audio-layout", "audio-device",  "head-source", "bot",          "every",      "instructor", "resume-frame", "resume-from", "records",
      "console",      "console-token", "compression", "prefer-input", "prediction", "view"},
     {"help", "json", "replay-loop", "from-attachments", "record-foxglove", "no-render", "validation", "window", "no-vsync", "audio", "hrtf",
-     "cluster", "wall-images", "banner", "realtime", "wall-windows", "no-records"},
+     "cluster", "wall-images", "banner", "realtime", "wall-windows", "no-records", "fullscreen", "span"},
     0};
 
 vec3 parse_head(const std::string& text) {
@@ -86,6 +86,8 @@ void read_values(const cli::Args& args, RunOptions& o) {
     o.out = args.value_or("out", "out/run");
     o.no_render = args.flag("no-render");
     o.window = args.flag("window");
+    o.fullscreen = args.flag("fullscreen");
+    o.span = args.flag("span");
     o.vsync = !args.flag("no-vsync");
     if (const auto device = args.value("prefer-input")) o.prefer_input = *device;
     if (const auto p = args.value("prediction")) {
@@ -162,6 +164,8 @@ void check_combinations(const RunOptions& o) {
         if (const auto problem = console_token_problem(*o.console_token)) fail("--console-token: " + *problem);
     if (o.cluster && o.window) fail("--cluster renders headless (each node writes its walls); leave out --window");
     if (o.wall_windows && !o.cluster) fail("--wall-windows shows a render cluster's walls: it needs --cluster");
+    if ((o.fullscreen || o.span) && !o.window) fail(std::string(o.span ? "--span" : "--fullscreen") + " is for a window: it needs --window");
+    if (o.fullscreen && o.span) fail("give --fullscreen (a window per monitor the screens name) or --span (one window over them all), not both");
 }
 
 }  // namespace
@@ -308,7 +312,8 @@ constexpr const char* usage_training_and_cluster = R"(  --scenario NAME    play 
                      gets the same options. See `cave cluster` and docs/cluster.md
   --wall-windows     with --cluster: each render rank shows its screens in a window (its
                      projector's output, frame-locked: the swap barrier sits between drawing
-                     and presenting) instead of writing them; needs a display
+                     and presenting) instead of writing them, full screen on the monitor
+                     its screens name ("monitor" in the display config); needs a display
   --resume-frame K   with --cluster: a restarted job (cave cluster) -- simulate the frames
                      before K without drawing them, then go on from frame K
   --resume-from FILE with --resume-frame and --devices: the live session's own recording
@@ -323,6 +328,13 @@ constexpr const char* usage_training_and_cluster = R"(  --scenario NAME    play 
                      (or for --frames/--seconds when given), with keyboard, mouse and
                      gamepad (a replay or a --bot session: their own devices, on the session
                      clock paced to the wall clock); needs a display
+  --fullscreen       with --window: full screen; with a --display whose screens name
+                     monitors ("monitor": "DP-1" or an index), one borderless full-screen
+                     window per monitor, each showing its screens (a projector's output; a
+                     monitor that is not there is an error listing those there are)
+  --span             with --window: one borderless window over every monitor's desktop,
+                     the display's whole output scaled to it (the paper's 3072x768 desktop
+                     over three projectors)
   --no-vsync         in a window: present as fast as possible
   --prefer-input D   whose inputs a scenario's instructions name until the player presses
                      something: keyboard, gamepad.0 or wiimote.0 (the start menu's choice;

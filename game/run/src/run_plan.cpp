@@ -183,6 +183,8 @@ RenderSettings plan_render(const RunOptions& o, const RunPlan& plan) {
     render.renderer = o.renderer;
     render.camera = o.camera;
     render.window = o.window;
+    render.fullscreen = o.fullscreen;
+    render.span = o.span;
     render.vsync = o.vsync;
     render.every = o.every.value_or(plan.training ? 10 : 1);
     render.wall_images = o.wall_images;

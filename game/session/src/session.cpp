@@ -142,7 +142,7 @@ void Session::make_presentation() {
         RenderSettings wall = *config_.render;
         wall.width = cluster_->own_rect.width;
         wall.height = cluster_->own_rect.height;
-        presentation_ = std::make_unique<Presentation>(wall, assets_, std::make_unique<GlfwLibrary>());
+        presentation_ = std::make_unique<Presentation>(wall, assets_, std::make_unique<GlfwLibrary>(), &cluster_->own_screens, cluster_->own_rect);
     } else if (config_.render && config_.render->window) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) { present(c.time); });
@@ -332,8 +332,7 @@ void Session::present(double simulation_time) {
     update_rig_views(head_tracked, head, rig);
     if (config_.render->display) {
         if (p.window) {
-            p.window->draw(*p.renderer, p.draws,
-                           [&](VkExtent2D, std::vector<RenderView>& out) { out.insert(out.end(), rig_views_[0].begin(), rig_views_[0].end()); });
+            p.draw_windows(rig_views_[0]);
         } else {
             p.target->submit(p.draws, rig_views_[0]);
             if (frames_.eyes() > 1) p.target->submit(p.draws, rig_views_[1]);
@@ -360,7 +359,7 @@ SessionResult Session::run_windowed() {
     Nanoseconds last = time.now();
     // It ends when the window closes, the frames run out, the game is over or a menu quits it.
     const auto game_done = [&] { return config_.game && (config_.game->quit_requested() || config_.game->finished()); };
-    while (!window.should_close() && !game_done() && (frame_limit == 0 || frames < frame_limit)) {
+    while (!presentation_->any_window_closed() && !game_done() && (frame_limit == 0 || frames < frame_limit)) {
         window.poll_events();
         const Nanoseconds now = time.now();
         schedule_.run_frame(world_, clock, now - last, &jobs_);
@@ -463,7 +462,7 @@ SessionResult Session::run() {
     for (std::uint64_t k = 1; k <= frames; ++k) {
         if (window) {
             window->poll_events();
-            if (window->should_close()) {
+            if (presentation_->any_window_closed()) {
                 frames_run = k - 1;
                 break;
             }

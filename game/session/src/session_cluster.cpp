@@ -166,15 +166,7 @@ SessionResult Session::run_render_node() {
             if (p.window->should_close()) throw RenderError("the window of wall(s) " + c.own_screens.front() + "... was closed");
             bool swapped = false;
             p.window->draw(
-                *p.renderer, p.draws,
-                [&](VkExtent2D, std::vector<RenderView>& out) {
-                    for (RenderView v : rig_views_[0]) {
-                        if (!c.draws_screen(v.name)) continue;
-                        v.viewport.x -= c.own_rect.x;
-                        v.viewport.y -= c.own_rect.y;
-                        out.push_back(v);
-                    }
-                },
+                *p.renderer, p.draws, [&](VkExtent2D size, std::vector<RenderView>& out) { p.layout.views(rig_views_[0], size, out); },
                 [&] {
                     link.swap_barrier();
                     swapped = true;

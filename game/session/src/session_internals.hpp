@@ -20,9 +20,36 @@
 #include "cave/session/session_input.hpp"
 #include "cave/session/session_audio.hpp"
 #include "cave/depth/skeleton_tracking_device.hpp"
+#include "cave/display/monitor_outputs.hpp"
 #include "cave/visuals/avatar.hpp"
 
 namespace cave {
+
+// What one window of a windowed session shows: every view as it is (the single window), or
+// some screens, placed within their bounds in the output and scaled to the window (a
+// projector's monitor, a render cluster's wall window).
+struct WindowLayout {
+    WindowOptions options;
+    std::vector<std::string> screens;  // empty: every view
+    PixelRect bounds;
+    bool shows(const std::string& screen) const { return std::find(screens.begin(), screens.end(), screen) != screens.end(); }
+    void views(std::span<const RenderView> all, VkExtent2D size, std::vector<RenderView>& out) const {
+        if (screens.empty()) {
+            out.insert(out.end(), all.begin(), all.end());
+            return;
+        }
+        for (RenderView v : all) {
+            if (!shows(v.name)) continue;
+            v.viewport = place_in_window(v.viewport, bounds, size.width, size.height);
+            out.push_back(v);
+        }
+    }
+};
+
+// The windows a session opens (the first is the one with the HUD, the keyboard and the
+// mouse). `only`: a render cluster's rank, its own screens within `only_bounds`.
+std::vector<WindowLayout> plan_windows(const RenderSettings& settings, const GlfwLibrary& glfw, const std::vector<std::string>* only = nullptr,
+                                       PixelRect only_bounds = {});
 
 struct Session::Presentation {
     // Headless: offscreen images read back to PNG.
@@ -30,23 +57,44 @@ struct Session::Presentation {
         : gpu(settings.gpu),
           renderer(std::make_unique<Renderer>(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2, settings.renderer)),
           target(std::make_unique<OffscreenTarget>(gpu, *renderer, settings.width, settings.height)) {}
-    // Windowed: GLFW first (the instance needs its extensions), then the swapchain's format.
-    Presentation(const RenderSettings& settings, const AssetStore& assets, std::unique_ptr<GlfwLibrary> library)
+    // Windowed: GLFW first (the instance needs its extensions), then the swapchain's format;
+    // a window per projector's monitor when the screens name them (plan_windows).
+    Presentation(const RenderSettings& settings, const AssetStore& assets, std::unique_ptr<GlfwLibrary> library,
+                 const std::vector<std::string>* only = nullptr, PixelRect only_bounds = {})
         : glfw(std::move(library)), gpu(window_gpu_options(settings.gpu)) {
-        WindowOptions options;
-        options.width = settings.width;
-        options.height = settings.height;
-        options.vsync = settings.vsync;
-        options.fullscreen = settings.fullscreen;
-        options.title = "cave";
-        window = std::make_unique<Window>(gpu, options);
+        std::vector<WindowLayout> layouts = plan_windows(settings, *glfw, only, only_bounds);
+        layout = layouts.front();
+        window = std::make_unique<Window>(gpu, layout.options);
         renderer = std::make_unique<Renderer>(gpu, assets, window->color_format(), 2, settings.renderer);
+        for (std::size_t i = 1; i < layouts.size(); ++i) {
+            Output o;
+            o.layout = layouts[i];
+            o.window = std::make_unique<Window>(gpu, o.layout.options);
+            o.renderer = std::make_unique<Renderer>(gpu, assets, o.window->color_format(), 2, settings.renderer);
+            more.push_back(std::move(o));
+        }
     }
     ~Presentation() {
         gpu.wait_idle();
         target.reset();
+        more.clear();
         renderer.reset();
         window.reset();
+    }
+    // Every window of a windowed session draws the views it shows; the screen layer (HUD,
+    // menus) only in the first.
+    void draw_windows(std::span<const RenderView> views) {
+        window->draw(*renderer, draws, [&](VkExtent2D size, std::vector<RenderView>& out) { layout.views(views, size, out); });
+        if (more.empty()) return;
+        ScreenLayer hud;
+        std::swap(hud, draws.screen);
+        for (Output& o : more)
+            o.window->draw(*o.renderer, draws, [&](VkExtent2D size, std::vector<RenderView>& out) { o.layout.views(views, size, out); });
+        std::swap(hud, draws.screen);
+    }
+    bool any_window_closed() const {
+        if (window->should_close()) return true;
+        return std::any_of(more.begin(), more.end(), [](const Output& o) { return o.window->should_close(); });
     }
     static GpuOptions window_gpu_options(GpuOptions o) {
         o.instance_extensions = GlfwLibrary::required_instance_extensions();
@@ -58,6 +106,13 @@ struct Session::Presentation {
     std::unique_ptr<Window> window;
     std::unique_ptr<Renderer> renderer;
     std::unique_ptr<OffscreenTarget> target;
+    WindowLayout layout;  // the first window's
+    struct Output {
+        WindowLayout layout;
+        std::unique_ptr<Window> window;
+        std::unique_ptr<Renderer> renderer;  // its own: a renderer's frame slots belong to one swapchain
+    };
+    std::vector<Output> more;  // the other monitors' windows
     DrawList draws;
     std::uint64_t written = 0;
 };

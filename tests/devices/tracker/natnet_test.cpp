@@ -153,8 +153,8 @@ TEST(NatNet, EveryCutOfACaptureIsAnErrorNotACrash) {
             std::string error;
             Frame f;
             ModelDefinitions m;
-            const bool ok = packet == &capture::model_def ? parse_model_definitions(payload.first(n), v3, m, error)
-                                                          : parse_frame(payload.first(n), v3, f, error);
+            const bool ok =
+                packet == &capture::model_def ? parse_model_definitions(payload.first(n), v3, m, error) : parse_frame(payload.first(n), v3, f, error);
             EXPECT_FALSE(ok) << "cut at " << n;
             EXPECT_FALSE(error.empty()) << "cut at " << n;
         }
@@ -350,7 +350,6 @@ TEST(NatNet, TheTrackerFollowsABodyByNameFromMotiveOverLoopback) {
     tracker->disconnect();
     (void)keep_alives;  // sent once a second: this test is shorter
 }
-
 
 // Multicast, Motive's default: the frames come to the group's data port, which the tracker
 // joins on the interface natnet.json names -- here loopback, where the kernel allows it.

@@ -39,6 +39,14 @@ std::optional<StereoMode> parse_stereo_mode(std::string_view name);
 enum class StereoOutput { single, two_images, anaglyph, column_interleaved };
 StereoOutput stereo_output(StereoMode mode);
 
+// The monitor a screen goes to: by the windowing system's name for it ("DP-1") or by its
+// place in the windowing system's list of monitors (0: the first).
+struct MonitorRef {
+    std::string name;  // empty: by index
+    std::uint32_t index = 0;
+    std::string text() const;  // "\"DP-1\"" or "#1"
+};
+
 struct Screen {
     std::string name;
     vec3 lower_left{0.0f};
@@ -52,6 +60,9 @@ struct Screen {
     // The render cluster's node that draws this screen ("node": k, MPI rank k; 0 is the
     // master); none: assigned round-robin (docs/cluster.md).
     std::optional<std::uint32_t> node;
+    // The projector output this screen is shown on (`cave run --window --fullscreen`, the
+    // cluster's --wall-windows); none: the session's single window.
+    std::optional<MonitorRef> monitor;
 
     vec3 upper_right() const { return lower_right + (upper_left - lower_left); }
     vec3 centre() const { return (lower_right + upper_left) * 0.5f; }

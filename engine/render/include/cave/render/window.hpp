@@ -7,11 +7,13 @@
 // its own fence, command buffer and acquire semaphore; a render-finished semaphore per
 // swapchain image, so presentation never waits on a semaphore still in use.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "cave/core/function_ref.hpp"
+#include "cave/core/monitor.hpp"
 #include "cave/render/renderer.hpp"
 
 struct GLFWwindow;
@@ -27,6 +29,8 @@ public:
     GlfwLibrary& operator=(const GlfwLibrary&) = delete;
     // The instance extensions a window surface needs.
     static std::vector<std::string> required_instance_extensions();
+    // The monitors there are, in the windowing system's order (GLFW's: the primary first).
+    std::vector<MonitorInfo> monitors() const;
 };
 
 struct WindowOptions {
@@ -36,6 +40,12 @@ struct WindowOptions {
     bool vsync = true;  // FIFO; off: MAILBOX if offered, else IMMEDIATE
     bool resizable = true;
     bool fullscreen = false;  // on the primary monitor at its current mode (none there: a window, logged)
+    // Full screen on this monitor (GlfwLibrary::monitors' index) at its current mode: a
+    // projector's borderless output. Wins over `fullscreen`.
+    std::optional<std::size_t> monitor;
+    // A borderless window at this rectangle of the desktop (over several monitors: the
+    // paper's one 3072x768 desktop over three projectors). Wins over `fullscreen`.
+    std::optional<PixelRect> span;
 };
 
 class Window {

@@ -61,6 +61,8 @@ struct RunOptions {
     std::string out = "out/run";
     bool no_render = false;
     bool window = false;
+    bool fullscreen = false;  // --fullscreen: a window per monitor the screens name (else the primary's)
+    bool span = false;  // --span: one window over every monitor
     bool vsync = true;
     std::optional<std::string> prefer_input;  // --prefer-input: the device the instructions name at first
     std::optional<bool> prediction;  // --prediction on|off; none: on (a replay: as recorded)

@@ -57,7 +57,11 @@ struct RenderSettings {
     std::optional<ThirdPersonView> third_person;  // none: the first person
     bool window = false;  // a GLFW window in real time instead of PNG frames
     bool vsync = true;
-    bool fullscreen = false;  // the window on the primary monitor, at its size
+    // The window on the primary monitor, at its size; with a display whose screens name
+    // monitors ("monitor"), one borderless full-screen window per monitor, each showing its
+    // screens (the HUD, keyboard and mouse in the one showing the output's middle).
+    bool fullscreen = false;
+    bool span = false;  // one borderless window over every monitor's desktop (the whole output, scaled to it)
     std::uint32_t every = 1;  // headless: render and write every Nth presentation frame only
     // Headless with a display: also each screen's part of the frame, as a render node of a
     // cluster writes it (DIR/wall-NAME/frame_NNNNN.png).

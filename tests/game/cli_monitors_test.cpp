@@ -1,0 +1,269 @@
+// Projector outputs under real X servers: `cave run --window --fullscreen` with a display
+// whose screens name monitors opens a borderless full-screen window on each, showing its
+// wall -- checked from outside with xwininfo (where the window is) and xwd (what it shows,
+// against the same wall drawn headless). Xvfb has one output ("screen"); Xorg with the dummy
+// driver gives three, the paper's 3072x768 desktop over three projectors, for the windows
+// per monitor and for --span (one window over them all).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cave/render/image.hpp"
+#include "cave_cli.hpp"
+#include "test_paths.hpp"
+#include "xorg_dummy.hpp"
+#include "xvfb.hpp"
+#include "xwd_image.hpp"
+
+namespace {
+
+using cave::ImageRgba8;
+using cave::test::run_cave;
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+// Nothing moves: what a window shows at any moment is what a headless frame shows.
+fs::path static_scene(const fs::path& dir) {
+    const Json scene = {
+        {"name", "Still yard"},
+        {"entities",
+         Json::array({
+             {{"name", "Sun"}, {"transform", {{"rotation_euler_deg", {-50, 30, 0}}}}, {"light", {{"type", "directional"}, {"intensity", 1.0}}}},
+             {{"name", "Ground"},
+              {"transform", {{"scale", {20, 1, 20}}}},
+              {"mesh_renderer", {{"mesh", "plane"}, {"material", {{"base_color", {0.3, 0.5, 0.3}}}}}}},
+             {{"name", "Red"},
+              {"transform", {{"position", {-1.2, 1.2, -1.5}}}},
+              {"mesh_renderer", {{"mesh", "cube"}, {"material", {{"base_color", {0.9, 0.1, 0.1}}}}}}},
+             {{"name", "Blue"},
+              {"transform", {{"position", {-1.6, 1.0, 0.5}}}},
+              {"mesh_renderer", {{"mesh", "cube"}, {"material", {{"base_color", {0.1, 0.2, 0.9}}}}}}},
+             {{"name", "Yellow"},
+              {"transform", {{"position", {1.6, 1.4, 0.0}}}},
+              {"mesh_renderer", {{"mesh", "cube"}, {"material", {{"base_color", {0.9, 0.8, 0.1}}}}}}},
+         })}};
+    fs::create_directories(dir);
+    std::ofstream(dir / "still.json") << scene.dump(1);
+    return dir / "still.json";
+}
+
+// Three 2.4 m walls around the trainee, each `width` x 768 in the output, side by side;
+// `monitors`: what each names (null: nothing).
+fs::path three_walls(const fs::path& dir, std::uint32_t width, const std::vector<Json>& monitors) {
+    const double h = 1.2;
+    const std::vector<std::array<std::array<double, 3>, 3>> corners = {
+        {{{-h, 0, h}, {-h, 0, -h}, {-h, 2.4, h}}},  // left: lower left, lower right, upper left
+        {{{-h, 0, -h}, {h, 0, -h}, {-h, 2.4, -h}}},  // front
+        {{{h, 0, -h}, {h, 0, h}, {h, 2.4, -h}}},  // right
+    };
+    const char* names[] = {"left", "front", "right"};
+    Json screens = Json::array();
+    for (std::size_t i = 0; i < monitors.size(); ++i) {
+        Json s = {{"name", names[i]},
+                  {"lower_left", corners[i][0]},
+                  {"lower_right", corners[i][1]},
+                  {"upper_left", corners[i][2]},
+                  {"viewport", {width * i, 0, width, 768}}};
+        if (!monitors[i].is_null()) s["monitor"] = monitors[i];
+        screens.push_back(s);
+    }
+    const Json display = {{"name", "walls"},
+                          {"output", {{"width", width * monitors.size()}, {"height", 768}}},
+                          {"head", {{"default_position", {0, 1.6, 0}}}},
+                          {"screens", screens}};
+    const fs::path file = dir / ("walls-" + std::to_string(monitors.size()) + ".json");
+    std::ofstream(file) << display.dump(1);
+    return file;
+}
+
+struct Geometry {
+    int x = -1, y = -1, width = 0, height = 0;
+};
+Geometry window_geometry(const std::string& id) {
+    Geometry g;
+    if (FILE* p = popen(("xwininfo -id " + id + " 2>/dev/null").c_str(), "r")) {
+        char line[256];
+        while (std::fgets(line, sizeof line, p)) {
+            std::sscanf(line, "  Absolute upper-left X: %d", &g.x);
+            std::sscanf(line, "  Absolute upper-left Y: %d", &g.y);
+            std::sscanf(line, "  Width: %d", &g.width);
+            std::sscanf(line, "  Height: %d", &g.height);
+        }
+        pclose(p);
+    }
+    return g;
+}
+
+// The X ids of the windows whose title matches `pattern` (xdotool), once there are `count`.
+std::vector<std::string> wait_for_windows(const std::string& pattern, std::size_t count) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    std::vector<std::string> ids;
+    while (std::chrono::steady_clock::now() < deadline) {
+        ids.clear();
+        if (FILE* p = popen(("xdotool search --name '" + pattern + "' 2>/dev/null").c_str(), "r")) {
+            char buf[64];
+            while (std::fgets(buf, sizeof buf, p)) ids.emplace_back(buf, std::strcspn(buf, "\n"));
+            pclose(p);
+        }
+        if (ids.size() >= count) return ids;
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    return ids;
+}
+
+// The share of pixels whose colour differs by more than 2 in a channel.
+double differing(const ImageRgba8& a, const ImageRgba8& b) {
+    if (a.width != b.width || a.height != b.height) return 1.0;
+    std::size_t off = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); i += 4) {
+        for (std::size_t c = 0; c < 3; ++c)
+            if (std::abs(int{a.pixels[i + c]} - int{b.pixels[i + c]}) > 2) {
+                ++off;
+                break;
+            }
+    }
+    return static_cast<double>(off) / (static_cast<double>(a.width) * static_cast<double>(a.height));
+}
+
+// The headless frame of `display` (and its walls, wall-NAME/frame_00000.png).
+fs::path headless(const fs::path& display, const fs::path& scene, const fs::path& out) {
+    const auto r = run_cave("run --display " + display.string() + " --scene " + scene.string() + " --frames 1 --wall-images --no-records --out " +
+                            out.string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    return out;
+}
+
+// `cave run --window ...` in the background until `stop` (ending the X server) is called:
+// at finish(), or when a failed assertion leaves the test early.
+class WindowRun {
+public:
+    WindowRun(const std::string& args, std::function<void()> stop)
+        : stop_(std::move(stop)), thread_([this, args] { result_ = run_cave("run --window --no-records --seconds 120 " + args); }) {}
+    ~WindowRun() {
+        if (thread_.joinable()) (void)finish();
+    }
+    cave::test::CliResult finish() {
+        stop_();
+        thread_.join();
+        return result_;
+    }
+
+private:
+    std::function<void()> stop_;
+    cave::test::CliResult result_;
+    std::thread thread_;
+};
+
+// A capture that is the same twice running: the window has drawn its frame.
+ImageRgba8 settled_capture(const std::string& id) {
+    ImageRgba8 last;
+    for (int i = 0; i < 40; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(250));
+        ImageRgba8 now;
+        try {
+            now = cave::test::capture_x_window(id);
+        } catch (const std::exception&) {
+            continue;
+        }
+        if (!last.pixels.empty() && differing(now, last) == 0.0) return now;
+        last = std::move(now);
+    }
+    return last;
+}
+
+}  // namespace
+
+TEST(Monitors, AFullScreenWindowCoversTheMonitorItsScreenNamesUnderXvfb) {
+    cave::test::Xvfb x("1024x768x24");
+    const fs::path out = cave::test::output_dir("monitors_xvfb");
+    const fs::path scene = static_scene(out);
+    // One wall, on Xvfb's only output by its name; drawn headless for the comparison.
+    const fs::path display = three_walls(out, 1024, {"screen"});
+    const fs::path reference = headless(display, scene, out / "headless");
+    WindowRun run("--fullscreen --display " + display.string() + " --scene " + scene.string(), [&] { x.kill_server(); });
+    const std::vector<std::string> ids = wait_for_windows("^cave$", 1);
+    ASSERT_EQ(ids.size(), 1u);
+    const Geometry g = window_geometry(ids[0]);
+    EXPECT_EQ(g.x, 0);
+    EXPECT_EQ(g.y, 0);
+    EXPECT_EQ(g.width, 1024);
+    EXPECT_EQ(g.height, 768);
+    const ImageRgba8 shown = settled_capture(ids[0]);
+    cave::write_png(out / "window.png", shown);
+    EXPECT_LT(differing(shown, cave::read_png(reference / "wall-left" / "frame_00000.png")), 0.001)
+        << "the window shows the wall as drawn headless (" << (out / "window.png") << ")";
+    (void)run.finish();
+}
+
+TEST(Monitors, AMonitorThatIsNotThereIsAnErrorListingThoseThereAre) {
+    cave::test::Xvfb x("1024x768x24");
+    const fs::path out = cave::test::output_dir("monitors_missing");
+    const fs::path display = three_walls(out, 1024, {"DP-3"});
+    auto r = run_cave("run --window --fullscreen --frames 2 --no-records --display " + display.string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("screen \"left\" of display \"walls\" names monitor \"DP-3\", which is not there; the monitors here: 0 \"screen\" "
+                            "1024x768+0+0 (primary)"),
+              std::string::npos)
+        << r.output;
+    const fs::path by_index = three_walls(out, 1024, {3});
+    r = run_cave("run --window --fullscreen --frames 2 --no-records --display " + by_index.string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("names monitor #3"), std::string::npos) << r.output;
+    EXPECT_EQ(run_cave("run --fullscreen --frames 1").status, 2) << "--fullscreen is for a window";
+    EXPECT_EQ(run_cave("run --window --fullscreen --span --frames 1").status, 2);
+}
+
+TEST(Monitors, ThreeProjectorsEachShowTheirWallUnderXorgsDummyDriver) {
+    const fs::path out = cave::test::output_dir("monitors_xorg");
+    cave::test::XorgDummy x(3, "1024x768", out / "xorg");
+    if (!x.available()) GTEST_SKIP() << x.why_not();
+    const fs::path scene = static_scene(out);
+    const fs::path display = three_walls(out, 1024, {"DUMMY0", 1, "DUMMY2"});  // by name and by index
+    const fs::path reference = headless(display, scene, out / "headless");
+    WindowRun run("--fullscreen --display " + display.string() + " --scene " + scene.string(), [&] { x.kill_server(); });
+    const std::vector<std::string> ids = wait_for_windows("^cave", 3);
+    ASSERT_EQ(ids.size(), 3u) << run.finish().output;
+    int covered = 0;
+    for (const std::string& id : ids) {
+        const Geometry g = window_geometry(id);
+        EXPECT_EQ(g.y, 0);
+        EXPECT_EQ(g.width, 1024);
+        EXPECT_EQ(g.height, 768);
+        ASSERT_TRUE(g.x == 0 || g.x == 1024 || g.x == 2048) << g.x;
+        covered |= 1 << (g.x / 1024);
+        const char* wall = g.x == 0 ? "left" : g.x == 1024 ? "front" : "right";
+        const ImageRgba8 shown = settled_capture(id);
+        cave::write_png(out / (std::string("window-") + wall + ".png"), shown);
+        EXPECT_LT(differing(shown, cave::read_png(reference / (std::string("wall-") + wall) / "frame_00000.png")), 0.001)
+            << "monitor at x " << g.x << " shows the " << wall << " wall";
+    }
+    EXPECT_EQ(covered, 7) << "one window on each monitor";
+    (void)run.finish();
+}
+
+TEST(Monitors, OneWindowSpansThePapersDesktopOfThreeProjectors) {
+    const fs::path out = cave::test::output_dir("monitors_span");
+    cave::test::XorgDummy x(3, "1024x768", out / "xorg");
+    if (!x.available()) GTEST_SKIP() << x.why_not();
+    const fs::path scene = static_scene(out);
+    const fs::path display = three_walls(out, 1024, {nullptr, nullptr, nullptr});
+    const fs::path reference = headless(display, scene, out / "headless");
+    WindowRun run("--span --display " + display.string() + " --scene " + scene.string(), [&] { x.kill_server(); });
+    const std::vector<std::string> ids = wait_for_windows("^cave$", 1);
+    ASSERT_EQ(ids.size(), 1u);
+    const Geometry g = window_geometry(ids[0]);
+    EXPECT_EQ(g.x, 0);
+    EXPECT_EQ(g.y, 0);
+    EXPECT_EQ(g.width, 3072);
+    EXPECT_EQ(g.height, 768);
+    const ImageRgba8 shown = settled_capture(ids[0]);
+    cave::write_png(out / "window.png", shown);
+    EXPECT_LT(differing(shown, cave::read_png(reference / "frame_00000.png")), 0.001);
+    (void)run.finish();
+}
