@@ -1,11 +1,12 @@
 # game/cli: the `cave` program -- its command table (main.cpp) and the session commands
-# (run, record, replay-info, mcap, export, render, views, scene-info, cluster, devices, records, debrief); the benchmark
+# (run, record, replay-info, mcap, export, render, views, scene-info, cluster, devices, display-check, records, debrief); the benchmark
 # and tool commands come from game/bench and game/tools. Nothing depends on it.
 add_executable(cave
   main.cpp
   cmd_cluster.cpp
   cmd_debrief.cpp
   cmd_devices.cpp
+  cmd_display_check.cpp
   cmd_export.cpp
   cmd_mcap.cpp
   cmd_record.cpp

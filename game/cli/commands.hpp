@@ -17,6 +17,7 @@ int cmd_replay_info(const std::vector<std::string>& args);
 int cmd_mcap(const std::vector<std::string>& args);
 int cmd_export(const std::vector<std::string>& args);
 int cmd_devices(const std::vector<std::string>& args);
+int cmd_display_check(const std::vector<std::string>& args);
 int cmd_records(const std::vector<std::string>& args);
 int cmd_debrief(const std::vector<std::string>& args);
 

@@ -32,6 +32,7 @@ commands:
   records      the training records: sessions listed by trainee, scenario or date, shown, exported (CSV, xAPI)
   debrief      a recorded session in the instructor's console: timeline, scrub bar, the walls at any moment
   devices      every device the build knows, and which are present now (with the reason when not)
+  display-check  the monitors, quad-buffer stereo and hardware swap barrier a display rig asks for, and what is there
   scene-info   load a scene or glTF model and print its entity tree
   wiimote-decode  Wii remote input reports (hex lines) as JSON lines
   make-sounds  synthesise the game's sounds into WAV files
@@ -74,6 +75,7 @@ constexpr Command commands[] = {
     {"mcap", cave::cmd_mcap},
     {"export", cave::cmd_export},
     {"devices", cave::cmd_devices},
+    {"display-check", cave::cmd_display_check},
     {"records", cave::cmd_records},
     {"debrief", cave::cmd_debrief},
     {"scene-info", cave::cmd_scene_info},

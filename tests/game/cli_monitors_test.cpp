@@ -3,7 +3,9 @@
 // wall -- checked from outside with xwininfo (where the window is) and xwd (what it shows,
 // against the same wall drawn headless). Xvfb has one output ("screen"); Xorg with the dummy
 // driver gives three, the paper's 3072x768 desktop over three projectors, for the windows
-// per monitor and for --span (one window over them all).
+// per monitor and for --span (one window over them all). And what a display asks of the GPU's
+// presentation -- quad-buffer stereo, the hardware swap barrier -- checked (`cave
+// display-check`) and, where lavapipe does not offer it, fallen back from with one message.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -133,8 +135,8 @@ double differing(const ImageRgba8& a, const ImageRgba8& b) {
 
 // The headless frame of `display` (and its walls, wall-NAME/frame_00000.png).
 fs::path headless(const fs::path& display, const fs::path& scene, const fs::path& out) {
-    const auto r = run_cave("run --display " + display.string() + " --scene " + scene.string() + " --frames 1 --wall-images --no-records --out " +
-                            out.string());
+    const auto r =
+        run_cave("run --display " + display.string() + " --scene " + scene.string() + " --frames 1 --wall-images --no-records --out " + out.string());
     EXPECT_EQ(r.status, 0) << r.output;
     return out;
 }
@@ -266,4 +268,58 @@ TEST(Monitors, OneWindowSpansThePapersDesktopOfThreeProjectors) {
     cave::write_png(out / "window.png", shown);
     EXPECT_LT(differing(shown, cave::read_png(reference / "frame_00000.png")), 0.001);
     (void)run.finish();
+}
+
+// What lavapipe under Xvfb offers a window: one image layer (no quad-buffer stereo) and no
+// VK_NV_present_barrier; display-check says so, and fails a display that asks for either.
+TEST(Presentation, DisplayCheckSaysWhatTheGpuOffersAWindow) {
+    cave::test::Xvfb x("1024x768x24");
+    const fs::path out = cave::test::output_dir("display_check");
+    auto r = run_cave("display-check --json", false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    Json j = Json::parse(r.output);
+    EXPECT_NE(j["device"].get<std::string>().find("llvmpipe"), std::string::npos) << j.dump();
+    ASSERT_EQ(j["monitors"].size(), 1u);
+    EXPECT_EQ(j["monitors"][0]["name"], "screen");
+    EXPECT_EQ(j["monitors"][0]["width"], 1024);
+    EXPECT_FALSE(j["quad_buffer"]["asked"].get<bool>());
+    EXPECT_FALSE(j["quad_buffer"]["offered"].get<bool>());
+    EXPECT_EQ(j["quad_buffer"]["max_image_array_layers"], 1);
+    EXPECT_NE(j["quad_buffer"]["reason"].get<std::string>().find("maxImageArrayLayers is 1; quad-buffer stereo needs 2"), std::string::npos);
+    EXPECT_FALSE(j["present_barrier"]["offered"].get<bool>());
+    EXPECT_NE(j["present_barrier"]["reason"].get<std::string>().find("does not offer VK_NV_present_barrier"), std::string::npos)
+        << j["present_barrier"].dump();
+    EXPECT_TRUE(j["ok"].get<bool>());
+    // A display asking for quad-buffer stereo and a monitor that is not there.
+    Json display = Json::parse(std::ifstream(three_walls(out, 1024, {"screen", "DP-9"})));
+    display["stereo"] = {{"mode", "quad_buffer"}};
+    std::ofstream(out / "quad.json") << display.dump();
+    r = run_cave("display-check --display " + (out / "quad.json").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("screen front: monitor \"DP-9\", NOT THERE"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("problem: the display asks for quad-buffer stereo"), std::string::npos) << r.output;
+}
+
+// A quad-buffer display where the window cannot have it: one clear message, then mono;
+// headless, the two eyes are written as pairs are.
+TEST(Presentation, QuadBufferStereoFallsBackToMonoWithOneMessage) {
+    cave::test::Xvfb x("1024x768x24");
+    const fs::path out = cave::test::output_dir("quad_buffer");
+    const fs::path scene = static_scene(out);
+    Json display = Json::parse(std::ifstream(three_walls(out, 1024, {nullptr})));
+    display["stereo"] = {{"mode", "quad_buffer"}, {"ipd", 0.065}};
+    std::ofstream(out / "quad.json") << display.dump();
+    const std::string quad = (out / "quad.json").string();
+    auto r = run_cave("run --window --frames 3 --no-records --display " + quad + " --scene " + scene.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string message = "quad-buffer stereo: llvmpipe";
+    const std::size_t first = r.output.find(message);
+    ASSERT_NE(first, std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find(message, first + 1), std::string::npos) << "said once";
+    EXPECT_NE(r.output.find("maxImageArrayLayers is 1; quad-buffer stereo needs 2); showing mono"), std::string::npos) << r.output;
+    r = run_cave("run --frames 1 --no-records --display " + quad + " --scene " + scene.string() + " --out " + (out / "headless").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const ImageRgba8 left = cave::read_png(out / "headless" / "frame_00000-left.png");
+    const ImageRgba8 right = cave::read_png(out / "headless" / "frame_00000-right.png");
+    EXPECT_GT(differing(left, right), 0.001) << "two eyes, 6.5 cm apart";
 }

@@ -226,6 +226,10 @@ TEST(Cluster, WallWindowsUnderXvfbShowEveryFrame) {
     EXPECT_EQ(summary["cluster"]["frames"], 6);
     EXPECT_EQ(summary["cluster"]["images_per_rank"], Json({0, 6, 6, 6}));  // presented in the windows
     EXPECT_FALSE(fs::exists(job / "wall-left"));
+    // lavapipe has no hardware swap barrier: each wall says so once, and keeps the MPI one.
+    EXPECT_NE(r.output.find("no hardware swap barrier (llvmpipe"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("does not offer VK_NV_present_barrier); the MPI swap barrier alone keeps the walls in step"), std::string::npos)
+        << r.output;
     const auto alone = run_command(mpirun(1) + "-x DISPLAY " + CAVE_BINARY + " run --cluster --wall-windows --replay " + recording +
                                    " --seconds 1 --out " + job.string());
     EXPECT_EQ(alone.status, 2) << alone.output;

@@ -14,13 +14,14 @@ const char* to_string(StereoMode mode) {
         case StereoMode::anaglyph: return "anaglyph";
         case StereoMode::column_interleaved: return "column_interleaved";
         case StereoMode::mirror: return "mirror";
+        case StereoMode::quad_buffer: return "quad_buffer";
     }
     return "?";
 }
 
 std::optional<StereoMode> parse_stereo_mode(std::string_view name) {
     for (auto m : {StereoMode::mono, StereoMode::pairs, StereoMode::side_by_side, StereoMode::top_bottom, StereoMode::anaglyph,
-                   StereoMode::column_interleaved, StereoMode::mirror}) {
+                   StereoMode::column_interleaved, StereoMode::mirror, StereoMode::quad_buffer}) {
         if (name == to_string(m)) return m;
     }
     return std::nullopt;
@@ -28,7 +29,8 @@ std::optional<StereoMode> parse_stereo_mode(std::string_view name) {
 
 StereoOutput stereo_output(StereoMode mode) {
     switch (mode) {
-        case StereoMode::pairs: return StereoOutput::two_images;
+        case StereoMode::pairs:
+        case StereoMode::quad_buffer: return StereoOutput::two_images;
         case StereoMode::anaglyph: return StereoOutput::anaglyph;
         case StereoMode::column_interleaved: return StereoOutput::column_interleaved;
         default: return StereoOutput::single;
@@ -91,9 +93,9 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
         const auto parsed = parse_stereo_mode(mode);
         if (!parsed) {
             (*stereo)["mode"].fail(
-                "expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\", \"column_interleaved\" or "
-                "\"mirror\", got \"" +
-                mode + "\" (quad-buffered stereo is not portable in Vulkan)");
+                "expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\", \"column_interleaved\", "
+                "\"mirror\" or \"quad_buffer\", got \"" +
+                mode + "\"");
         }
         d.stereo = *parsed;
         d.ipd = stereo->get_or<float>("ipd", 0.065f);

@@ -75,7 +75,8 @@ PixelRect place_in_window(const PixelRect& v, const PixelRect& bounds, std::uint
     if (bounds.width == width && bounds.height == height) return {v.x - bounds.x, v.y - bounds.y, v.width, v.height};  // 1:1, exactly
     const double sx = static_cast<double>(width) / bounds.width, sy = static_cast<double>(height) / bounds.height;
     const auto x0 = std::lround((v.x - bounds.x) * sx), y0 = std::lround((v.y - bounds.y) * sy);
-    const auto x1 = std::lround((v.x - bounds.x + static_cast<double>(v.width)) * sx), y1 = std::lround((v.y - bounds.y + static_cast<double>(v.height)) * sy);
+    const auto x1 = std::lround((v.x - bounds.x + static_cast<double>(v.width)) * sx),
+               y1 = std::lround((v.y - bounds.y + static_cast<double>(v.height)) * sy);
     return {static_cast<std::int32_t>(x0), static_cast<std::int32_t>(y0), static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)};
 }
 

@@ -76,6 +76,22 @@ int type_rank(VkPhysicalDeviceType t) {
     }
 }
 
+bool instance_extension_available(const char* name) {
+    std::uint32_t count = 0;
+    vkEnumerateInstanceExtensionProperties(nullptr, &count, nullptr);
+    std::vector<VkExtensionProperties> all(count);
+    vkEnumerateInstanceExtensionProperties(nullptr, &count, all.data());
+    return std::any_of(all.begin(), all.end(), [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
+}
+
+bool device_extension_available(VkPhysicalDevice device, const char* name) {
+    std::uint32_t count = 0;
+    vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr);
+    std::vector<VkExtensionProperties> all(count);
+    vkEnumerateDeviceExtensionProperties(device, nullptr, &count, all.data());
+    return std::any_of(all.begin(), all.end(), [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
+}
+
 bool layer_available(const char* name) {
     std::uint32_t count = 0;
     vkEnumerateInstanceLayerProperties(&count, nullptr);
@@ -136,6 +152,10 @@ GpuContext::GpuContext(const GpuOptions& options) {
 
     std::vector<const char*> extensions;
     for (const auto& e : options.instance_extensions) extensions.push_back(e.c_str());
+    if (options.want_present_barrier && instance_extension_available(VK_KHR_GET_SURFACE_CAPABILITIES_2_EXTENSION_NAME)) {
+        extensions.push_back(VK_KHR_GET_SURFACE_CAPABILITIES_2_EXTENSION_NAME);
+        surface_capabilities2_ = true;
+    }
     if (validation_) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     std::vector<const char*> layers;
     if (validation_) layers.push_back(validation_layer);
@@ -246,6 +266,29 @@ GpuContext::GpuContext(const GpuOptions& options) {
     v13.maintenance4 = supported13.maintenance4;
     std::vector<const char*> device_extensions;
     if (options.want_swapchain) device_extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    // The hardware swap barrier: the extension and its feature, both offered, and the
+    // surface query it needs; else the reason, said once by whoever wanted it.
+    VkPhysicalDevicePresentBarrierFeaturesNV barrier{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PRESENT_BARRIER_FEATURES_NV};
+    if (options.want_swapchain && options.want_present_barrier) {
+        if (!device_extension_available(physical_, VK_NV_PRESENT_BARRIER_EXTENSION_NAME)) {
+            present_barrier_missing_ = device_name_ + " does not offer " VK_NV_PRESENT_BARRIER_EXTENSION_NAME;
+        } else if (!surface_capabilities2_) {
+            present_barrier_missing_ =
+                "the Vulkan loader does not offer " VK_KHR_GET_SURFACE_CAPABILITIES_2_EXTENSION_NAME " (to ask a surface for it)";
+        } else {
+            VkPhysicalDeviceFeatures2 query{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+            query.pNext = &barrier;
+            vkGetPhysicalDeviceFeatures2(physical_, &query);
+            if (barrier.presentBarrier) {
+                device_extensions.push_back(VK_NV_PRESENT_BARRIER_EXTENSION_NAME);
+                barrier.pNext = nullptr;
+                v13.pNext = &barrier;
+                present_barrier_ = true;
+            } else {
+                present_barrier_missing_ = device_name_ + " offers " VK_NV_PRESENT_BARRIER_EXTENSION_NAME " without its presentBarrier feature";
+            }
+        }
+    }
     VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     device_info.pNext = &v13;
     device_info.queueCreateInfoCount = 1;

@@ -136,6 +136,7 @@ Window::Window(GpuContext& gpu, const WindowOptions& options) : gpu_(gpu), optio
             break;
         }
     }
+    check_stereo_and_barrier(gpu, options);
     vkGetPhysicalDeviceSurfacePresentModesKHR(gpu.physical_device(), surface_, &count, nullptr);
     std::vector<VkPresentModeKHR> modes(count);
     vkGetPhysicalDeviceSurfacePresentModesKHR(gpu.physical_device(), surface_, &count, modes.data());
@@ -164,6 +165,34 @@ Window::~Window() {
     if (window_) glfwDestroyWindow(window_);
 }
 
+void Window::check_stereo_and_barrier(GpuContext& gpu, const WindowOptions& options) {
+    VkSurfaceCapabilitiesKHR caps;
+    vk_check(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(gpu.physical_device(), surface_, &caps), "vkGetPhysicalDeviceSurfaceCapabilitiesKHR");
+    max_layers_ = caps.maxImageArrayLayers;
+    if (options.quad_buffer) {
+        if (caps.maxImageArrayLayers >= 2) layers_ = 2;
+        else
+            quad_buffer_missing_ = gpu.device_name() + " offers no stereo presentation to this window (the surface's maxImageArrayLayers is " +
+                                   std::to_string(caps.maxImageArrayLayers) + "; quad-buffer stereo needs 2)";
+    }
+    if (!options.present_barrier) return;
+    if (!gpu.present_barrier()) {
+        present_barrier_missing_ = gpu.present_barrier_missing().empty() ? "the Vulkan device was not asked for it" : gpu.present_barrier_missing();
+        return;
+    }
+    // The surface must support it too (VK_KHR_get_surface_capabilities2's query).
+    const auto query = reinterpret_cast<PFN_vkGetPhysicalDeviceSurfaceCapabilities2KHR>(
+        vkGetInstanceProcAddr(gpu.instance(), "vkGetPhysicalDeviceSurfaceCapabilities2KHR"));
+    VkSurfaceCapabilitiesPresentBarrierNV barrier{VK_STRUCTURE_TYPE_SURFACE_CAPABILITIES_PRESENT_BARRIER_NV};
+    VkSurfaceCapabilities2KHR caps2{VK_STRUCTURE_TYPE_SURFACE_CAPABILITIES_2_KHR};
+    caps2.pNext = &barrier;
+    VkPhysicalDeviceSurfaceInfo2KHR surface{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SURFACE_INFO_2_KHR};
+    surface.surface = surface_;
+    if (!query || query(gpu.physical_device(), &surface, &caps2) != VK_SUCCESS) present_barrier_missing_ = "the surface capability query failed";
+    else if (!barrier.presentBarrierSupported) present_barrier_missing_ = "this window's surface does not support the present barrier";
+    else present_barrier_ = true;
+}
+
 bool Window::should_close() const { return glfwWindowShouldClose(window_) != 0; }
 void Window::request_close() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
 void Window::poll_events() { glfwPollEvents(); }
@@ -178,6 +207,7 @@ void Window::destroy_swapchain() {
     render_finished_.clear();
     views_.clear();
     depth_ = GpuImage{};
+    depth_right_ = GpuImage{};
     if (swapchain_) vkDestroySwapchainKHR(gpu_.device(), swapchain_, nullptr);
     swapchain_ = VK_NULL_HANDLE;
     images_.clear();
@@ -202,30 +232,38 @@ void Window::create_swapchain() {
     info.imageFormat = format_.format;
     info.imageColorSpace = format_.colorSpace;
     info.imageExtent = extent_;
-    info.imageArrayLayers = 1;
+    info.imageArrayLayers = layers_;
     info.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
     info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
     info.preTransform = caps.currentTransform;
     info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
     info.presentMode = present_mode_;
     info.clipped = VK_TRUE;
+    VkSwapchainPresentBarrierCreateInfoNV barrier{VK_STRUCTURE_TYPE_SWAPCHAIN_PRESENT_BARRIER_CREATE_INFO_NV};
+    barrier.presentBarrierEnable = VK_TRUE;
+    if (present_barrier_) info.pNext = &barrier;
     vk_check(vkCreateSwapchainKHR(gpu_.device(), &info, nullptr, &swapchain_), "vkCreateSwapchainKHR");
     vkGetSwapchainImagesKHR(gpu_.device(), swapchain_, &image_count, nullptr);
     images_.resize(image_count);
     vkGetSwapchainImagesKHR(gpu_.device(), swapchain_, &image_count, images_.data());
     for (VkImage image : images_) {
-        VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-        view.image = image;
-        view.viewType = VK_IMAGE_VIEW_TYPE_2D;
-        view.format = format_.format;
-        view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-        VkImageView handle = VK_NULL_HANDLE;
-        vk_check(vkCreateImageView(gpu_.device(), &view, nullptr, &handle), "vkCreateImageView");
-        views_.emplace_back(gpu_.device(), handle);
+        for (std::uint32_t layer = 0; layer < layers_; ++layer) {
+            VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+            view.image = image;
+            view.viewType = VK_IMAGE_VIEW_TYPE_2D;
+            view.format = format_.format;
+            view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, layer, 1};
+            VkImageView handle = VK_NULL_HANDLE;
+            vk_check(vkCreateImageView(gpu_.device(), &view, nullptr, &handle), "vkCreateImageView");
+            views_.emplace_back(gpu_.device(), handle);
+        }
         render_finished_.push_back(make_semaphore(gpu_));
     }
     depth_ = GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format,
                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+    if (layers_ == 2)
+        depth_right_ = GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format,
+                                VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
     resized_ = false;
     ++rebuilds_;
 }
@@ -239,8 +277,9 @@ bool Window::draw(Renderer& renderer, const DrawList& draws, ViewsForSize views_
 }
 
 bool Window::draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize views_for_size, FunctionRef<void()>* before_present) {
-    if (renderer.frame_slots() < frames_in_flight || renderer.color_format() != format_.format) {
-        throw RenderError("Window::draw: the renderer needs " + std::to_string(frames_in_flight) + " frame slots and the window's colour format");
+    if (renderer.frame_slots() < frames_in_flight * layers_ || renderer.color_format() != format_.format) {
+        throw RenderError("Window::draw: the renderer needs " + std::to_string(frames_in_flight * layers_) +
+                          " frame slots and the window's colour format");
     }
     if (resized_ || !swapchain_) {
         const VkExtent2D fb = framebuffer_size();
@@ -253,7 +292,7 @@ bool Window::draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize 
     const VkResult waited = vkWaitForFences(gpu_.device(), 1, &fence, VK_TRUE, 60'000'000'000ull);
     if (waited == VK_ERROR_DEVICE_LOST) throw RenderError("the Vulkan device was lost (" + gpu_.device_name() + ")");
     if (waited == VK_TIMEOUT) throw RenderError("the GPU did not finish a frame within 60 s");
-    renderer.retire(frame_index_);
+    for (std::uint32_t layer = 0; layer < layers_; ++layer) renderer.retire(frame_index_ * layers_ + layer);
 
     std::uint32_t image_index = 0;
     VkResult acquired = vkAcquireNextImageKHR(gpu_.device(), swapchain_, 1'000'000'000ull, frame.image_available.get(), VK_NULL_HANDLE, &image_index);
@@ -280,7 +319,26 @@ bool Window::draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize 
                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
     views_scratch_.clear();
     views_for_size(extent_, views_scratch_);
-    renderer.record(frame.cmd, frame_index_, draws, views_scratch_, views_[image_index].get(), depth_.view(), extent_, depth_.get());
+    if (layers_ == 1) {
+        renderer.record(frame.cmd, frame_index_, draws, views_scratch_, views_[image_index].get(), depth_.view(), extent_, depth_.get());
+    } else {
+        // Quad-buffer stereo: the left eye's views (and mono ones) into layer 0, the right
+        // eye's into layer 1, each with its own depth and frame slot.
+        right_scratch_.clear();
+        const auto right =
+            std::stable_partition(views_scratch_.begin(), views_scratch_.end(), [](const RenderView& v) { return v.eye != Eye::right; });
+        right_scratch_.assign(right, views_scratch_.end());
+        views_scratch_.erase(right, views_scratch_.end());
+        transition_image(frame.cmd, depth_right_.get(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                         VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+        renderer.record(frame.cmd, frame_index_ * 2, draws, views_scratch_, views_[image_index * 2].get(), depth_.view(), extent_, depth_.get());
+        renderer.record(frame.cmd, frame_index_ * 2 + 1, draws, right_scratch_, views_[image_index * 2 + 1].get(), depth_right_.view(), extent_,
+                        depth_right_.get());
+    }
     transition_image(frame.cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_NONE, 0);
     vk_check(vkEndCommandBuffer(frame.cmd), "vkEndCommandBuffer");

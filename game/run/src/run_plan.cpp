@@ -191,9 +191,9 @@ RenderSettings plan_render(const RunOptions& o, const RunPlan& plan) {
     render.wall_windows = o.wall_windows;
     if (plan.display) {
         DisplayConfig display = plan.display->config;
-        if (o.window && stereo_output(display.stereo) != StereoOutput::single) {
+        if (o.window && stereo_output(display.stereo) != StereoOutput::single && display.stereo != StereoMode::quad_buffer) {
             throw cli::UsageError(std::string("--window shows one image per frame; stereo mode ") + to_string(display.stereo) + " of " +
-                                  plan.display->file.string() + " makes two (run it headless, or use side_by_side or top_bottom)");
+                                  plan.display->file.string() + " makes two (run it headless, or use side_by_side, top_bottom or quad_buffer)");
         }
         if (o.size) display = display.scaled(static_cast<double>(render.width) / display.width);
         render.width = display.width;

@@ -122,7 +122,7 @@ void Session::make_presentation() {
         const DisplayConfig& display = *config_.render->display;
         const auto views = rig_views(display, config_.render->head, config_.render->rig_mode);
         frames_ = StereoFrameWriter(stereo_output(display.stereo));
-        if (frames_.eyes() > 1 && config_.render->window) {
+        if (frames_.eyes() > 1 && config_.render->window && display.stereo != StereoMode::quad_buffer) {
             throw std::invalid_argument("Session: a window shows one image per frame, not stereo mode " + std::string(to_string(display.stereo)));
         }
         views_of_image(views, 0, rig_views_[0]);
@@ -145,6 +145,7 @@ void Session::make_presentation() {
         presentation_ = std::make_unique<Presentation>(wall, assets_, std::make_unique<GlfwLibrary>(), &cluster_->own_screens, cluster_->own_rect);
     } else if (config_.render && config_.render->window) {
         presentation_ = std::make_unique<Presentation>(*config_.render, assets_, std::make_unique<GlfwLibrary>());
+        fall_back_from_quad_buffer();
         schedule_.add(Phase::presentation, "render.present", [this](World&, const FrameContext& c) { present(c.time); });
     } else if (config_.render && config_.render->deferred) {
         if (cluster_) throw std::invalid_argument("Session: a render cluster draws every frame, not only those asked for");
@@ -281,6 +282,18 @@ void Session::deliver(std::uint64_t submitted, const ImageRgba8& image) {
     ++presentation_->written;
 }
 
+void Session::fall_back_from_quad_buffer() {
+    std::optional<DisplayConfig>& display = config_.render->display;
+    if (!display || display->stereo != StereoMode::quad_buffer || presentation_->window->quad_buffer()) return;
+    // One clear message, then mono: the head's centre, one image per frame.
+    log_warn("render", "quad-buffer stereo: {}; showing mono", presentation_->window->quad_buffer_missing());
+    display->stereo = StereoMode::mono;
+    frames_ = StereoFrameWriter(stereo_output(display->stereo));
+    const auto views = rig_views(*display, config_.render->head, config_.render->rig_mode);
+    views_of_image(views, 0, rig_views_[0]);
+    views_of_image(views, 1, rig_views_[1]);
+}
+
 void Session::update_rig_views(bool head_tracked, const HeadPose& head, const mat4& rig) {
     // Head tracked from the recording: the rig's views follow it every frame. A game
     // moves the rig through the world, the third person moves it behind the avatar: the
@@ -332,7 +345,13 @@ void Session::present(double simulation_time) {
     update_rig_views(head_tracked, head, rig);
     if (config_.render->display) {
         if (p.window) {
-            p.draw_windows(rig_views_[0]);
+            if (p.window->quad_buffer()) {  // both eyes: the window puts each on its layer
+                p.both_eyes.assign(rig_views_[0].begin(), rig_views_[0].end());
+                p.both_eyes.insert(p.both_eyes.end(), rig_views_[1].begin(), rig_views_[1].end());
+                p.draw_windows(p.both_eyes);
+            } else {
+                p.draw_windows(rig_views_[0]);
+            }
         } else {
             p.target->submit(p.draws, rig_views_[0]);
             if (frames_.eyes() > 1) p.target->submit(p.draws, rig_views_[1]);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cave/cluster/frame_packet.hpp"
+#include "cave/core/log.hpp"
 #include "cave/cluster/screen_assignment.hpp"
 #include "cave/glfw_input/glfw_devices.hpp"
 #include "cave/render/context.hpp"
@@ -61,17 +62,26 @@ struct Session::Presentation {
     // a window per projector's monitor when the screens name them (plan_windows).
     Presentation(const RenderSettings& settings, const AssetStore& assets, std::unique_ptr<GlfwLibrary> library,
                  const std::vector<std::string>* only = nullptr, PixelRect only_bounds = {})
-        : glfw(std::move(library)), gpu(window_gpu_options(settings.gpu)) {
+        : glfw(std::move(library)), gpu(window_gpu_options(settings.gpu, only != nullptr)) {
         std::vector<WindowLayout> layouts = plan_windows(settings, *glfw, only, only_bounds);
         layout = layouts.front();
         window = std::make_unique<Window>(gpu, layout.options);
-        renderer = std::make_unique<Renderer>(gpu, assets, window->color_format(), 2, settings.renderer);
+        renderer = std::make_unique<Renderer>(gpu, assets, window->color_format(), window->quad_buffer() ? 4 : 2, settings.renderer);
         for (std::size_t i = 1; i < layouts.size(); ++i) {
             Output o;
             o.layout = layouts[i];
             o.window = std::make_unique<Window>(gpu, o.layout.options);
-            o.renderer = std::make_unique<Renderer>(gpu, assets, o.window->color_format(), 2, settings.renderer);
+            o.renderer = std::make_unique<Renderer>(gpu, assets, o.window->color_format(), o.window->quad_buffer() ? 4 : 2, settings.renderer);
             more.push_back(std::move(o));
+        }
+        if (only) {
+            // A wall window: the hardware swap barrier beside the MPI one where it is offered.
+            if (window->present_barrier())
+                log_info("render", "wall window {}: joins the hardware swap barrier (VK_NV_present_barrier) beside the MPI one",
+                         layout.options.title);
+            else
+                log_warn("render", "wall window {}: no hardware swap barrier ({}); the MPI swap barrier alone keeps the walls in step",
+                         layout.options.title, window->present_barrier_missing());
         }
     }
     ~Presentation() {
@@ -96,9 +106,10 @@ struct Session::Presentation {
         if (window->should_close()) return true;
         return std::any_of(more.begin(), more.end(), [](const Output& o) { return o.window->should_close(); });
     }
-    static GpuOptions window_gpu_options(GpuOptions o) {
+    static GpuOptions window_gpu_options(GpuOptions o, bool wall_window = false) {
         o.instance_extensions = GlfwLibrary::required_instance_extensions();
         o.want_swapchain = true;
+        o.want_present_barrier = wall_window;
         return o;
     }
     std::unique_ptr<GlfwLibrary> glfw;
@@ -113,6 +124,7 @@ struct Session::Presentation {
         std::unique_ptr<Renderer> renderer;  // its own: a renderer's frame slots belong to one swapchain
     };
     std::vector<Output> more;  // the other monitors' windows
+    std::vector<RenderView> both_eyes;  // quad-buffer stereo: this frame's views of both eyes
     DrawList draws;
     std::uint64_t written = 0;
 };

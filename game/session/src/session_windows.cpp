@@ -28,13 +28,16 @@ std::string joined(const std::vector<std::string>& names) {
 
 }  // namespace
 
-std::vector<WindowLayout> plan_windows(const RenderSettings& s, const GlfwLibrary& glfw, const std::vector<std::string>* only, PixelRect only_bounds) {
+std::vector<WindowLayout> plan_windows(const RenderSettings& s, const GlfwLibrary& glfw, const std::vector<std::string>* only,
+                                       PixelRect only_bounds) {
     WindowLayout base;
     base.options.width = s.width;
     base.options.height = s.height;
     base.options.vsync = s.vsync;
     base.options.fullscreen = s.fullscreen;
     base.options.title = "cave";
+    base.options.quad_buffer = s.display && s.display->stereo == StereoMode::quad_buffer;
+    base.options.present_barrier = only != nullptr;  // a render cluster's wall window
     if (only) {
         base.screens = *only;
         base.bounds = only_bounds;
@@ -53,9 +56,8 @@ std::vector<WindowLayout> plan_windows(const RenderSettings& s, const GlfwLibrar
         }
         return {base};
     }
-    const bool named = d && std::any_of(d->screens.begin(), d->screens.end(), [&](const Screen& screen) {
-                           return screen.monitor && (!only || base.shows(screen.name));
-                       });
+    const bool named = d && std::any_of(d->screens.begin(), d->screens.end(),
+                                        [&](const Screen& screen) { return screen.monitor && (!only || base.shows(screen.name)); });
     if (!named || !(s.fullscreen || only)) return {base};
 
     const std::vector<MonitorInfo> monitors = glfw.monitors();
@@ -113,9 +115,10 @@ std::vector<WindowLayout> plan_windows(const RenderSettings& s, const GlfwLibrar
     if (middle != layouts.end()) std::rotate(layouts.begin(), middle, middle + 1);
     layouts.front().options.title = "cave";
     for (const WindowLayout& l : layouts)
-        log_info("render", "window \"{}\" on {}: {}", l.options.title,
-                 l.options.monitor ? "monitor " + std::to_string(*l.options.monitor) + " \"" + monitors[*l.options.monitor].name + "\"" : "the desktop",
-                 joined(l.screens));
+        log_info(
+            "render", "window \"{}\" on {}: {}", l.options.title,
+            l.options.monitor ? "monitor " + std::to_string(*l.options.monitor) + " \"" + monitors[*l.options.monitor].name + "\"" : "the desktop",
+            joined(l.screens));
     return layouts;
 }
 

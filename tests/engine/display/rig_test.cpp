@@ -61,9 +61,10 @@ TEST(DisplayConfig, ErrorsNameTheField) {
         R"("screens": [{"name": "a", "lower_left": [0,0,-1], "lower_right": [1,0,-1], "upper_left": [0,1,-1], "viewport": [1e308,0,10,10]}])";
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, )" + far + "}").find("d.json: /screens/0/viewport: viewport [1"), 0u);
     EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "anaglyph"}, )" + screens + "}"), "(loaded)");
-    EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "quad_buffer"}, )" + screens + "}"),
+    EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "quad_buffer"}, )" + screens + "}"), "(loaded)");
+    EXPECT_EQ(error_of(R"({"output": {"width": 100, "height": 100}, "stereo": {"mode": "quad"}, )" + screens + "}"),
               "d.json: /stereo/mode: expected \"mono\", \"pairs\", \"side_by_side\", \"top_bottom\", \"anaglyph\", "
-              "\"column_interleaved\" or \"mirror\", got \"quad_buffer\" (quad-buffered stereo is not portable in Vulkan)");
+              "\"column_interleaved\", \"mirror\" or \"quad_buffer\", got \"quad\"");
     EXPECT_EQ(
         error_of(
             R"({"output": {"width": 100, "height": 100}, "screens": [{"name": "a", "lower_left": [0,0,-1], "lower_right": [1,0,-1], "upper_left": [0.5,1,-1], "viewport": [0,0,100,100]}]})"),

@@ -31,7 +31,10 @@ namespace cave {
 // blue from the right. column_interleaved: even output columns left eye, odd right
 // (line-interleaved 3D monitors). Quad-buffered stereo is not portable in Vulkan.
 // mirror: the single-monitor mirror stereo display (see mirror.hpp); both eyes in one image.
-enum class StereoMode { mono, pairs, side_by_side, top_bottom, anaglyph, column_interleaved, mirror };
+// quad_buffer: frame-sequential stereo for shutter glasses through a swapchain of two image
+// layers, where the driver offers it (NVIDIA workstation cards); elsewhere a window shows mono,
+// saying why. Headless, it writes the two eyes as `pairs` does.
+enum class StereoMode { mono, pairs, side_by_side, top_bottom, anaglyph, column_interleaved, mirror, quad_buffer };
 const char* to_string(StereoMode mode);
 std::optional<StereoMode> parse_stereo_mode(std::string_view name);
 

@@ -21,6 +21,9 @@ struct GpuOptions {
     bool validation = false;  // also on when CAVE_VALIDATION=1
     std::vector<std::string> instance_extensions;  // e.g. what GLFW needs for a surface
     bool want_swapchain = false;
+    // With want_swapchain: the hardware swap barrier (VK_NV_present_barrier) where the
+    // driver offers it, for a render cluster's wall windows; present_barrier() says.
+    bool want_present_barrier = false;
 };
 
 class GpuContext {
@@ -39,6 +42,11 @@ public:
     VkPhysicalDeviceType device_type() const { return device_type_; }
     bool validation_enabled() const { return validation_; }
     const VkPhysicalDeviceLimits& limits() const { return limits_; }
+    // VK_NV_present_barrier enabled (asked for and offered); else why not.
+    bool present_barrier() const { return present_barrier_; }
+    const std::string& present_barrier_missing() const { return present_barrier_missing_; }
+    // VK_KHR_get_surface_capabilities2 enabled (it asks a surface about the barrier).
+    bool surface_capabilities2() const { return surface_capabilities2_; }
 
     // Validation messages of error severity since creation (or the last reset).
     std::uint32_t validation_errors() const { return validation_errors_.load(); }
@@ -75,6 +83,8 @@ private:
     VkPhysicalDeviceLimits limits_{};
     VkPhysicalDeviceMemoryProperties memory_{};
     bool validation_ = false;
+    bool present_barrier_ = false, surface_capabilities2_ = false;
+    std::string present_barrier_missing_;
     std::atomic<std::uint32_t> validation_errors_{0};
     std::string last_validation_error_;
     UniqueCommandPool upload_pool_;

@@ -46,6 +46,13 @@ struct WindowOptions {
     // A borderless window at this rectangle of the desktop (over several monitors: the
     // paper's one 3072x768 desktop over three projectors). Wins over `fullscreen`.
     std::optional<PixelRect> span;
+    // Frame-sequential stereo for shutter glasses: a swapchain of two image layers (left,
+    // right) where the surface offers them (maxImageArrayLayers >= 2, as NVIDIA workstation
+    // drivers do); quad_buffer() says whether it is used, quad_buffer_missing() why not.
+    bool quad_buffer = false;
+    // Join the hardware swap barrier (VK_NV_present_barrier) where the device and the surface
+    // offer it (the GpuContext asked for it): a render cluster's wall windows.
+    bool present_barrier = false;
 };
 
 class Window {
@@ -76,6 +83,13 @@ public:
     // It is not called when nothing was drawn.
     bool draw(Renderer& renderer, const DrawList& draws, ViewsForSize views, FunctionRef<void()> before_present);
 
+    bool quad_buffer() const { return layers_ == 2; }
+    const std::string& quad_buffer_missing() const { return quad_buffer_missing_; }
+    bool present_barrier() const { return present_barrier_; }
+    const std::string& present_barrier_missing() const { return present_barrier_missing_; }
+    // The surface's maxImageArrayLayers (what quad-buffer stereo needs 2 of).
+    std::uint32_t max_image_array_layers() const { return max_layers_; }
+
     std::uint64_t frames_presented() const { return presented_; }
     std::uint32_t swapchain_rebuilds() const { return rebuilds_; }
     VkExtent2D swapchain_extent() const { return extent_; }
@@ -90,6 +104,7 @@ private:
     bool draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize views, FunctionRef<void()>* before_present);
     void create_swapchain();
     void destroy_swapchain();
+    void check_stereo_and_barrier(GpuContext& gpu, const WindowOptions& options);
 
     GpuContext& gpu_;
     WindowOptions options_;
@@ -100,9 +115,14 @@ private:
     VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
     VkExtent2D extent_{0, 0};
     std::vector<VkImage> images_;
-    std::vector<UniqueImageView> views_;
+    std::vector<UniqueImageView> views_;  // per image and layer: image * layers_ + layer
     std::vector<UniqueSemaphore> render_finished_;  // one per swapchain image
     GpuImage depth_;
+    GpuImage depth_right_;  // quad-buffer stereo: the right eye's layer
+    std::uint32_t layers_ = 1, max_layers_ = 1;
+    bool present_barrier_ = false;
+    std::string quad_buffer_missing_, present_barrier_missing_;
+    std::vector<RenderView> right_scratch_;
     UniqueCommandPool pool_;
     std::vector<Frame> frames_;
     std::uint32_t frame_index_ = 0;

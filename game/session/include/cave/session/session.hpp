@@ -110,6 +110,7 @@ private:
     Schedule schedule_;
     LoadedScene scene_;
     std::unique_ptr<Presentation> presentation_;
+    void fall_back_from_quad_buffer();  // a window without stereo presentation shows mono
     std::unique_ptr<SessionInput> input_;
     bool has_soft_bodies_ = false;
     SoftBodyGrab grab_;  // a soft body (the demo's banner) held by the aim ray
