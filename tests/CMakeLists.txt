@@ -65,6 +65,10 @@ cave_test(test_display
   SOURCES engine/display/rig_test.cpp engine/display/mirror_test.cpp engine/display/monitor_outputs_test.cpp
   DEPS cave::display LABELS unit)
 
+cave_test(test_warp
+  SOURCES engine/warp/correction_test.cpp engine/warp/mpcdi_test.cpp
+  DEPS cave::warp cave::render LABELS unit)
+
 cave_test(test_cluster
   SOURCES engine/cluster/frame_packet_test.cpp engine/cluster/screen_assignment_test.cpp
   DEPS cave::cluster PkgConfig::zstd LABELS unit)

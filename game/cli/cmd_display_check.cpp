@@ -111,15 +111,16 @@ int cmd_display_check(const std::vector<std::string>& argv) {
     if (display)
         for (const Json& s : screens)
             std::cout << "  screen " << s["name"].get<std::string>() << ": "
-                      << (s["monitor"].is_null() ? std::string("no monitor named (the session's window)")
-                                                 : "monitor " + s["monitor"].get<std::string>() + (s["present"].get<bool>() ? ", there" : ", NOT THERE"))
+                      << (s["monitor"].is_null()
+                              ? std::string("no monitor named (the session's window)")
+                              : "monitor " + s["monitor"].get<std::string>() + (s["present"].get<bool>() ? ", there" : ", NOT THERE"))
                       << "\n";
     std::cout << "  quad-buffer stereo: "
               << (window.quad_buffer() ? "offered (maxImageArrayLayers " + std::to_string(window.max_image_array_layers()) + ")"
                                        : "not offered: " + window.quad_buffer_missing())
               << (quad_asked ? " -- the display asks for it" : "") << "\n";
-    std::cout << "  hardware swap barrier: " << (window.present_barrier() ? "offered (VK_NV_present_barrier)" : "not offered: " + window.present_barrier_missing())
-              << "\n";
+    std::cout << "  hardware swap barrier: "
+              << (window.present_barrier() ? "offered (VK_NV_present_barrier)" : "not offered: " + window.present_barrier_missing()) << "\n";
     for (const std::string& p : problems) std::cout << "  problem: " << p << "\n";
     return ok ? 0 : 1;
 }

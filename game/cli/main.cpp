@@ -25,6 +25,7 @@ commands:
   render       render one frame of a scene or glTF model to a PNG, headless
   views        print the views a display rig makes for a head pose
   mirror-plan  the mirror stereo display study (paper Figs. 4-8) as CSV and SVG plots
+  warp-check   each screen's projector correction (warp and blend, JSON or MPCDI) seen on a test pattern
   record       record devices (or the simulated ones) into an MCAP file
   replay-info  streams, rates, gaps, metadata and damage of a recording
   export       a recording for other tools: `cave export FILE --foxglove OUT` (Foxglove's schemas, with the game's events and state)
@@ -70,6 +71,7 @@ constexpr Command commands[] = {
     {"render", cave::cmd_render},
     {"views", cave::cmd_views},
     {"mirror-plan", cave::cmd_mirror_plan},
+    {"warp-check", cave::cmd_warp_check},
     {"record", cave::cmd_record},
     {"replay-info", cave::cmd_replay_info},
     {"mcap", cave::cmd_mcap},

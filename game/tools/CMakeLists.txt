@@ -2,7 +2,7 @@
 # calibration, the head tracker's tools, USB planning, the Kinect's motor, content
 # generation (models, sounds, the prediction models), the mirror display study, crowd runs,
 # the crowd's verification and validation suite, the smoke model's room, the physics
-# prediction's evaluation.
+# prediction's evaluation, the projectors' correction seen on a test pattern.
 cave_module(tools
   SOURCES
     src/cmd_audio.cpp
@@ -22,7 +22,8 @@ cave_module(tools
     src/cmd_prediction.cpp
     src/cmd_usb_plan.cpp
     src/cmd_wiimote_decode.cpp
+    src/cmd_warp_check.cpp
     src/mirror_plan.cpp
   PUBLIC_DEPS cave::display
-  PRIVATE_DEPS cave::options cave::session cave::sim_devices cave::visuals cave::audio cave::camera_calibration cave::crowd cave::crowd_vv cave::fire_dynamics cave::depth cave::kinect cave::wiimote cave::render cave::training cave::physics_predict
+  PRIVATE_DEPS cave::options cave::session cave::sim_devices cave::visuals cave::audio cave::camera_calibration cave::crowd cave::crowd_vv cave::fire_dynamics cave::depth cave::kinect cave::wiimote cave::render cave::training cave::physics_predict cave::warp
 )

@@ -25,6 +25,7 @@
 #include "cave/tracker/dtrack.hpp"
 #include "cave/tracker/natnet.hpp"
 #include "cave/tracker/vrpn.hpp"
+#include "cave/warp/correction_files.hpp"
 #include "cave/wiimote/wiimote_device.hpp"
 #include "fuzz_file.hpp"
 #include "json_mutator.hpp"
@@ -34,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // In a folder of its own: a scene's relative paths (models, prefabs) resolve inside it.
     const auto file = cave::fuzz::write_input("file.json", data + 1, size - 1);
     try {
-        switch (data[0] % 13) {
+        switch (data[0] % 14) {
             case 0: (void)cave::load_display_config(file); break;
             case 1: (void)cave::load_action_map(file); break;
             case 2: (void)cave::load_lens_model(file); break;
@@ -54,6 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             case 9: (void)cave::wiimote::load_wiimote_config(file.string()); break;
             case 10: (void)cave::natnet::load_config(file); break;
             case 11: (void)cave::vrpn::load_config(file); break;
+            case 12: (void)cave::load_correction_json(file); break;  // a projector's warp and blend
             default: (void)cave::load_xapi_settings(file);  // content/records/xapi.json
         }
     } catch (const cave::ConfigError&) {}

@@ -14,6 +14,6 @@ set(CAVE_FUZZ_TARGETS
   frame_packet=cave::cluster,PkgConfig::zstd
   scenario=cave::training
   depth_table=cave::depth
-  config_files=cave::display,cave::input,cave::hal,cave::scene,cave::depth,cave::tracker,cave::gpio,cave::kinect,cave::wiimote,cave::records
+  config_files=cave::display,cave::warp,cave::input,cave::hal,cave::scene,cave::depth,cave::tracker,cave::gpio,cave::kinect,cave::wiimote,cave::records
   gltf=cave::scene
   records=cave::records)

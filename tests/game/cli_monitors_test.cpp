@@ -323,3 +323,33 @@ TEST(Presentation, QuadBufferStereoFallsBackToMonoWithOneMessage) {
     const ImageRgba8 right = cave::read_png(out / "headless" / "frame_00000-right.png");
     EXPECT_GT(differing(left, right), 0.001) << "two eyes, 6.5 cm apart";
 }
+
+// `cave warp-check`: the test pattern through each screen's correction (a JSON grid here:
+// the image shrunk into the middle half), beside the pattern; a bad grid names its file.
+TEST(Presentation, WarpCheckDrawsThePatternThroughEachScreensCorrection) {
+    const fs::path out = cave::test::output_dir("warp_check");
+    std::ofstream(out / "front.json") << R"({"warp": {"columns": 2, "rows": 2, "points": [[-0.5, -0.5], [1.5, -0.5], [-0.5, 1.5], [1.5, 1.5]]}})";
+    Json display = Json::parse(std::ifstream(three_walls(out, 256, {nullptr, nullptr})));
+    display["output"]["height"] = 192;
+    for (auto& s : display["screens"]) s["viewport"][3] = 192;
+    display["screens"][1]["correction"] = "front.json";
+    std::ofstream(out / "display.json") << display.dump();
+    auto r = run_cave("warp-check --json --display " + (out / "display.json").string() + " --out " + (out / "check").string(), false);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Json j = Json::parse(r.output);
+    ASSERT_EQ(j["screens"].size(), 2u);
+    EXPECT_TRUE(j["screens"][0]["correction"].is_null());
+    EXPECT_TRUE(j["screens"][1]["warp"].get<bool>());
+    const ImageRgba8 pattern = cave::read_png(out / "check" / "front-pattern.png");
+    const ImageRgba8 shown = cave::read_png(out / "check" / "front.png");
+    EXPECT_EQ(cave::read_png(out / "check" / "left.png").pixels, cave::read_png(out / "check" / "left-pattern.png").pixels);
+    // The pattern's centre stays at the centre; its corner went to the middle half's corner.
+    EXPECT_EQ(pattern.at(128, 96)[1], 255);
+    EXPECT_GT(shown.at(128, 96)[1], 150) << "the centre crosshair (half a pixel over at twice the scale)";
+    EXPECT_LT(shown.at(128, 96)[0], 60);
+    EXPECT_EQ(shown.at(10, 10)[0], 0) << "outside the middle half: nothing";
+    std::ofstream(out / "front.json") << R"({"warp": {"columns": 2, "rows": 2, "points": [[0, 0]]}})";
+    r = run_cave("warp-check --display " + (out / "display.json").string() + " --out " + (out / "check").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("front.json: /warp/points: expected 2 x 2 points, got 1"), std::string::npos) << r.output;
+}

@@ -144,7 +144,7 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
     if (screens.expect_array().size() == 0) screens.fail("a display needs at least one screen");
     for (const ConfigNode& s : screens.elements()) {
         s.expect_object();
-        s.expect_only({"name", "lower_left", "lower_right", "upper_left", "viewport", "paper_yaw_deg", "node", "monitor"});
+        s.expect_only({"name", "lower_left", "lower_right", "upper_left", "viewport", "paper_yaw_deg", "node", "monitor", "correction"});
         Screen screen;
         screen.name = s.get<std::string>("name");
         for (const Screen& other : d.screens) {
@@ -170,6 +170,21 @@ DisplayConfig parse_display_config(const JsonDocument& doc) {
                 m.index = monitor->as_uint32();
             }
             screen.monitor = m;
+        }
+        if (auto c = s.find("correction")) {
+            CorrectionRef ref;
+            ref.field = c->path();
+            const std::filesystem::path here = std::filesystem::path(doc.file).parent_path();
+            const auto resolve = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? std::filesystem::path(p) : here / p; };
+            if (c->is_string()) {
+                ref.file = resolve(c->as_string());
+            } else {
+                c->expect_object();
+                c->expect_only({"mpcdi", "region"});
+                ref.file = resolve(c->get<std::string>("mpcdi"));
+                ref.mpcdi_region = c->get_or<std::string>("region", screen.name);
+            }
+            screen.correction = ref;
         }
         d.screens.push_back(screen);
     }

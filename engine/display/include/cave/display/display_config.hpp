@@ -50,6 +50,14 @@ struct MonitorRef {
     std::string text() const;  // "\"DP-1\"" or "#1"
 };
 
+// Where a screen's projector correction (warp and blend, engine/warp) is: a JSON grid, or
+// a region of an MPCDI export. Paths as given, resolved against the display file's folder.
+struct CorrectionRef {
+    std::filesystem::path file;  // the JSON grid, or the MPCDI folder / mpcdi.xml
+    std::string mpcdi_region;  // empty: a JSON grid
+    std::string field;  // where the display names it ("/screens/0/correction"), for messages
+};
+
 struct Screen {
     std::string name;
     vec3 lower_left{0.0f};
@@ -66,6 +74,8 @@ struct Screen {
     // The projector output this screen is shown on (`cave run --window --fullscreen`, the
     // cluster's --wall-windows); none: the session's single window.
     std::optional<MonitorRef> monitor;
+    // The projector's geometry correction and edge blend, applied after the wall is drawn.
+    std::optional<CorrectionRef> correction;
 
     vec3 upper_right() const { return lower_right + (upper_left - lower_left); }
     vec3 centre() const { return (lower_right + upper_left) * 0.5f; }

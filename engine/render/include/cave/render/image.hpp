@@ -5,15 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "cave/core/image_rgba8.hpp"
+
 namespace cave {
-
-struct ImageRgba8 {
-    std::uint32_t width = 0;
-    std::uint32_t height = 0;
-    std::vector<std::uint8_t> pixels;  // rows top to bottom
-
-    const std::uint8_t* at(std::uint32_t x, std::uint32_t y) const { return &pixels[(std::size_t{y} * width + x) * 4]; }
-};
 
 // Throw RenderError naming the file on failure.
 void write_png(const std::filesystem::path& path, const ImageRgba8& image);
