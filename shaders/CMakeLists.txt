@@ -3,7 +3,7 @@
 # program finds its shaders wherever it runs.
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
-set(CAVE_SHADERS forward.vert forward_skinned.vert forward.frag lines.vert lines.frag particles.vert particles.frag screen.vert screen.frag wave_grid.comp baseline.vert baseline.frag
+set(CAVE_SHADERS forward.vert forward_skinned.vert forward.frag lines.vert lines.frag particles.vert particles.frag screen.vert screen.frag warp.vert warp.frag wave_grid.comp baseline.vert baseline.frag
   pbd_integrate.comp pbd_stretch.comp pbd_bending.comp pbd_volume.comp pbd_collide.comp pbd_finish.comp pbd_normals.comp)
 set(CAVE_SHADER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/forward_interface.glsl ${CMAKE_CURRENT_SOURCE_DIR}/forward_push.glsl ${CMAKE_CURRENT_SOURCE_DIR}/lighting.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/pbd_common.glsl)

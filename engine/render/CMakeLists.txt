@@ -18,5 +18,6 @@ cave_module(render
     src/offscreen.cpp
     src/scene_camera.cpp
     src/window.cpp
-  PUBLIC_DEPS cave::scene cave::display Vulkan::Vulkan
+    src/warp_pass.cpp
+  PUBLIC_DEPS cave::scene cave::display cave::warp Vulkan::Vulkan
   PRIVATE_DEPS cave_shaders PkgConfig::STB glfw)

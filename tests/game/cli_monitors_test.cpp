@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "cave/render/image.hpp"
+#include "cave/warp/correction_files.hpp"
 #include "cave_cli.hpp"
 #include "test_paths.hpp"
 #include "xorg_dummy.hpp"
@@ -352,4 +353,78 @@ TEST(Presentation, WarpCheckDrawsThePatternThroughEachScreensCorrection) {
     r = run_cave("warp-check --display " + (out / "display.json").string() + " --out " + (out / "check").string());
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("front.json: /warp/points: expected 2 x 2 points, got 1"), std::string::npos) << r.output;
+}
+
+// The GPU's correction pass in a session: the identity gives the frame back bit for bit, and
+// an analytic warp with a blend gives what the CPU reference makes of the uncorrected frame.
+TEST(Presentation, SessionsDrawThroughTheCorrectionAsTheCpuReferenceDoes) {
+    const fs::path out = cave::test::output_dir("warp_session");
+    const fs::path scene = static_scene(out);
+    Json display = Json::parse(std::ifstream(three_walls(out, 256, {nullptr, nullptr, nullptr})));
+    display["output"] = {{"width", 3 * 256 + 64}, {"height", 192}};  // a black stripe at the right
+    for (auto& s : display["screens"]) s["viewport"][3] = 192;
+    const auto run = [&](const std::string& name, const Json& d) {
+        std::ofstream(out / (name + "-display.json")) << d.dump();
+        const auto r = run_cave("run --frames 1 --no-records --display " + (out / (name + "-display.json")).string() + " --scene " + scene.string() +
+                                " --out " + (out / name).string());
+        EXPECT_EQ(r.status, 0) << r.output;
+        return cave::read_png(out / name / "frame_00000.png");
+    };
+    const ImageRgba8 plain = run("plain", display);
+    // The identity as a JSON grid: bit for bit.
+    std::ofstream(out / "identity.json") << R"({"warp": {"columns": 3, "rows": 3, "points": [[0, 0], [0.5, 0], [1, 0], [0, 0.5], [0.5, 0.5],
+        [1, 0.5], [0, 1], [0.5, 1], [1, 1]]}})";
+    Json identity = display;
+    for (auto& s : identity["screens"]) s["correction"] = "identity.json";
+    EXPECT_EQ(run("identity", identity).pixels, plain.pixels);
+    // The front wall bowed and shifted, its right edge blended out; the others as drawn.
+    Json points = Json::array();
+    for (int y = 0; y < 9; ++y)
+        for (int x = 0; x < 9; ++x) {
+            const double s = x / 8.0, t = y / 8.0;
+            points.push_back({s + 0.06 * (t - 0.5) + 0.05 * (s - 0.5) * (s - 0.5), t + 0.04 * std::sin(3.14159265 * s) - 0.02});
+        }
+    const Json grid = {{"warp", {{"columns", 9}, {"rows", 9}, {"points", points}}},
+                       {"blend", {{"columns", 3}, {"rows", 2}, {"weights", {1, 1, 0.2, 1, 1, 0.2}}}}};
+    std::ofstream(out / "front.json") << grid.dump();
+    Json warped = display;
+    warped["screens"][1]["correction"] = "front.json";
+    const ImageRgba8 gpu = run("warped", warped);
+    const cave::ScreenCorrection correction = cave::load_correction_json(out / "front.json");
+    const ImageRgba8 cpu = cave::correct_image(correction, cave::crop_image(plain, 256, 0, 256, 192), 256, 192);
+    const ImageRgba8 front = cave::crop_image(gpu, 256, 0, 256, 192);
+    const cave::ImageDifference diff = cave::compare_images(front, cpu, 1);
+    EXPECT_GT(diff.fraction_within, 0.999) << "within one level of the CPU reference (max difference " << diff.max_channel_difference << ")";
+    cave::write_png(out / "front-gpu.png", front);
+    cave::write_png(out / "front-cpu.png", cpu);
+    EXPECT_EQ(cave::crop_image(gpu, 0, 0, 256, 192).pixels, cave::crop_image(plain, 0, 0, 256, 192).pixels) << "the left wall as drawn";
+    EXPECT_EQ(cave::crop_image(gpu, 768, 0, 64, 192).pixels, cave::crop_image(plain, 768, 0, 64, 192).pixels) << "the stripe black";
+    // A bad correction file stops the session with its name and field.
+    std::ofstream(out / "front.json") << R"({"blend": {"columns": 2, "rows": 2, "weights": [1, 1, 1]}})";
+    const auto r = run_cave("run --frames 1 --no-records --display " + (out / "warped-display.json").string() + " --out " + (out / "bad").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("front.json: /blend/weights: expected 2 x 2 weights, got 3"), std::string::npos) << r.output;
+}
+
+// The same correction in a window: what the window shows is the headless corrected frame.
+TEST(Presentation, AWindowDrawsThroughTheCorrectionToo) {
+    cave::test::Xvfb x("1024x768x24");
+    const fs::path out = cave::test::output_dir("warp_window");
+    const fs::path scene = static_scene(out);
+    Json display = Json::parse(std::ifstream(three_walls(out, 256, {nullptr, nullptr, nullptr})));
+    display["output"]["height"] = 192;
+    for (auto& s : display["screens"]) s["viewport"][3] = 192;
+    std::ofstream(out / "front.json") << R"({"warp": {"columns": 2, "rows": 2, "points": [[0.1, 0], [1, 0.1], [0, 0.9], [0.9, 1]]},
+        "blend": {"columns": 2, "rows": 2, "weights": [1, 0.3, 1, 0.3]}})";
+    display["screens"][1]["correction"] = "front.json";
+    std::ofstream(out / "display.json") << display.dump();
+    const std::string args = "--display " + (out / "display.json").string() + " --scene " + scene.string();
+    ASSERT_EQ(run_cave("run --frames 1 --no-records --out " + (out / "headless").string() + " " + args).status, 0);
+    const ImageRgba8 expected = cave::read_png(out / "headless" / "frame_00000.png");
+    WindowRun run(args, [&] { x.kill_server(); });
+    const std::vector<std::string> ids = wait_for_windows("^cave$", 1);
+    ASSERT_EQ(ids.size(), 1u);
+    const ImageRgba8 shown = settled_capture(ids[0]);
+    cave::write_png(out / "window.png", shown);
+    EXPECT_LT(differing(shown, expected), 0.001) << (out / "window.png");
 }

@@ -43,6 +43,15 @@ void OffscreenTarget::set_depth_sink(DepthSink sink) {
             slot.depth_readback = GpuBuffer(gpu_, VkDeviceSize{width_} * height_ * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
 }
 
+void OffscreenTarget::set_warp(std::shared_ptr<WarpPass> warp) {
+    finish();
+    warp_ = std::move(warp);
+    for (auto& slot : slots_)
+        if (warp_ && !slot.drawn)
+            slot.drawn = GpuImage(gpu_, width_, height_, renderer_.color_format(), VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                                  VK_IMAGE_ASPECT_COLOR_BIT);
+}
+
 void OffscreenTarget::complete(std::uint32_t slot_index) {
     Slot& slot = slots_[slot_index];
     const VkFence fence = slot.fence.get();
@@ -88,7 +97,19 @@ std::uint64_t OffscreenTarget::submit_recorded(RecordFn record) {
                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, 0,
                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-    last_stats_ = record(slot.cmd, slot_index, slot.color.view(), slot.depth.view(), {width_, height_});
+    if (warp_) {
+        // The views into their own image, then through the correction into the frame.
+        transition_image(slot.cmd, slot.drawn.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                         VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        last_stats_ = record(slot.cmd, slot_index, slot.drawn.view(), slot.depth.view(), {width_, height_});
+        transition_image(slot.cmd, slot.drawn.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+        warp_->record(slot.cmd, slot.drawn.view(), slot.color.view(), {width_, height_});
+    } else {
+        last_stats_ = record(slot.cmd, slot_index, slot.color.view(), slot.depth.view(), {width_, height_});
+    }
     transition_image(slot.cmd, slot.color.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);

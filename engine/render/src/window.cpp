@@ -208,6 +208,7 @@ void Window::destroy_swapchain() {
     views_.clear();
     depth_ = GpuImage{};
     depth_right_ = GpuImage{};
+    drawn_ = GpuImage{};
     if (swapchain_) vkDestroySwapchainKHR(gpu_.device(), swapchain_, nullptr);
     swapchain_ = VK_NULL_HANDLE;
     images_.clear();
@@ -261,6 +262,8 @@ void Window::create_swapchain() {
     }
     depth_ = GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format,
                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+    drawn_ = GpuImage(gpu_, extent_.width, extent_.height, format_.format, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                      VK_IMAGE_ASPECT_COLOR_BIT);
     if (layers_ == 2)
         depth_right_ = GpuImage(gpu_, extent_.width, extent_.height, Renderer::depth_format,
                                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
@@ -319,7 +322,17 @@ bool Window::draw_frame(Renderer& renderer, const DrawList& draws, ViewsForSize 
                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
     views_scratch_.clear();
     views_for_size(extent_, views_scratch_);
-    if (layers_ == 1) {
+    if (layers_ == 1 && warp_) {
+        // The views into their own image, then through the correction into the swapchain's.
+        transition_image(frame.cmd, drawn_.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                         VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        renderer.record(frame.cmd, frame_index_, draws, views_scratch_, drawn_.view(), depth_.view(), extent_, depth_.get());
+        transition_image(frame.cmd, drawn_.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+        warp_->record(frame.cmd, drawn_.view(), views_[image_index].get(), extent_);
+    } else if (layers_ == 1) {
         renderer.record(frame.cmd, frame_index_, draws, views_scratch_, views_[image_index].get(), depth_.view(), extent_, depth_.get());
     } else {
         // Quad-buffer stereo: the left eye's views (and mono ones) into layer 0, the right

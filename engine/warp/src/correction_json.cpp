@@ -101,8 +101,9 @@ std::map<std::string, ScreenCorrection> load_screen_corrections(const DisplayCon
         if (region == it->second.end()) {
             std::string ids;
             for (const auto& [id, r] : it->second) ids += (ids.empty() ? "" : ", ") + id;
-            throw ConfigError(display.name, ref.field + "/region",
-                              "screen \"" + s.name + "\": " + ref.file.string() + " has no region \"" + ref.mpcdi_region + "\" (it has: " + ids + ")");
+            throw ConfigError(
+                display.name, ref.field + "/region",
+                "screen \"" + s.name + "\": " + ref.file.string() + " has no region \"" + ref.mpcdi_region + "\" (it has: " + ids + ")");
         }
         out[s.name] = region->second.correction;
     }

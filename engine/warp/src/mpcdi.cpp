@@ -32,8 +32,9 @@ namespace fs = std::filesystem;
 
 bool same_name(const char* a, std::string_view b) {
     std::string_view s(a);
-    return s.size() == b.size() &&
-           std::equal(s.begin(), s.end(), b.begin(), [](char x, char y) { return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y)); });
+    return s.size() == b.size() && std::equal(s.begin(), s.end(), b.begin(), [](char x, char y) {
+               return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+           });
 }
 
 const char* attribute(const tinyxml2::XMLElement* e, std::string_view name) {
@@ -88,7 +89,8 @@ void check_grid(const Reader& r, const std::string& field, const fs::path& file,
 WarpMap read_warp(const Reader& r, const tinyxml2::XMLElement* e, const std::string& field, const MpcdiRegion& region) {
     const fs::path file = r.data_file(e, field);
     const FloatImage pfm = read_pfm(file);
-    if (pfm.channels != 3) throw ConfigError(file.string(), "header", "a one-channel float map (Pf): an MPCDI warp holds u, v and a third value (PF)");
+    if (pfm.channels != 3)
+        throw ConfigError(file.string(), "header", "a one-channel float map (Pf): an MPCDI warp holds u, v and a third value (PF)");
     check_grid(r, field, file, pfm.width, pfm.height, region, "a warp");
     WarpMap w;
     w.columns = pfm.width;
@@ -139,7 +141,8 @@ std::map<std::string, MpcdiRegion> load_mpcdi(const fs::path& path) {
     const char* profile = attribute(root, "profile");
     if (!profile) r.fail("/MPCDI/@profile", "no profile");
     if (!same_name(profile, "2d"))
-        r.fail("/MPCDI/@profile", std::string("\"") + profile + "\": only the 2d profile is read (its warps are 2D; 3d, a3 and sl hold 3D positions)");
+        r.fail("/MPCDI/@profile",
+               std::string("\"") + profile + "\": only the 2d profile is read (its warps are 2D; 3d, a3 and sl hold 3D positions)");
 
     std::map<std::string, MpcdiRegion> regions;
     const tinyxml2::XMLElement* display = child(root, "display");
@@ -181,7 +184,8 @@ std::map<std::string, MpcdiRegion> load_mpcdi(const fs::path& path) {
             } catch (const std::logic_error&) {
                 r.fail(field + "/alphaMap/gammaEmbedded", "\"" + g + "\" is not a number");
             }
-            if (!(gamma > 0.1f && gamma < 10.0f)) r.fail(field + "/alphaMap/gammaEmbedded", "\"" + g + "\": expected a gamma from 0.1 to 10 (2.2, or 1 for linear)");
+            if (!(gamma > 0.1f && gamma < 10.0f))
+                r.fail(field + "/alphaMap/gammaEmbedded", "\"" + g + "\": expected a gamma from 0.1 to 10 (2.2, or 1 for linear)");
             region.correction.blend = read_map(r, alpha, field + "/alphaMap", region, gamma);
         }
         if (const tinyxml2::XMLElement* beta = child(set, "betaMap")) {
@@ -196,15 +200,17 @@ std::map<std::string, MpcdiRegion> load_mpcdi(const fs::path& path) {
 
 void write_mpcdi(const fs::path& folder, const std::vector<MpcdiRegion>& regions) {
     fs::create_directories(folder);
-    std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<MPCDI profile=\"2d\" geometry=\"1\" color=\"1\" level=\"1\" version=\"2.0\">\n  <display>\n";
+    std::string xml =
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<MPCDI profile=\"2d\" geometry=\"1\" color=\"1\" level=\"1\" version=\"2.0\">\n  <display>\n";
     std::uint32_t total = 0, height = 0;
     for (const MpcdiRegion& r : regions) total += r.width, height = std::max(height, r.height);
     xml += "    <buffer id=\"buffer0\" Xresolution=\"" + std::to_string(total) + "\" Yresolution=\"" + std::to_string(height) + "\">\n";
     std::uint32_t x = 0;
     for (const MpcdiRegion& r : regions) {
-        xml += "      <region id=\"" + r.id + "\" Xresolution=\"" + std::to_string(r.width) + "\" Yresolution=\"" + std::to_string(r.height) + "\" x=\"" +
-               std::to_string(static_cast<double>(x) / total) + "\" y=\"0\" xsize=\"" + std::to_string(static_cast<double>(r.width) / total) +
-               "\" ysize=\"" + std::to_string(static_cast<double>(r.height) / height) + "\"/>\n";
+        xml += "      <region id=\"" + r.id + "\" Xresolution=\"" + std::to_string(r.width) + "\" Yresolution=\"" + std::to_string(r.height) +
+               "\" x=\"" + std::to_string(static_cast<double>(x) / total) + "\" y=\"0\" xsize=\"" +
+               std::to_string(static_cast<double>(r.width) / total) + "\" ysize=\"" + std::to_string(static_cast<double>(r.height) / height) +
+               "\"/>\n";
         x += r.width;
     }
     xml += "    </buffer>\n  </display>\n  <files>\n";
@@ -217,7 +223,8 @@ void write_mpcdi(const fs::path& folder, const std::vector<MpcdiRegion>& regions
         FloatImage pfm{columns, rows, 3, {}};
         for (std::uint32_t j = 0; j < rows; ++j)
             for (std::uint32_t i = 0; i < columns; ++i) {
-                const vec2 uv = warp.at((static_cast<float>(i) + 0.5f) / static_cast<float>(columns), (static_cast<float>(j) + 0.5f) / static_cast<float>(rows));
+                const vec2 uv =
+                    warp.at((static_cast<float>(i) + 0.5f) / static_cast<float>(columns), (static_cast<float>(j) + 0.5f) / static_cast<float>(rows));
                 const bool none = !std::isfinite(uv.x) || !std::isfinite(uv.y);
                 pfm.values.insert(pfm.values.end(), {none ? std::numeric_limits<float>::quiet_NaN() : uv.x, none ? 0.0f : 1.0f - uv.y, 0.0f});
             }
@@ -230,7 +237,8 @@ void write_mpcdi(const fs::path& folder, const std::vector<MpcdiRegion>& regions
             std::vector<std::uint8_t> grey(std::size_t{bw} * bh);
             for (std::uint32_t j = 0; j < bh; ++j)
                 for (std::uint32_t i = 0; i < bw; ++i) {
-                    const float w = c.blend->at((static_cast<float>(i) + 0.5f) / static_cast<float>(bw), (static_cast<float>(j) + 0.5f) / static_cast<float>(bh));
+                    const float w =
+                        c.blend->at((static_cast<float>(i) + 0.5f) / static_cast<float>(bw), (static_cast<float>(j) + 0.5f) / static_cast<float>(bh));
                     grey[std::size_t{j} * bw + i] = static_cast<std::uint8_t>(std::lround(255.0f * std::pow(std::clamp(w, 0.0f, 1.0f), 1.0f / 2.2f)));
                 }
             const fs::path png = folder / (r.id + "_alpha.png");

@@ -73,10 +73,12 @@ FloatImage read_pfm(const std::filesystem::path& file) {
 
 void write_pfm(const std::filesystem::path& file, const FloatImage& img) {
     std::ofstream out(file, std::ios::binary);
-    out << (img.channels == 3 ? "PF" : "Pf") << "\n" << img.width << " " << img.height << "\n"
+    out << (img.channels == 3 ? "PF" : "Pf") << "\n"
+        << img.width << " " << img.height << "\n"
         << (std::endian::native == std::endian::little ? "-1.0" : "1.0") << "\n";
     const std::size_t row = std::size_t{img.width} * img.channels;
-    for (std::uint32_t y = img.height; y-- > 0;) out.write(reinterpret_cast<const char*>(&img.values[y * row]), static_cast<std::streamsize>(row * 4));
+    for (std::uint32_t y = img.height; y-- > 0;)
+        out.write(reinterpret_cast<const char*>(&img.values[y * row]), static_cast<std::streamsize>(row * 4));
     if (!out) throw ConfigError(file.string(), "", "cannot write the float map");
 }
 

@@ -22,6 +22,8 @@
 #include "cave/session/session_audio.hpp"
 #include "cave/depth/skeleton_tracking_device.hpp"
 #include "cave/display/monitor_outputs.hpp"
+#include "cave/render/warp_pass.hpp"
+#include "cave/warp/correction_files.hpp"
 #include "cave/visuals/avatar.hpp"
 
 namespace cave {
@@ -52,12 +54,20 @@ struct WindowLayout {
 std::vector<WindowLayout> plan_windows(const RenderSettings& settings, const GlfwLibrary& glfw, const std::vector<std::string>* only = nullptr,
                                        PixelRect only_bounds = {});
 
+// The projectors' correction pass for what a target or window shows (every screen, or a
+// layout's screens placed in a window of `size`); null when no screen names a correction.
+// The display's correction files are read here: their errors name the file and field.
+std::shared_ptr<WarpPass> make_warp_pass(GpuContext& gpu, VkFormat format, const RenderSettings& settings, const WindowLayout* layout,
+                                         VkExtent2D size);
+
 struct Session::Presentation {
     // Headless: offscreen images read back to PNG.
     Presentation(const RenderSettings& settings, const AssetStore& assets)
         : gpu(settings.gpu),
           renderer(std::make_unique<Renderer>(gpu, assets, VK_FORMAT_R8G8B8A8_SRGB, 2, settings.renderer)),
-          target(std::make_unique<OffscreenTarget>(gpu, *renderer, settings.width, settings.height)) {}
+          target(std::make_unique<OffscreenTarget>(gpu, *renderer, settings.width, settings.height)) {
+        if (auto warp = make_warp_pass(gpu, renderer->color_format(), settings, nullptr, {settings.width, settings.height})) target->set_warp(warp);
+    }
     // Windowed: GLFW first (the instance needs its extensions), then the swapchain's format;
     // a window per projector's monitor when the screens name them (plan_windows).
     Presentation(const RenderSettings& settings, const AssetStore& assets, std::unique_ptr<GlfwLibrary> library,
@@ -67,11 +77,14 @@ struct Session::Presentation {
         layout = layouts.front();
         window = std::make_unique<Window>(gpu, layout.options);
         renderer = std::make_unique<Renderer>(gpu, assets, window->color_format(), window->quad_buffer() ? 4 : 2, settings.renderer);
+        if (auto warp = make_warp_pass(gpu, window->color_format(), settings, &layout, window->framebuffer_size())) window->set_warp(warp);
         for (std::size_t i = 1; i < layouts.size(); ++i) {
             Output o;
             o.layout = layouts[i];
             o.window = std::make_unique<Window>(gpu, o.layout.options);
             o.renderer = std::make_unique<Renderer>(gpu, assets, o.window->color_format(), o.window->quad_buffer() ? 4 : 2, settings.renderer);
+            if (auto warp = make_warp_pass(gpu, o.window->color_format(), settings, &o.layout, o.window->framebuffer_size()))
+                o.window->set_warp(warp);
             more.push_back(std::move(o));
         }
         if (only) {

@@ -122,4 +122,22 @@ std::vector<WindowLayout> plan_windows(const RenderSettings& s, const GlfwLibrar
     return layouts;
 }
 
+std::shared_ptr<WarpPass> make_warp_pass(GpuContext& gpu, VkFormat format, const RenderSettings& settings, const WindowLayout* layout,
+                                         VkExtent2D size) {
+    if (!settings.display) return nullptr;
+    const DisplayConfig& d = *settings.display;
+    if (std::none_of(d.screens.begin(), d.screens.end(), [](const Screen& s) { return s.correction.has_value(); })) return nullptr;
+    std::map<std::string, ScreenCorrection> corrections = load_screen_corrections(d);  // ConfigError: the file and field
+    std::vector<WarpPass::Screen> screens;
+    for (const Screen& s : d.screens) {
+        if (layout && !layout->screens.empty() && !layout->shows(s.name)) continue;
+        WarpPass::Screen w;
+        w.viewport = layout && !layout->screens.empty() ? place_in_window(s.viewport, layout->bounds, size.width, size.height) : s.viewport;
+        if (auto it = corrections.find(s.name); it != corrections.end()) w.correction = std::move(it->second);
+        screens.push_back(std::move(w));
+    }
+    log_info("render", "projector correction: {} screen(s) through the warp and blend pass", screens.size());
+    return std::make_shared<WarpPass>(gpu, format, std::move(screens));
+}
+
 }  // namespace cave

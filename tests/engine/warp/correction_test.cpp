@@ -48,7 +48,8 @@ WarpMap sampled(std::uint32_t columns, std::uint32_t rows) {
     w.rows = rows;
     for (std::uint32_t y = 0; y < rows; ++y)
         for (std::uint32_t x = 0; x < columns; ++x)
-            w.points.push_back(analytic({static_cast<float>(x) / static_cast<float>(columns - 1), static_cast<float>(y) / static_cast<float>(rows - 1)}));
+            w.points.push_back(
+                analytic({static_cast<float>(x) / static_cast<float>(columns - 1), static_cast<float>(y) / static_cast<float>(rows - 1)}));
     return w;
 }
 
@@ -65,7 +66,6 @@ vec2 inverse(vec2 q) {
     }
     return st;
 }
-
 
 fs::path dir_for(const std::string& name) {
     const fs::path d = test::output_dir("warp_" + name);
@@ -96,7 +96,7 @@ TEST(Warp, AnAnalyticWarpMovesTheCrosshairsWhereItSays) {
         const vec2 expected(st.x * w, st.y * h);
         const vec2 found = crosshair_near(out, expected, 8.0f);
         EXPECT_LT(glm::length(found - expected), 0.5f) << "crosshair at " << cross.x << "," << cross.y << ": expected " << expected.x << ","
-                                                        << expected.y << ", found " << found.x << "," << found.y;
+                                                       << expected.y << ", found " << found.x << "," << found.y;
     }
 }
 

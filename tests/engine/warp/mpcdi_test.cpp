@@ -65,7 +65,7 @@ fs::path two_projectors(const std::string& name, const std::string& left_region_
   <display>
     <buffer id="buffer0" Xresolution="112" Yresolution="48">
       <region id="left" Xresolution="64" Yresolution="48" x="0" y="0" xsize="0.571" ysize="1" )"
-                                  << left_region_attrs << R"(/>
+                                   << left_region_attrs << R"(/>
       <region id="right" xResolution="64" yResolution="48" x="0.429" y="0" xSize="0.571" ySize="1"/>
     </buffer>
   </display>
@@ -89,7 +89,6 @@ fs::path two_projectors(const std::string& name, const std::string& left_region_
     write_alpha(d / "right_alpha.png", W, H, [&](std::uint32_t x) { return x >= overlap ? 1.0f : ramp(x); });
     return d;
 }
-
 
 }  // namespace
 
@@ -178,9 +177,10 @@ TEST(Mpcdi, BrokenExportsAreErrorsNamingTheFileAndField) {
     };
     EXPECT_NE(xml_error("<MPCDI profile=\"3d\" version=\"2.0\"/>").find("/MPCDI/@profile: \"3d\": only the 2d profile"), std::string::npos);
     EXPECT_NE(xml_error("<nope/>").find("the root element is not <MPCDI>"), std::string::npos);
-    EXPECT_NE(xml_error("<MPCDI profile=\"2d\"><display><buffer id=\"b\"><region id=\"a\" Xresolution=\"x\" Yresolution=\"4\"/></buffer></display></MPCDI>")
-                  .find("region[@id='a']/@Xresolution: \"x\" is not a number"),
-              std::string::npos);
+    EXPECT_NE(
+        xml_error("<MPCDI profile=\"2d\"><display><buffer id=\"b\"><region id=\"a\" Xresolution=\"x\" Yresolution=\"4\"/></buffer></display></MPCDI>")
+            .find("region[@id='a']/@Xresolution: \"x\" is not a number"),
+        std::string::npos);
     EXPECT_NE(xml_error("<MPCDI profile=\"2d\"><display><buffer id=\"b\"><region id=\"a\" Xresolution=\"4\" Yresolution=\"4\"/></buffer></display>"
                         "<files><fileset region=\"z\"/></files></MPCDI>")
                   .find("a fileset for region \"z\", which <display> does not have"),

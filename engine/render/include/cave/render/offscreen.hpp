@@ -6,11 +6,13 @@
 // at finish()), and handed to the image sink in frame order.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "cave/core/function_ref.hpp"
 #include "cave/render/image.hpp"
 #include "cave/render/renderer.hpp"
+#include "cave/render/warp_pass.hpp"
 
 namespace cave {
 
@@ -29,6 +31,9 @@ public:
     // depth camera turns it into a sensor's millimetres. Set before submitting.
     using DepthSink = std::function<void(std::uint64_t frame, std::span<const float> depth)>;
     void set_depth_sink(DepthSink sink);
+    // Frames through the projectors' correction (engine/warp): the views are drawn into an
+    // image of their own, then each screen through `warp` into the frame. Set before submitting.
+    void set_warp(std::shared_ptr<WarpPass> warp);
 
     // Records and submits one frame; returns its frame number. May first deliver the image
     // of the frame that last used this slot.
@@ -52,6 +57,7 @@ private:
     struct Slot {
         GpuImage color;
         GpuImage depth;
+        GpuImage drawn;  // with a warp: the views before the correction
         GpuBuffer readback;
         GpuBuffer depth_readback;  // only with a depth sink
         VkCommandBuffer cmd = VK_NULL_HANDLE;
@@ -70,6 +76,7 @@ private:
     ImageSink sink_;
     ImageRgba8 scratch_;
     DepthSink depth_sink_;
+    std::shared_ptr<WarpPass> warp_;
     std::vector<float> depth_scratch_;
     FrameStats last_stats_;
 };

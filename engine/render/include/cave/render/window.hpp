@@ -7,6 +7,7 @@
 // its own fence, command buffer and acquire semaphore; a render-finished semaphore per
 // swapchain image, so presentation never waits on a semaphore still in use.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -15,6 +16,7 @@
 #include "cave/core/function_ref.hpp"
 #include "cave/core/monitor.hpp"
 #include "cave/render/renderer.hpp"
+#include "cave/render/warp_pass.hpp"
 
 struct GLFWwindow;
 
@@ -83,6 +85,11 @@ public:
     // It is not called when nothing was drawn.
     bool draw(Renderer& renderer, const DrawList& draws, ViewsForSize views, FunctionRef<void()> before_present);
 
+    // Frames through the projectors' correction (engine/warp): the views are drawn into an
+    // image of their own, then each screen through `warp` into the swapchain's image (not
+    // with quad-buffer stereo).
+    void set_warp(std::shared_ptr<WarpPass> warp) { warp_ = std::move(warp); }
+
     bool quad_buffer() const { return layers_ == 2; }
     const std::string& quad_buffer_missing() const { return quad_buffer_missing_; }
     bool present_barrier() const { return present_barrier_; }
@@ -119,6 +126,8 @@ private:
     std::vector<UniqueSemaphore> render_finished_;  // one per swapchain image
     GpuImage depth_;
     GpuImage depth_right_;  // quad-buffer stereo: the right eye's layer
+    GpuImage drawn_;  // with a warp: the views before the correction
+    std::shared_ptr<WarpPass> warp_;
     std::uint32_t layers_ = 1, max_layers_ = 1;
     bool present_barrier_ = false;
     std::string quad_buffer_missing_, present_barrier_missing_;
