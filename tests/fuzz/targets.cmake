@@ -14,6 +14,7 @@ set(CAVE_FUZZ_TARGETS
   frame_packet=cave::cluster,PkgConfig::zstd
   scenario=cave::training
   depth_table=cave::depth
+  mpcdi=cave::warp
   config_files=cave::display,cave::warp,cave::input,cave::hal,cave::scene,cave::depth,cave::tracker,cave::gpio,cave::kinect,cave::wiimote,cave::records
   gltf=cave::scene
   records=cave::records)

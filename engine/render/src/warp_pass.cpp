@@ -24,7 +24,7 @@ WarpPass::WarpPass(GpuContext& gpu, VkFormat color_format, std::vector<Screen> s
         p.target[1] = p.source[1] = s.viewport.y;
         p.target[2] = p.source[2] = static_cast<std::int32_t>(s.viewport.width);
         p.target[3] = p.source[3] = static_cast<std::int32_t>(s.viewport.height);
-        const auto place = [&](std::int32_t (&out)[4], std::uint32_t columns, std::uint32_t rows, bool centres) {
+        const auto place = [&](std::int32_t(&out)[4], std::uint32_t columns, std::uint32_t rows, bool centres) {
             out[0] = static_cast<std::int32_t>(values.size());
             out[1] = static_cast<std::int32_t>(columns);
             out[2] = static_cast<std::int32_t>(rows);
@@ -138,7 +138,8 @@ void WarpPass::record(VkCommandBuffer cmd, VkImageView drawn, VkImageView target
         const std::int32_t x1 = std::min(v.x + static_cast<std::int32_t>(v.width), static_cast<std::int32_t>(extent.width));
         const std::int32_t y1 = std::min(v.y + static_cast<std::int32_t>(v.height), static_cast<std::int32_t>(extent.height));
         if (x1 <= x0 || y1 <= y0) continue;
-        const VkViewport viewport{static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1 - x0), static_cast<float>(y1 - y0), 0.0f, 1.0f};
+        const VkViewport viewport{
+            static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1 - x0), static_cast<float>(y1 - y0), 0.0f, 1.0f};
         const VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
         vkCmdSetViewport(cmd, 0, 1, &viewport);
         vkCmdSetScissor(cmd, 0, 1, &scissor);
