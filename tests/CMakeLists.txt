@@ -66,7 +66,7 @@ cave_test(test_display
   DEPS cave::display LABELS unit)
 
 cave_test(test_warp
-  SOURCES engine/warp/correction_test.cpp engine/warp/mpcdi_test.cpp
+  SOURCES engine/warp/correction_test.cpp engine/warp/mpcdi_test.cpp engine/warp/structured_light_test.cpp
   DEPS cave::warp cave::render LABELS unit)
 
 cave_test(test_cluster
@@ -120,7 +120,7 @@ cave_test(test_camera_calibration
 
 cave_test(test_game
   SOURCES game/session_test.cpp game/run_plan_test.cpp game/live_replay_test.cpp game/cli_test.cpp game/mirror_plan_test.cpp game/crowd_mesh_test.cpp
-          game/synthetic_depth_test.cpp game/avatar_test.cpp game/cli_depth_test.cpp game/cli_trackers_test.cpp game/cli_monitors_test.cpp game/soft_body_scene_test.cpp game/flame_flipbook_test.cpp
+          game/synthetic_depth_test.cpp game/avatar_test.cpp game/cli_depth_test.cpp game/cli_trackers_test.cpp game/cli_monitors_test.cpp game/calibrate_projector_test.cpp game/soft_body_scene_test.cpp game/flame_flipbook_test.cpp
   DEPS cave::run cave::records cave::play cave::tools cave::bench cave::options cave::sim_devices cave::visuals cave::session LABELS unit LOADS_VULKAN)
 target_compile_definitions(test_game PRIVATE CAVE_BINARY="$<TARGET_FILE:cave>" CAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              CAVE_LOSE_DEVICE_LAYER_DIR="${CAVE_LOSE_DEVICE_LAYER_DIR}")

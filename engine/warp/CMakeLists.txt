@@ -11,5 +11,6 @@ cave_module(warp
     src/correction_json.cpp
     src/pfm.cpp
     src/mpcdi.cpp
+    src/structured_light.cpp
   PUBLIC_DEPS cave::display
   PRIVATE_DEPS PkgConfig::TINYXML2 PkgConfig::STB_WARP)

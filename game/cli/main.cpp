@@ -26,6 +26,7 @@ commands:
   views        print the views a display rig makes for a head pose
   mirror-plan  the mirror stereo display study (paper Figs. 4-8) as CSV and SVG plots
   warp-check   each screen's projector correction (warp and blend, JSON or MPCDI) seen on a test pattern
+  calibrate-projector  projectors' warp and blend from a camera's photographs of Gray codes (simulated or real)
   record       record devices (or the simulated ones) into an MCAP file
   replay-info  streams, rates, gaps, metadata and damage of a recording
   export       a recording for other tools: `cave export FILE --foxglove OUT` (Foxglove's schemas, with the game's events and state)
@@ -72,6 +73,7 @@ constexpr Command commands[] = {
     {"views", cave::cmd_views},
     {"mirror-plan", cave::cmd_mirror_plan},
     {"warp-check", cave::cmd_warp_check},
+    {"calibrate-projector", cave::cmd_calibrate_projector},
     {"record", cave::cmd_record},
     {"replay-info", cave::cmd_replay_info},
     {"mcap", cave::cmd_mcap},

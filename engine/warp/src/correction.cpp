@@ -29,17 +29,6 @@ GridSample grid_sample(std::uint32_t columns, std::uint32_t rows, bool texel_cen
     return g;
 }
 
-float srgb_to_linear(std::uint8_t v) {
-    const float c = static_cast<float>(v) / 255.0f;
-    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
-std::uint8_t linear_to_srgb(float l) {
-    l = std::clamp(l, 0.0f, 1.0f);
-    const float c = l <= 0.0031308f ? l * 12.92f : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
-    return static_cast<std::uint8_t>(std::lround(c * 255.0f));
-}
-
 }  // namespace
 
 vec2 WarpMap::at(float s, float t) const {

@@ -9,6 +9,7 @@ namespace cave {
 
 int cmd_mirror_plan(const std::vector<std::string>& args);
 int cmd_warp_check(const std::vector<std::string>& args);
+int cmd_calibrate_projector(const std::vector<std::string>& args);
 int cmd_wiimote_decode(const std::vector<std::string>& args);
 int cmd_make_sounds(const std::vector<std::string>& args);
 int cmd_make_models(const std::vector<std::string>& args);
