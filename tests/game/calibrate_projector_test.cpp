@@ -62,7 +62,8 @@ TEST(CalibrateProjector, TwoOverlappingProjectorsBlendAndStayStraight) {
 TEST(CalibrateProjector, PhotographsFromFilesGoThroughTheSameCode) {
     const fs::path out = cave::test::output_dir("calibrate_photos");
     const auto simulated = calibrate("--simulate --grid 17x11 --out " + (out / "sim").string());
-    const auto real = calibrate("--photos " + (out / "sim" / "photos").string() + " --projector 512x320 --grid 17x11 --out " + (out / "real").string());
+    const auto real =
+        calibrate("--photos " + (out / "sim" / "photos").string() + " --projector 512x320 --grid 17x11 --out " + (out / "real").string());
     EXPECT_EQ(real["content"], simulated["content"]);
     std::ifstream a(out / "sim" / "projector-0.json"), b(out / "real" / "projector-0.json");
     EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));

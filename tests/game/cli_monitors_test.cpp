@@ -189,7 +189,7 @@ TEST(Monitors, AFullScreenWindowCoversTheMonitorItsScreenNamesUnderXvfb) {
     // One wall, on Xvfb's only output by its name; drawn headless for the comparison.
     const fs::path display = three_walls(out, 1024, {"screen"});
     const fs::path reference = headless(display, scene, out / "headless");
-    WindowRun run("--fullscreen --display " + display.string() + " --scene " + scene.string(), [&] { x.kill_server(); });
+    WindowRun run("--fullscreen --display " + display.string() + " --scene " + scene.string(), [&] { x.kill_server(); });  // --window implied
     const std::vector<std::string> ids = wait_for_windows("^cave$", 1);
     ASSERT_EQ(ids.size(), 1u);
     const Geometry g = window_geometry(ids[0]);
@@ -208,7 +208,7 @@ TEST(Monitors, AMonitorThatIsNotThereIsAnErrorListingThoseThereAre) {
     cave::test::Xvfb x("1024x768x24");
     const fs::path out = cave::test::output_dir("monitors_missing");
     const fs::path display = three_walls(out, 1024, {"DP-3"});
-    auto r = run_cave("run --window --fullscreen --frames 2 --no-records --display " + display.string());
+    auto r = run_cave("run --fullscreen --frames 2 --no-records --display " + display.string());  // --window implied
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("screen \"left\" of display \"walls\" names monitor \"DP-3\", which is not there; the monitors here: 0 \"screen\" "
                             "1024x768+0+0 (primary)"),
@@ -218,7 +218,7 @@ TEST(Monitors, AMonitorThatIsNotThereIsAnErrorListingThoseThereAre) {
     r = run_cave("run --window --fullscreen --frames 2 --no-records --display " + by_index.string());
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.output.find("names monitor #3"), std::string::npos) << r.output;
-    EXPECT_EQ(run_cave("run --fullscreen --frames 1").status, 2) << "--fullscreen is for a window";
+    EXPECT_EQ(run_cave("run --fullscreen --no-render --frames 1").status, 2) << "a full-screen window and no rendering";
     EXPECT_EQ(run_cave("run --window --fullscreen --span --frames 1").status, 2);
 }
 

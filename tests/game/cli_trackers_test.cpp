@@ -15,10 +15,12 @@
 #include "natnet_captures.hpp"
 #include "test_paths.hpp"
 #include "tracker_peers.hpp"
+#include "xvfb.hpp"
 
 namespace {
 
 using cave::test::run_cave;
+namespace fs = std::filesystem;
 
 // `cave record --devices ID` for `seconds`, while `serve` plays the tracker's server until
 // told to stop; the recording's ID/pose message count (-1: no such stream) and its file.
@@ -133,4 +135,41 @@ TEST(CliTrackers, RecordsAVrpnTrackerAndReplaysItAsTheHead) {
     const auto wrong = run_cave("run --replay " + r.file + " --head-source natnet --no-render --json");
     EXPECT_EQ(wrong.status, 2);
     EXPECT_NE(wrong.output.find("no natnet.0/pose stream"), std::string::npos) << wrong.output;
+}
+
+// A live session in a window (under Xvfb): the head is the VRPN tracker's, as it streams.
+TEST(CliTrackers, ALiveSessionFollowsTheVrpnTrackersHead) {
+    cave::test::Xvfb x;
+    cave::test::TcpPeer server;
+    ASSERT_TRUE(server.listen());
+    const auto out = cave::test::output_dir("cli_live_vrpn");
+    fs::create_directories(out / "content" / "devices");
+    std::ofstream(out / "content" / "devices" / "vrpn.json") << R"({"tracker": "Tracker0@127.0.0.1:)" << server.port() << R"("})";
+    std::atomic<bool> done{false};
+    std::thread serve([&] {
+        if (!server.accept(30000)) return;
+        server.send(std::string("vrpn: ver. 07.35  0\0\0\0\0\0", 24));
+        (void)server.receive(24);
+        cave::test::BigEndian report;
+        report.i32(0).i32(0).f64(0.35).f64(1.55).f64(-0.2).f64(0).f64(0).f64(0).f64(1);
+        server.send(vrpn_name(1, -1, "Tracker0"));
+        server.send(vrpn_name(2, -2, "vrpn_Tracker Pos_Quat"));
+        while (!done) {
+            server.send(vrpn_message(1, 2, report.bytes));
+            std::this_thread::sleep_for(std::chrono::milliseconds(16));
+        }
+    });
+    // Content with the device's config: the rest of the bundled content beside it.
+    for (const auto& e : fs::directory_iterator(CAVE_CONTENT_DIR))
+        if (e.path().filename() != "devices") fs::create_symlink(e.path(), out / "content" / e.path().filename());
+    const auto r = run_cave("run --window --devices vrpn.0 --head-source vrpn --frames 60 --no-records --json --content " +
+                                (out / "content").string() + " --out " + (out / "run").string(),
+                            false);
+    done = true;
+    serve.join();
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["actions"]["head_channel"], "vrpn.0.pose");
+    EXPECT_NEAR(j["actions"]["head_position"][0].get<double>(), 0.35, 1e-3) << j["actions"].dump();
+    EXPECT_NEAR(j["actions"]["head_position"][1].get<double>(), 1.55, 1e-3);
 }

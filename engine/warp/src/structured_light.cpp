@@ -81,7 +81,8 @@ ImageRgba8 gray_code_pattern(const GrayCodeSet& set, std::size_t index) {
 
 DecodedMap decode_gray_code(const GrayCodeSet& set, std::span<const ImageRgba8> photos, int min_contrast) {
     if (photos.size() != set.count())
-        throw std::invalid_argument("decode_gray_code: " + std::to_string(photos.size()) + " photographs for " + std::to_string(set.count()) + " patterns");
+        throw std::invalid_argument("decode_gray_code: " + std::to_string(photos.size()) + " photographs for " + std::to_string(set.count()) +
+                                    " patterns");
     DecodedMap m;
     m.width = photos[0].width;
     m.height = photos[0].height;
@@ -163,8 +164,8 @@ WarpMap warp_from_gray_code(const DecodedMap& map, const GrayCodeSet& set, Camer
     warp.columns = columns;
     warp.rows = rows;
     const float nothing = std::numeric_limits<float>::quiet_NaN();
-    const int radius = static_cast<int>(std::ceil(std::max(static_cast<float>(set.width) / static_cast<float>(columns - 1),
-                                                           static_cast<float>(set.height) / static_cast<float>(rows - 1))));
+    const int radius = static_cast<int>(std::ceil(
+        std::max(static_cast<float>(set.width) / static_cast<float>(columns - 1), static_cast<float>(set.height) / static_cast<float>(rows - 1))));
     for (std::uint32_t j = 0; j < rows; ++j)
         for (std::uint32_t i = 0; i < columns; ++i) {
             // The node at this place of the projector's output (pixel units, edges at 0 and W).
@@ -191,13 +192,14 @@ WarpMap warp_from_gray_code(const DecodedMap& map, const GrayCodeSet& set, Camer
             const double det = s[0][0] * (s[1][1] * s[2][2] - s[1][2] * s[2][1]) - s[0][1] * (s[1][0] * s[2][2] - s[1][2] * s[2][0]) +
                                s[0][2] * (s[1][0] * s[2][1] - s[1][1] * s[2][0]);
             if (samples >= 6 && std::abs(det) > 1e-6) {
-                const auto solve_b = [&](const double (&r)[3]) {  // the constant term: the camera position at the node
+                const auto solve_b = [&](const double(&r)[3]) {  // the constant term: the camera position at the node
                     const double d2 = s[0][0] * (s[1][1] * r[2] - r[1] * s[2][1]) - s[0][1] * (s[1][0] * r[2] - r[1] * s[2][0]) +
                                       r[0] * (s[1][0] * s[2][1] - s[1][1] * s[2][0]);
                     return d2 / det;
                 };
                 const double cx = solve_b(bx), cy = solve_b(by);
-                uv = vec2(static_cast<float>((cx - static_cast<double>(content.x)) / static_cast<double>(content.width)), static_cast<float>((cy - static_cast<double>(content.y)) / static_cast<double>(content.height)));
+                uv = vec2(static_cast<float>((cx - static_cast<double>(content.x)) / static_cast<double>(content.width)),
+                          static_cast<float>((cy - static_cast<double>(content.y)) / static_cast<double>(content.height)));
             }
             warp.points.push_back(uv);
         }

@@ -85,9 +85,9 @@ void read_values(const cli::Args& args, RunOptions& o) {
     o.console_token = args.value("console-token");
     o.out = args.value_or("out", "out/run");
     o.no_render = args.flag("no-render");
-    o.window = args.flag("window");
     o.fullscreen = args.flag("fullscreen");
     o.span = args.flag("span");
+    o.window = args.flag("window") || o.fullscreen || o.span;  // a full-screen session is a window's
     o.vsync = !args.flag("no-vsync");
     if (const auto device = args.value("prefer-input")) o.prefer_input = *device;
     if (const auto p = args.value("prediction")) {
@@ -164,7 +164,6 @@ void check_combinations(const RunOptions& o) {
         if (const auto problem = console_token_problem(*o.console_token)) fail("--console-token: " + *problem);
     if (o.cluster && o.window) fail("--cluster renders headless (each node writes its walls); leave out --window");
     if (o.wall_windows && !o.cluster) fail("--wall-windows shows a render cluster's walls: it needs --cluster");
-    if ((o.fullscreen || o.span) && !o.window) fail(std::string(o.span ? "--span" : "--fullscreen") + " is for a window: it needs --window");
     if (o.fullscreen && o.span) fail("give --fullscreen (a window per monitor the screens name) or --span (one window over them all), not both");
 }
 
@@ -328,13 +327,13 @@ constexpr const char* usage_training_and_cluster = R"(  --scenario NAME    play 
                      (or for --frames/--seconds when given), with keyboard, mouse and
                      gamepad (a replay or a --bot session: their own devices, on the session
                      clock paced to the wall clock); needs a display
-  --fullscreen       with --window: full screen; with a --display whose screens name
-                     monitors ("monitor": "DP-1" or an index), one borderless full-screen
-                     window per monitor, each showing its screens (a projector's output; a
-                     monitor that is not there is an error listing those there are)
-  --span             with --window: one borderless window over every monitor's desktop,
-                     the display's whole output scaled to it (the paper's 3072x768 desktop
-                     over three projectors)
+  --fullscreen       a window (--window implied) full screen; with a --display whose
+                     screens name monitors ("monitor": "DP-1" or an index), one borderless
+                     full-screen window per monitor, each showing its screens (a projector's
+                     output; a monitor that is not there is an error listing those there are)
+  --span             a window (--window implied) without borders over every monitor's
+                     desktop, the display's whole output scaled to it (the paper's 3072x768
+                     desktop over three projectors)
   --no-vsync         in a window: present as fast as possible
   --prefer-input D   whose inputs a scenario's instructions name until the player presses
                      something: keyboard, gamepad.0 or wiimote.0 (the start menu's choice;

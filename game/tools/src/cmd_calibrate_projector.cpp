@@ -120,7 +120,8 @@ int cmd_calibrate_projector(const std::vector<std::string>& argv) {
         const std::filesystem::path file = out / ("projector-" + std::to_string(k) + ".json");
         write_correction_json(file, c.projectors[k]);
         regions.push_back({"projector-" + std::to_string(k), sets[k].width, sets[k].height, c.projectors[k]});
-        projectors.push_back({{"width", sets[k].width}, {"height", sets[k].height}, {"decoded_pixels", c.decoded_pixels[k]}, {"correction", file.string()}});
+        projectors.push_back(
+            {{"width", sets[k].width}, {"height", sets[k].height}, {"decoded_pixels", c.decoded_pixels[k]}, {"correction", file.string()}});
     }
     write_mpcdi(out / "mpcdi", regions);
     Json report = {{"projectors", projectors},
@@ -128,7 +129,8 @@ int cmd_calibrate_projector(const std::vector<std::string>& argv) {
                    {"mpcdi", (out / "mpcdi").string()}};
     if (simulate) {
         // The check: a straight grid over the content, through each projector's correction, photographed.
-        const ImageRgba8 grid = straight_grid(static_cast<std::uint32_t>(std::lround(c.content.width)), static_cast<std::uint32_t>(std::lround(c.content.height)));
+        const ImageRgba8 grid =
+            straight_grid(static_cast<std::uint32_t>(std::lround(c.content.width)), static_cast<std::uint32_t>(std::lround(c.content.height)));
         std::vector<ImageRgba8> shown;
         for (std::size_t k = 0; k < c.projectors.size(); ++k) shown.push_back(correct_image(c.projectors[k], grid, sets[k].width, sets[k].height));
         const ImageRgba8 photo = photograph(rig, shown);
@@ -153,8 +155,8 @@ int cmd_calibrate_projector(const std::vector<std::string>& argv) {
     if (args.flag("json")) {
         std::cout << report.dump(2) << "\n";
     } else {
-        std::cout << "cave calibrate-projector: " << c.projectors.size() << " projector(s), content " << c.content.width << "x" << c.content.height << " at "
-                  << c.content.x << "," << c.content.y << " of the camera's image; " << (out / "projector-0.json").string() << " ...\n";
+        std::cout << "cave calibrate-projector: " << c.projectors.size() << " projector(s), content " << c.content.width << "x" << c.content.height
+                  << " at " << c.content.x << "," << c.content.y << " of the camera's image; " << (out / "projector-0.json").string() << " ...\n";
         if (report.contains("check"))
             std::cout << "  check: the grid's lines within " << report["check"]["straightness_px"].get<double>() << " px of straight, "
                       << report["check"]["offset_px"].get<double>() << " px of their places (" << (out / "check.png").string() << ")\n";

@@ -45,15 +45,17 @@ ProjectorCalibration calibrate_from_photos(const std::filesystem::path& photos, 
         for (std::size_t i = 0; i < sets[k].count(); ++i) {
             const std::filesystem::path file = photos / photo_name(k, i);
             if (!std::filesystem::exists(file))
-                throw std::runtime_error(file.string() + ": no such photograph (projector " + std::to_string(k) + ", pattern " + std::to_string(i) + " of " +
-                                         std::to_string(sets[k].count()) + ")");
+                throw std::runtime_error(file.string() + ": no such photograph (projector " + std::to_string(k) + ", pattern " + std::to_string(i) +
+                                         " of " + std::to_string(sets[k].count()) + ")");
             shots.push_back(read_png(file));
             if (shots.back().width != shots.front().width || shots.back().height != shots.front().height)
                 throw std::runtime_error(file.string() + ": " + std::to_string(shots.back().width) + "x" + std::to_string(shots.back().height) +
-                                         ", the first photograph is " + std::to_string(shots.front().width) + "x" + std::to_string(shots.front().height));
+                                         ", the first photograph is " + std::to_string(shots.front().width) + "x" +
+                                         std::to_string(shots.front().height));
         }
         maps.push_back(decode_gray_code(sets[k], shots));
-        c.decoded_pixels.push_back(static_cast<std::uint32_t>(std::count_if(maps.back().column.begin(), maps.back().column.end(), [](std::int32_t v) { return v >= 0; })));
+        c.decoded_pixels.push_back(
+            static_cast<std::uint32_t>(std::count_if(maps.back().column.begin(), maps.back().column.end(), [](std::int32_t v) { return v >= 0; })));
         if (c.decoded_pixels.back() == 0)
             throw std::runtime_error("projector " + std::to_string(k) + ": no camera pixel decoded (is the projector on, and in the camera's view?)");
         if (maps.back().width != maps.front().width || maps.back().height != maps.front().height)
@@ -61,8 +63,8 @@ ProjectorCalibration calibrate_from_photos(const std::filesystem::path& photos, 
     }
     c.content = covered_rect(maps);
     if (!(c.content.width >= 8.0f && c.content.height >= 8.0f))
-        throw std::runtime_error("the projectors light no rectangle of the camera's view of 8 x 8 pixels or more (" + std::to_string(c.content.width) + " x " +
-                                 std::to_string(c.content.height) + ")");
+        throw std::runtime_error("the projectors light no rectangle of the camera's view of 8 x 8 pixels or more (" +
+                                 std::to_string(c.content.width) + " x " + std::to_string(c.content.height) + ")");
     for (std::size_t k = 0; k < sets.size(); ++k) {
         ScreenCorrection s;
         s.source = "cave calibrate-projector, projector " + std::to_string(k);

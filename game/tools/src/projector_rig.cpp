@@ -7,7 +7,6 @@ namespace cave {
 
 namespace {
 
-
 // The image's light at a pixel position, bilinear in linear light (a projector's pixels blur a little).
 vec3 sample(const ImageRgba8& img, vec2 p) {
     const float x = p.x - 0.5f, y = p.y - 0.5f;
