@@ -20,8 +20,10 @@ pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)
 # devices/camera_calibration: OpenCV's checkerboard detection and calibrateCamera, from the
 # component packages (libopencv-{core,imgproc,calib3d}-dev; the libopencv-dev meta package
 # with its CMake config would pull in Qt, VTK and more). Found by hand for that reason.
+# The tests also hold our Gray-code decoding (engine/warp) against OpenCV's structured_light
+# (libopencv-contrib-dev): an independent decoder of the same photographs.
 find_path(OPENCV_INCLUDE_DIR opencv2/calib3d.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(part core imgproc calib3d)
+foreach(part core imgproc calib3d structured_light)
   find_library(OPENCV_${part}_LIBRARY opencv_${part} REQUIRED)
   if(NOT TARGET OpenCV::${part})
     add_library(OpenCV::${part} UNKNOWN IMPORTED)

@@ -69,6 +69,11 @@ cave_test(test_warp
   SOURCES engine/warp/correction_test.cpp engine/warp/mpcdi_test.cpp engine/warp/structured_light_test.cpp
   DEPS cave::warp cave::render LABELS unit)
 
+# Our Gray-code decoding of the virtual rig's photographs against OpenCV's (structured_light).
+cave_test(test_structured_light_opencv
+  SOURCES game/structured_light_opencv_test.cpp
+  DEPS cave::tools OpenCV::structured_light OpenCV::imgproc OpenCV::core LABELS unit)
+
 cave_test(test_cluster
   SOURCES engine/cluster/frame_packet_test.cpp engine/cluster/screen_assignment_test.cpp
   DEPS cave::cluster PkgConfig::zstd LABELS unit)

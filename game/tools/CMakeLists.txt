@@ -27,6 +27,6 @@ cave_module(tools
     src/projector_calibration.cpp
     src/projector_rig.cpp
     src/mirror_plan.cpp
-  PUBLIC_DEPS cave::display
-  PRIVATE_DEPS cave::options cave::session cave::sim_devices cave::visuals cave::audio cave::camera_calibration cave::crowd cave::crowd_vv cave::fire_dynamics cave::depth cave::kinect cave::wiimote cave::render cave::training cave::physics_predict cave::warp
+  PUBLIC_DEPS cave::display cave::warp
+  PRIVATE_DEPS cave::options cave::session cave::sim_devices cave::visuals cave::audio cave::camera_calibration cave::crowd cave::crowd_vv cave::fire_dynamics cave::depth cave::kinect cave::wiimote cave::render cave::training cave::physics_predict
 )

@@ -95,7 +95,12 @@ WarpPass::WarpPass(GpuContext& gpu, VkFormat color_format, std::vector<Screen> s
 
 VkDescriptorSet WarpPass::set_for(VkImageView drawn) {
     if (const auto it = sets_.find(drawn); it != sets_.end()) return it->second;
-    if (sets_.size() >= 16) throw RenderError("WarpPass: more than 16 drawn images");
+    if (sets_.size() >= 16) {
+        // A window's drawn image is made again with its swapchain (after the device went idle):
+        // the sets of the images before are no longer used; start the pool afresh.
+        vk_check(vkResetDescriptorPool(gpu_.device(), pool_.get(), 0), "vkResetDescriptorPool");
+        sets_.clear();
+    }
     VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     alloc.descriptorPool = pool_.get();
     alloc.descriptorSetCount = 1;

@@ -46,7 +46,7 @@ private:
     UniqueDescriptorPool pool_;
     UniquePipelineLayout layout_;
     UniquePipeline pipeline_;
-    std::map<VkImageView, VkDescriptorSet> sets_;  // one per drawn image (a frame slot's)
+    std::map<VkImageView, VkDescriptorSet> sets_;  // one per drawn image (a frame slot's, a window's since its last rebuild)
 };
 
 }  // namespace cave
