@@ -92,6 +92,49 @@ bool device_extension_available(VkPhysicalDevice device, const char* name) {
     return std::any_of(all.begin(), all.end(), [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
 }
 
+// The hardware swap barrier: the extension and its feature, both offered, and the surface
+// query it needs. Empty when all are there (`feature` then ready to chain), else why not --
+// said once by whoever wanted it.
+std::string present_barrier_offered(VkPhysicalDevice device, const std::string& name, bool surface_capabilities2,
+                                    VkPhysicalDevicePresentBarrierFeaturesNV& feature) {
+    if (!device_extension_available(device, VK_NV_PRESENT_BARRIER_EXTENSION_NAME))
+        return name + " does not offer " VK_NV_PRESENT_BARRIER_EXTENSION_NAME;
+    if (!surface_capabilities2)
+        return "the Vulkan loader does not offer " VK_KHR_GET_SURFACE_CAPABILITIES_2_EXTENSION_NAME " (to ask a surface for it)";
+    VkPhysicalDeviceFeatures2 query{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    query.pNext = &feature;
+    vkGetPhysicalDeviceFeatures2(device, &query);
+    feature.pNext = nullptr;
+    if (!feature.presentBarrier) return name + " offers " VK_NV_PRESENT_BARRIER_EXTENSION_NAME " without its presentBarrier feature";
+    return {};
+}
+
+// The Vulkan 1.3 device to use: the one whose name contains `wanted` (else CAVE_GPU's),
+// of the best type; null with `why` when there is none.
+VkPhysicalDevice choose_device(const std::vector<VkPhysicalDevice>& devices, std::string wanted, std::string& why) {
+    if (wanted.empty()) {
+        if (const char* env = std::getenv("CAVE_GPU")) wanted = env;
+    }
+    VkPhysicalDevice best = VK_NULL_HANDLE;
+    int best_rank = 1000;
+    std::string names;
+    for (auto d : devices) {
+        VkPhysicalDeviceProperties p;
+        vkGetPhysicalDeviceProperties(d, &p);
+        names += std::string(names.empty() ? "" : ", ") + p.deviceName;
+        if (VK_API_VERSION_MINOR(p.apiVersion) < 3 && VK_API_VERSION_MAJOR(p.apiVersion) == 1) continue;
+        if (!wanted.empty() && lower(p.deviceName).find(lower(wanted)) == std::string::npos) continue;
+        const int rank = type_rank(p.deviceType);
+        if (rank < best_rank) {
+            best = d;
+            best_rank = rank;
+        }
+    }
+    if (!best)
+        why = wanted.empty() ? "no Vulkan 1.3 device among: " + names : "no Vulkan 1.3 device matches '" + wanted + "' (devices: " + names + ")";
+    return best;
+}
+
 bool layer_available(const char* name) {
     std::uint32_t count = 0;
     vkEnumerateInstanceLayerProperties(&count, nullptr);
@@ -196,28 +239,9 @@ GpuContext::GpuContext(const GpuOptions& options) {
         throw RenderError(no_driver_help);
     }
 
-    std::string wanted = options.gpu_name;
-    if (wanted.empty()) {
-        if (const char* env = std::getenv("CAVE_GPU")) wanted = env;
-    }
-    VkPhysicalDevice best = VK_NULL_HANDLE;
-    int best_rank = 1000;
-    std::string names;
-    for (auto d : devices) {
-        VkPhysicalDeviceProperties p;
-        vkGetPhysicalDeviceProperties(d, &p);
-        names += std::string(names.empty() ? "" : ", ") + p.deviceName;
-        if (VK_API_VERSION_MINOR(p.apiVersion) < 3 && VK_API_VERSION_MAJOR(p.apiVersion) == 1) continue;
-        if (!wanted.empty() && lower(p.deviceName).find(lower(wanted)) == std::string::npos) continue;
-        const int rank = type_rank(p.deviceType);
-        if (rank < best_rank) {
-            best = d;
-            best_rank = rank;
-        }
-    }
+    std::string why;
+    const VkPhysicalDevice best = choose_device(devices, options.gpu_name, why);
     if (!best) {
-        const std::string why =
-            wanted.empty() ? "no Vulkan 1.3 device among: " + names : "no Vulkan 1.3 device matches '" + wanted + "' (devices: " + names + ")";
         release();
         throw RenderError(why);
     }
@@ -266,27 +290,13 @@ GpuContext::GpuContext(const GpuOptions& options) {
     v13.maintenance4 = supported13.maintenance4;
     std::vector<const char*> device_extensions;
     if (options.want_swapchain) device_extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
-    // The hardware swap barrier: the extension and its feature, both offered, and the
-    // surface query it needs; else the reason, said once by whoever wanted it.
     VkPhysicalDevicePresentBarrierFeaturesNV barrier{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PRESENT_BARRIER_FEATURES_NV};
     if (options.want_swapchain && options.want_present_barrier) {
-        if (!device_extension_available(physical_, VK_NV_PRESENT_BARRIER_EXTENSION_NAME)) {
-            present_barrier_missing_ = device_name_ + " does not offer " VK_NV_PRESENT_BARRIER_EXTENSION_NAME;
-        } else if (!surface_capabilities2_) {
-            present_barrier_missing_ =
-                "the Vulkan loader does not offer " VK_KHR_GET_SURFACE_CAPABILITIES_2_EXTENSION_NAME " (to ask a surface for it)";
-        } else {
-            VkPhysicalDeviceFeatures2 query{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
-            query.pNext = &barrier;
-            vkGetPhysicalDeviceFeatures2(physical_, &query);
-            if (barrier.presentBarrier) {
-                device_extensions.push_back(VK_NV_PRESENT_BARRIER_EXTENSION_NAME);
-                barrier.pNext = nullptr;
-                v13.pNext = &barrier;
-                present_barrier_ = true;
-            } else {
-                present_barrier_missing_ = device_name_ + " offers " VK_NV_PRESENT_BARRIER_EXTENSION_NAME " without its presentBarrier feature";
-            }
+        present_barrier_missing_ = present_barrier_offered(physical_, device_name_, surface_capabilities2_, barrier);
+        if (present_barrier_missing_.empty()) {
+            device_extensions.push_back(VK_NV_PRESENT_BARRIER_EXTENSION_NAME);
+            v13.pNext = &barrier;
+            present_barrier_ = true;
         }
     }
     VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
